@@ -1,0 +1,72 @@
+#pragma once
+// The whole analysis of one net: state space, logical properties, CTMC, steady state, transient
+// curves and measures. One entry point for the command line, the experiment runner and tests.
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/ctmc.hpp"
+#include "tasknet/analysis/invariants.hpp"
+#include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/qualitative.hpp"
+#include "tasknet/analysis/solvers.hpp"
+#include "tasknet/analysis/state_space.hpp"
+
+namespace tasknet::analysis {
+
+struct AnalysisRequest {
+  std::vector<Measure> measures;
+  bool steady = true;
+  std::vector<double> times;  // transient curve points
+  bool qualitative = true;
+  bool semiflows = true;
+  std::size_t semiflow_limit = 20000;
+  bool keep_graph = true;     // false: drop the graph's edges once the CTMC is built (saves memory)
+  ExplorationOptions exploration;
+  SolverOptions solver;
+  TransientOptions transient;
+};
+
+struct MeasureResult {
+  Measure measure;
+  std::vector<long long> values;               // distributions: the k of each row
+  std::vector<double> steady;                  // one per row (a single row except distributions)
+  std::vector<std::vector<double>> transient;  // [row][time]
+};
+
+struct AnalysisResult {
+  ExplorationStatus status = ExplorationStatus::kComplete;
+  std::optional<UnboundedWitness> unbounded;
+  std::optional<CoverabilityTree> coverability;  // computed when the net is unbounded
+  StateSpace graph;
+  double exploration_seconds = 0;
+  std::size_t graph_bytes = 0;
+
+  std::optional<QualitativeReport> logic;
+  std::optional<SemiflowResult> p_flows, t_flows;
+
+  std::string ctmc_error;  // e.g. a timeless trap
+  std::optional<Ctmc> chain;
+  std::optional<ClassStructure> classes;
+  double ctmc_seconds = 0;
+  std::optional<SteadyState> steady;
+  double steady_seconds = 0;
+  std::optional<TransientCurves> curves;
+  std::vector<MeasureResult> measures;
+  double probability_sum = 0;  // Σ steady-state probabilities (checked ≈ 1)
+  bool cancelled = false;
+};
+
+// The net must outlive the result.
+AnalysisResult analyse(const Net& net, const AnalysisRequest& request);
+
+// The documented machine-readable result (docs/analysis-json.md).
+nlohmann::json to_json(const Net& net, const AnalysisResult& result);
+
+// "0:60:0.5" (start:stop:step, inclusive) or "1,2,5"; throws InputError at `where`.
+std::vector<double> parse_time_grid(const std::string& text, const SourceLocation& where = {});
+
+}  // namespace tasknet::analysis

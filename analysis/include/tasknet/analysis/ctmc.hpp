@@ -1,0 +1,61 @@
+#pragma once
+// The CTMC of a GSPN (Alg. B.2.1–B.2.2): vanishing markings are eliminated (loops included), an
+// initial vanishing marking becomes an initial distribution, and the generator is kept as its
+// transpose without the diagonal: row j lists (i, q_ij) for every i ≠ j — the layout that
+// Gauss–Seidel, uniformisation and the class analysis all read.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/sparse.hpp"
+#include "tasknet/analysis/state_space.hpp"
+
+namespace tasknet::analysis {
+
+struct Ctmc {
+  std::size_t size() const { return exit_rate.size(); }
+
+  SparseRows incoming;             // Q^T off-diagonal
+  std::vector<double> exit_rate;   // q_i = −q_ii
+  std::vector<double> initial;     // initial distribution over tangible states
+  std::vector<StateIndex> state;   // tangible index → reachability-graph state
+  std::vector<std::uint32_t> tangible_of;  // reachability-graph state → tangible index (or kNone)
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+  std::size_t memory_bytes() const;
+};
+
+struct CtmcBuild {
+  std::optional<Ctmc> chain;
+  // Set when the chain does not exist: a set of vanishing markings the net can never leave
+  // (a timeless trap) — the message names one of its markings.
+  std::string error;
+  double seconds = 0;
+};
+
+CtmcBuild build_ctmc(const StateSpace& graph);
+
+// Expected number of firings of each immediate transition in `transitions` during the zero-time
+// passage that starts when a tangible state i moves into the vanishing part. For each tangible i:
+// Σ over its exponential edges of rate × expected firings; this is the reward whose expectation
+// is the throughput of the immediate transition (§B.4.4 extended to immediates).
+std::vector<std::vector<double>> immediate_firing_rewards(const StateSpace& graph, const Ctmc& chain,
+                                                           const std::vector<TransitionIndex>& transitions);
+
+// Communication classes (§B.3): strongly connected components of the CTMC, whether each is closed,
+// and its period in the embedded chain.
+struct ChainClass {
+  std::vector<std::uint32_t> states;  // tangible indices, ascending
+  bool closed = false;
+  std::uint64_t period = 1;
+};
+struct ClassStructure {
+  std::vector<ChainClass> classes;
+  std::vector<std::uint32_t> class_of;  // per tangible state
+  std::size_t closed_count() const;
+};
+ClassStructure classify(const Ctmc& chain);
+
+}  // namespace tasknet::analysis

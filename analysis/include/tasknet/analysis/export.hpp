@@ -1,0 +1,32 @@
+#pragma once
+// Writers for analysis results: PRISM's explicit CTMC files (.sta/.tra/.lab, loadable with
+// `prism -importmodel base.sta,tra,lab -ctmc`) and Graphviz dot of a reachability graph.
+
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/ctmc.hpp"
+#include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/state_space.hpp"
+
+namespace tasknet::analysis {
+
+struct PrismFiles {
+  std::string sta;  // "(v1,...,vn)" then "i:(x1,...,xn)"
+  std::string tra;  // "states transitions" then "i j rate", sorted, merged
+  std::string lab;  // '0="init" 1="deadlock" ...' then "i: l1 l2"
+};
+
+// Labels: "init" (states of the initial distribution), "deadlock" (absorbing states) and one per
+// condition measure. Variable names are place ids made into PRISM identifiers.
+PrismFiles write_prism(const StateSpace& graph, const Ctmc& chain,
+                       const std::vector<Measure>& labels = {});
+
+// The PRISM identifier used for a place (letters, digits, '_'; unique within the net).
+std::vector<std::string> prism_variable_names(const Net& net);
+
+// Dot of the reachability graph; vanishing markings dashed, deadlocks double-circled.
+// Throws std::length_error beyond max_states.
+std::string write_reachability_dot(const StateSpace& graph, std::size_t max_states = 5000);
+
+}  // namespace tasknet::analysis

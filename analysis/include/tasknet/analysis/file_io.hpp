@@ -1,0 +1,15 @@
+#pragma once
+
+#include <string>
+
+namespace tasknet::analysis {
+
+// Whole file as text; throws InputError("path: error: cannot open file") when unreadable.
+std::string read_text_file(const std::string& path);
+
+// Writes through a temporary file in the same directory and renames it into place, so a reader
+// never sees half a file and a failed write leaves the old file untouched. Throws
+// std::runtime_error naming the path on failure.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,30 @@
+#pragma once
+// Graph algorithms over compressed rows (row_start has n+1 entries, targets the adjacency).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace tasknet::analysis {
+
+struct StronglyConnectedComponents {
+  std::vector<std::uint32_t> component;  // per node
+  std::uint32_t count = 0;
+  // Components are numbered in Tarjan's order: every edge u→v between two components has
+  // component[u] > component[v] (sinks first).
+};
+
+// Iterative Tarjan; `skip(u)` excludes nodes (they get component kNone).
+inline constexpr std::uint32_t kNoComponent = 0xFFFFFFFFu;
+
+template <class Index, class Skip>
+StronglyConnectedComponents strongly_connected_components(std::span<const std::uint64_t> row_start,
+                                                           std::span<const Index> targets,
+                                                           Skip skip);
+
+StronglyConnectedComponents strongly_connected_components(std::span<const std::uint64_t> row_start,
+                                                           std::span<const std::uint32_t> targets);
+
+}  // namespace tasknet::analysis
+
+#include "tasknet/analysis/detail/graph_impl.hpp"

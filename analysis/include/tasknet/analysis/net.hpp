@@ -1,0 +1,120 @@
+#pragma once
+// The net: an immutable value, built once by NetBuilder (which validates it). The marking is a
+// separate value (Marking); nothing in a Net changes while it is analysed or executed.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/label.hpp"
+
+namespace tasknet::analysis {
+
+using PlaceIndex = std::uint32_t;
+using TransitionIndex = std::uint32_t;
+using Tokens = std::uint32_t;
+using Marking = std::vector<Tokens>;
+
+struct Arc {
+  PlaceIndex place = 0;
+  Tokens multiplicity = 1;
+  friend bool operator==(const Arc&, const Arc&) = default;
+};
+
+enum class Timing { kExponential, kImmediate };
+// Single-server: the rate is λ whatever the enabling degree; infinite-server: λ·degree.
+enum class Server { kSingle, kInfinite };
+
+struct Place {
+  std::string id;     // unique; what arcs and measures refer to
+  std::string label;  // thesis label (defaults to id); decides the place kind
+  PlaceLabel parsed;
+  Tokens initial = 0;
+  SourceLocation origin;
+};
+
+struct Transition {
+  std::string id;
+  std::string label;
+  Timing timing = Timing::kExponential;
+  double rate = 1.0;    // exponential only
+  Server server = Server::kSingle;
+  double weight = 1.0;  // immediate only; weight 0 means the transition never fires
+  int priority = 0;     // immediate only; higher fires first
+  std::vector<Arc> inputs;      // consumed
+  std::vector<Arc> outputs;     // produced
+  std::vector<Arc> inhibitors;  // enabled only while #p < multiplicity
+  std::vector<Arc> tests;       // read arcs: need #p >= multiplicity, consume nothing
+  SourceLocation origin;
+
+  bool immediate() const { return timing == Timing::kImmediate; }
+};
+
+class Net {
+ public:
+  Net() = default;
+
+  const std::string& name() const { return name_; }
+  std::span<const Place> places() const { return places_; }
+  std::span<const Transition> transitions() const { return transitions_; }
+  const Place& place(PlaceIndex p) const { return places_[p]; }
+  const Transition& transition(TransitionIndex t) const { return transitions_[t]; }
+  std::size_t place_count() const { return places_.size(); }
+  std::size_t transition_count() const { return transitions_.size(); }
+
+  std::optional<PlaceIndex> find_place(std::string_view id) const;
+  std::optional<TransitionIndex> find_transition(std::string_view id) const;
+  Marking initial_marking() const;
+
+  bool has_immediate_transitions() const;
+  bool has_inhibitor_arcs() const;
+
+  // True when transition t may fire in marking m, ignoring priorities and other transitions.
+  bool locally_enabled(TransitionIndex t, const Marking& m) const;
+  // Enabling degree (how many times t could fire concurrently); 0 when not enabled.
+  Tokens enabling_degree(TransitionIndex t, const Marking& m) const;
+  // The marking after firing t (which must be enabled).
+  Marking fire(TransitionIndex t, const Marking& m) const;
+
+ private:
+  friend class NetBuilder;
+  std::string name_;
+  std::vector<Place> places_;
+  std::vector<Transition> transitions_;
+  std::unordered_map<std::string, PlaceIndex> place_by_id_;
+  std::unordered_map<std::string, TransitionIndex> transition_by_id_;
+};
+
+// Builds a Net; every problem is an InputError naming the source location of the element.
+class NetBuilder {
+ public:
+  explicit NetBuilder(std::string name, SourceLocation origin = {});
+
+  // Throws on a duplicate id.
+  PlaceIndex add_place(std::string id, Tokens initial, SourceLocation origin,
+                       std::optional<std::string> label = std::nullopt);
+  TransitionIndex add_transition(Transition transition);  // arcs may be added later
+  std::optional<PlaceIndex> find_place(std::string_view id) const;
+  std::optional<TransitionIndex> find_transition(std::string_view id) const;
+
+  enum class ArcKind { kInput, kOutput, kInhibitor, kTest };
+  void add_arc(TransitionIndex t, ArcKind kind, PlaceIndex p, Tokens multiplicity,
+               const SourceLocation& origin);
+
+  std::size_t place_count() const { return net_.places_.size(); }
+  Transition& transition(TransitionIndex t) { return net_.transitions_[t]; }
+
+  // Validates rates, weights and arcs and returns the finished net.
+  Net build() &&;
+
+ private:
+  Net net_;
+  SourceLocation origin_;
+};
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,195 @@
+#pragma once
+// The reachability graph of a net. Two firing rules:
+//  - GSPN: immediate transitions pre-empt exponential ones; among enabled immediates only those of
+//    the highest priority may fire (chosen by weight); a marking with an enabled immediate is
+//    vanishing, otherwise tangible; a tangible marking with nothing enabled is a deadlock.
+//  - P/T (untimed): every locally enabled transition may fire; timing and priorities are ignored.
+//    This is the Model Checking Contest's rule.
+// Markings are stored bit-packed; successor lists are stored in the order of the firing
+// transitions' indices, so the transition of an edge is recovered from its source marking
+// instead of being stored.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/detail/mapped_array.hpp"
+#include "tasknet/analysis/net.hpp"
+
+namespace tasknet::analysis {
+
+using StateIndex = std::uint32_t;
+inline constexpr StateIndex kNoState = 0xFFFFFFFFu;
+
+enum class StateKind : std::uint8_t { kTangible, kVanishing, kDeadlock };
+enum class FiringRule { kGspn, kPlaceTransition };
+
+struct ExplorationProgress {
+  std::uint64_t states = 0;
+  std::uint64_t edges = 0;
+  std::uint64_t frontier = 0;  // discovered but not yet expanded
+  double seconds = 0;
+  std::size_t bytes = 0;
+};
+
+struct ExplorationOptions {
+  FiringRule rule = FiringRule::kGspn;
+  std::uint64_t max_states = 0;  // 0: no limit
+  std::function<void(const ExplorationProgress&)> progress;  // called about twice a second
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Bit layout of packed markings: each place gets a field as wide as the largest count seen.
+class MarkingCodec {
+ public:
+  MarkingCodec() = default;
+  explicit MarkingCodec(std::vector<std::uint8_t> widths);
+
+  std::size_t words() const { return words_; }
+  std::size_t places() const { return widths_.size(); }
+  std::uint8_t width(PlaceIndex p) const { return widths_[p]; }
+  Tokens max_value(PlaceIndex p) const { return limits_[p]; }
+  const std::vector<std::uint8_t>& widths() const { return widths_; }
+
+  Tokens get(const std::uint64_t* packed, PlaceIndex p) const {
+    return static_cast<Tokens>((packed[word_[p]] >> shift_[p]) & mask_[p]);
+  }
+  void set(std::uint64_t* packed, PlaceIndex p, Tokens value) const {
+    std::uint64_t& w = packed[word_[p]];
+    w = (w & ~(mask_[p] << shift_[p])) | (std::uint64_t{value} << shift_[p]);
+  }
+  void encode(const Tokens* marking, std::uint64_t* packed) const;
+  void decode(const std::uint64_t* packed, Tokens* marking) const;
+
+ private:
+  std::vector<std::uint8_t> widths_;
+  std::vector<std::uint32_t> word_;
+  std::vector<std::uint8_t> shift_;
+  std::vector<std::uint64_t> mask_;
+  std::vector<Tokens> limits_;
+  std::size_t words_ = 0;
+};
+
+// The transitions that may fire in a marking under a firing rule, in index order.
+class FiringPolicy {
+ public:
+  FiringPolicy(const Net& net, FiringRule rule);
+  // Appends the transitions that may fire in m; returns true when m is vanishing (GSPN rule).
+  bool enabled(const Tokens* m, std::vector<TransitionIndex>& out) const;
+  // The rate (exponential) or weight (immediate) with which t leaves marking m.
+  double intensity(TransitionIndex t, const Tokens* m) const;
+  FiringRule rule() const { return rule_; }
+  const Net& net() const { return *net_; }
+
+  struct Compiled {
+    std::uint32_t first_need, end_need;       // into need_place / need_tokens
+    std::uint32_t first_inhibit, end_inhibit;
+    std::uint32_t first_delta, end_delta;      // into delta_place / delta_tokens
+  };
+  const Compiled& compiled(TransitionIndex t) const { return compiled_[t]; }
+  std::span<const PlaceIndex> delta_places() const { return delta_place_; }
+  std::span<const std::int64_t> delta_tokens() const { return delta_tokens_; }
+
+ private:
+  bool locally_enabled(TransitionIndex t, const Tokens* m) const;
+
+  const Net* net_;
+  FiringRule rule_;
+  std::vector<Compiled> compiled_;
+  std::vector<PlaceIndex> need_place_;
+  std::vector<Tokens> need_tokens_;
+  std::vector<PlaceIndex> inhibit_place_;
+  std::vector<Tokens> inhibit_tokens_;
+  std::vector<PlaceIndex> delta_place_;
+  std::vector<std::int64_t> delta_tokens_;
+  std::vector<TransitionIndex> immediates_by_priority_;  // highest priority first
+  std::vector<TransitionIndex> timed_;
+};
+
+class StateSpace {
+ public:
+  StateSpace() = default;
+  StateSpace(StateSpace&&) = default;
+  StateSpace& operator=(StateSpace&&) = default;
+
+  const Net& net() const { return *net_; }
+  FiringRule rule() const { return rule_; }
+  std::size_t size() const { return kinds_.size(); }
+  std::uint64_t edge_count() const { return edge_count_; }
+  std::size_t tangible_count() const { return tangible_; }
+  std::size_t vanishing_count() const { return size() - tangible_; }
+  std::size_t deadlock_count() const { return deadlocks_; }
+  StateIndex initial() const { return 0; }
+
+  StateKind kind(StateIndex s) const { return static_cast<StateKind>(kinds_[s]); }
+  Marking marking(StateIndex s) const;
+  void marking(StateIndex s, Tokens* out) const { codec_.decode(packed(s), out); }
+  Tokens tokens(StateIndex s, PlaceIndex p) const { return codec_.get(packed(s), p); }
+  std::optional<StateIndex> find(const Marking& m) const;
+
+  bool has_edges() const { return !row_start_.empty(); }
+  std::span<const StateIndex> successors(StateIndex s) const {
+    return {targets_.data() + row_start_[s], targets_.data() + row_start_[s + 1]};
+  }
+  std::span<const std::uint64_t> row_starts() const { return {row_start_.data(), row_start_.size()}; }
+  std::span<const StateIndex> targets() const { return {targets_.data(), targets_.size()}; }
+  // Transitions that fire from s, aligned with successors(s).
+  std::vector<TransitionIndex> firing_transitions(StateIndex s) const;
+
+  // Shortest firing sequence from the initial marking (breadth-first tree).
+  StateIndex parent(StateIndex s) const { return parent_[s]; }
+  std::vector<TransitionIndex> path_to(StateIndex s) const;
+
+  const std::vector<Tokens>& max_tokens_per_place() const { return max_per_place_; }
+  std::uint64_t max_tokens_per_marking() const { return max_per_marking_; }
+  const MarkingCodec& codec() const { return codec_; }
+  const FiringPolicy& policy() const { return policy_.value(); }
+
+  std::size_t memory_bytes() const;
+  // Drops the successor lists (the CTMC keeps its own matrix); markings stay available.
+  void release_edges();
+
+ private:
+  friend class Explorer;
+  const std::uint64_t* packed(StateIndex s) const { return packed_.data() + std::size_t{s} * codec_.words(); }
+
+  const Net* net_ = nullptr;
+  FiringRule rule_ = FiringRule::kGspn;
+  std::optional<FiringPolicy> policy_;
+  MarkingCodec codec_;
+  detail::MappedArray<std::uint64_t> packed_;
+  detail::MappedArray<std::uint8_t> kinds_;
+  detail::MappedArray<StateIndex> parent_;
+  detail::MappedArray<std::uint64_t> row_start_;
+  detail::MappedArray<StateIndex> targets_;
+  detail::MappedArray<StateIndex> table_;  // open addressing: state indices, kNoState when empty
+  std::uint64_t edge_count_ = 0;
+  std::size_t tangible_ = 0;
+  std::size_t deadlocks_ = 0;
+  std::vector<Tokens> max_per_place_;
+  std::uint64_t max_per_marking_ = 0;
+};
+
+struct UnboundedWitness {
+  PlaceIndex place = 0;                  // a place that grows without bound
+  std::vector<TransitionIndex> prefix;   // from the initial marking to the smaller marking
+  std::vector<TransitionIndex> pump;     // repeating it adds tokens and removes none
+};
+
+enum class ExplorationStatus { kComplete, kUnbounded, kCancelled, kLimitReached };
+
+struct ExplorationResult {
+  ExplorationStatus status = ExplorationStatus::kComplete;
+  StateSpace graph;  // complete only when status is kComplete
+  std::optional<UnboundedWitness> unbounded;
+  double seconds = 0;
+};
+
+// The net must outlive the result.
+ExplorationResult explore(const Net& net, const ExplorationOptions& options = {});
+
+}  // namespace tasknet::analysis

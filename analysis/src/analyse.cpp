@@ -1,0 +1,287 @@
+#include "tasknet/analysis/analyse.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
+  AnalysisResult out;
+  if (request.semiflows) {
+    out.p_flows = p_semiflows(net, request.semiflow_limit);
+    out.t_flows = t_semiflows(net, request.semiflow_limit);
+  }
+  ExplorationResult explored = explore(net, request.exploration);
+  out.status = explored.status;
+  out.unbounded = std::move(explored.unbounded);
+  out.exploration_seconds = explored.seconds;
+  out.graph = std::move(explored.graph);
+  out.graph_bytes = out.graph.memory_bytes();
+  if (out.status == ExplorationStatus::kCancelled) {
+    out.cancelled = true;
+    return out;
+  }
+  if (out.status == ExplorationStatus::kUnbounded) {
+    out.coverability = coverability_tree(net, request.exploration.rule);
+    return out;
+  }
+  if (out.status != ExplorationStatus::kComplete) return out;
+  if (request.qualitative) out.logic = qualitative(out.graph);
+  if (request.exploration.rule != FiringRule::kGspn) return out;
+
+  const bool numbers = request.steady || !request.times.empty() || !request.measures.empty();
+  if (!numbers) return out;
+  CtmcBuild built = build_ctmc(out.graph);
+  out.ctmc_seconds = built.seconds;
+  if (!built.chain) {
+    out.ctmc_error = built.error;
+    return out;
+  }
+  out.chain = std::move(built.chain);
+  const Ctmc& chain = *out.chain;
+
+  std::vector<MeasureRewards> rewards;
+  std::vector<std::vector<double>> flat;
+  for (const Measure& m : request.measures) {
+    rewards.push_back(measure_rewards(m, out.graph, chain));
+    for (const auto& r : rewards.back().rewards) flat.push_back(r);
+  }
+  if (!request.keep_graph) out.graph.release_edges();
+
+  out.classes = classify(chain);
+  if (request.steady || !request.measures.empty()) {
+    const auto started = Clock::now();
+    out.steady = steady_state(chain, *out.classes, request.solver);
+    out.steady_seconds = since(started);
+    out.probability_sum = std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
+  }
+  if (!request.times.empty()) out.curves = transient(chain, flat, request.times, request.transient);
+  if (out.curves && out.curves->cancelled) out.cancelled = true;
+
+  std::size_t row = 0;
+  for (std::size_t k = 0; k < request.measures.size(); ++k) {
+    MeasureResult mr;
+    mr.measure = request.measures[k];
+    mr.values = rewards[k].values;
+    for (const auto& r : rewards[k].rewards) {
+      if (out.steady) {
+        double v = 0;
+        for (std::size_t i = 0; i < r.size(); ++i) v += out.steady->distribution[i] * r[i];
+        mr.steady.push_back(v);
+      }
+      if (out.curves) mr.transient.push_back(out.curves->values[row]);
+      ++row;
+    }
+    out.measures.push_back(std::move(mr));
+  }
+  return out;
+}
+
+namespace {
+
+const char* kind_name(MeasureKind k) {
+  switch (k) {
+    case MeasureKind::kProbability: return "probability";
+    case MeasureKind::kExpectation: return "expectation";
+    case MeasureKind::kDistribution: return "distribution";
+    case MeasureKind::kThroughput: return "throughput";
+  }
+  return "probability";
+}
+
+nlohmann::json flows_json(const Net& net, const SemiflowResult& flows, bool places) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Semiflow& f : flows.flows) {
+    nlohmann::json item = nlohmann::json::object();
+    for (const auto& [i, w] : f)
+      item[places ? net.place(i).id : net.transition(i).id] = w;
+    list.push_back(item);
+  }
+  return {{"complete", flows.complete}, {"count", flows.flows.size()}, {"flows", list}};
+}
+
+nlohmann::json solve_json(const SolveReport& r) {
+  nlohmann::json j = {{"system", r.system}, {"method", r.method}, {"converged", r.converged},
+                      {"iterations", r.iterations}, {"residual", r.residual}, {"seconds", r.seconds}};
+  if (!r.message.empty()) j["message"] = r.message;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
+  nlohmann::json j;
+  j["format"] = "tasknet-analysis/1";
+  j["net"] = {{"name", net.name()}, {"places", net.place_count()}, {"transitions", net.transition_count()}};
+  const char* status = "complete";
+  switch (r.status) {
+    case ExplorationStatus::kComplete: break;
+    case ExplorationStatus::kUnbounded: status = "unbounded"; break;
+    case ExplorationStatus::kCancelled: status = "cancelled"; break;
+    case ExplorationStatus::kLimitReached: status = "state limit reached"; break;
+  }
+  j["status"] = status;
+  j["states"] = {{"total", r.graph.size()},
+                 {"tangible", r.graph.tangible_count()},
+                 {"vanishing", r.graph.vanishing_count()},
+                 {"deadlocks", r.graph.deadlock_count()},
+                 {"edges", r.graph.edge_count()},
+                 {"seconds", r.exploration_seconds},
+                 {"bytes", r.graph_bytes}};
+  if (r.unbounded) {
+    nlohmann::json prefix = nlohmann::json::array(), pump = nlohmann::json::array();
+    for (auto t : r.unbounded->prefix) prefix.push_back(net.transition(t).id);
+    for (auto t : r.unbounded->pump) pump.push_back(net.transition(t).id);
+    j["unbounded"] = {{"place", net.place(r.unbounded->place).id}, {"prefix", prefix}, {"pump", pump}};
+  }
+  if (r.coverability) {
+    nlohmann::json bounds = nlohmann::json::object();
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      const Tokens b = r.coverability->place_bounds[p];
+      bounds[net.place(p).id] = b == kOmega ? nlohmann::json("omega") : nlohmann::json(b);
+    }
+    j["coverability"] = {{"nodes", r.coverability->nodes.size()}, {"bounds", bounds},
+                         {"truncated", r.coverability->truncated}};
+  }
+  if (r.logic) {
+    const QualitativeReport& q = *r.logic;
+    nlohmann::json bounds = nlohmann::json::object();
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) bounds[net.place(p).id] = q.place_bounds[p];
+    nlohmann::json sequence = nlohmann::json::array(), dead = nlohmann::json::array(),
+                   not_live = nlohmann::json::array();
+    for (auto t : q.deadlock_sequence) sequence.push_back(net.transition(t).id);
+    for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+      if (!q.fires[t]) dead.push_back(net.transition(t).id);
+      if (!q.live[t]) not_live.push_back(net.transition(t).id);
+    }
+    j["qualitative"] = {{"max_bound", q.max_bound}, {"safe", q.safe()}, {"bounds", bounds},
+                        {"deadlocks", q.deadlocks}, {"deadlock_free", q.deadlocks == 0},
+                        {"deadlock_sequence", sequence}, {"live", q.all_live()},
+                        {"dead_transitions", dead}, {"non_live_transitions", not_live},
+                        {"reversible", q.reversible}, {"components", q.components},
+                        {"terminal_components", q.terminal_components}};
+    if (q.first_deadlock) {
+      nlohmann::json marking = nlohmann::json::object();
+      const Marking m = r.graph.marking(*q.first_deadlock);
+      for (PlaceIndex p = 0; p < m.size(); ++p)
+        if (m[p]) marking[net.place(p).id] = m[p];
+      j["qualitative"]["deadlock_marking"] = marking;
+    }
+  }
+  if (r.p_flows) j["p_semiflows"] = flows_json(net, *r.p_flows, true);
+  if (r.t_flows) j["t_semiflows"] = flows_json(net, *r.t_flows, false);
+  if (!r.ctmc_error.empty()) j["ctmc_error"] = r.ctmc_error;
+  if (r.chain) {
+    std::size_t closed = 0, transient_states = 0;
+    nlohmann::json periods = nlohmann::json::object();
+    for (const ChainClass& c : r.classes->classes) {
+      if (c.closed) {
+        ++closed;
+        periods[std::to_string(c.period)] = periods.value(std::to_string(c.period), 0) + 1;
+      } else {
+        transient_states += c.states.size();
+      }
+    }
+    j["ctmc"] = {{"states", r.chain->size()}, {"nonzeros", r.chain->incoming.nonzeros()},
+                 {"classes", r.classes->classes.size()}, {"closed_classes", closed},
+                 {"closed_class_periods", periods}, {"transient_states", transient_states},
+                 {"seconds", r.ctmc_seconds}, {"bytes", r.chain->memory_bytes()}};
+  }
+  if (r.steady) {
+    nlohmann::json solves = nlohmann::json::array();
+    for (const auto& s : r.steady->solves) solves.push_back(solve_json(s));
+    j["solver"] = {{"solves", solves}, {"converged", r.steady->converged()},
+                   {"seconds", r.steady_seconds}, {"probability_sum", r.probability_sum}};
+    nlohmann::json absorption = nlohmann::json::array();
+    for (std::size_t c = 0; c < r.classes->classes.size(); ++c) {
+      const ChainClass& k = r.classes->classes[c];
+      if (!k.closed || r.steady->class_probability[c] <= 0) continue;
+      nlohmann::json marking = nlohmann::json::object();
+      const Marking m = r.graph.marking(r.chain->state[k.states[0]]);
+      for (PlaceIndex p = 0; p < m.size(); ++p)
+        if (m[p]) marking[net.place(p).id] = m[p];
+      absorption.push_back({{"probability", r.steady->class_probability[c]},
+                            {"states", k.states.size()}, {"period", k.period},
+                            {"example_marking", marking}});
+    }
+    j["absorption"] = {{"classes", absorption}};
+    if (r.steady->mean_time_to_absorption)
+      j["absorption"]["mean_time"] = *r.steady->mean_time_to_absorption;
+  }
+  if (r.curves) {
+    j["transient"] = {{"uniformisation_rate", r.curves->uniformisation_rate},
+                      {"steps", r.curves->steps}, {"error_bound", r.curves->error_bound},
+                      {"seconds", r.curves->seconds}};
+    if (r.curves->steady_after) j["transient"]["steady_after_step"] = *r.curves->steady_after;
+  }
+  nlohmann::json measures = nlohmann::json::object();
+  for (const MeasureResult& m : r.measures) {
+    nlohmann::json item = {{"kind", kind_name(m.measure.kind)}, {"definition", m.measure.definition}};
+    auto curve = [&](std::size_t row) {
+      nlohmann::json points = nlohmann::json::array();
+      for (std::size_t t = 0; t < r.curves->times.size(); ++t)
+        points.push_back({{"t", r.curves->times[t]}, {"value", m.transient[row][t]}});
+      return points;
+    };
+    if (m.measure.kind == MeasureKind::kDistribution) {
+      nlohmann::json dist = nlohmann::json::object(), curves = nlohmann::json::object();
+      for (std::size_t k = 0; k < m.values.size(); ++k) {
+        if (!m.steady.empty()) dist[std::to_string(m.values[k])] = m.steady[k];
+        if (r.curves) curves[std::to_string(m.values[k])] = curve(k);
+      }
+      if (!m.steady.empty()) item["steady"] = dist;
+      if (r.curves) item["transient"] = curves;
+    } else {
+      if (!m.steady.empty()) item["steady"] = m.steady[0];
+      if (r.curves) item["transient"] = curve(0);
+    }
+    measures[m.measure.name] = item;
+  }
+  j["measures"] = measures;
+  return j;
+}
+
+std::vector<double> parse_time_grid(const std::string& text, const SourceLocation& where) {
+  std::vector<double> out;
+  auto number = [&](std::string_view s) {
+    auto v = parse_double(s);
+    if (!v || *v < 0 || !std::isfinite(*v))
+      throw InputError(where, "time '" + std::string(s) + "' in '" + text + "' is not a number >= 0");
+    return *v;
+  };
+  if (text.find(':') != std::string::npos) {
+    const auto a = text.find(':'), b = text.find(':', a + 1);
+    if (b == std::string::npos || text.find(':', b + 1) != std::string::npos)
+      throw InputError(where, "time grid '" + text + "' must be START:STOP:STEP");
+    const double start = number(std::string_view(text).substr(0, a));
+    const double stop = number(std::string_view(text).substr(a + 1, b - a - 1));
+    const double step = number(std::string_view(text).substr(b + 1));
+    if (step <= 0) throw InputError(where, "time grid '" + text + "' needs a step > 0");
+    if (stop < start) throw InputError(where, "time grid '" + text + "' stops before it starts");
+    const auto count = static_cast<std::size_t>(std::floor((stop - start) / step + 1e-9)) + 1;
+    if (count > 1000000) throw InputError(where, "time grid '" + text + "' has more than 10^6 points");
+    for (std::size_t k = 0; k < count; ++k) out.push_back(start + static_cast<double>(k) * step);
+    return out;
+  }
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i == text.size() || text[i] == ',') {
+      out.push_back(number(std::string_view(text).substr(start, i - start)));
+      start = i + 1;
+    }
+  }
+  return out;
+}
+
+}  // namespace tasknet::analysis

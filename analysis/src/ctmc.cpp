@@ -1,0 +1,389 @@
+#include "tasknet/analysis/ctmc.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "tasknet/analysis/graph.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+using SparseVector = std::vector<std::pair<std::uint32_t, double>>;
+
+// Accumulates scaled sparse vectors into a dense scratch row, remembering the touched columns.
+class Accumulator {
+ public:
+  void add(std::uint32_t col, double value) {
+    if (col >= dense_.size()) {
+      const std::size_t size = std::max<std::size_t>(col + 1, dense_.size() * 2);
+      dense_.resize(size, 0.0);
+      touched_mark_.resize(size, 0);
+    }
+    if (!touched_mark_[col]) {
+      touched_mark_[col] = 1;
+      touched_.push_back(col);
+    }
+    dense_[col] += value;
+  }
+  void add(const SparseVector& v, double scale) {
+    for (const auto& [c, x] : v) add(c, x * scale);
+  }
+  SparseVector take() {
+    std::sort(touched_.begin(), touched_.end());
+    SparseVector out;
+    out.reserve(touched_.size());
+    for (std::uint32_t c : touched_) {
+      if (dense_[c] != 0.0) out.emplace_back(c, dense_[c]);
+      dense_[c] = 0.0;
+      touched_mark_[c] = 0;
+    }
+    touched_.clear();
+    return out;
+  }
+
+ private:
+  std::vector<double> dense_;
+  std::vector<std::uint8_t> touched_mark_;
+  std::vector<std::uint32_t> touched_;
+};
+
+std::string describe_marking(const StateSpace& g, StateIndex s) {
+  std::string out;
+  const Marking m = g.marking(s);
+  for (PlaceIndex p = 0; p < m.size(); ++p) {
+    if (!m[p]) continue;
+    if (!out.empty()) out += ' ';
+    out += g.net().place(p).id;
+    if (m[p] != 1) out += "=" + std::to_string(m[p]);
+  }
+  return "[" + out + "]";
+}
+
+// The zero-time part of the chain: the vanishing states, their branching probabilities and the
+// strongly connected components among them, solved sink-first.
+class VanishingPart {
+ public:
+  explicit VanishingPart(const StateSpace& g) : g_(g) {
+    local_.assign(g.size(), kNotVanishing);
+    for (StateIndex s = 0; s < g.size(); ++s) {
+      if (g.kind(s) == StateKind::kVanishing) {
+        local_[s] = static_cast<std::uint32_t>(states_.size());
+        states_.push_back(s);
+      }
+    }
+    edge_start_.push_back(0);
+    std::vector<Tokens> m(g.net().place_count());
+    for (StateIndex s : states_) {
+      g.marking(s, m.data());
+      const auto fired = g.firing_transitions(s);
+      const auto targets = g.successors(s);
+      double total = 0;
+      for (TransitionIndex t : fired) total += g.policy().intensity(t, m.data());
+      for (std::size_t k = 0; k < fired.size(); ++k) {
+        target_.push_back(targets[k]);
+        transition_.push_back(fired[k]);
+        probability_.push_back(g.policy().intensity(fired[k], m.data()) / total);
+      }
+      edge_start_.push_back(target_.size());
+    }
+    // SCCs of the vanishing subgraph, in local numbering.
+    std::vector<std::uint64_t> rows(states_.size() + 1, 0);
+    std::vector<std::uint32_t> cols;
+    for (std::uint32_t v = 0; v < states_.size(); ++v) {
+      for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e)
+        if (local_[target_[e]] != kNotVanishing) cols.push_back(local_[target_[e]]);
+      rows[v + 1] = cols.size();
+    }
+    scc_ = strongly_connected_components(rows, cols);
+  }
+
+  bool empty() const { return states_.empty(); }
+  std::uint32_t local(StateIndex s) const { return local_[s]; }
+
+  // Solves X_v = c_v + Σ_{u vanishing} P(v,u) X_u for every vanishing v; constant(v, e, acc) adds
+  // the contribution of out-edge e of v to c_v. Returns an error message on a timeless trap.
+  template <class Constant>
+  std::string solve(Constant constant, std::vector<SparseVector>& x) const {
+    const std::size_t n = states_.size();
+    x.assign(n, {});
+    std::vector<std::vector<std::uint32_t>> members(scc_.count);
+    for (std::uint32_t v = 0; v < n; ++v) members[scc_.component[v]].push_back(v);
+    Accumulator acc;
+    for (std::uint32_t c = 0; c < scc_.count; ++c) {
+      const auto& comp = members[c];
+      bool exits = false;
+      for (std::uint32_t v : comp)
+        for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1] && !exits; ++e) {
+          const std::uint32_t u = local_[target_[e]];
+          exits = u == kNotVanishing || scc_.component[u] != c;
+        }
+      if (!exits)
+        return "timeless trap: the vanishing marking " + describe_marking(g_, states_[comp[0]]) +
+               " (reached by firing " + path_text(states_[comp[0]]) +
+               ") can never reach a tangible marking; the CTMC is undefined";
+      if (comp.size() == 1) {
+        const std::uint32_t v = comp[0];
+        double self = 0;
+        for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
+          constant(v, e, acc);
+          const std::uint32_t u = local_[target_[e]];
+          if (u == v) self += probability_[e];
+          else if (u != kNotVanishing) acc.add(x[u], probability_[e]);
+        }
+        x[v] = acc.take();
+        if (self > 0)
+          for (auto& [col, value] : x[v]) value /= (1.0 - self);
+        continue;
+      }
+      // A vanishing loop: (I − P_CC) X_C = c_C + P_C,out X_out, solved directly.
+      const std::size_t k = comp.size();
+      std::unordered_map<std::uint32_t, std::uint32_t> pos;
+      for (std::uint32_t i = 0; i < k; ++i) pos.emplace(comp[i], i);
+      std::vector<SparseVector> rhs(k);
+      std::vector<std::uint32_t> columns;
+      for (std::uint32_t i = 0; i < k; ++i) {
+        const std::uint32_t v = comp[i];
+        for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
+          constant(v, e, acc);
+          const std::uint32_t u = local_[target_[e]];
+          if (u != kNotVanishing && scc_.component[u] != c) acc.add(x[u], probability_[e]);
+        }
+        rhs[i] = acc.take();
+        for (const auto& [col, value] : rhs[i]) columns.push_back(col);
+      }
+      std::sort(columns.begin(), columns.end());
+      columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+      std::unordered_map<std::uint32_t, std::uint32_t> colpos;
+      for (std::uint32_t j = 0; j < columns.size(); ++j) colpos.emplace(columns[j], j);
+      Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(columns.size()));
+      for (std::uint32_t i = 0; i < k; ++i)
+        for (const auto& [col, value] : rhs[i]) b(i, colpos.at(col)) = value;
+      Eigen::MatrixXd solution;
+      if (k <= 2000) {
+        Eigen::MatrixXd a = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+        for (std::uint32_t i = 0; i < k; ++i) {
+          const std::uint32_t v = comp[i];
+          for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
+            const std::uint32_t u = local_[target_[e]];
+            if (u != kNotVanishing && scc_.component[u] == c) a(i, pos.at(u)) -= probability_[e];
+          }
+        }
+        solution = a.partialPivLu().solve(b);
+      } else {
+        std::vector<Eigen::Triplet<double>> triplets;
+        for (std::uint32_t i = 0; i < k; ++i) {
+          triplets.emplace_back(i, i, 1.0);
+          const std::uint32_t v = comp[i];
+          for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
+            const std::uint32_t u = local_[target_[e]];
+            if (u != kNotVanishing && scc_.component[u] == c)
+              triplets.emplace_back(i, pos.at(u), -probability_[e]);
+          }
+        }
+        Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+        a.setFromTriplets(triplets.begin(), triplets.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+        lu.compute(a);
+        solution = lu.solve(b);
+      }
+      for (std::uint32_t i = 0; i < k; ++i) {
+        SparseVector row;
+        for (std::uint32_t j = 0; j < columns.size(); ++j)
+          if (solution(i, j) != 0.0) row.emplace_back(columns[j], solution(i, j));
+        x[comp[i]] = std::move(row);
+      }
+    }
+    return {};
+  }
+
+  StateIndex target(std::uint64_t e) const { return target_[e]; }
+  TransitionIndex transition(std::uint64_t e) const { return transition_[e]; }
+  double probability(std::uint64_t e) const { return probability_[e]; }
+
+ private:
+  std::string path_text(StateIndex s) const {
+    std::string out;
+    for (TransitionIndex t : g_.path_to(s)) out += (out.empty() ? "" : " ") + g_.net().transition(t).id;
+    return out.empty() ? "nothing" : out;
+  }
+
+  static constexpr std::uint32_t kNotVanishing = 0xFFFFFFFFu;
+  const StateSpace& g_;
+  std::vector<std::uint32_t> local_;
+  std::vector<StateIndex> states_;
+  std::vector<std::uint64_t> edge_start_;
+  std::vector<StateIndex> target_;
+  std::vector<TransitionIndex> transition_;
+  std::vector<double> probability_;
+  StronglyConnectedComponents scc_;
+};
+
+}  // namespace
+
+std::size_t Ctmc::memory_bytes() const {
+  return incoming.memory_bytes() + (exit_rate.size() + initial.size()) * sizeof(double) +
+         state.size() * sizeof(StateIndex) + tangible_of.size() * sizeof(std::uint32_t);
+}
+
+CtmcBuild build_ctmc(const StateSpace& g) {
+  const auto started = std::chrono::steady_clock::now();
+  CtmcBuild result;
+  Ctmc chain;
+  chain.tangible_of.assign(g.size(), Ctmc::kNone);
+  for (StateIndex s = 0; s < g.size(); ++s) {
+    if (g.kind(s) != StateKind::kVanishing) {
+      chain.tangible_of[s] = static_cast<std::uint32_t>(chain.state.size());
+      chain.state.push_back(s);
+    }
+  }
+  const std::size_t n = chain.state.size();
+  VanishingPart vanishing(g);
+  std::vector<SparseVector> reach;  // vanishing state → distribution over tangible states
+  if (!vanishing.empty()) {
+    result.error = vanishing.solve(
+        [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
+          const StateIndex u = vanishing.target(e);
+          if (chain.tangible_of[u] != Ctmc::kNone) acc.add(chain.tangible_of[u], vanishing.probability(e));
+        },
+        reach);
+    if (!result.error.empty()) return result;
+  }
+
+  chain.exit_rate.assign(n, 0.0);
+  SparseRows::Builder builder(n);
+  std::vector<Tokens> m(g.net().place_count());
+  std::vector<TransitionIndex> fired;
+  auto for_each_entry = [&](auto&& visit) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const StateIndex s = chain.state[i];
+      const auto targets = g.successors(s);
+      if (targets.empty()) continue;
+      g.marking(s, m.data());
+      fired.clear();
+      g.policy().enabled(m.data(), fired);
+      for (std::size_t k = 0; k < fired.size(); ++k) {
+        const double rate = g.policy().intensity(fired[k], m.data());
+        const std::uint32_t j = chain.tangible_of[targets[k]];
+        if (j != Ctmc::kNone) {
+          if (j != i) visit(i, j, rate);
+        } else {
+          for (const auto& [u, p] : reach[vanishing.local(targets[k])])
+            if (u != i) visit(i, u, rate * p);
+        }
+      }
+    }
+  };
+  for_each_entry([&](std::uint32_t i, std::uint32_t j, double q) {
+    builder.count(j, q);
+    chain.exit_rate[i] += q;
+  });
+  builder.start_fill();
+  for_each_entry([&](std::uint32_t i, std::uint32_t j, double q) { builder.fill(j, i, q); });
+  chain.incoming = builder.finish();
+
+  chain.initial.assign(n, 0.0);
+  if (g.kind(g.initial()) != StateKind::kVanishing) {
+    chain.initial[chain.tangible_of[g.initial()]] = 1.0;
+  } else {
+    for (const auto& [u, p] : reach[vanishing.local(g.initial())]) chain.initial[u] = p;
+  }
+  result.chain = std::move(chain);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+std::vector<std::vector<double>> immediate_firing_rewards(const StateSpace& g, const Ctmc& chain,
+                                                           const std::vector<TransitionIndex>& transitions) {
+  std::vector<std::vector<double>> rewards(transitions.size(), std::vector<double>(chain.size(), 0.0));
+  VanishingPart vanishing(g);
+  if (vanishing.empty()) return rewards;
+  std::unordered_map<TransitionIndex, std::uint32_t> column;
+  for (std::uint32_t k = 0; k < transitions.size(); ++k) column.emplace(transitions[k], k);
+  std::vector<SparseVector> firings;
+  const std::string error = vanishing.solve(
+      [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
+        if (auto it = column.find(vanishing.transition(e)); it != column.end())
+          acc.add(it->second, vanishing.probability(e));
+      },
+      firings);
+  if (!error.empty()) return rewards;
+  std::vector<Tokens> m(g.net().place_count());
+  std::vector<TransitionIndex> fired;
+  for (std::uint32_t i = 0; i < chain.size(); ++i) {
+    const StateIndex s = chain.state[i];
+    const auto targets = g.successors(s);
+    if (targets.empty()) continue;
+    g.marking(s, m.data());
+    fired.clear();
+    g.policy().enabled(m.data(), fired);
+    for (std::size_t k = 0; k < fired.size(); ++k) {
+      if (chain.tangible_of[targets[k]] != Ctmc::kNone) continue;
+      const double rate = g.policy().intensity(fired[k], m.data());
+      for (const auto& [col, count] : firings[vanishing.local(targets[k])]) rewards[col][i] += rate * count;
+    }
+  }
+  return rewards;
+}
+
+std::size_t ClassStructure::closed_count() const {
+  return static_cast<std::size_t>(
+      std::count_if(classes.begin(), classes.end(), [](const ChainClass& c) { return c.closed; }));
+}
+
+ClassStructure classify(const Ctmc& chain) {
+  const std::size_t n = chain.size();
+  const SparseRows& q = chain.incoming;
+  // SCCs of the reverse graph are the SCCs of the chain.
+  std::span<const std::uint32_t> cols(q.cols(), q.nonzeros());
+  StronglyConnectedComponents scc = strongly_connected_components(q.row_starts(), cols);
+  ClassStructure out;
+  out.class_of = std::move(scc.component);
+  out.classes.resize(scc.count);
+  for (std::uint32_t i = 0; i < n; ++i) out.classes[out.class_of[i]].states.push_back(i);
+  std::vector<bool> open(scc.count, false);
+  // Row j holds the edges i → j: an edge from another class makes i's class open.
+  for (std::uint32_t j = 0; j < n; ++j)
+    for (std::uint64_t e = q.row_begin(j); e < q.row_end(j); ++e)
+      if (out.class_of[q.col(e)] != out.class_of[j]) open[out.class_of[q.col(e)]] = true;
+  // Periods in the embedded chain, from breadth-first levels over the reversed edges (cycle
+  // lengths are the same in both directions). An absorbing state has a self-loop: period 1.
+  std::vector<std::int64_t> level(n, -1);
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t c = 0; c < scc.count; ++c) {
+    ChainClass& k = out.classes[c];
+    k.closed = !open[c];
+    if (k.states.size() == 1) {
+      const std::uint32_t s = k.states[0];
+      bool self = false;
+      for (std::uint64_t e = q.row_begin(s); e < q.row_end(s); ++e) self = self || q.col(e) == s;
+      k.period = (chain.exit_rate[s] == 0.0 || self) ? 1 : 0;  // 0: no cycle (transient singleton)
+      continue;
+    }
+    std::uint64_t g = 0;
+    queue.clear();
+    queue.push_back(k.states[0]);
+    level[k.states[0]] = 0;
+    for (std::size_t h = 0; h < queue.size(); ++h) {
+      const std::uint32_t v = queue[h];
+      for (std::uint64_t e = q.row_begin(v); e < q.row_end(v); ++e) {
+        const std::uint32_t u = q.col(e);
+        if (out.class_of[u] != c) continue;
+        if (level[u] < 0) {
+          level[u] = level[v] + 1;
+          queue.push_back(u);
+        } else {
+          const std::int64_t d = level[v] + 1 - level[u];
+          g = std::gcd(g, static_cast<std::uint64_t>(d < 0 ? -d : d));
+        }
+      }
+    }
+    k.period = g;
+  }
+  return out;
+}
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,122 @@
+#include "tasknet/analysis/export.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::analysis {
+
+std::vector<std::string> prism_variable_names(const Net& net) {
+  std::vector<std::string> names;
+  std::set<std::string> used;
+  for (const Place& p : net.places()) {
+    std::string name;
+    for (char c : p.id) name += (std::isalnum(static_cast<unsigned char>(c)) || c == '_') ? c : '_';
+    if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) name = "p_" + name;
+    std::string unique = name;
+    for (int k = 2; used.count(unique); ++k) unique = name + "_" + std::to_string(k);
+    used.insert(unique);
+    names.push_back(unique);
+  }
+  return names;
+}
+
+PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector<Measure>& labels) {
+  PrismFiles out;
+  const Net& net = g.net();
+  const auto names = prism_variable_names(net);
+  std::ostringstream sta;
+  sta << "(";
+  for (std::size_t p = 0; p < names.size(); ++p) sta << (p ? "," : "") << names[p];
+  sta << ")\n";
+  std::vector<Tokens> m(net.place_count());
+  for (std::uint32_t i = 0; i < chain.size(); ++i) {
+    g.marking(chain.state[i], m.data());
+    sta << i << ":(";
+    for (std::size_t p = 0; p < m.size(); ++p) sta << (p ? "," : "") << m[p];
+    sta << ")\n";
+  }
+  out.sta = sta.str();
+
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> entries;
+  chain.incoming.with_values([&](auto values) {
+    for (std::uint32_t j = 0; j < chain.size(); ++j)
+      for (std::uint64_t e = chain.incoming.row_begin(j); e < chain.incoming.row_end(j); ++e)
+        entries.emplace_back(chain.incoming.col(e), j, values(e));
+  });
+  std::sort(entries.begin(), entries.end());
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> merged;
+  for (const auto& e : entries) {
+    if (!merged.empty() && std::get<0>(merged.back()) == std::get<0>(e) &&
+        std::get<1>(merged.back()) == std::get<1>(e)) {
+      std::get<2>(merged.back()) += std::get<2>(e);
+    } else {
+      merged.push_back(e);
+    }
+  }
+  std::ostringstream tra;
+  tra << chain.size() << " " << merged.size() << "\n";
+  for (const auto& [i, j, q] : merged) tra << i << " " << j << " " << format_double(q) << "\n";
+  out.tra = tra.str();
+
+  std::ostringstream lab;
+  lab << "0=\"init\" 1=\"deadlock\"";
+  std::vector<std::vector<double>> label_values;
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    lab << " " << k + 2 << "=\"" << labels[k].name << "\"";
+    label_values.push_back(measure_rewards(labels[k], g, chain).rewards.at(0));
+  }
+  lab << "\n";
+  for (std::uint32_t i = 0; i < chain.size(); ++i) {
+    std::vector<std::size_t> ids;
+    if (chain.initial[i] > 0) ids.push_back(0);
+    if (chain.exit_rate[i] == 0) ids.push_back(1);
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      if (label_values[k][i] != 0) ids.push_back(k + 2);
+    if (ids.empty()) continue;
+    lab << i << ":";
+    for (std::size_t id : ids) lab << " " << id;
+    lab << "\n";
+  }
+  out.lab = lab.str();
+  return out;
+}
+
+std::string write_reachability_dot(const StateSpace& g, std::size_t max_states) {
+  if (g.size() > max_states)
+    throw std::length_error("the reachability graph has " + std::to_string(g.size()) +
+                            " states; dot output is limited to " + std::to_string(max_states));
+  const Net& net = g.net();
+  std::ostringstream out;
+  out << "digraph reachability {\n  node [shape=box, fontsize=10];\n";
+  for (StateIndex s = 0; s < g.size(); ++s) {
+    const Marking m = g.marking(s);
+    std::string label = "M" + std::to_string(s) + "\\n";
+    bool first = true;
+    for (PlaceIndex p = 0; p < m.size(); ++p) {
+      if (!m[p]) continue;
+      label += (first ? "" : " ") + net.place(p).id + (m[p] == 1 ? "" : "=" + std::to_string(m[p]));
+      first = false;
+    }
+    out << "  s" << s << " [label=\"" << label << "\"";
+    if (g.kind(s) == StateKind::kVanishing) out << ", style=dashed";
+    if (g.kind(s) == StateKind::kDeadlock) out << ", peripheries=2";
+    if (s == g.initial()) out << ", penwidth=2";
+    out << "];\n";
+  }
+  for (StateIndex s = 0; s < g.size(); ++s) {
+    const auto targets = g.successors(s);
+    const auto fired = g.firing_transitions(s);
+    for (std::size_t k = 0; k < targets.size(); ++k)
+      out << "  s" << s << " -> s" << targets[k] << " [label=\"" << net.transition(fired[k]).id << "\"];\n";
+  }
+  out << "}\n";
+  return out.str();
+}
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,45 @@
+#include "tasknet/analysis/file_io.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "tasknet/analysis/diagnostic.hpp"
+
+namespace tasknet::analysis {
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0}, "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::FILE* f = std::fopen(temporary.c_str(), "wb");
+    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                    std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+    const int saved = errno;
+    std::fclose(f);
+    if (!ok) {
+      std::remove(temporary.c_str());
+      throw std::runtime_error(path + ": cannot write: " + std::strerror(saved));
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot write: " + std::strerror(saved));
+  }
+}
+
+}  // namespace tasknet::analysis

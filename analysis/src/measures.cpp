@@ -1,0 +1,398 @@
+#include "tasknet/analysis/measures.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::analysis {
+
+struct Expression::Node {
+  enum class Op { kNumber, kCount, kNot, kAnd, kOr, kLess, kLessEq, kGreater, kGreaterEq, kEqual,
+                  kNotEqual, kAdd, kSub, kMul, kNeg };
+  Op op;
+  double number = 0;
+  PlaceIndex place = 0;
+  std::shared_ptr<const Node> a, b;
+  bool condition = false;
+};
+
+namespace {
+
+using Node = Expression::Node;
+using NodePtr = std::shared_ptr<const Node>;
+
+NodePtr make(Node::Op op, NodePtr a = nullptr, NodePtr b = nullptr) {
+  auto n = std::make_shared<Node>();
+  n->op = op;
+  n->a = std::move(a);
+  n->b = std::move(b);
+  switch (op) {
+    case Node::Op::kNot: case Node::Op::kAnd: case Node::Op::kOr: case Node::Op::kLess:
+    case Node::Op::kLessEq: case Node::Op::kGreater: case Node::Op::kGreaterEq:
+    case Node::Op::kEqual: case Node::Op::kNotEqual:
+      n->condition = true;
+      break;
+    default: break;
+  }
+  return n;
+}
+
+// Resolves a name to a place: its id, its label, or (for predicates) its name, e.g. "SeeBall"
+// for the place labelled "p.SeeBall".
+std::optional<PlaceIndex> resolve_place(const Net& net, std::string_view name, std::string& error) {
+  if (auto p = net.find_place(name)) return p;
+  std::vector<PlaceIndex> matches;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p)
+    if (net.place(p).label == name) matches.push_back(p);
+  if (matches.empty()) {
+    const PlaceLabel wanted = parse_place_label(name);
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      const PlaceLabel& have = net.place(p).parsed;
+      if (wanted.kind != PlaceKind::kMemory) {
+        if (have.merge_key() == wanted.merge_key()) matches.push_back(p);
+      } else if (have.kind == PlaceKind::kPredicate && !have.negated && have.name == name) {
+        matches.push_back(p);
+      } else if (have.kind == PlaceKind::kPredicate && have.negated && name.substr(0, 4) == "NOT_" &&
+                 have.name == name.substr(4)) {
+        matches.push_back(p);
+      }
+    }
+  }
+  if (matches.size() == 1) return matches[0];
+  if (matches.empty()) {
+    error = "unknown place '" + std::string(name) + "'";
+  } else {
+    error = "'" + std::string(name) + "' matches several places (";
+    for (std::size_t i = 0; i < matches.size(); ++i)
+      error += (i ? ", " : "") + net.place(matches[i]).id;
+    error += "); use the place id";
+  }
+  return std::nullopt;
+}
+
+class Parser {
+ public:
+  Parser(std::string_view text, const Net& net, const SourceLocation& where)
+      : text_(text), net_(net), where_(where) {}
+
+  NodePtr parse() {
+    NodePtr e = parse_or();
+    skip_space();
+    if (pos_ != text_.size()) fail("unexpected '" + std::string(text_.substr(pos_, 1)) + "'");
+    return e;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(where_, "in expression '" + std::string(text_) + "' at column " +
+                                 std::to_string(pos_ + 1) + ": " + what);
+  }
+  void skip_space() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  bool accept(std::string_view token) {
+    skip_space();
+    if (text_.substr(pos_, token.size()) == token) {
+      pos_ += token.size();
+      return true;
+    }
+    return false;
+  }
+  void need_condition(const NodePtr& n, const char* op) const {
+    if (!n->condition) fail(std::string("'") + op + "' needs conditions on both sides, not numbers");
+  }
+  void need_number(const NodePtr& n, const char* op) const {
+    if (n->condition) fail(std::string("'") + op + "' needs numbers on both sides, not conditions");
+  }
+
+  NodePtr parse_or() {
+    NodePtr left = parse_and();
+    while (accept("||")) {
+      NodePtr right = parse_and();
+      need_condition(left, "||");
+      need_condition(right, "||");
+      left = make(Node::Op::kOr, left, right);
+    }
+    return left;
+  }
+  NodePtr parse_and() {
+    NodePtr left = parse_not();
+    while (accept("&&")) {
+      NodePtr right = parse_not();
+      need_condition(left, "&&");
+      need_condition(right, "&&");
+      left = make(Node::Op::kAnd, left, right);
+    }
+    return left;
+  }
+  NodePtr parse_not() {
+    skip_space();
+    if (pos_ < text_.size() && text_[pos_] == '!' && text_.substr(pos_, 2) != "!=") {
+      ++pos_;
+      NodePtr inner = parse_not();
+      if (!inner->condition) fail("'!' needs a condition, not a number");
+      return make(Node::Op::kNot, inner);
+    }
+    return parse_comparison();
+  }
+  NodePtr parse_comparison() {
+    NodePtr left = parse_sum();
+    static const std::pair<const char*, Node::Op> ops[] = {
+        {"<=", Node::Op::kLessEq}, {">=", Node::Op::kGreaterEq}, {"==", Node::Op::kEqual},
+        {"!=", Node::Op::kNotEqual}, {"<", Node::Op::kLess}, {">", Node::Op::kGreater},
+        {"=", Node::Op::kEqual}};
+    for (const auto& [token, op] : ops) {
+      if (accept(token)) {
+        NodePtr right = parse_sum();
+        need_number(left, token);
+        need_number(right, token);
+        return make(op, left, right);
+      }
+    }
+    return left;
+  }
+  NodePtr parse_sum() {
+    NodePtr left = parse_product();
+    for (;;) {
+      if (accept("+")) {
+        NodePtr right = parse_product();
+        need_number(left, "+");
+        need_number(right, "+");
+        left = make(Node::Op::kAdd, left, right);
+      } else if (accept("-")) {
+        NodePtr right = parse_product();
+        need_number(left, "-");
+        need_number(right, "-");
+        left = make(Node::Op::kSub, left, right);
+      } else {
+        return left;
+      }
+    }
+  }
+  NodePtr parse_product() {
+    NodePtr left = parse_unary();
+    while (accept("*")) {
+      NodePtr right = parse_unary();
+      need_number(left, "*");
+      need_number(right, "*");
+      left = make(Node::Op::kMul, left, right);
+    }
+    return left;
+  }
+  NodePtr parse_unary() {
+    if (accept("-")) {
+      NodePtr inner = parse_unary();
+      need_number(inner, "-");
+      return make(Node::Op::kNeg, inner);
+    }
+    return parse_atom();
+  }
+  std::string identifier() {
+    skip_space();
+    if (pos_ < text_.size() && (text_[pos_] == '"' || text_[pos_] == '\'')) {
+      const char quote = text_[pos_++];
+      const std::size_t end = text_.find(quote, pos_);
+      if (end == std::string_view::npos) fail("unterminated quoted place name");
+      std::string name(text_.substr(pos_, end - pos_));
+      pos_ = end + 1;
+      return name;
+    }
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() &&
+           (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_' || text_[pos_] == '.'))
+      ++pos_;
+    if (start == pos_) fail("expected a place name");
+    return std::string(text_.substr(start, pos_ - start));
+  }
+  NodePtr place_node(const std::string& name, std::size_t at) {
+    std::string error;
+    auto p = resolve_place(net_, name, error);
+    if (!p) {
+      pos_ = at;
+      fail(error);
+    }
+    auto n = std::make_shared<Node>();
+    n->op = Node::Op::kCount;
+    n->place = *p;
+    return n;
+  }
+  NodePtr parse_atom() {
+    skip_space();
+    if (pos_ >= text_.size()) fail("unexpected end of expression");
+    const char c = text_[pos_];
+    if (c == '(') {
+      ++pos_;
+      NodePtr inner = parse_or();
+      if (!accept(")")) fail("expected ')'");
+      return inner;
+    }
+    if (c == '#') {
+      ++pos_;
+      const std::size_t at = pos_;
+      return place_node(identifier(), at);
+    }
+    if (std::isdigit(static_cast<unsigned char>(c))) {
+      const std::size_t start = pos_;
+      while (pos_ < text_.size() &&
+             (std::isdigit(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '.' ||
+              text_[pos_] == 'e' || text_[pos_] == 'E'))
+        ++pos_;
+      auto value = parse_double(text_.substr(start, pos_ - start));
+      if (!value) fail("malformed number");
+      auto n = std::make_shared<Node>();
+      n->op = Node::Op::kNumber;
+      n->number = *value;
+      return n;
+    }
+    const std::size_t at = pos_;
+    const std::string name = identifier();
+    if (name == "true" || name == "false") {
+      auto n = std::make_shared<Node>();
+      n->op = Node::Op::kNumber;
+      n->number = name == "true" ? 1 : 0;
+      n->condition = true;
+      return n;
+    }
+    // A bare name is the condition "the place is marked".
+    NodePtr count = place_node(name, at);
+    auto zero = std::make_shared<Node>();
+    zero->op = Node::Op::kNumber;
+    return make(Node::Op::kGreater, count, zero);
+  }
+
+  std::string_view text_;
+  const Net& net_;
+  const SourceLocation& where_;
+  std::size_t pos_ = 0;
+};
+
+double eval(const Node& n, const Tokens* m) {
+  switch (n.op) {
+    case Node::Op::kNumber: return n.number;
+    case Node::Op::kCount: return static_cast<double>(m[n.place]);
+    case Node::Op::kNot: return eval(*n.a, m) != 0 ? 0.0 : 1.0;
+    case Node::Op::kAnd: return (eval(*n.a, m) != 0 && eval(*n.b, m) != 0) ? 1.0 : 0.0;
+    case Node::Op::kOr: return (eval(*n.a, m) != 0 || eval(*n.b, m) != 0) ? 1.0 : 0.0;
+    case Node::Op::kLess: return eval(*n.a, m) < eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kLessEq: return eval(*n.a, m) <= eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kGreater: return eval(*n.a, m) > eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kGreaterEq: return eval(*n.a, m) >= eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kEqual: return eval(*n.a, m) == eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kNotEqual: return eval(*n.a, m) != eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kAdd: return eval(*n.a, m) + eval(*n.b, m);
+    case Node::Op::kSub: return eval(*n.a, m) - eval(*n.b, m);
+    case Node::Op::kMul: return eval(*n.a, m) * eval(*n.b, m);
+    case Node::Op::kNeg: return -eval(*n.a, m);
+  }
+  return 0;
+}
+
+bool bracketed(std::string_view text, std::string_view open, char close, std::string_view& inner) {
+  text = trim(text);
+  if (text.size() < open.size() + 1 || text.substr(0, open.size()) != open || text.back() != close) return false;
+  inner = text.substr(open.size(), text.size() - open.size() - 1);
+  return true;
+}
+
+}  // namespace
+
+Expression Expression::parse(std::string_view text, const Net& net, const SourceLocation& where) {
+  Expression e;
+  e.text_ = std::string(trim(text));
+  if (e.text_.empty()) throw InputError(where, "empty expression");
+  e.root_ = Parser(e.text_, net, where).parse();
+  return e;
+}
+
+double Expression::evaluate(const Tokens* marking) const { return eval(*root_, marking); }
+bool Expression::is_condition() const { return root_->condition; }
+
+Measure parse_measure(std::string_view name, std::string_view definition, const Net& net,
+                      const SourceLocation& where) {
+  Measure m;
+  m.name = std::string(trim(name));
+  m.definition = std::string(trim(definition));
+  if (m.name.empty()) throw InputError(where, "a measure needs a name: NAME=DEFINITION");
+  std::string_view inner;
+  if (bracketed(definition, "E[", ']', inner)) {
+    m.kind = MeasureKind::kExpectation;
+    m.expression = Expression::parse(inner, net, where);
+  } else if (bracketed(definition, "D[", ']', inner)) {
+    m.kind = MeasureKind::kDistribution;
+    m.expression = Expression::parse(inner, net, where);
+    if (m.expression->is_condition())
+      throw InputError(where, "measure '" + m.name + "': D[...] needs a count such as #p, not a condition");
+  } else if (bracketed(definition, "T(", ')', inner)) {
+    m.kind = MeasureKind::kThroughput;
+    auto t = net.find_transition(trim(inner));
+    if (!t) throw InputError(where, "measure '" + m.name + "': unknown transition '" + std::string(trim(inner)) + "'");
+    m.transition = *t;
+  } else {
+    m.kind = MeasureKind::kProbability;
+    m.expression = Expression::parse(definition, net, where);
+    if (!m.expression->is_condition())
+      throw InputError(where, "measure '" + m.name + "' is a number, not a condition; write E[" +
+                                  m.definition + "] for its expected value");
+  }
+  return m;
+}
+
+Measure parse_measure_assignment(std::string_view assignment, const Net& net, const SourceLocation& where) {
+  // The first '=' that is not part of '==', '<=', '>=' or '!=' separates name and definition.
+  for (std::size_t i = 0; i < assignment.size(); ++i) {
+    if (assignment[i] != '=') continue;
+    const bool part_of_operator =
+        (i + 1 < assignment.size() && assignment[i + 1] == '=') ||
+        (i > 0 && (assignment[i - 1] == '<' || assignment[i - 1] == '>' || assignment[i - 1] == '!' ||
+                   assignment[i - 1] == '='));
+    if (part_of_operator) continue;
+    return parse_measure(assignment.substr(0, i), assignment.substr(i + 1), net, where);
+  }
+  throw InputError(where, "measure '" + std::string(assignment) + "' must be written NAME=DEFINITION");
+}
+
+MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, const Ctmc& chain) {
+  MeasureRewards out;
+  const std::size_t n = chain.size();
+  std::vector<Tokens> m(graph.net().place_count());
+  if (measure.kind == MeasureKind::kThroughput) {
+    const Transition& t = graph.net().transition(measure.transition);
+    if (t.immediate()) {
+      out.rewards = immediate_firing_rewards(graph, chain, {measure.transition});
+      return out;
+    }
+    std::vector<double> r(n, 0.0);
+    std::vector<TransitionIndex> fired;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      graph.marking(chain.state[i], m.data());
+      fired.clear();
+      graph.policy().enabled(m.data(), fired);
+      if (std::binary_search(fired.begin(), fired.end(), measure.transition))
+        r[i] = graph.policy().intensity(measure.transition, m.data());
+    }
+    out.rewards.push_back(std::move(r));
+    return out;
+  }
+  std::vector<double> value(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    graph.marking(chain.state[i], m.data());
+    value[i] = measure.expression->evaluate(m.data());
+  }
+  if (measure.kind != MeasureKind::kDistribution) {
+    out.rewards.push_back(std::move(value));
+    return out;
+  }
+  std::set<long long> ks;
+  for (double v : value) ks.insert(std::llround(v));
+  for (long long k : ks) {
+    std::vector<double> r(n);
+    for (std::uint32_t i = 0; i < n; ++i) r[i] = std::llround(value[i]) == k ? 1.0 : 0.0;
+    out.values.push_back(k);
+    out.rewards.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace tasknet::analysis

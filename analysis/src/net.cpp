@@ -1,0 +1,159 @@
+#include "tasknet/analysis/net.hpp"
+
+#include "tasknet/analysis/text.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace tasknet::analysis {
+
+std::optional<PlaceIndex> Net::find_place(std::string_view id) const {
+  auto it = place_by_id_.find(std::string(id));
+  if (it == place_by_id_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<TransitionIndex> Net::find_transition(std::string_view id) const {
+  auto it = transition_by_id_.find(std::string(id));
+  if (it == transition_by_id_.end()) return std::nullopt;
+  return it->second;
+}
+
+Marking Net::initial_marking() const {
+  Marking m(places_.size());
+  for (std::size_t p = 0; p < places_.size(); ++p) m[p] = places_[p].initial;
+  return m;
+}
+
+bool Net::has_immediate_transitions() const {
+  return std::any_of(transitions_.begin(), transitions_.end(),
+                     [](const Transition& t) { return t.immediate(); });
+}
+
+bool Net::has_inhibitor_arcs() const {
+  return std::any_of(transitions_.begin(), transitions_.end(),
+                     [](const Transition& t) { return !t.inhibitors.empty(); });
+}
+
+bool Net::locally_enabled(TransitionIndex t, const Marking& m) const {
+  return enabling_degree(t, m) > 0;
+}
+
+Tokens Net::enabling_degree(TransitionIndex t, const Marking& m) const {
+  const Transition& tr = transitions_[t];
+  for (const Arc& a : tr.inhibitors)
+    if (m[a.place] >= a.multiplicity) return 0;
+  for (const Arc& a : tr.tests)
+    if (m[a.place] < a.multiplicity) return 0;
+  Tokens degree = std::numeric_limits<Tokens>::max();
+  for (const Arc& a : tr.inputs) degree = std::min(degree, m[a.place] / a.multiplicity);
+  if (tr.inputs.empty()) degree = 1;  // a source transition is enabled once
+  return degree;
+}
+
+Marking Net::fire(TransitionIndex t, const Marking& m) const {
+  const Transition& tr = transitions_[t];
+  Marking next = m;
+  for (const Arc& a : tr.inputs) {
+    assert(next[a.place] >= a.multiplicity);
+    next[a.place] -= a.multiplicity;
+  }
+  for (const Arc& a : tr.outputs) next[a.place] += a.multiplicity;
+  return next;
+}
+
+NetBuilder::NetBuilder(std::string name, SourceLocation origin) : origin_(std::move(origin)) {
+  net_.name_ = std::move(name);
+}
+
+PlaceIndex NetBuilder::add_place(std::string id, Tokens initial, SourceLocation origin,
+                                 std::optional<std::string> label) {
+  if (id.empty()) throw InputError(origin, "place id must not be empty");
+  if (net_.place_by_id_.count(id)) throw InputError(origin, "duplicate place id '" + id + "'");
+  if (net_.transition_by_id_.count(id))
+    throw InputError(origin, "place id '" + id + "' is already the id of a transition");
+  Place place;
+  place.id = id;
+  place.label = label.value_or(id);
+  place.parsed = parse_place_label(place.label);
+  place.initial = initial;
+  place.origin = std::move(origin);
+  const auto index = static_cast<PlaceIndex>(net_.places_.size());
+  net_.place_by_id_.emplace(std::move(id), index);
+  net_.places_.push_back(std::move(place));
+  return index;
+}
+
+TransitionIndex NetBuilder::add_transition(Transition transition) {
+  if (transition.id.empty()) throw InputError(transition.origin, "transition id must not be empty");
+  if (net_.transition_by_id_.count(transition.id))
+    throw InputError(transition.origin, "duplicate transition id '" + transition.id + "'");
+  if (net_.place_by_id_.count(transition.id))
+    throw InputError(transition.origin,
+                     "transition id '" + transition.id + "' is already the id of a place");
+  if (transition.label.empty()) transition.label = transition.id;
+  const auto index = static_cast<TransitionIndex>(net_.transitions_.size());
+  net_.transition_by_id_.emplace(transition.id, index);
+  net_.transitions_.push_back(std::move(transition));
+  return index;
+}
+
+std::optional<PlaceIndex> NetBuilder::find_place(std::string_view id) const {
+  return net_.find_place(id);
+}
+
+std::optional<TransitionIndex> NetBuilder::find_transition(std::string_view id) const {
+  return net_.find_transition(id);
+}
+
+void NetBuilder::add_arc(TransitionIndex t, ArcKind kind, PlaceIndex p, Tokens multiplicity,
+                         const SourceLocation& origin) {
+  assert(t < net_.transitions_.size() && p < net_.places_.size());
+  Transition& tr = net_.transitions_[t];
+  if (multiplicity == 0)
+    throw InputError(origin, "arc between '" + net_.places_[p].id + "' and '" + tr.id +
+                                 "' has multiplicity 0; it must be at least 1");
+  std::vector<Arc>* arcs = nullptr;
+  switch (kind) {
+    case ArcKind::kInput: arcs = &tr.inputs; break;
+    case ArcKind::kOutput: arcs = &tr.outputs; break;
+    case ArcKind::kInhibitor: arcs = &tr.inhibitors; break;
+    case ArcKind::kTest: arcs = &tr.tests; break;
+  }
+  auto same = std::find_if(arcs->begin(), arcs->end(), [p](const Arc& a) { return a.place == p; });
+  if (same != arcs->end()) {
+    // Parallel arcs of one kind add up (PNML allows them); an inhibitor keeps the stricter bound.
+    if (kind == ArcKind::kInhibitor) {
+      same->multiplicity = std::min(same->multiplicity, multiplicity);
+    } else if (kind == ArcKind::kTest) {
+      same->multiplicity = std::max(same->multiplicity, multiplicity);
+    } else {
+      same->multiplicity += multiplicity;
+    }
+    return;
+  }
+  arcs->push_back(Arc{p, multiplicity});
+}
+
+Net NetBuilder::build() && {
+  for (Transition& t : net_.transitions_) {
+    if (t.timing == Timing::kExponential) {
+      if (!(t.rate > 0.0) || !std::isfinite(t.rate))
+        throw InputError(t.origin, "transition '" + t.id + "' has rate " + format_double(t.rate) +
+                                       "; a rate must be a finite number > 0");
+    } else {
+      if (!(t.weight >= 0.0) || !std::isfinite(t.weight))
+        throw InputError(t.origin, "transition '" + t.id + "' has weight " +
+                                       format_double(t.weight) +
+                                       "; a weight must be a finite number >= 0");
+    }
+    std::sort(t.inputs.begin(), t.inputs.end(), [](const Arc& a, const Arc& b) { return a.place < b.place; });
+    std::sort(t.outputs.begin(), t.outputs.end(), [](const Arc& a, const Arc& b) { return a.place < b.place; });
+  }
+  if (net_.places_.empty()) throw InputError(origin_, "the net has no places");
+  return std::move(net_);
+}
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,382 @@
+// PNML: the ISO/IEC 15909-2 P/T grammar (as in the Model Checking Contest) and the PIPE GSPN
+// dialect, which stores values in <value> instead of <text> and adds <rate>, <timed>, <priority>
+// and <infiniteServer> to transitions.
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/net_io.hpp"
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+constexpr const char* kPtNetType = "http://www.pnml.org/version-2009/grammar/ptnet";
+constexpr const char* kToolName = "tasknet";
+
+class LineTable {
+ public:
+  explicit LineTable(const std::string& text) {
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') newlines_.push_back(i);
+  }
+  int line_of(std::ptrdiff_t offset) const {
+    if (offset < 0) return 0;
+    auto it = std::lower_bound(newlines_.begin(), newlines_.end(), static_cast<std::size_t>(offset));
+    return static_cast<int>(it - newlines_.begin()) + 1;
+  }
+
+ private:
+  std::vector<std::size_t> newlines_;
+};
+
+struct Reader {
+  const std::string& file;
+  LineTable lines;
+  const NetReadOptions& options;
+
+  SourceLocation at(const pugi::xml_node& node) const { return {file, lines.line_of(node.offset_debug())}; }
+
+  // The text of a PNML annotation: <x><text>…</text></x> (ISO) or <x><value>…</value></x> (PIPE).
+  std::optional<std::string> annotation(const pugi::xml_node& node, const char* name) const {
+    pugi::xml_node child = node.child(name);
+    if (!child) return std::nullopt;
+    if (pugi::xml_node text = child.child("text")) return std::string(trim(text.child_value()));
+    if (pugi::xml_node value = child.child("value")) return std::string(trim(value.child_value()));
+    return std::string(trim(child.child_value()));
+  }
+
+  // "5", or PIPE's "Default,5" (only the default token colour is supported).
+  Tokens token_count(const pugi::xml_node& where, const std::string& text,
+                     const std::string& what) const {
+    std::string_view value = trim(text);
+    if (value.find(',') != std::string_view::npos) {
+      std::vector<std::string_view> parts;
+      std::size_t start = 0;
+      for (std::size_t i = 0; i <= value.size(); ++i) {
+        if (i == value.size() || value[i] == ',') {
+          parts.push_back(trim(value.substr(start, i - start)));
+          start = i + 1;
+        }
+      }
+      if (parts.size() % 2 != 0)
+        throw InputError(at(where), what + " '" + text + "' is not a list of colour,count pairs");
+      long long total = 0;
+      for (std::size_t i = 0; i < parts.size(); i += 2) {
+        auto n = parse_integer(parts[i + 1]);
+        if (!n || *n < 0)
+          throw InputError(at(where), what + " '" + text + "'; expected a whole number >= 0");
+        if (parts[i] != "Default" && *n != 0)
+          throw InputError(at(where), what + " uses token colour '" + std::string(parts[i]) +
+                                          "'; only the Default colour is supported");
+        total += *n;
+      }
+      return static_cast<Tokens>(total);
+    }
+    auto n = parse_integer(value);
+    if (!n || *n < 0 || *n > 0xFFFFFFFFLL)
+      throw InputError(at(where), what + " '" + text + "'; expected a whole number >= 0");
+    return static_cast<Tokens>(*n);
+  }
+
+  double number(const pugi::xml_node& where, const std::string& text, const std::string& what) const {
+    auto v = parse_double(text);
+    if (!v) throw InputError(at(where), what + " '" + text + "' is not a number");
+    return *v;
+  }
+
+  bool boolean(const pugi::xml_node& where, const std::string& text, const std::string& what) const {
+    if (text == "true") return true;
+    if (text == "false") return false;
+    throw InputError(at(where), what + " '" + text + "'; expected true or false");
+  }
+};
+
+void collect(const pugi::xml_node& container, const char* element, std::vector<pugi::xml_node>& out) {
+  for (pugi::xml_node child : container.children()) {
+    if (std::string_view(child.name()) == element) out.push_back(child);
+    if (std::string_view(child.name()) == "page") collect(child, element, out);
+  }
+}
+
+}  // namespace
+
+Net read_pnml(const std::string& text, const std::string& file, const NetReadOptions& options) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
+  Reader r{file, LineTable(text), options};
+  if (!parsed)
+    throw InputError({file, r.lines.line_of(parsed.offset)},
+                     std::string("malformed XML: ") + parsed.description());
+  pugi::xml_node pnml = doc.document_element();
+  if (std::string_view(pnml.name()) != "pnml")
+    throw InputError(r.at(pnml), std::string("expected a <pnml> document, found <") + pnml.name() + ">");
+  std::vector<pugi::xml_node> nets;
+  for (pugi::xml_node n : pnml.children("net")) nets.push_back(n);
+  if (nets.empty()) throw InputError(r.at(pnml), "the PNML document has no <net>");
+  if (nets.size() > 1) throw InputError(r.at(nets[1]), "only one <net> per PNML file is supported");
+  const pugi::xml_node net = nets.front();
+  const std::string type = net.attribute("type").value();
+  const bool pipe = type == "P/T net" || !net.child("token").empty();
+  if (!pipe && type != kPtNetType)
+    throw InputError(r.at(net), "unsupported net type '" + type + "'; expected '" + kPtNetType +
+                                    "' (P/T) or PIPE's 'P/T net'");
+
+  std::string name = net.attribute("id").value();
+  if (auto n = r.annotation(net, "name")) name = *n;
+  if (name.empty()) name = std::filesystem::path(file).stem().string();
+  NetBuilder builder(name, r.at(net));
+
+  std::vector<pugi::xml_node> places, transitions, arcs;
+  collect(net, "place", places);
+  collect(net, "transition", transitions);
+  collect(net, "arc", arcs);
+
+  for (const pugi::xml_node& p : places) {
+    const std::string id = p.attribute("id").value();
+    if (id.empty()) throw InputError(r.at(p), "<place> without an id");
+    Tokens initial = 0;
+    if (auto m = r.annotation(p, "initialMarking"); m && !m->empty())
+      initial = r.token_count(p.child("initialMarking"), *m, "place '" + id + "' has initial marking");
+    std::optional<std::string> label;
+    if (auto n = r.annotation(p, "name"); n && !n->empty() && *n != id) label = *n;
+    if (pugi::xml_node tool = p.find_child_by_attribute("toolspecific", "tool", kToolName))
+      if (pugi::xml_attribute l = tool.attribute("label")) label = l.value();
+    builder.add_place(id, initial, r.at(p), label);
+  }
+
+  for (const pugi::xml_node& t : transitions) {
+    Transition tr;
+    tr.id = t.attribute("id").value();
+    if (tr.id.empty()) throw InputError(r.at(t), "<transition> without an id");
+    tr.origin = r.at(t);
+    if (auto n = r.annotation(t, "name"); n && !n->empty()) tr.label = *n;
+    tr.timing = Timing::kExponential;
+    tr.rate = options.default_rate;
+    if (pugi::xml_node tool = t.find_child_by_attribute("toolspecific", "tool", kToolName)) {
+      const std::string timing = tool.attribute("timing").value();
+      if (timing == "immediate") {
+        tr.timing = Timing::kImmediate;
+        tr.weight = r.number(tool, tool.attribute("weight").as_string("1"), "weight");
+        tr.priority = static_cast<int>(r.number(tool, tool.attribute("priority").as_string("0"), "priority"));
+      } else if (timing == "exponential" || timing.empty()) {
+        tr.rate = r.number(tool, tool.attribute("rate").as_string("1"), "rate");
+        const std::string server = tool.attribute("server").as_string("single");
+        if (server != "single" && server != "infinite")
+          throw InputError(r.at(tool), "server '" + server + "'; expected 'single' or 'infinite'");
+        tr.server = server == "infinite" ? Server::kInfinite : Server::kSingle;
+      } else {
+        throw InputError(r.at(tool), "timing '" + timing + "'; expected 'exponential' or 'immediate'");
+      }
+      if (pugi::xml_attribute l = tool.attribute("label")) tr.label = l.value();
+    } else if (pipe) {
+      const bool timed = r.boolean(t, r.annotation(t, "timed").value_or("true"), "<timed>");
+      const double value = r.number(t, r.annotation(t, "rate").value_or("1"), "transition '" + tr.id + "' has <rate>");
+      if (timed) {
+        tr.rate = value;
+        tr.server = r.boolean(t, r.annotation(t, "infiniteServer").value_or("false"), "<infiniteServer>")
+                        ? Server::kInfinite
+                        : Server::kSingle;
+      } else {
+        // PIPE keeps an immediate transition's weight in <rate>.
+        tr.timing = Timing::kImmediate;
+        tr.weight = value;
+        tr.priority = static_cast<int>(r.number(t, r.annotation(t, "priority").value_or("1"), "<priority>"));
+      }
+    }
+    builder.add_transition(std::move(tr));
+  }
+
+  for (const pugi::xml_node& a : arcs) {
+    const std::string id = a.attribute("id").value();
+    const std::string source = a.attribute("source").value();
+    const std::string target = a.attribute("target").value();
+    const std::string arc_name = id.empty() ? source + " -> " + target : id;
+    auto sp = builder.find_place(source), tp = builder.find_place(target);
+    auto st = builder.find_transition(source), tt = builder.find_transition(target);
+    if (!sp && !st) throw InputError(r.at(a), "arc '" + arc_name + "' has unknown source '" + source + "'");
+    if (!tp && !tt) throw InputError(r.at(a), "arc '" + arc_name + "' has unknown target '" + target + "'");
+    if (sp && tp) throw InputError(r.at(a), "arc '" + arc_name + "' connects two places");
+    if (st && tt) throw InputError(r.at(a), "arc '" + arc_name + "' connects two transitions");
+    Tokens multiplicity = 1;
+    if (auto m = r.annotation(a, "inscription"); m && !m->empty())
+      multiplicity = r.token_count(a.child("inscription"), *m, "arc '" + arc_name + "' has inscription");
+    if (multiplicity == 0)
+      throw InputError(r.at(a), "arc '" + arc_name + "' has multiplicity 0; it must be at least 1");
+    std::string type = "normal";
+    if (pugi::xml_node ty = a.child("type")) type = ty.attribute("value").as_string("normal");
+    if (pugi::xml_node tool = a.find_child_by_attribute("toolspecific", "tool", kToolName))
+      type = tool.attribute("type").as_string("normal");
+    NetBuilder::ArcKind kind;
+    if (type == "normal") {
+      kind = sp ? NetBuilder::ArcKind::kInput : NetBuilder::ArcKind::kOutput;
+    } else if (type == "inhibitor" || type == "test" || type == "read") {
+      if (!sp)
+        throw InputError(r.at(a), "arc '" + arc_name + "' of type " + type + " must go from a place to a transition");
+      kind = type == "inhibitor" ? NetBuilder::ArcKind::kInhibitor : NetBuilder::ArcKind::kTest;
+    } else {
+      throw InputError(r.at(a), "arc '" + arc_name + "' has type '" + type +
+                                    "'; expected normal, inhibitor or test");
+    }
+    builder.add_arc(sp ? *tt : *st, kind, sp ? *sp : *tp, multiplicity, r.at(a));
+  }
+  return std::move(builder).build();
+}
+
+Net read_net_file(const std::string& path, const NetReadOptions& options) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  if (extension == ".yaml" || extension == ".yml") return read_yaml_net(read_text_file(path), path);
+  if (extension == ".pnml" || extension == ".xml") return read_pnml(read_text_file(path), path, options);
+  throw InputError({path, 0}, "unknown net file type '" + extension +
+                                  "'; expected .yaml, .yml, .pnml or .xml");
+}
+
+namespace {
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+template <class WriteArc>
+void for_each_arc(const Net& net, WriteArc write) {
+  for (const Transition& t : net.transitions()) {
+    for (const Arc& a : t.inputs) write(net.place(a.place).id, t.id, a.multiplicity, "normal");
+    for (const Arc& a : t.outputs) write(t.id, net.place(a.place).id, a.multiplicity, "normal");
+    for (const Arc& a : t.inhibitors) write(net.place(a.place).id, t.id, a.multiplicity, "inhibitor");
+    for (const Arc& a : t.tests) write(net.place(a.place).id, t.id, a.multiplicity, "test");
+  }
+}
+
+}  // namespace
+
+std::string write_pnml(const Net& net) {
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<pnml xmlns=\"http://www.pnml.org/version-2009/grammar/pnml\">\n"
+      << "  <net id=\"" << xml_escape(net.name()) << "\" type=\"" << kPtNetType << "\">\n"
+      << "    <name><text>" << xml_escape(net.name()) << "</text></name>\n"
+      << "    <page id=\"page0\">\n";
+  for (const Place& p : net.places()) {
+    out << "      <place id=\"" << xml_escape(p.id) << "\">\n"
+        << "        <name><text>" << xml_escape(p.label) << "</text></name>\n";
+    if (p.initial) out << "        <initialMarking><text>" << p.initial << "</text></initialMarking>\n";
+    if (p.label != p.id)
+      out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" label=\""
+          << xml_escape(p.label) << "\"/>\n";
+    out << "      </place>\n";
+  }
+  for (const Transition& t : net.transitions()) {
+    out << "      <transition id=\"" << xml_escape(t.id) << "\">\n"
+        << "        <name><text>" << xml_escape(t.label) << "</text></name>\n"
+        << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\"";
+    if (t.immediate()) {
+      out << " timing=\"immediate\" weight=\"" << format_double(t.weight) << "\" priority=\""
+          << t.priority << "\"";
+    } else {
+      out << " timing=\"exponential\" rate=\"" << format_double(t.rate) << "\" server=\""
+          << (t.server == Server::kInfinite ? "infinite" : "single") << "\"";
+    }
+    out << "/>\n      </transition>\n";
+  }
+  int arc_id = 0;
+  for_each_arc(net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
+    out << "      <arc id=\"a" << arc_id++ << "\" source=\"" << xml_escape(from) << "\" target=\""
+        << xml_escape(to) << "\">\n";
+    if (m != 1) out << "        <inscription><text>" << m << "</text></inscription>\n";
+    if (std::string_view(type) != "normal")
+      out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" type=\"" << type << "\"/>\n";
+    out << "      </arc>\n";
+  });
+  out << "    </page>\n  </net>\n</pnml>\n";
+  return out.str();
+}
+
+std::string write_pipe_pnml(const Net& net) {
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<pnml>\n"
+      << "<net id=\"" << xml_escape(net.name()) << "\" type=\"P/T net\">\n"
+      << "<token id=\"Default\" enabled=\"true\" red=\"0\" green=\"0\" blue=\"0\"/>\n";
+  for (const Place& p : net.places()) {
+    out << "<place id=\"" << xml_escape(p.id) << "\">\n"
+        << "<name><value>" << xml_escape(p.label) << "</value></name>\n"
+        << "<initialMarking><value>Default," << p.initial << "</value></initialMarking>\n"
+        << "<capacity><value>0</value></capacity>\n</place>\n";
+  }
+  for (const Transition& t : net.transitions()) {
+    out << "<transition id=\"" << xml_escape(t.id) << "\">\n"
+        << "<name><value>" << xml_escape(t.label) << "</value></name>\n"
+        << "<rate><value>" << format_double(t.immediate() ? t.weight : t.rate) << "</value></rate>\n"
+        << "<timed><value>" << (t.immediate() ? "false" : "true") << "</value></timed>\n"
+        << "<infiniteServer><value>" << (t.server == Server::kInfinite ? "true" : "false")
+        << "</value></infiniteServer>\n"
+        << "<priority><value>" << (t.immediate() ? t.priority : 0) << "</value></priority>\n"
+        << "</transition>\n";
+  }
+  for_each_arc(net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
+    out << "<arc id=\"" << xml_escape(from) << " to " << xml_escape(to) << "\" source=\""
+        << xml_escape(from) << "\" target=\"" << xml_escape(to) << "\">\n"
+        << "<inscription><value>Default," << m << "</value></inscription>\n"
+        << "<type value=\"" << type << "\"/>\n</arc>\n";
+  });
+  out << "</net>\n</pnml>\n";
+  return out.str();
+}
+
+std::string write_dot(const Net& net) {
+  std::ostringstream out;
+  out << "digraph \"" << xml_escape(net.name()) << "\" {\n  rankdir=LR;\n";
+  for (std::size_t i = 0; i < net.place_count(); ++i) {
+    const Place& p = net.place(static_cast<PlaceIndex>(i));
+    out << "  p" << i << " [shape=circle, label=\"" << xml_escape(p.label);
+    if (p.initial) out << "\\n" << p.initial;
+    out << "\"];\n";
+  }
+  for (std::size_t i = 0; i < net.transition_count(); ++i) {
+    const Transition& t = net.transition(static_cast<TransitionIndex>(i));
+    out << "  t" << i << " [shape=box, ";
+    if (t.immediate()) {
+      out << "style=filled, fillcolor=black, fontcolor=white, height=0.2, label=\""
+          << xml_escape(t.label) << "\\nw=" << format_double(t.weight) << " π=" << t.priority;
+    } else {
+      out << "label=\"" << xml_escape(t.label) << "\\nλ=" << format_double(t.rate);
+      if (t.server == Server::kInfinite) out << " (∞)";
+    }
+    out << "\"];\n";
+    auto label = [](Tokens m) { return m == 1 ? std::string() : "label=\"" + std::to_string(m) + "\""; };
+    auto join = [](std::string a, const std::string& b) {
+      if (a.empty()) return b;
+      return b.empty() ? a : a + ", " + b;
+    };
+    auto edge = [&](const std::string& from, const std::string& to, const std::string& attrs) {
+      out << "  " << from << " -> " << to;
+      if (!attrs.empty()) out << " [" << attrs << "]";
+      out << ";\n";
+    };
+    const std::string ti = "t" + std::to_string(i);
+    for (const Arc& a : t.inputs) edge("p" + std::to_string(a.place), ti, label(a.multiplicity));
+    for (const Arc& a : t.outputs) edge(ti, "p" + std::to_string(a.place), label(a.multiplicity));
+    for (const Arc& a : t.inhibitors)
+      edge("p" + std::to_string(a.place), ti, join("arrowhead=odot", label(a.multiplicity)));
+    for (const Arc& a : t.tests)
+      edge("p" + std::to_string(a.place), ti, join("style=dashed, dir=both", label(a.multiplicity)));
+  }
+  out << "}\n";
+  return out.str();
+}
+
+}  // namespace tasknet::analysis

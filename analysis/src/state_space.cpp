@@ -1,0 +1,463 @@
+#include "tasknet/analysis/state_space.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <chrono>
+#include <cstring>
+#include <limits>
+
+#include "tasknet/analysis/invariants.hpp"
+
+namespace tasknet::analysis {
+
+// ---------------------------------------------------------------------------------------------
+// MarkingCodec
+
+MarkingCodec::MarkingCodec(std::vector<std::uint8_t> widths) : widths_(std::move(widths)) {
+  const std::size_t n = widths_.size();
+  word_.resize(n);
+  shift_.resize(n);
+  mask_.resize(n);
+  limits_.resize(n);
+  std::size_t word = 0, bit = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const unsigned w = widths_[p];
+    assert(w >= 1 && w <= 32);
+    if (bit + w > 64) {
+      ++word;
+      bit = 0;
+    }
+    word_[p] = static_cast<std::uint32_t>(word);
+    shift_[p] = static_cast<std::uint8_t>(bit);
+    mask_[p] = (w == 64) ? ~std::uint64_t{0} : ((std::uint64_t{1} << w) - 1);
+    limits_[p] = static_cast<Tokens>(mask_[p]);
+    bit += w;
+  }
+  words_ = n == 0 ? 1 : word + 1;
+}
+
+void MarkingCodec::encode(const Tokens* marking, std::uint64_t* packed) const {
+  std::fill(packed, packed + words_, 0);
+  for (std::size_t p = 0; p < widths_.size(); ++p)
+    packed[word_[p]] |= std::uint64_t{marking[p]} << shift_[p];
+}
+
+void MarkingCodec::decode(const std::uint64_t* packed, Tokens* marking) const {
+  for (std::size_t p = 0; p < widths_.size(); ++p)
+    marking[p] = static_cast<Tokens>((packed[word_[p]] >> shift_[p]) & mask_[p]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// FiringPolicy
+
+FiringPolicy::FiringPolicy(const Net& net, FiringRule rule) : net_(&net), rule_(rule) {
+  compiled_.resize(net.transition_count());
+  std::vector<std::int64_t> delta(net.place_count(), 0);
+  std::vector<Tokens> need(net.place_count(), 0);
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+    const Transition& tr = net.transition(t);
+    Compiled& c = compiled_[t];
+    for (const Arc& a : tr.inputs) need[a.place] = std::max(need[a.place], a.multiplicity);
+    for (const Arc& a : tr.tests) need[a.place] = std::max(need[a.place], a.multiplicity);
+    c.first_need = static_cast<std::uint32_t>(need_place_.size());
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      if (need[p]) {
+        need_place_.push_back(p);
+        need_tokens_.push_back(need[p]);
+        need[p] = 0;
+      }
+    }
+    c.end_need = static_cast<std::uint32_t>(need_place_.size());
+    c.first_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
+    for (const Arc& a : tr.inhibitors) {
+      inhibit_place_.push_back(a.place);
+      inhibit_tokens_.push_back(a.multiplicity);
+    }
+    c.end_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
+    for (const Arc& a : tr.inputs) delta[a.place] -= a.multiplicity;
+    for (const Arc& a : tr.outputs) delta[a.place] += a.multiplicity;
+    c.first_delta = static_cast<std::uint32_t>(delta_place_.size());
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      if (delta[p]) {
+        delta_place_.push_back(p);
+        delta_tokens_.push_back(delta[p]);
+        delta[p] = 0;
+      }
+    }
+    c.end_delta = static_cast<std::uint32_t>(delta_place_.size());
+    if (rule == FiringRule::kGspn && tr.immediate()) {
+      if (tr.weight > 0) immediates_by_priority_.push_back(t);
+    } else {
+      timed_.push_back(t);
+    }
+  }
+  std::stable_sort(immediates_by_priority_.begin(), immediates_by_priority_.end(),
+                   [&](TransitionIndex a, TransitionIndex b) {
+                     return net.transition(a).priority > net.transition(b).priority;
+                   });
+}
+
+bool FiringPolicy::locally_enabled(TransitionIndex t, const Tokens* m) const {
+  const Compiled& c = compiled_[t];
+  for (std::uint32_t i = c.first_need; i < c.end_need; ++i)
+    if (m[need_place_[i]] < need_tokens_[i]) return false;
+  for (std::uint32_t i = c.first_inhibit; i < c.end_inhibit; ++i)
+    if (m[inhibit_place_[i]] >= inhibit_tokens_[i]) return false;
+  return true;
+}
+
+bool FiringPolicy::enabled(const Tokens* m, std::vector<TransitionIndex>& out) const {
+  const std::size_t start = out.size();
+  const std::size_t n = immediates_by_priority_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const TransitionIndex t = immediates_by_priority_[i];
+    if (!locally_enabled(t, m)) continue;
+    // The highest enabled priority level: take every enabled immediate of that level.
+    const int level = net_->transition(t).priority;
+    out.push_back(t);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const TransitionIndex u = immediates_by_priority_[j];
+      if (net_->transition(u).priority != level) break;
+      if (locally_enabled(u, m)) out.push_back(u);
+    }
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
+    return true;
+  }
+  for (TransitionIndex t : timed_)
+    if (locally_enabled(t, m)) out.push_back(t);
+  return false;
+}
+
+double FiringPolicy::intensity(TransitionIndex t, const Tokens* m) const {
+  const Transition& tr = net_->transition(t);
+  if (tr.immediate()) return tr.weight;
+  if (tr.server == Server::kSingle || tr.inputs.empty()) return tr.rate;
+  Tokens degree = std::numeric_limits<Tokens>::max();
+  for (const Arc& a : tr.inputs) degree = std::min(degree, m[a.place] / a.multiplicity);
+  return tr.rate * degree;
+}
+
+// ---------------------------------------------------------------------------------------------
+// StateSpace
+
+Marking StateSpace::marking(StateIndex s) const {
+  Marking m(net_->place_count());
+  codec_.decode(packed(s), m.data());
+  return m;
+}
+
+namespace {
+
+inline std::uint64_t mix64(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  x ^= x >> 31;
+  return x;
+}
+
+inline std::uint64_t hash_words(const std::uint64_t* w, std::size_t n) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL * (n + 1);
+  for (std::size_t i = 0; i < n; ++i) h = mix64(h ^ w[i]);
+  return h;
+}
+
+std::uint8_t bits_for(std::uint64_t value) {
+  return static_cast<std::uint8_t>(std::max<int>(1, std::bit_width(value)));
+}
+
+}  // namespace
+
+std::optional<StateIndex> StateSpace::find(const Marking& m) const {
+  if (m.size() != net_->place_count() || table_.empty()) return std::nullopt;
+  std::vector<std::uint64_t> key(codec_.words());
+  for (PlaceIndex p = 0; p < m.size(); ++p)
+    if (m[p] > codec_.max_value(p)) return std::nullopt;
+  codec_.encode(m.data(), key.data());
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t slot = hash_words(key.data(), key.size()) & mask;; slot = (slot + 1) & mask) {
+    const StateIndex s = table_[slot];
+    if (s == kNoState) return std::nullopt;
+    if (std::memcmp(packed(s), key.data(), key.size() * 8) == 0) return s;
+  }
+}
+
+std::vector<TransitionIndex> StateSpace::firing_transitions(StateIndex s) const {
+  std::vector<Tokens> m(net_->place_count());
+  codec_.decode(packed(s), m.data());
+  std::vector<TransitionIndex> out;
+  policy_->enabled(m.data(), out);
+  return out;
+}
+
+std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
+  std::vector<StateIndex> chain;
+  for (StateIndex x = s; x != kNoState; x = parent_[x]) chain.push_back(x);
+  std::reverse(chain.begin(), chain.end());
+  std::vector<TransitionIndex> path;
+  std::vector<Tokens> m(net_->place_count());
+  std::vector<std::uint64_t> next(codec_.words());
+  for (std::size_t i = 1; i < chain.size(); ++i) {
+    const StateIndex from = chain[i - 1], to = chain[i];
+    const std::vector<TransitionIndex> fired = firing_transitions(from);
+    codec_.decode(packed(from), m.data());
+    for (TransitionIndex t : fired) {
+      Marking after = net_->fire(t, Marking(m.begin(), m.end()));
+      bool fits = true;
+      for (PlaceIndex p = 0; p < after.size(); ++p) fits = fits && after[p] <= codec_.max_value(p);
+      if (!fits) continue;
+      codec_.encode(after.data(), next.data());
+      if (std::memcmp(next.data(), packed(to), next.size() * 8) == 0) {
+        path.push_back(t);
+        break;
+      }
+    }
+  }
+  return path;
+}
+
+std::size_t StateSpace::memory_bytes() const {
+  return packed_.bytes() + kinds_.bytes() + parent_.bytes() + row_start_.bytes() +
+         targets_.bytes() + table_.bytes();
+}
+
+void StateSpace::release_edges() {
+  row_start_.release();
+  targets_.release();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Explorer
+
+class Explorer {
+ public:
+  Explorer(const Net& net, const ExplorationOptions& options) : net_(net), options_(options) {
+    graph_.net_ = &net;
+    graph_.rule_ = options.rule;
+    graph_.policy_.emplace(net, options.rule);
+    const std::size_t n = net.place_count();
+    std::vector<std::uint8_t> widths(n);
+    const Marking m0 = net.initial_marking();
+    // Structural bounds size the fields exactly; other places start small and grow on overflow.
+    const SemiflowResult flows = p_semiflows(net, 2000);
+    const auto bounds = structural_bounds(net, flows);
+    unbounded_candidate_.assign(n, true);
+    for (PlaceIndex p = 0; p < n; ++p) {
+      if (bounds[p] && *bounds[p] <= 0xFFFFFFFFu) {
+        widths[p] = bits_for(*bounds[p]);
+        unbounded_candidate_[p] = false;
+      } else {
+        widths[p] = std::max<std::uint8_t>(2, bits_for(m0[p]));
+      }
+    }
+    graph_.codec_ = MarkingCodec(widths);
+    graph_.max_per_place_.assign(n, 0);
+    any_candidate_ = std::find(unbounded_candidate_.begin(), unbounded_candidate_.end(), true) !=
+                     unbounded_candidate_.end();
+  }
+
+  ExplorationResult run() {
+    const auto started = std::chrono::steady_clock::now();
+    ExplorationResult result;
+    const std::size_t n = net_.place_count();
+    const Marking m0 = net_.initial_marking();
+    std::vector<std::uint64_t> key(graph_.codec_.words());
+    graph_.codec_.encode(m0.data(), key.data());
+    resize_table(1 << 12);
+    insert(key.data(), kNoState);
+    for (PlaceIndex p = 0; p < n; ++p) graph_.max_per_place_[p] = m0[p];
+    std::uint64_t total = 0;
+    for (Tokens v : m0) total += v;
+    graph_.max_per_marking_ = total;
+    token_sum_.push_back(total);
+    graph_.row_start_.push_back(0);
+
+    std::vector<Tokens> m(n);
+    std::vector<TransitionIndex> fire;
+    std::vector<StateIndex> successors;
+    auto last_report = started;
+    for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
+      if ((s & 4095) == 0) {
+        if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) {
+          result.status = ExplorationStatus::kCancelled;
+          break;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (options_.progress && now - last_report > std::chrono::milliseconds(500)) {
+          last_report = now;
+          options_.progress({graph_.kinds_.size(), graph_.edge_count_, graph_.kinds_.size() - s,
+                             std::chrono::duration<double>(now - started).count(),
+                             graph_.memory_bytes()});
+        }
+      }
+      if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
+        result.status = ExplorationStatus::kLimitReached;
+        break;
+      }
+      bool restart = true;
+      while (restart) {
+        restart = false;
+        const std::size_t words = graph_.codec_.words();
+        key.resize(words);
+        graph_.codec_.decode(graph_.packed(s), m.data());
+        fire.clear();
+        const bool vanishing = graph_.policy_->enabled(m.data(), fire);
+        successors.clear();
+        for (TransitionIndex t : fire) {
+          std::memcpy(key.data(), graph_.packed(s), words * 8);
+          const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
+          bool grows_candidate = false;
+          std::int64_t sum_change = 0;
+          for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+            const PlaceIndex p = graph_.policy_->delta_places()[i];
+            const std::int64_t d = graph_.policy_->delta_tokens()[i];
+            const std::int64_t v = static_cast<std::int64_t>(m[p]) + d;
+            sum_change += d;
+            if (v > graph_.codec_.max_value(p)) {
+              if (v > 0xFFFFFFFFLL) {
+                result.status = ExplorationStatus::kUnbounded;
+                result.unbounded = UnboundedWitness{p, graph_.path_to(s), {t}};
+                finish(result, started);
+                return result;
+              }
+              widen(p, static_cast<std::uint64_t>(v));
+              restart = true;
+              break;
+            }
+            graph_.codec_.set(key.data(), p, static_cast<Tokens>(v));
+            if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
+          }
+          if (restart) break;
+          const std::size_t before = graph_.kinds_.size();
+          const StateIndex target = insert(key.data(), s);
+          if (graph_.kinds_.size() != before) {
+            const std::uint64_t sum = token_sum_[s] + sum_change;
+            token_sum_.push_back(sum);
+            graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
+            for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+              const PlaceIndex p = graph_.policy_->delta_places()[i];
+              graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(key.data(), p));
+            }
+            if (grows_candidate && any_candidate_) {
+              if (auto witness = covers_ancestor(target)) {
+                result.status = ExplorationStatus::kUnbounded;
+                result.unbounded = std::move(witness);
+                finish(result, started);
+                return result;
+              }
+            }
+          }
+          successors.push_back(target);
+        }
+        if (restart) continue;
+        StateKind kind = vanishing ? StateKind::kVanishing
+                                   : (fire.empty() ? StateKind::kDeadlock : StateKind::kTangible);
+        graph_.kinds_[s] = static_cast<std::uint8_t>(kind);
+        if (kind != StateKind::kVanishing) ++graph_.tangible_;
+        if (kind == StateKind::kDeadlock) ++graph_.deadlocks_;
+        StateIndex* out = graph_.targets_.extend(successors.size());
+        std::copy(successors.begin(), successors.end(), out);
+        graph_.edge_count_ += successors.size();
+        graph_.row_start_.push_back(graph_.edge_count_);
+      }
+    }
+    finish(result, started);
+    return result;
+  }
+
+ private:
+  void finish(ExplorationResult& result, std::chrono::steady_clock::time_point started) {
+    token_sum_.release();
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.graph = std::move(graph_);
+  }
+
+  StateIndex insert(const std::uint64_t* key, StateIndex parent) {
+    const std::size_t words = graph_.codec_.words();
+    std::size_t mask = graph_.table_.size() - 1;
+    std::size_t slot = hash_words(key, words) & mask;
+    for (;; slot = (slot + 1) & mask) {
+      const StateIndex s = graph_.table_[slot];
+      if (s == kNoState) break;
+      if (std::memcmp(graph_.packed(s), key, words * 8) == 0) return s;
+    }
+    if (graph_.kinds_.size() >= kNoState - 1) throw std::length_error("more than 2^32 - 2 states");
+    const auto index = static_cast<StateIndex>(graph_.kinds_.size());
+    std::uint64_t* dst = graph_.packed_.extend(words);
+    std::memcpy(dst, key, words * 8);
+    graph_.kinds_.push_back(static_cast<std::uint8_t>(StateKind::kTangible));
+    graph_.parent_.push_back(parent);
+    graph_.table_[slot] = index;
+    if (graph_.kinds_.size() * 10 > graph_.table_.size() * 7) resize_table(graph_.table_.size() * 2);
+    return index;
+  }
+
+  void resize_table(std::size_t capacity) {
+    graph_.table_.release();
+    graph_.table_.resize(capacity, kNoState);
+    const std::size_t words = graph_.codec_.words();
+    const std::size_t mask = capacity - 1;
+    for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
+      std::size_t slot = hash_words(graph_.packed(s), words) & mask;
+      while (graph_.table_[slot] != kNoState) slot = (slot + 1) & mask;
+      graph_.table_[slot] = s;
+    }
+  }
+
+  // A place overflowed its field: re-encode every stored marking with a wider field.
+  void widen(PlaceIndex place, std::uint64_t value) {
+    std::vector<std::uint8_t> widths = graph_.codec_.widths();
+    widths[place] = std::min<std::uint8_t>(32, std::max<std::uint8_t>(bits_for(value),
+                                                                       widths[place] + 4));
+    MarkingCodec wider(widths);
+    detail::MappedArray<std::uint64_t> repacked;
+    std::vector<Tokens> m(net_.place_count());
+    for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
+      graph_.codec_.decode(graph_.packed(s), m.data());
+      wider.encode(m.data(), repacked.extend(wider.words()));
+    }
+    graph_.packed_ = std::move(repacked);
+    graph_.codec_ = std::move(wider);
+    resize_table(graph_.table_.size());
+  }
+
+  // Karp–Miller: a new marking that strictly covers one of its ancestors proves unboundedness.
+  std::optional<UnboundedWitness> covers_ancestor(StateIndex fresh) {
+    const std::size_t n = net_.place_count();
+    std::vector<Tokens> mine(n), theirs(n);
+    graph_.codec_.decode(graph_.packed(fresh), mine.data());
+    for (StateIndex a = graph_.parent_[fresh]; a != kNoState; a = graph_.parent_[a]) {
+      graph_.codec_.decode(graph_.packed(a), theirs.data());
+      bool covers = true;
+      std::optional<PlaceIndex> strict;
+      for (PlaceIndex p = 0; p < n && covers; ++p) {
+        if (mine[p] < theirs[p]) covers = false;
+        else if (mine[p] > theirs[p] && !strict) strict = p;
+      }
+      if (covers && strict) {
+        UnboundedWitness w;
+        w.place = *strict;
+        w.prefix = graph_.path_to(a);
+        std::vector<TransitionIndex> full = graph_.path_to(fresh);
+        w.pump.assign(full.begin() + static_cast<std::ptrdiff_t>(w.prefix.size()), full.end());
+        return w;
+      }
+    }
+    return std::nullopt;
+  }
+
+  const Net& net_;
+  const ExplorationOptions& options_;
+  StateSpace graph_;
+  std::vector<bool> unbounded_candidate_;
+  bool any_candidate_ = false;
+  detail::MappedArray<std::uint64_t> token_sum_;
+};
+
+ExplorationResult explore(const Net& net, const ExplorationOptions& options) {
+  return Explorer(net, options).run();
+}
+
+}  // namespace tasknet::analysis

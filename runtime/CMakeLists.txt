@@ -1,0 +1,14 @@
+add_library(tasknet_runtime
+  src/cli/cli.cpp
+  src/cli/console.cpp
+  src/cli/net_commands.cpp
+)
+target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tasknet_runtime
+  PUBLIC tasknet_analysis tasknet_comm tasknet_sim_ode
+  PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_compile_definitions(tasknet_runtime PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")
+
+add_executable(tasknet cli/main.cpp)
+target_link_libraries(tasknet PRIVATE tasknet_runtime)

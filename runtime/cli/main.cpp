@@ -1,0 +1,14 @@
+#include <csignal>
+
+#include "tasknet/runtime/cli.hpp"
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_signal(int) { g_interrupted.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return tasknet::runtime::run_tasknet(argc, argv, g_interrupted);
+}

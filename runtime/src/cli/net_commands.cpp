@@ -1,0 +1,425 @@
+// tasknet statespace | analyse | export: the analysis engine on one net file.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/console.hpp"
+#include "tasknet/analysis/analyse.hpp"
+#include "tasknet/analysis/export.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/net_io.hpp"
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::runtime::cli {
+namespace {
+
+using namespace tasknet::analysis;
+
+struct NetOptions {
+  std::string file;
+  double default_rate = 1.0;
+  std::uint64_t max_states = 0;
+  bool quiet = false;
+};
+
+void add_net_options(CLI::App* sub, NetOptions& o) {
+  sub->add_option("net", o.file, "Net file: .yaml/.yml (TaskNet format) or .pnml/.xml (PNML P/T or PIPE)")
+      ->required();
+  sub->add_option("--default-rate", o.default_rate,
+                  "Rate given to the transitions of a P/T net, which carries no timing")
+      ->capture_default_str();
+  sub->add_option("--max-states", o.max_states, "Stop exploring beyond this many markings (0: no limit)");
+  sub->add_flag("-q,--quiet", o.quiet, "No progress output on stderr");
+}
+
+Net load(const NetOptions& o) {
+  if (!(o.default_rate > 0)) throw InputError({}, "--default-rate must be > 0");
+  NetReadOptions read;
+  read.default_rate = o.default_rate;
+  return read_net_file(o.file, read);
+}
+
+ExplorationOptions exploration_options(const NetOptions& o, const CommandContext& ctx, ProgressLine& line,
+                                       FiringRule rule) {
+  ExplorationOptions e;
+  e.rule = rule;
+  e.max_states = o.max_states;
+  e.cancel = &ctx.interrupted;
+  e.progress = [&line](const ExplorationProgress& p) {
+    line.update("exploring: " + human_count(static_cast<double>(p.states)) + "markings, " +
+                human_count(static_cast<double>(p.edges)) + "edges, " +
+                human_count(static_cast<double>(p.states) / std::max(p.seconds, 1e-9)) + "markings/s, " +
+                human_bytes(static_cast<double>(resident_bytes())) + " resident, " +
+                fixed(p.seconds, 1) + " s");
+  };
+  return e;
+}
+
+std::string transitions_text(const Net& net, const std::vector<TransitionIndex>& ts, std::size_t limit = 30) {
+  std::string out;
+  for (std::size_t i = 0; i < ts.size() && i < limit; ++i) out += (i ? " " : "") + net.transition(ts[i]).id;
+  if (ts.size() > limit) out += " … (" + std::to_string(ts.size()) + " transitions)";
+  return out.empty() ? "(the initial marking)" : out;
+}
+
+std::string marking_text(const Net& net, const Marking& m, std::size_t limit = 12) {
+  std::string out;
+  std::size_t shown = 0, marked = 0;
+  for (PlaceIndex p = 0; p < m.size(); ++p) {
+    if (!m[p]) continue;
+    ++marked;
+    if (shown >= limit) continue;
+    out += (shown++ ? " " : "") + net.place(p).id + (m[p] == 1 ? "" : "=" + std::to_string(m[p]));
+  }
+  if (marked > shown) out += " … (" + std::to_string(marked) + " marked places)";
+  return "[" + out + "]";
+}
+
+int report_exploration_failure(const Net& net, const AnalysisResult& r) {
+  if (r.cancelled) {
+    std::fprintf(stderr, "tasknet: interrupted after %zu markings\n", r.graph.size());
+    return kInterrupted;
+  }
+  if (r.status == ExplorationStatus::kLimitReached) {
+    std::fprintf(stderr, "tasknet: error: more than %zu markings; raise --max-states\n", r.graph.size() - 1);
+    return kIncomplete;
+  }
+  if (r.status == ExplorationStatus::kUnbounded) {
+    std::printf("the net is unbounded: place '%s' grows without limit\n",
+                net.place(r.unbounded->place).id.c_str());
+    std::printf("  reach:  %s\n", transitions_text(net, r.unbounded->prefix).c_str());
+    std::printf("  repeat: %s\n", transitions_text(net, r.unbounded->pump).c_str());
+    if (r.coverability) {
+      std::printf("coverability tree (Alg. B.1.1): %zu nodes%s\n", r.coverability->nodes.size(),
+                  r.coverability->truncated ? " (truncated)" : "");
+      std::printf("bounds:");
+      for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+        const Tokens b = r.coverability->place_bounds[p];
+        std::printf(" %s=%s", net.place(p).id.c_str(), b == kOmega ? "ω" : std::to_string(b).c_str());
+      }
+      std::printf("\n");
+    }
+    return kIncomplete;
+  }
+  return kOk;
+}
+
+// ----------------------------------------------------------------------------------- statespace
+
+struct StatespaceOptions {
+  NetOptions net;
+  bool gspn = false;
+};
+
+int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
+  const Net net = load(o.net);
+  ProgressLine line(!o.net.quiet);
+  AnalysisRequest request;
+  request.exploration = exploration_options(o.net, ctx, line, o.gspn ? FiringRule::kGspn : FiringRule::kPlaceTransition);
+  request.qualitative = false;
+  request.semiflows = false;
+  request.steady = false;
+  AnalysisResult r = analyse(net, request);
+  line.finish();
+  if (int code = report_exploration_failure(net, r); code != kOk) return code;
+  const StateSpace& g = r.graph;
+  Tokens max_place = 0;
+  for (Tokens b : g.max_tokens_per_place()) max_place = std::max(max_place, b);
+  std::printf("STATE_SPACE STATES %zu TECHNIQUES EXPLICIT\n", g.size());
+  std::printf("STATE_SPACE TRANSITIONS %llu TECHNIQUES EXPLICIT\n", static_cast<unsigned long long>(g.edge_count()));
+  std::printf("STATE_SPACE MAX_TOKEN_IN_PLACE %u TECHNIQUES EXPLICIT\n", max_place);
+  std::printf("STATE_SPACE MAX_TOKEN_PER_MARKING %llu TECHNIQUES EXPLICIT\n",
+              static_cast<unsigned long long>(g.max_tokens_per_marking()));
+  if (!o.net.quiet)
+    std::fprintf(stderr, "explored in %.2f s (%s markings/s, %.1f bytes/marking with edges)\n",
+                 r.exploration_seconds, human_count(static_cast<double>(g.size()) / std::max(r.exploration_seconds, 1e-9)).c_str(),
+                 static_cast<double>(g.memory_bytes()) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+  return kOk;
+}
+
+// ----------------------------------------------------------------------------------- analyse
+
+struct AnalyseOptions {
+  NetOptions net;
+  std::vector<std::string> measures;
+  bool steady = false;
+  std::string times;
+  std::string json;
+  std::string method = "auto";
+  double tolerance = 1e-12;
+  double relaxation = 1.0;
+  double epsilon = 1e-10;
+  std::size_t max_iterations = 200000;
+  bool no_semiflows = false;
+};
+
+LinearMethod parse_method(const std::string& s) {
+  if (s == "auto") return LinearMethod::kAuto;
+  if (s == "direct") return LinearMethod::kDirect;
+  if (s == "gauss-seidel") return LinearMethod::kGaussSeidel;
+  if (s == "jacobi") return LinearMethod::kJacobi;
+  throw InputError({}, "--method '" + s + "'; expected auto, direct, gauss-seidel or jacobi");
+}
+
+void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisRequest& request) {
+  const StateSpace& g = r.graph;
+  std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(), net.place_count(),
+              net.transition_count());
+  std::printf("markings     %zu (%zu tangible, %zu vanishing), %llu edges, %.2f s, %.1f B/marking\n",
+              g.size(), g.tangible_count(), g.vanishing_count(),
+              static_cast<unsigned long long>(g.edge_count()), r.exploration_seconds,
+              static_cast<double>(r.graph_bytes) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+  if (r.logic) {
+    const QualitativeReport& q = *r.logic;
+    std::string bounds;
+    if (q.safe()) {
+      bounds = "safe (every place holds at most one token)";
+    } else {
+      bounds = std::to_string(q.max_bound) + "-bounded, not safe; places above 1:";
+      std::size_t shown = 0;
+      for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+        if (q.place_bounds[p] <= 1) continue;
+        if (shown++ < 10) bounds += " " + net.place(p).id + "≤" + std::to_string(q.place_bounds[p]);
+      }
+      if (shown > 10) bounds += " …";
+    }
+    std::printf("bounds       %s\n", bounds.c_str());
+    if (q.deadlocks == 0) {
+      std::printf("deadlocks    none\n");
+    } else {
+      std::printf("deadlocks    %zu; closest %s after %s\n", q.deadlocks,
+                  marking_text(net, g.marking(*q.first_deadlock)).c_str(),
+                  transitions_text(net, q.deadlock_sequence).c_str());
+    }
+    std::vector<TransitionIndex> dead, not_live;
+    for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+      if (!q.fires[t]) dead.push_back(t);
+      else if (!q.live[t]) not_live.push_back(t);
+    }
+    if (q.all_live()) {
+      std::printf("liveness     live (every transition can always fire again)\n");
+    } else {
+      std::printf("liveness     not live: %zu never fire%s, %zu fire but not always again%s\n", dead.size(),
+                  dead.empty() ? "" : (" (" + transitions_text(net, dead, 10) + ")").c_str(), not_live.size(),
+                  not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str());
+    }
+    std::printf("reversible   %s (%zu strongly connected components, %zu terminal)\n",
+                q.reversible ? "yes" : "no", q.components, q.terminal_components);
+  }
+  auto flows_line = [&](const char* name, const SemiflowResult& f, bool places) {
+    std::string text = std::to_string(f.flows.size()) + (f.complete ? "" : " (incomplete: " + f.limit_reason + ")");
+    for (std::size_t i = 0; i < f.flows.size() && i < 5; ++i) {
+      text += i ? "; " : ": ";
+      for (std::size_t k = 0; k < f.flows[i].size() && k < 8; ++k) {
+        const auto& [idx, w] = f.flows[i][k];
+        text += (k ? " + " : "") + (w == 1 ? "" : std::to_string(w) + "·") +
+                (places ? net.place(idx).id : net.transition(idx).id);
+      }
+      if (f.flows[i].size() > 8) text += " + …";
+    }
+    if (f.flows.size() > 5) text += "; …";
+    std::printf("%-12s %s\n", name, text.c_str());
+  };
+  if (r.p_flows) flows_line("P-semiflows", *r.p_flows, true);
+  if (r.t_flows) flows_line("T-semiflows", *r.t_flows, false);
+  if (!r.ctmc_error.empty()) {
+    std::printf("CTMC         %s\n", r.ctmc_error.c_str());
+    return;
+  }
+  if (!r.chain) return;
+  std::size_t closed = 0, transient = 0;
+  for (const ChainClass& c : r.classes->classes) {
+    if (c.closed) ++closed;
+    else transient += c.states.size();
+  }
+  std::printf("CTMC         %zu states, %llu rates, %zu closed classes, %zu transient states, %.2f s\n",
+              r.chain->size(), static_cast<unsigned long long>(r.chain->incoming.nonzeros()), closed, transient,
+              r.ctmc_seconds);
+  if (r.steady) {
+    for (const SolveReport& s : r.steady->solves) {
+      std::printf("solver       %s: %s, %zu iteration%s, residual %.3g, %.2f s%s%s\n", s.system.c_str(),
+                  s.method.c_str(), s.iterations, s.iterations == 1 ? "" : "s", s.residual, s.seconds,
+                  s.converged ? "" : " — NOT CONVERGED: ", s.message.c_str());
+    }
+    if (r.steady->mean_time_to_absorption) {
+      std::printf("absorption   mean time to reach a closed class: %.10g\n", *r.steady->mean_time_to_absorption);
+      std::size_t shown = 0;
+      for (std::size_t c = 0; c < r.classes->classes.size(); ++c) {
+        const ChainClass& k = r.classes->classes[c];
+        if (!k.closed || r.steady->class_probability[c] <= 0) continue;
+        if (shown++ >= 10) continue;
+        std::printf("             P = %.12g  %s %s\n", r.steady->class_probability[c],
+                    k.states.size() == 1 ? "absorbing" : ("class of " + std::to_string(k.states.size())).c_str(),
+                    marking_text(net, g.marking(r.chain->state[k.states[0]]), 8).c_str());
+      }
+      if (shown > 10) std::printf("             … %zu closed classes in all\n", shown);
+    }
+    std::printf("check        Σ steady-state probabilities = %.15g\n", r.probability_sum);
+  }
+  if (r.curves)
+    std::printf("transient    uniformisation rate %.6g, %zu steps%s, error ≤ %.1e per value, %.2f s\n",
+                r.curves->uniformisation_rate, r.curves->steps,
+                r.curves->steady_after ? " (converged early)" : "", r.curves->error_bound, r.curves->seconds);
+  for (const MeasureResult& m : r.measures) {
+    std::printf("measure      %s = %s\n", m.measure.name.c_str(), m.measure.definition.c_str());
+    for (std::size_t row = 0; row < std::max(m.steady.size(), m.transient.size()); ++row) {
+      std::string prefix = m.values.empty() ? "" : "  k=" + std::to_string(m.values[row]);
+      if (!m.steady.empty()) std::printf("  %ssteady state  %.12g\n", prefix.c_str(), m.steady[row]);
+      if (!m.transient.empty()) {
+        const auto& times = request.times;
+        for (std::size_t t = 0; t < times.size(); ++t)
+          std::printf("  %st=%-10g %.12g\n", prefix.c_str(), times[t], m.transient[row][t]);
+      }
+    }
+  }
+}
+
+int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
+  const Net net = load(o.net);
+  AnalysisRequest request;
+  for (const std::string& m : o.measures) request.measures.push_back(parse_measure_assignment(m, net, {"--measure", 0}));
+  if (!o.times.empty()) request.times = parse_time_grid(o.times, {"--times", 0});
+  request.steady = o.steady || request.times.empty();
+  request.semiflows = !o.no_semiflows;
+  request.solver.method = parse_method(o.method);
+  if (!(o.tolerance > 0)) throw InputError({}, "--tolerance must be > 0");
+  if (!(o.epsilon > 0 && o.epsilon < 1)) throw InputError({}, "--epsilon must be in (0, 1)");
+  if (!(o.relaxation > 0 && o.relaxation < 2)) throw InputError({}, "--relaxation must be in (0, 2)");
+  request.solver.tolerance = o.tolerance;
+  request.solver.relaxation = o.relaxation;
+  request.solver.max_iterations = o.max_iterations;
+  request.solver.cancel = &ctx.interrupted;
+  request.transient.epsilon = o.epsilon;
+  request.transient.cancel = &ctx.interrupted;
+  ProgressLine line(!o.net.quiet);
+  request.exploration = exploration_options(o.net, ctx, line, FiringRule::kGspn);
+  auto solver_progress = [&line](const SolverProgress& p) {
+    line.update(p.phase + ": iteration " + std::to_string(p.iteration) + ", residual " + fixed(p.residual, 14) +
+                ", " + fixed(p.seconds, 1) + " s, " + human_bytes(static_cast<double>(resident_bytes())));
+  };
+  request.solver.progress = solver_progress;
+  request.transient.progress = solver_progress;
+  AnalysisResult r = analyse(net, request);
+  line.finish();
+  if (int code = report_exploration_failure(net, r); code != kOk) return code;
+  if (r.cancelled) {
+    std::fprintf(stderr, "tasknet: interrupted\n");
+    return kInterrupted;
+  }
+  print_analysis(net, r, request);
+  if (!o.json.empty()) {
+    nlohmann::json j = to_json(net, r);
+    j["net"]["file"] = o.net.file;
+    write_file_atomically(o.json, j.dump(2) + "\n");
+  }
+  if (!r.ctmc_error.empty()) return kIncomplete;
+  if (r.steady && !r.steady->converged()) return kIncomplete;
+  return kOk;
+}
+
+// ----------------------------------------------------------------------------------- export
+
+struct ExportOptions {
+  NetOptions net;
+  std::string to;
+  std::string output;
+  std::vector<std::string> labels;
+};
+
+int run_export(const ExportOptions& o, const CommandContext& ctx) {
+  const Net net = load(o.net);
+  auto emit = [&](const std::string& text) {
+    if (o.output.empty() || o.output == "-") std::fwrite(text.data(), 1, text.size(), stdout);
+    else write_file_atomically(o.output, text);
+  };
+  if (o.to == "pnml") return emit(write_pnml(net)), kOk;
+  if (o.to == "pipe") return emit(write_pipe_pnml(net)), kOk;
+  if (o.to == "yaml") return emit(write_yaml_net(net)), kOk;
+  if (o.to == "dot") return emit(write_dot(net)), kOk;
+  if (o.to != "prism" && o.to != "rg-dot")
+    throw InputError({}, "--to '" + o.to + "'; expected pnml, pipe, yaml, dot, rg-dot or prism");
+  ProgressLine line(!o.net.quiet);
+  AnalysisRequest request;
+  request.exploration = exploration_options(o.net, ctx, line, FiringRule::kGspn);
+  request.qualitative = false;
+  request.semiflows = false;
+  request.steady = false;
+  AnalysisResult r = analyse(net, request);
+  line.finish();
+  if (int code = report_exploration_failure(net, r); code != kOk) return code;
+  if (o.to == "rg-dot") return emit(write_reachability_dot(r.graph)), kOk;
+  if (o.output.empty() || o.output == "-") throw InputError({}, "--to prism needs -o BASE (writes BASE.sta, BASE.tra, BASE.lab)");
+  CtmcBuild built = build_ctmc(r.graph);
+  if (!built.chain) {
+    std::fprintf(stderr, "tasknet: error: %s\n", built.error.c_str());
+    return kIncomplete;
+  }
+  std::vector<Measure> labels;
+  for (const std::string& l : o.labels) {
+    labels.push_back(parse_measure_assignment(l, net, {"--label", 0}));
+    if (labels.back().kind != MeasureKind::kProbability)
+      throw InputError({"--label", 0}, "label '" + labels.back().name + "' must be a condition");
+  }
+  const PrismFiles files = write_prism(r.graph, *built.chain, labels);
+  write_file_atomically(o.output + ".sta", files.sta);
+  write_file_atomically(o.output + ".tra", files.tra);
+  write_file_atomically(o.output + ".lab", files.lab);
+  std::fprintf(stderr, "wrote %s.sta, %s.tra, %s.lab (%zu states); load with: prism -importmodel %s.sta,tra,lab -ctmc\n",
+               o.output.c_str(), o.output.c_str(), o.output.c_str(), built.chain->size(), o.output.c_str());
+  return kOk;
+}
+
+}  // namespace
+
+void add_net_commands(CLI::App& app, CommandContext& ctx) {
+  {
+    auto o = std::make_shared<StatespaceOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "statespace", "Explore the reachability graph and print the Model Checking Contest StateSpace lines");
+    add_net_options(sub, o->net);
+    sub->add_flag("--gspn", o->gspn,
+                  "Use GSPN firing (immediate transitions and priorities pre-empt); default: the untimed P/T "
+                  "rule of the Model Checking Contest");
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_statespace(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<AnalyseOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "analyse", "Logical properties, CTMC, steady state, absorption and transient measures of a net");
+    sub->alias("analyze");
+    add_net_options(sub, o->net);
+    sub->add_option("-m,--measure", o->measures,
+                    "NAME=DEFINITION: a condition (#p > 0 && q), E[expr], D[#p] or T(transition); repeatable");
+    sub->add_flag("--steady", o->steady, "Steady-state values (the default when --times is not given)");
+    sub->add_option("--times", o->times, "Transient time points: START:STOP:STEP or a list t1,t2,...");
+    sub->add_option("--json", o->json, "Write the machine-readable result (docs/analysis-json.md) to FILE");
+    sub->add_option("--method", o->method, "Linear solver: auto, direct (UMFPACK), gauss-seidel or jacobi")
+        ->capture_default_str();
+    sub->add_option("--tolerance", o->tolerance, "Residual target of iterative solvers (1-norm)")
+        ->capture_default_str();
+    sub->add_option("--relaxation", o->relaxation, "SOR relaxation factor for gauss-seidel")->capture_default_str();
+    sub->add_option("--max-iterations", o->max_iterations, "Iteration limit of iterative solvers")
+        ->capture_default_str();
+    sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")->capture_default_str();
+    sub->add_flag("--no-semiflows", o->no_semiflows, "Skip P- and T-semiflows");
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<ExportOptions>();
+    CLI::App* sub = app.add_subcommand("export", "Write a net (or its CTMC) in another format");
+    add_net_options(sub, o->net);
+    sub->add_option("--to", o->to,
+                    "pnml (ISO P/T), pipe (PIPE GSPN), yaml (TaskNet), dot (the net), rg-dot (reachability "
+                    "graph) or prism (explicit CTMC .sta/.tra/.lab)")
+        ->required();
+    sub->add_option("-o,--output", o->output, "Output file (default: stdout); for prism the base name");
+    sub->add_option("--label", o->labels, "prism: NAME=CONDITION written as a label; repeatable");
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });
+  }
+}
+
+}  // namespace tasknet::runtime::cli
