@@ -28,6 +28,7 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
   out.exploration_seconds = explored.seconds;
   out.graph = std::move(explored.graph);
   out.graph_bytes = out.graph.memory_bytes();
+  out.graph.release_index();
   if (out.status == ExplorationStatus::kCancelled) {
     out.cancelled = true;
     return out;
@@ -37,7 +38,11 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
     return out;
   }
   if (out.status != ExplorationStatus::kComplete) return out;
-  if (request.qualitative) out.logic = qualitative(out.graph);
+  if (request.qualitative) {
+    const auto started = Clock::now();
+    out.logic = qualitative(out.graph);
+    out.qualitative_seconds = since(started);
+  }
   if (request.exploration.rule != FiringRule::kGspn) return out;
 
   const bool numbers = request.steady || !request.times.empty() || !request.measures.empty();
@@ -51,17 +56,27 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
   out.chain = std::move(built.chain);
   const Ctmc& chain = *out.chain;
 
+  auto started = Clock::now();
   std::vector<MeasureRewards> rewards;
   std::vector<std::vector<double>> flat;
   for (const Measure& m : request.measures) {
     rewards.push_back(measure_rewards(m, out.graph, chain));
     for (const auto& r : rewards.back().rewards) flat.push_back(r);
   }
+  out.measures_seconds = since(started);
   if (!request.keep_graph) out.graph.release_edges();
 
-  out.classes = classify(chain);
+  started = Clock::now();
+  if (out.logic && out.graph.vanishing_count() == 0) {
+    // Same edges (plus self-loops): the graph's components are the chain's classes.
+    out.classes = classify(chain, std::move(out.logic->graph_components));
+    out.logic->graph_components = {};
+  } else {
+    out.classes = classify(chain);
+  }
+  out.classes_seconds = since(started);
   if (request.steady || !request.measures.empty()) {
-    const auto started = Clock::now();
+    started = Clock::now();
     out.steady = steady_state(chain, *out.classes, request.solver);
     out.steady_seconds = since(started);
     out.probability_sum = std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
@@ -170,7 +185,8 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
                         {"deadlock_sequence", sequence}, {"live", q.all_live()},
                         {"dead_transitions", dead}, {"non_live_transitions", not_live},
                         {"reversible", q.reversible}, {"components", q.components},
-                        {"terminal_components", q.terminal_components}};
+                        {"terminal_components", q.terminal_components},
+                        {"seconds", r.qualitative_seconds}};
     if (q.first_deadlock) {
       nlohmann::json marking = nlohmann::json::object();
       const Marking m = r.graph.marking(*q.first_deadlock);
@@ -193,10 +209,11 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
         transient_states += c.states.size();
       }
     }
-    j["ctmc"] = {{"states", r.chain->size()}, {"nonzeros", r.chain->incoming.nonzeros()},
+    j["ctmc"] = {{"states", r.chain->size()}, {"entries", r.chain->rates.entries()},
                  {"classes", r.classes->classes.size()}, {"closed_classes", closed},
                  {"closed_class_periods", periods}, {"transient_states", transient_states},
-                 {"seconds", r.ctmc_seconds}, {"bytes", r.chain->memory_bytes()}};
+                 {"seconds", r.ctmc_seconds}, {"classes_seconds", r.classes_seconds},
+                 {"bytes", r.chain->memory_bytes()}};
   }
   if (r.steady) {
     nlohmann::json solves = nlohmann::json::array();

@@ -225,7 +225,7 @@ class VanishingPart {
 }  // namespace
 
 std::size_t Ctmc::memory_bytes() const {
-  return incoming.memory_bytes() + (exit_rate.size() + initial.size()) * sizeof(double) +
+  return rates.memory_bytes() + (exit_rate.size() + initial.size()) * sizeof(double) +
          state.size() * sizeof(StateIndex) + tangible_of.size() * sizeof(std::uint32_t);
 }
 
@@ -241,23 +241,82 @@ CtmcBuild build_ctmc(const StateSpace& g) {
     }
   }
   const std::size_t n = chain.state.size();
-  VanishingPart vanishing(g);
-  std::vector<SparseVector> reach;  // vanishing state → distribution over tangible states
-  if (!vanishing.empty()) {
-    result.error = vanishing.solve(
-        [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
-          const StateIndex u = vanishing.target(e);
-          if (chain.tangible_of[u] != Ctmc::kNone) acc.add(chain.tangible_of[u], vanishing.probability(e));
-        },
-        reach);
-    if (!result.error.empty()) return result;
-  }
-
   chain.exit_rate.assign(n, 0.0);
-  SparseRows::Builder builder(n);
   std::vector<Tokens> m(g.net().place_count());
   std::vector<TransitionIndex> fired;
-  auto for_each_entry = [&](auto&& visit) {
+
+  // One rate for every transition, whatever the marking: no marking needs decoding.
+  const Net& net = g.net();
+  const bool uniform = n == g.size() && net.transition_count() > 0 &&
+                       std::all_of(net.transitions().begin(), net.transitions().end(), [&](const Transition& t) {
+                         return !t.immediate() && (t.server == Server::kSingle || t.inputs.empty()) &&
+                                t.rate == net.transition(0).rate;
+                       });
+  if (uniform) {
+    const double rate = net.transition(0).rate;
+    SparseRows::ValueBuilder values;
+    values.count(rate);
+    values.start_fill(g.edge_count());
+    for (StateIndex s = 0; s < n; ++s) {
+      std::size_t leaving = 0;
+      for (StateIndex t : g.successors(s)) leaving += t != s;
+      chain.exit_rate[s] = rate * static_cast<double>(leaving);
+    }
+    chain.rates = SparseRows::over(g.shared_row_starts(), g.shared_targets(), n, values);
+    chain.initial.assign(n, 0.0);
+    chain.initial[g.initial()] = 1.0;
+    result.chain = std::move(chain);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  }
+  if (n == g.size()) {
+    // No vanishing markings: the generator's structure is the graph's; only rates are new.
+    SparseRows::ValueBuilder values;
+    for (StateIndex s = 0; s < n; ++s) {
+      const auto targets = g.successors(s);
+      if (targets.empty()) continue;
+      g.marking(s, m.data());
+      fired.clear();
+      g.policy().enabled(m.data(), fired);
+      for (std::size_t k = 0; k < fired.size(); ++k) {
+        const double rate = g.policy().intensity(fired[k], m.data());
+        values.count(rate);
+        if (targets[k] != s) chain.exit_rate[s] += rate;
+      }
+    }
+    values.start_fill(g.edge_count());
+    if (values.per_entry()) {  // constant rates need no second pass
+      for (StateIndex s = 0; s < n; ++s) {
+        const auto targets = g.successors(s);
+        if (targets.empty()) continue;
+        g.marking(s, m.data());
+        fired.clear();
+        g.policy().enabled(m.data(), fired);
+        const std::uint64_t first = g.row_starts()[s];
+        for (std::size_t k = 0; k < fired.size(); ++k) values.fill(first + k, g.policy().intensity(fired[k], m.data()));
+      }
+    }
+    chain.rates = SparseRows::over(g.shared_row_starts(), g.shared_targets(), n, values);
+    chain.initial.assign(n, 0.0);
+    chain.initial[g.initial()] = 1.0;
+    result.chain = std::move(chain);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  }
+
+  VanishingPart vanishing(g);
+  std::vector<SparseVector> reach;  // vanishing state → distribution over tangible states
+  result.error = vanishing.solve(
+      [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
+        const StateIndex u = vanishing.target(e);
+        if (chain.tangible_of[u] != Ctmc::kNone) acc.add(chain.tangible_of[u], vanishing.probability(e));
+      },
+      reach);
+  if (!result.error.empty()) return result;
+
+  SparseRows::Builder builder(n);
+  Accumulator row;
+  auto for_each_row = [&](auto&& visit) {
     for (std::uint32_t i = 0; i < n; ++i) {
       const StateIndex s = chain.state[i];
       const auto targets = g.successors(s);
@@ -269,21 +328,22 @@ CtmcBuild build_ctmc(const StateSpace& g) {
         const double rate = g.policy().intensity(fired[k], m.data());
         const std::uint32_t j = chain.tangible_of[targets[k]];
         if (j != Ctmc::kNone) {
-          if (j != i) visit(i, j, rate);
+          if (j != i) row.add(j, rate);
         } else {
           for (const auto& [u, p] : reach[vanishing.local(targets[k])])
-            if (u != i) visit(i, u, rate * p);
+            if (u != i) row.add(u, rate * p);
         }
       }
+      for (const auto& [j, q] : row.take()) visit(i, j, q);
     }
   };
-  for_each_entry([&](std::uint32_t i, std::uint32_t j, double q) {
-    builder.count(j, q);
+  for_each_row([&](std::uint32_t i, std::uint32_t, double q) {
+    builder.count(i, q);
     chain.exit_rate[i] += q;
   });
   builder.start_fill();
-  for_each_entry([&](std::uint32_t i, std::uint32_t j, double q) { builder.fill(j, i, q); });
-  chain.incoming = builder.finish();
+  for_each_row([&](std::uint32_t i, std::uint32_t j, double q) { builder.fill(i, j, q); });
+  chain.rates = builder.finish();
 
   chain.initial.assign(n, 0.0);
   if (g.kind(g.initial()) != StateKind::kVanishing) {
@@ -335,32 +395,32 @@ std::size_t ClassStructure::closed_count() const {
 }
 
 ClassStructure classify(const Ctmc& chain) {
+  const SparseRows& q = chain.rates;
+  const std::span<const std::uint64_t> rows(q.row_starts(), chain.size() + 1);
+  const std::span<const std::uint32_t> cols(q.cols(), q.entries());
+  return classify(chain, strongly_connected_components(rows, cols));
+}
+
+ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents scc) {
   const std::size_t n = chain.size();
-  const SparseRows& q = chain.incoming;
-  // SCCs of the reverse graph are the SCCs of the chain.
-  std::span<const std::uint32_t> cols(q.cols(), q.nonzeros());
-  StronglyConnectedComponents scc = strongly_connected_components(q.row_starts(), cols);
+  const SparseRows& q = chain.rates;
   ClassStructure out;
   out.class_of = std::move(scc.component);
   out.classes.resize(scc.count);
   for (std::uint32_t i = 0; i < n; ++i) out.classes[out.class_of[i]].states.push_back(i);
   std::vector<bool> open(scc.count, false);
-  // Row j holds the edges i → j: an edge from another class makes i's class open.
-  for (std::uint32_t j = 0; j < n; ++j)
-    for (std::uint64_t e = q.row_begin(j); e < q.row_end(j); ++e)
-      if (out.class_of[q.col(e)] != out.class_of[j]) open[out.class_of[q.col(e)]] = true;
-  // Periods in the embedded chain, from breadth-first levels over the reversed edges (cycle
-  // lengths are the same in both directions). An absorbing state has a self-loop: period 1.
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint64_t e = q.row_begin(i); e < q.row_end(i); ++e)
+      if (out.class_of[q.col(e)] != out.class_of[i]) open[out.class_of[i]] = true;
+  // Periods in the embedded chain from breadth-first levels: the gcd of level(u) + 1 − level(v)
+  // over the class's edges u → v. An absorbing state has a self-loop in the embedded chain.
   std::vector<std::int64_t> level(n, -1);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t c = 0; c < scc.count; ++c) {
     ChainClass& k = out.classes[c];
     k.closed = !open[c];
     if (k.states.size() == 1) {
-      const std::uint32_t s = k.states[0];
-      bool self = false;
-      for (std::uint64_t e = q.row_begin(s); e < q.row_end(s); ++e) self = self || q.col(e) == s;
-      k.period = (chain.exit_rate[s] == 0.0 || self) ? 1 : 0;  // 0: no cycle (transient singleton)
+      k.period = chain.exit_rate[k.states[0]] == 0.0 ? 1 : 0;  // 0: a transient singleton, no cycle
       continue;
     }
     std::uint64_t g = 0;
@@ -371,7 +431,7 @@ ClassStructure classify(const Ctmc& chain) {
       const std::uint32_t v = queue[h];
       for (std::uint64_t e = q.row_begin(v); e < q.row_end(v); ++e) {
         const std::uint32_t u = q.col(e);
-        if (out.class_of[u] != c) continue;
+        if (u == v || out.class_of[u] != c) continue;
         if (level[u] < 0) {
           level[u] = level[v] + 1;
           queue.push_back(u);

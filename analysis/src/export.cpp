@@ -44,10 +44,10 @@ PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector
   out.sta = sta.str();
 
   std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> entries;
-  chain.incoming.with_values([&](auto values) {
-    for (std::uint32_t j = 0; j < chain.size(); ++j)
-      for (std::uint64_t e = chain.incoming.row_begin(j); e < chain.incoming.row_end(j); ++e)
-        entries.emplace_back(chain.incoming.col(e), j, values(e));
+  chain.rates.with_values([&](auto values) {
+    for (std::uint32_t i = 0; i < chain.size(); ++i)
+      for (std::uint64_t e = chain.rates.row_begin(i); e < chain.rates.row_end(i); ++e)
+        if (chain.rates.col(e) != i) entries.emplace_back(i, chain.rates.col(e), values(e));
   });
   std::sort(entries.begin(), entries.end());
   std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> merged;

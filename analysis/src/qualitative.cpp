@@ -7,6 +7,38 @@
 
 namespace tasknet::analysis {
 
+namespace {
+
+// Whether every state reaches the initial state, by sweeps over the successor lists in index
+// order (breadth-first numbering makes most paths back to the start visible in a few sweeps).
+// Gives up — returning false — after a bounded number of sweeps.
+bool reaches_initial_everywhere(const StateSpace& g) {
+  const std::size_t n = g.size();
+  std::vector<std::uint8_t> reaches(n, 0);
+  reaches[g.initial()] = 1;
+  std::size_t marked = 1;
+  for (int sweep = 0; sweep < 24 && marked < n; ++sweep) {
+    const std::size_t before = marked;
+    for (int direction = 0; direction < 2; ++direction) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t s = direction == 0 ? k : n - 1 - k;
+        if (reaches[s]) continue;
+        for (StateIndex t : g.successors(static_cast<StateIndex>(s))) {
+          if (reaches[t]) {
+            reaches[s] = 1;
+            ++marked;
+            break;
+          }
+        }
+      }
+    }
+    if (marked == before) return false;
+  }
+  return marked == n;
+}
+
+}  // namespace
+
 bool QualitativeReport::all_live() const {
   return std::all_of(live.begin(), live.end(), [](bool b) { return b; });
 }
@@ -24,7 +56,21 @@ QualitativeReport qualitative(const StateSpace& g) {
     }
   }
   const std::size_t n = g.size();
-  const StronglyConnectedComponents scc = strongly_connected_components(g.row_starts(), g.targets());
+  const std::size_t nt = g.net().transition_count();
+  r.fires = g.transitions_fired();
+  // Fast path: when every marking can reach the initial one the graph is one component (the
+  // usual case for cyclic systems), and scanning the edge lists in order until nothing changes
+  // establishes it with sequential memory access instead of a depth-first search.
+  if (reaches_initial_everywhere(g)) {
+    r.graph_components.component.assign(n, 0);
+    r.graph_components.count = 1;
+    r.components = r.terminal_components = 1;
+    r.reversible = true;
+    r.live = r.fires;
+    return r;
+  }
+  r.graph_components = strongly_connected_components(g.row_starts(), g.targets());
+  const StronglyConnectedComponents& scc = r.graph_components;
   r.components = scc.count;
   std::vector<bool> terminal(scc.count, true);
   for (StateIndex s = 0; s < n; ++s)
@@ -32,22 +78,21 @@ QualitativeReport qualitative(const StateSpace& g) {
       if (scc.component[t] != scc.component[s]) terminal[scc.component[s]] = false;
   r.terminal_components = static_cast<std::size_t>(std::count(terminal.begin(), terminal.end(), true));
   r.reversible = scc.count == 1;
-  const std::size_t nt = g.net().transition_count();
-  r.fires.assign(nt, false);
   // A transition is live when it fires inside every terminal component.
   std::map<std::uint32_t, std::vector<bool>> fired_in;
+  std::vector<Tokens> m;
+  std::vector<TransitionIndex> fired;
+  std::uint32_t last_component = kNoComponent;
+  std::vector<bool>* in_terminal = nullptr;
   for (StateIndex s = 0; s < n; ++s) {
-    const auto fired = g.firing_transitions(s);
     const std::uint32_t c = scc.component[s];
-    std::vector<bool>* in_terminal = nullptr;
-    if (terminal[c]) {
-      auto [it, inserted] = fired_in.try_emplace(c, std::vector<bool>(nt, false));
-      in_terminal = &it->second;
+    if (c != last_component) {
+      last_component = c;
+      in_terminal = terminal[c] ? &fired_in.try_emplace(c, std::vector<bool>(nt, false)).first->second : nullptr;
     }
-    for (TransitionIndex t : fired) {
-      r.fires[t] = true;
-      if (in_terminal) (*in_terminal)[t] = true;
-    }
+    if (!in_terminal) continue;
+    g.firing_transitions(s, m, fired);
+    for (TransitionIndex t : fired) (*in_terminal)[t] = true;
   }
   r.live.assign(nt, true);
   for (const auto& [c, fired] : fired_in)

@@ -16,35 +16,56 @@ double since(Clock::time_point start) { return std::chrono::duration<double>(Clo
 
 bool cancelled(const std::atomic<bool>* flag) { return flag && flag->load(std::memory_order_relaxed); }
 
-// The system x·(D − R) = b over rows of R^T (row j: entries (i, r_ij)), D = diag(d).
+// The system x·(D − R) = b: R's rows are `rows` (entries (j, r_ij), self-loops ignored),
+// D = diag(d). Steady states solve it with b = 0 and Σx = 1; expected times with b = π0.
 struct System {
   const SparseRows& rows;
   const double* diagonal;  // indexed by local row
 };
 
-// 1-norm of x·(D − R) − b.
-double residual(const System& s, const std::vector<double>& x, const std::vector<double>* b) {
-  return s.rows.with_values([&](auto values) {
-    double r = 0;
-    const std::size_t n = s.rows.rows();
-    for (std::size_t j = 0; j < n; ++j) {
-      double acc = x[j] * s.diagonal[j];
-      for (std::uint64_t e = s.rows.row_begin(j); e < s.rows.row_end(j); ++e) acc -= x[s.rows.col(e)] * values(e);
-      if (b) acc -= (*b)[j];
-      r += std::fabs(acc);
+// y = x·R (the probability flow into every state).
+void flow(const System& s, const std::vector<double>& x, std::vector<double>& y) {
+  const std::size_t n = s.rows.rows();
+  y.assign(n, 0.0);
+  s.rows.with_values([&](auto values) {
+    const std::uint32_t* cols = s.rows.cols();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = x[i];
+      if (xi == 0.0) continue;
+      const std::uint64_t end = s.rows.row_end(i);
+      for (std::uint64_t e = s.rows.row_begin(i); e < end; ++e) {
+        const std::uint32_t j = cols[e];
+        if (j != i) y[j] += xi * values(e);
+      }
     }
-    return r;
   });
 }
 
-void normalise(std::vector<double>& x) {
+// 1-norm of x·(D − R) − b given y = x·R.
+double residual_from_flow(const System& s, const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>* b) {
+  double r = 0;
+  const std::size_t n = x.size();
+  for (std::size_t j = 0; j < n; ++j) r += std::fabs(x[j] * s.diagonal[j] - y[j] - (b ? (*b)[j] : 0.0));
+  return r;
+}
+
+double residual(const System& s, const std::vector<double>& x, const std::vector<double>* b) {
+  std::vector<double> y;
+  flow(s, x, y);
+  return residual_from_flow(s, x, y, b);
+}
+
+double normalise(std::vector<double>& x) {
   const double sum = std::accumulate(x.begin(), x.end(), 0.0);
   if (sum > 0)
     for (double& v : x) v /= sum;
+  return sum;
 }
 
-// Gauss–Seidel / SOR (or Jacobi) on x·(D − R) = b; with b == nullptr the homogeneous steady-state
-// system, normalised to sum 1 after every sweep.
+// Gauss–Seidel / SOR in its scatter form over rows of R (or Jacobi). The flow y = x·R is kept
+// up to date as components change, so one sweep reads every row once. With b == nullptr it is
+// the homogeneous steady-state system, normalised to sum 1 after every sweep.
 SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<double>& x,
                     const SolverOptions& options, bool jacobi, const std::string& system) {
   const auto started = Clock::now();
@@ -59,33 +80,57 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
     for (double v : *b) b_norm += std::fabs(v);
     if (b_norm == 0) b_norm = 1;
   }
-  std::vector<double> previous;
-  if (jacobi) previous.resize(n);
-  std::size_t check_every = 1;
+  std::vector<double> y;
+  flow(s, x, y);
   auto last_progress = Clock::now();
+  std::size_t since_refresh = 0;
+  std::size_t check_every = 1, since_check = 0;
+  // The homogeneous system is scale-free: x is normalised only when the residual is measured.
+  auto measured_residual = [&]() {
+    if (!b) {
+      const double sum = normalise(x);
+      if (sum > 0)
+        for (double& v : y) v /= sum;
+    }
+    return residual_from_flow(s, x, y, b) / b_norm;
+  };
   s.rows.with_values([&](auto values) {
+    const std::uint32_t* cols = s.rows.cols();
     for (std::size_t it = 1; it <= options.max_iterations; ++it) {
-      if (jacobi) previous = x;
-      const std::vector<double>& source = jacobi ? previous : x;
-      double change = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-        double acc = b ? (*b)[j] : 0.0;
-        for (std::uint64_t e = s.rows.row_begin(j); e < s.rows.row_end(j); ++e)
-          acc += source[s.rows.col(e)] * values(e);
-        const double d = s.diagonal[j];
-        if (d == 0) continue;  // an absorbing state on its own: fixed by normalisation
-        const double updated = (1 - omega) * x[j] + omega * acc / d;
-        change = std::max(change, std::fabs(updated - x[j]));
-        x[j] = updated;
+      if (jacobi) {
+        for (std::size_t j = 0; j < n; ++j)
+          if (s.diagonal[j] != 0) x[j] = (1 - omega) * x[j] + omega * ((b ? (*b)[j] : 0.0) + y[j]) / s.diagonal[j];
+        flow(s, x, y);
+      } else {
+        for (std::size_t j = 0; j < n; ++j) {
+          const double d = s.diagonal[j];
+          if (d == 0) continue;  // an absorbing state: fixed by the normalisation
+          const double delta = omega * (((b ? (*b)[j] : 0.0) + y[j]) / d - x[j]);
+          if (delta == 0.0) continue;
+          x[j] += delta;
+          const std::uint64_t end = s.rows.row_end(j);
+          for (std::uint64_t e = s.rows.row_begin(j); e < end; ++e) {
+            const std::uint32_t k = cols[e];
+            if (k != j) y[k] += delta * values(e);
+          }
+        }
+        // Rounding accumulates in the running flow; recompute it now and then.
+        if (++since_refresh == 64) {
+          since_refresh = 0;
+          flow(s, x, y);
+        }
       }
-      if (!b) normalise(x);
       report.iterations = it;
-      if (it % check_every == 0 || change == 0) {
-        report.residual = residual(s, x, b) / b_norm;
+      if (++since_check < check_every) continue;
+      since_check = 0;
+      report.residual = measured_residual();
+      if (report.residual <= options.tolerance) {
+        flow(s, x, y);  // confirm against a freshly computed flow
+        report.residual = measured_residual();
         if (report.residual <= options.tolerance) return;
-        // The residual costs a sweep; check less often while far from the target.
-        check_every = report.residual > 1e3 * options.tolerance ? std::min<std::size_t>(check_every * 2, 16) : 1;
       }
+      // Measuring costs a pass over the vectors: far from the target, measure less often.
+      check_every = report.residual > 1e4 * options.tolerance ? 8 : (report.residual > 1e2 * options.tolerance ? 2 : 1);
       if (options.progress && Clock::now() - last_progress > std::chrono::milliseconds(500)) {
         last_progress = Clock::now();
         options.progress({system, it, report.residual, since(started)});
@@ -96,22 +141,19 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
         return;
       }
     }
-    report.residual = residual(s, x, b) / b_norm;
-    if (report.residual > options.tolerance) {
-      report.converged = false;
-      report.message = "no convergence after " + std::to_string(options.max_iterations) +
-                       " iterations (residual " + std::to_string(report.residual) + ")";
-    }
+    report.residual = measured_residual();
+    report.converged = report.residual <= options.tolerance;
+    if (!report.converged)
+      report.message = "no convergence after " + std::to_string(options.max_iterations) + " iterations";
   });
   report.seconds = since(started);
   return report;
 }
 
-// Solves M^T x = rhs with UMFPACK, where column j of M holds the entries of row j of `s.rows`
-// (i, r_ij) negated, plus d_j on the diagonal — i.e. M^T = D − R^T as used by x·(D − R) = b.
-// When `normalisation_column` is set, that column of M is replaced by ones (Σx = rhs[col]).
+// Solves x·(D − R) = rhs with UMFPACK: A = (D − R)^T in compressed columns is exactly R's rows
+// (negated) plus the diagonal. With `normalisation_row`, that equation becomes Σx = rhs[row].
 SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<double>& x,
-                   std::optional<std::size_t> normalisation_column, const std::string& system) {
+                   std::optional<std::size_t> normalisation_row, const std::string& system) {
   const auto started = Clock::now();
   SolveReport report;
   report.system = system;
@@ -121,28 +163,29 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   std::vector<double> ax;
   std::vector<std::pair<int, double>> column;
   s.rows.with_values([&](auto values) {
-    for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i < n; ++i) {
       column.clear();
-      if (normalisation_column && *normalisation_column == j) {
-        for (std::size_t i = 0; i < n; ++i) column.emplace_back(static_cast<int>(i), 1.0);
-      } else {
-        column.emplace_back(static_cast<int>(j), s.diagonal[j]);
-        for (std::uint64_t e = s.rows.row_begin(j); e < s.rows.row_end(j); ++e)
-          column.emplace_back(static_cast<int>(s.rows.col(e)), -values(e));
-        std::sort(column.begin(), column.end());
-        // Merge duplicate entries (two transitions between the same pair of states).
-        std::size_t w = 0;
-        for (std::size_t r = 0; r < column.size(); ++r) {
-          if (w > 0 && column[w - 1].first == column[r].first) column[w - 1].second += column[r].second;
-          else column[w++] = column[r];
-        }
-        column.resize(w);
+      column.emplace_back(static_cast<int>(i), s.diagonal[i]);
+      for (std::uint64_t e = s.rows.row_begin(i); e < s.rows.row_end(i); ++e)
+        if (s.rows.col(e) != i) column.emplace_back(static_cast<int>(s.rows.col(e)), -values(e));
+      if (normalisation_row) {
+        const int r = static_cast<int>(*normalisation_row);
+        std::erase_if(column, [r](const auto& entry) { return entry.first == r; });
+        column.emplace_back(r, 1.0);
       }
-      for (const auto& [i, v] : column) {
-        ai.push_back(i);
+      std::sort(column.begin(), column.end());
+      // Merge duplicate entries (two transitions between the same pair of states).
+      std::size_t w = 0;
+      for (std::size_t k = 0; k < column.size(); ++k) {
+        if (w > 0 && column[w - 1].first == column[k].first) column[w - 1].second += column[k].second;
+        else column[w++] = column[k];
+      }
+      column.resize(w);
+      for (const auto& [row, v] : column) {
+        ai.push_back(row);
         ax.push_back(v);
       }
-      ap[j + 1] = static_cast<int>(ai.size());
+      ap[i + 1] = static_cast<int>(ai.size());
     }
   });
   double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
@@ -156,8 +199,8 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   if (symbolic) umfpack_di_free_symbolic(&symbolic);
   if (status == UMFPACK_OK) {
     x.assign(n, 0.0);
-    status = umfpack_di_solve(UMFPACK_At, ap.data(), ai.data(), ax.data(), x.data(), rhs.data(),
-                              numeric, control, info);
+    status = umfpack_di_solve(UMFPACK_A, ap.data(), ai.data(), ax.data(), x.data(), rhs.data(), numeric,
+                              control, info);
   }
   if (numeric) umfpack_di_free_numeric(&numeric);
   report.iterations = 1;
@@ -185,7 +228,6 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
   SteadyState out;
   const std::size_t n = chain.size();
   out.distribution.assign(n, 0.0);
-  out.expected_time.assign(n, 0.0);
   out.class_probability.assign(classes.classes.size(), 0.0);
 
   // 1. How likely each closed class is to be reached (absorption probabilities).
@@ -198,8 +240,8 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     // τ·(−Q_TT) = π0_T: expected time in each transient state.
     const bool whole = transient.size() == n;
     SparseRows restricted;
-    if (!whole) restricted = chain.incoming.restricted(transient);
-    const SparseRows& rows = whole ? chain.incoming : restricted;
+    if (!whole) restricted = chain.rates.restricted(transient);
+    const SparseRows& rows = whole ? chain.rates : restricted;
     std::vector<double> diagonal(transient.size()), b(transient.size()), tau(transient.size(), 0.0);
     for (std::size_t k = 0; k < transient.size(); ++k) {
       diagonal[k] = chain.exit_rate[transient[k]];
@@ -218,20 +260,20 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     }
     out.solves.push_back(report);
     double total_time = 0;
+    out.expected_time.assign(n, 0.0);
     for (std::size_t k = 0; k < transient.size(); ++k) {
       out.expected_time[transient[k]] = tau[k];
       total_time += tau[k];
     }
     out.mean_time_to_absorption = total_time;
     // Flow into each closed class: Σ_i τ_i q_ij over edges i (transient) → j (closed).
-    std::vector<double> tau_full(n, 0.0);
-    for (std::size_t k = 0; k < transient.size(); ++k) tau_full[transient[k]] = tau[k];
-    chain.incoming.with_values([&](auto values) {
-      for (std::uint32_t j = 0; j < n; ++j) {
-        const std::uint32_t c = classes.class_of[j];
-        if (!classes.classes[c].closed) continue;
-        for (std::uint64_t e = chain.incoming.row_begin(j); e < chain.incoming.row_end(j); ++e)
-          out.class_probability[c] += tau_full[chain.incoming.col(e)] * values(e);
+    chain.rates.with_values([&](auto values) {
+      for (std::size_t k = 0; k < transient.size(); ++k) {
+        const std::uint32_t i = transient[k];
+        for (std::uint64_t e = chain.rates.row_begin(i); e < chain.rates.row_end(i); ++e) {
+          const std::uint32_t c = classes.class_of[chain.rates.col(e)];
+          if (classes.classes[c].closed) out.class_probability[c] += tau[k] * values(e);
+        }
       }
     });
   }
@@ -250,13 +292,18 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     }
     const bool whole = k.states.size() == n;
     SparseRows restricted;
-    if (!whole) restricted = chain.incoming.restricted(k.states);
-    const SparseRows& rows = whole ? chain.incoming : restricted;
-    std::vector<double> diagonal(k.states.size());
-    for (std::size_t i = 0; i < k.states.size(); ++i) diagonal[i] = chain.exit_rate[k.states[i]];
-    System s{rows, diagonal.data()};
+    std::vector<double> diagonal;
+    if (!whole) {
+      restricted = chain.rates.restricted(k.states);
+      diagonal.resize(k.states.size());
+      for (std::size_t i = 0; i < k.states.size(); ++i) diagonal[i] = chain.exit_rate[k.states[i]];
+    }
+    const SparseRows& rows = whole ? chain.rates : restricted;
+    System s{rows, whole ? chain.exit_rate.data() : diagonal.data()};
     const std::string what = "steady state of a closed class of " + std::to_string(k.states.size()) + " states";
-    std::vector<double> x;
+    // An irreducible chain is solved in place in the result vector.
+    std::vector<double> local;
+    std::vector<double>& x = whole ? out.distribution : local;
     SolveReport report;
     if (use_direct(options, k.states.size())) {
       std::vector<double> rhs(k.states.size(), 0.0);
@@ -271,8 +318,12 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
       report = iterate(s, nullptr, x, options, options.method == LinearMethod::kJacobi, what);
     }
     out.solves.push_back(report);
-    for (std::size_t i = 0; i < k.states.size(); ++i)
-      out.distribution[k.states[i]] = out.class_probability[c] * x[i];
+    if (whole) {
+      for (double& v : x) v *= out.class_probability[c];
+    } else {
+      for (std::size_t i = 0; i < k.states.size(); ++i)
+        out.distribution[k.states[i]] = out.class_probability[c] * x[i];
+    }
   }
   return out;
 }
@@ -344,18 +395,24 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
   };
   record();
   auto last_progress = Clock::now();
-  chain.incoming.with_values([&](auto values) {
+  std::vector<double> keep(n);
+  for (std::size_t i = 0; i < n; ++i) keep[i] = 1.0 - chain.exit_rate[i] / lambda;
+  const double inv_lambda = 1.0 / lambda;
+  chain.rates.with_values([&](auto values) {
+    const std::uint32_t* cols = chain.rates.cols();
     for (std::size_t k = 1; k <= steps; ++k) {
-      double change = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-        double acc = v[j] * (1.0 - chain.exit_rate[j] / lambda);
-        double in = 0;
-        for (std::uint64_t e = chain.incoming.row_begin(j); e < chain.incoming.row_end(j); ++e)
-          in += v[chain.incoming.col(e)] * values(e);
-        acc += in / lambda;
-        next[j] = acc;
-        change += std::fabs(acc - v[j]);
+      for (std::size_t j = 0; j < n; ++j) next[j] = v[j] * keep[j];
+      for (std::size_t i = 0; i < n; ++i) {
+        const double vi = v[i] * inv_lambda;
+        if (vi == 0.0) continue;
+        const std::uint64_t end = chain.rates.row_end(i);
+        for (std::uint64_t e = chain.rates.row_begin(i); e < end; ++e) {
+          const std::uint32_t j = cols[e];
+          if (j != i) next[j] += vi * values(e);
+        }
       }
+      double change = 0;
+      for (std::size_t j = 0; j < n; ++j) change += std::fabs(next[j] - v[j]);
       v.swap(next);
       record();
       out.steps = k;
@@ -403,13 +460,13 @@ std::vector<double> transient_distribution(const Ctmc& chain, double time, doubl
     for (std::size_t i = 0; i < n; ++i) result[i] += weight * v[i];
   };
   accumulate(0);
-  chain.incoming.with_values([&](auto values) {
+  chain.rates.with_values([&](auto values) {
     for (std::size_t k = 1; k <= w.right; ++k) {
-      for (std::size_t j = 0; j < n; ++j) {
-        double in = 0;
-        for (std::uint64_t e = chain.incoming.row_begin(j); e < chain.incoming.row_end(j); ++e)
-          in += v[chain.incoming.col(e)] * values(e);
-        next[j] = v[j] * (1.0 - chain.exit_rate[j] / lambda) + in / lambda;
+      for (std::size_t j = 0; j < n; ++j) next[j] = v[j] * (1.0 - chain.exit_rate[j] / lambda);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (v[i] == 0.0) continue;
+        for (std::uint64_t e = chain.rates.row_begin(i); e < chain.rates.row_end(i); ++e)
+          if (chain.rates.col(e) != i) next[chain.rates.col(e)] += v[i] * values(e) / lambda;
       }
       v.swap(next);
       accumulate(k);

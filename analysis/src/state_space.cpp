@@ -177,11 +177,20 @@ std::optional<StateIndex> StateSpace::find(const Marking& m) const {
     if (m[p] > codec_.max_value(p)) return std::nullopt;
   codec_.encode(m.data(), key.data());
   const std::size_t mask = table_.size() - 1;
-  for (std::size_t slot = hash_words(key.data(), key.size()) & mask;; slot = (slot + 1) & mask) {
-    const StateIndex s = table_[slot];
+  const std::uint64_t h = hash_words(key.data(), key.size());
+  for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
+    const std::uint64_t entry = table_[slot];
+    const auto s = static_cast<StateIndex>(entry);
     if (s == kNoState) return std::nullopt;
-    if (std::memcmp(packed(s), key.data(), key.size() * 8) == 0) return s;
+    if ((entry >> 32) == (h >> 32) && std::memcmp(packed(s), key.data(), key.size() * 8) == 0) return s;
   }
+}
+
+void StateSpace::firing_transitions(StateIndex s, std::vector<Tokens>& m, std::vector<TransitionIndex>& out) const {
+  m.resize(net_->place_count());
+  codec_.decode(packed(s), m.data());
+  out.clear();
+  policy_->enabled(m.data(), out);
 }
 
 std::vector<TransitionIndex> StateSpace::firing_transitions(StateIndex s) const {
@@ -219,13 +228,13 @@ std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
 }
 
 std::size_t StateSpace::memory_bytes() const {
-  return packed_.bytes() + kinds_.bytes() + parent_.bytes() + row_start_.bytes() +
-         targets_.bytes() + table_.bytes();
+  return packed_.bytes() + kinds_.bytes() + parent_.bytes() + (row_start_ ? row_start_->bytes() : 0) +
+         (targets_ ? targets_->bytes() : 0) + table_.bytes();
 }
 
 void StateSpace::release_edges() {
-  row_start_.release();
-  targets_.release();
+  row_start_.reset();
+  targets_.reset();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -254,6 +263,7 @@ class Explorer {
     }
     graph_.codec_ = MarkingCodec(widths);
     graph_.max_per_place_.assign(n, 0);
+    graph_.fired_.assign(net.transition_count(), false);
     any_candidate_ = std::find(unbounded_candidate_.begin(), unbounded_candidate_.end(), true) !=
                      unbounded_candidate_.end();
   }
@@ -266,13 +276,15 @@ class Explorer {
     std::vector<std::uint64_t> key(graph_.codec_.words());
     graph_.codec_.encode(m0.data(), key.data());
     resize_table(1 << 12);
-    insert(key.data(), kNoState);
+    insert(key.data(), hash_words(key.data(), key.size()), kNoState);
     for (PlaceIndex p = 0; p < n; ++p) graph_.max_per_place_[p] = m0[p];
     std::uint64_t total = 0;
     for (Tokens v : m0) total += v;
     graph_.max_per_marking_ = total;
     token_sum_.push_back(total);
-    graph_.row_start_.push_back(0);
+    graph_.row_start_ = std::make_shared<RowStarts>();
+    graph_.targets_ = std::make_shared<Columns>();
+    graph_.row_start_->push_back(0);
 
     std::vector<Tokens> m(n);
     std::vector<TransitionIndex> fire;
@@ -305,16 +317,18 @@ class Explorer {
         fire.clear();
         const bool vanishing = graph_.policy_->enabled(m.data(), fire);
         successors.clear();
-        for (TransitionIndex t : fire) {
-          std::memcpy(key.data(), graph_.packed(s), words * 8);
+        // Successor markings first, then their table slots are prefetched together so that the
+        // cache misses of the lookups overlap instead of queueing.
+        batch_keys_.resize(fire.size() * words);
+        batch_hash_.resize(fire.size());
+        for (std::size_t k = 0; k < fire.size() && !restart; ++k) {
+          const TransitionIndex t = fire[k];
+          std::uint64_t* next = batch_keys_.data() + k * words;
+          std::memcpy(next, graph_.packed(s), words * 8);
           const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
-          bool grows_candidate = false;
-          std::int64_t sum_change = 0;
           for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
             const PlaceIndex p = graph_.policy_->delta_places()[i];
-            const std::int64_t d = graph_.policy_->delta_tokens()[i];
-            const std::int64_t v = static_cast<std::int64_t>(m[p]) + d;
-            sum_change += d;
+            const std::int64_t v = static_cast<std::int64_t>(m[p]) + graph_.policy_->delta_tokens()[i];
             if (v > graph_.codec_.max_value(p)) {
               if (v > 0xFFFFFFFFLL) {
                 result.status = ExplorationStatus::kUnbounded;
@@ -326,20 +340,36 @@ class Explorer {
               restart = true;
               break;
             }
-            graph_.codec_.set(key.data(), p, static_cast<Tokens>(v));
-            if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
+            graph_.codec_.set(next, p, static_cast<Tokens>(v));
           }
-          if (restart) break;
+          batch_hash_[k] = hash_words(next, words);
+          __builtin_prefetch(graph_.table_.data() + (batch_hash_[k] & (graph_.table_.size() - 1)));
+        }
+        if (restart) continue;
+        for (std::size_t k = 0; k < fire.size(); ++k) {
+          const std::uint64_t entry = graph_.table_[batch_hash_[k] & (graph_.table_.size() - 1)];
+          if ((entry >> 32) == (batch_hash_[k] >> 32) && static_cast<StateIndex>(entry) != kNoState)
+            __builtin_prefetch(graph_.packed(static_cast<StateIndex>(entry)));
+        }
+        for (std::size_t k = 0; k < fire.size(); ++k) {
+          const TransitionIndex t = fire[k];
+          const std::uint64_t* next = batch_keys_.data() + k * words;
           const std::size_t before = graph_.kinds_.size();
-          const StateIndex target = insert(key.data(), s);
+          const StateIndex target = insert(next, batch_hash_[k], s);
           if (graph_.kinds_.size() != before) {
+            const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
+            std::int64_t sum_change = 0;
+            bool grows_candidate = false;
+            for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+              const PlaceIndex p = graph_.policy_->delta_places()[i];
+              const std::int64_t d = graph_.policy_->delta_tokens()[i];
+              sum_change += d;
+              graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
+              if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
+            }
             const std::uint64_t sum = token_sum_[s] + sum_change;
             token_sum_.push_back(sum);
             graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
-            for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
-              const PlaceIndex p = graph_.policy_->delta_places()[i];
-              graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(key.data(), p));
-            }
             if (grows_candidate && any_candidate_) {
               if (auto witness = covers_ancestor(target)) {
                 result.status = ExplorationStatus::kUnbounded;
@@ -352,15 +382,16 @@ class Explorer {
           successors.push_back(target);
         }
         if (restart) continue;
+        for (TransitionIndex t : fire) graph_.fired_[t] = true;
         StateKind kind = vanishing ? StateKind::kVanishing
                                    : (fire.empty() ? StateKind::kDeadlock : StateKind::kTangible);
         graph_.kinds_[s] = static_cast<std::uint8_t>(kind);
         if (kind != StateKind::kVanishing) ++graph_.tangible_;
         if (kind == StateKind::kDeadlock) ++graph_.deadlocks_;
-        StateIndex* out = graph_.targets_.extend(successors.size());
+        StateIndex* out = graph_.targets_->extend(successors.size());
         std::copy(successors.begin(), successors.end(), out);
         graph_.edge_count_ += successors.size();
-        graph_.row_start_.push_back(graph_.edge_count_);
+        graph_.row_start_->push_back(graph_.edge_count_);
       }
     }
     finish(result, started);
@@ -374,14 +405,16 @@ class Explorer {
     result.graph = std::move(graph_);
   }
 
-  StateIndex insert(const std::uint64_t* key, StateIndex parent) {
+  StateIndex insert(const std::uint64_t* key, std::uint64_t hash, StateIndex parent) {
     const std::size_t words = graph_.codec_.words();
-    std::size_t mask = graph_.table_.size() - 1;
-    std::size_t slot = hash_words(key, words) & mask;
+    const std::size_t mask = graph_.table_.size() - 1;
+    const std::uint64_t tag = hash >> 32;
+    std::size_t slot = hash & mask;
     for (;; slot = (slot + 1) & mask) {
-      const StateIndex s = graph_.table_[slot];
+      const std::uint64_t entry = graph_.table_[slot];
+      const auto s = static_cast<StateIndex>(entry);
       if (s == kNoState) break;
-      if (std::memcmp(graph_.packed(s), key, words * 8) == 0) return s;
+      if ((entry >> 32) == tag && std::memcmp(graph_.packed(s), key, words * 8) == 0) return s;
     }
     if (graph_.kinds_.size() >= kNoState - 1) throw std::length_error("more than 2^32 - 2 states");
     const auto index = static_cast<StateIndex>(graph_.kinds_.size());
@@ -389,20 +422,21 @@ class Explorer {
     std::memcpy(dst, key, words * 8);
     graph_.kinds_.push_back(static_cast<std::uint8_t>(StateKind::kTangible));
     graph_.parent_.push_back(parent);
-    graph_.table_[slot] = index;
+    graph_.table_[slot] = (tag << 32) | index;
     if (graph_.kinds_.size() * 10 > graph_.table_.size() * 7) resize_table(graph_.table_.size() * 2);
     return index;
   }
 
   void resize_table(std::size_t capacity) {
     graph_.table_.release();
-    graph_.table_.resize(capacity, kNoState);
+    graph_.table_.resize(capacity, kEmptySlot);
     const std::size_t words = graph_.codec_.words();
     const std::size_t mask = capacity - 1;
     for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
-      std::size_t slot = hash_words(graph_.packed(s), words) & mask;
-      while (graph_.table_[slot] != kNoState) slot = (slot + 1) & mask;
-      graph_.table_[slot] = s;
+      const std::uint64_t h = hash_words(graph_.packed(s), words);
+      std::size_t slot = h & mask;
+      while (static_cast<StateIndex>(graph_.table_[slot]) != kNoState) slot = (slot + 1) & mask;
+      graph_.table_[slot] = ((h >> 32) << 32) | s;
     }
   }
 
@@ -454,6 +488,9 @@ class Explorer {
   std::vector<bool> unbounded_candidate_;
   bool any_candidate_ = false;
   detail::MappedArray<std::uint64_t> token_sum_;
+  std::vector<std::uint64_t> batch_keys_;
+  std::vector<std::uint64_t> batch_hash_;
+  static constexpr std::uint64_t kEmptySlot = 0xFFFFFFFFFFFFFFFFULL;
 };
 
 ExplorationResult explore(const Net& net, const ExplorationOptions& options) {

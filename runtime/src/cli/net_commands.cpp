@@ -207,8 +207,8 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
                   dead.empty() ? "" : (" (" + transitions_text(net, dead, 10) + ")").c_str(), not_live.size(),
                   not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str());
     }
-    std::printf("reversible   %s (%zu strongly connected components, %zu terminal)\n",
-                q.reversible ? "yes" : "no", q.components, q.terminal_components);
+    std::printf("reversible   %s (%zu strongly connected components, %zu terminal), %.2f s\n",
+                q.reversible ? "yes" : "no", q.components, q.terminal_components, r.qualitative_seconds);
   }
   auto flows_line = [&](const char* name, const SemiflowResult& f, bool places) {
     std::string text = std::to_string(f.flows.size()) + (f.complete ? "" : " (incomplete: " + f.limit_reason + ")");
@@ -236,9 +236,9 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
     if (c.closed) ++closed;
     else transient += c.states.size();
   }
-  std::printf("CTMC         %zu states, %llu rates, %zu closed classes, %zu transient states, %.2f s\n",
-              r.chain->size(), static_cast<unsigned long long>(r.chain->incoming.nonzeros()), closed, transient,
-              r.ctmc_seconds);
+  std::printf("CTMC         %zu states, %llu rates, %zu closed classes, %zu transient states, %.2f s (+%.2f s classes)\n",
+              r.chain->size(), static_cast<unsigned long long>(r.chain->rates.entries()), closed, transient,
+              r.ctmc_seconds, r.classes_seconds);
   if (r.steady) {
     for (const SolveReport& s : r.steady->solves) {
       std::printf("solver       %s: %s, %zu iteration%s, residual %.3g, %.2f s%s%s\n", s.system.c_str(),

@@ -57,6 +57,9 @@ struct AnalysisResult {
   std::optional<TransientCurves> curves;
   std::vector<MeasureResult> measures;
   double probability_sum = 0;  // Σ steady-state probabilities (checked ≈ 1)
+  double qualitative_seconds = 0;
+  double classes_seconds = 0;
+  double measures_seconds = 0;
   bool cancelled = false;
 };
 

@@ -1,14 +1,16 @@
 #pragma once
 // The CTMC of a GSPN (Alg. B.2.1–B.2.2): vanishing markings are eliminated (loops included), an
-// initial vanishing marking becomes an initial distribution, and the generator is kept as its
-// transpose without the diagonal: row j lists (i, q_ij) for every i ≠ j — the layout that
-// Gauss–Seidel, uniformisation and the class analysis all read.
+// initial vanishing marking becomes an initial distribution, and the generator is kept without
+// its diagonal as rows of rates: row i lists (j, q_ij). Without vanishing markings the rows are
+// the reachability graph's own successor lists (shared, not copied); entries with j == i are
+// self-loops and are ignored everywhere.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "tasknet/analysis/graph.hpp"
 #include "tasknet/analysis/sparse.hpp"
 #include "tasknet/analysis/state_space.hpp"
 
@@ -17,7 +19,7 @@ namespace tasknet::analysis {
 struct Ctmc {
   std::size_t size() const { return exit_rate.size(); }
 
-  SparseRows incoming;             // Q^T off-diagonal
+  SparseRows rates;                // off-diagonal generator, by source state
   std::vector<double> exit_rate;   // q_i = −q_ii
   std::vector<double> initial;     // initial distribution over tangible states
   std::vector<StateIndex> state;   // tangible index → reachability-graph state
@@ -57,5 +59,8 @@ struct ClassStructure {
   std::size_t closed_count() const;
 };
 ClassStructure classify(const Ctmc& chain);
+// The same from components already known for the chain's graph — the reachability graph's
+// components when it has no vanishing markings (its edges are the chain's, plus self-loops).
+ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents components);
 
 }  // namespace tasknet::analysis

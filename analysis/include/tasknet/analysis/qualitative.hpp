@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tasknet/analysis/graph.hpp"
 #include "tasknet/analysis/state_space.hpp"
 
 namespace tasknet::analysis {
@@ -27,6 +28,7 @@ struct QualitativeReport {
   std::vector<bool> live;               // per transition: can fire again from every marking
   std::vector<bool> fires;              // per transition: fires somewhere (quasi-live)
   bool all_live() const;
+  StronglyConnectedComponents graph_components;  // of the reachability graph
 };
 
 // Needs the graph's edges.

@@ -19,6 +19,7 @@
 
 #include "tasknet/analysis/detail/mapped_array.hpp"
 #include "tasknet/analysis/net.hpp"
+#include "tasknet/analysis/sparse.hpp"
 
 namespace tasknet::analysis {
 
@@ -131,26 +132,37 @@ class StateSpace {
   Tokens tokens(StateIndex s, PlaceIndex p) const { return codec_.get(packed(s), p); }
   std::optional<StateIndex> find(const Marking& m) const;
 
-  bool has_edges() const { return !row_start_.empty(); }
+  bool has_edges() const { return row_start_ != nullptr; }
   std::span<const StateIndex> successors(StateIndex s) const {
-    return {targets_.data() + row_start_[s], targets_.data() + row_start_[s + 1]};
+    return {targets_->data() + (*row_start_)[s], targets_->data() + (*row_start_)[s + 1]};
   }
-  std::span<const std::uint64_t> row_starts() const { return {row_start_.data(), row_start_.size()}; }
-  std::span<const StateIndex> targets() const { return {targets_.data(), targets_.size()}; }
+  std::span<const std::uint64_t> row_starts() const { return {row_start_->data(), row_start_->size()}; }
+  std::span<const StateIndex> targets() const { return {targets_->data(), targets_->size()}; }
+  // The successor lists as shareable arrays (a CTMC without vanishing markings uses them as the
+  // structure of its generator).
+  std::shared_ptr<const RowStarts> shared_row_starts() const { return row_start_; }
+  std::shared_ptr<const Columns> shared_targets() const { return targets_; }
   // Transitions that fire from s, aligned with successors(s).
   std::vector<TransitionIndex> firing_transitions(StateIndex s) const;
+  // The same into caller-owned buffers (no allocation in loops over all states).
+  void firing_transitions(StateIndex s, std::vector<Tokens>& marking, std::vector<TransitionIndex>& out) const;
 
   // Shortest firing sequence from the initial marking (breadth-first tree).
   StateIndex parent(StateIndex s) const { return parent_[s]; }
   std::vector<TransitionIndex> path_to(StateIndex s) const;
 
   const std::vector<Tokens>& max_tokens_per_place() const { return max_per_place_; }
+  // Per transition: whether it fires on some edge of the graph.
+  const std::vector<bool>& transitions_fired() const { return fired_; }
   std::uint64_t max_tokens_per_marking() const { return max_per_marking_; }
   const MarkingCodec& codec() const { return codec_; }
   const FiringPolicy& policy() const { return policy_.value(); }
 
   std::size_t memory_bytes() const;
-  // Drops the successor lists (the CTMC keeps its own matrix); markings stay available.
+  // Drops the marking → state index; find() then returns nothing.
+  void release_index() { table_.release(); }
+  // Drops the graph's hold on its successor lists (a CTMC sharing them keeps them alive);
+  // markings stay available.
   void release_edges();
 
  private:
@@ -164,13 +176,15 @@ class StateSpace {
   detail::MappedArray<std::uint64_t> packed_;
   detail::MappedArray<std::uint8_t> kinds_;
   detail::MappedArray<StateIndex> parent_;
-  detail::MappedArray<std::uint64_t> row_start_;
-  detail::MappedArray<StateIndex> targets_;
-  detail::MappedArray<StateIndex> table_;  // open addressing: state indices, kNoState when empty
+  std::shared_ptr<RowStarts> row_start_;
+  std::shared_ptr<Columns> targets_;
+  // Open addressing; an entry is (hash tag << 32 | state index), empty when the index is kNoState.
+  detail::MappedArray<std::uint64_t> table_;
   std::uint64_t edge_count_ = 0;
   std::size_t tangible_ = 0;
   std::size_t deadlocks_ = 0;
   std::vector<Tokens> max_per_place_;
+  std::vector<bool> fired_;
   std::uint64_t max_per_marking_ = 0;
 };
 

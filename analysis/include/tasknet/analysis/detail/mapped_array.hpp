@@ -87,6 +87,9 @@ class MappedArray {
       p = ::mremap(data_, capacity_ * sizeof(T), bytes, MREMAP_MAYMOVE);
     }
     if (p == MAP_FAILED) throw std::bad_alloc();
+    // Large arrays are accessed at random (hash tables, state vectors): transparent huge pages
+    // spare a TLB miss on almost every access. Advisory only; failure changes nothing.
+    if (bytes >= (std::size_t{4} << 20)) ::madvise(p, bytes, MADV_HUGEPAGE);
     data_ = static_cast<T*>(p);
     capacity_ = capacity;
   }
