@@ -75,14 +75,22 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
     out.classes = classify(chain);
   }
   out.classes_seconds = since(started);
-  if (request.steady || !request.measures.empty()) {
+  if (request.steady) {
     started = Clock::now();
     out.steady = steady_state(chain, *out.classes, request.solver);
     out.steady_seconds = since(started);
     out.probability_sum = std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
   }
+  auto interrupted = [](const std::atomic<bool>* flag) { return flag && flag->load(); };
+  if (interrupted(request.solver.cancel)) {
+    out.cancelled = true;
+    return out;
+  }
   if (!request.times.empty()) out.curves = transient(chain, flat, request.times, request.transient);
-  if (out.curves && out.curves->cancelled) out.cancelled = true;
+  if ((out.curves && out.curves->cancelled) || interrupted(request.transient.cancel)) {
+    out.cancelled = true;
+    return out;
+  }
 
   std::size_t row = 0;
   for (std::size_t k = 0; k < request.measures.size(); ++k) {
@@ -225,7 +233,7 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
       const ChainClass& k = r.classes->classes[c];
       if (!k.closed || r.steady->class_probability[c] <= 0) continue;
       nlohmann::json marking = nlohmann::json::object();
-      const Marking m = r.graph.marking(r.chain->state[k.states[0]]);
+      const Marking m = r.graph.marking(r.chain->graph_state(k.states[0]));
       for (PlaceIndex p = 0; p < m.size(); ++p)
         if (m[p]) marking[net.place(p).id] = m[p];
       absorption.push_back({{"probability", r.steady->class_probability[c]},

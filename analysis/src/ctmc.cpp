@@ -225,22 +225,30 @@ class VanishingPart {
 }  // namespace
 
 std::size_t Ctmc::memory_bytes() const {
-  return rates.memory_bytes() + (exit_rate.size() + initial.size()) * sizeof(double) +
+  return rates.memory_bytes() + exit_rate.size() * sizeof(double) + initial.size() * 16 +
          state.size() * sizeof(StateIndex) + tangible_of.size() * sizeof(std::uint32_t);
+}
+
+std::vector<double> Ctmc::initial_distribution() const {
+  std::vector<double> v(size(), 0.0);
+  for (const auto& [i, p] : initial) v[i] += p;
+  return v;
 }
 
 CtmcBuild build_ctmc(const StateSpace& g) {
   const auto started = std::chrono::steady_clock::now();
   CtmcBuild result;
   Ctmc chain;
-  chain.tangible_of.assign(g.size(), Ctmc::kNone);
-  for (StateIndex s = 0; s < g.size(); ++s) {
-    if (g.kind(s) != StateKind::kVanishing) {
-      chain.tangible_of[s] = static_cast<std::uint32_t>(chain.state.size());
-      chain.state.push_back(s);
+  const std::size_t n = g.tangible_count();
+  if (n != g.size()) {
+    chain.tangible_of.assign(g.size(), Ctmc::kNone);
+    for (StateIndex s = 0; s < g.size(); ++s) {
+      if (g.kind(s) != StateKind::kVanishing) {
+        chain.tangible_of[s] = static_cast<std::uint32_t>(chain.state.size());
+        chain.state.push_back(s);
+      }
     }
   }
-  const std::size_t n = chain.state.size();
   chain.exit_rate.assign(n, 0.0);
   std::vector<Tokens> m(g.net().place_count());
   std::vector<TransitionIndex> fired;
@@ -263,8 +271,7 @@ CtmcBuild build_ctmc(const StateSpace& g) {
       chain.exit_rate[s] = rate * static_cast<double>(leaving);
     }
     chain.rates = SparseRows::over(g.shared_row_starts(), g.shared_targets(), n, values);
-    chain.initial.assign(n, 0.0);
-    chain.initial[g.initial()] = 1.0;
+    chain.initial = {{g.initial(), 1.0}};
     result.chain = std::move(chain);
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
@@ -297,8 +304,7 @@ CtmcBuild build_ctmc(const StateSpace& g) {
       }
     }
     chain.rates = SparseRows::over(g.shared_row_starts(), g.shared_targets(), n, values);
-    chain.initial.assign(n, 0.0);
-    chain.initial[g.initial()] = 1.0;
+    chain.initial = {{g.initial(), 1.0}};
     result.chain = std::move(chain);
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
@@ -309,7 +315,7 @@ CtmcBuild build_ctmc(const StateSpace& g) {
   result.error = vanishing.solve(
       [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
         const StateIndex u = vanishing.target(e);
-        if (chain.tangible_of[u] != Ctmc::kNone) acc.add(chain.tangible_of[u], vanishing.probability(e));
+        if (chain.tangible_index(u) != Ctmc::kNone) acc.add(chain.tangible_index(u), vanishing.probability(e));
       },
       reach);
   if (!result.error.empty()) return result;
@@ -318,7 +324,7 @@ CtmcBuild build_ctmc(const StateSpace& g) {
   Accumulator row;
   auto for_each_row = [&](auto&& visit) {
     for (std::uint32_t i = 0; i < n; ++i) {
-      const StateIndex s = chain.state[i];
+      const StateIndex s = chain.graph_state(i);
       const auto targets = g.successors(s);
       if (targets.empty()) continue;
       g.marking(s, m.data());
@@ -326,7 +332,7 @@ CtmcBuild build_ctmc(const StateSpace& g) {
       g.policy().enabled(m.data(), fired);
       for (std::size_t k = 0; k < fired.size(); ++k) {
         const double rate = g.policy().intensity(fired[k], m.data());
-        const std::uint32_t j = chain.tangible_of[targets[k]];
+        const std::uint32_t j = chain.tangible_index(targets[k]);
         if (j != Ctmc::kNone) {
           if (j != i) row.add(j, rate);
         } else {
@@ -345,11 +351,10 @@ CtmcBuild build_ctmc(const StateSpace& g) {
   for_each_row([&](std::uint32_t i, std::uint32_t j, double q) { builder.fill(i, j, q); });
   chain.rates = builder.finish();
 
-  chain.initial.assign(n, 0.0);
   if (g.kind(g.initial()) != StateKind::kVanishing) {
-    chain.initial[chain.tangible_of[g.initial()]] = 1.0;
+    chain.initial = {{chain.tangible_index(g.initial()), 1.0}};
   } else {
-    for (const auto& [u, p] : reach[vanishing.local(g.initial())]) chain.initial[u] = p;
+    for (const auto& [u, p] : reach[vanishing.local(g.initial())]) chain.initial.emplace_back(u, p);
   }
   result.chain = std::move(chain);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -374,14 +379,14 @@ std::vector<std::vector<double>> immediate_firing_rewards(const StateSpace& g, c
   std::vector<Tokens> m(g.net().place_count());
   std::vector<TransitionIndex> fired;
   for (std::uint32_t i = 0; i < chain.size(); ++i) {
-    const StateIndex s = chain.state[i];
+    const StateIndex s = chain.graph_state(i);
     const auto targets = g.successors(s);
     if (targets.empty()) continue;
     g.marking(s, m.data());
     fired.clear();
     g.policy().enabled(m.data(), fired);
     for (std::size_t k = 0; k < fired.size(); ++k) {
-      if (chain.tangible_of[targets[k]] != Ctmc::kNone) continue;
+      if (chain.tangible_index(targets[k]) != Ctmc::kNone) continue;
       const double rate = g.policy().intensity(fired[k], m.data());
       for (const auto& [col, count] : firings[vanishing.local(targets[k])]) rewards[col][i] += rate * count;
     }
@@ -398,6 +403,12 @@ ClassStructure classify(const Ctmc& chain) {
   const SparseRows& q = chain.rates;
   const std::span<const std::uint64_t> rows(q.row_starts(), chain.size() + 1);
   const std::span<const std::uint32_t> cols(q.cols(), q.entries());
+  if (!chain.initial.empty() && confirmed_strongly_connected(rows, cols, chain.initial.front().first)) {
+    StronglyConnectedComponents one;
+    one.component.assign(chain.size(), 0);
+    one.count = 1;
+    return classify(chain, std::move(one));
+  }
   return classify(chain, strongly_connected_components(rows, cols));
 }
 

@@ -36,7 +36,7 @@ PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector
   sta << ")\n";
   std::vector<Tokens> m(net.place_count());
   for (std::uint32_t i = 0; i < chain.size(); ++i) {
-    g.marking(chain.state[i], m.data());
+    g.marking(chain.graph_state(i), m.data());
     sta << i << ":(";
     for (std::size_t p = 0; p < m.size(); ++p) sta << (p ? "," : "") << m[p];
     sta << ")\n";
@@ -72,9 +72,10 @@ PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector
     label_values.push_back(measure_rewards(labels[k], g, chain).rewards.at(0));
   }
   lab << "\n";
+  const std::vector<double> initial = chain.initial_distribution();
   for (std::uint32_t i = 0; i < chain.size(); ++i) {
     std::vector<std::size_t> ids;
-    if (chain.initial[i] > 0) ids.push_back(0);
+    if (initial[i] > 0) ids.push_back(0);
     if (chain.exit_rate[i] == 0) ids.push_back(1);
     for (std::size_t k = 0; k < labels.size(); ++k)
       if (label_values[k][i] != 0) ids.push_back(k + 2);

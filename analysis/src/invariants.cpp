@@ -1,34 +1,38 @@
 #include "tasknet/analysis/invariants.hpp"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 
 namespace tasknet::analysis {
 namespace {
 
-// Incidence as rows = the objects whose semiflows we want, columns = the others.
-using Matrix = std::vector<std::vector<std::int64_t>>;
+using SparseRow = std::vector<std::pair<std::uint32_t, std::int64_t>>;  // sorted by index
 
-Matrix incidence(const Net& net) {
-  Matrix c(net.place_count(), std::vector<std::int64_t>(net.transition_count(), 0));
+// Incidence rows (one per place or per transition) as sparse vectors over the other kind.
+std::vector<SparseRow> incidence_rows(const Net& net, bool places) {
+  std::vector<std::map<std::uint32_t, std::int64_t>> dense(places ? net.place_count() : net.transition_count());
   for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
     const Transition& tr = net.transition(t);
-    for (const Arc& a : tr.inputs) c[a.place][t] -= a.multiplicity;
-    for (const Arc& a : tr.outputs) c[a.place][t] += a.multiplicity;
+    for (const Arc& a : tr.inputs) (places ? dense[a.place][t] : dense[t][a.place]) -= a.multiplicity;
+    for (const Arc& a : tr.outputs) (places ? dense[a.place][t] : dense[t][a.place]) += a.multiplicity;
   }
-  return c;
+  std::vector<SparseRow> rows(dense.size());
+  for (std::size_t i = 0; i < dense.size(); ++i)
+    for (const auto& [j, v] : dense[i])
+      if (v) rows[i].emplace_back(j, v);
+  return rows;
 }
 
 struct Row {
-  std::vector<std::int64_t> residual;  // remaining columns of C
-  std::vector<std::int64_t> weights;   // combination of the original rows
+  SparseRow residual;  // remaining columns of C
+  SparseRow weights;   // combination of the original rows
   std::vector<std::uint64_t> support;  // bitset over weights
 };
 
-void compute_support(Row& r) {
-  r.support.assign((r.weights.size() + 63) / 64, 0);
-  for (std::size_t i = 0; i < r.weights.size(); ++i)
-    if (r.weights[i]) r.support[i / 64] |= std::uint64_t{1} << (i % 64);
+void compute_support(Row& r, std::size_t n) {
+  r.support.assign((n + 63) / 64, 0);
+  for (const auto& [i, w] : r.weights) r.support[i / 64] |= std::uint64_t{1} << (i % 64);
 }
 
 bool support_subset(const Row& a, const Row& b) {  // supp(a) ⊆ supp(b)
@@ -37,73 +41,112 @@ bool support_subset(const Row& a, const Row& b) {  // supp(a) ⊆ supp(b)
   return true;
 }
 
-bool normalise(Row& r) {
-  std::int64_t g = 0;
-  for (auto v : r.residual) g = std::gcd(g, v < 0 ? -v : v);
-  for (auto v : r.weights) g = std::gcd(g, v);
-  if (g > 1) {
-    for (auto& v : r.residual) v /= g;
-    for (auto& v : r.weights) v /= g;
+std::int64_t coefficient(const SparseRow& row, std::uint32_t col) {
+  auto it = std::lower_bound(row.begin(), row.end(), col, [](const auto& e, std::uint32_t c) { return e.first < c; });
+  return it != row.end() && it->first == col ? it->second : 0;
+}
+
+// out = ka·a + kb·b; false on 64-bit overflow.
+bool combine(std::int64_t ka, const SparseRow& a, std::int64_t kb, const SparseRow& b, SparseRow& out) {
+  out.clear();
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    std::uint32_t idx;
+    std::int64_t x = 0, y = 0;
+    if (j == b.size() || (i < a.size() && a[i].first < b[j].first)) {
+      idx = a[i].first;
+      x = a[i++].second;
+    } else if (i == a.size() || b[j].first < a[i].first) {
+      idx = b[j].first;
+      y = b[j++].second;
+    } else {
+      idx = a[i].first;
+      x = a[i++].second;
+      y = b[j++].second;
+    }
+    std::int64_t p, q, v;
+    if (__builtin_mul_overflow(ka, x, &p) || __builtin_mul_overflow(kb, y, &q) || __builtin_add_overflow(p, q, &v))
+      return false;
+    if (v) out.emplace_back(idx, v);
   }
   return true;
 }
 
-bool checked_combine(std::int64_t a, std::int64_t x, std::int64_t b, std::int64_t y, std::int64_t& out) {
-  std::int64_t p, q;
-  if (__builtin_mul_overflow(a, x, &p) || __builtin_mul_overflow(b, y, &q) ||
-      __builtin_add_overflow(p, q, &out))
-    return false;
-  return true;
+void normalise(Row& r) {
+  std::int64_t g = 0;
+  for (const auto& [i, v] : r.residual) g = std::gcd(g, v < 0 ? -v : v);
+  for (const auto& [i, v] : r.weights) g = std::gcd(g, v);
+  if (g > 1) {
+    for (auto& [i, v] : r.residual) v /= g;
+    for (auto& [i, v] : r.weights) v /= g;
+  }
 }
 
-SemiflowResult farkas(const Matrix& c, std::size_t columns, std::size_t max_rows) {
+SemiflowResult farkas(std::vector<SparseRow> c, std::size_t columns, std::size_t max_rows) {
   SemiflowResult result;
   const std::size_t n = c.size();
   std::vector<Row> rows(n);
   for (std::size_t i = 0; i < n; ++i) {
-    rows[i].residual = c[i];
-    rows[i].weights.assign(n, 0);
-    rows[i].weights[i] = 1;
-    compute_support(rows[i]);
+    rows[i].residual = std::move(c[i]);
+    rows[i].weights = {{static_cast<std::uint32_t>(i), 1}};
+    compute_support(rows[i], n);
   }
-  for (std::size_t col = 0; col < columns; ++col) {
+  // Work is bounded: the number of semiflows can grow exponentially with the net.
+  const std::uint64_t budget = 200'000'000;
+  std::uint64_t work = 0;
+  std::vector<bool> done(columns, false);
+  std::vector<std::uint64_t> pos(columns), neg(columns);
+  const std::size_t words = (n + 63) / 64;
+  for (std::size_t step = 0; step < columns; ++step) {
+    // Eliminate next the column that creates the fewest combinations.
+    std::fill(pos.begin(), pos.end(), 0);
+    std::fill(neg.begin(), neg.end(), 0);
+    for (const Row& r : rows) {
+      for (const auto& [j, v] : r.residual) (v > 0 ? pos : neg)[j]++;
+      work += r.residual.size();
+    }
+    std::size_t col = columns;
+    std::uint64_t best = UINT64_MAX;
+    for (std::size_t j = 0; j < columns; ++j) {
+      if (done[j]) continue;
+      if (pos[j] * neg[j] < best) {
+        best = pos[j] * neg[j];
+        col = j;
+      }
+    }
+    done[col] = true;
     std::vector<Row> next, positive, negative;
     for (Row& r : rows) {
-      if (r.residual[col] == 0) next.push_back(std::move(r));
-      else if (r.residual[col] > 0) positive.push_back(std::move(r));
+      const std::int64_t v = coefficient(r.residual, static_cast<std::uint32_t>(col));
+      if (v == 0) next.push_back(std::move(r));
+      else if (v > 0) positive.push_back(std::move(r));
       else negative.push_back(std::move(r));
     }
     for (const Row& a : positive) {
+      const std::int64_t va = coefficient(a.residual, static_cast<std::uint32_t>(col));
       for (const Row& b : negative) {
-        const std::int64_t ka = -b.residual[col], kb = a.residual[col];
+        work += a.residual.size() + b.residual.size() + a.weights.size() + b.weights.size() + next.size() * words;
+        if (work > budget) {
+          result.complete = false;
+          result.limit_reason = "too many combinations to enumerate exactly";
+          return result;
+        }
+        const std::int64_t vb = coefficient(b.residual, static_cast<std::uint32_t>(col));
         Row r;
-        r.residual.resize(columns);
-        r.weights.resize(n);
-        bool ok = true;
-        for (std::size_t j = 0; j < columns && ok; ++j)
-          ok = checked_combine(ka, a.residual[j], kb, b.residual[j], r.residual[j]);
-        for (std::size_t j = 0; j < n && ok; ++j)
-          ok = checked_combine(ka, a.weights[j], kb, b.weights[j], r.weights[j]);
-        if (!ok) {
+        if (!combine(-vb, a.residual, va, b.residual, r.residual) || !combine(-vb, a.weights, va, b.weights, r.weights)) {
           result.complete = false;
           result.limit_reason = "coefficients overflow 64 bits";
           return result;
         }
         normalise(r);
-        compute_support(r);
+        compute_support(r, n);
         // Keep only minimal supports: drop r if some existing row's support is inside r's.
         bool minimal = true;
         for (std::size_t k = 0; k < next.size() && minimal; ++k)
           if (support_subset(next[k], r)) minimal = false;
         if (!minimal) continue;
         // No existing support lies inside r's, so any support containing r's does so strictly.
-        std::vector<Row> filtered;
-        filtered.reserve(next.size() + 1);
-        for (std::size_t k = 0; k < next.size(); ++k) {
-          if (support_subset(r, next[k])) continue;
-          filtered.push_back(std::move(next[k]));
-        }
-        next = std::move(filtered);
+        std::erase_if(next, [&](const Row& k) { return support_subset(r, k); });
         next.push_back(std::move(r));
         if (next.size() > max_rows) {
           result.complete = false;
@@ -114,12 +157,8 @@ SemiflowResult farkas(const Matrix& c, std::size_t columns, std::size_t max_rows
     }
     rows = std::move(next);
   }
-  for (const Row& r : rows) {
-    Semiflow flow;
-    for (std::size_t i = 0; i < n; ++i)
-      if (r.weights[i]) flow.emplace_back(static_cast<std::uint32_t>(i), r.weights[i]);
-    if (!flow.empty()) result.flows.push_back(std::move(flow));
-  }
+  for (Row& r : rows)
+    if (!r.weights.empty()) result.flows.push_back(std::move(r.weights));
   std::sort(result.flows.begin(), result.flows.end());
   return result;
 }
@@ -127,15 +166,11 @@ SemiflowResult farkas(const Matrix& c, std::size_t columns, std::size_t max_rows
 }  // namespace
 
 SemiflowResult p_semiflows(const Net& net, std::size_t max_rows) {
-  return farkas(incidence(net), net.transition_count(), max_rows);
+  return farkas(incidence_rows(net, true), net.transition_count(), max_rows);
 }
 
 SemiflowResult t_semiflows(const Net& net, std::size_t max_rows) {
-  const Matrix c = incidence(net);
-  Matrix ct(net.transition_count(), std::vector<std::int64_t>(net.place_count(), 0));
-  for (std::size_t p = 0; p < c.size(); ++p)
-    for (std::size_t t = 0; t < c[p].size(); ++t) ct[t][p] = c[p][t];
-  return farkas(ct, net.place_count(), max_rows);
+  return farkas(incidence_rows(net, false), net.place_count(), max_rows);
 }
 
 std::int64_t weighted_sum(const Semiflow& flow, const Marking& m) {

@@ -366,7 +366,7 @@ MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, 
     std::vector<double> r(n, 0.0);
     std::vector<TransitionIndex> fired;
     for (std::uint32_t i = 0; i < n; ++i) {
-      graph.marking(chain.state[i], m.data());
+      graph.marking(chain.graph_state(i), m.data());
       fired.clear();
       graph.policy().enabled(m.data(), fired);
       if (std::binary_search(fired.begin(), fired.end(), measure.transition))
@@ -377,7 +377,7 @@ MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, 
   }
   std::vector<double> value(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    graph.marking(chain.state[i], m.data());
+    graph.marking(chain.graph_state(i), m.data());
     value[i] = measure.expression->evaluate(m.data());
   }
   if (measure.kind != MeasureKind::kDistribution) {

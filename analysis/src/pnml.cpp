@@ -72,7 +72,7 @@ struct Reader {
         if (!n || *n < 0)
           throw InputError(at(where), what + " '" + text + "'; expected a whole number >= 0");
         if (parts[i] != "Default" && *n != 0)
-          throw InputError(at(where), what + " uses token colour '" + std::string(parts[i]) +
+          throw InputError(at(where), what + " '" + text + "' with token colour '" + std::string(parts[i]) +
                                           "'; only the Default colour is supported");
         total += *n;
       }
@@ -86,7 +86,7 @@ struct Reader {
 
   double number(const pugi::xml_node& where, const std::string& text, const std::string& what) const {
     auto v = parse_double(text);
-    if (!v) throw InputError(at(where), what + " '" + text + "' is not a number");
+    if (!v) throw InputError(at(where), what + " '" + text + "'; expected a number");
     return *v;
   }
 
@@ -162,10 +162,10 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
       const std::string timing = tool.attribute("timing").value();
       if (timing == "immediate") {
         tr.timing = Timing::kImmediate;
-        tr.weight = r.number(tool, tool.attribute("weight").as_string("1"), "weight");
-        tr.priority = static_cast<int>(r.number(tool, tool.attribute("priority").as_string("0"), "priority"));
+        tr.weight = r.number(tool, tool.attribute("weight").as_string("1"), "transition '" + tr.id + "' has weight");
+        tr.priority = static_cast<int>(r.number(tool, tool.attribute("priority").as_string("0"), "transition '" + tr.id + "' has priority"));
       } else if (timing == "exponential" || timing.empty()) {
-        tr.rate = r.number(tool, tool.attribute("rate").as_string("1"), "rate");
+        tr.rate = r.number(tool, tool.attribute("rate").as_string("1"), "transition '" + tr.id + "' has rate");
         const std::string server = tool.attribute("server").as_string("single");
         if (server != "single" && server != "infinite")
           throw InputError(r.at(tool), "server '" + server + "'; expected 'single' or 'infinite'");
@@ -175,18 +175,18 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
       }
       if (pugi::xml_attribute l = tool.attribute("label")) tr.label = l.value();
     } else if (pipe) {
-      const bool timed = r.boolean(t, r.annotation(t, "timed").value_or("true"), "<timed>");
-      const double value = r.number(t, r.annotation(t, "rate").value_or("1"), "transition '" + tr.id + "' has <rate>");
+      const bool timed = r.boolean(t, r.annotation(t, "timed").value_or("true"), "transition '" + tr.id + "' has <timed>");
+      const double value = r.number(t, r.annotation(t, "rate").value_or("1"), "transition '" + tr.id + "' has rate");
       if (timed) {
         tr.rate = value;
-        tr.server = r.boolean(t, r.annotation(t, "infiniteServer").value_or("false"), "<infiniteServer>")
+        tr.server = r.boolean(t, r.annotation(t, "infiniteServer").value_or("false"), "transition '" + tr.id + "' has <infiniteServer>")
                         ? Server::kInfinite
                         : Server::kSingle;
       } else {
         // PIPE keeps an immediate transition's weight in <rate>.
         tr.timing = Timing::kImmediate;
         tr.weight = value;
-        tr.priority = static_cast<int>(r.number(t, r.annotation(t, "priority").value_or("1"), "<priority>"));
+        tr.priority = static_cast<int>(r.number(t, r.annotation(t, "priority").value_or("1"), "transition '" + tr.id + "' has priority"));
       }
     }
     builder.add_transition(std::move(tr));

@@ -7,38 +7,6 @@
 
 namespace tasknet::analysis {
 
-namespace {
-
-// Whether every state reaches the initial state, by sweeps over the successor lists in index
-// order (breadth-first numbering makes most paths back to the start visible in a few sweeps).
-// Gives up — returning false — after a bounded number of sweeps.
-bool reaches_initial_everywhere(const StateSpace& g) {
-  const std::size_t n = g.size();
-  std::vector<std::uint8_t> reaches(n, 0);
-  reaches[g.initial()] = 1;
-  std::size_t marked = 1;
-  for (int sweep = 0; sweep < 24 && marked < n; ++sweep) {
-    const std::size_t before = marked;
-    for (int direction = 0; direction < 2; ++direction) {
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t s = direction == 0 ? k : n - 1 - k;
-        if (reaches[s]) continue;
-        for (StateIndex t : g.successors(static_cast<StateIndex>(s))) {
-          if (reaches[t]) {
-            reaches[s] = 1;
-            ++marked;
-            break;
-          }
-        }
-      }
-    }
-    if (marked == before) return false;
-  }
-  return marked == n;
-}
-
-}  // namespace
-
 bool QualitativeReport::all_live() const {
   return std::all_of(live.begin(), live.end(), [](bool b) { return b; });
 }
@@ -61,7 +29,8 @@ QualitativeReport qualitative(const StateSpace& g) {
   // Fast path: when every marking can reach the initial one the graph is one component (the
   // usual case for cyclic systems), and scanning the edge lists in order until nothing changes
   // establishes it with sequential memory access instead of a depth-first search.
-  if (reaches_initial_everywhere(g)) {
+  // (Every state is reachable from the initial one by construction.)
+  if (confirmed_strongly_connected(g.row_starts(), g.targets(), g.initial(), true)) {
     r.graph_components.component.assign(n, 0);
     r.graph_components.count = 1;
     r.components = r.terminal_components = 1;

@@ -235,17 +235,19 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
   for (std::uint32_t i = 0; i < n; ++i)
     if (!classes.classes[classes.class_of[i]].closed) transient.push_back(i);
   double transient_mass = 0;
-  for (std::uint32_t i : transient) transient_mass += chain.initial[i];
+  for (const auto& [i, p] : chain.initial)
+    if (!classes.classes[classes.class_of[i]].closed) transient_mass += p;
   if (!transient.empty() && transient_mass > 0) {
     // τ·(−Q_TT) = π0_T: expected time in each transient state.
     const bool whole = transient.size() == n;
     SparseRows restricted;
     if (!whole) restricted = chain.rates.restricted(transient);
     const SparseRows& rows = whole ? chain.rates : restricted;
-    std::vector<double> diagonal(transient.size()), b(transient.size()), tau(transient.size(), 0.0);
-    for (std::size_t k = 0; k < transient.size(); ++k) {
-      diagonal[k] = chain.exit_rate[transient[k]];
-      b[k] = chain.initial[transient[k]];
+    std::vector<double> diagonal(transient.size()), b(transient.size(), 0.0), tau(transient.size(), 0.0);
+    for (std::size_t k = 0; k < transient.size(); ++k) diagonal[k] = chain.exit_rate[transient[k]];
+    for (const auto& [i, p] : chain.initial) {
+      auto it = std::lower_bound(transient.begin(), transient.end(), i);
+      if (it != transient.end() && *it == i) b[static_cast<std::size_t>(it - transient.begin())] += p;
     }
     System s{rows, diagonal.data()};
     const std::string what = "expected time in " + std::to_string(transient.size()) + " transient states";
@@ -277,9 +279,9 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
       }
     });
   }
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (const auto& [i, p] : chain.initial) {
     const std::uint32_t c = classes.class_of[i];
-    if (classes.classes[c].closed) out.class_probability[c] += chain.initial[i];
+    if (classes.classes[c].closed) out.class_probability[c] += p;
   }
 
   // 2. The steady state inside every closed class that can be reached.
@@ -385,7 +387,7 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
   }
   // dots[r][k] = E[reward r after k uniformised steps].
   std::vector<std::vector<double>> dots(rewards.size());
-  std::vector<double> v = chain.initial, next(n);
+  std::vector<double> v = chain.initial_distribution(), next(n);
   auto record = [&]() {
     for (std::size_t r = 0; r < rewards.size(); ++r) {
       double d = 0;
@@ -453,7 +455,7 @@ std::vector<double> transient_distribution(const Ctmc& chain, double time, doubl
   for (double q : chain.exit_rate) max_exit = std::max(max_exit, q);
   const double lambda = max_exit > 0 ? max_exit * 1.02 : 1.0;
   const PoissonWeights w = poisson_weights(lambda * time, epsilon);
-  std::vector<double> v = chain.initial, next(n), result(n, 0.0);
+  std::vector<double> v = chain.initial_distribution(), next(n), result(n, 0.0);
   auto accumulate = [&](std::size_t k) {
     if (k < w.left) return;
     const double weight = w.weights[k - w.left];

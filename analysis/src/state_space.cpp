@@ -250,8 +250,28 @@ class Explorer {
     std::vector<std::uint8_t> widths(n);
     const Marking m0 = net.initial_marking();
     // Structural bounds size the fields exactly; other places start small and grow on overflow.
-    const SemiflowResult flows = p_semiflows(net, 2000);
-    const auto bounds = structural_bounds(net, flows);
+    // A net whose every transition puts back as many tokens as it takes is bounded by its token
+    // count, with no semiflow computation.
+    const bool conservative = std::all_of(net.transitions().begin(), net.transitions().end(), [](const Transition& t) {
+      std::uint64_t in = 0, out = 0;
+      for (const Arc& a : t.inputs) in += a.multiplicity;
+      for (const Arc& a : t.outputs) out += a.multiplicity;
+      return in == out;
+    });
+    std::vector<std::optional<std::uint64_t>> bounds(n);
+    if (conservative) {
+      std::uint64_t total = 0;
+      for (Tokens v : m0) total += v;
+      bounds.assign(n, total);
+      // Tighter per-place bounds from semiflows still help the packing, when cheap.
+      if (n <= 200) {
+        const auto tight = structural_bounds(net, p_semiflows(net, 2000));
+        for (PlaceIndex p = 0; p < n; ++p)
+          if (tight[p] && *tight[p] < *bounds[p]) bounds[p] = tight[p];
+      }
+    } else {
+      bounds = structural_bounds(net, p_semiflows(net, 2000));
+    }
     unbounded_candidate_.assign(n, true);
     for (PlaceIndex p = 0; p < n; ++p) {
       if (bounds[p] && *bounds[p] <= 0xFFFFFFFFu) {
@@ -281,7 +301,6 @@ class Explorer {
     std::uint64_t total = 0;
     for (Tokens v : m0) total += v;
     graph_.max_per_marking_ = total;
-    token_sum_.push_back(total);
     graph_.row_start_ = std::make_shared<RowStarts>();
     graph_.targets_ = std::make_shared<Columns>();
     graph_.row_start_->push_back(0);
@@ -316,6 +335,8 @@ class Explorer {
         graph_.codec_.decode(graph_.packed(s), m.data());
         fire.clear();
         const bool vanishing = graph_.policy_->enabled(m.data(), fire);
+        std::uint64_t current_sum = 0;
+        for (Tokens v : m) current_sum += v;
         successors.clear();
         // Successor markings first, then their table slots are prefetched together so that the
         // cache misses of the lookups overlap instead of queueing.
@@ -367,8 +388,7 @@ class Explorer {
               graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
               if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
             }
-            const std::uint64_t sum = token_sum_[s] + sum_change;
-            token_sum_.push_back(sum);
+            const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
             graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
             if (grows_candidate && any_candidate_) {
               if (auto witness = covers_ancestor(target)) {
@@ -400,7 +420,6 @@ class Explorer {
 
  private:
   void finish(ExplorationResult& result, std::chrono::steady_clock::time_point started) {
-    token_sum_.release();
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     result.graph = std::move(graph_);
   }
@@ -487,7 +506,6 @@ class Explorer {
   StateSpace graph_;
   std::vector<bool> unbounded_candidate_;
   bool any_candidate_ = false;
-  detail::MappedArray<std::uint64_t> token_sum_;
   std::vector<std::uint64_t> batch_keys_;
   std::vector<std::uint64_t> batch_hash_;
   static constexpr std::uint64_t kEmptySlot = 0xFFFFFFFFFFFFFFFFULL;

@@ -72,7 +72,8 @@ bool scalar_bool(const std::string& file, const YAML::Node& node, std::string_vi
                    std::string(what) + " must be true or false, got " + describe_node(node));
 }
 
-MapReader::MapReader(const std::string& file, const YAML::Node& node, std::string context)
+MapReader::MapReader(const std::string& file, const YAML::Node& node, std::string context,
+                     std::string key_noun)
     : file_(file), node_(node), context_(std::move(context)) {
   if (!node.IsDefined() || !node.IsMap())
     throw InputError(location_of(file, node),
@@ -83,7 +84,8 @@ MapReader::MapReader(const std::string& file, const YAML::Node& node, std::strin
       throw InputError(location_of(file, kv.first), "keys in " + context_ + " must be text");
     if (!seen.insert(kv.first.Scalar()).second)
       throw InputError(location_of(file, kv.first),
-                       "duplicate key " + quoted(kv.first.Scalar()) + " in " + context_);
+                       key_noun == "key" ? "duplicate key " + quoted(kv.first.Scalar()) + " in " + context_
+                                         : "duplicate " + key_noun + " " + quoted(kv.first.Scalar()));
   }
 }
 

@@ -74,7 +74,7 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
   NetBuilder builder(name, {file, 1});
 
   const YAML::Node places = top.required("places");
-  MapReader place_map(file, places, "'places'");
+  MapReader place_map(file, places, "'places'", "place id");
   for (const auto& [id, value] : place_map.entries()) {
     SourceLocation where = location_of(file, value);
     if (value.IsMap()) {
@@ -91,9 +91,10 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
 
   const YAML::Node transitions = top.get("transitions");
   if (transitions.IsDefined() && !transitions.IsNull()) {
-    MapReader transition_map(file, transitions, "'transitions'");
+    MapReader transition_map(file, transitions, "'transitions'", "transition id");
     for (const auto& [id, value] : transition_map.entries()) {
       MapReader tr(file, value, "transition '" + id + "'");
+      for (const char* key : {"priority", "server", "in", "out", "inhibit", "test"}) tr.allow(key);
       Transition t;
       t.id = id;
       t.origin = location_of(file, value);

@@ -1,7 +1,13 @@
 add_executable(tasknet_analysis_tests
   label_test.cpp
+  ctmc_test.cpp
+  mcc_test.cpp
+  net_io_test.cpp
+  measures_test.cpp
+  state_space_test.cpp
+  prism_test.cpp
 )
-target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_analysis GTest::gtest_main)
+target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_analysis Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE
   TASKNET_SHARED_DIR="${TASKNET_SHARED_DIR}"
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

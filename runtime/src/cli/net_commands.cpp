@@ -254,7 +254,7 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
         if (shown++ >= 10) continue;
         std::printf("             P = %.12g  %s %s\n", r.steady->class_probability[c],
                     k.states.size() == 1 ? "absorbing" : ("class of " + std::to_string(k.states.size())).c_str(),
-                    marking_text(net, g.marking(r.chain->state[k.states[0]]), 8).c_str());
+                    marking_text(net, g.marking(r.chain->graph_state(k.states[0])), 8).c_str());
       }
       if (shown > 10) std::printf("             … %zu closed classes in all\n", shown);
     }

@@ -21,10 +21,17 @@ struct Ctmc {
 
   SparseRows rates;                // off-diagonal generator, by source state
   std::vector<double> exit_rate;   // q_i = −q_ii
-  std::vector<double> initial;     // initial distribution over tangible states
-  std::vector<StateIndex> state;   // tangible index → reachability-graph state
-  std::vector<std::uint32_t> tangible_of;  // reachability-graph state → tangible index (or kNone)
+  std::vector<std::pair<std::uint32_t, double>> initial;  // initial distribution (sparse)
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+  // Tangible index ↔ reachability-graph state; the identity (and stored as nothing) when the
+  // graph has no vanishing markings.
+  StateIndex graph_state(std::uint32_t i) const { return state.empty() ? i : state[i]; }
+  std::uint32_t tangible_index(StateIndex s) const { return tangible_of.empty() ? s : tangible_of[s]; }
+  std::vector<double> initial_distribution() const;
+
+  std::vector<StateIndex> state;
+  std::vector<std::uint32_t> tangible_of;
 
   std::size_t memory_bytes() const;
 };

@@ -25,6 +25,14 @@ StronglyConnectedComponents strongly_connected_components(std::span<const std::u
 StronglyConnectedComponents strongly_connected_components(std::span<const std::uint64_t> row_start,
                                                            std::span<const std::uint32_t> targets);
 
+// Whether the graph is one strongly connected component, decided cheaply when it is: `root`
+// reaches every node (breadth-first) and every node reaches `root` (sweeps over the rows in both
+// directions until nothing changes — sequential memory access). Returns false when it cannot
+// confirm within a bounded number of sweeps; the caller then runs the full decomposition.
+bool confirmed_strongly_connected(std::span<const std::uint64_t> row_start,
+                                  std::span<const std::uint32_t> targets, std::uint32_t root,
+                                  bool root_reaches_all_known = false);
+
 }  // namespace tasknet::analysis
 
 #include "tasknet/analysis/detail/graph_impl.hpp"

@@ -37,7 +37,9 @@ bool scalar_bool(const std::string& file, const YAML::Node& node, std::string_vi
 // keys that are allowed. Duplicate keys are rejected on construction.
 class MapReader {
  public:
-  MapReader(const std::string& file, const YAML::Node& node, std::string context);
+  // `key_noun` names the keys in the duplicate-key message ("duplicate place id 'a'").
+  MapReader(const std::string& file, const YAML::Node& node, std::string context,
+            std::string key_noun = "key");
 
   bool has(std::string_view key) const;
   // Marks the key as known and returns its node (undefined node if absent).

@@ -1,0 +1,305 @@
+// Closed-form checks of the CTMC pipeline. Direct solves are compared at 1e-12 (UMFPACK on chains
+// of a few states is exact to rounding); transient values use a truncation bound of 1e-13 and are
+// compared at 1e-11; iterative solves with residual 1e-14 are compared at 1e-10.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numeric>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+using testing::measure;
+using testing::net_from_yaml;
+using testing::run;
+
+constexpr double kDirect = 1e-12;
+constexpr double kTransient = 1e-11;
+
+double probability_sum(const AnalysisResult& r) {
+  return std::accumulate(r.steady->distribution.begin(), r.steady->distribution.end(), 0.0);
+}
+
+TEST(Ctmc, TwoStateChainSteadyAndTransient) {
+  const Net net = net_from_yaml(R"(
+places: {up: 1, down: 0}
+transitions:
+  fail: {rate: 0.3, in: [up], out: [down]}
+  repair: {rate: 2.0, in: [down], out: [up]}
+)");
+  const std::vector<double> times{0.0, 0.1, 1.0, 2.5, 10.0};
+  const AnalysisResult r = run(net, {"up=up"}, times);
+  const double a = 0.3, b = 2.0;
+  EXPECT_EQ(r.graph.tangible_count(), 2u);
+  EXPECT_NEAR(measure(r, "up").steady[0], b / (a + b), kDirect);
+  for (std::size_t i = 0; i < times.size(); ++i)
+    EXPECT_NEAR(measure(r, "up").transient[0][i], b / (a + b) + a / (a + b) * std::exp(-(a + b) * times[i]), kTransient)
+        << "t=" << times[i];
+  EXPECT_NEAR(probability_sum(r), 1.0, 1e-12);
+}
+
+// M/M/1/K with K = 5, λ = 1.5, μ = 2: π_k = ρ^k (1 − ρ) / (1 − ρ^(K+1)).
+const char* kMM1K = R"(
+places: {queue: 0, free: 5}
+transitions:
+  arrive: {rate: 1.5, in: [free], out: [queue]}
+  serve: {rate: 2.0, in: [queue], out: [free]}
+)";
+
+TEST(Ctmc, BirthDeathSteadyStateMatchesClosedForm) {
+  const Net net = net_from_yaml(kMM1K);
+  const AnalysisResult r = run(net, {"dist=D[#queue]", "mean=E[#queue]", "served=T(serve)"});
+  const double rho = 1.5 / 2.0;
+  const double norm = (1 - rho) / (1 - std::pow(rho, 6));
+  const MeasureResult& dist = measure(r, "dist");
+  ASSERT_EQ(dist.values.size(), 6u);
+  double mean = 0;
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(dist.values[k], static_cast<long long>(k));
+    EXPECT_NEAR(dist.steady[k], std::pow(rho, k) * norm, kDirect) << "k=" << k;
+    mean += k * std::pow(rho, k) * norm;
+  }
+  EXPECT_NEAR(measure(r, "mean").steady[0], mean, kDirect);
+  // Throughput of the server: μ · P(queue > 0) = λ · P(queue < K).
+  EXPECT_NEAR(measure(r, "served").steady[0], 2.0 * (1 - norm), kDirect);
+  EXPECT_NEAR(measure(r, "served").steady[0], 1.5 * (1 - std::pow(rho, 5) * norm), kDirect);
+}
+
+TEST(Ctmc, BirthDeathTransientMatchesMatrixExponential) {
+  const Net net = net_from_yaml(kMM1K);
+  const std::vector<double> times{0.25, 1.0, 3.0, 12.0};
+  const AnalysisResult r = run(net, {"dist=D[#queue]"}, times);
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(6, 6);
+  for (int k = 0; k < 6; ++k) {
+    if (k < 5) q(k, k + 1) = 1.5;
+    if (k > 0) q(k, k - 1) = 2.0;
+    q(k, k) = -q.row(k).sum();
+  }
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const Eigen::MatrixXd p = (q * times[i]).exp();
+    for (int k = 0; k < 6; ++k)
+      EXPECT_NEAR(measure(r, "dist").transient[k][i], p(0, k), kTransient) << "t=" << times[i] << " k=" << k;
+  }
+}
+
+TEST(Ctmc, InfiniteServerScalesWithEnablingDegree) {
+  // Up to 4 customers, each served at rate 1 in parallel: π_k ∝ (λ/μ)^k / k!.
+  const Net net = net_from_yaml(R"(
+places: {busy: 0, idle: 4}
+transitions:
+  arrive: {rate: 3, in: [idle], out: [busy]}
+  serve: {rate: 1, server: infinite, in: [busy], out: [idle]}
+)");
+  const AnalysisResult r = run(net, {"dist=D[#busy]"});
+  double norm = 0;
+  for (int k = 0; k <= 4; ++k) norm += std::pow(3.0, k) / std::tgamma(k + 1.0);
+  for (int k = 0; k <= 4; ++k)
+    EXPECT_NEAR(measure(r, "dist").steady[k], std::pow(3.0, k) / std::tgamma(k + 1.0) / norm, kDirect);
+}
+
+TEST(Ctmc, ConflictingImmediatesBranchByWeight) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, V: 0, B: 0, C: 0}
+transitions:
+  go: {rate: 1, in: [A], out: [V]}
+  toB: {weight: 1, in: [V], out: [B]}
+  toC: {weight: 3, in: [V], out: [C]}
+  backB: {rate: 2, in: [B], out: [A]}
+  backC: {rate: 4, in: [C], out: [A]}
+)");
+  const AnalysisResult r = run(net, {"A=A", "B=B", "C=C", "tB=T(toB)", "tC=T(toC)", "go=T(go)"});
+  EXPECT_EQ(r.graph.tangible_count(), 3u);
+  EXPECT_EQ(r.graph.vanishing_count(), 1u);
+  EXPECT_NEAR(measure(r, "A").steady[0], 16.0 / 21, kDirect);
+  EXPECT_NEAR(measure(r, "B").steady[0], 2.0 / 21, kDirect);
+  EXPECT_NEAR(measure(r, "C").steady[0], 3.0 / 21, kDirect);
+  EXPECT_NEAR(measure(r, "go").steady[0], 16.0 / 21, kDirect);
+  EXPECT_NEAR(measure(r, "tB").steady[0], 4.0 / 21, kDirect);
+  EXPECT_NEAR(measure(r, "tC").steady[0], 12.0 / 21, kDirect);
+}
+
+TEST(Ctmc, HigherPriorityPreemptsHeavierWeight) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, V: 0, B: 0, C: 0}
+transitions:
+  go: {rate: 1, in: [A], out: [V]}
+  high: {weight: 1, priority: 2, in: [V], out: [B]}
+  low: {weight: 100, priority: 1, in: [V], out: [C]}
+  back: {rate: 3, in: [B], out: [A]}
+  backC: {rate: 3, in: [C], out: [A]}
+)");
+  const AnalysisResult r = run(net, {"B=B", "C=C"});
+  EXPECT_EQ(r.graph.size(), 3u);  // C is never marked
+  EXPECT_EQ(measure(r, "C").steady[0], 0.0);
+  EXPECT_NEAR(measure(r, "B").steady[0], 1.0 / 4, kDirect);
+  ASSERT_TRUE(r.logic);
+  EXPECT_FALSE(r.logic->fires[*net.find_transition("low")]);
+}
+
+TEST(Ctmc, VanishingLoopIsEliminatedExactly) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, V1: 0, V2: 0, B: 0, C: 0}
+transitions:
+  go: {rate: 1, in: [A], out: [V1]}
+  loop12: {weight: 1, in: [V1], out: [V2]}
+  loop21: {weight: 1, in: [V2], out: [V1]}
+  exitB: {weight: 1, in: [V1], out: [B]}
+  exitC: {weight: 2, in: [V2], out: [C]}
+  backB: {rate: 2, in: [B], out: [A]}
+  backC: {rate: 4, in: [C], out: [A]}
+)");
+  const AnalysisResult r = run(net, {"A=A", "B=B", "C=C", "loops=T(loop12)"});
+  EXPECT_EQ(r.graph.vanishing_count(), 2u);
+  EXPECT_NEAR(measure(r, "A").steady[0], 5.0 / 7, kDirect);
+  EXPECT_NEAR(measure(r, "B").steady[0], 3.0 / 14, kDirect);
+  EXPECT_NEAR(measure(r, "C").steady[0], 1.0 / 14, kDirect);
+  // Expected firings of loop12 per passage from V1: 1/2 + (1/2)(1/3)·... = 3/5.
+  EXPECT_NEAR(measure(r, "loops").steady[0], 5.0 / 7 * 3.0 / 5, kDirect);
+}
+
+TEST(Ctmc, InitialVanishingMarkingBecomesADistribution) {
+  const Net net = net_from_yaml(R"(
+places: {start: 1, A: 0, B: 0}
+transitions:
+  toA: {weight: 1, in: [start], out: [A]}
+  toB: {weight: 3, in: [start], out: [B]}
+  ab: {rate: 1, in: [A], out: [B]}
+  ba: {rate: 1, in: [B], out: [A]}
+)");
+  const std::vector<double> times{0.0, 0.5, 2.0};
+  const AnalysisResult r = run(net, {"A=A"}, times);
+  ASSERT_TRUE(r.chain);
+  EXPECT_EQ(r.chain->size(), 2u);
+  for (std::size_t i = 0; i < times.size(); ++i)
+    EXPECT_NEAR(measure(r, "A").transient[0][i], 0.5 - 0.25 * std::exp(-2 * times[i]), kTransient);
+  EXPECT_NEAR(measure(r, "A").steady[0], 0.5, kDirect);
+}
+
+const char* kTwoClosedClasses = R"(
+places: {S: 1, X1: 0, X2: 0, Y1: 0, Y2: 0}
+transitions:
+  toX: {rate: 1, in: [S], out: [X1]}
+  toY: {rate: 3, in: [S], out: [Y1]}
+  x12: {rate: 1, in: [X1], out: [X2]}
+  x21: {rate: 2, in: [X2], out: [X1]}
+  y12: {rate: 5, in: [Y1], out: [Y2]}
+  y21: {rate: 5, in: [Y2], out: [Y1]}
+)";
+
+void check_two_closed_classes(const AnalysisResult& r, double tolerance) {
+  ASSERT_TRUE(r.steady && r.classes);
+  EXPECT_TRUE(r.steady->converged());
+  EXPECT_EQ(r.classes->closed_count(), 2u);
+  std::vector<double> reached;
+  for (std::size_t c = 0; c < r.classes->classes.size(); ++c)
+    if (r.classes->classes[c].closed) reached.push_back(r.steady->class_probability[c]);
+  std::sort(reached.begin(), reached.end());
+  ASSERT_EQ(reached.size(), 2u);
+  EXPECT_NEAR(reached[0], 0.25, tolerance);
+  EXPECT_NEAR(reached[1], 0.75, tolerance);
+  ASSERT_TRUE(r.steady->mean_time_to_absorption);
+  EXPECT_NEAR(*r.steady->mean_time_to_absorption, 0.25, tolerance);
+  EXPECT_NEAR(measure(r, "X1").steady[0], 0.25 * 2.0 / 3, tolerance);
+  EXPECT_NEAR(measure(r, "Y2").steady[0], 0.75 * 0.5, tolerance);
+  EXPECT_NEAR(measure(r, "S").steady[0], 0.0, tolerance);
+  EXPECT_NEAR(probability_sum(r), 1.0, tolerance);
+}
+
+TEST(Ctmc, ReducibleChainWeightsClassesByAbsorption) {
+  const Net net = net_from_yaml(kTwoClosedClasses);
+  check_two_closed_classes(run(net, {"X1=X1", "Y2=Y2", "S=S"}), kDirect);
+}
+
+TEST(Ctmc, ReducibleChainIterativeAgreesWithDirect) {
+  const Net net = net_from_yaml(kTwoClosedClasses);
+  check_two_closed_classes(run(net, {"X1=X1", "Y2=Y2", "S=S"}, {}, LinearMethod::kGaussSeidel, 1e-14), 1e-10);
+  // Plain Jacobi cannot converge here: each 2-state class has a periodic embedded chain.
+  const AnalysisResult plain = run(net, {"X1=X1"}, {}, LinearMethod::kJacobi, 1e-14);
+  EXPECT_FALSE(plain.steady->converged());
+  // Damped Jacobi does.
+  AnalysisRequest request;
+  for (const char* m : {"X1=X1", "Y2=Y2", "S=S"}) request.measures.push_back(parse_measure_assignment(m, net));
+  request.solver.method = LinearMethod::kJacobi;
+  request.solver.relaxation = 0.8;
+  request.solver.tolerance = 1e-14;
+  check_two_closed_classes(analyse(net, request), 1e-10);
+}
+
+TEST(Ctmc, PeriodicEmbeddedChain) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, B: 0, C: 0}
+transitions:
+  ab: {rate: 1, in: [A], out: [B]}
+  bc: {rate: 2, in: [B], out: [C]}
+  ca: {rate: 3, in: [C], out: [A]}
+)");
+  const AnalysisResult r = run(net, {"A=A", "B=B", "C=C"});
+  ASSERT_EQ(r.classes->classes.size(), 1u);
+  EXPECT_TRUE(r.classes->classes[0].closed);
+  EXPECT_EQ(r.classes->classes[0].period, 3u);
+  EXPECT_NEAR(measure(r, "A").steady[0], 6.0 / 11, kDirect);
+  EXPECT_NEAR(measure(r, "B").steady[0], 3.0 / 11, kDirect);
+  EXPECT_NEAR(measure(r, "C").steady[0], 2.0 / 11, kDirect);
+}
+
+TEST(Ctmc, AperiodicWhenCyclesOfCoprimeLengthsMeet) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, B: 0, C: 0}
+transitions:
+  ab: {rate: 1, in: [A], out: [B]}
+  ba: {rate: 1, in: [B], out: [A]}
+  bc: {rate: 1, in: [B], out: [C]}
+  ca: {rate: 1, in: [C], out: [A]}
+)");
+  const AnalysisResult r = run(net, {"A=A"});
+  EXPECT_EQ(r.classes->classes[0].period, 1u);  // cycles of length 2 and 3
+}
+
+TEST(Ctmc, TimelessTrapIsReportedNotSolved) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, V1: 0, V2: 0}
+transitions:
+  go: {rate: 1, in: [A], out: [V1]}
+  a: {weight: 1, in: [V1], out: [V2]}
+  b: {weight: 1, in: [V2], out: [V1]}
+)");
+  const AnalysisResult r = run(net, {"A=A"});
+  EXPECT_FALSE(r.chain);
+  EXPECT_EQ(r.ctmc_error,
+            "timeless trap: the vanishing marking [V1] (reached by firing go) can never reach a tangible "
+            "marking; the CTMC is undefined");
+}
+
+TEST(Ctmc, LargeVanishingLoopUsesSparseElimination) {
+  // A ring of 2500 immediate transitions with a small exit at every step: beyond the dense limit.
+  std::string yaml = "places:\n  A: 1\n  B: 0\n";
+  const int ring = 2500;
+  for (int i = 0; i < ring; ++i) yaml += "  r" + std::to_string(i) + ": 0\n";
+  yaml += "transitions:\n  go: {rate: 1, in: [A], out: [r0]}\n  back: {rate: 1, in: [B], out: [A]}\n";
+  for (int i = 0; i < ring; ++i) {
+    yaml += "  n" + std::to_string(i) + ": {weight: 99, in: [r" + std::to_string(i) + "], out: [r" +
+            std::to_string((i + 1) % ring) + "]}\n";
+    yaml += "  x" + std::to_string(i) + ": {weight: 1, in: [r" + std::to_string(i) + "], out: [" +
+            (i % 2 == 0 ? "A" : "B") + "]}\n";
+  }
+  const Net net = net_from_yaml(yaml);
+  const AnalysisResult r = run(net, {"B=B"});
+  ASSERT_TRUE(r.chain) << r.ctmc_error;
+  // Exit lands on B when taken at an odd step: p_odd = Σ_k odd 0.01·0.99^k / (1 − 0.99^ring).
+  double odd = 0, total = 0;
+  for (int k = 0; k < ring; ++k) {
+    const double p = 0.01 * std::pow(0.99, k);
+    total += p;
+    if (k % 2) odd += p;
+  }
+  const double to_b = odd / total;
+  // Leaving A at rate 1 goes to B with probability to_b (else straight back to A); B leaves at 1.
+  EXPECT_NEAR(measure(r, "B").steady[0], to_b / (1 + to_b), 1e-10);
+}
+
+}  // namespace
+}  // namespace tasknet::analysis

@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+const char* kNet = R"(
+places:
+  p.BallOppGoal: 0
+  p.NOT_BallOppGoal: 1
+  action.R1CatchBall: 1
+  a.R2CatchBall: 1
+  queue: 3
+transitions:
+  score: {rate: 1, in: [p.NOT_BallOppGoal], out: [p.BallOppGoal]}
+)";
+
+double eval(const std::string& text, const Net& net) {
+  const Expression e = Expression::parse(text, net);
+  const Marking m = net.initial_marking();
+  return e.evaluate(m.data());
+}
+
+TEST(Expression, CountsComparisonsAndLogic) {
+  const Net net = testing::net_from_yaml(kNet);
+  EXPECT_EQ(eval("#queue", net), 3);
+  EXPECT_EQ(eval("#queue * 2 - 1", net), 5);
+  EXPECT_EQ(eval("#queue >= 3", net), 1);
+  EXPECT_EQ(eval("#queue == 2", net), 0);
+  EXPECT_EQ(eval("#queue != 2 && !BallOppGoal", net), 1);
+  EXPECT_EQ(eval("BallOppGoal || NOT_BallOppGoal", net), 1);
+  EXPECT_EQ(eval("#action.R1CatchBall + #action.R2CatchBall >= 2", net), 1);
+  EXPECT_EQ(eval("#p.BallOppGoal > 0", net), 0);
+  EXPECT_EQ(eval("-#queue < 0", net), 1);
+  EXPECT_EQ(eval("(#queue - 1) * (#queue - 3) == 0", net), 1);
+  EXPECT_TRUE(Expression::parse("#queue > 1", net).is_condition());
+  EXPECT_FALSE(Expression::parse("#queue + 1", net).is_condition());
+}
+
+void expect_error(const std::string& text, const std::string& message) {
+  const Net net = testing::net_from_yaml(kNet);
+  try {
+    Expression::parse(text, net, {"--measure", 0});
+    FAIL() << "accepted " << text;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+TEST(Expression, RejectsMalformedInputWithPosition) {
+  expect_error("#qeue > 0", "--measure: error: in expression '#qeue > 0' at column 2: unknown place 'qeue'");
+  expect_error("#queue >", "--measure: error: in expression '#queue >' at column 9: unexpected end of expression");
+  expect_error("#queue && BallOppGoal",
+               "--measure: error: in expression '#queue && BallOppGoal' at column 22: '&&' needs conditions on both "
+               "sides, not numbers");
+  expect_error("(#queue > 1", "--measure: error: in expression '(#queue > 1' at column 12: expected ')'");
+  expect_error("#queue > 1 )", "--measure: error: in expression '#queue > 1 )' at column 12: unexpected ')'");
+  expect_error("CatchBall", "--measure: error: in expression 'CatchBall' at column 1: unknown place 'CatchBall'");
+}
+
+TEST(Measure, ParsesKindsAndRejectsNumbersAsConditions) {
+  const Net net = testing::net_from_yaml(kNet);
+  EXPECT_EQ(parse_measure_assignment("g=BallOppGoal", net).kind, MeasureKind::kProbability);
+  EXPECT_EQ(parse_measure_assignment("n=E[#queue]", net).kind, MeasureKind::kExpectation);
+  EXPECT_EQ(parse_measure_assignment("d=D[#queue]", net).kind, MeasureKind::kDistribution);
+  EXPECT_EQ(parse_measure_assignment("t=T(score)", net).kind, MeasureKind::kThroughput);
+  const Measure m = parse_measure_assignment("two=#queue==2", net);
+  EXPECT_EQ(m.name, "two");
+  EXPECT_EQ(m.definition, "#queue==2");
+  try {
+    parse_measure_assignment("n=#queue + 1", net, {"--measure", 0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--measure: error: measure 'n' is a number, not a condition; write E[#queue + 1] for its expected value");
+  }
+  try {
+    parse_measure_assignment("t=T(kick)", net, {"--measure", 0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--measure: error: measure 't': unknown transition 'kick'");
+  }
+  try {
+    parse_measure_assignment("no definition", net, {"--measure", 0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--measure: error: measure 'no definition' must be written NAME=DEFINITION");
+  }
+}
+
+TEST(Measure, AmbiguousPredicateNameAsksForAnId) {
+  const Net net = testing::net_from_yaml("places:\n  x: {initial: 0, label: p.Seen}\n  y: {initial: 0, label: predicate.Seen}\n");
+  try {
+    Expression::parse("Seen", net, {"m", 0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "m: error: in expression 'Seen' at column 1: 'Seen' matches several places (x, y); use the place id");
+  }
+}
+
+TEST(TimeGrid, ParsesRangesAndLists) {
+  EXPECT_EQ(parse_time_grid("0:1:0.25"), (std::vector<double>{0, 0.25, 0.5, 0.75, 1}));
+  EXPECT_EQ(parse_time_grid("1,2,5"), (std::vector<double>{1, 2, 5}));
+  try {
+    parse_time_grid("0:10", {"--times", 0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--times: error: time grid '0:10' must be START:STOP:STEP");
+  }
+  try {
+    parse_time_grid("1,x", {"--times", 0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--times: error: time 'x' in '1,x' is not a number >= 0");
+  }
+}
+
+}  // namespace
+}  // namespace tasknet::analysis

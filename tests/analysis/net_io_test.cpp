@@ -1,0 +1,198 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/text.hpp"
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+const char* kSample = R"(
+format: tasknet-net/1
+name: sample
+description: every element kind once
+places:
+  p.SeeBall: 1
+  p.NOT_SeeBall: 0
+  queue: {initial: 2, label: buffer}
+  a.R1StandBy: 1
+transitions:
+  lose: {rate: 0.25, in: [p.SeeBall], out: [p.NOT_SeeBall]}
+  find: {rate: 1.5, server: infinite, in: {p.NOT_SeeBall: 1}, out: [p.SeeBall]}
+  pick: {weight: 2, priority: 3, in: {queue: 2}, out: [queue], test: [a.R1StandBy], inhibit: {p.NOT_SeeBall: 1}}
+)";
+
+TEST(YamlNet, ReadsEveryElement) {
+  const Net net = testing::net_from_yaml(kSample);
+  EXPECT_EQ(net.name(), "sample");
+  ASSERT_EQ(net.place_count(), 4u);
+  EXPECT_EQ(net.place(0).parsed.kind, PlaceKind::kPredicate);
+  EXPECT_TRUE(net.place(1).parsed.negated);
+  EXPECT_EQ(net.place(2).label, "buffer");
+  EXPECT_EQ(net.place(2).initial, 2u);
+  EXPECT_EQ(net.place(3).parsed.kind, PlaceKind::kAction);
+  const Transition& find = net.transition(*net.find_transition("find"));
+  EXPECT_EQ(find.server, Server::kInfinite);
+  EXPECT_EQ(find.rate, 1.5);
+  const Transition& pick = net.transition(*net.find_transition("pick"));
+  EXPECT_TRUE(pick.immediate());
+  EXPECT_EQ(pick.weight, 2);
+  EXPECT_EQ(pick.priority, 3);
+  EXPECT_EQ(pick.inputs, (std::vector<Arc>{{2, 2}}));
+  EXPECT_EQ(pick.tests, (std::vector<Arc>{{3, 1}}));
+  EXPECT_EQ(pick.inhibitors, (std::vector<Arc>{{1, 1}}));
+}
+
+void expect_same_net(const Net& a, const Net& b) {
+  ASSERT_EQ(a.place_count(), b.place_count());
+  ASSERT_EQ(a.transition_count(), b.transition_count());
+  for (PlaceIndex p = 0; p < a.place_count(); ++p) {
+    EXPECT_EQ(a.place(p).id, b.place(p).id);
+    EXPECT_EQ(a.place(p).label, b.place(p).label);
+    EXPECT_EQ(a.place(p).initial, b.place(p).initial);
+  }
+  for (TransitionIndex t = 0; t < a.transition_count(); ++t) {
+    const Transition &x = a.transition(t), &y = b.transition(t);
+    EXPECT_EQ(x.id, y.id);
+    EXPECT_EQ(x.timing, y.timing);
+    EXPECT_EQ(x.rate, y.rate);
+    EXPECT_EQ(x.server, y.server);
+    EXPECT_EQ(x.weight, y.weight);
+    EXPECT_EQ(x.priority, y.priority);
+    EXPECT_EQ(x.inputs, y.inputs);
+    EXPECT_EQ(x.outputs, y.outputs);
+    EXPECT_EQ(x.inhibitors, y.inhibitors);
+    EXPECT_EQ(x.tests, y.tests);
+  }
+}
+
+TEST(YamlNet, RoundTripsThroughEveryWriter) {
+  const Net net = testing::net_from_yaml(kSample);
+  expect_same_net(net, read_yaml_net(write_yaml_net(net), "again.yaml"));
+  expect_same_net(net, read_pnml(write_pnml(net), "again.pnml"));
+  expect_same_net(net, read_pnml(write_pipe_pnml(net), "again-pipe.pnml"));
+}
+
+TEST(YamlNet, RoundTripKeepsRatesExact) {
+  const Net net = testing::net_from_yaml("places: {a: 1}\ntransitions:\n  t: {rate: 0.1, in: [a], out: [a]}\n");
+  const Net again = read_pnml(write_pnml(net), "x.pnml");
+  EXPECT_EQ(again.transition(0).rate, 0.1);
+}
+
+TEST(Pnml, ReadsTheMccGrammarWithDefaultRate) {
+  NetReadOptions options;
+  options.default_rate = 2.5;
+  const Net net = read_net_file(testing::data_dir() + "/mcc/Kanban-PT-00005/model.pnml", options);
+  EXPECT_EQ(net.place_count(), 16u);
+  EXPECT_EQ(net.transition_count(), 16u);
+  for (const Transition& t : net.transitions()) {
+    EXPECT_EQ(t.timing, Timing::kExponential);
+    EXPECT_EQ(t.rate, 2.5);
+  }
+  EXPECT_EQ(net.place(*net.find_place("P1")).initial, 5u);
+}
+
+TEST(Pnml, ReadsPipeGspnDialect) {
+  const std::string pipe = R"(<?xml version="1.0" encoding="ISO-8859-1"?>
+<pnml>
+<net id="Net-One" type="P/T net">
+<token id="Default" enabled="true" red="0" green="0" blue="0"/>
+<place id="P0"><name><value>P0</value></name><initialMarking><value>Default,2</value></initialMarking></place>
+<place id="P1"><name><value>P1</value></name><initialMarking><value>Default,0</value></initialMarking></place>
+<transition id="T0"><name><value>T0</value></name><rate><value>0.5</value></rate><timed><value>true</value></timed>
+<infiniteServer><value>true</value></infiniteServer><priority><value>1</value></priority></transition>
+<transition id="T1"><name><value>T1</value></name><rate><value>3</value></rate><timed><value>false</value></timed>
+<infiniteServer><value>false</value></infiniteServer><priority><value>4</value></priority></transition>
+<arc id="P0 to T0" source="P0" target="T0"><inscription><value>Default,1</value></inscription><type value="normal"/></arc>
+<arc id="T0 to P1" source="T0" target="P1"><inscription><value>Default,1</value></inscription><type value="normal"/></arc>
+<arc id="P1 to T1" source="P1" target="T1"><inscription><value>Default,2</value></inscription><type value="normal"/></arc>
+<arc id="P0 to T1" source="P0" target="T1"><inscription><value>Default,1</value></inscription><type value="inhibitor"/></arc>
+</net>
+</pnml>)";
+  const Net net = read_pnml(pipe, "pipe.xml");
+  EXPECT_EQ(net.place(0).initial, 2u);
+  const Transition& t0 = net.transition(0);
+  EXPECT_EQ(t0.timing, Timing::kExponential);
+  EXPECT_EQ(t0.rate, 0.5);
+  EXPECT_EQ(t0.server, Server::kInfinite);
+  const Transition& t1 = net.transition(1);
+  EXPECT_EQ(t1.timing, Timing::kImmediate);
+  EXPECT_EQ(t1.weight, 3);
+  EXPECT_EQ(t1.priority, 4);
+  EXPECT_EQ(t1.inputs, (std::vector<Arc>{{1, 2}}));
+  EXPECT_EQ(t1.inhibitors, (std::vector<Arc>{{0, 1}}));
+}
+
+TEST(Dot, DrawsPlacesTransitionsAndArcKinds) {
+  const std::string dot = write_dot(testing::net_from_yaml(kSample));
+  EXPECT_NE(dot.find("digraph \"sample\""), std::string::npos);
+  EXPECT_NE(dot.find("p2 -> t2 [label=\"2\"]"), std::string::npos);
+  EXPECT_NE(dot.find("arrowhead=odot"), std::string::npos);
+  EXPECT_NE(dot.find("style=dashed, dir=both"), std::string::npos);
+  EXPECT_NE(dot.find("fillcolor=black"), std::string::npos);
+}
+
+TEST(NetFile, UnknownExtensionIsRejected) {
+  try {
+    read_net_file("model.txt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "model.txt: error: unknown net file type '.txt'; expected .yaml, .yml, .pnml or .xml");
+  }
+}
+
+TEST(NetFile, MissingFileIsRejected) {
+  try {
+    read_net_file("/nonexistent/net.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/net.yaml: error: cannot open file");
+  }
+}
+
+TEST(Text, FormatsShortestRoundTrip) {
+  EXPECT_EQ(format_double(0.1), "0.1");
+  EXPECT_EQ(format_double(3), "3");
+  EXPECT_EQ(format_double(1e-6), "1e-06");
+  EXPECT_EQ(parse_double("1e-06"), 1e-6);
+  EXPECT_FALSE(parse_double("1.0x"));
+  EXPECT_FALSE(parse_integer("1.5"));
+}
+
+// ---- The malformed-input corpus: tests/data/bad/NAME with the exact message in NAME.expected.
+
+std::vector<std::string> bad_inputs() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(testing::data_dir() + "/bad"))
+    if (e.path().extension() != ".expected") out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class BadInput : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadInput, IsRejectedWithTheExactMessage) {
+  const std::string path = testing::data_dir() + "/bad/" + GetParam();
+  std::string expected(trim(read_text_file(path + ".expected")));
+  expected.replace(expected.find("{file}"), 6, path);
+  try {
+    read_net_file(path);
+    FAIL() << "accepted " << path;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(bad_inputs()), [](const auto& info) {
+  std::string name = info.param;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+});
+
+TEST(BadInput, CorpusHasAtLeastTwentyFiles) { EXPECT_GE(bad_inputs().size(), 20u); }
+
+}  // namespace
+}  // namespace tasknet::analysis

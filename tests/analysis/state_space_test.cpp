@@ -1,0 +1,146 @@
+#include <gtest/gtest.h>
+
+#include "tasknet/analysis/export.hpp"
+#include "tasknet/analysis/invariants.hpp"
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+TEST(StateSpace, UnboundedNetGivesAPumpingWitness) {
+  const Net net = testing::net_from_yaml(R"(
+places: {a: 1, b: 0, heap: 0}
+transitions:
+  ab: {rate: 1, in: [a], out: [b]}
+  ba: {rate: 1, in: [b], out: [a, heap]}
+)");
+  const ExplorationResult r = explore(net);
+  ASSERT_EQ(r.status, ExplorationStatus::kUnbounded);
+  ASSERT_TRUE(r.unbounded);
+  EXPECT_EQ(net.place(r.unbounded->place).id, "heap");
+  // Replaying prefix then pump from the initial marking covers the prefix marking strictly.
+  Marking m = net.initial_marking();
+  for (TransitionIndex t : r.unbounded->prefix) m = net.fire(t, m);
+  Marking pumped = m;
+  for (TransitionIndex t : r.unbounded->pump) {
+    ASSERT_TRUE(net.locally_enabled(t, pumped));
+    pumped = net.fire(t, pumped);
+  }
+  for (PlaceIndex p = 0; p < m.size(); ++p) EXPECT_GE(pumped[p], m[p]);
+  EXPECT_GT(pumped[r.unbounded->place], m[r.unbounded->place]);
+}
+
+TEST(StateSpace, CoverabilityTreeMarksOmega) {
+  const Net net = testing::net_from_yaml(R"(
+places: {a: 1, b: 0, heap: 0}
+transitions:
+  ab: {rate: 1, in: [a], out: [b]}
+  ba: {rate: 1, in: [b], out: [a, heap]}
+)");
+  const CoverabilityTree tree = coverability_tree(net);
+  EXPECT_FALSE(tree.truncated);
+  EXPECT_EQ(tree.place_bounds[*net.find_place("a")], 1u);
+  EXPECT_EQ(tree.place_bounds[*net.find_place("b")], 1u);
+  EXPECT_EQ(tree.place_bounds[*net.find_place("heap")], kOmega);
+  EXPECT_TRUE(tree.deadlocks.empty());
+}
+
+TEST(StateSpace, PackedMarkingsGrowFieldsWhenNeeded) {
+  // Not conservative and no semiflow bounds "pile": its field must widen past 8 bits.
+  const Net net = testing::net_from_yaml(R"(
+places: {fuel: 300, pile: 0}
+transitions:
+  burn: {rate: 1, in: [fuel], out: [pile]}
+  spark: {rate: 1, in: {fuel: 2}, out: [pile]}
+)");
+  const ExplorationResult r = explore(net);
+  ASSERT_EQ(r.status, ExplorationStatus::kComplete);
+  EXPECT_EQ(r.graph.max_tokens_per_place()[*net.find_place("pile")], 300u);
+  const auto found = r.graph.find(Marking{0, 300});
+  ASSERT_TRUE(found);
+  EXPECT_EQ(r.graph.kind(*found), StateKind::kDeadlock);
+  EXPECT_FALSE(r.graph.find(Marking{1, 1}));
+}
+
+TEST(StateSpace, GspnKindsAndPriorityFiltering) {
+  const Net net = testing::net_from_yaml(R"(
+places: {A: 1, V: 0, B: 0, C: 0}
+transitions:
+  go: {rate: 1, in: [A], out: [V]}
+  high: {weight: 1, priority: 2, in: [V], out: [B]}
+  low: {weight: 1, priority: 1, in: [V], out: [C]}
+)");
+  ExplorationOptions gspn;
+  const ExplorationResult g = explore(net, gspn);
+  EXPECT_EQ(g.graph.size(), 3u);
+  EXPECT_EQ(g.graph.vanishing_count(), 1u);
+  EXPECT_EQ(g.graph.deadlock_count(), 1u);
+  ExplorationOptions pt;
+  pt.rule = FiringRule::kPlaceTransition;
+  const ExplorationResult p = explore(net, pt);
+  EXPECT_EQ(p.graph.size(), 4u);  // untimed: both branches fire
+  EXPECT_EQ(p.graph.vanishing_count(), 0u);
+}
+
+TEST(StateSpace, ZeroWeightImmediateNeverFires) {
+  const Net net = testing::net_from_yaml(R"(
+places: {A: 1, B: 0, C: 0}
+transitions:
+  never: {weight: 0, in: [A], out: [B]}
+  always: {weight: 1, in: [A], out: [C]}
+)");
+  const ExplorationResult r = explore(net);
+  EXPECT_EQ(r.graph.size(), 2u);
+  EXPECT_TRUE(r.graph.find(Marking{0, 0, 1}));
+}
+
+TEST(StateSpace, ShortestDeadlockSequence) {
+  const Net net = testing::net_from_yaml(R"(
+places: {s: 1, m: 0, far: 0, end: 0}
+transitions:
+  short: {rate: 1, in: [s], out: [end]}
+  detour: {rate: 1, in: [s], out: [m]}
+  on: {rate: 1, in: [m], out: [far]}
+  back: {rate: 1, in: [far], out: [s]}
+)");
+  const ExplorationResult r = explore(net);
+  const QualitativeReport q = qualitative(r.graph);
+  EXPECT_EQ(q.deadlocks, 1u);
+  ASSERT_EQ(q.deadlock_sequence.size(), 1u);
+  EXPECT_EQ(net.transition(q.deadlock_sequence[0]).id, "short");
+  EXPECT_FALSE(q.reversible);
+  EXPECT_FALSE(q.all_live());
+}
+
+TEST(Invariants, SemiflowsOfAMutex) {
+  const Net net = testing::net_from_yaml(R"(
+places: {idle1: 1, crit1: 0, idle2: 1, crit2: 0, lock: 1}
+transitions:
+  enter1: {rate: 1, in: [idle1, lock], out: [crit1]}
+  leave1: {rate: 1, in: [crit1], out: [idle1, lock]}
+  enter2: {rate: 1, in: [idle2, lock], out: [crit2]}
+  leave2: {rate: 1, in: [crit2], out: [idle2, lock]}
+)");
+  const SemiflowResult p = p_semiflows(net);
+  ASSERT_TRUE(p.complete);
+  // idle1+crit1, idle2+crit2, crit1+crit2+lock.
+  EXPECT_EQ(p.flows.size(), 3u);
+  for (const Semiflow& f : p.flows) {
+    std::vector<std::int64_t> w(net.place_count(), 0);
+    for (const auto& [i, v] : f) w[i] = v;
+    EXPECT_TRUE(is_p_invariant(net, w));
+  }
+  const auto bounds = structural_bounds(net, p);
+  for (const auto& b : bounds) EXPECT_EQ(b, 1u);
+  const SemiflowResult t = t_semiflows(net);
+  EXPECT_EQ(t.flows.size(), 2u);  // enter1+leave1, enter2+leave2
+}
+
+TEST(Invariants, NotAnInvariant) {
+  const Net net = testing::net_from_yaml("places: {a: 1, b: 0}\ntransitions:\n  t: {rate: 1, in: [a], out: {b: 2}}\n");
+  EXPECT_FALSE(is_p_invariant(net, {1, 1}));
+  EXPECT_TRUE(is_p_invariant(net, {2, 1}));
+}
+
+}  // namespace
+}  // namespace tasknet::analysis

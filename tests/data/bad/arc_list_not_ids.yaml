@@ -1,0 +1,4 @@
+places:
+  a: 1
+transitions:
+  t: {rate: 1, in: 3}

@@ -1,0 +1,3 @@
+format: tasknet-net/7
+places:
+  a: 1

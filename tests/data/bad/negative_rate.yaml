@@ -1,0 +1,6 @@
+places:
+  a: 1
+transitions:
+  t:
+    rate: -2
+    in: [a]

@@ -1,0 +1,4 @@
+places:
+  x: 1
+transitions:
+  x: {rate: 1, in: [x]}

@@ -1,0 +1,6 @@
+places:
+  queue: 1
+transitions:
+  serve:
+    rate: 1
+    in: [qeue]

@@ -1,0 +1,4 @@
+places:
+  a: 1
+transition:
+  t: {rate: 1}

@@ -1,0 +1,10 @@
+add_executable(tasknet_runtime_tests
+  cli_test.cpp
+)
+target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_test_support
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(tasknet_runtime_tests PRIVATE
+  TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TASKNET_BINARY="$<TARGET_FILE:tasknet>")
+add_dependencies(tasknet_runtime_tests tasknet)
+gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60)

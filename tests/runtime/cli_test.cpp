@@ -1,0 +1,171 @@
+// The `tasknet` command as a user runs it: a real process, its output, its exit status.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "support/process.hpp"
+
+namespace tasknet {
+namespace {
+
+using testing::run_process;
+
+const std::string kData = std::string(TASKNET_SOURCE_DIR) + "/tests/data";
+
+testing::ProcessResult tasknet(std::vector<std::string> args,
+                               std::chrono::milliseconds timeout = std::chrono::seconds(120),
+                               std::chrono::milliseconds interrupt = std::chrono::milliseconds(0)) {
+  args.insert(args.begin(), TASKNET_BINARY);
+  return run_process(args, timeout, interrupt);
+}
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-cli-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class StatespaceOracle : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(StatespaceOracle, PrintsTheContestLinesExactly) {
+  const std::string dir = kData + "/mcc/" + GetParam();
+  const auto r = tasknet({"statespace", dir + "/model.pnml", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream expected(slurp(dir + "/StateSpace.out")), actual(r.out);
+  std::vector<std::string> want, got;
+  const std::regex strip(R"( TECHNIQUES.*$)");
+  for (std::string line; std::getline(expected, line);)
+    if (line.rfind("STATE_SPACE", 0) == 0) want.push_back(std::regex_replace(line, strip, ""));
+  for (std::string line; std::getline(actual, line);) got.push_back(std::regex_replace(line, strip, ""));
+  EXPECT_EQ(got, want);
+}
+
+std::vector<std::string> models() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(kData + "/mcc"))
+    if (e.is_directory()) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Mcc, StatespaceOracle, ::testing::ValuesIn(models()), [](const auto& info) {
+  std::string n = info.param;
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+});
+
+const char* kAbsorbing = R"(
+places: {S: 1, X: 0, Y: 0}
+transitions:
+  toX: {rate: 1, in: [S], out: [X]}
+  toY: {rate: 3, in: [S], out: [Y]}
+)";
+
+TEST(Analyse, JsonHasTheDocumentedShape) {
+  const std::string net = temp_path("absorbing.yaml");
+  std::ofstream(net) << kAbsorbing;
+  const std::string json = temp_path("absorbing.json");
+  const auto r = tasknet({"analyse", net, "--measure", "x=X", "--measure", "n=E[#Y]", "--steady", "--times",
+                          "0:1:0.5", "--json", json, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["format"], "tasknet-analysis/1");
+  EXPECT_EQ(j["states"]["tangible"], 3);
+  EXPECT_EQ(j["states"]["vanishing"], 0);
+  EXPECT_NEAR(j["measures"]["x"]["steady"].get<double>(), 0.25, 1e-12);
+  EXPECT_NEAR(j["measures"]["n"]["steady"].get<double>(), 0.75, 1e-12);
+  const auto& curve = j["measures"]["x"]["transient"];
+  ASSERT_EQ(curve.size(), 3u);
+  EXPECT_EQ(curve[1]["t"], 0.5);
+  EXPECT_NEAR(curve[1]["value"].get<double>(), 0.25 * (1 - std::exp(-4 * 0.5)), 1e-10);
+  EXPECT_NEAR(j["absorption"]["mean_time"].get<double>(), 0.25, 1e-12);
+  EXPECT_EQ(j["absorption"]["classes"].size(), 2u);
+  EXPECT_EQ(j["qualitative"]["deadlocks"], 2);
+  EXPECT_TRUE(j["qualitative"]["safe"]);
+  EXPECT_NEAR(j["solver"]["probability_sum"].get<double>(), 1.0, 1e-12);
+  EXPECT_NE(r.out.find("deadlocks    2; closest [X] after toX"), std::string::npos) << r.out;
+}
+
+TEST(Analyse, BadInputExitsOneWithTheDiagnostic) {
+  const auto r = tasknet({"analyse", kData + "/bad/zero_rate.yaml"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, kData + "/bad/zero_rate.yaml:4: error: transition 't' has rate 0; a rate must be a finite number > 0\n");
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(Analyse, BadMeasureExitsOne) {
+  const std::string net = temp_path("m.yaml");
+  std::ofstream(net) << kAbsorbing;
+  const auto r = tasknet({"analyse", net, "-m", "x=#Z > 0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "--measure: error: in expression '#Z > 0' at column 2: unknown place 'Z'\n");
+}
+
+TEST(Analyse, UnboundedNetIsReportedWithItsWitness) {
+  const std::string net = temp_path("unbounded.yaml");
+  std::ofstream(net) << "places: {a: 1, heap: 0}\ntransitions:\n  grow: {rate: 1, in: [a], out: [a, heap]}\n";
+  const auto r = tasknet({"analyse", net, "--quiet"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.out.find("the net is unbounded: place 'heap' grows without limit"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("repeat: grow"), std::string::npos);
+  EXPECT_NE(r.out.find("heap=ω"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
+  EXPECT_EQ(tasknet({}).exit_code, 2);
+  EXPECT_EQ(tasknet({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(tasknet({"analyse"}).exit_code, 2);
+  for (const char* sub : {"statespace", "analyse", "export"}) {
+    const auto r = tasknet({sub, "--help"});
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+  const auto top = tasknet({"--help"});
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.out.find("statespace"), std::string::npos);
+}
+
+TEST(Export, WritesPrismFilesAndNetFormats) {
+  const std::string net = temp_path("e.yaml");
+  std::ofstream(net) << kAbsorbing;
+  const std::string base = temp_path("e-prism");
+  const auto r = tasknet({"export", net, "--to", "prism", "-o", base, "--label", "x=X", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(base + ".tra"), "3 2\n0 1 1\n0 2 3\n");
+  EXPECT_EQ(slurp(base + ".lab"), "0=\"init\" 1=\"deadlock\" 2=\"x\"\n0: 0\n1: 1 2\n2: 1\n");
+  for (const char* to : {"pnml", "pipe", "yaml", "dot", "rg-dot"}) {
+    const auto e = tasknet({"export", net, "--to", to, "--quiet"});
+    EXPECT_EQ(e.exit_code, 0) << to << e.err;
+    EXPECT_FALSE(e.out.empty()) << to;
+  }
+  EXPECT_EQ(tasknet({"export", net, "--to", "svg"}).exit_code, 1);
+}
+
+TEST(Analyse, InterruptStopsCleanlyWithoutWritingResults) {
+  const std::string json = temp_path("interrupted.json");
+  std::filesystem::remove(json);
+  const auto started = std::chrono::steady_clock::now();
+  // An unreachable tolerance keeps the solver busy until the interrupt.
+  const auto r = tasknet({"analyse", kData + "/mcc/Philosophers-PT-000010/model.pnml", "--method", "gauss-seidel",
+                          "--tolerance", "1e-300", "--max-iterations", "100000000", "--json", json, "--quiet"},
+                         std::chrono::seconds(60), std::chrono::milliseconds(1500));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_LT(seconds, 10.0);
+  EXPECT_FALSE(std::filesystem::exists(json));
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tasknet
