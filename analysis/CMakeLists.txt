@@ -17,6 +17,11 @@ add_library(tasknet_analysis
   src/qualitative.cpp
   src/export.cpp
   src/analyse.cpp
+  src/net_draft.cpp
+  src/model.cpp
+  src/communication.cpp
+  src/expansion.cpp
+  src/scenario.cpp
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_analysis

@@ -13,7 +13,7 @@ struct Expression::Node {
                   kNotEqual, kAdd, kSub, kMul, kNeg };
   Op op;
   double number = 0;
-  PlaceIndex place = 0;
+  std::vector<PlaceIndex> places;  // a count sums these (§5.1: an action is all places of its label)
   std::shared_ptr<const Node> a, b;
   bool condition = false;
 };
@@ -39,37 +39,27 @@ NodePtr make(Node::Op op, NodePtr a = nullptr, NodePtr b = nullptr) {
   return n;
 }
 
-// Resolves a name to a place: its id, its label, or (for predicates) its name, e.g. "SeeBall"
-// for the place labelled "p.SeeBall".
-std::optional<PlaceIndex> resolve_place(const Net& net, std::string_view name, std::string& error) {
-  if (auto p = net.find_place(name)) return p;
+// Resolves a name to places: a place id (exactly that place); otherwise every place with that
+// label (action, task and memory places are distinct per model instance, so one label may name
+// several places and a count is their sum, as in §5.1); a predicate may be named without its
+// prefix ("SeeBall" for "p.SeeBall").
+std::vector<PlaceIndex> resolve_places(const Net& net, std::string_view name) {
+  if (auto p = net.find_place(name)) return {*p};
   std::vector<PlaceIndex> matches;
-  for (PlaceIndex p = 0; p < net.place_count(); ++p)
-    if (net.place(p).label == name) matches.push_back(p);
-  if (matches.empty()) {
-    const PlaceLabel wanted = parse_place_label(name);
-    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-      const PlaceLabel& have = net.place(p).parsed;
-      if (wanted.kind != PlaceKind::kMemory) {
-        if (have.merge_key() == wanted.merge_key()) matches.push_back(p);
-      } else if (have.kind == PlaceKind::kPredicate && !have.negated && have.name == name) {
-        matches.push_back(p);
-      } else if (have.kind == PlaceKind::kPredicate && have.negated && name.substr(0, 4) == "NOT_" &&
-                 have.name == name.substr(4)) {
-        matches.push_back(p);
-      }
+  const PlaceLabel wanted = parse_place_label(name);
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    const Place& place = net.place(p);
+    const PlaceLabel& have = place.parsed;
+    if (place.label == name) {
+      matches.push_back(p);
+    } else if (wanted.kind != PlaceKind::kMemory) {
+      if (have.kind == wanted.kind && have.merge_key() == wanted.merge_key()) matches.push_back(p);
+    } else if (have.kind == PlaceKind::kPredicate &&
+               (have.negated ? "NOT_" + have.name : have.name) == name) {
+      matches.push_back(p);
     }
   }
-  if (matches.size() == 1) return matches[0];
-  if (matches.empty()) {
-    error = "unknown place '" + std::string(name) + "'";
-  } else {
-    error = "'" + std::string(name) + "' matches several places (";
-    for (std::size_t i = 0; i < matches.size(); ++i)
-      error += (i ? ", " : "") + net.place(matches[i]).id;
-    error += "); use the place id";
-  }
-  return std::nullopt;
+  return matches;
 }
 
 class Parser {
@@ -207,15 +197,14 @@ class Parser {
     return std::string(text_.substr(start, pos_ - start));
   }
   NodePtr place_node(const std::string& name, std::size_t at) {
-    std::string error;
-    auto p = resolve_place(net_, name, error);
-    if (!p) {
+    auto places = resolve_places(net_, name);
+    if (places.empty()) {
       pos_ = at;
-      fail(error);
+      fail("unknown place '" + name + "'");
     }
     auto n = std::make_shared<Node>();
     n->op = Node::Op::kCount;
-    n->place = *p;
+    n->places = std::move(places);
     return n;
   }
   NodePtr parse_atom() {
@@ -271,7 +260,11 @@ class Parser {
 double eval(const Node& n, const Tokens* m) {
   switch (n.op) {
     case Node::Op::kNumber: return n.number;
-    case Node::Op::kCount: return static_cast<double>(m[n.place]);
+    case Node::Op::kCount: {
+      double sum = 0;
+      for (PlaceIndex p : n.places) sum += m[p];
+      return sum;
+    }
     case Node::Op::kNot: return eval(*n.a, m) != 0 ? 0.0 : 1.0;
     case Node::Op::kAnd: return (eval(*n.a, m) != 0 && eval(*n.b, m) != 0) ? 1.0 : 0.0;
     case Node::Op::kOr: return (eval(*n.a, m) != 0 || eval(*n.b, m) != 0) ? 1.0 : 0.0;

@@ -137,7 +137,10 @@ void NetBuilder::add_arc(TransitionIndex t, ArcKind kind, PlaceIndex p, Tokens m
   arcs->push_back(Arc{p, multiplicity});
 }
 
-Net NetBuilder::build() && {
+Net NetBuilder::build() && { return finish(false); }
+Net NetBuilder::build_allow_empty() && { return finish(true); }
+
+Net NetBuilder::finish(bool allow_empty) {
   for (Transition& t : net_.transitions_) {
     if (t.timing == Timing::kExponential) {
       if (!(t.rate > 0.0) || !std::isfinite(t.rate))
@@ -152,7 +155,7 @@ Net NetBuilder::build() && {
     std::sort(t.inputs.begin(), t.inputs.end(), [](const Arc& a, const Arc& b) { return a.place < b.place; });
     std::sort(t.outputs.begin(), t.outputs.end(), [](const Arc& a, const Arc& b) { return a.place < b.place; });
   }
-  if (net_.places_.empty()) throw InputError(origin_, "the net has no places");
+  if (net_.places_.empty() && !allow_empty) throw InputError(origin_, "the net has no places");
   return std::move(net_);
 }
 

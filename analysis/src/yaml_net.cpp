@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "tasknet/analysis/detail/net_body.hpp"
 #include "tasknet/analysis/net_io.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
@@ -61,17 +62,8 @@ void read_arcs(const std::string& file, const YAML::Node& node, NetBuilder& buil
 
 }  // namespace
 
-Net read_yaml_net(const std::string& text, const std::string& file) {
-  const YamlDocument doc = load_yaml_string(text, file);
-  MapReader top(file, doc.root, "the net file");
-  if (auto format = top.optional_string("format"); format && *format != kFormatTag)
-    throw InputError(location_of(file, top.get("format")),
-                     "unsupported format '" + *format + "'; expected '" + std::string(kFormatTag) +
-                         "'");
-  top.optional_string("description");
-  std::string name = top.optional_string("name").value_or(
-      std::filesystem::path(file).stem().string());
-  NetBuilder builder(name, {file, 1});
+Net read_net_body(const std::string& file, MapReader& top, const std::string& name, const NetBodyDefaults& defaults) {
+  NetBuilder builder(name, top.where());
 
   const YAML::Node places = top.required("places");
   MapReader place_map(file, places, "'places'", "place id");
@@ -110,7 +102,8 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
         throw InputError(t.origin, "transition '" + id +
                                        "' has both 'rate' (exponential) and 'weight' (immediate); "
                                        "give one");
-      const bool immediate = weight.has_value() || (kind && *kind == "immediate");
+      const bool immediate = weight.has_value() || (kind && *kind == "immediate") ||
+                             (!rate && !kind && defaults.immediate_unless_rated);
       if (immediate && rate)
         throw InputError(t.origin, "transition '" + id + "' is immediate and cannot have a 'rate'");
       if (!immediate && !rate)
@@ -157,8 +150,21 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
       tr.finish();
     }
   }
+  return defaults.allow_empty ? std::move(builder).build_allow_empty() : std::move(builder).build();
+}
+
+Net read_yaml_net(const std::string& text, const std::string& file) {
+  const YamlDocument doc = load_yaml_string(text, file);
+  MapReader top(file, doc.root, "the net file");
+  if (auto format = top.optional_string("format"); format && *format != kFormatTag)
+    throw InputError(location_of(file, top.get("format")),
+                     "unsupported format '" + *format + "'; expected '" + std::string(kFormatTag) +
+                         "'");
+  top.optional_string("description");
+  const std::string name = top.optional_string("name").value_or(std::filesystem::path(file).stem().string());
+  Net net = read_net_body(file, top, name, {});
   top.finish();
-  return std::move(builder).build();
+  return net;
 }
 
 namespace {

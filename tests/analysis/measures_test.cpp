@@ -88,14 +88,13 @@ TEST(Measure, ParsesKindsAndRejectsNumbersAsConditions) {
   }
 }
 
-TEST(Measure, AmbiguousPredicateNameAsksForAnId) {
-  const Net net = testing::net_from_yaml("places:\n  x: {initial: 0, label: p.Seen}\n  y: {initial: 0, label: predicate.Seen}\n");
-  try {
-    Expression::parse("Seen", net, {"m", 0});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "m: error: in expression 'Seen' at column 1: 'Seen' matches several places (x, y); use the place id");
-  }
+TEST(Measure, ALabelCountsEveryPlaceWithIt) {
+  // Two instances of one action (in two tasks) are distinct places with the same label.
+  const Net net = testing::net_from_yaml(
+      "places:\n  x: {initial: 1, label: a.R1StandBy}\n  y: {initial: 1, label: action.R1StandBy}\n  z: 0\n");
+  EXPECT_EQ(eval("#action.R1StandBy", net), 2);
+  EXPECT_EQ(eval("#a.R1StandBy", net), 2);
+  EXPECT_EQ(eval("#x", net), 1);
 }
 
 TEST(TimeGrid, ParsesRangesAndLists) {

@@ -1,6 +1,7 @@
 #pragma once
 // Measures (§B.4) over a small expression language on place counts:
-//   #p            tokens in place p (id, label, or predicate name)
+//   #p            tokens in place p: a place id, or the sum over every place with that label
+//                 (an action is all of its places, §5.1), or a predicate's name without prefix
 //   p             a condition: #p > 0
 //   + - * ( )     arithmetic on counts and numbers
 //   < <= > >= == !=   comparisons

@@ -111,8 +111,12 @@ class NetBuilder {
 
   // Validates rates, weights and arcs and returns the finished net.
   Net build() &&;
+  // The same, accepting a net without places (an empty model such as the StandBy action).
+  Net build_allow_empty() &&;
 
  private:
+  Net finish(bool allow_empty);
+
   Net net_;
   SourceLocation origin_;
 };

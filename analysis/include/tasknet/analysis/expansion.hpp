@@ -1,0 +1,67 @@
+#pragma once
+// From models to one GSPN (§5.1): complement (Alg. 5.1.1), extension and active reachability set
+// (Alg. 5.1.2, Def. 5.1.2–5.1.3), single net generation (Alg. 5.1.3) with priorities —
+// environment immediates at 0, the base tasks at −1, each child one lower — communication action
+// insertion (Alg. 5.1.4) and task insertion (Alg. 5.1.5). The result is the one net that both the
+// analyser and the robot executor use.
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/communication.hpp"
+#include "tasknet/analysis/model.hpp"
+
+namespace tasknet::analysis {
+
+// Alg. 5.1.1. Predicate places get their negation where it is missing; every other place p gets a
+// complementary place NOT_p with #NOT_p = 1 − #p. Throws InputError if a non-predicate place
+// holds more than one token (the expansion requires safe task models).
+Net complement(const Model& model);
+
+// Alg. 5.1.2 + Def. 5.1.3: the reduced markings (non-predicate places, in the order of the
+// complemented net's places) the task can reach with predicates switching freely; the first is
+// the initial reduced marking.
+struct ActiveSet {
+  std::vector<PlaceIndex> places;        // the non-predicate places of the complemented net
+  std::vector<std::vector<Tokens>> markings;
+};
+ActiveSet active_reachability_set(const Net& complemented_task, std::size_t limit = 200000);
+
+enum class Role { kEnvironment, kAction, kTask, kCommAction, kCommNetwork };
+std::string_view to_string(Role role);
+
+struct Origin {
+  Role role = Role::kEnvironment;
+  std::string model;     // the model the element comes from
+  std::string instance;  // the instance in the expanded hierarchy (its transition-id prefix)
+  std::string robot;     // empty for the world
+};
+
+struct ExpansionRequest {
+  std::vector<Model> models;                // instantiated models (no templates left)
+  std::vector<std::string> environment;     // environment models to include; empty: all
+  std::vector<std::string> base_tasks;      // each added at priority −1, active from the start
+  std::vector<std::string> robots;
+  std::set<std::string> true_predicates;    // predicate names true initially; all others false
+  CommSettings comm;
+  SourceLocation origin;                    // where errors about the request point (scenario)
+};
+
+struct ExpandedNet {
+  Net net;
+  std::vector<Origin> transition_origin;  // per transition of net
+  std::vector<Origin> place_origin;       // per place of net
+  std::vector<std::string> robots;
+  struct Instance {
+    std::string name, model, robot;
+    ModelKind kind;
+    std::size_t active_markings = 0;  // tasks
+    int priority = 0;
+  };
+  std::vector<Instance> instances;
+};
+
+ExpandedNet expand(const ExpansionRequest& request);
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,40 @@
+#pragma once
+// The thesis model kinds (ch. 3): environment models (Def. 3.2.1), action models (Def. 3.3.1) and
+// task plans (Def. 3.4.1 / 3.5.1), read from model files and checked against their rules.
+// Communication actions (§4.3) have a fixed structure and are generated, not written.
+
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/net.hpp"
+
+namespace tasknet::analysis {
+
+enum class ModelKind { kEnvironment, kAction, kTask };
+std::string_view to_string(ModelKind kind);
+
+struct Model {
+  std::string name;  // may be a template: "RxCatchBall", "RxSend!Rx._Msg"
+  ModelKind kind = ModelKind::kEnvironment;
+  Net net;
+  std::string description;
+  SourceLocation origin;
+};
+
+// A model file holds one model (name, kind, places, transitions) or a list under `models:`
+// (format tasknet-models/1, docs/model-format.md). Models are checked (check_model_rules).
+std::vector<Model> read_model_file(const std::string& path);
+std::vector<Model> read_model_text(const std::string& text, const std::string& file);
+
+// Throws InputError naming the rule, the model and the offending place or transition.
+void check_model_rules(const Model& model);
+
+// Whether the name or a place label uses template tags (Alg. 4.2.1).
+bool is_template(const Model& model);
+
+// Alg. 4.2.1: the models a template generates for robots (R1..Rn). An ordinary model is returned
+// unchanged; a template named with "Rx" gives one model per robot, an extended template ("Rx" and
+// "!Rx") one per ordered pair of distinct robots.
+std::vector<Model> instantiate(const Model& model, const std::vector<std::string>& robots);
+
+}  // namespace tasknet::analysis

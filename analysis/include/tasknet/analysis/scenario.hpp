@@ -1,0 +1,52 @@
+#pragma once
+// A scenario (docs/scenario-format.md): robots, model files, base tasks, initial predicates, the
+// communication model and named measures; any value can be overridden (`--set key=value`) and
+// named variants selected (`--set case=B`). Building it instantiates the templates and expands
+// everything into one GSPN.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/expansion.hpp"
+#include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/qualitative.hpp"
+
+namespace tasknet::analysis {
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::string source;                 // where in the thesis it comes from
+  std::vector<std::string> assumptions;
+  std::vector<std::string> robots;
+  ExpansionRequest request;           // models instantiated for the robots
+  std::vector<std::pair<std::string, std::string>> measures;  // name, definition
+  std::vector<double> times;          // default transient grid
+  std::vector<std::string> overrides; // as applied, "key=value"
+};
+
+// True when the file declares `format: tasknet-scenario/1`.
+bool is_scenario_file(const std::string& path);
+
+// Throws InputError (file:line for file content, "--set" for overrides).
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+struct ScenarioNet {
+  ExpandedNet expanded;
+  std::vector<Measure> measures;
+  double seconds = 0;
+};
+ScenarioNet build_scenario(const Scenario& scenario);
+
+// The checks of §5 and §6.1.1.5 as verdicts: every predicate pair is a P-invariant, the action
+// places of each robot form one, and the net is safe (Prop. 5.1.1; counters excepted).
+struct Verdict {
+  std::string name;
+  bool holds = true;
+  std::string detail;  // the violating place or transition when it does not hold
+};
+std::vector<Verdict> thesis_checks(const ExpandedNet& net, const QualitativeReport* logic);
+
+}  // namespace tasknet::analysis

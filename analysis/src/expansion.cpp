@@ -1,0 +1,610 @@
+#include "tasknet/analysis/expansion.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <regex>
+
+#include "net_draft.hpp"
+#include "tasknet/analysis/state_space.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+using detail::DraftPlace;
+using detail::DraftTransition;
+using detail::NetDraft;
+
+Tokens arc(const std::vector<Arc>& arcs, PlaceIndex p) {
+  for (const Arc& a : arcs)
+    if (a.place == p) return a.multiplicity;
+  return 0;
+}
+
+void remove_arc(std::vector<Arc>& arcs, PlaceIndex p) {
+  std::erase_if(arcs, [p](const Arc& a) { return a.place == p; });
+}
+
+// Pairs of an input and an output arc of the same multiplicity on one place are a read: a test arc.
+void reads_as_tests(DraftTransition& t) {
+  for (std::size_t k = 0; k < t.in.size();) {
+    const PlaceIndex p = t.in[k].place;
+    const Tokens m = t.in[k].multiplicity;
+    if (arc(t.out, p) == m) {
+      remove_arc(t.out, p);
+      t.in.erase(t.in.begin() + static_cast<std::ptrdiff_t>(k));
+      if (arc(t.test, p) < m) {
+        remove_arc(t.test, p);
+        t.test.push_back({p, m});
+      }
+    } else {
+      ++k;
+    }
+  }
+}
+
+std::string predicate_label(const PlaceLabel& l, bool negated) {
+  return "p." + std::string(negated ? "NOT_" : "") + l.name;
+}
+
+// Alg. 5.1.1 on a draft; is_complement marks the NOT_ places added for non-predicate places.
+NetDraft complement_draft(const Model& model, std::vector<bool>& is_complement) {
+  NetDraft d = NetDraft::from(model.net);
+  // Merge duplicate predicate places (p.r.X and p.X are one predicate).
+  std::map<std::string, PlaceIndex> by_key;
+  for (PlaceIndex p = 0; p < d.places.size(); ++p) {
+    const PlaceLabel l = parse_place_label(d.places[p].label);
+    if (l.kind != PlaceKind::kPredicate) continue;
+    auto [it, inserted] = by_key.emplace(l.merge_key(), p);
+    if (inserted) continue;
+    for (DraftTransition& t : d.transitions) {
+      for (auto* arcs : {&t.in, &t.out, &t.inhibit, &t.test}) {
+        std::vector<Arc> merged;
+        for (const Arc& a : *arcs) detail::add_arc(merged, a.place == p ? it->second : a.place, a.multiplicity);
+        *arcs = std::move(merged);
+      }
+    }
+    d.places[p].removed = true;
+  }
+  const std::size_t original = d.places.size();
+  is_complement.assign(original, false);
+  auto is_input_of = [](const DraftTransition& t, PlaceIndex p) { return arc(t.out, p) || arc(t.test, p); };
+  auto is_output_of = [](const DraftTransition& t, PlaceIndex p) { return arc(t.in, p) || arc(t.test, p); };
+  for (PlaceIndex p = 0; p < original; ++p) {
+    if (d.places[p].removed) continue;
+    const PlaceLabel l = parse_place_label(d.places[p].label);
+    if (l.kind == PlaceKind::kCounter) continue;  // communication structure: not complemented
+    PlaceIndex negation;
+    if (l.kind == PlaceKind::kPredicate) {
+      const std::string key = complement(l).merge_key();
+      auto it = by_key.find(key);
+      if (it != by_key.end()) {
+        negation = it->second;
+      } else {
+        DraftPlace np;
+        np.label = predicate_label(l, !l.negated);
+        np.id = np.label;
+        np.origin = d.places[p].origin;
+        negation = d.add_place(np);
+        is_complement.push_back(false);
+        by_key.emplace(key, negation);
+      }
+    } else {
+      if (d.places[p].initial > 1)
+        throw InputError(d.places[p].origin, std::string(to_string(model.kind)) + " model '" + model.name +
+                                                 "': place '" + d.places[p].id + "' starts with " +
+                                                 std::to_string(d.places[p].initial) +
+                                                 " tokens; the expansion needs safe models (§5.1)");
+      DraftPlace np;
+      np.label = "NOT_" + d.places[p].label;
+      np.id = "NOT_" + d.places[p].id;
+      np.initial = 1 - d.places[p].initial;
+      np.origin = d.places[p].origin;
+      negation = d.add_place(np);
+      is_complement.push_back(true);
+    }
+    for (DraftTransition& t : d.transitions) {
+      if (t.removed) continue;
+      if (is_input_of(t, p) && !is_output_of(t, p) && !is_output_of(t, negation)) detail::add_arc(t.in, negation);
+      if (is_output_of(t, p) && !is_input_of(t, p) && !is_input_of(t, negation)) detail::add_arc(t.out, negation);
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+std::string_view to_string(Role role) {
+  switch (role) {
+    case Role::kEnvironment: return "environment";
+    case Role::kAction: return "action";
+    case Role::kTask: return "task";
+    case Role::kCommAction: return "communication action";
+    case Role::kCommNetwork: return "communication network";
+  }
+  return "environment";
+}
+
+Net complement(const Model& model) {
+  std::vector<bool> flags;
+  return complement_draft(model, flags).build(model.name, model.origin);
+}
+
+ActiveSet active_reachability_set(const Net& task, std::size_t limit) {
+  // Alg. 5.1.2: every predicate may switch in any state; all predicates start false.
+  NetDraft d = NetDraft::from(task);
+  std::map<std::string, PlaceIndex> predicates;
+  for (PlaceIndex p = 0; p < d.places.size(); ++p) {
+    const PlaceLabel l = parse_place_label(d.places[p].label);
+    if (l.kind == PlaceKind::kPredicate) {
+      predicates.emplace(l.merge_key(), p);
+      d.places[p].initial = l.negated ? 1 : 0;
+    }
+  }
+  for (const auto& [key, p] : predicates) {
+    const PlaceLabel l = parse_place_label(d.places[p].label);
+    if (l.negated) continue;
+    auto neg = predicates.find(complement(l).merge_key());
+    if (neg == predicates.end()) continue;
+    for (int direction = 0; direction < 2; ++direction) {
+      DraftTransition t;
+      t.meta.id = (direction ? "~set:" : "~clear:") + d.places[p].id;
+      t.meta.timing = Timing::kImmediate;
+      t.in.push_back({direction ? neg->second : p, 1});
+      t.out.push_back({direction ? p : neg->second, 1});
+      d.add_transition(std::move(t));
+    }
+  }
+  for (DraftTransition& t : d.transitions)
+    if (t.meta.immediate() && t.meta.weight == 0) t.removed = true;  // never fires
+  const Net extended = d.build(task.name() + "~extended");
+  ExplorationOptions options;
+  options.rule = FiringRule::kPlaceTransition;
+  options.max_states = limit;
+  const ExplorationResult r = explore(extended, options);
+  if (r.status != ExplorationStatus::kComplete)
+    throw InputError(task.place_count() ? task.place(0).origin : SourceLocation{},
+                     "task model '" + task.name() + "': its active reachability set (Alg. 5.1.2) is " +
+                         (r.status == ExplorationStatus::kUnbounded ? "unbounded" : "larger than " + std::to_string(limit)) +
+                         "; the expansion needs bounded tasks (Prop. 5.1.2)");
+  ActiveSet out;
+  for (PlaceIndex p = 0; p < task.place_count(); ++p)
+    if (task.place(p).parsed.kind != PlaceKind::kPredicate) out.places.push_back(p);
+  std::map<std::vector<Tokens>, std::size_t> seen;
+  for (StateIndex s = 0; s < r.graph.size(); ++s) {
+    std::vector<Tokens> reduced;
+    for (PlaceIndex p : out.places) reduced.push_back(r.graph.tokens(s, p));
+    if (seen.emplace(reduced, out.markings.size()).second) out.markings.push_back(std::move(reduced));
+  }
+  return out;
+}
+
+namespace {
+
+class Composer {
+ public:
+  explicit Composer(const ExpansionRequest& request) : request_(request) {
+    for (const Model& m : request.models) {
+      if (!models_.emplace(m.name, &m).second)
+        throw InputError(m.origin, "two models are named '" + m.name + "'");
+    }
+  }
+
+  ExpandedNet run() {
+    std::vector<const Model*> environment;
+    if (request_.environment.empty()) {
+      for (const Model& m : request_.models)
+        if (m.kind == ModelKind::kEnvironment) environment.push_back(&m);
+    } else {
+      for (const std::string& name : request_.environment) environment.push_back(&model(name, ModelKind::kEnvironment, request_.origin));
+    }
+    for (const Model* env : environment) add_model(*env, unique(env->name), 0, Role::kEnvironment, robot_of(env->name, ""));
+    if (request_.base_tasks.empty()) throw InputError(request_.origin, "no base task to expand");
+    for (const std::string& base : request_.base_tasks) {
+      const Model& m = model(base, ModelKind::kTask, request_.origin);
+      add_model(m, unique(m.name), -1, Role::kTask, robot_of(m.name, ""), true);
+    }
+    while (!tasks_.empty()) {
+      const Macro macro = tasks_.front();
+      tasks_.pop_front();
+      expand_task(macro);
+    }
+    while (!actions_.empty()) {
+      const Macro macro = actions_.front();
+      actions_.pop_front();
+      const PlaceLabel l = parse_place_label(d_.places[macro.place].label);
+      if (l.kind == PlaceKind::kMessage) expand_message(macro, l);
+      else expand_action(macro, l);
+    }
+    set_initial_predicates();
+    return finish();
+  }
+
+ private:
+  struct Macro {
+    PlaceIndex place;
+    int parent_priority;
+    std::string robot;
+    std::string parent;
+  };
+
+  const Model& model(const std::string& name, ModelKind kind, const SourceLocation& where) const {
+    auto it = models_.find(name);
+    if (it == models_.end() || it->second->kind != kind)
+      throw InputError(where, "no " + std::string(to_string(kind)) + " model named '" + name + "'");
+    return *it->second;
+  }
+
+  std::string robot_of(const std::string& name, const std::string& inherited) const {
+    std::string best;
+    for (const std::string& r : request_.robots)
+      if (name.rfind(r, 0) == 0 && r.size() > best.size() && name.size() > r.size() &&
+          !std::isdigit(static_cast<unsigned char>(name[r.size()])))
+        best = r;
+    return best.empty() ? inherited : best;
+  }
+
+  std::string unique(const std::string& base) {
+    std::string name = base;
+    for (int k = 2; !instance_names_.insert(name).second; ++k) name = base + "#" + std::to_string(k);
+    return name;
+  }
+
+  PlaceIndex shared_place(const PlaceLabel& l, const SourceLocation& origin) {
+    const std::string key = l.merge_key();
+    if (auto it = shared_.find(key); it != shared_.end()) return it->second;
+    DraftPlace p;
+    p.label = l.kind == PlaceKind::kPredicate ? predicate_label(l, l.negated) : "c." + l.name;
+    p.id = p.label;
+    p.origin = origin;
+    const PlaceIndex index = d_.add_place(p);
+    place_origin_.push_back({l.kind == PlaceKind::kPredicate ? Role::kEnvironment : Role::kCommNetwork, "", "", ""});
+    shared_.emplace(key, index);
+    return index;
+  }
+
+  PlaceIndex shared_predicate(const std::string& name, bool negated) {
+    PlaceLabel l;
+    l.kind = PlaceKind::kPredicate;
+    l.name = name;
+    l.negated = negated;
+    return shared_place(l, request_.origin);
+  }
+
+  PlaceIndex shared_counter(const std::string& name) {
+    PlaceLabel l;
+    l.kind = PlaceKind::kCounter;
+    l.name = name;
+    return shared_place(l, request_.origin);
+  }
+
+  PlaceIndex new_place(const std::string& id, const std::string& label, Tokens initial, const SourceLocation& origin,
+                       const Origin& who) {
+    const PlaceIndex p = d_.add_place({id, label, initial, origin, false});
+    place_origin_.push_back(who);
+    return p;
+  }
+
+  TransitionIndex new_transition(DraftTransition t, const Origin& who) {
+    const TransitionIndex index = d_.add_transition(std::move(t));
+    transition_origin_.push_back(who);
+    return index;
+  }
+
+  struct Added {
+    std::vector<PlaceIndex> place;  // model place → composed place
+    std::vector<bool> complement;   // per model place (of the complemented model)
+    std::vector<TransitionIndex> transitions;
+    Net complemented;
+  };
+
+  // Adds the complemented model; immediate transitions get `priority`.
+  Added add_model(const Model& m, const std::string& instance, int priority, Role role, const std::string& robot,
+                  bool base = false) {
+    Added added;
+    NetDraft c = complement_draft(m, added.complement);
+    added.complemented = c.build(m.name, m.origin);
+    // Map the built (compacted) places back: build() skips removed places, keeping order.
+    std::vector<PlaceIndex> draft_to_built(c.places.size(), 0);
+    std::vector<bool> built_complement;
+    for (PlaceIndex p = 0, k = 0; p < c.places.size(); ++p) {
+      if (c.places[p].removed) continue;
+      draft_to_built[p] = k++;
+      built_complement.push_back(added.complement[p]);
+    }
+    added.complement = built_complement;
+    const Net& net = added.complemented;
+    const Origin who{role, m.name, instance, robot};
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      const Place& place = net.place(p);
+      const PlaceKind kind = place.parsed.kind;
+      if (kind == PlaceKind::kPredicate || kind == PlaceKind::kCounter) {
+        added.place.push_back(shared_place(place.parsed, place.origin));
+      } else {
+        added.place.push_back(new_place(instance + ":" + place.id, place.label, place.initial, place.origin, who));
+        if (!added.complement[p] && (kind == PlaceKind::kTask || kind == PlaceKind::kAction || kind == PlaceKind::kMessage)) {
+          Macro macro{added.place.back(), priority, robot_of(place.parsed.name, robot), instance};
+          (kind == PlaceKind::kTask ? tasks_ : actions_).push_back(macro);
+        }
+      }
+    }
+    (void)base;
+    for (const Transition& t : net.transitions()) {
+      DraftTransition dt;
+      dt.meta = t;
+      dt.meta.inputs.clear();
+      dt.meta.outputs.clear();
+      dt.meta.inhibitors.clear();
+      dt.meta.tests.clear();
+      dt.meta.id = instance + "." + t.id;
+      dt.meta.label = dt.meta.id;
+      if (dt.meta.immediate()) dt.meta.priority = priority;
+      for (const Arc& a : t.inputs) detail::add_arc(dt.in, added.place[a.place], a.multiplicity);
+      for (const Arc& a : t.outputs) detail::add_arc(dt.out, added.place[a.place], a.multiplicity);
+      for (const Arc& a : t.inhibitors) detail::add_arc(dt.inhibit, added.place[a.place], a.multiplicity);
+      for (const Arc& a : t.tests) detail::add_arc(dt.test, added.place[a.place], a.multiplicity);
+      added.transitions.push_back(new_transition(std::move(dt), who));
+    }
+    instances_.push_back({instance, m.name, robot, m.kind, 0, priority});
+    return added;
+  }
+
+  const std::string& where_text(PlaceIndex p) const { return d_.places[p].id; }
+
+  void expand_task(const Macro& macro) {
+    const PlaceLabel l = parse_place_label(d_.places[macro.place].label);
+    const Model& m = model_for(macro, l, ModelKind::kTask);
+    const int priority = macro.parent_priority - 1;
+    const std::string instance = unique(m.name);
+    // Which transitions of the parent start and stop the task, before the child is added.
+    std::vector<TransitionIndex> starts, stops;
+    for (TransitionIndex t = 0; t < d_.transitions.size(); ++t) {
+      const DraftTransition& tr = d_.transitions[t];
+      if (tr.removed) continue;
+      const bool in = arc(tr.in, macro.place) > 0, out = arc(tr.out, macro.place) > 0;
+      if (out && !in) starts.push_back(t);
+      if (in && !out) stops.push_back(t);
+    }
+    Added child = add_model(m, instance, priority, Role::kTask, robot_of(m.name, macro.robot));
+    const ActiveSet active = active_reachability_set(child.complemented);
+    instances_.back().active_markings = active.markings.size();
+    for (TransitionIndex t : child.transitions) detail::add_arc(d_.transitions[t].test, macro.place);
+    std::vector<PlaceIndex> nots;
+    for (PlaceIndex p : active.places)
+      if (child.complement[p]) nots.push_back(child.place[p]);
+    auto marked = [&](std::size_t j) {
+      std::vector<PlaceIndex> out;
+      for (std::size_t k = 0; k < active.places.size(); ++k)
+        if (active.markings[j][k]) out.push_back(child.place[active.places[k]]);
+      return out;
+    };
+    // Alg. 5.1.5: starting the task puts it in its initial reduced marking...
+    const std::vector<PlaceIndex> initial = marked(0);
+    for (TransitionIndex t : starts) {
+      DraftTransition& tr = d_.transitions[t];
+      for (PlaceIndex q : initial) detail::add_arc(tr.out, q);
+      for (PlaceIndex q : nots) detail::add_arc(tr.in, q);
+      reads_as_tests(tr);
+    }
+    // ...and stopping it empties it from whichever active marking it is in.
+    for (TransitionIndex t : stops) {
+      const DraftTransition original = d_.transitions[t];
+      const Origin who = transition_origin_[t];
+      for (std::size_t j = 0; j < active.markings.size(); ++j) {
+        DraftTransition variant = original;
+        if (j > 0) variant.meta.id += "~" + std::to_string(j);
+        variant.meta.label = variant.meta.id;
+        for (PlaceIndex q : marked(j)) detail::add_arc(variant.in, q);
+        for (PlaceIndex q : nots) detail::add_arc(variant.out, q);
+        reads_as_tests(variant);
+        if (j == 0) d_.transitions[t] = std::move(variant);
+        else new_transition(std::move(variant), who);
+      }
+    }
+    if (d_.places[macro.place].initial == 0) {
+      for (PlaceIndex p : active.places) d_.places[child.place[p]].initial = child.complement[p] ? 1 : 0;
+    }
+  }
+
+  const Model& model_for(const Macro& macro, const PlaceLabel& l, ModelKind kind) const {
+    auto it = models_.find(l.name);
+    if (it == models_.end() || it->second->kind != kind)
+      throw InputError(d_.places[macro.place].origin,
+                       std::string(to_string(kind)) + " place '" + d_.places[macro.place].label + "' in '" +
+                           macro.parent + "' refers to no " + std::string(to_string(kind)) + " model named '" +
+                           l.name + "'");
+    return *it->second;
+  }
+
+  void expand_action(const Macro& macro, const PlaceLabel& l) {
+    const Model& m = model_for(macro, l, ModelKind::kAction);
+    const Added child = add_model(m, unique(m.name), macro.parent_priority - 1, Role::kAction, robot_of(m.name, macro.robot));
+    for (TransitionIndex t : child.transitions) detail::add_arc(d_.transitions[t].test, macro.place);
+  }
+
+  void expand_message(const Macro& macro, const PlaceLabel& l) {
+    // m.<Rs>Send<Rr>_<msg> or m.<Rr>Recv<Rs>_<msg>.
+    std::string own, verb, peer, message;
+    for (const std::string& a : request_.robots) {
+      for (const char* v : {"Send", "Recv"}) {
+        const std::string head = a + v;
+        if (l.name.rfind(head, 0) != 0) continue;
+        for (const std::string& b : request_.robots) {
+          if (b == a || l.name.compare(head.size(), b.size() + 1, b + "_") != 0) continue;
+          own = a;
+          verb = v;
+          peer = b;
+          message = l.name.substr(head.size() + b.size() + 1);
+        }
+      }
+    }
+    const DraftPlace& place = d_.places[macro.place];
+    if (own.empty() || message.empty())
+      throw InputError(place.origin, "communication action place '" + place.label + "' in '" + macro.parent +
+                                         "' must be named m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> "
+                                         "with robots of the scenario (§4.3)");
+    if (!macro.robot.empty() && macro.robot != own)
+      throw InputError(place.origin, "communication action place '" + place.label + "' is in a task of robot " +
+                                         macro.robot + "; only " + own + " can run it (§4.3)");
+    const int priority = macro.parent_priority - 1;
+    const std::string instance = macro.parent + "/" + l.name;
+    const Origin who{Role::kCommAction, (verb == "Send" ? "Send_" : "Recv_") + message, instance, own};
+    const PlaceIndex running = new_place(place.id + "/running", place.label + "/running", 0, place.origin, who);
+    std::vector<TransitionIndex> created;
+    auto immediate = [&](const std::string& id) {
+      DraftTransition t;
+      t.meta.id = instance + "." + id;
+      t.meta.label = t.meta.id;
+      t.meta.timing = Timing::kImmediate;
+      t.meta.priority = priority;
+      t.meta.origin = place.origin;
+      return t;
+    };
+    if (verb == "Send") {
+      const PlaceIndex sent = shared_predicate(own + "Sent" + peer + "_" + message, false);
+      const PlaceIndex not_sent = shared_predicate(own + "Sent" + peer + "_" + message, true);
+      const PlaceIndex flight = shared_counter(own + "To" + peer + "_" + message);
+      const PlaceIndex sending = new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, who);
+      // Activation resets Sent; then the message is handed to the network in zero time.
+      DraftTransition a = immediate("reset_sent");
+      a.in = {{macro.place, 1}, {sent, 1}};
+      a.out = {{sending, 1}, {not_sent, 1}};
+      DraftTransition b = immediate("reset_clear");
+      b.in = {{macro.place, 1}};
+      b.test = {{not_sent, 1}};
+      b.out = {{sending, 1}};
+      DraftTransition c = immediate("hand_over");
+      c.in = {{sending, 1}, {not_sent, 1}};
+      c.out = {{running, 1}, {sent, 1}, {flight, 1}};
+      created = {new_transition(std::move(a), who), new_transition(std::move(b), who), new_transition(std::move(c), who)};
+      add_network(own, peer, message, flight);
+    } else {
+      const PlaceIndex got = shared_predicate(own + "Got" + peer + "_" + message, false);
+      const PlaceIndex not_got = shared_predicate(own + "Got" + peer + "_" + message, true);
+      const PlaceIndex counter = shared_counter(own + "Recv" + peer + "_" + message);
+      // Activation resets Got; while the action runs the counter holds its token.
+      DraftTransition a = immediate("reset_got");
+      a.in = {{macro.place, 1}, {got, 1}};
+      a.out = {{running, 1}, {not_got, 1}, {counter, 1}};
+      DraftTransition b = immediate("reset_clear");
+      b.in = {{macro.place, 1}};
+      b.test = {{not_got, 1}};
+      b.out = {{running, 1}, {counter, 1}};
+      created = {new_transition(std::move(a), who), new_transition(std::move(b), who)};
+      move_outputs(macro.place, running, created, counter);
+      return;
+    }
+    move_outputs(macro.place, running, created, std::nullopt);
+  }
+
+  // Alg. 5.1.4: whatever ended the macro place now ends the running communication action (and,
+  // for a receiver, gives back its counter token).
+  void move_outputs(PlaceIndex macro, PlaceIndex running, const std::vector<TransitionIndex>& own,
+                    std::optional<PlaceIndex> counter) {
+    for (TransitionIndex t = 0; t < d_.transitions.size(); ++t) {
+      if (std::find(own.begin(), own.end(), t) != own.end()) continue;
+      DraftTransition& tr = d_.transitions[t];
+      if (tr.removed) continue;
+      const Tokens in = arc(tr.in, macro), test = arc(tr.test, macro);
+      if (!in && !test) continue;
+      if (in) {
+        remove_arc(tr.in, macro);
+        detail::add_arc(tr.in, running, in);
+        if (counter) detail::add_arc(tr.in, *counter);
+      }
+      if (test) {
+        remove_arc(tr.test, macro);
+        detail::add_arc(tr.test, running, test);
+      }
+    }
+  }
+
+  void add_network(const std::string& sender, const std::string& receiver, const std::string& message,
+                   PlaceIndex flight) {
+    if (!network_.insert(d_.places[flight].id).second) return;
+    const CommModel& comm = request_.comm.for_message(message);
+    const PlaceIndex got = shared_predicate(receiver + "Got" + sender + "_" + message, false);
+    const PlaceIndex not_got = shared_predicate(receiver + "Got" + sender + "_" + message, true);
+    const PlaceIndex listening = shared_counter(receiver + "Recv" + sender + "_" + message);
+    const std::string instance = "Network." + sender + "To" + receiver + "_" + message;
+    const Origin who{Role::kCommNetwork, std::string(to_string(comm.kind)), instance, ""};
+    auto delivery = [&](const std::string& id) {
+      DraftTransition t;
+      t.meta.id = instance + "." + id;
+      t.meta.label = t.meta.id;
+      t.meta.origin = request_.origin;
+      if (comm.kind == CommKind::kInstantaneous) {
+        t.meta.timing = Timing::kImmediate;
+        t.meta.priority = 0;
+      } else {
+        t.meta.timing = Timing::kExponential;
+        t.meta.rate = comm.rates.success;
+      }
+      return t;
+    };
+    // Success needs a receiver running its receive action; the message is then consumed.
+    DraftTransition first = delivery("success");
+    first.in = {{flight, 1}, {not_got, 1}};
+    first.test = {{listening, 1}};
+    first.out = {{got, 1}};
+    DraftTransition again = delivery("success_again");
+    again.in = {{flight, 1}};
+    again.test = {{listening, 1}, {got, 1}};
+    new_transition(std::move(first), who);
+    new_transition(std::move(again), who);
+    if (comm.kind == CommKind::kDelayLoss && comm.rates.failure > 0) {
+      DraftTransition lose;
+      lose.meta.id = instance + ".failure";
+      lose.meta.label = lose.meta.id;
+      lose.meta.origin = request_.origin;
+      lose.meta.timing = Timing::kExponential;
+      lose.meta.rate = comm.rates.failure;
+      lose.in = {{flight, 1}};
+      new_transition(std::move(lose), who);
+    }
+  }
+
+  void set_initial_predicates() {
+    std::set<std::string> used;
+    for (const auto& [key, p] : shared_) {
+      const PlaceLabel l = parse_place_label(d_.places[p].label);
+      if (l.kind != PlaceKind::kPredicate) continue;
+      used.insert(l.name);
+      const bool value = request_.true_predicates.count(l.name) > 0;
+      d_.places[p].initial = (value != l.negated) ? 1 : 0;
+    }
+    for (const std::string& name : request_.true_predicates)
+      if (!used.count(name))
+        throw InputError(request_.origin, "initial predicate '" + name + "' is not used by any model");
+  }
+
+  ExpandedNet finish() {
+    ExpandedNet out;
+    out.robots = request_.robots;
+    out.instances = std::move(instances_);
+    for (PlaceIndex p = 0; p < d_.places.size(); ++p)
+      if (!d_.places[p].removed) out.place_origin.push_back(place_origin_[p]);
+    for (TransitionIndex t = 0; t < d_.transitions.size(); ++t)
+      if (!d_.transitions[t].removed) out.transition_origin.push_back(transition_origin_[t]);
+    std::string name;
+    for (const std::string& b : request_.base_tasks) name += (name.empty() ? "" : "+") + b;
+    out.net = d_.build(name, request_.origin);
+    return out;
+  }
+
+  const ExpansionRequest& request_;
+  std::map<std::string, const Model*> models_;
+  NetDraft d_;
+  std::vector<Origin> place_origin_, transition_origin_;
+  std::map<std::string, PlaceIndex> shared_;
+  std::deque<Macro> tasks_, actions_;
+  std::set<std::string> instance_names_;
+  std::set<std::string> network_;
+  std::vector<ExpandedNet::Instance> instances_;
+};
+
+}  // namespace
+
+ExpandedNet expand(const ExpansionRequest& request) { return Composer(request).run(); }
+
+}  // namespace tasknet::analysis

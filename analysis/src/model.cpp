@@ -1,0 +1,327 @@
+#include "tasknet/analysis/model.hpp"
+
+#include <algorithm>
+#include <regex>
+#include <set>
+
+#include "net_draft.hpp"
+#include "tasknet/analysis/detail/net_body.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/yaml_input.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+constexpr std::string_view kModelsFormat = "tasknet-models/1";
+
+Model read_one(const std::string& file, const YAML::Node& node) {
+  MapReader m(file, node, "a model");
+  Model model;
+  model.origin = location_of(file, node);
+  model.name = scalar_string(file, m.required("name"), "the model name");
+  const std::string kind = scalar_string(file, m.required("kind"), "the kind of model '" + model.name + "'");
+  if (kind == "environment") model.kind = ModelKind::kEnvironment;
+  else if (kind == "action") model.kind = ModelKind::kAction;
+  else if (kind == "task") model.kind = ModelKind::kTask;
+  else
+    throw InputError(location_of(file, m.get("kind")), "model '" + model.name + "' has kind '" + kind +
+                                                           "'; expected environment, action or task");
+  model.description = m.optional_string("description").value_or("");
+  NetBodyDefaults defaults;
+  defaults.immediate_unless_rated = model.kind == ModelKind::kTask;
+  defaults.allow_empty = true;
+  if (!m.has("places")) {
+    // An empty model (e.g. the StandBy action, §6.1.1.3).
+    m.allow("transitions");
+    if (m.has("transitions"))
+      throw InputError(model.origin, "model '" + model.name + "' has transitions but no 'places'");
+    NetBuilder b(model.name, model.origin);
+    model.net = std::move(b).build_allow_empty();
+  } else {
+    model.net = read_net_body(file, m, model.name, defaults);
+  }
+  m.finish();
+  check_model_rules(model);
+  return model;
+}
+
+}  // namespace
+
+std::string_view to_string(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::kEnvironment: return "environment";
+    case ModelKind::kAction: return "action";
+    case ModelKind::kTask: return "task";
+  }
+  return "environment";
+}
+
+std::vector<Model> read_model_text(const std::string& text, const std::string& file) {
+  const YamlDocument doc = load_yaml_string(text, file);
+  std::vector<Model> out;
+  if (doc.root.IsMap() && doc.root["models"].IsDefined()) {
+    MapReader top(file, doc.root, "the model file");
+    if (auto format = top.optional_string("format"); format && *format != kModelsFormat)
+      throw InputError(location_of(file, top.get("format")),
+                       "unsupported format '" + *format + "'; expected '" + std::string(kModelsFormat) + "'");
+    top.optional_string("description");
+    top.optional_string("source");
+    const YAML::Node models = top.required("models");
+    if (!models.IsSequence())
+      throw InputError(location_of(file, models), "'models' must be a list, got " + describe_node(models));
+    top.finish();
+    std::set<std::string> names;
+    for (const auto& node : models) {
+      Model m = read_one(file, node);
+      if (!names.insert(m.name).second)
+        throw InputError(m.origin, "duplicate model name '" + m.name + "'");
+      out.push_back(std::move(m));
+    }
+  } else {
+    out.push_back(read_one(file, doc.root));
+  }
+  return out;
+}
+
+std::vector<Model> read_model_file(const std::string& path) { return read_model_text(read_text_file(path), path); }
+
+namespace {
+
+// s, s3, s_kick, success, success_2 (template copies append _R2 and the like).
+const std::regex kSuccess(R"(^(s|success)[0-9]*(_\w+)?$)");
+const std::regex kFailure(R"(^(f|failure)[0-9]*(_\w+)?$)");
+const char* const kTags[] = {"(&all)", "(&!Rx)", "(|all)", "(|!Rx)"};
+
+[[noreturn]] void fail(const Model& m, const SourceLocation& where, const std::string& what) {
+  throw InputError(where.file.empty() ? m.origin : where,
+                   std::string(to_string(m.kind)) + " model '" + m.name + "': " + what);
+}
+
+Tokens arc_to(const std::vector<Arc>& arcs, PlaceIndex p) {
+  for (const Arc& a : arcs)
+    if (a.place == p) return a.multiplicity;
+  return 0;
+}
+
+}  // namespace
+
+void check_model_rules(const Model& m) {
+  const Net& net = m.net;
+  const bool templated_name = m.name.find("Rx") != std::string::npos;
+  for (const Place& p : net.places()) {
+    const PlaceKind kind = p.parsed.kind;
+    if (kind == PlaceKind::kCounter)
+      fail(m, p.origin, "place '" + p.id + "' is a counter place; counter places belong to communication actions only (§2.4.5)");
+    int tags = 0;
+    for (const char* tag : kTags) tags += p.label.find(tag) != std::string::npos;
+    if (tags > 1) fail(m, p.origin, "place '" + p.id + "' has more than one template tag (Remark 4.2.1)");
+    const bool robot_tag = p.label.find("(&!Rx)") != std::string::npos || p.label.find("(|!Rx)") != std::string::npos ||
+                           p.label.find("Rx") != std::string::npos;
+    const bool all_tag = p.label.find("(&all)") != std::string::npos || p.label.find("(|all)") != std::string::npos;
+    if (robot_tag && !all_tag && !templated_name)
+      fail(m, p.origin, "place '" + p.id + "' uses a robot tag but the model name '" + m.name +
+                            "' is not a template; name it with 'Rx' (Remark 4.2.4)");
+    switch (m.kind) {
+      case ModelKind::kEnvironment:
+        if (kind != PlaceKind::kPredicate && kind != PlaceKind::kMemory)
+          fail(m, p.origin, "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
+                                std::string(to_string(kind)) +
+                                " place; an environment model has only predicate and memory places (Def. 3.2.1)");
+        break;
+      case ModelKind::kAction:
+        if (kind != PlaceKind::kPredicate)
+          fail(m, p.origin, "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
+                                std::string(to_string(kind)) +
+                                " place; an action model has only predicate places (Def. 3.3.1, rule 1)");
+        break;
+      case ModelKind::kTask:
+        break;
+    }
+  }
+  if (m.kind == ModelKind::kAction) {
+    bool desired = false;
+    std::vector<PlaceIndex> running;
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      if (net.place(p).parsed.desired_effect) desired = true;
+      if (net.place(p).parsed.running_condition) running.push_back(p);
+    }
+    if (net.transition_count() > 0 && !desired)
+      fail(m, m.origin, "no place marks a desired effect; label at least one predicate 'p.e.…' (Def. 3.3.1, rule 5)");
+    for (const Transition& t : net.transitions()) {
+      if (!std::regex_match(t.id, kSuccess) && !std::regex_match(t.id, kFailure))
+        fail(m, t.origin, "transition '" + t.id +
+                              "' must be named s_j or success_j (success) or f_j or failure_j (failure) (Def. 3.3.1, rules 9–10)");
+      for (PlaceIndex r : running)
+        if (!arc_to(t.inputs, r) && !arc_to(t.tests, r))
+          fail(m, t.origin, "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id +
+                                "' (Def. 3.3.1, rule 8)");
+      // Rule 7: a predicate read is returned or its negation is marked. Places with the same
+      // predicate (p.r.X and p.X) count as one.
+      for (const Arc& a : t.inputs) {
+        const PlaceLabel& in = net.place(a.place).parsed;
+        const std::string same = in.merge_key(), negation = complement(in).merge_key();
+        bool ok = false;
+        for (const Arc& o : t.outputs) {
+          const std::string key = net.place(o.place).parsed.merge_key();
+          ok = ok || key == same || key == negation;
+        }
+        const bool compact = std::none_of(net.places().begin(), net.places().end(), [&](const Place& p) {
+          return p.parsed.merge_key() == negation;
+        });
+        // A compact model (negation not drawn) is completed by Alg. 5.1.1, which adds the arc.
+        if (!ok && !compact)
+          fail(m, t.origin, "transition '" + t.id + "' takes predicate '" + net.place(a.place).id +
+                                "' but neither returns it nor marks its negation (Def. 3.3.1, rule 7)");
+      }
+    }
+  }
+  if (m.kind == ModelKind::kTask) {
+    for (const Place& p : net.places())
+      if (p.parsed.kind == PlaceKind::kCounter)
+        fail(m, p.origin, "place '" + p.id + "' is a counter place (Def. 3.4.1, rule 1)");
+    for (const Transition& t : net.transitions()) {
+      if (!t.immediate())
+        fail(m, t.origin, "transition '" + t.id +
+                              "' has a rate; a task plan is an ordinary Petri net of immediate transitions (Def. 3.4.1)");
+      if (t.priority != 0)
+        fail(m, t.origin, "transition '" + t.id +
+                              "' has a priority; priorities come from the task's layer in the expansion (§5.1.4)");
+      for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+        if (net.place(p).parsed.kind != PlaceKind::kPredicate) continue;
+        if (arc_to(t.inputs, p) != arc_to(t.outputs, p))
+          fail(m, t.origin, "transition '" + t.id + "' changes predicate '" + net.place(p).id +
+                                "'; a task plan only reads predicates (Def. 3.4.1, rule 2)");
+        if (arc_to(t.inhibitors, p))
+          fail(m, t.origin, "transition '" + t.id + "' has an inhibitor arc from predicate '" + net.place(p).id +
+                                "'; test its negation instead (Def. 3.4.1, rule 2)");
+      }
+    }
+  }
+}
+
+bool is_template(const Model& m) {
+  if (m.name.find("Rx") != std::string::npos) return true;
+  for (const Place& p : m.net.places())
+    for (const char* tag : kTags)
+      if (p.label.find(tag) != std::string::npos) return true;
+  return false;
+}
+
+namespace {
+
+std::string replace_all(std::string s, std::string_view what, std::string_view with) {
+  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + with.size()))
+    s.replace(at, what.size(), with);
+  return s;
+}
+
+// Substitutes the robot tags of one instance in a label or name: "!Rx." / "!Rx" → other,
+// then "Rx" → own.
+std::string substitute(std::string s, const std::string& own, const std::string& other) {
+  if (!other.empty()) {
+    s = replace_all(std::move(s), "!Rx.", other);
+    s = replace_all(std::move(s), "!Rx", other);
+  }
+  return replace_all(std::move(s), "Rx", own);
+}
+
+const char* tag_of(const std::string& label) {
+  for (const char* tag : kTags)
+    if (label.find(tag) != std::string::npos) return tag;
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<Model> instantiate(const Model& model, const std::vector<std::string>& robots) {
+  if (!is_template(model)) return {model};
+  const bool per_robot = model.name.find("Rx") != std::string::npos;
+  const bool extended = model.name.find("!Rx") != std::string::npos;
+  std::vector<Model> out;
+  const std::size_t n = robots.size();
+  for (std::size_t i = 0; i < (per_robot ? n : 1); ++i) {
+    const std::string own = per_robot ? robots[i] : std::string();
+    std::vector<std::string> others;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!per_robot || k != i) others.push_back(robots[k]);
+    const std::size_t variants = extended ? others.size() : 1;
+    for (std::size_t j = 0; j < variants; ++j) {
+      const std::string other = extended ? others[j] : std::string();
+      detail::NetDraft d = detail::NetDraft::from(model.net);
+      const std::size_t original_places = d.places.size();
+      for (PlaceIndex p = 0; p < original_places; ++p) {
+        const char* tag = tag_of(d.places[p].label);
+        if (!tag) continue;
+        const std::string t(tag);
+        const bool conjunction = t[1] == '&';
+        const bool with_own = t.find("all") != std::string::npos;
+        // "all" tags range over every robot, "!Rx" tags over the others.
+        const std::vector<std::string>& range = with_own ? robots : others;
+        std::vector<TransitionIndex> connected;
+        for (TransitionIndex k = 0; k < d.transitions.size(); ++k)
+          if (!d.transitions[k].removed && d.transitions[k].touches(p)) connected.push_back(k);
+        const PlaceIndex keep = p;
+        const std::string self = own.empty() ? robots.front() : own;
+        for (const std::string& robot : range) {
+          if (with_own && robot == self) continue;  // the place itself becomes self's below
+          detail::DraftPlace copy = d.places[p];
+          copy.label = replace_all(copy.label, t, robot);
+          copy.id = copy.id.find(t) != std::string::npos ? replace_all(copy.id, t, robot) : copy.id + "_" + robot;
+          const PlaceIndex q = d.add_place(copy);
+          if (conjunction) {
+            // (&…): the new place joins every transition of the original.
+            for (TransitionIndex k : connected) {
+              detail::DraftTransition& tr = d.transitions[k];
+              for (auto* arcs : {&tr.in, &tr.out, &tr.inhibit, &tr.test}) {
+                const std::size_t count = arcs->size();
+                for (std::size_t a = 0; a < count; ++a)
+                  if ((*arcs)[a].place == p) arcs->push_back({q, (*arcs)[a].multiplicity});
+              }
+            }
+          } else {
+            // (|…): one alternative transition per robot.
+            for (TransitionIndex k : connected) {
+              detail::DraftTransition copy_t = d.transitions[k];
+              copy_t.replace_place(p, q);
+              const std::string suffix = "_" + robot;
+              const auto& id = copy_t.meta.id;
+              if (id.size() < suffix.size() || id.compare(id.size() - suffix.size(), suffix.size(), suffix) != 0) {
+                copy_t.meta.id += suffix;
+                copy_t.meta.label += suffix;
+              }
+              d.add_transition(std::move(copy_t));
+            }
+          }
+        }
+        if (with_own) {
+          d.places[keep].label = replace_all(d.places[keep].label, t, self);
+          d.places[keep].id = replace_all(d.places[keep].id, t, self);
+        } else {
+          d.places[keep].removed = true;
+          // A disjunction over the others: the original transition is one of the alternatives
+          // only through its copies.
+          if (!conjunction)
+            for (TransitionIndex k : connected) d.transitions[k].removed = true;
+        }
+      }
+      Model instance;
+      instance.kind = model.kind;
+      instance.description = model.description;
+      instance.origin = model.origin;
+      instance.name = substitute(model.name, own, other);
+      for (detail::DraftPlace& p : d.places) {
+        p.id = substitute(p.id, own, other);
+        p.label = substitute(p.label, own, other);
+      }
+      for (detail::DraftTransition& t : d.transitions) {
+        t.meta.id = substitute(t.meta.id, own, other);
+        t.meta.label = substitute(t.meta.label, own, other);
+      }
+      instance.net = d.build(instance.name, model.origin);
+      out.push_back(std::move(instance));
+    }
+  }
+  return out;
+}
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,397 @@
+#include "tasknet/analysis/scenario.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "net_draft.hpp"
+#include "tasknet/analysis/analyse.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/invariants.hpp"
+#include "tasknet/analysis/text.hpp"
+#include "tasknet/analysis/yaml_input.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+constexpr std::string_view kFormat = "tasknet-scenario/1";
+const SourceLocation kSetOption{"--set", 0};
+
+// Deep merge: mappings merge key by key, anything else is replaced.
+void overlay(YAML::Node target, const YAML::Node& patch) {
+  if (!patch.IsMap() || !target.IsMap()) return;
+  for (const auto& kv : patch) {
+    const std::string key = kv.first.Scalar();
+    YAML::Node existing = target[key];
+    if (existing.IsDefined() && existing.IsMap() && kv.second.IsMap()) overlay(existing, kv.second);
+    else target[key] = YAML::Clone(kv.second);
+  }
+}
+
+YAML::Node scalar_value(const std::string& text) {
+  try {
+    YAML::Node n = YAML::Load(text);
+    return n.IsNull() ? YAML::Node(text) : n;
+  } catch (const YAML::Exception&) {
+    return YAML::Node(text);
+  }
+}
+
+void apply_override(YAML::Node root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(kSetOption, "'" + assignment + "' must be KEY=VALUE");
+  const std::string key(trim(std::string_view(assignment).substr(0, eq)));
+  const std::string value(trim(std::string_view(assignment).substr(eq + 1)));
+  // A variant group: select one of its named overlays.
+  YAML::Node variants = root["variants"];
+  if (key.find('.') == std::string::npos && variants.IsDefined() && variants[key].IsDefined()) {
+    YAML::Node group = variants[key];
+    if (!group[value].IsDefined()) {
+      std::string names;
+      for (const auto& kv : group) names += (names.empty() ? "" : ", ") + kv.first.Scalar();
+      throw InputError(kSetOption, "no variant '" + value + "' of '" + key + "'; expected one of: " + names);
+    }
+    overlay(root, group[value]);
+    root["selected_variants"][key] = value;
+    return;
+  }
+  // rates.<model>.<transition> and measures.<name>: the rest of the key is one name.
+  std::vector<std::string> path;
+  const auto dot = key.find('.');
+  const std::string head = key.substr(0, dot);
+  if (dot != std::string::npos && (head == "rates" || head == "weights" || head == "measures")) {
+    path = {head, key.substr(dot + 1)};
+  } else {
+    std::size_t start = 0;
+    for (std::size_t i = 0; i <= key.size(); ++i)
+      if (i == key.size() || key[i] == '.') {
+        path.push_back(key.substr(start, i - start));
+        start = i + 1;
+      }
+  }
+  static const std::set<std::string> kTop = {"name", "description", "robots", "models", "environment", "base",
+                                             "initial", "comm", "rates", "weights", "measures", "times"};
+  if (!kTop.count(path[0]))
+    throw InputError(kSetOption, "unknown key '" + key + "'; documented keys: comm.model, comm.success_rate, "
+                                 "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
+                                 "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+  YAML::Node node = root;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (!node[path[i]].IsDefined() || !node[path[i]].IsMap()) node[path[i]] = YAML::Node(YAML::NodeType::Map);
+    node = node[path[i]];
+  }
+  node[path.back()] = scalar_value(value);
+}
+
+CommModel read_comm(const std::string& file, const YAML::Node& node, const std::string& context) {
+  MapReader m(file, node, context);
+  CommModel c;
+  if (auto kind = m.optional_string("model")) {
+    if (*kind == "instantaneous") c.kind = CommKind::kInstantaneous;
+    else if (*kind == "delay") c.kind = CommKind::kDelay;
+    else if (*kind == "delay_loss") c.kind = CommKind::kDelayLoss;
+    else
+      throw InputError(location_of(file, m.get("model")),
+                       "communication model '" + *kind + "'; expected instantaneous, delay or delay_loss");
+  }
+  const auto success = m.optional_double("success_rate");
+  const auto failure = m.optional_double("failure_rate");
+  const auto loss = m.optional_double("loss");
+  const auto delay = m.optional_double("delay_rate");
+  m.allow("messages");
+  if ((success || failure) && (loss || delay))
+    throw InputError(m.where(), "give either success_rate/failure_rate or loss/delay_rate in " + context + ", not both");
+  if (loss || delay) {
+    const double p = loss.value_or(0.0), mu = delay.value_or(1.0);
+    if (p < 0 || p > 1) throw InputError(location_of(file, m.get("loss")), "loss " + format_double(p) + " must be in [0, 1]");
+    if (!(mu > 0)) throw InputError(location_of(file, m.get("delay_rate")), "delay_rate " + format_double(mu) + " must be > 0");
+    c.rates = rates_from_faults(p, mu);
+  } else {
+    c.rates.success = success.value_or(1.0);
+    c.rates.failure = failure.value_or(0.0);
+  }
+  if (!(c.rates.success > 0))
+    throw InputError(m.where(), "the communication success rate must be > 0 in " + context);
+  if (c.rates.failure < 0) throw InputError(m.where(), "the communication failure rate must be >= 0 in " + context);
+  if (c.rates.failure > 0 && c.kind != CommKind::kDelayLoss)
+    throw InputError(m.where(), "a failure rate needs model delay_loss in " + context);
+  m.finish();
+  return c;
+}
+
+Model with_values(const Model& m, const std::map<std::string, std::pair<double, SourceLocation>>& rates,
+                  const std::map<std::string, std::pair<double, SourceLocation>>& weights, std::set<std::string>& used) {
+  bool touched = false;
+  detail::NetDraft d = detail::NetDraft::from(m.net);
+  for (detail::DraftTransition& t : d.transitions) {
+    const std::string key = m.name + "." + t.meta.id;
+    if (auto it = rates.find(key); it != rates.end()) {
+      if (t.meta.immediate())
+        throw InputError(it->second.second, "transition '" + key + "' is immediate: set its weight, not a rate");
+      if (!(it->second.first > 0)) throw InputError(it->second.second, "rate of '" + key + "' must be > 0");
+      t.meta.rate = it->second.first;
+      used.insert(key);
+      touched = true;
+    }
+    if (auto it = weights.find(key); it != weights.end()) {
+      if (!t.meta.immediate())
+        throw InputError(it->second.second, "transition '" + key + "' is exponential: set its rate, not a weight");
+      if (!(it->second.first >= 0)) throw InputError(it->second.second, "weight of '" + key + "' must be >= 0");
+      t.meta.weight = it->second.first;
+      used.insert(key);
+      touched = true;
+    }
+  }
+  if (!touched) return m;
+  Model out = m;
+  out.net = d.build(m.name, m.origin);
+  return out;
+}
+
+}  // namespace
+
+bool is_scenario_file(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".yaml" && ext != ".yml") return false;
+  std::ifstream in(path);
+  std::string line;
+  for (int i = 0; i < 50 && std::getline(in, line); ++i)
+    if (line.rfind("format:", 0) == 0) return line.find(kFormat) != std::string::npos;
+  return false;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YamlDocument doc = load_yaml_file(path);
+  Scenario s;
+  s.file = path;
+  if (!doc.root.IsMap()) throw InputError({path, 1}, "a scenario must be a mapping");
+  for (const std::string& o : overrides) {
+    apply_override(doc.root, o);
+    s.overrides.push_back(o);
+  }
+  const std::string& file = doc.file;
+  MapReader top(file, doc.root, "the scenario");
+  const std::string format = top.optional_string("format").value_or("");
+  if (format != kFormat)
+    throw InputError(location_of(file, top.get("format")), "a scenario needs 'format: " + std::string(kFormat) + "'");
+  s.name = top.optional_string("name").value_or(std::filesystem::path(path).stem().string());
+  s.description = top.optional_string("description").value_or("");
+  s.source = top.optional_string("source").value_or("");
+  top.allow("variants");
+  top.allow("selected_variants");
+  if (YAML::Node a = top.get("assumptions"); a.IsDefined()) {
+    if (!a.IsSequence()) throw InputError(location_of(file, a), "'assumptions' must be a list of text");
+    for (const auto& item : a) s.assumptions.push_back(scalar_string(file, item, "an assumption"));
+  }
+  // Robots: names or a count.
+  const YAML::Node robots = top.get("robots");
+  if (!robots.IsDefined() || robots.IsNull()) {
+    s.robots = {};
+  } else if (robots.IsScalar()) {
+    const long long n = scalar_integer(file, robots, "'robots'");
+    if (n < 1 || n > 64) throw InputError(location_of(file, robots), "'robots' must be between 1 and 64");
+    for (long long i = 1; i <= n; ++i) s.robots.push_back("R" + std::to_string(i));
+  } else if (robots.IsSequence()) {
+    std::set<std::string> seen;
+    for (const auto& r : robots) {
+      const std::string name = scalar_string(file, r, "a robot name");
+      if (!seen.insert(name).second) throw InputError(location_of(file, r), "robot '" + name + "' is listed twice");
+      s.robots.push_back(name);
+    }
+  } else {
+    throw InputError(location_of(file, robots), "'robots' must be a count or a list of names");
+  }
+  // Models.
+  const YAML::Node models = top.required("models");
+  if (!models.IsSequence()) throw InputError(location_of(file, models), "'models' must be a list of model files");
+  const auto dir = std::filesystem::path(path).parent_path();
+  std::vector<Model> templates;
+  for (const auto& item : models) {
+    const std::string relative = scalar_string(file, item, "a model file");
+    const std::string model_path = (dir / relative).lexically_normal().string();
+    if (!std::filesystem::exists(model_path))
+      throw InputError(location_of(file, item), "model file '" + relative + "' does not exist");
+    for (Model& m : read_model_file(model_path)) templates.push_back(std::move(m));
+  }
+  // Rate and weight overrides, by template or instance name.
+  std::map<std::string, std::pair<double, SourceLocation>> rates, weights;
+  for (const char* key : {"rates", "weights"}) {
+    YAML::Node node = top.get(key);
+    if (!node.IsDefined() || node.IsNull()) continue;
+    MapReader m(file, node, std::string("'") + key + "'");
+    for (const auto& [name, value] : m.entries())
+      (std::string(key) == "rates" ? rates : weights)[name] = {scalar_double(file, value, "'" + name + "'"),
+                                                               location_of(file, value)};
+  }
+  std::set<std::string> used;
+  std::set<std::string> names;
+  for (const Model& t : templates) {
+    const Model valued = with_values(t, rates, weights, used);
+    std::vector<std::string> robot_names = s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
+    if (is_template(valued) && s.robots.empty())
+      throw InputError(t.origin, "model '" + t.name + "' is a template; the scenario needs 'robots'");
+    for (Model& instance : instantiate(valued, robot_names)) {
+      Model m = with_values(instance, rates, weights, used);
+      if (!names.insert(m.name).second) throw InputError(m.origin, "two models are named '" + m.name + "'");
+      check_model_rules(m);
+      s.request.models.push_back(std::move(m));
+    }
+  }
+  for (const auto& table : {rates, weights})
+    for (const auto& [key, value] : table)
+      if (!used.count(key))
+        throw InputError(value.second, "'" + key + "' names no transition of any model (expected MODEL.TRANSITION)");
+  // Environment models, base tasks.
+  auto names_list = [&](const char* key, std::vector<std::string>& out, bool instantiate_templates) {
+    YAML::Node node = top.get(key);
+    if (!node.IsDefined() || node.IsNull()) return;
+    std::vector<YAML::Node> items;
+    if (node.IsScalar()) items.push_back(node);
+    else if (node.IsSequence()) for (const auto& n : node) items.push_back(n);
+    else throw InputError(location_of(file, node), std::string("'") + key + "' must be a model name or a list of them");
+    for (const YAML::Node& n : items) {
+      const std::string name = scalar_string(file, n, std::string("a name in '") + key + "'");
+      std::vector<std::string> concrete;
+      const auto tag = name.find("Rx");
+      if (instantiate_templates && tag != std::string::npos) {
+        for (const std::string& r : s.robots) concrete.push_back(std::string(name).replace(tag, 2, r));
+      } else {
+        concrete.push_back(name);
+      }
+      for (const std::string& c : concrete) {
+        if (!names.count(c)) throw InputError(location_of(file, n), "no model named '" + c + "'");
+        out.push_back(c);
+      }
+    }
+  };
+  names_list("environment", s.request.environment, true);
+  names_list("base", s.request.base_tasks, true);
+  if (s.request.base_tasks.empty()) throw InputError(top.where(), "the scenario needs 'base': the task(s) to analyse");
+  s.request.robots = s.robots;
+  // Initial predicates.
+  if (YAML::Node initial = top.get("initial"); initial.IsDefined() && !initial.IsNull()) {
+    if (!initial.IsSequence()) throw InputError(location_of(file, initial), "'initial' must be a list of predicates");
+    for (const auto& item : initial) {
+      std::string name = scalar_string(file, item, "an initial predicate");
+      const PlaceLabel l = parse_place_label(name);
+      if (l.kind == PlaceKind::kPredicate) name = l.name;
+      if (name.rfind("NOT_", 0) == 0)
+        throw InputError(location_of(file, item), "initial predicate '" + name +
+                                                      "': list the true predicates only; NOT_ places are completed");
+      s.request.true_predicates.insert(name);
+    }
+  }
+  // Communication.
+  if (YAML::Node comm = top.get("comm"); comm.IsDefined() && !comm.IsNull()) {
+    s.request.comm.defaults = read_comm(file, comm, "'comm'");
+    if (YAML::Node per = comm["messages"]; per.IsDefined()) {
+      MapReader m(file, per, "'comm.messages'");
+      for (const auto& [message, node] : m.entries()) {
+        YAML::Node merged = YAML::Clone(comm);
+        merged.remove("messages");
+        overlay(merged, node);
+        s.request.comm.per_message[message] = read_comm(file, merged, "'comm.messages." + message + "'");
+      }
+    }
+  }
+  // Measures and times.
+  if (YAML::Node measures = top.get("measures"); measures.IsDefined() && !measures.IsNull()) {
+    MapReader m(file, measures, "'measures'");
+    for (const auto& [name, node] : m.entries())
+      s.measures.emplace_back(name, scalar_string(file, node, "measure '" + name + "'"));
+  }
+  if (auto times = top.optional_string("times")) s.times = parse_time_grid(*times, location_of(file, top.get("times")));
+  s.request.origin = {file, 1};
+  top.finish();
+  return s;
+}
+
+ScenarioNet build_scenario(const Scenario& s) {
+  const auto started = std::chrono::steady_clock::now();
+  ScenarioNet out;
+  out.expanded = expand(s.request);
+  for (const auto& [name, definition] : s.measures)
+    out.measures.push_back(parse_measure(name, definition, out.expanded.net, {s.file, 0}));
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return out;
+}
+
+std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport* logic) {
+  const Net& net = e.net;
+  std::vector<Verdict> out;
+  const Marking m0 = net.initial_marking();
+  // 1. Predicate pairs.
+  {
+    Verdict v{"every predicate pair is a P-invariant (Def. 2.4.2)", true, ""};
+    std::map<std::string, std::pair<int, int>> pairs;
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      const PlaceLabel& l = net.place(p).parsed;
+      if (l.kind != PlaceKind::kPredicate) continue;
+      auto& pair = pairs.try_emplace(l.name, -1, -1).first->second;
+      (l.negated ? pair.second : pair.first) = static_cast<int>(p);
+    }
+    for (const auto& [name, pair] : pairs) {
+      if (pair.first < 0 || pair.second < 0) {
+        v.holds = false;
+        v.detail = "predicate '" + name + "' has only one of its two places";
+        break;
+      }
+      std::vector<std::int64_t> w(net.place_count(), 0);
+      w[pair.first] = w[pair.second] = 1;
+      if (!is_p_invariant(net, w) || m0[pair.first] + m0[pair.second] != 1) {
+        v.holds = false;
+        v.detail = "predicate '" + name + "': #p." + name + " + #p.NOT_" + name + " is not constant 1";
+        break;
+      }
+    }
+    out.push_back(v);
+  }
+  // 2. One action at a time per robot.
+  {
+    std::map<std::string, std::vector<PlaceIndex>> actions;
+    for (PlaceIndex p = 0; p < net.place_count(); ++p)
+      if (net.place(p).parsed.kind == PlaceKind::kAction) actions[e.place_origin[p].robot].push_back(p);
+    for (const auto& [robot, places] : actions) {
+      Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) + " form a P-invariant", true, ""};
+      std::vector<std::int64_t> w(net.place_count(), 0);
+      std::int64_t initial = 0;
+      for (PlaceIndex p : places) {
+        w[p] = 1;
+        initial += m0[p];
+      }
+      for (const Transition& t : net.transitions()) {
+        std::int64_t change = 0;
+        for (const Arc& a : t.inputs) change -= w[a.place] * a.multiplicity;
+        for (const Arc& a : t.outputs) change += w[a.place] * a.multiplicity;
+        if (change != 0) {
+          v.holds = false;
+          v.detail = "transition '" + t.id + "' changes the number of running actions by " + std::to_string(change);
+          break;
+        }
+      }
+      if (v.holds && initial != 1) {
+        v.holds = false;
+        v.detail = std::to_string(initial) + " actions run initially";
+      }
+      out.push_back(v);
+    }
+  }
+  // 3. Safeness.
+  if (logic) {
+    Verdict v{"the net is safe, counters excepted (Prop. 5.1.1)", true, ""};
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      if (net.place(p).parsed.kind == PlaceKind::kCounter) continue;
+      if (logic->place_bounds[p] > 1) {
+        v.holds = false;
+        v.detail = "place '" + net.place(p).id + "' holds up to " + std::to_string(logic->place_bounds[p]) + " tokens";
+        break;
+      }
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace tasknet::analysis
