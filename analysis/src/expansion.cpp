@@ -285,7 +285,14 @@ class Composer {
     return p;
   }
 
+  std::string unique_transition_id(const std::string& base) {
+    std::string id = base;
+    for (int k = 2; transition_ids_.count(id); ++k) id = base + "." + std::to_string(k);
+    return id;
+  }
+
   TransitionIndex new_transition(DraftTransition t, const Origin& who) {
+    transition_ids_.insert(t.meta.id);
     const TransitionIndex index = d_.add_transition(std::move(t));
     transition_origin_.push_back(who);
     return index;
@@ -392,7 +399,7 @@ class Composer {
       const Origin who = transition_origin_[t];
       for (std::size_t j = 0; j < active.markings.size(); ++j) {
         DraftTransition variant = original;
-        if (j > 0) variant.meta.id += "~" + std::to_string(j);
+        if (j > 0) variant.meta.id = unique_transition_id(original.meta.id + "~" + std::to_string(j));
         variant.meta.label = variant.meta.id;
         for (PlaceIndex q : marked(j)) detail::add_arc(variant.in, q);
         for (PlaceIndex q : nots) detail::add_arc(variant.out, q);
@@ -600,6 +607,7 @@ class Composer {
   std::deque<Macro> tasks_, actions_;
   std::set<std::string> instance_names_;
   std::set<std::string> network_;
+  std::set<std::string> transition_ids_;
   std::vector<ExpandedNet::Instance> instances_;
 };
 

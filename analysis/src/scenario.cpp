@@ -77,10 +77,12 @@ void apply_override(YAML::Node root, const std::string& assignment) {
     throw InputError(kSetOption, "unknown key '" + key + "'; documented keys: comm.model, comm.success_rate, "
                                  "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
                                  "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+  // yaml-cpp's Node::operator= assigns through the reference; reset() moves the handle.
   YAML::Node node = root;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (!node[path[i]].IsDefined() || !node[path[i]].IsMap()) node[path[i]] = YAML::Node(YAML::NodeType::Map);
-    node = node[path[i]];
+    YAML::Node child = node[path[i]];
+    node.reset(child);
   }
   node[path.back()] = scalar_value(value);
 }
@@ -227,6 +229,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   std::set<std::string> used;
   std::set<std::string> names;
+  std::map<std::string, std::vector<std::string>> instances_of;  // template name → its instances
   for (const Model& t : templates) {
     const Model valued = with_values(t, rates, weights, used);
     std::vector<std::string> robot_names = s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
@@ -235,6 +238,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     for (Model& instance : instantiate(valued, robot_names)) {
       Model m = with_values(instance, rates, weights, used);
       if (!names.insert(m.name).second) throw InputError(m.origin, "two models are named '" + m.name + "'");
+      instances_of[t.name].push_back(m.name);
       check_model_rules(m);
       s.request.models.push_back(std::move(m));
     }
@@ -254,9 +258,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     for (const YAML::Node& n : items) {
       const std::string name = scalar_string(file, n, std::string("a name in '") + key + "'");
       std::vector<std::string> concrete;
-      const auto tag = name.find("Rx");
-      if (instantiate_templates && tag != std::string::npos) {
-        for (const std::string& r : s.robots) concrete.push_back(std::string(name).replace(tag, 2, r));
+      if (auto it = instances_of.find(name); instantiate_templates && it != instances_of.end()) {
+        concrete = it->second;
       } else {
         concrete.push_back(name);
       }

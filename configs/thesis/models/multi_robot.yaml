@@ -20,6 +20,7 @@
 # is the kicker losing the ball (rate 0.2) before the pass is over, and rows 1–7 give
 # (1/1.2)² · P(message) = 0.32, 0.06, 0.62, 0.34, 0.69, 0.69 and (10/10.2)² = 0.96 — the thesis
 # values to the two digits it prints.
+# - CatchBall also needs that no other robot holds the ball (one ball).
 # - Move2NearOwnGoal / Move2MidField / Move2NearOppGoal move the robot one zone towards the target.
 # - BallReset puts a scored ball back in the midfield at rate 1 (the rate is not given; 1.0 is the
 #   rate of the other §6.2.2 models).
@@ -121,9 +122,9 @@ models:
       s9: {rate: 1, test: [p.r.RxSeeBall, p.RxNearOppGoal, p.BallNearOppGoal], in: [p.NOT_RxCloseToBall], out: [p.e.RxCloseToBall]}
   - name: RxCatchBall
     kind: action
-    places: {p.r.RxSeeBall: 0, p.r.RxCloseToBall: 0, p.NOT_RxHasBall: 0, p.e.RxHasBall: 0}
+    places: {p.r.RxSeeBall: 0, p.r.RxCloseToBall: 0, p.NOT_RxHasBall: 0, p.e.RxHasBall: 0, p.NOT_(&!Rx)HasBall: 0}
     transitions:
-      s1: {rate: 1, test: [p.r.RxSeeBall, p.r.RxCloseToBall], in: [p.NOT_RxHasBall], out: [p.e.RxHasBall]}
+      s1: {rate: 1, test: [p.r.RxSeeBall, p.r.RxCloseToBall, p.NOT_(&!Rx)HasBall], in: [p.NOT_RxHasBall], out: [p.e.RxHasBall]}
   - name: RxDribble2Goal
     kind: action
     places: {p.r.RxHasBall: 0, p.RxNearOwnGoal: 0, p.RxMidField: 0, p.e.RxNearOppGoal: 0, p.BallNearOwnGoal: 0, p.BallMidField: 0, p.e.BallNearOppGoal: 0}

@@ -1,0 +1,33 @@
+format: tasknet-scenario/1
+name: coordinated_soccer
+source: "Thesis §6.2.2, Fig. 4.7, 4.9, 4.10, 6.15–6.19; results Table 6.4"
+description: >
+  Three robots play continuously (a scored ball is put back in the midfield): one attacks, the
+  others support, and a supporter goes for the ball only when no other robot is close to it.
+  Cases (--set case=A|B|C): A no observation failures; B observation delays of CloseToBall
+  (rate 10); C observation delays and errors (s 10, f 0.5). The measures are the steady-state
+  probabilities of k robots trying to catch the ball (running CatchBall).
+assumptions:
+  - Models reconstructed from the text; see models/multi_robot.yaml and models/soccer_tasks.yaml.
+  - The environment has no stochastic transitions (§6.2.2) except BallReset (rate 1, assumed).
+  - The robots start in the midfield with the ball, none close to it.
+robots: 3
+models: [models/multi_robot.yaml, models/soccer_tasks.yaml, models/supporter_perfect.yaml]
+environment: [BallPosition, RxPosition, RxHasBall, RxCloseToBall, BallReset]
+base: RxCoordinated_Soccer
+initial: [BallMidField, R1MidField, R2MidField, R3MidField, R1SeeBall, R2SeeBall, R3SeeBall]
+measures:
+  catchers_0: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 0"
+  catchers_1: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 1"
+  catchers_2: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 2"
+  catchers_3: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 3"
+  catchers_ge2: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall >= 2"
+variants:
+  case:
+    A: {}
+    B:
+      models: [models/multi_robot.yaml, models/soccer_tasks.yaml, models/supporter_observed.yaml]
+      environment: [BallPosition, RxPosition, RxHasBall, RxCloseToBall, BallReset, "RxObserves!Rx.CloseToBallDelay"]
+    C:
+      models: [models/multi_robot.yaml, models/soccer_tasks.yaml, models/supporter_observed.yaml]
+      environment: [BallPosition, RxPosition, RxHasBall, RxCloseToBall, BallReset, "RxObserves!Rx.CloseToBallErrors"]
