@@ -374,7 +374,13 @@ class Composer {
     }
     Added child = add_model(m, instance, priority, Role::kTask, robot_of(m.name, macro.robot));
     const ActiveSet active = active_reachability_set(child.complemented);
-    instances_.back().active_markings = active.markings.size();
+    {
+      ExpandedNet::Instance& record = instances_.back();
+      record.active_markings = active.markings.size();
+      record.macro = macro.place;
+      for (PlaceIndex p : active.places) record.places.push_back(child.place[p]);
+      record.active = active.markings;
+    }
     for (TransitionIndex t : child.transitions) detail::add_arc(d_.transitions[t].test, macro.place);
     std::vector<PlaceIndex> nots;
     for (PlaceIndex p : active.places)
@@ -457,6 +463,7 @@ class Composer {
     const std::string instance = macro.parent + "/" + l.name;
     const Origin who{Role::kCommAction, (verb == "Send" ? "Send_" : "Recv_") + message, instance, own};
     const PlaceIndex running = new_place(place.id + "/running", place.label + "/running", 0, place.origin, who);
+    stages_[macro.place].push_back(running);
     std::vector<TransitionIndex> created;
     auto immediate = [&](const std::string& id) {
       DraftTransition t;
@@ -472,6 +479,7 @@ class Composer {
       const PlaceIndex not_sent = shared_predicate(own + "Sent" + peer + "_" + message, true);
       const PlaceIndex flight = shared_counter(own + "To" + peer + "_" + message);
       const PlaceIndex sending = new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, who);
+      stages_[macro.place].push_back(sending);
       // Activation resets Sent; then the message is handed to the network in zero time.
       DraftTransition a = immediate("reset_sent");
       a.in = {{macro.place, 1}, {sent, 1}};
@@ -586,9 +594,12 @@ class Composer {
   }
 
   ExpandedNet finish() {
+    for (const DraftPlace& p : d_.places)
+      if (p.removed) throw std::logic_error("the composer never removes places");
     ExpandedNet out;
     out.robots = request_.robots;
     out.instances = std::move(instances_);
+    out.comm_stages = std::move(stages_);
     for (PlaceIndex p = 0; p < d_.places.size(); ++p)
       if (!d_.places[p].removed) out.place_origin.push_back(place_origin_[p]);
     for (TransitionIndex t = 0; t < d_.transitions.size(); ++t)
@@ -608,6 +619,7 @@ class Composer {
   std::set<std::string> instance_names_;
   std::set<std::string> network_;
   std::set<std::string> transition_ids_;
+  std::map<PlaceIndex, std::vector<PlaceIndex>> stages_;
   std::vector<ExpandedNet::Instance> instances_;
 };
 

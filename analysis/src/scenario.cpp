@@ -6,6 +6,7 @@
 #include <set>
 
 #include "net_draft.hpp"
+#include "tasknet/analysis/communication.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/invariants.hpp"
@@ -77,6 +78,33 @@ void apply_override(YAML::Node root, const std::string& assignment) {
     throw InputError(kSetOption, "unknown key '" + key + "'; documented keys: comm.model, comm.success_rate, "
                                  "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
                                  "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+  // The communication rates have two equivalent forms (λs, λf) and (loss, delay rate); setting a
+  // value of one form converts what the scenario gave in the other, keeping the rest.
+  if (path.size() >= 2 && path[path.size() - 2] == "comm" && path.size() == 2) {
+    YAML::Node comm = root["comm"];
+    const bool fault_form = path.back() == "loss" || path.back() == "delay_rate";
+    const bool rate_form = path.back() == "success_rate" || path.back() == "failure_rate";
+    auto number = [](const YAML::Node& n, double fallback) {
+      if (!n.IsDefined() || !n.IsScalar()) return fallback;
+      auto v = parse_double(n.Scalar());
+      return v ? *v : fallback;
+    };
+    if (comm.IsDefined() && comm.IsMap()) {
+      if (fault_form && (comm["success_rate"].IsDefined() || comm["failure_rate"].IsDefined())) {
+        const FaultLaw f = faults_from_rates({number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
+        comm.remove("success_rate");
+        comm.remove("failure_rate");
+        comm["loss"] = f.loss;
+        comm["delay_rate"] = f.delay_rate;
+      } else if (rate_form && (comm["loss"].IsDefined() || comm["delay_rate"].IsDefined())) {
+        const CommRates r = rates_from_faults(number(comm["loss"], 0.0), number(comm["delay_rate"], 1.0));
+        comm.remove("loss");
+        comm.remove("delay_rate");
+        comm["success_rate"] = r.success;
+        comm["failure_rate"] = r.failure;
+      }
+    }
+  }
   // yaml-cpp's Node::operator= assigns through the reference; reset() moves the handle.
   YAML::Node node = root;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {

@@ -151,28 +151,32 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
 }
 
 // Solves x·(D − R) = rhs with UMFPACK: A = (D − R)^T in compressed columns is exactly R's rows
-// (negated) plus the diagonal. With `normalisation_row`, that equation becomes Σx = rhs[row].
-SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<double>& x,
-                   std::optional<std::size_t> normalisation_row, const std::string& system) {
+// (negated) plus the diagonal. For the homogeneous steady-state system (`pinned`), the last
+// unknown is fixed to 1 and its equation dropped — a replaced row of ones would be dense and ruin
+// the fill-reducing ordering — and the caller normalises.
+SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<double>& x, bool pinned,
+                   const std::string& system) {
   const auto started = Clock::now();
   SolveReport report;
   report.system = system;
   report.method = "UMFPACK LU";
   const std::size_t n = s.rows.rows();
-  std::vector<int> ap(n + 1, 0), ai;
-  std::vector<double> ax;
+  const std::size_t m = pinned ? n - 1 : n;  // unknowns solved for
+  std::vector<int> ap(m + 1, 0), ai;
+  std::vector<double> ax, b(rhs.begin(), rhs.begin() + static_cast<std::ptrdiff_t>(m));
   std::vector<std::pair<int, double>> column;
   s.rows.with_values([&](auto values) {
     for (std::size_t i = 0; i < n; ++i) {
+      if (pinned && i == n - 1) {
+        // x_{n-1} = 1 moves its column to the right-hand side: b_j = r_{n-1, j}.
+        for (std::uint64_t e = s.rows.row_begin(i); e < s.rows.row_end(i); ++e)
+          if (s.rows.col(e) < m) b[s.rows.col(e)] += values(e);
+        continue;
+      }
       column.clear();
       column.emplace_back(static_cast<int>(i), s.diagonal[i]);
       for (std::uint64_t e = s.rows.row_begin(i); e < s.rows.row_end(i); ++e)
-        if (s.rows.col(e) != i) column.emplace_back(static_cast<int>(s.rows.col(e)), -values(e));
-      if (normalisation_row) {
-        const int r = static_cast<int>(*normalisation_row);
-        std::erase_if(column, [r](const auto& entry) { return entry.first == r; });
-        column.emplace_back(r, 1.0);
-      }
+        if (s.rows.col(e) != i && s.rows.col(e) < m) column.emplace_back(static_cast<int>(s.rows.col(e)), -values(e));
       std::sort(column.begin(), column.end());
       // Merge duplicate entries (two transitions between the same pair of states).
       std::size_t w = 0;
@@ -192,17 +196,19 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   umfpack_di_defaults(control);
   void* symbolic = nullptr;
   void* numeric = nullptr;
-  const int ni = static_cast<int>(n);
-  int status = umfpack_di_symbolic(ni, ni, ap.data(), ai.data(), ax.data(), &symbolic, control, info);
-  if (status == UMFPACK_OK)
-    status = umfpack_di_numeric(ap.data(), ai.data(), ax.data(), symbolic, &numeric, control, info);
-  if (symbolic) umfpack_di_free_symbolic(&symbolic);
-  if (status == UMFPACK_OK) {
-    x.assign(n, 0.0);
-    status = umfpack_di_solve(UMFPACK_A, ap.data(), ai.data(), ax.data(), x.data(), rhs.data(), numeric,
-                              control, info);
+  const int mi = static_cast<int>(m);
+  int status = UMFPACK_OK;
+  x.assign(n, 0.0);
+  if (m > 0) {
+    status = umfpack_di_symbolic(mi, mi, ap.data(), ai.data(), ax.data(), &symbolic, control, info);
+    if (status == UMFPACK_OK)
+      status = umfpack_di_numeric(ap.data(), ai.data(), ax.data(), symbolic, &numeric, control, info);
+    if (symbolic) umfpack_di_free_symbolic(&symbolic);
+    if (status == UMFPACK_OK)
+      status = umfpack_di_solve(UMFPACK_A, ap.data(), ai.data(), ax.data(), x.data(), b.data(), numeric, control, info);
+    if (numeric) umfpack_di_free_numeric(&numeric);
   }
-  if (numeric) umfpack_di_free_numeric(&numeric);
+  if (pinned) x[n - 1] = 1.0;
   report.iterations = 1;
   if (status != UMFPACK_OK) {
     report.converged = false;
@@ -218,10 +224,15 @@ bool use_direct(const SolverOptions& o, std::size_t n) {
   return o.method == LinearMethod::kDirect || (o.method == LinearMethod::kAuto && n <= o.direct_limit);
 }
 
+// Auto mode falls back to LU when the iteration stalls (not when it was cancelled).
+bool fall_back(const SolverOptions& o, const SolveReport& r, std::size_t n) {
+  return o.method == LinearMethod::kAuto && !r.converged && r.message != "cancelled" && n <= o.fallback_limit;
+}
+
 }  // namespace
 
 bool SteadyState::converged() const {
-  return std::all_of(solves.begin(), solves.end(), [](const SolveReport& r) { return r.converged; });
+  return std::all_of(solves.begin(), solves.end(), [](const SolveReport& r) { return r.converged || r.superseded; });
 }
 
 SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const SolverOptions& options) {
@@ -253,12 +264,18 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     const std::string what = "expected time in " + std::to_string(transient.size()) + " transient states";
     SolveReport report;
     if (use_direct(options, transient.size())) {
-      report = direct(s, b, tau, std::nullopt, what);
+      report = direct(s, b, tau, false, what);
       if (report.converged) {
         report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
       }
     } else {
       report = iterate(s, &b, tau, options, options.method == LinearMethod::kJacobi, what);
+      if (fall_back(options, report, transient.size())) {
+        report.superseded = true;
+        out.solves.push_back(report);
+        report = direct(s, b, tau, false, what);
+        if (report.converged) report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
+      }
     }
     out.solves.push_back(report);
     double total_time = 0;
@@ -308,9 +325,8 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     std::vector<double>& x = whole ? out.distribution : local;
     SolveReport report;
     if (use_direct(options, k.states.size())) {
-      std::vector<double> rhs(k.states.size(), 0.0);
-      rhs.back() = 1.0;
-      report = direct(s, rhs, x, k.states.size() - 1, what);
+      const std::vector<double> rhs(k.states.size(), 0.0);
+      report = direct(s, rhs, x, true, what);
       if (report.converged) {
         normalise(x);
         report.residual = residual(s, x, nullptr);
@@ -318,6 +334,15 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     } else {
       x.assign(k.states.size(), 1.0 / static_cast<double>(k.states.size()));
       report = iterate(s, nullptr, x, options, options.method == LinearMethod::kJacobi, what);
+      if (fall_back(options, report, k.states.size())) {
+        report.superseded = true;
+        out.solves.push_back(report);
+        report = direct(s, std::vector<double>(k.states.size(), 0.0), x, true, what);
+        if (report.converged) {
+          normalise(x);
+          report.residual = residual(s, x, nullptr);
+        }
+      }
     }
     out.solves.push_back(report);
     if (whole) {

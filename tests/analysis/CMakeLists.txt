@@ -6,6 +6,7 @@ add_executable(tasknet_analysis_tests
   measures_test.cpp
   state_space_test.cpp
   prism_test.cpp
+  framework_test.cpp
 )
 target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_analysis Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE

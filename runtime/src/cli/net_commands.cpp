@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "tasknet/analysis/export.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/net_io.hpp"
+#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 
 namespace tasknet::runtime::cli {
@@ -24,11 +26,17 @@ struct NetOptions {
   double default_rate = 1.0;
   std::uint64_t max_states = 0;
   bool quiet = false;
+  std::vector<std::string> sets;
 };
 
 void add_net_options(CLI::App* sub, NetOptions& o) {
-  sub->add_option("net", o.file, "Net file: .yaml/.yml (TaskNet format) or .pnml/.xml (PNML P/T or PIPE)")
+  sub->add_option("net", o.file,
+                  "A scenario (format tasknet-scenario/1), a TaskNet net (.yaml) or PNML (ISO P/T or PIPE)")
       ->required();
+  sub->add_option("--set", o.sets,
+                  "Scenario override KEY=VALUE: comm.loss, comm.delay_rate, comm.success_rate, comm.failure_rate, "
+                  "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a variant (case=B); "
+                  "repeatable");
   sub->add_option("--default-rate", o.default_rate,
                   "Rate given to the transitions of a P/T net, which carries no timing")
       ->capture_default_str();
@@ -36,11 +44,27 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
   sub->add_flag("-q,--quiet", o.quiet, "No progress output on stderr");
 }
 
-Net load(const NetOptions& o) {
+// A net file, or a scenario expanded into its net (with its measures and thesis checks).
+struct Loaded {
+  std::optional<ScenarioNet> scenario;
+  std::optional<Scenario> spec;
+  std::optional<Net> plain;
+  const Net& net() const { return scenario ? scenario->expanded.net : *plain; }
+};
+
+Loaded load(const NetOptions& o) {
   if (!(o.default_rate > 0)) throw InputError({}, "--default-rate must be > 0");
+  Loaded loaded;
+  if (is_scenario_file(o.file)) {
+    loaded.spec = load_scenario(o.file, o.sets);
+    loaded.scenario = build_scenario(*loaded.spec);
+    return loaded;
+  }
+  if (!o.sets.empty()) throw InputError({"--set", 0}, "--set applies to scenarios; '" + o.file + "' is a net");
   NetReadOptions read;
   read.default_rate = o.default_rate;
-  return read_net_file(o.file, read);
+  loaded.plain = read_net_file(o.file, read);
+  return loaded;
 }
 
 ExplorationOptions exploration_options(const NetOptions& o, const CommandContext& ctx, ProgressLine& line,
@@ -66,11 +90,15 @@ std::string transitions_text(const Net& net, const std::vector<TransitionIndex>&
   return out.empty() ? "(the initial marking)" : out;
 }
 
+// The marked places a reader cares about: true predicates and marked actions, tasks and memory
+// (negated predicates and complement places are implied).
 std::string marking_text(const Net& net, const Marking& m, std::size_t limit = 12) {
   std::string out;
   std::size_t shown = 0, marked = 0;
   for (PlaceIndex p = 0; p < m.size(); ++p) {
     if (!m[p]) continue;
+    const Place& place = net.place(p);
+    if (place.parsed.negated || place.label.rfind("NOT_", 0) == 0) continue;
     ++marked;
     if (shown >= limit) continue;
     out += (shown++ ? " " : "") + net.place(p).id + (m[p] == 1 ? "" : "=" + std::to_string(m[p]));
@@ -116,7 +144,8 @@ struct StatespaceOptions {
 };
 
 int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
-  const Net net = load(o.net);
+  const Loaded loaded = load(o.net);
+  const Net& net = loaded.net();
   ProgressLine line(!o.net.quiet);
   AnalysisRequest request;
   request.exploration = exploration_options(o.net, ctx, line, o.gspn ? FiringRule::kGspn : FiringRule::kPlaceTransition);
@@ -279,11 +308,14 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
 }
 
 int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
-  const Net net = load(o.net);
+  const Loaded loaded = load(o.net);
+  const Net& net = loaded.net();
   AnalysisRequest request;
+  if (loaded.scenario) request.measures = loaded.scenario->measures;
   for (const std::string& m : o.measures) request.measures.push_back(parse_measure_assignment(m, net, {"--measure", 0}));
   if (!o.times.empty()) request.times = parse_time_grid(o.times, {"--times", 0});
-  request.steady = o.steady || request.times.empty();
+  else if (loaded.spec && !o.steady) request.times = loaded.spec->times;
+  request.steady = o.steady || request.times.empty() || loaded.scenario.has_value();
   request.semiflows = !o.no_semiflows;
   request.solver.method = parse_method(o.method);
   if (!(o.tolerance > 0)) throw InputError({}, "--tolerance must be > 0");
@@ -310,10 +342,29 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
     std::fprintf(stderr, "tasknet: interrupted\n");
     return kInterrupted;
   }
+  std::vector<Verdict> verdicts;
+  if (loaded.scenario) {
+    const ScenarioNet& sn = *loaded.scenario;
+    std::printf("scenario     %s (%s), %zu robots, %zu model instances, expanded in %.3f s\n",
+                loaded.spec->name.c_str(), loaded.spec->source.c_str(), loaded.spec->robots.size(),
+                sn.expanded.instances.size(), sn.seconds);
+    for (const std::string& set : loaded.spec->overrides) std::printf("             --set %s\n", set.c_str());
+    verdicts = thesis_checks(sn.expanded, r.logic ? &*r.logic : nullptr);
+  }
   print_analysis(net, r, request);
+  for (const Verdict& v : verdicts)
+    std::printf("thesis check %s: %s%s%s\n", v.name.c_str(), v.holds ? "holds" : "DOES NOT HOLD",
+                v.detail.empty() ? "" : " — ", v.detail.c_str());
   if (!o.json.empty()) {
     nlohmann::json j = to_json(net, r);
     j["net"]["file"] = o.net.file;
+    if (loaded.spec) {
+      nlohmann::json checks = nlohmann::json::array();
+      for (const Verdict& v : verdicts) checks.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
+      j["scenario"] = {{"name", loaded.spec->name}, {"source", loaded.spec->source}, {"overrides", loaded.spec->overrides},
+                       {"robots", loaded.spec->robots}, {"expansion_seconds", loaded.scenario->seconds},
+                       {"thesis_checks", checks}};
+    }
     write_file_atomically(o.json, j.dump(2) + "\n");
   }
   if (!r.ctmc_error.empty()) return kIncomplete;
@@ -331,7 +382,8 @@ struct ExportOptions {
 };
 
 int run_export(const ExportOptions& o, const CommandContext& ctx) {
-  const Net net = load(o.net);
+  const Loaded loaded = load(o.net);
+  const Net& net = loaded.net();
   auto emit = [&](const std::string& text) {
     if (o.output.empty() || o.output == "-") std::fwrite(text.data(), 1, text.size(), stdout);
     else write_file_atomically(o.output, text);
@@ -373,9 +425,67 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   return kOk;
 }
 
+// ----------------------------------------------------------------------------------- expand
+
+struct ExpandOptions {
+  NetOptions net;
+  std::string output;
+  bool states = false;
+};
+
+int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
+  if (!is_scenario_file(o.net.file))
+    throw InputError({o.net.file, 0}, "not a scenario (expected 'format: tasknet-scenario/1')");
+  const Loaded loaded = load(o.net);
+  const ScenarioNet& sn = *loaded.scenario;
+  const Net& net = sn.expanded.net;
+  std::size_t immediate = 0;
+  for (const Transition& t : net.transitions()) immediate += t.immediate();
+  std::fprintf(stderr, "%s: %zu places, %zu transitions (%zu immediate), %zu model instances, expanded in %.3f s\n",
+               loaded.spec->name.c_str(), net.place_count(), net.transition_count(), immediate,
+               sn.expanded.instances.size(), sn.seconds);
+  if (!o.output.empty()) {
+    const std::string ext = std::filesystem::path(o.output).extension().string();
+    std::string text;
+    if (ext == ".yaml" || ext == ".yml") text = write_yaml_net(net);
+    else if (ext == ".pnml" || ext == ".xml") text = write_pnml(net);
+    else if (ext == ".dot") text = write_dot(net);
+    else throw InputError({"-o", 0}, "unknown output type '" + ext + "'; expected .yaml, .pnml or .dot");
+    write_file_atomically(o.output, text);
+    std::fprintf(stderr, "wrote %s\n", o.output.c_str());
+  }
+  if (o.states) {
+    ProgressLine line(!o.net.quiet);
+    ExplorationOptions e = exploration_options(o.net, ctx, line, FiringRule::kGspn);
+    ExplorationResult r = explore(net, e);
+    line.finish();
+    if (r.status != ExplorationStatus::kComplete) {
+      std::fprintf(stderr, "tasknet: exploration stopped (%s)\n",
+                   r.status == ExplorationStatus::kCancelled ? "interrupted" : "unbounded or limit reached");
+      return r.status == ExplorationStatus::kCancelled ? kInterrupted : kIncomplete;
+    }
+    std::printf("markings %zu (%zu tangible, %zu vanishing), %llu edges, explored in %.3f s\n", r.graph.size(),
+                r.graph.tangible_count(), r.graph.vanishing_count(),
+                static_cast<unsigned long long>(r.graph.edge_count()), r.seconds);
+  }
+  for (const auto& i : sn.expanded.instances)
+    if (i.kind == ModelKind::kTask)
+      std::printf("task %-28s robot %-4s priority %3d, %zu active markings\n", i.name.c_str(),
+                  i.robot.empty() ? "-" : i.robot.c_str(), i.priority, i.active_markings);
+  return kOk;
+}
+
 }  // namespace
 
 void add_net_commands(CLI::App& app, CommandContext& ctx) {
+  {
+    auto o = std::make_shared<ExpandOptions>();
+    CLI::App* sub = app.add_subcommand("expand", "Compose a scenario's models into its one GSPN (thesis §5.1)");
+    add_net_options(sub, o->net);
+    sub->add_option("-o,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
+    sub->add_flag("--states", o->states, "Also explore it and print its state count and time");
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_expand(*o, ctx); }; });
+  }
   {
     auto o = std::make_shared<StatespaceOptions>();
     CLI::App* sub = app.add_subcommand(

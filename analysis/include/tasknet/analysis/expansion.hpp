@@ -5,6 +5,8 @@
 // insertion (Alg. 5.1.4) and task insertion (Alg. 5.1.5). The result is the one net that both the
 // analyser and the robot executor use.
 
+#include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -58,8 +60,16 @@ struct ExpandedNet {
     ModelKind kind;
     std::size_t active_markings = 0;  // tasks
     int priority = 0;
+    // Tasks inserted by Alg. 5.1.5: the macro place that enables them, their non-predicate places
+    // (complements included) and the active markings over those places (the first is 𝔐0).
+    std::optional<PlaceIndex> macro;
+    std::vector<PlaceIndex> places;
+    std::vector<std::vector<Tokens>> active;
   };
   std::vector<Instance> instances;
+  // A communication action place hands its token on to its own stages (Alg. 5.1.4): while it
+  // runs, the token is in one of these places instead of the macro place.
+  std::map<PlaceIndex, std::vector<PlaceIndex>> comm_stages;
 };
 
 ExpandedNet expand(const ExpansionRequest& request);

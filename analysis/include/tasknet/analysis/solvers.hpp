@@ -29,7 +29,10 @@ struct SolverOptions {
   double tolerance = 1e-12;          // on the 1-norm residual of the normalised solution
   std::size_t max_iterations = 200000;
   double relaxation = 1.0;           // SOR factor for Gauss–Seidel
-  std::size_t direct_limit = 20000;  // auto: direct (UMFPACK) up to this many unknowns
+  // auto: LU (UMFPACK) up to this many unknowns, Gauss–Seidel beyond — LU fill-in grows fast on
+  // these chains — and LU after all when Gauss–Seidel stalls, up to fallback_limit unknowns.
+  std::size_t direct_limit = 2000;
+  std::size_t fallback_limit = 300000;
   std::function<void(const SolverProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -43,6 +46,7 @@ struct SolveReport {
   double residual = 0;  // 1-norm
   double seconds = 0;
   std::string message;  // why it did not converge, if it did not
+  bool superseded = false;  // a later solve of the same system replaced this one
 };
 
 struct SteadyState {

@@ -1,0 +1,514 @@
+// The thesis framework: model rules (exact messages), templates (Alg. 4.2.1), complement,
+// active reachability sets, expansion with the guiding principles of §5.1.4 checked over the
+// reachability sets of the expanded nets, communication models and the thesis scenarios.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "tasknet/analysis/expansion.hpp"
+#include "tasknet/analysis/scenario.hpp"
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+std::string thesis(const std::string& file) { return testing::source_dir() + "/configs/thesis/" + file; }
+
+void expect_model_error(const std::string& yaml, const std::string& message) {
+  try {
+    read_model_text(yaml, "m.yaml");
+    FAIL() << "accepted:\n" << yaml;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+// ---------------------------------------------------------------------------- rules
+
+TEST(ModelRules, EnvironmentHasOnlyPredicateAndMemoryPlaces) {
+  expect_model_error("name: Ball\nkind: environment\nplaces:\n  p.BallStopped: 0\n  a.Kick: 0\n",
+                     "m.yaml:5: error: environment model 'Ball': place 'a.Kick' is an action place; an environment "
+                     "model has only predicate and memory places (Def. 3.2.1)");
+}
+
+TEST(ModelRules, ActionHasOnlyPredicatePlaces) {
+  expect_model_error("name: Kick\nkind: action\nplaces:\n  p.e.BallOppGoal: 0\n  counted: 0\n",
+                     "m.yaml:5: error: action model 'Kick': place 'counted' is a memory place; an action model has "
+                     "only predicate places (Def. 3.3.1, rule 1)");
+}
+
+TEST(ModelRules, ActionNeedsADesiredEffect) {
+  expect_model_error(
+      "name: Kick\nkind: action\nplaces: {p.r.HasBall: 0, p.BallOppGoal: 0}\n"
+      "transitions:\n  s1: {rate: 1, test: [p.r.HasBall], out: [p.BallOppGoal]}\n",
+      "m.yaml:1: error: action model 'Kick': no place marks a desired effect; label at least one predicate 'p.e.…' "
+      "(Def. 3.3.1, rule 5)");
+}
+
+TEST(ModelRules, ActionTransitionsAreSuccessOrFailure) {
+  expect_model_error(
+      "name: Kick\nkind: action\nplaces: {p.e.BallOppGoal: 0}\n"
+      "transitions:\n  shoot: {rate: 1, out: [p.e.BallOppGoal]}\n",
+      "m.yaml:5: error: action model 'Kick': transition 'shoot' must be named s_j or success_j (success) or f_j or "
+      "failure_j (failure) (Def. 3.3.1, rules 9–10)");
+}
+
+TEST(ModelRules, ActionTransitionsReadEveryRunningCondition) {
+  expect_model_error(
+      "name: Catch\nkind: action\nplaces: {p.r.SeeBall: 0, p.r.CloseToBall: 0, p.e.HasBall: 0}\n"
+      "transitions:\n  s1: {rate: 1, test: [p.r.SeeBall], out: [p.e.HasBall]}\n",
+      "m.yaml:5: error: action model 'Catch': transition 's1' has no arc from running-condition 'p.r.CloseToBall' "
+      "(Def. 3.3.1, rule 8)");
+}
+
+TEST(ModelRules, ActionKeepsPredicatesConsistent) {
+  expect_model_error(
+      "name: Kick\nkind: action\nplaces: {p.HasBall: 0, p.NOT_HasBall: 0, p.e.BallOppGoal: 0}\n"
+      "transitions:\n  s1: {rate: 1, in: [p.HasBall], out: [p.e.BallOppGoal]}\n",
+      "m.yaml:5: error: action model 'Kick': transition 's1' takes predicate 'p.HasBall' but neither returns it nor "
+      "marks its negation (Def. 3.3.1, rule 7)");
+}
+
+TEST(ModelRules, TaskPlansOnlyReadPredicates) {
+  expect_model_error(
+      "name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0, p.HasBall: 0}\n"
+      "transitions:\n  t1: {in: [a.Kick, p.HasBall], out: [a.Wait]}\n",
+      "m.yaml:5: error: task model 'Plan': transition 't1' changes predicate 'p.HasBall'; a task plan only reads "
+      "predicates (Def. 3.4.1, rule 2)");
+  expect_model_error(
+      "name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0, p.HasBall: 0}\n"
+      "transitions:\n  t1: {in: [a.Kick], inhibit: [p.HasBall], out: [a.Wait]}\n",
+      "m.yaml:5: error: task model 'Plan': transition 't1' has an inhibitor arc from predicate 'p.HasBall'; test its "
+      "negation instead (Def. 3.4.1, rule 2)");
+}
+
+TEST(ModelRules, TaskPlansAreOrdinaryPetriNets) {
+  expect_model_error("name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0}\n"
+                     "transitions:\n  t1: {rate: 2, in: [a.Kick], out: [a.Wait]}\n",
+                     "m.yaml:5: error: task model 'Plan': transition 't1' has a rate; a task plan is an ordinary "
+                     "Petri net of immediate transitions (Def. 3.4.1)");
+  expect_model_error("name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0}\n"
+                     "transitions:\n  t1: {priority: 3, in: [a.Kick], out: [a.Wait]}\n",
+                     "m.yaml:5: error: task model 'Plan': transition 't1' has a priority; priorities come from the "
+                     "task's layer in the expansion (§5.1.4)");
+}
+
+TEST(ModelRules, CountersBelongToCommunicationActions) {
+  expect_model_error("name: Plan\nkind: task\nplaces: {a.Kick: 1, c.Listeners: 0}\n",
+                     "m.yaml:3: error: task model 'Plan': place 'c.Listeners' is a counter place; counter places "
+                     "belong to communication actions only (§2.4.5)");
+}
+
+TEST(ModelRules, TemplateTagRemarks) {
+  expect_model_error("name: RxPlan\nkind: task\nplaces:\n  a.RxKick: 1\n  p.(&all)(|all)HasBall: 0\n",
+                     "m.yaml:5: error: task model 'RxPlan': place 'p.(&all)(|all)HasBall' has more than one template "
+                     "tag (Remark 4.2.1)");
+  expect_model_error("name: Plan\nkind: task\nplaces:\n  a.Kick: 1\n  p.(&!Rx)HasBall: 0\n",
+                     "m.yaml:5: error: task model 'Plan': place 'p.(&!Rx)HasBall' uses a robot tag but the model "
+                     "name 'Plan' is not a template; name it with 'Rx' (Remark 4.2.4)");
+}
+
+TEST(ModelRules, ModelKindIsChecked) {
+  expect_model_error("name: Plan\nkind: plan\nplaces: {a.Kick: 1}\n",
+                     "m.yaml:2: error: model 'Plan' has kind 'plan'; expected environment, action or task");
+}
+
+// ---------------------------------------------------------------------------- templates
+
+Model template_model(const std::string& yaml) { return read_model_text(yaml, "t.yaml").front(); }
+
+const char* kRoleSupporter = R"(
+name: RxRole_Supporter
+kind: task
+places: {t.RxMove_To_Empty_Spot: 1, t.RxGet_Ball: 0, p.NOT_(&!Rx)CloseToBall: 0, p.(|!Rx)CloseToBall: 0}
+transitions:
+  go: {in: [t.RxMove_To_Empty_Spot], test: [p.NOT_(&!Rx)CloseToBall], out: [t.RxGet_Ball]}
+  back: {in: [t.RxGet_Ball], test: [p.(|!Rx)CloseToBall], out: [t.RxMove_To_Empty_Spot]}
+)";
+
+std::set<std::string> place_labels(const Net& net) {
+  std::set<std::string> out;
+  for (const Place& p : net.places()) out.insert(p.label);
+  return out;
+}
+
+std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> transitions_of(const Net& net) {
+  std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> out;
+  for (const Transition& t : net.transitions()) {
+    auto& [in, read] = out[t.id];
+    for (const Arc& a : t.inputs) in.insert(net.place(a.place).label);
+    for (const Arc& a : t.tests) read.insert(net.place(a.place).label);
+  }
+  return out;
+}
+
+TEST(Templates, RoleSupporterForThreeRobotsIsFig4_8) {
+  const auto models = instantiate(template_model(kRoleSupporter), {"R1", "R2", "R3"});
+  ASSERT_EQ(models.size(), 3u);
+  const Model& r1 = models[0];
+  EXPECT_EQ(r1.name, "R1Role_Supporter");
+  EXPECT_EQ(place_labels(r1.net), (std::set<std::string>{"t.R1Move_To_Empty_Spot", "t.R1Get_Ball",
+                                                         "p.NOT_R2CloseToBall", "p.NOT_R3CloseToBall",
+                                                         "p.R2CloseToBall", "p.R3CloseToBall"}));
+  using Arcs = std::pair<std::set<std::string>, std::set<std::string>>;
+  const std::map<std::string, Arcs> expected = {
+      {"go", {{"t.R1Move_To_Empty_Spot"}, {"p.NOT_R2CloseToBall", "p.NOT_R3CloseToBall"}}},
+      {"back_R2", {{"t.R1Get_Ball"}, {"p.R2CloseToBall"}}},
+      {"back_R3", {{"t.R1Get_Ball"}, {"p.R3CloseToBall"}}},
+  };
+  EXPECT_EQ(transitions_of(r1.net), expected);
+  EXPECT_EQ(r1.net.place(*r1.net.find_place("t.R1Move_To_Empty_Spot")).initial, 1u);
+  EXPECT_EQ(models[2].name, "R3Role_Supporter");
+  EXPECT_TRUE(models[2].net.find_place("p.NOT_R1CloseToBall"));
+}
+
+TEST(Templates, AnyNumberOfRobots) {
+  for (std::size_t n = 1; n <= 5; ++n) {
+    std::vector<std::string> robots;
+    for (std::size_t i = 1; i <= n; ++i) robots.push_back("R" + std::to_string(i));
+    const auto models = instantiate(template_model(kRoleSupporter), robots);
+    ASSERT_EQ(models.size(), n);
+    for (const Model& m : models) {
+      // Two task places, one place per other robot for each tag; "go" reads every other robot,
+      // "back" has one alternative per other robot (none when alone).
+      EXPECT_EQ(m.net.place_count(), 2 + 2 * (n - 1)) << "n=" << n;
+      EXPECT_EQ(m.net.transition_count(), 1 + (n - 1)) << "n=" << n;
+      const Transition& go = m.net.transition(*m.net.find_transition("go"));
+      EXPECT_EQ(go.tests.size(), n - 1);
+    }
+  }
+}
+
+TEST(Templates, AllTagsAndExtendedTemplates) {
+  const Model any = template_model(R"(
+name: RxAnyone
+kind: task
+places: {a.RxWait: 1, a.RxGo: 0, p.(|all)HasBall: 0, p.(&all)SeeBall: 0}
+transitions:
+  t: {in: [a.RxWait], test: [p.(|all)HasBall, p.(&all)SeeBall], out: [a.RxGo]}
+)");
+  const auto r = instantiate(any, {"R1", "R2", "R3"});
+  const Net& n = r[1].net;  // R2
+  EXPECT_EQ(place_labels(n), (std::set<std::string>{"a.R2Wait", "a.R2Go", "p.R1HasBall", "p.R2HasBall",
+                                                    "p.R3HasBall", "p.R1SeeBall", "p.R2SeeBall", "p.R3SeeBall"}));
+  EXPECT_EQ(n.transition_count(), 3u);  // one per robot that may have the ball
+  for (const Transition& t : n.transitions()) EXPECT_EQ(t.tests.size(), 4u);  // HasBall of one + SeeBall of all
+  const Model pair = template_model(R"(
+name: RxTells!Rx.News
+kind: environment
+places: {p.RxKnows: 0, p.!RxHeard: 0, p.NOT_!RxHeard: 0}
+transitions:
+  tell: {rate: 1, test: [p.RxKnows], in: [p.NOT_!RxHeard], out: [p.!RxHeard]}
+)");
+  const auto pairs = instantiate(pair, {"R1", "R2", "R3"});
+  std::set<std::string> names;
+  for (const Model& m : pairs) names.insert(m.name);
+  EXPECT_EQ(names, (std::set<std::string>{"R1TellsR2News", "R1TellsR3News", "R2TellsR1News", "R2TellsR3News",
+                                          "R3TellsR1News", "R3TellsR2News"}));
+  EXPECT_EQ(place_labels(pairs[0].net), (std::set<std::string>{"p.R1Knows", "p.R2Heard", "p.NOT_R2Heard"}));
+}
+
+// ---------------------------------------------------------------------------- complement, active sets
+
+TEST(Complement, CompletesACompactRollingBall) {
+  // Fig. 3.3 drawn compactly; Alg. 5.1.1 adds the negations and their arcs (Fig. 3.2).
+  const Model ball = template_model(R"(
+name: FreeBall
+kind: environment
+places: {p.BallMovingFast: 0, p.BallMovingSlow: 0, p.BallStopped: 0}
+transitions:
+  t1: {rate: 0.1, in: [p.BallMovingFast], out: [p.BallMovingSlow]}
+  t2: {rate: 0.1, in: [p.BallMovingSlow], out: [p.BallStopped]}
+)");
+  const Net c = complement(ball);
+  EXPECT_EQ(c.place_count(), 6u);
+  const auto arcs = transitions_of(c);
+  EXPECT_EQ(arcs.at("t1").first, (std::set<std::string>{"p.BallMovingFast", "p.NOT_BallMovingSlow"}));
+  const Transition& t1 = c.transition(*c.find_transition("t1"));
+  std::set<std::string> out;
+  for (const Arc& a : t1.outputs) out.insert(c.place(a.place).label);
+  EXPECT_EQ(out, (std::set<std::string>{"p.NOT_BallMovingFast", "p.BallMovingSlow"}));
+}
+
+TEST(Complement, TaskPlacesGetComplementsAndUnsafeModelsAreRejected) {
+  const Model get_ball = template_model(R"(
+name: Get_Ball
+kind: task
+places: {a.Move2Ball: 1, a.CatchBall: 0, p.CloseToBall: 0, p.NOT_CloseToBall: 0}
+transitions:
+  t1: {in: [a.Move2Ball], test: [p.CloseToBall], out: [a.CatchBall]}
+  t2: {in: [a.CatchBall], test: [p.NOT_CloseToBall], out: [a.Move2Ball]}
+)");
+  const Net c = complement(get_ball);
+  EXPECT_EQ(c.place(*c.find_place("NOT_a.Move2Ball")).initial, 0u);
+  EXPECT_EQ(c.place(*c.find_place("NOT_a.CatchBall")).initial, 1u);
+  // Fig. 5.2: the active reachability set of Get_Ball is {Move2Ball}, {CatchBall}.
+  const ActiveSet active = active_reachability_set(c);
+  ASSERT_EQ(active.markings.size(), 2u);
+  std::vector<std::string> names;
+  for (PlaceIndex p : active.places) names.push_back(c.place(p).id);
+  EXPECT_EQ(names, (std::vector<std::string>{"a.Move2Ball", "a.CatchBall", "NOT_a.Move2Ball", "NOT_a.CatchBall"}));
+  EXPECT_EQ(active.markings[0], (std::vector<Tokens>{1, 0, 0, 1}));
+  EXPECT_EQ(active.markings[1], (std::vector<Tokens>{0, 1, 1, 0}));
+  try {
+    complement(template_model("name: T\nkind: task\nplaces: {a.Kick: 2}\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "t.yaml:3: error: task model 'T': place 'a.Kick' starts with 2 tokens; the expansion "
+                           "needs safe models (§5.1)");
+  }
+}
+
+// ---------------------------------------------------------------------------- expansion principles
+
+// §5.1.4: (1) a task starts in its initial reduced marking; (2) a disabled task holds no token;
+// (3) everything is interruptible in zero time — every reduced marking of an active task is one of
+// its active markings, for which a stopping variant exists.
+void check_guiding_principles(const std::string& scenario, const std::vector<std::string>& sets) {
+  const ScenarioNet sn = build_scenario(load_scenario(scenario, sets));
+  const ExpandedNet& e = sn.expanded;
+  const ExplorationResult r = explore(e.net);
+  ASSERT_EQ(r.status, ExplorationStatus::kComplete);
+  std::size_t tasks = 0;
+  for (const auto& inst : e.instances) {
+    if (!inst.macro) continue;
+    ++tasks;
+    std::set<std::vector<Tokens>> active(inst.active.begin(), inst.active.end());
+    std::vector<Tokens> empty;
+    for (PlaceIndex p : inst.places) empty.push_back(e.net.place(p).label.rfind("NOT_", 0) == 0 ? 1 : 0);
+    auto reduced = [&](StateIndex s) {
+      std::vector<Tokens> v;
+      for (PlaceIndex p : inst.places) {
+        Tokens tokens = r.graph.tokens(s, p);
+        if (auto it = e.comm_stages.find(p); it != e.comm_stages.end())
+          for (PlaceIndex stage : it->second) tokens += r.graph.tokens(s, stage);
+        v.push_back(tokens);
+      }
+      return v;
+    };
+    for (StateIndex s = 0; s < r.graph.size(); ++s) {
+      const bool enabled = r.graph.tokens(s, *inst.macro) > 0;
+      if (enabled) {
+        EXPECT_TRUE(active.count(reduced(s))) << inst.name << ": reduced marking outside the active set";
+      } else {
+        EXPECT_EQ(reduced(s), empty) << inst.name << ": disabled task holds tokens";
+      }
+      if (!enabled) {
+        for (StateIndex t : r.graph.successors(s))
+          if (r.graph.tokens(t, *inst.macro) > 0)
+            EXPECT_EQ(reduced(t), inst.active[0]) << inst.name << ": not started in its initial reduced marking";
+      }
+    }
+  }
+  EXPECT_GT(tasks, 0u);
+}
+
+TEST(Expansion, GuidingPrinciplesHoldForScoreGoal) {
+  for (const char* task : {"task=Shoot_First", "task=Shoot_50_50", "task=Shoot_Later"})
+    check_guiding_principles(thesis("score_goal_uncontrolled_ball.yaml"), {task});
+}
+
+TEST(Expansion, GuidingPrinciplesHoldForThePass) {
+  check_guiding_principles(thesis("pass_probabilistic.yaml"), {});
+}
+
+TEST(Expansion, GuidingPrinciplesHoldForCoordinatedSoccer) {
+  check_guiding_principles(thesis("coordinated_soccer.yaml"), {"case=A"});
+}
+
+TEST(Expansion, PrioritiesFollowTheLayers) {
+  const ScenarioNet sn = build_scenario(load_scenario(thesis("score_goal.yaml")));
+  std::map<std::string, int> priority;
+  for (const auto& i : sn.expanded.instances) priority[i.name] = i.priority;
+  EXPECT_EQ(priority.at("CloseToBall"), 0);
+  EXPECT_EQ(priority.at("Score_Goal"), -1);
+  EXPECT_EQ(priority.at("Get_Ball"), -2);
+  EXPECT_EQ(priority.at("Kick2Goal"), -2);
+  EXPECT_EQ(priority.at("CatchBall"), -3);
+  const Net& net = sn.expanded.net;
+  EXPECT_EQ(net.transition(*net.find_transition("CloseToBall.apart_1")).priority, 0);
+  EXPECT_EQ(net.transition(*net.find_transition("Score_Goal.t3")).priority, -1);
+  EXPECT_EQ(net.transition(*net.find_transition("Get_Ball.t1")).priority, -2);
+  // Transition names keep their model prefix (§5.1.4).
+  EXPECT_TRUE(net.find_transition("Kick2Goal.s1"));
+}
+
+// ---------------------------------------------------------------------------- communication
+
+TEST(Communication, FaultLawAndRatesAreOneModel) {
+  const CommRates r = rates_from_faults(0.3, 2.0);
+  EXPECT_DOUBLE_EQ(r.success, 1.4);
+  EXPECT_DOUBLE_EQ(r.failure, 0.6);
+  const FaultLaw f = faults_from_rates(r);
+  EXPECT_DOUBLE_EQ(f.loss, 0.3);
+  EXPECT_DOUBLE_EQ(f.delay_rate, 2.0);
+  EXPECT_DOUBLE_EQ(r.success / (r.success + r.failure), 1 - 0.3);
+}
+
+double pass_success(std::vector<std::string> sets, const std::string& file = "pass.yaml") {
+  const ScenarioNet sn = build_scenario(load_scenario(thesis(file), sets));
+  AnalysisRequest request;
+  request.measures = sn.measures;
+  request.semiflows = false;
+  const AnalysisResult r = analyse(sn.expanded.net, request);
+  EXPECT_TRUE(r.steady && r.steady->converged());
+  return testing::measure(r, "pass_success").steady.at(0);
+}
+
+TEST(Communication, DeterministicPassSucceedsWithTheMessage) {
+  // Table 6.2 and any other (λs, λf): P(plan success) = λs / (λs + λf).
+  for (int row = 1; row <= 5; ++row) {
+    const double s[] = {1, 1, 10, 10, 10}, f[] = {1, 10, 1, 10, 10};
+    EXPECT_NEAR(pass_success({"row=" + std::to_string(row)}), s[row - 1] / (s[row - 1] + f[row - 1]), 1e-9) << row;
+  }
+  for (const auto& [s, f] : std::vector<std::pair<double, double>>{{0.3, 2.7}, {5, 0.01}, {123.4, 56.7}})
+    EXPECT_NEAR(pass_success({"comm.success_rate=" + format_double(s), "comm.failure_rate=" + format_double(f)}),
+                s / (s + f), 1e-9);
+  // The fault-injector form converts the scenario's rates: the loss alone keeps the delay.
+  EXPECT_NEAR(pass_success({"comm.loss=0.3"}), 0.7, 1e-9);
+  EXPECT_NEAR(pass_success({"comm.loss=0.3", "comm.delay_rate=4"}), 0.7, 1e-9);
+  EXPECT_NEAR(pass_success({"comm.loss=0.3", "comm.success_rate=3"}), 3 / (3 + 0.3 * 2), 1e-9);
+}
+
+TEST(Communication, InstantaneousAndDelayModelsNeverLose) {
+  EXPECT_NEAR(pass_success({"comm.model=instantaneous", "comm.failure_rate=0"}), 1.0, 1e-9);
+  EXPECT_NEAR(pass_success({"comm.model=delay", "comm.failure_rate=0"}), 1.0, 1e-9);
+}
+
+TEST(Communication, ProbabilisticPassMatchesTable6_3) {
+  // The thesis prints two digits; the reconstruction reproduces them (docs/thesis-results.md).
+  const double thesis_values[] = {0.32, 0.06, 0.62, 0.34, 0.69, 0.69, 0.96};
+  std::vector<double> v;
+  for (int row = 1; row <= 7; ++row) {
+    v.push_back(pass_success({"row=" + std::to_string(row)}, "pass_probabilistic.yaml"));
+    EXPECT_NEAR(v.back(), thesis_values[row - 1], 0.005) << "row " << row;
+  }
+  // Success rises with the communication success rate and plateaus; faster actions go further.
+  EXPECT_LT(v[1], v[0]);
+  EXPECT_LT(v[0], v[2]);
+  EXPECT_LT(v[3], v[2]);
+  EXPECT_LT(v[2], v[4]);
+  EXPECT_LT(v[5] - v[4], 0.01);
+  EXPECT_GT(v[6], v[5]);
+}
+
+// ---------------------------------------------------------------------------- thesis scenarios
+
+AnalysisResult run_scenario(const std::string& file, const std::vector<std::string>& sets,
+                            std::vector<double> times = {}) {
+  const ScenarioNet sn = build_scenario(load_scenario(thesis(file), sets));
+  AnalysisRequest request;
+  request.measures = sn.measures;
+  request.times = std::move(times);
+  return analyse(sn.expanded.net, request);
+}
+
+TEST(ThesisScenarios, SingleRobotBaseSetup) {
+  std::map<std::string, std::vector<double>> goal;
+  for (const char* task : {"Shoot_First", "Shoot_50_50", "Shoot_Later"}) {
+    const ScenarioNet sn = build_scenario(load_scenario(thesis("score_goal.yaml"), {std::string("task=") + task}));
+    AnalysisRequest request;
+    request.measures = sn.measures;
+    request.times = {1, 20};
+    const AnalysisResult r = analyse(sn.expanded.net, request);
+    ASSERT_TRUE(r.logic);
+    EXPECT_TRUE(r.logic->safe()) << task;
+    for (const Verdict& v : thesis_checks(sn.expanded, &*r.logic)) EXPECT_TRUE(v.holds) << task << ": " << v.name << " " << v.detail;
+    // Every deadlock is a goal in the opponent goal.
+    const PlaceIndex scored = *sn.expanded.net.find_place("p.BallOppGoal");
+    std::size_t deadlocks = 0;
+    for (StateIndex s = 0; s < r.graph.size(); ++s) {
+      if (r.graph.kind(s) != StateKind::kDeadlock) continue;
+      ++deadlocks;
+      EXPECT_EQ(r.graph.tokens(s, scored), 1u) << task;
+    }
+    EXPECT_GT(deadlocks, 0u);
+    EXPECT_NEAR(testing::measure(r, "goal").steady[0], 1.0, 1e-9);
+    goal[task] = testing::measure(r, "goal").transient[0];
+  }
+  // Fig. 6.4: shooting first is ahead early, shooting later ahead late.
+  EXPECT_GT(goal["Shoot_First"][0], goal["Shoot_50_50"][0]);
+  EXPECT_GT(goal["Shoot_50_50"][0], goal["Shoot_Later"][0]);
+  EXPECT_LT(goal["Shoot_First"][1], goal["Shoot_50_50"][1]);
+  EXPECT_LT(goal["Shoot_50_50"][1], goal["Shoot_Later"][1]);
+}
+
+TEST(ThesisScenarios, UncontrolledBallAllowsOwnGoals) {
+  std::map<std::string, double> own, opp;
+  for (const char* task : {"Shoot_First", "Shoot_50_50", "Shoot_Later"}) {
+    const AnalysisResult r = run_scenario("score_goal_uncontrolled_ball.yaml", {std::string("task=") + task});
+    own[task] = testing::measure(r, "own_goal").steady[0];
+    opp[task] = testing::measure(r, "goal").steady[0];
+    EXPECT_NEAR(own[task] + opp[task], 1.0, 1e-9);
+  }
+  // Fig. 6.6: shooting first gives more own goals, shooting later more goals.
+  EXPECT_GT(own["Shoot_Later"], 0.0);
+  EXPECT_GT(own["Shoot_First"], own["Shoot_50_50"]);
+  EXPECT_GT(own["Shoot_50_50"], own["Shoot_Later"]);
+  EXPECT_GT(opp["Shoot_Later"], opp["Shoot_First"]);
+}
+
+TEST(ThesisScenarios, ObservationFailuresLowerTheScore) {
+  std::map<std::string, double> goal;
+  for (const char* o : {"none", "delay", "larger_delay", "errors", "larger_errors"})
+    goal[o] = testing::measure(run_scenario("score_goal_observation.yaml", {std::string("observation=") + o}), "goal").steady[0];
+  // Fig. 6.10: a small delay barely matters; larger delays and larger errors do.
+  EXPECT_LT(goal["none"] - goal["delay"], 0.02);
+  EXPECT_GT(goal["delay"], goal["larger_delay"]);
+  EXPECT_GT(goal["errors"], goal["larger_errors"]);
+  EXPECT_GT(goal["none"], goal["larger_errors"] + 0.05);
+}
+
+TEST(ThesisScenarios, CoordinatedSoccerTable6_4) {
+  std::map<std::string, double> two, three;
+  for (const char* c : {"A", "B", "C"}) {
+    const AnalysisResult r = run_scenario("coordinated_soccer.yaml", {std::string("case=") + c});
+    ASSERT_TRUE(r.logic);
+    EXPECT_EQ(r.logic->deadlocks, 0u) << c;  // the ball reset keeps the game going
+    two[c] = testing::measure(r, "catchers_2").steady[0];
+    three[c] = testing::measure(r, "catchers_3").steady[0];
+    const double sum = testing::measure(r, "catchers_0").steady[0] + testing::measure(r, "catchers_1").steady[0] +
+                       two[c] + three[c];
+    EXPECT_NEAR(sum, 1.0, 1e-9) << c;
+  }
+  EXPECT_EQ(two["A"], 0.0);
+  EXPECT_EQ(three["A"], 0.0);
+  for (const char* c : {"B", "C"}) {
+    EXPECT_GT(two[c], 0.0) << c;
+    EXPECT_GT(three[c], 0.0) << c;
+    EXPECT_LT(two[c] + three[c], 0.05) << c;
+  }
+  EXPECT_GE(two["C"] + three["C"], two["B"] + three["B"]);
+}
+
+// ---------------------------------------------------------------------------- scenario errors
+
+void expect_scenario_error(const std::string& file, const std::vector<std::string>& sets, const std::string& message) {
+  try {
+    build_scenario(load_scenario(file, sets));
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+TEST(ScenarioErrors, OverridesAreChecked) {
+  expect_scenario_error(thesis("pass.yaml"), {"row=9"},
+                        "--set: error: no variant '9' of 'row'; expected one of: 1, 2, 3, 4, 5");
+  expect_scenario_error(thesis("pass.yaml"), {"speed=3"},
+                        "--set: error: unknown key 'speed'; documented keys: comm.model, comm.success_rate, "
+                        "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
+                        "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+  expect_scenario_error(thesis("pass.yaml"), {"rowthree"}, "--set: error: 'rowthree' must be KEY=VALUE");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.loss=1.5"}, thesis("pass.yaml") + ":1: error: loss 1.5 must be in [0, 1]");
+  expect_scenario_error(thesis("pass.yaml"), {"rates.RxKick.s9=2"},
+                        thesis("pass.yaml") + ":1: error: 'RxKick.s9' names no transition of any model (expected "
+                                              "MODEL.TRANSITION)");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.model=telepathy"},
+                        thesis("pass.yaml") + ":1: error: communication model 'telepathy'; expected instantaneous, "
+                                              "delay or delay_loss");
+}
+
+}  // namespace
+}  // namespace tasknet::analysis
