@@ -330,7 +330,10 @@ class Composer {
       } else {
         added.place.push_back(new_place(instance + ":" + place.id, place.label, place.initial, place.origin, who));
         if (!added.complement[p] && (kind == PlaceKind::kTask || kind == PlaceKind::kAction || kind == PlaceKind::kMessage)) {
-          Macro macro{added.place.back(), priority, robot_of(place.parsed.name, robot), instance};
+          // A task or action named for a robot belongs to it; a message place belongs to the robot
+          // of the task that runs it (its name names both ends).
+          const std::string owner = kind == PlaceKind::kMessage ? robot : robot_of(place.parsed.name, robot);
+          Macro macro{added.place.back(), priority, owner, instance};
           (kind == PlaceKind::kTask ? tasks_ : actions_).push_back(macro);
         }
       }
@@ -451,7 +454,7 @@ class Composer {
         }
       }
     }
-    const DraftPlace& place = d_.places[macro.place];
+    const DraftPlace place = d_.places[macro.place];  // a copy: adding places reallocates
     if (own.empty() || message.empty())
       throw InputError(place.origin, "communication action place '" + place.label + "' in '" + macro.parent +
                                          "' must be named m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> "

@@ -73,7 +73,8 @@ void apply_override(YAML::Node root, const std::string& assignment) {
       }
   }
   static const std::set<std::string> kTop = {"name", "description", "robots", "models", "environment", "base",
-                                             "initial", "comm", "rates", "weights", "measures", "times"};
+                                             "initial", "comm", "rates", "weights", "measures", "times",
+                                             "episodes"};
   if (!kTop.count(path[0]))
     throw InputError(kSetOption, "unknown key '" + key + "'; documented keys: comm.model, comm.success_rate, "
                                  "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
@@ -334,6 +335,22 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       s.measures.emplace_back(name, scalar_string(file, node, "measure '" + name + "'"));
   }
   if (auto times = top.optional_string("times")) s.times = parse_time_grid(*times, location_of(file, top.get("times")));
+  if (YAML::Node ep = top.get("episodes"); ep.IsDefined() && !ep.IsNull()) {
+    MapReader m(file, ep, "'episodes'");
+    s.episodes.start = m.optional_string("start").value_or("");
+    s.episodes.end = m.optional_string("end").value_or("");
+    if (YAML::Node actions = m.get("actions"); actions.IsDefined()) {
+      if (!actions.IsSequence()) throw InputError(location_of(file, actions), "'episodes.actions' must be a list of action models");
+      for (const auto& a : actions) {
+        const std::string name = scalar_string(file, a, "an action name");
+        bool found = false;
+        for (const Model& model : s.request.models) found = found || (model.name == name && model.kind == ModelKind::kAction);
+        if (!found) throw InputError(location_of(file, a), "'episodes.actions': no action model named '" + name + "'");
+        s.episodes.actions.push_back(name);
+      }
+    }
+    m.finish();
+  }
   s.request.origin = {file, 1};
   top.finish();
   return s;
@@ -345,6 +362,10 @@ ScenarioNet build_scenario(const Scenario& s) {
   out.expanded = expand(s.request);
   for (const auto& [name, definition] : s.measures)
     out.measures.push_back(parse_measure(name, definition, out.expanded.net, {s.file, 0}));
+  // Episode conditions must make sense on the composed net.
+  for (const std::string* condition : {&s.episodes.start, &s.episodes.end})
+    if (!condition->empty() && !Expression::parse(*condition, out.expanded.net, {s.file, 0}).is_condition())
+      throw InputError({s.file, 0}, "episode condition '" + *condition + "' is a number, not a condition");
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return out;
 }

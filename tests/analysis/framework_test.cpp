@@ -3,6 +3,11 @@
 // reachability sets of the expanded nets, communication models and the thesis scenarios.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -508,6 +513,102 @@ TEST(ScenarioErrors, OverridesAreChecked) {
   expect_scenario_error(thesis("pass.yaml"), {"comm.model=telepathy"},
                         thesis("pass.yaml") + ":1: error: communication model 'telepathy'; expected instantaneous, "
                                               "delay or delay_loss");
+}
+
+}  // namespace
+}  // namespace tasknet::analysis
+
+namespace tasknet::analysis {
+namespace {
+
+// A scenario written to a temporary directory, with its model file next to it.
+std::string write_scenario(const std::string& name, const std::string& models, const std::string& scenario) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-framework-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / (name + "-models.yaml")) << models;
+  std::ofstream(dir / (name + ".yaml")) << "format: tasknet-scenario/1\nmodels: [" << name << "-models.yaml]\n"
+                                        << scenario;
+  return (dir / (name + ".yaml")).string();
+}
+
+const char* kTalk = R"(
+format: tasknet-models/1
+models:
+  - name: R1Talk
+    kind: task
+    places: {m.R1SendR2_Hello: 1}
+  - name: R2Listen
+    kind: task
+    places: {m.R2RecvR1_Hello: 1}
+  - name: Both
+    kind: task
+    places: {t.R1Talk: 1, t.R2Listen: 1}
+)";
+
+TEST(CommunicationRules, MessagePlacesNameSenderReceiverAndMessage) {
+  const std::string file = write_scenario("badname", R"(
+format: tasknet-models/1
+models:
+  - name: R1Talk
+    kind: task
+    places: {m.Hello: 1}
+)",
+                                          "robots: [R1, R2]\nbase: R1Talk\n");
+  const std::string models = std::filesystem::path(file).parent_path() / "badname-models.yaml";
+  expect_scenario_error(file, {},
+                        models + ":6: error: communication action place 'm.Hello' in 'R1Talk' must be named "
+                                 "m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> with robots of the scenario (§4.3)");
+}
+
+TEST(CommunicationRules, ARobotRunsOnlyItsOwnCommunicationActions) {
+  const std::string file = write_scenario("badrobot", R"(
+format: tasknet-models/1
+models:
+  - name: R2Talk
+    kind: task
+    places: {m.R1SendR2_Hello: 1}
+)",
+                                          "robots: [R1, R2]\nbase: R2Talk\n");
+  const std::string models = std::filesystem::path(file).parent_path() / "badrobot-models.yaml";
+  expect_scenario_error(file, {},
+                        models + ":6: error: communication action place 'm.R1SendR2_Hello' is in a task of robot R2; "
+                                 "only R1 can run it (§4.3)");
+}
+
+TEST(CommunicationRules, AMessageReachesAListeningReceiver) {
+  const std::string file = write_scenario("talk", kTalk,
+                                          "robots: [R1, R2]\nbase: Both\ncomm: {model: delay_loss, loss: 0.25, delay_rate: 3}\n"
+                                          "measures: {heard: R2GotR1_Hello}\n");
+  const ScenarioNet sn = build_scenario(load_scenario(file));
+  AnalysisRequest request;
+  request.measures = sn.measures;
+  request.times = {0.5};
+  const AnalysisResult r = analyse(sn.expanded.net, request);
+  // Delivered with probability 1 − p after Exp(μ): P(heard by t) = (1 − p)(1 − e^{−μt}).
+  EXPECT_NEAR(testing::measure(r, "heard").steady[0], 0.75, 1e-12);
+  EXPECT_NEAR(testing::measure(r, "heard").transient[0][0], 0.75 * (1 - std::exp(-3 * 0.5)), 1e-10);
+  // The sender's Sent predicate is true at once; the receiver's counter holds one token.
+  const Net& net = sn.expanded.net;
+  const StateIndex last = static_cast<StateIndex>(r.graph.size() - 1);
+  (void)last;
+  EXPECT_TRUE(net.find_place("p.R1SentR2_Hello"));
+  EXPECT_TRUE(net.find_place("c.R2RecvR1_Hello"));
+  EXPECT_EQ(r.logic->place_bounds[*net.find_place("c.R2RecvR1_Hello")], 1u);
+}
+
+TEST(ScenarioErrors, UnknownModelsAndPredicates) {
+  const std::string file = write_scenario("unknown", kTalk, "robots: [R1, R2]\nbase: Nobody\n");
+  expect_scenario_error(file, {}, file + ":4: error: no model named 'Nobody'");
+  const std::string pred = write_scenario("pred", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [Raining]\n");
+  expect_scenario_error(pred, {}, pred + ":1: error: initial predicate 'Raining' is not used by any model");
+  const std::string notp = write_scenario("notp", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [NOT_Raining]\n");
+  expect_scenario_error(notp, {}, notp + ":5: error: initial predicate 'NOT_Raining': list the true predicates only; "
+                                         "NOT_ places are completed");
+  const std::string key = write_scenario("key", kTalk, "robots: [R1, R2]\nbase: Both\nweather: sunny\n");
+  expect_scenario_error(key, {}, key + ":5: error: unknown key 'weather' in the scenario; expected one of: "
+                                       "assumptions, base, comm, description, environment, episodes, format, "
+                                       "initial, measures, models, name, rates, robots, selected_variants, source, "
+                                       "times, variants, weights");
 }
 
 }  // namespace

@@ -169,3 +169,46 @@ TEST(Analyse, InterruptStopsCleanlyWithoutWritingResults) {
 
 }  // namespace
 }  // namespace tasknet
+
+namespace tasknet {
+namespace {
+
+const std::string kThesis = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis";
+
+TEST(Scenario, AnalyseThePassReproducesTable6_2) {
+  const std::string json = temp_path("pass.json");
+  const auto r = tasknet({"analyse", kThesis + "/pass.yaml", "--set", "row=2", "--steady", "--json", json, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_NEAR(j["measures"]["pass_success"]["steady"].get<double>(), 1.0 / 11, 1e-9);
+  EXPECT_EQ(j["scenario"]["overrides"][0], "row=2");
+  EXPECT_TRUE(j["scenario"]["thesis_checks"][0]["holds"]);
+  EXPECT_NE(r.out.find("thesis check every predicate pair is a P-invariant (Def. 2.4.2): holds"), std::string::npos);
+  const auto loss = tasknet({"analyse", kThesis + "/pass.yaml", "--set", "comm.loss=0.3", "--steady", "--json", json, "--quiet"});
+  ASSERT_EQ(loss.exit_code, 0) << loss.err;
+  EXPECT_NEAR(nlohmann::json::parse(slurp(json))["measures"]["pass_success"]["steady"].get<double>(), 0.7, 1e-9);
+}
+
+TEST(Scenario, ExpandWritesTheComposedNetAndCountsStates) {
+  const std::string out = temp_path("soccer.yaml");
+  const auto r = tasknet({"expand", kThesis + "/coordinated_soccer.yaml", "--set", "case=A", "-o", out, "--states", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("markings 3511 (351 tangible, 3160 vanishing)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("wrote " + out), std::string::npos);
+  // The written net is an ordinary TaskNet net with the same state space.
+  const auto again = tasknet({"statespace", out, "--gspn", "--quiet"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("STATE_SPACE STATES 3511"), std::string::npos) << again.out;
+}
+
+TEST(Scenario, BadOverridesAreReported) {
+  const auto r = tasknet({"analyse", kThesis + "/coordinated_soccer.yaml", "--set", "case=D"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "--set: error: no variant 'D' of 'case'; expected one of: A, B, C\n");
+  const auto net = tasknet({"analyse", kData + "/mcc/ERK-PT-000001/model.pnml", "--set", "row=1"});
+  EXPECT_EQ(net.exit_code, 1);
+  EXPECT_EQ(net.err, "--set: error: --set applies to scenarios; '" + kData + "/mcc/ERK-PT-000001/model.pnml' is a net\n");
+}
+
+}  // namespace
+}  // namespace tasknet

@@ -24,6 +24,12 @@ struct Scenario {
   ExpansionRequest request;           // models instantiated for the robots
   std::vector<std::pair<std::string, std::string>> measures;  // name, definition
   std::vector<double> times;          // default transient grid
+  // Episodes of runs and of the data collection experiment (§7.1): conditions on predicates.
+  struct Episodes {
+    std::string start;  // a condition; empty: any state
+    std::string end;    // a condition; empty: episodes end by time or count
+    std::vector<std::string> actions;  // actions of the data collection experiment
+  } episodes;
   std::vector<std::string> overrides; // as applied, "key=value"
 };
 
