@@ -1,3 +1,9 @@
-add_library(tasknet_comm src/comm.cpp)
+add_library(tasknet_comm
+  src/dds.cpp
+  src/faults.cpp
+  src/comm_actions.cpp
+  src/liveness.cpp
+)
 target_include_directories(tasknet_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tasknet_comm PUBLIC tasknet_idl tasknet_analysis)
+target_link_libraries(tasknet_comm PUBLIC tasknet_idl tasknet_analysis fastrtps fastcdr Threads::Threads
+                                   PRIVATE spdlog::spdlog)

@@ -2,6 +2,7 @@ add_library(tasknet_runtime
   src/cli/cli.cpp
   src/cli/console.cpp
   src/cli/net_commands.cpp
+  src/cli/comm_commands.cpp
 )
 target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

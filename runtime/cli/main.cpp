@@ -1,5 +1,6 @@
 #include <csignal>
 
+#include "tasknet/comm/dds.hpp"
 #include "tasknet/runtime/cli.hpp"
 
 namespace {
@@ -10,5 +11,6 @@ extern "C" void on_signal(int) { g_interrupted.store(true); }
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  return tasknet::runtime::run_tasknet(argc, argv, g_interrupted);
+  tasknet::comm::DdsRuntime dds;
+  return tasknet::runtime::run_tasknet(argc, argv, g_interrupted, dds);
 }

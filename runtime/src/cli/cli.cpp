@@ -10,12 +10,13 @@
 
 namespace tasknet::runtime {
 
-int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted) {
+int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
   CLI::App app{"TaskNet: multi-robot task plans as Petri nets — analyse them, run them, compare.", "tasknet"};
   app.set_version_flag("--version", std::string("tasknet ") + TASKNET_VERSION);
   app.require_subcommand(1);
-  cli::CommandContext context{interrupted, {}};
+  cli::CommandContext context{interrupted, dds, {}};
   cli::add_net_commands(app, context);
+  cli::add_comm_commands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,106 @@
+#pragma once
+// The communication actions of one robot (§4.3 with DESIGN.md §2): Send_<msg> hands one message
+// per activation to the network, through the fault injector; Recv_<msg> makes the robot listen,
+// and a message arriving (at its delivery time, in simulated time) while nobody listens is
+// discarded and counted. Malformed messages are rejected, counted and reported, never trusted.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/faults.hpp"
+
+namespace tasknet::msg {
+class CommMessage;
+class CommMessagePubSubType;
+}  // namespace tasknet::msg
+
+namespace tasknet::comm {
+
+struct CommEvent {
+  enum class Kind { kSent, kDropped, kDelivered, kDiscarded, kRejected };
+  Kind kind = Kind::kSent;
+  std::string message;  // message kind, e.g. Ready2ReceiveBall
+  std::string sender;
+  std::string receiver;
+  std::uint64_t number = 0;
+  double send_time = 0;
+  double deliver_time = 0;
+  double at = 0;        // simulated time of the event
+  std::string reason;   // rejected: what was wrong
+};
+std::string_view to_string(CommEvent::Kind kind);
+
+// Observers see every decision (traces, logs, statistics).
+class CommObserver {
+ public:
+  virtual ~CommObserver() = default;
+  virtual void on_comm_event(const CommEvent& event) = 0;
+};
+
+struct Delivery {
+  std::string message;
+  std::string sender;
+};
+
+class CommActions {
+ public:
+  // `robots` are the team's robots (senders outside it are rejected); `messages` the message
+  // kinds the scenario uses.
+  CommActions(Participant& participant, std::string robot, std::set<std::string> robots,
+              std::set<std::string> messages, const FaultInjector& injector);
+  ~CommActions();
+
+  void add_observer(CommObserver* observer) { observers_.push_back(observer); }
+
+  // Send_<message> was activated at simulated time `now`: one message to `receiver`.
+  FaultDecision send(const std::string& message, const std::string& receiver, double now);
+  // Whether this robot runs Recv_<message> for messages from `sender`.
+  void set_listening(const std::string& message, const std::string& sender, bool listening);
+  bool listening(const std::string& message, const std::string& sender) const;
+
+  // Simulated time moved to `now`: messages due by then are delivered (while listening) or
+  // discarded. Returns the deliveries, in delivery order.
+  std::vector<Delivery> advance(double now);
+  std::optional<double> next_delivery() const;
+  // Waits until every matched receiver acknowledged the messages sent so far (lockstep).
+  bool flush(std::chrono::milliseconds timeout);
+
+  const std::map<std::string, LinkCounters>& counters() const { return counters_; }  // by "S->R/kind"
+  std::uint64_t rejected() const { return rejected_; }
+
+ private:
+  void receive_pending(double now);
+  void emit(const CommEvent& e);
+  LinkCounters& counter(const std::string& sender, const std::string& receiver, const std::string& message);
+
+  Participant& participant_;
+  std::string robot_;
+  std::set<std::string> robots_;
+  std::set<std::string> messages_;
+  const FaultInjector& injector_;
+  std::unique_ptr<Writer<msg::CommMessage, msg::CommMessagePubSubType>> writer_;
+  std::unique_ptr<Reader<msg::CommMessage, msg::CommMessagePubSubType>> reader_;
+  std::map<std::pair<std::string, std::string>, std::uint64_t> next_number_;  // (receiver, kind)
+  std::set<std::pair<std::string, std::string>> listening_;                   // (kind, sender)
+  struct Pending {
+    double deliver_time;
+    std::uint64_t order;
+    CommEvent event;
+    bool operator<(const Pending& o) const {
+      return deliver_time != o.deliver_time ? deliver_time < o.deliver_time : order < o.order;
+    }
+  };
+  std::multiset<Pending> pending_;
+  std::uint64_t order_ = 0;
+  std::map<std::string, LinkCounters> counters_;
+  std::uint64_t rejected_ = 0;
+  std::vector<CommObserver*> observers_;
+};
+
+}  // namespace tasknet::comm

@@ -1,0 +1,181 @@
+#pragma once
+// Fast DDS with one owner: DdsRuntime (created once, in main) creates Participants; a Participant
+// holds the publisher, subscriber and topics of one process and creates typed Writers and Readers.
+// Every Fast DDS return code is checked: failures to set things up throw DdsError; failures at
+// run time (a write that timed out) are returned as WriteStatus values.
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tasknet/comm/qos.hpp"
+#include "tasknet/comm/security.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Publisher;
+class Subscriber;
+class Topic;
+class DataWriter;
+class DataReader;
+class TopicDataType;
+}  // namespace eprosima::fastdds::dds
+
+namespace tasknet::comm {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TransportConfig {
+  enum class Kind {
+    kDefault,  // shared memory between processes of one host, UDP otherwise
+    kUdp,      // UDP only (loss meant for the transport must not bypass it through shared memory)
+    kTestUdp,  // Fast DDS's test UDP transport, dropping a share of the RTPS submessages
+  };
+  Kind kind = Kind::kDefault;
+  bool loopback_only = true;  // discovery and traffic stay on 127.0.0.1
+  int drop_data_percent = 0;       // kTestUdp: DATA submessages dropped
+  int drop_heartbeat_percent = 0;  // kTestUdp: HEARTBEAT submessages dropped
+  int drop_acknack_percent = 0;    // kTestUdp: ACKNACK submessages dropped
+  int max_local_peers = 24;        // loopback discovery reaches participants 0..max_local_peers-1
+};
+
+struct ParticipantConfig {
+  int domain = 0;
+  std::string team = "team";  // topics are "tasknet/<team>/<name>"
+  std::string name;           // the participant's name (robot tag, "world", "launcher")
+  TransportConfig transport;
+  SecurityConfig security;
+};
+
+class Participant;
+
+// The process's one handle on Fast DDS.
+class DdsRuntime {
+ public:
+  DdsRuntime();
+  ~DdsRuntime();
+  DdsRuntime(const DdsRuntime&) = delete;
+  DdsRuntime& operator=(const DdsRuntime&) = delete;
+
+  std::unique_ptr<Participant> create_participant(const ParticipantConfig& config);
+};
+
+enum class WriteStatus { kOk, kTimeout, kError };
+
+class Participant {
+ public:
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  const ParticipantConfig& config() const { return config_; }
+  std::string topic_name(const std::string& name) const { return "tasknet/" + config_.team + "/" + name; }
+
+  eprosima::fastdds::dds::DataWriter* create_writer(eprosima::fastdds::dds::TopicDataType* type,
+                                                    const std::string& topic, TopicKind kind);
+  eprosima::fastdds::dds::DataReader* create_reader(eprosima::fastdds::dds::TopicDataType* type,
+                                                    const std::string& topic, TopicKind kind,
+                                                    std::function<void(eprosima::fastdds::dds::DataReader*)> on_data);
+  void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
+  void delete_reader(eprosima::fastdds::dds::DataReader* reader);
+  // Number of remote matched participants seen by discovery.
+  std::size_t discovered_participants() const;
+
+ private:
+  friend class DdsRuntime;
+  Participant(ParticipantConfig config, eprosima::fastdds::dds::DomainParticipant* participant);
+  eprosima::fastdds::dds::Topic* topic(eprosima::fastdds::dds::TopicDataType* type, const std::string& name,
+                                       TopicKind kind);
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  ParticipantConfig config_;
+};
+
+// A typed writer on one topic. Writers and readers must be destroyed before their Participant.
+template <class Type, class PubSubType>
+class Writer {
+ public:
+  Writer(Participant& participant, const std::string& topic, TopicKind kind)
+      : participant_(&participant), type_(new PubSubType()) {
+    writer_ = participant.create_writer(type_, topic, kind);
+  }
+  ~Writer() {
+    if (writer_) participant_->delete_writer(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  WriteStatus write(const Type& sample);
+  // Remote readers matched to this writer.
+  int matched() const;
+  // Blocks until every matched reliable reader acknowledged what was written, or the timeout.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
+  eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
+
+ private:
+  Participant* participant_;
+  eprosima::fastdds::dds::TopicDataType* type_;  // owned by the participant's type registry
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+// A typed reader: samples taken by the DDS listener wait in a queue until the owner takes them.
+template <class Type, class PubSubType>
+class Reader {
+ public:
+  Reader(Participant& participant, const std::string& topic, TopicKind kind,
+         std::function<void()> on_arrival = {})
+      : participant_(&participant), type_(new PubSubType()), on_arrival_(std::move(on_arrival)) {
+    reader_ = participant.create_reader(type_, topic, kind, [this](eprosima::fastdds::dds::DataReader* r) { drain(r); });
+  }
+  ~Reader() {
+    if (reader_) participant_->delete_reader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  std::vector<Type> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Type> out(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+    queue_.clear();
+    return out;
+  }
+  // Waits until at least one sample is queued or the timeout passes.
+  bool wait(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return arrived_.wait_for(lock, timeout, [this] { return !queue_.empty(); });
+  }
+  int matched() const;
+  // Takes what the reader holds now (not only what the listener already moved to the queue).
+  std::vector<Type> poll() {
+    drain(reader_);
+    return take();
+  }
+  eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
+
+ private:
+  void drain(eprosima::fastdds::dds::DataReader* reader);
+
+  Participant* participant_;
+  eprosima::fastdds::dds::TopicDataType* type_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::function<void()> on_arrival_;
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::deque<Type> queue_;
+};
+
+}  // namespace tasknet::comm
+
+#include "tasknet/comm/detail/dds_impl.hpp"

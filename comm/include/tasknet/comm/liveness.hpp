@@ -1,0 +1,71 @@
+#pragma once
+// Liveness that does not rely on DDS automatic liveliness (in Fast DDS 2.9 a killed participant
+// can look alive for about 20 s with two or more remote peers, upstream issue #4373): every
+// process publishes a heartbeat every `period`; a monitor reports a robot silent for longer than
+// `bound` as lost, and as back when it is heard again.
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "tasknet/comm/dds.hpp"
+
+namespace tasknet::msg {
+class Heartbeat;
+class HeartbeatPubSubType;
+}  // namespace tasknet::msg
+
+namespace tasknet::comm {
+
+class HeartbeatPublisher {
+ public:
+  HeartbeatPublisher(Participant& participant, std::string robot,
+                     std::chrono::milliseconds period = std::chrono::milliseconds(100));
+  ~HeartbeatPublisher();
+  void set_sim_time(double t) { sim_time_.store(t); }
+
+ private:
+  void run();
+  std::unique_ptr<Writer<msg::Heartbeat, msg::HeartbeatPubSubType>> writer_;
+  std::string robot_;
+  std::string team_;
+  std::chrono::milliseconds period_;
+  std::atomic<double> sim_time_{0.0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+class LivenessMonitor {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // on_change(robot, alive) is called from the monitor's thread.
+  LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
+                  std::function<void(const std::string&, bool)> on_change);
+  ~LivenessMonitor();
+
+  // Robots to watch even before their first heartbeat (then lost after `bound` from now).
+  void expect(const std::string& robot);
+  bool alive(const std::string& robot) const;
+  std::map<std::string, Clock::time_point> last_heard() const;
+
+ private:
+  void run();
+  std::unique_ptr<Reader<msg::Heartbeat, msg::HeartbeatPubSubType>> reader_;
+  std::chrono::milliseconds bound_;
+  std::function<void(const std::string&, bool)> on_change_;
+  mutable std::mutex mutex_;
+  struct State {
+    Clock::time_point last;
+    bool alive = true;
+  };
+  std::map<std::string, State> robots_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace tasknet::comm

@@ -1,0 +1,151 @@
+#include "tasknet/comm/comm_actions.hpp"
+
+#include <cmath>
+
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+
+namespace tasknet::comm {
+
+std::string_view to_string(CommEvent::Kind kind) {
+  switch (kind) {
+    case CommEvent::Kind::kSent: return "sent";
+    case CommEvent::Kind::kDropped: return "dropped";
+    case CommEvent::Kind::kDelivered: return "delivered";
+    case CommEvent::Kind::kDiscarded: return "discarded";
+    case CommEvent::Kind::kRejected: return "rejected";
+  }
+  return "sent";
+}
+
+CommActions::CommActions(Participant& participant, std::string robot, std::set<std::string> robots,
+                         std::set<std::string> messages, const FaultInjector& injector)
+    : participant_(participant),
+      robot_(std::move(robot)),
+      robots_(std::move(robots)),
+      messages_(std::move(messages)),
+      injector_(injector) {
+  writer_ = std::make_unique<Writer<msg::CommMessage, msg::CommMessagePubSubType>>(participant, "comm", TopicKind::kCommand);
+  reader_ = std::make_unique<Reader<msg::CommMessage, msg::CommMessagePubSubType>>(participant, "comm", TopicKind::kCommand);
+}
+
+CommActions::~CommActions() = default;
+
+void CommActions::emit(const CommEvent& e) {
+  for (CommObserver* o : observers_) o->on_comm_event(e);
+}
+
+LinkCounters& CommActions::counter(const std::string& sender, const std::string& receiver, const std::string& message) {
+  return counters_[sender + "->" + receiver + "/" + message];
+}
+
+FaultDecision CommActions::send(const std::string& message, const std::string& receiver, double now) {
+  const std::uint64_t number = next_number_[{receiver, message}]++;
+  const FaultDecision d = injector_.decide(robot_, receiver, message, number);
+  LinkCounters& c = counter(robot_, receiver, message);
+  ++c.sent;
+  CommEvent e;
+  e.message = message;
+  e.sender = robot_;
+  e.receiver = receiver;
+  e.number = number;
+  e.send_time = now;
+  e.deliver_time = now + d.delay;
+  e.at = now;
+  if (d.dropped) {
+    ++c.dropped;
+    e.kind = CommEvent::Kind::kDropped;
+    emit(e);
+    return d;
+  }
+  msg::CommMessage m;
+  m.team(participant_.config().team);
+  m.sender(robot_);
+  m.receiver(receiver);
+  m.kind(message);
+  m.number(number);
+  m.send_time(now);
+  m.deliver_time(now + d.delay);
+  if (writer_->write(m) != WriteStatus::kOk) {
+    e.kind = CommEvent::Kind::kDropped;
+    e.reason = "the DDS write failed";
+    ++c.dropped;
+    emit(e);
+    return {true, d.delay};
+  }
+  e.kind = CommEvent::Kind::kSent;
+  emit(e);
+  return d;
+}
+
+void CommActions::set_listening(const std::string& message, const std::string& sender, bool on) {
+  if (on) listening_.insert({message, sender});
+  else listening_.erase({message, sender});
+}
+
+bool CommActions::listening(const std::string& message, const std::string& sender) const {
+  return listening_.count({message, sender}) > 0;
+}
+
+void CommActions::receive_pending(double now) {
+  for (const msg::CommMessage& m : reader_->poll()) {
+    if (m.receiver() != robot_) continue;  // another robot's mail
+    CommEvent e;
+    e.message = m.kind();
+    e.sender = m.sender();
+    e.receiver = m.receiver();
+    e.number = m.number();
+    e.send_time = m.send_time();
+    e.deliver_time = m.deliver_time();
+    e.at = now;
+    std::string problem;
+    if (m.team() != participant_.config().team) problem = "team '" + m.team() + "' is not this team";
+    else if (!robots_.count(m.sender()) || m.sender() == robot_) problem = "unknown sender '" + m.sender() + "'";
+    else if (!messages_.count(m.kind())) problem = "unknown message kind '" + m.kind() + "'";
+    else if (!std::isfinite(m.send_time()) || !std::isfinite(m.deliver_time()) || m.send_time() < 0)
+      problem = "times out of range";
+    else if (m.deliver_time() < m.send_time()) problem = "delivery before sending";
+    if (!problem.empty()) {
+      ++rejected_;
+      const std::string sender = robots_.count(m.sender()) ? m.sender() : "?";
+      ++counter(sender, robot_, messages_.count(m.kind()) ? m.kind() : "?").rejected;
+      e.kind = CommEvent::Kind::kRejected;
+      e.reason = problem;
+      emit(e);
+      continue;
+    }
+    pending_.insert({m.deliver_time(), order_++, e});
+  }
+}
+
+std::vector<Delivery> CommActions::advance(double now) {
+  receive_pending(now);
+  std::vector<Delivery> out;
+  while (!pending_.empty() && pending_.begin()->deliver_time <= now) {
+    CommEvent e = pending_.begin()->event;
+    pending_.erase(pending_.begin());
+    e.at = now;
+    LinkCounters& c = counter(e.sender, e.receiver, e.message);
+    if (listening(e.message, e.sender)) {
+      ++c.delivered;
+      c.record_latency(e.deliver_time - e.send_time);
+      e.kind = CommEvent::Kind::kDelivered;
+      out.push_back({e.message, e.sender});
+    } else {
+      ++c.discarded;
+      e.kind = CommEvent::Kind::kDiscarded;
+      e.reason = "not running Recv_" + e.message;
+    }
+    emit(e);
+  }
+  return out;
+}
+
+std::optional<double> CommActions::next_delivery() const {
+  if (pending_.empty()) return std::nullopt;
+  return pending_.begin()->deliver_time;
+}
+
+bool CommActions::flush(std::chrono::milliseconds timeout) { return writer_->wait_for_acknowledgments(timeout); }
+
+}  // namespace tasknet::comm

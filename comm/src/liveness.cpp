@@ -1,0 +1,98 @@
+#include "tasknet/comm/liveness.hpp"
+
+#include <unistd.h>
+
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+
+namespace tasknet::comm {
+
+HeartbeatPublisher::HeartbeatPublisher(Participant& participant, std::string robot, std::chrono::milliseconds period)
+    : robot_(std::move(robot)), team_(participant.config().team), period_(period) {
+  writer_ = std::make_unique<Writer<msg::Heartbeat, msg::HeartbeatPubSubType>>(participant, "heartbeat",
+                                                                               TopicKind::kHeartbeat);
+  thread_ = std::thread([this] { run(); });
+}
+
+HeartbeatPublisher::~HeartbeatPublisher() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void HeartbeatPublisher::run() {
+  msg::Heartbeat h;
+  h.team(team_);
+  h.robot(robot_);
+  h.pid(static_cast<std::uint32_t>(::getpid()));
+  std::uint64_t n = 0;
+  auto next = std::chrono::steady_clock::now();
+  while (!stop_.load()) {
+    h.number(n++);
+    h.sim_time(sim_time_.load());
+    writer_->write(h);  // best effort: a lost heartbeat is replaced by the next
+    next += period_;
+    std::this_thread::sleep_until(next);
+  }
+}
+
+LivenessMonitor::LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
+                                 std::function<void(const std::string&, bool)> on_change)
+    : bound_(bound), on_change_(std::move(on_change)) {
+  reader_ = std::make_unique<Reader<msg::Heartbeat, msg::HeartbeatPubSubType>>(participant, "heartbeat",
+                                                                               TopicKind::kHeartbeat);
+  thread_ = std::thread([this] { run(); });
+}
+
+LivenessMonitor::~LivenessMonitor() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void LivenessMonitor::expect(const std::string& robot) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  robots_.try_emplace(robot, State{Clock::now(), true});
+}
+
+bool LivenessMonitor::alive(const std::string& robot) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = robots_.find(robot);
+  return it != robots_.end() && it->second.alive;
+}
+
+std::map<std::string, LivenessMonitor::Clock::time_point> LivenessMonitor::last_heard() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::string, Clock::time_point> out;
+  for (const auto& [r, s] : robots_) out[r] = s.last;
+  return out;
+}
+
+void LivenessMonitor::run() {
+  // Checking ten times per bound keeps the detection delay within bound + bound/10.
+  const auto tick = std::max(std::chrono::milliseconds(5), bound_ / 10);
+  while (!stop_.load()) {
+    reader_->wait(tick);
+    const auto now = Clock::now();
+    std::vector<std::pair<std::string, bool>> changes;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const msg::Heartbeat& h : reader_->take()) {
+        auto [it, inserted] = robots_.try_emplace(h.robot(), State{now, true});
+        it->second.last = now;
+        if (!it->second.alive || inserted) {
+          if (!it->second.alive) changes.emplace_back(h.robot(), true);
+          it->second.alive = true;
+        }
+      }
+      for (auto& [robot, s] : robots_) {
+        if (s.alive && now - s.last > bound_) {
+          s.alive = false;
+          changes.emplace_back(robot, false);
+        }
+      }
+    }
+    for (const auto& [robot, alive] : changes)
+      if (on_change_) on_change_(robot, alive);
+  }
+}
+
+}  // namespace tasknet::comm

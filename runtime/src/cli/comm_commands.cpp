@@ -1,0 +1,476 @@
+// tasknet comm …: diagnostics and test peers over the comm library — latency, what a team says,
+// fault-injected message streams, heartbeats and liveness, transport-level reliability.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/console.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/comm/comm_actions.hpp"
+#include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/faults.hpp"
+#include "tasknet/comm/liveness.hpp"
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+
+namespace tasknet::runtime::cli {
+namespace {
+
+using analysis::InputError;
+using namespace std::chrono_literals;
+using SteadyClock = std::chrono::steady_clock;
+
+struct DdsOptions {
+  int domain = 0;
+  std::string team = "team";
+  std::string transport = "default";
+  int drop_data = 0, drop_heartbeat = 0, drop_acknack = 0;
+  bool any_interface = false;
+  std::string security_dir;
+};
+
+void add_dds_options(CLI::App* sub, DdsOptions& o) {
+  sub->add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
+  sub->add_option("--team", o.team, "Team name; topics are tasknet/<team>/...")->capture_default_str();
+  sub->add_option("--transport", o.transport,
+                  "default (shared memory + UDP), udp (UDP only) or test-udp (UDP dropping RTPS submessages)")
+      ->capture_default_str();
+  sub->add_option("--drop-data", o.drop_data, "test-udp: percent of DATA submessages dropped");
+  sub->add_option("--drop-heartbeat", o.drop_heartbeat, "test-udp: percent of HEARTBEAT submessages dropped");
+  sub->add_option("--drop-acknack", o.drop_acknack, "test-udp: percent of ACKNACK submessages dropped");
+  sub->add_flag("--any-interface", o.any_interface, "Discover over every interface (default: loopback only)");
+  sub->add_option("--security", o.security_dir,
+                  "Directory made by scripts/make-certs: enables DDS Security with this robot's identity");
+}
+
+comm::ParticipantConfig participant_config(const DdsOptions& o, const std::string& name) {
+  comm::ParticipantConfig c;
+  c.domain = o.domain;
+  c.team = o.team;
+  c.name = name;
+  if (o.transport == "default") c.transport.kind = comm::TransportConfig::Kind::kDefault;
+  else if (o.transport == "udp") c.transport.kind = comm::TransportConfig::Kind::kUdp;
+  else if (o.transport == "test-udp") c.transport.kind = comm::TransportConfig::Kind::kTestUdp;
+  else throw InputError({"--transport", 0}, "'" + o.transport + "'; expected default, udp or test-udp");
+  for (int v : {o.drop_data, o.drop_heartbeat, o.drop_acknack})
+    if (v < 0 || v > 100) throw InputError({"--drop-*", 0}, "drop percentages must be in 0..100");
+  c.transport.drop_data_percent = o.drop_data;
+  c.transport.drop_heartbeat_percent = o.drop_heartbeat;
+  c.transport.drop_acknack_percent = o.drop_acknack;
+  c.transport.loopback_only = !o.any_interface;
+  if (!o.security_dir.empty()) {
+    const std::string d = o.security_dir + "/";
+    c.security.enabled = true;
+    c.security.identity_ca = d + "identity_ca.pem";
+    c.security.identity_certificate = d + name + "_cert.pem";
+    c.security.private_key = d + name + "_key.pem";
+    c.security.permissions_ca = d + "permissions_ca.pem";
+    c.security.governance = d + "governance.p7s";
+    c.security.permissions = d + name + "_permissions.p7s";
+  }
+  return c;
+}
+
+void print_json(const nlohmann::json& j) {
+  std::printf("%s\n", j.dump().c_str());
+  std::fflush(stdout);
+}
+
+bool wait_until(const std::atomic<bool>& interrupted, std::chrono::milliseconds timeout,
+                const std::function<bool()>& done) {
+  const auto deadline = SteadyClock::now() + timeout;
+  while (SteadyClock::now() < deadline && !interrupted.load()) {
+    if (done()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return done();
+}
+
+using PingWriter = comm::Writer<msg::Ping, msg::PingPubSubType>;
+using PingReader = comm::Reader<msg::Ping, msg::PingPubSubType>;
+
+// ------------------------------------------------------------------------ ping / pong
+
+struct PingOptions {
+  DdsOptions dds;
+  int count = 1000;
+  int size = 16;
+  int warmup = 50;
+};
+
+std::uint64_t now_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch()).count());
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+int run_ping(const PingOptions& o, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o.dds, "ping"));
+  PingWriter writer(*participant, "ping", comm::TopicKind::kPing);
+  PingReader reader(*participant, "pong", comm::TopicKind::kPing);
+  if (!wait_until(ctx.interrupted, 10s, [&] { return writer.matched() > 0 && reader.matched() > 0; })) {
+    std::fprintf(stderr, "tasknet comm ping: no pong peer in domain %d (team %s)\n", o.dds.domain, o.dds.team.c_str());
+    return ctx.interrupted.load() ? kInterrupted : kIncomplete;
+  }
+  msg::Ping p;
+  p.payload(std::vector<std::uint8_t>(static_cast<std::size_t>(o.size), 0x5a));
+  std::vector<double> rtt_us;
+  for (int i = 0; i < o.warmup + o.count && !ctx.interrupted.load(); ++i) {
+    p.number(static_cast<std::uint64_t>(i));
+    p.sent_ns(now_ns());
+    writer.write(p);
+    bool answered = false;
+    const auto deadline = SteadyClock::now() + 2s;
+    while (!answered && SteadyClock::now() < deadline) {
+      reader.wait(100ms);
+      for (const msg::Ping& r : reader.take()) {
+        if (r.number() != static_cast<std::uint64_t>(i)) continue;
+        answered = true;
+        if (i >= o.warmup) rtt_us.push_back(static_cast<double>(now_ns() - r.sent_ns()) / 1000.0);
+      }
+    }
+    if (!answered) {
+      std::fprintf(stderr, "tasknet comm ping: ping %d unanswered\n", i);
+      return kIncomplete;
+    }
+  }
+  nlohmann::json j = {{"count", rtt_us.size()}, {"size", o.size}, {"transport", o.dds.transport},
+                      {"p50_us", percentile(rtt_us, 0.5)}, {"p90_us", percentile(rtt_us, 0.9)},
+                      {"p99_us", percentile(rtt_us, 0.99)}, {"max_us", percentile(rtt_us, 1.0)}};
+  print_json(j);
+  return kOk;
+}
+
+int run_pong(const DdsOptions& o, int count, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, "pong"));
+  PingReader reader(*participant, "ping", comm::TopicKind::kPing);
+  PingWriter writer(*participant, "pong", comm::TopicKind::kPing);
+  int answered = 0;
+  while (!ctx.interrupted.load() && (count <= 0 || answered < count)) {
+    reader.wait(100ms);
+    for (msg::Ping& p : reader.take()) {
+      writer.write(p);
+      ++answered;
+    }
+  }
+  return kOk;
+}
+
+// ------------------------------------------------------------------------ send / receive
+
+struct StreamOptions {
+  DdsOptions dds;
+  std::string robot = "R1";
+  std::string peer = "R2";
+  std::string kind = "Hello";
+  int count = 100;
+  double loss = 0.0;
+  std::string law = "none";
+  double delay = 0.0, rate = 1.0, delay_max = 0.0;
+  std::uint64_t seed = 1;
+  double timeout = 30;
+};
+
+comm::LinkFaults faults_from(const StreamOptions& o) {
+  comm::LinkFaults f;
+  if (!(o.loss >= 0 && o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
+  f.loss = o.loss;
+  if (o.law == "none") f.law = comm::DelayLaw::kNone;
+  else if (o.law == "fixed") f.law = comm::DelayLaw::kFixed;
+  else if (o.law == "exponential") f.law = comm::DelayLaw::kExponential;
+  else if (o.law == "uniform") f.law = comm::DelayLaw::kUniform;
+  else throw InputError({"--delay-law", 0}, "'" + o.law + "'; expected none, fixed, exponential or uniform");
+  f.delay = o.delay;
+  f.rate = o.rate;
+  f.delay_max = o.delay_max;
+  if (f.law == comm::DelayLaw::kExponential && !(f.rate > 0)) throw InputError({"--delay-rate", 0}, "must be > 0");
+  if (f.law == comm::DelayLaw::kUniform && !(f.delay_max >= f.delay))
+    throw InputError({"--delay-max", 0}, "must be >= --delay");
+  return f;
+}
+
+int run_send(const StreamOptions& o, const CommandContext& ctx) {
+  comm::FaultInjector injector(o.seed);
+  injector.set_default(faults_from(o));
+  auto participant = ctx.dds.create_participant(participant_config(o.dds, o.robot));
+  comm::CommActions actions(*participant, o.robot, {o.robot, o.peer}, {o.kind}, injector);
+  // The receiver announces itself with a heartbeat; wait for it so no message goes unheard.
+  comm::LivenessMonitor monitor(*participant, 5s, {});
+  if (!wait_until(ctx.interrupted, std::chrono::milliseconds(static_cast<int>(o.timeout * 1000)),
+                  [&] { return monitor.alive(o.peer) && !monitor.last_heard().empty(); })) {
+    std::fprintf(stderr, "tasknet comm send: %s did not show up\n", o.peer.c_str());
+    return ctx.interrupted.load() ? kInterrupted : kIncomplete;
+  }
+  std::this_thread::sleep_for(300ms);  // let the comm topic match as well
+  nlohmann::json dropped = nlohmann::json::array();
+  for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
+    const comm::FaultDecision d = actions.send(o.kind, o.peer, 0.01 * i);
+    if (d.dropped) dropped.push_back(i);
+  }
+  actions.flush(10s);
+  const auto& c = actions.counters().begin()->second;
+  print_json({{"sent", c.sent}, {"dropped", c.dropped}, {"dropped_numbers", dropped}});
+  return kOk;
+}
+
+int run_receive(const StreamOptions& o, const CommandContext& ctx) {
+  comm::FaultInjector injector(o.seed);
+  auto participant = ctx.dds.create_participant(participant_config(o.dds, o.robot));
+  comm::CommActions actions(*participant, o.robot, {o.robot, o.peer}, {o.kind}, injector);
+  actions.set_listening(o.kind, o.peer, true);
+  comm::HeartbeatPublisher heartbeat(*participant, o.robot, 50ms);
+  struct Collector : comm::CommObserver {
+    nlohmann::json delivered = nlohmann::json::array(), latency = nlohmann::json::array();
+    std::uint64_t rejected = 0;
+    void on_comm_event(const comm::CommEvent& e) override {
+      if (e.kind == comm::CommEvent::Kind::kDelivered) {
+        delivered.push_back(e.number);
+        latency.push_back(e.deliver_time - e.send_time);
+      }
+      if (e.kind == comm::CommEvent::Kind::kRejected) {
+        ++rejected;
+        std::fprintf(stderr, "rejected a message from %s: %s\n", e.sender.c_str(), e.reason.c_str());
+      }
+    }
+  } collector;
+  actions.add_observer(&collector);
+  // Virtual time far ahead: every message is due; stop once the sender's total has arrived or
+  // nothing new came for a while.
+  const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout * 1000));
+  auto last_new = SteadyClock::now();
+  std::size_t seen = 0;
+  while (!ctx.interrupted.load() && SteadyClock::now() < deadline) {
+    actions.advance(1e12);
+    const std::size_t now_seen = collector.delivered.size() + collector.rejected;
+    if (now_seen != seen) {
+      seen = now_seen;
+      last_new = SteadyClock::now();
+    }
+    if (static_cast<int>(collector.delivered.size()) >= o.count) break;
+    if (seen > 0 && SteadyClock::now() - last_new > 3s) break;
+    std::this_thread::sleep_for(5ms);
+  }
+  print_json({{"delivered", collector.delivered.size()}, {"numbers", collector.delivered},
+              {"latency", collector.latency}, {"rejected", collector.rejected}});
+  return kOk;
+}
+
+// ------------------------------------------------------------------------ heartbeat / monitor
+
+int run_heartbeat(const DdsOptions& o, const std::string& robot, int period_ms, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, robot));
+  comm::HeartbeatPublisher heartbeat(*participant, robot, std::chrono::milliseconds(period_ms));
+  std::printf("ready\n");
+  std::fflush(stdout);
+  while (!ctx.interrupted.load()) std::this_thread::sleep_for(20ms);
+  return kOk;
+}
+
+int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int bound_ms, double duration,
+                const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, "monitor"));
+  const auto start = SteadyClock::now();
+  std::mutex out;
+  comm::LivenessMonitor monitor(*participant, std::chrono::milliseconds(bound_ms), [&](const std::string& r, bool alive) {
+    std::lock_guard<std::mutex> lock(out);
+    const double t = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    print_json({{"robot", r}, {"alive", alive}, {"t", t}});
+  });
+  for (const std::string& r : expect) monitor.expect(r);
+  while (!ctx.interrupted.load() && (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration)))
+    std::this_thread::sleep_for(20ms);
+  return kOk;
+}
+
+// ------------------------------------------------------------------------ stream / collect
+
+int run_stream(const DdsOptions& o, int count, const std::string& qos, int burst, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, "stream"));
+  const comm::TopicKind kind = qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
+  PingWriter writer(*participant, "stream", kind);
+  if (!wait_until(ctx.interrupted, 20s, [&] { return writer.matched() > 0; })) return kIncomplete;
+  std::this_thread::sleep_for(200ms);
+  msg::Ping p;
+  for (int i = 0; i < count && !ctx.interrupted.load(); ++i) {
+    p.number(static_cast<std::uint64_t>(i));
+    p.sent_ns(now_ns());
+    if (writer.write(p) != comm::WriteStatus::kOk) std::fprintf(stderr, "write %d failed\n", i);
+    if (burst <= 0 || (i + 1) % burst == 0) std::this_thread::sleep_for(1ms);
+  }
+  const bool acked = writer.wait_for_acknowledgments(60s);
+  print_json({{"written", count}, {"acknowledged", acked}});
+  // Stay until the collector is done (it exits first) so a reliable writer can repair losses.
+  wait_until(ctx.interrupted, 30s, [&] { return writer.matched() == 0; });
+  return kOk;
+}
+
+int run_collect(const DdsOptions& o, int count, const std::string& qos, double timeout, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, "collect"));
+  const comm::TopicKind kind = qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
+  PingReader reader(*participant, "stream", kind);
+  std::printf("ready\n");
+  std::fflush(stdout);
+  nlohmann::json numbers = nlohmann::json::array();
+  const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(timeout * 1000));
+  auto last = SteadyClock::now();
+  while (!ctx.interrupted.load() && SteadyClock::now() < deadline && static_cast<int>(numbers.size()) < count) {
+    reader.wait(50ms);
+    for (const msg::Ping& p : reader.take()) {
+      numbers.push_back(p.number());
+      last = SteadyClock::now();
+    }
+    if (!numbers.empty() && SteadyClock::now() - last > 5s) break;
+  }
+  print_json({{"received", numbers.size()}, {"numbers", numbers}});
+  return kOk;
+}
+
+// ------------------------------------------------------------------------ listen
+
+int run_listen(const DdsOptions& o, double duration, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, "listener"));
+  comm::Reader<msg::CommMessage, msg::CommMessagePubSubType> comm(*participant, "comm", comm::TopicKind::kCommand);
+  comm::Reader<msg::Heartbeat, msg::HeartbeatPubSubType> heartbeats(*participant, "heartbeat", comm::TopicKind::kHeartbeat);
+  comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world(*participant, "world", comm::TopicKind::kState);
+  comm::Reader<msg::ActionCommand, msg::ActionCommandPubSubType> commands(*participant, "command", comm::TopicKind::kCommand);
+  const auto start = SteadyClock::now();
+  std::set<std::string> heard;
+  while (!ctx.interrupted.load() && (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
+    comm.wait(100ms);
+    for (const auto& m : comm.take())
+      print_json({{"topic", "comm"}, {"sender", m.sender()}, {"receiver", m.receiver()}, {"kind", m.kind()},
+                  {"number", m.number()}, {"send_time", m.send_time()}, {"deliver_time", m.deliver_time()}});
+    for (const auto& h : heartbeats.take())
+      if (heard.insert(h.robot()).second) print_json({{"topic", "heartbeat"}, {"robot", h.robot()}, {"pid", h.pid()}});
+    for (const auto& w : world.take()) {
+      nlohmann::json preds = nlohmann::json::array();
+      for (const auto& p : w.predicates())
+        if (p.value()) preds.push_back(p.name());
+      print_json({{"topic", "world"}, {"tick", w.tick()}, {"sim_time", w.sim_time()}, {"true", preds}});
+    }
+    for (const auto& c : commands.take())
+      print_json({{"topic", "command"}, {"robot", c.robot()}, {"tick", c.tick()}, {"actions", c.actions()}});
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void add_comm_commands(CLI::App& app, CommandContext& ctx) {
+  CLI::App* comm = app.add_subcommand("comm", "DDS diagnostics: latency, team traffic, fault injection, liveness");
+  comm->require_subcommand(1);
+  {
+    auto o = std::make_shared<PingOptions>();
+    CLI::App* sub = comm->add_subcommand("ping", "Round trips to a `tasknet comm pong`; prints latency percentiles (JSON)");
+    add_dds_options(sub, o->dds);
+    sub->add_option("--count", o->count, "Round trips measured")->capture_default_str();
+    sub->add_option("--size", o->size, "Payload bytes")->capture_default_str();
+    sub->add_option("--warmup", o->warmup, "Round trips not measured first")->capture_default_str();
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_ping(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto count = std::make_shared<int>(0);
+    CLI::App* sub = comm->add_subcommand("pong", "Answers pings until interrupted (or --count)");
+    add_dds_options(sub, *o);
+    sub->add_option("--count", *count, "Stop after this many answers (0: never)");
+    sub->callback([o, count, &ctx] { ctx.run = [o, count, &ctx] { return run_pong(*o, *count, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto duration = std::make_shared<double>(0);
+    CLI::App* sub = comm->add_subcommand("listen", "Prints what a team says (JSON lines) until interrupted");
+    add_dds_options(sub, *o);
+    sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");
+    sub->callback([o, duration, &ctx] { ctx.run = [o, duration, &ctx] { return run_listen(*o, *duration, ctx); }; });
+  }
+  auto stream_options = [](CLI::App* sub, StreamOptions& o) {
+    add_dds_options(sub, o.dds);
+    sub->add_option("--robot", o.robot, "This robot")->capture_default_str();
+    sub->add_option("--peer", o.peer, "The other robot")->capture_default_str();
+    sub->add_option("--kind", o.kind, "Message kind")->capture_default_str();
+    sub->add_option("--count", o.count, "Messages")->capture_default_str();
+    sub->add_option("--loss", o.loss, "Drop probability p")->capture_default_str();
+    sub->add_option("--delay-law", o.law, "none, fixed, exponential or uniform")->capture_default_str();
+    sub->add_option("--delay", o.delay, "fixed: the delay; uniform: the minimum (simulated s)");
+    sub->add_option("--delay-rate", o.rate, "exponential: μ (1/s)");
+    sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
+    sub->add_option("--seed", o.seed, "Fault injector seed")->capture_default_str();
+    sub->add_option("--timeout", o.timeout, "Seconds")->capture_default_str();
+  };
+  {
+    auto o = std::make_shared<StreamOptions>();
+    CLI::App* sub = comm->add_subcommand("send", "Sends --count messages through the fault injector (JSON summary)");
+    stream_options(sub, *o);
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_send(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<StreamOptions>();
+    CLI::App* sub = comm->add_subcommand("receive", "Receives a `send` stream while listening (JSON summary)");
+    stream_options(sub, *o);
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_receive(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto robot = std::make_shared<std::string>("R1");
+    auto period = std::make_shared<int>(100);
+    CLI::App* sub = comm->add_subcommand("heartbeat", "Publishes heartbeats as a robot until interrupted");
+    add_dds_options(sub, *o);
+    sub->add_option("--robot", *robot, "Robot tag")->capture_default_str();
+    sub->add_option("--period", *period, "Milliseconds")->capture_default_str();
+    sub->callback([o, robot, period, &ctx] { ctx.run = [=, &ctx] { return run_heartbeat(*o, *robot, *period, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto expect = std::make_shared<std::vector<std::string>>();
+    auto bound = std::make_shared<int>(1000);
+    auto duration = std::make_shared<double>(0);
+    CLI::App* sub = comm->add_subcommand("monitor", "Reports robots lost (silent > --bound ms) and back (JSON lines)");
+    add_dds_options(sub, *o);
+    sub->add_option("--expect", *expect, "Robots to watch from the start")->delimiter(',');
+    sub->add_option("--bound", *bound, "Milliseconds of silence before a robot is lost")->capture_default_str();
+    sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");
+    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_monitor(*o, *expect, *bound, *duration, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto count = std::make_shared<int>(1000);
+    auto qos = std::make_shared<std::string>("keep-all");
+    auto burst = std::make_shared<int>(0);
+    CLI::App* sub = comm->add_subcommand("stream", "Writes --count numbered samples (reliability tests)");
+    add_dds_options(sub, *o);
+    sub->add_option("--count", *count, "Samples")->capture_default_str();
+    sub->add_option("--qos", *qos, "keep-all (reliable) or keep-last (reliable, depth 1)")->capture_default_str();
+    sub->add_option("--burst", *burst, "Write this many samples back to back between pauses (0: pause every sample)");
+    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_stream(*o, *count, *qos, *burst, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<DdsOptions>();
+    auto count = std::make_shared<int>(1000);
+    auto qos = std::make_shared<std::string>("keep-all");
+    auto timeout = std::make_shared<double>(60);
+    CLI::App* sub = comm->add_subcommand("collect", "Reads a `stream` and prints the numbers received (JSON)");
+    add_dds_options(sub, *o);
+    sub->add_option("--count", *count, "Stop after this many samples")->capture_default_str();
+    sub->add_option("--qos", *qos, "keep-all or keep-last, as the stream")->capture_default_str();
+    sub->add_option("--timeout", *timeout, "Seconds")->capture_default_str();
+    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_collect(*o, *count, *qos, *timeout, ctx); }; });
+  }
+}
+
+}  // namespace tasknet::runtime::cli
