@@ -1,5 +1,6 @@
 add_library(tasknet_comm
   src/dds.cpp
+  src/lossy_transport.cpp
   src/faults.cpp
   src/comm_actions.cpp
   src/liveness.cpp

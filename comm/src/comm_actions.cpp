@@ -148,4 +148,6 @@ std::optional<double> CommActions::next_delivery() const {
 
 bool CommActions::flush(std::chrono::milliseconds timeout) { return writer_->wait_for_acknowledgments(timeout); }
 
+int CommActions::matched_peers() const { return writer_->matched(); }
+
 }  // namespace tasknet::comm

@@ -14,12 +14,14 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <atomic>
 #include <cassert>
 #include <cstdio>
+#include <filesystem>
+
+#include "lossy_transport.hpp"
 
 namespace tasknet::comm {
 
@@ -39,7 +41,8 @@ void check(ReturnCode_t code, const std::string& what) {
 void apply_security(dds::DomainParticipantQos& qos, const SecurityConfig& s) {
   if (!s.enabled) return;
   auto& p = qos.properties().properties();
-  auto file = [](const std::string& path) { return "file:" + path; };
+  // Fast DDS wants file URIs: "file://" and an absolute path.
+  auto file = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
   p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(s.identity_ca));
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(s.identity_certificate));
@@ -55,21 +58,18 @@ void apply_transport(dds::DomainParticipantQos& qos, const ParticipantConfig& c)
   const TransportConfig& t = c.transport;
   auto& wire = qos.wire_protocol();
   auto& transport = qos.transport();
-  std::shared_ptr<eprosima::fastdds::rtps::SocketTransportDescriptor> udp;
-  if (t.kind == TransportConfig::Kind::kTestUdp) {
-    auto test = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
-    test->dropDataMessagesPercentage = static_cast<std::uint8_t>(t.drop_data_percent);
-    test->dropHeartbeatMessagesPercentage = static_cast<std::uint8_t>(t.drop_heartbeat_percent);
-    test->dropAckNackMessagesPercentage = static_cast<std::uint8_t>(t.drop_acknack_percent);
-    udp = test;
-  } else {
-    udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  }
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   if (t.loopback_only) udp->interfaceWhiteList.push_back("127.0.0.1");
   transport.use_builtin_transports = false;
   if (t.kind == TransportConfig::Kind::kDefault)
     transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-  transport.user_transports.push_back(udp);
+  if (t.kind == TransportConfig::Kind::kLossyUdp) {
+    detail::LossRates rates{t.drop_data_percent / 100.0, t.drop_heartbeat_percent / 100.0,
+                            t.drop_acknack_percent / 100.0, t.drop_seed};
+    transport.user_transports.push_back(std::make_shared<detail::LossyUdpTransportDescriptor>(udp, rates));
+  } else {
+    transport.user_transports.push_back(udp);
+  }
   if (t.loopback_only) {
     // Unicast discovery on loopback: the metatraffic ports of the first participant ids.
     for (int id = 0; id < t.max_local_peers; ++id) {

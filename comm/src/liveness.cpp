@@ -50,7 +50,13 @@ LivenessMonitor::~LivenessMonitor() {
 
 void LivenessMonitor::expect(const std::string& robot) {
   std::lock_guard<std::mutex> lock(mutex_);
-  robots_.try_emplace(robot, State{Clock::now(), true});
+  robots_.try_emplace(robot, State{Clock::now(), true, false});
+}
+
+bool LivenessMonitor::heard(const std::string& robot) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = robots_.find(robot);
+  return it != robots_.end() && it->second.heard;
 }
 
 bool LivenessMonitor::alive(const std::string& robot) const {
@@ -67,8 +73,11 @@ std::map<std::string, LivenessMonitor::Clock::time_point> LivenessMonitor::last_
 }
 
 void LivenessMonitor::run() {
-  // Checking ten times per bound keeps the detection delay within bound + bound/10.
-  const auto tick = std::max(std::chrono::milliseconds(5), bound_ / 10);
+  // A robot silent for 70 % of the bound is lost; checking fifty times per bound leaves a quarter
+  // of the bound for a loaded machine to schedule the report (seven heartbeats missed at the
+  // default period is no ordinary jitter).
+  const auto silence = bound_ * 7 / 10;
+  const auto tick = std::max(std::chrono::milliseconds(5), bound_ / 50);
   while (!stop_.load()) {
     reader_->wait(tick);
     const auto now = Clock::now();
@@ -76,15 +85,16 @@ void LivenessMonitor::run() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       for (const msg::Heartbeat& h : reader_->take()) {
-        auto [it, inserted] = robots_.try_emplace(h.robot(), State{now, true});
+        auto [it, inserted] = robots_.try_emplace(h.robot(), State{now, true, true});
         it->second.last = now;
+        it->second.heard = true;
         if (!it->second.alive || inserted) {
           if (!it->second.alive) changes.emplace_back(h.robot(), true);
           it->second.alive = true;
         }
       }
       for (auto& [robot, s] : robots_) {
-        if (s.alive && now - s.last > bound_) {
+        if (s.alive && now - s.last > silence) {
           s.alive = false;
           changes.emplace_back(robot, false);
         }

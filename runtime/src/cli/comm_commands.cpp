@@ -32,6 +32,7 @@ struct DdsOptions {
   std::string team = "team";
   std::string transport = "default";
   int drop_data = 0, drop_heartbeat = 0, drop_acknack = 0;
+  std::uint64_t drop_seed = 1;
   bool any_interface = false;
   std::string security_dir;
 };
@@ -40,11 +41,13 @@ void add_dds_options(CLI::App* sub, DdsOptions& o) {
   sub->add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
   sub->add_option("--team", o.team, "Team name; topics are tasknet/<team>/...")->capture_default_str();
   sub->add_option("--transport", o.transport,
-                  "default (shared memory + UDP), udp (UDP only) or test-udp (UDP dropping RTPS submessages)")
+                  "default (shared memory + UDP), udp (UDP only) or lossy-udp (UDP losing datagrams of user topics)")
       ->capture_default_str();
-  sub->add_option("--drop-data", o.drop_data, "test-udp: percent of DATA submessages dropped");
-  sub->add_option("--drop-heartbeat", o.drop_heartbeat, "test-udp: percent of HEARTBEAT submessages dropped");
-  sub->add_option("--drop-acknack", o.drop_acknack, "test-udp: percent of ACKNACK submessages dropped");
+  sub->add_option("--drop-data", o.drop_data, "lossy-udp: percent of datagrams with DATA submessages lost");
+  sub->add_option("--drop-heartbeat", o.drop_heartbeat, "lossy-udp: percent of datagrams with HEARTBEATs lost");
+  sub->add_option("--drop-acknack", o.drop_acknack, "lossy-udp: percent of datagrams with ACKNACKs lost");
+  sub->add_option("--drop-seed", o.drop_seed, "lossy-udp: seed of the loss draws (mixed with the participant name)")
+      ->capture_default_str();
   sub->add_flag("--any-interface", o.any_interface, "Discover over every interface (default: loopback only)");
   sub->add_option("--security", o.security_dir,
                   "Directory made by scripts/make-certs: enables DDS Security with this robot's identity");
@@ -57,13 +60,14 @@ comm::ParticipantConfig participant_config(const DdsOptions& o, const std::strin
   c.name = name;
   if (o.transport == "default") c.transport.kind = comm::TransportConfig::Kind::kDefault;
   else if (o.transport == "udp") c.transport.kind = comm::TransportConfig::Kind::kUdp;
-  else if (o.transport == "test-udp") c.transport.kind = comm::TransportConfig::Kind::kTestUdp;
-  else throw InputError({"--transport", 0}, "'" + o.transport + "'; expected default, udp or test-udp");
+  else if (o.transport == "lossy-udp") c.transport.kind = comm::TransportConfig::Kind::kLossyUdp;
+  else throw InputError({"--transport", 0}, "'" + o.transport + "'; expected default, udp or lossy-udp");
   for (int v : {o.drop_data, o.drop_heartbeat, o.drop_acknack})
     if (v < 0 || v > 100) throw InputError({"--drop-*", 0}, "drop percentages must be in 0..100");
   c.transport.drop_data_percent = o.drop_data;
   c.transport.drop_heartbeat_percent = o.drop_heartbeat;
   c.transport.drop_acknack_percent = o.drop_acknack;
+  c.transport.drop_seed = o.drop_seed ^ std::hash<std::string>{}(name);
   c.transport.loopback_only = !o.any_interface;
   if (!o.security_dir.empty()) {
     const std::string d = o.security_dir + "/";
@@ -184,6 +188,7 @@ struct StreamOptions {
   double delay = 0.0, rate = 1.0, delay_max = 0.0;
   std::uint64_t seed = 1;
   double timeout = 30;
+  bool no_wait = false;
 };
 
 comm::LinkFaults faults_from(const StreamOptions& o) {
@@ -211,12 +216,16 @@ int run_send(const StreamOptions& o, const CommandContext& ctx) {
   comm::CommActions actions(*participant, o.robot, {o.robot, o.peer}, {o.kind}, injector);
   // The receiver announces itself with a heartbeat; wait for it so no message goes unheard.
   comm::LivenessMonitor monitor(*participant, 5s, {});
-  if (!wait_until(ctx.interrupted, std::chrono::milliseconds(static_cast<int>(o.timeout * 1000)),
-                  [&] { return monitor.alive(o.peer) && !monitor.last_heard().empty(); })) {
-    std::fprintf(stderr, "tasknet comm send: %s did not show up\n", o.peer.c_str());
-    return ctx.interrupted.load() ? kInterrupted : kIncomplete;
+  if (o.no_wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(o.timeout * 1000)));
+  } else {
+    if (!wait_until(ctx.interrupted, std::chrono::milliseconds(static_cast<int>(o.timeout * 1000)),
+                    [&] { return monitor.alive(o.peer) && !monitor.last_heard().empty(); })) {
+      std::fprintf(stderr, "tasknet comm send: %s did not show up\n", o.peer.c_str());
+      return ctx.interrupted.load() ? kInterrupted : kIncomplete;
+    }
+    std::this_thread::sleep_for(300ms);  // let the comm topic match as well
   }
-  std::this_thread::sleep_for(300ms);  // let the comm topic match as well
   nlohmann::json dropped = nlohmann::json::array();
   for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
     const comm::FaultDecision d = actions.send(o.kind, o.peer, 0.01 * i);
@@ -292,8 +301,16 @@ int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int
     print_json({{"robot", r}, {"alive", alive}, {"t", t}});
   });
   for (const std::string& r : expect) monitor.expect(r);
-  while (!ctx.interrupted.load() && (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration)))
+  std::set<std::string> announced;
+  while (!ctx.interrupted.load() && (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
+    for (const std::string& r : expect) {
+      if (announced.count(r) || !monitor.heard(r)) continue;
+      announced.insert(r);
+      std::lock_guard<std::mutex> lock(out);
+      print_json({{"heard", r}});
+    }
     std::this_thread::sleep_for(20ms);
+  }
   return kOk;
 }
 
@@ -319,7 +336,8 @@ int run_stream(const DdsOptions& o, int count, const std::string& qos, int burst
   return kOk;
 }
 
-int run_collect(const DdsOptions& o, int count, const std::string& qos, double timeout, const CommandContext& ctx) {
+int run_collect(const DdsOptions& o, int count, const std::string& qos, double timeout, double idle,
+                const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, "collect"));
   const comm::TopicKind kind = qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
   PingReader reader(*participant, "stream", kind);
@@ -330,20 +348,21 @@ int run_collect(const DdsOptions& o, int count, const std::string& qos, double t
   auto last = SteadyClock::now();
   while (!ctx.interrupted.load() && SteadyClock::now() < deadline && static_cast<int>(numbers.size()) < count) {
     reader.wait(50ms);
-    for (const msg::Ping& p : reader.take()) {
+    for (const msg::Ping& p : reader.poll()) {
       numbers.push_back(p.number());
       last = SteadyClock::now();
     }
-    if (!numbers.empty() && SteadyClock::now() - last > 5s) break;
+    if (!numbers.empty() && SteadyClock::now() - last > std::chrono::duration<double>(idle)) break;
   }
-  print_json({{"received", numbers.size()}, {"numbers", numbers}});
+  print_json({{"received", numbers.size()}, {"numbers", numbers}, {"matched", reader.matched()},
+              {"unread", reader.raw()->get_unread_count()}});
   return kOk;
 }
 
 // ------------------------------------------------------------------------ listen
 
-int run_listen(const DdsOptions& o, double duration, const CommandContext& ctx) {
-  auto participant = ctx.dds.create_participant(participant_config(o, "listener"));
+int run_listen(const DdsOptions& o, const std::string& name, double duration, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o, name));
   comm::Reader<msg::CommMessage, msg::CommMessagePubSubType> comm(*participant, "comm", comm::TopicKind::kCommand);
   comm::Reader<msg::Heartbeat, msg::HeartbeatPubSubType> heartbeats(*participant, "heartbeat", comm::TopicKind::kHeartbeat);
   comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world(*participant, "world", comm::TopicKind::kState);
@@ -366,6 +385,64 @@ int run_listen(const DdsOptions& o, double duration, const CommandContext& ctx) 
     for (const auto& c : commands.take())
       print_json({{"topic", "command"}, {"robot", c.robot()}, {"tick", c.tick()}, {"actions", c.actions()}});
   }
+  return kOk;
+}
+
+// ------------------------------------------------------------------------ forge
+
+struct ForgeOptions {
+  DdsOptions dds;
+  std::string name = "forger";
+  std::string topic = "comm";
+  std::string message_team;  // default: --team
+  std::string sender = "R1", receiver = "R2", kind = "Hello";
+  double send_time = 0, deliver_time = 0;
+  std::vector<std::string> predicates;
+  int count = 10;
+  double wait = 2;
+};
+
+// Writes raw samples, malformed if asked: for tests of what receivers reject and of intruders.
+int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
+  auto participant = ctx.dds.create_participant(participant_config(o.dds, o.name));
+  const std::string team = o.message_team.empty() ? o.dds.team : o.message_team;
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(o.wait * 1000)));
+  if (o.topic == "comm") {
+    comm::Writer<msg::CommMessage, msg::CommMessagePubSubType> w(*participant, "comm", comm::TopicKind::kCommand);
+    std::this_thread::sleep_for(500ms);
+    for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
+      msg::CommMessage m;
+      m.team(team);
+      m.sender(o.sender);
+      m.receiver(o.receiver);
+      m.kind(o.kind);
+      m.number(static_cast<std::uint64_t>(i));
+      m.send_time(o.send_time);
+      m.deliver_time(o.deliver_time);
+      w.write(m);
+    }
+    w.wait_for_acknowledgments(3s);
+  } else if (o.topic == "world") {
+    comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> w(*participant, "world", comm::TopicKind::kState);
+    std::this_thread::sleep_for(500ms);
+    for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
+      msg::WorldPredicates m;
+      m.team(team);
+      m.tick(static_cast<std::uint64_t>(i));
+      m.sim_time(o.send_time);
+      for (const std::string& p : o.predicates) {
+        msg::Predicate pr;
+        pr.name(p);
+        pr.value(true);
+        m.predicates().push_back(pr);
+      }
+      w.write(m);
+    }
+    w.wait_for_acknowledgments(3s);
+  } else {
+    throw InputError({"--topic", 0}, "'" + o.topic + "'; expected comm or world");
+  }
+  print_json({{"forged", o.count}, {"topic", o.topic}});
   return kOk;
 }
 
@@ -394,10 +471,12 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
   {
     auto o = std::make_shared<DdsOptions>();
     auto duration = std::make_shared<double>(0);
+    auto name = std::make_shared<std::string>("listener");
     CLI::App* sub = comm->add_subcommand("listen", "Prints what a team says (JSON lines) until interrupted");
     add_dds_options(sub, *o);
     sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");
-    sub->callback([o, duration, &ctx] { ctx.run = [o, duration, &ctx] { return run_listen(*o, *duration, ctx); }; });
+    sub->add_option("--name", *name, "Participant name (its identity with --security)")->capture_default_str();
+    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_listen(*o, *name, *duration, ctx); }; });
   }
   auto stream_options = [](CLI::App* sub, StreamOptions& o) {
     add_dds_options(sub, o.dds);
@@ -412,6 +491,7 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
     sub->add_option("--seed", o.seed, "Fault injector seed")->capture_default_str();
     sub->add_option("--timeout", o.timeout, "Seconds")->capture_default_str();
+    sub->add_flag("--no-wait", o.no_wait, "send: do not wait for the peer; send after --timeout seconds");
   };
   {
     auto o = std::make_shared<StreamOptions>();
@@ -424,6 +504,23 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     CLI::App* sub = comm->add_subcommand("receive", "Receives a `send` stream while listening (JSON summary)");
     stream_options(sub, *o);
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_receive(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<ForgeOptions>();
+    CLI::App* sub = comm->add_subcommand("forge", "Writes raw, possibly malformed samples (tests of receivers and intruders)");
+    add_dds_options(sub, o->dds);
+    sub->add_option("--name", o->name, "Participant name")->capture_default_str();
+    sub->add_option("--topic", o->topic, "comm or world")->capture_default_str();
+    sub->add_option("--message-team", o->message_team, "Team written in the samples (default: --team)");
+    sub->add_option("--sender", o->sender, "comm: sender")->capture_default_str();
+    sub->add_option("--receiver", o->receiver, "comm: receiver")->capture_default_str();
+    sub->add_option("--kind", o->kind, "comm: message kind")->capture_default_str();
+    sub->add_option("--send-time", o->send_time, "comm: send time; world: simulated time");
+    sub->add_option("--deliver-time", o->deliver_time, "comm: delivery time");
+    sub->add_option("--predicate", o->predicates, "world: a predicate to claim true; repeatable");
+    sub->add_option("--count", o->count, "Samples")->capture_default_str();
+    sub->add_option("--wait", o->wait, "Seconds before writing")->capture_default_str();
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_forge(*o, ctx); }; });
   }
   {
     auto o = std::make_shared<DdsOptions>();
@@ -464,12 +561,14 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     auto count = std::make_shared<int>(1000);
     auto qos = std::make_shared<std::string>("keep-all");
     auto timeout = std::make_shared<double>(60);
+    auto idle = std::make_shared<double>(20);
     CLI::App* sub = comm->add_subcommand("collect", "Reads a `stream` and prints the numbers received (JSON)");
     add_dds_options(sub, *o);
     sub->add_option("--count", *count, "Stop after this many samples")->capture_default_str();
     sub->add_option("--qos", *qos, "keep-all or keep-last, as the stream")->capture_default_str();
     sub->add_option("--timeout", *timeout, "Seconds")->capture_default_str();
-    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_collect(*o, *count, *qos, *timeout, ctx); }; });
+    sub->add_option("--idle", *idle, "Stop this many seconds after the last sample")->capture_default_str();
+    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_collect(*o, *count, *qos, *timeout, *idle, ctx); }; });
   }
 }
 

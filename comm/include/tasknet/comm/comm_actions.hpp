@@ -70,6 +70,8 @@ class CommActions {
   std::optional<double> next_delivery() const;
   // Waits until every matched receiver acknowledged the messages sent so far (lockstep).
   bool flush(std::chrono::milliseconds timeout);
+  // Remote comm readers matched to this robot's writer (discovery progress).
+  int matched_peers() const;
 
   const std::map<std::string, LinkCounters>& counters() const { return counters_; }  // by "S->R/kind"
   std::uint64_t rejected() const { return rejected_; }

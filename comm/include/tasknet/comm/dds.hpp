@@ -40,13 +40,14 @@ struct TransportConfig {
   enum class Kind {
     kDefault,  // shared memory between processes of one host, UDP otherwise
     kUdp,      // UDP only (loss meant for the transport must not bypass it through shared memory)
-    kTestUdp,  // Fast DDS's test UDP transport, dropping a share of the RTPS submessages
+    kLossyUdp,  // UDP losing the datagrams that carry chosen RTPS submessages of user topics
   };
   Kind kind = Kind::kDefault;
   bool loopback_only = true;  // discovery and traffic stay on 127.0.0.1
-  int drop_data_percent = 0;       // kTestUdp: DATA submessages dropped
-  int drop_heartbeat_percent = 0;  // kTestUdp: HEARTBEAT submessages dropped
-  int drop_acknack_percent = 0;    // kTestUdp: ACKNACK submessages dropped
+  int drop_data_percent = 0;       // kLossyUdp: datagrams with DATA submessages lost
+  int drop_heartbeat_percent = 0;  // kLossyUdp: datagrams with HEARTBEAT submessages lost
+  int drop_acknack_percent = 0;    // kLossyUdp: datagrams with ACKNACK submessages lost
+  std::uint64_t drop_seed = 1;     // kLossyUdp: seeds the loss draws
   int max_local_peers = 24;        // loopback discovery reaches participants 0..max_local_peers-1
 };
 

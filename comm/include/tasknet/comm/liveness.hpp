@@ -1,8 +1,9 @@
 #pragma once
 // Liveness that does not rely on DDS automatic liveliness (in Fast DDS 2.9 a killed participant
 // can look alive for about 20 s with two or more remote peers, upstream issue #4373): every
-// process publishes a heartbeat every `period`; a monitor reports a robot silent for longer than
-// `bound` as lost, and as back when it is heard again.
+// process publishes a heartbeat every `period`; a monitor reports a robot as lost within `bound`
+// of its last heartbeat (it waits 70 % of the bound, checking every bound/50), and as back when it
+// is heard again. The period must be well below the bound (default 100 ms for 1 s).
 
 #include <atomic>
 #include <chrono>
@@ -51,6 +52,8 @@ class LivenessMonitor {
   // Robots to watch even before their first heartbeat (then lost after `bound` from now).
   void expect(const std::string& robot);
   bool alive(const std::string& robot) const;
+  // Whether a heartbeat of the robot has ever been received.
+  bool heard(const std::string& robot) const;
   std::map<std::string, Clock::time_point> last_heard() const;
 
  private:
@@ -62,6 +65,7 @@ class LivenessMonitor {
   struct State {
     Clock::time_point last;
     bool alive = true;
+    bool heard = false;
   };
   std::map<std::string, State> robots_;
   std::atomic<bool> stop_{false};

@@ -1,0 +1,11 @@
+add_executable(tasknet_comm_tests
+  faults_test.cpp
+  comm_actions_test.cpp
+  processes_test.cpp
+)
+target_link_libraries(tasknet_comm_tests PRIVATE tasknet_comm tasknet_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(tasknet_comm_tests PRIVATE
+  TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TASKNET_BINARY="$<TARGET_FILE:tasknet>")
+add_dependencies(tasknet_comm_tests tasknet)
+gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,132 @@
+// Communication actions over real Fast DDS, two participants in this process (domain 101).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "tasknet/comm/comm_actions.hpp"
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+
+namespace tasknet::comm {
+namespace {
+
+using namespace std::chrono_literals;
+
+ParticipantConfig config(const std::string& name, int domain) {
+  ParticipantConfig c;
+  c.domain = domain;
+  c.team = "t";
+  c.name = name;
+  return c;
+}
+
+struct Recorder : CommObserver {
+  std::vector<CommEvent> events;
+  void on_comm_event(const CommEvent& e) override { events.push_back(e); }
+  std::size_t count(CommEvent::Kind k) const {
+    return static_cast<std::size_t>(std::count_if(events.begin(), events.end(), [k](const CommEvent& e) { return e.kind == k; }));
+  }
+};
+
+template <class Predicate>
+bool eventually(Predicate p, std::chrono::milliseconds timeout = 10s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (p()) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return p();
+}
+
+TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
+  DdsRuntime dds;
+  auto p1 = dds.create_participant(config("R1", 101));
+  auto p2 = dds.create_participant(config("R2", 101));
+  FaultInjector injector(3);
+  LinkFaults fixed;
+  fixed.law = DelayLaw::kFixed;
+  fixed.delay = 0.5;
+  injector.set_default(fixed);
+  CommActions r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector);
+  CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
+  Recorder seen;
+  r2.add_observer(&seen);
+  ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 2; }));  // its own reader and R2's
+  r2.set_listening("Hello", "R1", true);
+  r1.send("Hello", "R2", 1.0);
+  ASSERT_TRUE(r1.flush(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(1.4);
+    return r2.next_delivery().has_value();
+  }));
+  EXPECT_EQ(*r2.next_delivery(), 1.5);
+  EXPECT_TRUE(r2.advance(1.49).empty());
+  const auto delivered = r2.advance(1.5);
+  ASSERT_EQ(delivered.size(), 1u);
+  EXPECT_EQ(delivered[0].message, "Hello");
+  EXPECT_EQ(delivered[0].sender, "R1");
+  // Not listening: the message is discarded and counted.
+  r2.set_listening("Hello", "R1", false);
+  r1.send("Hello", "R2", 2.0);
+  ASSERT_TRUE(r1.flush(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(3.0);
+    return seen.count(CommEvent::Kind::kDiscarded) == 1;
+  }));
+  const LinkCounters& c = r2.counters().at("R1->R2/Hello");
+  EXPECT_EQ(c.delivered, 1u);
+  EXPECT_EQ(c.discarded, 1u);
+  EXPECT_EQ(r1.counters().at("R1->R2/Hello").sent, 2u);
+  // R1 ignores the traffic it sees on the topic: none of it is for R1.
+  EXPECT_TRUE(r1.advance(10.0).empty());
+  EXPECT_EQ(r1.rejected(), 0u);
+}
+
+TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {
+  DdsRuntime dds;
+  auto p1 = dds.create_participant(config("intruder", 102));
+  auto p2 = dds.create_participant(config("R2", 102));
+  FaultInjector injector(1);
+  CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
+  r2.set_listening("Hello", "R1", true);
+  Recorder seen;
+  r2.add_observer(&seen);
+  Writer<msg::CommMessage, msg::CommMessagePubSubType> raw(*p1, "comm", TopicKind::kCommand);
+  ASSERT_TRUE(eventually([&] { return raw.matched() >= 1; }));
+  auto message = [](const std::string& team, const std::string& sender, const std::string& receiver,
+                    const std::string& kind, double send, double deliver) {
+    msg::CommMessage m;
+    m.team(team);
+    m.sender(sender);
+    m.receiver(receiver);
+    m.kind(kind);
+    m.send_time(send);
+    m.deliver_time(deliver);
+    return m;
+  };
+  raw.write(message("other", "R1", "R2", "Hello", 0, 0));
+  raw.write(message("t", "R9", "R2", "Hello", 0, 0));
+  raw.write(message("t", "R1", "R2", "Bogus", 0, 0));
+  raw.write(message("t", "R1", "R2", "Hello", 2, 1));
+  raw.write(message("t", "R1", "R2", "Hello", std::nan(""), 1));
+  raw.write(message("t", "R2", "R2", "Hello", 0, 0));
+  raw.write(message("t", "R1", "R3", "Hello", 0, 0));  // not for R2: ignored, not rejected
+  raw.write(message("t", "R1", "R2", "Hello", 0, 0.25));  // well-formed
+  ASSERT_TRUE(raw.wait_for_acknowledgments(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(1.0);
+    return seen.events.size() >= 7;
+  }));
+  EXPECT_EQ(r2.rejected(), 6u);
+  std::vector<std::string> reasons;
+  for (const CommEvent& e : seen.events)
+    if (e.kind == CommEvent::Kind::kRejected) reasons.push_back(e.reason);
+  EXPECT_EQ(reasons, (std::vector<std::string>{"team 'other' is not this team", "unknown sender 'R9'",
+                                               "unknown message kind 'Bogus'", "delivery before sending",
+                                               "times out of range", "unknown sender 'R2'"}));
+  EXPECT_EQ(seen.count(CommEvent::Kind::kDelivered), 1u);
+}
+
+}  // namespace
+}  // namespace tasknet::comm

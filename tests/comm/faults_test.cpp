@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "tasknet/comm/faults.hpp"
+
+namespace tasknet::comm {
+namespace {
+
+TEST(FaultInjector, SameSeedSameDecisionsWhateverTheOrder) {
+  FaultInjector a(42), b(42), c(43);
+  LinkFaults f;
+  f.loss = 0.3;
+  f.law = DelayLaw::kExponential;
+  f.rate = 2.0;
+  a.set_default(f);
+  b.set_default(f);
+  c.set_default(f);
+  std::vector<FaultDecision> forward, backward(500);
+  for (std::uint64_t n = 0; n < 500; ++n) forward.push_back(a.decide("R1", "R2", "Ready", n));
+  for (std::uint64_t n = 500; n-- > 0;) backward[n] = b.decide("R1", "R2", "Ready", n);
+  int differ = 0;
+  for (std::uint64_t n = 0; n < 500; ++n) {
+    EXPECT_EQ(forward[n].dropped, backward[n].dropped);
+    EXPECT_EQ(forward[n].delay, backward[n].delay);
+    differ += c.decide("R1", "R2", "Ready", n).dropped != forward[n].dropped;
+  }
+  EXPECT_GT(differ, 50);  // another seed, other decisions
+  // Links and kinds are independent streams.
+  int link_differ = 0;
+  for (std::uint64_t n = 0; n < 500; ++n) link_differ += a.decide("R2", "R1", "Ready", n).dropped != forward[n].dropped;
+  EXPECT_GT(link_differ, 50);
+}
+
+TEST(FaultInjector, LawsHaveTheirDistributions) {
+  FaultInjector injector(7);
+  LinkFaults fixed;
+  fixed.law = DelayLaw::kFixed;
+  fixed.delay = 0.25;
+  LinkFaults uniform;
+  uniform.law = DelayLaw::kUniform;
+  uniform.delay = 0.1;
+  uniform.delay_max = 0.3;
+  injector.set("R1", "R2", "fixed", fixed);
+  injector.set("R1", "R2", "uniform", uniform);
+  double lo = 1, hi = 0, sum = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(injector.decide("R1", "R2", "fixed", i).delay, 0.25);
+    EXPECT_FALSE(injector.decide("R1", "R2", "fixed", i).dropped);
+    const double d = injector.decide("R1", "R2", "uniform", i).delay;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+    sum += d;
+  }
+  EXPECT_GE(lo, 0.1);
+  EXPECT_LE(hi, 0.3);
+  // Mean 0.2, sd of the mean 0.2/sqrt(12 n): 4.5 sd is far beyond chance.
+  EXPECT_NEAR(sum / n, 0.2, 4.5 * 0.2 / std::sqrt(12.0 * n));
+  EXPECT_EQ(injector.decide("R1", "R2", "other", 0).delay, 0.0);  // the default: no faults
+}
+
+TEST(LinkFaults, TheModelRatesAreTheInjectorsLaw) {
+  analysis::CommModel m;
+  m.kind = analysis::CommKind::kDelayLoss;
+  m.rates = analysis::rates_from_faults(0.3, 2.0);
+  const LinkFaults f = LinkFaults::from_model(m);
+  EXPECT_DOUBLE_EQ(f.loss, 0.3);
+  EXPECT_EQ(f.law, DelayLaw::kExponential);
+  EXPECT_DOUBLE_EQ(f.rate, 2.0);
+  EXPECT_DOUBLE_EQ(f.mean_delay(), 0.5);
+  m.kind = analysis::CommKind::kDelay;
+  EXPECT_EQ(LinkFaults::from_model(m).loss, 0.0);
+  m.kind = analysis::CommKind::kInstantaneous;
+  EXPECT_EQ(LinkFaults::from_model(m).law, DelayLaw::kNone);
+}
+
+TEST(LinkCounters, LatencyHistogramHasAnOpenLastBin) {
+  LinkCounters c;
+  c.record_latency(0.01);
+  c.record_latency(0.07);
+  c.record_latency(100.0);
+  EXPECT_EQ(c.latency_histogram[0], 1u);
+  EXPECT_EQ(c.latency_histogram[1], 1u);
+  EXPECT_EQ(c.latency_histogram.back(), 1u);
+  EXPECT_DOUBLE_EQ(c.latency_sum, 100.08);
+}
+
+}  // namespace
+}  // namespace tasknet::comm
