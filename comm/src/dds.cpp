@@ -143,6 +143,31 @@ class CallbackReaderListener : public dds::DataReaderListener {
 
 }  // namespace
 
+dds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(config.name.empty() ? "tasknet" : config.name);
+  apply_transport(qos, config);
+  apply_security(qos, config.security);
+  return qos;
+}
+
+dds::DataWriterQos writer_qos(TopicKind kind) {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  apply_qos(kind, qos.reliability(), qos.history(), qos.durability(), qos.resource_limits());
+  if (kind == TopicKind::kCommand || kind == TopicKind::kPing || kind == TopicKind::kClock) {
+    // Under loss, a reliable writer learns of gaps through its heartbeats: make them frequent.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  }
+  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
+  return qos;
+}
+
+dds::DataReaderQos reader_qos(TopicKind kind) {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  apply_qos(kind, qos.reliability(), qos.history(), qos.durability(), qos.resource_limits());
+  return qos;
+}
+
 struct Participant::Impl {
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
@@ -164,10 +189,7 @@ DdsRuntime::~DdsRuntime() { g_runtimes.fetch_sub(1); }
 std::unique_ptr<Participant> DdsRuntime::create_participant(const ParticipantConfig& config) {
   if (config.domain < 0 || config.domain > 232)
     throw DdsError("DDS domain " + std::to_string(config.domain) + " is out of range 0..232");
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-  qos.name(config.name.empty() ? "tasknet" : config.name);
-  apply_transport(qos, config);
-  apply_security(qos, config.security);
+  const dds::DomainParticipantQos qos = participant_qos(config);
   auto discovery = std::make_unique<CountingListener>();
   dds::StatusMask mask = dds::StatusMask::none();
   dds::DomainParticipant* p = dds::DomainParticipantFactory::get_instance()->create_participant(
@@ -223,14 +245,7 @@ dds::Topic* Participant::topic(dds::TopicDataType* type, const std::string& name
 
 dds::DataWriter* Participant::create_writer(dds::TopicDataType* type, const std::string& name, TopicKind kind) {
   dds::Topic* t = topic(type, name, kind);
-  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
-  apply_qos(kind, qos.reliability(), qos.history(), qos.durability(), qos.resource_limits());
-  if (kind == TopicKind::kCommand || kind == TopicKind::kPing || kind == TopicKind::kClock) {
-    // Under loss, a reliable writer learns of gaps through its heartbeats: make them frequent.
-    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
-  }
-  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
-  dds::DataWriter* w = impl_->publisher->create_datawriter(t, qos);
+  dds::DataWriter* w = impl_->publisher->create_datawriter(t, writer_qos(kind));
   if (!w) throw DdsError("cannot create a DDS writer on " + topic_name(name));
   return w;
 }
@@ -238,10 +253,8 @@ dds::DataWriter* Participant::create_writer(dds::TopicDataType* type, const std:
 dds::DataReader* Participant::create_reader(dds::TopicDataType* type, const std::string& name, TopicKind kind,
                                             std::function<void(dds::DataReader*)> on_data) {
   dds::Topic* t = topic(type, name, kind);
-  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  apply_qos(kind, qos.reliability(), qos.history(), qos.durability(), qos.resource_limits());
   auto listener = std::make_unique<CallbackReaderListener>(std::move(on_data));
-  dds::DataReader* r = impl_->subscriber->create_datareader(t, qos, listener.get());
+  dds::DataReader* r = impl_->subscriber->create_datareader(t, reader_qos(kind), listener.get());
   if (!r) throw DdsError("cannot create a DDS reader on " + topic_name(name));
   std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->listeners.emplace(r, std::move(listener));
@@ -250,6 +263,10 @@ dds::DataReader* Participant::create_reader(dds::TopicDataType* type, const std:
 
 // Deletions run in destructors: a failure is reported, not thrown.
 void Participant::delete_writer(dds::DataWriter* writer) {
+  // Fast DDS 2.9 can spin forever when a periodic heartbeat of a reliable writer (sent while a
+  // reader has unacknowledged samples) races with the writer's deletion: give the readers a
+  // moment to acknowledge first, so that no heartbeat is due.
+  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200'000'000));
   const ReturnCode_t code = impl_->publisher->delete_datawriter(writer);
   if (code != ReturnCode_t::RETCODE_OK) std::fprintf(stderr, "tasknet: Fast DDS could not delete a writer (%u)\n", code());
 }

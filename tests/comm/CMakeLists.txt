@@ -1,9 +1,12 @@
 add_executable(tasknet_comm_tests
   faults_test.cpp
   comm_actions_test.cpp
+  lossy_transport_test.cpp
   processes_test.cpp
 )
 target_link_libraries(tasknet_comm_tests PRIVATE tasknet_comm tasknet_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+# The lossy transport's classifier is internal to the library.
+target_include_directories(tasknet_comm_tests PRIVATE ${CMAKE_SOURCE_DIR}/comm/src)
 target_compile_definitions(tasknet_comm_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TASKNET_BINARY="$<TARGET_FILE:tasknet>")

@@ -27,6 +27,9 @@ class Topic;
 class DataWriter;
 class DataReader;
 class TopicDataType;
+class DomainParticipantQos;
+class DataWriterQos;
+class DataReaderQos;
 }  // namespace eprosima::fastdds::dds
 
 namespace tasknet::comm {
@@ -60,6 +63,12 @@ struct ParticipantConfig {
 };
 
 class Participant;
+
+// The QoS the library gives a participant and the writers and readers of each topic kind
+// (docs/comm.md); public so that raw Fast DDS code can talk to TaskNet on equal terms.
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantConfig& config);
+eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
+eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
 
 // The process's one handle on Fast DDS.
 class DdsRuntime {

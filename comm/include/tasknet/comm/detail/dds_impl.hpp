@@ -47,7 +47,7 @@ void Reader<Type, PubSubType>::drain(eprosima::fastdds::dds::DataReader* reader)
   Type sample;
   eprosima::fastdds::dds::SampleInfo info;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-    if (info.valid_data) taken.push_back(sample);
+    if (info.valid_data) taken.push_back(std::move(sample));
   if (taken.empty()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
