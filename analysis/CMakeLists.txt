@@ -22,6 +22,7 @@ add_library(tasknet_analysis
   src/communication.cpp
   src/expansion.cpp
   src/scenario.cpp
+  src/plan.cpp
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_analysis

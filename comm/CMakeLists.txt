@@ -4,6 +4,7 @@ add_library(tasknet_comm
   src/faults.cpp
   src/comm_actions.cpp
   src/liveness.cpp
+  src/participant_options.cpp
 )
 target_include_directories(tasknet_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_comm PUBLIC tasknet_idl tasknet_analysis fastrtps fastcdr Threads::Threads

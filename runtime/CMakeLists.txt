@@ -3,6 +3,10 @@ add_library(tasknet_runtime
   src/cli/console.cpp
   src/cli/net_commands.cpp
   src/cli/comm_commands.cpp
+  src/cli/trace_commands.cpp
+  src/executor/executor.cpp
+  src/executor/trace.cpp
+  src/robot/robot_process.cpp
 )
 target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -13,3 +17,6 @@ target_compile_definitions(tasknet_runtime PRIVATE TASKNET_VERSION="${PROJECT_VE
 
 add_executable(tasknet cli/main.cpp)
 target_link_libraries(tasknet PRIVATE tasknet_runtime)
+
+add_executable(tasknet-robot robot/main.cpp)
+target_link_libraries(tasknet-robot PRIVATE tasknet_runtime)

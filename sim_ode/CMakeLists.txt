@@ -1,3 +1,10 @@
-add_library(tasknet_sim_ode src/sim.cpp)
+add_library(tasknet_sim_ode
+  src/gspn_world.cpp
+  src/world_process.cpp
+)
 target_include_directories(tasknet_sim_ode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tasknet_sim_ode PUBLIC tasknet_comm tasknet_analysis)
+target_link_libraries(tasknet_sim_ode PUBLIC tasknet_comm tasknet_analysis
+                                      PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+
+add_executable(tasknet-sim sim/main.cpp)
+target_link_libraries(tasknet-sim PRIVATE tasknet_sim_ode)

@@ -1,7 +1,9 @@
 add_executable(tasknet_runtime_tests
   cli_test.cpp
+  executor_test.cpp
+  conformance_test.cpp
 )
-target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_test_support
+target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_sim_ode tasknet_test_support
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

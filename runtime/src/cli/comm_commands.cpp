@@ -17,6 +17,7 @@
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
 #include "tasknet/comm/liveness.hpp"
+#include "tasknet/comm/participant_options.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 
@@ -27,59 +28,12 @@ using analysis::InputError;
 using namespace std::chrono_literals;
 using SteadyClock = std::chrono::steady_clock;
 
-struct DdsOptions {
-  int domain = 0;
-  std::string team = "team";
-  std::string transport = "default";
-  int drop_data = 0, drop_heartbeat = 0, drop_acknack = 0;
-  std::uint64_t drop_seed = 1;
-  bool any_interface = false;
-  std::string security_dir;
-};
+using DdsOptions = comm::ParticipantOptions;
 
-void add_dds_options(CLI::App* sub, DdsOptions& o) {
-  sub->add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
-  sub->add_option("--team", o.team, "Team name; topics are tasknet/<team>/...")->capture_default_str();
-  sub->add_option("--transport", o.transport,
-                  "default (shared memory + UDP), udp (UDP only) or lossy-udp (UDP losing datagrams of user topics)")
-      ->capture_default_str();
-  sub->add_option("--drop-data", o.drop_data, "lossy-udp: percent of datagrams with DATA submessages lost");
-  sub->add_option("--drop-heartbeat", o.drop_heartbeat, "lossy-udp: percent of datagrams with HEARTBEATs lost");
-  sub->add_option("--drop-acknack", o.drop_acknack, "lossy-udp: percent of datagrams with ACKNACKs lost");
-  sub->add_option("--drop-seed", o.drop_seed, "lossy-udp: seed of the loss draws (mixed with the participant name)")
-      ->capture_default_str();
-  sub->add_flag("--any-interface", o.any_interface, "Discover over every interface (default: loopback only)");
-  sub->add_option("--security", o.security_dir,
-                  "Directory made by scripts/make-certs: enables DDS Security with this robot's identity");
-}
+void add_dds_options(CLI::App* sub, DdsOptions& o) { comm::add_participant_options(sub, o); }
 
 comm::ParticipantConfig participant_config(const DdsOptions& o, const std::string& name) {
-  comm::ParticipantConfig c;
-  c.domain = o.domain;
-  c.team = o.team;
-  c.name = name;
-  if (o.transport == "default") c.transport.kind = comm::TransportConfig::Kind::kDefault;
-  else if (o.transport == "udp") c.transport.kind = comm::TransportConfig::Kind::kUdp;
-  else if (o.transport == "lossy-udp") c.transport.kind = comm::TransportConfig::Kind::kLossyUdp;
-  else throw InputError({"--transport", 0}, "'" + o.transport + "'; expected default, udp or lossy-udp");
-  for (int v : {o.drop_data, o.drop_heartbeat, o.drop_acknack})
-    if (v < 0 || v > 100) throw InputError({"--drop-*", 0}, "drop percentages must be in 0..100");
-  c.transport.drop_data_percent = o.drop_data;
-  c.transport.drop_heartbeat_percent = o.drop_heartbeat;
-  c.transport.drop_acknack_percent = o.drop_acknack;
-  c.transport.drop_seed = o.drop_seed ^ std::hash<std::string>{}(name);
-  c.transport.loopback_only = !o.any_interface;
-  if (!o.security_dir.empty()) {
-    const std::string d = o.security_dir + "/";
-    c.security.enabled = true;
-    c.security.identity_ca = d + "identity_ca.pem";
-    c.security.identity_certificate = d + name + "_cert.pem";
-    c.security.private_key = d + name + "_key.pem";
-    c.security.permissions_ca = d + "permissions_ca.pem";
-    c.security.governance = d + "governance.p7s";
-    c.security.permissions = d + name + "_permissions.p7s";
-  }
-  return c;
+  return comm::make_participant_config(o, name);
 }
 
 void print_json(const nlohmann::json& j) {
@@ -192,21 +146,7 @@ struct StreamOptions {
 };
 
 comm::LinkFaults faults_from(const StreamOptions& o) {
-  comm::LinkFaults f;
-  if (!(o.loss >= 0 && o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
-  f.loss = o.loss;
-  if (o.law == "none") f.law = comm::DelayLaw::kNone;
-  else if (o.law == "fixed") f.law = comm::DelayLaw::kFixed;
-  else if (o.law == "exponential") f.law = comm::DelayLaw::kExponential;
-  else if (o.law == "uniform") f.law = comm::DelayLaw::kUniform;
-  else throw InputError({"--delay-law", 0}, "'" + o.law + "'; expected none, fixed, exponential or uniform");
-  f.delay = o.delay;
-  f.rate = o.rate;
-  f.delay_max = o.delay_max;
-  if (f.law == comm::DelayLaw::kExponential && !(f.rate > 0)) throw InputError({"--delay-rate", 0}, "must be > 0");
-  if (f.law == comm::DelayLaw::kUniform && !(f.delay_max >= f.delay))
-    throw InputError({"--delay-max", 0}, "must be >= --delay");
-  return f;
+  return comm::make_link_faults(o.loss, o.law, o.delay, o.rate, o.delay_max);
 }
 
 int run_send(const StreamOptions& o, const CommandContext& ctx) {

@@ -1,0 +1,97 @@
+#pragma once
+// What one robot executes of a scenario's expanded net (thesis ch. 6; DESIGN.md §4): the same
+// net the analyser solves, with each element given an owner.
+//   - the robot's own immediate transitions: those of its tasks and communication actions, and
+//     those of team-level tasks (tasks named for no robot, replicated in every robot);
+//   - world predicates, owned by the world (simulator), seen as published;
+//   - observation predicates (§3.2.1, §4.1: R1CloseToBall, R1R2CloseToBall), owned by the robot's
+//     perception filters, which run the exponential transitions of the observation models;
+//   - communication predicates (Sent/Got of the robot's links), owned by the comm library;
+//   - the robot's places: task, action, memory and communication-stage places and the counters
+//     that say it is listening. A message in flight is the network's, not the robot's.
+// Environment and action-model transitions are the world's, network transitions the comm
+// library's. A PlanProgram is immutable; the executor's state is a separate value.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/expansion.hpp"
+#include "tasknet/analysis/scenario.hpp"
+
+namespace tasknet::analysis {
+
+// A predicate as two places: X and NOT_X.
+struct PredicatePlaces {
+  std::string name;
+  PlaceIndex positive = 0;
+  std::optional<PlaceIndex> negative;
+};
+
+struct ActionPlace {
+  PlaceIndex place = 0;
+  std::string name;                          // the action, e.g. R1Dribble2KickerPosture
+  std::vector<PlaceIndex> running_conditions;  // predicate places that must be marked (`r.`)
+};
+
+// One direction of a communication link of this robot for one message kind.
+struct Link {
+  std::string message;  // e.g. Ready2ReceiveBall
+  std::string peer;     // the other robot
+  PlaceIndex place = 0; // sender: the in-flight counter; receiver: the listening counter
+  PlaceIndex predicate = 0;           // sender: Sent; receiver: Got
+  std::optional<PlaceIndex> negated;  // NOT_Sent / NOT_Got
+};
+
+class PlanProgram {
+ public:
+  PlanProgram() = default;
+  // Throws InputError naming the scenario when `robot` is not one of its robots. A scenario
+  // without robots has one, called R1.
+  static PlanProgram build(const Scenario& scenario, const ExpandedNet& expanded,
+                           const std::string& robot);
+
+  const ExpandedNet& expanded() const { return *expanded_; }
+  const Net& net() const { return expanded_->net; }
+  const std::string& robot() const { return robot_; }
+  const std::vector<std::string>& team() const { return team_; }
+
+  // Own immediate transitions, highest priority first (index order within a level).
+  const std::vector<TransitionIndex>& transitions() const { return transitions_; }
+  bool owns(TransitionIndex t) const { return owned_[t]; }
+  const std::vector<PredicatePlaces>& world_predicates() const { return world_predicates_; }
+  const std::vector<PredicatePlaces>& observation_predicates() const { return observation_predicates_; }
+  // Exponential transitions of this robot's observation models (its perception filters).
+  const std::vector<TransitionIndex>& perception_transitions() const { return perception_; }
+  const std::vector<ActionPlace>& actions() const { return actions_; }
+  const std::vector<Link>& sends() const { return sends_; }
+  const std::vector<Link>& receives() const { return receives_; }
+  // The places whose tokens are the robot's plan state (sorted).
+  const std::vector<PlaceIndex>& robot_places() const { return robot_places_; }
+  // The message kinds the robot sends or receives.
+  std::vector<std::string> messages() const;
+
+ private:
+  std::shared_ptr<const ExpandedNet> expanded_;
+  std::string robot_;
+  std::vector<std::string> team_;
+  std::vector<TransitionIndex> transitions_;
+  std::vector<bool> owned_;
+  std::vector<PredicatePlaces> world_predicates_, observation_predicates_;
+  std::vector<TransitionIndex> perception_;
+  std::vector<ActionPlace> actions_;
+  std::vector<Link> sends_, receives_;
+  std::vector<PlaceIndex> robot_places_;
+};
+
+// Predicates of a net by name (positive and negative place), in place order.
+std::vector<PredicatePlaces> predicates_of(const Net& net);
+
+// The robot an element name belongs to: the longest robot tag it starts with (not followed by a
+// digit), or `inherited`.
+std::string robot_of_name(const std::string& name, const std::vector<std::string>& robots,
+                          const std::string& inherited = {});
+
+}  // namespace tasknet::analysis

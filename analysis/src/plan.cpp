@@ -1,0 +1,192 @@
+#include "tasknet/analysis/plan.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <set>
+
+#include "tasknet/analysis/diagnostic.hpp"
+
+namespace tasknet::analysis {
+
+std::string robot_of_name(const std::string& name, const std::vector<std::string>& robots,
+                          const std::string& inherited) {
+  std::string best;
+  for (const std::string& r : robots)
+    if (name.rfind(r, 0) == 0 && r.size() > best.size() && name.size() > r.size() &&
+        !std::isdigit(static_cast<unsigned char>(name[r.size()])))
+      best = r;
+  return best.empty() ? inherited : best;
+}
+
+std::vector<PredicatePlaces> predicates_of(const Net& net) {
+  std::map<std::string, PredicatePlaces> by_name;
+  std::vector<std::string> order;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    const auto& l = net.place(p).parsed;
+    if (l.kind != PlaceKind::kPredicate) continue;
+    auto [it, fresh] = by_name.try_emplace(l.name);
+    if (fresh) {
+      it->second.name = l.name;
+      order.push_back(l.name);
+    }
+    if (l.negated) it->second.negative = p;
+    else it->second.positive = p;
+  }
+  std::vector<PredicatePlaces> out;
+  for (const std::string& n : order) {
+    // A predicate only ever used negated still has a positive place after Alg. 5.1.1.
+    out.push_back(by_name[n]);
+  }
+  return out;
+}
+
+std::vector<std::string> PlanProgram::messages() const {
+  std::set<std::string> kinds;
+  for (const Link& l : sends_) kinds.insert(l.message);
+  for (const Link& l : receives_) kinds.insert(l.message);
+  return {kinds.begin(), kinds.end()};
+}
+
+PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expanded,
+                               const std::string& robot) {
+  PlanProgram program;
+  program.expanded_ = std::make_shared<const ExpandedNet>(expanded);
+  program.robot_ = robot;
+  program.team_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
+  if (std::find(program.team_.begin(), program.team_.end(), robot) == program.team_.end()) {
+    std::string list;
+    for (const std::string& r : program.team_) list += (list.empty() ? "" : ", ") + r;
+    throw InputError({scenario.file, 0}, "no robot '" + robot + "' in scenario '" + scenario.name +
+                                             "'; its robots are " + list);
+  }
+  const bool single = scenario.robots.empty();
+  const Net& net = program.expanded_->net;
+  const auto& t_origin = program.expanded_->transition_origin;
+  const auto& p_origin = program.expanded_->place_origin;
+  auto mine = [&](const std::string& owner) { return owner == robot || owner.empty() || single; };
+
+  // Own transitions: immediates of the robot's tasks (and team-level tasks) and comm actions.
+  program.owned_.assign(net.transition_count(), false);
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+    const auto& o = t_origin[t];
+    const bool plan = (o.role == Role::kTask && mine(o.robot)) || (o.role == Role::kCommAction && (o.robot == robot || single));
+    if (plan && net.transition(t).immediate() && net.transition(t).weight > 0) {
+      program.owned_[t] = true;
+      program.transitions_.push_back(t);
+    }
+  }
+  std::stable_sort(program.transitions_.begin(), program.transitions_.end(), [&](TransitionIndex a, TransitionIndex b) {
+    return net.transition(a).priority > net.transition(b).priority;
+  });
+
+  // Communication links of this robot.
+  std::set<PlaceIndex> comm_predicates;
+  const std::vector<PredicatePlaces> predicates = predicates_of(net);
+  std::map<std::string, const PredicatePlaces*> predicate_by_name;
+  for (const auto& p : predicates) predicate_by_name[p.name] = &p;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    const auto& l = net.place(p).parsed;
+    if (l.kind != PlaceKind::kCounter) continue;
+    for (const std::string& peer : program.team_) {
+      if (peer == robot) continue;
+      for (const char* verb : {"To", "Recv"}) {
+        const std::string head = robot + verb + peer + "_";
+        if (l.name.rfind(head, 0) != 0) continue;
+        Link link;
+        link.message = l.name.substr(head.size());
+        link.peer = peer;
+        link.place = p;
+        const bool send = std::string(verb) == "To";
+        auto it = predicate_by_name.find(robot + (send ? "Sent" : "Got") + peer + "_" + link.message);
+        if (it == predicate_by_name.end()) continue;  // a counter of another kind
+        link.predicate = it->second->positive;
+        link.negated = it->second->negative;
+        comm_predicates.insert(it->second->positive);
+        if (it->second->negative) comm_predicates.insert(*it->second->negative);
+        (send ? program.sends_ : program.receives_).push_back(link);
+      }
+    }
+  }
+
+  // Observation models: environment models writing only predicates named <robot><predicate>.
+  std::map<std::string, std::vector<TransitionIndex>> environment_models;
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t)
+    if (t_origin[t].role == Role::kEnvironment) environment_models[t_origin[t].instance].push_back(t);
+  std::set<PlaceIndex> observation_places;
+  auto observed_by = [&](const std::string& name) -> std::string {
+    for (const std::string& r : program.team_)
+      if (name.size() > r.size() && name.rfind(r, 0) == 0 && predicate_by_name.count(name.substr(r.size())))
+        return r;
+    return {};
+  };
+  for (const auto& [model, ts] : environment_models) {
+    std::string observer;
+    bool observation = !ts.empty();
+    for (TransitionIndex t : ts) {
+      for (const auto& a : net.transition(t).outputs) {
+        const auto& l = net.place(a.place).parsed;
+        const std::string who = l.kind == PlaceKind::kPredicate ? observed_by(l.name) : std::string();
+        if (who.empty() || (!observer.empty() && who != observer)) observation = false;
+        observer = who;
+      }
+    }
+    if (!observation || observer != robot) continue;
+    for (TransitionIndex t : ts) {
+      if (!net.transition(t).immediate()) program.perception_.push_back(t);
+      for (const auto& a : net.transition(t).outputs) observation_places.insert(a.place);
+    }
+  }
+
+  for (const auto& p : predicates) {
+    const bool comm = comm_predicates.count(p.positive) > 0;
+    const bool observed = observation_places.count(p.positive) || (p.negative && observation_places.count(*p.negative));
+    if (comm) continue;
+    (observed ? program.observation_predicates_ : program.world_predicates_).push_back(p);
+  }
+
+  // Action places and their running-conditions.
+  std::map<std::string, const Model*> action_models;
+  for (const auto& m : scenario.request.models)
+    if (m.kind == ModelKind::kAction) action_models[m.name] = &m;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    const auto& l = net.place(p).parsed;
+    const auto& o = p_origin[p];
+    if (l.kind != PlaceKind::kAction || l.negated || o.role != Role::kTask) continue;
+    if (net.place(p).label.rfind("NOT_", 0) == 0 || l.name.rfind("NOT_", 0) == 0) continue;
+    if (!single && robot_of_name(l.name, program.team_, o.robot) != robot) continue;
+    ActionPlace a;
+    a.place = p;
+    a.name = l.name;
+    if (auto it = action_models.find(l.name); it != action_models.end()) {
+      for (const auto& mp : it->second->net.places()) {
+        if (!mp.parsed.running_condition) continue;
+        const auto pit = predicate_by_name.find(mp.parsed.name);
+        if (pit == predicate_by_name.end()) continue;
+        if (mp.parsed.negated) {
+          if (pit->second->negative) a.running_conditions.push_back(*pit->second->negative);
+        } else {
+          a.running_conditions.push_back(pit->second->positive);
+        }
+      }
+    }
+    program.actions_.push_back(a);
+  }
+
+  // The robot's plan state: non-predicate places its transitions touch, except messages in
+  // flight (the network's).
+  std::set<PlaceIndex> flight;
+  for (const Link& l : program.sends_) flight.insert(l.place);
+  std::set<PlaceIndex> places;
+  for (TransitionIndex t : program.transitions_) {
+    const auto& tr = net.transition(t);
+    for (const auto* arcs : {&tr.inputs, &tr.outputs, &tr.tests, &tr.inhibitors})
+      for (const auto& a : *arcs)
+        if (net.place(a.place).parsed.kind != PlaceKind::kPredicate && !flight.count(a.place)) places.insert(a.place);
+  }
+  for (const auto& a : program.actions_) places.insert(a.place);
+  program.robot_places_.assign(places.begin(), places.end());
+  return program;
+}
+
+}  // namespace tasknet::analysis

@@ -1,0 +1,70 @@
+#pragma once
+// Traces (docs/trace-format.md): one JSON Lines file per process, one event per line, flushed per
+// line so that a killed process loses at most the line it was writing. The writer is an observer
+// of the executor and of the comm library; the checker reads a trace back and replays it against
+// the scenario's expanded net.
+
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tasknet/comm/comm_actions.hpp"
+#include "tasknet/runtime/executor.hpp"
+
+namespace tasknet::runtime {
+
+inline constexpr const char* kTraceFormat = "tasknet-trace/1";
+
+class TraceWriter : public ExecutorObserver, public comm::CommObserver {
+ public:
+  // Throws InputError when the file cannot be created. `process` is the robot tag or "world".
+  TraceWriter(const std::string& path, std::string process, const PlanProgram* program);
+  ~TraceWriter() override;
+  TraceWriter(const TraceWriter&) = delete;
+  TraceWriter& operator=(const TraceWriter&) = delete;
+
+  // The context stamped on every line.
+  void set_episode(std::uint32_t episode) { episode_ = episode; }
+  void set_tick(std::uint64_t tick) { tick_ = tick; }
+
+  // A free-form event; `fields` is merged into the line.
+  void write(double time, const std::string& event, nlohmann::json fields = nlohmann::json::object());
+
+  void on_predicates(double time, const std::vector<PredicateChange>& changes) override;
+  void on_fired(double time, TransitionIndex t) override;
+  void on_settled(double time, const Effects& effects) override;
+  void on_actions(double time, const std::vector<std::string>& active,
+                  const std::vector<std::string>& commanded) override;
+  void on_comm_event(const comm::CommEvent& event) override;
+
+  // Set by the process before on_settled so that the marking line shows the plan state.
+  void set_marking_source(const Executor* executor) { executor_ = executor; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::string process_;
+  const PlanProgram* program_ = nullptr;
+  const Executor* executor_ = nullptr;
+  std::uint32_t episode_ = 0;
+  std::uint64_t tick_ = 0;
+};
+
+struct TraceCheckResult {
+  std::size_t lines = 0;          // complete lines checked
+  std::size_t events = 0;
+  std::size_t fired = 0;
+  std::size_t episodes = 0;
+  bool truncated = false;         // the last line is incomplete (the process was killed)
+  std::vector<std::string> errors;  // "file:line: error: ..." — empty when the trace is valid
+};
+
+// Checks every line against the schema and replays the robot's firings on the scenario's
+// expanded net: each fired transition must be the robot's and enabled, and each marking line
+// must equal the replayed plan state.
+TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& scenario,
+                             const analysis::ExpandedNet& expanded);
+
+}  // namespace tasknet::runtime

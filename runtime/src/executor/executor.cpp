@@ -1,0 +1,222 @@
+#include "tasknet/runtime/executor.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+namespace tasknet::runtime {
+
+namespace {
+// An immediate cycle in a plan would never settle; the analyser reports it as a vanishing loop.
+constexpr std::size_t kMaxFiringsPerSettle = 100000;
+}  // namespace
+
+Executor::Executor(const PlanProgram& program, std::uint64_t seed)
+    : program_(program), marking_(program.net().initial_marking()), rng_(seed) {
+  counters_.fired.assign(program.net().transition_count(), 0);
+  counters_.action_time.assign(program.actions().size(), 0.0);
+}
+
+void Executor::reset(double time) {
+  marking_ = program_.net().initial_marking();
+  time_ = time;
+  next_filter_time_.reset();
+  next_filter_transition_.reset();
+  last_active_.clear();
+  last_commanded_.clear();
+}
+
+void Executor::account_time(double time) {
+  if (time > time_) {
+    const double dt = time - time_;
+    const auto& actions = program_.actions();
+    for (std::size_t i = 0; i < actions.size(); ++i)
+      if (marking_[actions[i].place] > 0) counters_.action_time[i] += dt;
+    time_ = time;
+  }
+}
+
+bool Executor::set_predicate(const PredicatePlaces& p, bool value) {
+  const analysis::Tokens v = value ? 1 : 0;
+  bool changed = marking_[p.positive] != v;
+  marking_[p.positive] = v;
+  if (p.negative) {
+    changed = changed || marking_[*p.negative] != 1 - v;
+    marking_[*p.negative] = 1 - v;
+  }
+  return changed;
+}
+
+std::vector<PredicateChange> Executor::set_world(double time, const std::vector<std::pair<std::string, bool>>& values) {
+  account_time(time);
+  std::vector<PredicateChange> changes;
+  const auto& world = program_.world_predicates();
+  for (const auto& [name, value] : values) {
+    // World predicates are few (tens); a linear scan beats building an index per update.
+    for (const PredicatePlaces& p : world) {
+      if (p.name != name) continue;
+      if (set_predicate(p, value)) changes.push_back({name, value, PredicateChange::Source::kWorld});
+      break;
+    }
+  }
+  if (!changes.empty()) {
+    draw_filter_event();
+    for (ExecutorObserver* o : observers_) o->on_predicates(time, changes);
+  } else if (!next_filter_time_ && !program_.perception_transitions().empty()) {
+    draw_filter_event();
+  }
+  return changes;
+}
+
+void Executor::deliver(double time, const Link& link) {
+  account_time(time);
+  const bool changed = marking_[link.predicate] == 0;
+  marking_[link.predicate] = 1;
+  if (link.negated) marking_[*link.negated] = 0;
+  if (changed) {
+    const std::vector<PredicateChange> c{
+        {program_.net().place(link.predicate).parsed.name, true, PredicateChange::Source::kComm}};
+    for (ExecutorObserver* o : observers_) o->on_predicates(time, c);
+  }
+}
+
+void Executor::draw_filter_event() {
+  next_filter_time_.reset();
+  next_filter_transition_.reset();
+  const analysis::Net& net = program_.net();
+  double total = 0;
+  std::vector<std::pair<TransitionIndex, double>> enabled;
+  for (TransitionIndex t : program_.perception_transitions()) {
+    const analysis::Tokens degree = net.enabling_degree(t, marking_);
+    if (degree == 0) continue;
+    const auto& tr = net.transition(t);
+    const double rate = tr.server == analysis::Server::kInfinite ? tr.rate * degree : tr.rate;
+    enabled.emplace_back(t, rate);
+    total += rate;
+  }
+  if (total <= 0) return;
+  std::exponential_distribution<double> wait(total);
+  next_filter_time_ = time_ + wait(rng_);
+  double pick = std::uniform_real_distribution<double>(0, total)(rng_);
+  next_filter_transition_ = enabled.back().first;
+  for (const auto& [t, rate] : enabled) {
+    if (pick < rate) {
+      next_filter_transition_ = t;
+      break;
+    }
+    pick -= rate;
+  }
+}
+
+std::vector<PredicateChange> Executor::advance_perception(double time) {
+  std::vector<PredicateChange> changes;
+  const analysis::Net& net = program_.net();
+  while (next_filter_time_ && *next_filter_time_ <= time) {
+    account_time(*next_filter_time_);
+    const TransitionIndex t = *next_filter_transition_;
+    const Marking before = marking_;
+    marking_ = net.fire(t, marking_);
+    for (const auto& a : net.transition(t).outputs) {
+      const auto& l = net.place(a.place).parsed;
+      if (before[a.place] == 0 && marking_[a.place] > 0)
+        changes.push_back({l.name, !l.negated, PredicateChange::Source::kObservation});
+    }
+    for (ExecutorObserver* o : observers_) o->on_predicates(time_, changes);
+    draw_filter_event();
+  }
+  account_time(time);
+  if (!next_filter_time_ && !program_.perception_transitions().empty()) draw_filter_event();
+  return changes;
+}
+
+Effects Executor::settle(double time) {
+  account_time(time);
+  ++counters_.settles;
+  Effects effects;
+  const analysis::Net& net = program_.net();
+  const auto& own = program_.transitions();
+  std::vector<TransitionIndex> level;
+  std::vector<analysis::Tokens> listening_before;
+  for (const Link& l : program_.receives()) listening_before.push_back(marking_[l.place]);
+  for (std::size_t firings = 0;; ++firings) {
+    if (firings == kMaxFiringsPerSettle)
+      throw std::runtime_error("the plan of " + program_.robot() + " does not settle: " +
+                               std::to_string(kMaxFiringsPerSettle) + " immediate firings without rest");
+    level.clear();
+    int priority = 0;
+    double total = 0;
+    for (TransitionIndex t : own) {
+      const auto& tr = net.transition(t);
+      if (!level.empty() && tr.priority != priority) break;
+      if (!net.locally_enabled(t, marking_)) continue;
+      priority = tr.priority;
+      level.push_back(t);
+      total += tr.weight;
+    }
+    if (level.empty()) break;
+    TransitionIndex chosen = level.front();
+    if (level.size() > 1) {
+      double pick = std::uniform_real_distribution<double>(0, total)(rng_);
+      chosen = level.back();
+      for (TransitionIndex t : level) {
+        const double w = net.transition(t).weight;
+        if (pick < w) {
+          chosen = t;
+          break;
+        }
+        pick -= w;
+      }
+    }
+    marking_ = net.fire(chosen, marking_);
+    ++counters_.fired[chosen];
+    effects.fired.push_back(chosen);
+    for (const Link& l : program_.sends()) {
+      // The message is the network's from now on: the comm library carries it.
+      for (; marking_[l.place] > 0; --marking_[l.place]) effects.sends.push_back(&l);
+    }
+    for (ExecutorObserver* o : observers_) o->on_fired(time, chosen);
+  }
+  const auto& receives = program_.receives();
+  for (std::size_t i = 0; i < receives.size(); ++i) {
+    const bool was = listening_before[i] > 0, is = marking_[receives[i].place] > 0;
+    if (was != is) effects.listening.emplace_back(&receives[i], is);
+  }
+  for (ExecutorObserver* o : observers_) o->on_settled(time, effects);
+  notify_actions();
+  return effects;
+}
+
+std::vector<std::string> Executor::active_actions() const {
+  std::vector<std::string> out;
+  for (const ActionPlace& a : program_.actions())
+    if (marking_[a.place] > 0) out.push_back(a.name);
+  return out;
+}
+
+std::vector<std::string> Executor::active_action_places() const {
+  std::vector<std::string> out;
+  for (const ActionPlace& a : program_.actions())
+    if (marking_[a.place] > 0) out.push_back(program_.net().place(a.place).id);
+  return out;
+}
+
+std::vector<std::string> Executor::commanded_actions() const {
+  std::vector<std::string> out;
+  for (const ActionPlace& a : program_.actions()) {
+    if (marking_[a.place] == 0) continue;
+    bool holds = true;
+    for (PlaceIndex c : a.running_conditions) holds = holds && marking_[c] > 0;
+    if (holds) out.push_back(a.name);
+  }
+  return out;
+}
+
+void Executor::notify_actions() {
+  std::vector<std::string> active = active_actions(), commanded = commanded_actions();
+  if (active == last_active_ && commanded == last_commanded_) return;
+  last_active_ = active;
+  last_commanded_ = commanded;
+  for (ExecutorObserver* o : observers_) o->on_actions(time_, last_active_, last_commanded_);
+}
+
+}  // namespace tasknet::runtime

@@ -1,0 +1,345 @@
+// tasknet-robot (see tasknet/runtime/robot.hpp).
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/comm/comm_actions.hpp"
+#include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/liveness.hpp"
+#include "tasknet/comm/participant_options.hpp"
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+#include "tasknet/runtime/executor.hpp"
+#include "tasknet/analysis/plan.hpp"
+#include "tasknet/runtime/robot.hpp"
+#include "tasknet/runtime/trace.hpp"
+
+namespace tasknet::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+using analysis::InputError;
+using analysis::PlanProgram;
+
+constexpr int kOk = 0, kBadInput = 1, kRunTimeFailure = 4;
+
+struct RobotOptions {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string robot;
+  std::uint64_t seed = 1;
+  std::string trace;
+  comm::ParticipantOptions dds;
+  bool team_given = false;
+  bool faults_given = false;
+  double loss = 0;
+  std::string law = "none";
+  double delay = 0, rate = 1, delay_max = 0;
+  int liveness_ms = 1000;
+  double flush_timeout = 2.0;
+  bool quiet = false;
+};
+
+// Everything decided before DDS starts: a bad scenario or robot fails here.
+struct Loaded {
+  analysis::Scenario scenario;
+  analysis::ScenarioNet net;
+  PlanProgram program;
+};
+
+Loaded load(const RobotOptions& o) {
+  Loaded l;
+  l.scenario = analysis::load_scenario(o.scenario, o.overrides);
+  l.net = analysis::build_scenario(l.scenario);
+  l.program = PlanProgram::build(l.scenario, l.net.expanded, o.robot);
+  return l;
+}
+
+comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
+  comm::FaultInjector injector(o.seed);
+  const auto& team = l.program.team();
+  if (o.faults_given) {
+    injector.set_default(comm::make_link_faults(o.loss, o.law, o.delay, o.rate, o.delay_max));
+    return injector;
+  }
+  // The scenario's communication model seen as an injector (the one conversion, §2).
+  injector.set_default(comm::LinkFaults::from_model(l.scenario.request.comm.defaults));
+  for (const std::string& message : l.program.messages())
+    for (const std::string& s : team)
+      for (const std::string& r : team)
+        if (s != r) injector.set(s, r, message, comm::LinkFaults::from_model(l.scenario.request.comm.for_message(message)));
+  return injector;
+}
+
+class RobotProcess {
+ public:
+  RobotProcess(const RobotOptions& o, Loaded& l, comm::Participant& participant, const comm::FaultInjector& injector,
+               TraceWriter* trace, std::shared_ptr<spdlog::logger> log)
+      : o_(o),
+        l_(l),
+        participant_(participant),
+        executor_(l.program, o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull)),
+        trace_(trace),
+        log_(std::move(log)),
+        comm_(participant, o.robot, {l.program.team().begin(), l.program.team().end()},
+              [&] {
+                auto m = l.program.messages();
+                return std::set<std::string>(m.begin(), m.end());
+              }(),
+              injector),
+        world_(participant, "world", comm::TopicKind::kState),
+        control_(participant, "episode", comm::TopicKind::kCommand),
+        commands_(participant, "command", comm::TopicKind::kCommand),
+        status_(participant, "status", comm::TopicKind::kCommand),
+        heartbeat_(participant, o.robot) {
+    if (trace_) {
+      executor_.add_observer(trace_);
+      comm_.add_observer(trace_);
+      trace_->set_marking_source(&executor_);
+    }
+  }
+
+  int run(const std::atomic<bool>& interrupted) {
+    if (trace_)
+      trace_->write(0, "start", {{"format", kTraceFormat}, {"scenario", l_.scenario.file}, {"name", l_.scenario.name},
+                                 {"seed", o_.seed}, {"overrides", l_.scenario.overrides},
+                                 {"team", participant_.config().team}, {"domain", participant_.config().domain}});
+    log_->info("{} ready: {} plan transitions, {} actions, {} sends, {} receives (team {}, domain {})", o_.robot,
+               l_.program.transitions().size(), l_.program.actions().size(), l_.program.sends().size(),
+               l_.program.receives().size(), participant_.config().team, participant_.config().domain);
+    std::string stop_reason = "signal";
+    while (!interrupted.load()) {
+      handle_control(control_.take());
+      if (shutdown_) {
+        stop_reason = "shutdown";
+        break;
+      }
+      world_.wait(20ms);
+      for (const msg::WorldPredicates& w : world_.take()) {
+        if (w.team() != participant_.config().team) continue;
+        on_world(w);
+      }
+    }
+    finish(stop_reason);
+    return kOk;
+  }
+
+ private:
+  void on_world(const msg::WorldPredicates& w) {
+    const double t = w.sim_time();
+    if (!started_ || w.episode() != episode_) {
+      // The end of the last episode comes on another topic: take it first if it is there.
+      handle_control(control_.poll());
+      if (started_ && !ended_) end_episode(executor_.time(), "next episode started");
+      started_ = true;
+      ended_ = false;
+      episode_ = w.episode();
+      tick_ = 0;
+      handled_any_ = false;
+      executor_.reset(0);
+      for (const Link& r : l_.program.receives()) comm_.set_listening(r.message, r.peer, false);
+      outgoing_.clear();
+      if (trace_) {
+        trace_->set_episode(episode_);
+        trace_->set_tick(w.tick());
+        trace_->write(0, "episode", {{"action", "start"}});
+      }
+    } else if (handled_any_ && w.tick() <= tick_) {
+      // The world repeats an update it has not seen acknowledged: acknowledge it again.
+      if (w.tick() == tick_) publish(t);
+      return;
+    }
+    tick_ = w.tick();
+    handled_any_ = true;
+    if (trace_) trace_->set_tick(tick_);
+    heartbeat_.set_sim_time(t);
+
+    executor_.advance_perception(t);
+    std::vector<std::pair<std::string, bool>> values;
+    values.reserve(w.predicates().size());
+    for (const msg::Predicate& p : w.predicates()) values.emplace_back(p.name(), p.value());
+    executor_.set_world(t, values);
+    bool sent = false;
+    for (int round = 0; round < 1000; ++round) {
+      const Effects effects = executor_.settle(t);
+      for (const auto& [link, on] : effects.listening) comm_.set_listening(link->message, link->peer, on);
+      for (const Link* link : effects.sends) {
+        const comm::FaultDecision d = comm_.send(link->message, link->peer, t);
+        if (!d.dropped) outgoing_.push_back(t + d.delay);
+        sent = true;
+      }
+      const std::vector<comm::Delivery> deliveries = comm_.advance(t);
+      if (deliveries.empty()) break;
+      for (const comm::Delivery& d : deliveries)
+        for (const Link& r : l_.program.receives())
+          if (r.message == d.message && r.peer == d.sender) executor_.deliver(t, r);
+    }
+    // Lockstep: the receiver must hold the message before the world moves on.
+    if (sent && !comm_.flush(std::chrono::milliseconds(static_cast<int>(o_.flush_timeout * 1000))))
+      log_->warn("{}: messages sent at t={} not acknowledged by every peer within {} s", o_.robot, t, o_.flush_timeout);
+    outgoing_.erase(std::remove_if(outgoing_.begin(), outgoing_.end(), [&](double d) { return d <= t; }), outgoing_.end());
+    publish(t);
+  }
+
+  void handle_control(const std::vector<msg::EpisodeControl>& controls) {
+    for (const msg::EpisodeControl& c : controls) {
+      if (c.team() != participant_.config().team) continue;
+      if (c.command() == 3) shutdown_ = true;
+      if (c.command() == 1 && started_ && c.episode() == episode_ && !ended_) end_episode(c.sim_time(), c.detail());
+    }
+  }
+
+  void end_episode(double t, const std::string& detail) {
+    ended_ = true;
+    if (trace_) trace_->write(std::max(t, executor_.time()), "episode", {{"action", "end"}, {"detail", detail}});
+  }
+
+  double next_event() const {
+    double next = -1;
+    auto consider = [&](double v) {
+      if (next < 0 || v < next) next = v;
+    };
+    if (auto p = executor_.next_perception_event()) consider(*p);
+    if (auto d = comm_.next_delivery()) consider(*d);
+    for (double d : outgoing_) consider(d);
+    return next;
+  }
+
+  void publish(double t) {
+    msg::ActionCommand command;
+    command.team(participant_.config().team);
+    command.robot(o_.robot);
+    command.episode(episode_);
+    command.tick(tick_);
+    command.sim_time(t);
+    command.actions(executor_.commanded_actions());
+    command.active(executor_.active_action_places());
+    if (commands_.write(command) != comm::WriteStatus::kOk) log_->warn("{}: action command for tick {} not written", o_.robot, tick_);
+    msg::RobotStatus status;
+    status.team(participant_.config().team);
+    status.robot(o_.robot);
+    status.episode(episode_);
+    status.tick(tick_);
+    status.sim_time(t);
+    status.settled(true);
+    status.next_event(next_event());
+    std::uint64_t fired = 0;
+    for (auto f : executor_.counters().fired) fired += f;
+    status.fired(fired);
+    if (status_.write(status) != comm::WriteStatus::kOk) log_->warn("{}: status for tick {} not written", o_.robot, tick_);
+  }
+
+  void finish(const std::string& reason) {
+    if (!trace_) return;
+    nlohmann::json fired = nlohmann::json::object();
+    const auto& counters = executor_.counters();
+    for (TransitionIndex t = 0; t < counters.fired.size(); ++t)
+      if (counters.fired[t]) fired[l_.program.net().transition(t).id] = counters.fired[t];
+    nlohmann::json action_time = nlohmann::json::object();
+    for (std::size_t i = 0; i < l_.program.actions().size(); ++i)
+      action_time[l_.program.net().place(l_.program.actions()[i].place).id] = counters.action_time[i];
+    nlohmann::json links = nlohmann::json::object();
+    for (const auto& [key, c] : comm_.counters())
+      links[key] = {{"sent", c.sent}, {"dropped", c.dropped}, {"delivered", c.delivered}, {"discarded", c.discarded},
+                    {"rejected", c.rejected}};
+    trace_->write(executor_.time(), "stop",
+                  {{"reason", reason}, {"fired", fired}, {"action_time", action_time}, {"links", links},
+                   {"rejected", comm_.rejected()}});
+  }
+
+  const RobotOptions& o_;
+  Loaded& l_;
+  comm::Participant& participant_;
+  Executor executor_;
+  TraceWriter* trace_;
+  std::shared_ptr<spdlog::logger> log_;
+  comm::CommActions comm_;
+  comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world_;
+  comm::Reader<msg::EpisodeControl, msg::EpisodeControlPubSubType> control_;
+  comm::Writer<msg::ActionCommand, msg::ActionCommandPubSubType> commands_;
+  comm::Writer<msg::RobotStatus, msg::RobotStatusPubSubType> status_;
+  comm::HeartbeatPublisher heartbeat_;
+  bool started_ = false;
+  bool ended_ = false;
+  bool shutdown_ = false;
+  bool handled_any_ = false;
+  std::uint32_t episode_ = 0;
+  std::uint64_t tick_ = 0;
+  std::vector<double> outgoing_;  // delivery times of messages this robot has in flight
+};
+
+}  // namespace
+
+int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
+  RobotOptions o;
+  CLI::App app{"tasknet-robot: one robot of a scenario, executing its plan net over DDS (DESIGN.md §4)"};
+  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
+  app.add_option("--robot", o.robot, "This robot's tag (one of the scenario's robots, e.g. R2)")->required();
+  app.add_option("--set", o.overrides, "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
+  app.add_option("--seed", o.seed, "Seed of the executor's weighted choices, perception filters and fault injector")
+      ->capture_default_str();
+  app.add_option("--trace", o.trace, "Write the JSON Lines trace here (docs/trace-format.md)");
+  comm::add_participant_options(&app, o.dds, false);
+  app.add_option("--team", o.dds.team, "Team name; topics are tasknet/<team>/... (default: the scenario's name)")
+      ->each([&](const std::string&) { o.team_given = true; });
+  auto* loss = app.add_option("--loss", o.loss, "Fault injector: drop probability on every link (overrides the scenario's comm model)");
+  auto* law = app.add_option("--delay-law", o.law, "Fault injector: none, fixed, exponential or uniform");
+  app.add_option("--delay", o.delay, "Fault injector: fixed delay, or uniform minimum (simulated s)");
+  app.add_option("--delay-rate", o.rate, "Fault injector: exponential delay rate μ (1/s)");
+  app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
+  app.add_option("--flush-timeout", o.flush_timeout, "Seconds to wait for peers to acknowledge a message (lockstep)")
+      ->capture_default_str();
+  app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  o.faults_given = loss->count() > 0 || law->count() > 0;
+  auto log = spdlog::stderr_color_mt("tasknet-robot");
+  log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  log->set_level(o.quiet ? spdlog::level::warn : spdlog::level::info);
+
+  Loaded loaded;
+  std::unique_ptr<TraceWriter> trace;
+  comm::ParticipantConfig config;
+  try {
+    loaded = load(o);
+    if (!o.team_given) o.dds.team = loaded.scenario.name;
+    config = comm::make_participant_config(o.dds, o.robot);
+    make_injector(o, loaded);  // validates the fault options before anything starts
+    if (!o.trace.empty()) trace = std::make_unique<TraceWriter>(o.trace, o.robot, &loaded.program);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
+    return kBadInput;
+  }
+  try {
+    const comm::FaultInjector injector = make_injector(o, loaded);
+    auto participant = dds.create_participant(config);
+    int status = kOk;
+    {
+      RobotProcess process(o, loaded, *participant, injector, trace.get(), log);
+      status = process.run(interrupted);
+    }
+    log->info("{} stopped", o.robot);
+    return status;
+  } catch (const comm::DdsError& e) {
+    log->error("{}: DDS: {}", o.robot, e.what());
+    return kRunTimeFailure;
+  } catch (const std::runtime_error& e) {
+    log->error("{}: {}", o.robot, e.what());
+    return kRunTimeFailure;
+  }
+}
+
+}  // namespace tasknet::runtime

@@ -1,0 +1,429 @@
+// tasknet-sim (see tasknet/sim_ode/world.hpp).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/liveness.hpp"
+#include "tasknet/comm/participant_options.hpp"
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+#include "tasknet/sim_ode/gspn_world.hpp"
+#include "tasknet/sim_ode/world.hpp"
+
+namespace tasknet::sim_ode {
+namespace {
+
+using namespace std::chrono_literals;
+using analysis::InputError;
+using nlohmann::json;
+using SteadyClock = std::chrono::steady_clock;
+
+constexpr int kOk = 0, kBadInput = 1, kRunTimeFailure = 4, kInterrupted = 130;
+
+struct SimOptions {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string world = "gspn";
+  std::uint64_t seed = 1;
+  std::string mode = "lockstep";
+  double factor = 0;  // realtime pacing: simulated seconds per wall second (0: as fast as possible)
+  int episodes = 1;
+  double max_time = 1000;
+  std::string trace;
+  std::string results;
+  comm::ParticipantOptions dds;
+  bool team_given = false;
+  double ack_timeout = 30;
+  double start_timeout = 30;
+  int liveness_ms = 1000;
+  bool keep_robots = false;
+  bool quiet = false;
+};
+
+// A JSON Lines trace of the world (same envelope as the robots', docs/trace-format.md).
+class WorldTrace {
+ public:
+  explicit WorldTrace(const std::string& path) {
+    if (path.empty()) return;
+    file_ = std::fopen(path.c_str(), "w");
+    if (!file_) throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
+  }
+  ~WorldTrace() {
+    if (file_) std::fclose(file_);
+  }
+  void write(double t, const std::string& ev, std::uint32_t episode, std::uint64_t tick, json fields = json::object()) {
+    if (!file_) return;
+    json line = {{"t", t}, {"ev", ev}, {"process", "world"}, {"episode", episode}, {"tick", tick}};
+    for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
+    const std::string text = line.dump() + "\n";
+    std::fwrite(text.data(), 1, text.size(), file_);
+    std::fflush(file_);
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+};
+
+struct RobotView {
+  std::uint32_t episode = 0;
+  std::uint64_t status_tick = 0, command_tick = 0;
+  bool status_seen = false, command_seen = false;
+  double next_event = -1;
+  std::vector<std::string> active;
+  std::vector<std::string> commanded;
+};
+
+class WorldProcess {
+ public:
+  WorldProcess(const SimOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
+               comm::Participant& participant, std::shared_ptr<spdlog::logger> log)
+      : o_(o),
+        scenario_(scenario),
+        net_(net),
+        world_(scenario, net.expanded, o.seed),
+        participant_(participant),
+        log_(std::move(log)),
+        trace_(o.trace),
+        predicates_(participant, "world", comm::TopicKind::kState),
+        clock_(participant, "clock", comm::TopicKind::kClock),
+        control_(participant, "episode", comm::TopicKind::kCommand),
+        commands_(participant, "command", comm::TopicKind::kCommand),
+        status_(participant, "status", comm::TopicKind::kCommand),
+        heartbeat_(participant, "world"),
+        liveness_(participant, std::chrono::milliseconds(o.liveness_ms), [this](const std::string& r, bool alive) {
+          if (alive) return;
+          lost_robot_set(r);
+          lost_.store(true);
+        }) {
+    for (const std::string& r : world_.robots()) views_[r] = {};
+    if (!scenario.episodes.end.empty())
+      end_ = analysis::Expression::parse(scenario.episodes.end, net.expanded.net, {scenario.file, 0});
+  }
+
+  int run(const std::atomic<bool>& interrupted) {
+    trace_.write(0, "start", 0, 0,
+                 {{"format", "tasknet-trace/1"}, {"scenario", scenario_.file}, {"name", scenario_.name},
+                  {"seed", o_.seed}, {"world", o_.world}, {"mode", o_.mode}, {"overrides", scenario_.overrides}});
+    // Wait for every robot to be discovered: its readers of the world and its writers of status.
+    const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.start_timeout * 1000));
+    const int n = static_cast<int>(world_.robots().size());
+    while (predicates_.matched() < n || status_.matched() < n || commands_.matched() < n) {
+      if (interrupted.load()) return finish(kInterrupted, "signal");
+      if (SteadyClock::now() > deadline) {
+        log_->error("world: only {} of {} robots showed up within {} s (team {}, domain {})",
+                    std::min(predicates_.matched(), status_.matched()), n, o_.start_timeout, participant_.config().team,
+                    participant_.config().domain);
+        return finish(kRunTimeFailure, "robots missing");
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    for (const std::string& r : world_.robots()) liveness_.expect(r);
+    std::map<std::string, int> outcome_counts;
+    for (std::uint32_t episode = 1; episode <= static_cast<std::uint32_t>(o_.episodes); ++episode) {
+      const std::string end = run_episode(episode, interrupted);
+      if (end == "signal") return finish(kInterrupted, "signal");
+      if (end == "lost" || end == "timeout-ack") return finish(kRunTimeFailure, end);
+      ++outcome_counts[end];
+    }
+    if (!o_.quiet) {
+      std::string summary;
+      for (const auto& [k, v] : outcome_counts) summary += " " + k + "=" + std::to_string(v);
+      log_->info("world: {} episodes:{}", o_.episodes, summary);
+    }
+    return finish(kOk, "done");
+  }
+
+ private:
+  void lost_robot_set(const std::string& r) {
+    std::lock_guard<std::mutex> lock(lost_mutex_);
+    lost_robot_ = r;
+  }
+
+  int finish(int status, const std::string& reason) {
+    if (!o_.keep_robots) send_control(3, last_time_, reason);
+    // Let the shutdown reach the robots before the participant goes.
+    controlled_flush();
+    json rates = json::object();
+    for (TransitionIndex t = 0; t < world_.net().transition_count(); ++t)
+      if (world_.owns(t) && world_.exposure()[t] > 0)
+        rates[world_.net().transition(t).id] = {{"firings", world_.firings()[t]}, {"exposure", world_.exposure()[t]}};
+    trace_.write(last_time_, "stop", episode_, tick_, {{"reason", reason}, {"transitions", rates}});
+    return status;
+  }
+
+  void controlled_flush() { control_.wait_for_acknowledgments(2s); }
+
+  void send_control(int command, double t, const std::string& detail) {
+    msg::EpisodeControl c;
+    c.team(participant_.config().team);
+    c.episode(episode_);
+    c.command(static_cast<std::uint8_t>(command));
+    c.sim_time(t);
+    c.detail(detail);
+    if (control_.write(c) != comm::WriteStatus::kOk) log_->warn("world: episode control not written");
+  }
+
+  void publish(double t) {
+    msg::WorldPredicates w;
+    w.team(participant_.config().team);
+    w.episode(episode_);
+    w.tick(tick_);
+    w.sim_time(t);
+    std::vector<msg::Predicate> list;
+    for (const auto& [name, value] : world_.predicates()) {
+      msg::Predicate p;
+      p.name(name);
+      p.value(value);
+      list.push_back(p);
+    }
+    w.predicates(list);
+    if (predicates_.write(w) != comm::WriteStatus::kOk) log_->warn("world: predicates of tick {} not written", tick_);
+    msg::Clock c;
+    c.team(participant_.config().team);
+    c.episode(episode_);
+    c.tick(tick_);
+    c.sim_time(t);
+    if (clock_.write(c) != comm::WriteStatus::kOk) log_->warn("world: clock of tick {} not written", tick_);
+    last_time_ = t;
+  }
+
+  // Waits until every robot acknowledged the current tick; republishes it every second.
+  std::string wait_for_robots(double t, const std::atomic<bool>& interrupted) {
+    const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.ack_timeout * 1000));
+    auto republish = SteadyClock::now() + 1s;
+    for (;;) {
+      for (const msg::RobotStatus& s : status_.take()) {
+        auto it = views_.find(s.robot());
+        if (s.team() != participant_.config().team || it == views_.end() || s.episode() != episode_) continue;
+        if (s.tick() >= it->second.status_tick || !it->second.status_seen) {
+          it->second.status_tick = s.tick();
+          it->second.status_seen = true;
+          it->second.next_event = s.next_event();
+        }
+      }
+      for (const msg::ActionCommand& c : commands_.take()) {
+        auto it = views_.find(c.robot());
+        if (c.team() != participant_.config().team || it == views_.end() || c.episode() != episode_) continue;
+        if (c.tick() >= it->second.command_tick || !it->second.command_seen) {
+          it->second.command_tick = c.tick();
+          it->second.command_seen = true;
+          it->second.active = c.active();
+          it->second.commanded = c.actions();
+        }
+      }
+      bool all = true;
+      for (const auto& [r, v] : views_)
+        all = all && v.status_seen && v.command_seen && v.status_tick == tick_ && v.command_tick == tick_;
+      if (all) return {};
+      if (interrupted.load()) return "signal";
+      if (lost_.load()) {
+        std::lock_guard<std::mutex> lock(lost_mutex_);
+        log_->error("world: robot {} lost (no heartbeat for {} ms)", lost_robot_, o_.liveness_ms);
+        trace_.write(t, "liveness", episode_, tick_, {{"robot", lost_robot_}, {"alive", false}});
+        return "lost";
+      }
+      if (SteadyClock::now() > deadline) {
+        std::string missing;
+        for (const auto& [r, v] : views_)
+          if (!(v.status_tick == tick_ && v.command_tick == tick_ && v.status_seen)) missing += " " + r;
+        log_->error("world: no acknowledgement of tick {} within {} s from:{}", tick_, o_.ack_timeout, missing);
+        return "timeout-ack";
+      }
+      if (SteadyClock::now() > republish) {
+        publish(t);
+        republish = SteadyClock::now() + 1s;
+      }
+      status_.wait(5ms);
+    }
+  }
+
+  std::string run_episode(std::uint32_t episode, const std::atomic<bool>& interrupted) {
+    episode_ = episode;
+    tick_ = 0;
+    world_.reset();
+    for (auto& [r, v] : views_) v = {};
+    trace_.write(0, "episode", episode_, tick_, {{"action", "start"}});
+    send_control(0, 0, "");
+    world_.settle();
+    const auto wall_start = SteadyClock::now();
+    double t = 0;
+    std::string end;
+    for (;;) {
+      publish(t);
+      if (const std::string w = wait_for_robots(t, interrupted); !w.empty()) return w;
+      for (const auto& [r, v] : views_) {
+        try {
+          world_.set_active(r, v.active);
+        } catch (const InputError& e) {
+          log_->warn("world: {}: ignored: {}", r, e.message());
+        }
+      }
+      const auto immediates = world_.settle();
+      for (TransitionIndex i : immediates)
+        trace_.write(t, "world", episode_, tick_, {{"fired", world_.net().transition(i).id}});
+      if (end_ && end_->evaluate(world_.marking().data()) != 0) {
+        end = "end";
+        break;
+      }
+      if (!immediates.empty()) {  // the robots must see the consistent predicates first
+        ++tick_;
+        continue;
+      }
+      const std::optional<WorldEvent> next = world_.draw_next();
+      double robot_next = -1;
+      for (const auto& [r, v] : views_)
+        if (v.next_event >= 0 && (robot_next < 0 || v.next_event < robot_next)) robot_next = v.next_event;
+      if (!next && robot_next < 0) {
+        end = "absorbed";  // nothing can happen any more: a deadlock of the composed net
+        break;
+      }
+      const bool world_first = next && (robot_next < 0 || next->time <= robot_next);
+      const double t_next = world_first ? next->time : std::max(robot_next, t);
+      if (t_next > o_.max_time) {
+        world_.advance(o_.max_time);
+        t = o_.max_time;
+        end = "max-time";
+        break;
+      }
+      if (o_.factor > 0) {
+        const auto due = wall_start + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(t_next / o_.factor));
+        while (SteadyClock::now() < due && !interrupted.load()) std::this_thread::sleep_for(std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
+      }
+      t = t_next;
+      if (world_first) {
+        world_.advance(t, next->transition);
+        trace_.write(t, "world", episode_, tick_ + 1, {{"fired", world_.net().transition(next->transition).id}});
+      } else {
+        world_.advance(t);
+      }
+      ++tick_;
+    }
+    json measures = json::object();
+    for (const auto& m : net_.measures)
+      if (m.kind == analysis::MeasureKind::kProbability && m.expression)
+        measures[m.name] = m.expression->evaluate(world_.marking().data()) != 0;
+    json actions = json::object();
+    for (const auto& [r, v] : views_) actions[r] = v.active;
+    trace_.write(t, "outcome", episode_, tick_, {{"end", end}, {"time", t}, {"measures", measures}, {"active", actions}});
+    json line = {{"episode", episode_}, {"end", end}, {"time", t}, {"ticks", tick_}, {"measures", measures}};
+    std::printf("%s\n", line.dump().c_str());
+    std::fflush(stdout);
+    trace_.write(t, "episode", episode_, tick_, {{"action", "end"}, {"detail", end}});
+    send_control(1, t, end);
+    return end;
+  }
+
+  const SimOptions& o_;
+  const analysis::Scenario& scenario_;
+  const analysis::ScenarioNet& net_;
+  GspnWorld world_;
+  comm::Participant& participant_;
+  std::shared_ptr<spdlog::logger> log_;
+  WorldTrace trace_;
+  comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> predicates_;
+  comm::Writer<msg::Clock, msg::ClockPubSubType> clock_;
+  comm::Writer<msg::EpisodeControl, msg::EpisodeControlPubSubType> control_;
+  comm::Reader<msg::ActionCommand, msg::ActionCommandPubSubType> commands_;
+  comm::Reader<msg::RobotStatus, msg::RobotStatusPubSubType> status_;
+  comm::HeartbeatPublisher heartbeat_;
+  std::atomic<bool> lost_{false};
+  std::mutex lost_mutex_;
+  std::string lost_robot_;
+  comm::LivenessMonitor liveness_;
+  std::map<std::string, RobotView> views_;
+  std::optional<analysis::Expression> end_;
+  std::uint32_t episode_ = 0;
+  std::uint64_t tick_ = 0;
+  double last_time_ = 0;
+};
+
+}  // namespace
+
+int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
+  SimOptions o;
+  CLI::App app{"tasknet-sim: the world of a scenario — the GSPN world (ODE field: see docs/world.md) — serving "
+               "predicates and simulated time over DDS"};
+  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
+  app.add_option("--set", o.overrides, "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
+  app.add_option("--world", o.world, "gspn (the scenario's environment and action models) or ode (the soccer field)")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the world's random choices")->capture_default_str();
+  app.add_option("--mode", o.mode, "lockstep (as fast as the robots settle), realtime, or factor:K (K× real time)")
+      ->capture_default_str();
+  app.add_option("--episodes", o.episodes, "Number of episodes")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--max-time", o.max_time, "Simulated seconds after which an episode ends")->capture_default_str();
+  app.add_option("--trace", o.trace, "Write the world's JSON Lines trace here");
+  comm::add_participant_options(&app, o.dds, false);
+  app.add_option("--team", o.dds.team, "Team name (default: the scenario's name)")
+      ->each([&](const std::string&) { o.team_given = true; });
+  app.add_option("--ack-timeout", o.ack_timeout, "Seconds to wait for every robot to acknowledge an update")
+      ->capture_default_str();
+  app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every robot to show up")->capture_default_str();
+  app.add_option("--liveness-bound", o.liveness_ms, "Milliseconds of silence after which a robot is lost")
+      ->capture_default_str();
+  app.add_flag("--keep-robots", o.keep_robots, "Do not tell the robots to stop at the end");
+  app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  auto log = spdlog::stderr_color_mt("tasknet-sim");
+  log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  log->set_level(o.quiet ? spdlog::level::warn : spdlog::level::info);
+  analysis::Scenario scenario;
+  analysis::ScenarioNet net;
+  comm::ParticipantConfig config;
+  try {
+    if (o.world == "ode")
+      throw InputError({"--world", 0}, "the ODE field is not part of this build yet; use --world gspn");
+    if (o.world != "gspn") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+    if (o.mode == "lockstep") o.factor = 0;
+    else if (o.mode == "realtime") o.factor = 1;
+    else if (o.mode.rfind("factor:", 0) == 0) {
+      try {
+        o.factor = std::stod(o.mode.substr(7));
+      } catch (const std::exception&) {
+        o.factor = -1;
+      }
+      if (!(o.factor > 0)) throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
+    } else {
+      throw InputError({"--mode", 0}, "'" + o.mode + "'; expected lockstep, realtime or factor:K");
+    }
+    scenario = analysis::load_scenario(o.scenario, o.overrides);
+    net = analysis::build_scenario(scenario);
+    if (!o.team_given) o.dds.team = scenario.name;
+    config = comm::make_participant_config(o.dds, "world");
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
+    return kBadInput;
+  }
+  try {
+    auto participant = dds.create_participant(config);
+    WorldProcess world(o, scenario, net, *participant, log);
+    return world.run(interrupted);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
+    return kBadInput;
+  } catch (const comm::DdsError& e) {
+    log->error("world: DDS: {}", e.what());
+    return kRunTimeFailure;
+  } catch (const std::runtime_error& e) {
+    log->error("world: {}", e.what());
+    return kRunTimeFailure;
+  }
+}
+
+}  // namespace tasknet::sim_ode
