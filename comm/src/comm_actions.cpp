@@ -39,7 +39,8 @@ LinkCounters& CommActions::counter(const std::string& sender, const std::string&
   return counters_[sender + "->" + receiver + "/" + message];
 }
 
-FaultDecision CommActions::send(const std::string& message, const std::string& receiver, double now) {
+FaultDecision CommActions::send(const std::string& message, const std::string& receiver, double now,
+                                 std::uint64_t tick) {
   const std::uint64_t number = next_number_[{receiver, message}]++;
   const FaultDecision d = injector_.decide(robot_, receiver, message, number);
   LinkCounters& c = counter(robot_, receiver, message);
@@ -66,6 +67,7 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
   m.number(number);
   m.send_time(now);
   m.deliver_time(now + d.delay);
+  m.send_tick(tick);
   if (writer_->write(m) != WriteStatus::kOk) {
     e.kind = CommEvent::Kind::kDropped;
     e.reason = "the DDS write failed";
@@ -114,16 +116,20 @@ void CommActions::receive_pending(double now) {
       emit(e);
       continue;
     }
-    pending_.insert({m.deliver_time(), order_++, e});
+    pending_.insert({m.deliver_time(), order_++, m.send_tick(), e});
   }
 }
 
-std::vector<Delivery> CommActions::advance(double now) {
+std::vector<Delivery> CommActions::advance(double now, std::uint64_t tick) {
   receive_pending(now);
   std::vector<Delivery> out;
-  while (!pending_.empty() && pending_.begin()->deliver_time <= now) {
-    CommEvent e = pending_.begin()->event;
-    pending_.erase(pending_.begin());
+  for (auto it = pending_.begin(); it != pending_.end() && it->deliver_time <= now;) {
+    if (it->send_tick >= tick) {
+      ++it;
+      continue;
+    }
+    CommEvent e = it->event;
+    it = pending_.erase(it);
     e.at = now;
     LinkCounters& c = counter(e.sender, e.receiver, e.message);
     if (listening(e.message, e.sender)) {

@@ -165,12 +165,15 @@ TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
     // The others stay alive.
     for (const auto& line : json_lines(monitor.out()))
       EXPECT_FALSE(line.value("alive", true) == false && line.value("robot", "") != "R2") << line;
+    const std::size_t reported_at = json_lines(monitor.out()).size();
     r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--robot", "R2"}));
     const auto back = std::chrono::steady_clock::now();
     bool alive = false;
-    while (!alive && std::chrono::steady_clock::now() - back < 10s) {
+    // A restarted process is discovered anew; on a loaded machine that can take some seconds.
+    while (!alive && std::chrono::steady_clock::now() - back < 30s) {
       const auto lines = json_lines(monitor.out());
-      alive = !lines.empty() && lines.back().value("robot", "") == "R2" && lines.back().value("alive", false);
+      for (std::size_t k = reported_at; k < lines.size(); ++k)
+        alive = alive || (lines[k].value("robot", "") == "R2" && lines[k].value("alive", false));
       if (!alive) std::this_thread::sleep_for(10ms);
     }
     ASSERT_TRUE(alive) << "R2 not seen again after repetition " << rep;

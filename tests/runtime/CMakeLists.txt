@@ -2,11 +2,14 @@ add_executable(tasknet_runtime_tests
   cli_test.cpp
   executor_test.cpp
   conformance_test.cpp
+  robot_processes_test.cpp
 )
 target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_sim_ode tasknet_test_support
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  TASKNET_BINARY="$<TARGET_FILE:tasknet>")
-add_dependencies(tasknet_runtime_tests tasknet)
-gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60)
+  TASKNET_BINARY="$<TARGET_FILE:tasknet>"
+  TASKNET_ROBOT="$<TARGET_FILE:tasknet-robot>"
+  TASKNET_SIM="$<TARGET_FILE:tasknet-sim>")
+add_dependencies(tasknet_runtime_tests tasknet tasknet-robot tasknet-sim)
+gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -102,8 +102,9 @@ TEST(Executor, AParentTaskPreemptsItsChildAndStopsItInZeroTime) {
   // A disabled task holds no token (§5.1.4).
   for (PlaceIndex q : p.program.robot_places()) {
     const auto& place = p.net.expanded.net.place(q);
-    if (place.id.rfind("Child:", 0) == 0 && place.id.find("NOT_") == std::string::npos)
+    if (place.id.rfind("Child:", 0) == 0 && place.id.find("NOT_") == std::string::npos) {
       EXPECT_EQ(ex.marking()[q], 0u) << place.id;
+    }
   }
 }
 
@@ -167,7 +168,9 @@ TEST(Executor, PredicatesAreReadOnlyForThePlan) {
   ex.settle(1);
   for (const auto& pred : p.program.world_predicates()) {
     EXPECT_EQ(ex.marking()[pred.positive], before[pred.positive]) << pred.name;
-    if (pred.negative) EXPECT_EQ(ex.marking()[*pred.negative], before[*pred.negative]) << pred.name;
+    if (pred.negative) {
+      EXPECT_EQ(ex.marking()[*pred.negative], before[*pred.negative]) << pred.name;
+    }
   }
 }
 
@@ -194,8 +197,11 @@ TEST(Executor, TimePerActionIsCounted) {
   const auto& actions = p.program.actions();
   for (std::size_t i = 0; i < actions.size(); ++i) {
     const std::string id = p.net.expanded.net.place(actions[i].place).id;
-    if (id == "Child:a.Walk") EXPECT_DOUBLE_EQ(ex.counters().action_time[i], 1.5);
-    if (id == "Child:a.Look") EXPECT_DOUBLE_EQ(ex.counters().action_time[i], 2.5);
+    if (id == "Child:a.Walk") {
+      EXPECT_DOUBLE_EQ(ex.counters().action_time[i], 1.5);
+    } else if (id == "Child:a.Look") {
+      EXPECT_DOUBLE_EQ(ex.counters().action_time[i], 2.5);
+    }
   }
 }
 

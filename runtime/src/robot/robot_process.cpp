@@ -174,11 +174,11 @@ class RobotProcess {
       const Effects effects = executor_.settle(t);
       for (const auto& [link, on] : effects.listening) comm_.set_listening(link->message, link->peer, on);
       for (const Link* link : effects.sends) {
-        const comm::FaultDecision d = comm_.send(link->message, link->peer, t);
-        if (!d.dropped) outgoing_.push_back(t + d.delay);
+        const comm::FaultDecision d = comm_.send(link->message, link->peer, t, tick_);
+        if (!d.dropped) outgoing_.push_back({t + d.delay, tick_});
         sent = true;
       }
-      const std::vector<comm::Delivery> deliveries = comm_.advance(t);
+      const std::vector<comm::Delivery> deliveries = comm_.advance(t, tick_);
       if (deliveries.empty()) break;
       for (const comm::Delivery& d : deliveries)
         for (const Link& r : l_.program.receives())
@@ -187,7 +187,10 @@ class RobotProcess {
     // Lockstep: the receiver must hold the message before the world moves on.
     if (sent && !comm_.flush(std::chrono::milliseconds(static_cast<int>(o_.flush_timeout * 1000))))
       log_->warn("{}: messages sent at t={} not acknowledged by every peer within {} s", o_.robot, t, o_.flush_timeout);
-    outgoing_.erase(std::remove_if(outgoing_.begin(), outgoing_.end(), [&](double d) { return d <= t; }), outgoing_.end());
+    // A message is the receiver's once a later update reached its delivery time.
+    outgoing_.erase(std::remove_if(outgoing_.begin(), outgoing_.end(),
+                                   [&](const Outgoing& m) { return m.sent_tick < tick_ && m.deliver_time <= t; }),
+                    outgoing_.end());
     publish(t);
   }
 
@@ -211,7 +214,7 @@ class RobotProcess {
     };
     if (auto p = executor_.next_perception_event()) consider(*p);
     if (auto d = comm_.next_delivery()) consider(*d);
-    for (double d : outgoing_) consider(d);
+    for (const Outgoing& m : outgoing_) consider(m.deliver_time);
     return next;
   }
 
@@ -275,7 +278,12 @@ class RobotProcess {
   bool handled_any_ = false;
   std::uint32_t episode_ = 0;
   std::uint64_t tick_ = 0;
-  std::vector<double> outgoing_;  // delivery times of messages this robot has in flight
+  // Messages this robot has in flight: the world must wake the receiver at their delivery time.
+  struct Outgoing {
+    double deliver_time;
+    std::uint64_t sent_tick;
+  };
+  std::vector<Outgoing> outgoing_;
 };
 
 }  // namespace

@@ -58,15 +58,18 @@ class CommActions {
 
   void add_observer(CommObserver* observer) { observers_.push_back(observer); }
 
-  // Send_<message> was activated at simulated time `now`: one message to `receiver`.
-  FaultDecision send(const std::string& message, const std::string& receiver, double now);
+  // Send_<message> was activated at simulated time `now`, on world update `tick`: one message
+  // to `receiver`.
+  FaultDecision send(const std::string& message, const std::string& receiver, double now, std::uint64_t tick = 0);
   // Whether this robot runs Recv_<message> for messages from `sender`.
   void set_listening(const std::string& message, const std::string& sender, bool listening);
   bool listening(const std::string& message, const std::string& sender) const;
 
-  // Simulated time moved to `now`: messages due by then are delivered (while listening) or
-  // discarded. Returns the deliveries, in delivery order.
-  std::vector<Delivery> advance(double now);
+  // Simulated time moved to `now` (world update `tick`): messages due by then are delivered
+  // (while listening) or discarded. A message sent on update k is never delivered before update
+  // k + 1, whichever process handled update k first, so that lockstep runs repeat exactly.
+  // Returns the deliveries, in delivery order.
+  std::vector<Delivery> advance(double now, std::uint64_t tick = ~std::uint64_t{0});
   std::optional<double> next_delivery() const;
   // Waits until every matched receiver acknowledged the messages sent so far (lockstep).
   bool flush(std::chrono::milliseconds timeout);
@@ -93,6 +96,7 @@ class CommActions {
   struct Pending {
     double deliver_time;
     std::uint64_t order;
+    std::uint64_t send_tick;
     CommEvent event;
     bool operator<(const Pending& o) const {
       return deliver_time != o.deliver_time ? deliver_time < o.deliver_time : order < o.order;
