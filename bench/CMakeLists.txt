@@ -5,3 +5,7 @@ target_compile_definitions(bench_kanban PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOUR
 
 add_executable(bench_comm_pingpong comm_pingpong.cpp)
 target_link_libraries(bench_comm_pingpong PRIVATE tasknet_comm)
+
+add_executable(bench_executor_latency executor_latency.cpp)
+target_link_libraries(bench_executor_latency PRIVATE tasknet_runtime tasknet_sim_ode)
+target_compile_definitions(bench_executor_latency PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
