@@ -167,10 +167,22 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
   expect_traces_check(run);
 
   // Same seeds, same decisions and outcomes.
-  const TeamRun again = run_pass("drop_again", 128, 12, {"--loss", "0.5", "--seed", "11"});
+  const TeamRun again = run_pass("drop_again", 127, 12, {"--loss", "0.5", "--seed", "11"});
   ASSERT_EQ(again.world_status, 0) << again.world_err;
   ASSERT_EQ(again.episodes.size(), run.episodes.size());
   for (std::size_t i = 0; i < run.episodes.size(); ++i) EXPECT_EQ(again.episodes[i], run.episodes[i]) << i;
+  // Lockstep with the same seeds: byte-identical traces.
+  auto bytes = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  for (const char* file : {"R1.jsonl", "R2.jsonl", "world.jsonl"}) {
+    EXPECT_FALSE(bytes(run.dir / file).empty()) << file;
+    const std::string a = bytes(run.dir / file), b = bytes(again.dir / file);
+    std::size_t at = 0;
+    while (at < a.size() && at < b.size() && a[at] == b[at]) ++at;
+    EXPECT_TRUE(a == b) << file << " differs at byte " << at << ": " << a.substr(at, 80) << " | " << b.substr(at, 80);
+  }
 }
 
 TEST(RobotProcesses, SigtermStopsARobotWithinOneSecondWithItsTraceComplete) {
@@ -191,6 +203,8 @@ TEST(RobotProcesses, SigtermStopsARobotWithinOneSecondWithItsTraceComplete) {
   EXPECT_EQ(lines.front()["ev"], "start");
   EXPECT_EQ(lines.back()["ev"], "stop");
   EXPECT_EQ(lines.back()["reason"], "signal");
+  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (dir / "R1.jsonl").string(), "--scenario", kPass}, 60s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
 TEST(RobotProcesses, AKilledRobotLeavesATraceReadableToItsLastCompleteLine) {
