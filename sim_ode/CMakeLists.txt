@@ -1,10 +1,13 @@
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+
 add_library(tasknet_sim_ode
   src/gspn_world.cpp
+  src/field.cpp
   src/world_process.cpp
 )
 target_include_directories(tasknet_sim_ode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_sim_ode PUBLIC tasknet_comm tasknet_analysis
-                                      PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+                                      PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::ODE)
 
 add_executable(tasknet-sim sim/main.cpp)
 target_link_libraries(tasknet-sim PRIVATE tasknet_sim_ode)

@@ -1,5 +1,6 @@
 add_executable(tasknet_sim_ode_tests
   gspn_world_test.cpp
+  field_test.cpp
 )
 target_link_libraries(tasknet_sim_ode_tests PRIVATE tasknet_sim_ode GTest::gtest_main)
 target_compile_definitions(tasknet_sim_ode_tests PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
