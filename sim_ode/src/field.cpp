@@ -268,11 +268,10 @@ struct Field::Impl {
     for (int i = 0; i < n; ++i) {
       dSurfaceParameters& s = contact[i].surface;
       if (ball_ground) {
-        s.mode = dContactRolling | dContactApprox1;
+        // Rolling resistance is applied in step(): ODE's per-axis rolling friction stops the
+        // smaller velocity component first and bends straight rolls.
+        s.mode = dContactApprox1;
         s.mu = 0.8;
-        s.rho = self->c.ball_rolling_friction;
-        s.rho2 = self->c.ball_rolling_friction;
-        s.rhoN = 0;
       } else {
         s.mode = dContactBounce | dContactApprox1;
         s.mu = 0.1;
@@ -345,7 +344,13 @@ struct Field::Impl {
       const Robot* mate = find(r.action.target);
       const double face = mate ? face_of(pos(mate->body)) : h;
       drive(r, p, face, 0);
-      if (mate && r.holding && std::abs(wrap(face - h)) < c.aim_tolerance) kick(r, c.pass_speed);
+      if (mate && r.holding && std::abs(wrap(face - h)) < c.aim_tolerance) {
+        // Fast enough to roll to the receiver: rolling against ρ·N decelerates at ρ·g/(1.4·r),
+        // and a kicked ball keeps 5/7 of its speed once it rolls.
+        const double a = c.ball_rolling_friction * 9.81 / (1.4 * c.ball_radius);
+        const double d = norm(sub(pos(mate->body), p));
+        kick(r, std::min(std::max(c.pass_speed, 1.4 * std::sqrt(2 * a * (d + 0.5))), 1.5 * c.kick_speed));
+      }
     } else {  // StandBy, Stop and anything unknown: hold the position
       drive(r, p, h, 0);
     }
@@ -375,6 +380,19 @@ struct Field::Impl {
     dBodyAddForce(ball, f.x, f.y, 0);
   }
 
+  // A torque ρ·m·g against the ball's spin about horizontal axes, never reversing it within a
+  // step: with ground friction this is isotropic rolling resistance.
+  void rolling_resistance() {
+    const dReal* p = dBodyGetPosition(ball);
+    if (p[2] > c.ball_radius + 0.01) return;  // in the air
+    const dReal* w = dBodyGetAngularVel(ball);
+    const double wh = std::hypot(w[0], w[1]);
+    if (wh < 1e-9) return;
+    const double inertia = 0.4 * c.ball_mass * c.ball_radius * c.ball_radius;
+    const double torque = std::min(c.ball_rolling_friction * c.ball_mass * 9.81, wh * inertia / c.step);
+    dBodyAddTorque(ball, -torque * w[0] / wh, -torque * w[1] / wh, 0);
+  }
+
   void keep_planar(Robot& r) {
     const double h = heading(r);
     dMatrix3 R;
@@ -389,6 +407,7 @@ struct Field::Impl {
       control(r);
       grabber(r);
     }
+    rolling_resistance();
     dSpaceCollide(space, this, &near_callback);
     dWorldQuickStep(world, c.step);
     dJointGroupEmpty(contacts);
@@ -410,6 +429,14 @@ void Field::reset(const FieldSetup& setup) {
   impl_->build(setup, static_cast<std::uint64_t>(impl_->rng()));
   time_ = 0;
   steps_ = 0;
+}
+
+void Field::place_ball(Vec2 at) {
+  dBodySetPosition(impl_->ball, at.x, at.y, config_.ball_radius);
+  dBodySetLinearVel(impl_->ball, 0, 0, 0);
+  dBodySetAngularVel(impl_->ball, 0, 0, 0);
+  for (auto& r : impl_->robots) r.holding = false;
+  impl_->goal = 0;
 }
 
 void Field::command(const std::string& robot, const std::vector<std::string>& actions) {

@@ -20,6 +20,7 @@
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/sim_ode/gspn_world.hpp"
+#include "world_models.hpp"
 #include "tasknet/sim_ode/world.hpp"
 
 namespace tasknet::sim_ode {
@@ -50,6 +51,10 @@ struct SimOptions {
   int liveness_ms = 1000;
   bool keep_robots = false;
   bool quiet = false;
+  std::string field;         // ODE: field file
+  double period = 0.05;      // ODE: simulated seconds between updates
+  double stall_time = 20;    // ODE: an episode without any change for this long ends ("stalled")
+  std::string end;           // overrides the scenario's episodes.end
 };
 
 // A JSON Lines trace of the world (same envelope as the robots', docs/trace-format.md).
@@ -88,11 +93,11 @@ struct RobotView {
 class WorldProcess {
  public:
   WorldProcess(const SimOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
-               comm::Participant& participant, std::shared_ptr<spdlog::logger> log)
+               std::unique_ptr<WorldModel> world, comm::Participant& participant, std::shared_ptr<spdlog::logger> log)
       : o_(o),
         scenario_(scenario),
         net_(net),
-        world_(scenario, net.expanded, o.seed),
+        world_(std::move(world)),
         participant_(participant),
         log_(std::move(log)),
         trace_(o.trace),
@@ -107,9 +112,12 @@ class WorldProcess {
           lost_robot_set(r);
           lost_.store(true);
         }) {
-    for (const std::string& r : world_.robots()) views_[r] = {};
-    if (!scenario.episodes.end.empty())
-      end_ = analysis::Expression::parse(scenario.episodes.end, net.expanded.net, {scenario.file, 0});
+    robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
+    for (const std::string& r : robots_) views_[r] = {};
+    const std::string end = o.end.empty() ? scenario.episodes.end : o.end;
+    if (!end.empty())
+      end_ = analysis::Expression::parse(end, net.expanded.net, o.end.empty() ? analysis::SourceLocation{scenario.file, 0}
+                                                                               : analysis::SourceLocation{"--end", 0});
   }
 
   int run(const std::atomic<bool>& interrupted) {
@@ -118,7 +126,7 @@ class WorldProcess {
                   {"seed", o_.seed}, {"world", o_.world}, {"mode", o_.mode}, {"overrides", scenario_.overrides}});
     // Wait for every robot to be discovered: its readers of the world and its writers of status.
     const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.start_timeout * 1000));
-    const int n = static_cast<int>(world_.robots().size());
+    const int n = static_cast<int>(robots_.size());
     while (predicates_.matched() < n || status_.matched() < n || commands_.matched() < n) {
       if (interrupted.load()) return finish(kInterrupted, "signal");
       if (SteadyClock::now() > deadline) {
@@ -129,7 +137,7 @@ class WorldProcess {
       }
       std::this_thread::sleep_for(10ms);
     }
-    for (const std::string& r : world_.robots()) liveness_.expect(r);
+    for (const std::string& r : robots_) liveness_.expect(r);
     std::map<std::string, int> outcome_counts;
     for (std::uint32_t episode = 1; episode <= static_cast<std::uint32_t>(o_.episodes); ++episode) {
       const std::string end = run_episode(episode, interrupted);
@@ -155,11 +163,9 @@ class WorldProcess {
     if (!o_.keep_robots) send_control(3, last_time_, reason);
     // Let the shutdown reach the robots before the participant goes.
     controlled_flush();
-    json rates = json::object();
-    for (TransitionIndex t = 0; t < world_.net().transition_count(); ++t)
-      if (world_.owns(t) && world_.exposure()[t] > 0)
-        rates[world_.net().transition(t).id] = {{"firings", world_.firings()[t]}, {"exposure", world_.exposure()[t]}};
-    trace_.write(last_time_, "stop", episode_, tick_, {{"reason", reason}, {"transitions", rates}});
+    json fields = world_->statistics();
+    fields["reason"] = reason;
+    trace_.write(last_time_, "stop", episode_, tick_, fields);
     return status;
   }
 
@@ -182,7 +188,7 @@ class WorldProcess {
     w.tick(tick_);
     w.sim_time(t);
     std::vector<msg::Predicate> list;
-    for (const auto& [name, value] : world_.predicates()) {
+    for (const auto& [name, value] : world_->predicates()) {
       msg::Predicate p;
       p.name(name);
       p.value(value);
@@ -252,36 +258,47 @@ class WorldProcess {
   std::string run_episode(std::uint32_t episode, const std::atomic<bool>& interrupted) {
     episode_ = episode;
     tick_ = 0;
-    world_.reset();
+    world_->reset();
     for (auto& [r, v] : views_) v = {};
     trace_.write(0, "episode", episode_, tick_, {{"action", "start"}});
     send_control(0, 0, "");
-    world_.settle();
+    world_->settle();
     const auto wall_start = SteadyClock::now();
-    double t = 0;
+    double t = 0, last_change = 0;
+    std::vector<std::pair<std::string, bool>> last_predicates = world_->predicates();
+    std::map<std::string, std::vector<std::string>> last_active;
     std::string end;
     for (;;) {
       publish(t);
       if (const std::string w = wait_for_robots(t, interrupted); !w.empty()) return w;
+      std::map<std::string, std::vector<std::string>> active;
       for (const auto& [r, v] : views_) {
+        active[r] = v.active;
         try {
-          world_.set_active(r, v.active);
+          world_->set_robot(r, v.active, v.commanded);
         } catch (const InputError& e) {
           log_->warn("world: {}: ignored: {}", r, e.message());
         }
       }
-      const auto immediates = world_.settle();
-      for (TransitionIndex i : immediates)
-        trace_.write(t, "world", episode_, tick_, {{"fired", world_.net().transition(i).id}});
-      if (end_ && end_->evaluate(world_.marking().data()) != 0) {
+      const auto immediates = world_->settle();
+      for (const std::string& i : immediates) trace_.write(t, "world", episode_, tick_, {{"fired", i}});
+      if (end_ && end_->evaluate(world_->marking().data()) != 0) {
         end = "end";
+        break;
+      }
+      if (active != last_active || world_->predicates() != last_predicates) {
+        last_change = t;
+        last_active = active;
+        last_predicates = world_->predicates();
+      } else if (world_->stalls() && t - last_change >= o_.stall_time) {
+        end = "stalled";  // nothing changed for a long time: the team is stuck
         break;
       }
       if (!immediates.empty()) {  // the robots must see the consistent predicates first
         ++tick_;
         continue;
       }
-      const std::optional<WorldEvent> next = world_.draw_next();
+      const std::optional<double> next = world_->next_time(t);
       double robot_next = -1;
       for (const auto& [r, v] : views_)
         if (v.next_event >= 0 && (robot_next < 0 || v.next_event < robot_next)) robot_next = v.next_event;
@@ -289,10 +306,10 @@ class WorldProcess {
         end = "absorbed";  // nothing can happen any more: a deadlock of the composed net
         break;
       }
-      const bool world_first = next && (robot_next < 0 || next->time <= robot_next);
-      const double t_next = world_first ? next->time : std::max(robot_next, t);
+      const bool world_first = next && (robot_next < 0 || *next <= robot_next);
+      const double t_next = world_first ? *next : std::max(robot_next, t);
       if (t_next > o_.max_time) {
-        world_.advance(o_.max_time);
+        world_->advance(o_.max_time, false);
         t = o_.max_time;
         end = "max-time";
         break;
@@ -302,18 +319,14 @@ class WorldProcess {
         while (SteadyClock::now() < due && !interrupted.load()) std::this_thread::sleep_for(std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
       }
       t = t_next;
-      if (world_first) {
-        world_.advance(t, next->transition);
-        trace_.write(t, "world", episode_, tick_ + 1, {{"fired", world_.net().transition(next->transition).id}});
-      } else {
-        world_.advance(t);
-      }
+      for (const std::string& f : world_->advance(t, world_first))
+        trace_.write(t, "world", episode_, tick_ + 1, {{"fired", f}});
       ++tick_;
     }
     json measures = json::object();
     for (const auto& m : net_.measures)
       if (m.kind == analysis::MeasureKind::kProbability && m.expression)
-        measures[m.name] = m.expression->evaluate(world_.marking().data()) != 0;
+        measures[m.name] = m.expression->evaluate(world_->marking().data()) != 0;
     json actions = json::object();
     for (const auto& [r, v] : views_) actions[r] = v.active;
     trace_.write(t, "outcome", episode_, tick_, {{"end", end}, {"time", t}, {"measures", measures}, {"active", actions}});
@@ -328,7 +341,8 @@ class WorldProcess {
   const SimOptions& o_;
   const analysis::Scenario& scenario_;
   const analysis::ScenarioNet& net_;
-  GspnWorld world_;
+  std::unique_ptr<WorldModel> world_;
+  std::vector<std::string> robots_;
   comm::Participant& participant_;
   std::shared_ptr<spdlog::logger> log_;
   WorldTrace trace_;
@@ -353,8 +367,8 @@ class WorldProcess {
 
 int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
   SimOptions o;
-  CLI::App app{"tasknet-sim: the world of a scenario — the GSPN world (ODE field: see docs/world.md) — serving "
-               "predicates and simulated time over DDS"};
+  CLI::App app{"tasknet-sim: the world of a scenario — the GSPN world or the ODE soccer field (docs/world.md) — "
+               "serving predicates and simulated time over DDS"};
   app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
   app.add_option("--set", o.overrides, "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
   app.add_option("--world", o.world, "gspn (the scenario's environment and action models) or ode (the soccer field)")
@@ -374,6 +388,11 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   app.add_option("--liveness-bound", o.liveness_ms, "Milliseconds of silence after which a robot is lost")
       ->capture_default_str();
   app.add_flag("--keep-robots", o.keep_robots, "Do not tell the robots to stop at the end");
+  app.add_option("--end", o.end, "Condition that ends an episode (overrides the scenario's episodes.end)");
+  app.add_option("--field", o.field, "ODE: field file (docs/world.md; default: the built-in field)");
+  app.add_option("--period", o.period, "ODE: simulated seconds between world updates")->capture_default_str();
+  app.add_option("--stall-time", o.stall_time, "ODE: simulated seconds without any change that end an episode")
+      ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
   try {
     app.parse(argc, argv);
@@ -387,9 +406,8 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   analysis::ScenarioNet net;
   comm::ParticipantConfig config;
   try {
-    if (o.world == "ode")
-      throw InputError({"--world", 0}, "the ODE field is not part of this build yet; use --world gspn");
-    if (o.world != "gspn") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+    if (o.world != "gspn" && o.world != "ode") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+    if (!(o.period > 0 && o.period <= 10)) throw InputError({"--period", 0}, "must be in (0, 10] simulated seconds");
     if (o.mode == "lockstep") o.factor = 0;
     else if (o.mode == "realtime") o.factor = 1;
     else if (o.mode.rfind("factor:", 0) == 0) {
@@ -410,9 +428,25 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
     std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
     return kBadInput;
   }
+  std::unique_ptr<OdeLibrary> ode;  // the process's one ODE initialisation: outlives every field
+  std::unique_ptr<WorldModel> model;
+  try {
+    if (o.world == "ode") {
+      const FieldConfig field = o.field.empty() ? FieldConfig{} : load_field_config(o.field);
+      ode = std::make_unique<OdeLibrary>();
+      std::vector<std::string> warnings;
+      model = std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period, warnings);
+      for (const auto& w : warnings) log->warn("world: {}", w);
+    } else {
+      model = std::make_unique<GspnWorldModel>(scenario, net.expanded, o.seed);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
+    return kBadInput;
+  }
   try {
     auto participant = dds.create_participant(config);
-    WorldProcess world(o, scenario, net, *participant, log);
+    WorldProcess world(o, scenario, net, std::move(model), *participant, log);
     return world.run(interrupted);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());

@@ -138,10 +138,12 @@ TEST(TransportLoss, KeepLastOneLosesSamplesUnderABurst) {
 
 TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
   const std::string domain = "114";
-  Child monitor(cmd({"monitor", "--domain", domain, "--expect", "R1,R2,R3", "--bound", "1000"}));
-  Child r1(cmd({"heartbeat", "--domain", domain, "--robot", "R1"}));
-  Child r3(cmd({"heartbeat", "--domain", domain, "--robot", "R3"}));
-  auto r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--robot", "R2"}));
+  // UDP: a process killed while it writes into a shared-memory port can leave that port unusable
+  // for a while in Fast DDS 2.9, which would stop the restarted R2 from being heard again.
+  Child monitor(cmd({"monitor", "--domain", domain, "--transport", "udp", "--expect", "R1,R2,R3", "--bound", "1000"}));
+  Child r1(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R1"}));
+  Child r3(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R3"}));
+  auto r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R2"}));
   ASSERT_TRUE(monitor.wait_for_output("{\"heard\":\"R1\"}", 20s)) << monitor.err();
   ASSERT_TRUE(monitor.wait_for_output("{\"heard\":\"R2\"}", 20s));
   ASSERT_TRUE(monitor.wait_for_output("{\"heard\":\"R3\"}", 20s));
@@ -166,7 +168,7 @@ TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
     for (const auto& line : json_lines(monitor.out()))
       EXPECT_FALSE(line.value("alive", true) == false && line.value("robot", "") != "R2") << line;
     const std::size_t reported_at = json_lines(monitor.out()).size();
-    r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--robot", "R2"}));
+    r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R2"}));
     const auto back = std::chrono::steady_clock::now();
     bool alive = false;
     // A restarted process is discovered anew; on a loaded machine that can take some seconds.

@@ -255,10 +255,55 @@ TEST(RobotProcesses, ABadScenarioIsRefusedWithItsFileAndLine) {
   EXPECT_EQ(r.err, (dir / "bad.yaml").string() + ":5: error: no model named 'X'\n");
 }
 
-TEST(RobotProcesses, TheOdeWorldIsRefusedClearlyUntilItExists) {
-  const auto r = testing::run_process({TASKNET_SIM, "--scenario", kPass, "--world", "ode"}, 30s);
+TEST(RobotProcesses, ThePassOnTheOdeFieldRepeatsByteForByteInLockstep) {
+  auto run = [&](const std::string& name) {
+    TeamRun run;
+    run.dir = fresh_dir(name);
+    const std::string d = "132";
+    auto robot = [&](const std::string& r) {
+      return std::vector<std::string>{TASKNET_ROBOT, "--scenario", kPass, "--robot", r, "--domain", d, "--quiet",
+                                      "--loss", "0", "--seed", "4", "--trace", (run.dir / (r + ".jsonl")).string()};
+    };
+    Child r1(robot("R1"));
+    Child r2(robot("R2"));
+    Child world({TASKNET_SIM, "--scenario", kPass, "--world", "ode", "--domain", d, "--episodes", "3", "--seed", "8",
+                 "--end", "#action.R2StandBy > 0", "--max-time", "60", "--trace", (run.dir / "world.jsonl").string(),
+                 "--quiet"});
+    run.world_status = world.wait(120s);
+    run.r1_status = r1.wait(10s);
+    run.r2_status = r2.wait(10s);
+    run.episodes = stdout_lines(world.out());
+    run.world_err = world.err();
+    return run;
+  };
+  const TeamRun first = run("ode1"), second = run("ode2");
+  ASSERT_EQ(first.world_status, 0) << first.world_err;
+  ASSERT_EQ(second.world_status, 0) << second.world_err;
+  ASSERT_EQ(first.episodes.size(), 3u);
+  int successes = 0;
+  for (const json& e : first.episodes) successes += e["measures"]["pass_success"].get<bool>();
+  EXPECT_GT(successes, 0) << "the physical pass never worked";
+  auto bytes = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  for (const char* file : {"R1.jsonl", "R2.jsonl", "world.jsonl"}) {
+    const std::string a = bytes(first.dir / file), b = bytes(second.dir / file);
+    EXPECT_FALSE(a.empty()) << file;
+    std::size_t at = 0;
+    while (at < a.size() && at < b.size() && a[at] == b[at]) ++at;
+    EXPECT_TRUE(a == b) << file << " differs at byte " << at << ": " << a.substr(at, 80) << " | " << b.substr(at, 80);
+  }
+  expect_traces_check(first);
+}
+
+TEST(RobotProcesses, ABadFieldFileIsRefusedWithItsFileAndLine) {
+  const fs::path dir = fresh_dir("badfield");
+  std::ofstream(dir / "field.yaml") << "length: 18\nwidht: 12\n";
+  const auto r = testing::run_process(
+      {TASKNET_SIM, "--scenario", kPass, "--world", "ode", "--field", (dir / "field.yaml").string()}, 30s);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "--world: error: the ODE field is not part of this build yet; use --world gspn\n");
+  EXPECT_EQ(r.err.rfind((dir / "field.yaml").string() + ":2: error: unknown key 'widht' in the field file; expected one of: ", 0), 0u) << r.err;
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ struct FieldConfig {
   double hold_lost_distance = 0.25;      // the ball slips away beyond this from the holding point
   double grab_distance = 0.12;           // ball surface within this of the robot's front: graspable
   double kick_speed = 8;                 // m/s
-  double pass_speed = 4.5;
+  double pass_speed = 4.5;               // m/s at least; more when the receiver is far
   double kick_angle_noise = 0.05;        // rad, standard deviation
   double velocity_noise = 0.1;           // relative standard deviation of commanded speeds
   double aim_tolerance = 0.03;           // rad
@@ -91,6 +91,8 @@ class Field {
   Field& operator=(const Field&) = delete;
 
   void reset(const FieldSetup& setup);
+  // Puts the ball, at rest, at `at` (the ball reset after a goal); every grabber lets go.
+  void place_ball(Vec2 at);
   // The actions commanded to a robot (names with or without its tag); the last one wins when
   // several are commanded.
   void command(const std::string& robot, const std::vector<std::string>& actions);
