@@ -365,7 +365,7 @@ class WorldProcess {
 
 }  // namespace
 
-int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
+int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds, const OdeLibrary&) {
   SimOptions o;
   CLI::App app{"tasknet-sim: the world of a scenario — the GSPN world or the ODE soccer field (docs/world.md) — "
                "serving predicates and simulated time over DDS"};
@@ -428,12 +428,10 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
     std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
     return kBadInput;
   }
-  std::unique_ptr<OdeLibrary> ode;  // the process's one ODE initialisation: outlives every field
   std::unique_ptr<WorldModel> model;
   try {
     if (o.world == "ode") {
       const FieldConfig field = o.field.empty() ? FieldConfig{} : load_field_config(o.field);
-      ode = std::make_unique<OdeLibrary>();
       std::vector<std::string> warnings;
       model = std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period, warnings);
       for (const auto& w : warnings) log->warn("world: {}", w);
