@@ -4,6 +4,11 @@ add_library(tasknet_runtime
   src/cli/net_commands.cpp
   src/cli/comm_commands.cpp
   src/cli/trace_commands.cpp
+  src/cli/launch_commands.cpp
+  src/launch/child.cpp
+  src/launch/launcher.cpp
+  src/launch/experiment.cpp
+  src/launch/report.cpp
   src/executor/executor.cpp
   src/executor/trace.cpp
   src/robot/robot_process.cpp
@@ -12,7 +17,7 @@ target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tasknet_runtime
   PUBLIC tasknet_analysis tasknet_comm tasknet_sim_ode
-  PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+  PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(tasknet_runtime PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")
 
 add_executable(tasknet cli/main.cpp)

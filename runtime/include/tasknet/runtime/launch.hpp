@@ -1,0 +1,70 @@
+#pragma once
+// Launching a team on this machine (tasknet launch) and sweeping parameters (tasknet experiment):
+// one tasknet-sim and one tasknet-robot per robot as child processes, supervised and always
+// stopped; the analyser run on the same parameters; results.json (docs/results-format.md) with
+// per point the prediction and the measurement of every named measure.
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tasknet::runtime {
+
+struct LaunchOptions {
+  std::string scenario;
+  std::vector<std::string> sets;    // scenario overrides, KEY=VALUE
+  std::string world = "gspn";       // gspn | ode
+  std::string field;                // ODE field file
+  int episodes = 20;
+  std::optional<double> loss;       // becomes --set comm.loss=P for the model and the robots
+  std::string delay;                // none | fixed:D | exponential:MEAN | uniform:A:B (the injector's law)
+  std::uint64_t seed = 1;
+  std::string out;                  // output directory
+  int domain = -1;                  // −1: chosen from the process id
+  std::string until;                // a measure name or condition that ends an episode
+  std::string mode = "lockstep";
+  double max_time = 300;
+  std::string restart = "none";     // none | restart
+  bool progress = true;
+};
+
+struct LaunchReport {
+  int status = 0;                   // 0 done, 1 bad input, 4 a run-time failure, 130 interrupted
+  nlohmann::json point;             // the point's entry of results.json
+  std::string message;
+};
+
+// Runs one point: writes DIR/config.json, DIR/traces/*.jsonl, DIR/logs/*.log, DIR/episodes.csv and
+// DIR/results.json. Throws analysis::InputError on bad input before anything starts.
+LaunchReport launch_point(const LaunchOptions& options, const std::atomic<bool>& interrupted);
+
+// The analyser's predictions for the options' scenario and parameters: per measure its value
+// (probability measures: steady state, which is the absorption probability for absorbing
+// chains) and, for `until`, the transient curve P(condition by t) on `times`.
+nlohmann::json predict(const LaunchOptions& options, const std::vector<double>& times);
+
+struct ExperimentOptions {
+  std::string file;
+  bool progress = true;
+};
+// Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
+int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);
+
+// Wilson score interval for k successes of n at normal quantile z.
+std::pair<double, double> wilson_interval(std::uint64_t k, std::uint64_t n, double z);
+
+// The member `key` of `j`, or an empty object: a reference, safe to iterate with items().
+inline const nlohmann::json& object_at(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json empty = nlohmann::json::object();
+  const auto it = j.find(key);
+  return it == j.end() ? empty : *it;
+}
+
+// Writes DIR/report.html and DIR/report.md (or the given paths) from DIR/results.json.
+void write_report(const std::string& dir, const std::string& html_path, const std::string& md_path);
+
+}  // namespace tasknet::runtime

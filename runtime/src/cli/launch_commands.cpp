@@ -1,0 +1,83 @@
+// tasknet launch / experiment / report.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/commands.hpp"
+#include "cli/console.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet::runtime::cli {
+
+void add_launch_commands(CLI::App& app, CommandContext& ctx) {
+  {
+    auto o = std::make_shared<LaunchOptions>();
+    auto loss = std::make_shared<double>(-1);
+    CLI::App* sub = app.add_subcommand(
+        "launch", "Run a team on this machine: tasknet-sim and one tasknet-robot per robot, supervised, with results");
+    sub->add_option("scenario", o->scenario, "Scenario file")->required()->check(CLI::ExistingFile);
+    sub->add_option("--set", o->sets, "Scenario override, KEY=VALUE (also for the analyser's prediction)");
+    sub->add_option("--robots", [o](const CLI::results_t& r) { o->sets.push_back("robots=" + r[0]); return true; },
+                    "Number of robots (a template scenario)");
+    sub->add_option("--world", o->world, "gspn or ode")->capture_default_str();
+    sub->add_option("--field", o->field, "ODE field file");
+    sub->add_option("--episodes", o->episodes, "Episodes to run")->capture_default_str();
+    sub->add_option("--loss", *loss, "Message loss probability p (the model's comm.loss and the robots' injector)");
+    sub->add_option("--delay", o->delay, "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
+    sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")->capture_default_str();
+    sub->add_option("--out", o->out, "Output directory (traces, logs, config.json, results.json)")->required();
+    sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+    sub->add_option("--until", o->until, "A measure (or condition) that ends an episode when it holds");
+    sub->add_option("--mode", o->mode, "lockstep, realtime or factor:K")->capture_default_str();
+    sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")->capture_default_str();
+    sub->add_option("--restart", o->restart, "What to do with a robot that dies: none (stop) or restart")->capture_default_str();
+    sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+    sub->callback([o, loss, &ctx] {
+      ctx.run = [o, loss, &ctx] {
+        if (*loss >= 0) o->loss = *loss;
+        const LaunchReport r = launch_point(*o, ctx.interrupted);
+        const auto& measures = r.point.value("measures", nlohmann::json::object());
+        for (const auto& [name, m] : measures.items()) {
+          std::printf("%s: measured %.3f (%s/%s), 95 %% interval [%.3f, %.3f]", name.c_str(), m.value("proportion", 0.0),
+                      m["count"].dump().c_str(), m["n"].dump().c_str(), m["interval"][0].get<double>(),
+                      m["interval"][1].get<double>());
+          if (m.contains("prediction"))
+            std::printf(", predicted %.3f: %s", m["prediction"].get<double>(), m["inside"].get<bool>() ? "inside" : "OUTSIDE");
+          std::printf("\n");
+        }
+        std::printf("results: %s/results.json\n", o->out.c_str());
+        if (!r.message.empty()) std::fprintf(stderr, "tasknet launch: %s\n", r.message.c_str());
+        return r.status;
+      };
+    });
+  }
+  {
+    auto o = std::make_shared<ExperimentOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "experiment", "Run (or resume) a parameter sweep: every point launched, predicted and measured");
+    sub->add_option("file", o->file, "Experiment file (format tasknet-experiment/1, docs/results-format.md)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });
+  }
+  {
+    auto dir = std::make_shared<std::string>();
+    auto html = std::make_shared<std::string>();
+    auto md = std::make_shared<std::string>();
+    CLI::App* sub = app.add_subcommand("report", "Write the predicted-vs-measured report (HTML and Markdown) of a results directory");
+    sub->add_option("dir", *dir, "Directory with results.json (from launch or experiment)")->required();
+    sub->add_option("-o,--output", *html, "HTML file (default: DIR/report.html)");
+    sub->add_option("--markdown", *md, "Markdown file (default: next to the HTML, .md)");
+    sub->callback([dir, html, md, &ctx] {
+      ctx.run = [dir, html, md] {
+        const std::string h = html->empty() ? (std::filesystem::path(*dir) / "report.html").string() : *html;
+        const std::string m = md->empty() ? std::filesystem::path(h).replace_extension(".md").string() : *md;
+        write_report(*dir, h, m);
+        std::printf("report: %s\nsummary: %s\n", h.c_str(), m.c_str());
+        return kOk;
+      };
+    });
+  }
+}
+
+}  // namespace tasknet::runtime::cli

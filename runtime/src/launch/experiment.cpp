@@ -1,0 +1,218 @@
+// tasknet experiment: a sweep of points, each a launch; resumable (docs/results-format.md).
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet::runtime {
+
+namespace fs = std::filesystem;
+using analysis::InputError;
+using nlohmann::json;
+
+namespace {
+
+struct Experiment {
+  LaunchOptions base;
+  std::vector<std::pair<std::string, std::vector<std::string>>> sweep;  // key → values
+  std::string out;
+};
+
+Experiment read_experiment(const std::string& path) {
+  const std::string text = analysis::read_text_file(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError({path, e.mark.line + 1}, "not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
+  Experiment x;
+  const fs::path base = fs::path(path).parent_path();
+  auto relative = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string(); };
+  bool have_format = false;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const int line = kv.first.Mark().line + 1;
+    const YAML::Node& v = kv.second;
+    auto scalar = [&]() {
+      if (!v.IsScalar()) throw InputError({path, line}, "'" + key + "' must be a single value");
+      return v.as<std::string>();
+    };
+    auto integer = [&]() {
+      try {
+        return v.as<long long>();
+      } catch (const YAML::Exception&) {
+        throw InputError({path, line}, "'" + key + "' must be an integer");
+      }
+    };
+    if (key == "format") {
+      if (scalar() != "tasknet-experiment/1") throw InputError({path, line}, "expected 'format: tasknet-experiment/1'");
+      have_format = true;
+    } else if (key == "scenario") {
+      x.base.scenario = relative(scalar());
+    } else if (key == "world") {
+      x.base.world = scalar();
+    } else if (key == "field") {
+      x.base.field = relative(scalar());
+    } else if (key == "episodes") {
+      const long long n = integer();
+      if (n < 1 || n > 1000000) throw InputError({path, line}, "'episodes' must be in 1..1000000");
+      x.base.episodes = static_cast<int>(n);
+    } else if (key == "seed") {
+      x.base.seed = static_cast<std::uint64_t>(integer());
+    } else if (key == "until") {
+      x.base.until = scalar();
+    } else if (key == "mode") {
+      x.base.mode = scalar();
+    } else if (key == "max_time") {
+      x.base.max_time = std::stod(scalar());
+    } else if (key == "delay") {
+      x.base.delay = scalar();
+    } else if (key == "out") {
+      x.out = relative(scalar());
+    } else if (key == "set") {
+      if (!v.IsSequence()) throw InputError({path, line}, "'set' is a list of KEY=VALUE overrides");
+      for (const auto& s : v) x.base.sets.push_back(s.as<std::string>());
+    } else if (key == "sweep") {
+      if (!v.IsMap()) throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
+      for (const auto& p : v) {
+        if (!p.second.IsSequence() || p.second.size() == 0)
+          throw InputError({path, p.first.Mark().line + 1}, "sweep '" + p.first.as<std::string>() + "' needs a list of values");
+        std::vector<std::string> values;
+        for (const auto& value : p.second) values.push_back(value.as<std::string>());
+        x.sweep.emplace_back(p.first.as<std::string>(), values);
+      }
+    } else {
+      throw InputError({path, line}, "unknown key '" + key + "' in the experiment; expected one of: delay, episodes, "
+                                     "field, format, max_time, mode, out, scenario, seed, set, sweep, until, world");
+    }
+  }
+  if (!have_format) throw InputError({path, 1}, "the experiment needs 'format: tasknet-experiment/1'");
+  if (x.base.scenario.empty()) throw InputError({path, 1}, "the experiment needs 'scenario'");
+  if (x.out.empty()) x.out = (base / (fs::path(path).stem().string() + ".results")).string();
+  return x;
+}
+
+// Applies one sweep value: loss and delay are launch options, everything else a scenario override.
+void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
+  if (key == "loss") o.loss = std::stod(value);
+  else if (key == "delay") o.delay = value;
+  else if (key == "episodes") o.episodes = std::stoi(value);
+  else o.sets.push_back(key + "=" + value);
+}
+
+std::string format_seconds(double s) {
+  char buf[32];
+  if (s < 60) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted) {
+  const Experiment x = read_experiment(options.file);
+  // The cartesian product of the sweep, in file order.
+  std::vector<std::vector<std::pair<std::string, std::string>>> points = {{}};
+  for (const auto& [key, values] : x.sweep) {
+    std::vector<std::vector<std::pair<std::string, std::string>>> next;
+    for (const auto& p : points)
+      for (const auto& v : values) {
+        auto q = p;
+        q.emplace_back(key, v);
+        next.push_back(q);
+      }
+    points = next;
+  }
+  // Validate every point before running any.
+  std::vector<LaunchOptions> launches;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    LaunchOptions o = x.base;
+    for (const auto& [k, v] : points[i]) {
+      try {
+        apply(o, k, v);
+      } catch (const std::exception&) {
+        throw InputError({options.file, 0}, "sweep value '" + v + "' of '" + k + "' is not a number");
+      }
+    }
+    o.out = (fs::path(x.out) / ("point-" + std::to_string(i))).string();
+    o.progress = options.progress;
+    launches.push_back(o);
+  }
+  fs::create_directories(x.out);
+  json all = json::array();
+  const auto start = std::chrono::steady_clock::now();
+  int ran = 0;
+  int status = 0;
+  for (std::size_t i = 0; i < launches.size(); ++i) {
+    const LaunchOptions& o = launches[i];
+    std::string label;
+    for (const auto& [k, v] : points[i]) label += (label.empty() ? "" : ", ") + k + "=" + v;
+    const fs::path done = fs::path(o.out) / "results.json";
+    if (fs::exists(done)) {
+      try {
+        const json previous = json::parse(analysis::read_text_file(done.string()));
+        if (previous["points"][0].value("complete", false)) {
+          std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
+          json point = previous["points"][0];
+          point["id"] = "point-" + std::to_string(i);
+          point["label"] = label;
+          all.push_back(point);
+          continue;
+        }
+      } catch (const std::exception&) {
+        // unreadable: run it again
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::string eta;
+    if (ran > 0) {
+      std::size_t left = 0;
+      for (std::size_t j = i; j < launches.size(); ++j) left += 1;
+      eta = ", ETA " + format_seconds(elapsed / ran * static_cast<double>(left));
+    }
+    std::fprintf(stderr, "point %zu/%zu (%s)%s\n", i + 1, launches.size(), label.c_str(), eta.c_str());
+    const LaunchReport r = launch_point(o, interrupted);
+    ++ran;
+    json point = r.point;
+    point["id"] = "point-" + std::to_string(i);
+    point["label"] = label;
+    all.push_back(point);
+    if (r.status != 0) {
+      status = r.status;
+      std::fprintf(stderr, "point %zu stopped: %s\n", i + 1, r.message.c_str());
+      break;
+    }
+  }
+  // The sweep's files: every point so far (a stopped sweep resumes where it stopped).
+  json first_config = json::object();
+  if (!launches.empty() && fs::exists(fs::path(launches[0].out) / "config.json"))
+    first_config = json::parse(analysis::read_text_file((fs::path(launches[0].out) / "config.json").string()));
+  const json results = {{"format", "tasknet-results/1"}, {"experiment", fs::absolute(options.file).string()},
+                        {"scenario", x.base.scenario}, {"name", first_config.value("name", "")},
+                        {"config", first_config},
+                        {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
+                        {"points", all}};
+  analysis::write_file_atomically((fs::path(x.out) / "results.json").string(), results.dump(2) + "\n");
+  std::ostringstream csv;
+  csv << "point,parameters,measure,prediction,count,n,proportion,low,high,inside\n";
+  for (const json& p : all)
+    for (const auto& [name, m] : object_at(p, "measures").items())
+      csv << p.value("id", "") << ",\"" << p.value("label", "") << "\"," << name << ","
+          << (m.contains("prediction") ? m["prediction"].dump() : "") << "," << m.value("count", 0) << ","
+          << m.value("n", 0) << "," << m.value("proportion", 0.0) << "," << m["interval"][0] << "," << m["interval"][1]
+          << "," << (m.contains("inside") ? (m["inside"].get<bool>() ? "yes" : "no") : "") << "\n";
+  analysis::write_file_atomically((fs::path(x.out) / "results.csv").string(), csv.str());
+  std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(), launches.size());
+  return status;
+}
+
+}  // namespace tasknet::runtime

@@ -1,0 +1,374 @@
+// tasknet launch: one point (see tasknet/runtime/launch.hpp).
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "launch/child.hpp"
+#include "tasknet/analysis/analyse.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet::runtime {
+
+namespace fs = std::filesystem;
+using analysis::InputError;
+using nlohmann::json;
+using SteadyClock = std::chrono::steady_clock;
+
+std::pair<double, double> wilson_interval(std::uint64_t k, std::uint64_t n, double z) {
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;
+
+struct DelayLaw {
+  std::string law = "none";
+  double a = 0, b = 0;
+  double mean() const { return law == "uniform" ? (a + b) / 2 : a; }
+};
+
+DelayLaw parse_delay(const std::string& text) {
+  DelayLaw d;
+  if (text.empty() || text == "none") return d;
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
+  auto number = [&](const std::string& s) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(s, &used);
+      if (used != s.size() || !(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(s);
+      return v;
+    } catch (const std::exception&) {
+      throw InputError({"--delay", 0}, "'" + text + "': '" + s + "' is not a duration ≥ 0 in simulated seconds");
+    }
+  };
+  d.law = parts[0];
+  if ((d.law == "fixed" || d.law == "exponential") && parts.size() == 2) {
+    d.a = number(parts[1]);
+  } else if (d.law == "uniform" && parts.size() == 3) {
+    d.a = number(parts[1]);
+    d.b = number(parts[2]);
+    if (d.b < d.a) throw InputError({"--delay", 0}, "'" + text + "': the maximum is below the minimum");
+  } else {
+    throw InputError({"--delay", 0}, "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX");
+  }
+  if (d.law == "exponential" && d.a <= 0) throw InputError({"--delay", 0}, "an exponential delay needs a mean > 0");
+  return d;
+}
+
+// The overrides that make the model and the robots see the same communication.
+std::vector<std::string> effective_sets(const LaunchOptions& o) {
+  std::vector<std::string> sets = o.sets;
+  if (o.loss) {
+    if (!(*o.loss >= 0 && *o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
+    sets.push_back("comm.loss=" + std::to_string(*o.loss));
+  }
+  const DelayLaw d = parse_delay(o.delay);
+  // The model's delay is exponential; other laws are modelled by the exponential of their mean.
+  if (d.law != "none" && d.mean() > 0) sets.push_back("comm.delay_rate=" + std::to_string(1.0 / d.mean()));
+  return sets;
+}
+
+std::string until_condition(const analysis::Scenario& s, const std::string& until) {
+  for (const auto& [name, def] : s.measures)
+    if (name == until) return def;
+  return until;
+}
+
+std::vector<json> read_json_lines(const fs::path& file) {
+  std::vector<json> out;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    try {
+      out.push_back(json::parse(line));
+    } catch (const json::exception&) {
+      // a line still being written
+    }
+  }
+  return out;
+}
+
+int default_domain() { return 160 + static_cast<int>(::getpid() % 60); }
+
+}  // namespace
+
+json predict(const LaunchOptions& o, const std::vector<double>& times) {
+  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
+  const analysis::ScenarioNet net = analysis::build_scenario(scenario);
+  analysis::AnalysisRequest request;
+  request.measures = net.measures;
+  request.steady = true;
+  request.semiflows = true;
+  std::optional<std::size_t> until_index;
+  if (!o.until.empty()) {
+    request.measures.push_back(analysis::parse_measure("until", until_condition(scenario, o.until), net.expanded.net, {"--until", 0}));
+    until_index = request.measures.size() - 1;
+    request.times = times;
+  }
+  const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
+  json out = {{"states", r.graph.size()}, {"measures", json::object()}};
+  for (std::size_t i = 0; i < r.measures.size(); ++i) {
+    const auto& m = r.measures[i];
+    if (until_index && i == *until_index) {
+      if (!m.transient.empty()) out["until_curve"] = {{"times", times}, {"values", m.transient[0]}};
+      continue;
+    }
+    if (m.measure.kind == analysis::MeasureKind::kProbability && !m.steady.empty())
+      out["measures"][m.measure.name] = m.steady[0];
+  }
+  json verdicts = json::array();
+  for (const auto& v : analysis::thesis_checks(net.expanded, r.logic ? &*r.logic : nullptr))
+    verdicts.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
+  if (r.logic) {
+    verdicts.push_back({{"name", "deadlock markings"}, {"holds", true}, {"detail", std::to_string(r.graph.deadlock_count())}});
+  }
+  out["verdicts"] = verdicts;
+  return out;
+}
+
+LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
+  // Everything that can be wrong with the input fails here, before any process starts.
+  if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
+  if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
+  if (o.world != "gspn" && o.world != "ode") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  if (o.restart != "none" && o.restart != "restart")
+    throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
+  const std::vector<std::string> sets = effective_sets(o);
+  const DelayLaw delay = parse_delay(o.delay);
+  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, sets);
+  const analysis::ScenarioNet net = analysis::build_scenario(scenario);
+  std::string until;
+  if (!o.until.empty()) {
+    until = until_condition(scenario, o.until);
+    analysis::Expression::parse(until, net.expanded.net, {"--until", 0});
+  }
+  const std::vector<std::string> robots = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
+  const std::string robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
+  const std::string sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
+
+  const fs::path dir = o.out;
+  fs::create_directories(dir / "traces");
+  fs::create_directories(dir / "logs");
+  const int domain = o.domain >= 0 ? o.domain : default_domain();
+  json parameters = json::object();
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq != std::string::npos) parameters[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  if (delay.law != "none") parameters["delay"] = o.delay;
+  const json config = {{"scenario", fs::absolute(o.scenario).string()}, {"name", scenario.name}, {"world", o.world},
+                       {"field", o.field}, {"episodes", o.episodes}, {"seed", o.seed}, {"domain", domain},
+                       {"mode", o.mode}, {"max_time", o.max_time}, {"until", o.until}, {"sets", sets},
+                       {"parameters", parameters}, {"robots", robots}, {"restart", o.restart}};
+  analysis::write_file_atomically((dir / "config.json").string(), config.dump(2) + "\n");
+
+  // The team: robots first, so that the world finds them.
+  std::vector<std::unique_ptr<ChildProcess>> team;
+  auto robot_args = [&](const std::string& r) {
+    std::vector<std::string> a = {robot_bin, "--scenario", o.scenario, "--robot", r, "--domain", std::to_string(domain),
+                                  "--seed", std::to_string(o.seed), "--trace", (dir / "traces" / (r + ".jsonl")).string(),
+                                  "--quiet"};
+    for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
+    if (delay.law == "fixed" || delay.law == "uniform") {
+      a.insert(a.end(), {"--loss", std::to_string(o.loss.value_or(0)), "--delay-law", delay.law, "--delay",
+                         std::to_string(delay.a)});
+      if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", std::to_string(delay.b)});
+    }
+    return a;
+  };
+  for (const std::string& r : robots)
+    team.push_back(std::make_unique<ChildProcess>(r, robot_args(r), (dir / "logs" / (r + ".out")).string(),
+                                                  (dir / "logs" / (r + ".log")).string()));
+  std::vector<std::string> sim_args = {sim_bin, "--scenario", o.scenario, "--world", o.world, "--domain",
+                                       std::to_string(domain), "--episodes", std::to_string(o.episodes), "--seed",
+                                       std::to_string(o.seed), "--mode", o.mode, "--max-time", std::to_string(o.max_time),
+                                       "--trace", (dir / "traces" / "world.jsonl").string(), "--quiet"};
+  for (const std::string& s : sets) sim_args.insert(sim_args.end(), {"--set", s});
+  if (!until.empty()) sim_args.insert(sim_args.end(), {"--end", until});
+  if (!o.field.empty()) sim_args.insert(sim_args.end(), {"--field", o.field});
+  const fs::path world_out = dir / "logs" / "world.out";
+  auto world = std::make_unique<ChildProcess>("world", sim_args, world_out.string(), (dir / "logs" / "world.log").string());
+
+  LaunchReport report;
+  const auto start = SteadyClock::now();
+  std::size_t shown = 0;
+  double last_line = -1e9;
+  std::string failure;
+  int restarts = 0;
+  while (world->running()) {
+    if (interrupted.load()) {
+      report.status = 130;
+      failure = "interrupted";
+      break;
+    }
+    for (auto& r : team) {
+      if (r->running()) continue;
+      if (o.restart == "restart" && restarts < 10) {
+        std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n", r->name().c_str(), r->status());
+        const std::string name = r->name();
+        r = std::make_unique<ChildProcess>(name, robot_args(name), (dir / "logs" / (name + ".out")).string(),
+                                           (dir / "logs" / (name + ".restarted.log")).string());
+        ++restarts;
+        continue;
+      }
+      failure = r->name() + " exited with status " + std::to_string(r->status());
+    }
+    if (!failure.empty()) {
+      report.status = 4;
+      break;
+    }
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    const double now_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    if (o.progress && (tty || now_s - last_line >= 5)) {
+      last_line = now_s;
+      const auto episodes = read_json_lines(world_out);
+      if (episodes.size() != shown || shown == 0) {
+        shown = episodes.size();
+        std::string outcome;
+        if (!net.measures.empty() && !episodes.empty()) {
+          const std::string& m = net.measures.front().name;
+          std::size_t k = 0;
+          for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m, false);
+          outcome = " · " + m + " " + std::to_string(k) + "/" + std::to_string(episodes.size());
+        }
+        const double secs = std::chrono::duration<double>(SteadyClock::now() - start).count();
+        std::fprintf(stderr, "%s%s: episode %zu/%d%s · %.1f s%s", tty ? "\r" : "", scenario.name.c_str(), shown,
+                     o.episodes, outcome.c_str(), secs, tty ? "   " : "\n");
+        std::fflush(stderr);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (o.progress && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  // Stop whatever still runs: the world tells the robots to stop at its end; a signal does
+  // the rest.
+  if (world->running()) world->stop(std::chrono::milliseconds(3000));
+  const int world_status = world->status();
+  const auto deadline = SteadyClock::now() + std::chrono::seconds(5);
+  for (auto& r : team)
+    while (r->running() && SteadyClock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (auto& r : team) r->stop(std::chrono::milliseconds(2000));
+  if (failure.empty() && world_status != 0) {
+    failure = "the world exited with status " + std::to_string(world_status) + " (see " + (dir / "logs" / "world.log").string() + ")";
+    report.status = world_status == 130 ? 130 : 4;
+  }
+
+  // Measured.
+  const std::vector<json> episodes = read_json_lines(world_out);
+  json measured = json::object();
+  std::map<std::string, int> ends;
+  for (const json& e : episodes) ++ends[e.value("end", "?")];
+  std::vector<double> times;
+  double horizon = 0;
+  for (const json& e : episodes) horizon = std::max(horizon, e.value("time", 0.0));
+  if (!until.empty() && horizon > 0)
+    for (int i = 0; i <= 50; ++i) times.push_back(horizon * i / 50);
+  json prediction = json::object();
+  std::string prediction_error;
+  try {
+    prediction = predict(o, times);
+  } catch (const std::exception& e) {
+    prediction_error = e.what();
+  }
+  for (const auto& m : net.measures) {
+    if (m.kind != analysis::MeasureKind::kProbability) continue;
+    std::uint64_t k = 0;
+    for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m.name, false);
+    const std::uint64_t n = episodes.size();
+    const auto [lo, hi] = wilson_interval(k, n, kZ95);
+    json entry = {{"definition", m.definition}, {"count", k}, {"n", n},
+                  {"proportion", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
+                  {"interval", {lo, hi}}, {"confidence", 0.95}};
+    if (prediction.contains("measures") && prediction["measures"].contains(m.name)) {
+      const double p = prediction["measures"][m.name];
+      entry["prediction"] = p;
+      entry["inside"] = p >= lo && p <= hi;
+    }
+    measured[m.name] = entry;
+  }
+  json curve = json::object();
+  if (!times.empty() && prediction.contains("until_curve")) {
+    std::vector<double> empirical;
+    for (double t : times) {
+      std::size_t k = 0;
+      for (const json& e : episodes) k += e.value("end", "") == "end" && e.value("time", 0.0) <= t;
+      empirical.push_back(episodes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(episodes.size()));
+    }
+    curve = {{"condition", until}, {"times", times}, {"predicted", prediction["until_curve"]["values"]},
+             {"measured", empirical}};
+  }
+  // Messages and time per action, from the robots' stop lines.
+  json messages = {{"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};
+  json action_time = json::object();
+  double total_time = 0;
+  for (const json& e : episodes) total_time += e.value("time", 0.0);
+  for (const std::string& r : robots) {
+    for (const json& line : read_json_lines(dir / "traces" / (r + ".jsonl"))) {
+      if (line.value("ev", "") != "stop") continue;
+      const json links = line.value("links", json::object()), times_per_action = line.value("action_time", json::object());
+      for (const auto& [link, c] : links.items())
+        for (const char* key : {"sent", "dropped", "delivered", "discarded", "rejected"})
+          messages[key] = messages[key].get<std::uint64_t>() + c.value(key, std::uint64_t{0});
+      for (const auto& [place, secs] : times_per_action.items())
+        action_time[place] = total_time > 0 ? secs.get<double>() / total_time : 0.0;
+    }
+  }
+  report.point = {{"parameters", parameters},
+                  {"world", o.world},
+                  {"episodes_requested", o.episodes},
+                  {"episodes", episodes.size()},
+                  {"complete", failure.empty() && static_cast<int>(episodes.size()) == o.episodes},
+                  {"seed", o.seed},
+                  {"measures", measured},
+                  {"ends", ends},
+                  {"messages", messages},
+                  {"action_share", action_time},
+                  {"curve", curve},
+                  {"verdicts", prediction.value("verdicts", json::array())},
+                  {"states", prediction.value("states", 0)},
+                  {"seconds", std::chrono::duration<double>(SteadyClock::now() - start).count()}};
+  if (!prediction_error.empty()) report.point["prediction_error"] = prediction_error;
+  if (!failure.empty()) report.point["failure"] = failure;
+  report.message = failure;
+  // Per-episode rows.
+  std::ostringstream csv;
+  csv << "episode,end,time";
+  for (const auto& m : net.measures)
+    if (m.kind == analysis::MeasureKind::kProbability) csv << "," << m.name;
+  csv << "\n";
+  for (const json& e : episodes) {
+    csv << e.value("episode", 0) << "," << e.value("end", "") << "," << e.value("time", 0.0);
+    for (const auto& m : net.measures)
+      if (m.kind == analysis::MeasureKind::kProbability)
+        csv << "," << (e.contains("measures") && e["measures"].value(m.name, false) ? 1 : 0);
+    csv << "\n";
+  }
+  analysis::write_file_atomically((dir / "episodes.csv").string(), csv.str());
+  const json results = {{"format", "tasknet-results/1"}, {"scenario", config["scenario"]}, {"name", scenario.name},
+                        {"description", scenario.description}, {"source", scenario.source}, {"config", config},
+                        {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
+                        {"points", json::array({report.point})}};
+  analysis::write_file_atomically((dir / "results.json").string(), results.dump(2) + "\n");
+  return report;
+}
+
+}  // namespace tasknet::runtime

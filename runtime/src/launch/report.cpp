@@ -1,0 +1,256 @@
+// tasknet report: one self-contained HTML page (inline SVG, no scripts, no network) and a
+// Markdown summary from results.json.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet::runtime {
+
+namespace fs = std::filesystem;
+using analysis::InputError;
+using nlohmann::json;
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string fmt(double v, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+struct Row {
+  std::string point, label, measure;
+  std::optional<double> prediction;
+  std::uint64_t count = 0, n = 0;
+  double proportion = 0, lo = 0, hi = 1;
+  std::optional<bool> inside;
+};
+
+std::vector<Row> rows_of(const json& results) {
+  std::vector<Row> rows;
+  for (const json& p : results["points"]) {
+    for (const auto& [name, m] : object_at(p, "measures").items()) {
+      Row r;
+      r.point = p.value("id", "point-0");
+      r.label = p.value("label", "");
+      if (r.label.empty())
+        for (const auto& [k, v] : object_at(p, "parameters").items())
+          r.label += (r.label.empty() ? "" : ", ") + k + "=" + v.get<std::string>();
+      if (r.label.empty()) r.label = "(scenario as written)";
+      r.measure = name;
+      if (m.contains("prediction")) r.prediction = m["prediction"].get<double>();
+      r.count = m.value("count", std::uint64_t{0});
+      r.n = m.value("n", std::uint64_t{0});
+      r.proportion = m.value("proportion", 0.0);
+      r.lo = m["interval"][0];
+      r.hi = m["interval"][1];
+      if (m.contains("inside")) r.inside = m["inside"].get<bool>();
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+// Predicted (circles) and measured with their intervals (squares, whiskers) per point.
+std::string comparison_svg(const std::vector<Row>& rows, const std::string& measure) {
+  std::vector<const Row*> rs;
+  for (const Row& r : rows)
+    if (r.measure == measure) rs.push_back(&r);
+  const int w = 640, h = 300, left = 60, right = 20, top = 20, bottom = 70;
+  const double pw = w - left - right, ph = h - top - bottom;
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' role='img' aria-label='"
+    << esc(measure) << ": predicted and measured'>";
+  s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='#fafafa' stroke='#ccc'/>";
+  for (int i = 0; i <= 4; ++i) {
+    const double y = top + ph * (1 - i / 4.0);
+    s << "<line x1='" << left << "' x2='" << left + pw << "' y1='" << y << "' y2='" << y << "' stroke='#e3e3e3'/>";
+    s << "<text x='" << left - 8 << "' y='" << y + 4 << "' font-size='11' text-anchor='end'>" << fmt(i / 4.0, 2) << "</text>";
+  }
+  const std::size_t n = rs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = left + pw * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
+    auto Y = [&](double v) { return top + ph * (1 - v); };
+    const Row& r = *rs[i];
+    s << "<line class='interval' x1='" << x + 6 << "' x2='" << x + 6 << "' y1='" << Y(r.lo) << "' y2='" << Y(r.hi)
+      << "' stroke='#d9730d' stroke-width='2'/>";
+    s << "<rect class='measured' x='" << x + 2 << "' y='" << Y(r.proportion) - 4 << "' width='8' height='8' fill='#d9730d'>"
+      << "<title>measured " << fmt(r.proportion) << " (" << r.count << "/" << r.n << ")</title></rect>";
+    if (r.prediction)
+      s << "<circle class='predicted' cx='" << x - 6 << "' cy='" << Y(*r.prediction) << "' r='5' fill='#2f6fdf'><title>predicted "
+        << fmt(*r.prediction) << "</title></circle>";
+    s << "<text x='" << x << "' y='" << top + ph + 16 << "' font-size='11' text-anchor='middle'>" << esc(r.label) << "</text>";
+  }
+  s << "<circle cx='" << left + 10 << "' cy='" << h - 18 << "' r='5' fill='#2f6fdf'/><text x='" << left + 20 << "' y='"
+    << h - 14 << "' font-size='12'>predicted (analysis)</text>";
+  s << "<rect x='" << left + 170 << "' y='" << h - 22 << "' width='8' height='8' fill='#d9730d'/><text x='" << left + 184
+    << "' y='" << h - 14 << "' font-size='12'>measured, with its 95 % Wilson interval</text>";
+  s << "</svg>";
+  return s.str();
+}
+
+std::string curve_svg(const json& curve, const std::string& label) {
+  const auto& t = curve["times"];
+  const auto& p = curve["predicted"];
+  const auto& m = curve["measured"];
+  if (t.empty()) return "";
+  const int w = 420, h = 240, left = 50, right = 15, top = 15, bottom = 40;
+  const double pw = w - left - right, ph = h - top - bottom;
+  const double tmax = std::max(1e-9, t.back().get<double>());
+  auto X = [&](double v) { return left + pw * v / tmax; };
+  auto Y = [&](double v) { return top + ph * (1 - v); };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' role='img' aria-label='curve "
+    << esc(label) << "'>";
+  s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='#fafafa' stroke='#ccc'/>";
+  for (int i = 0; i <= 2; ++i)
+    s << "<text x='" << left - 6 << "' y='" << Y(i / 2.0) + 4 << "' font-size='10' text-anchor='end'>" << fmt(i / 2.0, 1) << "</text>";
+  s << "<text x='" << left + pw << "' y='" << h - 22 << "' font-size='10' text-anchor='end'>t = " << fmt(tmax, 1) << " s</text>";
+  s << "<polyline class='predicted-curve' fill='none' stroke='#2f6fdf' stroke-width='2' points='";
+  for (std::size_t i = 0; i < t.size() && i < p.size(); ++i) s << X(t[i]) << "," << Y(p[i]) << " ";
+  s << "'/><polyline class='measured-curve' fill='none' stroke='#d9730d' stroke-width='2' points='";
+  for (std::size_t i = 0; i < t.size() && i < m.size(); ++i) {
+    if (i > 0) s << X(t[i]) << "," << Y(m[i - 1]) << " ";
+    s << X(t[i]) << "," << Y(m[i]) << " ";
+  }
+  s << "'/><text x='" << left + 6 << "' y='" << h - 8 << "' font-size='11' fill='#2f6fdf'>predicted P(by t)</text>"
+    << "<text x='" << left + 150 << "' y='" << h - 8 << "' font-size='11' fill='#d9730d'>measured share of episodes</text></svg>";
+  return s.str();
+}
+
+}  // namespace
+
+void write_report(const std::string& dir, const std::string& html_path, const std::string& md_path) {
+  const fs::path results_file = fs::path(dir) / "results.json";
+  if (!fs::exists(results_file)) throw InputError({results_file.string(), 0}, "no results here (run tasknet launch or experiment first)");
+  json results;
+  try {
+    results = json::parse(analysis::read_text_file(results_file.string()));
+  } catch (const json::exception& e) {
+    throw InputError({results_file.string(), 0}, std::string("not a results file: ") + e.what());
+  }
+  if (results.value("format", "") != "tasknet-results/1" || !results.contains("points"))
+    throw InputError({results_file.string(), 0}, "expected 'format: tasknet-results/1' with 'points'");
+  const std::vector<Row> rows = rows_of(results);
+  std::vector<std::string> measures;
+  for (const Row& r : rows)
+    if (std::find(measures.begin(), measures.end(), r.measure) == measures.end()) measures.push_back(r.measure);
+  const json& config = results.value("config", json::object());
+  const std::string name = results.value("name", "");
+  std::size_t inside = 0, judged = 0;
+  for (const Row& r : rows)
+    if (r.inside) {
+      ++judged;
+      inside += *r.inside;
+    }
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>TaskNet report: " << esc(name) << "</title>"
+    << "<style>body{font-family:system-ui,sans-serif;max-width:980px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}"
+       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}"
+       "th{background:#f0f0f0}.inside{color:#17803d;font-weight:600}.outside{color:#c62828;font-weight:600}"
+       "code,pre{background:#f5f5f5}pre{padding:8px;overflow:auto}.curves{display:flex;flex-wrap:wrap;gap:12px}"
+       "figure{margin:0}figcaption{font-size:13px;color:#555}</style></head><body>";
+  h << "<h1>Predicted vs measured: " << esc(name) << "</h1>";
+  h << "<p>This page compares what TaskNet's analysis of the plan <em>predicted</em> with what a team of robot processes "
+       "<em>did</em> when it ran the same plan. Each <strong>point</strong> is one setting of the parameters (for "
+       "example a message-loss probability); for each point the robots ran a number of episodes over real DDS, and every "
+       "named measure (for example “the pass succeeded”) was counted. A measurement is shown with its 95 % Wilson "
+       "interval; the verdict says whether the prediction lies inside it.</p>";
+  h << "<p><strong>Scenario:</strong> " << esc(results.value("scenario", "")) << "<br><strong>World:</strong> "
+    << esc(config.value("world", "")) << " (gspn: the plan's own stochastic models; ode: the physical soccer field)"
+    << "<br><strong>From:</strong> " << esc(results.value("source", "")) << "</p>";
+  h << "<p id='summary'><strong>" << inside << " of " << judged
+    << "</strong> predictions lie inside the measured interval.</p>";
+  h << "<h2>Verdicts</h2><table id='verdicts'><tr><th>point</th><th>parameters</th><th>measure</th><th>predicted</th>"
+       "<th>measured</th><th>95 % interval</th><th>verdict</th></tr>";
+  for (const Row& r : rows) {
+    h << "<tr class='point-row' data-point='" << esc(r.point) << "'><td>" << esc(r.point) << "</td><td>" << esc(r.label)
+      << "</td><td>" << esc(r.measure) << "</td><td>" << (r.prediction ? fmt(*r.prediction) : "—") << "</td><td>"
+      << fmt(r.proportion) << " (" << r.count << "/" << r.n << ")</td><td>[" << fmt(r.lo) << ", " << fmt(r.hi)
+      << "]</td><td class='" << (r.inside ? (*r.inside ? "inside'>inside" : "outside'>outside") : "'>—") << "</td></tr>";
+  }
+  h << "</table>";
+  for (const std::string& m : measures) {
+    h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
+      << "<figcaption>Predicted (blue) and measured (orange, with its 95 % interval) for each point.</figcaption></figure>";
+  }
+  bool any_curve = false;
+  for (const json& p : results["points"]) any_curve = any_curve || !p.value("curve", json::object()).empty();
+  if (any_curve) {
+    h << "<h2>Over time</h2><p>The predicted probability that the episode's end condition (<code>"
+      << esc(config.value("until", "")) << "</code>) holds by time t, against the share of episodes in which it did.</p>"
+      << "<div class='curves'>";
+    for (const json& p : results["points"]) {
+      const json curve = p.value("curve", json::object());
+      if (curve.empty()) continue;
+      const std::string label = p.value("label", p.value("id", ""));
+      h << "<figure>" << curve_svg(curve, label) << "<figcaption>" << esc(label) << "</figcaption></figure>";
+    }
+    h << "</div>";
+  }
+  h << "<h2>Messages</h2><table id='messages'><tr><th>point</th><th>sent</th><th>dropped</th><th>delivered</th>"
+       "<th>discarded (receiver not listening)</th><th>rejected</th></tr>";
+  for (const json& p : results["points"]) {
+    const json msg = p.value("messages", json::object());
+    h << "<tr><td>" << esc(p.value("label", p.value("id", ""))) << "</td>";
+    for (const char* k : {"sent", "dropped", "delivered", "discarded", "rejected"}) h << "<td>" << msg.value(k, 0) << "</td>";
+    h << "</tr>";
+  }
+  h << "</table>";
+  h << "<h2>Time share per action</h2><table id='actions'><tr><th>point</th><th>action</th><th>share of simulated time</th></tr>";
+  for (const json& p : results["points"])
+    for (const auto& [a, share] : object_at(p, "action_share").items())
+      h << "<tr><td>" << esc(p.value("label", p.value("id", ""))) << "</td><td>" << esc(a) << "</td><td>"
+        << fmt(share.get<double>()) << "</td></tr>";
+  h << "</table>";
+  h << "<h2>Logical verdicts of the model</h2><table id='logic'><tr><th>check</th><th>holds</th><th>detail</th></tr>";
+  if (!results["points"].empty())
+    for (const json& v : object_at(results["points"][0], "verdicts"))
+      h << "<tr><td>" << esc(v.value("name", "")) << "</td><td>" << (v.value("holds", false) ? "yes" : "no") << "</td><td>"
+        << esc(v.value("detail", "")) << "</td></tr>";
+  h << "</table>";
+  h << "<h2>Episodes</h2><table><tr><th>point</th><th>episodes</th><th>how they ended</th><th>wall time</th></tr>";
+  for (const json& p : results["points"]) {
+    std::string ends;
+    for (const auto& [k, v] : object_at(p, "ends").items()) ends += k + " " + v.dump() + " ";
+    h << "<tr><td>" << esc(p.value("label", p.value("id", ""))) << "</td><td>" << p.value("episodes", 0) << "</td><td>"
+      << esc(ends) << "</td><td>" << fmt(p.value("seconds", 0.0), 1) << " s</td></tr>";
+  }
+  h << "</table>";
+  h << "<h2>Configuration</h2><pre>" << esc(config.dump(2)) << "</pre><p>Versions: " << esc(results.value("versions", json::object()).dump())
+    << "</p></body></html>\n";
+  analysis::write_file_atomically(html_path, h.str());
+
+  std::ostringstream md;
+  md << "# Predicted vs measured: " << name << "\n\n" << inside << " of " << judged
+     << " predictions lie inside the measured 95 % Wilson interval.\n\n"
+     << "| point | parameters | measure | predicted | measured | 95 % interval | verdict |\n|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows)
+    md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << (r.prediction ? fmt(*r.prediction) : "—")
+       << " | " << fmt(r.proportion) << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi)
+       << "] | " << (r.inside ? (*r.inside ? "inside" : "outside") : "—") << " |\n";
+  md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "") << "\n";
+  analysis::write_file_atomically(md_path, md.str());
+}
+
+}  // namespace tasknet::runtime
