@@ -244,10 +244,10 @@ TEST(Security, OnlyTheTeamTalks) {
 }
 
 TEST(Malformed, RejectedCountedAndSurvived) {
-  Child receiver(cmd({"receive", "--domain", "119", "--robot", "R2", "--peer", "R1", "--count", "5", "--timeout", "15"}));
+  Child receiver(cmd({"receive", "--domain", "119", "--robot", "R2", "--peer", "R1", "--count", "5", "--timeout", "30"}));
   std::this_thread::sleep_for(500ms);
   Child forger(cmd({"forge", "--domain", "119", "--topic", "comm", "--sender", "R1", "--receiver", "R2", "--kind",
-                    "Bogus", "--count", "5", "--wait", "1"}));
+                    "Bogus", "--count", "5", "--wait", "20"}));
   ASSERT_EQ(forger.wait(30s), 0) << forger.err();
   ASSERT_EQ(receiver.wait(30s), 0) << receiver.err();
   const auto got = last_json(receiver.out());

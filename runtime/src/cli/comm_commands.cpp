@@ -346,10 +346,14 @@ struct ForgeOptions {
 int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o.dds, o.name));
   const std::string team = o.message_team.empty() ? o.dds.team : o.message_team;
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(o.wait * 1000)));
+  // Up to --wait seconds for a reader to match (an intruder that is refused never matches).
+  auto wait_for_reader = [&](auto& writer) {
+    wait_until(ctx.interrupted, std::chrono::milliseconds(static_cast<int>(o.wait * 1000) + 500),
+               [&] { return writer.matched() > 0; });
+  };
   if (o.topic == "comm") {
     comm::Writer<msg::CommMessage, msg::CommMessagePubSubType> w(*participant, "comm", comm::TopicKind::kCommand);
-    std::this_thread::sleep_for(500ms);
+    wait_for_reader(w);
     for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
       msg::CommMessage m;
       m.team(team);
@@ -364,7 +368,7 @@ int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
     w.wait_for_acknowledgments(3s);
   } else if (o.topic == "world") {
     comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> w(*participant, "world", comm::TopicKind::kState);
-    std::this_thread::sleep_for(500ms);
+    wait_for_reader(w);
     for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
       msg::WorldPredicates m;
       m.team(team);
