@@ -57,6 +57,7 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("file", o->file, "Experiment file (format tasknet-experiment/1, docs/results-format.md)")
         ->required()
         ->check(CLI::ExistingFile);
+    sub->add_option("-o,--out", o->out, "Results directory (default: the file's 'out', or FILE.results beside it)");
     sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });
   }

@@ -119,7 +119,8 @@ std::string format_seconds(double s) {
 }  // namespace
 
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted) {
-  const Experiment x = read_experiment(options.file);
+  Experiment x = read_experiment(options.file);
+  if (!options.out.empty()) x.out = options.out;
   // The cartesian product of the sweep, in file order.
   std::vector<std::vector<std::pair<std::string, std::string>>> points = {{}};
   for (const auto& [key, values] : x.sweep) {

@@ -31,7 +31,8 @@ std::pair<double, double> wilson_interval(std::uint64_t k, std::uint64_t n, doub
   const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 or k = n the bound is exactly 0 or 1; rounding must not move it inside.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 namespace {
@@ -222,6 +223,13 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     }
     for (auto& r : team) {
       if (r->running()) continue;
+      if (r->status() == 0) {
+        // A robot stops cleanly when the world tells it the run is over: give the world a moment
+        // to end too before calling it a failure.
+        const auto until = SteadyClock::now() + std::chrono::seconds(3);
+        while (world->running() && SteadyClock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!world->running()) break;
+      }
       if (o.restart == "restart" && restarts < 10) {
         std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n", r->name().c_str(), r->status());
         const std::string name = r->name();

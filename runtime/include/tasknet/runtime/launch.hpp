@@ -49,6 +49,7 @@ nlohmann::json predict(const LaunchOptions& options, const std::vector<double>& 
 
 struct ExperimentOptions {
   std::string file;
+  std::string out;  // overrides the file's `out`
   bool progress = true;
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).

@@ -1,0 +1,195 @@
+// tasknet launch / experiment / report with real processes over real DDS (domains 133–139; the
+// launcher picks the domain given to it).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "support/process.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::Child;
+using namespace std::chrono_literals;
+
+const std::string kSource = TASKNET_SOURCE_DIR;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("tasknet_launch_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+json read_json(const fs::path& f) {
+  std::ifstream in(f);
+  return json::parse(in);
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::size_t lines_in(const fs::path& f) {
+  std::ifstream in(f);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+// Processes whose command line names this domain (the team of a launch).
+int team_processes(int domain) {
+  const auto r = testing::run_process({"/usr/bin/pgrep", "-c", "-f", "domain " + std::to_string(domain) + " "}, 10s);
+  return std::atoi(r.out.c_str());
+}
+
+// For every point, the prediction must lie in the 99 % Wilson interval of the measurement.
+void expect_predictions_inside(const json& results, std::size_t points) {
+  ASSERT_EQ(results["points"].size(), points);
+  for (const json& p : results["points"]) {
+    ASSERT_TRUE(p["complete"].get<bool>()) << p.dump();
+    const json& m = p["measures"]["pass_success"];
+    const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], 2.5758293035489004);
+    const double predicted = m["prediction"];
+    EXPECT_GE(predicted, lo) << p["label"] << ": " << m.dump();
+    EXPECT_LE(predicted, hi) << p["label"] << ": " << m.dump();
+    EXPECT_EQ(m["n"], 400);
+  }
+}
+
+TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
+  // Deterministic environment (Table 6.2): P = 1 − p. 4 × 400 seeded episodes.
+  const fs::path out = fresh_dir("gspn_det");
+  const auto r = testing::run_process({TASKNET_BINARY, "experiment", kSource + "/configs/experiments/pass_loss_gspn.yaml",
+                                       "--out", out.string(), "--no-progress"},
+                                      600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json results = read_json(out / "results.json");
+  expect_predictions_inside(results, 4);
+  EXPECT_DOUBLE_EQ(results["points"][2]["measures"]["pass_success"]["prediction"].get<double>(), 0.7);
+  // The same point's traces replay.
+  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (out / "point-2/traces/R1.jsonl").string(),
+                                           (out / "point-2/traces/R2.jsonl").string(), "--scenario",
+                                           kSource + "/configs/thesis/pass.yaml", "--set", "comm.loss=0.300000"},
+                                          60s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+
+  // The report of that sweep: every point, its plots and the verdict table; Chromium opens it.
+  const auto rep = testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s);
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  const std::string html = slurp(out / "report.html");
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NE(html.find("<tr class='point-row' data-point='point-" + std::to_string(i) + "'>"), std::string::npos) << i;
+  EXPECT_NE(html.find("<table id='verdicts'>"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("class='predicted-curve'"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org"));  // no network: only the SVG namespace
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_NE(slurp(out / "report.md").find("4 of 4 predictions lie inside"), std::string::npos);
+  const fs::path profile = fresh_dir("chromium");
+  const auto dom = testing::run_process(
+      {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+       "--disable-background-networking", "--disable-component-update", "--disable-sync", "--enable-logging=stderr",
+       "--user-data-dir=" + profile.string(), "--dump-dom", "file://" + (out / "report.html").string()},
+      120s);
+  EXPECT_EQ(dom.exit_code, 0) << dom.err;
+  EXPECT_NE(dom.out.find("id=\"verdicts\""), std::string::npos) << dom.out.substr(0, 400);
+  std::size_t rows = 0;
+  for (std::size_t at = dom.out.find("class=\"point-row\""); at != std::string::npos;
+       at = dom.out.find("class=\"point-row\"", at + 1))
+    ++rows;
+  EXPECT_EQ(rows, 4u);
+  EXPECT_EQ(dom.err.find("CONSOLE"), std::string::npos) << dom.err;
+  EXPECT_EQ(dom.err.find("Uncaught"), std::string::npos) << dom.err;
+}
+
+TEST(Experiment, GspnWorldPassWithAProbabilisticEnvironmentAgrees) {
+  const fs::path out = fresh_dir("gspn_prob");
+  const auto r = testing::run_process({TASKNET_BINARY, "experiment",
+                                       kSource + "/configs/experiments/pass_probabilistic_loss_gspn.yaml", "--out",
+                                       out.string(), "--no-progress"},
+                                      600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_predictions_inside(read_json(out / "results.json"), 4);
+}
+
+TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
+  const fs::path dir = fresh_dir("resume");
+  std::ofstream(dir / "sweep.yaml") << "format: tasknet-experiment/1\nscenario: " << kSource
+                                    << "/configs/thesis/pass.yaml\nepisodes: 40\nuntil: pass_success\n"
+                                       "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
+  const fs::path out = dir / "out";
+  {
+    Child first({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(), "--no-progress"});
+    const auto deadline = std::chrono::steady_clock::now() + 120s;
+    while (!fs::exists(out / "point-0" / "results.json") && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+    ASSERT_TRUE(fs::exists(out / "point-0" / "results.json")) << first.err();
+    first.signal(SIGINT);
+    EXPECT_EQ(first.wait(30s), 130) << first.err();
+  }
+  const auto finished = fs::last_write_time(out / "point-0" / "results.json");
+  const auto again = testing::run_process(
+      {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(), "--no-progress"}, 300s);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("point 1/3 (loss=0.2): done before, kept"), std::string::npos) << again.err;
+  EXPECT_EQ(fs::last_write_time(out / "point-0" / "results.json"), finished);
+  const json results = read_json(out / "results.json");
+  ASSERT_EQ(results["points"].size(), 3u);
+  for (const json& p : results["points"]) EXPECT_TRUE(p["complete"].get<bool>()) << p["label"];
+}
+
+TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
+  const fs::path out = fresh_dir("sigint");
+  const int domain = 134;
+  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "100000", "--domain",
+                std::to_string(domain), "--mode", "factor:20", "--out", out.string(), "--no-progress"});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (lines_in(out / "logs" / "world.out") < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_GE(lines_in(out / "logs" / "world.out"), 3u) << launch.err();
+  EXPECT_EQ(team_processes(domain), 4);  // the launcher, the world and two robots
+  launch.signal(SIGINT);
+  EXPECT_EQ(launch.wait(20s), 130) << launch.err();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  const json results = read_json(out / "results.json");
+  EXPECT_FALSE(results["points"][0]["complete"].get<bool>());
+  EXPECT_GE(results["points"][0]["episodes"].get<int>(), 3);
+  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (out / "traces/R1.jsonl").string(),
+                                           (out / "traces/R2.jsonl").string(), (out / "traces/world.jsonl").string(),
+                                           "--scenario", kSource + "/configs/thesis/pass.yaml"},
+                                          60s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
+  const fs::path out = fresh_dir("bad");
+  const auto r = testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--delay",
+                                       "gamma:2", "--out", (out / "run").string()},
+                                      30s);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX\n");
+  EXPECT_FALSE(fs::exists(out / "run"));
+}
+
+TEST(Report, WilsonIntervalsAreExactAtTheEnds) {
+  EXPECT_EQ(runtime::wilson_interval(400, 400, 1.96).second, 1.0);
+  EXPECT_EQ(runtime::wilson_interval(0, 50, 1.96).first, 0.0);
+  const auto [lo, hi] = runtime::wilson_interval(70, 100, 1.959963984540054);
+  EXPECT_NEAR(lo, 0.6041, 1e-4);  // the textbook values for 70/100
+  EXPECT_NEAR(hi, 0.7810, 1e-4);
+}
+
+}  // namespace
+}  // namespace tasknet
