@@ -194,11 +194,14 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     }
   }
   // The sweep's files: every point so far (a stopped sweep resumes where it stopped).
-  json first_config = json::object();
+  json first_config = json::object(), first = json::object();
   if (!launches.empty() && fs::exists(fs::path(launches[0].out) / "config.json"))
     first_config = json::parse(analysis::read_text_file((fs::path(launches[0].out) / "config.json").string()));
+  if (!launches.empty() && fs::exists(fs::path(launches[0].out) / "results.json"))
+    first = json::parse(analysis::read_text_file((fs::path(launches[0].out) / "results.json").string()));
   const json results = {{"format", "tasknet-results/1"}, {"experiment", fs::absolute(options.file).string()},
                         {"scenario", x.base.scenario}, {"name", first_config.value("name", "")},
+                        {"source", first.value("source", "")}, {"description", first.value("description", "")},
                         {"config", first_config},
                         {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
                         {"points", all}};

@@ -179,6 +179,7 @@ void write_report(const std::string& dir, const std::string& html_path, const st
   h << "<p><strong>Scenario:</strong> " << esc(results.value("scenario", "")) << "<br><strong>World:</strong> "
     << esc(config.value("world", "")) << " (gspn: the plan's own stochastic models; ode: the physical soccer field)"
     << "<br><strong>From:</strong> " << esc(results.value("source", "")) << "</p>";
+  if (!results.value("description", "").empty()) h << "<p>" << esc(results.value("description", "")) << "</p>";
   h << "<p id='summary'><strong>" << inside << " of " << judged
     << "</strong> predictions lie inside the measured interval.</p>";
   h << "<h2>Verdicts</h2><table id='verdicts'><tr><th>point</th><th>parameters</th><th>measure</th><th>predicted</th>"
