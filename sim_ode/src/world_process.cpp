@@ -154,6 +154,15 @@ class WorldProcess {
   }
 
  private:
+  void accumulate_shares(double dt) {
+    if (dt <= 0) return;
+    for (std::size_t i = 0; i < net_.measures.size(); ++i) {
+      const auto& m = net_.measures[i];
+      if (m.kind == analysis::MeasureKind::kProbability && m.expression && m.expression->evaluate(world_->marking().data()) != 0)
+        shares_[i] += dt;
+    }
+  }
+
   void lost_robot_set(const std::string& r) {
     std::lock_guard<std::mutex> lock(lost_mutex_);
     lost_robot_ = r;
@@ -258,6 +267,7 @@ class WorldProcess {
   std::string run_episode(std::uint32_t episode, const std::atomic<bool>& interrupted) {
     episode_ = episode;
     tick_ = 0;
+    shares_.assign(net_.measures.size(), 0.0);
     world_->reset();
     for (auto& [r, v] : views_) v = {};
     trace_.write(0, "episode", episode_, tick_, {{"action", "start"}});
@@ -309,6 +319,7 @@ class WorldProcess {
       const bool world_first = next && (robot_next < 0 || *next <= robot_next);
       const double t_next = world_first ? *next : std::max(robot_next, t);
       if (t_next > o_.max_time) {
+        accumulate_shares(o_.max_time - t);
         world_->advance(o_.max_time, false);
         t = o_.max_time;
         end = "max-time";
@@ -318,6 +329,7 @@ class WorldProcess {
         const auto due = wall_start + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(t_next / o_.factor));
         while (SteadyClock::now() < due && !interrupted.load()) std::this_thread::sleep_for(std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
       }
+      accumulate_shares(t_next - t);
       t = t_next;
       for (const std::string& f : world_->advance(t, world_first))
         trace_.write(t, "world", episode_, tick_ + 1, {{"fired", f}});
@@ -330,7 +342,12 @@ class WorldProcess {
     json actions = json::object();
     for (const auto& [r, v] : views_) actions[r] = v.active;
     trace_.write(t, "outcome", episode_, tick_, {{"end", end}, {"time", t}, {"measures", measures}, {"active", actions}});
-    json line = {{"episode", episode_}, {"end", end}, {"time", t}, {"ticks", tick_}, {"measures", measures}};
+    // Time shares: the fraction of the episode's simulated time each probability measure held.
+    json shares = json::object();
+    for (std::size_t i = 0; i < net_.measures.size(); ++i)
+      if (net_.measures[i].kind == analysis::MeasureKind::kProbability && t > 0) shares[net_.measures[i].name] = shares_[i] / t;
+    json line = {{"episode", episode_}, {"end", end}, {"time", t}, {"ticks", tick_}, {"measures", measures},
+                 {"time_share", shares}};
     std::printf("%s\n", line.dump().c_str());
     std::fflush(stdout);
     trace_.write(t, "episode", episode_, tick_, {{"action", "end"}, {"detail", end}});
@@ -361,6 +378,7 @@ class WorldProcess {
   std::uint32_t episode_ = 0;
   std::uint64_t tick_ = 0;
   double last_time_ = 0;
+  std::vector<double> shares_;  // per measure: simulated time it held in this episode
 };
 
 }  // namespace

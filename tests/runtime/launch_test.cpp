@@ -124,6 +124,32 @@ TEST(Experiment, GspnWorldPassWithAProbabilisticEnvironmentAgrees) {
   expect_predictions_inside(read_json(out / "results.json"), 4);
 }
 
+// §6.2.2, three robots playing on (Table 6.4): the share of time with two or more robots catching
+// the ball, measured over 20 episodes of simulated play (batch means), against the steady state.
+json soccer_share(const std::string& which, const std::string& max_time, int domain) {
+  const fs::path out = fresh_dir("soccer_" + which);
+  const auto r = testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/coordinated_soccer.yaml",
+                                       "--set", "case=" + which, "--episodes", "20", "--max-time", max_time, "--seed",
+                                       "6", "--domain", std::to_string(domain), "--out", out.string(), "--no-progress"},
+                                      600s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return read_json(out / "results.json")["points"][0]["measures"]["catchers_ge2"];
+}
+
+TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseA) {
+  const json m = soccer_share("A", "200", 135);
+  EXPECT_EQ(m["prediction"].get<double>(), 0.0);
+  EXPECT_EQ(m["time_share"]["mean"].get<double>(), 0.0);  // never, as the model says
+}
+
+TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseB) {
+  const json m = soccer_share("B", "500", 136);
+  const double predicted = m["prediction"], mean = m["time_share"]["mean"], se = m["time_share"]["standard_error"];
+  EXPECT_GT(predicted, 0.005);
+  EXPECT_GT(se, 0.0);
+  EXPECT_NEAR(mean, predicted, 2.5758 * se) << m.dump();  // 99 % batch-means interval
+}
+
 TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path dir = fresh_dir("resume");
   std::ofstream(dir / "sweep.yaml") << "format: tasknet-experiment/1\nscenario: " << kSource

@@ -33,20 +33,21 @@ fs::path fresh_dir(const std::string& name) {
   return dir;
 }
 
-std::vector<json> read_lines(const fs::path& file) {
+std::vector<json> json_lines(std::istream& in) {
   std::vector<json> out;
-  std::ifstream in(file);
   for (std::string line; std::getline(in, line);)
     if (!line.empty() && line[0] == '{') out.push_back(json::parse(line));
   return out;
 }
 
+std::vector<json> read_lines(const fs::path& file) {
+  std::ifstream in(file);
+  return json_lines(in);
+}
+
 std::vector<json> stdout_lines(const std::string& text) {
-  std::vector<json> out;
   std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty() && line[0] == '{') out.push_back(json::parse(line));
-  return out;
+  return json_lines(in);
 }
 
 struct TeamRun {

@@ -311,6 +311,20 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
       entry["prediction"] = p;
       entry["inside"] = p >= lo && p <= hi;
     }
+    // The share of simulated time the measure held: batch means over the episodes (each
+    // episode one batch), with a normal interval; the steady-state prediction applies.
+    std::vector<double> shares;
+    for (const json& e : episodes)
+      if (e.contains("time_share") && e["time_share"].contains(m.name)) shares.push_back(e["time_share"][m.name]);
+    if (!shares.empty()) {
+      double mean = 0, var = 0;
+      for (double v : shares) mean += v;
+      mean /= static_cast<double>(shares.size());
+      for (double v : shares) var += (v - mean) * (v - mean);
+      const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) / static_cast<double>(shares.size())) : 0.0;
+      entry["time_share"] = {{"mean", mean}, {"standard_error", se}, {"batches", shares.size()},
+                             {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
+    }
     measured[m.name] = entry;
   }
   json curve = json::object();

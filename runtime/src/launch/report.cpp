@@ -191,6 +191,34 @@ void write_report(const std::string& dir, const std::string& html_path, const st
       << "]</td><td class='" << (r.inside ? (*r.inside ? "inside'>inside" : "outside'>outside") : "'>—") << "</td></tr>";
   }
   h << "</table>";
+  bool any_share = false;
+  for (const json& p : results["points"])
+    for (const auto& [name, m] : object_at(p, "measures").items()) any_share = any_share || m.contains("time_share");
+  if (any_share) {
+    h << "<h2>Share of time</h2><p>The fraction of simulated time each measure held, averaged over the episodes "
+         "(each episode one batch; 95 % normal interval of the batch means), against the analyser's steady-state "
+         "probability. This is the comparison that counts for plans that play on (a ball reset after a goal, "
+         "Table 6.4); for plans that end it mostly reflects the end state.</p>"
+         "<table id='time-share'><tr><th>point</th><th>measure</th><th>predicted (steady state)</th>"
+         "<th>measured share</th><th>95 % interval</th><th>verdict</th></tr>";
+    for (const json& p : results["points"]) {
+      for (const auto& [name, m] : object_at(p, "measures").items()) {
+        if (!m.contains("time_share")) continue;
+        const json& ts = m["time_share"];
+        const double lo = ts["interval"][0], hi = ts["interval"][1];
+        std::string verdict = "—";
+        if (m.contains("prediction")) {
+          const double pr = m["prediction"];
+          verdict = pr >= lo - 1e-12 && pr <= hi + 1e-12 ? "inside" : "outside";
+        }
+        h << "<tr><td>" << esc(p.value("label", p.value("id", ""))) << "</td><td>" << esc(name) << "</td><td>"
+          << (m.contains("prediction") ? fmt(m["prediction"].get<double>(), 4) : "—") << "</td><td>"
+          << fmt(ts["mean"].get<double>(), 4) << "</td><td>[" << fmt(lo, 4) << ", " << fmt(hi, 4) << "]</td><td class='"
+          << (verdict == "—" ? "" : verdict) << "'>" << verdict << "</td></tr>";
+      }
+    }
+    h << "</table>";
+  }
   for (const std::string& m : measures) {
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
       << "<figcaption>Predicted (blue) and measured (orange, with its 95 % interval) for each point.</figcaption></figure>";
