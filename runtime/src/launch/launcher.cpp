@@ -110,6 +110,27 @@ std::vector<json> read_json_lines(const fs::path& file) {
 
 int default_domain() { return 160 + static_cast<int>(::getpid() % 60); }
 
+// Counts a needle in what was appended to a file since the last call (live progress).
+class FileTail {
+ public:
+  explicit FileTail(fs::path file) : file_(std::move(file)) {}
+  std::size_t count(const std::string& needle) {
+    std::ifstream in(file_, std::ios::binary);
+    if (!in) return total_;
+    in.seekg(static_cast<std::streamoff>(offset_));
+    std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t end = chunk.rfind('\n');
+    if (end == std::string::npos) return total_;
+    for (std::size_t at = chunk.find(needle); at != std::string::npos && at < end; at = chunk.find(needle, at + 1)) ++total_;
+    offset_ += end + 1;
+    return total_;
+  }
+
+ private:
+  fs::path file_;
+  std::size_t offset_ = 0, total_ = 0;
+};
+
 }  // namespace
 
 json predict(const LaunchOptions& o, const std::vector<double>& times) {
@@ -210,6 +231,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   auto world = std::make_unique<ChildProcess>("world", sim_args, world_out.string(), (dir / "logs" / "world.log").string());
 
   LaunchReport report;
+  std::vector<FileTail> robot_traces;
+  for (const std::string& r : robots) robot_traces.emplace_back(dir / "traces" / (r + ".jsonl"));
   const auto start = SteadyClock::now();
   std::size_t shown = 0;
   double last_line = -1e9;
@@ -258,9 +281,11 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
           for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m, false);
           outcome = " · " + m + " " + std::to_string(k) + "/" + std::to_string(episodes.size());
         }
+        std::size_t dropped = 0;
+        for (FileTail& t : robot_traces) dropped += t.count("\"kind\":\"dropped\"");
         const double secs = std::chrono::duration<double>(SteadyClock::now() - start).count();
-        std::fprintf(stderr, "%s%s: episode %zu/%d%s · %.1f s%s", tty ? "\r" : "", scenario.name.c_str(), shown,
-                     o.episodes, outcome.c_str(), secs, tty ? "   " : "\n");
+        std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s", tty ? "\r" : "",
+                     scenario.name.c_str(), shown, o.episodes, outcome.c_str(), dropped, secs, tty ? "   " : "\n");
         std::fflush(stderr);
       }
     }
