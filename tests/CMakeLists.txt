@@ -1,5 +1,14 @@
 include(GoogleTest)
 
+# Sanitizer builds: libfastrtps 2.9 itself deletes its best-effort RTPS endpoints with a sized
+# delete that does not match their allocation (RTPSWriter/RTPSReader destructors, outside our
+# code); ASan's check for that is switched off for the processes the tests start, every other
+# check stays on.
+set(TASKNET_TEST_ENVIRONMENT "")
+if(TASKNET_SANITIZE)
+  set(TASKNET_TEST_ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()
+
 add_library(tasknet_test_support STATIC support/process.cpp)
 target_include_directories(tasknet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 

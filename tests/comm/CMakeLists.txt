@@ -11,4 +11,5 @@ target_compile_definitions(tasknet_comm_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TASKNET_BINARY="$<TARGET_FILE:tasknet>")
 add_dependencies(tasknet_comm_tests tasknet)
-gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")

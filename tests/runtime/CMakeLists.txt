@@ -13,4 +13,5 @@ target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_ROBOT="$<TARGET_FILE:tasknet-robot>"
   TASKNET_SIM="$<TARGET_FILE:tasknet-sim>")
 add_dependencies(tasknet_runtime_tests tasknet tasknet-robot tasknet-sim)
-gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
