@@ -60,7 +60,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
     throw InputError({scenario.file, 0}, "no robot '" + robot + "' in scenario '" + scenario.name +
                                              "'; its robots are " + list);
   }
-  const bool single = scenario.robots.empty();
+  // With one robot, everything named for no robot is its own (the §6.1 and §7.3 models are untagged).
+  const bool single = program.team_.size() == 1;
   const Net& net = program.expanded_->net;
   const auto& t_origin = program.expanded_->transition_origin;
   const auto& p_origin = program.expanded_->place_origin;

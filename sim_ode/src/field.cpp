@@ -323,7 +323,7 @@ struct Field::Impl {
         target = std::abs(p.y - b.y) < touch + 0.3 ? Vec2{p.x, b.y + side * (touch + 0.5)}
                                                    : Vec2{b.x - touch - 0.4, p.y};
       }
-      drive(r, target, 0, c.robot_speed);
+      drive(r, target, face_ball, c.robot_speed);  // keeps the ball in sight (its running-condition)
     } else if (k == "Dribble2Goal") {
       drive(r, {hl - 1.5, std::clamp(p.y, -1.0, 1.0)}, face_of(opp_goal), r.holding ? c.dribble_speed : 0);
     } else if (k == "Dribble2KickerPosture") {
@@ -354,7 +354,6 @@ struct Field::Impl {
     } else {  // StandBy, Stop and anything unknown: hold the position
       drive(r, p, h, 0);
     }
-    (void)face_ball;
   }
 
   void grabber(Robot& r) {
@@ -530,7 +529,10 @@ std::map<std::string, bool> Field::predicates(bool single) const {
     for (const auto& [name, value] : mine) {
       if (name == "NearOwnGoal" || name == "MidField" || name == "NearOppGoal") {
         out[r.tag + name] = value;
-        if (single) out["Robot" + name] = value;
+        if (single) {
+          out["Robot" + name] = value;
+          out[name] = value;
+        }
       } else {
         out[r.tag + name] = value;
         if (single) out[name] = value;
@@ -556,7 +558,7 @@ FieldSetup setup_from_predicates(const FieldConfig& c, const std::vector<std::st
   for (int i = 0; i < n; ++i) {
     const std::string& tag = robots[static_cast<std::size_t>(i)];
     auto has = [&](const std::string& name) { return is(tag + name) || (single && is(name)); };
-    auto zone = [&](const std::string& name) { return is(tag + name) || (single && is("Robot" + name)); };
+    auto zone = [&](const std::string& name) { return is(tag + name) || (single && (is("Robot" + name) || is(name))); };
     RobotSetup r;
     r.tag = tag;
     r.position = {0, -c.width / 4 + (n > 1 ? c.width / 2 * i / (n - 1) : 0)};

@@ -90,7 +90,8 @@ class OdeWorldModel final : public WorldModel {
                 std::uint64_t seed, double period, std::vector<std::string>& warnings)
       : scenario_(scenario), net_(expanded.net), field_(config, seed), period_(period) {
     robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
-    single_ = scenario.robots.empty();
+    // One robot: the §6.1/§7.3 models name its predicates without a tag (HasBall, NearOwnGoal).
+    single_ = robots_.size() == 1;
     // The world's predicates are the net's predicates that no robot owns.
     std::set<analysis::PlaceIndex> robot_owned;
     for (const std::string& r : robots_) {
