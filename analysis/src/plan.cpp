@@ -6,6 +6,7 @@
 #include <set>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/firing.hpp"
 
 namespace tasknet::analysis {
 
@@ -77,9 +78,7 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
       program.transitions_.push_back(t);
     }
   }
-  std::stable_sort(program.transitions_.begin(), program.transitions_.end(), [&](TransitionIndex a, TransitionIndex b) {
-    return net.transition(a).priority > net.transition(b).priority;
-  });
+  sort_by_priority(net, program.transitions_);
 
   // Communication links of this robot.
   std::set<PlaceIndex> comm_predicates;

@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/yaml_input.hpp"
 
 namespace tasknet::sim_ode {
 
@@ -25,13 +25,7 @@ OdeLibrary::~OdeLibrary() { dCloseODE(); }
 
 FieldConfig load_field_config(const std::string& path) {
   FieldConfig c;
-  const std::string text = analysis::read_text_file(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({path, e.mark.line + 1}, "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = analysis::load_yaml_file(path).root;
   if (!root.IsMap()) throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
   std::map<std::string, double*> numbers = {
       {"length", &c.length}, {"width", &c.width}, {"goal_width", &c.goal_width}, {"goal_depth", &c.goal_depth},
@@ -50,24 +44,18 @@ FieldConfig load_field_config(const std::string& path) {
     const int line = kv.first.Mark().line + 1;
     if (key == "format") continue;
     if (key == "quickstep_iterations") {
-      try {
-        c.quickstep_iterations = kv.second.as<int>();
-      } catch (const YAML::Exception&) {
-        throw InputError({path, line}, "'quickstep_iterations' must be an integer");
-      }
-      if (c.quickstep_iterations < 1) throw InputError({path, line}, "'quickstep_iterations' must be ≥ 1");
+      const long long n = analysis::scalar_integer(path, kv.second, "'quickstep_iterations'");
+      if (n < 1 || n > 1000) throw InputError({path, line}, "'quickstep_iterations' must be in 1..1000");
+      c.quickstep_iterations = static_cast<int>(n);
       continue;
     }
     if (key == "obstacles") {
       if (!kv.second.IsSequence()) throw InputError({path, line}, "'obstacles' must be a list of [x, y]");
       for (const auto& o : kv.second) {
         if (!o.IsSequence() || o.size() != 2)
-          throw InputError({path, o.Mark().line + 1}, "an obstacle is [x, y] in metres");
-        try {
-          c.obstacles.push_back({o[0].as<double>(), o[1].as<double>()});
-        } catch (const YAML::Exception&) {
-          throw InputError({path, o.Mark().line + 1}, "an obstacle is [x, y] in metres");
-        }
+          throw InputError(analysis::location_of(path, o), "an obstacle is [x, y] in metres");
+        c.obstacles.push_back({analysis::scalar_double(path, o[0], "an obstacle's x"),
+                               analysis::scalar_double(path, o[1], "an obstacle's y")});
       }
       continue;
     }
@@ -78,11 +66,7 @@ FieldConfig load_field_config(const std::string& path) {
       throw InputError({path, line}, "unknown key '" + key + "' in the field file; expected one of: " + known +
                                          "obstacles, quickstep_iterations");
     }
-    try {
-      *it->second = kv.second.as<double>();
-    } catch (const YAML::Exception&) {
-      throw InputError({path, line}, "'" + key + "' must be a number");
-    }
+    *it->second = analysis::scalar_double(path, kv.second, "'" + key + "'");
     if (!(std::isfinite(*it->second)) || (*it->second < 0))
       throw InputError({path, line}, "'" + key + "' must be a finite number ≥ 0");
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/firing.hpp"
 
 namespace tasknet::sim_ode {
 
@@ -14,17 +15,6 @@ using analysis::Role;
 namespace {
 // A cycle of world immediates would never settle; the analyser reports it as a vanishing loop.
 constexpr std::size_t kMaxImmediateFirings = 100000;
-
-template <class Weight>
-TransitionIndex weighted_pick(const std::vector<TransitionIndex>& options, double total, Weight weight,
-                              std::mt19937_64& rng) {
-  double pick = std::uniform_real_distribution<double>(0, total)(rng);
-  for (TransitionIndex t : options) {
-    if (pick < weight(t)) return t;
-    pick -= weight(t);
-  }
-  return options.back();
-}
 }  // namespace
 
 GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded, std::uint64_t seed)
@@ -53,9 +43,7 @@ GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::Expande
     owned_[t] = true;
     (tr.immediate() ? immediates_ : exponentials_).push_back(t);
   }
-  std::stable_sort(immediates_.begin(), immediates_.end(), [&](TransitionIndex a, TransitionIndex b) {
-    return net.transition(a).priority > net.transition(b).priority;
-  });
+  analysis::sort_by_priority(net, immediates_);
   for (const auto& p : analysis::predicates_of(net))
     if (!robot_predicates.count(p.positive)) predicates_.push_back(p);
   firings_.assign(net.transition_count(), 0);
@@ -87,47 +75,20 @@ void GspnWorld::set_active(const std::string& robot, const std::vector<std::stri
 
 std::vector<TransitionIndex> GspnWorld::settle() {
   std::vector<TransitionIndex> fired;
-  std::vector<TransitionIndex> level;
-  for (;;) {
+  while (const auto chosen = analysis::choose_immediate(*net_, immediates_, marking_, rng_)) {
     if (fired.size() == kMaxImmediateFirings)
       throw std::runtime_error("the world's immediate transitions do not settle (vanishing loop)");
-    level.clear();
-    int priority = 0;
-    double total = 0;
-    for (TransitionIndex t : immediates_) {
-      const auto& tr = net_->transition(t);
-      if (!level.empty() && tr.priority != priority) break;
-      if (!net_->locally_enabled(t, marking_)) continue;
-      priority = tr.priority;
-      level.push_back(t);
-      total += tr.weight;
-    }
-    if (level.empty()) return fired;
-    const TransitionIndex chosen =
-        weighted_pick(level, total, [&](TransitionIndex t) { return net_->transition(t).weight; }, rng_);
-    marking_ = net_->fire(chosen, marking_);
-    ++firings_[chosen];
-    fired.push_back(chosen);
+    marking_ = net_->fire(*chosen, marking_);
+    ++firings_[*chosen];
+    fired.push_back(*chosen);
   }
+  return fired;
 }
 
 std::optional<WorldEvent> GspnWorld::draw_next() {
-  double total = 0;
-  std::vector<TransitionIndex> enabled;
-  std::vector<double> rates(net_->transition_count(), 0.0);
-  for (TransitionIndex t : exponentials_) {
-    const analysis::Tokens degree = net_->enabling_degree(t, marking_);
-    if (!degree) continue;
-    const auto& tr = net_->transition(t);
-    rates[t] = tr.server == analysis::Server::kInfinite ? tr.rate * degree : tr.rate;
-    enabled.push_back(t);
-    total += rates[t];
-  }
-  if (total <= 0) return std::nullopt;
-  WorldEvent e;
-  e.time = time_ + std::exponential_distribution<double>(total)(rng_);
-  e.transition = weighted_pick(enabled, total, [&](TransitionIndex t) { return rates[t]; }, rng_);
-  return e;
+  const auto next = analysis::race(*net_, exponentials_, marking_, rng_);
+  if (!next) return std::nullopt;
+  return WorldEvent{time_ + next->delay, next->transition};
 }
 
 void GspnWorld::advance(double time, std::optional<TransitionIndex> t) {

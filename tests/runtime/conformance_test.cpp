@@ -8,6 +8,7 @@
 #include <random>
 #include <unordered_set>
 
+#include "tasknet/analysis/firing.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/state_space.hpp"
@@ -169,15 +170,12 @@ class Harness {
   bool step() {
     const double now = world_.time();
     std::optional<sim_ode::WorldEvent> world_next = world_.draw_next();
-    double total = 0;
-    std::vector<std::pair<TransitionIndex, double>> net_enabled;
-    for (TransitionIndex t : network_) {
-      if (net_.transition(t).immediate() || !net_.locally_enabled(t, world_.marking())) continue;
-      net_enabled.emplace_back(t, net_.transition(t).rate);
-      total += net_.transition(t).rate;
-    }
+    std::vector<TransitionIndex> timed;
+    for (TransitionIndex t : network_)
+      if (!net_.transition(t).immediate()) timed.push_back(t);
+    const std::optional<analysis::RaceOutcome> network_next = analysis::race(net_, timed, world_.marking(), rng_);
     std::optional<double> network_time;
-    if (total > 0) network_time = now + std::exponential_distribution<double>(total)(rng_);
+    if (network_next) network_time = now + network_next->delay;
     std::optional<std::pair<double, std::size_t>> perception;
     for (std::size_t i = 0; i < executors_.size(); ++i)
       if (auto t = executors_[i].next_perception_event(); t && (!perception || *t < perception->first))
@@ -192,15 +190,7 @@ class Harness {
       world_.advance(best, world_next->transition);
     } else if (which == 1) {
       world_.advance(best);
-      double pick = std::uniform_real_distribution<double>(0, total)(rng_);
-      TransitionIndex chosen = net_enabled.back().first;
-      for (const auto& [t, rate] : net_enabled) {
-        if (pick < rate) {
-          chosen = t;
-          break;
-        }
-        pick -= rate;
-      }
+      const TransitionIndex chosen = network_next->transition;
       fire_in_world(chosen);
     } else {
       world_.advance(best);

@@ -24,12 +24,7 @@ using namespace std::chrono_literals;
 
 const std::string kSource = TASKNET_SOURCE_DIR;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tasknet_launch_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("launch_" + name); }
 
 json read_json(const fs::path& f) {
   std::ifstream in(f);

@@ -26,12 +26,7 @@ using namespace std::chrono_literals;
 
 const std::string kPass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tasknet_robot_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("robot_" + name); }
 
 std::vector<json> json_lines(std::istream& in) {
   std::vector<json> out;
@@ -57,7 +52,10 @@ struct TeamRun {
   fs::path dir;
 };
 
-TeamRun run_pass(const std::string& name, int domain, int episodes, std::vector<std::string> robot_args) {
+// The PASS team: two robots and the world (by default the GSPN world, seed 5; `world_args` replace
+// those defaults).
+TeamRun run_pass(const std::string& name, int domain, int episodes, std::vector<std::string> robot_args,
+                 std::vector<std::string> world_args = {"--seed", "5"}) {
   TeamRun run;
   run.dir = fresh_dir(name);
   const std::string d = std::to_string(domain);
@@ -69,8 +67,10 @@ TeamRun run_pass(const std::string& name, int domain, int episodes, std::vector<
   };
   Child r1(robot("R1"));
   Child r2(robot("R2"));
-  Child world({TASKNET_SIM, "--scenario", kPass, "--domain", d, "--episodes", std::to_string(episodes), "--seed", "5",
-               "--trace", (run.dir / "world.jsonl").string(), "--quiet"});
+  std::vector<std::string> world_argv = {TASKNET_SIM, "--scenario", kPass, "--domain", d, "--episodes",
+                                         std::to_string(episodes), "--trace", (run.dir / "world.jsonl").string(), "--quiet"};
+  world_argv.insert(world_argv.end(), world_args.begin(), world_args.end());
+  Child world(world_argv);
   run.world_status = world.wait(120s);
   run.r1_status = r1.wait(10s);
   run.r2_status = r2.wait(10s);
@@ -258,24 +258,8 @@ TEST(RobotProcesses, ABadScenarioIsRefusedWithItsFileAndLine) {
 
 TEST(RobotProcesses, ThePassOnTheOdeFieldRepeatsByteForByteInLockstep) {
   auto run = [&](const std::string& name) {
-    TeamRun run;
-    run.dir = fresh_dir(name);
-    const std::string d = "132";
-    auto robot = [&](const std::string& r) {
-      return std::vector<std::string>{TASKNET_ROBOT, "--scenario", kPass, "--robot", r, "--domain", d, "--quiet",
-                                      "--loss", "0", "--seed", "4", "--trace", (run.dir / (r + ".jsonl")).string()};
-    };
-    Child r1(robot("R1"));
-    Child r2(robot("R2"));
-    Child world({TASKNET_SIM, "--scenario", kPass, "--world", "ode", "--domain", d, "--episodes", "3", "--seed", "8",
-                 "--end", "#action.R2StandBy > 0", "--max-time", "60", "--trace", (run.dir / "world.jsonl").string(),
-                 "--quiet"});
-    run.world_status = world.wait(120s);
-    run.r1_status = r1.wait(10s);
-    run.r2_status = r2.wait(10s);
-    run.episodes = stdout_lines(world.out());
-    run.world_err = world.err();
-    return run;
+    return run_pass(name, 132, 3, {"--loss", "0", "--seed", "4"},
+                    {"--world", "ode", "--seed", "8", "--end", "#action.R2StandBy > 0", "--max-time", "60"});
   };
   const TeamRun first = run("ode1"), second = run("ode2");
   ASSERT_EQ(first.world_status, 0) << first.world_err;

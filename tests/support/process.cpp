@@ -10,6 +10,13 @@
 
 namespace tasknet::testing {
 
+std::filesystem::path fresh_directory(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tasknet_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 ProcessResult run_process(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
                           std::chrono::milliseconds interrupt_after) {
   int out_pipe[2], err_pipe[2];

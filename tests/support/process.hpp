@@ -3,10 +3,15 @@
 // timeout, and never leaves the child behind.
 
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace tasknet::testing {
+
+// An empty directory of its own under the system's temporary directory, for files a test writes
+// (named after the test and this process, so parallel tests never share one).
+std::filesystem::path fresh_directory(const std::string& name);
 
 struct ProcessResult {
   int exit_code = -1;     // exit status, or 128 + signal

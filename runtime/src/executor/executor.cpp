@@ -1,5 +1,7 @@
 #include "tasknet/runtime/executor.hpp"
 
+#include "tasknet/analysis/firing.hpp"
+
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -83,29 +85,10 @@ void Executor::deliver(double time, const Link& link) {
 void Executor::draw_filter_event() {
   next_filter_time_.reset();
   next_filter_transition_.reset();
-  const analysis::Net& net = program_.net();
-  double total = 0;
-  std::vector<std::pair<TransitionIndex, double>> enabled;
-  for (TransitionIndex t : program_.perception_transitions()) {
-    const analysis::Tokens degree = net.enabling_degree(t, marking_);
-    if (degree == 0) continue;
-    const auto& tr = net.transition(t);
-    const double rate = tr.server == analysis::Server::kInfinite ? tr.rate * degree : tr.rate;
-    enabled.emplace_back(t, rate);
-    total += rate;
-  }
-  if (total <= 0) return;
-  std::exponential_distribution<double> wait(total);
-  next_filter_time_ = time_ + wait(rng_);
-  double pick = std::uniform_real_distribution<double>(0, total)(rng_);
-  next_filter_transition_ = enabled.back().first;
-  for (const auto& [t, rate] : enabled) {
-    if (pick < rate) {
-      next_filter_transition_ = t;
-      break;
-    }
-    pick -= rate;
-  }
+  const auto next = analysis::race(program_.net(), program_.perception_transitions(), marking_, rng_);
+  if (!next) return;
+  next_filter_time_ = time_ + next->delay;
+  next_filter_transition_ = next->transition;
 }
 
 std::vector<PredicateChange> Executor::advance_perception(double time) {
@@ -134,39 +117,15 @@ Effects Executor::settle(double time) {
   ++counters_.settles;
   Effects effects;
   const analysis::Net& net = program_.net();
-  const auto& own = program_.transitions();
-  std::vector<TransitionIndex> level;
   std::vector<analysis::Tokens> listening_before;
   for (const Link& l : program_.receives()) listening_before.push_back(marking_[l.place]);
   for (std::size_t firings = 0;; ++firings) {
     if (firings == kMaxFiringsPerSettle)
       throw std::runtime_error("the plan of " + program_.robot() + " does not settle: " +
                                std::to_string(kMaxFiringsPerSettle) + " immediate firings without rest");
-    level.clear();
-    int priority = 0;
-    double total = 0;
-    for (TransitionIndex t : own) {
-      const auto& tr = net.transition(t);
-      if (!level.empty() && tr.priority != priority) break;
-      if (!net.locally_enabled(t, marking_)) continue;
-      priority = tr.priority;
-      level.push_back(t);
-      total += tr.weight;
-    }
-    if (level.empty()) break;
-    TransitionIndex chosen = level.front();
-    if (level.size() > 1) {
-      double pick = std::uniform_real_distribution<double>(0, total)(rng_);
-      chosen = level.back();
-      for (TransitionIndex t : level) {
-        const double w = net.transition(t).weight;
-        if (pick < w) {
-          chosen = t;
-          break;
-        }
-        pick -= w;
-      }
-    }
+    const std::optional<TransitionIndex> next = analysis::choose_immediate(net, program_.transitions(), marking_, rng_);
+    if (!next) break;
+    const TransitionIndex chosen = *next;
     marking_ = net.fire(chosen, marking_);
     ++counters_.fired[chosen];
     effects.fired.push_back(chosen);

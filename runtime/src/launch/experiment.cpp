@@ -9,6 +9,7 @@
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/runtime/launch.hpp"
 
 namespace tasknet::runtime {
@@ -26,13 +27,7 @@ struct Experiment {
 };
 
 Experiment read_experiment(const std::string& path) {
-  const std::string text = analysis::read_text_file(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError({path, e.mark.line + 1}, "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = analysis::load_yaml_file(path).root;
   if (!root.IsMap()) throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
   Experiment x;
   const fs::path base = fs::path(path).parent_path();
@@ -42,17 +37,8 @@ Experiment read_experiment(const std::string& path) {
     const std::string key = kv.first.as<std::string>();
     const int line = kv.first.Mark().line + 1;
     const YAML::Node& v = kv.second;
-    auto scalar = [&]() {
-      if (!v.IsScalar()) throw InputError({path, line}, "'" + key + "' must be a single value");
-      return v.as<std::string>();
-    };
-    auto integer = [&]() {
-      try {
-        return v.as<long long>();
-      } catch (const YAML::Exception&) {
-        throw InputError({path, line}, "'" + key + "' must be an integer");
-      }
-    };
+    auto scalar = [&]() { return analysis::scalar_string(path, v, "'" + key + "'"); };
+    auto integer = [&]() { return analysis::scalar_integer(path, v, "'" + key + "'"); };
     if (key == "format") {
       if (scalar() != "tasknet-experiment/1") throw InputError({path, line}, "expected 'format: tasknet-experiment/1'");
       have_format = true;
@@ -73,21 +59,22 @@ Experiment read_experiment(const std::string& path) {
     } else if (key == "mode") {
       x.base.mode = scalar();
     } else if (key == "max_time") {
-      x.base.max_time = std::stod(scalar());
+      x.base.max_time = analysis::scalar_double(path, v, "'max_time'");
+      if (!(x.base.max_time > 0)) throw InputError({path, line}, "'max_time' must be > 0 simulated seconds");
     } else if (key == "delay") {
       x.base.delay = scalar();
     } else if (key == "out") {
       x.out = relative(scalar());
     } else if (key == "set") {
       if (!v.IsSequence()) throw InputError({path, line}, "'set' is a list of KEY=VALUE overrides");
-      for (const auto& s : v) x.base.sets.push_back(s.as<std::string>());
+      for (const auto& s : v) x.base.sets.push_back(analysis::scalar_string(path, s, "a 'set' entry"));
     } else if (key == "sweep") {
       if (!v.IsMap()) throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
       for (const auto& p : v) {
         if (!p.second.IsSequence() || p.second.size() == 0)
           throw InputError({path, p.first.Mark().line + 1}, "sweep '" + p.first.as<std::string>() + "' needs a list of values");
         std::vector<std::string> values;
-        for (const auto& value : p.second) values.push_back(value.as<std::string>());
+        for (const auto& value : p.second) values.push_back(analysis::scalar_string(path, value, "a sweep value"));
         x.sweep.emplace_back(p.first.as<std::string>(), values);
       }
     } else {

@@ -110,25 +110,29 @@ std::vector<json> read_json_lines(const fs::path& file) {
 
 int default_domain() { return 160 + static_cast<int>(::getpid() % 60); }
 
-// Counts a needle in what was appended to a file since the last call (live progress).
+// What was appended to a file since the last call, whole lines only (live progress reads each
+// byte once however long the run).
 class FileTail {
  public:
   explicit FileTail(fs::path file) : file_(std::move(file)) {}
-  std::size_t count(const std::string& needle) {
+  std::vector<std::string> lines() {
+    std::vector<std::string> out;
     std::ifstream in(file_, std::ios::binary);
-    if (!in) return total_;
+    if (!in) return out;
     in.seekg(static_cast<std::streamoff>(offset_));
-    std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::size_t end = chunk.rfind('\n');
-    if (end == std::string::npos) return total_;
-    for (std::size_t at = chunk.find(needle); at != std::string::npos && at < end; at = chunk.find(needle, at + 1)) ++total_;
-    offset_ += end + 1;
-    return total_;
+    const std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::size_t start = 0;
+    for (std::size_t end = chunk.find('\n'); end != std::string::npos; end = chunk.find('\n', start)) {
+      out.push_back(chunk.substr(start, end - start));
+      start = end + 1;
+    }
+    offset_ += start;
+    return out;
   }
 
  private:
   fs::path file_;
-  std::size_t offset_ = 0, total_ = 0;
+  std::size_t offset_ = 0;
 };
 
 }  // namespace
@@ -233,6 +237,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   LaunchReport report;
   std::vector<FileTail> robot_traces;
   for (const std::string& r : robots) robot_traces.emplace_back(dir / "traces" / (r + ".jsonl"));
+  FileTail world_tail(world_out);
+  std::size_t outcomes = 0, dropped = 0;
   const auto start = SteadyClock::now();
   std::size_t shown = 0;
   double last_line = -1e9;
@@ -271,18 +277,21 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     const double now_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
     if (o.progress && (tty || now_s - last_line >= 5)) {
       last_line = now_s;
-      const auto episodes = read_json_lines(world_out);
-      if (episodes.size() != shown || shown == 0) {
-        shown = episodes.size();
-        std::string outcome;
-        if (!net.measures.empty() && !episodes.empty()) {
-          const std::string& m = net.measures.front().name;
-          std::size_t k = 0;
-          for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m, false);
-          outcome = " · " + m + " " + std::to_string(k) + "/" + std::to_string(episodes.size());
+      for (const std::string& line : world_tail.lines()) {
+        try {
+          const json e = json::parse(line);
+          ++shown;
+          if (!net.measures.empty() && e.contains("measures")) outcomes += e["measures"].value(net.measures.front().name, false);
+        } catch (const json::exception&) {
+          // not an episode line
         }
-        std::size_t dropped = 0;
-        for (FileTail& t : robot_traces) dropped += t.count("\"kind\":\"dropped\"");
+      }
+      for (FileTail& t : robot_traces)
+        for (const std::string& line : t.lines()) dropped += line.find("\"kind\":\"dropped\"") != std::string::npos;
+      {
+        std::string outcome;
+        if (!net.measures.empty() && shown > 0)
+          outcome = " · " + net.measures.front().name + " " + std::to_string(outcomes) + "/" + std::to_string(shown);
         const double secs = std::chrono::duration<double>(SteadyClock::now() - start).count();
         std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s", tty ? "\r" : "",
                      scenario.name.c_str(), shown, o.episodes, outcome.c_str(), dropped, secs, tty ? "   " : "\n");
