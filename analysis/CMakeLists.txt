@@ -24,6 +24,7 @@ add_library(tasknet_analysis
   src/scenario.cpp
   src/plan.cpp
   src/firing.cpp
+  src/identification.cpp
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_analysis

@@ -9,9 +9,11 @@ add_library(tasknet_runtime
   src/launch/launcher.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp
+  src/launch/identify.cpp
   src/executor/executor.cpp
   src/executor/trace.cpp
   src/robot/robot_process.cpp
+  src/collector/collector.cpp
 )
 target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

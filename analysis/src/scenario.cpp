@@ -1,5 +1,6 @@
 #include "tasknet/analysis/scenario.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -347,6 +348,16 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         for (const Model& model : s.request.models) found = found || (model.name == name && model.kind == ModelKind::kAction);
         if (!found) throw InputError(location_of(file, a), "'episodes.actions': no action model named '" + name + "'");
         s.episodes.actions.push_back(name);
+      }
+    }
+    if (YAML::Node predicates = m.get("predicates"); predicates.IsDefined()) {
+      if (!predicates.IsSequence())
+        throw InputError(location_of(file, predicates), "'episodes.predicates' must be a list of predicate names");
+      for (const auto& item : predicates) {
+        const std::string name = scalar_string(file, item, "a predicate name");
+        if (std::find(s.episodes.predicates.begin(), s.episodes.predicates.end(), name) != s.episodes.predicates.end())
+          throw InputError(location_of(file, item), "'episodes.predicates': '" + name + "' is listed twice");
+        s.episodes.predicates.push_back(name);
       }
     }
     m.finish();

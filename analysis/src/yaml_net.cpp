@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "tasknet/analysis/detail/net_body.hpp"
+#include "tasknet/analysis/model.hpp"
 #include "tasknet/analysis/net_io.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
@@ -209,25 +210,28 @@ void write_arc_list(std::ostringstream& out, const Net& net, const char* key,
 
 }  // namespace
 
-std::string write_yaml_net(const Net& net) {
-  std::ostringstream out;
-  out << "format: " << kFormatTag << "\n";
-  out << "name: " << yaml_text(net.name()) << "\n";
-  out << "places:\n";
+namespace {
+
+// Places and transitions as in docs/net-format.md, each line starting with `indent`.
+void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent, bool priorities) {
+  out << indent << "places:";
+  if (net.place_count() == 0) out << " {}";
+  out << "\n";
   for (const Place& p : net.places()) {
-    out << "  " << yaml_text(p.id) << ": ";
+    out << indent << "  " << yaml_text(p.id) << ": ";
     if (p.label != p.id) {
       out << "{initial: " << p.initial << ", label: " << yaml_text(p.label) << "}\n";
     } else {
       out << p.initial << "\n";
     }
   }
-  if (net.transition_count() == 0) return out.str();
-  out << "transitions:\n";
+  if (net.transition_count() == 0) return;
+  out << indent << "transitions:\n";
   for (const Transition& t : net.transitions()) {
-    out << "  " << yaml_text(t.id) << ": {";
+    out << indent << "  " << yaml_text(t.id) << ": {";
     if (t.immediate()) {
-      out << "weight: " << format_double(t.weight) << ", priority: " << t.priority;
+      out << "weight: " << format_double(t.weight);
+      if (priorities || t.priority != 0) out << ", priority: " << t.priority;
     } else {
       out << "rate: " << format_double(t.rate);
       if (t.server == Server::kInfinite) out << ", server: infinite";
@@ -238,6 +242,29 @@ std::string write_yaml_net(const Net& net) {
     write_arc_list(out, net, "inhibit", t.inhibitors);
     write_arc_list(out, net, "test", t.tests);
     out << "}\n";
+  }
+}
+
+}  // namespace
+
+std::string write_yaml_net(const Net& net) {
+  std::ostringstream out;
+  out << "format: " << kFormatTag << "\n";
+  out << "name: " << yaml_text(net.name()) << "\n";
+  write_net_body(out, net, "", true);
+  return out.str();
+}
+
+std::string write_model_file(const std::vector<Model>& models, const std::string& header) {
+  std::ostringstream out;
+  std::istringstream comment(header);
+  for (std::string line; std::getline(comment, line);) out << "# " << line << "\n";
+  out << "format: tasknet-models/1\nmodels:\n";
+  for (const Model& m : models) {
+    out << "  - name: " << yaml_text(m.name) << "\n";
+    out << "    kind: " << to_string(m.kind) << "\n";
+    if (!m.description.empty()) out << "    description: " << yaml_text(m.description) << "\n";
+    write_net_body(out, m.net, "    ", false);
   }
   return out.str();
 }

@@ -18,6 +18,12 @@ episodes:
   start: "!BallOwnGoal && !BallOppGoal"
   end: "BallOwnGoal || BallOppGoal"
   actions: [Stop, MoveBehindBall, CatchBall, Dribble2Goal, Aim2Score, Kick2Goal]
+  # The identified states (§7.2): the predicates of §7.3.1 the tasks and the goals depend on.
+  # RobotStopped, BallStopped and BallFast flicker with every move and would multiply the states
+  # without telling the tasks anything; BallKicked is not computed by the ODE field.
+  predicates: [BallOwnGoal, BallNearOwnGoal, BallMidField, BallNearOppGoal, BallOppGoal, BallMovingToOwnGoal,
+               BallMovingToOppGoal, NearOwnGoal, MidField, NearOppGoal, HasBall, IsBehindBall, NearBall, SeeBall,
+               GoalOpportunity, Aimable2Score]
 measures:
   goal: BallOppGoal
   own_goal: BallOwnGoal

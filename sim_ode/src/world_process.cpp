@@ -187,7 +187,19 @@ class WorldProcess {
     c.command(static_cast<std::uint8_t>(command));
     c.sim_time(t);
     c.detail(detail);
+    if (command == 1) c.predicates(predicate_list());
     if (control_.write(c) != comm::WriteStatus::kOk) log_->warn("world: episode control not written");
+  }
+
+  std::vector<msg::Predicate> predicate_list() const {
+    std::vector<msg::Predicate> list;
+    for (const auto& [name, value] : world_->predicates()) {
+      msg::Predicate p;
+      p.name(name);
+      p.value(value);
+      list.push_back(p);
+    }
+    return list;
   }
 
   void publish(double t) {
@@ -196,14 +208,7 @@ class WorldProcess {
     w.episode(episode_);
     w.tick(tick_);
     w.sim_time(t);
-    std::vector<msg::Predicate> list;
-    for (const auto& [name, value] : world_->predicates()) {
-      msg::Predicate p;
-      p.name(name);
-      p.value(value);
-      list.push_back(p);
-    }
-    w.predicates(list);
+    w.predicates(predicate_list());
     if (predicates_.write(w) != comm::WriteStatus::kOk) log_->warn("world: predicates of tick {} not written", tick_);
     msg::Clock c;
     c.team(participant_.config().team);

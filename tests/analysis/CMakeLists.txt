@@ -7,6 +7,7 @@ add_executable(tasknet_analysis_tests
   state_space_test.cpp
   prism_test.cpp
   framework_test.cpp
+  identification_test.cpp
 )
 target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_analysis Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE

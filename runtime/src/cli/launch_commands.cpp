@@ -1,4 +1,4 @@
-// tasknet launch / experiment / report.
+// tasknet launch / experiment / identify / report.
 #include <cstdio>
 #include <filesystem>
 
@@ -60,6 +60,29 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("-o,--out", o->out, "Results directory (default: the file's 'out', or FILE.results beside it)");
     sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });
+  }
+  {
+    auto o = std::make_shared<IdentifyOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "identify", "Identify action models from runs on the ODE field (thesis ch. 7): the data collection experiment, "
+                    "the estimation, coverage, and fresh runs against hand-written and identified predictions");
+    sub->add_option("scenario", o->scenario, "One-robot scenario with episodes.actions (e.g. configs/thesis/identification.yaml)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("--set", o->sets, "Scenario override, KEY=VALUE (the task variant, ...)");
+    sub->add_option("--field", o->field, "ODE field file (e.g. configs/field/identification.yaml)");
+    sub->add_option("--episodes", o->episodes, "Data collection episodes")->capture_default_str();
+    sub->add_option("--compare", o->compare_episodes, "Fresh episodes of the task to compare the predictions with (0: none)")
+        ->capture_default_str();
+    sub->add_option("--measure", o->measure, "The measure compared (default: the scenario's first)");
+    sub->add_option("--seed", o->seed, "Seed of the field and of the action choices")->capture_default_str();
+    sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")->capture_default_str();
+    sub->add_option("--out", o->out, "Output directory (collect/, fresh/, identified-models.yaml, scenario.yaml, "
+                                     "coverage.csv, results.json); a finished collection there is reused")
+        ->required();
+    sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+    sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); }; });
   }
   {
     auto dir = std::make_shared<std::string>();

@@ -81,7 +81,8 @@ void TraceWriter::on_comm_event(const comm::CommEvent& e) {
 namespace {
 
 const std::set<std::string> kEvents = {"start", "episode", "predicates", "fired", "marking", "actions",
-                                       "comm", "command", "stop", "world", "liveness", "outcome", "settled"};
+                                       "comm", "command", "stop", "world", "liveness", "outcome", "settled",
+                                       "observe"};
 
 struct Replay {
   const analysis::Net* net = nullptr;
@@ -222,6 +223,18 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
       }
       replay.marking = expanded.net.fire(*t_index, replay.marking);
       for (const Link& l : replay.program->sends()) replay.marking[l.place] = 0;
+    } else if (ev == "observe") {
+      // The data collection experiment: the world's true predicates and the running action.
+      bool valid = line.contains("state") && line["state"].is_array() && line.contains("action") &&
+                   line["action"].is_string() && line.contains("selected") && line["selected"].is_boolean();
+      if (valid)
+        for (const json& p : line["state"]) valid = valid && p.is_string();
+      if (!valid) {
+        error("'observe' needs 'state' (an array of predicate names), 'action' (a string) and 'selected' (a boolean)");
+        continue;
+      }
+      for (const json& p : line["state"])
+        if (!replay.predicates.count(p.get<std::string>())) error("unknown predicate '" + p.get<std::string>() + "'");
     } else if (ev == "marking") {
       if (!line.contains("marked") || !line["marked"].is_array()) {
         error("'marking' needs an array 'marked'");

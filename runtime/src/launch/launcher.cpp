@@ -94,20 +94,6 @@ std::string until_condition(const analysis::Scenario& s, const std::string& unti
   return until;
 }
 
-std::vector<json> read_json_lines(const fs::path& file) {
-  std::vector<json> out;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] != '{') continue;
-    try {
-      out.push_back(json::parse(line));
-    } catch (const json::exception&) {
-      // a line still being written
-    }
-  }
-  return out;
-}
-
 int default_domain() { return 160 + static_cast<int>(::getpid() % 60); }
 
 // What was appended to a file since the last call, whole lines only (live progress reads each
@@ -213,6 +199,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     std::vector<std::string> a = {robot_bin, "--scenario", o.scenario, "--robot", r, "--domain", std::to_string(domain),
                                   "--seed", std::to_string(o.seed), "--trace", (dir / "traces" / (r + ".jsonl")).string(),
                                   "--quiet"};
+    if (o.collect) a.push_back("--collect");
     for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
     if (delay.law == "fixed" || delay.law == "uniform") {
       a.insert(a.end(), {"--loss", std::to_string(o.loss.value_or(0)), "--delay-law", delay.law, "--delay",
@@ -326,10 +313,12 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     for (int i = 0; i <= 50; ++i) times.push_back(horizon * i / 50);
   json prediction = json::object();
   std::string prediction_error;
-  try {
-    prediction = predict(o, times);
-  } catch (const std::exception& e) {
-    prediction_error = e.what();
+  if (!o.collect) {
+    try {
+      prediction = predict(o, times);
+    } catch (const std::exception& e) {
+      prediction_error = e.what();
+    }
   }
   for (const auto& m : net.measures) {
     if (m.kind != analysis::MeasureKind::kProbability) continue;

@@ -137,6 +137,110 @@ std::string curve_svg(const json& curve, const std::string& label) {
   return s.str();
 }
 
+// Fig. 7.5a: distinct state changes against all state changes, per action, over the episodes.
+std::string coverage_svg(const json& actions) {
+  const int w = 460, h = 260, left = 50, right = 130, top = 15, bottom = 40;
+  const double pw = w - left - right, ph = h - top - bottom;
+  double xmax = 1, ymax = 1;
+  for (const json& a : actions)
+    for (const json& c : a["coverage"]) {
+      xmax = std::max(xmax, c[2].get<double>());
+      ymax = std::max(ymax, c[3].get<double>());
+    }
+  static const char* kColours[] = {"#2f6fdf", "#d9730d", "#17803d", "#8e44ad", "#c62828", "#555555", "#b8860b"};
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+    << "' role='img' aria-label='coverage'><rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph
+    << "' fill='#fafafa' stroke='#ccc'/>";
+  s << "<text x='" << left - 6 << "' y='" << top + 8 << "' font-size='10' text-anchor='end'>" << ymax << "</text>"
+    << "<text x='" << left + pw << "' y='" << h - 22 << "' font-size='10' text-anchor='end'>" << xmax
+    << " changes</text><text x='" << left << "' y='" << h - 22 << "' font-size='10'>0</text>";
+  std::size_t i = 0;
+  for (const json& a : actions) {
+    const char* colour = kColours[i % 7];
+    s << "<polyline class='coverage-curve' fill='none' stroke='" << colour << "' stroke-width='2' points='"
+      << left << "," << top + ph << " ";
+    for (const json& c : a["coverage"])
+      s << left + pw * c[2].get<double>() / xmax << "," << top + ph * (1 - c[3].get<double>() / ymax) << " ";
+    s << "'/><text x='" << left + pw + 8 << "' y='" << top + 14 + 16 * i << "' font-size='11' fill='" << colour << "'>"
+      << esc(a.value("name", "")) << "</text>";
+    ++i;
+  }
+  s << "<text x='" << left << "' y='" << h - 6 << "' font-size='11'>distinct changes (up) against all changes (right)</text></svg>";
+  return s.str();
+}
+
+// Measured P(by t) against the hand-written and the identified models' predictions.
+std::string identification_curve_svg(const json& c) {
+  const std::size_t shown = c.value("shown", std::size_t{0});
+  const auto& t = c["times"];
+  if (shown < 2 || t.size() < shown) return "";
+  const int w = 560, h = 280, left = 50, right = 15, top = 15, bottom = 50;
+  const double pw = w - left - right, ph = h - top - bottom;
+  const double tmax = std::max(1e-9, t[shown - 1].get<double>());
+  auto X = [&](double v) { return left + pw * v / tmax; };
+  auto Y = [&](double v) { return top + ph * (1 - v); };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+    << "' role='img' aria-label='identified and hand-written predictions'><rect x='" << left << "' y='" << top
+    << "' width='" << pw << "' height='" << ph << "' fill='#fafafa' stroke='#ccc'/>";
+  for (int i = 0; i <= 2; ++i)
+    s << "<text x='" << left - 6 << "' y='" << Y(i / 2.0) + 4 << "' font-size='10' text-anchor='end'>" << fmt(i / 2.0, 1) << "</text>";
+  s << "<text x='" << left + pw << "' y='" << h - 32 << "' font-size='10' text-anchor='end'>t = " << fmt(tmax, 1) << " s</text>";
+  auto line = [&](const json& values, const char* cls, const char* colour) {
+    s << "<polyline class='" << cls << "' fill='none' stroke='" << colour << "' stroke-width='2' points='";
+    for (std::size_t i = 0; i < shown && i < values.size(); ++i) s << X(t[i]) << "," << Y(values[i]) << " ";
+    s << "'/>";
+  };
+  line(c["measured_curve"], "measured-curve", "#d9730d");
+  line(c["handwritten"]["curve"], "handwritten-curve", "#888888");
+  line(c["identified"]["curve"], "identified-curve", "#2f6fdf");
+  s << "<text x='" << left << "' y='" << h - 10 << "' font-size='11' fill='#d9730d'>measured</text><text x='" << left + 80
+    << "' y='" << h - 10 << "' font-size='11' fill='#888888'>hand-written models</text><text x='" << left + 230 << "' y='"
+    << h - 10 << "' font-size='11' fill='#2f6fdf'>identified models</text></svg>";
+  return s.str();
+}
+
+std::string identification_section(const json& id) {
+  std::ostringstream h;
+  h << "<h2 id='identification'>Identification (thesis ch. 7)</h2><p>The action models were identified from "
+    << id.value("episodes", 0) << " episodes (" << fmt(id.value("seconds", 0.0), 0)
+    << " simulated seconds) of the data collection experiment on the ODE field: one action at a time, chosen at random "
+       "among those whose running-conditions hold, less-chosen actions more often (§7.1). Every change of the "
+    << id["predicates"].size()
+    << " identification predicates is an event of the running action; its rate is how often it happened divided by the "
+       "time spent in its first state while that action ran (§7.2). The environment's own changes are part of the "
+       "action models, as in the thesis.</p>";
+  h << "<table id='identified-actions'><tr><th>action</th><th>selected</th><th>state changes</th><th>distinct changes</th>"
+       "<th>states</th></tr>";
+  for (const json& a : id["actions"])
+    h << "<tr><td>" << esc(a.value("name", "")) << "</td><td>" << a.value("selections", 0) << "</td><td>"
+      << a.value("fired", 0) << "</td><td>" << a.value("distinct", 0) << "</td><td>" << a.value("states", 0) << "</td></tr>";
+  h << "</table><figure>" << coverage_svg(id["actions"])
+    << "<figcaption>Coverage (Fig. 7.5a): a curve still rising means changes not seen yet.</figcaption></figure>";
+  if (id.contains("comparison")) {
+    const json& c = id["comparison"];
+    h << "<h3>Identified against hand-written models</h3><p>Fresh runs of the task (" << c.value("episodes", 0)
+      << " episodes, seeds the collection never used) against the analysis of the same task with either set of models. "
+         "The area between the predicted and the measured P(<code>"
+      << esc(c.value("measure", "")) << "</code> by t) over [0, " << fmt(c.value("max_time", 0.0), 0)
+      << " s] is in seconds (the Wasserstein distance of the two times to the outcome); smaller is closer.</p>";
+    h << "<table id='identification-comparison'><tr><th>models</th><th>eventual probability</th><th>measured</th>"
+         "<th>area between curves (s)</th><th>largest difference</th><th>states</th></tr>";
+    for (const char* k : {"handwritten", "identified"}) {
+      const json& e = c[k];
+      h << "<tr><td>" << (std::string(k) == "identified" ? "identified" : "hand-written") << "</td><td>"
+        << fmt(e.value("prediction", 0.0)) << "</td><td>" << fmt(c.value("measured", 0.0)) << "</td><td>"
+        << fmt(e.value("curve_area", 0.0)) << "</td><td>" << fmt(e.value("curve_largest", 0.0)) << "</td><td>"
+        << e.value("states", 0) << "</td></tr>";
+    }
+    h << "</table><figure>" << identification_curve_svg(c)
+      << "<figcaption>P(" << esc(c.value("measure", "")) << " by t): measured share of the fresh episodes (orange), "
+         "hand-written (grey) and identified (blue) models (Fig. 7.9).</figcaption></figure>";
+  }
+  return h.str();
+}
+
 }  // namespace
 
 void write_report(const std::string& dir, const std::string& html_path, const std::string& md_path) {
@@ -237,6 +341,7 @@ void write_report(const std::string& dir, const std::string& html_path, const st
     }
     h << "</div>";
   }
+  if (results.contains("identification")) h << identification_section(results["identification"]);
   h << "<h2>Messages</h2><table id='messages'><tr><th>point</th><th>sent</th><th>dropped</th><th>delivered</th>"
        "<th>discarded (receiver not listening)</th><th>rejected</th></tr>";
   for (const json& p : results["points"]) {
@@ -278,6 +383,14 @@ void write_report(const std::string& dir, const std::string& html_path, const st
     md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << (r.prediction ? fmt(*r.prediction) : "—")
        << " | " << fmt(r.proportion) << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi)
        << "] | " << (r.inside ? (*r.inside ? "inside" : "outside") : "—") << " |\n";
+  if (results.contains("identification") && results["identification"].contains("comparison")) {
+    const json& c = results["identification"]["comparison"];
+    md << "\n## Identification\n\nP(" << c.value("measure", "") << " by t) against " << c.value("episodes", 0)
+       << " fresh episodes: area between the curves " << fmt(c["handwritten"].value("curve_area", 0.0))
+       << " s with the hand-written models, " << fmt(c["identified"].value("curve_area", 0.0))
+       << " s with the identified ones (eventual probability measured " << fmt(c.value("measured", 0.0)) << ", predicted "
+       << fmt(c["handwritten"].value("prediction", 0.0)) << " / " << fmt(c["identified"].value("prediction", 0.0)) << ").\n";
+  }
   md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "") << "\n";
   analysis::write_file_atomically(md_path, md.str());
 }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -19,6 +20,7 @@
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
+#include "tasknet/runtime/collector.hpp"
 #include "tasknet/runtime/executor.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/runtime/robot.hpp"
@@ -48,6 +50,7 @@ struct RobotOptions {
   int liveness_ms = 1000;
   double flush_timeout = 2.0;
   bool quiet = false;
+  bool collect = false;
 };
 
 // Everything decided before DDS starts: a bad scenario or robot fails here.
@@ -55,6 +58,7 @@ struct Loaded {
   analysis::Scenario scenario;
   analysis::ScenarioNet net;
   PlanProgram program;
+  std::vector<analysis::CollectionAction> collection;  // --collect
 };
 
 Loaded load(const RobotOptions& o) {
@@ -62,6 +66,14 @@ Loaded load(const RobotOptions& o) {
   l.scenario = analysis::load_scenario(o.scenario, o.overrides);
   l.net = analysis::build_scenario(l.scenario);
   l.program = PlanProgram::build(l.scenario, l.net.expanded, o.robot);
+  if (o.collect) {
+    l.collection = analysis::collection_actions(l.scenario);
+    // A team's actions are per robot: the collecting robot runs its own instances.
+    if (!l.scenario.robots.empty() && l.scenario.robots.size() > 1)
+      for (const auto& a : l.collection)
+        if (analysis::robot_of_name(a.name, l.scenario.robots) != o.robot)
+          throw InputError(l.scenario.request.origin, "--collect: the action '" + a.name + "' of 'episodes.actions' is not robot " + o.robot + "'s");
+  }
   return l;
 }
 
@@ -102,6 +114,7 @@ class RobotProcess {
         commands_(participant, "command", comm::TopicKind::kCommand),
         status_(participant, "status", comm::TopicKind::kCommand),
         heartbeat_(participant, o.robot) {
+    if (o.collect) collector_.emplace(l.collection, o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull));
     if (trace_) {
       executor_.add_observer(trace_);
       comm_.add_observer(trace_);
@@ -149,6 +162,8 @@ class RobotProcess {
       executor_.reset(0);
       for (const Link& r : l_.program.receives()) comm_.set_listening(r.message, r.peer, false);
       outgoing_.clear();
+      if (collector_) collector_->start_episode();
+      observed_any_ = false;
       if (trace_) {
         trace_->set_episode(episode_);
         trace_->set_tick(w.tick());
@@ -163,6 +178,11 @@ class RobotProcess {
     handled_any_ = true;
     if (trace_) trace_->set_tick(tick_);
     heartbeat_.set_sim_time(t);
+    if (collector_) {
+      collect(w, t);
+      publish(t);
+      return;
+    }
 
     executor_.advance_perception(t);
     std::vector<std::pair<std::string, bool>> values;
@@ -198,8 +218,37 @@ class RobotProcess {
     for (const msg::EpisodeControl& c : controls) {
       if (c.team() != participant_.config().team) continue;
       if (c.command() == 3) shutdown_ = true;
-      if (c.command() == 1 && started_ && c.episode() == episode_ && !ended_) end_episode(c.sim_time(), c.detail());
+      if (c.command() == 1 && started_ && c.episode() == episode_ && !ended_) {
+        // The update that ended the episode reaches the robots only in the end message.
+        if (collector_ && trace_ && !c.predicates().empty())
+          trace_->write(std::max(c.sim_time(), last_observed_), "observe",
+                        {{"state", true_predicates(c.predicates())}, {"action", observed_action_}, {"selected", false},
+                         {"final", true}});
+        end_episode(c.sim_time(), c.detail());
+      }
     }
+  }
+
+  static std::vector<std::string> true_predicates(const std::vector<msg::Predicate>& predicates) {
+    std::vector<std::string> out;
+    for (const msg::Predicate& p : predicates)
+      if (p.value()) out.push_back(p.name());
+    return out;
+  }
+
+  // The data collection experiment (§7.1): an observation line whenever the predicates or the
+  // running action change, or an action is chosen.
+  void collect(const msg::WorldPredicates& w, double t) {
+    std::map<std::string, bool> values;
+    for (const msg::Predicate& p : w.predicates()) values[p.name()] = p.value();
+    std::vector<std::string> state = true_predicates(w.predicates());
+    const DataCollector::Decision d = collector_->update(values);
+    if (trace_ && (!observed_any_ || d.selected || d.action != observed_action_ || state != observed_state_))
+      trace_->write(t, "observe", {{"state", state}, {"action", d.action}, {"selected", d.selected}});
+    observed_any_ = true;
+    observed_action_ = d.action;
+    observed_state_ = std::move(state);
+    last_observed_ = t;
   }
 
   void end_episode(double t, const std::string& detail) {
@@ -212,6 +261,7 @@ class RobotProcess {
     auto consider = [&](double v) {
       if (next < 0 || v < next) next = v;
     };
+    if (collector_) return next;
     if (auto p = executor_.next_perception_event()) consider(*p);
     if (auto d = comm_.next_delivery()) consider(*d);
     for (const Outgoing& m : outgoing_) consider(m.deliver_time);
@@ -225,8 +275,12 @@ class RobotProcess {
     command.episode(episode_);
     command.tick(tick_);
     command.sim_time(t);
-    command.actions(executor_.commanded_actions());
-    command.active(executor_.active_action_places());
+    if (collector_) {
+      command.actions(observed_action_.empty() ? std::vector<std::string>{} : std::vector<std::string>{observed_action_});
+    } else {
+      command.actions(executor_.commanded_actions());
+      command.active(executor_.active_action_places());
+    }
     if (commands_.write(command) != comm::WriteStatus::kOk) log_->warn("{}: action command for tick {} not written", o_.robot, tick_);
     msg::RobotStatus status;
     status.team(participant_.config().team);
@@ -255,9 +309,15 @@ class RobotProcess {
     for (const auto& [key, c] : comm_.counters())
       links[key] = {{"sent", c.sent}, {"dropped", c.dropped}, {"delivered", c.delivered}, {"discarded", c.discarded},
                     {"rejected", c.rejected}};
-    trace_->write(executor_.time(), "stop",
-                  {{"reason", reason}, {"fired", fired}, {"action_time", action_time}, {"links", links},
-                   {"rejected", comm_.rejected()}});
+    nlohmann::json fields = {{"reason", reason}, {"fired", fired}, {"action_time", action_time}, {"links", links},
+                             {"rejected", comm_.rejected()}};
+    if (collector_) {
+      nlohmann::json selections = nlohmann::json::object();
+      for (std::size_t a = 0; a < collector_->actions().size(); ++a)
+        selections[collector_->actions()[a].name] = collector_->selections()[a];
+      fields["selections"] = selections;
+    }
+    trace_->write(std::max(executor_.time(), last_observed_), "stop", fields);
   }
 
   const RobotOptions& o_;
@@ -284,6 +344,11 @@ class RobotProcess {
     std::uint64_t sent_tick;
   };
   std::vector<Outgoing> outgoing_;
+  std::optional<DataCollector> collector_;
+  bool observed_any_ = false;
+  std::string observed_action_;
+  std::vector<std::string> observed_state_;
+  double last_observed_ = 0;
 };
 
 }  // namespace
@@ -307,6 +372,9 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
   app.add_option("--flush-timeout", o.flush_timeout, "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str();
+  app.add_flag("--collect", o.collect,
+               "Data collection experiment (§7.1): instead of the plan, run the scenario's episodes.actions one at "
+               "a time, chosen at random among those whose running-conditions hold, and trace every change");
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
   try {
     app.parse(argc, argv);

@@ -26,6 +26,9 @@ struct Model {
 std::vector<Model> read_model_file(const std::string& path);
 std::vector<Model> read_model_text(const std::string& text, const std::string& file);
 
+// The models as a model file (read back by read_model_file); `header` becomes its comment.
+std::string write_model_file(const std::vector<Model>& models, const std::string& header = {});
+
 // Throws InputError naming the rule, the model and the offending place or transition.
 void check_model_rules(const Model& model);
 

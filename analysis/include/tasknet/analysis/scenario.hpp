@@ -29,6 +29,9 @@ struct Scenario {
     std::string start;  // a condition; empty: any state
     std::string end;    // a condition; empty: episodes end by time or count
     std::vector<std::string> actions;  // actions of the data collection experiment
+    // The predicates whose values are the identified states (§7.2); empty: every predicate of
+    // the environment models.
+    std::vector<std::string> predicates;
   } episodes;
   std::vector<std::string> overrides; // as applied, "key=value"
 };

@@ -30,6 +30,7 @@ struct LaunchOptions {
   double max_time = 300;
   std::string restart = "none";     // none | restart
   bool progress = true;
+  bool collect = false;             // robots run the data collection experiment (§7.1), no prediction
 };
 
 struct LaunchReport {
@@ -54,6 +55,25 @@ struct ExperimentOptions {
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);
+
+struct IdentifyOptions {
+  std::string scenario;
+  std::vector<std::string> sets;
+  std::string field;                // ODE field file
+  int episodes = 200;               // data collection episodes
+  int compare_episodes = 0;         // fresh runs of the task to compare with (0: none)
+  std::string measure;              // the compared measure (default: the scenario's first)
+  std::uint64_t seed = 1;
+  double max_time = 120;
+  std::string out;
+  int domain = -1;
+  bool progress = true;
+};
+// tasknet identify: the data collection experiment on the ODE field, the estimation of the action
+// models (§7.2) into DIR/identified-models.yaml and DIR/scenario.yaml, coverage (Fig. 7.5–7.6),
+// and, with compare_episodes, fresh runs of the task against the predictions of the hand-written
+// and the identified models (DIR/results.json, read by tasknet report). Returns the exit status.
+int run_identify(const IdentifyOptions& options, const std::atomic<bool>& interrupted);
 
 // Wilson score interval for k successes of n at normal quantile z.
 std::pair<double, double> wilson_interval(std::uint64_t k, std::uint64_t n, double z);

@@ -1,0 +1,227 @@
+// Identification (thesis ch. 7): the collection actions of Table 7.1, the estimation of §7.2 on
+// records whose rates are known, and the identified models and scenario.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "tasknet/analysis/analyse.hpp"
+#include "tasknet/analysis/identification.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+const std::string kScenario = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/identification.yaml";
+
+std::vector<std::string> names(const std::vector<Condition>& cs) {
+  std::vector<std::string> out;
+  for (const Condition& c : cs) out.push_back((c.value ? "" : "NOT_") + c.predicate);
+  return out;
+}
+
+TEST(Identification, CollectionActionsCarryTheConditionsOfTable71) {
+  const std::vector<CollectionAction> actions = collection_actions(load_scenario(kScenario));
+  ASSERT_EQ(actions.size(), 6u);
+  EXPECT_EQ(actions[0].name, "Stop");
+  EXPECT_TRUE(actions[0].running.empty());
+  EXPECT_EQ(names(actions[0].desired), std::vector<std::string>{"RobotStopped"});
+  EXPECT_EQ(actions[2].name, "CatchBall");
+  EXPECT_EQ(names(actions[2].running), (std::vector<std::string>{"IsBehindBall", "SeeBall"}));
+  EXPECT_EQ(names(actions[2].desired), std::vector<std::string>{"HasBall"});
+  EXPECT_EQ(actions[3].name, "Dribble2Goal");
+  EXPECT_EQ(names(actions[3].desired), (std::vector<std::string>{"NearOppGoal", "BallNearOppGoal", "Aimable2Score"}));
+  EXPECT_EQ(names(actions[5].running), (std::vector<std::string>{"HasBall", "GoalOpportunity"}));
+}
+
+TEST(Identification, ThePredicatesAreTheScenariosListAndTheRunningConditions) {
+  const Scenario s = load_scenario(kScenario);
+  const std::vector<std::string> p = identification_predicates(s, build_scenario(s).expanded);
+  EXPECT_EQ(p.size(), 16u);
+  EXPECT_EQ(p.front(), "BallOwnGoal");
+  EXPECT_NE(std::find(p.begin(), p.end(), "SeeBall"), p.end());
+  EXPECT_EQ(std::find(p.begin(), p.end(), "RobotStopped"), p.end());
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-identification-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Identification, AnUnknownPredicateIsAnErrorNamingIt) {
+  const auto dir = temp_dir("unknown");
+  std::string text;
+  {
+    std::ifstream in(kScenario);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  text.replace(text.find("predicates: [BallOwnGoal,"), 25, "predicates: [BallInOrbit,");
+  text.replace(text.find("models: [models/"), 16, "models: [" + std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/models/");
+  const auto file = dir / "s.yaml";
+  std::ofstream(file) << text;
+  const Scenario s = load_scenario(file.string());
+  try {
+    identification_predicates(s, build_scenario(s).expanded);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(format_diagnostic(e.where(), e.message()),
+              file.string() + ":1: error: 'episodes.predicates': the scenario's net has no predicate named 'BallInOrbit'");
+  }
+}
+
+CollectedObservation at(double t, std::vector<std::string> state, std::string action, bool selected = false) {
+  return {t, std::move(state), std::move(action), selected};
+}
+
+TEST(Identification, RatesAreOccurrencesOverExposure) {
+  const std::vector<CollectionAction> actions = {{"Go", {}, {{"B", true}}}, {"Wait", {}, {}}};
+  // Episode 1: in {A} under Go for 2 s, then {A,B}; Wait for 1 s without change; back to {A} after 0.5 s.
+  // Episode 2: {A} under Go for 1 s, then {A,B}; a change while nothing ran.
+  const std::vector<CollectedEpisode> episodes = {
+      {1, {at(0, {"A"}, "Go", true), at(2, {"A", "B"}, "Wait", true), at(3, {"A", "B"}, "Wait"), at(3.5, {"A"}, "Go", true),
+           at(4, {"A"}, "Go")}},
+      {2, {at(0, {"A"}, "Go", true), at(1, {"A", "B"}, ""), at(1.5, {}, "")}}};
+  const Identification id = identify({"A", "B"}, actions, episodes);
+  ASSERT_EQ(id.actions.size(), 2u);
+  EXPECT_EQ(id.episodes, 2u);
+  EXPECT_DOUBLE_EQ(id.seconds, 5.5);
+  EXPECT_EQ(id.unattributed, 1u);
+  EXPECT_EQ(id.initial, (std::vector<bool>{true, false}));
+  EXPECT_EQ(id.initial_episodes, 2u);
+  const IdentifiedAction& go = id.actions[0];
+  EXPECT_EQ(go.selections, 3u);
+  ASSERT_EQ(go.states.size(), 2u);
+  EXPECT_DOUBLE_EQ(go.exposure[0], 2 + 0.5 + 1);  // {A}: 2 s, 0.5 s, 1 s
+  ASSERT_EQ(go.events.size(), 1u);
+  EXPECT_EQ(go.events[0].count, 2u);
+  EXPECT_DOUBLE_EQ(go.events[0].rate, 2 / 3.5);
+  const IdentifiedAction& wait = id.actions[1];
+  EXPECT_EQ(wait.selections, 1u);
+  EXPECT_DOUBLE_EQ(wait.exposure[0], 1.5);
+  ASSERT_EQ(wait.events.size(), 1u);
+  EXPECT_DOUBLE_EQ(wait.events[0].rate, 1 / 1.5);
+  ASSERT_EQ(go.coverage.size(), 2u);
+  EXPECT_EQ(go.coverage[0].fired, 1u);
+  EXPECT_EQ(go.coverage[1].fired, 2u);
+  EXPECT_EQ(go.coverage[1].distinct, 1u);
+}
+
+// A record drawn from a known chain: in state {} the action moves to {A} at rate 2 and to {B} at
+// 0.5; from {A} back to {} at 1. The estimates must come back within four standard errors
+// (a rate estimated from n events has relative standard error 1/√n).
+TEST(Identification, RatesOfAKnownChainAreRecovered) {
+  std::mt19937_64 rng(7);
+  std::exponential_distribution<double> exp_rate(1.0);
+  std::vector<CollectedEpisode> episodes;
+  for (int e = 0; e < 2000; ++e) {
+    CollectedEpisode ep{static_cast<std::uint64_t>(e), {}};
+    double t = 0;
+    std::vector<std::string> state;
+    for (;;) {
+      ep.observations.push_back(at(t, state, "Act", ep.observations.empty()));
+      if (state.empty()) {
+        t += exp_rate(rng) / 2.5;
+        state = std::uniform_real_distribution<double>(0, 2.5)(rng) < 2 ? std::vector<std::string>{"A"}
+                                                                       : std::vector<std::string>{"B"};
+      } else if (state == std::vector<std::string>{"A"}) {
+        t += exp_rate(rng) / 1.0;
+        state.clear();
+      } else {
+        ep.observations.push_back(at(t, state, "Act"));
+        break;  // {B} ends the episode
+      }
+    }
+    episodes.push_back(std::move(ep));
+  }
+  const Identification id = identify({"A", "B"}, {{"Act", {}, {}}}, episodes);
+  const IdentifiedAction& a = id.actions[0];
+  auto rate = [&](std::vector<bool> from, std::vector<bool> to) {
+    for (const IdentifiedEvent& ev : a.events)
+      if (a.states[ev.from] == from && a.states[ev.to] == to) return std::make_pair(ev.rate, ev.count);
+    return std::make_pair(0.0, std::uint64_t{0});
+  };
+  for (const auto& [from, to, expected] : {std::make_tuple(std::vector<bool>{false, false}, std::vector<bool>{true, false}, 2.0),
+                                          std::make_tuple(std::vector<bool>{false, false}, std::vector<bool>{false, true}, 0.5),
+                                          std::make_tuple(std::vector<bool>{true, false}, std::vector<bool>{false, false}, 1.0)}) {
+    const auto [r, n] = rate(from, to);
+    ASSERT_GT(n, 100u);
+    EXPECT_NEAR(r, expected, 4 * expected / std::sqrt(static_cast<double>(n)));
+  }
+  EXPECT_EQ(a.events.size(), 3u);
+}
+
+TEST(Identification, IdentifiedModelsFollowFigure72AndTheThesisRules) {
+  const std::vector<CollectionAction> actions = {{"CatchBall", {{"SeeBall", true}}, {{"HasBall", true}}}};
+  const std::vector<CollectedEpisode> episodes = {
+      {1, {at(0, {"SeeBall"}, "CatchBall", true), at(1.25, {"SeeBall", "HasBall"}, "CatchBall")}}};
+  const std::vector<Model> models = identified_action_models(identify({"SeeBall", "HasBall"}, actions, episodes), actions);
+  ASSERT_EQ(models.size(), 1u);
+  const Net& net = models[0].net;
+  ASSERT_EQ(net.transition_count(), 1u);
+  const Transition& s1 = net.transition(0);
+  EXPECT_EQ(s1.id, "s1");
+  EXPECT_DOUBLE_EQ(s1.rate, 0.8);
+  auto ids = [&](const std::vector<Arc>& arcs) {
+    std::vector<std::string> out;
+    for (const Arc& a : arcs) out.push_back(net.place(a.place).id);
+    return out;
+  };
+  EXPECT_EQ(ids(s1.inputs), std::vector<std::string>{"p.NOT_HasBall"});
+  EXPECT_EQ(ids(s1.outputs), std::vector<std::string>{"p.e.HasBall"});
+  EXPECT_EQ(ids(s1.tests), std::vector<std::string>{"p.r.SeeBall"});
+}
+
+TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsTransitions) {
+  const Scenario original = load_scenario(kScenario, {"task=Shoot_Later"});
+  const ScenarioNet net = build_scenario(original);
+  const std::vector<CollectionAction> actions = collection_actions(original);
+  const std::vector<std::string> predicates = identification_predicates(original, net.expanded);
+  // One recorded episode: behind the ball, catch it, dribble, kick, goal.
+  const std::vector<std::string> base = {"SeeBall", "BallMidField", "MidField", "NearBall"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> s = base;
+    s.insert(s.end(), extra.begin(), extra.end());
+    return s;
+  };
+  const std::vector<CollectedEpisode> episodes = {
+      {1,
+       {at(0, base, "MoveBehindBall", true), at(1, with({"IsBehindBall"}), "CatchBall", true),
+        at(2, with({"IsBehindBall", "HasBall"}), "Dribble2Goal", true),
+        at(4, {"SeeBall", "BallNearOppGoal", "NearOppGoal", "NearBall", "HasBall", "IsBehindBall", "GoalOpportunity",
+               "Aimable2Score"},
+           "Kick2Goal", true),
+        at(4.5, {"SeeBall", "BallOppGoal", "NearOppGoal", "IsBehindBall", "GoalOpportunity", "Aimable2Score"},
+           "MoveBehindBall", true)}}};
+  const Identification id = identify(predicates, actions, episodes);
+  const auto dir = temp_dir("scenario");
+  const IdentifiedScenario files = identified_scenario(original, id, actions, "identified-models.yaml");
+  std::ofstream(dir / "identified-models.yaml") << files.models;
+  std::ofstream(dir / "scenario.yaml") << files.scenario;
+  const Scenario identified = load_scenario((dir / "scenario.yaml").string(), {"task=Shoot_Later"});
+  EXPECT_EQ(identified.name, "identification_identified");
+  EXPECT_TRUE(identified.request.true_predicates.count("NearBall"));
+  EXPECT_FALSE(identified.request.true_predicates.count("NearOwnGoal"));
+  const ScenarioNet identified_net = build_scenario(identified);
+  bool environment_transition = false, identified_transition = false;
+  for (const Origin& o : identified_net.expanded.transition_origin) {
+    environment_transition = environment_transition || o.role == Role::kEnvironment;
+    identified_transition = identified_transition || (o.role == Role::kAction && o.model == "Dribble2Goal");
+  }
+  EXPECT_FALSE(environment_transition);
+  EXPECT_TRUE(identified_transition);
+  // The recorded path is the only one: the goal is certain.
+  AnalysisRequest request;
+  request.measures = identified_net.measures;
+  request.steady = true;
+  const AnalysisResult r = analyse(identified_net.expanded.net, request);
+  ASSERT_EQ(r.measures.front().measure.name, "goal");
+  EXPECT_NEAR(r.measures.front().steady[0], 1.0, 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tasknet::analysis

@@ -1,0 +1,172 @@
+// The data collection experiment's action choice (§7.1) and tasknet identify end to end: real
+// tasknet-robot --collect and tasknet-sim processes on the ODE field over real DDS (domain 137).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/process.hpp"
+#include "tasknet/analysis/identification.hpp"
+#include "tasknet/runtime/collector.hpp"
+#include "tasknet/runtime/launch.hpp"
+#include "tasknet/runtime/trace.hpp"
+
+namespace tasknet {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using runtime::DataCollector;
+using namespace std::chrono_literals;
+
+const std::string kSource = TASKNET_SOURCE_DIR;
+
+std::vector<analysis::CollectionAction> two_actions() {
+  return {{"Catch", {{"SeeBall", true}}, {{"HasBall", true}}}, {"Stop", {}, {{"Stopped", true}}}};
+}
+
+TEST(DataCollector, OnlyActionsWhoseRunningConditionsHoldAndWhoseEffectsDoNotAreChosen) {
+  DataCollector c(two_actions(), 3);
+  // No ball in sight: only Stop can run; once stopped, nothing can.
+  EXPECT_EQ(c.update({{"SeeBall", false}, {"Stopped", false}}).action, "Stop");
+  EXPECT_EQ(c.update({{"SeeBall", false}, {"Stopped", false}}).selected, false);
+  const DataCollector::Decision none = c.update({{"SeeBall", false}, {"Stopped", true}});
+  EXPECT_EQ(none.action, "");
+  EXPECT_FALSE(none.selected);
+  // Stopped and the ball in sight: Catch, until the ball is held or out of sight.
+  const DataCollector::Decision catching = c.update({{"SeeBall", true}, {"Stopped", true}});
+  EXPECT_EQ(catching.action, "Catch");
+  EXPECT_TRUE(catching.selected);
+  EXPECT_EQ(c.update({{"SeeBall", true}, {"Stopped", true}, {"HasBall", true}}).action, "");
+  EXPECT_EQ(c.selections(), (std::vector<std::uint64_t>{1, 1}));
+}
+
+// After Catch was chosen 9 times and Stop never, Stop's weight is 1 against Catch's 1/10: it must
+// come up with probability 10/11. Over 4000 fresh collectors the share lies within four
+// binomial standard errors of that.
+TEST(DataCollector, LessChosenActionsAreFavoured) {
+  const double expected = 10.0 / 11.0;
+  const int trials = 4000;
+  int stop_first = 0;
+  for (int seed = 0; seed < trials; ++seed) {
+    DataCollector c(two_actions(), static_cast<std::uint64_t>(seed));
+    for (int i = 0; i < 9; ++i) {
+      c.start_episode();
+      ASSERT_EQ(c.update({{"SeeBall", true}, {"Stopped", true}}).action, "Catch");
+    }
+    c.start_episode();
+    stop_first += c.update({{"SeeBall", true}, {"Stopped", false}}).action == "Stop";
+  }
+  const double se = std::sqrt(expected * (1 - expected) / trials);
+  EXPECT_NEAR(static_cast<double>(stop_first) / trials, expected, 4 * se);
+}
+
+json read_json(const fs::path& f) {
+  std::ifstream in(f);
+  return json::parse(in);
+}
+
+// A short identification of §7.3 on the ODE field: the collection runs through the robot process,
+// its trace passes the checker, the estimated rates are the record's occurrences over exposure,
+// the identified scenario loads, and the comparison and the report section are there.
+TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
+  const fs::path out = testing::fresh_directory("identify");
+  const std::string scenario = kSource + "/configs/thesis/identification.yaml";
+  const auto r = testing::run_process({TASKNET_BINARY, "identify", scenario, "--set", "task=Shoot_Later", "--field",
+                                       kSource + "/configs/field/identification.yaml", "--episodes", "12", "--compare",
+                                       "8", "--max-time", "60", "--domain", "137", "--out", out.string(), "--no-progress"},
+                                      240s);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("identified from 12 episodes"), std::string::npos) << r.out;
+
+  const analysis::Scenario original = analysis::load_scenario(scenario, {"task=Shoot_Later"});
+  const analysis::ScenarioNet net = analysis::build_scenario(original);
+  const runtime::TraceCheckResult check = runtime::check_trace((out / "collect/traces/R1.jsonl").string(), original, net.expanded);
+  EXPECT_TRUE(check.errors.empty()) << check.errors.front();
+  EXPECT_EQ(check.episodes, 12u);
+
+  // Recompute one action's rates from the trace: occurrences of each change over the time spent
+  // in its first state while the action ran.
+  const json results = read_json(out / "results.json");
+  const json& id = results["identification"];
+  EXPECT_EQ(id["episodes"], 12);
+  const std::vector<std::string> predicates = id["predicates"];
+  std::map<std::string, double> exposure;
+  std::map<std::pair<std::string, std::string>, int> count;
+  std::ifstream trace(out / "collect/traces/R1.jsonl");
+  json previous;
+  auto key = [&](const json& line) {
+    std::string k;
+    for (const std::string& p : predicates) {
+      bool v = false;
+      for (const json& s : line["state"]) v = v || s == p;
+      k += v ? '1' : '0';
+    }
+    return k;
+  };
+  for (std::string text; std::getline(trace, text);) {
+    const json line = json::parse(text);
+    if (line["ev"] != "observe") continue;
+    if (!previous.is_null() && previous["episode"] == line["episode"] && previous["action"] == "Dribble2Goal") {
+      exposure[key(previous)] += line["t"].get<double>() - previous["t"].get<double>();
+      if (key(previous) != key(line)) ++count[{key(previous), key(line)}];
+    }
+    previous = line;
+  }
+  const json* dribble = nullptr;
+  for (const json& a : id["actions"])
+    if (a["name"] == "Dribble2Goal") dribble = &a;
+  ASSERT_NE(dribble, nullptr);
+  ASSERT_GT((*dribble)["events"].size(), 0u);
+  std::size_t checked = 0;
+  for (const json& e : (*dribble)["events"]) {
+    double best = 1e300;
+    for (const auto& [k, n] : count)
+      if (n == e["count"].get<int>()) best = std::min(best, std::abs(n / exposure[k.first] - e["rate"].get<double>()));
+    EXPECT_LT(best, 1e-9) << e.dump();
+    ++checked;
+  }
+  EXPECT_EQ(checked, count.size());
+
+  // Coverage: per action, never more distinct changes than changes, both growing with the episodes.
+  for (const json& a : id["actions"]) {
+    std::uint64_t fired = 0, distinct = 0;
+    for (const json& c : a["coverage"]) {
+      EXPECT_GE(c[2].get<std::uint64_t>(), fired);
+      EXPECT_GE(c[3].get<std::uint64_t>(), distinct);
+      fired = c[2];
+      distinct = c[3];
+      EXPECT_LE(distinct, fired);
+    }
+  }
+
+  const analysis::Scenario identified = analysis::load_scenario((out / "scenario.yaml").string(), {"task=Shoot_Later"});
+  EXPECT_NO_THROW(analysis::build_scenario(identified));
+  const json& c = id["comparison"];
+  EXPECT_EQ(c["episodes"], 8);
+  for (const char* k : {"handwritten", "identified"}) {
+    EXPECT_EQ(c[k]["curve"].size(), c["times"].size());
+    EXPECT_GE(c[k]["curve_area"].get<double>(), 0.0);
+  }
+  runtime::write_report(out.string(), (out / "report.html").string(), (out / "report.md").string());
+  std::ifstream html(out / "report.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  for (const char* needle : {"id='identification'", "id='identified-actions'", "id='identification-comparison'",
+                             "class='coverage-curve'", "class='identified-curve'", "class='handwritten-curve'"})
+    EXPECT_NE(page.find(needle), std::string::npos) << needle;
+}
+
+TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
+  const fs::path out = testing::fresh_directory("identify_refused");
+  const auto r = testing::run_process({TASKNET_BINARY, "identify", kSource + "/configs/thesis/pass.yaml", "--out", out.string()}, 60s);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, kSource +
+                       "/configs/thesis/pass.yaml:1: error: the scenario lists no 'episodes.actions' for the data "
+                       "collection experiment (§7.1)\n");
+  EXPECT_FALSE(fs::exists(out / "collect"));
+}
+
+}  // namespace
+}  // namespace tasknet
