@@ -83,9 +83,10 @@ std::vector<std::string> identification_predicates(const Scenario& s, const Expa
     for (const Condition& c : a.running) add(c.predicate);
   std::set<std::string> known;
   for (const PredicatePlaces& p : predicates_of(expanded.net)) known.insert(p.name);
-  for (const std::string& p : out)
-    if (!known.count(p))
-      throw InputError(s.request.origin, "'episodes.predicates': the scenario's net has no predicate named '" + p + "'");
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!known.count(out[i]))
+      throw InputError(i < s.episodes.predicate_locations.size() ? s.episodes.predicate_locations[i] : s.request.origin,
+                       "'episodes.predicates': the scenario's net has no predicate named '" + out[i] + "'");
   return out;
 }
 

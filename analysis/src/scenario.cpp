@@ -358,6 +358,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         if (std::find(s.episodes.predicates.begin(), s.episodes.predicates.end(), name) != s.episodes.predicates.end())
           throw InputError(location_of(file, item), "'episodes.predicates': '" + name + "' is listed twice");
         s.episodes.predicates.push_back(name);
+        s.episodes.predicate_locations.push_back(location_of(file, item));
       }
     }
     m.finish();

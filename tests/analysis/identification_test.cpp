@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -61,16 +62,18 @@ TEST(Identification, AnUnknownPredicateIsAnErrorNamingIt) {
   }
   text.replace(text.find("predicates: [BallOwnGoal,"), 25, "predicates: [BallInOrbit,");
   text.replace(text.find("models: [models/"), 16, "models: [" + std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/models/");
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(text.find("[BallInOrbit")), '\n'));
   const auto file = dir / "s.yaml";
   std::ofstream(file) << text;
   const Scenario s = load_scenario(file.string());
+  std::string error;
   try {
     identification_predicates(s, build_scenario(s).expanded);
-    FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(format_diagnostic(e.where(), e.message()),
-              file.string() + ":1: error: 'episodes.predicates': the scenario's net has no predicate named 'BallInOrbit'");
+    error = format_diagnostic(e.where(), e.message());
   }
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(error, file.string() + ":" + std::to_string(line) + ": error: 'episodes.predicates': the scenario's net has no predicate named 'BallInOrbit'");
 }
 
 CollectedObservation at(double t, std::vector<std::string> state, std::string action, bool selected = false) {

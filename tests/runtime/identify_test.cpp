@@ -150,6 +150,8 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
     EXPECT_EQ(c[k]["curve"].size(), c["times"].size());
     EXPECT_GE(c[k]["curve_area"].get<double>(), 0.0);
   }
+  // Even a dozen episodes get the time to a goal closer than the hand-written rates do (§7.3.4).
+  EXPECT_LT(c["identified"]["curve_area"].get<double>(), c["handwritten"]["curve_area"].get<double>());
   runtime::write_report(out.string(), (out / "report.html").string(), (out / "report.md").string());
   std::ifstream html(out / "report.html");
   const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());

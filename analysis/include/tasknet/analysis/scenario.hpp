@@ -32,6 +32,7 @@ struct Scenario {
     // The predicates whose values are the identified states (§7.2); empty: every predicate of
     // the environment models.
     std::vector<std::string> predicates;
+    std::vector<SourceLocation> predicate_locations;  // where each is listed
   } episodes;
   std::vector<std::string> overrides; // as applied, "key=value"
 };
