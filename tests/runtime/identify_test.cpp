@@ -74,14 +74,14 @@ json read_json(const fs::path& f) {
 TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
   const fs::path out = testing::fresh_directory("identify");
   const std::string scenario = kSource + "/configs/thesis/identification.yaml";
-  const auto r = testing::run_process({TASKNET_BINARY, "identify", scenario, "--set", "task=Shoot_Later", "--field",
+  const auto r = testing::run_process({TASKNET_BINARY, "identify", scenario, "--field",
                                        kSource + "/configs/field/identification.yaml", "--episodes", "12", "--compare",
-                                       "8", "--max-time", "60", "--domain", "137", "--out", out.string(), "--no-progress"},
+                                       "8", "--compare-set", "task=Shoot_Later", "--compare-set", "task=Shoot_First", "--max-time", "60", "--domain", "137", "--out", out.string(), "--no-progress"},
                                       240s);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("identified from 12 episodes"), std::string::npos) << r.out;
 
-  const analysis::Scenario original = analysis::load_scenario(scenario, {"task=Shoot_Later"});
+  const analysis::Scenario original = analysis::load_scenario(scenario);
   const analysis::ScenarioNet net = analysis::build_scenario(original);
   const runtime::TraceCheckResult check = runtime::check_trace((out / "collect/traces/R1.jsonl").string(), original, net.expanded);
   EXPECT_TRUE(check.errors.empty()) << check.errors.front();
@@ -144,7 +144,10 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
 
   const analysis::Scenario identified = analysis::load_scenario((out / "scenario.yaml").string(), {"task=Shoot_Later"});
   EXPECT_NO_THROW(analysis::build_scenario(identified));
-  const json& c = id["comparison"];
+  ASSERT_EQ(id["comparisons"].size(), 2u);
+  EXPECT_EQ(results["points"].size(), 2u);
+  EXPECT_EQ(id["comparisons"][1]["label"], "task=Shoot_First");
+  const json& c = id["comparisons"][0];
   EXPECT_EQ(c["episodes"], 8);
   for (const char* k : {"handwritten", "identified"}) {
     EXPECT_EQ(c[k]["curve"].size(), c["times"].size());

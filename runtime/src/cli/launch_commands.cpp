@@ -74,6 +74,9 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--episodes", o->episodes, "Data collection episodes")->capture_default_str();
     sub->add_option("--compare", o->compare_episodes, "Fresh episodes of the task to compare the predictions with (0: none)")
         ->capture_default_str();
+    sub->add_option("--compare-set", o->compare_sets,
+                    "Compare this variant too, KEY=VALUE (repeatable: e.g. task=Shoot_First task=Shoot_Later); the "
+                    "collection is shared");
     sub->add_option("--measure", o->measure, "The measure compared (default: the scenario's first)");
     sub->add_option("--seed", o->seed, "Seed of the field and of the action choices")->capture_default_str();
     sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")->capture_default_str();

@@ -99,6 +99,73 @@ std::vector<double> outcome_times(const fs::path& episodes_csv) {
   return out;
 }
 
+struct Comparison {
+  int status = 0;
+  json point, config, comparison;
+};
+
+// Fresh runs of the task and the predictions of both model sets on one grid.
+Comparison compare(const LaunchOptions& fresh, const std::string& identified_scenario, const std::string& measure,
+                   const std::atomic<bool>& interrupted) {
+  Comparison out;
+  const LaunchReport r = launch_point(fresh, interrupted);
+  if (r.status != 0) {
+    std::fprintf(stderr, "identify: the fresh runs did not finish: %s\n", r.message.c_str());
+    out.status = r.status;
+    return out;
+  }
+  const json launched = json::parse(analysis::read_text_file((fs::path(fresh.out) / "results.json").string()));
+  out.point = launched["points"][0];
+  out.config = launched["config"];
+  // One fine grid over the whole episode length for the measured and both predicted curves.
+  const int steps = std::max(100, static_cast<int>(std::ceil(fresh.max_time / 0.1)));
+  std::vector<double> times;
+  for (int i = 0; i <= steps; ++i) times.push_back(fresh.max_time * i / steps);
+  const std::vector<double> outcomes = outcome_times(fs::path(fresh.out) / "episodes.csv");
+  std::vector<double> measured_curve;
+  for (double t : times) {
+    std::size_t k = 0;
+    for (double v : outcomes) k += v >= 0 && v <= t;
+    measured_curve.push_back(outcomes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(outcomes.size()));
+  }
+  LaunchOptions model = fresh;
+  const json handwritten = predict(model, times);
+  model.scenario = identified_scenario;
+  const json identified = predict(model, times);
+  const json& m = out.point["measures"][measure];
+  const double measured = m.value("proportion", 0.0);
+  double last_outcome = 0;
+  for (double v : outcomes) last_outcome = std::max(last_outcome, v);
+  json& c = out.comparison;
+  c = {{"measure", measure}, {"episodes", outcomes.size()}, {"measured", measured},
+       {"interval", m["interval"]}, {"max_time", fresh.max_time}, {"last_outcome", last_outcome}};
+  auto entry = [&](const json& prediction) {
+    const std::vector<double> curve = prediction["until_curve"]["values"].get<std::vector<double>>();
+    const double p = prediction["measures"].value(measure, 0.0);
+    const CurveError e = curve_error(times, curve, measured_curve);
+    return json{{"prediction", p},      {"error", std::abs(p - measured)}, {"curve", curve},
+                {"curve_area", e.area}, {"curve_largest", e.largest},      {"curve_at_end", e.at_end},
+                {"states", prediction.value("states", 0)}};
+  };
+  c["handwritten"] = entry(handwritten);
+  c["identified"] = entry(identified);
+  // The plotted part: until every curve is within 1 % of where it ends, and a tenth more.
+  std::size_t shown = times.size();
+  for (std::size_t i = times.size(); i-- > 0;) {
+    bool settled = times[i] >= last_outcome;
+    for (const char* k : {"handwritten", "identified"}) {
+      const json& curve = c[k]["curve"];
+      settled = settled && std::abs(curve[i].get<double>() - curve.back().get<double>()) <= 0.01;
+    }
+    if (!settled) break;
+    shown = i + 1;
+  }
+  c["shown"] = std::min(times.size(), shown + shown / 10 + 1);
+  c["times"] = times;
+  c["measured_curve"] = measured_curve;
+  return out;
+}
+
 }  // namespace
 
 int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted) {
@@ -193,79 +260,46 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
                 static_cast<unsigned long long>(a.fired), a.events.size(), a.states.size());
   std::printf("models: %s\nscenario: %s\n", models_file.c_str(), scenario_file.c_str());
 
-  // 3. Fresh runs of the task, against both predictions.
+  // 3. Fresh runs of the task (per compared variant), against both predictions.
   json results = {{"format", "tasknet-results/1"}, {"name", scenario.name}, {"scenario", fs::absolute(o.scenario).string()},
                   {"description", scenario.description}, {"source", scenario.source}, {"points", json::array()}};
-  if (o.compare_episodes > 0 && !interrupted.load()) {
-    LaunchOptions fresh = collect;
-    fresh.collect = false;
-    fresh.episodes = o.compare_episodes;
-    fresh.seed = o.seed + 7919;  // runs the collection never saw
-    fresh.out = (dir / "fresh").string();
-    fresh.until = measure;
-    if (o.progress) std::fprintf(stderr, "identify: %d fresh episodes of the task\n", o.compare_episodes);
-    const LaunchReport r = launch_point(fresh, interrupted);
-    if (r.status != 0) {
-      std::fprintf(stderr, "identify: the fresh runs did not finish: %s\n", r.message.c_str());
-      return r.status;
+  if (o.compare_episodes > 0) {
+    std::vector<std::string> variants = o.compare_sets;
+    if (variants.empty()) variants.push_back("");
+    json comparisons = json::array();
+    for (std::size_t i = 0; i < variants.size() && !interrupted.load(); ++i) {
+      LaunchOptions fresh = collect;
+      fresh.collect = false;
+      if (!variants[i].empty()) fresh.sets.push_back(variants[i]);
+      fresh.episodes = o.compare_episodes;
+      fresh.seed = o.seed + 7919;  // runs the collection never saw
+      fresh.out = (dir / "fresh" / ("point-" + std::to_string(i))).string();
+      fresh.until = measure;
+      const std::string label = variants[i].empty() ? "(scenario as given)" : variants[i];
+      if (o.progress) std::fprintf(stderr, "identify: %d fresh episodes of %s\n", o.compare_episodes, label.c_str());
+      const Comparison c = compare(fresh, scenario_file.string(), measure, interrupted);
+      if (c.status != 0) return c.status;
+      json point = c.point;
+      point["id"] = "point-" + std::to_string(i);
+      point["label"] = label;
+      results["points"].push_back(point);
+      if (i == 0) results["config"] = c.config;
+      json comparison = c.comparison;
+      comparison["label"] = label;
+      comparisons.push_back(comparison);
+      std::printf("%s, %s over %zu fresh episodes: measured %.3f; eventual probability predicted %.3f (hand-written), "
+                  "%.3f (identified)\n",
+                  label.c_str(), measure.c_str(), static_cast<std::size_t>(comparison["episodes"].get<std::size_t>()),
+                  comparison["measured"].get<double>(), comparison["handwritten"]["prediction"].get<double>(),
+                  comparison["identified"]["prediction"].get<double>());
+      std::printf("  P(%s by t) against the measured share, t in [0, %.0f s]: area between the curves %.3f s "
+                  "(hand-written) / %.3f s (identified), largest difference %.3f / %.3f\n",
+                  measure.c_str(), o.max_time, comparison["handwritten"]["curve_area"].get<double>(),
+                  comparison["identified"]["curve_area"].get<double>(),
+                  comparison["handwritten"]["curve_largest"].get<double>(),
+                  comparison["identified"]["curve_largest"].get<double>());
     }
-    results = json::parse(analysis::read_text_file((dir / "fresh" / "results.json").string()));
-    json& point = results["points"][0];
-    // One fine grid over the whole episode length for the measured and both predicted curves.
-    const int steps = std::max(100, static_cast<int>(std::ceil(o.max_time / 0.1)));
-    std::vector<double> times;
-    for (int i = 0; i <= steps; ++i) times.push_back(o.max_time * i / steps);
-    const std::vector<double> outcomes = outcome_times(dir / "fresh" / "episodes.csv");
-    std::vector<double> measured_curve;
-    for (double t : times) {
-      std::size_t k = 0;
-      for (double v : outcomes) k += v >= 0 && v <= t;
-      measured_curve.push_back(outcomes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(outcomes.size()));
-    }
-    LaunchOptions model = fresh;
-    const json handwritten = predict(model, times);
-    model.scenario = scenario_file.string();
-    const json identified_prediction = predict(model, times);
-    const json& m = point["measures"][measure];
-    const double measured = m.value("proportion", 0.0);
-    double last_outcome = 0;
-    for (double v : outcomes) last_outcome = std::max(last_outcome, v);
-    json comparison = {{"measure", measure}, {"episodes", outcomes.size()}, {"measured", measured},
-                       {"interval", m["interval"]}, {"max_time", o.max_time}, {"last_outcome", last_outcome}};
-    // The plotted part: until every curve is within 1 % of where it ends.
-    std::size_t shown = times.size();
-    auto entry = [&](const json& prediction) {
-      const std::vector<double> curve = prediction["until_curve"]["values"].get<std::vector<double>>();
-      const double p = prediction["measures"].value(measure, 0.0);
-      const CurveError e = curve_error(times, curve, measured_curve);
-      return json{{"prediction", p},           {"error", std::abs(p - measured)}, {"curve", curve},
-                  {"curve_area", e.area},      {"curve_largest", e.largest},      {"curve_at_end", e.at_end},
-                  {"states", prediction.value("states", 0)}};
-    };
-    comparison["handwritten"] = entry(handwritten);
-    comparison["identified"] = entry(identified_prediction);
-    for (std::size_t i = times.size(); i-- > 0;) {
-      bool settled = true;
-      for (const json* c : {&comparison["handwritten"]["curve"], &comparison["identified"]["curve"]})
-        settled = settled && std::abs((*c)[i].get<double>() - c->back().get<double>()) <= 0.01;
-      settled = settled && times[i] >= last_outcome;
-      if (!settled) break;
-      shown = i + 1;
-    }
-    shown = std::min(times.size(), shown + shown / 10 + 1);
-    comparison["shown"] = shown;
-    comparison["times"] = times;
-    comparison["measured_curve"] = measured_curve;
-    summary["comparison"] = comparison;
-    std::printf("%s over %zu fresh episodes: measured %.3f; eventual probability predicted by the hand-written models %.3f, "
-                "by the identified %.3f\n",
-                measure.c_str(), outcomes.size(), measured, comparison["handwritten"]["prediction"].get<double>(),
-                comparison["identified"]["prediction"].get<double>());
-    std::printf("P(%s by t) against the measured share, t in [0, %.0f s]:\n", measure.c_str(), o.max_time);
-    std::printf("  %-12s %14s %14s\n", "", "area (s)", "largest");
-    for (const char* k : {"handwritten", "identified"})
-      std::printf("  %-12s %14.3f %14.3f\n", k, comparison[k]["curve_area"].get<double>(),
-                  comparison[k]["curve_largest"].get<double>());
+    summary["comparisons"] = comparisons;
   }
   results["identification"] = summary;
   analysis::write_file_atomically((dir / "results.json").string(), results.dump(2) + "\n");

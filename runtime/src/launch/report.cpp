@@ -218,25 +218,31 @@ std::string identification_section(const json& id) {
       << a.value("fired", 0) << "</td><td>" << a.value("distinct", 0) << "</td><td>" << a.value("states", 0) << "</td></tr>";
   h << "</table><figure>" << coverage_svg(id["actions"])
     << "<figcaption>Coverage (Fig. 7.5a): a curve still rising means changes not seen yet.</figcaption></figure>";
-  if (id.contains("comparison")) {
-    const json& c = id["comparison"];
-    h << "<h3>Identified against hand-written models</h3><p>Fresh runs of the task (" << c.value("episodes", 0)
-      << " episodes, seeds the collection never used) against the analysis of the same task with either set of models. "
-         "The area between the predicted and the measured P(<code>"
-      << esc(c.value("measure", "")) << "</code> by t) over [0, " << fmt(c.value("max_time", 0.0), 0)
+  const json comparisons = id.value("comparisons", json::array());
+  if (!comparisons.empty()) {
+    const json& first = comparisons[0];
+    h << "<h3>Identified against hand-written models</h3><p>Fresh runs of the task (" << first.value("episodes", 0)
+      << " episodes per variant, seeds the collection never used) against the analysis of the same task with either set "
+         "of models. The area between the predicted and the measured P(<code>"
+      << esc(first.value("measure", "")) << "</code> by t) over [0, " << fmt(first.value("max_time", 0.0), 0)
       << " s] is in seconds (the Wasserstein distance of the two times to the outcome); smaller is closer.</p>";
-    h << "<table id='identification-comparison'><tr><th>models</th><th>eventual probability</th><th>measured</th>"
-         "<th>area between curves (s)</th><th>largest difference</th><th>states</th></tr>";
-    for (const char* k : {"handwritten", "identified"}) {
-      const json& e = c[k];
-      h << "<tr><td>" << (std::string(k) == "identified" ? "identified" : "hand-written") << "</td><td>"
-        << fmt(e.value("prediction", 0.0)) << "</td><td>" << fmt(c.value("measured", 0.0)) << "</td><td>"
-        << fmt(e.value("curve_area", 0.0)) << "</td><td>" << fmt(e.value("curve_largest", 0.0)) << "</td><td>"
-        << e.value("states", 0) << "</td></tr>";
-    }
-    h << "</table><figure>" << identification_curve_svg(c)
-      << "<figcaption>P(" << esc(c.value("measure", "")) << " by t): measured share of the fresh episodes (orange), "
-         "hand-written (grey) and identified (blue) models (Fig. 7.9).</figcaption></figure>";
+    h << "<table id='identification-comparison'><tr><th>task</th><th>models</th><th>eventual probability</th>"
+         "<th>measured</th><th>area between curves (s)</th><th>largest difference</th><th>states</th></tr>";
+    for (const json& c : comparisons)
+      for (const char* k : {"handwritten", "identified"}) {
+        const json& e = c[k];
+        h << "<tr><td>" << esc(c.value("label", "")) << "</td><td>"
+          << (std::string(k) == "identified" ? "identified" : "hand-written") << "</td><td>"
+          << fmt(e.value("prediction", 0.0)) << "</td><td>" << fmt(c.value("measured", 0.0)) << "</td><td>"
+          << fmt(e.value("curve_area", 0.0)) << "</td><td>" << fmt(e.value("curve_largest", 0.0)) << "</td><td>"
+          << e.value("states", 0) << "</td></tr>";
+      }
+    h << "</table><div class='curves'>";
+    for (const json& c : comparisons)
+      h << "<figure>" << identification_curve_svg(c) << "<figcaption>" << esc(c.value("label", "")) << ": P("
+        << esc(c.value("measure", "")) << " by t), measured share of the fresh episodes (orange), hand-written (grey) "
+        << "and identified (blue) models (Fig. 7.9).</figcaption></figure>";
+    h << "</div>";
   }
   return h.str();
 }
@@ -383,13 +389,14 @@ void write_report(const std::string& dir, const std::string& html_path, const st
     md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << (r.prediction ? fmt(*r.prediction) : "—")
        << " | " << fmt(r.proportion) << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi)
        << "] | " << (r.inside ? (*r.inside ? "inside" : "outside") : "—") << " |\n";
-  if (results.contains("identification") && results["identification"].contains("comparison")) {
-    const json& c = results["identification"]["comparison"];
-    md << "\n## Identification\n\nP(" << c.value("measure", "") << " by t) against " << c.value("episodes", 0)
-       << " fresh episodes: area between the curves " << fmt(c["handwritten"].value("curve_area", 0.0))
-       << " s with the hand-written models, " << fmt(c["identified"].value("curve_area", 0.0))
-       << " s with the identified ones (eventual probability measured " << fmt(c.value("measured", 0.0)) << ", predicted "
-       << fmt(c["handwritten"].value("prediction", 0.0)) << " / " << fmt(c["identified"].value("prediction", 0.0)) << ").\n";
+  if (results.contains("identification") && results["identification"].contains("comparisons")) {
+    md << "\n## Identification\n\n| task | area between P(by t) curves, hand-written (s) | identified (s) | eventual "
+          "probability measured | hand-written | identified |\n|---|---|---|---|---|---|\n";
+    for (const json& c : results["identification"]["comparisons"])
+      md << "| " << c.value("label", "") << " | " << fmt(c["handwritten"].value("curve_area", 0.0)) << " | "
+         << fmt(c["identified"].value("curve_area", 0.0)) << " | " << fmt(c.value("measured", 0.0)) << " | "
+         << fmt(c["handwritten"].value("prediction", 0.0)) << " | " << fmt(c["identified"].value("prediction", 0.0))
+         << " |\n";
   }
   md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "") << "\n";
   analysis::write_file_atomically(md_path, md.str());

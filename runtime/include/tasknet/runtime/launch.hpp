@@ -62,6 +62,7 @@ struct IdentifyOptions {
   std::string field;                // ODE field file
   int episodes = 200;               // data collection episodes
   int compare_episodes = 0;         // fresh runs of the task to compare with (0: none)
+  std::vector<std::string> compare_sets;  // one comparison per KEY=VALUE (a task variant); none: the scenario as given
   std::string measure;              // the compared measure (default: the scenario's first)
   std::uint64_t seed = 1;
   double max_time = 120;
