@@ -171,6 +171,15 @@ TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
                        "/configs/thesis/pass.yaml:1: error: the scenario lists no 'episodes.actions' for the data "
                        "collection experiment (§7.1)\n");
   EXPECT_FALSE(fs::exists(out / "collect"));
+  const std::string s7 = kSource + "/configs/thesis/identification.yaml";
+  const auto variant = testing::run_process({TASKNET_BINARY, "identify", s7, "--compare", "5", "--compare-set", "task=Shoot_Never",
+                                             "--out", out.string()}, 60s);
+  EXPECT_EQ(variant.exit_code, 1);
+  EXPECT_NE(variant.err.find("Shoot_Never"), std::string::npos) << variant.err;
+  const auto measure = testing::run_process({TASKNET_BINARY, "identify", s7, "--measure", "score", "--out", out.string()}, 60s);
+  EXPECT_EQ(measure.exit_code, 1);
+  EXPECT_EQ(measure.err, "--measure: error: 'score' is not a measure of the scenario\n");
+  EXPECT_FALSE(fs::exists(out / "collect"));
 }
 
 }  // namespace

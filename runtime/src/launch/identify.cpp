@@ -187,6 +187,12 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   if (!o.measure.empty() && std::none_of(scenario.measures.begin(), scenario.measures.end(),
                                          [&](const auto& m) { return m.first == o.measure; }))
     throw InputError({"--measure", 0}, "'" + o.measure + "' is not a measure of the scenario");
+  // Every compared variant must load before minutes of collection are spent.
+  for (const std::string& v : o.compare_sets) {
+    std::vector<std::string> sets = o.sets;
+    sets.push_back(v);
+    analysis::build_scenario(analysis::load_scenario(o.scenario, sets));
+  }
   const fs::path dir = o.out;
   fs::create_directories(dir);
 
