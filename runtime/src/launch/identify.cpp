@@ -1,4 +1,5 @@
 // tasknet identify (thesis ch. 7): collect, estimate, write the models, compare.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -241,12 +242,16 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
     return 4;
   }
   const analysis::IdentifiedScenario files = analysis::identified_scenario(scenario, id, actions, "identified-models.yaml");
-  // Written next to each other under temporary names first: a bad result leaves the old pair.
+  // The pair is checked in a staging directory first: a pair that does not load replaces nothing.
+  const fs::path staging = dir / ".staging";
+  fs::create_directories(staging);
+  analysis::write_file_atomically((staging / "identified-models.yaml").string(), files.models);
+  analysis::write_file_atomically((staging / "scenario.yaml").string(), files.scenario);
+  analysis::ScenarioNet identified_net = analysis::build_scenario(analysis::load_scenario((staging / "scenario.yaml").string(), o.sets));
   const fs::path models_file = dir / "identified-models.yaml", scenario_file = dir / "scenario.yaml";
-  analysis::write_file_atomically(models_file.string(), files.models);
-  analysis::write_file_atomically(scenario_file.string(), files.scenario);
-  const analysis::Scenario identified = analysis::load_scenario(scenario_file.string(), o.sets);
-  const analysis::ScenarioNet identified_net = analysis::build_scenario(identified);
+  fs::rename(staging / "identified-models.yaml", models_file);
+  fs::rename(staging / "scenario.yaml", scenario_file);
+  fs::remove(staging);
   std::ostringstream coverage;
   coverage << "action,episodes,selections,fired,distinct\n";
   for (const analysis::IdentifiedAction& a : id.actions)
