@@ -234,6 +234,21 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
     }
   }
 
+  // Stalled episodes mean the robot got stuck (an obstacle, a ball out of sight): their data is
+  // thin, and the user should know.
+  try {
+    const json collected = json::parse(analysis::read_text_file(collected_results.string()));
+    const int stalled = collected["points"][0]["ends"].value("stalled", 0);
+    if (stalled * 10 > o.episodes)
+      std::fprintf(stderr,
+                   "identify: warning: %d of %d collection episodes stalled (nothing changed for 20 s); a field where "
+                   "the robot sees the ball all round and meets no obstacle avoids it (configs/field/identification.yaml, "
+                   "docs/identification.md)\n",
+                   stalled, o.episodes);
+  } catch (const std::exception&) {
+    // no episode counts: nothing to warn about
+  }
+
   // 2. Estimation (§7.2) and the model files.
   const std::vector<analysis::CollectedEpisode> episodes = read_collection((dir / "collect" / "traces" / (robot + ".jsonl")).string());
   const analysis::Identification id = analysis::identify(predicates, actions, episodes);
