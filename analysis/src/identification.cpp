@@ -184,10 +184,13 @@ std::vector<Model> identified_action_models(const Identification& id, const std:
       if (std::find(id.predicates.begin(), id.predicates.end(), c.predicate) == id.predicates.end())
         place("p.e." + std::string(c.value ? "" : "NOT_") + c.predicate);
     text << "}\n";
-    if (action.events.empty()) continue;
+    // An event seen only from states observed for no time at all has no rate to estimate.
+    if (std::none_of(action.events.begin(), action.events.end(), [](const IdentifiedEvent& e) { return e.rate > 0; }))
+      continue;
     text << "    transitions:\n";
     for (std::size_t k = 0; k < action.events.size(); ++k) {
       const IdentifiedEvent& ev = action.events[k];
+      if (ev.rate <= 0) continue;
       const auto& from = action.states[ev.from];
       const auto& to = action.states[ev.to];
       std::vector<std::string> in, out, test;

@@ -178,6 +178,15 @@ TEST(Identification, IdentifiedModelsFollowFigure72AndTheThesisRules) {
   EXPECT_EQ(ids(s1.tests), std::vector<std::string>{"p.r.SeeBall"});
 }
 
+TEST(Identification, AChangeAfterNoTimeAtAllGetsNoTransition) {
+  const std::vector<CollectionAction> actions = {{"Go", {}, {{"B", true}}}};
+  const std::vector<CollectedEpisode> episodes = {{1, {at(0, {}, "Go", true), at(0, {"B"}, "Go")}}};
+  const Identification id = identify({"B"}, actions, episodes);
+  ASSERT_EQ(id.actions[0].events.size(), 1u);
+  EXPECT_EQ(id.actions[0].events[0].rate, 0.0);
+  EXPECT_EQ(identified_action_models(id, actions).at(0).net.transition_count(), 0u);
+}
+
 TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsTransitions) {
   const Scenario original = load_scenario(kScenario, {"task=Shoot_Later"});
   const ScenarioNet net = build_scenario(original);
