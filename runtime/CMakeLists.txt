@@ -6,6 +6,7 @@ add_library(tasknet_runtime
   src/cli/trace_commands.cpp
   src/cli/launch_commands.cpp
   src/launch/child.cpp
+  src/launch/episodes.cpp
   src/launch/launcher.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp

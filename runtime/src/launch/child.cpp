@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -114,20 +113,6 @@ std::string find_executable(const std::string& name, const std::string& env) {
     }
   }
   throw std::runtime_error("cannot find the executable " + name + " (set " + env + ")");
-}
-
-std::vector<nlohmann::json> read_json_lines(const std::string& file) {
-  std::vector<nlohmann::json> out;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] != '{') continue;
-    try {
-      out.push_back(nlohmann::json::parse(line));
-    } catch (const nlohmann::json::exception&) {
-      // a line still being written
-    }
-  }
-  return out;
 }
 
 }  // namespace tasknet::runtime

@@ -3,7 +3,6 @@
 // stop (SIGTERM) when the launcher dies, and always reaped.
 
 #include <chrono>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -37,9 +36,5 @@ class ChildProcess {
 // The path of a TaskNet executable: $TASKNET_<NAME> (e.g. TASKNET_ROBOT), beside this program,
 // in the build tree next to it, or on PATH.
 std::string find_executable(const std::string& name, const std::string& env);
-
-// The JSON object lines of a file (a trace, the world's episode lines); a line still being written
-// or not an object is skipped.
-std::vector<nlohmann::json> read_json_lines(const std::string& file);
 
 }  // namespace tasknet::runtime

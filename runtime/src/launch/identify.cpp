@@ -3,10 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
-#include "launch/child.hpp"
+#include "launch/episodes.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/identification.hpp"
@@ -83,23 +82,6 @@ CurveError curve_error(const std::vector<double>& times, const std::vector<doubl
   return e;
 }
 
-// Per fresh episode: the time the measure came to hold, or none (the episode ended otherwise).
-std::vector<double> outcome_times(const fs::path& episodes_csv) {
-  std::vector<double> out;
-  std::ifstream in(episodes_csv);
-  std::string line;
-  std::getline(in, line);  // header: episode,end,time,...
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string episode, end, time;
-    std::getline(row, episode, ',');
-    std::getline(row, end, ',');
-    std::getline(row, time, ',');
-    out.push_back(end == "end" ? std::stod(time) : -1.0);
-  }
-  return out;
-}
-
 struct Comparison {
   int status = 0;
   json point, config, comparison;
@@ -122,29 +104,25 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   const int steps = std::max(100, static_cast<int>(std::ceil(fresh.max_time / 0.1)));
   std::vector<double> times;
   for (int i = 0; i <= steps; ++i) times.push_back(fresh.max_time * i / steps);
-  const std::vector<double> outcomes = outcome_times(fs::path(fresh.out) / "episodes.csv");
-  std::vector<double> measured_curve;
-  for (double t : times) {
-    std::size_t k = 0;
-    for (double v : outcomes) k += v >= 0 && v <= t;
-    measured_curve.push_back(outcomes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(outcomes.size()));
-  }
+  const std::vector<json> episodes = read_json_lines((fs::path(fresh.out) / "logs" / "world.out").string());
+  const std::vector<double> measured = measured_curve(episodes, times);
   LaunchOptions model = fresh;
   const json handwritten = predict(model, times);
   model.scenario = identified_scenario;
   const json identified = predict(model, times);
   const json& m = out.point["measures"][measure];
-  const double measured = m.value("proportion", 0.0);
+  const double proportion = m.value("proportion", 0.0);
   double last_outcome = 0;
-  for (double v : outcomes) last_outcome = std::max(last_outcome, v);
+  for (const json& e : episodes)
+    if (e.value("end", "") == "end") last_outcome = std::max(last_outcome, e.value("time", 0.0));
   json& c = out.comparison;
-  c = {{"measure", measure}, {"episodes", outcomes.size()}, {"measured", measured},
+  c = {{"measure", measure}, {"episodes", episodes.size()}, {"measured", proportion},
        {"interval", m["interval"]}, {"max_time", fresh.max_time}, {"last_outcome", last_outcome}};
   auto entry = [&](const json& prediction) {
     const std::vector<double> curve = prediction["until_curve"]["values"].get<std::vector<double>>();
     const double p = prediction["measures"].value(measure, 0.0);
-    const CurveError e = curve_error(times, curve, measured_curve);
-    return json{{"prediction", p},      {"error", std::abs(p - measured)}, {"curve", curve},
+    const CurveError e = curve_error(times, curve, measured);
+    return json{{"prediction", p},      {"error", std::abs(p - proportion)}, {"curve", curve},
                 {"curve_area", e.area}, {"curve_largest", e.largest},      {"curve_at_end", e.at_end},
                 {"states", prediction.value("states", 0)}};
   };
@@ -163,7 +141,7 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   }
   c["shown"] = std::min(times.size(), shown + shown / 10 + 1);
   c["times"] = times;
-  c["measured_curve"] = measured_curve;
+  c["measured_curve"] = measured;
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "launch/child.hpp"
+#include "launch/episodes.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -352,14 +353,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   }
   json curve = json::object();
   if (!times.empty() && prediction.contains("until_curve")) {
-    std::vector<double> empirical;
-    for (double t : times) {
-      std::size_t k = 0;
-      for (const json& e : episodes) k += e.value("end", "") == "end" && e.value("time", 0.0) <= t;
-      empirical.push_back(episodes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(episodes.size()));
-    }
     curve = {{"condition", until}, {"times", times}, {"predicted", prediction["until_curve"]["values"]},
-             {"measured", empirical}};
+             {"measured", measured_curve(episodes, times)}};
   }
   // Messages and time per action, from the robots' stop lines.
   json messages = {{"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};

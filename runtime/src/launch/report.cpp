@@ -108,33 +108,50 @@ std::string comparison_svg(const std::vector<Row>& rows, const std::string& meas
   return s.str();
 }
 
-std::string curve_svg(const json& curve, const std::string& label) {
-  const auto& t = curve["times"];
-  const auto& p = curve["predicted"];
-  const auto& m = curve["measured"];
-  if (t.empty()) return "";
-  const int w = 420, h = 240, left = 50, right = 15, top = 15, bottom = 40;
+// Probabilities over time: one polyline per curve on [0, times[shown − 1]], a legend below.
+struct Curve {
+  const json* values;
+  const char* css_class;
+  const char* colour;
+  std::string label;
+  bool step = false;  // a measured share: flat between the grid's times
+};
+std::string curves_svg(const json& times, std::size_t shown, const std::vector<Curve>& curves, const std::string& aria,
+                       int w, int h) {
+  if (shown < 2 || times.size() < shown) return "";
+  const int left = 50, right = 15, top = 15, bottom = 40;
   const double pw = w - left - right, ph = h - top - bottom;
-  const double tmax = std::max(1e-9, t.back().get<double>());
+  const double tmax = std::max(1e-9, times[shown - 1].get<double>());
   auto X = [&](double v) { return left + pw * v / tmax; };
   auto Y = [&](double v) { return top + ph * (1 - v); };
   std::ostringstream s;
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' role='img' aria-label='curve "
-    << esc(label) << "'>";
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' role='img' aria-label='"
+    << esc(aria) << "'>";
   s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='#fafafa' stroke='#ccc'/>";
   for (int i = 0; i <= 2; ++i)
     s << "<text x='" << left - 6 << "' y='" << Y(i / 2.0) + 4 << "' font-size='10' text-anchor='end'>" << fmt(i / 2.0, 1) << "</text>";
   s << "<text x='" << left + pw << "' y='" << h - 22 << "' font-size='10' text-anchor='end'>t = " << fmt(tmax, 1) << " s</text>";
-  s << "<polyline class='predicted-curve' fill='none' stroke='#2f6fdf' stroke-width='2' points='";
-  for (std::size_t i = 0; i < t.size() && i < p.size(); ++i) s << X(t[i]) << "," << Y(p[i]) << " ";
-  s << "'/><polyline class='measured-curve' fill='none' stroke='#d9730d' stroke-width='2' points='";
-  for (std::size_t i = 0; i < t.size() && i < m.size(); ++i) {
-    if (i > 0) s << X(t[i]) << "," << Y(m[i - 1]) << " ";
-    s << X(t[i]) << "," << Y(m[i]) << " ";
+  int legend_x = left + 6;
+  for (const Curve& c : curves) {
+    const json& v = *c.values;
+    s << "<polyline class='" << c.css_class << "' fill='none' stroke='" << c.colour << "' stroke-width='2' points='";
+    for (std::size_t i = 0; i < shown && i < v.size(); ++i) {
+      if (c.step && i > 0) s << X(times[i]) << "," << Y(v[i - 1]) << " ";
+      s << X(times[i]) << "," << Y(v[i]) << " ";
+    }
+    s << "'/><text x='" << legend_x << "' y='" << h - 8 << "' font-size='11' fill='" << c.colour << "'>" << esc(c.label)
+      << "</text>";
+    legend_x += 7 * static_cast<int>(c.label.size()) + 16;
   }
-  s << "'/><text x='" << left + 6 << "' y='" << h - 8 << "' font-size='11' fill='#2f6fdf'>predicted P(by t)</text>"
-    << "<text x='" << left + 150 << "' y='" << h - 8 << "' font-size='11' fill='#d9730d'>measured share of episodes</text></svg>";
+  s << "</svg>";
   return s.str();
+}
+
+std::string curve_svg(const json& curve, const std::string& label) {
+  return curves_svg(curve["times"], curve["times"].size(),
+                    {{&curve["predicted"], "predicted-curve", "#2f6fdf", "predicted P(by t)"},
+                     {&curve["measured"], "measured-curve", "#d9730d", "measured share of episodes", true}},
+                    "curve " + label, 420, 240);
 }
 
 // Fig. 7.5a: distinct state changes against all state changes, per action, over the episodes.
@@ -172,33 +189,11 @@ std::string coverage_svg(const json& actions) {
 
 // Measured P(by t) against the hand-written and the identified models' predictions.
 std::string identification_curve_svg(const json& c) {
-  const std::size_t shown = c.value("shown", std::size_t{0});
-  const auto& t = c["times"];
-  if (shown < 2 || t.size() < shown) return "";
-  const int w = 560, h = 280, left = 50, right = 15, top = 15, bottom = 50;
-  const double pw = w - left - right, ph = h - top - bottom;
-  const double tmax = std::max(1e-9, t[shown - 1].get<double>());
-  auto X = [&](double v) { return left + pw * v / tmax; };
-  auto Y = [&](double v) { return top + ph * (1 - v); };
-  std::ostringstream s;
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
-    << "' role='img' aria-label='identified and hand-written predictions'><rect x='" << left << "' y='" << top
-    << "' width='" << pw << "' height='" << ph << "' fill='#fafafa' stroke='#ccc'/>";
-  for (int i = 0; i <= 2; ++i)
-    s << "<text x='" << left - 6 << "' y='" << Y(i / 2.0) + 4 << "' font-size='10' text-anchor='end'>" << fmt(i / 2.0, 1) << "</text>";
-  s << "<text x='" << left + pw << "' y='" << h - 32 << "' font-size='10' text-anchor='end'>t = " << fmt(tmax, 1) << " s</text>";
-  auto line = [&](const json& values, const char* cls, const char* colour) {
-    s << "<polyline class='" << cls << "' fill='none' stroke='" << colour << "' stroke-width='2' points='";
-    for (std::size_t i = 0; i < shown && i < values.size(); ++i) s << X(t[i]) << "," << Y(values[i]) << " ";
-    s << "'/>";
-  };
-  line(c["measured_curve"], "measured-curve", "#d9730d");
-  line(c["handwritten"]["curve"], "handwritten-curve", "#888888");
-  line(c["identified"]["curve"], "identified-curve", "#2f6fdf");
-  s << "<text x='" << left << "' y='" << h - 10 << "' font-size='11' fill='#d9730d'>measured</text><text x='" << left + 80
-    << "' y='" << h - 10 << "' font-size='11' fill='#888888'>hand-written models</text><text x='" << left + 230 << "' y='"
-    << h - 10 << "' font-size='11' fill='#2f6fdf'>identified models</text></svg>";
-  return s.str();
+  return curves_svg(c["times"], c.value("shown", std::size_t{0}),
+                    {{&c["measured_curve"], "measured-curve", "#d9730d", "measured", true},
+                     {&c["handwritten"]["curve"], "handwritten-curve", "#888888", "hand-written models"},
+                     {&c["identified"]["curve"], "identified-curve", "#2f6fdf", "identified models"}},
+                    "identified and hand-written predictions", 560, 280);
 }
 
 std::string identification_section(const json& id) {
