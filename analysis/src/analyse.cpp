@@ -58,11 +58,7 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
 
   auto started = Clock::now();
   std::vector<MeasureRewards> rewards;
-  std::vector<std::vector<double>> flat;
-  for (const Measure& m : request.measures) {
-    rewards.push_back(measure_rewards(m, out.graph, chain));
-    for (const auto& r : rewards.back().rewards) flat.push_back(r);
-  }
+  for (const Measure& m : request.measures) rewards.push_back(measure_rewards(m, out.graph, chain));
   out.measures_seconds = since(started);
   if (!request.keep_graph) out.graph.release_edges();
 
@@ -77,7 +73,7 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
   out.classes_seconds = since(started);
   if (request.steady) {
     started = Clock::now();
-    out.steady = steady_state(chain, *out.classes, request.solver);
+    out.steady = steady_state_borrowing(*out.chain, *out.classes, request.solver);
     out.steady_seconds = since(started);
     out.probability_sum = std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
   }
@@ -86,7 +82,12 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
     out.cancelled = true;
     return out;
   }
-  if (!request.times.empty()) out.curves = transient(chain, flat, request.times, request.transient);
+  if (!request.times.empty()) {
+    std::vector<std::vector<double>> flat;  // copied only now: a reward vector per state is large
+    for (const MeasureRewards& m : rewards)
+      for (const auto& r : m.rewards) flat.push_back(r);
+    out.curves = transient(chain, flat, request.times, request.transient);
+  }
   if ((out.curves && out.curves->cancelled) || interrupted(request.transient.cancel)) {
     out.cancelled = true;
     return out;

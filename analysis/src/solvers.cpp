@@ -7,12 +7,17 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <thread>
+#include <type_traits>
 
 namespace tasknet::analysis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Systems this large are swept as two blocks (two threads); smaller ones are plain Gauss–Seidel.
+constexpr std::size_t kTwoBlockMinimum = std::size_t{1} << 16;
 
 bool cancelled(const std::atomic<bool>* flag) { return flag && flag->load(std::memory_order_relaxed); }
 
@@ -150,6 +155,179 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
   return report;
 }
 
+// Runs work(0) and work(1) — on two threads when the machine has two cores.
+template <class Work>
+void both_blocks(bool parallel, Work&& work) {
+  if (!parallel) {
+    work(0);
+    work(1);
+    return;
+  }
+  std::thread other([&] { work(0); });
+  work(1);
+  other.join();
+}
+
+// Σ_i x_i r_ij over row j of R stored by column, with four partial sums: one running sum would
+// make every entry wait for the addition before it.
+template <bool kSkipSelfLoops, class Values>
+inline double inflow(const std::uint32_t* cols, Values values, std::uint64_t e, std::uint64_t end, const double* x,
+                     std::size_t j) {
+  double f0 = 0, f1 = 0, f2 = 0, f3 = 0;
+  auto term = [&](std::uint64_t k) {
+    const std::uint32_t i = cols[k];
+    if constexpr (kSkipSelfLoops) return i == j ? 0.0 : x[i] * values(k);
+    else return x[i] * values(k);
+  };
+  for (; e + 4 <= end; e += 4) {
+    f0 += term(e);
+    f1 += term(e + 1);
+    f2 += term(e + 2);
+    f3 += term(e + 3);
+  }
+  for (; e < end; ++e) f0 += term(e);
+  return (f0 + f1) + (f2 + f3);
+}
+
+// Gauss–Seidel / SOR in its gather form over R stored by column (row j of `by_target` lists the
+// entries (i, r_ij)): a sweep only reads other components, which the processor can overlap, where
+// the scatter form must update a flow vector at scattered places. Large systems are cut into two
+// blocks of rows swept at the same time, each on its own copy of x: a block sees its own new
+// values and the other block's values of the previous sweep, and the copies exchange halves
+// afterwards — Gauss–Seidel inside a block, Jacobi between the two, and the same numbers whether
+// the blocks run in parallel or one after the other.
+SolveReport iterate_by_target(const SparseRows& by_target, const double* diagonal, const std::vector<double>* b,
+                              std::vector<double>& x, const SolverOptions& options, const std::string& system) {
+  const auto started = Clock::now();
+  SolveReport report;
+  report.system = system;
+  const std::size_t n = by_target.rows();
+  const bool two_blocks = n >= kTwoBlockMinimum;
+  report.method = std::string(options.relaxation == 1.0 ? "Gauss-Seidel" : "SOR") + " by column" +
+                  (two_blocks ? " in 2 blocks" : "");
+  const double omega = options.relaxation;
+  double b_norm = 1.0;
+  if (b) {
+    b_norm = 0;
+    for (double v : *b) b_norm += std::fabs(v);
+    if (b_norm == 0) b_norm = 1;
+  }
+  const bool parallel = two_blocks && std::thread::hardware_concurrency() >= 2;
+  // The blocks split the entries, not the rows, in halves.
+  const std::uint64_t* starts = by_target.row_starts();
+  const std::size_t half =
+      two_blocks ? static_cast<std::size_t>(std::lower_bound(starts, starts + n, by_target.entries() / 2) - starts) : n;
+  const std::size_t lo[2] = {0, half}, hi[2] = {half, n};
+  std::vector<double> copy;
+  if (two_blocks) copy = x;
+  double* block_x[2] = {x.data(), two_blocks ? copy.data() : x.data()};
+  const bool self_loops = by_target.has_self_loops();
+  const double* rhs = b ? b->data() : nullptr;
+  const std::uint32_t* cols = by_target.cols();
+
+  auto run = [&](auto skip_self_loops, auto values) {
+    constexpr bool kSkip = decltype(skip_self_loops)::value;
+    // Σ|residual| of each row just before its update, and Σx after: a running estimate of the
+    // residual that costs nothing extra; the true residual is measured when it says to.
+    double estimate[2] = {0, 0}, mass[2] = {0, 0};
+    auto sweep = [&](int k) {
+      double* xs = block_x[k];
+      double r = 0, m = 0;
+      for (std::size_t j = lo[k]; j < hi[k]; ++j) {
+        const double d = diagonal[j];
+        if (d == 0) {  // an absorbing state: fixed by the normalisation
+          m += xs[j];
+          continue;
+        }
+        const double residual_j = xs[j] * d - inflow<kSkip>(cols, values, starts[j], starts[j + 1], xs, j) -
+                                  (rhs ? rhs[j] : 0.0);
+        r += std::fabs(residual_j);
+        xs[j] -= omega * residual_j / d;
+        m += xs[j];
+      }
+      estimate[k] = r;
+      mass[k] = m;
+    };
+    auto exchange = [&](int k) {
+      // Block k's new values go to the other block's copy.
+      double* from = block_x[k];
+      double* to = block_x[1 - k];
+      std::copy(from + lo[k], from + hi[k], to + lo[k]);
+    };
+    auto true_residual = [&]() {
+      double part[2] = {0, 0};
+      auto measure = [&](int k) {
+        double r = 0;
+        for (std::size_t j = lo[k]; j < hi[k]; ++j)
+          r += std::fabs(x[j] * diagonal[j] - inflow<kSkip>(cols, values, starts[j], starts[j + 1], x.data(), j) -
+                         (rhs ? rhs[j] : 0.0));
+        part[k] = r;
+      };
+      if (two_blocks) both_blocks(parallel, measure);
+      else measure(0);
+      return (part[0] + part[1]) / b_norm;
+    };
+    auto scale = [&](double factor) {
+      for (double* xs : block_x) {
+        for (std::size_t j = 0; j < n; ++j) xs[j] *= factor;
+        if (!two_blocks) break;
+      }
+    };
+    auto last_progress = Clock::now();
+    // The estimate runs ahead of the true residual by a factor learnt at every measurement.
+    double ratio = 1.0;
+    for (std::size_t it = 1; it <= options.max_iterations; ++it) {
+      if (two_blocks) {
+        both_blocks(parallel, sweep);
+        both_blocks(parallel, exchange);
+      } else {
+        sweep(0);
+      }
+      report.iterations = it;
+      const double total_mass = mass[0] + mass[1];
+      double estimated = (estimate[0] + estimate[1]) / b_norm;
+      if (!b) {
+        // The homogeneous system is scale-free: keep the sum near 1, and compare scaled residuals.
+        if (!(total_mass > 0)) {
+          report.converged = false;
+          report.message = "the iterate lost all its mass";
+          return;
+        }
+        estimated /= total_mass;
+        if (total_mass < 0.5 || total_mass > 2) scale(1 / total_mass);
+      }
+      if (estimated * ratio <= options.tolerance || it % 64 == 0) {
+        if (!b) scale(1 / std::accumulate(x.begin(), x.end(), 0.0));
+        report.residual = true_residual();
+        if (report.residual <= options.tolerance) return;
+        if (estimated > 0) ratio = std::clamp(report.residual / estimated, 1e-3, 1e3);
+      } else {
+        report.residual = estimated * ratio;
+      }
+      if (options.progress && Clock::now() - last_progress > std::chrono::milliseconds(500)) {
+        last_progress = Clock::now();
+        options.progress({system, it, report.residual, since(started)});
+      }
+      if (cancelled(options.cancel)) {
+        report.converged = false;
+        report.message = "cancelled";
+        return;
+      }
+    }
+    if (!b) scale(1 / std::accumulate(x.begin(), x.end(), 0.0));
+    report.residual = true_residual();
+    report.converged = report.residual <= options.tolerance;
+    if (!report.converged)
+      report.message = "no convergence after " + std::to_string(options.max_iterations) + " iterations";
+  };
+  by_target.with_values([&](auto values) {
+    if (self_loops) run(std::true_type{}, values);
+    else run(std::false_type{}, values);
+  });
+  report.seconds = since(started);
+  return report;
+}
+
 // Solves x·(D − R) = rhs with UMFPACK: A = (D − R)^T in compressed columns is exactly R's rows
 // (negated) plus the diagonal. For the homogeneous steady-state system (`pinned`), the last
 // unknown is fixed to 1 and its equation dropped — a replaced row of ones would be dense and ruin
@@ -220,6 +398,25 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   return report;
 }
 
+// Gauss–Seidel (or Jacobi) on x·(D − R) = b, R given by rows. `owned`, when set, is R itself and
+// may be consumed: a matrix only the solver holds (a restricted copy, or the chain's generator
+// lent for the solve) is turned around and swept by column, and given back by rows afterwards
+// (the entries of each row then in column order). Otherwise the sweep runs in the scatter form.
+SolveReport gauss_seidel(SparseRows* owned, const SparseRows& rows, const double* diagonal,
+                         const std::vector<double>* b, std::vector<double>& x, const SolverOptions& options,
+                         const std::string& what) {
+  const bool jacobi = options.method == LinearMethod::kJacobi;
+  if (!jacobi && owned && owned->sole_owner()) {
+    // Generators from a breadth-first exploration mostly point forward by at most a level; the
+    // read orders follow that, so neither turn needs the two matrices in full at once.
+    SparseRows by_target = SparseRows::transpose(std::move(*owned), SparseRows::ReadOrder::kIncreasing);
+    SolveReport report = iterate_by_target(by_target, diagonal, b, x, options, what);
+    *owned = SparseRows::transpose(std::move(by_target), SparseRows::ReadOrder::kDecreasing);
+    return report;
+  }
+  return iterate(System{rows, diagonal}, b, x, options, jacobi, what);
+}
+
 bool use_direct(const SolverOptions& o, std::size_t n) {
   return o.method == LinearMethod::kDirect || (o.method == LinearMethod::kAuto && n <= o.direct_limit);
 }
@@ -235,7 +432,8 @@ bool SteadyState::converged() const {
   return std::all_of(solves.begin(), solves.end(), [](const SolveReport& r) { return r.converged || r.superseded; });
 }
 
-SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const SolverOptions& options) {
+SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructure& classes,
+                               const SolverOptions& options) {
   SteadyState out;
   const std::size_t n = chain.size();
   out.distribution.assign(n, 0.0);
@@ -269,7 +467,8 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
         report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
       }
     } else {
-      report = iterate(s, &b, tau, options, options.method == LinearMethod::kJacobi, what);
+      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows, diagonal.data(), &b, tau,
+                            options, what);
       if (fall_back(options, report, transient.size())) {
         report.superseded = true;
         out.solves.push_back(report);
@@ -333,7 +532,8 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
       }
     } else {
       x.assign(k.states.size(), 1.0 / static_cast<double>(k.states.size()));
-      report = iterate(s, nullptr, x, options, options.method == LinearMethod::kJacobi, what);
+      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows, s.diagonal, nullptr, x,
+                            options, what);
       if (fall_back(options, report, k.states.size())) {
         report.superseded = true;
         out.solves.push_back(report);
@@ -353,6 +553,14 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const
     }
   }
   return out;
+}
+
+SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const SolverOptions& options) {
+  return solve_steady_state(chain, nullptr, classes, options);
+}
+
+SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes, const SolverOptions& options) {
+  return solve_steady_state(chain, &chain, classes, options);
 }
 
 PoissonWeights poisson_weights(double lambda, double epsilon) {

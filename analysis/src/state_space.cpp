@@ -309,7 +309,14 @@ class Explorer {
     std::vector<TransitionIndex> fire;
     std::vector<StateIndex> successors;
     auto last_report = started;
+    // Breadth-first levels: [level_begin, level_end) is being expanded.
+    StateIndex level_begin = 0, level_end = 1;
     for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
+      if (s == level_end) {
+        order_level(level_begin, level_end);
+        level_begin = level_end;
+        level_end = static_cast<StateIndex>(graph_.kinds_.size());
+      }
       if ((s & 4095) == 0) {
         if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) {
           result.status = ExplorationStatus::kCancelled;
@@ -424,6 +431,60 @@ class Explorer {
     result.graph = std::move(graph_);
   }
 
+  // The level after [expanded_begin, expanded_end) has been discovered and none of it expanded:
+  // renumber it in the order of its packed markings. Successive states then differ in few places,
+  // so the neighbours of consecutive states lie close together in every per-state array — the
+  // solvers' sweeps read them with far fewer cache misses — while the numbering stays
+  // breadth-first (shortest paths, and the order in which Gauss–Seidel converges well here).
+  void order_level(StateIndex expanded_begin, StateIndex expanded_end) {
+    const StateIndex first = expanded_end;
+    const std::size_t count = graph_.kinds_.size() - first;
+    if (count < 2) return;
+    const std::size_t words = graph_.codec_.words();
+    // Highest word first, so that the order is the numeric order of the whole packed marking.
+    auto less = [&](StateIndex a, StateIndex b) {
+      const std::uint64_t* x = graph_.packed(a);
+      const std::uint64_t* y = graph_.packed(b);
+      for (std::size_t w = words; w-- > 0;)
+        if (x[w] != y[w]) return x[w] < y[w];
+      return false;
+    };
+    level_order_.resize(count);
+    for (std::size_t k = 0; k < count; ++k) level_order_[k] = first + static_cast<StateIndex>(k);
+    if (words == 1) {
+      std::sort(level_order_.begin(), level_order_.end(),
+                [&](StateIndex a, StateIndex b) { return *graph_.packed(a) < *graph_.packed(b); });
+    } else {
+      std::sort(level_order_.begin(), level_order_.end(), less);
+    }
+    // The table slots of the old indices, found before any of them changes.
+    const std::size_t mask = graph_.table_.size() - 1;
+    level_slot_.resize(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const StateIndex old = first + static_cast<StateIndex>(k);
+      std::size_t slot = hash_words(graph_.packed(old), words) & mask;
+      while (static_cast<StateIndex>(graph_.table_[slot]) != old) slot = (slot + 1) & mask;
+      level_slot_[k] = slot;
+    }
+    level_position_.resize(count);
+    for (std::size_t k = 0; k < count; ++k) level_position_[level_order_[k] - first] = first + static_cast<StateIndex>(k);
+    for (std::size_t k = 0; k < count; ++k) {
+      std::uint64_t& entry = graph_.table_[level_slot_[k]];
+      entry = (entry & ~std::uint64_t{0xFFFFFFFFu}) | level_position_[k];
+    }
+    level_packed_.assign(graph_.packed(first), graph_.packed(first) + count * words);
+    level_parent_.assign(graph_.parent_.data() + first, graph_.parent_.data() + first + count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t from = level_order_[k] - first;
+      std::memcpy(graph_.packed_.data() + (first + k) * words, level_packed_.data() + from * words, words * 8);
+      graph_.parent_[first + k] = level_parent_[from];
+    }
+    // Only the level just expanded has edges into the new one.
+    StateIndex* targets = graph_.targets_->data();
+    for (std::uint64_t e = (*graph_.row_start_)[expanded_begin]; e < graph_.edge_count_; ++e)
+      if (targets[e] >= first) targets[e] = level_position_[targets[e] - first];
+  }
+
   StateIndex insert(const std::uint64_t* key, std::uint64_t hash, StateIndex parent) {
     const std::size_t words = graph_.codec_.words();
     const std::size_t mask = graph_.table_.size() - 1;
@@ -508,6 +569,9 @@ class Explorer {
   bool any_candidate_ = false;
   std::vector<std::uint64_t> batch_keys_;
   std::vector<std::uint64_t> batch_hash_;
+  std::vector<StateIndex> level_order_, level_position_, level_parent_;
+  std::vector<std::size_t> level_slot_;
+  std::vector<std::uint64_t> level_packed_;
   static constexpr std::uint64_t kEmptySlot = 0xFFFFFFFFFFFFFFFFULL;
 };
 

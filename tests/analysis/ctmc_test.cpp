@@ -301,5 +301,73 @@ TEST(Ctmc, LargeVanishingLoopUsesSparseElimination) {
   EXPECT_NEAR(measure(r, "B").steady[0], to_b / (1 + to_b), 1e-10);
 }
 
+// 17 independent components that fail at rate a_k and are repaired at rate b_k: 131,072 states,
+// enough for the column-wise Gauss–Seidel to sweep two blocks, with a product-form steady state.
+// Solved to a residual of 1e-12; the probabilities are compared at 1e-9 (the error of a
+// component is at most the residual over the smallest exit rate, 0.5, times the chain's
+// condition, which the direct solve of smaller instances bounds well below 1e3).
+std::string independent_components(int count) {
+  std::string yaml = "places:\n";
+  for (int k = 0; k < count; ++k) yaml += "  up" + std::to_string(k) + ": 1\n  down" + std::to_string(k) + ": 0\n";
+  yaml += "transitions:\n";
+  for (int k = 0; k < count; ++k) {
+    const std::string n = std::to_string(k);
+    yaml += "  fail" + n + ": {rate: " + std::to_string(0.5 + 0.1 * k) + ", in: [up" + n + "], out: [down" + n + "]}\n";
+    yaml += "  repair" + n + ": {rate: " + std::to_string(2.0 + 0.25 * k) + ", in: [down" + n + "], out: [up" + n + "]}\n";
+  }
+  return yaml;
+}
+
+TEST(Ctmc, LargeChainSweptByColumnInTwoBlocksMatchesProductForm) {
+  const int count = 17;
+  const Net net = net_from_yaml(independent_components(count));
+  AnalysisRequest request;
+  request.measures.push_back(parse_measure_assignment("first=#up0 > 0", net));
+  request.measures.push_back(parse_measure_assignment("last=#up16 > 0", net));
+  std::string all = "#up0 > 0";
+  for (int k = 1; k < count; ++k) all += " && #up" + std::to_string(k) + " > 0";
+  request.measures.push_back(parse_measure_assignment("all=" + all, net));
+  request.solver.method = LinearMethod::kGaussSeidel;
+  request.solver.relaxation = 1.2;
+  request.solver.tolerance = 1e-12;
+  request.keep_graph = false;  // the chain alone holds its generator: the solver may borrow it
+  const AnalysisResult r = analyse(net, request);
+  ASSERT_EQ(r.graph.size(), 131072u);
+  ASSERT_TRUE(r.steady && r.steady->converged());
+  EXPECT_LE(r.steady->solves.back().residual, 1e-12);
+  EXPECT_EQ(r.steady->solves.back().method, "SOR by column in 2 blocks");
+  auto up = [](int k) { return (2.0 + 0.25 * k) / (2.0 + 0.25 * k + 0.5 + 0.1 * k); };
+  double product = 1;
+  for (int k = 0; k < count; ++k) product *= up(k);
+  EXPECT_NEAR(measure(r, "first").steady[0], up(0), 1e-9);
+  EXPECT_NEAR(measure(r, "last").steady[0], up(16), 1e-9);
+  EXPECT_NEAR(measure(r, "all").steady[0], product, 1e-9);
+  EXPECT_NEAR(probability_sum(r), 1.0, 1e-12);
+
+  // The chain got its generator back: the same entries, each row's now in column order.
+  const CtmcBuild fresh = build_ctmc(explore(net).graph);
+  const SparseRows& before = fresh.chain->rates;
+  const SparseRows& after = r.chain->rates;
+  ASSERT_EQ(after.rows(), before.rows());
+  ASSERT_EQ(after.entries(), before.entries());
+  std::vector<std::pair<std::uint32_t, double>> a, b;
+  for (std::uint32_t i = 0; i < before.rows(); ++i) {
+    a.clear();
+    b.clear();
+    for (std::uint64_t e = before.row_begin(i); e < before.row_end(i); ++e) a.emplace_back(before.col(e), before.value(e));
+    for (std::uint64_t e = after.row_begin(i); e < after.row_end(i); ++e) b.emplace_back(after.col(e), after.value(e));
+    std::sort(a.begin(), a.end());
+    ASSERT_EQ(a, b) << "row " << i;
+  }
+
+  // The chain kept by the graph is not borrowed: the scatter sweep gives the same numbers.
+  request.keep_graph = true;
+  const AnalysisResult kept = analyse(net, request);
+  ASSERT_TRUE(kept.steady && kept.steady->converged());
+  EXPECT_EQ(kept.steady->solves.back().method, "SOR");
+  EXPECT_NEAR(measure(kept, "all").steady[0], product, 1e-9);
+  EXPECT_NEAR(measure(kept, "all").steady[0], measure(r, "all").steady[0], 1e-9);
+}
+
 }  // namespace
 }  // namespace tasknet::analysis

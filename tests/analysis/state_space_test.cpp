@@ -112,6 +112,42 @@ transitions:
   EXPECT_FALSE(q.all_live());
 }
 
+TEST(StateSpace, NumbersEachBreadthFirstLevelInMarkingOrder) {
+  const Net net = read_net_file(testing::data_dir() + "/mcc/FMS-PT-00002/model.pnml");
+  const ExplorationResult r = explore(net);
+  const StateSpace& g = r.graph;
+  ASSERT_GT(g.size(), 100u);
+  // Distances from the initial marking, by a breadth-first search of our own.
+  std::vector<std::uint32_t> level(g.size(), UINT32_MAX);
+  std::vector<StateIndex> queue{0};
+  level[0] = 0;
+  for (std::size_t h = 0; h < queue.size(); ++h)
+    for (StateIndex t : g.successors(queue[h]))
+      if (level[t] == UINT32_MAX) {
+        level[t] = level[queue[h]] + 1;
+        queue.push_back(t);
+      }
+  std::vector<std::uint64_t> key(g.codec().words()), previous;
+  std::size_t levels = 1;
+  for (StateIndex s = 1; s < g.size(); ++s) {
+    ASSERT_LE(level[s - 1], level[s]) << "state " << s;
+    ASSERT_EQ(level[g.parent(s)] + 1, level[s]) << "state " << s;
+    const Marking m = g.marking(s);
+    g.codec().encode(m.data(), key.data());
+    if (level[s] == level[s - 1]) {
+      // Highest word first: the numeric order of the packed marking.
+      EXPECT_TRUE(std::lexicographical_compare(previous.rbegin(), previous.rend(), key.rbegin(), key.rend()))
+          << "state " << s;
+    } else {
+      ++levels;
+    }
+    previous = key;
+  }
+  EXPECT_GT(levels, 5u);
+  // Every marking is still found under its own number.
+  for (StateIndex s = 0; s < g.size(); ++s) ASSERT_EQ(g.find(g.marking(s)), s);
+}
+
 TEST(Invariants, SemiflowsOfAMutex) {
   const Net net = testing::net_from_yaml(R"(
 places: {idle1: 1, crit1: 0, idle2: 1, crit2: 0, lock: 1}

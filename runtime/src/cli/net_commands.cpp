@@ -335,6 +335,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   };
   request.solver.progress = solver_progress;
   request.transient.progress = solver_progress;
+  // The report needs markings and counts, not the edges: the chain alone then holds its generator,
+  // which the steady-state solver may borrow (the fast column-wise sweep, in half the memory).
+  request.keep_graph = false;
   AnalysisResult r = analyse(net, request);
   line.finish();
   if (int code = report_exploration_failure(net, r); code != kOk) return code;

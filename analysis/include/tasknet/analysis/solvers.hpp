@@ -61,6 +61,12 @@ struct SteadyState {
 
 SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes,
                          const SolverOptions& options = {});
+// The same, allowed to borrow the chain's generator during the solve. When the chain is the only
+// owner of its generator's arrays, Gauss–Seidel sweeps the generator stored by column — built
+// from those arrays as they are released, so memory does not double — which is several times
+// faster on large chains; the chain gets its generator back afterwards, each row's entries then
+// in column order. Same results within the solver's tolerance.
+SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes, const SolverOptions& options = {});
 
 // Poisson(λ) probabilities on [left, right] whose outside mass is at most epsilon.
 struct PoissonWeights {

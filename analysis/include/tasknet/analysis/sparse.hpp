@@ -70,6 +70,21 @@ class SparseRows {
     return kernel(RawValues{raw_.data()});
   }
 
+  // Whether nothing else shares this matrix's row starts and columns.
+  bool sole_owner() const;
+  bool has_self_loops() const;
+
+  // The transpose: row j lists the entries (i, r_ij) of column j, i ascending (self-loops kept).
+  // A source that is the sole owner of its arrays is consumed: its arrays are released as they are
+  // read, so the matrix and its transpose never both occupy memory in full; otherwise (or from an
+  // lvalue) the source is copied and left as it is. The saving needs the source's rows read in an
+  // order that fills the transpose front to back as well: in increasing order when entries mostly
+  // point at most a little beyond their row (successor lists of a breadth-first numbering), in
+  // decreasing order when they mostly point at most a little before it (their transpose).
+  enum class ReadOrder { kIncreasing, kDecreasing };
+  static SparseRows transpose(SparseRows&& source, ReadOrder order);
+  static SparseRows transpose(const SparseRows& source);
+
   // The rows and columns in `keep` (sorted original indices), renumbered by position; entries
   // leaving the set are dropped.
   SparseRows restricted(const std::vector<std::uint32_t>& keep) const;
@@ -80,6 +95,8 @@ class SparseRows {
                          std::size_t rows, ValueBuilder& values);
 
  private:
+  static SparseRows transpose_impl(SparseRows& source, bool consume, ReadOrder order);
+
   std::size_t rows_ = 0;
   const std::uint64_t* row_start_ = nullptr;
   const std::uint32_t* cols_ = nullptr;

@@ -5,6 +5,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cstddef>
 #include <cstring>
@@ -70,6 +71,20 @@ class MappedArray {
     if (data_) ::munmap(data_, capacity_ * sizeof(T));
     data_ = nullptr;
     size_ = capacity_ = 0;
+  }
+  // Gives the pages wholly inside the first `count` values back to the system (they read as zero
+  // afterwards): an array consumed front to back costs only what is still ahead.
+  void discard_front(std::size_t count) {
+    const std::size_t page = std::size_t{2} << 20;  // huge-page multiples: no page is split
+    const std::size_t bytes = std::min(count, size_) * sizeof(T) / page * page;
+    if (bytes > 0) ::madvise(data_, bytes, MADV_DONTNEED);
+  }
+  // The same for the pages wholly at or after value `from`.
+  void discard_back(std::size_t from) {
+    const std::size_t page = std::size_t{2} << 20;
+    const std::size_t first = (from * sizeof(T) + page - 1) / page * page;
+    const std::size_t end = capacity_ * sizeof(T);
+    if (first < end) ::madvise(reinterpret_cast<char*>(data_) + first, end - first, MADV_DONTNEED);
   }
   // Bytes of memory the array occupies (what has been written, rounded to pages).
   std::size_t bytes() const { return size_ * sizeof(T); }
