@@ -25,7 +25,7 @@ static double peak_mib() {
 
 int main(int argc, char** argv) {
   const std::string model = argc > 1 ? argv[1] : std::string(TASKNET_SOURCE_DIR) + "/tests/data/mcc/Kanban-PT-00005/model.pnml";
-  const double relaxation = argc > 2 ? std::stod(argv[2]) : 1.2;
+  const double relaxation = argc > 2 ? std::stod(argv[2]) : 1.35;
   const auto total = Clock::now();
   const Net net = read_net_file(model);
 

@@ -438,7 +438,8 @@ ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents scc) {
     queue.clear();
     queue.push_back(k.states[0]);
     level[k.states[0]] = 0;
-    for (std::size_t h = 0; h < queue.size(); ++h) {
+    // A gcd of 1 is final: the class is aperiodic, and the rest of the search could not change it.
+    for (std::size_t h = 0; h < queue.size() && g != 1; ++h) {
       const std::uint32_t v = queue[h];
       for (std::uint64_t e = q.row_begin(v); e < q.row_end(v); ++e) {
         const std::uint32_t u = q.col(e);
