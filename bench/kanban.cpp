@@ -55,8 +55,10 @@ int main(int argc, char** argv) {
   std::printf("solver                %s (ω = %.2f), %zu iterations, %.2f s, residual ‖πQ‖₁ = %.3g\n",
               solve.method.c_str(), relaxation, solve.iterations, solve.seconds, solve.residual);
   std::printf("P(#P1 > 0)            %.12f\n", r.measures[0].steady[0]);
-  std::printf("steady state total    %.2f s wall, peak %.0f MiB\n", steady_wall, steady_peak);
-  std::printf("vs PRISM 4.x (26 s, 265 MB): %.2fx faster, %.2fx the memory\n", 26.0 / steady_wall, steady_peak / 265.0);
+  const double steady_peak_mb = steady_peak * 1.048576;  // the figures are in MB (10^6 bytes)
+  std::printf("steady state total    %.2f s wall, peak %.0f MiB = %.0f MB\n", steady_wall, steady_peak, steady_peak_mb);
+  std::printf("vs PRISM 4.x (26 s, 265 MB): %.2fx faster, %.2fx the memory (target: 5x, under 300 MB)\n",
+              26.0 / steady_wall, steady_peak_mb / 265.0);
 
   const auto transient_started = Clock::now();
   AnalysisRequest t;
