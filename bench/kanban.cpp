@@ -3,7 +3,7 @@
 // transient P(#P1 = 0) at t = 10. Prints its figures and the ratio to the baseline of the issue
 // (PRISM 4.x: 26 s wall and 265 MB on this machine class for the steady-state number).
 //
-// Usage: bench_kanban [model.pnml] [relaxation]
+// Usage: bench_kanban [model.pnml] [relaxation | auto]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -25,7 +25,9 @@ static double peak_mib() {
 
 int main(int argc, char** argv) {
   const std::string model = argc > 1 ? argv[1] : std::string(TASKNET_SOURCE_DIR) + "/tests/data/mcc/Kanban-PT-00005/model.pnml";
-  const double relaxation = argc > 2 ? std::stod(argv[2]) : 1.35;
+  const std::string factor = argc > 2 ? argv[2] : "1.35";  // or "auto": the solver searches ω
+  const bool adaptive = factor == "auto";
+  const double relaxation = adaptive ? 1.0 : std::stod(factor);
   const auto total = Clock::now();
   const Net net = read_net_file(model);
 
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   request.keep_graph = false;
   request.solver.method = LinearMethod::kGaussSeidel;
   request.solver.relaxation = relaxation;
+  request.solver.adaptive_relaxation = adaptive;
   request.solver.tolerance = 1e-10;
   const AnalysisResult r = analyse(net, request);
   const double steady_wall = since(total);
@@ -53,7 +56,7 @@ int main(int argc, char** argv) {
   std::printf("CTMC                  %.2f s, %zu extra bytes (rates share the graph's lists)\n", r.ctmc_seconds,
               r.chain->memory_bytes());
   std::printf("solver                %s (ω = %.2f), %zu iterations, %.2f s, residual ‖πQ‖₁ = %.3g\n",
-              solve.method.c_str(), relaxation, solve.iterations, solve.seconds, solve.residual);
+              solve.method.c_str(), solve.relaxation, solve.iterations, solve.seconds, solve.residual);
   std::printf("P(#P1 > 0)            %.12f\n", r.measures[0].steady[0]);
   const double steady_peak_mb = steady_peak * 1.048576;  // the issue's figures are in MB (10^6 bytes)
   std::printf("steady state total    %.2f s wall, peak %.0f MiB = %.0f MB\n", steady_wall, steady_peak, steady_peak_mb);

@@ -420,12 +420,15 @@ ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents scc) {
   out.classes.resize(scc.count);
   for (std::uint32_t i = 0; i < n; ++i) out.classes[out.class_of[i]].states.push_back(i);
   std::vector<bool> open(scc.count, false);
-  for (std::uint32_t i = 0; i < n; ++i)
-    for (std::uint64_t e = q.row_begin(i); e < q.row_end(i); ++e)
-      if (out.class_of[q.col(e)] != out.class_of[i]) open[out.class_of[i]] = true;
+  if (scc.count > 1)  // a single class has no edge out of it
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint64_t e = q.row_begin(i); e < q.row_end(i); ++e)
+        if (out.class_of[q.col(e)] != out.class_of[i]) open[out.class_of[i]] = true;
   // Periods in the embedded chain from breadth-first levels: the gcd of level(u) + 1 − level(v)
   // over the class's edges u → v. An absorbing state has a self-loop in the embedded chain.
-  std::vector<std::int64_t> level(n, -1);
+  // A level is below the number of states, itself below 2^32 − 1: the all-ones value means unseen.
+  constexpr std::uint32_t kUnseen = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> level(n, kUnseen);
   std::vector<std::uint32_t> queue;
   for (std::uint32_t c = 0; c < scc.count; ++c) {
     ChainClass& k = out.classes[c];
@@ -444,11 +447,11 @@ ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents scc) {
       for (std::uint64_t e = q.row_begin(v); e < q.row_end(v); ++e) {
         const std::uint32_t u = q.col(e);
         if (u == v || out.class_of[u] != c) continue;
-        if (level[u] < 0) {
+        if (level[u] == kUnseen) {
           level[u] = level[v] + 1;
           queue.push_back(u);
         } else {
-          const std::int64_t d = level[v] + 1 - level[u];
+          const std::int64_t d = std::int64_t{level[v]} + 1 - std::int64_t{level[u]};
           g = std::gcd(g, static_cast<std::uint64_t>(d < 0 ? -d : d));
         }
       }

@@ -6,6 +6,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <thread>
 #include <type_traits>
@@ -76,9 +77,11 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
   const auto started = Clock::now();
   SolveReport report;
   report.system = system;
-  report.method = jacobi ? "Jacobi" : (options.relaxation == 1.0 ? "Gauss-Seidel" : "SOR");
+  // The search needs the column-wise sweep's estimate; the scatter sweep does plain Gauss–Seidel.
+  const double omega = options.adaptive_relaxation && !jacobi ? 1.0 : options.relaxation;
+  report.relaxation = omega;
+  report.method = jacobi ? "Jacobi" : (omega == 1.0 ? "Gauss-Seidel" : "SOR");
   const std::size_t n = s.rows.rows();
-  const double omega = options.relaxation;
   double b_norm = 1.0;
   if (b) {
     b_norm = 0;
@@ -155,6 +158,64 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
   return report;
 }
 
+// Finds the SOR factor as the sweeps go. The residual estimate of each sweep gives the contraction
+// per sweep over a window; ω rises by a step per window while that improves. A short window
+// flatters an ω just past the optimum — the mode it destabilises grows slowly — so at the first
+// window that is clearly worse (or does not contract) the search settles two steps below it; after
+// that, a window over which the estimate grows takes ω down a step.
+class RelaxationSearch {
+ public:
+  explicit RelaxationSearch(bool enabled, double fixed) : enabled_(enabled), omega_(enabled ? 1.0 : fixed) {}
+  double omega() const { return omega_; }
+  bool searching() const { return enabled_ && !settled_; }
+  // An ω above 1 made the iteration blow up: plain Gauss–Seidel from here on.
+  bool give_up() {
+    if (!enabled_ || omega_ == 1.0) return false;
+    omega_ = 1.0;
+    settled_ = true;
+    return true;
+  }
+
+  void observe(double estimate) {
+    if (!enabled_ || !(estimate > 0)) return;
+    if (++sweeps_ <= kBurnIn) return;  // the fast modes die out first and flatter any ω
+    if (window_sweeps_++ == 0) {
+      window_start_ = estimate;
+      return;
+    }
+    const int window = settled_ ? kWatchWindow : kClimbWindow;
+    if (window_sweeps_ <= window) return;
+    const double rate = std::pow(estimate / window_start_, 1.0 / window);
+    window_sweeps_ = 0;
+    if (settled_) {
+      if (rate >= 1.0) omega_ = std::max(1.0, omega_ - kStep);
+      return;
+    }
+    if (rate >= 1.0 || (best_rate_ > 0 && rate > best_rate_ + kMargin) || omega_ + kStep > kMaximum) {
+      omega_ = std::max(1.0, omega_ - 2 * kStep);
+      settled_ = true;
+      return;
+    }
+    best_rate_ = std::min(best_rate_ > 0 ? best_rate_ : rate, rate);
+    omega_ += kStep;
+  }
+
+ private:
+  static constexpr int kBurnIn = 16, kClimbWindow = 8, kWatchWindow = 16;
+  static constexpr double kStep = 0.05, kMargin = 0.02, kMaximum = 1.9;
+  bool enabled_;
+  double omega_;
+  bool settled_ = false;
+  int sweeps_ = 0, window_sweeps_ = 0;
+  double window_start_ = 0, best_rate_ = 0;
+};
+
+std::string format_factor(double omega) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%.2f", omega);
+  return text;
+}
+
 // Runs work(0) and work(1) — on two threads when the machine has two cores.
 template <class Work>
 void both_blocks(bool parallel, Work&& work) {
@@ -203,9 +264,8 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
   report.system = system;
   const std::size_t n = by_target.rows();
   const bool two_blocks = n >= kTwoBlockMinimum;
-  report.method = std::string(options.relaxation == 1.0 ? "Gauss-Seidel" : "SOR") + " by column" +
-                  (two_blocks ? " in 2 blocks" : "");
-  const double omega = options.relaxation;
+  RelaxationSearch relaxation(options.adaptive_relaxation, options.relaxation);
+  double omega = relaxation.omega();
   double b_norm = 1.0;
   if (b) {
     b_norm = 0;
@@ -286,11 +346,18 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
       report.iterations = it;
       const double total_mass = mass[0] + mass[1];
       double estimated = (estimate[0] + estimate[1]) / b_norm;
+      relaxation.observe(estimated / (b ? 1.0 : total_mass));
+      omega = relaxation.omega();
       if (!b) {
         // The homogeneous system is scale-free: keep the sum near 1, and compare scaled residuals.
         if (!(total_mass > 0)) {
+          if (relaxation.give_up()) {  // start again, the search's ω being the cause
+            for (double* xs : block_x) std::fill(xs, xs + n, 1.0 / static_cast<double>(n));
+            omega = relaxation.omega();
+            continue;
+          }
           report.converged = false;
-          report.message = "the iterate lost all its mass";
+          report.message = "the iterate lost all its mass (try a smaller relaxation factor)";
           return;
         }
         estimated /= total_mass;
@@ -324,6 +391,10 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
     if (self_loops) run(std::true_type{}, values);
     else run(std::false_type{}, values);
   });
+  report.relaxation = omega;
+  report.method = std::string(omega == 1.0 && !options.adaptive_relaxation ? "Gauss-Seidel" : "SOR") + " by column" +
+                  (two_blocks ? " in 2 blocks" : "") +
+                  (options.adaptive_relaxation ? ", ω found " + format_factor(omega) : "");
   report.seconds = since(started);
   return report;
 }

@@ -369,5 +369,46 @@ TEST(Ctmc, LargeChainSweptByColumnInTwoBlocksMatchesProductForm) {
   EXPECT_NEAR(measure(kept, "all").steady[0], measure(r, "all").steady[0], 1e-9);
 }
 
+AnalysisResult gauss_seidel(const Net& net, const std::string& measure_text, double relaxation, bool adaptive) {
+  AnalysisRequest request;
+  request.measures.push_back(parse_measure_assignment(measure_text, net));
+  request.solver.method = LinearMethod::kGaussSeidel;
+  request.solver.relaxation = relaxation;
+  request.solver.adaptive_relaxation = adaptive;
+  request.solver.tolerance = 1e-12;
+  request.keep_graph = false;
+  return analyse(net, request);
+}
+
+TEST(Ctmc, RelaxationSearchBacksOffWhereSorBlowsUp) {
+  // FMS-PT-00002 (3444 states): SOR with ω = 1.2 loses all positive mass within a few dozen sweeps.
+  const Net net = read_net_file(testing::data_dir() + "/mcc/FMS-PT-00002/model.pnml");
+  const AnalysisResult fixed = gauss_seidel(net, "p=#P1 > 0", 1.2, false);
+  ASSERT_TRUE(fixed.steady);
+  EXPECT_FALSE(fixed.steady->converged());
+  EXPECT_EQ(fixed.steady->solves.back().message, "the iterate lost all its mass (try a smaller relaxation factor)");
+  const AnalysisResult searched = gauss_seidel(net, "p=#P1 > 0", 1.0, true);
+  ASSERT_TRUE(searched.steady && searched.steady->converged());
+  EXPECT_EQ(searched.steady->solves.back().relaxation, 1.0);
+  EXPECT_LE(searched.steady->solves.back().residual, 1e-12);
+  const AnalysisResult direct = run(net, {"p=#P1 > 0"});
+  EXPECT_NEAR(measure(searched, "p").steady[0], measure(direct, "p").steady[0], 1e-9);
+}
+
+TEST(Ctmc, RelaxationSearchFindsAFasterFactor) {
+  const Net net = net_from_yaml(independent_components(17));
+  const AnalysisResult plain = gauss_seidel(net, "first=#up0 > 0", 1.0, false);
+  const AnalysisResult searched = gauss_seidel(net, "first=#up0 > 0", 1.0, true);
+  ASSERT_TRUE(plain.steady && plain.steady->converged());
+  ASSERT_TRUE(searched.steady && searched.steady->converged());
+  const SolveReport& found = searched.steady->solves.back();
+  EXPECT_GT(found.relaxation, 1.0);
+  EXPECT_LT(found.iterations, plain.steady->solves.back().iterations);
+  char factor[16];
+  std::snprintf(factor, sizeof factor, "%.2f", found.relaxation);
+  EXPECT_EQ(found.method, std::string("SOR by column in 2 blocks, ω found ") + factor);
+  EXPECT_NEAR(measure(searched, "first").steady[0], 2.0 / 2.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace tasknet::analysis

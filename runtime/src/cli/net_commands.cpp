@@ -180,7 +180,7 @@ struct AnalyseOptions {
   std::string json;
   std::string method = "auto";
   double tolerance = 1e-12;
-  double relaxation = 1.0;
+  std::string relaxation = "auto";
   double epsilon = 1e-10;
   std::size_t max_iterations = 200000;
   bool no_semiflows = false;
@@ -320,9 +320,14 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   request.solver.method = parse_method(o.method);
   if (!(o.tolerance > 0)) throw InputError({}, "--tolerance must be > 0");
   if (!(o.epsilon > 0 && o.epsilon < 1)) throw InputError({}, "--epsilon must be in (0, 1)");
-  if (!(o.relaxation > 0 && o.relaxation < 2)) throw InputError({}, "--relaxation must be in (0, 2)");
+  request.solver.adaptive_relaxation = o.relaxation == "auto";
+  if (!request.solver.adaptive_relaxation) {
+    const std::optional<double> factor = parse_double(o.relaxation);
+    if (!factor || !(*factor > 0 && *factor < 2))
+      throw InputError({}, "--relaxation must be auto or a number in (0, 2), not '" + o.relaxation + "'");
+    request.solver.relaxation = *factor;
+  }
   request.solver.tolerance = o.tolerance;
-  request.solver.relaxation = o.relaxation;
   request.solver.max_iterations = o.max_iterations;
   request.solver.cancel = &ctx.interrupted;
   request.transient.epsilon = o.epsilon;
@@ -514,7 +519,7 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
         ->capture_default_str();
     sub->add_option("--tolerance", o->tolerance, "Residual target of iterative solvers (1-norm)")
         ->capture_default_str();
-    sub->add_option("--relaxation", o->relaxation, "SOR relaxation factor for gauss-seidel")->capture_default_str();
+    sub->add_option("--relaxation", o->relaxation, "SOR relaxation factor for gauss-seidel: auto (searched from 1 upwards while the sweeps speed up) or a number in (0, 2)")->capture_default_str();
     sub->add_option("--max-iterations", o->max_iterations, "Iteration limit of iterative solvers")
         ->capture_default_str();
     sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")->capture_default_str();

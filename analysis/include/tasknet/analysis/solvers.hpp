@@ -29,6 +29,9 @@ struct SolverOptions {
   double tolerance = 1e-12;          // on the 1-norm residual of the normalised solution
   std::size_t max_iterations = 200000;
   double relaxation = 1.0;           // SOR factor for Gauss–Seidel
+  // Search ω instead (column-wise sweeps; the scatter sweep then uses ω = 1): from 1 upwards while
+  // the contraction per sweep improves, settling below the first ω that does worse.
+  bool adaptive_relaxation = false;
   // auto: LU (UMFPACK) up to this many unknowns, Gauss–Seidel beyond — LU fill-in grows fast on
   // these chains — and LU after all when Gauss–Seidel stalls, up to fallback_limit unknowns.
   std::size_t direct_limit = 2000;
@@ -41,6 +44,7 @@ struct SolverOptions {
 struct SolveReport {
   std::string system;   // what was solved, e.g. "steady state of class 3 (120 states)"
   std::string method;   // "UMFPACK LU", "Gauss-Seidel", ...
+  double relaxation = 1.0;  // the SOR factor used last (the one found, when searched)
   bool converged = true;
   std::size_t iterations = 0;
   double residual = 0;  // 1-norm
