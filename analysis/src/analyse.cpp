@@ -138,6 +138,7 @@ nlohmann::json flows_json(const Net& net, const SemiflowResult& flows, bool plac
 nlohmann::json solve_json(const SolveReport& r) {
   nlohmann::json j = {{"system", r.system}, {"method", r.method}, {"converged", r.converged},
                       {"iterations", r.iterations}, {"residual", r.residual}, {"seconds", r.seconds}};
+  if (r.method != "UMFPACK LU") j["relaxation"] = r.relaxation;
   if (!r.message.empty()) j["message"] = r.message;
   return j;
 }

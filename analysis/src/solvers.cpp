@@ -170,8 +170,8 @@ class RelaxationSearch {
   bool searching() const { return enabled_ && !settled_; }
   // An ω above 1 made the iteration blow up: plain Gauss–Seidel from here on.
   bool give_up() {
-    if (!enabled_ || omega_ == 1.0) return false;
-    omega_ = 1.0;
+    if (!enabled_ || steps_ == 0) return false;
+    set_steps(0);
     settled_ = true;
     return true;
   }
@@ -188,25 +188,31 @@ class RelaxationSearch {
     const double rate = std::pow(estimate / window_start_, 1.0 / window);
     window_sweeps_ = 0;
     if (settled_) {
-      if (rate >= 1.0) omega_ = std::max(1.0, omega_ - kStep);
+      if (rate >= 1.0) set_steps(steps_ - 1);
       return;
     }
-    if (rate >= 1.0 || (best_rate_ > 0 && rate > best_rate_ + kMargin) || omega_ + kStep > kMaximum) {
-      omega_ = std::max(1.0, omega_ - 2 * kStep);
+    if (rate >= 1.0 || (best_rate_ > 0 && rate > best_rate_ + kMargin) || 1.0 + (steps_ + 1) * kStep > kMaximum) {
+      set_steps(steps_ - 2);
       settled_ = true;
       return;
     }
     best_rate_ = std::min(best_rate_ > 0 ? best_rate_ : rate, rate);
-    omega_ += kStep;
+    set_steps(steps_ + 1);
   }
 
  private:
+  // ω = 1 + steps · kStep, counted rather than summed so that it prints as it is meant.
+  void set_steps(int steps) {
+    steps_ = std::max(0, steps);
+    omega_ = 1.0 + steps_ * kStep;
+  }
+
   static constexpr int kBurnIn = 16, kClimbWindow = 8, kWatchWindow = 16;
   static constexpr double kStep = 0.05, kMargin = 0.02, kMaximum = 1.9;
   bool enabled_;
   double omega_;
   bool settled_ = false;
-  int sweeps_ = 0, window_sweeps_ = 0;
+  int steps_ = 0, sweeps_ = 0, window_sweeps_ = 0;
   double window_start_ = 0, best_rate_ = 0;
 };
 
