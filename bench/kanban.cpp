@@ -73,8 +73,9 @@ int main(int argc, char** argv) {
   t.times = {10.0};
   t.transient.epsilon = 1e-10;
   const AnalysisResult tr = analyse(net, t);
-  std::printf("transient P(#P1 = 0) at t = 10: %.12f (%zu uniformisation steps, error ≤ %.0e), %.2f s wall incl. "
-              "state space\n",
-              tr.measures[0].transient[0][0], tr.curves->steps, tr.curves->error_bound, since(transient_started));
+  std::printf("transient P(#P1 = 0) at t = 10: %.12f (%zu uniformisation steps in %.2f s, error ≤ %.0e), %.2f s wall "
+              "incl. state space\n",
+              tr.measures[0].transient[0][0], tr.curves->steps, tr.curves->seconds, tr.curves->error_bound,
+              since(transient_started));
   return 0;
 }

@@ -86,7 +86,7 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
     std::vector<std::vector<double>> flat;  // copied only now: a reward vector per state is large
     for (const MeasureRewards& m : rewards)
       for (const auto& r : m.rewards) flat.push_back(r);
-    out.curves = transient(chain, flat, request.times, request.transient);
+    out.curves = transient_borrowing(*out.chain, flat, request.times, request.transient);
   }
   if ((out.curves && out.curves->cancelled) || interrupted(request.transient.cancel)) {
     out.cancelled = true;

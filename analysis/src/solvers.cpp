@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numeric>
 #include <thread>
 #include <type_traits>
@@ -678,8 +679,14 @@ PoissonWeights poisson_weights(double lambda, double epsilon) {
   return w;
 }
 
-TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<double>>& rewards,
-                          const std::vector<double>& times, const TransientOptions& options) {
+namespace {
+
+// Uniformisation, one matrix–vector product per step: by column (`by_target`, R stored by column:
+// each component of the next vector gathers its inflow, two blocks on two threads, the same
+// numbers on one core) or, without it, scattering over the chain's rows.
+TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
+                           const std::vector<std::vector<double>>& rewards, const std::vector<double>& times,
+                           const TransientOptions& options) {
   const auto started = Clock::now();
   TransientCurves out;
   out.times = times;
@@ -710,9 +717,36 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
   std::vector<double> keep(n);
   for (std::size_t i = 0; i < n; ++i) keep[i] = 1.0 - chain.exit_rate[i] / lambda;
   const double inv_lambda = 1.0 / lambda;
-  chain.rates.with_values([&](auto values) {
+  // One step: next = v·(I + Q/λ); returns Σ|next − v|.
+  std::function<double()> step;
+  const bool two_blocks = by_target && n >= kTwoBlockMinimum;
+  const bool parallel = two_blocks && std::thread::hardware_concurrency() >= 2;
+  const std::uint64_t* starts = by_target ? by_target->row_starts() : nullptr;
+  const std::size_t half =
+      two_blocks ? static_cast<std::size_t>(std::lower_bound(starts, starts + n, by_target->entries() / 2) - starts) : n;
+  const std::size_t lo[2] = {0, half}, hi[2] = {half, n};
+  const bool self_loops = by_target && by_target->has_self_loops();
+  auto gathering = [&](auto skip_self_loops, auto values) {
+    constexpr bool kSkip = decltype(skip_self_loops)::value;
+    const std::uint32_t* cols = by_target->cols();
+    return [&, values, cols]() {
+      double part[2] = {0, 0};
+      auto block = [&](int b) {
+        double change = 0;
+        for (std::size_t j = lo[b]; j < hi[b]; ++j) {
+          next[j] = v[j] * keep[j] + inv_lambda * inflow<kSkip>(cols, values, starts[j], starts[j + 1], v.data(), j);
+          change += std::fabs(next[j] - v[j]);
+        }
+        part[b] = change;
+      };
+      if (two_blocks) both_blocks(parallel, block);
+      else block(0);
+      return part[0] + part[1];
+    };
+  };
+  auto scattering = [&](auto values) {
     const std::uint32_t* cols = chain.rates.cols();
-    for (std::size_t k = 1; k <= steps; ++k) {
+    return [&, values, cols]() {
       for (std::size_t j = 0; j < n; ++j) next[j] = v[j] * keep[j];
       for (std::size_t i = 0; i < n; ++i) {
         const double vi = v[i] * inv_lambda;
@@ -725,6 +759,20 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
       }
       double change = 0;
       for (std::size_t j = 0; j < n; ++j) change += std::fabs(next[j] - v[j]);
+      return change;
+    };
+  };
+  if (by_target) {
+    by_target->with_values([&](auto values) {
+      if (self_loops) step = gathering(std::true_type{}, values);
+      else step = gathering(std::false_type{}, values);
+    });
+  } else {
+    chain.rates.with_values([&](auto values) { step = scattering(values); });
+  }
+  {
+    for (std::size_t k = 1; k <= steps; ++k) {
+      const double change = step();
       v.swap(next);
       record();
       out.steps = k;
@@ -741,7 +789,7 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
         break;
       }
     }
-  });
+  }
   out.values.assign(rewards.size(), std::vector<double>(times.size(), 0.0));
   for (std::size_t r = 0; r < rewards.size(); ++r) {
     for (std::size_t ti = 0; ti < times.size(); ++ti) {
@@ -757,6 +805,22 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
   out.error_bound = options.epsilon;
   out.seconds = since(started);
   return out;
+}
+
+}  // namespace
+
+TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<double>>& rewards,
+                          const std::vector<double>& times, const TransientOptions& options) {
+  return uniformise(chain, nullptr, rewards, times, options);
+}
+
+TransientCurves transient_borrowing(Ctmc& chain, const std::vector<std::vector<double>>& rewards,
+                                    const std::vector<double>& times, const TransientOptions& options) {
+  if (!chain.rates.sole_owner()) return uniformise(chain, nullptr, rewards, times, options);
+  SparseRows by_target = SparseRows::transpose(std::move(chain.rates), SparseRows::ReadOrder::kIncreasing);
+  TransientCurves curves = uniformise(chain, &by_target, rewards, times, options);
+  chain.rates = SparseRows::transpose(std::move(by_target), SparseRows::ReadOrder::kDecreasing);
+  return curves;
 }
 
 std::vector<double> transient_distribution(const Ctmc& chain, double time, double epsilon) {

@@ -369,6 +369,31 @@ TEST(Ctmc, LargeChainSweptByColumnInTwoBlocksMatchesProductForm) {
   EXPECT_NEAR(measure(kept, "all").steady[0], measure(r, "all").steady[0], 1e-9);
 }
 
+TEST(Ctmc, LargeChainUniformisedByColumnMatchesClosedForm) {
+  // Component k starts up: P(up at t) = b/(a+b) + a/(a+b)·e^{−(a+b)t}; the components are
+  // independent, so the probability that the first two are up is the product of theirs.
+  const Net net = net_from_yaml(independent_components(17));
+  AnalysisRequest request;
+  request.measures.push_back(parse_measure_assignment("first=#up0 > 0", net));
+  request.measures.push_back(parse_measure_assignment("both=#up0 > 0 && #up1 > 0", net));
+  request.steady = false;
+  request.times = {0.25, 1.0, 4.0};
+  request.transient.epsilon = 1e-13;
+  request.keep_graph = false;  // lent to the uniformisation, which gathers by column in two blocks
+  const AnalysisResult r = analyse(net, request);
+  ASSERT_TRUE(r.curves);
+  auto up = [](int k, double t) {
+    const double a = 0.5 + 0.1 * k, b = 2.0 + 0.25 * k;
+    return b / (a + b) + a / (a + b) * std::exp(-(a + b) * t);
+  };
+  for (std::size_t i = 0; i < request.times.size(); ++i) {
+    const double t = request.times[i];
+    EXPECT_NEAR(measure(r, "first").transient[0][i], up(0, t), kTransient) << "t=" << t;
+    EXPECT_NEAR(measure(r, "both").transient[0][i], up(0, t) * up(1, t), kTransient) << "t=" << t;
+  }
+  EXPECT_EQ(r.chain->rates.entries(), build_ctmc(explore(net).graph).chain->rates.entries());
+}
+
 AnalysisResult gauss_seidel(const Net& net, const std::string& measure_text, double relaxation, bool adaptive) {
   AnalysisRequest request;
   request.measures.push_back(parse_measure_assignment(measure_text, net));

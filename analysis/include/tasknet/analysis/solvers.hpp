@@ -101,6 +101,11 @@ struct TransientCurves {
 TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<double>>& rewards,
                           const std::vector<double>& times, const TransientOptions& options = {});
 
+// The same, borrowing the chain's generator as steady_state_borrowing does: each step then gathers
+// by column, on two threads for large chains.
+TransientCurves transient_borrowing(Ctmc& chain, const std::vector<std::vector<double>>& rewards,
+                                    const std::vector<double>& times, const TransientOptions& options = {});
+
 // The whole distribution at one time (tests and small models).
 std::vector<double> transient_distribution(const Ctmc& chain, double time, double epsilon = 1e-12);
 
