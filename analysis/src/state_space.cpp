@@ -451,12 +451,7 @@ class Explorer {
     };
     level_order_.resize(count);
     for (std::size_t k = 0; k < count; ++k) level_order_[k] = first + static_cast<StateIndex>(k);
-    if (words == 1) {
-      std::sort(level_order_.begin(), level_order_.end(),
-                [&](StateIndex a, StateIndex b) { return *graph_.packed(a) < *graph_.packed(b); });
-    } else {
-      std::sort(level_order_.begin(), level_order_.end(), less);
-    }
+    std::sort(level_order_.begin(), level_order_.end(), less);
     // The table slots of the old indices, found before any of them changes.
     const std::size_t mask = graph_.table_.size() - 1;
     level_slot_.resize(count);
