@@ -70,6 +70,42 @@ double normalise(std::vector<double>& x) {
   return sum;
 }
 
+// The 1-norm of the right-hand side that residuals are relative to (1 for the homogeneous system).
+double rhs_norm(const std::vector<double>* b) {
+  if (!b) return 1.0;
+  double norm = 0;
+  for (double v : *b) norm += std::fabs(v);
+  return norm == 0 ? 1.0 : norm;
+}
+
+// Between two sweeps of an iteration: a progress report about twice a second, and whether the
+// caller asked to stop.
+class SweepWatch {
+ public:
+  SweepWatch(const std::function<void(const SolverProgress&)>& progress, const std::atomic<bool>* cancel,
+             std::string phase)
+      : progress_(progress), cancel_(cancel), phase_(std::move(phase)) {}
+
+  bool stop_after(std::size_t iteration, double residual) {
+    if (progress_ && Clock::now() - last_report_ > std::chrono::milliseconds(500)) {
+      last_report_ = Clock::now();
+      progress_({phase_, iteration, residual, since(started_)});
+    }
+    return cancelled(cancel_);
+  }
+
+ private:
+  const std::function<void(const SolverProgress&)>& progress_;
+  const std::atomic<bool>* cancel_;
+  std::string phase_;
+  Clock::time_point started_ = Clock::now(), last_report_ = Clock::now();
+};
+
+void mark_cancelled(SolveReport& report) {
+  report.converged = false;
+  report.message = "cancelled";
+}
+
 // Gauss–Seidel / SOR in its scatter form over rows of R (or Jacobi). The flow y = x·R is kept
 // up to date as components change, so one sweep reads every row once. With b == nullptr it is
 // the homogeneous steady-state system, normalised to sum 1 after every sweep.
@@ -83,15 +119,10 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
   report.relaxation = omega;
   report.method = jacobi ? "Jacobi" : (omega == 1.0 ? "Gauss-Seidel" : "SOR");
   const std::size_t n = s.rows.rows();
-  double b_norm = 1.0;
-  if (b) {
-    b_norm = 0;
-    for (double v : *b) b_norm += std::fabs(v);
-    if (b_norm == 0) b_norm = 1;
-  }
+  const double b_norm = rhs_norm(b);
   std::vector<double> y;
   flow(s, x, y);
-  auto last_progress = Clock::now();
+  SweepWatch watch(options.progress, options.cancel, system);
   std::size_t since_refresh = 0;
   std::size_t check_every = 1, since_check = 0;
   // The homogeneous system is scale-free: x is normalised only when the residual is measured.
@@ -140,15 +171,7 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
       }
       // Measuring costs a pass over the vectors: far from the target, measure less often.
       check_every = report.residual > 1e4 * options.tolerance ? 8 : (report.residual > 1e2 * options.tolerance ? 2 : 1);
-      if (options.progress && Clock::now() - last_progress > std::chrono::milliseconds(500)) {
-        last_progress = Clock::now();
-        options.progress({system, it, report.residual, since(started)});
-      }
-      if (cancelled(options.cancel)) {
-        report.converged = false;
-        report.message = "cancelled";
-        return;
-      }
+      if (watch.stop_after(it, report.residual)) return mark_cancelled(report);
     }
     report.residual = measured_residual();
     report.converged = report.residual <= options.tolerance;
@@ -223,18 +246,38 @@ std::string format_factor(double omega) {
   return text;
 }
 
-// Runs work(0) and work(1) — on two threads when the machine has two cores.
-template <class Work>
-void both_blocks(bool parallel, Work&& work) {
-  if (!parallel) {
-    work(0);
-    work(1);
-    return;
+// The rows of a column-wise sweep: large systems in two blocks holding half the entries each, run
+// on two threads when the machine has two cores; smaller ones in one block.
+struct RowBlocks {
+  explicit RowBlocks(const SparseRows& by_target) {
+    const std::size_t n = by_target.rows();
+    two = n >= kTwoBlockMinimum;
+    parallel = two && std::thread::hardware_concurrency() >= 2;
+    const std::uint64_t* starts = by_target.row_starts();
+    const std::size_t half =
+        two ? static_cast<std::size_t>(std::lower_bound(starts, starts + n, by_target.entries() / 2) - starts) : n;
+    lo[0] = 0;
+    hi[0] = lo[1] = half;
+    hi[1] = n;
   }
-  std::thread other([&] { work(0); });
-  work(1);
-  other.join();
-}
+  // work(k) for every block k.
+  template <class Work>
+  void run(Work&& work) const {
+    if (!two) {
+      work(0);
+    } else if (!parallel) {
+      work(0);
+      work(1);
+    } else {
+      std::thread other([&] { work(0); });
+      work(1);
+      other.join();
+    }
+  }
+
+  bool two = false, parallel = false;
+  std::size_t lo[2] = {0, 0}, hi[2] = {0, 0};  // block 1 is empty with one block
+};
 
 // Σ_i x_i r_ij over row j of R stored by column, with four partial sums: one running sum would
 // make every entry wait for the addition before it.
@@ -270,21 +313,14 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
   SolveReport report;
   report.system = system;
   const std::size_t n = by_target.rows();
-  const bool two_blocks = n >= kTwoBlockMinimum;
+  const RowBlocks blocks(by_target);
+  const bool two_blocks = blocks.two;
+  const auto& lo = blocks.lo;
+  const auto& hi = blocks.hi;
   RelaxationSearch relaxation(options.adaptive_relaxation, options.relaxation);
   double omega = relaxation.omega();
-  double b_norm = 1.0;
-  if (b) {
-    b_norm = 0;
-    for (double v : *b) b_norm += std::fabs(v);
-    if (b_norm == 0) b_norm = 1;
-  }
-  const bool parallel = two_blocks && std::thread::hardware_concurrency() >= 2;
-  // The blocks split the entries, not the rows, in halves.
+  const double b_norm = rhs_norm(b);
   const std::uint64_t* starts = by_target.row_starts();
-  const std::size_t half =
-      two_blocks ? static_cast<std::size_t>(std::lower_bound(starts, starts + n, by_target.entries() / 2) - starts) : n;
-  const std::size_t lo[2] = {0, half}, hi[2] = {half, n};
   std::vector<double> copy;
   if (two_blocks) copy = x;
   double* block_x[2] = {x.data(), two_blocks ? copy.data() : x.data()};
@@ -330,8 +366,7 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
                          (rhs ? rhs[j] : 0.0));
         part[k] = r;
       };
-      if (two_blocks) both_blocks(parallel, measure);
-      else measure(0);
+      blocks.run(measure);
       return (part[0] + part[1]) / b_norm;
     };
     auto scale = [&](double factor) {
@@ -340,16 +375,12 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
         if (!two_blocks) break;
       }
     };
-    auto last_progress = Clock::now();
+    SweepWatch watch(options.progress, options.cancel, system);
     // The estimate runs ahead of the true residual by a factor learnt at every measurement.
     double ratio = 1.0;
     for (std::size_t it = 1; it <= options.max_iterations; ++it) {
-      if (two_blocks) {
-        both_blocks(parallel, sweep);
-        both_blocks(parallel, exchange);
-      } else {
-        sweep(0);
-      }
+      blocks.run(sweep);
+      if (two_blocks) blocks.run(exchange);
       report.iterations = it;
       const double total_mass = mass[0] + mass[1];
       double estimated = (estimate[0] + estimate[1]) / b_norm;
@@ -378,15 +409,7 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
       } else {
         report.residual = estimated * ratio;
       }
-      if (options.progress && Clock::now() - last_progress > std::chrono::milliseconds(500)) {
-        last_progress = Clock::now();
-        options.progress({system, it, report.residual, since(started)});
-      }
-      if (cancelled(options.cancel)) {
-        report.converged = false;
-        report.message = "cancelled";
-        return;
-      }
+      if (watch.stop_after(it, report.residual)) return mark_cancelled(report);
     }
     if (!b) scale(1 / std::accumulate(x.begin(), x.end(), 0.0));
     report.residual = true_residual();
@@ -476,6 +499,17 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   return report;
 }
 
+// work(R by column) with R the caller's sole-owned matrix `rows`, which it gets back by rows (each
+// row's entries in column order). Generators from a breadth-first exploration mostly point forward
+// by at most a level; the read orders follow that, so neither turn needs both matrices in full.
+template <class Work>
+auto by_column(SparseRows& rows, Work&& work) {
+  SparseRows by_target = SparseRows::transpose(std::move(rows), SparseRows::ReadOrder::kIncreasing);
+  auto result = work(static_cast<const SparseRows&>(by_target));
+  rows = SparseRows::transpose(std::move(by_target), SparseRows::ReadOrder::kDecreasing);
+  return result;
+}
+
 // Gauss–Seidel (or Jacobi) on x·(D − R) = b, R given by rows. `owned`, when set, is R itself and
 // may be consumed: a matrix only the solver holds (a restricted copy, or the chain's generator
 // lent for the solve) is turned around and swept by column, and given back by rows afterwards
@@ -485,12 +519,9 @@ SolveReport gauss_seidel(SparseRows* owned, const SparseRows& rows, const double
                          const std::string& what) {
   const bool jacobi = options.method == LinearMethod::kJacobi;
   if (!jacobi && owned && owned->sole_owner()) {
-    // Generators from a breadth-first exploration mostly point forward by at most a level; the
-    // read orders follow that, so neither turn needs the two matrices in full at once.
-    SparseRows by_target = SparseRows::transpose(std::move(*owned), SparseRows::ReadOrder::kIncreasing);
-    SolveReport report = iterate_by_target(by_target, diagonal, b, x, options, what);
-    *owned = SparseRows::transpose(std::move(by_target), SparseRows::ReadOrder::kDecreasing);
-    return report;
+    return by_column(*owned, [&](const SparseRows& by_target) {
+      return iterate_by_target(by_target, diagonal, b, x, options, what);
+    });
   }
   return iterate(System{rows, diagonal}, b, x, options, jacobi, what);
 }
@@ -713,64 +744,12 @@ TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
     }
   };
   record();
-  auto last_progress = Clock::now();
   std::vector<double> keep(n);
   for (std::size_t i = 0; i < n; ++i) keep[i] = 1.0 - chain.exit_rate[i] / lambda;
   const double inv_lambda = 1.0 / lambda;
-  // One step: next = v·(I + Q/λ); returns Σ|next − v|.
-  std::function<double()> step;
-  const bool two_blocks = by_target && n >= kTwoBlockMinimum;
-  const bool parallel = two_blocks && std::thread::hardware_concurrency() >= 2;
-  const std::uint64_t* starts = by_target ? by_target->row_starts() : nullptr;
-  const std::size_t half =
-      two_blocks ? static_cast<std::size_t>(std::lower_bound(starts, starts + n, by_target->entries() / 2) - starts) : n;
-  const std::size_t lo[2] = {0, half}, hi[2] = {half, n};
-  const bool self_loops = by_target && by_target->has_self_loops();
-  auto gathering = [&](auto skip_self_loops, auto values) {
-    constexpr bool kSkip = decltype(skip_self_loops)::value;
-    const std::uint32_t* cols = by_target->cols();
-    return [&, values, cols]() {
-      double part[2] = {0, 0};
-      auto block = [&](int b) {
-        double change = 0;
-        for (std::size_t j = lo[b]; j < hi[b]; ++j) {
-          next[j] = v[j] * keep[j] + inv_lambda * inflow<kSkip>(cols, values, starts[j], starts[j + 1], v.data(), j);
-          change += std::fabs(next[j] - v[j]);
-        }
-        part[b] = change;
-      };
-      if (two_blocks) both_blocks(parallel, block);
-      else block(0);
-      return part[0] + part[1];
-    };
-  };
-  auto scattering = [&](auto values) {
-    const std::uint32_t* cols = chain.rates.cols();
-    return [&, values, cols]() {
-      for (std::size_t j = 0; j < n; ++j) next[j] = v[j] * keep[j];
-      for (std::size_t i = 0; i < n; ++i) {
-        const double vi = v[i] * inv_lambda;
-        if (vi == 0.0) continue;
-        const std::uint64_t end = chain.rates.row_end(i);
-        for (std::uint64_t e = chain.rates.row_begin(i); e < end; ++e) {
-          const std::uint32_t j = cols[e];
-          if (j != i) next[j] += vi * values(e);
-        }
-      }
-      double change = 0;
-      for (std::size_t j = 0; j < n; ++j) change += std::fabs(next[j] - v[j]);
-      return change;
-    };
-  };
-  if (by_target) {
-    by_target->with_values([&](auto values) {
-      if (self_loops) step = gathering(std::true_type{}, values);
-      else step = gathering(std::false_type{}, values);
-    });
-  } else {
-    chain.rates.with_values([&](auto values) { step = scattering(values); });
-  }
-  {
+  SweepWatch watch(options.progress, options.cancel, "transient (uniformisation)");
+  // step() makes next = v·(I + Q/λ) and returns Σ|next − v|.
+  auto take_steps = [&](auto step) {
     for (std::size_t k = 1; k <= steps; ++k) {
       const double change = step();
       v.swap(next);
@@ -778,17 +757,57 @@ TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
       out.steps = k;
       if (change < options.epsilon * 1e-3) {
         out.steady_after = k;
-        break;
+        return;
       }
-      if (options.progress && Clock::now() - last_progress > std::chrono::milliseconds(500)) {
-        last_progress = Clock::now();
-        options.progress({"transient (uniformisation)", k, change, since(started)});
-      }
-      if (cancelled(options.cancel)) {
+      if (watch.stop_after(k, change)) {
         out.cancelled = true;
-        break;
+        return;
       }
     }
+  };
+  if (by_target) {
+    const RowBlocks blocks(*by_target);
+    const std::uint64_t* starts = by_target->row_starts();
+    const std::uint32_t* cols = by_target->cols();
+    auto gathering = [&](auto skip_self_loops, auto values) {
+      constexpr bool kSkip = decltype(skip_self_loops)::value;
+      take_steps([&] {
+        double part[2] = {0, 0};
+        blocks.run([&](int b) {
+          double change = 0;
+          for (std::size_t j = blocks.lo[b]; j < blocks.hi[b]; ++j) {
+            next[j] = v[j] * keep[j] + inv_lambda * inflow<kSkip>(cols, values, starts[j], starts[j + 1], v.data(), j);
+            change += std::fabs(next[j] - v[j]);
+          }
+          part[b] = change;
+        });
+        return part[0] + part[1];
+      });
+    };
+    const bool self_loops = by_target->has_self_loops();
+    by_target->with_values([&](auto values) {
+      if (self_loops) gathering(std::true_type{}, values);
+      else gathering(std::false_type{}, values);
+    });
+  } else {
+    const std::uint32_t* cols = chain.rates.cols();
+    chain.rates.with_values([&](auto values) {
+      take_steps([&] {
+        for (std::size_t j = 0; j < n; ++j) next[j] = v[j] * keep[j];
+        for (std::size_t i = 0; i < n; ++i) {
+          const double vi = v[i] * inv_lambda;
+          if (vi == 0.0) continue;
+          const std::uint64_t end = chain.rates.row_end(i);
+          for (std::uint64_t e = chain.rates.row_begin(i); e < end; ++e) {
+            const std::uint32_t j = cols[e];
+            if (j != i) next[j] += vi * values(e);
+          }
+        }
+        double change = 0;
+        for (std::size_t j = 0; j < n; ++j) change += std::fabs(next[j] - v[j]);
+        return change;
+      });
+    });
   }
   out.values.assign(rewards.size(), std::vector<double>(times.size(), 0.0));
   for (std::size_t r = 0; r < rewards.size(); ++r) {
@@ -817,10 +836,9 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
 TransientCurves transient_borrowing(Ctmc& chain, const std::vector<std::vector<double>>& rewards,
                                     const std::vector<double>& times, const TransientOptions& options) {
   if (!chain.rates.sole_owner()) return uniformise(chain, nullptr, rewards, times, options);
-  SparseRows by_target = SparseRows::transpose(std::move(chain.rates), SparseRows::ReadOrder::kIncreasing);
-  TransientCurves curves = uniformise(chain, &by_target, rewards, times, options);
-  chain.rates = SparseRows::transpose(std::move(by_target), SparseRows::ReadOrder::kDecreasing);
-  return curves;
+  return by_column(chain.rates, [&](const SparseRows& by_target) {
+    return uniformise(chain, &by_target, rewards, times, options);
+  });
 }
 
 std::vector<double> transient_distribution(const Ctmc& chain, double time, double epsilon) {
