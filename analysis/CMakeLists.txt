@@ -25,8 +25,10 @@ add_library(tasknet_analysis
   src/plan.cpp
   src/firing.cpp
   src/identification.cpp
+  src/identified_models.cpp
+  src/phase_fit.cpp
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_analysis
   PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE pugixml::pugixml Eigen3::Eigen tasknet_suitesparse)
+  PRIVATE pugixml::pugixml Eigen3::Eigen Boost::headers tasknet_suitesparse)

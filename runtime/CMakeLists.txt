@@ -11,6 +11,7 @@ add_library(tasknet_runtime
   src/launch/experiment.cpp
   src/launch/report.cpp
   src/launch/identify.cpp
+  src/launch/team_record.cpp
   src/executor/executor.cpp
   src/executor/trace.cpp
   src/robot/robot_process.cpp

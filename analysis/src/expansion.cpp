@@ -434,8 +434,85 @@ class Composer {
 
   void expand_action(const Macro& macro, const PlaceLabel& l) {
     const Model& m = model_for(macro, l, ModelKind::kAction);
-    const Added child = add_model(m, unique(m.name), macro.parent_priority - 1, Role::kAction, robot_of(m.name, macro.robot));
+    const std::string instance = unique(m.name);
+    const Added child = add_model(m, instance, macro.parent_priority - 1, Role::kAction, robot_of(m.name, macro.robot));
     for (TransitionIndex t : child.transitions) detail::add_arc(d_.transitions[t].test, macro.place);
+    if (!m.phases.empty())
+      add_phase_chains(m, child, macro, instance, {Role::kAction, m.name, instance, robot_of(m.name, macro.robot)});
+  }
+
+  // The composed place of a predicate place of model `m` (before complementing), or of its negation.
+  PlaceIndex composed_predicate(const Model& m, const Added& child, PlaceIndex p, bool negation) const {
+    const PlaceLabel& l = m.net.place(p).parsed;
+    const std::string key = negation ? complement(l).merge_key() : l.merge_key();
+    for (PlaceIndex q = 0; q < child.complemented.place_count(); ++q)
+      if (child.complemented.place(q).parsed.kind == PlaceKind::kPredicate &&
+          child.complemented.place(q).parsed.merge_key() == key)
+        return child.place[q];
+    throw InputError(m.net.place(p).origin, "action model '" + m.name + "': no place for '" + m.net.place(p).id + "'");
+  }
+
+  // Phase chains (docs/model-format.md): per chain an `idle` place holding its one token and one
+  // place per stage; stage j moves the token from stage j−1 (or idle) to stage j while the action
+  // runs and the chain's conditions hold; a transition after the chain takes it from the last
+  // stage back to idle. Immediates give it back to idle when a condition fails or the action
+  // stops, so a chain always starts afresh (enabling memory). idle + stages = 1 is a P-semiflow:
+  // every chain place is safe.
+  void add_phase_chains(const Model& m, const Added& child, const Macro& macro, const std::string& instance,
+                        const Origin& who) {
+    const int priority = macro.parent_priority - 1;
+    std::vector<PlaceIndex> idle(m.phases.size()), last(m.phases.size());
+    for (std::size_t c = 0; c < m.phases.size(); ++c) {
+      const PhaseChain& chain = m.phases[c];
+      idle[c] = new_place(instance + ":" + chain.name + ".idle", chain.name + ".idle", 1, chain.origin, who);
+      std::vector<PlaceIndex> conditions, failures;
+      for (PlaceIndex p : chain.conditions) {
+        conditions.push_back(composed_predicate(m, child, p, false));
+        failures.push_back(composed_predicate(m, child, p, true));
+      }
+      PlaceIndex previous = idle[c];
+      for (std::size_t j = 0; j < chain.rates.size(); ++j) {
+        const std::string stage = chain.name + "." + std::to_string(j + 1);
+        const PlaceIndex here = new_place(instance + ":" + stage, stage, 0, chain.origin, who);
+        DraftTransition t;
+        t.meta.id = unique_transition_id(instance + "." + stage);
+        t.meta.label = t.meta.id;
+        t.meta.timing = Timing::kExponential;
+        t.meta.rate = chain.rates[j];
+        t.meta.origin = chain.origin;
+        t.in = {{previous, 1}};
+        t.out = {{here, 1}};
+        for (PlaceIndex q : conditions) detail::add_arc(t.test, q);
+        detail::add_arc(t.test, macro.place);
+        new_transition(std::move(t), who);
+        auto reset = [&](const std::string& why) {
+          DraftTransition r;
+          r.meta.id = unique_transition_id(instance + "." + stage + ".reset." + why);
+          r.meta.label = r.meta.id;
+          r.meta.timing = Timing::kImmediate;
+          r.meta.priority = priority;
+          r.meta.origin = chain.origin;
+          r.in = {{here, 1}};
+          r.out = {{idle[c], 1}};
+          return r;
+        };
+        for (std::size_t k = 0; k < failures.size(); ++k) {
+          DraftTransition r = reset(m.net.place(chain.conditions[k]).parsed.name);
+          detail::add_arc(r.test, failures[k]);
+          new_transition(std::move(r), who);
+        }
+        DraftTransition stopped = reset("stopped");
+        detail::add_arc(stopped.inhibit, macro.place);
+        new_transition(std::move(stopped), who);
+        previous = here;
+      }
+      last[c] = previous;
+    }
+    for (const auto& [t, c] : m.after) {
+      DraftTransition& outcome = d_.transitions[child.transitions[t]];
+      detail::add_arc(outcome.in, last[c]);
+      detail::add_arc(outcome.out, idle[c]);
+    }
   }
 
   void expand_message(const Macro& macro, const PlaceLabel& l) {

@@ -1,14 +1,15 @@
+// Identification: the scope (who runs what and reads what), the record of the §7.1 collection,
+// and the estimation of §7.2 robot by robot (docs/identification.md).
 #include "tasknet/analysis/identification.hpp"
 
-#include <yaml-cpp/yaml.h>
+#include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/text.hpp"
 
 namespace tasknet::analysis {
 namespace {
@@ -19,25 +20,13 @@ const Model* find_model(const Scenario& s, const std::string& name) {
   return nullptr;
 }
 
-bool has_condition(const std::vector<Condition>& conditions, const std::string& predicate, bool value) {
-  return std::any_of(conditions.begin(), conditions.end(),
-                     [&](const Condition& c) { return c.predicate == predicate && c.value == value; });
-}
-
-// The place label of predicate `name` at `value` in the model of `action`.
-std::string predicate_label(const CollectionAction& action, const std::string& name, bool value) {
-  const std::string core = value ? name : "NOT_" + name;
-  if (has_condition(action.running, name, value)) return "p.r." + core;
-  if (has_condition(action.desired, name, value)) return "p.e." + core;
-  return "p." + core;
-}
-
-std::string quoted(const std::string& s) { return "\"" + s + "\""; }
-
-std::string list(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + quoted(items[i]);
-  return out + "]";
+// Running-conditions and desired effects of an action model (Table 7.1).
+void conditions_of(const Model& m, std::vector<Condition>& running, std::vector<Condition>& desired) {
+  for (const Place& p : m.net.places()) {
+    if (p.parsed.kind != PlaceKind::kPredicate) continue;
+    if (p.parsed.running_condition) running.push_back({p.parsed.name, !p.parsed.negated});
+    if (p.parsed.desired_effect) desired.push_back({p.parsed.name, !p.parsed.negated});
+  }
 }
 
 }  // namespace
@@ -52,11 +41,7 @@ std::vector<CollectionAction> collection_actions(const Scenario& s) {
     if (!m || m->kind != ModelKind::kAction)
       throw InputError(s.request.origin, "'episodes.actions': no action model named '" + name + "'");
     CollectionAction a{name, {}, {}};
-    for (const Place& p : m->net.places()) {
-      if (p.parsed.kind != PlaceKind::kPredicate) continue;
-      if (p.parsed.running_condition) a.running.push_back({p.parsed.name, !p.parsed.negated});
-      if (p.parsed.desired_effect) a.desired.push_back({p.parsed.name, !p.parsed.negated});
-    }
+    conditions_of(*m, a.running, a.desired);
     out.push_back(std::move(a));
   }
   return out;
@@ -90,198 +75,547 @@ std::vector<std::string> identification_predicates(const Scenario& s, const Expa
   return out;
 }
 
-Identification identify(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                        const std::vector<CollectedEpisode>& episodes) {
-  Identification id;
-  id.predicates = predicates;
-  std::map<std::string, std::size_t> position, action_index;
-  for (std::size_t i = 0; i < predicates.size(); ++i) position[predicates[i]] = i;
-  for (const CollectionAction& a : actions) {
-    action_index[a.name] = id.actions.size();
-    id.actions.push_back({a.name, {}, {}, {}, 0, 0, {}});
-  }
-  std::vector<std::map<std::vector<bool>, std::size_t>> state_index(actions.size());
-  std::vector<std::map<std::pair<std::size_t, std::size_t>, std::size_t>> event_index(actions.size());
-  std::map<std::vector<bool>, std::size_t> initial_count;
-  auto state_of = [&](const CollectedObservation& o) {
+// ---------------------------------------------------------------------------- record and scope
+
+TeamRecord collection_record(const std::vector<std::string>& predicates, const std::vector<CollectedEpisode>& episodes,
+                             const std::string& robot) {
+  TeamRecord record;
+  record.robots = {robot};
+  record.predicates = predicates;
+  std::map<std::string, std::uint32_t> position;
+  for (std::uint32_t i = 0; i < predicates.size(); ++i) position[predicates[i]] = i;
+  auto values_of = [&](const CollectedObservation& o) {
     std::vector<bool> v(predicates.size(), false);
     for (const std::string& p : o.true_predicates)
       if (auto it = position.find(p); it != position.end()) v[it->second] = true;
     return v;
   };
-  auto state_in = [&](std::size_t a, const std::vector<bool>& v) {
-    auto [it, added] = state_index[a].emplace(v, id.actions[a].states.size());
+  for (const CollectedEpisode& e : episodes) {
+    if (e.observations.empty()) continue;
+    RecordedEpisode r;
+    r.episode = e.episode;
+    r.initial = values_of(e.observations.front());
+    std::vector<bool> last = r.initial;
+    for (const CollectedObservation& o : e.observations) {
+      RecordedStep step;
+      step.time = o.time;
+      const std::vector<bool> now = values_of(o);
+      for (std::uint32_t i = 0; i < now.size(); ++i)
+        if (now[i] != last[i]) step.changed.push_back(i);
+      step.actions = {o.action};
+      step.started = {o.selected};
+      r.steps.push_back(std::move(step));
+      last = now;
+    }
+    r.end = e.observations.back().time;
+    record.episodes.push_back(std::move(r));
+  }
+  return record;
+}
+
+TeamScope collection_scope(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
+                           const std::string& robot) {
+  TeamScope scope;
+  scope.robots = {robot};
+  scope.predicates = predicates;
+  scope.owner.assign(predicates.size(), 0);
+  scope.attribute_all = true;
+  for (const CollectionAction& a : actions) {
+    ActionScope as;
+    as.robot = robot;
+    as.name = a.name;
+    as.model = a.name;
+    for (std::uint32_t i = 0; i < predicates.size(); ++i) as.variables.push_back(i);
+    as.running = a.running;
+    as.desired = a.desired;
+    scope.actions.push_back(std::move(as));
+  }
+  return scope;
+}
+
+namespace {
+
+// A hand-written transition as needs and sets over the scope's predicates (on the complemented
+// model, so compact models count with the arcs Alg. 5.1.1 adds).
+std::vector<PredicateEffect> effects_of(const Model& m, const std::map<std::string, std::uint32_t>& position) {
+  const Net net = complement(m);
+  std::vector<PredicateEffect> out;
+  for (const Transition& t : net.transitions()) {
+    PredicateEffect e;
+    auto predicate = [&](const Arc& a) -> std::optional<std::pair<std::uint32_t, bool>> {
+      const PlaceLabel& l = net.place(a.place).parsed;
+      if (l.kind != PlaceKind::kPredicate) return std::nullopt;
+      const auto it = position.find(l.name);
+      if (it == position.end()) return std::nullopt;
+      return std::make_pair(it->second, !l.negated);
+    };
+    for (const auto* arcs : {&t.inputs, &t.tests})
+      for (const Arc& a : *arcs)
+        if (auto p = predicate(a)) e.needs.push_back(*p);
+    for (const Arc& a : t.outputs) {
+      const auto p = predicate(a);
+      if (p && std::find(e.needs.begin(), e.needs.end(), *p) == e.needs.end()) e.sets.push_back(*p);
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace
+
+TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
+  TeamScope scope;
+  scope.robots = s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
+  std::vector<PlanProgram> programs;
+  for (const std::string& r : scope.robots) programs.push_back(PlanProgram::build(s, expanded, r));
+  // The world's predicates: those every robot gets from the world (not anyone's observations or
+  // communication).
+  std::map<std::string, std::size_t> seen_by;
+  for (const PlanProgram& program : programs)
+    for (const PredicatePlaces& p : program.world_predicates()) ++seen_by[p.name];
+  std::set<std::string> world;
+  for (const auto& [name, n] : seen_by)
+    if (n == programs.size()) world.insert(name);
+  std::map<std::string, std::uint32_t> position;
+  for (const PredicatePlaces& p : predicates_of(expanded.net)) {
+    if (!world.count(p.name)) continue;
+    position[p.name] = static_cast<std::uint32_t>(scope.predicates.size());
+    scope.predicates.push_back(p.name);
+    const std::string who = scope.robots.size() == 1 ? scope.robots.front() : robot_of_name(p.name, scope.robots);
+    const auto it = std::find(scope.robots.begin(), scope.robots.end(), who);
+    scope.owner.push_back(it == scope.robots.end() ? -1 : static_cast<int>(it - scope.robots.begin()));
+  }
+  const std::set<std::string> listed(s.episodes.predicates.begin(), s.episodes.predicates.end());
+  for (std::size_t r = 0; r < scope.robots.size(); ++r) {
+    std::set<std::string> seen;
+    for (const ActionPlace& a : programs[r].actions()) {
+      if (!seen.insert(a.name).second) continue;
+      const Model* m = find_model(s, a.name);
+      if (!m || m->kind != ModelKind::kAction) continue;
+      ActionScope as;
+      as.robot = scope.robots[r];
+      as.name = a.name;
+      const auto t = s.template_of.find(a.name);
+      as.model = t == s.template_of.end() ? a.name : t->second;
+      conditions_of(*m, as.running, as.desired);
+      std::set<std::string> named;
+      for (const Place& p : m->net.places())
+        if (p.parsed.kind == PlaceKind::kPredicate) named.insert(p.parsed.name);
+      std::set<std::string> essential;
+      for (const auto* cs : {&as.running, &as.desired})
+        for (const Condition& c : *cs) essential.insert(c.predicate);
+      for (std::uint32_t i = 0; i < scope.predicates.size(); ++i) {
+        const std::string& name = scope.predicates[i];
+        const bool about = scope.owner[i] == static_cast<int>(r) || named.count(name);
+        if (about && (listed.empty() || listed.count(name) || essential.count(name))) as.variables.push_back(i);
+      }
+      as.handwritten = effects_of(*m, position);
+      scope.actions.push_back(std::move(as));
+    }
+  }
+  return scope;
+}
+
+// ---------------------------------------------------------------------------- estimation
+
+namespace {
+
+// Exact (Garwood) interval of a Poisson rate: count events over `exposure` seconds.
+std::pair<double, double> rate_interval(std::uint64_t count, double exposure, double confidence) {
+  if (!(exposure > 0)) return {0, 0};
+  const double alpha = 1 - confidence;
+  const double c = static_cast<double>(count);
+  const double lower =
+      count == 0 ? 0 : boost::math::quantile(boost::math::chi_squared(2 * c), alpha / 2) / (2 * exposure);
+  const double upper = boost::math::quantile(boost::math::chi_squared(2 * c + 2), 1 - alpha / 2) / (2 * exposure);
+  return {lower, upper};
+}
+
+// The estimation of one (robot, action) while the record is read.
+struct Work {
+  const ActionScope* scope = nullptr;
+  std::size_t robot = 0;
+  IdentifiedAction out;
+  std::map<std::vector<bool>, std::size_t> state_index;
+  std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t> event_index;  // (from, to) → event
+
+  std::size_t state(const std::vector<bool>& values) {
+    std::vector<bool> v;
+    v.reserve(scope->variables.size());
+    for (std::uint32_t i : scope->variables) v.push_back(values[i]);
+    auto [it, added] = state_index.emplace(v, out.states.size());
     if (added) {
-      id.actions[a].states.push_back(v);
-      id.actions[a].exposure.push_back(0);
+      out.states.push_back(std::move(v));
+      out.exposure.push_back(0);
+      out.stays.emplace_back();
     }
     return it->second;
-  };
-  for (const CollectedEpisode& e : episodes) {
-    const auto& obs = e.observations;
-    if (obs.empty()) continue;
-    ++id.episodes;
-    ++initial_count[state_of(obs.front())];
-    id.seconds += std::max(0.0, obs.back().time - obs.front().time);
-    for (std::size_t i = 0; i < obs.size(); ++i) {
-      const auto a = action_index.find(obs[i].action);
-      if (obs[i].selected && a != action_index.end()) ++id.actions[a->second].selections;
-      if (i + 1 == obs.size()) break;
-      const std::vector<bool> from = state_of(obs[i]), to = state_of(obs[i + 1]);
-      if (a == action_index.end()) {
-        id.unattributed += from != to;
+  }
+};
+
+// What a robot is doing while the record is read: its action and the stay it is in.
+struct Running {
+  Work* work = nullptr;
+  std::size_t state = 0;
+  double since = 0;
+};
+
+class Estimator {
+ public:
+  Estimator(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options)
+      : scope_(scope), record_(record), options_(options) {
+    position_.resize(record.predicates.size());
+    std::map<std::string, std::uint32_t> in_scope;
+    for (std::uint32_t i = 0; i < scope.predicates.size(); ++i) in_scope[scope.predicates[i]] = i;
+    for (std::uint32_t i = 0; i < record.predicates.size(); ++i) {
+      const auto it = in_scope.find(record.predicates[i]);
+      position_[i] = it == in_scope.end() ? -1 : static_cast<int>(it->second);
+    }
+    for (std::size_t r = 0; r < record.robots.size(); ++r) {
+      const auto it = std::find(scope.robots.begin(), scope.robots.end(), record.robots[r]);
+      robot_of_record_.push_back(it == scope.robots.end() ? -1 : static_cast<int>(it - scope.robots.begin()));
+    }
+    work_.resize(scope.actions.size());
+    for (std::size_t a = 0; a < scope.actions.size(); ++a) {
+      const ActionScope& as = scope.actions[a];
+      Work& w = work_[a];
+      w.scope = &as;
+      w.robot = static_cast<std::size_t>(std::find(scope.robots.begin(), scope.robots.end(), as.robot) - scope.robots.begin());
+      w.out.robot = as.robot;
+      w.out.name = as.name;
+      w.out.model = as.model;
+      w.out.running = as.running;
+      w.out.desired = as.desired;
+      for (std::uint32_t i : as.variables) w.out.variables.push_back(scope.predicates[i]);
+      by_name_[{w.robot, as.name}] = &w;
+    }
+    id_.predicates = scope.predicates;
+    id_.options = options;
+  }
+
+  Identification run() {
+    std::map<std::vector<bool>, std::size_t> initial_count;
+    for (const RecordedEpisode& e : record_.episodes) {
+      if (e.steps.empty()) continue;
+      ++id_.episodes;
+      episode(e);
+      ++initial_count[values_];
+      for (Work& w : work_)
+        w.out.coverage.push_back({id_.episodes, w.out.selections, w.out.fired, w.out.events.size()});
+    }
+    for (const auto& [state, count] : initial_count)
+      if (count > id_.initial_episodes) {
+        id_.initial = state;
+        id_.initial_episodes = count;
+      }
+    if (id_.initial.empty()) id_.initial.assign(scope_.predicates.size(), false);
+    for (Work& w : work_) finish(w);
+    pool();
+    for (Work& w : work_) id_.actions.push_back(std::move(w.out));
+    return std::move(id_);
+  }
+
+ private:
+  // The episode's first step: initial values (the first state of the episode), then every step.
+  void episode(const RecordedEpisode& e) {
+    values_.assign(scope_.predicates.size(), false);
+    for (std::uint32_t i = 0; i < e.initial.size() && i < position_.size(); ++i)
+      if (position_[i] >= 0) values_[static_cast<std::size_t>(position_[i])] = e.initial[i];
+    const std::vector<bool> first = values_;
+    running_.assign(scope_.robots.size(), {});
+    double last = e.steps.front().time;
+    id_.seconds += std::max(0.0, e.end - last);
+    for (std::size_t k = 0; k < e.steps.size(); ++k) {
+      const RecordedStep& step = e.steps[k];
+      if (k > 0) changes(step, step.time - last);
+      else for (std::size_t r = 0; r < running_.size(); ++r) running_[r].since = step.time;
+      switch_actions(step);
+      last = step.time;
+    }
+    for (Running& run : running_) {
+      if (!run.work) continue;
+      run.work->out.exposure[run.state] += std::max(0.0, e.end - last);
+      cut(run, e.end);
+    }
+    values_ = first;  // for the count of first states
+  }
+
+  // Which robot made each change of a step (index into robots; −1: nobody).
+  std::vector<int> attribute(const std::vector<std::uint32_t>& changed) const {
+    std::vector<int> who;
+    for (std::uint32_t p : changed) {
+      if (scope_.attribute_all) {
+        who.push_back(running_[0].work ? 0 : -1);
         continue;
       }
-      IdentifiedAction& action = id.actions[a->second];
-      const std::size_t s = state_in(a->second, from);
-      action.exposure[s] += std::max(0.0, obs[i + 1].time - obs[i].time);
-      if (from == to) continue;
-      const std::size_t s2 = state_in(a->second, to);
-      ++action.fired;
-      auto [it, added] = event_index[a->second].emplace(std::make_pair(s, s2), action.events.size());
-      if (added) action.events.push_back({s, s2, 0, 0});
-      ++action.events[it->second].count;
-    }
-    for (IdentifiedAction& action : id.actions)
-      action.coverage.push_back({id.episodes, action.selections, action.fired, action.events.size()});
-  }
-  for (IdentifiedAction& action : id.actions)
-    for (IdentifiedEvent& ev : action.events)
-      ev.rate = action.exposure[ev.from] > 0 ? static_cast<double>(ev.count) / action.exposure[ev.from] : 0;
-  for (const auto& [state, count] : initial_count)
-    if (count > id.initial_episodes) {
-      id.initial = state;
-      id.initial_episodes = count;
-    }
-  if (id.initial.empty()) id.initial.assign(predicates.size(), false);
-  return id;
-}
-
-std::vector<Model> identified_action_models(const Identification& id, const std::vector<CollectionAction>& actions) {
-  std::ostringstream text;
-  text << "format: tasknet-models/1\nmodels:\n";
-  for (std::size_t a = 0; a < id.actions.size(); ++a) {
-    const IdentifiedAction& action = id.actions[a];
-    const CollectionAction& conditions = actions.at(a);
-    text << "  - name: " << quoted(action.name) << "\n    kind: action\n";
-    text << "    description: " << quoted("identified (§7.2): " + std::to_string(action.events.size()) + " events over " +
-                                          std::to_string(action.states.size()) + " states, " +
-                                          std::to_string(action.fired) + " changes in " +
-                                          std::to_string(action.selections) + " selections")
-         << "\n";
-    text << "    places: {";
-    bool first = true;
-    auto place = [&](const std::string& label) {
-      text << (first ? "" : ", ") << quoted(label) << ": 0";
-      first = false;
-    };
-    for (const std::string& p : id.predicates) {
-      place(predicate_label(conditions, p, true));
-      place(predicate_label(conditions, p, false));
-    }
-    // A desired effect outside the identification predicates still names what the action is for.
-    for (const Condition& c : conditions.desired)
-      if (std::find(id.predicates.begin(), id.predicates.end(), c.predicate) == id.predicates.end())
-        place("p.e." + std::string(c.value ? "" : "NOT_") + c.predicate);
-    text << "}\n";
-    // An event seen only from states observed for no time at all has no rate to estimate.
-    if (std::none_of(action.events.begin(), action.events.end(), [](const IdentifiedEvent& e) { return e.rate > 0; }))
-      continue;
-    text << "    transitions:\n";
-    for (std::size_t k = 0; k < action.events.size(); ++k) {
-      const IdentifiedEvent& ev = action.events[k];
-      if (ev.rate <= 0) continue;
-      const auto& from = action.states[ev.from];
-      const auto& to = action.states[ev.to];
-      std::vector<std::string> in, out, test;
-      for (std::size_t i = 0; i < id.predicates.size(); ++i) {
-        const std::string before = predicate_label(conditions, id.predicates[i], from[i]);
-        if (from[i] == to[i]) {
-          test.push_back(before);
-        } else {
-          in.push_back(before);
-          out.push_back(predicate_label(conditions, id.predicates[i], to[i]));
+      const bool value = !values_[p];
+      std::vector<int> explainers;
+      for (std::size_t r = 0; r < running_.size(); ++r) {
+        if (!running_[r].work) continue;
+        for (const PredicateEffect& e : running_[r].work->scope->handwritten) {
+          const bool sets = std::find(e.sets.begin(), e.sets.end(), std::make_pair(p, value)) != e.sets.end();
+          const bool enabled = std::all_of(e.needs.begin(), e.needs.end(), [&](const auto& n) { return values_[n.first] == n.second; });
+          if (sets && enabled) {
+            explainers.push_back(static_cast<int>(r));
+            break;
+          }
         }
       }
-      text << "      s" << k + 1 << ": {rate: " << format_double(ev.rate) << ", in: " << list(in) << ", out: " << list(out);
-      if (!test.empty()) text << ", test: " << list(test);
-      text << "}\n";
+      const int owner = scope_.owner[p];
+      if (!explainers.empty()) {
+        who.push_back(std::find(explainers.begin(), explainers.end(), owner) != explainers.end() ? owner : explainers.front());
+      } else if (owner >= 0) {
+        who.push_back(running_[static_cast<std::size_t>(owner)].work ? owner : -1);
+      } else {
+        who.push_back(holder_of(p, value));
+      }
+    }
+    return who;
+  }
+
+  // A shared predicate no hand-written transition explains (the ball's zone while a robot
+  // dribbles): the robot whose running action is about it, one whose model sets it first.
+  int holder_of(std::uint32_t p, bool value) const {
+    int holder = -1;
+    for (std::size_t r = 0; r < running_.size(); ++r) {
+      const Work* w = running_[r].work;
+      if (!w || std::find(w->scope->variables.begin(), w->scope->variables.end(), p) == w->scope->variables.end()) continue;
+      const bool writes = std::any_of(w->scope->handwritten.begin(), w->scope->handwritten.end(), [&](const PredicateEffect& e) {
+        return std::find(e.sets.begin(), e.sets.end(), std::make_pair(p, value)) != e.sets.end();
+      });
+      if (writes) return static_cast<int>(r);
+      if (holder < 0) holder = static_cast<int>(r);
+    }
+    return holder;
+  }
+
+  void changes(const RecordedStep& step, double dt) {
+    std::vector<std::uint32_t> changed;
+    for (std::uint32_t i : step.changed)
+      if (i < position_.size() && position_[i] >= 0) changed.push_back(static_cast<std::uint32_t>(position_[i]));
+    const std::vector<int> who = attribute(changed);
+    std::vector<bool> next = values_;
+    for (std::uint32_t p : changed) next[p] = !next[p];
+    for (std::size_t r = 0; r < running_.size(); ++r) {
+      Running& run = running_[r];
+      if (!run.work) continue;
+      Work& w = *run.work;
+      w.out.exposure[run.state] += std::max(0.0, dt);
+      // The robot's own changes: the event of its stay.
+      std::vector<bool> after = values_;
+      bool own = false, touched = false;
+      for (std::size_t k = 0; k < changed.size(); ++k) {
+        const std::uint32_t p = changed[k];
+        const bool variable = std::find(w.scope->variables.begin(), w.scope->variables.end(), p) != w.scope->variables.end();
+        if (!variable) continue;
+        touched = true;
+        if (who[k] == static_cast<int>(r)) {
+          after[p] = !after[p];
+          own = true;
+        }
+      }
+      if (own) {
+        const std::size_t to = w.state(after);
+        auto [it, added] = w.event_index.emplace(std::make_pair(run.state, w.out.states[to]), w.out.events.size());
+        if (added) w.out.events.push_back({run.state, to, 0, 0, 0, 0});
+        ++w.out.events[it->second].count;
+        ++w.out.fired;
+        w.out.stays[run.state].samples.push_back({step.time - run.since, true});
+      } else if (touched) {
+        cut(run, step.time);
+      }
+      if (touched) {
+        run.state = w.state(next);
+        run.since = step.time;
+      }
+    }
+    id_.unattributed += std::any_of(who.begin(), who.end(), [](int w) { return w < 0; });
+    values_ = std::move(next);
+  }
+
+  // The stay ends without its event (a stay of no time says nothing).
+  void cut(Running& run, double t) {
+    if (run.work && t > run.since) run.work->out.stays[run.state].samples.push_back({t - run.since, false});
+  }
+
+  void switch_actions(const RecordedStep& step) {
+    for (std::size_t i = 0; i < step.actions.size() && i < robot_of_record_.size(); ++i) {
+      if (robot_of_record_[i] < 0) continue;
+      const std::size_t r = static_cast<std::size_t>(robot_of_record_[i]);
+      const auto it = by_name_.find({r, step.actions[i]});
+      Work* next = it == by_name_.end() ? nullptr : it->second;
+      const bool started = i < step.started.size() && step.started[i];
+      Running& run = running_[r];
+      if (next && started) ++next->out.selections;
+      // The same action chosen again starts a new stay; one that goes on keeps its stay.
+      if (next == run.work && !started) continue;
+      if (run.work) cut(run, step.time);
+      run.work = next;
+      run.since = step.time;
+      if (next) run.state = next->state(values_);
     }
   }
-  return read_model_text(text.str(), "identified models");
+
+  // Rates, intervals and chains of one action.
+  void finish(Work& w) {
+    for (IdentifiedEvent& ev : w.out.events) {
+      const double e = w.out.exposure[ev.from];
+      ev.rate = e > 0 ? static_cast<double>(ev.count) / e : 0;
+      std::tie(ev.lower, ev.upper) = rate_interval(ev.count, e, options_.confidence);
+    }
+    for (IdentifiedStay& stay : w.out.stays) fit(stay);
+  }
+
+  void fit(IdentifiedStay& stay) const {
+    stay.moments = sojourn_moments(stay.samples);
+    stay.stages.clear();
+    if (!options_.phases || stay.moments.completed < options_.min_stays) return;
+    if (stay.moments.survival_at_end > options_.max_unseen || !(stay.moments.scv < options_.regular_scv)) return;
+    stay.stages = fit_phases(stay.moments.mean, stay.moments.scv, options_.max_stages);
+    if (stay.stages.size() < 2) stay.stages.clear();
+  }
+
+  void pool();
+
+  const TeamScope& scope_;
+  const TeamRecord& record_;
+  const IdentificationOptions& options_;
+  std::vector<int> position_;         // record predicate → scope predicate (−1: not in scope)
+  std::vector<int> robot_of_record_;  // record robot → scope robot
+  std::vector<Work> work_;
+  std::map<std::pair<std::size_t, std::string>, Work*> by_name_;
+  std::vector<Running> running_;
+  std::vector<bool> values_;
+  Identification id_;
+};
+
+// ---------------------------------------------------------------------------- pooling
+
+// A variable seen from the robot that runs the action: its own tag becomes "Rx", any other
+// robot's "!Rx" — so R1's and R2's CatchBall can be compared.
+std::string relative_name(const std::string& name, const std::string& robot, const std::vector<std::string>& robots) {
+  const std::string who = robot_of_name(name, robots);
+  if (who.empty()) return name;
+  return (who == robot ? "Rx" : "!Rx") + name.substr(who.size());
 }
 
-IdentifiedScenario identified_scenario(const Scenario& original, const Identification& id,
-                                       const std::vector<CollectionAction>& actions, const std::string& models_file) {
-  std::vector<Model> models;
-  std::set<std::string> identified;
-  for (const CollectionAction& a : actions) identified.insert(a.name);
-  for (const Model& m : original.request.models) {
-    if (m.kind == ModelKind::kEnvironment) {
-      NetBuilder b(m.net.name(), m.origin);
-      for (const Place& p : m.net.places()) b.add_place(p.id, p.initial, p.origin, p.label);
-      Model reduced = m;
-      reduced.net = std::move(b).build_allow_empty();
-      reduced.description = "places of the environment model " + m.name +
-                            "; its changes are part of the identified action models (§7.2)";
-      models.push_back(std::move(reduced));
-    } else if (m.kind == ModelKind::kTask) {
-      models.push_back(m);
+using Key = std::vector<std::string>;
+
+Key state_key(const IdentifiedAction& a, std::size_t s, const std::vector<std::string>& robots) {
+  Key k;
+  for (std::size_t i = 0; i < a.variables.size(); ++i)
+    k.push_back(relative_name(a.variables[i], a.robot, robots) + (a.states[s][i] ? "=1" : "=0"));
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+Key event_key(const IdentifiedAction& a, const IdentifiedEvent& e, const std::vector<std::string>& robots) {
+  Key k = state_key(a, e.from, robots);
+  k.push_back("->");
+  Key changes;
+  for (std::size_t i = 0; i < a.variables.size(); ++i)
+    if (a.states[e.from][i] != a.states[e.to][i])
+      changes.push_back(relative_name(a.variables[i], a.robot, robots) + (a.states[e.to][i] ? "=1" : "=0"));
+  std::sort(changes.begin(), changes.end());
+  k.insert(k.end(), changes.begin(), changes.end());
+  return k;
+}
+
+}  // namespace
+
+void Estimator::pool() {
+  std::map<std::string, std::vector<Work*>> groups;
+  for (Work& w : work_) groups[w.out.model].push_back(&w);
+  for (auto& [model, members] : groups) {
+    if (members.size() < 2) continue;
+    PoolingTest test;
+    test.model = model;
+    for (Work* w : members) test.instances.push_back(w->out.name);
+    // Exposure of each relative state, per instance; counts of each relative event.
+    std::map<Key, std::vector<double>> exposure;
+    std::map<Key, std::pair<Key, std::vector<std::uint64_t>>> counts;  // event → (its state, counts)
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      const IdentifiedAction& a = members[i]->out;
+      for (std::size_t s = 0; s < a.states.size(); ++s) {
+        auto& e = exposure[state_key(a, s, scope_.robots)];
+        e.resize(members.size(), 0);
+        e[i] += a.exposure[s];
+      }
+      for (const IdentifiedEvent& ev : a.events) {
+        auto& c = counts[event_key(a, ev, scope_.robots)];
+        c.first = state_key(a, ev.from, scope_.robots);
+        c.second.resize(members.size(), 0);
+        c.second[i] += ev.count;
+      }
+    }
+    for (const auto& [event, entry] : counts) {
+      const std::vector<double>& e = exposure[entry.first];
+      double total_c = 0, total_e = 0;
+      std::size_t seen = 0;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        if (!(e[i] > 0)) continue;
+        ++seen;
+        total_c += static_cast<double>(entry.second[i]);
+        total_e += e[i];
+      }
+      if (seen < 2 || !(total_e > 0)) continue;
+      const double rate = total_c / total_e;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        if (!(e[i] > 0)) continue;
+        const double c = static_cast<double>(entry.second[i]), expected = e[i] * rate;
+        test.statistic += 2 * ((c > 0 ? c * std::log(c / expected) : 0) - (c - expected));
+      }
+      test.degrees += seen - 1;
+    }
+    if (test.degrees == 0) {
+      id_.pooling.push_back(test);
+      continue;
+    }
+    test.p_value = 1 - boost::math::cdf(boost::math::chi_squared(static_cast<double>(test.degrees)), std::max(0.0, test.statistic));
+    test.pooled = test.p_value >= options_.pooling_level;
+    id_.pooling.push_back(test);
+    if (!test.pooled) continue;
+    // Every instance takes the pooled rate of each relative event, and the pooled stays of each
+    // relative state.
+    std::map<Key, std::vector<Sojourn>> stays;
+    for (Work* w : members)
+      for (std::size_t s = 0; s < w->out.states.size(); ++s) {
+        auto& all = stays[state_key(w->out, s, scope_.robots)];
+        all.insert(all.end(), w->out.stays[s].samples.begin(), w->out.stays[s].samples.end());
+      }
+    for (Work* w : members) {
+      IdentifiedAction& a = w->out;
+      a.pooled = model;
+      for (IdentifiedEvent& ev : a.events) {
+        const auto& entry = counts[event_key(a, ev, scope_.robots)];
+        const std::vector<double>& e = exposure[entry.first];
+        double total_c = 0, total_e = 0;
+        for (std::size_t i = 0; i < members.size(); ++i) {
+          total_c += static_cast<double>(entry.second[i]);
+          total_e += e[i];
+        }
+        ev.rate = total_e > 0 ? total_c / total_e : 0;
+        std::tie(ev.lower, ev.upper) =
+            rate_interval(static_cast<std::uint64_t>(total_c), total_e, options_.confidence);
+      }
+      for (std::size_t s = 0; s < a.states.size(); ++s) {
+        IdentifiedStay pooled;
+        pooled.samples = stays[state_key(a, s, scope_.robots)];
+        fit(pooled);
+        a.stays[s].moments = pooled.moments;
+        a.stays[s].stages = pooled.stages;
+      }
     }
   }
-  for (Model& m : identified_action_models(id, actions)) models.push_back(std::move(m));
-  // Actions the tasks use that were not identified keep their hand-written models.
-  for (const Model& m : original.request.models)
-    if (m.kind == ModelKind::kAction && !identified.count(m.name)) models.push_back(m);
-  IdentifiedScenario out;
-  out.models = write_model_file(models, "Models identified from " + std::to_string(id.episodes) +
-                                            " episodes of the data collection experiment (thesis §7.1–7.2)\n"
-                                            "for the scenario " + original.file + "; written by tasknet identify.");
+}
 
-  YAML::Node root = YAML::LoadFile(original.file);
-  root["name"] = original.name + "_identified";
-  YAML::Node files(YAML::NodeType::Sequence);
-  files.push_back(models_file);
-  root["models"] = files;
-  root["source"] = original.source + " — action models identified (§7.2)";
-  root["description"] = "The scenario " + original.file + " analysed with action models identified from " +
-                        std::to_string(id.episodes) + " episodes of the data collection experiment (thesis §7.1–7.2).";
-  YAML::Node assumptions(YAML::NodeType::Sequence);
-  assumptions.push_back("The actions " + [&] {
-    std::string names;
-    for (const CollectionAction& a : actions) names += (names.empty() ? "" : ", ") + a.name;
-    return names;
-  }() + " are identified from " + std::to_string(id.episodes) + " episodes; the environment's changes are part of them.");
-  root["assumptions"] = assumptions;
-  // The identification starts where the collected episodes started.
-  YAML::Node initial(YAML::NodeType::Sequence);
-  std::set<std::string> in_state(id.predicates.begin(), id.predicates.end());
-  for (const std::string& p : original.request.true_predicates)
-    if (!in_state.count(p)) initial.push_back(p);
-  for (std::size_t i = 0; i < id.predicates.size(); ++i)
-    if (id.initial[i]) initial.push_back(id.predicates[i]);
-  root["initial"] = initial;
-  // Rates of hand-written action models no longer name anything.
-  auto drop_rates = [&](YAML::Node node) {
-    if (!node.IsMap() || !node["rates"].IsMap()) return;
-    YAML::Node kept(YAML::NodeType::Map);
-    for (const auto& kv : node["rates"]) {
-      const std::string key = kv.first.as<std::string>();
-      if (!identified.count(key.substr(0, key.find('.')))) kept[key] = kv.second;
-    }
-    if (kept.size() == 0) node.remove("rates");
-    else node["rates"] = kept;
-  };
-  drop_rates(root);
-  if (root["variants"].IsMap())
-    for (const auto& group : root["variants"])
-      if (group.second.IsMap())
-        for (const auto& variant : group.second) drop_rates(variant.second);
-  YAML::Emitter emitter;
-  emitter << root;
-  out.scenario = "# Written by tasknet identify: " + original.file + " with identified action models.\n" +
-                 std::string(emitter.c_str()) + "\n";
-  return out;
+Identification identify_team(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options) {
+  return Estimator(scope, record, options).run();
+}
+
+Identification identify(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
+                        const std::vector<CollectedEpisode>& episodes, const IdentificationOptions& options) {
+  return identify_team(collection_scope(predicates, actions), collection_record(predicates, episodes), options);
 }
 
 }  // namespace tasknet::analysis

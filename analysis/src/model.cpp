@@ -1,6 +1,7 @@
 #include "tasknet/analysis/model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <regex>
 #include <set>
 
@@ -13,6 +14,67 @@ namespace tasknet::analysis {
 namespace {
 
 constexpr std::string_view kModelsFormat = "tasknet-models/1";
+
+// The largest number of stages a chain may have: more would make state spaces explode for a
+// duration that an Erlang-1000 already fixes to within 3 % of its mean.
+constexpr std::size_t kMaxStages = 1000;
+
+void read_phases(const std::string& file, const YAML::Node& node, Model& model) {
+  MapReader chains(file, node, "'phases' of model '" + model.name + "'", "phase chain");
+  for (const auto& [name, value] : chains.entries()) {
+    MapReader chain(file, value, "phase chain '" + name + "'");
+    PhaseChain c;
+    c.name = name;
+    c.origin = location_of(file, value);
+    const YAML::Node rates = chain.required("rates");
+    if (!rates.IsSequence() || rates.size() == 0)
+      throw InputError(location_of(file, rates), "phase chain '" + name +
+                                                     "': 'rates' must be a non-empty list of stage rates, got " +
+                                                     describe_node(rates));
+    if (rates.size() > kMaxStages)
+      throw InputError(location_of(file, rates), "phase chain '" + name + "' has " + std::to_string(rates.size()) +
+                                                     " stages; at most " + std::to_string(kMaxStages) + " are allowed");
+    for (const auto& r : rates) {
+      const double v = scalar_double(file, r, "a stage rate of phase chain '" + name + "'");
+      if (!(v > 0) || !std::isfinite(v))
+        throw InputError(location_of(file, r), "phase chain '" + name + "': a stage rate must be a number > 0, got " +
+                                                   describe_node(r));
+      c.rates.push_back(v);
+    }
+    const YAML::Node conditions = chain.required("while");
+    if (!conditions.IsSequence())
+      throw InputError(location_of(file, conditions), "phase chain '" + name +
+                                                          "': 'while' must be a list of predicate places, got " +
+                                                          describe_node(conditions));
+    for (const auto& item : conditions) {
+      const std::string id = scalar_string(file, item, "a place of phase chain '" + name + "'");
+      const auto p = model.net.find_place(id);
+      if (!p)
+        throw InputError(location_of(file, item), "phase chain '" + name + "' refers to unknown place '" + id + "'");
+      if (model.net.place(*p).parsed.kind != PlaceKind::kPredicate)
+        throw InputError(location_of(file, item), "phase chain '" + name + "': '" + id + "' is not a predicate place");
+      if (model.net.place(*p).label.find("(|") != std::string::npos ||
+          model.net.place(*p).label.find("(&") != std::string::npos)
+        throw InputError(location_of(file, item), "phase chain '" + name + "': place '" + id +
+                                                       "' has a template tag; a chain runs on places of its own robots only");
+      if (std::find(c.conditions.begin(), c.conditions.end(), *p) == c.conditions.end()) c.conditions.push_back(*p);
+    }
+    chain.finish();
+    model.phases.push_back(std::move(c));
+  }
+}
+
+void read_after(const std::string& file, const std::map<std::string, YAML::Node>& after, Model& model) {
+  for (const auto& [id, node] : after) {
+    const std::string chain = scalar_string(file, node, "the phase chain of transition '" + id + "'");
+    const auto it = std::find_if(model.phases.begin(), model.phases.end(),
+                                 [&](const PhaseChain& c) { return c.name == chain; });
+    if (it == model.phases.end())
+      throw InputError(location_of(file, node), "transition '" + id + "' comes after phase chain '" + chain +
+                                                    "', which model '" + model.name + "' does not declare in 'phases'");
+    model.after[*model.net.find_transition(id)] = static_cast<std::size_t>(it - model.phases.begin());
+  }
+}
 
 Model read_one(const std::string& file, const YAML::Node& node) {
   MapReader m(file, node, "a model");
@@ -27,9 +89,14 @@ Model read_one(const std::string& file, const YAML::Node& node) {
     throw InputError(location_of(file, m.get("kind")), "model '" + model.name + "' has kind '" + kind +
                                                            "'; expected environment, action or task");
   model.description = m.optional_string("description").value_or("");
+  model.identified = m.optional_bool("identified").value_or(false);
+  if (model.identified && model.kind != ModelKind::kAction)
+    throw InputError(location_of(file, m.get("identified")), "only action models are identified");
   NetBodyDefaults defaults;
   defaults.immediate_unless_rated = model.kind == ModelKind::kTask;
   defaults.allow_empty = true;
+  std::map<std::string, YAML::Node> after;
+  if (model.kind == ModelKind::kAction) defaults.after = &after;
   if (!m.has("places")) {
     // An empty model (e.g. the StandBy action, §6.1.1.3).
     m.allow("transitions");
@@ -40,6 +107,15 @@ Model read_one(const std::string& file, const YAML::Node& node) {
   } else {
     model.net = read_net_body(file, m, model.name, defaults);
   }
+  if (const YAML::Node phases = m.get("phases"); phases.IsDefined() && !phases.IsNull()) {
+    if (model.kind != ModelKind::kAction)
+      throw InputError(location_of(file, phases), "model '" + model.name + "' is a" +
+                                                      (model.kind == ModelKind::kEnvironment ? "n " : " ") +
+                                                      std::string(to_string(model.kind)) +
+                                                      " model; only action models have 'phases'");
+    read_phases(file, phases, model);
+  }
+  read_after(file, after, model);
   m.finish();
   check_model_rules(model);
   return model;
@@ -103,6 +179,44 @@ Tokens arc_to(const std::vector<Arc>& arcs, PlaceIndex p) {
   return 0;
 }
 
+// Whether transition t reads the negation of predicate place p.
+bool reads_negation(const Net& net, const Transition& t, PlaceIndex p) {
+  const std::string negation = complement(net.place(p).parsed).merge_key();
+  for (const auto* arcs : {&t.inputs, &t.tests})
+    for (const Arc& a : *arcs)
+      if (net.place(a.place).parsed.merge_key() == negation) return true;
+  return false;
+}
+
+// A chain belongs to an action; it must lead somewhere, and what comes after it must need
+// every condition the chain runs on (otherwise a finished chain could wait for nothing).
+void check_phase_rules(const Model& m) {
+  if (m.phases.empty() && m.after.empty()) return;
+  if (m.kind != ModelKind::kAction) fail(m, m.origin, "only action models have phase chains");
+  std::vector<bool> used(m.phases.size(), false);
+  for (const auto& [t, chain] : m.after) {
+    const Transition& tr = m.net.transition(t);
+    const PhaseChain& c = m.phases.at(chain);
+    used[chain] = true;
+    if (tr.immediate())
+      fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name +
+                             "' and must be exponential (it is the chain's last stage)");
+    for (PlaceIndex p : c.conditions)
+      if (!arc_to(tr.inputs, p) && !arc_to(tr.tests, p))
+        fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name + "' but has no arc from '" +
+                               m.net.place(p).id + "', a place the chain runs on");
+    for (const auto* arcs : {&tr.inputs, &tr.outputs, &tr.tests, &tr.inhibitors})
+      for (const Arc& a : *arcs)
+        if (m.net.place(a.place).label.find("(|") != std::string::npos)
+          fail(m, tr.origin, "transition '" + tr.id + "' comes after a phase chain and touches the (|…) place '" +
+                                 m.net.place(a.place).id + "'; a chain runs on fixed places only");
+  }
+  for (std::size_t c = 0; c < m.phases.size(); ++c)
+    if (!used[c])
+      fail(m, m.phases[c].origin, "phase chain '" + m.phases[c].name + "' is followed by no transition (give one 'after: " +
+                                      m.phases[c].name + "')");
+}
+
 }  // namespace
 
 void check_model_rules(const Model& m) {
@@ -151,10 +265,12 @@ void check_model_rules(const Model& m) {
       if (!std::regex_match(t.id, kSuccess) && !std::regex_match(t.id, kFailure))
         fail(m, t.origin, "transition '" + t.id +
                               "' must be named s_j or success_j (success) or f_j or failure_j (failure) (Def. 3.3.1, rules 9–10)");
-      for (PlaceIndex r : running)
-        if (!arc_to(t.inputs, r) && !arc_to(t.tests, r))
-          fail(m, t.origin, "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id +
-                                "' (Def. 3.3.1, rule 8)");
+      for (PlaceIndex r : running) {
+        if (arc_to(t.inputs, r) || arc_to(t.tests, r)) continue;
+        if (m.identified && reads_negation(net, t, r)) continue;
+        fail(m, t.origin, "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id + "'" +
+                              (m.identified ? " or its negation" : "") + " (Def. 3.3.1, rule 8)");
+      }
       // Rule 7: a predicate read is returned or its negation is marked. Places with the same
       // predicate (p.r.X and p.X) count as one.
       for (const Arc& a : t.inputs) {
@@ -175,6 +291,7 @@ void check_model_rules(const Model& m) {
       }
     }
   }
+  check_phase_rules(m);
   if (m.kind == ModelKind::kTask) {
     for (const Place& p : net.places())
       if (p.parsed.kind == PlaceKind::kCounter)
@@ -229,6 +346,28 @@ const char* tag_of(const std::string& label) {
   for (const char* tag : kTags)
     if (label.find(tag) != std::string::npos) return tag;
   return nullptr;
+}
+
+// The template's phase chains in one instance: the same chains on the instance's places (the
+// chains' places carry no template tags, so each has exactly one counterpart).
+void copy_phases(const Model& model, Model& instance, const std::string& own, const std::string& other) {
+  instance.phases.clear();
+  instance.after.clear();
+  for (const PhaseChain& c : model.phases) {
+    PhaseChain copy = c;
+    copy.conditions.clear();
+    for (PlaceIndex p : c.conditions) {
+      const std::string id = model.net.place(p).id;
+      const auto q = instance.net.find_place(substitute(id, own, other));
+      if (!q) throw InputError(c.origin, "phase chain '" + c.name + "': place '" + id + "' has no counterpart in '" + instance.name + "'");
+      copy.conditions.push_back(*q);
+    }
+    instance.phases.push_back(std::move(copy));
+  }
+  for (const auto& [t, chain] : model.after) {
+    const auto u = instance.net.find_transition(substitute(model.net.transition(t).id, own, other));
+    if (u) instance.after[*u] = chain;
+  }
 }
 
 }  // namespace
@@ -318,6 +457,7 @@ std::vector<Model> instantiate(const Model& model, const std::vector<std::string
         t.meta.label = substitute(t.meta.label, own, other);
       }
       instance.net = d.build(instance.name, model.origin);
+      copy_phases(model, instance, own, other);
       out.push_back(std::move(instance));
     }
   }

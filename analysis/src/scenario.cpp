@@ -269,6 +269,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       Model m = with_values(instance, rates, weights, used);
       if (!names.insert(m.name).second) throw InputError(m.origin, "two models are named '" + m.name + "'");
       instances_of[t.name].push_back(m.name);
+      s.template_of[m.name] = t.name;
       check_model_rules(m);
       s.request.models.push_back(std::move(m));
     }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include "tasknet/analysis/detail/net_body.hpp"
@@ -88,6 +89,7 @@ Net read_net_body(const std::string& file, MapReader& top, const std::string& na
     for (const auto& [id, value] : transition_map.entries()) {
       MapReader tr(file, value, "transition '" + id + "'");
       for (const char* key : {"priority", "server", "in", "out", "inhibit", "test"}) tr.allow(key);
+      if (defaults.after && tr.has("after")) (*defaults.after)[id] = tr.get("after");
       Transition t;
       t.id = id;
       t.origin = location_of(file, value);
@@ -212,8 +214,10 @@ void write_arc_list(std::ostringstream& out, const Net& net, const char* key,
 
 namespace {
 
-// Places and transitions as in docs/net-format.md, each line starting with `indent`.
-void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent, bool priorities) {
+// Places and transitions as in docs/net-format.md, each line starting with `indent`; `after`
+// names the phase chain a transition follows (empty: none).
+void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent, bool priorities,
+                    const std::function<std::string(TransitionIndex)>& after = {}) {
   out << indent << "places:";
   if (net.place_count() == 0) out << " {}";
   out << "\n";
@@ -227,7 +231,8 @@ void write_net_body(std::ostringstream& out, const Net& net, const std::string& 
   }
   if (net.transition_count() == 0) return;
   out << indent << "transitions:\n";
-  for (const Transition& t : net.transitions()) {
+  for (TransitionIndex index = 0; index < net.transition_count(); ++index) {
+    const Transition& t = net.transition(index);
     out << indent << "  " << yaml_text(t.id) << ": {";
     if (t.immediate()) {
       out << "weight: " << format_double(t.weight);
@@ -237,6 +242,8 @@ void write_net_body(std::ostringstream& out, const Net& net, const std::string& 
       if (t.server == Server::kInfinite) out << ", server: infinite";
     }
     if (t.label != t.id) out << ", label: " << yaml_text(t.label);
+    if (after)
+      if (const std::string chain = after(index); !chain.empty()) out << ", after: " << yaml_text(chain);
     write_arc_list(out, net, "in", t.inputs);
     write_arc_list(out, net, "out", t.outputs);
     write_arc_list(out, net, "inhibit", t.inhibitors);
@@ -264,7 +271,22 @@ std::string write_model_file(const std::vector<Model>& models, const std::string
     out << "  - name: " << yaml_text(m.name) << "\n";
     out << "    kind: " << to_string(m.kind) << "\n";
     if (!m.description.empty()) out << "    description: " << yaml_text(m.description) << "\n";
-    write_net_body(out, m.net, "    ", false);
+    if (m.identified) out << "    identified: true\n";
+    if (!m.phases.empty()) {
+      out << "    phases:\n";
+      for (const PhaseChain& c : m.phases) {
+        out << "      " << yaml_text(c.name) << ": {rates: [";
+        for (std::size_t i = 0; i < c.rates.size(); ++i) out << (i ? ", " : "") << format_double(c.rates[i]);
+        out << "], while: [";
+        for (std::size_t i = 0; i < c.conditions.size(); ++i)
+          out << (i ? ", " : "") << yaml_text(m.net.place(c.conditions[i]).id);
+        out << "]}\n";
+      }
+    }
+    write_net_body(out, m.net, "    ", false, [&](TransitionIndex t) {
+      const auto it = m.after.find(t);
+      return it == m.after.end() ? std::string() : m.phases[it->second].name;
+    });
   }
   return out.str();
 }

@@ -161,7 +161,7 @@ TEST(Identification, IdentifiedModelsFollowFigure72AndTheThesisRules) {
   const std::vector<CollectionAction> actions = {{"CatchBall", {{"SeeBall", true}}, {{"HasBall", true}}}};
   const std::vector<CollectedEpisode> episodes = {
       {1, {at(0, {"SeeBall"}, "CatchBall", true), at(1.25, {"SeeBall", "HasBall"}, "CatchBall")}}};
-  const std::vector<Model> models = identified_action_models(identify({"SeeBall", "HasBall"}, actions, episodes), actions);
+  const std::vector<Model> models = identified_action_models(identify({"SeeBall", "HasBall"}, actions, episodes));
   ASSERT_EQ(models.size(), 1u);
   const Net& net = models[0].net;
   ASSERT_EQ(net.transition_count(), 1u);
@@ -184,7 +184,7 @@ TEST(Identification, AChangeAfterNoTimeAtAllGetsNoTransition) {
   const Identification id = identify({"B"}, actions, episodes);
   ASSERT_EQ(id.actions[0].events.size(), 1u);
   EXPECT_EQ(id.actions[0].events[0].rate, 0.0);
-  EXPECT_EQ(identified_action_models(id, actions).at(0).net.transition_count(), 0u);
+  EXPECT_EQ(identified_action_models(id).at(0).net.transition_count(), 0u);
 }
 
 TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsTransitions) {
@@ -210,7 +210,7 @@ TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsT
            "MoveBehindBall", true)}}};
   const Identification id = identify(predicates, actions, episodes);
   const auto dir = temp_dir("scenario");
-  const IdentifiedScenario files = identified_scenario(original, id, actions, "identified-models.yaml");
+  const IdentifiedScenario files = identified_scenario(original, net.expanded, id, "identified-models.yaml");
   std::ofstream(dir / "identified-models.yaml") << files.models;
   std::ofstream(dir / "scenario.yaml") << files.scenario;
   const Scenario identified = load_scenario((dir / "scenario.yaml").string(), {"task=Shoot_Later"});

@@ -87,5 +87,36 @@ TEST(GspnWorld, PublishesOnlyWorldPredicates) {
   EXPECT_EQ(world.predicates().size(), 17u);  // 5 ball zones + 2 × (3 zones, SeeBall, HasBall, CloseToBall)
 }
 
+// Phase chains are fired by the world exactly as the analyser sees them: in the Flip scenario
+// (tests/data/phases) the Erlang-3 action restarts whenever Ready fails; the analyser's mean time
+// to There is T = (E[attempt] + (1 − q)/ν)/q (tests/analysis/phases_test.cpp), the world's
+// sample mean over 20 000 episodes must lie within 4 standard errors of it.
+TEST(GspnWorld, FiresPhaseChainsAsTheAnalyserSeesThem) {
+  Loaded l;
+  l.scenario = analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/tests/data/phases/flip.yaml");
+  l.net = analysis::build_scenario(l.scenario);
+  GspnWorld world(l.scenario, l.net.expanded, 7);
+  const auto there = l.net.expanded.net.find_place("p.There");
+  ASSERT_TRUE(there.has_value());
+  double sum = 0, squares = 0;
+  const int n = 20000;
+  for (int episode = 0; episode < n; ++episode) {
+    world.reset();
+    world.settle();
+    while (world.marking()[*there] == 0) {
+      const auto next = world.draw_next();
+      ASSERT_TRUE(next.has_value());
+      world.advance(next->time, next->transition);
+      world.settle();
+    }
+    sum += world.time();
+    squares += world.time() * world.time();
+  }
+  const double r = 3 / 3.5, q = r * r * r, attempt = (1 + r + r * r) / 3.5;
+  const double expected = (attempt + (1 - q) / 2) / q;
+  const double mean = sum / n, se = std::sqrt((squares / n - mean * mean) / n);
+  EXPECT_NEAR(mean, expected, 4 * se) << mean << " ± " << se;
+}
+
 }  // namespace
 }  // namespace tasknet::sim_ode

@@ -30,8 +30,14 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--mode", o->mode, "lockstep, realtime or factor:K")->capture_default_str();
     sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")->capture_default_str();
     sub->add_option("--restart", o->restart, "What to do with a robot that dies: none (stop) or restart")->capture_default_str();
+    auto stall = std::make_shared<double>(0);
+    auto* stall_option = sub->add_option("--stall-time", *stall,
+                                         "ODE: end an episode in which nothing changed for this long (default: "
+                                         "--max-time, so every episode runs to the horizon the prediction uses)")
+                             ->check(CLI::PositiveNumber);
     sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
-    sub->callback([o, loss, &ctx] {
+    sub->callback([o, loss, stall, stall_option, &ctx] {
+      if (stall_option->count() > 0) o->stall_time = *stall;
       ctx.run = [o, loss, &ctx] {
         if (*loss >= 0) o->loss = *loss;
         const LaunchReport r = launch_point(*o, ctx.interrupted);
@@ -64,14 +70,27 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
   {
     auto o = std::make_shared<IdentifyOptions>();
     CLI::App* sub = app.add_subcommand(
-        "identify", "Identify action models from runs on the ODE field (thesis ch. 7): the data collection experiment, "
-                    "the estimation, coverage, and fresh runs against hand-written and identified predictions");
-    sub->add_option("scenario", o->scenario, "One-robot scenario with episodes.actions (e.g. configs/thesis/identification.yaml)")
+        "identify", "Identify action models from runs on the ODE field (thesis ch. 7), robot by robot: a one-robot "
+                    "scenario runs the data collection experiment, a team runs its plan (or give --from RUN_DIR); "
+                    "phase-type chains for regular durations; coverage, the channel checked against the "
+                    "communication model, and fresh runs against hand-written and identified predictions");
+    sub->add_option("scenario", o->scenario,
+                    "Scenario: one robot with episodes.actions (configs/thesis/identification.yaml) or a team "
+                    "(configs/thesis/pass.yaml)")
         ->required()
         ->check(CLI::ExistingFile);
     sub->add_option("--set", o->sets, "Scenario override, KEY=VALUE (the task variant, ...)");
     sub->add_option("--field", o->field, "ODE field file (e.g. configs/field/identification.yaml)");
-    sub->add_option("--episodes", o->episodes, "Data collection episodes")->capture_default_str();
+    sub->add_option("--episodes", o->episodes, "Episodes recorded (per --collect-set)")->capture_default_str();
+    sub->add_option("--from", o->from,
+                    "Identify from these finished runs (tasknet launch or experiment directories) instead of "
+                    "recording new ones");
+    sub->add_option("--collect-set", o->collect_sets,
+                    "A team's recording: one run of the plan per KEY=VALUE (repeatable: e.g. comm.loss=0 "
+                    "comm.loss=0.5), seeds --seed, --seed+1, ...");
+    sub->add_flag("--no-phases", [o](std::int64_t) { o->phases = false; },
+                  "Exponential stays only (the thesis's §7.2), no phase-type chains");
+    sub->add_option("--max-stages", o->max_stages, "Stages of a phase-type chain, at most")->capture_default_str();
     sub->add_option("--compare", o->compare_episodes, "Fresh episodes of the task to compare the predictions with (0: none)")
         ->capture_default_str();
     sub->add_option("--compare-set", o->compare_sets,

@@ -1,4 +1,4 @@
-// tasknet identify (thesis ch. 7): collect, estimate, write the models, compare.
+// tasknet identify (thesis ch. 7): record, estimate, write the models, compare.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "launch/episodes.hpp"
+#include "launch/team_record.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/identification.hpp"
@@ -36,31 +37,74 @@ std::vector<analysis::CollectedEpisode> read_collection(const std::string& trace
   return episodes;
 }
 
+std::string literal(const std::string& predicate, bool value) { return (value ? "" : "NOT_") + predicate; }
+
+json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedEvent& e) {
+  json from = json::array(), to = json::array();
+  for (std::size_t i = 0; i < a.variables.size(); ++i) {
+    if (a.states[e.from][i] == a.states[e.to][i]) continue;
+    from.push_back(literal(a.variables[i], a.states[e.from][i]));
+    to.push_back(literal(a.variables[i], a.states[e.to][i]));
+  }
+  return {{"state", e.from},       {"changes", from},        {"to", to},
+          {"count", e.count},      {"rate", e.rate},         {"interval", {e.lower, e.upper}},
+          {"exposure", a.exposure[e.from]}};
+}
+
+json stay_json(const analysis::IdentifiedAction& a, std::size_t s) {
+  json state = json::array();
+  for (std::size_t i = 0; i < a.variables.size(); ++i)
+    if (a.states[s][i]) state.push_back(a.variables[i]);
+  const analysis::IdentifiedStay& stay = a.stays[s];
+  return {{"state", s},
+          {"true", state},
+          {"exposure", a.exposure[s]},
+          {"completed", stay.moments.completed},
+          {"censored", stay.moments.censored},
+          {"mean", stay.moments.mean},
+          {"scv", stay.moments.scv},
+          {"stages", stay.stages}};
+}
+
 json identification_json(const analysis::Identification& id) {
   json actions = json::array();
   for (const analysis::IdentifiedAction& a : id.actions) {
     json coverage = json::array();
-    for (const analysis::CoveragePoint& c : a.coverage)
-      coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
-    json events = json::array();
-    for (const analysis::IdentifiedEvent& e : a.events) {
-      json from = json::array(), to = json::array();
-      for (std::size_t i = 0; i < id.predicates.size(); ++i) {
-        if (a.states[e.from][i] == a.states[e.to][i]) continue;
-        from.push_back(std::string(a.states[e.from][i] ? "" : "NOT_") + id.predicates[i]);
-        to.push_back(std::string(a.states[e.to][i] ? "" : "NOT_") + id.predicates[i]);
-      }
-      events.push_back({{"changes", from}, {"to", to}, {"count", e.count}, {"rate", e.rate}, {"exposure", a.exposure[e.from]}});
-    }
-    actions.push_back({{"name", a.name}, {"selections", a.selections}, {"fired", a.fired}, {"distinct", a.events.size()},
-                       {"states", a.states.size()}, {"coverage_columns", {"episodes", "selections", "fired", "distinct"}},
-                       {"coverage", coverage}, {"events", events}});
+    for (const analysis::CoveragePoint& c : a.coverage) coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
+    json events = json::array(), stays = json::array();
+    for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e));
+    for (std::size_t s = 0; s < a.states.size(); ++s)
+      if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
+    std::size_t chains = 0;
+    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.stages.empty();
+    actions.push_back({{"name", a.name}, {"robot", a.robot}, {"model", a.model}, {"variables", a.variables},
+                       {"selections", a.selections}, {"fired", a.fired}, {"distinct", a.events.size()},
+                       {"states", a.states.size()}, {"chains", chains}, {"pooled", a.pooled},
+                       {"coverage_columns", {"episodes", "selections", "fired", "distinct"}}, {"coverage", coverage},
+                       {"events", events}, {"stays", stays}});
   }
+  json pooling = json::array();
+  for (const analysis::PoolingTest& t : id.pooling)
+    pooling.push_back({{"model", t.model}, {"instances", t.instances}, {"statistic", t.statistic},
+                       {"degrees", t.degrees}, {"p_value", t.p_value}, {"pooled", t.pooled}});
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);
-  return {{"episodes", id.episodes}, {"seconds", id.seconds}, {"predicates", id.predicates}, {"initial", initial},
-          {"initial_episodes", id.initial_episodes}, {"unattributed", id.unattributed}, {"actions", actions}};
+  return {{"episodes", id.episodes},
+          {"seconds", id.seconds},
+          {"predicates", id.predicates},
+          {"initial", initial},
+          {"initial_episodes", id.initial_episodes},
+          {"unattributed", id.unattributed},
+          {"actions", actions},
+          {"pooling", pooling},
+          {"options",
+           {{"phases", id.options.phases},
+            {"max_stages", id.options.max_stages},
+            {"regular_scv", id.options.regular_scv},
+            {"min_stays", id.options.min_stays},
+            {"confidence", id.options.confidence},
+            {"pooling_level", id.options.pooling_level}}}};
 }
 
 // How far a predicted P(measure by t) is from the measured one on a grid from 0: the area between
@@ -145,20 +189,194 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   return out;
 }
 
+// A finished launch with the same settings in `dir`, to be reused instead of run again.
+bool reusable(const fs::path& dir, const LaunchOptions& o) {
+  const fs::path results = dir / "results.json";
+  if (!fs::exists(results)) return false;
+  try {
+    const json previous = json::parse(analysis::read_text_file(results.string()));
+    const json& c = previous["config"];
+    const json& point = previous["points"][0];
+    return point.value("complete", false) && c.value("episodes", 0) == o.episodes && c.value("seed", 0ull) == o.seed &&
+           c.value("field", "") == o.field && c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.max_time &&
+           c.value("until", "") == o.until && c.value("scenario", "") == fs::absolute(o.scenario).string();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// Runs (or reuses) one launch; 0 when it finished.
+int record(const LaunchOptions& launch, const std::string& what, bool progress, const std::atomic<bool>& interrupted) {
+  if (reusable(launch.out, launch)) {
+    if (progress) std::fprintf(stderr, "identify: reusing the finished %s in %s\n", what.c_str(), launch.out.c_str());
+    return 0;
+  }
+  if (progress) std::fprintf(stderr, "identify: %s, %d episodes on the ODE field\n", what.c_str(), launch.episodes);
+  const LaunchReport r = launch_point(launch, interrupted);
+  if (r.status != 0) std::fprintf(stderr, "identify: the %s did not finish: %s\n", what.c_str(), r.message.c_str());
+  return r.status;
+}
+
+LaunchOptions recording(const IdentifyOptions& o, const fs::path& out) {
+  LaunchOptions l;
+  l.scenario = o.scenario;
+  l.sets = o.sets;
+  l.world = "ode";
+  l.field = o.field;
+  l.episodes = o.episodes;
+  l.seed = o.seed;
+  l.out = out.string();
+  l.domain = o.domain;
+  l.max_time = o.max_time;
+  l.progress = o.progress;
+  return l;
+}
+
+// What the estimation reads, and what it knows about the data besides.
+struct Recorded {
+  int status = 0;
+  analysis::Identification id;
+  json channel = json::array();
+  std::size_t stalled = 0, episodes = 0;
+};
+
+analysis::IdentificationOptions estimation_options(const IdentifyOptions& o) {
+  analysis::IdentificationOptions e;
+  e.phases = o.phases;
+  e.max_stages = static_cast<std::size_t>(o.max_stages);
+  return e;
+}
+
+// A one-robot scenario: the data collection experiment of §7.1.
+Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
+                           const std::atomic<bool>& interrupted) {
+  Recorded r;
+  const std::vector<analysis::CollectionAction> actions = analysis::collection_actions(scenario);
+  const std::vector<std::string> predicates = analysis::identification_predicates(scenario, net.expanded);
+  LaunchOptions collect = recording(o, fs::path(o.out) / "collect");
+  collect.collect = true;
+  if ((r.status = record(collect, "data collection", o.progress, interrupted)) != 0) return r;
+  const std::string robot = scenario.robots.empty() ? "R1" : scenario.robots.front();
+  const std::vector<analysis::CollectedEpisode> episodes =
+      read_collection((fs::path(collect.out) / "traces" / (robot + ".jsonl")).string());
+  r.id = analysis::identify_team(analysis::collection_scope(predicates, actions, robot),
+                                 analysis::collection_record(predicates, episodes, robot), estimation_options(o));
+  try {
+    const json collected = json::parse(analysis::read_text_file((fs::path(collect.out) / "results.json").string()));
+    r.stalled = collected["points"][0]["ends"].value("stalled", 0);
+    r.episodes = collected["points"][0].value("episodes", 0);
+  } catch (const std::exception&) {
+    // no episode counts: nothing to warn about
+  }
+  return r;
+}
+
+// A team (or any scenario with --from): the robots' own traces of their plan, robot by robot.
+Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
+                     const std::string& measure, const std::atomic<bool>& interrupted) {
+  Recorded r;
+  std::vector<std::string> dirs = o.from;
+  if (dirs.empty()) {
+    std::vector<std::string> settings = o.collect_sets;
+    if (settings.empty()) settings.push_back("");
+    for (std::size_t i = 0; i < settings.size(); ++i) {
+      LaunchOptions run = recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
+      if (!settings[i].empty()) run.sets.push_back(settings[i]);
+      run.seed = o.seed + i;
+      run.until = measure;
+      const std::string what = "team run" + (settings[i].empty() ? std::string() : " with " + settings[i]);
+      if ((r.status = record(run, what, o.progress, interrupted)) != 0) return r;
+      dirs.push_back(run.out);
+    }
+  }
+  const analysis::TeamScope scope = analysis::team_scope(scenario, net.expanded);
+  analysis::TeamRecord all;
+  all.robots = scope.robots;
+  all.predicates = scope.predicates;
+  for (const RunDirectory& run : run_directories(dirs)) {
+    if (run.config.value("name", "") != scenario.name)
+      throw InputError({(run.dir / "config.json").string(), 1},
+                       "this run is of scenario '" + run.config.value("name", "") + "', not '" + scenario.name + "'");
+    const std::vector<std::string> sets = run.config.value("sets", std::vector<std::string>{});
+    const analysis::Scenario run_scenario = analysis::load_scenario(o.scenario, sets);
+    const analysis::ScenarioNet run_net = analysis::build_scenario(run_scenario);
+    analysis::TeamRecord one = read_team_record(run, scope, initial_values(scope, run_net.expanded.net));
+    for (auto& e : one.episodes) all.episodes.push_back(std::move(e));
+    json check = {{"run", run.dir.string()}, {"parameters", run.config.value("parameters", json::object())},
+                  {"messages", check_channel(run, run_scenario)}};
+    r.channel.push_back(check);
+    for (const json& line : read_json_lines((run.dir / "logs" / "world.out").string())) {
+      ++r.episodes;
+      r.stalled += line.value("end", "") == "stalled";
+    }
+  }
+  r.id = analysis::identify_team(scope, all, estimation_options(o));
+  return r;
+}
+
+// The identified pair, checked in a staging directory first: a pair that does not load replaces nothing.
+void write_identified(const fs::path& dir, const analysis::IdentifiedScenario& files, const std::vector<std::string>& sets) {
+  const fs::path staging = dir / ".staging";
+  fs::create_directories(staging);
+  analysis::write_file_atomically((staging / "identified-models.yaml").string(), files.models);
+  analysis::write_file_atomically((staging / "scenario.yaml").string(), files.scenario);
+  try {
+    analysis::build_scenario(analysis::load_scenario((staging / "scenario.yaml").string(), sets));
+  } catch (...) {
+    fs::remove_all(staging);
+    throw;
+  }
+  fs::rename(staging / "identified-models.yaml", dir / "identified-models.yaml");
+  fs::rename(staging / "scenario.yaml", dir / "scenario.yaml");
+  fs::remove(staging);
+}
+
+void write_coverage(const fs::path& file, const analysis::Identification& id) {
+  std::ostringstream coverage;
+  coverage << "robot,action,episodes,selections,fired,distinct\n";
+  for (const analysis::IdentifiedAction& a : id.actions)
+    for (const analysis::CoveragePoint& c : a.coverage)
+      coverage << a.robot << "," << a.name << "," << c.episodes << "," << c.selections << "," << c.fired << ","
+               << c.distinct << "\n";
+  analysis::write_file_atomically(file.string(), coverage.str());
+}
+
+void print_identification(const Recorded& r) {
+  const analysis::Identification& id = r.id;
+  std::printf("identified from %zu episodes (%.0f s simulated):\n", id.episodes, id.seconds);
+  std::printf("  %-28s %9s %9s %9s %7s %7s\n", "action", "selected", "changes", "distinct", "states", "chains");
+  for (const analysis::IdentifiedAction& a : id.actions) {
+    std::size_t chains = 0;
+    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.stages.empty();
+    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu%s\n", a.name.c_str(), static_cast<unsigned long long>(a.selections),
+                static_cast<unsigned long long>(a.fired), a.events.size(), a.states.size(), chains,
+                a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());
+  }
+  for (const analysis::PoolingTest& t : id.pooling)
+    std::printf("  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n", t.model.c_str(),
+                t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
+  for (const json& run : r.channel)
+    for (const json& m : run["messages"])
+      if (!m.value("agrees", true))
+        std::printf("  channel: %s in %s: dropped %.3f (model %.3f), mean delay %.3f s (model %.3f s): the run's "
+                    "communication model does not fit what the robots saw\n",
+                    m.value("message", "").c_str(), run.value("run", "").c_str(), m.value("loss", 0.0),
+                    m.value("model_loss", 0.0), m.value("mean_delay", 0.0), m.value("model_delay", 0.0));
+}
+
 }  // namespace
 
 int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted) {
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
   if (o.compare_episodes < 0) throw InputError({"--compare", 0}, "must be ≥ 0");
+  if (o.max_stages < 1 || o.max_stages > 1000) throw InputError({"--max-stages", 0}, "must be in 1..1000");
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
-  const std::vector<analysis::CollectionAction> actions = analysis::collection_actions(scenario);
-  const std::vector<std::string> predicates = analysis::identification_predicates(scenario, net.expanded);
-  if (scenario.robots.size() > 1)
-    throw InputError(scenario.request.origin, "identification needs a one-robot scenario: the thesis's method cannot "
-                                              "tell one robot's effects from another's (§7.3)");
-  const std::string robot = scenario.robots.empty() ? "R1" : scenario.robots.front();
+  const bool team = scenario.robots.size() > 1 || !o.from.empty();
+  if (!team) analysis::identification_predicates(scenario, net.expanded);  // checked before minutes of collection
+  if (!team && !o.collect_sets.empty())
+    throw InputError({"--collect-set", 0}, "a one-robot scenario runs the data collection experiment; --collect-set is for teams");
   std::string measure = o.measure;
   if (measure.empty() && !scenario.measures.empty()) measure = scenario.measures.front().first;
   if (o.compare_episodes > 0 && measure.empty())
@@ -166,105 +384,44 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   if (!o.measure.empty() && std::none_of(scenario.measures.begin(), scenario.measures.end(),
                                          [&](const auto& m) { return m.first == o.measure; }))
     throw InputError({"--measure", 0}, "'" + o.measure + "' is not a measure of the scenario");
-  // Every compared variant must load before minutes of collection are spent.
-  for (const std::string& v : o.compare_sets) {
-    std::vector<std::string> sets = o.sets;
-    sets.push_back(v);
-    analysis::build_scenario(analysis::load_scenario(o.scenario, sets));
-  }
+  // Every variant must load before minutes of recording are spent.
+  for (const auto* list : {&o.compare_sets, &o.collect_sets})
+    for (const std::string& v : *list) {
+      std::vector<std::string> sets = o.sets;
+      sets.push_back(v);
+      analysis::build_scenario(analysis::load_scenario(o.scenario, sets));
+    }
+  if (!o.from.empty()) run_directories(o.from);
   const fs::path dir = o.out;
   fs::create_directories(dir);
 
-  // 1. The data collection experiment (§7.1), unless a finished one with the same settings is here.
-  LaunchOptions collect;
-  collect.scenario = o.scenario;
-  collect.sets = o.sets;
-  collect.world = "ode";
-  collect.field = o.field;
-  collect.episodes = o.episodes;
-  collect.seed = o.seed;
-  collect.out = (dir / "collect").string();
-  collect.domain = o.domain;
-  collect.max_time = o.max_time;
-  collect.progress = o.progress;
-  collect.collect = true;
-  const fs::path collected_results = dir / "collect" / "results.json";
-  bool reuse = false;
-  if (fs::exists(collected_results)) {
-    try {
-      const json previous = json::parse(analysis::read_text_file(collected_results.string()));
-      const json& c = previous["config"];
-      const json& point = previous["points"][0];
-      reuse = point.value("complete", false) && c.value("episodes", 0) == o.episodes && c.value("seed", 0ull) == o.seed &&
-              c.value("field", "") == o.field && c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.max_time;
-    } catch (const std::exception&) {
-      reuse = false;
-    }
-  }
-  if (reuse) {
-    if (o.progress) std::fprintf(stderr, "identify: reusing the finished collection in %s\n", collect.out.c_str());
-  } else {
-    if (o.progress) std::fprintf(stderr, "identify: data collection, %d episodes on the ODE field\n", o.episodes);
-    const LaunchReport r = launch_point(collect, interrupted);
-    if (r.status != 0) {
-      std::fprintf(stderr, "identify: the data collection did not finish: %s\n", r.message.c_str());
-      return r.status;
-    }
-  }
-
-  // Stalled episodes mean the robot got stuck (an obstacle, a ball out of sight): their data is
+  const Recorded rec = team ? record_team(o, scenario, net, measure, interrupted) : collect_one_robot(o, scenario, net, interrupted);
+  if (rec.status != 0) return rec.status;
+  // Stalled episodes mean the robots got stuck (an obstacle, a ball out of sight): their data is
   // thin, and the user should know.
-  try {
-    const json collected = json::parse(analysis::read_text_file(collected_results.string()));
-    const int stalled = collected["points"][0]["ends"].value("stalled", 0);
-    if (stalled * 10 > o.episodes)
-      std::fprintf(stderr,
-                   "identify: warning: %d of %d collection episodes stalled (nothing changed for 20 s); a field where "
-                   "the robot sees the ball all round and meets no obstacle avoids it (configs/field/identification.yaml, "
-                   "docs/identification.md)\n",
-                   stalled, o.episodes);
-  } catch (const std::exception&) {
-    // no episode counts: nothing to warn about
-  }
-
-  // 2. Estimation (§7.2) and the model files.
-  const std::vector<analysis::CollectedEpisode> episodes = read_collection((dir / "collect" / "traces" / (robot + ".jsonl")).string());
-  const analysis::Identification id = analysis::identify(predicates, actions, episodes);
+  if (rec.stalled * 10 > rec.episodes && !team)
+    std::fprintf(stderr,
+                 "identify: warning: %zu of %zu collection episodes stalled (nothing changed for 20 s); a field where "
+                 "the robot sees the ball all round and meets no obstacle avoids it (configs/field/identification.yaml, "
+                 "docs/identification.md)\n",
+                 rec.stalled, rec.episodes);
+  const analysis::Identification& id = rec.id;
   if (id.episodes == 0) {
-    std::fprintf(stderr, "identify: the collection trace holds no observations\n");
+    std::fprintf(stderr, "identify: the recorded traces hold no complete episode\n");
     return 4;
   }
-  const analysis::IdentifiedScenario files = analysis::identified_scenario(scenario, id, actions, "identified-models.yaml");
-  // The pair is checked in a staging directory first: a pair that does not load replaces nothing.
-  const fs::path staging = dir / ".staging";
-  fs::create_directories(staging);
-  analysis::write_file_atomically((staging / "identified-models.yaml").string(), files.models);
-  analysis::write_file_atomically((staging / "scenario.yaml").string(), files.scenario);
-  analysis::ScenarioNet identified_net = analysis::build_scenario(analysis::load_scenario((staging / "scenario.yaml").string(), o.sets));
-  const fs::path models_file = dir / "identified-models.yaml", scenario_file = dir / "scenario.yaml";
-  fs::rename(staging / "identified-models.yaml", models_file);
-  fs::rename(staging / "scenario.yaml", scenario_file);
-  fs::remove(staging);
-  std::ostringstream coverage;
-  coverage << "action,episodes,selections,fired,distinct\n";
-  for (const analysis::IdentifiedAction& a : id.actions)
-    for (const analysis::CoveragePoint& c : a.coverage)
-      coverage << a.name << "," << c.episodes << "," << c.selections << "," << c.fired << "," << c.distinct << "\n";
-  analysis::write_file_atomically((dir / "coverage.csv").string(), coverage.str());
+  const analysis::IdentifiedScenario files = analysis::identified_scenario(scenario, net.expanded, id, "identified-models.yaml");
+  write_identified(dir, files, o.sets);
+  write_coverage(dir / "coverage.csv", id);
   json summary = identification_json(id);
-  summary["models"] = models_file.string();
-  summary["scenario"] = scenario_file.string();
-  summary["identified_net"] = {{"places", identified_net.expanded.net.place_count()},
-                               {"transitions", identified_net.expanded.net.transition_count()}};
-  std::printf("identified from %zu episodes (%.0f s simulated) over %zu predicates:\n", id.episodes, id.seconds,
-              id.predicates.size());
-  std::printf("  %-16s %10s %10s %10s %8s\n", "action", "selected", "changes", "distinct", "states");
-  for (const analysis::IdentifiedAction& a : id.actions)
-    std::printf("  %-16s %10llu %10llu %10zu %8zu\n", a.name.c_str(), static_cast<unsigned long long>(a.selections),
-                static_cast<unsigned long long>(a.fired), a.events.size(), a.states.size());
-  std::printf("models: %s\nscenario: %s\n", models_file.c_str(), scenario_file.c_str());
+  summary["team"] = team;
+  summary["channel"] = rec.channel;
+  summary["models"] = (dir / "identified-models.yaml").string();
+  summary["scenario"] = (dir / "scenario.yaml").string();
+  print_identification(rec);
+  std::printf("models: %s\nscenario: %s\n", (dir / "identified-models.yaml").c_str(), (dir / "scenario.yaml").c_str());
 
-  // 3. Fresh runs of the task (per compared variant), against both predictions.
+  // Fresh runs of the task (per compared variant), against both predictions.
   json results = {{"format", "tasknet-results/1"}, {"name", scenario.name}, {"scenario", fs::absolute(o.scenario).string()},
                   {"description", scenario.description}, {"source", scenario.source}, {"points", json::array()}};
   if (o.compare_episodes > 0) {
@@ -272,16 +429,14 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
     if (variants.empty()) variants.push_back("");
     json comparisons = json::array();
     for (std::size_t i = 0; i < variants.size() && !interrupted.load(); ++i) {
-      LaunchOptions fresh = collect;
-      fresh.collect = false;
+      LaunchOptions fresh = recording(o, dir / "fresh" / ("point-" + std::to_string(i)));
       if (!variants[i].empty()) fresh.sets.push_back(variants[i]);
       fresh.episodes = o.compare_episodes;
-      fresh.seed = o.seed + 7919;  // runs the collection never saw
-      fresh.out = (dir / "fresh" / ("point-" + std::to_string(i))).string();
+      fresh.seed = o.seed + 7919;  // runs the recording never saw
       fresh.until = measure;
       const std::string label = variants[i].empty() ? "(scenario as given)" : variants[i];
       if (o.progress) std::fprintf(stderr, "identify: %d fresh episodes of %s\n", o.compare_episodes, label.c_str());
-      const Comparison c = compare(fresh, scenario_file.string(), measure, interrupted);
+      const Comparison c = compare(fresh, (dir / "scenario.yaml").string(), measure, interrupted);
       if (c.status != 0) return c.status;
       json point = c.point;
       point["id"] = "point-" + std::to_string(i);

@@ -131,22 +131,35 @@ json predict(const LaunchOptions& o, const std::vector<double>& times) {
   request.measures = net.measures;
   request.steady = true;
   request.semiflows = true;
+  // An episode's measure is counted where the episode ends, at max_time at the latest: its
+  // prediction is the probability at max_time. Its share of time over an episode that runs to
+  // max_time (a plan that plays on) is the mean of the probability over [0, max_time].
+  constexpr int kShareSteps = 200;
+  request.times = times;
+  for (int k = 0; k <= kShareSteps; ++k) request.times.push_back(o.max_time * k / kShareSteps);
+  const std::size_t share_begin = times.size();
   std::optional<std::size_t> until_index;
   if (!o.until.empty()) {
     request.measures.push_back(analysis::parse_measure("until", until_condition(scenario, o.until), net.expanded.net, {"--until", 0}));
     until_index = request.measures.size() - 1;
-    request.times = times;
   }
   const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
-  json out = {{"states", r.graph.size()}, {"measures", json::object()}};
+  json out = {{"states", r.graph.size()}, {"measures", json::object()}, {"eventual", json::object()},
+              {"time_share", json::object()}, {"max_time", o.max_time}};
   for (std::size_t i = 0; i < r.measures.size(); ++i) {
     const auto& m = r.measures[i];
+    if (m.transient.empty() || m.transient[0].size() != request.times.size()) continue;
+    const std::vector<double>& values = m.transient[0];
     if (until_index && i == *until_index) {
-      if (!m.transient.empty()) out["until_curve"] = {{"times", times}, {"values", m.transient[0]}};
+      if (!times.empty()) out["until_curve"] = {{"times", times}, {"values", std::vector<double>(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(share_begin))}};
       continue;
     }
-    if (m.measure.kind == analysis::MeasureKind::kProbability && !m.steady.empty())
-      out["measures"][m.measure.name] = m.steady[0];
+    if (m.measure.kind != analysis::MeasureKind::kProbability) continue;
+    if (!m.steady.empty()) out["eventual"][m.measure.name] = m.steady[0];
+    out["measures"][m.measure.name] = values.back();
+    double area = 0;
+    for (int k = 1; k <= kShareSteps; ++k) area += 0.5 * (values[share_begin + k - 1] + values[share_begin + k]);
+    out["time_share"][m.measure.name] = area / kShareSteps;
   }
   json verdicts = json::array();
   for (const auto& v : analysis::thesis_checks(net.expanded, r.logic ? &*r.logic : nullptr))
@@ -163,6 +176,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
   if (o.world != "gspn" && o.world != "ode") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  if (o.stall_time && !(*o.stall_time > 0)) throw InputError({"--stall-time", 0}, "must be > 0 simulated seconds");
+  if (!(o.max_time > 0) || !std::isfinite(o.max_time)) throw InputError({"--max-time", 0}, "must be > 0 simulated seconds");
   if (o.restart != "none" && o.restart != "restart")
     throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
   const std::vector<std::string> sets = effective_sets(o);
@@ -219,6 +234,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   for (const std::string& s : sets) sim_args.insert(sim_args.end(), {"--set", s});
   if (!until.empty()) sim_args.insert(sim_args.end(), {"--end", until});
   if (!o.field.empty()) sim_args.insert(sim_args.end(), {"--field", o.field});
+  if (o.world == "ode" && (o.stall_time || !o.collect))
+    sim_args.insert(sim_args.end(), {"--stall-time", std::to_string(o.stall_time.value_or(o.max_time))});
   const fs::path world_out = dir / "logs" / "world.out";
   auto world = std::make_unique<ChildProcess>("world", sim_args, world_out.string(), (dir / "logs" / "world.log").string());
 

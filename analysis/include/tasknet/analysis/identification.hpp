@@ -1,19 +1,33 @@
 #pragma once
-// Model identification (thesis ch. 7). The data collection experiment (§7.1) runs one action at a
-// time, chosen among those whose running-conditions hold; its record is, per episode, the world's
-// predicates and the action running at every change. Estimation (§7.2) turns that record into one
-// Markov chain per action over the values of the identification predicates: an event is a pair of
-// states, its rate the number of times it happened divided by the time spent in its first state
-// while the action ran. The chain is written as an action model with one exponential transition
-// per event (Fig. 7.2), so that the analysis runs on identified models instead of hand-written
-// ones. Changes the environment makes while an action runs are part of that action's model — the
-// thesis's method cannot tell them apart — so the identified scenario keeps the environment
-// models' predicates but not their transitions.
+// Model identification (thesis ch. 7, docs/identification.md), for one robot or a team.
+//
+//   const Scenario s = load_scenario("configs/thesis/pass.yaml");
+//   const ScenarioNet net = build_scenario(s);
+//   const TeamScope scope = team_scope(s, net.expanded);     // who runs what, and what it reads
+//   TeamRecord record = ...;                                 // the robots' traces (runtime)
+//   const Identification id = identify_team(scope, record, {});
+//   const IdentifiedScenario files = identified_scenario(s, net.expanded, id, "identified-models.yaml");
+//
+// A record is, per episode, the world updates at which something changed: which predicates
+// changed and which action each robot ran from then on. Each change is the doing of one robot's
+// running action (its own predicates, or a shared one its hand-written model sets) or of nobody.
+// For every (robot, action), estimation (§7.2) turns the record into a Markov chain over the
+// values of the predicates that action is about: an event is a state and the changes the action
+// made there, its rate the number of times it happened over the time spent in the state while the
+// action ran (the maximum-likelihood estimate for exponential stays). Where the stays in a state
+// are far more regular than an exponential allows, the state gets a phase-type chain with the
+// stays' mean and spread (phase_fit.hpp) and the events share its end. Instances of one template
+// share their rates unless a likelihood-ratio test rejects it. The chains are written as action
+// models (Fig. 7.2) and the scenario is the original one with them in place of the hand-written
+// actions; the environment's changes are part of the actions that ran when they happened, as in
+// the thesis, so the environment models keep their places but not their transitions (the robots'
+// observation models stay: they are the robots' perception).
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "tasknet/analysis/phase_fit.hpp"
 #include "tasknet/analysis/scenario.hpp"
 
 namespace tasknet::analysis {
@@ -33,14 +47,16 @@ struct CollectionAction {
 // The scenario's `episodes.actions`. Throws InputError when it names none.
 std::vector<CollectionAction> collection_actions(const Scenario& scenario);
 
-// The predicates whose values make the identified states: `episodes.predicates`, or every
-// predicate of the environment models, in both cases with the running-conditions of the
-// collection actions added (every transition of an action model reads them, Def. 3.3.1 rule 8).
-// Throws InputError naming a predicate the scenario's net does not have.
+// The predicates whose values make the identified states of the data collection experiment:
+// `episodes.predicates`, or every predicate of the environment models, in both cases with the
+// running-conditions of the collection actions added (every transition of an action model reads
+// them, Def. 3.3.1 rule 8). Throws InputError naming a predicate the scenario's net does not have.
 std::vector<std::string> identification_predicates(const Scenario& scenario, const ExpandedNet& expanded);
 
-// One line of the collection record: the predicates true after a world update and the action the
-// robot runs from then on (empty: none could run). `selected`: the robot chose an action here.
+// ---------------------------------------------------------------------------- the record
+
+// One line of the §7.1 collection record: the predicates true after a world update and the
+// action the robot runs from then on (empty: none could run). `selected`: the robot chose it here.
 struct CollectedObservation {
   double time = 0;
   std::vector<std::string> true_predicates;
@@ -53,10 +69,89 @@ struct CollectedEpisode {
   std::vector<CollectedObservation> observations;  // in time order; the last one is where it ended
 };
 
+// A world update at which something changed for the team.
+struct RecordedStep {
+  double time = 0;
+  std::vector<std::uint32_t> changed;  // predicates (TeamRecord::predicates) that flipped since the last step
+  std::vector<std::string> actions;    // per robot: the action it runs from here on ("" none)
+  std::vector<bool> started;           // per robot: it chose its action here
+};
+
+struct RecordedEpisode {
+  std::uint64_t episode = 0;
+  std::vector<bool> initial;        // predicate values at the first step
+  std::vector<RecordedStep> steps;  // the first at the episode's start, with nothing changed
+  double end = 0;                   // when the episode ended (every stay still open is cut there)
+};
+
+struct TeamRecord {
+  std::vector<std::string> robots;
+  std::vector<std::string> predicates;
+  std::vector<RecordedEpisode> episodes;
+};
+
+// The §7.1 collection record of one robot as a team record over `predicates`.
+TeamRecord collection_record(const std::vector<std::string>& predicates, const std::vector<CollectedEpisode>& episodes,
+                             const std::string& robot = "R1");
+
+// ---------------------------------------------------------------------------- what is identified
+
+// A transition of a hand-written action model as conditions on predicates: what it needs and what
+// it sets (used to tell which robot's action caused a change).
+struct PredicateEffect {
+  std::vector<std::pair<std::uint32_t, bool>> needs, sets;
+};
+
+struct ActionScope {
+  std::string robot;   // who runs it
+  std::string name;    // the action as the robot's trace names it (R2CatchBall)
+  std::string model;   // its template (RxCatchBall); the name itself when it is not one
+  std::vector<std::uint32_t> variables;  // predicates (TeamScope::predicates) its states are made of
+  std::vector<Condition> running, desired;
+  std::vector<PredicateEffect> handwritten;
+};
+
+struct TeamScope {
+  std::vector<std::string> robots;
+  std::vector<std::string> predicates;  // the world's predicates (no communication or observation ones)
+  std::vector<int> owner;               // per predicate: the robot it is about (index), or −1: the team's
+  std::vector<ActionScope> actions;
+  // One robot running the §7.1 collection: every change of a variable is its running action's.
+  bool attribute_all = false;
+};
+
+// Every action a robot's plan can run, from the scenario's hand-written models. Its variables are
+// the robot's own predicates and those its model names (limited to `episodes.predicates`, when
+// the scenario lists them, plus the action's running-conditions and desired effects).
+TeamScope team_scope(const Scenario& scenario, const ExpandedNet& expanded);
+// The §7.1 collection: one robot, every action over the same predicates.
+TeamScope collection_scope(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
+                           const std::string& robot = "R1");
+
+struct IdentificationOptions {
+  bool phases = true;             // fit phase-type chains to regular stays
+  std::size_t max_stages = 20;    // stages of a chain, at most
+  double regular_scv = 0.5;       // a chain for stays with c² below this
+  std::size_t min_stays = 10;     // completed stays needed to fit a chain
+  double max_unseen = 0.1;        // Kaplan–Meier survival after the longest completed stay allowed for a chain
+  double confidence = 0.95;       // of each rate's interval
+  double pooling_level = 0.01;    // template instances are pooled unless the test rejects at this level
+};
+
+// ---------------------------------------------------------------------------- results
+
 struct IdentifiedEvent {
   std::size_t from = 0, to = 0;  // states of the action
   std::uint64_t count = 0;
-  double rate = 0;  // count / exposure of `from`
+  double rate = 0;               // count / exposure of `from`
+  double lower = 0, upper = 0;   // exact Poisson interval of the rate at the options' confidence
+};
+
+// The stays in one state of an action: how long they lasted and the chain fitted to them.
+struct IdentifiedStay {
+  SojournMoments moments;
+  std::vector<double> stages;  // fitted chain (the last stage ends in one of the events); empty: exponential
+  std::vector<Sojourn> samples;
 };
 
 // Fig. 7.5–7.6: after each episode, how often the action was selected, how many state changes it
@@ -67,44 +162,64 @@ struct CoveragePoint {
 };
 
 struct IdentifiedAction {
-  std::string name;
-  std::vector<std::vector<bool>> states;  // values of the identification predicates
-  std::vector<double> exposure;           // simulated seconds in each state while the action ran
+  std::string robot, name, model;
+  std::vector<std::string> variables;       // the predicates its states are made of
+  std::vector<Condition> running, desired;  // labels of its places (p.r., p.e.)
+  std::vector<std::vector<bool>> states;    // values of the variables
+  std::vector<double> exposure;             // simulated seconds in each state while the action ran
+  std::vector<IdentifiedStay> stays;        // per state
   std::vector<IdentifiedEvent> events;
   std::uint64_t selections = 0, fired = 0;
   std::vector<CoveragePoint> coverage;
+  std::string pooled;  // the template whose instances share these rates; empty: its own
+};
+
+// The likelihood-ratio test of one template: do its instances' event rates differ?
+struct PoolingTest {
+  std::string model;
+  std::vector<std::string> instances;
+  double statistic = 0;   // G = 2 Σ [c ln(c/e) − (c − e)] over events seen in more than one instance
+  std::size_t degrees = 0;
+  double p_value = 1;
+  bool pooled = false;
 };
 
 struct Identification {
   std::vector<std::string> predicates;
   std::vector<IdentifiedAction> actions;
+  std::vector<PoolingTest> pooling;
   std::size_t episodes = 0;
   double seconds = 0;                // simulated time observed
-  std::uint64_t unattributed = 0;    // state changes while no action ran (not in any model)
+  std::uint64_t unattributed = 0;    // changes no running action made (not in any model)
   std::vector<bool> initial;         // the most frequent first state of an episode
   std::size_t initial_episodes = 0;  // how many episodes started there
+  IdentificationOptions options;
 };
 
-// §7.2 on the collected episodes.
-Identification identify(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                        const std::vector<CollectedEpisode>& episodes);
+// §7.2 on a team record.
+Identification identify_team(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options = {});
 
-// One action model per identified action: for every event, a transition s<k> with the event's rate
-// that takes the predicates the event changes, marks their negations and reads the others;
-// running-conditions are labelled `p.r.`, desired effects `p.e.`. Every model passes the thesis
-// rules (read back through the model reader).
-std::vector<Model> identified_action_models(const Identification& identification,
-                                            const std::vector<CollectionAction>& actions);
+// §7.2 on the collected episodes of one robot (identify_team on collection_scope/collection_record).
+Identification identify(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
+                        const std::vector<CollectedEpisode>& episodes, const IdentificationOptions& options = {});
+
+// One action model per identified action: for every event, a transition s<k> that takes the
+// predicates the event changes, marks their negations and reads the others; running-conditions
+// are labelled `p.r.`, desired effects `p.e.`. A state with a fitted chain gets a phase chain
+// w<k> on its predicates, and its events come after it with the chain's last rate shared in the
+// proportions they were seen. Every model passes the thesis rules (read back by the model reader).
+std::vector<Model> identified_action_models(const Identification& identification);
 
 // The files of a scenario that analyses the same tasks with the identified models: a model file
-// (the environment models reduced to their places, the identified actions, the tasks as they are)
-// and a scenario file that names it as its only model file, starts in the identification's
-// initial state and otherwise keeps the original (variants, measures, episodes).
+// (the environment models reduced to their places — observation models kept —, the identified
+// actions, the hand-written actions nobody ran, the tasks as they are) and a scenario file that
+// names it as its only model file, starts in the identification's initial state and otherwise
+// keeps the original (robots, variants, measures, communication, episodes).
 struct IdentifiedScenario {
   std::string models;
   std::string scenario;
 };
-IdentifiedScenario identified_scenario(const Scenario& original, const Identification& identification,
-                                       const std::vector<CollectionAction>& actions, const std::string& models_file);
+IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedNet& expanded,
+                                       const Identification& identification, const std::string& models_file);
 
 }  // namespace tasknet::analysis

@@ -3,6 +3,7 @@
 // task plans (Def. 3.4.1 / 3.5.1), read from model files and checked against their rules.
 // Communication actions (§4.3) have a fixed structure and are generated, not written.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,12 +14,31 @@ namespace tasknet::analysis {
 enum class ModelKind { kEnvironment, kAction, kTask };
 std::string_view to_string(ModelKind kind);
 
+// A phase chain of an action model (docs/model-format.md): a delay made of stages that fire in
+// order, each after an exponential time, while the action runs and every place of `conditions`
+// is marked. A transition `after` the chain can fire only once every stage has; firing it starts
+// the chain again. When a condition fails or the action stops, the chain goes back to its first
+// stage. A chain of k−1 stages followed by one exponential transition is an Erlang-k (equal
+// rates) or hypo-exponential duration: the way to model actions that take a nearly fixed time.
+struct PhaseChain {
+  std::string name;
+  std::vector<double> rates;           // one per stage, in order
+  std::vector<PlaceIndex> conditions;  // predicate places of the model's net
+  SourceLocation origin;
+};
+
 struct Model {
   std::string name;  // may be a template: "RxCatchBall", "RxSend!Rx._Msg"
   ModelKind kind = ModelKind::kEnvironment;
   Net net;
   std::string description;
   SourceLocation origin;
+  std::vector<PhaseChain> phases;                // action models only
+  // An identified action model (docs/identification.md) also holds what happened while the action
+  // ran with a running-condition false (the robot waiting, the world going on): its transitions
+  // read every running-condition or its negation, instead of the condition itself (rule 8).
+  bool identified = false;
+  std::map<TransitionIndex, std::size_t> after;  // transition of `net` → its chain in `phases`
 };
 
 // A model file holds one model (name, kind, places, transitions) or a list under `models:`

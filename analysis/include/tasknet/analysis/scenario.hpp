@@ -22,6 +22,7 @@ struct Scenario {
   std::vector<std::string> assumptions;
   std::vector<std::string> robots;
   ExpansionRequest request;           // models instantiated for the robots
+  std::map<std::string, std::string> template_of;  // instance model name → the model it was made from
   std::vector<std::pair<std::string, std::string>> measures;  // name, definition
   std::vector<double> times;          // default transient grid
   // Episodes of runs and of the data collection experiment (§7.1): conditions on predicates.

@@ -28,6 +28,10 @@ struct LaunchOptions {
   std::string until;                // a measure name or condition that ends an episode
   std::string mode = "lockstep";
   double max_time = 300;
+  // ODE: an episode in which nothing changed for this long ends as "stalled". Unset: max_time for
+  // runs of a plan (so every episode is judged by the model's own horizon), the world's 20 s for
+  // the data collection experiment.
+  std::optional<double> stall_time;
   std::string restart = "none";     // none | restart
   bool progress = true;
   bool collect = false;             // robots run the data collection experiment (§7.1), no prediction
@@ -60,7 +64,11 @@ struct IdentifyOptions {
   std::string scenario;
   std::vector<std::string> sets;
   std::string field;                // ODE field file
-  int episodes = 200;               // data collection episodes
+  int episodes = 200;               // data collection episodes (per collection setting)
+  std::vector<std::string> from;    // identify from these finished runs instead of collecting
+  std::vector<std::string> collect_sets;  // a team's collection: one run of the plan per KEY=VALUE
+  bool phases = true;               // phase-type chains for regular stays
+  int max_stages = 20;
   int compare_episodes = 0;         // fresh runs of the task to compare with (0: none)
   std::vector<std::string> compare_sets;  // one comparison per KEY=VALUE (a task variant); none: the scenario as given
   std::string measure;              // the compared measure (default: the scenario's first)
@@ -70,10 +78,13 @@ struct IdentifyOptions {
   int domain = -1;
   bool progress = true;
 };
-// tasknet identify: the data collection experiment on the ODE field, the estimation of the action
-// models (§7.2) into DIR/identified-models.yaml and DIR/scenario.yaml, coverage (Fig. 7.5–7.6),
-// and, with compare_episodes, fresh runs of the task against the predictions of the hand-written
-// and the identified models (DIR/results.json, read by tasknet report). Returns the exit status.
+// tasknet identify: records the robots on the ODE field — a one-robot scenario runs the data
+// collection experiment (§7.1), a team runs its plan (once per collection setting) — or reads the
+// traces of earlier runs (`from`); estimates every robot's action models (§7.2, phase-type chains
+// for regular stays) into DIR/identified-models.yaml and DIR/scenario.yaml; reports coverage
+// (Fig. 7.5–7.6) and the channel against the communication model; and, with compare_episodes,
+// runs the task afresh against the hand-written and the identified predictions (DIR/results.json,
+// read by tasknet report). Returns the exit status.
 int run_identify(const IdentifyOptions& options, const std::atomic<bool>& interrupted);
 
 // Wilson score interval for k successes of n at normal quantile z.

@@ -1,6 +1,7 @@
 #pragma once
 // The places/transitions part of the YAML net format, shared by net files and model files.
 
+#include <map>
 #include <string>
 
 #include "tasknet/analysis/net.hpp"
@@ -12,6 +13,9 @@ struct NetBodyDefaults {
   // Task plans are ordinary Petri nets: a transition without 'rate' is immediate (weight 1).
   bool immediate_unless_rated = false;
   bool allow_empty = false;
+  // Action models: a transition may name the phase chain it follows (`after: CHAIN`); the
+  // values are collected here by transition id.
+  std::map<std::string, YAML::Node>* after = nullptr;
 };
 
 // Reads 'places' and 'transitions' of `top` (marking them known); the caller finishes `top`.

@@ -1,0 +1,279 @@
+// The identified action models (Fig. 7.2, with phase chains for regular stays) and the scenario
+// that uses them (docs/identification.md).
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "tasknet/analysis/identification.hpp"
+#include "tasknet/analysis/plan.hpp"
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+bool has_condition(const std::vector<Condition>& conditions, const std::string& predicate, bool value) {
+  return std::any_of(conditions.begin(), conditions.end(),
+                     [&](const Condition& c) { return c.predicate == predicate && c.value == value; });
+}
+
+// The place label of predicate `name` at `value` in the model of `action`.
+std::string predicate_label(const IdentifiedAction& action, const std::string& name, bool value) {
+  const std::string core = value ? name : "NOT_" + name;
+  if (has_condition(action.running, name, value)) return "p.r." + core;
+  if (has_condition(action.desired, name, value)) return "p.e." + core;
+  return "p." + core;
+}
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+std::string list(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + quoted(items[i]);
+  return out + "]";
+}
+
+std::string number_list(const std::vector<double>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + format_double(values[i]);
+  return out + "]";
+}
+
+std::uint64_t completed_events(const IdentifiedAction& a, std::size_t state) {
+  std::uint64_t n = 0;
+  for (const IdentifiedEvent& e : a.events) n += e.from == state ? e.count : 0;
+  return n;
+}
+
+// An action without desired effects (StandBy) that saw changes: Def. 3.3.1 rule 5 wants an
+// effect, so what its events set is labelled as one (labels do not change how a net runs).
+IdentifiedAction with_effects(IdentifiedAction action) {
+  if (!action.desired.empty()) return action;
+  for (const IdentifiedEvent& e : action.events) {
+    if (!(e.rate > 0)) continue;
+    for (std::size_t i = 0; i < action.variables.size(); ++i)
+      if (action.states[e.from][i] != action.states[e.to][i] &&
+          !has_condition(action.desired, action.variables[i], action.states[e.to][i]) &&
+          !has_condition(action.running, action.variables[i], action.states[e.to][i]))
+        action.desired.push_back({action.variables[i], action.states[e.to][i]});
+  }
+  return action;
+}
+
+// One action's model text (Fig. 7.2): places, chains of the regular states, one transition per event.
+void write_action(std::ostringstream& text, const IdentifiedAction& identified) {
+  const IdentifiedAction action = with_effects(identified);
+  text << "  - name: " << quoted(action.name) << "\n    kind: action\n    identified: true\n";
+  std::size_t chains = 0;
+  for (const IdentifiedStay& s : action.stays) chains += !s.stages.empty();
+  text << "    description: "
+       << quoted("identified (§7.2): " + std::to_string(action.events.size()) + " events over " +
+                 std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) + " changes in " +
+                 std::to_string(action.selections) + " selections" +
+                 (chains ? ", " + std::to_string(chains) + " phase-type stays" : std::string()) +
+                 (action.pooled.empty() ? std::string() : ", rates pooled over the instances of " + action.pooled))
+       << "\n";
+  text << "    places: {";
+  bool first = true;
+  auto place = [&](const std::string& label) {
+    text << (first ? "" : ", ") << quoted(label) << ": 0";
+    first = false;
+  };
+  for (const std::string& p : action.variables) {
+    place(predicate_label(action, p, true));
+    place(predicate_label(action, p, false));
+  }
+  // A desired effect outside the variables still names what the action is for.
+  for (const Condition& c : action.desired)
+    if (std::find(action.variables.begin(), action.variables.end(), c.predicate) == action.variables.end())
+      place("p.e." + std::string(c.value ? "" : "NOT_") + c.predicate);
+  text << "}\n";
+  // An event seen only from states observed for no time at all has no rate to estimate.
+  auto usable = [&](const IdentifiedEvent& e) { return e.rate > 0; };
+  if (std::none_of(action.events.begin(), action.events.end(), usable)) return;
+  auto state_places = [&](std::size_t s) {
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < action.variables.size(); ++i)
+      out.push_back(predicate_label(action, action.variables[i], action.states[s][i]));
+    return out;
+  };
+  std::map<std::size_t, std::string> chain_of;
+  for (std::size_t s = 0; s < action.stays.size(); ++s) {
+    if (action.stays[s].stages.empty() || completed_events(action, s) == 0) continue;
+    if (chain_of.empty()) text << "    phases:\n";
+    chain_of[s] = "w" + std::to_string(s + 1);
+    const std::vector<double>& stages = action.stays[s].stages;
+    text << "      " << chain_of[s] << ": {rates: " << number_list({stages.begin(), stages.end() - 1})
+         << ", while: " << list(state_places(s)) << "}\n";
+  }
+  text << "    transitions:\n";
+  for (std::size_t k = 0; k < action.events.size(); ++k) {
+    const IdentifiedEvent& ev = action.events[k];
+    if (!usable(ev)) continue;
+    const auto& from = action.states[ev.from];
+    const auto& to = action.states[ev.to];
+    std::vector<std::string> in, out, test;
+    for (std::size_t i = 0; i < action.variables.size(); ++i) {
+      const std::string before = predicate_label(action, action.variables[i], from[i]);
+      if (from[i] == to[i]) {
+        test.push_back(before);
+      } else {
+        in.push_back(before);
+        out.push_back(predicate_label(action, action.variables[i], to[i]));
+      }
+    }
+    double rate = ev.rate;
+    const auto chain = chain_of.find(ev.from);
+    if (chain != chain_of.end())  // the chain's last stage, shared in the proportions seen
+      rate = action.stays[ev.from].stages.back() * static_cast<double>(ev.count) /
+             static_cast<double>(completed_events(action, ev.from));
+    text << "      s" << k + 1 << ": {rate: " << format_double(rate);
+    if (chain != chain_of.end()) text << ", after: " << chain->second;
+    text << ", in: " << list(in) << ", out: " << list(out);
+    if (!test.empty()) text << ", test: " << list(test);
+    text << "}\n";
+  }
+}
+
+}  // namespace
+
+std::vector<Model> identified_action_models(const Identification& id) {
+  std::ostringstream text;
+  text << "format: tasknet-models/1\nmodels:\n";
+  for (const IdentifiedAction& action : id.actions) write_action(text, action);
+  return read_model_text(text.str(), "identified models");
+}
+
+namespace {
+
+// Environment models the robots run as their perception (observation models) stay whole.
+std::set<std::string> observation_models(const Scenario& s, const ExpandedNet& expanded) {
+  std::set<std::string> out;
+  for (const std::string& r : s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots)
+    for (TransitionIndex t : PlanProgram::build(s, expanded, r).perception_transitions())
+      out.insert(expanded.transition_origin[t].model);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// `unchanged`: the models whose transitions the identified file keeps as they were.
+std::string scenario_text(const Scenario& original, const Identification& id, const std::string& models_file,
+                          const std::set<std::string>& identified, const std::set<std::string>& unchanged,
+                          const std::set<std::string>& world) {
+  YAML::Node root = YAML::LoadFile(original.file);
+  root["name"] = original.name + "_identified";
+  YAML::Node files(YAML::NodeType::Sequence);
+  files.push_back(models_file);
+  root["models"] = files;
+  root["source"] = original.source + " — action models identified (§7.2)";
+  root["description"] = "The scenario " + original.file + " analysed with action models identified from " +
+                        std::to_string(id.episodes) + " episodes (thesis §7.1–7.2).";
+  YAML::Node assumptions(YAML::NodeType::Sequence);
+  assumptions.push_back("The actions " + joined({identified.begin(), identified.end()}) + " are identified from " +
+                        std::to_string(id.episodes) + " episodes; the environment's changes are part of them.");
+  root["assumptions"] = assumptions;
+  // The identification starts where the recorded episodes started.
+  YAML::Node initial(YAML::NodeType::Sequence);
+  for (const std::string& p : original.request.true_predicates)
+    if (!world.count(p)) initial.push_back(p);
+  for (std::size_t i = 0; i < id.predicates.size(); ++i)
+    if (id.initial[i]) initial.push_back(id.predicates[i]);
+  root["initial"] = initial;
+  // Rate overrides: only for the models kept as they were; a template's become its instances'
+  // (the identified file holds instances only).
+  auto drop_rates = [&](YAML::Node node) {
+    if (!node.IsMap() || !node["rates"].IsMap()) return;
+    YAML::Node kept(YAML::NodeType::Map);
+    for (const auto& kv : node["rates"]) {
+      const std::string key = kv.first.as<std::string>();
+      for (const auto& [instance, from] : original.template_of) {
+        for (const std::string& prefix : {instance, from}) {
+          if (key.size() <= prefix.size() + 1 || key.compare(0, prefix.size() + 1, prefix + ".") != 0) continue;
+          if (unchanged.count(instance)) kept[instance + key.substr(prefix.size())] = kv.second;
+          break;
+        }
+      }
+    }
+    if (kept.size() == 0) node.remove("rates");
+    else node["rates"] = kept;
+  };
+  drop_rates(root);
+  if (root["variants"].IsMap())
+    for (const auto& group : root["variants"])
+      if (group.second.IsMap())
+        for (const auto& variant : group.second) drop_rates(variant.second);
+  YAML::Emitter emitter;
+  emitter << root;
+  return "# Written by tasknet identify: " + original.file + " with identified action models.\n" +
+         std::string(emitter.c_str()) + "\n";
+}
+
+}  // namespace
+
+namespace {
+
+// The models of the original scenario's files as written (templates not instantiated).
+std::vector<Model> written_models(const Scenario& original) {
+  std::vector<Model> out;
+  const YAML::Node root = YAML::LoadFile(original.file);
+  const auto dir = std::filesystem::path(original.file).parent_path();
+  for (const auto& item : root["models"])
+    for (Model& m : read_model_file((dir / item.as<std::string>()).lexically_normal().string())) out.push_back(std::move(m));
+  return out;
+}
+
+Model reduced_to_places(const Model& m) {
+  NetBuilder b(m.net.name(), m.origin);
+  for (const Place& p : m.net.places()) b.add_place(p.id, p.initial, p.origin, p.label);
+  Model reduced = m;
+  reduced.net = std::move(b).build_allow_empty();
+  reduced.description = "places of the environment model " + m.name +
+                        "; its changes are part of the identified action models (§7.2)";
+  return reduced;
+}
+
+}  // namespace
+
+IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedNet& expanded, const Identification& id,
+                                       const std::string& models_file) {
+  std::set<std::string> identified, unchanged, observation_templates;
+  for (const IdentifiedAction& a : id.actions)
+    if (!a.states.empty()) identified.insert(a.name);
+  const std::set<std::string> observations = observation_models(original, expanded);
+  for (const std::string& o : observations)
+    if (auto it = original.template_of.find(o); it != original.template_of.end()) observation_templates.insert(it->second);
+  for (const Model& m : original.request.models)
+    if ((m.kind == ModelKind::kEnvironment && observations.count(m.name)) || m.kind == ModelKind::kTask ||
+        (m.kind == ModelKind::kAction && !identified.count(m.name)))
+      unchanged.insert(m.name);
+  // Environment and task models as the files write them (so `environment`, `base` and the variants
+  // still name them); actions as instances, since one robot's may be identified and another's not.
+  std::vector<Model> models;
+  for (const Model& m : written_models(original)) {
+    if (m.kind == ModelKind::kEnvironment) models.push_back(observation_templates.count(m.name) ? m : reduced_to_places(m));
+    else if (m.kind == ModelKind::kTask) models.push_back(m);
+  }
+  Identification seen = id;
+  std::erase_if(seen.actions, [](const IdentifiedAction& a) { return a.states.empty(); });
+  for (Model& m : identified_action_models(seen)) models.push_back(std::move(m));
+  // Actions nobody ran keep their hand-written models.
+  for (const Model& m : original.request.models)
+    if (m.kind == ModelKind::kAction && !identified.count(m.name)) models.push_back(m);
+  IdentifiedScenario out;
+  out.models = write_model_file(models, "Models identified from " + std::to_string(id.episodes) +
+                                            " episodes (thesis §7.1–7.2) for the scenario " + original.file +
+                                            ";\nwritten by tasknet identify.");
+  const std::set<std::string> world(id.predicates.begin(), id.predicates.end());
+  out.scenario = scenario_text(original, id, models_file, identified, unchanged, world);
+  return out;
+}
+
+}  // namespace tasknet::analysis

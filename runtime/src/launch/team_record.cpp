@@ -1,0 +1,236 @@
+#include "launch/team_record.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "launch/episodes.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/plan.hpp"
+#include "tasknet/comm/faults.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet::runtime {
+
+namespace fs = std::filesystem;
+using analysis::InputError;
+using nlohmann::json;
+
+namespace {
+
+std::optional<RunDirectory> launch_directory(const fs::path& dir) {
+  const fs::path config = dir / "config.json";
+  if (!fs::is_regular_file(config) || !fs::is_directory(dir / "traces")) return std::nullopt;
+  try {
+    return RunDirectory{dir, json::parse(analysis::read_text_file(config.string()))};
+  } catch (const json::exception& e) {
+    throw InputError({config.string(), 1}, std::string("not a launch configuration: ") + e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<RunDirectory> run_directories(const std::vector<std::string>& given) {
+  std::vector<RunDirectory> out;
+  for (const std::string& g : given) {
+    const fs::path dir(g);
+    if (!fs::is_directory(dir)) throw InputError({"--from", 0}, "'" + g + "' is not a directory");
+    if (auto run = launch_directory(dir)) {
+      out.push_back(std::move(*run));
+      continue;
+    }
+    std::vector<fs::path> points;
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.is_directory() && entry.path().filename().string().rfind("point-", 0) == 0) points.push_back(entry.path());
+    std::sort(points.begin(), points.end());
+    std::size_t found = 0;
+    for (const fs::path& p : points)
+      if (auto run = launch_directory(p)) {
+        out.push_back(std::move(*run));
+        ++found;
+      }
+    if (found == 0)
+      throw InputError({"--from", 0}, "'" + g + "' holds no run: expected a tasknet launch directory (config.json, "
+                                          "traces/) or a tasknet experiment directory (point-*/)");
+  }
+  return out;
+}
+
+std::vector<bool> initial_values(const analysis::TeamScope& scope, const analysis::Net& net) {
+  std::map<std::string, bool> value;
+  for (const analysis::PredicatePlaces& p : analysis::predicates_of(net))
+    value[p.name] = net.place(p.positive).initial > 0;
+  std::vector<bool> out;
+  for (const std::string& p : scope.predicates) out.push_back(value[p]);
+  return out;
+}
+
+namespace {
+
+// One robot's trace, per episode: what changed and what it ran, by world update.
+struct TickView {
+  double time = 0;
+  std::vector<std::pair<std::string, bool>> world;  // world predicates changed at this update
+  std::optional<std::string> action;                // the action it runs after this update, if it changed
+};
+
+struct EpisodeView {
+  std::map<std::uint64_t, TickView> ticks;
+  double end = 0;
+  bool ended = false;
+};
+
+// The first action of `active` the scope knows for this robot (communication actions are not
+// action places: they never appear).
+std::string running_action(const json& active, const std::set<std::string>& known) {
+  for (const json& a : active)
+    if (a.is_string() && known.count(a.get<std::string>())) return a.get<std::string>();
+  return {};
+}
+
+std::map<std::uint64_t, EpisodeView> read_robot(const fs::path& trace, const std::set<std::string>& known) {
+  std::map<std::uint64_t, EpisodeView> episodes;
+  for (const json& line : read_json_lines(trace.string())) {
+    const std::string ev = line.value("ev", "");
+    const std::uint64_t episode = line.value("episode", std::uint64_t{0});
+    if (episode == 0) continue;
+    EpisodeView& e = episodes[episode];
+    const std::uint64_t tick = line.value("tick", std::uint64_t{0});
+    const double t = line.value("t", 0.0);
+    if (ev == "predicates") {
+      TickView& v = e.ticks[tick];
+      v.time = t;
+      for (const json& c : line.value("changes", json::array()))
+        if (c.value("source", "") == "world") v.world.emplace_back(c.value("name", ""), c.value("value", false));
+    } else if (ev == "actions") {
+      TickView& v = e.ticks[tick];
+      v.time = t;
+      v.action = running_action(line.value("active", json::array()), known);
+    } else if (ev == "episode" && line.value("action", "") == "end") {
+      e.end = t;
+      e.ended = true;
+    }
+  }
+  return episodes;
+}
+
+}  // namespace
+
+analysis::TeamRecord read_team_record(const RunDirectory& run, const analysis::TeamScope& scope,
+                                      const std::vector<bool>& initial) {
+  analysis::TeamRecord record;
+  record.robots = scope.robots;
+  record.predicates = scope.predicates;
+  std::map<std::string, std::uint32_t> position;
+  for (std::uint32_t i = 0; i < scope.predicates.size(); ++i) position[scope.predicates[i]] = i;
+  std::vector<std::map<std::uint64_t, EpisodeView>> robots;
+  for (const std::string& r : scope.robots) {
+    std::set<std::string> known;
+    for (const analysis::ActionScope& a : scope.actions)
+      if (a.robot == r) known.insert(a.name);
+    robots.push_back(read_robot(run.dir / "traces" / (r + ".jsonl"), known));
+  }
+  // Episodes every robot recorded to their end (a robot killed mid-episode leaves it out).
+  for (const auto& [episode, first] : robots.front()) {
+    bool complete = true;
+    for (const auto& r : robots) complete = complete && r.count(episode) && r.at(episode).ended;
+    if (!complete) continue;
+    std::set<std::uint64_t> ticks;
+    double end = 0;
+    for (const auto& r : robots) {
+      for (const auto& [tick, view] : r.at(episode).ticks) ticks.insert(tick);
+      end = std::max(end, r.at(episode).end);
+    }
+    analysis::RecordedEpisode e;
+    e.episode = episode;
+    e.end = end;
+    std::vector<bool> values = initial;
+    std::vector<std::string> actions(robots.size());
+    for (const std::uint64_t tick : ticks) {
+      analysis::RecordedStep step;
+      step.started.assign(robots.size(), false);
+      // Every robot sees the same world predicates: take the changes from whoever wrote them.
+      std::map<std::string, bool> world;
+      for (std::size_t r = 0; r < robots.size(); ++r) {
+        const auto& views = robots[r].at(episode).ticks;
+        const auto it = views.find(tick);
+        if (it == views.end()) continue;
+        step.time = it->second.time;
+        for (const auto& [name, value] : it->second.world) world[name] = value;
+        if (it->second.action && *it->second.action != actions[r]) {
+          actions[r] = *it->second.action;
+          step.started[r] = !actions[r].empty();
+        }
+      }
+      for (const auto& [name, value] : world) {
+        const auto p = position.find(name);
+        if (p == position.end() || values[p->second] == value) continue;
+        values[p->second] = value;
+        if (tick > 0) step.changed.push_back(p->second);
+      }
+      step.actions = actions;
+      if (e.steps.empty()) {
+        e.initial = values;  // the state the robots saw at the first update
+        step.time = 0;
+        step.changed.clear();
+      }
+      e.steps.push_back(std::move(step));
+    }
+    if (e.steps.empty()) continue;
+    record.episodes.push_back(std::move(e));
+  }
+  return record;
+}
+
+namespace {
+
+constexpr double kZ99 = 2.5758293035489004;
+
+}  // namespace
+
+json check_channel(const RunDirectory& run, const analysis::Scenario& scenario) {
+  struct Seen {
+    std::uint64_t sent = 0, dropped = 0;
+    std::vector<double> delays;
+  };
+  std::map<std::string, Seen> seen;
+  for (const std::string& r : scenario.robots)
+    for (const json& line : read_json_lines((run.dir / "traces" / (r + ".jsonl")).string())) {
+      if (line.value("ev", "") != "comm" || line.value("sender", "") != r) continue;
+      const std::string kind = line.value("kind", "");
+      if (kind != "sent" && kind != "dropped") continue;
+      Seen& s = seen[line.value("message", "")];
+      ++s.sent;
+      if (kind == "dropped") ++s.dropped;
+      s.delays.push_back(line.value("deliver_time", 0.0) - line.value("send_time", 0.0));
+    }
+  json out = json::array();
+  for (const auto& [message, s] : seen) {
+    const comm::LinkFaults model = comm::LinkFaults::from_model(scenario.request.comm.for_message(message));
+    const auto [lo, hi] = wilson_interval(s.dropped, s.sent, kZ99);
+    double mean = 0;
+    for (double d : s.delays) mean += d;
+    mean = s.delays.empty() ? 0 : mean / static_cast<double>(s.delays.size());
+    // The mean of n exponential delays: an interval from the normal limit of the sample mean.
+    const double half = s.delays.empty() ? 0 : kZ99 * mean / std::sqrt(static_cast<double>(s.delays.size()));
+    const double model_delay = model.mean_delay();
+    const bool loss_ok = model.loss >= lo && model.loss <= hi;
+    const bool delay_ok = s.delays.size() < 2 || std::abs(mean - model_delay) <= half + 1e-9;
+    out.push_back({{"message", message},
+                   {"sent", s.sent},
+                   {"dropped", s.dropped},
+                   {"loss", s.sent ? static_cast<double>(s.dropped) / static_cast<double>(s.sent) : 0.0},
+                   {"loss_interval", {lo, hi}},
+                   {"model_loss", model.loss},
+                   {"mean_delay", mean},
+                   {"delay_interval", {std::max(0.0, mean - half), mean + half}},
+                   {"model_delay", model_delay},
+                   {"confidence", 0.99},
+                   {"agrees", loss_ok && delay_ok}});
+  }
+  return out;
+}
+
+}  // namespace tasknet::runtime
