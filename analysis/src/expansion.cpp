@@ -452,67 +452,106 @@ class Composer {
     throw InputError(m.net.place(p).origin, "action model '" + m.name + "': no place for '" + m.net.place(p).id + "'");
   }
 
-  // Phase chains (docs/model-format.md): per chain an `idle` place holding its one token and one
-  // place per stage; stage j moves the token from stage j−1 (or idle) to stage j while the action
-  // runs and the chain's conditions hold; a transition after the chain takes it from the last
-  // stage back to idle. Immediates give it back to idle when a condition fails or the action
-  // stops, so a chain always starts afresh (enabling memory). idle + stages = 1 is a P-semiflow:
-  // every chain place is safe.
+  // Phase chains (docs/model-format.md): per chain an `idle` place holding its one token, per
+  // branch a `start` place (several branches: an immediate chooses one by weight) and one place per
+  // stage, and a `done` place; the stages move the token along while the action runs and the
+  // chain's conditions hold; a transition after the chain takes it from `done` back to idle.
+  // Immediates give it back to idle when a condition fails or the action stops, so a chain always
+  // starts afresh (enabling memory). idle + the chain's other places = 1 is a P-semiflow: every
+  // chain place is safe.
   void add_phase_chains(const Model& m, const Added& child, const Macro& macro, const std::string& instance,
                         const Origin& who) {
-    const int priority = macro.parent_priority - 1;
-    std::vector<PlaceIndex> idle(m.phases.size()), last(m.phases.size());
+    std::vector<PlaceIndex> idle(m.phases.size()), done(m.phases.size());
     for (std::size_t c = 0; c < m.phases.size(); ++c) {
       const PhaseChain& chain = m.phases[c];
-      idle[c] = new_place(instance + ":" + chain.name + ".idle", chain.name + ".idle", 1, chain.origin, who);
-      std::vector<PlaceIndex> conditions, failures;
+      ChainBuild b{chain, instance, macro, who, macro.parent_priority - 1, {}, {}};
       for (PlaceIndex p : chain.conditions) {
-        conditions.push_back(composed_predicate(m, child, p, false));
-        failures.push_back(composed_predicate(m, child, p, true));
+        b.conditions.push_back(composed_predicate(m, child, p, false));
+        b.failures.push_back({m.net.place(p).parsed.name, composed_predicate(m, child, p, true)});
       }
-      PlaceIndex previous = idle[c];
-      for (std::size_t j = 0; j < chain.rates.size(); ++j) {
-        const std::string stage = chain.name + "." + std::to_string(j + 1);
-        const PlaceIndex here = new_place(instance + ":" + stage, stage, 0, chain.origin, who);
-        DraftTransition t;
-        t.meta.id = unique_transition_id(instance + "." + stage);
-        t.meta.label = t.meta.id;
-        t.meta.timing = Timing::kExponential;
-        t.meta.rate = chain.rates[j];
-        t.meta.origin = chain.origin;
-        t.in = {{previous, 1}};
-        t.out = {{here, 1}};
-        for (PlaceIndex q : conditions) detail::add_arc(t.test, q);
-        detail::add_arc(t.test, macro.place);
-        new_transition(std::move(t), who);
-        auto reset = [&](const std::string& why) {
-          DraftTransition r;
-          r.meta.id = unique_transition_id(instance + "." + stage + ".reset." + why);
-          r.meta.label = r.meta.id;
-          r.meta.timing = Timing::kImmediate;
-          r.meta.priority = priority;
-          r.meta.origin = chain.origin;
-          r.in = {{here, 1}};
-          r.out = {{idle[c], 1}};
-          return r;
-        };
-        for (std::size_t k = 0; k < failures.size(); ++k) {
-          DraftTransition r = reset(m.net.place(chain.conditions[k]).parsed.name);
-          detail::add_arc(r.test, failures[k]);
-          new_transition(std::move(r), who);
+      idle[c] = new_place(instance + ":" + chain.name + ".idle", chain.name + ".idle", 1, chain.origin, who);
+      done[c] = new_place(instance + ":" + chain.name + ".done", chain.name + ".done", 0, chain.origin, who);
+      for (std::size_t k = 0; k < chain.branches.size(); ++k) {
+        const std::string branch = chain.branches.size() == 1 ? chain.name : chain.name + ".b" + std::to_string(k + 1);
+        PlaceIndex from = idle[c];
+        if (chain.branches.size() > 1) {
+          const PlaceIndex start = new_place(instance + ":" + branch, branch, 0, chain.origin, who);
+          DraftTransition choose = chain_transition(b, branch + ".start", from, start);
+          choose.meta.timing = Timing::kImmediate;
+          choose.meta.weight = chain.branches[k].weight;
+          choose.meta.priority = b.priority;
+          new_transition(std::move(choose), who);
+          add_resets(b, start, idle[c], branch);
+          from = start;
         }
-        DraftTransition stopped = reset("stopped");
-        detail::add_arc(stopped.inhibit, macro.place);
-        new_transition(std::move(stopped), who);
-        previous = here;
+        const std::vector<double>& rates = chain.branches[k].rates;
+        for (std::size_t j = 0; j < rates.size(); ++j) {
+          const std::string stage = branch + "." + std::to_string(j + 1);
+          const bool last = j + 1 == rates.size();
+          const PlaceIndex to = last ? done[c] : new_place(instance + ":" + stage, stage, 0, chain.origin, who);
+          DraftTransition t = chain_transition(b, stage, from, to);
+          t.meta.rate = rates[j];
+          new_transition(std::move(t), who);
+          if (!last) add_resets(b, to, idle[c], stage);
+          from = to;
+        }
       }
-      last[c] = previous;
+      add_resets(b, done[c], idle[c], chain.name + ".done");
     }
     for (const auto& [t, c] : m.after) {
       DraftTransition& outcome = d_.transitions[child.transitions[t]];
-      detail::add_arc(outcome.in, last[c]);
+      detail::add_arc(outcome.in, done[c]);
       detail::add_arc(outcome.out, idle[c]);
     }
+  }
+
+  struct ChainBuild {
+    const PhaseChain& chain;
+    const std::string& instance;
+    const Macro& macro;
+    const Origin& who;
+    int priority;
+    std::vector<PlaceIndex> conditions;
+    std::vector<std::pair<std::string, PlaceIndex>> failures;  // predicate name, its negation's place
+  };
+
+  // A step of a chain: from one of its places to the next while the conditions hold and the
+  // action runs (exponential; the caller sets the rate or makes it immediate).
+  DraftTransition chain_transition(const ChainBuild& b, const std::string& name, PlaceIndex from, PlaceIndex to) {
+    DraftTransition t;
+    t.meta.id = unique_transition_id(b.instance + "." + name);
+    t.meta.label = t.meta.id;
+    t.meta.timing = Timing::kExponential;
+    t.meta.origin = b.chain.origin;
+    t.in = {{from, 1}};
+    t.out = {{to, 1}};
+    for (PlaceIndex q : b.conditions) detail::add_arc(t.test, q);
+    detail::add_arc(t.test, b.macro.place);
+    return t;
+  }
+
+  // The immediates that give a chain's token back to idle from `place`: one per condition (its
+  // negation marked) and one for the action stopping (its place empty).
+  void add_resets(const ChainBuild& b, PlaceIndex place, PlaceIndex idle, const std::string& name) {
+    auto reset = [&](const std::string& why) {
+      DraftTransition r;
+      r.meta.id = unique_transition_id(b.instance + "." + name + ".reset." + why);
+      r.meta.label = r.meta.id;
+      r.meta.timing = Timing::kImmediate;
+      r.meta.priority = b.priority;
+      r.meta.origin = b.chain.origin;
+      r.in = {{place, 1}};
+      r.out = {{idle, 1}};
+      return r;
+    };
+    for (const auto& [predicate, negation] : b.failures) {
+      DraftTransition r = reset(predicate);
+      detail::add_arc(r.test, negation);
+      new_transition(std::move(r), b.who);
+    }
+    DraftTransition stopped = reset("stopped");
+    detail::add_arc(stopped.inhibit, b.macro.place);
+    new_transition(std::move(stopped), b.who);
   }
 
   void expand_message(const Macro& macro, const PlaceLabel& l) {

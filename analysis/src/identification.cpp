@@ -468,11 +468,8 @@ class Estimator {
 
   void fit(IdentifiedStay& stay) const {
     stay.moments = sojourn_moments(stay.samples);
-    stay.stages.clear();
-    if (!options_.phases || stay.moments.completed < options_.min_stays) return;
-    if (stay.moments.survival_at_end > options_.max_unseen || !(stay.moments.scv < options_.regular_scv)) return;
-    stay.stages = fit_phases(stay.moments.mean, stay.moments.scv, options_.max_stages);
-    if (stay.stages.size() < 2) stay.stages.clear();
+    stay.fit = options_.phases ? fit_stays(stay.samples, options_.fit) : PhaseType{};
+    if (stay.fit.branches.size() == 1 && stay.fit.stages() < 2) stay.fit = {};  // an exponential: the events' rates
   }
 
   void pool();
@@ -603,7 +600,7 @@ void Estimator::pool() {
         pooled.samples = stays[state_key(a, s, scope_.robots)];
         fit(pooled);
         a.stays[s].moments = pooled.moments;
-        a.stays[s].stages = pooled.stages;
+        a.stays[s].fit = pooled.fit;
       }
     }
   }

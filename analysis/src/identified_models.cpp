@@ -68,7 +68,7 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
   const IdentifiedAction action = with_effects(identified);
   text << "  - name: " << quoted(action.name) << "\n    kind: action\n    identified: true\n";
   std::size_t chains = 0;
-  for (const IdentifiedStay& s : action.stays) chains += !s.stages.empty();
+  for (const IdentifiedStay& s : action.stays) chains += !s.fit.branches.empty();
   text << "    description: "
        << quoted("identified (§7.2): " + std::to_string(action.events.size()) + " events over " +
                  std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) + " changes in " +
@@ -102,12 +102,21 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
   };
   std::map<std::size_t, std::string> chain_of;
   for (std::size_t s = 0; s < action.stays.size(); ++s) {
-    if (action.stays[s].stages.empty() || completed_events(action, s) == 0) continue;
+    const PhaseType& fit = action.stays[s].fit;
+    if (fit.branches.empty() || completed_events(action, s) == 0) continue;
     if (chain_of.empty()) text << "    phases:\n";
     chain_of[s] = "w" + std::to_string(s + 1);
-    const std::vector<double>& stages = action.stays[s].stages;
-    text << "      " << chain_of[s] << ": {rates: " << number_list({stages.begin(), stages.end() - 1})
-         << ", while: " << list(state_places(s)) << "}\n";
+    text << "      " << chain_of[s] << ": {";
+    if (fit.branches.size() == 1) {
+      text << "rates: " << number_list(fit.branches[0].rates);
+    } else {
+      text << "branches: [";
+      for (std::size_t b = 0; b < fit.branches.size(); ++b)
+        text << (b ? ", " : "") << "{weight: " << format_double(fit.branches[b].weight)
+             << ", rates: " << number_list(fit.branches[b].rates) << "}";
+      text << "]";
+    }
+    text << ", while: " << list(state_places(s)) << "}\n";
   }
   text << "    transitions:\n";
   for (std::size_t k = 0; k < action.events.size(); ++k) {
@@ -125,13 +134,12 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
         out.push_back(predicate_label(action, action.variables[i], to[i]));
       }
     }
-    double rate = ev.rate;
-    const auto chain = chain_of.find(ev.from);
-    if (chain != chain_of.end())  // the chain's last stage, shared in the proportions seen
-      rate = action.stays[ev.from].stages.back() * static_cast<double>(ev.count) /
-             static_cast<double>(completed_events(action, ev.from));
-    text << "      s" << k + 1 << ": {rate: " << format_double(rate);
-    if (chain != chain_of.end()) text << ", after: " << chain->second;
+    text << "      s" << k + 1 << ": {";
+    // After a chain the events share its end in the proportions seen (an immediate choice).
+    if (const auto chain = chain_of.find(ev.from); chain != chain_of.end())
+      text << "weight: " << ev.count << ", after: " << chain->second;
+    else
+      text << "rate: " << format_double(ev.rate);
     text << ", in: " << list(in) << ", out: " << list(out);
     if (!test.empty()) text << ", test: " << list(test);
     text << "}\n";

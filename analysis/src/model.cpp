@@ -19,6 +19,48 @@ constexpr std::string_view kModelsFormat = "tasknet-models/1";
 // duration that an Erlang-1000 already fixes to within 3 % of its mean.
 constexpr std::size_t kMaxStages = 1000;
 
+std::vector<double> read_rates(const std::string& file, const YAML::Node& rates, const std::string& name) {
+  if (!rates.IsSequence() || rates.size() == 0)
+    throw InputError(location_of(file, rates), "phase chain '" + name +
+                                                   "': 'rates' must be a non-empty list of stage rates, got " +
+                                                   describe_node(rates));
+  if (rates.size() > kMaxStages)
+    throw InputError(location_of(file, rates), "phase chain '" + name + "' has " + std::to_string(rates.size()) +
+                                                   " stages; at most " + std::to_string(kMaxStages) + " are allowed");
+  std::vector<double> out;
+  for (const auto& r : rates) {
+    const double v = scalar_double(file, r, "a stage rate of phase chain '" + name + "'");
+    if (!(v > 0) || !std::isfinite(v))
+      throw InputError(location_of(file, r), "phase chain '" + name + "': a stage rate must be a number > 0, got " +
+                                                 describe_node(r));
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<PhaseBranch> read_branches(const std::string& file, MapReader& chain, const std::string& name) {
+  if (chain.has("rates") == chain.has("branches"))
+    throw InputError(chain.where(), "phase chain '" + name + "' needs 'rates' (one chain of stages) or 'branches' "
+                                                             "(a list of {weight, rates}), not both");
+  if (chain.has("rates")) return {{1, read_rates(file, chain.get("rates"), name)}};
+  const YAML::Node list = chain.get("branches");
+  if (!list.IsSequence() || list.size() == 0)
+    throw InputError(location_of(file, list), "phase chain '" + name + "': 'branches' must be a non-empty list, got " +
+                                                  describe_node(list));
+  std::vector<PhaseBranch> out;
+  for (const auto& item : list) {
+    MapReader b(file, item, "a branch of phase chain '" + name + "'");
+    PhaseBranch branch;
+    branch.weight = scalar_double(file, b.required("weight"), "the weight of a branch of phase chain '" + name + "'");
+    if (!(branch.weight > 0) || !std::isfinite(branch.weight))
+      throw InputError(location_of(file, b.get("weight")), "phase chain '" + name + "': a branch weight must be a number > 0");
+    branch.rates = read_rates(file, b.required("rates"), name);
+    b.finish();
+    out.push_back(std::move(branch));
+  }
+  return out;
+}
+
 void read_phases(const std::string& file, const YAML::Node& node, Model& model) {
   MapReader chains(file, node, "'phases' of model '" + model.name + "'", "phase chain");
   for (const auto& [name, value] : chains.entries()) {
@@ -26,21 +68,7 @@ void read_phases(const std::string& file, const YAML::Node& node, Model& model) 
     PhaseChain c;
     c.name = name;
     c.origin = location_of(file, value);
-    const YAML::Node rates = chain.required("rates");
-    if (!rates.IsSequence() || rates.size() == 0)
-      throw InputError(location_of(file, rates), "phase chain '" + name +
-                                                     "': 'rates' must be a non-empty list of stage rates, got " +
-                                                     describe_node(rates));
-    if (rates.size() > kMaxStages)
-      throw InputError(location_of(file, rates), "phase chain '" + name + "' has " + std::to_string(rates.size()) +
-                                                     " stages; at most " + std::to_string(kMaxStages) + " are allowed");
-    for (const auto& r : rates) {
-      const double v = scalar_double(file, r, "a stage rate of phase chain '" + name + "'");
-      if (!(v > 0) || !std::isfinite(v))
-        throw InputError(location_of(file, r), "phase chain '" + name + "': a stage rate must be a number > 0, got " +
-                                                   describe_node(r));
-      c.rates.push_back(v);
-    }
+    c.branches = read_branches(file, chain, name);
     const YAML::Node conditions = chain.required("while");
     if (!conditions.IsSequence())
       throw InputError(location_of(file, conditions), "phase chain '" + name +
@@ -198,9 +226,8 @@ void check_phase_rules(const Model& m) {
     const Transition& tr = m.net.transition(t);
     const PhaseChain& c = m.phases.at(chain);
     used[chain] = true;
-    if (tr.immediate())
-      fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name +
-                             "' and must be exponential (it is the chain's last stage)");
+    if (tr.immediate() && !(tr.weight > 0))
+      fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name + "' and needs a weight > 0");
     for (PlaceIndex p : c.conditions)
       if (!arc_to(tr.inputs, p) && !arc_to(tr.tests, p))
         fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name + "' but has no arc from '" +

@@ -275,9 +275,25 @@ std::string write_model_file(const std::vector<Model>& models, const std::string
     if (!m.phases.empty()) {
       out << "    phases:\n";
       for (const PhaseChain& c : m.phases) {
-        out << "      " << yaml_text(c.name) << ": {rates: [";
-        for (std::size_t i = 0; i < c.rates.size(); ++i) out << (i ? ", " : "") << format_double(c.rates[i]);
-        out << "], while: [";
+        auto rates = [&](const std::vector<double>& r) {
+          out << "[";
+          for (std::size_t i = 0; i < r.size(); ++i) out << (i ? ", " : "") << format_double(r[i]);
+          out << "]";
+        };
+        out << "      " << yaml_text(c.name) << ": {";
+        if (c.branches.size() == 1) {
+          out << "rates: ";
+          rates(c.branches[0].rates);
+        } else {
+          out << "branches: [";
+          for (std::size_t b = 0; b < c.branches.size(); ++b) {
+            out << (b ? ", " : "") << "{weight: " << format_double(c.branches[b].weight) << ", rates: ";
+            rates(c.branches[b].rates);
+            out << "}";
+          }
+          out << "]";
+        }
+        out << ", while: [";
         for (std::size_t i = 0; i < c.conditions.size(); ++i)
           out << (i ? ", " : "") << yaml_text(m.net.place(c.conditions[i]).id);
         out << "]}\n";

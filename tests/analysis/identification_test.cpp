@@ -235,5 +235,166 @@ TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsT
   std::filesystem::remove_all(dir);
 }
 
+
+// ---------------------------------------------------------------------------- teams
+
+namespace team {
+
+// Two robots: R1 runs Push, whose hand-written model moves the shared Box from A to B; R2 runs
+// Watch, about its own Alarm. Predicates: BoxA, BoxB (shared), R1Tired (R1's), R2Alarm (R2's).
+TeamScope scope() {
+  TeamScope s;
+  s.robots = {"R1", "R2"};
+  s.predicates = {"BoxA", "BoxB", "R1Tired", "R2Alarm"};
+  s.owner = {-1, -1, 0, 1};
+  ActionScope push;
+  push.robot = "R1";
+  push.name = push.model = "R1Push";
+  push.variables = {0, 1, 2};
+  push.desired = {{"BoxB", true}};
+  push.handwritten = {{{{0, true}}, {{0, false}, {1, true}}}};  // needs BoxA; sets NOT_BoxA, BoxB
+  ActionScope watch;
+  watch.robot = "R2";
+  watch.name = watch.model = "R2Watch";
+  watch.variables = {3};
+  watch.desired = {{"R2Alarm", true}};
+  s.actions = {push, watch};
+  return s;
+}
+
+RecordedStep step(double t, std::vector<std::uint32_t> changed, std::vector<std::string> actions = {"R1Push", "R2Watch"}) {
+  return {t, std::move(changed), std::move(actions), {false, false}};
+}
+
+}  // namespace team
+
+TEST(TeamIdentification, EachChangeIsTheRobotWhoseActionMadeIt) {
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = {"BoxA", "BoxB", "R1Tired", "R2Alarm"};
+  // At 2 s the box moves (R1's hand-written Push explains both halves) and R2's alarm goes off
+  // (R2's own); at 3 s R1 tires (its own); at 4 s the box goes back to A, which Push does not
+  // explain: the shared predicates go to the robot whose action is about them (R1).
+  RecordedEpisode e;
+  e.initial = {true, false, false, false};
+  e.steps = {team::step(0, {}), team::step(2, {0, 1, 3}), team::step(3, {2}), team::step(4, {0, 1})};
+  e.steps[0].started = {true, true};
+  e.end = 5;
+  record.episodes = {e};
+  const Identification id = identify_team(team::scope(), record);
+  ASSERT_EQ(id.actions.size(), 2u);
+  const IdentifiedAction& push = id.actions[0];
+  ASSERT_EQ(push.events.size(), 3u);
+  auto changes = [&](const IdentifiedEvent& ev) {
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < push.variables.size(); ++i)
+      if (push.states[ev.from][i] != push.states[ev.to][i]) out.push_back(push.variables[i]);
+    return out;
+  };
+  EXPECT_EQ(changes(push.events[0]), (std::vector<std::string>{"BoxA", "BoxB"}));
+  EXPECT_DOUBLE_EQ(push.events[0].rate, 1 / 2.0);
+  EXPECT_EQ(changes(push.events[1]), std::vector<std::string>{"R1Tired"});
+  EXPECT_EQ(changes(push.events[2]), (std::vector<std::string>{"BoxA", "BoxB"}));
+  const IdentifiedAction& watch = id.actions[1];
+  ASSERT_EQ(watch.events.size(), 1u);
+  EXPECT_DOUBLE_EQ(watch.events[0].rate, 1 / 2.0);
+  EXPECT_EQ(watch.selections, 1u);
+  // After its alarm R2's stay is cut at the end: 3 s in the alarm state, no event.
+  EXPECT_DOUBLE_EQ(watch.exposure[watch.events[0].to], 3.0);
+  EXPECT_EQ(id.unattributed, 0u);
+  // The exact Poisson interval of one event in 2 s at 95 %: [0.0127, 2.786].
+  EXPECT_NEAR(push.events[0].lower, 0.025318 / 2, 1e-5);
+  EXPECT_NEAR(push.events[0].upper, 5.571643 / 2, 1e-5);
+}
+
+// A stay that takes an Erlang-8 time of mean 2 s: the fit finds a chain of about 8 stages (the
+// number comes from the estimated c², ±1) with the stays' mean (within 4 standard errors, the
+// Erlang's standard deviation being mean/√8); exponential stays get no chain.
+TEST(TeamIdentification, AnErlangDurationIsRecovered) {
+  std::mt19937_64 rng(3);
+  for (const int k : {8, 1}) {
+    std::gamma_distribution<double> erlang(k, 2.0 / k);
+    std::vector<CollectedEpisode> episodes;
+    const int n = 600;
+    for (int e = 0; e < n; ++e) episodes.push_back({static_cast<std::uint64_t>(e), {at(0, {}, "Go", true), at(erlang(rng), {"B"}, "Go")}});
+    const Identification id = identify({"B"}, {{"Go", {}, {{"B", true}}}}, episodes);
+    const IdentifiedStay& stay = id.actions[0].stays[0];
+    if (k == 1) {
+      EXPECT_TRUE(stay.fit.branches.empty());
+      continue;
+    }
+    ASSERT_EQ(stay.fit.branches.size(), 1u);
+    EXPECT_LE(std::abs(static_cast<int>(stay.fit.stages()) - k), 1) << stay.fit.stages();
+    EXPECT_NEAR(stay.fit.mean(), 2.0, 4 * 2.0 / std::sqrt(8.0 * n));
+    // The model file: a chain w1 and the event after it.
+    const std::vector<Model> models = identified_action_models(id);
+    ASSERT_EQ(models[0].phases.size(), 1u);
+    EXPECT_EQ(models[0].after.size(), 1u);
+  }
+}
+
+// Stays that fall into two groups (half caught at once after 0.3 s, half after a 2 s retry) get
+// a two-branch chain with the groups' weights and means, within four standard errors (200 stays a
+// group, each gamma of shape 20: the standard error of a mean is mean/√20/√200).
+TEST(TeamIdentification, TwoGroupsOfStaysGetTwoBranches) {
+  std::mt19937_64 rng(5);
+  std::gamma_distribution<double> fast(20, 0.3 / 20), slow(20, 2.0 / 20);
+  std::vector<CollectedEpisode> episodes;
+  for (int e = 0; e < 400; ++e) {
+    const double t = e % 2 ? fast(rng) : slow(rng);
+    episodes.push_back({static_cast<std::uint64_t>(e), {at(0, {}, "Go", true), at(t, {"B"}, "Go")}});
+  }
+  const Identification id = identify({"B"}, {{"Go", {}, {{"B", true}}}}, episodes);
+  const PhaseType& fit = id.actions[0].stays[0].fit;
+  ASSERT_EQ(fit.branches.size(), 2u);
+  const double se = 1 / std::sqrt(20.0 * 200);
+  EXPECT_NEAR(fit.branches[0].weight, 0.5, 4 * std::sqrt(0.25 / 400));
+  EXPECT_NEAR(phases_mean(fit.branches[0].rates), 0.3, 4 * 0.3 * se);
+  EXPECT_NEAR(phases_mean(fit.branches[1].rates), 2.0, 4 * 2.0 * se);
+}
+
+// Two instances of one template with the same rate are pooled (the likelihood-ratio test does
+// not reject); with rates 1 and 3 they are kept apart.
+TEST(TeamIdentification, TemplateInstancesArePooledUnlessTheTestRejects) {
+  for (const double second : {1.0, 3.0}) {
+    TeamScope s;
+    s.robots = {"R1", "R2"};
+    s.predicates = {"R1Done", "R2Done"};
+    s.owner = {0, 1};
+    for (int r = 0; r < 2; ++r) {
+      ActionScope a;
+      a.robot = s.robots[r];
+      a.name = a.robot + "Work";
+      a.model = "RxWork";
+      a.variables = {static_cast<std::uint32_t>(r)};
+      a.desired = {{a.robot + "Done", true}};
+      s.actions.push_back(a);
+    }
+    TeamRecord record;
+    record.robots = s.robots;
+    record.predicates = s.predicates;
+    std::mt19937_64 rng(11);
+    std::exponential_distribution<double> one(1.0), other(second);
+    for (int e = 0; e < 300; ++e) {
+      const double t1 = one(rng), t2 = other(rng);
+      RecordedEpisode ep;
+      ep.initial = {false, false};
+      ep.steps = {{0, {}, {"R1Work", "R2Work"}, {true, true}}};
+      for (const auto& [t, p] : t1 < t2 ? std::vector<std::pair<double, std::uint32_t>>{{t1, 0}, {t2, 1}}
+                                        : std::vector<std::pair<double, std::uint32_t>>{{t2, 1}, {t1, 0}})
+        ep.steps.push_back({t, {p}, {"R1Work", "R2Work"}, {false, false}});
+      ep.end = std::max(t1, t2);
+      record.episodes.push_back(ep);
+    }
+    IdentificationOptions o;
+    o.phases = false;
+    const Identification id = identify_team(s, record, o);
+    ASSERT_EQ(id.pooling.size(), 1u);
+    EXPECT_EQ(id.pooling[0].pooled, second == 1.0) << id.pooling[0].p_value;
+    EXPECT_EQ(id.pooling[0].degrees, 1u);
+    if (second == 1.0) EXPECT_DOUBLE_EQ(id.actions[0].events[0].rate, id.actions[1].events[0].rate);
+  }
+}
+
 }  // namespace
 }  // namespace tasknet::analysis

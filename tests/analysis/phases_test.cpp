@@ -116,7 +116,8 @@ TEST(PhaseChains, AreWrittenBackAsRead) {
   const Model& go = again.front();
   ASSERT_EQ(go.phases.size(), 1u);
   EXPECT_EQ(go.phases[0].name, "w1");
-  EXPECT_EQ(go.phases[0].rates, (std::vector<double>{3, 3}));
+  ASSERT_EQ(go.phases[0].branches.size(), 1u);
+  EXPECT_EQ(go.phases[0].branches[0].rates, (std::vector<double>{3, 3}));
   ASSERT_EQ(go.phases[0].conditions.size(), 2u);
   EXPECT_EQ(go.net.place(go.phases[0].conditions[0]).id, "p.r.Ready");
   ASSERT_EQ(go.after.size(), 1u);

@@ -51,6 +51,12 @@ json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedE
           {"exposure", a.exposure[e.from]}};
 }
 
+json phase_json(const analysis::PhaseType& fit) {
+  json branches = json::array();
+  for (const analysis::PhaseBranch& b : fit.branches) branches.push_back({{"weight", b.weight}, {"rates", b.rates}});
+  return branches;
+}
+
 json stay_json(const analysis::IdentifiedAction& a, std::size_t s) {
   json state = json::array();
   for (std::size_t i = 0; i < a.variables.size(); ++i)
@@ -63,7 +69,7 @@ json stay_json(const analysis::IdentifiedAction& a, std::size_t s) {
           {"censored", stay.moments.censored},
           {"mean", stay.moments.mean},
           {"scv", stay.moments.scv},
-          {"stages", stay.stages}};
+          {"fit", phase_json(stay.fit)}};
 }
 
 json identification_json(const analysis::Identification& id) {
@@ -76,7 +82,7 @@ json identification_json(const analysis::Identification& id) {
     for (std::size_t s = 0; s < a.states.size(); ++s)
       if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
     std::size_t chains = 0;
-    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.stages.empty();
+    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
     actions.push_back({{"name", a.name}, {"robot", a.robot}, {"model", a.model}, {"variables", a.variables},
                        {"selections", a.selections}, {"fired", a.fired}, {"distinct", a.events.size()},
                        {"states", a.states.size()}, {"chains", chains}, {"pooled", a.pooled},
@@ -100,9 +106,9 @@ json identification_json(const analysis::Identification& id) {
           {"pooling", pooling},
           {"options",
            {{"phases", id.options.phases},
-            {"max_stages", id.options.max_stages},
-            {"regular_scv", id.options.regular_scv},
-            {"min_stays", id.options.min_stays},
+            {"max_stages", id.options.fit.max_stages},
+            {"regular_scv", id.options.fit.regular_scv},
+            {"min_stays", id.options.fit.min_stays},
             {"confidence", id.options.confidence},
             {"pooling_level", id.options.pooling_level}}}};
 }
@@ -243,7 +249,7 @@ struct Recorded {
 analysis::IdentificationOptions estimation_options(const IdentifyOptions& o) {
   analysis::IdentificationOptions e;
   e.phases = o.phases;
-  e.max_stages = static_cast<std::size_t>(o.max_stages);
+  e.fit.max_stages = static_cast<std::size_t>(o.max_stages);
   return e;
 }
 
@@ -347,7 +353,7 @@ void print_identification(const Recorded& r) {
   std::printf("  %-28s %9s %9s %9s %7s %7s\n", "action", "selected", "changes", "distinct", "states", "chains");
   for (const analysis::IdentifiedAction& a : id.actions) {
     std::size_t chains = 0;
-    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.stages.empty();
+    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
     std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu%s\n", a.name.c_str(), static_cast<unsigned long long>(a.selections),
                 static_cast<unsigned long long>(a.fired), a.events.size(), a.states.size(), chains,
                 a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());

@@ -129,11 +129,8 @@ TeamScope collection_scope(const std::vector<std::string>& predicates, const std
                            const std::string& robot = "R1");
 
 struct IdentificationOptions {
-  bool phases = true;             // fit phase-type chains to regular stays
-  std::size_t max_stages = 20;    // stages of a chain, at most
-  double regular_scv = 0.5;       // a chain for stays with c² below this
-  std::size_t min_stays = 10;     // completed stays needed to fit a chain
-  double max_unseen = 0.1;        // Kaplan–Meier survival after the longest completed stay allowed for a chain
+  bool phases = true;             // fit phase-type chains to stays that are not exponential
+  StayFitOptions fit;             // how (phase_fit.hpp)
   double confidence = 0.95;       // of each rate's interval
   double pooling_level = 0.01;    // template instances are pooled unless the test rejects at this level
 };
@@ -150,7 +147,8 @@ struct IdentifiedEvent {
 // The stays in one state of an action: how long they lasted and the chain fitted to them.
 struct IdentifiedStay {
   SojournMoments moments;
-  std::vector<double> stages;  // fitted chain (the last stage ends in one of the events); empty: exponential
+  PhaseType fit;  // no branches: exponential (the events' rates); else the stay's duration, the
+                  // events sharing its end in the proportions seen
   std::vector<Sojourn> samples;
 };
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tasknet/analysis/net.hpp"
+#include "tasknet/analysis/phase_fit.hpp"
 
 namespace tasknet::analysis {
 
@@ -16,13 +17,15 @@ std::string_view to_string(ModelKind kind);
 
 // A phase chain of an action model (docs/model-format.md): a delay made of stages that fire in
 // order, each after an exponential time, while the action runs and every place of `conditions`
-// is marked. A transition `after` the chain can fire only once every stage has; firing it starts
-// the chain again. When a condition fails or the action stops, the chain goes back to its first
-// stage. A chain of k−1 stages followed by one exponential transition is an Erlang-k (equal
-// rates) or hypo-exponential duration: the way to model actions that take a nearly fixed time.
+// is marked. A transition `after` the chain can fire only once every stage has — an immediate
+// one at once (a choice among the chain's outcomes), an exponential one after its own time —
+// and firing it starts the chain again. When a condition fails or the action stops, the chain
+// goes back to its start. With several branches, one is chosen (by weight) when the chain starts.
+// k stages of equal rates are an Erlang-k duration: the way to model actions that take a nearly
+// fixed time; two branches model stays that fall into two groups (caught at once, or after a retry).
 struct PhaseChain {
   std::string name;
-  std::vector<double> rates;           // one per stage, in order
+  std::vector<PhaseBranch> branches;   // weight and stage rates, in order
   std::vector<PlaceIndex> conditions;  // predicate places of the model's net
   SourceLocation origin;
 };

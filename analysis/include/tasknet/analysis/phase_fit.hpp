@@ -45,4 +45,33 @@ std::vector<double> fit_phases(double mean, double scv, std::size_t max_stages);
 double phases_mean(const std::vector<double>& rates);
 double phases_scv(const std::vector<double>& rates);
 
+// A phase-type duration made of weighted branches, each a chain of exponential stages: one
+// branch is chosen (with probability weight / Σ weights) when the stay starts and its stages run
+// in order. One branch of one stage is an exponential.
+struct PhaseBranch {
+  double weight = 1;
+  std::vector<double> rates;
+};
+struct PhaseType {
+  std::vector<PhaseBranch> branches;
+  double mean() const;
+  double scv() const;
+  std::size_t stages() const;  // over all branches
+};
+
+struct StayFitOptions {
+  std::size_t max_stages = 20;   // per branch
+  double regular_scv = 0.5;      // a chain below this c²
+  std::size_t min_stays = 10;    // completed stays needed for any chain
+  std::size_t min_branch = 10;   // completed stays in each branch of a mixture
+  double max_unseen = 0.1;       // Kaplan–Meier survival after the longest completed stay allowed
+};
+
+// The duration of the stays: a chain by moments when they are regular (c² below regular_scv),
+// a mixture of two chains when the stays fall into two groups — chosen when the likelihood of
+// the completed and cut stays (gamma densities of the same mean and c² standing for the chains)
+// improves on one chain by more than the Bayesian information criterion asks for three more
+// parameters — or nothing (empty: the stays are exponential, as in §7.2).
+PhaseType fit_stays(const std::vector<Sojourn>& sojourns, const StayFitOptions& options);
+
 }  // namespace tasknet::analysis
