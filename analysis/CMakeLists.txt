@@ -26,6 +26,7 @@ add_library(tasknet_analysis
   src/firing.cpp
   src/identification.cpp
   src/identified_models.cpp
+  src/departures.cpp
   src/phase_fit.cpp
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

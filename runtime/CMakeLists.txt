@@ -10,6 +10,8 @@ add_library(tasknet_runtime
   src/launch/launcher.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp
+  src/launch/report_parts.cpp
+  src/launch/report_identification.cpp
   src/launch/identify.cpp
   src/launch/team_record.cpp
   src/executor/executor.cpp

@@ -113,8 +113,14 @@ TeamRecord collection_record(const std::vector<std::string>& predicates, const s
   return record;
 }
 
+namespace {
+std::vector<PredicateEffect> effects_of(const Model& m, const std::map<std::string, std::uint32_t>& position);
+}  // namespace
+
 TeamScope collection_scope(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                           const std::string& robot) {
+                           const std::string& robot, const Scenario* scenario) {
+  std::map<std::string, std::uint32_t> position;
+  for (std::uint32_t i = 0; i < predicates.size(); ++i) position[predicates[i]] = i;
   TeamScope scope;
   scope.robots = {robot};
   scope.predicates = predicates;
@@ -128,6 +134,8 @@ TeamScope collection_scope(const std::vector<std::string>& predicates, const std
     for (std::uint32_t i = 0; i < predicates.size(); ++i) as.variables.push_back(i);
     as.running = a.running;
     as.desired = a.desired;
+    if (scenario)
+      if (const Model* m = find_model(*scenario, a.name)) as.handwritten = effects_of(*m, position);
     scope.actions.push_back(std::move(as));
   }
   return scope;
@@ -142,6 +150,8 @@ std::vector<PredicateEffect> effects_of(const Model& m, const std::map<std::stri
   std::vector<PredicateEffect> out;
   for (const Transition& t : net.transitions()) {
     PredicateEffect e;
+    e.transition = t.id;
+    e.rate = t.immediate() ? 0 : t.rate;
     auto predicate = [&](const Arc& a) -> std::optional<std::pair<std::uint32_t, bool>> {
       const PlaceLabel& l = net.place(a.place).parsed;
       if (l.kind != PlaceKind::kPredicate) return std::nullopt;

@@ -165,12 +165,26 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
 
 TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
   const fs::path out = testing::fresh_directory("identify_refused");
-  const auto r = testing::run_process({TASKNET_BINARY, "identify", kSource + "/configs/thesis/pass.yaml", "--out", out.string()}, 60s);
+  const auto r = testing::run_process({TASKNET_BINARY, "identify", kSource + "/configs/thesis/score_goal.yaml", "--out", out.string()}, 60s);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, kSource +
-                       "/configs/thesis/pass.yaml:1: error: the scenario lists no 'episodes.actions' for the data "
+                       "/configs/thesis/score_goal.yaml:1: error: the scenario lists no 'episodes.actions' for the data "
                        "collection experiment (§7.1)\n");
   EXPECT_FALSE(fs::exists(out / "collect"));
+  // A team's bad options are refused before anything runs, and nothing is written.
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto not_a_run = testing::run_process({TASKNET_BINARY, "identify", pass, "--from", out.string(), "--out", (out / "a").string()}, 60s);
+  EXPECT_EQ(not_a_run.exit_code, 1);
+  EXPECT_EQ(not_a_run.err, "--from: error: '" + out.string() +
+                               "' holds no run: expected a tasknet launch directory (config.json, traces/) or a tasknet "
+                               "experiment directory (point-*/)\n");
+  const auto stages = testing::run_process({TASKNET_BINARY, "identify", pass, "--max-stages", "0", "--out", (out / "b").string()}, 60s);
+  EXPECT_EQ(stages.exit_code, 1);
+  EXPECT_EQ(stages.err, "--max-stages: error: must be in 1..1000\n");
+  const auto setting = testing::run_process({TASKNET_BINARY, "identify", pass, "--collect-set", "comm.los=0", "--out", (out / "c").string()}, 60s);
+  EXPECT_EQ(setting.exit_code, 1);
+  EXPECT_NE(setting.err.find("unknown key 'los' in 'comm'"), std::string::npos) << setting.err;
+  for (const char* d : {"a", "b", "c"}) EXPECT_FALSE(fs::exists(out / d)) << d;
   const std::string s7 = kSource + "/configs/thesis/identification.yaml";
   const auto variant = testing::run_process({TASKNET_BINARY, "identify", s7, "--compare", "5", "--compare-set", "task=Shoot_Never",
                                              "--out", out.string()}, 60s);

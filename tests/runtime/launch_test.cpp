@@ -72,7 +72,10 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json results = read_json(out / "results.json");
   expect_predictions_inside(results, 4);
-  EXPECT_DOUBLE_EQ(results["points"][2]["measures"]["pass_success"]["prediction"].get<double>(), 0.7);
+  // The probability at max_time (300 s) of an absorbing chain that absorbs within seconds: 1 − p,
+  // up to the uniformisation's stated error bound (1e-10 per value).
+  EXPECT_NEAR(results["points"][2]["measures"]["pass_success"]["prediction"].get<double>(), 0.7, 1e-9);
+  EXPECT_DOUBLE_EQ(results["points"][2]["measures"]["pass_success"]["eventual"].get<double>(), 0.7);
   // The same point's traces replay.
   const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (out / "point-2/traces/R1.jsonl").string(),
                                            (out / "point-2/traces/R2.jsonl").string(), "--scenario",
@@ -91,7 +94,7 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   EXPECT_NE(html.find("class='predicted-curve'"), std::string::npos);
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org"));  // no network: only the SVG namespace
   EXPECT_EQ(html.find("<script"), std::string::npos);
-  EXPECT_NE(slurp(out / "report.md").find("4 of 4 predictions lie inside"), std::string::npos);
+  EXPECT_NE(slurp(out / "report.md").find("4 of 4 hand-written predictions lie inside"), std::string::npos);
   const fs::path profile = fresh_dir("chromium");
   const auto dom = testing::run_process(
       {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

@@ -25,6 +25,10 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--delay", o->delay, "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
     sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")->capture_default_str();
     sub->add_option("--out", o->out, "Output directory (traces, logs, config.json, results.json)")->required();
+    sub->add_option("--identified", o->identified,
+                    "Predict with this scenario too (the scenario.yaml tasknet identify writes), with the same "
+                    "overrides")
+        ->check(CLI::ExistingFile);
     sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
     sub->add_option("--until", o->until, "A measure (or condition) that ends an episode when it holds");
     sub->add_option("--mode", o->mode, "lockstep, realtime or factor:K")->capture_default_str();
@@ -46,8 +50,15 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
           std::printf("%s: measured %.3f (%s/%s), 95 %% interval [%.3f, %.3f]", name.c_str(), m.value("proportion", 0.0),
                       m["count"].dump().c_str(), m["n"].dump().c_str(), m["interval"][0].get<double>(),
                       m["interval"][1].get<double>());
-          if (m.contains("prediction"))
-            std::printf(", predicted %.3f: %s", m["prediction"].get<double>(), m["inside"].get<bool>() ? "inside" : "OUTSIDE");
+          auto verdict = [&](const char* what, const char* key, const char* inside) {
+            if (!m.contains(key)) return;
+            std::printf(", %s %.3f", what, m[key].get<double>());
+            if (!r.point.value("complete", false)) std::printf(": no verdict (the run did not finish)");
+            else if (m.contains(inside)) std::printf(": %s", m[inside].get<bool>() ? "inside" : "OUTSIDE");
+            else std::printf(": no verdict (no episodes)");
+          };
+          verdict("predicted", "prediction", "inside");
+          verdict("identified", "identified_prediction", "identified_inside");
           std::printf("\n");
         }
         std::printf("results: %s/results.json\n", o->out.c_str());
@@ -64,6 +75,9 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
         ->required()
         ->check(CLI::ExistingFile);
     sub->add_option("-o,--out", o->out, "Results directory (default: the file's 'out', or FILE.results beside it)");
+    sub->add_option("--identified", o->identified,
+                    "Predict every point with this scenario too (the scenario.yaml tasknet identify writes)")
+        ->check(CLI::ExistingFile);
     sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });
   }

@@ -5,9 +5,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/runtime/launch.hpp"
@@ -23,6 +26,7 @@ namespace {
 struct Experiment {
   LaunchOptions base;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep;  // key → values
+  std::map<std::string, int> sweep_lines;                                // key → its line
   std::string out;
 };
 
@@ -63,6 +67,15 @@ Experiment read_experiment(const std::string& path) {
       if (!(x.base.max_time > 0)) throw InputError({path, line}, "'max_time' must be > 0 simulated seconds");
     } else if (key == "delay") {
       x.base.delay = scalar();
+    } else if (key == "domain") {
+      const long long d = integer();
+      if (d < 0 || d > 232) throw InputError({path, line}, "'domain' must be a DDS domain id in 0..232");
+      x.base.domain = static_cast<int>(d);
+    } else if (key == "identified") {
+      x.base.identified = relative(scalar());
+    } else if (key == "stall_time") {
+      x.base.stall_time = analysis::scalar_double(path, v, "'stall_time'");
+      if (!(*x.base.stall_time > 0)) throw InputError({path, line}, "'stall_time' must be > 0 simulated seconds");
     } else if (key == "out") {
       x.out = relative(scalar());
     } else if (key == "set") {
@@ -76,10 +89,12 @@ Experiment read_experiment(const std::string& path) {
         std::vector<std::string> values;
         for (const auto& value : p.second) values.push_back(analysis::scalar_string(path, value, "a sweep value"));
         x.sweep.emplace_back(p.first.as<std::string>(), values);
+        x.sweep_lines[p.first.as<std::string>()] = p.first.Mark().line + 1;
       }
     } else {
-      throw InputError({path, line}, "unknown key '" + key + "' in the experiment; expected one of: delay, episodes, "
-                                     "field, format, max_time, mode, out, scenario, seed, set, sweep, until, world");
+      throw InputError({path, line}, "unknown key '" + key + "' in the experiment; expected one of: delay, domain, "
+                                     "episodes, field, format, identified, max_time, mode, out, scenario, seed, set, stall_time, "
+                                     "sweep, until, world");
     }
   }
   if (!have_format) throw InputError({path, 1}, "the experiment needs 'format: tasknet-experiment/1'");
@@ -88,12 +103,22 @@ Experiment read_experiment(const std::string& path) {
   return x;
 }
 
-// Applies one sweep value: loss and delay are launch options, everything else a scenario override.
+// Applies one sweep value: loss and delay are launch options, everything else a scenario override
+// (checked when the point's scenario loads). Throws std::invalid_argument saying what was expected.
 void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
-  if (key == "loss") o.loss = std::stod(value);
-  else if (key == "delay") o.delay = value;
-  else if (key == "episodes") o.episodes = std::stoi(value);
-  else o.sets.push_back(key + "=" + value);
+  if (key == "loss") {
+    const auto p = analysis::parse_double(value);
+    if (!p || !(*p >= 0 && *p <= 1)) throw std::invalid_argument("a loss probability in [0, 1]");
+    o.loss = *p;
+  } else if (key == "delay") {
+    o.delay = value;
+  } else if (key == "episodes") {
+    const auto n = analysis::parse_integer(value);
+    if (!n || *n < 1 || *n > 1000000) throw std::invalid_argument("a whole number of episodes in 1..1000000");
+    o.episodes = static_cast<int>(*n);
+  } else {
+    o.sets.push_back(key + "=" + value);
+  }
 }
 
 std::string format_seconds(double s) {
@@ -108,6 +133,7 @@ std::string format_seconds(double s) {
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted) {
   Experiment x = read_experiment(options.file);
   if (!options.out.empty()) x.out = options.out;
+  if (!options.identified.empty()) x.base.identified = options.identified;
   // The cartesian product of the sweep, in file order.
   std::vector<std::vector<std::pair<std::string, std::string>>> points = {{}};
   for (const auto& [key, values] : x.sweep) {
@@ -127,8 +153,8 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     for (const auto& [k, v] : points[i]) {
       try {
         apply(o, k, v);
-      } catch (const std::exception&) {
-        throw InputError({options.file, 0}, "sweep value '" + v + "' of '" + k + "' is not a number");
+      } catch (const std::invalid_argument& e) {
+        throw InputError({options.file, x.sweep_lines.at(k)}, "sweep value '" + v + "' of '" + k + "': expected " + e.what());
       }
     }
     o.out = (fs::path(x.out) / ("point-" + std::to_string(i))).string();
@@ -146,18 +172,28 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     for (const auto& [k, v] : points[i]) label += (label.empty() ? "" : ", ") + k + "=" + v;
     const fs::path done = fs::path(o.out) / "results.json";
     if (fs::exists(done)) {
+      json previous;
       try {
-        const json previous = json::parse(analysis::read_text_file(done.string()));
-        if (previous["points"][0].value("complete", false)) {
-          std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
-          json point = previous["points"][0];
-          point["id"] = "point-" + std::to_string(i);
-          point["label"] = label;
-          all.push_back(point);
-          continue;
-        }
+        previous = json::parse(analysis::read_text_file(done.string()));
       } catch (const std::exception&) {
-        // unreadable: run it again
+        previous = nullptr;
+      }
+      const json points_before = previous.is_object() ? previous.value("points", json::array()) : json::array();
+      const json before = points_before.is_array() && !points_before.empty() ? points_before[0] : json();
+      const json config = previous.is_object() ? previous.value("config", json::object()) : json::object();
+      if (!before.is_object() || !before.contains("measures") || !before["measures"].is_object()) {
+        std::fprintf(stderr, "point %zu/%zu (%s): %s is unreadable: running it again\n", i + 1, launches.size(),
+                     label.c_str(), done.c_str());
+      } else if (!config.is_object() || config.value("identity", json()) != launch_identity(o)) {
+        std::fprintf(stderr, "point %zu/%zu (%s): its configuration changed since it ran; running it again\n", i + 1,
+                     launches.size(), label.c_str());
+      } else if (before.value("complete", false)) {
+        std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
+        json point = before;
+        point["id"] = "point-" + std::to_string(i);
+        point["label"] = label;
+        all.push_back(point);
+        continue;
       }
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

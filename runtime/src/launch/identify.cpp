@@ -39,16 +39,24 @@ std::vector<analysis::CollectedEpisode> read_collection(const std::string& trace
 
 std::string literal(const std::string& predicate, bool value) { return (value ? "" : "NOT_") + predicate; }
 
-json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedEvent& e) {
+json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedEvent& e,
+                const analysis::TeamScope& scope) {
   json from = json::array(), to = json::array();
   for (std::size_t i = 0; i < a.variables.size(); ++i) {
     if (a.states[e.from][i] == a.states[e.to][i]) continue;
     from.push_back(literal(a.variables[i], a.states[e.from][i]));
     to.push_back(literal(a.variables[i], a.states[e.to][i]));
   }
-  return {{"state", e.from},       {"changes", from},        {"to", to},
-          {"count", e.count},      {"rate", e.rate},         {"interval", {e.lower, e.upper}},
-          {"exposure", a.exposure[e.from]}};
+  json out = {{"state", e.from},  {"changes", from},  {"to", to},
+              {"count", e.count}, {"rate", e.rate},   {"interval", {e.lower, e.upper}},
+              {"exposure", a.exposure[e.from]}};
+  const auto s = std::find_if(scope.actions.begin(), scope.actions.end(),
+                              [&](const analysis::ActionScope& x) { return x.robot == a.robot && x.name == a.name; });
+  if (s != scope.actions.end()) {
+    const analysis::Counterpart c = analysis::handwritten_counterpart(*s, scope.predicates, a, e);
+    out["handwritten"] = c.transitions.empty() ? json(nullptr) : json{{"transitions", c.transitions}, {"rate", c.rate}};
+  }
+  return out;
 }
 
 json phase_json(const analysis::PhaseType& fit) {
@@ -72,13 +80,13 @@ json stay_json(const analysis::IdentifiedAction& a, std::size_t s) {
           {"fit", phase_json(stay.fit)}};
 }
 
-json identification_json(const analysis::Identification& id) {
+json identification_json(const analysis::Identification& id, const analysis::TeamScope& scope) {
   json actions = json::array();
   for (const analysis::IdentifiedAction& a : id.actions) {
     json coverage = json::array();
     for (const analysis::CoveragePoint& c : a.coverage) coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
     json events = json::array(), stays = json::array();
-    for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e));
+    for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e, scope));
     for (std::size_t s = 0; s < a.states.size(); ++s)
       if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
     std::size_t chains = 0;
@@ -96,7 +104,10 @@ json identification_json(const analysis::Identification& id) {
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);
+  json departures = json::array();
+  for (const analysis::Departure& d : analysis::departures(scope, id)) departures.push_back({{"text", d.text}, {"weight", d.weight}});
   return {{"episodes", id.episodes},
+          {"departures", departures},
           {"seconds", id.seconds},
           {"predicates", id.predicates},
           {"initial", initial},
@@ -241,6 +252,7 @@ LaunchOptions recording(const IdentifyOptions& o, const fs::path& out) {
 // What the estimation reads, and what it knows about the data besides.
 struct Recorded {
   int status = 0;
+  analysis::TeamScope scope;
   analysis::Identification id;
   json channel = json::array();
   std::size_t stalled = 0, episodes = 0;
@@ -265,8 +277,8 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
   const std::string robot = scenario.robots.empty() ? "R1" : scenario.robots.front();
   const std::vector<analysis::CollectedEpisode> episodes =
       read_collection((fs::path(collect.out) / "traces" / (robot + ".jsonl")).string());
-  r.id = analysis::identify_team(analysis::collection_scope(predicates, actions, robot),
-                                 analysis::collection_record(predicates, episodes, robot), estimation_options(o));
+  r.scope = analysis::collection_scope(predicates, actions, robot, &scenario);
+  r.id = analysis::identify_team(r.scope, analysis::collection_record(predicates, episodes, robot), estimation_options(o));
   try {
     const json collected = json::parse(analysis::read_text_file((fs::path(collect.out) / "results.json").string()));
     r.stalled = collected["points"][0]["ends"].value("stalled", 0);
@@ -295,7 +307,8 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
       dirs.push_back(run.out);
     }
   }
-  const analysis::TeamScope scope = analysis::team_scope(scenario, net.expanded);
+  r.scope = analysis::team_scope(scenario, net.expanded);
+  const analysis::TeamScope& scope = r.scope;
   analysis::TeamRecord all;
   all.robots = scope.robots;
   all.predicates = scope.predicates;
@@ -361,6 +374,9 @@ void print_identification(const Recorded& r) {
   for (const analysis::PoolingTest& t : id.pooling)
     std::printf("  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n", t.model.c_str(),
                 t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
+  const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
+  if (!differ.empty()) std::printf("where the hand-written models depart most from the field:\n");
+  for (std::size_t i = 0; i < differ.size() && i < 5; ++i) std::printf("  - %s\n", differ[i].text.c_str());
   for (const json& run : r.channel)
     for (const json& m : run["messages"])
       if (!m.value("agrees", true))
@@ -419,7 +435,7 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const analysis::IdentifiedScenario files = analysis::identified_scenario(scenario, net.expanded, id, "identified-models.yaml");
   write_identified(dir, files, o.sets);
   write_coverage(dir / "coverage.csv", id);
-  json summary = identification_json(id);
+  json summary = identification_json(id, rec.scope);
   summary["team"] = team;
   summary["channel"] = rec.channel;
   summary["models"] = (dir / "identified-models.yaml").string();

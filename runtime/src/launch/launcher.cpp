@@ -20,6 +20,8 @@
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/runtime/launch.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
@@ -171,6 +173,175 @@ json predict(const LaunchOptions& o, const std::vector<double>& times) {
   return out;
 }
 
+namespace {
+
+// FNV-1a over a file's bytes (an unreadable file hashes as its name).
+std::string file_hash(const fs::path& file) {
+  std::uint64_t h = 1469598103934665603ull;
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes = in ? std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>())
+                               : file.string();
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The scenario file and the model files it names.
+json scenario_hashes(const std::string& scenario) {
+  json out = {{fs::path(scenario).filename().string(), file_hash(scenario)}};
+  try {
+    const YAML::Node root = YAML::LoadFile(scenario);
+    for (const auto& m : root["models"]) {
+      const fs::path model = fs::path(scenario).parent_path() / m.as<std::string>();
+      out[m.as<std::string>()] = file_hash(model);
+    }
+  } catch (const std::exception&) {
+    // the scenario is checked elsewhere; its own hash says enough
+  }
+  return out;
+}
+
+}  // namespace
+
+json launch_identity(const LaunchOptions& o) {
+  json identity = {{"scenario", fs::absolute(o.scenario).string()}, {"files", scenario_hashes(o.scenario)},
+                   {"sets", effective_sets(o)}, {"world", o.world}, {"field", o.field},
+                   {"field_hash", o.field.empty() ? "" : file_hash(o.field)}, {"episodes", o.episodes},
+                   {"seed", o.seed}, {"mode", o.mode}, {"max_time", o.max_time}, {"until", o.until},
+                   {"delay", o.delay}, {"restart", o.restart}, {"collect", o.collect},
+                   {"stall_time", o.stall_time ? json(*o.stall_time) : json(nullptr)},
+                   {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
+                   {"version", TASKNET_VERSION}};
+  return identity;
+}
+
+namespace {
+
+std::vector<double> prediction_grid(double max_time) {
+  std::vector<double> grid;
+  for (int i = 0; i <= 300; ++i) grid.push_back(max_time * i / 300);
+  return grid;
+}
+
+struct Predictions {
+  json handwritten = json::object(), identified = json::object();
+  std::string error, identified_error;
+};
+
+// The scenario's prediction and, with `identified`, the identified models' (same overrides).
+Predictions predict_both(const LaunchOptions& o, const std::vector<double>& grid) {
+  Predictions p;
+  try {
+    p.handwritten = predict(o, grid);
+  } catch (const std::exception& e) {
+    p.error = e.what();
+  }
+  if (!o.identified.empty()) {
+    LaunchOptions other = o;
+    other.scenario = o.identified;
+    try {
+      p.identified = predict(other, grid);
+    } catch (const InputError&) {
+      throw;  // a second model that does not load is bad input: nothing starts
+    } catch (const std::exception& e) {
+      p.identified_error = e.what();
+    }
+  }
+  return p;
+}
+
+// A prediction against the measured interval; no verdict without episodes.
+void judge(json& entry, const char* key, const char* verdict, const json& prediction, const std::string& measure,
+           std::uint64_t n) {
+  if (!prediction.contains("measures") || !prediction["measures"].contains(measure)) return;
+  const double p = prediction["measures"][measure];
+  entry[key] = p;
+  if (n > 0) entry[verdict] = p >= entry["interval"][0].get<double>() && p <= entry["interval"][1].get<double>();
+}
+
+// Every probability measure: counted over the episodes' ends, with its Wilson interval and the
+// predictions; its share of time (each episode one batch), with a normal interval.
+json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& episodes, const Predictions& predicted) {
+  json measured = json::object();
+  for (const auto& m : net.measures) {
+    if (m.kind != analysis::MeasureKind::kProbability) continue;
+    std::uint64_t k = 0;
+    for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m.name, false);
+    const std::uint64_t n = episodes.size();
+    const auto [lo, hi] = wilson_interval(k, n, kZ95);
+    json entry = {{"definition", m.definition}, {"count", k}, {"n", n},
+                  {"proportion", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
+                  {"interval", {lo, hi}}, {"confidence", 0.95}};
+    judge(entry, "prediction", "inside", predicted.handwritten, m.name, n);
+    judge(entry, "identified_prediction", "identified_inside", predicted.identified, m.name, n);
+    if (predicted.handwritten.contains("eventual") && predicted.handwritten["eventual"].contains(m.name))
+      entry["eventual"] = predicted.handwritten["eventual"][m.name];
+    std::vector<double> shares;
+    for (const json& e : episodes)
+      if (e.contains("time_share") && e["time_share"].contains(m.name)) shares.push_back(e["time_share"][m.name]);
+    if (!shares.empty()) {
+      double mean = 0, var = 0;
+      for (double v : shares) mean += v;
+      mean /= static_cast<double>(shares.size());
+      for (double v : shares) var += (v - mean) * (v - mean);
+      const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) / static_cast<double>(shares.size())) : 0.0;
+      json share = {{"mean", mean}, {"standard_error", se}, {"batches", shares.size()},
+                    {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
+      for (const auto& [key, p] : {std::pair{"prediction", &predicted.handwritten}, std::pair{"identified_prediction", &predicted.identified}})
+        if (p->contains("time_share") && (*p)["time_share"].contains(m.name)) share[key] = (*p)["time_share"][m.name];
+      entry["time_share"] = share;
+    }
+    measured[m.name] = entry;
+  }
+  return measured;
+}
+
+// P(end condition by t): predicted on the grid, measured, and the largest gap (Kolmogorov–
+// Smirnov) over the part of the grid the run reached.
+json curve_of(const std::string& until, const std::vector<double>& grid, const std::vector<json>& episodes,
+              const Predictions& predicted) {
+  double horizon = 0;
+  for (const json& e : episodes) horizon = std::max(horizon, e.value("time", 0.0));
+  std::size_t shown = 0;
+  while (shown < grid.size() && (shown < 2 || grid[shown - 1] < horizon)) ++shown;
+  const std::vector<double> times(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(shown));
+  const std::vector<double> measured = measured_curve(episodes, times);
+  json curve = {{"condition", until}, {"times", times}, {"measured", measured}, {"ks", json::object()}};
+  for (const auto& [key, p] : {std::pair{"predicted", &predicted.handwritten}, std::pair{"identified", &predicted.identified}}) {
+    if (!p->contains("until_curve")) continue;
+    const std::vector<double> values = (*p)["until_curve"]["values"].get<std::vector<double>>();
+    std::vector<double> part(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(std::min(shown, values.size())));
+    double ks = 0;
+    for (std::size_t i = 0; i < part.size() && i < measured.size(); ++i) ks = std::max(ks, std::abs(part[i] - measured[i]));
+    curve[key] = part;
+    curve["ks"][std::string(key) == "predicted" ? "handwritten" : "identified"] = ks;
+  }
+  return curve;
+}
+
+// Messages and time per action, from the robots' stop lines.
+std::pair<json, json> robot_counts(const fs::path& dir, const std::vector<std::string>& robots, const std::vector<json>& episodes) {
+  json messages = {{"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};
+  json action_time = json::object();
+  double total_time = 0;
+  for (const json& e : episodes) total_time += e.value("time", 0.0);
+  for (const std::string& r : robots) {
+    for (const json& line : read_json_lines(dir / "traces" / (r + ".jsonl"))) {
+      if (line.value("ev", "") != "stop") continue;
+      const json links = line.value("links", json::object()), times_per_action = line.value("action_time", json::object());
+      for (const auto& [link, c] : links.items())
+        for (const char* key : {"sent", "dropped", "delivered", "discarded", "rejected"})
+          messages[key] = messages[key].get<std::uint64_t>() + c.value(key, std::uint64_t{0});
+      for (const auto& [place, secs] : times_per_action.items())
+        action_time[place] = total_time > 0 ? secs.get<double>() / total_time : 0.0;
+    }
+  }
+  return {messages, action_time};
+}
+
+}  // namespace
+
 LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   // Everything that can be wrong with the input fails here, before any process starts.
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
@@ -193,6 +364,10 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const std::string robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   const std::string sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
 
+  // The predictions are fixed before the team starts (an edit of the scenario during the run
+  // changes nothing), on a grid over the whole horizon; the report shows the part the run used.
+  const std::vector<double> grid = until.empty() ? std::vector<double>{} : prediction_grid(o.max_time);
+  const Predictions predicted = o.collect ? Predictions{} : predict_both(o, grid);
   const fs::path dir = o.out;
   fs::create_directories(dir / "traces");
   fs::create_directories(dir / "logs");
@@ -206,7 +381,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const json config = {{"scenario", fs::absolute(o.scenario).string()}, {"name", scenario.name}, {"world", o.world},
                        {"field", o.field}, {"episodes", o.episodes}, {"seed", o.seed}, {"domain", domain},
                        {"mode", o.mode}, {"max_time", o.max_time}, {"until", o.until}, {"sets", sets},
-                       {"parameters", parameters}, {"robots", robots}, {"restart", o.restart}};
+                       {"parameters", parameters}, {"robots", robots}, {"restart", o.restart},
+                       {"identified", o.identified}, {"identity", launch_identity(o)}};
   analysis::write_file_atomically((dir / "config.json").string(), config.dump(2) + "\n");
 
   // The team: robots first, so that the world finds them.
@@ -321,74 +497,12 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
 
   // Measured.
   const std::vector<json> episodes = read_json_lines(world_out);
-  json measured = json::object();
   std::map<std::string, int> ends;
   for (const json& e : episodes) ++ends[e.value("end", "?")];
-  std::vector<double> times;
-  double horizon = 0;
-  for (const json& e : episodes) horizon = std::max(horizon, e.value("time", 0.0));
-  if (!until.empty() && horizon > 0)
-    for (int i = 0; i <= 50; ++i) times.push_back(horizon * i / 50);
-  json prediction = json::object();
-  std::string prediction_error;
-  if (!o.collect) {
-    try {
-      prediction = predict(o, times);
-    } catch (const std::exception& e) {
-      prediction_error = e.what();
-    }
-  }
-  for (const auto& m : net.measures) {
-    if (m.kind != analysis::MeasureKind::kProbability) continue;
-    std::uint64_t k = 0;
-    for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m.name, false);
-    const std::uint64_t n = episodes.size();
-    const auto [lo, hi] = wilson_interval(k, n, kZ95);
-    json entry = {{"definition", m.definition}, {"count", k}, {"n", n},
-                  {"proportion", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
-                  {"interval", {lo, hi}}, {"confidence", 0.95}};
-    if (prediction.contains("measures") && prediction["measures"].contains(m.name)) {
-      const double p = prediction["measures"][m.name];
-      entry["prediction"] = p;
-      entry["inside"] = p >= lo && p <= hi;
-    }
-    // The share of simulated time the measure held: batch means over the episodes (each
-    // episode one batch), with a normal interval; the steady-state prediction applies.
-    std::vector<double> shares;
-    for (const json& e : episodes)
-      if (e.contains("time_share") && e["time_share"].contains(m.name)) shares.push_back(e["time_share"][m.name]);
-    if (!shares.empty()) {
-      double mean = 0, var = 0;
-      for (double v : shares) mean += v;
-      mean /= static_cast<double>(shares.size());
-      for (double v : shares) var += (v - mean) * (v - mean);
-      const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) / static_cast<double>(shares.size())) : 0.0;
-      entry["time_share"] = {{"mean", mean}, {"standard_error", se}, {"batches", shares.size()},
-                             {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
-    }
-    measured[m.name] = entry;
-  }
-  json curve = json::object();
-  if (!times.empty() && prediction.contains("until_curve")) {
-    curve = {{"condition", until}, {"times", times}, {"predicted", prediction["until_curve"]["values"]},
-             {"measured", measured_curve(episodes, times)}};
-  }
-  // Messages and time per action, from the robots' stop lines.
-  json messages = {{"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};
-  json action_time = json::object();
-  double total_time = 0;
-  for (const json& e : episodes) total_time += e.value("time", 0.0);
-  for (const std::string& r : robots) {
-    for (const json& line : read_json_lines(dir / "traces" / (r + ".jsonl"))) {
-      if (line.value("ev", "") != "stop") continue;
-      const json links = line.value("links", json::object()), times_per_action = line.value("action_time", json::object());
-      for (const auto& [link, c] : links.items())
-        for (const char* key : {"sent", "dropped", "delivered", "discarded", "rejected"})
-          messages[key] = messages[key].get<std::uint64_t>() + c.value(key, std::uint64_t{0});
-      for (const auto& [place, secs] : times_per_action.items())
-        action_time[place] = total_time > 0 ? secs.get<double>() / total_time : 0.0;
-    }
-  }
+  const json measured = measure_point(net, episodes, predicted);
+  const json curve = until.empty() ? json::object() : curve_of(until, grid, episodes, predicted);
+  const auto [messages, action_time] = robot_counts(dir, robots, episodes);
+  const json& prediction = predicted.handwritten;
   report.point = {{"parameters", parameters},
                   {"world", o.world},
                   {"episodes_requested", o.episodes},
@@ -403,7 +517,11 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                   {"verdicts", prediction.value("verdicts", json::array())},
                   {"states", prediction.value("states", 0)},
                   {"seconds", std::chrono::duration<double>(SteadyClock::now() - start).count()}};
-  if (!prediction_error.empty()) report.point["prediction_error"] = prediction_error;
+  if (!predicted.error.empty()) report.point["prediction_error"] = predicted.error;
+  if (!o.identified.empty()) {
+    report.point["identified_scenario"] = fs::absolute(o.identified).string();
+    if (!predicted.identified_error.empty()) report.point["identified_error"] = predicted.identified_error;
+  }
   if (!failure.empty()) report.point["failure"] = failure;
   report.message = failure;
   // Per-episode rows.

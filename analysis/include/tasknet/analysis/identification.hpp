@@ -100,6 +100,8 @@ TeamRecord collection_record(const std::vector<std::string>& predicates, const s
 // it sets (used to tell which robot's action caused a change).
 struct PredicateEffect {
   std::vector<std::pair<std::uint32_t, bool>> needs, sets;
+  std::string transition;  // its id in the model
+  double rate = 0;         // exponential: its rate; 0 for an immediate one
 };
 
 struct ActionScope {
@@ -124,9 +126,10 @@ struct TeamScope {
 // the robot's own predicates and those its model names (limited to `episodes.predicates`, when
 // the scenario lists them, plus the action's running-conditions and desired effects).
 TeamScope team_scope(const Scenario& scenario, const ExpandedNet& expanded);
-// The §7.1 collection: one robot, every action over the same predicates.
+// The §7.1 collection: one robot, every action over the same predicates; with `scenario`, each
+// action's hand-written transitions too (for the comparison with the hand-written models).
 TeamScope collection_scope(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                           const std::string& robot = "R1");
+                           const std::string& robot = "R1", const Scenario* scenario = nullptr);
 
 struct IdentificationOptions {
   bool phases = true;             // fit phase-type chains to stays that are not exponential
@@ -207,6 +210,28 @@ Identification identify(const std::vector<std::string>& predicates, const std::v
 // w<k> on its predicates, and its events come after it with the chain's last rate shared in the
 // proportions they were seen. Every model passes the thesis rules (read back by the model reader).
 std::vector<Model> identified_action_models(const Identification& identification);
+
+// ---------------------------------------------------------------------------- against the hand-written models
+
+// The hand-written transitions an identified event corresponds to: those of the same action
+// enabled in the event's state (as far as the state says) that make the same change up to side
+// effects (all of the event's changes are the transition's, or the other way round); their
+// summed rate (none: the hand-written model has no such outcome).
+struct Counterpart {
+  std::vector<std::string> transitions;
+  double rate = 0;
+};
+Counterpart handwritten_counterpart(const ActionScope& scope, const std::vector<std::string>& predicates,
+                                    const IdentifiedAction& action, const IdentifiedEvent& event);
+
+// Where the identified models depart most from the hand-written ones, in words: outcomes the
+// hand-written models do not have, and stays whose mean differs most from the hand-written one.
+// Largest first (weight: occurrences, or stays × |log of the ratio of the means|).
+struct Departure {
+  std::string text;
+  double weight = 0;
+};
+std::vector<Departure> departures(const TeamScope& scope, const Identification& identification);
 
 // The files of a scenario that analyses the same tasks with the identified models: a model file
 // (the environment models reduced to their places — observation models kept —, the identified

@@ -35,6 +35,7 @@ struct LaunchOptions {
   std::string restart = "none";     // none | restart
   bool progress = true;
   bool collect = false;             // robots run the data collection experiment (§7.1), no prediction
+  std::string identified;           // a second model to predict with (tasknet identify's scenario.yaml)
 };
 
 struct LaunchReport {
@@ -47,6 +48,10 @@ struct LaunchReport {
 // DIR/results.json. Throws analysis::InputError on bad input before anything starts.
 LaunchReport launch_point(const LaunchOptions& options, const std::atomic<bool>& interrupted);
 
+// Everything a launch's results depend on (the scenario's and model files' content included): a
+// finished point is reused only when this is unchanged.
+nlohmann::json launch_identity(const LaunchOptions& options);
+
 // The analyser's predictions for the options' scenario and parameters: per measure its value
 // (probability measures: steady state, which is the absorption probability for absorbing
 // chains) and, for `until`, the transient curve P(condition by t) on `times`.
@@ -55,6 +60,7 @@ nlohmann::json predict(const LaunchOptions& options, const std::vector<double>& 
 struct ExperimentOptions {
   std::string file;
   std::string out;  // overrides the file's `out`
+  std::string identified;  // overrides the file's `identified`
   bool progress = true;
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).

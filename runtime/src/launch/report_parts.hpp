@@ -1,0 +1,29 @@
+#pragma once
+// Pieces of the report page shared by its sections: HTML escaping, number formatting, the
+// curve plot, and the identification section (report_identification.cpp).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace tasknet::runtime {
+
+std::string esc(const std::string& s);
+std::string fmt(double v, int digits = 3);
+
+// Probabilities over time: one polyline per curve on [0, times[shown − 1]], ticks on both axes,
+// a legend below.
+struct Curve {
+  const nlohmann::json* values;
+  const char* css_class;
+  const char* colour;
+  std::string label;
+  bool step = false;  // a measured share: flat between the grid's times
+};
+std::string curves_svg(const nlohmann::json& times, std::size_t shown, const std::vector<Curve>& curves,
+                       const std::string& aria, int w, int h);
+
+// The identification section of a results file written by tasknet identify.
+std::string identification_section(const nlohmann::json& identification);
+
+}  // namespace tasknet::runtime

@@ -1,0 +1,116 @@
+// Team identification with real processes over real DDS (domains 142–143): a team whose models
+// are known (the GSPN world) is identified from its own traces, and the PASS identified on the
+// ODE field predicts fresh runs at every loss level (a system test, minutes long).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "support/process.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kSource = TASKNET_SOURCE_DIR;
+constexpr double kZ99 = 2.5758293035489004;
+
+json read_json(const fs::path& f) {
+  std::ifstream in(f);
+  return json::parse(in);
+}
+
+// The PASS in the GSPN world: every action rate is 1 (Table 6.2 row 1), the world fires the
+// hand-written models. Identified from 400 episodes, every event seen at least 30 times must be a
+// hand-written transition, its rate within four standard errors (λ/√n for n events) of that
+// transition's rate.
+TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
+  const fs::path out = testing::fresh_directory("team_identify_gspn");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto run = testing::run_process({TASKNET_BINARY, "launch", pass, "--world", "gspn", "--episodes", "400", "--loss",
+                                         "0.3", "--until", "pass_success", "--seed", "4", "--domain", "142", "--out",
+                                         (out / "run").string(), "--no-progress"},
+                                        300s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto id = testing::run_process({TASKNET_BINARY, "identify", pass, "--from", (out / "run").string(), "--out",
+                                        (out / "ident").string(), "--no-progress"},
+                                       120s);
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  const json results = read_json(out / "ident" / "results.json");
+  const json& ident = results["identification"];
+  EXPECT_TRUE(ident["team"].get<bool>());
+  std::size_t checked = 0;
+  for (const json& a : ident["actions"])
+    for (const json& e : a["events"]) {
+      const double n = e["count"];
+      if (n < 30) continue;
+      ASSERT_TRUE(e["handwritten"].is_object()) << a["name"] << " " << e.dump();
+      const double expected = e["handwritten"]["rate"], rate = e["rate"];
+      EXPECT_NEAR(rate, expected, 4 * expected / std::sqrt(n)) << a["name"] << " " << e.dump();
+      ++checked;
+    }
+  EXPECT_GE(checked, 4u);  // Go2ReceiverPosture, Dribble2KickerPosture, PassBallToR2 from two zones
+  // The channel the robots saw is the model's (loss 0.3, mean delay 0.5 s).
+  ASSERT_EQ(ident["channel"].size(), 1u);
+  for (const json& m : ident["channel"][0]["messages"]) EXPECT_TRUE(m["agrees"].get<bool>()) << m.dump();
+  // The identified scenario is an ordinary one: its measure by name, comm.loss as an override.
+  const auto analyse = testing::run_process({TASKNET_BINARY, "analyse", (out / "ident" / "scenario.yaml").string(),
+                                             "--set", "comm.loss=0.3"},
+                                            120s);
+  ASSERT_EQ(analyse.exit_code, 0) << analyse.err;
+  EXPECT_NE(analyse.out.find("pass_success"), std::string::npos);
+}
+
+// The measurement, as a test: the PASS identified on the field from runs at loss 0 and
+// 0.5 only, then fresh runs (seeds never used for identification), 300 episodes at 0, 0.1, 0.3,
+// 0.5 and one level drawn at random (printed): every identified prediction of pass_success inside
+// the measured 99 % Wilson interval, and the largest gap between the identified P(pass by t) and
+// the measured share (Kolmogorov–Smirnov, on the report's grid) at most 0.10.
+TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
+  const fs::path out = testing::fresh_directory("team_identify_field");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto id = testing::run_process({TASKNET_BINARY, "identify", pass, "--collect-set", "comm.loss=0", "--collect-set",
+                                        "comm.loss=0.5", "--episodes", "300", "--seed", "101", "--max-time", "30",
+                                        "--domain", "143", "--out", (out / "ident").string(), "--no-progress"},
+                                       1200s);
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  std::random_device device;
+  const double level = std::round(std::uniform_real_distribution<double>(0.05, 0.95)(device) * 100) / 100;
+  std::cout << "the randomly chosen loss level: " << level << std::endl;
+  RecordProperty("random_loss_level", std::to_string(level));
+  {
+    std::ofstream x(out / "sweep.yaml");
+    x << "format: tasknet-experiment/1\nscenario: " << pass << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: 143\n"
+      << "until: pass_success\nmax_time: 30\nidentified: " << (out / "ident" / "scenario.yaml").string()
+      << "\nsweep:\n  loss: [0, 0.1, 0.3, 0.5, " << level << "]\n";
+  }
+  const auto sweep = testing::run_process({TASKNET_BINARY, "experiment", (out / "sweep.yaml").string(), "--out",
+                                           (out / "sweep").string(), "--no-progress"},
+                                          2400s);
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const json results = read_json(out / "sweep" / "results.json");
+  ASSERT_EQ(results["points"].size(), 5u);
+  for (const json& p : results["points"]) {
+    const json& m = p["measures"]["pass_success"];
+    ASSERT_EQ(m["n"], 300) << p["label"];
+    const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], kZ99);
+    const double predicted = m["identified_prediction"];
+    EXPECT_GE(predicted, lo) << p["label"] << ": " << m.dump();
+    EXPECT_LE(predicted, hi) << p["label"] << ": " << m.dump();
+    EXPECT_LE(p["curve"]["ks"]["identified"].get<double>(), 0.10) << p["label"];
+    std::cout << p["label"] << ": identified " << predicted << ", measured " << m["proportion"] << " [" << lo << ", " << hi
+              << "], KS identified " << p["curve"]["ks"]["identified"] << ", hand-written " << p["curve"]["ks"]["handwritten"]
+              << std::endl;
+  }
+}
+
+}  // namespace
+}  // namespace tasknet
