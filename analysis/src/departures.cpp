@@ -55,17 +55,30 @@ std::string changes_text(const IdentifiedAction& a, const IdentifiedEvent& e) {
   return joined(out);
 }
 
-// Whether a hand-written transition enabled in state `s` loses the running-condition too (then
-// losing it is how the action ends, as in a pass that lets go of the ball, not a failure).
-bool loses_too(const ActionScope& scope, const std::vector<std::string>& predicates, const IdentifiedAction& a,
-               std::size_t s, const Condition& c) {
-  const auto p = std::find(predicates.begin(), predicates.end(), c.predicate);
-  if (p == predicates.end()) return false;
-  const auto index = static_cast<std::uint32_t>(p - predicates.begin());
+// Whether a hand-written transition enabled in the event's state makes one of its changes (a
+// pass that lets go of the ball: the kick, landing somewhere else than the model says).
+bool shares_a_change(const ActionScope& scope, const std::vector<std::string>& predicates, const IdentifiedAction& a,
+                     const IdentifiedEvent& ev) {
   return std::any_of(scope.handwritten.begin(), scope.handwritten.end(), [&](const PredicateEffect& e) {
-    return enabled_in(e, a, predicates, s) &&
-           std::find(e.sets.begin(), e.sets.end(), std::make_pair(index, !c.value)) != e.sets.end();
+    if (!enabled_in(e, a, predicates, ev.from)) return false;
+    for (std::size_t i = 0; i < a.variables.size(); ++i) {
+      if (a.states[ev.from][i] == a.states[ev.to][i]) continue;
+      const auto p = std::find(predicates.begin(), predicates.end(), a.variables[i]);
+      const auto index = static_cast<std::uint32_t>(p - predicates.begin());
+      if (std::find(e.sets.begin(), e.sets.end(), std::make_pair(index, a.states[ev.to][i])) != e.sets.end()) return true;
+    }
+    return false;
   });
+}
+
+// The state's most frequent event, if the hand-written model has it: then the stay's length is
+// comparable with the hand-written model's.
+bool ends_as_written(const ActionScope& scope, const std::vector<std::string>& predicates, const IdentifiedAction& a,
+                     std::size_t s) {
+  const IdentifiedEvent* top = nullptr;
+  for (const IdentifiedEvent& e : a.events)
+    if (e.from == s && (!top || e.count > top->count)) top = &e;
+  return top && !handwritten_counterpart(scope, predicates, a, *top).transitions.empty();
 }
 
 }  // namespace
@@ -111,10 +124,12 @@ std::vector<Departure> departures(const TeamScope& scope, const Identification& 
       if (!handwritten_counterpart(*s, scope.predicates, a, e).transitions.empty()) continue;
       auto& m = missing[changes_text(a, e)];
       m.first += e.count;
+      // A failure loses a running-condition in a way no hand-written transition of the state
+      // comes near (one that shares a change with it is the same outcome, ending differently).
+      if (shares_a_change(*s, scope.predicates, a, e)) continue;
       for (std::size_t i = 0; i < a.variables.size(); ++i)
         for (const Condition& c : a.running)
-          if (c.predicate == a.variables[i] && a.states[e.from][i] == c.value && a.states[e.to][i] != c.value &&
-              !loses_too(*s, scope.predicates, a, e.from, c))
+          if (c.predicate == a.variables[i] && a.states[e.from][i] == c.value && a.states[e.to][i] != c.value)
             m.second = literal(c.predicate, c.value);
     }
     const double runs = static_cast<double>(std::max<std::uint64_t>(1, a.selections));
@@ -133,7 +148,7 @@ std::vector<Departure> departures(const TeamScope& scope, const Identification& 
     // Stays whose length differs most from the hand-written model's.
     for (std::size_t st = 0; st < a.states.size(); ++st) {
       const IdentifiedStay& stay = a.stays[st];
-      if (stay.moments.completed < 10 || !(stay.moments.mean > 0)) continue;
+      if (stay.moments.completed < 10 || !(stay.moments.mean > 0) || !ends_as_written(*s, scope.predicates, a, st)) continue;
       double rate = 0;
       for (const PredicateEffect& e : s->handwritten)
         if (enabled_in(e, a, scope.predicates, st)) rate += e.rate;

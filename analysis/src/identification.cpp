@@ -138,6 +138,10 @@ TeamScope collection_scope(const std::vector<std::string>& predicates, const std
       if (const Model* m = find_model(*scenario, a.name)) as.handwritten = effects_of(*m, position);
     scope.actions.push_back(std::move(as));
   }
+  if (scenario)
+    for (const std::string& name : scenario->episodes.environment)
+      if (const Model* m = find_model(*scenario, name))
+        for (PredicateEffect& e : effects_of(*m, position)) scope.environment.push_back(std::move(e));
   return scope;
 }
 
@@ -195,6 +199,9 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
     const auto it = std::find(scope.robots.begin(), scope.robots.end(), who);
     scope.owner.push_back(it == scope.robots.end() ? -1 : static_cast<int>(it - scope.robots.begin()));
   }
+  for (const std::string& name : s.episodes.environment)
+    if (const Model* m = find_model(s, name))
+      for (PredicateEffect& e : effects_of(*m, position)) scope.environment.push_back(std::move(e));
   const std::set<std::string> listed(s.episodes.predicates.begin(), s.episodes.predicates.end());
   for (std::size_t r = 0; r < scope.robots.size(); ++r) {
     std::set<std::string> seen;
@@ -350,27 +357,23 @@ class Estimator {
     values_ = first;  // for the count of first states
   }
 
-  // Which robot made each change of a step (index into robots; −1: nobody).
+  // Which robot made each change of a step (index into robots; −1: nobody; kWorld: a kept
+  // environment model).
   std::vector<int> attribute(const std::vector<std::uint32_t>& changed) const {
     std::vector<int> who;
     for (std::uint32_t p : changed) {
+      if (explains(scope_.environment, p, !values_[p])) {
+        who.push_back(kWorld);
+        continue;
+      }
       if (scope_.attribute_all) {
         who.push_back(running_[0].work ? 0 : -1);
         continue;
       }
       const bool value = !values_[p];
       std::vector<int> explainers;
-      for (std::size_t r = 0; r < running_.size(); ++r) {
-        if (!running_[r].work) continue;
-        for (const PredicateEffect& e : running_[r].work->scope->handwritten) {
-          const bool sets = std::find(e.sets.begin(), e.sets.end(), std::make_pair(p, value)) != e.sets.end();
-          const bool enabled = std::all_of(e.needs.begin(), e.needs.end(), [&](const auto& n) { return values_[n.first] == n.second; });
-          if (sets && enabled) {
-            explainers.push_back(static_cast<int>(r));
-            break;
-          }
-        }
-      }
+      for (std::size_t r = 0; r < running_.size(); ++r)
+        if (running_[r].work && explains(running_[r].work->scope->handwritten, p, value)) explainers.push_back(static_cast<int>(r));
       const int owner = scope_.owner[p];
       if (!explainers.empty()) {
         who.push_back(std::find(explainers.begin(), explainers.end(), owner) != explainers.end() ? owner : explainers.front());
@@ -381,6 +384,16 @@ class Estimator {
       }
     }
     return who;
+  }
+
+  static constexpr int kWorld = -2;
+
+  // Whether one of the transitions, enabled before the change, sets predicate p to `value`.
+  bool explains(const std::vector<PredicateEffect>& transitions, std::uint32_t p, bool value) const {
+    return std::any_of(transitions.begin(), transitions.end(), [&](const PredicateEffect& e) {
+      return std::find(e.sets.begin(), e.sets.end(), std::make_pair(p, value)) != e.sets.end() &&
+             std::all_of(e.needs.begin(), e.needs.end(), [&](const auto& n) { return values_[n.first] == n.second; });
+    });
   }
 
   // A shared predicate no hand-written transition explains (the ball's zone while a robot
@@ -439,7 +452,8 @@ class Estimator {
         run.since = step.time;
       }
     }
-    id_.unattributed += std::any_of(who.begin(), who.end(), [](int w) { return w < 0; });
+    id_.unattributed += std::any_of(who.begin(), who.end(), [](int w) { return w == -1; });
+    id_.environmental += std::any_of(who.begin(), who.end(), [](int w) { return w == kWorld; });
     values_ = std::move(next);
   }
 

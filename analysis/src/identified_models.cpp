@@ -157,12 +157,14 @@ std::vector<Model> identified_action_models(const Identification& id) {
 
 namespace {
 
-// Environment models the robots run as their perception (observation models) stay whole.
+// Environment models the robots run as their perception (observation models) stay whole; so do
+// those the scenario keeps (`episodes.environment`).
 std::set<std::string> observation_models(const Scenario& s, const ExpandedNet& expanded) {
   std::set<std::string> out;
-  for (const std::string& r : s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots)
-    for (TransitionIndex t : PlanProgram::build(s, expanded, r).perception_transitions())
-      out.insert(expanded.transition_origin[t].model);
+  for (const std::string& r : s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots) {
+    const PlanProgram program = PlanProgram::build(s, expanded, r);
+    for (TransitionIndex t : program.perception_transitions()) out.insert(expanded.transition_origin[t].model);
+  }
   return out;
 }
 
@@ -187,6 +189,37 @@ std::string scenario_text(const Scenario& original, const Identification& id, co
   YAML::Node assumptions(YAML::NodeType::Sequence);
   assumptions.push_back("The actions " + joined({identified.begin(), identified.end()}) + " are identified from " +
                         std::to_string(id.episodes) + " episodes; the environment's changes are part of them.");
+  // The models are those of the runs' variant: a variant group that changes the model files
+  // would select models nobody identified, so only the runs' value of it is kept; the
+  // environment is the one the runs had (variants may still change it: every environment model
+  // of the files is in the identified file).
+  if (!original.request.environment.empty()) {
+    YAML::Node environment(YAML::NodeType::Sequence);
+    for (const std::string& e : original.request.environment) environment.push_back(e);
+    root["environment"] = environment;
+  }
+  if (root["variants"].IsMap()) {
+    std::vector<std::string> dropped;
+    for (const auto& group : root["variants"]) {
+      bool changes_models = false;
+      if (group.second.IsMap())
+        for (const auto& variant : group.second)
+          changes_models = changes_models || (variant.second.IsMap() && variant.second["models"]);
+      if (changes_models) dropped.push_back(group.first.as<std::string>());
+    }
+    for (const std::string& g : dropped) {
+      std::string chosen;
+      for (const std::string& o : original.overrides)
+        if (o.rfind(g + "=", 0) == 0) chosen = o.substr(g.size() + 1);
+      root["variants"].remove(g);
+      // The identified variant stays selectable (as it is: its models are these), the others go.
+      if (!chosen.empty()) root["variants"][g][chosen] = YAML::Node(YAML::NodeType::Map);
+      assumptions.push_back("The variant group '" + g + "' chooses model files; the identified models are those of " +
+                            (chosen.empty() ? "the scenario as written" : g + "=" + chosen) +
+                            ", the only value of the group kept.");
+    }
+    if (root["variants"].size() == 0) root.remove("variants");
+  }
   root["assumptions"] = assumptions;
   // The identification starts where the recorded episodes started.
   YAML::Node initial(YAML::NodeType::Sequence);
@@ -231,10 +264,8 @@ namespace {
 // The models of the original scenario's files as written (templates not instantiated).
 std::vector<Model> written_models(const Scenario& original) {
   std::vector<Model> out;
-  const YAML::Node root = YAML::LoadFile(original.file);
-  const auto dir = std::filesystem::path(original.file).parent_path();
-  for (const auto& item : root["models"])
-    for (Model& m : read_model_file((dir / item.as<std::string>()).lexically_normal().string())) out.push_back(std::move(m));
+  for (const std::string& file : original.model_files)
+    for (Model& m : read_model_file(file)) out.push_back(std::move(m));
   return out;
 }
 
@@ -255,7 +286,8 @@ IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedN
   std::set<std::string> identified, unchanged, observation_templates;
   for (const IdentifiedAction& a : id.actions)
     if (!a.states.empty()) identified.insert(a.name);
-  const std::set<std::string> observations = observation_models(original, expanded);
+  std::set<std::string> observations = observation_models(original, expanded);
+  observations.insert(original.episodes.environment.begin(), original.episodes.environment.end());
   for (const std::string& o : observations)
     if (auto it = original.template_of.find(o); it != original.template_of.end()) observation_templates.insert(it->second);
   for (const Model& m : original.request.models)

@@ -246,6 +246,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     if (!std::filesystem::exists(model_path))
       throw InputError(location_of(file, item), "model file '" + relative + "' does not exist");
     for (Model& m : read_model_file(model_path)) templates.push_back(std::move(m));
+    s.model_files.push_back(model_path);
   }
   // Rate and weight overrides, by template or instance name.
   std::map<std::string, std::pair<double, SourceLocation>> rates, weights;
@@ -360,6 +361,20 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
           throw InputError(location_of(file, item), "'episodes.predicates': '" + name + "' is listed twice");
         s.episodes.predicates.push_back(name);
         s.episodes.predicate_locations.push_back(location_of(file, item));
+      }
+    }
+    if (YAML::Node kept = m.get("environment"); kept.IsDefined()) {
+      if (!kept.IsSequence())
+        throw InputError(location_of(file, kept), "'episodes.environment' must be a list of environment models");
+      for (const auto& item : kept) {
+        const std::string name = scalar_string(file, item, "an environment model");
+        std::vector<std::string> concrete = instances_of.count(name) ? instances_of[name] : std::vector<std::string>{name};
+        for (const std::string& c : concrete) {
+          bool found = false;
+          for (const Model& model : s.request.models) found = found || (model.name == c && model.kind == ModelKind::kEnvironment);
+          if (!found) throw InputError(location_of(file, item), "'episodes.environment': no environment model named '" + name + "'");
+          s.episodes.environment.push_back(c);
+        }
       }
     }
     m.finish();

@@ -16,6 +16,9 @@ models: [models/multi_robot.yaml, models/soccer_tasks.yaml, models/supporter_per
 environment: [BallPosition, RxPosition, RxHasBall, RxCloseToBall, BallReset]
 base: RxCoordinated_Soccer
 initial: [BallMidField, R1MidField, R2MidField, R3MidField, R1SeeBall, R2SeeBall, R3SeeBall]
+episodes:
+  # The field puts a scored ball back by itself: identification keeps BallReset as written.
+  environment: [BallReset]
 measures:
   catchers_0: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 0"
   catchers_1: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 1"

@@ -24,11 +24,44 @@ episodes:
   predicates: [BallOwnGoal, BallNearOwnGoal, BallMidField, BallNearOppGoal, BallOppGoal, BallMovingToOwnGoal,
                BallMovingToOppGoal, NearOwnGoal, MidField, NearOppGoal, HasBall, IsBehindBall, NearBall, SeeBall,
                GoalOpportunity, Aimable2Score]
+  # The field puts a scored ball back by itself (play=on): identification keeps BallReset as written.
+  environment: [BallReset]
 measures:
   goal: BallOppGoal
   own_goal: BallOwnGoal
 times: "0:60:1"
 variants:
+  # §7.3.4.2: play on — a scored ball goes back to the midfield, the robot starts in the centre
+  # and plays until max_time (no episode end); the measures are the places of Table 7.4.
+  play:
+    "off": {}
+    "on":
+      environment: [Ball, Robot, Possession, Nearness, BallReset]
+      initial: [BallMidField, MidField, SeeBall, BallStopped, RobotStopped]
+      episodes: {end: ""}
+      measures:
+        # Table 7.4: the share of time each action runs and each predicate holds.
+        action_MoveBehindBall: "#action.MoveBehindBall > 0"
+        action_CatchBall: "#action.CatchBall > 0"
+        action_Dribble2Goal: "#action.Dribble2Goal > 0"
+        action_Aim2Score: "#action.Aim2Score > 0"
+        action_Kick2Goal: "#action.Kick2Goal > 0"
+        predicate_BallOwnGoal: "BallOwnGoal"
+        predicate_BallNearOwnGoal: "BallNearOwnGoal"
+        predicate_BallMidField: "BallMidField"
+        predicate_BallNearOppGoal: "BallNearOppGoal"
+        predicate_BallOppGoal: "BallOppGoal"
+        predicate_BallMovingToOwnGoal: "BallMovingToOwnGoal"
+        predicate_BallMovingToOppGoal: "BallMovingToOppGoal"
+        predicate_NearOwnGoal: "NearOwnGoal"
+        predicate_MidField: "MidField"
+        predicate_NearOppGoal: "NearOppGoal"
+        predicate_HasBall: "HasBall"
+        predicate_IsBehindBall: "IsBehindBall"
+        predicate_NearBall: "NearBall"
+        predicate_SeeBall: "SeeBall"
+        predicate_GoalOpportunity: "GoalOpportunity"
+        predicate_Aimable2Score: "Aimable2Score"
   task:
     Shoot_First: {weights: {Score_Goal.t_aim: 1, Score_Goal.t_dribble: 0}}
     Shoot_50_50: {weights: {Score_Goal.t_aim: 1, Score_Goal.t_dribble: 1}}

@@ -19,6 +19,8 @@ initial: [BallMidField, R1MidField, R1SeeBall, R1HasBall, R1CloseToBall, R2MidFi
 comm: {model: delay_loss, success_rate: 1, failure_rate: 1}
 measures:
   pass_success: "#action.R2StandBy > 0"
+episodes:
+  end: "#action.R2StandBy > 0"   # a run of the team ends with the pass (tasknet identify records such runs)
 times: "0:20:0.5"
 variants:
   row:

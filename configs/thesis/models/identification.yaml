@@ -29,6 +29,14 @@ models:
       lose_aim: {rate: 0.2, in: [p.Aimable2Score], out: [p.NOT_Aimable2Score]}
       aimable_midfield: {rate: 0.5, in: [p.NOT_Aimable2Score], test: [p.HasBall, p.MidField], out: [p.Aimable2Score]}
       kick_over: {rate: 1, in: [p.BallKicked], out: [p.NOT_BallKicked]}
+  # §7.3.4.2, Fig. 7.11 (reconstructed): a scored ball is put back in the midfield. The field does
+  # it 1 s after the goal; the model's rate is 1 (the same mean).
+  - name: BallReset
+    kind: environment
+    places: {p.BallOppGoal: 0, p.BallOwnGoal: 0, p.BallMidField: 0}
+    transitions:
+      reset_opp: {rate: 1, in: [p.BallOppGoal], out: [p.BallMidField]}
+      reset_own: {rate: 1, in: [p.BallOwnGoal], out: [p.BallMidField]}
   - name: Nearness
     kind: environment
     places: {p.NearBall: 0, p.NOT_NearBall: 0, p.NearOwnGoal: 0, p.MidField: 0, p.NearOppGoal: 0,

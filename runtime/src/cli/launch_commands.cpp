@@ -104,7 +104,10 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
                     "comm.loss=0.5), seeds --seed, --seed+1, ...");
     sub->add_flag("--no-phases", [o](std::int64_t) { o->phases = false; },
                   "Exponential stays only (the thesis's §7.2), no phase-type chains");
-    sub->add_option("--max-stages", o->max_stages, "Stages of a phase-type chain, at most")->capture_default_str();
+    auto stages = std::make_shared<int>(0);
+    auto* stages_option = sub->add_option("--max-stages", *stages,
+                                          "Stages of a phase-type chain, at most (default: 100 for one robot, 20 for "
+                                          "a team, whose robots' chains multiply the states)");
     sub->add_option("--compare", o->compare_episodes, "Fresh episodes of the task to compare the predictions with (0: none)")
         ->capture_default_str();
     sub->add_option("--compare-set", o->compare_sets,
@@ -118,7 +121,10 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
         ->required();
     sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
     sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
-    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); }; });
+    sub->callback([o, stages, stages_option, &ctx] {
+      if (stages_option->count() > 0) o->max_stages = *stages;
+      ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); };
+    });
   }
   {
     auto dir = std::make_shared<std::string>();

@@ -113,6 +113,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
           {"initial", initial},
           {"initial_episodes", id.initial_episodes},
           {"unattributed", id.unattributed},
+          {"environmental", id.environmental},
           {"actions", actions},
           {"pooling", pooling},
           {"options",
@@ -258,10 +259,12 @@ struct Recorded {
   std::size_t stalled = 0, episodes = 0;
 };
 
-analysis::IdentificationOptions estimation_options(const IdentifyOptions& o) {
+// One robot runs one chain at a time, so long chains cost little; the chains of a team's robots
+// run together and multiply the states.
+analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, bool team) {
   analysis::IdentificationOptions e;
   e.phases = o.phases;
-  e.fit.max_stages = static_cast<std::size_t>(o.max_stages);
+  e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
   return e;
 }
 
@@ -278,7 +281,7 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
   const std::vector<analysis::CollectedEpisode> episodes =
       read_collection((fs::path(collect.out) / "traces" / (robot + ".jsonl")).string());
   r.scope = analysis::collection_scope(predicates, actions, robot, &scenario);
-  r.id = analysis::identify_team(r.scope, analysis::collection_record(predicates, episodes, robot), estimation_options(o));
+  r.id = analysis::identify_team(r.scope, analysis::collection_record(predicates, episodes, robot), estimation_options(o, false));
   try {
     const json collected = json::parse(analysis::read_text_file((fs::path(collect.out) / "results.json").string()));
     r.stalled = collected["points"][0]["ends"].value("stalled", 0);
@@ -291,7 +294,7 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
 
 // A team (or any scenario with --from): the robots' own traces of their plan, robot by robot.
 Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
-                     const std::string& measure, const std::atomic<bool>& interrupted) {
+                     const std::atomic<bool>& interrupted) {
   Recorded r;
   std::vector<std::string> dirs = o.from;
   if (dirs.empty()) {
@@ -300,8 +303,7 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
     for (std::size_t i = 0; i < settings.size(); ++i) {
       LaunchOptions run = recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
       if (!settings[i].empty()) run.sets.push_back(settings[i]);
-      run.seed = o.seed + i;
-      run.until = measure;
+      run.seed = o.seed + i;  // episodes end as the scenario says (episodes.end), else at max_time
       const std::string what = "team run" + (settings[i].empty() ? std::string() : " with " + settings[i]);
       if ((r.status = record(run, what, o.progress, interrupted)) != 0) return r;
       dirs.push_back(run.out);
@@ -329,7 +331,7 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
       r.stalled += line.value("end", "") == "stalled";
     }
   }
-  r.id = analysis::identify_team(scope, all, estimation_options(o));
+  r.id = analysis::identify_team(scope, all, estimation_options(o, true));
   return r;
 }
 
@@ -392,7 +394,8 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
   if (o.compare_episodes < 0) throw InputError({"--compare", 0}, "must be ≥ 0");
-  if (o.max_stages < 1 || o.max_stages > 1000) throw InputError({"--max-stages", 0}, "must be in 1..1000");
+  if (o.max_stages && (*o.max_stages < 1 || *o.max_stages > 1000))
+    throw InputError({"--max-stages", 0}, "must be in 1..1000");
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
@@ -417,7 +420,7 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const fs::path dir = o.out;
   fs::create_directories(dir);
 
-  const Recorded rec = team ? record_team(o, scenario, net, measure, interrupted) : collect_one_robot(o, scenario, net, interrupted);
+  const Recorded rec = team ? record_team(o, scenario, net, interrupted) : collect_one_robot(o, scenario, net, interrupted);
   if (rec.status != 0) return rec.status;
   // Stalled episodes mean the robots got stuck (an obstacle, a ball out of sight): their data is
   // thin, and the user should know.

@@ -118,6 +118,9 @@ struct TeamScope {
   std::vector<std::string> predicates;  // the world's predicates (no communication or observation ones)
   std::vector<int> owner;               // per predicate: the robot it is about (index), or −1: the team's
   std::vector<ActionScope> actions;
+  // The transitions of the environment models kept as written (`episodes.environment`): a change
+  // one of them explains is the world's own, no action's.
+  std::vector<PredicateEffect> environment;
   // One robot running the §7.1 collection: every change of a variable is its running action's.
   bool attribute_all = false;
 };
@@ -191,7 +194,8 @@ struct Identification {
   std::vector<PoolingTest> pooling;
   std::size_t episodes = 0;
   double seconds = 0;                // simulated time observed
-  std::uint64_t unattributed = 0;    // changes no running action made (not in any model)
+  std::uint64_t unattributed = 0;    // updates with a change no running action made (not in any model)
+  std::uint64_t environmental = 0;   // updates with a change a kept environment model made
   std::vector<bool> initial;         // the most frequent first state of an episode
   std::size_t initial_episodes = 0;  // how many episodes started there
   IdentificationOptions options;

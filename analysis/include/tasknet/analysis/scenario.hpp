@@ -23,6 +23,7 @@ struct Scenario {
   std::vector<std::string> robots;
   ExpansionRequest request;           // models instantiated for the robots
   std::map<std::string, std::string> template_of;  // instance model name → the model it was made from
+  std::vector<std::string> model_files;             // the model files read (variants applied)
   std::vector<std::pair<std::string, std::string>> measures;  // name, definition
   std::vector<double> times;          // default transient grid
   // Episodes of runs and of the data collection experiment (§7.1): conditions on predicates.
@@ -34,6 +35,9 @@ struct Scenario {
     // the environment models.
     std::vector<std::string> predicates;
     std::vector<SourceLocation> predicate_locations;  // where each is listed
+    // Environment models identification keeps as written (instances): their changes are the
+    // world's own (a scored ball put back in the midfield), not any action's.
+    std::vector<std::string> environment;
   } episodes;
   std::vector<std::string> overrides; // as applied, "key=value"
 };

@@ -74,7 +74,7 @@ struct IdentifyOptions {
   std::vector<std::string> from;    // identify from these finished runs instead of collecting
   std::vector<std::string> collect_sets;  // a team's collection: one run of the plan per KEY=VALUE
   bool phases = true;               // phase-type chains for regular stays
-  int max_stages = 20;
+  std::optional<int> max_stages;    // stages of a chain, at most (default: 100 for one robot, 20 for a team)
   int compare_episodes = 0;         // fresh runs of the task to compare with (0: none)
   std::vector<std::string> compare_sets;  // one comparison per KEY=VALUE (a task variant); none: the scenario as given
   std::string measure;              // the compared measure (default: the scenario's first)
