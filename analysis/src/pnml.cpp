@@ -215,13 +215,14 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
     NetBuilder::ArcKind kind;
     if (type == "normal") {
       kind = sp ? NetBuilder::ArcKind::kInput : NetBuilder::ArcKind::kOutput;
-    } else if (type == "inhibitor" || type == "test" || type == "read") {
+    } else if (type == "inhibitor" || type == "inhibition" || type == "test" || type == "read") {
+      // PIPE writes "inhibitor", Storm "inhibition".
       if (!sp)
         throw InputError(r.at(a), "arc '" + arc_name + "' of type " + type + " must go from a place to a transition");
-      kind = type == "inhibitor" ? NetBuilder::ArcKind::kInhibitor : NetBuilder::ArcKind::kTest;
+      kind = type == "inhibitor" || type == "inhibition" ? NetBuilder::ArcKind::kInhibitor : NetBuilder::ArcKind::kTest;
     } else {
       throw InputError(r.at(a), "arc '" + arc_name + "' has type '" + type +
-                                    "'; expected normal, inhibitor or test");
+                                    "'; expected normal, inhibitor (or inhibition), test or read");
     }
     builder.add_arc(sp ? *tt : *st, kind, sp ? *sp : *tp, multiplicity, r.at(a));
   }

@@ -359,8 +359,9 @@ class Explorer {
             const std::int64_t v = static_cast<std::int64_t>(m[p]) + graph_.policy_->delta_tokens()[i];
             if (v > graph_.codec_.max_value(p)) {
               if (v > 0xFFFFFFFFLL) {
-                result.status = ExplorationStatus::kUnbounded;
-                result.unbounded = UnboundedWitness{p, graph_.path_to(s), {t}};
+                // More tokens than a marking holds, without a witness of unboundedness: stop, and
+                // say the exploration did not finish (not that the net is unbounded).
+                result.status = ExplorationStatus::kLimitReached;
                 finish(result, started);
                 return result;
               }
@@ -551,10 +552,50 @@ class Explorer {
         w.prefix = graph_.path_to(a);
         std::vector<TransitionIndex> full = graph_.path_to(fresh);
         w.pump.assign(full.begin() + static_cast<std::ptrdiff_t>(w.prefix.size()), full.end());
-        return w;
+        if (pumps_for_ever(theirs, mine, w.pump)) return w;
       }
     }
     return std::nullopt;
+  }
+
+  // Whether the sequence that led from `from` to the larger `to` can be repeated for ever: with
+  // Δ = to − from, it stays fireable from from + nΔ for every n. Plain arcs only gain from more
+  // tokens; an inhibitor arc of a step must see no growth on its place, and (GSPN rule) no
+  // transition that would pre-empt a step — an immediate of higher priority, or any immediate
+  // before a timed step — may become enabled by the growth (Karp–Miller is not sound otherwise).
+  bool pumps_for_ever(const std::vector<Tokens>& from, const std::vector<Tokens>& to,
+                      const std::vector<TransitionIndex>& pump) const {
+    const std::size_t n = net_.place_count();
+    std::vector<std::int64_t> delta(n);
+    for (PlaceIndex p = 0; p < n; ++p) delta[p] = static_cast<std::int64_t>(to[p]) - static_cast<std::int64_t>(from[p]);
+    auto grows = [&](PlaceIndex p) { return delta[p] > 0; };
+    Marking m(from.begin(), from.end());
+    for (TransitionIndex t : pump) {
+      const Transition& tr = net_.transition(t);
+      for (const Arc& a : tr.inhibitors)
+        if (grows(a.place)) return false;
+      if (options_.rule == FiringRule::kGspn)
+        for (TransitionIndex u = 0; u < net_.transition_count(); ++u) {
+          const Transition& ur = net_.transition(u);
+          if (!ur.immediate() || !(ur.weight > 0)) continue;
+          if (tr.immediate() && ur.priority <= tr.priority) continue;
+          if (!stays_disabled(ur, m, grows)) return false;
+        }
+      m = net_.fire(t, m);
+    }
+    return true;
+  }
+
+  // A disabled transition stays disabled however much the growing places grow: an inhibitor
+  // already blocks it, or an input or test arc lacks tokens on a place that does not grow.
+  template <typename Grows>
+  static bool stays_disabled(const Transition& u, const Marking& m, const Grows& grows) {
+    for (const Arc& a : u.inhibitors)
+      if (m[a.place] >= a.multiplicity) return true;
+    for (const auto* arcs : {&u.inputs, &u.tests})
+      for (const Arc& a : *arcs)
+        if (m[a.place] < a.multiplicity && !grows(a.place)) return true;
+    return false;
   }
 
   const Net& net_;

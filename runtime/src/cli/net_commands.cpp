@@ -296,7 +296,8 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
   for (const MeasureResult& m : r.measures) {
     std::printf("measure      %s = %s\n", m.measure.name.c_str(), m.measure.definition.c_str());
     for (std::size_t row = 0; row < std::max(m.steady.size(), m.transient.size()); ++row) {
-      std::string prefix = m.values.empty() ? "" : "  k=" + std::to_string(m.values[row]);
+      // One row per value of a distribution: "k=3  steady state …", a space between the two.
+      std::string prefix = m.values.empty() ? "" : "k=" + std::to_string(m.values[row]) + "  ";
       if (!m.steady.empty()) std::printf("  %ssteady state  %.12g\n", prefix.c_str(), m.steady[row]);
       if (!m.transient.empty()) {
         const auto& times = request.times;
