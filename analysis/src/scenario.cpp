@@ -428,32 +428,52 @@ std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport
     }
     out.push_back(v);
   }
-  // 2. One action at a time per robot.
+  // 2. One action at a time per robot. A communication action (its m. place and the stages its
+  // token moves through, §4.3) either is the robot's one action (R2 sending "ready") or runs beside
+  // one (R1 listening while it dribbles): the check looks for the choice that makes the robot's
+  // actions a P-invariant with one token.
   {
     std::map<std::string, std::vector<PlaceIndex>> actions;
+    std::map<std::string, std::vector<std::vector<PlaceIndex>>> comm;  // robot → its comm actions' places
     for (PlaceIndex p = 0; p < net.place_count(); ++p)
       if (net.place(p).parsed.kind == PlaceKind::kAction) actions[e.place_origin[p].robot].push_back(p);
+    for (const auto& [macro, stages] : e.comm_stages) {
+      std::vector<PlaceIndex> group = {macro};
+      group.insert(group.end(), stages.begin(), stages.end());
+      comm[e.place_origin[macro].robot].push_back(group);
+    }
     for (const auto& [robot, places] : actions) {
-      Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) + " form a P-invariant", true, ""};
-      std::vector<std::int64_t> w(net.place_count(), 0);
-      std::int64_t initial = 0;
-      for (PlaceIndex p : places) {
-        w[p] = 1;
-        initial += m0[p];
-      }
-      for (const Transition& t : net.transitions()) {
-        std::int64_t change = 0;
-        for (const Arc& a : t.inputs) change -= w[a.place] * a.multiplicity;
-        for (const Arc& a : t.outputs) change += w[a.place] * a.multiplicity;
-        if (change != 0) {
-          v.holds = false;
-          v.detail = "transition '" + t.id + "' changes the number of running actions by " + std::to_string(change);
-          break;
+      Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) + " form a P-invariant", false, ""};
+      const auto& groups = comm[robot];
+      const std::size_t choices = groups.size() < 12 ? std::size_t{1} << groups.size() : 1;
+      for (std::size_t mask = 0; mask < choices && !v.holds; ++mask) {
+        std::vector<std::int64_t> w(net.place_count(), 0);
+        for (PlaceIndex p : places) w[p] = 1;
+        for (std::size_t g = 0; g < groups.size(); ++g)
+          if (mask >> g & 1)
+            for (PlaceIndex p : groups[g]) w[p] = 1;
+        std::int64_t initial = 0;
+        for (PlaceIndex p = 0; p < net.place_count(); ++p) initial += w[p] * m0[p];
+        std::string why;
+        for (const Transition& t : net.transitions()) {
+          std::int64_t change = 0;
+          for (const Arc& a : t.inputs) change -= w[a.place] * a.multiplicity;
+          for (const Arc& a : t.outputs) change += w[a.place] * a.multiplicity;
+          if (change != 0) {
+            why = "transition '" + t.id + "' changes the number of running actions by " + std::to_string(change);
+            break;
+          }
         }
-      }
-      if (v.holds && initial != 1) {
-        v.holds = false;
-        v.detail = std::to_string(initial) + " actions run initially";
+        if (why.empty() && initial != 1) why = std::to_string(initial) + " actions run initially";
+        if (why.empty()) {
+          v.holds = true;
+          v.detail.clear();
+          for (std::size_t g = 0; g < groups.size(); ++g)
+            v.detail += (v.detail.empty() ? "" : "; ") + net.place(groups[g].front()).id +
+                        (mask >> g & 1 ? " is one of its actions" : " runs beside its actions");
+        } else if (mask == 0) {
+          v.detail = why;
+        }
       }
       out.push_back(v);
     }

@@ -409,6 +409,25 @@ AnalysisResult run_scenario(const std::string& file, const std::vector<std::stri
   return analyse(sn.expanded.net, request);
 }
 
+// The PASS holds its own checks: R2's Send is one of its actions (nothing else runs while it
+// sends), R1's Recv runs beside its dribble. Counting neither, or both, breaks one robot.
+TEST(ThesisScenarios, ThePassHoldsItsOwnChecks) {
+  const ScenarioNet sn = build_scenario(load_scenario(thesis("pass.yaml")));
+  AnalysisRequest request;
+  request.measures = sn.measures;
+  const AnalysisResult r = analyse(sn.expanded.net, request);
+  ASSERT_TRUE(r.logic);
+  std::map<std::string, std::string> details;
+  for (const Verdict& v : thesis_checks(sn.expanded, &*r.logic)) {
+    EXPECT_TRUE(v.holds) << v.name << " " << v.detail;
+    details[v.name] = v.detail;
+  }
+  EXPECT_EQ(details["the actions of R1 form a P-invariant"],
+            "R1CoordinatedKick:m.R1RecvR2_Ready2ReceiveBall runs beside its actions");
+  EXPECT_EQ(details["the actions of R2 form a P-invariant"],
+            "R2CoordinatedReceive:m.R2SendR1_Ready2ReceiveBall is one of its actions");
+}
+
 TEST(ThesisScenarios, SingleRobotBaseSetup) {
   std::map<std::string, std::vector<double>> goal;
   for (const char* task : {"Shoot_First", "Shoot_50_50", "Shoot_Later"}) {

@@ -188,7 +188,8 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
         std::fprintf(stderr, "point %zu/%zu (%s): its configuration changed since it ran; running it again\n", i + 1,
                      launches.size(), label.c_str());
       } else if (before.value("complete", false)) {
-        std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
+        if (options.progress)
+          std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
         json point = before;
         point["id"] = "point-" + std::to_string(i);
         point["label"] = label;
@@ -203,7 +204,7 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
       for (std::size_t j = i; j < launches.size(); ++j) left += 1;
       eta = ", ETA " + format_seconds(elapsed / ran * static_cast<double>(left));
     }
-    std::fprintf(stderr, "point %zu/%zu (%s)%s\n", i + 1, launches.size(), label.c_str(), eta.c_str());
+    if (options.progress) std::fprintf(stderr, "point %zu/%zu (%s)%s\n", i + 1, launches.size(), label.c_str(), eta.c_str());
     const LaunchReport r = launch_point(o, interrupted);
     ++ran;
     json point = r.point;
