@@ -36,6 +36,18 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// A scenario is counted as the GSPN the analyser solves (3,511 markings for the coordinated
+// soccer, as `expand --states` says); --pt gives the untimed P/T count.
+TEST(Statespace, AScenarioCountsItsGspnByDefault) {
+  const std::string soccer = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  const auto gspn = tasknet({"statespace", soccer, "--quiet"});
+  ASSERT_EQ(gspn.exit_code, 0) << gspn.err;
+  EXPECT_EQ(gspn.out.substr(0, gspn.out.find('\n')), "STATE_SPACE STATES 3511 TECHNIQUES EXPLICIT");
+  const auto pt = tasknet({"statespace", soccer, "--pt", "--quiet"});
+  ASSERT_EQ(pt.exit_code, 0) << pt.err;
+  EXPECT_EQ(pt.out.substr(0, pt.out.find('\n')), "STATE_SPACE STATES 1085188 TECHNIQUES EXPLICIT");
+}
+
 class StatespaceOracle : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(StatespaceOracle, PrintsTheContestLinesExactly) {

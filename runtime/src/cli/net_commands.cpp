@@ -140,7 +140,7 @@ int report_exploration_failure(const Net& net, const AnalysisResult& r) {
 
 struct StatespaceOptions {
   NetOptions net;
-  bool gspn = false;
+  bool gspn = false, pt = false;
 };
 
 int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
@@ -148,7 +148,11 @@ int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
   const Net& net = loaded.net();
   ProgressLine line(!o.net.quiet);
   AnalysisRequest request;
-  request.exploration = exploration_options(o.net, ctx, line, o.gspn ? FiringRule::kGspn : FiringRule::kPlaceTransition);
+  if (o.gspn && o.pt) throw InputError({"--pt", 0}, "give --gspn or --pt, not both");
+  // A scenario is a GSPN (the net the analyser solves); a net file is counted as the Model
+  // Checking Contest does, with the untimed P/T rule.
+  const bool gspn = o.gspn || (!o.pt && loaded.scenario.has_value());
+  request.exploration = exploration_options(o.net, ctx, line, gspn ? FiringRule::kGspn : FiringRule::kPlaceTransition);
   request.qualitative = false;
   request.semiflows = false;
   request.steady = false;
@@ -501,8 +505,9 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
         "statespace", "Explore the reachability graph and print the Model Checking Contest StateSpace lines");
     add_net_options(sub, o->net);
     sub->add_flag("--gspn", o->gspn,
-                  "Use GSPN firing (immediate transitions and priorities pre-empt); default: the untimed P/T "
-                  "rule of the Model Checking Contest");
+                  "GSPN firing (immediate transitions and priorities pre-empt), the default for a scenario");
+    sub->add_flag("--pt", o->pt,
+                  "The untimed P/T rule of the Model Checking Contest, the default for a net file");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_statespace(*o, ctx); }; });
   }
   {
