@@ -458,6 +458,29 @@ bool Field::holding(const std::string& tag) const {
 }
 int Field::goal() const { return impl_->goal; }
 
+namespace {
+const char* const kBallPredicates[] = {"BallOwnGoal", "BallNearOwnGoal", "BallMidField", "BallNearOppGoal", "BallOppGoal",
+                                       "BallMovingToOwnGoal", "BallMovingToOppGoal", "BallFast", "BallStopped"};
+const char* const kZones[] = {"NearOwnGoal", "MidField", "NearOppGoal"};
+const char* const kRobotPredicates[] = {"SeeBall",       "CloseToBall",  "NearBall",       "HasBall",
+                                        "IsBehindBall",  "RobotStopped", "Aimable2Score",  "GoalOpportunity"};
+}  // namespace
+
+std::set<std::string> field_predicate_names(const std::vector<std::string>& robots, bool single) {
+  std::set<std::string> out(std::begin(kBallPredicates), std::end(kBallPredicates));
+  for (const std::string& r : robots) {
+    for (const char* z : kZones) {
+      out.insert(r + z);
+      if (single) out.insert({std::string("Robot") + z, z});
+    }
+    for (const char* p : kRobotPredicates) {
+      out.insert(r + p);
+      if (single) out.insert(p);
+    }
+  }
+  return out;
+}
+
 std::map<std::string, bool> Field::predicates(bool single) const {
   const FieldConfig& c = config_;
   std::map<std::string, bool> out;

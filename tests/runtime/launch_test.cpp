@@ -172,6 +172,21 @@ TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   const json results = read_json(out / "results.json");
   ASSERT_EQ(results["points"].size(), 3u);
   for (const json& p : results["points"]) EXPECT_TRUE(p["complete"].get<bool>()) << p["label"];
+  // An edited sweep does not relabel old data: a point whose configuration changed runs again,
+  // and a point whose results cannot be read runs again instead of crashing the resume.
+  std::ofstream(dir / "sweep.yaml") << "format: tasknet-experiment/1\nscenario: " << kSource
+                                    << "/configs/thesis/pass.yaml\nepisodes: 40\nseed: 9\nuntil: pass_success\n"
+                                       "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
+  std::ofstream(out / "point-2" / "results.json") << "{}";
+  const auto edited = testing::run_process(
+      {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(), "--no-progress"}, 300s);
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  EXPECT_NE(edited.err.find("point 1/3 (loss=0.2): its configuration changed since it ran; running it again"),
+            std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find("point 3/3 (loss=0.6): " + (out / "point-2" / "results.json").string() +
+                            " is unreadable: running it again"),
+            std::string::npos) << edited.err;
+  EXPECT_EQ(read_json(out / "point-0" / "results.json")["points"][0]["seed"], 9);
 }
 
 TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
@@ -204,6 +219,19 @@ TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
                                       30s);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX\n");
+  EXPECT_FALSE(fs::exists(out / "run"));
+}
+
+// A plan that reads a predicate the ODE field does not compute would run on a constant: refused
+// before anything starts, naming it; --force runs it.
+TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
+  const fs::path out = fresh_dir("field_predicates");
+  const std::string scenario = kSource + "/tests/data/phases/still.yaml";
+  const auto r = testing::run_process({TASKNET_BINARY, "launch", scenario, "--world", "ode", "--out", (out / "run").string()}, 30s);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, scenario + ":1: error: the ODE field computes no predicate named There, which the plan or a measure "
+                              "reads: it would keep its initial value and the run would mean nothing (docs/world.md "
+                              "lists the field's predicates; --force runs it anyway); also Ready, Abort, Away\n");
   EXPECT_FALSE(fs::exists(out / "run"));
 }
 

@@ -20,6 +20,22 @@ const OdeLibrary& ode() {
 
 double speed(Vec2 v) { return std::hypot(v.x, v.y); }
 
+// The names known without ODE are exactly the ones the field computes.
+TEST(Field, PredicateNamesAreTheComputedOnes) {
+  ode();
+  const FieldConfig config;
+  for (const bool single : {true, false}) {
+    Field field(config, 1);
+    FieldSetup setup;
+    setup.robots = single ? std::vector<RobotSetup>{{"R1", {0, 0}, 0}}
+                          : std::vector<RobotSetup>{{"R1", {0, 0}, 0}, {"R2", {2, 1}, 0}};
+    field.reset(setup);
+    std::set<std::string> computed;
+    for (const auto& [name, value] : field.predicates(single)) computed.insert(name);
+    EXPECT_EQ(computed, field_predicate_names(single ? std::vector<std::string>{"R1"} : std::vector<std::string>{"R1", "R2"}, single));
+  }
+}
+
 TEST(Field, AKickedBallRollsAndStops) {
   ode();
   const FieldConfig config;

@@ -40,6 +40,9 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
                                          "--max-time, so every episode runs to the horizon the prediction uses)")
                              ->check(CLI::PositiveNumber);
     sub->add_flag("--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+    sub->add_flag("--force", o->force,
+                  "Run even when the ODE field computes no predicate the plan or a measure reads (it would keep "
+                  "its initial value)");
     sub->callback([o, loss, stall, stall_option, &ctx] {
       if (stall_option->count() > 0) o->stall_time = *stall;
       ctx.run = [o, loss, &ctx] {

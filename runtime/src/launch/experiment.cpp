@@ -188,8 +188,7 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
         std::fprintf(stderr, "point %zu/%zu (%s): its configuration changed since it ran; running it again\n", i + 1,
                      launches.size(), label.c_str());
       } else if (before.value("complete", false)) {
-        if (options.progress)
-          std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
+        std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
         json point = before;
         point["id"] = "point-" + std::to_string(i);
         point["label"] = label;

@@ -19,7 +19,11 @@
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/runtime/launch.hpp"
+#include "tasknet/analysis/plan.hpp"
+#include "tasknet/sim_ode/field.hpp"
 
+#include <regex>
+#include <set>
 #include <yaml-cpp/yaml.h>
 
 namespace tasknet::runtime {
@@ -218,6 +222,45 @@ json launch_identity(const LaunchOptions& o) {
 
 namespace {
 
+// Predicates the plan reads or a measure names that the ODE field does not compute would keep
+// their initial values: the run would say nothing about them, so it does not start (unless
+// forced). Others are only reported.
+void check_field_predicates(const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
+                            const std::string& until, bool force) {
+  const std::vector<std::string> robots = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
+  const std::set<std::string> computed = sim_ode::field_predicate_names(robots, robots.size() == 1);
+  std::set<analysis::PlaceIndex> owned, read;
+  for (const std::string& r : robots) {
+    const analysis::PlanProgram p = analysis::PlanProgram::build(scenario, net.expanded, r);
+    for (const auto& o : p.observation_predicates()) owned.insert(o.positive);
+    for (const auto& l : p.sends()) owned.insert(l.predicate);
+    for (const auto& l : p.receives()) owned.insert(l.predicate);
+    for (analysis::TransitionIndex t : p.transitions()) {
+      const auto& tr = net.expanded.net.transition(t);
+      for (const auto* arcs : {&tr.inputs, &tr.tests, &tr.inhibitors})
+        for (const auto& a : *arcs) read.insert(a.place);
+    }
+  }
+  std::string text = until + " " + scenario.episodes.end;
+  for (const auto& [name, definition] : scenario.measures) text += " " + definition;
+  std::string fatal, other;
+  for (const auto& p : analysis::predicates_of(net.expanded.net)) {
+    if (owned.count(p.positive) || computed.count(p.name)) continue;
+    const bool named = std::regex_search(text, std::regex("(^|[^A-Za-z0-9_.])" + p.name + "($|[^A-Za-z0-9_])"));
+    const bool used = read.count(p.positive) || (p.negative && read.count(*p.negative)) || named;
+    (used ? fatal : other) += (used ? fatal : other).empty() ? p.name : ", " + p.name;
+  }
+  if (!other.empty() && !fatal.empty()) other = "; also " + other;
+  if (!fatal.empty() && !force)
+    throw InputError({scenario.file, 1}, "the ODE field computes no predicate named " + fatal +
+                                             ", which the plan or a measure reads: it would keep its initial value and "
+                                             "the run would mean nothing (docs/world.md lists the field's predicates; "
+                                             "--force runs it anyway)" + other);
+  if (!fatal.empty() || !other.empty())
+    std::fprintf(stderr, "tasknet launch: warning: the ODE field computes no predicate named %s (kept at their initial "
+                         "values)\n", (fatal.empty() ? other.substr(0) : fatal + other).c_str());
+}
+
 std::vector<double> prediction_grid(double max_time) {
   std::vector<double> grid;
   for (int i = 0; i <= 300; ++i) grid.push_back(max_time * i / 300);
@@ -363,6 +406,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const std::vector<std::string> robots = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
   const std::string robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   const std::string sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
+  if (o.world == "ode") check_field_predicates(scenario, net, until, o.force);
 
   // The predictions are fixed before the team starts (an edit of the scenario during the run
   // changes nothing), on a grid over the whole horizon; the report shows the part the run used.

@@ -35,6 +35,7 @@ struct LaunchOptions {
   std::string restart = "none";     // none | restart
   bool progress = true;
   bool collect = false;             // robots run the data collection experiment (§7.1), no prediction
+  bool force = false;               // run although the field cannot compute a predicate the plan reads
   std::string identified;           // a second model to predict with (tasknet identify's scenario.yaml)
 };
 

@@ -83,6 +83,10 @@ struct FieldSetup {
 FieldSetup setup_from_predicates(const FieldConfig& config, const std::vector<std::string>& robots,
                                  const std::set<std::string>& true_predicates, bool single);
 
+// The names Field::predicates computes, for these robots (without ODE: to check a scenario before
+// anything starts).
+std::set<std::string> field_predicate_names(const std::vector<std::string>& robots, bool single);
+
 class Field {
  public:
   Field(const FieldConfig& config, std::uint64_t seed);
