@@ -4,6 +4,18 @@
 // so that drift of the machine falls on both.
 //
 //   bench_comm_pingpong [--count 5000] [--warmup 500] [--rounds 3] [--domain 150]
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -17,18 +29,6 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <condition_variable>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -54,7 +54,8 @@ struct Options {
   int count = 5000, warmup = 500, rounds = 3, domain = 150;
 };
 
-tasknet::comm::ParticipantConfig config_for(int domain, TransportConfig::Kind transport, const std::string& name) {
+tasknet::comm::ParticipantConfig config_for(int domain, TransportConfig::Kind transport,
+                                            const std::string& name) {
   tasknet::comm::ParticipantConfig c;
   c.domain = domain;
   c.team = "bench";
@@ -82,22 +83,27 @@ void require(bool ok, const std::string& what) {
 // waiting thread, the pong side answers from the listener.
 class RawEndpoint : public dds::DataReaderListener {
  public:
-  RawEndpoint(int domain, TransportConfig::Kind transport, const std::string& name, const std::string& out_topic,
-              const std::string& in_topic, bool echo)
+  RawEndpoint(int domain, TransportConfig::Kind transport, const std::string& name,
+              const std::string& out_topic, const std::string& in_topic, bool echo)
       : echo_(echo) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(domain, tasknet::comm::participant_qos(config_for(domain, transport, name)));
+    participant_ = factory->create_participant(
+        domain, tasknet::comm::participant_qos(config_for(domain, transport, name)));
     require(participant_ != nullptr, "raw: create_participant");
     dds::TypeSupport type(new tasknet::msg::PingPubSubType());
-    require(type.register_type(participant_) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK, "raw: register_type");
-    out_ = participant_->create_topic("raw/" + out_topic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    in_ = participant_->create_topic("raw/" + in_topic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    require(type.register_type(participant_) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK,
+            "raw: register_type");
+    out_ = participant_->create_topic("raw/" + out_topic, type.get_type_name(),
+                                      dds::TOPIC_QOS_DEFAULT);
+    in_ =
+        participant_->create_topic("raw/" + in_topic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     require(out_ && in_, "raw: create_topic");
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     require(publisher_ && subscriber_, "raw: publisher/subscriber");
     writer_ = publisher_->create_datawriter(out_, tasknet::comm::writer_qos(TopicKind::kPing));
-    reader_ = subscriber_->create_datareader(in_, tasknet::comm::reader_qos(TopicKind::kPing), this);
+    reader_ =
+        subscriber_->create_datareader(in_, tasknet::comm::reader_qos(TopicKind::kPing), this);
     require(writer_ && reader_, "raw: writer/reader");
   }
   ~RawEndpoint() override {
@@ -120,13 +126,15 @@ class RawEndpoint : public dds::DataReaderListener {
   }
   int answered() const { return answered_.load(); }
   bool acknowledged(std::chrono::seconds s) {
-    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int>(s.count()), 0)) ==
+    return writer_->wait_for_acknowledgments(
+               eprosima::fastrtps::Duration_t(static_cast<int>(s.count()), 0)) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (reader->take_next_sample(&sample_, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (echo_) {
         writer_->write(&sample_);
@@ -163,8 +171,8 @@ using PingReader = tasknet::comm::Reader<tasknet::msg::Ping, tasknet::msg::PingP
 
 // ---------------------------------------------------------------------------------- pong
 
-int run_pong(tasknet::comm::DdsRuntime& runtime, const std::string& impl, TransportConfig::Kind transport,
-             int domain, int total) {
+int run_pong(tasknet::comm::DdsRuntime& runtime, const std::string& impl,
+             TransportConfig::Kind transport, int domain, int total) {
   if (impl == "raw") {
     RawEndpoint pong(domain, transport, "pong", "pong", "ping", true);
     wait_for([&] { return pong.answered() >= total; }, 300s);
@@ -193,8 +201,11 @@ int run_pong(tasknet::comm::DdsRuntime& runtime, const std::string& impl, Transp
 
 pid_t spawn_pong(const std::string& impl, TransportConfig::Kind transport, int domain, int total) {
   const std::string self = "/proc/self/exe";
-  std::vector<std::string> args = {"bench_comm_pingpong", "--pong", impl,
-                                   transport == TransportConfig::Kind::kUdp ? "udp" : "shm", std::to_string(domain),
+  std::vector<std::string> args = {"bench_comm_pingpong",
+                                   "--pong",
+                                   impl,
+                                   transport == TransportConfig::Kind::kUdp ? "udp" : "shm",
+                                   std::to_string(domain),
                                    std::to_string(total)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -205,8 +216,9 @@ pid_t spawn_pong(const std::string& impl, TransportConfig::Kind transport, int d
   return pid;
 }
 
-std::vector<double> ping(tasknet::comm::DdsRuntime& runtime, const std::string& impl, TransportConfig::Kind transport,
-                         int domain, std::size_t size, const Options& o) {
+std::vector<double> ping(tasknet::comm::DdsRuntime& runtime, const std::string& impl,
+                         TransportConfig::Kind transport, int domain, std::size_t size,
+                         const Options& o) {
   const int total = o.warmup + o.count;
   const pid_t child = spawn_pong(impl, transport, domain, total);
   std::vector<double> rtt_us;
@@ -222,7 +234,8 @@ std::vector<double> ping(tasknet::comm::DdsRuntime& runtime, const std::string& 
     p.number(static_cast<std::uint64_t>(i));
     const auto start = Clock::now();
     if (!round_trip()) fail("ping " + std::to_string(i) + " unanswered");
-    if (i >= o.warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    if (i >= o.warmup)
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
   };
   if (impl == "raw") {
     RawEndpoint end(domain, transport, "ping", "ping", "pong", false);
@@ -235,7 +248,8 @@ std::vector<double> ping(tasknet::comm::DdsRuntime& runtime, const std::string& 
     auto participant = runtime.create_participant(config_for(domain, transport, "ping"));
     PingWriter writer(*participant, "ping", TopicKind::kPing);
     PingReader reader(*participant, "pong", TopicKind::kPing);
-    if (!wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 20s)) fail("no pong matched");
+    if (!wait_for([&] { return writer.matched() > 0 && reader.matched() > 0; }, 20s))
+      fail("no pong matched");
     std::this_thread::sleep_for(200ms);
     for (int i = 0; i < total; ++i)
       timed(i, [&] {
@@ -252,18 +266,21 @@ std::vector<double> ping(tasknet::comm::DdsRuntime& runtime, const std::string& 
   }
   int status = 0;
   ::waitpid(child, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(impl + ": the pong process failed");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(impl + ": the pong process failed");
   return rtt_us;
 }
 
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+  const std::size_t k =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
   return v[k];
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_comm_pingpong [--count N] [--warmup N] [--rounds N] [--domain D]\n");
+  std::fprintf(stderr,
+               "usage: bench_comm_pingpong [--count N] [--warmup N] [--rounds N] [--domain D]\n");
   return 2;
 }
 
@@ -273,7 +290,8 @@ int main(int argc, char** argv) {
   tasknet::comm::DdsRuntime runtime;
   try {
     if (argc == 6 && std::strcmp(argv[1], "--pong") == 0) {
-      const auto transport = std::strcmp(argv[3], "udp") == 0 ? TransportConfig::Kind::kUdp : TransportConfig::Kind::kDefault;
+      const auto transport = std::strcmp(argv[3], "udp") == 0 ? TransportConfig::Kind::kUdp
+                                                              : TransportConfig::Kind::kDefault;
       return run_pong(runtime, argv[2], transport, std::atoi(argv[4]), std::atoi(argv[5]));
     }
     Options o;
@@ -286,16 +304,22 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) return usage();
       const int v = std::atoi(argv[++i]);
       if (v <= 0) return usage();
-      if (a == "--count") o.count = v;
-      else if (a == "--warmup") o.warmup = v;
-      else if (a == "--rounds") o.rounds = v;
-      else if (a == "--domain") o.domain = v;
-      else return usage();
+      if (a == "--count")
+        o.count = v;
+      else if (a == "--warmup")
+        o.warmup = v;
+      else if (a == "--rounds")
+        o.rounds = v;
+      else if (a == "--domain")
+        o.domain = v;
+      else
+        return usage();
     }
-    std::printf("round trips: %d per run after %d warm-up, %d alternating runs per implementation\n", o.count,
-                o.warmup, o.rounds);
-    std::printf("%-5s %6s | %10s %10s | %10s %10s | %7s %7s\n", "path", "size", "lib p50", "raw p50", "lib p99",
-                "raw p99", "p50 ×", "p99 ×");
+    std::printf(
+        "round trips: %d per run after %d warm-up, %d alternating runs per implementation\n",
+        o.count, o.warmup, o.rounds);
+    std::printf("%-5s %6s | %10s %10s | %10s %10s | %7s %7s\n", "path", "size", "lib p50",
+                "raw p50", "lib p99", "raw p99", "p50 ×", "p99 ×");
     bool within = true;
     int domain = o.domain;
     for (auto transport : {TransportConfig::Kind::kDefault, TransportConfig::Kind::kUdp}) {
@@ -310,8 +334,8 @@ int main(int argc, char** argv) {
         const double l50 = percentile(lib, 0.5), r50 = percentile(raw, 0.5);
         const double l99 = percentile(lib, 0.99), r99 = percentile(raw, 0.99);
         std::printf("%-5s %6zu | %8.1fµs %8.1fµs | %8.1fµs %8.1fµs | %7.3f %7.3f\n",
-                    transport == TransportConfig::Kind::kUdp ? "udp" : "shm", size, l50, r50, l99, r99, l50 / r50,
-                    l99 / r99);
+                    transport == TransportConfig::Kind::kUdp ? "udp" : "shm", size, l50, r50, l99,
+                    r99, l50 / r50, l99 / r99);
         std::fflush(stdout);
         within = within && l50 / r50 <= 1.2 && l99 / r99 <= 1.5;
       }

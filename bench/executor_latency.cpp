@@ -30,11 +30,12 @@ double percentile(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   const std::string variant = argc > 1 ? argv[1] : "case=C";
   const long events = argc > 2 ? std::atol(argv[2]) : 200000;
-  const analysis::Scenario scenario =
-      analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml", {variant});
+  const analysis::Scenario scenario = analysis::load_scenario(
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml", {variant});
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   std::vector<analysis::PlanProgram> programs;
-  for (const std::string& r : scenario.robots) programs.push_back(analysis::PlanProgram::build(scenario, net.expanded, r));
+  for (const std::string& r : scenario.robots)
+    programs.push_back(analysis::PlanProgram::build(scenario, net.expanded, r));
   std::vector<runtime::Executor> executors;
   for (std::size_t i = 0; i < programs.size(); ++i) executors.emplace_back(programs[i], 100 + i);
   sim_ode::GspnWorld world(scenario, net.expanded, 7);
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < executors.size(); ++i) {
       runtime::Executor& ex = executors[i];
       values.clear();
-      for (const auto& p : programs[i].world_predicates()) values.emplace_back(p.name, world.marking()[p.positive] > 0);
+      for (const auto& p : programs[i].world_predicates())
+        values.emplace_back(p.name, world.marking()[p.positive] > 0);
       const auto start = Clock::now();
       ex.advance_perception(t);
       ex.set_world(t, values);
@@ -58,7 +60,8 @@ int main(int argc, char** argv) {
       latency[i].push_back(std::chrono::duration<double, std::micro>(stop - start).count());
       fired += effects.fired.size();
       if (!effects.fired.empty()) firing_updates.push_back(latency[i].back());
-      if (commanded.size() > programs[i].actions().size()) std::abort();  // keeps the call observable
+      if (commanded.size() > programs[i].actions().size())
+        std::abort();  // keeps the call observable
       world.set_active(scenario.robots[i], ex.active_action_places());
     }
     world.settle();
@@ -66,7 +69,8 @@ int main(int argc, char** argv) {
     const auto next = world.draw_next();
     double robot_next = -1;
     for (const auto& ex : executors)
-      if (auto p = ex.next_perception_event(); p && (robot_next < 0 || *p < robot_next)) robot_next = *p;
+      if (auto p = ex.next_perception_event(); p && (robot_next < 0 || *p < robot_next))
+        robot_next = *p;
     if (!next && robot_next < 0) break;
     if (next && (robot_next < 0 || next->time <= robot_next)) {
       t = next->time;
@@ -77,17 +81,19 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<double> all;
-  std::printf("executor decision latency, coordinated_soccer %s, %ld world events, %zu plan firings\n",
-              variant.c_str(), events, fired);
+  std::printf(
+      "executor decision latency, coordinated_soccer %s, %ld world events, %zu plan firings\n",
+      variant.c_str(), events, fired);
   for (std::size_t i = 0; i < latency.size(); ++i) {
-    std::printf("  %s: %zu updates, %zu own transitions: median %.2f us, p99 %.2f us\n", scenario.robots[i].c_str(),
-                latency[i].size(), programs[i].transitions().size(), percentile(latency[i], 0.5),
-                percentile(latency[i], 0.99));
+    std::printf("  %s: %zu updates, %zu own transitions: median %.2f us, p99 %.2f us\n",
+                scenario.robots[i].c_str(), latency[i].size(), programs[i].transitions().size(),
+                percentile(latency[i], 0.5), percentile(latency[i], 0.99));
     all.insert(all.end(), latency[i].begin(), latency[i].end());
   }
   const double median = percentile(all, 0.5), p99 = percentile(all, 0.99);
-  std::printf("  updates that fired transitions (%zu): median %.2f us, p99 %.2f us\n", firing_updates.size(),
-              percentile(firing_updates, 0.5), percentile(firing_updates, 0.99));
+  std::printf("  updates that fired transitions (%zu): median %.2f us, p99 %.2f us\n",
+              firing_updates.size(), percentile(firing_updates, 0.5),
+              percentile(firing_updates, 0.99));
   std::printf("  all: median %.2f us, p99 %.2f us (target: median <= 50 us)\n", median, p99);
   return median <= 50 ? 0 : 1;
 }

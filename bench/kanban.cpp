@@ -16,7 +16,9 @@
 using namespace tasknet::analysis;
 using Clock = std::chrono::steady_clock;
 
-static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+static double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 static double peak_mib() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -24,7 +26,9 @@ static double peak_mib() {
 }
 
 int main(int argc, char** argv) {
-  const std::string model = argc > 1 ? argv[1] : std::string(TASKNET_SOURCE_DIR) + "/tests/data/mcc/Kanban-PT-00005/model.pnml";
+  const std::string model =
+      argc > 1 ? argv[1]
+               : std::string(TASKNET_SOURCE_DIR) + "/tests/data/mcc/Kanban-PT-00005/model.pnml";
   const std::string factor = argc > 2 ? argv[2] : "1.35";  // or "auto": the solver searches ω
   const bool adaptive = factor == "auto";
   const double relaxation = adaptive ? 1.0 : std::stod(factor);
@@ -49,19 +53,26 @@ int main(int argc, char** argv) {
   const SolveReport& solve = r.steady->solves.back();
   const double states = static_cast<double>(r.graph.size());
   std::printf("model                 %s\n", net.name().c_str());
-  std::printf("markings              %zu (edges %llu)\n", r.graph.size(), static_cast<unsigned long long>(r.graph.edge_count()));
-  std::printf("exploration           %.2f s, %.2f M markings/s, %.1f bytes/marking (graph incl. edges)\n",
-              r.exploration_seconds, states / r.exploration_seconds / 1e6, static_cast<double>(r.graph_bytes) / states);
+  std::printf("markings              %zu (edges %llu)\n", r.graph.size(),
+              static_cast<unsigned long long>(r.graph.edge_count()));
+  std::printf(
+      "exploration           %.2f s, %.2f M markings/s, %.1f bytes/marking (graph incl. edges)\n",
+      r.exploration_seconds, states / r.exploration_seconds / 1e6,
+      static_cast<double>(r.graph_bytes) / states);
   std::printf("logic + classes       %.2f s + %.2f s\n", r.qualitative_seconds, r.classes_seconds);
-  std::printf("CTMC                  %.2f s, %zu extra bytes (rates share the graph's lists)\n", r.ctmc_seconds,
-              r.chain->memory_bytes());
-  std::printf("solver                %s (ω = %.2f), %zu iterations, %.2f s, residual ‖πQ‖₁ = %.3g\n",
-              solve.method.c_str(), solve.relaxation, solve.iterations, solve.seconds, solve.residual);
+  std::printf("CTMC                  %.2f s, %zu extra bytes (rates share the graph's lists)\n",
+              r.ctmc_seconds, r.chain->memory_bytes());
+  std::printf(
+      "solver                %s (ω = %.2f), %zu iterations, %.2f s, residual ‖πQ‖₁ = %.3g\n",
+      solve.method.c_str(), solve.relaxation, solve.iterations, solve.seconds, solve.residual);
   std::printf("P(#P1 > 0)            %.12f\n", r.measures[0].steady[0]);
-  const double steady_peak_mb = steady_peak * 1.048576;  // the figures are in MB (10^6 bytes)
-  std::printf("steady state total    %.2f s wall, peak %.0f MiB = %.0f MB\n", steady_wall, steady_peak, steady_peak_mb);
-  std::printf("vs PRISM 4.x (26 s, 265 MB): %.2fx faster, %.2fx the memory (target: 5x, under 300 MB)\n",
-              26.0 / steady_wall, steady_peak_mb / 265.0);
+  const double steady_peak_mb =
+      steady_peak * 1.048576;  // the figures are in MB (10^6 bytes)
+  std::printf("steady state total    %.2f s wall, peak %.0f MiB = %.0f MB\n", steady_wall,
+              steady_peak, steady_peak_mb);
+  std::printf(
+      "vs PRISM 4.x (26 s, 265 MB): %.2fx faster, %.2fx the memory (target: 5x, under 300 MB)\n",
+      26.0 / steady_wall, steady_peak_mb / 265.0);
 
   const auto transient_started = Clock::now();
   AnalysisRequest t;
@@ -73,9 +84,11 @@ int main(int argc, char** argv) {
   t.times = {10.0};
   t.transient.epsilon = 1e-10;
   const AnalysisResult tr = analyse(net, t);
-  std::printf("transient P(#P1 = 0) at t = 10: %.12f (%zu uniformisation steps in %.2f s, error ≤ %.0e), %.2f s wall "
-              "incl. state space\n",
-              tr.measures[0].transient[0][0], tr.curves->steps, tr.curves->seconds, tr.curves->error_bound,
-              since(transient_started));
+  std::printf(
+      "transient P(#P1 = 0) at t = 10: %.12f (%zu uniformisation steps in %.2f s, error ≤ %.0e), "
+      "%.2f s wall "
+      "incl. state space\n",
+      tr.measures[0].transient[0][0], tr.curves->steps, tr.curves->seconds, tr.curves->error_bound,
+      since(transient_started));
   return 0;
 }

@@ -1,9 +1,8 @@
 #include "tasknet/analysis/analyse.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numeric>
 
 #include "tasknet/analysis/text.hpp"
@@ -12,7 +11,9 @@ namespace tasknet::analysis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 }  // namespace
 
@@ -75,7 +76,8 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
     started = Clock::now();
     out.steady = steady_state_borrowing(*out.chain, *out.classes, request.solver);
     out.steady_seconds = since(started);
-    out.probability_sum = std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
+    out.probability_sum =
+        std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
   }
   auto interrupted = [](const std::atomic<bool>* flag) { return flag && flag->load(); };
   if (interrupted(request.solver.cancel)) {
@@ -116,10 +118,14 @@ namespace {
 
 const char* kind_name(MeasureKind k) {
   switch (k) {
-    case MeasureKind::kProbability: return "probability";
-    case MeasureKind::kExpectation: return "expectation";
-    case MeasureKind::kDistribution: return "distribution";
-    case MeasureKind::kThroughput: return "throughput";
+    case MeasureKind::kProbability:
+      return "probability";
+    case MeasureKind::kExpectation:
+      return "expectation";
+    case MeasureKind::kDistribution:
+      return "distribution";
+    case MeasureKind::kThroughput:
+      return "throughput";
   }
   return "probability";
 }
@@ -128,16 +134,16 @@ nlohmann::json flows_json(const Net& net, const SemiflowResult& flows, bool plac
   nlohmann::json list = nlohmann::json::array();
   for (const Semiflow& f : flows.flows) {
     nlohmann::json item = nlohmann::json::object();
-    for (const auto& [i, w] : f)
-      item[places ? net.place(i).id : net.transition(i).id] = w;
+    for (const auto& [i, w] : f) item[places ? net.place(i).id : net.transition(i).id] = w;
     list.push_back(item);
   }
   return {{"complete", flows.complete}, {"count", flows.flows.size()}, {"flows", list}};
 }
 
 nlohmann::json solve_json(const SolveReport& r) {
-  nlohmann::json j = {{"system", r.system}, {"method", r.method}, {"converged", r.converged},
-                      {"iterations", r.iterations}, {"residual", r.residual}, {"seconds", r.seconds}};
+  nlohmann::json j = {{"system", r.system},       {"method", r.method},
+                      {"converged", r.converged}, {"iterations", r.iterations},
+                      {"residual", r.residual},   {"seconds", r.seconds}};
   if (r.method != "UMFPACK LU") j["relaxation"] = r.relaxation;
   if (!r.message.empty()) j["message"] = r.message;
   return j;
@@ -148,13 +154,21 @@ nlohmann::json solve_json(const SolveReport& r) {
 nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
   nlohmann::json j;
   j["format"] = "tasknet-analysis/1";
-  j["net"] = {{"name", net.name()}, {"places", net.place_count()}, {"transitions", net.transition_count()}};
+  j["net"] = {
+      {"name", net.name()}, {"places", net.place_count()}, {"transitions", net.transition_count()}};
   const char* status = "complete";
   switch (r.status) {
-    case ExplorationStatus::kComplete: break;
-    case ExplorationStatus::kUnbounded: status = "unbounded"; break;
-    case ExplorationStatus::kCancelled: status = "cancelled"; break;
-    case ExplorationStatus::kLimitReached: status = "state limit reached"; break;
+    case ExplorationStatus::kComplete:
+      break;
+    case ExplorationStatus::kUnbounded:
+      status = "unbounded";
+      break;
+    case ExplorationStatus::kCancelled:
+      status = "cancelled";
+      break;
+    case ExplorationStatus::kLimitReached:
+      status = "state limit reached";
+      break;
   }
   j["status"] = status;
   j["states"] = {{"total", r.graph.size()},
@@ -168,7 +182,8 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
     nlohmann::json prefix = nlohmann::json::array(), pump = nlohmann::json::array();
     for (auto t : r.unbounded->prefix) prefix.push_back(net.transition(t).id);
     for (auto t : r.unbounded->pump) pump.push_back(net.transition(t).id);
-    j["unbounded"] = {{"place", net.place(r.unbounded->place).id}, {"prefix", prefix}, {"pump", pump}};
+    j["unbounded"] = {
+        {"place", net.place(r.unbounded->place).id}, {"prefix", prefix}, {"pump", pump}};
   }
   if (r.coverability) {
     nlohmann::json bounds = nlohmann::json::object();
@@ -176,7 +191,8 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
       const Tokens b = r.coverability->place_bounds[p];
       bounds[net.place(p).id] = b == kOmega ? nlohmann::json("omega") : nlohmann::json(b);
     }
-    j["coverability"] = {{"nodes", r.coverability->nodes.size()}, {"bounds", bounds},
+    j["coverability"] = {{"nodes", r.coverability->nodes.size()},
+                         {"bounds", bounds},
                          {"truncated", r.coverability->truncated}};
   }
   if (r.logic) {
@@ -190,11 +206,17 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
       if (!q.fires[t]) dead.push_back(net.transition(t).id);
       if (!q.live[t]) not_live.push_back(net.transition(t).id);
     }
-    j["qualitative"] = {{"max_bound", q.max_bound}, {"safe", q.safe()}, {"bounds", bounds},
-                        {"deadlocks", q.deadlocks}, {"deadlock_free", q.deadlocks == 0},
-                        {"deadlock_sequence", sequence}, {"live", q.all_live()},
-                        {"dead_transitions", dead}, {"non_live_transitions", not_live},
-                        {"reversible", q.reversible}, {"components", q.components},
+    j["qualitative"] = {{"max_bound", q.max_bound},
+                        {"safe", q.safe()},
+                        {"bounds", bounds},
+                        {"deadlocks", q.deadlocks},
+                        {"deadlock_free", q.deadlocks == 0},
+                        {"deadlock_sequence", sequence},
+                        {"live", q.all_live()},
+                        {"dead_transitions", dead},
+                        {"non_live_transitions", not_live},
+                        {"reversible", q.reversible},
+                        {"components", q.components},
                         {"terminal_components", q.terminal_components},
                         {"seconds", r.qualitative_seconds}};
     if (q.first_deadlock) {
@@ -219,17 +241,23 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
         transient_states += c.states.size();
       }
     }
-    j["ctmc"] = {{"states", r.chain->size()}, {"entries", r.chain->rates.entries()},
-                 {"classes", r.classes->classes.size()}, {"closed_classes", closed},
-                 {"closed_class_periods", periods}, {"transient_states", transient_states},
-                 {"seconds", r.ctmc_seconds}, {"classes_seconds", r.classes_seconds},
+    j["ctmc"] = {{"states", r.chain->size()},
+                 {"entries", r.chain->rates.entries()},
+                 {"classes", r.classes->classes.size()},
+                 {"closed_classes", closed},
+                 {"closed_class_periods", periods},
+                 {"transient_states", transient_states},
+                 {"seconds", r.ctmc_seconds},
+                 {"classes_seconds", r.classes_seconds},
                  {"bytes", r.chain->memory_bytes()}};
   }
   if (r.steady) {
     nlohmann::json solves = nlohmann::json::array();
     for (const auto& s : r.steady->solves) solves.push_back(solve_json(s));
-    j["solver"] = {{"solves", solves}, {"converged", r.steady->converged()},
-                   {"seconds", r.steady_seconds}, {"probability_sum", r.probability_sum}};
+    j["solver"] = {{"solves", solves},
+                   {"converged", r.steady->converged()},
+                   {"seconds", r.steady_seconds},
+                   {"probability_sum", r.probability_sum}};
     nlohmann::json absorption = nlohmann::json::array();
     for (std::size_t c = 0; c < r.classes->classes.size(); ++c) {
       const ChainClass& k = r.classes->classes[c];
@@ -239,7 +267,8 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
       for (PlaceIndex p = 0; p < m.size(); ++p)
         if (m[p]) marking[net.place(p).id] = m[p];
       absorption.push_back({{"probability", r.steady->class_probability[c]},
-                            {"states", k.states.size()}, {"period", k.period},
+                            {"states", k.states.size()},
+                            {"period", k.period},
                             {"example_marking", marking}});
     }
     j["absorption"] = {{"classes", absorption}};
@@ -248,13 +277,15 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
   }
   if (r.curves) {
     j["transient"] = {{"uniformisation_rate", r.curves->uniformisation_rate},
-                      {"steps", r.curves->steps}, {"error_bound", r.curves->error_bound},
+                      {"steps", r.curves->steps},
+                      {"error_bound", r.curves->error_bound},
                       {"seconds", r.curves->seconds}};
     if (r.curves->steady_after) j["transient"]["steady_after_step"] = *r.curves->steady_after;
   }
   nlohmann::json measures = nlohmann::json::object();
   for (const MeasureResult& m : r.measures) {
-    nlohmann::json item = {{"kind", kind_name(m.measure.kind)}, {"definition", m.measure.definition}};
+    nlohmann::json item = {{"kind", kind_name(m.measure.kind)},
+                           {"definition", m.measure.definition}};
     auto curve = [&](std::size_t row) {
       nlohmann::json points = nlohmann::json::array();
       for (std::size_t t = 0; t < r.curves->times.size(); ++t)
@@ -284,7 +315,8 @@ std::vector<double> parse_time_grid(const std::string& text, const SourceLocatio
   auto number = [&](std::string_view s) {
     auto v = parse_double(s);
     if (!v || *v < 0 || !std::isfinite(*v))
-      throw InputError(where, "time '" + std::string(s) + "' in '" + text + "' is not a number >= 0");
+      throw InputError(where,
+                       "time '" + std::string(s) + "' in '" + text + "' is not a number >= 0");
     return *v;
   };
   if (text.find(':') != std::string::npos) {
@@ -297,7 +329,8 @@ std::vector<double> parse_time_grid(const std::string& text, const SourceLocatio
     if (step <= 0) throw InputError(where, "time grid '" + text + "' needs a step > 0");
     if (stop < start) throw InputError(where, "time grid '" + text + "' stops before it starts");
     const auto count = static_cast<std::size_t>(std::floor((stop - start) / step + 1e-9)) + 1;
-    if (count > 1000000) throw InputError(where, "time grid '" + text + "' has more than 10^6 points");
+    if (count > 1000000)
+      throw InputError(where, "time grid '" + text + "' has more than 10^6 points");
     for (std::size_t k = 0; k < count; ++k) out.push_back(start + static_cast<double>(k) * step);
     return out;
   }

@@ -4,9 +4,12 @@ namespace tasknet::analysis {
 
 std::string_view to_string(CommKind kind) {
   switch (kind) {
-    case CommKind::kInstantaneous: return "instantaneous";
-    case CommKind::kDelay: return "delay";
-    case CommKind::kDelayLoss: return "delay_loss";
+    case CommKind::kInstantaneous:
+      return "instantaneous";
+    case CommKind::kDelay:
+      return "delay";
+    case CommKind::kDelayLoss:
+      return "delay_loss";
   }
   return "delay_loss";
 }

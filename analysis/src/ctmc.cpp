@@ -131,8 +131,10 @@ class VanishingPart {
         for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
           constant(v, e, acc);
           const std::uint32_t u = local_[target_[e]];
-          if (u == v) self += probability_[e];
-          else if (u != kNotVanishing) acc.add(x[u], probability_[e]);
+          if (u == v)
+            self += probability_[e];
+          else if (u != kNotVanishing)
+            acc.add(x[u], probability_[e]);
         }
         x[v] = acc.take();
         if (self > 0)
@@ -159,12 +161,14 @@ class VanishingPart {
       columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
       std::unordered_map<std::uint32_t, std::uint32_t> colpos;
       for (std::uint32_t j = 0; j < columns.size(); ++j) colpos.emplace(columns[j], j);
-      Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(columns.size()));
+      Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k),
+                                                static_cast<Eigen::Index>(columns.size()));
       for (std::uint32_t i = 0; i < k; ++i)
         for (const auto& [col, value] : rhs[i]) b(i, colpos.at(col)) = value;
       Eigen::MatrixXd solution;
       if (k <= 2000) {
-        Eigen::MatrixXd a = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+        Eigen::MatrixXd a =
+            Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
         for (std::uint32_t i = 0; i < k; ++i) {
           const std::uint32_t v = comp[i];
           for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
@@ -207,7 +211,8 @@ class VanishingPart {
  private:
   std::string path_text(StateIndex s) const {
     std::string out;
-    for (TransitionIndex t : g_.path_to(s)) out += (out.empty() ? "" : " ") + g_.net().transition(t).id;
+    for (TransitionIndex t : g_.path_to(s))
+      out += (out.empty() ? "" : " ") + g_.net().transition(t).id;
     return out.empty() ? "nothing" : out;
   }
 
@@ -255,11 +260,12 @@ CtmcBuild build_ctmc(const StateSpace& g) {
 
   // One rate for every transition, whatever the marking: no marking needs decoding.
   const Net& net = g.net();
-  const bool uniform = n == g.size() && net.transition_count() > 0 &&
-                       std::all_of(net.transitions().begin(), net.transitions().end(), [&](const Transition& t) {
-                         return !t.immediate() && (t.server == Server::kSingle || t.inputs.empty()) &&
-                                t.rate == net.transition(0).rate;
-                       });
+  const bool uniform =
+      n == g.size() && net.transition_count() > 0 &&
+      std::all_of(net.transitions().begin(), net.transitions().end(), [&](const Transition& t) {
+        return !t.immediate() && (t.server == Server::kSingle || t.inputs.empty()) &&
+               t.rate == net.transition(0).rate;
+      });
   if (uniform) {
     const double rate = net.transition(0).rate;
     SparseRows::ValueBuilder values;
@@ -273,7 +279,8 @@ CtmcBuild build_ctmc(const StateSpace& g) {
     chain.rates = SparseRows::over(g.shared_row_starts(), g.shared_targets(), n, values);
     chain.initial = {{g.initial(), 1.0}};
     result.chain = std::move(chain);
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
   }
   if (n == g.size()) {
@@ -300,13 +307,15 @@ CtmcBuild build_ctmc(const StateSpace& g) {
         fired.clear();
         g.policy().enabled(m.data(), fired);
         const std::uint64_t first = g.row_starts()[s];
-        for (std::size_t k = 0; k < fired.size(); ++k) values.fill(first + k, g.policy().intensity(fired[k], m.data()));
+        for (std::size_t k = 0; k < fired.size(); ++k)
+          values.fill(first + k, g.policy().intensity(fired[k], m.data()));
       }
     }
     chain.rates = SparseRows::over(g.shared_row_starts(), g.shared_targets(), n, values);
     chain.initial = {{g.initial(), 1.0}};
     result.chain = std::move(chain);
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
   }
 
@@ -315,7 +324,8 @@ CtmcBuild build_ctmc(const StateSpace& g) {
   result.error = vanishing.solve(
       [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
         const StateIndex u = vanishing.target(e);
-        if (chain.tangible_index(u) != Ctmc::kNone) acc.add(chain.tangible_index(u), vanishing.probability(e));
+        if (chain.tangible_index(u) != Ctmc::kNone)
+          acc.add(chain.tangible_index(u), vanishing.probability(e));
       },
       reach);
   if (!result.error.empty()) return result;
@@ -357,13 +367,15 @@ CtmcBuild build_ctmc(const StateSpace& g) {
     for (const auto& [u, p] : reach[vanishing.local(g.initial())]) chain.initial.emplace_back(u, p);
   }
   result.chain = std::move(chain);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 
-std::vector<std::vector<double>> immediate_firing_rewards(const StateSpace& g, const Ctmc& chain,
-                                                           const std::vector<TransitionIndex>& transitions) {
-  std::vector<std::vector<double>> rewards(transitions.size(), std::vector<double>(chain.size(), 0.0));
+std::vector<std::vector<double>> immediate_firing_rewards(
+    const StateSpace& g, const Ctmc& chain, const std::vector<TransitionIndex>& transitions) {
+  std::vector<std::vector<double>> rewards(transitions.size(),
+                                           std::vector<double>(chain.size(), 0.0));
   VanishingPart vanishing(g);
   if (vanishing.empty()) return rewards;
   std::unordered_map<TransitionIndex, std::uint32_t> column;
@@ -388,7 +400,8 @@ std::vector<std::vector<double>> immediate_firing_rewards(const StateSpace& g, c
     for (std::size_t k = 0; k < fired.size(); ++k) {
       if (chain.tangible_index(targets[k]) != Ctmc::kNone) continue;
       const double rate = g.policy().intensity(fired[k], m.data());
-      for (const auto& [col, count] : firings[vanishing.local(targets[k])]) rewards[col][i] += rate * count;
+      for (const auto& [col, count] : firings[vanishing.local(targets[k])])
+        rewards[col][i] += rate * count;
     }
   }
   return rewards;
@@ -403,7 +416,8 @@ ClassStructure classify(const Ctmc& chain) {
   const SparseRows& q = chain.rates;
   const std::span<const std::uint64_t> rows(q.row_starts(), chain.size() + 1);
   const std::span<const std::uint32_t> cols(q.cols(), q.entries());
-  if (!chain.initial.empty() && confirmed_strongly_connected(rows, cols, chain.initial.front().first)) {
+  if (!chain.initial.empty() &&
+      confirmed_strongly_connected(rows, cols, chain.initial.front().first)) {
     StronglyConnectedComponents one;
     one.component.assign(chain.size(), 0);
     one.count = 1;

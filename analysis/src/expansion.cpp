@@ -60,7 +60,8 @@ NetDraft complement_draft(const Model& model, std::vector<bool>& is_complement) 
     for (DraftTransition& t : d.transitions) {
       for (auto* arcs : {&t.in, &t.out, &t.inhibit, &t.test}) {
         std::vector<Arc> merged;
-        for (const Arc& a : *arcs) detail::add_arc(merged, a.place == p ? it->second : a.place, a.multiplicity);
+        for (const Arc& a : *arcs)
+          detail::add_arc(merged, a.place == p ? it->second : a.place, a.multiplicity);
         *arcs = std::move(merged);
       }
     }
@@ -68,8 +69,12 @@ NetDraft complement_draft(const Model& model, std::vector<bool>& is_complement) 
   }
   const std::size_t original = d.places.size();
   is_complement.assign(original, false);
-  auto is_input_of = [](const DraftTransition& t, PlaceIndex p) { return arc(t.out, p) || arc(t.test, p); };
-  auto is_output_of = [](const DraftTransition& t, PlaceIndex p) { return arc(t.in, p) || arc(t.test, p); };
+  auto is_input_of = [](const DraftTransition& t, PlaceIndex p) {
+    return arc(t.out, p) || arc(t.test, p);
+  };
+  auto is_output_of = [](const DraftTransition& t, PlaceIndex p) {
+    return arc(t.in, p) || arc(t.test, p);
+  };
   for (PlaceIndex p = 0; p < original; ++p) {
     if (d.places[p].removed) continue;
     const PlaceLabel l = parse_place_label(d.places[p].label);
@@ -91,8 +96,9 @@ NetDraft complement_draft(const Model& model, std::vector<bool>& is_complement) 
       }
     } else {
       if (d.places[p].initial > 1)
-        throw InputError(d.places[p].origin, std::string(to_string(model.kind)) + " model '" + model.name +
-                                                 "': place '" + d.places[p].id + "' starts with " +
+        throw InputError(d.places[p].origin, std::string(to_string(model.kind)) + " model '" +
+                                                 model.name + "': place '" + d.places[p].id +
+                                                 "' starts with " +
                                                  std::to_string(d.places[p].initial) +
                                                  " tokens; the expansion needs safe models (§5.1)");
       DraftPlace np;
@@ -105,8 +111,10 @@ NetDraft complement_draft(const Model& model, std::vector<bool>& is_complement) 
     }
     for (DraftTransition& t : d.transitions) {
       if (t.removed) continue;
-      if (is_input_of(t, p) && !is_output_of(t, p) && !is_output_of(t, negation)) detail::add_arc(t.in, negation);
-      if (is_output_of(t, p) && !is_input_of(t, p) && !is_input_of(t, negation)) detail::add_arc(t.out, negation);
+      if (is_input_of(t, p) && !is_output_of(t, p) && !is_output_of(t, negation))
+        detail::add_arc(t.in, negation);
+      if (is_output_of(t, p) && !is_input_of(t, p) && !is_input_of(t, negation))
+        detail::add_arc(t.out, negation);
     }
   }
   return d;
@@ -116,11 +124,16 @@ NetDraft complement_draft(const Model& model, std::vector<bool>& is_complement) 
 
 std::string_view to_string(Role role) {
   switch (role) {
-    case Role::kEnvironment: return "environment";
-    case Role::kAction: return "action";
-    case Role::kTask: return "task";
-    case Role::kCommAction: return "communication action";
-    case Role::kCommNetwork: return "communication network";
+    case Role::kEnvironment:
+      return "environment";
+    case Role::kAction:
+      return "action";
+    case Role::kTask:
+      return "task";
+    case Role::kCommAction:
+      return "communication action";
+    case Role::kCommNetwork:
+      return "communication network";
   }
   return "environment";
 }
@@ -163,10 +176,12 @@ ActiveSet active_reachability_set(const Net& task, std::size_t limit) {
   options.max_states = limit;
   const ExplorationResult r = explore(extended, options);
   if (r.status != ExplorationStatus::kComplete)
-    throw InputError(task.place_count() ? task.place(0).origin : SourceLocation{},
-                     "task model '" + task.name() + "': its active reachability set (Alg. 5.1.2) is " +
-                         (r.status == ExplorationStatus::kUnbounded ? "unbounded" : "larger than " + std::to_string(limit)) +
-                         "; the expansion needs bounded tasks (Prop. 5.1.2)");
+    throw InputError(
+        task.place_count() ? task.place(0).origin : SourceLocation{},
+        "task model '" + task.name() + "': its active reachability set (Alg. 5.1.2) is " +
+            (r.status == ExplorationStatus::kUnbounded ? "unbounded"
+                                                       : "larger than " + std::to_string(limit)) +
+            "; the expansion needs bounded tasks (Prop. 5.1.2)");
   ActiveSet out;
   for (PlaceIndex p = 0; p < task.place_count(); ++p)
     if (task.place(p).parsed.kind != PlaceKind::kPredicate) out.places.push_back(p);
@@ -174,7 +189,8 @@ ActiveSet active_reachability_set(const Net& task, std::size_t limit) {
   for (StateIndex s = 0; s < r.graph.size(); ++s) {
     std::vector<Tokens> reduced;
     for (PlaceIndex p : out.places) reduced.push_back(r.graph.tokens(s, p));
-    if (seen.emplace(reduced, out.markings.size()).second) out.markings.push_back(std::move(reduced));
+    if (seen.emplace(reduced, out.markings.size()).second)
+      out.markings.push_back(std::move(reduced));
   }
   return out;
 }
@@ -196,9 +212,11 @@ class Composer {
       for (const Model& m : request_.models)
         if (m.kind == ModelKind::kEnvironment) environment.push_back(&m);
     } else {
-      for (const std::string& name : request_.environment) environment.push_back(&model(name, ModelKind::kEnvironment, request_.origin));
+      for (const std::string& name : request_.environment)
+        environment.push_back(&model(name, ModelKind::kEnvironment, request_.origin));
     }
-    for (const Model* env : environment) add_model(*env, unique(env->name), 0, Role::kEnvironment, robot_of(env->name, ""));
+    for (const Model* env : environment)
+      add_model(*env, unique(env->name), 0, Role::kEnvironment, robot_of(env->name, ""));
     if (request_.base_tasks.empty()) throw InputError(request_.origin, "no base task to expand");
     for (const std::string& base : request_.base_tasks) {
       const Model& m = model(base, ModelKind::kTask, request_.origin);
@@ -213,8 +231,10 @@ class Composer {
       const Macro macro = actions_.front();
       actions_.pop_front();
       const PlaceLabel l = parse_place_label(d_.places[macro.place].label);
-      if (l.kind == PlaceKind::kMessage) expand_message(macro, l);
-      else expand_action(macro, l);
+      if (l.kind == PlaceKind::kMessage)
+        expand_message(macro, l);
+      else
+        expand_action(macro, l);
     }
     set_initial_predicates();
     return finish();
@@ -246,7 +266,8 @@ class Composer {
 
   std::string unique(const std::string& base) {
     std::string name = base;
-    for (int k = 2; !instance_names_.insert(name).second; ++k) name = base + "#" + std::to_string(k);
+    for (int k = 2; !instance_names_.insert(name).second; ++k)
+      name = base + "#" + std::to_string(k);
     return name;
   }
 
@@ -258,7 +279,8 @@ class Composer {
     p.id = p.label;
     p.origin = origin;
     const PlaceIndex index = d_.add_place(p);
-    place_origin_.push_back({l.kind == PlaceKind::kPredicate ? Role::kEnvironment : Role::kCommNetwork, "", "", ""});
+    place_origin_.push_back(
+        {l.kind == PlaceKind::kPredicate ? Role::kEnvironment : Role::kCommNetwork, "", "", ""});
     shared_.emplace(key, index);
     return index;
   }
@@ -278,8 +300,8 @@ class Composer {
     return shared_place(l, request_.origin);
   }
 
-  PlaceIndex new_place(const std::string& id, const std::string& label, Tokens initial, const SourceLocation& origin,
-                       const Origin& who) {
+  PlaceIndex new_place(const std::string& id, const std::string& label, Tokens initial,
+                       const SourceLocation& origin, const Origin& who) {
     const PlaceIndex p = d_.add_place({id, label, initial, origin, false});
     place_origin_.push_back(who);
     return p;
@@ -306,8 +328,8 @@ class Composer {
   };
 
   // Adds the complemented model; immediate transitions get `priority`.
-  Added add_model(const Model& m, const std::string& instance, int priority, Role role, const std::string& robot,
-                  bool base = false) {
+  Added add_model(const Model& m, const std::string& instance, int priority, Role role,
+                  const std::string& robot, bool base = false) {
     Added added;
     NetDraft c = complement_draft(m, added.complement);
     added.complemented = c.build(m.name, m.origin);
@@ -328,11 +350,14 @@ class Composer {
       if (kind == PlaceKind::kPredicate || kind == PlaceKind::kCounter) {
         added.place.push_back(shared_place(place.parsed, place.origin));
       } else {
-        added.place.push_back(new_place(instance + ":" + place.id, place.label, place.initial, place.origin, who));
-        if (!added.complement[p] && (kind == PlaceKind::kTask || kind == PlaceKind::kAction || kind == PlaceKind::kMessage)) {
+        added.place.push_back(
+            new_place(instance + ":" + place.id, place.label, place.initial, place.origin, who));
+        if (!added.complement[p] && (kind == PlaceKind::kTask || kind == PlaceKind::kAction ||
+                                     kind == PlaceKind::kMessage)) {
           // A task or action named for a robot belongs to it; a message place belongs to the robot
           // of the task that runs it (its name names both ends).
-          const std::string owner = kind == PlaceKind::kMessage ? robot : robot_of(place.parsed.name, robot);
+          const std::string owner =
+              kind == PlaceKind::kMessage ? robot : robot_of(place.parsed.name, robot);
           Macro macro{added.place.back(), priority, owner, instance};
           (kind == PlaceKind::kTask ? tasks_ : actions_).push_back(macro);
         }
@@ -351,7 +376,8 @@ class Composer {
       if (dt.meta.immediate()) dt.meta.priority = priority;
       for (const Arc& a : t.inputs) detail::add_arc(dt.in, added.place[a.place], a.multiplicity);
       for (const Arc& a : t.outputs) detail::add_arc(dt.out, added.place[a.place], a.multiplicity);
-      for (const Arc& a : t.inhibitors) detail::add_arc(dt.inhibit, added.place[a.place], a.multiplicity);
+      for (const Arc& a : t.inhibitors)
+        detail::add_arc(dt.inhibit, added.place[a.place], a.multiplicity);
       for (const Arc& a : t.tests) detail::add_arc(dt.test, added.place[a.place], a.multiplicity);
       added.transitions.push_back(new_transition(std::move(dt), who));
     }
@@ -384,7 +410,8 @@ class Composer {
       for (PlaceIndex p : active.places) record.places.push_back(child.place[p]);
       record.active = active.markings;
     }
-    for (TransitionIndex t : child.transitions) detail::add_arc(d_.transitions[t].test, macro.place);
+    for (TransitionIndex t : child.transitions)
+      detail::add_arc(d_.transitions[t].test, macro.place);
     std::vector<PlaceIndex> nots;
     for (PlaceIndex p : active.places)
       if (child.complement[p]) nots.push_back(child.place[p]);
@@ -408,17 +435,21 @@ class Composer {
       const Origin who = transition_origin_[t];
       for (std::size_t j = 0; j < active.markings.size(); ++j) {
         DraftTransition variant = original;
-        if (j > 0) variant.meta.id = unique_transition_id(original.meta.id + "~" + std::to_string(j));
+        if (j > 0)
+          variant.meta.id = unique_transition_id(original.meta.id + "~" + std::to_string(j));
         variant.meta.label = variant.meta.id;
         for (PlaceIndex q : marked(j)) detail::add_arc(variant.in, q);
         for (PlaceIndex q : nots) detail::add_arc(variant.out, q);
         reads_as_tests(variant);
-        if (j == 0) d_.transitions[t] = std::move(variant);
-        else new_transition(std::move(variant), who);
+        if (j == 0)
+          d_.transitions[t] = std::move(variant);
+        else
+          new_transition(std::move(variant), who);
       }
     }
     if (d_.places[macro.place].initial == 0) {
-      for (PlaceIndex p : active.places) d_.places[child.place[p]].initial = child.complement[p] ? 1 : 0;
+      for (PlaceIndex p : active.places)
+        d_.places[child.place[p]].initial = child.complement[p] ? 1 : 0;
     }
   }
 
@@ -426,30 +457,36 @@ class Composer {
     auto it = models_.find(l.name);
     if (it == models_.end() || it->second->kind != kind)
       throw InputError(d_.places[macro.place].origin,
-                       std::string(to_string(kind)) + " place '" + d_.places[macro.place].label + "' in '" +
-                           macro.parent + "' refers to no " + std::string(to_string(kind)) + " model named '" +
-                           l.name + "'");
+                       std::string(to_string(kind)) + " place '" + d_.places[macro.place].label +
+                           "' in '" + macro.parent + "' refers to no " +
+                           std::string(to_string(kind)) + " model named '" + l.name + "'");
     return *it->second;
   }
 
   void expand_action(const Macro& macro, const PlaceLabel& l) {
     const Model& m = model_for(macro, l, ModelKind::kAction);
     const std::string instance = unique(m.name);
-    const Added child = add_model(m, instance, macro.parent_priority - 1, Role::kAction, robot_of(m.name, macro.robot));
-    for (TransitionIndex t : child.transitions) detail::add_arc(d_.transitions[t].test, macro.place);
+    const Added child = add_model(m, instance, macro.parent_priority - 1, Role::kAction,
+                                  robot_of(m.name, macro.robot));
+    for (TransitionIndex t : child.transitions)
+      detail::add_arc(d_.transitions[t].test, macro.place);
     if (!m.phases.empty())
-      add_phase_chains(m, child, macro, instance, {Role::kAction, m.name, instance, robot_of(m.name, macro.robot)});
+      add_phase_chains(m, child, macro, instance,
+                       {Role::kAction, m.name, instance, robot_of(m.name, macro.robot)});
   }
 
-  // The composed place of a predicate place of model `m` (before complementing), or of its negation.
-  PlaceIndex composed_predicate(const Model& m, const Added& child, PlaceIndex p, bool negation) const {
+  // The composed place of a predicate place of model `m` (before complementing), or of its
+  // negation.
+  PlaceIndex composed_predicate(const Model& m, const Added& child, PlaceIndex p,
+                                bool negation) const {
     const PlaceLabel& l = m.net.place(p).parsed;
     const std::string key = negation ? complement(l).merge_key() : l.merge_key();
     for (PlaceIndex q = 0; q < child.complemented.place_count(); ++q)
       if (child.complemented.place(q).parsed.kind == PlaceKind::kPredicate &&
           child.complemented.place(q).parsed.merge_key() == key)
         return child.place[q];
-    throw InputError(m.net.place(p).origin, "action model '" + m.name + "': no place for '" + m.net.place(p).id + "'");
+    throw InputError(m.net.place(p).origin,
+                     "action model '" + m.name + "': no place for '" + m.net.place(p).id + "'");
   }
 
   // Phase chains (docs/model-format.md): per chain an `idle` place holding its one token, per
@@ -459,8 +496,8 @@ class Composer {
   // Immediates give it back to idle when a condition fails or the action stops, so a chain always
   // starts afresh (enabling memory). idle + the chain's other places = 1 is a P-semiflow: every
   // chain place is safe.
-  void add_phase_chains(const Model& m, const Added& child, const Macro& macro, const std::string& instance,
-                        const Origin& who) {
+  void add_phase_chains(const Model& m, const Added& child, const Macro& macro,
+                        const std::string& instance, const Origin& who) {
     std::vector<PlaceIndex> idle(m.phases.size()), done(m.phases.size());
     for (std::size_t c = 0; c < m.phases.size(); ++c) {
       const PhaseChain& chain = m.phases[c];
@@ -469,10 +506,13 @@ class Composer {
         b.conditions.push_back(composed_predicate(m, child, p, false));
         b.failures.push_back({m.net.place(p).parsed.name, composed_predicate(m, child, p, true)});
       }
-      idle[c] = new_place(instance + ":" + chain.name + ".idle", chain.name + ".idle", 1, chain.origin, who);
-      done[c] = new_place(instance + ":" + chain.name + ".done", chain.name + ".done", 0, chain.origin, who);
+      idle[c] = new_place(instance + ":" + chain.name + ".idle", chain.name + ".idle", 1,
+                          chain.origin, who);
+      done[c] = new_place(instance + ":" + chain.name + ".done", chain.name + ".done", 0,
+                          chain.origin, who);
       for (std::size_t k = 0; k < chain.branches.size(); ++k) {
-        const std::string branch = chain.branches.size() == 1 ? chain.name : chain.name + ".b" + std::to_string(k + 1);
+        const std::string branch =
+            chain.branches.size() == 1 ? chain.name : chain.name + ".b" + std::to_string(k + 1);
         PlaceIndex from = idle[c];
         if (chain.branches.size() > 1) {
           const PlaceIndex start = new_place(instance + ":" + branch, branch, 0, chain.origin, who);
@@ -488,7 +528,8 @@ class Composer {
         for (std::size_t j = 0; j < rates.size(); ++j) {
           const std::string stage = branch + "." + std::to_string(j + 1);
           const bool last = j + 1 == rates.size();
-          const PlaceIndex to = last ? done[c] : new_place(instance + ":" + stage, stage, 0, chain.origin, who);
+          const PlaceIndex to =
+              last ? done[c] : new_place(instance + ":" + stage, stage, 0, chain.origin, who);
           DraftTransition t = chain_transition(b, stage, from, to);
           t.meta.rate = rates[j];
           new_transition(std::move(t), who);
@@ -512,12 +553,14 @@ class Composer {
     const Origin& who;
     int priority;
     std::vector<PlaceIndex> conditions;
-    std::vector<std::pair<std::string, PlaceIndex>> failures;  // predicate name, its negation's place
+    std::vector<std::pair<std::string, PlaceIndex>>
+        failures;  // predicate name, its negation's place
   };
 
   // A step of a chain: from one of its places to the next while the conditions hold and the
   // action runs (exponential; the caller sets the rate or makes it immediate).
-  DraftTransition chain_transition(const ChainBuild& b, const std::string& name, PlaceIndex from, PlaceIndex to) {
+  DraftTransition chain_transition(const ChainBuild& b, const std::string& name, PlaceIndex from,
+                                   PlaceIndex to) {
     DraftTransition t;
     t.meta.id = unique_transition_id(b.instance + "." + name);
     t.meta.label = t.meta.id;
@@ -572,16 +615,20 @@ class Composer {
     }
     const DraftPlace place = d_.places[macro.place];  // a copy: adding places reallocates
     if (own.empty() || message.empty())
-      throw InputError(place.origin, "communication action place '" + place.label + "' in '" + macro.parent +
-                                         "' must be named m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> "
-                                         "with robots of the scenario (§4.3)");
+      throw InputError(place.origin,
+                       "communication action place '" + place.label + "' in '" + macro.parent +
+                           "' must be named m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> "
+                           "with robots of the scenario (§4.3)");
     if (!macro.robot.empty() && macro.robot != own)
-      throw InputError(place.origin, "communication action place '" + place.label + "' is in a task of robot " +
-                                         macro.robot + "; only " + own + " can run it (§4.3)");
+      throw InputError(place.origin, "communication action place '" + place.label +
+                                         "' is in a task of robot " + macro.robot + "; only " +
+                                         own + " can run it (§4.3)");
     const int priority = macro.parent_priority - 1;
     const std::string instance = macro.parent + "/" + l.name;
-    const Origin who{Role::kCommAction, (verb == "Send" ? "Send_" : "Recv_") + message, instance, own};
-    const PlaceIndex running = new_place(place.id + "/running", place.label + "/running", 0, place.origin, who);
+    const Origin who{Role::kCommAction, (verb == "Send" ? "Send_" : "Recv_") + message, instance,
+                     own};
+    const PlaceIndex running =
+        new_place(place.id + "/running", place.label + "/running", 0, place.origin, who);
     stages_[macro.place].push_back(running);
     std::vector<TransitionIndex> created;
     auto immediate = [&](const std::string& id) {
@@ -597,7 +644,8 @@ class Composer {
       const PlaceIndex sent = shared_predicate(own + "Sent" + peer + "_" + message, false);
       const PlaceIndex not_sent = shared_predicate(own + "Sent" + peer + "_" + message, true);
       const PlaceIndex flight = shared_counter(own + "To" + peer + "_" + message);
-      const PlaceIndex sending = new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, who);
+      const PlaceIndex sending =
+          new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, who);
       stages_[macro.place].push_back(sending);
       // Activation resets Sent; then the message is handed to the network in zero time.
       DraftTransition a = immediate("reset_sent");
@@ -610,7 +658,8 @@ class Composer {
       DraftTransition c = immediate("hand_over");
       c.in = {{sending, 1}, {not_sent, 1}};
       c.out = {{running, 1}, {sent, 1}, {flight, 1}};
-      created = {new_transition(std::move(a), who), new_transition(std::move(b), who), new_transition(std::move(c), who)};
+      created = {new_transition(std::move(a), who), new_transition(std::move(b), who),
+                 new_transition(std::move(c), who)};
       add_network(own, peer, message, flight);
     } else {
       const PlaceIndex got = shared_predicate(own + "Got" + peer + "_" + message, false);
@@ -653,8 +702,8 @@ class Composer {
     }
   }
 
-  void add_network(const std::string& sender, const std::string& receiver, const std::string& message,
-                   PlaceIndex flight) {
+  void add_network(const std::string& sender, const std::string& receiver,
+                   const std::string& message, PlaceIndex flight) {
     if (!network_.insert(d_.places[flight].id).second) return;
     const CommModel& comm = request_.comm.for_message(message);
     const PlaceIndex got = shared_predicate(receiver + "Got" + sender + "_" + message, false);
@@ -709,7 +758,8 @@ class Composer {
     }
     for (const std::string& name : request_.true_predicates)
       if (!used.count(name))
-        throw InputError(request_.origin, "initial predicate '" + name + "' is not used by any model");
+        throw InputError(request_.origin,
+                         "initial predicate '" + name + "' is not used by any model");
   }
 
   ExpandedNet finish() {
@@ -744,6 +794,8 @@ class Composer {
 
 }  // namespace
 
-ExpandedNet expand(const ExpansionRequest& request) { return Composer(request).run(); }
+ExpandedNet expand(const ExpansionRequest& request) {
+  return Composer(request).run();
+}
 
 }  // namespace tasknet::analysis

@@ -114,7 +114,8 @@ std::string write_reachability_dot(const StateSpace& g, std::size_t max_states) 
     const auto targets = g.successors(s);
     const auto fired = g.firing_transitions(s);
     for (std::size_t k = 0; k < targets.size(); ++k)
-      out << "  s" << s << " -> s" << targets[k] << " [label=\"" << net.transition(fired[k]).id << "\"];\n";
+      out << "  s" << s << " -> s" << targets[k] << " [label=\"" << net.transition(fired[k]).id
+          << "\"];\n";
   }
   out << "}\n";
   return out.str();

@@ -5,12 +5,14 @@
 namespace tasknet::analysis {
 
 void sort_by_priority(const Net& net, std::vector<TransitionIndex>& transitions) {
-  std::stable_sort(transitions.begin(), transitions.end(), [&](TransitionIndex a, TransitionIndex b) {
-    return net.transition(a).priority > net.transition(b).priority;
-  });
+  std::stable_sort(transitions.begin(), transitions.end(),
+                   [&](TransitionIndex a, TransitionIndex b) {
+                     return net.transition(a).priority > net.transition(b).priority;
+                   });
 }
 
-std::optional<TransitionIndex> choose_immediate(const Net& net, std::span<const TransitionIndex> by_priority,
+std::optional<TransitionIndex> choose_immediate(const Net& net,
+                                                std::span<const TransitionIndex> by_priority,
                                                 const Marking& marking, std::mt19937_64& rng) {
   // First pass: the highest enabled level, its total weight and size. No allocation: this runs
   // for every firing of a robot's plan.
@@ -30,7 +32,8 @@ std::optional<TransitionIndex> choose_immediate(const Net& net, std::span<const 
   if (count <= 1) return only;
   double pick = std::uniform_real_distribution<double>(0, total)(rng);
   const int level = net.transition(by_priority[first]).priority;
-  for (std::size_t i = first; i < by_priority.size() && net.transition(by_priority[i]).priority == level; ++i) {
+  for (std::size_t i = first;
+       i < by_priority.size() && net.transition(by_priority[i]).priority == level; ++i) {
     if (!net.locally_enabled(by_priority[i], marking)) continue;
     const double w = net.transition(by_priority[i]).weight;
     if (pick < w) return by_priority[i];
@@ -39,8 +42,8 @@ std::optional<TransitionIndex> choose_immediate(const Net& net, std::span<const 
   return only;  // rounding left the pick past the end: the last enabled one
 }
 
-std::optional<RaceOutcome> race(const Net& net, std::span<const TransitionIndex> candidates, const Marking& marking,
-                                std::mt19937_64& rng) {
+std::optional<RaceOutcome> race(const Net& net, std::span<const TransitionIndex> candidates,
+                                const Marking& marking, std::mt19937_64& rng) {
   auto rate_of = [&](TransitionIndex t) {
     const Tokens degree = net.enabling_degree(t, marking);
     if (degree == 0) return 0.0;

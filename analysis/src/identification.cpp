@@ -2,9 +2,8 @@
 // and the estimation of §7.2 robot by robot (docs/identification.md).
 #include "tasknet/analysis/identification.hpp"
 
-#include <boost/math/distributions/chi_squared.hpp>
-
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <map>
 #include <set>
@@ -21,7 +20,8 @@ const Model* find_model(const Scenario& s, const std::string& name) {
 }
 
 // Running-conditions and desired effects of an action model (Table 7.1).
-void conditions_of(const Model& m, std::vector<Condition>& running, std::vector<Condition>& desired) {
+void conditions_of(const Model& m, std::vector<Condition>& running,
+                   std::vector<Condition>& desired) {
   for (const Place& p : m.net.places()) {
     if (p.parsed.kind != PlaceKind::kPredicate) continue;
     if (p.parsed.running_condition) running.push_back({p.parsed.name, !p.parsed.negated});
@@ -33,13 +33,15 @@ void conditions_of(const Model& m, std::vector<Condition>& running, std::vector<
 
 std::vector<CollectionAction> collection_actions(const Scenario& s) {
   if (s.episodes.actions.empty())
-    throw InputError(s.request.origin,
-                     "the scenario lists no 'episodes.actions' for the data collection experiment (§7.1)");
+    throw InputError(
+        s.request.origin,
+        "the scenario lists no 'episodes.actions' for the data collection experiment (§7.1)");
   std::vector<CollectionAction> out;
   for (const std::string& name : s.episodes.actions) {
     const Model* m = find_model(s, name);
     if (!m || m->kind != ModelKind::kAction)
-      throw InputError(s.request.origin, "'episodes.actions': no action model named '" + name + "'");
+      throw InputError(s.request.origin,
+                       "'episodes.actions': no action model named '" + name + "'");
     CollectionAction a{name, {}, {}};
     conditions_of(*m, a.running, a.desired);
     out.push_back(std::move(a));
@@ -58,7 +60,8 @@ std::vector<std::string> identification_predicates(const Scenario& s, const Expa
     for (const Model& m : s.request.models) {
       if (m.kind != ModelKind::kEnvironment) continue;
       if (!s.request.environment.empty() &&
-          std::find(s.request.environment.begin(), s.request.environment.end(), m.name) == s.request.environment.end())
+          std::find(s.request.environment.begin(), s.request.environment.end(), m.name) ==
+              s.request.environment.end())
         continue;
       for (const Place& p : m.net.places())
         if (p.parsed.kind == PlaceKind::kPredicate) add(p.parsed.name);
@@ -70,14 +73,17 @@ std::vector<std::string> identification_predicates(const Scenario& s, const Expa
   for (const PredicatePlaces& p : predicates_of(expanded.net)) known.insert(p.name);
   for (std::size_t i = 0; i < out.size(); ++i)
     if (!known.count(out[i]))
-      throw InputError(i < s.episodes.predicate_locations.size() ? s.episodes.predicate_locations[i] : s.request.origin,
-                       "'episodes.predicates': the scenario's net has no predicate named '" + out[i] + "'");
+      throw InputError(
+          i < s.episodes.predicate_locations.size() ? s.episodes.predicate_locations[i]
+                                                    : s.request.origin,
+          "'episodes.predicates': the scenario's net has no predicate named '" + out[i] + "'");
   return out;
 }
 
 // ---------------------------------------------------------------------------- record and scope
 
-TeamRecord collection_record(const std::vector<std::string>& predicates, const std::vector<CollectedEpisode>& episodes,
+TeamRecord collection_record(const std::vector<std::string>& predicates,
+                             const std::vector<CollectedEpisode>& episodes,
                              const std::string& robot) {
   TeamRecord record;
   record.robots = {robot};
@@ -114,11 +120,13 @@ TeamRecord collection_record(const std::vector<std::string>& predicates, const s
 }
 
 namespace {
-std::vector<PredicateEffect> effects_of(const Model& m, const std::map<std::string, std::uint32_t>& position);
+std::vector<PredicateEffect> effects_of(const Model& m,
+                                        const std::map<std::string, std::uint32_t>& position);
 }  // namespace
 
-TeamScope collection_scope(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                           const std::string& robot, const Scenario* scenario) {
+TeamScope collection_scope(const std::vector<std::string>& predicates,
+                           const std::vector<CollectionAction>& actions, const std::string& robot,
+                           const Scenario* scenario) {
   std::map<std::string, std::uint32_t> position;
   for (std::uint32_t i = 0; i < predicates.size(); ++i) position[predicates[i]] = i;
   TeamScope scope;
@@ -141,7 +149,8 @@ TeamScope collection_scope(const std::vector<std::string>& predicates, const std
   if (scenario)
     for (const std::string& name : scenario->episodes.environment)
       if (const Model* m = find_model(*scenario, name))
-        for (PredicateEffect& e : effects_of(*m, position)) scope.environment.push_back(std::move(e));
+        for (PredicateEffect& e : effects_of(*m, position))
+          scope.environment.push_back(std::move(e));
   return scope;
 }
 
@@ -149,7 +158,8 @@ namespace {
 
 // A hand-written transition as needs and sets over the scope's predicates (on the complemented
 // model, so compact models count with the arcs Alg. 5.1.1 adds).
-std::vector<PredicateEffect> effects_of(const Model& m, const std::map<std::string, std::uint32_t>& position) {
+std::vector<PredicateEffect> effects_of(const Model& m,
+                                        const std::map<std::string, std::uint32_t>& position) {
   const Net net = complement(m);
   std::vector<PredicateEffect> out;
   for (const Transition& t : net.transitions()) {
@@ -195,9 +205,11 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
     if (!world.count(p.name)) continue;
     position[p.name] = static_cast<std::uint32_t>(scope.predicates.size());
     scope.predicates.push_back(p.name);
-    const std::string who = scope.robots.size() == 1 ? scope.robots.front() : robot_of_name(p.name, scope.robots);
+    const std::string who =
+        scope.robots.size() == 1 ? scope.robots.front() : robot_of_name(p.name, scope.robots);
     const auto it = std::find(scope.robots.begin(), scope.robots.end(), who);
-    scope.owner.push_back(it == scope.robots.end() ? -1 : static_cast<int>(it - scope.robots.begin()));
+    scope.owner.push_back(it == scope.robots.end() ? -1
+                                                   : static_cast<int>(it - scope.robots.begin()));
   }
   for (const std::string& name : s.episodes.environment)
     if (const Model* m = find_model(s, name))
@@ -224,7 +236,8 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
       for (std::uint32_t i = 0; i < scope.predicates.size(); ++i) {
         const std::string& name = scope.predicates[i];
         const bool about = scope.owner[i] == static_cast<int>(r) || named.count(name);
-        if (about && (listed.empty() || listed.count(name) || essential.count(name))) as.variables.push_back(i);
+        if (about && (listed.empty() || listed.count(name) || essential.count(name)))
+          as.variables.push_back(i);
       }
       as.handwritten = effects_of(*m, position);
       scope.actions.push_back(std::move(as));
@@ -243,8 +256,11 @@ std::pair<double, double> rate_interval(std::uint64_t count, double exposure, do
   const double alpha = 1 - confidence;
   const double c = static_cast<double>(count);
   const double lower =
-      count == 0 ? 0 : boost::math::quantile(boost::math::chi_squared(2 * c), alpha / 2) / (2 * exposure);
-  const double upper = boost::math::quantile(boost::math::chi_squared(2 * c + 2), 1 - alpha / 2) / (2 * exposure);
+      count == 0
+          ? 0
+          : boost::math::quantile(boost::math::chi_squared(2 * c), alpha / 2) / (2 * exposure);
+  const double upper =
+      boost::math::quantile(boost::math::chi_squared(2 * c + 2), 1 - alpha / 2) / (2 * exposure);
   return {lower, upper};
 }
 
@@ -254,7 +270,8 @@ struct Work {
   std::size_t robot = 0;
   IdentifiedAction out;
   std::map<std::vector<bool>, std::size_t> state_index;
-  std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t> event_index;  // (from, to) → event
+  std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t>
+      event_index;  // (from, to) → event
 
   std::size_t state(const std::vector<bool>& values) {
     std::vector<bool> v;
@@ -290,14 +307,16 @@ class Estimator {
     }
     for (std::size_t r = 0; r < record.robots.size(); ++r) {
       const auto it = std::find(scope.robots.begin(), scope.robots.end(), record.robots[r]);
-      robot_of_record_.push_back(it == scope.robots.end() ? -1 : static_cast<int>(it - scope.robots.begin()));
+      robot_of_record_.push_back(
+          it == scope.robots.end() ? -1 : static_cast<int>(it - scope.robots.begin()));
     }
     work_.resize(scope.actions.size());
     for (std::size_t a = 0; a < scope.actions.size(); ++a) {
       const ActionScope& as = scope.actions[a];
       Work& w = work_[a];
       w.scope = &as;
-      w.robot = static_cast<std::size_t>(std::find(scope.robots.begin(), scope.robots.end(), as.robot) - scope.robots.begin());
+      w.robot = static_cast<std::size_t>(
+          std::find(scope.robots.begin(), scope.robots.end(), as.robot) - scope.robots.begin());
       w.out.robot = as.robot;
       w.out.name = as.name;
       w.out.model = as.model;
@@ -318,7 +337,8 @@ class Estimator {
       episode(e);
       ++initial_count[values_];
       for (Work& w : work_)
-        w.out.coverage.push_back({id_.episodes, w.out.selections, w.out.fired, w.out.events.size()});
+        w.out.coverage.push_back(
+            {id_.episodes, w.out.selections, w.out.fired, w.out.events.size()});
     }
     for (const auto& [state, count] : initial_count)
       if (count > id_.initial_episodes) {
@@ -344,8 +364,10 @@ class Estimator {
     id_.seconds += std::max(0.0, e.end - last);
     for (std::size_t k = 0; k < e.steps.size(); ++k) {
       const RecordedStep& step = e.steps[k];
-      if (k > 0) changes(step, step.time - last);
-      else for (std::size_t r = 0; r < running_.size(); ++r) running_[r].since = step.time;
+      if (k > 0)
+        changes(step, step.time - last);
+      else
+        for (std::size_t r = 0; r < running_.size(); ++r) running_[r].since = step.time;
       switch_actions(step);
       last = step.time;
     }
@@ -373,10 +395,13 @@ class Estimator {
       const bool value = !values_[p];
       std::vector<int> explainers;
       for (std::size_t r = 0; r < running_.size(); ++r)
-        if (running_[r].work && explains(running_[r].work->scope->handwritten, p, value)) explainers.push_back(static_cast<int>(r));
+        if (running_[r].work && explains(running_[r].work->scope->handwritten, p, value))
+          explainers.push_back(static_cast<int>(r));
       const int owner = scope_.owner[p];
       if (!explainers.empty()) {
-        who.push_back(std::find(explainers.begin(), explainers.end(), owner) != explainers.end() ? owner : explainers.front());
+        who.push_back(std::find(explainers.begin(), explainers.end(), owner) != explainers.end()
+                          ? owner
+                          : explainers.front());
       } else if (owner >= 0) {
         who.push_back(running_[static_cast<std::size_t>(owner)].work ? owner : -1);
       } else {
@@ -389,10 +414,12 @@ class Estimator {
   static constexpr int kWorld = -2;
 
   // Whether one of the transitions, enabled before the change, sets predicate p to `value`.
-  bool explains(const std::vector<PredicateEffect>& transitions, std::uint32_t p, bool value) const {
+  bool explains(const std::vector<PredicateEffect>& transitions, std::uint32_t p,
+                bool value) const {
     return std::any_of(transitions.begin(), transitions.end(), [&](const PredicateEffect& e) {
       return std::find(e.sets.begin(), e.sets.end(), std::make_pair(p, value)) != e.sets.end() &&
-             std::all_of(e.needs.begin(), e.needs.end(), [&](const auto& n) { return values_[n.first] == n.second; });
+             std::all_of(e.needs.begin(), e.needs.end(),
+                         [&](const auto& n) { return values_[n.first] == n.second; });
     });
   }
 
@@ -402,10 +429,14 @@ class Estimator {
     int holder = -1;
     for (std::size_t r = 0; r < running_.size(); ++r) {
       const Work* w = running_[r].work;
-      if (!w || std::find(w->scope->variables.begin(), w->scope->variables.end(), p) == w->scope->variables.end()) continue;
-      const bool writes = std::any_of(w->scope->handwritten.begin(), w->scope->handwritten.end(), [&](const PredicateEffect& e) {
-        return std::find(e.sets.begin(), e.sets.end(), std::make_pair(p, value)) != e.sets.end();
-      });
+      if (!w || std::find(w->scope->variables.begin(), w->scope->variables.end(), p) ==
+                    w->scope->variables.end())
+        continue;
+      const bool writes = std::any_of(w->scope->handwritten.begin(), w->scope->handwritten.end(),
+                                      [&](const PredicateEffect& e) {
+                                        return std::find(e.sets.begin(), e.sets.end(),
+                                                         std::make_pair(p, value)) != e.sets.end();
+                                      });
       if (writes) return static_cast<int>(r);
       if (holder < 0) holder = static_cast<int>(r);
     }
@@ -415,7 +446,8 @@ class Estimator {
   void changes(const RecordedStep& step, double dt) {
     std::vector<std::uint32_t> changed;
     for (std::uint32_t i : step.changed)
-      if (i < position_.size() && position_[i] >= 0) changed.push_back(static_cast<std::uint32_t>(position_[i]));
+      if (i < position_.size() && position_[i] >= 0)
+        changed.push_back(static_cast<std::uint32_t>(position_[i]));
     const std::vector<int> who = attribute(changed);
     std::vector<bool> next = values_;
     for (std::uint32_t p : changed) next[p] = !next[p];
@@ -429,7 +461,8 @@ class Estimator {
       bool own = false, touched = false;
       for (std::size_t k = 0; k < changed.size(); ++k) {
         const std::uint32_t p = changed[k];
-        const bool variable = std::find(w.scope->variables.begin(), w.scope->variables.end(), p) != w.scope->variables.end();
+        const bool variable = std::find(w.scope->variables.begin(), w.scope->variables.end(), p) !=
+                              w.scope->variables.end();
         if (!variable) continue;
         touched = true;
         if (who[k] == static_cast<int>(r)) {
@@ -439,7 +472,8 @@ class Estimator {
       }
       if (own) {
         const std::size_t to = w.state(after);
-        auto [it, added] = w.event_index.emplace(std::make_pair(run.state, w.out.states[to]), w.out.events.size());
+        auto [it, added] =
+            w.event_index.emplace(std::make_pair(run.state, w.out.states[to]), w.out.events.size());
         if (added) w.out.events.push_back({run.state, to, 0, 0, 0, 0});
         ++w.out.events[it->second].count;
         ++w.out.fired;
@@ -459,7 +493,8 @@ class Estimator {
 
   // The stay ends without its event (a stay of no time says nothing).
   void cut(Running& run, double t) {
-    if (run.work && t > run.since) run.work->out.stays[run.state].samples.push_back({t - run.since, false});
+    if (run.work && t > run.since)
+      run.work->out.stays[run.state].samples.push_back({t - run.since, false});
   }
 
   void switch_actions(const RecordedStep& step) {
@@ -493,7 +528,8 @@ class Estimator {
   void fit(IdentifiedStay& stay) const {
     stay.moments = sojourn_moments(stay.samples);
     stay.fit = options_.phases ? fit_stays(stay.samples, options_.fit) : PhaseType{};
-    if (stay.fit.branches.size() == 1 && stay.fit.stages() < 2) stay.fit = {};  // an exponential: the events' rates
+    if (stay.fit.branches.size() == 1 && stay.fit.stages() < 2)
+      stay.fit = {};  // an exponential: the events' rates
   }
 
   void pool();
@@ -514,7 +550,8 @@ class Estimator {
 
 // A variable seen from the robot that runs the action: its own tag becomes "Rx", any other
 // robot's "!Rx" — so R1's and R2's CatchBall can be compared.
-std::string relative_name(const std::string& name, const std::string& robot, const std::vector<std::string>& robots) {
+std::string relative_name(const std::string& name, const std::string& robot,
+                          const std::vector<std::string>& robots) {
   const std::string who = robot_of_name(name, robots);
   if (who.empty()) return name;
   return (who == robot ? "Rx" : "!Rx") + name.substr(who.size());
@@ -530,13 +567,15 @@ Key state_key(const IdentifiedAction& a, std::size_t s, const std::vector<std::s
   return k;
 }
 
-Key event_key(const IdentifiedAction& a, const IdentifiedEvent& e, const std::vector<std::string>& robots) {
+Key event_key(const IdentifiedAction& a, const IdentifiedEvent& e,
+              const std::vector<std::string>& robots) {
   Key k = state_key(a, e.from, robots);
   k.push_back("->");
   Key changes;
   for (std::size_t i = 0; i < a.variables.size(); ++i)
     if (a.states[e.from][i] != a.states[e.to][i])
-      changes.push_back(relative_name(a.variables[i], a.robot, robots) + (a.states[e.to][i] ? "=1" : "=0"));
+      changes.push_back(relative_name(a.variables[i], a.robot, robots) +
+                        (a.states[e.to][i] ? "=1" : "=0"));
   std::sort(changes.begin(), changes.end());
   k.insert(k.end(), changes.begin(), changes.end());
   return k;
@@ -554,7 +593,8 @@ void Estimator::pool() {
     for (Work* w : members) test.instances.push_back(w->out.name);
     // Exposure of each relative state, per instance; counts of each relative event.
     std::map<Key, std::vector<double>> exposure;
-    std::map<Key, std::pair<Key, std::vector<std::uint64_t>>> counts;  // event → (its state, counts)
+    std::map<Key, std::pair<Key, std::vector<std::uint64_t>>>
+        counts;  // event → (its state, counts)
     for (std::size_t i = 0; i < members.size(); ++i) {
       const IdentifiedAction& a = members[i]->out;
       for (std::size_t s = 0; s < a.states.size(); ++s) {
@@ -592,7 +632,8 @@ void Estimator::pool() {
       id_.pooling.push_back(test);
       continue;
     }
-    test.p_value = 1 - boost::math::cdf(boost::math::chi_squared(static_cast<double>(test.degrees)), std::max(0.0, test.statistic));
+    test.p_value = 1 - boost::math::cdf(boost::math::chi_squared(static_cast<double>(test.degrees)),
+                                        std::max(0.0, test.statistic));
     test.pooled = test.p_value >= options_.pooling_level;
     id_.pooling.push_back(test);
     if (!test.pooled) continue;
@@ -630,13 +671,17 @@ void Estimator::pool() {
   }
 }
 
-Identification identify_team(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options) {
+Identification identify_team(const TeamScope& scope, const TeamRecord& record,
+                             const IdentificationOptions& options) {
   return Estimator(scope, record, options).run();
 }
 
-Identification identify(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                        const std::vector<CollectedEpisode>& episodes, const IdentificationOptions& options) {
-  return identify_team(collection_scope(predicates, actions), collection_record(predicates, episodes), options);
+Identification identify(const std::vector<std::string>& predicates,
+                        const std::vector<CollectionAction>& actions,
+                        const std::vector<CollectedEpisode>& episodes,
+                        const IdentificationOptions& options) {
+  return identify_team(collection_scope(predicates, actions),
+                       collection_record(predicates, episodes), options);
 }
 
 }  // namespace tasknet::analysis

@@ -15,9 +15,11 @@
 namespace tasknet::analysis {
 namespace {
 
-bool has_condition(const std::vector<Condition>& conditions, const std::string& predicate, bool value) {
-  return std::any_of(conditions.begin(), conditions.end(),
-                     [&](const Condition& c) { return c.predicate == predicate && c.value == value; });
+bool has_condition(const std::vector<Condition>& conditions, const std::string& predicate,
+                   bool value) {
+  return std::any_of(conditions.begin(), conditions.end(), [&](const Condition& c) {
+    return c.predicate == predicate && c.value == value;
+  });
 }
 
 // The place label of predicate `name` at `value` in the model of `action`.
@@ -28,7 +30,9 @@ std::string predicate_label(const IdentifiedAction& action, const std::string& n
   return "p." + core;
 }
 
-std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+std::string quoted(const std::string& s) {
+  return "\"" + s + "\"";
+}
 
 std::string list(const std::vector<std::string>& items) {
   std::string out = "[";
@@ -63,7 +67,8 @@ IdentifiedAction with_effects(IdentifiedAction action) {
   return action;
 }
 
-// One action's model text (Fig. 7.2): places, chains of the regular states, one transition per event.
+// One action's model text (Fig. 7.2): places, chains of the regular states, one transition per
+// event.
 void write_action(std::ostringstream& text, const IdentifiedAction& identified) {
   const IdentifiedAction action = with_effects(identified);
   text << "  - name: " << quoted(action.name) << "\n    kind: action\n    identified: true\n";
@@ -71,10 +76,11 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
   for (const IdentifiedStay& s : action.stays) chains += !s.fit.branches.empty();
   text << "    description: "
        << quoted("identified (§7.2): " + std::to_string(action.events.size()) + " events over " +
-                 std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) + " changes in " +
-                 std::to_string(action.selections) + " selections" +
+                 std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) +
+                 " changes in " + std::to_string(action.selections) + " selections" +
                  (chains ? ", " + std::to_string(chains) + " phase-type stays" : std::string()) +
-                 (action.pooled.empty() ? std::string() : ", rates pooled over the instances of " + action.pooled))
+                 (action.pooled.empty() ? std::string()
+                                        : ", rates pooled over the instances of " + action.pooled))
        << "\n";
   text << "    places: {";
   bool first = true;
@@ -88,7 +94,8 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
   }
   // A desired effect outside the variables still names what the action is for.
   for (const Condition& c : action.desired)
-    if (std::find(action.variables.begin(), action.variables.end(), c.predicate) == action.variables.end())
+    if (std::find(action.variables.begin(), action.variables.end(), c.predicate) ==
+        action.variables.end())
       place("p.e." + std::string(c.value ? "" : "NOT_") + c.predicate);
   text << "}\n";
   // An event seen only from states observed for no time at all has no rate to estimate.
@@ -163,7 +170,8 @@ std::set<std::string> observation_models(const Scenario& s, const ExpandedNet& e
   std::set<std::string> out;
   for (const std::string& r : s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots) {
     const PlanProgram program = PlanProgram::build(s, expanded, r);
-    for (TransitionIndex t : program.perception_transitions()) out.insert(expanded.transition_origin[t].model);
+    for (TransitionIndex t : program.perception_transitions())
+      out.insert(expanded.transition_origin[t].model);
   }
   return out;
 }
@@ -175,8 +183,9 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 // `unchanged`: the models whose transitions the identified file keeps as they were.
-std::string scenario_text(const Scenario& original, const Identification& id, const std::string& models_file,
-                          const std::set<std::string>& identified, const std::set<std::string>& unchanged,
+std::string scenario_text(const Scenario& original, const Identification& id,
+                          const std::string& models_file, const std::set<std::string>& identified,
+                          const std::set<std::string>& unchanged,
                           const std::set<std::string>& world) {
   YAML::Node root = YAML::LoadFile(original.file);
   root["name"] = original.name + "_identified";
@@ -184,11 +193,13 @@ std::string scenario_text(const Scenario& original, const Identification& id, co
   files.push_back(models_file);
   root["models"] = files;
   root["source"] = original.source + " — action models identified (§7.2)";
-  root["description"] = "The scenario " + original.file + " analysed with action models identified from " +
+  root["description"] = "The scenario " + original.file +
+                        " analysed with action models identified from " +
                         std::to_string(id.episodes) + " episodes (thesis §7.1–7.2).";
   YAML::Node assumptions(YAML::NodeType::Sequence);
-  assumptions.push_back("The actions " + joined({identified.begin(), identified.end()}) + " are identified from " +
-                        std::to_string(id.episodes) + " episodes; the environment's changes are part of them.");
+  assumptions.push_back("The actions " + joined({identified.begin(), identified.end()}) +
+                        " are identified from " + std::to_string(id.episodes) +
+                        " episodes; the environment's changes are part of them.");
   // The models are those of the runs' variant: a variant group that changes the model files
   // would select models nobody identified, so only the runs' value of it is kept; the
   // environment is the one the runs had (variants may still change it: every environment model
@@ -214,7 +225,8 @@ std::string scenario_text(const Scenario& original, const Identification& id, co
       root["variants"].remove(g);
       // The identified variant stays selectable (as it is: its models are these), the others go.
       if (!chosen.empty()) root["variants"][g][chosen] = YAML::Node(YAML::NodeType::Map);
-      assumptions.push_back("The variant group '" + g + "' chooses model files; the identified models are those of " +
+      assumptions.push_back("The variant group '" + g +
+                            "' chooses model files; the identified models are those of " +
                             (chosen.empty() ? "the scenario as written" : g + "=" + chosen) +
                             ", the only value of the group kept.");
     }
@@ -237,14 +249,18 @@ std::string scenario_text(const Scenario& original, const Identification& id, co
       const std::string key = kv.first.as<std::string>();
       for (const auto& [instance, from] : original.template_of) {
         for (const std::string& prefix : {instance, from}) {
-          if (key.size() <= prefix.size() + 1 || key.compare(0, prefix.size() + 1, prefix + ".") != 0) continue;
+          if (key.size() <= prefix.size() + 1 ||
+              key.compare(0, prefix.size() + 1, prefix + ".") != 0)
+            continue;
           if (unchanged.count(instance)) kept[instance + key.substr(prefix.size())] = kv.second;
           break;
         }
       }
     }
-    if (kept.size() == 0) node.remove("rates");
-    else node["rates"] = kept;
+    if (kept.size() == 0)
+      node.remove("rates");
+    else
+      node["rates"] = kept;
   };
   drop_rates(root);
   if (root["variants"].IsMap())
@@ -281,25 +297,28 @@ Model reduced_to_places(const Model& m) {
 
 }  // namespace
 
-IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedNet& expanded, const Identification& id,
-                                       const std::string& models_file) {
+IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedNet& expanded,
+                                       const Identification& id, const std::string& models_file) {
   std::set<std::string> identified, unchanged, observation_templates;
   for (const IdentifiedAction& a : id.actions)
     if (!a.states.empty()) identified.insert(a.name);
   std::set<std::string> observations = observation_models(original, expanded);
   observations.insert(original.episodes.environment.begin(), original.episodes.environment.end());
   for (const std::string& o : observations)
-    if (auto it = original.template_of.find(o); it != original.template_of.end()) observation_templates.insert(it->second);
+    if (auto it = original.template_of.find(o); it != original.template_of.end())
+      observation_templates.insert(it->second);
   for (const Model& m : original.request.models)
-    if ((m.kind == ModelKind::kEnvironment && observations.count(m.name)) || m.kind == ModelKind::kTask ||
-        (m.kind == ModelKind::kAction && !identified.count(m.name)))
+    if ((m.kind == ModelKind::kEnvironment && observations.count(m.name)) ||
+        m.kind == ModelKind::kTask || (m.kind == ModelKind::kAction && !identified.count(m.name)))
       unchanged.insert(m.name);
   // Environment and task models as the files write them (so `environment`, `base` and the variants
   // still name them); actions as instances, since one robot's may be identified and another's not.
   std::vector<Model> models;
   for (const Model& m : written_models(original)) {
-    if (m.kind == ModelKind::kEnvironment) models.push_back(observation_templates.count(m.name) ? m : reduced_to_places(m));
-    else if (m.kind == ModelKind::kTask) models.push_back(m);
+    if (m.kind == ModelKind::kEnvironment)
+      models.push_back(observation_templates.count(m.name) ? m : reduced_to_places(m));
+    else if (m.kind == ModelKind::kTask)
+      models.push_back(m);
   }
   Identification seen = id;
   std::erase_if(seen.actions, [](const IdentifiedAction& a) { return a.states.empty(); });
@@ -309,8 +328,8 @@ IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedN
     if (m.kind == ModelKind::kAction && !identified.count(m.name)) models.push_back(m);
   IdentifiedScenario out;
   out.models = write_model_file(models, "Models identified from " + std::to_string(id.episodes) +
-                                            " episodes (thesis §7.1–7.2) for the scenario " + original.file +
-                                            ";\nwritten by tasknet identify.");
+                                            " episodes (thesis §7.1–7.2) for the scenario " +
+                                            original.file + ";\nwritten by tasknet identify.");
   const std::set<std::string> world(id.predicates.begin(), id.predicates.end());
   out.scenario = scenario_text(original, id, models_file, identified, unchanged, world);
   return out;

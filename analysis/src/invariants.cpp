@@ -11,11 +11,14 @@ using SparseRow = std::vector<std::pair<std::uint32_t, std::int64_t>>;  // sorte
 
 // Incidence rows (one per place or per transition) as sparse vectors over the other kind.
 std::vector<SparseRow> incidence_rows(const Net& net, bool places) {
-  std::vector<std::map<std::uint32_t, std::int64_t>> dense(places ? net.place_count() : net.transition_count());
+  std::vector<std::map<std::uint32_t, std::int64_t>> dense(places ? net.place_count()
+                                                                  : net.transition_count());
   for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
     const Transition& tr = net.transition(t);
-    for (const Arc& a : tr.inputs) (places ? dense[a.place][t] : dense[t][a.place]) -= a.multiplicity;
-    for (const Arc& a : tr.outputs) (places ? dense[a.place][t] : dense[t][a.place]) += a.multiplicity;
+    for (const Arc& a : tr.inputs)
+      (places ? dense[a.place][t] : dense[t][a.place]) -= a.multiplicity;
+    for (const Arc& a : tr.outputs)
+      (places ? dense[a.place][t] : dense[t][a.place]) += a.multiplicity;
   }
   std::vector<SparseRow> rows(dense.size());
   for (std::size_t i = 0; i < dense.size(); ++i)
@@ -25,8 +28,8 @@ std::vector<SparseRow> incidence_rows(const Net& net, bool places) {
 }
 
 struct Row {
-  SparseRow residual;  // remaining columns of C
-  SparseRow weights;   // combination of the original rows
+  SparseRow residual;                  // remaining columns of C
+  SparseRow weights;                   // combination of the original rows
   std::vector<std::uint64_t> support;  // bitset over weights
 };
 
@@ -42,12 +45,14 @@ bool support_subset(const Row& a, const Row& b) {  // supp(a) ⊆ supp(b)
 }
 
 std::int64_t coefficient(const SparseRow& row, std::uint32_t col) {
-  auto it = std::lower_bound(row.begin(), row.end(), col, [](const auto& e, std::uint32_t c) { return e.first < c; });
+  auto it = std::lower_bound(row.begin(), row.end(), col,
+                             [](const auto& e, std::uint32_t c) { return e.first < c; });
   return it != row.end() && it->first == col ? it->second : 0;
 }
 
 // out = ka·a + kb·b; false on 64-bit overflow.
-bool combine(std::int64_t ka, const SparseRow& a, std::int64_t kb, const SparseRow& b, SparseRow& out) {
+bool combine(std::int64_t ka, const SparseRow& a, std::int64_t kb, const SparseRow& b,
+             SparseRow& out) {
   out.clear();
   std::size_t i = 0, j = 0;
   while (i < a.size() || j < b.size()) {
@@ -65,7 +70,8 @@ bool combine(std::int64_t ka, const SparseRow& a, std::int64_t kb, const SparseR
       y = b[j++].second;
     }
     std::int64_t p, q, v;
-    if (__builtin_mul_overflow(ka, x, &p) || __builtin_mul_overflow(kb, y, &q) || __builtin_add_overflow(p, q, &v))
+    if (__builtin_mul_overflow(ka, x, &p) || __builtin_mul_overflow(kb, y, &q) ||
+        __builtin_add_overflow(p, q, &v))
       return false;
     if (v) out.emplace_back(idx, v);
   }
@@ -118,14 +124,18 @@ SemiflowResult farkas(std::vector<SparseRow> c, std::size_t columns, std::size_t
     std::vector<Row> next, positive, negative;
     for (Row& r : rows) {
       const std::int64_t v = coefficient(r.residual, static_cast<std::uint32_t>(col));
-      if (v == 0) next.push_back(std::move(r));
-      else if (v > 0) positive.push_back(std::move(r));
-      else negative.push_back(std::move(r));
+      if (v == 0)
+        next.push_back(std::move(r));
+      else if (v > 0)
+        positive.push_back(std::move(r));
+      else
+        negative.push_back(std::move(r));
     }
     for (const Row& a : positive) {
       const std::int64_t va = coefficient(a.residual, static_cast<std::uint32_t>(col));
       for (const Row& b : negative) {
-        work += a.residual.size() + b.residual.size() + a.weights.size() + b.weights.size() + next.size() * words;
+        work += a.residual.size() + b.residual.size() + a.weights.size() + b.weights.size() +
+                next.size() * words;
         if (work > budget) {
           result.complete = false;
           result.limit_reason = "too many combinations to enumerate exactly";
@@ -133,7 +143,8 @@ SemiflowResult farkas(std::vector<SparseRow> c, std::size_t columns, std::size_t
         }
         const std::int64_t vb = coefficient(b.residual, static_cast<std::uint32_t>(col));
         Row r;
-        if (!combine(-vb, a.residual, va, b.residual, r.residual) || !combine(-vb, a.weights, va, b.weights, r.weights)) {
+        if (!combine(-vb, a.residual, va, b.residual, r.residual) ||
+            !combine(-vb, a.weights, va, b.weights, r.weights)) {
           result.complete = false;
           result.limit_reason = "coefficients overflow 64 bits";
           return result;

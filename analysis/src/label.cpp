@@ -32,12 +32,18 @@ constexpr std::string_view kNot = "NOT_";
 
 std::string_view to_string(PlaceKind kind) {
   switch (kind) {
-    case PlaceKind::kPredicate: return "predicate";
-    case PlaceKind::kAction: return "action";
-    case PlaceKind::kTask: return "task";
-    case PlaceKind::kMessage: return "message";
-    case PlaceKind::kCounter: return "counter";
-    case PlaceKind::kMemory: return "memory";
+    case PlaceKind::kPredicate:
+      return "predicate";
+    case PlaceKind::kAction:
+      return "action";
+    case PlaceKind::kTask:
+      return "task";
+    case PlaceKind::kMessage:
+      return "message";
+    case PlaceKind::kCounter:
+      return "counter";
+    case PlaceKind::kMemory:
+      return "memory";
   }
   return "memory";
 }

@@ -9,11 +9,27 @@
 namespace tasknet::analysis {
 
 struct Expression::Node {
-  enum class Op { kNumber, kCount, kNot, kAnd, kOr, kLess, kLessEq, kGreater, kGreaterEq, kEqual,
-                  kNotEqual, kAdd, kSub, kMul, kNeg };
+  enum class Op {
+    kNumber,
+    kCount,
+    kNot,
+    kAnd,
+    kOr,
+    kLess,
+    kLessEq,
+    kGreater,
+    kGreaterEq,
+    kEqual,
+    kNotEqual,
+    kAdd,
+    kSub,
+    kMul,
+    kNeg
+  };
   Op op;
   double number = 0;
-  std::vector<PlaceIndex> places;  // a count sums these (§5.1: an action is all places of its label)
+  std::vector<PlaceIndex>
+      places;  // a count sums these (§5.1: an action is all places of its label)
   std::shared_ptr<const Node> a, b;
   bool condition = false;
 };
@@ -29,12 +45,19 @@ NodePtr make(Node::Op op, NodePtr a = nullptr, NodePtr b = nullptr) {
   n->a = std::move(a);
   n->b = std::move(b);
   switch (op) {
-    case Node::Op::kNot: case Node::Op::kAnd: case Node::Op::kOr: case Node::Op::kLess:
-    case Node::Op::kLessEq: case Node::Op::kGreater: case Node::Op::kGreaterEq:
-    case Node::Op::kEqual: case Node::Op::kNotEqual:
+    case Node::Op::kNot:
+    case Node::Op::kAnd:
+    case Node::Op::kOr:
+    case Node::Op::kLess:
+    case Node::Op::kLessEq:
+    case Node::Op::kGreater:
+    case Node::Op::kGreaterEq:
+    case Node::Op::kEqual:
+    case Node::Op::kNotEqual:
       n->condition = true;
       break;
-    default: break;
+    default:
+      break;
   }
   return n;
 }
@@ -91,7 +114,8 @@ class Parser {
     return false;
   }
   void need_condition(const NodePtr& n, const char* op) const {
-    if (!n->condition) fail(std::string("'") + op + "' needs conditions on both sides, not numbers");
+    if (!n->condition)
+      fail(std::string("'") + op + "' needs conditions on both sides, not numbers");
   }
   void need_number(const NodePtr& n, const char* op) const {
     if (n->condition) fail(std::string("'") + op + "' needs numbers on both sides, not conditions");
@@ -130,8 +154,8 @@ class Parser {
   NodePtr parse_comparison() {
     NodePtr left = parse_sum();
     static const std::pair<const char*, Node::Op> ops[] = {
-        {"<=", Node::Op::kLessEq}, {">=", Node::Op::kGreaterEq}, {"==", Node::Op::kEqual},
-        {"!=", Node::Op::kNotEqual}, {"<", Node::Op::kLess}, {">", Node::Op::kGreater},
+        {"<=", Node::Op::kLessEq},   {">=", Node::Op::kGreaterEq}, {"==", Node::Op::kEqual},
+        {"!=", Node::Op::kNotEqual}, {"<", Node::Op::kLess},       {">", Node::Op::kGreater},
         {"=", Node::Op::kEqual}};
     for (const auto& [token, op] : ops) {
       if (accept(token)) {
@@ -190,8 +214,8 @@ class Parser {
       return name;
     }
     const std::size_t start = pos_;
-    while (pos_ < text_.size() &&
-           (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_' || text_[pos_] == '.'))
+    while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) ||
+                                   text_[pos_] == '_' || text_[pos_] == '.'))
       ++pos_;
     if (start == pos_) fail("expected a place name");
     return std::string(text_.substr(start, pos_ - start));
@@ -259,32 +283,47 @@ class Parser {
 
 double eval(const Node& n, const Tokens* m) {
   switch (n.op) {
-    case Node::Op::kNumber: return n.number;
+    case Node::Op::kNumber:
+      return n.number;
     case Node::Op::kCount: {
       double sum = 0;
       for (PlaceIndex p : n.places) sum += m[p];
       return sum;
     }
-    case Node::Op::kNot: return eval(*n.a, m) != 0 ? 0.0 : 1.0;
-    case Node::Op::kAnd: return (eval(*n.a, m) != 0 && eval(*n.b, m) != 0) ? 1.0 : 0.0;
-    case Node::Op::kOr: return (eval(*n.a, m) != 0 || eval(*n.b, m) != 0) ? 1.0 : 0.0;
-    case Node::Op::kLess: return eval(*n.a, m) < eval(*n.b, m) ? 1.0 : 0.0;
-    case Node::Op::kLessEq: return eval(*n.a, m) <= eval(*n.b, m) ? 1.0 : 0.0;
-    case Node::Op::kGreater: return eval(*n.a, m) > eval(*n.b, m) ? 1.0 : 0.0;
-    case Node::Op::kGreaterEq: return eval(*n.a, m) >= eval(*n.b, m) ? 1.0 : 0.0;
-    case Node::Op::kEqual: return eval(*n.a, m) == eval(*n.b, m) ? 1.0 : 0.0;
-    case Node::Op::kNotEqual: return eval(*n.a, m) != eval(*n.b, m) ? 1.0 : 0.0;
-    case Node::Op::kAdd: return eval(*n.a, m) + eval(*n.b, m);
-    case Node::Op::kSub: return eval(*n.a, m) - eval(*n.b, m);
-    case Node::Op::kMul: return eval(*n.a, m) * eval(*n.b, m);
-    case Node::Op::kNeg: return -eval(*n.a, m);
+    case Node::Op::kNot:
+      return eval(*n.a, m) != 0 ? 0.0 : 1.0;
+    case Node::Op::kAnd:
+      return (eval(*n.a, m) != 0 && eval(*n.b, m) != 0) ? 1.0 : 0.0;
+    case Node::Op::kOr:
+      return (eval(*n.a, m) != 0 || eval(*n.b, m) != 0) ? 1.0 : 0.0;
+    case Node::Op::kLess:
+      return eval(*n.a, m) < eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kLessEq:
+      return eval(*n.a, m) <= eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kGreater:
+      return eval(*n.a, m) > eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kGreaterEq:
+      return eval(*n.a, m) >= eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kEqual:
+      return eval(*n.a, m) == eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kNotEqual:
+      return eval(*n.a, m) != eval(*n.b, m) ? 1.0 : 0.0;
+    case Node::Op::kAdd:
+      return eval(*n.a, m) + eval(*n.b, m);
+    case Node::Op::kSub:
+      return eval(*n.a, m) - eval(*n.b, m);
+    case Node::Op::kMul:
+      return eval(*n.a, m) * eval(*n.b, m);
+    case Node::Op::kNeg:
+      return -eval(*n.a, m);
   }
   return 0;
 }
 
 bool bracketed(std::string_view text, std::string_view open, char close, std::string_view& inner) {
   text = trim(text);
-  if (text.size() < open.size() + 1 || text.substr(0, open.size()) != open || text.back() != close) return false;
+  if (text.size() < open.size() + 1 || text.substr(0, open.size()) != open || text.back() != close)
+    return false;
   inner = text.substr(open.size(), text.size() - open.size() - 1);
   return true;
 }
@@ -299,8 +338,12 @@ Expression Expression::parse(std::string_view text, const Net& net, const Source
   return e;
 }
 
-double Expression::evaluate(const Tokens* marking) const { return eval(*root_, marking); }
-bool Expression::is_condition() const { return root_->condition; }
+double Expression::evaluate(const Tokens* marking) const {
+  return eval(*root_, marking);
+}
+bool Expression::is_condition() const {
+  return root_->condition;
+}
 
 Measure parse_measure(std::string_view name, std::string_view definition, const Net& net,
                       const SourceLocation& where) {
@@ -316,11 +359,14 @@ Measure parse_measure(std::string_view name, std::string_view definition, const 
     m.kind = MeasureKind::kDistribution;
     m.expression = Expression::parse(inner, net, where);
     if (m.expression->is_condition())
-      throw InputError(where, "measure '" + m.name + "': D[...] needs a count such as #p, not a condition");
+      throw InputError(
+          where, "measure '" + m.name + "': D[...] needs a count such as #p, not a condition");
   } else if (bracketed(definition, "T(", ')', inner)) {
     m.kind = MeasureKind::kThroughput;
     auto t = net.find_transition(trim(inner));
-    if (!t) throw InputError(where, "measure '" + m.name + "': unknown transition '" + std::string(trim(inner)) + "'");
+    if (!t)
+      throw InputError(
+          where, "measure '" + m.name + "': unknown transition '" + std::string(trim(inner)) + "'");
     m.transition = *t;
   } else {
     m.kind = MeasureKind::kProbability;
@@ -332,18 +378,19 @@ Measure parse_measure(std::string_view name, std::string_view definition, const 
   return m;
 }
 
-Measure parse_measure_assignment(std::string_view assignment, const Net& net, const SourceLocation& where) {
+Measure parse_measure_assignment(std::string_view assignment, const Net& net,
+                                 const SourceLocation& where) {
   // The first '=' that is not part of '==', '<=', '>=' or '!=' separates name and definition.
   for (std::size_t i = 0; i < assignment.size(); ++i) {
     if (assignment[i] != '=') continue;
-    const bool part_of_operator =
-        (i + 1 < assignment.size() && assignment[i + 1] == '=') ||
-        (i > 0 && (assignment[i - 1] == '<' || assignment[i - 1] == '>' || assignment[i - 1] == '!' ||
-                   assignment[i - 1] == '='));
+    const bool part_of_operator = (i + 1 < assignment.size() && assignment[i + 1] == '=') ||
+                                  (i > 0 && (assignment[i - 1] == '<' || assignment[i - 1] == '>' ||
+                                             assignment[i - 1] == '!' || assignment[i - 1] == '='));
     if (part_of_operator) continue;
     return parse_measure(assignment.substr(0, i), assignment.substr(i + 1), net, where);
   }
-  throw InputError(where, "measure '" + std::string(assignment) + "' must be written NAME=DEFINITION");
+  throw InputError(where,
+                   "measure '" + std::string(assignment) + "' must be written NAME=DEFINITION");
 }
 
 MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, const Ctmc& chain) {

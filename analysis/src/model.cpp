@@ -19,41 +19,50 @@ constexpr std::string_view kModelsFormat = "tasknet-models/1";
 // duration that an Erlang-1000 already fixes to within 3 % of its mean.
 constexpr std::size_t kMaxStages = 1000;
 
-std::vector<double> read_rates(const std::string& file, const YAML::Node& rates, const std::string& name) {
+std::vector<double> read_rates(const std::string& file, const YAML::Node& rates,
+                               const std::string& name) {
   if (!rates.IsSequence() || rates.size() == 0)
-    throw InputError(location_of(file, rates), "phase chain '" + name +
-                                                   "': 'rates' must be a non-empty list of stage rates, got " +
-                                                   describe_node(rates));
+    throw InputError(location_of(file, rates),
+                     "phase chain '" + name +
+                         "': 'rates' must be a non-empty list of stage rates, got " +
+                         describe_node(rates));
   if (rates.size() > kMaxStages)
-    throw InputError(location_of(file, rates), "phase chain '" + name + "' has " + std::to_string(rates.size()) +
-                                                   " stages; at most " + std::to_string(kMaxStages) + " are allowed");
+    throw InputError(location_of(file, rates),
+                     "phase chain '" + name + "' has " + std::to_string(rates.size()) +
+                         " stages; at most " + std::to_string(kMaxStages) + " are allowed");
   std::vector<double> out;
   for (const auto& r : rates) {
     const double v = scalar_double(file, r, "a stage rate of phase chain '" + name + "'");
     if (!(v > 0) || !std::isfinite(v))
-      throw InputError(location_of(file, r), "phase chain '" + name + "': a stage rate must be a number > 0, got " +
-                                                 describe_node(r));
+      throw InputError(
+          location_of(file, r),
+          "phase chain '" + name + "': a stage rate must be a number > 0, got " + describe_node(r));
     out.push_back(v);
   }
   return out;
 }
 
-std::vector<PhaseBranch> read_branches(const std::string& file, MapReader& chain, const std::string& name) {
+std::vector<PhaseBranch> read_branches(const std::string& file, MapReader& chain,
+                                       const std::string& name) {
   if (chain.has("rates") == chain.has("branches"))
-    throw InputError(chain.where(), "phase chain '" + name + "' needs 'rates' (one chain of stages) or 'branches' "
-                                                             "(a list of {weight, rates}), not both");
+    throw InputError(chain.where(), "phase chain '" + name +
+                                        "' needs 'rates' (one chain of stages) or 'branches' "
+                                        "(a list of {weight, rates}), not both");
   if (chain.has("rates")) return {{1, read_rates(file, chain.get("rates"), name)}};
   const YAML::Node list = chain.get("branches");
   if (!list.IsSequence() || list.size() == 0)
-    throw InputError(location_of(file, list), "phase chain '" + name + "': 'branches' must be a non-empty list, got " +
+    throw InputError(location_of(file, list), "phase chain '" + name +
+                                                  "': 'branches' must be a non-empty list, got " +
                                                   describe_node(list));
   std::vector<PhaseBranch> out;
   for (const auto& item : list) {
     MapReader b(file, item, "a branch of phase chain '" + name + "'");
     PhaseBranch branch;
-    branch.weight = scalar_double(file, b.required("weight"), "the weight of a branch of phase chain '" + name + "'");
+    branch.weight = scalar_double(file, b.required("weight"),
+                                  "the weight of a branch of phase chain '" + name + "'");
     if (!(branch.weight > 0) || !std::isfinite(branch.weight))
-      throw InputError(location_of(file, b.get("weight")), "phase chain '" + name + "': a branch weight must be a number > 0");
+      throw InputError(location_of(file, b.get("weight")),
+                       "phase chain '" + name + "': a branch weight must be a number > 0");
     branch.rates = read_rates(file, b.required("rates"), name);
     b.finish();
     out.push_back(std::move(branch));
@@ -71,36 +80,45 @@ void read_phases(const std::string& file, const YAML::Node& node, Model& model) 
     c.branches = read_branches(file, chain, name);
     const YAML::Node conditions = chain.required("while");
     if (!conditions.IsSequence())
-      throw InputError(location_of(file, conditions), "phase chain '" + name +
-                                                          "': 'while' must be a list of predicate places, got " +
-                                                          describe_node(conditions));
+      throw InputError(location_of(file, conditions),
+                       "phase chain '" + name +
+                           "': 'while' must be a list of predicate places, got " +
+                           describe_node(conditions));
     for (const auto& item : conditions) {
       const std::string id = scalar_string(file, item, "a place of phase chain '" + name + "'");
       const auto p = model.net.find_place(id);
       if (!p)
-        throw InputError(location_of(file, item), "phase chain '" + name + "' refers to unknown place '" + id + "'");
+        throw InputError(location_of(file, item),
+                         "phase chain '" + name + "' refers to unknown place '" + id + "'");
       if (model.net.place(*p).parsed.kind != PlaceKind::kPredicate)
-        throw InputError(location_of(file, item), "phase chain '" + name + "': '" + id + "' is not a predicate place");
+        throw InputError(location_of(file, item),
+                         "phase chain '" + name + "': '" + id + "' is not a predicate place");
       if (model.net.place(*p).label.find("(|") != std::string::npos ||
           model.net.place(*p).label.find("(&") != std::string::npos)
-        throw InputError(location_of(file, item), "phase chain '" + name + "': place '" + id +
-                                                       "' has a template tag; a chain runs on places of its own robots only");
-      if (std::find(c.conditions.begin(), c.conditions.end(), *p) == c.conditions.end()) c.conditions.push_back(*p);
+        throw InputError(location_of(file, item),
+                         "phase chain '" + name + "': place '" + id +
+                             "' has a template tag; a chain runs on places of its own robots only");
+      if (std::find(c.conditions.begin(), c.conditions.end(), *p) == c.conditions.end())
+        c.conditions.push_back(*p);
     }
     chain.finish();
     model.phases.push_back(std::move(c));
   }
 }
 
-void read_after(const std::string& file, const std::map<std::string, YAML::Node>& after, Model& model) {
+void read_after(const std::string& file, const std::map<std::string, YAML::Node>& after,
+                Model& model) {
   for (const auto& [id, node] : after) {
-    const std::string chain = scalar_string(file, node, "the phase chain of transition '" + id + "'");
+    const std::string chain =
+        scalar_string(file, node, "the phase chain of transition '" + id + "'");
     const auto it = std::find_if(model.phases.begin(), model.phases.end(),
                                  [&](const PhaseChain& c) { return c.name == chain; });
     if (it == model.phases.end())
-      throw InputError(location_of(file, node), "transition '" + id + "' comes after phase chain '" + chain +
-                                                    "', which model '" + model.name + "' does not declare in 'phases'");
-    model.after[*model.net.find_transition(id)] = static_cast<std::size_t>(it - model.phases.begin());
+      throw InputError(location_of(file, node),
+                       "transition '" + id + "' comes after phase chain '" + chain +
+                           "', which model '" + model.name + "' does not declare in 'phases'");
+    model.after[*model.net.find_transition(id)] =
+        static_cast<std::size_t>(it - model.phases.begin());
   }
 }
 
@@ -109,13 +127,18 @@ Model read_one(const std::string& file, const YAML::Node& node) {
   Model model;
   model.origin = location_of(file, node);
   model.name = scalar_string(file, m.required("name"), "the model name");
-  const std::string kind = scalar_string(file, m.required("kind"), "the kind of model '" + model.name + "'");
-  if (kind == "environment") model.kind = ModelKind::kEnvironment;
-  else if (kind == "action") model.kind = ModelKind::kAction;
-  else if (kind == "task") model.kind = ModelKind::kTask;
+  const std::string kind =
+      scalar_string(file, m.required("kind"), "the kind of model '" + model.name + "'");
+  if (kind == "environment")
+    model.kind = ModelKind::kEnvironment;
+  else if (kind == "action")
+    model.kind = ModelKind::kAction;
+  else if (kind == "task")
+    model.kind = ModelKind::kTask;
   else
-    throw InputError(location_of(file, m.get("kind")), "model '" + model.name + "' has kind '" + kind +
-                                                           "'; expected environment, action or task");
+    throw InputError(
+        location_of(file, m.get("kind")),
+        "model '" + model.name + "' has kind '" + kind + "'; expected environment, action or task");
   model.description = m.optional_string("description").value_or("");
   model.identified = m.optional_bool("identified").value_or(false);
   if (model.identified && model.kind != ModelKind::kAction)
@@ -137,10 +160,10 @@ Model read_one(const std::string& file, const YAML::Node& node) {
   }
   if (const YAML::Node phases = m.get("phases"); phases.IsDefined() && !phases.IsNull()) {
     if (model.kind != ModelKind::kAction)
-      throw InputError(location_of(file, phases), "model '" + model.name + "' is a" +
-                                                      (model.kind == ModelKind::kEnvironment ? "n " : " ") +
-                                                      std::string(to_string(model.kind)) +
-                                                      " model; only action models have 'phases'");
+      throw InputError(
+          location_of(file, phases),
+          "model '" + model.name + "' is a" + (model.kind == ModelKind::kEnvironment ? "n " : " ") +
+              std::string(to_string(model.kind)) + " model; only action models have 'phases'");
     read_phases(file, phases, model);
   }
   read_after(file, after, model);
@@ -153,9 +176,12 @@ Model read_one(const std::string& file, const YAML::Node& node) {
 
 std::string_view to_string(ModelKind kind) {
   switch (kind) {
-    case ModelKind::kEnvironment: return "environment";
-    case ModelKind::kAction: return "action";
-    case ModelKind::kTask: return "task";
+    case ModelKind::kEnvironment:
+      return "environment";
+    case ModelKind::kAction:
+      return "action";
+    case ModelKind::kTask:
+      return "task";
   }
   return "environment";
 }
@@ -166,13 +192,15 @@ std::vector<Model> read_model_text(const std::string& text, const std::string& f
   if (doc.root.IsMap() && doc.root["models"].IsDefined()) {
     MapReader top(file, doc.root, "the model file");
     if (auto format = top.optional_string("format"); format && *format != kModelsFormat)
-      throw InputError(location_of(file, top.get("format")),
-                       "unsupported format '" + *format + "'; expected '" + std::string(kModelsFormat) + "'");
+      throw InputError(
+          location_of(file, top.get("format")),
+          "unsupported format '" + *format + "'; expected '" + std::string(kModelsFormat) + "'");
     top.optional_string("description");
     top.optional_string("source");
     const YAML::Node models = top.required("models");
     if (!models.IsSequence())
-      throw InputError(location_of(file, models), "'models' must be a list, got " + describe_node(models));
+      throw InputError(location_of(file, models),
+                       "'models' must be a list, got " + describe_node(models));
     top.finish();
     std::set<std::string> names;
     for (const auto& node : models) {
@@ -187,7 +215,9 @@ std::vector<Model> read_model_text(const std::string& text, const std::string& f
   return out;
 }
 
-std::vector<Model> read_model_file(const std::string& path) { return read_model_text(read_text_file(path), path); }
+std::vector<Model> read_model_file(const std::string& path) {
+  return read_model_text(read_text_file(path), path);
+}
 
 namespace {
 
@@ -227,21 +257,26 @@ void check_phase_rules(const Model& m) {
     const PhaseChain& c = m.phases.at(chain);
     used[chain] = true;
     if (tr.immediate() && !(tr.weight > 0))
-      fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name + "' and needs a weight > 0");
+      fail(m, tr.origin,
+           "transition '" + tr.id + "' comes after phase chain '" + c.name +
+               "' and needs a weight > 0");
     for (PlaceIndex p : c.conditions)
       if (!arc_to(tr.inputs, p) && !arc_to(tr.tests, p))
-        fail(m, tr.origin, "transition '" + tr.id + "' comes after phase chain '" + c.name + "' but has no arc from '" +
-                               m.net.place(p).id + "', a place the chain runs on");
+        fail(m, tr.origin,
+             "transition '" + tr.id + "' comes after phase chain '" + c.name +
+                 "' but has no arc from '" + m.net.place(p).id + "', a place the chain runs on");
     for (const auto* arcs : {&tr.inputs, &tr.outputs, &tr.tests, &tr.inhibitors})
       for (const Arc& a : *arcs)
         if (m.net.place(a.place).label.find("(|") != std::string::npos)
-          fail(m, tr.origin, "transition '" + tr.id + "' comes after a phase chain and touches the (|…) place '" +
-                                 m.net.place(a.place).id + "'; a chain runs on fixed places only");
+          fail(m, tr.origin,
+               "transition '" + tr.id + "' comes after a phase chain and touches the (|…) place '" +
+                   m.net.place(a.place).id + "'; a chain runs on fixed places only");
   }
   for (std::size_t c = 0; c < m.phases.size(); ++c)
     if (!used[c])
-      fail(m, m.phases[c].origin, "phase chain '" + m.phases[c].name + "' is followed by no transition (give one 'after: " +
-                                      m.phases[c].name + "')");
+      fail(m, m.phases[c].origin,
+           "phase chain '" + m.phases[c].name +
+               "' is followed by no transition (give one 'after: " + m.phases[c].name + "')");
 }
 
 }  // namespace
@@ -252,28 +287,38 @@ void check_model_rules(const Model& m) {
   for (const Place& p : net.places()) {
     const PlaceKind kind = p.parsed.kind;
     if (kind == PlaceKind::kCounter)
-      fail(m, p.origin, "place '" + p.id + "' is a counter place; counter places belong to communication actions only (§2.4.5)");
+      fail(
+          m, p.origin,
+          "place '" + p.id +
+              "' is a counter place; counter places belong to communication actions only (§2.4.5)");
     int tags = 0;
     for (const char* tag : kTags) tags += p.label.find(tag) != std::string::npos;
-    if (tags > 1) fail(m, p.origin, "place '" + p.id + "' has more than one template tag (Remark 4.2.1)");
-    const bool robot_tag = p.label.find("(&!Rx)") != std::string::npos || p.label.find("(|!Rx)") != std::string::npos ||
+    if (tags > 1)
+      fail(m, p.origin, "place '" + p.id + "' has more than one template tag (Remark 4.2.1)");
+    const bool robot_tag = p.label.find("(&!Rx)") != std::string::npos ||
+                           p.label.find("(|!Rx)") != std::string::npos ||
                            p.label.find("Rx") != std::string::npos;
-    const bool all_tag = p.label.find("(&all)") != std::string::npos || p.label.find("(|all)") != std::string::npos;
+    const bool all_tag =
+        p.label.find("(&all)") != std::string::npos || p.label.find("(|all)") != std::string::npos;
     if (robot_tag && !all_tag && !templated_name)
-      fail(m, p.origin, "place '" + p.id + "' uses a robot tag but the model name '" + m.name +
-                            "' is not a template; name it with 'Rx' (Remark 4.2.4)");
+      fail(m, p.origin,
+           "place '" + p.id + "' uses a robot tag but the model name '" + m.name +
+               "' is not a template; name it with 'Rx' (Remark 4.2.4)");
     switch (m.kind) {
       case ModelKind::kEnvironment:
         if (kind != PlaceKind::kPredicate && kind != PlaceKind::kMemory)
-          fail(m, p.origin, "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
-                                std::string(to_string(kind)) +
-                                " place; an environment model has only predicate and memory places (Def. 3.2.1)");
+          fail(
+              m, p.origin,
+              "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
+                  std::string(to_string(kind)) +
+                  " place; an environment model has only predicate and memory places (Def. 3.2.1)");
         break;
       case ModelKind::kAction:
         if (kind != PlaceKind::kPredicate)
-          fail(m, p.origin, "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
-                                std::string(to_string(kind)) +
-                                " place; an action model has only predicate places (Def. 3.3.1, rule 1)");
+          fail(m, p.origin,
+               "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
+                   std::string(to_string(kind)) +
+                   " place; an action model has only predicate places (Def. 3.3.1, rule 1)");
         break;
       case ModelKind::kTask:
         break;
@@ -287,16 +332,21 @@ void check_model_rules(const Model& m) {
       if (net.place(p).parsed.running_condition) running.push_back(p);
     }
     if (net.transition_count() > 0 && !desired)
-      fail(m, m.origin, "no place marks a desired effect; label at least one predicate 'p.e.…' (Def. 3.3.1, rule 5)");
+      fail(m, m.origin,
+           "no place marks a desired effect; label at least one predicate 'p.e.…' (Def. 3.3.1, "
+           "rule 5)");
     for (const Transition& t : net.transitions()) {
       if (!std::regex_match(t.id, kSuccess) && !std::regex_match(t.id, kFailure))
-        fail(m, t.origin, "transition '" + t.id +
-                              "' must be named s_j or success_j (success) or f_j or failure_j (failure) (Def. 3.3.1, rules 9–10)");
+        fail(m, t.origin,
+             "transition '" + t.id +
+                 "' must be named s_j or success_j (success) or f_j or failure_j (failure) (Def. "
+                 "3.3.1, rules 9–10)");
       for (PlaceIndex r : running) {
         if (arc_to(t.inputs, r) || arc_to(t.tests, r)) continue;
         if (m.identified && reads_negation(net, t, r)) continue;
-        fail(m, t.origin, "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id + "'" +
-                              (m.identified ? " or its negation" : "") + " (Def. 3.3.1, rule 8)");
+        fail(m, t.origin,
+             "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id +
+                 "'" + (m.identified ? " or its negation" : "") + " (Def. 3.3.1, rule 8)");
       }
       // Rule 7: a predicate read is returned or its negation is marked. Places with the same
       // predicate (p.r.X and p.X) count as one.
@@ -308,13 +358,14 @@ void check_model_rules(const Model& m) {
           const std::string key = net.place(o.place).parsed.merge_key();
           ok = ok || key == same || key == negation;
         }
-        const bool compact = std::none_of(net.places().begin(), net.places().end(), [&](const Place& p) {
-          return p.parsed.merge_key() == negation;
-        });
+        const bool compact =
+            std::none_of(net.places().begin(), net.places().end(),
+                         [&](const Place& p) { return p.parsed.merge_key() == negation; });
         // A compact model (negation not drawn) is completed by Alg. 5.1.1, which adds the arc.
         if (!ok && !compact)
-          fail(m, t.origin, "transition '" + t.id + "' takes predicate '" + net.place(a.place).id +
-                                "' but neither returns it nor marks its negation (Def. 3.3.1, rule 7)");
+          fail(m, t.origin,
+               "transition '" + t.id + "' takes predicate '" + net.place(a.place).id +
+                   "' but neither returns it nor marks its negation (Def. 3.3.1, rule 7)");
       }
     }
   }
@@ -325,19 +376,25 @@ void check_model_rules(const Model& m) {
         fail(m, p.origin, "place '" + p.id + "' is a counter place (Def. 3.4.1, rule 1)");
     for (const Transition& t : net.transitions()) {
       if (!t.immediate())
-        fail(m, t.origin, "transition '" + t.id +
-                              "' has a rate; a task plan is an ordinary Petri net of immediate transitions (Def. 3.4.1)");
+        fail(m, t.origin,
+             "transition '" + t.id +
+                 "' has a rate; a task plan is an ordinary Petri net of immediate transitions "
+                 "(Def. 3.4.1)");
       if (t.priority != 0)
-        fail(m, t.origin, "transition '" + t.id +
-                              "' has a priority; priorities come from the task's layer in the expansion (§5.1.4)");
+        fail(m, t.origin,
+             "transition '" + t.id +
+                 "' has a priority; priorities come from the task's layer in the expansion "
+                 "(§5.1.4)");
       for (PlaceIndex p = 0; p < net.place_count(); ++p) {
         if (net.place(p).parsed.kind != PlaceKind::kPredicate) continue;
         if (arc_to(t.inputs, p) != arc_to(t.outputs, p))
-          fail(m, t.origin, "transition '" + t.id + "' changes predicate '" + net.place(p).id +
-                                "'; a task plan only reads predicates (Def. 3.4.1, rule 2)");
+          fail(m, t.origin,
+               "transition '" + t.id + "' changes predicate '" + net.place(p).id +
+                   "'; a task plan only reads predicates (Def. 3.4.1, rule 2)");
         if (arc_to(t.inhibitors, p))
-          fail(m, t.origin, "transition '" + t.id + "' has an inhibitor arc from predicate '" + net.place(p).id +
-                                "'; test its negation instead (Def. 3.4.1, rule 2)");
+          fail(m, t.origin,
+               "transition '" + t.id + "' has an inhibitor arc from predicate '" + net.place(p).id +
+                   "'; test its negation instead (Def. 3.4.1, rule 2)");
       }
     }
   }
@@ -377,7 +434,8 @@ const char* tag_of(const std::string& label) {
 
 // The template's phase chains in one instance: the same chains on the instance's places (the
 // chains' places carry no template tags, so each has exactly one counterpart).
-void copy_phases(const Model& model, Model& instance, const std::string& own, const std::string& other) {
+void copy_phases(const Model& model, Model& instance, const std::string& own,
+                 const std::string& other) {
   instance.phases.clear();
   instance.after.clear();
   for (const PhaseChain& c : model.phases) {
@@ -386,7 +444,9 @@ void copy_phases(const Model& model, Model& instance, const std::string& own, co
     for (PlaceIndex p : c.conditions) {
       const std::string id = model.net.place(p).id;
       const auto q = instance.net.find_place(substitute(id, own, other));
-      if (!q) throw InputError(c.origin, "phase chain '" + c.name + "': place '" + id + "' has no counterpart in '" + instance.name + "'");
+      if (!q)
+        throw InputError(c.origin, "phase chain '" + c.name + "': place '" + id +
+                                       "' has no counterpart in '" + instance.name + "'");
       copy.conditions.push_back(*q);
     }
     instance.phases.push_back(std::move(copy));
@@ -432,7 +492,8 @@ std::vector<Model> instantiate(const Model& model, const std::vector<std::string
           if (with_own && robot == self) continue;  // the place itself becomes self's below
           detail::DraftPlace copy = d.places[p];
           copy.label = replace_all(copy.label, t, robot);
-          copy.id = copy.id.find(t) != std::string::npos ? replace_all(copy.id, t, robot) : copy.id + "_" + robot;
+          copy.id = copy.id.find(t) != std::string::npos ? replace_all(copy.id, t, robot)
+                                                         : copy.id + "_" + robot;
           const PlaceIndex q = d.add_place(copy);
           if (conjunction) {
             // (&…): the new place joins every transition of the original.
@@ -451,7 +512,8 @@ std::vector<Model> instantiate(const Model& model, const std::vector<std::string
               copy_t.replace_place(p, q);
               const std::string suffix = "_" + robot;
               const auto& id = copy_t.meta.id;
-              if (id.size() < suffix.size() || id.compare(id.size() - suffix.size(), suffix.size(), suffix) != 0) {
+              if (id.size() < suffix.size() ||
+                  id.compare(id.size() - suffix.size(), suffix.size(), suffix) != 0) {
                 copy_t.meta.id += suffix;
                 copy_t.meta.label += suffix;
               }

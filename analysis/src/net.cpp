@@ -1,11 +1,11 @@
 #include "tasknet/analysis/net.hpp"
 
-#include "tasknet/analysis/text.hpp"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
+
+#include "tasknet/analysis/text.hpp"
 
 namespace tasknet::analysis {
 
@@ -117,10 +117,18 @@ void NetBuilder::add_arc(TransitionIndex t, ArcKind kind, PlaceIndex p, Tokens m
                                  "' has multiplicity 0; it must be at least 1");
   std::vector<Arc>* arcs = nullptr;
   switch (kind) {
-    case ArcKind::kInput: arcs = &tr.inputs; break;
-    case ArcKind::kOutput: arcs = &tr.outputs; break;
-    case ArcKind::kInhibitor: arcs = &tr.inhibitors; break;
-    case ArcKind::kTest: arcs = &tr.tests; break;
+    case ArcKind::kInput:
+      arcs = &tr.inputs;
+      break;
+    case ArcKind::kOutput:
+      arcs = &tr.outputs;
+      break;
+    case ArcKind::kInhibitor:
+      arcs = &tr.inhibitors;
+      break;
+    case ArcKind::kTest:
+      arcs = &tr.tests;
+      break;
   }
   auto same = std::find_if(arcs->begin(), arcs->end(), [p](const Arc& a) { return a.place == p; });
   if (same != arcs->end()) {
@@ -137,8 +145,12 @@ void NetBuilder::add_arc(TransitionIndex t, ArcKind kind, PlaceIndex p, Tokens m
   arcs->push_back(Arc{p, multiplicity});
 }
 
-Net NetBuilder::build() && { return finish(false); }
-Net NetBuilder::build_allow_empty() && { return finish(true); }
+Net NetBuilder::build() && {
+  return finish(false);
+}
+Net NetBuilder::build_allow_empty() && {
+  return finish(true);
+}
 
 Net NetBuilder::finish(bool allow_empty) {
   for (Transition& t : net_.transitions_) {
@@ -152,8 +164,10 @@ Net NetBuilder::finish(bool allow_empty) {
                                        format_double(t.weight) +
                                        "; a weight must be a finite number >= 0");
     }
-    std::sort(t.inputs.begin(), t.inputs.end(), [](const Arc& a, const Arc& b) { return a.place < b.place; });
-    std::sort(t.outputs.begin(), t.outputs.end(), [](const Arc& a, const Arc& b) { return a.place < b.place; });
+    std::sort(t.inputs.begin(), t.inputs.end(),
+              [](const Arc& a, const Arc& b) { return a.place < b.place; });
+    std::sort(t.outputs.begin(), t.outputs.end(),
+              [](const Arc& a, const Arc& b) { return a.place < b.place; });
   }
   if (net_.places_.empty() && !allow_empty) throw InputError(origin_, "the net has no places");
   return std::move(net_);

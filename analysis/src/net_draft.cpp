@@ -30,7 +30,8 @@ void DraftTransition::replace_place(PlaceIndex from, PlaceIndex to) {
 
 NetDraft NetDraft::from(const Net& net) {
   NetDraft d;
-  for (const Place& p : net.places()) d.places.push_back({p.id, p.label, p.initial, p.origin, false});
+  for (const Place& p : net.places())
+    d.places.push_back({p.id, p.label, p.initial, p.origin, false});
   for (const Transition& t : net.transitions()) {
     DraftTransition dt;
     dt.meta = t;

@@ -1,8 +1,7 @@
 #include "tasknet/analysis/phase_fit.hpp"
 
-#include <boost/math/distributions/gamma.hpp>
-
 #include <algorithm>
+#include <boost/math/distributions/gamma.hpp>
 #include <cmath>
 #include <numeric>
 
@@ -21,7 +20,8 @@ SojournMoments sojourn_moments(std::vector<Sojourn> sojourns) {
   for (std::size_t i = 0; i < sojourns.size();) {
     const double t = sojourns[i].duration;
     std::size_t done = 0, cut = 0;
-    for (; i < sojourns.size() && sojourns[i].duration == t; ++i) (sojourns[i].completed ? done : cut) += 1;
+    for (; i < sojourns.size() && sojourns[i].duration == t; ++i)
+      (sojourns[i].completed ? done : cut) += 1;
     if (done > 0) {
       const double jump = survival * static_cast<double>(done) / static_cast<double>(at_risk);
       survival -= jump;
@@ -50,7 +50,8 @@ std::vector<double> fit_phases(double mean, double scv, std::size_t max_stages) 
   if (scv <= 1 / kk + 1e-12) return std::vector<double>(k, kk / mean);  // Erlang-k
   // Hypo-exponential: one stage of mean a, k − 1 of mean b (the smaller root keeps a > 0).
   const double v = scv * mean * mean;
-  const double b = (mean * (kk - 1) - std::sqrt((kk - 1) * std::max(0.0, kk * v - mean * mean))) / ((kk - 1) * kk);
+  const double b = (mean * (kk - 1) - std::sqrt((kk - 1) * std::max(0.0, kk * v - mean * mean))) /
+                   ((kk - 1) * kk);
   const double a = mean - (kk - 1) * b;
   std::vector<double> rates(k, 1 / b);
   rates[0] = 1 / a;
@@ -114,14 +115,16 @@ double log_likelihood(const std::vector<Sojourn>& stays, const std::vector<Compo
     const double t = std::max(s.duration, 1e-9);
     double p = 0;
     for (std::size_t i = 0; i < mix.size(); ++i)
-      p += mix[i].weight * (s.completed ? boost::math::pdf(g[i], t) : boost::math::cdf(boost::math::complement(g[i], t)));
+      p += mix[i].weight * (s.completed ? boost::math::pdf(g[i], t)
+                                        : boost::math::cdf(boost::math::complement(g[i], t)));
     ll += std::log(std::max(p, 1e-300));
   }
   return ll;
 }
 
 // Mean and c² of sorted completed durations [begin, end) (prefix sums of t and t²).
-Component moments(const std::vector<double>& sum, const std::vector<double>& squares, std::size_t begin, std::size_t end) {
+Component moments(const std::vector<double>& sum, const std::vector<double>& squares,
+                  std::size_t begin, std::size_t end) {
   const double n = static_cast<double>(end - begin);
   const double mean = (sum[end] - sum[begin]) / n;
   const double variance = std::max(0.0, (squares[end] - squares[begin]) / n - mean * mean);
@@ -139,7 +142,8 @@ PhaseType fit_stays(const std::vector<Sojourn>& sojourns, const StayFitOptions& 
   if (m.completed < o.min_stays || m.survival_at_end > o.max_unseen || !(m.mean > 0)) return {};
   const double floor = 1.0 / static_cast<double>(std::max<std::size_t>(1, o.max_stages));
   const bool regular = m.scv < o.regular_scv;
-  const double single = log_likelihood(sojourns, {{1, m.mean, regular ? std::max(m.scv, floor) : 1.0}});
+  const double single =
+      log_likelihood(sojourns, {{1, m.mean, regular ? std::max(m.scv, floor) : 1.0}});
   // Two groups: the completed stays split where the two-component likelihood is best.
   std::vector<double> done;
   for (const Sojourn& s : sojourns)

@@ -31,8 +31,10 @@ std::vector<PredicatePlaces> predicates_of(const Net& net) {
       it->second.name = l.name;
       order.push_back(l.name);
     }
-    if (l.negated) it->second.negative = p;
-    else it->second.positive = p;
+    if (l.negated)
+      it->second.negative = p;
+    else
+      it->second.positive = p;
   }
   std::vector<PredicatePlaces> out;
   for (const std::string& n : order) {
@@ -61,7 +63,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
     throw InputError({scenario.file, 0}, "no robot '" + robot + "' in scenario '" + scenario.name +
                                              "'; its robots are " + list);
   }
-  // With one robot, everything named for no robot is its own (the §6.1 and §7.3 models are untagged).
+  // With one robot, everything named for no robot is its own (the §6.1 and §7.3 models are
+  // untagged).
   const bool single = program.team_.size() == 1;
   const Net& net = program.expanded_->net;
   const auto& t_origin = program.expanded_->transition_origin;
@@ -72,7 +75,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
   program.owned_.assign(net.transition_count(), false);
   for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
     const auto& o = t_origin[t];
-    const bool plan = (o.role == Role::kTask && mine(o.robot)) || (o.role == Role::kCommAction && (o.robot == robot || single));
+    const bool plan = (o.role == Role::kTask && mine(o.robot)) ||
+                      (o.role == Role::kCommAction && (o.robot == robot || single));
     if (plan && net.transition(t).immediate() && net.transition(t).weight > 0) {
       program.owned_[t] = true;
       program.transitions_.push_back(t);
@@ -98,7 +102,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
         link.peer = peer;
         link.place = p;
         const bool send = std::string(verb) == "To";
-        auto it = predicate_by_name.find(robot + (send ? "Sent" : "Got") + peer + "_" + link.message);
+        auto it =
+            predicate_by_name.find(robot + (send ? "Sent" : "Got") + peer + "_" + link.message);
         if (it == predicate_by_name.end()) continue;  // a counter of another kind
         link.predicate = it->second->positive;
         link.negated = it->second->negative;
@@ -112,11 +117,13 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
   // Observation models: environment models writing only predicates named <robot><predicate>.
   std::map<std::string, std::vector<TransitionIndex>> environment_models;
   for (TransitionIndex t = 0; t < net.transition_count(); ++t)
-    if (t_origin[t].role == Role::kEnvironment) environment_models[t_origin[t].instance].push_back(t);
+    if (t_origin[t].role == Role::kEnvironment)
+      environment_models[t_origin[t].instance].push_back(t);
   std::set<PlaceIndex> observation_places;
   auto observed_by = [&](const std::string& name) -> std::string {
     for (const std::string& r : program.team_)
-      if (name.size() > r.size() && name.rfind(r, 0) == 0 && predicate_by_name.count(name.substr(r.size())))
+      if (name.size() > r.size() && name.rfind(r, 0) == 0 &&
+          predicate_by_name.count(name.substr(r.size())))
         return r;
     return {};
   };
@@ -126,7 +133,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
     for (TransitionIndex t : ts) {
       for (const auto& a : net.transition(t).outputs) {
         const auto& l = net.place(a.place).parsed;
-        const std::string who = l.kind == PlaceKind::kPredicate ? observed_by(l.name) : std::string();
+        const std::string who =
+            l.kind == PlaceKind::kPredicate ? observed_by(l.name) : std::string();
         if (who.empty() || (!observer.empty() && who != observer)) observation = false;
         observer = who;
       }
@@ -140,7 +148,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
 
   for (const auto& p : predicates) {
     const bool comm = comm_predicates.count(p.positive) > 0;
-    const bool observed = observation_places.count(p.positive) || (p.negative && observation_places.count(*p.negative));
+    const bool observed = observation_places.count(p.positive) ||
+                          (p.negative && observation_places.count(*p.negative));
     if (comm) continue;
     (observed ? program.observation_predicates_ : program.world_predicates_).push_back(p);
   }
@@ -182,7 +191,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
     const auto& tr = net.transition(t);
     for (const auto* arcs : {&tr.inputs, &tr.outputs, &tr.tests, &tr.inhibitors})
       for (const auto& a : *arcs)
-        if (net.place(a.place).parsed.kind != PlaceKind::kPredicate && !flight.count(a.place)) places.insert(a.place);
+        if (net.place(a.place).parsed.kind != PlaceKind::kPredicate && !flight.count(a.place))
+          places.insert(a.place);
   }
   for (const auto& a : program.actions_) places.insert(a.place);
   program.robot_places_.assign(places.begin(), places.end());

@@ -1,11 +1,10 @@
 // PNML: the ISO/IEC 15909-2 P/T grammar (as in the Model Checking Contest) and the PIPE GSPN
 // dialect, which stores values in <value> instead of <text> and adds <rate>, <timed>, <priority>
 // and <infiniteServer> to transitions.
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <pugixml.hpp>
 #include <sstream>
 #include <vector>
 
@@ -27,7 +26,8 @@ class LineTable {
   }
   int line_of(std::ptrdiff_t offset) const {
     if (offset < 0) return 0;
-    auto it = std::lower_bound(newlines_.begin(), newlines_.end(), static_cast<std::size_t>(offset));
+    auto it =
+        std::lower_bound(newlines_.begin(), newlines_.end(), static_cast<std::size_t>(offset));
     return static_cast<int>(it - newlines_.begin()) + 1;
   }
 
@@ -40,7 +40,9 @@ struct Reader {
   LineTable lines;
   const NetReadOptions& options;
 
-  SourceLocation at(const pugi::xml_node& node) const { return {file, lines.line_of(node.offset_debug())}; }
+  SourceLocation at(const pugi::xml_node& node) const {
+    return {file, lines.line_of(node.offset_debug())};
+  }
 
   // The text of a PNML annotation: <x><text>…</text></x> (ISO) or <x><value>…</value></x> (PIPE).
   std::optional<std::string> annotation(const pugi::xml_node& node, const char* name) const {
@@ -72,7 +74,8 @@ struct Reader {
         if (!n || *n < 0)
           throw InputError(at(where), what + " '" + text + "'; expected a whole number >= 0");
         if (parts[i] != "Default" && *n != 0)
-          throw InputError(at(where), what + " '" + text + "' with token colour '" + std::string(parts[i]) +
+          throw InputError(at(where), what + " '" + text + "' with token colour '" +
+                                          std::string(parts[i]) +
                                           "'; only the Default colour is supported");
         total += *n;
       }
@@ -84,20 +87,23 @@ struct Reader {
     return static_cast<Tokens>(*n);
   }
 
-  double number(const pugi::xml_node& where, const std::string& text, const std::string& what) const {
+  double number(const pugi::xml_node& where, const std::string& text,
+                const std::string& what) const {
     auto v = parse_double(text);
     if (!v) throw InputError(at(where), what + " '" + text + "'; expected a number");
     return *v;
   }
 
-  bool boolean(const pugi::xml_node& where, const std::string& text, const std::string& what) const {
+  bool boolean(const pugi::xml_node& where, const std::string& text,
+               const std::string& what) const {
     if (text == "true") return true;
     if (text == "false") return false;
     throw InputError(at(where), what + " '" + text + "'; expected true or false");
   }
 };
 
-void collect(const pugi::xml_node& container, const char* element, std::vector<pugi::xml_node>& out) {
+void collect(const pugi::xml_node& container, const char* element,
+             std::vector<pugi::xml_node>& out) {
   for (pugi::xml_node child : container.children()) {
     if (std::string_view(child.name()) == element) out.push_back(child);
     if (std::string_view(child.name()) == "page") collect(child, element, out);
@@ -115,7 +121,8 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
                      std::string("malformed XML: ") + parsed.description());
   pugi::xml_node pnml = doc.document_element();
   if (std::string_view(pnml.name()) != "pnml")
-    throw InputError(r.at(pnml), std::string("expected a <pnml> document, found <") + pnml.name() + ">");
+    throw InputError(r.at(pnml),
+                     std::string("expected a <pnml> document, found <") + pnml.name() + ">");
   std::vector<pugi::xml_node> nets;
   for (pugi::xml_node n : pnml.children("net")) nets.push_back(n);
   if (nets.empty()) throw InputError(r.at(pnml), "the PNML document has no <net>");
@@ -142,7 +149,8 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
     if (id.empty()) throw InputError(r.at(p), "<place> without an id");
     Tokens initial = 0;
     if (auto m = r.annotation(p, "initialMarking"); m && !m->empty())
-      initial = r.token_count(p.child("initialMarking"), *m, "place '" + id + "' has initial marking");
+      initial =
+          r.token_count(p.child("initialMarking"), *m, "place '" + id + "' has initial marking");
     std::optional<std::string> label;
     if (auto n = r.annotation(p, "name"); n && !n->empty() && *n != id) label = *n;
     if (pugi::xml_node tool = p.find_child_by_attribute("toolspecific", "tool", kToolName))
@@ -162,31 +170,39 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
       const std::string timing = tool.attribute("timing").value();
       if (timing == "immediate") {
         tr.timing = Timing::kImmediate;
-        tr.weight = r.number(tool, tool.attribute("weight").as_string("1"), "transition '" + tr.id + "' has weight");
-        tr.priority = static_cast<int>(r.number(tool, tool.attribute("priority").as_string("0"), "transition '" + tr.id + "' has priority"));
+        tr.weight = r.number(tool, tool.attribute("weight").as_string("1"),
+                             "transition '" + tr.id + "' has weight");
+        tr.priority = static_cast<int>(r.number(tool, tool.attribute("priority").as_string("0"),
+                                                "transition '" + tr.id + "' has priority"));
       } else if (timing == "exponential" || timing.empty()) {
-        tr.rate = r.number(tool, tool.attribute("rate").as_string("1"), "transition '" + tr.id + "' has rate");
+        tr.rate = r.number(tool, tool.attribute("rate").as_string("1"),
+                           "transition '" + tr.id + "' has rate");
         const std::string server = tool.attribute("server").as_string("single");
         if (server != "single" && server != "infinite")
           throw InputError(r.at(tool), "server '" + server + "'; expected 'single' or 'infinite'");
         tr.server = server == "infinite" ? Server::kInfinite : Server::kSingle;
       } else {
-        throw InputError(r.at(tool), "timing '" + timing + "'; expected 'exponential' or 'immediate'");
+        throw InputError(r.at(tool),
+                         "timing '" + timing + "'; expected 'exponential' or 'immediate'");
       }
       if (pugi::xml_attribute l = tool.attribute("label")) tr.label = l.value();
     } else if (pipe) {
-      const bool timed = r.boolean(t, r.annotation(t, "timed").value_or("true"), "transition '" + tr.id + "' has <timed>");
-      const double value = r.number(t, r.annotation(t, "rate").value_or("1"), "transition '" + tr.id + "' has rate");
+      const bool timed = r.boolean(t, r.annotation(t, "timed").value_or("true"),
+                                   "transition '" + tr.id + "' has <timed>");
+      const double value =
+          r.number(t, r.annotation(t, "rate").value_or("1"), "transition '" + tr.id + "' has rate");
       if (timed) {
         tr.rate = value;
-        tr.server = r.boolean(t, r.annotation(t, "infiniteServer").value_or("false"), "transition '" + tr.id + "' has <infiniteServer>")
+        tr.server = r.boolean(t, r.annotation(t, "infiniteServer").value_or("false"),
+                              "transition '" + tr.id + "' has <infiniteServer>")
                         ? Server::kInfinite
                         : Server::kSingle;
       } else {
         // PIPE keeps an immediate transition's weight in <rate>.
         tr.timing = Timing::kImmediate;
         tr.weight = value;
-        tr.priority = static_cast<int>(r.number(t, r.annotation(t, "priority").value_or("1"), "transition '" + tr.id + "' has priority"));
+        tr.priority = static_cast<int>(r.number(t, r.annotation(t, "priority").value_or("1"),
+                                                "transition '" + tr.id + "' has priority"));
       }
     }
     builder.add_transition(std::move(tr));
@@ -199,13 +215,16 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
     const std::string arc_name = id.empty() ? source + " -> " + target : id;
     auto sp = builder.find_place(source), tp = builder.find_place(target);
     auto st = builder.find_transition(source), tt = builder.find_transition(target);
-    if (!sp && !st) throw InputError(r.at(a), "arc '" + arc_name + "' has unknown source '" + source + "'");
-    if (!tp && !tt) throw InputError(r.at(a), "arc '" + arc_name + "' has unknown target '" + target + "'");
+    if (!sp && !st)
+      throw InputError(r.at(a), "arc '" + arc_name + "' has unknown source '" + source + "'");
+    if (!tp && !tt)
+      throw InputError(r.at(a), "arc '" + arc_name + "' has unknown target '" + target + "'");
     if (sp && tp) throw InputError(r.at(a), "arc '" + arc_name + "' connects two places");
     if (st && tt) throw InputError(r.at(a), "arc '" + arc_name + "' connects two transitions");
     Tokens multiplicity = 1;
     if (auto m = r.annotation(a, "inscription"); m && !m->empty())
-      multiplicity = r.token_count(a.child("inscription"), *m, "arc '" + arc_name + "' has inscription");
+      multiplicity =
+          r.token_count(a.child("inscription"), *m, "arc '" + arc_name + "' has inscription");
     if (multiplicity == 0)
       throw InputError(r.at(a), "arc '" + arc_name + "' has multiplicity 0; it must be at least 1");
     std::string type = "normal";
@@ -218,8 +237,10 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
     } else if (type == "inhibitor" || type == "inhibition" || type == "test" || type == "read") {
       // PIPE writes "inhibitor", Storm "inhibition".
       if (!sp)
-        throw InputError(r.at(a), "arc '" + arc_name + "' of type " + type + " must go from a place to a transition");
-      kind = type == "inhibitor" || type == "inhibition" ? NetBuilder::ArcKind::kInhibitor : NetBuilder::ArcKind::kTest;
+        throw InputError(r.at(a), "arc '" + arc_name + "' of type " + type +
+                                      " must go from a place to a transition");
+      kind = type == "inhibitor" || type == "inhibition" ? NetBuilder::ArcKind::kInhibitor
+                                                         : NetBuilder::ArcKind::kTest;
     } else {
       throw InputError(r.at(a), "arc '" + arc_name + "' has type '" + type +
                                     "'; expected normal, inhibitor (or inhibition), test or read");
@@ -232,9 +253,10 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
 Net read_net_file(const std::string& path, const NetReadOptions& options) {
   const std::string extension = std::filesystem::path(path).extension().string();
   if (extension == ".yaml" || extension == ".yml") return read_yaml_net(read_text_file(path), path);
-  if (extension == ".pnml" || extension == ".xml") return read_pnml(read_text_file(path), path, options);
-  throw InputError({path, 0}, "unknown net file type '" + extension +
-                                  "'; expected .yaml, .yml, .pnml or .xml");
+  if (extension == ".pnml" || extension == ".xml")
+    return read_pnml(read_text_file(path), path, options);
+  throw InputError(
+      {path, 0}, "unknown net file type '" + extension + "'; expected .yaml, .yml, .pnml or .xml");
 }
 
 namespace {
@@ -243,11 +265,20 @@ std::string xml_escape(std::string_view s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -258,7 +289,8 @@ void for_each_arc(const Net& net, WriteArc write) {
   for (const Transition& t : net.transitions()) {
     for (const Arc& a : t.inputs) write(net.place(a.place).id, t.id, a.multiplicity, "normal");
     for (const Arc& a : t.outputs) write(t.id, net.place(a.place).id, a.multiplicity, "normal");
-    for (const Arc& a : t.inhibitors) write(net.place(a.place).id, t.id, a.multiplicity, "inhibitor");
+    for (const Arc& a : t.inhibitors)
+      write(net.place(a.place).id, t.id, a.multiplicity, "inhibitor");
     for (const Arc& a : t.tests) write(net.place(a.place).id, t.id, a.multiplicity, "test");
   }
 }
@@ -275,7 +307,8 @@ std::string write_pnml(const Net& net) {
   for (const Place& p : net.places()) {
     out << "      <place id=\"" << xml_escape(p.id) << "\">\n"
         << "        <name><text>" << xml_escape(p.label) << "</text></name>\n";
-    if (p.initial) out << "        <initialMarking><text>" << p.initial << "</text></initialMarking>\n";
+    if (p.initial)
+      out << "        <initialMarking><text>" << p.initial << "</text></initialMarking>\n";
     if (p.label != p.id)
       out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" label=\""
           << xml_escape(p.label) << "\"/>\n";
@@ -295,14 +328,16 @@ std::string write_pnml(const Net& net) {
     out << "/>\n      </transition>\n";
   }
   int arc_id = 0;
-  for_each_arc(net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
-    out << "      <arc id=\"a" << arc_id++ << "\" source=\"" << xml_escape(from) << "\" target=\""
-        << xml_escape(to) << "\">\n";
-    if (m != 1) out << "        <inscription><text>" << m << "</text></inscription>\n";
-    if (std::string_view(type) != "normal")
-      out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" type=\"" << type << "\"/>\n";
-    out << "      </arc>\n";
-  });
+  for_each_arc(net,
+               [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
+                 out << "      <arc id=\"a" << arc_id++ << "\" source=\"" << xml_escape(from)
+                     << "\" target=\"" << xml_escape(to) << "\">\n";
+                 if (m != 1) out << "        <inscription><text>" << m << "</text></inscription>\n";
+                 if (std::string_view(type) != "normal")
+                   out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" type=\""
+                       << type << "\"/>\n";
+                 out << "      </arc>\n";
+               });
   out << "    </page>\n  </net>\n</pnml>\n";
   return out.str();
 }
@@ -321,19 +356,21 @@ std::string write_pipe_pnml(const Net& net) {
   for (const Transition& t : net.transitions()) {
     out << "<transition id=\"" << xml_escape(t.id) << "\">\n"
         << "<name><value>" << xml_escape(t.label) << "</value></name>\n"
-        << "<rate><value>" << format_double(t.immediate() ? t.weight : t.rate) << "</value></rate>\n"
+        << "<rate><value>" << format_double(t.immediate() ? t.weight : t.rate)
+        << "</value></rate>\n"
         << "<timed><value>" << (t.immediate() ? "false" : "true") << "</value></timed>\n"
         << "<infiniteServer><value>" << (t.server == Server::kInfinite ? "true" : "false")
         << "</value></infiniteServer>\n"
         << "<priority><value>" << (t.immediate() ? t.priority : 0) << "</value></priority>\n"
         << "</transition>\n";
   }
-  for_each_arc(net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
-    out << "<arc id=\"" << xml_escape(from) << " to " << xml_escape(to) << "\" source=\""
-        << xml_escape(from) << "\" target=\"" << xml_escape(to) << "\">\n"
-        << "<inscription><value>Default," << m << "</value></inscription>\n"
-        << "<type value=\"" << type << "\"/>\n</arc>\n";
-  });
+  for_each_arc(
+      net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
+        out << "<arc id=\"" << xml_escape(from) << " to " << xml_escape(to) << "\" source=\""
+            << xml_escape(from) << "\" target=\"" << xml_escape(to) << "\">\n"
+            << "<inscription><value>Default," << m << "</value></inscription>\n"
+            << "<type value=\"" << type << "\"/>\n</arc>\n";
+      });
   out << "</net>\n</pnml>\n";
   return out.str();
 }
@@ -358,7 +395,9 @@ std::string write_dot(const Net& net) {
       if (t.server == Server::kInfinite) out << " (∞)";
     }
     out << "\"];\n";
-    auto label = [](Tokens m) { return m == 1 ? std::string() : "label=\"" + std::to_string(m) + "\""; };
+    auto label = [](Tokens m) {
+      return m == 1 ? std::string() : "label=\"" + std::to_string(m) + "\"";
+    };
     auto join = [](std::string a, const std::string& b) {
       if (a.empty()) return b;
       return b.empty() ? a : a + ", " + b;
@@ -374,7 +413,8 @@ std::string write_dot(const Net& net) {
     for (const Arc& a : t.inhibitors)
       edge("p" + std::to_string(a.place), ti, join("arrowhead=odot", label(a.multiplicity)));
     for (const Arc& a : t.tests)
-      edge("p" + std::to_string(a.place), ti, join("style=dashed, dir=both", label(a.multiplicity)));
+      edge("p" + std::to_string(a.place), ti,
+           join("style=dashed, dir=both", label(a.multiplicity)));
   }
   out << "}\n";
   return out.str();

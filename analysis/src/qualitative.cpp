@@ -45,7 +45,8 @@ QualitativeReport qualitative(const StateSpace& g) {
   for (StateIndex s = 0; s < n; ++s)
     for (StateIndex t : g.successors(s))
       if (scc.component[t] != scc.component[s]) terminal[scc.component[s]] = false;
-  r.terminal_components = static_cast<std::size_t>(std::count(terminal.begin(), terminal.end(), true));
+  r.terminal_components =
+      static_cast<std::size_t>(std::count(terminal.begin(), terminal.end(), true));
   r.reversible = scc.count == 1;
   // A transition is live when it fires inside every terminal component.
   std::map<std::uint32_t, std::vector<bool>> fired_in;
@@ -57,7 +58,9 @@ QualitativeReport qualitative(const StateSpace& g) {
     const std::uint32_t c = scc.component[s];
     if (c != last_component) {
       last_component = c;
-      in_terminal = terminal[c] ? &fired_in.try_emplace(c, std::vector<bool>(nt, false)).first->second : nullptr;
+      in_terminal = terminal[c]
+                        ? &fired_in.try_emplace(c, std::vector<bool>(nt, false)).first->second
+                        : nullptr;
     }
     if (!in_terminal) continue;
     g.firing_transitions(s, m, fired);
@@ -105,8 +108,10 @@ CoverabilityTree coverability_tree(const Net& net, FiringRule rule, std::size_t 
         const Marking& anc = tree.nodes[a];
         bool covers = true, strict = false;
         for (std::size_t p = 0; p < np && covers; ++p) {
-          if (next[p] < anc[p]) covers = false;
-          else if (next[p] > anc[p]) strict = true;
+          if (next[p] < anc[p])
+            covers = false;
+          else if (next[p] > anc[p])
+            strict = true;
         }
         if (covers && strict)
           for (std::size_t p = 0; p < np; ++p)
@@ -130,7 +135,8 @@ CoverabilityTree coverability_tree(const Net& net, FiringRule rule, std::size_t 
   }
   tree.place_bounds.assign(np, 0);
   for (const Marking& m : tree.nodes)
-    for (std::size_t p = 0; p < np; ++p) tree.place_bounds[p] = std::max(tree.place_bounds[p], m[p]);
+    for (std::size_t p = 0; p < np; ++p)
+      tree.place_bounds[p] = std::max(tree.place_bounds[p], m[p]);
   return tree;
 }
 

@@ -7,8 +7,8 @@
 #include <set>
 
 #include "net_draft.hpp"
-#include "tasknet/analysis/communication.hpp"
 #include "tasknet/analysis/analyse.hpp"
+#include "tasknet/analysis/communication.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/invariants.hpp"
 #include "tasknet/analysis/text.hpp"
@@ -26,8 +26,10 @@ void overlay(YAML::Node target, const YAML::Node& patch) {
   for (const auto& kv : patch) {
     const std::string key = kv.first.Scalar();
     YAML::Node existing = target[key];
-    if (existing.IsDefined() && existing.IsMap() && kv.second.IsMap()) overlay(existing, kv.second);
-    else target[key] = YAML::Clone(kv.second);
+    if (existing.IsDefined() && existing.IsMap() && kv.second.IsMap())
+      overlay(existing, kv.second);
+    else
+      target[key] = YAML::Clone(kv.second);
   }
 }
 
@@ -53,7 +55,8 @@ void apply_override(YAML::Node root, const std::string& assignment) {
     if (!group[value].IsDefined()) {
       std::string names;
       for (const auto& kv : group) names += (names.empty() ? "" : ", ") + kv.first.Scalar();
-      throw InputError(kSetOption, "no variant '" + value + "' of '" + key + "'; expected one of: " + names);
+      throw InputError(kSetOption,
+                       "no variant '" + value + "' of '" + key + "'; expected one of: " + names);
     }
     overlay(root, group[value]);
     root["selected_variants"][key] = value;
@@ -73,13 +76,16 @@ void apply_override(YAML::Node root, const std::string& assignment) {
         start = i + 1;
       }
   }
-  static const std::set<std::string> kTop = {"name", "description", "robots", "models", "environment", "base",
-                                             "initial", "comm", "rates", "weights", "measures", "times",
-                                             "episodes"};
+  static const std::set<std::string> kTop = {
+      "name", "description", "robots",  "models",   "environment", "base",    "initial",
+      "comm", "rates",       "weights", "measures", "times",       "episodes"};
   if (!kTop.count(path[0]))
-    throw InputError(kSetOption, "unknown key '" + key + "'; documented keys: comm.model, comm.success_rate, "
-                                 "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
-                                 "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+    throw InputError(
+        kSetOption,
+        "unknown key '" + key +
+            "'; documented keys: comm.model, comm.success_rate, "
+            "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
+            "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   // The communication rates have two equivalent forms (λs, λf) and (loss, delay rate); setting a
   // value of one form converts what the scenario gave in the other, keeping the rest.
   if (path.size() >= 2 && path[path.size() - 2] == "comm" && path.size() == 2) {
@@ -93,13 +99,15 @@ void apply_override(YAML::Node root, const std::string& assignment) {
     };
     if (comm.IsDefined() && comm.IsMap()) {
       if (fault_form && (comm["success_rate"].IsDefined() || comm["failure_rate"].IsDefined())) {
-        const FaultLaw f = faults_from_rates({number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
+        const FaultLaw f = faults_from_rates(
+            {number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
         comm.remove("success_rate");
         comm.remove("failure_rate");
         comm["loss"] = f.loss;
         comm["delay_rate"] = f.delay_rate;
       } else if (rate_form && (comm["loss"].IsDefined() || comm["delay_rate"].IsDefined())) {
-        const CommRates r = rates_from_faults(number(comm["loss"], 0.0), number(comm["delay_rate"], 1.0));
+        const CommRates r =
+            rates_from_faults(number(comm["loss"], 0.0), number(comm["delay_rate"], 1.0));
         comm.remove("loss");
         comm.remove("delay_rate");
         comm["success_rate"] = r.success;
@@ -110,7 +118,8 @@ void apply_override(YAML::Node root, const std::string& assignment) {
   // yaml-cpp's Node::operator= assigns through the reference; reset() moves the handle.
   YAML::Node node = root;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    if (!node[path[i]].IsDefined() || !node[path[i]].IsMap()) node[path[i]] = YAML::Node(YAML::NodeType::Map);
+    if (!node[path[i]].IsDefined() || !node[path[i]].IsMap())
+      node[path[i]] = YAML::Node(YAML::NodeType::Map);
     YAML::Node child = node[path[i]];
     node.reset(child);
   }
@@ -121,12 +130,16 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
   MapReader m(file, node, context);
   CommModel c;
   if (auto kind = m.optional_string("model")) {
-    if (*kind == "instantaneous") c.kind = CommKind::kInstantaneous;
-    else if (*kind == "delay") c.kind = CommKind::kDelay;
-    else if (*kind == "delay_loss") c.kind = CommKind::kDelayLoss;
+    if (*kind == "instantaneous")
+      c.kind = CommKind::kInstantaneous;
+    else if (*kind == "delay")
+      c.kind = CommKind::kDelay;
+    else if (*kind == "delay_loss")
+      c.kind = CommKind::kDelayLoss;
     else
-      throw InputError(location_of(file, m.get("model")),
-                       "communication model '" + *kind + "'; expected instantaneous, delay or delay_loss");
+      throw InputError(
+          location_of(file, m.get("model")),
+          "communication model '" + *kind + "'; expected instantaneous, delay or delay_loss");
   }
   const auto success = m.optional_double("success_rate");
   const auto failure = m.optional_double("failure_rate");
@@ -134,11 +147,16 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
   const auto delay = m.optional_double("delay_rate");
   m.allow("messages");
   if ((success || failure) && (loss || delay))
-    throw InputError(m.where(), "give either success_rate/failure_rate or loss/delay_rate in " + context + ", not both");
+    throw InputError(m.where(), "give either success_rate/failure_rate or loss/delay_rate in " +
+                                    context + ", not both");
   if (loss || delay) {
     const double p = loss.value_or(0.0), mu = delay.value_or(1.0);
-    if (p < 0 || p > 1) throw InputError(location_of(file, m.get("loss")), "loss " + format_double(p) + " must be in [0, 1]");
-    if (!(mu > 0)) throw InputError(location_of(file, m.get("delay_rate")), "delay_rate " + format_double(mu) + " must be > 0");
+    if (p < 0 || p > 1)
+      throw InputError(location_of(file, m.get("loss")),
+                       "loss " + format_double(p) + " must be in [0, 1]");
+    if (!(mu > 0))
+      throw InputError(location_of(file, m.get("delay_rate")),
+                       "delay_rate " + format_double(mu) + " must be > 0");
     c.rates = rates_from_faults(p, mu);
   } else {
     c.rates.success = success.value_or(1.0);
@@ -146,31 +164,38 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
   }
   if (!(c.rates.success > 0))
     throw InputError(m.where(), "the communication success rate must be > 0 in " + context);
-  if (c.rates.failure < 0) throw InputError(m.where(), "the communication failure rate must be >= 0 in " + context);
+  if (c.rates.failure < 0)
+    throw InputError(m.where(), "the communication failure rate must be >= 0 in " + context);
   if (c.rates.failure > 0 && c.kind != CommKind::kDelayLoss)
     throw InputError(m.where(), "a failure rate needs model delay_loss in " + context);
   m.finish();
   return c;
 }
 
-Model with_values(const Model& m, const std::map<std::string, std::pair<double, SourceLocation>>& rates,
-                  const std::map<std::string, std::pair<double, SourceLocation>>& weights, std::set<std::string>& used) {
+Model with_values(const Model& m,
+                  const std::map<std::string, std::pair<double, SourceLocation>>& rates,
+                  const std::map<std::string, std::pair<double, SourceLocation>>& weights,
+                  std::set<std::string>& used) {
   bool touched = false;
   detail::NetDraft d = detail::NetDraft::from(m.net);
   for (detail::DraftTransition& t : d.transitions) {
     const std::string key = m.name + "." + t.meta.id;
     if (auto it = rates.find(key); it != rates.end()) {
       if (t.meta.immediate())
-        throw InputError(it->second.second, "transition '" + key + "' is immediate: set its weight, not a rate");
-      if (!(it->second.first > 0)) throw InputError(it->second.second, "rate of '" + key + "' must be > 0");
+        throw InputError(it->second.second,
+                         "transition '" + key + "' is immediate: set its weight, not a rate");
+      if (!(it->second.first > 0))
+        throw InputError(it->second.second, "rate of '" + key + "' must be > 0");
       t.meta.rate = it->second.first;
       used.insert(key);
       touched = true;
     }
     if (auto it = weights.find(key); it != weights.end()) {
       if (!t.meta.immediate())
-        throw InputError(it->second.second, "transition '" + key + "' is exponential: set its rate, not a weight");
-      if (!(it->second.first >= 0)) throw InputError(it->second.second, "weight of '" + key + "' must be >= 0");
+        throw InputError(it->second.second,
+                         "transition '" + key + "' is exponential: set its rate, not a weight");
+      if (!(it->second.first >= 0))
+        throw InputError(it->second.second, "weight of '" + key + "' must be >= 0");
       t.meta.weight = it->second.first;
       used.insert(key);
       touched = true;
@@ -207,14 +232,16 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   MapReader top(file, doc.root, "the scenario");
   const std::string format = top.optional_string("format").value_or("");
   if (format != kFormat)
-    throw InputError(location_of(file, top.get("format")), "a scenario needs 'format: " + std::string(kFormat) + "'");
+    throw InputError(location_of(file, top.get("format")),
+                     "a scenario needs 'format: " + std::string(kFormat) + "'");
   s.name = top.optional_string("name").value_or(std::filesystem::path(path).stem().string());
   s.description = top.optional_string("description").value_or("");
   s.source = top.optional_string("source").value_or("");
   top.allow("variants");
   top.allow("selected_variants");
   if (YAML::Node a = top.get("assumptions"); a.IsDefined()) {
-    if (!a.IsSequence()) throw InputError(location_of(file, a), "'assumptions' must be a list of text");
+    if (!a.IsSequence())
+      throw InputError(location_of(file, a), "'assumptions' must be a list of text");
     for (const auto& item : a) s.assumptions.push_back(scalar_string(file, item, "an assumption"));
   }
   // Robots: names or a count.
@@ -223,13 +250,15 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     s.robots = {};
   } else if (robots.IsScalar()) {
     const long long n = scalar_integer(file, robots, "'robots'");
-    if (n < 1 || n > 64) throw InputError(location_of(file, robots), "'robots' must be between 1 and 64");
+    if (n < 1 || n > 64)
+      throw InputError(location_of(file, robots), "'robots' must be between 1 and 64");
     for (long long i = 1; i <= n; ++i) s.robots.push_back("R" + std::to_string(i));
   } else if (robots.IsSequence()) {
     std::set<std::string> seen;
     for (const auto& r : robots) {
       const std::string name = scalar_string(file, r, "a robot name");
-      if (!seen.insert(name).second) throw InputError(location_of(file, r), "robot '" + name + "' is listed twice");
+      if (!seen.insert(name).second)
+        throw InputError(location_of(file, r), "robot '" + name + "' is listed twice");
       s.robots.push_back(name);
     }
   } else {
@@ -237,7 +266,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   // Models.
   const YAML::Node models = top.required("models");
-  if (!models.IsSequence()) throw InputError(location_of(file, models), "'models' must be a list of model files");
+  if (!models.IsSequence())
+    throw InputError(location_of(file, models), "'models' must be a list of model files");
   const auto dir = std::filesystem::path(path).parent_path();
   std::vector<Model> templates;
   for (const auto& item : models) {
@@ -255,20 +285,23 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     if (!node.IsDefined() || node.IsNull()) continue;
     MapReader m(file, node, std::string("'") + key + "'");
     for (const auto& [name, value] : m.entries())
-      (std::string(key) == "rates" ? rates : weights)[name] = {scalar_double(file, value, "'" + name + "'"),
-                                                               location_of(file, value)};
+      (std::string(key) == "rates" ? rates : weights)[name] = {
+          scalar_double(file, value, "'" + name + "'"), location_of(file, value)};
   }
   std::set<std::string> used;
   std::set<std::string> names;
   std::map<std::string, std::vector<std::string>> instances_of;  // template name → its instances
   for (const Model& t : templates) {
     const Model valued = with_values(t, rates, weights, used);
-    std::vector<std::string> robot_names = s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
+    std::vector<std::string> robot_names =
+        s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
     if (is_template(valued) && s.robots.empty())
-      throw InputError(t.origin, "model '" + t.name + "' is a template; the scenario needs 'robots'");
+      throw InputError(t.origin,
+                       "model '" + t.name + "' is a template; the scenario needs 'robots'");
     for (Model& instance : instantiate(valued, robot_names)) {
       Model m = with_values(instance, rates, weights, used);
-      if (!names.insert(m.name).second) throw InputError(m.origin, "two models are named '" + m.name + "'");
+      if (!names.insert(m.name).second)
+        throw InputError(m.origin, "two models are named '" + m.name + "'");
       instances_of[t.name].push_back(m.name);
       s.template_of[m.name] = t.name;
       check_model_rules(m);
@@ -278,15 +311,22 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   for (const auto& table : {rates, weights})
     for (const auto& [key, value] : table)
       if (!used.count(key))
-        throw InputError(value.second, "'" + key + "' names no transition of any model (expected MODEL.TRANSITION)");
+        throw InputError(
+            value.second,
+            "'" + key + "' names no transition of any model (expected MODEL.TRANSITION)");
   // Environment models, base tasks.
-  auto names_list = [&](const char* key, std::vector<std::string>& out, bool instantiate_templates) {
+  auto names_list = [&](const char* key, std::vector<std::string>& out,
+                        bool instantiate_templates) {
     YAML::Node node = top.get(key);
     if (!node.IsDefined() || node.IsNull()) return;
     std::vector<YAML::Node> items;
-    if (node.IsScalar()) items.push_back(node);
-    else if (node.IsSequence()) for (const auto& n : node) items.push_back(n);
-    else throw InputError(location_of(file, node), std::string("'") + key + "' must be a model name or a list of them");
+    if (node.IsScalar())
+      items.push_back(node);
+    else if (node.IsSequence())
+      for (const auto& n : node) items.push_back(n);
+    else
+      throw InputError(location_of(file, node),
+                       std::string("'") + key + "' must be a model name or a list of them");
     for (const YAML::Node& n : items) {
       const std::string name = scalar_string(file, n, std::string("a name in '") + key + "'");
       std::vector<std::string> concrete;
@@ -303,18 +343,21 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   };
   names_list("environment", s.request.environment, true);
   names_list("base", s.request.base_tasks, true);
-  if (s.request.base_tasks.empty()) throw InputError(top.where(), "the scenario needs 'base': the task(s) to analyse");
+  if (s.request.base_tasks.empty())
+    throw InputError(top.where(), "the scenario needs 'base': the task(s) to analyse");
   s.request.robots = s.robots;
   // Initial predicates.
   if (YAML::Node initial = top.get("initial"); initial.IsDefined() && !initial.IsNull()) {
-    if (!initial.IsSequence()) throw InputError(location_of(file, initial), "'initial' must be a list of predicates");
+    if (!initial.IsSequence())
+      throw InputError(location_of(file, initial), "'initial' must be a list of predicates");
     for (const auto& item : initial) {
       std::string name = scalar_string(file, item, "an initial predicate");
       const PlaceLabel l = parse_place_label(name);
       if (l.kind == PlaceKind::kPredicate) name = l.name;
       if (name.rfind("NOT_", 0) == 0)
-        throw InputError(location_of(file, item), "initial predicate '" + name +
-                                                      "': list the true predicates only; NOT_ places are completed");
+        throw InputError(location_of(file, item),
+                         "initial predicate '" + name +
+                             "': list the true predicates only; NOT_ places are completed");
       s.request.true_predicates.insert(name);
     }
   }
@@ -327,7 +370,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         YAML::Node merged = YAML::Clone(comm);
         merged.remove("messages");
         overlay(merged, node);
-        s.request.comm.per_message[message] = read_comm(file, merged, "'comm.messages." + message + "'");
+        s.request.comm.per_message[message] =
+            read_comm(file, merged, "'comm.messages." + message + "'");
       }
     }
   }
@@ -337,42 +381,56 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     for (const auto& [name, node] : m.entries())
       s.measures.emplace_back(name, scalar_string(file, node, "measure '" + name + "'"));
   }
-  if (auto times = top.optional_string("times")) s.times = parse_time_grid(*times, location_of(file, top.get("times")));
+  if (auto times = top.optional_string("times"))
+    s.times = parse_time_grid(*times, location_of(file, top.get("times")));
   if (YAML::Node ep = top.get("episodes"); ep.IsDefined() && !ep.IsNull()) {
     MapReader m(file, ep, "'episodes'");
     s.episodes.start = m.optional_string("start").value_or("");
     s.episodes.end = m.optional_string("end").value_or("");
     if (YAML::Node actions = m.get("actions"); actions.IsDefined()) {
-      if (!actions.IsSequence()) throw InputError(location_of(file, actions), "'episodes.actions' must be a list of action models");
+      if (!actions.IsSequence())
+        throw InputError(location_of(file, actions),
+                         "'episodes.actions' must be a list of action models");
       for (const auto& a : actions) {
         const std::string name = scalar_string(file, a, "an action name");
         bool found = false;
-        for (const Model& model : s.request.models) found = found || (model.name == name && model.kind == ModelKind::kAction);
-        if (!found) throw InputError(location_of(file, a), "'episodes.actions': no action model named '" + name + "'");
+        for (const Model& model : s.request.models)
+          found = found || (model.name == name && model.kind == ModelKind::kAction);
+        if (!found)
+          throw InputError(location_of(file, a),
+                           "'episodes.actions': no action model named '" + name + "'");
         s.episodes.actions.push_back(name);
       }
     }
     if (YAML::Node predicates = m.get("predicates"); predicates.IsDefined()) {
       if (!predicates.IsSequence())
-        throw InputError(location_of(file, predicates), "'episodes.predicates' must be a list of predicate names");
+        throw InputError(location_of(file, predicates),
+                         "'episodes.predicates' must be a list of predicate names");
       for (const auto& item : predicates) {
         const std::string name = scalar_string(file, item, "a predicate name");
-        if (std::find(s.episodes.predicates.begin(), s.episodes.predicates.end(), name) != s.episodes.predicates.end())
-          throw InputError(location_of(file, item), "'episodes.predicates': '" + name + "' is listed twice");
+        if (std::find(s.episodes.predicates.begin(), s.episodes.predicates.end(), name) !=
+            s.episodes.predicates.end())
+          throw InputError(location_of(file, item),
+                           "'episodes.predicates': '" + name + "' is listed twice");
         s.episodes.predicates.push_back(name);
         s.episodes.predicate_locations.push_back(location_of(file, item));
       }
     }
     if (YAML::Node kept = m.get("environment"); kept.IsDefined()) {
       if (!kept.IsSequence())
-        throw InputError(location_of(file, kept), "'episodes.environment' must be a list of environment models");
+        throw InputError(location_of(file, kept),
+                         "'episodes.environment' must be a list of environment models");
       for (const auto& item : kept) {
         const std::string name = scalar_string(file, item, "an environment model");
-        std::vector<std::string> concrete = instances_of.count(name) ? instances_of[name] : std::vector<std::string>{name};
+        std::vector<std::string> concrete =
+            instances_of.count(name) ? instances_of[name] : std::vector<std::string>{name};
         for (const std::string& c : concrete) {
           bool found = false;
-          for (const Model& model : s.request.models) found = found || (model.name == c && model.kind == ModelKind::kEnvironment);
-          if (!found) throw InputError(location_of(file, item), "'episodes.environment': no environment model named '" + name + "'");
+          for (const Model& model : s.request.models)
+            found = found || (model.name == c && model.kind == ModelKind::kEnvironment);
+          if (!found)
+            throw InputError(location_of(file, item),
+                             "'episodes.environment': no environment model named '" + name + "'");
           s.episodes.environment.push_back(c);
         }
       }
@@ -392,8 +450,10 @@ ScenarioNet build_scenario(const Scenario& s) {
     out.measures.push_back(parse_measure(name, definition, out.expanded.net, {s.file, 0}));
   // Episode conditions must make sense on the composed net.
   for (const std::string* condition : {&s.episodes.start, &s.episodes.end})
-    if (!condition->empty() && !Expression::parse(*condition, out.expanded.net, {s.file, 0}).is_condition())
-      throw InputError({s.file, 0}, "episode condition '" + *condition + "' is a number, not a condition");
+    if (!condition->empty() &&
+        !Expression::parse(*condition, out.expanded.net, {s.file, 0}).is_condition())
+      throw InputError({s.file, 0},
+                       "episode condition '" + *condition + "' is a number, not a condition");
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return out;
 }
@@ -422,7 +482,8 @@ std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport
       w[pair.first] = w[pair.second] = 1;
       if (!is_p_invariant(net, w) || m0[pair.first] + m0[pair.second] != 1) {
         v.holds = false;
-        v.detail = "predicate '" + name + "': #p." + name + " + #p.NOT_" + name + " is not constant 1";
+        v.detail =
+            "predicate '" + name + "': #p." + name + " + #p.NOT_" + name + " is not constant 1";
         break;
       }
     }
@@ -434,16 +495,20 @@ std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport
   // actions a P-invariant with one token.
   {
     std::map<std::string, std::vector<PlaceIndex>> actions;
-    std::map<std::string, std::vector<std::vector<PlaceIndex>>> comm;  // robot → its comm actions' places
+    std::map<std::string, std::vector<std::vector<PlaceIndex>>>
+        comm;  // robot → its comm actions' places
     for (PlaceIndex p = 0; p < net.place_count(); ++p)
-      if (net.place(p).parsed.kind == PlaceKind::kAction) actions[e.place_origin[p].robot].push_back(p);
+      if (net.place(p).parsed.kind == PlaceKind::kAction)
+        actions[e.place_origin[p].robot].push_back(p);
     for (const auto& [macro, stages] : e.comm_stages) {
       std::vector<PlaceIndex> group = {macro};
       group.insert(group.end(), stages.begin(), stages.end());
       comm[e.place_origin[macro].robot].push_back(group);
     }
     for (const auto& [robot, places] : actions) {
-      Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) + " form a P-invariant", false, ""};
+      Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) +
+                    " form a P-invariant",
+                false, ""};
       const auto& groups = comm[robot];
       const std::size_t choices = groups.size() < 12 ? std::size_t{1} << groups.size() : 1;
       for (std::size_t mask = 0; mask < choices && !v.holds; ++mask) {
@@ -460,7 +525,8 @@ std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport
           for (const Arc& a : t.inputs) change -= w[a.place] * a.multiplicity;
           for (const Arc& a : t.outputs) change += w[a.place] * a.multiplicity;
           if (change != 0) {
-            why = "transition '" + t.id + "' changes the number of running actions by " + std::to_string(change);
+            why = "transition '" + t.id + "' changes the number of running actions by " +
+                  std::to_string(change);
             break;
           }
         }
@@ -485,7 +551,8 @@ std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport
       if (net.place(p).parsed.kind == PlaceKind::kCounter) continue;
       if (logic->place_bounds[p] > 1) {
         v.holds = false;
-        v.detail = "place '" + net.place(p).id + "' holds up to " + std::to_string(logic->place_bounds[p]) + " tokens";
+        v.detail = "place '" + net.place(p).id + "' holds up to " +
+                   std::to_string(logic->place_bounds[p]) + " tokens";
         break;
       }
     }

@@ -16,12 +16,16 @@ namespace tasknet::analysis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 // Systems this large are swept as two blocks (two threads); smaller ones are plain Gauss–Seidel.
 constexpr std::size_t kTwoBlockMinimum = std::size_t{1} << 16;
 
-bool cancelled(const std::atomic<bool>* flag) { return flag && flag->load(std::memory_order_relaxed); }
+bool cancelled(const std::atomic<bool>* flag) {
+  return flag && flag->load(std::memory_order_relaxed);
+}
 
 // The system x·(D − R) = b: R's rows are `rows` (entries (j, r_ij), self-loops ignored),
 // D = diag(d). Steady states solve it with b = 0 and Σx = 1; expected times with b = π0.
@@ -49,11 +53,12 @@ void flow(const System& s, const std::vector<double>& x, std::vector<double>& y)
 }
 
 // 1-norm of x·(D − R) − b given y = x·R.
-double residual_from_flow(const System& s, const std::vector<double>& x, const std::vector<double>& y,
-                          const std::vector<double>* b) {
+double residual_from_flow(const System& s, const std::vector<double>& x,
+                          const std::vector<double>& y, const std::vector<double>* b) {
   double r = 0;
   const std::size_t n = x.size();
-  for (std::size_t j = 0; j < n; ++j) r += std::fabs(x[j] * s.diagonal[j] - y[j] - (b ? (*b)[j] : 0.0));
+  for (std::size_t j = 0; j < n; ++j)
+    r += std::fabs(x[j] * s.diagonal[j] - y[j] - (b ? (*b)[j] : 0.0));
   return r;
 }
 
@@ -82,8 +87,8 @@ double rhs_norm(const std::vector<double>* b) {
 // caller asked to stop.
 class SweepWatch {
  public:
-  SweepWatch(const std::function<void(const SolverProgress&)>& progress, const std::atomic<bool>* cancel,
-             std::string phase)
+  SweepWatch(const std::function<void(const SolverProgress&)>& progress,
+             const std::atomic<bool>* cancel, std::string phase)
       : progress_(progress), cancel_(cancel), phase_(std::move(phase)) {}
 
   bool stop_after(std::size_t iteration, double residual) {
@@ -139,7 +144,8 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
     for (std::size_t it = 1; it <= options.max_iterations; ++it) {
       if (jacobi) {
         for (std::size_t j = 0; j < n; ++j)
-          if (s.diagonal[j] != 0) x[j] = (1 - omega) * x[j] + omega * ((b ? (*b)[j] : 0.0) + y[j]) / s.diagonal[j];
+          if (s.diagonal[j] != 0)
+            x[j] = (1 - omega) * x[j] + omega * ((b ? (*b)[j] : 0.0) + y[j]) / s.diagonal[j];
         flow(s, x, y);
       } else {
         for (std::size_t j = 0; j < n; ++j) {
@@ -170,13 +176,16 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
         if (report.residual <= options.tolerance) return;
       }
       // Measuring costs a pass over the vectors: far from the target, measure less often.
-      check_every = report.residual > 1e4 * options.tolerance ? 8 : (report.residual > 1e2 * options.tolerance ? 2 : 1);
+      check_every = report.residual > 1e4 * options.tolerance
+                        ? 8
+                        : (report.residual > 1e2 * options.tolerance ? 2 : 1);
       if (watch.stop_after(it, report.residual)) return mark_cancelled(report);
     }
     report.residual = measured_residual();
     report.converged = report.residual <= options.tolerance;
     if (!report.converged)
-      report.message = "no convergence after " + std::to_string(options.max_iterations) + " iterations";
+      report.message =
+          "no convergence after " + std::to_string(options.max_iterations) + " iterations";
   });
   report.seconds = since(started);
   return report;
@@ -189,7 +198,8 @@ SolveReport iterate(const System& s, const std::vector<double>* b, std::vector<d
 // that, a window over which the estimate grows takes ω down a step.
 class RelaxationSearch {
  public:
-  explicit RelaxationSearch(bool enabled, double fixed) : enabled_(enabled), omega_(enabled ? 1.0 : fixed) {}
+  explicit RelaxationSearch(bool enabled, double fixed)
+      : enabled_(enabled), omega_(enabled ? 1.0 : fixed) {}
   double omega() const { return omega_; }
   bool searching() const { return enabled_ && !settled_; }
   // An ω above 1 made the iteration blow up: plain Gauss–Seidel from here on.
@@ -215,7 +225,8 @@ class RelaxationSearch {
       if (rate >= 1.0) set_steps(steps_ - 1);
       return;
     }
-    if (rate >= 1.0 || (best_rate_ > 0 && rate > best_rate_ + kMargin) || 1.0 + (steps_ + 1) * kStep > kMaximum) {
+    if (rate >= 1.0 || (best_rate_ > 0 && rate > best_rate_ + kMargin) ||
+        1.0 + (steps_ + 1) * kStep > kMaximum) {
       set_steps(steps_ - 2);
       settled_ = true;
       return;
@@ -255,7 +266,9 @@ struct RowBlocks {
     parallel = two && std::thread::hardware_concurrency() >= 2;
     const std::uint64_t* starts = by_target.row_starts();
     const std::size_t half =
-        two ? static_cast<std::size_t>(std::lower_bound(starts, starts + n, by_target.entries() / 2) - starts) : n;
+        two ? static_cast<std::size_t>(
+                  std::lower_bound(starts, starts + n, by_target.entries() / 2) - starts)
+            : n;
     lo[0] = 0;
     hi[0] = lo[1] = half;
     hi[1] = n;
@@ -282,13 +295,15 @@ struct RowBlocks {
 // Σ_i x_i r_ij over row j of R stored by column, with four partial sums: one running sum would
 // make every entry wait for the addition before it.
 template <bool kSkipSelfLoops, class Values>
-inline double inflow(const std::uint32_t* cols, Values values, std::uint64_t e, std::uint64_t end, const double* x,
-                     std::size_t j) {
+inline double inflow(const std::uint32_t* cols, Values values, std::uint64_t e, std::uint64_t end,
+                     const double* x, std::size_t j) {
   double f0 = 0, f1 = 0, f2 = 0, f3 = 0;
   auto term = [&](std::uint64_t k) {
     const std::uint32_t i = cols[k];
-    if constexpr (kSkipSelfLoops) return i == j ? 0.0 : x[i] * values(k);
-    else return x[i] * values(k);
+    if constexpr (kSkipSelfLoops)
+      return i == j ? 0.0 : x[i] * values(k);
+    else
+      return x[i] * values(k);
   };
   for (; e + 4 <= end; e += 4) {
     f0 += term(e);
@@ -307,8 +322,9 @@ inline double inflow(const std::uint32_t* cols, Values values, std::uint64_t e, 
 // values and the other block's values of the previous sweep, and the copies exchange halves
 // afterwards — Gauss–Seidel inside a block, Jacobi between the two, and the same numbers whether
 // the blocks run in parallel or one after the other.
-SolveReport iterate_by_target(const SparseRows& by_target, const double* diagonal, const std::vector<double>* b,
-                              std::vector<double>& x, const SolverOptions& options, const std::string& system) {
+SolveReport iterate_by_target(const SparseRows& by_target, const double* diagonal,
+                              const std::vector<double>* b, std::vector<double>& x,
+                              const SolverOptions& options, const std::string& system) {
   const auto started = Clock::now();
   SolveReport report;
   report.system = system;
@@ -342,7 +358,8 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
           m += xs[j];
           continue;
         }
-        const double residual_j = xs[j] * d - inflow<kSkip>(cols, values, starts[j], starts[j + 1], xs, j) -
+        const double residual_j = xs[j] * d -
+                                  inflow<kSkip>(cols, values, starts[j], starts[j + 1], xs, j) -
                                   (rhs ? rhs[j] : 0.0);
         r += std::fabs(residual_j);
         xs[j] -= omega * residual_j / d;
@@ -362,7 +379,8 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
       auto measure = [&](int k) {
         double r = 0;
         for (std::size_t j = lo[k]; j < hi[k]; ++j)
-          r += std::fabs(x[j] * diagonal[j] - inflow<kSkip>(cols, values, starts[j], starts[j + 1], x.data(), j) -
+          r += std::fabs(x[j] * diagonal[j] -
+                         inflow<kSkip>(cols, values, starts[j], starts[j + 1], x.data(), j) -
                          (rhs ? rhs[j] : 0.0));
         part[k] = r;
       };
@@ -415,16 +433,20 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
     report.residual = true_residual();
     report.converged = report.residual <= options.tolerance;
     if (!report.converged)
-      report.message = "no convergence after " + std::to_string(options.max_iterations) + " iterations";
+      report.message =
+          "no convergence after " + std::to_string(options.max_iterations) + " iterations";
   };
   by_target.with_values([&](auto values) {
-    if (self_loops) run(std::true_type{}, values);
-    else run(std::false_type{}, values);
+    if (self_loops)
+      run(std::true_type{}, values);
+    else
+      run(std::false_type{}, values);
   });
   report.relaxation = omega;
-  report.method = std::string(omega == 1.0 && !options.adaptive_relaxation ? "Gauss-Seidel" : "SOR") + " by column" +
-                  (two_blocks ? " in 2 blocks" : "") +
-                  (options.adaptive_relaxation ? ", ω found " + format_factor(omega) : "");
+  report.method =
+      std::string(omega == 1.0 && !options.adaptive_relaxation ? "Gauss-Seidel" : "SOR") +
+      " by column" + (two_blocks ? " in 2 blocks" : "") +
+      (options.adaptive_relaxation ? ", ω found " + format_factor(omega) : "");
   report.seconds = since(started);
   return report;
 }
@@ -433,8 +455,8 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
 // (negated) plus the diagonal. For the homogeneous steady-state system (`pinned`), the last
 // unknown is fixed to 1 and its equation dropped — a replaced row of ones would be dense and ruin
 // the fill-reducing ordering — and the caller normalises.
-SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<double>& x, bool pinned,
-                   const std::string& system) {
+SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<double>& x,
+                   bool pinned, const std::string& system) {
   const auto started = Clock::now();
   SolveReport report;
   report.system = system;
@@ -455,13 +477,16 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
       column.clear();
       column.emplace_back(static_cast<int>(i), s.diagonal[i]);
       for (std::uint64_t e = s.rows.row_begin(i); e < s.rows.row_end(i); ++e)
-        if (s.rows.col(e) != i && s.rows.col(e) < m) column.emplace_back(static_cast<int>(s.rows.col(e)), -values(e));
+        if (s.rows.col(e) != i && s.rows.col(e) < m)
+          column.emplace_back(static_cast<int>(s.rows.col(e)), -values(e));
       std::sort(column.begin(), column.end());
       // Merge duplicate entries (two transitions between the same pair of states).
       std::size_t w = 0;
       for (std::size_t k = 0; k < column.size(); ++k) {
-        if (w > 0 && column[w - 1].first == column[k].first) column[w - 1].second += column[k].second;
-        else column[w++] = column[k];
+        if (w > 0 && column[w - 1].first == column[k].first)
+          column[w - 1].second += column[k].second;
+        else
+          column[w++] = column[k];
       }
       column.resize(w);
       for (const auto& [row, v] : column) {
@@ -481,10 +506,12 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   if (m > 0) {
     status = umfpack_di_symbolic(mi, mi, ap.data(), ai.data(), ax.data(), &symbolic, control, info);
     if (status == UMFPACK_OK)
-      status = umfpack_di_numeric(ap.data(), ai.data(), ax.data(), symbolic, &numeric, control, info);
+      status =
+          umfpack_di_numeric(ap.data(), ai.data(), ax.data(), symbolic, &numeric, control, info);
     if (symbolic) umfpack_di_free_symbolic(&symbolic);
     if (status == UMFPACK_OK)
-      status = umfpack_di_solve(UMFPACK_A, ap.data(), ai.data(), ax.data(), x.data(), b.data(), numeric, control, info);
+      status = umfpack_di_solve(UMFPACK_A, ap.data(), ai.data(), ax.data(), x.data(), b.data(),
+                                numeric, control, info);
     if (numeric) umfpack_di_free_numeric(&numeric);
   }
   if (pinned) x[n - 1] = 1.0;
@@ -515,8 +542,8 @@ auto by_column(SparseRows& rows, Work&& work) {
 // lent for the solve) is turned around and swept by column, and given back by rows afterwards
 // (the entries of each row then in column order). Otherwise the sweep runs in the scatter form.
 SolveReport gauss_seidel(SparseRows* owned, const SparseRows& rows, const double* diagonal,
-                         const std::vector<double>* b, std::vector<double>& x, const SolverOptions& options,
-                         const std::string& what) {
+                         const std::vector<double>* b, std::vector<double>& x,
+                         const SolverOptions& options, const std::string& what) {
   const bool jacobi = options.method == LinearMethod::kJacobi;
   if (!jacobi && owned && owned->sole_owner()) {
     return by_column(*owned, [&](const SparseRows& by_target) {
@@ -527,18 +554,21 @@ SolveReport gauss_seidel(SparseRows* owned, const SparseRows& rows, const double
 }
 
 bool use_direct(const SolverOptions& o, std::size_t n) {
-  return o.method == LinearMethod::kDirect || (o.method == LinearMethod::kAuto && n <= o.direct_limit);
+  return o.method == LinearMethod::kDirect ||
+         (o.method == LinearMethod::kAuto && n <= o.direct_limit);
 }
 
 // Auto mode falls back to LU when the iteration stalls (not when it was cancelled).
 bool fall_back(const SolverOptions& o, const SolveReport& r, std::size_t n) {
-  return o.method == LinearMethod::kAuto && !r.converged && r.message != "cancelled" && n <= o.fallback_limit;
+  return o.method == LinearMethod::kAuto && !r.converged && r.message != "cancelled" &&
+         n <= o.fallback_limit;
 }
 
 }  // namespace
 
 bool SteadyState::converged() const {
-  return std::all_of(solves.begin(), solves.end(), [](const SolveReport& r) { return r.converged || r.superseded; });
+  return std::all_of(solves.begin(), solves.end(),
+                     [](const SolveReport& r) { return r.converged || r.superseded; });
 }
 
 SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructure& classes,
@@ -561,14 +591,17 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
     SparseRows restricted;
     if (!whole) restricted = chain.rates.restricted(transient);
     const SparseRows& rows = whole ? chain.rates : restricted;
-    std::vector<double> diagonal(transient.size()), b(transient.size(), 0.0), tau(transient.size(), 0.0);
+    std::vector<double> diagonal(transient.size()), b(transient.size(), 0.0),
+        tau(transient.size(), 0.0);
     for (std::size_t k = 0; k < transient.size(); ++k) diagonal[k] = chain.exit_rate[transient[k]];
     for (const auto& [i, p] : chain.initial) {
       auto it = std::lower_bound(transient.begin(), transient.end(), i);
-      if (it != transient.end() && *it == i) b[static_cast<std::size_t>(it - transient.begin())] += p;
+      if (it != transient.end() && *it == i)
+        b[static_cast<std::size_t>(it - transient.begin())] += p;
     }
     System s{rows, diagonal.data()};
-    const std::string what = "expected time in " + std::to_string(transient.size()) + " transient states";
+    const std::string what =
+        "expected time in " + std::to_string(transient.size()) + " transient states";
     SolveReport report;
     if (use_direct(options, transient.size())) {
       report = direct(s, b, tau, false, what);
@@ -576,13 +609,14 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
         report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
       }
     } else {
-      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows, diagonal.data(), &b, tau,
-                            options, what);
+      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows,
+                            diagonal.data(), &b, tau, options, what);
       if (fall_back(options, report, transient.size())) {
         report.superseded = true;
         out.solves.push_back(report);
         report = direct(s, b, tau, false, what);
-        if (report.converged) report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
+        if (report.converged)
+          report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
       }
     }
     out.solves.push_back(report);
@@ -627,7 +661,8 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
     }
     const SparseRows& rows = whole ? chain.rates : restricted;
     System s{rows, whole ? chain.exit_rate.data() : diagonal.data()};
-    const std::string what = "steady state of a closed class of " + std::to_string(k.states.size()) + " states";
+    const std::string what =
+        "steady state of a closed class of " + std::to_string(k.states.size()) + " states";
     // An irreducible chain is solved in place in the result vector.
     std::vector<double> local;
     std::vector<double>& x = whole ? out.distribution : local;
@@ -641,8 +676,8 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
       }
     } else {
       x.assign(k.states.size(), 1.0 / static_cast<double>(k.states.size()));
-      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows, s.diagonal, nullptr, x,
-                            options, what);
+      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows, s.diagonal,
+                            nullptr, x, options, what);
       if (fall_back(options, report, k.states.size())) {
         report.superseded = true;
         out.solves.push_back(report);
@@ -664,11 +699,13 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
   return out;
 }
 
-SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes, const SolverOptions& options) {
+SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes,
+                         const SolverOptions& options) {
   return solve_steady_state(chain, nullptr, classes, options);
 }
 
-SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes, const SolverOptions& options) {
+SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes,
+                                   const SolverOptions& options) {
   return solve_steady_state(chain, &chain, classes, options);
 }
 
@@ -716,8 +753,8 @@ namespace {
 // each component of the next vector gathers its inflow, two blocks on two threads, the same
 // numbers on one core) or, without it, scattering over the chain's rows.
 TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
-                           const std::vector<std::vector<double>>& rewards, const std::vector<double>& times,
-                           const TransientOptions& options) {
+                           const std::vector<std::vector<double>>& rewards,
+                           const std::vector<double>& times, const TransientOptions& options) {
   const auto started = Clock::now();
   TransientCurves out;
   out.times = times;
@@ -776,7 +813,8 @@ TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
         blocks.run([&](int b) {
           double change = 0;
           for (std::size_t j = blocks.lo[b]; j < blocks.hi[b]; ++j) {
-            next[j] = v[j] * keep[j] + inv_lambda * inflow<kSkip>(cols, values, starts[j], starts[j + 1], v.data(), j);
+            next[j] = v[j] * keep[j] + inv_lambda * inflow<kSkip>(cols, values, starts[j],
+                                                                  starts[j + 1], v.data(), j);
             change += std::fabs(next[j] - v[j]);
           }
           part[b] = change;
@@ -786,8 +824,10 @@ TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
     };
     const bool self_loops = by_target->has_self_loops();
     by_target->with_values([&](auto values) {
-      if (self_loops) gathering(std::true_type{}, values);
-      else gathering(std::false_type{}, values);
+      if (self_loops)
+        gathering(std::true_type{}, values);
+      else
+        gathering(std::false_type{}, values);
     });
   } else {
     const std::uint32_t* cols = chain.rates.cols();
@@ -834,7 +874,8 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
 }
 
 TransientCurves transient_borrowing(Ctmc& chain, const std::vector<std::vector<double>>& rewards,
-                                    const std::vector<double>& times, const TransientOptions& options) {
+                                    const std::vector<double>& times,
+                                    const TransientOptions& options) {
   if (!chain.rates.sole_owner()) return uniformise(chain, nullptr, rewards, times, options);
   return by_column(chain.rates, [&](const SparseRows& by_target) {
     return uniformise(chain, &by_target, rewards, times, options);

@@ -5,7 +5,8 @@
 namespace tasknet::analysis {
 
 std::size_t SparseRows::memory_bytes() const {
-  std::size_t bytes = code8_.bytes() + code16_.bytes() + raw_.bytes() + dictionary_.size() * sizeof(double);
+  std::size_t bytes =
+      code8_.bytes() + code16_.bytes() + raw_.bytes() + dictionary_.size() * sizeof(double);
   if (owned_rows_ && owned_rows_.use_count() == 1) bytes += owned_rows_->bytes();
   if (owned_cols_ && owned_cols_.use_count() == 1) bytes += owned_cols_->bytes();
   return bytes;
@@ -40,10 +41,18 @@ void SparseRows::ValueBuilder::start_fill(std::uint64_t entries) {
 
 void SparseRows::ValueBuilder::fill(std::uint64_t e, double value) {
   switch (mode_) {
-    case ValueMode::kConstant: assert(dictionary_.empty() || value == dictionary_[0]); break;
-    case ValueMode::kCode8: code8_[e] = static_cast<std::uint8_t>(codes_.at(value)); break;
-    case ValueMode::kCode16: code16_[e] = codes_.at(value); break;
-    case ValueMode::kRaw: raw_values_[e] = value; break;
+    case ValueMode::kConstant:
+      assert(dictionary_.empty() || value == dictionary_[0]);
+      break;
+    case ValueMode::kCode8:
+      code8_[e] = static_cast<std::uint8_t>(codes_.at(value));
+      break;
+    case ValueMode::kCode16:
+      code16_[e] = codes_.at(value);
+      break;
+    case ValueMode::kRaw:
+      raw_values_[e] = value;
+      break;
   }
 }
 
@@ -91,8 +100,9 @@ SparseRows SparseRows::Builder::finish() {
   return m;
 }
 
-SparseRows SparseRows::over(std::shared_ptr<const RowStarts> row_start, std::shared_ptr<const Columns> cols,
-                            std::size_t rows, ValueBuilder& values) {
+SparseRows SparseRows::over(std::shared_ptr<const RowStarts> row_start,
+                            std::shared_ptr<const Columns> cols, std::size_t rows,
+                            ValueBuilder& values) {
   SparseRows m;
   m.rows_ = rows;
   m.row_start_ = row_start->data();
@@ -119,7 +129,8 @@ SparseRows SparseRows::transpose(SparseRows&& source, ReadOrder order) {
 }
 
 SparseRows SparseRows::transpose(const SparseRows& source) {
-  return transpose_impl(const_cast<SparseRows&>(source), false, ReadOrder::kIncreasing);  // only read
+  return transpose_impl(const_cast<SparseRows&>(source), false,
+                        ReadOrder::kIncreasing);  // only read
 }
 
 SparseRows SparseRows::transpose_impl(SparseRows& source, bool consume, ReadOrder order) {
@@ -155,10 +166,17 @@ SparseRows SparseRows::transpose_impl(SparseRows& source, bool consume, ReadOrde
   auto copy_entry = [&](std::uint64_t e, std::uint64_t at, std::size_t row) {
     out[at] = static_cast<std::uint32_t>(row);
     switch (t.mode_) {
-      case ValueMode::kConstant: break;
-      case ValueMode::kCode8: t.code8_[at] = source.code8_[e]; break;
-      case ValueMode::kCode16: t.code16_[at] = source.code16_[e]; break;
-      case ValueMode::kRaw: t.raw_[at] = source.raw_[e]; break;
+      case ValueMode::kConstant:
+        break;
+      case ValueMode::kCode8:
+        t.code8_[at] = source.code8_[e];
+        break;
+      case ValueMode::kCode16:
+        t.code16_[at] = source.code16_[e];
+        break;
+      case ValueMode::kRaw:
+        t.raw_[at] = source.raw_[e];
+        break;
     }
   };
   auto release = [&](std::uint64_t edge, std::size_t row, bool front) {
@@ -179,7 +197,8 @@ SparseRows SparseRows::transpose_impl(SparseRows& source, bool consume, ReadOrde
   if (increasing) {
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint64_t end = source.row_start_[i + 1];
-      for (std::uint64_t e = source.row_start_[i]; e < end; ++e) copy_entry(e, s[std::size_t{source.cols_[e]} + 1]++, i);
+      for (std::uint64_t e = source.row_start_[i]; e < end; ++e)
+        copy_entry(e, s[std::size_t{source.cols_[e]} + 1]++, i);
       if (consume && end - last_release >= kReleaseEvery) {
         last_release = end;
         release(end, i, true);
@@ -188,7 +207,8 @@ SparseRows SparseRows::transpose_impl(SparseRows& source, bool consume, ReadOrde
   } else {
     for (std::size_t i = n; i-- > 0;) {
       const std::uint64_t begin = source.row_start_[i];
-      for (std::uint64_t e = source.row_start_[i + 1]; e-- > begin;) copy_entry(e, --s[std::size_t{source.cols_[e]} + 1], i);
+      for (std::uint64_t e = source.row_start_[i + 1]; e-- > begin;)
+        copy_entry(e, --s[std::size_t{source.cols_[e]} + 1], i);
       if (consume && last_release - begin >= kReleaseEvery) {
         last_release = begin;
         release(begin, i, false);
@@ -219,7 +239,8 @@ SparseRows SparseRows::restricted(const std::vector<std::uint32_t>& keep) const 
     for (std::uint32_t i = 0; i < keep.size(); ++i)
       for (std::uint64_t e = row_begin(keep[i]); e < row_end(keep[i]); ++e)
         if (cols_[e] != keep[i])
-          if (auto it = position.find(cols_[e]); it != position.end()) b.fill(i, it->second, values(e));
+          if (auto it = position.find(cols_[e]); it != position.end())
+            b.fill(i, it->second, values(e));
   });
   return b.finish();
 }

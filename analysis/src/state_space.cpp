@@ -182,11 +182,13 @@ std::optional<StateIndex> StateSpace::find(const Marking& m) const {
     const std::uint64_t entry = table_[slot];
     const auto s = static_cast<StateIndex>(entry);
     if (s == kNoState) return std::nullopt;
-    if ((entry >> 32) == (h >> 32) && std::memcmp(packed(s), key.data(), key.size() * 8) == 0) return s;
+    if ((entry >> 32) == (h >> 32) && std::memcmp(packed(s), key.data(), key.size() * 8) == 0)
+      return s;
   }
 }
 
-void StateSpace::firing_transitions(StateIndex s, std::vector<Tokens>& m, std::vector<TransitionIndex>& out) const {
+void StateSpace::firing_transitions(StateIndex s, std::vector<Tokens>& m,
+                                    std::vector<TransitionIndex>& out) const {
   m.resize(net_->place_count());
   codec_.decode(packed(s), m.data());
   out.clear();
@@ -228,8 +230,9 @@ std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
 }
 
 std::size_t StateSpace::memory_bytes() const {
-  return packed_.bytes() + kinds_.bytes() + parent_.bytes() + (row_start_ ? row_start_->bytes() : 0) +
-         (targets_ ? targets_->bytes() : 0) + table_.bytes();
+  return packed_.bytes() + kinds_.bytes() + parent_.bytes() +
+         (row_start_ ? row_start_->bytes() : 0) + (targets_ ? targets_->bytes() : 0) +
+         table_.bytes();
 }
 
 void StateSpace::release_edges() {
@@ -252,12 +255,13 @@ class Explorer {
     // Structural bounds size the fields exactly; other places start small and grow on overflow.
     // A net whose every transition puts back as many tokens as it takes is bounded by its token
     // count, with no semiflow computation.
-    const bool conservative = std::all_of(net.transitions().begin(), net.transitions().end(), [](const Transition& t) {
-      std::uint64_t in = 0, out = 0;
-      for (const Arc& a : t.inputs) in += a.multiplicity;
-      for (const Arc& a : t.outputs) out += a.multiplicity;
-      return in == out;
-    });
+    const bool conservative =
+        std::all_of(net.transitions().begin(), net.transitions().end(), [](const Transition& t) {
+          std::uint64_t in = 0, out = 0;
+          for (const Arc& a : t.inputs) in += a.multiplicity;
+          for (const Arc& a : t.outputs) out += a.multiplicity;
+          return in == out;
+        });
     std::vector<std::optional<std::uint64_t>> bounds(n);
     if (conservative) {
       std::uint64_t total = 0;
@@ -356,7 +360,8 @@ class Explorer {
           const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
           for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
             const PlaceIndex p = graph_.policy_->delta_places()[i];
-            const std::int64_t v = static_cast<std::int64_t>(m[p]) + graph_.policy_->delta_tokens()[i];
+            const std::int64_t v =
+                static_cast<std::int64_t>(m[p]) + graph_.policy_->delta_tokens()[i];
             if (v > graph_.codec_.max_value(p)) {
               if (v > 0xFFFFFFFFLL) {
                 // More tokens than a marking holds, without a witness of unboundedness: stop, and
@@ -393,7 +398,8 @@ class Explorer {
               const PlaceIndex p = graph_.policy_->delta_places()[i];
               const std::int64_t d = graph_.policy_->delta_tokens()[i];
               sum_change += d;
-              graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
+              graph_.max_per_place_[p] =
+                  std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
               if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
             }
             const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
@@ -428,7 +434,8 @@ class Explorer {
 
  private:
   void finish(ExplorationResult& result, std::chrono::steady_clock::time_point started) {
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     result.graph = std::move(graph_);
   }
 
@@ -463,7 +470,8 @@ class Explorer {
       level_slot_[k] = slot;
     }
     level_position_.resize(count);
-    for (std::size_t k = 0; k < count; ++k) level_position_[level_order_[k] - first] = first + static_cast<StateIndex>(k);
+    for (std::size_t k = 0; k < count; ++k)
+      level_position_[level_order_[k] - first] = first + static_cast<StateIndex>(k);
     for (std::size_t k = 0; k < count; ++k) {
       std::uint64_t& entry = graph_.table_[level_slot_[k]];
       entry = (entry & ~std::uint64_t{0xFFFFFFFFu}) | level_position_[k];
@@ -472,7 +480,8 @@ class Explorer {
     level_parent_.assign(graph_.parent_.data() + first, graph_.parent_.data() + first + count);
     for (std::size_t k = 0; k < count; ++k) {
       const std::size_t from = level_order_[k] - first;
-      std::memcpy(graph_.packed_.data() + (first + k) * words, level_packed_.data() + from * words, words * 8);
+      std::memcpy(graph_.packed_.data() + (first + k) * words, level_packed_.data() + from * words,
+                  words * 8);
       graph_.parent_[first + k] = level_parent_[from];
     }
     // Only the level just expanded has edges into the new one.
@@ -499,7 +508,8 @@ class Explorer {
     graph_.kinds_.push_back(static_cast<std::uint8_t>(StateKind::kTangible));
     graph_.parent_.push_back(parent);
     graph_.table_[slot] = (tag << 32) | index;
-    if (graph_.kinds_.size() * 10 > graph_.table_.size() * 7) resize_table(graph_.table_.size() * 2);
+    if (graph_.kinds_.size() * 10 > graph_.table_.size() * 7)
+      resize_table(graph_.table_.size() * 2);
     return index;
   }
 
@@ -519,8 +529,8 @@ class Explorer {
   // A place overflowed its field: re-encode every stored marking with a wider field.
   void widen(PlaceIndex place, std::uint64_t value) {
     std::vector<std::uint8_t> widths = graph_.codec_.widths();
-    widths[place] = std::min<std::uint8_t>(32, std::max<std::uint8_t>(bits_for(value),
-                                                                       widths[place] + 4));
+    widths[place] =
+        std::min<std::uint8_t>(32, std::max<std::uint8_t>(bits_for(value), widths[place] + 4));
     MarkingCodec wider(widths);
     detail::MappedArray<std::uint64_t> repacked;
     std::vector<Tokens> m(net_.place_count());
@@ -543,8 +553,10 @@ class Explorer {
       bool covers = true;
       std::optional<PlaceIndex> strict;
       for (PlaceIndex p = 0; p < n && covers; ++p) {
-        if (mine[p] < theirs[p]) covers = false;
-        else if (mine[p] > theirs[p] && !strict) strict = p;
+        if (mine[p] < theirs[p])
+          covers = false;
+        else if (mine[p] > theirs[p] && !strict)
+          strict = p;
       }
       if (covers && strict) {
         UnboundedWitness w;
@@ -567,7 +579,8 @@ class Explorer {
                       const std::vector<TransitionIndex>& pump) const {
     const std::size_t n = net_.place_count();
     std::vector<std::int64_t> delta(n);
-    for (PlaceIndex p = 0; p < n; ++p) delta[p] = static_cast<std::int64_t>(to[p]) - static_cast<std::int64_t>(from[p]);
+    for (PlaceIndex p = 0; p < n; ++p)
+      delta[p] = static_cast<std::int64_t>(to[p]) - static_cast<std::int64_t>(from[p]);
     auto grows = [&](PlaceIndex p) { return delta[p] > 0; };
     Marking m(from.begin(), from.end());
     for (TransitionIndex t : pump) {

@@ -6,7 +6,9 @@
 namespace tasknet::analysis {
 namespace {
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quoted(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
 
 YamlDocument parse(const std::string& text, const std::string& name) {
   try {
@@ -20,7 +22,9 @@ YamlDocument parse(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-YamlDocument load_yaml_file(const std::string& path) { return parse(read_text_file(path), path); }
+YamlDocument load_yaml_file(const std::string& path) {
+  return parse(read_text_file(path), path);
+}
 
 YamlDocument load_yaml_string(const std::string& text, const std::string& name) {
   return parse(text, name);
@@ -84,8 +88,9 @@ MapReader::MapReader(const std::string& file, const YAML::Node& node, std::strin
       throw InputError(location_of(file, kv.first), "keys in " + context_ + " must be text");
     if (!seen.insert(kv.first.Scalar()).second)
       throw InputError(location_of(file, kv.first),
-                       key_noun == "key" ? "duplicate key " + quoted(kv.first.Scalar()) + " in " + context_
-                                         : "duplicate " + key_noun + " " + quoted(kv.first.Scalar()));
+                       key_noun == "key"
+                           ? "duplicate key " + quoted(kv.first.Scalar()) + " in " + context_
+                           : "duplicate " + key_noun + " " + quoted(kv.first.Scalar()));
   }
 }
 
@@ -104,8 +109,7 @@ YAML::Node MapReader::get(std::string_view key) {
 
 YAML::Node MapReader::required(std::string_view key) {
   YAML::Node n = get(key);
-  if (!n.IsDefined())
-    throw InputError(where(), context_ + " needs the key " + quoted(key));
+  if (!n.IsDefined()) throw InputError(where(), context_ + " needs the key " + quoted(key));
   return n;
 }
 
@@ -139,7 +143,9 @@ std::vector<std::pair<std::string, YAML::Node>> MapReader::entries() const {
   return out;
 }
 
-void MapReader::allow(std::string_view key) { known_.emplace(key); }
+void MapReader::allow(std::string_view key) {
+  known_.emplace(key);
+}
 
 void MapReader::finish() const {
   for (const auto& kv : node_) {
@@ -147,9 +153,8 @@ void MapReader::finish() const {
     if (known_.count(key)) continue;
     std::string expected;
     for (const auto& k : known_) expected += (expected.empty() ? "" : ", ") + k;
-    throw InputError(location_of(file_, kv.first),
-                     "unknown key " + quoted(key) + " in " + context_ + "; expected one of: " +
-                         expected);
+    throw InputError(location_of(file_, kv.first), "unknown key " + quoted(key) + " in " +
+                                                       context_ + "; expected one of: " + expected);
   }
 }
 

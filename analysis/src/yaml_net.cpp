@@ -21,9 +21,9 @@ Tokens read_tokens(const std::string& file, const YAML::Node& node, const std::s
   const long long value =
       scalar_integer(file, node, "the initial marking of place '" + place + "'");
   if (value < 0 || value > 0xFFFFFFFFLL)
-    throw InputError(location_of(file, node),
-                     "place '" + place + "' has initial marking " + std::to_string(value) +
-                         "; expected a whole number >= 0");
+    throw InputError(location_of(file, node), "place '" + place + "' has initial marking " +
+                                                  std::to_string(value) +
+                                                  "; expected a whole number >= 0");
   return static_cast<Tokens>(value);
 }
 
@@ -34,9 +34,9 @@ void read_arcs(const std::string& file, const YAML::Node& node, NetBuilder& buil
     const std::string id = scalar_string(file, place_node, "a place id in '" + key + "'");
     auto p = builder.find_place(id);
     if (!p)
-      throw InputError(location_of(file, place_node), "transition '" + transition +
-                                                          "' refers to unknown place '" + id +
-                                                          "' in '" + key + "'");
+      throw InputError(
+          location_of(file, place_node),
+          "transition '" + transition + "' refers to unknown place '" + id + "' in '" + key + "'");
     builder.add_arc(t, kind, *p, multiplicity, location_of(file, place_node));
   };
   if (node.IsSequence()) {
@@ -44,7 +44,8 @@ void read_arcs(const std::string& file, const YAML::Node& node, NetBuilder& buil
   } else if (node.IsMap()) {
     MapReader arcs(file, node, "'" + key + "' of transition '" + transition + "'");
     for (const auto& [id, value] : arcs.entries()) {
-      const long long m = scalar_integer(file, value, "the multiplicity of the arc to '" + id + "'");
+      const long long m =
+          scalar_integer(file, value, "the multiplicity of the arc to '" + id + "'");
       if (m < 1 || m > 0xFFFFFFFFLL)
         throw InputError(location_of(file, value), "arc between '" + id + "' and '" + transition +
                                                        "' has multiplicity " + std::to_string(m) +
@@ -64,7 +65,8 @@ void read_arcs(const std::string& file, const YAML::Node& node, NetBuilder& buil
 
 }  // namespace
 
-Net read_net_body(const std::string& file, MapReader& top, const std::string& name, const NetBodyDefaults& defaults) {
+Net read_net_body(const std::string& file, MapReader& top, const std::string& name,
+                  const NetBodyDefaults& defaults) {
   NetBuilder builder(name, top.where());
 
   const YAML::Node places = top.required("places");
@@ -110,12 +112,13 @@ Net read_net_body(const std::string& file, MapReader& top, const std::string& na
       if (immediate && rate)
         throw InputError(t.origin, "transition '" + id + "' is immediate and cannot have a 'rate'");
       if (!immediate && !rate)
-        throw InputError(t.origin, "transition '" + id +
-                                       "' needs 'rate' (exponential) or 'weight' (immediate)");
+        throw InputError(
+            t.origin, "transition '" + id + "' needs 'rate' (exponential) or 'weight' (immediate)");
       if (immediate) {
         t.timing = Timing::kImmediate;
         t.weight = weight.value_or(1.0);
-        if (auto priority = tr.optional_integer("priority")) t.priority = static_cast<int>(*priority);
+        if (auto priority = tr.optional_integer("priority"))
+          t.priority = static_cast<int>(*priority);
         if (tr.has("server"))
           throw InputError(location_of(file, tr.get("server")),
                            "'server' applies to exponential transitions only (transition '" + id +
@@ -160,11 +163,12 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
   const YamlDocument doc = load_yaml_string(text, file);
   MapReader top(file, doc.root, "the net file");
   if (auto format = top.optional_string("format"); format && *format != kFormatTag)
-    throw InputError(location_of(file, top.get("format")),
-                     "unsupported format '" + *format + "'; expected '" + std::string(kFormatTag) +
-                         "'");
+    throw InputError(
+        location_of(file, top.get("format")),
+        "unsupported format '" + *format + "'; expected '" + std::string(kFormatTag) + "'");
   top.optional_string("description");
-  const std::string name = top.optional_string("name").value_or(std::filesystem::path(file).stem().string());
+  const std::string name =
+      top.optional_string("name").value_or(std::filesystem::path(file).stem().string());
   Net net = read_net_body(file, top, name, {});
   top.finish();
   return net;
@@ -199,8 +203,8 @@ std::string yaml_text(std::string_view s) {
 void write_arc_list(std::ostringstream& out, const Net& net, const char* key,
                     const std::vector<Arc>& arcs) {
   if (arcs.empty()) return;
-  const bool all_single = std::all_of(arcs.begin(), arcs.end(),
-                                      [](const Arc& a) { return a.multiplicity == 1; });
+  const bool all_single =
+      std::all_of(arcs.begin(), arcs.end(), [](const Arc& a) { return a.multiplicity == 1; });
   out << ", " << key << ": " << (all_single ? "[" : "{");
   for (std::size_t i = 0; i < arcs.size(); ++i) {
     if (i) out << ", ";
@@ -216,7 +220,8 @@ namespace {
 
 // Places and transitions as in docs/net-format.md, each line starting with `indent`; `after`
 // names the phase chain a transition follows (empty: none).
-void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent, bool priorities,
+void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent,
+                    bool priorities,
                     const std::function<std::string(TransitionIndex)>& after = {}) {
   out << indent << "places:";
   if (net.place_count() == 0) out << " {}";
@@ -243,7 +248,8 @@ void write_net_body(std::ostringstream& out, const Net& net, const std::string& 
     }
     if (t.label != t.id) out << ", label: " << yaml_text(t.label);
     if (after)
-      if (const std::string chain = after(index); !chain.empty()) out << ", after: " << yaml_text(chain);
+      if (const std::string chain = after(index); !chain.empty())
+        out << ", after: " << yaml_text(chain);
     write_arc_list(out, net, "in", t.inputs);
     write_arc_list(out, net, "out", t.outputs);
     write_arc_list(out, net, "inhibit", t.inhibitors);
@@ -287,7 +293,8 @@ std::string write_model_file(const std::vector<Model>& models, const std::string
         } else {
           out << "branches: [";
           for (std::size_t b = 0; b < c.branches.size(); ++b) {
-            out << (b ? ", " : "") << "{weight: " << format_double(c.branches[b].weight) << ", rates: ";
+            out << (b ? ", " : "") << "{weight: " << format_double(c.branches[b].weight)
+                << ", rates: ";
             rates(c.branches[b].rates);
             out << "}";
           }

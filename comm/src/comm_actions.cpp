@@ -9,11 +9,16 @@ namespace tasknet::comm {
 
 std::string_view to_string(CommEvent::Kind kind) {
   switch (kind) {
-    case CommEvent::Kind::kSent: return "sent";
-    case CommEvent::Kind::kDropped: return "dropped";
-    case CommEvent::Kind::kDelivered: return "delivered";
-    case CommEvent::Kind::kDiscarded: return "discarded";
-    case CommEvent::Kind::kRejected: return "rejected";
+    case CommEvent::Kind::kSent:
+      return "sent";
+    case CommEvent::Kind::kDropped:
+      return "dropped";
+    case CommEvent::Kind::kDelivered:
+      return "delivered";
+    case CommEvent::Kind::kDiscarded:
+      return "discarded";
+    case CommEvent::Kind::kRejected:
+      return "rejected";
   }
   return "sent";
 }
@@ -25,8 +30,10 @@ CommActions::CommActions(Participant& participant, std::string robot, std::set<s
       robots_(std::move(robots)),
       messages_(std::move(messages)),
       injector_(injector) {
-  writer_ = std::make_unique<Writer<msg::CommMessage, msg::CommMessagePubSubType>>(participant, "comm", TopicKind::kCommand);
-  reader_ = std::make_unique<Reader<msg::CommMessage, msg::CommMessagePubSubType>>(participant, "comm", TopicKind::kCommand);
+  writer_ = std::make_unique<Writer<msg::CommMessage, msg::CommMessagePubSubType>>(
+      participant, "comm", TopicKind::kCommand);
+  reader_ = std::make_unique<Reader<msg::CommMessage, msg::CommMessagePubSubType>>(
+      participant, "comm", TopicKind::kCommand);
 }
 
 CommActions::~CommActions() = default;
@@ -35,12 +42,13 @@ void CommActions::emit(const CommEvent& e) {
   for (CommObserver* o : observers_) o->on_comm_event(e);
 }
 
-LinkCounters& CommActions::counter(const std::string& sender, const std::string& receiver, const std::string& message) {
+LinkCounters& CommActions::counter(const std::string& sender, const std::string& receiver,
+                                   const std::string& message) {
   return counters_[sender + "->" + receiver + "/" + message];
 }
 
 FaultDecision CommActions::send(const std::string& message, const std::string& receiver, double now,
-                                 std::uint64_t tick) {
+                                std::uint64_t tick) {
   const std::uint64_t number = next_number_[{receiver, message}]++;
   const FaultDecision d = injector_.decide(robot_, receiver, message, number);
   LinkCounters& c = counter(robot_, receiver, message);
@@ -81,8 +89,10 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
 }
 
 void CommActions::set_listening(const std::string& message, const std::string& sender, bool on) {
-  if (on) listening_.insert({message, sender});
-  else listening_.erase({message, sender});
+  if (on)
+    listening_.insert({message, sender});
+  else
+    listening_.erase({message, sender});
 }
 
 bool CommActions::listening(const std::string& message, const std::string& sender) const {
@@ -101,12 +111,16 @@ void CommActions::receive_pending(double now) {
     e.deliver_time = m.deliver_time();
     e.at = now;
     std::string problem;
-    if (m.team() != participant_.config().team) problem = "team '" + m.team() + "' is not this team";
-    else if (!robots_.count(m.sender()) || m.sender() == robot_) problem = "unknown sender '" + m.sender() + "'";
-    else if (!messages_.count(m.kind())) problem = "unknown message kind '" + m.kind() + "'";
+    if (m.team() != participant_.config().team)
+      problem = "team '" + m.team() + "' is not this team";
+    else if (!robots_.count(m.sender()) || m.sender() == robot_)
+      problem = "unknown sender '" + m.sender() + "'";
+    else if (!messages_.count(m.kind()))
+      problem = "unknown message kind '" + m.kind() + "'";
     else if (!std::isfinite(m.send_time()) || !std::isfinite(m.deliver_time()) || m.send_time() < 0)
       problem = "times out of range";
-    else if (m.deliver_time() < m.send_time()) problem = "delivery before sending";
+    else if (m.deliver_time() < m.send_time())
+      problem = "delivery before sending";
     if (!problem.empty()) {
       ++rejected_;
       const std::string sender = robots_.count(m.sender()) ? m.sender() : "?";
@@ -152,8 +166,12 @@ std::optional<double> CommActions::next_delivery() const {
   return pending_.begin()->deliver_time;
 }
 
-bool CommActions::flush(std::chrono::milliseconds timeout) { return writer_->wait_for_acknowledgments(timeout); }
+bool CommActions::flush(std::chrono::milliseconds timeout) {
+  return writer_->wait_for_acknowledgments(timeout);
+}
 
-int CommActions::matched_peers() const { return writer_->matched(); }
+int CommActions::matched_peers() const {
+  return writer_->matched();
+}
 
 }  // namespace tasknet::comm

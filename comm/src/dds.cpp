@@ -1,5 +1,12 @@
 #include "tasknet/comm/dds.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <atomic>
+#include <cassert>
+#include <cstdio>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -12,13 +19,6 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-
-#include <atomic>
-#include <cassert>
-#include <cstdio>
 #include <filesystem>
 
 #include "lossy_transport.hpp"
@@ -42,13 +42,16 @@ void apply_security(dds::DomainParticipantQos& qos, const SecurityConfig& s) {
   if (!s.enabled) return;
   auto& p = qos.properties().properties();
   // Fast DDS wants file URIs: "file://" and an absolute path.
-  auto file = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
+  auto file = [](const std::string& path) {
+    return "file://" + std::filesystem::absolute(path).string();
+  };
   p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(s.identity_ca));
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(s.identity_certificate));
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(s.private_key));
   p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
-  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(s.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                 file(s.permissions_ca));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(s.governance));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(s.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
@@ -62,11 +65,13 @@ void apply_transport(dds::DomainParticipantQos& qos, const ParticipantConfig& c)
   if (t.loopback_only) udp->interfaceWhiteList.push_back("127.0.0.1");
   transport.use_builtin_transports = false;
   if (t.kind == TransportConfig::Kind::kDefault)
-    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   if (t.kind == TransportConfig::Kind::kLossyUdp) {
     detail::LossRates rates{t.drop_data_percent / 100.0, t.drop_heartbeat_percent / 100.0,
                             t.drop_acknack_percent / 100.0, t.drop_seed};
-    transport.user_transports.push_back(std::make_shared<detail::LossyUdpTransportDescriptor>(udp, rates));
+    transport.user_transports.push_back(
+        std::make_shared<detail::LossyUdpTransportDescriptor>(udp, rates));
   } else {
     transport.user_transports.push_back(udp);
   }
@@ -82,8 +87,9 @@ void apply_transport(dds::DomainParticipantQos& qos, const ParticipantConfig& c)
   }
 }
 
-void apply_qos(TopicKind kind, dds::ReliabilityQosPolicy& reliability, dds::HistoryQosPolicy& history,
-               dds::DurabilityQosPolicy& durability, dds::ResourceLimitsQosPolicy& limits) {
+void apply_qos(TopicKind kind, dds::ReliabilityQosPolicy& reliability,
+               dds::HistoryQosPolicy& history, dds::DurabilityQosPolicy& durability,
+               dds::ResourceLimitsQosPolicy& limits) {
   switch (kind) {
     case TopicKind::kCommand:
     case TopicKind::kPing:
@@ -124,10 +130,13 @@ void apply_qos(TopicKind kind, dds::ReliabilityQosPolicy& reliability, dds::Hist
 
 class CountingListener : public dds::DomainParticipantListener {
  public:
-  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
     using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
-    if (info.status == S::DISCOVERED_PARTICIPANT) ++count;
-    else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) --count;
+    if (info.status == S::DISCOVERED_PARTICIPANT)
+      ++count;
+    else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT)
+      --count;
   }
   std::atomic<int> count{0};
 };
@@ -184,7 +193,9 @@ DdsRuntime::DdsRuntime() {
   (void)previous;
 }
 
-DdsRuntime::~DdsRuntime() { g_runtimes.fetch_sub(1); }
+DdsRuntime::~DdsRuntime() {
+  g_runtimes.fetch_sub(1);
+}
 
 std::unique_ptr<Participant> DdsRuntime::create_participant(const ParticipantConfig& config) {
   if (config.domain < 0 || config.domain > 232)
@@ -195,13 +206,15 @@ std::unique_ptr<Participant> DdsRuntime::create_participant(const ParticipantCon
   dds::DomainParticipant* p = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(config.domain), qos, discovery.get(), mask);
   if (!p)
-    throw DdsError("cannot create a DDS participant in domain " + std::to_string(config.domain) +
-                   (config.security.enabled ? " (check the security files and their signatures)" : ""));
+    throw DdsError(
+        "cannot create a DDS participant in domain " + std::to_string(config.domain) +
+        (config.security.enabled ? " (check the security files and their signatures)" : ""));
   std::unique_ptr<Participant> out(new Participant(config, p));
   out->impl_->discovery = std::move(discovery);
   out->impl_->publisher = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   out->impl_->subscriber = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (!out->impl_->publisher || !out->impl_->subscriber) throw DdsError("cannot create a DDS publisher or subscriber");
+  if (!out->impl_->publisher || !out->impl_->subscriber)
+    throw DdsError("cannot create a DDS publisher or subscriber");
   return out;
 }
 
@@ -243,14 +256,16 @@ dds::Topic* Participant::topic(dds::TopicDataType* type, const std::string& name
   return t;
 }
 
-dds::DataWriter* Participant::create_writer(dds::TopicDataType* type, const std::string& name, TopicKind kind) {
+dds::DataWriter* Participant::create_writer(dds::TopicDataType* type, const std::string& name,
+                                            TopicKind kind) {
   dds::Topic* t = topic(type, name, kind);
   dds::DataWriter* w = impl_->publisher->create_datawriter(t, writer_qos(kind));
   if (!w) throw DdsError("cannot create a DDS writer on " + topic_name(name));
   return w;
 }
 
-dds::DataReader* Participant::create_reader(dds::TopicDataType* type, const std::string& name, TopicKind kind,
+dds::DataReader* Participant::create_reader(dds::TopicDataType* type, const std::string& name,
+                                            TopicKind kind,
                                             std::function<void(dds::DataReader*)> on_data) {
   dds::Topic* t = topic(type, name, kind);
   auto listener = std::make_unique<CallbackReaderListener>(std::move(on_data));
@@ -268,12 +283,14 @@ void Participant::delete_writer(dds::DataWriter* writer) {
   // moment to acknowledge first, so that no heartbeat is due.
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200'000'000));
   const ReturnCode_t code = impl_->publisher->delete_datawriter(writer);
-  if (code != ReturnCode_t::RETCODE_OK) std::fprintf(stderr, "tasknet: Fast DDS could not delete a writer (%u)\n", code());
+  if (code != ReturnCode_t::RETCODE_OK)
+    std::fprintf(stderr, "tasknet: Fast DDS could not delete a writer (%u)\n", code());
 }
 
 void Participant::delete_reader(dds::DataReader* reader) {
   const ReturnCode_t code = impl_->subscriber->delete_datareader(reader);
-  if (code != ReturnCode_t::RETCODE_OK) std::fprintf(stderr, "tasknet: Fast DDS could not delete a reader (%u)\n", code());
+  if (code != ReturnCode_t::RETCODE_OK)
+    std::fprintf(stderr, "tasknet: Fast DDS could not delete a reader (%u)\n", code());
   std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->listeners.erase(reader);
 }

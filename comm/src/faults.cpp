@@ -18,16 +18,22 @@ std::uint64_t hash_text(std::uint64_t h, const std::string& s) {
 }
 
 // A uniform in (0, 1) from 53 random bits.
-double uniform(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+double uniform(std::uint64_t bits) {
+  return (static_cast<double>(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
 
 }  // namespace
 
 std::string_view to_string(DelayLaw law) {
   switch (law) {
-    case DelayLaw::kNone: return "none";
-    case DelayLaw::kFixed: return "fixed";
-    case DelayLaw::kExponential: return "exponential";
-    case DelayLaw::kUniform: return "uniform";
+    case DelayLaw::kNone:
+      return "none";
+    case DelayLaw::kFixed:
+      return "fixed";
+    case DelayLaw::kExponential:
+      return "exponential";
+    case DelayLaw::kUniform:
+      return "uniform";
   }
   return "none";
 }
@@ -44,16 +50,20 @@ LinkFaults LinkFaults::from_model(const analysis::CommModel& model) {
 
 double LinkFaults::mean_delay() const {
   switch (law) {
-    case DelayLaw::kNone: return 0.0;
-    case DelayLaw::kFixed: return delay;
-    case DelayLaw::kExponential: return 1.0 / rate;
-    case DelayLaw::kUniform: return (delay + delay_max) / 2;
+    case DelayLaw::kNone:
+      return 0.0;
+    case DelayLaw::kFixed:
+      return delay;
+    case DelayLaw::kExponential:
+      return 1.0 / rate;
+    case DelayLaw::kUniform:
+      return (delay + delay_max) / 2;
   }
   return 0.0;
 }
 
-void FaultInjector::set(const std::string& sender, const std::string& receiver, const std::string& kind,
-                        const LinkFaults& faults) {
+void FaultInjector::set(const std::string& sender, const std::string& receiver,
+                        const std::string& kind, const LinkFaults& faults) {
   links_[{sender, receiver, kind}] = faults;
 }
 
@@ -65,8 +75,8 @@ const LinkFaults& FaultInjector::faults(const std::string& sender, const std::st
   return default_;
 }
 
-FaultDecision FaultInjector::decide(const std::string& sender, const std::string& receiver, const std::string& kind,
-                                    std::uint64_t number) const {
+FaultDecision FaultInjector::decide(const std::string& sender, const std::string& receiver,
+                                    const std::string& kind, std::uint64_t number) const {
   const LinkFaults& f = faults(sender, receiver, kind);
   std::uint64_t h = mix(seed_);
   h = hash_text(h, sender);
@@ -78,10 +88,18 @@ FaultDecision FaultInjector::decide(const std::string& sender, const std::string
   FaultDecision d;
   d.dropped = u_drop < f.loss;
   switch (f.law) {
-    case DelayLaw::kNone: d.delay = 0.0; break;
-    case DelayLaw::kFixed: d.delay = f.delay; break;
-    case DelayLaw::kExponential: d.delay = -std::log(u_delay) / f.rate; break;
-    case DelayLaw::kUniform: d.delay = f.delay + (f.delay_max - f.delay) * u_delay; break;
+    case DelayLaw::kNone:
+      d.delay = 0.0;
+      break;
+    case DelayLaw::kFixed:
+      d.delay = f.delay;
+      break;
+    case DelayLaw::kExponential:
+      d.delay = -std::log(u_delay) / f.rate;
+      break;
+    case DelayLaw::kUniform:
+      d.delay = f.delay + (f.delay_max - f.delay) * u_delay;
+      break;
   }
   return d;
 }

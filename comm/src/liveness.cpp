@@ -7,10 +7,11 @@
 
 namespace tasknet::comm {
 
-HeartbeatPublisher::HeartbeatPublisher(Participant& participant, std::string robot, std::chrono::milliseconds period)
+HeartbeatPublisher::HeartbeatPublisher(Participant& participant, std::string robot,
+                                       std::chrono::milliseconds period)
     : robot_(std::move(robot)), team_(participant.config().team), period_(period) {
-  writer_ = std::make_unique<Writer<msg::Heartbeat, msg::HeartbeatPubSubType>>(participant, "heartbeat",
-                                                                               TopicKind::kHeartbeat);
+  writer_ = std::make_unique<Writer<msg::Heartbeat, msg::HeartbeatPubSubType>>(
+      participant, "heartbeat", TopicKind::kHeartbeat);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -38,8 +39,8 @@ void HeartbeatPublisher::run() {
 LivenessMonitor::LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
                                  std::function<void(const std::string&, bool)> on_change)
     : bound_(bound), on_change_(std::move(on_change)) {
-  reader_ = std::make_unique<Reader<msg::Heartbeat, msg::HeartbeatPubSubType>>(participant, "heartbeat",
-                                                                               TopicKind::kHeartbeat);
+  reader_ = std::make_unique<Reader<msg::Heartbeat, msg::HeartbeatPubSubType>>(
+      participant, "heartbeat", TopicKind::kHeartbeat);
   thread_ = std::thread([this] { run(); });
 }
 

@@ -17,7 +17,9 @@ constexpr std::uint8_t kAckNack = 0x06, kHeartbeat = 0x07, kData = 0x15, kDataFr
 // Entity kinds with the 0xC0 bits set are the built-in (discovery) endpoints.
 constexpr std::uint8_t kBuiltinEntityBits = 0xC0;
 
-bool user_entity(const std::uint8_t* entity_id) { return (entity_id[3] & kBuiltinEntityBits) == 0; }
+bool user_entity(const std::uint8_t* entity_id) {
+  return (entity_id[3] & kBuiltinEntityBits) == 0;
+}
 
 class LossyUdpTransport : public fr::ChainingTransport {
  public:
@@ -26,8 +28,9 @@ class LossyUdpTransport : public fr::ChainingTransport {
 
   fr::TransportDescriptorInterface* get_configuration() override { return &descriptor_; }
 
-  bool send(eprosima::fastrtps::rtps::SenderResource* low, const eprosima::fastrtps::rtps::octet* buffer,
-            std::uint32_t size, eprosima::fastrtps::rtps::LocatorsIterator* begin,
+  bool send(eprosima::fastrtps::rtps::SenderResource* low,
+            const eprosima::fastrtps::rtps::octet* buffer, std::uint32_t size,
+            eprosima::fastrtps::rtps::LocatorsIterator* begin,
             eprosima::fastrtps::rtps::LocatorsIterator* end,
             const std::chrono::steady_clock::time_point& timeout) override {
     if (should_drop(classify_datagram(buffer, size))) return true;  // lost on the wire
@@ -62,7 +65,8 @@ class LossyUdpTransport : public fr::ChainingTransport {
 
 DatagramKinds classify_datagram(const std::uint8_t* buffer, std::uint32_t size) {
   DatagramKinds kinds;
-  if (size < kRtpsHeaderSize || buffer[0] != 'R' || buffer[1] != 'T' || buffer[2] != 'P' || buffer[3] != 'S')
+  if (size < kRtpsHeaderSize || buffer[0] != 'R' || buffer[1] != 'T' || buffer[2] != 'P' ||
+      buffer[3] != 'S')
     return kinds;
   std::uint32_t at = kRtpsHeaderSize;
   while (at + 4 <= size) {
@@ -72,8 +76,10 @@ DatagramKinds classify_datagram(const std::uint8_t* buffer, std::uint32_t size) 
                                                : (buffer[at + 2] << 8) | buffer[at + 3];
     const std::uint8_t* body = buffer + at + 4;
     const std::uint32_t available = size - at - 4;
-    // readerId and writerId: after 4 bytes of flags/offset in DATA and DATA_FRAG, first in the others.
-    if ((id == kData || id == kDataFrag) && available >= 12 && user_entity(body + 8)) kinds.user_data = true;
+    // readerId and writerId: after 4 bytes of flags/offset in DATA and DATA_FRAG, first in the
+    // others.
+    if ((id == kData || id == kDataFrag) && available >= 12 && user_entity(body + 8))
+      kinds.user_data = true;
     if (id == kHeartbeat && available >= 8 && user_entity(body + 4)) kinds.user_heartbeat = true;
     if (id == kAckNack && available >= 8 && user_entity(body)) kinds.user_acknack = true;
     if (length == 0) break;  // the last submessage extends to the end of the datagram
@@ -82,6 +88,8 @@ DatagramKinds classify_datagram(const std::uint8_t* buffer, std::uint32_t size) 
   return kinds;
 }
 
-fr::TransportInterface* LossyUdpTransportDescriptor::create_transport() const { return new LossyUdpTransport(*this); }
+fr::TransportInterface* LossyUdpTransportDescriptor::create_transport() const {
+  return new LossyUdpTransport(*this);
+}
 
 }  // namespace tasknet::comm::detail

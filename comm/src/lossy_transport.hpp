@@ -24,8 +24,8 @@ struct DatagramKinds {
 DatagramKinds classify_datagram(const std::uint8_t* buffer, std::uint32_t size);
 
 struct LossyUdpTransportDescriptor : eprosima::fastdds::rtps::ChainingTransportDescriptor {
-  LossyUdpTransportDescriptor(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp,
-                              LossRates rates)
+  LossyUdpTransportDescriptor(
+      std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp, LossRates rates)
       : ChainingTransportDescriptor(std::move(udp)), rates(rates) {}
   eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
   LossRates rates;

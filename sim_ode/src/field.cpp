@@ -19,38 +19,62 @@ OdeLibrary::OdeLibrary() {
   dInitODE2(0);
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
-OdeLibrary::~OdeLibrary() { dCloseODE(); }
+OdeLibrary::~OdeLibrary() {
+  dCloseODE();
+}
 
 // ---------------------------------------------------------------------------------- config
 
 FieldConfig load_field_config(const std::string& path) {
   FieldConfig c;
   const YAML::Node root = analysis::load_yaml_file(path).root;
-  if (!root.IsMap()) throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
-  std::map<std::string, double*> numbers = {
-      {"length", &c.length}, {"width", &c.width}, {"goal_width", &c.goal_width}, {"goal_depth", &c.goal_depth},
-      {"step", &c.step}, {"ball_radius", &c.ball_radius}, {"ball_mass", &c.ball_mass},
-      {"ball_rolling_friction", &c.ball_rolling_friction}, {"ball_restitution", &c.ball_restitution},
-      {"robot_radius", &c.robot_radius}, {"robot_mass", &c.robot_mass}, {"robot_speed", &c.robot_speed},
-      {"dribble_speed", &c.dribble_speed}, {"turn_rate", &c.turn_rate}, {"motor_force", &c.motor_force},
-      {"hold_force", &c.hold_force}, {"hold_lost_distance", &c.hold_lost_distance},
-      {"grab_distance", &c.grab_distance}, {"kick_speed", &c.kick_speed}, {"pass_speed", &c.pass_speed},
-      {"kick_angle_noise", &c.kick_angle_noise}, {"velocity_noise", &c.velocity_noise},
-      {"aim_tolerance", &c.aim_tolerance}, {"see_range", &c.see_range}, {"see_half_angle", &c.see_half_angle},
-      {"close_distance", &c.close_distance}, {"near_distance", &c.near_distance}, {"zone_near", &c.zone_near},
-      {"fast_speed", &c.fast_speed}, {"stopped_speed", &c.stopped_speed}, {"moving_speed", &c.moving_speed}};
+  if (!root.IsMap())
+    throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
+  std::map<std::string, double*> numbers = {{"length", &c.length},
+                                            {"width", &c.width},
+                                            {"goal_width", &c.goal_width},
+                                            {"goal_depth", &c.goal_depth},
+                                            {"step", &c.step},
+                                            {"ball_radius", &c.ball_radius},
+                                            {"ball_mass", &c.ball_mass},
+                                            {"ball_rolling_friction", &c.ball_rolling_friction},
+                                            {"ball_restitution", &c.ball_restitution},
+                                            {"robot_radius", &c.robot_radius},
+                                            {"robot_mass", &c.robot_mass},
+                                            {"robot_speed", &c.robot_speed},
+                                            {"dribble_speed", &c.dribble_speed},
+                                            {"turn_rate", &c.turn_rate},
+                                            {"motor_force", &c.motor_force},
+                                            {"hold_force", &c.hold_force},
+                                            {"hold_lost_distance", &c.hold_lost_distance},
+                                            {"grab_distance", &c.grab_distance},
+                                            {"kick_speed", &c.kick_speed},
+                                            {"pass_speed", &c.pass_speed},
+                                            {"kick_angle_noise", &c.kick_angle_noise},
+                                            {"velocity_noise", &c.velocity_noise},
+                                            {"aim_tolerance", &c.aim_tolerance},
+                                            {"see_range", &c.see_range},
+                                            {"see_half_angle", &c.see_half_angle},
+                                            {"close_distance", &c.close_distance},
+                                            {"near_distance", &c.near_distance},
+                                            {"zone_near", &c.zone_near},
+                                            {"fast_speed", &c.fast_speed},
+                                            {"stopped_speed", &c.stopped_speed},
+                                            {"moving_speed", &c.moving_speed}};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const int line = kv.first.Mark().line + 1;
     if (key == "format") continue;
     if (key == "quickstep_iterations") {
       const long long n = analysis::scalar_integer(path, kv.second, "'quickstep_iterations'");
-      if (n < 1 || n > 1000) throw InputError({path, line}, "'quickstep_iterations' must be in 1..1000");
+      if (n < 1 || n > 1000)
+        throw InputError({path, line}, "'quickstep_iterations' must be in 1..1000");
       c.quickstep_iterations = static_cast<int>(n);
       continue;
     }
     if (key == "obstacles") {
-      if (!kv.second.IsSequence()) throw InputError({path, line}, "'obstacles' must be a list of [x, y]");
+      if (!kv.second.IsSequence())
+        throw InputError({path, line}, "'obstacles' must be a list of [x, y]");
       for (const auto& o : kv.second) {
         if (!o.IsSequence() || o.size() != 2)
           throw InputError(analysis::location_of(path, o), "an obstacle is [x, y] in metres");
@@ -63,7 +87,8 @@ FieldConfig load_field_config(const std::string& path) {
     if (it == numbers.end()) {
       std::string known;
       for (const auto& [k, v] : numbers) known += k + ", ";
-      throw InputError({path, line}, "unknown key '" + key + "' in the field file; expected one of: " + known +
+      throw InputError({path, line}, "unknown key '" + key +
+                                         "' in the field file; expected one of: " + known +
                                          "obstacles, quickstep_iterations");
     }
     *it->second = analysis::scalar_double(path, kv.second, "'" + key + "'");
@@ -71,7 +96,8 @@ FieldConfig load_field_config(const std::string& path) {
       throw InputError({path, line}, "'" + key + "' must be a finite number ≥ 0");
   }
   if (!(c.step > 0 && c.step <= 0.01)) throw InputError({path, 0}, "'step' must be in (0, 0.01] s");
-  if (!(c.zone_near > 0 && c.zone_near < c.length / 2)) throw InputError({path, 0}, "'zone_near' must be in (0, length/2)");
+  if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
+    throw InputError({path, 0}, "'zone_near' must be in (0, length/2)");
   return c;
 }
 
@@ -86,15 +112,25 @@ double wrap(double a) {
   while (a < -kPi) a += 2 * kPi;
   return a;
 }
-double norm(Vec2 v) { return std::hypot(v.x, v.y); }
-Vec2 sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-Vec2 add(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-Vec2 scale(Vec2 a, double k) { return {a.x * k, a.y * k}; }
+double norm(Vec2 v) {
+  return std::hypot(v.x, v.y);
+}
+Vec2 sub(Vec2 a, Vec2 b) {
+  return {a.x - b.x, a.y - b.y};
+}
+Vec2 add(Vec2 a, Vec2 b) {
+  return {a.x + b.x, a.y + b.y};
+}
+Vec2 scale(Vec2 a, double k) {
+  return {a.x * k, a.y * k};
+}
 Vec2 unit(Vec2 v) {
   const double n = norm(v);
   return n > 1e-12 ? scale(v, 1 / n) : Vec2{1, 0};
 }
-Vec2 dir(double a) { return {std::cos(a), std::sin(a)}; }
+Vec2 dir(double a) {
+  return {std::cos(a), std::sin(a)};
+}
 
 enum GeomKind : int { kGround = 0, kWall = 1, kBall = 2, kRobot = 3, kObstacle = 4 };
 int kind_tags[] = {kGround, kWall, kBall, kRobot, kObstacle};
@@ -163,8 +199,9 @@ struct Field::Impl {
     space = dHashSpaceCreate(nullptr);
     contacts = dJointGroupCreate(0);
     dGeomSetData(dCreatePlane(space, 0, 0, 1, 0), &kind_tags[kGround]);
-    const double hl = c.length / 2, hw = c.width / 2, t = 0.2, gw = c.goal_width / 2, gd = c.goal_depth;
-    wall(0, hw + t / 2, c.length + 2 * gd + 2 * t, t);   // sides
+    const double hl = c.length / 2, hw = c.width / 2, t = 0.2, gw = c.goal_width / 2,
+                 gd = c.goal_depth;
+    wall(0, hw + t / 2, c.length + 2 * gd + 2 * t, t);  // sides
     wall(0, -hw - t / 2, c.length + 2 * gd + 2 * t, t);
     for (int side : {-1, 1}) {
       const double x = side * (hl + t / 2);
@@ -307,9 +344,11 @@ struct Field::Impl {
         target = std::abs(p.y - b.y) < touch + 0.3 ? Vec2{p.x, b.y + side * (touch + 0.5)}
                                                    : Vec2{b.x - touch - 0.4, p.y};
       }
-      drive(r, target, face_ball, c.robot_speed);  // keeps the ball in sight (its running-condition)
+      drive(r, target, face_ball,
+            c.robot_speed);  // keeps the ball in sight (its running-condition)
     } else if (k == "Dribble2Goal") {
-      drive(r, {hl - 1.5, std::clamp(p.y, -1.0, 1.0)}, face_of(opp_goal), r.holding ? c.dribble_speed : 0);
+      drive(r, {hl - 1.5, std::clamp(p.y, -1.0, 1.0)}, face_of(opp_goal),
+            r.holding ? c.dribble_speed : 0);
     } else if (k == "Dribble2KickerPosture") {
       drive(r, {-zone_mid, p.y}, 0, r.holding ? c.dribble_speed : 0);
     } else if (k == "Go2ReceiverPosture") {
@@ -323,7 +362,8 @@ struct Field::Impl {
     } else if (k == "Aim2Score" || k == "Kick2Goal") {
       const double face = face_of(opp_goal);
       drive(r, p, face, 0);
-      if (k == "Kick2Goal" && r.holding && std::abs(wrap(face - h)) < c.aim_tolerance) kick(r, c.kick_speed);
+      if (k == "Kick2Goal" && r.holding && std::abs(wrap(face - h)) < c.aim_tolerance)
+        kick(r, c.kick_speed);
     } else if (k == "PassBallTo") {
       const Robot* mate = find(r.action.target);
       const double face = mate ? face_of(pos(mate->body)) : h;
@@ -333,7 +373,8 @@ struct Field::Impl {
         // and a kicked ball keeps 5/7 of its speed once it rolls.
         const double a = c.ball_rolling_friction * 9.81 / (1.4 * c.ball_radius);
         const double d = norm(sub(pos(mate->body), p));
-        kick(r, std::min(std::max(c.pass_speed, 1.4 * std::sqrt(2 * a * (d + 0.5))), 1.5 * c.kick_speed));
+        kick(r, std::min(std::max(c.pass_speed, 1.4 * std::sqrt(2 * a * (d + 0.5))),
+                         1.5 * c.kick_speed));
       }
     } else {  // StandBy, Stop and anything unknown: hold the position
       drive(r, p, h, 0);
@@ -372,7 +413,8 @@ struct Field::Impl {
     const double wh = std::hypot(w[0], w[1]);
     if (wh < 1e-9) return;
     const double inertia = 0.4 * c.ball_mass * c.ball_radius * c.ball_radius;
-    const double torque = std::min(c.ball_rolling_friction * c.ball_mass * 9.81, wh * inertia / c.step);
+    const double torque =
+        std::min(c.ball_rolling_friction * c.ball_mass * 9.81, wh * inertia / c.step);
     dBodyAddTorque(ball, -torque * w[0] / wh, -torque * w[1] / wh, 0);
   }
 
@@ -425,11 +467,13 @@ void Field::place_ball(Vec2 at) {
 void Field::command(const std::string& robot, const std::vector<std::string>& actions) {
   for (auto& r : impl_->robots) {
     if (r.tag != robot) continue;
-    const ActionKind next = actions.empty() ? ActionKind{"StandBy", ""} : action_kind(actions.back(), robot);
+    const ActionKind next =
+        actions.empty() ? ActionKind{"StandBy", ""} : action_kind(actions.back(), robot);
     if (next.kind != r.action.kind || next.target != r.action.target) {
       r.action = next;
       // Speed noise: each new command moves at its own pace (seeded).
-      r.speed_factor = std::clamp(1 + std::normal_distribution<double>(0, config_.velocity_noise)(impl_->rng), 0.3, 1.7);
+      r.speed_factor = std::clamp(
+          1 + std::normal_distribution<double>(0, config_.velocity_noise)(impl_->rng), 0.3, 1.7);
     }
   }
 }
@@ -442,8 +486,12 @@ void Field::run_until(double time) {
   }
 }
 
-Vec2 Field::ball() const { return impl_->pos(impl_->ball); }
-Vec2 Field::ball_velocity() const { return impl_->vel(impl_->ball); }
+Vec2 Field::ball() const {
+  return impl_->pos(impl_->ball);
+}
+Vec2 Field::ball_velocity() const {
+  return impl_->vel(impl_->ball);
+}
 Vec2 Field::robot(const std::string& tag) const {
   const auto* r = impl_->find(tag);
   return r ? impl_->pos(r->body) : Vec2{};
@@ -456,14 +504,18 @@ bool Field::holding(const std::string& tag) const {
   const auto* r = impl_->find(tag);
   return r && r->holding;
 }
-int Field::goal() const { return impl_->goal; }
+int Field::goal() const {
+  return impl_->goal;
+}
 
 namespace {
-const char* const kBallPredicates[] = {"BallOwnGoal", "BallNearOwnGoal", "BallMidField", "BallNearOppGoal", "BallOppGoal",
-                                       "BallMovingToOwnGoal", "BallMovingToOppGoal", "BallFast", "BallStopped"};
+const char* const kBallPredicates[] = {
+    "BallOwnGoal",         "BallNearOwnGoal",     "BallMidField", "BallNearOppGoal", "BallOppGoal",
+    "BallMovingToOwnGoal", "BallMovingToOppGoal", "BallFast",     "BallStopped"};
 const char* const kZones[] = {"NearOwnGoal", "MidField", "NearOppGoal"};
-const char* const kRobotPredicates[] = {"SeeBall",       "CloseToBall",  "NearBall",       "HasBall",
-                                        "IsBehindBall",  "RobotStopped", "Aimable2Score",  "GoalOpportunity"};
+const char* const kRobotPredicates[] = {"SeeBall",       "CloseToBall",    "NearBall",
+                                        "HasBall",       "IsBehindBall",   "RobotStopped",
+                                        "Aimable2Score", "GoalOpportunity"};
 }  // namespace
 
 std::set<std::string> field_predicate_names(const std::vector<std::string>& robots, bool single) {
@@ -515,7 +567,8 @@ std::map<std::string, bool> Field::predicates(bool single) const {
     auto blocks = [&](Vec2 q) {
       const Vec2 seg = sub(goal_mouth, p);
       const double len = norm(seg);
-      const double s = std::clamp(((q.x - p.x) * seg.x + (q.y - p.y) * seg.y) / (len * len), 0.0, 1.0);
+      const double s =
+          std::clamp(((q.x - p.x) * seg.x + (q.y - p.y) * seg.y) / (len * len), 0.0, 1.0);
       return norm(sub(q, add(p, scale(seg, s)))) < 2 * c.robot_radius && s > 0;
     };
     for (const Vec2& o : c.obstacles) clear = clear && !blocks(o);
@@ -529,10 +582,12 @@ std::map<std::string, bool> Field::predicates(bool single) const {
     mine["CloseToBall"] = gap <= c.close_distance;
     mine["NearBall"] = gap <= c.near_distance;
     mine["HasBall"] = r.holding;
-    mine["IsBehindBall"] = p.x < b.x - c.robot_radius && std::abs(p.y - b.y) < c.robot_radius + c.ball_radius;
+    mine["IsBehindBall"] =
+        p.x < b.x - c.robot_radius && std::abs(p.y - b.y) < c.robot_radius + c.ball_radius;
     mine["RobotStopped"] = norm(v) < c.stopped_speed;
     mine["Aimable2Score"] = aimable;
-    mine["GoalOpportunity"] = r.holding && p.x >= c.zone_near && clear && std::abs(wrap(to_goal - h)) < 0.5;
+    mine["GoalOpportunity"] =
+        r.holding && p.x >= c.zone_near && clear && std::abs(wrap(to_goal - h)) < 0.5;
     for (const auto& [name, value] : mine) {
       if (name == "NearOwnGoal" || name == "MidField" || name == "NearOppGoal") {
         out[r.tag + name] = value;
@@ -565,17 +620,23 @@ FieldSetup setup_from_predicates(const FieldConfig& c, const std::vector<std::st
   for (int i = 0; i < n; ++i) {
     const std::string& tag = robots[static_cast<std::size_t>(i)];
     auto has = [&](const std::string& name) { return is(tag + name) || (single && is(name)); };
-    auto zone = [&](const std::string& name) { return is(tag + name) || (single && (is("Robot" + name) || is(name))); };
+    auto zone = [&](const std::string& name) {
+      return is(tag + name) || (single && (is("Robot" + name) || is(name)));
+    };
     RobotSetup r;
     r.tag = tag;
     r.position = {0, -c.width / 4 + (n > 1 ? c.width / 2 * i / (n - 1) : 0)};
-    if (zone("NearOwnGoal")) r.position.x = -zone_mid;
-    else if (zone("MidField")) r.position.x = std::clamp(s.ball.x, -c.zone_near + 0.6, c.zone_near - 0.6) - 1.0;
-    else if (zone("NearOppGoal")) r.position.x = zone_mid;
+    if (zone("NearOwnGoal"))
+      r.position.x = -zone_mid;
+    else if (zone("MidField"))
+      r.position.x = std::clamp(s.ball.x, -c.zone_near + 0.6, c.zone_near - 0.6) - 1.0;
+    else if (zone("NearOppGoal"))
+      r.position.x = zone_mid;
     r.has_ball = has("HasBall");
     if (r.has_ball || has("CloseToBall")) {
       // Next to the ball, behind it (towards the own goal), facing the opponent goal.
-      r.position = {s.ball.x - (c.robot_radius + c.ball_radius + (r.has_ball ? 0.02 : 0.2)), s.ball.y};
+      r.position = {s.ball.x - (c.robot_radius + c.ball_radius + (r.has_ball ? 0.02 : 0.2)),
+                    s.ball.y};
       r.heading = 0;
     } else {
       r.heading = std::atan2(s.ball.y - r.position.y, s.ball.x - r.position.x);

@@ -17,7 +17,8 @@ namespace {
 constexpr std::size_t kMaxImmediateFirings = 100000;
 }  // namespace
 
-GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded, std::uint64_t seed)
+GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded,
+                     std::uint64_t seed)
     : net_(&expanded.net), rng_(seed) {
   robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
   const analysis::Net& net = *net_;
@@ -68,7 +69,8 @@ void GspnWorld::set_active(const std::string& robot, const std::vector<std::stri
       next[k] = 1;
       found = true;
     }
-    if (!found) throw InputError({"ActionCommand", 0}, "'" + id + "' is not an action place of " + robot);
+    if (!found)
+      throw InputError({"ActionCommand", 0}, "'" + id + "' is not an action place of " + robot);
   }
   for (std::size_t k = 0; k < mine.size(); ++k) marking_[mine[k]] = next[k];
 }

@@ -2,9 +2,8 @@
 // The two worlds behind tasknet-sim, seen the same way by its episode loop: the GSPN world
 // (the scenario's own environment and action models) and the ODE field.
 
-#include <nlohmann/json.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
@@ -40,13 +39,15 @@ class WorldModel {
 
 class GspnWorldModel final : public WorldModel {
  public:
-  GspnWorldModel(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded, std::uint64_t seed)
+  GspnWorldModel(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded,
+                 std::uint64_t seed)
       : world_(scenario, expanded, seed) {}
   void reset() override {
     world_.reset();
     pending_.reset();
   }
-  void set_robot(const std::string& robot, const std::vector<std::string>& active, const std::vector<std::string>&) override {
+  void set_robot(const std::string& robot, const std::vector<std::string>& active,
+                 const std::vector<std::string>&) override {
     world_.set_active(robot, active);
   }
   std::vector<std::string> settle() override { return names(world_.settle()); }
@@ -63,14 +64,17 @@ class GspnWorldModel final : public WorldModel {
     world_.advance(time);
     return {};
   }
-  std::vector<std::pair<std::string, bool>> predicates() const override { return world_.predicates(); }
+  std::vector<std::pair<std::string, bool>> predicates() const override {
+    return world_.predicates();
+  }
   const analysis::Marking& marking() const override { return world_.marking(); }
   bool stalls() const override { return false; }
   nlohmann::json statistics() const override {
     nlohmann::json rates = nlohmann::json::object();
     for (analysis::TransitionIndex t = 0; t < world_.net().transition_count(); ++t)
       if (world_.owns(t) && world_.exposure()[t] > 0)
-        rates[world_.net().transition(t).id] = {{"firings", world_.firings()[t]}, {"exposure", world_.exposure()[t]}};
+        rates[world_.net().transition(t).id] = {{"firings", world_.firings()[t]},
+                                                {"exposure", world_.exposure()[t]}};
     return {{"transitions", rates}};
   }
 
@@ -86,8 +90,9 @@ class GspnWorldModel final : public WorldModel {
 
 class OdeWorldModel final : public WorldModel {
  public:
-  OdeWorldModel(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded, const FieldConfig& config,
-                std::uint64_t seed, double period, std::vector<std::string>& warnings)
+  OdeWorldModel(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded,
+                const FieldConfig& config, std::uint64_t seed, double period,
+                std::vector<std::string>& warnings)
       : scenario_(scenario), net_(expanded.net), field_(config, seed), period_(period) {
     robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
     // One robot: the §6.1/§7.3 models name its predicates without a tag (HasBall, NearOwnGoal).
@@ -107,13 +112,16 @@ class OdeWorldModel final : public WorldModel {
     const auto computed = field_.predicates(single_);
     for (const auto& p : analysis::predicates_of(net_)) {
       if (robot_owned.count(p.positive)) continue;
-      if (computed.count(p.name)) predicates_.push_back(p);
-      else missing_.push_back(p.name);
+      if (computed.count(p.name))
+        predicates_.push_back(p);
+      else
+        missing_.push_back(p.name);
     }
     if (!missing_.empty()) {
       std::string list;
       for (const auto& m : missing_) list += " " + m;
-      warnings.push_back("the ODE field computes no predicate named:" + list + " (they keep their initial values)");
+      warnings.push_back("the ODE field computes no predicate named:" + list +
+                         " (they keep their initial values)");
     }
     reset();
   }
@@ -129,7 +137,8 @@ class OdeWorldModel final : public WorldModel {
     for (std::size_t i = 0; i < robots_.size(); ++i) {
       if (robots_[i] != robot) continue;
       for (analysis::PlaceIndex p : action_places_[i])
-        marking_[p] = std::find(active.begin(), active.end(), net_.place(p).id) != active.end() ? 1 : 0;
+        marking_[p] =
+            std::find(active.begin(), active.end(), net_.place(p).id) != active.end() ? 1 : 0;
     }
     field_.command(robot, commanded);
   }
@@ -166,7 +175,8 @@ class OdeWorldModel final : public WorldModel {
 
  private:
   FieldSetup setup() const {
-    return setup_from_predicates(field_.config(), robots_, scenario_.request.true_predicates, single_);
+    return setup_from_predicates(field_.config(), robots_, scenario_.request.true_predicates,
+                                 single_);
   }
   void refresh() {
     const auto values = field_.predicates(single_);

@@ -1,14 +1,14 @@
 // tasknet-sim (see tasknet/sim_ode/world.hpp).
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "tasknet/analysis/diagnostic.hpp"
@@ -20,8 +20,8 @@
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/sim_ode/gspn_world.hpp"
-#include "world_models.hpp"
 #include "tasknet/sim_ode/world.hpp"
+#include "world_models.hpp"
 
 namespace tasknet::sim_ode {
 namespace {
@@ -51,10 +51,10 @@ struct SimOptions {
   int liveness_ms = 1000;
   bool keep_robots = false;
   bool quiet = false;
-  std::string field;         // ODE: field file
-  double period = 0.05;      // ODE: simulated seconds between updates
-  double stall_time = 20;    // ODE: an episode without any change for this long ends ("stalled")
-  std::string end;           // overrides the scenario's episodes.end
+  std::string field;       // ODE: field file
+  double period = 0.05;    // ODE: simulated seconds between updates
+  double stall_time = 20;  // ODE: an episode without any change for this long ends ("stalled")
+  std::string end;         // overrides the scenario's episodes.end
 };
 
 // A JSON Lines trace of the world (same envelope as the robots', docs/trace-format.md).
@@ -63,12 +63,14 @@ class WorldTrace {
   explicit WorldTrace(const std::string& path) {
     if (path.empty()) return;
     file_ = std::fopen(path.c_str(), "w");
-    if (!file_) throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
+    if (!file_)
+      throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
   }
   ~WorldTrace() {
     if (file_) std::fclose(file_);
   }
-  void write(double t, const std::string& ev, std::uint32_t episode, std::uint64_t tick, json fields = json::object()) {
+  void write(double t, const std::string& ev, std::uint32_t episode, std::uint64_t tick,
+             json fields = json::object()) {
     if (!file_) return;
     json line = {{"t", t}, {"ev", ev}, {"process", "world"}, {"episode", episode}, {"tick", tick}};
     for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
@@ -92,8 +94,9 @@ struct RobotView {
 
 class WorldProcess {
  public:
-  WorldProcess(const SimOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
-               std::unique_ptr<WorldModel> world, comm::Participant& participant, std::shared_ptr<spdlog::logger> log)
+  WorldProcess(const SimOptions& o, const analysis::Scenario& scenario,
+               const analysis::ScenarioNet& net, std::unique_ptr<WorldModel> world,
+               comm::Participant& participant, std::shared_ptr<spdlog::logger> log)
       : o_(o),
         scenario_(scenario),
         net_(net),
@@ -107,32 +110,40 @@ class WorldProcess {
         commands_(participant, "command", comm::TopicKind::kCommand),
         status_(participant, "status", comm::TopicKind::kCommand),
         heartbeat_(participant, "world"),
-        liveness_(participant, std::chrono::milliseconds(o.liveness_ms), [this](const std::string& r, bool alive) {
-          if (alive) return;
-          lost_robot_set(r);
-          lost_.store(true);
-        }) {
+        liveness_(participant, std::chrono::milliseconds(o.liveness_ms),
+                  [this](const std::string& r, bool alive) {
+                    if (alive) return;
+                    lost_robot_set(r);
+                    lost_.store(true);
+                  }) {
     robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
     for (const std::string& r : robots_) views_[r] = {};
     const std::string end = o.end.empty() ? scenario.episodes.end : o.end;
     if (!end.empty())
-      end_ = analysis::Expression::parse(end, net.expanded.net, o.end.empty() ? analysis::SourceLocation{scenario.file, 0}
-                                                                               : analysis::SourceLocation{"--end", 0});
+      end_ = analysis::Expression::parse(end, net.expanded.net,
+                                         o.end.empty() ? analysis::SourceLocation{scenario.file, 0}
+                                                       : analysis::SourceLocation{"--end", 0});
   }
 
   int run(const std::atomic<bool>& interrupted) {
     trace_.write(0, "start", 0, 0,
-                 {{"format", "tasknet-trace/1"}, {"scenario", scenario_.file}, {"name", scenario_.name},
-                  {"seed", o_.seed}, {"world", o_.world}, {"mode", o_.mode}, {"overrides", scenario_.overrides}});
+                 {{"format", "tasknet-trace/1"},
+                  {"scenario", scenario_.file},
+                  {"name", scenario_.name},
+                  {"seed", o_.seed},
+                  {"world", o_.world},
+                  {"mode", o_.mode},
+                  {"overrides", scenario_.overrides}});
     // Wait for every robot to be discovered: its readers of the world and its writers of status.
-    const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.start_timeout * 1000));
+    const auto deadline =
+        SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.start_timeout * 1000));
     const int n = static_cast<int>(robots_.size());
     while (predicates_.matched() < n || status_.matched() < n || commands_.matched() < n) {
       if (interrupted.load()) return finish(kInterrupted, "signal");
       if (SteadyClock::now() > deadline) {
         log_->error("world: only {} of {} robots showed up within {} s (team {}, domain {})",
-                    std::min(predicates_.matched(), status_.matched()), n, o_.start_timeout, participant_.config().team,
-                    participant_.config().domain);
+                    std::min(predicates_.matched(), status_.matched()), n, o_.start_timeout,
+                    participant_.config().team, participant_.config().domain);
         return finish(kRunTimeFailure, "robots missing");
       }
       std::this_thread::sleep_for(10ms);
@@ -158,7 +169,8 @@ class WorldProcess {
     if (dt <= 0) return;
     for (std::size_t i = 0; i < net_.measures.size(); ++i) {
       const auto& m = net_.measures[i];
-      if (m.kind == analysis::MeasureKind::kProbability && m.expression && m.expression->evaluate(world_->marking().data()) != 0)
+      if (m.kind == analysis::MeasureKind::kProbability && m.expression &&
+          m.expression->evaluate(world_->marking().data()) != 0)
         shares_[i] += dt;
     }
   }
@@ -188,7 +200,8 @@ class WorldProcess {
     c.sim_time(t);
     c.detail(detail);
     if (command == 1) c.predicates(predicate_list());
-    if (control_.write(c) != comm::WriteStatus::kOk) log_->warn("world: episode control not written");
+    if (control_.write(c) != comm::WriteStatus::kOk)
+      log_->warn("world: episode control not written");
   }
 
   std::vector<msg::Predicate> predicate_list() const {
@@ -209,24 +222,28 @@ class WorldProcess {
     w.tick(tick_);
     w.sim_time(t);
     w.predicates(predicate_list());
-    if (predicates_.write(w) != comm::WriteStatus::kOk) log_->warn("world: predicates of tick {} not written", tick_);
+    if (predicates_.write(w) != comm::WriteStatus::kOk)
+      log_->warn("world: predicates of tick {} not written", tick_);
     msg::Clock c;
     c.team(participant_.config().team);
     c.episode(episode_);
     c.tick(tick_);
     c.sim_time(t);
-    if (clock_.write(c) != comm::WriteStatus::kOk) log_->warn("world: clock of tick {} not written", tick_);
+    if (clock_.write(c) != comm::WriteStatus::kOk)
+      log_->warn("world: clock of tick {} not written", tick_);
     last_time_ = t;
   }
 
   // Waits until every robot acknowledged the current tick; republishes it every second.
   std::string wait_for_robots(double t, const std::atomic<bool>& interrupted) {
-    const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.ack_timeout * 1000));
+    const auto deadline =
+        SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.ack_timeout * 1000));
     auto republish = SteadyClock::now() + 1s;
     for (;;) {
       for (const msg::RobotStatus& s : status_.take()) {
         auto it = views_.find(s.robot());
-        if (s.team() != participant_.config().team || it == views_.end() || s.episode() != episode_) continue;
+        if (s.team() != participant_.config().team || it == views_.end() || s.episode() != episode_)
+          continue;
         if (s.tick() >= it->second.status_tick || !it->second.status_seen) {
           it->second.status_tick = s.tick();
           it->second.status_seen = true;
@@ -235,7 +252,8 @@ class WorldProcess {
       }
       for (const msg::ActionCommand& c : commands_.take()) {
         auto it = views_.find(c.robot());
-        if (c.team() != participant_.config().team || it == views_.end() || c.episode() != episode_) continue;
+        if (c.team() != participant_.config().team || it == views_.end() || c.episode() != episode_)
+          continue;
         if (c.tick() >= it->second.command_tick || !it->second.command_seen) {
           it->second.command_tick = c.tick();
           it->second.command_seen = true;
@@ -245,7 +263,8 @@ class WorldProcess {
       }
       bool all = true;
       for (const auto& [r, v] : views_)
-        all = all && v.status_seen && v.command_seen && v.status_tick == tick_ && v.command_tick == tick_;
+        all = all && v.status_seen && v.command_seen && v.status_tick == tick_ &&
+              v.command_tick == tick_;
       if (all) return {};
       if (interrupted.load()) return "signal";
       if (lost_.load()) {
@@ -257,8 +276,10 @@ class WorldProcess {
       if (SteadyClock::now() > deadline) {
         std::string missing;
         for (const auto& [r, v] : views_)
-          if (!(v.status_tick == tick_ && v.command_tick == tick_ && v.status_seen)) missing += " " + r;
-        log_->error("world: no acknowledgement of tick {} within {} s from:{}", tick_, o_.ack_timeout, missing);
+          if (!(v.status_tick == tick_ && v.command_tick == tick_ && v.status_seen))
+            missing += " " + r;
+        log_->error("world: no acknowledgement of tick {} within {} s from:{}", tick_,
+                    o_.ack_timeout, missing);
         return "timeout-ack";
       }
       if (SteadyClock::now() > republish) {
@@ -296,7 +317,8 @@ class WorldProcess {
         }
       }
       const auto immediates = world_->settle();
-      for (const std::string& i : immediates) trace_.write(t, "world", episode_, tick_, {{"fired", i}});
+      for (const std::string& i : immediates)
+        trace_.write(t, "world", episode_, tick_, {{"fired", i}});
       if (end_ && end_->evaluate(world_->marking().data()) != 0) {
         end = "end";
         break;
@@ -316,7 +338,8 @@ class WorldProcess {
       const std::optional<double> next = world_->next_time(t);
       double robot_next = -1;
       for (const auto& [r, v] : views_)
-        if (v.next_event >= 0 && (robot_next < 0 || v.next_event < robot_next)) robot_next = v.next_event;
+        if (v.next_event >= 0 && (robot_next < 0 || v.next_event < robot_next))
+          robot_next = v.next_event;
       if (!next && robot_next < 0) {
         end = "absorbed";  // nothing can happen any more: a deadlock of the composed net
         break;
@@ -331,8 +354,11 @@ class WorldProcess {
         break;
       }
       if (o_.factor > 0) {
-        const auto due = wall_start + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(t_next / o_.factor));
-        while (SteadyClock::now() < due && !interrupted.load()) std::this_thread::sleep_for(std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
+        const auto due = wall_start + std::chrono::duration_cast<SteadyClock::duration>(
+                                          std::chrono::duration<double>(t_next / o_.factor));
+        while (SteadyClock::now() < due && !interrupted.load())
+          std::this_thread::sleep_for(
+              std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
       }
       accumulate_shares(t_next - t);
       t = t_next;
@@ -346,13 +372,15 @@ class WorldProcess {
         measures[m.name] = m.expression->evaluate(world_->marking().data()) != 0;
     json actions = json::object();
     for (const auto& [r, v] : views_) actions[r] = v.active;
-    trace_.write(t, "outcome", episode_, tick_, {{"end", end}, {"time", t}, {"measures", measures}, {"active", actions}});
+    trace_.write(t, "outcome", episode_, tick_,
+                 {{"end", end}, {"time", t}, {"measures", measures}, {"active", actions}});
     // Time shares: the fraction of the episode's simulated time each probability measure held.
     json shares = json::object();
     for (std::size_t i = 0; i < net_.measures.size(); ++i)
-      if (net_.measures[i].kind == analysis::MeasureKind::kProbability && t > 0) shares[net_.measures[i].name] = shares_[i] / t;
-    json line = {{"episode", episode_}, {"end", end}, {"time", t}, {"ticks", tick_}, {"measures", measures},
-                 {"time_share", shares}};
+      if (net_.measures[i].kind == analysis::MeasureKind::kProbability && t > 0)
+        shares[net_.measures[i].name] = shares_[i] / t;
+    json line = {{"episode", episode_}, {"end", end},           {"time", t},
+                 {"ticks", tick_},      {"measures", measures}, {"time_share", shares}};
     std::printf("%s\n", line.dump().c_str());
     std::fflush(stdout);
     trace_.write(t, "episode", episode_, tick_, {{"action", "end"}, {"detail", end}});
@@ -388,33 +416,49 @@ class WorldProcess {
 
 }  // namespace
 
-int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds, const OdeLibrary&) {
+int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds,
+             const OdeLibrary&) {
   SimOptions o;
-  CLI::App app{"tasknet-sim: the world of a scenario — the GSPN world or the ODE soccer field (docs/world.md) — "
-               "serving predicates and simulated time over DDS"};
+  CLI::App app{
+      "tasknet-sim: the world of a scenario — the GSPN world or the ODE soccer field "
+      "(docs/world.md) — "
+      "serving predicates and simulated time over DDS"};
   app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
-  app.add_option("--set", o.overrides, "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
-  app.add_option("--world", o.world, "gspn (the scenario's environment and action models) or ode (the soccer field)")
+  app.add_option("--set", o.overrides,
+                 "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
+  app.add_option("--world", o.world,
+                 "gspn (the scenario's environment and action models) or ode (the soccer field)")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the world's random choices")->capture_default_str();
-  app.add_option("--mode", o.mode, "lockstep (as fast as the robots settle), realtime, or factor:K (K× real time)")
+  app.add_option("--mode", o.mode,
+                 "lockstep (as fast as the robots settle), realtime, or factor:K (K× real time)")
       ->capture_default_str();
-  app.add_option("--episodes", o.episodes, "Number of episodes")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--max-time", o.max_time, "Simulated seconds after which an episode ends")->capture_default_str();
+  app.add_option("--episodes", o.episodes, "Number of episodes")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-time", o.max_time, "Simulated seconds after which an episode ends")
+      ->capture_default_str();
   app.add_option("--trace", o.trace, "Write the world's JSON Lines trace here");
   comm::add_participant_options(&app, o.dds, false);
   app.add_option("--team", o.dds.team, "Team name (default: the scenario's name)")
       ->each([&](const std::string&) { o.team_given = true; });
-  app.add_option("--ack-timeout", o.ack_timeout, "Seconds to wait for every robot to acknowledge an update")
+  app.add_option("--ack-timeout", o.ack_timeout,
+                 "Seconds to wait for every robot to acknowledge an update")
       ->capture_default_str();
-  app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every robot to show up")->capture_default_str();
-  app.add_option("--liveness-bound", o.liveness_ms, "Milliseconds of silence after which a robot is lost")
+  app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every robot to show up")
+      ->capture_default_str();
+  app.add_option("--liveness-bound", o.liveness_ms,
+                 "Milliseconds of silence after which a robot is lost")
       ->capture_default_str();
   app.add_flag("--keep-robots", o.keep_robots, "Do not tell the robots to stop at the end");
-  app.add_option("--end", o.end, "Condition that ends an episode (overrides the scenario's episodes.end)");
-  app.add_option("--field", o.field, "ODE: field file (docs/world.md; default: the built-in field)");
-  app.add_option("--period", o.period, "ODE: simulated seconds between world updates")->capture_default_str();
-  app.add_option("--stall-time", o.stall_time, "ODE: simulated seconds without any change that end an episode")
+  app.add_option("--end", o.end,
+                 "Condition that ends an episode (overrides the scenario's episodes.end)");
+  app.add_option("--field", o.field,
+                 "ODE: field file (docs/world.md; default: the built-in field)");
+  app.add_option("--period", o.period, "ODE: simulated seconds between world updates")
+      ->capture_default_str();
+  app.add_option("--stall-time", o.stall_time,
+                 "ODE: simulated seconds without any change that end an episode")
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
   try {
@@ -429,17 +473,22 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   analysis::ScenarioNet net;
   comm::ParticipantConfig config;
   try {
-    if (o.world != "gspn" && o.world != "ode") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
-    if (!(o.period > 0 && o.period <= 10)) throw InputError({"--period", 0}, "must be in (0, 10] simulated seconds");
-    if (o.mode == "lockstep") o.factor = 0;
-    else if (o.mode == "realtime") o.factor = 1;
+    if (o.world != "gspn" && o.world != "ode")
+      throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+    if (!(o.period > 0 && o.period <= 10))
+      throw InputError({"--period", 0}, "must be in (0, 10] simulated seconds");
+    if (o.mode == "lockstep")
+      o.factor = 0;
+    else if (o.mode == "realtime")
+      o.factor = 1;
     else if (o.mode.rfind("factor:", 0) == 0) {
       try {
         o.factor = std::stod(o.mode.substr(7));
       } catch (const std::exception&) {
         o.factor = -1;
       }
-      if (!(o.factor > 0)) throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
+      if (!(o.factor > 0))
+        throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
     } else {
       throw InputError({"--mode", 0}, "'" + o.mode + "'; expected lockstep, realtime or factor:K");
     }
@@ -456,7 +505,8 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
     if (o.world == "ode") {
       const FieldConfig field = o.field.empty() ? FieldConfig{} : load_field_config(o.field);
       std::vector<std::string> warnings;
-      model = std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period, warnings);
+      model = std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period,
+                                              warnings);
       for (const auto& w : warnings) log->warn("world: {}", w);
     } else {
       model = std::make_unique<GspnWorldModel>(scenario, net.expanded, o.seed);

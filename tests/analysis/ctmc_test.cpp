@@ -37,7 +37,8 @@ transitions:
   EXPECT_EQ(r.graph.tangible_count(), 2u);
   EXPECT_NEAR(measure(r, "up").steady[0], b / (a + b), kDirect);
   for (std::size_t i = 0; i < times.size(); ++i)
-    EXPECT_NEAR(measure(r, "up").transient[0][i], b / (a + b) + a / (a + b) * std::exp(-(a + b) * times[i]), kTransient)
+    EXPECT_NEAR(measure(r, "up").transient[0][i],
+                b / (a + b) + a / (a + b) * std::exp(-(a + b) * times[i]), kTransient)
         << "t=" << times[i];
   EXPECT_NEAR(probability_sum(r), 1.0, 1e-12);
 }
@@ -82,7 +83,8 @@ TEST(Ctmc, BirthDeathTransientMatchesMatrixExponential) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     const Eigen::MatrixXd p = (q * times[i]).exp();
     for (int k = 0; k < 6; ++k)
-      EXPECT_NEAR(measure(r, "dist").transient[k][i], p(0, k), kTransient) << "t=" << times[i] << " k=" << k;
+      EXPECT_NEAR(measure(r, "dist").transient[k][i], p(0, k), kTransient)
+          << "t=" << times[i] << " k=" << k;
   }
 }
 
@@ -98,7 +100,8 @@ transitions:
   double norm = 0;
   for (int k = 0; k <= 4; ++k) norm += std::pow(3.0, k) / std::tgamma(k + 1.0);
   for (int k = 0; k <= 4; ++k)
-    EXPECT_NEAR(measure(r, "dist").steady[k], std::pow(3.0, k) / std::tgamma(k + 1.0) / norm, kDirect);
+    EXPECT_NEAR(measure(r, "dist").steady[k], std::pow(3.0, k) / std::tgamma(k + 1.0) / norm,
+                kDirect);
 }
 
 TEST(Ctmc, ConflictingImmediatesBranchByWeight) {
@@ -216,13 +219,15 @@ TEST(Ctmc, ReducibleChainWeightsClassesByAbsorption) {
 
 TEST(Ctmc, ReducibleChainIterativeAgreesWithDirect) {
   const Net net = net_from_yaml(kTwoClosedClasses);
-  check_two_closed_classes(run(net, {"X1=X1", "Y2=Y2", "S=S"}, {}, LinearMethod::kGaussSeidel, 1e-14), 1e-10);
+  check_two_closed_classes(
+      run(net, {"X1=X1", "Y2=Y2", "S=S"}, {}, LinearMethod::kGaussSeidel, 1e-14), 1e-10);
   // Plain Jacobi cannot converge here: each 2-state class has a periodic embedded chain.
   const AnalysisResult plain = run(net, {"X1=X1"}, {}, LinearMethod::kJacobi, 1e-14);
   EXPECT_FALSE(plain.steady->converged());
   // Damped Jacobi does.
   AnalysisRequest request;
-  for (const char* m : {"X1=X1", "Y2=Y2", "S=S"}) request.measures.push_back(parse_measure_assignment(m, net));
+  for (const char* m : {"X1=X1", "Y2=Y2", "S=S"})
+    request.measures.push_back(parse_measure_assignment(m, net));
   request.solver.method = LinearMethod::kJacobi;
   request.solver.relaxation = 0.8;
   request.solver.tolerance = 1e-14;
@@ -269,9 +274,10 @@ transitions:
 )");
   const AnalysisResult r = run(net, {"A=A"});
   EXPECT_FALSE(r.chain);
-  EXPECT_EQ(r.ctmc_error,
-            "timeless trap: the vanishing marking [V1] (reached by firing go) can never reach a tangible "
-            "marking; the CTMC is undefined");
+  EXPECT_EQ(
+      r.ctmc_error,
+      "timeless trap: the vanishing marking [V1] (reached by firing go) can never reach a tangible "
+      "marking; the CTMC is undefined");
 }
 
 TEST(Ctmc, LargeVanishingLoopUsesSparseElimination) {
@@ -279,7 +285,8 @@ TEST(Ctmc, LargeVanishingLoopUsesSparseElimination) {
   std::string yaml = "places:\n  A: 1\n  B: 0\n";
   const int ring = 2500;
   for (int i = 0; i < ring; ++i) yaml += "  r" + std::to_string(i) + ": 0\n";
-  yaml += "transitions:\n  go: {rate: 1, in: [A], out: [r0]}\n  back: {rate: 1, in: [B], out: [A]}\n";
+  yaml +=
+      "transitions:\n  go: {rate: 1, in: [A], out: [r0]}\n  back: {rate: 1, in: [B], out: [A]}\n";
   for (int i = 0; i < ring; ++i) {
     yaml += "  n" + std::to_string(i) + ": {weight: 99, in: [r" + std::to_string(i) + "], out: [r" +
             std::to_string((i + 1) % ring) + "]}\n";
@@ -308,12 +315,15 @@ TEST(Ctmc, LargeVanishingLoopUsesSparseElimination) {
 // condition, which the direct solve of smaller instances bounds well below 1e3).
 std::string independent_components(int count) {
   std::string yaml = "places:\n";
-  for (int k = 0; k < count; ++k) yaml += "  up" + std::to_string(k) + ": 1\n  down" + std::to_string(k) + ": 0\n";
+  for (int k = 0; k < count; ++k)
+    yaml += "  up" + std::to_string(k) + ": 1\n  down" + std::to_string(k) + ": 0\n";
   yaml += "transitions:\n";
   for (int k = 0; k < count; ++k) {
     const std::string n = std::to_string(k);
-    yaml += "  fail" + n + ": {rate: " + std::to_string(0.5 + 0.1 * k) + ", in: [up" + n + "], out: [down" + n + "]}\n";
-    yaml += "  repair" + n + ": {rate: " + std::to_string(2.0 + 0.25 * k) + ", in: [down" + n + "], out: [up" + n + "]}\n";
+    yaml += "  fail" + n + ": {rate: " + std::to_string(0.5 + 0.1 * k) + ", in: [up" + n +
+            "], out: [down" + n + "]}\n";
+    yaml += "  repair" + n + ": {rate: " + std::to_string(2.0 + 0.25 * k) + ", in: [down" + n +
+            "], out: [up" + n + "]}\n";
   }
   return yaml;
 }
@@ -354,8 +364,10 @@ TEST(Ctmc, LargeChainSweptByColumnInTwoBlocksMatchesProductForm) {
   for (std::uint32_t i = 0; i < before.rows(); ++i) {
     a.clear();
     b.clear();
-    for (std::uint64_t e = before.row_begin(i); e < before.row_end(i); ++e) a.emplace_back(before.col(e), before.value(e));
-    for (std::uint64_t e = after.row_begin(i); e < after.row_end(i); ++e) b.emplace_back(after.col(e), after.value(e));
+    for (std::uint64_t e = before.row_begin(i); e < before.row_end(i); ++e)
+      a.emplace_back(before.col(e), before.value(e));
+    for (std::uint64_t e = after.row_begin(i); e < after.row_end(i); ++e)
+      b.emplace_back(after.col(e), after.value(e));
     std::sort(a.begin(), a.end());
     ASSERT_EQ(a, b) << "row " << i;
   }
@@ -394,7 +406,8 @@ TEST(Ctmc, LargeChainUniformisedByColumnMatchesClosedForm) {
   EXPECT_EQ(r.chain->rates.entries(), build_ctmc(explore(net).graph).chain->rates.entries());
 }
 
-AnalysisResult gauss_seidel(const Net& net, const std::string& measure_text, double relaxation, bool adaptive) {
+AnalysisResult gauss_seidel(const Net& net, const std::string& measure_text, double relaxation,
+                            bool adaptive) {
   AnalysisRequest request;
   request.measures.push_back(parse_measure_assignment(measure_text, net));
   request.solver.method = LinearMethod::kGaussSeidel;
@@ -411,7 +424,8 @@ TEST(Ctmc, RelaxationSearchBacksOffWhereSorBlowsUp) {
   const AnalysisResult fixed = gauss_seidel(net, "p=#P1 > 0", 1.2, false);
   ASSERT_TRUE(fixed.steady);
   EXPECT_FALSE(fixed.steady->converged());
-  EXPECT_EQ(fixed.steady->solves.back().message, "the iterate lost all its mass (try a smaller relaxation factor)");
+  EXPECT_EQ(fixed.steady->solves.back().message,
+            "the iterate lost all its mass (try a smaller relaxation factor)");
   const AnalysisResult searched = gauss_seidel(net, "p=#P1 > 0", 1.0, true);
   ASSERT_TRUE(searched.steady && searched.steady->converged());
   EXPECT_EQ(searched.steady->solves.back().relaxation, 1.0);

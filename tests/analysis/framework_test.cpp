@@ -2,7 +2,6 @@
 // active reachability sets, expansion with the guiding principles of §5.1.4 checked over the
 // reachability sets of the expanded nets, communication models and the thesis scenarios.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -18,7 +17,9 @@
 namespace tasknet::analysis {
 namespace {
 
-std::string thesis(const std::string& file) { return testing::source_dir() + "/configs/thesis/" + file; }
+std::string thesis(const std::string& file) {
+  return testing::source_dir() + "/configs/thesis/" + file;
+}
 
 void expect_model_error(const std::string& yaml, const std::string& message) {
   try {
@@ -33,13 +34,15 @@ void expect_model_error(const std::string& yaml, const std::string& message) {
 
 TEST(ModelRules, EnvironmentHasOnlyPredicateAndMemoryPlaces) {
   expect_model_error("name: Ball\nkind: environment\nplaces:\n  p.BallStopped: 0\n  a.Kick: 0\n",
-                     "m.yaml:5: error: environment model 'Ball': place 'a.Kick' is an action place; an environment "
+                     "m.yaml:5: error: environment model 'Ball': place 'a.Kick' is an action "
+                     "place; an environment "
                      "model has only predicate and memory places (Def. 3.2.1)");
 }
 
 TEST(ModelRules, ActionHasOnlyPredicatePlaces) {
   expect_model_error("name: Kick\nkind: action\nplaces:\n  p.e.BallOppGoal: 0\n  counted: 0\n",
-                     "m.yaml:5: error: action model 'Kick': place 'counted' is a memory place; an action model has "
+                     "m.yaml:5: error: action model 'Kick': place 'counted' is a memory place; an "
+                     "action model has "
                      "only predicate places (Def. 3.3.1, rule 1)");
 }
 
@@ -47,7 +50,8 @@ TEST(ModelRules, ActionNeedsADesiredEffect) {
   expect_model_error(
       "name: Kick\nkind: action\nplaces: {p.r.HasBall: 0, p.BallOppGoal: 0}\n"
       "transitions:\n  s1: {rate: 1, test: [p.r.HasBall], out: [p.BallOppGoal]}\n",
-      "m.yaml:1: error: action model 'Kick': no place marks a desired effect; label at least one predicate 'p.e.…' "
+      "m.yaml:1: error: action model 'Kick': no place marks a desired effect; label at least one "
+      "predicate 'p.e.…' "
       "(Def. 3.3.1, rule 5)");
 }
 
@@ -55,7 +59,8 @@ TEST(ModelRules, ActionTransitionsAreSuccessOrFailure) {
   expect_model_error(
       "name: Kick\nkind: action\nplaces: {p.e.BallOppGoal: 0}\n"
       "transitions:\n  shoot: {rate: 1, out: [p.e.BallOppGoal]}\n",
-      "m.yaml:5: error: action model 'Kick': transition 'shoot' must be named s_j or success_j (success) or f_j or "
+      "m.yaml:5: error: action model 'Kick': transition 'shoot' must be named s_j or success_j "
+      "(success) or f_j or "
       "failure_j (failure) (Def. 3.3.1, rules 9–10)");
 }
 
@@ -63,7 +68,8 @@ TEST(ModelRules, ActionTransitionsReadEveryRunningCondition) {
   expect_model_error(
       "name: Catch\nkind: action\nplaces: {p.r.SeeBall: 0, p.r.CloseToBall: 0, p.e.HasBall: 0}\n"
       "transitions:\n  s1: {rate: 1, test: [p.r.SeeBall], out: [p.e.HasBall]}\n",
-      "m.yaml:5: error: action model 'Catch': transition 's1' has no arc from running-condition 'p.r.CloseToBall' "
+      "m.yaml:5: error: action model 'Catch': transition 's1' has no arc from running-condition "
+      "'p.r.CloseToBall' "
       "(Def. 3.3.1, rule 8)");
 }
 
@@ -71,7 +77,8 @@ TEST(ModelRules, ActionKeepsPredicatesConsistent) {
   expect_model_error(
       "name: Kick\nkind: action\nplaces: {p.HasBall: 0, p.NOT_HasBall: 0, p.e.BallOppGoal: 0}\n"
       "transitions:\n  s1: {rate: 1, in: [p.HasBall], out: [p.e.BallOppGoal]}\n",
-      "m.yaml:5: error: action model 'Kick': transition 's1' takes predicate 'p.HasBall' but neither returns it nor "
+      "m.yaml:5: error: action model 'Kick': transition 's1' takes predicate 'p.HasBall' but "
+      "neither returns it nor "
       "marks its negation (Def. 3.3.1, rule 7)");
 }
 
@@ -79,49 +86,61 @@ TEST(ModelRules, TaskPlansOnlyReadPredicates) {
   expect_model_error(
       "name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0, p.HasBall: 0}\n"
       "transitions:\n  t1: {in: [a.Kick, p.HasBall], out: [a.Wait]}\n",
-      "m.yaml:5: error: task model 'Plan': transition 't1' changes predicate 'p.HasBall'; a task plan only reads "
+      "m.yaml:5: error: task model 'Plan': transition 't1' changes predicate 'p.HasBall'; a task "
+      "plan only reads "
       "predicates (Def. 3.4.1, rule 2)");
   expect_model_error(
       "name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0, p.HasBall: 0}\n"
       "transitions:\n  t1: {in: [a.Kick], inhibit: [p.HasBall], out: [a.Wait]}\n",
-      "m.yaml:5: error: task model 'Plan': transition 't1' has an inhibitor arc from predicate 'p.HasBall'; test its "
+      "m.yaml:5: error: task model 'Plan': transition 't1' has an inhibitor arc from predicate "
+      "'p.HasBall'; test its "
       "negation instead (Def. 3.4.1, rule 2)");
 }
 
 TEST(ModelRules, TaskPlansAreOrdinaryPetriNets) {
-  expect_model_error("name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0}\n"
-                     "transitions:\n  t1: {rate: 2, in: [a.Kick], out: [a.Wait]}\n",
-                     "m.yaml:5: error: task model 'Plan': transition 't1' has a rate; a task plan is an ordinary "
-                     "Petri net of immediate transitions (Def. 3.4.1)");
-  expect_model_error("name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0}\n"
-                     "transitions:\n  t1: {priority: 3, in: [a.Kick], out: [a.Wait]}\n",
-                     "m.yaml:5: error: task model 'Plan': transition 't1' has a priority; priorities come from the "
-                     "task's layer in the expansion (§5.1.4)");
+  expect_model_error(
+      "name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0}\n"
+      "transitions:\n  t1: {rate: 2, in: [a.Kick], out: [a.Wait]}\n",
+      "m.yaml:5: error: task model 'Plan': transition 't1' has a rate; a task plan is an ordinary "
+      "Petri net of immediate transitions (Def. 3.4.1)");
+  expect_model_error(
+      "name: Plan\nkind: task\nplaces: {a.Kick: 1, a.Wait: 0}\n"
+      "transitions:\n  t1: {priority: 3, in: [a.Kick], out: [a.Wait]}\n",
+      "m.yaml:5: error: task model 'Plan': transition 't1' has a priority; priorities come from "
+      "the "
+      "task's layer in the expansion (§5.1.4)");
 }
 
 TEST(ModelRules, CountersBelongToCommunicationActions) {
-  expect_model_error("name: Plan\nkind: task\nplaces: {a.Kick: 1, c.Listeners: 0}\n",
-                     "m.yaml:3: error: task model 'Plan': place 'c.Listeners' is a counter place; counter places "
-                     "belong to communication actions only (§2.4.5)");
+  expect_model_error(
+      "name: Plan\nkind: task\nplaces: {a.Kick: 1, c.Listeners: 0}\n",
+      "m.yaml:3: error: task model 'Plan': place 'c.Listeners' is a counter place; counter places "
+      "belong to communication actions only (§2.4.5)");
 }
 
 TEST(ModelRules, TemplateTagRemarks) {
-  expect_model_error("name: RxPlan\nkind: task\nplaces:\n  a.RxKick: 1\n  p.(&all)(|all)HasBall: 0\n",
-                     "m.yaml:5: error: task model 'RxPlan': place 'p.(&all)(|all)HasBall' has more than one template "
-                     "tag (Remark 4.2.1)");
-  expect_model_error("name: Plan\nkind: task\nplaces:\n  a.Kick: 1\n  p.(&!Rx)HasBall: 0\n",
-                     "m.yaml:5: error: task model 'Plan': place 'p.(&!Rx)HasBall' uses a robot tag but the model "
-                     "name 'Plan' is not a template; name it with 'Rx' (Remark 4.2.4)");
+  expect_model_error(
+      "name: RxPlan\nkind: task\nplaces:\n  a.RxKick: 1\n  p.(&all)(|all)HasBall: 0\n",
+      "m.yaml:5: error: task model 'RxPlan': place 'p.(&all)(|all)HasBall' has more than one "
+      "template "
+      "tag (Remark 4.2.1)");
+  expect_model_error(
+      "name: Plan\nkind: task\nplaces:\n  a.Kick: 1\n  p.(&!Rx)HasBall: 0\n",
+      "m.yaml:5: error: task model 'Plan': place 'p.(&!Rx)HasBall' uses a robot tag but the model "
+      "name 'Plan' is not a template; name it with 'Rx' (Remark 4.2.4)");
 }
 
 TEST(ModelRules, ModelKindIsChecked) {
-  expect_model_error("name: Plan\nkind: plan\nplaces: {a.Kick: 1}\n",
-                     "m.yaml:2: error: model 'Plan' has kind 'plan'; expected environment, action or task");
+  expect_model_error(
+      "name: Plan\nkind: plan\nplaces: {a.Kick: 1}\n",
+      "m.yaml:2: error: model 'Plan' has kind 'plan'; expected environment, action or task");
 }
 
 // ---------------------------------------------------------------------------- templates
 
-Model template_model(const std::string& yaml) { return read_model_text(yaml, "t.yaml").front(); }
+Model template_model(const std::string& yaml) {
+  return read_model_text(yaml, "t.yaml").front();
+}
 
 const char* kRoleSupporter = R"(
 name: RxRole_Supporter
@@ -138,7 +157,8 @@ std::set<std::string> place_labels(const Net& net) {
   return out;
 }
 
-std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> transitions_of(const Net& net) {
+std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> transitions_of(
+    const Net& net) {
   std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> out;
   for (const Transition& t : net.transitions()) {
     auto& [in, read] = out[t.id];
@@ -153,9 +173,9 @@ TEST(Templates, RoleSupporterForThreeRobotsIsFig4_8) {
   ASSERT_EQ(models.size(), 3u);
   const Model& r1 = models[0];
   EXPECT_EQ(r1.name, "R1Role_Supporter");
-  EXPECT_EQ(place_labels(r1.net), (std::set<std::string>{"t.R1Move_To_Empty_Spot", "t.R1Get_Ball",
-                                                         "p.NOT_R2CloseToBall", "p.NOT_R3CloseToBall",
-                                                         "p.R2CloseToBall", "p.R3CloseToBall"}));
+  EXPECT_EQ(place_labels(r1.net),
+            (std::set<std::string>{"t.R1Move_To_Empty_Spot", "t.R1Get_Ball", "p.NOT_R2CloseToBall",
+                                   "p.NOT_R3CloseToBall", "p.R2CloseToBall", "p.R3CloseToBall"}));
   using Arcs = std::pair<std::set<std::string>, std::set<std::string>>;
   const std::map<std::string, Arcs> expected = {
       {"go", {{"t.R1Move_To_Empty_Spot"}, {"p.NOT_R2CloseToBall", "p.NOT_R3CloseToBall"}}},
@@ -195,10 +215,12 @@ transitions:
 )");
   const auto r = instantiate(any, {"R1", "R2", "R3"});
   const Net& n = r[1].net;  // R2
-  EXPECT_EQ(place_labels(n), (std::set<std::string>{"a.R2Wait", "a.R2Go", "p.R1HasBall", "p.R2HasBall",
-                                                    "p.R3HasBall", "p.R1SeeBall", "p.R2SeeBall", "p.R3SeeBall"}));
+  EXPECT_EQ(place_labels(n),
+            (std::set<std::string>{"a.R2Wait", "a.R2Go", "p.R1HasBall", "p.R2HasBall",
+                                   "p.R3HasBall", "p.R1SeeBall", "p.R2SeeBall", "p.R3SeeBall"}));
   EXPECT_EQ(n.transition_count(), 3u);  // one per robot that may have the ball
-  for (const Transition& t : n.transitions()) EXPECT_EQ(t.tests.size(), 4u);  // HasBall of one + SeeBall of all
+  for (const Transition& t : n.transitions())
+    EXPECT_EQ(t.tests.size(), 4u);  // HasBall of one + SeeBall of all
   const Model pair = template_model(R"(
 name: RxTells!Rx.News
 kind: environment
@@ -209,12 +231,14 @@ transitions:
   const auto pairs = instantiate(pair, {"R1", "R2", "R3"});
   std::set<std::string> names;
   for (const Model& m : pairs) names.insert(m.name);
-  EXPECT_EQ(names, (std::set<std::string>{"R1TellsR2News", "R1TellsR3News", "R2TellsR1News", "R2TellsR3News",
-                                          "R3TellsR1News", "R3TellsR2News"}));
-  EXPECT_EQ(place_labels(pairs[0].net), (std::set<std::string>{"p.R1Knows", "p.R2Heard", "p.NOT_R2Heard"}));
+  EXPECT_EQ(names, (std::set<std::string>{"R1TellsR2News", "R1TellsR3News", "R2TellsR1News",
+                                          "R2TellsR3News", "R3TellsR1News", "R3TellsR2News"}));
+  EXPECT_EQ(place_labels(pairs[0].net),
+            (std::set<std::string>{"p.R1Knows", "p.R2Heard", "p.NOT_R2Heard"}));
 }
 
-// ---------------------------------------------------------------------------- complement, active sets
+// ---------------------------------------------------------------------------- complement, active
+// sets
 
 TEST(Complement, CompletesACompactRollingBall) {
   // Fig. 3.3 drawn compactly; Alg. 5.1.1 adds the negations and their arcs (Fig. 3.2).
@@ -229,7 +253,8 @@ transitions:
   const Net c = complement(ball);
   EXPECT_EQ(c.place_count(), 6u);
   const auto arcs = transitions_of(c);
-  EXPECT_EQ(arcs.at("t1").first, (std::set<std::string>{"p.BallMovingFast", "p.NOT_BallMovingSlow"}));
+  EXPECT_EQ(arcs.at("t1").first,
+            (std::set<std::string>{"p.BallMovingFast", "p.NOT_BallMovingSlow"}));
   const Transition& t1 = c.transition(*c.find_transition("t1"));
   std::set<std::string> out;
   for (const Arc& a : t1.outputs) out.insert(c.place(a.place).label);
@@ -253,15 +278,18 @@ transitions:
   ASSERT_EQ(active.markings.size(), 2u);
   std::vector<std::string> names;
   for (PlaceIndex p : active.places) names.push_back(c.place(p).id);
-  EXPECT_EQ(names, (std::vector<std::string>{"a.Move2Ball", "a.CatchBall", "NOT_a.Move2Ball", "NOT_a.CatchBall"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"a.Move2Ball", "a.CatchBall", "NOT_a.Move2Ball",
+                                             "NOT_a.CatchBall"}));
   EXPECT_EQ(active.markings[0], (std::vector<Tokens>{1, 0, 0, 1}));
   EXPECT_EQ(active.markings[1], (std::vector<Tokens>{0, 1, 1, 0}));
   try {
     complement(template_model("name: T\nkind: task\nplaces: {a.Kick: 2}\n"));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "t.yaml:3: error: task model 'T': place 'a.Kick' starts with 2 tokens; the expansion "
-                           "needs safe models (§5.1)");
+    EXPECT_STREQ(
+        e.what(),
+        "t.yaml:3: error: task model 'T': place 'a.Kick' starts with 2 tokens; the expansion "
+        "needs safe models (§5.1)");
   }
 }
 
@@ -281,7 +309,8 @@ void check_guiding_principles(const std::string& scenario, const std::vector<std
     ++tasks;
     std::set<std::vector<Tokens>> active(inst.active.begin(), inst.active.end());
     std::vector<Tokens> empty;
-    for (PlaceIndex p : inst.places) empty.push_back(e.net.place(p).label.rfind("NOT_", 0) == 0 ? 1 : 0);
+    for (PlaceIndex p : inst.places)
+      empty.push_back(e.net.place(p).label.rfind("NOT_", 0) == 0 ? 1 : 0);
     auto reduced = [&](StateIndex s) {
       std::vector<Tokens> v;
       for (PlaceIndex p : inst.places) {
@@ -295,14 +324,16 @@ void check_guiding_principles(const std::string& scenario, const std::vector<std
     for (StateIndex s = 0; s < r.graph.size(); ++s) {
       const bool enabled = r.graph.tokens(s, *inst.macro) > 0;
       if (enabled) {
-        EXPECT_TRUE(active.count(reduced(s))) << inst.name << ": reduced marking outside the active set";
+        EXPECT_TRUE(active.count(reduced(s)))
+            << inst.name << ": reduced marking outside the active set";
       } else {
         EXPECT_EQ(reduced(s), empty) << inst.name << ": disabled task holds tokens";
       }
       if (!enabled) {
         for (StateIndex t : r.graph.successors(s))
           if (r.graph.tokens(t, *inst.macro) > 0)
-            EXPECT_EQ(reduced(t), inst.active[0]) << inst.name << ": not started in its initial reduced marking";
+            EXPECT_EQ(reduced(t), inst.active[0])
+                << inst.name << ": not started in its initial reduced marking";
       }
     }
   }
@@ -365,10 +396,14 @@ TEST(Communication, DeterministicPassSucceedsWithTheMessage) {
   // Table 6.2 and any other (λs, λf): P(plan success) = λs / (λs + λf).
   for (int row = 1; row <= 5; ++row) {
     const double s[] = {1, 1, 10, 10, 10}, f[] = {1, 10, 1, 10, 10};
-    EXPECT_NEAR(pass_success({"row=" + std::to_string(row)}), s[row - 1] / (s[row - 1] + f[row - 1]), 1e-9) << row;
+    EXPECT_NEAR(pass_success({"row=" + std::to_string(row)}),
+                s[row - 1] / (s[row - 1] + f[row - 1]), 1e-9)
+        << row;
   }
-  for (const auto& [s, f] : std::vector<std::pair<double, double>>{{0.3, 2.7}, {5, 0.01}, {123.4, 56.7}})
-    EXPECT_NEAR(pass_success({"comm.success_rate=" + format_double(s), "comm.failure_rate=" + format_double(f)}),
+  for (const auto& [s, f] :
+       std::vector<std::pair<double, double>>{{0.3, 2.7}, {5, 0.01}, {123.4, 56.7}})
+    EXPECT_NEAR(pass_success({"comm.success_rate=" + format_double(s),
+                              "comm.failure_rate=" + format_double(f)}),
                 s / (s + f), 1e-9);
   // The fault-injector form converts the scenario's rates: the loss alone keeps the delay.
   EXPECT_NEAR(pass_success({"comm.loss=0.3"}), 0.7, 1e-9);
@@ -431,14 +466,16 @@ TEST(ThesisScenarios, ThePassHoldsItsOwnChecks) {
 TEST(ThesisScenarios, SingleRobotBaseSetup) {
   std::map<std::string, std::vector<double>> goal;
   for (const char* task : {"Shoot_First", "Shoot_50_50", "Shoot_Later"}) {
-    const ScenarioNet sn = build_scenario(load_scenario(thesis("score_goal.yaml"), {std::string("task=") + task}));
+    const ScenarioNet sn =
+        build_scenario(load_scenario(thesis("score_goal.yaml"), {std::string("task=") + task}));
     AnalysisRequest request;
     request.measures = sn.measures;
     request.times = {1, 20};
     const AnalysisResult r = analyse(sn.expanded.net, request);
     ASSERT_TRUE(r.logic);
     EXPECT_TRUE(r.logic->safe()) << task;
-    for (const Verdict& v : thesis_checks(sn.expanded, &*r.logic)) EXPECT_TRUE(v.holds) << task << ": " << v.name << " " << v.detail;
+    for (const Verdict& v : thesis_checks(sn.expanded, &*r.logic))
+      EXPECT_TRUE(v.holds) << task << ": " << v.name << " " << v.detail;
     // Every deadlock is a goal in the opponent goal.
     const PlaceIndex scored = *sn.expanded.net.find_place("p.BallOppGoal");
     std::size_t deadlocks = 0;
@@ -461,7 +498,8 @@ TEST(ThesisScenarios, SingleRobotBaseSetup) {
 TEST(ThesisScenarios, UncontrolledBallAllowsOwnGoals) {
   std::map<std::string, double> own, opp;
   for (const char* task : {"Shoot_First", "Shoot_50_50", "Shoot_Later"}) {
-    const AnalysisResult r = run_scenario("score_goal_uncontrolled_ball.yaml", {std::string("task=") + task});
+    const AnalysisResult r =
+        run_scenario("score_goal_uncontrolled_ball.yaml", {std::string("task=") + task});
     own[task] = testing::measure(r, "own_goal").steady[0];
     opp[task] = testing::measure(r, "goal").steady[0];
     EXPECT_NEAR(own[task] + opp[task], 1.0, 1e-9);
@@ -476,7 +514,10 @@ TEST(ThesisScenarios, UncontrolledBallAllowsOwnGoals) {
 TEST(ThesisScenarios, ObservationFailuresLowerTheScore) {
   std::map<std::string, double> goal;
   for (const char* o : {"none", "delay", "larger_delay", "errors", "larger_errors"})
-    goal[o] = testing::measure(run_scenario("score_goal_observation.yaml", {std::string("observation=") + o}), "goal").steady[0];
+    goal[o] =
+        testing::measure(
+            run_scenario("score_goal_observation.yaml", {std::string("observation=") + o}), "goal")
+            .steady[0];
   // Fig. 6.10: a small delay barely matters; larger delays and larger errors do.
   EXPECT_LT(goal["none"] - goal["delay"], 0.02);
   EXPECT_GT(goal["delay"], goal["larger_delay"]);
@@ -492,8 +533,8 @@ TEST(ThesisScenarios, CoordinatedSoccerTable6_4) {
     EXPECT_EQ(r.logic->deadlocks, 0u) << c;  // the ball reset keeps the game going
     two[c] = testing::measure(r, "catchers_2").steady[0];
     three[c] = testing::measure(r, "catchers_3").steady[0];
-    const double sum = testing::measure(r, "catchers_0").steady[0] + testing::measure(r, "catchers_1").steady[0] +
-                       two[c] + three[c];
+    const double sum = testing::measure(r, "catchers_0").steady[0] +
+                       testing::measure(r, "catchers_1").steady[0] + two[c] + three[c];
     EXPECT_NEAR(sum, 1.0, 1e-9) << c;
   }
   EXPECT_EQ(two["A"], 0.0);
@@ -508,7 +549,8 @@ TEST(ThesisScenarios, CoordinatedSoccerTable6_4) {
 
 // ---------------------------------------------------------------------------- scenario errors
 
-void expect_scenario_error(const std::string& file, const std::vector<std::string>& sets, const std::string& message) {
+void expect_scenario_error(const std::string& file, const std::vector<std::string>& sets,
+                           const std::string& message) {
   try {
     build_scenario(load_scenario(file, sets));
     FAIL() << "accepted";
@@ -520,18 +562,23 @@ void expect_scenario_error(const std::string& file, const std::vector<std::strin
 TEST(ScenarioErrors, OverridesAreChecked) {
   expect_scenario_error(thesis("pass.yaml"), {"row=9"},
                         "--set: error: no variant '9' of 'row'; expected one of: 1, 2, 3, 4, 5");
-  expect_scenario_error(thesis("pass.yaml"), {"speed=3"},
-                        "--set: error: unknown key 'speed'; documented keys: comm.model, comm.success_rate, "
-                        "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
-                        "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
-  expect_scenario_error(thesis("pass.yaml"), {"rowthree"}, "--set: error: 'rowthree' must be KEY=VALUE");
-  expect_scenario_error(thesis("pass.yaml"), {"comm.loss=1.5"}, thesis("pass.yaml") + ":1: error: loss 1.5 must be in [0, 1]");
+  expect_scenario_error(
+      thesis("pass.yaml"), {"speed=3"},
+      "--set: error: unknown key 'speed'; documented keys: comm.model, comm.success_rate, "
+      "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
+      "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+  expect_scenario_error(thesis("pass.yaml"), {"rowthree"},
+                        "--set: error: 'rowthree' must be KEY=VALUE");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.loss=1.5"},
+                        thesis("pass.yaml") + ":1: error: loss 1.5 must be in [0, 1]");
   expect_scenario_error(thesis("pass.yaml"), {"rates.RxKick.s9=2"},
-                        thesis("pass.yaml") + ":1: error: 'RxKick.s9' names no transition of any model (expected "
-                                              "MODEL.TRANSITION)");
+                        thesis("pass.yaml") +
+                            ":1: error: 'RxKick.s9' names no transition of any model (expected "
+                            "MODEL.TRANSITION)");
   expect_scenario_error(thesis("pass.yaml"), {"comm.model=telepathy"},
-                        thesis("pass.yaml") + ":1: error: communication model 'telepathy'; expected instantaneous, "
-                                              "delay or delay_loss");
+                        thesis("pass.yaml") +
+                            ":1: error: communication model 'telepathy'; expected instantaneous, "
+                            "delay or delay_loss");
 }
 
 }  // namespace
@@ -541,12 +588,15 @@ namespace tasknet::analysis {
 namespace {
 
 // A scenario written to a temporary directory, with its model file next to it.
-std::string write_scenario(const std::string& name, const std::string& models, const std::string& scenario) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-framework-" + std::to_string(::getpid()));
+std::string write_scenario(const std::string& name, const std::string& models,
+                           const std::string& scenario) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("tasknet-framework-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / (name + "-models.yaml")) << models;
-  std::ofstream(dir / (name + ".yaml")) << "format: tasknet-scenario/1\nmodels: [" << name << "-models.yaml]\n"
-                                        << scenario;
+  std::ofstream(dir / (name + ".yaml"))
+      << "format: tasknet-scenario/1\nmodels: [" << name << "-models.yaml]\n"
+      << scenario;
   return (dir / (name + ".yaml")).string();
 }
 
@@ -574,9 +624,12 @@ models:
 )",
                                           "robots: [R1, R2]\nbase: R1Talk\n");
   const std::string models = std::filesystem::path(file).parent_path() / "badname-models.yaml";
-  expect_scenario_error(file, {},
-                        models + ":6: error: communication action place 'm.Hello' in 'R1Talk' must be named "
-                                 "m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> with robots of the scenario (§4.3)");
+  expect_scenario_error(
+      file, {},
+      models +
+          ":6: error: communication action place 'm.Hello' in 'R1Talk' must be named "
+          "m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> with robots of the scenario "
+          "(§4.3)");
 }
 
 TEST(CommunicationRules, ARobotRunsOnlyItsOwnCommunicationActions) {
@@ -589,15 +642,18 @@ models:
 )",
                                           "robots: [R1, R2]\nbase: R2Talk\n");
   const std::string models = std::filesystem::path(file).parent_path() / "badrobot-models.yaml";
-  expect_scenario_error(file, {},
-                        models + ":6: error: communication action place 'm.R1SendR2_Hello' is in a task of robot R2; "
-                                 "only R1 can run it (§4.3)");
+  expect_scenario_error(
+      file, {},
+      models +
+          ":6: error: communication action place 'm.R1SendR2_Hello' is in a task of robot R2; "
+          "only R1 can run it (§4.3)");
 }
 
 TEST(CommunicationRules, AMessageReachesAListeningReceiver) {
-  const std::string file = write_scenario("talk", kTalk,
-                                          "robots: [R1, R2]\nbase: Both\ncomm: {model: delay_loss, loss: 0.25, delay_rate: 3}\n"
-                                          "measures: {heard: R2GotR1_Hello}\n");
+  const std::string file = write_scenario(
+      "talk", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm: {model: delay_loss, loss: 0.25, delay_rate: 3}\n"
+      "measures: {heard: R2GotR1_Hello}\n");
   const ScenarioNet sn = build_scenario(load_scenario(file));
   AnalysisRequest request;
   request.measures = sn.measures;
@@ -618,16 +674,26 @@ TEST(CommunicationRules, AMessageReachesAListeningReceiver) {
 TEST(ScenarioErrors, UnknownModelsAndPredicates) {
   const std::string file = write_scenario("unknown", kTalk, "robots: [R1, R2]\nbase: Nobody\n");
   expect_scenario_error(file, {}, file + ":4: error: no model named 'Nobody'");
-  const std::string pred = write_scenario("pred", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [Raining]\n");
-  expect_scenario_error(pred, {}, pred + ":1: error: initial predicate 'Raining' is not used by any model");
-  const std::string notp = write_scenario("notp", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [NOT_Raining]\n");
-  expect_scenario_error(notp, {}, notp + ":5: error: initial predicate 'NOT_Raining': list the true predicates only; "
-                                         "NOT_ places are completed");
-  const std::string key = write_scenario("key", kTalk, "robots: [R1, R2]\nbase: Both\nweather: sunny\n");
-  expect_scenario_error(key, {}, key + ":5: error: unknown key 'weather' in the scenario; expected one of: "
-                                       "assumptions, base, comm, description, environment, episodes, format, "
-                                       "initial, measures, models, name, rates, robots, selected_variants, source, "
-                                       "times, variants, weights");
+  const std::string pred =
+      write_scenario("pred", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [Raining]\n");
+  expect_scenario_error(pred, {},
+                        pred + ":1: error: initial predicate 'Raining' is not used by any model");
+  const std::string notp =
+      write_scenario("notp", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [NOT_Raining]\n");
+  expect_scenario_error(
+      notp, {},
+      notp +
+          ":5: error: initial predicate 'NOT_Raining': list the true predicates only; "
+          "NOT_ places are completed");
+  const std::string key =
+      write_scenario("key", kTalk, "robots: [R1, R2]\nbase: Both\nweather: sunny\n");
+  expect_scenario_error(
+      key, {},
+      key +
+          ":5: error: unknown key 'weather' in the scenario; expected one of: "
+          "assumptions, base, comm, description, environment, episodes, format, "
+          "initial, measures, models, name, rates, robots, selected_variants, source, "
+          "times, variants, weights");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // Identification (thesis ch. 7): the collection actions of Table 7.1, the estimation of §7.2 on
 // records whose rates are known, and the identified models and scenario.
+#include "tasknet/analysis/identification.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,12 +12,12 @@
 #include <random>
 
 #include "tasknet/analysis/analyse.hpp"
-#include "tasknet/analysis/identification.hpp"
 
 namespace tasknet::analysis {
 namespace {
 
-const std::string kScenario = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/identification.yaml";
+const std::string kScenario =
+    std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/identification.yaml";
 
 std::vector<std::string> names(const std::vector<Condition>& cs) {
   std::vector<std::string> out;
@@ -33,7 +35,8 @@ TEST(Identification, CollectionActionsCarryTheConditionsOfTable71) {
   EXPECT_EQ(names(actions[2].running), (std::vector<std::string>{"IsBehindBall", "SeeBall"}));
   EXPECT_EQ(names(actions[2].desired), std::vector<std::string>{"HasBall"});
   EXPECT_EQ(actions[3].name, "Dribble2Goal");
-  EXPECT_EQ(names(actions[3].desired), (std::vector<std::string>{"NearOppGoal", "BallNearOppGoal", "Aimable2Score"}));
+  EXPECT_EQ(names(actions[3].desired),
+            (std::vector<std::string>{"NearOppGoal", "BallNearOppGoal", "Aimable2Score"}));
   EXPECT_EQ(names(actions[5].running), (std::vector<std::string>{"HasBall", "GoalOpportunity"}));
 }
 
@@ -47,7 +50,8 @@ TEST(Identification, ThePredicatesAreTheScenariosListAndTheRunningConditions) {
 }
 
 std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-identification-" + name + "-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tasknet-identification-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -61,8 +65,11 @@ TEST(Identification, AnUnknownPredicateIsAnErrorNamingIt) {
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   text.replace(text.find("predicates: [BallOwnGoal,"), 25, "predicates: [BallInOrbit,");
-  text.replace(text.find("models: [models/"), 16, "models: [" + std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/models/");
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(text.find("[BallInOrbit")), '\n'));
+  text.replace(text.find("models: [models/"), 16,
+               "models: [" + std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/models/");
+  const int line =
+      1 + static_cast<int>(std::count(
+              text.begin(), text.begin() + static_cast<long>(text.find("[BallInOrbit")), '\n'));
   const auto file = dir / "s.yaml";
   std::ofstream(file) << text;
   const Scenario s = load_scenario(file.string());
@@ -73,20 +80,24 @@ TEST(Identification, AnUnknownPredicateIsAnErrorNamingIt) {
     error = format_diagnostic(e.where(), e.message());
   }
   std::filesystem::remove_all(dir);
-  EXPECT_EQ(error, file.string() + ":" + std::to_string(line) + ": error: 'episodes.predicates': the scenario's net has no predicate named 'BallInOrbit'");
+  EXPECT_EQ(error, file.string() + ":" + std::to_string(line) +
+                       ": error: 'episodes.predicates': the scenario's net has no predicate named "
+                       "'BallInOrbit'");
 }
 
-CollectedObservation at(double t, std::vector<std::string> state, std::string action, bool selected = false) {
+CollectedObservation at(double t, std::vector<std::string> state, std::string action,
+                        bool selected = false) {
   return {t, std::move(state), std::move(action), selected};
 }
 
 TEST(Identification, RatesAreOccurrencesOverExposure) {
   const std::vector<CollectionAction> actions = {{"Go", {}, {{"B", true}}}, {"Wait", {}, {}}};
-  // Episode 1: in {A} under Go for 2 s, then {A,B}; Wait for 1 s without change; back to {A} after 0.5 s.
-  // Episode 2: {A} under Go for 1 s, then {A,B}; a change while nothing ran.
+  // Episode 1: in {A} under Go for 2 s, then {A,B}; Wait for 1 s without change; back to {A} after
+  // 0.5 s. Episode 2: {A} under Go for 1 s, then {A,B}; a change while nothing ran.
   const std::vector<CollectedEpisode> episodes = {
-      {1, {at(0, {"A"}, "Go", true), at(2, {"A", "B"}, "Wait", true), at(3, {"A", "B"}, "Wait"), at(3.5, {"A"}, "Go", true),
-           at(4, {"A"}, "Go")}},
+      {1,
+       {at(0, {"A"}, "Go", true), at(2, {"A", "B"}, "Wait", true), at(3, {"A", "B"}, "Wait"),
+        at(3.5, {"A"}, "Go", true), at(4, {"A"}, "Go")}},
       {2, {at(0, {"A"}, "Go", true), at(1, {"A", "B"}, ""), at(1.5, {}, "")}}};
   const Identification id = identify({"A", "B"}, actions, episodes);
   ASSERT_EQ(id.actions.size(), 2u);
@@ -128,8 +139,9 @@ TEST(Identification, RatesOfAKnownChainAreRecovered) {
       ep.observations.push_back(at(t, state, "Act", ep.observations.empty()));
       if (state.empty()) {
         t += exp_rate(rng) / 2.5;
-        state = std::uniform_real_distribution<double>(0, 2.5)(rng) < 2 ? std::vector<std::string>{"A"}
-                                                                       : std::vector<std::string>{"B"};
+        state = std::uniform_real_distribution<double>(0, 2.5)(rng) < 2
+                    ? std::vector<std::string>{"A"}
+                    : std::vector<std::string>{"B"};
       } else if (state == std::vector<std::string>{"A"}) {
         t += exp_rate(rng) / 1.0;
         state.clear();
@@ -144,12 +156,14 @@ TEST(Identification, RatesOfAKnownChainAreRecovered) {
   const IdentifiedAction& a = id.actions[0];
   auto rate = [&](std::vector<bool> from, std::vector<bool> to) {
     for (const IdentifiedEvent& ev : a.events)
-      if (a.states[ev.from] == from && a.states[ev.to] == to) return std::make_pair(ev.rate, ev.count);
+      if (a.states[ev.from] == from && a.states[ev.to] == to)
+        return std::make_pair(ev.rate, ev.count);
     return std::make_pair(0.0, std::uint64_t{0});
   };
-  for (const auto& [from, to, expected] : {std::make_tuple(std::vector<bool>{false, false}, std::vector<bool>{true, false}, 2.0),
-                                          std::make_tuple(std::vector<bool>{false, false}, std::vector<bool>{false, true}, 0.5),
-                                          std::make_tuple(std::vector<bool>{true, false}, std::vector<bool>{false, false}, 1.0)}) {
+  for (const auto& [from, to, expected] :
+       {std::make_tuple(std::vector<bool>{false, false}, std::vector<bool>{true, false}, 2.0),
+        std::make_tuple(std::vector<bool>{false, false}, std::vector<bool>{false, true}, 0.5),
+        std::make_tuple(std::vector<bool>{true, false}, std::vector<bool>{false, false}, 1.0)}) {
     const auto [r, n] = rate(from, to);
     ASSERT_GT(n, 100u);
     EXPECT_NEAR(r, expected, 4 * expected / std::sqrt(static_cast<double>(n)));
@@ -158,10 +172,12 @@ TEST(Identification, RatesOfAKnownChainAreRecovered) {
 }
 
 TEST(Identification, IdentifiedModelsFollowFigure72AndTheThesisRules) {
-  const std::vector<CollectionAction> actions = {{"CatchBall", {{"SeeBall", true}}, {{"HasBall", true}}}};
+  const std::vector<CollectionAction> actions = {
+      {"CatchBall", {{"SeeBall", true}}, {{"HasBall", true}}}};
   const std::vector<CollectedEpisode> episodes = {
       {1, {at(0, {"SeeBall"}, "CatchBall", true), at(1.25, {"SeeBall", "HasBall"}, "CatchBall")}}};
-  const std::vector<Model> models = identified_action_models(identify({"SeeBall", "HasBall"}, actions, episodes));
+  const std::vector<Model> models =
+      identified_action_models(identify({"SeeBall", "HasBall"}, actions, episodes));
   ASSERT_EQ(models.size(), 1u);
   const Net& net = models[0].net;
   ASSERT_EQ(net.transition_count(), 1u);
@@ -203,14 +219,18 @@ TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsT
       {1,
        {at(0, base, "MoveBehindBall", true), at(1, with({"IsBehindBall"}), "CatchBall", true),
         at(2, with({"IsBehindBall", "HasBall"}), "Dribble2Goal", true),
-        at(4, {"SeeBall", "BallNearOppGoal", "NearOppGoal", "NearBall", "HasBall", "IsBehindBall", "GoalOpportunity",
-               "Aimable2Score"},
+        at(4,
+           {"SeeBall", "BallNearOppGoal", "NearOppGoal", "NearBall", "HasBall", "IsBehindBall",
+            "GoalOpportunity", "Aimable2Score"},
            "Kick2Goal", true),
-        at(4.5, {"SeeBall", "BallOppGoal", "NearOppGoal", "IsBehindBall", "GoalOpportunity", "Aimable2Score"},
+        at(4.5,
+           {"SeeBall", "BallOppGoal", "NearOppGoal", "IsBehindBall", "GoalOpportunity",
+            "Aimable2Score"},
            "MoveBehindBall", true)}}};
   const Identification id = identify(predicates, actions, episodes);
   const auto dir = temp_dir("scenario");
-  const IdentifiedScenario files = identified_scenario(original, net.expanded, id, "identified-models.yaml");
+  const IdentifiedScenario files =
+      identified_scenario(original, net.expanded, id, "identified-models.yaml");
   std::ofstream(dir / "identified-models.yaml") << files.models;
   std::ofstream(dir / "scenario.yaml") << files.scenario;
   const Scenario identified = load_scenario((dir / "scenario.yaml").string(), {"task=Shoot_Later"});
@@ -221,7 +241,8 @@ TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsT
   bool environment_transition = false, identified_transition = false;
   for (const Origin& o : identified_net.expanded.transition_origin) {
     environment_transition = environment_transition || o.role == Role::kEnvironment;
-    identified_transition = identified_transition || (o.role == Role::kAction && o.model == "Dribble2Goal");
+    identified_transition =
+        identified_transition || (o.role == Role::kAction && o.model == "Dribble2Goal");
   }
   EXPECT_FALSE(environment_transition);
   EXPECT_TRUE(identified_transition);
@@ -234,7 +255,6 @@ TEST(Identification, TheIdentifiedScenarioAnalysesTheTaskWithoutTheEnvironmentsT
   EXPECT_NEAR(r.measures.front().steady[0], 1.0, 1e-12);
   std::filesystem::remove_all(dir);
 }
-
 
 // ---------------------------------------------------------------------------- teams
 
@@ -262,7 +282,8 @@ TeamScope scope() {
   return s;
 }
 
-RecordedStep step(double t, std::vector<std::uint32_t> changed, std::vector<std::string> actions = {"R1Push", "R2Watch"}) {
+RecordedStep step(double t, std::vector<std::uint32_t> changed,
+                  std::vector<std::string> actions = {"R1Push", "R2Watch"}) {
   return {t, std::move(changed), std::move(actions), {false, false}};
 }
 
@@ -277,7 +298,8 @@ TEST(TeamIdentification, EachChangeIsTheRobotWhoseActionMadeIt) {
   // explain: the shared predicates go to the robot whose action is about them (R1).
   RecordedEpisode e;
   e.initial = {true, false, false, false};
-  e.steps = {team::step(0, {}), team::step(2, {0, 1, 3}), team::step(3, {2}), team::step(4, {0, 1})};
+  e.steps = {team::step(0, {}), team::step(2, {0, 1, 3}), team::step(3, {2}),
+             team::step(4, {0, 1})};
   e.steps[0].started = {true, true};
   e.end = 5;
   record.episodes = {e};
@@ -316,7 +338,9 @@ TEST(TeamIdentification, AnErlangDurationIsRecovered) {
     std::gamma_distribution<double> erlang(k, 2.0 / k);
     std::vector<CollectedEpisode> episodes;
     const int n = 600;
-    for (int e = 0; e < n; ++e) episodes.push_back({static_cast<std::uint64_t>(e), {at(0, {}, "Go", true), at(erlang(rng), {"B"}, "Go")}});
+    for (int e = 0; e < n; ++e)
+      episodes.push_back(
+          {static_cast<std::uint64_t>(e), {at(0, {}, "Go", true), at(erlang(rng), {"B"}, "Go")}});
     const Identification id = identify({"B"}, {{"Go", {}, {{"B", true}}}}, episodes);
     const IdentifiedStay& stay = id.actions[0].stays[0];
     if (k == 1) {
@@ -342,7 +366,8 @@ TEST(TeamIdentification, TwoGroupsOfStaysGetTwoBranches) {
   std::vector<CollectedEpisode> episodes;
   for (int e = 0; e < 400; ++e) {
     const double t = e % 2 ? fast(rng) : slow(rng);
-    episodes.push_back({static_cast<std::uint64_t>(e), {at(0, {}, "Go", true), at(t, {"B"}, "Go")}});
+    episodes.push_back(
+        {static_cast<std::uint64_t>(e), {at(0, {}, "Go", true), at(t, {"B"}, "Go")}});
   }
   const Identification id = identify({"B"}, {{"Go", {}, {{"B", true}}}}, episodes);
   const PhaseType& fit = id.actions[0].stays[0].fit;
@@ -380,8 +405,9 @@ TEST(TeamIdentification, TemplateInstancesArePooledUnlessTheTestRejects) {
       RecordedEpisode ep;
       ep.initial = {false, false};
       ep.steps = {{0, {}, {"R1Work", "R2Work"}, {true, true}}};
-      for (const auto& [t, p] : t1 < t2 ? std::vector<std::pair<double, std::uint32_t>>{{t1, 0}, {t2, 1}}
-                                        : std::vector<std::pair<double, std::uint32_t>>{{t2, 1}, {t1, 0}})
+      for (const auto& [t, p] :
+           t1 < t2 ? std::vector<std::pair<double, std::uint32_t>>{{t1, 0}, {t2, 1}}
+                   : std::vector<std::pair<double, std::uint32_t>>{{t2, 1}, {t1, 0}})
         ep.steps.push_back({t, {p}, {"R1Work", "R2Work"}, {false, false}});
       ep.end = std::max(t1, t2);
       record.episodes.push_back(ep);

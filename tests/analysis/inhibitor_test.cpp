@@ -68,8 +68,8 @@ TEST(InhibitorArcs, ABoundedNetIsNotCalledUnbounded) {
   const Net net = testing::net_from_yaml(kNet);
   const Independent x = independent();
   const std::vector<double> times = {0.5, 2, 10};
-  const AnalysisResult r =
-      testing::run(net, {"full=#Buffer >= 5", "busy=#Busy > 0", "buffer=E[#Buffer]", "rate=T(take)"}, times);
+  const AnalysisResult r = testing::run(
+      net, {"full=#Buffer >= 5", "busy=#Busy > 0", "buffer=E[#Buffer]", "rate=T(take)"}, times);
   ASSERT_EQ(r.status, ExplorationStatus::kComplete);
   EXPECT_FALSE(r.unbounded.has_value());
   EXPECT_EQ(r.graph.size(), x.states.size());

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "tasknet/analysis/label.hpp"
+
+#include <gtest/gtest.h>
 
 namespace tasknet::analysis {
 namespace {

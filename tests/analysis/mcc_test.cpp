@@ -36,7 +36,8 @@ std::map<std::string, std::string> oracle(const std::string& dir) {
   // the P/T unfolding, which is the net we read.
   const std::regex verdict(
       R"re(reference="(DEADLOCK|SAFE|LIVE|REVERSIBLE)" value="(true|false)">\s*<explanation>([^<]*)<)re");
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), verdict); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), verdict);
+       it != std::sregex_iterator(); ++it) {
     const std::string explanation = (*it)[3];
     std::string value = (*it)[2];
     if (explanation.find("false in the P/T unfolding") != std::string::npos) value = "false";
@@ -80,16 +81,16 @@ TEST_P(MccOracle, StateSpaceAndVerdictsMatch) {
       ASSERT_TRUE(net.locally_enabled(t, m));
       m = net.fire(t, m);
     }
-    for (TransitionIndex t = 0; t < net.transition_count(); ++t) EXPECT_FALSE(net.locally_enabled(t, m));
+    for (TransitionIndex t = 0; t < net.transition_count(); ++t)
+      EXPECT_FALSE(net.locally_enabled(t, m));
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, MccOracle, ::testing::ValuesIn(models()),
-                         [](const auto& info) {
-                           std::string name = info.param;
-                           std::replace(name.begin(), name.end(), '-', '_');
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Models, MccOracle, ::testing::ValuesIn(models()), [](const auto& info) {
+  std::string name = info.param;
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+});
 
 }  // namespace
 }  // namespace tasknet::analysis

@@ -49,14 +49,22 @@ void expect_error(const std::string& text, const std::string& message) {
 }
 
 TEST(Expression, RejectsMalformedInputWithPosition) {
-  expect_error("#qeue > 0", "--measure: error: in expression '#qeue > 0' at column 2: unknown place 'qeue'");
-  expect_error("#queue >", "--measure: error: in expression '#queue >' at column 9: unexpected end of expression");
+  expect_error("#qeue > 0",
+               "--measure: error: in expression '#qeue > 0' at column 2: unknown place 'qeue'");
+  expect_error(
+      "#queue >",
+      "--measure: error: in expression '#queue >' at column 9: unexpected end of expression");
   expect_error("#queue && BallOppGoal",
-               "--measure: error: in expression '#queue && BallOppGoal' at column 22: '&&' needs conditions on both "
+               "--measure: error: in expression '#queue && BallOppGoal' at column 22: '&&' needs "
+               "conditions on both "
                "sides, not numbers");
-  expect_error("(#queue > 1", "--measure: error: in expression '(#queue > 1' at column 12: expected ')'");
-  expect_error("#queue > 1 )", "--measure: error: in expression '#queue > 1 )' at column 12: unexpected ')'");
-  expect_error("CatchBall", "--measure: error: in expression 'CatchBall' at column 1: unknown place 'CatchBall'");
+  expect_error("(#queue > 1",
+               "--measure: error: in expression '(#queue > 1' at column 12: expected ')'");
+  expect_error("#queue > 1 )",
+               "--measure: error: in expression '#queue > 1 )' at column 12: unexpected ')'");
+  expect_error(
+      "CatchBall",
+      "--measure: error: in expression 'CatchBall' at column 1: unknown place 'CatchBall'");
 }
 
 TEST(Measure, ParsesKindsAndRejectsNumbersAsConditions) {
@@ -72,7 +80,9 @@ TEST(Measure, ParsesKindsAndRejectsNumbersAsConditions) {
     parse_measure_assignment("n=#queue + 1", net, {"--measure", 0});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--measure: error: measure 'n' is a number, not a condition; write E[#queue + 1] for its expected value");
+    EXPECT_STREQ(e.what(),
+                 "--measure: error: measure 'n' is a number, not a condition; write E[#queue + 1] "
+                 "for its expected value");
   }
   try {
     parse_measure_assignment("t=T(kick)", net, {"--measure", 0});
@@ -84,14 +94,16 @@ TEST(Measure, ParsesKindsAndRejectsNumbersAsConditions) {
     parse_measure_assignment("no definition", net, {"--measure", 0});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--measure: error: measure 'no definition' must be written NAME=DEFINITION");
+    EXPECT_STREQ(e.what(),
+                 "--measure: error: measure 'no definition' must be written NAME=DEFINITION");
   }
 }
 
 TEST(Measure, ALabelCountsEveryPlaceWithIt) {
   // Two instances of one action (in two tasks) are distinct places with the same label.
   const Net net = testing::net_from_yaml(
-      "places:\n  x: {initial: 1, label: a.R1StandBy}\n  y: {initial: 1, label: action.R1StandBy}\n  z: 0\n");
+      "places:\n  x: {initial: 1, label: a.R1StandBy}\n  y: {initial: 1, label: "
+      "action.R1StandBy}\n  z: 0\n");
   EXPECT_EQ(eval("#action.R1StandBy", net), 2);
   EXPECT_EQ(eval("#a.R1StandBy", net), 2);
   EXPECT_EQ(eval("#x", net), 1);

@@ -76,7 +76,8 @@ TEST(YamlNet, RoundTripsThroughEveryWriter) {
 }
 
 TEST(YamlNet, RoundTripKeepsRatesExact) {
-  const Net net = testing::net_from_yaml("places: {a: 1}\ntransitions:\n  t: {rate: 0.1, in: [a], out: [a]}\n");
+  const Net net =
+      testing::net_from_yaml("places: {a: 1}\ntransitions:\n  t: {rate: 0.1, in: [a], out: [a]}\n");
   const Net again = read_pnml(write_pnml(net), "x.pnml");
   EXPECT_EQ(again.transition(0).rate, 0.1);
 }
@@ -139,7 +140,9 @@ TEST(NetFile, UnknownExtensionIsRejected) {
     read_net_file("model.txt");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "model.txt: error: unknown net file type '.txt'; expected .yaml, .yml, .pnml or .xml");
+    EXPECT_STREQ(
+        e.what(),
+        "model.txt: error: unknown net file type '.txt'; expected .yaml, .yml, .pnml or .xml");
   }
 }
 
@@ -192,7 +195,9 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(bad_inputs()), []
   return name;
 });
 
-TEST(BadInput, CorpusHasAtLeastTwentyFiles) { EXPECT_GE(bad_inputs().size(), 20u); }
+TEST(BadInput, CorpusHasAtLeastTwentyFiles) {
+  EXPECT_GE(bad_inputs().size(), 20u);
+}
 
 }  // namespace
 }  // namespace tasknet::analysis

@@ -12,7 +12,9 @@
 namespace tasknet::analysis {
 namespace {
 
-std::string phases(const std::string& file) { return testing::source_dir() + "/tests/data/phases/" + file; }
+std::string phases(const std::string& file) {
+  return testing::source_dir() + "/tests/data/phases/" + file;
+}
 
 TEST(PhaseFit, MatchesBothMomentsBetweenErlangSteps) {
   // c² between 1/k and 1/(k−1) needs k stages; at 1/k exactly the chain is Erlang-k.
@@ -136,23 +138,39 @@ void expect_model_error(const std::string& yaml, const std::string& message) {
 const char* const kGo = "name: Go\nkind: action\nplaces: {p.r.Ready: 0, p.Away: 0, p.e.There: 0}\n";
 
 TEST(PhaseChains, BadChainsAreRefusedWithTheirLine) {
-  expect_model_error(std::string(kGo) + "phases:\n  w1: {rates: [3, 0], while: [p.r.Ready]}\n"
-                     "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
-                     "m.yaml:5: error: phase chain 'w1': a stage rate must be a number > 0, got '0'");
-  expect_model_error(std::string(kGo) + "phases:\n  w1: {rates: [3], while: [p.Gone]}\n"
-                     "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
+  expect_model_error(
+      std::string(kGo) +
+          "phases:\n  w1: {rates: [3, 0], while: [p.r.Ready]}\n"
+          "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: [p.Away], out: "
+          "[p.e.There]}\n",
+      "m.yaml:5: error: phase chain 'w1': a stage rate must be a number > 0, got '0'");
+  expect_model_error(std::string(kGo) +
+                         "phases:\n  w1: {rates: [3], while: [p.Gone]}\n"
+                         "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: "
+                         "[p.Away], out: [p.e.There]}\n",
                      "m.yaml:5: error: phase chain 'w1' refers to unknown place 'p.Gone'");
-  expect_model_error(std::string(kGo) + "transitions:\n  s1: {rate: 3, after: w9, test: [p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
-                     "m.yaml:5: error: transition 's1' comes after phase chain 'w9', which model 'Go' does not declare in 'phases'");
-  expect_model_error(std::string(kGo) + "phases:\n  w1: {rates: [3], while: [p.r.Ready]}\n"
-                     "transitions:\n  s1: {rate: 3, test: [p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
-                     "m.yaml:5: error: action model 'Go': phase chain 'w1' is followed by no transition (give one 'after: w1')");
-  expect_model_error(std::string(kGo) + "phases:\n  w1: {rates: [3], while: [p.r.Ready, p.e.There]}\n"
-                     "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
-                     "m.yaml:7: error: action model 'Go': transition 's1' comes after phase chain 'w1' but has no arc from "
+  expect_model_error(std::string(kGo) +
+                         "transitions:\n  s1: {rate: 3, after: w9, test: [p.r.Ready], in: "
+                         "[p.Away], out: [p.e.There]}\n",
+                     "m.yaml:5: error: transition 's1' comes after phase chain 'w9', which model "
+                     "'Go' does not declare in 'phases'");
+  expect_model_error(
+      std::string(kGo) +
+          "phases:\n  w1: {rates: [3], while: [p.r.Ready]}\n"
+          "transitions:\n  s1: {rate: 3, test: [p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
+      "m.yaml:5: error: action model 'Go': phase chain 'w1' is followed by no transition (give one "
+      "'after: w1')");
+  expect_model_error(std::string(kGo) +
+                         "phases:\n  w1: {rates: [3], while: [p.r.Ready, p.e.There]}\n"
+                         "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: "
+                         "[p.Away], out: [p.e.There]}\n",
+                     "m.yaml:7: error: action model 'Go': transition 's1' comes after phase chain "
+                     "'w1' but has no arc from "
                      "'p.e.There', a place the chain runs on");
-  expect_model_error("name: Ball\nkind: environment\nplaces: {p.Ready: 0}\nphases:\n  w1: {rates: [1], while: [p.Ready]}\n",
-                     "m.yaml:5: error: model 'Ball' is an environment model; only action models have 'phases'");
+  expect_model_error(
+      "name: Ball\nkind: environment\nplaces: {p.Ready: 0}\nphases:\n  w1: {rates: [1], while: "
+      "[p.Ready]}\n",
+      "m.yaml:5: error: model 'Ball' is an environment model; only action models have 'phases'");
 }
 
 }  // namespace

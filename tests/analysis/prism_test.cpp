@@ -38,7 +38,8 @@ transitions:
     std::smatch m;
     ASSERT_TRUE(std::regex_match(line, m, state_line)) << line;
     EXPECT_EQ(std::stoul(m[1]), states);
-    const Marking marking = r.graph.marking(r.chain->graph_state(static_cast<std::uint32_t>(states)));
+    const Marking marking =
+        r.graph.marking(r.chain->graph_state(static_cast<std::uint32_t>(states)));
     EXPECT_EQ(std::stoul(m[2]), marking[0]);
     EXPECT_EQ(std::stoul(m[3]), marking[1]);
     ++states;
@@ -95,7 +96,8 @@ TEST(PrismExport, VariableNamesAreIdentifiers) {
 }
 
 TEST(ReachabilityDot, DrawsMarkingsAndRefusesHugeGraphs) {
-  const Net net = testing::net_from_yaml("places: {a: 1, b: 0}\ntransitions:\n  t: {rate: 1, in: [a], out: [b]}\n");
+  const Net net = testing::net_from_yaml(
+      "places: {a: 1, b: 0}\ntransitions:\n  t: {rate: 1, in: [a], out: [b]}\n");
   const ExplorationResult r = explore(net);
   const std::string dot = write_reachability_dot(r.graph);
   EXPECT_NE(dot.find("s0 -> s1 [label=\"t\"]"), std::string::npos);

@@ -14,12 +14,14 @@ using Entry = std::tuple<std::uint32_t, std::uint32_t, double>;  // row, column,
 
 // A random n×n matrix with about `per_row` entries a row (self-loops included) whose values are
 // drawn from `distinct` different numbers.
-std::vector<Entry> random_entries(std::uint32_t n, int per_row, std::uint32_t distinct, unsigned seed) {
+std::vector<Entry> random_entries(std::uint32_t n, int per_row, std::uint32_t distinct,
+                                  unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<std::uint32_t> col(0, n - 1), value(0, distinct - 1);
   std::vector<Entry> entries;
   for (std::uint32_t i = 0; i < n; ++i)
-    for (int k = 0; k < per_row; ++k) entries.emplace_back(i, k == 0 && i % 7 == 0 ? i : col(rng), 0.5 + value(rng));
+    for (int k = 0; k < per_row; ++k)
+      entries.emplace_back(i, k == 0 && i % 7 == 0 ? i : col(rng), 0.5 + value(rng));
   return entries;
 }
 
@@ -34,15 +36,16 @@ SparseRows build(std::uint32_t n, const std::vector<Entry>& entries) {
 std::vector<Entry> entries_of(const SparseRows& m) {
   std::vector<Entry> out;
   for (std::uint32_t i = 0; i < m.rows(); ++i)
-    for (std::uint64_t e = m.row_begin(i); e < m.row_end(i); ++e) out.emplace_back(i, m.col(e), m.value(e));
+    for (std::uint64_t e = m.row_begin(i); e < m.row_end(i); ++e)
+      out.emplace_back(i, m.col(e), m.value(e));
   return out;
 }
 
 std::vector<Entry> swapped_and_sorted(std::vector<Entry> entries) {
   for (auto& [i, j, v] : entries) std::swap(i, j);
-  std::stable_sort(entries.begin(), entries.end(),
-                   [](const Entry& a, const Entry& b) { return std::tie(std::get<0>(a), std::get<1>(a)) <
-                                                               std::tie(std::get<0>(b), std::get<1>(b)); });
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return std::tie(std::get<0>(a), std::get<1>(a)) < std::tie(std::get<0>(b), std::get<1>(b));
+  });
   return entries;
 }
 
@@ -77,10 +80,11 @@ TEST_P(Transpose, ListsEveryColumnInRowOrderWithItsValues) {
 
 // 1 value: nothing stored; 200: 8-bit codes; 3000: 16-bit codes; a million (over 65,536 of them
 // among the 75,000 entries): doubles.
-INSTANTIATE_TEST_SUITE_P(ValueModes, Transpose,
-                         ::testing::Values(ModeCase{1, ValueMode::kConstant}, ModeCase{200, ValueMode::kCode8},
-                                           ModeCase{3000, ValueMode::kCode16}, ModeCase{1000000, ValueMode::kRaw}),
-                         [](const auto& info) { return "Distinct" + std::to_string(info.param.distinct); });
+INSTANTIATE_TEST_SUITE_P(
+    ValueModes, Transpose,
+    ::testing::Values(ModeCase{1, ValueMode::kConstant}, ModeCase{200, ValueMode::kCode8},
+                      ModeCase{3000, ValueMode::kCode16}, ModeCase{1000000, ValueMode::kRaw}),
+    [](const auto& info) { return "Distinct" + std::to_string(info.param.distinct); });
 
 TEST(Transpose, SharedArraysAreCopiedNotConsumed) {
   const std::uint32_t n = 500;

@@ -136,7 +136,8 @@ TEST(StateSpace, NumbersEachBreadthFirstLevelInMarkingOrder) {
     g.codec().encode(m.data(), key.data());
     if (level[s] == level[s - 1]) {
       // Highest word first: the numeric order of the packed marking.
-      EXPECT_TRUE(std::lexicographical_compare(previous.rbegin(), previous.rend(), key.rbegin(), key.rend()))
+      EXPECT_TRUE(std::lexicographical_compare(previous.rbegin(), previous.rend(), key.rbegin(),
+                                               key.rend()))
           << "state " << s;
     } else {
       ++levels;
@@ -173,7 +174,8 @@ transitions:
 }
 
 TEST(Invariants, NotAnInvariant) {
-  const Net net = testing::net_from_yaml("places: {a: 1, b: 0}\ntransitions:\n  t: {rate: 1, in: [a], out: {b: 2}}\n");
+  const Net net = testing::net_from_yaml(
+      "places: {a: 1, b: 0}\ntransitions:\n  t: {rate: 1, in: [a], out: {b: 2}}\n");
   EXPECT_FALSE(is_p_invariant(net, {1, 1}));
   EXPECT_TRUE(is_p_invariant(net, {2, 1}));
 }

@@ -10,15 +10,21 @@
 
 namespace tasknet::analysis::testing {
 
-inline std::string source_dir() { return TASKNET_SOURCE_DIR; }
-inline std::string data_dir() { return source_dir() + "/tests/data"; }
+inline std::string source_dir() {
+  return TASKNET_SOURCE_DIR;
+}
+inline std::string data_dir() {
+  return source_dir() + "/tests/data";
+}
 
-inline Net net_from_yaml(const std::string& text) { return read_yaml_net(text, "test.yaml"); }
+inline Net net_from_yaml(const std::string& text) {
+  return read_yaml_net(text, "test.yaml");
+}
 
 // Analyses a net with the given measures ("NAME=DEF"), steady state and optional times.
 inline AnalysisResult run(const Net& net, const std::vector<std::string>& measures,
-                          std::vector<double> times = {}, LinearMethod method = LinearMethod::kDirect,
-                          double tolerance = 1e-14) {
+                          std::vector<double> times = {},
+                          LinearMethod method = LinearMethod::kDirect, double tolerance = 1e-14) {
   AnalysisRequest request;
   for (const auto& m : measures) request.measures.push_back(parse_measure_assignment(m, net));
   request.times = std::move(times);

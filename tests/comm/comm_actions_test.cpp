@@ -1,10 +1,11 @@
 // Communication actions over real Fast DDS, two participants in this process (domain 101).
+#include "tasknet/comm/comm_actions.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <thread>
 
-#include "tasknet/comm/comm_actions.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 
@@ -25,7 +26,8 @@ struct Recorder : CommObserver {
   std::vector<CommEvent> events;
   void on_comm_event(const CommEvent& e) override { events.push_back(e); }
   std::size_t count(CommEvent::Kind k) const {
-    return static_cast<std::size_t>(std::count_if(events.begin(), events.end(), [k](const CommEvent& e) { return e.kind == k; }));
+    return static_cast<std::size_t>(std::count_if(events.begin(), events.end(),
+                                                  [k](const CommEvent& e) { return e.kind == k; }));
   }
 };
 
@@ -111,7 +113,7 @@ TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {
   raw.write(message("t", "R1", "R2", "Hello", 2, 1));
   raw.write(message("t", "R1", "R2", "Hello", std::nan(""), 1));
   raw.write(message("t", "R2", "R2", "Hello", 0, 0));
-  raw.write(message("t", "R1", "R3", "Hello", 0, 0));  // not for R2: ignored, not rejected
+  raw.write(message("t", "R1", "R3", "Hello", 0, 0));     // not for R2: ignored, not rejected
   raw.write(message("t", "R1", "R2", "Hello", 0, 0.25));  // well-formed
   ASSERT_TRUE(raw.wait_for_acknowledgments(5s));
   ASSERT_TRUE(eventually([&] {
@@ -122,9 +124,10 @@ TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {
   std::vector<std::string> reasons;
   for (const CommEvent& e : seen.events)
     if (e.kind == CommEvent::Kind::kRejected) reasons.push_back(e.reason);
-  EXPECT_EQ(reasons, (std::vector<std::string>{"team 'other' is not this team", "unknown sender 'R9'",
-                                               "unknown message kind 'Bogus'", "delivery before sending",
-                                               "times out of range", "unknown sender 'R2'"}));
+  EXPECT_EQ(reasons,
+            (std::vector<std::string>{"team 'other' is not this team", "unknown sender 'R9'",
+                                      "unknown message kind 'Bogus'", "delivery before sending",
+                                      "times out of range", "unknown sender 'R2'"}));
   EXPECT_EQ(seen.count(CommEvent::Kind::kDelivered), 1u);
 }
 

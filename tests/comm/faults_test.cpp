@@ -1,9 +1,9 @@
+#include "tasknet/comm/faults.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
-
-#include "tasknet/comm/faults.hpp"
 
 namespace tasknet::comm {
 namespace {
@@ -29,7 +29,8 @@ TEST(FaultInjector, SameSeedSameDecisionsWhateverTheOrder) {
   EXPECT_GT(differ, 50);  // another seed, other decisions
   // Links and kinds are independent streams.
   int link_differ = 0;
-  for (std::uint64_t n = 0; n < 500; ++n) link_differ += a.decide("R2", "R1", "Ready", n).dropped != forward[n].dropped;
+  for (std::uint64_t n = 0; n < 500; ++n)
+    link_differ += a.decide("R2", "R1", "Ready", n).dropped != forward[n].dropped;
   EXPECT_GT(link_differ, 50);
 }
 

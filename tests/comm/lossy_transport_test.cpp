@@ -1,10 +1,10 @@
 // The datagram classifier of the lossy UDP transport on hand-built RTPS messages.
+#include "lossy_transport.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <vector>
-
-#include "lossy_transport.hpp"
 
 namespace tasknet::comm::detail {
 namespace {
@@ -16,9 +16,10 @@ std::vector<std::uint8_t> rtps_header() {
 }
 
 // A little-endian submessage whose body holds readerId and writerId at the given offset.
-void submessage(std::vector<std::uint8_t>& m, std::uint8_t id, std::size_t ids_at, std::uint8_t reader_kind,
-                std::uint8_t writer_kind, std::uint16_t length) {
-  m.insert(m.end(), {id, 0x01, static_cast<std::uint8_t>(length & 0xff), static_cast<std::uint8_t>(length >> 8)});
+void submessage(std::vector<std::uint8_t>& m, std::uint8_t id, std::size_t ids_at,
+                std::uint8_t reader_kind, std::uint8_t writer_kind, std::uint16_t length) {
+  m.insert(m.end(), {id, 0x01, static_cast<std::uint8_t>(length & 0xff),
+                     static_cast<std::uint8_t>(length >> 8)});
   std::vector<std::uint8_t> body(length, 0);
   body[ids_at + 3] = reader_kind;
   body[ids_at + 7] = writer_kind;
@@ -36,9 +37,9 @@ TEST(LossyTransport, ClassifiesUserSubmessagesAndLeavesDiscoveryAlone) {
   EXPECT_FALSE(k.user_data || k.user_heartbeat || k.user_acknack);
 
   auto mixed = rtps_header();
-  submessage(mixed, 0x07, 0, 0x00, 0x03, 28);   // HEARTBEAT of a user writer
-  submessage(mixed, 0x06, 0, 0x04, 0x03, 24);   // ACKNACK of a user reader
-  submessage(mixed, 0x16, 4, 0x04, 0x02, 32);   // DATA_FRAG
+  submessage(mixed, 0x07, 0, 0x00, 0x03, 28);  // HEARTBEAT of a user writer
+  submessage(mixed, 0x06, 0, 0x04, 0x03, 24);  // ACKNACK of a user reader
+  submessage(mixed, 0x16, 4, 0x04, 0x02, 32);  // DATA_FRAG
   const auto m = classify_datagram(mixed.data(), mixed.size());
   EXPECT_TRUE(m.user_heartbeat);
   EXPECT_TRUE(m.user_acknack);
@@ -51,8 +52,10 @@ TEST(LossyTransport, TruncatedOrForeignDatagramsAreNotClassified) {
   // The writer id's kind is byte 35 (20 header + 4 submessage header + 12 of the body): a datagram
   // cut before it is not read past its end, one cut after it is still classified by that id.
   for (std::size_t cut = 0; cut <= data.size(); ++cut)
-    EXPECT_EQ(classify_datagram(data.data(), static_cast<std::uint32_t>(cut)).user_data, cut >= 36) << cut;
-  std::vector<std::uint8_t> other = {'X', 'T', 'P', 'S', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x15, 1, 0, 0};
+    EXPECT_EQ(classify_datagram(data.data(), static_cast<std::uint32_t>(cut)).user_data, cut >= 36)
+        << cut;
+  std::vector<std::uint8_t> other = {'X', 'T', 'P', 'S', 0, 0, 0, 0, 0,    0, 0, 0,
+                                     0,   0,   0,   0,   0, 0, 0, 0, 0x15, 1, 0, 0};
   EXPECT_FALSE(classify_datagram(other.data(), other.size()).user_data);
 }
 

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <numeric>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -49,9 +49,11 @@ struct Stream {
 
 Stream fault_stream(int domain, std::uint64_t seed, int count) {
   const std::string d = std::to_string(domain), s = std::to_string(seed), n = std::to_string(count);
-  Child receiver(cmd({"receive", "--domain", d, "--robot", "R2", "--peer", "R1", "--count", n, "--timeout", "60"}));
-  Child sender(cmd({"send", "--domain", d, "--robot", "R1", "--peer", "R2", "--count", n, "--loss", "0.3",
-                    "--delay-law", "exponential", "--delay-rate", "2", "--seed", s, "--timeout", "30"}));
+  Child receiver(cmd({"receive", "--domain", d, "--robot", "R2", "--peer", "R1", "--count", n,
+                      "--timeout", "60"}));
+  Child sender(
+      cmd({"send", "--domain", d, "--robot", "R1", "--peer", "R2", "--count", n, "--loss", "0.3",
+           "--delay-law", "exponential", "--delay-rate", "2", "--seed", s, "--timeout", "30"}));
   EXPECT_EQ(sender.wait(60s), 0) << sender.err();
   EXPECT_EQ(receiver.wait(90s), 0) << receiver.err();
   return {last_json(sender.out()), last_json(receiver.out())};
@@ -98,8 +100,8 @@ TEST(FaultInjection, LossAndDelayHaveTheirLawsAndRepeatWithTheSeed) {
 }
 
 TEST(TransportLoss, ReliableKeepAllDeliversEverythingOnceInOrder) {
-  const std::vector<std::string> drops = {"--transport", "lossy-udp", "--drop-data", "30", "--drop-heartbeat", "10",
-                                          "--drop-acknack", "10"};
+  const std::vector<std::string> drops = {"--transport",      "lossy-udp", "--drop-data",    "30",
+                                          "--drop-heartbeat", "10",        "--drop-acknack", "10"};
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), drops.begin(), drops.end());
     return cmd(a);
@@ -124,10 +126,11 @@ TEST(TransportLoss, KeepLastOneLosesSamplesUnderABurst) {
     a.insert(a.end(), drops.begin(), drops.end());
     return cmd(a);
   };
-  Child collector(with({"collect", "--domain", "113", "--count", "1000", "--qos", "keep-last", "--timeout", "30",
-                             "--idle", "3"}));
+  Child collector(with({"collect", "--domain", "113", "--count", "1000", "--qos", "keep-last",
+                        "--timeout", "30", "--idle", "3"}));
   ASSERT_TRUE(collector.wait_for_output("ready", 20s));
-  Child stream(with({"stream", "--domain", "113", "--count", "1000", "--qos", "keep-last", "--burst", "1000"}));
+  Child stream(with(
+      {"stream", "--domain", "113", "--count", "1000", "--qos", "keep-last", "--burst", "1000"}));
   ASSERT_EQ(collector.wait(60s), 0) << collector.err();
   const auto got = last_json(collector.out());
   const int received = got["received"];
@@ -140,10 +143,12 @@ TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
   const std::string domain = "114";
   // UDP: a process killed while it writes into a shared-memory port can leave that port unusable
   // for a while in Fast DDS 2.9, which would stop the restarted R2 from being heard again.
-  Child monitor(cmd({"monitor", "--domain", domain, "--transport", "udp", "--expect", "R1,R2,R3", "--bound", "1000"}));
+  Child monitor(cmd({"monitor", "--domain", domain, "--transport", "udp", "--expect", "R1,R2,R3",
+                     "--bound", "1000"}));
   Child r1(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R1"}));
   Child r3(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R3"}));
-  auto r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R2"}));
+  auto r2 = std::make_unique<Child>(
+      cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R2"}));
   ASSERT_TRUE(monitor.wait_for_output("{\"heard\":\"R1\"}", 20s)) << monitor.err();
   ASSERT_TRUE(monitor.wait_for_output("{\"heard\":\"R2\"}", 20s));
   ASSERT_TRUE(monitor.wait_for_output("{\"heard\":\"R3\"}", 20s));
@@ -158,17 +163,20 @@ TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
     while (!reported && std::chrono::steady_clock::now() - killed < 3s) {
       const auto lines = json_lines(monitor.out());
       for (std::size_t k = seen; k < lines.size(); ++k)
-        if (lines[k].value("robot", "") == "R2" && lines[k].value("alive", true) == false) reported = true;
+        if (lines[k].value("robot", "") == "R2" && lines[k].value("alive", true) == false)
+          reported = true;
       if (!reported) std::this_thread::sleep_for(5ms);
     }
     ASSERT_TRUE(reported) << "repetition " << rep;
-    detection.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count());
+    detection.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count());
     EXPECT_LE(detection.back(), 1.0) << "repetition " << rep;
     // The others stay alive.
     for (const auto& line : json_lines(monitor.out()))
       EXPECT_FALSE(line.value("alive", true) == false && line.value("robot", "") != "R2") << line;
     const std::size_t reported_at = json_lines(monitor.out()).size();
-    r2 = std::make_unique<Child>(cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R2"}));
+    r2 = std::make_unique<Child>(
+        cmd({"heartbeat", "--domain", domain, "--transport", "udp", "--robot", "R2"}));
     const auto back = std::chrono::steady_clock::now();
     bool alive = false;
     // A restarted process is discovered anew; on a loaded machine that can take some seconds.
@@ -184,11 +192,17 @@ TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
               *std::max_element(detection.begin(), detection.end()), detection.size());
 }
 
-std::string certificates(const std::string& name, const std::string& participants, const std::string& restricted) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-certs-" + std::to_string(::getpid()) + "-" + name);
+std::string certificates(const std::string& name, const std::string& participants,
+                         const std::string& restricted) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tasknet-certs-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
-  std::vector<std::string> args = {std::string(TASKNET_SOURCE_DIR) + "/scripts/make-certs", dir.string(), "--team",
-                                   "team", "--participants", participants};
+  std::vector<std::string> args = {std::string(TASKNET_SOURCE_DIR) + "/scripts/make-certs",
+                                   dir.string(),
+                                   "--team",
+                                   "team",
+                                   "--participants",
+                                   participants};
   if (!restricted.empty()) {
     args.push_back("--restricted");
     args.push_back(restricted);
@@ -203,10 +217,10 @@ TEST(Security, OnlyTheTeamTalks) {
   const std::string other = certificates("other", "R1", "");
   {
     // Two robots with team certificates talk, encrypted.
-    Child receiver(cmd({"receive", "--domain", "115", "--robot", "R2", "--peer", "R1", "--count", "20", "--timeout", "40",
-                        "--security", team}));
-    Child sender(cmd({"send", "--domain", "115", "--robot", "R1", "--peer", "R2", "--count", "20", "--timeout", "30",
-                      "--security", team}));
+    Child receiver(cmd({"receive", "--domain", "115", "--robot", "R2", "--peer", "R1", "--count",
+                        "20", "--timeout", "40", "--security", team}));
+    Child sender(cmd({"send", "--domain", "115", "--robot", "R1", "--peer", "R2", "--count", "20",
+                      "--timeout", "30", "--security", team}));
     ASSERT_EQ(sender.wait(60s), 0) << sender.err();
     ASSERT_EQ(receiver.wait(60s), 0) << receiver.err();
     EXPECT_EQ(last_json(receiver.out())["delivered"], 20);
@@ -224,12 +238,15 @@ TEST(Security, OnlyTheTeamTalks) {
   int domain = 116;
   for (const Intruder& in : intruders) {
     const std::string d = std::to_string(domain++);
-    Child listener(cmd({"listen", "--domain", d, "--name", "listener", "--duration", "8", "--security", team}));
-    std::vector<std::string> forge_comm = {"forge", "--domain", d, "--name", in.name, "--topic", "comm",
-                                           "--sender", "R1", "--receiver", "R2", "--count", "20", "--wait", "2"};
+    Child listener(cmd(
+        {"listen", "--domain", d, "--name", "listener", "--duration", "8", "--security", team}));
+    std::vector<std::string> forge_comm = {
+        "forge", "--domain",   d,    "--name",  in.name, "--topic", "comm", "--sender",
+        "R1",    "--receiver", "R2", "--count", "20",    "--wait",  "2"};
     forge_comm.insert(forge_comm.end(), in.security.begin(), in.security.end());
-    std::vector<std::string> forge_world = {"forge", "--domain", d, "--name", in.name, "--topic", "world",
-                                            "--predicate", "BallOppGoal", "--count", "5", "--wait", "2"};
+    std::vector<std::string> forge_world = {
+        "forge",       "--domain",    d,         "--name", in.name,  "--topic", "world",
+        "--predicate", "BallOppGoal", "--count", "5",      "--wait", "2"};
     forge_world.insert(forge_world.end(), in.security.begin(), in.security.end());
     Child comm_forger(cmd(forge_comm));
     Child world_forger(cmd(forge_world));
@@ -244,16 +261,18 @@ TEST(Security, OnlyTheTeamTalks) {
 }
 
 TEST(Malformed, RejectedCountedAndSurvived) {
-  Child receiver(cmd({"receive", "--domain", "119", "--robot", "R2", "--peer", "R1", "--count", "5", "--timeout", "30"}));
+  Child receiver(cmd({"receive", "--domain", "119", "--robot", "R2", "--peer", "R1", "--count", "5",
+                      "--timeout", "30"}));
   std::this_thread::sleep_for(500ms);
-  Child forger(cmd({"forge", "--domain", "119", "--topic", "comm", "--sender", "R1", "--receiver", "R2", "--kind",
-                    "Bogus", "--count", "5", "--wait", "20"}));
+  Child forger(cmd({"forge", "--domain", "119", "--topic", "comm", "--sender", "R1", "--receiver",
+                    "R2", "--kind", "Bogus", "--count", "5", "--wait", "20"}));
   ASSERT_EQ(forger.wait(30s), 0) << forger.err();
   ASSERT_EQ(receiver.wait(30s), 0) << receiver.err();
   const auto got = last_json(receiver.out());
   EXPECT_EQ(got["rejected"], 5);
   EXPECT_EQ(got["delivered"], 0);
-  EXPECT_NE(receiver.err().find("rejected a message from R1: unknown message kind 'Bogus'"), std::string::npos);
+  EXPECT_NE(receiver.err().find("rejected a message from R1: unknown message kind 'Bogus'"),
+            std::string::npos);
 }
 
 }  // namespace

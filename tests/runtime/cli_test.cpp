@@ -24,7 +24,8 @@ testing::ProcessResult tasknet(std::vector<std::string> args,
 }
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tasknet-cli-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("tasknet-cli-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -39,7 +40,8 @@ std::string slurp(const std::string& path) {
 // A scenario is counted as the GSPN the analyser solves (3,511 markings for the coordinated
 // soccer, as `expand --states` says); --pt gives the untimed P/T count.
 TEST(Statespace, AScenarioCountsItsGspnByDefault) {
-  const std::string soccer = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  const std::string soccer =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
   const auto gspn = tasknet({"statespace", soccer, "--quiet"});
   ASSERT_EQ(gspn.exit_code, 0) << gspn.err;
   EXPECT_EQ(gspn.out.substr(0, gspn.out.find('\n')), "STATE_SPACE STATES 3511 TECHNIQUES EXPLICIT");
@@ -59,7 +61,8 @@ TEST_P(StatespaceOracle, PrintsTheContestLinesExactly) {
   const std::regex strip(R"( TECHNIQUES.*$)");
   for (std::string line; std::getline(expected, line);)
     if (line.rfind("STATE_SPACE", 0) == 0) want.push_back(std::regex_replace(line, strip, ""));
-  for (std::string line; std::getline(actual, line);) got.push_back(std::regex_replace(line, strip, ""));
+  for (std::string line; std::getline(actual, line);)
+    got.push_back(std::regex_replace(line, strip, ""));
   EXPECT_EQ(got, want);
 }
 
@@ -71,11 +74,12 @@ std::vector<std::string> models() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Mcc, StatespaceOracle, ::testing::ValuesIn(models()), [](const auto& info) {
-  std::string n = info.param;
-  std::replace(n.begin(), n.end(), '-', '_');
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Mcc, StatespaceOracle, ::testing::ValuesIn(models()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
 
 const char* kAbsorbing = R"(
 places: {S: 1, X: 0, Y: 0}
@@ -88,8 +92,8 @@ TEST(Analyse, JsonHasTheDocumentedShape) {
   const std::string net = temp_path("absorbing.yaml");
   std::ofstream(net) << kAbsorbing;
   const std::string json = temp_path("absorbing.json");
-  const auto r = tasknet({"analyse", net, "--measure", "x=X", "--measure", "n=E[#Y]", "--steady", "--times",
-                          "0:1:0.5", "--json", json, "--quiet"});
+  const auto r = tasknet({"analyse", net, "--measure", "x=X", "--measure", "n=E[#Y]", "--steady",
+                          "--times", "0:1:0.5", "--json", json, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(json));
   EXPECT_EQ(j["format"], "tasknet-analysis/1");
@@ -112,7 +116,9 @@ TEST(Analyse, JsonHasTheDocumentedShape) {
 TEST(Analyse, BadInputExitsOneWithTheDiagnostic) {
   const auto r = tasknet({"analyse", kData + "/bad/zero_rate.yaml"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, kData + "/bad/zero_rate.yaml:4: error: transition 't' has rate 0; a rate must be a finite number > 0\n");
+  EXPECT_EQ(r.err, kData +
+                       "/bad/zero_rate.yaml:4: error: transition 't' has rate 0; a rate must be a "
+                       "finite number > 0\n");
   EXPECT_EQ(r.out, "");
 }
 
@@ -126,10 +132,12 @@ TEST(Analyse, BadMeasureExitsOne) {
 
 TEST(Analyse, UnboundedNetIsReportedWithItsWitness) {
   const std::string net = temp_path("unbounded.yaml");
-  std::ofstream(net) << "places: {a: 1, heap: 0}\ntransitions:\n  grow: {rate: 1, in: [a], out: [a, heap]}\n";
+  std::ofstream(net)
+      << "places: {a: 1, heap: 0}\ntransitions:\n  grow: {rate: 1, in: [a], out: [a, heap]}\n";
   const auto r = tasknet({"analyse", net, "--quiet"});
   EXPECT_EQ(r.exit_code, 3);
-  EXPECT_NE(r.out.find("the net is unbounded: place 'heap' grows without limit"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the net is unbounded: place 'heap' grows without limit"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("repeat: grow"), std::string::npos);
   EXPECT_NE(r.out.find("heap=ω"), std::string::npos);
 }
@@ -169,10 +177,12 @@ TEST(Analyse, InterruptStopsCleanlyWithoutWritingResults) {
   std::filesystem::remove(json);
   const auto started = std::chrono::steady_clock::now();
   // An unreachable tolerance keeps the solver busy until the interrupt.
-  const auto r = tasknet({"analyse", kData + "/mcc/Philosophers-PT-000010/model.pnml", "--method", "gauss-seidel",
-                          "--tolerance", "1e-300", "--max-iterations", "100000000", "--json", json, "--quiet"},
-                         std::chrono::seconds(60), std::chrono::milliseconds(1500));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto r = tasknet(
+      {"analyse", kData + "/mcc/Philosophers-PT-000010/model.pnml", "--method", "gauss-seidel",
+       "--tolerance", "1e-300", "--max-iterations", "100000000", "--json", json, "--quiet"},
+      std::chrono::seconds(60), std::chrono::milliseconds(1500));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_LT(seconds, 10.0);
   EXPECT_FALSE(std::filesystem::exists(json));
@@ -189,21 +199,27 @@ const std::string kThesis = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis";
 
 TEST(Scenario, AnalyseThePassReproducesTable6_2) {
   const std::string json = temp_path("pass.json");
-  const auto r = tasknet({"analyse", kThesis + "/pass.yaml", "--set", "row=2", "--steady", "--json", json, "--quiet"});
+  const auto r = tasknet(
+      {"analyse", kThesis + "/pass.yaml", "--set", "row=2", "--steady", "--json", json, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(json));
   EXPECT_NEAR(j["measures"]["pass_success"]["steady"].get<double>(), 1.0 / 11, 1e-9);
   EXPECT_EQ(j["scenario"]["overrides"][0], "row=2");
   EXPECT_TRUE(j["scenario"]["thesis_checks"][0]["holds"]);
-  EXPECT_NE(r.out.find("thesis check every predicate pair is a P-invariant (Def. 2.4.2): holds"), std::string::npos);
-  const auto loss = tasknet({"analyse", kThesis + "/pass.yaml", "--set", "comm.loss=0.3", "--steady", "--json", json, "--quiet"});
+  EXPECT_NE(r.out.find("thesis check every predicate pair is a P-invariant (Def. 2.4.2): holds"),
+            std::string::npos);
+  const auto loss = tasknet({"analyse", kThesis + "/pass.yaml", "--set", "comm.loss=0.3",
+                             "--steady", "--json", json, "--quiet"});
   ASSERT_EQ(loss.exit_code, 0) << loss.err;
-  EXPECT_NEAR(nlohmann::json::parse(slurp(json))["measures"]["pass_success"]["steady"].get<double>(), 0.7, 1e-9);
+  EXPECT_NEAR(
+      nlohmann::json::parse(slurp(json))["measures"]["pass_success"]["steady"].get<double>(), 0.7,
+      1e-9);
 }
 
 TEST(Scenario, ExpandWritesTheComposedNetAndCountsStates) {
   const std::string out = temp_path("soccer.yaml");
-  const auto r = tasknet({"expand", kThesis + "/coordinated_soccer.yaml", "--set", "case=A", "-o", out, "--states", "--quiet"});
+  const auto r = tasknet({"expand", kThesis + "/coordinated_soccer.yaml", "--set", "case=A", "-o",
+                          out, "--states", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("markings 3511 (351 tangible, 3160 vanishing)"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("wrote " + out), std::string::npos);
@@ -219,7 +235,8 @@ TEST(Scenario, BadOverridesAreReported) {
   EXPECT_EQ(r.err, "--set: error: no variant 'D' of 'case'; expected one of: A, B, C\n");
   const auto net = tasknet({"analyse", kData + "/mcc/ERK-PT-000001/model.pnml", "--set", "row=1"});
   EXPECT_EQ(net.exit_code, 1);
-  EXPECT_EQ(net.err, "--set: error: --set applies to scenarios; '" + kData + "/mcc/ERK-PT-000001/model.pnml' is a net\n");
+  EXPECT_EQ(net.err, "--set: error: --set applies to scenarios; '" + kData +
+                         "/mcc/ERK-PT-000001/model.pnml' is a net\n");
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ struct Run {
 // reachable marking.
 class IntermediateCheck : public ExecutorObserver {
  public:
-  IntermediateCheck(const analysis::StateSpace& graph, const Executor& ex, Run& run) : ex_(ex), run_(run) {
+  IntermediateCheck(const analysis::StateSpace& graph, const Executor& ex, Run& run)
+      : ex_(ex), run_(run) {
     const PlanProgram& p = ex.program();
     places_ = p.robot_places();
     auto add = [&](const PredicatePlaces& q) {
@@ -65,7 +66,8 @@ class IntermediateCheck : public ExecutorObserver {
   void on_fired(double, TransitionIndex t) override {
     ++run_.intermediate;
     if (!reachable_.count(project(ex_.marking())) && run_.unreachable.size() < 5)
-      run_.unreachable.push_back("after " + ex_.program().net().transition(t).id + " of " + ex_.program().robot());
+      run_.unreachable.push_back("after " + ex_.program().net().transition(t).id + " of " +
+                                 ex_.program().robot());
   }
 
  private:
@@ -85,15 +87,21 @@ class IntermediateCheck : public ExecutorObserver {
 class Harness {
  public:
   Harness(const Team& team, std::uint64_t seed)
-      : team_(team), net_(team.net.expanded.net), world_(team.scenario, team.net.expanded, seed), rng_(seed + 1) {
-    for (std::size_t i = 0; i < team.programs.size(); ++i) executors_.emplace_back(team.programs[i], seed + 10 + i);
+      : team_(team),
+        net_(team.net.expanded.net),
+        world_(team.scenario, team.net.expanded, seed),
+        rng_(seed + 1) {
+    for (std::size_t i = 0; i < team.programs.size(); ++i)
+      executors_.emplace_back(team.programs[i], seed + 10 + i);
     for (TransitionIndex t = 0; t < net_.transition_count(); ++t)
       if (team.net.expanded.transition_origin[t].role == Role::kCommNetwork) network_.push_back(t);
   }
 
   void watch(const analysis::StateSpace& graph, Run& run) {
-    for (auto& ex : executors_) checks_.push_back(std::make_unique<IntermediateCheck>(graph, ex, run));
-    for (std::size_t i = 0; i < executors_.size(); ++i) executors_[i].add_observer(checks_[i].get());
+    for (auto& ex : executors_)
+      checks_.push_back(std::make_unique<IntermediateCheck>(graph, ex, run));
+    for (std::size_t i = 0; i < executors_.size(); ++i)
+      executors_[i].add_observer(checks_[i].get());
   }
 
   void reset() {
@@ -111,7 +119,8 @@ class Harness {
         Executor& ex = executors_[i];
         const PlanProgram& p = ex.program();
         std::vector<std::pair<std::string, bool>> values;
-        for (const auto& w : p.world_predicates()) values.emplace_back(w.name, world_.marking()[w.positive] > 0);
+        for (const auto& w : p.world_predicates())
+          values.emplace_back(w.name, world_.marking()[w.positive] > 0);
         ex.set_world(t, values);
         for (const Link& r : p.receives())
           if (world_.marking()[r.predicate] > 0 && ex.marking()[r.predicate] == 0) ex.deliver(t, r);
@@ -173,12 +182,14 @@ class Harness {
     std::vector<TransitionIndex> timed;
     for (TransitionIndex t : network_)
       if (!net_.transition(t).immediate()) timed.push_back(t);
-    const std::optional<analysis::RaceOutcome> network_next = analysis::race(net_, timed, world_.marking(), rng_);
+    const std::optional<analysis::RaceOutcome> network_next =
+        analysis::race(net_, timed, world_.marking(), rng_);
     std::optional<double> network_time;
     if (network_next) network_time = now + network_next->delay;
     std::optional<std::pair<double, std::size_t>> perception;
     for (std::size_t i = 0; i < executors_.size(); ++i)
-      if (auto t = executors_[i].next_perception_event(); t && (!perception || *t < perception->first))
+      if (auto t = executors_[i].next_perception_event();
+          t && (!perception || *t < perception->first))
         perception = std::make_pair(*t, i);
     double best = std::numeric_limits<double>::infinity();
     int which = -1;
@@ -218,16 +229,19 @@ class Harness {
 
 Team load_team(const std::string& file, const std::vector<std::string>& sets) {
   Team team;
-  team.scenario = analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/" + file, sets);
+  team.scenario =
+      analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/" + file, sets);
   team.net = analysis::build_scenario(team.scenario);
-  const std::vector<std::string> robots = team.scenario.robots.empty() ? std::vector<std::string>{"R1"} : team.scenario.robots;
+  const std::vector<std::string> robots =
+      team.scenario.robots.empty() ? std::vector<std::string>{"R1"} : team.scenario.robots;
   team.programs.reserve(robots.size());
-  for (const std::string& r : robots) team.programs.push_back(PlanProgram::build(team.scenario, team.net.expanded, r));
+  for (const std::string& r : robots)
+    team.programs.push_back(PlanProgram::build(team.scenario, team.net.expanded, r));
   return team;
 }
 
-Run conformance_run(const std::string& file, const std::vector<std::string>& sets, int episodes, int steps_per_episode,
-                    std::uint64_t seed) {
+Run conformance_run(const std::string& file, const std::vector<std::string>& sets, int episodes,
+                    int steps_per_episode, std::uint64_t seed) {
   const Team team = load_team(file, sets);
   const analysis::ExplorationResult explored = analysis::explore(team.net.expanded.net);
   EXPECT_EQ(explored.status, analysis::ExplorationStatus::kComplete);
@@ -256,25 +270,41 @@ Run conformance_run(const std::string& file, const std::vector<std::string>& set
   return run;
 }
 
-void expect_conformance(const std::string& file, const std::vector<std::string>& sets, int episodes, int steps) {
+void expect_conformance(const std::string& file, const std::vector<std::string>& sets, int episodes,
+                        int steps) {
   const Run run = conformance_run(file, sets, episodes, steps, 2026);
-  EXPECT_TRUE(run.unreachable.empty()) << file << ": unreachable team marking:" << run.unreachable.front();
+  EXPECT_TRUE(run.unreachable.empty())
+      << file << ": unreachable team marking:" << run.unreachable.front();
   // The run must have done something worth checking.
   EXPECT_GT(run.steps, static_cast<std::size_t>(episodes));
   EXPECT_GT(run.fired, static_cast<std::size_t>(episodes));
-  std::printf("%s: %zu episodes, %zu events, %zu plan firings; %zu settled and %zu intermediate markings checked\n",
-              file.c_str(), run.episodes, run.steps, run.fired, run.checked, run.intermediate);
+  std::printf(
+      "%s: %zu episodes, %zu events, %zu plan firings; %zu settled and %zu intermediate markings "
+      "checked\n",
+      file.c_str(), run.episodes, run.steps, run.fired, run.checked, run.intermediate);
 }
 
-TEST(Conformance, ScoreGoalShootFirst) { expect_conformance("score_goal.yaml", {}, 200, 300); }
-TEST(Conformance, ScoreGoalUncontrolledBall) { expect_conformance("score_goal_uncontrolled_ball.yaml", {}, 200, 300); }
+TEST(Conformance, ScoreGoalShootFirst) {
+  expect_conformance("score_goal.yaml", {}, 200, 300);
+}
+TEST(Conformance, ScoreGoalUncontrolledBall) {
+  expect_conformance("score_goal_uncontrolled_ball.yaml", {}, 200, 300);
+}
 TEST(Conformance, ScoreGoalObservedWithErrors) {
   expect_conformance("score_goal_observation.yaml", {"observation=errors"}, 200, 300);
 }
-TEST(Conformance, PassDeterministicEnvironment) { expect_conformance("pass.yaml", {}, 500, 100); }
-TEST(Conformance, PassProbabilisticEnvironment) { expect_conformance("pass_probabilistic.yaml", {}, 500, 100); }
-TEST(Conformance, CoordinatedSoccerCaseA) { expect_conformance("coordinated_soccer.yaml", {"case=A"}, 20, 2000); }
-TEST(Conformance, CoordinatedSoccerCaseC) { expect_conformance("coordinated_soccer.yaml", {"case=C"}, 20, 2000); }
+TEST(Conformance, PassDeterministicEnvironment) {
+  expect_conformance("pass.yaml", {}, 500, 100);
+}
+TEST(Conformance, PassProbabilisticEnvironment) {
+  expect_conformance("pass_probabilistic.yaml", {}, 500, 100);
+}
+TEST(Conformance, CoordinatedSoccerCaseA) {
+  expect_conformance("coordinated_soccer.yaml", {"case=A"}, 20, 2000);
+}
+TEST(Conformance, CoordinatedSoccerCaseC) {
+  expect_conformance("coordinated_soccer.yaml", {"case=C"}, 20, 2000);
+}
 
 }  // namespace
 }  // namespace tasknet::runtime

@@ -1,18 +1,18 @@
 // The plan executor on small hand-written plans and on the thesis PASS: priorities, weighted
 // conflicts, read-only predicates, hierarchical tasks and zero-time interruption,
 // running-condition gating, and a Send/Recv pair.
-#include <gtest/gtest.h>
+#include "tasknet/runtime/executor.hpp"
 
-#include <cmath>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
-#include "tasknet/runtime/executor.hpp"
 
 namespace tasknet::runtime {
 namespace {
@@ -57,11 +57,12 @@ struct Plan {
 };
 
 Plan plan_for(const std::string& base, const std::string& robot = "R1") {
-  const fs::path dir = fs::temp_directory_path() / ("tasknet_executor_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("tasknet_executor_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "models.yaml") << kModels;
-  std::ofstream(dir / "s.yaml") << "format: tasknet-scenario/1\nname: unit\nmodels: [models.yaml]\nbase: " << base
-                                << "\n";
+  std::ofstream(dir / "s.yaml")
+      << "format: tasknet-scenario/1\nname: unit\nmodels: [models.yaml]\nbase: " << base << "\n";
   Plan p;
   p.scenario = analysis::load_scenario((dir / "s.yaml").string());
   p.net = analysis::build_scenario(p.scenario);
@@ -69,9 +70,11 @@ Plan plan_for(const std::string& base, const std::string& robot = "R1") {
   return p;
 }
 
-Plan thesis(const std::string& file, const std::string& robot, const std::vector<std::string>& sets = {}) {
+Plan thesis(const std::string& file, const std::string& robot,
+            const std::vector<std::string>& sets = {}) {
   Plan p;
-  p.scenario = analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/" + file, sets);
+  p.scenario =
+      analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/" + file, sets);
   p.net = analysis::build_scenario(p.scenario);
   p.program = PlanProgram::build(p.scenario, p.net.expanded, robot);
   return p;
@@ -79,7 +82,8 @@ Plan thesis(const std::string& file, const std::string& robot, const std::vector
 
 std::string fired_ids(const Plan& p, const Effects& e) {
   std::string s;
-  for (TransitionIndex t : e.fired) s += (s.empty() ? "" : " ") + p.net.expanded.net.transition(t).id;
+  for (TransitionIndex t : e.fired)
+    s += (s.empty() ? "" : " ") + p.net.expanded.net.transition(t).id;
   return s;
 }
 
@@ -139,7 +143,8 @@ TEST(Executor, WeightedConflictsChooseByWeight) {
   const double mean = n * 0.75, half = 3.29 * std::sqrt(n * 0.75 * 0.25);
   EXPECT_GT(right, mean - half);
   EXPECT_LT(right, mean + half);
-  EXPECT_EQ(ex.counters().fired[*p.net.expanded.net.find_transition("Choose.right")], static_cast<unsigned>(right));
+  EXPECT_EQ(ex.counters().fired[*p.net.expanded.net.find_transition("Choose.right")],
+            static_cast<unsigned>(right));
 }
 
 TEST(Executor, TheSameSeedMakesTheSameChoices) {
@@ -245,7 +250,8 @@ TEST(Executor, PerceptionFiltersFollowTheWorldAtTheirRate) {
   const Plan p = thesis("coordinated_soccer.yaml", "R1", {"case=B"});
   ASSERT_FALSE(p.program.perception_transitions().empty());
   bool observes = false;
-  for (const auto& o : p.program.observation_predicates()) observes = observes || o.name == "R1R2CloseToBall";
+  for (const auto& o : p.program.observation_predicates())
+    observes = observes || o.name == "R1R2CloseToBall";
   ASSERT_TRUE(observes);
   Executor ex(p.program, 5);
   ex.settle(0);

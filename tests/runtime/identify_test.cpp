@@ -74,16 +74,34 @@ json read_json(const fs::path& f) {
 TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
   const fs::path out = testing::fresh_directory("identify");
   const std::string scenario = kSource + "/configs/thesis/identification.yaml";
-  const auto r = testing::run_process({TASKNET_BINARY, "identify", scenario, "--field",
-                                       kSource + "/configs/field/identification.yaml", "--episodes", "12", "--compare",
-                                       "8", "--compare-set", "task=Shoot_Later", "--compare-set", "task=Shoot_First", "--max-time", "60", "--domain", "137", "--out", out.string(), "--no-progress"},
+  const auto r = testing::run_process({TASKNET_BINARY,
+                                       "identify",
+                                       scenario,
+                                       "--field",
+                                       kSource + "/configs/field/identification.yaml",
+                                       "--episodes",
+                                       "12",
+                                       "--compare",
+                                       "8",
+                                       "--compare-set",
+                                       "task=Shoot_Later",
+                                       "--compare-set",
+                                       "task=Shoot_First",
+                                       "--max-time",
+                                       "60",
+                                       "--domain",
+                                       "137",
+                                       "--out",
+                                       out.string(),
+                                       "--no-progress"},
                                       240s);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("identified from 12 episodes"), std::string::npos) << r.out;
 
   const analysis::Scenario original = analysis::load_scenario(scenario);
   const analysis::ScenarioNet net = analysis::build_scenario(original);
-  const runtime::TraceCheckResult check = runtime::check_trace((out / "collect/traces/R1.jsonl").string(), original, net.expanded);
+  const runtime::TraceCheckResult check =
+      runtime::check_trace((out / "collect/traces/R1.jsonl").string(), original, net.expanded);
   EXPECT_TRUE(check.errors.empty()) << check.errors.front();
   EXPECT_EQ(check.episodes, 12u);
 
@@ -109,7 +127,8 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
   for (std::string text; std::getline(trace, text);) {
     const json line = json::parse(text);
     if (line["ev"] != "observe") continue;
-    if (!previous.is_null() && previous["episode"] == line["episode"] && previous["action"] == "Dribble2Goal") {
+    if (!previous.is_null() && previous["episode"] == line["episode"] &&
+        previous["action"] == "Dribble2Goal") {
       exposure[key(previous)] += line["t"].get<double>() - previous["t"].get<double>();
       if (key(previous) != key(line)) ++count[{key(previous), key(line)}];
     }
@@ -124,7 +143,8 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
   for (const json& e : (*dribble)["events"]) {
     double best = 1e300;
     for (const auto& [k, n] : count)
-      if (n == e["count"].get<int>()) best = std::min(best, std::abs(n / exposure[k.first] - e["rate"].get<double>()));
+      if (n == e["count"].get<int>())
+        best = std::min(best, std::abs(n / exposure[k.first] - e["rate"].get<double>()));
     EXPECT_LT(best, 1e-9) << e.dump();
     ++checked;
   }
@@ -142,7 +162,8 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
     }
   }
 
-  const analysis::Scenario identified = analysis::load_scenario((out / "scenario.yaml").string(), {"task=Shoot_Later"});
+  const analysis::Scenario identified =
+      analysis::load_scenario((out / "scenario.yaml").string(), {"task=Shoot_Later"});
   EXPECT_NO_THROW(analysis::build_scenario(identified));
   ASSERT_EQ(id["comparisons"].size(), 2u);
   EXPECT_EQ(results["points"].size(), 2u);
@@ -154,43 +175,59 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
     EXPECT_GE(c[k]["curve_area"].get<double>(), 0.0);
   }
   // Even a dozen episodes get the time to a goal closer than the hand-written rates do (§7.3.4).
-  EXPECT_LT(c["identified"]["curve_area"].get<double>(), c["handwritten"]["curve_area"].get<double>());
+  EXPECT_LT(c["identified"]["curve_area"].get<double>(),
+            c["handwritten"]["curve_area"].get<double>());
   runtime::write_report(out.string(), (out / "report.html").string(), (out / "report.md").string());
   std::ifstream html(out / "report.html");
   const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
-  for (const char* needle : {"id='identification'", "id='identified-actions'", "id='identification-comparison'",
-                             "class='coverage-curve'", "class='identified-curve'", "class='handwritten-curve'"})
+  for (const char* needle :
+       {"id='identification'", "id='identified-actions'", "id='identification-comparison'",
+        "class='coverage-curve'", "class='identified-curve'", "class='handwritten-curve'"})
     EXPECT_NE(page.find(needle), std::string::npos) << needle;
 }
 
 TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
   const fs::path out = testing::fresh_directory("identify_refused");
-  const auto r = testing::run_process({TASKNET_BINARY, "identify", kSource + "/configs/thesis/score_goal.yaml", "--out", out.string()}, 60s);
+  const auto r =
+      testing::run_process({TASKNET_BINARY, "identify", kSource + "/configs/thesis/score_goal.yaml",
+                            "--out", out.string()},
+                           60s);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, kSource +
-                       "/configs/thesis/score_goal.yaml:1: error: the scenario lists no 'episodes.actions' for the data "
+                       "/configs/thesis/score_goal.yaml:1: error: the scenario lists no "
+                       "'episodes.actions' for the data "
                        "collection experiment (§7.1)\n");
   EXPECT_FALSE(fs::exists(out / "collect"));
   // A team's bad options are refused before anything runs, and nothing is written.
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
-  const auto not_a_run = testing::run_process({TASKNET_BINARY, "identify", pass, "--from", out.string(), "--out", (out / "a").string()}, 60s);
+  const auto not_a_run = testing::run_process(
+      {TASKNET_BINARY, "identify", pass, "--from", out.string(), "--out", (out / "a").string()},
+      60s);
   EXPECT_EQ(not_a_run.exit_code, 1);
-  EXPECT_EQ(not_a_run.err, "--from: error: '" + out.string() +
-                               "' holds no run: expected a tasknet launch directory (config.json, traces/) or a tasknet "
-                               "experiment directory (point-*/)\n");
-  const auto stages = testing::run_process({TASKNET_BINARY, "identify", pass, "--max-stages", "0", "--out", (out / "b").string()}, 60s);
+  EXPECT_EQ(
+      not_a_run.err,
+      "--from: error: '" + out.string() +
+          "' holds no run: expected a tasknet launch directory (config.json, traces/) or a tasknet "
+          "experiment directory (point-*/)\n");
+  const auto stages = testing::run_process(
+      {TASKNET_BINARY, "identify", pass, "--max-stages", "0", "--out", (out / "b").string()}, 60s);
   EXPECT_EQ(stages.exit_code, 1);
   EXPECT_EQ(stages.err, "--max-stages: error: must be in 1..1000\n");
-  const auto setting = testing::run_process({TASKNET_BINARY, "identify", pass, "--collect-set", "comm.los=0", "--out", (out / "c").string()}, 60s);
+  const auto setting = testing::run_process({TASKNET_BINARY, "identify", pass, "--collect-set",
+                                             "comm.los=0", "--out", (out / "c").string()},
+                                            60s);
   EXPECT_EQ(setting.exit_code, 1);
   EXPECT_NE(setting.err.find("unknown key 'los' in 'comm'"), std::string::npos) << setting.err;
   for (const char* d : {"a", "b", "c"}) EXPECT_FALSE(fs::exists(out / d)) << d;
   const std::string s7 = kSource + "/configs/thesis/identification.yaml";
-  const auto variant = testing::run_process({TASKNET_BINARY, "identify", s7, "--compare", "5", "--compare-set", "task=Shoot_Never",
-                                             "--out", out.string()}, 60s);
+  const auto variant =
+      testing::run_process({TASKNET_BINARY, "identify", s7, "--compare", "5", "--compare-set",
+                            "task=Shoot_Never", "--out", out.string()},
+                           60s);
   EXPECT_EQ(variant.exit_code, 1);
   EXPECT_NE(variant.err.find("Shoot_Never"), std::string::npos) << variant.err;
-  const auto measure = testing::run_process({TASKNET_BINARY, "identify", s7, "--measure", "score", "--out", out.string()}, 60s);
+  const auto measure = testing::run_process(
+      {TASKNET_BINARY, "identify", s7, "--measure", "score", "--out", out.string()}, 60s);
   EXPECT_EQ(measure.exit_code, 1);
   EXPECT_EQ(measure.err, "--measure: error: 'score' is not a measure of the scenario\n");
   EXPECT_FALSE(fs::exists(out / "collect"));

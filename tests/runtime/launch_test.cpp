@@ -1,5 +1,7 @@
 // tasknet launch / experiment / report with real processes over real DDS (domains 133–139; the
 // launcher picks the domain given to it).
+#include "tasknet/runtime/launch.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -12,7 +14,6 @@
 #include <thread>
 
 #include "support/process.hpp"
-#include "tasknet/runtime/launch.hpp"
 
 namespace tasknet {
 namespace {
@@ -24,7 +25,9 @@ using namespace std::chrono_literals;
 
 const std::string kSource = TASKNET_SOURCE_DIR;
 
-fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("launch_" + name); }
+fs::path fresh_dir(const std::string& name) {
+  return testing::fresh_directory("launch_" + name);
+}
 
 json read_json(const fs::path& f) {
   std::ifstream in(f);
@@ -45,7 +48,8 @@ std::size_t lines_in(const fs::path& f) {
 
 // Processes whose command line names this domain (the team of a launch).
 int team_processes(int domain) {
-  const auto r = testing::run_process({"/usr/bin/pgrep", "-c", "-f", "domain " + std::to_string(domain) + " "}, 10s);
+  const auto r = testing::run_process(
+      {"/usr/bin/pgrep", "-c", "-f", "domain " + std::to_string(domain) + " "}, 10s);
   return std::atoi(r.out.c_str());
 }
 
@@ -66,21 +70,24 @@ void expect_predictions_inside(const json& results, std::size_t points) {
 TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   // Deterministic environment (Table 6.2): P = 1 − p. 4 × 400 seeded episodes.
   const fs::path out = fresh_dir("gspn_det");
-  const auto r = testing::run_process({TASKNET_BINARY, "experiment", kSource + "/configs/experiments/pass_loss_gspn.yaml",
-                                       "--out", out.string(), "--no-progress"},
-                                      600s);
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "experiment", kSource + "/configs/experiments/pass_loss_gspn.yaml", "--out",
+       out.string(), "--no-progress"},
+      600s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json results = read_json(out / "results.json");
   expect_predictions_inside(results, 4);
   // The probability at max_time (300 s) of an absorbing chain that absorbs within seconds: 1 − p,
   // up to the uniformisation's stated error bound (1e-10 per value).
-  EXPECT_NEAR(results["points"][2]["measures"]["pass_success"]["prediction"].get<double>(), 0.7, 1e-9);
+  EXPECT_NEAR(results["points"][2]["measures"]["pass_success"]["prediction"].get<double>(), 0.7,
+              1e-9);
   EXPECT_DOUBLE_EQ(results["points"][2]["measures"]["pass_success"]["eventual"].get<double>(), 0.7);
   // The same point's traces replay.
-  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (out / "point-2/traces/R1.jsonl").string(),
-                                           (out / "point-2/traces/R2.jsonl").string(), "--scenario",
-                                           kSource + "/configs/thesis/pass.yaml", "--set", "comm.loss=0.300000"},
-                                          60s);
+  const auto check = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", (out / "point-2/traces/R1.jsonl").string(),
+       (out / "point-2/traces/R2.jsonl").string(), "--scenario",
+       kSource + "/configs/thesis/pass.yaml", "--set", "comm.loss=0.300000"},
+      60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 
   // The report of that sweep: every point, its plots and the verdict table; Chromium opens it.
@@ -88,18 +95,23 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
   const std::string html = slurp(out / "report.html");
   for (int i = 0; i < 4; ++i)
-    EXPECT_NE(html.find("<tr class='point-row' data-point='point-" + std::to_string(i) + "'>"), std::string::npos) << i;
+    EXPECT_NE(html.find("<tr class='point-row' data-point='point-" + std::to_string(i) + "'>"),
+              std::string::npos)
+        << i;
   EXPECT_NE(html.find("<table id='verdicts'>"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("class='predicted-curve'"), std::string::npos);
-  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org"));  // no network: only the SVG namespace
+  EXPECT_EQ(html.find("http://"),
+            html.find("http://www.w3.org"));  // no network: only the SVG namespace
   EXPECT_EQ(html.find("<script"), std::string::npos);
-  EXPECT_NE(slurp(out / "report.md").find("4 of 4 hand-written predictions lie inside"), std::string::npos);
+  EXPECT_NE(slurp(out / "report.md").find("4 of 4 hand-written predictions lie inside"),
+            std::string::npos);
   const fs::path profile = fresh_dir("chromium");
   const auto dom = testing::run_process(
-      {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-       "--disable-background-networking", "--disable-component-update", "--disable-sync", "--enable-logging=stderr",
-       "--user-data-dir=" + profile.string(), "--dump-dom", "file://" + (out / "report.html").string()},
+      {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+       "--no-first-run", "--disable-background-networking", "--disable-component-update",
+       "--disable-sync", "--enable-logging=stderr", "--user-data-dir=" + profile.string(),
+       "--dump-dom", "file://" + (out / "report.html").string()},
       120s);
   EXPECT_EQ(dom.exit_code, 0) << dom.err;
   EXPECT_NE(dom.out.find("id=\"verdicts\""), std::string::npos) << dom.out.substr(0, 400);
@@ -114,10 +126,11 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
 
 TEST(Experiment, GspnWorldPassWithAProbabilisticEnvironmentAgrees) {
   const fs::path out = fresh_dir("gspn_prob");
-  const auto r = testing::run_process({TASKNET_BINARY, "experiment",
-                                       kSource + "/configs/experiments/pass_probabilistic_loss_gspn.yaml", "--out",
-                                       out.string(), "--no-progress"},
-                                      600s);
+  const auto r =
+      testing::run_process({TASKNET_BINARY, "experiment",
+                            kSource + "/configs/experiments/pass_probabilistic_loss_gspn.yaml",
+                            "--out", out.string(), "--no-progress"},
+                           600s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_predictions_inside(read_json(out / "results.json"), 4);
 }
@@ -126,10 +139,11 @@ TEST(Experiment, GspnWorldPassWithAProbabilisticEnvironmentAgrees) {
 // the ball, measured over 20 episodes of simulated play (batch means), against the steady state.
 json soccer_share(const std::string& which, const std::string& max_time, int domain) {
   const fs::path out = fresh_dir("soccer_" + which);
-  const auto r = testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/coordinated_soccer.yaml",
-                                       "--set", "case=" + which, "--episodes", "20", "--max-time", max_time, "--seed",
-                                       "6", "--domain", std::to_string(domain), "--out", out.string(), "--no-progress"},
-                                      600s);
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/coordinated_soccer.yaml", "--set",
+       "case=" + which, "--episodes", "20", "--max-time", max_time, "--seed", "6", "--domain",
+       std::to_string(domain), "--out", out.string(), "--no-progress"},
+      600s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return read_json(out / "results.json")["points"][0]["measures"]["catchers_ge2"];
 }
@@ -142,7 +156,8 @@ TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseA) {
 
 TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseB) {
   const json m = soccer_share("B", "500", 136);
-  const double predicted = m["prediction"], mean = m["time_share"]["mean"], se = m["time_share"]["standard_error"];
+  const double predicted = m["prediction"], mean = m["time_share"]["mean"],
+               se = m["time_share"]["standard_error"];
   EXPECT_GT(predicted, 0.005);
   EXPECT_GT(se, 0.0);
   EXPECT_NEAR(mean, predicted, 2.5758 * se) << m.dump();  // 99 % batch-means interval
@@ -150,50 +165,63 @@ TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseB) {
 
 TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path dir = fresh_dir("resume");
-  std::ofstream(dir / "sweep.yaml") << "format: tasknet-experiment/1\nscenario: " << kSource
-                                    << "/configs/thesis/pass.yaml\nepisodes: 40\nuntil: pass_success\n"
-                                       "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
+  std::ofstream(dir / "sweep.yaml")
+      << "format: tasknet-experiment/1\nscenario: " << kSource
+      << "/configs/thesis/pass.yaml\nepisodes: 40\nuntil: pass_success\n"
+         "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
   const fs::path out = dir / "out";
   {
-    Child first({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(), "--no-progress"});
+    Child first({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(),
+                 "--no-progress"});
     const auto deadline = std::chrono::steady_clock::now() + 120s;
-    while (!fs::exists(out / "point-0" / "results.json") && std::chrono::steady_clock::now() < deadline)
+    while (!fs::exists(out / "point-0" / "results.json") &&
+           std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(20ms);
     ASSERT_TRUE(fs::exists(out / "point-0" / "results.json")) << first.err();
     first.signal(SIGINT);
     EXPECT_EQ(first.wait(30s), 130) << first.err();
   }
   const auto finished = fs::last_write_time(out / "point-0" / "results.json");
-  const auto again = testing::run_process(
-      {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(), "--no-progress"}, 300s);
+  const auto again =
+      testing::run_process({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out",
+                            out.string(), "--no-progress"},
+                           300s);
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.err.find("point 1/3 (loss=0.2): done before, kept"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("point 1/3 (loss=0.2): done before, kept"), std::string::npos)
+      << again.err;
   EXPECT_EQ(fs::last_write_time(out / "point-0" / "results.json"), finished);
   const json results = read_json(out / "results.json");
   ASSERT_EQ(results["points"].size(), 3u);
   for (const json& p : results["points"]) EXPECT_TRUE(p["complete"].get<bool>()) << p["label"];
   // An edited sweep does not relabel old data: a point whose configuration changed runs again,
   // and a point whose results cannot be read runs again instead of crashing the resume.
-  std::ofstream(dir / "sweep.yaml") << "format: tasknet-experiment/1\nscenario: " << kSource
-                                    << "/configs/thesis/pass.yaml\nepisodes: 40\nseed: 9\nuntil: pass_success\n"
-                                       "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
+  std::ofstream(dir / "sweep.yaml")
+      << "format: tasknet-experiment/1\nscenario: " << kSource
+      << "/configs/thesis/pass.yaml\nepisodes: 40\nseed: 9\nuntil: pass_success\n"
+         "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
   std::ofstream(out / "point-2" / "results.json") << "{}";
-  const auto edited = testing::run_process(
-      {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(), "--no-progress"}, 300s);
+  const auto edited =
+      testing::run_process({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out",
+                            out.string(), "--no-progress"},
+                           300s);
   ASSERT_EQ(edited.exit_code, 0) << edited.err;
-  EXPECT_NE(edited.err.find("point 1/3 (loss=0.2): its configuration changed since it ran; running it again"),
-            std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find(
+                "point 1/3 (loss=0.2): its configuration changed since it ran; running it again"),
+            std::string::npos)
+      << edited.err;
   EXPECT_NE(edited.err.find("point 3/3 (loss=0.6): " + (out / "point-2" / "results.json").string() +
                             " is unreadable: running it again"),
-            std::string::npos) << edited.err;
+            std::string::npos)
+      << edited.err;
   EXPECT_EQ(read_json(out / "point-0" / "results.json")["points"][0]["seed"], 9);
 }
 
 TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
   const fs::path out = fresh_dir("sigint");
   const int domain = 134;
-  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "100000", "--domain",
-                std::to_string(domain), "--mode", "factor:20", "--out", out.string(), "--no-progress"});
+  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
+                "100000", "--domain", std::to_string(domain), "--mode", "factor:20", "--out",
+                out.string(), "--no-progress"});
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (lines_in(out / "logs" / "world.out") < 3 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(50ms);
@@ -205,20 +233,24 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
   const json results = read_json(out / "results.json");
   EXPECT_FALSE(results["points"][0]["complete"].get<bool>());
   EXPECT_GE(results["points"][0]["episodes"].get<int>(), 3);
-  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (out / "traces/R1.jsonl").string(),
-                                           (out / "traces/R2.jsonl").string(), (out / "traces/world.jsonl").string(),
-                                           "--scenario", kSource + "/configs/thesis/pass.yaml"},
-                                          60s);
+  const auto check = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", (out / "traces/R1.jsonl").string(),
+       (out / "traces/R2.jsonl").string(), (out / "traces/world.jsonl").string(), "--scenario",
+       kSource + "/configs/thesis/pass.yaml"},
+      60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
 TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
   const fs::path out = fresh_dir("bad");
-  const auto r = testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--delay",
-                                       "gamma:2", "--out", (out / "run").string()},
-                                      30s);
+  const auto r =
+      testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml",
+                            "--delay", "gamma:2", "--out", (out / "run").string()},
+                           30s);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX\n");
+  EXPECT_EQ(
+      r.err,
+      "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX\n");
   EXPECT_FALSE(fs::exists(out / "run"));
 }
 
@@ -227,11 +259,15 @@ TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
 TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
   const fs::path out = fresh_dir("field_predicates");
   const std::string scenario = kSource + "/tests/data/phases/still.yaml";
-  const auto r = testing::run_process({TASKNET_BINARY, "launch", scenario, "--world", "ode", "--out", (out / "run").string()}, 30s);
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", scenario, "--world", "ode", "--out", (out / "run").string()}, 30s);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, scenario + ":1: error: the ODE field computes no predicate named There, which the plan or a measure "
-                              "reads: it would keep its initial value and the run would mean nothing (docs/world.md "
-                              "lists the field's predicates; --force runs it anyway); also Ready, Abort, Away\n");
+  EXPECT_EQ(
+      r.err,
+      scenario +
+          ":1: error: the ODE field computes no predicate named There, which the plan or a measure "
+          "reads: it would keep its initial value and the run would mean nothing (docs/world.md "
+          "lists the field's predicates; --force runs it anyway); also Ready, Abort, Away\n");
   EXPECT_FALSE(fs::exists(out / "run"));
 }
 

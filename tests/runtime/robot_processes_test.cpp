@@ -26,7 +26,9 @@ using namespace std::chrono_literals;
 
 const std::string kPass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
 
-fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("robot_" + name); }
+fs::path fresh_dir(const std::string& name) {
+  return testing::fresh_directory("robot_" + name);
+}
 
 std::vector<json> json_lines(std::istream& in) {
   std::vector<json> out;
@@ -54,21 +56,38 @@ struct TeamRun {
 
 // The PASS team: two robots and the world (by default the GSPN world, seed 5; `world_args` replace
 // those defaults).
-TeamRun run_pass(const std::string& name, int domain, int episodes, std::vector<std::string> robot_args,
+TeamRun run_pass(const std::string& name, int domain, int episodes,
+                 std::vector<std::string> robot_args,
                  std::vector<std::string> world_args = {"--seed", "5"}) {
   TeamRun run;
   run.dir = fresh_dir(name);
   const std::string d = std::to_string(domain);
   auto robot = [&](const std::string& r) {
-    std::vector<std::string> argv = {TASKNET_ROBOT, "--scenario", kPass, "--robot", r, "--domain", d, "--quiet",
-                                     "--trace", (run.dir / (r + ".jsonl")).string()};
+    std::vector<std::string> argv = {TASKNET_ROBOT,
+                                     "--scenario",
+                                     kPass,
+                                     "--robot",
+                                     r,
+                                     "--domain",
+                                     d,
+                                     "--quiet",
+                                     "--trace",
+                                     (run.dir / (r + ".jsonl")).string()};
     argv.insert(argv.end(), robot_args.begin(), robot_args.end());
     return argv;
   };
   Child r1(robot("R1"));
   Child r2(robot("R2"));
-  std::vector<std::string> world_argv = {TASKNET_SIM, "--scenario", kPass, "--domain", d, "--episodes",
-                                         std::to_string(episodes), "--trace", (run.dir / "world.jsonl").string(), "--quiet"};
+  std::vector<std::string> world_argv = {TASKNET_SIM,
+                                         "--scenario",
+                                         kPass,
+                                         "--domain",
+                                         d,
+                                         "--episodes",
+                                         std::to_string(episodes),
+                                         "--trace",
+                                         (run.dir / "world.jsonl").string(),
+                                         "--quiet"};
   world_argv.insert(world_argv.end(), world_args.begin(), world_args.end());
   Child world(world_argv);
   run.world_status = world.wait(120s);
@@ -109,10 +128,10 @@ std::set<std::set<std::string>> dead_plan_states(const std::string& robot) {
 }
 
 void expect_traces_check(const TeamRun& run) {
-  const auto r = testing::run_process({TASKNET_BINARY, "trace", "check", (run.dir / "R1.jsonl").string(),
-                                       (run.dir / "R2.jsonl").string(), (run.dir / "world.jsonl").string(),
-                                       "--scenario", kPass},
-                                      60s);
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", (run.dir / "R1.jsonl").string(),
+       (run.dir / "R2.jsonl").string(), (run.dir / "world.jsonl").string(), "--scenario", kPass},
+      60s);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
@@ -131,7 +150,8 @@ TEST(RobotProcesses, ThePassSucceedsWhenTheMessageGetsThrough) {
   for (const auto& [episode, marked] : last_markings(run.dir / "R1.jsonl"))
     EXPECT_TRUE(marked.count("R1CoordinatedKick:a.R1StandBy")) << "episode " << episode;
   int delivered = 0;
-  for (const json& line : read_lines(run.dir / "R1.jsonl")) delivered += line["ev"] == "comm" && line["kind"] == "delivered";
+  for (const json& line : read_lines(run.dir / "R1.jsonl"))
+    delivered += line["ev"] == "comm" && line["kind"] == "delivered";
   EXPECT_EQ(delivered, 3);
   expect_traces_check(run);
 }
@@ -158,8 +178,10 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
     EXPECT_TRUE(dead_r2.count(r2.at(k))) << "episode " << k;
     if (dropped[k]) {
       ++drops;
-      EXPECT_TRUE(r1.at(k).count("R1CoordinatedKick:m.R1RecvR2_Ready2ReceiveBall/running")) << "R1 still waits";
-      EXPECT_TRUE(r2.at(k).count("R2CoordinatedReceive:a.R2CatchBall")) << "R2 waits for a ball never passed";
+      EXPECT_TRUE(r1.at(k).count("R1CoordinatedKick:m.R1RecvR2_Ready2ReceiveBall/running"))
+          << "R1 still waits";
+      EXPECT_TRUE(r2.at(k).count("R2CoordinatedReceive:a.R2CatchBall"))
+          << "R2 waits for a ball never passed";
     }
   }
   // The seed gives some of each (otherwise the test would check one branch only).
@@ -171,7 +193,8 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
   const TeamRun again = run_pass("drop_again", 127, 12, {"--loss", "0.5", "--seed", "11"});
   ASSERT_EQ(again.world_status, 0) << again.world_err;
   ASSERT_EQ(again.episodes.size(), run.episodes.size());
-  for (std::size_t i = 0; i < run.episodes.size(); ++i) EXPECT_EQ(again.episodes[i], run.episodes[i]) << i;
+  for (std::size_t i = 0; i < run.episodes.size(); ++i)
+    EXPECT_EQ(again.episodes[i], run.episodes[i]) << i;
   // Lockstep with the same seeds: byte-identical traces.
   auto bytes = [](const fs::path& f) {
     std::ifstream in(f, std::ios::binary);
@@ -182,7 +205,8 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
     const std::string a = bytes(run.dir / file), b = bytes(again.dir / file);
     std::size_t at = 0;
     while (at < a.size() && at < b.size() && a[at] == b[at]) ++at;
-    EXPECT_TRUE(a == b) << file << " differs at byte " << at << ": " << a.substr(at, 80) << " | " << b.substr(at, 80);
+    EXPECT_TRUE(a == b) << file << " differs at byte " << at << ": " << a.substr(at, 80) << " | "
+                        << b.substr(at, 80);
   }
 }
 
@@ -204,18 +228,21 @@ TEST(RobotProcesses, SigtermStopsARobotWithinOneSecondWithItsTraceComplete) {
   EXPECT_EQ(lines.front()["ev"], "start");
   EXPECT_EQ(lines.back()["ev"], "stop");
   EXPECT_EQ(lines.back()["reason"], "signal");
-  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", (dir / "R1.jsonl").string(), "--scenario", kPass}, 60s);
+  const auto check = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", (dir / "R1.jsonl").string(), "--scenario", kPass}, 60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
 TEST(RobotProcesses, AKilledRobotLeavesATraceReadableToItsLastCompleteLine) {
   const fs::path dir = fresh_dir("killed");
   const std::string d = "130";
-  Child r1({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1", "--domain", d, "-q", "--trace", (dir / "R1.jsonl").string()});
-  Child r2({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R2", "--domain", d, "-q", "--trace", (dir / "R2.jsonl").string()});
+  Child r1({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1", "--domain", d, "-q", "--trace",
+            (dir / "R1.jsonl").string()});
+  Child r2({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R2", "--domain", d, "-q", "--trace",
+            (dir / "R2.jsonl").string()});
   // Paced at 50× real time so that the team does not take the machine from other tests.
-  Child world({TASKNET_SIM, "--scenario", kPass, "--domain", d, "--episodes", "100000", "--mode", "factor:50",
-               "--liveness-bound", "1000", "-q"});
+  Child world({TASKNET_SIM, "--scenario", kPass, "--domain", d, "--episodes", "100000", "--mode",
+               "factor:50", "--liveness-bound", "1000", "-q"});
   ASSERT_TRUE(world.wait_for_output("\"episode\":20,", 60s)) << world.err();
   r2.signal(SIGKILL);
   r2.wait(5s);
@@ -240,8 +267,8 @@ TEST(RobotProcesses, AKilledRobotLeavesATraceReadableToItsLastCompleteLine) {
 
 TEST(RobotProcesses, AnUnknownRobotIsRefusedBeforeAnythingStarts) {
   const fs::path dir = fresh_dir("unknown");
-  const auto r = testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R9", "--domain", "131",
-                                       "--trace", (dir / "R9.jsonl").string()},
+  const auto r = testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R9",
+                                       "--domain", "131", "--trace", (dir / "R9.jsonl").string()},
                                       30s);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, kPass + ": error: no robot 'R9' in scenario 'pass'; its robots are R1, R2\n");
@@ -250,16 +277,19 @@ TEST(RobotProcesses, AnUnknownRobotIsRefusedBeforeAnythingStarts) {
 
 TEST(RobotProcesses, ABadScenarioIsRefusedWithItsFileAndLine) {
   const fs::path dir = fresh_dir("bad");
-  std::ofstream(dir / "bad.yaml") << "format: tasknet-scenario/1\nname: bad\nrobots: [R1]\nmodels: []\nbase: X\n";
-  const auto r = testing::run_process({TASKNET_ROBOT, "--scenario", (dir / "bad.yaml").string(), "--robot", "R1"}, 30s);
+  std::ofstream(dir / "bad.yaml")
+      << "format: tasknet-scenario/1\nname: bad\nrobots: [R1]\nmodels: []\nbase: X\n";
+  const auto r = testing::run_process(
+      {TASKNET_ROBOT, "--scenario", (dir / "bad.yaml").string(), "--robot", "R1"}, 30s);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, (dir / "bad.yaml").string() + ":5: error: no model named 'X'\n");
 }
 
 TEST(RobotProcesses, ThePassOnTheOdeFieldRepeatsByteForByteInLockstep) {
   auto run = [&](const std::string& name) {
-    return run_pass(name, 132, 3, {"--loss", "0", "--seed", "4"},
-                    {"--world", "ode", "--seed", "8", "--end", "#action.R2StandBy > 0", "--max-time", "60"});
+    return run_pass(
+        name, 132, 3, {"--loss", "0", "--seed", "4"},
+        {"--world", "ode", "--seed", "8", "--end", "#action.R2StandBy > 0", "--max-time", "60"});
   };
   const TeamRun first = run("ode1"), second = run("ode2");
   ASSERT_EQ(first.world_status, 0) << first.world_err;
@@ -277,7 +307,8 @@ TEST(RobotProcesses, ThePassOnTheOdeFieldRepeatsByteForByteInLockstep) {
     EXPECT_FALSE(a.empty()) << file;
     std::size_t at = 0;
     while (at < a.size() && at < b.size() && a[at] == b[at]) ++at;
-    EXPECT_TRUE(a == b) << file << " differs at byte " << at << ": " << a.substr(at, 80) << " | " << b.substr(at, 80);
+    EXPECT_TRUE(a == b) << file << " differs at byte " << at << ": " << a.substr(at, 80) << " | "
+                        << b.substr(at, 80);
   }
   expect_traces_check(first);
 }
@@ -285,10 +316,15 @@ TEST(RobotProcesses, ThePassOnTheOdeFieldRepeatsByteForByteInLockstep) {
 TEST(RobotProcesses, ABadFieldFileIsRefusedWithItsFileAndLine) {
   const fs::path dir = fresh_dir("badfield");
   std::ofstream(dir / "field.yaml") << "length: 18\nwidht: 12\n";
-  const auto r = testing::run_process(
-      {TASKNET_SIM, "--scenario", kPass, "--world", "ode", "--field", (dir / "field.yaml").string()}, 30s);
+  const auto r = testing::run_process({TASKNET_SIM, "--scenario", kPass, "--world", "ode",
+                                       "--field", (dir / "field.yaml").string()},
+                                      30s);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind((dir / "field.yaml").string() + ":2: error: unknown key 'widht' in the field file; expected one of: ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind((dir / "field.yaml").string() +
+                            ":2: error: unknown key 'widht' in the field file; expected one of: ",
+                        0),
+            0u)
+      << r.err;
 }
 
 }  // namespace

@@ -35,14 +35,16 @@ json read_json(const fs::path& f) {
 TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
   const fs::path out = testing::fresh_directory("team_identify_gspn");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
-  const auto run = testing::run_process({TASKNET_BINARY, "launch", pass, "--world", "gspn", "--episodes", "400", "--loss",
-                                         "0.3", "--until", "pass_success", "--seed", "4", "--domain", "142", "--out",
-                                         (out / "run").string(), "--no-progress"},
-                                        300s);
+  const auto run =
+      testing::run_process({TASKNET_BINARY, "launch", pass, "--world", "gspn", "--episodes", "400",
+                            "--loss", "0.3", "--until", "pass_success", "--seed", "4", "--domain",
+                            "142", "--out", (out / "run").string(), "--no-progress"},
+                           300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const auto id = testing::run_process({TASKNET_BINARY, "identify", pass, "--from", (out / "run").string(), "--out",
-                                        (out / "ident").string(), "--no-progress"},
-                                       120s);
+  const auto id =
+      testing::run_process({TASKNET_BINARY, "identify", pass, "--from", (out / "run").string(),
+                            "--out", (out / "ident").string(), "--no-progress"},
+                           120s);
   ASSERT_EQ(id.exit_code, 0) << id.err;
   const json results = read_json(out / "ident" / "results.json");
   const json& ident = results["identification"];
@@ -60,11 +62,13 @@ TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
   EXPECT_GE(checked, 4u);  // Go2ReceiverPosture, Dribble2KickerPosture, PassBallToR2 from two zones
   // The channel the robots saw is the model's (loss 0.3, mean delay 0.5 s).
   ASSERT_EQ(ident["channel"].size(), 1u);
-  for (const json& m : ident["channel"][0]["messages"]) EXPECT_TRUE(m["agrees"].get<bool>()) << m.dump();
+  for (const json& m : ident["channel"][0]["messages"])
+    EXPECT_TRUE(m["agrees"].get<bool>()) << m.dump();
   // The identified scenario is an ordinary one: its measure by name, comm.loss as an override.
-  const auto analyse = testing::run_process({TASKNET_BINARY, "analyse", (out / "ident" / "scenario.yaml").string(),
-                                             "--set", "comm.loss=0.3"},
-                                            120s);
+  const auto analyse =
+      testing::run_process({TASKNET_BINARY, "analyse", (out / "ident" / "scenario.yaml").string(),
+                            "--set", "comm.loss=0.3"},
+                           120s);
   ASSERT_EQ(analyse.exit_code, 0) << analyse.err;
   EXPECT_NE(analyse.out.find("pass_success"), std::string::npos);
 }
@@ -77,24 +81,29 @@ TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
 TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
   const fs::path out = testing::fresh_directory("team_identify_field");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
-  const auto id = testing::run_process({TASKNET_BINARY, "identify", pass, "--collect-set", "comm.loss=0", "--collect-set",
-                                        "comm.loss=0.5", "--episodes", "300", "--seed", "101", "--max-time", "30",
-                                        "--domain", "143", "--out", (out / "ident").string(), "--no-progress"},
-                                       1200s);
+  const auto id = testing::run_process(
+      {TASKNET_BINARY, "identify", pass, "--collect-set", "comm.loss=0", "--collect-set",
+       "comm.loss=0.5", "--episodes", "300", "--seed", "101", "--max-time", "30", "--domain", "143",
+       "--out", (out / "ident").string(), "--no-progress"},
+      1200s);
   ASSERT_EQ(id.exit_code, 0) << id.err;
   std::random_device device;
-  const double level = std::round(std::uniform_real_distribution<double>(0.05, 0.95)(device) * 100) / 100;
+  const double level =
+      std::round(std::uniform_real_distribution<double>(0.05, 0.95)(device) * 100) / 100;
   std::cout << "the randomly chosen loss level: " << level << std::endl;
   RecordProperty("random_loss_level", std::to_string(level));
   {
     std::ofstream x(out / "sweep.yaml");
-    x << "format: tasknet-experiment/1\nscenario: " << pass << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: 143\n"
-      << "until: pass_success\nmax_time: 30\nidentified: " << (out / "ident" / "scenario.yaml").string()
-      << "\nsweep:\n  loss: [0, 0.1, 0.3, 0.5, " << level << "]\n";
+    x << "format: tasknet-experiment/1\nscenario: " << pass
+      << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: 143\n"
+      << "until: pass_success\nmax_time: 30\nidentified: "
+      << (out / "ident" / "scenario.yaml").string() << "\nsweep:\n  loss: [0, 0.1, 0.3, 0.5, "
+      << level << "]\n";
   }
-  const auto sweep = testing::run_process({TASKNET_BINARY, "experiment", (out / "sweep.yaml").string(), "--out",
-                                           (out / "sweep").string(), "--no-progress"},
-                                          2400s);
+  const auto sweep =
+      testing::run_process({TASKNET_BINARY, "experiment", (out / "sweep.yaml").string(), "--out",
+                            (out / "sweep").string(), "--no-progress"},
+                           2400s);
   ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
   const json results = read_json(out / "sweep" / "results.json");
   ASSERT_EQ(results["points"].size(), 5u);
@@ -106,9 +115,9 @@ TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
     EXPECT_GE(predicted, lo) << p["label"] << ": " << m.dump();
     EXPECT_LE(predicted, hi) << p["label"] << ": " << m.dump();
     EXPECT_LE(p["curve"]["ks"]["identified"].get<double>(), 0.10) << p["label"];
-    std::cout << p["label"] << ": identified " << predicted << ", measured " << m["proportion"] << " [" << lo << ", " << hi
-              << "], KS identified " << p["curve"]["ks"]["identified"] << ", hand-written " << p["curve"]["ks"]["handwritten"]
-              << std::endl;
+    std::cout << p["label"] << ": identified " << predicted << ", measured " << m["proportion"]
+              << " [" << lo << ", " << hi << "], KS identified " << p["curve"]["ks"]["identified"]
+              << ", hand-written " << p["curve"]["ks"]["handwritten"] << std::endl;
   }
 }
 

@@ -1,13 +1,13 @@
 // The ODE field: real physics (no stand-ins), seeded. Shares of successful trials are asserted as
 // lower bounds measured on the development machine with margin; the counts are printed.
+#include "tasknet/sim_ode/field.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <random>
-
-#include "tasknet/sim_ode/field.hpp"
 
 namespace tasknet::sim_ode {
 namespace {
@@ -18,7 +18,9 @@ const OdeLibrary& ode() {
   return library;
 }
 
-double speed(Vec2 v) { return std::hypot(v.x, v.y); }
+double speed(Vec2 v) {
+  return std::hypot(v.x, v.y);
+}
 
 // The names known without ODE are exactly the ones the field computes.
 TEST(Field, PredicateNamesAreTheComputedOnes) {
@@ -32,7 +34,9 @@ TEST(Field, PredicateNamesAreTheComputedOnes) {
     field.reset(setup);
     std::set<std::string> computed;
     for (const auto& [name, value] : field.predicates(single)) computed.insert(name);
-    EXPECT_EQ(computed, field_predicate_names(single ? std::vector<std::string>{"R1"} : std::vector<std::string>{"R1", "R2"}, single));
+    EXPECT_EQ(computed, field_predicate_names(single ? std::vector<std::string>{"R1"}
+                                                     : std::vector<std::string>{"R1", "R2"},
+                                              single));
   }
 }
 
@@ -57,7 +61,8 @@ TEST(Field, AKickedBallRollsAndStops) {
   // d = (5/7·v)²·1.4·r / (2·ρ·g) = 1.80 m for the defaults (plus a few cm while sliding). The
   // ±20 % band covers the sliding phase and ODE's friction approximations.
   const double rolling = 5.0 / 7.0 * 3.0;
-  const double predicted = rolling * rolling * 1.4 * config.ball_radius / (2 * config.ball_rolling_friction * 9.81);
+  const double predicted =
+      rolling * rolling * 1.4 * config.ball_radius / (2 * config.ball_rolling_friction * 9.81);
   EXPECT_GT(distance, 0.8 * predicted);
   EXPECT_LT(distance, 1.2 * predicted);
   EXPECT_LT(std::abs(field.ball().y), 0.05);  // straight
@@ -146,7 +151,9 @@ TEST(Field, Dribble2GoalTakesTheBallNearTheOpponentGoal) {
         t.setup = holding(-0.4, -1 + 0.1 * i);
         t.setup.ball = {0, 0};
         t.actions = {{"R1", "R1Dribble2Goal"}};
-        t.done = [](const auto& p) { return p.at("R1NearOppGoal") && p.at("BallNearOppGoal") && p.at("R1HasBall"); };
+        t.done = [](const auto& p) {
+          return p.at("R1NearOppGoal") && p.at("BallNearOppGoal") && p.at("R1HasBall");
+        };
         t.limit = 20;
         return t;
       },
@@ -160,7 +167,9 @@ TEST(Field, Dribble2KickerPostureTakesTheBallNearTheOwnGoal) {
         Trial t;
         t.setup = holding(0, -1 + 0.1 * i);
         t.actions = {{"R1", "R1Dribble2KickerPosture"}};
-        t.done = [](const auto& p) { return p.at("R1NearOwnGoal") && p.at("BallNearOwnGoal") && p.at("R1HasBall"); };
+        t.done = [](const auto& p) {
+          return p.at("R1NearOwnGoal") && p.at("BallNearOwnGoal") && p.at("R1HasBall");
+        };
         t.limit = 20;
         return t;
       },
@@ -219,8 +228,10 @@ TEST(Field, PostureAndZoneMovesReachTheirZones) {
     double x;
     const char* effect;
   };
-  for (const Case& c : {Case{"R1Go2ReceiverPosture", 0, "R1NearOppGoal"}, Case{"R1Move2NearOwnGoal", 0, "R1NearOwnGoal"},
-                        Case{"R1Move2MidField", 6, "R1MidField"}, Case{"R1Move2NearOppGoal", -6, "R1NearOppGoal"}}) {
+  for (const Case& c :
+       {Case{"R1Go2ReceiverPosture", 0, "R1NearOppGoal"},
+        Case{"R1Move2NearOwnGoal", 0, "R1NearOwnGoal"}, Case{"R1Move2MidField", 6, "R1MidField"},
+        Case{"R1Move2NearOppGoal", -6, "R1NearOppGoal"}}) {
     const int ok = successes(
         [&](int i) {
           Trial t;
@@ -272,16 +283,20 @@ TEST(Field, ZonesAreExclusiveAndExhaustiveAtEveryStep) {
   setup.ball = {0, 0};
   setup.robots = {robot("R1", -1, 0, 0), robot("R2", 2, 3, 3), robot("R3", -5, -3, 0.5)};
   field.reset(setup);
-  const std::vector<std::string> actions = {"Move2Ball", "CatchBall", "Dribble2Goal", "Kick2Goal", "MoveBehindBall",
-                                            "Dribble2KickerPosture", "Go2ReceiverPosture", "Move2MidField",
-                                            "Aim2Score", "StandBy", "PassBallToR1"};
+  const std::vector<std::string> actions = {"Move2Ball",          "CatchBall",
+                                            "Dribble2Goal",       "Kick2Goal",
+                                            "MoveBehindBall",     "Dribble2KickerPosture",
+                                            "Go2ReceiverPosture", "Move2MidField",
+                                            "Aim2Score",          "StandBy",
+                                            "PassBallToR1"};
   std::mt19937_64 rng(5);
   std::size_t checked = 0;
-  const std::vector<std::string> ball_zones = {"BallOwnGoal", "BallNearOwnGoal", "BallMidField", "BallNearOppGoal",
-                                               "BallOppGoal"};
+  const std::vector<std::string> ball_zones = {"BallOwnGoal", "BallNearOwnGoal", "BallMidField",
+                                               "BallNearOppGoal", "BallOppGoal"};
   for (int step = 0; step < 120000; ++step) {
     if (step % 3000 == 0)
-      for (const char* r : {"R1", "R2", "R3"}) field.command(r, {std::string(r) + actions[rng() % actions.size()]});
+      for (const char* r : {"R1", "R2", "R3"})
+        field.command(r, {std::string(r) + actions[rng() % actions.size()]});
     if (step % 20000 == 0 && field.goal() != 0) {  // play on after a goal
       setup.ball = {0, 0};
       field.reset(setup);
@@ -290,10 +305,12 @@ TEST(Field, ZonesAreExclusiveAndExhaustiveAtEveryStep) {
     const auto p = field.predicates(false);
     int ball = 0;
     for (const auto& z : ball_zones) ball += p.at(z);
-    ASSERT_EQ(ball, 1) << "step " << step << " ball at " << field.ball().x << ", " << field.ball().y;
+    ASSERT_EQ(ball, 1) << "step " << step << " ball at " << field.ball().x << ", "
+                       << field.ball().y;
     for (const char* r : {"R1", "R2", "R3"}) {
       const std::string tag = r;
-      const int zones = p.at(tag + "NearOwnGoal") + p.at(tag + "MidField") + p.at(tag + "NearOppGoal");
+      const int zones =
+          p.at(tag + "NearOwnGoal") + p.at(tag + "MidField") + p.at(tag + "NearOppGoal");
       ASSERT_EQ(zones, 1) << tag << " at step " << step;
     }
     ++checked;

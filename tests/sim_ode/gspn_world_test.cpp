@@ -1,11 +1,12 @@
 // The GSPN world evolves by the scenario's environment and action models.
+#include "tasknet/sim_ode/gspn_world.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/scenario.hpp"
-#include "tasknet/sim_ode/gspn_world.hpp"
 
 namespace tasknet::sim_ode {
 namespace {
@@ -17,7 +18,8 @@ struct Loaded {
 
 Loaded pass(const std::vector<std::string>& sets = {}) {
   Loaded l;
-  l.scenario = analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml", sets);
+  l.scenario =
+      analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml", sets);
   l.net = analysis::build_scenario(l.scenario);
   return l;
 }
@@ -26,7 +28,8 @@ TEST(GspnWorld, ARobotsFixedActionFiresAtItsModelRate) {
   // R2 runs Go2ReceiverPosture from the midfield: s2 (rate 1 in row 1, 10 in row 5) moves it near
   // the opponent goal. Rate estimate: firings / time enabled; with N firings over exposure T the
   // 99 % interval is N/T ± 2.576·sqrt(N)/T (Poisson count).
-  for (const auto& [row, rate] : std::vector<std::pair<std::string, double>>{{"row=1", 1.0}, {"row=5", 10.0}}) {
+  for (const auto& [row, rate] :
+       std::vector<std::pair<std::string, double>>{{"row=1", 1.0}, {"row=5", 10.0}}) {
     const Loaded l = pass({row});
     GspnWorld world(l.scenario, l.net.expanded, 99);
     const auto s2 = l.net.expanded.net.find_transition("R2Go2ReceiverPosture.s2");
@@ -84,7 +87,8 @@ TEST(GspnWorld, PublishesOnlyWorldPredicates) {
     EXPECT_EQ(name.find("Sent"), std::string::npos) << name;
     EXPECT_EQ(name.find("Got"), std::string::npos) << name;
   }
-  EXPECT_EQ(world.predicates().size(), 17u);  // 5 ball zones + 2 × (3 zones, SeeBall, HasBall, CloseToBall)
+  EXPECT_EQ(world.predicates().size(),
+            17u);  // 5 ball zones + 2 × (3 zones, SeeBall, HasBall, CloseToBall)
 }
 
 // Phase chains are fired by the world exactly as the analyser sees them: in the Flip scenario
@@ -93,7 +97,8 @@ TEST(GspnWorld, PublishesOnlyWorldPredicates) {
 // sample mean over 20 000 episodes must lie within 4 standard errors of it.
 TEST(GspnWorld, FiresPhaseChainsAsTheAnalyserSeesThem) {
   Loaded l;
-  l.scenario = analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/tests/data/phases/flip.yaml");
+  l.scenario =
+      analysis::load_scenario(std::string(TASKNET_SOURCE_DIR) + "/tests/data/phases/flip.yaml");
   l.net = analysis::build_scenario(l.scenario);
   GspnWorld world(l.scenario, l.net.expanded, 7);
   const auto there = l.net.expanded.net.find_place("p.There");

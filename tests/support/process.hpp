@@ -14,7 +14,7 @@ namespace tasknet::testing {
 std::filesystem::path fresh_directory(const std::string& name);
 
 struct ProcessResult {
-  int exit_code = -1;     // exit status, or 128 + signal
+  int exit_code = -1;  // exit status, or 128 + signal
   std::string out;
   std::string err;
   bool timed_out = false;

@@ -1,3 +1,5 @@
+#include "tasknet/runtime/cli.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -6,12 +8,13 @@
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/runtime/cli.hpp"
 
 namespace tasknet::runtime {
 
-int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
-  CLI::App app{"TaskNet: multi-robot task plans as Petri nets — analyse them, run them, compare.", "tasknet"};
+int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted,
+                comm::DdsRuntime& dds) {
+  CLI::App app{"TaskNet: multi-robot task plans as Petri nets — analyse them, run them, compare.",
+               "tasknet"};
   app.set_version_flag("--version", std::string("tasknet ") + TASKNET_VERSION);
   app.require_subcommand(1);
   cli::CommandContext context{interrupted, dds, {}};

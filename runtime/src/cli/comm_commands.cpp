@@ -1,11 +1,10 @@
 // tasknet comm …: diagnostics and test peers over the comm library — latency, what a team says,
 // fault-injected message streams, heartbeats and liveness, transport-level reliability.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -30,7 +29,9 @@ using SteadyClock = std::chrono::steady_clock;
 
 using DdsOptions = comm::ParticipantOptions;
 
-void add_dds_options(CLI::App* sub, DdsOptions& o) { comm::add_participant_options(sub, o); }
+void add_dds_options(CLI::App* sub, DdsOptions& o) {
+  comm::add_participant_options(sub, o);
+}
 
 comm::ParticipantConfig participant_config(const DdsOptions& o, const std::string& name) {
   return comm::make_participant_config(o, name);
@@ -65,7 +66,8 @@ struct PingOptions {
 
 std::uint64_t now_ns() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch())
+          .count());
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -81,8 +83,10 @@ int run_ping(const PingOptions& o, const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o.dds, "ping"));
   PingWriter writer(*participant, "ping", comm::TopicKind::kPing);
   PingReader reader(*participant, "pong", comm::TopicKind::kPing);
-  if (!wait_until(ctx.interrupted, 10s, [&] { return writer.matched() > 0 && reader.matched() > 0; })) {
-    std::fprintf(stderr, "tasknet comm ping: no pong peer in domain %d (team %s)\n", o.dds.domain, o.dds.team.c_str());
+  if (!wait_until(ctx.interrupted, 10s,
+                  [&] { return writer.matched() > 0 && reader.matched() > 0; })) {
+    std::fprintf(stderr, "tasknet comm ping: no pong peer in domain %d (team %s)\n", o.dds.domain,
+                 o.dds.team.c_str());
     return ctx.interrupted.load() ? kInterrupted : kIncomplete;
   }
   msg::Ping p;
@@ -107,9 +111,13 @@ int run_ping(const PingOptions& o, const CommandContext& ctx) {
       return kIncomplete;
     }
   }
-  nlohmann::json j = {{"count", rtt_us.size()}, {"size", o.size}, {"transport", o.dds.transport},
-                      {"p50_us", percentile(rtt_us, 0.5)}, {"p90_us", percentile(rtt_us, 0.9)},
-                      {"p99_us", percentile(rtt_us, 0.99)}, {"max_us", percentile(rtt_us, 1.0)}};
+  nlohmann::json j = {{"count", rtt_us.size()},
+                      {"size", o.size},
+                      {"transport", o.dds.transport},
+                      {"p50_us", percentile(rtt_us, 0.5)},
+                      {"p90_us", percentile(rtt_us, 0.9)},
+                      {"p99_us", percentile(rtt_us, 0.99)},
+                      {"max_us", percentile(rtt_us, 1.0)}};
   print_json(j);
   return kOk;
 }
@@ -193,14 +201,16 @@ int run_receive(const StreamOptions& o, const CommandContext& ctx) {
       }
       if (e.kind == comm::CommEvent::Kind::kRejected) {
         ++rejected;
-        std::fprintf(stderr, "rejected a message from %s: %s\n", e.sender.c_str(), e.reason.c_str());
+        std::fprintf(stderr, "rejected a message from %s: %s\n", e.sender.c_str(),
+                     e.reason.c_str());
       }
     }
   } collector;
   actions.add_observer(&collector);
   // Virtual time far ahead: every message is due; stop once the sender's total has arrived or
   // nothing new came for a while.
-  const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout * 1000));
+  const auto deadline =
+      SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o.timeout * 1000));
   auto last_new = SteadyClock::now();
   std::size_t seen = 0;
   while (!ctx.interrupted.load() && SteadyClock::now() < deadline) {
@@ -214,14 +224,17 @@ int run_receive(const StreamOptions& o, const CommandContext& ctx) {
     if (seen > 0 && SteadyClock::now() - last_new > 3s) break;
     std::this_thread::sleep_for(5ms);
   }
-  print_json({{"delivered", collector.delivered.size()}, {"numbers", collector.delivered},
-              {"latency", collector.latency}, {"rejected", collector.rejected}});
+  print_json({{"delivered", collector.delivered.size()},
+              {"numbers", collector.delivered},
+              {"latency", collector.latency},
+              {"rejected", collector.rejected}});
   return kOk;
 }
 
 // ------------------------------------------------------------------------ heartbeat / monitor
 
-int run_heartbeat(const DdsOptions& o, const std::string& robot, int period_ms, const CommandContext& ctx) {
+int run_heartbeat(const DdsOptions& o, const std::string& robot, int period_ms,
+                  const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, robot));
   comm::HeartbeatPublisher heartbeat(*participant, robot, std::chrono::milliseconds(period_ms));
   std::printf("ready\n");
@@ -230,19 +243,21 @@ int run_heartbeat(const DdsOptions& o, const std::string& robot, int period_ms, 
   return kOk;
 }
 
-int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int bound_ms, double duration,
-                const CommandContext& ctx) {
+int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int bound_ms,
+                double duration, const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, "monitor"));
   const auto start = SteadyClock::now();
   std::mutex out;
-  comm::LivenessMonitor monitor(*participant, std::chrono::milliseconds(bound_ms), [&](const std::string& r, bool alive) {
-    std::lock_guard<std::mutex> lock(out);
-    const double t = std::chrono::duration<double>(SteadyClock::now() - start).count();
-    print_json({{"robot", r}, {"alive", alive}, {"t", t}});
-  });
+  comm::LivenessMonitor monitor(
+      *participant, std::chrono::milliseconds(bound_ms), [&](const std::string& r, bool alive) {
+        std::lock_guard<std::mutex> lock(out);
+        const double t = std::chrono::duration<double>(SteadyClock::now() - start).count();
+        print_json({{"robot", r}, {"alive", alive}, {"t", t}});
+      });
   for (const std::string& r : expect) monitor.expect(r);
   std::set<std::string> announced;
-  while (!ctx.interrupted.load() && (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
+  while (!ctx.interrupted.load() &&
+         (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
     for (const std::string& r : expect) {
       if (announced.count(r) || !monitor.heard(r)) continue;
       announced.insert(r);
@@ -256,9 +271,11 @@ int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int
 
 // ------------------------------------------------------------------------ stream / collect
 
-int run_stream(const DdsOptions& o, int count, const std::string& qos, int burst, const CommandContext& ctx) {
+int run_stream(const DdsOptions& o, int count, const std::string& qos, int burst,
+               const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, "stream"));
-  const comm::TopicKind kind = qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
+  const comm::TopicKind kind =
+      qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
   PingWriter writer(*participant, "stream", kind);
   if (!wait_until(ctx.interrupted, 20s, [&] { return writer.matched() > 0; })) return kIncomplete;
   std::this_thread::sleep_for(200ms);
@@ -279,14 +296,17 @@ int run_stream(const DdsOptions& o, int count, const std::string& qos, int burst
 int run_collect(const DdsOptions& o, int count, const std::string& qos, double timeout, double idle,
                 const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, "collect"));
-  const comm::TopicKind kind = qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
+  const comm::TopicKind kind =
+      qos == "keep-last" ? comm::TopicKind::kLatest : comm::TopicKind::kCommand;
   PingReader reader(*participant, "stream", kind);
   std::printf("ready\n");
   std::fflush(stdout);
   nlohmann::json numbers = nlohmann::json::array();
-  const auto deadline = SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(timeout * 1000));
+  const auto deadline =
+      SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(timeout * 1000));
   auto last = SteadyClock::now();
-  while (!ctx.interrupted.load() && SteadyClock::now() < deadline && static_cast<int>(numbers.size()) < count) {
+  while (!ctx.interrupted.load() && SteadyClock::now() < deadline &&
+         static_cast<int>(numbers.size()) < count) {
     reader.wait(50ms);
     for (const msg::Ping& p : reader.poll()) {
       numbers.push_back(p.number());
@@ -294,36 +314,54 @@ int run_collect(const DdsOptions& o, int count, const std::string& qos, double t
     }
     if (!numbers.empty() && SteadyClock::now() - last > std::chrono::duration<double>(idle)) break;
   }
-  print_json({{"received", numbers.size()}, {"numbers", numbers}, {"matched", reader.matched()},
+  print_json({{"received", numbers.size()},
+              {"numbers", numbers},
+              {"matched", reader.matched()},
               {"unread", reader.raw()->get_unread_count()}});
   return kOk;
 }
 
 // ------------------------------------------------------------------------ listen
 
-int run_listen(const DdsOptions& o, const std::string& name, double duration, const CommandContext& ctx) {
+int run_listen(const DdsOptions& o, const std::string& name, double duration,
+               const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, name));
-  comm::Reader<msg::CommMessage, msg::CommMessagePubSubType> comm(*participant, "comm", comm::TopicKind::kCommand);
-  comm::Reader<msg::Heartbeat, msg::HeartbeatPubSubType> heartbeats(*participant, "heartbeat", comm::TopicKind::kHeartbeat);
-  comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world(*participant, "world", comm::TopicKind::kState);
-  comm::Reader<msg::ActionCommand, msg::ActionCommandPubSubType> commands(*participant, "command", comm::TopicKind::kCommand);
+  comm::Reader<msg::CommMessage, msg::CommMessagePubSubType> comm(*participant, "comm",
+                                                                  comm::TopicKind::kCommand);
+  comm::Reader<msg::Heartbeat, msg::HeartbeatPubSubType> heartbeats(*participant, "heartbeat",
+                                                                    comm::TopicKind::kHeartbeat);
+  comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world(*participant, "world",
+                                                                           comm::TopicKind::kState);
+  comm::Reader<msg::ActionCommand, msg::ActionCommandPubSubType> commands(
+      *participant, "command", comm::TopicKind::kCommand);
   const auto start = SteadyClock::now();
   std::set<std::string> heard;
-  while (!ctx.interrupted.load() && (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
+  while (!ctx.interrupted.load() &&
+         (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
     comm.wait(100ms);
     for (const auto& m : comm.take())
-      print_json({{"topic", "comm"}, {"sender", m.sender()}, {"receiver", m.receiver()}, {"kind", m.kind()},
-                  {"number", m.number()}, {"send_time", m.send_time()}, {"deliver_time", m.deliver_time()}});
+      print_json({{"topic", "comm"},
+                  {"sender", m.sender()},
+                  {"receiver", m.receiver()},
+                  {"kind", m.kind()},
+                  {"number", m.number()},
+                  {"send_time", m.send_time()},
+                  {"deliver_time", m.deliver_time()}});
     for (const auto& h : heartbeats.take())
-      if (heard.insert(h.robot()).second) print_json({{"topic", "heartbeat"}, {"robot", h.robot()}, {"pid", h.pid()}});
+      if (heard.insert(h.robot()).second)
+        print_json({{"topic", "heartbeat"}, {"robot", h.robot()}, {"pid", h.pid()}});
     for (const auto& w : world.take()) {
       nlohmann::json preds = nlohmann::json::array();
       for (const auto& p : w.predicates())
         if (p.value()) preds.push_back(p.name());
-      print_json({{"topic", "world"}, {"tick", w.tick()}, {"sim_time", w.sim_time()}, {"true", preds}});
+      print_json(
+          {{"topic", "world"}, {"tick", w.tick()}, {"sim_time", w.sim_time()}, {"true", preds}});
     }
     for (const auto& c : commands.take())
-      print_json({{"topic", "command"}, {"robot", c.robot()}, {"tick", c.tick()}, {"actions", c.actions()}});
+      print_json({{"topic", "command"},
+                  {"robot", c.robot()},
+                  {"tick", c.tick()},
+                  {"actions", c.actions()}});
   }
   return kOk;
 }
@@ -352,7 +390,8 @@ int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
                [&] { return writer.matched() > 0; });
   };
   if (o.topic == "comm") {
-    comm::Writer<msg::CommMessage, msg::CommMessagePubSubType> w(*participant, "comm", comm::TopicKind::kCommand);
+    comm::Writer<msg::CommMessage, msg::CommMessagePubSubType> w(*participant, "comm",
+                                                                 comm::TopicKind::kCommand);
     wait_for_reader(w);
     for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
       msg::CommMessage m;
@@ -367,7 +406,8 @@ int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
     }
     w.wait_for_acknowledgments(3s);
   } else if (o.topic == "world") {
-    comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> w(*participant, "world", comm::TopicKind::kState);
+    comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> w(*participant, "world",
+                                                                         comm::TopicKind::kState);
     wait_for_reader(w);
     for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
       msg::WorldPredicates m;
@@ -393,11 +433,13 @@ int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
 }  // namespace
 
 void add_comm_commands(CLI::App& app, CommandContext& ctx) {
-  CLI::App* comm = app.add_subcommand("comm", "DDS diagnostics: latency, team traffic, fault injection, liveness");
+  CLI::App* comm = app.add_subcommand(
+      "comm", "DDS diagnostics: latency, team traffic, fault injection, liveness");
   comm->require_subcommand(1);
   {
     auto o = std::make_shared<PingOptions>();
-    CLI::App* sub = comm->add_subcommand("ping", "Round trips to a `tasknet comm pong`; prints latency percentiles (JSON)");
+    CLI::App* sub = comm->add_subcommand(
+        "ping", "Round trips to a `tasknet comm pong`; prints latency percentiles (JSON)");
     add_dds_options(sub, o->dds);
     sub->add_option("--count", o->count, "Round trips measured")->capture_default_str();
     sub->add_option("--size", o->size, "Payload bytes")->capture_default_str();
@@ -410,17 +452,21 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     CLI::App* sub = comm->add_subcommand("pong", "Answers pings until interrupted (or --count)");
     add_dds_options(sub, *o);
     sub->add_option("--count", *count, "Stop after this many answers (0: never)");
-    sub->callback([o, count, &ctx] { ctx.run = [o, count, &ctx] { return run_pong(*o, *count, ctx); }; });
+    sub->callback(
+        [o, count, &ctx] { ctx.run = [o, count, &ctx] { return run_pong(*o, *count, ctx); }; });
   }
   {
     auto o = std::make_shared<DdsOptions>();
     auto duration = std::make_shared<double>(0);
     auto name = std::make_shared<std::string>("listener");
-    CLI::App* sub = comm->add_subcommand("listen", "Prints what a team says (JSON lines) until interrupted");
+    CLI::App* sub =
+        comm->add_subcommand("listen", "Prints what a team says (JSON lines) until interrupted");
     add_dds_options(sub, *o);
     sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");
-    sub->add_option("--name", *name, "Participant name (its identity with --security)")->capture_default_str();
-    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_listen(*o, *name, *duration, ctx); }; });
+    sub->add_option("--name", *name, "Participant name (its identity with --security)")
+        ->capture_default_str();
+    sub->callback(
+        [=, &ctx] { ctx.run = [=, &ctx] { return run_listen(*o, *name, *duration, ctx); }; });
   }
   auto stream_options = [](CLI::App* sub, StreamOptions& o) {
     add_dds_options(sub, o.dds);
@@ -429,33 +475,39 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--kind", o.kind, "Message kind")->capture_default_str();
     sub->add_option("--count", o.count, "Messages")->capture_default_str();
     sub->add_option("--loss", o.loss, "Drop probability p")->capture_default_str();
-    sub->add_option("--delay-law", o.law, "none, fixed, exponential or uniform")->capture_default_str();
+    sub->add_option("--delay-law", o.law, "none, fixed, exponential or uniform")
+        ->capture_default_str();
     sub->add_option("--delay", o.delay, "fixed: the delay; uniform: the minimum (simulated s)");
     sub->add_option("--delay-rate", o.rate, "exponential: μ (1/s)");
     sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
     sub->add_option("--seed", o.seed, "Fault injector seed")->capture_default_str();
     sub->add_option("--timeout", o.timeout, "Seconds")->capture_default_str();
-    sub->add_flag("--no-wait", o.no_wait, "send: do not wait for the peer; send after --timeout seconds");
+    sub->add_flag("--no-wait", o.no_wait,
+                  "send: do not wait for the peer; send after --timeout seconds");
   };
   {
     auto o = std::make_shared<StreamOptions>();
-    CLI::App* sub = comm->add_subcommand("send", "Sends --count messages through the fault injector (JSON summary)");
+    CLI::App* sub = comm->add_subcommand(
+        "send", "Sends --count messages through the fault injector (JSON summary)");
     stream_options(sub, *o);
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_send(*o, ctx); }; });
   }
   {
     auto o = std::make_shared<StreamOptions>();
-    CLI::App* sub = comm->add_subcommand("receive", "Receives a `send` stream while listening (JSON summary)");
+    CLI::App* sub =
+        comm->add_subcommand("receive", "Receives a `send` stream while listening (JSON summary)");
     stream_options(sub, *o);
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_receive(*o, ctx); }; });
   }
   {
     auto o = std::make_shared<ForgeOptions>();
-    CLI::App* sub = comm->add_subcommand("forge", "Writes raw, possibly malformed samples (tests of receivers and intruders)");
+    CLI::App* sub = comm->add_subcommand(
+        "forge", "Writes raw, possibly malformed samples (tests of receivers and intruders)");
     add_dds_options(sub, o->dds);
     sub->add_option("--name", o->name, "Participant name")->capture_default_str();
     sub->add_option("--topic", o->topic, "comm or world")->capture_default_str();
-    sub->add_option("--message-team", o->message_team, "Team written in the samples (default: --team)");
+    sub->add_option("--message-team", o->message_team,
+                    "Team written in the samples (default: --team)");
     sub->add_option("--sender", o->sender, "comm: sender")->capture_default_str();
     sub->add_option("--receiver", o->receiver, "comm: receiver")->capture_default_str();
     sub->add_option("--kind", o->kind, "comm: message kind")->capture_default_str();
@@ -470,35 +522,46 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     auto o = std::make_shared<DdsOptions>();
     auto robot = std::make_shared<std::string>("R1");
     auto period = std::make_shared<int>(100);
-    CLI::App* sub = comm->add_subcommand("heartbeat", "Publishes heartbeats as a robot until interrupted");
+    CLI::App* sub =
+        comm->add_subcommand("heartbeat", "Publishes heartbeats as a robot until interrupted");
     add_dds_options(sub, *o);
     sub->add_option("--robot", *robot, "Robot tag")->capture_default_str();
     sub->add_option("--period", *period, "Milliseconds")->capture_default_str();
-    sub->callback([o, robot, period, &ctx] { ctx.run = [=, &ctx] { return run_heartbeat(*o, *robot, *period, ctx); }; });
+    sub->callback([o, robot, period, &ctx] {
+      ctx.run = [=, &ctx] { return run_heartbeat(*o, *robot, *period, ctx); };
+    });
   }
   {
     auto o = std::make_shared<DdsOptions>();
     auto expect = std::make_shared<std::vector<std::string>>();
     auto bound = std::make_shared<int>(1000);
     auto duration = std::make_shared<double>(0);
-    CLI::App* sub = comm->add_subcommand("monitor", "Reports robots lost (silent > --bound ms) and back (JSON lines)");
+    CLI::App* sub = comm->add_subcommand(
+        "monitor", "Reports robots lost (silent > --bound ms) and back (JSON lines)");
     add_dds_options(sub, *o);
     sub->add_option("--expect", *expect, "Robots to watch from the start")->delimiter(',');
-    sub->add_option("--bound", *bound, "Milliseconds of silence before a robot is lost")->capture_default_str();
+    sub->add_option("--bound", *bound, "Milliseconds of silence before a robot is lost")
+        ->capture_default_str();
     sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");
-    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_monitor(*o, *expect, *bound, *duration, ctx); }; });
+    sub->callback([=, &ctx] {
+      ctx.run = [=, &ctx] { return run_monitor(*o, *expect, *bound, *duration, ctx); };
+    });
   }
   {
     auto o = std::make_shared<DdsOptions>();
     auto count = std::make_shared<int>(1000);
     auto qos = std::make_shared<std::string>("keep-all");
     auto burst = std::make_shared<int>(0);
-    CLI::App* sub = comm->add_subcommand("stream", "Writes --count numbered samples (reliability tests)");
+    CLI::App* sub =
+        comm->add_subcommand("stream", "Writes --count numbered samples (reliability tests)");
     add_dds_options(sub, *o);
     sub->add_option("--count", *count, "Samples")->capture_default_str();
-    sub->add_option("--qos", *qos, "keep-all (reliable) or keep-last (reliable, depth 1)")->capture_default_str();
-    sub->add_option("--burst", *burst, "Write this many samples back to back between pauses (0: pause every sample)");
-    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_stream(*o, *count, *qos, *burst, ctx); }; });
+    sub->add_option("--qos", *qos, "keep-all (reliable) or keep-last (reliable, depth 1)")
+        ->capture_default_str();
+    sub->add_option("--burst", *burst,
+                    "Write this many samples back to back between pauses (0: pause every sample)");
+    sub->callback(
+        [=, &ctx] { ctx.run = [=, &ctx] { return run_stream(*o, *count, *qos, *burst, ctx); }; });
   }
   {
     auto o = std::make_shared<DdsOptions>();
@@ -506,13 +569,17 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     auto qos = std::make_shared<std::string>("keep-all");
     auto timeout = std::make_shared<double>(60);
     auto idle = std::make_shared<double>(20);
-    CLI::App* sub = comm->add_subcommand("collect", "Reads a `stream` and prints the numbers received (JSON)");
+    CLI::App* sub =
+        comm->add_subcommand("collect", "Reads a `stream` and prints the numbers received (JSON)");
     add_dds_options(sub, *o);
     sub->add_option("--count", *count, "Stop after this many samples")->capture_default_str();
     sub->add_option("--qos", *qos, "keep-all or keep-last, as the stream")->capture_default_str();
     sub->add_option("--timeout", *timeout, "Seconds")->capture_default_str();
-    sub->add_option("--idle", *idle, "Stop this many seconds after the last sample")->capture_default_str();
-    sub->callback([=, &ctx] { ctx.run = [=, &ctx] { return run_collect(*o, *count, *qos, *timeout, *idle, ctx); }; });
+    sub->add_option("--idle", *idle, "Stop this many seconds after the last sample")
+        ->capture_default_str();
+    sub->callback([=, &ctx] {
+      ctx.run = [=, &ctx] { return run_collect(*o, *count, *qos, *timeout, *idle, ctx); };
+    });
   }
 }
 

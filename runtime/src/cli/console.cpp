@@ -9,9 +9,13 @@
 namespace tasknet::runtime::cli {
 
 ProgressLine::ProgressLine(bool enabled)
-    : enabled_(enabled), terminal_(::isatty(STDERR_FILENO) != 0), last_(std::chrono::steady_clock::now()) {}
+    : enabled_(enabled),
+      terminal_(::isatty(STDERR_FILENO) != 0),
+      last_(std::chrono::steady_clock::now()) {}
 
-ProgressLine::~ProgressLine() { finish(); }
+ProgressLine::~ProgressLine() {
+  finish();
+}
 
 void ProgressLine::update(const std::string& text) {
   if (!enabled_) return;

@@ -1,10 +1,9 @@
 // tasknet statespace | analyse | export: the analysis engine on one net file.
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -30,17 +29,21 @@ struct NetOptions {
 };
 
 void add_net_options(CLI::App* sub, NetOptions& o) {
-  sub->add_option("net", o.file,
-                  "A scenario (format tasknet-scenario/1), a TaskNet net (.yaml) or PNML (ISO P/T or PIPE)")
+  sub->add_option(
+         "net", o.file,
+         "A scenario (format tasknet-scenario/1), a TaskNet net (.yaml) or PNML (ISO P/T or PIPE)")
       ->required();
   sub->add_option("--set", o.sets,
-                  "Scenario override KEY=VALUE: comm.loss, comm.delay_rate, comm.success_rate, comm.failure_rate, "
-                  "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a variant (case=B); "
+                  "Scenario override KEY=VALUE: comm.loss, comm.delay_rate, comm.success_rate, "
+                  "comm.failure_rate, "
+                  "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a "
+                  "variant (case=B); "
                   "repeatable");
   sub->add_option("--default-rate", o.default_rate,
                   "Rate given to the transitions of a P/T net, which carries no timing")
       ->capture_default_str();
-  sub->add_option("--max-states", o.max_states, "Stop exploring beyond this many markings (0: no limit)");
+  sub->add_option("--max-states", o.max_states,
+                  "Stop exploring beyond this many markings (0: no limit)");
   sub->add_flag("-q,--quiet", o.quiet, "No progress output on stderr");
 }
 
@@ -60,15 +63,16 @@ Loaded load(const NetOptions& o) {
     loaded.scenario = build_scenario(*loaded.spec);
     return loaded;
   }
-  if (!o.sets.empty()) throw InputError({"--set", 0}, "--set applies to scenarios; '" + o.file + "' is a net");
+  if (!o.sets.empty())
+    throw InputError({"--set", 0}, "--set applies to scenarios; '" + o.file + "' is a net");
   NetReadOptions read;
   read.default_rate = o.default_rate;
   loaded.plain = read_net_file(o.file, read);
   return loaded;
 }
 
-ExplorationOptions exploration_options(const NetOptions& o, const CommandContext& ctx, ProgressLine& line,
-                                       FiringRule rule) {
+ExplorationOptions exploration_options(const NetOptions& o, const CommandContext& ctx,
+                                       ProgressLine& line, FiringRule rule) {
   ExplorationOptions e;
   e.rule = rule;
   e.max_states = o.max_states;
@@ -76,16 +80,18 @@ ExplorationOptions exploration_options(const NetOptions& o, const CommandContext
   e.progress = [&line](const ExplorationProgress& p) {
     line.update("exploring: " + human_count(static_cast<double>(p.states)) + "markings, " +
                 human_count(static_cast<double>(p.edges)) + "edges, " +
-                human_count(static_cast<double>(p.states) / std::max(p.seconds, 1e-9)) + "markings/s, " +
-                human_bytes(static_cast<double>(resident_bytes())) + " resident, " +
-                fixed(p.seconds, 1) + " s");
+                human_count(static_cast<double>(p.states) / std::max(p.seconds, 1e-9)) +
+                "markings/s, " + human_bytes(static_cast<double>(resident_bytes())) +
+                " resident, " + fixed(p.seconds, 1) + " s");
   };
   return e;
 }
 
-std::string transitions_text(const Net& net, const std::vector<TransitionIndex>& ts, std::size_t limit = 30) {
+std::string transitions_text(const Net& net, const std::vector<TransitionIndex>& ts,
+                             std::size_t limit = 30) {
   std::string out;
-  for (std::size_t i = 0; i < ts.size() && i < limit; ++i) out += (i ? " " : "") + net.transition(ts[i]).id;
+  for (std::size_t i = 0; i < ts.size() && i < limit; ++i)
+    out += (i ? " " : "") + net.transition(ts[i]).id;
   if (ts.size() > limit) out += " … (" + std::to_string(ts.size()) + " transitions)";
   return out.empty() ? "(the initial marking)" : out;
 }
@@ -113,7 +119,8 @@ int report_exploration_failure(const Net& net, const AnalysisResult& r) {
     return kInterrupted;
   }
   if (r.status == ExplorationStatus::kLimitReached) {
-    std::fprintf(stderr, "tasknet: error: more than %zu markings; raise --max-states\n", r.graph.size() - 1);
+    std::fprintf(stderr, "tasknet: error: more than %zu markings; raise --max-states\n",
+                 r.graph.size() - 1);
     return kIncomplete;
   }
   if (r.status == ExplorationStatus::kUnbounded) {
@@ -127,7 +134,8 @@ int report_exploration_failure(const Net& net, const AnalysisResult& r) {
       std::printf("bounds:");
       for (PlaceIndex p = 0; p < net.place_count(); ++p) {
         const Tokens b = r.coverability->place_bounds[p];
-        std::printf(" %s=%s", net.place(p).id.c_str(), b == kOmega ? "ω" : std::to_string(b).c_str());
+        std::printf(" %s=%s", net.place(p).id.c_str(),
+                    b == kOmega ? "ω" : std::to_string(b).c_str());
       }
       std::printf("\n");
     }
@@ -152,7 +160,8 @@ int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
   // A scenario is a GSPN (the net the analyser solves); a net file is counted as the Model
   // Checking Contest does, with the untimed P/T rule.
   const bool gspn = o.gspn || (!o.pt && loaded.scenario.has_value());
-  request.exploration = exploration_options(o.net, ctx, line, gspn ? FiringRule::kGspn : FiringRule::kPlaceTransition);
+  request.exploration = exploration_options(
+      o.net, ctx, line, gspn ? FiringRule::kGspn : FiringRule::kPlaceTransition);
   request.qualitative = false;
   request.semiflows = false;
   request.steady = false;
@@ -163,14 +172,18 @@ int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
   Tokens max_place = 0;
   for (Tokens b : g.max_tokens_per_place()) max_place = std::max(max_place, b);
   std::printf("STATE_SPACE STATES %zu TECHNIQUES EXPLICIT\n", g.size());
-  std::printf("STATE_SPACE TRANSITIONS %llu TECHNIQUES EXPLICIT\n", static_cast<unsigned long long>(g.edge_count()));
+  std::printf("STATE_SPACE TRANSITIONS %llu TECHNIQUES EXPLICIT\n",
+              static_cast<unsigned long long>(g.edge_count()));
   std::printf("STATE_SPACE MAX_TOKEN_IN_PLACE %u TECHNIQUES EXPLICIT\n", max_place);
   std::printf("STATE_SPACE MAX_TOKEN_PER_MARKING %llu TECHNIQUES EXPLICIT\n",
               static_cast<unsigned long long>(g.max_tokens_per_marking()));
   if (!o.net.quiet)
-    std::fprintf(stderr, "explored in %.2f s (%s markings/s, %.1f bytes/marking with edges)\n",
-                 r.exploration_seconds, human_count(static_cast<double>(g.size()) / std::max(r.exploration_seconds, 1e-9)).c_str(),
-                 static_cast<double>(g.memory_bytes()) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+    std::fprintf(
+        stderr, "explored in %.2f s (%s markings/s, %.1f bytes/marking with edges)\n",
+        r.exploration_seconds,
+        human_count(static_cast<double>(g.size()) / std::max(r.exploration_seconds, 1e-9)).c_str(),
+        static_cast<double>(g.memory_bytes()) /
+            static_cast<double>(std::max<std::size_t>(g.size(), 1)));
   return kOk;
 }
 
@@ -200,12 +213,13 @@ LinearMethod parse_method(const std::string& s) {
 
 void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisRequest& request) {
   const StateSpace& g = r.graph;
-  std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(), net.place_count(),
-              net.transition_count());
-  std::printf("markings     %zu (%zu tangible, %zu vanishing), %llu edges, %.2f s, %.1f B/marking\n",
-              g.size(), g.tangible_count(), g.vanishing_count(),
-              static_cast<unsigned long long>(g.edge_count()), r.exploration_seconds,
-              static_cast<double>(r.graph_bytes) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+  std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
+              net.place_count(), net.transition_count());
+  std::printf(
+      "markings     %zu (%zu tangible, %zu vanishing), %llu edges, %.2f s, %.1f B/marking\n",
+      g.size(), g.tangible_count(), g.vanishing_count(),
+      static_cast<unsigned long long>(g.edge_count()), r.exploration_seconds,
+      static_cast<double>(r.graph_bytes) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
   if (r.logic) {
     const QualitativeReport& q = *r.logic;
     std::string bounds;
@@ -230,21 +244,27 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
     }
     std::vector<TransitionIndex> dead, not_live;
     for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
-      if (!q.fires[t]) dead.push_back(t);
-      else if (!q.live[t]) not_live.push_back(t);
+      if (!q.fires[t])
+        dead.push_back(t);
+      else if (!q.live[t])
+        not_live.push_back(t);
     }
     if (q.all_live()) {
       std::printf("liveness     live (every transition can always fire again)\n");
     } else {
-      std::printf("liveness     not live: %zu never fire%s, %zu fire but not always again%s\n", dead.size(),
-                  dead.empty() ? "" : (" (" + transitions_text(net, dead, 10) + ")").c_str(), not_live.size(),
-                  not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str());
+      std::printf(
+          "liveness     not live: %zu never fire%s, %zu fire but not always again%s\n", dead.size(),
+          dead.empty() ? "" : (" (" + transitions_text(net, dead, 10) + ")").c_str(),
+          not_live.size(),
+          not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str());
     }
     std::printf("reversible   %s (%zu strongly connected components, %zu terminal), %.2f s\n",
-                q.reversible ? "yes" : "no", q.components, q.terminal_components, r.qualitative_seconds);
+                q.reversible ? "yes" : "no", q.components, q.terminal_components,
+                r.qualitative_seconds);
   }
   auto flows_line = [&](const char* name, const SemiflowResult& f, bool places) {
-    std::string text = std::to_string(f.flows.size()) + (f.complete ? "" : " (incomplete: " + f.limit_reason + ")");
+    std::string text = std::to_string(f.flows.size()) +
+                       (f.complete ? "" : " (incomplete: " + f.limit_reason + ")");
     for (std::size_t i = 0; i < f.flows.size() && i < 5; ++i) {
       text += i ? "; " : ": ";
       for (std::size_t k = 0; k < f.flows[i].size() && k < 8; ++k) {
@@ -266,27 +286,34 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
   if (!r.chain) return;
   std::size_t closed = 0, transient = 0;
   for (const ChainClass& c : r.classes->classes) {
-    if (c.closed) ++closed;
-    else transient += c.states.size();
+    if (c.closed)
+      ++closed;
+    else
+      transient += c.states.size();
   }
-  std::printf("CTMC         %zu states, %llu rates, %zu closed classes, %zu transient states, %.2f s (+%.2f s classes)\n",
-              r.chain->size(), static_cast<unsigned long long>(r.chain->rates.entries()), closed, transient,
-              r.ctmc_seconds, r.classes_seconds);
+  std::printf(
+      "CTMC         %zu states, %llu rates, %zu closed classes, %zu transient states, %.2f s "
+      "(+%.2f s classes)\n",
+      r.chain->size(), static_cast<unsigned long long>(r.chain->rates.entries()), closed, transient,
+      r.ctmc_seconds, r.classes_seconds);
   if (r.steady) {
     for (const SolveReport& s : r.steady->solves) {
-      std::printf("solver       %s: %s, %zu iteration%s, residual %.3g, %.2f s%s%s\n", s.system.c_str(),
-                  s.method.c_str(), s.iterations, s.iterations == 1 ? "" : "s", s.residual, s.seconds,
+      std::printf("solver       %s: %s, %zu iteration%s, residual %.3g, %.2f s%s%s\n",
+                  s.system.c_str(), s.method.c_str(), s.iterations, s.iterations == 1 ? "" : "s",
+                  s.residual, s.seconds,
                   s.converged ? "" : " — NOT CONVERGED: ", s.message.c_str());
     }
     if (r.steady->mean_time_to_absorption) {
-      std::printf("absorption   mean time to reach a closed class: %.10g\n", *r.steady->mean_time_to_absorption);
+      std::printf("absorption   mean time to reach a closed class: %.10g\n",
+                  *r.steady->mean_time_to_absorption);
       std::size_t shown = 0;
       for (std::size_t c = 0; c < r.classes->classes.size(); ++c) {
         const ChainClass& k = r.classes->classes[c];
         if (!k.closed || r.steady->class_probability[c] <= 0) continue;
         if (shown++ >= 10) continue;
         std::printf("             P = %.12g  %s %s\n", r.steady->class_probability[c],
-                    k.states.size() == 1 ? "absorbing" : ("class of " + std::to_string(k.states.size())).c_str(),
+                    k.states.size() == 1 ? "absorbing"
+                                         : ("class of " + std::to_string(k.states.size())).c_str(),
                     marking_text(net, g.marking(r.chain->graph_state(k.states[0])), 8).c_str());
       }
       if (shown > 10) std::printf("             … %zu closed classes in all\n", shown);
@@ -294,15 +321,18 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
     std::printf("check        Σ steady-state probabilities = %.15g\n", r.probability_sum);
   }
   if (r.curves)
-    std::printf("transient    uniformisation rate %.6g, %zu steps%s, error ≤ %.1e per value, %.2f s\n",
-                r.curves->uniformisation_rate, r.curves->steps,
-                r.curves->steady_after ? " (converged early)" : "", r.curves->error_bound, r.curves->seconds);
+    std::printf(
+        "transient    uniformisation rate %.6g, %zu steps%s, error ≤ %.1e per value, %.2f s\n",
+        r.curves->uniformisation_rate, r.curves->steps,
+        r.curves->steady_after ? " (converged early)" : "", r.curves->error_bound,
+        r.curves->seconds);
   for (const MeasureResult& m : r.measures) {
     std::printf("measure      %s = %s\n", m.measure.name.c_str(), m.measure.definition.c_str());
     for (std::size_t row = 0; row < std::max(m.steady.size(), m.transient.size()); ++row) {
       // One row per value of a distribution: "k=3  steady state …", a space between the two.
       std::string prefix = m.values.empty() ? "" : "k=" + std::to_string(m.values[row]) + "  ";
-      if (!m.steady.empty()) std::printf("  %ssteady state  %.12g\n", prefix.c_str(), m.steady[row]);
+      if (!m.steady.empty())
+        std::printf("  %ssteady state  %.12g\n", prefix.c_str(), m.steady[row]);
       if (!m.transient.empty()) {
         const auto& times = request.times;
         for (std::size_t t = 0; t < times.size(); ++t)
@@ -317,9 +347,12 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   const Net& net = loaded.net();
   AnalysisRequest request;
   if (loaded.scenario) request.measures = loaded.scenario->measures;
-  for (const std::string& m : o.measures) request.measures.push_back(parse_measure_assignment(m, net, {"--measure", 0}));
-  if (!o.times.empty()) request.times = parse_time_grid(o.times, {"--times", 0});
-  else if (loaded.spec && !o.steady) request.times = loaded.spec->times;
+  for (const std::string& m : o.measures)
+    request.measures.push_back(parse_measure_assignment(m, net, {"--measure", 0}));
+  if (!o.times.empty())
+    request.times = parse_time_grid(o.times, {"--times", 0});
+  else if (loaded.spec && !o.steady)
+    request.times = loaded.spec->times;
   request.steady = o.steady || request.times.empty() || loaded.scenario.has_value();
   request.semiflows = !o.no_semiflows;
   request.solver.method = parse_method(o.method);
@@ -329,7 +362,8 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   if (!request.solver.adaptive_relaxation) {
     const std::optional<double> factor = parse_double(o.relaxation);
     if (!factor || !(*factor > 0 && *factor < 2))
-      throw InputError({}, "--relaxation must be auto or a number in (0, 2), not '" + o.relaxation + "'");
+      throw InputError(
+          {}, "--relaxation must be auto or a number in (0, 2), not '" + o.relaxation + "'");
     request.solver.relaxation = *factor;
   }
   request.solver.tolerance = o.tolerance;
@@ -340,8 +374,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   ProgressLine line(!o.net.quiet);
   request.exploration = exploration_options(o.net, ctx, line, FiringRule::kGspn);
   auto solver_progress = [&line](const SolverProgress& p) {
-    line.update(p.phase + ": iteration " + std::to_string(p.iteration) + ", residual " + fixed(p.residual, 14) +
-                ", " + fixed(p.seconds, 1) + " s, " + human_bytes(static_cast<double>(resident_bytes())));
+    line.update(p.phase + ": iteration " + std::to_string(p.iteration) + ", residual " +
+                fixed(p.residual, 14) + ", " + fixed(p.seconds, 1) + " s, " +
+                human_bytes(static_cast<double>(resident_bytes())));
   };
   request.solver.progress = solver_progress;
   request.transient.progress = solver_progress;
@@ -361,7 +396,8 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
     std::printf("scenario     %s (%s), %zu robots, %zu model instances, expanded in %.3f s\n",
                 loaded.spec->name.c_str(), loaded.spec->source.c_str(), loaded.spec->robots.size(),
                 sn.expanded.instances.size(), sn.seconds);
-    for (const std::string& set : loaded.spec->overrides) std::printf("             --set %s\n", set.c_str());
+    for (const std::string& set : loaded.spec->overrides)
+      std::printf("             --set %s\n", set.c_str());
     verdicts = thesis_checks(sn.expanded, r.logic ? &*r.logic : nullptr);
   }
   print_analysis(net, r, request);
@@ -373,9 +409,13 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
     j["net"]["file"] = o.net.file;
     if (loaded.spec) {
       nlohmann::json checks = nlohmann::json::array();
-      for (const Verdict& v : verdicts) checks.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
-      j["scenario"] = {{"name", loaded.spec->name}, {"source", loaded.spec->source}, {"overrides", loaded.spec->overrides},
-                       {"robots", loaded.spec->robots}, {"expansion_seconds", loaded.scenario->seconds},
+      for (const Verdict& v : verdicts)
+        checks.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
+      j["scenario"] = {{"name", loaded.spec->name},
+                       {"source", loaded.spec->source},
+                       {"overrides", loaded.spec->overrides},
+                       {"robots", loaded.spec->robots},
+                       {"expansion_seconds", loaded.scenario->seconds},
                        {"thesis_checks", checks}};
     }
     write_file_atomically(o.json, j.dump(2) + "\n");
@@ -398,8 +438,10 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   const Loaded loaded = load(o.net);
   const Net& net = loaded.net();
   auto emit = [&](const std::string& text) {
-    if (o.output.empty() || o.output == "-") std::fwrite(text.data(), 1, text.size(), stdout);
-    else write_file_atomically(o.output, text);
+    if (o.output.empty() || o.output == "-")
+      std::fwrite(text.data(), 1, text.size(), stdout);
+    else
+      write_file_atomically(o.output, text);
   };
   if (o.to == "pnml") return emit(write_pnml(net)), kOk;
   if (o.to == "pipe") return emit(write_pipe_pnml(net)), kOk;
@@ -417,7 +459,8 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   line.finish();
   if (int code = report_exploration_failure(net, r); code != kOk) return code;
   if (o.to == "rg-dot") return emit(write_reachability_dot(r.graph)), kOk;
-  if (o.output.empty() || o.output == "-") throw InputError({}, "--to prism needs -o BASE (writes BASE.sta, BASE.tra, BASE.lab)");
+  if (o.output.empty() || o.output == "-")
+    throw InputError({}, "--to prism needs -o BASE (writes BASE.sta, BASE.tra, BASE.lab)");
   CtmcBuild built = build_ctmc(r.graph);
   if (!built.chain) {
     std::fprintf(stderr, "tasknet: error: %s\n", built.error.c_str());
@@ -433,8 +476,11 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   write_file_atomically(o.output + ".sta", files.sta);
   write_file_atomically(o.output + ".tra", files.tra);
   write_file_atomically(o.output + ".lab", files.lab);
-  std::fprintf(stderr, "wrote %s.sta, %s.tra, %s.lab (%zu states); load with: prism -importmodel %s.sta,tra,lab -ctmc\n",
-               o.output.c_str(), o.output.c_str(), o.output.c_str(), built.chain->size(), o.output.c_str());
+  std::fprintf(stderr,
+               "wrote %s.sta, %s.tra, %s.lab (%zu states); load with: prism -importmodel "
+               "%s.sta,tra,lab -ctmc\n",
+               o.output.c_str(), o.output.c_str(), o.output.c_str(), built.chain->size(),
+               o.output.c_str());
   return kOk;
 }
 
@@ -454,16 +500,23 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
   const Net& net = sn.expanded.net;
   std::size_t immediate = 0;
   for (const Transition& t : net.transitions()) immediate += t.immediate();
-  std::fprintf(stderr, "%s: %zu places, %zu transitions (%zu immediate), %zu model instances, expanded in %.3f s\n",
-               loaded.spec->name.c_str(), net.place_count(), net.transition_count(), immediate,
-               sn.expanded.instances.size(), sn.seconds);
+  std::fprintf(
+      stderr,
+      "%s: %zu places, %zu transitions (%zu immediate), %zu model instances, expanded in %.3f s\n",
+      loaded.spec->name.c_str(), net.place_count(), net.transition_count(), immediate,
+      sn.expanded.instances.size(), sn.seconds);
   if (!o.output.empty()) {
     const std::string ext = std::filesystem::path(o.output).extension().string();
     std::string text;
-    if (ext == ".yaml" || ext == ".yml") text = write_yaml_net(net);
-    else if (ext == ".pnml" || ext == ".xml") text = write_pnml(net);
-    else if (ext == ".dot") text = write_dot(net);
-    else throw InputError({"-o", 0}, "unknown output type '" + ext + "'; expected .yaml, .pnml or .dot");
+    if (ext == ".yaml" || ext == ".yml")
+      text = write_yaml_net(net);
+    else if (ext == ".pnml" || ext == ".xml")
+      text = write_pnml(net);
+    else if (ext == ".dot")
+      text = write_dot(net);
+    else
+      throw InputError({"-o", 0},
+                       "unknown output type '" + ext + "'; expected .yaml, .pnml or .dot");
     write_file_atomically(o.output, text);
     std::fprintf(stderr, "wrote %s\n", o.output.c_str());
   }
@@ -473,12 +526,13 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
     ExplorationResult r = explore(net, e);
     line.finish();
     if (r.status != ExplorationStatus::kComplete) {
-      std::fprintf(stderr, "tasknet: exploration stopped (%s)\n",
-                   r.status == ExplorationStatus::kCancelled ? "interrupted" : "unbounded or limit reached");
+      std::fprintf(
+          stderr, "tasknet: exploration stopped (%s)\n",
+          r.status == ExplorationStatus::kCancelled ? "interrupted" : "unbounded or limit reached");
       return r.status == ExplorationStatus::kCancelled ? kInterrupted : kIncomplete;
     }
-    std::printf("markings %zu (%zu tangible, %zu vanishing), %llu edges, explored in %.3f s\n", r.graph.size(),
-                r.graph.tangible_count(), r.graph.vanishing_count(),
+    std::printf("markings %zu (%zu tangible, %zu vanishing), %llu edges, explored in %.3f s\n",
+                r.graph.size(), r.graph.tangible_count(), r.graph.vanishing_count(),
                 static_cast<unsigned long long>(r.graph.edge_count()), r.seconds);
   }
   for (const auto& i : sn.expanded.instances)
@@ -493,7 +547,8 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
 void add_net_commands(CLI::App& app, CommandContext& ctx) {
   {
     auto o = std::make_shared<ExpandOptions>();
-    CLI::App* sub = app.add_subcommand("expand", "Compose a scenario's models into its one GSPN (thesis §5.1)");
+    CLI::App* sub =
+        app.add_subcommand("expand", "Compose a scenario's models into its one GSPN (thesis §5.1)");
     add_net_options(sub, o->net);
     sub->add_option("-o,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
     sub->add_flag("--states", o->states, "Also explore it and print its state count and time");
@@ -502,10 +557,12 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
   {
     auto o = std::make_shared<StatespaceOptions>();
     CLI::App* sub = app.add_subcommand(
-        "statespace", "Explore the reachability graph and print the Model Checking Contest StateSpace lines");
+        "statespace",
+        "Explore the reachability graph and print the Model Checking Contest StateSpace lines");
     add_net_options(sub, o->net);
-    sub->add_flag("--gspn", o->gspn,
-                  "GSPN firing (immediate transitions and priorities pre-empt), the default for a scenario");
+    sub->add_flag(
+        "--gspn", o->gspn,
+        "GSPN firing (immediate transitions and priorities pre-empt), the default for a scenario");
     sub->add_flag("--pt", o->pt,
                   "The untimed P/T rule of the Model Checking Contest, the default for a net file");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_statespace(*o, ctx); }; });
@@ -513,22 +570,32 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
   {
     auto o = std::make_shared<AnalyseOptions>();
     CLI::App* sub = app.add_subcommand(
-        "analyse", "Logical properties, CTMC, steady state, absorption and transient measures of a net");
+        "analyse",
+        "Logical properties, CTMC, steady state, absorption and transient measures of a net");
     sub->alias("analyze");
     add_net_options(sub, o->net);
-    sub->add_option("-m,--measure", o->measures,
-                    "NAME=DEFINITION: a condition (#p > 0 && q), E[expr], D[#p] or T(transition); repeatable");
-    sub->add_flag("--steady", o->steady, "Steady-state values (the default when --times is not given)");
-    sub->add_option("--times", o->times, "Transient time points: START:STOP:STEP or a list t1,t2,...");
-    sub->add_option("--json", o->json, "Write the machine-readable result (docs/analysis-json.md) to FILE");
-    sub->add_option("--method", o->method, "Linear solver: auto, direct (UMFPACK), gauss-seidel or jacobi")
+    sub->add_option(
+        "-m,--measure", o->measures,
+        "NAME=DEFINITION: a condition (#p > 0 && q), E[expr], D[#p] or T(transition); repeatable");
+    sub->add_flag("--steady", o->steady,
+                  "Steady-state values (the default when --times is not given)");
+    sub->add_option("--times", o->times,
+                    "Transient time points: START:STOP:STEP or a list t1,t2,...");
+    sub->add_option("--json", o->json,
+                    "Write the machine-readable result (docs/analysis-json.md) to FILE");
+    sub->add_option("--method", o->method,
+                    "Linear solver: auto, direct (UMFPACK), gauss-seidel or jacobi")
         ->capture_default_str();
     sub->add_option("--tolerance", o->tolerance, "Residual target of iterative solvers (1-norm)")
         ->capture_default_str();
-    sub->add_option("--relaxation", o->relaxation, "SOR relaxation factor for gauss-seidel: auto (searched from 1 upwards while the sweeps speed up) or a number in (0, 2)")->capture_default_str();
+    sub->add_option("--relaxation", o->relaxation,
+                    "SOR relaxation factor for gauss-seidel: auto (searched from 1 upwards while "
+                    "the sweeps speed up) or a number in (0, 2)")
+        ->capture_default_str();
     sub->add_option("--max-iterations", o->max_iterations, "Iteration limit of iterative solvers")
         ->capture_default_str();
-    sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")->capture_default_str();
+    sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")
+        ->capture_default_str();
     sub->add_flag("--no-semiflows", o->no_semiflows, "Skip P- and T-semiflows");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
   }
@@ -536,11 +603,13 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
     auto o = std::make_shared<ExportOptions>();
     CLI::App* sub = app.add_subcommand("export", "Write a net (or its CTMC) in another format");
     add_net_options(sub, o->net);
-    sub->add_option("--to", o->to,
-                    "pnml (ISO P/T), pipe (PIPE GSPN), yaml (TaskNet), dot (the net), rg-dot (reachability "
-                    "graph) or prism (explicit CTMC .sta/.tra/.lab)")
+    sub->add_option(
+           "--to", o->to,
+           "pnml (ISO P/T), pipe (PIPE GSPN), yaml (TaskNet), dot (the net), rg-dot (reachability "
+           "graph) or prism (explicit CTMC .sta/.tra/.lab)")
         ->required();
-    sub->add_option("-o,--output", o->output, "Output file (default: stdout); for prism the base name");
+    sub->add_option("-o,--output", o->output,
+                    "Output file (default: stdout); for prism the base name");
     sub->add_option("--label", o->labels, "prism: NAME=CONDITION written as a label; repeatable");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });
   }

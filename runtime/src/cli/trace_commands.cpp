@@ -28,8 +28,11 @@ int run_trace_check(const TraceCheckOptions& o) {
       std::printf("%s: %zu error(s) in %zu lines\n", file.c_str(), r.errors.size(), r.lines);
       continue;
     }
-    std::printf("%s: ok — %zu events, %zu episodes, %zu firings replayed%s\n", file.c_str(), r.events, r.episodes,
-                r.fired, r.truncated ? "; the last line is incomplete (the process was stopped while writing it)" : "");
+    std::printf("%s: ok — %zu events, %zu episodes, %zu firings replayed%s\n", file.c_str(),
+                r.events, r.episodes, r.fired,
+                r.truncated
+                    ? "; the last line is incomplete (the process was stopped while writing it)"
+                    : "");
   }
   return all_ok ? kOk : kBadInput;
 }
@@ -37,13 +40,18 @@ int run_trace_check(const TraceCheckOptions& o) {
 }  // namespace
 
 void add_trace_commands(CLI::App& app, CommandContext& ctx) {
-  CLI::App* trace = app.add_subcommand("trace", "Work with the JSON Lines traces of robots and worlds");
+  CLI::App* trace =
+      app.add_subcommand("trace", "Work with the JSON Lines traces of robots and worlds");
   trace->require_subcommand(1);
   auto o = std::make_shared<TraceCheckOptions>();
   CLI::App* check = trace->add_subcommand(
-      "check", "Validate traces against the schema and replay each robot's firings on the scenario's net");
-  check->add_option("files", o->files, "Trace files (JSON Lines)")->required()->check(CLI::ExistingFile);
-  check->add_option("--scenario", o->scenario, "The scenario the traces were recorded with")->required();
+      "check",
+      "Validate traces against the schema and replay each robot's firings on the scenario's net");
+  check->add_option("files", o->files, "Trace files (JSON Lines)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  check->add_option("--scenario", o->scenario, "The scenario the traces were recorded with")
+      ->required();
   check->add_option("--set", o->sets, "The scenario overrides of the run, KEY=VALUE");
   check->callback([o, &ctx] { ctx.run = [o] { return run_trace_check(*o); }; });
 }

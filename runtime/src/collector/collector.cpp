@@ -18,7 +18,8 @@ bool DataCollector::holds(const std::vector<analysis::Condition>& conditions,
 // again at once), so it is not a candidate; an action without desired effects always is.
 bool DataCollector::can_run(std::size_t a, const std::map<std::string, bool>& predicates) const {
   const auto& action = actions_[a];
-  return holds(action.running, predicates) && (action.desired.empty() || !holds(action.desired, predicates));
+  return holds(action.running, predicates) &&
+         (action.desired.empty() || !holds(action.desired, predicates));
 }
 
 DataCollector::Decision DataCollector::update(const std::map<std::string, bool>& predicates) {
@@ -26,7 +27,8 @@ DataCollector::Decision DataCollector::update(const std::map<std::string, bool>&
   std::vector<double> weights(actions_.size(), 0.0);
   double total = 0;
   for (std::size_t a = 0; a < actions_.size(); ++a)
-    if (can_run(a, predicates)) total += weights[a] = 1.0 / (1.0 + static_cast<double>(selections_[a]));
+    if (can_run(a, predicates))
+      total += weights[a] = 1.0 / (1.0 + static_cast<double>(selections_[a]));
   current_ = kNone;
   if (total <= 0) return {"", false};
   const double u = std::uniform_real_distribution<double>(0.0, total)(rng_);

@@ -1,10 +1,10 @@
 #include "tasknet/runtime/executor.hpp"
 
-#include "tasknet/analysis/firing.hpp"
-
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
+
+#include "tasknet/analysis/firing.hpp"
 
 namespace tasknet::runtime {
 
@@ -49,7 +49,8 @@ bool Executor::set_predicate(const PredicatePlaces& p, bool value) {
   return changed;
 }
 
-std::vector<PredicateChange> Executor::set_world(double time, const std::vector<std::pair<std::string, bool>>& values) {
+std::vector<PredicateChange> Executor::set_world(
+    double time, const std::vector<std::pair<std::string, bool>>& values) {
   account_time(time);
   std::vector<PredicateChange> changes;
   const auto& world = program_.world_predicates();
@@ -57,7 +58,8 @@ std::vector<PredicateChange> Executor::set_world(double time, const std::vector<
     // World predicates are few (tens); a linear scan beats building an index per update.
     for (const PredicatePlaces& p : world) {
       if (p.name != name) continue;
-      if (set_predicate(p, value)) changes.push_back({name, value, PredicateChange::Source::kWorld});
+      if (set_predicate(p, value))
+        changes.push_back({name, value, PredicateChange::Source::kWorld});
       break;
     }
   }
@@ -85,7 +87,8 @@ void Executor::deliver(double time, const Link& link) {
 void Executor::draw_filter_event() {
   next_filter_time_.reset();
   next_filter_transition_.reset();
-  const auto next = analysis::race(program_.net(), program_.perception_transitions(), marking_, rng_);
+  const auto next =
+      analysis::race(program_.net(), program_.perception_transitions(), marking_, rng_);
   if (!next) return;
   next_filter_time_ = time_ + next->delay;
   next_filter_transition_ = next->transition;
@@ -121,9 +124,11 @@ Effects Executor::settle(double time) {
   for (const Link& l : program_.receives()) listening_before.push_back(marking_[l.place]);
   for (std::size_t firings = 0;; ++firings) {
     if (firings == kMaxFiringsPerSettle)
-      throw std::runtime_error("the plan of " + program_.robot() + " does not settle: " +
-                               std::to_string(kMaxFiringsPerSettle) + " immediate firings without rest");
-    const std::optional<TransitionIndex> next = analysis::choose_immediate(net, program_.transitions(), marking_, rng_);
+      throw std::runtime_error("the plan of " + program_.robot() +
+                               " does not settle: " + std::to_string(kMaxFiringsPerSettle) +
+                               " immediate firings without rest");
+    const std::optional<TransitionIndex> next =
+        analysis::choose_immediate(net, program_.transitions(), marking_, rng_);
     if (!next) break;
     const TransitionIndex chosen = *next;
     marking_ = net.fire(chosen, marking_);

@@ -17,9 +17,12 @@ namespace {
 
 std::string_view source_name(PredicateChange::Source s) {
   switch (s) {
-    case PredicateChange::Source::kWorld: return "world";
-    case PredicateChange::Source::kObservation: return "observation";
-    case PredicateChange::Source::kComm: return "comm";
+    case PredicateChange::Source::kWorld:
+      return "world";
+    case PredicateChange::Source::kObservation:
+      return "observation";
+    case PredicateChange::Source::kComm:
+      return "comm";
   }
   return "world";
 }
@@ -29,7 +32,8 @@ std::string_view source_name(PredicateChange::Source s) {
 TraceWriter::TraceWriter(const std::string& path, std::string process, const PlanProgram* program)
     : path_(path), process_(std::move(process)), program_(program) {
   file_ = std::fopen(path.c_str(), "w");
-  if (!file_) throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
+  if (!file_)
+    throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
 }
 
 TraceWriter::~TraceWriter() {
@@ -37,7 +41,8 @@ TraceWriter::~TraceWriter() {
 }
 
 void TraceWriter::write(double time, const std::string& event, json fields) {
-  json line = {{"t", time}, {"ev", event}, {"process", process_}, {"episode", episode_}, {"tick", tick_}};
+  json line = {
+      {"t", time}, {"ev", event}, {"process", process_}, {"episode", episode_}, {"tick", tick_}};
   for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
   const std::string text = line.dump() + "\n";
   std::fwrite(text.data(), 1, text.size(), file_);
@@ -47,7 +52,8 @@ void TraceWriter::write(double time, const std::string& event, json fields) {
 void TraceWriter::on_predicates(double time, const std::vector<PredicateChange>& changes) {
   if (changes.empty()) return;
   json list = json::array();
-  for (const auto& c : changes) list.push_back({{"name", c.name}, {"value", c.value}, {"source", source_name(c.source)}});
+  for (const auto& c : changes)
+    list.push_back({{"name", c.name}, {"value", c.value}, {"source", source_name(c.source)}});
   write(time, "predicates", {{"changes", list}});
 }
 
@@ -69,9 +75,10 @@ void TraceWriter::on_actions(double time, const std::vector<std::string>& active
 }
 
 void TraceWriter::on_comm_event(const comm::CommEvent& e) {
-  json fields = {{"kind", comm::to_string(e.kind)}, {"message", e.message}, {"sender", e.sender},
-                 {"receiver", e.receiver}, {"number", e.number}, {"send_time", e.send_time},
-                 {"deliver_time", e.deliver_time}};
+  json fields = {
+      {"kind", comm::to_string(e.kind)}, {"message", e.message}, {"sender", e.sender},
+      {"receiver", e.receiver},          {"number", e.number},   {"send_time", e.send_time},
+      {"deliver_time", e.deliver_time}};
   if (!e.reason.empty()) fields["reason"] = e.reason;
   write(e.at, "comm", fields);
 }
@@ -80,9 +87,9 @@ void TraceWriter::on_comm_event(const comm::CommEvent& e) {
 
 namespace {
 
-const std::set<std::string> kEvents = {"start", "episode", "predicates", "fired", "marking", "actions",
-                                       "comm", "command", "stop", "world", "liveness", "outcome", "settled",
-                                       "observe"};
+const std::set<std::string> kEvents = {"start",    "episode", "predicates", "fired",  "marking",
+                                       "actions",  "comm",    "command",    "stop",   "world",
+                                       "liveness", "outcome", "settled",    "observe"};
 
 struct Replay {
   const analysis::Net* net = nullptr;
@@ -104,7 +111,8 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Replay replay;
   replay.net = &expanded.net;
-  for (const PredicatePlaces& p : analysis::predicates_of(expanded.net)) replay.predicates[p.name] = p;
+  for (const PredicatePlaces& p : analysis::predicates_of(expanded.net))
+    replay.predicates[p.name] = p;
   std::size_t begin = 0;
   int line_number = 0;
   double last_time = 0;
@@ -140,7 +148,8 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
       const auto it = line.find(key);
       const bool number = type == json::value_t::number_float;
       const bool unsigned_int = type == json::value_t::number_unsigned;
-      if (it == line.end() || (number && !it->is_number()) || (unsigned_int && !it->is_number_unsigned()) ||
+      if (it == line.end() || (number && !it->is_number()) ||
+          (unsigned_int && !it->is_number_unsigned()) ||
           (!number && !unsigned_int && it->type() != type)) {
         error(std::string("missing or mistyped field '") + key + "'");
         ok = false;
@@ -165,20 +174,23 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
       if (ev != "start") error("the first event must be 'start', not '" + ev + "'");
       if (process != "world" && process != "launcher") {
         try {
-          replay.program = std::make_unique<PlanProgram>(PlanProgram::build(scenario, expanded, process));
+          replay.program =
+              std::make_unique<PlanProgram>(PlanProgram::build(scenario, expanded, process));
           replay.marking = expanded.net.initial_marking();
         } catch (const InputError& e) {
           error(e.message());
         }
       }
     } else if (line["process"] != process) {
-      error("event of process '" + line["process"].get<std::string>() + "' in the trace of '" + process + "'");
+      error("event of process '" + line["process"].get<std::string>() + "' in the trace of '" +
+            process + "'");
     }
     if (episode != last_episode) {
       last_episode = episode;
       last_time = 0;
     }
-    if (t + 1e-12 < last_time) error("time goes back from " + std::to_string(last_time) + " to " + std::to_string(t));
+    if (t + 1e-12 < last_time)
+      error("time goes back from " + std::to_string(last_time) + " to " + std::to_string(t));
     last_time = std::max(last_time, t);
     if (ev == "episode" && line.value("action", "") == "start") {
       ++result.episodes;
@@ -191,8 +203,8 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
         continue;
       }
       for (const json& c : line["changes"]) {
-        if (!c.is_object() || !c.contains("name") || !c["name"].is_string() || !c.contains("value") ||
-            !c["value"].is_boolean()) {
+        if (!c.is_object() || !c.contains("name") || !c["name"].is_string() ||
+            !c.contains("value") || !c["value"].is_boolean()) {
           error("a predicate change needs 'name' (string) and 'value' (boolean)");
           continue;
         }
@@ -226,15 +238,19 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
     } else if (ev == "observe") {
       // The data collection experiment: the world's true predicates and the running action.
       bool valid = line.contains("state") && line["state"].is_array() && line.contains("action") &&
-                   line["action"].is_string() && line.contains("selected") && line["selected"].is_boolean();
+                   line["action"].is_string() && line.contains("selected") &&
+                   line["selected"].is_boolean();
       if (valid)
         for (const json& p : line["state"]) valid = valid && p.is_string();
       if (!valid) {
-        error("'observe' needs 'state' (an array of predicate names), 'action' (a string) and 'selected' (a boolean)");
+        error(
+            "'observe' needs 'state' (an array of predicate names), 'action' (a string) and "
+            "'selected' (a boolean)");
         continue;
       }
       for (const json& p : line["state"])
-        if (!replay.predicates.count(p.get<std::string>())) error("unknown predicate '" + p.get<std::string>() + "'");
+        if (!replay.predicates.count(p.get<std::string>()))
+          error("unknown predicate '" + p.get<std::string>() + "'");
     } else if (ev == "marking") {
       if (!line.contains("marked") || !line["marked"].is_array()) {
         error("'marking' needs an array 'marked'");
@@ -256,7 +272,8 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
       }
     }
   }
-  if (line_number == 0) result.errors.push_back(analysis::format_diagnostic({path, 0}, "the trace is empty"));
+  if (line_number == 0)
+    result.errors.push_back(analysis::format_diagnostic({path, 0}, "the trace is empty"));
   return result;
 }
 

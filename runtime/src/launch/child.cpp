@@ -17,8 +17,8 @@ namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
 
-ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& out_file,
-                           const std::string& err_file)
+ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& argv,
+                           const std::string& out_file, const std::string& err_file)
     : name_(std::move(name)) {
   const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

@@ -18,7 +18,8 @@ std::vector<nlohmann::json> read_json_lines(const std::string& file) {
   return out;
 }
 
-std::vector<double> measured_curve(const std::vector<nlohmann::json>& episodes, const std::vector<double>& times) {
+std::vector<double> measured_curve(const std::vector<nlohmann::json>& episodes,
+                                   const std::vector<double>& times) {
   std::vector<double> ends;
   for (const nlohmann::json& e : episodes)
     if (e.value("end", "") == "end") ends.push_back(e.value("time", 0.0));
@@ -27,7 +28,8 @@ std::vector<double> measured_curve(const std::vector<nlohmann::json>& episodes, 
   for (double t : times) {
     std::size_t k = 0;
     for (double v : ends) k += v <= t;
-    curve.push_back(episodes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(episodes.size()));
+    curve.push_back(
+        episodes.empty() ? 0 : static_cast<double>(k) / static_cast<double>(episodes.size()));
   }
   return curve;
 }

@@ -13,6 +13,7 @@ std::vector<nlohmann::json> read_json_lines(const std::string& file);
 
 // For each time, the share of the world's episode lines that ended by their end condition
 // (`"end": "end"`) at or before it.
-std::vector<double> measured_curve(const std::vector<nlohmann::json>& episodes, const std::vector<double>& times);
+std::vector<double> measured_curve(const std::vector<nlohmann::json>& episodes,
+                                   const std::vector<double>& times);
 
 }  // namespace tasknet::runtime

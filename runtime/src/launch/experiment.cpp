@@ -10,8 +10,8 @@
 #include <stdexcept>
 
 #include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/runtime/launch.hpp"
 
@@ -26,16 +26,19 @@ namespace {
 struct Experiment {
   LaunchOptions base;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep;  // key → values
-  std::map<std::string, int> sweep_lines;                                // key → its line
+  std::map<std::string, int> sweep_lines;                               // key → its line
   std::string out;
 };
 
 Experiment read_experiment(const std::string& path) {
   const YAML::Node root = analysis::load_yaml_file(path).root;
-  if (!root.IsMap()) throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
+  if (!root.IsMap())
+    throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
   Experiment x;
   const fs::path base = fs::path(path).parent_path();
-  auto relative = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string(); };
+  auto relative = [&](const std::string& p) {
+    return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
+  };
   bool have_format = false;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
@@ -44,7 +47,8 @@ Experiment read_experiment(const std::string& path) {
     auto scalar = [&]() { return analysis::scalar_string(path, v, "'" + key + "'"); };
     auto integer = [&]() { return analysis::scalar_integer(path, v, "'" + key + "'"); };
     if (key == "format") {
-      if (scalar() != "tasknet-experiment/1") throw InputError({path, line}, "expected 'format: tasknet-experiment/1'");
+      if (scalar() != "tasknet-experiment/1")
+        throw InputError({path, line}, "expected 'format: tasknet-experiment/1'");
       have_format = true;
     } else if (key == "scenario") {
       x.base.scenario = relative(scalar());
@@ -64,40 +68,50 @@ Experiment read_experiment(const std::string& path) {
       x.base.mode = scalar();
     } else if (key == "max_time") {
       x.base.max_time = analysis::scalar_double(path, v, "'max_time'");
-      if (!(x.base.max_time > 0)) throw InputError({path, line}, "'max_time' must be > 0 simulated seconds");
+      if (!(x.base.max_time > 0))
+        throw InputError({path, line}, "'max_time' must be > 0 simulated seconds");
     } else if (key == "delay") {
       x.base.delay = scalar();
     } else if (key == "domain") {
       const long long d = integer();
-      if (d < 0 || d > 232) throw InputError({path, line}, "'domain' must be a DDS domain id in 0..232");
+      if (d < 0 || d > 232)
+        throw InputError({path, line}, "'domain' must be a DDS domain id in 0..232");
       x.base.domain = static_cast<int>(d);
     } else if (key == "identified") {
       x.base.identified = relative(scalar());
     } else if (key == "stall_time") {
       x.base.stall_time = analysis::scalar_double(path, v, "'stall_time'");
-      if (!(*x.base.stall_time > 0)) throw InputError({path, line}, "'stall_time' must be > 0 simulated seconds");
+      if (!(*x.base.stall_time > 0))
+        throw InputError({path, line}, "'stall_time' must be > 0 simulated seconds");
     } else if (key == "out") {
       x.out = relative(scalar());
     } else if (key == "set") {
       if (!v.IsSequence()) throw InputError({path, line}, "'set' is a list of KEY=VALUE overrides");
-      for (const auto& s : v) x.base.sets.push_back(analysis::scalar_string(path, s, "a 'set' entry"));
+      for (const auto& s : v)
+        x.base.sets.push_back(analysis::scalar_string(path, s, "a 'set' entry"));
     } else if (key == "sweep") {
-      if (!v.IsMap()) throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
+      if (!v.IsMap())
+        throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
       for (const auto& p : v) {
         if (!p.second.IsSequence() || p.second.size() == 0)
-          throw InputError({path, p.first.Mark().line + 1}, "sweep '" + p.first.as<std::string>() + "' needs a list of values");
+          throw InputError({path, p.first.Mark().line + 1},
+                           "sweep '" + p.first.as<std::string>() + "' needs a list of values");
         std::vector<std::string> values;
-        for (const auto& value : p.second) values.push_back(analysis::scalar_string(path, value, "a sweep value"));
+        for (const auto& value : p.second)
+          values.push_back(analysis::scalar_string(path, value, "a sweep value"));
         x.sweep.emplace_back(p.first.as<std::string>(), values);
         x.sweep_lines[p.first.as<std::string>()] = p.first.Mark().line + 1;
       }
     } else {
-      throw InputError({path, line}, "unknown key '" + key + "' in the experiment; expected one of: delay, domain, "
-                                     "episodes, field, format, identified, max_time, mode, out, scenario, seed, set, stall_time, "
-                                     "sweep, until, world");
+      throw InputError({path, line}, "unknown key '" + key +
+                                         "' in the experiment; expected one of: delay, domain, "
+                                         "episodes, field, format, identified, max_time, mode, "
+                                         "out, scenario, seed, set, stall_time, "
+                                         "sweep, until, world");
     }
   }
-  if (!have_format) throw InputError({path, 1}, "the experiment needs 'format: tasknet-experiment/1'");
+  if (!have_format)
+    throw InputError({path, 1}, "the experiment needs 'format: tasknet-experiment/1'");
   if (x.base.scenario.empty()) throw InputError({path, 1}, "the experiment needs 'scenario'");
   if (x.out.empty()) x.out = (base / (fs::path(path).stem().string() + ".results")).string();
   return x;
@@ -114,7 +128,8 @@ void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
     o.delay = value;
   } else if (key == "episodes") {
     const auto n = analysis::parse_integer(value);
-    if (!n || *n < 1 || *n > 1000000) throw std::invalid_argument("a whole number of episodes in 1..1000000");
+    if (!n || *n < 1 || *n > 1000000)
+      throw std::invalid_argument("a whole number of episodes in 1..1000000");
     o.episodes = static_cast<int>(*n);
   } else {
     o.sets.push_back(key + "=" + value);
@@ -123,8 +138,10 @@ void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
 
 std::string format_seconds(double s) {
   char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
   return buf;
 }
 
@@ -154,7 +171,8 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
       try {
         apply(o, k, v);
       } catch (const std::invalid_argument& e) {
-        throw InputError({options.file, x.sweep_lines.at(k)}, "sweep value '" + v + "' of '" + k + "': expected " + e.what());
+        throw InputError({options.file, x.sweep_lines.at(k)},
+                         "sweep value '" + v + "' of '" + k + "': expected " + e.what());
       }
     }
     o.out = (fs::path(x.out) / ("point-" + std::to_string(i))).string();
@@ -178,17 +196,23 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
       } catch (const std::exception&) {
         previous = nullptr;
       }
-      const json points_before = previous.is_object() ? previous.value("points", json::array()) : json::array();
-      const json before = points_before.is_array() && !points_before.empty() ? points_before[0] : json();
-      const json config = previous.is_object() ? previous.value("config", json::object()) : json::object();
+      const json points_before =
+          previous.is_object() ? previous.value("points", json::array()) : json::array();
+      const json before =
+          points_before.is_array() && !points_before.empty() ? points_before[0] : json();
+      const json config =
+          previous.is_object() ? previous.value("config", json::object()) : json::object();
       if (!before.is_object() || !before.contains("measures") || !before["measures"].is_object()) {
-        std::fprintf(stderr, "point %zu/%zu (%s): %s is unreadable: running it again\n", i + 1, launches.size(),
-                     label.c_str(), done.c_str());
+        std::fprintf(stderr, "point %zu/%zu (%s): %s is unreadable: running it again\n", i + 1,
+                     launches.size(), label.c_str(), done.c_str());
       } else if (!config.is_object() || config.value("identity", json()) != launch_identity(o)) {
-        std::fprintf(stderr, "point %zu/%zu (%s): its configuration changed since it ran; running it again\n", i + 1,
-                     launches.size(), label.c_str());
+        std::fprintf(
+            stderr,
+            "point %zu/%zu (%s): its configuration changed since it ran; running it again\n", i + 1,
+            launches.size(), label.c_str());
       } else if (before.value("complete", false)) {
-        std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(), label.c_str());
+        std::fprintf(stderr, "point %zu/%zu (%s): done before, kept\n", i + 1, launches.size(),
+                     label.c_str());
         json point = before;
         point["id"] = "point-" + std::to_string(i);
         point["label"] = label;
@@ -196,14 +220,17 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
         continue;
       }
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::string eta;
     if (ran > 0) {
       std::size_t left = 0;
       for (std::size_t j = i; j < launches.size(); ++j) left += 1;
       eta = ", ETA " + format_seconds(elapsed / ran * static_cast<double>(left));
     }
-    if (options.progress) std::fprintf(stderr, "point %zu/%zu (%s)%s\n", i + 1, launches.size(), label.c_str(), eta.c_str());
+    if (options.progress)
+      std::fprintf(stderr, "point %zu/%zu (%s)%s\n", i + 1, launches.size(), label.c_str(),
+                   eta.c_str());
     const LaunchReport r = launch_point(o, interrupted);
     ++ran;
     json point = r.point;
@@ -219,26 +246,35 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   // The sweep's files: every point so far (a stopped sweep resumes where it stopped).
   json first_config = json::object(), first = json::object();
   if (!launches.empty() && fs::exists(fs::path(launches[0].out) / "config.json"))
-    first_config = json::parse(analysis::read_text_file((fs::path(launches[0].out) / "config.json").string()));
+    first_config =
+        json::parse(analysis::read_text_file((fs::path(launches[0].out) / "config.json").string()));
   if (!launches.empty() && fs::exists(fs::path(launches[0].out) / "results.json"))
-    first = json::parse(analysis::read_text_file((fs::path(launches[0].out) / "results.json").string()));
-  const json results = {{"format", "tasknet-results/1"}, {"experiment", fs::absolute(options.file).string()},
-                        {"scenario", x.base.scenario}, {"name", first_config.value("name", "")},
-                        {"source", first.value("source", "")}, {"description", first.value("description", "")},
-                        {"config", first_config},
-                        {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
-                        {"points", all}};
-  analysis::write_file_atomically((fs::path(x.out) / "results.json").string(), results.dump(2) + "\n");
+    first = json::parse(
+        analysis::read_text_file((fs::path(launches[0].out) / "results.json").string()));
+  const json results = {
+      {"format", "tasknet-results/1"},
+      {"experiment", fs::absolute(options.file).string()},
+      {"scenario", x.base.scenario},
+      {"name", first_config.value("name", "")},
+      {"source", first.value("source", "")},
+      {"description", first.value("description", "")},
+      {"config", first_config},
+      {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
+      {"points", all}};
+  analysis::write_file_atomically((fs::path(x.out) / "results.json").string(),
+                                  results.dump(2) + "\n");
   std::ostringstream csv;
   csv << "point,parameters,measure,prediction,count,n,proportion,low,high,inside\n";
   for (const json& p : all)
     for (const auto& [name, m] : object_at(p, "measures").items())
       csv << p.value("id", "") << ",\"" << p.value("label", "") << "\"," << name << ","
-          << (m.contains("prediction") ? m["prediction"].dump() : "") << "," << m.value("count", 0) << ","
-          << m.value("n", 0) << "," << m.value("proportion", 0.0) << "," << m["interval"][0] << "," << m["interval"][1]
-          << "," << (m.contains("inside") ? (m["inside"].get<bool>() ? "yes" : "no") : "") << "\n";
+          << (m.contains("prediction") ? m["prediction"].dump() : "") << "," << m.value("count", 0)
+          << "," << m.value("n", 0) << "," << m.value("proportion", 0.0) << "," << m["interval"][0]
+          << "," << m["interval"][1] << ","
+          << (m.contains("inside") ? (m["inside"].get<bool>() ? "yes" : "no") : "") << "\n";
   analysis::write_file_atomically((fs::path(x.out) / "results.csv").string(), csv.str());
-  std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(), launches.size());
+  std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(),
+               launches.size());
   return status;
 }
 

@@ -37,7 +37,9 @@ std::vector<analysis::CollectedEpisode> read_collection(const std::string& trace
   return episodes;
 }
 
-std::string literal(const std::string& predicate, bool value) { return (value ? "" : "NOT_") + predicate; }
+std::string literal(const std::string& predicate, bool value) {
+  return (value ? "" : "NOT_") + predicate;
+}
 
 json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedEvent& e,
                 const analysis::TeamScope& scope) {
@@ -47,21 +49,29 @@ json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedE
     from.push_back(literal(a.variables[i], a.states[e.from][i]));
     to.push_back(literal(a.variables[i], a.states[e.to][i]));
   }
-  json out = {{"state", e.from},  {"changes", from},  {"to", to},
-              {"count", e.count}, {"rate", e.rate},   {"interval", {e.lower, e.upper}},
+  json out = {{"state", e.from},
+              {"changes", from},
+              {"to", to},
+              {"count", e.count},
+              {"rate", e.rate},
+              {"interval", {e.lower, e.upper}},
               {"exposure", a.exposure[e.from]}};
-  const auto s = std::find_if(scope.actions.begin(), scope.actions.end(),
-                              [&](const analysis::ActionScope& x) { return x.robot == a.robot && x.name == a.name; });
+  const auto s = std::find_if(
+      scope.actions.begin(), scope.actions.end(),
+      [&](const analysis::ActionScope& x) { return x.robot == a.robot && x.name == a.name; });
   if (s != scope.actions.end()) {
     const analysis::Counterpart c = analysis::handwritten_counterpart(*s, scope.predicates, a, e);
-    out["handwritten"] = c.transitions.empty() ? json(nullptr) : json{{"transitions", c.transitions}, {"rate", c.rate}};
+    out["handwritten"] = c.transitions.empty()
+                             ? json(nullptr)
+                             : json{{"transitions", c.transitions}, {"rate", c.rate}};
   }
   return out;
 }
 
 json phase_json(const analysis::PhaseType& fit) {
   json branches = json::array();
-  for (const analysis::PhaseBranch& b : fit.branches) branches.push_back({{"weight", b.weight}, {"rates", b.rates}});
+  for (const analysis::PhaseBranch& b : fit.branches)
+    branches.push_back({{"weight", b.weight}, {"rates", b.rates}});
   return branches;
 }
 
@@ -84,28 +94,43 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
   json actions = json::array();
   for (const analysis::IdentifiedAction& a : id.actions) {
     json coverage = json::array();
-    for (const analysis::CoveragePoint& c : a.coverage) coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
+    for (const analysis::CoveragePoint& c : a.coverage)
+      coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
     json events = json::array(), stays = json::array();
     for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e, scope));
     for (std::size_t s = 0; s < a.states.size(); ++s)
       if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
-    actions.push_back({{"name", a.name}, {"robot", a.robot}, {"model", a.model}, {"variables", a.variables},
-                       {"selections", a.selections}, {"fired", a.fired}, {"distinct", a.events.size()},
-                       {"states", a.states.size()}, {"chains", chains}, {"pooled", a.pooled},
-                       {"coverage_columns", {"episodes", "selections", "fired", "distinct"}}, {"coverage", coverage},
-                       {"events", events}, {"stays", stays}});
+    actions.push_back({{"name", a.name},
+                       {"robot", a.robot},
+                       {"model", a.model},
+                       {"variables", a.variables},
+                       {"selections", a.selections},
+                       {"fired", a.fired},
+                       {"distinct", a.events.size()},
+                       {"states", a.states.size()},
+                       {"chains", chains},
+                       {"pooled", a.pooled},
+                       {"coverage_columns", {"episodes", "selections", "fired", "distinct"}},
+                       {"coverage", coverage},
+                       {"events", events},
+                       {"stays", stays}});
   }
   json pooling = json::array();
   for (const analysis::PoolingTest& t : id.pooling)
-    pooling.push_back({{"model", t.model}, {"instances", t.instances}, {"statistic", t.statistic},
-                       {"degrees", t.degrees}, {"p_value", t.p_value}, {"pooled", t.pooled}});
+    pooling.push_back({{"model", t.model},
+                       {"instances", t.instances},
+                       {"statistic", t.statistic},
+                       {"degrees", t.degrees},
+                       {"p_value", t.p_value},
+                       {"pooled", t.pooled}});
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);
   json departures = json::array();
-  for (const analysis::Departure& d : analysis::departures(scope, id)) departures.push_back({{"text", d.text}, {"weight", d.weight}});
+  for (const analysis::Departure& d : analysis::departures(scope, id))
+    departures.push_back({{"text", d.text}, {"weight", d.weight}});
   return {{"episodes", id.episodes},
           {"departures", departures},
           {"seconds", id.seconds},
@@ -138,7 +163,9 @@ CurveError curve_error(const std::vector<double>& times, const std::vector<doubl
   for (std::size_t i = 0; i < n; ++i) {
     const double d = std::abs(predicted[i] - measured[i]);
     e.largest = std::max(e.largest, d);
-    if (i > 0) e.area += 0.5 * (d + std::abs(predicted[i - 1] - measured[i - 1])) * (times[i] - times[i - 1]);
+    if (i > 0)
+      e.area +=
+          0.5 * (d + std::abs(predicted[i - 1] - measured[i - 1])) * (times[i] - times[i - 1]);
     e.at_end = d;
   }
   return e;
@@ -150,8 +177,8 @@ struct Comparison {
 };
 
 // Fresh runs of the task and the predictions of both model sets on one grid.
-Comparison compare(const LaunchOptions& fresh, const std::string& identified_scenario, const std::string& measure,
-                   const std::atomic<bool>& interrupted) {
+Comparison compare(const LaunchOptions& fresh, const std::string& identified_scenario,
+                   const std::string& measure, const std::atomic<bool>& interrupted) {
   Comparison out;
   const LaunchReport r = launch_point(fresh, interrupted);
   if (r.status != 0) {
@@ -159,14 +186,16 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
     out.status = r.status;
     return out;
   }
-  const json launched = json::parse(analysis::read_text_file((fs::path(fresh.out) / "results.json").string()));
+  const json launched =
+      json::parse(analysis::read_text_file((fs::path(fresh.out) / "results.json").string()));
   out.point = launched["points"][0];
   out.config = launched["config"];
   // One fine grid over the whole episode length for the measured and both predicted curves.
   const int steps = std::max(100, static_cast<int>(std::ceil(fresh.max_time / 0.1)));
   std::vector<double> times;
   for (int i = 0; i <= steps; ++i) times.push_back(fresh.max_time * i / steps);
-  const std::vector<json> episodes = read_json_lines((fs::path(fresh.out) / "logs" / "world.out").string());
+  const std::vector<json> episodes =
+      read_json_lines((fs::path(fresh.out) / "logs" / "world.out").string());
   const std::vector<double> measured = measured_curve(episodes, times);
   LaunchOptions model = fresh;
   const json handwritten = predict(model, times);
@@ -178,14 +207,19 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   for (const json& e : episodes)
     if (e.value("end", "") == "end") last_outcome = std::max(last_outcome, e.value("time", 0.0));
   json& c = out.comparison;
-  c = {{"measure", measure}, {"episodes", episodes.size()}, {"measured", proportion},
-       {"interval", m["interval"]}, {"max_time", fresh.max_time}, {"last_outcome", last_outcome}};
+  c = {{"measure", measure},        {"episodes", episodes.size()}, {"measured", proportion},
+       {"interval", m["interval"]}, {"max_time", fresh.max_time},  {"last_outcome", last_outcome}};
   auto entry = [&](const json& prediction) {
-    const std::vector<double> curve = prediction["until_curve"]["values"].get<std::vector<double>>();
+    const std::vector<double> curve =
+        prediction["until_curve"]["values"].get<std::vector<double>>();
     const double p = prediction["measures"].value(measure, 0.0);
     const CurveError e = curve_error(times, curve, measured);
-    return json{{"prediction", p},      {"error", std::abs(p - proportion)}, {"curve", curve},
-                {"curve_area", e.area}, {"curve_largest", e.largest},      {"curve_at_end", e.at_end},
+    return json{{"prediction", p},
+                {"error", std::abs(p - proportion)},
+                {"curve", curve},
+                {"curve_area", e.area},
+                {"curve_largest", e.largest},
+                {"curve_at_end", e.at_end},
                 {"states", prediction.value("states", 0)}};
   };
   c["handwritten"] = entry(handwritten);
@@ -215,23 +249,31 @@ bool reusable(const fs::path& dir, const LaunchOptions& o) {
     const json previous = json::parse(analysis::read_text_file(results.string()));
     const json& c = previous["config"];
     const json& point = previous["points"][0];
-    return point.value("complete", false) && c.value("episodes", 0) == o.episodes && c.value("seed", 0ull) == o.seed &&
-           c.value("field", "") == o.field && c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.max_time &&
-           c.value("until", "") == o.until && c.value("scenario", "") == fs::absolute(o.scenario).string();
+    return point.value("complete", false) && c.value("episodes", 0) == o.episodes &&
+           c.value("seed", 0ull) == o.seed && c.value("field", "") == o.field &&
+           c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.max_time &&
+           c.value("until", "") == o.until &&
+           c.value("scenario", "") == fs::absolute(o.scenario).string();
   } catch (const std::exception&) {
     return false;
   }
 }
 
 // Runs (or reuses) one launch; 0 when it finished.
-int record(const LaunchOptions& launch, const std::string& what, bool progress, const std::atomic<bool>& interrupted) {
+int record(const LaunchOptions& launch, const std::string& what, bool progress,
+           const std::atomic<bool>& interrupted) {
   if (reusable(launch.out, launch)) {
-    if (progress) std::fprintf(stderr, "identify: reusing the finished %s in %s\n", what.c_str(), launch.out.c_str());
+    if (progress)
+      std::fprintf(stderr, "identify: reusing the finished %s in %s\n", what.c_str(),
+                   launch.out.c_str());
     return 0;
   }
-  if (progress) std::fprintf(stderr, "identify: %s, %d episodes on the ODE field\n", what.c_str(), launch.episodes);
+  if (progress)
+    std::fprintf(stderr, "identify: %s, %d episodes on the ODE field\n", what.c_str(),
+                 launch.episodes);
   const LaunchReport r = launch_point(launch, interrupted);
-  if (r.status != 0) std::fprintf(stderr, "identify: the %s did not finish: %s\n", what.c_str(), r.message.c_str());
+  if (r.status != 0)
+    std::fprintf(stderr, "identify: the %s did not finish: %s\n", what.c_str(), r.message.c_str());
   return r.status;
 }
 
@@ -269,11 +311,12 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
 }
 
 // A one-robot scenario: the data collection experiment of §7.1.
-Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
-                           const std::atomic<bool>& interrupted) {
+Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& scenario,
+                           const analysis::ScenarioNet& net, const std::atomic<bool>& interrupted) {
   Recorded r;
   const std::vector<analysis::CollectionAction> actions = analysis::collection_actions(scenario);
-  const std::vector<std::string> predicates = analysis::identification_predicates(scenario, net.expanded);
+  const std::vector<std::string> predicates =
+      analysis::identification_predicates(scenario, net.expanded);
   LaunchOptions collect = recording(o, fs::path(o.out) / "collect");
   collect.collect = true;
   if ((r.status = record(collect, "data collection", o.progress, interrupted)) != 0) return r;
@@ -281,9 +324,11 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
   const std::vector<analysis::CollectedEpisode> episodes =
       read_collection((fs::path(collect.out) / "traces" / (robot + ".jsonl")).string());
   r.scope = analysis::collection_scope(predicates, actions, robot, &scenario);
-  r.id = analysis::identify_team(r.scope, analysis::collection_record(predicates, episodes, robot), estimation_options(o, false));
+  r.id = analysis::identify_team(r.scope, analysis::collection_record(predicates, episodes, robot),
+                                 estimation_options(o, false));
   try {
-    const json collected = json::parse(analysis::read_text_file((fs::path(collect.out) / "results.json").string()));
+    const json collected =
+        json::parse(analysis::read_text_file((fs::path(collect.out) / "results.json").string()));
     r.stalled = collected["points"][0]["ends"].value("stalled", 0);
     r.episodes = collected["points"][0].value("episodes", 0);
   } catch (const std::exception&) {
@@ -293,18 +338,20 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
 }
 
 // A team (or any scenario with --from): the robots' own traces of their plan, robot by robot.
-Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
-                     const std::atomic<bool>& interrupted) {
+Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenario,
+                     const analysis::ScenarioNet& net, const std::atomic<bool>& interrupted) {
   Recorded r;
   std::vector<std::string> dirs = o.from;
   if (dirs.empty()) {
     std::vector<std::string> settings = o.collect_sets;
     if (settings.empty()) settings.push_back("");
     for (std::size_t i = 0; i < settings.size(); ++i) {
-      LaunchOptions run = recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
+      LaunchOptions run =
+          recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
       if (!settings[i].empty()) run.sets.push_back(settings[i]);
       run.seed = o.seed + i;  // episodes end as the scenario says (episodes.end), else at max_time
-      const std::string what = "team run" + (settings[i].empty() ? std::string() : " with " + settings[i]);
+      const std::string what =
+          "team run" + (settings[i].empty() ? std::string() : " with " + settings[i]);
       if ((r.status = record(run, what, o.progress, interrupted)) != 0) return r;
       dirs.push_back(run.out);
     }
@@ -317,13 +364,16 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
   for (const RunDirectory& run : run_directories(dirs)) {
     if (run.config.value("name", "") != scenario.name)
       throw InputError({(run.dir / "config.json").string(), 1},
-                       "this run is of scenario '" + run.config.value("name", "") + "', not '" + scenario.name + "'");
+                       "this run is of scenario '" + run.config.value("name", "") + "', not '" +
+                           scenario.name + "'");
     const std::vector<std::string> sets = run.config.value("sets", std::vector<std::string>{});
     const analysis::Scenario run_scenario = analysis::load_scenario(o.scenario, sets);
     const analysis::ScenarioNet run_net = analysis::build_scenario(run_scenario);
-    analysis::TeamRecord one = read_team_record(run, scope, initial_values(scope, run_net.expanded.net));
+    analysis::TeamRecord one =
+        read_team_record(run, scope, initial_values(scope, run_net.expanded.net));
     for (auto& e : one.episodes) all.episodes.push_back(std::move(e));
-    json check = {{"run", run.dir.string()}, {"parameters", run.config.value("parameters", json::object())},
+    json check = {{"run", run.dir.string()},
+                  {"parameters", run.config.value("parameters", json::object())},
                   {"messages", check_channel(run, run_scenario)}};
     r.channel.push_back(check);
     for (const json& line : read_json_lines((run.dir / "logs" / "world.out").string())) {
@@ -335,8 +385,10 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
   return r;
 }
 
-// The identified pair, checked in a staging directory first: a pair that does not load replaces nothing.
-void write_identified(const fs::path& dir, const analysis::IdentifiedScenario& files, const std::vector<std::string>& sets) {
+// The identified pair, checked in a staging directory first: a pair that does not load replaces
+// nothing.
+void write_identified(const fs::path& dir, const analysis::IdentifiedScenario& files,
+                      const std::vector<std::string>& sets) {
   const fs::path staging = dir / ".staging";
   fs::create_directories(staging);
   analysis::write_file_atomically((staging / "identified-models.yaml").string(), files.models);
@@ -357,35 +409,41 @@ void write_coverage(const fs::path& file, const analysis::Identification& id) {
   coverage << "robot,action,episodes,selections,fired,distinct\n";
   for (const analysis::IdentifiedAction& a : id.actions)
     for (const analysis::CoveragePoint& c : a.coverage)
-      coverage << a.robot << "," << a.name << "," << c.episodes << "," << c.selections << "," << c.fired << ","
-               << c.distinct << "\n";
+      coverage << a.robot << "," << a.name << "," << c.episodes << "," << c.selections << ","
+               << c.fired << "," << c.distinct << "\n";
   analysis::write_file_atomically(file.string(), coverage.str());
 }
 
 void print_identification(const Recorded& r) {
   const analysis::Identification& id = r.id;
   std::printf("identified from %zu episodes (%.0f s simulated):\n", id.episodes, id.seconds);
-  std::printf("  %-28s %9s %9s %9s %7s %7s\n", "action", "selected", "changes", "distinct", "states", "chains");
+  std::printf("  %-28s %9s %9s %9s %7s %7s\n", "action", "selected", "changes", "distinct",
+              "states", "chains");
   for (const analysis::IdentifiedAction& a : id.actions) {
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
-    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu%s\n", a.name.c_str(), static_cast<unsigned long long>(a.selections),
+    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu%s\n", a.name.c_str(),
+                static_cast<unsigned long long>(a.selections),
                 static_cast<unsigned long long>(a.fired), a.events.size(), a.states.size(), chains,
                 a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());
   }
   for (const analysis::PoolingTest& t : id.pooling)
-    std::printf("  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n", t.model.c_str(),
-                t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
+    std::printf(
+        "  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n",
+        t.model.c_str(), t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
   const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
   if (!differ.empty()) std::printf("where the hand-written models depart most from the field:\n");
-  for (std::size_t i = 0; i < differ.size() && i < 5; ++i) std::printf("  - %s\n", differ[i].text.c_str());
+  for (std::size_t i = 0; i < differ.size() && i < 5; ++i)
+    std::printf("  - %s\n", differ[i].text.c_str());
   for (const json& run : r.channel)
     for (const json& m : run["messages"])
       if (!m.value("agrees", true))
-        std::printf("  channel: %s in %s: dropped %.3f (model %.3f), mean delay %.3f s (model %.3f s): the run's "
-                    "communication model does not fit what the robots saw\n",
-                    m.value("message", "").c_str(), run.value("run", "").c_str(), m.value("loss", 0.0),
-                    m.value("model_loss", 0.0), m.value("mean_delay", 0.0), m.value("model_delay", 0.0));
+        std::printf(
+            "  channel: %s in %s: dropped %.3f (model %.3f), mean delay %.3f s (model %.3f s): the "
+            "run's "
+            "communication model does not fit what the robots saw\n",
+            m.value("message", "").c_str(), run.value("run", "").c_str(), m.value("loss", 0.0),
+            m.value("model_loss", 0.0), m.value("mean_delay", 0.0), m.value("model_delay", 0.0));
 }
 
 }  // namespace
@@ -399,13 +457,18 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
-  if (!team) analysis::identification_predicates(scenario, net.expanded);  // checked before minutes of collection
+  if (!team)
+    analysis::identification_predicates(scenario,
+                                        net.expanded);  // checked before minutes of collection
   if (!team && !o.collect_sets.empty())
-    throw InputError({"--collect-set", 0}, "a one-robot scenario runs the data collection experiment; --collect-set is for teams");
+    throw InputError(
+        {"--collect-set", 0},
+        "a one-robot scenario runs the data collection experiment; --collect-set is for teams");
   std::string measure = o.measure;
   if (measure.empty() && !scenario.measures.empty()) measure = scenario.measures.front().first;
   if (o.compare_episodes > 0 && measure.empty())
-    throw InputError(scenario.request.origin, "the scenario has no measure to compare (give --measure)");
+    throw InputError(scenario.request.origin,
+                     "the scenario has no measure to compare (give --measure)");
   if (!o.measure.empty() && std::none_of(scenario.measures.begin(), scenario.measures.end(),
                                          [&](const auto& m) { return m.first == o.measure; }))
     throw InputError({"--measure", 0}, "'" + o.measure + "' is not a measure of the scenario");
@@ -420,14 +483,17 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const fs::path dir = o.out;
   fs::create_directories(dir);
 
-  const Recorded rec = team ? record_team(o, scenario, net, interrupted) : collect_one_robot(o, scenario, net, interrupted);
+  const Recorded rec = team ? record_team(o, scenario, net, interrupted)
+                            : collect_one_robot(o, scenario, net, interrupted);
   if (rec.status != 0) return rec.status;
   // Stalled episodes mean the robots got stuck (an obstacle, a ball out of sight): their data is
   // thin, and the user should know.
   if (rec.stalled * 10 > rec.episodes && !team)
     std::fprintf(stderr,
-                 "identify: warning: %zu of %zu collection episodes stalled (nothing changed for 20 s); a field where "
-                 "the robot sees the ball all round and meets no obstacle avoids it (configs/field/identification.yaml, "
+                 "identify: warning: %zu of %zu collection episodes stalled (nothing changed for "
+                 "20 s); a field where "
+                 "the robot sees the ball all round and meets no obstacle avoids it "
+                 "(configs/field/identification.yaml, "
                  "docs/identification.md)\n",
                  rec.stalled, rec.episodes);
   const analysis::Identification& id = rec.id;
@@ -435,7 +501,8 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
     std::fprintf(stderr, "identify: the recorded traces hold no complete episode\n");
     return 4;
   }
-  const analysis::IdentifiedScenario files = analysis::identified_scenario(scenario, net.expanded, id, "identified-models.yaml");
+  const analysis::IdentifiedScenario files =
+      analysis::identified_scenario(scenario, net.expanded, id, "identified-models.yaml");
   write_identified(dir, files, o.sets);
   write_coverage(dir / "coverage.csv", id);
   json summary = identification_json(id, rec.scope);
@@ -444,11 +511,16 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   summary["models"] = (dir / "identified-models.yaml").string();
   summary["scenario"] = (dir / "scenario.yaml").string();
   print_identification(rec);
-  std::printf("models: %s\nscenario: %s\n", (dir / "identified-models.yaml").c_str(), (dir / "scenario.yaml").c_str());
+  std::printf("models: %s\nscenario: %s\n", (dir / "identified-models.yaml").c_str(),
+              (dir / "scenario.yaml").c_str());
 
   // Fresh runs of the task (per compared variant), against both predictions.
-  json results = {{"format", "tasknet-results/1"}, {"name", scenario.name}, {"scenario", fs::absolute(o.scenario).string()},
-                  {"description", scenario.description}, {"source", scenario.source}, {"points", json::array()}};
+  json results = {{"format", "tasknet-results/1"},
+                  {"name", scenario.name},
+                  {"scenario", fs::absolute(o.scenario).string()},
+                  {"description", scenario.description},
+                  {"source", scenario.source},
+                  {"points", json::array()}};
   if (o.compare_episodes > 0) {
     std::vector<std::string> variants = o.compare_sets;
     if (variants.empty()) variants.push_back("");
@@ -460,7 +532,9 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
       fresh.seed = o.seed + 7919;  // runs the recording never saw
       fresh.until = measure;
       const std::string label = variants[i].empty() ? "(scenario as given)" : variants[i];
-      if (o.progress) std::fprintf(stderr, "identify: %d fresh episodes of %s\n", o.compare_episodes, label.c_str());
+      if (o.progress)
+        std::fprintf(stderr, "identify: %d fresh episodes of %s\n", o.compare_episodes,
+                     label.c_str());
       const Comparison c = compare(fresh, (dir / "scenario.yaml").string(), measure, interrupted);
       if (c.status != 0) return c.status;
       json point = c.point;
@@ -471,17 +545,23 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
       json comparison = c.comparison;
       comparison["label"] = label;
       comparisons.push_back(comparison);
-      std::printf("%s, %s over %zu fresh episodes: measured %.3f; eventual probability predicted %.3f (hand-written), "
-                  "%.3f (identified)\n",
-                  label.c_str(), measure.c_str(), static_cast<std::size_t>(comparison["episodes"].get<std::size_t>()),
-                  comparison["measured"].get<double>(), comparison["handwritten"]["prediction"].get<double>(),
-                  comparison["identified"]["prediction"].get<double>());
-      std::printf("  P(%s by t) against the measured share, t in [0, %.0f s]: area between the curves %.3f s "
-                  "(hand-written) / %.3f s (identified), largest difference %.3f / %.3f\n",
-                  measure.c_str(), o.max_time, comparison["handwritten"]["curve_area"].get<double>(),
-                  comparison["identified"]["curve_area"].get<double>(),
-                  comparison["handwritten"]["curve_largest"].get<double>(),
-                  comparison["identified"]["curve_largest"].get<double>());
+      std::printf(
+          "%s, %s over %zu fresh episodes: measured %.3f; eventual probability predicted %.3f "
+          "(hand-written), "
+          "%.3f (identified)\n",
+          label.c_str(), measure.c_str(),
+          static_cast<std::size_t>(comparison["episodes"].get<std::size_t>()),
+          comparison["measured"].get<double>(),
+          comparison["handwritten"]["prediction"].get<double>(),
+          comparison["identified"]["prediction"].get<double>());
+      std::printf(
+          "  P(%s by t) against the measured share, t in [0, %.0f s]: area between the curves %.3f "
+          "s "
+          "(hand-written) / %.3f s (identified), largest difference %.3f / %.3f\n",
+          measure.c_str(), o.max_time, comparison["handwritten"]["curve_area"].get<double>(),
+          comparison["identified"]["curve_area"].get<double>(),
+          comparison["handwritten"]["curve_largest"].get<double>(),
+          comparison["identified"]["curve_largest"].get<double>());
     }
     summary["comparisons"] = comparisons;
   }

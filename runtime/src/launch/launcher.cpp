@@ -1,6 +1,7 @@
 // tasknet launch: one point (see tasknet/runtime/launch.hpp).
 #include <signal.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -8,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -17,14 +20,10 @@
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/runtime/launch.hpp"
-#include "tasknet/analysis/plan.hpp"
 #include "tasknet/sim_ode/field.hpp"
-
-#include <regex>
-#include <set>
-#include <yaml-cpp/yaml.h>
 
 namespace tasknet::runtime {
 
@@ -65,7 +64,8 @@ DelayLaw parse_delay(const std::string& text) {
       if (used != s.size() || !(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(s);
       return v;
     } catch (const std::exception&) {
-      throw InputError({"--delay", 0}, "'" + text + "': '" + s + "' is not a duration ≥ 0 in simulated seconds");
+      throw InputError({"--delay", 0},
+                       "'" + text + "': '" + s + "' is not a duration ≥ 0 in simulated seconds");
     }
   };
   d.law = parts[0];
@@ -74,11 +74,14 @@ DelayLaw parse_delay(const std::string& text) {
   } else if (d.law == "uniform" && parts.size() == 3) {
     d.a = number(parts[1]);
     d.b = number(parts[2]);
-    if (d.b < d.a) throw InputError({"--delay", 0}, "'" + text + "': the maximum is below the minimum");
+    if (d.b < d.a)
+      throw InputError({"--delay", 0}, "'" + text + "': the maximum is below the minimum");
   } else {
-    throw InputError({"--delay", 0}, "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX");
+    throw InputError({"--delay", 0},
+                     "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX");
   }
-  if (d.law == "exponential" && d.a <= 0) throw InputError({"--delay", 0}, "an exponential delay needs a mean > 0");
+  if (d.law == "exponential" && d.a <= 0)
+    throw InputError({"--delay", 0}, "an exponential delay needs a mean > 0");
   return d;
 }
 
@@ -91,7 +94,8 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
   }
   const DelayLaw d = parse_delay(o.delay);
   // The model's delay is exponential; other laws are modelled by the exponential of their mean.
-  if (d.law != "none" && d.mean() > 0) sets.push_back("comm.delay_rate=" + std::to_string(1.0 / d.mean()));
+  if (d.law != "none" && d.mean() > 0)
+    sets.push_back("comm.delay_rate=" + std::to_string(1.0 / d.mean()));
   return sets;
 }
 
@@ -101,7 +105,9 @@ std::string until_condition(const analysis::Scenario& s, const std::string& unti
   return until;
 }
 
-int default_domain() { return 160 + static_cast<int>(::getpid() % 60); }
+int default_domain() {
+  return 160 + static_cast<int>(::getpid() % 60);
+}
 
 // What was appended to a file since the last call, whole lines only (live progress reads each
 // byte once however long the run).
@@ -115,7 +121,8 @@ class FileTail {
     in.seekg(static_cast<std::streamoff>(offset_));
     const std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::size_t start = 0;
-    for (std::size_t end = chunk.find('\n'); end != std::string::npos; end = chunk.find('\n', start)) {
+    for (std::size_t end = chunk.find('\n'); end != std::string::npos;
+         end = chunk.find('\n', start)) {
       out.push_back(chunk.substr(start, end - start));
       start = end + 1;
     }
@@ -146,32 +153,44 @@ json predict(const LaunchOptions& o, const std::vector<double>& times) {
   const std::size_t share_begin = times.size();
   std::optional<std::size_t> until_index;
   if (!o.until.empty()) {
-    request.measures.push_back(analysis::parse_measure("until", until_condition(scenario, o.until), net.expanded.net, {"--until", 0}));
+    request.measures.push_back(analysis::parse_measure("until", until_condition(scenario, o.until),
+                                                       net.expanded.net, {"--until", 0}));
     until_index = request.measures.size() - 1;
   }
   const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
-  json out = {{"states", r.graph.size()}, {"measures", json::object()}, {"eventual", json::object()},
-              {"time_share", json::object()}, {"max_time", o.max_time}};
+  json out = {{"states", r.graph.size()},
+              {"measures", json::object()},
+              {"eventual", json::object()},
+              {"time_share", json::object()},
+              {"max_time", o.max_time}};
   for (std::size_t i = 0; i < r.measures.size(); ++i) {
     const auto& m = r.measures[i];
     if (m.transient.empty() || m.transient[0].size() != request.times.size()) continue;
     const std::vector<double>& values = m.transient[0];
     if (until_index && i == *until_index) {
-      if (!times.empty()) out["until_curve"] = {{"times", times}, {"values", std::vector<double>(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(share_begin))}};
+      if (!times.empty())
+        out["until_curve"] = {
+            {"times", times},
+            {"values",
+             std::vector<double>(values.begin(),
+                                 values.begin() + static_cast<std::ptrdiff_t>(share_begin))}};
       continue;
     }
     if (m.measure.kind != analysis::MeasureKind::kProbability) continue;
     if (!m.steady.empty()) out["eventual"][m.measure.name] = m.steady[0];
     out["measures"][m.measure.name] = values.back();
     double area = 0;
-    for (int k = 1; k <= kShareSteps; ++k) area += 0.5 * (values[share_begin + k - 1] + values[share_begin + k]);
+    for (int k = 1; k <= kShareSteps; ++k)
+      area += 0.5 * (values[share_begin + k - 1] + values[share_begin + k]);
     out["time_share"][m.measure.name] = area / kShareSteps;
   }
   json verdicts = json::array();
   for (const auto& v : analysis::thesis_checks(net.expanded, r.logic ? &*r.logic : nullptr))
     verdicts.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
   if (r.logic) {
-    verdicts.push_back({{"name", "deadlock markings"}, {"holds", true}, {"detail", std::to_string(r.graph.deadlock_count())}});
+    verdicts.push_back({{"name", "deadlock markings"},
+                        {"holds", true},
+                        {"detail", std::to_string(r.graph.deadlock_count())}});
   }
   out["verdicts"] = verdicts;
   return out;
@@ -183,8 +202,9 @@ namespace {
 std::string file_hash(const fs::path& file) {
   std::uint64_t h = 1469598103934665603ull;
   std::ifstream in(file, std::ios::binary);
-  const std::string bytes = in ? std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>())
-                               : file.string();
+  const std::string bytes =
+      in ? std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>())
+         : file.string();
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
@@ -209,14 +229,24 @@ json scenario_hashes(const std::string& scenario) {
 }  // namespace
 
 json launch_identity(const LaunchOptions& o) {
-  json identity = {{"scenario", fs::absolute(o.scenario).string()}, {"files", scenario_hashes(o.scenario)},
-                   {"sets", effective_sets(o)}, {"world", o.world}, {"field", o.field},
-                   {"field_hash", o.field.empty() ? "" : file_hash(o.field)}, {"episodes", o.episodes},
-                   {"seed", o.seed}, {"mode", o.mode}, {"max_time", o.max_time}, {"until", o.until},
-                   {"delay", o.delay}, {"restart", o.restart}, {"collect", o.collect},
-                   {"stall_time", o.stall_time ? json(*o.stall_time) : json(nullptr)},
-                   {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
-                   {"version", TASKNET_VERSION}};
+  json identity = {
+      {"scenario", fs::absolute(o.scenario).string()},
+      {"files", scenario_hashes(o.scenario)},
+      {"sets", effective_sets(o)},
+      {"world", o.world},
+      {"field", o.field},
+      {"field_hash", o.field.empty() ? "" : file_hash(o.field)},
+      {"episodes", o.episodes},
+      {"seed", o.seed},
+      {"mode", o.mode},
+      {"max_time", o.max_time},
+      {"until", o.until},
+      {"delay", o.delay},
+      {"restart", o.restart},
+      {"collect", o.collect},
+      {"stall_time", o.stall_time ? json(*o.stall_time) : json(nullptr)},
+      {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
+      {"version", TASKNET_VERSION}};
   return identity;
 }
 
@@ -227,7 +257,8 @@ namespace {
 // forced). Others are only reported.
 void check_field_predicates(const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
                             const std::string& until, bool force) {
-  const std::vector<std::string> robots = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
+  const std::vector<std::string> robots =
+      scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
   const std::set<std::string> computed = sim_ode::field_predicate_names(robots, robots.size() == 1);
   std::set<analysis::PlaceIndex> owned, read;
   for (const std::string& r : robots) {
@@ -246,19 +277,25 @@ void check_field_predicates(const analysis::Scenario& scenario, const analysis::
   std::string fatal, other;
   for (const auto& p : analysis::predicates_of(net.expanded.net)) {
     if (owned.count(p.positive) || computed.count(p.name)) continue;
-    const bool named = std::regex_search(text, std::regex("(^|[^A-Za-z0-9_.])" + p.name + "($|[^A-Za-z0-9_])"));
+    const bool named =
+        std::regex_search(text, std::regex("(^|[^A-Za-z0-9_.])" + p.name + "($|[^A-Za-z0-9_])"));
     const bool used = read.count(p.positive) || (p.negative && read.count(*p.negative)) || named;
     (used ? fatal : other) += (used ? fatal : other).empty() ? p.name : ", " + p.name;
   }
   if (!other.empty() && !fatal.empty()) other = "; also " + other;
   if (!fatal.empty() && !force)
-    throw InputError({scenario.file, 1}, "the ODE field computes no predicate named " + fatal +
-                                             ", which the plan or a measure reads: it would keep its initial value and "
-                                             "the run would mean nothing (docs/world.md lists the field's predicates; "
-                                             "--force runs it anyway)" + other);
+    throw InputError({scenario.file, 1},
+                     "the ODE field computes no predicate named " + fatal +
+                         ", which the plan or a measure reads: it would keep its initial value and "
+                         "the run would mean nothing (docs/world.md lists the field's predicates; "
+                         "--force runs it anyway)" +
+                         other);
   if (!fatal.empty() || !other.empty())
-    std::fprintf(stderr, "tasknet launch: warning: the ODE field computes no predicate named %s (kept at their initial "
-                         "values)\n", (fatal.empty() ? other.substr(0) : fatal + other).c_str());
+    std::fprintf(stderr,
+                 "tasknet launch: warning: the ODE field computes no predicate named %s (kept at "
+                 "their initial "
+                 "values)\n",
+                 (fatal.empty() ? other.substr(0) : fatal + other).c_str());
 }
 
 std::vector<double> prediction_grid(double max_time) {
@@ -295,44 +332,60 @@ Predictions predict_both(const LaunchOptions& o, const std::vector<double>& grid
 }
 
 // A prediction against the measured interval; no verdict without episodes.
-void judge(json& entry, const char* key, const char* verdict, const json& prediction, const std::string& measure,
-           std::uint64_t n) {
+void judge(json& entry, const char* key, const char* verdict, const json& prediction,
+           const std::string& measure, std::uint64_t n) {
   if (!prediction.contains("measures") || !prediction["measures"].contains(measure)) return;
   const double p = prediction["measures"][measure];
   entry[key] = p;
-  if (n > 0) entry[verdict] = p >= entry["interval"][0].get<double>() && p <= entry["interval"][1].get<double>();
+  if (n > 0)
+    entry[verdict] =
+        p >= entry["interval"][0].get<double>() && p <= entry["interval"][1].get<double>();
 }
 
 // Every probability measure: counted over the episodes' ends, with its Wilson interval and the
 // predictions; its share of time (each episode one batch), with a normal interval.
-json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& episodes, const Predictions& predicted) {
+json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& episodes,
+                   const Predictions& predicted) {
   json measured = json::object();
   for (const auto& m : net.measures) {
     if (m.kind != analysis::MeasureKind::kProbability) continue;
     std::uint64_t k = 0;
-    for (const json& e : episodes) k += e.contains("measures") && e["measures"].value(m.name, false);
+    for (const json& e : episodes)
+      k += e.contains("measures") && e["measures"].value(m.name, false);
     const std::uint64_t n = episodes.size();
     const auto [lo, hi] = wilson_interval(k, n, kZ95);
-    json entry = {{"definition", m.definition}, {"count", k}, {"n", n},
+    json entry = {{"definition", m.definition},
+                  {"count", k},
+                  {"n", n},
                   {"proportion", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
-                  {"interval", {lo, hi}}, {"confidence", 0.95}};
+                  {"interval", {lo, hi}},
+                  {"confidence", 0.95}};
     judge(entry, "prediction", "inside", predicted.handwritten, m.name, n);
     judge(entry, "identified_prediction", "identified_inside", predicted.identified, m.name, n);
-    if (predicted.handwritten.contains("eventual") && predicted.handwritten["eventual"].contains(m.name))
+    if (predicted.handwritten.contains("eventual") &&
+        predicted.handwritten["eventual"].contains(m.name))
       entry["eventual"] = predicted.handwritten["eventual"][m.name];
     std::vector<double> shares;
     for (const json& e : episodes)
-      if (e.contains("time_share") && e["time_share"].contains(m.name)) shares.push_back(e["time_share"][m.name]);
+      if (e.contains("time_share") && e["time_share"].contains(m.name))
+        shares.push_back(e["time_share"][m.name]);
     if (!shares.empty()) {
       double mean = 0, var = 0;
       for (double v : shares) mean += v;
       mean /= static_cast<double>(shares.size());
       for (double v : shares) var += (v - mean) * (v - mean);
-      const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) / static_cast<double>(shares.size())) : 0.0;
-      json share = {{"mean", mean}, {"standard_error", se}, {"batches", shares.size()},
-                    {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
-      for (const auto& [key, p] : {std::pair{"prediction", &predicted.handwritten}, std::pair{"identified_prediction", &predicted.identified}})
-        if (p->contains("time_share") && (*p)["time_share"].contains(m.name)) share[key] = (*p)["time_share"][m.name];
+      const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) /
+                                                      static_cast<double>(shares.size()))
+                                          : 0.0;
+      json share = {
+          {"mean", mean},
+          {"standard_error", se},
+          {"batches", shares.size()},
+          {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
+      for (const auto& [key, p] : {std::pair{"prediction", &predicted.handwritten},
+                                   std::pair{"identified_prediction", &predicted.identified}})
+        if (p->contains("time_share") && (*p)["time_share"].contains(m.name))
+          share[key] = (*p)["time_share"][m.name];
       entry["time_share"] = share;
     }
     measured[m.name] = entry;
@@ -342,21 +395,25 @@ json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& ep
 
 // P(end condition by t): predicted on the grid, measured, and the largest gap (Kolmogorov–
 // Smirnov) over the part of the grid the run reached.
-json curve_of(const std::string& until, const std::vector<double>& grid, const std::vector<json>& episodes,
-              const Predictions& predicted) {
+json curve_of(const std::string& until, const std::vector<double>& grid,
+              const std::vector<json>& episodes, const Predictions& predicted) {
   double horizon = 0;
   for (const json& e : episodes) horizon = std::max(horizon, e.value("time", 0.0));
   std::size_t shown = 0;
   while (shown < grid.size() && (shown < 2 || grid[shown - 1] < horizon)) ++shown;
   const std::vector<double> times(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(shown));
   const std::vector<double> measured = measured_curve(episodes, times);
-  json curve = {{"condition", until}, {"times", times}, {"measured", measured}, {"ks", json::object()}};
-  for (const auto& [key, p] : {std::pair{"predicted", &predicted.handwritten}, std::pair{"identified", &predicted.identified}}) {
+  json curve = {
+      {"condition", until}, {"times", times}, {"measured", measured}, {"ks", json::object()}};
+  for (const auto& [key, p] : {std::pair{"predicted", &predicted.handwritten},
+                               std::pair{"identified", &predicted.identified}}) {
     if (!p->contains("until_curve")) continue;
     const std::vector<double> values = (*p)["until_curve"]["values"].get<std::vector<double>>();
-    std::vector<double> part(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(std::min(shown, values.size())));
+    std::vector<double> part(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(
+                                                                  std::min(shown, values.size())));
     double ks = 0;
-    for (std::size_t i = 0; i < part.size() && i < measured.size(); ++i) ks = std::max(ks, std::abs(part[i] - measured[i]));
+    for (std::size_t i = 0; i < part.size() && i < measured.size(); ++i)
+      ks = std::max(ks, std::abs(part[i] - measured[i]));
     curve[key] = part;
     curve["ks"][std::string(key) == "predicted" ? "handwritten" : "identified"] = ks;
   }
@@ -364,15 +421,18 @@ json curve_of(const std::string& until, const std::vector<double>& grid, const s
 }
 
 // Messages and time per action, from the robots' stop lines.
-std::pair<json, json> robot_counts(const fs::path& dir, const std::vector<std::string>& robots, const std::vector<json>& episodes) {
-  json messages = {{"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};
+std::pair<json, json> robot_counts(const fs::path& dir, const std::vector<std::string>& robots,
+                                   const std::vector<json>& episodes) {
+  json messages = {
+      {"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};
   json action_time = json::object();
   double total_time = 0;
   for (const json& e : episodes) total_time += e.value("time", 0.0);
   for (const std::string& r : robots) {
     for (const json& line : read_json_lines(dir / "traces" / (r + ".jsonl"))) {
       if (line.value("ev", "") != "stop") continue;
-      const json links = line.value("links", json::object()), times_per_action = line.value("action_time", json::object());
+      const json links = line.value("links", json::object()),
+                 times_per_action = line.value("action_time", json::object());
       for (const auto& [link, c] : links.items())
         for (const char* key : {"sent", "dropped", "delivered", "discarded", "rejected"})
           messages[key] = messages[key].get<std::uint64_t>() + c.value(key, std::uint64_t{0});
@@ -389,9 +449,12 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   // Everything that can be wrong with the input fails here, before any process starts.
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
-  if (o.world != "gspn" && o.world != "ode") throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
-  if (o.stall_time && !(*o.stall_time > 0)) throw InputError({"--stall-time", 0}, "must be > 0 simulated seconds");
-  if (!(o.max_time > 0) || !std::isfinite(o.max_time)) throw InputError({"--max-time", 0}, "must be > 0 simulated seconds");
+  if (o.world != "gspn" && o.world != "ode")
+    throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  if (o.stall_time && !(*o.stall_time > 0))
+    throw InputError({"--stall-time", 0}, "must be > 0 simulated seconds");
+  if (!(o.max_time > 0) || !std::isfinite(o.max_time))
+    throw InputError({"--max-time", 0}, "must be > 0 simulated seconds");
   if (o.restart != "none" && o.restart != "restart")
     throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
   const std::vector<std::string> sets = effective_sets(o);
@@ -403,14 +466,16 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     until = until_condition(scenario, o.until);
     analysis::Expression::parse(until, net.expanded.net, {"--until", 0});
   }
-  const std::vector<std::string> robots = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
+  const std::vector<std::string> robots =
+      scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
   const std::string robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   const std::string sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
   if (o.world == "ode") check_field_predicates(scenario, net, until, o.force);
 
   // The predictions are fixed before the team starts (an edit of the scenario during the run
   // changes nothing), on a grid over the whole horizon; the report shows the part the run used.
-  const std::vector<double> grid = until.empty() ? std::vector<double>{} : prediction_grid(o.max_time);
+  const std::vector<double> grid =
+      until.empty() ? std::vector<double>{} : prediction_grid(o.max_time);
   const Predictions predicted = o.collect ? Predictions{} : predict_both(o, grid);
   const fs::path dir = o.out;
   fs::create_directories(dir / "traces");
@@ -422,42 +487,79 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     if (eq != std::string::npos) parameters[s.substr(0, eq)] = s.substr(eq + 1);
   }
   if (delay.law != "none") parameters["delay"] = o.delay;
-  const json config = {{"scenario", fs::absolute(o.scenario).string()}, {"name", scenario.name}, {"world", o.world},
-                       {"field", o.field}, {"episodes", o.episodes}, {"seed", o.seed}, {"domain", domain},
-                       {"mode", o.mode}, {"max_time", o.max_time}, {"until", o.until}, {"sets", sets},
-                       {"parameters", parameters}, {"robots", robots}, {"restart", o.restart},
-                       {"identified", o.identified}, {"identity", launch_identity(o)}};
+  const json config = {{"scenario", fs::absolute(o.scenario).string()},
+                       {"name", scenario.name},
+                       {"world", o.world},
+                       {"field", o.field},
+                       {"episodes", o.episodes},
+                       {"seed", o.seed},
+                       {"domain", domain},
+                       {"mode", o.mode},
+                       {"max_time", o.max_time},
+                       {"until", o.until},
+                       {"sets", sets},
+                       {"parameters", parameters},
+                       {"robots", robots},
+                       {"restart", o.restart},
+                       {"identified", o.identified},
+                       {"identity", launch_identity(o)}};
   analysis::write_file_atomically((dir / "config.json").string(), config.dump(2) + "\n");
 
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<ChildProcess>> team;
   auto robot_args = [&](const std::string& r) {
-    std::vector<std::string> a = {robot_bin, "--scenario", o.scenario, "--robot", r, "--domain", std::to_string(domain),
-                                  "--seed", std::to_string(o.seed), "--trace", (dir / "traces" / (r + ".jsonl")).string(),
+    std::vector<std::string> a = {robot_bin,
+                                  "--scenario",
+                                  o.scenario,
+                                  "--robot",
+                                  r,
+                                  "--domain",
+                                  std::to_string(domain),
+                                  "--seed",
+                                  std::to_string(o.seed),
+                                  "--trace",
+                                  (dir / "traces" / (r + ".jsonl")).string(),
                                   "--quiet"};
     if (o.collect) a.push_back("--collect");
     for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
     if (delay.law == "fixed" || delay.law == "uniform") {
-      a.insert(a.end(), {"--loss", std::to_string(o.loss.value_or(0)), "--delay-law", delay.law, "--delay",
-                         std::to_string(delay.a)});
+      a.insert(a.end(), {"--loss", std::to_string(o.loss.value_or(0)), "--delay-law", delay.law,
+                         "--delay", std::to_string(delay.a)});
       if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", std::to_string(delay.b)});
     }
     return a;
   };
   for (const std::string& r : robots)
-    team.push_back(std::make_unique<ChildProcess>(r, robot_args(r), (dir / "logs" / (r + ".out")).string(),
+    team.push_back(std::make_unique<ChildProcess>(r, robot_args(r),
+                                                  (dir / "logs" / (r + ".out")).string(),
                                                   (dir / "logs" / (r + ".log")).string()));
-  std::vector<std::string> sim_args = {sim_bin, "--scenario", o.scenario, "--world", o.world, "--domain",
-                                       std::to_string(domain), "--episodes", std::to_string(o.episodes), "--seed",
-                                       std::to_string(o.seed), "--mode", o.mode, "--max-time", std::to_string(o.max_time),
-                                       "--trace", (dir / "traces" / "world.jsonl").string(), "--quiet"};
+  std::vector<std::string> sim_args = {sim_bin,
+                                       "--scenario",
+                                       o.scenario,
+                                       "--world",
+                                       o.world,
+                                       "--domain",
+                                       std::to_string(domain),
+                                       "--episodes",
+                                       std::to_string(o.episodes),
+                                       "--seed",
+                                       std::to_string(o.seed),
+                                       "--mode",
+                                       o.mode,
+                                       "--max-time",
+                                       std::to_string(o.max_time),
+                                       "--trace",
+                                       (dir / "traces" / "world.jsonl").string(),
+                                       "--quiet"};
   for (const std::string& s : sets) sim_args.insert(sim_args.end(), {"--set", s});
   if (!until.empty()) sim_args.insert(sim_args.end(), {"--end", until});
   if (!o.field.empty()) sim_args.insert(sim_args.end(), {"--field", o.field});
   if (o.world == "ode" && (o.stall_time || !o.collect))
-    sim_args.insert(sim_args.end(), {"--stall-time", std::to_string(o.stall_time.value_or(o.max_time))});
+    sim_args.insert(sim_args.end(),
+                    {"--stall-time", std::to_string(o.stall_time.value_or(o.max_time))});
   const fs::path world_out = dir / "logs" / "world.out";
-  auto world = std::make_unique<ChildProcess>("world", sim_args, world_out.string(), (dir / "logs" / "world.log").string());
+  auto world = std::make_unique<ChildProcess>("world", sim_args, world_out.string(),
+                                              (dir / "logs" / "world.log").string());
 
   LaunchReport report;
   std::vector<FileTail> robot_traces;
@@ -481,13 +583,16 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
         // A robot stops cleanly when the world tells it the run is over: give the world a moment
         // to end too before calling it a failure.
         const auto until = SteadyClock::now() + std::chrono::seconds(3);
-        while (world->running() && SteadyClock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        while (world->running() && SteadyClock::now() < until)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
         if (!world->running()) break;
       }
       if (o.restart == "restart" && restarts < 10) {
-        std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n", r->name().c_str(), r->status());
+        std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n",
+                     r->name().c_str(), r->status());
         const std::string name = r->name();
-        r = std::make_unique<ChildProcess>(name, robot_args(name), (dir / "logs" / (name + ".out")).string(),
+        r = std::make_unique<ChildProcess>(name, robot_args(name),
+                                           (dir / "logs" / (name + ".out")).string(),
                                            (dir / "logs" / (name + ".restarted.log")).string());
         ++restarts;
         continue;
@@ -506,20 +611,24 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
         try {
           const json e = json::parse(line);
           ++shown;
-          if (!net.measures.empty() && e.contains("measures")) outcomes += e["measures"].value(net.measures.front().name, false);
+          if (!net.measures.empty() && e.contains("measures"))
+            outcomes += e["measures"].value(net.measures.front().name, false);
         } catch (const json::exception&) {
           // not an episode line
         }
       }
       for (FileTail& t : robot_traces)
-        for (const std::string& line : t.lines()) dropped += line.find("\"kind\":\"dropped\"") != std::string::npos;
+        for (const std::string& line : t.lines())
+          dropped += line.find("\"kind\":\"dropped\"") != std::string::npos;
       {
         std::string outcome;
         if (!net.measures.empty() && shown > 0)
-          outcome = " · " + net.measures.front().name + " " + std::to_string(outcomes) + "/" + std::to_string(shown);
+          outcome = " · " + net.measures.front().name + " " + std::to_string(outcomes) + "/" +
+                    std::to_string(shown);
         const double secs = std::chrono::duration<double>(SteadyClock::now() - start).count();
-        std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s", tty ? "\r" : "",
-                     scenario.name.c_str(), shown, o.episodes, outcome.c_str(), dropped, secs, tty ? "   " : "\n");
+        std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s",
+                     tty ? "\r" : "", scenario.name.c_str(), shown, o.episodes, outcome.c_str(),
+                     dropped, secs, tty ? "   " : "\n");
         std::fflush(stderr);
       }
     }
@@ -532,10 +641,12 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const int world_status = world->status();
   const auto deadline = SteadyClock::now() + std::chrono::seconds(5);
   for (auto& r : team)
-    while (r->running() && SteadyClock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (r->running() && SteadyClock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   for (auto& r : team) r->stop(std::chrono::milliseconds(2000));
   if (failure.empty() && world_status != 0) {
-    failure = "the world exited with status " + std::to_string(world_status) + " (see " + (dir / "logs" / "world.log").string() + ")";
+    failure = "the world exited with status " + std::to_string(world_status) + " (see " +
+              (dir / "logs" / "world.log").string() + ")";
     report.status = world_status == 130 ? 130 : 4;
   }
 
@@ -564,7 +675,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   if (!predicted.error.empty()) report.point["prediction_error"] = predicted.error;
   if (!o.identified.empty()) {
     report.point["identified_scenario"] = fs::absolute(o.identified).string();
-    if (!predicted.identified_error.empty()) report.point["identified_error"] = predicted.identified_error;
+    if (!predicted.identified_error.empty())
+      report.point["identified_error"] = predicted.identified_error;
   }
   if (!failure.empty()) report.point["failure"] = failure;
   report.message = failure;
@@ -582,10 +694,15 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     csv << "\n";
   }
   analysis::write_file_atomically((dir / "episodes.csv").string(), csv.str());
-  const json results = {{"format", "tasknet-results/1"}, {"scenario", config["scenario"]}, {"name", scenario.name},
-                        {"description", scenario.description}, {"source", scenario.source}, {"config", config},
-                        {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
-                        {"points", json::array({report.point})}};
+  const json results = {
+      {"format", "tasknet-results/1"},
+      {"scenario", config["scenario"]},
+      {"name", scenario.name},
+      {"description", scenario.description},
+      {"source", scenario.source},
+      {"config", config},
+      {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
+      {"points", json::array({report.point})}};
   analysis::write_file_atomically((dir / "results.json").string(), results.dump(2) + "\n");
   return report;
 }

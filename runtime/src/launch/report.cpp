@@ -22,7 +22,8 @@ std::string label_of(const json& p) {
   std::string label = p.value("label", "");
   if (label.empty())
     for (const auto& [k, v] : object_at(p, "parameters").items())
-      label += (label.empty() ? "" : ", ") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+      label +=
+          (label.empty() ? "" : ", ") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
   return label.empty() ? "(scenario as written)" : label;
 }
 
@@ -46,7 +47,8 @@ std::vector<Row> rows_of(const json& results) {
       r.measure = name;
       r.complete = p.value("complete", false);
       if (m.contains("prediction")) r.handwritten = m["prediction"].get<double>();
-      if (m.contains("identified_prediction")) r.identified = m["identified_prediction"].get<double>();
+      if (m.contains("identified_prediction"))
+        r.identified = m["identified_prediction"].get<double>();
       if (m.contains("inside")) r.handwritten_inside = m["inside"].get<bool>();
       if (m.contains("identified_inside")) r.identified_inside = m["identified_inside"].get<bool>();
       r.count = m.value("count", std::uint64_t{0});
@@ -63,7 +65,8 @@ std::vector<Row> rows_of(const json& results) {
 }
 
 // The verdict of one prediction, or why there is none (no data, a run that did not finish).
-std::string verdict_text(const Row& r, const std::optional<double>& prediction, const std::optional<bool>& inside) {
+std::string verdict_text(const Row& r, const std::optional<double>& prediction,
+                         const std::optional<bool>& inside) {
   if (!prediction) return "—";
   if (r.n == 0) return "no verdict: no episodes";
   if (!r.complete) return "no verdict: the run did not finish";
@@ -71,7 +74,8 @@ std::string verdict_text(const Row& r, const std::optional<double>& prediction, 
   return *inside ? "inside" : "outside";
 }
 
-std::string verdict_cell(const Row& r, const std::optional<double>& prediction, const std::optional<bool>& inside) {
+std::string verdict_cell(const Row& r, const std::optional<double>& prediction,
+                         const std::optional<bool>& inside) {
   const std::string v = verdict_text(r, prediction, inside);
   const std::string css = v == "inside" ? "inside" : v == "outside" ? "outside" : "none";
   return "<td class='" + css + "'>" + esc(v) + "</td>";
@@ -101,47 +105,57 @@ std::string comparison_svg(const std::vector<Row>& rows, const std::string& meas
   const int w = 640, h = 320, left = 60, right = 20, top = 20, bottom = 90;
   const double pw = w - left - right, ph = h - top - bottom;
   std::ostringstream s;
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' role='img' aria-label='"
-    << esc(measure) << ": predicted and measured'>";
-  s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='#fafafa' stroke='#ccc'/>";
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+    << "' role='img' aria-label='" << esc(measure) << ": predicted and measured'>";
+  s << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph
+    << "' fill='#fafafa' stroke='#ccc'/>";
   for (int i = 0; i <= 4; ++i) {
     const double y = top + ph * (1 - i / 4.0);
-    s << "<line x1='" << left << "' x2='" << left + pw << "' y1='" << y << "' y2='" << y << "' stroke='#e3e3e3'/>";
-    s << "<text x='" << left - 8 << "' y='" << y + 4 << "' font-size='11' text-anchor='end'>" << fmt(i / 4.0, 2) << "</text>";
+    s << "<line x1='" << left << "' x2='" << left + pw << "' y1='" << y << "' y2='" << y
+      << "' stroke='#e3e3e3'/>";
+    s << "<text x='" << left - 8 << "' y='" << y + 4 << "' font-size='11' text-anchor='end'>"
+      << fmt(i / 4.0, 2) << "</text>";
   }
   const std::size_t n = rs.size();
   auto Y = [&](double v) { return top + ph * (1 - v); };
   for (std::size_t i = 0; i < n; ++i) {
     const double x = left + pw * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
     const Row& r = *rs[i];
-    s << "<line class='interval' x1='" << x + 8 << "' x2='" << x + 8 << "' y1='" << Y(r.lo) << "' y2='" << Y(r.hi)
-      << "' stroke='#d9730d' stroke-width='2'/>";
-    s << "<rect class='measured' x='" << x + 4 << "' y='" << Y(r.proportion) - 4 << "' width='8' height='8' fill='#d9730d'>"
-      << "<title>measured " << fmt(r.proportion) << " (" << r.count << "/" << r.n << ")</title></rect>";
+    s << "<line class='interval' x1='" << x + 8 << "' x2='" << x + 8 << "' y1='" << Y(r.lo)
+      << "' y2='" << Y(r.hi) << "' stroke='#d9730d' stroke-width='2'/>";
+    s << "<rect class='measured' x='" << x + 4 << "' y='" << Y(r.proportion) - 4
+      << "' width='8' height='8' fill='#d9730d'>"
+      << "<title>measured " << fmt(r.proportion) << " (" << r.count << "/" << r.n
+      << ")</title></rect>";
     if (r.handwritten)
-      s << "<circle class='predicted' cx='" << x - 8 << "' cy='" << Y(*r.handwritten) << "' r='5' fill='#2f6fdf'><title>"
+      s << "<circle class='predicted' cx='" << x - 8 << "' cy='" << Y(*r.handwritten)
+        << "' r='5' fill='#2f6fdf'><title>"
         << "hand-written " << fmt(*r.handwritten) << "</title></circle>";
     if (r.identified) {
       const double y = Y(*r.identified);
-      s << "<polygon class='identified' points='" << x << "," << y - 6 << " " << x + 5 << "," << y << " " << x << ","
-        << y + 6 << " " << x - 5 << "," << y << "' fill='#17803d'><title>identified " << fmt(*r.identified)
-        << "</title></polygon>";
+      s << "<polygon class='identified' points='" << x << "," << y - 6 << " " << x + 5 << "," << y
+        << " " << x << "," << y + 6 << " " << x - 5 << "," << y
+        << "' fill='#17803d'><title>identified " << fmt(*r.identified) << "</title></polygon>";
     }
     // Labels turn when there are many points, so that they never overlap.
     const double ly = top + ph + 14;
     if (n > 6)
-      s << "<text x='" << x << "' y='" << ly << "' font-size='10' text-anchor='end' transform='rotate(-35 " << x << " "
-        << ly << ")'>" << esc(r.label) << "</text>";
+      s << "<text x='" << x << "' y='" << ly
+        << "' font-size='10' text-anchor='end' transform='rotate(-35 " << x << " " << ly << ")'>"
+        << esc(r.label) << "</text>";
     else
-      s << "<text x='" << x << "' y='" << ly << "' font-size='11' text-anchor='middle'>" << esc(r.label) << "</text>";
+      s << "<text x='" << x << "' y='" << ly << "' font-size='11' text-anchor='middle'>"
+        << esc(r.label) << "</text>";
   }
-  s << "<circle cx='" << left + 10 << "' cy='" << h - 18 << "' r='5' fill='#2f6fdf'/><text x='" << left + 20 << "' y='"
-    << h - 14 << "' font-size='12'>hand-written</text>";
-  s << "<polygon points='" << left + 130 << "," << h - 24 << " " << left + 135 << "," << h - 18 << " " << left + 130 << ","
-    << h - 12 << " " << left + 125 << "," << h - 18 << "' fill='#17803d'/><text x='" << left + 142 << "' y='" << h - 14
+  s << "<circle cx='" << left + 10 << "' cy='" << h - 18 << "' r='5' fill='#2f6fdf'/><text x='"
+    << left + 20 << "' y='" << h - 14 << "' font-size='12'>hand-written</text>";
+  s << "<polygon points='" << left + 130 << "," << h - 24 << " " << left + 135 << "," << h - 18
+    << " " << left + 130 << "," << h - 12 << " " << left + 125 << "," << h - 18
+    << "' fill='#17803d'/><text x='" << left + 142 << "' y='" << h - 14
     << "' font-size='12'>identified</text>";
-  s << "<rect x='" << left + 230 << "' y='" << h - 22 << "' width='8' height='8' fill='#d9730d'/><text x='" << left + 244
-    << "' y='" << h - 14 << "' font-size='12'>measured, with its 95 % Wilson interval</text>";
+  s << "<rect x='" << left + 230 << "' y='" << h - 22
+    << "' width='8' height='8' fill='#d9730d'/><text x='" << left + 244 << "' y='" << h - 14
+    << "' font-size='12'>measured, with its 95 % Wilson interval</text>";
   s << "</svg>";
   return s.str();
 }
@@ -149,37 +163,54 @@ std::string comparison_svg(const std::vector<Row>& rows, const std::string& meas
 std::string point_curve_svg(const json& curve, const std::string& label) {
   std::vector<Curve> curves = {{&curve["measured"], "measured-curve", "#d9730d", "measured", true},
                                {&curve["predicted"], "predicted-curve", "#2f6fdf", "hand-written"}};
-  if (curve.contains("identified")) curves.push_back({&curve["identified"], "identified-curve", "#17803d", "identified"});
+  if (curve.contains("identified"))
+    curves.push_back({&curve["identified"], "identified-curve", "#17803d", "identified"});
   return curves_svg(curve["times"], curve["times"].size(), curves, "curve " + label, 440, 250);
 }
 
 std::string page_head(const std::string& name) {
-  return "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>TaskNet report: " + esc(name) +
-         "</title><style>body{font-family:system-ui,sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;"
-         "color:#222;line-height:1.45}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
-         "padding:4px 8px;text-align:left;vertical-align:top}th{background:#f0f0f0}.inside{color:#17803d;"
-         "font-weight:600}.outside{color:#c62828;font-weight:600}.none{color:#666}code,pre{background:#f5f5f5}"
-         "pre{padding:8px;overflow:auto}.curves{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0}"
+  return "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>TaskNet report: " +
+         esc(name) +
+         "</title><style>body{font-family:system-ui,sans-serif;max-width:1000px;margin:2em "
+         "auto;padding:0 1em;"
+         "color:#222;line-height:1.45}table{border-collapse:collapse;margin:1em 0}td,th{border:1px "
+         "solid #ccc;"
+         "padding:4px "
+         "8px;text-align:left;vertical-align:top}th{background:#f0f0f0}.inside{color:#17803d;"
+         "font-weight:600}.outside{color:#c62828;font-weight:600}.none{color:#666}code,pre{"
+         "background:#f5f5f5}"
+         "pre{padding:8px;overflow:auto}.curves{display:flex;flex-wrap:wrap;gap:12px}figure{margin:"
+         "0}"
          "figcaption{font-size:13px;color:#555}.note{color:#555}</style></head><body>";
 }
 
 std::string intro(const json& results, const json& config, bool identified) {
   std::ostringstream h;
   h << "<h1>Predicted vs measured: " << esc(results.value("name", "")) << "</h1>";
-  h << "<p>This page compares what TaskNet's analysis of the plan <em>predicted</em> with what a team of robot processes "
-       "<em>did</em> when it ran the same plan. Each <strong>point</strong> is one setting of the parameters (for "
-       "example a message-loss probability); for each point the robots ran a number of episodes over real DDS, and every "
-       "named measure (for example “the pass succeeded”) was counted where each episode ended. A measurement is shown "
-       "with its 95 % Wilson interval; a verdict says whether the prediction — the probability that the measure holds "
+  h << "<p>This page compares what TaskNet's analysis of the plan <em>predicted</em> with what a "
+       "team of robot processes "
+       "<em>did</em> when it ran the same plan. Each <strong>point</strong> is one setting of the "
+       "parameters (for "
+       "example a message-loss probability); for each point the robots ran a number of episodes "
+       "over real DDS, and every "
+       "named measure (for example “the pass succeeded”) was counted where each episode ended. A "
+       "measurement is shown "
+       "with its 95 % Wilson interval; a verdict says whether the prediction — the probability "
+       "that the measure holds "
        "at the episode's end, by <code>max_time</code> at the latest — lies inside it.";
   if (identified)
-    h << " Two predictions are compared: the <strong>hand-written</strong> models of the scenario, and the "
-         "<strong>identified</strong> ones that <code>tasknet identify</code> estimated from earlier runs.";
-  h << "</p><p><strong>Scenario:</strong> " << esc(results.value("scenario", "")) << "<br><strong>World:</strong> "
-    << esc(config.value("world", "")) << " (gspn: the plan's own stochastic models; ode: the physical soccer field)";
-  if (!results.value("source", "").empty()) h << "<br><strong>From:</strong> " << esc(results.value("source", ""));
+    h << " Two predictions are compared: the <strong>hand-written</strong> models of the scenario, "
+         "and the "
+         "<strong>identified</strong> ones that <code>tasknet identify</code> estimated from "
+         "earlier runs.";
+  h << "</p><p><strong>Scenario:</strong> " << esc(results.value("scenario", ""))
+    << "<br><strong>World:</strong> " << esc(config.value("world", ""))
+    << " (gspn: the plan's own stochastic models; ode: the physical soccer field)";
+  if (!results.value("source", "").empty())
+    h << "<br><strong>From:</strong> " << esc(results.value("source", ""));
   h << "</p>";
-  if (!results.value("description", "").empty()) h << "<p>" << esc(results.value("description", "")) << "</p>";
+  if (!results.value("description", "").empty())
+    h << "<p>" << esc(results.value("description", "")) << "</p>";
   return h.str();
 }
 
@@ -188,29 +219,37 @@ std::string summary(const std::vector<Row>& rows, bool identified) {
   const Tally hw = tally(rows, false), id = tally(rows, true);
   h << "<p id='summary'><strong>" << hw.inside << " of " << hw.judged
     << "</strong> hand-written predictions lie inside the measured interval";
-  if (identified) h << "; <strong id='identified-summary'>" << id.inside << " of " << id.judged << "</strong> identified ones";
+  if (identified)
+    h << "; <strong id='identified-summary'>" << id.inside << " of " << id.judged
+      << "</strong> identified ones";
   h << ".";
   std::size_t without = 0;
   for (const Row& r : rows) without += r.n == 0 || !r.complete;
-  if (without) h << " " << without << " row(s) have no verdict (no episodes, or a run that did not finish).";
+  if (without)
+    h << " " << without << " row(s) have no verdict (no episodes, or a run that did not finish).";
   h << "</p>";
   return h.str();
 }
 
 std::string verdict_table(const std::vector<Row>& rows, bool identified) {
   std::ostringstream h;
-  h << "<h2>Verdicts</h2><p class='note'>Per point and measure: the share of episodes in which the measure held at the "
-       "end, its 95 % Wilson interval, and each prediction with its verdict.</p><table id='verdicts'><tr><th>point</th>"
-       "<th>parameters</th><th>measure</th><th>measured</th><th>95 % interval</th><th>hand-written</th><th>verdict</th>";
+  h << "<h2>Verdicts</h2><p class='note'>Per point and measure: the share of episodes in which the "
+       "measure held at the "
+       "end, its 95 % Wilson interval, and each prediction with its verdict.</p><table "
+       "id='verdicts'><tr><th>point</th>"
+       "<th>parameters</th><th>measure</th><th>measured</th><th>95 % "
+       "interval</th><th>hand-written</th><th>verdict</th>";
   if (identified) h << "<th>identified</th><th>verdict</th>";
   h << "</tr>";
   for (const Row& r : rows) {
-    h << "<tr class='point-row' data-point='" << esc(r.point) << "'><td>" << esc(r.point) << "</td><td>" << esc(r.label)
-      << "</td><td>" << esc(r.measure) << "</td><td>" << fmt(r.proportion) << " (" << r.count << "/" << r.n
-      << ")</td><td>[" << fmt(r.lo) << ", " << fmt(r.hi) << "]</td><td>" << (r.handwritten ? fmt(*r.handwritten) : "—")
-      << "</td>" << verdict_cell(r, r.handwritten, r.handwritten_inside);
+    h << "<tr class='point-row' data-point='" << esc(r.point) << "'><td>" << esc(r.point)
+      << "</td><td>" << esc(r.label) << "</td><td>" << esc(r.measure) << "</td><td>"
+      << fmt(r.proportion) << " (" << r.count << "/" << r.n << ")</td><td>[" << fmt(r.lo) << ", "
+      << fmt(r.hi) << "]</td><td>" << (r.handwritten ? fmt(*r.handwritten) : "—") << "</td>"
+      << verdict_cell(r, r.handwritten, r.handwritten_inside);
     if (identified)
-      h << "<td>" << (r.identified ? fmt(*r.identified) : "—") << "</td>" << verdict_cell(r, r.identified, r.identified_inside);
+      h << "<td>" << (r.identified ? fmt(*r.identified) : "—") << "</td>"
+        << verdict_cell(r, r.identified, r.identified_inside);
     h << "</tr>";
   }
   h << "</table>";
@@ -229,14 +268,20 @@ bool ran_to_horizon(const json& p) {
 std::string share_table(const json& results) {
   bool any = false;
   for (const json& p : results["points"])
-    for (const auto& [name, m] : object_at(p, "measures").items()) any = any || m.contains("time_share");
+    for (const auto& [name, m] : object_at(p, "measures").items())
+      any = any || m.contains("time_share");
   if (!any) return "";
   std::ostringstream h;
-  h << "<h2>Share of time</h2><p class='note'>The fraction of simulated time each measure held, averaged over the "
-       "episodes (each episode one batch; 95 % normal interval of the batch means), against the predicted mean of the "
-       "probability over [0, max_time]. The two are comparable only when every episode runs to max_time (a plan that "
-       "plays on, Table 6.4); for a plan that ends when its goal is reached the row has no verdict.</p>"
-       "<table id='time-share'><tr><th>point</th><th>measure</th><th>measured share</th><th>95 % interval</th>"
+  h << "<h2>Share of time</h2><p class='note'>The fraction of simulated time each measure held, "
+       "averaged over the "
+       "episodes (each episode one batch; 95 % normal interval of the batch means), against the "
+       "predicted mean of the "
+       "probability over [0, max_time]. The two are comparable only when every episode runs to "
+       "max_time (a plan that "
+       "plays on, Table 6.4); for a plan that ends when its goal is reached the row has no "
+       "verdict.</p>"
+       "<table id='time-share'><tr><th>point</th><th>measure</th><th>measured share</th><th>95 % "
+       "interval</th>"
        "<th>hand-written</th><th>identified</th><th>verdict</th></tr>";
   for (const json& p : results["points"]) {
     const bool comparable = ran_to_horizon(p);
@@ -250,16 +295,21 @@ std::string share_table(const json& results) {
         verdict = pr >= lo - 1e-12 && pr <= hi + 1e-12 ? "inside" : "outside";
         if (ts.contains("identified_prediction")) {
           const double pi = ts["identified_prediction"];
-          verdict += std::string(" (identified: ") + (pi >= lo - 1e-12 && pi <= hi + 1e-12 ? "inside" : "outside") + ")";
+          verdict += std::string(" (identified: ") +
+                     (pi >= lo - 1e-12 && pi <= hi + 1e-12 ? "inside" : "outside") + ")";
         }
       } else if (comparable) {
         verdict = "—";
       }
-      const std::string css = verdict.rfind("inside", 0) == 0 ? "inside" : verdict.rfind("outside", 0) == 0 ? "outside" : "none";
-      h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(name) << "</td><td>" << fmt(ts["mean"].get<double>(), 4)
-        << "</td><td>[" << fmt(lo, 4) << ", " << fmt(hi, 4) << "]</td><td>"
+      const std::string css = verdict.rfind("inside", 0) == 0    ? "inside"
+                              : verdict.rfind("outside", 0) == 0 ? "outside"
+                                                                 : "none";
+      h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(name) << "</td><td>"
+        << fmt(ts["mean"].get<double>(), 4) << "</td><td>[" << fmt(lo, 4) << ", " << fmt(hi, 4)
+        << "]</td><td>"
         << (ts.contains("prediction") ? fmt(ts["prediction"].get<double>(), 4) : "—") << "</td><td>"
-        << (ts.contains("identified_prediction") ? fmt(ts["identified_prediction"].get<double>(), 4) : "—")
+        << (ts.contains("identified_prediction") ? fmt(ts["identified_prediction"].get<double>(), 4)
+                                                 : "—")
         << "</td><td class='" << css << "'>" << esc(verdict) << "</td></tr>";
     }
   }
@@ -272,21 +322,26 @@ std::string over_time(const json& results, const json& config) {
   for (const json& p : results["points"]) any = any || !p.value("curve", json::object()).empty();
   if (!any) return "";
   std::ostringstream h;
-  h << "<h2>Over time</h2><p class='note'>The predicted probability that the episode's end condition (<code>"
-    << esc(config.value("until", "")) << "</code>) holds by time t, against the share of episodes in which it did. The "
-       "table gives the largest gap between the curves on this grid (the Kolmogorov–Smirnov distance).</p>";
+  h << "<h2>Over time</h2><p class='note'>The predicted probability that the episode's end "
+       "condition (<code>"
+    << esc(config.value("until", ""))
+    << "</code>) holds by time t, against the share of episodes in which it did. The "
+       "table gives the largest gap between the curves on this grid (the Kolmogorov–Smirnov "
+       "distance).</p>";
   h << "<table id='curve-distance'><tr><th>point</th><th>hand-written</th><th>identified</th></tr>";
   for (const json& p : results["points"]) {
     const json ks = object_at(object_at(p, "curve"), "ks");
     if (ks.empty()) continue;
-    h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << (ks.contains("handwritten") ? fmt(ks["handwritten"].get<double>()) : "—")
-      << "</td><td>" << (ks.contains("identified") ? fmt(ks["identified"].get<double>()) : "—") << "</td></tr>";
+    h << "<tr><td>" << esc(label_of(p)) << "</td><td>"
+      << (ks.contains("handwritten") ? fmt(ks["handwritten"].get<double>()) : "—") << "</td><td>"
+      << (ks.contains("identified") ? fmt(ks["identified"].get<double>()) : "—") << "</td></tr>";
   }
   h << "</table><div class='curves'>";
   for (const json& p : results["points"]) {
     const json curve = p.value("curve", json::object());
     if (curve.empty() || !curve.contains("predicted")) continue;
-    h << "<figure>" << point_curve_svg(curve, label_of(p)) << "<figcaption>" << esc(label_of(p)) << "</figcaption></figure>";
+    h << "<figure>" << point_curve_svg(curve, label_of(p)) << "<figcaption>" << esc(label_of(p))
+      << "</figcaption></figure>";
   }
   h << "</div>";
   return h.str();
@@ -294,28 +349,35 @@ std::string over_time(const json& results, const json& config) {
 
 std::string run_tables(const json& results) {
   std::ostringstream h;
-  h << "<h2>Messages</h2><table id='messages'><tr><th>point</th><th>sent</th><th>dropped</th><th>delivered</th>"
+  h << "<h2>Messages</h2><table "
+       "id='messages'><tr><th>point</th><th>sent</th><th>dropped</th><th>delivered</th>"
        "<th>discarded (receiver not listening)</th><th>rejected</th></tr>";
   for (const json& p : results["points"]) {
     const json msg = p.value("messages", json::object());
     h << "<tr><td>" << esc(label_of(p)) << "</td>";
-    for (const char* k : {"sent", "dropped", "delivered", "discarded", "rejected"}) h << "<td>" << msg.value(k, 0) << "</td>";
+    for (const char* k : {"sent", "dropped", "delivered", "discarded", "rejected"})
+      h << "<td>" << msg.value(k, 0) << "</td>";
     h << "</tr>";
   }
   h << "</table><h2>Time share per action</h2><table id='actions'><tr><th>point</th><th>action</th>"
        "<th>share of simulated time</th></tr>";
   for (const json& p : results["points"])
     for (const auto& [a, share] : object_at(p, "action_share").items())
-      h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(a) << "</td><td>" << fmt(share.get<double>()) << "</td></tr>";
+      h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(a) << "</td><td>"
+        << fmt(share.get<double>()) << "</td></tr>";
   h << "</table>";
-  h << "<h2>Episodes</h2><table><tr><th>point</th><th>episodes</th><th>how they ended</th><th>wall time</th></tr>";
+  h << "<h2>Episodes</h2><table><tr><th>point</th><th>episodes</th><th>how they ended</th><th>wall "
+       "time</th></tr>";
   for (const json& p : results["points"]) {
     std::string ends;
     for (const auto& [k, v] : object_at(p, "ends").items()) ends += k + " " + v.dump() + " ";
-    std::string done = std::to_string(p.value("episodes", 0)) + " of " + std::to_string(p.value("episodes_requested", 0));
-    if (!p.value("complete", false)) done += " (did not finish" + (p.contains("failure") ? ": " + p.value("failure", "") : "") + ")";
-    h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(done) << "</td><td>" << esc(ends) << "</td><td>"
-      << fmt(p.value("seconds", 0.0), 1) << " s</td></tr>";
+    std::string done = std::to_string(p.value("episodes", 0)) + " of " +
+                       std::to_string(p.value("episodes_requested", 0));
+    if (!p.value("complete", false))
+      done +=
+          " (did not finish" + (p.contains("failure") ? ": " + p.value("failure", "") : "") + ")";
+    h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(done) << "</td><td>" << esc(ends)
+      << "</td><td>" << fmt(p.value("seconds", 0.0), 1) << " s</td></tr>";
   }
   h << "</table>";
   return h.str();
@@ -323,75 +385,93 @@ std::string run_tables(const json& results) {
 
 std::string logic_table(const json& results) {
   std::ostringstream h;
-  h << "<h2>Logical verdicts of the model</h2><p class='note'>Of the hand-written model at the first point (the logical "
-       "verdicts do not depend on the swept rates).</p><table id='logic'><tr><th>check</th><th>holds</th><th>detail</th></tr>";
+  h << "<h2>Logical verdicts of the model</h2><p class='note'>Of the hand-written model at the "
+       "first point (the logical "
+       "verdicts do not depend on the swept rates).</p><table "
+       "id='logic'><tr><th>check</th><th>holds</th><th>detail</th></tr>";
   if (!results["points"].empty())
     for (const json& v : object_at(results["points"][0], "verdicts"))
-      h << "<tr><td>" << esc(v.value("name", "")) << "</td><td>" << (v.value("holds", false) ? "yes" : "no") << "</td><td>"
-        << esc(v.value("detail", "")) << "</td></tr>";
+      h << "<tr><td>" << esc(v.value("name", "")) << "</td><td>"
+        << (v.value("holds", false) ? "yes" : "no") << "</td><td>" << esc(v.value("detail", ""))
+        << "</td></tr>";
   h << "</table>";
   return h.str();
 }
 
 }  // namespace
 
-void write_report(const std::string& dir, const std::string& html_path, const std::string& md_path) {
+void write_report(const std::string& dir, const std::string& html_path,
+                  const std::string& md_path) {
   const fs::path results_file = fs::path(dir) / "results.json";
-  if (!fs::exists(results_file)) throw InputError({results_file.string(), 0}, "no results here (run tasknet launch or experiment first)");
+  if (!fs::exists(results_file))
+    throw InputError({results_file.string(), 0},
+                     "no results here (run tasknet launch or experiment first)");
   json results;
   try {
     results = json::parse(analysis::read_text_file(results_file.string()));
   } catch (const json::exception& e) {
     throw InputError({results_file.string(), 1}, std::string("not a results file: ") + e.what());
   }
-  if (!results.is_object() || results.value("format", "") != "tasknet-results/1" || !results.contains("points") ||
-      !results["points"].is_array())
-    throw InputError({results_file.string(), 1}, "expected 'format: tasknet-results/1' with 'points'");
+  if (!results.is_object() || results.value("format", "") != "tasknet-results/1" ||
+      !results.contains("points") || !results["points"].is_array())
+    throw InputError({results_file.string(), 1},
+                     "expected 'format: tasknet-results/1' with 'points'");
   const std::vector<Row> rows = rows_of(results);
   std::vector<std::string> measures;
   bool identified = false;
   for (const Row& r : rows) {
-    if (std::find(measures.begin(), measures.end(), r.measure) == measures.end()) measures.push_back(r.measure);
+    if (std::find(measures.begin(), measures.end(), r.measure) == measures.end())
+      measures.push_back(r.measure);
     identified = identified || r.identified;
   }
   const json config = results.value("config", json::object());
   std::ostringstream h;
-  h << page_head(results.value("name", "")) << intro(results, config, identified) << summary(rows, identified)
-    << verdict_table(rows, identified);
+  h << page_head(results.value("name", "")) << intro(results, config, identified)
+    << summary(rows, identified) << verdict_table(rows, identified);
   for (const std::string& m : measures)
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
-      << "<figcaption>Measured (orange, with its 95 % interval) and predicted for each point.</figcaption></figure>";
+      << "<figcaption>Measured (orange, with its 95 % interval) and predicted for each "
+         "point.</figcaption></figure>";
   h << over_time(results, config) << share_table(results);
   if (results.contains("identification")) h << identification_section(results["identification"]);
   h << run_tables(results) << logic_table(results);
-  h << "<h2>Configuration</h2><p class='note'>Of the first point; the others differ only in the swept parameters.</p><pre>"
-    << esc(config.dump(2)) << "</pre><p>Versions: " << esc(results.value("versions", json::object()).dump())
+  h << "<h2>Configuration</h2><p class='note'>Of the first point; the others differ only in the "
+       "swept parameters.</p><pre>"
+    << esc(config.dump(2))
+    << "</pre><p>Versions: " << esc(results.value("versions", json::object()).dump())
     << "</p></body></html>\n";
   analysis::write_file_atomically(html_path, h.str());
 
   std::ostringstream md;
   const Tally hw = tally(rows, false), id = tally(rows, true);
-  md << "# Predicted vs measured: " << results.value("name", "") << "\n\n" << hw.inside << " of " << hw.judged
+  md << "# Predicted vs measured: " << results.value("name", "") << "\n\n"
+     << hw.inside << " of " << hw.judged
      << " hand-written predictions lie inside the measured 95 % Wilson interval";
   if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
   md << ".\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
-     << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|" << (identified ? "---|---|" : "") << "\n";
+     << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
+     << (identified ? "---|---|" : "") << "\n";
   for (const Row& r : rows) {
-    md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << fmt(r.proportion) << " (" << r.count << "/"
-       << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi) << "] | " << (r.handwritten ? fmt(*r.handwritten) : "—") << " | "
+    md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << fmt(r.proportion)
+       << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi) << "] | "
+       << (r.handwritten ? fmt(*r.handwritten) : "—") << " | "
        << verdict_text(r, r.handwritten, r.handwritten_inside) << " |";
     if (identified)
-      md << " " << (r.identified ? fmt(*r.identified) : "—") << " | " << verdict_text(r, r.identified, r.identified_inside) << " |";
+      md << " " << (r.identified ? fmt(*r.identified) : "—") << " | "
+         << verdict_text(r, r.identified, r.identified_inside) << " |";
     md << "\n";
   }
   bool curves = false;
-  for (const json& p : results["points"]) curves = curves || !object_at(object_at(p, "curve"), "ks").empty();
+  for (const json& p : results["points"])
+    curves = curves || !object_at(object_at(p, "curve"), "ks").empty();
   if (curves) {
-    md << "\nLargest gap between predicted and measured P(end by t) (Kolmogorov–Smirnov):\n\n| point | hand-written | identified |\n|---|---|---|\n";
+    md << "\nLargest gap between predicted and measured P(end by t) (Kolmogorov–Smirnov):\n\n| "
+          "point | hand-written | identified |\n|---|---|---|\n";
     for (const json& p : results["points"]) {
       const json ks = object_at(object_at(p, "curve"), "ks");
       if (ks.empty()) continue;
-      md << "| " << label_of(p) << " | " << (ks.contains("handwritten") ? fmt(ks["handwritten"].get<double>()) : "—") << " | "
+      md << "| " << label_of(p) << " | "
+         << (ks.contains("handwritten") ? fmt(ks["handwritten"].get<double>()) : "—") << " | "
          << (ks.contains("identified") ? fmt(ks["identified"].get<double>()) : "—") << " |\n";
     }
   }
@@ -404,15 +484,20 @@ void write_report(const std::string& dir, const std::string& html_path, const st
         if (k++ < 5) md << "- " << d.value("text", "") << "\n";
     }
     if (ident.contains("comparisons")) {
-      md << "\n| task | area between P(by t) curves, hand-written (s) | identified (s) | measured | hand-written | "
+      md << "\n| task | area between P(by t) curves, hand-written (s) | identified (s) | measured "
+            "| hand-written | "
             "identified |\n|---|---|---|---|---|---|\n";
       for (const json& c : ident["comparisons"])
-        md << "| " << c.value("label", "") << " | " << fmt(c["handwritten"].value("curve_area", 0.0)) << " | "
-           << fmt(c["identified"].value("curve_area", 0.0)) << " | " << fmt(c.value("measured", 0.0)) << " | "
-           << fmt(c["handwritten"].value("prediction", 0.0)) << " | " << fmt(c["identified"].value("prediction", 0.0)) << " |\n";
+        md << "| " << c.value("label", "") << " | "
+           << fmt(c["handwritten"].value("curve_area", 0.0)) << " | "
+           << fmt(c["identified"].value("curve_area", 0.0)) << " | "
+           << fmt(c.value("measured", 0.0)) << " | "
+           << fmt(c["handwritten"].value("prediction", 0.0)) << " | "
+           << fmt(c["identified"].value("prediction", 0.0)) << " |\n";
     }
   }
-  md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "") << "\n";
+  md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "")
+     << "\n";
   analysis::write_file_atomically(md_path, md.str());
 }
 

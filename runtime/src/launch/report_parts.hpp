@@ -20,8 +20,8 @@ struct Curve {
   std::string label;
   bool step = false;  // a measured share: flat between the grid's times
 };
-std::string curves_svg(const nlohmann::json& times, std::size_t shown, const std::vector<Curve>& curves,
-                       const std::string& aria, int w, int h);
+std::string curves_svg(const nlohmann::json& times, std::size_t shown,
+                       const std::vector<Curve>& curves, const std::string& aria, int w, int h);
 
 // The identification section of a results file written by tasknet identify.
 std::string identification_section(const nlohmann::json& identification);

@@ -43,7 +43,8 @@ std::vector<RunDirectory> run_directories(const std::vector<std::string>& given)
     }
     std::vector<fs::path> points;
     for (const auto& entry : fs::directory_iterator(dir))
-      if (entry.is_directory() && entry.path().filename().string().rfind("point-", 0) == 0) points.push_back(entry.path());
+      if (entry.is_directory() && entry.path().filename().string().rfind("point-", 0) == 0)
+        points.push_back(entry.path());
     std::sort(points.begin(), points.end());
     std::size_t found = 0;
     for (const fs::path& p : points)
@@ -52,8 +53,10 @@ std::vector<RunDirectory> run_directories(const std::vector<std::string>& given)
         ++found;
       }
     if (found == 0)
-      throw InputError({"--from", 0}, "'" + g + "' holds no run: expected a tasknet launch directory (config.json, "
-                                          "traces/) or a tasknet experiment directory (point-*/)");
+      throw InputError({"--from", 0},
+                       "'" + g +
+                           "' holds no run: expected a tasknet launch directory (config.json, "
+                           "traces/) or a tasknet experiment directory (point-*/)");
   }
   return out;
 }
@@ -73,7 +76,7 @@ namespace {
 struct TickView {
   double time = 0;
   std::vector<std::pair<std::string, bool>> world;  // world predicates changed at this update
-  std::optional<std::string> action;                // the action it runs after this update, if it changed
+  std::optional<std::string> action;  // the action it runs after this update, if it changed
 };
 
 struct EpisodeView {
@@ -90,7 +93,8 @@ std::string running_action(const json& active, const std::set<std::string>& know
   return {};
 }
 
-std::map<std::uint64_t, EpisodeView> read_robot(const fs::path& trace, const std::set<std::string>& known) {
+std::map<std::uint64_t, EpisodeView> read_robot(const fs::path& trace,
+                                                const std::set<std::string>& known) {
   std::map<std::uint64_t, EpisodeView> episodes;
   for (const json& line : read_json_lines(trace.string())) {
     const std::string ev = line.value("ev", "");
@@ -103,7 +107,8 @@ std::map<std::uint64_t, EpisodeView> read_robot(const fs::path& trace, const std
       TickView& v = e.ticks[tick];
       v.time = t;
       for (const json& c : line.value("changes", json::array()))
-        if (c.value("source", "") == "world") v.world.emplace_back(c.value("name", ""), c.value("value", false));
+        if (c.value("source", "") == "world")
+          v.world.emplace_back(c.value("name", ""), c.value("value", false));
     } else if (ev == "actions") {
       TickView& v = e.ticks[tick];
       v.time = t;
@@ -208,27 +213,30 @@ json check_channel(const RunDirectory& run, const analysis::Scenario& scenario) 
     }
   json out = json::array();
   for (const auto& [message, s] : seen) {
-    const comm::LinkFaults model = comm::LinkFaults::from_model(scenario.request.comm.for_message(message));
+    const comm::LinkFaults model =
+        comm::LinkFaults::from_model(scenario.request.comm.for_message(message));
     const auto [lo, hi] = wilson_interval(s.dropped, s.sent, kZ99);
     double mean = 0;
     for (double d : s.delays) mean += d;
     mean = s.delays.empty() ? 0 : mean / static_cast<double>(s.delays.size());
     // The mean of n exponential delays: an interval from the normal limit of the sample mean.
-    const double half = s.delays.empty() ? 0 : kZ99 * mean / std::sqrt(static_cast<double>(s.delays.size()));
+    const double half =
+        s.delays.empty() ? 0 : kZ99 * mean / std::sqrt(static_cast<double>(s.delays.size()));
     const double model_delay = model.mean_delay();
     const bool loss_ok = model.loss >= lo && model.loss <= hi;
     const bool delay_ok = s.delays.size() < 2 || std::abs(mean - model_delay) <= half + 1e-9;
-    out.push_back({{"message", message},
-                   {"sent", s.sent},
-                   {"dropped", s.dropped},
-                   {"loss", s.sent ? static_cast<double>(s.dropped) / static_cast<double>(s.sent) : 0.0},
-                   {"loss_interval", {lo, hi}},
-                   {"model_loss", model.loss},
-                   {"mean_delay", mean},
-                   {"delay_interval", {std::max(0.0, mean - half), mean + half}},
-                   {"model_delay", model_delay},
-                   {"confidence", 0.99},
-                   {"agrees", loss_ok && delay_ok}});
+    out.push_back(
+        {{"message", message},
+         {"sent", s.sent},
+         {"dropped", s.dropped},
+         {"loss", s.sent ? static_cast<double>(s.dropped) / static_cast<double>(s.sent) : 0.0},
+         {"loss_interval", {lo, hi}},
+         {"model_loss", model.loss},
+         {"mean_delay", mean},
+         {"delay_interval", {std::max(0.0, mean - half), mean + half}},
+         {"model_delay", model_delay},
+         {"confidence", 0.99},
+         {"agrees", loss_ok && delay_ok}});
   }
   return out;
 }

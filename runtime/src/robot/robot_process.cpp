@@ -1,8 +1,8 @@
 // tasknet-robot (see tasknet/runtime/robot.hpp).
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/comm/comm_actions.hpp"
 #include "tasknet/comm/dds.hpp"
@@ -22,7 +23,6 @@
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/runtime/collector.hpp"
 #include "tasknet/runtime/executor.hpp"
-#include "tasknet/analysis/plan.hpp"
 #include "tasknet/runtime/robot.hpp"
 #include "tasknet/runtime/trace.hpp"
 
@@ -72,7 +72,9 @@ Loaded load(const RobotOptions& o) {
     if (!l.scenario.robots.empty() && l.scenario.robots.size() > 1)
       for (const auto& a : l.collection)
         if (analysis::robot_of_name(a.name, l.scenario.robots) != o.robot)
-          throw InputError(l.scenario.request.origin, "--collect: the action '" + a.name + "' of 'episodes.actions' is not robot " + o.robot + "'s");
+          throw InputError(l.scenario.request.origin, "--collect: the action '" + a.name +
+                                                          "' of 'episodes.actions' is not robot " +
+                                                          o.robot + "'s");
   }
   return l;
 }
@@ -89,32 +91,38 @@ comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
   for (const std::string& message : l.program.messages())
     for (const std::string& s : team)
       for (const std::string& r : team)
-        if (s != r) injector.set(s, r, message, comm::LinkFaults::from_model(l.scenario.request.comm.for_message(message)));
+        if (s != r)
+          injector.set(s, r, message,
+                       comm::LinkFaults::from_model(l.scenario.request.comm.for_message(message)));
   return injector;
 }
 
 class RobotProcess {
  public:
-  RobotProcess(const RobotOptions& o, Loaded& l, comm::Participant& participant, const comm::FaultInjector& injector,
-               TraceWriter* trace, std::shared_ptr<spdlog::logger> log)
+  RobotProcess(const RobotOptions& o, Loaded& l, comm::Participant& participant,
+               const comm::FaultInjector& injector, TraceWriter* trace,
+               std::shared_ptr<spdlog::logger> log)
       : o_(o),
         l_(l),
         participant_(participant),
         executor_(l.program, o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull)),
         trace_(trace),
         log_(std::move(log)),
-        comm_(participant, o.robot, {l.program.team().begin(), l.program.team().end()},
-              [&] {
-                auto m = l.program.messages();
-                return std::set<std::string>(m.begin(), m.end());
-              }(),
-              injector),
+        comm_(
+            participant, o.robot, {l.program.team().begin(), l.program.team().end()},
+            [&] {
+              auto m = l.program.messages();
+              return std::set<std::string>(m.begin(), m.end());
+            }(),
+            injector),
         world_(participant, "world", comm::TopicKind::kState),
         control_(participant, "episode", comm::TopicKind::kCommand),
         commands_(participant, "command", comm::TopicKind::kCommand),
         status_(participant, "status", comm::TopicKind::kCommand),
         heartbeat_(participant, o.robot) {
-    if (o.collect) collector_.emplace(l.collection, o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull));
+    if (o.collect)
+      collector_.emplace(l.collection,
+                         o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull));
     if (trace_) {
       executor_.add_observer(trace_);
       comm_.add_observer(trace_);
@@ -124,12 +132,19 @@ class RobotProcess {
 
   int run(const std::atomic<bool>& interrupted) {
     if (trace_)
-      trace_->write(0, "start", {{"format", kTraceFormat}, {"scenario", l_.scenario.file}, {"name", l_.scenario.name},
-                                 {"seed", o_.seed}, {"overrides", l_.scenario.overrides},
-                                 {"team", participant_.config().team}, {"domain", participant_.config().domain}});
-    log_->info("{} ready: {} plan transitions, {} actions, {} sends, {} receives (team {}, domain {})", o_.robot,
-               l_.program.transitions().size(), l_.program.actions().size(), l_.program.sends().size(),
-               l_.program.receives().size(), participant_.config().team, participant_.config().domain);
+      trace_->write(0, "start",
+                    {{"format", kTraceFormat},
+                     {"scenario", l_.scenario.file},
+                     {"name", l_.scenario.name},
+                     {"seed", o_.seed},
+                     {"overrides", l_.scenario.overrides},
+                     {"team", participant_.config().team},
+                     {"domain", participant_.config().domain}});
+    log_->info(
+        "{} ready: {} plan transitions, {} actions, {} sends, {} receives (team {}, domain {})",
+        o_.robot, l_.program.transitions().size(), l_.program.actions().size(),
+        l_.program.sends().size(), l_.program.receives().size(), participant_.config().team,
+        participant_.config().domain);
     std::string stop_reason = "signal";
     while (!interrupted.load()) {
       handle_control(control_.take());
@@ -192,7 +207,8 @@ class RobotProcess {
     bool sent = false;
     for (int round = 0; round < 1000; ++round) {
       const Effects effects = executor_.settle(t);
-      for (const auto& [link, on] : effects.listening) comm_.set_listening(link->message, link->peer, on);
+      for (const auto& [link, on] : effects.listening)
+        comm_.set_listening(link->message, link->peer, on);
       for (const Link* link : effects.sends) {
         const comm::FaultDecision d = comm_.send(link->message, link->peer, t, tick_);
         if (!d.dropped) outgoing_.push_back({t + d.delay, tick_});
@@ -206,10 +222,13 @@ class RobotProcess {
     }
     // Lockstep: the receiver must hold the message before the world moves on.
     if (sent && !comm_.flush(std::chrono::milliseconds(static_cast<int>(o_.flush_timeout * 1000))))
-      log_->warn("{}: messages sent at t={} not acknowledged by every peer within {} s", o_.robot, t, o_.flush_timeout);
+      log_->warn("{}: messages sent at t={} not acknowledged by every peer within {} s", o_.robot,
+                 t, o_.flush_timeout);
     // A message is the receiver's once a later update reached its delivery time.
     outgoing_.erase(std::remove_if(outgoing_.begin(), outgoing_.end(),
-                                   [&](const Outgoing& m) { return m.sent_tick < tick_ && m.deliver_time <= t; }),
+                                   [&](const Outgoing& m) {
+                                     return m.sent_tick < tick_ && m.deliver_time <= t;
+                                   }),
                     outgoing_.end());
     publish(t);
   }
@@ -222,7 +241,9 @@ class RobotProcess {
         // The update that ended the episode reaches the robots only in the end message.
         if (collector_ && trace_ && !c.predicates().empty())
           trace_->write(std::max(c.sim_time(), last_observed_), "observe",
-                        {{"state", true_predicates(c.predicates())}, {"action", observed_action_}, {"selected", false},
+                        {{"state", true_predicates(c.predicates())},
+                         {"action", observed_action_},
+                         {"selected", false},
                          {"final", true}});
         end_episode(c.sim_time(), c.detail());
       }
@@ -243,8 +264,10 @@ class RobotProcess {
     for (const msg::Predicate& p : w.predicates()) values[p.name()] = p.value();
     std::vector<std::string> state = true_predicates(w.predicates());
     const DataCollector::Decision d = collector_->update(values);
-    if (trace_ && (!observed_any_ || d.selected || d.action != observed_action_ || state != observed_state_))
-      trace_->write(t, "observe", {{"state", state}, {"action", d.action}, {"selected", d.selected}});
+    if (trace_ &&
+        (!observed_any_ || d.selected || d.action != observed_action_ || state != observed_state_))
+      trace_->write(t, "observe",
+                    {{"state", state}, {"action", d.action}, {"selected", d.selected}});
     observed_any_ = true;
     observed_action_ = d.action;
     observed_state_ = std::move(state);
@@ -253,7 +276,9 @@ class RobotProcess {
 
   void end_episode(double t, const std::string& detail) {
     ended_ = true;
-    if (trace_) trace_->write(std::max(t, executor_.time()), "episode", {{"action", "end"}, {"detail", detail}});
+    if (trace_)
+      trace_->write(std::max(t, executor_.time()), "episode",
+                    {{"action", "end"}, {"detail", detail}});
   }
 
   double next_event() const {
@@ -276,12 +301,14 @@ class RobotProcess {
     command.tick(tick_);
     command.sim_time(t);
     if (collector_) {
-      command.actions(observed_action_.empty() ? std::vector<std::string>{} : std::vector<std::string>{observed_action_});
+      command.actions(observed_action_.empty() ? std::vector<std::string>{}
+                                               : std::vector<std::string>{observed_action_});
     } else {
       command.actions(executor_.commanded_actions());
       command.active(executor_.active_action_places());
     }
-    if (commands_.write(command) != comm::WriteStatus::kOk) log_->warn("{}: action command for tick {} not written", o_.robot, tick_);
+    if (commands_.write(command) != comm::WriteStatus::kOk)
+      log_->warn("{}: action command for tick {} not written", o_.robot, tick_);
     msg::RobotStatus status;
     status.team(participant_.config().team);
     status.robot(o_.robot);
@@ -293,7 +320,8 @@ class RobotProcess {
     std::uint64_t fired = 0;
     for (auto f : executor_.counters().fired) fired += f;
     status.fired(fired);
-    if (status_.write(status) != comm::WriteStatus::kOk) log_->warn("{}: status for tick {} not written", o_.robot, tick_);
+    if (status_.write(status) != comm::WriteStatus::kOk)
+      log_->warn("{}: status for tick {} not written", o_.robot, tick_);
   }
 
   void finish(const std::string& reason) {
@@ -304,12 +332,19 @@ class RobotProcess {
       if (counters.fired[t]) fired[l_.program.net().transition(t).id] = counters.fired[t];
     nlohmann::json action_time = nlohmann::json::object();
     for (std::size_t i = 0; i < l_.program.actions().size(); ++i)
-      action_time[l_.program.net().place(l_.program.actions()[i].place).id] = counters.action_time[i];
+      action_time[l_.program.net().place(l_.program.actions()[i].place).id] =
+          counters.action_time[i];
     nlohmann::json links = nlohmann::json::object();
     for (const auto& [key, c] : comm_.counters())
-      links[key] = {{"sent", c.sent}, {"dropped", c.dropped}, {"delivered", c.delivered}, {"discarded", c.discarded},
+      links[key] = {{"sent", c.sent},
+                    {"dropped", c.dropped},
+                    {"delivered", c.delivered},
+                    {"discarded", c.discarded},
                     {"rejected", c.rejected}};
-    nlohmann::json fields = {{"reason", reason}, {"fired", fired}, {"action_time", action_time}, {"links", links},
+    nlohmann::json fields = {{"reason", reason},
+                             {"fired", fired},
+                             {"action_time", action_time},
+                             {"links", links},
                              {"rejected", comm_.rejected()}};
     if (collector_) {
       nlohmann::json selections = nlohmann::json::object();
@@ -355,26 +390,38 @@ class RobotProcess {
 
 int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
   RobotOptions o;
-  CLI::App app{"tasknet-robot: one robot of a scenario, executing its plan net over DDS (DESIGN.md §4)"};
+  CLI::App app{
+      "tasknet-robot: one robot of a scenario, executing its plan net over DDS (DESIGN.md §4)"};
   app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
-  app.add_option("--robot", o.robot, "This robot's tag (one of the scenario's robots, e.g. R2)")->required();
-  app.add_option("--set", o.overrides, "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
-  app.add_option("--seed", o.seed, "Seed of the executor's weighted choices, perception filters and fault injector")
+  app.add_option("--robot", o.robot, "This robot's tag (one of the scenario's robots, e.g. R2)")
+      ->required();
+  app.add_option("--set", o.overrides,
+                 "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
+  app.add_option("--seed", o.seed,
+                 "Seed of the executor's weighted choices, perception filters and fault injector")
       ->capture_default_str();
   app.add_option("--trace", o.trace, "Write the JSON Lines trace here (docs/trace-format.md)");
   comm::add_participant_options(&app, o.dds, false);
-  app.add_option("--team", o.dds.team, "Team name; topics are tasknet/<team>/... (default: the scenario's name)")
+  app.add_option("--team", o.dds.team,
+                 "Team name; topics are tasknet/<team>/... (default: the scenario's name)")
       ->each([&](const std::string&) { o.team_given = true; });
-  auto* loss = app.add_option("--loss", o.loss, "Fault injector: drop probability on every link (overrides the scenario's comm model)");
-  auto* law = app.add_option("--delay-law", o.law, "Fault injector: none, fixed, exponential or uniform");
-  app.add_option("--delay", o.delay, "Fault injector: fixed delay, or uniform minimum (simulated s)");
+  auto* loss = app.add_option(
+      "--loss", o.loss,
+      "Fault injector: drop probability on every link (overrides the scenario's comm model)");
+  auto* law =
+      app.add_option("--delay-law", o.law, "Fault injector: none, fixed, exponential or uniform");
+  app.add_option("--delay", o.delay,
+                 "Fault injector: fixed delay, or uniform minimum (simulated s)");
   app.add_option("--delay-rate", o.rate, "Fault injector: exponential delay rate μ (1/s)");
   app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
-  app.add_option("--flush-timeout", o.flush_timeout, "Seconds to wait for peers to acknowledge a message (lockstep)")
+  app.add_option("--flush-timeout", o.flush_timeout,
+                 "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str();
-  app.add_flag("--collect", o.collect,
-               "Data collection experiment (§7.1): instead of the plan, run the scenario's episodes.actions one at "
-               "a time, chosen at random among those whose running-conditions hold, and trace every change");
+  app.add_flag(
+      "--collect", o.collect,
+      "Data collection experiment (§7.1): instead of the plan, run the scenario's episodes.actions "
+      "one at "
+      "a time, chosen at random among those whose running-conditions hold, and trace every change");
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
   try {
     app.parse(argc, argv);

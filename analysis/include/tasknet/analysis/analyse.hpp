@@ -3,7 +3,6 @@
 // curves and measures. One entry point for the command line, the experiment runner and tests.
 
 #include <nlohmann/json_fwd.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +23,7 @@ struct AnalysisRequest {
   bool qualitative = true;
   bool semiflows = true;
   std::size_t semiflow_limit = 20000;
-  bool keep_graph = true;     // false: drop the graph's edges once the CTMC is built (saves memory)
+  bool keep_graph = true;  // false: drop the graph's edges once the CTMC is built (saves memory)
   ExplorationOptions exploration;
   SolverOptions solver;
   TransientOptions transient;

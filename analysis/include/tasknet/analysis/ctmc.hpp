@@ -19,15 +19,17 @@ namespace tasknet::analysis {
 struct Ctmc {
   std::size_t size() const { return exit_rate.size(); }
 
-  SparseRows rates;                // off-diagonal generator, by source state
-  std::vector<double> exit_rate;   // q_i = −q_ii
+  SparseRows rates;                                       // off-diagonal generator, by source state
+  std::vector<double> exit_rate;                          // q_i = −q_ii
   std::vector<std::pair<std::uint32_t, double>> initial;  // initial distribution (sparse)
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
   // Tangible index ↔ reachability-graph state; the identity (and stored as nothing) when the
   // graph has no vanishing markings.
   StateIndex graph_state(std::uint32_t i) const { return state.empty() ? i : state[i]; }
-  std::uint32_t tangible_index(StateIndex s) const { return tangible_of.empty() ? s : tangible_of[s]; }
+  std::uint32_t tangible_index(StateIndex s) const {
+    return tangible_of.empty() ? s : tangible_of[s];
+  }
   std::vector<double> initial_distribution() const;
 
   std::vector<StateIndex> state;
@@ -50,8 +52,8 @@ CtmcBuild build_ctmc(const StateSpace& graph);
 // passage that starts when a tangible state i moves into the vanishing part. For each tangible i:
 // Σ over its exponential edges of rate × expected firings; this is the reward whose expectation
 // is the throughput of the immediate transition (§B.4.4 extended to immediates).
-std::vector<std::vector<double>> immediate_firing_rewards(const StateSpace& graph, const Ctmc& chain,
-                                                           const std::vector<TransitionIndex>& transitions);
+std::vector<std::vector<double>> immediate_firing_rewards(
+    const StateSpace& graph, const Ctmc& chain, const std::vector<TransitionIndex>& transitions);
 
 // Communication classes (§B.3): strongly connected components of the CTMC, whether each is closed,
 // and its period in the embedded chain.

@@ -25,7 +25,7 @@ Net complement(const Model& model);
 // complemented net's places) the task can reach with predicates switching freely; the first is
 // the initial reduced marking.
 struct ActiveSet {
-  std::vector<PlaceIndex> places;        // the non-predicate places of the complemented net
+  std::vector<PlaceIndex> places;  // the non-predicate places of the complemented net
   std::vector<std::vector<Tokens>> markings;
 };
 ActiveSet active_reachability_set(const Net& complemented_task, std::size_t limit = 200000);
@@ -41,13 +41,13 @@ struct Origin {
 };
 
 struct ExpansionRequest {
-  std::vector<Model> models;                // instantiated models (no templates left)
-  std::vector<std::string> environment;     // environment models to include; empty: all
-  std::vector<std::string> base_tasks;      // each added at priority −1, active from the start
+  std::vector<Model> models;             // instantiated models (no templates left)
+  std::vector<std::string> environment;  // environment models to include; empty: all
+  std::vector<std::string> base_tasks;   // each added at priority −1, active from the start
   std::vector<std::string> robots;
-  std::set<std::string> true_predicates;    // predicate names true initially; all others false
+  std::set<std::string> true_predicates;  // predicate names true initially; all others false
   CommSettings comm;
-  SourceLocation origin;                    // where errors about the request point (scenario)
+  SourceLocation origin;  // where errors about the request point (scenario)
 };
 
 struct ExpandedNet {

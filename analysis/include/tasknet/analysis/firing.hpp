@@ -18,7 +18,8 @@ void sort_by_priority(const Net& net, std::vector<TransitionIndex>& transitions)
 // Among `by_priority` (sorted highest first), the enabled transitions of the highest enabled
 // priority level, one chosen with probability proportional to its weight; none if nothing is
 // enabled. Draws from `rng` only when there is a choice.
-std::optional<TransitionIndex> choose_immediate(const Net& net, std::span<const TransitionIndex> by_priority,
+std::optional<TransitionIndex> choose_immediate(const Net& net,
+                                                std::span<const TransitionIndex> by_priority,
                                                 const Marking& marking, std::mt19937_64& rng);
 
 struct RaceOutcome {
@@ -27,7 +28,7 @@ struct RaceOutcome {
 };
 // The race of the enabled exponential `candidates` (single- or infinite-server rates): the time
 // to the first firing and which one it is; none if nothing is enabled.
-std::optional<RaceOutcome> race(const Net& net, std::span<const TransitionIndex> candidates, const Marking& marking,
-                                std::mt19937_64& rng);
+std::optional<RaceOutcome> race(const Net& net, std::span<const TransitionIndex> candidates,
+                                const Marking& marking, std::mt19937_64& rng);
 
 }  // namespace tasknet::analysis

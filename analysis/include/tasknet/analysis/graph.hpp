@@ -19,11 +19,11 @@ inline constexpr std::uint32_t kNoComponent = 0xFFFFFFFFu;
 
 template <class Index, class Skip>
 StronglyConnectedComponents strongly_connected_components(std::span<const std::uint64_t> row_start,
-                                                           std::span<const Index> targets,
-                                                           Skip skip);
+                                                          std::span<const Index> targets,
+                                                          Skip skip);
 
 StronglyConnectedComponents strongly_connected_components(std::span<const std::uint64_t> row_start,
-                                                           std::span<const std::uint32_t> targets);
+                                                          std::span<const std::uint32_t> targets);
 
 // Whether the graph is one strongly connected component, decided cheaply when it is: `root`
 // reaches every node (breadth-first) and every node reaches `root` (sweeps over the rows in both

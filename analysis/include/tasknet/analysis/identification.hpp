@@ -6,7 +6,8 @@
 //   const TeamScope scope = team_scope(s, net.expanded);     // who runs what, and what it reads
 //   TeamRecord record = ...;                                 // the robots' traces (runtime)
 //   const Identification id = identify_team(scope, record, {});
-//   const IdentifiedScenario files = identified_scenario(s, net.expanded, id, "identified-models.yaml");
+//   const IdentifiedScenario files = identified_scenario(s, net.expanded, id,
+//   "identified-models.yaml");
 //
 // A record is, per episode, the world updates at which something changed: which predicates
 // changed and which action each robot ran from then on. Each change is the doing of one robot's
@@ -51,7 +52,8 @@ std::vector<CollectionAction> collection_actions(const Scenario& scenario);
 // `episodes.predicates`, or every predicate of the environment models, in both cases with the
 // running-conditions of the collection actions added (every transition of an action model reads
 // them, Def. 3.3.1 rule 8). Throws InputError naming a predicate the scenario's net does not have.
-std::vector<std::string> identification_predicates(const Scenario& scenario, const ExpandedNet& expanded);
+std::vector<std::string> identification_predicates(const Scenario& scenario,
+                                                   const ExpandedNet& expanded);
 
 // ---------------------------------------------------------------------------- the record
 
@@ -72,9 +74,10 @@ struct CollectedEpisode {
 // A world update at which something changed for the team.
 struct RecordedStep {
   double time = 0;
-  std::vector<std::uint32_t> changed;  // predicates (TeamRecord::predicates) that flipped since the last step
-  std::vector<std::string> actions;    // per robot: the action it runs from here on ("" none)
-  std::vector<bool> started;           // per robot: it chose its action here
+  std::vector<std::uint32_t>
+      changed;  // predicates (TeamRecord::predicates) that flipped since the last step
+  std::vector<std::string> actions;  // per robot: the action it runs from here on ("" none)
+  std::vector<bool> started;         // per robot: it chose its action here
 };
 
 struct RecordedEpisode {
@@ -91,7 +94,8 @@ struct TeamRecord {
 };
 
 // The §7.1 collection record of one robot as a team record over `predicates`.
-TeamRecord collection_record(const std::vector<std::string>& predicates, const std::vector<CollectedEpisode>& episodes,
+TeamRecord collection_record(const std::vector<std::string>& predicates,
+                             const std::vector<CollectedEpisode>& episodes,
                              const std::string& robot = "R1");
 
 // ---------------------------------------------------------------------------- what is identified
@@ -105,18 +109,20 @@ struct PredicateEffect {
 };
 
 struct ActionScope {
-  std::string robot;   // who runs it
-  std::string name;    // the action as the robot's trace names it (R2CatchBall)
-  std::string model;   // its template (RxCatchBall); the name itself when it is not one
-  std::vector<std::uint32_t> variables;  // predicates (TeamScope::predicates) its states are made of
+  std::string robot;  // who runs it
+  std::string name;   // the action as the robot's trace names it (R2CatchBall)
+  std::string model;  // its template (RxCatchBall); the name itself when it is not one
+  std::vector<std::uint32_t>
+      variables;  // predicates (TeamScope::predicates) its states are made of
   std::vector<Condition> running, desired;
   std::vector<PredicateEffect> handwritten;
 };
 
 struct TeamScope {
   std::vector<std::string> robots;
-  std::vector<std::string> predicates;  // the world's predicates (no communication or observation ones)
-  std::vector<int> owner;               // per predicate: the robot it is about (index), or −1: the team's
+  std::vector<std::string>
+      predicates;          // the world's predicates (no communication or observation ones)
+  std::vector<int> owner;  // per predicate: the robot it is about (index), or −1: the team's
   std::vector<ActionScope> actions;
   // The transitions of the environment models kept as written (`episodes.environment`): a change
   // one of them explains is the world's own, no action's.
@@ -131,14 +137,16 @@ struct TeamScope {
 TeamScope team_scope(const Scenario& scenario, const ExpandedNet& expanded);
 // The §7.1 collection: one robot, every action over the same predicates; with `scenario`, each
 // action's hand-written transitions too (for the comparison with the hand-written models).
-TeamScope collection_scope(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
+TeamScope collection_scope(const std::vector<std::string>& predicates,
+                           const std::vector<CollectionAction>& actions,
                            const std::string& robot = "R1", const Scenario* scenario = nullptr);
 
 struct IdentificationOptions {
-  bool phases = true;             // fit phase-type chains to stays that are not exponential
-  StayFitOptions fit;             // how (phase_fit.hpp)
-  double confidence = 0.95;       // of each rate's interval
-  double pooling_level = 0.01;    // template instances are pooled unless the test rejects at this level
+  bool phases = true;        // fit phase-type chains to stays that are not exponential
+  StayFitOptions fit;        // how (phase_fit.hpp)
+  double confidence = 0.95;  // of each rate's interval
+  double pooling_level =
+      0.01;  // template instances are pooled unless the test rejects at this level
 };
 
 // ---------------------------------------------------------------------------- results
@@ -146,8 +154,8 @@ struct IdentificationOptions {
 struct IdentifiedEvent {
   std::size_t from = 0, to = 0;  // states of the action
   std::uint64_t count = 0;
-  double rate = 0;               // count / exposure of `from`
-  double lower = 0, upper = 0;   // exact Poisson interval of the rate at the options' confidence
+  double rate = 0;              // count / exposure of `from`
+  double lower = 0, upper = 0;  // exact Poisson interval of the rate at the options' confidence
 };
 
 // The stays in one state of an action: how long they lasted and the chain fitted to them.
@@ -182,7 +190,7 @@ struct IdentifiedAction {
 struct PoolingTest {
   std::string model;
   std::vector<std::string> instances;
-  double statistic = 0;   // G = 2 Σ [c ln(c/e) − (c − e)] over events seen in more than one instance
+  double statistic = 0;  // G = 2 Σ [c ln(c/e) − (c − e)] over events seen in more than one instance
   std::size_t degrees = 0;
   double p_value = 1;
   bool pooled = false;
@@ -193,8 +201,9 @@ struct Identification {
   std::vector<IdentifiedAction> actions;
   std::vector<PoolingTest> pooling;
   std::size_t episodes = 0;
-  double seconds = 0;                // simulated time observed
-  std::uint64_t unattributed = 0;    // updates with a change no running action made (not in any model)
+  double seconds = 0;  // simulated time observed
+  std::uint64_t unattributed =
+      0;  // updates with a change no running action made (not in any model)
   std::uint64_t environmental = 0;   // updates with a change a kept environment model made
   std::vector<bool> initial;         // the most frequent first state of an episode
   std::size_t initial_episodes = 0;  // how many episodes started there
@@ -202,11 +211,15 @@ struct Identification {
 };
 
 // §7.2 on a team record.
-Identification identify_team(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options = {});
+Identification identify_team(const TeamScope& scope, const TeamRecord& record,
+                             const IdentificationOptions& options = {});
 
-// §7.2 on the collected episodes of one robot (identify_team on collection_scope/collection_record).
-Identification identify(const std::vector<std::string>& predicates, const std::vector<CollectionAction>& actions,
-                        const std::vector<CollectedEpisode>& episodes, const IdentificationOptions& options = {});
+// §7.2 on the collected episodes of one robot (identify_team on
+// collection_scope/collection_record).
+Identification identify(const std::vector<std::string>& predicates,
+                        const std::vector<CollectionAction>& actions,
+                        const std::vector<CollectedEpisode>& episodes,
+                        const IdentificationOptions& options = {});
 
 // One action model per identified action: for every event, a transition s<k> that takes the
 // predicates the event changes, marks their negations and reads the others; running-conditions
@@ -215,7 +228,8 @@ Identification identify(const std::vector<std::string>& predicates, const std::v
 // proportions they were seen. Every model passes the thesis rules (read back by the model reader).
 std::vector<Model> identified_action_models(const Identification& identification);
 
-// ---------------------------------------------------------------------------- against the hand-written models
+// ---------------------------------------------------------------------------- against the
+// hand-written models
 
 // The hand-written transitions an identified event corresponds to: those of the same action
 // enabled in the event's state (as far as the state says) that make the same change up to side
@@ -225,7 +239,8 @@ struct Counterpart {
   std::vector<std::string> transitions;
   double rate = 0;
 };
-Counterpart handwritten_counterpart(const ActionScope& scope, const std::vector<std::string>& predicates,
+Counterpart handwritten_counterpart(const ActionScope& scope,
+                                    const std::vector<std::string>& predicates,
                                     const IdentifiedAction& action, const IdentifiedEvent& event);
 
 // Where the identified models depart most from the hand-written ones, in words: outcomes the
@@ -247,6 +262,7 @@ struct IdentifiedScenario {
   std::string scenario;
 };
 IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedNet& expanded,
-                                       const Identification& identification, const std::string& models_file);
+                                       const Identification& identification,
+                                       const std::string& models_file);
 
 }  // namespace tasknet::analysis

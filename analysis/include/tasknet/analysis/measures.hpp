@@ -46,7 +46,7 @@ struct Measure {
   std::string definition;
   MeasureKind kind = MeasureKind::kProbability;
   std::optional<Expression> expression;  // all kinds but throughput
-  TransitionIndex transition = 0;       // throughput
+  TransitionIndex transition = 0;        // throughput
 };
 
 // Parses "NAME=DEFINITION" or, with the name given separately, DEFINITION.

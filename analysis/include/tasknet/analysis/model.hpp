@@ -22,7 +22,8 @@ std::string_view to_string(ModelKind kind);
 // and firing it starts the chain again. When a condition fails or the action stops, the chain
 // goes back to its start. With several branches, one is chosen (by weight) when the chain starts.
 // k stages of equal rates are an Erlang-k duration: the way to model actions that take a nearly
-// fixed time; two branches model stays that fall into two groups (caught at once, or after a retry).
+// fixed time; two branches model stays that fall into two groups (caught at once, or after a
+// retry).
 struct PhaseChain {
   std::string name;
   std::vector<PhaseBranch> branches;   // weight and stage rates, in order
@@ -36,7 +37,7 @@ struct Model {
   Net net;
   std::string description;
   SourceLocation origin;
-  std::vector<PhaseChain> phases;                // action models only
+  std::vector<PhaseChain> phases;  // action models only
   // An identified action model (docs/identification.md) also holds what happened while the action
   // ran with a running-condition false (the robot waiting, the world going on): its transitions
   // read every running-condition or its negation, instead of the condition itself (rule 8).

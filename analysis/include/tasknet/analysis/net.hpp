@@ -42,10 +42,10 @@ struct Transition {
   std::string id;
   std::string label;
   Timing timing = Timing::kExponential;
-  double rate = 1.0;    // exponential only
+  double rate = 1.0;  // exponential only
   Server server = Server::kSingle;
-  double weight = 1.0;  // immediate only; weight 0 means the transition never fires
-  int priority = 0;     // immediate only; higher fires first
+  double weight = 1.0;          // immediate only; weight 0 means the transition never fires
+  int priority = 0;             // immediate only; higher fires first
   std::vector<Arc> inputs;      // consumed
   std::vector<Arc> outputs;     // produced
   std::vector<Arc> inhibitors;  // enabled only while #p < multiplicity

@@ -60,11 +60,11 @@ struct PhaseType {
 };
 
 struct StayFitOptions {
-  std::size_t max_stages = 20;   // per branch
-  double regular_scv = 0.5;      // a chain below this c²
-  std::size_t min_stays = 10;    // completed stays needed for any chain
-  std::size_t min_branch = 10;   // completed stays in each branch of a mixture
-  double max_unseen = 0.1;       // Kaplan–Meier survival after the longest completed stay allowed
+  std::size_t max_stages = 20;  // per branch
+  double regular_scv = 0.5;     // a chain below this c²
+  std::size_t min_stays = 10;   // completed stays needed for any chain
+  std::size_t min_branch = 10;  // completed stays in each branch of a mixture
+  double max_unseen = 0.1;      // Kaplan–Meier survival after the longest completed stay allowed
 };
 
 // The duration of the stays: a chain by moments when they are regular (c² below regular_scv),

@@ -32,16 +32,16 @@ struct PredicatePlaces {
 
 struct ActionPlace {
   PlaceIndex place = 0;
-  std::string name;                          // the action, e.g. R1Dribble2KickerPosture
+  std::string name;                            // the action, e.g. R1Dribble2KickerPosture
   std::vector<PlaceIndex> running_conditions;  // predicate places that must be marked (`r.`)
 };
 
 // One direction of a communication link of this robot for one message kind.
 struct Link {
-  std::string message;  // e.g. Ready2ReceiveBall
-  std::string peer;     // the other robot
-  PlaceIndex place = 0; // sender: the in-flight counter; receiver: the listening counter
-  PlaceIndex predicate = 0;           // sender: Sent; receiver: Got
+  std::string message;       // e.g. Ready2ReceiveBall
+  std::string peer;          // the other robot
+  PlaceIndex place = 0;      // sender: the in-flight counter; receiver: the listening counter
+  PlaceIndex predicate = 0;  // sender: Sent; receiver: Got
   std::optional<PlaceIndex> negated;  // NOT_Sent / NOT_Got
 };
 
@@ -62,7 +62,9 @@ class PlanProgram {
   const std::vector<TransitionIndex>& transitions() const { return transitions_; }
   bool owns(TransitionIndex t) const { return owned_[t]; }
   const std::vector<PredicatePlaces>& world_predicates() const { return world_predicates_; }
-  const std::vector<PredicatePlaces>& observation_predicates() const { return observation_predicates_; }
+  const std::vector<PredicatePlaces>& observation_predicates() const {
+    return observation_predicates_;
+  }
   // Exponential transitions of this robot's observation models (its perception filters).
   const std::vector<TransitionIndex>& perception_transitions() const { return perception_; }
   const std::vector<ActionPlace>& actions() const { return actions_; }

@@ -19,8 +19,8 @@ struct QualitativeReport {
   bool safe() const { return max_bound <= 1; }
 
   std::size_t deadlocks = 0;
-  std::optional<StateIndex> first_deadlock;       // the one closest to the initial marking
-  std::vector<TransitionIndex> deadlock_sequence; // a shortest firing sequence reaching it
+  std::optional<StateIndex> first_deadlock;        // the one closest to the initial marking
+  std::vector<TransitionIndex> deadlock_sequence;  // a shortest firing sequence reaching it
 
   std::size_t components = 0;           // strongly connected components of the graph
   std::size_t terminal_components = 0;  // those no edge leaves
@@ -37,11 +37,11 @@ QualitativeReport qualitative(const StateSpace& graph);
 inline constexpr Tokens kOmega = 0xFFFFFFFFu;
 
 struct CoverabilityTree {
-  std::vector<Marking> nodes;                       // kOmega marks an unbounded place
+  std::vector<Marking> nodes;  // kOmega marks an unbounded place
   std::vector<std::vector<std::pair<TransitionIndex, std::uint32_t>>> children;
-  std::vector<Tokens> place_bounds;                 // kOmega where unbounded
-  std::vector<std::uint32_t> deadlocks;             // nodes with nothing enabled (no ω in them)
-  bool truncated = false;                           // stopped at max_nodes
+  std::vector<Tokens> place_bounds;      // kOmega where unbounded
+  std::vector<std::uint32_t> deadlocks;  // nodes with nothing enabled (no ω in them)
+  bool truncated = false;                // stopped at max_nodes
 };
 
 // Alg. B.1.1 (Karp–Miller) under the given firing rule.

@@ -18,18 +18,19 @@ struct Scenario {
   std::string file;
   std::string name;
   std::string description;
-  std::string source;                 // where in the thesis it comes from
+  std::string source;  // where in the thesis it comes from
   std::vector<std::string> assumptions;
   std::vector<std::string> robots;
-  ExpansionRequest request;           // models instantiated for the robots
-  std::map<std::string, std::string> template_of;  // instance model name → the model it was made from
-  std::vector<std::string> model_files;             // the model files read (variants applied)
+  ExpansionRequest request;  // models instantiated for the robots
+  std::map<std::string, std::string>
+      template_of;                       // instance model name → the model it was made from
+  std::vector<std::string> model_files;  // the model files read (variants applied)
   std::vector<std::pair<std::string, std::string>> measures;  // name, definition
-  std::vector<double> times;          // default transient grid
+  std::vector<double> times;                                  // default transient grid
   // Episodes of runs and of the data collection experiment (§7.1): conditions on predicates.
   struct Episodes {
-    std::string start;  // a condition; empty: any state
-    std::string end;    // a condition; empty: episodes end by time or count
+    std::string start;                 // a condition; empty: any state
+    std::string end;                   // a condition; empty: episodes end by time or count
     std::vector<std::string> actions;  // actions of the data collection experiment
     // The predicates whose values are the identified states (§7.2); empty: every predicate of
     // the environment models.
@@ -39,7 +40,7 @@ struct Scenario {
     // world's own (a scored ball put back in the midfield), not any action's.
     std::vector<std::string> environment;
   } episodes;
-  std::vector<std::string> overrides; // as applied, "key=value"
+  std::vector<std::string> overrides;  // as applied, "key=value"
 };
 
 // True when the file declares `format: tasknet-scenario/1`.

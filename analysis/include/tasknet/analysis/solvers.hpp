@@ -26,9 +26,9 @@ struct SolverProgress {
 
 struct SolverOptions {
   LinearMethod method = LinearMethod::kAuto;
-  double tolerance = 1e-12;          // on the 1-norm residual of the normalised solution
+  double tolerance = 1e-12;  // on the 1-norm residual of the normalised solution
   std::size_t max_iterations = 200000;
-  double relaxation = 1.0;           // SOR factor for Gauss–Seidel
+  double relaxation = 1.0;  // SOR factor for Gauss–Seidel
   // Search ω instead (column-wise sweeps; the scatter sweep then uses ω = 1): from 1 upwards while
   // the contraction per sweep improves, settling below the first ω that does worse.
   bool adaptive_relaxation = false;
@@ -42,22 +42,22 @@ struct SolverOptions {
 
 // Outcome of one linear solve: expected failures are values, not exceptions.
 struct SolveReport {
-  std::string system;   // what was solved, e.g. "steady state of class 3 (120 states)"
-  std::string method;   // "UMFPACK LU", "Gauss-Seidel", ...
+  std::string system;       // what was solved, e.g. "steady state of class 3 (120 states)"
+  std::string method;       // "UMFPACK LU", "Gauss-Seidel", ...
   double relaxation = 1.0;  // the SOR factor used last (the one found, when searched)
   bool converged = true;
   std::size_t iterations = 0;
   double residual = 0;  // 1-norm
   double seconds = 0;
-  std::string message;  // why it did not converge, if it did not
+  std::string message;      // why it did not converge, if it did not
   bool superseded = false;  // a later solve of the same system replaced this one
 };
 
 struct SteadyState {
-  std::vector<double> distribution;         // per tangible state; 0 on transient states
-  std::vector<double> class_probability;    // per class of the ClassStructure (0 for open ones)
-  std::vector<double> expected_time;        // per tangible state: time spent there before
-                                            // reaching a closed class (0 for recurrent ones)
+  std::vector<double> distribution;       // per tangible state; 0 on transient states
+  std::vector<double> class_probability;  // per class of the ClassStructure (0 for open ones)
+  std::vector<double> expected_time;      // per tangible state: time spent there before
+                                          // reaching a closed class (0 for recurrent ones)
   std::optional<double> mean_time_to_absorption;  // set when there are transient states
   std::vector<SolveReport> solves;
   bool converged() const;
@@ -70,7 +70,8 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes,
 // from those arrays as they are released, so memory does not double — which is several times
 // faster on large chains; the chain gets its generator back afterwards, each row's entries then
 // in column order. Same results within the solver's tolerance.
-SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes, const SolverOptions& options = {});
+SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes,
+                                   const SolverOptions& options = {});
 
 // Poisson(λ) probabilities on [left, right] whose outside mass is at most epsilon.
 struct PoissonWeights {
@@ -104,7 +105,8 @@ TransientCurves transient(const Ctmc& chain, const std::vector<std::vector<doubl
 // The same, borrowing the chain's generator as steady_state_borrowing does: each step then gathers
 // by column, on two threads for large chains.
 TransientCurves transient_borrowing(Ctmc& chain, const std::vector<std::vector<double>>& rewards,
-                                    const std::vector<double>& times, const TransientOptions& options = {});
+                                    const std::vector<double>& times,
+                                    const TransientOptions& options = {});
 
 // The whole distribution at one time (tests and small models).
 std::vector<double> transient_distribution(const Ctmc& chain, double time, double epsilon = 1e-12);

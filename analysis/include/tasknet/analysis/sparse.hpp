@@ -62,10 +62,14 @@ class SparseRows {
   template <class Kernel>
   decltype(auto) with_values(Kernel&& kernel) const {
     switch (mode_) {
-      case ValueMode::kConstant: return kernel(ConstantValues{dictionary_.empty() ? 0.0 : dictionary_[0]});
-      case ValueMode::kCode8: return kernel(Code8Values{dictionary_.data(), code8_.data()});
-      case ValueMode::kCode16: return kernel(Code16Values{dictionary_.data(), code16_.data()});
-      case ValueMode::kRaw: break;
+      case ValueMode::kConstant:
+        return kernel(ConstantValues{dictionary_.empty() ? 0.0 : dictionary_[0]});
+      case ValueMode::kCode8:
+        return kernel(Code8Values{dictionary_.data(), code8_.data()});
+      case ValueMode::kCode16:
+        return kernel(Code16Values{dictionary_.data(), code16_.data()});
+      case ValueMode::kRaw:
+        break;
     }
     return kernel(RawValues{raw_.data()});
   }
@@ -91,8 +95,9 @@ class SparseRows {
 
   // A matrix over shared structure (e.g. the reachability graph's successor lists) with its own
   // values.
-  static SparseRows over(std::shared_ptr<const RowStarts> row_start, std::shared_ptr<const Columns> cols,
-                         std::size_t rows, ValueBuilder& values);
+  static SparseRows over(std::shared_ptr<const RowStarts> row_start,
+                         std::shared_ptr<const Columns> cols, std::size_t rows,
+                         ValueBuilder& values);
 
  private:
   static SparseRows transpose_impl(SparseRows& source, bool consume, ReadOrder order);
@@ -115,7 +120,7 @@ class SparseRows::ValueBuilder {
   void count(double value);  // first pass: every entry's value, in order
   void start_fill(std::uint64_t entries);
   bool per_entry() const { return mode_ != ValueMode::kConstant; }  // after start_fill
-  void fill(std::uint64_t entry, double value);  // second pass
+  void fill(std::uint64_t entry, double value);                     // second pass
   void finish(SparseRows& matrix);
 
  private:

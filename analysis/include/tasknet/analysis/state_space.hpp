@@ -39,7 +39,7 @@ struct ExplorationProgress {
 
 struct ExplorationOptions {
   FiringRule rule = FiringRule::kGspn;
-  std::uint64_t max_states = 0;  // 0: no limit
+  std::uint64_t max_states = 0;                              // 0: no limit
   std::function<void(const ExplorationProgress&)> progress;  // called about twice a second
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -87,9 +87,9 @@ class FiringPolicy {
   const Net& net() const { return *net_; }
 
   struct Compiled {
-    std::uint32_t first_need, end_need;       // into need_place / need_tokens
+    std::uint32_t first_need, end_need;  // into need_place / need_tokens
     std::uint32_t first_inhibit, end_inhibit;
-    std::uint32_t first_delta, end_delta;      // into delta_place / delta_tokens
+    std::uint32_t first_delta, end_delta;  // into delta_place / delta_tokens
   };
   const Compiled& compiled(TransitionIndex t) const { return compiled_[t]; }
   std::span<const PlaceIndex> delta_places() const { return delta_place_; }
@@ -136,7 +136,9 @@ class StateSpace {
   std::span<const StateIndex> successors(StateIndex s) const {
     return {targets_->data() + (*row_start_)[s], targets_->data() + (*row_start_)[s + 1]};
   }
-  std::span<const std::uint64_t> row_starts() const { return {row_start_->data(), row_start_->size()}; }
+  std::span<const std::uint64_t> row_starts() const {
+    return {row_start_->data(), row_start_->size()};
+  }
   std::span<const StateIndex> targets() const { return {targets_->data(), targets_->size()}; }
   // The successor lists as shareable arrays (a CTMC without vanishing markings uses them as the
   // structure of its generator).
@@ -145,7 +147,8 @@ class StateSpace {
   // Transitions that fire from s, aligned with successors(s).
   std::vector<TransitionIndex> firing_transitions(StateIndex s) const;
   // The same into caller-owned buffers (no allocation in loops over all states).
-  void firing_transitions(StateIndex s, std::vector<Tokens>& marking, std::vector<TransitionIndex>& out) const;
+  void firing_transitions(StateIndex s, std::vector<Tokens>& marking,
+                          std::vector<TransitionIndex>& out) const;
 
   // Shortest firing sequence from the initial marking (breadth-first tree).
   StateIndex parent(StateIndex s) const { return parent_[s]; }
@@ -167,7 +170,9 @@ class StateSpace {
 
  private:
   friend class Explorer;
-  const std::uint64_t* packed(StateIndex s) const { return packed_.data() + std::size_t{s} * codec_.words(); }
+  const std::uint64_t* packed(StateIndex s) const {
+    return packed_.data() + std::size_t{s} * codec_.words();
+  }
 
   const Net* net_ = nullptr;
   FiringRule rule_ = FiringRule::kGspn;
@@ -189,9 +194,9 @@ class StateSpace {
 };
 
 struct UnboundedWitness {
-  PlaceIndex place = 0;                  // a place that grows without bound
-  std::vector<TransitionIndex> prefix;   // from the initial marking to the smaller marking
-  std::vector<TransitionIndex> pump;     // repeating it adds tokens and removes none
+  PlaceIndex place = 0;                 // a place that grows without bound
+  std::vector<TransitionIndex> prefix;  // from the initial marking to the smaller marking
+  std::vector<TransitionIndex> pump;    // repeating it adds tokens and removes none
 };
 
 enum class ExplorationStatus { kComplete, kUnbounded, kCancelled, kLimitReached };

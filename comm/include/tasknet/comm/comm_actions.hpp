@@ -31,8 +31,8 @@ struct CommEvent {
   std::uint64_t number = 0;
   double send_time = 0;
   double deliver_time = 0;
-  double at = 0;        // simulated time of the event
-  std::string reason;   // rejected: what was wrong
+  double at = 0;       // simulated time of the event
+  std::string reason;  // rejected: what was wrong
 };
 std::string_view to_string(CommEvent::Kind kind);
 
@@ -60,7 +60,8 @@ class CommActions {
 
   // Send_<message> was activated at simulated time `now`, on world update `tick`: one message
   // to `receiver`.
-  FaultDecision send(const std::string& message, const std::string& receiver, double now, std::uint64_t tick = 0);
+  FaultDecision send(const std::string& message, const std::string& receiver, double now,
+                     std::uint64_t tick = 0);
   // Whether this robot runs Recv_<message> for messages from `sender`.
   void set_listening(const std::string& message, const std::string& sender, bool listening);
   bool listening(const std::string& message, const std::string& sender) const;
@@ -76,13 +77,16 @@ class CommActions {
   // Remote comm readers matched to this robot's writer (discovery progress).
   int matched_peers() const;
 
-  const std::map<std::string, LinkCounters>& counters() const { return counters_; }  // by "S->R/kind"
+  const std::map<std::string, LinkCounters>& counters() const {
+    return counters_;
+  }  // by "S->R/kind"
   std::uint64_t rejected() const { return rejected_; }
 
  private:
   void receive_pending(double now);
   void emit(const CommEvent& e);
-  LinkCounters& counter(const std::string& sender, const std::string& receiver, const std::string& message);
+  LinkCounters& counter(const std::string& sender, const std::string& receiver,
+                        const std::string& message);
 
   Participant& participant_;
   std::string robot_;

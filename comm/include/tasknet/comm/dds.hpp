@@ -41,12 +41,12 @@ class DdsError : public std::runtime_error {
 
 struct TransportConfig {
   enum class Kind {
-    kDefault,  // shared memory between processes of one host, UDP otherwise
-    kUdp,      // UDP only (loss meant for the transport must not bypass it through shared memory)
+    kDefault,   // shared memory between processes of one host, UDP otherwise
+    kUdp,       // UDP only (loss meant for the transport must not bypass it through shared memory)
     kLossyUdp,  // UDP losing the datagrams that carry chosen RTPS submessages of user topics
   };
   Kind kind = Kind::kDefault;
-  bool loopback_only = true;  // discovery and traffic stay on 127.0.0.1
+  bool loopback_only = true;       // discovery and traffic stay on 127.0.0.1
   int drop_data_percent = 0;       // kLossyUdp: datagrams with DATA submessages lost
   int drop_heartbeat_percent = 0;  // kLossyUdp: datagrams with HEARTBEAT submessages lost
   int drop_acknack_percent = 0;    // kLossyUdp: datagrams with ACKNACK submessages lost
@@ -90,13 +90,15 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   const ParticipantConfig& config() const { return config_; }
-  std::string topic_name(const std::string& name) const { return "tasknet/" + config_.team + "/" + name; }
+  std::string topic_name(const std::string& name) const {
+    return "tasknet/" + config_.team + "/" + name;
+  }
 
   eprosima::fastdds::dds::DataWriter* create_writer(eprosima::fastdds::dds::TopicDataType* type,
                                                     const std::string& topic, TopicKind kind);
-  eprosima::fastdds::dds::DataReader* create_reader(eprosima::fastdds::dds::TopicDataType* type,
-                                                    const std::string& topic, TopicKind kind,
-                                                    std::function<void(eprosima::fastdds::dds::DataReader*)> on_data);
+  eprosima::fastdds::dds::DataReader* create_reader(
+      eprosima::fastdds::dds::TopicDataType* type, const std::string& topic, TopicKind kind,
+      std::function<void(eprosima::fastdds::dds::DataReader*)> on_data);
   void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
   void delete_reader(eprosima::fastdds::dds::DataReader* reader);
   // Number of remote matched participants seen by discovery.
@@ -105,8 +107,8 @@ class Participant {
  private:
   friend class DdsRuntime;
   Participant(ParticipantConfig config, eprosima::fastdds::dds::DomainParticipant* participant);
-  eprosima::fastdds::dds::Topic* topic(eprosima::fastdds::dds::TopicDataType* type, const std::string& name,
-                                       TopicKind kind);
+  eprosima::fastdds::dds::Topic* topic(eprosima::fastdds::dds::TopicDataType* type,
+                                       const std::string& name, TopicKind kind);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -147,7 +149,8 @@ class Reader {
   Reader(Participant& participant, const std::string& topic, TopicKind kind,
          std::function<void()> on_arrival = {})
       : participant_(&participant), type_(new PubSubType()), on_arrival_(std::move(on_arrival)) {
-    reader_ = participant.create_reader(type_, topic, kind, [this](eprosima::fastdds::dds::DataReader* r) { drain(r); });
+    reader_ = participant.create_reader(
+        type_, topic, kind, [this](eprosima::fastdds::dds::DataReader* r) { drain(r); });
   }
   ~Reader() {
     if (reader_) participant_->delete_reader(reader_);
@@ -157,7 +160,8 @@ class Reader {
 
   std::vector<Type> take() {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<Type> out(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+    std::vector<Type> out(std::make_move_iterator(queue_.begin()),
+                          std::make_move_iterator(queue_.end()));
     queue_.clear();
     return out;
   }

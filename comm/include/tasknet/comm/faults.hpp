@@ -22,8 +22,8 @@ std::string_view to_string(DelayLaw law);
 struct LinkFaults {
   double loss = 0.0;  // p
   DelayLaw law = DelayLaw::kNone;
-  double delay = 0.0;  // fixed: the delay; uniform: the minimum
-  double rate = 1.0;   // exponential: μ
+  double delay = 0.0;      // fixed: the delay; uniform: the minimum
+  double rate = 1.0;       // exponential: μ
   double delay_max = 0.0;  // uniform: the maximum
 
   // The analysis model's rates seen as an injector: p = λf/(λs+λf), delay ~ Exp(λs+λf)
@@ -43,11 +43,13 @@ class FaultInjector {
 
   void set_default(const LinkFaults& faults) { default_ = faults; }
   // A link is "sender->receiver"; kind "*" covers every message kind on it.
-  void set(const std::string& sender, const std::string& receiver, const std::string& kind, const LinkFaults& faults);
-  const LinkFaults& faults(const std::string& sender, const std::string& receiver, const std::string& kind) const;
+  void set(const std::string& sender, const std::string& receiver, const std::string& kind,
+           const LinkFaults& faults);
+  const LinkFaults& faults(const std::string& sender, const std::string& receiver,
+                           const std::string& kind) const;
 
-  FaultDecision decide(const std::string& sender, const std::string& receiver, const std::string& kind,
-                       std::uint64_t number) const;
+  FaultDecision decide(const std::string& sender, const std::string& receiver,
+                       const std::string& kind, std::uint64_t number) const;
   std::uint64_t seed() const { return seed_; }
 
  private:

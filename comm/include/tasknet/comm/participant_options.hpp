@@ -21,28 +21,39 @@ struct ParticipantOptions {
 };
 
 // Throws analysis::InputError naming the option on a bad value.
-ParticipantConfig make_participant_config(const ParticipantOptions& options, const std::string& name);
+ParticipantConfig make_participant_config(const ParticipantOptions& options,
+                                          const std::string& name);
 
 // Registers the options on a CLI11 (sub)command; a template so that comm does not depend on CLI11.
 template <class App>
 void add_participant_options(App* app, ParticipantOptions& o, bool with_team = true) {
   app->add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
-  if (with_team) app->add_option("--team", o.team, "Team name; topics are tasknet/<team>/...")->capture_default_str();
+  if (with_team)
+    app->add_option("--team", o.team, "Team name; topics are tasknet/<team>/...")
+        ->capture_default_str();
   app->add_option("--transport", o.transport,
-                  "default (shared memory + UDP), udp (UDP only) or lossy-udp (UDP losing datagrams of user topics)")
+                  "default (shared memory + UDP), udp (UDP only) or lossy-udp (UDP losing "
+                  "datagrams of user topics)")
       ->capture_default_str();
-  app->add_option("--drop-data", o.drop_data, "lossy-udp: percent of datagrams with DATA submessages lost");
-  app->add_option("--drop-heartbeat", o.drop_heartbeat, "lossy-udp: percent of datagrams with HEARTBEATs lost");
-  app->add_option("--drop-acknack", o.drop_acknack, "lossy-udp: percent of datagrams with ACKNACKs lost");
-  app->add_option("--drop-seed", o.drop_seed, "lossy-udp: seed of the loss draws (mixed with the participant name)")
+  app->add_option("--drop-data", o.drop_data,
+                  "lossy-udp: percent of datagrams with DATA submessages lost");
+  app->add_option("--drop-heartbeat", o.drop_heartbeat,
+                  "lossy-udp: percent of datagrams with HEARTBEATs lost");
+  app->add_option("--drop-acknack", o.drop_acknack,
+                  "lossy-udp: percent of datagrams with ACKNACKs lost");
+  app->add_option("--drop-seed", o.drop_seed,
+                  "lossy-udp: seed of the loss draws (mixed with the participant name)")
       ->capture_default_str();
-  app->add_flag("--any-interface", o.any_interface, "Discover over every interface (default: loopback only)");
-  app->add_option("--security", o.security_dir,
-                  "Directory made by scripts/make-certs: enables DDS Security with this process's identity");
+  app->add_flag("--any-interface", o.any_interface,
+                "Discover over every interface (default: loopback only)");
+  app->add_option(
+      "--security", o.security_dir,
+      "Directory made by scripts/make-certs: enables DDS Security with this process's identity");
 }
 
 // A fault law from its command-line spelling (--loss, --delay-law, --delay, --delay-rate,
 // --delay-max); throws analysis::InputError naming the option.
-LinkFaults make_link_faults(double loss, const std::string& law, double delay, double rate, double delay_max);
+LinkFaults make_link_faults(double loss, const std::string& law, double delay, double rate,
+                            double delay_max);
 
 }  // namespace tasknet::comm

@@ -20,7 +20,7 @@ class DataCollector {
   DataCollector(std::vector<analysis::CollectionAction> actions, std::uint64_t seed);
 
   struct Decision {
-    std::string action;  // empty: no action can run now
+    std::string action;     // empty: no action can run now
     bool selected = false;  // chosen on this update (possibly the same action again)
   };
   // The world's predicates after an update (a predicate not given is false).
@@ -33,7 +33,8 @@ class DataCollector {
 
  private:
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-  bool holds(const std::vector<analysis::Condition>& conditions, const std::map<std::string, bool>& predicates) const;
+  bool holds(const std::vector<analysis::Condition>& conditions,
+             const std::map<std::string, bool>& predicates) const;
   bool can_run(std::size_t action, const std::map<std::string, bool>& predicates) const;
 
   std::vector<analysis::CollectionAction> actions_;

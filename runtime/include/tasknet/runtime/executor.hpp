@@ -33,8 +33,8 @@ struct PredicateChange {
 };
 
 struct Effects {
-  std::vector<TransitionIndex> fired;         // in firing order
-  std::vector<const Link*> sends;             // Send_<msg> handed one message to the network
+  std::vector<TransitionIndex> fired;  // in firing order
+  std::vector<const Link*> sends;      // Send_<msg> handed one message to the network
   std::vector<std::pair<const Link*, bool>> listening;  // Recv_<msg> started (true) or stopped
   bool changed() const { return !fired.empty(); }
 };
@@ -68,7 +68,8 @@ class Executor {
 
   // Sets world predicates (others unchanged). Names not in the plan are ignored; returns the
   // changes that touched the marking.
-  std::vector<PredicateChange> set_world(double time, const std::vector<std::pair<std::string, bool>>& values);
+  std::vector<PredicateChange> set_world(double time,
+                                         const std::vector<std::pair<std::string, bool>>& values);
   // A message of `link` (a receive link) arrived while listening: Got becomes true.
   void deliver(double time, const Link& link);
 

@@ -16,32 +16,32 @@ namespace tasknet::runtime {
 
 struct LaunchOptions {
   std::string scenario;
-  std::vector<std::string> sets;    // scenario overrides, KEY=VALUE
-  std::string world = "gspn";       // gspn | ode
-  std::string field;                // ODE field file
+  std::vector<std::string> sets;  // scenario overrides, KEY=VALUE
+  std::string world = "gspn";     // gspn | ode
+  std::string field;              // ODE field file
   int episodes = 20;
-  std::optional<double> loss;       // becomes --set comm.loss=P for the model and the robots
-  std::string delay;                // none | fixed:D | exponential:MEAN | uniform:A:B (the injector's law)
+  std::optional<double> loss;  // becomes --set comm.loss=P for the model and the robots
+  std::string delay;  // none | fixed:D | exponential:MEAN | uniform:A:B (the injector's law)
   std::uint64_t seed = 1;
-  std::string out;                  // output directory
-  int domain = -1;                  // −1: chosen from the process id
-  std::string until;                // a measure name or condition that ends an episode
+  std::string out;    // output directory
+  int domain = -1;    // −1: chosen from the process id
+  std::string until;  // a measure name or condition that ends an episode
   std::string mode = "lockstep";
   double max_time = 300;
   // ODE: an episode in which nothing changed for this long ends as "stalled". Unset: max_time for
   // runs of a plan (so every episode is judged by the model's own horizon), the world's 20 s for
   // the data collection experiment.
   std::optional<double> stall_time;
-  std::string restart = "none";     // none | restart
+  std::string restart = "none";  // none | restart
   bool progress = true;
-  bool collect = false;             // robots run the data collection experiment (§7.1), no prediction
-  bool force = false;               // run although the field cannot compute a predicate the plan reads
-  std::string identified;           // a second model to predict with (tasknet identify's scenario.yaml)
+  bool collect = false;    // robots run the data collection experiment (§7.1), no prediction
+  bool force = false;      // run although the field cannot compute a predicate the plan reads
+  std::string identified;  // a second model to predict with (tasknet identify's scenario.yaml)
 };
 
 struct LaunchReport {
-  int status = 0;                   // 0 done, 1 bad input, 4 a run-time failure, 130 interrupted
-  nlohmann::json point;             // the point's entry of results.json
+  int status = 0;        // 0 done, 1 bad input, 4 a run-time failure, 130 interrupted
+  nlohmann::json point;  // the point's entry of results.json
   std::string message;
 };
 
@@ -60,7 +60,7 @@ nlohmann::json predict(const LaunchOptions& options, const std::vector<double>& 
 
 struct ExperimentOptions {
   std::string file;
-  std::string out;  // overrides the file's `out`
+  std::string out;         // overrides the file's `out`
   std::string identified;  // overrides the file's `identified`
   bool progress = true;
 };
@@ -70,15 +70,17 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
 struct IdentifyOptions {
   std::string scenario;
   std::vector<std::string> sets;
-  std::string field;                // ODE field file
-  int episodes = 200;               // data collection episodes (per collection setting)
-  std::vector<std::string> from;    // identify from these finished runs instead of collecting
+  std::string field;                      // ODE field file
+  int episodes = 200;                     // data collection episodes (per collection setting)
+  std::vector<std::string> from;          // identify from these finished runs instead of collecting
   std::vector<std::string> collect_sets;  // a team's collection: one run of the plan per KEY=VALUE
-  bool phases = true;               // phase-type chains for regular stays
-  std::optional<int> max_stages;    // stages of a chain, at most (default: 100 for one robot, 20 for a team)
-  int compare_episodes = 0;         // fresh runs of the task to compare with (0: none)
-  std::vector<std::string> compare_sets;  // one comparison per KEY=VALUE (a task variant); none: the scenario as given
-  std::string measure;              // the compared measure (default: the scenario's first)
+  bool phases = true;                     // phase-type chains for regular stays
+  std::optional<int>
+      max_stages;  // stages of a chain, at most (default: 100 for one robot, 20 for a team)
+  int compare_episodes = 0;  // fresh runs of the task to compare with (0: none)
+  std::vector<std::string>
+      compare_sets;  // one comparison per KEY=VALUE (a task variant); none: the scenario as given
+  std::string measure;  // the compared measure (default: the scenario's first)
   std::uint64_t seed = 1;
   double max_time = 120;
   std::string out;

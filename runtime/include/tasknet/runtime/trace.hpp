@@ -30,7 +30,8 @@ class TraceWriter : public ExecutorObserver, public comm::CommObserver {
   void set_tick(std::uint64_t tick) { tick_ = tick; }
 
   // A free-form event; `fields` is merged into the line.
-  void write(double time, const std::string& event, nlohmann::json fields = nlohmann::json::object());
+  void write(double time, const std::string& event,
+             nlohmann::json fields = nlohmann::json::object());
 
   void on_predicates(double time, const std::vector<PredicateChange>& changes) override;
   void on_fired(double time, TransitionIndex t) override;
@@ -53,11 +54,11 @@ class TraceWriter : public ExecutorObserver, public comm::CommObserver {
 };
 
 struct TraceCheckResult {
-  std::size_t lines = 0;          // complete lines checked
+  std::size_t lines = 0;  // complete lines checked
   std::size_t events = 0;
   std::size_t fired = 0;
   std::size_t episodes = 0;
-  bool truncated = false;         // the last line is incomplete (the process was killed)
+  bool truncated = false;           // the last line is incomplete (the process was killed)
   std::vector<std::string> errors;  // "file:line: error: ..." — empty when the trace is valid
 };
 

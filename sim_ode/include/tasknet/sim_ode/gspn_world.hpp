@@ -28,7 +28,8 @@ struct WorldEvent {
 
 class GspnWorld {
  public:
-  GspnWorld(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded, std::uint64_t seed);
+  GspnWorld(const analysis::Scenario& scenario, const analysis::ExpandedNet& expanded,
+            std::uint64_t seed);
 
   const std::vector<std::string>& robots() const { return robots_; }
   // Back to the initial marking at time 0 (a new episode); counters are kept.

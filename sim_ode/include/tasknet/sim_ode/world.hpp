@@ -16,7 +16,9 @@ class OdeLibrary;
 
 // Exit status: 0 all episodes done, 1 bad input, 2 bad usage, 4 run-time failure (a robot lost
 // or silent, DDS), 130 interrupted.
-// `ode` is the process's one ODE initialisation and `dds` its one Fast DDS owner, both made in main().
-int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds, const OdeLibrary& ode);
+// `ode` is the process's one ODE initialisation and `dds` its one Fast DDS owner, both made in
+// main().
+int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds,
+             const OdeLibrary& ode);
 
 }  // namespace tasknet::sim_ode

@@ -6,8 +6,8 @@ namespace tasknet::analysis {
 
 template <class Index, class Skip>
 StronglyConnectedComponents strongly_connected_components(std::span<const std::uint64_t> row_start,
-                                                           std::span<const Index> targets,
-                                                           Skip skip) {
+                                                          std::span<const Index> targets,
+                                                          Skip skip) {
   const std::size_t n = row_start.size() - 1;
   // Per node in one 8-byte record so that visiting an edge costs one cache line:
   // order = kUnvisited | kDone | DFS number; link = lowlink while on the stack, then component.

@@ -96,8 +96,8 @@ class MappedArray {
     const std::size_t bytes = capacity * sizeof(T);
     void* p;
     if (!data_) {
-      p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE,
-                 -1, 0);
+      p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE,
+                 MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     } else {
       p = ::mremap(data_, capacity_ * sizeof(T), bytes, MREMAP_MAYMOVE);
     }

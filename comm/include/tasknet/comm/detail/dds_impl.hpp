@@ -26,7 +26,8 @@ bool Writer<Type, PubSubType>::wait_for_acknowledgments(std::chrono::millisecond
 template <class Type, class PubSubType>
 int Writer<Type, PubSubType>::matched() const {
   eprosima::fastdds::dds::PublicationMatchedStatus status;
-  if (writer_->get_publication_matched_status(status) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+  if (writer_->get_publication_matched_status(status) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     return 0;
   return status.current_count;
 }
@@ -34,7 +35,8 @@ int Writer<Type, PubSubType>::matched() const {
 template <class Type, class PubSubType>
 int Reader<Type, PubSubType>::matched() const {
   eprosima::fastdds::dds::SubscriptionMatchedStatus status;
-  if (reader_->get_subscription_matched_status(status) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+  if (reader_->get_subscription_matched_status(status) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     return 0;
   return status.current_count;
 }
@@ -46,7 +48,8 @@ void Reader<Type, PubSubType>::drain(eprosima::fastdds::dds::DataReader* reader)
   std::vector<Type> taken;
   Type sample;
   eprosima::fastdds::dds::SampleInfo info;
-  while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+  while (reader->take_next_sample(&sample, &info) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     if (info.valid_data) taken.push_back(std::move(sample));
   if (taken.empty()) return;
   {
