@@ -383,8 +383,9 @@ class Estimator {
   // environment model).
   std::vector<int> attribute(const std::vector<std::uint32_t>& changed) const {
     std::vector<int> who;
+    const std::set<std::uint32_t> by_world = world_changes(changed);
     for (std::uint32_t p : changed) {
-      if (explains(scope_.environment, p, !values_[p])) {
+      if (by_world.count(p)) {
         who.push_back(kWorld);
         continue;
       }
@@ -412,6 +413,24 @@ class Estimator {
   }
 
   static constexpr int kWorld = -2;
+
+  // The changes a kept environment model made: those of its transitions enabled before the step
+  // whose every change happened in it (a ball put back in the midfield leaves the goal and
+  // enters the midfield at once; a ball bouncing out of the goal is not that).
+  std::set<std::uint32_t> world_changes(const std::vector<std::uint32_t>& changed) const {
+    std::set<std::uint32_t> out;
+    auto happened = [&](const std::pair<std::uint32_t, bool>& c) {
+      return std::find(changed.begin(), changed.end(), c.first) != changed.end() &&
+             values_[c.first] != c.second;
+    };
+    for (const PredicateEffect& e : scope_.environment) {
+      const bool enabled = std::all_of(e.needs.begin(), e.needs.end(),
+                                       [&](const auto& n) { return values_[n.first] == n.second; });
+      if (enabled && !e.sets.empty() && std::all_of(e.sets.begin(), e.sets.end(), happened))
+        for (const auto& c : e.sets) out.insert(c.first);
+    }
+    return out;
+  }
 
   // Whether one of the transitions, enabled before the change, sets predicate p to `value`.
   bool explains(const std::vector<PredicateEffect>& transitions, std::uint32_t p,

@@ -337,9 +337,12 @@ void judge(json& entry, const char* key, const char* verdict, const json& predic
   if (!prediction.contains("measures") || !prediction["measures"].contains(measure)) return;
   const double p = prediction["measures"][measure];
   entry[key] = p;
+  // A transient value carries the uniformisation's error (at most 1e-10): a prediction of
+  // 1 + 1e-12 against an interval ending at 1 is inside.
+  constexpr double kSlack = 1e-9;
   if (n > 0)
-    entry[verdict] =
-        p >= entry["interval"][0].get<double>() && p <= entry["interval"][1].get<double>();
+    entry[verdict] = p >= entry["interval"][0].get<double>() - kSlack &&
+                     p <= entry["interval"][1].get<double>() + kSlack;
 }
 
 // Every probability measure: counted over the episodes' ends, with its Wilson interval and the
