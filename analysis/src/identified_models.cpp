@@ -52,6 +52,12 @@ std::uint64_t completed_events(const IdentifiedAction& a, std::size_t state) {
   return n;
 }
 
+// Whether the world's changes into `state` were always followed by a consequence of the action
+// (then it is an immediate transition; a state that sometimes had none is left as it is).
+bool always_followed(const IdentifiedAction& a, std::size_t state) {
+  return state >= a.quiet.size() || a.quiet[state] == 0;
+}
+
 // An action without desired effects (StandBy) that saw changes: Def. 3.3.1 rule 5 wants an
 // effect, so what its events set is labelled as one (labels do not change how a net runs).
 IdentifiedAction with_effects(IdentifiedAction action) {
@@ -100,7 +106,10 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
   text << "}\n";
   // An event seen only from states observed for no time at all has no rate to estimate.
   auto usable = [&](const IdentifiedEvent& e) { return e.rate > 0; };
-  if (std::none_of(action.events.begin(), action.events.end(), usable)) return;
+  const bool consequences =
+      std::any_of(action.consequences.begin(), action.consequences.end(),
+                  [&](const IdentifiedEvent& c) { return always_followed(action, c.from); });
+  if (std::none_of(action.events.begin(), action.events.end(), usable) && !consequences) return;
   auto state_places = [&](std::size_t s) {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < action.variables.size(); ++i)
@@ -126,11 +135,9 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
     text << ", while: " << list(state_places(s)) << "}\n";
   }
   text << "    transitions:\n";
-  for (std::size_t k = 0; k < action.events.size(); ++k) {
-    const IdentifiedEvent& ev = action.events[k];
-    if (!usable(ev)) continue;
-    const auto& from = action.states[ev.from];
-    const auto& to = action.states[ev.to];
+  auto arcs = [&](std::size_t from_state, std::size_t to_state) {
+    const auto& from = action.states[from_state];
+    const auto& to = action.states[to_state];
     std::vector<std::string> in, out, test;
     for (std::size_t i = 0; i < action.variables.size(); ++i) {
       const std::string before = predicate_label(action, action.variables[i], from[i]);
@@ -141,15 +148,27 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
         out.push_back(predicate_label(action, action.variables[i], to[i]));
       }
     }
+    std::string text = ", in: " + list(in) + ", out: " + list(out);
+    if (!test.empty()) text += ", test: " + list(test);
+    return text;
+  };
+  for (std::size_t k = 0; k < action.events.size(); ++k) {
+    const IdentifiedEvent& ev = action.events[k];
+    if (!usable(ev)) continue;
     text << "      s" << k + 1 << ": {";
     // After a chain the events share its end in the proportions seen (an immediate choice).
     if (const auto chain = chain_of.find(ev.from); chain != chain_of.end())
       text << "weight: " << ev.count << ", after: " << chain->second;
     else
       text << "rate: " << format_double(ev.rate);
-    text << ", in: " << list(in) << ", out: " << list(out);
-    if (!test.empty()) text << ", test: " << list(test);
-    text << "}\n";
+    text << arcs(ev.from, ev.to) << "}\n";
+  }
+  // Zero-time consequences of the world's changes, where the world's change always had one.
+  for (std::size_t k = 0; k < action.consequences.size(); ++k) {
+    const IdentifiedEvent& c = action.consequences[k];
+    if (!always_followed(action, c.from)) continue;
+    text << "      s" << action.events.size() + k + 1 << ": {weight: " << c.count
+         << arcs(c.from, c.to) << "}\n";
   }
 }
 

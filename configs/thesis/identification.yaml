@@ -38,7 +38,12 @@ variants:
     "on":
       environment: [Ball, Robot, Possession, Nearness, BallReset]
       initial: [BallMidField, MidField, SeeBall, BallStopped, RobotStopped]
-      episodes: {end: ""}
+      # No end, and no ball-motion predicates in the identified state: after a reset the field's
+      # ball lies still while a motion flag from before the goal would outlive it in the model.
+      episodes:
+        end: ""
+        predicates: [BallOwnGoal, BallNearOwnGoal, BallMidField, BallNearOppGoal, BallOppGoal, NearOwnGoal, MidField,
+                     NearOppGoal, HasBall, IsBehindBall, NearBall, SeeBall, GoalOpportunity, Aimable2Score]
       measures:
         # Table 7.4: the share of time each action runs and each predicate holds.
         action_MoveBehindBall: "#action.MoveBehindBall > 0"
@@ -51,8 +56,6 @@ variants:
         predicate_BallMidField: "BallMidField"
         predicate_BallNearOppGoal: "BallNearOppGoal"
         predicate_BallOppGoal: "BallOppGoal"
-        predicate_BallMovingToOwnGoal: "BallMovingToOwnGoal"
-        predicate_BallMovingToOppGoal: "BallMovingToOppGoal"
         predicate_NearOwnGoal: "NearOwnGoal"
         predicate_MidField: "MidField"
         predicate_NearOppGoal: "NearOppGoal"

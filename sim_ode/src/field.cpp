@@ -443,6 +443,11 @@ struct Field::Impl {
       goal_time = now;
       for (Robot& r : robots) r.holding = false;
     }
+    // The net holds a scored ball until it is put back (it must not bounce out into the field).
+    if (goal != 0) {
+      dBodySetLinearVel(ball, 0, 0, 0);
+      dBodySetAngularVel(ball, 0, 0, 0);
+    }
   }
 };
 

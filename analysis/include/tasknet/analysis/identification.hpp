@@ -181,6 +181,11 @@ struct IdentifiedAction {
   std::vector<double> exposure;             // simulated seconds in each state while the action ran
   std::vector<IdentifiedStay> stays;        // per state
   std::vector<IdentifiedEvent> events;
+  // What the action changed at the very update a kept environment model changed its state, from
+  // the state the world made: zero-time consequences (count only), and per state how often the
+  // world's change had no consequence.
+  std::vector<IdentifiedEvent> consequences;
+  std::vector<std::uint64_t> quiet;
   std::uint64_t selections = 0, fired = 0;
   std::vector<CoveragePoint> coverage;
   std::string pooled;  // the template whose instances share these rates; empty: its own
