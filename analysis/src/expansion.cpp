@@ -220,6 +220,7 @@ class Composer {
     if (request_.base_tasks.empty()) throw InputError(request_.origin, "no base task to expand");
     for (const std::string& base : request_.base_tasks) {
       const Model& m = model(base, ModelKind::kTask, request_.origin);
+      ancestry_.clear();
       add_model(m, unique(m.name), -1, Role::kTask, robot_of(m.name, ""), true);
     }
     while (!tasks_.empty()) {
@@ -246,6 +247,7 @@ class Composer {
     int parent_priority;
     std::string robot;
     std::string parent;
+    std::vector<std::string> ancestry;  // the task models from the base task down to the parent
   };
 
   const Model& model(const std::string& name, ModelKind kind, const SourceLocation& where) const {
@@ -358,7 +360,8 @@ class Composer {
           // of the task that runs it (its name names both ends).
           const std::string owner =
               kind == PlaceKind::kMessage ? robot : robot_of(place.parsed.name, robot);
-          Macro macro{added.place.back(), priority, owner, instance};
+          Macro macro{added.place.back(), priority, owner, instance, ancestry_};
+          macro.ancestry.push_back(m.name);
           (kind == PlaceKind::kTask ? tasks_ : actions_).push_back(macro);
         }
       }
@@ -401,6 +404,17 @@ class Composer {
       if (out && !in) starts.push_back(t);
       if (in && !out) stops.push_back(t);
     }
+    // A task that contains itself, directly or through others, would expand for ever.
+    if (std::find(macro.ancestry.begin(), macro.ancestry.end(), m.name) != macro.ancestry.end()) {
+      std::string cycle;
+      for (auto it = std::find(macro.ancestry.begin(), macro.ancestry.end(), m.name);
+           it != macro.ancestry.end(); ++it)
+        cycle += *it + " → ";
+      throw InputError(d_.places[macro.place].origin, "task '" + m.name +
+                                                          "' contains itself: " + cycle + m.name +
+                                                          " (a task hierarchy is a tree, §5.1)");
+    }
+    ancestry_ = macro.ancestry;
     Added child = add_model(m, instance, priority, Role::kTask, robot_of(m.name, macro.robot));
     const ActiveSet active = active_reachability_set(child.complemented);
     {
@@ -785,6 +799,7 @@ class Composer {
   std::vector<Origin> place_origin_, transition_origin_;
   std::map<std::string, PlaceIndex> shared_;
   std::deque<Macro> tasks_, actions_;
+  std::vector<std::string> ancestry_;  // of the task model being added
   std::set<std::string> instance_names_;
   std::set<std::string> network_;
   std::set<std::string> transition_ids_;

@@ -696,5 +696,39 @@ TEST(ScenarioErrors, UnknownModelsAndPredicates) {
           "times, variants, weights");
 }
 
+// A task containing itself, directly or through another, is refused at the place that closes
+// the cycle, naming it (the expansion used to run for ever).
+TEST(Expansion, ATaskContainingItselfIsRefused) {
+  const char* const models = R"(format: tasknet-models/1
+models:
+  - name: Loop
+    kind: task
+    places: {t.Inner: 1}
+  - name: Inner
+    kind: task
+    places: {t.Loop: 1}
+  - name: Self
+    kind: task
+    places: {t.Self: 1}
+)";
+  for (const auto& [base, message] : std::vector<std::pair<std::string, std::string>>{
+           {"Loop",
+            ":8: error: task 'Loop' contains itself: Loop → Inner → Loop (a task hierarchy is a "
+            "tree, §5.1)"},
+           {"Self",
+            ":11: error: task 'Self' contains itself: Self → Self (a task hierarchy is a tree, "
+            "§5.1)"}}) {
+    const std::string file =
+        write_scenario("cycle" + base, models, "name: cycle\nbase: " + base + "\n");
+    std::string error;
+    try {
+      build_scenario(load_scenario(file, {}));
+    } catch (const InputError& e) {
+      error = format_diagnostic(e.where(), e.message());
+    }
+    EXPECT_EQ(error, file.substr(0, file.size() - 5) + "-models.yaml" + message) << base;
+  }
+}
+
 }  // namespace
 }  // namespace tasknet::analysis
