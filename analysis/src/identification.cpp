@@ -272,6 +272,7 @@ struct Work {
   std::map<std::vector<bool>, std::size_t> state_index;
   std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t>
       event_index;  // (from, to) → event
+  std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t> consequence_index;
 
   std::size_t state(const std::vector<bool>& values) {
     std::vector<bool> v;
@@ -470,6 +471,12 @@ class Estimator {
     const std::vector<int> who = attribute(changed);
     std::vector<bool> next = values_;
     for (std::uint32_t p : changed) next[p] = !next[p];
+    // The world's own changes first: what a robot's action changes at the same update is then a
+    // consequence of them, in zero time (the ball put back in the midfield: the robot is no longer
+    // behind it).
+    std::vector<bool> world = values_;
+    for (std::size_t k = 0; k < changed.size(); ++k)
+      if (who[k] == kWorld) world[changed[k]] = !world[changed[k]];
     for (std::size_t r = 0; r < running_.size(); ++r) {
       Running& run = running_[r];
       if (!run.work) continue;
@@ -477,19 +484,22 @@ class Estimator {
       w.out.exposure[run.state] += std::max(0.0, dt);
       // The robot's own changes: the event of its stay.
       std::vector<bool> after = values_;
-      bool own = false, touched = false;
+      bool own = false, touched = false, by_world = false;
       for (std::size_t k = 0; k < changed.size(); ++k) {
         const std::uint32_t p = changed[k];
         const bool variable = std::find(w.scope->variables.begin(), w.scope->variables.end(), p) !=
                               w.scope->variables.end();
         if (!variable) continue;
         touched = true;
+        by_world = by_world || who[k] == kWorld;
         if (who[k] == static_cast<int>(r)) {
           after[p] = !after[p];
           own = true;
         }
       }
-      if (own) {
+      if (by_world) {
+        consequence(w, run, world, next, own, step.time);
+      } else if (own) {
         const std::size_t to = w.state(after);
         auto [it, added] =
             w.event_index.emplace(std::make_pair(run.state, w.out.states[to]), w.out.events.size());
@@ -508,6 +518,25 @@ class Estimator {
     id_.unattributed += std::any_of(who.begin(), who.end(), [](int w) { return w == -1; });
     id_.environmental += std::any_of(who.begin(), who.end(), [](int w) { return w == kWorld; });
     values_ = std::move(next);
+  }
+
+  // A world change touched the robot's state: its stay is cut there, and what the robot's action
+  // changed at the same update is a consequence seen from the state the world made (or none).
+  void consequence(Work& w, Running& run, const std::vector<bool>& world,
+                   const std::vector<bool>& next, bool own, double t) {
+    cut(run, t);
+    const std::size_t from = w.state(world);
+    const std::size_t to = own ? w.state(next) : from;
+    if (w.out.quiet.size() < w.out.states.size()) w.out.quiet.resize(w.out.states.size(), 0);
+    if (!own) {
+      ++w.out.quiet[from];
+      return;
+    }
+    auto [it, added] = w.consequence_index.emplace(std::make_pair(from, w.out.states[to]),
+                                                   w.out.consequences.size());
+    if (added) w.out.consequences.push_back({from, to, 0, 0, 0, 0});
+    ++w.out.consequences[it->second].count;
+    ++w.out.fired;
   }
 
   // The stay ends without its event (a stay of no time says nothing).

@@ -98,6 +98,15 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
       coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
     json events = json::array(), stays = json::array();
     for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e, scope));
+    json consequences = json::array();
+    for (const analysis::IdentifiedEvent& e : a.consequences) {
+      json c = event_json(a, e, scope);
+      c.erase("rate");
+      c.erase("interval");
+      c.erase("exposure");
+      c["always"] = e.from >= a.quiet.size() || a.quiet[e.from] == 0;
+      consequences.push_back(c);
+    }
     for (std::size_t s = 0; s < a.states.size(); ++s)
       if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
     std::size_t chains = 0;
@@ -115,6 +124,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                        {"coverage_columns", {"episodes", "selections", "fired", "distinct"}},
                        {"coverage", coverage},
                        {"events", events},
+                       {"consequences", consequences},
                        {"stays", stays}});
   }
   json pooling = json::array();
