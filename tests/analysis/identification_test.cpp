@@ -422,5 +422,38 @@ TEST(TeamIdentification, TemplateInstancesArePooledUnlessTheTestRejects) {
   }
 }
 
+// A kept environment model's change (the ball put back: BoxA → BoxB, as a Reset transition
+// writes it) with the robot's own change at the same update (R1Tired): the robot's change is a
+// zero-time consequence from the state the world made, written as an immediate transition; the
+// world's change is nobody's event.
+TEST(TeamIdentification, ChangesAtTheWorldsUpdateAreItsConsequences) {
+  TeamScope s = team::scope();
+  s.environment = {
+      {{{0, true}}, {{0, false}, {1, true}}, "reset", 1.0}};  // needs BoxA; sets NOT_BoxA, BoxB
+  s.actions[0].handwritten.clear();
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = {"BoxA", "BoxB", "R1Tired", "R2Alarm"};
+  RecordedEpisode e;
+  e.initial = {true, false, false, false};
+  e.steps = {team::step(0, {}), team::step(2, {0, 1, 2})};
+  e.steps[0].started = {true, true};
+  e.end = 3;
+  record.episodes = {e};
+  const Identification id = identify_team(s, record);
+  EXPECT_EQ(id.environmental, 1u);
+  const IdentifiedAction& push = id.actions[0];
+  EXPECT_TRUE(push.events.empty());
+  ASSERT_EQ(push.consequences.size(), 1u);
+  const IdentifiedEvent& c = push.consequences[0];
+  EXPECT_EQ(push.states[c.from],
+            (std::vector<bool>{false, true, false}));  // after the world's change
+  EXPECT_EQ(push.states[c.to], (std::vector<bool>{false, true, true}));
+  const std::vector<Model> models = identified_action_models(id);
+  ASSERT_EQ(models[0].net.transition_count(), 1u);
+  EXPECT_TRUE(models[0].net.transition(0).immediate());
+  EXPECT_DOUBLE_EQ(models[0].net.transition(0).weight, 1.0);
+}
+
 }  // namespace
 }  // namespace tasknet::analysis
