@@ -141,8 +141,9 @@ TEST(RobotProcesses, ThePassSucceedsWhenTheMessageGetsThrough) {
   EXPECT_EQ(run.r1_status, 0);
   EXPECT_EQ(run.r2_status, 0);
   ASSERT_EQ(run.episodes.size(), 3u);
+  // pass.yaml ends a run of the team when R2 stands by after the pass (its episodes.end).
   for (const json& e : run.episodes) {
-    EXPECT_EQ(e["end"], "absorbed") << e.dump();
+    EXPECT_EQ(e["end"], "end") << e.dump();
     EXPECT_EQ(e["measures"]["pass_success"], true) << e.dump();
   }
   for (const auto& [episode, marked] : last_markings(run.dir / "R2.jsonl"))
@@ -172,7 +173,8 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
   const auto r1 = last_markings(run.dir / "R1.jsonl"), r2 = last_markings(run.dir / "R2.jsonl");
   for (const json& e : run.episodes) {
     const std::uint64_t k = e["episode"];
-    EXPECT_EQ(e["end"], "absorbed");
+    // A pass that arrives ends the run (episodes.end); a dropped one leaves the team dead.
+    EXPECT_EQ(e["end"], dropped[k] ? "absorbed" : "end") << "episode " << k;
     EXPECT_EQ(e["measures"]["pass_success"], !dropped[k]) << "episode " << k;
     EXPECT_TRUE(dead_r1.count(r1.at(k))) << "episode " << k;
     EXPECT_TRUE(dead_r2.count(r2.at(k))) << "episode " << k;
