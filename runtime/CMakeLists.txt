@@ -8,6 +8,7 @@ add_library(tasknet_runtime
   src/launch/child.cpp
   src/launch/episodes.cpp
   src/launch/launcher.cpp
+  src/launch/domain_lock.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp
   src/launch/report_parts.cpp

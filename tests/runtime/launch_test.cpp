@@ -1,5 +1,5 @@
-// tasknet launch / experiment / report with real processes over real DDS (domains 133–139; the
-// launcher picks the domain given to it).
+// tasknet launch / experiment / report with real processes over real DDS (domains 133–139, and
+// one the launcher chooses).
 #include "tasknet/runtime/launch.hpp"
 
 #include <gtest/gtest.h>
@@ -239,6 +239,58 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
        kSource + "/configs/thesis/pass.yaml"},
       60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+// Two launches never meet on one DDS domain: a domain given explicitly is refused while another
+// launch holds it, and a launch left to choose takes a free one; both count only their own team.
+TEST(Launch, TwoLaunchesNeverShareADomain) {
+  const fs::path a = fresh_dir("domain_a"), b = fresh_dir("domain_b"), c = fresh_dir("domain_c");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const int domain = 137;
+  Child first({TASKNET_BINARY, "launch", pass, "--episodes", "100000", "--domain",
+               std::to_string(domain), "--mode", "factor:20", "--out", a.string(),
+               "--no-progress"});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (lines_in(a / "logs" / "world.out") < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_GE(lines_in(a / "logs" / "world.out"), 3u) << first.err();
+
+  const auto refused =
+      testing::run_process({TASKNET_BINARY, "launch", pass, "--episodes", "5", "--domain",
+                            std::to_string(domain), "--out", (b / "run").string(), "--no-progress"},
+                           30s);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err, "--domain: error: DDS domain " + std::to_string(domain) +
+                             " is in use by another tasknet launch on this machine; choose "
+                             "another or leave --domain out\n");
+  EXPECT_FALSE(fs::exists(b / "run"));
+
+  const auto moved = testing::run_process(
+      {TASKNET_BINARY, "launch", pass, "--episodes", "20", "--out", c.string(), "--no-progress"},
+      120s);
+  ASSERT_EQ(moved.exit_code, 0) << moved.err;
+  const json config_a = read_json(a / "config.json"), config_c = read_json(c / "config.json");
+  EXPECT_NE(config_c["domain"], domain);
+  EXPECT_NE(config_c["team"], config_a["team"]);
+  const json point = read_json(c / "results.json")["points"][0];
+  EXPECT_TRUE(point["complete"].get<bool>());
+  EXPECT_EQ(point["episodes"], 20);
+  // One Ready2ReceiveBall per episode, delivered exactly in the episodes whose pass succeeded:
+  // nothing of the other team is counted.
+  const json& messages = point["messages"];
+  EXPECT_EQ(messages["sent"], 20) << messages.dump();
+  EXPECT_EQ(messages["delivered"].get<int>() + messages["dropped"].get<int>(), 20)
+      << messages.dump();
+  EXPECT_EQ(messages["delivered"], point["measures"]["pass_success"]["count"]) << point.dump();
+  EXPECT_EQ(messages["rejected"], 0);
+
+  first.signal(SIGINT);
+  EXPECT_EQ(first.wait(20s), 130) << first.err();
+  const json interrupted = read_json(a / "results.json")["points"][0];
+  const int episodes = interrupted["episodes"];
+  EXPECT_GE(interrupted["messages"]["sent"].get<int>(), episodes) << interrupted.dump();
+  EXPECT_LE(interrupted["messages"]["sent"].get<int>(), episodes + 1) << interrupted.dump();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
 }
 
 TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "launch/child.hpp"
+#include "launch/domain_lock.hpp"
 #include "launch/episodes.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
@@ -22,6 +23,7 @@
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/runtime/launch.hpp"
 #include "tasknet/sim_ode/field.hpp"
 
@@ -99,14 +101,21 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
   return sets;
 }
 
+// The world's pace: lockstep, realtime or factor:K (K > 0).
+void check_mode(const std::string& mode) {
+  if (mode == "lockstep" || mode == "realtime") return;
+  if (mode.rfind("factor:", 0) == 0) {
+    const auto k = analysis::parse_double(mode.substr(7));
+    if (k && *k > 0) return;
+    throw InputError({"--mode", 0}, "'" + mode + "'; the factor must be a positive number");
+  }
+  throw InputError({"--mode", 0}, "'" + mode + "'; expected lockstep, realtime or factor:K");
+}
+
 std::string until_condition(const analysis::Scenario& s, const std::string& until) {
   for (const auto& [name, def] : s.measures)
     if (name == until) return def;
   return until;
-}
-
-int default_domain() {
-  return 160 + static_cast<int>(::getpid() % 60);
 }
 
 // What was appended to a file since the last call, whole lines only (live progress reads each
@@ -460,6 +469,9 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     throw InputError({"--max-time", 0}, "must be > 0 simulated seconds");
   if (o.restart != "none" && o.restart != "restart")
     throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
+  check_mode(o.mode);
+  if (o.domain > 232) throw InputError({"--domain", 0}, "must be a DDS domain id in 0..232");
+  if (!o.field.empty()) sim_ode::load_field_config(o.field);
   const std::vector<std::string> sets = effective_sets(o);
   const DelayLaw delay = parse_delay(o.delay);
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, sets);
@@ -480,10 +492,12 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const std::vector<double> grid =
       until.empty() ? std::vector<double>{} : prediction_grid(o.max_time);
   const Predictions predicted = o.collect ? Predictions{} : predict_both(o, grid);
+  const DomainLock domain_lock = DomainLock::acquire(o.domain);
+  const int domain = domain_lock.domain();
+  const std::string team_id = unique_team_id(scenario.name);
   const fs::path dir = o.out;
   fs::create_directories(dir / "traces");
   fs::create_directories(dir / "logs");
-  const int domain = o.domain >= 0 ? o.domain : default_domain();
   json parameters = json::object();
   for (const std::string& s : sets) {
     const auto eq = s.find('=');
@@ -497,6 +511,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                        {"episodes", o.episodes},
                        {"seed", o.seed},
                        {"domain", domain},
+                       {"team", team_id},
                        {"mode", o.mode},
                        {"max_time", o.max_time},
                        {"until", o.until},
@@ -518,6 +533,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                                   r,
                                   "--domain",
                                   std::to_string(domain),
+                                  "--team",
+                                  team_id,
                                   "--seed",
                                   std::to_string(o.seed),
                                   "--trace",
@@ -543,6 +560,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                                        o.world,
                                        "--domain",
                                        std::to_string(domain),
+                                       "--team",
+                                       team_id,
                                        "--episodes",
                                        std::to_string(o.episodes),
                                        "--seed",
