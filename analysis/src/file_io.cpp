@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +15,13 @@
 namespace tasknet::analysis {
 
 std::string read_text_file(const std::string& path) {
+  // Only regular files: a directory reads as nothing and a device (/dev/zero) never ends.
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError({path, 0}, std::filesystem::is_directory(status)
+                                    ? "is a directory, not a file"
+                                    : "is not a regular file (a device, pipe or socket)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0}, "cannot open file");
   std::ostringstream text;

@@ -98,9 +98,30 @@ class Parser {
   }
 
  private:
+  // Nesting and size are bounded so that parsing, evaluating and freeing the tree stay far from
+  // the stack's limit whatever the input (10,000 parentheses or 100,000 '!' would overflow it).
+  static constexpr int kMaxNesting = 200;
+  static constexpr int kMaxTerms = 10000;
+
+  class Nesting {
+   public:
+    explicit Nesting(Parser& parser) : parser_(parser) {
+      if (++parser_.nesting_ > kMaxNesting)
+        parser_.fail("nested more than " + std::to_string(kMaxNesting) + " levels deep");
+    }
+    ~Nesting() { --parser_.nesting_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+
+   private:
+    Parser& parser_;
+  };
+
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(where_, "in expression '" + std::string(text_) + "' at column " +
-                                 std::to_string(pos_ + 1) + ": " + what);
+    const std::string shown =
+        text_.size() <= 80 ? std::string(text_) : std::string(text_.substr(0, 77)) + "...";
+    throw InputError(where_, "in expression '" + shown + "' at column " + std::to_string(pos_ + 1) +
+                                 ": " + what);
   }
   void skip_space() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
@@ -145,6 +166,7 @@ class Parser {
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '!' && text_.substr(pos_, 2) != "!=") {
       ++pos_;
+      const Nesting nested(*this);
       NodePtr inner = parse_not();
       if (!inner->condition) fail("'!' needs a condition, not a number");
       return make(Node::Op::kNot, inner);
@@ -197,6 +219,7 @@ class Parser {
   }
   NodePtr parse_unary() {
     if (accept("-")) {
+      const Nesting nested(*this);
       NodePtr inner = parse_unary();
       need_number(inner, "-");
       return make(Node::Op::kNeg, inner);
@@ -235,8 +258,11 @@ class Parser {
     skip_space();
     if (pos_ >= text_.size()) fail("unexpected end of expression");
     const char c = text_[pos_];
+    if (++terms_ > kMaxTerms)
+      fail("more than " + std::to_string(kMaxTerms) + " terms; split the measure");
     if (c == '(') {
       ++pos_;
+      const Nesting nested(*this);
       NodePtr inner = parse_or();
       if (!accept(")")) fail("expected ')'");
       return inner;
@@ -279,6 +305,8 @@ class Parser {
   const Net& net_;
   const SourceLocation& where_;
   std::size_t pos_ = 0;
+  int nesting_ = 0;
+  int terms_ = 0;
 };
 
 double eval(const Node& n, const Tokens* m) {

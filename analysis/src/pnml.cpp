@@ -2,6 +2,7 @@
 // dialect, which stores values in <value> instead of <text> and adds <rate>, <timed>, <priority>
 // and <infiniteServer> to transitions.
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <pugixml.hpp>
@@ -102,11 +103,57 @@ struct Reader {
   }
 };
 
-void collect(const pugi::xml_node& container, const char* element,
-             std::vector<pugi::xml_node>& out) {
+constexpr int kMaxPageNesting = 64;
+
+void collect(const Reader& r, const pugi::xml_node& container, const char* element,
+             std::vector<pugi::xml_node>& out, int depth = 0) {
   for (pugi::xml_node child : container.children()) {
     if (std::string_view(child.name()) == element) out.push_back(child);
-    if (std::string_view(child.name()) == "page") collect(child, element, out);
+    if (std::string_view(child.name()) == "page") {
+      if (depth >= kMaxPageNesting)
+        throw InputError(r.at(child), "pages nested more than " + std::to_string(kMaxPageNesting) +
+                                          " levels deep");
+      collect(r, child, element, out, depth + 1);
+    }
+  }
+}
+
+// An XML name (the ASCII letters, digits and punctuation of the XML 1.0 production; bytes of
+// multi-byte UTF-8 characters are let through).
+bool is_xml_name(std::string_view id) {
+  if (id.empty()) return false;
+  auto start = [](unsigned char c) { return std::isalpha(c) || c == '_' || c == ':' || c >= 0x80; };
+  if (!start(static_cast<unsigned char>(id.front()))) return false;
+  return std::all_of(id.begin(), id.end(), [&](char ch) {
+    const auto c = static_cast<unsigned char>(ch);
+    return start(c) || std::isdigit(c) || c == '-' || c == '.';
+  });
+}
+
+void check_id(const Reader& r, const pugi::xml_node& node, const std::string& id) {
+  if (!is_xml_name(id))
+    throw InputError(r.at(node), "<" + std::string(node.name()) + "> id '" + id +
+                                     "' is not an XML name (a letter, '_' or ':' followed by "
+                                     "letters, digits, '-', '.', '_' or ':')");
+}
+
+// The document may not declare entities (a DOCTYPE with <!ENTITY> is how "billion laughs"
+// attacks start) nor refer to any entity but XML's five predefined ones.
+void refuse_entities(const std::string& text, const std::string& file, const LineTable& lines) {
+  static const char* const kPredefined[] = {"lt", "gt", "amp", "apos", "quot"};
+  const std::size_t declaration = text.find("<!ENTITY");
+  if (declaration != std::string::npos)
+    throw InputError({file, lines.line_of(static_cast<std::ptrdiff_t>(declaration))},
+                     "entity declarations are not supported in PNML");
+  for (std::size_t at = text.find('&'); at != std::string::npos; at = text.find('&', at + 1)) {
+    const std::size_t end = text.find(';', at);
+    if (end == std::string::npos || end - at > 64) continue;
+    const std::string name = text.substr(at + 1, end - at - 1);
+    if (name.empty() || name.front() == '#' || !is_xml_name(name)) continue;
+    if (std::find(std::begin(kPredefined), std::end(kPredefined), name) != std::end(kPredefined))
+      continue;
+    throw InputError({file, lines.line_of(static_cast<std::ptrdiff_t>(at))},
+                     "undefined entity '&" + name + ";' (only &lt; &gt; &amp; &apos; &quot;)");
   }
 }
 
@@ -116,6 +163,7 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
   Reader r{file, LineTable(text), options};
+  refuse_entities(text, file, r.lines);
   if (!parsed)
     throw InputError({file, r.lines.line_of(parsed.offset)},
                      std::string("malformed XML: ") + parsed.description());
@@ -135,18 +183,20 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
                                     "' (P/T) or PIPE's 'P/T net'");
 
   std::string name = net.attribute("id").value();
+  if (!name.empty()) check_id(r, net, name);
   if (auto n = r.annotation(net, "name")) name = *n;
   if (name.empty()) name = std::filesystem::path(file).stem().string();
   NetBuilder builder(name, r.at(net));
 
   std::vector<pugi::xml_node> places, transitions, arcs;
-  collect(net, "place", places);
-  collect(net, "transition", transitions);
-  collect(net, "arc", arcs);
+  collect(r, net, "place", places);
+  collect(r, net, "transition", transitions);
+  collect(r, net, "arc", arcs);
 
   for (const pugi::xml_node& p : places) {
     const std::string id = p.attribute("id").value();
     if (id.empty()) throw InputError(r.at(p), "<place> without an id");
+    check_id(r, p, id);
     Tokens initial = 0;
     if (auto m = r.annotation(p, "initialMarking"); m && !m->empty())
       initial =
@@ -162,6 +212,7 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
     Transition tr;
     tr.id = t.attribute("id").value();
     if (tr.id.empty()) throw InputError(r.at(t), "<transition> without an id");
+    check_id(r, t, tr.id);
     tr.origin = r.at(t);
     if (auto n = r.annotation(t, "name"); n && !n->empty()) tr.label = *n;
     tr.timing = Timing::kExponential;

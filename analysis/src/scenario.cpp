@@ -207,6 +207,38 @@ Model with_values(const Model& m,
   return out;
 }
 
+// Whether the file looks meant as a model file: near its top, a line "format: tasknet-models/1",
+// or the "models:" or "kind:" key of a model file or a single model.
+bool is_model_file(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int i = 0; i < 50 && std::getline(in, line); ++i) {
+    if (line.rfind("format:", 0) == 0) return line.find("tasknet-models/") != std::string::npos;
+    if (line.rfind("models:", 0) == 0 || line.rfind("kind:", 0) == 0) return true;
+  }
+  return false;
+}
+
+// A model file outside the scenario's folder may be any file of the machine (a typo, or
+// "../../etc/shadow"): when it is not a model, the error names it without quoting what it holds.
+std::vector<Model> read_models_of_scenario(const std::string& path, const std::string& relative,
+                                           const std::filesystem::path& scenario_dir,
+                                           const SourceLocation& named_at) {
+  std::error_code error;
+  const auto file = std::filesystem::canonical(path, error);
+  const auto folder = std::filesystem::canonical(scenario_dir.empty() ? "." : scenario_dir, error);
+  const auto rest = file.lexically_relative(folder);
+  const bool inside = !error && !rest.empty() && *rest.begin() != "..";
+  if (inside || is_model_file(path)) return read_model_file(path);
+  try {
+    return read_model_file(path);
+  } catch (const InputError&) {
+    throw InputError(named_at, "model file '" + relative +
+                                   "' is outside the scenario's folder and is not a TaskNet "
+                                   "model file");
+  }
+}
+
 }  // namespace
 
 bool is_scenario_file(const std::string& path) {
@@ -275,7 +307,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const std::string model_path = (dir / relative).lexically_normal().string();
     if (!std::filesystem::exists(model_path))
       throw InputError(location_of(file, item), "model file '" + relative + "' does not exist");
-    for (Model& m : read_model_file(model_path)) templates.push_back(std::move(m));
+    if (!std::filesystem::is_regular_file(model_path))
+      throw InputError(location_of(file, item),
+                       "model file '" + relative + "' is not a regular file");
+    for (Model& m : read_models_of_scenario(model_path, relative, dir, location_of(file, item)))
+      templates.push_back(std::move(m));
     s.model_files.push_back(model_path);
   }
   // Rate and weight overrides, by template or instance name.
@@ -378,8 +414,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   // Measures and times.
   if (YAML::Node measures = top.get("measures"); measures.IsDefined() && !measures.IsNull()) {
     MapReader m(file, measures, "'measures'");
-    for (const auto& [name, node] : m.entries())
+    for (const auto& [name, node] : m.entries()) {
       s.measures.emplace_back(name, scalar_string(file, node, "measure '" + name + "'"));
+      s.written_at["measures." + name] = location_of(file, node);
+    }
   }
   if (auto times = top.optional_string("times"))
     s.times = parse_time_grid(*times, location_of(file, top.get("times")));
@@ -387,6 +425,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     MapReader m(file, ep, "'episodes'");
     s.episodes.start = m.optional_string("start").value_or("");
     s.episodes.end = m.optional_string("end").value_or("");
+    s.written_at["episodes.start"] = location_of(file, m.get("start"));
+    s.written_at["episodes.end"] = location_of(file, m.get("end"));
     if (YAML::Node actions = m.get("actions"); actions.IsDefined()) {
       if (!actions.IsSequence())
         throw InputError(location_of(file, actions),
@@ -446,13 +486,19 @@ ScenarioNet build_scenario(const Scenario& s) {
   const auto started = std::chrono::steady_clock::now();
   ScenarioNet out;
   out.expanded = expand(s.request);
+  auto written_at = [&](const std::string& key) {
+    const auto it = s.written_at.find(key);
+    return it == s.written_at.end() ? SourceLocation{s.file, 0} : it->second;
+  };
   for (const auto& [name, definition] : s.measures)
-    out.measures.push_back(parse_measure(name, definition, out.expanded.net, {s.file, 0}));
+    out.measures.push_back(
+        parse_measure(name, definition, out.expanded.net, written_at("measures." + name)));
   // Episode conditions must make sense on the composed net.
-  for (const std::string* condition : {&s.episodes.start, &s.episodes.end})
+  for (const auto& [key, condition] :
+       {std::pair{"episodes.start", &s.episodes.start}, std::pair{"episodes.end", &s.episodes.end}})
     if (!condition->empty() &&
-        !Expression::parse(*condition, out.expanded.net, {s.file, 0}).is_condition())
-      throw InputError({s.file, 0},
+        !Expression::parse(*condition, out.expanded.net, written_at(key)).is_condition())
+      throw InputError(written_at(key),
                        "episode condition '" + *condition + "' is a number, not a condition");
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return out;

@@ -1,5 +1,10 @@
 #include "tasknet/analysis/yaml_input.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
+#include <cstdio>
+#include <map>
+
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/text.hpp"
 
@@ -10,13 +15,67 @@ std::string quoted(std::string_view s) {
   return "'" + std::string(s) + "'";
 }
 
+// yaml-cpp quotes the offending character as it is; a control byte is shown as \xNN instead.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7f) {
+      out += ch;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
+  }
+  return out;
+}
+
+// Aliases let a small file stand for an enormous tree ("a: &a [x, x], b: &b [*a, *a], ...");
+// every reader walks the tree, so a document of more nodes than this, aliases counted, is
+// refused before any of them does.
+constexpr long kMaxNodes = 1000000;
+
+// yaml-cpp keeps the first of two equal keys; a file that says a thing twice is refused instead.
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& name, long& nodes) {
+  if (++nodes > kMaxNodes)
+    throw InputError(
+        {name, node.Mark().line >= 0 ? node.Mark().line + 1 : 1},
+        "the document has more than " + std::to_string(kMaxNodes) + " nodes (aliases counted)");
+  if (node.IsSequence()) {
+    for (const YAML::Node& item : node) refuse_duplicate_keys(item, name, nodes);
+  } else if (node.IsMap()) {
+    std::map<std::string, int> seen;
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar()) {
+        const int line = kv.first.Mark().line + 1;
+        const auto [it, fresh] = seen.emplace(kv.first.Scalar(), line);
+        if (!fresh)
+          throw InputError({name, line}, "key '" + kv.first.Scalar() +
+                                             "' appears twice (first on line " +
+                                             std::to_string(it->second) + ")");
+      }
+      refuse_duplicate_keys(kv.second, name, nodes);
+    }
+  }
+}
+
 YamlDocument parse(const std::string& text, const std::string& name) {
   try {
-    return YamlDocument{name, YAML::Load(text)};
+    YamlDocument doc{name, YAML::Load(text)};
+    long nodes = 0;
+    refuse_duplicate_keys(doc.root, name, nodes);
+    return doc;
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(
+        {name, e.mark.line >= 0 ? e.mark.line + 1 : 1},
+        "malformed YAML: nested more than " + std::to_string(e.depth() - 1) + " levels deep");
   } catch (const YAML::ParserException& e) {
-    throw InputError({name, e.mark.line >= 0 ? e.mark.line + 1 : 0}, "malformed YAML: " + e.msg);
+    throw InputError({name, e.mark.line >= 0 ? e.mark.line + 1 : 0},
+                     "malformed YAML: " + printable(e.msg));
   } catch (const YAML::Exception& e) {
-    throw InputError({name, e.mark.line >= 0 ? e.mark.line + 1 : 0}, "malformed YAML: " + e.msg);
+    throw InputError({name, e.mark.line >= 0 ? e.mark.line + 1 : 0},
+                     "malformed YAML: " + printable(e.msg));
   }
 }
 
@@ -32,15 +91,21 @@ YamlDocument load_yaml_string(const std::string& text, const std::string& name) 
 
 SourceLocation location_of(const std::string& file, const YAML::Node& node) {
   if (!node.IsDefined()) return {file, 0};
+  // A node without a mark is the document itself when the file is empty: that is line 1.
   const YAML::Mark mark = node.Mark();
-  return {file, mark.line >= 0 ? mark.line + 1 : 0};
+  return {file, mark.line >= 0 ? mark.line + 1 : 1};
 }
 
 std::string describe_node(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
   if (node.IsMap()) return "a mapping";
   if (node.IsSequence()) return "a list";
-  return quoted(node.Scalar());
+  // A long text is not echoed: when a path names some other file (/etc/passwd), its content
+  // stays out of the message.
+  const std::string& text = node.Scalar();
+  if (text.size() > 40 || text.find('\n') != std::string::npos)
+    return "a text of " + std::to_string(text.size()) + " characters";
+  return quoted(text);
 }
 
 std::string scalar_string(const std::string& file, const YAML::Node& node, std::string_view what) {

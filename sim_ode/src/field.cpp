@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <set>
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
@@ -14,6 +16,7 @@
 namespace tasknet::sim_ode {
 
 using analysis::InputError;
+using analysis::SourceLocation;
 
 OdeLibrary::OdeLibrary() {
   dInitODE2(0);
@@ -25,8 +28,27 @@ OdeLibrary::~OdeLibrary() {
 
 // ---------------------------------------------------------------------------------- config
 
+namespace {
+
+// Bodies need a size and a mass (ODE aborts on a zero mass), and no value may be so large that
+// the simulation's arithmetic overflows (a field 1e308 m long).
+void check_field_value(const std::string& key, double value, const SourceLocation& where) {
+  static const std::set<std::string> positive = {
+      "length", "width", "goal_width", "ball_radius", "ball_mass", "robot_radius", "robot_mass"};
+  static const std::set<std::string> lengths = {"length", "width", "goal_width", "goal_depth"};
+  if (positive.count(key) && !(value > 0))
+    throw InputError(where, "'" + key + "' must be a finite number > 0");
+  if (!(value >= 0)) throw InputError(where, "'" + key + "' must be a finite number ≥ 0");
+  if (lengths.count(key) && value > 1000)
+    throw InputError(where, "'" + key + "' must be at most 1000 m");
+  if (value > 1e6) throw InputError(where, "'" + key + "' must be at most 1e6");
+}
+
+}  // namespace
+
 FieldConfig load_field_config(const std::string& path) {
   FieldConfig c;
+  std::map<std::string, int> lines;  // key → its line, for the checks between keys
   const YAML::Node root = analysis::load_yaml_file(path).root;
   if (!root.IsMap())
     throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
@@ -92,12 +114,14 @@ FieldConfig load_field_config(const std::string& path) {
                                          "obstacles, quickstep_iterations");
     }
     *it->second = analysis::scalar_double(path, kv.second, "'" + key + "'");
-    if (!(std::isfinite(*it->second)) || (*it->second < 0))
-      throw InputError({path, line}, "'" + key + "' must be a finite number ≥ 0");
+    lines[key] = line;
+    check_field_value(key, *it->second, {path, line});
   }
-  if (!(c.step > 0 && c.step <= 0.01)) throw InputError({path, 0}, "'step' must be in (0, 0.01] s");
+  auto at = [&](const std::string& key) { return SourceLocation{path, lines[key]}; };
+  if (!(c.step > 0 && c.step <= 0.01))
+    throw InputError(at("step"), "'step' must be in (0, 0.01] s");
   if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
-    throw InputError({path, 0}, "'zone_near' must be in (0, length/2)");
+    throw InputError(at("zone_near"), "'zone_near' must be in (0, length/2)");
   return c;
 }
 

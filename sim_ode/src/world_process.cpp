@@ -14,6 +14,7 @@
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/scenario.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/liveness.hpp"
 #include "tasknet/comm/participant_options.hpp"
@@ -482,11 +483,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
     else if (o.mode == "realtime")
       o.factor = 1;
     else if (o.mode.rfind("factor:", 0) == 0) {
-      try {
-        o.factor = std::stod(o.mode.substr(7));
-      } catch (const std::exception&) {
-        o.factor = -1;
-      }
+      o.factor = analysis::parse_double(o.mode.substr(7)).value_or(-1);
       if (!(o.factor > 0))
         throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
     } else {

@@ -67,6 +67,29 @@ TEST(Expression, RejectsMalformedInputWithPosition) {
       "--measure: error: in expression 'CatchBall' at column 1: unknown place 'CatchBall'");
 }
 
+TEST(Expression, DeepNestingAndHugeExpressionsAreRefusedNotAStackOverflow) {
+  // 10,000 parentheses or 100,000 '!' used to overflow the stack (exit 139).
+  const std::string parens = std::string(10000, '(') + "BallOppGoal" + std::string(10000, ')');
+  expect_error(parens, "--measure: error: in expression '" + std::string(77, '(') +
+                           "...' at column 202: nested more than 200 levels deep");
+  const std::string nots = std::string(100000, '!') + "BallOppGoal";
+  expect_error(nots, "--measure: error: in expression '" + std::string(77, '!') +
+                         "...' at column 202: nested more than 200 levels deep");
+  expect_error(std::string(100000, '-') + "#queue > 0",
+               "--measure: error: in expression '" + std::string(77, '-') +
+                   "...' at column 202: nested more than 200 levels deep");
+  std::string sum = "#queue";
+  for (int i = 0; i < 20000; ++i) sum += "+#queue";
+  expect_error(sum + " > 0", "--measure: error: in expression '" + sum.substr(0, 77) +
+                                 "...' at column 70001: more than 10000 terms; split the measure");
+  // Within the limits both are fine: 200 levels, 10,000 terms.
+  const Net net = testing::net_from_yaml(kNet);
+  EXPECT_EQ(eval(std::string(199, '(') + "#queue" + std::string(199, ')'), net), 3);
+  std::string fine = "#queue";
+  for (int i = 1; i < 10000; ++i) fine += "+#queue";
+  EXPECT_EQ(eval(fine, net), 30000);
+}
+
 TEST(Measure, ParsesKindsAndRejectsNumbersAsConditions) {
   const Net net = testing::net_from_yaml(kNet);
   EXPECT_EQ(parse_measure_assignment("g=BallOppGoal", net).kind, MeasureKind::kProbability);

@@ -11,7 +11,7 @@ namespace tasknet::runtime::cli {
 void add_launch_commands(CLI::App& app, CommandContext& ctx) {
   {
     auto o = std::make_shared<LaunchOptions>();
-    auto loss = std::make_shared<double>(-1);
+    auto loss = std::make_shared<double>(0);
     CLI::App* sub = app.add_subcommand("launch",
                                        "Run a team on this machine: tasknet-sim and one "
                                        "tasknet-robot per robot, supervised, with results");
@@ -28,8 +28,9 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--world", o->world, "gspn or ode")->capture_default_str();
     sub->add_option("--field", o->field, "ODE field file");
     sub->add_option("--episodes", o->episodes, "Episodes to run")->capture_default_str();
-    sub->add_option("--loss", *loss,
-                    "Message loss probability p (the model's comm.loss and the robots' injector)");
+    auto* loss_option = sub->add_option(
+        "--loss", *loss,
+        "Message loss probability p (the model's comm.loss and the robots' injector)");
     sub->add_option("--delay", o->delay,
                     "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
     sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
@@ -62,10 +63,10 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
                   "Run even when the ODE field computes no predicate the plan or a measure reads "
                   "(it would keep "
                   "its initial value)");
-    sub->callback([o, loss, stall, stall_option, &ctx] {
+    sub->callback([o, loss, loss_option, stall, stall_option, &ctx] {
       if (stall_option->count() > 0) o->stall_time = *stall;
-      ctx.run = [o, loss, &ctx] {
-        if (*loss >= 0) o->loss = *loss;
+      if (loss_option->count() > 0) o->loss = *loss;  // checked, NaN included, by the launch
+      ctx.run = [o, &ctx] {
         const LaunchReport r = launch_point(*o, ctx.interrupted);
         const auto& measures = r.point.value("measures", nlohmann::json::object());
         for (const auto& [name, m] : measures.items()) {

@@ -27,8 +27,11 @@ struct Experiment {
   LaunchOptions base;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep;  // key → values
   std::map<std::string, int> sweep_lines;                               // key → its line
+  int sweep_line = 0;
   std::string out;
 };
+
+constexpr int kMaxPoints = 10000;
 
 Experiment read_experiment(const std::string& path) {
   const YAML::Node root = analysis::load_yaml_file(path).root;
@@ -92,6 +95,7 @@ Experiment read_experiment(const std::string& path) {
     } else if (key == "sweep") {
       if (!v.IsMap())
         throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
+      x.sweep_line = line;
       for (const auto& p : v) {
         if (!p.second.IsSequence() || p.second.size() == 0)
           throw InputError({path, p.first.Mark().line + 1},
@@ -112,6 +116,13 @@ Experiment read_experiment(const std::string& path) {
   }
   if (!have_format)
     throw InputError({path, 1}, "the experiment needs 'format: tasknet-experiment/1'");
+  // The points are built in memory before any runs: a sweep of billions would never start.
+  double points = 1;
+  for (const auto& [key, values] : x.sweep) points *= static_cast<double>(values.size());
+  if (points > kMaxPoints)
+    throw InputError({path, x.sweep_line}, "the sweep has " + analysis::format_double(points) +
+                                               " points; at most " + std::to_string(kMaxPoints) +
+                                               " (split it into several experiments)");
   if (x.base.scenario.empty()) throw InputError({path, 1}, "the experiment needs 'scenario'");
   if (x.out.empty()) x.out = (base / (fs::path(path).stem().string() + ".results")).string();
   return x;

@@ -26,7 +26,9 @@ struct Scenario {
       template_of;                       // instance model name → the model it was made from
   std::vector<std::string> model_files;  // the model files read (variants applied)
   std::vector<std::pair<std::string, std::string>> measures;  // name, definition
-  std::vector<double> times;                                  // default transient grid
+  // Where expressions were written, for their errors: "measures.NAME", "episodes.start", ...
+  std::map<std::string, SourceLocation> written_at;
+  std::vector<double> times;  // default transient grid
   // Episodes of runs and of the data collection experiment (§7.1): conditions on predicates.
   struct Episodes {
     std::string start;                 // a condition; empty: any state

@@ -1,0 +1,6 @@
+format: tasknet-experiment/1
+scenario: ../../../../configs/thesis/pass.yaml
+world: gspn
+episodes: 3
+sweep:
+  loss: [0, 2]

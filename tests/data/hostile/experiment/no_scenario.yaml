@@ -1,0 +1,2 @@
+format: tasknet-experiment/1
+world: gspn

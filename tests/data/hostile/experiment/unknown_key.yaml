@@ -1,0 +1,5 @@
+format: tasknet-experiment/1
+scenario: ../../../../configs/thesis/pass.yaml
+world: gspn
+episodes: 3
+episdoes: 3

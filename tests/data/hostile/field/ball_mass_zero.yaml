@@ -1,0 +1,1 @@
+ball_mass: 0

@@ -1,0 +1,1 @@
+see_range: -1

@@ -1,0 +1,1 @@
+kick_speed: 0.1abc

@@ -1,0 +1,1 @@
+This is not a model at all, but a long line of prose that goes on and on.

@@ -1,0 +1,4 @@
+format: tasknet-models/1
+models:
+  - name: R1Go
+    kind: behaviour

@@ -1,0 +1,2 @@
+format: tasknet-net/1
+places: {}

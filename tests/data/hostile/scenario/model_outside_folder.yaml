@@ -1,0 +1,2 @@
+format: tasknet-scenario/1
+models: [../../../../../../../../etc/passwd]

@@ -1,0 +1,139 @@
+// The hostile-input corpus: malformed, oversized and malicious scenario, model, net, field,
+// experiment and trace files, each given to the `tasknet` command a user would run on it. Every
+// one must be refused with its file:line and the exact message in NAME.expected ({file} stands for
+// the file's path, {dir} for its folder), with a documented exit status, within 1 s and 100 MB,
+// leaving nothing behind.
+//
+// tests/data/bad holds the nets (also read by the analysis unit tests); tests/data/hostile/KIND the
+// rest (a folder inside holds files the cases refer to).
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/process.hpp"
+
+namespace tasknet {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kData = fs::path(TASKNET_SOURCE_DIR) / "tests" / "data";
+const std::string kPass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+
+struct Case {
+  std::string kind;  // net, scenario, model, field, experiment, trace
+  fs::path file;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.kind << " " << c.file.filename().string();
+}
+
+std::vector<Case> corpus() {
+  std::vector<Case> out;
+  auto add = [&](const std::string& kind, const fs::path& dir) {
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file() && e.path().extension() != ".expected")
+        out.push_back({kind, fs::canonical(e.path())});
+  };
+  add("net", kData / "bad");
+  for (const char* kind : {"scenario", "model", "field", "experiment", "trace"})
+    add(kind, kData / "hostile" / kind);
+  std::sort(out.begin(), out.end(), [](const Case& a, const Case& b) {
+    return std::tie(a.kind, a.file) < std::tie(b.kind, b.file);
+  });
+  return out;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+// The command a user would run on the file; `work` is an empty directory of the test's own.
+std::vector<std::string> command_for(const Case& c, const fs::path& work) {
+  const std::string file = c.file.string();
+  if (c.kind == "net" || c.kind == "scenario") return {TASKNET_BINARY, "analyse", file};
+  if (c.kind == "model") {
+    // The model beside a scenario that names it (a model outside the scenario's folder is
+    // reported without its content, so the case would not test the model reader).
+    const fs::path scenario = work / "scenario.yaml";
+    fs::copy_file(c.file, work / c.file.filename());
+    std::ofstream(scenario) << "format: tasknet-scenario/1\nmodels: [" << c.file.filename().string()
+                            << "]\nbase: M\n";
+    return {TASKNET_BINARY, "analyse", scenario.string()};
+  }
+  if (c.kind == "field")
+    return {TASKNET_BINARY,         "launch", kPass, "--world", "ode", "--field", file, "--out",
+            (work / "run").string()};
+  if (c.kind == "experiment")
+    return {TASKNET_BINARY, "experiment", file, "--out", (work / "sweep").string()};
+  return {TASKNET_BINARY, "trace", "check", file, "--scenario", kPass};
+}
+
+class HostileInput : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HostileInput, IsRefusedWithItsFileAndLineQuicklyAndLeavesNothing) {
+  const Case& c = GetParam();
+  const fs::path work =
+      testing::fresh_directory("hostile-" + c.kind + "-" + c.file.stem().string());
+  // A model is read from its copy in `work` (see command_for).
+  const fs::path shown = c.kind == "model" ? work / c.file.filename() : c.file;
+  std::string expected = trimmed(slurp(c.file.string() + ".expected"));
+  ASSERT_FALSE(expected.empty()) << "no " << c.file << ".expected";
+  for (std::size_t at; (at = expected.find("{file}")) != std::string::npos;)
+    expected.replace(at, 6, shown.string());
+  for (std::size_t at; (at = expected.find("{dir}")) != std::string::npos;)
+    expected.replace(at, 5, shown.parent_path().string());
+  const auto start = std::chrono::steady_clock::now();
+  const testing::ProcessResult r =
+      testing::run_process(command_for(c, work), std::chrono::seconds(20));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rusage usage{};
+  ::getrusage(RUSAGE_CHILDREN, &usage);  // this test's only child: its peak resident memory
+
+  EXPECT_FALSE(r.timed_out);
+  // 1 (bad input), 2 (bad command line) or 3 (could not complete) — never a signal (≥ 128).
+  EXPECT_TRUE(r.exit_code >= 1 && r.exit_code <= 3) << "exit " << r.exit_code << "\n" << r.err;
+  // The diagnostic is the first line on stderr (a hint may follow).
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), expected) << r.err;
+  EXPECT_LE(seconds, 1.0);
+  EXPECT_LE(usage.ru_maxrss, 100 * 1024) << "peak resident kB";  // ru_maxrss is in kB
+  // Nothing half-written: no run or sweep directory with results in it.
+  EXPECT_FALSE(fs::exists(work / "run" / "results.json"));
+  EXPECT_FALSE(fs::exists(work / "run" / "config.json"));
+  EXPECT_FALSE(fs::exists(work / "sweep" / "results.json"));
+  fs::remove_all(work);
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, HostileInput, ::testing::ValuesIn(corpus()), [](const auto& info) {
+  std::string name = info.param.kind + "_" + info.param.file.filename().string();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return name;
+});
+
+TEST(HostileInputCorpus, HasAtLeastSixtyFilesOfEveryKind) {
+  const std::vector<Case> all = corpus();
+  EXPECT_GE(all.size(), 60u);
+  for (const char* kind : {"net", "scenario", "model", "field", "experiment", "trace"})
+    EXPECT_GE(std::count_if(all.begin(), all.end(), [&](const Case& c) { return c.kind == kind; }),
+              5)
+        << kind;
+}
+
+}  // namespace
+}  // namespace tasknet
