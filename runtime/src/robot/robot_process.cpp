@@ -391,7 +391,8 @@ class RobotProcess {
 int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
   RobotOptions o;
   CLI::App app{
-      "tasknet-robot: one robot of a scenario, executing its plan net over DDS (DESIGN.md §4)"};
+      "tasknet-robot: one robot of a scenario, executing its plan net over DDS "
+      "(docs/execution.md)"};
   app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
   app.add_option("--robot", o.robot, "This robot's tag (one of the scenario's robots, e.g. R2)")
       ->required();

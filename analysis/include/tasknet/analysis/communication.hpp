@@ -1,5 +1,5 @@
 #pragma once
-// Communication models (§4.3, with the intended behaviour fixed by DESIGN.md §2) and the single
+// Communication models (§4.3, with the behaviour docs/comm.md fixes) and the single
 // mapping between the runtime's fault injector and the model's rates.
 
 #include <map>

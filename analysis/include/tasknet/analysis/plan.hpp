@@ -1,5 +1,5 @@
 #pragma once
-// What one robot executes of a scenario's expanded net (thesis ch. 6; DESIGN.md §4): the same
+// What one robot executes of a scenario's expanded net (thesis ch. 6; docs/execution.md): the same
 // net the analyser solves, with each element given an owner.
 //   - the robot's own immediate transitions: those of its tasks and communication actions, and
 //     those of team-level tasks (tasks named for no robot, replicated in every robot);

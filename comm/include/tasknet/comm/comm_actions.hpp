@@ -1,5 +1,5 @@
 #pragma once
-// The communication actions of one robot (§4.3 with DESIGN.md §2): Send_<msg> hands one message
+// The communication actions of one robot (§4.3; docs/comm.md): Send_<msg> hands one message
 // per activation to the network, through the fault injector; Recv_<msg> makes the robot listen,
 // and a message arriving (at its delivery time, in simulated time) while nobody listens is
 // discarded and counted. Malformed messages are rejected, counted and reported, never trusted.

@@ -1,5 +1,5 @@
 #pragma once
-// tasknet-robot: one robot of a scenario as a process (DESIGN.md §4). It builds the scenario's
+// tasknet-robot: one robot of a scenario as a process (docs/execution.md). It builds the scenario's
 // expanded net with the analyser's code, keeps its own part of it (PlanProgram) and executes it
 // against the world's predicates, its perception filters and its communication actions; it
 // acknowledges every world update once its plan has settled, so the world can run in lockstep.

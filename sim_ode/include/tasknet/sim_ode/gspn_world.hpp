@@ -1,5 +1,5 @@
 #pragma once
-// The GSPN world (DESIGN.md §4): world predicates evolve by firing the environment and action
+// The GSPN world (docs/world.md): world predicates evolve by firing the environment and action
 // models of the scenario's expanded net — exponential clocks in simulated time, action
 // transitions enabled while a robot runs that action — as a seeded discrete-event simulation.
 // Robots' plans, perception filters and the network are not the world's; the world only sees
