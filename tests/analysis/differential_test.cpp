@@ -1,0 +1,407 @@
+// A differential test that keeps catching analysis bugs: small random GSPNs (exponential
+// transitions with single and infinite servers, immediate transitions with weights and
+// priorities, inhibitor and test arcs, multiplicities) solved by TaskNet and by a dense solver
+// written here from the definitions of App. B alone:
+//   - a marking is vanishing when an immediate transition is enabled; then only the enabled
+//     immediates of the highest priority fire, each with probability weight / Σ weights;
+//   - a tangible marking's exponential transitions race, rate λ (single server) or λ·degree
+//     (infinite server), and the marking reached is resolved through the vanishing ones;
+//   - the CTMC over the tangible markings is solved densely: transients by uniformization,
+//     the long-run distribution as the limit of the uniformized chain's powers (repeated
+//     squaring), throughputs as expected firings per unit time.
+// Both must agree to 1e-9 on state counts, long-run and transient measures. The seed is printed on
+// failure (TASKNET_DIFFERENTIAL_SEED=S reruns one net).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+constexpr int kNets = 200;
+constexpr std::size_t kMaxTangible = 60;
+constexpr long kMaxTokens = 12;
+const std::vector<double> kTimes = {0.5, 2.0};
+
+// ------------------------------------------------------------------ the random net
+
+struct Arc {
+  int place;
+  long weight;
+};
+
+struct RandomTransition {
+  bool immediate = false;
+  double rate = 1;  // exponential: rate; immediate: weight
+  int priority = 1;
+  bool infinite = false;
+  std::vector<Arc> in, out, inhibit, test;
+};
+
+struct RandomNet {
+  std::vector<long> initial;
+  std::vector<RandomTransition> transitions;
+};
+
+RandomNet generate(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  auto chance = [&](double p) { return std::bernoulli_distribution(p)(rng); };
+  auto real = [&](double lo, double hi) {
+    // Values on a grid of 1/4 so that the YAML text holds them exactly.
+    return lo + 0.25 * std::uniform_int_distribution<int>(0, static_cast<int>((hi - lo) * 4))(rng);
+  };
+  RandomNet net;
+  const int places = uniform(2, 5);
+  for (int p = 0; p < places; ++p) net.initial.push_back(uniform(0, 2));
+  const int transitions = uniform(2, 6);
+  for (int t = 0; t < transitions; ++t) {
+    RandomTransition tr;
+    tr.immediate = chance(0.35);
+    tr.rate = real(0.5, 3);
+    if (tr.immediate) tr.priority = uniform(1, 2);
+    std::set<int> used;
+    const int inputs = uniform(tr.immediate ? 1 : 0, 2);  // an immediate source would loop
+    for (int i = 0; i < inputs; ++i) {
+      const int p = uniform(0, places - 1);
+      if (used.insert(p).second) tr.in.push_back({p, uniform(1, 2)});
+    }
+    tr.infinite = !tr.immediate && !tr.in.empty() && chance(0.3);
+    const int outputs = uniform(0, 2);
+    for (int i = 0; i < outputs; ++i) tr.out.push_back({uniform(0, places - 1), uniform(1, 2)});
+    if (chance(0.35)) {
+      const int p = uniform(0, places - 1);
+      if (used.insert(p).second) tr.inhibit.push_back({p, uniform(1, 3)});
+    }
+    if (chance(0.2)) {
+      const int p = uniform(0, places - 1);
+      if (used.insert(p).second) tr.test.push_back({p, 1});
+    }
+    net.transitions.push_back(tr);
+  }
+  return net;
+}
+
+std::string to_yaml(const RandomNet& net) {
+  std::ostringstream y;
+  auto arcs = [&](const char* key, const std::vector<Arc>& list) {
+    if (list.empty()) return;
+    std::map<int, long> merged;  // two output arcs to one place are one of the summed weight
+    for (const Arc& a : list) merged[a.place] += a.weight;
+    y << ", " << key << ": {";
+    bool first = true;
+    for (const auto& [p, w] : merged) {
+      y << (first ? "" : ", ") << "p" << p << ": " << w;
+      first = false;
+    }
+    y << "}";
+  };
+  y << "places:\n";
+  for (std::size_t p = 0; p < net.initial.size(); ++p)
+    y << "  p" << p << ": " << net.initial[p] << "\n";
+  y << "transitions:\n";
+  for (std::size_t t = 0; t < net.transitions.size(); ++t) {
+    const RandomTransition& tr = net.transitions[t];
+    y << "  t" << t << ": {";
+    if (tr.immediate)
+      y << "weight: " << tr.rate << ", priority: " << tr.priority;
+    else
+      y << "rate: " << tr.rate << (tr.infinite ? ", server: infinite" : "");
+    arcs("in", tr.in);
+    arcs("out", tr.out);
+    arcs("inhibit", tr.inhibit);
+    arcs("test", tr.test);
+    y << "}\n";
+  }
+  return y.str();
+}
+
+// ------------------------------------------------------------------ the dense solver
+
+using State = std::vector<long>;
+
+long degree(const RandomTransition& t, const State& m) {
+  for (const Arc& a : t.inhibit)
+    if (m[a.place] >= a.weight) return 0;
+  for (const Arc& a : t.test)
+    if (m[a.place] < a.weight) return 0;
+  if (t.in.empty()) return 1;
+  long d = std::numeric_limits<long>::max();
+  for (const Arc& a : t.in) d = std::min(d, m[a.place] / a.weight);
+  return d;
+}
+
+State fire(const RandomTransition& t, State m) {
+  for (const Arc& a : t.in) m[a.place] -= a.weight;
+  for (const Arc& a : t.out) m[a.place] += a.weight;
+  return m;
+}
+
+struct Resolution {
+  std::map<State, double> tangible;  // where the zero-time passage ends, with probability
+  std::vector<double> firings;       // expected firings of each transition on the way
+};
+
+// Thrown when the net leaves what the dense solver handles (a vanishing cycle, too many tokens
+// or markings): the net is then not compared.
+struct Unsuitable {};
+
+class Dense {
+ public:
+  explicit Dense(const RandomNet& net) : net_(net) {}
+
+  bool vanishing(const State& m) const {
+    for (const auto& t : net_.transitions)
+      if (t.immediate && degree(t, m) > 0) return true;
+    return false;
+  }
+
+  const Resolution& resolve(const State& m) {
+    if (auto it = memo_.find(m); it != memo_.end()) return it->second;
+    for (long k : m)
+      if (k > kMaxTokens) throw Unsuitable{};
+    if (!on_path_.insert(m).second) throw Unsuitable{};  // a vanishing cycle
+    Resolution r;
+    r.firings.assign(net_.transitions.size(), 0);
+    if (!vanishing(m)) {
+      r.tangible[m] = 1;
+    } else {
+      int top = 0;
+      double total = 0;
+      for (const auto& t : net_.transitions)
+        if (t.immediate && degree(t, m) > 0) top = std::max(top, t.priority);
+      for (const auto& t : net_.transitions)
+        if (t.immediate && t.priority == top && degree(t, m) > 0) total += t.rate;
+      for (std::size_t i = 0; i < net_.transitions.size(); ++i) {
+        const auto& t = net_.transitions[i];
+        if (!t.immediate || t.priority != top || degree(t, m) == 0) continue;
+        const double p = t.rate / total;
+        const Resolution next = resolve(fire(t, m));  // a copy: memo_ may rehash
+        for (const auto& [s, q] : next.tangible) r.tangible[s] += p * q;
+        for (std::size_t k = 0; k < r.firings.size(); ++k) r.firings[k] += p * next.firings[k];
+        r.firings[i] += p;
+      }
+    }
+    on_path_.erase(m);
+    return memo_.emplace(m, std::move(r)).first->second;
+  }
+
+  // Builds the CTMC over the tangible markings reachable from the initial marking.
+  void explore() {
+    const Resolution start = resolve(net_.initial);
+    std::vector<State> queue;
+    for (const auto& [s, p] : start.tangible) queue.push_back(s);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const State s = queue[head];
+      if (index_.count(s)) continue;
+      index_[s] = states_.size();
+      states_.push_back(s);
+      if (states_.size() > kMaxTangible) throw Unsuitable{};
+      for (const auto& t : net_.transitions) {
+        if (t.immediate || degree(t, s) == 0) continue;
+        for (const auto& [next, q] : resolve(fire(t, s)).tangible)
+          if (!index_.count(next)) queue.push_back(next);
+      }
+    }
+    const std::size_t n = states_.size();
+    q_.assign(n, std::vector<double>(n, 0));
+    firing_rate_.assign(n, std::vector<double>(net_.transitions.size(), 0));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = 0; k < net_.transitions.size(); ++k) {
+        const auto& t = net_.transitions[k];
+        const long d = degree(t, states_[i]);
+        if (t.immediate || d == 0) continue;
+        const double rate = t.infinite ? t.rate * static_cast<double>(d) : t.rate;
+        firing_rate_[i][k] += rate;
+        const Resolution& r = resolve(fire(t, states_[i]));
+        for (std::size_t u = 0; u < r.firings.size(); ++u)
+          firing_rate_[i][u] += rate * r.firings[u];
+        for (const auto& [next, p] : r.tangible)
+          if (index_.at(next) != i) q_[i][index_.at(next)] += rate * p;
+      }
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i) q_[i][i] -= q_[i][j];
+    }
+    initial_.assign(n, 0);
+    for (const auto& [s, p] : start.tangible) initial_[index_.at(s)] += p;
+  }
+
+  std::size_t size() const { return states_.size(); }
+  const State& state(std::size_t i) const { return states_[i]; }
+  double firing_rate(std::size_t i, std::size_t t) const { return firing_rate_[i][t]; }
+
+  // The distribution at time t (uniformization, truncated far below 1e-9).
+  std::vector<double> transient(double t) const {
+    const std::size_t n = size();
+    const double lambda = uniformization_rate();
+    const auto p = uniformized(lambda);
+    std::vector<double> term = initial_, sum(n, 0);
+    double weight = std::exp(-lambda * t), mass = 0;
+    for (int k = 0; mass < 1 - 1e-15 && k < 100000; ++k) {
+      if (k > 0) {
+        weight *= lambda * t / k;
+        term = multiply(term, p);
+      }
+      for (std::size_t i = 0; i < n; ++i) sum[i] += weight * term[i];
+      mass += weight;
+    }
+    return sum;
+  }
+
+  // lim π(t): the uniformized chain is aperiodic (every state keeps a self-loop), so its powers
+  // converge; squaring reaches P^(2^k). Each row is renormalised after a squaring: a rounding
+  // loss of 1e-16 per step, raised to the power 2^k, would otherwise drain the mass.
+  std::vector<double> long_run() const {
+    auto p = uniformized(uniformization_rate());
+    for (int k = 0; k < 64; ++k) {
+      auto next = square(p);
+      double change = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        double row = 0;
+        for (double v : next[i]) row += v;
+        for (std::size_t j = 0; j < p.size(); ++j) {
+          next[i][j] /= row;
+          change = std::max(change, std::abs(next[i][j] - p[i][j]));
+        }
+      }
+      p = std::move(next);
+      if (change < 1e-14) break;
+    }
+    return multiply(initial_, p);
+  }
+
+ private:
+  using Matrix = std::vector<std::vector<double>>;
+
+  double uniformization_rate() const {
+    double most = 0;
+    for (std::size_t i = 0; i < size(); ++i) most = std::max(most, -q_[i][i]);
+    return most > 0 ? 1.25 * most : 1.0;
+  }
+  Matrix uniformized(double lambda) const {
+    Matrix p = q_;
+    for (std::size_t i = 0; i < size(); ++i) {
+      for (double& v : p[i]) v /= lambda;
+      p[i][i] += 1;
+    }
+    return p;
+  }
+  static std::vector<double> multiply(const std::vector<double>& v, const Matrix& m) {
+    std::vector<double> out(v.size(), 0);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] != 0)
+        for (std::size_t j = 0; j < v.size(); ++j) out[j] += v[i] * m[i][j];
+    return out;
+  }
+  static Matrix square(const Matrix& m) {
+    const std::size_t n = m.size();
+    Matrix out(n, std::vector<double>(n, 0));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < n; ++k)
+        if (m[i][k] != 0)
+          for (std::size_t j = 0; j < n; ++j) out[i][j] += m[i][k] * m[k][j];
+    return out;
+  }
+
+  const RandomNet& net_;
+  std::map<State, Resolution> memo_;
+  std::set<State> on_path_;
+  std::map<State, std::size_t> index_;
+  std::vector<State> states_;
+  Matrix q_;
+  std::vector<std::vector<double>> firing_rate_;
+  std::vector<double> initial_;
+};
+
+// ------------------------------------------------------------------ the comparison
+
+// The measures compared: E[#p0], P(#p1 ≥ 1) (a condition), and the throughput of every transition.
+struct Expected {
+  double tokens, marked;
+  std::vector<double> throughput;
+};
+
+Expected evaluate(const Dense& d, const std::vector<double>& pi, std::size_t transitions) {
+  Expected e{0, 0, std::vector<double>(transitions, 0)};
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    e.tokens += pi[i] * static_cast<double>(d.state(i)[0]);
+    e.marked += pi[i] * (d.state(i)[1] >= 1 ? 1 : 0);
+    for (std::size_t t = 0; t < transitions; ++t) e.throughput[t] += pi[i] * d.firing_rate(i, t);
+  }
+  return e;
+}
+
+// Values up to about 10 (tokens, rates): agreement to 1e-9 relative to max(1, |value|).
+void expect_close(double tasknet, double dense, const std::string& what) {
+  EXPECT_NEAR(tasknet, dense, 1e-9 * std::max(1.0, std::abs(dense))) << what;
+}
+
+// Compares one net; false when the net is not one the dense solver handles.
+bool compare(std::uint64_t seed) {
+  const RandomNet random = generate(seed);
+  Dense dense(random);
+  try {
+    dense.explore();
+  } catch (const Unsuitable&) {
+    return false;
+  }
+  const std::string yaml = to_yaml(random);
+  SCOPED_TRACE("seed " + std::to_string(seed) +
+               " (TASKNET_DIFFERENTIAL_SEED=" + std::to_string(seed) + ")\n" + yaml);
+  const Net net = testing::net_from_yaml(yaml);
+  std::vector<std::string> measures = {"tokens=E[#p0]", "marked=#p1 >= 1"};
+  for (std::size_t t = 0; t < random.transitions.size(); ++t)
+    measures.push_back("x" + std::to_string(t) + "=T(t" + std::to_string(t) + ")");
+  const AnalysisResult r = testing::run(net, measures, kTimes);
+  EXPECT_TRUE(r.ctmc_error.empty()) << r.ctmc_error;
+  if (!r.chain) return true;
+  EXPECT_EQ(r.chain->size(), dense.size());
+  auto check = [&](const Expected& e, auto value_of, const std::string& when) {
+    expect_close(value_of(testing::measure(r, "tokens")), e.tokens, "E[#p0] " + when);
+    expect_close(value_of(testing::measure(r, "marked")), e.marked, "P(#p1>=1) " + when);
+    for (std::size_t t = 0; t < random.transitions.size(); ++t)
+      expect_close(value_of(testing::measure(r, "x" + std::to_string(t))), e.throughput[t],
+                   "T(t" + std::to_string(t) + ") " + when);
+  };
+  check(
+      evaluate(dense, dense.long_run(), random.transitions.size()),
+      [](const MeasureResult& m) { return m.steady.at(0); }, "in the long run");
+  for (std::size_t k = 0; k < kTimes.size(); ++k)
+    check(
+        evaluate(dense, dense.transient(kTimes[k]), random.transitions.size()),
+        [k](const MeasureResult& m) { return m.transient.at(0).at(k); },
+        "at t=" + std::to_string(kTimes[k]));
+  return true;
+}
+
+TEST(Differential, TwoHundredRandomGspnsAgreeWithADenseSolverToOneInABillion) {
+  if (const char* one = std::getenv("TASKNET_DIFFERENTIAL_SEED")) {
+    EXPECT_TRUE(compare(std::strtoull(one, nullptr, 10))) << "the dense solver cannot take it";
+    return;
+  }
+  int compared = 0, immediates = 0, inhibitors = 0;
+  for (std::uint64_t seed = 1; compared < kNets && seed < 100000; ++seed) {
+    if (!compare(seed)) continue;
+    ++compared;
+    const RandomNet n = generate(seed);
+    for (const auto& t : n.transitions) {
+      immediates += t.immediate;
+      inhibitors += !t.inhibit.empty();
+    }
+    if (HasFailure()) break;  // the first failing net, with its seed, is enough to read
+  }
+  EXPECT_EQ(compared, kNets);
+  // The nets exercise what they are meant to.
+  EXPECT_GT(immediates, kNets / 2);
+  EXPECT_GT(inhibitors, kNets / 2);
+}
+
+}  // namespace
+}  // namespace tasknet::analysis
