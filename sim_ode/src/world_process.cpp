@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <thread>
 
 #include "tasknet/analysis/diagnostic.hpp"
@@ -61,7 +62,7 @@ struct SimOptions {
 // A JSON Lines trace of the world (same envelope as the robots', docs/trace-format.md).
 class WorldTrace {
  public:
-  explicit WorldTrace(const std::string& path) {
+  explicit WorldTrace(const std::string& path) : path_(path) {
     if (path.empty()) return;
     file_ = std::fopen(path.c_str(), "w");
     if (!file_)
@@ -76,11 +77,13 @@ class WorldTrace {
     json line = {{"t", t}, {"ev", ev}, {"process", "world"}, {"episode", episode}, {"tick", tick}};
     for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
     const std::string text = line.dump() + "\n";
-    std::fwrite(text.data(), 1, text.size(), file_);
-    std::fflush(file_);
+    // A full disk must stop the run, not cut the trace short unnoticed.
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+      throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
   }
 
  private:
+  std::string path_;
   std::FILE* file_ = nullptr;
 };
 
@@ -382,8 +385,10 @@ class WorldProcess {
         shares[net_.measures[i].name] = shares_[i] / t;
     json line = {{"episode", episode_}, {"end", end},           {"time", t},
                  {"ticks", tick_},      {"measures", measures}, {"time_share", shares}};
-    std::printf("%s\n", line.dump().c_str());
-    std::fflush(stdout);
+    // The episode lines are the run's results (the launcher reads them): a failed write stops it.
+    if (std::printf("%s\n", line.dump().c_str()) < 0 || std::fflush(stdout) != 0)
+      throw std::runtime_error(std::string("cannot write the episode line: ") +
+                               std::strerror(errno));
     trace_.write(t, "episode", episode_, tick_, {{"action", "end"}, {"detail", end}});
     send_control(1, t, end);
     return end;

@@ -157,6 +157,71 @@ TEST(RobotProcesses, ThePassSucceedsWhenTheMessageGetsThrough) {
   expect_traces_check(run);
 }
 
+// A trace checked against another scenario says so (not 100 marking differences); a trace whose
+// process never wrote its 'stop' line is valid as far as it goes but not called "ok".
+TEST(RobotProcesses, TraceCheckNamesTheScenarioATraceWasRecordedWith) {
+  const TeamRun run = run_pass("check", 128, 2, {"--loss", "0"});
+  ASSERT_EQ(run.world_status, 0) << run.world_err;
+  const std::string trace = (run.dir / "R1.jsonl").string();
+  const std::string soccer =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  const auto other =
+      testing::run_process({TASKNET_BINARY, "trace", "check", trace, "--scenario", soccer}, 60s);
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_EQ(other.err, trace + ":1: error: the trace was recorded with scenario 'pass' (" + kPass +
+                           "), not 'coordinated_soccer'; check it with --scenario " + kPass + "\n");
+  const auto overrides = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", trace, "--scenario", kPass, "--set", "comm.loss=0.3"},
+      60s);
+  EXPECT_EQ(overrides.exit_code, 1);
+  EXPECT_EQ(
+      overrides.err,
+      trace + ":1: error: the trace was recorded with other overrides; check it with no --set\n");
+
+  const auto whole =
+      testing::run_process({TASKNET_BINARY, "trace", "check", trace, "--scenario", kPass}, 60s);
+  EXPECT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_NE(whole.out.find(": ok — "), std::string::npos) << whole.out;
+  // The same trace without its last line ('stop').
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(trace);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_NE(lines.back().find("\"ev\":\"stop\""), std::string::npos) << lines.back();
+  const std::string cut = (run.dir / "R1-cut.jsonl").string();
+  {
+    std::ofstream out(cut);
+    for (std::size_t i = 0; i + 1 < lines.size(); ++i) out << lines[i] << "\n";
+  }
+  const auto incomplete =
+      testing::run_process({TASKNET_BINARY, "trace", "check", cut, "--scenario", kPass}, 60s);
+  EXPECT_EQ(incomplete.exit_code, 0) << incomplete.err;
+  EXPECT_NE(incomplete.out.find(cut + ": valid but incomplete — "), std::string::npos)
+      << incomplete.out;
+  EXPECT_NE(incomplete.out.find("it has no 'stop' line (the process was killed or still runs)"),
+            std::string::npos)
+      << incomplete.out;
+}
+
+// A full disk (/dev/full refuses every write) stops a robot and the world with the reason, exit 4,
+// instead of a trace cut short unnoticed.
+TEST(RobotProcesses, AFullDiskStopsTheRunWithAClearError) {
+  const auto robot = testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1",
+                                           "--domain", "124", "--trace", "/dev/full"},
+                                          30s);
+  EXPECT_EQ(robot.exit_code, 4);
+  EXPECT_NE(robot.err.find("cannot write the trace /dev/full: No space left on device"),
+            std::string::npos)
+      << robot.err;
+  const auto world = testing::run_process(
+      {TASKNET_SIM, "--scenario", kPass, "--domain", "124", "--trace", "/dev/full"}, 30s);
+  EXPECT_EQ(world.exit_code, 4);
+  EXPECT_NE(world.err.find("cannot write the trace /dev/full: No space left on device"),
+            std::string::npos)
+      << world.err;
+}
+
 TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
   // Loss 0.5, seeded: every episode whose message the injector dropped must end in one of the
   // analysed net's dead markings without success, every other one in success.

@@ -28,8 +28,10 @@ int run_trace_check(const TraceCheckOptions& o) {
       std::printf("%s: %zu error(s) in %zu lines\n", file.c_str(), r.errors.size(), r.lines);
       continue;
     }
-    std::printf("%s: ok — %zu events, %zu episodes, %zu firings replayed%s\n", file.c_str(),
-                r.events, r.episodes, r.fired,
+    // A trace without its 'stop' line is valid as far as it goes, but not a finished run.
+    std::printf("%s: %s — %zu events, %zu episodes, %zu firings replayed%s%s\n", file.c_str(),
+                r.stopped ? "ok" : "valid but incomplete", r.events, r.episodes, r.fired,
+                r.stopped ? "" : "; it has no 'stop' line (the process was killed or still runs)",
                 r.truncated
                     ? "; the last line is incomplete (the process was stopped while writing it)"
                     : "");

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "tasknet/analysis/diagnostic.hpp"
 
@@ -45,8 +46,9 @@ void TraceWriter::write(double time, const std::string& event, json fields) {
       {"t", time}, {"ev", event}, {"process", process_}, {"episode", episode_}, {"tick", tick_}};
   for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
   const std::string text = line.dump() + "\n";
-  std::fwrite(text.data(), 1, text.size(), file_);
-  std::fflush(file_);
+  // A full disk must stop the run, not cut the trace short unnoticed.
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+    throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
 }
 
 void TraceWriter::on_predicates(double time, const std::vector<PredicateChange>& changes) {
@@ -99,6 +101,28 @@ struct Replay {
 };
 
 }  // namespace
+
+// Empty when the trace's start line names this scenario with these overrides; else what differs.
+std::string recorded_with(const json& start, const analysis::Scenario& scenario) {
+  if (!start.contains("name") || !start["name"].is_string()) return "";
+  const std::string name = start["name"];
+  const std::string file = start.value("scenario", std::string());
+  if (name != scenario.name)
+    return "the trace was recorded with scenario '" + name + "' (" + file + "), not '" +
+           scenario.name + "'; check it with --scenario " + file;
+  if (start.contains("overrides") && start["overrides"].is_array()) {
+    std::vector<std::string> recorded;
+    for (const json& o : start["overrides"])
+      if (o.is_string()) recorded.push_back(o);
+    if (recorded != scenario.overrides) {
+      std::string sets;
+      for (const std::string& o : recorded) sets += " --set " + o;
+      return "the trace was recorded with other overrides; check it with" +
+             (sets.empty() ? std::string(" no --set") : sets);
+    }
+  }
+  return "";
+}
 
 TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& scenario,
                              const analysis::ExpandedNet& expanded) {
@@ -172,6 +196,11 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
     if (process.empty()) {
       process = line["process"];
       if (ev != "start") error("the first event must be 'start', not '" + ev + "'");
+      // A trace replayed on another scenario would show nothing but marking differences.
+      if (const std::string other = recorded_with(line, scenario); !other.empty()) {
+        error(other);
+        return result;
+      }
       if (process != "world" && process != "launcher") {
         try {
           replay.program =
@@ -192,6 +221,7 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
     if (t + 1e-12 < last_time)
       error("time goes back from " + std::to_string(last_time) + " to " + std::to_string(t));
     last_time = std::max(last_time, t);
+    result.stopped = ev == "stop";
     if (ev == "episode" && line.value("action", "") == "start") {
       ++result.episodes;
       if (replay.program) replay.marking = expanded.net.initial_marking();

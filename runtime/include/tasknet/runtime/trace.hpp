@@ -58,7 +58,9 @@ struct TraceCheckResult {
   std::size_t events = 0;
   std::size_t fired = 0;
   std::size_t episodes = 0;
-  bool truncated = false;           // the last line is incomplete (the process was killed)
+  bool truncated = false;  // the last line is incomplete (the process was killed)
+  bool stopped = false;    // the last complete line is the process's 'stop'
+
   std::vector<std::string> errors;  // "file:line: error: ..." — empty when the trace is valid
 };
 
