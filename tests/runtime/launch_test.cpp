@@ -266,9 +266,10 @@ TEST(Launch, TwoLaunchesNeverShareADomain) {
   EXPECT_FALSE(fs::exists(b / "run"));
 
   const auto moved = testing::run_process(
-      {TASKNET_BINARY, "launch", pass, "--episodes", "20", "--out", c.string(), "--no-progress"},
-      120s);
+      {TASKNET_BINARY, "launch", pass, "--episodes", "20", "--out", c.string()}, 120s);
   ASSERT_EQ(moved.exit_code, 0) << moved.err;
+  // Progress off a terminal ends with the final counts, not a line seconds old.
+  EXPECT_NE(moved.err.find("pass: episode 20/20 · pass_success "), std::string::npos) << moved.err;
   const json config_a = read_json(a / "config.json"), config_c = read_json(c / "config.json");
   EXPECT_NE(config_c["domain"], domain);
   EXPECT_NE(config_c["team"], config_a["team"]);
@@ -293,6 +294,37 @@ TEST(Launch, TwoLaunchesNeverShareADomain) {
   EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
 }
 
+// A robot killed mid-run never writes its stop line: its messages are counted from its trace's
+// comm events (they used to vanish: "sent 0, delivered 29"), and the run is a failure.
+TEST(Launch, AKilledRobotsMessagesAreStillCounted) {
+  const fs::path out = fresh_dir("killed_robot");
+  const int domain = 138;
+  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
+                "100000", "--domain", std::to_string(domain), "--mode", "factor:20", "--loss", "0",
+                "--out", out.string(), "--no-progress"});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (lines_in(out / "logs" / "world.out") < 5 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_GE(lines_in(out / "logs" / "world.out"), 5u) << launch.err();
+  const auto killed = testing::run_process(
+      {"/usr/bin/pkill", "-KILL", "-f", "robot R2 --domain " + std::to_string(domain) + " "}, 10s);
+  ASSERT_EQ(killed.exit_code, 0) << "no R2 to kill";
+  EXPECT_EQ(launch.wait(60s), 4) << launch.err();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  const json point = read_json(out / "results.json")["points"][0];
+  EXPECT_FALSE(point["complete"].get<bool>());
+  EXPECT_NE(point.value("failure", "").find("R2 exited with status 137"), std::string::npos)
+      << point.dump();
+  // R2 sends one Ready2ReceiveBall per episode, all delivered (loss 0); R1 received them.
+  const json& messages = point["messages"];
+  EXPECT_EQ(messages["counted_from_trace_events"], json::array({"R2"})) << messages.dump();
+  const int episodes = point["episodes"];
+  EXPECT_GE(messages["sent"].get<int>(), episodes) << messages.dump();
+  EXPECT_LE(messages["sent"].get<int>(), episodes + 1) << messages.dump();
+  EXPECT_GE(messages["delivered"].get<int>(), episodes) << messages.dump();
+  EXPECT_EQ(messages["dropped"], 0) << messages.dump();
+}
+
 TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
   const fs::path out = fresh_dir("bad");
   const auto r =
@@ -303,6 +335,16 @@ TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
   EXPECT_EQ(
       r.err,
       "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX\n");
+  EXPECT_FALSE(fs::exists(out / "run"));
+  // A mistyped measure is named as one, not as an unknown place.
+  const auto typo =
+      testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml",
+                            "--until", "pass_sucess", "--out", (out / "run").string()},
+                           30s);
+  EXPECT_EQ(typo.exit_code, 1);
+  EXPECT_EQ(typo.err,
+            "--until: error: 'pass_sucess' is neither a measure of the scenario (pass_success) nor "
+            "a place; give a measure's name or a condition such as '#pass_sucess > 0'\n");
   EXPECT_FALSE(fs::exists(out / "run"));
 }
 

@@ -112,6 +112,25 @@ void check_mode(const std::string& mode) {
   throw InputError({"--mode", 0}, "'" + mode + "'; expected lockstep, realtime or factor:K");
 }
 
+// A bare name that is no measure and no place is most likely a mistyped measure: say so, with the
+// measures there are, rather than "unknown place".
+void check_until(const analysis::Scenario& s, const analysis::ScenarioNet& net,
+                 const std::string& until) {
+  try {
+    analysis::Expression::parse(until, net.expanded.net, {"--until", 0});
+  } catch (const InputError&) {
+    const bool bare_name = std::regex_match(until, std::regex("[A-Za-z_][A-Za-z0-9_.]*"));
+    if (!bare_name) throw;
+    std::string names;
+    for (const auto& [name, definition] : s.measures) names += (names.empty() ? "" : ", ") + name;
+    throw InputError({"--until", 0},
+                     "'" + until + "' is neither a measure of the scenario (" +
+                         (names.empty() ? std::string("it has none") : names) +
+                         ") nor a place; give a measure's name or a condition such as '#" + until +
+                         " > 0'");
+  }
+}
+
 std::string until_condition(const analysis::Scenario& s, const std::string& until) {
   for (const auto& [name, def] : s.measures)
     if (name == until) return def;
@@ -432,26 +451,55 @@ json curve_of(const std::string& until, const std::vector<double>& grid,
   return curve;
 }
 
-// Messages and time per action, from the robots' stop lines.
+constexpr const char* kMessageCounts[] = {"sent", "dropped", "delivered", "discarded", "rejected"};
+
+void add_counts(json& messages, const json& counts) {
+  for (const char* key : kMessageCounts)
+    messages[key] = messages[key].get<std::uint64_t>() + counts.value(key, std::uint64_t{0});
+}
+
+// A robot's message counts from its trace's comm events, for a robot that never wrote its stop
+// line (it was killed): a dropped message was sent too.
+json counts_from_events(const std::vector<json>& trace) {
+  json counts = json::object();
+  for (const char* key : kMessageCounts) counts[key] = 0;
+  for (const json& line : trace) {
+    if (line.value("ev", "") != "comm") continue;
+    const std::string kind = line.value("kind", "");
+    if (!counts.contains(kind)) continue;
+    counts[kind] = counts[kind].get<std::uint64_t>() + 1;
+    if (kind == "dropped") counts["sent"] = counts["sent"].get<std::uint64_t>() + 1;
+  }
+  return counts;
+}
+
+// Messages and time per action, from the robots' stop lines, or from the comm events of a robot
+// whose trace has none (its messages are counted all the same, and the robot named).
 std::pair<json, json> robot_counts(const fs::path& dir, const std::vector<std::string>& robots,
                                    const std::vector<json>& episodes) {
-  json messages = {
-      {"sent", 0}, {"dropped", 0}, {"delivered", 0}, {"discarded", 0}, {"rejected", 0}};
-  json action_time = json::object();
+  json messages = json::object();
+  for (const char* key : kMessageCounts) messages[key] = 0;
+  json action_time = json::object(), from_events = json::array();
   double total_time = 0;
   for (const json& e : episodes) total_time += e.value("time", 0.0);
   for (const std::string& r : robots) {
-    for (const json& line : read_json_lines(dir / "traces" / (r + ".jsonl"))) {
+    const std::vector<json> trace = read_json_lines(dir / "traces" / (r + ".jsonl"));
+    bool stopped = false;
+    for (const json& line : trace) {
       if (line.value("ev", "") != "stop") continue;
+      stopped = true;
       const json links = line.value("links", json::object()),
                  times_per_action = line.value("action_time", json::object());
-      for (const auto& [link, c] : links.items())
-        for (const char* key : {"sent", "dropped", "delivered", "discarded", "rejected"})
-          messages[key] = messages[key].get<std::uint64_t>() + c.value(key, std::uint64_t{0});
+      for (const auto& [link, c] : links.items()) add_counts(messages, c);
       for (const auto& [place, secs] : times_per_action.items())
         action_time[place] = total_time > 0 ? secs.get<double>() / total_time : 0.0;
     }
+    if (!stopped) {
+      add_counts(messages, counts_from_events(trace));
+      from_events.push_back(r);
+    }
   }
+  if (!from_events.empty()) messages["counted_from_trace_events"] = from_events;
   return {messages, action_time};
 }
 
@@ -479,7 +527,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   std::string until;
   if (!o.until.empty()) {
     until = until_condition(scenario, o.until);
-    analysis::Expression::parse(until, net.expanded.net, {"--until", 0});
+    check_until(scenario, net, until);
   }
   const std::vector<std::string> robots =
       scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
@@ -593,6 +641,33 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   double last_line = -1e9;
   std::string failure;
   int restarts = 0;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto show_progress = [&] {
+    for (const std::string& line : world_tail.lines()) {
+      try {
+        const json e = json::parse(line);
+        ++shown;
+        if (!net.measures.empty() && e.contains("measures"))
+          outcomes += e["measures"].value(net.measures.front().name, false);
+      } catch (const json::exception&) {
+        // not an episode line
+      }
+    }
+    for (FileTail& t : robot_traces)
+      for (const std::string& line : t.lines())
+        dropped += line.find("\"kind\":\"dropped\"") != std::string::npos;
+    {
+      std::string outcome;
+      if (!net.measures.empty() && shown > 0)
+        outcome = " · " + net.measures.front().name + " " + std::to_string(outcomes) + "/" +
+                  std::to_string(shown);
+      const double secs = std::chrono::duration<double>(SteadyClock::now() - start).count();
+      std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s",
+                   tty ? "\r" : "", scenario.name.c_str(), shown, o.episodes, outcome.c_str(),
+                   dropped, secs, tty ? "   " : "\n");
+      std::fflush(stderr);
+    }
+  };
   while (world->running()) {
     if (interrupted.load()) {
       report.status = 130;
@@ -625,38 +700,16 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
       report.status = 4;
       break;
     }
-    const bool tty = ::isatty(STDERR_FILENO) != 0;
     const double now_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
     if (o.progress && (tty || now_s - last_line >= 5)) {
       last_line = now_s;
-      for (const std::string& line : world_tail.lines()) {
-        try {
-          const json e = json::parse(line);
-          ++shown;
-          if (!net.measures.empty() && e.contains("measures"))
-            outcomes += e["measures"].value(net.measures.front().name, false);
-        } catch (const json::exception&) {
-          // not an episode line
-        }
-      }
-      for (FileTail& t : robot_traces)
-        for (const std::string& line : t.lines())
-          dropped += line.find("\"kind\":\"dropped\"") != std::string::npos;
-      {
-        std::string outcome;
-        if (!net.measures.empty() && shown > 0)
-          outcome = " · " + net.measures.front().name + " " + std::to_string(outcomes) + "/" +
-                    std::to_string(shown);
-        const double secs = std::chrono::duration<double>(SteadyClock::now() - start).count();
-        std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s",
-                     tty ? "\r" : "", scenario.name.c_str(), shown, o.episodes, outcome.c_str(),
-                     dropped, secs, tty ? "   " : "\n");
-        std::fflush(stderr);
-      }
+      show_progress();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  if (o.progress && ::isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+  // Off a terminal the last periodic line may be seconds old: the final counts end the log.
+  if (o.progress && !tty) show_progress();
+  if (o.progress && tty) std::fprintf(stderr, "\n");
   // Stop whatever still runs: the world tells the robots to stop at its end; a signal does
   // the rest.
   if (world->running()) world->stop(std::chrono::milliseconds(3000));
