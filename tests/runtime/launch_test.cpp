@@ -325,6 +325,41 @@ TEST(Launch, AKilledRobotsMessagesAreStillCounted) {
   EXPECT_EQ(messages["dropped"], 0) << messages.dump();
 }
 
+// A launcher SIGKILLed mid-run leaves the episodes it finished in results.json and episodes.csv,
+// marked unfinished (they used to survive only in logs/world.out: "no results here").
+TEST(Launch, AKilledLauncherLeavesReadableResults) {
+  const fs::path out = fresh_dir("killed_launcher");
+  const int domain = 139;
+  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
+                "100000", "--domain", std::to_string(domain), "--mode", "factor:20", "--out",
+                out.string(), "--no-progress"});
+  // The results are rewritten every 10 s or more while the run goes.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!fs::exists(out / "results.json") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(fs::exists(out / "results.json")) << launch.err();
+  launch.signal(SIGKILL);
+  launch.wait(10s);
+  const auto gone = std::chrono::steady_clock::now() + 20s;  // the team stops when it dies
+  while (team_processes(domain) > 0 && std::chrono::steady_clock::now() < gone)
+    std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+
+  const json point = read_json(out / "results.json")["points"][0];
+  EXPECT_FALSE(point["complete"].get<bool>());
+  EXPECT_EQ(point["failure"],
+            "unfinished: written while the run was going; if its launcher was killed, these are "
+            "the episodes it finished");
+  const int episodes = point["episodes"];
+  EXPECT_GT(episodes, 0);
+  EXPECT_EQ(point["measures"]["pass_success"]["n"], episodes);
+  EXPECT_EQ(lines_in(out / "episodes.csv"), static_cast<std::size_t>(episodes) + 1);
+  const auto report = testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s);
+  EXPECT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(slurp(out / "report.md").find("no verdict: the run did not finish"), std::string::npos)
+      << slurp(out / "report.md");
+}
+
 TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
   const fs::path out = fresh_dir("bad");
   const auto r =

@@ -505,6 +505,10 @@ std::pair<json, json> robot_counts(const fs::path& dir, const std::vector<std::s
 
 }  // namespace
 
+constexpr const char* kUnfinished =
+    "unfinished: written while the run was going; if its launcher was killed, these are the "
+    "episodes it finished";
+
 LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   // Everything that can be wrong with the input fails here, before any process starts.
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
@@ -637,10 +641,68 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   FileTail world_tail(world_out);
   std::size_t outcomes = 0, dropped = 0;
   const auto start = SteadyClock::now();
+  // results.json and episodes.csv from what the world has recorded so far; written during the
+  // run too (marked unfinished), so that a launcher killed mid-run leaves readable results.
+  auto write_results = [&](const std::string& failure) {
+    const std::vector<json> episodes = read_json_lines(world_out);
+    std::map<std::string, int> ends;
+    for (const json& e : episodes) ++ends[e.value("end", "?")];
+    const json measured = measure_point(net, episodes, predicted);
+    const json curve = until.empty() ? json::object() : curve_of(until, grid, episodes, predicted);
+    const auto [messages, action_time] = robot_counts(dir, robots, episodes);
+    const json& prediction = predicted.handwritten;
+    json point = {{"parameters", parameters},
+                  {"world", o.world},
+                  {"episodes_requested", o.episodes},
+                  {"episodes", episodes.size()},
+                  {"complete", failure.empty() && static_cast<int>(episodes.size()) == o.episodes},
+                  {"seed", o.seed},
+                  {"measures", measured},
+                  {"ends", ends},
+                  {"messages", messages},
+                  {"action_share", action_time},
+                  {"curve", curve},
+                  {"verdicts", prediction.value("verdicts", json::array())},
+                  {"states", prediction.value("states", 0)},
+                  {"seconds", std::chrono::duration<double>(SteadyClock::now() - start).count()}};
+    if (!predicted.error.empty()) point["prediction_error"] = predicted.error;
+    if (!o.identified.empty()) {
+      point["identified_scenario"] = fs::absolute(o.identified).string();
+      if (!predicted.identified_error.empty())
+        point["identified_error"] = predicted.identified_error;
+    }
+    if (!failure.empty()) point["failure"] = failure;
+    // Per-episode rows.
+    std::ostringstream csv;
+    csv << "episode,end,time";
+    for (const auto& m : net.measures)
+      if (m.kind == analysis::MeasureKind::kProbability) csv << "," << m.name;
+    csv << "\n";
+    for (const json& e : episodes) {
+      csv << e.value("episode", 0) << "," << e.value("end", "") << "," << e.value("time", 0.0);
+      for (const auto& m : net.measures)
+        if (m.kind == analysis::MeasureKind::kProbability)
+          csv << "," << (e.contains("measures") && e["measures"].value(m.name, false) ? 1 : 0);
+      csv << "\n";
+    }
+    analysis::write_file_atomically((dir / "episodes.csv").string(), csv.str());
+    const json results = {
+        {"format", "tasknet-results/1"},
+        {"scenario", config["scenario"]},
+        {"name", scenario.name},
+        {"description", scenario.description},
+        {"source", scenario.source},
+        {"config", config},
+        {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
+        {"points", json::array({point})}};
+    analysis::write_file_atomically((dir / "results.json").string(), results.dump(2) + "\n");
+    return point;
+  };
   std::size_t shown = 0;
   double last_line = -1e9;
   std::string failure;
   int restarts = 0;
+  double last_results = 0, results_every = 10;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto show_progress = [&] {
     for (const std::string& line : world_tail.lines()) {
@@ -705,6 +767,14 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
       last_line = now_s;
       show_progress();
     }
+    if (now_s - last_results >= results_every) {
+      // Rewriting costs a read of every trace: never more than a fifth of the time.
+      const auto began = SteadyClock::now();
+      write_results(kUnfinished);
+      const double took = std::chrono::duration<double>(SteadyClock::now() - began).count();
+      results_every = std::max(10.0, 5 * took);
+      last_results = now_s;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   // Off a terminal the last periodic line may be seconds old: the final counts end the log.
@@ -725,60 +795,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     report.status = world_status == 130 ? 130 : 4;
   }
 
-  // Measured.
-  const std::vector<json> episodes = read_json_lines(world_out);
-  std::map<std::string, int> ends;
-  for (const json& e : episodes) ++ends[e.value("end", "?")];
-  const json measured = measure_point(net, episodes, predicted);
-  const json curve = until.empty() ? json::object() : curve_of(until, grid, episodes, predicted);
-  const auto [messages, action_time] = robot_counts(dir, robots, episodes);
-  const json& prediction = predicted.handwritten;
-  report.point = {{"parameters", parameters},
-                  {"world", o.world},
-                  {"episodes_requested", o.episodes},
-                  {"episodes", episodes.size()},
-                  {"complete", failure.empty() && static_cast<int>(episodes.size()) == o.episodes},
-                  {"seed", o.seed},
-                  {"measures", measured},
-                  {"ends", ends},
-                  {"messages", messages},
-                  {"action_share", action_time},
-                  {"curve", curve},
-                  {"verdicts", prediction.value("verdicts", json::array())},
-                  {"states", prediction.value("states", 0)},
-                  {"seconds", std::chrono::duration<double>(SteadyClock::now() - start).count()}};
-  if (!predicted.error.empty()) report.point["prediction_error"] = predicted.error;
-  if (!o.identified.empty()) {
-    report.point["identified_scenario"] = fs::absolute(o.identified).string();
-    if (!predicted.identified_error.empty())
-      report.point["identified_error"] = predicted.identified_error;
-  }
-  if (!failure.empty()) report.point["failure"] = failure;
+  report.point = write_results(failure);
   report.message = failure;
-  // Per-episode rows.
-  std::ostringstream csv;
-  csv << "episode,end,time";
-  for (const auto& m : net.measures)
-    if (m.kind == analysis::MeasureKind::kProbability) csv << "," << m.name;
-  csv << "\n";
-  for (const json& e : episodes) {
-    csv << e.value("episode", 0) << "," << e.value("end", "") << "," << e.value("time", 0.0);
-    for (const auto& m : net.measures)
-      if (m.kind == analysis::MeasureKind::kProbability)
-        csv << "," << (e.contains("measures") && e["measures"].value(m.name, false) ? 1 : 0);
-    csv << "\n";
-  }
-  analysis::write_file_atomically((dir / "episodes.csv").string(), csv.str());
-  const json results = {
-      {"format", "tasknet-results/1"},
-      {"scenario", config["scenario"]},
-      {"name", scenario.name},
-      {"description", scenario.description},
-      {"source", scenario.source},
-      {"config", config},
-      {"versions", {{"tasknet", TASKNET_VERSION}, {"fastdds", "2.9"}, {"ode", "0.16"}}},
-      {"points", json::array({report.point})}};
-  analysis::write_file_atomically((dir / "results.json").string(), results.dump(2) + "\n");
   return report;
 }
 
