@@ -33,7 +33,7 @@ using namespace std::chrono_literals;
 using analysis::InputError;
 using analysis::PlanProgram;
 
-constexpr int kOk = 0, kBadInput = 1, kRunTimeFailure = 4;
+constexpr int kOk = 0, kBadInput = 1, kRunTimeFailure = 4, kInterrupted = 130;
 
 struct RobotOptions {
   std::string scenario;
@@ -159,7 +159,8 @@ class RobotProcess {
       }
     }
     finish(stop_reason);
-    return kOk;
+    // Stopped by a signal (Ctrl-C, SIGTERM) rather than by the world: 130, as every program.
+    return stop_reason == "signal" ? kInterrupted : kOk;
   }
 
  private:

@@ -12,8 +12,9 @@ class DdsRuntime;
 
 namespace tasknet::runtime {
 
-// Parses the command line and runs the robot. Exit status: 0 stopped (signal, shutdown command),
-// 1 bad input (before anything starts), 2 bad usage, 4 a run-time failure (DDS).
+// Parses the command line and runs the robot. Exit status: 0 stopped by the world's shutdown
+// command, 1 bad input (before anything starts), 2 bad usage, 4 a run-time failure (DDS, a trace
+// that cannot be written), 130 stopped by a signal.
 int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds);
 
 }  // namespace tasknet::runtime
