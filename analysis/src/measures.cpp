@@ -238,7 +238,7 @@ class Parser {
     }
     const std::size_t start = pos_;
     while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) ||
-                                   text_[pos_] == '_' || text_[pos_] == '.'))
+                                   text_[pos_] == '_' || text_[pos_] == '.' || text_[pos_] == ':'))
       ++pos_;
     if (start == pos_) fail("expected a place name");
     return std::string(text_.substr(start, pos_ - start));

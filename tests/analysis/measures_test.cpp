@@ -67,6 +67,21 @@ TEST(Expression, RejectsMalformedInputWithPosition) {
       "--measure: error: in expression 'CatchBall' at column 1: unknown place 'CatchBall'");
 }
 
+// The place ids the output prints (an expanded net's "R1Command:a.R1StandBy") are names a measure
+// can use as they are.
+TEST(Expression, APrintedPlaceIdWithItsInstancePrefixIsAName) {
+  const Net net = testing::net_from_yaml(R"(
+places:
+  R1Command:a.R1StandBy: 1
+  R1Command:a.R1Go: 0
+transitions:
+  go: {rate: 1, in: [R1Command:a.R1StandBy], out: [R1Command:a.R1Go]}
+)");
+  EXPECT_EQ(eval("R1Command:a.R1StandBy", net), 1);
+  EXPECT_EQ(eval("#R1Command:a.R1Go + #R1Command:a.R1StandBy", net), 1);
+  EXPECT_EQ(eval("R1Command:a.R1Go || !R1Command:a.R1StandBy", net), 0);
+}
+
 TEST(Expression, DeepNestingAndHugeExpressionsAreRefusedNotAStackOverflow) {
   // 10,000 parentheses or 100,000 '!' used to overflow the stack (exit 139).
   const std::string parens = std::string(10000, '(') + "BallOppGoal" + std::string(10000, ')');

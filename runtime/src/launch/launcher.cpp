@@ -119,7 +119,7 @@ void check_until(const analysis::Scenario& s, const analysis::ScenarioNet& net,
   try {
     analysis::Expression::parse(until, net.expanded.net, {"--until", 0});
   } catch (const InputError&) {
-    const bool bare_name = std::regex_match(until, std::regex("[A-Za-z_][A-Za-z0-9_.]*"));
+    const bool bare_name = std::regex_match(until, std::regex("[A-Za-z_][A-Za-z0-9_.:]*"));
     if (!bare_name) throw;
     std::string names;
     for (const auto& [name, definition] : s.measures) names += (names.empty() ? "" : ", ") + name;
