@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -51,6 +52,33 @@ int team_processes(int domain) {
   const auto r = testing::run_process(
       {"/usr/bin/pgrep", "-c", "-f", "domain " + std::to_string(domain) + " "}, 10s);
   return std::atoi(r.out.c_str());
+}
+
+// A PASS launch that runs until stopped (100,000 episodes, 20 times real time) on `domain`.
+std::unique_ptr<Child> endless_pass(const fs::path& out, int domain,
+                                    std::vector<std::string> extra = {}) {
+  std::vector<std::string> argv = {TASKNET_BINARY,
+                                   "launch",
+                                   kSource + "/configs/thesis/pass.yaml",
+                                   "--episodes",
+                                   "100000",
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--mode",
+                                   "factor:20",
+                                   "--out",
+                                   out.string(),
+                                   "--no-progress"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return std::make_unique<Child>(argv);
+}
+
+// Waits up to a minute for `done`; returns whether it came.
+template <typename Done>
+bool wait_for(Done done, std::chrono::milliseconds timeout = 60s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(50ms);
+  return done();
 }
 
 // For every point, the prediction must lie in the 99 % Wilson interval of the measurement.
@@ -219,13 +247,9 @@ TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
 TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
   const fs::path out = fresh_dir("sigint");
   const int domain = 134;
-  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
-                "100000", "--domain", std::to_string(domain), "--mode", "factor:20", "--out",
-                out.string(), "--no-progress"});
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (lines_in(out / "logs" / "world.out") < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(50ms);
-  ASSERT_GE(lines_in(out / "logs" / "world.out"), 3u) << launch.err();
+  const auto child = endless_pass(out, domain);
+  Child& launch = *child;
+  ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 3; })) << launch.err();
   EXPECT_EQ(team_processes(domain), 4);  // the launcher, the world and two robots
   launch.signal(SIGINT);
   EXPECT_EQ(launch.wait(20s), 130) << launch.err();
@@ -247,13 +271,9 @@ TEST(Launch, TwoLaunchesNeverShareADomain) {
   const fs::path a = fresh_dir("domain_a"), b = fresh_dir("domain_b"), c = fresh_dir("domain_c");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
   const int domain = 137;
-  Child first({TASKNET_BINARY, "launch", pass, "--episodes", "100000", "--domain",
-               std::to_string(domain), "--mode", "factor:20", "--out", a.string(),
-               "--no-progress"});
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (lines_in(a / "logs" / "world.out") < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(50ms);
-  ASSERT_GE(lines_in(a / "logs" / "world.out"), 3u) << first.err();
+  const auto child = endless_pass(a, domain);
+  Child& first = *child;
+  ASSERT_TRUE(wait_for([&] { return lines_in(a / "logs" / "world.out") >= 3; })) << first.err();
 
   const auto refused =
       testing::run_process({TASKNET_BINARY, "launch", pass, "--episodes", "5", "--domain",
@@ -299,13 +319,9 @@ TEST(Launch, TwoLaunchesNeverShareADomain) {
 TEST(Launch, AKilledRobotsMessagesAreStillCounted) {
   const fs::path out = fresh_dir("killed_robot");
   const int domain = 138;
-  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
-                "100000", "--domain", std::to_string(domain), "--mode", "factor:20", "--loss", "0",
-                "--out", out.string(), "--no-progress"});
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (lines_in(out / "logs" / "world.out") < 5 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(50ms);
-  ASSERT_GE(lines_in(out / "logs" / "world.out"), 5u) << launch.err();
+  const auto child = endless_pass(out, domain, {"--loss", "0"});
+  Child& launch = *child;
+  ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 5; })) << launch.err();
   const auto killed = testing::run_process(
       {"/usr/bin/pkill", "-KILL", "-f", "robot R2 --domain " + std::to_string(domain) + " "}, 10s);
   ASSERT_EQ(killed.exit_code, 0) << "no R2 to kill";
@@ -330,20 +346,15 @@ TEST(Launch, AKilledRobotsMessagesAreStillCounted) {
 TEST(Launch, AKilledLauncherLeavesReadableResults) {
   const fs::path out = fresh_dir("killed_launcher");
   const int domain = 139;
-  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
-                "100000", "--domain", std::to_string(domain), "--mode", "factor:20", "--out",
-                out.string(), "--no-progress"});
+  const auto child = endless_pass(out, domain);
+  Child& launch = *child;
   // The results are rewritten every 10 s or more while the run goes.
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (!fs::exists(out / "results.json") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(100ms);
-  ASSERT_TRUE(fs::exists(out / "results.json")) << launch.err();
+  ASSERT_TRUE(wait_for([&] { return fs::exists(out / "results.json"); })) << launch.err();
   launch.signal(SIGKILL);
   launch.wait(10s);
-  const auto gone = std::chrono::steady_clock::now() + 20s;  // the team stops when it dies
-  while (team_processes(domain) > 0 && std::chrono::steady_clock::now() < gone)
-    std::this_thread::sleep_for(100ms);
-  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  // The team stops when its launcher dies.
+  EXPECT_TRUE(wait_for([&] { return team_processes(domain) == 0; }, 20s))
+      << "processes left behind";
 
   const json point = read_json(out / "results.json")["points"][0];
   EXPECT_FALSE(point["complete"].get<bool>());
