@@ -51,9 +51,6 @@ add_library(tasknet_suitesparse INTERFACE)
 target_include_directories(tasknet_suitesparse SYSTEM INTERFACE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(tasknet_suitesparse INTERFACE ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
-set(TASKNET_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
-    "Public reference data (MCC nets, thesis); tests that need it read it at run time")
-
 add_subdirectory(analysis)
 add_subdirectory(idl)
 add_subdirectory(comm)
