@@ -31,9 +31,12 @@ CommActions::CommActions(Participant& participant, std::string robot, std::set<s
       messages_(std::move(messages)),
       injector_(injector) {
   writer_ = std::make_unique<Writer<msg::CommMessage, msg::CommMessagePubSubType>>(
-      participant, "comm", TopicKind::kCommand);
-  reader_ = std::make_unique<Reader<msg::CommMessage, msg::CommMessagePubSubType>>(
-      participant, "comm", TopicKind::kCommand);
+      participant, sender_topic("comm", robot_), TopicKind::kCommand);
+  std::vector<std::string> peers;
+  for (const std::string& r : robots_)
+    if (r != robot_) peers.push_back(r);
+  readers_ = std::make_unique<SenderReaders<msg::CommMessage, msg::CommMessagePubSubType>>(
+      participant, "comm", TopicKind::kCommand, peers);
 }
 
 CommActions::~CommActions() = default;
@@ -100,11 +103,11 @@ bool CommActions::listening(const std::string& message, const std::string& sende
 }
 
 void CommActions::receive_pending(double now) {
-  for (const msg::CommMessage& m : reader_->poll()) {
+  for (const auto& [from, m] : readers_->poll()) {
     if (m.receiver() != robot_) continue;  // another robot's mail
     CommEvent e;
     e.message = m.kind();
-    e.sender = m.sender();
+    e.sender = from;
     e.receiver = m.receiver();
     e.number = m.number();
     e.send_time = m.send_time();
@@ -113,8 +116,8 @@ void CommActions::receive_pending(double now) {
     std::string problem;
     if (m.team() != participant_.config().team)
       problem = "team '" + m.team() + "' is not this team";
-    else if (!robots_.count(m.sender()) || m.sender() == robot_)
-      problem = "unknown sender '" + m.sender() + "'";
+    else if (m.sender() != from)
+      problem = "it names '" + m.sender() + "' as its sender";
     else if (!messages_.count(m.kind()))
       problem = "unknown message kind '" + m.kind() + "'";
     else if (!std::isfinite(m.send_time()) || !std::isfinite(m.deliver_time()) || m.send_time() < 0)
@@ -123,8 +126,7 @@ void CommActions::receive_pending(double now) {
       problem = "delivery before sending";
     if (!problem.empty()) {
       ++rejected_;
-      const std::string sender = robots_.count(m.sender()) ? m.sender() : "?";
-      ++counter(sender, robot_, messages_.count(m.kind()) ? m.kind() : "?").rejected;
+      ++counter(from, robot_, messages_.count(m.kind()) ? m.kind() : "?").rejected;
       e.kind = CommEvent::Kind::kRejected;
       e.reason = problem;
       emit(e);

@@ -11,7 +11,7 @@ HeartbeatPublisher::HeartbeatPublisher(Participant& participant, std::string rob
                                        std::chrono::milliseconds period)
     : robot_(std::move(robot)), team_(participant.config().team), period_(period) {
   writer_ = std::make_unique<Writer<msg::Heartbeat, msg::HeartbeatPubSubType>>(
-      participant, "heartbeat", TopicKind::kHeartbeat);
+      participant, sender_topic("heartbeat", robot_), TopicKind::kHeartbeat);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -37,10 +37,11 @@ void HeartbeatPublisher::run() {
 }
 
 LivenessMonitor::LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
+                                 const std::vector<std::string>& robots,
                                  std::function<void(const std::string&, bool)> on_change)
     : bound_(bound), on_change_(std::move(on_change)) {
-  reader_ = std::make_unique<Reader<msg::Heartbeat, msg::HeartbeatPubSubType>>(
-      participant, "heartbeat", TopicKind::kHeartbeat);
+  readers_ = std::make_unique<SenderReaders<msg::Heartbeat, msg::HeartbeatPubSubType>>(
+      participant, "heartbeat", TopicKind::kHeartbeat, robots);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -80,17 +81,18 @@ void LivenessMonitor::run() {
   const auto silence = bound_ * 7 / 10;
   const auto tick = std::max(std::chrono::milliseconds(5), bound_ / 50);
   while (!stop_.load()) {
-    reader_->wait(tick);
+    readers_->wait(tick);
     const auto now = Clock::now();
     std::vector<std::pair<std::string, bool>> changes;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      for (const msg::Heartbeat& h : reader_->take()) {
-        auto [it, inserted] = robots_.try_emplace(h.robot(), State{now, true, true});
+      // The topic a heartbeat came on says whose it is (a robot speaks only on its own topic).
+      for (const auto& [robot, h] : readers_->take()) {
+        auto [it, inserted] = robots_.try_emplace(robot, State{now, true, true});
         it->second.last = now;
         it->second.heard = true;
         if (!it->second.alive || inserted) {
-          if (!it->second.alive) changes.emplace_back(h.robot(), true);
+          if (!it->second.alive) changes.emplace_back(robot, true);
           it->second.alive = true;
         }
       }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -105,22 +106,22 @@ class WorldProcess {
         scenario_(scenario),
         net_(net),
         world_(std::move(world)),
+        robots_(scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots),
         participant_(participant),
         log_(std::move(log)),
         trace_(o.trace),
         predicates_(participant, "world", comm::TopicKind::kState),
         clock_(participant, "clock", comm::TopicKind::kClock),
         control_(participant, "episode", comm::TopicKind::kCommand),
-        commands_(participant, "command", comm::TopicKind::kCommand),
-        status_(participant, "status", comm::TopicKind::kCommand),
+        commands_(participant, "command", comm::TopicKind::kCommand, robots_),
+        status_(participant, "status", comm::TopicKind::kCommand, robots_),
         heartbeat_(participant, "world"),
-        liveness_(participant, std::chrono::milliseconds(o.liveness_ms),
+        liveness_(participant, std::chrono::milliseconds(o.liveness_ms), robots_,
                   [this](const std::string& r, bool alive) {
                     if (alive) return;
                     lost_robot_set(r);
                     lost_.store(true);
                   }) {
-    robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
     for (const std::string& r : robots_) views_[r] = {};
     const std::string end = o.end.empty() ? scenario.episodes.end : o.end;
     if (!end.empty())
@@ -142,12 +143,19 @@ class WorldProcess {
     const auto deadline =
         SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.start_timeout * 1000));
     const int n = static_cast<int>(robots_.size());
-    while (predicates_.matched() < n || status_.matched() < n || commands_.matched() < n) {
+    while (predicates_.matched() < n || !status_.unmatched().empty() ||
+           !commands_.unmatched().empty()) {
       if (interrupted.load()) return finish(kInterrupted, "signal");
       if (SteadyClock::now() > deadline) {
-        log_->error("world: only {} of {} robots showed up within {} s (team {}, domain {})",
-                    std::min(predicates_.matched(), status_.matched()), n, o_.start_timeout,
-                    participant_.config().team, participant_.config().domain);
+        std::set<std::string> missing;
+        for (const std::string& r : status_.unmatched()) missing.insert(r);
+        for (const std::string& r : commands_.unmatched()) missing.insert(r);
+        std::string names;
+        for (const std::string& r : missing) names += " " + r;
+        log_->error("world: {} of {} robots showed up within {} s (team {}, domain {}); missing:{}",
+                    n - static_cast<int>(missing.size()), n, o_.start_timeout,
+                    participant_.config().team, participant_.config().domain,
+                    missing.empty() ? " (readers of the world)" : names);
         return finish(kRunTimeFailure, "robots missing");
       }
       std::this_thread::sleep_for(10ms);
@@ -244,9 +252,10 @@ class WorldProcess {
         SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.ack_timeout * 1000));
     auto republish = SteadyClock::now() + 1s;
     for (;;) {
-      for (const msg::RobotStatus& s : status_.take()) {
-        auto it = views_.find(s.robot());
-        if (s.team() != participant_.config().team || it == views_.end() || s.episode() != episode_)
+      for (const auto& [robot, s] : status_.take()) {
+        auto it = views_.find(robot);
+        if (s.team() != participant_.config().team || s.robot() != robot || it == views_.end() ||
+            s.episode() != episode_)
           continue;
         if (s.tick() >= it->second.status_tick || !it->second.status_seen) {
           it->second.status_tick = s.tick();
@@ -254,9 +263,10 @@ class WorldProcess {
           it->second.next_event = s.next_event();
         }
       }
-      for (const msg::ActionCommand& c : commands_.take()) {
-        auto it = views_.find(c.robot());
-        if (c.team() != participant_.config().team || it == views_.end() || c.episode() != episode_)
+      for (const auto& [robot, c] : commands_.take()) {
+        auto it = views_.find(robot);
+        if (c.team() != participant_.config().team || c.robot() != robot || it == views_.end() ||
+            c.episode() != episode_)
           continue;
         if (c.tick() >= it->second.command_tick || !it->second.command_seen) {
           it->second.command_tick = c.tick();
@@ -405,8 +415,9 @@ class WorldProcess {
   comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> predicates_;
   comm::Writer<msg::Clock, msg::ClockPubSubType> clock_;
   comm::Writer<msg::EpisodeControl, msg::EpisodeControlPubSubType> control_;
-  comm::Reader<msg::ActionCommand, msg::ActionCommandPubSubType> commands_;
-  comm::Reader<msg::RobotStatus, msg::RobotStatusPubSubType> status_;
+  // One topic per robot: only the participant authenticated as R1 can write on R1's.
+  comm::SenderReaders<msg::ActionCommand, msg::ActionCommandPubSubType> commands_;
+  comm::SenderReaders<msg::RobotStatus, msg::RobotStatusPubSubType> status_;
   comm::HeartbeatPublisher heartbeat_;
   std::atomic<bool> lost_{false};
   std::mutex lost_mutex_;

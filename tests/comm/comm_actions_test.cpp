@@ -54,7 +54,7 @@ TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
   CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
   Recorder seen;
   r2.add_observer(&seen);
-  ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 2; }));  // its own reader and R2's
+  ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1; }));  // R2's reader of R1's topic
   r2.set_listening("Hello", "R1", true);
   r1.send("Hello", "R2", 1.0);
   ASSERT_TRUE(r1.flush(5s));
@@ -80,21 +80,23 @@ TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
   EXPECT_EQ(c.delivered, 1u);
   EXPECT_EQ(c.discarded, 1u);
   EXPECT_EQ(r1.counters().at("R1->R2/Hello").sent, 2u);
-  // R1 ignores the traffic it sees on the topic: none of it is for R1.
+  // R1 does not read its own topic.
   EXPECT_TRUE(r1.advance(10.0).empty());
   EXPECT_EQ(r1.rejected(), 0u);
 }
 
 TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {
   DdsRuntime dds;
-  auto p1 = dds.create_participant(config("intruder", 102));
+  auto p1 = dds.create_participant(config("R1", 102));
   auto p2 = dds.create_participant(config("R2", 102));
   FaultInjector injector(1);
   CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
   r2.set_listening("Hello", "R1", true);
   Recorder seen;
   r2.add_observer(&seen);
-  Writer<msg::CommMessage, msg::CommMessagePubSubType> raw(*p1, "comm", TopicKind::kCommand);
+  // A broken or hostile R1 writing on its own topic ("comm/R1").
+  Writer<msg::CommMessage, msg::CommMessagePubSubType> raw(*p1, sender_topic("comm", "R1"),
+                                                           TopicKind::kCommand);
   ASSERT_TRUE(eventually([&] { return raw.matched() >= 1; }));
   auto message = [](const std::string& team, const std::string& sender, const std::string& receiver,
                     const std::string& kind, double send, double deliver) {
@@ -124,10 +126,10 @@ TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {
   std::vector<std::string> reasons;
   for (const CommEvent& e : seen.events)
     if (e.kind == CommEvent::Kind::kRejected) reasons.push_back(e.reason);
-  EXPECT_EQ(reasons,
-            (std::vector<std::string>{"team 'other' is not this team", "unknown sender 'R9'",
-                                      "unknown message kind 'Bogus'", "delivery before sending",
-                                      "times out of range", "unknown sender 'R2'"}));
+  EXPECT_EQ(reasons, (std::vector<std::string>{
+                         "team 'other' is not this team", "it names 'R9' as its sender",
+                         "unknown message kind 'Bogus'", "delivery before sending",
+                         "times out of range", "it names 'R2' as its sender"}));
   EXPECT_EQ(seen.count(CommEvent::Kind::kDelivered), 1u);
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
@@ -238,8 +239,8 @@ TEST(Security, OnlyTheTeamTalks) {
   int domain = 116;
   for (const Intruder& in : intruders) {
     const std::string d = std::to_string(domain++);
-    Child listener(cmd(
-        {"listen", "--domain", d, "--name", "listener", "--duration", "8", "--security", team}));
+    Child listener(cmd({"listen", "--domain", d, "--name", "listener", "--robots", "R1,R2,R3",
+                        "--duration", "8", "--security", team}));
     std::vector<std::string> forge_comm = {
         "forge", "--domain",   d,    "--name",  in.name, "--topic", "comm", "--sender",
         "R1",    "--receiver", "R2", "--count", "20",    "--wait",  "2"};
@@ -260,12 +261,72 @@ TEST(Security, OnlyTheTeamTalks) {
   }
 }
 
+// Signs `xml` with the permissions CA of `dir` as the permissions of `name` (a rogue grant).
+void sign_permissions(const std::string& dir, const std::string& name, const std::string& xml) {
+  const std::string file = dir + "/" + name + "_permissions.xml";
+  std::ofstream(file) << xml;
+  const auto r =
+      testing::run_process({"openssl", "smime", "-sign", "-in", file, "-text", "-out",
+                            dir + "/" + name + "_permissions.p7s", "-signer",
+                            dir + "/permissions_ca.pem", "-inkey", dir + "/permissions_ca_key.pem"},
+                           30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+// R3 holds a valid certificate of the team and tries to speak for R1 three ways: on its own topic
+// naming R1 as the sender (R2 rejects each message), on R1's topic (its own access control
+// refuses the writer), and on R1's topic with permissions it signed itself (R2 refuses R3).
+TEST(Security, NoRobotSpeaksForAnother) {
+  const std::string team = certificates("members", "R1,R2,R3", "");
+  const std::string rogue = certificates("rogue", "R3", "");
+  for (const char* f : {"identity_ca.pem", "R3_cert.pem", "R3_key.pem"})
+    std::filesystem::copy_file(team + "/" + f, rogue + "/" + f,
+                               std::filesystem::copy_options::overwrite_existing);
+  sign_permissions(rogue, "R3", R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds><permissions><grant name="R3"><subject_name>CN=R3, O=tasknet-team</subject_name>
+<validity><not_before>2020-01-01T00:00:00</not_before><not_after>2040-01-01T00:00:00</not_after>
+</validity><allow_rule><domains><id_range><min>0</min><max>232</max></id_range></domains>
+<publish><topics><topic>tasknet/team/*</topic></topics></publish>
+<subscribe><topics><topic>tasknet/team/*</topic></topics></subscribe></allow_rule>
+<default>DENY</default></grant></permissions></dds>
+)");
+  const std::string d = "120";
+  Child receiver(cmd({"receive", "--domain", d, "--robot", "R2", "--peer", "R1", "--robots", "R3",
+                      "--count", "10", "--timeout", "90", "--idle", "40", "--security", team}));
+  auto forge = [&](const std::string& security, const std::string& as) {
+    std::vector<std::string> args = {"forge",   "--domain", d,          "--name",     "R3",
+                                     "--topic", "comm",     "--sender", "R1",         "--count",
+                                     "5",       "--wait",   "8",        "--security", security};
+    if (!as.empty()) args.insert(args.end(), {"--as", as});
+    return testing::run_process(cmd(args), 60s);
+  };
+  const auto own_topic = forge(team, "");
+  EXPECT_EQ(own_topic.exit_code, 0) << own_topic.err;
+  const auto r1_topic = forge(team, "R1");
+  EXPECT_EQ(r1_topic.exit_code, 3);
+  EXPECT_NE(r1_topic.err.find("cannot create a DDS writer on tasknet/team/comm/R1"),
+            std::string::npos)
+      << r1_topic.err;
+  const auto self_signed = forge(rogue, "R1");
+  EXPECT_EQ(self_signed.exit_code, 0) << self_signed.err;
+  Child sender(cmd({"send", "--domain", d, "--robot", "R1", "--peer", "R2", "--count", "10",
+                    "--timeout", "30", "--security", team}));
+  ASSERT_EQ(sender.wait(60s), 0) << sender.err();
+  ASSERT_EQ(receiver.wait(60s), 0) << receiver.err();
+  const auto got = last_json(receiver.out());
+  EXPECT_EQ(got["delivered"], 10);  // R1's own messages, and only those
+  EXPECT_EQ(got["rejected"], 5);    // R3's, on R3's topic
+  EXPECT_NE(receiver.err().find("rejected a message from R3: it names 'R1' as its sender"),
+            std::string::npos)
+      << receiver.err();
+}
+
 TEST(Malformed, RejectedCountedAndSurvived) {
   Child receiver(cmd({"receive", "--domain", "119", "--robot", "R2", "--peer", "R1", "--count", "5",
                       "--timeout", "30"}));
   std::this_thread::sleep_for(500ms);
-  Child forger(cmd({"forge", "--domain", "119", "--topic", "comm", "--sender", "R1", "--receiver",
-                    "R2", "--kind", "Bogus", "--count", "5", "--wait", "20"}));
+  Child forger(cmd({"forge", "--domain", "119", "--name", "R1", "--topic", "comm", "--sender", "R1",
+                    "--receiver", "R2", "--kind", "Bogus", "--count", "5", "--wait", "20"}));
   ASSERT_EQ(forger.wait(30s), 0) << forger.err();
   ASSERT_EQ(receiver.wait(30s), 0) << receiver.err();
   const auto got = last_json(receiver.out());

@@ -1,5 +1,5 @@
 // Real processes over real Fast DDS on loopback: tasknet-sim (the GSPN world) and two
-// tasknet-robot processes run the thesis PASS. Every test has its own domain id (126–135) and
+// tasknet-robot processes run the thesis PASS. Every test has its own domain id (121, 124–132) and
 // stops what it starts.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -155,6 +155,27 @@ TEST(RobotProcesses, ThePassSucceedsWhenTheMessageGetsThrough) {
     delivered += line["ev"] == "comm" && line["kind"] == "delivered";
   EXPECT_EQ(delivered, 3);
   expect_traces_check(run);
+}
+
+// With DDS Security every participant may write only on its own topics (scripts/make-certs): the
+// team still runs the PASS, encrypted, with the same outcomes.
+TEST(RobotProcesses, AnEncryptedTeamRunsThePassOnItsOwnTopics) {
+  const fs::path certs = fresh_dir("certs");
+  const auto made =
+      testing::run_process({std::string(TASKNET_SOURCE_DIR) + "/scripts/make-certs", certs.string(),
+                            "--team", "secure", "--participants", "R1,R2,world"},
+                           60s);
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const std::vector<std::string> secure = {"--team", "secure", "--security", certs.string()};
+  std::vector<std::string> robot_args = {"--loss", "0"}, world_args = {"--seed", "5"};
+  robot_args.insert(robot_args.end(), secure.begin(), secure.end());
+  world_args.insert(world_args.end(), secure.begin(), secure.end());
+  const TeamRun run = run_pass("secure", 121, 3, robot_args, world_args);
+  ASSERT_EQ(run.world_status, 0) << run.world_err;
+  EXPECT_EQ(run.r1_status, 0);
+  EXPECT_EQ(run.r2_status, 0);
+  ASSERT_EQ(run.episodes.size(), 3u);
+  for (const json& e : run.episodes) EXPECT_EQ(e["measures"]["pass_success"], true) << e.dump();
 }
 
 // A trace checked against another scenario says so (not 100 marking differences); a trace whose

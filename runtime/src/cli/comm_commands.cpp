@@ -143,6 +143,7 @@ struct StreamOptions {
   DdsOptions dds;
   std::string robot = "R1";
   std::string peer = "R2";
+  std::vector<std::string> robots;  // the team's robots besides --robot and --peer
   std::string kind = "Hello";
   int count = 100;
   double loss = 0.0;
@@ -150,8 +151,16 @@ struct StreamOptions {
   double delay = 0.0, rate = 1.0, delay_max = 0.0;
   std::uint64_t seed = 1;
   double timeout = 30;
+  double idle = 3;  // receive: stop this long after the last message
   bool no_wait = false;
 };
+
+std::set<std::string> team_of(const StreamOptions& o) {
+  std::set<std::string> team(o.robots.begin(), o.robots.end());
+  team.insert(o.robot);
+  team.insert(o.peer);
+  return team;
+}
 
 comm::LinkFaults faults_from(const StreamOptions& o) {
   return comm::make_link_faults(o.loss, o.law, o.delay, o.rate, o.delay_max);
@@ -161,9 +170,9 @@ int run_send(const StreamOptions& o, const CommandContext& ctx) {
   comm::FaultInjector injector(o.seed);
   injector.set_default(faults_from(o));
   auto participant = ctx.dds.create_participant(participant_config(o.dds, o.robot));
-  comm::CommActions actions(*participant, o.robot, {o.robot, o.peer}, {o.kind}, injector);
+  comm::CommActions actions(*participant, o.robot, team_of(o), {o.kind}, injector);
   // The receiver announces itself with a heartbeat; wait for it so no message goes unheard.
-  comm::LivenessMonitor monitor(*participant, 5s, {});
+  comm::LivenessMonitor monitor(*participant, 5s, {o.peer}, {});
   if (o.no_wait) {
     std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(o.timeout * 1000)));
   } else {
@@ -188,7 +197,7 @@ int run_send(const StreamOptions& o, const CommandContext& ctx) {
 int run_receive(const StreamOptions& o, const CommandContext& ctx) {
   comm::FaultInjector injector(o.seed);
   auto participant = ctx.dds.create_participant(participant_config(o.dds, o.robot));
-  comm::CommActions actions(*participant, o.robot, {o.robot, o.peer}, {o.kind}, injector);
+  comm::CommActions actions(*participant, o.robot, team_of(o), {o.kind}, injector);
   actions.set_listening(o.kind, o.peer, true);
   comm::HeartbeatPublisher heartbeat(*participant, o.robot, 50ms);
   struct Collector : comm::CommObserver {
@@ -221,7 +230,7 @@ int run_receive(const StreamOptions& o, const CommandContext& ctx) {
       last_new = SteadyClock::now();
     }
     if (static_cast<int>(collector.delivered.size()) >= o.count) break;
-    if (seen > 0 && SteadyClock::now() - last_new > 3s) break;
+    if (seen > 0 && SteadyClock::now() - last_new > std::chrono::duration<double>(o.idle)) break;
     std::this_thread::sleep_for(5ms);
   }
   print_json({{"delivered", collector.delivered.size()},
@@ -249,7 +258,8 @@ int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int
   const auto start = SteadyClock::now();
   std::mutex out;
   comm::LivenessMonitor monitor(
-      *participant, std::chrono::milliseconds(bound_ms), [&](const std::string& r, bool alive) {
+      *participant, std::chrono::milliseconds(bound_ms), expect,
+      [&](const std::string& r, bool alive) {
         std::lock_guard<std::mutex> lock(out);
         const double t = std::chrono::duration<double>(SteadyClock::now() - start).count();
         print_json({{"robot", r}, {"alive", alive}, {"t", t}});
@@ -323,33 +333,35 @@ int run_collect(const DdsOptions& o, int count, const std::string& qos, double t
 
 // ------------------------------------------------------------------------ listen
 
-int run_listen(const DdsOptions& o, const std::string& name, double duration,
-               const CommandContext& ctx) {
+int run_listen(const DdsOptions& o, const std::string& name, std::vector<std::string> robots,
+               double duration, const CommandContext& ctx) {
   auto participant = ctx.dds.create_participant(participant_config(o, name));
-  comm::Reader<msg::CommMessage, msg::CommMessagePubSubType> comm(*participant, "comm",
-                                                                  comm::TopicKind::kCommand);
-  comm::Reader<msg::Heartbeat, msg::HeartbeatPubSubType> heartbeats(*participant, "heartbeat",
-                                                                    comm::TopicKind::kHeartbeat);
+  comm::SenderReaders<msg::CommMessage, msg::CommMessagePubSubType> comm(
+      *participant, "comm", comm::TopicKind::kCommand, robots);
+  comm::SenderReaders<msg::ActionCommand, msg::ActionCommandPubSubType> commands(
+      *participant, "command", comm::TopicKind::kCommand, robots);
+  robots.push_back("world");
+  comm::SenderReaders<msg::Heartbeat, msg::HeartbeatPubSubType> heartbeats(
+      *participant, "heartbeat", comm::TopicKind::kHeartbeat, robots);
   comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world(*participant, "world",
                                                                            comm::TopicKind::kState);
-  comm::Reader<msg::ActionCommand, msg::ActionCommandPubSubType> commands(
-      *participant, "command", comm::TopicKind::kCommand);
   const auto start = SteadyClock::now();
   std::set<std::string> heard;
   while (!ctx.interrupted.load() &&
          (duration <= 0 || SteadyClock::now() - start < std::chrono::duration<double>(duration))) {
     comm.wait(100ms);
-    for (const auto& m : comm.take())
+    for (const auto& [topic_of, m] : comm.take())
       print_json({{"topic", "comm"},
+                  {"on_topic_of", topic_of},
                   {"sender", m.sender()},
                   {"receiver", m.receiver()},
                   {"kind", m.kind()},
                   {"number", m.number()},
                   {"send_time", m.send_time()},
                   {"deliver_time", m.deliver_time()}});
-    for (const auto& h : heartbeats.take())
-      if (heard.insert(h.robot()).second)
-        print_json({{"topic", "heartbeat"}, {"robot", h.robot()}, {"pid", h.pid()}});
+    for (const auto& [topic_of, h] : heartbeats.take())
+      if (heard.insert(topic_of).second)
+        print_json({{"topic", "heartbeat"}, {"robot", topic_of}, {"pid", h.pid()}});
     for (const auto& w : world.take()) {
       nlohmann::json preds = nlohmann::json::array();
       for (const auto& p : w.predicates())
@@ -357,8 +369,9 @@ int run_listen(const DdsOptions& o, const std::string& name, double duration,
       print_json(
           {{"topic", "world"}, {"tick", w.tick()}, {"sim_time", w.sim_time()}, {"true", preds}});
     }
-    for (const auto& c : commands.take())
+    for (const auto& [topic_of, c] : commands.take())
       print_json({{"topic", "command"},
+                  {"on_topic_of", topic_of},
                   {"robot", c.robot()},
                   {"tick", c.tick()},
                   {"actions", c.actions()}});
@@ -372,6 +385,7 @@ struct ForgeOptions {
   DdsOptions dds;
   std::string name = "forger";
   std::string topic = "comm";
+  std::string as;            // comm: whose topic to write on (default: --name)
   std::string message_team;  // default: --team
   std::string sender = "R1", receiver = "R2", kind = "Hello";
   double send_time = 0, deliver_time = 0;
@@ -390,8 +404,9 @@ int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
                [&] { return writer.matched() > 0; });
   };
   if (o.topic == "comm") {
-    comm::Writer<msg::CommMessage, msg::CommMessagePubSubType> w(*participant, "comm",
-                                                                 comm::TopicKind::kCommand);
+    comm::Writer<msg::CommMessage, msg::CommMessagePubSubType> w(
+        *participant, comm::sender_topic("comm", o.as.empty() ? o.name : o.as),
+        comm::TopicKind::kCommand);
     wait_for_reader(w);
     for (int i = 0; i < o.count && !ctx.interrupted.load(); ++i) {
       msg::CommMessage m;
@@ -459,19 +474,27 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     auto o = std::make_shared<DdsOptions>();
     auto duration = std::make_shared<double>(0);
     auto name = std::make_shared<std::string>("listener");
+    auto robots = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"R1", "R2"});
     CLI::App* sub =
         comm->add_subcommand("listen", "Prints what a team says (JSON lines) until interrupted");
     add_dds_options(sub, *o);
     sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");
     sub->add_option("--name", *name, "Participant name (its identity with --security)")
         ->capture_default_str();
-    sub->callback(
-        [=, &ctx] { ctx.run = [=, &ctx] { return run_listen(*o, *name, *duration, ctx); }; });
+    sub->add_option("--robots", *robots, "The team's robots, whose topics are read")
+        ->delimiter(',')
+        ->capture_default_str();
+    sub->callback([=, &ctx] {
+      ctx.run = [=, &ctx] { return run_listen(*o, *name, *robots, *duration, ctx); };
+    });
   }
   auto stream_options = [](CLI::App* sub, StreamOptions& o) {
     add_dds_options(sub, o.dds);
     sub->add_option("--robot", o.robot, "This robot")->capture_default_str();
     sub->add_option("--peer", o.peer, "The other robot")->capture_default_str();
+    sub->add_option("--robots", o.robots,
+                    "Further robots of the team: their topics are read and their messages checked")
+        ->delimiter(',');
     sub->add_option("--kind", o.kind, "Message kind")->capture_default_str();
     sub->add_option("--count", o.count, "Messages")->capture_default_str();
     sub->add_option("--loss", o.loss, "Drop probability p")->capture_default_str();
@@ -482,6 +505,8 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
     sub->add_option("--seed", o.seed, "Fault injector seed")->capture_default_str();
     sub->add_option("--timeout", o.timeout, "Seconds")->capture_default_str();
+    sub->add_option("--idle", o.idle, "receive: stop this many seconds after the last message")
+        ->capture_default_str();
     sub->add_flag("--no-wait", o.no_wait,
                   "send: do not wait for the peer; send after --timeout seconds");
   };
@@ -506,6 +531,9 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     add_dds_options(sub, o->dds);
     sub->add_option("--name", o->name, "Participant name")->capture_default_str();
     sub->add_option("--topic", o->topic, "comm or world")->capture_default_str();
+    sub->add_option("--as", o->as,
+                    "comm: write on this robot's topic (default: --name; with --security only the "
+                    "robot itself may)");
     sub->add_option("--message-team", o->message_team,
                     "Team written in the samples (default: --team)");
     sub->add_option("--sender", o->sender, "comm: sender")->capture_default_str();
@@ -539,7 +567,9 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     CLI::App* sub = comm->add_subcommand(
         "monitor", "Reports robots lost (silent > --bound ms) and back (JSON lines)");
     add_dds_options(sub, *o);
-    sub->add_option("--expect", *expect, "Robots to watch from the start")->delimiter(',');
+    sub->add_option("--expect", *expect, "Robots to watch (their heartbeat topics)")
+        ->delimiter(',')
+        ->required();
     sub->add_option("--bound", *bound, "Milliseconds of silence before a robot is lost")
         ->capture_default_str();
     sub->add_option("--duration", *duration, "Seconds (0: until interrupted)");

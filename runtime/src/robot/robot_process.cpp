@@ -117,8 +117,8 @@ class RobotProcess {
             injector),
         world_(participant, "world", comm::TopicKind::kState),
         control_(participant, "episode", comm::TopicKind::kCommand),
-        commands_(participant, "command", comm::TopicKind::kCommand),
-        status_(participant, "status", comm::TopicKind::kCommand),
+        commands_(participant, comm::sender_topic("command", o.robot), comm::TopicKind::kCommand),
+        status_(participant, comm::sender_topic("status", o.robot), comm::TopicKind::kCommand),
         heartbeat_(participant, o.robot) {
     if (o.collect)
       collector_.emplace(l.collection,

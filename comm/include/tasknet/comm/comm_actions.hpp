@@ -50,8 +50,9 @@ struct Delivery {
 
 class CommActions {
  public:
-  // `robots` are the team's robots (senders outside it are rejected); `messages` the message
-  // kinds the scenario uses.
+  // `robots` are the team's robots: this robot writes on its own topic ("comm/<robot>") and reads
+  // the topics of the others, refusing a message that names another sender than the topic's.
+  // `messages` are the message kinds the scenario uses.
   CommActions(Participant& participant, std::string robot, std::set<std::string> robots,
               std::set<std::string> messages, const FaultInjector& injector);
   ~CommActions();
@@ -94,7 +95,7 @@ class CommActions {
   std::set<std::string> messages_;
   const FaultInjector& injector_;
   std::unique_ptr<Writer<msg::CommMessage, msg::CommMessagePubSubType>> writer_;
-  std::unique_ptr<Reader<msg::CommMessage, msg::CommMessagePubSubType>> reader_;
+  std::unique_ptr<SenderReaders<msg::CommMessage, msg::CommMessagePubSubType>> readers_;
   std::map<std::pair<std::string, std::string>, std::uint64_t> next_number_;  // (receiver, kind)
   std::set<std::pair<std::string, std::string>> listening_;                   // (kind, sender)
   struct Pending {

@@ -176,6 +176,10 @@ class Reader {
     drain(reader_);
     return take();
   }
+  std::size_t queued() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return queue_.size();
+  }
   eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
 
  private:
@@ -188,6 +192,67 @@ class Reader {
   std::mutex mutex_;
   std::condition_variable arrived_;
   std::deque<Type> queue_;
+};
+
+// What a robot says is written on its own topic, "<topic>/<robot>": DDS Security permissions
+// (scripts/make-certs) let only the participant authenticated as that robot write there, so a
+// sample read on it comes from that robot whatever the sample claims.
+inline std::string sender_topic(const std::string& topic, const std::string& sender) {
+  return topic + "/" + sender;
+}
+
+// Readers of the per-sender topics of one kind, one per sender: take() tells on whose topic each
+// sample came, so that the caller can refuse a sample that names another sender.
+template <class Type, class PubSubType>
+class SenderReaders {
+ public:
+  SenderReaders(Participant& participant, const std::string& topic, TopicKind kind,
+                const std::vector<std::string>& senders) {
+    for (const std::string& s : senders)
+      readers_.emplace(s, std::make_unique<Reader<Type, PubSubType>>(
+                              participant, sender_topic(topic, s), kind, [this] { notify(); }));
+  }
+  SenderReaders(const SenderReaders&) = delete;
+  SenderReaders& operator=(const SenderReaders&) = delete;
+
+  // (the sender whose topic it came on, the sample), senders in name order.
+  std::vector<std::pair<std::string, Type>> take() { return collect(false); }
+  // As take(), with what the readers hold now (not only what their listeners queued).
+  std::vector<std::pair<std::string, Type>> poll() { return collect(true); }
+  // Waits until a sample is queued on any of the topics or the timeout passes.
+  bool wait(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return arrived_.wait_for(lock, timeout, [this] {
+      for (auto& [sender, reader] : readers_)
+        if (reader->queued() > 0) return true;
+      return false;
+    });
+  }
+  // Senders none of whose writers has matched yet.
+  std::vector<std::string> unmatched() const {
+    std::vector<std::string> out;
+    for (const auto& [sender, reader] : readers_)
+      if (reader->matched() == 0) out.push_back(sender);
+    return out;
+  }
+
+ private:
+  std::vector<std::pair<std::string, Type>> collect(bool poll) {
+    std::vector<std::pair<std::string, Type>> out;
+    for (auto& [sender, reader] : readers_)
+      for (Type& sample : poll ? reader->poll() : reader->take())
+        out.emplace_back(sender, std::move(sample));
+    return out;
+  }
+  void notify() {
+    { std::lock_guard<std::mutex> lock(mutex_); }
+    arrived_.notify_all();
+  }
+
+  // Declared before the readers: their listeners notify until the readers are gone.
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::map<std::string, std::unique_ptr<Reader<Type, PubSubType>>> readers_;
 };
 
 }  // namespace tasknet::comm

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tasknet/comm/dds.hpp"
 
@@ -44,12 +45,14 @@ class HeartbeatPublisher {
 class LivenessMonitor {
  public:
   using Clock = std::chrono::steady_clock;
-  // on_change(robot, alive) is called from the monitor's thread.
+  // Watches the heartbeat topics of `robots` ("heartbeat/<robot>"); on_change(robot, alive) is
+  // called from the monitor's thread.
   LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
+                  const std::vector<std::string>& robots,
                   std::function<void(const std::string&, bool)> on_change);
   ~LivenessMonitor();
 
-  // Robots to watch even before their first heartbeat (then lost after `bound` from now).
+  // Starts the clock of a watched robot before its first heartbeat (lost after `bound` from now).
   void expect(const std::string& robot);
   bool alive(const std::string& robot) const;
   // Whether a heartbeat of the robot has ever been received.
@@ -58,7 +61,7 @@ class LivenessMonitor {
 
  private:
   void run();
-  std::unique_ptr<Reader<msg::Heartbeat, msg::HeartbeatPubSubType>> reader_;
+  std::unique_ptr<SenderReaders<msg::Heartbeat, msg::HeartbeatPubSubType>> readers_;
   std::chrono::milliseconds bound_;
   std::function<void(const std::string&, bool)> on_change_;
   mutable std::mutex mutex_;
