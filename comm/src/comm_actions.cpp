@@ -176,4 +176,11 @@ int CommActions::matched_peers() const {
   return writer_->matched();
 }
 
+bool CommActions::peers_ready() const {
+  // The writer counts readers, not robots: a listener's reader counts too, so this is exact only
+  // together with the readers' side (each peer's own topic matched here).
+  return readers_->unmatched().empty() &&
+         writer_->matched() >= static_cast<int>(robots_.size()) - 1;
+}
+
 }  // namespace tasknet::comm

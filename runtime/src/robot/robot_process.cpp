@@ -164,8 +164,23 @@ class RobotProcess {
   }
 
  private:
+  // The world starts once it sees every robot; the robots' own topics may match a little later
+  // (much later with DDS Security): a message sent before would be lost to DDS, not to the model.
+  void wait_for_peers() {
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (!comm_.peers_ready()) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        log_->warn("{}: not every other robot's topic matched within 20 s; messages may be lost",
+                   o_.robot);
+        return;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+
   void on_world(const msg::WorldPredicates& w) {
     const double t = w.sim_time();
+    if (!started_) wait_for_peers();
     if (!started_ || w.episode() != episode_) {
       // The end of the last episode comes on another topic: take it first if it is there.
       handle_control(control_.poll());

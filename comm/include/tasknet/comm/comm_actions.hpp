@@ -77,6 +77,9 @@ class CommActions {
   bool flush(std::chrono::milliseconds timeout);
   // Remote comm readers matched to this robot's writer (discovery progress).
   int matched_peers() const;
+  // Whether discovery has matched this robot's topic with every other robot's reader and every
+  // other robot's topic with this robot's reader: before that a message could go unheard.
+  bool peers_ready() const;
 
   const std::map<std::string, LinkCounters>& counters() const {
     return counters_;
