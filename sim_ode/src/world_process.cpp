@@ -34,7 +34,11 @@ using analysis::InputError;
 using nlohmann::json;
 using SteadyClock = std::chrono::steady_clock;
 
-constexpr int kOk = 0, kBadInput = 1, kRunTimeFailure = 4, kInterrupted = 130;
+using exit_status::kBadInput;
+using exit_status::kBadUsage;
+using exit_status::kInterrupted;
+using exit_status::kOk;
+using exit_status::kRunFailed;
 
 struct SimOptions {
   std::string scenario;
@@ -156,7 +160,7 @@ class WorldProcess {
                     n - static_cast<int>(missing.size()), n, o_.start_timeout,
                     participant_.config().team, participant_.config().domain,
                     missing.empty() ? " (readers of the world)" : names);
-        return finish(kRunTimeFailure, "robots missing");
+        return finish(kRunFailed, "robots missing");
       }
       std::this_thread::sleep_for(10ms);
     }
@@ -165,7 +169,7 @@ class WorldProcess {
     for (std::uint32_t episode = 1; episode <= static_cast<std::uint32_t>(o_.episodes); ++episode) {
       const std::string end = run_episode(episode, interrupted);
       if (end == "signal") return finish(kInterrupted, "signal");
-      if (end == "lost" || end == "timeout-ack") return finish(kRunTimeFailure, end);
+      if (end == "lost" || end == "timeout-ack") return finish(kRunFailed, end);
       ++outcome_counts[end];
     }
     if (!o_.quiet) {
@@ -440,7 +444,9 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
       "tasknet-sim: the world of a scenario — the GSPN world or the ODE soccer field "
       "(docs/world.md) — "
       "serving predicates and simulated time over DDS"};
-  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
+  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--set", o.overrides,
                  "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
   app.add_option("--world", o.world,
@@ -481,7 +487,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? kOk : kBadUsage;  // --help is no error
   }
   auto log = spdlog::stderr_color_mt("tasknet-sim");
   log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
@@ -537,10 +543,10 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
     return kBadInput;
   } catch (const comm::DdsError& e) {
     log->error("world: DDS: {}", e.what());
-    return kRunTimeFailure;
+    return kRunFailed;
   } catch (const std::runtime_error& e) {
     log->error("world: {}", e.what());
-    return kRunTimeFailure;
+    return kRunFailed;
   }
 }
 

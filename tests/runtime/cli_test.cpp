@@ -156,6 +156,49 @@ TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
   EXPECT_NE(top.out.find("statespace"), std::string::npos);
 }
 
+// A file that does not exist is bad usage (exit 2) for every command that reads one, said the same
+// way, with nothing on stdout.
+TEST(Cli, AMissingFileExitsTwoInEveryCommand) {
+  const std::string missing = "/nonexistent/plan.yaml";
+  const std::vector<std::vector<std::string>> commands = {
+      {"analyse", missing},
+      {"statespace", missing},
+      {"expand", missing},
+      {"export", missing, "--to", "prism", "-o", temp_path("never")},
+      {"launch", missing, "--out", temp_path("never-run")},
+      {"identify", missing, "--out", temp_path("never-identified")},
+      {"experiment", missing},
+      {"trace", "check", missing},
+      {"report", "/nonexistent/run"}};
+  for (const auto& c : commands) {
+    const auto r = tasknet(c);
+    EXPECT_EQ(r.exit_code, 2) << c[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("does not exist: /nonexistent/"), std::string::npos)
+        << c[0] << ": " << r.err;
+    EXPECT_EQ(r.out, "") << c[0];
+  }
+  for (const std::vector<std::string>& program :
+       {std::vector<std::string>{TASKNET_ROBOT, "--scenario", missing, "--robot", "R1"},
+        std::vector<std::string>{TASKNET_SIM, "--scenario", missing}}) {
+    const auto r = run_process(program, std::chrono::seconds(30));
+    EXPECT_EQ(r.exit_code, 2) << program[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("File does not exist: " + missing), std::string::npos) << r.err;
+  }
+}
+
+// Every `tasknet comm` verb stopped by Ctrl-C exits 130, as every other program.
+TEST(Cli, CommVerbsStoppedByASignalExit130) {
+  const std::vector<std::vector<std::string>> verbs = {
+      {"comm", "listen", "--domain", "122"},
+      {"comm", "pong", "--domain", "122"},
+      {"comm", "heartbeat", "--domain", "122", "--robot", "R1"},
+      {"comm", "monitor", "--domain", "122", "--expect", "R1"}};
+  for (const auto& v : verbs) {
+    const auto r = tasknet(v, std::chrono::seconds(30), std::chrono::milliseconds(1500));
+    EXPECT_EQ(r.exit_code, 130) << v[1] << ": " << r.err;
+  }
+}
+
 TEST(Export, WritesPrismFilesAndNetFormats) {
   const std::string net = temp_path("e.yaml");
   std::ofstream(net) << kAbsorbing;

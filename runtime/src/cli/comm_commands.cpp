@@ -42,6 +42,11 @@ void print_json(const nlohmann::json& j) {
   std::fflush(stdout);
 }
 
+// What a verb that ran to its end returns: 130 when a signal ended it (as every program).
+int finished(const CommandContext& ctx) {
+  return ctx.interrupted.load() ? kInterrupted : kOk;
+}
+
 bool wait_until(const std::atomic<bool>& interrupted, std::chrono::milliseconds timeout,
                 const std::function<bool()>& done) {
   const auto deadline = SteadyClock::now() + timeout;
@@ -119,7 +124,7 @@ int run_ping(const PingOptions& o, const CommandContext& ctx) {
                       {"p99_us", percentile(rtt_us, 0.99)},
                       {"max_us", percentile(rtt_us, 1.0)}};
   print_json(j);
-  return kOk;
+  return finished(ctx);
 }
 
 int run_pong(const DdsOptions& o, int count, const CommandContext& ctx) {
@@ -134,7 +139,7 @@ int run_pong(const DdsOptions& o, int count, const CommandContext& ctx) {
       ++answered;
     }
   }
-  return kOk;
+  return finished(ctx);
 }
 
 // ------------------------------------------------------------------------ send / receive
@@ -191,7 +196,7 @@ int run_send(const StreamOptions& o, const CommandContext& ctx) {
   actions.flush(10s);
   const auto& c = actions.counters().begin()->second;
   print_json({{"sent", c.sent}, {"dropped", c.dropped}, {"dropped_numbers", dropped}});
-  return kOk;
+  return finished(ctx);
 }
 
 int run_receive(const StreamOptions& o, const CommandContext& ctx) {
@@ -237,7 +242,7 @@ int run_receive(const StreamOptions& o, const CommandContext& ctx) {
               {"numbers", collector.delivered},
               {"latency", collector.latency},
               {"rejected", collector.rejected}});
-  return kOk;
+  return finished(ctx);
 }
 
 // ------------------------------------------------------------------------ heartbeat / monitor
@@ -249,7 +254,7 @@ int run_heartbeat(const DdsOptions& o, const std::string& robot, int period_ms,
   std::printf("ready\n");
   std::fflush(stdout);
   while (!ctx.interrupted.load()) std::this_thread::sleep_for(20ms);
-  return kOk;
+  return finished(ctx);
 }
 
 int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int bound_ms,
@@ -276,7 +281,7 @@ int run_monitor(const DdsOptions& o, const std::vector<std::string>& expect, int
     }
     std::this_thread::sleep_for(20ms);
   }
-  return kOk;
+  return finished(ctx);
 }
 
 // ------------------------------------------------------------------------ stream / collect
@@ -300,7 +305,7 @@ int run_stream(const DdsOptions& o, int count, const std::string& qos, int burst
   print_json({{"written", count}, {"acknowledged", acked}});
   // Stay until the collector is done (it exits first) so a reliable writer can repair losses.
   wait_until(ctx.interrupted, 30s, [&] { return writer.matched() == 0; });
-  return kOk;
+  return finished(ctx);
 }
 
 int run_collect(const DdsOptions& o, int count, const std::string& qos, double timeout, double idle,
@@ -328,7 +333,7 @@ int run_collect(const DdsOptions& o, int count, const std::string& qos, double t
               {"numbers", numbers},
               {"matched", reader.matched()},
               {"unread", reader.raw()->get_unread_count()}});
-  return kOk;
+  return finished(ctx);
 }
 
 // ------------------------------------------------------------------------ listen
@@ -376,7 +381,7 @@ int run_listen(const DdsOptions& o, const std::string& name, std::vector<std::st
                   {"tick", c.tick()},
                   {"actions", c.actions()}});
   }
-  return kOk;
+  return finished(ctx);
 }
 
 // ------------------------------------------------------------------------ forge
@@ -442,7 +447,7 @@ int run_forge(const ForgeOptions& o, const CommandContext& ctx) {
     throw InputError({"--topic", 0}, "'" + o.topic + "'; expected comm or world");
   }
   print_json({{"forged", o.count}, {"topic", o.topic}});
-  return kOk;
+  return finished(ctx);
 }
 
 }  // namespace

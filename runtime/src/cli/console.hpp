@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <string>
 
+#include "tasknet/analysis/diagnostic.hpp"
+
 namespace tasknet::runtime::cli {
 
 // A progress line on stderr: rewritten in place on a terminal, a plain line every few seconds
@@ -28,6 +30,11 @@ std::string human_bytes(double bytes);
 std::string human_count(double count);
 std::string fixed(double value, int digits);
 
-enum ExitCode { kOk = 0, kBadInput = 1, kBadUsage = 2, kIncomplete = 3, kInterrupted = 130 };
+using exit_status::kBadInput;
+using exit_status::kBadUsage;
+using exit_status::kIncomplete;
+using exit_status::kInterrupted;
+using exit_status::kOk;
+using exit_status::kRunFailed;
 
 }  // namespace tasknet::runtime::cli

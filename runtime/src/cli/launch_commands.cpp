@@ -182,7 +182,8 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
         "report",
         "Write the predicted-vs-measured report (HTML and Markdown) of a results directory");
     sub->add_option("dir", *dir, "Directory with results.json (from launch or experiment)")
-        ->required();
+        ->required()
+        ->check(CLI::ExistingDirectory);
     sub->add_option("-o,--output", *html, "HTML file (default: DIR/report.html)");
     sub->add_option("--markdown", *md, "Markdown file (default: next to the HTML, .md)");
     sub->callback([dir, html, md, &ctx] {

@@ -32,7 +32,8 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
   sub->add_option(
          "net", o.file,
          "A scenario (format tasknet-scenario/1), a TaskNet net (.yaml) or PNML (ISO P/T or PIPE)")
-      ->required();
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--set", o.sets,
                   "Scenario override KEY=VALUE: comm.loss, comm.delay_rate, comm.success_rate, "
                   "comm.failure_rate, "

@@ -509,7 +509,7 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const analysis::Identification& id = rec.id;
   if (id.episodes == 0) {
     std::fprintf(stderr, "identify: the recorded traces hold no complete episode\n");
-    return 4;
+    return exit_status::kRunFailed;
   }
   const analysis::IdentifiedScenario files =
       analysis::identified_scenario(scenario, net.expanded, id, "identified-models.yaml");

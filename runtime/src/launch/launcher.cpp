@@ -732,7 +732,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   };
   while (world->running()) {
     if (interrupted.load()) {
-      report.status = 130;
+      report.status = exit_status::kInterrupted;
       failure = "interrupted";
       break;
     }
@@ -759,7 +759,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
       failure = r->name() + " exited with status " + std::to_string(r->status());
     }
     if (!failure.empty()) {
-      report.status = 4;
+      report.status = exit_status::kRunFailed;
       break;
     }
     const double now_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
@@ -792,7 +792,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   if (failure.empty() && world_status != 0) {
     failure = "the world exited with status " + std::to_string(world_status) + " (see " +
               (dir / "logs" / "world.log").string() + ")";
-    report.status = world_status == 130 ? 130 : 4;
+    report.status = world_status == exit_status::kInterrupted ? exit_status::kInterrupted
+                                                              : exit_status::kRunFailed;
   }
 
   report.point = write_results(failure);

@@ -33,7 +33,11 @@ using namespace std::chrono_literals;
 using analysis::InputError;
 using analysis::PlanProgram;
 
-constexpr int kOk = 0, kBadInput = 1, kRunTimeFailure = 4, kInterrupted = 130;
+using exit_status::kBadInput;
+using exit_status::kBadUsage;
+using exit_status::kInterrupted;
+using exit_status::kOk;
+using exit_status::kRunFailed;
 
 struct RobotOptions {
   std::string scenario;
@@ -409,7 +413,9 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   CLI::App app{
       "tasknet-robot: one robot of a scenario, executing its plan net over DDS "
       "(docs/execution.md)"};
-  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")->required();
+  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--robot", o.robot, "This robot's tag (one of the scenario's robots, e.g. R2)")
       ->required();
   app.add_option("--set", o.overrides,
@@ -443,7 +449,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? kOk : kBadUsage;  // --help is no error
   }
   o.faults_given = loss->count() > 0 || law->count() > 0;
   auto log = spdlog::stderr_color_mt("tasknet-robot");
@@ -475,10 +481,10 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
     return status;
   } catch (const comm::DdsError& e) {
     log->error("{}: DDS: {}", o.robot, e.what());
-    return kRunTimeFailure;
+    return kRunFailed;
   } catch (const std::runtime_error& e) {
     log->error("{}: {}", o.robot, e.what());
-    return kRunTimeFailure;
+    return kRunFailed;
   }
 }
 

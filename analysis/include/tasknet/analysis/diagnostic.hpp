@@ -27,3 +27,14 @@ class InputError : public std::runtime_error {
 std::string format_diagnostic(const SourceLocation& where, const std::string& message);
 
 }  // namespace tasknet::analysis
+
+// The exit status of every TaskNet program (tasknet, tasknet-robot, tasknet-sim), as the README's
+// table gives it: each error channel ends in one of these.
+namespace tasknet::exit_status {
+inline constexpr int kOk = 0;          // success; a robot or world: stopped at the end of the run
+inline constexpr int kBadInput = 1;    // a file, option value or message refused (file:line)
+inline constexpr int kBadUsage = 2;    // unknown option, missing argument, no such file
+inline constexpr int kIncomplete = 3;  // the work could not complete (analysis, comm exchange)
+inline constexpr int kRunFailed = 4;   // a run failed: a process died or was lost, a write failed
+inline constexpr int kInterrupted = 130;  // Ctrl-C or SIGTERM
+}  // namespace tasknet::exit_status
