@@ -15,6 +15,7 @@ add_library(tasknet_runtime
   src/launch/report_identification.cpp
   src/launch/identify.cpp
   src/launch/team_record.cpp
+  src/lint/lint.cpp
   src/executor/executor.cpp
   src/executor/trace.cpp
   src/robot/robot_process.cpp

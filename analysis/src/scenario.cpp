@@ -278,6 +278,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   // Robots: names or a count.
   const YAML::Node robots = top.get("robots");
+  s.written_at["robots"] = robots.IsDefined() ? location_of(file, robots) : top.where();
   if (!robots.IsDefined() || robots.IsNull()) {
     s.robots = {};
   } else if (robots.IsScalar()) {
@@ -298,6 +299,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   // Models.
   const YAML::Node models = top.required("models");
+  s.written_at["models"] = location_of(file, models);
   if (!models.IsSequence())
     throw InputError(location_of(file, models), "'models' must be a list of model files");
   const auto dir = std::filesystem::path(path).parent_path();
@@ -383,7 +385,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     throw InputError(top.where(), "the scenario needs 'base': the task(s) to analyse");
   s.request.robots = s.robots;
   // Initial predicates.
+  s.written_at["initial"] = top.where();
   if (YAML::Node initial = top.get("initial"); initial.IsDefined() && !initial.IsNull()) {
+    s.written_at["initial"] = location_of(file, initial);
     if (!initial.IsSequence())
       throw InputError(location_of(file, initial), "'initial' must be a list of predicates");
     for (const auto& item : initial) {

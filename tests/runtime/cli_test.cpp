@@ -186,6 +186,30 @@ TEST(Cli, AMissingFileExitsTwoInEveryCommand) {
   }
 }
 
+// `tasknet lint` prints its findings on stdout with a count; --strict makes any of them exit 1;
+// a net file is no scenario.
+TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
+  const std::string mistakes = kData + "/lint/mistakes.yaml";
+  const auto r = tasknet({"lint", mistakes});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("lint: 6 warnings in " + mistakes + "\n"), std::string::npos) << r.out;
+  EXPECT_EQ(tasknet({"lint", mistakes, "--strict"}).exit_code, 1);
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const auto clean = tasknet({"lint", pass, "--strict"});
+  EXPECT_EQ(clean.exit_code, 0);
+  EXPECT_EQ(clean.out, "lint: 0 warnings in " + pass + "\n");
+  const auto net = tasknet({"lint", kData + "/bad/zero_rate.yaml"});
+  EXPECT_EQ(net.exit_code, 1);
+  const auto world = tasknet({"lint", pass, "--world", "moon"});
+  EXPECT_EQ(world.exit_code, 1);
+  EXPECT_EQ(world.err, "--world: error: 'moon'; expected gspn or ode\n");
+  // analyse prints the static findings on stderr before its results.
+  const auto analysed = tasknet({"analyse", mistakes, "--quiet"});
+  EXPECT_NE(analysed.err.find("warning: measure 'both_stand_by' names R1, R2 but not R3"),
+            std::string::npos)
+      << analysed.err;
+}
+
 // Every `tasknet comm` verb stopped by Ctrl-C exits 130, as every other program.
 TEST(Cli, CommVerbsStoppedByASignalExit130) {
   const std::vector<std::vector<std::string>> verbs = {

@@ -14,6 +14,7 @@
 #include "tasknet/analysis/net_io.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
+#include "tasknet/runtime/lint.hpp"
 
 namespace tasknet::runtime::cli {
 namespace {
@@ -343,8 +344,42 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
   }
 }
 
+// The lint findings of a scenario on stderr, before its analysis (the static checks only).
+void print_lint(const Loaded& loaded) {
+  if (!loaded.spec) return;
+  runtime::LintOptions lo;
+  lo.explore = false;
+  for (const runtime::Finding& f : runtime::lint(*loaded.spec, *loaded.scenario, lo))
+    std::fputs(runtime::format_finding(f).c_str(), stderr);
+}
+
+struct LintCommandOptions {
+  NetOptions net;
+  std::string world = "gspn";
+  std::string until;
+  bool strict = false;
+};
+
+int run_lint(const LintCommandOptions& o) {
+  if (o.world != "gspn" && o.world != "ode")
+    throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  const Loaded loaded = load(o.net);
+  if (!loaded.spec)
+    throw InputError({o.net.file, 1}, "not a scenario: lint checks scenarios (a net has no plan)");
+  runtime::LintOptions lo;
+  lo.world = o.world;
+  lo.until = o.until;
+  if (o.net.max_states > 0) lo.max_markings = o.net.max_states;
+  const std::vector<runtime::Finding> findings = runtime::lint(*loaded.spec, *loaded.scenario, lo);
+  for (const runtime::Finding& f : findings) std::fputs(runtime::format_finding(f).c_str(), stdout);
+  std::printf("lint: %zu warning%s in %s\n", findings.size(), findings.size() == 1 ? "" : "s",
+              o.net.file.c_str());
+  return o.strict && !findings.empty() ? kBadInput : kOk;
+}
+
 int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   const Loaded loaded = load(o.net);
+  print_lint(loaded);
   const Net& net = loaded.net();
   AnalysisRequest request;
   if (loaded.scenario) request.measures = loaded.scenario->measures;
@@ -567,6 +602,27 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_flag("--pt", o->pt,
                   "The untimed P/T rule of the Model Checking Contest, the default for a net file");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_statespace(*o, ctx); }; });
+  }
+  {
+    auto o = std::make_shared<LintCommandOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "lint",
+        "Check a scenario for mistakes that make its numbers mean little: messages never sent or "
+        "never received, robots without initial predicates or that never act, measures naming "
+        "fewer robots than the team has, predicates the ODE field does not compute");
+    add_net_options(sub, o->net);
+    sub->add_option(
+        "--robots",
+        [o](const CLI::results_t& r) {
+          o->net.sets.push_back("robots=" + r[0]);
+          return true;
+        },
+        "Number of robots (a template scenario)");
+    sub->add_option("--world", o->world, "gspn or ode (ode: also the field's predicates)")
+        ->capture_default_str();
+    sub->add_option("--until", o->until, "An end condition a launch would be given");
+    sub->add_flag("--strict", o->strict, "Exit 1 when there is any warning");
+    sub->callback([o, &ctx] { ctx.run = [o] { return run_lint(*o); }; });
   }
   {
     auto o = std::make_shared<AnalyseOptions>();

@@ -25,6 +25,7 @@
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/runtime/launch.hpp"
+#include "tasknet/runtime/lint.hpp"
 #include "tasknet/sim_ode/field.hpp"
 
 namespace tasknet::runtime {
@@ -285,31 +286,14 @@ namespace {
 // forced). Others are only reported.
 void check_field_predicates(const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
                             const std::string& until, bool force) {
-  const std::vector<std::string> robots =
-      scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
-  const std::set<std::string> computed = sim_ode::field_predicate_names(robots, robots.size() == 1);
-  std::set<analysis::PlaceIndex> owned, read;
-  for (const std::string& r : robots) {
-    const analysis::PlanProgram p = analysis::PlanProgram::build(scenario, net.expanded, r);
-    for (const auto& o : p.observation_predicates()) owned.insert(o.positive);
-    for (const auto& l : p.sends()) owned.insert(l.predicate);
-    for (const auto& l : p.receives()) owned.insert(l.predicate);
-    for (analysis::TransitionIndex t : p.transitions()) {
-      const auto& tr = net.expanded.net.transition(t);
-      for (const auto* arcs : {&tr.inputs, &tr.tests, &tr.inhibitors})
-        for (const auto& a : *arcs) read.insert(a.place);
-    }
-  }
-  std::string text = until + " " + scenario.episodes.end;
-  for (const auto& [name, definition] : scenario.measures) text += " " + definition;
-  std::string fatal, other;
-  for (const auto& p : analysis::predicates_of(net.expanded.net)) {
-    if (owned.count(p.positive) || computed.count(p.name)) continue;
-    const bool named =
-        std::regex_search(text, std::regex("(^|[^A-Za-z0-9_.])" + p.name + "($|[^A-Za-z0-9_])"));
-    const bool used = read.count(p.positive) || (p.negative && read.count(*p.negative)) || named;
-    (used ? fatal : other) += (used ? fatal : other).empty() ? p.name : ", " + p.name;
-  }
+  const MissingFieldPredicates missing = missing_field_predicates(scenario, net, until);
+  auto join = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  };
+  const std::string fatal = join(missing.read);
+  std::string other = join(missing.unread);
   if (!other.empty() && !fatal.empty()) other = "; also " + other;
   if (!fatal.empty() && !force)
     throw InputError({scenario.file, 1},
@@ -323,7 +307,7 @@ void check_field_predicates(const analysis::Scenario& scenario, const analysis::
                  "tasknet launch: warning: the ODE field computes no predicate named %s (kept at "
                  "their initial "
                  "values)\n",
-                 (fatal.empty() ? other.substr(0) : fatal + other).c_str());
+                 (fatal + other).c_str());
 }
 
 std::vector<double> prediction_grid(double max_time) {
@@ -538,6 +522,12 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const std::string robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   const std::string sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
   if (o.world == "ode") check_field_predicates(scenario, net, until, o.force);
+  if (!o.collect) {
+    LintOptions lint_options;
+    lint_options.explore = false;  // the field's predicates were checked just above
+    for (const Finding& f : lint(scenario, net, lint_options))
+      std::fprintf(stderr, "%s", format_finding(f).c_str());
+  }
 
   // The predictions are fixed before the team starts (an edit of the scenario during the run
   // changes nothing), on a grid over the whole horizon; the report shows the part the run used.

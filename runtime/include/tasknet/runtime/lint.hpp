@@ -1,0 +1,53 @@
+#pragma once
+// Checks of a scenario that find the mistakes an analysis or a run would not stop at but that
+// make its numbers mean little: messages one robot waits for and no robot sends, robots the
+// initial predicates forget, robots that can never start an action, measures written for fewer
+// robots than the team has, predicates the ODE field does not compute.
+//
+//   const analysis::Scenario s = analysis::load_scenario("plan.yaml", {"robots=4"});
+//   const analysis::ScenarioNet net = analysis::build_scenario(s);
+//   for (const runtime::Finding& f : runtime::lint(s, net, {.world = "ode"}))
+//     std::fputs(runtime::format_finding(f).c_str(), stderr);
+//
+// `tasknet lint SCENARIO` prints them; `tasknet analyse` and `tasknet launch` print them too.
+
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/scenario.hpp"
+
+namespace tasknet::runtime {
+
+struct Finding {
+  analysis::SourceLocation where;
+  std::string check;    // short name of the check, e.g. "never-sent"
+  std::string message;  // what is wrong
+  std::string hint;     // what to do about it
+};
+
+struct LintOptions {
+  std::string world;                     // "ode": also check the field's predicates; else skipped
+  std::string until;                     // an end condition given on the command line
+  bool explore = true;                   // the "never acts" check explores the net
+  std::uint64_t max_markings = 200'000;  // its exploration bound
+};
+
+std::vector<Finding> lint(const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
+                          const LintOptions& options = {});
+
+// "file:line: warning: message\n  hint: hint\n".
+std::string format_finding(const Finding& finding);
+
+// The predicates the ODE field does not compute, split into those the plan reads or a measure or
+// `until` names (a run would keep them at their initial values) and the others.
+struct MissingFieldPredicates {
+  std::vector<std::string> read, unread;
+};
+MissingFieldPredicates missing_field_predicates(const analysis::Scenario& scenario,
+                                                const analysis::ScenarioNet& net,
+                                                const std::string& until);
+
+}  // namespace tasknet::runtime
