@@ -14,6 +14,7 @@ add_library(tasknet_analysis
   src/ctmc.cpp
   src/solvers.cpp
   src/measures.cpp
+  src/queries.cpp
   src/qualitative.cpp
   src/export.cpp
   src/analyse.cpp

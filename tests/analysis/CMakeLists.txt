@@ -12,6 +12,7 @@ add_executable(tasknet_analysis_tests
   phases_test.cpp
   inhibitor_test.cpp
   differential_test.cpp
+  queries_test.cpp
 )
 target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_analysis Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE

@@ -223,6 +223,33 @@ TEST(Cli, CommVerbsStoppedByASignalExit130) {
   }
 }
 
+// A query prints one line and lands in the JSON; an infinite mean time is said as PRISM says it.
+TEST(Analyse, QueriesPrintTheirValueAndGoIntoTheJson) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const std::string json = temp_path("queries.json");
+  const auto r = tasknet({"analyse", pass, "--quiet", "-Q", "P=? [F<=5 #action.R2StandBy > 0]",
+                          "-Q", "T=? [F #action.R2StandBy > 0]", "--json", json});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("query        P=? [F<=5 #action.R2StandBy > 0] = 0.4662875650  "
+                       "(uniformisation, "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("query        T=? [F #action.R2StandBy > 0] = Infinity  (mean time to "
+                       "absorption)\n"),
+            std::string::npos)
+      << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(j["queries"].size(), 2u);
+  EXPECT_NEAR(j["queries"][0]["value"].get<double>(), 0.4662875650, 1e-10);
+  EXPECT_TRUE(j["queries"][1]["value"].is_null());
+  EXPECT_TRUE(j["queries"][1]["infinite"].get<bool>());
+  const auto bad = tasknet({"analyse", pass, "-Q", "P=? [X done]"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err,
+            "--query: error: in query 'P=? [X done]': expected F psi, F<=t psi, phi U "
+            "psi or phi U<=t psi inside P=? [ ]\n");
+}
+
 TEST(Export, WritesPrismFilesAndNetFormats) {
   const std::string net = temp_path("e.yaml");
   std::ofstream(net) << kAbsorbing;

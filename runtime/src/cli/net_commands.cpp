@@ -1,4 +1,5 @@
 // tasknet statespace | analyse | export: the analysis engine on one net file.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "tasknet/analysis/export.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/net_io.hpp"
+#include "tasknet/analysis/queries.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/runtime/lint.hpp"
@@ -194,6 +196,7 @@ int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
 struct AnalyseOptions {
   NetOptions net;
   std::vector<std::string> measures;
+  std::vector<std::string> queries;
   bool steady = false;
   std::string times;
   std::string json;
@@ -211,6 +214,28 @@ LinearMethod parse_method(const std::string& s) {
   if (s == "gauss-seidel") return LinearMethod::kGaussSeidel;
   if (s == "jacobi") return LinearMethod::kJacobi;
   throw InputError({}, "--method '" + s + "'; expected auto, direct, gauss-seidel or jacobi");
+}
+
+// Evaluates the --query formulas on the analysed chain and prints one line each; returns them as
+// the JSON's "queries" (an infinite mean time is null with "infinite": true).
+nlohmann::json print_queries(const std::vector<Query>& queries, const AnalysisResult& r,
+                             const AnalysisRequest& request) {
+  nlohmann::json out = nlohmann::json::array();
+  if (queries.empty() || !r.chain) return out;
+  for (const Query& q : queries) {
+    const QueryResult v = evaluate_query(q, r.graph, *r.chain, request.solver, request.transient,
+                                         r.steady ? &*r.steady : nullptr);
+    const bool infinite = std::isinf(v.value);
+    std::printf("query        %s = %s  (%s%s)\n", q.text.c_str(),
+                infinite ? "Infinity" : fixed(v.value, 10).c_str(), v.method.c_str(),
+                v.converged ? "" : "; DID NOT CONVERGE");
+    out.push_back({{"query", q.text},
+                   {"value", infinite ? nlohmann::json(nullptr) : nlohmann::json(v.value)},
+                   {"infinite", infinite},
+                   {"method", v.method},
+                   {"converged", v.converged}});
+  }
+  return out;
 }
 
 void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisRequest& request) {
@@ -385,6 +410,8 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   if (loaded.scenario) request.measures = loaded.scenario->measures;
   for (const std::string& m : o.measures)
     request.measures.push_back(parse_measure_assignment(m, net, {"--measure", 0}));
+  std::vector<Query> queries;
+  for (const std::string& q : o.queries) queries.push_back(parse_query(q, net, {"--query", 0}));
   if (!o.times.empty())
     request.times = parse_time_grid(o.times, {"--times", 0});
   else if (loaded.spec && !o.steady)
@@ -437,12 +464,14 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
     verdicts = thesis_checks(sn.expanded, r.logic ? &*r.logic : nullptr);
   }
   print_analysis(net, r, request);
+  const nlohmann::json query_json = print_queries(queries, r, request);
   for (const Verdict& v : verdicts)
     std::printf("thesis check %s: %s%s%s\n", v.name.c_str(), v.holds ? "holds" : "DOES NOT HOLD",
                 v.detail.empty() ? "" : " — ", v.detail.c_str());
   if (!o.json.empty()) {
     nlohmann::json j = to_json(net, r);
     j["net"]["file"] = o.net.file;
+    if (!queries.empty()) j["queries"] = query_json;
     if (loaded.spec) {
       nlohmann::json checks = nlohmann::json::array();
       for (const Verdict& v : verdicts)
@@ -458,6 +487,8 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   }
   if (!r.ctmc_error.empty()) return kIncomplete;
   if (r.steady && !r.steady->converged()) return kIncomplete;
+  for (const auto& q : query_json)
+    if (!q["converged"].get<bool>()) return kIncomplete;
   return kOk;
 }
 
@@ -634,6 +665,9 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option(
         "-m,--measure", o->measures,
         "NAME=DEFINITION: a condition (#p > 0 && q), E[expr], D[#p] or T(transition); repeatable");
+    sub->add_option("-Q,--query", o->queries,
+                    "A CSL query as PRISM writes it: 'P=? [F<=t psi]', 'P=? [phi U<=t psi]', "
+                    "'P=? [F psi]', 'S=? [phi]' or 'T=? [F psi]' (mean time); repeatable");
     sub->add_flag("--steady", o->steady,
                   "Steady-state values (the default when --times is not given)");
     sub->add_option("--times", o->times,

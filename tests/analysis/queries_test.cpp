@@ -1,0 +1,120 @@
+// CSL queries against closed forms. The chain: a -2-> b -3-> c, a -1-> d; and the same with the
+// choice between b and d made by immediate transitions (weights 3 : 1) in a vanishing marking.
+// Tolerance 1e-9: uniformisation is truncated at 1e-13 of probability mass per value, the linear
+// solves converge to 1e-14 in the 1-norm, far below it; the closed forms are exact.
+#include "tasknet/analysis/queries.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tasknet/analysis/scenario.hpp"
+#include "test_nets.hpp"
+
+namespace tasknet::analysis {
+namespace {
+
+const char* kBranch = R"(
+places: {a: 1, b: 0, c: 0, d: 0}
+transitions:
+  ab: {rate: 2, in: [a], out: [b]}
+  bc: {rate: 3, in: [b], out: [c]}
+  ad: {rate: 1, in: [a], out: [d]}
+)";
+
+const char* kImmediateChoice = R"(
+places: {a: 1, v: 0, b: 0, c: 0, d: 0}
+transitions:
+  leave: {rate: 3, in: [a], out: [v]}
+  tob: {weight: 3, in: [v], out: [b]}
+  tod: {weight: 1, in: [v], out: [d]}
+  bc: {rate: 3, in: [b], out: [c]}
+)";
+
+double query(const Net& net, const std::string& text) {
+  const AnalysisResult r = testing::run(net, {});
+  TransientOptions t;
+  t.epsilon = 1e-13;
+  SolverOptions s;
+  s.method = LinearMethod::kDirect;
+  s.tolerance = 1e-14;
+  return evaluate_query(parse_query(text, net), r.graph, *r.chain, s, t).value;
+}
+
+TEST(Queries, BoundedAndUnboundedReachabilityMatchTheirClosedForms) {
+  const Net net = testing::net_from_yaml(kBranch);
+  // Leaving a takes Exp(3); b is chosen with probability 2/3; b -> c takes Exp(3).
+  const double t = 1.0;
+  EXPECT_NEAR(query(net, "P=? [F<=1 c]"), 2.0 / 3 * (1 - std::exp(-3 * t) * (1 + 3 * t)), 1e-9);
+  EXPECT_NEAR(query(net, "P=? [F<=1 b]"), 2.0 / 3 * (1 - std::exp(-3 * t)), 1e-9);
+  EXPECT_NEAR(query(net, "P=? [F b]"), 2.0 / 3, 1e-9);
+  EXPECT_NEAR(query(net, "P=? [F<=0 a]"), 1.0, 1e-12);
+  EXPECT_NEAR(query(net, "P=? [a U<=1 b]"), 2.0 / 3 * (1 - std::exp(-3 * t)), 1e-9);
+  EXPECT_NEAR(query(net, "P=? [!b U c]"), 0.0, 1e-12);  // c is reached only through b
+  EXPECT_NEAR(query(net, "P=? [(a || b) U c]"), 2.0 / 3, 1e-9);
+  EXPECT_NEAR(query(net, "S=? [d]"), 1.0 / 3, 1e-9);
+}
+
+TEST(Queries, MeanTimeIsFiniteOnlyWhenTheTargetIsSure) {
+  const Net net = testing::net_from_yaml(kBranch);
+  EXPECT_TRUE(std::isinf(query(net, "T=? [F c]")));  // P(F c) = 2/3
+  EXPECT_NEAR(query(net, "T=? [F c || d]"), 1.0 / 3 + 2.0 / 3 * (1.0 / 3), 1e-9);
+  EXPECT_NEAR(query(net, "T=? [F a]"), 0.0, 1e-12);
+}
+
+TEST(Queries, AChoiceInAVanishingMarkingIsWeighed) {
+  const Net net = testing::net_from_yaml(kImmediateChoice);
+  EXPECT_NEAR(query(net, "P=? [F b]"), 0.75, 1e-9);
+  EXPECT_NEAR(query(net, "P=? [F<=2 c]"), 0.75 * (1 - std::exp(-6.0) * (1 + 6.0)), 1e-9);
+  EXPECT_NEAR(query(net, "T=? [F c || d]"), 1.0 / 3 + 0.75 / 3, 1e-9);
+  // The vanishing marking is left in zero time: a condition true only there is never seen.
+  EXPECT_NEAR(query(net, "P=? [F v]"), 0.0, 1e-12);
+}
+
+// The thesis PASS ends when R2 stands by (an absorbing success): P(F<=t success) is the transient
+// probability of the success measure at t, which the analysis computes another way.
+TEST(Queries, ThePassEventuallyEqualsItsTransientMeasure) {
+  const Scenario s = load_scenario(testing::source_dir() + "/configs/thesis/pass.yaml");
+  const ScenarioNet sn = build_scenario(s);
+  const Net& net = sn.expanded.net;
+  const AnalysisResult r = testing::run(net, {"ok=#action.R2StandBy > 0"}, {2.5, 5.0});
+  const MeasureResult& ok = testing::measure(r, "ok");
+  EXPECT_NEAR(query(net, "P=? [F<=2.5 #action.R2StandBy > 0]"), ok.transient[0][0], 1e-9);
+  EXPECT_NEAR(query(net, "P=? [F<=5 #action.R2StandBy > 0]"), ok.transient[0][1], 1e-9);
+  EXPECT_NEAR(query(net, "P=? [F #action.R2StandBy > 0]"), 0.5, 1e-9);  // Table 6.2, row 1
+}
+
+void expect_error(const std::string& text, const std::string& message) {
+  const Net net = testing::net_from_yaml(kBranch);
+  try {
+    parse_query(text, net, {"--query", 0});
+    FAIL() << "accepted " << text;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+TEST(Queries, MalformedQueriesAreRefusedWithWhatWasExpected) {
+  expect_error(
+      "Q=? [F b]",
+      "--query: error: in query 'Q=? [F b]': expected P=? [...], S=? [...] or T=? [F ...]");
+  expect_error("P [F b]", "--query: error: in query 'P [F b]': expected '=?' after P");
+  expect_error("P=? F b",
+               "--query: error: in query 'P=? F b': expected the path formula in brackets: P=? [ "
+               "... ]");
+  expect_error("P=? [G b]",
+               "--query: error: in query 'P=? [G b]': expected F psi, F<=t psi, phi U psi or phi "
+               "U<=t psi inside P=? [ ]");
+  expect_error("P=? [F<=-1 b]",
+               "--query: error: in query 'P=? [F<=-1 b]': the time bound '-1' must be a finite "
+               "number >= 0");
+  expect_error("P=? [F #b + 1]",
+               "--query: error: in query 'P=? [F #b + 1]': '#b + 1' is not a condition (compare "
+               "counts: #p > 0)");
+  expect_error("T=? [F<=3 b]",
+               "--query: error: in query 'T=? [F<=3 b]': T=? takes no time bound: T=? [F psi]");
+  expect_error("P=? [F zz]", "--query: error: in expression 'zz' at column 1: unknown place 'zz'");
+}
+
+}  // namespace
+}  // namespace tasknet::analysis
