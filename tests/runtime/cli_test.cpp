@@ -250,6 +250,41 @@ TEST(Analyse, QueriesPrintTheirValueAndGoIntoTheJson) {
             "psi or phi U<=t psi inside P=? [ ]\n");
 }
 
+// --set KEY=A:B:STEP or KEY=A,B,C runs the analysis at each value and prints one table: Table 6.2's
+// rows 1-3 are P(pass) = 1/2, 1/11, 10/11.
+TEST(Analyse, ASweptSetPrintsOneRowPerValue) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const std::string json = temp_path("sweep.json");
+  const auto rows = tasknet({"analyse", pass, "--set", "row=1,2,3", "--quiet", "--json", json});
+  ASSERT_EQ(rows.exit_code, 0) << rows.err;
+  EXPECT_EQ(rows.out,
+            "sweep        row over 3 points (steady-state values and queries)\n"
+            "row  pass_success\n"
+            "1    0.5000000000\n"
+            "2    0.0909090909\n"
+            "3    0.9090909091\n");
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["points"].size(), 3u);
+  EXPECT_NEAR(j["points"][2]["measures"]["pass_success"].get<double>(), 10.0 / 11, 1e-10);
+  const auto loss = tasknet({"analyse", pass, "--set", "comm.loss=0:0.5:0.25", "--quiet", "-Q",
+                             "P=? [F<=5 #action.R2StandBy > 0]"});
+  ASSERT_EQ(loss.exit_code, 0) << loss.err;
+  EXPECT_NE(loss.out.find("comm.loss  pass_success  P=? [F<=5 #action.R2StandBy > 0]\n"
+                          "0          1.0000000000  0.9325751301\n"
+                          "0.25       0.7500000000  0.6994313476\n"
+                          "0.5        0.5000000000  0.4662875650\n"),
+            std::string::npos)
+      << loss.out;
+  const auto two = tasknet({"analyse", pass, "--set", "row=1,2", "--set", "comm.loss=0,0.5"});
+  EXPECT_EQ(two.exit_code, 1);
+  EXPECT_EQ(two.err,
+            "--set: error: sweep one key at a time: 'row' and 'comm.loss' both have several "
+            "values\n");
+  const auto many = tasknet({"analyse", pass, "--set", "comm.loss=0:1:0.0001"});
+  EXPECT_EQ(many.exit_code, 1);
+  EXPECT_EQ(many.err, "--set: error: 'comm.loss=0:1:0.0001' has 10001 values; at most 1000\n");
+}
+
 TEST(Export, WritesPrismFilesAndNetFormats) {
   const std::string net = temp_path("e.yaml");
   std::ofstream(net) << kAbsorbing;

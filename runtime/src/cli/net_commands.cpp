@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -42,7 +43,7 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "comm.failure_rate, "
                   "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a "
                   "variant (case=B); "
-                  "repeatable");
+                  "repeatable. analyse: KEY=A:B:STEP or KEY=A,B,C sweeps one key (a table)");
   sub->add_option("--default-rate", o.default_rate,
                   "Rate given to the transitions of a P/T net, which carries no timing")
       ->capture_default_str();
@@ -402,16 +403,14 @@ int run_lint(const LintCommandOptions& o) {
   return o.strict && !findings.empty() ? kBadInput : kOk;
 }
 
-int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
-  const Loaded loaded = load(o.net);
-  print_lint(loaded);
+// The analysis request of the options, for a loaded net (progress on `line`).
+AnalysisRequest analysis_request(const AnalyseOptions& o, const Loaded& loaded,
+                                 const CommandContext& ctx, ProgressLine& line) {
   const Net& net = loaded.net();
   AnalysisRequest request;
   if (loaded.scenario) request.measures = loaded.scenario->measures;
   for (const std::string& m : o.measures)
     request.measures.push_back(parse_measure_assignment(m, net, {"--measure", 0}));
-  std::vector<Query> queries;
-  for (const std::string& q : o.queries) queries.push_back(parse_query(q, net, {"--query", 0}));
   if (!o.times.empty())
     request.times = parse_time_grid(o.times, {"--times", 0});
   else if (loaded.spec && !o.steady)
@@ -434,7 +433,6 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   request.solver.cancel = &ctx.interrupted;
   request.transient.epsilon = o.epsilon;
   request.transient.cancel = &ctx.interrupted;
-  ProgressLine line(!o.net.quiet);
   request.exploration = exploration_options(o.net, ctx, line, FiringRule::kGspn);
   auto solver_progress = [&line](const SolverProgress& p) {
     line.update(p.phase + ": iteration " + std::to_string(p.iteration) + ", residual " +
@@ -446,6 +444,181 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   // The report needs markings and counts, not the edges: the chain alone then holds its generator,
   // which the steady-state solver may borrow (the fast column-wise sweep, in half the memory).
   request.keep_graph = false;
+  return request;
+}
+
+std::vector<Query> parse_queries(const AnalyseOptions& o, const Net& net) {
+  std::vector<Query> queries;
+  for (const std::string& q : o.queries) queries.push_back(parse_query(q, net, {"--query", 0}));
+  return queries;
+}
+
+// ------------------------------------------------------------------------- analyse --set sweeps
+
+// One --set whose value is a range START:STOP:STEP or a list A,B,C: the analysis is run at each.
+struct Sweep {
+  std::size_t index = 0;  // which --set
+  std::string key;
+  std::vector<std::string> values;
+};
+
+constexpr std::size_t kMaxSweepPoints = 1000;
+
+std::string sweep_value_text(double v) {
+  std::ostringstream out;
+  out.precision(12);  // 0.1 + 2 * 0.1 prints as 0.3
+  out << v;
+  return out.str();
+}
+
+std::optional<Sweep> find_sweep(const std::vector<std::string>& sets) {
+  std::optional<Sweep> found;
+  static const std::regex range(R"(^\s*[-+0-9.eE]+:[-+0-9.eE]+:[-+0-9.eE]+\s*$)");
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const std::size_t eq = sets[i].find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = sets[i].substr(0, eq), value = sets[i].substr(eq + 1);
+    Sweep sweep{i, key, {}};
+    if (std::regex_match(value, range)) {
+      for (double v : parse_time_grid(value, {"--set " + key, 0}))
+        sweep.values.push_back(sweep_value_text(v));
+    } else if (value.find(',') != std::string::npos && value.front() != '[' &&
+               value.front() != '{') {
+      std::stringstream list(value);
+      for (std::string item; std::getline(list, item, ',');) {
+        if (item.empty())
+          throw InputError({"--set", 0}, "'" + sets[i] + "': an empty value in the list");
+        sweep.values.push_back(item);
+      }
+    } else {
+      continue;
+    }
+    if (found)
+      throw InputError({"--set", 0}, "sweep one key at a time: '" + found->key + "' and '" + key +
+                                         "' both have several values");
+    if (sweep.values.size() > kMaxSweepPoints)
+      throw InputError({"--set", 0}, "'" + sets[i] + "' has " +
+                                         std::to_string(sweep.values.size()) + " values; at most " +
+                                         std::to_string(kMaxSweepPoints));
+    found = std::move(sweep);
+  }
+  return found;
+}
+
+// The value a sweep reports of a measure: its steady-state value (distributions have several and
+// are left out of the table; the JSON has them).
+std::optional<double> sweep_value(const MeasureResult& m) {
+  if (m.measure.kind == MeasureKind::kDistribution || m.steady.size() != 1) return std::nullopt;
+  return m.steady[0];
+}
+
+void print_sweep_table(const Sweep& sweep, const std::vector<std::string>& columns,
+                       const std::vector<std::vector<std::string>>& rows) {
+  std::size_t first = sweep.key.size();
+  for (const std::string& v : sweep.values) first = std::max(first, v.size());
+  std::vector<std::size_t> width;
+  for (const std::string& c : columns) width.push_back(std::max<std::size_t>(c.size(), 12));
+  std::string header = sweep.key;
+  header.resize(first, ' ');
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    std::string cell = columns[c];
+    if (c + 1 < columns.size()) cell.resize(std::max(cell.size(), width[c]), ' ');
+    header += "  " + cell;
+  }
+  std::printf("%s\n", header.c_str());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::string line = sweep.values[r];
+    line.resize(std::max(line.size(), first), ' ');
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      std::string cell = rows[r][c];
+      if (c + 1 < columns.size()) cell.resize(std::max(cell.size(), width[c]), ' ');
+      line += "  " + cell;
+    }
+    std::printf("%s\n", line.c_str());
+  }
+}
+
+int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext& ctx) {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  nlohmann::json points = nlohmann::json::array();
+  int status = kOk;
+  for (std::size_t k = 0; k < sweep.values.size(); ++k) {
+    if (ctx.interrupted.load()) {
+      std::fprintf(stderr, "tasknet: interrupted after %zu of %zu sweep points\n", k,
+                   sweep.values.size());
+      return kInterrupted;
+    }
+    NetOptions point = o.net;
+    point.sets[sweep.index] = sweep.key + "=" + sweep.values[k];
+    const Loaded loaded = load(point);
+    if (k == 0) print_lint(loaded);
+    const std::vector<Query> queries = parse_queries(o, loaded.net());
+    ProgressLine line(!o.net.quiet);
+    line.update("sweep " + sweep.key + "=" + sweep.values[k] + " (" + std::to_string(k + 1) +
+                " of " + std::to_string(sweep.values.size()) + ")");
+    AnalysisRequest request = analysis_request(o, loaded, ctx, line);
+    request.times.clear();  // a sweep reports steady-state values and queries
+    request.steady = true;
+    request.qualitative = false;
+    request.semiflows = false;
+    request.keep_graph = false;
+    const AnalysisResult r = analyse(loaded.net(), request);
+    line.finish();
+    if (r.cancelled) continue;  // said at the top of the next round
+    if (k == 0) {
+      for (const MeasureResult& m : r.measures)
+        if (sweep_value(m)) columns.push_back(m.measure.name);
+      for (const Query& q : queries) columns.push_back(q.text);
+    }
+    std::vector<std::string> row;
+    nlohmann::json measures = nlohmann::json::object();
+    if (!r.chain) {
+      status = kIncomplete;
+      row.assign(columns.size(), "-");
+      std::fprintf(stderr, "tasknet: %s=%s: no CTMC: %s\n", sweep.key.c_str(),
+                   sweep.values[k].c_str(),
+                   r.ctmc_error.empty() ? "the exploration did not finish" : r.ctmc_error.c_str());
+    } else {
+      if (r.steady && !r.steady->converged()) status = kIncomplete;
+      for (const MeasureResult& m : r.measures) {
+        measures[m.measure.name] =
+            m.steady.size() == 1 ? nlohmann::json(m.steady[0]) : nlohmann::json(m.steady);
+        if (const auto v = sweep_value(m)) row.push_back(fixed(*v, 10));
+      }
+      for (const Query& q : queries) {
+        const QueryResult v = evaluate_query(q, r.graph, *r.chain, request.solver,
+                                             request.transient, r.steady ? &*r.steady : nullptr);
+        if (!v.converged) status = kIncomplete;
+        row.push_back(std::isinf(v.value) ? "Infinity" : fixed(v.value, 10));
+      }
+    }
+    rows.push_back(row);
+    points.push_back({{"value", sweep.values[k]}, {"measures", measures}});
+  }
+  if (ctx.interrupted.load()) return kInterrupted;
+  std::printf("sweep        %s over %zu points (steady-state values and queries)\n",
+              sweep.key.c_str(), sweep.values.size());
+  print_sweep_table(sweep, columns, rows);
+  if (!o.json.empty()) {
+    nlohmann::json j = {{"format", "tasknet-analysis-sweep/1"},
+                        {"net", o.net.file},
+                        {"key", sweep.key},
+                        {"columns", columns},
+                        {"points", points}};
+    for (std::size_t k = 0; k < rows.size(); ++k) j["points"][k]["row"] = rows[k];
+    write_file_atomically(o.json, j.dump(2) + "\n");
+  }
+  return status;
+}
+int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
+  if (std::optional<Sweep> sweep = find_sweep(o.net.sets)) return run_sweep(o, *sweep, ctx);
+  const Loaded loaded = load(o.net);
+  print_lint(loaded);
+  const Net& net = loaded.net();
+  const std::vector<Query> queries = parse_queries(o, net);
+  ProgressLine line(!o.net.quiet);
+  const AnalysisRequest request = analysis_request(o, loaded, ctx, line);
   AnalysisResult r = analyse(net, request);
   line.finish();
   if (int code = report_exploration_failure(net, r); code != kOk) return code;
