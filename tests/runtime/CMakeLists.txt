@@ -8,6 +8,7 @@ add_executable(tasknet_runtime_tests
   team_identify_test.cpp
   hostile_input_test.cpp
   lint_test.cpp
+  tutorial_test.cpp
 )
 target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_sim_ode tasknet_test_support
   nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -629,8 +629,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   std::vector<Verdict> verdicts;
   if (loaded.scenario) {
     const ScenarioNet& sn = *loaded.scenario;
-    std::printf("scenario     %s (%s), %zu robots, %zu model instances, expanded in %.3f s\n",
-                loaded.spec->name.c_str(), loaded.spec->source.c_str(), loaded.spec->robots.size(),
+    const std::string source = loaded.spec->source.empty() ? "" : " (" + loaded.spec->source + ")";
+    std::printf("scenario     %s%s, %zu robots, %zu model instances, expanded in %.3f s\n",
+                loaded.spec->name.c_str(), source.c_str(), loaded.spec->robots.size(),
                 sn.expanded.instances.size(), sn.seconds);
     for (const std::string& set : loaded.spec->overrides)
       std::printf("             --set %s\n", set.c_str());
