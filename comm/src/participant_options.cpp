@@ -1,8 +1,13 @@
 #include "tasknet/comm/participant_options.hpp"
 
+#include <cmath>
 #include <functional>
+#include <optional>
+#include <sstream>
+#include <vector>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/text.hpp"
 
 namespace tasknet::comm {
 
@@ -43,12 +48,63 @@ ParticipantConfig make_participant_config(const ParticipantOptions& o, const std
   return c;
 }
 
-LinkFaults make_link_faults(double loss, const std::string& law, double delay, double rate,
-                            double delay_max) {
+namespace {
+
+double delay_number(const std::string& text, const std::string& part) {
+  const std::optional<double> v = analysis::parse_double(part);
+  if (!v || !(*v >= 0) || !std::isfinite(*v))
+    throw analysis::InputError({"--delay", 0}, "'" + text + "': '" + part +
+                                                   "' is not a duration >= 0 in simulated seconds");
+  return *v;
+}
+
+// "fixed:D", "exponential:MEAN", "uniform:MIN:MAX" or "none" into `f`.
+void parse_delay_law(const std::string& text, LinkFaults& f) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
+  const std::string law = parts.empty() ? "" : parts[0];
+  if (law == "none" && parts.size() == 1) {
+    f.law = DelayLaw::kNone;
+  } else if (law == "fixed" && parts.size() == 2) {
+    f.law = DelayLaw::kFixed;
+    f.delay = delay_number(text, parts[1]);
+  } else if (law == "exponential" && parts.size() == 2) {
+    const double mean = delay_number(text, parts[1]);
+    if (!(mean > 0))
+      throw analysis::InputError({"--delay", 0}, "'" + text + "': the mean must be > 0");
+    f.law = DelayLaw::kExponential;
+    f.rate = 1 / mean;
+  } else if (law == "uniform" && parts.size() == 3) {
+    f.law = DelayLaw::kUniform;
+    f.delay = delay_number(text, parts[1]);
+    f.delay_max = delay_number(text, parts[2]);
+    if (f.delay_max < f.delay)
+      throw analysis::InputError({"--delay", 0},
+                                 "'" + text + "': the maximum is below the minimum");
+  } else {
+    throw analysis::InputError(
+        {"--delay", 0},
+        "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX (seconds)");
+  }
+}
+
+}  // namespace
+
+LinkFaults make_link_faults(double loss, const std::string& delay, const std::string& law,
+                            double rate, double delay_max) {
   using analysis::InputError;
   LinkFaults f;
   if (!(loss >= 0 && loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
   f.loss = loss;
+  const std::optional<double> plain =
+      delay.empty() ? std::optional<double>(0.0) : analysis::parse_double(delay);
+  if (!plain) {
+    if (law != "none")
+      throw InputError({"--delay", 0}, "'" + delay + "' names its law; drop --delay-law " + law);
+    parse_delay_law(delay, f);
+    return f;
+  }
   if (law == "none")
     f.law = DelayLaw::kNone;
   else if (law == "fixed")
@@ -60,8 +116,8 @@ LinkFaults make_link_faults(double loss, const std::string& law, double delay, d
   else
     throw InputError({"--delay-law", 0},
                      "'" + law + "'; expected none, fixed, exponential or uniform");
-  if (!(delay >= 0)) throw InputError({"--delay", 0}, "must be >= 0");
-  f.delay = delay;
+  if (!(*plain >= 0)) throw InputError({"--delay", 0}, "must be >= 0");
+  f.delay = *plain;
   f.rate = rate;
   f.delay_max = delay_max;
   if (f.law == DelayLaw::kExponential && !(f.rate > 0))

@@ -48,7 +48,7 @@ struct SimOptions {
   std::string mode = "lockstep";
   double factor = 0;  // realtime pacing: simulated seconds per wall second (0: as fast as possible)
   int episodes = 1;
-  double max_time = 1000;
+  double max_time = 300;  // as tasknet launch
   std::string trace;
   std::string results;
   comm::ParticipantOptions dds;
@@ -127,11 +127,14 @@ class WorldProcess {
                     lost_.store(true);
                   }) {
     for (const std::string& r : robots_) views_[r] = {};
-    const std::string end = o.end.empty() ? scenario.episodes.end : o.end;
+    std::string end = o.end.empty() ? scenario.episodes.end : o.end;
+    // --until NAME ends on a measure of the scenario, as tasknet launch --until does.
+    for (const auto& [name, definition] : scenario.measures)
+      if (!o.end.empty() && name == o.end) end = definition;
     if (!end.empty())
       end_ = analysis::Expression::parse(end, net.expanded.net,
                                          o.end.empty() ? analysis::SourceLocation{scenario.file, 0}
-                                                       : analysis::SourceLocation{"--end", 0});
+                                                       : analysis::SourceLocation{"--until", 0});
   }
 
   int run(const std::atomic<bool>& interrupted) {
@@ -474,8 +477,9 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
                  "Milliseconds of silence after which a robot is lost")
       ->capture_default_str();
   app.add_flag("--keep-robots", o.keep_robots, "Do not tell the robots to stop at the end");
-  app.add_option("--end", o.end,
-                 "Condition that ends an episode (overrides the scenario's episodes.end)");
+  app.add_option("--until,--end", o.end,
+                 "A measure name or condition that ends an episode (overrides the scenario's "
+                 "episodes.end)");
   app.add_option("--field", o.field,
                  "ODE: field file (docs/world.md; default: the built-in field)");
   app.add_option("--period", o.period, "ODE: simulated seconds between world updates")

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <set>
 
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/comm/participant_options.hpp"
+
 namespace tasknet::comm {
 namespace {
 
@@ -86,6 +89,51 @@ TEST(LinkCounters, LatencyHistogramHasAnOpenLastBin) {
   EXPECT_EQ(c.latency_histogram[1], 1u);
   EXPECT_EQ(c.latency_histogram.back(), 1u);
   EXPECT_DOUBLE_EQ(c.latency_sum, 100.08);
+}
+
+}  // namespace
+}  // namespace tasknet::comm
+
+namespace tasknet::comm {
+namespace {
+
+// --delay as every program spells it (tasknet launch, tasknet-robot, tasknet comm send), and the
+// older number-with---delay-law form.
+TEST(LinkFaultsOption, ReadsTheOneDelaySpellingAndTheOlderOne) {
+  const LinkFaults fixed = make_link_faults(0.2, "fixed:0.5", "none", 1, 0);
+  EXPECT_EQ(fixed.law, DelayLaw::kFixed);
+  EXPECT_EQ(fixed.delay, 0.5);
+  EXPECT_EQ(fixed.loss, 0.2);
+  const LinkFaults exp = make_link_faults(0, "exponential:0.25", "none", 1, 0);
+  EXPECT_EQ(exp.law, DelayLaw::kExponential);
+  EXPECT_EQ(exp.rate, 4.0);
+  const LinkFaults uni = make_link_faults(0, "uniform:0.1:0.3", "none", 1, 0);
+  EXPECT_EQ(uni.law, DelayLaw::kUniform);
+  EXPECT_EQ(uni.delay, 0.1);
+  EXPECT_EQ(uni.delay_max, 0.3);
+  EXPECT_EQ(make_link_faults(0, "none", "none", 1, 0).law, DelayLaw::kNone);
+  const LinkFaults old = make_link_faults(0, "0.5", "fixed", 1, 0);
+  EXPECT_EQ(old.law, DelayLaw::kFixed);
+  EXPECT_EQ(old.delay, 0.5);
+  auto error = [](const std::string& delay, const std::string& law) {
+    try {
+      make_link_faults(0, delay, law, 1, 0);
+    } catch (const analysis::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(error("uniform:0.3:0.1", "none"),
+            "--delay: error: 'uniform:0.3:0.1': the maximum is below the minimum");
+  EXPECT_EQ(error("fixed:abc", "none"),
+            "--delay: error: 'fixed:abc': 'abc' is not a duration >= 0 in simulated seconds");
+  EXPECT_EQ(error("gamma:2", "none"),
+            "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or "
+            "uniform:MIN:MAX (seconds)");
+  EXPECT_EQ(error("fixed:0.5", "uniform"),
+            "--delay: error: 'fixed:0.5' names its law; drop --delay-law uniform");
+  EXPECT_EQ(error("exponential:0", "none"),
+            "--delay: error: 'exponential:0': the mean must be > 0");
 }
 
 }  // namespace

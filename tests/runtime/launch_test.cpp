@@ -267,6 +267,37 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
 
 // Two launches never meet on one DDS domain: a domain given explicitly is refused while another
 // launch holds it, and a launch left to choose takes a free one; both count only their own team.
+// A launch passes the transport and DDS Security to every process of the team; security needs
+// the team the certificates were made for.
+TEST(Launch, AnEncryptedTeamOverUdpRunsThePass) {
+  const fs::path out = fresh_dir("secure");
+  const fs::path certs = fresh_dir("secure_certs");
+  const auto made = testing::run_process({kSource + "/scripts/make-certs", certs.string(), "--team",
+                                          "secure-pass", "--participants", "R1,R2,world"},
+                                         60s);
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", pass, "--loss", "0", "--episodes", "3", "--until", "pass_success",
+       "--security", certs.string(), "--team", "secure-pass", "--transport", "udp", "-q", "-o",
+       (out / "run").string()},
+      180s);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("pass_success: measured 1.000 (3/3)"), std::string::npos) << r.out;
+  const json config = read_json(out / "run" / "config.json");
+  EXPECT_EQ(config["team"], "secure-pass");
+  EXPECT_EQ(config["transport"], "udp");
+  EXPECT_EQ(config["security"], true);
+  const auto no_team = testing::run_process(
+      {TASKNET_BINARY, "launch", pass, "--security", certs.string(), "-o", (out / "x").string()},
+      60s);
+  EXPECT_EQ(no_team.exit_code, 1);
+  EXPECT_EQ(no_team.err,
+            "--security: error: needs --team: the certificates name the team's topics "
+            "(scripts/make-certs DIR --team NAME --participants R1,R2,world)\n");
+  EXPECT_FALSE(fs::exists(out / "x"));
+}
+
 TEST(Launch, TwoLaunchesNeverShareADomain) {
   const fs::path a = fresh_dir("domain_a"), b = fresh_dir("domain_b"), c = fresh_dir("domain_c");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";

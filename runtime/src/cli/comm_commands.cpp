@@ -153,7 +153,8 @@ struct StreamOptions {
   int count = 100;
   double loss = 0.0;
   std::string law = "none";
-  double delay = 0.0, rate = 1.0, delay_max = 0.0;
+  std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
+  double rate = 1.0, delay_max = 0.0;
   std::uint64_t seed = 1;
   double timeout = 30;
   double idle = 3;  // receive: stop this long after the last message
@@ -168,7 +169,7 @@ std::set<std::string> team_of(const StreamOptions& o) {
 }
 
 comm::LinkFaults faults_from(const StreamOptions& o) {
-  return comm::make_link_faults(o.loss, o.law, o.delay, o.rate, o.delay_max);
+  return comm::make_link_faults(o.loss, o.delay, o.law, o.rate, o.delay_max);
 }
 
 int run_send(const StreamOptions& o, const CommandContext& ctx) {
@@ -505,7 +506,9 @@ void add_comm_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--loss", o.loss, "Drop probability p")->capture_default_str();
     sub->add_option("--delay-law", o.law, "none, fixed, exponential or uniform")
         ->capture_default_str();
-    sub->add_option("--delay", o.delay, "fixed: the delay; uniform: the minimum (simulated s)");
+    sub->add_option("--delay", o.delay,
+                    "none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s); a plain "
+                    "number goes with --delay-law (fixed: the delay; uniform: the minimum)");
     sub->add_option("--delay-rate", o.rate, "exponential: μ (1/s)");
     sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
     sub->add_option("--seed", o.seed, "Fault injector seed")->capture_default_str();

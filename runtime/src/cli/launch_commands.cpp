@@ -35,7 +35,8 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
                     "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
     sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
         ->capture_default_str();
-    sub->add_option("--out", o->out, "Output directory (traces, logs, config.json, results.json)")
+    sub->add_option("-o,--out", o->out,
+                    "Output directory (traces, logs, config.json, results.json)")
         ->required();
     sub->add_option("--identified", o->identified,
                     "Predict with this scenario too (the scenario.yaml tasknet identify writes), "
@@ -43,6 +44,14 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
                     "overrides")
         ->check(CLI::ExistingFile);
     sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+    sub->add_option("--transport", o->transport,
+                    "DDS transport of every process: default, udp or lossy-udp")
+        ->capture_default_str();
+    sub->add_option("--security", o->security,
+                    "Directory made by scripts/make-certs: DDS Security for every process (needs "
+                    "--team)");
+    sub->add_option("--team", o->team,
+                    "Team id of the topics (default: the scenario's name and a random suffix)");
     sub->add_option("--until", o->until,
                     "A measure (or condition) that ends an episode when it holds");
     sub->add_option("--mode", o->mode, "lockstep, realtime or factor:K")->capture_default_str();
@@ -58,7 +67,7 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
                         "--max-time, so every episode runs to the horizon the prediction uses)")
             ->check(CLI::PositiveNumber);
     sub->add_flag(
-        "--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+        "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->add_flag("--force", o->force,
                   "Run even when the ODE field computes no predicate the plan or a measure reads "
                   "(it would keep "
@@ -109,7 +118,7 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
            "Predict every point with this scenario too (the scenario.yaml tasknet identify writes)")
         ->check(CLI::ExistingFile);
     sub->add_flag(
-        "--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+        "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->callback(
         [o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });
   }
@@ -162,13 +171,13 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
         ->capture_default_str();
     sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")
         ->capture_default_str();
-    sub->add_option("--out", o->out,
+    sub->add_option("-o,--out", o->out,
                     "Output directory (collect/, fresh/, identified-models.yaml, scenario.yaml, "
                     "coverage.csv, results.json); a finished collection there is reused")
         ->required();
     sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
     sub->add_flag(
-        "--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+        "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->callback([o, stages, stages_option, &ctx] {
       if (stages_option->count() > 0) o->max_stages = *stages;
       ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); };
@@ -184,7 +193,7 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("dir", *dir, "Directory with results.json (from launch or experiment)")
         ->required()
         ->check(CLI::ExistingDirectory);
-    sub->add_option("-o,--output", *html, "HTML file (default: DIR/report.html)");
+    sub->add_option("-o,--out,--output", *html, "HTML file (default: DIR/report.html)");
     sub->add_option("--markdown", *md, "Markdown file (default: next to the HTML, .md)");
     sub->callback([dir, html, md, &ctx] {
       ctx.run = [dir, html, md] {

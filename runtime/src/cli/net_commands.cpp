@@ -791,7 +791,7 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
     CLI::App* sub =
         app.add_subcommand("expand", "Compose a scenario's models into its one GSPN (thesis §5.1)");
     add_net_options(sub, o->net);
-    sub->add_option("-o,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
+    sub->add_option("-o,--out,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
     sub->add_flag("--states", o->states, "Also explore it and print its state count and time");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_expand(*o, ctx); }; });
   }
@@ -873,7 +873,7 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
            "pnml (ISO P/T), pipe (PIPE GSPN), yaml (TaskNet), dot (the net), rg-dot (reachability "
            "graph) or prism (explicit CTMC .sta/.tra/.lab)")
         ->required();
-    sub->add_option("-o,--output", o->output,
+    sub->add_option("-o,--out,--output", o->output,
                     "Output file (default: stdout); for prism the base name");
     sub->add_option("--label", o->labels, "prism: NAME=CONDITION written as a label; repeatable");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });

@@ -507,6 +507,17 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
   check_mode(o.mode);
   if (o.domain > 232) throw InputError({"--domain", 0}, "must be a DDS domain id in 0..232");
+  if (o.transport != "default" && o.transport != "udp" && o.transport != "lossy-udp")
+    throw InputError({"--transport", 0},
+                     "'" + o.transport + "'; expected default, udp or lossy-udp");
+  if (!o.security.empty() && o.team.empty())
+    throw InputError({"--security", 0},
+                     "needs --team: the certificates name the team's topics (scripts/make-certs "
+                     "DIR --team NAME --participants R1,R2,world)");
+  if (!o.security.empty() && !fs::is_regular_file(fs::path(o.security) / "governance.p7s"))
+    throw InputError({"--security", 0}, "'" + o.security +
+                                            "' holds no governance.p7s (make it with "
+                                            "scripts/make-certs)");
   if (!o.field.empty()) sim_ode::load_field_config(o.field);
   const std::vector<std::string> sets = effective_sets(o);
   const DelayLaw delay = parse_delay(o.delay);
@@ -536,7 +547,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const Predictions predicted = o.collect ? Predictions{} : predict_both(o, grid);
   const DomainLock domain_lock = DomainLock::acquire(o.domain);
   const int domain = domain_lock.domain();
-  const std::string team_id = unique_team_id(scenario.name);
+  const std::string team_id = o.team.empty() ? unique_team_id(scenario.name) : o.team;
   const fs::path dir = o.out;
   fs::create_directories(dir / "traces");
   fs::create_directories(dir / "logs");
@@ -561,11 +572,17 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                        {"parameters", parameters},
                        {"robots", robots},
                        {"restart", o.restart},
+                       {"transport", o.transport},
+                       {"security", !o.security.empty()},
                        {"identified", o.identified},
                        {"identity", launch_identity(o)}};
   analysis::write_file_atomically((dir / "config.json").string(), config.dump(2) + "\n");
 
   // The team: robots first, so that the world finds them.
+  std::vector<std::string> dds_args;
+  if (o.transport != "default") dds_args.insert(dds_args.end(), {"--transport", o.transport});
+  if (!o.security.empty())
+    dds_args.insert(dds_args.end(), {"--security", fs::absolute(o.security).string()});
   std::vector<std::unique_ptr<ChildProcess>> team;
   auto robot_args = [&](const std::string& r) {
     std::vector<std::string> a = {robot_bin,
@@ -583,6 +600,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                                   (dir / "traces" / (r + ".jsonl")).string(),
                                   "--quiet"};
     if (o.collect) a.push_back("--collect");
+    for (const std::string& s : dds_args) a.push_back(s);
     for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
     if (delay.law == "fixed" || delay.law == "uniform") {
       a.insert(a.end(), {"--loss", std::to_string(o.loss.value_or(0)), "--delay-law", delay.law,
@@ -615,6 +633,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                                        "--trace",
                                        (dir / "traces" / "world.jsonl").string(),
                                        "--quiet"};
+  for (const std::string& s : dds_args) sim_args.push_back(s);
   for (const std::string& s : sets) sim_args.insert(sim_args.end(), {"--set", s});
   if (!until.empty()) sim_args.insert(sim_args.end(), {"--end", until});
   if (!o.field.empty()) sim_args.insert(sim_args.end(), {"--field", o.field});

@@ -50,7 +50,8 @@ struct RobotOptions {
   bool faults_given = false;
   double loss = 0;
   std::string law = "none";
-  double delay = 0, rate = 1, delay_max = 0;
+  std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
+  double rate = 1, delay_max = 0;
   int liveness_ms = 1000;
   double flush_timeout = 2.0;
   bool quiet = false;
@@ -87,7 +88,7 @@ comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
   comm::FaultInjector injector(o.seed);
   const auto& team = l.program.team();
   if (o.faults_given) {
-    injector.set_default(comm::make_link_faults(o.loss, o.law, o.delay, o.rate, o.delay_max));
+    injector.set_default(comm::make_link_faults(o.loss, o.delay, o.law, o.rate, o.delay_max));
     return injector;
   }
   // The scenario's communication model seen as an injector (the one conversion, §2).
@@ -434,7 +435,9 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   auto* law =
       app.add_option("--delay-law", o.law, "Fault injector: none, fixed, exponential or uniform");
   app.add_option("--delay", o.delay,
-                 "Fault injector: fixed delay, or uniform minimum (simulated s)");
+                 "Fault injector delay: none, fixed:D, exponential:MEAN or uniform:MIN:MAX "
+                 "(simulated s); a plain number goes with --delay-law (fixed: the delay; uniform: "
+                 "the minimum)");
   app.add_option("--delay-rate", o.rate, "Fault injector: exponential delay rate μ (1/s)");
   app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
   app.add_option("--flush-timeout", o.flush_timeout,

@@ -51,9 +51,11 @@ void add_participant_options(App* app, ParticipantOptions& o, bool with_team = t
       "Directory made by scripts/make-certs: enables DDS Security with this process's identity");
 }
 
-// A fault law from its command-line spelling (--loss, --delay-law, --delay, --delay-rate,
-// --delay-max); throws analysis::InputError naming the option.
-LinkFaults make_link_faults(double loss, const std::string& law, double delay, double rate,
-                            double delay_max);
+// A fault law from its command-line spelling, the same in every program: --loss P and --delay
+// none | fixed:D | exponential:MEAN | uniform:MIN:MAX (simulated seconds). The older spelling, a
+// plain number in --delay with --delay-law LAW, --delay-rate and --delay-max, is still read.
+// Throws analysis::InputError naming the option.
+LinkFaults make_link_faults(double loss, const std::string& delay, const std::string& law,
+                            double rate, double delay_max);
 
 }  // namespace tasknet::comm

@@ -23,9 +23,12 @@ struct LaunchOptions {
   std::optional<double> loss;  // becomes --set comm.loss=P for the model and the robots
   std::string delay;  // none | fixed:D | exponential:MEAN | uniform:A:B (the injector's law)
   std::uint64_t seed = 1;
-  std::string out;    // output directory
-  int domain = -1;    // −1: chosen from the process id
-  std::string until;  // a measure name or condition that ends an episode
+  std::string out;                    // output directory
+  int domain = -1;                    // −1: chosen from the process id
+  std::string transport = "default";  // default | udp | lossy-udp, for every process
+  std::string security;  // a scripts/make-certs directory: DDS Security for every process
+  std::string team;      // the team id of the topics (default: the scenario's name + a suffix)
+  std::string until;     // a measure name or condition that ends an episode
   std::string mode = "lockstep";
   double max_time = 300;
   // ODE: an episode in which nothing changed for this long ends as "stalled". Unset: max_time for
