@@ -152,6 +152,58 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   EXPECT_EQ(dom.err.find("Uncaught"), std::string::npos) << dom.err;
 }
 
+// A sweep over two parameters has long point labels ("loss=0.1, delay=fixed:0.25"): in a real
+// browser no two labels of a comparison plot overlap (they turn when they would not fit).
+TEST(Experiment, TheReportsPointLabelsNeverOverlapInABrowser) {
+  const fs::path out = fresh_dir("two_parameters");
+  const fs::path file = out / "sweep.yaml";
+  std::ofstream(file) << "format: tasknet-experiment/1\nscenario: " << kSource
+                      << "/configs/thesis/pass.yaml\nworld: gspn\nepisodes: 5\nseed: 1\n"
+                         "until: pass_success\nsweep:\n  loss: [0.1, 0.3]\n"
+                         "  delay: ['fixed:0.25', 'fixed:0.5']\n";
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "experiment", file.string(), "--out", (out / "sweep").string(), "-q"}, 600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(
+      testing::run_process({TASKNET_BINARY, "report", (out / "sweep").string()}, 60s).exit_code, 0);
+  // The report with a script that counts overlapping label boxes in every plot.
+  std::string html = slurp(out / "sweep" / "report.html");
+  const std::string script = R"(<script>
+const out = [];
+for (const svg of document.querySelectorAll('svg')) {
+  const boxes = [...svg.querySelectorAll('text')].filter(t => !t.classList.contains('tick'))
+      .map(t => t.getBoundingClientRect());
+  let overlaps = 0;
+  for (let i = 0; i < boxes.length; ++i) for (let j = i + 1; j < boxes.length; ++j) {
+    const a = boxes[i], b = boxes[j];
+    if (a.left < b.right - 1 && b.left < a.right - 1 && a.top < b.bottom - 1 && b.top < a.bottom - 1)
+      ++overlaps;
+  }
+  out.push(overlaps);
+}
+document.body.insertAdjacentHTML('beforeend', '<p id="overlaps">' + out.join(',') + '</p>');
+</script>)";
+  html.insert(html.rfind("</body>"), script);
+  std::ofstream(out / "measured.html") << html;
+  const fs::path profile = fresh_dir("chromium_labels");
+  const auto dom = testing::run_process(
+      {"/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+       "--no-first-run", "--disable-background-networking", "--disable-component-update",
+       "--disable-sync", "--user-data-dir=" + profile.string(), "--dump-dom",
+       "file://" + (out / "measured.html").string()},
+      120s);
+  ASSERT_EQ(dom.exit_code, 0) << dom.err;
+  const std::smatch m = [&] {
+    std::smatch found;
+    std::regex_search(dom.out, found, std::regex("<p id=\"overlaps\">([0-9,]*)</p>"));
+    return found;
+  }();
+  ASSERT_FALSE(m.empty()) << dom.out.substr(0, 400);
+  const std::string counts = m[1];
+  ASSERT_FALSE(counts.empty()) << "no plot in the report";
+  EXPECT_TRUE(std::regex_match(counts, std::regex("0(,0)*"))) << "overlapping labels: " << counts;
+}
+
 TEST(Experiment, GspnWorldPassWithAProbabilisticEnvironmentAgrees) {
   const fs::path out = fresh_dir("gspn_prob");
   const auto r =

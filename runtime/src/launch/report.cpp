@@ -102,8 +102,18 @@ std::string comparison_svg(const std::vector<Row>& rows, const std::string& meas
   std::vector<const Row*> rs;
   for (const Row& r : rows)
     if (r.measure == measure) rs.push_back(&r);
-  const int w = 640, h = 320, left = 60, right = 20, top = 20, bottom = 90;
-  const double pw = w - left - right, ph = h - top - bottom;
+  // Labels turn when they would not fit side by side (many points, or the long labels of a sweep
+  // over two parameters: at most about 6.5 px per character at this size); turned ones need room
+  // below the plot, above the legend.
+  std::size_t longest = 0;
+  for (const Row* r : rs) longest = std::max(longest, r->label.size());
+  const int w = 640, left = 60, right = 20, top = 20;
+  const double pw = w - left - right, ph = 210;
+  const bool turn =
+      rs.size() > 6 || 6.5 * static_cast<double>(longest) >
+                           pw / static_cast<double>(std::max<std::size_t>(rs.size(), 1));
+  const double label_depth = turn ? 6.5 * static_cast<double>(longest) * 0.574 + 12 : 16;
+  const int h = static_cast<int>(top + ph + 14 + label_depth + 36);
   std::ostringstream s;
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
     << "' role='img' aria-label='" << esc(measure) << ": predicted and measured'>";
@@ -137,9 +147,8 @@ std::string comparison_svg(const std::vector<Row>& rows, const std::string& meas
         << " " << x << "," << y + 6 << " " << x - 5 << "," << y
         << "' fill='#17803d'><title>identified " << fmt(*r.identified) << "</title></polygon>";
     }
-    // Labels turn when there are many points, so that they never overlap.
     const double ly = top + ph + 14;
-    if (n > 6)
+    if (turn)
       s << "<text x='" << x << "' y='" << ly
         << "' font-size='10' text-anchor='end' transform='rotate(-35 " << x << " " << ly << ")'>"
         << esc(r.label) << "</text>";
