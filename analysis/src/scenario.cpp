@@ -239,6 +239,68 @@ std::vector<Model> read_models_of_scenario(const std::string& path, const std::s
   }
 }
 
+// Replaces the robot variable Rx by `robot` (the spelling templates use).
+std::string with_robot(const std::string& text, const std::string& robot) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 2, "Rx") == 0) {
+      out += robot;
+      ++i;
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
+// A name with Rx stands for each robot's (RxMidField: R1MidField, R2MidField, ...).
+std::vector<std::string> for_every_robot(const std::string& name,
+                                         const std::vector<std::string>& robots) {
+  if (name.find("Rx") == std::string::npos) return {name};
+  std::vector<std::string> out;
+  for (const std::string& r : robots.empty() ? std::vector<std::string>{"R1"} : robots)
+    out.push_back(with_robot(name, r));
+  return out;
+}
+
+// sum(Rx: e), all(Rx: c) and any(Rx: c) in a measure, written once for every team size: the sum,
+// conjunction or disjunction of e (c) for each robot, Rx standing for the robot.
+std::string expand_over_robots(const std::string& text, const std::vector<std::string>& robots,
+                               const SourceLocation& where) {
+  static const std::vector<std::pair<std::string, std::string>> forms = {
+      {"sum(Rx:", " + "}, {"all(Rx:", " && "}, {"any(Rx:", " || "}};
+  const std::vector<std::string> team = robots.empty() ? std::vector<std::string>{"R1"} : robots;
+  std::string out = text;
+  for (;;) {
+    std::size_t at = std::string::npos;
+    std::string joiner, head;
+    for (const auto& [form, join] : forms)
+      if (std::size_t p = out.find(form); p != std::string::npos && p < at) {
+        at = p;
+        joiner = join;
+        head = form;
+      }
+    if (at == std::string::npos) return out;
+    // The body runs to the parenthesis that closes the form.
+    std::size_t end = at + head.size();
+    int depth = 1;
+    for (; end < out.size() && depth > 0; ++end) {
+      if (out[end] == '(') ++depth;
+      if (out[end] == ')') --depth;
+    }
+    if (depth != 0)
+      throw InputError(
+          where, "in measure '" + text + "': '" + head.substr(0, 3) + "(Rx: ...)' is not closed");
+    std::string body = out.substr(at + head.size(), end - 1 - at - head.size());
+    body.erase(0, body.find_first_not_of(' '));
+    body.erase(body.find_last_not_of(' ') + 1);
+    std::string expanded;
+    for (const std::string& r : team)
+      expanded += (expanded.empty() ? "" : joiner) + "(" + with_robot(body, r) + ")";
+    out = out.substr(0, at) + "(" + expanded + ")" + out.substr(end);
+  }
+}
+
 }  // namespace
 
 bool is_scenario_file(const std::string& path) {
@@ -398,7 +460,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         throw InputError(location_of(file, item),
                          "initial predicate '" + name +
                              "': list the true predicates only; NOT_ places are completed");
-      s.request.true_predicates.insert(name);
+      // RxSeeBall: the predicate of every robot of the team (as in templates).
+      for (const std::string& instance : for_every_robot(name, s.robots))
+        s.request.true_predicates.insert(instance);
     }
   }
   // Communication.
@@ -419,7 +483,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   if (YAML::Node measures = top.get("measures"); measures.IsDefined() && !measures.IsNull()) {
     MapReader m(file, measures, "'measures'");
     for (const auto& [name, node] : m.entries()) {
-      s.measures.emplace_back(name, scalar_string(file, node, "measure '" + name + "'"));
+      s.measures.emplace_back(
+          name, expand_over_robots(scalar_string(file, node, "measure '" + name + "'"), s.robots,
+                                   location_of(file, node)));
       s.written_at["measures." + name] = location_of(file, node);
     }
   }

@@ -15,16 +15,16 @@ robots: 3
 models: [models/multi_robot.yaml, models/soccer_tasks.yaml, models/supporter_perfect.yaml]
 environment: [BallPosition, RxPosition, RxHasBall, RxCloseToBall, BallReset]
 base: RxCoordinated_Soccer
-initial: [BallMidField, R1MidField, R2MidField, R3MidField, R1SeeBall, R2SeeBall, R3SeeBall]
+initial: [BallMidField, RxMidField, RxSeeBall]   # Rx: every robot's (any number of robots)
 episodes:
   # The field puts a scored ball back by itself: identification keeps BallReset as written.
   environment: [BallReset]
-measures:
-  catchers_0: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 0"
-  catchers_1: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 1"
-  catchers_2: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 2"
-  catchers_3: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall == 3"
-  catchers_ge2: "#action.R1CatchBall + #action.R2CatchBall + #action.R3CatchBall >= 2"
+measures:   # sum(Rx: …) over every robot: the same names for --robots N
+  catchers_0: "sum(Rx: #action.RxCatchBall) == 0"
+  catchers_1: "sum(Rx: #action.RxCatchBall) == 1"
+  catchers_2: "sum(Rx: #action.RxCatchBall) == 2"
+  catchers_3: "sum(Rx: #action.RxCatchBall) == 3"
+  catchers_ge2: "sum(Rx: #action.RxCatchBall) >= 2"
 variants:
   case:
     A: {}

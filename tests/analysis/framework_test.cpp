@@ -671,6 +671,42 @@ TEST(CommunicationRules, AMessageReachesAListeningReceiver) {
   EXPECT_EQ(r.logic->place_bounds[*net.find_place("c.R2RecvR1_Hello")], 1u);
 }
 
+// The coordinated soccer written once for any team size: RxSeeBall in 'initial' and
+// sum(Rx: #action.RxCatchBall) in the measures stand for every robot; three robots give exactly
+// the sums written out, four robots a fourth term.
+TEST(ScenarioTemplates, InitialPredicatesAndMeasuresCoverEveryRobot) {
+  const std::string soccer = testing::source_dir() + "/configs/thesis/coordinated_soccer.yaml";
+  const Scenario three = load_scenario(soccer);
+  ASSERT_EQ(three.measures.at(4).first, "catchers_ge2");
+  EXPECT_EQ(three.measures.at(4).second,
+            "((#action.R1CatchBall) + (#action.R2CatchBall) + (#action.R3CatchBall)) >= 2");
+  const Scenario four = load_scenario(soccer, {"robots=4"});
+  EXPECT_EQ(four.measures.at(0).second,
+            "((#action.R1CatchBall) + (#action.R2CatchBall) + (#action.R3CatchBall) + "
+            "(#action.R4CatchBall)) == 0");
+  for (const char* p : {"R4MidField", "R4SeeBall", "R1SeeBall", "BallMidField"})
+    EXPECT_TRUE(four.request.true_predicates.count(p)) << p;
+  EXPECT_EQ(four.request.true_predicates.size(), 9u);  // the ball's and two per robot
+  // all(...) and any(...) join conditions.
+  const std::string file = write_scenario(
+      "forms", kTalk,
+      "robots: [R1, R2]\nbase: Both\nmeasures:\n  both: \"all(Rx: #t.RxTalk + #t.RxListen >= 0)\"\n"
+      "  either: \"any(Rx: #t.RxTalk > 0)\"\n  open: \"sum(Rx: #t.RxTalk\"\n");
+  const Scenario joined = load_scenario(write_scenario(
+      "joined", kTalk,
+      "robots: [R1, R2]\nbase: Both\nmeasures:\n  both: \"all(Rx: #t.RxTalk >= 0)\"\n"
+      "  either: \"any(Rx: #t.RxTalk > 0)\"\n"));
+  EXPECT_EQ(joined.measures.at(0).second, "((#t.R1Talk >= 0) && (#t.R2Talk >= 0))");
+  EXPECT_EQ(joined.measures.at(1).second, "((#t.R1Talk > 0) || (#t.R2Talk > 0))");
+  try {
+    load_scenario(file);
+    FAIL() << "an unclosed sum was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file + ":8: error: in measure 'sum(Rx: #t.RxTalk': 'sum(Rx: ...)' is not closed");
+  }
+}
+
 TEST(ScenarioErrors, UnknownModelsAndPredicates) {
   const std::string file = write_scenario("unknown", kTalk, "robots: [R1, R2]\nbase: Nobody\n");
   expect_scenario_error(file, {}, file + ":4: error: no model named 'Nobody'");

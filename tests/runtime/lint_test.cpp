@@ -60,21 +60,15 @@ TEST(Lint, FindsEveryMistakeOfAThreeRobotPass) {
           "only\n");
 }
 
-// A fourth robot added to the coordinated soccer gets no initial predicates, and the measures
-// still count three catchers.
-TEST(Lint, AFourthSoccerRobotIsForgottenByItsInitialPredicatesAndMeasures) {
+// The coordinated soccer is written for any number of robots (RxSeeBall, sum(Rx: ...)): a fourth
+// robot gets its initial predicates and is counted by every measure. (Written out for R1-R3, as
+// it was, the fourth robot never played and the numbers equalled the three-robot run.)
+TEST(Lint, AFourthSoccerRobotIsCoveredByTheTemplateForms) {
   const std::string file = kSource + "/configs/thesis/coordinated_soccer.yaml";
-  const std::string text = lint_text(file, {"robots=4"});
-  EXPECT_NE(text.find(file + ":18: warning: no initial predicate names R4 (they name R1, R2, R3) "
-                             "[no-initial-state]\n"),
-            std::string::npos)
-      << text;
-  for (const char* m : {"catchers_0", "catchers_1", "catchers_2", "catchers_3", "catchers_ge2"})
-    EXPECT_NE(text.find("warning: measure '" + std::string(m) +
-                        "' names R1, R2, R3 but not R4 [measure-robots]"),
-              std::string::npos)
-        << m;
-  EXPECT_EQ(lint_text(file), "");
+  LintOptions static_only;
+  static_only.explore = false;
+  EXPECT_EQ(lint_text(file, {"robots=4"}, static_only), "");
+  EXPECT_EQ(lint_text(file, {"robots=5"}, static_only), "");
 }
 
 TEST(Lint, NamesTheFieldPredicatesTheOdeFieldDoesNotCompute) {
