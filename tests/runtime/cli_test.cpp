@@ -232,6 +232,8 @@ TEST(Cli, EveryProgramSpellsTheSharedOptionsAlike) {
       {{TASKNET_BINARY, "experiment"}, {"-q,--quiet,--no-progress", "-o,--out"}},
       {{TASKNET_BINARY, "comm", "send"},
        {"--domain", "--seed", "--loss", "--delay", "--transport", "--security", "--team"}},
+      {{TASKNET_BINARY, "analyse"}, {"--robots", "--set", "-q,--quiet"}},
+      {{TASKNET_BINARY, "lint"}, {"--robots", "--set", "--until"}},
       {{TASKNET_BINARY, "expand"}, {"-o,--out,--output", "-q,--quiet"}},
       {{TASKNET_BINARY, "export"}, {"-o,--out,--output", "-q,--quiet"}},
       {{TASKNET_BINARY, "report"}, {"-o,--out,--output"}}};

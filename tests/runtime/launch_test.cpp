@@ -47,6 +47,17 @@ std::size_t lines_in(const fs::path& f) {
   return n;
 }
 
+// A launch refused before anything starts: exit 1, exactly `message` on stderr, and no `out`.
+void expect_launch_refused(std::vector<std::string> args, const fs::path& out,
+                           const std::string& message) {
+  args.insert(args.begin(), {TASKNET_BINARY, "launch"});
+  args.insert(args.end(), {"--out", out.string()});
+  const auto r = testing::run_process(args, 60s);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, message);
+  EXPECT_FALSE(fs::exists(out)) << out;
+}
+
 // Processes whose command line names this domain (the team of a launch).
 int team_processes(int domain) {
   const auto r = testing::run_process(
@@ -340,14 +351,9 @@ TEST(Launch, AnEncryptedTeamOverUdpRunsThePass) {
   EXPECT_EQ(config["team"], "secure-pass");
   EXPECT_EQ(config["transport"], "udp");
   EXPECT_EQ(config["security"], true);
-  const auto no_team = testing::run_process(
-      {TASKNET_BINARY, "launch", pass, "--security", certs.string(), "-o", (out / "x").string()},
-      60s);
-  EXPECT_EQ(no_team.exit_code, 1);
-  EXPECT_EQ(no_team.err,
-            "--security: error: needs --team: the certificates name the team's topics "
-            "(scripts/make-certs DIR --team NAME --participants R1,R2,world)\n");
-  EXPECT_FALSE(fs::exists(out / "x"));
+  expect_launch_refused({pass, "--security", certs.string()}, out / "x",
+                        "--security: error: needs --team: the certificates name the team's topics "
+                        "(scripts/make-certs DIR --team NAME --participants R1,R2,world)\n");
 }
 
 TEST(Launch, TwoLaunchesNeverShareADomain) {
@@ -466,15 +472,10 @@ TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
       "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX\n");
   EXPECT_FALSE(fs::exists(out / "run"));
   // A mistyped measure is named as one, not as an unknown place.
-  const auto typo =
-      testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml",
-                            "--until", "pass_sucess", "--out", (out / "run").string()},
-                           30s);
-  EXPECT_EQ(typo.exit_code, 1);
-  EXPECT_EQ(typo.err,
-            "--until: error: 'pass_sucess' is neither a measure of the scenario (pass_success) nor "
-            "a place; give a measure's name or a condition such as '#pass_sucess > 0'\n");
-  EXPECT_FALSE(fs::exists(out / "run"));
+  expect_launch_refused(
+      {kSource + "/configs/thesis/pass.yaml", "--until", "pass_sucess"}, out / "run",
+      "--until: error: 'pass_sucess' is neither a measure of the scenario (pass_success) nor "
+      "a place; give a measure's name or a condition such as '#pass_sucess > 0'\n");
 }
 
 // A plan that reads a predicate the ODE field does not compute would run on a constant: refused

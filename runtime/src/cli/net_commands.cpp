@@ -44,6 +44,13 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a "
                   "variant (case=B); "
                   "repeatable. analyse: KEY=A:B:STEP or KEY=A,B,C sweeps one key (a table)");
+  sub->add_option(
+      "--robots",
+      [&o](const CLI::results_t& r) {
+        o.sets.push_back("robots=" + r[0]);
+        return true;
+      },
+      "Number of robots of a template scenario (the same as --set robots=N)");
   sub->add_option("--default-rate", o.default_rate,
                   "Rate given to the transitions of a P/T net, which carries no timing")
       ->capture_default_str();
@@ -816,13 +823,6 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
         "never received, robots without initial predicates or that never act, measures naming "
         "fewer robots than the team has, predicates the ODE field does not compute");
     add_net_options(sub, o->net);
-    sub->add_option(
-        "--robots",
-        [o](const CLI::results_t& r) {
-          o->net.sets.push_back("robots=" + r[0]);
-          return true;
-        },
-        "Number of robots (a template scenario)");
     sub->add_option("--world", o->world, "gspn or ode (ode: also the field's predicates)")
         ->capture_default_str();
     sub->add_option("--until", o->until, "An end condition a launch would be given");
