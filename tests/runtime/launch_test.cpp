@@ -356,6 +356,23 @@ TEST(Launch, AnEncryptedTeamOverUdpRunsThePass) {
                         "(scripts/make-certs DIR --team NAME --participants R1,R2,world)\n");
 }
 
+// A plan in which a robot waits for a message no robot sends would only wait: the launch refuses
+// it before anything starts, saying which message (tasknet lint's finding).
+TEST(Launch, APlanWaitingForAMessageNobodySendsIsRefused) {
+  const std::string mistakes = kSource + "/tests/data/lint/mistakes.yaml";
+  const fs::path out = fresh_dir("never_sent");
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", mistakes, "--out", (out / "run").string()}, 60s);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(mistakes +
+                       ":1: error: R3 waits for 'Go' from R1, which R1 never sends: the run would "
+                       "wait for it and mean nothing (tasknet lint shows why; --force runs it "
+                       "anyway)\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "run"));
+}
+
 TEST(Launch, TwoLaunchesNeverShareADomain) {
   const fs::path a = fresh_dir("domain_a"), b = fresh_dir("domain_b"), c = fresh_dir("domain_c");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";

@@ -69,9 +69,9 @@ void add_launch_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_flag(
         "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
     sub->add_flag("--force", o->force,
-                  "Run even when the ODE field computes no predicate the plan or a measure reads "
-                  "(it would keep "
-                  "its initial value)");
+                  "Run even when the run would mean nothing: the ODE field computes no predicate "
+                  "the plan or a measure reads (it would keep its initial value), or a robot "
+                  "waits for a message no robot sends (tasknet lint)");
     sub->callback([o, loss, loss_option, stall, stall_option, &ctx] {
       if (stall_option->count() > 0) o->stall_time = *stall;
       if (loss_option->count() > 0) o->loss = *loss;  // checked, NaN included, by the launch

@@ -310,6 +310,23 @@ void check_field_predicates(const analysis::Scenario& scenario, const analysis::
                  (fatal + other).c_str());
 }
 
+// The scenario's lint findings, printed; a receive that no robot sends to makes the run mean
+// nothing (the robot waits for ever where the plan expects a message), so it stops the launch
+// before it starts, unless forced.
+void check_lint(const analysis::Scenario& scenario, const analysis::ScenarioNet& net, bool force) {
+  LintOptions options;
+  options.explore = false;  // the field's predicates are checked on their own
+  std::string never_sent;
+  for (const Finding& f : lint(scenario, net, options)) {
+    std::fprintf(stderr, "%s", format_finding(f).c_str());
+    if (f.check == "never-sent" && never_sent.empty()) never_sent = f.message;
+  }
+  if (!never_sent.empty() && !force)
+    throw InputError({scenario.file, 1}, never_sent +
+                                             ": the run would wait for it and mean nothing "
+                                             "(tasknet lint shows why; --force runs it anyway)");
+}
+
 std::vector<double> prediction_grid(double max_time) {
   std::vector<double> grid;
   for (int i = 0; i <= 300; ++i) grid.push_back(max_time * i / 300);
@@ -533,12 +550,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const std::string robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   const std::string sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
   if (o.world == "ode") check_field_predicates(scenario, net, until, o.force);
-  if (!o.collect) {
-    LintOptions lint_options;
-    lint_options.explore = false;  // the field's predicates were checked just above
-    for (const Finding& f : lint(scenario, net, lint_options))
-      std::fprintf(stderr, "%s", format_finding(f).c_str());
-  }
+  if (!o.collect) check_lint(scenario, net, o.force);
 
   // The predictions are fixed before the team starts (an edit of the scenario during the run
   // changes nothing), on a grid over the whole horizon; the report shows the part the run used.
