@@ -11,5 +11,9 @@ target_compile_definitions(tasknet_comm_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TASKNET_BINARY="$<TARGET_FILE:tasknet>")
 add_dependencies(tasknet_comm_tests tasknet)
-gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
-                     ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+# Labels: dds (participants over real DDS), unit (the rest).
+set(TASKNET_COMM_DDS "CommActions.*:Liveness.*:Malformed.*:Security.*:TransportLoss.*")
+gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${TASKNET_COMM_DDS}"
+                     PROPERTIES TIMEOUT 300 LABELS unit ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${TASKNET_COMM_DDS}"
+                     PROPERTIES TIMEOUT 300 LABELS dds ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")

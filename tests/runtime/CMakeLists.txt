@@ -18,8 +18,16 @@ target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_ROBOT="$<TARGET_FILE:tasknet-robot>"
   TASKNET_SIM="$<TARGET_FILE:tasknet-sim>")
 add_dependencies(tasknet_runtime_tests tasknet tasknet-robot tasknet-sim)
-gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-TeamIdentify.ThePass*"
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+# Labels: dds (tests that start DDS participants: processes of a team, launches), system (the
+# field system test), unit (the rest, so that a new suite runs even if it is not listed).
+set(TASKNET_RUNTIME_DDS
+    "RobotProcesses.*:Launch.*:Experiment.*:Identify.*:TeamIdentify.*:Tutorial.*:Cli.*")
+gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60
+                     TEST_FILTER "-${TASKNET_RUNTIME_DDS}:TeamIdentify.ThePass*"
+                     PROPERTIES TIMEOUT 300 LABELS unit ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60
+                     TEST_FILTER "${TASKNET_RUNTIME_DDS}-TeamIdentify.ThePass*"
+                     PROPERTIES TIMEOUT 300 LABELS dds ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
 # The field system test runs minutes of simulated robots.
 gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "TeamIdentify.ThePass*"
                      PROPERTIES TIMEOUT 3000 LABELS system ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
