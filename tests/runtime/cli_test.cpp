@@ -184,6 +184,12 @@ TEST(Cli, AMissingFileExitsTwoInEveryCommand) {
     EXPECT_EQ(r.exit_code, 2) << program[0] << ": " << r.err;
     EXPECT_NE(r.err.find("File does not exist: " + missing), std::string::npos) << r.err;
   }
+  // Without their required options the programs exit 2 as well (CLI11's own codes were 105, 106).
+  for (const char* program : {TASKNET_ROBOT, TASKNET_SIM}) {
+    const auto r = run_process({program}, std::chrono::seconds(30));
+    EXPECT_EQ(r.exit_code, 2) << program << ": " << r.err;
+    EXPECT_NE(r.err.find("--scenario is required"), std::string::npos) << r.err;
+  }
 }
 
 // `tasknet lint` prints its findings on stdout with a count; --strict makes any of them exit 1;
