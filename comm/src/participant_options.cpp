@@ -58,8 +58,10 @@ double delay_number(const std::string& text, const std::string& part) {
   return *v;
 }
 
-// "fixed:D", "exponential:MEAN", "uniform:MIN:MAX" or "none" into `f`.
-void parse_delay_law(const std::string& text, LinkFaults& f) {
+}  // namespace
+
+LinkFaults parse_delay_spec(const std::string& text) {
+  LinkFaults f;
   std::vector<std::string> parts;
   std::stringstream in(text);
   for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
@@ -85,11 +87,10 @@ void parse_delay_law(const std::string& text, LinkFaults& f) {
   } else {
     throw analysis::InputError(
         {"--delay", 0},
-        "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX (seconds)");
+        "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX");
   }
+  return f;
 }
-
-}  // namespace
 
 LinkFaults make_link_faults(double loss, const std::string& delay, const std::string& law,
                             double rate, double delay_max) {
@@ -102,8 +103,9 @@ LinkFaults make_link_faults(double loss, const std::string& delay, const std::st
   if (!plain) {
     if (law != "none")
       throw InputError({"--delay", 0}, "'" + delay + "' names its law; drop --delay-law " + law);
-    parse_delay_law(delay, f);
-    return f;
+    LinkFaults spec = parse_delay_spec(delay);
+    spec.loss = loss;
+    return spec;
   }
   if (law == "none")
     f.law = DelayLaw::kNone;

@@ -129,7 +129,7 @@ TEST(LinkFaultsOption, ReadsTheOneDelaySpellingAndTheOlderOne) {
             "--delay: error: 'fixed:abc': 'abc' is not a duration >= 0 in simulated seconds");
   EXPECT_EQ(error("gamma:2", "none"),
             "--delay: error: 'gamma:2'; expected none, fixed:D, exponential:MEAN or "
-            "uniform:MIN:MAX (seconds)");
+            "uniform:MIN:MAX");
   EXPECT_EQ(error("fixed:0.5", "uniform"),
             "--delay: error: 'fixed:0.5' names its law; drop --delay-law uniform");
   EXPECT_EQ(error("exponential:0", "none"),

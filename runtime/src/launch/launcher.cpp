@@ -24,6 +24,7 @@
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
+#include "tasknet/comm/participant_options.hpp"
 #include "tasknet/runtime/launch.hpp"
 #include "tasknet/runtime/lint.hpp"
 #include "tasknet/sim_ode/field.hpp"
@@ -54,38 +55,20 @@ struct DelayLaw {
   double mean() const { return law == "uniform" ? (a + b) / 2 : a; }
 };
 
+// The launch's delay law, read as every program reads --delay; the model uses its mean.
 DelayLaw parse_delay(const std::string& text) {
-  DelayLaw d;
-  if (text.empty() || text == "none") return d;
-  std::vector<std::string> parts;
-  std::stringstream in(text);
-  for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
-  auto number = [&](const std::string& s) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(s, &used);
-      if (used != s.size() || !(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(s);
-      return v;
-    } catch (const std::exception&) {
-      throw InputError({"--delay", 0},
-                       "'" + text + "': '" + s + "' is not a duration ≥ 0 in simulated seconds");
-    }
-  };
-  d.law = parts[0];
-  if ((d.law == "fixed" || d.law == "exponential") && parts.size() == 2) {
-    d.a = number(parts[1]);
-  } else if (d.law == "uniform" && parts.size() == 3) {
-    d.a = number(parts[1]);
-    d.b = number(parts[2]);
-    if (d.b < d.a)
-      throw InputError({"--delay", 0}, "'" + text + "': the maximum is below the minimum");
-  } else {
-    throw InputError({"--delay", 0},
-                     "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX");
+  const comm::LinkFaults f = comm::parse_delay_spec(text.empty() ? "none" : text);
+  switch (f.law) {
+    case comm::DelayLaw::kNone:
+      return {};
+    case comm::DelayLaw::kFixed:
+      return {"fixed", f.delay, 0};
+    case comm::DelayLaw::kExponential:
+      return {"exponential", 1 / f.rate, 0};
+    case comm::DelayLaw::kUniform:
+      return {"uniform", f.delay, f.delay_max};
   }
-  if (d.law == "exponential" && d.a <= 0)
-    throw InputError({"--delay", 0}, "an exponential delay needs a mean > 0");
-  return d;
+  return {};
 }
 
 // The overrides that make the model and the robots see the same communication.

@@ -51,6 +51,10 @@ void add_participant_options(App* app, ParticipantOptions& o, bool with_team = t
       "Directory made by scripts/make-certs: enables DDS Security with this process's identity");
 }
 
+// A delay law as every program spells it: none | fixed:D | exponential:MEAN | uniform:MIN:MAX
+// (simulated seconds); throws analysis::InputError naming --delay.
+LinkFaults parse_delay_spec(const std::string& text);
+
 // A fault law from its command-line spelling, the same in every program: --loss P and --delay
 // none | fixed:D | exponential:MEAN | uniform:MIN:MAX (simulated seconds). The older spelling, a
 // plain number in --delay with --delay-law LAW, --delay-rate and --delay-max, is still read.
