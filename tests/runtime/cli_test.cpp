@@ -1,5 +1,6 @@
 // The `tasknet` command as a user runs it: a real process, its output, its exit status.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <filesystem>
@@ -231,6 +232,18 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
   EXPECT_EQ(clean.out, "lint: 0 warnings in " + pass + "\n");
   const auto net = tasknet({"lint", kData + "/bad/zero_rate.yaml"});
   EXPECT_EQ(net.exit_code, 1);
+  // A field file without the ODE world would be ignored: refused before anything runs.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("tasknet_field_gspn_" + std::to_string(::getpid()));
+  const auto field =
+      tasknet({"launch", pass, "--field",
+               std::string(TASKNET_SOURCE_DIR) + "/configs/field/msl_omnidirectional.yaml", "--out",
+               dir.string()});
+  EXPECT_EQ(field.exit_code, 1);
+  EXPECT_EQ(field.err,
+            "--field: error: a field file is for the ODE world; add --world ode (the gspn world "
+            "has no field)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir));
   const auto world = tasknet({"lint", pass, "--world", "moon"});
   EXPECT_EQ(world.exit_code, 1);
   EXPECT_EQ(world.err, "--world: error: 'moon'; expected gspn or ode\n");

@@ -513,6 +513,11 @@ void check_launch_options(const LaunchOptions& o) {
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
   if (o.world != "gspn" && o.world != "ode")
     throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  // A field file given to the GSPN world would be ignored: the run would silently measure the
+  // hand-written models instead of the physics.
+  if (!o.field.empty() && o.world != "ode")
+    throw InputError({"--field", 0}, "a field file is for the ODE world; add --world ode (the " +
+                                         o.world + " world has no field)");
   if (o.stall_time && !(*o.stall_time > 0))
     throw InputError({"--stall-time", 0}, "must be > 0 simulated seconds");
   if (!(o.max_time > 0) || !std::isfinite(o.max_time))
