@@ -496,5 +496,176 @@ TEST(TeamIdentification, ChangesAtTheWorldsUpdateAreItsConsequences) {
   EXPECT_DOUBLE_EQ(models[0].net.transition(0).weight, 1.0);
 }
 
+// The ball's five zones and each robot's three are exclusive (a place invariant of the net: one
+// token among them in every marking); a robot's SeeBall, which no transition moves a token to or
+// from a zone, is in no group.
+TEST(TeamIdentification, ExclusivePredicatesAreThePlaceInvariantsOfTheNet) {
+  const Scenario s = load_scenario(
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml", {"robots=2"});
+  const TeamScope scope = team_scope(s, build_scenario(s).expanded);
+  std::set<std::set<std::string>> groups;
+  for (const auto& g : scope.exclusive) {
+    std::set<std::string> names;
+    for (std::uint32_t i : g) names.insert(scope.predicates[i]);
+    groups.insert(names);
+  }
+  EXPECT_EQ(groups,
+            (std::set<std::set<std::string>>{{"BallOwnGoal", "BallNearOwnGoal", "BallMidField",
+                                              "BallNearOppGoal", "BallOppGoal"},
+                                             {"R1NearOwnGoal", "R1MidField", "R1NearOppGoal"},
+                                             {"R2NearOwnGoal", "R2MidField", "R2NearOppGoal"}}));
+}
+
+namespace team {
+
+// R1 pushes the box (hand-written rate 0.5) from a state it starts in; how long it starts there
+// decides what the data say.
+Identification pushed_after(double stay_in_tired_state, const IdentificationOptions& options = {}) {
+  TeamScope s = scope();
+  s.exclusive = {{0, 1}};
+  s.actions[0].handwritten[0].rate = 0.5;
+  s.actions[0].handwritten[0].transition = "push";
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = s.predicates;
+  // Episode 1: R1 pushes the box after 2 s, rested. Episode 2: R1 starts tired and nothing
+  // happens for `stay_in_tired_state` seconds.
+  RecordedEpisode pushed;
+  pushed.initial = {true, false, false, false};
+  pushed.steps = {step(0, {}), step(2, {0, 1})};
+  pushed.steps[0].started = {true, true};
+  pushed.end = 5;
+  RecordedEpisode tired;
+  tired.initial = {true, false, true, false};
+  tired.steps = {step(0, {})};
+  tired.steps[0].started = {true, true};
+  tired.end = stay_in_tired_state;
+  record.episodes = {pushed};
+  if (stay_in_tired_state > 0) record.episodes.push_back(tired);
+  return identify_team(s, record, options);
+}
+
+}  // namespace team
+
+// Where the runs never showed R1 pushing while tired, its Push does there what it did rested
+// (the most similar state seen): the box goes from A to B at the rate seen, 1 push in 2 s. Where
+// the box is already in B no push seen can happen and the hand-written one cannot either:
+// nothing is kept.
+TEST(TeamIdentification, AnUnseenStateTakesTheEventsOfTheMostSimilarStateSeen) {
+  const Identification id = team::pushed_after(0);
+  const IdentifiedAction& push = id.actions[0];
+  ASSERT_EQ(push.events.size(), 1u);
+  ASSERT_EQ(push.kept.size(), 1u);
+  EXPECT_EQ(push.kept_states, 1u);
+  EXPECT_EQ(push.kept_transitions, std::vector<std::string>{"state 1"});
+  const IdentifiedEvent& kept = push.kept[0];
+  EXPECT_EQ(push.states[kept.from], (std::vector<bool>{true, false, true}));
+  EXPECT_EQ(push.states[kept.to], (std::vector<bool>{false, true, true}));
+  EXPECT_DOUBLE_EQ(kept.rate, 1 / 2.0);
+  // The model has the identified event s1 and the kept one as s2, at their rates.
+  const std::vector<Model> models = identified_action_models(id);
+  ASSERT_EQ(models[0].net.transition_count(), 2u);
+  EXPECT_EQ(models[0].net.transition(1).id, "s2");
+  EXPECT_DOUBLE_EQ(models[0].net.transition(1).rate, 1 / 2.0);
+  // R2's Watch saw no event and has no hand-written transition: nothing to keep.
+  EXPECT_TRUE(id.actions[1].kept.empty());
+}
+
+// R1 only ever got tired (rested, box in A), and was tired for 0.1 s: tired with the box in A,
+// getting tired cannot happen again, so Push keeps its hand-written transition (A → B at 0.5/s);
+// rested with the box in B, it gets tired as it did in A.
+TEST(TeamIdentification, WhereNoSeenEventCanHappenTheHandWrittenTransitionsAreKept) {
+  TeamScope s = team::scope();
+  s.exclusive = {{0, 1}};
+  s.actions[0].handwritten[0].rate = 0.5;
+  s.actions[0].handwritten[0].transition = "push";
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = s.predicates;
+  RecordedEpisode e;
+  e.initial = {true, false, false, false};
+  e.steps = {team::step(0, {}), team::step(2, {2})};
+  e.steps[0].started = {true, true};
+  e.end = 2.1;
+  record.episodes = {e};
+  const IdentifiedAction push = identify_team(s, record).actions[0];
+  std::map<std::vector<bool>, std::pair<std::vector<bool>, std::string>> kept;
+  for (std::size_t k = 0; k < push.kept.size(); ++k)
+    kept[push.states[push.kept[k].from]] = {push.states[push.kept[k].to], push.kept_transitions[k]};
+  using Way = std::pair<std::vector<bool>, std::string>;
+  EXPECT_EQ(kept, (std::map<std::vector<bool>, Way>{
+                      {{true, false, true}, {{false, true, true}, "push"}},
+                      {{false, true, false}, {{false, true, true}, "state 1"}}}));
+}
+
+// The ball's zones are moved by whoever holds the ball: every hand-written transition of a robot
+// that sets a zone needs its RxHasBall, so the scope says so, and R1's Move2Ball is about both
+// robots' HasBall.
+TEST(TeamIdentification, TheRobotHoldingTheBallIsTheOneWhoMovesIt) {
+  const Scenario s = load_scenario(
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml", {"robots=2"});
+  const TeamScope scope = team_scope(s, build_scenario(s).expanded);
+  auto index = [&](const std::string& name) {
+    return static_cast<std::uint32_t>(
+        std::find(scope.predicates.begin(), scope.predicates.end(), name) -
+        scope.predicates.begin());
+  };
+  using Values = std::vector<std::pair<std::uint32_t, bool>>;
+  ASSERT_EQ(scope.movers.size(), scope.predicates.size());
+  EXPECT_EQ(scope.movers[index("BallMidField")],
+            (std::vector<Values>{{{index("R1HasBall"), true}}, {{index("R2HasBall"), true}}}));
+  EXPECT_TRUE(scope.movers[index("R1HasBall")][1].empty());  // R1's own: no mover
+  const auto move = std::find_if(scope.actions.begin(), scope.actions.end(),
+                                 [](const ActionScope& a) { return a.name == "R1Move2Ball"; });
+  ASSERT_NE(move, scope.actions.end());
+  for (const char* held : {"R1HasBall", "R2HasBall"})
+    EXPECT_NE(std::find(move->variables.begin(), move->variables.end(), index(held)),
+              move->variables.end())
+        << held;
+}
+
+// The box goes back from B to A, which no hand-written transition does: it is R2's doing, who
+// holds it (R2Hold), not R1's, whose action comes first.
+TEST(TeamIdentification, AChangeNobodysTransitionExplainsIsTheMoversDoing) {
+  TeamScope s;
+  s.robots = {"R1", "R2"};
+  s.predicates = {"BoxA", "BoxB", "R1Hold", "R2Hold"};
+  s.owner = {-1, -1, 0, 1};
+  for (int r = 0; r < 2; ++r) {
+    ActionScope push;
+    push.robot = s.robots[r];
+    push.name = push.model = push.robot + "Push";
+    push.variables = {0, 1, 2, 3};
+    push.handwritten = {{{{0, true}, {2u + r, true}}, {{0, false}, {1, true}}, "s1", 1.0}};
+    s.actions.push_back(push);
+  }
+  s.movers.assign(4, std::vector<std::vector<std::pair<std::uint32_t, bool>>>(2));
+  for (std::uint32_t p : {0u, 1u}) s.movers[p] = {{{2, true}}, {{3, true}}};
+  TeamRecord record;
+  record.robots = s.robots;
+  record.predicates = s.predicates;
+  RecordedEpisode e;
+  e.initial = {false, true, false, true};
+  e.steps = {team::step(0, {}, {"R1Push", "R2Push"}), team::step(2, {0, 1}, {"R1Push", "R2Push"})};
+  e.steps[0].started = {true, true};
+  e.end = 3;
+  record.episodes = {e};
+  const Identification id = identify_team(s, record);
+  EXPECT_TRUE(id.actions[0].events.empty());
+  ASSERT_EQ(id.actions[1].events.size(), 1u);
+  EXPECT_EQ(id.actions[1].events[0].count, 1u);
+}
+
+// A state seen without an event says something once the hand-written rate would most likely have
+// fired: 2 s at 0.5/s (P(no push) = e^−1 = 0.37) keeps the transition, 10 s (e^−5 = 0.007) does
+// not; with keep_unseen 0 nothing is ever kept.
+TEST(TeamIdentification, AStateSeenLongWithoutAnEventKeepsNoHandWrittenTransition) {
+  EXPECT_EQ(team::pushed_after(2).actions[0].kept.size(), 1u);
+  EXPECT_EQ(team::pushed_after(10).actions[0].kept.size(), 0u);
+  IdentificationOptions off;
+  off.keep_unseen = 0;
+  EXPECT_EQ(team::pushed_after(0, off).actions[0].kept.size(), 0u);
+}
+
 }  // namespace
 }  // namespace tasknet::analysis

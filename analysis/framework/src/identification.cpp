@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <set>
+#include <tuple>
 
+#include "tasknet/analysis/invariants.hpp"
 #include "tasknet/analysis/plan.hpp"
 
 namespace tasknet::analysis {
@@ -208,6 +212,99 @@ std::vector<PredicateEffect> effects_of(const Model& m,
 
 }  // namespace
 
+namespace {
+
+// Sets of world predicates of which exactly one holds in every reachable marking (the ball's
+// zones, a robot's zones): the P-semiflows of the net over the predicates' positive places alone
+// whose weights are all 1 and whose initial marking holds one token. Checked on the expanded net,
+// so a plan that moves a token out of the group breaks it.
+std::vector<std::vector<std::uint32_t>> exclusive_groups(
+    const Net& net, const std::map<std::string, std::uint32_t>& position) {
+  // The net's transitions seen through the positive places only: a semiflow of this projection
+  // is one of the net whose other weights are 0.
+  NetBuilder b("predicates");
+  std::map<PlaceIndex, PlaceIndex> projected;
+  std::vector<std::uint32_t> predicate;  // per projected place
+  for (const PredicatePlaces& p : predicates_of(net))
+    if (const auto it = position.find(p.name); it != position.end()) {
+      projected[p.positive] =
+          b.add_place("p" + std::to_string(predicate.size()), net.place(p.positive).initial, {});
+      predicate.push_back(it->second);
+    }
+  for (const Transition& t : net.transitions()) {
+    const TransitionIndex k = b.add_transition(Transition{.id = t.id});
+    for (const auto& [arcs, kind] : {std::pair{&t.inputs, NetBuilder::ArcKind::kInput},
+                                     std::pair{&t.outputs, NetBuilder::ArcKind::kOutput}})
+      for (const Arc& a : *arcs)
+        if (const auto it = projected.find(a.place); it != projected.end())
+          b.add_arc(k, kind, it->second, a.multiplicity, {});
+  }
+  const Net small = std::move(b).build_allow_empty();
+  std::vector<std::vector<std::uint32_t>> out;
+  for (const Semiflow& flow : p_semiflows(small).flows) {
+    std::int64_t initial = 0;
+    for (const auto& [place, weight] : flow)
+      initial += weight * static_cast<std::int64_t>(small.place(place).initial);
+    const bool ones =
+        std::all_of(flow.begin(), flow.end(), [](const auto& w) { return w.second == 1; });
+    if (!ones || initial != 1 || flow.size() < 2) continue;
+    std::vector<std::uint32_t> group;
+    for (const auto& [place, weight] : flow) group.push_back(predicate[place]);
+    std::sort(group.begin(), group.end());
+    out.push_back(std::move(group));
+  }
+  return out;
+}
+
+// TeamScope::movers from the actions' hand-written transitions.
+std::vector<std::vector<std::vector<std::pair<std::uint32_t, bool>>>> movers_of(
+    const TeamScope& scope) {
+  using Values = std::vector<std::pair<std::uint32_t, bool>>;
+  std::vector<std::vector<std::optional<Values>>> common(
+      scope.predicates.size(), std::vector<std::optional<Values>>(scope.robots.size()));
+  for (const ActionScope& a : scope.actions) {
+    const int r = static_cast<int>(std::find(scope.robots.begin(), scope.robots.end(), a.robot) -
+                                   scope.robots.begin());
+    for (const PredicateEffect& e : a.handwritten) {
+      Values own;
+      for (const auto& n : e.needs)
+        if (scope.owner[n.first] == r) own.push_back(n);
+      std::sort(own.begin(), own.end());
+      for (const auto& set : e.sets) {
+        if (scope.owner[set.first] != -1) continue;
+        std::optional<Values>& c = common[set.first][static_cast<std::size_t>(r)];
+        if (!c) {
+          c = own;
+          continue;
+        }
+        Values both;
+        std::set_intersection(c->begin(), c->end(), own.begin(), own.end(),
+                              std::back_inserter(both));
+        c = std::move(both);
+      }
+    }
+  }
+  std::vector<std::vector<Values>> out(scope.predicates.size(),
+                                       std::vector<Values>(scope.robots.size()));
+  for (std::size_t p = 0; p < common.size(); ++p)
+    for (std::size_t r = 0; r < scope.robots.size(); ++r)
+      if (common[p][r]) out[p][r] = *common[p][r];
+  return out;
+}
+
+// Every action about a shared predicate is also about the values that say who moves it.
+void add_movers(TeamScope& scope) {
+  for (ActionScope& a : scope.actions) {
+    std::set<std::uint32_t> variables(a.variables.begin(), a.variables.end());
+    for (std::uint32_t p : a.variables)
+      for (const auto& values : scope.movers[p])
+        for (const auto& v : values) variables.insert(v.first);
+    a.variables.assign(variables.begin(), variables.end());
+  }
+}
+
+}  // namespace
+
 TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
   TeamScope scope;
   scope.robots = s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
@@ -235,6 +332,7 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
   for (const std::string& name : s.episodes.environment)
     if (const Model* m = find_model(s, name))
       for (PredicateEffect& e : effects_of(*m, position)) scope.environment.push_back(std::move(e));
+  scope.exclusive = exclusive_groups(expanded.net, position);
   const std::set<std::string> listed(s.episodes.predicates.begin(), s.episodes.predicates.end());
   const auto groups = predicate_groups(s);
   for (std::size_t r = 0; r < scope.robots.size(); ++r) {
@@ -269,6 +367,8 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
       scope.actions.push_back(std::move(as));
     }
   }
+  scope.movers = movers_of(scope);
+  add_movers(scope);
   return scope;
 }
 
@@ -300,10 +400,16 @@ struct Work {
       event_index;  // (from, to) → event
   std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t> consequence_index;
 
+  // The state of the scope's predicate values.
   std::size_t state(const std::vector<bool>& values) {
     std::vector<bool> v;
     v.reserve(scope->variables.size());
     for (std::uint32_t i : scope->variables) v.push_back(values[i]);
+    return state_of_variables(std::move(v));
+  }
+
+  // The state of the variables' values.
+  std::size_t state_of_variables(std::vector<bool> v) {
     auto [it, added] = state_index.emplace(v, out.states.size());
     if (added) {
       out.states.push_back(std::move(v));
@@ -313,6 +419,48 @@ struct Work {
     return it->second;
   }
 };
+
+// Every combination of the variables' values the exclusive groups allow: one predicate of a group
+// whose members are all variables, at most one of a group only partly among them, any value for
+// the rest. None when there are more than kMaxStates (the action then keeps no hand-written
+// transitions).
+std::vector<std::vector<bool>> possible_states(
+    const std::vector<std::uint32_t>& variables,
+    const std::vector<std::vector<std::uint32_t>>& groups) {
+  constexpr std::size_t kMaxStates = 1 << 14;
+  // Choices: per group its variables' slots (a choice is one of them, or none when partial), then
+  // every free variable as a group of one that may be off.
+  std::vector<std::pair<std::vector<std::size_t>, bool>> choices;  // (slots, may be all off)
+  std::vector<bool> grouped(variables.size(), false);
+  for (const std::vector<std::uint32_t>& g : groups) {
+    std::vector<std::size_t> slots;
+    for (std::size_t i = 0; i < variables.size(); ++i)
+      if (std::binary_search(g.begin(), g.end(), variables[i])) slots.push_back(i);
+    if (slots.empty()) continue;
+    for (std::size_t i : slots) grouped[i] = true;
+    choices.emplace_back(slots, slots.size() < g.size());
+  }
+  for (std::size_t i = 0; i < variables.size(); ++i)
+    if (!grouped[i]) choices.push_back({{i}, true});
+  std::size_t total = 1;
+  for (const auto& [slots, off] : choices) {
+    total *= slots.size() + (off ? 1 : 0);
+    if (total > kMaxStates) return {};
+  }
+  std::vector<std::vector<bool>> out;
+  out.reserve(total);
+  for (std::size_t n = 0; n < total; ++n) {
+    std::vector<bool> values(variables.size(), false);
+    std::size_t rest = n;
+    for (const auto& [slots, off] : choices) {
+      const std::size_t radix = slots.size() + (off ? 1 : 0), pick = rest % radix;
+      rest /= radix;
+      if (pick < slots.size()) values[slots[pick]] = true;
+    }
+    out.push_back(std::move(values));
+  }
+  return out;
+}
 
 // What a robot is doing while the record is read: its action and the stay it is in.
 struct Running {
@@ -375,6 +523,7 @@ class Estimator {
     if (id_.initial.empty()) id_.initial.assign(scope_.predicates.size(), false);
     for (Work& w : work_) finish(w);
     pool();
+    for (Work& w : work_) keep_unseen(w);
     for (Work& w : work_) id_.actions.push_back(std::move(w.out));
     return std::move(id_);
   }
@@ -432,6 +581,8 @@ class Estimator {
                           : explainers.front());
       } else if (owner >= 0) {
         who.push_back(running_[static_cast<std::size_t>(owner)].work ? owner : -1);
+      } else if (const int mover = mover_of(p); mover >= 0) {
+        who.push_back(mover);
       } else {
         who.push_back(holder_of(p, value));
       }
@@ -467,6 +618,20 @@ class Estimator {
              std::all_of(e.needs.begin(), e.needs.end(),
                          [&](const auto& n) { return values_[n.first] == n.second; });
     });
+  }
+
+  // The robot, running an action, whose values of TeamScope::movers for shared predicate p hold
+  // (the one holding the ball); −1: none.
+  int mover_of(std::uint32_t p) const {
+    if (p >= scope_.movers.size()) return -1;
+    for (std::size_t r = 0; r < running_.size(); ++r) {
+      const auto& values = scope_.movers[p][r];
+      if (running_[r].work && !values.empty() &&
+          std::all_of(values.begin(), values.end(),
+                      [&](const auto& v) { return values_[v.first] == v.second; }))
+        return static_cast<int>(r);
+    }
+    return -1;
   }
 
   // A shared predicate no hand-written transition explains (the ball's zone while a robot
@@ -597,6 +762,117 @@ class Estimator {
       std::tie(ev.lower, ev.upper) = rate_interval(ev.count, e, options_.confidence);
     }
     for (IdentifiedStay& stay : w.out.stays) fit(stay);
+  }
+
+  // Where the runs did not show the action long enough to tell what it does — no event, and
+  // what it would do there would most likely have happened in the time seen —, it does what it
+  // did in the most similar state it was seen in (fewest predicates differ; then the longest
+  // seen) or, where none of those events can happen, what its hand-written model says: the
+  // composed team reaches combinations of states no run showed one robot in (an attacker near its
+  // own goal with the ball far ahead), and an action with no way out there would end the chain.
+  void keep_unseen(Work& w) {
+    if (!(options_.keep_unseen > 0) || scope_.exclusive.empty()) return;
+    const std::vector<std::uint32_t>& vars = w.scope->variables;
+    std::map<std::uint32_t, std::size_t> slot;
+    for (std::size_t i = 0; i < vars.size(); ++i) slot[vars[i]] = i;
+    // λ·exposure at which rate λ fires at least once with probability keep_unseen.
+    const double enough = -std::log(1 - std::min(options_.keep_unseen, 1 - 1e-12));
+    std::vector<std::size_t> seen_states;
+    for (std::size_t k = 0; k < w.out.states.size(); ++k)
+      if (has_data(w.out, k)) seen_states.push_back(k);
+    for (const std::vector<bool>& values : possible_states(vars, scope_.exclusive)) {
+      const auto seen = w.state_index.find(values);
+      const double exposure = seen == w.state_index.end() ? 0 : w.out.exposure[seen->second];
+      if (seen != w.state_index.end() && has_data(w.out, seen->second)) continue;
+      std::vector<Outcome> outcomes = borrowed(w.out, seen_states, values);
+      if (outcomes.empty()) outcomes = handwritten(*w.scope, values, slot);
+      double rate = 0;
+      bool immediate = false;
+      for (const Outcome& o : outcomes) {
+        rate += o.rate;
+        immediate = immediate || o.rate == 0;
+      }
+      if (outcomes.empty() || (exposure > 0 && (immediate || rate * exposure >= enough))) continue;
+      const std::size_t from = w.state_of_variables(values);
+      for (Outcome& o : outcomes) {
+        const std::size_t target = w.state_of_variables(std::move(o.to));
+        w.out.kept.push_back({from, target, 0, o.rate, o.rate, o.rate});
+        w.out.kept_transitions.push_back(o.source);
+      }
+      ++w.out.kept_states;
+    }
+  }
+
+  // A way out of an unseen state: where it goes, at what rate (0: immediate), and from what.
+  struct Outcome {
+    std::vector<bool> to;
+    double rate = 0;
+    std::string source;  // a hand-written transition, or "state N" of the identified ones
+  };
+
+  // The events of the most similar seen state whose changes can happen in `values` (the
+  // predicates they change have there the values they had).
+  static std::vector<Outcome> borrowed(const IdentifiedAction& a,
+                                       const std::vector<std::size_t>& seen,
+                                       const std::vector<bool>& values) {
+    std::vector<std::tuple<std::size_t, double, std::size_t>> order;  // (distance, −exposure, k)
+    for (std::size_t k : seen) {
+      std::size_t distance = 0;
+      for (std::size_t i = 0; i < values.size(); ++i) distance += values[i] != a.states[k][i];
+      order.emplace_back(distance, -a.exposure[k], k);
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [distance, exposure, k] : order) {
+      std::vector<Outcome> out;
+      for (const IdentifiedEvent& e : a.events) {
+        if (e.from != k || !(e.rate > 0)) continue;
+        std::vector<bool> to = values;
+        bool applies = true;
+        for (std::size_t i = 0; i < values.size() && applies; ++i) {
+          if (a.states[e.from][i] == a.states[e.to][i]) continue;
+          applies = values[i] == a.states[e.from][i];
+          to[i] = a.states[e.to][i];
+        }
+        if (applies) out.push_back({std::move(to), e.rate, "state " + std::to_string(k + 1)});
+      }
+      if (!out.empty()) return out;
+    }
+    return {};
+  }
+
+  // The action's hand-written transitions enabled in `values`.
+  static std::vector<Outcome> handwritten(const ActionScope& scope, const std::vector<bool>& values,
+                                          const std::map<std::uint32_t, std::size_t>& slot) {
+    std::vector<Outcome> out;
+    for (const PredicateEffect& e : scope.handwritten)
+      if (std::optional<std::vector<bool>> to = apply(e, values, slot))
+        out.push_back({std::move(*to), e.rate, e.transition});
+    return out;
+  }
+
+  static bool has_data(const IdentifiedAction& a, std::size_t state) {
+    auto from = [&](const IdentifiedEvent& e) { return e.from == state && e.count > 0; };
+    return std::any_of(a.events.begin(), a.events.end(), from) ||
+           std::any_of(a.consequences.begin(), a.consequences.end(), from);
+  }
+
+  // The variables' values after hand-written transition `e` fires from `values`; none when it is
+  // not enabled there, changes nothing, or reads or sets a predicate the state does not hold.
+  static std::optional<std::vector<bool>> apply(const PredicateEffect& e,
+                                                const std::vector<bool>& values,
+                                                const std::map<std::uint32_t, std::size_t>& slot) {
+    for (const auto& [p, value] : e.needs) {
+      const auto it = slot.find(p);
+      if (it == slot.end() || values[it->second] != value) return std::nullopt;
+    }
+    std::vector<bool> to = values;
+    for (const auto& [p, value] : e.sets) {
+      const auto it = slot.find(p);
+      if (it == slot.end()) return std::nullopt;
+      to[it->second] = value;
+    }
+    if (to == values) return std::nullopt;
+    return to;
   }
 
   void fit(IdentifiedStay& stay) const {

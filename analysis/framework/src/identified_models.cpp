@@ -85,6 +85,10 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
                  std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) +
                  " changes in " + std::to_string(action.selections) + " selections" +
                  (chains ? ", " + std::to_string(chains) + " phase-type stays" : std::string()) +
+                 (action.kept_states
+                      ? ", hand-written transitions kept in " + std::to_string(action.kept_states) +
+                            " states the runs did not show"
+                      : std::string()) +
                  (action.pooled.empty() ? std::string()
                                         : ", rates pooled over the instances of " + action.pooled))
        << "\n";
@@ -109,7 +113,9 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
   const bool consequences =
       std::any_of(action.consequences.begin(), action.consequences.end(),
                   [&](const IdentifiedEvent& c) { return always_followed(action, c.from); });
-  if (std::none_of(action.events.begin(), action.events.end(), usable) && !consequences) return;
+  if (std::none_of(action.events.begin(), action.events.end(), usable) && !consequences &&
+      action.kept.empty())
+    return;
   auto state_places = [&](std::size_t s) {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < action.variables.size(); ++i)
@@ -169,6 +175,20 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
     if (!always_followed(action, c.from)) continue;
     text << "      s" << action.events.size() + k + 1 << ": {weight: " << c.count
          << arcs(c.from, c.to) << "}\n";
+  }
+  // The hand-written transitions kept where the runs did not show the action, numbered on, a
+  // failure (f_j) still one.
+  for (std::size_t k = 0; k < action.kept.size(); ++k) {
+    const IdentifiedEvent& h = action.kept[k];
+    const std::string& written = action.kept_transitions[k];
+    const bool failure = written.rfind("f", 0) == 0;
+    text << "      " << (failure ? "f" : "s")
+         << action.events.size() + action.consequences.size() + k + 1 << ": {";
+    if (h.rate > 0)
+      text << "rate: " << format_double(h.rate);
+    else
+      text << "weight: 1";
+    text << arcs(h.from, h.to) << "}\n";
   }
 }
 

@@ -41,6 +41,15 @@ std::string literal(const std::string& predicate, bool value) {
   return (value ? "" : "NOT_") + predicate;
 }
 
+// The states of an action the runs showed (time spent there, or an event into or out of it).
+std::size_t observed_states(const analysis::IdentifiedAction& a) {
+  std::vector<bool> seen(a.states.size(), false);
+  for (std::size_t s = 0; s < a.states.size(); ++s) seen[s] = a.exposure[s] > 0;
+  for (const auto* events : {&a.events, &a.consequences})
+    for (const analysis::IdentifiedEvent& e : *events) seen[e.from] = seen[e.to] = true;
+  return static_cast<std::size_t>(std::count(seen.begin(), seen.end(), true));
+}
+
 json event_json(const analysis::IdentifiedAction& a, const analysis::IdentifiedEvent& e,
                 const analysis::TeamScope& scope) {
   json from = json::array(), to = json::array();
@@ -109,6 +118,13 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
     }
     for (std::size_t s = 0; s < a.states.size(); ++s)
       if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
+    json kept = json::array();
+    for (std::size_t k = 0; k < a.kept.size(); ++k) {
+      json h = event_json(a, a.kept[k], scope);
+      for (const char* key : {"count", "interval", "handwritten"}) h.erase(key);
+      h["transition"] = a.kept_transitions[k];
+      kept.push_back(h);
+    }
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
     actions.push_back({{"name", a.name},
@@ -118,13 +134,15 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                        {"selections", a.selections},
                        {"fired", a.fired},
                        {"distinct", a.events.size()},
-                       {"states", a.states.size()},
+                       {"states", observed_states(a)},
                        {"chains", chains},
                        {"pooled", a.pooled},
                        {"coverage_columns", {"episodes", "selections", "fired", "distinct"}},
                        {"coverage", coverage},
                        {"events", events},
                        {"consequences", consequences},
+                       {"kept_states", a.kept_states},
+                       {"kept", kept},
                        {"stays", stays}});
   }
   json pooling = json::array();
@@ -157,7 +175,8 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
             {"regular_scv", id.options.fit.regular_scv},
             {"min_stays", id.options.fit.min_stays},
             {"confidence", id.options.confidence},
-            {"pooling_level", id.options.pooling_level}}}};
+            {"pooling_level", id.options.pooling_level},
+            {"keep_unseen", id.options.keep_unseen}}}};
 }
 
 // How far a predicted P(measure by t) is from the measured one on a grid from 0: the area between
@@ -427,16 +446,22 @@ void write_coverage(const fs::path& file, const analysis::Identification& id) {
 void print_identification(const Recorded& r) {
   const analysis::Identification& id = r.id;
   std::printf("identified from %zu episodes (%.0f s simulated):\n", id.episodes, id.seconds);
-  std::printf("  %-28s %9s %9s %9s %7s %7s\n", "action", "selected", "changes", "distinct",
-              "states", "chains");
+  std::printf("  %-28s %9s %9s %9s %7s %7s %7s\n", "action", "selected", "changes", "distinct",
+              "states", "chains", "kept");
   for (const analysis::IdentifiedAction& a : id.actions) {
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
-    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu%s\n", a.name.c_str(),
+    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu %7zu%s\n", a.name.c_str(),
                 static_cast<unsigned long long>(a.selections),
-                static_cast<unsigned long long>(a.fired), a.events.size(), a.states.size(), chains,
-                a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());
+                static_cast<unsigned long long>(a.fired), a.events.size(), observed_states(a),
+                chains, a.kept_states, a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());
   }
+  if (std::any_of(id.actions.begin(), id.actions.end(),
+                  [](const analysis::IdentifiedAction& a) { return a.kept_states > 0; }))
+    std::printf(
+        "  kept: states the runs did not show the action in long enough to tell; there it does "
+        "what it did in the most similar state seen or, where none of that can happen, what its "
+        "hand-written model says\n");
   for (const analysis::PoolingTest& t : id.pooling)
     std::printf(
         "  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n",

@@ -129,6 +129,15 @@ struct TeamScope {
   std::vector<PredicateEffect> environment;
   // One robot running the §7.1 collection: every change of a variable is its running action's.
   bool attribute_all = false;
+  // Predicates of which exactly one holds in every reachable marking (the ball's zones, a robot's
+  // zones): a place invariant of the net. They bound the states an action can be in.
+  std::vector<std::vector<std::uint32_t>> exclusive;
+  // Per shared predicate (owner −1), per robot: the robot's own predicate values every
+  // hand-written transition of its that sets the predicate needs (RxHasBall for the ball's zones:
+  // only the robot holding the ball moves it); empty where none of its transitions sets it. A
+  // change of the predicate nobody's transition explains is the robot's whose values hold, and
+  // every action about the predicate is also about them (who holds the ball is part of its state).
+  std::vector<std::vector<std::vector<std::pair<std::uint32_t, bool>>>> movers;
 };
 
 // Every action a robot's plan can run, from the scenario's hand-written models. Its variables are
@@ -147,6 +156,11 @@ struct IdentificationOptions {
   double confidence = 0.95;  // of each rate's interval
   double pooling_level =
       0.01;  // template instances are pooled unless the test rejects at this level
+  // In a state the runs did not show an action in long enough to tell (no event, and the
+  // hand-written rates would have fired there with probability below 1 − this), the action keeps
+  // its hand-written transitions; 0 turns it off. Team scopes only (they know the exclusive
+  // predicates that bound the states).
+  double keep_unseen = 0.95;
 };
 
 // ---------------------------------------------------------------------------- results
@@ -186,6 +200,11 @@ struct IdentifiedAction {
   // world's change had no consequence.
   std::vector<IdentifiedEvent> consequences;
   std::vector<std::uint64_t> quiet;
+  // Hand-written transitions kept in states the runs did not show well enough (count 0; rate: the
+  // hand-written one, 0 for an immediate one) and how many states they leave from.
+  std::vector<IdentifiedEvent> kept;
+  std::vector<std::string> kept_transitions;  // per kept event: its hand-written transition
+  std::size_t kept_states = 0;
   std::uint64_t selections = 0, fired = 0;
   std::vector<CoveragePoint> coverage;
   std::string pooled;  // the template whose instances share these rates; empty: its own
