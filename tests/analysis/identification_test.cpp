@@ -518,13 +518,19 @@ TEST(TeamIdentification, ExclusivePredicatesAreThePlaceInvariantsOfTheNet) {
 
 namespace team {
 
-// R1 pushes the box (hand-written rate 0.5) from a state it starts in; how long it starts there
-// decides what the data say.
-Identification pushed_after(double stay_in_tired_state, const IdentificationOptions& options = {}) {
+// The team of scope() with the box in A or in B (one of them), R1's Push at hand-written 0.5/s.
+TeamScope push_scope() {
   TeamScope s = scope();
   s.exclusive = {{0, 1}};
   s.actions[0].handwritten[0].rate = 0.5;
   s.actions[0].handwritten[0].transition = "push";
+  return s;
+}
+
+// R1 pushes the box from a state it starts in; how long it starts there decides what the data
+// say.
+Identification pushed_after(double stay_in_tired_state, const IdentificationOptions& options = {}) {
+  const TeamScope s = push_scope();
   TeamRecord record;
   record.robots = {"R1", "R2"};
   record.predicates = s.predicates;
@@ -575,10 +581,7 @@ TEST(TeamIdentification, AnUnseenStateTakesTheEventsOfTheMostSimilarStateSeen) {
 // getting tired cannot happen again, so Push keeps its hand-written transition (A → B at 0.5/s);
 // rested with the box in B, it gets tired as it did in A.
 TEST(TeamIdentification, WhereNoSeenEventCanHappenTheHandWrittenTransitionsAreKept) {
-  TeamScope s = team::scope();
-  s.exclusive = {{0, 1}};
-  s.actions[0].handwritten[0].rate = 0.5;
-  s.actions[0].handwritten[0].transition = "push";
+  const TeamScope s = team::push_scope();
   TeamRecord record;
   record.robots = {"R1", "R2"};
   record.predicates = s.predicates;
