@@ -86,8 +86,9 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
                  " changes in " + std::to_string(action.selections) + " selections" +
                  (chains ? ", " + std::to_string(chains) + " phase-type stays" : std::string()) +
                  (action.kept_states
-                      ? ", hand-written transitions kept in " + std::to_string(action.kept_states) +
-                            " states the runs did not show"
+                      ? ", " + std::to_string(action.kept_states) +
+                            " states the runs did not show do what the most similar state seen "
+                            "did, or what the hand-written model says"
                       : std::string()) +
                  (action.pooled.empty() ? std::string()
                                         : ", rates pooled over the instances of " + action.pooled))
@@ -176,8 +177,8 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
     text << "      s" << action.events.size() + k + 1 << ": {weight: " << c.count
          << arcs(c.from, c.to) << "}\n";
   }
-  // The hand-written transitions kept where the runs did not show the action, numbered on, a
-  // failure (f_j) still one.
+  // What the states the runs did not show do (borrowed events or hand-written transitions),
+  // numbered on; a hand-written failure (f_j) stays one.
   for (std::size_t k = 0; k < action.kept.size(); ++k) {
     const IdentifiedEvent& h = action.kept[k];
     const std::string& written = action.kept_transitions[k];
