@@ -220,6 +220,25 @@ TEST(Cli, AMissingFileExitsTwoInEveryCommand) {
 
 // `tasknet lint` prints its findings on stdout with a count; --strict makes any of them exit 1;
 // a net file is no scenario.
+// A steady state whose solve stopped before converging is no result: every value says so, and
+// the exit status is 3 (incomplete).
+TEST(Cli, AnUnconvergedSteadyStateIsMarkedOnEveryValue) {
+  const auto r = tasknet(
+      {"analyse", std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml",
+       "--set", "robots=2", "--method", "gauss-seidel", "--max-iterations", "1", "--quiet"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  std::size_t values = 0, marked = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  steady state  ", 0) != 0) continue;
+    ++values;
+    marked += std::regex_search(
+        line, std::regex(R"(  NOT CONVERGED \(residual [0-9.]+; see 'solver'\)$)"));
+  }
+  EXPECT_EQ(values, 5u) << r.out;
+  EXPECT_EQ(marked, values) << r.out;
+}
+
 TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
   const std::string mistakes = kData + "/lint/mistakes.yaml";
   const auto r = tasknet({"lint", mistakes});

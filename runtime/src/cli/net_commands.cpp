@@ -356,14 +356,31 @@ void print_steady_solution(const Net& net, const StateSpace& g, const AnalysisRe
   std::printf("check        Σ steady-state probabilities = %.15g\n", r.probability_sum);
 }
 
+// What a steady-state value is worth when its solve did not converge: "" when it did; a note
+// after the value when an iteration stopped early; "none" when a solve gave no value at all (a
+// failed factorisation leaves zeros that are no result).
+std::string steady_caveat(const AnalysisResult& r) {
+  if (!r.steady || r.steady->converged()) return "";
+  std::string caveat;
+  for (const SolveReport& s : r.steady->solves) {
+    if (s.converged || s.superseded) continue;
+    if (s.iterations <= 1 && s.method.find("LU") != std::string::npos) return "none";
+    caveat = "  NOT CONVERGED (residual " + fixed(s.residual, 3) + "; see 'solver')";
+  }
+  return caveat;
+}
+
 void print_measures(const AnalysisResult& r, const AnalysisRequest& request) {
+  const std::string caveat = steady_caveat(r);
   for (const MeasureResult& m : r.measures) {
     std::printf("measure      %s = %s\n", m.measure.name.c_str(), m.measure.definition.c_str());
     for (std::size_t row = 0; row < std::max(m.steady.size(), m.transient.size()); ++row) {
       // One row per value of a distribution: "k=3  steady state …", a space between the two.
       std::string prefix = m.values.empty() ? "" : "k=" + std::to_string(m.values[row]) + "  ";
-      if (!m.steady.empty())
-        std::printf("  %ssteady state  %.12g\n", prefix.c_str(), m.steady[row]);
+      if (!m.steady.empty() && caveat == "none")
+        std::printf("  %ssteady state  none: the solver failed (see 'solver')\n", prefix.c_str());
+      else if (!m.steady.empty())
+        std::printf("  %ssteady state  %.12g%s\n", prefix.c_str(), m.steady[row], caveat.c_str());
       if (!m.transient.empty()) {
         const auto& times = request.times;
         for (std::size_t t = 0; t < times.size(); ++t)
