@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+#include <random>
+
 #include "tasknet/analysis/export.hpp"
 #include "tasknet/analysis/invariants.hpp"
 #include "test_nets.hpp"
@@ -178,6 +182,66 @@ TEST(Invariants, NotAnInvariant) {
       "places: {a: 1, b: 0}\ntransitions:\n  t: {rate: 1, in: [a], out: {b: 2}}\n");
   EXPECT_FALSE(is_p_invariant(net, {1, 1}));
   EXPECT_TRUE(is_p_invariant(net, {2, 1}));
+}
+
+}  // namespace
+}  // namespace tasknet::analysis
+
+namespace tasknet::analysis {
+namespace {
+
+// Large nets find their enabled transitions through per-place watch lists; the answer must be
+// the definition's, in index order: the enabled immediate transitions of the highest enabled
+// priority, or else every enabled timed one. 90 random transitions (past the size from which
+// the lists are used) over 12 places and a random place named like an action (watched first),
+// checked on 2,000 random markings.
+TEST(FiringPolicy, WatchListsGiveTheEnabledTransitionsOfTheDefinition) {
+  std::mt19937_64 rng(17);
+  constexpr int kPlaces = 12, kTransitions = 90;
+  auto place = [](int p) { return p == 0 ? std::string("a.Act") : "p" + std::to_string(p); };
+  std::string text = "format: tasknet-net/1\nname: random\nplaces: {";
+  for (int p = 0; p < kPlaces; ++p) text += (p ? ", " : "") + place(p) + ": 0";
+  text += "}\ntransitions:\n";
+  std::uniform_int_distribution<int> pick(0, kPlaces - 1), coin(0, 3), level(0, 2);
+  for (int t = 0; t < kTransitions; ++t) {
+    text += "  t" + std::to_string(t) + ": {";
+    text += coin(rng) == 0 ? "rate: 1" : "weight: 1, priority: " + std::to_string(level(rng));
+    std::vector<std::string> in, test;
+    for (int k = 0, n = coin(rng); k < n; ++k) (coin(rng) ? in : test).push_back(place(pick(rng)));
+    std::sort(in.begin(), in.end());
+    in.erase(std::unique(in.begin(), in.end()), in.end());
+    auto list = [](const std::vector<std::string>& names) {
+      std::string out = "[";
+      for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
+      return out + "]";
+    };
+    text += ", in: " + list(in) + ", out: [" + place(pick(rng)) + "]";
+    if (!test.empty()) text += ", test: " + list(test);
+    if (coin(rng) == 0) text += ", inhibit: {" + place(pick(rng)) + ": 1}";
+    text += "}\n";
+  }
+  const Net net = testing::net_from_yaml(text);
+  const FiringPolicy policy(net, FiringRule::kGspn);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<Tokens> m(kPlaces);
+    for (Tokens& x : m) x = static_cast<Tokens>(coin(rng) == 0 ? 2 : coin(rng) % 2);
+    std::vector<TransitionIndex> got;
+    const bool vanishing = policy.enabled(m.data(), got);
+    std::vector<TransitionIndex> immediate, timed;
+    int top = std::numeric_limits<int>::min();
+    for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+      if (!net.locally_enabled(t, m)) continue;
+      if (net.transition(t).immediate()) {
+        top = std::max(top, net.transition(t).priority);
+        immediate.push_back(t);
+      } else {
+        timed.push_back(t);
+      }
+    }
+    std::erase_if(immediate, [&](TransitionIndex t) { return net.transition(t).priority != top; });
+    ASSERT_EQ(vanishing, !immediate.empty()) << "trial " << trial;
+    ASSERT_EQ(got, immediate.empty() ? timed : immediate) << "trial " << trial;
+  }
 }
 
 }  // namespace

@@ -96,6 +96,40 @@ FiringPolicy::FiringPolicy(const Net& net, FiringRule rule) : net_(&net), rule_(
                    [&](TransitionIndex a, TransitionIndex b) {
                      return net.transition(a).priority > net.transition(b).priority;
                    });
+  build_watch_lists(net);
+}
+
+void FiringPolicy::build_watch_lists(const Net& net) {
+  // Small nets are scanned: the lists would cost more than they save.
+  constexpr std::size_t kIndexedFrom = 64;
+  if (net.transition_count() < kIndexedFrom) return;
+  indexed_ = true;
+  gspn_immediate_.assign(net.transition_count(), 0);
+  for (TransitionIndex t : immediates_by_priority_) gspn_immediate_[t] = 1;
+  std::vector<std::vector<TransitionIndex>> by_place(net.place_count());
+  auto watch = [&](TransitionIndex t) {
+    const Compiled& c = compiled_[t];
+    if (c.first_need == c.end_need) {
+      unwatched_.push_back(t);
+      return;
+    }
+    PlaceIndex chosen = need_place_[c.first_need];
+    for (std::uint32_t i = c.first_need; i < c.end_need; ++i)
+      if (net.place(need_place_[i]).parsed.kind != PlaceKind::kPredicate) {
+        chosen = need_place_[i];
+        break;
+      }
+    by_place[chosen].push_back(t);
+  };
+  for (TransitionIndex t : immediates_by_priority_) watch(t);
+  for (TransitionIndex t : timed_) watch(t);
+  watch_start_.push_back(0);
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    if (by_place[p].empty()) continue;
+    watch_place_.push_back(p);
+    watched_.insert(watched_.end(), by_place[p].begin(), by_place[p].end());
+    watch_start_.push_back(static_cast<std::uint32_t>(watched_.size()));
+  }
 }
 
 bool FiringPolicy::locally_enabled(TransitionIndex t, const Tokens* m) const {
@@ -107,7 +141,37 @@ bool FiringPolicy::locally_enabled(TransitionIndex t, const Tokens* m) const {
   return true;
 }
 
+// The same transitions, in the same order (by index), as enabled_by_scan.
 bool FiringPolicy::enabled(const Tokens* m, std::vector<TransitionIndex>& out) const {
+  if (!indexed_) return enabled_by_scan(m, out);
+  const std::size_t start = out.size();
+  for (std::size_t k = 0; k < watch_place_.size(); ++k) {
+    if (m[watch_place_[k]] == 0) continue;
+    for (std::uint32_t i = watch_start_[k]; i < watch_start_[k + 1]; ++i)
+      if (locally_enabled(watched_[i], m)) out.push_back(watched_[i]);
+  }
+  for (TransitionIndex t : unwatched_)
+    if (locally_enabled(t, m)) out.push_back(t);
+  // Immediate ones first: only those of the highest enabled priority level.
+  bool vanishing = false;
+  int level = 0;
+  for (std::size_t i = start; i < out.size(); ++i) {
+    if (!gspn_immediate_[out[i]]) continue;
+    const int priority = net_->transition(out[i]).priority;
+    level = vanishing ? std::max(level, priority) : priority;
+    vanishing = true;
+  }
+  if (vanishing)
+    out.erase(std::remove_if(out.begin() + static_cast<std::ptrdiff_t>(start), out.end(),
+                             [&](TransitionIndex t) {
+                               return !gspn_immediate_[t] || net_->transition(t).priority != level;
+                             }),
+              out.end());
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
+  return vanishing;
+}
+
+bool FiringPolicy::enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>& out) const {
   const std::size_t start = out.size();
   const std::size_t n = immediates_by_priority_.size();
   for (std::size_t i = 0; i < n; ++i) {

@@ -97,6 +97,8 @@ class FiringPolicy {
 
  private:
   bool locally_enabled(TransitionIndex t, const Tokens* m) const;
+  bool enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>& out) const;
+  void build_watch_lists(const Net& net);
 
   const Net* net_;
   FiringRule rule_;
@@ -109,6 +111,15 @@ class FiringPolicy {
   std::vector<std::int64_t> delta_tokens_;
   std::vector<TransitionIndex> immediates_by_priority_;  // highest priority first
   std::vector<TransitionIndex> timed_;
+  // Large nets: each transition that may fire is watched by one place it needs (an action or
+  // task place where it has one: rarely marked), so that a marking checks only the transitions
+  // of its marked places instead of every transition.
+  bool indexed_ = false;
+  std::vector<PlaceIndex> watch_place_;     // places watching at least one transition
+  std::vector<std::uint32_t> watch_start_;  // per entry of watch_place_ (+1): into watched_
+  std::vector<TransitionIndex> watched_;
+  std::vector<TransitionIndex> unwatched_;    // those that need no token
+  std::vector<std::uint8_t> gspn_immediate_;  // per transition
 };
 
 class StateSpace {
