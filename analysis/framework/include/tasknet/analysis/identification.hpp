@@ -156,10 +156,11 @@ struct IdentificationOptions {
   double confidence = 0.95;  // of each rate's interval
   double pooling_level =
       0.01;  // template instances are pooled unless the test rejects at this level
-  // In a state the runs did not show an action in long enough to tell (no event, and the
-  // hand-written rates would have fired there with probability below 1 − this), the action keeps
-  // its hand-written transitions; 0 turns it off. Team scopes only (they know the exclusive
-  // predicates that bound the states).
+  // In a state the runs did not show an action in long enough to tell (no event, and what it
+  // would do there would have happened with probability below this in the time seen), the action
+  // does what it did in the most similar state seen or, where none of that can happen, what its
+  // hand-written model says; 0 turns it off. Team scopes only (they know the exclusive predicates
+  // that bound the states).
   double keep_unseen = 0.95;
 };
 
@@ -200,10 +201,12 @@ struct IdentifiedAction {
   // world's change had no consequence.
   std::vector<IdentifiedEvent> consequences;
   std::vector<std::uint64_t> quiet;
-  // Hand-written transitions kept in states the runs did not show well enough (count 0; rate: the
-  // hand-written one, 0 for an immediate one) and how many states they leave from.
+  // What the states the runs did not show well enough do (count 0; rate: that of the borrowed
+  // event or of the hand-written transition, 0 for an immediate one) and how many states they
+  // leave from.
   std::vector<IdentifiedEvent> kept;
-  std::vector<std::string> kept_transitions;  // per kept event: its hand-written transition
+  std::vector<std::string> kept_transitions;  // per kept event: its hand-written transition, or
+                                              // "state N", the seen state whose event it is
   std::size_t kept_states = 0;
   std::uint64_t selections = 0, fired = 0;
   std::vector<CoveragePoint> coverage;
