@@ -422,8 +422,8 @@ struct Work {
 
 // Every combination of the variables' values the exclusive groups allow: one predicate of a group
 // whose members are all variables, at most one of a group only partly among them, any value for
-// the rest. None when there are more than kMaxStates (the action then keeps no hand-written
-// transitions).
+// the rest. None when there are more than kMaxStates (the action's unseen states then get no
+// way out).
 std::vector<std::vector<bool>> possible_states(
     const std::vector<std::uint32_t>& variables,
     const std::vector<std::vector<std::uint32_t>>& groups) {
