@@ -129,7 +129,30 @@ TEST(ModelRules, TemplateTagRemarks) {
 TEST(ModelRules, ModelKindIsChecked) {
   expect_model_error(
       "name: Plan\nkind: plan\nplaces: {a.Kick: 1}\n",
-      "m.yaml:2: error: model 'Plan' has kind 'plan'; expected environment, action or task");
+      "m.yaml:2: error: model 'Plan' has kind 'plan'; expected environment, action, task or "
+      "joint");
+}
+
+TEST(ModelRules, AJointEventIsTimedAndOnlyReadsTheActionsOfTwoRobots) {
+  const std::string places =
+      "name: J\nkind: joint\nplaces: {a.R1Go: 0, a.R2Go: 0, p.R1Near: 0, p.NOT_R1Near: 0}\n"
+      "transitions:\n";
+  expect_model_error(places + "  j1: {weight: 1, test: [a.R1Go, a.R2Go]}\n",
+                     "m.yaml:5: error: joint model 'J': transition 'j1' is immediate; a joint "
+                     "event has a rate");
+  expect_model_error(places + "  j1: {rate: 1, in: [a.R1Go], test: [a.R2Go]}\n",
+                     "m.yaml:5: error: joint model 'J': transition 'j1' changes action place "
+                     "'a.R1Go'; a joint event only reads (test arc) the actions it needs");
+  expect_model_error(places + "  j1: {rate: 1, test: [a.R1Go]}\n",
+                     "m.yaml:5: error: joint model 'J': transition 'j1' reads 1 action place(s); "
+                     "a joint event needs the actions of at least two robots");
+  expect_model_error(
+      places + "  j1: {rate: 1, in: [p.NOT_R1Near], test: [a.R1Go, a.R2Go]}\n",
+      "m.yaml:5: error: joint model 'J': transition 'j1' takes predicate 'p.NOT_R1Near' but does "
+      "not mark its negation (a joint model draws both places)");
+  expect_model_error("name: J\nkind: joint\nplaces: {t.R1Play: 0}\n",
+                     "m.yaml:3: error: joint model 'J': place 't.R1Play' is a task place; a joint "
+                     "model has only predicate and action places");
 }
 
 // ---------------------------------------------------------------------------- templates
@@ -758,6 +781,51 @@ TEST(ScenarioErrors, UnknownModelsAndPredicates) {
 
 // A task containing itself, directly or through another, is refused at the place that closes
 // the cycle, naming it (the expansion used to run for ever).
+// A joint event is one transition per combination of the places its actions run in: R1's and
+// R2's Move2Ball each run in two tasks (attacking and getting the ball as a supporter).
+TEST(Expansion, AJointEventReadsEveryPlaceItsActionsRunIn) {
+  Scenario s = load_scenario(thesis("coordinated_soccer.yaml"), {"robots=2"});
+  s.request.models.push_back(
+      read_model_text(
+          "name: Both\nkind: joint\nplaces: {a.R1Move2Ball: 0, a.R2Move2Ball: 0, "
+          "p.R1CloseToBall: 0, p.NOT_R1CloseToBall: 0, p.R2CloseToBall: 0, p.NOT_R2CloseToBall: "
+          "0}\n"
+          "transitions:\n  j1: {rate: 4, in: [p.NOT_R1CloseToBall, p.NOT_R2CloseToBall], out: "
+          "[p.R1CloseToBall, p.R2CloseToBall], test: [a.R1Move2Ball, a.R2Move2Ball]}\n",
+          "j.yaml")
+          .front());
+  s.request.environment.push_back("Both");
+  const ExpandedNet e = expand(s.request);
+  const Net& net = e.net;
+  std::map<std::string, std::set<PlaceIndex>> runs_in;  // action → its places
+  for (PlaceIndex p = 0; p < net.place_count(); ++p)
+    if (net.place(p).parsed.kind == PlaceKind::kAction && !net.place(p).parsed.negated &&
+        e.place_origin[p].role == Role::kTask)
+      runs_in[net.place(p).parsed.name].insert(p);
+  ASSERT_EQ(runs_in["R1Move2Ball"].size(), 2u);
+  ASSERT_EQ(runs_in["R2Move2Ball"].size(), 2u);
+  std::set<std::pair<PlaceIndex, PlaceIndex>> combinations;
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+    if (e.transition_origin[t].model != "Both") continue;
+    const Transition& tr = net.transition(t);
+    EXPECT_EQ(tr.rate, 4.0);
+    std::vector<PlaceIndex> r1, r2;
+    for (const Arc& a : tr.tests) {
+      if (runs_in["R1Move2Ball"].count(a.place)) r1.push_back(a.place);
+      if (runs_in["R2Move2Ball"].count(a.place)) r2.push_back(a.place);
+    }
+    ASSERT_EQ(r1.size(), 1u);
+    ASSERT_EQ(r2.size(), 1u);
+    combinations.insert({r1[0], r2[0]});
+    std::set<std::string> in, out;
+    for (const Arc& a : tr.inputs) in.insert(net.place(a.place).id);
+    for (const Arc& a : tr.outputs) out.insert(net.place(a.place).id);
+    EXPECT_EQ(in, (std::set<std::string>{"p.NOT_R1CloseToBall", "p.NOT_R2CloseToBall"}));
+    EXPECT_EQ(out, (std::set<std::string>{"p.R1CloseToBall", "p.R2CloseToBall"}));
+  }
+  EXPECT_EQ(combinations.size(), 4u);
+}
+
 TEST(Expansion, ATaskContainingItselfIsRefused) {
   const char* const models = R"(format: tasknet-models/1
 models:

@@ -207,13 +207,21 @@ class Composer {
   }
 
   ExpandedNet run() {
-    std::vector<const Model*> environment;
+    std::vector<const Model*> environment, joint;
     if (request_.environment.empty()) {
       for (const Model& m : request_.models)
-        if (m.kind == ModelKind::kEnvironment) environment.push_back(&m);
+        if (m.kind == ModelKind::kEnvironment)
+          environment.push_back(&m);
+        else if (m.kind == ModelKind::kJoint)
+          joint.push_back(&m);
     } else {
-      for (const std::string& name : request_.environment)
-        environment.push_back(&model(name, ModelKind::kEnvironment, request_.origin));
+      for (const std::string& name : request_.environment) {
+        const auto it = models_.find(name);
+        if (it != models_.end() && it->second->kind == ModelKind::kJoint)
+          joint.push_back(it->second);
+        else
+          environment.push_back(&model(name, ModelKind::kEnvironment, request_.origin));
+      }
     }
     for (const Model* env : environment)
       add_model(*env, unique(env->name), 0, Role::kEnvironment, robot_of(env->name, ""));
@@ -237,6 +245,7 @@ class Composer {
       else
         expand_action(macro, l);
     }
+    for (const Model* m : joint) add_joint(*m);
     set_initial_predicates();
     return finish();
   }
@@ -484,9 +493,61 @@ class Composer {
                                   robot_of(m.name, macro.robot));
     for (TransitionIndex t : child.transitions)
       detail::add_arc(d_.transitions[t].test, macro.place);
+    action_places_[m.name].push_back(macro.place);
     if (!m.phases.empty())
       add_phase_chains(m, child, macro, instance,
                        {Role::kAction, m.name, instance, robot_of(m.name, macro.robot)});
+  }
+
+  // A joint model's events, once every action is in the net: one transition per event and per
+  // combination of the places its actions run in (an action a robot runs in several tasks has one
+  // place per task), reading those places and changing the shared predicates as written. An event
+  // whose action no task runs cannot happen and is left out.
+  void add_joint(const Model& m) {
+    const Net& net = m.net;
+    const std::string instance = unique(m.name);
+    const Origin who{Role::kEnvironment, m.name, instance, ""};
+    std::vector<std::optional<PlaceIndex>> predicate(net.place_count());
+    for (PlaceIndex p = 0; p < net.place_count(); ++p)
+      if (net.place(p).parsed.kind == PlaceKind::kPredicate)
+        predicate[p] = shared_place(net.place(p).parsed, net.place(p).origin);
+    for (const Transition& t : net.transitions()) {
+      std::vector<const std::vector<PlaceIndex>*> running;
+      for (const Arc& a : t.tests) {
+        if (predicate[a.place]) continue;
+        const auto it = action_places_.find(net.place(a.place).parsed.name);
+        running.push_back(it == action_places_.end() ? nullptr : &it->second);
+      }
+      if (std::find(running.begin(), running.end(), nullptr) != running.end()) continue;
+      std::vector<std::size_t> pick(running.size(), 0);
+      for (bool more = true; more;) {
+        DraftTransition dt;
+        dt.meta = t;
+        dt.meta.inputs.clear();
+        dt.meta.outputs.clear();
+        dt.meta.inhibitors.clear();
+        dt.meta.tests.clear();
+        dt.meta.id = unique_transition_id(instance + "." + t.id);
+        dt.meta.label = dt.meta.id;
+        for (const Arc& a : t.inputs) detail::add_arc(dt.in, *predicate[a.place], a.multiplicity);
+        for (const Arc& a : t.outputs) detail::add_arc(dt.out, *predicate[a.place], a.multiplicity);
+        for (const Arc& a : t.inhibitors)
+          detail::add_arc(dt.inhibit, *predicate[a.place], a.multiplicity);
+        for (const Arc& a : t.tests)
+          if (predicate[a.place]) detail::add_arc(dt.test, *predicate[a.place], a.multiplicity);
+        for (std::size_t k = 0; k < running.size(); ++k)
+          detail::add_arc(dt.test, (*running[k])[pick[k]]);
+        new_transition(std::move(dt), who);
+        more = false;
+        for (std::size_t k = 0; k < running.size() && !more; ++k) {
+          if (++pick[k] < running[k]->size())
+            more = true;
+          else
+            pick[k] = 0;
+        }
+      }
+    }
+    instances_.push_back({instance, m.name, "", m.kind, 0, 0, std::nullopt, {}, {}});
   }
 
   // The composed place of a predicate place of model `m` (before complementing), or of its
@@ -798,6 +859,7 @@ class Composer {
   NetDraft d_;
   std::vector<Origin> place_origin_, transition_origin_;
   std::map<std::string, PlaceIndex> shared_;
+  std::map<std::string, std::vector<PlaceIndex>> action_places_;  // action model → its places
   std::deque<Macro> tasks_, actions_;
   std::vector<std::string> ancestry_;  // of the task model being added
   std::set<std::string> instance_names_;

@@ -137,10 +137,12 @@ Model read_one(const std::string& file, const YAML::Node& node) {
     model.kind = ModelKind::kAction;
   else if (kind == "task")
     model.kind = ModelKind::kTask;
+  else if (kind == "joint")
+    model.kind = ModelKind::kJoint;
   else
-    throw InputError(
-        location_of(file, m.get("kind")),
-        "model '" + model.name + "' has kind '" + kind + "'; expected environment, action or task");
+    throw InputError(location_of(file, m.get("kind")),
+                     "model '" + model.name + "' has kind '" + kind +
+                         "'; expected environment, action, task or joint");
   model.description = m.optional_string("description").value_or("");
   model.identified = m.optional_bool("identified").value_or(false);
   if (model.identified && model.kind != ModelKind::kAction)
@@ -184,6 +186,8 @@ std::string_view to_string(ModelKind kind) {
       return "action";
     case ModelKind::kTask:
       return "task";
+    case ModelKind::kJoint:
+      return "joint";
   }
   return "environment";
 }
@@ -281,6 +285,39 @@ void check_phase_rules(const Model& m) {
                "' is followed by no transition (give one 'after: " + m.phases[c].name + "')");
 }
 
+// A joint event is timed, runs only while its actions run (it reads their places and never takes
+// or marks them) and is about at least two actions.
+void check_joint_rules(const Model& m) {
+  const Net& net = m.net;
+  for (const Transition& t : net.transitions()) {
+    if (t.immediate())
+      fail(m, t.origin, "transition '" + t.id + "' is immediate; a joint event has a rate");
+    std::size_t actions = 0;
+    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+      if (net.place(p).parsed.kind != PlaceKind::kAction) continue;
+      if (arc_to(t.inputs, p) || arc_to(t.outputs, p) || arc_to(t.inhibitors, p))
+        fail(m, t.origin,
+             "transition '" + t.id + "' changes action place '" + net.place(p).id +
+                 "'; a joint event only reads (test arc) the actions it needs");
+      actions += arc_to(t.tests, p) > 0;
+    }
+    for (const Arc& a : t.inputs) {
+      const std::string negation = complement(net.place(a.place).parsed).merge_key();
+      const bool marked = std::any_of(t.outputs.begin(), t.outputs.end(), [&](const Arc& o) {
+        return net.place(o.place).parsed.merge_key() == negation;
+      });
+      if (!marked)
+        fail(m, t.origin,
+             "transition '" + t.id + "' takes predicate '" + net.place(a.place).id +
+                 "' but does not mark its negation (a joint model draws both places)");
+    }
+    if (actions < 2)
+      fail(m, t.origin,
+           "transition '" + t.id + "' reads " + std::to_string(actions) +
+               " action place(s); a joint event needs the actions of at least two robots");
+  }
+}
+
 }  // namespace
 
 void check_model_rules(const Model& m) {
@@ -322,10 +359,17 @@ void check_model_rules(const Model& m) {
                    std::string(to_string(kind)) +
                    " place; an action model has only predicate places (Def. 3.3.1, rule 1)");
         break;
+      case ModelKind::kJoint:
+        if (kind != PlaceKind::kPredicate && kind != PlaceKind::kAction)
+          fail(m, p.origin,
+               "place '" + p.id + "' is a " + std::string(to_string(kind)) +
+                   " place; a joint model has only predicate and action places");
+        break;
       case ModelKind::kTask:
         break;
     }
   }
+  if (m.kind == ModelKind::kJoint) check_joint_rules(m);
   if (m.kind == ModelKind::kAction) {
     bool desired = false;
     std::vector<PlaceIndex> running;

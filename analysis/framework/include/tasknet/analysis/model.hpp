@@ -1,7 +1,10 @@
 #pragma once
 // The thesis model kinds (ch. 3): environment models (Def. 3.2.1), action models (Def. 3.3.1) and
 // task plans (Def. 3.4.1 / 3.5.1), read from model files and checked against their rules.
-// Communication actions (§4.3) have a fixed structure and are generated, not written.
+// Communication actions (§4.3) have a fixed structure and are generated, not written. A joint
+// model (not in the thesis) holds events that change several robots' predicates at once, each
+// while a named action of its robot runs: what identification finds where robots act in the
+// same instant (docs/model-format.md).
 
 #include <map>
 #include <string>
@@ -12,7 +15,7 @@
 
 namespace tasknet::analysis {
 
-enum class ModelKind { kEnvironment, kAction, kTask };
+enum class ModelKind { kEnvironment, kAction, kTask, kJoint };
 std::string_view to_string(ModelKind kind);
 
 // A phase chain of an action model (docs/model-format.md): a delay made of stages that fire in
