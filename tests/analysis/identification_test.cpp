@@ -344,8 +344,11 @@ TEST(TeamIdentification, EachChangeIsTheRobotWhoseActionMadeIt) {
   e.steps[0].started = {true, true};
   e.end = 5;
   record.episodes = {e};
-  const Identification id = identify_team(team::scope(), record);
+  IdentificationOptions separate;  // the box and the alarm at one update: each robot's own event
+  separate.joint = false;
+  const Identification id = identify_team(team::scope(), record, separate);
   ASSERT_EQ(id.actions.size(), 2u);
+  EXPECT_TRUE(id.joint.empty());
   const IdentifiedAction& push = id.actions[0];
   ASSERT_EQ(push.events.size(), 3u);
   auto changes = [&](const IdentifiedEvent& ev) {
@@ -368,6 +371,76 @@ TEST(TeamIdentification, EachChangeIsTheRobotWhoseActionMadeIt) {
   // The exact Poisson interval of one event in 2 s at 95 %: [0.0127, 2.786].
   EXPECT_NEAR(push.events[0].lower, 0.025318 / 2, 1e-5);
   EXPECT_NEAR(push.events[0].upper, 5.571643 / 2, 1e-5);
+}
+
+// R1 moves the box and R2's alarm goes off at the same world update (2 s): one joint event of
+// R1Push and R2Watch, not an event of either; its exposure is the time both ran in those states
+// at once — 2 s in the first episode; in the second R2 ran nothing until 1 s, so 1 s — and
+// its rate 2 / 3 s. R1 tiring alone (3 s) stays an event of Push. The joint model reads both
+// actions' places and both states, and sets what the two changed.
+TEST(TeamIdentification, ChangesOfTwoRobotsAtOneUpdateAreOneJointEvent) {
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = {"BoxA", "BoxB", "R1Tired", "R2Alarm"};
+  RecordedEpisode first;
+  first.initial = {true, false, false, false};
+  first.steps = {team::step(0, {}), team::step(2, {0, 1, 3}), team::step(3, {2})};
+  first.steps[0].started = {true, true};
+  first.end = 5;
+  RecordedEpisode second = first;
+  second.steps = {team::step(0, {}, {"R1Push", ""}), team::step(1, {}, {"R1Push", "R2Watch"}),
+                  team::step(2, {0, 1, 3})};
+  second.steps[1].started = {false, true};
+  second.end = 4;
+  record.episodes = {first, second};
+  const Identification id = identify_team(team::scope(), record);
+  ASSERT_EQ(id.joint.size(), 1u);
+  const IdentifiedJointEvent& j = id.joint[0];
+  EXPECT_EQ(j.count, 2u);
+  EXPECT_DOUBLE_EQ(j.exposure, 3.0);
+  EXPECT_DOUBLE_EQ(j.rate, 2 / 3.0);
+  ASSERT_EQ(j.parts.size(), 2u);
+  const IdentifiedAction& push = id.actions[j.parts[0].action];
+  const IdentifiedAction& watch = id.actions[j.parts[1].action];
+  EXPECT_EQ(push.name, "R1Push");
+  EXPECT_EQ(watch.name, "R2Watch");
+  EXPECT_EQ(push.states[j.parts[0].from], (std::vector<bool>{true, false, false}));
+  EXPECT_EQ(push.states[j.parts[0].to], (std::vector<bool>{false, true, false}));
+  EXPECT_EQ(watch.states[j.parts[1].to], std::vector<bool>{true});
+  ASSERT_EQ(push.events.size(), 1u);  // R1 tiring
+  EXPECT_TRUE(watch.events.empty());
+  // The joint ends of Push's first stay are censored, not completed.
+  EXPECT_EQ(push.stays[j.parts[0].from].samples.size(), 2u);
+  for (const Sojourn& stay : push.stays[j.parts[0].from].samples) EXPECT_FALSE(stay.completed);
+
+  // Seen fewer times than the options ask for, it is each robot's own event again.
+  IdentificationOptions rare;
+  rare.joint_min_count = 3;
+  const Identification apart = identify_team(team::scope(), record, rare);
+  EXPECT_TRUE(apart.joint.empty());
+  ASSERT_EQ(apart.actions[0].events.size(), 2u);  // R1 tiring, then the box moving
+  EXPECT_EQ(apart.actions[0].events[1].from, j.parts[0].from);
+  EXPECT_EQ(apart.actions[0].events[1].count, 2u);
+  EXPECT_DOUBLE_EQ(apart.actions[0].events[1].rate, 2 / 4.0);
+  ASSERT_EQ(apart.actions[1].events.size(), 1u);
+  EXPECT_DOUBLE_EQ(apart.actions[1].events[0].rate, 2 / 3.0);
+  for (const Sojourn& stay : apart.actions[0].stays[j.parts[0].from].samples)
+    EXPECT_TRUE(stay.completed);
+
+  const std::optional<Model> model = identified_joint_model(id);
+  ASSERT_TRUE(model);
+  EXPECT_EQ(model->kind, ModelKind::kJoint);
+  ASSERT_EQ(model->net.transition_count(), 1u);
+  const Transition& t = model->net.transition(0);
+  auto ids = [&](const std::vector<Arc>& arcs) {
+    std::set<std::string> out;
+    for (const Arc& a : arcs) out.insert(model->net.place(a.place).id);
+    return out;
+  };
+  EXPECT_DOUBLE_EQ(t.rate, 2 / 3.0);
+  EXPECT_EQ(ids(t.inputs), (std::set<std::string>{"p.BoxA", "p.NOT_BoxB", "p.NOT_R2Alarm"}));
+  EXPECT_EQ(ids(t.outputs), (std::set<std::string>{"p.NOT_BoxA", "p.BoxB", "p.R2Alarm"}));
+  EXPECT_EQ(ids(t.tests), (std::set<std::string>{"a.R1Push", "a.R2Watch", "p.NOT_R1Tired"}));
 }
 
 // A stay that takes an Erlang-8 time of mean 2 s: the fit finds a chain of about 8 stages (the

@@ -246,6 +246,11 @@ TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
       {TASKNET_BINARY, "identify", pass, "--max-stages", "0", "--out", (out / "b").string()}, 60s);
   EXPECT_EQ(stages.exit_code, 1);
   EXPECT_EQ(stages.err, "--max-stages: error: must be in 1..1000\n");
+  const auto joint = testing::run_process(
+      {TASKNET_BINARY, "identify", pass, "--joint-min-count", "-1", "--out", (out / "b").string()},
+      60s);
+  EXPECT_EQ(joint.exit_code, 1);
+  EXPECT_EQ(joint.err, "--joint-min-count: error: must be ≥ 0\n");
   const auto setting = testing::run_process({TASKNET_BINARY, "identify", pass, "--collect-set",
                                              "comm.los=0", "--out", (out / "c").string()},
                                             60s);

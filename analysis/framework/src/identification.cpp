@@ -521,6 +521,7 @@ class Estimator {
         id_.initial_episodes = count;
       }
     if (id_.initial.empty()) id_.initial.assign(scope_.predicates.size(), false);
+    finish_joint();
     for (Work& w : work_) finish(w);
     pool();
     for (Work& w : work_) keep_unseen(w);
@@ -547,6 +548,7 @@ class Estimator {
       switch_actions(step);
       last = step.time;
     }
+    co_exposure_[running_key()] += std::max(0.0, e.end - last);
     for (Running& run : running_) {
       if (!run.work) continue;
       run.work->out.exposure[run.state] += std::max(0.0, e.end - last);
@@ -668,27 +670,35 @@ class Estimator {
     std::vector<bool> world = values_;
     for (std::size_t k = 0; k < changed.size(); ++k)
       if (who[k] == kWorld) world[changed[k]] = !world[changed[k]];
+    co_exposure_[running_key()] += std::max(0.0, dt);
+    const std::vector<Share> shares = shares_of(changed, who);
+    // Several robots' own changes at once: one joint event of their actions, made of all of them.
+    std::vector<bool> joint_after = values_;
+    std::size_t parts = 0;
+    for (const Share& share : shares) parts += share.own && !share.by_world;
+    const bool joint = options_.joint && parts >= 2;
+    if (joint)
+      for (const Share& share : shares)
+        if (share.own && !share.by_world)
+          for (std::size_t i = 0; i < values_.size(); ++i)
+            if (share.after[i] != values_[i]) joint_after[i] = share.after[i];
+    JointKey key;
+    std::vector<OwnShare> own_shares;
     for (std::size_t r = 0; r < running_.size(); ++r) {
       Running& run = running_[r];
       if (!run.work) continue;
       Work& w = *run.work;
       w.out.exposure[run.state] += std::max(0.0, dt);
-      // The robot's own changes: the event of its stay.
-      std::vector<bool> after = values_;
-      bool own = false, touched = false, by_world = false;
-      for (std::size_t k = 0; k < changed.size(); ++k) {
-        const std::uint32_t p = changed[k];
-        const bool variable = std::find(w.scope->variables.begin(), w.scope->variables.end(), p) !=
-                              w.scope->variables.end();
-        if (!variable) continue;
-        touched = true;
-        by_world = by_world || who[k] == kWorld;
-        if (who[k] == static_cast<int>(r)) {
-          after[p] = !after[p];
-          own = true;
-        }
-      }
-      if (by_world) {
+      const auto& [after, own, touched, by_world] = shares[r];
+      if (joint && own && !by_world) {
+        // The stay ends in the joint event, not in one of its own (unless the joint event turns
+        // out too rare to keep: then it is the robot's own event after all).
+        key.push_back({work_index(w), run.state, w.state(joint_after)});
+        ++w.out.fired;
+        own_shares.push_back(
+            {work_index(w), run.state, w.state(after), w.out.stays[run.state].samples.size()});
+        w.out.stays[run.state].samples.push_back({step.time - run.since, false});
+      } else if (by_world) {
         consequence(w, run, world, next, own, step.time);
       } else if (own) {
         const std::size_t to = w.state(after);
@@ -706,9 +716,108 @@ class Estimator {
         run.since = step.time;
       }
     }
+    if (joint) {
+      JointSeen& seen = joint_seen_[key];
+      ++seen.count;
+      seen.shares.insert(seen.shares.end(), own_shares.begin(), own_shares.end());
+    }
     id_.unattributed += std::any_of(who.begin(), who.end(), [](int w) { return w == -1; });
     id_.environmental += std::any_of(who.begin(), who.end(), [](int w) { return w == kWorld; });
     values_ = std::move(next);
+  }
+
+  // What a step's changes are to one robot's running action: its values after its own changes
+  // (those attributed to it), whether it made any, whether any of its variables changed, and
+  // whether a kept environment model changed one.
+  struct Share {
+    std::vector<bool> after;
+    bool own = false, touched = false, by_world = false;
+  };
+
+  std::vector<Share> shares_of(const std::vector<std::uint32_t>& changed,
+                               const std::vector<int>& who) const {
+    std::vector<Share> out(running_.size());
+    for (std::size_t r = 0; r < running_.size(); ++r) {
+      if (!running_[r].work) continue;
+      const std::vector<std::uint32_t>& variables = running_[r].work->scope->variables;
+      Share& share = out[r];
+      share.after = values_;
+      for (std::size_t k = 0; k < changed.size(); ++k) {
+        const std::uint32_t p = changed[k];
+        if (std::find(variables.begin(), variables.end(), p) == variables.end()) continue;
+        share.touched = true;
+        share.by_world = share.by_world || who[k] == kWorld;
+        if (who[k] == static_cast<int>(r)) {
+          share.after[p] = !share.after[p];
+          share.own = true;
+        }
+      }
+    }
+    return out;
+  }
+
+  std::size_t work_index(const Work& w) const {
+    return static_cast<std::size_t>(&w - work_.data());
+  }
+
+  // Per robot, the action it runs (its index in work_, −1: none) and that action's state.
+  using RunningKey = std::vector<std::pair<std::int64_t, std::size_t>>;
+  RunningKey running_key() const {
+    RunningKey key;
+    key.reserve(running_.size());
+    for (const Running& run : running_)
+      key.emplace_back(run.work ? static_cast<std::int64_t>(work_index(*run.work)) : -1,
+                       run.work ? run.state : 0);
+    return key;
+  }
+
+  // A joint event: per part (in robot order) its action, the state it left and the one it reached.
+  using JointKey = std::vector<std::tuple<std::size_t, std::size_t, std::size_t>>;
+
+  // A part of a joint event as the robot's own event: its action, the states it left and
+  // reached with its own changes only, and the stay the joint event ended.
+  struct OwnShare {
+    std::size_t action, from, to, stay;
+  };
+  struct JointSeen {
+    std::uint64_t count = 0;
+    std::vector<OwnShare> shares;
+  };
+
+  // The part of a joint event too rare to keep, as the robot's own event.
+  void own_event(Work& w, const OwnShare& share) {
+    auto [it, added] = w.event_index.emplace(std::make_pair(share.from, w.out.states[share.to]),
+                                             w.out.events.size());
+    if (added) w.out.events.push_back({share.from, share.to, 0, 0, 0, 0});
+    ++w.out.events[it->second].count;
+    w.out.stays[share.from].samples[share.stay].completed = true;
+  }
+
+  // Rates of the joint events: count over the time every part ran in its state at once. One seen
+  // fewer than IdentificationOptions::joint_min_count times is instead each part's own event (a
+  // coincidence, or too rare to tell from one).
+  void finish_joint() {
+    for (const auto& [key, seen] : joint_seen_) {
+      const std::uint64_t count = seen.count;
+      if (count < options_.joint_min_count) {
+        for (const OwnShare& share : seen.shares) own_event(work_[share.action], share);
+        continue;
+      }
+      IdentifiedJointEvent e;
+      e.count = count;
+      for (const auto& [action, from, to] : key) e.parts.push_back({action, from, to});
+      for (const auto& [running, seconds] : co_exposure_) {
+        const bool matches = std::all_of(key.begin(), key.end(), [&](const auto& part) {
+          const auto& [action, from, to] = part;
+          const std::pair<std::int64_t, std::size_t>& r = running[work_[action].robot];
+          return r.first == static_cast<std::int64_t>(action) && r.second == from;
+        });
+        if (matches) e.exposure += seconds;
+      }
+      e.rate = e.exposure > 0 ? static_cast<double>(count) / e.exposure : 0;
+      std::tie(e.lower, e.upper) = rate_interval(count, e.exposure, options_.confidence);
+      id_.joint.push_back(std::move(e));
+    }
   }
 
   // A world change touched the robot's state: its stay is cut there, and what the robot's action
@@ -893,6 +1002,8 @@ class Estimator {
   std::map<std::pair<std::size_t, std::string>, Work*> by_name_;
   std::vector<Running> running_;
   std::vector<bool> values_;
+  std::map<RunningKey, double> co_exposure_;  // seconds the team ran each combination
+  std::map<JointKey, JointSeen> joint_seen_;
   Identification id_;
 };
 

@@ -203,6 +203,58 @@ std::vector<Model> identified_action_models(const Identification& id) {
   return read_model_text(text.str(), "identified models");
 }
 
+std::optional<Model> identified_joint_model(const Identification& id, const std::string& name) {
+  std::ostringstream transitions;
+  std::set<std::string> places;
+  std::size_t written = 0;
+  for (std::size_t k = 0; k < id.joint.size(); ++k) {
+    const IdentifiedJointEvent& e = id.joint[k];
+    if (!(e.rate > 0)) continue;
+    // The parts' states agree on the predicates they share: one value before and after each.
+    std::map<std::string, std::pair<bool, bool>> values;
+    std::vector<std::string> actions, in, out, test;
+    for (const IdentifiedJointEvent::Part& part : e.parts) {
+      const IdentifiedAction& a = id.actions[part.action];
+      actions.push_back("a." + a.name);
+      for (std::size_t i = 0; i < a.variables.size(); ++i)
+        values[a.variables[i]] = {a.states[part.from][i], a.states[part.to][i]};
+    }
+    for (const auto& [predicate, change] : values) {
+      const auto& [before, after] = change;
+      const std::string from = (before ? "p." : "p.NOT_") + predicate;
+      const std::string to = (after ? "p." : "p.NOT_") + predicate;
+      places.insert(from);
+      places.insert(to);
+      if (before == after) {
+        test.push_back(from);
+      } else {
+        in.push_back(from);
+        out.push_back(to);
+      }
+    }
+    places.insert(actions.begin(), actions.end());
+    test.insert(test.end(), actions.begin(), actions.end());
+    transitions << "      j" << k + 1 << ": {rate: " << format_double(e.rate)
+                << ", in: " << list(in) << ", out: " << list(out) << ", test: " << list(test)
+                << "}\n";
+    ++written;
+  }
+  if (written == 0) return std::nullopt;
+  std::ostringstream text;
+  text << "format: tasknet-models/1\nmodels:\n  - name: " << quoted(name) << "\n    kind: joint\n"
+       << "    description: "
+       << quoted("identified (§7.2): " + std::to_string(written) +
+                 " changes several robots made at the same world update")
+       << "\n    places: {";
+  bool first = true;
+  for (const std::string& p : places) {
+    text << (first ? "" : ", ") << quoted(p) << ": 0";
+    first = false;
+  }
+  text << "}\n    transitions:\n" << transitions.str();
+  return read_model_text(text.str(), "identified models").front();
+}
+
 namespace {
 
 // Environment models the robots run as their perception (observation models) stay whole; so do
@@ -227,7 +279,7 @@ std::string joined(const std::vector<std::string>& names) {
 std::string scenario_text(const Scenario& original, const Identification& id,
                           const std::string& models_file, const std::set<std::string>& identified,
                           const std::set<std::string>& unchanged,
-                          const std::set<std::string>& world) {
+                          const std::set<std::string>& world, const std::string& joint) {
   YAML::Node root = YAML::LoadFile(original.file);
   root["name"] = original.name + "_identified";
   YAML::Node files(YAML::NodeType::Sequence);
@@ -248,8 +300,14 @@ std::string scenario_text(const Scenario& original, const Identification& id,
   if (!original.request.environment.empty()) {
     YAML::Node environment(YAML::NodeType::Sequence);
     for (const std::string& e : original.request.environment) environment.push_back(e);
+    if (!joint.empty()) environment.push_back(joint);
     root["environment"] = environment;
   }
+  if (!joint.empty())
+    assumptions.push_back(
+        "Changes several robots made at the same world update are the joint "
+        "events of model " +
+        joint + ".");
   if (root["variants"].IsMap()) {
     std::vector<std::string> dropped;
     for (const auto& group : root["variants"]) {
@@ -273,6 +331,15 @@ std::string scenario_text(const Scenario& original, const Identification& id,
     }
     if (root["variants"].size() == 0) root.remove("variants");
   }
+  // A variant that chooses the environment keeps the joint events in it.
+  if (!joint.empty() && root["variants"].IsMap())
+    for (const auto& group : root["variants"])
+      if (group.second.IsMap())
+        for (const auto& variant : group.second)
+          if (variant.second.IsMap() && variant.second["environment"].IsSequence()) {
+            YAML::Node environment = variant.second["environment"];
+            environment.push_back(joint);
+          }
   // The team is the runs' (`--set robots=N` included): the identified file holds the action
   // models of these robots only.
   if (!original.robots.empty() && root["robots"].IsDefined()) {
@@ -337,6 +404,16 @@ std::vector<Model> written_models(const Scenario& original) {
   return out;
 }
 
+// `base`, or base2, base3 … when a model already has that name.
+std::string unique_name(const std::vector<Model>& models, const std::string& base) {
+  std::string name = base;
+  for (int k = 2;
+       std::any_of(models.begin(), models.end(), [&](const Model& m) { return m.name == name; });
+       ++k)
+    name = base + std::to_string(k);
+  return name;
+}
+
 Model reduced_to_places(const Model& m) {
   NetBuilder b(m.net.name(), m.origin);
   for (const Place& p : m.net.places()) b.add_place(p.id, p.initial, p.origin, p.label);
@@ -378,12 +455,15 @@ IdentifiedScenario identified_scenario(const Scenario& original, const ExpandedN
   // Actions nobody ran keep their hand-written models.
   for (const Model& m : original.request.models)
     if (m.kind == ModelKind::kAction && !identified.count(m.name)) models.push_back(m);
+  std::optional<Model> joint = identified_joint_model(seen, unique_name(models, "JointEvents"));
+  if (joint) models.push_back(*joint);
   IdentifiedScenario out;
   out.models = write_model_file(models, "Models identified from " + std::to_string(id.episodes) +
                                             " episodes (thesis §7.1–7.2) for the scenario " +
                                             original.file + ";\nwritten by tasknet identify.");
   const std::set<std::string> world(id.predicates.begin(), id.predicates.end());
-  out.scenario = scenario_text(original, id, models_file, identified, unchanged, world);
+  out.scenario = scenario_text(original, id, models_file, identified, unchanged, world,
+                               joint ? joint->name : std::string());
   return out;
 }
 

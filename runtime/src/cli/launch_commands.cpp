@@ -168,6 +168,11 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
       sub->add_option("--max-stages", *stages,
                       "Stages of a phase-type chain, at most (default: 100 for one robot, 20 for "
                       "a team, whose robots' chains multiply the states)");
+  sub->add_option("--joint-min-count", o->joint_min_count,
+                  "Changes of several robots at one world update become a joint event of their "
+                  "actions when seen at least this often; rarer ones are each robot's own (0: no "
+                  "joint events)")
+      ->capture_default_str();
   sub->add_option("--compare", o->compare_episodes,
                   "Fresh episodes of the task to compare the predictions with (0: none)")
       ->capture_default_str();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "launch/episodes.hpp"
@@ -99,6 +100,54 @@ json stay_json(const analysis::IdentifiedAction& a, std::size_t s) {
           {"fit", phase_json(stay.fit)}};
 }
 
+// What a joint event changed: "R1CloseToBall" or "NOT_R1CloseToBall", per predicate once.
+std::vector<std::string> joint_changes(const analysis::Identification& id,
+                                       const analysis::IdentifiedJointEvent& e) {
+  std::map<std::string, bool> changed;
+  for (const analysis::IdentifiedJointEvent::Part& part : e.parts) {
+    const analysis::IdentifiedAction& a = id.actions[part.action];
+    for (std::size_t i = 0; i < a.variables.size(); ++i)
+      if (a.states[part.from][i] != a.states[part.to][i])
+        changed[a.variables[i]] = a.states[part.to][i];
+  }
+  std::vector<std::string> out;
+  for (const auto& [predicate, value] : changed) out.push_back((value ? "" : "NOT_") + predicate);
+  return out;
+}
+
+std::string joint_actions(const analysis::Identification& id,
+                          const analysis::IdentifiedJointEvent& e) {
+  std::string out;
+  for (const analysis::IdentifiedJointEvent::Part& part : e.parts)
+    out += (out.empty() ? "" : " + ") + id.actions[part.action].name;
+  return out;
+}
+
+json joint_json(const analysis::Identification& id) {
+  json out = json::array();
+  for (const analysis::IdentifiedJointEvent& e : id.joint) {
+    json parts = json::array();
+    for (const analysis::IdentifiedJointEvent::Part& part : e.parts) {
+      const analysis::IdentifiedAction& a = id.actions[part.action];
+      json state = json::array();
+      for (std::size_t i = 0; i < a.variables.size(); ++i)
+        if (a.states[part.from][i]) state.push_back(a.variables[i]);
+      parts.push_back({{"robot", a.robot},
+                       {"action", a.name},
+                       {"from", part.from},
+                       {"true", state},
+                       {"to", part.to}});
+    }
+    out.push_back({{"parts", parts},
+                   {"changes", joint_changes(id, e)},
+                   {"count", e.count},
+                   {"exposure", e.exposure},
+                   {"rate", e.rate},
+                   {"interval", {e.lower, e.upper}}});
+  }
+  return out;
+}
+
 json identification_json(const analysis::Identification& id, const analysis::TeamScope& scope) {
   json actions = json::array();
   for (const analysis::IdentifiedAction& a : id.actions) {
@@ -169,6 +218,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
           {"environmental", id.environmental},
           {"actions", actions},
           {"pooling", pooling},
+          {"joint", joint_json(id)},
           {"options",
            {{"phases", id.options.phases},
             {"max_stages", id.options.fit.max_stages},
@@ -176,7 +226,8 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
             {"min_stays", id.options.fit.min_stays},
             {"confidence", id.options.confidence},
             {"pooling_level", id.options.pooling_level},
-            {"keep_unseen", id.options.keep_unseen}}}};
+            {"keep_unseen", id.options.keep_unseen},
+            {"joint", id.options.joint}}}};
 }
 
 // How far a predicted P(measure by t) is from the measured one on a grid from 0: the area between
@@ -336,6 +387,8 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
   analysis::IdentificationOptions e;
   e.phases = o.phases;
   e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
+  e.joint = o.joint_min_count > 0;
+  e.joint_min_count = static_cast<std::uint64_t>(std::max(1, o.joint_min_count));
   return e;
 }
 
@@ -443,6 +496,30 @@ void write_coverage(const fs::path& file, const analysis::Identification& id) {
   analysis::write_file_atomically(file.string(), coverage.str());
 }
 
+// The joint events in a line, and the most frequent ones.
+void print_joint(const analysis::Identification& id) {
+  if (id.joint.empty()) return;
+  std::uint64_t total = 0;
+  for (const analysis::IdentifiedJointEvent& e : id.joint) total += e.count;
+  std::printf(
+      "  joint events: %zu, %llu occurrences (changes of several robots at the same world "
+      "update, one event of their actions)\n",
+      id.joint.size(), static_cast<unsigned long long>(total));
+  std::vector<const analysis::IdentifiedJointEvent*> order;
+  for (const analysis::IdentifiedJointEvent& e : id.joint) order.push_back(&e);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto* a, const auto* b) { return a->count > b->count; });
+  for (std::size_t k = 0; k < order.size() && k < 3; ++k) {
+    std::string changes;
+    for (const std::string& c : joint_changes(id, *order[k]))
+      changes += (changes.empty() ? "" : ", ") + c;
+    std::printf("    %s: {%s} %llu times, rate %.3g /s [%.3g, %.3g]\n",
+                joint_actions(id, *order[k]).c_str(), changes.c_str(),
+                static_cast<unsigned long long>(order[k]->count), order[k]->rate, order[k]->lower,
+                order[k]->upper);
+  }
+}
+
 void print_identification(const Recorded& r) {
   const analysis::Identification& id = r.id;
   std::printf("identified from %zu episodes (%.0f s simulated):\n", id.episodes, id.seconds);
@@ -466,6 +543,7 @@ void print_identification(const Recorded& r) {
     std::printf(
         "  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n",
         t.model.c_str(), t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
+  print_joint(id);
   const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
   if (!differ.empty()) std::printf("where the hand-written models depart most from the field:\n");
   for (std::size_t i = 0; i < differ.size() && i < 5; ++i)
@@ -518,6 +596,7 @@ void check_identify_options(const IdentifyOptions& o) {
   if (o.compare_episodes < 0) throw InputError({"--compare", 0}, "must be ≥ 0");
   if (o.max_stages && (*o.max_stages < 1 || *o.max_stages > 1000))
     throw InputError({"--max-stages", 0}, "must be in 1..1000");
+  if (o.joint_min_count < 0) throw InputError({"--joint-min-count", 0}, "must be ≥ 0");
 }
 
 // The identified pair, the coverage and the summary of what was identified.

@@ -80,6 +80,7 @@ struct IdentifyOptions {
   bool phases = true;                     // phase-type chains for regular stays
   std::optional<int>
       max_stages;  // stages of a chain, at most (default: 100 for one robot, 20 for a team)
+  int joint_min_count = 2;   // a joint event seen fewer times is each robot's own (0: none)
   int compare_episodes = 0;  // fresh runs of the task to compare with (0: none)
   std::vector<std::string>
       compare_sets;  // one comparison per KEY=VALUE (a task variant); none: the scenario as given

@@ -25,6 +25,7 @@
 // observation models stay: they are the robots' perception).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,11 @@ struct IdentificationOptions {
   // hand-written model says; 0 turns it off. Team scopes only (they know the exclusive predicates
   // that bound the states).
   double keep_unseen = 0.95;
+  // Changes of several robots' running actions at the same world update become one joint event
+  // of those actions (false: each robot's share is an event of its own action), where the same
+  // joint event was seen at least joint_min_count times.
+  bool joint = true;
+  std::uint64_t joint_min_count = 2;
 };
 
 // ---------------------------------------------------------------------------- results
@@ -213,6 +219,20 @@ struct IdentifiedAction {
   std::string pooled;  // the template whose instances share these rates; empty: its own
 };
 
+// Changes made by several robots' running actions at the same world update (two robots reaching
+// the ball at once): one event over all of them, since the model's events never coincide. Its
+// rate is its count over the time every part's action ran in the part's state at once.
+struct IdentifiedJointEvent {
+  struct Part {
+    std::size_t action = 0;        // index in Identification::actions
+    std::size_t from = 0, to = 0;  // states of that action (`to`: with every part's changes)
+  };
+  std::vector<Part> parts;  // in the order of the team's robots
+  std::uint64_t count = 0;
+  double exposure = 0;
+  double rate = 0, lower = 0, upper = 0;
+};
+
 // The likelihood-ratio test of one template: do its instances' event rates differ?
 struct PoolingTest {
   std::string model;
@@ -227,6 +247,7 @@ struct Identification {
   std::vector<std::string> predicates;
   std::vector<IdentifiedAction> actions;
   std::vector<PoolingTest> pooling;
+  std::vector<IdentifiedJointEvent> joint;
   std::size_t episodes = 0;
   double seconds = 0;  // simulated time observed
   std::uint64_t unattributed =
@@ -254,6 +275,12 @@ Identification identify(const std::vector<std::string>& predicates,
 // w<k> on its predicates, and its events come after it with the chain's last rate shared in the
 // proportions they were seen. Every model passes the thesis rules (read back by the model reader).
 std::vector<Model> identified_action_models(const Identification& identification);
+
+// The joint events as one joint model (docs/model-format.md) named `name`: per event a transition
+// j<k> at its rate that reads each part's action place and the parts' states and sets what the
+// parts changed; none when the identification has no joint event with a rate.
+std::optional<Model> identified_joint_model(const Identification& identification,
+                                            const std::string& name = "JointEvents");
 
 // ---------------------------------------------------------------------------- against the
 // hand-written models
