@@ -407,6 +407,7 @@ class WorldProcess {
       throw std::runtime_error(std::string("cannot write the episode line: ") +
                                std::strerror(errno));
     trace_.write(t, "episode", episode_, tick_, {{"action", "end"}, {"detail", end}});
+    last_time_ = std::max(last_time_, t);  // cut at --max-time: after the last tick
     send_control(1, t, end);
     return end;
   }

@@ -370,6 +370,24 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
+// The soccer plays on until --max-time: every episode is cut after the robots' last events, and
+// the traces still replay (the stop line once came before the last episode's end).
+TEST(Launch, EpisodesCutAtTheMaximumTimeLeaveTracesThatReplay) {
+  const fs::path out = fresh_dir("max_time");
+  const std::string soccer = kSource + "/configs/thesis/coordinated_soccer.yaml";
+  const auto run = testing::run_process(
+      {TASKNET_BINARY, "launch", soccer, "--set", "robots=2", "--world", "gspn", "--episodes", "2",
+       "--max-time", "3", "--seed", "5", "--domain", "145", "-q", "--out", out.string()},
+      120s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto check = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", (out / "traces/R1.jsonl").string(),
+       (out / "traces/R2.jsonl").string(), (out / "traces/world.jsonl").string(), "--scenario",
+       soccer, "--set", "robots=2"},
+      60s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
 // Two launches never meet on one DDS domain: a domain given explicitly is refused while another
 // launch holds it, and a launch left to choose takes a free one; both count only their own team.
 // A launch passes the transport and DDS Security to every process of the team; security needs

@@ -310,9 +310,8 @@ class RobotProcess {
 
   void end_episode(double t, const std::string& detail) {
     ended_ = true;
-    if (trace_)
-      trace_->write(std::max(t, executor_.time()), "episode",
-                    {{"action", "end"}, {"detail", detail}});
+    last_ended_ = std::max(t, executor_.time());
+    if (trace_) trace_->write(last_ended_, "episode", {{"action", "end"}, {"detail", detail}});
   }
 
   double next_event() const {
@@ -386,7 +385,8 @@ class RobotProcess {
         selections[collector_->actions()[a].name] = collector_->selections()[a];
       fields["selections"] = selections;
     }
-    trace_->write(std::max(executor_.time(), last_observed_), "stop", fields);
+    // An episode cut at --max-time ends after the robot's last event: the stop comes after both.
+    trace_->write(std::max({executor_.time(), last_observed_, last_ended_}), "stop", fields);
   }
 
   const RobotOptions& o_;
@@ -418,6 +418,7 @@ class RobotProcess {
   std::string observed_action_;
   std::vector<std::string> observed_state_;
   double last_observed_ = 0;
+  double last_ended_ = 0;  // when the last episode ended
 };
 
 }  // namespace
