@@ -424,6 +424,7 @@ TEST(Ctmc, RelaxationSearchBacksOffWhereSorBlowsUp) {
   const AnalysisResult fixed = gauss_seidel(net, "p=#P1 > 0", 1.2, false);
   ASSERT_TRUE(fixed.steady);
   EXPECT_FALSE(fixed.steady->converged());
+  EXPECT_FALSE(fixed.steady->has_value());
   EXPECT_EQ(fixed.steady->solves.back().message,
             "the iterate lost all its mass (try a smaller relaxation factor)");
   const AnalysisResult searched = gauss_seidel(net, "p=#P1 > 0", 1.0, true);

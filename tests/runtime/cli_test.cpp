@@ -237,6 +237,39 @@ TEST(Cli, AnUnconvergedSteadyStateIsMarkedOnEveryValue) {
   }
   EXPECT_EQ(values, 5u) << r.out;
   EXPECT_EQ(marked, values) << r.out;
+  // The JSON result flags the same values.
+  const auto json_file = std::filesystem::temp_directory_path() /
+                         ("tasknet_unconverged_" + std::to_string(::getpid()) + ".json");
+  const auto j = tasknet(
+      {"analyse", std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml",
+       "--set", "robots=2", "--method", "gauss-seidel", "--max-iterations", "1", "--quiet",
+       "--json", json_file.string()});
+  EXPECT_EQ(j.exit_code, 3) << j.err;
+  const nlohmann::json result = nlohmann::json::parse(std::ifstream(json_file));
+  std::filesystem::remove(json_file);
+  ASSERT_EQ(result["measures"].size(), 5u);
+  for (const auto& [name, m] : result["measures"].items()) {
+    EXPECT_EQ(m.value("steady_converged", true), false) << name;
+    EXPECT_TRUE(m["steady"].is_number()) << name;
+  }
+}
+
+// SOR at ω = 1.2 loses all the iterate's mass on FMS-PT-00002: no value at all, said as such on
+// the console and as null in the JSON result.
+TEST(Cli, ASolveThatLeftNoValueGivesNone) {
+  const auto json_file = std::filesystem::temp_directory_path() /
+                         ("tasknet_no_value_" + std::to_string(::getpid()) + ".json");
+  const auto r = tasknet({"analyse", kData + "/mcc/FMS-PT-00002/model.pnml", "--method",
+                          "gauss-seidel", "--relaxation", "1.2", "-m", "p=#P1 > 0",
+                          "--no-semiflows", "--quiet", "--json", json_file.string()});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.out.find("  steady state  none: the solver failed (see 'solver')\n"),
+            std::string::npos)
+      << r.out;
+  const nlohmann::json result = nlohmann::json::parse(std::ifstream(json_file));
+  std::filesystem::remove(json_file);
+  EXPECT_TRUE(result["measures"]["p"]["steady"].is_null()) << result["measures"].dump();
+  EXPECT_EQ(result["solver"]["solves"].back().value("has_value", true), false);
 }
 
 TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {

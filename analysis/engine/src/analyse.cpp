@@ -146,6 +146,7 @@ nlohmann::json solve_json(const SolveReport& r) {
                       {"residual", r.residual},   {"seconds", r.seconds}};
   if (r.method != "UMFPACK LU") j["relaxation"] = r.relaxation;
   if (!r.message.empty()) j["message"] = r.message;
+  if (!r.has_value) j["has_value"] = false;
   return j;
 }
 
@@ -260,9 +261,14 @@ nlohmann::json absorption_json(const Net& net, const AnalysisResult& r) {
 
 nlohmann::json measures_json(const AnalysisResult& r) {
   nlohmann::json measures = nlohmann::json::object();
+  // A solve that left no value gives no steady-state value (null); an unconverged one gives its
+  // last iterate, flagged.
+  const bool steady_value = !r.steady || r.steady->has_value();
+  const bool steady_converged = !r.steady || r.steady->converged();
   for (const MeasureResult& m : r.measures) {
     nlohmann::json item = {{"kind", kind_name(m.measure.kind)},
                            {"definition", m.measure.definition}};
+    if (!m.steady.empty() && !steady_converged) item["steady_converged"] = false;
     auto curve = [&](std::size_t row) {
       nlohmann::json points = nlohmann::json::array();
       for (std::size_t t = 0; t < r.curves->times.size(); ++t)
@@ -272,13 +278,16 @@ nlohmann::json measures_json(const AnalysisResult& r) {
     if (m.measure.kind == MeasureKind::kDistribution) {
       nlohmann::json dist = nlohmann::json::object(), curves = nlohmann::json::object();
       for (std::size_t k = 0; k < m.values.size(); ++k) {
-        if (!m.steady.empty()) dist[std::to_string(m.values[k])] = m.steady[k];
+        if (!m.steady.empty())
+          dist[std::to_string(m.values[k])] =
+              steady_value ? nlohmann::json(m.steady[k]) : nlohmann::json(nullptr);
         if (r.curves) curves[std::to_string(m.values[k])] = curve(k);
       }
       if (!m.steady.empty()) item["steady"] = dist;
       if (r.curves) item["transient"] = curves;
     } else {
-      if (!m.steady.empty()) item["steady"] = m.steady[0];
+      if (!m.steady.empty())
+        item["steady"] = steady_value ? nlohmann::json(m.steady[0]) : nlohmann::json(nullptr);
       if (r.curves) item["transient"] = curve(0);
     }
     measures[m.measure.name] = item;

@@ -108,6 +108,7 @@ class SweepWatch {
 
 void mark_cancelled(SolveReport& report) {
   report.converged = false;
+  report.has_value = false;
   report.message = "cancelled";
 }
 
@@ -413,6 +414,7 @@ SolveReport iterate_by_target(const SparseRows& by_target, const double* diagona
             continue;
           }
           report.converged = false;
+          report.has_value = false;
           report.message = "the iterate lost all its mass (try a smaller relaxation factor)";
           return;
         }
@@ -518,6 +520,7 @@ SolveReport direct(const System& s, const std::vector<double>& rhs, std::vector<
   report.iterations = 1;
   if (status != UMFPACK_OK) {
     report.converged = false;
+    report.has_value = false;
     report.message = status == UMFPACK_WARNING_singular_matrix
                          ? "the matrix is singular"
                          : "UMFPACK failed with status " + std::to_string(status);
@@ -569,6 +572,11 @@ bool fall_back(const SolverOptions& o, const SolveReport& r, std::size_t n) {
 bool SteadyState::converged() const {
   return std::all_of(solves.begin(), solves.end(),
                      [](const SolveReport& r) { return r.converged || r.superseded; });
+}
+
+bool SteadyState::has_value() const {
+  return std::all_of(solves.begin(), solves.end(),
+                     [](const SolveReport& r) { return r.has_value || r.superseded; });
 }
 
 SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructure& classes,

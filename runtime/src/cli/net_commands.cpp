@@ -364,7 +364,7 @@ std::string steady_caveat(const AnalysisResult& r) {
   std::string caveat;
   for (const SolveReport& s : r.steady->solves) {
     if (s.converged || s.superseded) continue;
-    if (s.iterations <= 1 && s.method.find("LU") != std::string::npos) return "none";
+    if (!s.has_value) return "none";
     caveat = "  NOT CONVERGED (residual " + fixed(s.residual, 3) + "; see 'solver')";
   }
   return caveat;

@@ -51,6 +51,9 @@ struct SolveReport {
   double seconds = 0;
   std::string message;      // why it did not converge, if it did not
   bool superseded = false;  // a later solve of the same system replaced this one
+  // false: the solve left no value at all (a failed factorisation, an iterate that lost its mass,
+  // a cancelled solve), not merely an unconverged one.
+  bool has_value = true;
 };
 
 struct SteadyState {
@@ -61,6 +64,7 @@ struct SteadyState {
   std::optional<double> mean_time_to_absorption;  // set when there are transient states
   std::vector<SolveReport> solves;
   bool converged() const;
+  bool has_value() const;  // every solve that counts left a value (converged or not)
 };
 
 SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes,
