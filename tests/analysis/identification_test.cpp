@@ -277,6 +277,58 @@ TEST(Identification, TheIdentifiedScenarioKeepsTheRunsTeam) {
   std::filesystem::remove_all(dir);
 }
 
+// The PASS with a joint event of R1's and R2's actions: the identified scenario lists the joint
+// model in its environment (the PASS has variants, which once made this throw), and the
+// expanded net holds its transition, reading both actions' places.
+TEST(Identification, TheIdentifiedScenarioKeepsTheJointEvents) {
+  const Scenario original =
+      load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml", {});
+  const ScenarioNet net = build_scenario(original);
+  auto action = [](const std::string& name, const std::string& from, const std::string& to) {
+    IdentifiedAction a;
+    a.robot = name.substr(0, 2);
+    a.name = a.model = name;
+    a.variables = {from, to};
+    a.desired = {{to, true}};
+    a.states = {{true, false}, {false, true}};
+    a.exposure = {10, 0};
+    a.stays.resize(2);
+    return a;
+  };
+  Identification id;
+  id.episodes = 1;
+  id.predicates = {"R1MidField", "R1NearOwnGoal", "R2MidField", "R2NearOppGoal"};
+  id.initial = {true, false, true, false};
+  id.actions = {action("R1Dribble2KickerPosture", "R1MidField", "R1NearOwnGoal"),
+                action("R2Go2ReceiverPosture", "R2MidField", "R2NearOppGoal")};
+  IdentifiedJointEvent both;
+  both.parts = {{0, 0, 1}, {1, 0, 1}};
+  both.count = 3;
+  both.exposure = 10;
+  both.rate = 0.3;
+  id.joint = {both};
+  const auto dir = temp_dir("joint");
+  const IdentifiedScenario files =
+      identified_scenario(original, net.expanded, id, "identified-models.yaml");
+  std::ofstream(dir / "identified-models.yaml") << files.models;
+  std::ofstream(dir / "scenario.yaml") << files.scenario;
+  const Scenario identified = load_scenario((dir / "scenario.yaml").string(), {});
+  const ScenarioNet identified_net = build_scenario(identified);
+  std::size_t joint = 0;
+  for (TransitionIndex t = 0; t < identified_net.expanded.net.transition_count(); ++t) {
+    if (identified_net.expanded.transition_origin[t].model != "JointEvents") continue;
+    ++joint;
+    const Transition& tr = identified_net.expanded.net.transition(t);
+    EXPECT_DOUBLE_EQ(tr.rate, 0.3);
+    std::size_t actions = 0;
+    for (const Arc& a : tr.tests)
+      actions += identified_net.expanded.net.place(a.place).parsed.kind == PlaceKind::kAction;
+    EXPECT_EQ(actions, 2u);
+  }
+  EXPECT_GE(joint, 1u);
+  std::filesystem::remove_all(dir);
+}
+
 // ---------------------------------------------------------------------------- teams
 
 namespace team {

@@ -336,10 +336,10 @@ std::string scenario_text(const Scenario& original, const Identification& id,
     for (const auto& group : root["variants"])
       if (group.second.IsMap())
         for (const auto& variant : group.second)
-          if (variant.second.IsMap() && variant.second["environment"].IsSequence()) {
-            YAML::Node environment = variant.second["environment"];
-            environment.push_back(joint);
-          }
+          if (variant.second.IsMap())
+            if (YAML::Node environment = variant.second["environment"];
+                environment && environment.IsSequence())
+              environment.push_back(joint);
   // The team is the runs' (`--set robots=N` included): the identified file holds the action
   // models of these robots only.
   if (!original.robots.empty() && root["robots"].IsDefined()) {
