@@ -339,6 +339,19 @@ class Composer {
   };
 
   // Adds the complemented model; immediate transitions get `priority`.
+  // A model's transition under a new id, its arcs left for the caller to map.
+  static DraftTransition without_arcs(const Transition& t, const std::string& id) {
+    DraftTransition dt;
+    dt.meta = t;
+    dt.meta.inputs.clear();
+    dt.meta.outputs.clear();
+    dt.meta.inhibitors.clear();
+    dt.meta.tests.clear();
+    dt.meta.id = id;
+    dt.meta.label = id;
+    return dt;
+  }
+
   Added add_model(const Model& m, const std::string& instance, int priority, Role role,
                   const std::string& robot, bool base = false) {
     Added added;
@@ -377,14 +390,7 @@ class Composer {
     }
     (void)base;
     for (const Transition& t : net.transitions()) {
-      DraftTransition dt;
-      dt.meta = t;
-      dt.meta.inputs.clear();
-      dt.meta.outputs.clear();
-      dt.meta.inhibitors.clear();
-      dt.meta.tests.clear();
-      dt.meta.id = instance + "." + t.id;
-      dt.meta.label = dt.meta.id;
+      DraftTransition dt = without_arcs(t, instance + "." + t.id);
       if (dt.meta.immediate()) dt.meta.priority = priority;
       for (const Arc& a : t.inputs) detail::add_arc(dt.in, added.place[a.place], a.multiplicity);
       for (const Arc& a : t.outputs) detail::add_arc(dt.out, added.place[a.place], a.multiplicity);
@@ -521,14 +527,7 @@ class Composer {
       if (std::find(running.begin(), running.end(), nullptr) != running.end()) continue;
       std::vector<std::size_t> pick(running.size(), 0);
       for (bool more = true; more;) {
-        DraftTransition dt;
-        dt.meta = t;
-        dt.meta.inputs.clear();
-        dt.meta.outputs.clear();
-        dt.meta.inhibitors.clear();
-        dt.meta.tests.clear();
-        dt.meta.id = unique_transition_id(instance + "." + t.id);
-        dt.meta.label = dt.meta.id;
+        DraftTransition dt = without_arcs(t, unique_transition_id(instance + "." + t.id));
         for (const Arc& a : t.inputs) detail::add_arc(dt.in, *predicate[a.place], a.multiplicity);
         for (const Arc& a : t.outputs) detail::add_arc(dt.out, *predicate[a.place], a.multiplicity);
         for (const Arc& a : t.inhibitors)
