@@ -386,6 +386,23 @@ TEST(Launch, EpisodesCutAtTheMaximumTimeLeaveTracesThatReplay) {
        soccer, "--set", "robots=2"},
       60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  // The run directory itself: its traces, with the scenario and overrides config.json records.
+  const auto by_dir = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()}, 60s);
+  EXPECT_EQ(by_dir.exit_code, 0) << by_dir.out << by_dir.err;
+  for (const char* file : {"R1.jsonl: ok", "R2.jsonl: ok", "world.jsonl: ok"})
+    EXPECT_NE(by_dir.out.find(file), std::string::npos) << by_dir.out;
+  // A trace file needs the scenario; a directory that holds no run is named.
+  const auto no_scenario = testing::run_process(
+      {TASKNET_BINARY, "trace", "check", (out / "traces/R1.jsonl").string()}, 60s);
+  EXPECT_EQ(no_scenario.exit_code, 1);
+  EXPECT_EQ(no_scenario.err,
+            "--scenario: error: needed for trace files (a run directory names its own)\n");
+  const auto not_a_run =
+      testing::run_process({TASKNET_BINARY, "trace", "check", (out / "traces").string()}, 60s);
+  EXPECT_EQ(not_a_run.exit_code, 1);
+  EXPECT_EQ(not_a_run.err, "files: error: '" + (out / "traces").string() +
+                               "' holds no run: expected a tasknet launch directory (config.json, "
+                               "traces/) or a tasknet experiment directory (point-*/)\n");
 }
 
 // Two launches never meet on one DDS domain: a domain given explicitly is refused while another

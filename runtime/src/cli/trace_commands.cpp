@@ -1,9 +1,13 @@
 // tasknet trace check: validates traces against the schema (docs/trace-format.md) and replays
 // each robot's firings on the scenario's expanded net.
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
+#include "launch/team_record.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/runtime/trace.hpp"
 
@@ -16,11 +20,49 @@ struct TraceCheckOptions {
   std::vector<std::string> sets;
 };
 
-int run_trace_check(const TraceCheckOptions& o) {
-  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
+// Traces checked against one scenario with one set of overrides.
+struct TraceGroup {
+  std::string scenario;
+  std::vector<std::string> sets, files;
+};
+
+// The files as given (with --scenario and --set), and each run directory's traces with the
+// scenario and overrides its config.json records (unless --scenario is given).
+std::vector<TraceGroup> trace_groups(const TraceCheckOptions& o) {
+  namespace fs = std::filesystem;
+  std::vector<TraceGroup> groups;
+  TraceGroup files{o.scenario, o.sets, {}};
+  for (const std::string& given : o.files) {
+    if (!fs::is_directory(given)) {
+      files.files.push_back(given);
+      continue;
+    }
+    for (const RunDirectory& run : run_directories({given}, "files")) {
+      TraceGroup g{o.scenario, o.sets, {}};
+      if (o.scenario.empty()) {
+        g.scenario = run.config.value("scenario", "");
+        g.sets = run.config.value("sets", std::vector<std::string>{});
+      }
+      for (const auto& entry : fs::directory_iterator(run.dir / "traces"))
+        if (entry.path().extension() == ".jsonl") g.files.push_back(entry.path().string());
+      std::sort(g.files.begin(), g.files.end());
+      groups.push_back(std::move(g));
+    }
+  }
+  if (!files.files.empty()) {
+    if (files.scenario.empty())
+      throw analysis::InputError({"--scenario", 0},
+                                 "needed for trace files (a run directory names its own)");
+    groups.insert(groups.begin(), std::move(files));
+  }
+  return groups;
+}
+
+bool check_group(const TraceGroup& group) {
+  const analysis::Scenario scenario = analysis::load_scenario(group.scenario, group.sets);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   bool all_ok = true;
-  for (const std::string& file : o.files) {
+  for (const std::string& file : group.files) {
     const TraceCheckResult r = check_trace(file, scenario, net.expanded);
     for (const std::string& e : r.errors) std::fprintf(stderr, "%s\n", e.c_str());
     if (!r.errors.empty()) {
@@ -36,6 +78,12 @@ int run_trace_check(const TraceCheckOptions& o) {
                     ? "; the last line is incomplete (the process was stopped while writing it)"
                     : "");
   }
+  return all_ok;
+}
+
+int run_trace_check(const TraceCheckOptions& o) {
+  bool all_ok = true;
+  for (const TraceGroup& group : trace_groups(o)) all_ok = check_group(group) && all_ok;
   return all_ok ? kOk : kBadInput;
 }
 
@@ -49,11 +97,14 @@ void add_trace_commands(CLI::App& app, CommandContext& ctx) {
   CLI::App* check = trace->add_subcommand(
       "check",
       "Validate traces against the schema and replay each robot's firings on the scenario's net");
-  check->add_option("files", o->files, "Trace files (JSON Lines)")
+  check
+      ->add_option("files", o->files,
+                   "Trace files (JSON Lines), or run directories (tasknet launch or experiment: "
+                   "their traces, with the scenario and overrides the run recorded)")
       ->required()
-      ->check(CLI::ExistingFile);
-  check->add_option("--scenario", o->scenario, "The scenario the traces were recorded with")
-      ->required();
+      ->check(CLI::ExistingPath);
+  check->add_option("--scenario", o->scenario,
+                    "The scenario the traces were recorded with (needed for trace files)");
   check->add_option("--set", o->sets, "The scenario overrides of the run, KEY=VALUE");
   check->callback([o, &ctx] { ctx.run = [o] { return run_trace_check(*o); }; });
 }

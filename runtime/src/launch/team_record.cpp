@@ -32,11 +32,12 @@ std::optional<RunDirectory> launch_directory(const fs::path& dir) {
 
 }  // namespace
 
-std::vector<RunDirectory> run_directories(const std::vector<std::string>& given) {
+std::vector<RunDirectory> run_directories(const std::vector<std::string>& given,
+                                          const std::string& option) {
   std::vector<RunDirectory> out;
   for (const std::string& g : given) {
     const fs::path dir(g);
-    if (!fs::is_directory(dir)) throw InputError({"--from", 0}, "'" + g + "' is not a directory");
+    if (!fs::is_directory(dir)) throw InputError({option, 0}, "'" + g + "' is not a directory");
     if (auto run = launch_directory(dir)) {
       out.push_back(std::move(*run));
       continue;
@@ -53,7 +54,7 @@ std::vector<RunDirectory> run_directories(const std::vector<std::string>& given)
         ++found;
       }
     if (found == 0)
-      throw InputError({"--from", 0},
+      throw InputError({option, 0},
                        "'" + g +
                            "' holds no run: expected a tasknet launch directory (config.json, "
                            "traces/) or a tasknet experiment directory (point-*/)");

@@ -19,8 +19,9 @@ struct RunDirectory {
 };
 
 // The launches in the given directories: a launch directory itself, or every point of an
-// experiment directory. Throws InputError naming a directory that holds neither.
-std::vector<RunDirectory> run_directories(const std::vector<std::string>& given);
+// experiment directory. Throws InputError (at `option`) naming a directory that holds neither.
+std::vector<RunDirectory> run_directories(const std::vector<std::string>& given,
+                                          const std::string& option = "--from");
 
 // The robots' traces of one run as a team record over the scope's predicates; `initial`: each
 // predicate's value in the net's initial marking (the robots report changes from it).
