@@ -338,7 +338,6 @@ class Composer {
     Net complemented;
   };
 
-  // Adds the complemented model; immediate transitions get `priority`.
   // A model's transition under a new id, its arcs left for the caller to map.
   static DraftTransition without_arcs(const Transition& t, const std::string& id) {
     DraftTransition dt;
@@ -352,6 +351,7 @@ class Composer {
     return dt;
   }
 
+  // Adds the complemented model; immediate transitions get `priority`.
   Added add_model(const Model& m, const std::string& instance, int priority, Role role,
                   const std::string& robot, bool base = false) {
     Added added;

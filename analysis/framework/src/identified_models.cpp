@@ -203,6 +203,17 @@ std::vector<Model> identified_action_models(const Identification& id) {
   return read_model_text(text.str(), "identified models");
 }
 
+std::map<std::string, std::pair<bool, bool>> joint_values(const Identification& id,
+                                                          const IdentifiedJointEvent& e) {
+  std::map<std::string, std::pair<bool, bool>> values;
+  for (const IdentifiedJointEvent::Part& part : e.parts) {
+    const IdentifiedAction& a = id.actions[part.action];
+    for (std::size_t i = 0; i < a.variables.size(); ++i)
+      values[a.variables[i]] = {a.states[part.from][i], a.states[part.to][i]};
+  }
+  return values;
+}
+
 std::optional<Model> identified_joint_model(const Identification& id, const std::string& name) {
   std::ostringstream transitions;
   std::set<std::string> places;
@@ -210,16 +221,10 @@ std::optional<Model> identified_joint_model(const Identification& id, const std:
   for (std::size_t k = 0; k < id.joint.size(); ++k) {
     const IdentifiedJointEvent& e = id.joint[k];
     if (!(e.rate > 0)) continue;
-    // The parts' states agree on the predicates they share: one value before and after each.
-    std::map<std::string, std::pair<bool, bool>> values;
     std::vector<std::string> actions, in, out, test;
-    for (const IdentifiedJointEvent::Part& part : e.parts) {
-      const IdentifiedAction& a = id.actions[part.action];
-      actions.push_back("a." + a.name);
-      for (std::size_t i = 0; i < a.variables.size(); ++i)
-        values[a.variables[i]] = {a.states[part.from][i], a.states[part.to][i]};
-    }
-    for (const auto& [predicate, change] : values) {
+    for (const IdentifiedJointEvent::Part& part : e.parts)
+      actions.push_back("a." + id.actions[part.action].name);
+    for (const auto& [predicate, change] : joint_values(id, e)) {
       const auto& [before, after] = change;
       const std::string from = (before ? "p." : "p.NOT_") + predicate;
       const std::string to = (after ? "p." : "p.NOT_") + predicate;

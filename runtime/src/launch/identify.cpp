@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <sstream>
 
 #include "launch/episodes.hpp"
@@ -103,15 +102,9 @@ json stay_json(const analysis::IdentifiedAction& a, std::size_t s) {
 // What a joint event changed: "R1CloseToBall" or "NOT_R1CloseToBall", per predicate once.
 std::vector<std::string> joint_changes(const analysis::Identification& id,
                                        const analysis::IdentifiedJointEvent& e) {
-  std::map<std::string, bool> changed;
-  for (const analysis::IdentifiedJointEvent::Part& part : e.parts) {
-    const analysis::IdentifiedAction& a = id.actions[part.action];
-    for (std::size_t i = 0; i < a.variables.size(); ++i)
-      if (a.states[part.from][i] != a.states[part.to][i])
-        changed[a.variables[i]] = a.states[part.to][i];
-  }
   std::vector<std::string> out;
-  for (const auto& [predicate, value] : changed) out.push_back((value ? "" : "NOT_") + predicate);
+  for (const auto& [predicate, change] : analysis::joint_values(id, e))
+    if (change.first != change.second) out.push_back((change.second ? "" : "NOT_") + predicate);
   return out;
 }
 

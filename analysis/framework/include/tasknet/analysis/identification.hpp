@@ -25,6 +25,7 @@
 // observation models stay: they are the robots' perception).
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -268,6 +269,11 @@ Identification identify(const std::vector<std::string>& predicates,
                         const std::vector<CollectionAction>& actions,
                         const std::vector<CollectedEpisode>& episodes,
                         const IdentificationOptions& options = {});
+
+// The predicates a joint event's parts are about, each with its value before and after the event
+// (the parts' states agree on the predicates they share).
+std::map<std::string, std::pair<bool, bool>> joint_values(const Identification& identification,
+                                                          const IdentifiedJointEvent& event);
 
 // One action model per identified action: for every event, a transition s<k> that takes the
 // predicates the event changes, marks their negations and reads the others; running-conditions
