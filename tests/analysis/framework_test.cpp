@@ -145,7 +145,7 @@ TEST(ModelRules, AJointEventIsTimedAndOnlyReadsTheActionsOfTwoRobots) {
                      "'a.R1Go'; a joint event only reads (test arc) the actions it needs");
   expect_model_error(places + "  j1: {rate: 1, test: [a.R1Go]}\n",
                      "m.yaml:5: error: joint model 'J': transition 'j1' reads 1 action place(s); "
-                     "a joint event needs the actions of at least two robots");
+                     "a joint event reads the places of at least two actions");
   expect_model_error(
       places + "  j1: {rate: 1, in: [p.NOT_R1Near], test: [a.R1Go, a.R2Go]}\n",
       "m.yaml:5: error: joint model 'J': transition 'j1' takes predicate 'p.NOT_R1Near' but does "

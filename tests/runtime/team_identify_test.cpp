@@ -49,6 +49,7 @@ TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
   const json results = read_json(out / "ident" / "results.json");
   const json& ident = results["identification"];
   EXPECT_TRUE(ident["team"].get<bool>());
+  EXPECT_EQ(ident["options"]["joint_min_count"], 2);  // the default, recorded with the results
   std::size_t checked = 0;
   for (const json& a : ident["actions"])
     for (const json& e : a["events"]) {

@@ -314,7 +314,7 @@ void check_joint_rules(const Model& m) {
     if (actions < 2)
       fail(m, t.origin,
            "transition '" + t.id + "' reads " + std::to_string(actions) +
-               " action place(s); a joint event needs the actions of at least two robots");
+               " action place(s); a joint event reads the places of at least two actions");
   }
 }
 

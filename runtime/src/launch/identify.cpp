@@ -220,7 +220,8 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
             {"confidence", id.options.confidence},
             {"pooling_level", id.options.pooling_level},
             {"keep_unseen", id.options.keep_unseen},
-            {"joint", id.options.joint}}}};
+            {"joint", id.options.joint},
+            {"joint_min_count", id.options.joint ? id.options.joint_min_count : 0}}}};
 }
 
 // How far a predicted P(measure by t) is from the measured one on a grid from 0: the area between
