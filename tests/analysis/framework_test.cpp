@@ -11,6 +11,7 @@
 #include <set>
 
 #include "support/expect_error.hpp"
+#include "support/process.hpp"
 #include "tasknet/analysis/expansion.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "test_nets.hpp"
@@ -600,9 +601,7 @@ namespace {
 // A scenario written to a temporary directory, with its model file next to it.
 std::string write_scenario(const std::string& name, const std::string& models,
                            const std::string& scenario) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("tasknet-framework-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  static const auto dir = tasknet::testing::fresh_directory("framework");
   std::ofstream(dir / (name + "-models.yaml")) << models;
   std::ofstream(dir / (name + ".yaml"))
       << "format: tasknet-scenario/1\nmodels: [" << name << "-models.yaml]\n"

@@ -12,6 +12,7 @@
 #include <random>
 #include <set>
 
+#include "support/process.hpp"
 #include "tasknet/analysis/analyse.hpp"
 
 namespace tasknet::analysis {
@@ -51,11 +52,7 @@ TEST(Identification, ThePredicatesAreTheScenariosListAndTheRunningConditions) {
 }
 
 std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("tasknet-identification-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return testing::fresh_directory("identification_" + name);
 }
 
 TEST(Identification, AnUnknownPredicateIsAnErrorNamingIt) {

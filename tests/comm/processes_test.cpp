@@ -195,9 +195,7 @@ TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
 
 std::string certificates(const std::string& name, const std::string& participants,
                          const std::string& restricted) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("tasknet-certs-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
+  const auto dir = testing::fresh_directory("certs_" + name);
   std::vector<std::string> args = {std::string(TASKNET_SOURCE_DIR) + "/scripts/make-certs",
                                    dir.string(),
                                    "--team",

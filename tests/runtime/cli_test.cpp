@@ -26,9 +26,7 @@ testing::ProcessResult tasknet(std::vector<std::string> args,
 }
 
 std::string temp_path(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("tasknet-cli-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  static const auto dir = testing::fresh_directory("cli");
   return (dir / name).string();
 }
 
@@ -238,8 +236,7 @@ TEST(Cli, AnUnconvergedSteadyStateIsMarkedOnEveryValue) {
   EXPECT_EQ(values, 5u) << r.out;
   EXPECT_EQ(marked, values) << r.out;
   // The JSON result flags the same values.
-  const auto json_file = std::filesystem::temp_directory_path() /
-                         ("tasknet_unconverged_" + std::to_string(::getpid()) + ".json");
+  const std::filesystem::path json_file = temp_path("unconverged.json");
   const auto j = tasknet(
       {"analyse", std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml",
        "--set", "robots=2", "--method", "gauss-seidel", "--max-iterations", "1", "--quiet",
@@ -257,8 +254,7 @@ TEST(Cli, AnUnconvergedSteadyStateIsMarkedOnEveryValue) {
 // SOR at ω = 1.2 loses all the iterate's mass on FMS-PT-00002: no value at all, said as such on
 // the console and as null in the JSON result.
 TEST(Cli, ASolveThatLeftNoValueGivesNone) {
-  const auto json_file = std::filesystem::temp_directory_path() /
-                         ("tasknet_no_value_" + std::to_string(::getpid()) + ".json");
+  const std::filesystem::path json_file = temp_path("no_value.json");
   const auto r = tasknet({"analyse", kData + "/mcc/FMS-PT-00002/model.pnml", "--method",
                           "gauss-seidel", "--relaxation", "1.2", "-m", "p=#P1 > 0",
                           "--no-semiflows", "--quiet", "--json", json_file.string()});
@@ -285,8 +281,7 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
   const auto net = tasknet({"lint", kData + "/bad/zero_rate.yaml"});
   EXPECT_EQ(net.exit_code, 1);
   // A field file without the ODE world would be ignored: refused before anything runs.
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("tasknet_field_gspn_" + std::to_string(::getpid()));
+  const std::filesystem::path dir = temp_path("field_gspn");
   const auto field =
       tasknet({"launch", pass, "--field",
                std::string(TASKNET_SOURCE_DIR) + "/configs/field/msl_omnidirectional.yaml", "--out",

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "support/expect_error.hpp"
+#include "support/process.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
@@ -58,9 +59,7 @@ struct Plan {
 };
 
 Plan plan_for(const std::string& base, const std::string& robot = "R1") {
-  const fs::path dir =
-      fs::temp_directory_path() / ("tasknet_executor_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const fs::path dir = testing::fresh_directory("executor");
   std::ofstream(dir / "models.yaml") << kModels;
   std::ofstream(dir / "s.yaml")
       << "format: tasknet-scenario/1\nname: unit\nmodels: [models.yaml]\nbase: " << base << "\n";

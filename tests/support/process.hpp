@@ -12,7 +12,8 @@
 namespace tasknet::testing {
 
 // An empty directory of its own under the system's temporary directory, for files a test writes
-// (named after the test and this process, so parallel tests never share one).
+// (named after the test and this process, so parallel tests never share one), removed with
+// everything in it when the test program exits (kept when TASKNET_KEEP_TEST_FILES=1).
 std::filesystem::path fresh_directory(const std::string& name);
 
 struct ProcessResult {
