@@ -370,6 +370,24 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
+// The four-robot soccer's prediction (case B) explores millions of markings before any robot
+// starts: the launch says what it is doing, and Ctrl-C then stops it at once with nothing written.
+TEST(Launch, CtrlCWhilePredictingStopsAtOnceAndWritesNothing) {
+  const fs::path out = fresh_dir("interrupted_prediction") / "run";
+  const auto run = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/coordinated_soccer.yaml", "--robots",
+       "4", "--set", "case=B", "--world", "gspn", "--episodes", "2", "--max-time", "3", "--domain",
+       "146", "--out", out.string()},
+      60s, 3s);
+  EXPECT_FALSE(run.timed_out) << run.err;
+  EXPECT_EQ(run.exit_code, 130) << run.err;
+  EXPECT_NE(run.err.find("predicting coordinated_soccer: exploring, "), std::string::npos)
+      << run.err;
+  EXPECT_TRUE(run.err.ends_with("tasknet launch: interrupted while predicting; nothing ran\n"))
+      << run.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // The soccer plays on until --max-time: every episode is cut after the robots' last events, and
 // the traces still replay (the stop line once came before the last episode's end).
 TEST(Launch, EpisodesCutAtTheMaximumTimeLeaveTracesThatReplay) {

@@ -13,6 +13,10 @@ namespace {
 // The summary line of each measure: measured, its interval, and the verdicts, said only when the
 // run finished and has episodes.
 void print_launch_summary(const LaunchReport& r, const std::string& out) {
+  if (r.point.is_null()) {  // stopped before the team started: nothing was written
+    std::fprintf(stderr, "tasknet launch: %s\n", r.message.c_str());
+    return;
+  }
   const auto& measures = r.point.value("measures", nlohmann::json::object());
   for (const auto& [name, m] : measures.items()) {
     std::printf("%s: measured %.3f (%s/%s), 95 %% interval [%.3f, %.3f]", name.c_str(),

@@ -308,6 +308,7 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
         status = r.status;
         std::fprintf(stderr, "point %zu stopped: %s\n", i + 1, r.message.c_str());
       }
+      if (point.is_null()) break;  // stopped before its team started: the point has no results
     }
     point["id"] = "point-" + std::to_string(i);
     point["label"] = label;

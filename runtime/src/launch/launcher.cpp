@@ -152,10 +152,62 @@ class FileTail {
 
 namespace {
 
-// The prediction of a scenario already loaded with the options' overrides.
+// What the analyser is doing while a launch predicts, on stderr: a large model takes minutes
+// before the first episode starts (rewritten in place on a terminal, a line every 5 s otherwise).
+class PredictionProgress {
+ public:
+  PredictionProgress(bool enabled, std::string name) : enabled_(enabled), name_(std::move(name)) {}
+  ~PredictionProgress() {
+    if (enabled_ && tty_ && shown_) std::fprintf(stderr, "\n");
+  }
+
+  void show(const std::string& what) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_ && shown_ && now - last_ < std::chrono::seconds(5)) return;
+    last_ = now;
+    shown_ = true;
+    std::fprintf(stderr, "%spredicting %s: %s%s", tty_ ? "\r" : "", name_.c_str(), what.c_str(),
+                 tty_ ? "   " : "\n");
+  }
+
+  void watch(analysis::AnalysisRequest& request) {
+    request.exploration.progress = [this](const analysis::ExplorationProgress& p) {
+      show("exploring, " + std::to_string(p.states) + " markings, " + fixed1(p.seconds) + " s");
+    };
+    const auto solver = [this](const analysis::SolverProgress& p) {
+      show(p.phase + ", iteration " + std::to_string(p.iteration) + ", " + fixed1(p.seconds) +
+           " s");
+    };
+    request.solver.progress = solver;
+    request.transient.progress = solver;
+  }
+
+ private:
+  static std::string fixed1(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return buf;
+  }
+
+  bool enabled_;
+  std::string name_;
+  bool tty_ = ::isatty(STDERR_FILENO) != 0;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// The prediction of a scenario already loaded with the options' overrides; `cancel` (Ctrl-C)
+// stops the analysis, and the prediction then throws.
 json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
-                    const analysis::ScenarioNet& net, const std::vector<double>& times) {
+                    const analysis::ScenarioNet& net, const std::vector<double>& times,
+                    const std::atomic<bool>* cancel) {
   analysis::AnalysisRequest request;
+  request.exploration.cancel = cancel;
+  request.solver.cancel = cancel;
+  request.transient.cancel = cancel;
+  PredictionProgress progress(o.progress, scenario.name);
+  progress.watch(request);
   request.measures = net.measures;
   request.steady = true;
   request.semiflows = true;
@@ -173,6 +225,7 @@ json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
     until_index = request.measures.size() - 1;
   }
   const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
+  if (cancel != nullptr && cancel->load()) throw PredictionInterrupted();
   json out = {{"states", r.graph.size()},
               {"measures", json::object()},
               {"eventual", json::object()},
@@ -213,9 +266,10 @@ json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
 
 }  // namespace
 
-json predict(const LaunchOptions& o, const std::vector<double>& times) {
+json predict(const LaunchOptions& o, const std::vector<double>& times,
+             const std::atomic<bool>* cancel) {
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
-  return predict_loaded(o, scenario, analysis::build_scenario(scenario), times);
+  return predict_loaded(o, scenario, analysis::build_scenario(scenario), times, cancel);
 }
 
 namespace {
@@ -334,10 +388,13 @@ struct Predictions {
 // The scenario's prediction (of the scenario as loaded) and, with `identified`, the identified
 // models' (same overrides).
 Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scenario,
-                         const analysis::ScenarioNet& net, const std::vector<double>& grid) {
+                         const analysis::ScenarioNet& net, const std::vector<double>& grid,
+                         const std::atomic<bool>& interrupted) {
   Predictions p;
   try {
-    p.handwritten = predict_loaded(o, scenario, net, grid);
+    p.handwritten = predict_loaded(o, scenario, net, grid, &interrupted);
+  } catch (const PredictionInterrupted&) {
+    throw;
   } catch (const std::exception& e) {
     p.error = e.what();
   }
@@ -345,9 +402,11 @@ Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scena
     LaunchOptions other = o;
     other.scenario = o.identified;
     try {
-      p.identified = predict(other, grid);
+      p.identified = predict(other, grid, &interrupted);
     } catch (const InputError&) {
       throw;  // a second model that does not load is bad input: nothing starts
+    } catch (const PredictionInterrupted&) {
+      throw;
     } catch (const std::exception& e) {
       p.identified_error = e.what();
     }
@@ -555,7 +614,7 @@ struct LaunchInputs {
   Predictions predicted;
 };
 
-LaunchInputs prepare_launch(const LaunchOptions& o) {
+LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   LaunchInputs in;
   in.sets = effective_sets(o);
   in.delay = parse_delay(o.delay);
@@ -571,7 +630,7 @@ LaunchInputs prepare_launch(const LaunchOptions& o) {
   if (o.world == "ode") check_field_predicates(in.scenario, in.net, in.until, o.force);
   if (!o.collect) check_lint(in.scenario, in.net, o.force);
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
-  if (!o.collect) in.predicted = predict_both(o, in.scenario, in.net, in.grid);
+  if (!o.collect) in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
   return in;
 }
 
@@ -905,7 +964,12 @@ int stop_team(TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& tea
 
 LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   check_launch_options(o);
-  const LaunchInputs in = prepare_launch(o);
+  LaunchInputs in;
+  try {
+    in = prepare_launch(o, interrupted);
+  } catch (const PredictionInterrupted&) {
+    return {exit_status::kInterrupted, json(), "interrupted while predicting; nothing ran"};
+  }
   const DomainLock domain_lock = DomainLock::acquire(o.domain);
   TeamPlace place;
   place.domain = domain_lock.domain();

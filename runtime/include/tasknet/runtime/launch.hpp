@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,8 +59,13 @@ nlohmann::json launch_identity(const LaunchOptions& options);
 
 // The analyser's predictions for the options' scenario and parameters: per measure its value
 // (probability measures: steady state, which is the absorption probability for absorbing
-// chains) and, for `until`, the transient curve P(condition by t) on `times`.
-nlohmann::json predict(const LaunchOptions& options, const std::vector<double>& times);
+// chains) and, for `until`, the transient curve P(condition by t) on `times`. A set `cancel`
+// stops the analysis, and predict throws PredictionInterrupted.
+struct PredictionInterrupted : std::runtime_error {
+  PredictionInterrupted() : std::runtime_error("the prediction was interrupted") {}
+};
+nlohmann::json predict(const LaunchOptions& options, const std::vector<double>& times,
+                       const std::atomic<bool>* cancel = nullptr);
 
 struct ExperimentOptions {
   std::string file;
