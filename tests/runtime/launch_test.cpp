@@ -388,6 +388,36 @@ TEST(Launch, CtrlCWhilePredictingStopsAtOnceAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --no-prediction measures only: no prediction in the results, and the report says why there is
+// no verdict instead of judging nothing.
+TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {
+  const fs::path out = fresh_dir("no_prediction");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto both = testing::run_process({TASKNET_BINARY, "launch", pass, "--no-prediction",
+                                          "--identified", pass, "--out", out.string()});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_EQ(both.err,
+            "--identified excludes --no-prediction\nRun with --help for more information.\n");
+  const auto run =
+      testing::run_process({TASKNET_BINARY, "launch", pass, "--no-prediction", "--episodes", "5",
+                            "--domain", "147", "-q", "--out", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json point = read_json(out / "results.json")["points"][0];
+  EXPECT_EQ(point["episodes"], 5);
+  EXPECT_EQ(point["prediction_error"], "not computed (--no-prediction)");
+  EXPECT_FALSE(point["measures"]["pass_success"].contains("prediction"));
+  EXPECT_FALSE(point["measures"]["pass_success"].contains("inside"));
+  const auto report = testing::run_process({TASKNET_BINARY, "report", out.string()});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  std::ifstream md(out / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("0 of 0 hand-written predictions lie inside the measured 95 % Wilson "
+                      "interval. point-0 has no hand-written prediction: not computed "
+                      "(--no-prediction).\n"),
+            std::string::npos)
+      << text;
+}
+
 // The soccer plays on until --max-time: every episode is cut after the robots' last events, and
 // the traces still replay (the stop line once came before the last episode's end).
 TEST(Launch, EpisodesCutAtTheMaximumTimeLeaveTracesThatReplay) {

@@ -74,6 +74,11 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "with the same "
                   "overrides")
       ->check(CLI::ExistingFile);
+  auto no_prediction = std::make_shared<bool>(false);
+  sub->add_flag("--no-prediction", *no_prediction,
+                "Measure only: skip the analyser's prediction (for a model whose state space "
+                "takes too long); the results and the report then have nothing to compare with")
+      ->excludes("--identified");
   sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
   sub->add_option("--transport", o->transport,
                   "DDS transport of every process: default, udp or lossy-udp")
@@ -103,7 +108,8 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "Run even when the run would mean nothing: the ODE field computes no predicate "
                 "the plan or a measure reads (it would keep its initial value), or a robot "
                 "waits for a message no robot sends (tasknet lint)");
-  sub->callback([o, loss, loss_option, stall, stall_option, &ctx] {
+  sub->callback([o, loss, loss_option, stall, stall_option, no_prediction, &ctx] {
+    o->predict = !*no_prediction;
     if (stall_option->count() > 0) o->stall_time = *stall;
     if (loss_option->count() > 0) o->loss = *loss;  // checked, NaN included, by the launch
     ctx.run = [o, &ctx] {

@@ -630,7 +630,10 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   if (o.world == "ode") check_field_predicates(in.scenario, in.net, in.until, o.force);
   if (!o.collect) check_lint(in.scenario, in.net, o.force);
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
-  if (!o.collect) in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
+  if (!o.collect && o.predict)
+    in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
+  else if (!o.collect)
+    in.predicted.error = "not computed (--no-prediction)";
   return in;
 }
 

@@ -64,6 +64,21 @@ std::vector<Row> rows_of(const json& results) {
   return rows;
 }
 
+// Why points have no prediction to judge (the launch skipped it, or the analysis failed): one
+// sentence per point, empty when every point has its predictions.
+std::string missing_predictions(const json& results) {
+  std::string out;
+  for (const json& p : results["points"]) {
+    for (const auto& [key, what] : {std::pair{"prediction_error", "hand-written"},
+                                    std::pair{"identified_error", "identified"}}) {
+      if (!p.contains(key)) continue;
+      out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") + " has no " + what +
+             " prediction: " + p.value(key, "") + ".";
+    }
+  }
+  return out;
+}
+
 // The verdict of one prediction, or why there is none (no data, a run that did not finish).
 std::string verdict_text(const Row& r, const std::optional<double>& prediction,
                          const std::optional<bool>& inside) {
@@ -223,7 +238,7 @@ std::string intro(const json& results, const json& config, bool identified) {
   return h.str();
 }
 
-std::string summary(const std::vector<Row>& rows, bool identified) {
+std::string summary(const std::vector<Row>& rows, bool identified, const std::string& missing) {
   std::ostringstream h;
   const Tally hw = tally(rows, false), id = tally(rows, true);
   h << "<p id='summary'><strong>" << hw.inside << " of " << hw.judged
@@ -236,6 +251,7 @@ std::string summary(const std::vector<Row>& rows, bool identified) {
   for (const Row& r : rows) without += r.n == 0 || !r.complete;
   if (without)
     h << " " << without << " row(s) have no verdict (no episodes, or a run that did not finish).";
+  if (!missing.empty()) h << " " << esc(missing);
   h << "</p>";
   return h.str();
 }
@@ -440,7 +456,7 @@ void write_report(const std::string& dir, const std::string& html_path,
   const json config = results.value("config", json::object());
   std::ostringstream h;
   h << page_head(results.value("name", "")) << intro(results, config, identified)
-    << summary(rows, identified) << verdict_table(rows, identified);
+    << summary(rows, identified, missing_predictions(results)) << verdict_table(rows, identified);
   for (const std::string& m : measures)
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
       << "<figcaption>Measured (orange, with its 95 % interval) and predicted for each "
@@ -461,7 +477,9 @@ void write_report(const std::string& dir, const std::string& html_path,
      << hw.inside << " of " << hw.judged
      << " hand-written predictions lie inside the measured 95 % Wilson interval";
   if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
-  md << ".\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
+  md << ".";
+  if (const std::string missing = missing_predictions(results); !missing.empty()) md << " " << missing;
+  md << "\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
      << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
      << (identified ? "---|---|" : "") << "\n";
   for (const Row& r : rows) {
