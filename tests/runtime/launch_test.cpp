@@ -12,6 +12,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -294,6 +295,41 @@ TEST(Launch, TheSoccerTeamPlaysOnTheFieldWithOmnidirectionalCameras) {
     EXPECT_GT(catching, 0.01) << robot << ": " << p["action_share"].dump();
     EXPECT_GT(attacking, 0.01) << robot << ": " << p["action_share"].dump();
   }
+}
+
+// --jobs 2 runs two teams at once, on domains 148 and 149: every episode and message count is
+// the one of the same sweep run one point at a time (a team that heard the other would differ).
+TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
+  const fs::path dir = fresh_dir("jobs");
+  std::ofstream(dir / "sweep.yaml")
+      << "format: tasknet-experiment/1\nscenario: " << kSource
+      << "/configs/thesis/pass.yaml\nepisodes: 30\nseed: 4\ndomain: 148\nuntil: pass_success\n"
+         "sweep:\n  loss: [0, 0.3, 0.5, 0.7]\n";
+  const auto zero = testing::run_process(
+      {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--jobs", "0"});
+  EXPECT_EQ(zero.exit_code, 1);
+  EXPECT_EQ(zero.err, "--jobs: error: must be a number of points to run at once in 1..64, not 0\n");
+  for (const char* jobs : {"1", "2"}) {
+    const auto run =
+        testing::run_process({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out",
+                              (dir / jobs).string(), "--jobs", jobs, "-q"},
+                             300s);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  std::set<int> domains;
+  for (int i = 0; i < 4; ++i) {
+    const fs::path point = "point-" + std::to_string(i);
+    EXPECT_EQ(slurp(dir / "2" / point / "episodes.csv"), slurp(dir / "1" / point / "episodes.csv"))
+        << point;
+    const json one = read_json(dir / "1" / point / "results.json")["points"][0];
+    const json two = read_json(dir / "2" / point / "results.json")["points"][0];
+    EXPECT_EQ(two["episodes"], 30);
+    EXPECT_EQ(two["messages"], one["messages"]) << point;
+    EXPECT_EQ(two["measures"]["pass_success"]["count"], one["measures"]["pass_success"]["count"]);
+    domains.insert(read_json(dir / "2" / point / "config.json")["domain"].get<int>());
+  }
+  EXPECT_EQ(domains, (std::set<int>{148, 149}));
+  EXPECT_EQ(read_json(dir / "2" / "results.json")["points"].size(), 4u);
 }
 
 TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {

@@ -57,6 +57,7 @@ void close_fd(int& fd) {
   }
   ::dup2(out, STDOUT_FILENO);
   ::dup2(err, STDERR_FILENO);
+  if (o.keep_fd >= 0) ::fcntl(o.keep_fd, F_SETFD, 0);  // clear FD_CLOEXEC in this child only
   ::execvp(args[0], args.data());
   const char* msg = "exec failed\n";
   (void)!::write(STDERR_FILENO, msg, std::strlen(msg));

@@ -136,6 +136,10 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
          "--identified", o->identified,
          "Predict every point with this scenario too (the scenario.yaml tasknet identify writes)")
       ->check(CLI::ExistingFile);
+  sub->add_option("-j,--jobs", o->jobs,
+                  "Points run at once, each team on its own DDS domain (a fixed 'domain: D' gives "
+                  "the jobs D, D+1, ...); the results are those of one at a time")
+      ->capture_default_str();
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });

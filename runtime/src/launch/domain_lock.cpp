@@ -30,8 +30,8 @@ std::string lock_path(int domain) {
 // The lock file's descriptor when this process now holds the domain, −1 when another does.
 int try_lock(int domain) {
   const std::string path = lock_path(domain);
-  // Not close-on-exec: the team's processes inherit the lock and keep it while they live.
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0666);
+  // Close-on-exec; the team's processes are started keeping it, and hold the lock while they live.
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd < 0)
     throw std::runtime_error("cannot open " + path + " to reserve DDS domain " +
                              std::to_string(domain) + ": " + std::strerror(errno));

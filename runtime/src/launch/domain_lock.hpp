@@ -23,6 +23,9 @@ class DomainLock {
   DomainLock& operator=(const DomainLock&) = delete;
 
   int domain() const { return domain_; }
+  // Close-on-exec: only the team's processes inherit it (process::ChildOptions::keep_fd), so a
+  // team started beside it by the same launcher never holds this domain.
+  int fd() const { return fd_; }
 
  private:
   DomainLock(int domain, int fd) : domain_(domain), fd_(fd) {}

@@ -1,13 +1,18 @@
 // tasknet experiment: a sweep of points, each a launch; resumable (docs/results-format.md).
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -276,48 +281,141 @@ void write_sweep_results(const ExperimentOptions& options, const Experiment& x,
 
 }  // namespace
 
+namespace {
+
+// One point of a sweep as it ends: its entry of results.json (null: it never ran).
+struct PointOutcome {
+  json point;
+  int status = 0;
+  std::exception_ptr error;  // bad input found when the point started
+};
+
+// Runs the points `jobs` at a time, each team on its own DDS domain (a fixed domain D gives the
+// jobs D, D + 1, …), and stops starting points once one fails or Ctrl-C comes.
+class SweepRunner {
+ public:
+  SweepRunner(const ExperimentOptions& options, const std::vector<Point>& points,
+              std::vector<LaunchOptions> launches, const std::atomic<bool>& interrupted)
+      : options_(options),
+        points_(points),
+        launches_(std::move(launches)),
+        interrupted_(interrupted),
+        outcomes_(launches_.size()),
+        start_(std::chrono::steady_clock::now()) {}
+
+  std::vector<PointOutcome> run() {
+    const int jobs = std::min<int>(options_.jobs, static_cast<int>(launches_.size()));
+    if (jobs <= 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> workers;
+      for (int slot = 0; slot < jobs; ++slot) workers.emplace_back([this, slot] { work(slot); });
+      for (std::thread& w : workers) w.join();
+    }
+    return std::move(outcomes_);
+  }
+
+ private:
+  void work(int slot) {
+    while (!stop_.load() && !interrupted_.load()) {
+      const std::size_t i = next_.fetch_add(1);
+      if (i >= launches_.size()) return;
+      run_point(i, slot);
+    }
+  }
+
+  void run_point(std::size_t i, int slot) {
+    LaunchOptions o = launches_[i];
+    const std::string label = point_label(points_[i]);
+    const std::string which = "point " + std::to_string(i + 1) + "/" +
+                              std::to_string(launches_.size()) + " (" + label + ")";
+    PointOutcome& out = outcomes_[i];
+    try {
+      {
+        const std::lock_guard<std::mutex> lock(output_);
+        out.point = finished_before(o, which);
+      }
+      if (out.point.is_null()) {
+        announce(which, i);
+        if (options_.jobs > 1) {
+          o.progress = false;  // one progress line per team would interleave
+          if (o.domain >= 0) o.domain += slot;
+        }
+        const LaunchReport r = launch_point(o, interrupted_);
+        out.point = r.point;
+        out.status = r.status;
+        const std::lock_guard<std::mutex> lock(output_);
+        ++ran_;
+        if (r.status != 0)
+          std::fprintf(stderr, "point %zu stopped: %s\n", i + 1, r.message.c_str());
+        else if (options_.jobs > 1 && options_.progress)
+          std::fprintf(stderr, "%s: done, %s\n", which.c_str(), elapsed_text().c_str());
+      }
+    } catch (...) {
+      out.error = std::current_exception();
+    }
+    if (out.status != 0 || out.error) stop_.store(true);
+    if (!out.point.is_null()) {
+      out.point["id"] = "point-" + std::to_string(i);
+      out.point["label"] = label;
+    }
+  }
+
+  void announce(const std::string& which, std::size_t i) {
+    if (!options_.progress) return;
+    const std::lock_guard<std::mutex> lock(output_);
+    const double elapsed = seconds();
+    const double left = static_cast<double>(launches_.size() - i) / options_.jobs;
+    const std::string eta = ran_ > 0 ? ", ETA " + format_seconds(elapsed / ran_ * left) : "";
+    std::fprintf(stderr, "%s%s\n", which.c_str(), eta.c_str());
+  }
+
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  std::string elapsed_text() const { return format_seconds(seconds()) + " since the start"; }
+
+  const ExperimentOptions& options_;
+  const std::vector<Point>& points_;
+  const std::vector<LaunchOptions> launches_;
+  const std::atomic<bool>& interrupted_;
+  std::vector<PointOutcome> outcomes_;
+  const std::chrono::steady_clock::time_point start_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex output_;
+  int ran_ = 0;
+};
+
+}  // namespace
+
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted) {
+  if (options.jobs < 1 || options.jobs > 64)
+    throw InputError({"--jobs", 0}, "must be a number of points to run at once in 1..64, not " +
+                                        std::to_string(options.jobs));
   Experiment x = read_experiment(options.file);
   if (!options.out.empty()) x.out = options.out;
   if (!options.identified.empty()) x.base.identified = options.identified;
+  if (x.base.domain >= 0 && x.base.domain + options.jobs - 1 > 232)
+    throw InputError({"--jobs", 0}, "the jobs run on domains " + std::to_string(x.base.domain) +
+                                        ".." + std::to_string(x.base.domain + options.jobs - 1) +
+                                        "; DDS domain ids end at 232");
   const std::vector<Point> points = sweep_points(x);
   const std::vector<LaunchOptions> launches = point_launches(options, x, points);
   fs::create_directories(x.out);
+  std::vector<PointOutcome> outcomes = SweepRunner(options, points, launches, interrupted).run();
   json all = json::array();
-  const auto start = std::chrono::steady_clock::now();
-  int ran = 0;
   int status = 0;
-  for (std::size_t i = 0; i < launches.size(); ++i) {
-    const LaunchOptions& o = launches[i];
-    const std::string label = point_label(points[i]);
-    const std::string which = "point " + std::to_string(i + 1) + "/" +
-                              std::to_string(launches.size()) + " (" + label + ")";
-    json point = finished_before(o, which);
-    if (point.is_null()) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const std::string eta =
-          ran > 0
-              ? ", ETA " + format_seconds(elapsed / ran * static_cast<double>(launches.size() - i))
-              : "";
-      if (options.progress) std::fprintf(stderr, "%s%s\n", which.c_str(), eta.c_str());
-      const LaunchReport r = launch_point(o, interrupted);
-      ++ran;
-      point = r.point;
-      if (r.status != 0) {
-        status = r.status;
-        std::fprintf(stderr, "point %zu stopped: %s\n", i + 1, r.message.c_str());
-      }
-      if (point.is_null()) break;  // stopped before its team started: the point has no results
-    }
-    point["id"] = "point-" + std::to_string(i);
-    point["label"] = label;
-    all.push_back(point);
-    if (status != 0) break;
+  std::exception_ptr error;
+  for (PointOutcome& o : outcomes) {
+    if (!o.point.is_null()) all.push_back(std::move(o.point));
+    if (status == 0) status = o.status;
+    if (!error) error = o.error;
   }
   write_sweep_results(options, x, launches, all);
   std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(),
                launches.size());
+  if (error) std::rethrow_exception(error);
   return status;
 }
 

@@ -640,6 +640,7 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
 // Where the team of a point runs and writes.
 struct TeamPlace {
   int domain = 0;
+  int domain_lock = -1;  // the lock's descriptor, which the team's processes inherit
   std::string team_id;
   fs::path dir;
   std::vector<std::string> dds_args;  // --transport, --security for every process
@@ -745,7 +746,7 @@ std::unique_ptr<TeamProcess> start_robot(const LaunchOptions& o, const LaunchInp
   const fs::path logs = place.dir / "logs";
   return std::make_unique<TeamProcess>(
       robot, robot_arguments(o, in, place, robot), (logs / (robot + ".out")).string(),
-      (logs / (robot + (restarted ? ".restarted.log" : ".log"))).string());
+      (logs / (robot + (restarted ? ".restarted.log" : ".log"))).string(), place.domain_lock);
 }
 
 // One row per episode: its end, its time and each probability measure's outcome.
@@ -976,6 +977,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const DomainLock domain_lock = DomainLock::acquire(o.domain);
   TeamPlace place;
   place.domain = domain_lock.domain();
+  place.domain_lock = domain_lock.fd();
   place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
   place.dir = o.out;
   if (o.transport != "default") place.dds_args = {"--transport", o.transport};
@@ -992,7 +994,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, false));
   const PointResults results(o, in, place, config, parameters);
   TeamProcess world("world", world_arguments(o, in, place), results.world_out().string(),
-                    (place.dir / "logs" / "world.log").string());
+                    (place.dir / "logs" / "world.log").string(), place.domain_lock);
 
   LaunchReport report;
   std::string failure = supervise(o, in, place, world, team, results, interrupted, report.status);

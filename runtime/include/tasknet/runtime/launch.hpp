@@ -73,6 +73,7 @@ struct ExperimentOptions {
   std::string out;         // overrides the file's `out`
   std::string identified;  // overrides the file's `identified`
   bool progress = true;
+  int jobs = 1;  // points run at once, each team on its own DDS domain
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);

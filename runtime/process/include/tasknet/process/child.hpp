@@ -30,6 +30,8 @@ struct ChildOptions {
   bool own_process_group = false;
   // SIGTERM to the child when the parent dies.
   bool die_with_parent = false;
+  // A close-on-exec descriptor of the parent that this child alone keeps across exec (-1: none).
+  int keep_fd = -1;
 };
 
 class Child {
