@@ -478,7 +478,8 @@ void write_report(const std::string& dir, const std::string& html_path,
      << " hand-written predictions lie inside the measured 95 % Wilson interval";
   if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
   md << ".";
-  if (const std::string missing = missing_predictions(results); !missing.empty()) md << " " << missing;
+  if (const std::string missing = missing_predictions(results); !missing.empty())
+    md << " " << missing;
   md << "\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
      << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
      << (identified ? "---|---|" : "") << "\n";
