@@ -1,6 +1,7 @@
 #include "tasknet/comm/dds.hpp"
 
 #include <dlfcn.h>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/config.h>
@@ -91,7 +92,14 @@ void apply_transport(dds::DomainParticipantQos& qos, const ParticipantConfig& c)
   } else {
     transport.user_transports.push_back(udp);
   }
-  if (t.loopback_only) {
+  if (!t.discovery_server.empty()) {
+    // A client of the servers: they tell it where the other participants are.
+    auto& discovery = wire.builtin.discovery_config;
+    discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    if (!eprosima::fastdds::rtps::load_environment_server_info(t.discovery_server,
+                                                               discovery.m_DiscoveryServers))
+      throw std::invalid_argument("discovery servers '" + t.discovery_server + "'");
+  } else if (t.loopback_only) {
     // Unicast discovery on loopback: the metatraffic ports of the first participant ids.
     for (int id = 0; id < t.max_local_peers; ++id) {
       rtps::Locator_t peer;

@@ -1,6 +1,7 @@
 #include "tasknet/comm/participant_options.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <optional>
 #include <sstream>
@@ -10,6 +11,35 @@
 #include "tasknet/analysis/text.hpp"
 
 namespace tasknet::comm {
+
+void check_discovery_server(const std::string& servers, bool any_interface,
+                            const std::string& remedy) {
+  using analysis::InputError;
+  const analysis::SourceLocation where{"--discovery-server", 0};
+  std::stringstream list(servers);
+  std::string server;
+  int count = 0;
+  while (std::getline(list, server, ';')) {
+    ++count;
+    const auto colon = server.rfind(':');
+    const std::string address = colon == std::string::npos ? "" : server.substr(0, colon);
+    const std::optional<long long> port = colon == std::string::npos
+                                              ? std::nullopt
+                                              : analysis::parse_integer(server.substr(colon + 1));
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    char extra = 0;
+    const bool ipv4 = std::sscanf(address.c_str(), "%u.%u.%u.%u%c", &a, &b, &c, &d, &extra) == 4 &&
+                      a < 256 && b < 256 && c < 256 && d < 256;
+    if (!ipv4 || !port || *port < 1 || *port > 65535)
+      throw InputError(where, "'" + server +
+                                  "'; expected ADDRESS:PORT, an IPv4 address and a port in "
+                                  "1..65535 (several separated by ';')");
+    if (a != 127 && !any_interface)
+      throw InputError(
+          where, server + " is not on this machine and TaskNet talks on loopback only; " + remedy);
+  }
+  if (count == 0) throw InputError(where, "empty; expected ADDRESS:PORT");
+}
 
 ParticipantConfig make_participant_config(const ParticipantOptions& o, const std::string& name) {
   using analysis::InputError;
@@ -35,6 +65,8 @@ ParticipantConfig make_participant_config(const ParticipantOptions& o, const std
   c.transport.drop_acknack_percent = o.drop_acknack;
   c.transport.drop_seed = o.drop_seed ^ std::hash<std::string>{}(name);
   c.transport.loopback_only = !o.any_interface;
+  if (!o.discovery_server.empty()) check_discovery_server(o.discovery_server, o.any_interface);
+  c.transport.discovery_server = o.discovery_server;
   if (!o.security_dir.empty()) {
     const std::string d = o.security_dir + "/";
     c.security.enabled = true;

@@ -159,10 +159,14 @@ class WorldProcess {
         for (const std::string& r : commands_.unmatched()) missing.insert(r);
         std::string names;
         for (const std::string& r : missing) names += " " + r;
-        log_->error("world: {} of {} robots showed up within {} s (team {}, domain {}); missing:{}",
-                    n - static_cast<int>(missing.size()), n, o_.start_timeout,
-                    participant_.config().team, participant_.config().domain,
-                    missing.empty() ? " (readers of the world)" : names);
+        const std::string& servers = participant_.config().transport.discovery_server;
+        log_->error(
+            "world: {} of {} robots showed up within {} s (team {}, domain {}); missing:{}{}",
+            n - static_cast<int>(missing.size()), n, o_.start_timeout, participant_.config().team,
+            participant_.config().domain, missing.empty() ? " (readers of the world)" : names,
+            servers.empty()
+                ? ""
+                : " (discovering through " + servers + ": is a discovery server running there?)");
         return finish(kRunFailed, "robots missing");
       }
       std::this_thread::sleep_for(10ms);

@@ -424,6 +424,47 @@ TEST(Launch, CtrlCWhilePredictingStopsAtOnceAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Discovery through a Fast DDS discovery server (fast-discovery-server, as on a network without
+// multicast): the team meets through it, and without it the team never meets and the world says
+// where it looked.
+TEST(Launch, ATeamDiscoversThroughADiscoveryServer) {
+  const fs::path out = fresh_dir("discovery_server");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const std::string server = "127.0.0.1:11952";
+  const auto malformed = testing::run_process({TASKNET_BINARY, "launch", pass, "--discovery-server",
+                                               "127.0.0.1", "--out", (out / "never").string()});
+  EXPECT_EQ(malformed.exit_code, 1);
+  EXPECT_EQ(malformed.err,
+            "--discovery-server: error: '127.0.0.1'; expected ADDRESS:PORT, an IPv4 address and a "
+            "port in 1..65535 (several separated by ';')\n");
+  EXPECT_FALSE(fs::exists(out / "never"));
+  {
+    Child discovery({"fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", "11952"});
+    ASSERT_TRUE(wait_for(
+        [&] { return discovery.out().find("Server is running") != std::string::npos; }, 10s))
+        << discovery.out() << discovery.err();
+    const auto run = testing::run_process({TASKNET_BINARY, "launch", pass, "--episodes", "20",
+                                           "--discovery-server", server, "--domain", "152", "-q",
+                                           "--out", (out / "with").string()});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_EQ(read_json(out / "with" / "results.json")["points"][0]["episodes"], 20);
+    EXPECT_EQ(read_json(out / "with" / "config.json")["discovery_server"], server);
+  }
+  const auto alone = testing::run_process(
+      {TASKNET_BINARY, "launch", pass, "--episodes", "20", "--discovery-server", server, "--domain",
+       "152", "-q", "--out", (out / "without").string()},
+      120s);
+  EXPECT_EQ(alone.exit_code, 4) << alone.err;
+  EXPECT_NE(slurp(out / "without" / "logs" / "world.log")
+                .find("world: 0 of 2 robots showed up within 30 s (team "),
+            std::string::npos);
+  EXPECT_NE(slurp(out / "without" / "logs" / "world.log")
+                .find("missing: R1 R2 (discovering through 127.0.0.1:11952: is a discovery server "
+                      "running there?)"),
+            std::string::npos)
+      << slurp(out / "without" / "logs" / "world.log");
+}
+
 // --no-prediction measures only: no prediction in the results, and the report says why there is
 // no verdict instead of judging nothing.
 TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {

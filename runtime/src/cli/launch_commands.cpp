@@ -80,6 +80,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "takes too long); the results and the report then have nothing to compare with")
       ->excludes("--identified");
   sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+  sub->add_option("--discovery-server", o->discovery_server,
+                  "Every process discovers through these Fast DDS discovery servers, ADDRESS:PORT "
+                  "(several: A:P;B:Q), e.g. one started with 'fastdds discovery -i 0 -l 127.0.0.1 "
+                  "-p 11811'");
   sub->add_option("--transport", o->transport,
                   "DDS transport of every process: default, udp or lossy-udp")
       ->capture_default_str();

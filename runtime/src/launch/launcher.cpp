@@ -588,6 +588,10 @@ void check_launch_options(const LaunchOptions& o) {
   if (o.transport != "default" && o.transport != "udp" && o.transport != "lossy-udp")
     throw InputError({"--transport", 0},
                      "'" + o.transport + "'; expected default, udp or lossy-udp");
+  if (!o.discovery_server.empty())
+    comm::check_discovery_server(o.discovery_server, false,
+                                 "tasknet launch runs the whole team on this machine: start the "
+                                 "server on 127.0.0.1");
   if (!o.security.empty() && o.team.empty())
     throw InputError({"--security", 0},
                      "needs --team: the certificates name the team's topics (scripts/make-certs "
@@ -675,6 +679,7 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
           {"robots", in.robots},
           {"restart", o.restart},
           {"transport", o.transport},
+          {"discovery_server", o.discovery_server},
           {"security", !o.security.empty()},
           {"identified", o.identified},
           {"identity", launch_identity(o)}};
@@ -981,6 +986,8 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
   place.dir = o.out;
   if (o.transport != "default") place.dds_args = {"--transport", o.transport};
+  if (!o.discovery_server.empty())
+    place.dds_args.insert(place.dds_args.end(), {"--discovery-server", o.discovery_server});
   if (!o.security.empty())
     place.dds_args.insert(place.dds_args.end(), {"--security", fs::absolute(o.security).string()});
   fs::create_directories(place.dir / "traces");

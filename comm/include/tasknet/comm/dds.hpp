@@ -62,6 +62,10 @@ struct TransportConfig {
   int drop_acknack_percent = 0;    // kLossyUdp: datagrams with ACKNACK submessages lost
   std::uint64_t drop_seed = 1;     // kLossyUdp: seeds the loss draws
   int max_local_peers = 24;        // loopback discovery reaches participants 0..max_local_peers-1
+  // Discovery through Fast DDS discovery servers instead of peers: "ADDRESS:PORT", several
+  // separated by ';' (the list's position is the server id, as in ROS_DISCOVERY_SERVER). Empty:
+  // none (a set ROS_DISCOVERY_SERVER is still honoured by Fast DDS itself).
+  std::string discovery_server;
 };
 
 struct ParticipantConfig {

@@ -18,7 +18,14 @@ struct ParticipantOptions {
   std::uint64_t drop_seed = 1;
   bool any_interface = false;
   std::string security_dir;
+  std::string discovery_server;  // ADDRESS:PORT[;ADDRESS:PORT…] of Fast DDS discovery servers
 };
+
+// Checks a --discovery-server value (ADDRESS:PORT, several separated by ';'); a server off this
+// machine needs `any_interface` (`remedy` says what to do then). Throws analysis::InputError
+// naming --discovery-server.
+void check_discovery_server(const std::string& servers, bool any_interface,
+                            const std::string& remedy = "add --any-interface to reach it");
 
 // Throws analysis::InputError naming the option on a bad value.
 ParticipantConfig make_participant_config(const ParticipantOptions& options,
@@ -46,6 +53,10 @@ void add_participant_options(App* app, ParticipantOptions& o, bool with_team = t
       ->capture_default_str();
   app->add_flag("--any-interface", o.any_interface,
                 "Discover over every interface (default: loopback only)");
+  app->add_option("--discovery-server", o.discovery_server,
+                  "Discover through Fast DDS discovery servers, ADDRESS:PORT (several: A:P;B:Q, "
+                  "the position is the server id), e.g. one started with 'fastdds discovery -i 0 "
+                  "-l 127.0.0.1 -p 11811'; no multicast needed");
   app->add_option(
       "--security", o.security_dir,
       "Directory made by scripts/make-certs: enables DDS Security with this process's identity");
