@@ -64,6 +64,13 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
   e.send_time = now;
   e.deliver_time = now + d.delay;
   e.at = now;
+  if (const Partition* cut = injector_.cut(robot_, receiver, now)) {
+    ++c.dropped;
+    e.kind = CommEvent::Kind::kDropped;
+    e.reason = "partition " + cut->text();
+    emit(e);
+    return {true, d.delay};
+  }
   if (d.dropped) {
     ++c.dropped;
     e.kind = CommEvent::Kind::kDropped;

@@ -1,6 +1,12 @@
 #include "tasknet/comm/faults.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/text.hpp"
 
 namespace tasknet::comm {
 namespace {
@@ -102,6 +108,57 @@ FaultDecision FaultInjector::decide(const std::string& sender, const std::string
       break;
   }
   return d;
+}
+
+const Partition* FaultInjector::cut(const std::string& sender, const std::string& receiver,
+                                    double now) const {
+  for (const Partition& p : partitions_)
+    if (p.cuts(sender, receiver, now)) return &p;
+  return nullptr;
+}
+
+std::string Partition::text() const {
+  std::ostringstream out;
+  out << a << "-" << b << "@" << from << ":" << duration;
+  return out.str();
+}
+
+Partition parse_partition(const std::string& text) {
+  const analysis::SourceLocation where{"--partition", 0};
+  const auto at = text.find('@');
+  const auto dash = text.find('-');
+  const auto colon = text.find(':', at == std::string::npos ? 0 : at);
+  Partition p;
+  std::optional<double> from, duration;
+  if (at != std::string::npos && dash != std::string::npos && dash < at &&
+      colon != std::string::npos) {
+    p.a = text.substr(0, dash);
+    p.b = text.substr(dash + 1, at - dash - 1);
+    from = analysis::parse_double(text.substr(at + 1, colon - at - 1));
+    duration = analysis::parse_double(text.substr(colon + 1));
+  }
+  if (p.a.empty() || p.b.empty() || !from || !duration)
+    throw analysis::InputError(where, "'" + text +
+                                          "'; expected ROBOT-ROBOT@START:DURATION (simulated "
+                                          "seconds of each episode), e.g. R1-R2@5:10");
+  if (p.a == p.b) throw analysis::InputError(where, "'" + text + "' cuts a robot from itself");
+  if (!(*from >= 0) || !std::isfinite(*from) || !(*duration > 0) || !std::isfinite(*duration))
+    throw analysis::InputError(where, "'" + text + "': the start must be ≥ 0 and the duration > 0");
+  p.from = *from;
+  p.duration = *duration;
+  return p;
+}
+
+Partition checked_partition(const std::string& text, const std::vector<std::string>& robots) {
+  Partition p = parse_partition(text);
+  for (const std::string& r : {p.a, p.b}) {
+    if (std::find(robots.begin(), robots.end(), r) != robots.end()) continue;
+    std::string names;
+    for (const std::string& n : robots) names += (names.empty() ? "" : ", ") + n;
+    throw analysis::InputError({"--partition", 0},
+                               "'" + text + "': no robot " + r + " in the team (" + names + ")");
+  }
+  return p;
 }
 
 void LinkCounters::record_latency(double seconds) {

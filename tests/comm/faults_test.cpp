@@ -66,6 +66,32 @@ TEST(FaultInjector, LawsHaveTheirDistributions) {
   EXPECT_EQ(injector.decide("R1", "R2", "other", 0).delay, 0.0);  // the default: no faults
 }
 
+// A partition cuts one link both ways for [start, start + duration) of the episode, nothing else.
+TEST(Partition, CutsOneLinkBothWaysForItsTimeOnly) {
+  FaultInjector injector(1);
+  injector.add_partition(parse_partition("R1-R2@5:10"));
+  EXPECT_EQ(injector.cut("R1", "R2", 4.999), nullptr);
+  ASSERT_NE(injector.cut("R1", "R2", 5.0), nullptr);
+  EXPECT_EQ(injector.cut("R2", "R1", 14.9)->text(), "R1-R2@5:10");
+  EXPECT_EQ(injector.cut("R2", "R1", 15.0), nullptr);
+  EXPECT_EQ(injector.cut("R1", "R3", 7.0), nullptr);
+  const std::string expected =
+      "; expected ROBOT-ROBOT@START:DURATION (simulated seconds of each episode), e.g. R1-R2@5:10";
+  for (const char* bad : {"R1R2@0:1", "R1-R2", "R1-R2@x:1", "-R2@0:1", "R1-@0:1", "R1-R2@1"})
+    testing::expect_input_error([&] { parse_partition(bad); },
+                                "--partition: error: '" + std::string(bad) + "'" + expected, bad);
+  testing::expect_input_error([] { parse_partition("R1-R2@0:0"); },
+                              "--partition: error: 'R1-R2@0:0': the start must be ≥ 0 and the "
+                              "duration > 0");
+  testing::expect_input_error([] { parse_partition("R1-R1@0:1"); },
+                              "--partition: error: 'R1-R1@0:1' cuts a robot from itself");
+  testing::expect_input_error(
+      [] {
+        checked_partition("R1-R3@0:1", {"R1", "R2"});
+      },
+      "--partition: error: 'R1-R3@0:1': no robot R3 in the team (R1, R2)");
+}
+
 TEST(LinkFaults, TheModelRatesAreTheInjectorsLaw) {
   analysis::CommModel m;
   m.kind = analysis::CommKind::kDelayLoss;

@@ -465,6 +465,43 @@ TEST(Launch, ATeamDiscoversThroughADiscoveryServer) {
       << slurp(out / "without" / "logs" / "world.log");
 }
 
+// A partition cuts R1-R2 in every episode: cut from the start, no pass ever arrives and every
+// message is dropped for it (said in R2's trace, which still replays); cut only after the
+// episodes end, the run is the one without it. No prediction: the analysis has no model of it.
+TEST(Launch, APartitionCutsTheLinkForItsTime) {
+  const fs::path out = fresh_dir("partition");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  auto launch = [&](const std::string& partition, const std::string& dir) {
+    return testing::run_process(
+        {TASKNET_BINARY, "launch",     pass,     "--set",       "comm.loss=0",
+         "--episodes",   "20",         "--seed", "3",           "--until",
+         "pass_success", "--max-time", "20",     "--partition", partition,
+         "--domain",     "154",        "-q",     "--out",       (out / dir).string()});
+  };
+  const auto bad = launch("R1-R3@0:1", "never");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, "--partition: error: 'R1-R3@0:1': no robot R3 in the team (R1, R2)\n");
+  EXPECT_FALSE(fs::exists(out / "never"));
+  ASSERT_EQ(launch("R1-R2@0:1000", "cut").exit_code, 0);
+  const json cut = read_json(out / "cut" / "results.json")["points"][0];
+  EXPECT_EQ(cut["episodes"], 20);
+  EXPECT_EQ(cut["measures"]["pass_success"]["count"], 0);
+  EXPECT_GT(cut["messages"]["sent"].get<int>(), 0);
+  EXPECT_EQ(cut["messages"]["dropped"], cut["messages"]["sent"]);
+  EXPECT_EQ(cut["prediction_error"], "not computed: the analysis has no model of a --partition");
+  EXPECT_EQ(read_json(out / "cut" / "config.json")["partitions"], json::array({"R1-R2@0:1000"}));
+  EXPECT_NE(
+      slurp(out / "cut" / "traces" / "R2.jsonl").find("\"reason\":\"partition R1-R2@0:1000\""),
+      std::string::npos);
+  const auto check =
+      testing::run_process({TASKNET_BINARY, "trace", "check", (out / "cut").string()});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  ASSERT_EQ(launch("R1-R2@100:5", "late").exit_code, 0);
+  const json late = read_json(out / "late" / "results.json")["points"][0];
+  EXPECT_EQ(late["measures"]["pass_success"]["count"], 20);
+  EXPECT_EQ(late["messages"]["dropped"], 0);
+}
+
 // --no-prediction measures only: no prediction in the results, and the report says why there is
 // no verdict instead of judging nothing.
 TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {

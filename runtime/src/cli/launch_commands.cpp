@@ -65,6 +65,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
       "Message loss probability p (the model's comm.loss and the robots' injector)");
   sub->add_option("--delay", o->delay,
                   "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
+  sub->add_option("--partition", o->partitions,
+                  "Cut the link between two robots both ways in every episode, "
+                  "ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10; repeatable. The "
+                  "analysis has no model of it: no prediction is computed");
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
       ->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")

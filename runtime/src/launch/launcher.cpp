@@ -25,6 +25,7 @@
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/faults.hpp"
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/runtime/launch.hpp"
 #include "tasknet/runtime/lint.hpp"
@@ -323,6 +324,7 @@ json launch_identity(const LaunchOptions& o) {
       {"stall_time", o.stall_time ? json(*o.stall_time) : json(nullptr)},
       {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
       {"version", TASKNET_VERSION}};
+  if (!o.partitions.empty()) identity["partitions"] = o.partitions;
   return identity;
 }
 
@@ -634,10 +636,12 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   if (o.world == "ode") check_field_predicates(in.scenario, in.net, in.until, o.force);
   if (!o.collect) check_lint(in.scenario, in.net, o.force);
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
-  if (!o.collect && o.predict)
+  for (const std::string& p : o.partitions) comm::checked_partition(p, in.robots);
+  if (!o.collect && o.predict && o.partitions.empty())
     in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
   else if (!o.collect)
-    in.predicted.error = "not computed (--no-prediction)";
+    in.predicted.error = o.predict ? "not computed: the analysis has no model of a --partition"
+                                   : "not computed (--no-prediction)";
   return in;
 }
 
@@ -680,6 +684,7 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
           {"restart", o.restart},
           {"transport", o.transport},
           {"discovery_server", o.discovery_server},
+          {"partitions", o.partitions},
           {"security", !o.security.empty()},
           {"identified", o.identified},
           {"identity", launch_identity(o)}};
@@ -711,6 +716,7 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
     a.insert(a.end(), {"--delay-law", delay.law, "--delay", std::to_string(delay.a)});
     if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", std::to_string(delay.b)});
   }
+  for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
   return a;
 }
 

@@ -52,6 +52,7 @@ struct RobotOptions {
   std::string law = "none";
   std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
   double rate = 1, delay_max = 0;
+  std::vector<std::string> partitions;  // ROBOT-ROBOT@START:DURATION
   int liveness_ms = 1000;
   double flush_timeout = 2.0;
   bool quiet = false;
@@ -112,6 +113,8 @@ comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
         if (s != r)
           injector.set(s, r, message,
                        with_options(comm::LinkFaults::from_model(comm.for_message(message)), o));
+  for (const std::string& text : o.partitions)
+    injector.add_partition(comm::checked_partition(text, team));
   return injector;
 }
 
@@ -456,6 +459,9 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
       "the minimum)");
   app.add_option("--delay-rate", o.rate, "Fault injector: exponential delay rate μ (1/s)");
   app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
+  app.add_option("--partition", o.partitions,
+                 "Fault injector: cut the link between two robots both ways for a while in every "
+                 "episode, ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10; repeatable");
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str();

@@ -37,6 +37,24 @@ struct FaultDecision {
   double delay = 0.0;
 };
 
+// A partition: the link between robots a and b cut both ways from `from` for `duration`
+// simulated seconds of every episode; a message sent then is lost.
+struct Partition {
+  std::string a, b;
+  double from = 0.0, duration = 0.0;
+  bool cuts(const std::string& sender, const std::string& receiver, double now) const {
+    return ((sender == a && receiver == b) || (sender == b && receiver == a)) && now >= from &&
+           now < from + duration;
+  }
+  std::string text() const;  // "R1-R2@5:10"
+};
+
+// "A-B@T:D" (robots A and B, from T for D simulated seconds). Throws analysis::InputError naming
+// --partition.
+Partition parse_partition(const std::string& text);
+// parse_partition, and both robots among `robots`.
+Partition checked_partition(const std::string& text, const std::vector<std::string>& robots);
+
 class FaultInjector {
  public:
   explicit FaultInjector(std::uint64_t seed = 1) : seed_(seed) {}
@@ -50,12 +68,16 @@ class FaultInjector {
 
   FaultDecision decide(const std::string& sender, const std::string& receiver,
                        const std::string& kind, std::uint64_t number) const;
+  void add_partition(const Partition& p) { partitions_.push_back(p); }
+  // The partition that cuts the link at `now` (episode time), or null.
+  const Partition* cut(const std::string& sender, const std::string& receiver, double now) const;
   std::uint64_t seed() const { return seed_; }
 
  private:
   std::uint64_t seed_;
   LinkFaults default_;
   std::map<std::tuple<std::string, std::string, std::string>, LinkFaults> links_;
+  std::vector<Partition> partitions_;
 };
 
 // Counters of one direction of a link and one message kind.
