@@ -465,6 +465,46 @@ TEST(Launch, ATeamDiscoversThroughADiscoveryServer) {
       << slurp(out / "without" / "logs" / "world.log");
 }
 
+// A robot frozen for 3 s (SIGSTOP, SIGCONT) is lost under the default liveness bound of 1 s, and
+// rejoins under --liveness-bound 5000: the lockstep world waits for it and the run goes on.
+TEST(Launch, AFrozenRobotRejoinsWithinTheLivenessBound) {
+  const fs::path out = fresh_dir("frozen");
+  const int domain = 155;
+  auto freeze_r1 = [&](const std::vector<std::string>& extra, const fs::path& dir) {
+    std::vector<std::string> argv = {
+        TASKNET_BINARY,         "launch", kSource + "/configs/thesis/pass.yaml",
+        "--episodes",           "100000", "--domain",
+        std::to_string(domain), "--out",  dir.string(),
+        "--no-progress"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    auto launch = std::make_unique<Child>(argv);
+    EXPECT_TRUE(wait_for([&] { return lines_in(dir / "logs" / "world.out") >= 3; }))
+        << launch->err();
+    const std::string r1 = "robot R1 --domain " + std::to_string(domain) + " ";
+    EXPECT_EQ(testing::run_process({"/usr/bin/pkill", "-STOP", "-f", r1}).exit_code, 0);
+    std::this_thread::sleep_for(3s);
+    EXPECT_EQ(testing::run_process({"/usr/bin/pkill", "-CONT", "-f", r1}).exit_code, 0);
+    return launch;
+  };
+  {
+    const auto launch = freeze_r1({}, out / "default");
+    EXPECT_EQ(launch->wait(60s), 4) << launch->err();
+    EXPECT_NE(slurp(out / "default" / "logs" / "world.log").find("R1 lost"), std::string::npos)
+        << slurp(out / "default" / "logs" / "world.log");
+  }
+  const auto launch = freeze_r1({"--liveness-bound", "5000"}, out / "bound");
+  const std::size_t after = lines_in(out / "bound" / "logs" / "world.out");
+  ASSERT_TRUE(wait_for([&] {
+    return lines_in(out / "bound" / "logs" / "world.out") >= after + 20;
+  })) << launch->err();
+  launch->signal(SIGINT);
+  EXPECT_EQ(launch->wait(30s), 130) << launch->err();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  EXPECT_EQ(slurp(out / "bound" / "logs" / "world.log").find("lost"), std::string::npos)
+      << slurp(out / "bound" / "logs" / "world.log");
+  EXPECT_EQ(read_json(out / "bound" / "config.json")["liveness_bound_ms"], 5000);
+}
+
 // A partition cuts R1-R2 in every episode: cut from the start, no pass ever arrives and every
 // message is dropped for it (said in R2's trace, which still replays); cut only after the
 // episodes end, the run is the one without it. No prediction: the analysis has no model of it.

@@ -84,6 +84,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "takes too long); the results and the report then have nothing to compare with")
       ->excludes("--identified");
   sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+  sub->add_option("--liveness-bound", o->liveness_ms,
+                  "Milliseconds of silence after which the world declares a robot lost and the "
+                  "run ends; a robot frozen for less (a stalled computer) rejoins")
+      ->capture_default_str();
   sub->add_option("--discovery-server", o->discovery_server,
                   "Every process discovers through these Fast DDS discovery servers, ADDRESS:PORT "
                   "(several: A:P;B:Q), e.g. one started with 'fastdds discovery -i 0 -l 127.0.0.1 "

@@ -325,6 +325,7 @@ json launch_identity(const LaunchOptions& o) {
       {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
       {"version", TASKNET_VERSION}};
   if (!o.partitions.empty()) identity["partitions"] = o.partitions;
+  if (o.liveness_ms != 1000) identity["liveness_bound_ms"] = o.liveness_ms;
   return identity;
 }
 
@@ -583,6 +584,9 @@ void check_launch_options(const LaunchOptions& o) {
     throw InputError({"--stall-time", 0}, "must be > 0 simulated seconds");
   if (!(o.max_time > 0) || !std::isfinite(o.max_time))
     throw InputError({"--max-time", 0}, "must be > 0 simulated seconds");
+  if (o.liveness_ms < 100 || o.liveness_ms > 600000)
+    throw InputError({"--liveness-bound", 0},
+                     "must be in 100..600000 milliseconds, not " + std::to_string(o.liveness_ms));
   if (o.restart != "none" && o.restart != "restart")
     throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
   check_mode(o.mode);
@@ -685,6 +689,7 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
           {"transport", o.transport},
           {"discovery_server", o.discovery_server},
           {"partitions", o.partitions},
+          {"liveness_bound_ms", o.liveness_ms},
           {"security", !o.security.empty()},
           {"identified", o.identified},
           {"identity", launch_identity(o)}};
@@ -739,6 +744,8 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
                                 o.mode,
                                 "--max-time",
                                 std::to_string(o.max_time),
+                                "--liveness-bound",
+                                std::to_string(o.liveness_ms),
                                 "--trace",
                                 (place.dir / "traces" / "world.jsonl").string(),
                                 "--quiet"};

@@ -38,6 +38,7 @@ struct LaunchOptions {
   // the data collection experiment.
   std::optional<double> stall_time;
   std::string restart = "none";  // none | restart
+  int liveness_ms = 1000;        // silence after which the world declares a robot lost
   bool progress = true;
   bool collect = false;    // robots run the data collection experiment (§7.1), no prediction
   bool force = false;      // run although the field cannot compute a predicate the plan reads
