@@ -567,6 +567,12 @@ TEST(Scenario, ExpandWritesTheComposedNetAndCountsStates) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("markings 3511 (351 tangible, 3160 vanishing)"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("wrote " + out), std::string::npos);
+  // Every model instance is listed, not only the tasks.
+  for (const char* line :
+       {"\ntask        R1Get_Ball                   robot R1    priority -3, 2 active markings\n",
+        "\naction      R1CatchBall#2                robot R1 (model R1CatchBall)\n",
+        "\nenvironment BallReset                    robot -\n"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << r.out;
   // The written net is an ordinary TaskNet net with the same state space.
   const auto again = tasknet({"statespace", out, "--gspn", "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.err;

@@ -857,10 +857,27 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
                 r.graph.size(), r.graph.tangible_count(), r.graph.vanishing_count(),
                 static_cast<unsigned long long>(r.graph.edge_count()), r.seconds);
   }
-  for (const auto& i : sn.expanded.instances)
-    if (i.kind == ModelKind::kTask)
-      std::printf("task %-28s robot %-4s priority %3d, %zu active markings\n", i.name.c_str(),
-                  i.robot.empty() ? "-" : i.robot.c_str(), i.priority, i.active_markings);
+  // Every model instance: the tasks with their layer's priority and active markings, then the
+  // actions, environment and joint models (an instance named after a second place of its
+  // model, R1Get_Ball#2, says which model it is).
+  for (const ModelKind kind :
+       {ModelKind::kTask, ModelKind::kAction, ModelKind::kEnvironment, ModelKind::kJoint}) {
+    for (const auto& i : sn.expanded.instances) {
+      if (i.kind != kind) continue;
+      std::string line = std::string(to_string(kind));
+      line.resize(12, ' ');
+      line += i.name;
+      line.resize(std::max<std::size_t>(line.size() + 1, 41), ' ');
+      line += "robot " + (i.robot.empty() ? std::string("-") : i.robot);
+      if (kind == ModelKind::kTask) {
+        line.resize(std::max<std::size_t>(line.size(), 52), ' ');
+        line += " priority " + std::to_string(i.priority) + ", " +
+                std::to_string(i.active_markings) + " active markings";
+      }
+      if (i.model != i.name) line += " (model " + i.model + ")";
+      std::printf("%s\n", line.c_str());
+    }
+  }
   return kOk;
 }
 
