@@ -297,14 +297,18 @@ TEST(Launch, TheSoccerTeamPlaysOnTheFieldWithOmnidirectionalCameras) {
   }
 }
 
+// DIR/sweep.yaml: a PASS sweep (until pass_success) over `losses`, with `settings` (YAML lines).
+void write_pass_sweep(const fs::path& dir, const std::string& settings, const std::string& losses) {
+  std::ofstream(dir / "sweep.yaml")
+      << "format: tasknet-experiment/1\nscenario: " << kSource << "/configs/thesis/pass.yaml\n"
+      << settings << "until: pass_success\nsweep:\n  loss: [" << losses << "]\n";
+}
+
 // --jobs 2 runs two teams at once, on domains 148 and 149: every episode and message count is
 // the one of the same sweep run one point at a time (a team that heard the other would differ).
 TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
   const fs::path dir = fresh_dir("jobs");
-  std::ofstream(dir / "sweep.yaml")
-      << "format: tasknet-experiment/1\nscenario: " << kSource
-      << "/configs/thesis/pass.yaml\nepisodes: 30\nseed: 4\ndomain: 148\nuntil: pass_success\n"
-         "sweep:\n  loss: [0, 0.3, 0.5, 0.7]\n";
+  write_pass_sweep(dir, "episodes: 30\nseed: 4\ndomain: 148\n", "0, 0.3, 0.5, 0.7");
   const auto zero = testing::run_process(
       {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--jobs", "0"});
   EXPECT_EQ(zero.exit_code, 1);
@@ -334,10 +338,7 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
 
 TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path dir = fresh_dir("resume");
-  std::ofstream(dir / "sweep.yaml")
-      << "format: tasknet-experiment/1\nscenario: " << kSource
-      << "/configs/thesis/pass.yaml\nepisodes: 40\nuntil: pass_success\n"
-         "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
+  write_pass_sweep(dir, "episodes: 40\n", "0.2, 0.4, 0.6");
   const fs::path out = dir / "out";
   {
     Child first({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(),
@@ -364,10 +365,7 @@ TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   for (const json& p : results["points"]) EXPECT_TRUE(p["complete"].get<bool>()) << p["label"];
   // An edited sweep does not relabel old data: a point whose configuration changed runs again,
   // and a point whose results cannot be read runs again instead of crashing the resume.
-  std::ofstream(dir / "sweep.yaml")
-      << "format: tasknet-experiment/1\nscenario: " << kSource
-      << "/configs/thesis/pass.yaml\nepisodes: 40\nseed: 9\nuntil: pass_success\n"
-         "sweep:\n  loss: [0.2, 0.4, 0.6]\n";
+  write_pass_sweep(dir, "episodes: 40\nseed: 9\n", "0.2, 0.4, 0.6");
   std::ofstream(out / "point-2" / "results.json") << "{}";
   const auto edited =
       testing::run_process({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out",
