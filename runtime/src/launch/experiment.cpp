@@ -279,10 +279,6 @@ void write_sweep_results(const ExperimentOptions& options, const Experiment& x,
   analysis::write_file_atomically((fs::path(x.out) / "results.csv").string(), csv.str());
 }
 
-}  // namespace
-
-namespace {
-
 // One point of a sweep as it ends: its entry of results.json (null: it never ran).
 struct PointOutcome {
   json point;
