@@ -150,7 +150,8 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::ExistingFile);
   sub->add_option("-j,--jobs", o->jobs,
                   "Points run at once, each team on its own DDS domain (a fixed 'domain: D' gives "
-                  "the jobs D, D+1, ...); the results are those of one at a time")
+                  "the jobs D, D+1, ...); in lockstep mode (the default) the episodes are those "
+                  "of one point at a time")
       ->capture_default_str();
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
