@@ -179,6 +179,10 @@ class CallbackReaderListener : public dds::DataReaderListener {
 dds::DomainParticipantQos participant_qos(const ParticipantConfig& config) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(config.name.empty() ? "tasknet" : config.name);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(config.lease_ms / 1000.0);
+  discovery.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(config.lease_ms / 4000.0);
   apply_transport(qos, config);
   apply_security(qos, config.security);
   return qos;

@@ -52,13 +52,19 @@ LivenessMonitor::~LivenessMonitor() {
 
 void LivenessMonitor::expect(const std::string& robot) {
   std::lock_guard<std::mutex> lock(mutex_);
-  robots_.try_emplace(robot, State{Clock::now(), true, false});
+  robots_.try_emplace(robot, State{Clock::now(), true, false, 0});
 }
 
 bool LivenessMonitor::heard(const std::string& robot) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = robots_.find(robot);
   return it != robots_.end() && it->second.heard;
+}
+
+int LivenessMonitor::restarts(const std::string& robot) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = robots_.find(robot);
+  return it == robots_.end() ? 0 : it->second.restarts;
 }
 
 bool LivenessMonitor::alive(const std::string& robot) const {
@@ -88,13 +94,20 @@ void LivenessMonitor::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       // The topic a heartbeat came on says whose it is (a robot speaks only on its own topic).
       for (const auto& [robot, h] : readers_->take()) {
-        auto [it, inserted] = robots_.try_emplace(robot, State{now, true, true});
-        it->second.last = now;
-        it->second.heard = true;
-        if (!it->second.alive || inserted) {
-          if (!it->second.alive) changes.emplace_back(robot, true);
-          it->second.alive = true;
+        auto [it, inserted] = robots_.try_emplace(robot, State{now, true, true, h.pid()});
+        State& s = it->second;
+        // Another process speaks for the robot: the one that was has died, even if it was
+        // restarted faster than the bound could tell.
+        if (s.heard && s.alive && h.pid() != s.pid) {
+          changes.emplace_back(robot, false);
+          s.alive = false;
+          ++s.restarts;
         }
+        s.last = now;
+        s.heard = true;
+        s.pid = h.pid();
+        if (!s.alive) changes.emplace_back(robot, true);
+        s.alive = true;
       }
       for (auto& [robot, s] : robots_) {
         if (s.alive && now - s.last > silence) {

@@ -67,6 +67,10 @@ ParticipantConfig make_participant_config(const ParticipantOptions& o, const std
   c.transport.loopback_only = !o.any_interface;
   if (!o.discovery_server.empty()) check_discovery_server(o.discovery_server, o.any_interface);
   c.transport.discovery_server = o.discovery_server;
+  if (o.lease_ms < 1000 || o.lease_ms > 3600000)
+    throw InputError({"--lease-duration", 0},
+                     std::to_string(o.lease_ms) + "; expected 1000..3600000 milliseconds");
+  c.lease_ms = o.lease_ms;
   if (!o.security_dir.empty()) {
     const std::string d = o.security_dir + "/";
     c.security.enabled = true;

@@ -74,6 +74,10 @@ struct ParticipantConfig {
   std::string name;           // the participant's name (robot tag, "world", "launcher")
   TransportConfig transport;
   SecurityConfig security;
+  // A remote participant not heard for this long is dropped with its readers and writers (Fast
+  // DDS's default is 20 s: a killed robot's readers would hold up every reliable writer that
+  // waits for acknowledgements that long). Announcements go out every quarter of it.
+  int lease_ms = 3000;
 };
 
 class Participant;

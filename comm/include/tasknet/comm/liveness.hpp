@@ -3,10 +3,12 @@
 // can look alive for about 20 s with two or more remote peers, upstream issue #4373): every
 // process publishes a heartbeat every `period`; a monitor reports a robot as lost within `bound`
 // of its last heartbeat (it waits 70 % of the bound, checking every bound/50), and as back when it
-// is heard again. The period must be well below the bound (default 100 ms for 1 s).
+// is heard again. A heartbeat from another process (a robot restarted) reports the robot lost and
+// back at once. The period must be well below the bound (default 100 ms for 1 s).
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -57,6 +59,8 @@ class LivenessMonitor {
   bool alive(const std::string& robot) const;
   // Whether a heartbeat of the robot has ever been received.
   bool heard(const std::string& robot) const;
+  // How often the robot's heartbeat came from a new process.
+  int restarts(const std::string& robot) const;
   std::map<std::string, Clock::time_point> last_heard() const;
 
  private:
@@ -69,6 +73,8 @@ class LivenessMonitor {
     Clock::time_point last;
     bool alive = true;
     bool heard = false;
+    std::uint32_t pid = 0;  // of the process last heard
+    int restarts = 0;
   };
   std::map<std::string, State> robots_;
   std::atomic<bool> stop_{false};

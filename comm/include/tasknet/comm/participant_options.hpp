@@ -19,6 +19,7 @@ struct ParticipantOptions {
   bool any_interface = false;
   std::string security_dir;
   std::string discovery_server;  // ADDRESS:PORT[;ADDRESS:PORT…] of Fast DDS discovery servers
+  int lease_ms = 3000;           // ParticipantConfig::lease_ms
 };
 
 // Checks a --discovery-server value (ADDRESS:PORT, several separated by ';'); a server off this
@@ -57,6 +58,10 @@ void add_participant_options(App* app, ParticipantOptions& o, bool with_team = t
                   "Discover through Fast DDS discovery servers, ADDRESS:PORT (several: A:P;B:Q, "
                   "the position is the server id), e.g. one started with 'fastdds discovery -i 0 "
                   "-l 127.0.0.1 -p 11811'; no multicast needed");
+  app->add_option("--lease-duration", o.lease_ms,
+                  "Milliseconds after which a silent participant (a killed process) is dropped "
+                  "by the others, 1000..3600000; announcements every quarter of it")
+      ->capture_default_str();
   app->add_option(
       "--security", o.security_dir,
       "Directory made by scripts/make-certs: enables DDS Security with this process's identity");
