@@ -56,6 +56,7 @@ struct SimOptions {
   double ack_timeout = 30;
   double start_timeout = 30;
   int liveness_ms = 1000;
+  double rejoin_timeout = 0;  // > 0: a lost robot aborts the episode, the team may come back
   bool keep_robots = false;
   bool quiet = false;
   std::string field;       // ODE: field file
@@ -176,6 +177,13 @@ class WorldProcess {
     for (std::uint32_t episode = 1; episode <= static_cast<std::uint32_t>(o_.episodes); ++episode) {
       const std::string end = run_episode(episode, interrupted);
       if (end == "signal") return finish(kInterrupted, "signal");
+      if (end == "lost" && o_.rejoin_timeout > 0) {
+        abort_episode();
+        ++outcome_counts["aborted"];
+        if (const std::string w = wait_for_team(interrupted); !w.empty())
+          return finish(w == "signal" ? kInterrupted : kRunFailed, w);
+        continue;
+      }
       if (end == "lost" || end == "timeout-ack") return finish(kRunFailed, end);
       ++outcome_counts[end];
     }
@@ -196,6 +204,53 @@ class WorldProcess {
           m.expression->evaluate(world_->marking().data()) != 0)
         shares_[i] += dt;
     }
+  }
+
+  // The episode in flight ends without an outcome: an episode line that says so (the launcher
+  // counts it apart), and the end sent to the robots still there.
+  void abort_episode() {
+    std::string robot;
+    {
+      std::lock_guard<std::mutex> lock(lost_mutex_);
+      robot = lost_robot_;
+    }
+    const std::string reason = robot + " lost";
+    const json line = {{"episode", episode_},
+                       {"end", "aborted"},
+                       {"reason", reason},
+                       {"time", last_time_},
+                       {"ticks", tick_}};
+    if (std::printf("%s\n", line.dump().c_str()) < 0 || std::fflush(stdout) != 0)
+      throw std::runtime_error(std::string("cannot write the episode line: ") +
+                               std::strerror(errno));
+    trace_.write(last_time_, "episode", episode_, tick_,
+                 {{"action", "end"}, {"detail", "aborted: " + reason}});
+    send_control(1, last_time_, "aborted: " + reason);
+  }
+
+  // After an abort: waits until every robot is heard again (restarted, or back from a freeze)
+  // and its status topic matched. Empty when the team is whole; else why the run ends.
+  std::string wait_for_team(const std::atomic<bool>& interrupted) {
+    const auto deadline =
+        SteadyClock::now() + std::chrono::milliseconds(static_cast<int>(o_.rejoin_timeout * 1000));
+    for (;;) {
+      std::vector<std::string> away;
+      for (const std::string& r : robots_)
+        if (!liveness_.alive(r)) away.push_back(r);
+      if (away.empty() && status_.unmatched().empty() && commands_.unmatched().empty()) break;
+      if (interrupted.load()) return "signal";
+      if (SteadyClock::now() > deadline) {
+        std::string names;
+        for (const std::string& r : away) names += " " + r;
+        log_->error("world: the team did not come back within {} s; still away:{}",
+                    o_.rejoin_timeout, names.empty() ? " (their topics did not match)" : names);
+        return "lost";
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    lost_.store(false);
+    log_->info("world: the whole team is back; episode {} is next", episode_ + 1);
+    return {};
   }
 
   void lost_robot_set(const std::string& r) {
@@ -294,8 +349,18 @@ class WorldProcess {
       if (interrupted.load()) return "signal";
       if (lost_.load()) {
         std::lock_guard<std::mutex> lock(lost_mutex_);
-        log_->error("world: robot {} lost (no heartbeat for {} ms)", lost_robot_, o_.liveness_ms);
-        trace_.write(t, "liveness", episode_, tick_, {{"robot", lost_robot_}, {"alive", false}});
+        const bool restarted = liveness_.restarts(lost_robot_) > restarts_seen_[lost_robot_];
+        restarts_seen_[lost_robot_] = liveness_.restarts(lost_robot_);
+        const std::string why = restarted
+                                    ? "another process speaks for it: restarted"
+                                    : "no heartbeat for " + std::to_string(o_.liveness_ms) + " ms";
+        if (o_.rejoin_timeout > 0)
+          log_->warn("world: robot {} lost ({}); episode {} is aborted", lost_robot_, why,
+                     episode_);
+        else
+          log_->error("world: robot {} lost ({})", lost_robot_, why);
+        trace_.write(t, "liveness", episode_, tick_,
+                     {{"robot", lost_robot_}, {"alive", false}, {"restarted", restarted}});
         return "lost";
       }
       if (SteadyClock::now() > deadline) {
@@ -434,6 +499,7 @@ class WorldProcess {
   std::atomic<bool> lost_{false};
   std::mutex lost_mutex_;
   std::string lost_robot_;
+  std::map<std::string, int> restarts_seen_;  // per robot: restarts already reported
   comm::LivenessMonitor liveness_;
   std::map<std::string, RobotView> views_;
   std::optional<analysis::Expression> end_;
@@ -481,6 +547,11 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   app.add_option("--liveness-bound", o.liveness_ms,
                  "Milliseconds of silence after which a robot is lost")
       ->capture_default_str();
+  app.add_option("--rejoin-timeout", o.rejoin_timeout,
+                 "Seconds a lost robot has to come back (restarted or unfrozen): its episode is "
+                 "aborted and the run goes on; 0 ends the run when a robot is lost")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--keep-robots", o.keep_robots, "Do not tell the robots to stop at the end");
   app.add_option("--until,--end", o.end,
                  "A measure name or condition that ends an episode (overrides the scenario's "

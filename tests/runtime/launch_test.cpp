@@ -503,6 +503,72 @@ TEST(Launch, AFrozenRobotRejoinsWithinTheLivenessBound) {
   EXPECT_EQ(read_json(out / "bound" / "config.json")["liveness_bound_ms"], 5000);
 }
 
+// Under the restart policy robots killed mid-run are restarted, each loss aborts the episode in
+// flight, and the run finishes its episodes: finished + aborted = requested, the aborted ones in
+// no measure, every process's trace replays, the report shows them.
+TEST(Launch, KilledRobotsAbortTheirEpisodesAndTheRunGoesOn) {
+  const fs::path out = fresh_dir("kills");
+  const int domain = 156;
+  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
+                "300", "--seed", "4", "--restart", "restart", "--domain", std::to_string(domain),
+                "--no-progress", "--out", out.string()});
+  const fs::path world_out = out / "logs" / "world.out";
+  std::vector<std::string> killed;
+  for (int kill = 0; kill < 5; ++kill) {
+    // Each kill after ten more episodes: the team is whole again and an episode is in flight.
+    const std::size_t before = lines_in(world_out);
+    ASSERT_TRUE(wait_for([&] { return lines_in(world_out) >= before + 10; }, 60s)) << launch.err();
+    const std::string robot = kill % 2 == 0 ? "R1" : "R2";
+    const std::string pattern = "robot " + robot + " --domain " + std::to_string(domain) + " ";
+    ASSERT_EQ(testing::run_process({"/usr/bin/pkill", "-KILL", "-f", pattern}).exit_code, 0);
+    killed.push_back(robot + " lost");
+  }
+  ASSERT_EQ(launch.wait(120s), 0) << launch.err();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  EXPECT_NE(launch.out().find("aborted: 5 episodes (R1 lost 3, R2 lost 2), counted in no measure"),
+            std::string::npos)
+      << launch.out();
+  const json point = read_json(out / "results.json")["points"][0];
+  EXPECT_TRUE(point["complete"].get<bool>());
+  EXPECT_EQ(point["episodes_aborted"], 5);
+  EXPECT_EQ(point["episodes"].get<int>() + point["episodes_aborted"].get<int>(), 300);
+  EXPECT_EQ(point["measures"]["pass_success"]["n"], point["episodes"]);
+  std::vector<std::string> reasons;
+  for (const json& a : point["aborted"]) reasons.push_back(a["reason"]);
+  EXPECT_EQ(reasons, killed);
+  EXPECT_EQ(lines_in(out / "episodes.csv"), point["episodes"].get<std::size_t>() + 1);
+  EXPECT_TRUE(fs::exists(out / "traces" / "R1.restart-3.jsonl"));
+  EXPECT_TRUE(fs::exists(out / "traces" / "R2.restart-2.jsonl"));
+  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()}, 60s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_NE(check.out.find("R1.jsonl: valid but incomplete"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("R1.restart-3.jsonl: ok"), std::string::npos) << check.out;
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s).exit_code, 0);
+  EXPECT_NE(slurp(out / "report.html").find("<td>5 (R1 lost 3, R2 lost 2)</td>"),
+            std::string::npos);
+}
+
+// The world cannot be restarted: killed, the launch stops its robots and says what happened.
+TEST(Launch, AKilledWorldStopsTheRunAndSaysSo) {
+  const fs::path out = fresh_dir("world_killed");
+  const int domain = 157;
+  Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
+                "100000", "--restart", "restart", "--domain", std::to_string(domain),
+                "--no-progress", "--out", out.string()});
+  ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 3; })) << launch.err();
+  const std::string world = "tasknet-sim .*--domain " + std::to_string(domain) + " ";
+  ASSERT_EQ(testing::run_process({"/usr/bin/pkill", "-KILL", "-f", world}).exit_code, 0);
+  EXPECT_EQ(launch.wait(30s), 4) << launch.err();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  EXPECT_NE(launch.err().find("tasknet launch: the world was killed by signal 9 (SIGKILL); the "
+                              "robots were stopped, the episodes it finished are kept"),
+            std::string::npos)
+      << launch.err();
+  const json point = read_json(out / "results.json")["points"][0];
+  EXPECT_FALSE(point["complete"].get<bool>());
+  EXPECT_GE(point["episodes"].get<int>(), 3);
+}
+
 // A partition cuts R1-R2 in every episode: cut from the start, no pass ever arrives and every
 // message is dropped for it (said in R2's trace, which still replays); cut only after the
 // episodes end, the run is the one without it. No prediction: the analysis has no model of it.

@@ -36,6 +36,14 @@ void print_launch_summary(const LaunchReport& r, const std::string& out) {
     verdict("identified", "identified_prediction", "identified_inside");
     std::printf("\n");
   }
+  if (const int aborted = r.point.value("episodes_aborted", 0); aborted > 0) {
+    std::string reasons;
+    const nlohmann::json why_aborted = r.point.value("aborted_reasons", nlohmann::json::object());
+    for (const auto& [why, n] : why_aborted.items())
+      reasons += (reasons.empty() ? "" : ", ") + why + " " + n.dump();
+    std::printf("aborted: %d episode%s (%s), counted in no measure\n", aborted,
+                aborted == 1 ? "" : "s", reasons.c_str());
+  }
   std::printf("results: %s/results.json\n", out.c_str());
   if (!r.message.empty()) std::fprintf(stderr, "tasknet launch: %s\n", r.message.c_str());
 }
@@ -106,7 +114,9 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")
       ->capture_default_str();
   sub->add_option("--restart", o->restart,
-                  "What to do with a robot that dies: none (stop) or restart")
+                  "What to do with a robot that dies: none (the run stops) or restart (its "
+                  "episode is aborted, counted apart, and the run goes on once it is back, "
+                  "within 30 s)")
       ->capture_default_str();
   auto stall = std::make_shared<double>(0);
   auto* stall_option =

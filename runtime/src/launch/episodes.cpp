@@ -18,6 +18,31 @@ std::vector<nlohmann::json> read_json_lines(const std::string& file) {
   return out;
 }
 
+bool is_aborted(const nlohmann::json& episode) {
+  return episode.value("end", "") == "aborted";
+}
+
+std::vector<nlohmann::json> finished_episodes(const std::filesystem::path& world_out) {
+  std::vector<nlohmann::json> out;
+  for (nlohmann::json& e : read_json_lines(world_out.string()))
+    if (!is_aborted(e)) out.push_back(std::move(e));
+  return out;
+}
+
+std::vector<std::filesystem::path> robot_trace_files(const std::filesystem::path& traces,
+                                                     const std::string& robot) {
+  std::vector<std::filesystem::path> files;
+  if (std::filesystem::exists(traces / (robot + ".jsonl")))
+    files.push_back(traces / (robot + ".jsonl"));
+  // Restarts are numbered from 1 without gaps: the launcher names them as it starts them.
+  for (int k = 1;; ++k) {
+    const auto file = traces / (robot + ".restart-" + std::to_string(k) + ".jsonl");
+    if (!std::filesystem::exists(file)) break;
+    files.push_back(file);
+  }
+  return files;
+}
+
 std::vector<double> measured_curve(const std::vector<nlohmann::json>& episodes,
                                    const std::vector<double>& times) {
   std::vector<double> ends;

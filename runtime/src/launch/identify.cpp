@@ -268,8 +268,7 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   const int steps = std::max(100, static_cast<int>(std::ceil(fresh.max_time / 0.1)));
   std::vector<double> times;
   for (int i = 0; i <= steps; ++i) times.push_back(fresh.max_time * i / steps);
-  const std::vector<json> episodes =
-      read_json_lines((fs::path(fresh.out) / "logs" / "world.out").string());
+  const std::vector<json> episodes = finished_episodes(fs::path(fresh.out) / "logs" / "world.out");
   const std::vector<double> measured = measured_curve(episodes, times);
   LaunchOptions model = fresh;
   const json handwritten = predict(model, times);
@@ -452,7 +451,7 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
                   {"parameters", run.config.value("parameters", json::object())},
                   {"messages", check_channel(run, run_scenario)}};
     r.channel.push_back(check);
-    for (const json& line : read_json_lines((run.dir / "logs" / "world.out").string())) {
+    for (const json& line : finished_episodes(run.dir / "logs" / "world.out")) {
       ++r.episodes;
       r.stalled += line.value("end", "") == "stalled";
     }

@@ -1,5 +1,6 @@
 // tasknet launch: one point (see tasknet/runtime/launch.hpp).
 #include <signal.h>
+#include <string.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -50,6 +51,8 @@ std::pair<double, double> wilson_interval(std::uint64_t k, std::uint64_t n, doub
 namespace {
 
 constexpr double kZ95 = 1.959963984540054;
+constexpr int kMaxRestarts = 10;       // robot restarts per launch (restart policy)
+constexpr double kRejoinSeconds = 30;  // a lost robot's time to come back (restart policy)
 
 struct DelayLaw {
   std::string law = "none";
@@ -540,23 +543,29 @@ std::pair<json, json> robot_counts(const fs::path& dir, const std::vector<std::s
   json action_time = json::object(), from_events = json::array();
   double total_time = 0;
   for (const json& e : episodes) total_time += e.value("time", 0.0);
+  std::map<std::string, double> seconds_per_action;
   for (const std::string& r : robots) {
-    const std::vector<json> trace = read_json_lines(dir / "traces" / (r + ".jsonl"));
-    bool stopped = false;
-    for (const json& line : trace) {
-      if (line.value("ev", "") != "stop") continue;
-      stopped = true;
-      const json links = line.value("links", json::object()),
-                 times_per_action = line.value("action_time", json::object());
-      for (const auto& [link, c] : links.items()) add_counts(messages, c);
-      for (const auto& [place, secs] : times_per_action.items())
-        action_time[place] = total_time > 0 ? secs.get<double>() / total_time : 0.0;
-    }
-    if (!stopped) {
-      add_counts(messages, counts_from_events(trace));
-      from_events.push_back(r);
+    // A restarted robot has one trace per process; a killed process's has no stop line.
+    for (const fs::path& file : robot_trace_files(dir / "traces", r)) {
+      const std::vector<json> trace = read_json_lines(file.string());
+      bool stopped = false;
+      for (const json& line : trace) {
+        if (line.value("ev", "") != "stop") continue;
+        stopped = true;
+        const json links = line.value("links", json::object()),
+                   times_per_action = line.value("action_time", json::object());
+        for (const auto& [link, c] : links.items()) add_counts(messages, c);
+        for (const auto& [place, secs] : times_per_action.items())
+          seconds_per_action[place] += secs.get<double>();
+      }
+      if (!stopped) {
+        add_counts(messages, counts_from_events(trace));
+        from_events.push_back(file.stem().string());  // R2, R2.restart-1, …
+      }
     }
   }
+  for (const auto& [place, secs] : seconds_per_action)
+    action_time[place] = total_time > 0 ? secs / total_time : 0.0;
   if (!from_events.empty()) messages["counted_from_trace_events"] = from_events;
   return {messages, action_time};
 }
@@ -658,6 +667,26 @@ struct TeamPlace {
   std::vector<std::string> dds_args;  // --transport, --security for every process
 };
 
+// The team's transport. Under the restart policy UDP only: a process killed by a signal can
+// leave its shared-memory port broken for the process that takes its place (matched, but no data
+// arrives; Fast DDS issue #5053).
+std::string team_transport(const LaunchOptions& o, const TeamPlace&) {
+  return o.restart == "restart" && o.transport == "default" ? "udp" : o.transport;
+}
+
+// The DDS options every process of the team gets.
+std::vector<std::string> team_dds_arguments(const LaunchOptions& o, const TeamPlace& place) {
+  std::vector<std::string> a;
+  if (const std::string transport = team_transport(o, place); transport != "default")
+    a.insert(a.end(), {"--transport", transport});
+  // A frozen robot must outlive its liveness bound in DDS too: dropped and matched again, it
+  // would lose the messages sent to it meanwhile.
+  a.insert(a.end(), {"--lease-duration", std::to_string(std::max(3000, 2 * o.liveness_ms))});
+  if (!o.discovery_server.empty()) a.insert(a.end(), {"--discovery-server", o.discovery_server});
+  if (!o.security.empty()) a.insert(a.end(), {"--security", fs::absolute(o.security).string()});
+  return a;
+}
+
 // The point's parameters as the results name them: the overrides, and the delay law.
 json point_parameters(const LaunchOptions& o, const LaunchInputs& in) {
   json parameters = json::object();
@@ -671,32 +700,45 @@ json point_parameters(const LaunchOptions& o, const LaunchInputs& in) {
 
 json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPlace& place,
                    const json& parameters) {
-  return {{"scenario", fs::absolute(o.scenario).string()},
-          {"name", in.scenario.name},
-          {"world", o.world},
-          {"field", o.field},
-          {"episodes", o.episodes},
-          {"seed", o.seed},
-          {"domain", place.domain},
-          {"team", place.team_id},
-          {"mode", o.mode},
-          {"max_time", o.max_time},
-          {"until", o.until},
-          {"sets", in.sets},
-          {"parameters", parameters},
-          {"robots", in.robots},
-          {"restart", o.restart},
-          {"transport", o.transport},
-          {"discovery_server", o.discovery_server},
-          {"partitions", o.partitions},
-          {"liveness_bound_ms", o.liveness_ms},
-          {"security", !o.security.empty()},
-          {"identified", o.identified},
-          {"identity", launch_identity(o)}};
+  json config = {{"scenario", fs::absolute(o.scenario).string()},
+                 {"name", in.scenario.name},
+                 {"world", o.world},
+                 {"field", o.field},
+                 {"episodes", o.episodes},
+                 {"seed", o.seed},
+                 {"domain", place.domain},
+                 {"team", place.team_id},
+                 {"mode", o.mode},
+                 {"max_time", o.max_time},
+                 {"until", o.until},
+                 {"sets", in.sets},
+                 {"parameters", parameters},
+                 {"robots", in.robots},
+                 {"restart", o.restart},
+                 {"transport", team_transport(o, place)},
+                 {"discovery_server", o.discovery_server},
+                 {"partitions", o.partitions},
+                 {"liveness_bound_ms", o.liveness_ms},
+                 {"security", !o.security.empty()},
+                 {"identified", o.identified},
+                 {"identity", launch_identity(o)}};
+  return config;
+}
+
+// A robot's K-th restart writes its own trace, and draws from its own seed: the first process's
+// trace stays whole for `tasknet trace check`, and the new process does not repeat the random
+// choices of the episodes already run.
+std::string robot_trace_name(const std::string& robot, int restart) {
+  return restart == 0 ? robot + ".jsonl" : robot + ".restart-" + std::to_string(restart) + ".jsonl";
+}
+
+std::uint64_t robot_seed(std::uint64_t seed, int restart) {
+  return seed + static_cast<std::uint64_t>(restart) * 0x9E3779B97F4A7C15ull;
 }
 
 std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInputs& in,
-                                         const TeamPlace& place, const std::string& robot) {
+                                         const TeamPlace& place, const std::string& robot,
+                                         int restart) {
   std::vector<std::string> a = {in.robot_bin,
                                 "--scenario",
                                 o.scenario,
@@ -707,9 +749,9 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
                                 "--team",
                                 place.team_id,
                                 "--seed",
-                                std::to_string(o.seed),
+                                std::to_string(robot_seed(o.seed, restart)),
                                 "--trace",
-                                (place.dir / "traces" / (robot + ".jsonl")).string(),
+                                (place.dir / "traces" / robot_trace_name(robot, restart)).string(),
                                 "--quiet"};
   if (o.collect) a.push_back("--collect");
   for (const std::string& s : place.dds_args) a.push_back(s);
@@ -753,6 +795,9 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
   for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
   if (!in.until.empty()) a.insert(a.end(), {"--end", in.until});
   if (!o.field.empty()) a.insert(a.end(), {"--field", o.field});
+  // Under the restart policy a lost robot aborts its episode instead of ending the run.
+  if (o.restart == "restart")
+    a.insert(a.end(), {"--rejoin-timeout", std::to_string(kRejoinSeconds)});
   if (o.world == "ode" && (o.stall_time || !o.collect))
     a.insert(a.end(), {"--stall-time", std::to_string(o.stall_time.value_or(o.max_time))});
   return a;
@@ -760,11 +805,12 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
 
 std::unique_ptr<TeamProcess> start_robot(const LaunchOptions& o, const LaunchInputs& in,
                                          const TeamPlace& place, const std::string& robot,
-                                         bool restarted) {
+                                         int restart) {
   const fs::path logs = place.dir / "logs";
-  return std::make_unique<TeamProcess>(
-      robot, robot_arguments(o, in, place, robot), (logs / (robot + ".out")).string(),
-      (logs / (robot + (restarted ? ".restarted.log" : ".log"))).string(), place.domain_lock);
+  const std::string stem = restart == 0 ? robot : robot + ".restart-" + std::to_string(restart);
+  return std::make_unique<TeamProcess>(robot, robot_arguments(o, in, place, robot, restart),
+                                       (logs / (stem + ".out")).string(),
+                                       (logs / (stem + ".log")).string(), place.domain_lock);
 }
 
 // One row per episode: its end, its time and each probability measure's outcome.
@@ -798,10 +844,13 @@ class PointResults {
         start_(SteadyClock::now()) {}
 
   json write(const std::string& failure) const {
-    const std::vector<json> episodes = read_json_lines(world_out());
+    // An aborted episode (a robot lost in it) has no outcome: it is listed, never counted.
+    std::vector<json> episodes, aborted;
+    for (json& e : read_json_lines(world_out()))
+      (is_aborted(e) ? aborted : episodes).push_back(std::move(e));
     analysis::write_file_atomically((place_.dir / "episodes.csv").string(),
                                     episodes_csv(in_.net, episodes));
-    const json point = point_of(episodes, failure);
+    const json point = point_of(episodes, aborted, failure);
     const json results = {{"format", "tasknet-results/1"},
                           {"scenario", config_["scenario"]},
                           {"name", in_.scenario.name},
@@ -823,7 +872,8 @@ class PointResults {
   }
 
  private:
-  json point_of(const std::vector<json>& episodes, const std::string& failure) const {
+  json point_of(const std::vector<json>& episodes, const std::vector<json>& aborted,
+                const std::string& failure) const {
     std::map<std::string, int> ends;
     for (const json& e : episodes) ++ends[e.value("end", "?")];
     const Predictions& predicted = in_.predicted;
@@ -831,11 +881,23 @@ class PointResults {
         in_.until.empty() ? json::object() : curve_of(in_.until, in_.grid, episodes, predicted);
     const auto [messages, action_time] = robot_counts(place_.dir, in_.robots, episodes);
     const json& prediction = predicted.handwritten;
-    const bool complete = failure.empty() && static_cast<int>(episodes.size()) == o_.episodes;
+    const bool complete =
+        failure.empty() && static_cast<int>(episodes.size() + aborted.size()) == o_.episodes;
+    json aborted_list = json::array();
+    std::map<std::string, int> aborted_reasons;
+    for (const json& e : aborted) {
+      aborted_list.push_back({{"episode", e.value("episode", 0)},
+                              {"reason", e.value("reason", "")},
+                              {"time", e.value("time", 0.0)}});
+      ++aborted_reasons[e.value("reason", "")];
+    }
     json point = {{"parameters", parameters_},
                   {"world", o_.world},
                   {"episodes_requested", o_.episodes},
                   {"episodes", episodes.size()},
+                  {"episodes_aborted", aborted.size()},
+                  {"aborted_reasons", aborted_reasons},
+                  {"aborted", aborted_list},
                   {"complete", complete},
                   {"seed", o_.seed},
                   {"measures", measure_point(in_.net, episodes, predicted)},
@@ -868,16 +930,21 @@ class LaunchProgress {
  public:
   LaunchProgress(const LaunchInputs& in, const TeamPlace& place, int episodes,
                  const PointResults& results)
-      : in_(in), episodes_(episodes), results_(results), world_(results.world_out()) {
-    for (const std::string& r : in.robots)
-      robot_traces_.emplace_back(place.dir / "traces" / (r + ".jsonl"));
-  }
+      : in_(in),
+        traces_(place.dir / "traces"),
+        episodes_(episodes),
+        results_(results),
+        world_(results.world_out()) {}
 
   void show() {
     const auto& measures = in_.net.measures;
     for (const std::string& line : world_.lines()) {
       try {
         const json e = json::parse(line);
+        if (is_aborted(e)) {
+          ++aborted_;
+          continue;
+        }
         ++shown_;
         if (!measures.empty() && e.contains("measures"))
           outcomes_ += e["measures"].value(measures.front().name, false);
@@ -885,16 +952,22 @@ class LaunchProgress {
         // not an episode line
       }
     }
-    for (FileTail& t : robot_traces_)
-      for (const std::string& line : t.lines())
+    for (const std::string& r : in_.robots)  // a restarted robot's new trace joins in
+      for (const fs::path& file : robot_trace_files(traces_, r))
+        robot_traces_.try_emplace(file.string(), file);
+    for (auto& [file, tail] : robot_traces_)
+      for (const std::string& line : tail.lines())
         dropped_ += line.find("\"kind\":\"dropped\"") != std::string::npos;
     std::string outcome;
     if (!measures.empty() && shown_ > 0)
       outcome = " · " + measures.front().name + " " + std::to_string(outcomes_) + "/" +
                 std::to_string(shown_);
-    std::fprintf(stderr, "%s%s: episode %zu/%d%s · %zu messages dropped · %.1f s%s",
-                 tty_ ? "\r" : "", in_.scenario.name.c_str(), shown_, episodes_, outcome.c_str(),
-                 dropped_, results_.seconds(), tty_ ? "   " : "\n");
+    const std::string aborted =
+        aborted_ ? " (" + std::to_string(aborted_) + " aborted)" : std::string();
+    std::fprintf(stderr, "%s%s: episode %zu/%d%s%s · %zu messages dropped · %.1f s%s",
+                 tty_ ? "\r" : "", in_.scenario.name.c_str(), shown_ + aborted_, episodes_,
+                 aborted.c_str(), outcome.c_str(), dropped_, results_.seconds(),
+                 tty_ ? "   " : "\n");
     std::fflush(stderr);
   }
 
@@ -902,11 +975,12 @@ class LaunchProgress {
 
  private:
   const LaunchInputs& in_;
+  fs::path traces_;
   int episodes_;
   const PointResults& results_;
   FileTail world_;
-  std::vector<FileTail> robot_traces_;
-  std::size_t shown_ = 0, outcomes_ = 0, dropped_ = 0;
+  std::map<std::string, FileTail> robot_traces_;
+  std::size_t shown_ = 0, aborted_ = 0, outcomes_ = 0, dropped_ = 0;
   bool tty_ = ::isatty(STDERR_FILENO) != 0;
 };
 
@@ -919,6 +993,7 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
   LaunchProgress progress(in, place, o.episodes, results);
   double last_line = -1e9, last_results = 0, results_every = 10;
   int restarts = 0;
+  std::map<std::string, int> restarts_of;
   std::string failure;
   while (world.running()) {
     if (interrupted.load()) {
@@ -936,11 +1011,11 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
           std::this_thread::sleep_for(std::chrono::milliseconds(10));
         if (!world.running()) break;
       }
-      if (o.restart == "restart" && restarts < 10) {
+      if (o.restart == "restart" && restarts < kMaxRestarts) {
         std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n",
                      r->name().c_str(), r->status());
-        r = start_robot(o, in, place, r->name(), true);
         ++restarts;
+        r = start_robot(o, in, place, r->name(), ++restarts_of[r->name()]);
         continue;
       }
       failure = r->name() + " exited with status " + std::to_string(r->status());
@@ -998,11 +1073,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   place.domain_lock = domain_lock.fd();
   place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
   place.dir = o.out;
-  if (o.transport != "default") place.dds_args = {"--transport", o.transport};
-  if (!o.discovery_server.empty())
-    place.dds_args.insert(place.dds_args.end(), {"--discovery-server", o.discovery_server});
-  if (!o.security.empty())
-    place.dds_args.insert(place.dds_args.end(), {"--security", fs::absolute(o.security).string()});
+  place.dds_args = team_dds_arguments(o, place);
   fs::create_directories(place.dir / "traces");
   fs::create_directories(place.dir / "logs");
   const json parameters = point_parameters(o, in);
@@ -1011,7 +1082,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
 
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<TeamProcess>> team;
-  for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, false));
+  for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, 0));
   const PointResults results(o, in, place, config, parameters);
   TeamProcess world("world", world_arguments(o, in, place), results.world_out().string(),
                     (place.dir / "logs" / "world.log").string(), place.domain_lock);
@@ -1020,8 +1091,16 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   std::string failure = supervise(o, in, place, world, team, results, interrupted, report.status);
   const int world_status = stop_team(world, team);
   if (failure.empty() && world_status != 0) {
-    failure = "the world exited with status " + std::to_string(world_status) + " (see " +
-              (place.dir / "logs" / "world.log").string() + ")";
+    // The world owns the episodes: without it the run cannot go on, whatever the restart policy.
+    const std::string log = (place.dir / "logs" / "world.log").string();
+    const bool killed = world_status > 128 && world_status < 128 + NSIG &&
+                        world_status != exit_status::kInterrupted;
+    failure =
+        killed
+            ? "the world was killed by signal " + std::to_string(world_status - 128) + " (SIG" +
+                  sigabbrev_np(world_status - 128) +
+                  "); the robots were stopped, the episodes it finished are kept (see " + log + ")"
+            : "the world exited with status " + std::to_string(world_status) + " (see " + log + ")";
     report.status = world_status == exit_status::kInterrupted ? exit_status::kInterrupted
                                                               : exit_status::kRunFailed;
   }

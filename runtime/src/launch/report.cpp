@@ -395,8 +395,10 @@ std::string run_tables(const json& results) {
       h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(a) << "</td><td>"
         << fmt(share.get<double>()) << "</td></tr>";
   h << "</table>";
-  h << "<h2>Episodes</h2><table><tr><th>point</th><th>episodes</th><th>how they ended</th><th>wall "
-       "time</th></tr>";
+  h << "<h2>Episodes</h2><p class='note'>An aborted episode lost a robot on the way (it died or "
+       "froze, and the run went on under the restart policy): it has no outcome and is counted in "
+       "no measure above.</p><table id='episodes'><tr><th>point</th><th>finished</th><th>how they "
+       "ended</th><th>aborted</th><th>wall time</th></tr>";
   for (const json& p : results["points"]) {
     std::string ends;
     for (const auto& [k, v] : object_at(p, "ends").items()) ends += k + " " + v.dump() + " ";
@@ -405,8 +407,14 @@ std::string run_tables(const json& results) {
     if (!p.value("complete", false))
       done +=
           " (did not finish" + (p.contains("failure") ? ": " + p.value("failure", "") : "") + ")";
+    std::string aborted = std::to_string(p.value("episodes_aborted", 0));
+    std::string reasons;
+    for (const auto& [why, n] : object_at(p, "aborted_reasons").items())
+      reasons += (reasons.empty() ? "" : ", ") + why + " " + n.dump();
+    if (!reasons.empty()) aborted += " (" + reasons + ")";
     h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(done) << "</td><td>" << esc(ends)
-      << "</td><td>" << fmt(p.value("seconds", 0.0), 1) << " s</td></tr>";
+      << "</td><td>" << esc(aborted) << "</td><td>" << fmt(p.value("seconds", 0.0), 1)
+      << " s</td></tr>";
   }
   h << "</table>";
   return h.str();

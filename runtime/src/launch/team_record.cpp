@@ -116,7 +116,8 @@ std::map<std::uint64_t, EpisodeView> read_robot(const fs::path& trace,
       v.action = running_action(line.value("active", json::array()), known);
     } else if (ev == "episode" && line.value("action", "") == "end") {
       e.end = t;
-      e.ended = true;
+      // An aborted episode (a robot lost in it) is no sample of the team's behaviour.
+      e.ended = line.value("detail", "").rfind("aborted", 0) != 0;
     }
   }
   return episodes;
@@ -136,7 +137,11 @@ analysis::TeamRecord read_team_record(const RunDirectory& run, const analysis::T
     std::set<std::string> known;
     for (const analysis::ActionScope& a : scope.actions)
       if (a.robot == r) known.insert(a.name);
-    robots.push_back(read_robot(run.dir / "traces" / (r + ".jsonl"), known));
+    // A restarted robot: its processes' traces hold different episodes.
+    std::map<std::uint64_t, EpisodeView> episodes;
+    for (const fs::path& file : robot_trace_files(run.dir / "traces", r))
+      for (auto& [episode, view] : read_robot(file, known)) episodes[episode] = std::move(view);
+    robots.push_back(std::move(episodes));
   }
   // Episodes every robot recorded to their end (a robot killed mid-episode leaves it out).
   for (const auto& [episode, first] : robots.front()) {
@@ -203,15 +208,16 @@ json check_channel(const RunDirectory& run, const analysis::Scenario& scenario) 
   };
   std::map<std::string, Seen> seen;
   for (const std::string& r : scenario.robots)
-    for (const json& line : read_json_lines((run.dir / "traces" / (r + ".jsonl")).string())) {
-      if (line.value("ev", "") != "comm" || line.value("sender", "") != r) continue;
-      const std::string kind = line.value("kind", "");
-      if (kind != "sent" && kind != "dropped") continue;
-      Seen& s = seen[line.value("message", "")];
-      ++s.sent;
-      if (kind == "dropped") ++s.dropped;
-      s.delays.push_back(line.value("deliver_time", 0.0) - line.value("send_time", 0.0));
-    }
+    for (const fs::path& file : robot_trace_files(run.dir / "traces", r))
+      for (const json& line : read_json_lines(file.string())) {
+        if (line.value("ev", "") != "comm" || line.value("sender", "") != r) continue;
+        const std::string kind = line.value("kind", "");
+        if (kind != "sent" && kind != "dropped") continue;
+        Seen& s = seen[line.value("message", "")];
+        ++s.sent;
+        if (kind == "dropped") ++s.dropped;
+        s.delays.push_back(line.value("deliver_time", 0.0) - line.value("send_time", 0.0));
+      }
   json out = json::array();
   for (const auto& [message, s] : seen) {
     const comm::LinkFaults model =

@@ -201,6 +201,11 @@ class RobotProcess {
 
   void on_world(const msg::WorldPredicates& w) {
     const double t = w.sim_time();
+    // A robot restarted mid-episode joins at the next episode's first update (the world aborts
+    // the one in flight); updates of an episode already ended (a robot frozen past its end) are
+    // stale.
+    if (!started_ && w.tick() != 0) return;
+    if (started_ && ended_ && w.episode() == episode_) return;
     if (!started_) wait_for_peers();
     if (!started_ || w.episode() != episode_) {
       // The end of the last episode comes on another topic: take it first if it is there.
