@@ -11,6 +11,7 @@ add_library(tasknet_runtime
   src/launch/child.cpp
   src/launch/episodes.cpp
   src/launch/launcher.cpp
+  src/launch/netns.cpp
   src/launch/domain_lock.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp

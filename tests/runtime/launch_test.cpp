@@ -5,6 +5,7 @@
 #include <fastrtps/config.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -567,6 +568,98 @@ TEST(Launch, AKilledWorldStopsTheRunAndSaysSo) {
   const json point = read_json(out / "results.json")["points"][0];
   EXPECT_FALSE(point["complete"].get<bool>());
   EXPECT_GE(point["episodes"].get<int>(), 3);
+}
+
+// The team's network namespaces (tasknet launch --netns) named by ip netns list.
+std::string team_namespaces(int domain) {
+  const auto r = testing::run_process({"/usr/sbin/ip", "netns", "list"}, 10s);
+  std::string ours;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("tn" + std::to_string(domain) + "-", 0) == 0) ours += line + "\n";
+  return ours;
+}
+
+// Every process on a simulated host of its own (a network namespace, multicast off, a discovery
+// server on a host of its own): the PASS at loss 0.3 agrees with the analysis, its episodes are
+// those of the same seed on one host, and nothing is left, after a normal end or a Ctrl-C.
+TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
+  const fs::path out = fresh_dir("netns");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto refused =
+      testing::run_process({TASKNET_BINARY, "launch", pass, "--netns", "--discovery-server",
+                            "127.0.0.1:11811", "--out", (out / "refused").string()});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err,
+            "--netns: error: starts a discovery server of its own on a simulated host; leave "
+            "--discovery-server out\n");
+  EXPECT_FALSE(fs::exists(out / "refused"));
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root (CI runs this test as root)";
+  const int domain = 158;
+  // A namespace that a killed launcher left behind is replaced.
+  const auto stale = testing::run_process({"/usr/sbin/ip", "netns", "add", "tn158-R1"});
+  if (stale.exit_code != 0)
+    GTEST_SKIP() << "this machine does not let root make network namespaces: " << stale.err;
+  auto launch = [&](const std::string& dir, std::vector<std::string> extra) {
+    std::vector<std::string> argv = {TASKNET_BINARY,
+                                     "launch",
+                                     pass,
+                                     "--world",
+                                     "gspn",
+                                     "--episodes",
+                                     "200",
+                                     "--set",
+                                     "comm.loss=0.3",
+                                     "--seed",
+                                     "8",
+                                     "--domain",
+                                     std::to_string(domain),
+                                     "-q",
+                                     "--out",
+                                     (out / dir).string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::run_process(argv, 300s);
+  };
+  auto server_processes = [] {
+    const auto r = testing::run_process(
+        {"/usr/bin/pgrep", "-c", "-f", "discovery-server -i 0 -l 10.213.158.1 "}, 10s);
+    return std::atoi(r.out.c_str());
+  };
+  const auto hosted = launch("hosts", {"--netns"});
+  EXPECT_EQ(team_namespaces(domain), "");
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  EXPECT_EQ(server_processes(), 0) << "the discovery server was left running";
+  ASSERT_EQ(hosted.exit_code, 0) << hosted.err;
+  const json config = read_json(out / "hosts" / "config.json");
+  ASSERT_EQ(config["netns"]["hosts"].size(), 4u) << config["netns"].dump();
+  EXPECT_EQ(config["netns"]["hosts"][3],
+            json({{"host", "R2"}, {"namespace", "tn158-R2"}, {"address", "10.213.158.4"}}));
+  EXPECT_EQ(config["netns"]["multicast"], false);
+  const json point = read_json(out / "hosts" / "results.json")["points"][0];
+  const json& m = point["measures"]["pass_success"];
+  EXPECT_EQ(m["n"], 200);
+  const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], 2.5758293035489004);
+  EXPECT_GE(m["prediction"].get<double>(), lo) << m.dump();
+  EXPECT_LE(m["prediction"].get<double>(), hi) << m.dump();
+  EXPECT_GT(point["messages"]["delivered"].get<int>(), 0);
+  // The lockstep world makes the episodes a function of the seeds, wherever the processes run.
+  ASSERT_EQ(launch("one_host", {}).exit_code, 0);
+  EXPECT_EQ(slurp(out / "hosts" / "episodes.csv"), slurp(out / "one_host" / "episodes.csv"));
+
+  Child endless({TASKNET_BINARY, "launch", pass, "--netns", "--episodes", "100000", "--domain",
+                 std::to_string(domain), "--no-progress", "--out", (out / "stopped").string()});
+  ASSERT_TRUE(wait_for([&] { return lines_in(out / "stopped" / "logs" / "world.out") >= 3; }))
+      << endless.err();
+  const std::string running = team_namespaces(domain);
+  for (const char* ns :
+       {"tn158-hub", "tn158-discovery-server", "tn158-world", "tn158-R1", "tn158-R2"})
+    EXPECT_NE(running.find(ns), std::string::npos) << ns << " in\n" << running;
+  EXPECT_EQ(server_processes(), 1);
+  endless.signal(SIGINT);
+  EXPECT_EQ(endless.wait(30s), 130) << endless.err();
+  EXPECT_EQ(team_namespaces(domain), "");
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  EXPECT_EQ(server_processes(), 0) << "the discovery server was left running";
 }
 
 // A partition cuts R1-R2 in every episode: cut from the start, no pass ever arrives and every

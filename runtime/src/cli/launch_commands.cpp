@@ -126,6 +126,11 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
           ->check(CLI::PositiveNumber);
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
+  sub->add_flag("--netns", o->netns,
+                "Run every process on a simulated host of its own: a Linux network namespace per "
+                "process, joined by a bridge, multicast off, discovery through a Fast DDS "
+                "discovery server on a host of its own (needs root; every namespace is removed "
+                "at the end)");
   sub->add_flag("--force", o->force,
                 "Run even when the run would mean nothing: the ODE field computes no predicate "
                 "the plan or a measure reads (it would keep its initial value), or a robot "

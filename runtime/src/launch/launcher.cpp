@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "launch/child.hpp"
 #include "launch/domain_lock.hpp"
 #include "launch/episodes.hpp"
+#include "launch/netns.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -603,6 +605,21 @@ void check_launch_options(const LaunchOptions& o) {
   if (o.transport != "default" && o.transport != "udp" && o.transport != "lossy-udp")
     throw InputError({"--transport", 0},
                      "'" + o.transport + "'; expected default, udp or lossy-udp");
+  if (o.netns && !o.discovery_server.empty())
+    throw InputError({"--netns", 0},
+                     "starts a discovery server of its own on a simulated host; leave "
+                     "--discovery-server out");
+  if (o.netns) {
+    if (const std::string why = SimulatedNetwork::unavailable_reason(); !why.empty())
+      throw InputError({"--netns", 0}, why);
+    try {
+      find_executable("fast-discovery-server", "TASKNET_DISCOVERY_SERVER");
+    } catch (const std::runtime_error&) {
+      throw InputError({"--netns", 0},
+                       "needs fast-discovery-server (Debian package fastdds-tools) for the "
+                       "team's discovery server");
+    }
+  }
   if (!o.discovery_server.empty())
     comm::check_discovery_server(o.discovery_server, false,
                                  "tasknet launch runs the whole team on this machine: start the "
@@ -664,14 +681,33 @@ struct TeamPlace {
   int domain_lock = -1;  // the lock's descriptor, which the team's processes inherit
   std::string team_id;
   fs::path dir;
-  std::vector<std::string> dds_args;  // --transport, --security for every process
+  std::vector<std::string> dds_args;          // --transport, --security for every process
+  const SimulatedNetwork* network = nullptr;  // --netns: the team's simulated hosts
 };
 
-// The team's transport. Under the restart policy UDP only: a process killed by a signal can
-// leave its shared-memory port broken for the process that takes its place (matched, but no data
-// arrives; Fast DDS issue #5053).
-std::string team_transport(const LaunchOptions& o, const TeamPlace&) {
-  return o.restart == "restart" && o.transport == "default" ? "udp" : o.transport;
+constexpr const char* kServerHost = "discovery-server";  // --netns: its host's name
+constexpr int kServerPort = 11811;                       // Fast DDS's default server port
+
+// --netns: the discovery server, the world and every robot each on a host of its own.
+std::vector<std::string> team_hosts(const std::vector<std::string>& robots) {
+  std::vector<std::string> hosts = {kServerHost, "world"};
+  hosts.insert(hosts.end(), robots.begin(), robots.end());
+  return hosts;
+}
+
+// A process's command line, run on its simulated host under --netns.
+std::vector<std::string> on_host(const TeamPlace& place, const std::string& host,
+                                 const std::vector<std::string>& argv) {
+  return place.network ? place.network->wrap(host, argv) : argv;
+}
+
+// The team's transport. Between simulated hosts, UDP only: shared memory would bypass their
+// network. Under the restart policy too: a process killed by a signal can leave its
+// shared-memory port broken for the process that takes its place (matched, but no data arrives;
+// Fast DDS issue #5053).
+std::string team_transport(const LaunchOptions& o, const TeamPlace& place) {
+  const bool udp_only = place.network || o.restart == "restart";
+  return udp_only && o.transport == "default" ? "udp" : o.transport;
 }
 
 // The DDS options every process of the team gets.
@@ -682,7 +718,11 @@ std::vector<std::string> team_dds_arguments(const LaunchOptions& o, const TeamPl
   // A frozen robot must outlive its liveness bound in DDS too: dropped and matched again, it
   // would lose the messages sent to it meanwhile.
   a.insert(a.end(), {"--lease-duration", std::to_string(std::max(3000, 2 * o.liveness_ms))});
-  if (!o.discovery_server.empty()) a.insert(a.end(), {"--discovery-server", o.discovery_server});
+  if (place.network)
+    a.insert(a.end(), {"--any-interface", "--discovery-server",
+                       place.network->address(kServerHost) + ":" + std::to_string(kServerPort)});
+  else if (!o.discovery_server.empty())
+    a.insert(a.end(), {"--discovery-server", o.discovery_server});
   if (!o.security.empty()) a.insert(a.end(), {"--security", fs::absolute(o.security).string()});
   return a;
 }
@@ -722,6 +762,7 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
                  {"security", !o.security.empty()},
                  {"identified", o.identified},
                  {"identity", launch_identity(o)}};
+  if (place.network) config["netns"] = place.network->describe();
   return config;
 }
 
@@ -808,9 +849,9 @@ std::unique_ptr<TeamProcess> start_robot(const LaunchOptions& o, const LaunchInp
                                          int restart) {
   const fs::path logs = place.dir / "logs";
   const std::string stem = restart == 0 ? robot : robot + ".restart-" + std::to_string(restart);
-  return std::make_unique<TeamProcess>(robot, robot_arguments(o, in, place, robot, restart),
-                                       (logs / (stem + ".out")).string(),
-                                       (logs / (stem + ".log")).string(), place.domain_lock);
+  return std::make_unique<TeamProcess>(
+      robot, on_host(place, robot, robot_arguments(o, in, place, robot, restart)),
+      (logs / (stem + ".out")).string(), (logs / (stem + ".log")).string(), place.domain_lock);
 }
 
 // One row per episode: its end, its time and each probability measure's outcome.
@@ -1073,6 +1114,16 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   place.domain_lock = domain_lock.fd();
   place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
   place.dir = o.out;
+  std::optional<SimulatedNetwork> network;  // outlives every process of the team
+  if (o.netns) {
+    try {
+      network.emplace(place.domain, team_hosts(in.robots));
+    } catch (const std::runtime_error& e) {
+      return {exit_status::kRunFailed, json(),
+              std::string("cannot make the simulated hosts (--netns): ") + e.what()};
+    }
+    place.network = &*network;
+  }
   place.dds_args = team_dds_arguments(o, place);
   fs::create_directories(place.dir / "traces");
   fs::create_directories(place.dir / "logs");
@@ -1080,16 +1131,33 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const json config = launch_config(o, in, place, parameters);
   analysis::write_file_atomically((place.dir / "config.json").string(), config.dump(2) + "\n");
 
+  std::unique_ptr<TeamProcess> server;
+  if (network) {
+    const std::vector<std::string> argv = {
+        find_executable("fast-discovery-server", "TASKNET_DISCOVERY_SERVER"),
+        "-i",
+        "0",
+        "-l",
+        network->address(kServerHost),
+        "-p",
+        std::to_string(kServerPort)};
+    server = std::make_unique<TeamProcess>(kServerHost, network->wrap(kServerHost, argv),
+                                           (place.dir / "logs" / "discovery-server.out").string(),
+                                           (place.dir / "logs" / "discovery-server.log").string(),
+                                           place.domain_lock);
+  }
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<TeamProcess>> team;
   for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, 0));
   const PointResults results(o, in, place, config, parameters);
-  TeamProcess world("world", world_arguments(o, in, place), results.world_out().string(),
-                    (place.dir / "logs" / "world.log").string(), place.domain_lock);
+  TeamProcess world("world", on_host(place, "world", world_arguments(o, in, place)),
+                    results.world_out().string(), (place.dir / "logs" / "world.log").string(),
+                    place.domain_lock);
 
   LaunchReport report;
   std::string failure = supervise(o, in, place, world, team, results, interrupted, report.status);
   const int world_status = stop_team(world, team);
+  if (server) server->stop(std::chrono::milliseconds(2000));
   if (failure.empty() && world_status != 0) {
     // The world owns the episodes: without it the run cannot go on, whatever the restart policy.
     const std::string log = (place.dir / "logs" / "world.log").string();

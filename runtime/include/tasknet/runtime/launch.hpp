@@ -29,8 +29,9 @@ struct LaunchOptions {
   std::string transport = "default";  // default | udp | lossy-udp, for every process
   std::string security;          // a scripts/make-certs directory: DDS Security for every process
   std::string discovery_server;  // Fast DDS discovery servers for every process (ADDRESS:PORT)
-  std::string team;   // the team id of the topics (default: the scenario's name + a suffix)
-  std::string until;  // a measure name or condition that ends an episode
+  bool netns = false;  // every process on a simulated host: a network namespace of its own
+  std::string team;    // the team id of the topics (default: the scenario's name + a suffix)
+  std::string until;   // a measure name or condition that ends an episode
   std::string mode = "lockstep";
   double max_time = 300;
   // ODE: an episode in which nothing changed for this long ends as "stalled". Unset: max_time for
