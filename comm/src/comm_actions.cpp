@@ -74,6 +74,7 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
   if (d.dropped) {
     ++c.dropped;
     e.kind = CommEvent::Kind::kDropped;
+    if (d.bad_state) e.reason = "burst";
     emit(e);
     return d;
   }

@@ -81,18 +81,55 @@ const LinkFaults& FaultInjector::faults(const std::string& sender, const std::st
   return default_;
 }
 
+namespace {
+
+std::uint64_t link_hash(std::uint64_t seed, const std::string& sender, const std::string& receiver,
+                        const std::string& kind) {
+  std::uint64_t h = mix(seed);
+  h = hash_text(h, sender);
+  h = hash_text(h, receiver);
+  return hash_text(h, kind);
+}
+
+// The burst chain's draws have a stream of their own, apart from the loss and delay draws.
+constexpr std::uint64_t kChainStream = 0x6a09e667f3bcc909ULL;
+
+bool next_state(bool bad, const Burst& b, double u) {
+  return bad ? u >= b.to_good : u < b.to_bad;
+}
+
+}  // namespace
+
+bool FaultInjector::bad_state(const std::string& sender, const std::string& receiver,
+                              const std::string& kind, std::uint64_t number) const {
+  const Burst& b = faults(sender, receiver, kind).burst;
+  if (!b.on()) return false;
+  const std::uint64_t h = mix(link_hash(seed_, sender, receiver, kind) ^ kChainStream);
+  std::lock_guard<std::mutex> lock(chains_->mutex);
+  auto [it, inserted] = chains_->at.try_emplace({sender, receiver, kind});
+  ChainAt& at = it->second;
+  if (inserted || number < at.number) {
+    // Message 0 finds the chain in its stationary law.
+    at = {0, uniform(mix(h)) < b.bad_share()};
+  }
+  for (; at.number < number; ++at.number)
+    at.bad = next_state(at.bad, b, uniform(mix(h ^ (at.number + 1))));
+  return at.bad;
+}
+
 FaultDecision FaultInjector::decide(const std::string& sender, const std::string& receiver,
                                     const std::string& kind, std::uint64_t number) const {
   const LinkFaults& f = faults(sender, receiver, kind);
-  std::uint64_t h = mix(seed_);
-  h = hash_text(h, sender);
-  h = hash_text(h, receiver);
-  h = hash_text(h, kind);
-  h = mix(h ^ number);
+  const std::uint64_t h = mix(link_hash(seed_, sender, receiver, kind) ^ number);
   const double u_drop = uniform(mix(h ^ 1));
   const double u_delay = uniform(mix(h ^ 2));
   FaultDecision d;
-  d.dropped = u_drop < f.loss;
+  if (f.burst.on()) {
+    d.bad_state = bad_state(sender, receiver, kind, number);
+    d.dropped = u_drop < (d.bad_state ? f.burst.loss_bad : f.burst.loss_good);
+  } else {
+    d.dropped = u_drop < f.loss;
+  }
   switch (f.law) {
     case DelayLaw::kNone:
       d.delay = 0.0;
@@ -108,6 +145,37 @@ FaultDecision FaultInjector::decide(const std::string& sender, const std::string
       break;
   }
   return d;
+}
+
+Burst Burst::gilbert(double mean_loss, double mean_burst_length) {
+  Burst b;
+  b.to_good = 1 / mean_burst_length;
+  b.to_bad = mean_loss * b.to_good / (1 - mean_loss);
+  return b;
+}
+
+Burst parse_burst(const std::string& text) {
+  const analysis::SourceLocation where{"--burst", 0};
+  const auto colon = text.find(':');
+  std::optional<double> loss, length;
+  if (colon != std::string::npos) {
+    loss = analysis::parse_double(text.substr(0, colon));
+    length = analysis::parse_double(text.substr(colon + 1));
+  }
+  if (!loss || !length)
+    throw analysis::InputError(where, "'" + text +
+                                          "'; expected MEAN_LOSS:MEAN_BURST_LENGTH, e.g. 0.3:3 "
+                                          "(30 % of the messages lost, in bursts of 3 on average)");
+  if (!(*loss > 0 && *loss < 1))
+    throw analysis::InputError(where, "'" + text + "': the mean loss must be in (0, 1)");
+  if (!(*length >= 1) || !std::isfinite(*length))
+    throw analysis::InputError(where, "'" + text + "': the mean burst length must be ≥ 1 message");
+  const Burst b = Burst::gilbert(*loss, *length);
+  if (b.to_bad > 1)
+    throw analysis::InputError(where, "'" + text +
+                                          "': bursts this short cannot make this much loss (the "
+                                          "good state would have to last less than a message)");
+  return b;
 }
 
 const Partition* FaultInjector::cut(const std::string& sender, const std::string& receiver,

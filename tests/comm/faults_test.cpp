@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "support/expect_error.hpp"
@@ -64,6 +66,75 @@ TEST(FaultInjector, LawsHaveTheirDistributions) {
   // Mean 0.2, sd of the mean 0.2/sqrt(12 n): 4.5 sd is far beyond chance.
   EXPECT_NEAR(sum / n, 0.2, 4.5 * 0.2 / std::sqrt(12.0 * n));
   EXPECT_EQ(injector.decide("R1", "R2", "other", 0).delay, 0.0);  // the default: no faults
+}
+
+// A Gilbert chain of mean loss 0.3 and mean burst length 3 on 200,000 messages: the lost share,
+// the lengths of the bursts of losses (geometric, mean 3) and of the runs of deliveries
+// (geometric, mean 1/P(good → bad) = 7) are those of the chain; decisions asked for in any order
+// are the same.
+TEST(FaultInjector, BurstsAreThoseOfTheGilbertChain) {
+  const Burst b = Burst::gilbert(0.3, 3);
+  EXPECT_DOUBLE_EQ(b.to_good, 1.0 / 3);
+  EXPECT_NEAR(b.to_bad, 1.0 / 7, 1e-15);
+  EXPECT_NEAR(b.mean_loss(), 0.3, 1e-15);
+  FaultInjector injector(11);
+  LinkFaults f;
+  f.burst = b;
+  injector.set("R1", "R2", "Ready", f);
+  const int n = 200000;
+  std::vector<bool> lost(n);
+  for (int i = 0; i < n; ++i) {
+    const FaultDecision d = injector.decide("R1", "R2", "Ready", i);
+    lost[i] = d.dropped;
+    EXPECT_EQ(d.bad_state, d.dropped);  // the Gilbert model: lost exactly in the bad state
+  }
+  // The share lost: the chain's states are correlated (lag-1 correlation r = 1 − 1/7 − 1/3), so
+  // the variance of the mean is p(1 − p)/n · (1 + r)/(1 − r); 3.29 sd: the 99.9 % interval.
+  const double r = 1 - b.to_bad - b.to_good;
+  const double share = std::count(lost.begin(), lost.end(), true) / static_cast<double>(n);
+  EXPECT_NEAR(share, 0.3, 3.29 * std::sqrt(0.3 * 0.7 / n * (1 + r) / (1 - r)));
+  // Runs: the stays in a state of a Markov chain are independent geometric lengths.
+  std::map<bool, std::vector<int>> runs;
+  for (int i = 0, start = 0; i <= n; ++i)
+    if (i == n || lost[i] != lost[start]) {
+      if (start > 0 && i < n) runs[lost[start]].push_back(i - start);  // whole runs only
+      start = i;
+    }
+  for (const auto& [bad, lengths] : runs) {
+    const double leave = bad ? b.to_good : b.to_bad;  // P(length = k) = (1 − leave)^(k−1) leave
+    const double m = static_cast<double>(lengths.size());
+    ASSERT_GT(m, 10000) << bad;
+    double mean = 0;
+    for (int k : lengths) mean += k / m;
+    // The geometric's sd is sqrt(1 − leave)/leave; 4 sd of the sample mean.
+    EXPECT_NEAR(mean, 1 / leave, 4 * std::sqrt(1 - leave) / leave / std::sqrt(m)) << bad;
+    for (int k = 1; k <= 4; ++k) {
+      const double expected = std::pow(1 - leave, k - 1) * leave;
+      const double seen = std::count(lengths.begin(), lengths.end(), k) / m;
+      EXPECT_NEAR(seen, expected, 4 * std::sqrt(expected * (1 - expected) / m)) << bad << " " << k;
+    }
+  }
+  // The chain is a function of the message number: backwards, another injector says the same.
+  FaultInjector again(11);
+  again.set("R1", "R2", "Ready", f);
+  for (int i = 999; i >= 0; --i) EXPECT_EQ(again.decide("R1", "R2", "Ready", i).dropped, lost[i]);
+  // Without a burst no state is bad.
+  EXPECT_FALSE(injector.decide("R2", "R1", "Ready", 5).bad_state);
+}
+
+TEST(FaultInjector, BurstSpellingIsChecked) {
+  EXPECT_NEAR(parse_burst("0.3:3").to_bad, 1.0 / 7, 1e-15);
+  auto refused = [](const std::string& text, const std::string& message) {
+    testing::expect_input_error([&] { parse_burst(text); }, "--burst: error: " + message);
+  };
+  refused("0.3",
+          "'0.3'; expected MEAN_LOSS:MEAN_BURST_LENGTH, e.g. 0.3:3 (30 % of the messages "
+          "lost, in bursts of 3 on average)");
+  refused("1:3", "'1:3': the mean loss must be in (0, 1)");
+  refused("0.3:0.5", "'0.3:0.5': the mean burst length must be ≥ 1 message");
+  refused("0.9:1",
+          "'0.9:1': bursts this short cannot make this much loss (the good state would "
+          "have to last less than a message)");
 }
 
 // A partition cuts one link both ways for [start, start + duration) of the episode, nothing else.

@@ -699,6 +699,53 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
   EXPECT_EQ(late["messages"]["dropped"], 0);
 }
 
+// --burst: the robots lose messages in bursts (a Gilbert chain per link stepping once per
+// message); in the PASS one message decides each episode, so lost passes come in runs of
+// episodes: after a lost pass the next is lost with P(bad → bad) = 2/3, not the mean loss 0.3.
+TEST(Launch, BurstyLossLosesPassesInRuns) {
+  const fs::path out = fresh_dir("burst");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const auto both = testing::run_process({TASKNET_BINARY, "launch", pass, "--burst", "0.3:3",
+                                          "--loss", "0.2", "--out", (out / "both").string()});
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_EQ(both.err, "--burst: error: gives the mean loss itself; leave --loss out\n");
+  EXPECT_FALSE(fs::exists(out / "both"));
+  const auto run =
+      testing::run_process({TASKNET_BINARY, "launch", pass, "--burst", "0.3:3", "--episodes", "400",
+                            "--seed", "5", "--until", "pass_success", "--max-time", "20",
+                            "--domain", "159", "-q", "--out", (out / "run").string()},
+                           300s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json point = read_json(out / "run" / "results.json")["points"][0];
+  EXPECT_EQ(point["prediction_error"],
+            "not computed: the analysis has no model of bursty loss (--burst)");
+  EXPECT_EQ(read_json(out / "run" / "config.json")["burst"], "0.3:3");
+  const std::string r2 = slurp(out / "run" / "traces" / "R2.jsonl");
+  EXPECT_NE(r2.find("\"kind\":\"dropped\""), std::string::npos);
+  EXPECT_NE(r2.find("\"reason\":\"burst\""), std::string::npos);
+  // Outcomes in episode order from episodes.csv (episode,end,time,pass_success).
+  std::vector<bool> passed;
+  std::istringstream csv(slurp(out / "run" / "episodes.csv"));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) passed.push_back(line.back() == '1');
+  ASSERT_EQ(passed.size(), 400u);
+  const double lost = std::count(passed.begin(), passed.end(), false) / 400.0;
+  // Correlated outcomes (lag-1 correlation 1 − 1/7 − 1/3): 3.29 sd of the mean, 99.9 %.
+  const double r = 1 - 1.0 / 7 - 1.0 / 3;
+  EXPECT_NEAR(lost, 0.3, 3.29 * std::sqrt(0.21 / 400 * (1 + r) / (1 - r)));
+  int after_lost = 0, lost_again = 0;
+  for (std::size_t i = 1; i < passed.size(); ++i)
+    if (!passed[i - 1]) {
+      ++after_lost;
+      lost_again += !passed[i];
+    }
+  // About 120 lost passes: P(lost | lost before) = 2/3 ± 0.043; with independent loss it would
+  // be 0.3. The bound 0.5 lies 3.9 sd below 2/3 and 4.6 sd above 0.3.
+  ASSERT_GT(after_lost, 60);
+  EXPECT_GT(lost_again / static_cast<double>(after_lost), 0.5) << lost_again << "/" << after_lost;
+}
+
 // --no-prediction measures only: no prediction in the results, and the report says why there is
 // no verdict instead of judging nothing.
 TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {

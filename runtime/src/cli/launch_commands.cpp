@@ -77,6 +77,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "Cut the link between two robots both ways in every episode, "
                   "ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10; repeatable. The "
                   "analysis has no model of it: no prediction is computed");
+  sub->add_option("--burst", o->burst,
+                  "Bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3: "
+                  "a Gilbert chain per link that loses every message in its bad state. The "
+                  "analysis has no model of it: no prediction is computed");
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
       ->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")

@@ -330,6 +330,7 @@ json launch_identity(const LaunchOptions& o) {
       {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
       {"version", TASKNET_VERSION}};
   if (!o.partitions.empty()) identity["partitions"] = o.partitions;
+  if (!o.burst.empty()) identity["burst"] = o.burst;
   if (o.liveness_ms != 1000) identity["liveness_bound_ms"] = o.liveness_ms;
   return identity;
 }
@@ -605,6 +606,8 @@ void check_launch_options(const LaunchOptions& o) {
   if (o.transport != "default" && o.transport != "udp" && o.transport != "lossy-udp")
     throw InputError({"--transport", 0},
                      "'" + o.transport + "'; expected default, udp or lossy-udp");
+  if (!o.burst.empty() && o.loss)
+    throw InputError({"--burst", 0}, "gives the mean loss itself; leave --loss out");
   if (o.netns && !o.discovery_server.empty())
     throw InputError({"--netns", 0},
                      "starts a discovery server of its own on a simulated host; leave "
@@ -667,11 +670,17 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   if (!o.collect) check_lint(in.scenario, in.net, o.force);
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
   for (const std::string& p : o.partitions) comm::checked_partition(p, in.robots);
-  if (!o.collect && o.predict && o.partitions.empty())
+  if (!o.burst.empty()) comm::parse_burst(o.burst);
+  // What the analysis has no model of yet: predicting without it would judge another channel.
+  const char* unmodelled = !o.partitions.empty() ? "a --partition"
+                           : !o.burst.empty()    ? "bursty loss (--burst)"
+                                                 : nullptr;
+  if (!o.collect && o.predict && !unmodelled)
     in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
   else if (!o.collect)
-    in.predicted.error = o.predict ? "not computed: the analysis has no model of a --partition"
-                                   : "not computed (--no-prediction)";
+    in.predicted.error =
+        o.predict ? std::string("not computed: the analysis has no model of ") + unmodelled
+                  : "not computed (--no-prediction)";
   return in;
 }
 
@@ -758,6 +767,7 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
                  {"transport", team_transport(o, place)},
                  {"discovery_server", o.discovery_server},
                  {"partitions", o.partitions},
+                 {"burst", o.burst},
                  {"liveness_bound_ms", o.liveness_ms},
                  {"security", !o.security.empty()},
                  {"identified", o.identified},
@@ -805,6 +815,7 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
     if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", std::to_string(delay.b)});
   }
   for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
+  if (!o.burst.empty()) a.insert(a.end(), {"--burst", o.burst});
   return a;
 }
 

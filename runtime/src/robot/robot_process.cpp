@@ -53,6 +53,7 @@ struct RobotOptions {
   std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
   double rate = 1, delay_max = 0;
   std::vector<std::string> partitions;  // ROBOT-ROBOT@START:DURATION
+  std::string burst;                    // MEAN_LOSS:MEAN_BURST_LENGTH
   int liveness_ms = 1000;
   double flush_timeout = 2.0;
   bool quiet = false;
@@ -88,6 +89,7 @@ Loaded load(const RobotOptions& o) {
 // The fault options replace their part of the scenario's communication model on every link: --loss
 // the loss, --delay the delay law; a part not given stays the scenario's (per message).
 comm::LinkFaults with_options(comm::LinkFaults model, const RobotOptions& o) {
+  if (!o.burst.empty()) model.burst = comm::parse_burst(o.burst);
   if (!o.loss_given && !o.delay_given) return model;
   const comm::LinkFaults given = comm::make_link_faults(o.loss_given ? o.loss : model.loss, o.delay,
                                                         o.law, o.rate, o.delay_max);
@@ -467,6 +469,12 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   app.add_option("--partition", o.partitions,
                  "Fault injector: cut the link between two robots both ways for a while in every "
                  "episode, ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10; repeatable");
+  app.add_option("--burst", o.burst,
+                 "Fault injector: bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH, e.g. "
+                 "0.3:3 — a Gilbert chain per link and message kind, stepping once per message, "
+                 "that loses every message in its bad state (replaces --loss and the scenario's "
+                 "loss)")
+      ->excludes(loss);
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str();

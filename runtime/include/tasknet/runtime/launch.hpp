@@ -44,10 +44,9 @@ struct LaunchOptions {
   bool collect = false;    // robots run the data collection experiment (§7.1), no prediction
   bool force = false;      // run although the field cannot compute a predicate the plan reads
   std::string identified;  // a second model to predict with (tasknet identify's scenario.yaml)
-  bool predict = true;
-  std::vector<std::string>
-      partitions;  // links cut in every episode, ROBOT-ROBOT@START:DURATION     // false: measure
-                   // only (a model whose prediction takes too long)
+  bool predict = true;     // false: measure only (a model whose prediction takes too long)
+  std::vector<std::string> partitions;  // links cut in every episode, ROBOT-ROBOT@START:DURATION
+  std::string burst;  // bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (the injector's)
 };
 
 struct LaunchReport {
