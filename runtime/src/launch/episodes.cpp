@@ -29,6 +29,10 @@ std::vector<nlohmann::json> finished_episodes(const std::filesystem::path& world
   return out;
 }
 
+std::string robot_process_stem(const std::string& robot, int restart) {
+  return restart == 0 ? robot : robot + ".restart-" + std::to_string(restart);
+}
+
 std::vector<std::filesystem::path> robot_trace_files(const std::filesystem::path& traces,
                                                      const std::string& robot) {
   std::vector<std::filesystem::path> files;
@@ -36,7 +40,7 @@ std::vector<std::filesystem::path> robot_trace_files(const std::filesystem::path
     files.push_back(traces / (robot + ".jsonl"));
   // Restarts are numbered from 1 without gaps: the launcher names them as it starts them.
   for (int k = 1;; ++k) {
-    const auto file = traces / (robot + ".restart-" + std::to_string(k) + ".jsonl");
+    const auto file = traces / (robot_process_stem(robot, k) + ".jsonl");
     if (!std::filesystem::exists(file)) break;
     files.push_back(file);
   }

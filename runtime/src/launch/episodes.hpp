@@ -18,6 +18,10 @@ bool is_aborted(const nlohmann::json& episode);
 // The world's episode lines of the episodes that finished (aborted ones left out).
 std::vector<nlohmann::json> finished_episodes(const std::filesystem::path& world_out);
 
+// The name of the trace (and log) of a robot's process: ROBOT for the first, ROBOT.restart-K for
+// the one started at its K-th restart.
+std::string robot_process_stem(const std::string& robot, int restart);
+
 // A robot's traces in a run's traces/ directory: ROBOT.jsonl, then the trace of each restart
 // (ROBOT.restart-K.jsonl) in the order of K. Only the files that exist.
 std::vector<std::filesystem::path> robot_trace_files(const std::filesystem::path& traces,

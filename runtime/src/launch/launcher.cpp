@@ -776,13 +776,9 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
   return config;
 }
 
-// A robot's K-th restart writes its own trace, and draws from its own seed: the first process's
-// trace stays whole for `tasknet trace check`, and the new process does not repeat the random
-// choices of the episodes already run.
-std::string robot_trace_name(const std::string& robot, int restart) {
-  return restart == 0 ? robot + ".jsonl" : robot + ".restart-" + std::to_string(restart) + ".jsonl";
-}
-
+// A robot's K-th restart writes its own trace (robot_process_stem), and draws from its own
+// seed: the first process's trace stays whole for `tasknet trace check`, and the new process
+// does not repeat the random choices of the episodes already run.
 std::uint64_t robot_seed(std::uint64_t seed, int restart) {
   return seed + static_cast<std::uint64_t>(restart) * 0x9E3779B97F4A7C15ull;
 }
@@ -790,20 +786,21 @@ std::uint64_t robot_seed(std::uint64_t seed, int restart) {
 std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInputs& in,
                                          const TeamPlace& place, const std::string& robot,
                                          int restart) {
-  std::vector<std::string> a = {in.robot_bin,
-                                "--scenario",
-                                o.scenario,
-                                "--robot",
-                                robot,
-                                "--domain",
-                                std::to_string(place.domain),
-                                "--team",
-                                place.team_id,
-                                "--seed",
-                                std::to_string(robot_seed(o.seed, restart)),
-                                "--trace",
-                                (place.dir / "traces" / robot_trace_name(robot, restart)).string(),
-                                "--quiet"};
+  std::vector<std::string> a = {
+      in.robot_bin,
+      "--scenario",
+      o.scenario,
+      "--robot",
+      robot,
+      "--domain",
+      std::to_string(place.domain),
+      "--team",
+      place.team_id,
+      "--seed",
+      std::to_string(robot_seed(o.seed, restart)),
+      "--trace",
+      (place.dir / "traces" / (robot_process_stem(robot, restart) + ".jsonl")).string(),
+      "--quiet"};
   if (o.collect) a.push_back("--collect");
   for (const std::string& s : place.dds_args) a.push_back(s);
   for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
@@ -859,7 +856,7 @@ std::unique_ptr<TeamProcess> start_robot(const LaunchOptions& o, const LaunchInp
                                          const TeamPlace& place, const std::string& robot,
                                          int restart) {
   const fs::path logs = place.dir / "logs";
-  const std::string stem = restart == 0 ? robot : robot + ".restart-" + std::to_string(restart);
+  const std::string stem = robot_process_stem(robot, restart);
   return std::make_unique<TeamProcess>(
       robot, on_host(place, robot, robot_arguments(o, in, place, robot, restart)),
       (logs / (stem + ".out")).string(), (logs / (stem + ".log")).string(), place.domain_lock);
