@@ -337,6 +337,50 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
   EXPECT_EQ(read_json(dir / "2" / "results.json")["points"].size(), 4u);
 }
 
+// An experiment sweeps the burst length at one mean loss: each point's robots lose in bursts
+// (said in their traces), its label names the burst, no prediction is judged; a bad value or a
+// burst swept together with the loss is refused with its line.
+TEST(Experiment, ASweepOverBurstLengths) {
+  const fs::path dir = fresh_dir("burst_sweep");
+  const std::string head = "format: tasknet-experiment/1\nscenario: " + kSource +
+                           "/configs/thesis/pass.yaml\nepisodes: 20\ndomain: 153\n";
+  std::ofstream(dir / "bad.yaml") << head << "burst: 0.3:0.5\n";
+  const auto bad =
+      testing::run_process({TASKNET_BINARY, "experiment", (dir / "bad.yaml").string(), "-q"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, (dir / "bad.yaml").string() +
+                         ":5: error: 'burst': '0.3:0.5': the mean burst length must be ≥ 1 "
+                         "message\n");
+  std::ofstream(dir / "both.yaml") << head << "burst: 0.3:3\nsweep:\n  loss: [0.1]\n";
+  const auto both =
+      testing::run_process({TASKNET_BINARY, "experiment", (dir / "both.yaml").string(), "-q"});
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_EQ(both.err, (dir / "both.yaml").string() +
+                          ":7: error: a burst gives the mean loss itself: sweep 'burst' or "
+                          "'loss', not both\n");
+  std::ofstream(dir / "sweep.yaml") << head
+                                    << "until: pass_success\nsweep:\n  burst: [0.3:1, "
+                                       "0.3:4]\n";
+  const auto run =
+      testing::run_process({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out",
+                            (dir / "out").string(), "-q"},
+                           300s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json results = read_json(dir / "out" / "results.json");
+  ASSERT_EQ(results["points"].size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const json& p = results["points"][i];
+    EXPECT_EQ(p["parameters"]["burst"], i == 0 ? "0.3:1" : "0.3:4") << p.dump();
+    EXPECT_EQ(p["prediction_error"],
+              "not computed: the analysis has no model of bursty loss (--burst)");
+    EXPECT_FALSE(p["measures"]["pass_success"].contains("inside"));
+    EXPECT_NE(slurp(dir / "out" / ("point-" + std::to_string(i)) / "traces" / "R2.jsonl")
+                  .find("\"reason\":\"burst\""),
+              std::string::npos)
+        << i;
+  }
+}
+
 TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path dir = fresh_dir("resume");
   write_pass_sweep(dir, "episodes: 40\n", "0.2, 0.4, 0.6");

@@ -19,6 +19,7 @@
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/faults.hpp"
 #include "tasknet/runtime/launch.hpp"
 #include "tasknet/sim_ode/field.hpp"
 
@@ -89,6 +90,17 @@ Experiment read_experiment(const std::string& path) {
       x.base.domain = static_cast<int>(d);
     } else if (key == "identified") {
       x.base.identified = relative(scalar());
+    } else if (key == "burst") {
+      x.base.burst = scalar();
+      try {
+        comm::parse_burst(x.base.burst);
+      } catch (const InputError& e) {  // it names the option: say where the value is instead
+        throw InputError({path, line}, "'burst': " + e.message());
+      }
+    } else if (key == "restart") {
+      x.base.restart = scalar();
+      if (x.base.restart != "none" && x.base.restart != "restart")
+        throw InputError({path, line}, "'restart' must be none or restart");
     } else if (key == "stall_time") {
       x.base.stall_time = analysis::scalar_double(path, v, "'stall_time'");
       if (!(*x.base.stall_time > 0))
@@ -115,9 +127,9 @@ Experiment read_experiment(const std::string& path) {
       }
     } else {
       throw InputError({path, line}, "unknown key '" + key +
-                                         "' in the experiment; expected one of: delay, domain, "
-                                         "episodes, field, format, identified, max_time, mode, "
-                                         "out, scenario, seed, set, stall_time, "
+                                         "' in the experiment; expected one of: burst, delay, "
+                                         "domain, episodes, field, format, identified, max_time, "
+                                         "mode, out, restart, scenario, seed, set, stall_time, "
                                          "sweep, until, world");
     }
   }
@@ -131,6 +143,10 @@ Experiment read_experiment(const std::string& path) {
                                                " points; at most " + std::to_string(kMaxPoints) +
                                                " (split it into several experiments)");
   if (x.base.scenario.empty()) throw InputError({path, 1}, "the experiment needs 'scenario'");
+  const bool sweeps_loss = x.sweep_lines.count("loss") > 0;
+  if (sweeps_loss && (!x.base.burst.empty() || x.sweep_lines.count("burst")))
+    throw InputError({path, x.sweep_lines.at("loss")},
+                     "a burst gives the mean loss itself: sweep 'burst' or 'loss', not both");
   if (x.out.empty()) x.out = (base / (fs::path(path).stem().string() + ".results")).string();
   return x;
 }
@@ -144,6 +160,13 @@ void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
     o.loss = *p;
   } else if (key == "delay") {
     o.delay = value;
+  } else if (key == "burst") {
+    try {
+      comm::parse_burst(value);
+    } catch (const InputError&) {
+      throw std::invalid_argument("MEAN_LOSS:MEAN_BURST_LENGTH, a loss in (0, 1) and a length ≥ 1");
+    }
+    o.burst = value;
   } else if (key == "episodes") {
     const auto n = analysis::parse_integer(value);
     if (!n || *n < 1 || *n > 1000000)

@@ -744,6 +744,7 @@ json point_parameters(const LaunchOptions& o, const LaunchInputs& in) {
     if (eq != std::string::npos) parameters[s.substr(0, eq)] = s.substr(eq + 1);
   }
   if (in.delay.law != "none") parameters["delay"] = o.delay;
+  if (!o.burst.empty()) parameters["burst"] = o.burst;
   return parameters;
 }
 
