@@ -374,11 +374,21 @@ TEST(Experiment, ASweepOverBurstLengths) {
     EXPECT_EQ(p["prediction_error"],
               "not computed: the analysis has no model of bursty loss (--burst)");
     EXPECT_FALSE(p["measures"]["pass_success"].contains("inside"));
+    EXPECT_EQ(p["parameters"].size(), 1u) << p["parameters"].dump();
     EXPECT_NE(slurp(dir / "out" / ("point-" + std::to_string(i)) / "traces" / "R2.jsonl")
                   .find("\"reason\":\"burst\""),
               std::string::npos)
         << i;
   }
+  // The report says what the intervals of such points are worth.
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", (dir / "out").string()}, 60s).exit_code,
+            0);
+  EXPECT_NE(slurp(dir / "out" / "report.md")
+                .find("point-1 lost messages in bursts: the loss chain runs on across episodes, so "
+                      "its episodes are correlated and its intervals, which assume independent "
+                      "episodes, are too narrow."),
+            std::string::npos)
+      << slurp(dir / "out" / "report.md");
 }
 
 TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
@@ -760,6 +770,11 @@ TEST(Launch, BurstyLossLosesPassesInRuns) {
                             "--domain", "159", "-q", "--out", (out / "run").string()},
                            300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("note: under --burst the loss chain runs on across episodes; the "
+                         "episodes are correlated and the intervals above, which assume they are "
+                         "not, too narrow\n"),
+            std::string::npos)
+      << run.out;
   const json point = read_json(out / "run" / "results.json")["points"][0];
   EXPECT_EQ(point["prediction_error"],
             "not computed: the analysis has no model of bursty loss (--burst)");

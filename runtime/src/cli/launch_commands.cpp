@@ -44,6 +44,10 @@ void print_launch_summary(const LaunchReport& r, const std::string& out) {
     std::printf("aborted: %d episode%s (%s), counted in no measure\n", aborted,
                 aborted == 1 ? "" : "s", reasons.c_str());
   }
+  if (r.point.value("parameters", nlohmann::json::object()).contains("burst"))
+    std::printf(
+        "note: under --burst the loss chain runs on across episodes; the episodes are "
+        "correlated and the intervals above, which assume they are not, too narrow\n");
   std::printf("results: %s/results.json\n", out.c_str());
   if (!r.message.empty()) std::fprintf(stderr, "tasknet launch: %s\n", r.message.c_str());
 }

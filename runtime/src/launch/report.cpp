@@ -64,8 +64,8 @@ std::vector<Row> rows_of(const json& results) {
   return rows;
 }
 
-// Why points have no prediction to judge (the launch skipped it, or the analysis failed): one
-// sentence per point, empty when every point has its predictions.
+// Why points have no prediction to judge (the launch skipped it, or the analysis failed), and
+// whose intervals say less than they seem: one sentence per point, empty when all is well.
 std::string missing_predictions(const json& results) {
   std::string out;
   for (const json& p : results["points"]) {
@@ -75,6 +75,11 @@ std::string missing_predictions(const json& results) {
       out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") + " has no " + what +
              " prediction: " + p.value(key, "") + ".";
     }
+    if (object_at(p, "parameters").contains("burst"))
+      out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") +
+             " lost messages in bursts: the loss chain runs on across episodes, so its episodes "
+             "are correlated and its intervals, which assume independent episodes, are too "
+             "narrow.";
   }
   return out;
 }
