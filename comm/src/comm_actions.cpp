@@ -64,7 +64,7 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
   e.send_time = now;
   e.deliver_time = now + d.delay;
   e.at = now;
-  if (const Partition* cut = injector_.cut(robot_, receiver, now)) {
+  if (const Partition* cut = injector_.cut(robot_, receiver, now, episode_)) {
     ++c.dropped;
     e.kind = CommEvent::Kind::kDropped;
     e.reason = "partition " + cut->text();

@@ -179,15 +179,26 @@ Burst parse_burst(const std::string& text) {
 }
 
 const Partition* FaultInjector::cut(const std::string& sender, const std::string& receiver,
-                                    double now) const {
+                                    double now, std::uint64_t episode) const {
   for (const Partition& p : partitions_)
-    if (p.cuts(sender, receiver, now)) return &p;
+    if (p.cuts(sender, receiver, now, episode)) return &p;
   return nullptr;
+}
+
+double Partition::start(std::uint64_t episode) const {
+  if (!(latest > from)) return from;
+  // The robots' names in a fixed order: both ends of the link draw the same start.
+  const std::string& first = std::min(a, b);
+  const std::string& second = std::max(a, b);
+  const std::uint64_t h = mix(hash_text(hash_text(mix(seed), first), second) ^ episode);
+  return from + (latest - from) * uniform(h);
 }
 
 std::string Partition::text() const {
   std::ostringstream out;
-  out << a << "-" << b << "@" << from << ":" << duration;
+  out << a << "-" << b << "@" << from;
+  if (latest > from) out << ".." << latest;
+  out << ":" << duration;
   return out.str();
 }
 
@@ -197,22 +208,35 @@ Partition parse_partition(const std::string& text) {
   const auto dash = text.find('-');
   const auto colon = text.find(':', at == std::string::npos ? 0 : at);
   Partition p;
-  std::optional<double> from, duration;
+  std::optional<double> from, latest, duration;
   if (at != std::string::npos && dash != std::string::npos && dash < at &&
       colon != std::string::npos) {
     p.a = text.substr(0, dash);
     p.b = text.substr(dash + 1, at - dash - 1);
-    from = analysis::parse_double(text.substr(at + 1, colon - at - 1));
+    const std::string when = text.substr(at + 1, colon - at - 1);
+    if (const auto dots = when.find(".."); dots != std::string::npos) {
+      from = analysis::parse_double(when.substr(0, dots));
+      latest = analysis::parse_double(when.substr(dots + 2));
+      if (!latest) from.reset();
+    } else {
+      from = analysis::parse_double(when);
+    }
     duration = analysis::parse_double(text.substr(colon + 1));
   }
   if (p.a.empty() || p.b.empty() || !from || !duration)
     throw analysis::InputError(where, "'" + text +
                                           "'; expected ROBOT-ROBOT@START:DURATION (simulated "
-                                          "seconds of each episode), e.g. R1-R2@5:10");
+                                          "seconds of each episode), e.g. R1-R2@5:10, or "
+                                          "ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start "
+                                          "drawn in every episode, e.g. R1-R2@0..10:2");
   if (p.a == p.b) throw analysis::InputError(where, "'" + text + "' cuts a robot from itself");
   if (!(*from >= 0) || !std::isfinite(*from) || !(*duration > 0) || !std::isfinite(*duration))
     throw analysis::InputError(where, "'" + text + "': the start must be ≥ 0 and the duration > 0");
+  if (latest && !(*latest > *from && std::isfinite(*latest)))
+    throw analysis::InputError(where,
+                               "'" + text + "': the latest start must be after the earliest");
   p.from = *from;
+  p.latest = latest.value_or(0.0);
   p.duration = *duration;
   return p;
 }

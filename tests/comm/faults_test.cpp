@@ -137,6 +137,43 @@ TEST(FaultInjector, BurstSpellingIsChecked) {
           "have to last less than a message)");
 }
 
+// A partition with a random start: drawn anew in every episode, uniformly in [earliest, latest),
+// the same for both ends of the link (whichever robot asks) and for one seed; another seed draws
+// other starts.
+TEST(Partition, ARandomStartIsDrawnPerEpisodeTheSameAtBothEnds) {
+  Partition p = parse_partition("R2-R1@2..12:1.5");
+  EXPECT_EQ(p.text(), "R2-R1@2..12:1.5");
+  p.seed = 7;
+  Partition other = p;
+  other.seed = 8;
+  FaultInjector r1(101), r2(202);  // the robots' own seeds do not matter
+  r1.add_partition(p);
+  r2.add_partition(p);
+  const int n = 10000;
+  double sum = 0;
+  int same_as_other = 0;
+  std::set<double> starts;
+  for (int e = 1; e <= n; ++e) {
+    const double t0 = p.start(e);
+    ASSERT_GE(t0, 2.0);
+    ASSERT_LT(t0, 12.0);
+    sum += t0;
+    starts.insert(t0);
+    same_as_other += other.start(e) == t0;
+    EXPECT_EQ(r1.cut("R1", "R2", t0 - 1e-9, e), nullptr);
+    ASSERT_NE(r1.cut("R1", "R2", t0, e), nullptr);
+    ASSERT_NE(r2.cut("R2", "R1", t0 + 1.49, e), nullptr);
+    EXPECT_EQ(r2.cut("R2", "R1", t0 + 1.5, e), nullptr);
+  }
+  EXPECT_EQ(starts.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(same_as_other, 0);
+  // Uniform on [2, 12): mean 7, sd of the mean 10/sqrt(12 n); 4 sd.
+  EXPECT_NEAR(sum / n, 7.0, 4 * 10 / std::sqrt(12.0 * n));
+  testing::expect_input_error([] { parse_partition("R1-R2@5..3:1"); },
+                              "--partition: error: 'R1-R2@5..3:1': the latest start must be after "
+                              "the earliest");
+}
+
 // A partition cuts one link both ways for [start, start + duration) of the episode, nothing else.
 TEST(Partition, CutsOneLinkBothWaysForItsTimeOnly) {
   FaultInjector injector(1);
@@ -147,8 +184,11 @@ TEST(Partition, CutsOneLinkBothWaysForItsTimeOnly) {
   EXPECT_EQ(injector.cut("R2", "R1", 15.0), nullptr);
   EXPECT_EQ(injector.cut("R1", "R3", 7.0), nullptr);
   const std::string expected =
-      "; expected ROBOT-ROBOT@START:DURATION (simulated seconds of each episode), e.g. R1-R2@5:10";
-  for (const char* bad : {"R1R2@0:1", "R1-R2", "R1-R2@x:1", "-R2@0:1", "R1-@0:1", "R1-R2@1"})
+      "; expected ROBOT-ROBOT@START:DURATION (simulated seconds of each episode), e.g. R1-R2@5:10, "
+      "or ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start drawn in every episode, e.g. "
+      "R1-R2@0..10:2";
+  for (const char* bad : {"R1R2@0:1", "R1-R2", "R1-R2@x:1", "-R2@0:1", "R1-@0:1", "R1-R2@1",
+                          "R1-R2@0..x:1", "R1-R2@..3:1"})
     testing::expect_input_error([&] { parse_partition(bad); },
                                 "--partition: error: '" + std::string(bad) + "'" + expected, bad);
   testing::expect_input_error([] { parse_partition("R1-R2@0:0"); },

@@ -751,6 +751,17 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
   const json late = read_json(out / "late" / "results.json")["points"][0];
   EXPECT_EQ(late["measures"]["pass_success"]["count"], 20);
   EXPECT_EQ(late["messages"]["dropped"], 0);
+  // A start drawn per episode in [0, 3): the message is lost in the episodes cut before it is
+  // sent, so some passes and not others, with the partition named at each loss.
+  ASSERT_EQ(launch("R1-R2@0..3:1000", "random").exit_code, 0);
+  const json random = read_json(out / "random" / "results.json")["points"][0];
+  const int passes = random["measures"]["pass_success"]["count"];
+  EXPECT_GT(passes, 0);
+  EXPECT_LT(passes, 20);
+  EXPECT_EQ(random["messages"]["dropped"].get<int>(), 20 - passes);
+  EXPECT_NE(slurp(out / "random" / "traces" / "R2.jsonl")
+                .find("\"reason\":\"partition R1-R2@0..3:1000\""),
+            std::string::npos);
 }
 
 // --burst: the robots lose messages in bursts (a Gilbert chain per link stepping once per

@@ -79,8 +79,9 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
   sub->add_option("--partition", o->partitions,
                   "Cut the link between two robots both ways in every episode, "
-                  "ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10; repeatable. The "
-                  "analysis has no model of it: no prediction is computed");
+                  "ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10, or "
+                  "ROBOT-ROBOT@EARLIEST..LATEST:DURATION, a start drawn in every episode; "
+                  "repeatable. The analysis has no model of it: no prediction is computed");
   sub->add_option("--burst", o->burst,
                   "Bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3: "
                   "a Gilbert chain per link that loses every message in its bad state. The "

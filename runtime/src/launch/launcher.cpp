@@ -813,6 +813,8 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
     if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", std::to_string(delay.b)});
   }
   for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
+  // One seed for the partitions' random starts, restarted robots included: both ends agree.
+  if (!o.partitions.empty()) a.insert(a.end(), {"--partition-seed", std::to_string(o.seed)});
   if (!o.burst.empty()) a.insert(a.end(), {"--burst", o.burst});
   return a;
 }

@@ -52,8 +52,9 @@ struct RobotOptions {
   std::string law = "none";
   std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
   double rate = 1, delay_max = 0;
-  std::vector<std::string> partitions;  // ROBOT-ROBOT@START:DURATION
-  std::string burst;                    // MEAN_LOSS:MEAN_BURST_LENGTH
+  std::vector<std::string> partitions;          // ROBOT-ROBOT@START:DURATION
+  std::string burst;                            // MEAN_LOSS:MEAN_BURST_LENGTH
+  std::optional<std::uint64_t> partition_seed;  // of random partition starts (default: --seed)
   int liveness_ms = 1000;
   double flush_timeout = 2.0;
   bool quiet = false;
@@ -115,8 +116,11 @@ comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
         if (s != r)
           injector.set(s, r, message,
                        with_options(comm::LinkFaults::from_model(comm.for_message(message)), o));
-  for (const std::string& text : o.partitions)
-    injector.add_partition(comm::checked_partition(text, team));
+  for (const std::string& text : o.partitions) {
+    comm::Partition p = comm::checked_partition(text, team);
+    p.seed = o.partition_seed.value_or(o.seed);
+    injector.add_partition(p);
+  }
   return injector;
 }
 
@@ -216,6 +220,7 @@ class RobotProcess {
       started_ = true;
       ended_ = false;
       episode_ = w.episode();
+      comm_.set_episode(episode_);
       tick_ = 0;
       handled_any_ = false;
       executor_.reset(0);
@@ -468,7 +473,12 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
   app.add_option("--partition", o.partitions,
                  "Fault injector: cut the link between two robots both ways for a while in every "
-                 "episode, ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10; repeatable");
+                 "episode, ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10, or "
+                 "ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start drawn in every episode; "
+                 "repeatable");
+  app.add_option("--partition-seed", o.partition_seed,
+                 "Seed of the partitions' random starts (default: --seed); every robot of a team "
+                 "needs the same, so that both ends of a link are cut at once");
   app.add_option("--burst", o.burst,
                  "Fault injector: bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH, e.g. "
                  "0.3:3 — a Gilbert chain per link and message kind, stepping once per message, "

@@ -60,19 +60,26 @@ struct FaultDecision {
 };
 
 // A partition: the link between robots a and b cut both ways from `from` for `duration`
-// simulated seconds of every episode; a message sent then is lost.
+// simulated seconds of every episode; a message sent then is lost. With `latest` > `from` the
+// start is drawn anew in every episode, uniformly in [from, latest), from (seed, a, b, episode):
+// both robots of the link draw the same.
 struct Partition {
   std::string a, b;
   double from = 0.0, duration = 0.0;
-  bool cuts(const std::string& sender, const std::string& receiver, double now) const {
-    return ((sender == a && receiver == b) || (sender == b && receiver == a)) && now >= from &&
-           now < from + duration;
+  double latest = 0.0;  // > from: a random start
+  std::uint64_t seed = 1;
+  double start(std::uint64_t episode) const;
+  bool cuts(const std::string& sender, const std::string& receiver, double now,
+            std::uint64_t episode) const {
+    const double t0 = start(episode);
+    return ((sender == a && receiver == b) || (sender == b && receiver == a)) && now >= t0 &&
+           now < t0 + duration;
   }
-  std::string text() const;  // "R1-R2@5:10"
+  std::string text() const;  // "R1-R2@5:10", "R1-R2@0..10:2"
 };
 
-// "A-B@T:D" (robots A and B, from T for D simulated seconds). Throws analysis::InputError naming
-// --partition.
+// "A-B@T:D" (robots A and B, from T for D simulated seconds) or "A-B@T1..T2:D" (from a time drawn
+// in [T1, T2) in every episode). Throws analysis::InputError naming --partition.
 Partition parse_partition(const std::string& text);
 // parse_partition, and both robots among `robots`.
 Partition checked_partition(const std::string& text, const std::vector<std::string>& robots);
@@ -94,8 +101,9 @@ class FaultInjector {
   bool bad_state(const std::string& sender, const std::string& receiver, const std::string& kind,
                  std::uint64_t number) const;
   void add_partition(const Partition& p) { partitions_.push_back(p); }
-  // The partition that cuts the link at `now` (episode time), or null.
-  const Partition* cut(const std::string& sender, const std::string& receiver, double now) const;
+  // The partition that cuts the link at `now` (time in episode `episode`), or null.
+  const Partition* cut(const std::string& sender, const std::string& receiver, double now,
+                       std::uint64_t episode = 0) const;
   std::uint64_t seed() const { return seed_; }
 
  private:
