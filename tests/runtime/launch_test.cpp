@@ -650,7 +650,9 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
   EXPECT_FALSE(fs::exists(out / "refused"));
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root (CI runs this test as root)";
   const int domain = 158;
-  // A namespace that a killed launcher left behind is replaced.
+  // A namespace that a killed launcher left behind is replaced (one an earlier failed run of this
+  // test left is removed first, so that it cannot turn this run into a skip).
+  testing::run_process({"/usr/sbin/ip", "netns", "delete", "tn158-R1"});
   const auto stale = testing::run_process({"/usr/sbin/ip", "netns", "add", "tn158-R1"});
   if (stale.exit_code != 0)
     GTEST_SKIP() << "this machine does not let root make network namespaces: " << stale.err;
