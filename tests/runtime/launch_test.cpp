@@ -344,20 +344,18 @@ TEST(Experiment, ASweepOverBurstLengths) {
   const fs::path dir = fresh_dir("burst_sweep");
   const std::string head = "format: tasknet-experiment/1\nscenario: " + kSource +
                            "/configs/thesis/pass.yaml\nepisodes: 20\ndomain: 153\n";
-  std::ofstream(dir / "bad.yaml") << head << "burst: 0.3:0.5\n";
-  const auto bad =
-      testing::run_process({TASKNET_BINARY, "experiment", (dir / "bad.yaml").string(), "-q"});
-  EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_EQ(bad.err, (dir / "bad.yaml").string() +
-                         ":5: error: 'burst': '0.3:0.5': the mean burst length must be ≥ 1 "
-                         "message\n");
-  std::ofstream(dir / "both.yaml") << head << "burst: 0.3:3\nsweep:\n  loss: [0.1]\n";
-  const auto both =
-      testing::run_process({TASKNET_BINARY, "experiment", (dir / "both.yaml").string(), "-q"});
-  EXPECT_EQ(both.exit_code, 1);
-  EXPECT_EQ(both.err, (dir / "both.yaml").string() +
-                          ":7: error: a burst gives the mean loss itself: sweep 'burst' or "
-                          "'loss', not both\n");
+  // FILE with `head` and `rest` is refused: exit 1 and exactly FILE:message on stderr.
+  auto refused = [&](const std::string& file, const std::string& rest, const std::string& message) {
+    std::ofstream(dir / file) << head << rest;
+    const auto r =
+        testing::run_process({TASKNET_BINARY, "experiment", (dir / file).string(), "-q"});
+    EXPECT_EQ(r.exit_code, 1) << file;
+    EXPECT_EQ(r.err, (dir / file).string() + message);
+  };
+  refused("bad.yaml", "burst: 0.3:0.5\n",
+          ":5: error: 'burst': '0.3:0.5': the mean burst length must be ≥ 1 message\n");
+  refused("both.yaml", "burst: 0.3:3\nsweep:\n  loss: [0.1]\n",
+          ":7: error: a burst gives the mean loss itself: sweep 'burst' or 'loss', not both\n");
   std::ofstream(dir / "sweep.yaml") << head
                                     << "until: pass_success\nsweep:\n  burst: [0.3:1, "
                                        "0.3:4]\n";

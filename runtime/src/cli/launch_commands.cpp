@@ -4,6 +4,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
+#include "launch/episodes.hpp"
 #include "tasknet/runtime/launch.hpp"
 
 namespace tasknet::runtime::cli {
@@ -36,14 +37,9 @@ void print_launch_summary(const LaunchReport& r, const std::string& out) {
     verdict("identified", "identified_prediction", "identified_inside");
     std::printf("\n");
   }
-  if (const int aborted = r.point.value("episodes_aborted", 0); aborted > 0) {
-    std::string reasons;
-    const nlohmann::json why_aborted = r.point.value("aborted_reasons", nlohmann::json::object());
-    for (const auto& [why, n] : why_aborted.items())
-      reasons += (reasons.empty() ? "" : ", ") + why + " " + n.dump();
+  if (const int aborted = r.point.value("episodes_aborted", 0); aborted > 0)
     std::printf("aborted: %d episode%s (%s), counted in no measure\n", aborted,
-                aborted == 1 ? "" : "s", reasons.c_str());
-  }
+                aborted == 1 ? "" : "s", aborted_reasons_text(r.point).c_str());
   if (r.point.value("parameters", nlohmann::json::object()).contains("burst"))
     std::printf(
         "note: under --burst the loss chain runs on across episodes; the episodes are "

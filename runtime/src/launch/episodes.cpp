@@ -22,6 +22,14 @@ bool is_aborted(const nlohmann::json& episode) {
   return episode.value("end", "") == "aborted";
 }
 
+std::string aborted_reasons_text(const nlohmann::json& point) {
+  std::string out;
+  if (!point.contains("aborted_reasons") || !point["aborted_reasons"].is_object()) return out;
+  for (const auto& [why, n] : point["aborted_reasons"].items())
+    out += (out.empty() ? "" : ", ") + why + " " + n.dump();
+  return out;
+}
+
 std::vector<nlohmann::json> finished_episodes(const std::filesystem::path& world_out) {
   std::vector<nlohmann::json> out;
   for (nlohmann::json& e : read_json_lines(world_out.string()))

@@ -15,6 +15,9 @@ std::vector<nlohmann::json> read_json_lines(const std::string& file);
 // Whether a world episode line is an aborted episode (a robot was lost in it): it has no outcome.
 bool is_aborted(const nlohmann::json& episode);
 
+// A point's `aborted_reasons` as one phrase, "R1 lost 3, R2 lost 2" (empty without any).
+std::string aborted_reasons_text(const nlohmann::json& point);
+
 // The world's episode lines of the episodes that finished (aborted ones left out).
 std::vector<nlohmann::json> finished_episodes(const std::filesystem::path& world_out);
 

@@ -606,6 +606,7 @@ void check_launch_options(const LaunchOptions& o) {
   if (o.transport != "default" && o.transport != "udp" && o.transport != "lossy-udp")
     throw InputError({"--transport", 0},
                      "'" + o.transport + "'; expected default, udp or lossy-udp");
+  if (!o.burst.empty()) comm::parse_burst(o.burst);
   if (!o.burst.empty() && o.loss)
     throw InputError({"--burst", 0}, "gives the mean loss itself; leave --loss out");
   if (o.netns && !o.discovery_server.empty())
@@ -670,7 +671,6 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   if (!o.collect) check_lint(in.scenario, in.net, o.force);
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
   for (const std::string& p : o.partitions) comm::checked_partition(p, in.robots);
-  if (!o.burst.empty()) comm::parse_burst(o.burst);
   // What the analysis has no model of yet: predicting without it would judge another channel.
   const char* unmodelled = !o.partitions.empty() ? "a --partition"
                            : !o.burst.empty()    ? "bursty loss (--burst)"

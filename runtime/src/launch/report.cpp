@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "launch/episodes.hpp"
 #include "launch/report_parts.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -66,7 +67,7 @@ std::vector<Row> rows_of(const json& results) {
 
 // Why points have no prediction to judge (the launch skipped it, or the analysis failed), and
 // whose intervals say less than they seem: one sentence per point, empty when all is well.
-std::string missing_predictions(const json& results) {
+std::string prediction_notes(const json& results) {
   std::string out;
   for (const json& p : results["points"]) {
     for (const auto& [key, what] : {std::pair{"prediction_error", "hand-written"},
@@ -413,10 +414,8 @@ std::string run_tables(const json& results) {
       done +=
           " (did not finish" + (p.contains("failure") ? ": " + p.value("failure", "") : "") + ")";
     std::string aborted = std::to_string(p.value("episodes_aborted", 0));
-    std::string reasons;
-    for (const auto& [why, n] : object_at(p, "aborted_reasons").items())
-      reasons += (reasons.empty() ? "" : ", ") + why + " " + n.dump();
-    if (!reasons.empty()) aborted += " (" + reasons + ")";
+    if (const std::string reasons = aborted_reasons_text(p); !reasons.empty())
+      aborted += " (" + reasons + ")";
     h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(done) << "</td><td>" << esc(ends)
       << "</td><td>" << esc(aborted) << "</td><td>" << fmt(p.value("seconds", 0.0), 1)
       << " s</td></tr>";
@@ -469,7 +468,7 @@ void write_report(const std::string& dir, const std::string& html_path,
   const json config = results.value("config", json::object());
   std::ostringstream h;
   h << page_head(results.value("name", "")) << intro(results, config, identified)
-    << summary(rows, identified, missing_predictions(results)) << verdict_table(rows, identified);
+    << summary(rows, identified, prediction_notes(results)) << verdict_table(rows, identified);
   for (const std::string& m : measures)
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
       << "<figcaption>Measured (orange, with its 95 % interval) and predicted for each "
@@ -491,8 +490,7 @@ void write_report(const std::string& dir, const std::string& html_path,
      << " hand-written predictions lie inside the measured 95 % Wilson interval";
   if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
   md << ".";
-  if (const std::string missing = missing_predictions(results); !missing.empty())
-    md << " " << missing;
+  if (const std::string missing = prediction_notes(results); !missing.empty()) md << " " << missing;
   md << "\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
      << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
      << (identified ? "---|---|" : "") << "\n";
