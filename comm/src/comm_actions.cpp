@@ -50,6 +50,17 @@ LinkCounters& CommActions::counter(const std::string& sender, const std::string&
   return counters_[sender + "->" + receiver + "/" + message];
 }
 
+namespace {
+
+// The decision as it turned out: lost for another reason than the injector's draw.
+FaultDecision dropped(FaultDecision d) {
+  d.dropped = true;
+  d.bad_state = false;
+  return d;
+}
+
+}  // namespace
+
 FaultDecision CommActions::send(const std::string& message, const std::string& receiver, double now,
                                 std::uint64_t tick) {
   const std::uint64_t number = next_number_[{receiver, message}]++;
@@ -61,6 +72,7 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
   e.sender = robot_;
   e.receiver = receiver;
   e.number = number;
+  e.episode = episode_;
   e.send_time = now;
   e.deliver_time = now + d.delay;
   e.at = now;
@@ -69,7 +81,7 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
     e.kind = CommEvent::Kind::kDropped;
     e.reason = "partition " + cut->text();
     emit(e);
-    return {true, d.delay};
+    return dropped(d);
   }
   if (d.dropped) {
     ++c.dropped;
@@ -87,12 +99,13 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
   m.send_time(now);
   m.deliver_time(now + d.delay);
   m.send_tick(tick);
+  m.episode(episode_);
   if (writer_->write(m) != WriteStatus::kOk) {
     e.kind = CommEvent::Kind::kDropped;
     e.reason = "the DDS write failed";
     ++c.dropped;
     emit(e);
-    return {true, d.delay};
+    return dropped(d);
   }
   e.kind = CommEvent::Kind::kSent;
   emit(e);
@@ -118,6 +131,7 @@ void CommActions::receive_pending(double now) {
     e.sender = from;
     e.receiver = m.receiver();
     e.number = m.number();
+    e.episode = m.episode();
     e.send_time = m.send_time();
     e.deliver_time = m.deliver_time();
     e.at = now;
@@ -147,8 +161,10 @@ void CommActions::receive_pending(double now) {
 std::vector<Delivery> CommActions::advance(double now, std::uint64_t tick) {
   receive_pending(now);
   std::vector<Delivery> out;
-  for (auto it = pending_.begin(); it != pending_.end() && it->deliver_time <= now;) {
-    if (it->send_tick >= tick) {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    const bool stale = it->event.episode < episode_;
+    if (!stale &&
+        (it->deliver_time > now || it->send_tick >= tick || it->event.episode > episode_)) {
       ++it;
       continue;
     }
@@ -156,7 +172,11 @@ std::vector<Delivery> CommActions::advance(double now, std::uint64_t tick) {
     it = pending_.erase(it);
     e.at = now;
     LinkCounters& c = counter(e.sender, e.receiver, e.message);
-    if (listening(e.message, e.sender)) {
+    if (stale) {
+      ++c.discarded;
+      e.kind = CommEvent::Kind::kDiscarded;
+      e.reason = "sent in episode " + std::to_string(e.episode) + ", which has ended";
+    } else if (listening(e.message, e.sender)) {
       ++c.delivered;
       c.record_latency(e.deliver_time - e.send_time);
       e.kind = CommEvent::Kind::kDelivered;
@@ -172,8 +192,9 @@ std::vector<Delivery> CommActions::advance(double now, std::uint64_t tick) {
 }
 
 std::optional<double> CommActions::next_delivery() const {
-  if (pending_.empty()) return std::nullopt;
-  return pending_.begin()->deliver_time;
+  for (const Pending& p : pending_)
+    if (p.event.episode == episode_) return p.deliver_time;
+  return std::nullopt;
 }
 
 bool CommActions::flush(std::chrono::milliseconds timeout) {

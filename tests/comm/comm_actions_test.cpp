@@ -1,4 +1,4 @@
-// Communication actions over real Fast DDS, two participants in this process (domain 101).
+// Communication actions over real Fast DDS, two participants in this process (domains 101–103).
 #include "tasknet/comm/comm_actions.hpp"
 
 #include <gtest/gtest.h>
@@ -83,6 +83,51 @@ TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
   // R1 does not read its own topic.
   EXPECT_TRUE(r1.advance(10.0).empty());
   EXPECT_EQ(r1.rejected(), 0u);
+}
+
+// A message still on its way when its episode ends is never delivered in the next one: the
+// receiver discards it, saying why, even while listening; one of the episode it runs is
+// delivered. The sender's episode travels with the message (domain 103).
+TEST(CommActions, AMessageOfAnEndedEpisodeIsDiscarded) {
+  DdsRuntime dds;
+  auto p1 = dds.create_participant(config("R1", 103));
+  auto p2 = dds.create_participant(config("R2", 103));
+  FaultInjector injector(3);
+  LinkFaults fixed;
+  fixed.law = DelayLaw::kFixed;
+  fixed.delay = 0.5;
+  injector.set_default(fixed);
+  CommActions r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector);
+  CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
+  Recorder seen;
+  r2.add_observer(&seen);
+  ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1; }));
+  r2.set_listening("Hello", "R1", true);
+  r1.set_episode(4);
+  r2.set_episode(4);
+  r1.send("Hello", "R2", 1.0);
+  ASSERT_TRUE(r1.flush(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(1.2);
+    return r2.next_delivery().has_value();
+  }));
+  // Episode 5 starts at time 0 for both; at 1.5 the message of episode 4 would be due.
+  r1.set_episode(5);
+  r2.set_episode(5);
+  EXPECT_FALSE(r2.next_delivery().has_value());
+  EXPECT_TRUE(r2.advance(1.5).empty());
+  ASSERT_EQ(seen.count(CommEvent::Kind::kDiscarded), 1u);
+  EXPECT_EQ(seen.events.back().reason, "sent in episode 4, which has ended");
+  EXPECT_EQ(seen.events.back().episode, 4u);
+  r1.send("Hello", "R2", 2.0);
+  ASSERT_TRUE(r1.flush(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(2.2);
+    return r2.next_delivery().has_value();
+  }));
+  EXPECT_EQ(r2.advance(2.5).size(), 1u);
+  EXPECT_EQ(r2.counters().at("R1->R2/Hello").discarded, 1u);
+  EXPECT_EQ(r2.counters().at("R1->R2/Hello").delivered, 1u);
 }
 
 TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {

@@ -29,6 +29,7 @@ struct CommEvent {
   std::string sender;
   std::string receiver;
   std::uint64_t number = 0;
+  std::uint64_t episode = 0;  // the episode the message was sent in
   double send_time = 0;
   double deliver_time = 0;
   double at = 0;       // simulated time of the event
@@ -70,11 +71,13 @@ class CommActions {
   bool listening(const std::string& message, const std::string& sender) const;
 
   // Simulated time moved to `now` (world update `tick`): messages due by then are delivered
-  // (while listening) or discarded. A message sent on update k is never delivered before update
-  // k + 1, whichever process handled update k first, so that lockstep runs repeat exactly.
-  // Returns the deliveries, in delivery order.
+  // (while listening) or discarded; a message of an earlier episode is discarded (still on its
+  // way when that episode ended), one of a later episode waits for this robot to start it. A
+  // message sent on update k is never delivered before update k + 1, whichever process handled
+  // update k first, so that lockstep runs repeat exactly. Returns the deliveries, in delivery
+  // order.
   std::vector<Delivery> advance(double now, std::uint64_t tick = ~std::uint64_t{0});
-  std::optional<double> next_delivery() const;
+  std::optional<double> next_delivery() const;  // of a message of this episode
   // Waits until every matched receiver acknowledged the messages sent so far (lockstep).
   bool flush(std::chrono::milliseconds timeout);
   // Remote comm readers matched to this robot's writer (discovery progress).
