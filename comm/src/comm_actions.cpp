@@ -61,10 +61,16 @@ FaultDecision dropped(FaultDecision d) {
 
 }  // namespace
 
+void CommActions::set_episode(std::uint64_t episode) {
+  if (episode != episode_) sent_in_episode_.clear();
+  episode_ = episode;
+}
+
 FaultDecision CommActions::send(const std::string& message, const std::string& receiver, double now,
                                 std::uint64_t tick) {
   const std::uint64_t number = next_number_[{receiver, message}]++;
-  const FaultDecision d = injector_.decide(robot_, receiver, message, number);
+  const std::uint64_t index = sent_in_episode_[{receiver, message}]++;
+  const FaultDecision d = injector_.decide(robot_, receiver, message, number, {episode_, index});
   LinkCounters& c = counter(robot_, receiver, message);
   ++c.sent;
   CommEvent e;

@@ -49,6 +49,7 @@ LinkFaults LinkFaults::from_model(const analysis::CommModel& model) {
   if (model.kind == analysis::CommKind::kInstantaneous) return f;
   const analysis::FaultLaw law = analysis::faults_from_rates(model.rates);
   f.loss = model.kind == analysis::CommKind::kDelayLoss ? law.loss : 0.0;
+  if (model.kind == analysis::CommKind::kDelayLoss) f.burst = model.burst;
   f.law = DelayLaw::kExponential;
   f.rate = law.delay_rate;
   return f;
@@ -101,31 +102,33 @@ bool next_state(bool bad, const Burst& b, double u) {
 }  // namespace
 
 bool FaultInjector::bad_state(const std::string& sender, const std::string& receiver,
-                              const std::string& kind, std::uint64_t number) const {
+                              const std::string& kind, const ChainPosition& position) const {
   const Burst& b = faults(sender, receiver, kind).burst;
   if (!b.on()) return false;
-  const std::uint64_t h = mix(link_hash(seed_, sender, receiver, kind) ^ kChainStream);
+  const std::uint64_t h =
+      mix(mix(link_hash(seed_, sender, receiver, kind) ^ kChainStream) ^ position.episode);
   std::lock_guard<std::mutex> lock(chains_->mutex);
   auto [it, inserted] = chains_->at.try_emplace({sender, receiver, kind});
   ChainAt& at = it->second;
-  if (inserted || number < at.number) {
-    // Message 0 finds the chain in its stationary law.
-    at = {0, uniform(mix(h)) < b.bad_share()};
+  if (inserted || at.episode != position.episode || position.index < at.index) {
+    // The episode's first message finds the chain in its stationary law.
+    at = {position.episode, 0, uniform(mix(h)) < b.bad_share()};
   }
-  for (; at.number < number; ++at.number)
-    at.bad = next_state(at.bad, b, uniform(mix(h ^ (at.number + 1))));
+  for (; at.index < position.index; ++at.index)
+    at.bad = next_state(at.bad, b, uniform(mix(h ^ (at.index + 1))));
   return at.bad;
 }
 
 FaultDecision FaultInjector::decide(const std::string& sender, const std::string& receiver,
-                                    const std::string& kind, std::uint64_t number) const {
+                                    const std::string& kind, std::uint64_t number,
+                                    const ChainPosition& position) const {
   const LinkFaults& f = faults(sender, receiver, kind);
   const std::uint64_t h = mix(link_hash(seed_, sender, receiver, kind) ^ number);
   const double u_drop = uniform(mix(h ^ 1));
   const double u_delay = uniform(mix(h ^ 2));
   FaultDecision d;
   if (f.burst.on()) {
-    d.bad_state = bad_state(sender, receiver, kind, number);
+    d.bad_state = bad_state(sender, receiver, kind, position);
     d.dropped = u_drop < (d.bad_state ? f.burst.loss_bad : f.burst.loss_good);
   } else {
     d.dropped = u_drop < f.loss;
@@ -147,35 +150,8 @@ FaultDecision FaultInjector::decide(const std::string& sender, const std::string
   return d;
 }
 
-Burst Burst::gilbert(double mean_loss, double mean_burst_length) {
-  Burst b;
-  b.to_good = 1 / mean_burst_length;
-  b.to_bad = mean_loss * b.to_good / (1 - mean_loss);
-  return b;
-}
-
 Burst parse_burst(const std::string& text) {
-  const analysis::SourceLocation where{"--burst", 0};
-  const auto colon = text.find(':');
-  std::optional<double> loss, length;
-  if (colon != std::string::npos) {
-    loss = analysis::parse_double(text.substr(0, colon));
-    length = analysis::parse_double(text.substr(colon + 1));
-  }
-  if (!loss || !length)
-    throw analysis::InputError(where, "'" + text +
-                                          "'; expected MEAN_LOSS:MEAN_BURST_LENGTH, e.g. 0.3:3 "
-                                          "(30 % of the messages lost, in bursts of 3 on average)");
-  if (!(*loss > 0 && *loss < 1))
-    throw analysis::InputError(where, "'" + text + "': the mean loss must be in (0, 1)");
-  if (!(*length >= 1) || !std::isfinite(*length))
-    throw analysis::InputError(where, "'" + text + "': the mean burst length must be ≥ 1 message");
-  const Burst b = Burst::gilbert(*loss, *length);
-  if (b.to_bad > 1)
-    throw analysis::InputError(where, "'" + text +
-                                          "': bursts this short cannot make this much loss (the "
-                                          "good state would have to last less than a message)");
-  return b;
+  return analysis::parse_burst(text, {"--burst", 0});
 }
 
 const Partition* FaultInjector::cut(const std::string& sender, const std::string& receiver,

@@ -426,6 +426,45 @@ TEST(Communication, DeterministicPassSucceedsWithTheMessage) {
   EXPECT_NEAR(pass_success({"comm.loss=0.3", "comm.success_rate=3"}), 3 / (3 + 0.3 * 2), 1e-9);
 }
 
+// Bursty loss (comm.burst = MEAN_LOSS:MEAN_BURST_LENGTH) is the injector's Gilbert chain: it starts
+// each episode in its stationary law and steps once per message. The PASS, decided by one
+// message, keeps P = 1 − mean loss; the PASS whose receiver announces twice fails only when both
+// messages are lost: p² with independent loss, π·P(bad → bad) = π·(1 − 1/L) with bursts.
+TEST(Communication, BurstyLossIsTheInjectorsGilbertChain) {
+  const std::string twice = "../network/pass_twice.yaml";
+  EXPECT_NEAR(pass_success({"comm.burst=0.3:3"}), 0.7, 1e-9);
+  EXPECT_NEAR(pass_success({"comm.loss=0.3"}, twice), 1 - 0.3 * 0.3, 1e-9);
+  for (const auto& [loss, length] :
+       std::vector<std::pair<double, double>>{{0.3, 3}, {0.2, 1}, {0.5, 4}, {0.05, 12.5}})
+    EXPECT_NEAR(
+        pass_success({"comm.burst=" + format_double(loss) + ":" + format_double(length)}, twice),
+        1 - loss * (1 - 1 / length), 1e-9)
+        << loss << ":" << length;
+  // A later loss ends the burst; the delay rate is kept by both forms.
+  EXPECT_NEAR(pass_success({"comm.burst=0.3:3", "comm.loss=0.3"}, twice), 0.91, 1e-9);
+  EXPECT_NEAR(pass_success({"comm.burst=0.3:3", "comm.delay_rate=0.5"}, twice), 0.8, 1e-9);
+  // The Gilbert–Elliott form, losses in both states: with the same loss p in both it is
+  // independent loss again, whatever the chain does; with 0.1 and 0.6 the second message is lost
+  // with the loss of the state the first one left the chain in.
+  auto gilbert_elliott = [&](double to_bad, double to_good, double good, double bad) {
+    Scenario sc = load_scenario(thesis(twice));
+    sc.request.comm.defaults.burst = {to_bad, to_good, good, bad};
+    const ScenarioNet sn = build_scenario(sc);
+    AnalysisRequest request;
+    request.measures = sn.measures;
+    request.semiflows = false;
+    return testing::measure(analyse(sn.expanded.net, request), "pass_success").steady.at(0);
+  };
+  EXPECT_NEAR(gilbert_elliott(0.2, 0.4, 0.3, 0.3), 0.91, 1e-9);
+  const double pi_bad = 0.2 / 0.6, l[] = {0.1, 0.6};
+  const double step[2][2] = {{0.8, 0.2}, {0.4, 0.6}};
+  double both_lost = 0;
+  for (int s = 0; s < 2; ++s)
+    for (int next = 0; next < 2; ++next)
+      both_lost += (s ? pi_bad : 1 - pi_bad) * l[s] * step[s][next] * l[next];
+  EXPECT_NEAR(gilbert_elliott(0.2, 0.4, 0.1, 0.6), 1 - both_lost, 1e-9);
+}
+
 TEST(Communication, InstantaneousAndDelayModelsNeverLose) {
   EXPECT_NEAR(pass_success({"comm.model=instantaneous", "comm.failure_rate=0"}), 1.0, 1e-9);
   EXPECT_NEAR(pass_success({"comm.model=delay", "comm.failure_rate=0"}), 1.0, 1e-9);
@@ -576,7 +615,7 @@ TEST(ScenarioErrors, OverridesAreChecked) {
   expect_scenario_error(
       thesis("pass.yaml"), {"speed=3"},
       "--set: error: unknown key 'speed'; documented keys: comm.model, comm.success_rate, "
-      "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
+      "comm.failure_rate, comm.loss, comm.delay_rate, comm.burst, rates.<model>.<transition>, "
       "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   expect_scenario_error(thesis("pass.yaml"), {"rowthree"},
                         "--set: error: 'rowthree' must be KEY=VALUE");
@@ -586,6 +625,12 @@ TEST(ScenarioErrors, OverridesAreChecked) {
                         thesis("pass.yaml") +
                             ":1: error: 'RxKick.s9' names no transition of any model (expected "
                             "MODEL.TRANSITION)");
+  expect_scenario_error(
+      thesis("pass.yaml"), {"comm.burst=0.3:0.5"},
+      thesis("pass.yaml") + ":1: error: '0.3:0.5': the mean burst length must be ≥ 1 message");
+  expect_scenario_error(
+      thesis("pass.yaml"), {"comm.burst=0.3:3", "comm.model=delay"},
+      thesis("pass.yaml") + ":1: error: a burst needs model delay_loss in 'comm'");
   expect_scenario_error(thesis("pass.yaml"), {"comm.model=telepathy"},
                         thesis("pass.yaml") +
                             ":1: error: communication model 'telepathy'; expected instantaneous, "
@@ -639,6 +684,18 @@ models:
           ":6: error: communication action place 'm.Hello' in 'R1Talk' must be named "
           "m.<Rs>Send<Rr>_<message> or m.<Rr>Recv<Rs>_<message> with robots of the scenario "
           "(§4.3)");
+}
+
+TEST(CommunicationRules, ABurstGivesTheLossItself) {
+  const std::string file = write_scenario(
+      "burstloss", kTalk, "robots: [R1, R2]\nbase: Both\ncomm:\n  burst: 0.3:3\n  loss: 0.2\n");
+  expect_scenario_error(file, {},
+                        file +
+                            ":6: error: a burst gives the loss itself: give it with delay_rate "
+                            "only in 'comm' (not with loss)");
+  const std::string bad =
+      write_scenario("burstbad", kTalk, "robots: [R1, R2]\nbase: Both\ncomm: {burst: 3:0.3}\n");
+  expect_scenario_error(bad, {}, bad + ":5: error: '3:0.3': the mean loss must be in (0, 1)");
 }
 
 TEST(CommunicationRules, ARobotRunsOnlyItsOwnCommunicationActions) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -120,6 +121,42 @@ TEST(FaultInjector, BurstsAreThoseOfTheGilbertChain) {
   for (int i = 999; i >= 0; --i) EXPECT_EQ(again.decide("R1", "R2", "Ready", i).dropped, lost[i]);
   // Without a burst no state is bad.
   EXPECT_FALSE(injector.decide("R2", "R1", "Ready", 5).bad_state);
+}
+
+// Every episode starts its chain afresh in the stationary law: over 40,000 episodes of two
+// messages, the first is lost with 0.3 and the second after a lost first with P(bad → bad) = 2/3,
+// while the first of the next episode does not remember the last episode (0.3 again); a position
+// asked for out of order gives the same state.
+TEST(FaultInjector, EveryEpisodeStartsTheChainInItsStationaryLaw) {
+  FaultInjector injector(7);
+  LinkFaults f;
+  f.burst = Burst::gilbert(0.3, 3);
+  injector.set("R2", "R1", "Ready", f);
+  const int episodes = 40000;
+  std::vector<std::array<bool, 2>> bad(episodes);
+  std::uint64_t number = 0;
+  for (int e = 0; e < episodes; ++e)
+    for (std::uint64_t k = 0; k < 2; ++k)
+      bad[e][k] = injector.decide("R2", "R1", "Ready", number++, {std::uint64_t(e), k}).dropped;
+  int first = 0, second_after = 0, next_after = 0;
+  for (int e = 0; e < episodes; ++e) {
+    first += bad[e][0];
+    if (bad[e][0]) second_after += bad[e][1];
+    if (bad[e][1] && e + 1 < episodes) next_after += bad[e + 1][0];
+  }
+  const int second_lost = std::count_if(bad.begin(), bad.end() - 1, [](auto b) { return b[1]; });
+  // Binomial shares, 4 sd.
+  auto near = [](double seen, double p, double n) {
+    EXPECT_NEAR(seen, p, 4 * std::sqrt(p * (1 - p) / n)) << seen << " vs " << p;
+  };
+  near(first / double(episodes), 0.3, episodes);
+  near(second_after / double(first), 2.0 / 3, first);
+  near(next_after / double(second_lost), 0.3, second_lost);
+  FaultInjector again(7);
+  again.set("R2", "R1", "Ready", f);
+  for (int e = 99; e >= 0; --e)
+    for (std::uint64_t k = 2; k-- > 0;)
+      EXPECT_EQ(again.bad_state("R2", "R1", "Ready", {std::uint64_t(e), k}), bad[e][k]) << e;
 }
 
 TEST(FaultInjector, BurstSpellingIsChecked) {

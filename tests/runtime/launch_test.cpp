@@ -338,8 +338,8 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
 }
 
 // An experiment sweeps the burst length at one mean loss: each point's robots lose in bursts
-// (said in their traces), its label names the burst, no prediction is judged; a bad value or a
-// burst swept together with the loss is refused with its line.
+// (said in their traces), its label names the burst, its prediction models the burst; a bad
+// value or a burst swept together with the loss is refused with its line.
 TEST(Experiment, ASweepOverBurstLengths) {
   const fs::path dir = fresh_dir("burst_sweep");
   const std::string head = "format: tasknet-experiment/1\nscenario: " + kSource +
@@ -368,23 +368,21 @@ TEST(Experiment, ASweepOverBurstLengths) {
   ASSERT_EQ(results["points"].size(), 2u);
   for (int i = 0; i < 2; ++i) {
     const json& p = results["points"][i];
-    EXPECT_EQ(p["parameters"]["burst"], i == 0 ? "0.3:1" : "0.3:4") << p.dump();
-    EXPECT_EQ(p["prediction_error"],
-              "not computed: the analysis has no model of bursty loss (--burst)");
-    EXPECT_FALSE(p["measures"]["pass_success"].contains("inside"));
+    EXPECT_EQ(p["parameters"]["comm.burst"], i == 0 ? "0.3:1" : "0.3:4") << p.dump();
+    // One message decides the PASS: bursts or not, it passes with 1 − the mean loss.
+    EXPECT_FALSE(p.contains("prediction_error")) << p.dump();
+    EXPECT_NEAR(p["measures"]["pass_success"]["eventual"].get<double>(), 0.7, 1e-9);
+    EXPECT_TRUE(p["measures"]["pass_success"].contains("inside"));
     EXPECT_EQ(p["parameters"].size(), 1u) << p["parameters"].dump();
     EXPECT_NE(slurp(dir / "out" / ("point-" + std::to_string(i)) / "traces" / "R2.jsonl")
                   .find("\"reason\":\"burst\""),
               std::string::npos)
         << i;
   }
-  // The report says what the intervals of such points are worth.
+  // The report judges both points.
   ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", (dir / "out").string()}, 60s).exit_code,
             0);
-  EXPECT_NE(slurp(dir / "out" / "report.md")
-                .find("point-1 lost messages in bursts: the loss chain runs on across episodes, so "
-                      "its episodes are correlated and its intervals, which assume independent "
-                      "episodes, are too narrow."),
+  EXPECT_NE(slurp(dir / "out" / "report.md").find("hand-written predictions lie inside"),
             std::string::npos)
       << slurp(dir / "out" / "report.md");
 }
@@ -765,55 +763,68 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
 }
 
 // --burst: the robots lose messages in bursts (a Gilbert chain per link stepping once per
-// message); in the PASS one message decides each episode, so lost passes come in runs of
-// episodes: after a lost pass the next is lost with P(bad → bad) = 2/3, not the mean loss 0.3.
-TEST(Launch, BurstyLossLosesPassesInRuns) {
+// message, started afresh in every episode), and the prediction models the same chain. In the
+// PASS whose receiver announces twice, the pass fails when both messages are lost: 0.3 · 2/3 =
+// 0.2 of the episodes under bursts 0.3:3, against 0.3² = 0.09 with independent loss 0.3. The
+// run lies inside the 99 % Wilson interval of the burst-aware prediction 0.8 and rejects the
+// independent-loss 0.91; within an episode the second message is lost after the first with
+// P(bad → bad) = 2/3, while the episodes are independent of each other.
+TEST(Launch, BurstyLossIsPredictedAndLosesTheRepeatedMessageToo) {
   const fs::path out = fresh_dir("burst");
-  const std::string pass = kSource + "/configs/thesis/pass.yaml";
-  const auto both = testing::run_process({TASKNET_BINARY, "launch", pass, "--burst", "0.3:3",
+  const std::string twice = kSource + "/configs/network/pass_twice.yaml";
+  const auto both = testing::run_process({TASKNET_BINARY, "launch", twice, "--burst", "0.3:3",
                                           "--loss", "0.2", "--out", (out / "both").string()});
   EXPECT_EQ(both.exit_code, 1);
   EXPECT_EQ(both.err, "--burst: error: gives the mean loss itself; leave --loss out\n");
   EXPECT_FALSE(fs::exists(out / "both"));
   const auto run =
-      testing::run_process({TASKNET_BINARY, "launch", pass, "--burst", "0.3:3", "--episodes", "400",
-                            "--seed", "5", "--until", "pass_success", "--max-time", "20",
+      testing::run_process({TASKNET_BINARY, "launch", twice, "--burst", "0.3:3", "--episodes",
+                            "300", "--seed", "5", "--until", "pass_success", "--max-time", "20",
                             "--domain", "159", "-q", "--out", (out / "run").string()},
                            300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_NE(run.out.find("note: under --burst the loss chain runs on across episodes; the "
-                         "episodes are correlated and the intervals above, which assume they are "
-                         "not, too narrow\n"),
-            std::string::npos)
-      << run.out;
   const json point = read_json(out / "run" / "results.json")["points"][0];
-  EXPECT_EQ(point["prediction_error"],
-            "not computed: the analysis has no model of bursty loss (--burst)");
+  EXPECT_FALSE(point.contains("prediction_error")) << point.dump();
   EXPECT_EQ(read_json(out / "run" / "config.json")["burst"], "0.3:3");
-  const std::string r2 = slurp(out / "run" / "traces" / "R2.jsonl");
-  EXPECT_NE(r2.find("\"kind\":\"dropped\""), std::string::npos);
-  EXPECT_NE(r2.find("\"reason\":\"burst\""), std::string::npos);
-  // Outcomes in episode order from episodes.csv (episode,end,time,pass_success).
-  std::vector<bool> passed;
-  std::istringstream csv(slurp(out / "run" / "episodes.csv"));
-  std::string line;
-  std::getline(csv, line);
-  while (std::getline(csv, line)) passed.push_back(line.back() == '1');
-  ASSERT_EQ(passed.size(), 400u);
-  const double lost = std::count(passed.begin(), passed.end(), false) / 400.0;
-  // Correlated outcomes (lag-1 correlation 1 − 1/7 − 1/3): 3.29 sd of the mean, 99.9 %.
-  const double r = 1 - 1.0 / 7 - 1.0 / 3;
-  EXPECT_NEAR(lost, 0.3, 3.29 * std::sqrt(0.21 / 400 * (1 + r) / (1 - r)));
-  int after_lost = 0, lost_again = 0;
-  for (std::size_t i = 1; i < passed.size(); ++i)
-    if (!passed[i - 1]) {
-      ++after_lost;
-      lost_again += !passed[i];
+  const json& m = point["measures"]["pass_success"];
+  ASSERT_EQ(m["n"], 300);
+  EXPECT_NEAR(m["eventual"].get<double>(), 1 - 0.3 * 2 / 3, 1e-12);
+  const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], 2.5758293035489004);
+  EXPECT_LE(lo, 0.8) << m.dump();
+  EXPECT_GE(hi, 0.8) << m.dump();
+  EXPECT_LT(hi, 1 - 0.3 * 0.3) << "the independent-loss prediction is not rejected: " << m.dump();
+  // The fate of each episode's first and second message, from R2's trace.
+  std::map<int, std::vector<bool>> lost;  // episode → lost, in sending order
+  std::istringstream r2(slurp(out / "run" / "traces" / "R2.jsonl"));
+  for (std::string line; std::getline(r2, line);) {
+    const json e = json::parse(line);
+    if (e.value("ev", "") != "comm" || e.value("message", "") != "Ready2ReceiveBall") continue;
+    if (e["kind"] == "dropped") EXPECT_EQ(e["reason"], "burst") << line;
+    lost[e["episode"].get<int>()].push_back(e["kind"] == "dropped");
+  }
+  ASSERT_EQ(lost.size(), 300u);
+  int first_lost = 0, second_too = 0, after_first_lost = 0, next_first_lost = 0;
+  for (auto it = lost.begin(); it != lost.end(); ++it) {
+    ASSERT_EQ(it->second.size(), 2u) << "episode " << it->first;
+    if (!it->second[0]) continue;
+    ++first_lost;
+    second_too += it->second[1];
+    if (auto next = std::next(it); next != lost.end()) {
+      ++after_first_lost;
+      next_first_lost += next->second[0];
     }
-  // About 120 lost passes: P(lost | lost before) = 2/3 ± 0.043; with independent loss it would
-  // be 0.3. The bound 0.5 lies 3.9 sd below 2/3 and 4.6 sd above 0.3.
-  ASSERT_GT(after_lost, 60);
-  EXPECT_GT(lost_again / static_cast<double>(after_lost), 0.5) << lost_again << "/" << after_lost;
+  }
+  // About 90 first messages lost: the second too with 2/3 ± 0.05 (independent: 0.3); the bound
+  // 0.5 lies 3.4 sd below 2/3 and 4 sd above 0.3. The next episode's first message is lost with
+  // 0.3 ± 0.05, the chain's stationary share, not 2/3 (the chain starts every episode afresh).
+  ASSERT_GT(first_lost, 60);
+  EXPECT_GT(second_too / static_cast<double>(first_lost), 0.5) << second_too << "/" << first_lost;
+  EXPECT_LT(next_first_lost / static_cast<double>(after_first_lost), 0.5)
+      << next_first_lost << "/" << after_first_lost;
+  // Both messages lost exactly in the episodes without a pass.
+  int both_lost = 0;
+  for (const auto& [episode, fates] : lost) both_lost += fates[0] && fates[1];
+  EXPECT_EQ(both_lost, 300 - m["count"].get<int>());
 }
 
 // --no-prediction measures only: no prediction in the results, and the report says why there is

@@ -1,6 +1,7 @@
 #include "tasknet/analysis/expansion.hpp"
 
 #include <algorithm>
+#include <array>
 #include <deque>
 #include <map>
 #include <regex>
@@ -776,48 +777,120 @@ class Composer {
     }
   }
 
+  struct NetworkLink {
+    std::string instance;  // Network.<sender>To<receiver>_<message>
+    Origin who;
+    const CommModel& comm;
+    PlaceIndex got, not_got, listening;
+  };
+
   void add_network(const std::string& sender, const std::string& receiver,
                    const std::string& message, PlaceIndex flight) {
     if (!network_.insert(d_.places[flight].id).second) return;
     const CommModel& comm = request_.comm.for_message(message);
-    const PlaceIndex got = shared_predicate(receiver + "Got" + sender + "_" + message, false);
-    const PlaceIndex not_got = shared_predicate(receiver + "Got" + sender + "_" + message, true);
-    const PlaceIndex listening = shared_counter(receiver + "Recv" + sender + "_" + message);
     const std::string instance = "Network." + sender + "To" + receiver + "_" + message;
-    const Origin who{Role::kCommNetwork, std::string(to_string(comm.kind)), instance, ""};
-    auto delivery = [&](const std::string& id) {
+    const NetworkLink link{instance,
+                           {Role::kCommNetwork, std::string(to_string(comm.kind)), instance, ""},
+                           comm,
+                           shared_predicate(receiver + "Got" + sender + "_" + message, false),
+                           shared_predicate(receiver + "Got" + sender + "_" + message, true),
+                           shared_counter(receiver + "Recv" + sender + "_" + message)};
+    if (comm.kind == CommKind::kDelayLoss && comm.burst.on())
+      add_burst_channel(link, flight);
+    else
+      add_deliveries(link, "", flight, comm.rates);
+  }
+
+  // The transitions that take a message out of `flight`: delivered (to a listening receiver, at
+  // rate λs; the message is then consumed) or, for delay_loss, lost at rate λf.
+  void add_deliveries(const NetworkLink& link, const std::string& stage, PlaceIndex flight,
+                      const CommRates& rates) {
+    auto transition = [&](const std::string& id, double rate) {
       DraftTransition t;
-      t.meta.id = instance + "." + id;
+      t.meta.id = link.instance + stage + "." + id;
       t.meta.label = t.meta.id;
       t.meta.origin = request_.origin;
-      if (comm.kind == CommKind::kInstantaneous) {
+      if (link.comm.kind == CommKind::kInstantaneous) {
         t.meta.timing = Timing::kImmediate;
         t.meta.priority = 0;
       } else {
         t.meta.timing = Timing::kExponential;
-        t.meta.rate = comm.rates.success;
+        t.meta.rate = rate;
       }
       return t;
     };
-    // Success needs a receiver running its receive action; the message is then consumed.
-    DraftTransition first = delivery("success");
-    first.in = {{flight, 1}, {not_got, 1}};
-    first.test = {{listening, 1}};
-    first.out = {{got, 1}};
-    DraftTransition again = delivery("success_again");
-    again.in = {{flight, 1}};
-    again.test = {{listening, 1}, {got, 1}};
-    new_transition(std::move(first), who);
-    new_transition(std::move(again), who);
-    if (comm.kind == CommKind::kDelayLoss && comm.rates.failure > 0) {
-      DraftTransition lose;
-      lose.meta.id = instance + ".failure";
-      lose.meta.label = lose.meta.id;
-      lose.meta.origin = request_.origin;
-      lose.meta.timing = Timing::kExponential;
-      lose.meta.rate = comm.rates.failure;
+    if (link.comm.kind == CommKind::kInstantaneous || rates.success > 0) {
+      DraftTransition first = transition("success", rates.success);
+      first.in = {{flight, 1}, {link.not_got, 1}};
+      first.test = {{link.listening, 1}};
+      first.out = {{link.got, 1}};
+      DraftTransition again = transition("success_again", rates.success);
+      again.in = {{flight, 1}};
+      again.test = {{link.listening, 1}, {link.got, 1}};
+      new_transition(std::move(first), link.who);
+      new_transition(std::move(again), link.who);
+    }
+    if (link.comm.kind == CommKind::kDelayLoss && rates.failure > 0) {
+      DraftTransition lose = transition("failure", rates.failure);
       lose.in = {{flight, 1}};
-      new_transition(std::move(lose), who);
+      new_transition(std::move(lose), link.who);
+    }
+  }
+
+  // Bursty loss: the link's Gilbert–Elliott chain as two places (good, bad) holding one token,
+  // drawn from its stationary law when the episode starts. Each message handed over is stamped
+  // with the chain's state (it moves to that state's flight place) while the chain steps on with
+  // P(s → s'); a message sent in state s is then delivered at (1 − loss_s)·μ and lost at
+  // loss_s·μ, μ = λs + λf — exactly the injector's per-message chain and Exp(μ) delay.
+  void add_burst_channel(const NetworkLink& link, PlaceIndex flight) {
+    const Burst& b = link.comm.burst;
+    const double mu = link.comm.rates.success + link.comm.rates.failure;
+    auto place = [&](const std::string& name, Tokens initial) {
+      const std::string id = link.instance + "." + name;
+      return new_place(id, id, initial, request_.origin, link.who);
+    };
+    const PlaceIndex start = place("chain_start", 1);
+    const std::array<PlaceIndex, 2> state = {place("chain_good", 0), place("chain_bad", 0)};
+    // The stamped messages in flight are counters (several can be on their way), as `flight`.
+    auto counter = [&](const std::string& name) {
+      PlaceLabel l;
+      l.kind = PlaceKind::kCounter;
+      l.name = link.instance + "." + name;
+      return new_place(l.name, l.canonical(), 0, request_.origin, link.who);
+    };
+    const std::array<PlaceIndex, 2> stamped = {counter("in_flight_good"), counter("in_flight_bad")};
+    const std::array<double, 2> stationary = {1 - b.bad_share(), b.bad_share()};
+    const std::array<std::array<double, 2>, 2> step = {
+        {{1 - b.to_bad, b.to_bad}, {b.to_good, 1 - b.to_good}}};
+    const std::array<double, 2> loss = {b.loss_good, b.loss_bad};
+    const char* names[] = {"good", "bad"};
+    auto immediate = [&](const std::string& id, double weight) {
+      DraftTransition t;
+      t.meta.id = link.instance + "." + id;
+      t.meta.label = t.meta.id;
+      t.meta.origin = request_.origin;
+      t.meta.timing = Timing::kImmediate;
+      t.meta.priority = 0;
+      t.meta.weight = weight;
+      return t;
+    };
+    for (int s = 0; s < 2; ++s) {
+      if (stationary[s] > 0) {
+        DraftTransition init = immediate(std::string("chain_starts_") + names[s], stationary[s]);
+        init.in = {{start, 1}};
+        init.out = {{state[s], 1}};
+        new_transition(std::move(init), link.who);
+      }
+      for (int next = 0; next < 2; ++next) {
+        if (!(step[s][next] > 0)) continue;
+        DraftTransition stamp =
+            immediate(std::string("sent_") + names[s] + "_then_" + names[next], step[s][next]);
+        stamp.in = {{flight, 1}, {state[s], 1}};
+        stamp.out = {{stamped[s], 1}, {state[next], 1}};
+        new_transition(std::move(stamp), link.who);
+      }
+      add_deliveries(link, std::string(".") + names[s], stamped[s],
+                     {(1 - loss[s]) * mu, loss[s] * mu});
     }
   }
 

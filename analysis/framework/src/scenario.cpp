@@ -84,13 +84,19 @@ void apply_override(YAML::Node root, const std::string& assignment) {
         kSetOption,
         "unknown key '" + key +
             "'; documented keys: comm.model, comm.success_rate, "
-            "comm.failure_rate, comm.loss, comm.delay_rate, rates.<model>.<transition>, "
+            "comm.failure_rate, comm.loss, comm.delay_rate, comm.burst, "
+            "rates.<model>.<transition>, "
             "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   // The communication rates have two equivalent forms (λs, λf) and (loss, delay rate); setting a
   // value of one form converts what the scenario gave in the other, keeping the rest.
   if (path.size() >= 2 && path[path.size() - 2] == "comm" && path.size() == 2) {
     YAML::Node comm = root["comm"];
-    const bool fault_form = path.back() == "loss" || path.back() == "delay_rate";
+    // A burst gives the loss, so it keeps only the delay rate; a loss set later ends the burst.
+    const bool burst = path.back() == "burst";
+    if (comm.IsDefined() && comm.IsMap() &&
+        (path.back() == "loss" || path.back() == "success_rate" || path.back() == "failure_rate"))
+      comm.remove("burst");
+    const bool fault_form = burst || path.back() == "loss" || path.back() == "delay_rate";
     const bool rate_form = path.back() == "success_rate" || path.back() == "failure_rate";
     auto number = [](const YAML::Node& n, double fallback) {
       if (!n.IsDefined() || !n.IsScalar()) return fallback;
@@ -103,8 +109,10 @@ void apply_override(YAML::Node root, const std::string& assignment) {
             {number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
         comm.remove("success_rate");
         comm.remove("failure_rate");
-        comm["loss"] = f.loss;
+        if (!burst) comm["loss"] = f.loss;
         comm["delay_rate"] = f.delay_rate;
+      } else if (burst) {
+        comm.remove("loss");
       } else if (rate_form && (comm["loss"].IsDefined() || comm["delay_rate"].IsDefined())) {
         const CommRates r =
             rates_from_faults(number(comm["loss"], 0.0), number(comm["delay_rate"], 1.0));
@@ -145,10 +153,25 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
   const auto failure = m.optional_double("failure_rate");
   const auto loss = m.optional_double("loss");
   const auto delay = m.optional_double("delay_rate");
+  const auto burst = m.optional_string("burst");
   m.allow("messages");
   if ((success || failure) && (loss || delay))
     throw InputError(m.where(), "give either success_rate/failure_rate or loss/delay_rate in " +
                                     context + ", not both");
+  if (burst) {
+    const SourceLocation where = location_of(file, m.get("burst"));
+    c.burst = parse_burst(*burst, where);
+    c.burst_text = *burst;
+    if (success || failure || loss)
+      throw InputError(where, "a burst gives the loss itself: give it with delay_rate only in " +
+                                  context + " (not with " +
+                                  (loss      ? "loss"
+                                   : success ? "success_rate"
+                                             : "failure_rate") +
+                                  ")");
+    if (c.kind != CommKind::kDelayLoss)
+      throw InputError(where, "a burst needs model delay_loss in " + context);
+  }
   if (loss || delay) {
     const double p = loss.value_or(0.0), mu = delay.value_or(1.0);
     if (p < 0 || p > 1)

@@ -40,10 +40,6 @@ void print_launch_summary(const LaunchReport& r, const std::string& out) {
   if (const int aborted = r.point.value("episodes_aborted", 0); aborted > 0)
     std::printf("aborted: %d episode%s (%s), counted in no measure\n", aborted,
                 aborted == 1 ? "" : "s", aborted_reasons_text(r.point).c_str());
-  if (r.point.value("parameters", nlohmann::json::object()).contains("burst"))
-    std::printf(
-        "note: under --burst the loss chain runs on across episodes; the episodes are "
-        "correlated and the intervals above, which assume they are not, too narrow\n");
   std::printf("results: %s/results.json\n", out.c_str());
   if (!r.message.empty()) std::fprintf(stderr, "tasknet launch: %s\n", r.message.c_str());
 }
@@ -80,8 +76,9 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "repeatable. The analysis has no model of it: no prediction is computed");
   sub->add_option("--burst", o->burst,
                   "Bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3: "
-                  "a Gilbert chain per link that loses every message in its bad state. The "
-                  "analysis has no model of it: no prediction is computed");
+                  "a Gilbert chain per link and message kind that loses every message in its bad "
+                  "state and starts every episode in its stationary law (comm.burst: the "
+                  "prediction models the same chain)");
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
       ->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")

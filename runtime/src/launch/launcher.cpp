@@ -85,6 +85,7 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
     if (!(*o.loss >= 0 && *o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
     sets.push_back("comm.loss=" + std::to_string(*o.loss));
   }
+  if (!o.burst.empty()) sets.push_back("comm.burst=" + o.burst);
   const DelayLaw d = parse_delay(o.delay);
   // The model's delay is exponential; other laws are modelled by the exponential of their mean.
   if (d.law != "none" && d.mean() > 0)
@@ -672,9 +673,7 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
   for (const std::string& p : o.partitions) comm::checked_partition(p, in.robots);
   // What the analysis has no model of yet: predicting without it would judge another channel.
-  const char* unmodelled = !o.partitions.empty() ? "a --partition"
-                           : !o.burst.empty()    ? "bursty loss (--burst)"
-                                                 : nullptr;
+  const char* unmodelled = !o.partitions.empty() ? "a --partition" : nullptr;
   if (!o.collect && o.predict && !unmodelled)
     in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
   else if (!o.collect)
@@ -744,7 +743,6 @@ json point_parameters(const LaunchOptions& o, const LaunchInputs& in) {
     if (eq != std::string::npos) parameters[s.substr(0, eq)] = s.substr(eq + 1);
   }
   if (in.delay.law != "none") parameters["delay"] = o.delay;
-  if (!o.burst.empty()) parameters["burst"] = o.burst;
   return parameters;
 }
 
@@ -805,8 +803,8 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
   if (o.collect) a.push_back("--collect");
   for (const std::string& s : place.dds_args) a.push_back(s);
   for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
-  // --loss reaches the robots through the scenario (comm.loss); a delay the model has no law
-  // for is given to them directly, and the loss stays the scenario's.
+  // --loss and --burst reach the robots through the scenario (comm.loss, comm.burst); a delay the
+  // model has no law for is given to them directly, and the loss stays the scenario's.
   const DelayLaw& delay = in.delay;
   if (delay.law == "fixed" || delay.law == "uniform") {
     a.insert(a.end(), {"--delay-law", delay.law, "--delay", std::to_string(delay.a)});
@@ -815,7 +813,6 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
   for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
   // One seed for the partitions' random starts, restarted robots included: both ends agree.
   if (!o.partitions.empty()) a.insert(a.end(), {"--partition-seed", std::to_string(o.seed)});
-  if (!o.burst.empty()) a.insert(a.end(), {"--burst", o.burst});
   return a;
 }
 

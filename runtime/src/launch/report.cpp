@@ -76,11 +76,6 @@ std::string prediction_notes(const json& results) {
       out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") + " has no " + what +
              " prediction: " + p.value(key, "") + ".";
     }
-    if (object_at(p, "parameters").contains("burst"))
-      out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") +
-             " lost messages in bursts: the loss chain runs on across episodes, so its episodes "
-             "are correlated and its intervals, which assume independent episodes, are too "
-             "narrow.";
   }
   return out;
 }

@@ -88,9 +88,11 @@ Loaded load(const RobotOptions& o) {
 }
 
 // The fault options replace their part of the scenario's communication model on every link: --loss
-// the loss, --delay the delay law; a part not given stays the scenario's (per message).
+// the loss (bursts included), --burst the loss by bursts, --delay the delay law; a part not given
+// stays the scenario's (per message).
 comm::LinkFaults with_options(comm::LinkFaults model, const RobotOptions& o) {
   if (!o.burst.empty()) model.burst = comm::parse_burst(o.burst);
+  if (o.loss_given) model.burst = {};  // --loss replaces the scenario's bursts too
   if (!o.loss_given && !o.delay_given) return model;
   const comm::LinkFaults given = comm::make_link_faults(o.loss_given ? o.loss : model.loss, o.delay,
                                                         o.law, o.rate, o.delay_max);
@@ -479,11 +481,12 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   app.add_option("--partition-seed", o.partition_seed,
                  "Seed of the partitions' random starts (default: --seed); every robot of a team "
                  "needs the same, so that both ends of a link are cut at once");
-  app.add_option("--burst", o.burst,
-                 "Fault injector: bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH, e.g. "
-                 "0.3:3 — a Gilbert chain per link and message kind, stepping once per message, "
-                 "that loses every message in its bad state (replaces --loss and the scenario's "
-                 "loss)")
+  app.add_option(
+         "--burst", o.burst,
+         "Fault injector: bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH, e.g. "
+         "0.3:3 — a Gilbert chain per link and message kind, stepping once per message, "
+         "that loses every message in its bad state and starts each episode in its stationary "
+         "law (replaces the scenario's loss; the same as --set comm.burst=...)")
       ->excludes(loss);
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")

@@ -64,8 +64,9 @@ class CommActions {
   // to `receiver`.
   FaultDecision send(const std::string& message, const std::string& receiver, double now,
                      std::uint64_t tick = 0);
-  // The episode now running (a partition with a random start draws it per episode).
-  void set_episode(std::uint64_t episode) { episode_ = episode; }
+  // The episode now running: a partition with a random start draws it per episode, and the
+  // burst chains start it afresh.
+  void set_episode(std::uint64_t episode);
   // Whether this robot runs Recv_<message> for messages from `sender`.
   void set_listening(const std::string& message, const std::string& sender, bool listening);
   bool listening(const std::string& message, const std::string& sender) const;
@@ -106,7 +107,8 @@ class CommActions {
   std::unique_ptr<SenderReaders<msg::CommMessage, msg::CommMessagePubSubType>> readers_;
   std::uint64_t episode_ = 0;
   std::map<std::pair<std::string, std::string>, std::uint64_t> next_number_;  // (receiver, kind)
-  std::set<std::pair<std::string, std::string>> listening_;                   // (kind, sender)
+  std::map<std::pair<std::string, std::string>, std::uint64_t> sent_in_episode_;  // the same
+  std::set<std::pair<std::string, std::string>> listening_;                       // (kind, sender)
   struct Pending {
     double deliver_time;
     std::uint64_t order;

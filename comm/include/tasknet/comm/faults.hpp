@@ -21,22 +21,9 @@ namespace tasknet::comm {
 enum class DelayLaw { kNone, kFixed, kExponential, kUniform };
 std::string_view to_string(DelayLaw law);
 
-// Bursty loss: a two-state Gilbert–Elliott chain per link and message kind that steps once per
-// message; a message is lost with the loss of the state it is sent in.
-struct Burst {
-  double to_bad = 0.0;   // P(good → bad) per message
-  double to_good = 1.0;  // P(bad → good) per message: the mean stay in bad is 1 / to_good
-  double loss_good = 0.0, loss_bad = 1.0;
-  bool on() const { return to_bad > 0; }
-  double bad_share() const { return to_bad / (to_bad + to_good); }  // stationary P(bad)
-  double mean_loss() const { return (1 - bad_share()) * loss_good + bad_share() * loss_bad; }
-  // The Gilbert model (nothing lost in good, everything in bad) with this mean loss and mean
-  // burst length (messages): to_good = 1 / length, to_bad = loss · to_good / (1 − loss).
-  static Burst gilbert(double mean_loss, double mean_burst_length);
-};
+using analysis::Burst;
 
-// "MEAN_LOSS:MEAN_BURST_LENGTH", e.g. 0.3:3 (loss in [0, 1), length ≥ 1 message). Throws
-// analysis::InputError naming --burst.
+// analysis::parse_burst naming --burst.
 Burst parse_burst(const std::string& text);
 
 struct LinkFaults {
@@ -95,11 +82,23 @@ class FaultInjector {
   const LinkFaults& faults(const std::string& sender, const std::string& receiver,
                            const std::string& kind) const;
 
+  // Message `number` of the link's kind; with bursts, `position` says where it is in its
+  // episode's chain (by default: message `number` of one long episode 0).
+  struct ChainPosition {
+    std::uint64_t episode = 0;
+    std::uint64_t index = 0;  // the messages of this link and kind sent before it in the episode
+  };
   FaultDecision decide(const std::string& sender, const std::string& receiver,
-                       const std::string& kind, std::uint64_t number) const;
-  // Whether the link's burst chain is in its bad state at message `number` (false without one).
+                       const std::string& kind, std::uint64_t number) const {
+    return decide(sender, receiver, kind, number, {0, number});
+  }
+  FaultDecision decide(const std::string& sender, const std::string& receiver,
+                       const std::string& kind, std::uint64_t number,
+                       const ChainPosition& position) const;
+  // Whether the link's burst chain is in its bad state at `position` (false without one). The
+  // chain starts every episode afresh in its stationary law.
   bool bad_state(const std::string& sender, const std::string& receiver, const std::string& kind,
-                 std::uint64_t number) const;
+                 const ChainPosition& position) const;
   void add_partition(const Partition& p) { partitions_.push_back(p); }
   // The partition that cuts the link at `now` (time in episode `episode`), or null.
   const Partition* cut(const std::string& sender, const std::string& receiver, double now,
@@ -112,10 +111,12 @@ class FaultInjector {
   std::map<std::tuple<std::string, std::string, std::string>, LinkFaults> links_;
   std::vector<Partition> partitions_;
   // Per link and kind: the burst chain's state at the last message asked about, so that asking
-  // for the next message costs one step (the chain is replayed from message 0 otherwise).
-  // A memo only (the state is a function of the message number), so copies may share it.
+  // for the next message of the episode costs one step (the chain is replayed from the episode's
+  // first message otherwise). A memo only (the state is a function of the position), so copies
+  // may share it.
   struct ChainAt {
-    std::uint64_t number = 0;
+    std::uint64_t episode = 0;
+    std::uint64_t index = 0;
     bool bad = false;
   };
   struct Chains {

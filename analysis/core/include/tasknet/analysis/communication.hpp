@@ -5,6 +5,8 @@
 #include <map>
 #include <string>
 
+#include "tasknet/analysis/diagnostic.hpp"
+
 namespace tasknet::analysis {
 
 enum class CommKind {
@@ -29,9 +31,32 @@ struct FaultLaw {
 };
 FaultLaw faults_from_rates(const CommRates& rates);
 
+// Bursty loss: a two-state Gilbert–Elliott chain per link and message kind that steps once per
+// message; a message is lost with the loss of the state it is sent in. The chain starts every
+// episode in its stationary law, so that the episodes of a run are independent trials.
+struct Burst {
+  double to_bad = 0.0;   // P(good → bad) per message
+  double to_good = 1.0;  // P(bad → good) per message: the mean stay in bad is 1 / to_good
+  double loss_good = 0.0, loss_bad = 1.0;
+  bool on() const { return to_bad > 0; }
+  double bad_share() const { return to_bad / (to_bad + to_good); }  // stationary P(bad)
+  double mean_loss() const { return (1 - bad_share()) * loss_good + bad_share() * loss_bad; }
+  // The Gilbert model (nothing lost in good, everything in bad) with this mean loss and mean
+  // burst length (messages): to_good = 1 / length, to_bad = loss · to_good / (1 − loss).
+  static Burst gilbert(double mean_loss, double mean_burst_length);
+};
+
+// "MEAN_LOSS:MEAN_BURST_LENGTH", e.g. 0.3:3 (loss in (0, 1), length ≥ 1 message); an error
+// names `where`.
+Burst parse_burst(const std::string& text, const SourceLocation& where);
+
 struct CommModel {
   CommKind kind = CommKind::kDelayLoss;
+  // Without a burst chain: λs and λf. With one, a message sent in state s is delivered at rate
+  // (1 − loss_s)·μ while the receiver listens and lost at rate loss_s·μ, μ = λs + λf.
   CommRates rates;
+  Burst burst;             // off unless burst.on()
+  std::string burst_text;  // as the scenario gave it ("0.3:3"), for messages
 };
 
 struct CommSettings {
