@@ -38,8 +38,9 @@ void HeartbeatPublisher::run() {
 
 LivenessMonitor::LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
                                  const std::vector<std::string>& robots,
-                                 std::function<void(const std::string&, bool)> on_change)
-    : bound_(bound), on_change_(std::move(on_change)) {
+                                 std::function<void(const std::string&, bool)> on_change,
+                                 std::function<bool(const std::string&)> hears)
+    : bound_(bound), on_change_(std::move(on_change)), hears_(std::move(hears)) {
   readers_ = std::make_unique<SenderReaders<msg::Heartbeat, msg::HeartbeatPubSubType>>(
       participant, "heartbeat", TopicKind::kHeartbeat, robots);
   thread_ = std::thread([this] { run(); });
@@ -94,6 +95,7 @@ void LivenessMonitor::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       // The topic a heartbeat came on says whose it is (a robot speaks only on its own topic).
       for (const auto& [robot, h] : readers_->take()) {
+        if (hears_ && !hears_(robot)) continue;
         auto [it, inserted] = robots_.try_emplace(robot, State{now, true, true, h.pid()});
         State& s = it->second;
         // Another process speaks for the robot: the one that was has died, even if it was

@@ -22,7 +22,7 @@ GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::Expande
     : net_(&expanded.net), rng_(seed) {
   robots_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
   const analysis::Net& net = *net_;
-  // The robots' perception filters, observation and communication predicates are theirs.
+  // The robots' perception filters, observation, communication and peer predicates are theirs.
   std::set<TransitionIndex> perception;
   std::set<PlaceIndex> robot_predicates;
   for (const std::string& r : robots_) {
@@ -31,6 +31,7 @@ GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::Expande
     for (const auto& p : program.observation_predicates()) robot_predicates.insert(p.positive);
     for (const auto& l : program.sends()) robot_predicates.insert(l.predicate);
     for (const auto& l : program.receives()) robot_predicates.insert(l.predicate);
+    for (const auto& p : program.peers()) robot_predicates.insert(p.places.positive);
     std::vector<PlaceIndex> places;
     for (const auto& a : program.actions()) places.push_back(a.place);
     action_places_.push_back(places);

@@ -236,6 +236,35 @@ TEST(Executor, ASendAndReceivePairCompletesThePass) {
   EXPECT_FALSE(passed.listening[0].second);
 }
 
+// R2LostR1 is R2's liveness monitor's: a peer predicate of R2 only, a world predicate of no
+// robot; R2 waiting for the ball while R1 is lost takes the failure path, and once R1 is back
+// announces again.
+TEST(Executor, APeerPredicateIsTheRobotsAndOpensTheFailurePath) {
+  const Plan kicker = thesis("../network/pass_partition.yaml", "R1");
+  const Plan receiver = thesis("../network/pass_partition.yaml", "R2");
+  ASSERT_EQ(receiver.program.peers().size(), 1u);
+  EXPECT_EQ(receiver.program.peers()[0].peer, "R1");
+  EXPECT_EQ(receiver.program.peers()[0].places.name, "R2LostR1");
+  EXPECT_TRUE(kicker.program.peers().empty());
+  for (const Plan* p : {&kicker, &receiver})
+    for (const auto& w : p->program.world_predicates()) EXPECT_NE(w.name, "R2LostR1");
+  Executor r2(receiver.program, 2);
+  r2.settle(0);
+  r2.set_world(1, {{"R2MidField", false}, {"R2NearOppGoal", true}});
+  ASSERT_EQ(r2.settle(1).sends.size(), 1u);
+  EXPECT_EQ(r2.active_actions(), std::vector<std::string>{"R2CatchBall"});
+  EXPECT_FALSE(r2.set_peer(1.2, "R2", true));  // no such predicate: ignored
+  EXPECT_TRUE(r2.set_peer(1.5, "R1", true));
+  EXPECT_FALSE(r2.set_peer(1.5, "R1", true));  // no change
+  EXPECT_TRUE(r2.settle(1.5).sends.empty());
+  EXPECT_EQ(r2.active_actions(), std::vector<std::string>{"R2WaitForPeer"});
+  EXPECT_TRUE(r2.set_peer(2.1, "R1", false));
+  const Effects again = r2.settle(2.1);
+  ASSERT_EQ(again.sends.size(), 1u);
+  EXPECT_EQ(again.sends[0]->peer, "R1");
+  EXPECT_EQ(r2.active_actions(), std::vector<std::string>{"R2CatchBall"});
+}
+
 TEST(Executor, UnknownRobotIsRejectedWithTheScenarioNamed) {
   tasknet::testing::expect_input_error([&] { thesis("pass.yaml", "R7"); },
                                        std::string(TASKNET_SOURCE_DIR) +

@@ -762,6 +762,78 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
             std::string::npos);
 }
 
+// A 2 s partition between R1 and R2 at the start of every episode, in real time: R2 sends its
+// announcement into the cut; its liveness monitor, which hears no heartbeat of R1 over the cut
+// link, reports R1 lost within 1 s of the cut (trace: a `liveness` line and R2LostR1 true), the
+// plan takes its communication-failure path (R2 stops waiting for the ball), R1 is heard again
+// once the cut is over and R2 announces once more: every episode passes and the launch ends
+// with nothing left running.
+TEST(Launch, APartitionIsReportedAndThePlanTakesItsFailurePath) {
+  const fs::path out = fresh_dir("partition_liveness");
+  const int domain = 160;
+  const auto run = testing::run_process({TASKNET_BINARY,
+                                         "launch",
+                                         kSource + "/configs/network/pass_partition.yaml",
+                                         "--mode",
+                                         "realtime",
+                                         "--partition",
+                                         "R1-R2@0:2",
+                                         "--episodes",
+                                         "5",
+                                         "--seed",
+                                         "3",
+                                         "--until",
+                                         "pass_success",
+                                         "--max-time",
+                                         "20",
+                                         "--domain",
+                                         std::to_string(domain),
+                                         "-q",
+                                         "--out",
+                                         out.string()},
+                                        120s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  const json point = read_json(out / "results.json")["points"][0];
+  EXPECT_EQ(point["measures"]["pass_success"]["count"], 5) << point.dump();
+  // Per episode, from R2's trace: when R1 was reported lost and back, and what the plan did.
+  struct Episode {
+    std::optional<double> lost, back, failure_path, announced_again;
+    bool cut = false;  // an announcement was lost to the partition
+  };
+  std::map<int, Episode> episodes;
+  std::istringstream r2(slurp(out / "traces" / "R2.jsonl"));
+  for (std::string line; std::getline(r2, line);) {
+    const json e = json::parse(line);
+    Episode& x = episodes[e["episode"].get<int>()];
+    const double t = e["t"];
+    if (e["ev"] == "liveness" && e["robot"] == "R1") (e["alive"] ? x.back : x.lost) = t;
+    if (e["ev"] == "fired" && e["transition"] == "R2CoordinatedReceiveOverPartitions.lost")
+      x.failure_path = t;
+    if (e["ev"] == "fired" && e["transition"] == "R2CoordinatedReceiveOverPartitions.back")
+      x.announced_again = t;
+    if (e["ev"] == "comm" && e["kind"] == "dropped" && e["reason"] == "partition R1-R2@0:2")
+      x.cut = true;
+  }
+  int cut = 0;
+  for (const auto& [number, x] : episodes) {
+    if (number == 0) continue;  // the start line
+    SCOPED_TRACE("episode " + std::to_string(number));
+    ASSERT_TRUE(x.lost && x.back);
+    EXPECT_LE(*x.lost, 1.0) << "R1 reported lost more than 1 s into the cut";
+    EXPECT_GE(*x.back, 2.0) << "R1 reported back before the cut ended";
+    EXPECT_LE(*x.back, 3.0);
+    if (!x.cut) continue;
+    ++cut;
+    ASSERT_TRUE(x.failure_path && x.announced_again);
+    EXPECT_GE(*x.failure_path, *x.lost);
+    EXPECT_EQ(*x.announced_again, *x.back);
+  }
+  EXPECT_GE(cut, 3) << "too few announcements fell into the cut to see the failure path";
+  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
 // --burst: the robots lose messages in bursts (a Gilbert chain per link stepping once per
 // message, started afresh in every episode), and the prediction models the same chain. In the
 // PASS whose receiver announces twice, the pass fails when both messages are lost: 0.3 · 2/3 =

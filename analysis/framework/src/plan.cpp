@@ -70,7 +70,8 @@ PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expa
   PredicatesByName by_name;
   for (const auto& p : predicates) by_name[p.name] = &p;
   program.own_transitions(single);
-  const std::set<PlaceIndex> comm = program.find_links(by_name);
+  std::set<PlaceIndex> comm = program.find_links(by_name);
+  comm.merge(program.find_peers(predicates));
   const std::set<PlaceIndex> observed = program.find_perception(by_name);
   program.sort_predicates(predicates, comm, observed);
   program.find_actions(scenario, by_name, single);
@@ -125,6 +126,28 @@ std::set<PlaceIndex> PlanProgram::find_links(const PredicatesByName& predicates)
     }
   }
   return comm_predicates;
+}
+
+std::optional<std::pair<std::string, std::string>> peer_predicate(
+    const std::string& name, const std::vector<std::string>& team) {
+  for (const std::string& robot : team)
+    for (const std::string& peer : team)
+      if (robot != peer && name == robot + "Lost" + peer) return std::make_pair(robot, peer);
+  return std::nullopt;
+}
+
+// Peer predicates: this robot's are its own; every robot's are no world predicate. Returns the
+// places of all.
+std::set<PlaceIndex> PlanProgram::find_peers(const std::vector<PredicatePlaces>& predicates) {
+  std::set<PlaceIndex> places;
+  for (const PredicatePlaces& p : predicates) {
+    const auto owner = peer_predicate(p.name, team_);
+    if (!owner) continue;
+    places.insert(p.positive);
+    if (p.negative) places.insert(*p.negative);
+    if (owner->first == robot_) peers_.push_back({owner->second, p});
+  }
+  return places;
 }
 
 // Observation models: environment models writing only predicates named <robot><predicate>. Their

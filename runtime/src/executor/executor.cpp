@@ -84,6 +84,17 @@ void Executor::deliver(double time, const Link& link) {
   }
 }
 
+bool Executor::set_peer(double time, const std::string& peer, bool lost) {
+  account_time(time);
+  for (const analysis::PeerPredicate& p : program_.peers()) {
+    if (p.peer != peer || !set_predicate(p.places, lost)) continue;
+    const std::vector<PredicateChange> c{{p.places.name, lost, PredicateChange::Source::kLiveness}};
+    for (ExecutorObserver* o : observers_) o->on_predicates(time, c);
+    return true;
+  }
+  return false;
+}
+
 void Executor::draw_filter_event() {
   next_filter_time_.reset();
   next_filter_transition_.reset();

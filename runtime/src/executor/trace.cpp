@@ -24,6 +24,8 @@ std::string_view source_name(PredicateChange::Source s) {
       return "observation";
     case PredicateChange::Source::kComm:
       return "comm";
+    case PredicateChange::Source::kLiveness:
+      return "liveness";
   }
   return "world";
 }

@@ -799,6 +799,8 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
       std::to_string(robot_seed(o.seed, restart)),
       "--trace",
       (place.dir / "traces" / (robot_process_stem(robot, restart) + ".jsonl")).string(),
+      "--liveness-bound",
+      std::to_string(o.liveness_ms),
       "--quiet"};
   if (o.collect) a.push_back("--collect");
   for (const std::string& s : place.dds_args) a.push_back(s);

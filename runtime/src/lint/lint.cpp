@@ -202,6 +202,7 @@ MissingFieldPredicates missing_field_predicates(const Scenario& scenario, const 
     for (const auto& o : p.observation_predicates()) owned.insert(o.positive);
     for (const auto& l : p.sends()) owned.insert(l.predicate);
     for (const auto& l : p.receives()) owned.insert(l.predicate);
+    for (const auto& q : p.peers()) owned.insert(q.places.positive);
     for (analysis::TransitionIndex t : p.transitions()) {
       const auto& tr = net.expanded.net.transition(t);
       for (const auto* arcs : {&tr.inputs, &tr.tests, &tr.inhibitors})

@@ -4,10 +4,13 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <thread>
@@ -149,6 +152,7 @@ class RobotProcess {
         commands_(participant, comm::sender_topic("command", o.robot), comm::TopicKind::kCommand),
         status_(participant, comm::sender_topic("status", o.robot), comm::TopicKind::kCommand),
         heartbeat_(participant, o.robot) {
+    if (!o.collect && (!l.program.peers().empty() || !o.partitions.empty())) watch_peers(injector);
     if (o.collect)
       collector_.emplace(l.collection,
                          o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull));
@@ -193,6 +197,51 @@ class RobotProcess {
   }
 
  private:
+  // The other robots' heartbeats, as they come over each link: one cut by a partition is not
+  // heard (judged at this robot's simulated time and episode), so the peer is reported lost.
+  void watch_peers(const comm::FaultInjector& injector) {
+    std::vector<std::string> peers;
+    for (const std::string& r : l_.program.team())
+      if (r != o_.robot) peers.push_back(r);
+    peer_monitor_ = std::make_unique<comm::LivenessMonitor>(
+        participant_, std::chrono::milliseconds(o_.liveness_ms), peers,
+        [this](const std::string& peer, bool alive) { on_peer(peer, alive); },
+        [this, &injector](const std::string& peer) {
+          return !injector.cut(peer, o_.robot, sim_now_.load(), episode_now_.load());
+        });
+    for (const std::string& peer : peers) peer_monitor_->expect(peer);
+  }
+
+  // From the monitor's thread: the view is taken over at the next world update.
+  void on_peer(const std::string& peer, bool alive) {
+    {
+      std::lock_guard<std::mutex> lock(peers_mutex_);
+      peer_lost_[peer] = !alive;
+    }
+    if (alive)
+      log_->info("{}: {} reachable again", o_.robot, peer);
+    else
+      log_->warn("{}: {} unreachable: no heartbeat over the link for {} ms", o_.robot, peer,
+                 o_.liveness_ms * 7 / 10);
+  }
+
+  // The liveness monitor's view, into the trace when it changed and into the plan's
+  // <robot>Lost<peer> predicates (again after an episode's reset).
+  void apply_peers(double t) {
+    std::map<std::string, bool> view;
+    {
+      std::lock_guard<std::mutex> lock(peers_mutex_);
+      view = peer_lost_;
+    }
+    for (const auto& [peer, lost] : view) {
+      if (auto it = peer_applied_.find(peer); it == peer_applied_.end() || it->second != lost) {
+        peer_applied_[peer] = lost;
+        if (trace_) trace_->write(t, "liveness", {{"robot", peer}, {"alive", !lost}});
+      }
+      executor_.set_peer(t, peer, lost);
+    }
+  }
+
   // The world starts once it sees every robot; the robots' own topics may match a little later
   // (much later with DDS Security): a message sent before would be lost to DDS, not to the model.
   void wait_for_peers() {
@@ -250,7 +299,10 @@ class RobotProcess {
       return;
     }
 
+    episode_now_.store(episode_);
+    sim_now_.store(t);
     executor_.advance_perception(t);
+    apply_peers(t);
     std::vector<std::pair<std::string, bool>> values;
     values.reserve(w.predicates().size());
     for (const msg::Predicate& p : w.predicates()) values.emplace_back(p.name(), p.value());
@@ -340,6 +392,8 @@ class RobotProcess {
     if (auto p = executor_.next_perception_event()) consider(*p);
     if (auto d = comm_.next_delivery()) consider(*d);
     for (const Outgoing& m : outgoing_) consider(m.deliver_time);
+    // The plan reads a peer's reachability: the world must wake this robot to see it change.
+    if (peer_monitor_ && !l_.program.peers().empty()) consider(executor_.time() + kPeerPoll);
     return next;
   }
 
@@ -436,6 +490,14 @@ class RobotProcess {
   std::vector<std::string> observed_state_;
   double last_observed_ = 0;
   double last_ended_ = 0;  // when the last episode ended
+  // Peer liveness (watch_peers): what the monitor's thread saw, what the plan was given.
+  static constexpr double kPeerPoll = 0.025;  // simulated s between updates for peer predicates
+  std::atomic<double> sim_now_{0.0};
+  std::atomic<std::uint32_t> episode_now_{0};
+  std::mutex peers_mutex_;
+  std::map<std::string, bool> peer_lost_;  // by peer, under peers_mutex_
+  std::map<std::string, bool> peer_applied_;
+  std::unique_ptr<comm::LivenessMonitor> peer_monitor_;  // last: stopped before the rest
 };
 
 }  // namespace
@@ -478,6 +540,11 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
                  "episode, ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10, or "
                  "ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start drawn in every episode; "
                  "repeatable");
+  app.add_option("--liveness-bound", o.liveness_ms,
+                 "Milliseconds without a heartbeat over the link after which another robot is "
+                 "reported unreachable (its <robot>Lost<peer> predicate becomes true)")
+      ->capture_default_str()
+      ->check(CLI::Range(100, 600000));
   app.add_option("--partition-seed", o.partition_seed,
                  "Seed of the partitions' random starts (default: --seed); every robot of a team "
                  "needs the same, so that both ends of a link are cut at once");

@@ -49,9 +49,12 @@ class LivenessMonitor {
   using Clock = std::chrono::steady_clock;
   // Watches the heartbeat topics of `robots` ("heartbeat/<robot>"); on_change(robot, alive) is
   // called from the monitor's thread.
+  // `hears(robot)`, when given, says whether a heartbeat of the robot arriving now comes over the
+  // link (false: a partition cuts it, the heartbeat is ignored as if lost on the way).
   LivenessMonitor(Participant& participant, std::chrono::milliseconds bound,
                   const std::vector<std::string>& robots,
-                  std::function<void(const std::string&, bool)> on_change);
+                  std::function<void(const std::string&, bool)> on_change,
+                  std::function<bool(const std::string&)> hears = {});
   ~LivenessMonitor();
 
   // Starts the clock of a watched robot before its first heartbeat (lost after `bound` from now).
@@ -68,6 +71,7 @@ class LivenessMonitor {
   std::unique_ptr<SenderReaders<msg::Heartbeat, msg::HeartbeatPubSubType>> readers_;
   std::chrono::milliseconds bound_;
   std::function<void(const std::string&, bool)> on_change_;
+  std::function<bool(const std::string&)> hears_;
   mutable std::mutex mutex_;
   struct State {
     Clock::time_point last;

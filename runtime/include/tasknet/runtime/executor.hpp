@@ -37,7 +37,7 @@ using analysis::TransitionIndex;
 struct PredicateChange {
   std::string name;
   bool value = false;
-  enum class Source { kWorld, kObservation, kComm } source = Source::kWorld;
+  enum class Source { kWorld, kObservation, kComm, kLiveness } source = Source::kWorld;
 };
 
 struct Effects {
@@ -80,6 +80,9 @@ class Executor {
                                          const std::vector<std::pair<std::string, bool>>& values);
   // A message of `link` (a receive link) arrived while listening: Got becomes true.
   void deliver(double time, const Link& link);
+  // The liveness monitor's view of `peer`: <robot>Lost<peer> becomes `lost` (a predicate the
+  // plan does not read is ignored). Returns whether the marking changed.
+  bool set_peer(double time, const std::string& peer, bool lost);
 
   // Perception filters: fires the observation events due up to `time` (world predicates as last
   // set), then draws the next one. Returns the changes.

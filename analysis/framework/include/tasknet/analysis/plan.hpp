@@ -7,6 +7,8 @@
 //   - observation predicates (§3.2.1, §4.1: R1CloseToBall, R1R2CloseToBall), owned by the robot's
 //     perception filters, which run the exponential transitions of the observation models;
 //   - communication predicates (Sent/Got of the robot's links), owned by the comm library;
+//   - peer predicates (<robot>Lost<peer>), owned by the robot's liveness monitor: true while no
+//     heartbeat of the peer comes over the link (the peer died, froze, or a partition cuts it);
 //   - the robot's places: task, action, memory and communication-stage places and the counters
 //     that say it is listening. A message in flight is the network's, not the robot's.
 // Environment and action-model transitions are the world's, network transitions the comm
@@ -45,6 +47,12 @@ struct Link {
   std::optional<PlaceIndex> negated;  // NOT_Sent / NOT_Got
 };
 
+// A peer's reachability as this robot sees it: the predicate <robot>Lost<peer>.
+struct PeerPredicate {
+  std::string peer;
+  PredicatePlaces places;
+};
+
 class PlanProgram {
  public:
   PlanProgram() = default;
@@ -70,6 +78,8 @@ class PlanProgram {
   const std::vector<ActionPlace>& actions() const { return actions_; }
   const std::vector<Link>& sends() const { return sends_; }
   const std::vector<Link>& receives() const { return receives_; }
+  // The <robot>Lost<peer> predicates of this robot that the net reads.
+  const std::vector<PeerPredicate>& peers() const { return peers_; }
   // The places whose tokens are the robot's plan state (sorted).
   const std::vector<PlaceIndex>& robot_places() const { return robot_places_; }
   // The message kinds the robot sends or receives.
@@ -81,6 +91,7 @@ class PlanProgram {
   void own_transitions(bool single);
   std::set<PlaceIndex> find_links(const PredicatesByName& predicates);  // returns their places
   std::set<PlaceIndex> find_perception(const PredicatesByName& predicates);
+  std::set<PlaceIndex> find_peers(const std::vector<PredicatePlaces>& predicates);  // every robot's
   void sort_predicates(const std::vector<PredicatePlaces>& predicates,
                        const std::set<PlaceIndex>& comm, const std::set<PlaceIndex>& observed);
   void find_actions(const Scenario& scenario, const PredicatesByName& predicates, bool single);
@@ -95,8 +106,14 @@ class PlanProgram {
   std::vector<TransitionIndex> perception_;
   std::vector<ActionPlace> actions_;
   std::vector<Link> sends_, receives_;
+  std::vector<PeerPredicate> peers_;
   std::vector<PlaceIndex> robot_places_;
 };
+
+// The robot whose liveness monitor owns the predicate `name` (<robot>Lost<peer>, two robots of
+// `team`) and the peer, or nothing.
+std::optional<std::pair<std::string, std::string>> peer_predicate(
+    const std::string& name, const std::vector<std::string>& team);
 
 // Predicates of a net by name (positive and negative place), in place order.
 std::vector<PredicatePlaces> predicates_of(const Net& net);
