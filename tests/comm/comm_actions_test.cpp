@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <thread>
+#include <tuple>
 
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
@@ -41,19 +43,35 @@ bool eventually(Predicate p, std::chrono::milliseconds timeout = 10s) {
   return p();
 }
 
-TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
+// R1 and R2 on `domain`, every message delayed by 0.5 s; `seen` records R2's events.
+struct Pair {
+  explicit Pair(int domain)
+      : p1(dds.create_participant(config("R1", domain))),
+        p2(dds.create_participant(config("R2", domain))),
+        injector(fixed_delay()),
+        r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector),
+        r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector) {
+    r2.add_observer(&seen);
+  }
+  static FaultInjector fixed_delay() {
+    FaultInjector injector(3);
+    LinkFaults fixed;
+    fixed.law = DelayLaw::kFixed;
+    fixed.delay = 0.5;
+    injector.set_default(fixed);
+    return injector;
+  }
+  std::tuple<CommActions&, CommActions&, Recorder&> parts() { return {r1, r2, seen}; }
   DdsRuntime dds;
-  auto p1 = dds.create_participant(config("R1", 101));
-  auto p2 = dds.create_participant(config("R2", 101));
-  FaultInjector injector(3);
-  LinkFaults fixed;
-  fixed.law = DelayLaw::kFixed;
-  fixed.delay = 0.5;
-  injector.set_default(fixed);
-  CommActions r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector);
-  CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
+  std::unique_ptr<Participant> p1, p2;
+  FaultInjector injector;
+  CommActions r1, r2;
   Recorder seen;
-  r2.add_observer(&seen);
+};
+
+TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
+  Pair pair(101);
+  auto [r1, r2, seen] = pair.parts();
   ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1; }));  // R2's reader of R1's topic
   r2.set_listening("Hello", "R1", true);
   r1.send("Hello", "R2", 1.0);
@@ -89,18 +107,8 @@ TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
 // receiver discards it, saying why, even while listening; one of the episode it runs is
 // delivered. The sender's episode travels with the message (domain 103).
 TEST(CommActions, AMessageOfAnEndedEpisodeIsDiscarded) {
-  DdsRuntime dds;
-  auto p1 = dds.create_participant(config("R1", 103));
-  auto p2 = dds.create_participant(config("R2", 103));
-  FaultInjector injector(3);
-  LinkFaults fixed;
-  fixed.law = DelayLaw::kFixed;
-  fixed.delay = 0.5;
-  injector.set_default(fixed);
-  CommActions r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector);
-  CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
-  Recorder seen;
-  r2.add_observer(&seen);
+  Pair pair(103);
+  auto [r1, r2, seen] = pair.parts();
   ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1; }));
   r2.set_listening("Hello", "R1", true);
   r1.set_episode(4);
