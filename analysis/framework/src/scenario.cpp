@@ -161,7 +161,6 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
   if (burst) {
     const SourceLocation where = location_of(file, m.get("burst"));
     c.burst = parse_burst(*burst, where);
-    c.burst_text = *burst;
     if (success || failure || loss)
       throw InputError(where, "a burst gives the loss itself: give it with delay_rate only in " +
                                   context + " (not with " +

@@ -55,8 +55,7 @@ struct CommModel {
   // Without a burst chain: λs and λf. With one, a message sent in state s is delivered at rate
   // (1 − loss_s)·μ while the receiver listens and lost at rate loss_s·μ, μ = λs + λf.
   CommRates rates;
-  Burst burst;             // off unless burst.on()
-  std::string burst_text;  // as the scenario gave it ("0.3:3"), for messages
+  Burst burst;  // off unless burst.on()
 };
 
 struct CommSettings {
