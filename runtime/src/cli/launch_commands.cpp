@@ -75,10 +75,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "ROBOT-ROBOT@EARLIEST..LATEST:DURATION, a start drawn in every episode; "
                   "repeatable. The analysis has no model of it: no prediction is computed");
   sub->add_option("--burst", o->burst,
-                  "Bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3: "
-                  "a Gilbert chain per link and message kind that loses every message in its bad "
-                  "state and starts every episode in its stationary law (comm.burst: the "
-                  "prediction models the same chain)");
+                  "Bursty loss MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3 (the model's "
+                  "comm.burst and the robots' injector): a Gilbert chain per link and message "
+                  "kind that loses every message in its bad state and starts every episode in "
+                  "its stationary law");
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
       ->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")
