@@ -23,6 +23,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
+#include <set>
 
 #include "lossy_transport.hpp"
 
@@ -149,6 +150,13 @@ void apply_qos(TopicKind kind, dds::ReliabilityQosPolicy& reliability,
       history.depth = 1;
       durability.kind = dds::VOLATILE_DURABILITY_QOS;
       break;
+    case TopicKind::kFeed:
+      // For watchers: a writer never waits for them, and a slow one loses the oldest lines.
+      reliability.kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+      history.kind = dds::KEEP_LAST_HISTORY_QOS;
+      history.depth = 256;
+      durability.kind = dds::VOLATILE_DURABILITY_QOS;
+      break;
   }
 }
 
@@ -162,7 +170,14 @@ class CountingListener : public dds::DomainParticipantListener {
     else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT)
       --count;
   }
+  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    topics.insert(info.info.topicName().to_string());
+  }
   std::atomic<int> count{0};
+  std::mutex mutex;
+  std::set<std::string> topics;  // of every writer discovered, remote or local
 };
 
 class CallbackReaderListener : public dds::DataReaderListener {
@@ -257,6 +272,11 @@ Participant::~Participant() {
   impl_->participant->delete_contained_entities();
   impl_->listeners.clear();
   dds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+}
+
+std::vector<std::string> Participant::discovered_topics() const {
+  std::lock_guard<std::mutex> lock(impl_->discovery->mutex);
+  return {impl_->discovery->topics.begin(), impl_->discovery->topics.end()};
 }
 
 std::size_t Participant::discovered_participants() const {

@@ -20,6 +20,7 @@
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/liveness.hpp"
 #include "tasknet/comm/participant_options.hpp"
+#include "tasknet/comm/trace_feed.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/sim_ode/gspn_world.hpp"
@@ -68,7 +69,8 @@ struct SimOptions {
 // A JSON Lines trace of the world (same envelope as the robots', docs/trace-format.md).
 class WorldTrace {
  public:
-  explicit WorldTrace(const std::string& path) : path_(path) {
+  // Every line also goes to `feed` (watchers such as tasknet monitor), with or without a file.
+  WorldTrace(const std::string& path, comm::TraceFeed* feed) : path_(path), feed_(feed) {
     if (path.empty()) return;
     file_ = std::fopen(path.c_str(), "w");
     if (!file_)
@@ -79,18 +81,25 @@ class WorldTrace {
   }
   void write(double t, const std::string& ev, std::uint32_t episode, std::uint64_t tick,
              json fields = json::object()) {
-    if (!file_) return;
     json line = {{"t", t}, {"ev", ev}, {"process", "world"}, {"episode", episode}, {"tick", tick}};
     for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
-    const std::string text = line.dump() + "\n";
-    // A full disk must stop the run, not cut the trace short unnoticed.
-    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
-      throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
+    std::string text = line.dump();
+    ++lines_;
+    if (file_) {
+      text += '\n';
+      // A full disk must stop the run, not cut the trace short unnoticed.
+      if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+        throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
+      text.pop_back();
+    }
+    if (feed_) feed_->publish(lines_, text, ev == "start");
   }
 
  private:
   std::string path_;
   std::FILE* file_ = nullptr;
+  comm::TraceFeed* feed_ = nullptr;
+  std::uint64_t lines_ = 0;
 };
 
 struct RobotView {
@@ -114,7 +123,8 @@ class WorldProcess {
         robots_(scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots),
         participant_(participant),
         log_(std::move(log)),
-        trace_(o.trace),
+        feed_(participant, "world"),
+        trace_(o.trace, &feed_),
         predicates_(participant, "world", comm::TopicKind::kState),
         clock_(participant, "clock", comm::TopicKind::kClock),
         control_(participant, "episode", comm::TopicKind::kCommand),
@@ -128,6 +138,8 @@ class WorldProcess {
                     lost_.store(true);
                   }) {
     for (const std::string& r : robots_) views_[r] = {};
+    if (!feed_.active())
+      log_->info("world: watchers (tasknet monitor) will not see the world: {}", feed_.problem());
     std::string end = o.end.empty() ? scenario.episodes.end : o.end;
     // --until NAME ends on a measure of the scenario, as tasknet launch --until does.
     for (const auto& [name, definition] : scenario.measures)
@@ -488,6 +500,7 @@ class WorldProcess {
   std::vector<std::string> robots_;
   comm::Participant& participant_;
   std::shared_ptr<spdlog::logger> log_;
+  comm::TraceFeed feed_;
   WorldTrace trace_;
   comm::Writer<msg::WorldPredicates, msg::WorldPredicatesPubSubType> predicates_;
   comm::Writer<msg::Clock, msg::ClockPubSubType> clock_;

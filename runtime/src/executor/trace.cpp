@@ -34,6 +34,7 @@ std::string_view source_name(PredicateChange::Source s) {
 
 TraceWriter::TraceWriter(const std::string& path, std::string process, const PlanProgram* program)
     : path_(path), process_(std::move(process)), program_(program) {
+  if (path.empty()) return;
   file_ = std::fopen(path.c_str(), "w");
   if (!file_)
     throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
@@ -47,10 +48,16 @@ void TraceWriter::write(double time, const std::string& event, json fields) {
   json line = {
       {"t", time}, {"ev", event}, {"process", process_}, {"episode", episode_}, {"tick", tick_}};
   for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
-  const std::string text = line.dump() + "\n";
-  // A full disk must stop the run, not cut the trace short unnoticed.
-  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
-    throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
+  std::string text = line.dump();
+  ++lines_;
+  if (file_) {
+    text += '\n';
+    // A full disk must stop the run, not cut the trace short unnoticed.
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+      throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
+    text.pop_back();
+  }
+  if (feed_) feed_(lines_, text, event == "start");
 }
 
 void TraceWriter::on_predicates(double time, const std::vector<PredicateChange>& changes) {
@@ -132,8 +139,8 @@ namespace {
 class TraceChecker {
  public:
   TraceChecker(const std::string& path, const analysis::Scenario& scenario,
-               const analysis::ExpandedNet& expanded)
-      : path_(path), scenario_(scenario), expanded_(expanded) {
+               const analysis::ExpandedNet& expanded, const ReplayObserver* observer)
+      : path_(path), scenario_(scenario), expanded_(expanded), observer_(observer) {
     replay_.net = &expanded.net;
     for (const PredicatePlaces& p : analysis::predicates_of(expanded.net))
       replay_.predicates[p.name] = p;
@@ -173,6 +180,7 @@ class TraceChecker {
     if (ev == "fired") replay_fired(line);
     if (ev == "observe") check_observation(line);
     if (ev == "marking") compare_marking(line);
+    if (observer_ && *observer_) (*observer_)(ReplayedLine{number, line, replayed_marked()});
     return true;
   }
 
@@ -292,6 +300,14 @@ class TraceChecker {
         error("unknown predicate '" + p.get<std::string>() + "'");
   }
 
+  // The robot's plan places that hold tokens in the replayed marking, by id.
+  std::vector<std::string> replayed_marked() const {
+    std::vector<std::string> out;
+    for (PlaceIndex p : replay_.program->robot_places())
+      if (replay_.marking[p] > 0) out.push_back(expanded_.net.place(p).id);
+    return out;
+  }
+
   void compare_marking(const json& line) {
     if (!line.contains("marked") || !line["marked"].is_array())
       return error("'marking' needs an array 'marked'");
@@ -313,6 +329,7 @@ class TraceChecker {
   const std::string& path_;
   const analysis::Scenario& scenario_;
   const analysis::ExpandedNet& expanded_;
+  const ReplayObserver* observer_;
   TraceCheckResult result_;
   Replay replay_;
   int line_number_ = 0;
@@ -325,6 +342,12 @@ class TraceChecker {
 
 TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& scenario,
                              const analysis::ExpandedNet& expanded) {
+  return replay_trace(path, scenario, expanded, {});
+}
+
+TraceCheckResult replay_trace(const std::string& path, const analysis::Scenario& scenario,
+                              const analysis::ExpandedNet& expanded,
+                              const ReplayObserver& observer) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     TraceCheckResult result;
@@ -332,7 +355,7 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
     return result;
   }
   const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  TraceChecker checker(path, scenario, expanded);
+  TraceChecker checker(path, scenario, expanded, &observer);
   int line_number = 0;
   for (std::size_t begin = 0; begin < content.size();) {
     ++line_number;

@@ -22,6 +22,7 @@
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/liveness.hpp"
 #include "tasknet/comm/participant_options.hpp"
+#include "tasknet/comm/trace_feed.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/runtime/collector.hpp"
@@ -583,7 +584,8 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
     if (!o.team_given) o.dds.team = loaded.scenario.name;
     config = comm::make_participant_config(o.dds, o.robot);
     make_injector(o, loaded);  // validates the fault options before anything starts
-    if (!o.trace.empty()) trace = std::make_unique<TraceWriter>(o.trace, o.robot, &loaded.program);
+    // Without --trace the lines still go to watchers (tasknet monitor) over DDS.
+    trace = std::make_unique<TraceWriter>(o.trace, o.robot, &loaded.program);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
     return kBadInput;
@@ -593,6 +595,13 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
     auto participant = dds.create_participant(config);
     int status = kOk;
     {
+      comm::TraceFeed feed(*participant, o.robot);
+      if (!feed.active())
+        log->info("{}: watchers (tasknet monitor) will not see {}: {}", o.robot, o.robot,
+                  feed.problem());
+      trace->set_feed([&feed](std::uint64_t line, const std::string& text, bool start) {
+        feed.publish(line, text, start);
+      });
       RobotProcess process(o, loaded, *participant, injector, trace.get(), log);
       status = process.run(interrupted);
     }

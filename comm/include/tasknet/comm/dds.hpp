@@ -125,6 +125,8 @@ class Participant {
   void delete_reader(eprosima::fastdds::dds::DataReader* reader);
   // Number of remote matched participants seen by discovery.
   std::size_t discovered_participants() const;
+  // The topic names of the writers discovery has seen ("tasknet/<team>/<name>"), sorted.
+  std::vector<std::string> discovered_topics() const;
 
  private:
   friend class DdsRuntime;

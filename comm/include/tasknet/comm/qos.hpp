@@ -9,6 +9,8 @@
 
 namespace tasknet::comm {
 
-enum class TopicKind { kCommand, kState, kClock, kHeartbeat, kLatest, kPing };
+//   kFeed      best-effort, keep-last 256, volatile  TraceLine (watchers: a writer never waits)
+
+enum class TopicKind { kCommand, kState, kClock, kHeartbeat, kLatest, kPing, kFeed };
 
 }  // namespace tasknet::comm

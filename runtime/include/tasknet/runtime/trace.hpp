@@ -5,6 +5,7 @@
 // the scenario's expanded net.
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -20,6 +21,7 @@ inline constexpr const char* kTraceFormat = "tasknet-trace/1";
 class TraceWriter : public ExecutorObserver, public comm::CommObserver {
  public:
   // Throws InputError when the file cannot be created. `process` is the robot tag or "world".
+  // An empty `path` writes no file: the lines go to the feed only (set_feed).
   TraceWriter(const std::string& path, std::string process, const PlanProgram* program);
   ~TraceWriter() override;
   TraceWriter(const TraceWriter&) = delete;
@@ -43,6 +45,10 @@ class TraceWriter : public ExecutorObserver, public comm::CommObserver {
   // Set by the process before on_settled so that the marking line shows the plan state.
   void set_marking_source(const Executor* executor) { executor_ = executor; }
 
+  // Every line, after it is written: its number in the trace and its text (for watchers).
+  using Feed = std::function<void(std::uint64_t line, const std::string& text, bool start)>;
+  void set_feed(Feed feed) { feed_ = std::move(feed); }
+
  private:
   std::FILE* file_ = nullptr;
   std::string path_;
@@ -51,6 +57,8 @@ class TraceWriter : public ExecutorObserver, public comm::CommObserver {
   const Executor* executor_ = nullptr;
   std::uint32_t episode_ = 0;
   std::uint64_t tick_ = 0;
+  std::uint64_t lines_ = 0;
+  Feed feed_;
 };
 
 struct TraceCheckResult {
@@ -69,5 +77,20 @@ struct TraceCheckResult {
 // must equal the replayed plan state.
 TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& scenario,
                              const analysis::ExpandedNet& expanded);
+
+// A robot trace's line as the check replays it: the line and the robot's plan places that hold
+// tokens in the replayed marking after it (what a `marking` line must show).
+struct ReplayedLine {
+  int number = 0;  // line number in the file
+  const nlohmann::json& line;
+  std::vector<std::string> marked;
+};
+using ReplayObserver = std::function<void(const ReplayedLine&)>;
+
+// check_trace, telling `observer` every line of a robot's trace after replaying it (lines of
+// the world's trace, and lines before the plan could be built, are checked but not told).
+TraceCheckResult replay_trace(const std::string& path, const analysis::Scenario& scenario,
+                              const analysis::ExpandedNet& expanded,
+                              const ReplayObserver& observer);
 
 }  // namespace tasknet::runtime
