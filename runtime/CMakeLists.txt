@@ -8,6 +8,7 @@ add_library(tasknet_runtime
   src/cli/comm_commands.cpp
   src/cli/trace_commands.cpp
   src/cli/launch_commands.cpp
+  src/cli/monitor_command.cpp
   src/launch/child.cpp
   src/launch/episodes.cpp
   src/launch/launcher.cpp
@@ -24,11 +25,20 @@ add_library(tasknet_runtime
   src/executor/trace.cpp
   src/robot/robot_process.cpp
   src/collector/collector.cpp
+  src/monitor/team_view.cpp
+  src/monitor/net_drawing.cpp
+  src/monitor/page.cpp
+  src/monitor/page_server.cpp
+  src/monitor/monitor.cpp
 )
+# The monitor: Graphviz lays the net out, cpp-httplib serves the page (Debian's packages).
+pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tasknet_runtime
   PUBLIC tasknet_framework tasknet_comm
-  PRIVATE tasknet_process tasknet_sim_ode CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE tasknet_process tasknet_sim_ode CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp
+          PkgConfig::GVC PkgConfig::HTTPLIB)
 target_compile_definitions(tasknet_runtime PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")
 

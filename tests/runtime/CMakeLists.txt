@@ -11,6 +11,7 @@ add_executable(tasknet_runtime_tests
   lint_test.cpp
   tutorial_test.cpp
   readme_test.cpp
+  monitor_test.cpp
 )
 target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_sim_ode tasknet_process tasknet_test_support
   nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -23,7 +24,7 @@ add_dependencies(tasknet_runtime_tests tasknet tasknet-robot tasknet-sim)
 # Labels: dds (tests that start DDS participants: processes of a team, launches), system (the
 # field system test), unit (the rest, so that a new suite runs even if it is not listed).
 set(TASKNET_RUNTIME_DDS
-    "RobotProcesses.*:Launch.*:Experiment.*:Identify.*:TeamIdentify.*:Tutorial.*:Cli.*:Readme.*")
+    "RobotProcesses.*:Launch.*:Experiment.*:Identify.*:TeamIdentify.*:Tutorial.*:Cli.*:Readme.*:Monitor.*")
 gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60
                      TEST_FILTER "-${TASKNET_RUNTIME_DDS}:TeamIdentify.ThePass*"
                      PROPERTIES TIMEOUT 300 LABELS unit ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")

@@ -22,6 +22,7 @@ int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted,
   cli::add_comm_commands(app, context);
   cli::add_trace_commands(app, context);
   cli::add_launch_commands(app, context);
+  cli::add_monitor_commands(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -79,6 +79,13 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "comm.burst and the robots' injector): a Gilbert chain per link and message "
                   "kind that loses every message in its bad state and starts every episode in "
                   "its stationary law");
+  sub->add_option("--monitor", o->monitor_port,
+                  "Watch the team in the browser: a tasknet monitor serves its page on this port "
+                  "(http://127.0.0.1:PORT/) while the run lasts, with the predicted-vs-measured "
+                  "table as the episodes finish");
+  sub->add_option("--monitor-bind", o->monitor_bind,
+                  "Address the monitor serves on (default: this machine only)")
+      ->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
       ->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")

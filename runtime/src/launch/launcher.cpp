@@ -20,6 +20,7 @@
 #include "launch/domain_lock.hpp"
 #include "launch/episodes.hpp"
 #include "launch/netns.hpp"
+#include "launch/point_measures.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -32,6 +33,7 @@
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/runtime/launch.hpp"
 #include "tasknet/runtime/lint.hpp"
+#include "tasknet/runtime/monitor.hpp"
 #include "tasknet/sim_ode/field.hpp"
 
 namespace tasknet::runtime {
@@ -390,11 +392,6 @@ std::vector<double> prediction_grid(double max_time) {
   return grid;
 }
 
-struct Predictions {
-  json handwritten = json::object(), identified = json::object();
-  std::string error, identified_error;
-};
-
 // The scenario's prediction (of the scenario as loaded) and, with `identified`, the identified
 // models' (same overrides).
 Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scenario,
@@ -438,8 +435,25 @@ void judge(json& entry, const char* key, const char* verdict, const json& predic
                      p <= entry["interval"][1].get<double>() + kSlack;
 }
 
-// Every probability measure: counted over the episodes' ends, with its Wilson interval and the
-// predictions; its share of time (each episode one batch), with a normal interval.
+}  // namespace
+
+json to_json(const Predictions& p) {
+  return {{"handwritten", p.handwritten},
+          {"identified", p.identified},
+          {"error", p.error},
+          {"identified_error", p.identified_error}};
+}
+
+Predictions predictions_from_json(const json& j) {
+  Predictions p;
+  if (!j.is_object()) return p;
+  p.handwritten = j.value("handwritten", json::object());
+  p.identified = j.value("identified", json::object());
+  p.error = j.value("error", "");
+  p.identified_error = j.value("identified_error", "");
+  return p;
+}
+
 json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& episodes,
                    const Predictions& predicted) {
   json measured = json::object();
@@ -488,6 +502,8 @@ json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& ep
   }
   return measured;
 }
+
+namespace {
 
 // P(end condition by t): predicted on the grid, measured, and the largest gap (Kolmogorov–
 // Smirnov) over the part of the grid the run reached.
@@ -583,6 +599,27 @@ constexpr const char* kUnfinished =
 namespace {
 
 // Everything that can be wrong with the options fails here, before any process starts.
+// --monitor: a port free now, a host the monitor can reach the team from, its certificate.
+void check_monitor_options(const LaunchOptions& o) {
+  if (o.monitor_port < 0) return;
+  if (o.monitor_port == 0 || o.monitor_port > 65535)
+    throw InputError({"--monitor", 0}, "must be a TCP port in 1..65535");
+  if (const std::string why = monitor_port_problem(o.monitor_bind, o.monitor_port); !why.empty())
+    throw InputError({"--monitor", 0}, "cannot listen on " + o.monitor_bind + ":" +
+                                           std::to_string(o.monitor_port) + ": " + why);
+  if (o.netns)
+    throw InputError({"--monitor", 0},
+                     "cannot watch a team on simulated hosts (--netns) yet; run it without "
+                     "--netns, or replay it afterwards: tasknet monitor RUN_DIR");
+  if (!o.security.empty() && !fs::exists(fs::path(o.security) / "monitor_cert.pem"))
+    throw InputError({"--monitor", 0},
+                     "the team uses DDS Security: the monitor needs a certificate of its own; make "
+                     "it with scripts/make-certs " +
+                         o.security +
+                         " --team TEAM --participants "
+                         "... --watcher monitor");
+}
+
 void check_launch_options(const LaunchOptions& o) {
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
@@ -610,6 +647,7 @@ void check_launch_options(const LaunchOptions& o) {
   if (!o.burst.empty()) comm::parse_burst(o.burst);
   if (!o.burst.empty() && o.loss)
     throw InputError({"--burst", 0}, "gives the mean loss itself; leave --loss out");
+  check_monitor_options(o);
   if (o.netns && !o.discovery_server.empty())
     throw InputError({"--netns", 0},
                      "starts a discovery server of its own on a simulated host; leave "
@@ -862,6 +900,49 @@ std::unique_ptr<TeamProcess> start_robot(const LaunchOptions& o, const LaunchInp
   return std::make_unique<TeamProcess>(
       robot, on_host(place, robot, robot_arguments(o, in, place, robot, restart)),
       (logs / (stem + ".out")).string(), (logs / (stem + ".log")).string(), place.domain_lock);
+}
+
+// A tasknet monitor of the team (--monitor): a watcher, outside the team's supervision — the run
+// neither waits for it nor fails with it.
+std::unique_ptr<TeamProcess> start_monitor(const LaunchOptions& o, const TeamPlace& place) {
+  std::vector<std::string> argv = {find_executable("tasknet", "TASKNET_CLI"),
+                                   "monitor",
+                                   "--run",
+                                   place.dir.string(),
+                                   "--domain",
+                                   std::to_string(place.domain),
+                                   "--team",
+                                   place.team_id,
+                                   "--port",
+                                   std::to_string(o.monitor_port),
+                                   "--bind",
+                                   o.monitor_bind,
+                                   "--ready-file",
+                                   (place.dir / "logs" / "monitor.address").string()};
+  argv.insert(argv.end(), place.dds_args.begin(), place.dds_args.end());
+  const fs::path logs = place.dir / "logs";
+  return std::make_unique<TeamProcess>("monitor", argv, (logs / "monitor.out").string(),
+                                       (logs / "monitor.log").string(), place.domain_lock);
+}
+
+// Waits (at most 20 s) until the monitor serves its page, so that it sees the team from its
+// first line; says where. A monitor that failed is reported, and the run goes on without it.
+void announce_monitor(TeamProcess& monitor, const TeamPlace& place) {
+  const fs::path ready = place.dir / "logs" / "monitor.address";
+  const auto until = SteadyClock::now() + std::chrono::seconds(20);
+  while (monitor.running() && !fs::exists(ready) && SteadyClock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (fs::exists(ready)) {
+    std::ifstream in(ready);
+    std::string address;
+    std::getline(in, address);
+    std::fprintf(stderr, "tasknet launch: the team's monitor is on %s\n", address.c_str());
+  } else {
+    std::fprintf(stderr,
+                 "tasknet launch: warning: the monitor did not start (see %s); the run "
+                 "goes on without it\n",
+                 (place.dir / "logs" / "monitor.log").c_str());
+  }
 }
 
 // One row per episode: its end, its time and each probability measure's outcome.
@@ -1140,6 +1221,9 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   const json parameters = point_parameters(o, in);
   const json config = launch_config(o, in, place, parameters);
   analysis::write_file_atomically((place.dir / "config.json").string(), config.dump(2) + "\n");
+  // What the run is judged against, for whoever watches it before results.json is written.
+  analysis::write_file_atomically((place.dir / "prediction.json").string(),
+                                  to_json(in.predicted).dump() + "\n");
 
   std::unique_ptr<TeamProcess> server;
   if (network) {
@@ -1156,6 +1240,11 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
                                            (place.dir / "logs" / "discovery-server.log").string(),
                                            place.domain_lock);
   }
+  std::unique_ptr<TeamProcess> monitor;
+  if (o.monitor_port > 0) {
+    monitor = start_monitor(o, place);
+    announce_monitor(*monitor, place);
+  }
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<TeamProcess>> team;
   for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, 0));
@@ -1168,6 +1257,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   std::string failure = supervise(o, in, place, world, team, results, interrupted, report.status);
   const int world_status = stop_team(world, team);
   if (server) server->stop(std::chrono::milliseconds(2000));
+  if (monitor) monitor->stop(std::chrono::milliseconds(2000));
   if (failure.empty() && world_status != 0) {
     // The world owns the episodes: without it the run cannot go on, whatever the restart policy.
     const std::string log = (place.dir / "logs" / "world.log").string();

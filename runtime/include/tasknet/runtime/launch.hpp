@@ -46,7 +46,9 @@ struct LaunchOptions {
   std::string identified;  // a second model to predict with (tasknet identify's scenario.yaml)
   bool predict = true;     // false: measure only (a model whose prediction takes too long)
   std::vector<std::string> partitions;  // links cut in every episode, ROBOT-ROBOT@START:DURATION
-  std::string burst;  // bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (the injector's)
+  std::string burst;      // bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (the injector's)
+  int monitor_port = -1;  // ≥ 1: a tasknet monitor of the team serves its page on this port
+  std::string monitor_bind = "127.0.0.1";
 };
 
 struct LaunchReport {

@@ -1,0 +1,28 @@
+#pragma once
+// A point's measures against its predictions, as results.json gives them — shared by the launcher
+// (results.json) and the monitor (the running table of a launch).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tasknet/analysis/scenario.hpp"
+
+namespace tasknet::runtime {
+
+// The analyser's predictions a launch is judged against (DIR/prediction.json).
+struct Predictions {
+  nlohmann::json handwritten = nlohmann::json::object(), identified = nlohmann::json::object();
+  std::string error, identified_error;
+};
+nlohmann::json to_json(const Predictions& p);
+Predictions predictions_from_json(const nlohmann::json& j);  // missing members: none
+
+// Every probability measure: counted over the finished episodes' ends, with its 95 % Wilson
+// interval and the predictions; its share of time (each episode one batch), with a normal
+// interval.
+nlohmann::json measure_point(const analysis::ScenarioNet& net,
+                             const std::vector<nlohmann::json>& episodes,
+                             const Predictions& predicted);
+
+}  // namespace tasknet::runtime

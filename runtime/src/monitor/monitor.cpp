@@ -1,0 +1,543 @@
+// tasknet monitor (see tasknet/runtime/monitor.hpp): the page model, the live feed and the replay.
+#include "tasknet/runtime/monitor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "launch/episodes.hpp"
+#include "launch/point_measures.hpp"
+#include "launch/team_record.hpp"
+#include "monitor/net_drawing.hpp"
+#include "monitor/page.hpp"
+#include "monitor/page_server.hpp"
+#include "monitor/team_view.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/plan.hpp"
+#include "tasknet/comm/dds.hpp"
+#include "tasknet/comm/trace_feed.hpp"
+#include "tasknet/msg/tasknet.h"
+#include "tasknet/msg/tasknetPubSubTypes.h"
+#include "tasknet/runtime/trace.hpp"
+
+namespace tasknet::runtime {
+
+namespace fs = std::filesystem;
+using analysis::InputError;
+using monitor::TeamView;
+using nlohmann::json;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+// What the page needs of the scenario: the drawing, each robot's initial plan state and the
+// place of each of its actions.
+struct PageModel {
+  std::string scenario_file;
+  std::vector<std::string> sets;
+  analysis::Scenario scenario;
+  analysis::ScenarioNet net;
+  std::vector<std::string> robots;
+  std::map<std::string, std::vector<std::string>> initial_marked;
+  json actions = json::object();
+  monitor::NetDrawing drawing;
+};
+
+std::unique_ptr<PageModel> load_page_model(const std::string& file,
+                                           const std::vector<std::string>& sets) {
+  auto m = std::make_unique<PageModel>();
+  m->scenario_file = file;
+  m->sets = sets;
+  m->scenario = analysis::load_scenario(file, sets);
+  m->net = analysis::build_scenario(m->scenario);
+  m->robots = m->scenario.robots.empty() ? std::vector<std::string>{"R1"} : m->scenario.robots;
+  const analysis::Marking initial = m->net.expanded.net.initial_marking();
+  for (const std::string& r : m->robots) {
+    const analysis::PlanProgram program =
+        analysis::PlanProgram::build(m->scenario, m->net.expanded, r);
+    for (analysis::PlaceIndex p : program.robot_places())
+      if (initial[p] > 0) m->initial_marked[r].push_back(m->net.expanded.net.place(p).id);
+    json places = json::object();
+    for (const analysis::ActionPlace& a : program.actions())
+      places[a.name] = m->net.expanded.net.place(a.place).id;
+    m->actions[r] = places;
+  }
+  m->drawing = monitor::draw_net(m->net.expanded);
+  return m;
+}
+
+json page_config(const PageModel& m, const std::string& mode, const std::string& run,
+                 std::size_t steps) {
+  return {{"mode", mode},
+          {"title", "TaskNet · " + m.scenario.name},
+          {"scenario", m.scenario_file},
+          {"sets", m.sets},
+          {"robots", m.robots},
+          {"actions", m.actions},
+          {"run", run},
+          {"steps", steps}};
+}
+
+// A launch's predicted-vs-measured rows, as its results.json will judge them.
+class LaunchTable {
+ public:
+  LaunchTable(const PageModel& model, fs::path run) : model_(model), run_(std::move(run)) {}
+
+  // Rereads the world's episode lines (at most once a second) and returns the rows.
+  const json& rows() {
+    const auto now = SteadyClock::now();
+    if (now - read_ < std::chrono::seconds(1) && !rows_.is_null()) return rows_;
+    read_ = now;
+    if (!predictions_) {
+      const fs::path file = run_ / "prediction.json";
+      std::ifstream in(file);
+      if (in) {
+        try {
+          predictions_ = predictions_from_json(json::parse(in));
+        } catch (const json::exception&) {
+          // still being written: read again next time
+        }
+      }
+    }
+    const std::vector<json> episodes = finished_episodes(run_ / "logs" / "world.out");
+    const json point = measure_point(model_.net, episodes, predictions_.value_or(Predictions{}));
+    rows_ = json::array();
+    for (const auto& [name, m] : point.items()) add_rows(name, m);
+    return rows_;
+  }
+
+ private:
+  void add_rows(const std::string& name, const json& m) {
+    const std::uint64_t n = m.value("n", 0);
+    json row = {{"measure", name},
+                {"kind", "at the end of an episode"},
+                {"count", m.value("count", 0)},
+                {"n", n},
+                {"proportion", m.value("proportion", 0.0)},
+                {"interval", m.value("interval", json::array({0.0, 1.0}))}};
+    if (m.contains("prediction")) row["predicted"] = m["prediction"];
+    row["verdict"] = verdict(n, m, "inside");
+    rows_.push_back(row);
+    if (!m.contains("time_share")) return;
+    const json& share = m["time_share"];
+    json shares = {{"measure", name},
+                   {"kind", "share of time"},
+                   {"count", share.value("batches", 0)},
+                   {"n", share.value("batches", 0)},
+                   {"proportion", share.value("mean", 0.0)},
+                   {"interval", share.value("interval", json::array({0.0, 1.0}))}};
+    if (share.contains("prediction")) shares["predicted"] = share["prediction"];
+    const double width = shares["interval"][1].get<double>() - shares["interval"][0].get<double>();
+    shares["verdict"] = width <= 0 && share.value("batches", 0) > 0
+                            ? "no verdict: every episode gave the same share, there is no "
+                              "interval to compare with"
+                            : verdict(share.value("batches", 0), share, "inside");
+    rows_.push_back(shares);
+  }
+
+  static std::string verdict(std::uint64_t n, const json& m, const char* key) {
+    if (n == 0) return "no episodes yet";
+    if (!m.contains("prediction")) return "no prediction";
+    if (!m.contains(key)) return "no verdict";
+    return m[key].get<bool>() ? "inside" : "outside";
+  }
+
+  const PageModel& model_;
+  fs::path run_;
+  std::optional<Predictions> predictions_;
+  json rows_;
+  SteadyClock::time_point read_{};
+};
+
+void announce(const MonitorOptions& o, int port, const std::string& what) {
+  const std::string address = "http://" + o.bind + ":" + std::to_string(port) + "/";
+  std::printf("tasknet monitor: %s on %s\n", what.c_str(), address.c_str());
+  std::fflush(stdout);
+  if (!o.ready_file.empty()) analysis::write_file_atomically(o.ready_file, address + "\n");
+}
+
+void wait_for_interrupt(const std::atomic<bool>& interrupted) {
+  while (!interrupted.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+}
+
+// ----------------------------------------------------------------------------------- replay
+
+struct ReplayEvent {
+  std::uint32_t episode = 0;
+  std::uint64_t tick = 0;
+  std::string process;
+  std::uint64_t number = 0;
+  json line;
+  std::optional<std::vector<std::string>> marked;  // robots: the replay's plan state
+};
+
+const RunDirectory one_run(const std::string& dir) {
+  std::vector<RunDirectory> runs = run_directories({dir}, "RUN_DIR");
+  if (runs.size() != 1)
+    throw InputError({dir, 0}, "is an experiment of " + std::to_string(runs.size()) +
+                                   " points; give one point's directory (" +
+                                   runs.front().dir.string() + ", ...)");
+  return std::move(runs.front());
+}
+
+// Every line of the run's traces, robots' replayed as `tasknet trace check` does.
+std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel& m) {
+  std::vector<ReplayEvent> events;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(run.dir / "traces"))
+    if (entry.path().extension() == ".jsonl") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError({run.dir.string(), 0}, "has no traces (traces/*.jsonl)");
+  for (const fs::path& file : files) {
+    const TraceCheckResult r =
+        replay_trace(file.string(), m.scenario, m.net.expanded, [&](const ReplayedLine& l) {
+          events.push_back({l.line.value("episode", 0u), l.line.value("tick", std::uint64_t{0}),
+                            l.line.value("process", ""), static_cast<std::uint64_t>(l.number),
+                            l.line, l.marked});
+        });
+    for (const std::string& e : r.errors) std::fprintf(stderr, "%s\n", e.c_str());
+    if (file.stem() == "world") {
+      std::uint64_t number = 0;
+      for (const json& line : read_json_lines(file.string()))
+        events.push_back({line.value("episode", 0u), line.value("tick", std::uint64_t{0}), "world",
+                          ++number, line, std::nullopt});
+    }
+  }
+  std::stable_sort(events.begin(), events.end(), [](const ReplayEvent& a, const ReplayEvent& b) {
+    return std::tie(a.episode, a.tick) < std::tie(b.episode, b.tick);
+  });
+  return events;
+}
+
+class Replay {
+ public:
+  Replay(const PageModel& m, std::vector<ReplayEvent> events)
+      : model_(m), events_(std::move(events)) {
+    for (std::size_t i = 0; i < events_.size(); ++i)
+      if (i + 1 == events_.size() || std::tie(events_[i].episode, events_[i].tick) !=
+                                         std::tie(events_[i + 1].episode, events_[i + 1].tick))
+        step_ends_.push_back(i + 1);
+  }
+  std::size_t steps() const { return step_ends_.size(); }
+
+  // The team after every line of steps 0..step.
+  json state(long step) const {
+    const std::size_t k =
+        step < 0 ? 0 : std::min<std::size_t>(static_cast<std::size_t>(step), steps() - 1);
+    TeamView view(model_.robots, model_.initial_marked);
+    for (std::size_t i = 0; i < step_ends_[k]; ++i) {
+      const ReplayEvent& e = events_[i];
+      view.apply(e.process, e.number, e.line, e.marked ? &*e.marked : nullptr);
+    }
+    json s = view.to_json();
+    s["step"] = k;
+    s["step_episode"] = events_[step_ends_[k] - 1].episode;
+    s["step_tick"] = events_[step_ends_[k] - 1].tick;
+    return s;
+  }
+
+ private:
+  const PageModel& model_;
+  std::vector<ReplayEvent> events_;
+  std::vector<std::size_t> step_ends_;  // events of steps 0..k: [0, step_ends_[k])
+};
+
+int run_replay(const MonitorOptions& o, const std::atomic<bool>& interrupted) {
+  const RunDirectory run = one_run(o.run_dir);
+  const auto model = load_page_model(run.config.value("scenario", ""),
+                                     run.config.value("sets", std::vector<std::string>{}));
+  const Replay replay(*model, replay_events(run, *model));
+  const json config = page_config(*model, "replay", run.dir.string(), replay.steps());
+  monitor::PageServer server(
+      [&](long step) { return monitor::page_html(config, model->drawing.svg, replay.state(step)); },
+      [&](long step) { return replay.state(step).dump(); }, model->drawing.svg);
+  const int port = server.start(o.bind, o.port);
+  announce(o, port,
+           "replay of " + run.dir.string() + " (" + std::to_string(replay.steps()) + " steps)");
+  wait_for_interrupt(interrupted);
+  return exit_status::kOk;
+}
+
+// ------------------------------------------------------------------------------------- live
+
+using TraceReader = comm::Reader<msg::TraceLine, msg::TraceLinePubSubType>;
+
+// "tasknet/<team>/<kind>/<process>" → {team, process} when kind matches.
+std::optional<std::pair<std::string, std::string>> split_topic(const std::string& topic,
+                                                               const std::string& kind) {
+  const std::string prefix = "tasknet/";
+  if (topic.rfind(prefix, 0) != 0) return std::nullopt;
+  const std::size_t team_end = topic.find('/', prefix.size());
+  if (team_end == std::string::npos) return std::nullopt;
+  const std::string rest = topic.substr(team_end + 1);
+  if (rest.rfind(kind + "/", 0) != 0) return std::nullopt;
+  return std::pair{topic.substr(prefix.size(), team_end - prefix.size()),
+                   rest.substr(kind.size() + 1)};
+}
+
+// The team on the domain, found by discovery (the topics its processes write).
+std::string discover_team(const MonitorOptions& o, comm::DdsRuntime& dds,
+                          const std::atomic<bool>& interrupted) {
+  comm::ParticipantConfig config = comm::make_participant_config(o.dds, "monitor");
+  const auto participant = dds.create_participant(config);
+  const auto deadline = SteadyClock::now() + std::chrono::duration<double>(o.wait);
+  std::set<std::string> teams;
+  while (SteadyClock::now() < deadline && !interrupted.load()) {
+    for (const std::string& topic : participant->discovered_topics())
+      if (auto t = split_topic(topic, "start")) teams.insert(t->first);
+    if (!teams.empty()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // a second team, if any
+      for (const std::string& topic : participant->discovered_topics())
+        if (auto t = split_topic(topic, "start")) teams.insert(t->first);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (teams.size() > 1) {
+    std::string list;
+    for (const std::string& t : teams) list += (list.empty() ? "" : ", ") + t;
+    throw InputError({"--team", 0}, "DDS domain " + std::to_string(o.dds.domain) +
+                                        " carries several teams (" + list + "): choose one");
+  }
+  return teams.empty() ? std::string() : *teams.begin();
+}
+
+class LiveTeam {
+ public:
+  LiveTeam(const MonitorOptions& o, comm::Participant& participant)
+      : o_(o), participant_(participant) {}
+
+  // New processes of the team (their trace topics), subscribed to.
+  void subscribe_new() {
+    for (const std::string& topic : participant_.discovered_topics()) {
+      const auto t = split_topic(topic, "start");
+      if (!t || t->first != participant_.config().team || readers_.count(t->second)) continue;
+      auto& r = readers_[t->second];
+      r.start = std::make_unique<TraceReader>(participant_, comm::start_topic(t->second),
+                                              comm::TopicKind::kState, [this] { notify(); });
+      r.lines = std::make_unique<TraceReader>(participant_, comm::trace_topic(t->second),
+                                              comm::TopicKind::kFeed, [this] { notify(); });
+    }
+  }
+  bool heard() const { return !readers_.empty(); }
+
+  // The world's predicates as last published (nothing when none arrived since the last call).
+  std::optional<std::map<std::string, bool>> world_predicates() {
+    std::optional<std::map<std::string, bool>> out;
+    for (const msg::WorldPredicates& w : world_.take()) {
+      if (w.team() != participant_.config().team) continue;
+      out.emplace();
+      for (const msg::Predicate& p : w.predicates()) (*out)[p.name()] = p.value();
+    }
+    return out;
+  }
+
+  // Lines that arrived, in arrival order per process; a process's start line once.
+  std::vector<msg::TraceLine> take() {
+    std::vector<msg::TraceLine> out;
+    for (auto& [process, r] : readers_) {
+      for (msg::TraceLine& l : r.start->take())
+        if (!r.started) {
+          r.started = true;
+          out.push_back(std::move(l));
+        }
+      for (msg::TraceLine& l : r.lines->take()) {
+        if (l.line() == 1) {
+          if (r.started) continue;  // the start line came on its own topic already
+          r.started = true;
+        }
+        out.push_back(std::move(l));
+      }
+    }
+    return out;
+  }
+
+  void wait(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    arrived_.wait_for(lock, timeout, [this] { return arrivals_ > 0; });
+    arrivals_ = 0;
+  }
+
+ private:
+  void notify() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++arrivals_;
+    }
+    arrived_.notify_all();
+  }
+
+  struct Readers {
+    std::unique_ptr<TraceReader> start, lines;
+    bool started = false;
+  };
+  const MonitorOptions& o_;
+  comm::Participant& participant_;
+  std::mutex mutex_;  // before the readers: their listeners notify until they are gone
+  std::condition_variable arrived_;
+  int arrivals_ = 0;
+  std::map<std::string, Readers> readers_;
+  comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world_{
+      participant_, "world", comm::TopicKind::kState, [this] { notify(); }};
+};
+
+// The scenario: the launch's (its config.json), or the first start line's.
+std::unique_ptr<PageModel> live_model(const MonitorOptions& o, const json& start) {
+  if (!o.run_dir.empty()) {
+    const RunDirectory run = one_run(o.run_dir);
+    return load_page_model(run.config.value("scenario", ""),
+                           run.config.value("sets", std::vector<std::string>{}));
+  }
+  const std::string file = start.value("scenario", "");
+  std::vector<std::string> sets;
+  if (start.contains("overrides") && start["overrides"].is_array())
+    for (const json& s : start["overrides"])
+      if (s.is_string()) sets.push_back(s);
+  try {
+    return load_page_model(file, sets);
+  } catch (const InputError& e) {
+    throw InputError({file, 0}, "the team's scenario (named by " +
+                                    start.value("process", std::string("its")) +
+                                    "'s start line) cannot be loaded here: " + e.message());
+  }
+}
+
+constexpr const char* kSecurityHint =
+    " (a team with DDS Security is heard only with a watcher's certificate: --security DIR)";
+
+int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
+  MonitorOptions options = o;
+  if (!o.team_given) {
+    options.dds.team = discover_team(o, dds, interrupted);
+    if (interrupted.load()) return exit_status::kOk;
+    if (options.dds.team.empty()) {
+      std::fprintf(stderr,
+                   "tasknet monitor: error: no team on DDS domain %d: no TaskNet process was "
+                   "heard within %g s%s\n",
+                   o.dds.domain, o.wait, kSecurityHint);
+      return exit_status::kRunFailed;
+    }
+  }
+  const auto participant =
+      dds.create_participant(comm::make_participant_config(options.dds, "monitor"));
+  LiveTeam team(options, *participant);
+  const auto deadline = SteadyClock::now() + std::chrono::duration<double>(o.wait);
+  std::vector<msg::TraceLine> pending;
+  std::unique_ptr<PageModel> model;
+  if (!o.run_dir.empty()) model = live_model(options, json::object());
+  while (!model && !interrupted.load()) {
+    team.subscribe_new();
+    for (msg::TraceLine& l : team.take()) pending.push_back(std::move(l));
+    for (const msg::TraceLine& l : pending)
+      if (l.line() == 1 && l.process() != "world") {
+        model = live_model(options, json::parse(l.text(), nullptr, false));
+        break;
+      }
+    if (!model && SteadyClock::now() > deadline) {
+      std::fprintf(stderr,
+                   "tasknet monitor: error: no process of team '%s' on DDS domain %d was heard "
+                   "within %g s%s\n",
+                   options.dds.team.c_str(), o.dds.domain, o.wait, kSecurityHint);
+      return exit_status::kRunFailed;
+    }
+    team.wait(std::chrono::milliseconds(50));
+  }
+  if (!model) return exit_status::kOk;
+
+  TeamView view(model->robots, model->initial_marked);
+  std::optional<LaunchTable> table;
+  if (!o.run_dir.empty()) table.emplace(*model, fs::path(o.run_dir));
+  std::mutex view_mutex;
+  std::string state_text;
+  auto snapshot = [&] {
+    json s = view.to_json();
+    s["team"] = options.dds.team;
+    s["domain"] = o.dds.domain;
+    if (table) s["table"] = table->rows();
+    return s.dump();
+  };
+  const json config = page_config(*model, "live", o.run_dir, 0);
+  monitor::PageServer server(
+      [&](long) {
+        std::lock_guard<std::mutex> lock(view_mutex);
+        return monitor::page_html(config, model->drawing.svg, json::parse(state_text));
+      },
+      [&](long) {
+        std::lock_guard<std::mutex> lock(view_mutex);
+        return state_text;
+      },
+      model->drawing.svg);
+  state_text = snapshot();
+  const int port = server.start(o.bind, o.port);
+  announce(o, port,
+           "team '" + options.dds.team + "' on DDS domain " + std::to_string(o.dds.domain));
+
+  auto last_rescan = SteadyClock::now(), last_publish = SteadyClock::time_point{};
+  bool changed = true;
+  std::size_t bad_lines = 0;
+  while (!interrupted.load()) {
+    std::vector<msg::TraceLine> lines = std::move(pending);
+    pending.clear();
+    for (msg::TraceLine& l : team.take()) lines.push_back(std::move(l));
+    for (const msg::TraceLine& l : lines) {
+      if (l.team() != options.dds.team) continue;
+      const json line = json::parse(l.text(), nullptr, false);
+      if (!line.is_object()) {
+        if (bad_lines++ == 0)
+          std::fprintf(
+              stderr,
+              "tasknet monitor: warning: %s sent a line that is not JSON; such lines are ignored\n",
+              l.process().c_str());
+        continue;
+      }
+      view.apply(l.process(), l.line(), line, nullptr, l.wall_ns());
+      changed = true;
+    }
+    if (auto predicates = team.world_predicates()) {
+      view.set_world_predicates(std::move(*predicates));
+      changed = true;
+    }
+    const auto now = SteadyClock::now();
+    // Pushed at most every 50 ms (20 Hz), and once a second for the launch's table.
+    if ((changed && now - last_publish >= std::chrono::milliseconds(50)) ||
+        (table && now - last_publish >= std::chrono::seconds(1))) {
+      std::string text = snapshot();
+      {
+        std::lock_guard<std::mutex> lock(view_mutex);
+        state_text = text;
+      }
+      server.publish(std::move(text));
+      last_publish = now;
+      changed = false;
+    }
+    if (o.once && view.stopped()) break;
+    if (now - last_rescan >= std::chrono::milliseconds(500)) {
+      team.subscribe_new();  // a restarted robot, a late process
+      last_rescan = now;
+    }
+    team.wait(std::chrono::milliseconds(20));
+  }
+  return exit_status::kOk;
+}
+
+}  // namespace
+
+std::string monitor_port_problem(const std::string& bind, int port) {
+  return monitor::port_problem(bind, port);
+}
+
+int run_monitor(const MonitorOptions& o, const std::atomic<bool>& interrupted,
+                comm::DdsRuntime& dds) {
+  if (const std::string why = monitor::port_problem(o.bind, o.port); !why.empty())
+    throw InputError({"--port", 0},
+                     "cannot listen on " + o.bind + ":" + std::to_string(o.port) + ": " + why);
+  if (!o.live) return run_replay(o, interrupted);
+  return run_live(o, interrupted, dds);
+}
+
+}  // namespace tasknet::runtime

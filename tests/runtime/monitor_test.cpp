@@ -1,0 +1,335 @@
+// tasknet monitor in a real browser (headless Chromium over the DevTools protocol) against real
+// teams over real DDS (domains 225–229): the live page of a launch, the replay of a finished run,
+// and the refusals.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "support/browser.hpp"
+#include "support/process.hpp"
+#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/runtime/trace.hpp"
+
+namespace tasknet {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::Child;
+using testing::fresh_directory;
+using testing::HeadlessBrowser;
+using testing::run_process;
+using namespace std::chrono_literals;
+
+const std::string kPass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+
+// A TCP port nothing listens on now.
+int free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t length = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &length);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+// The first line of `file` once it exists (a ready file), or "" after the timeout.
+std::string wait_for_file(const fs::path& file, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    std::ifstream in(file);
+    std::string line;
+    if (in && std::getline(in, line) && !line.empty()) return line;
+    std::this_thread::sleep_for(20ms);
+  }
+  return "";
+}
+
+// What the page's robot rows show: line of the shown plan state and its marked places.
+struct Shown {
+  std::string robot;
+  int episode = 0;
+  std::uint64_t tick = 0, line = 0;
+  std::vector<std::string> marked;
+};
+
+std::vector<Shown> shown_robots(HeadlessBrowser& browser) {
+  const json rows =
+      json::parse(browser
+                      .evaluate("JSON.stringify(Array.from(document.querySelectorAll('#robots "
+                                "tr.robot')).map(tr => ({"
+                                "robot: tr.dataset.robot, episode: Number(tr.dataset.episode), "
+                                "tick: Number(tr.dataset.tick),"
+                                "line: Number(tr.dataset.line), marked: "
+                                "tr.querySelector('td.marked').textContent})))")
+                      .get<std::string>());
+  std::vector<Shown> out;
+  for (const json& r : rows) {
+    Shown s{r["robot"], r["episode"], r["tick"], r["line"], {}};
+    std::istringstream words(r["marked"].get<std::string>());
+    for (std::string w; words >> w;) s.marked.push_back(w);
+    std::sort(s.marked.begin(), s.marked.end());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// Every line of a robot's trace with the plan state `tasknet trace check` replays after it.
+struct Replayed {
+  std::map<int, std::vector<std::string>> marked;             // line → sorted place ids
+  std::map<int, std::pair<std::uint32_t, std::uint64_t>> at;  // line → (episode, tick)
+};
+
+Replayed replay(const fs::path& trace, const std::string& scenario,
+                const std::vector<std::string>& sets = {}) {
+  const analysis::Scenario s = analysis::load_scenario(scenario, sets);
+  const analysis::ScenarioNet net = analysis::build_scenario(s);
+  Replayed r;
+  const runtime::TraceCheckResult check =
+      runtime::replay_trace(trace.string(), s, net.expanded, [&](const runtime::ReplayedLine& l) {
+        std::vector<std::string> m = l.marked;
+        std::sort(m.begin(), m.end());
+        r.marked[l.number] = m;
+        r.at[l.number] = {l.line.value("episode", 0u), l.line.value("tick", std::uint64_t{0})};
+      });
+  EXPECT_TRUE(check.errors.empty()) << trace << ": " << check.errors.front();
+  return r;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += s + " ";
+  return out;
+}
+
+// A launch with --monitor, watched in the browser at two moments: every robot, the net as SVG,
+// markings that change, and at each moment each robot's marking as its trace replays it.
+TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
+  const fs::path dir = fresh_directory("monitor-live");
+  const int port = free_port();
+  Child launch({TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "12", "--mode",
+                "factor:2", "--seed", "4", "--domain", "225", "--monitor", std::to_string(port),
+                "-o", (dir / "run").string()},
+               {.own_process_group = true});
+  const std::string address = wait_for_file(dir / "run" / "logs" / "monitor.address", 60s);
+  ASSERT_EQ(address, "http://127.0.0.1:" + std::to_string(port) + "/") << launch.err();
+  HeadlessBrowser browser(dir / "profile");
+  browser.open(address);
+  EXPECT_GT(browser.evaluate("document.querySelectorAll('#net svg g.node[id^=\"place:\"]').length")
+                .get<int>(),
+            10);
+  std::vector<std::vector<Shown>> moments;
+  for (int moment = 0; moment < 2; ++moment) {
+    // Wait until the team is in an episode, then a little longer so that the moments differ.
+    for (int i = 0; i < 200 && shown_robots(browser).front().episode < 2 + 3 * moment; ++i)
+      std::this_thread::sleep_for(50ms);
+    moments.push_back(shown_robots(browser));
+    EXPECT_GT(browser.evaluate("document.querySelectorAll('#net g.node.marked').length").get<int>(),
+              0);
+  }
+  const int updates =
+      std::stoi(browser.evaluate("document.body.dataset.updates").get<std::string>());
+  const json latency = browser.evaluate(
+      "JSON.stringify({count: Number(document.getElementById('latency').dataset.count),"
+      "median: Number(document.getElementById('latency').dataset.median),"
+      "max: Number(document.getElementById('latency').dataset.max)})");
+  ASSERT_EQ(launch.wait(120s), 0) << launch.err();
+  EXPECT_GT(updates, 10);  // pushed, not only served
+  std::printf("firing → display: %s\n", latency.get<std::string>().c_str());
+
+  for (const std::vector<Shown>& rows : moments) {
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].robot, "R1");
+    EXPECT_EQ(rows[1].robot, "R2");
+  }
+  EXPECT_NE(moments[0][0].line, moments[1][0].line);
+  EXPECT_NE(moments[0][1].line, moments[1][1].line);
+  for (const std::string robot : {"R1", "R2"}) {
+    const Replayed r = replay(dir / "run" / "traces" / (robot + ".jsonl"), kPass);
+    for (const std::vector<Shown>& rows : moments)
+      for (const Shown& s : rows) {
+        if (s.robot != robot) continue;
+        ASSERT_TRUE(r.marked.count(static_cast<int>(s.line))) << robot << " line " << s.line;
+        EXPECT_EQ(joined(s.marked), joined(r.marked.at(static_cast<int>(s.line))))
+            << robot << " at line " << s.line;
+      }
+  }
+}
+
+// A finished run replayed: at a chosen step, and one step further with the page's own button,
+// each robot shows the marking the trace replay gives after its last line of that step.
+TEST(Monitor, TheReplayShowsTheMarkingsTheTraceReplayGives) {
+  const fs::path dir = fresh_directory("monitor-replay");
+  const testing::ProcessResult run =
+      run_process({TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "6", "--seed",
+                   "2", "--domain", "226", "-o", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const int port = free_port();
+  Child monitor({TASKNET_BINARY, "monitor", (dir / "run").string(), "--port", std::to_string(port),
+                 "--ready-file", (dir / "ready").string()});
+  const std::string address = wait_for_file(dir / "ready", 60s);
+  ASSERT_FALSE(address.empty()) << monitor.err();
+  std::map<std::string, Replayed> replayed;
+  for (const std::string robot : {"R1", "R2"})
+    replayed[robot] = replay(dir / "run" / "traces" / (robot + ".jsonl"), kPass);
+
+  HeadlessBrowser browser(dir / "profile");
+  const int steps = [&] {
+    browser.open(address);
+    return browser.evaluate("config.steps").get<int>();
+  }();
+  ASSERT_GT(steps, 20);
+  const int chosen = steps / 2;
+  browser.open(address + "?step=" + std::to_string(chosen));
+  for (int step : {chosen, chosen + 1}) {
+    if (step != chosen) {
+      browser.evaluate("document.querySelectorAll('#controls button')[2].click()");
+      for (int i = 0;
+           i < 100 && browser.evaluate("document.body.dataset.step").get<std::string>() !=
+                          std::to_string(step);
+           ++i)
+        std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_EQ(browser.evaluate("document.body.dataset.step").get<std::string>(),
+              std::to_string(step));
+    const std::pair<std::uint32_t, std::uint64_t> at = {
+        std::stoul(browser.evaluate("document.body.dataset.stepEpisode").get<std::string>()),
+        std::stoull(browser.evaluate("document.body.dataset.stepTick").get<std::string>())};
+    for (const Shown& s : shown_robots(browser)) {
+      const Replayed& r = replayed.at(s.robot);
+      int last = 0;  // the robot's last line at or before the step
+      for (const auto& [line, when] : r.at)
+        if (when <= at) last = line;
+      ASSERT_GT(last, 0) << s.robot;
+      EXPECT_EQ(s.line, static_cast<std::uint64_t>(last)) << s.robot << " step " << step;
+      EXPECT_EQ(joined(s.marked), joined(r.marked.at(last))) << s.robot << " step " << step;
+    }
+  }
+  monitor.stop(5s);
+}
+
+// A team under DDS Security is watched with the monitor's own certificate (a watcher: it may read,
+// not write); a monitor without it hears nothing, and a launch whose certificates have none for
+// the monitor is refused before anything starts.
+TEST(Monitor, ASecureTeamIsWatchedOnlyWithTheMonitorsCertificate) {
+  const fs::path dir = fresh_directory("monitor-secure");
+  const std::string make_certs = std::string(TASKNET_SOURCE_DIR) + "/scripts/make-certs";
+  const testing::ProcessResult made =
+      run_process({make_certs, (dir / "certs").string(), "--team", "secure-watch", "--participants",
+                   "R1,R2,world", "--watcher", "monitor"},
+                  60s);
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const int port = free_port();
+  Child launch({TASKNET_BINARY,
+                "launch",
+                kPass,
+                "--world",
+                "gspn",
+                "--episodes",
+                "8",
+                "--mode",
+                "factor:2",
+                "--domain",
+                "229",
+                "--team",
+                "secure-watch",
+                "--security",
+                (dir / "certs").string(),
+                "--transport",
+                "udp",
+                "--monitor",
+                std::to_string(port),
+                "-o",
+                (dir / "run").string()});
+  const std::string address = wait_for_file(dir / "run" / "logs" / "monitor.address", 60s);
+  ASSERT_FALSE(address.empty()) << launch.err();
+  const testing::ProcessResult outsider =
+      run_process({TASKNET_BINARY, "monitor", "--domain", "229", "--team", "secure-watch", "--wait",
+                   "3", "--port", "0"},
+                  30s);
+  EXPECT_EQ(outsider.exit_code, 4);
+  EXPECT_EQ(outsider.err,
+            "tasknet monitor: error: no process of team 'secure-watch' on DDS domain 229 was "
+            "heard within 3 s (a team with DDS Security is heard only with a watcher's "
+            "certificate: --security DIR)\n");
+  HeadlessBrowser browser(dir / "profile");
+  browser.open(address);
+  int episode = 0;
+  for (int i = 0; i < 400 && episode < 2; ++i) {
+    std::this_thread::sleep_for(50ms);
+    episode = shown_robots(browser).front().episode;
+  }
+  EXPECT_GE(episode, 2);  // the encrypted lines reach the monitor
+  ASSERT_EQ(launch.wait(120s), 0) << launch.err();
+
+  const testing::ProcessResult plain =
+      run_process({make_certs, (dir / "plain").string(), "--team", "secure-watch", "--participants",
+                   "R1,R2,world"},
+                  60s);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const testing::ProcessResult refused = run_process(
+      {TASKNET_BINARY, "launch", kPass, "--team", "secure-watch", "--security",
+       (dir / "plain").string(), "--monitor", std::to_string(port), "-o", (dir / "x").string()});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err,
+            "--monitor: error: the team uses DDS Security: the monitor needs a certificate of its "
+            "own; make it with scripts/make-certs " +
+                (dir / "plain").string() + " --team TEAM --participants ... --watcher monitor\n");
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
+// Refusals: one line each, the documented status, nothing left running or written.
+TEST(Monitor, BadInputIsRefusedInOneLine) {
+  const fs::path dir = fresh_directory("monitor-refusals");
+  const testing::ProcessResult unknown =
+      run_process({TASKNET_BINARY, "monitor", (dir / "no-such-run").string()});
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_EQ(unknown.err,
+            "RUN_DIR: error: '" + (dir / "no-such-run").string() + "' is not a directory\n");
+
+  const int port = free_port();
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ::listen(fd, 1);
+  const testing::ProcessResult busy =
+      run_process({TASKNET_BINARY, "monitor", "--domain", "227", "--port", std::to_string(port)});
+  EXPECT_EQ(busy.exit_code, 1);
+  EXPECT_EQ(busy.err, "--port: error: cannot listen on 127.0.0.1:" + std::to_string(port) +
+                          ": Address already in use\n");
+  const testing::ProcessResult launch =
+      run_process({TASKNET_BINARY, "launch", kPass, "--episodes", "1", "--monitor",
+                   std::to_string(port), "-o", (dir / "launch").string()});
+  EXPECT_EQ(launch.exit_code, 1);
+  EXPECT_EQ(launch.err, "--monitor: error: cannot listen on 127.0.0.1:" + std::to_string(port) +
+                            ": Address already in use\n");
+  EXPECT_FALSE(fs::exists(dir / "launch"));  // nothing started, nothing written
+  ::close(fd);
+
+  const testing::ProcessResult nobody = run_process(
+      {TASKNET_BINARY, "monitor", "--domain", "228", "--wait", "1", "--port", "0"}, 30s);
+  EXPECT_EQ(nobody.exit_code, 4);
+  EXPECT_EQ(nobody.err,
+            "tasknet monitor: error: no team on DDS domain 228: no TaskNet process was heard "
+            "within 1 s (a team with DDS Security is heard only with a watcher's certificate: "
+            "--security DIR)\n");
+}
+
+}  // namespace
+}  // namespace tasknet
