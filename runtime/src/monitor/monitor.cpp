@@ -1,9 +1,13 @@
 // tasknet monitor (see tasknet/runtime/monitor.hpp): the page model, the live feed and the replay.
 #include "tasknet/runtime/monitor.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -34,6 +38,8 @@ using nlohmann::json;
 using SteadyClock = std::chrono::steady_clock;
 
 namespace {
+
+constexpr int kMonitorNice = 10;
 
 // What the page needs of the scenario: the drawing, each robot's initial plan state and the
 // place of each of its actions.
@@ -265,7 +271,14 @@ int run_replay(const MonitorOptions& o, const std::atomic<bool>& interrupted) {
 
 // ------------------------------------------------------------------------------------- live
 
-using TraceReader = comm::Reader<msg::TraceLine, msg::TraceLinePubSubType>;
+using TraceReader = comm::Reader<msg::TraceLines, msg::TraceLinesPubSubType>;
+
+// One line of a process's trace as it came over DDS.
+struct FedLine {
+  std::string process;
+  std::uint64_t line = 0, wall_ns = 0;
+  std::string text;
+};
 
 // "tasknet/<team>/<kind>/<process>" → {team, process} when kind matches.
 std::optional<std::pair<std::string, std::string>> split_topic(const std::string& topic,
@@ -326,32 +339,27 @@ class LiveTeam {
   }
   bool heard() const { return !readers_.empty(); }
 
-  // The world's predicates as last published (nothing when none arrived since the last call).
-  std::optional<std::map<std::string, bool>> world_predicates() {
-    std::optional<std::map<std::string, bool>> out;
-    for (const msg::WorldPredicates& w : world_.take()) {
-      if (w.team() != participant_.config().team) continue;
-      out.emplace();
-      for (const msg::Predicate& p : w.predicates()) (*out)[p.name()] = p.value();
-    }
-    return out;
-  }
-
-  // Lines that arrived, in arrival order per process; a process's start line once.
-  std::vector<msg::TraceLine> take() {
-    std::vector<msg::TraceLine> out;
+  // Lines that arrived, in arrival order per process; a process's start line once. A batch of
+  // another team (a sender that names another team on this team's topic) is ignored.
+  std::vector<FedLine> take() {
+    std::vector<FedLine> out;
+    const std::string& team = participant_.config().team;
     for (auto& [process, r] : readers_) {
-      for (msg::TraceLine& l : r.start->take())
-        if (!r.started) {
-          r.started = true;
-          out.push_back(std::move(l));
+      for (msg::TraceLines& batch : r.start->take()) {
+        if (batch.team() != team || r.started || batch.entries().empty()) continue;
+        r.started = true;
+        msg::TraceEntry& e = batch.entries().front();
+        out.push_back({process, e.line(), e.wall_ns(), std::move(e.text())});
+      }
+      for (msg::TraceLines& batch : r.lines->take()) {
+        if (batch.team() != team) continue;
+        for (msg::TraceEntry& e : batch.entries()) {
+          if (e.line() == 1) {
+            if (r.started) continue;  // the start line came on its own topic already
+            r.started = true;
+          }
+          out.push_back({process, e.line(), e.wall_ns(), std::move(e.text())});
         }
-      for (msg::TraceLine& l : r.lines->take()) {
-        if (l.line() == 1) {
-          if (r.started) continue;  // the start line came on its own topic already
-          r.started = true;
-        }
-        out.push_back(std::move(l));
       }
     }
     return out;
@@ -382,8 +390,6 @@ class LiveTeam {
   std::condition_variable arrived_;
   int arrivals_ = 0;
   std::map<std::string, Readers> readers_;
-  comm::Reader<msg::WorldPredicates, msg::WorldPredicatesPubSubType> world_{
-      participant_, "world", comm::TopicKind::kState, [this] { notify(); }};
 };
 
 // The scenario: the launch's (its config.json), or the first start line's.
@@ -407,8 +413,141 @@ std::unique_ptr<PageModel> live_model(const MonitorOptions& o, const json& start
   }
 }
 
+// The event of a trace line ("ev"), found without parsing it; empty when there is none.
+std::string_view event_of(const std::string& text) {
+  const std::string key = "\"ev\":\"";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return {};
+  const std::size_t begin = at + key.size(), end = text.find('"', begin);
+  if (end == std::string::npos) return {};
+  return std::string_view(text).substr(begin, end - begin);
+}
+
+// Which of the lines that arrived together the page needs read: of each robot's plan states and
+// action sets only the last, the firings of its last settle and after; of the world, no firing
+// (counted). Every other line (predicate changes, episode, comm, stop, ...). On a busy machine the
+// monitor's time is the team's: most lines are skipped unread.
+std::vector<bool> lines_to_read(const std::vector<FedLine>& lines) {
+  std::map<std::string, std::size_t> last_marking, previous_marking, last_actions;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string_view ev = event_of(lines[i].text);
+    const std::string& p = lines[i].process;
+    if (ev == "marking") {
+      if (last_marking.count(p)) previous_marking[p] = last_marking[p];
+      last_marking[p] = i;
+    } else if (ev == "actions") {
+      last_actions[p] = i;
+    }
+  }
+  std::vector<bool> read(lines.size(), true);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string_view ev = event_of(lines[i].text);
+    const std::string& p = lines[i].process;
+    if (ev == "world" && p == "world")
+      read[i] = false;
+    else if (ev == "marking")
+      read[i] = last_marking[p] == i;
+    else if (ev == "actions")
+      read[i] = last_actions[p] == i;
+    else if (ev == "fired")
+      read[i] = !previous_marking.count(p) || i > previous_marking[p];
+  }
+  return read;
+}
+
 constexpr const char* kSecurityHint =
     " (a team with DDS Security is heard only with a watcher's certificate: --security DIR)";
+
+// The running team as the page shows it: lines applied by the monitor's loop, states asked for by
+// the page's server (and pushed to open pages).
+class LiveView {
+ public:
+  LiveView(const PageModel& model, const std::string& run_dir, std::string team, int domain)
+      : view_(model.robots, model.initial_marked), team_(std::move(team)), domain_(domain) {
+    if (!run_dir.empty()) table_.emplace(model, fs::path(run_dir));
+  }
+
+  void apply(std::vector<FedLine> lines) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::vector<bool> read = lines_to_read(lines);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      ++version_;
+      if (!read[i]) {
+        if (lines[i].process == "world")
+          view_.count_world_firing();
+        else
+          view_.skip_robot_line(lines[i].process, event_of(lines[i].text));
+        continue;
+      }
+      apply_line(lines[i]);
+    }
+  }
+
+  // The state's JSON, rebuilt when lines arrived since (or, for a launch, the table is due).
+  std::string state() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return current();
+  }
+  // The state if it changed since the last call that returned one; else empty.
+  std::string state_if_new() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint64_t before = pushed_version_;
+    std::string text = current();
+    if (built_version_ == before && !table_due_) return {};
+    pushed_version_ = built_version_;
+    table_due_ = false;
+    return text;
+  }
+
+  bool stopped() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return view_.stopped();
+  }
+
+ private:
+  void apply_line(const FedLine& l) {
+    const json line = json::parse(l.text, nullptr, false);
+    if (!line.is_object()) {
+      if (bad_lines_++ == 0)
+        std::fprintf(stderr,
+                     "tasknet monitor: warning: %s sent a line that is not JSON; such lines are "
+                     "ignored\n",
+                     l.process.c_str());
+      return;
+    }
+    view_.apply(l.process, l.line, line, nullptr, l.wall_ns);
+  }
+
+  const std::string& current() {
+    const auto now = SteadyClock::now();
+    const bool table_old = table_ && now - table_read_ >= std::chrono::seconds(1);
+    if (built_version_ == version_ && !table_old && !cached_.empty()) return cached_;
+    json s = view_.to_json();
+    s["team"] = team_;
+    s["domain"] = domain_;
+    if (table_) {
+      s["table"] = table_->rows();
+      if (table_old) {
+        table_read_ = now;
+        table_due_ = true;
+      }
+    }
+    cached_ = s.dump();
+    built_version_ = version_;
+    return cached_;
+  }
+
+  std::mutex mutex_;
+  TeamView view_;
+  std::optional<LaunchTable> table_;
+  std::string team_;
+  int domain_;
+  std::uint64_t version_ = 1, built_version_ = 0, pushed_version_ = 0;
+  std::string cached_;
+  SteadyClock::time_point table_read_{};
+  bool table_due_ = false;
+  std::size_t bad_lines_ = 0;
+};
 
 int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
   MonitorOptions options = o;
@@ -427,15 +566,15 @@ int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm
       dds.create_participant(comm::make_participant_config(options.dds, "monitor"));
   LiveTeam team(options, *participant);
   const auto deadline = SteadyClock::now() + std::chrono::duration<double>(o.wait);
-  std::vector<msg::TraceLine> pending;
+  std::vector<FedLine> pending;
   std::unique_ptr<PageModel> model;
   if (!o.run_dir.empty()) model = live_model(options, json::object());
   while (!model && !interrupted.load()) {
     team.subscribe_new();
-    for (msg::TraceLine& l : team.take()) pending.push_back(std::move(l));
-    for (const msg::TraceLine& l : pending)
-      if (l.line() == 1 && l.process() != "world") {
-        model = live_model(options, json::parse(l.text(), nullptr, false));
+    for (FedLine& l : team.take()) pending.push_back(std::move(l));
+    for (const FedLine& l : pending)
+      if (l.line == 1 && l.process != "world") {
+        model = live_model(options, json::parse(l.text, nullptr, false));
         break;
       }
     if (!model && SteadyClock::now() > deadline) {
@@ -449,73 +588,29 @@ int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm
   }
   if (!model) return exit_status::kOk;
 
-  TeamView view(model->robots, model->initial_marked);
-  std::optional<LaunchTable> table;
-  if (!o.run_dir.empty()) table.emplace(*model, fs::path(o.run_dir));
-  std::mutex view_mutex;
-  std::string state_text;
-  auto snapshot = [&] {
-    json s = view.to_json();
-    s["team"] = options.dds.team;
-    s["domain"] = o.dds.domain;
-    if (table) s["table"] = table->rows();
-    return s.dump();
-  };
+  LiveView live(*model, o.run_dir, options.dds.team, o.dds.domain);
+  live.apply(std::move(pending));
   const json config = page_config(*model, "live", o.run_dir, 0);
   monitor::PageServer server(
       [&](long) {
-        std::lock_guard<std::mutex> lock(view_mutex);
-        return monitor::page_html(config, model->drawing.svg, json::parse(state_text));
+        return monitor::page_html(config, model->drawing.svg, json::parse(live.state()));
       },
-      [&](long) {
-        std::lock_guard<std::mutex> lock(view_mutex);
-        return state_text;
-      },
-      model->drawing.svg);
-  state_text = snapshot();
+      [&](long) { return live.state(); }, model->drawing.svg);
   const int port = server.start(o.bind, o.port);
   announce(o, port,
            "team '" + options.dds.team + "' on DDS domain " + std::to_string(o.dds.domain));
 
   auto last_rescan = SteadyClock::now(), last_publish = SteadyClock::time_point{};
-  bool changed = true;
-  std::size_t bad_lines = 0;
   while (!interrupted.load()) {
-    std::vector<msg::TraceLine> lines = std::move(pending);
-    pending.clear();
-    for (msg::TraceLine& l : team.take()) lines.push_back(std::move(l));
-    for (const msg::TraceLine& l : lines) {
-      if (l.team() != options.dds.team) continue;
-      const json line = json::parse(l.text(), nullptr, false);
-      if (!line.is_object()) {
-        if (bad_lines++ == 0)
-          std::fprintf(
-              stderr,
-              "tasknet monitor: warning: %s sent a line that is not JSON; such lines are ignored\n",
-              l.process().c_str());
-        continue;
-      }
-      view.apply(l.process(), l.line(), line, nullptr, l.wall_ns());
-      changed = true;
-    }
-    if (auto predicates = team.world_predicates()) {
-      view.set_world_predicates(std::move(*predicates));
-      changed = true;
-    }
+    live.apply(team.take());
     const auto now = SteadyClock::now();
-    // Pushed at most every 50 ms (20 Hz), and once a second for the launch's table.
-    if ((changed && now - last_publish >= std::chrono::milliseconds(50)) ||
-        (table && now - last_publish >= std::chrono::seconds(1))) {
-      std::string text = snapshot();
-      {
-        std::lock_guard<std::mutex> lock(view_mutex);
-        state_text = text;
-      }
-      server.publish(std::move(text));
+    // Pushed to open pages at most every 50 ms (20 Hz), and once a second for the launch's
+    // table; nothing is built while no page is open.
+    if (server.streams() > 0 && now - last_publish >= std::chrono::milliseconds(50)) {
+      if (std::string state = live.state_if_new(); !state.empty()) server.publish(std::move(state));
       last_publish = now;
-      changed = false;
     }
-    if (o.once && view.stopped()) break;
+    if (o.once && live.stopped()) break;
     if (now - last_rescan >= std::chrono::milliseconds(500)) {
       team.subscribe_new();  // a restarted robot, a late process
       last_rescan = now;
@@ -537,6 +632,10 @@ int run_monitor(const MonitorOptions& o, const std::atomic<bool>& interrupted,
     throw InputError({"--port", 0},
                      "cannot listen on " + o.bind + ":" + std::to_string(o.port) + ": " + why);
   if (!o.live) return run_replay(o, interrupted);
+  // Watching must not slow the team: on a busy machine the team's processes come first.
+  if (::setpriority(PRIO_PROCESS, 0, kMonitorNice) != 0)
+    std::fprintf(stderr, "tasknet monitor: note: could not lower its CPU priority: %s\n",
+                 std::strerror(errno));
   return run_live(o, interrupted, dds);
 }
 

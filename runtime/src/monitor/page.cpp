@@ -69,7 +69,7 @@ const char* kBody = R"HTML(</section>
 <section id="table-section"><h2>Predicted vs measured</h2><p id="table-note"></p>
 <table id="table"><thead><tr><th>measure</th><th>predicted</th><th>measured</th><th>episodes</th>
 <th>95 % interval</th><th>verdict</th></tr></thead><tbody></tbody></table></section>
-<section><h2>Predicates: the world's (live) and as each robot sees them</h2><table id="predicates"><thead></thead><tbody></tbody></table></section>
+<section><h2>Predicates: the world's and as each robot sees them</h2><table id="predicates"><thead></thead><tbody></tbody></table></section>
 <section><h2>Last messages</h2><table id="messages"><thead><tr><th>episode</th><th>t (s)</th>
 <th>message</th><th>from → to</th><th>fate</th><th>reason</th></tr></thead><tbody></tbody></table></section>
 </main>
@@ -81,16 +81,29 @@ const lastWall = {};
 function el(tag, text, cls) { const e = document.createElement(tag); if (text !== undefined) e.textContent = text; if (cls) e.className = cls; return e; }
 function row(cells) { const tr = document.createElement("tr"); for (const c of cells) tr.appendChild(c instanceof Node ? c : el("td", String(c))); return tr; }
 function fixed(x, d) { return (typeof x === "number") ? x.toFixed(d) : "–"; }
-function clearClass(name) { for (const n of Array.from(document.querySelectorAll("#net ." + name))) n.classList.remove(name); }
-function mark(id, cls) { const n = document.getElementById(id); if (n) n.classList.add(cls); }
+// The drawing's classes change only where the state did: a large net stays cheap to update.
+const shownClasses = new Map();  // element id -> class names
 function renderNet(state) {
-  clearClass("marked"); clearClass("running"); clearClass("fired");
+  const wanted = new Map();
+  const want = (id, cls) => { if (!wanted.has(id)) wanted.set(id, new Set()); wanted.get(id).add(cls); };
   for (const r of state.robots) {
-    for (const p of r.marked) mark("place:" + p, "marked");
+    for (const p of r.marked) want("place:" + p, "marked");
     const places = (config.actions[r.robot] || {});
-    for (const a of r.commanded) if (places[a]) mark("place:" + places[a], "running");
-    for (const t of r.fired) mark("transition:" + t, "fired");
+    for (const a of r.commanded) if (places[a]) want("place:" + places[a], "running");
+    for (const t of r.fired) want("transition:" + t, "fired");
   }
+  for (const [id, classes] of shownClasses) {
+    const keep = wanted.get(id) || new Set();
+    const n = document.getElementById(id);
+    for (const c of classes) if (!keep.has(c) && n) n.classList.remove(c);
+  }
+  for (const [id, classes] of wanted) {
+    const before = shownClasses.get(id) || new Set();
+    const n = document.getElementById(id);
+    for (const c of classes) if (!before.has(c) && n) n.classList.add(c);
+  }
+  shownClasses.clear();
+  for (const [id, classes] of wanted) shownClasses.set(id, classes);
 }
 function renderRobots(state) {
   const body = document.querySelector("#robots tbody"); body.replaceChildren();
@@ -107,13 +120,12 @@ function renderPredicates(state) {
   const world = state.world.predicates || {};
   const names = new Set(Object.keys(world));
   for (const r of state.robots) for (const n of Object.keys(r.predicates)) names.add(n);
-  const live = config.mode === "live";
   const value = (map, n) => n in map ? (map[n] ? "true" : "false") : "–";
   const head = document.querySelector("#predicates thead");
-  head.replaceChildren(row([el("th", "predicate")].concat(live ? [el("th", "world")] : [], state.robots.map(r => el("th", r.robot)))));
+  head.replaceChildren(row([el("th", "predicate")].concat([el("th", "world")], state.robots.map(r => el("th", r.robot)))));
   const body = document.querySelector("#predicates tbody"); body.replaceChildren();
   for (const n of Array.from(names).sort())
-    body.appendChild(row([el("td", n)].concat(live ? [el("td", value(world, n))] : [], state.robots.map(r => el("td", value(r.predicates, n))))));
+    body.appendChild(row([el("td", n)].concat([el("td", value(world, n))], state.robots.map(r => el("td", value(r.predicates, n))))));
 }
 function renderMessages(state) {
   const body = document.querySelector("#messages tbody"); body.replaceChildren();
@@ -164,7 +176,18 @@ function renderLatency(state, pushed) {
   span.dataset.p95 = sorted[Math.floor(sorted.length * 0.95)].toFixed(1); span.dataset.max = sorted[sorted.length - 1].toFixed(1);
   span.textContent = "firing → display: median " + span.dataset.median + " ms, max " + span.dataset.max + " ms";
 }
-function render(state, pushed) { renderNet(state); renderRobots(state); renderPredicates(state); renderMessages(state); renderTable(state); renderStatus(state); renderLatency(state, pushed); }
+// A section is redrawn only when what it shows changed.
+const lastShown = {};
+function changed(key, value) { const text = JSON.stringify(value); if (lastShown[key] === text) return false; lastShown[key] = text; return true; }
+function render(state, pushed) {
+  renderNet(state);
+  const robots = changed("robots", state.robots), world = changed("world", state.world.predicates);
+  if (robots) renderRobots(state);
+  if (robots || world) renderPredicates(state);
+  if (changed("messages", state.messages_seen)) renderMessages(state);
+  if (changed("table", [state.table, state.table_note])) renderTable(state);
+  renderStatus(state); renderLatency(state, pushed);
+}
 function replayControls() {
   const c = document.getElementById("controls");
   const slider = el("input"); slider.type = "range"; slider.min = 0; slider.max = config.steps - 1; slider.id = "step";

@@ -68,8 +68,10 @@ PageServer::PageServer(std::function<std::string(long)> page,
   server_->Get("/events", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-cache");
     auto sent = std::make_shared<std::uint64_t>(0);
+    ++streams_;
     res.set_chunked_content_provider(
-        "text/event-stream", [this, sent](std::size_t, httplib::DataSink& sink) {
+        "text/event-stream",
+        [this, sent](std::size_t, httplib::DataSink& sink) {
           std::unique_lock<std::mutex> lock(mutex_);
           changed_.wait_for(lock, std::chrono::seconds(2),
                             [&] { return stopping_ || version_ != *sent; });
@@ -81,7 +83,8 @@ PageServer::PageServer(std::function<std::string(long)> page,
           }
           lock.unlock();
           return sink.write(text.data(), text.size());
-        });
+        },
+        [this](bool) { --streams_; });
   });
 }
 

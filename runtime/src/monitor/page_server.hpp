@@ -36,6 +36,8 @@ class PageServer {
 
   // Live: a new state for every /events stream (streams send at most what was published).
   void publish(std::string state_json);
+  // Pages that are open now (their /events streams).
+  int streams() const { return streams_.load(); }
 
  private:
   std::unique_ptr<httplib::Server> server_;
@@ -47,6 +49,7 @@ class PageServer {
   std::string latest_;
   std::uint64_t version_ = 0;
   bool stopping_ = false;
+  std::atomic<int> streams_{0};
 };
 
 }  // namespace tasknet::runtime::monitor

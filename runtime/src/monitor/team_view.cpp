@@ -59,11 +59,17 @@ void TeamView::apply_robot(const std::string& robot, RobotView& v, std::uint64_t
     v.marked = initial_marked_[robot];
     v.marking_line = number;
     v.fired.clear();
+    v.settling.clear();
   } else if (ev == "fired") {
-    v.fired.push_back(line.value("transition", ""));
+    v.settling.push_back(line.value("transition", ""));
     ++v.firings;
+    if (replayed) v.fired = v.settling;  // the replayed state is the one after this firing
   } else if (ev == "marking") {
-    v.marked = strings_of(line, "marked");
+    if (!replayed) {
+      v.marked = strings_of(line, "marked");
+      v.fired = v.settling;
+    }
+    v.settling.clear();
     v.marking_line = number;
     v.wall_ns = wall_ns;
   } else if (ev == "actions") {
@@ -72,20 +78,28 @@ void TeamView::apply_robot(const std::string& robot, RobotView& v, std::uint64_t
   } else if (ev == "predicates" && line.contains("changes") && line["changes"].is_array()) {
     for (const json& c : line["changes"])
       if (c.is_object() && c.contains("name") && c["name"].is_string() && c.contains("value") &&
-          c["value"].is_boolean())
+          c["value"].is_boolean()) {
         v.predicates[c["name"].get<std::string>()] = c["value"].get<bool>();
+        // A change from the world is the world's predicate, the same for every robot.
+        if (c.value("source", "") == "world")
+          world_.predicates[c["name"].get<std::string>()] = c["value"].get<bool>();
+      }
   } else if (ev == "stop") {
     v.stopped = true;
     v.stop_reason = line.value("reason", "");
   }
   if (replayed) {
     // The replay's plan state is the truth at every line, not only at `marking` lines.
-    if (ev != "marking" && v.marked != *replayed) v.fired.clear();
     v.marked = *replayed;
     v.marking_line = number;
-  } else if (ev == "marking") {
-    v.fired.clear();
   }
+}
+
+void TeamView::skip_robot_line(const std::string& process, std::string_view ev) {
+  const auto it = views_.find(process);
+  if (it == views_.end()) return;
+  if (ev == "fired") ++it->second.firings;
+  if (ev == "marking") it->second.settling.clear();
 }
 
 void TeamView::apply_world(const json& line, std::uint64_t number) {

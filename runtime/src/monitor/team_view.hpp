@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tasknet/analysis/scenario.hpp"
@@ -23,7 +24,8 @@ struct RobotView {
   std::uint64_t marking_line = 0;              // the line after which the plan state is `marked`
   std::vector<std::string> marked;             // the robot's plan places holding tokens (ids)
   std::vector<std::string> active, commanded;  // action names; commanded: running
-  std::vector<std::string> fired;              // transitions fired since the last plan state
+  std::vector<std::string> fired;              // the firings that led to the plan state shown
+  std::vector<std::string> settling;           // fired since the last plan state
   std::map<std::string, bool> predicates;      // as the robot sees them
   std::uint64_t firings = 0;
   std::uint64_t wall_ns = 0;  // live: when the robot wrote its last plan state
@@ -39,7 +41,7 @@ struct WorldView {
   double time = 0;
   std::map<std::string, std::uint64_t> ends;  // end kind → episodes
   std::map<std::string, std::uint64_t> held;  // probability measure → episodes it held at the end
-  std::map<std::string, bool> predicates;     // live: the world's own (its published predicates)
+  std::map<std::string, bool> predicates;     // the world's, as the robots report them
   bool stopped = false;
 };
 
@@ -55,10 +57,10 @@ class TeamView {
   void apply(const std::string& process, std::uint64_t number, const nlohmann::json& line,
              const std::vector<std::string>* replayed = nullptr, std::uint64_t wall_ns = 0);
 
-  // Live: the predicates the world publishes.
-  void set_world_predicates(std::map<std::string, bool> predicates) {
-    world_.predicates = std::move(predicates);
-  }
+  // Live: a firing of the world counted without reading its line.
+  void count_world_firing() { ++world_.firings; }
+  // Live: a robot line that is not read (a `fired` one is counted; a `marking` one ends a settle).
+  void skip_robot_line(const std::string& process, std::string_view ev);
 
   const std::vector<std::string>& robots() const { return robots_; }
   const std::map<std::string, RobotView>& robot_views() const { return views_; }

@@ -9,7 +9,7 @@
 
 namespace tasknet::comm {
 
-//   kFeed      best-effort, keep-last 256, volatile  TraceLine (watchers: a writer never waits)
+//   kFeed      best-effort, keep-last 256, volatile  TraceLines (watchers: a writer never waits)
 
 enum class TopicKind { kCommand, kState, kClock, kHeartbeat, kLatest, kPing, kFeed };
 
