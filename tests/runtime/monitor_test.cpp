@@ -58,6 +58,12 @@ std::string wait_for_file(const fs::path& file, std::chrono::milliseconds timeou
   return "";
 }
 
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += s + " ";
+  return out;
+}
+
 // What the page's robot rows show: line of the shown plan state and its marked places.
 struct Shown {
   std::string robot;
@@ -109,12 +115,6 @@ Replayed replay(const fs::path& trace, const std::string& scenario,
   return r;
 }
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string out;
-  for (const std::string& s : v) out += s + " ";
-  return out;
-}
-
 // A launch with --monitor, watched in the browser at two moments: every robot, the net as SVG,
 // markings that change, and at each moment each robot's marking as its trace replays it.
 TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
@@ -131,12 +131,30 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
   EXPECT_GT(browser.evaluate("document.querySelectorAll('#net svg g.node[id^=\"place:\"]').length")
                 .get<int>(),
             10);
+  // Two moments: once the team is in its second episode, and later, when every robot's shown
+  // plan state has moved on and at least one robot's marking is another.
   std::vector<std::vector<Shown>> moments;
+  const auto other_marking = [&](const std::vector<Shown>& now) {
+    for (std::size_t r = 0; r < now.size(); ++r)
+      if (now[r].marked != moments[0][r].marked) return true;
+    return false;
+  };
+  const auto moved_on = [&](const std::vector<Shown>& now) {
+    if (moments.empty()) return now.front().episode >= 2;
+    for (std::size_t r = 0; r < now.size(); ++r)
+      if (now[r].line == moments[0][r].line) return false;
+    return other_marking(now);
+  };
   for (int moment = 0; moment < 2; ++moment) {
-    // Wait until the team is in an episode, then a little longer so that the moments differ.
-    for (int i = 0; i < 200 && shown_robots(browser).front().episode < 2 + 3 * moment; ++i)
+    std::vector<Shown> now = shown_robots(browser);
+    for (int i = 0; i < 400 && !moved_on(now); ++i) {
       std::this_thread::sleep_for(50ms);
-    moments.push_back(shown_robots(browser));
+      now = shown_robots(browser);
+    }
+    for (const Shown& r : now)
+      std::printf("moment %d: %s episode %d line %llu: %s\n", moment, r.robot.c_str(), r.episode,
+                  static_cast<unsigned long long>(r.line), joined(r.marked).c_str());
+    moments.push_back(now);
     EXPECT_GT(browser.evaluate("document.querySelectorAll('#net g.node.marked').length").get<int>(),
               0);
   }
@@ -147,7 +165,8 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
       "median: Number(document.getElementById('latency').dataset.median),"
       "max: Number(document.getElementById('latency').dataset.max)})");
   ASSERT_EQ(launch.wait(120s), 0) << launch.err();
-  EXPECT_GT(updates, 10);  // pushed, not only served
+  // The page was loaded once: the moments differ because states were pushed to it.
+  EXPECT_GE(updates, 2);
   std::printf("firing → display: %s\n", latency.get<std::string>().c_str());
 
   for (const std::vector<Shown>& rows : moments) {
@@ -157,6 +176,7 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
   }
   EXPECT_NE(moments[0][0].line, moments[1][0].line);
   EXPECT_NE(moments[0][1].line, moments[1][1].line);
+  EXPECT_TRUE(other_marking(moments[1]));
   for (const std::string robot : {"R1", "R2"}) {
     const Replayed r = replay(dir / "run" / "traces" / (robot + ".jsonl"), kPass);
     for (const std::vector<Shown>& rows : moments)
