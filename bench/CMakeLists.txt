@@ -9,3 +9,11 @@ target_link_libraries(bench_comm_pingpong PRIVATE tasknet_comm)
 add_executable(bench_executor_latency executor_latency.cpp)
 target_link_libraries(bench_executor_latency PRIVATE tasknet_runtime tasknet_sim_ode)
 target_compile_definitions(bench_executor_latency PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Needs the tests' browser helper (headless Chromium over the DevTools protocol).
+if(TARGET tasknet_test_support)
+  add_executable(bench_monitor_latency monitor_latency.cpp)
+  target_link_libraries(bench_monitor_latency PRIVATE tasknet_test_support)
+  target_compile_definitions(bench_monitor_latency PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                           TASKNET_BINARY="$<TARGET_FILE:tasknet>")
+endif()
