@@ -26,6 +26,7 @@ add_library(tasknet_runtime
   src/robot/robot_process.cpp
   src/collector/collector.cpp
   src/monitor/team_view.cpp
+  src/monitor/predicate_line.cpp
   src/monitor/net_drawing.cpp
   src/monitor/page.cpp
   src/monitor/page_server.cpp

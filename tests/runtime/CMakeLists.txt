@@ -12,9 +12,12 @@ add_executable(tasknet_runtime_tests
   tutorial_test.cpp
   readme_test.cpp
   monitor_test.cpp
+  monitor_view_test.cpp
 )
 target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_sim_ode tasknet_process tasknet_test_support
   nlohmann_json::nlohmann_json GTest::gtest_main)
+# The monitor's view is tested from its private headers (runtime/src/monitor).
+target_include_directories(tasknet_runtime_tests PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)
 target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TASKNET_BINARY="$<TARGET_FILE:tasknet>"

@@ -19,6 +19,7 @@
 #include "monitor/net_drawing.hpp"
 #include "monitor/page.hpp"
 #include "monitor/page_server.hpp"
+#include "monitor/predicate_line.hpp"
 #include "monitor/team_view.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -506,6 +507,11 @@ class LiveView {
 
  private:
   void apply_line(const FedLine& l) {
+    if (event_of(l.text) == "predicates" && l.process != "world")
+      if (const auto p = monitor::read_predicate_line(l.text)) {
+        view_.apply_predicates(l.process, l.line, *p);
+        return;
+      }
     const json line = json::parse(l.text, nullptr, false);
     if (!line.is_object()) {
       if (bad_lines_++ == 0)

@@ -78,12 +78,9 @@ void TeamView::apply_robot(const std::string& robot, RobotView& v, std::uint64_t
   } else if (ev == "predicates" && line.contains("changes") && line["changes"].is_array()) {
     for (const json& c : line["changes"])
       if (c.is_object() && c.contains("name") && c["name"].is_string() && c.contains("value") &&
-          c["value"].is_boolean()) {
-        v.predicates[c["name"].get<std::string>()] = c["value"].get<bool>();
-        // A change from the world is the world's predicate, the same for every robot.
-        if (c.value("source", "") == "world")
-          world_.predicates[c["name"].get<std::string>()] = c["value"].get<bool>();
-      }
+          c["value"].is_boolean())
+        set_predicate(v, c["name"].get<std::string>(), c["value"].get<bool>(),
+                      c.value("source", ""));
   } else if (ev == "stop") {
     v.stopped = true;
     v.stop_reason = line.value("reason", "");
@@ -93,6 +90,25 @@ void TeamView::apply_robot(const std::string& robot, RobotView& v, std::uint64_t
     v.marked = *replayed;
     v.marking_line = number;
   }
+}
+
+void TeamView::set_predicate(RobotView& v, const std::string& name, bool value,
+                             const std::string& source) {
+  v.predicates[name] = value;
+  // A change from the world is the world's predicate, the same for every robot.
+  if (source == "world") world_.predicates[name] = value;
+}
+
+void TeamView::apply_predicates(const std::string& process, std::uint64_t number,
+                                const PredicateLine& line) {
+  const auto it = views_.find(process);
+  if (it == views_.end()) return;
+  RobotView& v = it->second;
+  v.line = number;
+  v.episode = static_cast<std::uint32_t>(line.episode);
+  v.tick = line.tick;
+  v.time = line.t;
+  for (const PredicateLine::Change& c : line.changes) set_predicate(v, c.name, c.value, c.source);
 }
 
 void TeamView::skip_robot_line(const std::string& process, std::string_view ev) {
@@ -165,10 +181,15 @@ json TeamView::to_json() const {
                       {"stopped", v.stopped},
                       {"stop_reason", v.stop_reason}});
   }
-  json world = {
-      {"episode", world_.episode}, {"running", world_.running}, {"finished", world_.finished},
-      {"firings", world_.firings}, {"t", world_.time},          {"ends", world_.ends},
-      {"held", world_.held},       {"stopped", world_.stopped}};
+  json world = {{"episode", world_.episode},
+                {"running", world_.running},
+                {"finished", world_.finished},
+                {"firings", world_.firings},
+                {"t", world_.time},
+                {"ends", world_.ends},
+                {"held", world_.held},
+                {"predicates", world_.predicates},
+                {"stopped", world_.stopped}};
   return {{"robots", robots},
           {"world", world},
           {"messages", json(std::vector<json>(messages_.begin(), messages_.end()))},

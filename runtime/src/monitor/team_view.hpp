@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "monitor/predicate_line.hpp"
 #include "tasknet/analysis/scenario.hpp"
 
 namespace tasknet::runtime::monitor {
@@ -57,6 +58,10 @@ class TeamView {
   void apply(const std::string& process, std::uint64_t number, const nlohmann::json& line,
              const std::vector<std::string>* replayed = nullptr, std::uint64_t wall_ns = 0);
 
+  // A `predicates` line of a robot, read without a JSON document (the same as apply()).
+  void apply_predicates(const std::string& process, std::uint64_t number,
+                        const PredicateLine& line);
+
   // Live: a firing of the world counted without reading its line.
   void count_world_firing() { ++world_.firings; }
   // Live: a robot line that is not read (a `fired` one is counted; a `marking` one ends a settle).
@@ -76,6 +81,7 @@ class TeamView {
                    std::uint64_t wall_ns);
   void apply_world(const nlohmann::json& line, std::uint64_t number);
   void add_message(const std::string& process, const nlohmann::json& line);
+  void set_predicate(RobotView& v, const std::string& name, bool value, const std::string& source);
 
   std::vector<std::string> robots_;
   std::map<std::string, std::vector<std::string>> initial_marked_;
