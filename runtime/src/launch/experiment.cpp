@@ -431,6 +431,9 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     if (status == 0) status = o.status;
     if (!error) error = o.error;
   }
+  // Ctrl-C between two points stops the sweep as well as Ctrl-C within one.
+  if (status == 0 && interrupted.load() && all.size() < launches.size())
+    status = exit_status::kInterrupted;
   write_sweep_results(options, x, launches, all);
   std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(),
                launches.size());
