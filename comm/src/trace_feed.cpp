@@ -1,7 +1,11 @@
 #include "tasknet/comm/trace_feed.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <stdexcept>
 
+#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 
@@ -92,6 +96,29 @@ void TraceFeed::send(std::vector<Entry>& entries, bool start) {
   }
   // A watcher is optional: a failed write is its loss, not the team's.
   (void)(start ? writers_->start.write(sample) : writers_->lines.write(sample));
+}
+
+TraceOutput::TraceOutput(const std::string& path) : path_(path) {
+  if (path.empty()) return;
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_)
+    throw analysis::InputError({path, 0},
+                               std::string("cannot create the trace: ") + std::strerror(errno));
+}
+
+TraceOutput::~TraceOutput() {
+  if (file_) std::fclose(file_);
+}
+
+void TraceOutput::write(std::string text, bool start_line) {
+  ++lines_;
+  if (file_) {
+    text += '\n';
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+      throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
+    text.pop_back();
+  }
+  if (feed_) feed_->publish(lines_, text, start_line);
 }
 
 }  // namespace tasknet::comm

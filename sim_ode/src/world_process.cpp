@@ -70,36 +70,16 @@ struct SimOptions {
 class WorldTrace {
  public:
   // Every line also goes to `feed` (watchers such as tasknet monitor), with or without a file.
-  WorldTrace(const std::string& path, comm::TraceFeed* feed) : path_(path), feed_(feed) {
-    if (path.empty()) return;
-    file_ = std::fopen(path.c_str(), "w");
-    if (!file_)
-      throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
-  }
-  ~WorldTrace() {
-    if (file_) std::fclose(file_);
-  }
+  WorldTrace(const std::string& path, comm::TraceFeed* feed) : out_(path) { out_.set_feed(feed); }
   void write(double t, const std::string& ev, std::uint32_t episode, std::uint64_t tick,
              json fields = json::object()) {
     json line = {{"t", t}, {"ev", ev}, {"process", "world"}, {"episode", episode}, {"tick", tick}};
     for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
-    std::string text = line.dump();
-    ++lines_;
-    if (file_) {
-      text += '\n';
-      // A full disk must stop the run, not cut the trace short unnoticed.
-      if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
-        throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
-      text.pop_back();
-    }
-    if (feed_) feed_->publish(lines_, text, ev == "start");
+    out_.write(line.dump(), ev == "start");
   }
 
  private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
-  comm::TraceFeed* feed_ = nullptr;
-  std::uint64_t lines_ = 0;
+  comm::TraceOutput out_;
 };
 
 struct RobotView {

@@ -33,31 +33,13 @@ std::string_view source_name(PredicateChange::Source s) {
 }  // namespace
 
 TraceWriter::TraceWriter(const std::string& path, std::string process, const PlanProgram* program)
-    : path_(path), process_(std::move(process)), program_(program) {
-  if (path.empty()) return;
-  file_ = std::fopen(path.c_str(), "w");
-  if (!file_)
-    throw InputError({path, 0}, std::string("cannot create the trace: ") + std::strerror(errno));
-}
-
-TraceWriter::~TraceWriter() {
-  if (file_) std::fclose(file_);
-}
+    : out_(path), process_(std::move(process)), program_(program) {}
 
 void TraceWriter::write(double time, const std::string& event, json fields) {
   json line = {
       {"t", time}, {"ev", event}, {"process", process_}, {"episode", episode_}, {"tick", tick_}};
   for (auto it = fields.begin(); it != fields.end(); ++it) line[it.key()] = it.value();
-  std::string text = line.dump();
-  ++lines_;
-  if (file_) {
-    text += '\n';
-    // A full disk must stop the run, not cut the trace short unnoticed.
-    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
-      throw std::runtime_error("cannot write the trace " + path_ + ": " + std::strerror(errno));
-    text.pop_back();
-  }
-  if (feed_) feed_(lines_, text, event == "start");
+  out_.write(line.dump(), event == "start");
 }
 
 void TraceWriter::on_predicates(double time, const std::vector<PredicateChange>& changes) {

@@ -599,9 +599,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
       if (!feed.active())
         log->info("{}: watchers (tasknet monitor) will not see {}: {}", o.robot, o.robot,
                   feed.problem());
-      trace->set_feed([&feed](std::uint64_t line, const std::string& text, bool start) {
-        feed.publish(line, text, start);
-      });
+      trace->set_feed(&feed);
       RobotProcess process(o, loaded, *participant, injector, trace.get(), log);
       status = process.run(interrupted);
     }

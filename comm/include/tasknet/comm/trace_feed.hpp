@@ -13,6 +13,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -59,6 +60,33 @@ class TraceFeed {
   std::size_t pending_bytes_ = 0;
   bool stop_ = false;
   std::thread thread_;
+};
+
+// Where a process's trace lines go (docs/trace-format.md): its trace file, written and flushed
+// line by line so that a killed process loses at most the line it was writing, and its feed.
+// Lines are numbered from 1 (the start line), as the feed numbers them.
+//
+//   TraceOutput out("R1.jsonl");  // "" writes no file
+//   out.set_feed(&feed);
+//   out.write(R"({"t":0,"ev":"start",...})", true);
+class TraceOutput {
+ public:
+  // Throws analysis::InputError naming the file when it cannot be created.
+  explicit TraceOutput(const std::string& path);
+  ~TraceOutput();
+  TraceOutput(const TraceOutput&) = delete;
+  TraceOutput& operator=(const TraceOutput&) = delete;
+
+  void set_feed(TraceFeed* feed) { feed_ = feed; }
+  // `text` without its newline. Throws std::runtime_error when the file cannot be written: a full
+  // disk must stop the run, not cut the trace short unnoticed.
+  void write(std::string text, bool start_line);
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  TraceFeed* feed_ = nullptr;
+  std::uint64_t lines_ = 0;
 };
 
 // The topic names a watcher subscribes to.

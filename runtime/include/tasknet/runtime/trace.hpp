@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tasknet/comm/comm_actions.hpp"
+#include "tasknet/comm/trace_feed.hpp"
 #include "tasknet/runtime/executor.hpp"
 
 namespace tasknet::runtime {
@@ -23,7 +24,6 @@ class TraceWriter : public ExecutorObserver, public comm::CommObserver {
   // Throws InputError when the file cannot be created. `process` is the robot tag or "world".
   // An empty `path` writes no file: the lines go to the feed only (set_feed).
   TraceWriter(const std::string& path, std::string process, const PlanProgram* program);
-  ~TraceWriter() override;
   TraceWriter(const TraceWriter&) = delete;
   TraceWriter& operator=(const TraceWriter&) = delete;
 
@@ -45,20 +45,16 @@ class TraceWriter : public ExecutorObserver, public comm::CommObserver {
   // Set by the process before on_settled so that the marking line shows the plan state.
   void set_marking_source(const Executor* executor) { executor_ = executor; }
 
-  // Every line, after it is written: its number in the trace and its text (for watchers).
-  using Feed = std::function<void(std::uint64_t line, const std::string& text, bool start)>;
-  void set_feed(Feed feed) { feed_ = std::move(feed); }
+  // Every line also goes to the feed (watchers such as tasknet monitor); it must outlive this.
+  void set_feed(comm::TraceFeed* feed) { out_.set_feed(feed); }
 
  private:
-  std::FILE* file_ = nullptr;
-  std::string path_;
+  comm::TraceOutput out_;
   std::string process_;
   const PlanProgram* program_ = nullptr;
   const Executor* executor_ = nullptr;
   std::uint32_t episode_ = 0;
   std::uint64_t tick_ = 0;
-  std::uint64_t lines_ = 0;
-  Feed feed_;
 };
 
 struct TraceCheckResult {
