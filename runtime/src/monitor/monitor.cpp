@@ -183,7 +183,7 @@ struct ReplayEvent {
   std::optional<std::vector<std::string>> marked;  // robots: the replay's plan state
 };
 
-const RunDirectory one_run(const std::string& dir) {
+RunDirectory one_run(const std::string& dir) {
   std::vector<RunDirectory> runs = run_directories({dir}, "RUN_DIR");
   if (runs.size() != 1)
     throw InputError({dir, 0}, "is an experiment of " + std::to_string(runs.size()) +
