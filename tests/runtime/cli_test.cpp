@@ -327,7 +327,8 @@ TEST(Cli, EveryProgramSpellsTheSharedOptionsAlike) {
       {{TASKNET_BINARY, "lint"}, {"--robots", "--set", "--until"}},
       {{TASKNET_BINARY, "expand"}, {"-o,--out,--output", "-q,--quiet"}},
       {{TASKNET_BINARY, "export"}, {"-o,--out,--output", "-q,--quiet"}},
-      {{TASKNET_BINARY, "report"}, {"-o,--out,--output"}}};
+      {{TASKNET_BINARY, "report"}, {"-o,--out,--output"}},
+      {{TASKNET_BINARY, "monitor"}, {"--domain", "--security", "--team"}}};
   for (const Program& p : programs) {
     std::vector<std::string> argv = p.argv;
     argv.push_back("--help");

@@ -23,8 +23,13 @@ void add_monitor_commands(CLI::App& app, CommandContext& ctx) {
   comm::add_participant_options(monitor, o->dds, true);
   auto* team = monitor->get_option("--team");
   team->description(
-      "The team's id (the topics' tasknet/<team>/…); default: the one team discovery finds on "
-      "the domain");
+          "The team's id (the topics' tasknet/<team>/…); default: the one team discovery finds "
+          "on the domain")
+      ->default_str("");
+  monitor->get_option("--security")
+      ->description(
+          "Directory made by scripts/make-certs with a watcher identity 'monitor' (--watcher "
+          "monitor): needed to watch a team that uses DDS Security");
   monitor->add_option("--port", o->port, "TCP port of the page (0: any free port, printed)")
       ->capture_default_str();
   monitor
