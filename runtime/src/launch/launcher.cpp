@@ -598,7 +598,6 @@ constexpr const char* kUnfinished =
 
 namespace {
 
-// Everything that can be wrong with the options fails here, before any process starts.
 // --monitor: a port free now, a host the monitor can reach the team from, its certificate.
 void check_monitor_options(const LaunchOptions& o) {
   if (o.monitor_port < 0) return;
@@ -620,6 +619,7 @@ void check_monitor_options(const LaunchOptions& o) {
                          "... --watcher monitor");
 }
 
+// Everything that can be wrong with the options fails here, before any process starts.
 void check_launch_options(const LaunchOptions& o) {
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
