@@ -9,6 +9,7 @@ add_library(tasknet_analysis
   src/pnml.cpp
   src/invariants.cpp
   src/state_space.cpp
+  src/symmetry.cpp
   src/graph.cpp
   src/sparse.cpp
   src/ctmc.cpp

@@ -13,6 +13,7 @@ add_executable(tasknet_analysis_tests
   inhibitor_test.cpp
   differential_test.cpp
   queries_test.cpp
+  symmetry_test.cpp
 )
 target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_framework tasknet_test_support Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE

@@ -251,6 +251,67 @@ TEST(Cli, AnUnconvergedSteadyStateIsMarkedOnEveryValue) {
   }
 }
 
+// The coordinated soccer's three robots are one template: the analysis explores one marking per
+// orbit of their permutations and gives the values of the whole chain (to the solver's 1e-12
+// residual; 1e-9 asked); --no-symmetry explores every marking. A measure that names one robot
+// keeps that robot apart.
+TEST(Analyse, InterchangeableRobotsAreReducedWithTheSameValues) {
+  const std::string soccer =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  for (const std::string case_name : {"B", "C"}) {
+    SCOPED_TRACE("case " + case_name);
+    const std::string reduced_json = temp_path("soccer_reduced.json");
+    const std::string full_json = temp_path("soccer_full.json");
+    const std::vector<std::string> common = {
+        "analyse", soccer, "--set", "case=" + case_name, "-m", "r1=#action.R1CatchBall > 0", "-q"};
+    std::vector<std::string> reduced_args = common, full_args = common;
+    reduced_args.insert(reduced_args.end(), {"--json", reduced_json});
+    full_args.insert(full_args.end(), {"--json", full_json, "--no-symmetry"});
+    // Without the measure naming R1: all three robots are interchanged.
+    std::vector<std::string> s3_args(common.begin(), common.end() - 3);
+    s3_args.push_back("-q");
+    const auto s3 = tasknet(s3_args);
+    ASSERT_EQ(s3.exit_code, 0) << s3.err;
+    EXPECT_NE(s3.out.find("symmetry     S3 on {R1, R2, R3} (order 6): the states are orbits"),
+              std::string::npos)
+        << s3.out;
+    const auto reduced = tasknet(reduced_args);
+    ASSERT_EQ(reduced.exit_code, 0) << reduced.err;
+    EXPECT_NE(reduced.out.find("symmetry     S2 on {R2, R3} (order 2)"), std::string::npos)
+        << reduced.out;
+    EXPECT_NE(reduced.out.find("             R1 and R2 are not interchanged: measure r1 tells "
+                               "them apart\n"),
+              std::string::npos)
+        << reduced.out;
+    const auto full = tasknet(full_args);
+    ASSERT_EQ(full.exit_code, 0) << full.err;
+    EXPECT_EQ(full.out.find("symmetry"), std::string::npos) << full.out;
+    const auto r = nlohmann::json::parse(slurp(reduced_json));
+    const auto f = nlohmann::json::parse(slurp(full_json));
+    EXPECT_FALSE(f["states"].contains("symmetry"));
+    EXPECT_EQ(r["states"]["symmetry"]["represented_markings"].get<double>(),
+              f["states"]["total"].get<double>());
+    EXPECT_EQ(r["states"]["symmetry"]["represented_tangible"].get<double>(),
+              f["states"]["tangible"].get<double>());
+    EXPECT_LT(r["states"]["tangible"].get<double>(), f["states"]["tangible"].get<double>());
+    ASSERT_EQ(r["measures"].size(), 6u);
+    for (const auto& [name, m] : f["measures"].items())
+      EXPECT_NEAR(r["measures"][name]["steady"].get<double>(), m["steady"].get<double>(), 1e-9)
+          << name;
+    // And the three-robot group itself, against the same full chain.
+    const std::string s3_json = temp_path("soccer_s3.json");
+    s3_args.insert(s3_args.end(), {"--json", s3_json});
+    ASSERT_EQ(tasknet(s3_args).exit_code, 0);
+    const auto g = nlohmann::json::parse(slurp(s3_json));
+    EXPECT_EQ(g["states"]["symmetry"]["represented_markings"].get<double>(),
+              f["states"]["total"].get<double>());
+    EXPECT_LT(g["states"]["total"].get<double>(), r["states"]["total"].get<double>());
+    for (const auto& [name, m] : g["measures"].items())
+      EXPECT_NEAR(m["steady"].get<double>(), f["measures"][name]["steady"].get<double>(), 1e-9)
+          << name;
+  }
+}
+
 // SOR at ω = 1.2 loses all the iterate's mass on FMS-PT-00002: no value at all, said as such on
 // the console and as null in the JSON result.
 TEST(Cli, ASolveThatLeftNoValueGivesNone) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "tasknet/analysis/symmetry.hpp"
 #include "tasknet/analysis/text.hpp"
 
 namespace tasknet::analysis {
@@ -310,6 +311,12 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
                  {"edges", r.graph.edge_count()},
                  {"seconds", r.exploration_seconds},
                  {"bytes", r.graph_bytes}};
+  if (const Symmetry* g = r.graph.symmetry()) {
+    j["states"]["symmetry"] = {{"group", g->description()},
+                               {"order", g->group_order()},
+                               {"represented_markings", r.graph.represented_markings()},
+                               {"represented_tangible", r.graph.represented_tangible()}};
+  }
   if (r.unbounded) j["unbounded"] = unbounded_json(net, *r.unbounded);
   if (r.coverability) j["coverability"] = coverability_json(net, *r.coverability);
   if (r.logic) j["qualitative"] = qualitative_json(net, r);

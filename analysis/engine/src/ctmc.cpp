@@ -385,7 +385,11 @@ CtmcBuild build_ctmc(const StateSpace& g) {
   Ctmc chain;
   number_tangible_states(g, chain);
   chain.exit_rate.assign(g.tangible_count(), 0.0);
-  if (has_one_rate(g))
+  // The states of a symmetry-reduced graph are orbits: several firings may lead from one orbit
+  // to another, and only the accumulating build sums their rates.
+  if (g.symmetry())
+    result.error = build_through_vanishing(g, chain);
+  else if (has_one_rate(g))
     build_with_one_rate(g, chain);
   else if (g.tangible_count() == g.size())
     build_without_vanishing(g, chain);

@@ -1,7 +1,9 @@
 #include "tasknet/analysis/measures.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "tasknet/analysis/text.hpp"
@@ -371,6 +373,76 @@ double Expression::evaluate(const Tokens* marking) const {
 }
 bool Expression::is_condition() const {
   return root_->condition;
+}
+
+namespace {
+
+bool commutes(Node::Op op) {
+  switch (op) {
+    case Node::Op::kAnd:
+    case Node::Op::kOr:
+    case Node::Op::kAdd:
+    case Node::Op::kMul:
+    case Node::Op::kEqual:
+    case Node::Op::kNotEqual:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// The operands of a chain of one associative operator (a + (b + c) and (a + b) + c alike).
+void operands(const Node& n, Node::Op op, std::vector<const Node*>& out) {
+  const bool associative = op != Node::Op::kEqual && op != Node::Op::kNotEqual;
+  for (const Node* side : {n.a.get(), n.b.get()}) {
+    if (associative && side->op == op)
+      operands(*side, op, out);
+    else
+      out.push_back(side);
+  }
+}
+
+std::string key_of(const Node& n, std::span<const PlaceIndex> map) {
+  const std::string op = std::to_string(static_cast<int>(n.op)) + (n.condition ? "c" : "");
+  switch (n.op) {
+    case Node::Op::kNumber: {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", n.number);
+      return "n" + std::string(text);
+    }
+    case Node::Op::kCount: {
+      std::vector<PlaceIndex> places = n.places;
+      if (!map.empty())
+        for (PlaceIndex& p : places) p = map[p];
+      std::sort(places.begin(), places.end());
+      std::string key = "#" + op + "[";
+      for (PlaceIndex p : places) key += std::to_string(p) + ",";
+      return key + "]";
+    }
+    case Node::Op::kNot:
+    case Node::Op::kNeg:
+      return op + "(" + key_of(*n.a, map) + ")";
+    default:
+      break;
+  }
+  std::vector<std::string> keys;
+  if (commutes(n.op)) {
+    std::vector<const Node*> parts;
+    operands(n, n.op, parts);
+    for (const Node* part : parts) keys.push_back(key_of(*part, map));
+    std::sort(keys.begin(), keys.end());
+  } else {
+    keys = {key_of(*n.a, map), key_of(*n.b, map)};
+  }
+  std::string key = op + "(";
+  for (const std::string& k : keys) key += k + ";";
+  return key + ")";
+}
+
+}  // namespace
+
+std::string Expression::structure_key(std::span<const PlaceIndex> place_map) const {
+  return key_of(*root_, place_map);
 }
 
 Measure parse_measure(std::string_view name, std::string_view definition, const Net& net,

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "tasknet/analysis/graph.hpp"
+#include "tasknet/analysis/symmetry.hpp"
 
 namespace tasknet::analysis {
 
@@ -48,7 +49,11 @@ QualitativeReport qualitative(const StateSpace& g) {
   r.terminal_components =
       static_cast<std::size_t>(std::count(terminal.begin(), terminal.end(), true));
   r.reversible = scc.count == 1;
-  // A transition is live when it fires inside every terminal component.
+  // A transition is live when it fires inside every terminal component. The states of a
+  // symmetry-reduced graph are orbits: there a transition's orbit is live when one of its members
+  // fires inside every terminal component of orbits.
+  const Symmetry* symmetry = g.symmetry();
+  auto orbit = [&](TransitionIndex t) { return symmetry ? symmetry->transition_orbit(t) : t; };
   std::map<std::uint32_t, std::vector<bool>> fired_in;
   std::vector<Tokens> m;
   std::vector<TransitionIndex> fired;
@@ -64,12 +69,12 @@ QualitativeReport qualitative(const StateSpace& g) {
     }
     if (!in_terminal) continue;
     g.firing_transitions(s, m, fired);
-    for (TransitionIndex t : fired) (*in_terminal)[t] = true;
+    for (TransitionIndex t : fired) (*in_terminal)[orbit(t)] = true;
   }
   r.live.assign(nt, true);
   for (const auto& [c, fired] : fired_in)
     for (TransitionIndex t = 0; t < nt; ++t)
-      if (!fired[t]) r.live[t] = false;
+      if (!fired[orbit(t)]) r.live[t] = false;
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "tasknet/analysis/invariants.hpp"
+#include "tasknet/analysis/symmetry.hpp"
 
 namespace tasknet::analysis {
 
@@ -234,8 +235,13 @@ std::uint8_t bits_for(std::uint64_t value) {
 
 }  // namespace
 
-std::optional<StateIndex> StateSpace::find(const Marking& m) const {
-  if (m.size() != net_->place_count() || table_.empty()) return std::nullopt;
+std::optional<StateIndex> StateSpace::find(const Marking& marking) const {
+  if (marking.size() != net_->place_count() || table_.empty()) return std::nullopt;
+  Marking m = marking;
+  if (symmetry_) {
+    Symmetry::Scratch scratch;
+    symmetry_->canonicalize(m.data(), scratch);
+  }
   std::vector<std::uint64_t> key(codec_.words());
   for (PlaceIndex p = 0; p < m.size(); ++p)
     if (m[p] > codec_.max_value(p)) return std::nullopt;
@@ -271,6 +277,7 @@ std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
   std::vector<StateIndex> chain;
   for (StateIndex x = s; x != kNoState; x = parent_[x]) chain.push_back(x);
   std::reverse(chain.begin(), chain.end());
+  if (symmetry_) return path_through_orbits(chain);
   std::vector<TransitionIndex> path;
   std::vector<Tokens> m(net_->place_count());
   std::vector<std::uint64_t> next(codec_.words());
@@ -286,6 +293,33 @@ std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
       codec_.encode(after.data(), next.data());
       if (std::memcmp(next.data(), packed(to), next.size() * 8) == 0) {
         path.push_back(t);
+        break;
+      }
+    }
+  }
+  return path;
+}
+
+// The states are orbits: follow the real markings from the initial one, at each step the
+// transition whose successor lies in the next orbit of the chain.
+std::vector<TransitionIndex> StateSpace::path_through_orbits(
+    const std::vector<StateIndex>& chain) const {
+  std::vector<TransitionIndex> path;
+  Marking actual = net_->initial_marking();
+  Symmetry::Scratch scratch;
+  std::vector<TransitionIndex> fired;
+  std::vector<std::uint64_t> key(codec_.words());
+  for (std::size_t i = 1; i < chain.size(); ++i) {
+    fired.clear();
+    policy_->enabled(actual.data(), fired);
+    for (TransitionIndex t : fired) {
+      Marking after = net_->fire(t, actual);
+      Marking canonical = after;
+      symmetry_->canonicalize(canonical.data(), scratch);
+      codec_.encode(canonical.data(), key.data());
+      if (std::memcmp(key.data(), packed(chain[i]), key.size() * 8) == 0) {
+        path.push_back(t);
+        actual = std::move(after);
         break;
       }
     }
@@ -354,6 +388,13 @@ class Explorer {
     graph_.fired_.assign(net.transition_count(), false);
     any_candidate_ = std::find(unbounded_candidate_.begin(), unbounded_candidate_.end(), true) !=
                      unbounded_candidate_.end();
+    // Orbits of markings that may grow without bound would need a Karp–Miller check on orbits.
+    if (options.symmetry && !options.symmetry->trivial()) {
+      if (any_candidate_)
+        graph_.symmetry_refusal_ = "not every place of the net is structurally bounded";
+      else
+        graph_.symmetry_ = options.symmetry;
+    }
   }
 
   ExplorationResult run() {
@@ -362,7 +403,9 @@ class Explorer {
     const std::size_t n = net_.place_count();
     const Marking m0 = net_.initial_marking();
     std::vector<std::uint64_t> key(graph_.codec_.words());
-    graph_.codec_.encode(m0.data(), key.data());
+    Marking start = m0;
+    if (graph_.symmetry_) graph_.symmetry_->canonicalize(start.data(), scratch_);
+    graph_.codec_.encode(start.data(), key.data());
     resize_table(1 << 12);
     insert(key.data(), hash_words(key.data(), key.size()), kNoState);
     for (PlaceIndex p = 0; p < n; ++p) graph_.max_per_place_[p] = m0[p];
@@ -440,6 +483,8 @@ class Explorer {
             }
             graph_.codec_.set(next, p, static_cast<Tokens>(v));
           }
+          if (restart) break;
+          if (graph_.symmetry_) to_canonical(next);
           batch_hash_[k] = hash_words(next, words);
           __builtin_prefetch(graph_.table_.data() + (batch_hash_[k] & (graph_.table_.size() - 1)));
         }
@@ -462,10 +507,12 @@ class Explorer {
               const PlaceIndex p = graph_.policy_->delta_places()[i];
               const std::int64_t d = graph_.policy_->delta_tokens()[i];
               sum_change += d;
-              graph_.max_per_place_[p] =
-                  std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
+              if (!graph_.symmetry_)
+                graph_.max_per_place_[p] =
+                    std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
               if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
             }
+            if (graph_.symmetry_) raise_bounds(next);
             const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
             graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
             if (grows_candidate && any_candidate_) {
@@ -486,6 +533,7 @@ class Explorer {
         graph_.kinds_[s] = static_cast<std::uint8_t>(kind);
         if (kind != StateKind::kVanishing) ++graph_.tangible_;
         if (kind == StateKind::kDeadlock) ++graph_.deadlocks_;
+        if (graph_.symmetry_) count_orbit(m, kind);
         StateIndex* out = graph_.targets_->extend(successors.size());
         std::copy(successors.begin(), successors.end(), out);
         graph_.edge_count_ += successors.size();
@@ -498,6 +546,12 @@ class Explorer {
 
  private:
   void finish(ExplorationResult& result, std::chrono::steady_clock::time_point started) {
+    if (graph_.symmetry_) {
+      close_over_orbits();
+    } else {
+      graph_.represented_ = static_cast<double>(graph_.kinds_.size());
+      graph_.represented_tangible_ = static_cast<double>(graph_.tangible_);
+    }
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     result.graph = std::move(graph_);
@@ -552,6 +606,45 @@ class Explorer {
     StateIndex* targets = graph_.targets_->data();
     for (std::uint64_t e = (*graph_.row_start_)[expanded_begin]; e < graph_.edge_count_; ++e)
       if (targets[e] >= first) targets[e] = level_position_[targets[e] - first];
+  }
+
+  // A successor marking, packed, replaced by the canonical member of its orbit.
+  void to_canonical(std::uint64_t* packed) {
+    symmetry_marking_.resize(net_.place_count());
+    graph_.codec_.decode(packed, symmetry_marking_.data());
+    graph_.symmetry_->canonicalize(symmetry_marking_.data(), scratch_);
+    graph_.codec_.encode(symmetry_marking_.data(), packed);
+  }
+
+  // The per-place bounds of a new canonical state; closed over place orbits at the end.
+  void raise_bounds(const std::uint64_t* packed) {
+    for (PlaceIndex p = 0; p < net_.place_count(); ++p)
+      graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(packed, p));
+  }
+
+  // How many markings the expanded canonical state `m` stands for: its orbit's size.
+  void count_orbit(const std::vector<Tokens>& m, StateKind kind) {
+    symmetry_marking_.assign(m.begin(), m.end());
+    const double orbit =
+        graph_.symmetry_->group_order() /
+        static_cast<double>(graph_.symmetry_->canonicalize(symmetry_marking_.data(), scratch_));
+    graph_.represented_ += orbit;
+    if (kind != StateKind::kVanishing) graph_.represented_tangible_ += orbit;
+  }
+
+  // A place's bound is the largest over its orbit; a transition fires when one of its orbit does.
+  void close_over_orbits() {
+    const Symmetry& g = *graph_.symmetry_;
+    std::vector<Tokens> bound(net_.place_count(), 0);
+    for (PlaceIndex p = 0; p < net_.place_count(); ++p)
+      bound[g.place_orbit(p)] = std::max(bound[g.place_orbit(p)], graph_.max_per_place_[p]);
+    for (PlaceIndex p = 0; p < net_.place_count(); ++p)
+      graph_.max_per_place_[p] = bound[g.place_orbit(p)];
+    std::vector<bool> fires(net_.transition_count(), false);
+    for (TransitionIndex t = 0; t < net_.transition_count(); ++t)
+      if (graph_.fired_[t]) fires[g.transition_orbit(t)] = true;
+    for (TransitionIndex t = 0; t < net_.transition_count(); ++t)
+      graph_.fired_[t] = fires[g.transition_orbit(t)];
   }
 
   StateIndex insert(const std::uint64_t* key, std::uint64_t hash, StateIndex parent) {
@@ -685,6 +778,8 @@ class Explorer {
   std::vector<StateIndex> level_order_, level_position_, level_parent_;
   std::vector<std::size_t> level_slot_;
   std::vector<std::uint64_t> level_packed_;
+  Symmetry::Scratch scratch_;
+  std::vector<Tokens> symmetry_marking_;
   static constexpr std::uint64_t kEmptySlot = 0xFFFFFFFFFFFFFFFFULL;
 };
 

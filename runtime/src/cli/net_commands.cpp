@@ -17,6 +17,7 @@
 #include "tasknet/analysis/net_io.hpp"
 #include "tasknet/analysis/queries.hpp"
 #include "tasknet/analysis/scenario.hpp"
+#include "tasknet/analysis/symmetry.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/runtime/lint.hpp"
 
@@ -222,6 +223,7 @@ struct AnalyseOptions {
   double epsilon = 1e-10;
   std::size_t max_iterations = 200000;
   bool no_semiflows = false;
+  bool no_symmetry = false;
 };
 
 LinearMethod parse_method(const std::string& s) {
@@ -272,8 +274,14 @@ void print_logic(const Net& net, const StateSpace& g, const QualitativeReport& q
   if (q.deadlocks == 0) {
     std::printf("deadlocks    none\n");
   } else {
-    std::printf("deadlocks    %zu; closest %s after %s\n", q.deadlocks,
-                marking_text(net, g.marking(*q.first_deadlock)).c_str(),
+    // With symmetry reduction a state is an orbit: show the marking the sequence reaches.
+    Marking reached = g.marking(*q.first_deadlock);
+    if (g.symmetry()) {
+      reached = net.initial_marking();
+      for (TransitionIndex t : q.deadlock_sequence) reached = net.fire(t, reached);
+    }
+    std::printf("deadlocks    %zu%s; closest %s after %s\n", q.deadlocks,
+                g.symmetry() ? " orbits" : "", marking_text(net, reached).c_str(),
                 transitions_text(net, q.deadlock_sequence).c_str());
   }
   std::vector<TransitionIndex> dead, not_live;
@@ -283,16 +291,20 @@ void print_logic(const Net& net, const StateSpace& g, const QualitativeReport& q
     else if (!q.live[t])
       not_live.push_back(t);
   }
+  // With symmetry reduction liveness is that of transition orbits: from every marking some
+  // robot's copy of the transition can fire again (docs/symmetry.md).
+  const char* scope = g.symmetry() ? ", for transitions up to the robots' symmetry" : "";
   if (q.all_live()) {
-    std::printf("liveness     live (every transition can always fire again)\n");
+    std::printf("liveness     live (every transition can always fire again%s)\n", scope);
   } else {
     std::printf(
-        "liveness     not live: %zu never fire%s, %zu fire but not always again%s\n", dead.size(),
+        "liveness     not live: %zu never fire%s, %zu fire but not always again%s%s\n", dead.size(),
         dead.empty() ? "" : (" (" + transitions_text(net, dead, 10) + ")").c_str(), not_live.size(),
-        not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str());
+        not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str(), scope);
   }
-  std::printf("reversible   %s (%zu strongly connected components, %zu terminal), %.2f s\n",
-              q.reversible ? "yes" : "no", q.components, q.terminal_components, seconds);
+  std::printf("reversible   %s (%zu strongly connected components%s, %zu terminal), %.2f s\n",
+              q.reversible ? "yes" : "no", q.components, g.symmetry() ? " of orbits" : "",
+              q.terminal_components, seconds);
 }
 
 void print_semiflows(const Net& net, const AnalysisResult& r) {
@@ -390,6 +402,25 @@ void print_measures(const AnalysisResult& r, const AnalysisRequest& request) {
   }
 }
 
+// The group the exploration reduced by and what it saved, or why there was none.
+void print_symmetry(const AnalysisRequest& request, const StateSpace& g) {
+  const Symmetry* asked = request.exploration.symmetry.get();
+  if (!asked) return;
+  if (const Symmetry* used = g.symmetry()) {
+    std::printf(
+        "symmetry     %s (order %.0f): the states are orbits, standing for %.0f markings (%.0f "
+        "tangible), %.1f× fewer\n",
+        used->description().c_str(), used->group_order(), g.represented_markings(),
+        g.represented_tangible(),
+        g.represented_markings() / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+  } else if (!g.symmetry_refusal().empty()) {
+    std::printf("symmetry     not used: %s\n", g.symmetry_refusal().c_str());
+  } else {
+    std::printf("symmetry     none among the robots\n");
+  }
+  for (const std::string& note : asked->notes()) std::printf("             %s\n", note.c_str());
+}
+
 void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisRequest& request) {
   const StateSpace& g = r.graph;
   std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
@@ -399,6 +430,7 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
       g.size(), g.tangible_count(), g.vanishing_count(),
       static_cast<unsigned long long>(g.edge_count()), r.exploration_seconds,
       static_cast<double>(r.graph_bytes) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+  print_symmetry(request, g);
   if (r.logic) print_logic(net, g, *r.logic, r.qualitative_seconds);
   print_semiflows(net, r);
   if (!r.ctmc_error.empty()) {
@@ -492,6 +524,22 @@ AnalysisRequest analysis_request(const AnalyseOptions& o, const Loaded& loaded,
   // memory).
   request.keep_graph = false;
   return request;
+}
+
+// Symmetry reduction of a scenario's interchangeable robots (unless --no-symmetry): the largest
+// group of robot permutations that leaves the net and every measure and query as they are.
+void attach_symmetry(AnalysisRequest& request, const AnalyseOptions& o, const Loaded& loaded,
+                     const std::vector<Query>& queries) {
+  if (o.no_symmetry || !loaded.spec) return;
+  SymmetryRequirements keep;
+  for (const Measure& m : request.measures) keep.add(m);
+  for (const Query& q : queries) {
+    if (q.hold) keep.expressions.push_back({q.text, &*q.hold});
+    if (q.target) keep.expressions.push_back({q.text, &*q.target});
+    if (q.reward) keep.add(*q.reward);
+  }
+  request.exploration.symmetry =
+      std::make_shared<const Symmetry>(Symmetry::find(loaded.net(), loaded.spec->robots, keep));
 }
 
 // The scenario's queries, then --query's; R{"m"} names a measure of `request`.
@@ -610,6 +658,7 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
                 " of " + std::to_string(sweep.values.size()) + ")");
     AnalysisRequest request = analysis_request(o, loaded, ctx, line);
     const std::vector<Query> queries = parse_queries(o, loaded, request);
+    attach_symmetry(request, o, loaded, queries);
     request.times.clear();  // a sweep reports steady-state values and queries
     request.steady = true;
     request.qualitative = false;
@@ -685,8 +734,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   print_lint(loaded);
   const Net& net = loaded.net();
   ProgressLine line(!o.net.quiet);
-  const AnalysisRequest request = analysis_request(o, loaded, ctx, line);
+  AnalysisRequest request = analysis_request(o, loaded, ctx, line);
   const std::vector<Query> queries = parse_queries(o, loaded, request);
+  attach_symmetry(request, o, loaded, queries);
   AnalysisResult r = analyse(net, request);
   line.finish();
   if (int code = report_exploration_failure(net, r); code != kOk) return code;
@@ -957,6 +1007,9 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")
         ->capture_default_str();
     sub->add_flag("--no-semiflows", o->no_semiflows, "Skip P- and T-semiflows");
+    sub->add_flag("--no-symmetry", o->no_symmetry,
+                  "Explore every marking: no reduction by the robots that a scenario's template "
+                  "makes interchangeable (on by default where exact: docs/symmetry.md)");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
   }
   {

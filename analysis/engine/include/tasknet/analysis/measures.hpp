@@ -12,6 +12,7 @@
 
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +31,10 @@ class Expression {
 
   double evaluate(const Tokens* marking) const;
   bool is_condition() const;
+  // A text that two expressions share when they are the same up to the order of the operands of
+  // + * && || == != and of the places of a count, every place p read as place_map[p] (an empty
+  // map: as itself). An expression is unchanged by a permutation of places when its key is.
+  std::string structure_key(std::span<const PlaceIndex> place_map = {}) const;
   const std::string& text() const { return text_; }
 
   struct Node;

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -37,11 +38,16 @@ struct ExplorationProgress {
   std::size_t bytes = 0;
 };
 
+class Symmetry;
+
 struct ExplorationOptions {
   FiringRule rule = FiringRule::kGspn;
   std::uint64_t max_states = 0;                              // 0: no limit
   std::function<void(const ExplorationProgress&)> progress;  // called about twice a second
   const std::atomic<bool>* cancel = nullptr;
+  // Keep one canonical marking per orbit of this group (symmetry.hpp). Used only where the
+  // reduction is exact: a net whose places are all structurally bounded.
+  std::shared_ptr<const Symmetry> symmetry;
 };
 
 // Bit layout of packed markings: each place gets a field as wide as the largest count seen.
@@ -172,6 +178,14 @@ class StateSpace {
   const MarkingCodec& codec() const { return codec_; }
   const FiringPolicy& policy() const { return policy_.value(); }
 
+  // Symmetry reduction: the group whose orbits the states are (null: every marking is a state),
+  // how many markings and tangible markings the states stand for, or why the requested group was
+  // not used.
+  const Symmetry* symmetry() const { return symmetry_.get(); }
+  double represented_markings() const { return represented_; }
+  double represented_tangible() const { return represented_tangible_; }
+  const std::string& symmetry_refusal() const { return symmetry_refusal_; }
+
   std::size_t memory_bytes() const;
   // Drops the marking → state index; find() then returns nothing.
   void release_index() { table_.release(); }
@@ -181,6 +195,7 @@ class StateSpace {
 
  private:
   friend class Explorer;
+  std::vector<TransitionIndex> path_through_orbits(const std::vector<StateIndex>& chain) const;
   const std::uint64_t* packed(StateIndex s) const {
     return packed_.data() + std::size_t{s} * codec_.words();
   }
@@ -198,6 +213,9 @@ class StateSpace {
   detail::MappedArray<std::uint64_t> table_;
   std::uint64_t edge_count_ = 0;
   std::size_t tangible_ = 0;
+  std::shared_ptr<const Symmetry> symmetry_;
+  double represented_ = 0, represented_tangible_ = 0;
+  std::string symmetry_refusal_;
   std::size_t deadlocks_ = 0;
   std::vector<Tokens> max_per_place_;
   std::vector<bool> fired_;
