@@ -3,12 +3,13 @@
 // transient P(#P1 = 0) at t = 10. Prints its figures and the ratio to the baseline of the issue
 // (PRISM 4.x: 26 s wall and 265 MB on this machine class for the steady-state number).
 //
-// Usage: bench_kanban [model.pnml] [relaxation | auto]
+// Usage: bench_kanban [model.pnml] [relaxation | auto] [exploration threads, 0: one per core]
 #include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/net_io.hpp"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
       argc > 1 ? argv[1]
                : std::string(TASKNET_SOURCE_DIR) + "/tests/data/mcc/Kanban-PT-00005/model.pnml";
   const std::string factor = argc > 2 ? argv[2] : "1.35";  // or "auto": the solver searches ω
+  const unsigned threads = argc > 3 ? static_cast<unsigned>(std::stoul(argv[3])) : 0;  // 0: all
   const bool adaptive = factor == "auto";
   const double relaxation = adaptive ? 1.0 : std::stod(factor);
   const auto total = Clock::now();
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   request.solver.relaxation = relaxation;
   request.solver.adaptive_relaxation = adaptive;
   request.solver.tolerance = 1e-10;
+  request.exploration.threads = threads;
   const AnalysisResult r = analyse(net, request);
   const double steady_wall = since(total);
   const double steady_peak = peak_mib();
@@ -56,9 +59,11 @@ int main(int argc, char** argv) {
   std::printf("markings              %zu (edges %llu)\n", r.graph.size(),
               static_cast<unsigned long long>(r.graph.edge_count()));
   std::printf(
-      "exploration           %.2f s, %.2f M markings/s, %.1f bytes/marking (graph incl. edges)\n",
-      r.exploration_seconds, states / r.exploration_seconds / 1e6,
-      static_cast<double>(r.graph_bytes) / states);
+      "exploration           %.2f s on %u thread%s, %.2f M markings/s, %.1f bytes/marking (graph "
+      "incl. edges)\n",
+      r.exploration_seconds, threads ? threads : std::thread::hardware_concurrency(),
+      (threads ? threads : std::thread::hardware_concurrency()) == 1 ? "" : "s",
+      states / r.exploration_seconds / 1e6, static_cast<double>(r.graph_bytes) / states);
   std::printf("logic + classes       %.2f s + %.2f s\n", r.qualitative_seconds, r.classes_seconds);
   std::printf("CTMC                  %.2f s, %zu extra bytes (rates share the graph's lists)\n",
               r.ctmc_seconds, r.chain->memory_bytes());

@@ -153,6 +153,53 @@ TEST(StateSpace, NumbersEachBreadthFirstLevelInMarkingOrder) {
   for (StateIndex s = 0; s < g.size(); ++s) ASSERT_EQ(g.find(g.marking(s)), s);
 }
 
+// The states, their kinds, parents and successor lists are the same whether the exploration
+// ran on one thread (state by state) or on two (a level at a time): the solvers see one chain.
+void expect_same_graph(const StateSpace& one, const StateSpace& two) {
+  ASSERT_EQ(one.size(), two.size());
+  ASSERT_EQ(one.edge_count(), two.edge_count());
+  EXPECT_EQ(one.tangible_count(), two.tangible_count());
+  EXPECT_EQ(one.deadlock_count(), two.deadlock_count());
+  EXPECT_EQ(one.max_tokens_per_place(), two.max_tokens_per_place());
+  EXPECT_EQ(one.transitions_fired(), two.transitions_fired());
+  EXPECT_EQ(one.represented_markings(), two.represented_markings());
+  std::vector<Tokens> a(one.net().place_count()), b(a.size());
+  for (StateIndex s = 0; s < one.size(); ++s) {
+    one.marking(s, a.data());
+    two.marking(s, b.data());
+    ASSERT_EQ(a, b) << "state " << s;
+    ASSERT_EQ(one.kind(s), two.kind(s)) << "state " << s;
+    ASSERT_EQ(one.parent(s), two.parent(s)) << "state " << s;
+    const auto x = one.successors(s), y = two.successors(s);
+    ASSERT_TRUE(std::equal(x.begin(), x.end(), y.begin(), y.end())) << "state " << s;
+  }
+}
+
+ExplorationResult explore_on(const Net& net, unsigned threads, FiringRule rule) {
+  ExplorationOptions options;
+  options.threads = threads;
+  options.rule = rule;
+  return explore(net, options);
+}
+
+TEST(StateSpace, TwoThreadsNumberTheStatesAsOneDoes) {
+  // Kanban N = 5 (2,546,432 markings) fills a table large enough to be split into the regions
+  // the threads insert into; FMS has immediate transitions (vanishing markings).
+  for (const char* model : {"Kanban-PT-00005", "FMS-PT-00002", "Philosophers-PT-000010"}) {
+    SCOPED_TRACE(model);
+    const Net net = read_net_file(testing::data_dir() + "/mcc/" + model + "/model.pnml");
+    for (FiringRule rule : {FiringRule::kGspn, FiringRule::kPlaceTransition}) {
+      if (rule == FiringRule::kPlaceTransition && std::string(model) == "Kanban-PT-00005")
+        continue;  // the same net under both rules: once is enough at this size
+      const ExplorationResult one = explore_on(net, 1, rule);
+      const ExplorationResult two = explore_on(net, 2, rule);
+      ASSERT_EQ(one.status, ExplorationStatus::kComplete);
+      ASSERT_EQ(two.status, ExplorationStatus::kComplete);
+      expect_same_graph(one.graph, two.graph);
+    }
+  }
+}
+
 TEST(Invariants, SemiflowsOfAMutex) {
   const Net net = testing::net_from_yaml(R"(
 places: {idle1: 1, crit1: 0, idle2: 1, crit2: 0, lock: 1}

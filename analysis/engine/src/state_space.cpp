@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "tasknet/analysis/invariants.hpp"
 #include "tasknet/analysis/symmetry.hpp"
@@ -229,6 +230,27 @@ inline std::uint64_t hash_words(const std::uint64_t* w, std::size_t n) {
   return h;
 }
 
+// Probing stays inside one region of the table (64 regions once it is large), so that threads
+// may insert into different regions at once without meeting.
+constexpr std::size_t kRegions = 64;
+constexpr std::size_t kRegionedFrom = std::size_t{1} << 20;
+
+inline std::size_t region_mask(std::size_t capacity) {
+  return (capacity >= kRegionedFrom ? capacity / kRegions : capacity) - 1;
+}
+
+// Where a probe starts: in a large table the hash's top six bits choose the region, whatever the
+// table's size, so the thread that owns a region is known before the table grows.
+inline std::size_t home_slot(std::uint64_t hash, std::size_t capacity) {
+  if (capacity < kRegionedFrom) return hash & (capacity - 1);
+  const std::size_t region_size = capacity / kRegions;
+  return (hash >> 58) * region_size + (hash & (region_size - 1));
+}
+
+inline std::size_t next_slot(std::size_t slot, std::size_t region) {
+  return (slot & ~region) | ((slot + 1) & region);
+}
+
 std::uint8_t bits_for(std::uint64_t value) {
   return static_cast<std::uint8_t>(std::max<int>(1, std::bit_width(value)));
 }
@@ -246,9 +268,9 @@ std::optional<StateIndex> StateSpace::find(const Marking& marking) const {
   for (PlaceIndex p = 0; p < m.size(); ++p)
     if (m[p] > codec_.max_value(p)) return std::nullopt;
   codec_.encode(m.data(), key.data());
-  const std::size_t mask = table_.size() - 1;
+  const std::size_t region = region_mask(table_.size());
   const std::uint64_t h = hash_words(key.data(), key.size());
-  for (std::size_t slot = h & mask;; slot = (slot + 1) & mask) {
+  for (std::size_t slot = home_slot(h, table_.size());; slot = next_slot(slot, region)) {
     const std::uint64_t entry = table_[slot];
     const auto s = static_cast<StateIndex>(entry);
     if (s == kNoState) return std::nullopt;
@@ -398,6 +420,10 @@ class Explorer {
   }
 
   ExplorationResult run() {
+    const unsigned threads =
+        options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
+    // Widening and the Karp–Miller check need markings one at a time.
+    if (threads > 1 && !any_candidate_) return run_levels(threads);
     const auto started = std::chrono::steady_clock::now();
     ExplorationResult result;
     const std::size_t n = net_.place_count();
@@ -486,11 +512,13 @@ class Explorer {
           if (restart) break;
           if (graph_.symmetry_) to_canonical(next);
           batch_hash_[k] = hash_words(next, words);
-          __builtin_prefetch(graph_.table_.data() + (batch_hash_[k] & (graph_.table_.size() - 1)));
+          __builtin_prefetch(graph_.table_.data() +
+                             home_slot(batch_hash_[k], graph_.table_.size()));
         }
         if (restart) continue;
         for (std::size_t k = 0; k < fire.size(); ++k) {
-          const std::uint64_t entry = graph_.table_[batch_hash_[k] & (graph_.table_.size() - 1)];
+          const std::uint64_t entry =
+              graph_.table_[home_slot(batch_hash_[k], graph_.table_.size())];
           if ((entry >> 32) == (batch_hash_[k] >> 32) && static_cast<StateIndex>(entry) != kNoState)
             __builtin_prefetch(graph_.packed(static_cast<StateIndex>(entry)));
         }
@@ -545,6 +573,349 @@ class Explorer {
   }
 
  private:
+  // ------------------------------------------------------------------------------------------
+  // Breadth-first exploration on several threads, one level at a time. The numbering is the
+  // sequential one: a level's new states are renumbered by their packed markings (order_level)
+  // whatever order they were found in, and each keeps as parent the first state of the level,
+  // in index order, that reaches it.
+
+  // One chunk of a level, expanded by one thread: the states each state leads to, and the
+  // successor markings not in the table yet ("fresh").
+  struct Chunk {
+    StateIndex begin = 0, end = 0;
+    std::vector<std::uint8_t> kinds;
+    std::vector<std::uint32_t> row_end;  // successors of the chunk's states so far
+    std::vector<StateIndex> targets;     // known states; fresh ones are filled in later
+    struct Fresh {
+      std::uint32_t position;  // in targets
+      StateIndex source;
+      std::uint64_t hash;
+    };
+    std::vector<Fresh> fresh;
+    std::vector<std::uint64_t> fresh_keys;          // words per fresh successor
+    std::vector<StateIndex> fresh_index;            // the state each fresh successor is
+    std::vector<std::vector<std::uint32_t>> owned;  // per thread: the fresh successors it stores
+    std::uint64_t edge_offset = 0;
+  };
+
+  // What one thread keeps while it expands and inserts.
+  struct Worker {
+    std::vector<Tokens> m, canonical;
+    std::vector<TransitionIndex> fire;
+    std::vector<std::uint64_t> keys, hashes;
+    Symmetry::Scratch scratch;
+    std::vector<std::uint8_t> fired;
+    std::vector<Tokens> max_tokens;
+    std::uint64_t max_sum = 0;
+    std::size_t tangible = 0, deadlocks = 0;
+    double represented = 0, represented_tangible = 0;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> born;  // (chunk, fresh) first seen
+    std::vector<std::uint64_t> local_table;
+    std::size_t offset = 0;  // index of its first new state
+  };
+
+  template <typename Work>
+  static void on_threads(unsigned threads, const Work& work) {
+    std::vector<std::thread> others;
+    for (unsigned t = 1; t < threads; ++t) others.emplace_back(work, t);
+    work(0u);
+    for (std::thread& t : others) t.join();
+  }
+
+  ExplorationResult run_levels(unsigned threads) {
+    const auto started = std::chrono::steady_clock::now();
+    order_threads_ = threads;
+    ExplorationResult result;
+    const std::size_t n = net_.place_count();
+    const Marking m0 = net_.initial_marking();
+    std::vector<std::uint64_t> key(graph_.codec_.words());
+    Marking start = m0;
+    if (graph_.symmetry_) graph_.symmetry_->canonicalize(start.data(), scratch_);
+    graph_.codec_.encode(start.data(), key.data());
+    resize_table(1 << 12);
+    insert(key.data(), hash_words(key.data(), key.size()), kNoState);
+    for (PlaceIndex p = 0; p < n; ++p) graph_.max_per_place_[p] = m0[p];
+    std::uint64_t total = 0;
+    for (Tokens v : m0) total += v;
+    graph_.max_per_marking_ = total;
+    graph_.row_start_ = std::make_shared<RowStarts>();
+    graph_.targets_ = std::make_shared<Columns>();
+    graph_.row_start_->push_back(0);
+    std::vector<Worker> workers(threads);
+    for (Worker& w : workers) {
+      w.fired.assign(net_.transition_count(), 0);
+      w.max_tokens.assign(n, 0);
+    }
+    std::vector<Chunk> chunks;
+    auto last_report = started;
+    StateIndex level_begin = 0, level_end = 1;
+    while (level_begin < level_end) {
+      if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) {
+        result.status = ExplorationStatus::kCancelled;
+        break;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (options_.progress && now - last_report > std::chrono::milliseconds(500)) {
+        last_report = now;
+        options_.progress(
+            {graph_.kinds_.size(), graph_.edge_count_, graph_.kinds_.size() - level_begin,
+             std::chrono::duration<double>(now - started).count(), graph_.memory_bytes()});
+      }
+      if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
+        result.status = ExplorationStatus::kLimitReached;
+        break;
+      }
+      expand_level(level_begin, level_end, threads, workers, chunks);
+      const auto next_end = static_cast<StateIndex>(graph_.kinds_.size());
+      order_level(level_begin, level_end);
+      level_begin = level_end;
+      level_end = next_end;
+    }
+    for (const Worker& w : workers) {
+      for (TransitionIndex t = 0; t < net_.transition_count(); ++t)
+        if (w.fired[t]) graph_.fired_[t] = true;
+      for (PlaceIndex p = 0; p < n; ++p)
+        graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], w.max_tokens[p]);
+      graph_.max_per_marking_ = std::max(graph_.max_per_marking_, w.max_sum);
+      graph_.tangible_ += w.tangible;
+      graph_.deadlocks_ += w.deadlocks;
+      graph_.represented_ += w.represented;
+      graph_.represented_tangible_ += w.represented_tangible;
+    }
+    finish(result, started);
+    return result;
+  }
+
+  // Expands the states [begin, end) and appends the level they lead to (not yet renumbered).
+  void expand_level(StateIndex begin, StateIndex end, unsigned threads,
+                    std::vector<Worker>& workers, std::vector<Chunk>& chunks) {
+    constexpr StateIndex kChunk = 2048;
+    const std::size_t count = (end - begin + kChunk - 1) / kChunk;
+    chunks.resize(count);
+    const unsigned used = static_cast<unsigned>(std::min<std::size_t>(threads, count));
+    std::atomic<std::size_t> next{0};
+    on_threads(used, [&](unsigned t) {
+      for (std::size_t c; (c = next.fetch_add(1)) < count;) {
+        chunks[c].begin = begin + static_cast<StateIndex>(c) * kChunk;
+        chunks[c].end = std::min<StateIndex>(end, chunks[c].begin + kChunk);
+        expand_chunk(chunks[c], workers[t], used);
+      }
+    });
+    // Room for every fresh marking before any thread inserts: the regions depend on the size.
+    std::size_t fresh = 0, edges = 0;
+    for (const Chunk& c : chunks) {
+      fresh += c.fresh.size();
+      edges += c.targets.size();
+    }
+    std::size_t capacity = graph_.table_.size();
+    while ((graph_.kinds_.size() + fresh) * 10 > capacity * 7) capacity *= 2;
+    if (capacity != graph_.table_.size()) resize_table(capacity);
+    on_threads(used, [&](unsigned t) { deduplicate(chunks, workers[t], t); });
+    std::size_t born = 0;
+    for (unsigned t = used; t < threads; ++t) workers[t].born.clear();
+    for (Worker& w : workers) {
+      w.offset = graph_.kinds_.size() + born;
+      born += w.born.size();
+    }
+    if (graph_.kinds_.size() + born >= kNoState - 1)
+      throw std::length_error("more than 2^32 - 2 states");
+    graph_.packed_.extend(born * graph_.codec_.words());
+    graph_.kinds_.extend(born);
+    graph_.parent_.extend(born);
+    StateIndex* targets = graph_.targets_->extend(edges);
+    for (Chunk& c : chunks) {
+      c.edge_offset = graph_.edge_count_;
+      for (StateIndex s = c.begin; s < c.end; ++s) {
+        graph_.kinds_[s] = c.kinds[s - c.begin];
+        graph_.row_start_->push_back(graph_.edge_count_ + c.row_end[s - c.begin]);
+      }
+      graph_.edge_count_ += c.targets.size();
+    }
+    on_threads(used, [&](unsigned t) { settle(chunks, workers[t], t); });
+    std::atomic<std::size_t> next_copy{0};
+    on_threads(used, [&](unsigned) {
+      for (std::size_t k; (k = next_copy.fetch_add(1)) < count;) {
+        Chunk& c = chunks[k];
+        for (std::size_t i = 0; i < c.fresh.size(); ++i)
+          c.targets[c.fresh[i].position] = c.fresh_index[i];
+        std::copy(c.targets.begin(), c.targets.end(),
+                  targets + (c.edge_offset - (graph_.edge_count_ - edges)));
+      }
+    });
+  }
+
+  // Expands the states of one chunk: kinds, successors, and the successor markings the table
+  // does not have (the table is only read here).
+  void expand_chunk(Chunk& c, Worker& w, unsigned threads) {
+    const std::size_t words = graph_.codec_.words();
+    const FiringPolicy& policy = *graph_.policy_;
+    const std::size_t region = region_mask(graph_.table_.size());
+    c.owned.resize(threads);
+    for (auto& list : c.owned) list.clear();
+    c.kinds.clear();
+    c.row_end.clear();
+    c.targets.clear();
+    c.fresh.clear();
+    c.fresh_keys.clear();
+    w.m.resize(net_.place_count());
+    for (StateIndex s = c.begin; s < c.end; ++s) {
+      graph_.codec_.decode(graph_.packed(s), w.m.data());
+      w.fire.clear();
+      const bool vanishing = policy.enabled(w.m.data(), w.fire);
+      std::uint64_t current_sum = 0;
+      for (Tokens v : w.m) current_sum += v;
+      w.keys.resize(w.fire.size() * words);
+      w.hashes.resize(w.fire.size());
+      for (std::size_t k = 0; k < w.fire.size(); ++k) {
+        std::uint64_t* next = w.keys.data() + k * words;
+        std::memcpy(next, graph_.packed(s), words * 8);
+        const FiringPolicy::Compiled& t = policy.compiled(w.fire[k]);
+        for (std::uint32_t i = t.first_delta; i < t.end_delta; ++i) {
+          const PlaceIndex p = policy.delta_places()[i];
+          const std::int64_t v = static_cast<std::int64_t>(w.m[p]) + policy.delta_tokens()[i];
+          assert(v >= 0 && v <= graph_.codec_.max_value(p));  // every place structurally bounded
+          graph_.codec_.set(next, p, static_cast<Tokens>(v));
+        }
+        if (graph_.symmetry_) {
+          w.canonical.resize(net_.place_count());
+          graph_.codec_.decode(next, w.canonical.data());
+          graph_.symmetry_->canonicalize(w.canonical.data(), w.scratch);
+          graph_.codec_.encode(w.canonical.data(), next);
+        }
+        w.hashes[k] = hash_words(next, words);
+        __builtin_prefetch(graph_.table_.data() + home_slot(w.hashes[k], graph_.table_.size()));
+      }
+      for (std::size_t k = 0; k < w.fire.size(); ++k) {
+        const std::uint64_t* next = w.keys.data() + k * words;
+        const StateIndex known = lookup(next, w.hashes[k], region);
+        if (known == kNoState) {
+          c.owned[owner(w.hashes[k], threads)].push_back(
+              static_cast<std::uint32_t>(c.fresh.size()));
+          c.fresh.push_back({static_cast<std::uint32_t>(c.targets.size()), s, w.hashes[k]});
+          c.fresh_keys.insert(c.fresh_keys.end(), next, next + words);
+          note_fresh(w, next, w.fire[k], current_sum);
+        }
+        c.targets.push_back(known);
+      }
+      for (TransitionIndex t : w.fire) w.fired[t] = 1;
+      const StateKind kind = vanishing
+                                 ? StateKind::kVanishing
+                                 : (w.fire.empty() ? StateKind::kDeadlock : StateKind::kTangible);
+      c.kinds.push_back(static_cast<std::uint8_t>(kind));
+      if (kind != StateKind::kVanishing) ++w.tangible;
+      if (kind == StateKind::kDeadlock) ++w.deadlocks;
+      if (graph_.symmetry_) {
+        w.canonical.assign(w.m.begin(), w.m.end());
+        const double orbit =
+            graph_.symmetry_->group_order() /
+            static_cast<double>(graph_.symmetry_->canonicalize(w.canonical.data(), w.scratch));
+        w.represented += orbit;
+        if (kind != StateKind::kVanishing) w.represented_tangible += orbit;
+      }
+      c.row_end.push_back(static_cast<std::uint32_t>(c.targets.size()));
+    }
+    c.fresh_index.assign(c.fresh.size(), kNoState);
+  }
+
+  // The bounds a fresh successor (found by firing t) reaches.
+  void note_fresh(Worker& w, const std::uint64_t* next, TransitionIndex t,
+                  std::uint64_t current_sum) const {
+    const FiringPolicy& policy = *graph_.policy_;
+    const FiringPolicy::Compiled& c = policy.compiled(t);
+    std::int64_t change = 0;
+    for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+      const PlaceIndex p = policy.delta_places()[i];
+      change += policy.delta_tokens()[i];
+      if (!graph_.symmetry_)
+        w.max_tokens[p] = std::max(w.max_tokens[p], graph_.codec_.get(next, p));
+    }
+    if (graph_.symmetry_)
+      for (PlaceIndex p = 0; p < net_.place_count(); ++p)
+        w.max_tokens[p] = std::max(w.max_tokens[p], graph_.codec_.get(next, p));
+    w.max_sum = std::max(w.max_sum, current_sum + static_cast<std::uint64_t>(change));
+  }
+
+  // The thread that stores a new marking: the table is grown before any thread inserts in a
+  // level, so the region of a hash is known while the level is expanded.
+  // A table still too small for regions is one region: thread 0 stores all (it may grow past the
+  // size for regions before the level's states are stored, which keeps them one thread's).
+  std::size_t owner(std::uint64_t hash, unsigned threads) const {
+    return graph_.table_.size() < kRegionedFrom ? 0 : (hash >> 58) % threads;
+  }
+
+  StateIndex lookup(const std::uint64_t* key, std::uint64_t hash, std::size_t region) const {
+    const std::size_t words = graph_.codec_.words();
+    for (std::size_t slot = home_slot(hash, graph_.table_.size());;
+         slot = next_slot(slot, region)) {
+      const std::uint64_t entry = graph_.table_[slot];
+      const auto s = static_cast<StateIndex>(entry);
+      if (s == kNoState) return kNoState;
+      if ((entry >> 32) == (hash >> 32) && std::memcmp(graph_.packed(s), key, words * 8) == 0)
+        return s;
+    }
+  }
+
+  // Thread t takes the fresh markings it owns (by table region), in the order the level found
+  // them, and keeps the first of each: its source is the smallest.
+  void deduplicate(std::vector<Chunk>& chunks, Worker& w, unsigned t) const {
+    const std::size_t words = graph_.codec_.words();
+    std::size_t mine = 0;
+    for (const Chunk& c : chunks) mine += c.owned[t].size();
+    w.born.clear();
+    std::size_t capacity = 16;
+    while (capacity < 2 * mine) capacity *= 2;
+    w.local_table.assign(capacity, kEmptySlot);
+    const std::size_t local_mask = capacity - 1;
+    for (std::uint32_t ci = 0; ci < chunks.size(); ++ci) {
+      Chunk& c = chunks[ci];
+      for (const std::uint32_t fi : c.owned[t]) {
+        const std::uint64_t hash = c.fresh[fi].hash;
+        const std::uint64_t* key = c.fresh_keys.data() + std::size_t{fi} * words;
+        for (std::size_t slot = (hash >> 16) & local_mask;; slot = (slot + 1) & local_mask) {
+          const std::uint64_t entry = w.local_table[slot];
+          if (entry == kEmptySlot) {
+            w.local_table[slot] = ((hash >> 32) << 32) | w.born.size();
+            c.fresh_index[fi] = static_cast<StateIndex>(w.born.size());
+            w.born.emplace_back(ci, fi);
+            break;
+          }
+          const auto local = static_cast<std::uint32_t>(entry);
+          const auto [bc, bf] = w.born[local];
+          if ((entry >> 32) == (hash >> 32) &&
+              std::memcmp(chunks[bc].fresh_keys.data() + std::size_t{bf} * words, key, words * 8) ==
+                  0) {
+            c.fresh_index[fi] = local;
+            break;
+          }
+        }
+      }
+    }
+  }
+
+  // Thread t stores the new states it kept, enters them in its table regions, and turns the
+  // local numbers of its fresh markings into state indices.
+  void settle(std::vector<Chunk>& chunks, Worker& w, unsigned t) {
+    const std::size_t words = graph_.codec_.words();
+    const std::size_t region = region_mask(graph_.table_.size());
+    for (std::size_t j = 0; j < w.born.size(); ++j) {
+      const auto [ci, fi] = w.born[j];
+      const Chunk& c = chunks[ci];
+      const auto index = static_cast<StateIndex>(w.offset + j);
+      std::memcpy(graph_.packed_.data() + std::size_t{index} * words,
+                  c.fresh_keys.data() + std::size_t{fi} * words, words * 8);
+      graph_.parent_[index] = c.fresh[fi].source;
+      graph_.kinds_[index] = static_cast<std::uint8_t>(StateKind::kTangible);
+      const std::uint64_t hash = c.fresh[fi].hash;
+      std::size_t slot = home_slot(hash, graph_.table_.size());
+      while (static_cast<StateIndex>(graph_.table_[slot]) != kNoState)
+        slot = next_slot(slot, region);
+      graph_.table_[slot] = ((hash >> 32) << 32) | index;
+    }
+    for (Chunk& c : chunks)
+      for (const std::uint32_t fi : c.owned[t])
+        c.fresh_index[fi] = static_cast<StateIndex>(w.offset + c.fresh_index[fi]);
+  }
+
   void finish(ExplorationResult& result, std::chrono::steady_clock::time_point started) {
     if (graph_.symmetry_) {
       close_over_orbits();
@@ -577,15 +948,24 @@ class Explorer {
     };
     level_order_.resize(count);
     for (std::size_t k = 0; k < count; ++k) level_order_[k] = first + static_cast<StateIndex>(k);
-    std::sort(level_order_.begin(), level_order_.end(), less);
     // The table slots of the old indices, found before any of them changes.
-    const std::size_t mask = graph_.table_.size() - 1;
-    level_slot_.resize(count);
-    for (std::size_t k = 0; k < count; ++k) {
-      const StateIndex old = first + static_cast<StateIndex>(k);
-      std::size_t slot = hash_words(graph_.packed(old), words) & mask;
-      while (static_cast<StateIndex>(graph_.table_[slot]) != old) slot = (slot + 1) & mask;
-      level_slot_[k] = slot;
+    auto find_slots = [&] {
+      const std::size_t region = region_mask(graph_.table_.size());
+      level_slot_.resize(count);
+      for (std::size_t k = 0; k < count; ++k) {
+        const StateIndex old = first + static_cast<StateIndex>(k);
+        std::size_t slot = home_slot(hash_words(graph_.packed(old), words), graph_.table_.size());
+        while (static_cast<StateIndex>(graph_.table_[slot]) != old) slot = next_slot(slot, region);
+        level_slot_[k] = slot;
+      }
+    };
+    if (order_threads_ > 1 && count >= (1u << 14)) {
+      std::thread slots(find_slots);  // both only read the table and the markings
+      std::sort(level_order_.begin(), level_order_.end(), less);
+      slots.join();
+    } else {
+      std::sort(level_order_.begin(), level_order_.end(), less);
+      find_slots();
     }
     level_position_.resize(count);
     for (std::size_t k = 0; k < count; ++k)
@@ -649,10 +1029,10 @@ class Explorer {
 
   StateIndex insert(const std::uint64_t* key, std::uint64_t hash, StateIndex parent) {
     const std::size_t words = graph_.codec_.words();
-    const std::size_t mask = graph_.table_.size() - 1;
+    const std::size_t region = region_mask(graph_.table_.size());
     const std::uint64_t tag = hash >> 32;
-    std::size_t slot = hash & mask;
-    for (;; slot = (slot + 1) & mask) {
+    std::size_t slot = home_slot(hash, graph_.table_.size());
+    for (;; slot = next_slot(slot, region)) {
       const std::uint64_t entry = graph_.table_[slot];
       const auto s = static_cast<StateIndex>(entry);
       if (s == kNoState) break;
@@ -674,11 +1054,12 @@ class Explorer {
     graph_.table_.release();
     graph_.table_.resize(capacity, kEmptySlot);
     const std::size_t words = graph_.codec_.words();
-    const std::size_t mask = capacity - 1;
+    const std::size_t region = region_mask(capacity);
     for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
       const std::uint64_t h = hash_words(graph_.packed(s), words);
-      std::size_t slot = h & mask;
-      while (static_cast<StateIndex>(graph_.table_[slot]) != kNoState) slot = (slot + 1) & mask;
+      std::size_t slot = home_slot(h, capacity);
+      while (static_cast<StateIndex>(graph_.table_[slot]) != kNoState)
+        slot = next_slot(slot, region);
       graph_.table_[slot] = ((h >> 32) << 32) | s;
     }
   }
@@ -780,6 +1161,7 @@ class Explorer {
   std::vector<std::uint64_t> level_packed_;
   Symmetry::Scratch scratch_;
   std::vector<Tokens> symmetry_marking_;
+  unsigned order_threads_ = 1;
   static constexpr std::uint64_t kEmptySlot = 0xFFFFFFFFFFFFFFFFULL;
 };
 

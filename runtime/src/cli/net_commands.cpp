@@ -30,6 +30,7 @@ struct NetOptions {
   std::string file;
   double default_rate = 1.0;
   std::uint64_t max_states = 0;
+  unsigned threads = 0;
   bool quiet = false;
   bool strict = false;  // warnings are errors
   std::vector<std::string> sets;
@@ -62,6 +63,10 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
       ->capture_default_str();
   sub->add_option("--max-states", o.max_states,
                   "Stop exploring beyond this many markings (0: no limit)");
+  sub->add_option("--threads", o.threads,
+                  "Threads of the state-space exploration (0: one per core); the states are "
+                  "numbered the same on any number")
+      ->capture_default_str();
   sub->add_flag("-q,--quiet", o.quiet, "No progress output on stderr");
 }
 
@@ -96,6 +101,7 @@ ExplorationOptions exploration_options(const NetOptions& o, const CommandContext
   ExplorationOptions e;
   e.rule = rule;
   e.max_states = o.max_states;
+  e.threads = o.threads;
   e.cancel = &ctx.interrupted;
   e.progress = [&line](const ExplorationProgress& p) {
     line.update("exploring: " + human_count(static_cast<double>(p.states)) + "markings, " +
@@ -474,6 +480,7 @@ int run_lint(const LintCommandOptions& o) {
   lo.world = o.world;
   lo.until = o.until;
   if (o.net.max_states > 0) lo.max_markings = o.net.max_states;
+  lo.threads = o.net.threads;
   const std::vector<runtime::Finding> findings = runtime::lint(*loaded.spec, *loaded.scenario, lo);
   for (const runtime::Finding& f : findings) std::fputs(runtime::format_finding(f).c_str(), stdout);
   std::printf("lint: %zu warning%s in %s\n", findings.size(), findings.size() == 1 ? "" : "s",

@@ -125,6 +125,7 @@ void check_actions(const Scenario& s, const ScenarioNet& net,
                      "a robot's plan needs at least one action place (a.NAME)"});
   analysis::ExplorationOptions eo;
   eo.max_states = o.max_markings;
+  eo.threads = o.threads;
   const analysis::ExplorationResult explored = analysis::explore(net.expanded.net, eo);
   if (explored.status != analysis::ExplorationStatus::kComplete) {
     out.push_back({written(s, "robots"), "never-acts",

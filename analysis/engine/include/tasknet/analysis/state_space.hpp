@@ -48,6 +48,9 @@ struct ExplorationOptions {
   // Keep one canonical marking per orbit of this group (symmetry.hpp). Used only where the
   // reduction is exact: a net whose places are all structurally bounded.
   std::shared_ptr<const Symmetry> symmetry;
+  // Threads of the exploration (0: one per core). The states are numbered the same on any
+  // number; a net with a place that is not structurally bounded is explored on one.
+  unsigned threads = 0;
 };
 
 // Bit layout of packed markings: each place gets a field as wide as the largest count seen.
