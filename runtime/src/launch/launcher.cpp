@@ -27,6 +27,7 @@
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
+#include "tasknet/analysis/symmetry.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
@@ -233,13 +234,16 @@ json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
                                                        net.expanded.net, {"--until", 0}));
     until_index = request.measures.size() - 1;
   }
+  // Interchangeable robots: one marking per orbit, the same values (docs/symmetry.md).
+  analysis::SymmetryRequirements keep;
+  for (const analysis::Measure& m : request.measures) keep.add(m);
+  request.exploration.symmetry = std::make_shared<const analysis::Symmetry>(
+      analysis::Symmetry::find(net.expanded.net, scenario.robots, keep));
   const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
   if (cancel != nullptr && cancel->load()) throw PredictionInterrupted();
-  json out = {{"states", r.graph.size()},
-              {"measures", json::object()},
-              {"eventual", json::object()},
-              {"time_share", json::object()},
-              {"max_time", o.max_time}};
+  json out = {{"states", r.graph.size()},     {"markings", r.graph.represented_markings()},
+              {"measures", json::object()},   {"eventual", json::object()},
+              {"time_share", json::object()}, {"max_time", o.max_time}};
   for (std::size_t i = 0; i < r.measures.size(); ++i) {
     const auto& m = r.measures[i];
     if (m.transient.empty() || m.transient[0].size() != request.times.size()) continue;
