@@ -258,6 +258,7 @@ void Symmetry::build_tables(const Net& net, const Names& names) {
   arity_.resize(net.place_count());
   own_.assign(classes_.size(), {});
   std::vector<std::map<std::uint32_t, std::size_t>> own_slot(classes_.size());
+  std::map<std::uint32_t, std::uint32_t> own_rows;  // slot → its row of own_table_
   for (PlaceIndex p = 0; p < net.place_count(); ++p) {
     const Names::Decomposed& d = names.places[p];
     slot_[p] = d.slot;
@@ -276,6 +277,10 @@ void Symmetry::build_tables(const Net& net, const Names& names) {
       relational_.push_back(p);
       continue;
     }
+    auto [row, added] = own_rows.try_emplace(d.slot, static_cast<std::uint32_t>(own_table_.size()));
+    if (added)
+      own_table_.insert(own_table_.end(), slot_places_[d.slot].begin(), slot_places_[d.slot].end());
+    own_moves_.push_back({p, d.agents[0], row->second});
     const int c = class_of[d.agents[0]];
     auto [it, fresh] = own_slot[c].try_emplace(d.slot, own_[c].size());
     if (fresh) own_[c].emplace_back(classes_[c].size(), PlaceIndex{kAbsent});
@@ -323,7 +328,9 @@ std::uint32_t Symmetry::image(PlaceIndex p, const std::vector<std::uint32_t>& ag
 void Symmetry::apply(const Tokens* from, Tokens* to,
                      const std::vector<std::uint32_t>& agent_map) const {
   std::copy(from, from + place_count_, to);
-  for (PlaceIndex p : moved_) to[image(p, agent_map)] = from[p];
+  // A place of one agent moves to its slot's place of the agent it becomes.
+  for (const OwnMove& o : own_moves_) to[own_table_[o.row + agent_map[o.agent]]] = from[o.place];
+  for (PlaceIndex p : relational_) to[image(p, agent_map)] = from[p];
 }
 
 std::uint64_t Symmetry::canonicalize(Tokens* marking, Scratch& scratch) const {
@@ -334,11 +341,10 @@ std::uint64_t Symmetry::canonicalize(Tokens* marking, Scratch& scratch) const {
   std::vector<std::uint32_t>& map = scratch.order;  // agent → agent it becomes
   map.resize(n);
   std::iota(map.begin(), map.end(), 0u);
-  struct Run {
-    std::size_t cls, begin, end;
-  };
-  std::vector<Run> ties;
-  std::vector<std::vector<std::uint32_t>> sorted(classes_.size());
+  auto& ties = scratch.ties;  // (class, begin, end)
+  ties.clear();
+  auto& sorted = scratch.sorted;
+  sorted.resize(classes_.size());
   std::uint64_t stabiliser = 1;
   for (std::size_t c = 0; c < classes_.size(); ++c) {
     const auto& members = classes_[c];
@@ -353,7 +359,10 @@ std::uint64_t Symmetry::canonicalize(Tokens* marking, Scratch& scratch) const {
     std::vector<std::uint32_t>& order = sorted[c];  // positions within the class
     order.resize(members.size());
     std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), less);
+    // Insertion sort: stable, and without the buffer a library sort allocates for a few agents.
+    for (std::size_t i = 1; i < order.size(); ++i)
+      for (std::size_t j = i; j > 0 && less(order[j], order[j - 1]); --j)
+        std::swap(order[j], order[j - 1]);
     for (std::size_t i = 0; i < order.size();) {
       std::size_t j = i + 1;
       while (j < order.size() && equal(order[i], order[j])) ++j;
@@ -381,9 +390,9 @@ std::uint64_t Symmetry::canonicalize(Tokens* marking, Scratch& scratch) const {
       out.clear();
       for (PlaceIndex q : relational_) out.push_back(marking[image(q, inverse)]);
     };
-    for (Run& r : ties)
-      std::sort(sorted[r.cls].begin() + static_cast<std::ptrdiff_t>(r.begin),
-                sorted[r.cls].begin() + static_cast<std::ptrdiff_t>(r.end));
+    for (const auto& [cls, begin, end] : ties)
+      std::sort(sorted[cls].begin() + static_cast<std::ptrdiff_t>(begin),
+                sorted[cls].begin() + static_cast<std::ptrdiff_t>(end));
     fill_map();
     relational_values(scratch.best_values);
     scratch.best = map;
@@ -391,9 +400,10 @@ std::uint64_t Symmetry::canonicalize(Tokens* marking, Scratch& scratch) const {
     for (;;) {
       std::size_t r = ties.size();
       while (r-- > 0) {
-        auto& order = sorted[ties[r].cls];
-        if (std::next_permutation(order.begin() + static_cast<std::ptrdiff_t>(ties[r].begin),
-                                  order.begin() + static_cast<std::ptrdiff_t>(ties[r].end)))
+        const auto& [cls, begin, end] = ties[r];
+        auto& order = sorted[cls];
+        if (std::next_permutation(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                                  order.begin() + static_cast<std::ptrdiff_t>(end)))
           break;
       }
       if (r == static_cast<std::size_t>(-1)) break;
@@ -409,8 +419,12 @@ std::uint64_t Symmetry::canonicalize(Tokens* marking, Scratch& scratch) const {
     }
     map = scratch.best;
   }
-  scratch.copy.assign(marking, marking + place_count_);
-  apply(scratch.copy.data(), marking, map);
+  bool identity = true;
+  for (std::uint32_t a = 0; a < n && identity; ++a) identity = map[a] == a;
+  if (!identity) {  // the marking is canonical already when no agent moves
+    scratch.copy.assign(marking, marking + place_count_);
+    apply(scratch.copy.data(), marking, map);
+  }
   return stabiliser;
 }
 

@@ -65,6 +65,8 @@ class Symmetry {
     std::vector<Tokens> copy;
     std::vector<std::uint32_t> order, best, trial;
     std::vector<Tokens> best_values, trial_values;
+    std::vector<std::vector<std::uint32_t>> sorted;  // per class: its members' positions, sorted
+    std::vector<std::array<std::size_t, 3>> ties;    // (class, begin, end) of equal members
   };
   // Replaces `marking` by the canonical member of its orbit; returns the size of its stabiliser
   // (how many group elements leave the canonical marking as it is), so that the orbit holds
@@ -97,6 +99,14 @@ class Symmetry {
   std::vector<std::vector<std::uint32_t>> slot_places_;
   std::vector<PlaceIndex> moved_;       // places naming an agent of some class
   std::vector<PlaceIndex> relational_;  // moved places naming more than one agent
+  // The places naming one agent of a class: where each moves, through its slot's row of
+  // own_table_ (the slot's place per agent).
+  struct OwnMove {
+    PlaceIndex place;
+    std::uint32_t agent, row;
+  };
+  std::vector<OwnMove> own_moves_;
+  std::vector<std::uint32_t> own_table_;
   // Per class: per own slot (a place naming one agent of the class), the place of each member.
   std::vector<std::vector<std::vector<PlaceIndex>>> own_;
   std::vector<PlaceIndex> place_orbit_;
