@@ -66,8 +66,11 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
 
   started = Clock::now();
   if (out.logic && out.graph.vanishing_count() == 0) {
-    // Same edges (plus self-loops): the graph's components are the chain's classes.
-    out.classes = classify(chain, std::move(out.logic->graph_components));
+    // Same edges (plus self-loops): the graph's components are the chain's classes, and its
+    // breadth-first levels (a parent is one level up) give a single class's period.
+    std::vector<std::uint32_t> levels(out.graph.size(), 0);
+    for (StateIndex s = 1; s < out.graph.size(); ++s) levels[s] = levels[out.graph.parent(s)] + 1;
+    out.classes = classify(chain, std::move(out.logic->graph_components), levels);
     out.logic->graph_components = {};
   } else {
     out.classes = classify(chain);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <thread>
 
 #include "tasknet/analysis/graph.hpp"
 
@@ -456,12 +457,47 @@ ClassStructure classify(const Ctmc& chain) {
   return classify(chain, strongly_connected_components(rows, cols));
 }
 
-ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents scc) {
+namespace {
+
+// The period of a chain that is one class: the gcd of level(u) + 1 − level(v) over its entries
+// u → v, on two threads (each stops at 1, which is final).
+std::uint64_t period_from_levels(const SparseRows& q, std::size_t n,
+                                 std::span<const std::uint32_t> level) {
+  auto part = [&](std::uint32_t begin, std::uint32_t end) {
+    std::uint64_t g = 0;
+    for (std::uint32_t v = begin; v < end && g != 1; ++v)
+      for (std::uint64_t e = q.row_begin(v); e < q.row_end(v); ++e) {
+        const std::uint32_t u = q.col(e);
+        if (u == v) continue;
+        const std::int64_t d = std::int64_t{level[v]} + 1 - std::int64_t{level[u]};
+        g = std::gcd(g, static_cast<std::uint64_t>(d < 0 ? -d : d));
+      }
+    return g;
+  };
+  const auto half = static_cast<std::uint32_t>(n / 2);
+  std::uint64_t second = 0;
+  std::thread other([&] { second = part(half, static_cast<std::uint32_t>(n)); });
+  const std::uint64_t first = part(0, half);
+  other.join();
+  return std::gcd(first, second);
+}
+
+}  // namespace
+
+ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents scc,
+                        std::span<const std::uint32_t> levels) {
   const std::size_t n = chain.size();
   const SparseRows& q = chain.rates;
   ClassStructure out;
   out.class_of = std::move(scc.component);
   out.classes.resize(scc.count);
+  if (scc.count == 1 && n > 1 && levels.size() == n) {
+    out.classes[0].states.resize(n);
+    std::iota(out.classes[0].states.begin(), out.classes[0].states.end(), 0u);
+    out.classes[0].closed = true;
+    out.classes[0].period = period_from_levels(q, n, levels);
+    return out;
+  }
   for (std::uint32_t i = 0; i < n; ++i) out.classes[out.class_of[i]].states.push_back(i);
   std::vector<bool> open(scc.count, false);
   if (scc.count > 1)  // a single class has no edge out of it

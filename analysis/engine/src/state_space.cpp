@@ -1,5 +1,7 @@
 #include "tasknet/analysis/state_space.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <bit>
 #include <cassert>
@@ -682,6 +684,11 @@ class Explorer {
       graph_.represented_ += w.represented;
       graph_.represented_tangible_ += w.represented_tangible;
     }
+    // The level buffers grew by doubling and were freed in pieces; hand their pages back before
+    // the chain is built from the graph.
+    chunks = {};
+    workers = {};
+    ::malloc_trim(0);
     finish(result, started);
     return result;
   }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,9 @@ struct ClassStructure {
 ClassStructure classify(const Ctmc& chain);
 // The same from components already known for the chain's graph — the reachability graph's
 // components when it has no vanishing markings (its edges are the chain's, plus self-loops).
-ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents components);
+// `levels`, when given, are breadth-first distances from one of the chain's states (the
+// exploration's): a chain that is one class then gets its period from one pass over its entries.
+ClassStructure classify(const Ctmc& chain, StronglyConnectedComponents components,
+                        std::span<const std::uint32_t> levels = {});
 
 }  // namespace tasknet::analysis
