@@ -389,8 +389,10 @@ class Explorer {
       std::uint64_t total = 0;
       for (Tokens v : m0) total += v;
       bounds.assign(n, total);
-      // Tighter per-place bounds from semiflows still help the packing, when cheap.
-      if (n <= 200) {
+      // Tighter per-place bounds from semiflows still help the packing: they are cheap on nets of
+      // this size (about 0.1 s for the six-robot soccer), and a place bounded only by the token
+      // count would take bits for every token of the net.
+      if (n <= 1000) {
         const auto tight = structural_bounds(net, p_semiflows(net, 2000));
         for (PlaceIndex p = 0; p < n; ++p)
           if (tight[p] && *tight[p] < *bounds[p]) bounds[p] = tight[p];
@@ -667,7 +669,13 @@ class Explorer {
         result.status = ExplorationStatus::kLimitReached;
         break;
       }
-      expand_level(level_begin, level_end, threads, workers, chunks);
+      // In slices, so that the buffers of a wide level stay small; a slice's new states are in
+      // the table before the next slice looks its successors up, so the first state of the
+      // level that reaches a marking is still its parent.
+      constexpr StateIndex kSlice = 1 << 16;
+      for (StateIndex slice = level_begin; slice < level_end;
+           slice += std::min(kSlice, level_end - slice))
+        expand_level(slice, slice + std::min(kSlice, level_end - slice), threads, workers, chunks);
       const auto next_end = static_cast<StateIndex>(graph_.kinds_.size());
       order_level(level_begin, level_end);
       level_begin = level_end;
