@@ -423,6 +423,35 @@ class Explorer {
     }
   }
 
+  // About twice a second: how far the exploration is, `next` the first state not yet expanded.
+  void report_progress(std::chrono::steady_clock::time_point started,
+                       std::chrono::steady_clock::time_point& last_report, StateIndex next) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!options_.progress || now - last_report <= std::chrono::milliseconds(500)) return;
+    last_report = now;
+    options_.progress({graph_.kinds_.size(), graph_.edge_count_, graph_.kinds_.size() - next,
+                       std::chrono::duration<double>(now - started).count(),
+                       graph_.memory_bytes()});
+  }
+
+  // State 0: the initial marking (canonical under the symmetry), with empty edge lists.
+  void add_initial_state() {
+    const Marking m0 = net_.initial_marking();
+    std::vector<std::uint64_t> key(graph_.codec_.words());
+    Marking start = m0;
+    if (graph_.symmetry_) graph_.symmetry_->canonicalize(start.data(), scratch_);
+    graph_.codec_.encode(start.data(), key.data());
+    resize_table(1 << 12);
+    insert(key.data(), hash_words(key.data(), key.size()), kNoState);
+    graph_.max_per_place_.assign(m0.begin(), m0.end());
+    std::uint64_t total = 0;
+    for (Tokens v : m0) total += v;
+    graph_.max_per_marking_ = total;
+    graph_.row_start_ = std::make_shared<RowStarts>();
+    graph_.targets_ = std::make_shared<Columns>();
+    graph_.row_start_->push_back(0);
+  }
+
   ExplorationResult run() {
     const unsigned threads =
         options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -431,20 +460,8 @@ class Explorer {
     const auto started = std::chrono::steady_clock::now();
     ExplorationResult result;
     const std::size_t n = net_.place_count();
-    const Marking m0 = net_.initial_marking();
     std::vector<std::uint64_t> key(graph_.codec_.words());
-    Marking start = m0;
-    if (graph_.symmetry_) graph_.symmetry_->canonicalize(start.data(), scratch_);
-    graph_.codec_.encode(start.data(), key.data());
-    resize_table(1 << 12);
-    insert(key.data(), hash_words(key.data(), key.size()), kNoState);
-    for (PlaceIndex p = 0; p < n; ++p) graph_.max_per_place_[p] = m0[p];
-    std::uint64_t total = 0;
-    for (Tokens v : m0) total += v;
-    graph_.max_per_marking_ = total;
-    graph_.row_start_ = std::make_shared<RowStarts>();
-    graph_.targets_ = std::make_shared<Columns>();
-    graph_.row_start_->push_back(0);
+    add_initial_state();
 
     std::vector<Tokens> m(n);
     std::vector<TransitionIndex> fire;
@@ -463,13 +480,7 @@ class Explorer {
           result.status = ExplorationStatus::kCancelled;
           break;
         }
-        const auto now = std::chrono::steady_clock::now();
-        if (options_.progress && now - last_report > std::chrono::milliseconds(500)) {
-          last_report = now;
-          options_.progress({graph_.kinds_.size(), graph_.edge_count_, graph_.kinds_.size() - s,
-                             std::chrono::duration<double>(now - started).count(),
-                             graph_.memory_bytes()});
-        }
+        report_progress(started, last_report, s);
       }
       if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
         result.status = ExplorationStatus::kLimitReached;
@@ -631,20 +642,7 @@ class Explorer {
     order_threads_ = threads;
     ExplorationResult result;
     const std::size_t n = net_.place_count();
-    const Marking m0 = net_.initial_marking();
-    std::vector<std::uint64_t> key(graph_.codec_.words());
-    Marking start = m0;
-    if (graph_.symmetry_) graph_.symmetry_->canonicalize(start.data(), scratch_);
-    graph_.codec_.encode(start.data(), key.data());
-    resize_table(1 << 12);
-    insert(key.data(), hash_words(key.data(), key.size()), kNoState);
-    for (PlaceIndex p = 0; p < n; ++p) graph_.max_per_place_[p] = m0[p];
-    std::uint64_t total = 0;
-    for (Tokens v : m0) total += v;
-    graph_.max_per_marking_ = total;
-    graph_.row_start_ = std::make_shared<RowStarts>();
-    graph_.targets_ = std::make_shared<Columns>();
-    graph_.row_start_->push_back(0);
+    add_initial_state();
     std::vector<Worker> workers(threads);
     for (Worker& w : workers) {
       w.fired.assign(net_.transition_count(), 0);
@@ -658,13 +656,7 @@ class Explorer {
         result.status = ExplorationStatus::kCancelled;
         break;
       }
-      const auto now = std::chrono::steady_clock::now();
-      if (options_.progress && now - last_report > std::chrono::milliseconds(500)) {
-        last_report = now;
-        options_.progress(
-            {graph_.kinds_.size(), graph_.edge_count_, graph_.kinds_.size() - level_begin,
-             std::chrono::duration<double>(now - started).count(), graph_.memory_bytes()});
-      }
+      report_progress(started, last_report, level_begin);
       if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
         result.status = ExplorationStatus::kLimitReached;
         break;

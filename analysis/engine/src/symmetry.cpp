@@ -153,22 +153,24 @@ Transposition transpose(const Net& net, const Symmetry::Names& names,
                         std::size_t n, std::uint32_t a, std::uint32_t b,
                         const SymmetryRequirements& keep) {
   Transposition t;
-  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-    const std::uint32_t q = swapped(names.places[p], place_table, n, a, b);
-    if (q == 0xFFFFFFFFu) {
-      t.failure = "place " + net.place(p).id + " has no counterpart";
-      return t;
+  // Each element's counterpart under the swap, or the first that has none.
+  auto map_all = [&](const auto& decomposed, const auto& table, std::vector<std::uint32_t>& out,
+                     auto name_of) {
+    for (std::uint32_t e = 0; e < decomposed.size(); ++e) {
+      const std::uint32_t image = swapped(decomposed[e], table, n, a, b);
+      if (image == 0xFFFFFFFFu) {
+        t.failure = name_of(e) + " has no counterpart";
+        return false;
+      }
+      out.push_back(image);
     }
-    t.places.push_back(q);
-  }
-  for (TransitionIndex x = 0; x < net.transition_count(); ++x) {
-    const std::uint32_t y = swapped(names.transitions[x], transition_table, n, a, b);
-    if (y == 0xFFFFFFFFu) {
-      t.failure = "transition " + net.transition(x).id + " has no counterpart";
-      return t;
-    }
-    t.transitions.push_back(y);
-  }
+    return true;
+  };
+  if (!map_all(names.places, place_table, t.places,
+               [&](std::uint32_t p) { return "place " + net.place(p).id; }) ||
+      !map_all(names.transitions, transition_table, t.transitions,
+               [&](std::uint32_t x) { return "transition " + net.transition(x).id; }))
+    return t;
   for (TransitionIndex x = 0; x < net.transition_count(); ++x) {
     const Transition& from = net.transition(x);
     const Transition& to = net.transition(t.transitions[x]);
