@@ -665,9 +665,17 @@ class Explorer {
       // the table before the next slice looks its successors up, so the first state of the
       // level that reaches a marking is still its parent.
       constexpr StateIndex kSlice = 1 << 16;
-      for (StateIndex slice = level_begin; slice < level_end;
-           slice += std::min(kSlice, level_end - slice))
+      bool cancelled = false;
+      for (StateIndex slice = level_begin; slice < level_end && !cancelled;
+           slice += std::min(kSlice, level_end - slice)) {
         expand_level(slice, slice + std::min(kSlice, level_end - slice), threads, workers, chunks);
+        report_progress(started, last_report, slice);
+        cancelled = options_.cancel && options_.cancel->load(std::memory_order_relaxed);
+      }
+      if (cancelled) {  // a wide level takes long: Ctrl-C is heard after a slice
+        result.status = ExplorationStatus::kCancelled;
+        break;
+      }
       const auto next_end = static_cast<StateIndex>(graph_.kinds_.size());
       order_level(level_begin, level_end);
       level_begin = level_end;
