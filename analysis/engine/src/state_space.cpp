@@ -525,7 +525,7 @@ class Explorer {
             graph_.codec_.set(next, p, static_cast<Tokens>(v));
           }
           if (restart) break;
-          if (graph_.symmetry_) to_canonical(next);
+          if (graph_.symmetry_) to_canonical(next, symmetry_marking_, scratch_);
           batch_hash_[k] = hash_words(next, words);
           __builtin_prefetch(graph_.table_.data() +
                              home_slot(batch_hash_[k], graph_.table_.size()));
@@ -555,7 +555,7 @@ class Explorer {
                     std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
               if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
             }
-            if (graph_.symmetry_) raise_bounds(next);
+            if (graph_.symmetry_) raise_bounds(next, graph_.max_per_place_);
             const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
             graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
             if (grows_candidate && any_candidate_) {
@@ -791,12 +791,7 @@ class Explorer {
           assert(v >= 0 && v <= graph_.codec_.max_value(p));  // every place structurally bounded
           graph_.codec_.set(next, p, static_cast<Tokens>(v));
         }
-        if (graph_.symmetry_) {
-          w.canonical.resize(net_.place_count());
-          graph_.codec_.decode(next, w.canonical.data());
-          graph_.symmetry_->canonicalize(w.canonical.data(), w.scratch);
-          graph_.codec_.encode(w.canonical.data(), next);
-        }
+        if (graph_.symmetry_) to_canonical(next, w.canonical, w.scratch);
         w.hashes[k] = hash_words(next, words);
         __builtin_prefetch(graph_.table_.data() + home_slot(w.hashes[k], graph_.table_.size()));
       }
@@ -820,10 +815,7 @@ class Explorer {
       if (kind != StateKind::kVanishing) ++w.tangible;
       if (kind == StateKind::kDeadlock) ++w.deadlocks;
       if (graph_.symmetry_) {
-        w.canonical.assign(w.m.begin(), w.m.end());
-        const double orbit =
-            graph_.symmetry_->group_order() /
-            static_cast<double>(graph_.symmetry_->canonicalize(w.canonical.data(), w.scratch));
+        const double orbit = orbit_size(w.m, w.canonical, w.scratch);
         w.represented += orbit;
         if (kind != StateKind::kVanishing) w.represented_tangible += orbit;
       }
@@ -844,9 +836,7 @@ class Explorer {
       if (!graph_.symmetry_)
         w.max_tokens[p] = std::max(w.max_tokens[p], graph_.codec_.get(next, p));
     }
-    if (graph_.symmetry_)
-      for (PlaceIndex p = 0; p < net_.place_count(); ++p)
-        w.max_tokens[p] = std::max(w.max_tokens[p], graph_.codec_.get(next, p));
+    if (graph_.symmetry_) raise_bounds(next, w.max_tokens);
     w.max_sum = std::max(w.max_sum, current_sum + static_cast<std::uint64_t>(change));
   }
 
@@ -1003,26 +993,32 @@ class Explorer {
       if (targets[e] >= first) targets[e] = level_position_[targets[e] - first];
   }
 
-  // A successor marking, packed, replaced by the canonical member of its orbit.
-  void to_canonical(std::uint64_t* packed) {
-    symmetry_marking_.resize(net_.place_count());
-    graph_.codec_.decode(packed, symmetry_marking_.data());
-    graph_.symmetry_->canonicalize(symmetry_marking_.data(), scratch_);
-    graph_.codec_.encode(symmetry_marking_.data(), packed);
+  // A successor marking, packed, replaced by the canonical member of its orbit (`buffer` and
+  // `scratch` are the calling thread's).
+  void to_canonical(std::uint64_t* packed, std::vector<Tokens>& buffer,
+                    Symmetry::Scratch& scratch) const {
+    buffer.resize(net_.place_count());
+    graph_.codec_.decode(packed, buffer.data());
+    graph_.symmetry_->canonicalize(buffer.data(), scratch);
+    graph_.codec_.encode(buffer.data(), packed);
+  }
+
+  // How many markings the canonical marking `m` stands for: its orbit's size.
+  double orbit_size(const std::vector<Tokens>& m, std::vector<Tokens>& buffer,
+                    Symmetry::Scratch& scratch) const {
+    buffer.assign(m.begin(), m.end());
+    return graph_.symmetry_->group_order() /
+           static_cast<double>(graph_.symmetry_->canonicalize(buffer.data(), scratch));
   }
 
   // The per-place bounds of a new canonical state; closed over place orbits at the end.
-  void raise_bounds(const std::uint64_t* packed) {
+  void raise_bounds(const std::uint64_t* packed, std::vector<Tokens>& bounds) const {
     for (PlaceIndex p = 0; p < net_.place_count(); ++p)
-      graph_.max_per_place_[p] = std::max(graph_.max_per_place_[p], graph_.codec_.get(packed, p));
+      bounds[p] = std::max(bounds[p], graph_.codec_.get(packed, p));
   }
 
-  // How many markings the expanded canonical state `m` stands for: its orbit's size.
   void count_orbit(const std::vector<Tokens>& m, StateKind kind) {
-    symmetry_marking_.assign(m.begin(), m.end());
-    const double orbit =
-        graph_.symmetry_->group_order() /
-        static_cast<double>(graph_.symmetry_->canonicalize(symmetry_marking_.data(), scratch_));
+    const double orbit = orbit_size(m, symmetry_marking_, scratch_);
     graph_.represented_ += orbit;
     if (kind != StateKind::kVanishing) graph_.represented_tangible_ += orbit;
   }

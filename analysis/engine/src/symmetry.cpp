@@ -274,7 +274,6 @@ void Symmetry::build_tables(const Net& net, const Names& names) {
     }
     if (!moved) continue;
     assert(d.agents.size() <= kMaxNamed);
-    moved_.push_back(p);
     if (d.agents.size() > 1) {
       relational_.push_back(p);
       continue;

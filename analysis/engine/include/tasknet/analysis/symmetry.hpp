@@ -97,7 +97,6 @@ class Symmetry {
   std::vector<std::uint8_t> arity_;
   // slot → place per agent tuple (a0 + n·a1 + n²·a2), kAbsent where the net has no such place.
   std::vector<std::vector<std::uint32_t>> slot_places_;
-  std::vector<PlaceIndex> moved_;       // places naming an agent of some class
   std::vector<PlaceIndex> relational_;  // moved places naming more than one agent
   // The places naming one agent of a class: where each moves, through its slot's row of
   // own_table_ (the slot's place per agent).
