@@ -2,8 +2,11 @@
 // of censored stays, and phase chains in action models — read, written back, expanded and
 // analysed against closed forms.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "support/expect_error.hpp"
 #include "tasknet/analysis/phase_fit.hpp"
@@ -167,6 +170,94 @@ TEST(PhaseChains, BadChainsAreRefusedWithTheirLine) {
       "name: Ball\nkind: environment\nplaces: {p.Ready: 0}\nphases:\n  w1: {rates: [1], while: "
       "[p.Ready]}\n",
       "m.yaml:5: error: model 'Ball' is an environment model; only action models have 'phases'");
+}
+
+// ---------------------------------------------------------------------------- contests
+
+std::string contest(const std::string& file) {
+  return testing::source_dir() + "/tests/data/contest/" + file;
+}
+
+// Two robots at rate 1 alone and 0.25 while both work (tests/data/contest/models.yaml): the first
+// is done after 1/(2 · 0.25) = 2 s on average, the other 1 s later. Transitions that ignored the
+// contest would both run at once (1.25 each: 0.4 + 0.8 = 1.2 s).
+TEST(Contests, ARateWhileAnotherRobotRunsTheSameActionIsItsOwn) {
+  EXPECT_NEAR(mean_time(analyse_scenario(contest("work.yaml"), {})), 3.0, 1e-9);
+}
+
+// The lone work as an Erlang-2 chain of mean 0.5 s that waits while the other robot works: 2 s,
+// then 0.5 s. A chain that ran on during the contest would be done, or nearly, when the other
+// robot finishes (about 2.1 s in all).
+// The same written once as a template: "!RxWork" is the other robot's instance.
+TEST(Contests, ATemplatesRivalsAreTheOtherRobotsInstances) {
+  EXPECT_NEAR(mean_time(analyse_scenario(contest("template.yaml"), {})), 3.0, 1e-9);
+}
+
+TEST(Contests, AChainRunsOnlyWhileItsContestHolds) {
+  EXPECT_NEAR(mean_time(analyse_scenario(contest("chained.yaml"), {})), 2.5, 1e-9);
+}
+
+// A chain that runs only while R2 does not pester R1 starts again each time R2 starts: the
+// restart of AFailedConditionStartsTheChainAgain (a chain that kept its stages: 1.25 s).
+TEST(Contests, AChainStartsAgainWhenItsContestEnds) {
+  EXPECT_NEAR(mean_time(analyse_scenario(contest("pestered.yaml"), {})), restart_mean(), 1e-9);
+}
+
+TEST(Contests, AreWrittenBackAsRead) {
+  const std::vector<Model> models = read_model_file(contest("models.yaml"));
+  const std::vector<Model> again = read_model_text(write_model_file(models), "again.yaml");
+  ASSERT_EQ(again.size(), models.size());
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    ASSERT_EQ(again[m].contest.size(), models[m].contest.size()) << models[m].name;
+    for (const auto& [t, c] : models[m].contest) {
+      ASSERT_TRUE(again[m].contest.count(t)) << models[m].name;
+      EXPECT_EQ(again[m].contest.at(t).rivals, c.rivals);
+      EXPECT_EQ(again[m].contest.at(t).alone, c.alone);
+    }
+    ASSERT_EQ(again[m].phases.size(), models[m].phases.size());
+    for (std::size_t k = 0; k < models[m].phases.size(); ++k)
+      EXPECT_EQ(again[m].phases[k].contest.has_value(), models[m].phases[k].contest.has_value());
+  }
+}
+
+TEST(Contests, BadContestsAreRefusedWithTheirLine) {
+  expect_model_error(std::string(kGo) +
+                         "transitions:\n  s1: {rate: 3, alone: [R2Go], contested: [R2Go], test: "
+                         "[p.r.Ready], in: [p.Away], out: [p.e.There]}\n",
+                     "m.yaml:5: error: transition 's1' has both 'alone' and 'contested'; give one");
+  expect_model_error(std::string(kGo) +
+                         "transitions:\n  s1: {rate: 3, alone: [], test: [p.r.Ready], in: "
+                         "[p.Away], out: [p.e.There]}\n",
+                     "m.yaml:5: error: transition 's1': 'alone' must be a non-empty list of "
+                     "action models, got an empty list");
+  expect_model_error(std::string(kGo) +
+                         "phases:\n  w1: {rates: [3], while: [p.r.Ready], contested: R2Go}\n"
+                         "transitions:\n  s1: {rate: 3, after: w1, test: [p.r.Ready], in: "
+                         "[p.Away], out: [p.e.There]}\n",
+                     "m.yaml:5: error: phase chain 'w1': 'contested' must be a non-empty list of "
+                     "action models, got 'R2Go'");
+  expect_model_error(
+      "name: Ball\nkind: environment\nplaces: {p.Ready: 0, p.NOT_Ready: 0}\ntransitions:\n  t1: "
+      "{rate: 1, alone: [R2Go], in: [p.Ready], out: [p.NOT_Ready]}\n",
+      "m.yaml:5: error: unknown key 'alone' in transition 't1'; expected one of: in, inhibit, "
+      "kind, label, out, priority, rate, server, test, weight");
+}
+
+TEST(Contests, ARivalThatIsNoActionModelIsAnError) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("tasknet_contest_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(contest("template_models.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string from = "alone: [\"!RxWork\"]";
+  text.replace(text.find(from), from.size(), "alone: [RxField]");
+  std::ofstream(dir / "template_models.yaml") << text;
+  std::filesystem::copy_file(contest("template.yaml"), dir / "template.yaml");
+  tasknet::testing::expect_input_error(
+      [&] { build_scenario(load_scenario((dir / "template.yaml").string())); },
+      (dir / "template_models.yaml").string() +
+          ":21: error: action model 'R1Work' competes with 'R1Field', which is no action model");
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -91,6 +91,15 @@ Net read_net_body(const std::string& file, MapReader& top, const std::string& na
       MapReader tr(file, value, "transition '" + id + "'");
       for (const char* key : {"priority", "server", "in", "out", "inhibit", "test"}) tr.allow(key);
       if (defaults.after && tr.has("after")) (*defaults.after)[id] = tr.get("after");
+      if (defaults.contest)
+        for (const char* key : {"alone", "contested"})
+          if (tr.has(key)) {
+            if (defaults.contest->count(id))
+              throw InputError(
+                  location_of(file, tr.get(key)),
+                  "transition '" + id + "' has both 'alone' and 'contested'; give one");
+            (*defaults.contest)[id] = {key, tr.get(key)};
+          }
       Transition t;
       t.id = id;
       t.origin = location_of(file, value);
@@ -220,7 +229,7 @@ void write_arc_list(std::ostringstream& out, const Net& net, const char* key,
 }  // namespace
 
 void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent,
-                    bool priorities, const std::function<std::string(TransitionIndex)>& after) {
+                    bool priorities, const std::function<std::string(TransitionIndex)>& extra) {
   out << indent << "places:";
   if (net.place_count() == 0) out << " {}";
   out << "\n";
@@ -245,9 +254,7 @@ void write_net_body(std::ostringstream& out, const Net& net, const std::string& 
       if (t.server == Server::kInfinite) out << ", server: infinite";
     }
     if (t.label != t.id) out << ", label: " << yaml_text(t.label);
-    if (after)
-      if (const std::string chain = after(index); !chain.empty())
-        out << ", after: " << yaml_text(chain);
+    if (extra) out << extra(index);
     write_arc_list(out, net, "in", t.inputs);
     write_arc_list(out, net, "out", t.outputs);
     write_arc_list(out, net, "inhibit", t.inhibitors);

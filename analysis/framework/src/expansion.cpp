@@ -246,6 +246,7 @@ class Composer {
       else
         expand_action(macro, l);
     }
+    add_contests();
     for (const Model* m : joint) add_joint(*m);
     set_initial_predicates();
     return finish();
@@ -501,9 +502,68 @@ class Composer {
     for (TransitionIndex t : child.transitions)
       detail::add_arc(d_.transitions[t].test, macro.place);
     action_places_[m.name].push_back(macro.place);
+    for (const auto& [t, contest] : m.contest)
+      contests_.push_back({child.transitions[t], contest, m.name});
     if (!m.phases.empty())
       add_phase_chains(m, child, macro, instance,
                        {Role::kAction, m.name, instance, robot_of(m.name, macro.robot)});
+  }
+
+  // A transition that waits for a contest (Contest in model.hpp), or a reset that gives a chain
+  // back to idle when its contest no longer holds; known once every action is in the net.
+  struct PendingContest {
+    TransitionIndex transition;
+    Contest contest;
+    std::string model;
+  };
+
+  // The places the contest's rivals run in (an action a robot runs in several tasks has one place
+  // per task); none when no task runs them.
+  std::vector<PlaceIndex> rival_places(const PendingContest& c) const {
+    std::vector<PlaceIndex> out;
+    for (const std::string& rival : c.contest.rivals) {
+      const auto m = models_.find(rival);
+      if (m == models_.end() || m->second->kind != ModelKind::kAction)
+        throw InputError(c.contest.origin, "action model '" + c.model + "' competes with '" +
+                                               rival + "', which is no action model");
+      if (const auto it = action_places_.find(rival); it != action_places_.end())
+        out.insert(out.end(), it->second.begin(), it->second.end());
+    }
+    return out;
+  }
+
+  // `alone`: the transition also needs every rival's place empty. Contested: it needs one marked —
+  // one copy per rival place, each with the places before it empty, so that exactly one copy is
+  // enabled while any rival runs (named .2, .3 … as joint events are); with no rival in the net
+  // it can never fire and is left out.
+  void add_contests() {
+    for (const PendingContest& c : contests_) {
+      const std::vector<PlaceIndex> rivals = rival_places(c);
+      DraftTransition& t = d_.transitions[c.transition];
+      if (c.contest.alone) {
+        for (PlaceIndex p : rivals) detail::add_arc(t.inhibit, p);
+        continue;
+      }
+      if (rivals.empty()) {
+        t.removed = true;
+        continue;
+      }
+      const DraftTransition original = t;
+      const Origin who = transition_origin_[c.transition];
+      for (std::size_t k = 0; k < rivals.size(); ++k) {
+        DraftTransition variant = original;
+        if (k > 0) {
+          variant.meta.id = unique_transition_id(original.meta.id + "." + std::to_string(k + 1));
+          variant.meta.label = variant.meta.id;
+        }
+        detail::add_arc(variant.test, rivals[k]);
+        for (std::size_t j = 0; j < k; ++j) detail::add_arc(variant.inhibit, rivals[j]);
+        if (k == 0)
+          d_.transitions[c.transition] = std::move(variant);
+        else
+          new_transition(std::move(variant), who);
+      }
+    }
   }
 
   // A joint model's events, once every action is in the net: one transition per event and per
@@ -595,7 +655,7 @@ class Composer {
           choose.meta.timing = Timing::kImmediate;
           choose.meta.weight = chain.branches[k].weight;
           choose.meta.priority = b.priority;
-          new_transition(std::move(choose), who);
+          chain_contest(b, new_transition(std::move(choose), who));
           add_resets(b, start, idle[c], branch);
           from = start;
         }
@@ -607,7 +667,7 @@ class Composer {
               last ? done[c] : new_place(instance + ":" + stage, stage, 0, chain.origin, who);
           DraftTransition t = chain_transition(b, stage, from, to);
           t.meta.rate = rates[j];
-          new_transition(std::move(t), who);
+          chain_contest(b, new_transition(std::move(t), who));
           if (!last) add_resets(b, to, idle[c], stage);
           from = to;
         }
@@ -670,6 +730,18 @@ class Composer {
     DraftTransition stopped = reset("stopped");
     detail::add_arc(stopped.inhibit, b.macro.place);
     new_transition(std::move(stopped), b.who);
+    // A contested chain goes back when no rival runs any more; one that runs alone when one starts.
+    if (b.chain.contest) {
+      Contest ended = *b.chain.contest;
+      ended.alone = !ended.alone;
+      contests_.push_back(
+          {new_transition(reset(ended.alone ? "alone" : "contested"), b.who), ended, b.who.model});
+    }
+  }
+
+  // A stage of a chain with a contest advances only while the contest holds.
+  void chain_contest(const ChainBuild& b, TransitionIndex t) {
+    if (b.chain.contest) contests_.push_back({t, *b.chain.contest, b.who.model});
   }
 
   void expand_message(const Macro& macro, const PlaceLabel& l) {
@@ -932,6 +1004,7 @@ class Composer {
   std::vector<Origin> place_origin_, transition_origin_;
   std::map<std::string, PlaceIndex> shared_;
   std::map<std::string, std::vector<PlaceIndex>> action_places_;  // action model → its places
+  std::vector<PendingContest> contests_;
   std::deque<Macro> tasks_, actions_;
   std::vector<std::string> ancestry_;  // of the task model being added
   std::set<std::string> instance_names_;

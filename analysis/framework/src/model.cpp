@@ -72,6 +72,24 @@ std::vector<PhaseBranch> read_branches(const std::string& file, MapReader& chain
   return out;
 }
 
+// `alone: [ACTION…]` or `contested: [ACTION…]`: the other robots' actions it competes with.
+Contest read_contest(const std::string& file, const std::string& key, const YAML::Node& node,
+                     const std::string& what) {
+  Contest c;
+  c.alone = key == "alone";
+  c.origin = location_of(file, node);
+  if (!node.IsSequence() || node.size() == 0)
+    throw InputError(c.origin, what + ": '" + key +
+                                   "' must be a non-empty list of action models, got " +
+                                   (node.IsSequence() ? "an empty list" : describe_node(node)));
+  for (const auto& item : node) {
+    const std::string name = scalar_string(file, item, "an action of '" + key + "' in " + what);
+    if (std::find(c.rivals.begin(), c.rivals.end(), name) == c.rivals.end())
+      c.rivals.push_back(name);
+  }
+  return c;
+}
+
 void read_phases(const std::string& file, const YAML::Node& node, Model& model) {
   MapReader chains(file, node, "'phases' of model '" + model.name + "'", "phase chain");
   for (const auto& [name, value] : chains.entries()) {
@@ -103,6 +121,12 @@ void read_phases(const std::string& file, const YAML::Node& node, Model& model) 
       if (std::find(c.conditions.begin(), c.conditions.end(), *p) == c.conditions.end())
         c.conditions.push_back(*p);
     }
+    if (chain.has("alone") && chain.has("contested"))
+      throw InputError(c.origin,
+                       "phase chain '" + name + "' has both 'alone' and 'contested'; give one");
+    for (const char* key : {"alone", "contested"})
+      if (const YAML::Node n = chain.get(key); n.IsDefined())
+        c.contest = read_contest(file, key, n, "phase chain '" + name + "'");
     chain.finish();
     model.phases.push_back(std::move(c));
   }
@@ -151,7 +175,11 @@ Model read_one(const std::string& file, const YAML::Node& node) {
   defaults.immediate_unless_rated = model.kind == ModelKind::kTask;
   defaults.allow_empty = true;
   std::map<std::string, YAML::Node> after;
-  if (model.kind == ModelKind::kAction) defaults.after = &after;
+  std::map<std::string, std::pair<std::string, YAML::Node>> contest;
+  if (model.kind == ModelKind::kAction) {
+    defaults.after = &after;
+    defaults.contest = &contest;
+  }
   if (!m.has("places")) {
     // An empty model (e.g. the StandBy action, §6.1.1.3).
     m.allow("transitions");
@@ -171,6 +199,9 @@ Model read_one(const std::string& file, const YAML::Node& node) {
     read_phases(file, phases, model);
   }
   read_after(file, after, model);
+  for (const auto& [id, entry] : contest)
+    model.contest[*model.net.find_transition(id)] =
+        read_contest(file, entry.first, entry.second, "transition '" + id + "'");
   m.finish();
   check_model_rules(model);
   return model;
@@ -481,7 +512,7 @@ const char* tag_of(const std::string& label) {
 // The template's phase chains in one instance: the same chains on the instance's places (the
 // chains' places carry no template tags, so each has exactly one counterpart).
 void copy_phases(const Model& model, Model& instance, const std::string& own,
-                 const std::string& other) {
+                 const std::string& other, const std::vector<std::string>& others) {
   instance.phases.clear();
   instance.after.clear();
   for (const PhaseChain& c : model.phases) {
@@ -501,6 +532,25 @@ void copy_phases(const Model& model, Model& instance, const std::string& own,
     const auto u = instance.net.find_transition(substitute(model.net.transition(t).id, own, other));
     if (u) instance.after[*u] = chain;
   }
+  // A rival named with "!Rx" in a template that is not an extended one is every other robot's.
+  auto rivals_of = [&](Contest c) {
+    std::vector<std::string> named;
+    for (const std::string& r : c.rivals) {
+      if (other.empty() && r.find("!Rx") != std::string::npos)
+        for (const std::string& o : others) named.push_back(substitute(r, own, o));
+      else
+        named.push_back(substitute(r, own, other));
+    }
+    c.rivals = std::move(named);
+    return c;
+  };
+  instance.contest.clear();
+  for (const auto& [t, c] : model.contest) {
+    const auto u = instance.net.find_transition(substitute(model.net.transition(t).id, own, other));
+    if (u) instance.contest[*u] = rivals_of(c);
+  }
+  for (PhaseChain& c : instance.phases)
+    if (c.contest) c.contest = rivals_of(*c.contest);
 }
 
 }  // namespace
@@ -592,12 +642,24 @@ std::vector<Model> instantiate(const Model& model, const std::vector<std::string
         t.meta.label = substitute(t.meta.label, own, other);
       }
       instance.net = d.build(instance.name, model.origin);
-      copy_phases(model, instance, own, other);
+      copy_phases(model, instance, own, other, others);
       out.push_back(std::move(instance));
     }
   }
   return out;
 }
+
+namespace {
+
+std::string contest_text(const std::optional<Contest>& c) {
+  if (!c) return {};
+  std::string out = c->alone ? ", alone: [" : ", contested: [";
+  for (std::size_t i = 0; i < c->rivals.size(); ++i)
+    out += (i ? ", " : "") + yaml_text(c->rivals[i]);
+  return out + "]";
+}
+
+}  // namespace
 
 std::string write_model_file(const std::vector<Model>& models, const std::string& header) {
   std::ostringstream out;
@@ -634,12 +696,16 @@ std::string write_model_file(const std::vector<Model>& models, const std::string
         out << ", while: [";
         for (std::size_t i = 0; i < c.conditions.size(); ++i)
           out << (i ? ", " : "") << yaml_text(m.net.place(c.conditions[i]).id);
-        out << "]}\n";
+        out << "]" << contest_text(c.contest) << "}\n";
       }
     }
     write_net_body(out, m.net, "    ", false, [&](TransitionIndex t) {
-      const auto it = m.after.find(t);
-      return it == m.after.end() ? std::string() : m.phases[it->second].name;
+      std::string extra;
+      if (const auto it = m.after.find(t); it != m.after.end())
+        extra += ", after: " + yaml_text(m.phases[it->second].name);
+      if (const auto it = m.contest.find(t); it != m.contest.end())
+        extra += contest_text(it->second);
+      return extra;
     });
   }
   return out.str();

@@ -7,6 +7,7 @@
 // same instant (docs/model-format.md).
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,21 @@ std::string_view to_string(ModelKind kind);
 // k stages of equal rates are an Erlang-k duration: the way to model actions that take a nearly
 // fixed time; two branches model stays that fall into two groups (caught at once, or after a
 // retry).
+// What a transition or a phase chain of an action model waits for besides its places: the
+// actions of other robots it competes with (docs/model-format.md). `alone`: it runs only while
+// none of `rivals` runs; otherwise only while at least one does (two robots catching the ball at
+// once get in each other's way). Identification writes it for the instances of one template.
+struct Contest {
+  std::vector<std::string> rivals;  // action models (instances: R2CatchBall)
+  bool alone = true;
+  SourceLocation origin;
+};
+
 struct PhaseChain {
   std::string name;
   std::vector<PhaseBranch> branches;   // weight and stage rates, in order
   std::vector<PlaceIndex> conditions;  // predicate places of the model's net
+  std::optional<Contest> contest;      // the stages also wait for it
   SourceLocation origin;
 };
 
@@ -46,6 +58,7 @@ struct Model {
   // read every running-condition or its negation, instead of the condition itself (rule 8).
   bool identified = false;
   std::map<TransitionIndex, std::size_t> after;  // transition of `net` → its chain in `phases`
+  std::map<TransitionIndex, Contest> contest;    // action models: `alone:` / `contested:`
 };
 
 // A model file holds one model (name, kind, places, transitions) or a list under `models:`

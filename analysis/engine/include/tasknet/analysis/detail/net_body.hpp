@@ -19,16 +19,19 @@ struct NetBodyDefaults {
   // Action models: a transition may name the phase chain it follows (`after: CHAIN`); the
   // values are collected here by transition id.
   std::map<std::string, YAML::Node>* after = nullptr;
+  // Action models: `alone: [ACTION…]` / `contested: [ACTION…]` (Contest in model.hpp), by
+  // transition id and key.
+  std::map<std::string, std::pair<std::string, YAML::Node>>* contest = nullptr;
 };
 
 // Reads 'places' and 'transitions' of `top` (marking them known); the caller finishes `top`.
 Net read_net_body(const std::string& file, MapReader& top, const std::string& name,
                   const NetBodyDefaults& defaults);
 
-// Writes 'places' and 'transitions' as read above, each line starting with `indent`; `after`
-// names the phase chain a transition follows (empty: none).
+// Writes 'places' and 'transitions' as read above, each line starting with `indent`; `extra`
+// gives the keys a transition has besides the net format's (", after: w1"; empty: none).
 void write_net_body(std::ostringstream& out, const Net& net, const std::string& indent,
-                    bool priorities, const std::function<std::string(TransitionIndex)>& after = {});
+                    bool priorities, const std::function<std::string(TransitionIndex)>& extra = {});
 
 // `s` as a YAML scalar: plain where YAML reads it back as the same string, else quoted.
 std::string yaml_text(std::string_view s);
