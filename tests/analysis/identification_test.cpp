@@ -585,6 +585,116 @@ TEST(TeamIdentification, TemplateInstancesArePooledUnlessTheTestRejects) {
   }
 }
 
+namespace team {
+
+// Two robots made from one template (RxWork: the robot's Done set), each working once per
+// episode: R1 from the start, R2 from an exponential time later. Each finishes at rate `alone`
+// while the other does not work, at `contested` while it does (two robots in each other's way).
+TeamRecord contest_record(double alone, double contested, int episodes, std::uint64_t seed) {
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = {"R1Done", "R2Done"};
+  std::mt19937_64 rng(seed);
+  std::exponential_distribution<double> unit(1.0);
+  for (int e = 0; e < episodes; ++e) {
+    RecordedEpisode ep;
+    ep.initial = {false, false};
+    std::vector<std::string> actions = {"R1Work", ""};
+    ep.steps = {{0, {}, actions, {true, false}}};
+    double t = 0, start = unit(rng);
+    std::vector<bool> working = {true, false}, done = {false, false};
+    while (!done[0] || !done[1]) {
+      const bool both = working[0] && working[1];
+      std::vector<double> rate(2, 0);
+      for (int r = 0; r < 2; ++r) rate[r] = working[r] ? (both ? contested : alone) : 0;
+      const double total = rate[0] + rate[1];
+      const double next = total > 0 ? t + unit(rng) / total : start;
+      if (!working[1] && !done[1] && start <= next) {
+        t = start;
+        working[1] = true;
+        actions[1] = "R2Work";
+        ep.steps.push_back({t, {}, actions, {false, true}});
+        continue;
+      }
+      t = next;
+      const std::size_t r = std::uniform_real_distribution<double>(0, total)(rng) < rate[0] ? 0 : 1;
+      working[r] = false;
+      done[r] = true;
+      actions[r] = "";
+      ep.steps.push_back({t, {static_cast<std::uint32_t>(r)}, actions, {false, false}});
+    }
+    ep.end = t;
+    record.episodes.push_back(ep);
+  }
+  return record;
+}
+
+TeamScope contest_scope() {
+  TeamScope s;
+  s.robots = {"R1", "R2"};
+  s.predicates = {"R1Done", "R2Done"};
+  s.owner = {0, 1};
+  for (int r = 0; r < 2; ++r) {
+    ActionScope a;
+    a.robot = s.robots[r];
+    a.name = a.robot + "Work";
+    a.model = "RxWork";
+    a.variables = {static_cast<std::uint32_t>(r)};
+    a.desired = {{a.robot + "Done", true}};
+    a.rivals = {s.robots[1 - r] + "Work"};
+    s.actions.push_back(a);
+  }
+  return s;
+}
+
+// The rate of the action's Done event from the state where it is (not) contested.
+const IdentifiedEvent& done_event(const IdentifiedAction& a, bool contested) {
+  for (const IdentifiedEvent& e : a.events)
+    if (a.states[e.from] == std::vector<bool>{false, contested}) return e;
+  throw std::logic_error("no event");
+}
+
+}  // namespace team
+
+// A template whose instances finish at rate 1 alone and 0.25 while the other works too: the test
+// rejects equal rates, each action's states say whether the rival works, and both rates are
+// recovered within four standard errors (rate/√count). With the same rate both ways, the states
+// stay as they were. The written model waits for the rival (`alone:` / `contested:`).
+TEST(TeamIdentification, RatesThatDependOnARivalRunningTheSameTemplateAreSplit) {
+  IdentificationOptions o;
+  o.phases = false;
+  const Identification split =
+      identify_team(team::contest_scope(), team::contest_record(1.0, 0.25, 800, 21), o);
+  ASSERT_EQ(split.contests.size(), 1u);
+  EXPECT_EQ(split.contests[0].model, "RxWork");
+  EXPECT_TRUE(split.contests[0].contested) << split.contests[0].p_value;
+  for (const IdentifiedAction& a : split.actions) {
+    ASSERT_TRUE(a.contested) << a.name;
+    EXPECT_EQ(a.variables.back(), a.name + ".contested");
+    for (const auto& [contested, rate] : {std::pair{false, 1.0}, std::pair{true, 0.25}}) {
+      const IdentifiedEvent& e = team::done_event(a, contested);
+      EXPECT_NEAR(e.rate, rate, 4 * rate / std::sqrt(static_cast<double>(e.count)))
+          << a.name << (contested ? " contested" : " alone") << ", " << e.count << " events";
+    }
+  }
+  const std::vector<Model> models = identified_action_models(split);
+  ASSERT_EQ(models.size(), 2u);
+  std::set<std::pair<bool, std::string>> waits;
+  for (const auto& [t, c] : models[0].contest)
+    for (const std::string& r : c.rivals) waits.insert({c.alone, r});
+  EXPECT_EQ(waits, (std::set<std::pair<bool, std::string>>{{true, "R2Work"}, {false, "R2Work"}}));
+
+  const Identification same =
+      identify_team(team::contest_scope(), team::contest_record(1.0, 1.0, 800, 22), o);
+  ASSERT_EQ(same.contests.size(), 1u);
+  EXPECT_FALSE(same.contests[0].contested) << same.contests[0].p_value;
+  for (const IdentifiedAction& a : same.actions) {
+    EXPECT_FALSE(a.contested);
+    EXPECT_EQ(a.variables, std::vector<std::string>{a.robot + "Done"});
+  }
+  EXPECT_TRUE(identified_action_models(same)[0].contest.empty());
+}
+
 // A kept environment model's change (the ball put back: BoxA → BoxB, as a Reset transition
 // writes it) with the robot's own change at the same update (R1Tired): the robot's change is a
 // zero-time consequence from the state the world made, written as an immediate transition; the

@@ -1,4 +1,4 @@
-// Team identification with real processes over real DDS (domains 142–143): a team whose models
+// Team identification with real processes over real DDS (domains 142–143, 231): a team whose models
 // are known (the GSPN world) is identified from its own traces, and the PASS identified on the
 // ODE field predicts fresh runs at every loss level (a system test, minutes long).
 #include <gtest/gtest.h>
@@ -72,6 +72,59 @@ TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
                            120s);
   ASSERT_EQ(analyse.exit_code, 0) << analyse.err;
   EXPECT_NE(analyse.out.find("pass_success"), std::string::npos);
+}
+
+// Two robots of one template that get in each other's way (tests/data/contest): each finishes
+// at rate 1 alone and 0.25 while the other works too. Identified from 400 GSPN-world episodes,
+// the contest test rejects equal rates and each robot's two rates are recovered within four
+// standard errors; the identified scenario writes the contests and analyses (mean time to both
+// done within 10 % of the 3 s of the written model: about 400 events of each kind).
+TEST(TeamIdentify, RatesThatDependOnAnotherRobotsActionAreRecovered) {
+  const fs::path out = testing::fresh_directory("team_identify_contest");
+  const std::string scenario = kSource + "/tests/data/contest/template.yaml";
+  const auto run = testing::run_process(
+      {TASKNET_BINARY, "launch", scenario, "--world", "gspn", "--episodes", "400", "--seed", "5",
+       "--domain", "231", "--out", (out / "run").string(), "--no-progress", "--no-prediction"},
+      300s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto id =
+      testing::run_process({TASKNET_BINARY, "identify", scenario, "--from", (out / "run").string(),
+                            "--out", (out / "ident").string(), "--no-progress"},
+                           120s);
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  EXPECT_NE(id.out.find("RxWork: rates differ while another robot runs it too"), std::string::npos)
+      << id.out;
+  const json ident = read_json(out / "ident" / "results.json")["identification"];
+  // RxRest, the other template, changes nothing: nothing to compare.
+  ASSERT_EQ(ident["contests"].size(), 2u);
+  for (const json& t : ident["contests"])
+    EXPECT_EQ(t["contested"].get<bool>(), t["model"] == "RxWork") << t.dump();
+  std::size_t checked = 0;
+  for (const json& a : ident["actions"]) {
+    if (a["model"] != "RxWork") continue;
+    const std::string contested = a["name"].get<std::string>() + ".contested";
+    EXPECT_EQ(a["variables"].back(), contested);
+    for (const json& e : a["events"]) {
+      const std::vector<std::string> from = a["stays"][e["state"].get<std::size_t>()]["true"];
+      const bool rival = std::find(from.begin(), from.end(), contested) != from.end();
+      const double n = e["count"], expected = rival ? 0.25 : 1.0;
+      EXPECT_NEAR(e["rate"].get<double>(), expected, 4 * expected / std::sqrt(n)) << e.dump();
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4u);  // two robots, alone and contested
+  std::ifstream models(out / "ident" / "identified-models.yaml");
+  const std::string text((std::istreambuf_iterator<char>(models)), {});
+  EXPECT_NE(text.find("contested: [R2Work]"), std::string::npos) << text;
+  EXPECT_NE(text.find("alone: [R1Work]"), std::string::npos) << text;
+  const auto analyse =
+      testing::run_process({TASKNET_BINARY, "analyse", (out / "ident" / "scenario.yaml").string(),
+                            "--json", (out / "analysis.json").string()},
+                           120s);
+  ASSERT_EQ(analyse.exit_code, 0) << analyse.err;
+  const json r = read_json(out / "analysis.json");
+  EXPECT_NEAR(r["absorption"]["mean_time"].get<double>(), 3.0, 0.3) << analyse.out;
+  fs::remove_all(out);
 }
 
 // The measurement, as a test: the PASS identified on the field from runs at loss 0 and

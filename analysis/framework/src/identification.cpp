@@ -3,6 +3,7 @@
 #include "tasknet/analysis/identification.hpp"
 
 #include <algorithm>
+#include <array>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <iterator>
@@ -187,10 +188,12 @@ std::vector<PredicateEffect> effects_of(const Model& m,
                                         const std::map<std::string, std::uint32_t>& position) {
   const Net net = complement(m);
   std::vector<PredicateEffect> out;
-  for (const Transition& t : net.transitions()) {
+  for (TransitionIndex k = 0; k < net.transition_count(); ++k) {
+    const Transition& t = net.transition(k);
     PredicateEffect e;
     e.transition = t.id;
     e.rate = t.immediate() ? 0 : t.rate;
+    if (const auto c = m.contest.find(k); c != m.contest.end()) e.contested = !c->second.alone;
     auto predicate = [&](const Arc& a) -> std::optional<std::pair<std::uint32_t, bool>> {
       const PlaceLabel& l = net.place(a.place).parsed;
       if (l.kind != PlaceKind::kPredicate) return std::nullopt;
@@ -369,6 +372,10 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
   }
   scope.movers = movers_of(scope);
   add_movers(scope);
+  for (ActionScope& a : scope.actions)
+    if (a.model != a.name)
+      for (const ActionScope& other : scope.actions)
+        if (other.model == a.model && other.robot != a.robot) a.rivals.push_back(other.name);
   return scope;
 }
 
@@ -394,6 +401,11 @@ std::pair<double, double> rate_interval(std::uint64_t count, double exposure, do
 struct Work {
   const ActionScope* scope = nullptr;
   std::size_t robot = 0;
+  // The values its states are made of: the scope's variables and, for a contested action, its
+  // contest slot (in the values after the predicates) last.
+  std::vector<std::uint32_t> variables;
+  std::optional<std::uint32_t> contest_slot;
+  std::vector<const Work*> rivals;
   IdentifiedAction out;
   std::map<std::vector<bool>, std::size_t> state_index;
   std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t>
@@ -403,8 +415,17 @@ struct Work {
   // The state of the scope's predicate values.
   std::size_t state(const std::vector<bool>& values) {
     std::vector<bool> v;
-    v.reserve(scope->variables.size());
-    for (std::uint32_t i : scope->variables) v.push_back(values[i]);
+    v.reserve(variables.size());
+    for (std::uint32_t i : variables) v.push_back(values[i]);
+    return state_of_variables(std::move(v));
+  }
+
+  // The same state with the contest left out (as if no rival ran): joint events do not depend
+  // on it.
+  std::size_t without_contest(std::size_t s) {
+    if (!contest_slot || !out.states[s].back()) return s;
+    std::vector<bool> v = out.states[s];
+    v.back() = false;
     return state_of_variables(std::move(v));
   }
 
@@ -471,7 +492,9 @@ struct Running {
 
 class Estimator {
  public:
-  Estimator(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options)
+  // `contested`: the templates whose actions' states say whether a rival runs too.
+  Estimator(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options,
+            const std::set<std::string>& contested = {})
       : scope_(scope), record_(record), options_(options) {
     position_.resize(record.predicates.size());
     std::map<std::string, std::uint32_t> in_scope;
@@ -498,7 +521,20 @@ class Estimator {
       w.out.running = as.running;
       w.out.desired = as.desired;
       for (std::uint32_t i : as.variables) w.out.variables.push_back(scope.predicates[i]);
+      w.variables = as.variables;
       by_name_[{w.robot, as.name}] = &w;
+    }
+    value_count_ = scope.predicates.size();
+    for (Work& w : work_) {
+      if (!contested.count(w.scope->model) || w.scope->rivals.empty()) continue;
+      for (const std::string& rival : w.scope->rivals)
+        for (const Work& other : work_)
+          if (other.scope->name == rival) w.rivals.push_back(&other);
+      w.contest_slot = static_cast<std::uint32_t>(value_count_++);
+      w.variables.push_back(*w.contest_slot);
+      w.out.variables.push_back(w.out.name + ".contested");
+      w.out.rivals = w.scope->rivals;
+      w.out.contested = true;
     }
     id_.predicates = scope.predicates;
     id_.options = options;
@@ -510,7 +546,9 @@ class Estimator {
       if (e.steps.empty()) continue;
       ++id_.episodes;
       episode(e);
-      ++initial_count[values_];
+      ++initial_count[std::vector<bool>(
+          values_.begin(),
+          values_.begin() + static_cast<std::ptrdiff_t>(scope_.predicates.size()))];
       for (Work& w : work_)
         w.out.coverage.push_back(
             {id_.episodes, w.out.selections, w.out.fired, w.out.events.size()});
@@ -532,7 +570,7 @@ class Estimator {
  private:
   // The episode's first step: initial values (the first state of the episode), then every step.
   void episode(const RecordedEpisode& e) {
-    values_.assign(scope_.predicates.size(), false);
+    values_.assign(value_count_, false);
     for (std::uint32_t i = 0; i < e.initial.size() && i < position_.size(); ++i)
       if (position_[i] >= 0) values_[static_cast<std::size_t>(position_[i])] = e.initial[i];
     const std::vector<bool> first = values_;
@@ -693,7 +731,8 @@ class Estimator {
       if (joint && own && !by_world) {
         // The stay ends in the joint event, not in one of its own (unless the joint event turns
         // out too rare to keep: then it is the robot's own event after all).
-        key.push_back({work_index(w), run.state, w.state(joint_after)});
+        key.push_back(
+            {work_index(w), w.without_contest(run.state), w.without_contest(w.state(joint_after))});
         ++w.out.fired;
         own_shares.push_back(
             {work_index(w), run.state, w.state(after), w.out.stays[run.state].samples.size()});
@@ -810,7 +849,8 @@ class Estimator {
         const bool matches = std::all_of(key.begin(), key.end(), [&](const auto& part) {
           const auto& [action, from, to] = part;
           const std::pair<std::int64_t, std::size_t>& r = running[work_[action].robot];
-          return r.first == static_cast<std::int64_t>(action) && r.second == from;
+          return r.first == static_cast<std::int64_t>(action) &&
+                 work_[action].without_contest(r.second) == from;
         });
         if (matches) e.exposure += seconds;
       }
@@ -861,6 +901,25 @@ class Estimator {
       run.since = step.time;
       if (next) run.state = next->state(values_);
     }
+    update_contests(step.time);
+  }
+
+  // A rival starting or stopping changes the state of a contested action: its stay is cut there
+  // (one that starts at this step just starts in its contested or uncontested state).
+  void update_contests(double t) {
+    for (Work& w : work_)
+      if (w.contest_slot)
+        values_[*w.contest_slot] =
+            std::any_of(w.rivals.begin(), w.rivals.end(),
+                        [&](const Work* rival) { return running_[rival->robot].work == rival; });
+    for (Running& run : running_) {
+      if (!run.work || !run.work->contest_slot) continue;
+      const std::size_t now = run.work->state(values_);
+      if (now == run.state) continue;
+      cut(run, t);
+      run.state = now;
+      run.since = t;
+    }
   }
 
   // Rates, intervals and chains of one action.
@@ -881,7 +940,7 @@ class Estimator {
   // own goal with the ball far ahead), and an action with no way out there would end the chain.
   void keep_unseen(Work& w) {
     if (!(options_.keep_unseen > 0) || scope_.exclusive.empty()) return;
-    const std::vector<std::uint32_t>& vars = w.scope->variables;
+    const std::vector<std::uint32_t>& vars = w.variables;
     std::map<std::uint32_t, std::size_t> slot;
     for (std::size_t i = 0; i < vars.size(); ++i) slot[vars[i]] = i;
     // λ·exposure at which rate λ fires at least once with probability keep_unseen.
@@ -894,7 +953,7 @@ class Estimator {
       const double exposure = seen == w.state_index.end() ? 0 : w.out.exposure[seen->second];
       if (seen != w.state_index.end() && has_data(w.out, seen->second)) continue;
       std::vector<Outcome> outcomes = borrowed(w.out, seen_states, values);
-      if (outcomes.empty()) outcomes = handwritten(*w.scope, values, slot);
+      if (outcomes.empty()) outcomes = handwritten(w, values, slot);
       double rate = 0;
       bool immediate = false;
       for (const Outcome& o : outcomes) {
@@ -949,13 +1008,16 @@ class Estimator {
     return {};
   }
 
-  // The action's hand-written transitions enabled in `values`.
-  static std::vector<Outcome> handwritten(const ActionScope& scope, const std::vector<bool>& values,
+  // The action's hand-written transitions enabled in `values` (in a contested action's state,
+  // those written for its contest or for none).
+  static std::vector<Outcome> handwritten(const Work& w, const std::vector<bool>& values,
                                           const std::map<std::uint32_t, std::size_t>& slot) {
     std::vector<Outcome> out;
-    for (const PredicateEffect& e : scope.handwritten)
+    for (const PredicateEffect& e : w.scope->handwritten) {
+      if (w.contest_slot && e.contested && *e.contested != values.back()) continue;
       if (std::optional<std::vector<bool>> to = apply(e, values, slot))
         out.push_back({std::move(*to), e.rate, e.transition});
+    }
     return out;
   }
 
@@ -1001,7 +1063,8 @@ class Estimator {
   std::vector<Work> work_;
   std::map<std::pair<std::size_t, std::string>, Work*> by_name_;
   std::vector<Running> running_;
-  std::vector<bool> values_;
+  std::vector<bool> values_;  // the scope's predicates, then the contest slots
+  std::size_t value_count_ = 0;
   std::map<RunningKey, double> co_exposure_;  // seconds the team ran each combination
   std::map<JointKey, JointSeen> joint_seen_;
   Identification id_;
@@ -1132,9 +1195,91 @@ void Estimator::pool() {
   }
 }
 
+namespace {
+
+// The templates with more than one instance, each of which has a rival.
+std::set<std::string> contest_candidates(const TeamScope& scope,
+                                         const IdentificationOptions& options) {
+  std::set<std::string> out;
+  if (!(options.contest_level > 0)) return out;
+  for (const ActionScope& a : scope.actions)
+    if (!a.rivals.empty()) out.insert(a.model);
+  return out;
+}
+
+// Per template, the likelihood-ratio test of equal rates alone and contested: for every event
+// of its actions seen from a state, the same change from the state that differs only in the
+// contest, where both were seen for some time. G = 2 Σ [c ln(c/e) − (c − e)], e the state's
+// exposure times the rate of both together, against χ² with one degree of freedom per event.
+std::vector<ContestTest> contest_tests(const Identification& id,
+                                       const std::set<std::string>& candidates, double level) {
+  std::vector<ContestTest> out;
+  for (const std::string& model : candidates) {
+    ContestTest test;
+    test.model = model;
+    for (const IdentifiedAction& a : id.actions) {
+      if (a.model != model || !a.contested) continue;
+      const std::size_t slot = a.variables.size() - 1;
+      std::map<std::vector<bool>, std::size_t> state_of;
+      for (std::size_t s = 0; s < a.states.size(); ++s) state_of[a.states[s]] = s;
+      // (state alone, target alone) → counts and exposures, alone then contested.
+      std::map<std::pair<std::size_t, std::vector<bool>>,
+               std::pair<std::array<double, 2>, std::array<double, 2>>>
+          pairs;
+      for (const IdentifiedEvent& e : a.events) {
+        const bool contested = a.states[e.from][slot];
+        std::vector<bool> from = a.states[e.from], to = a.states[e.to];
+        from[slot] = to[slot] = false;
+        std::vector<bool> other = from;
+        other[slot] = !contested;
+        const auto twin = state_of.find(other);
+        const std::size_t alone =
+            contested ? (twin == state_of.end() ? a.states.size() : twin->second) : e.from;
+        const std::size_t with =
+            contested ? e.from : (twin == state_of.end() ? a.states.size() : twin->second);
+        if (alone == a.states.size() || with == a.states.size()) continue;
+        auto& [counts, exposure] = pairs[{alone, to}];
+        counts[contested] += static_cast<double>(e.count);
+        exposure = {a.exposure[alone], a.exposure[with]};
+      }
+      for (const auto& [key, entry] : pairs) {
+        const auto& [counts, exposure] = entry;
+        if (!(exposure[0] > 0) || !(exposure[1] > 0)) continue;
+        const double rate = (counts[0] + counts[1]) / (exposure[0] + exposure[1]);
+        for (int k = 0; k < 2; ++k) {
+          const double c = counts[k], expected = exposure[k] * rate;
+          test.statistic += 2 * ((c > 0 ? c * std::log(c / expected) : 0) - (c - expected));
+        }
+        ++test.degrees;
+      }
+    }
+    if (test.degrees > 0)
+      test.p_value =
+          1 - boost::math::cdf(boost::math::chi_squared(static_cast<double>(test.degrees)),
+                               std::max(0.0, test.statistic));
+    test.contested = test.degrees > 0 && test.p_value < level;
+    out.push_back(test);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Contests are found in two passes: every template with rivals split by whether one runs, the
+// test per template, then the estimation again with the templates the test kept.
 Identification identify_team(const TeamScope& scope, const TeamRecord& record,
                              const IdentificationOptions& options) {
-  return Estimator(scope, record, options).run();
+  const std::set<std::string> candidates = contest_candidates(scope, options);
+  if (candidates.empty()) return Estimator(scope, record, options).run();
+  Identification split = Estimator(scope, record, options, candidates).run();
+  std::vector<ContestTest> tests = contest_tests(split, candidates, options.contest_level);
+  std::set<std::string> kept;
+  for (const ContestTest& t : tests)
+    if (t.contested) kept.insert(t.model);
+  Identification out =
+      kept == candidates ? std::move(split) : Estimator(scope, record, options, kept).run();
+  out.contests = std::move(tests);
+  return out;
 }
 
 Identification identify(const std::vector<std::string>& predicates,

@@ -73,10 +73,22 @@ IdentifiedAction with_effects(IdentifiedAction action) {
   return action;
 }
 
+// The variables that are predicates (a contested action's last one says whether a rival runs).
+std::size_t predicate_count(const IdentifiedAction& a) {
+  return a.variables.size() - (a.contested ? 1 : 0);
+}
+
+// In a contested action's state, what a transition or chain from it waits for.
+std::string contest_keys(const IdentifiedAction& a, std::size_t state) {
+  if (!a.contested) return {};
+  return std::string(a.states[state].back() ? ", contested: " : ", alone: ") + list(a.rivals);
+}
+
 // One action's model text (Fig. 7.2): places, chains of the regular states, one transition per
 // event.
 void write_action(std::ostringstream& text, const IdentifiedAction& identified) {
   const IdentifiedAction action = with_effects(identified);
+  const std::size_t predicates = predicate_count(action);
   text << "  - name: " << quoted(action.name) << "\n    kind: action\n    identified: true\n";
   std::size_t chains = 0;
   for (const IdentifiedStay& s : action.stays) chains += !s.fit.branches.empty();
@@ -99,9 +111,9 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
     text << (first ? "" : ", ") << quoted(label) << ": 0";
     first = false;
   };
-  for (const std::string& p : action.variables) {
-    place(predicate_label(action, p, true));
-    place(predicate_label(action, p, false));
+  for (std::size_t i = 0; i < predicates; ++i) {
+    place(predicate_label(action, action.variables[i], true));
+    place(predicate_label(action, action.variables[i], false));
   }
   // A desired effect outside the variables still names what the action is for.
   for (const Condition& c : action.desired)
@@ -119,7 +131,7 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
     return;
   auto state_places = [&](std::size_t s) {
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < action.variables.size(); ++i)
+    for (std::size_t i = 0; i < predicates; ++i)
       out.push_back(predicate_label(action, action.variables[i], action.states[s][i]));
     return out;
   };
@@ -139,14 +151,14 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
              << ", rates: " << number_list(fit.branches[b].rates) << "}";
       text << "]";
     }
-    text << ", while: " << list(state_places(s)) << "}\n";
+    text << ", while: " << list(state_places(s)) << contest_keys(action, s) << "}\n";
   }
   text << "    transitions:\n";
   auto arcs = [&](std::size_t from_state, std::size_t to_state) {
     const auto& from = action.states[from_state];
     const auto& to = action.states[to_state];
     std::vector<std::string> in, out, test;
-    for (std::size_t i = 0; i < action.variables.size(); ++i) {
+    for (std::size_t i = 0; i < predicates; ++i) {
       const std::string before = predicate_label(action, action.variables[i], from[i]);
       if (from[i] == to[i]) {
         test.push_back(before);
@@ -157,7 +169,7 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
     }
     std::string text = ", in: " + list(in) + ", out: " + list(out);
     if (!test.empty()) text += ", test: " + list(test);
-    return text;
+    return text + contest_keys(action, from_state);
   };
   for (std::size_t k = 0; k < action.events.size(); ++k) {
     const IdentifiedEvent& ev = action.events[k];
@@ -208,7 +220,7 @@ std::map<std::string, std::pair<bool, bool>> joint_values(const Identification& 
   std::map<std::string, std::pair<bool, bool>> values;
   for (const IdentifiedJointEvent::Part& part : e.parts) {
     const IdentifiedAction& a = id.actions[part.action];
-    for (std::size_t i = 0; i < a.variables.size(); ++i)
+    for (std::size_t i = 0; i < predicate_count(a); ++i)
       values[a.variables[i]] = {a.states[part.from][i], a.states[part.to][i]};
   }
   return values;

@@ -214,6 +214,9 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
   sub->add_flag(
       "--no-phases", [o](std::int64_t) { o->phases = false; },
       "Exponential stays only (the thesis's §7.2), no phase-type chains");
+  sub->add_flag(
+      "--no-contests", [o](std::int64_t) { o->contests = false; },
+      "Rates never depend on whether another robot runs the same template's action");
   auto stages = std::make_shared<int>(0);
   auto* stages_option =
       sub->add_option("--max-stages", *stages,

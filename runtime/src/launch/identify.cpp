@@ -195,6 +195,13 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                        {"degrees", t.degrees},
                        {"p_value", t.p_value},
                        {"pooled", t.pooled}});
+  json contests = json::array();
+  for (const analysis::ContestTest& t : id.contests)
+    contests.push_back({{"model", t.model},
+                        {"statistic", t.statistic},
+                        {"degrees", t.degrees},
+                        {"p_value", t.p_value},
+                        {"contested", t.contested}});
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);
@@ -211,6 +218,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
           {"environmental", id.environmental},
           {"actions", actions},
           {"pooling", pooling},
+          {"contests", contests},
           {"joint", joint_json(id)},
           {"options",
            {{"phases", id.options.phases},
@@ -219,6 +227,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
             {"min_stays", id.options.fit.min_stays},
             {"confidence", id.options.confidence},
             {"pooling_level", id.options.pooling_level},
+            {"contest_level", id.options.contest_level},
             {"keep_unseen", id.options.keep_unseen},
             {"joint", id.options.joint},
             {"joint_min_count", id.options.joint ? id.options.joint_min_count : 0}}}};
@@ -379,6 +388,7 @@ struct Recorded {
 analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, bool team) {
   analysis::IdentificationOptions e;
   e.phases = o.phases;
+  if (!o.contests) e.contest_level = 0;
   e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
   e.joint = o.joint_min_count > 0;
   e.joint_min_count = static_cast<std::uint64_t>(std::max(1, o.joint_min_count));
@@ -533,9 +543,25 @@ void print_identification(const Recorded& r) {
         "what it did in the most similar state seen or, where none of that can happen, what its "
         "hand-written model says\n");
   for (const analysis::PoolingTest& t : id.pooling)
-    std::printf(
-        "  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n",
-        t.model.c_str(), t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
+    if (t.degrees == 0)
+      std::printf("  %s: instances kept apart (no event seen from one state by two of them)\n",
+                  t.model.c_str());
+    else
+      std::printf(
+          "  %s: instances %s (likelihood-ratio G = %.2f, %zu degrees of freedom, p = %.3g)\n",
+          t.model.c_str(), t.pooled ? "pooled" : "kept apart", t.statistic, t.degrees, t.p_value);
+  for (const analysis::ContestTest& t : id.contests)
+    if (t.degrees == 0)
+      std::printf(
+          "  %s: rates as they are (no event seen from one state both alone and while another "
+          "robot runs it)\n",
+          t.model.c_str());
+    else
+      std::printf(
+          "  %s: %s another robot runs it too (likelihood-ratio G = %.2f, %zu degrees of freedom, "
+          "p = %.3g)\n",
+          t.model.c_str(), t.contested ? "rates differ while" : "same rates whether or not",
+          t.statistic, t.degrees, t.p_value);
   print_joint(id);
   const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
   if (!differ.empty()) std::printf("where the hand-written models depart most from the field:\n");

@@ -169,6 +169,26 @@ std::string pooling_and_channel(const json& id) {
         << "</td></tr>";
     h << "</table>";
   }
+  const json contests = id.value("contests", json::array());
+  if (!contests.empty()) {
+    h << "<h3>Contests</h3><p class='note'>An action of a template may go differently while "
+         "another robot runs the same template's action (two robots catching the ball at once). "
+         "Its states then say whether one does, where a likelihood-ratio test of equal Poisson "
+         "rates alone and contested (per event seen both ways, χ² at the "
+      << fmt(100 * object_at(id, "options").value("contest_level", 0.01), 0)
+      << " % level) rejects equal rates.</p><table "
+         "id='contests'><tr><th>template</th><th>G</th><th>degrees of freedom</th><th>p</th>"
+         "<th>decision</th></tr>";
+    for (const json& t : contests)
+      h << "<tr><td>" << esc(t.value("model", "")) << "</td><td>"
+        << fmt(t.value("statistic", 0.0), 2) << "</td><td>" << t.value("degrees", 0) << "</td><td>"
+        << fmt(t.value("p_value", 1.0), 3) << "</td><td>"
+        << (t.value("degrees", 0) == 0    ? "nothing to compare"
+            : t.value("contested", false) ? "rates depend on the contest"
+                                          : "same rates")
+        << "</td></tr>";
+    h << "</table>";
+  }
   const json channel = id.value("channel", json::array());
   if (!channel.empty()) {
     h << "<h3>The channel</h3><p class='note'>Communication actions are not identified: the "

@@ -108,6 +108,9 @@ struct PredicateEffect {
   std::vector<std::pair<std::uint32_t, bool>> needs, sets;
   std::string transition;  // its id in the model
   double rate = 0;         // exponential: its rate; 0 for an immediate one
+  // Written with a contest (Contest in model.hpp): it fires only while a rival runs (true) or
+  // only while none does (false).
+  std::optional<bool> contested;
 };
 
 struct ActionScope {
@@ -118,6 +121,10 @@ struct ActionScope {
       variables;  // predicates (TeamScope::predicates) its states are made of
   std::vector<Condition> running, desired;
   std::vector<PredicateEffect> handwritten;
+  // The same template's actions of the other robots (R2CatchBall and R3CatchBall for
+  // R1CatchBall): while one of them runs too, the action is contested (two robots fighting over
+  // the ball) and its rates may differ.
+  std::vector<std::string> rivals;
 };
 
 struct TeamScope {
@@ -169,6 +176,9 @@ struct IdentificationOptions {
   // joint event was seen at least joint_min_count times.
   bool joint = true;
   std::uint64_t joint_min_count = 2;
+  // A template whose instances' rates differ, by a likelihood-ratio test at this level, while
+  // another instance runs too (a contest) gets states that say whether one does; 0 turns it off.
+  double contest_level = 0.01;
 };
 
 // ---------------------------------------------------------------------------- results
@@ -197,7 +207,11 @@ struct CoveragePoint {
 
 struct IdentifiedAction {
   std::string robot, name, model;
-  std::vector<std::string> variables;       // the predicates its states are made of
+  std::vector<std::string> variables;  // the predicates its states are made of
+  // With a contest (IdentificationOptions::contest_level), the last variable is not a predicate:
+  // it holds while one of `rivals` runs too (named "<action>.contested").
+  std::vector<std::string> rivals;
+  bool contested = false;
   std::vector<Condition> running, desired;  // labels of its places (p.r., p.e.)
   std::vector<std::vector<bool>> states;    // values of the variables
   std::vector<double> exposure;             // simulated seconds in each state while the action ran
@@ -244,10 +258,21 @@ struct PoolingTest {
   bool pooled = false;
 };
 
+// The likelihood-ratio test of one template: do its actions' rates differ while another robot
+// runs the same template's action (a contest)? Per event seen in a state both alone and contested.
+struct ContestTest {
+  std::string model;
+  double statistic = 0;
+  std::size_t degrees = 0;
+  double p_value = 1;
+  bool contested = false;  // its actions' states say whether a rival runs
+};
+
 struct Identification {
   std::vector<std::string> predicates;
   std::vector<IdentifiedAction> actions;
   std::vector<PoolingTest> pooling;
+  std::vector<ContestTest> contests;
   std::vector<IdentifiedJointEvent> joint;
   std::size_t episodes = 0;
   double seconds = 0;  // simulated time observed
