@@ -541,23 +541,35 @@ TEST(TeamIdentification, TwoGroupsOfStaysGetTwoBranches) {
   EXPECT_NEAR(phases_mean(fit.branches[1].rates), 2.0, 4 * 2.0 * se);
 }
 
+namespace team {
+
+// Two robots made from one template, RxWork, each about its own Done; `rivals`: each knows the
+// other's instance (as team_scope finds them), so contests are looked for.
+TeamScope workers(bool rivals) {
+  TeamScope s;
+  s.robots = {"R1", "R2"};
+  s.predicates = {"R1Done", "R2Done"};
+  s.owner = {0, 1};
+  for (int r = 0; r < 2; ++r) {
+    ActionScope a;
+    a.robot = s.robots[r];
+    a.name = a.robot + "Work";
+    a.model = "RxWork";
+    a.variables = {static_cast<std::uint32_t>(r)};
+    a.desired = {{a.robot + "Done", true}};
+    if (rivals) a.rivals = {s.robots[1 - r] + "Work"};
+    s.actions.push_back(a);
+  }
+  return s;
+}
+
+}  // namespace team
+
 // Two instances of one template with the same rate are pooled (the likelihood-ratio test does
 // not reject); with rates 1 and 3 they are kept apart.
 TEST(TeamIdentification, TemplateInstancesArePooledUnlessTheTestRejects) {
   for (const double second : {1.0, 3.0}) {
-    TeamScope s;
-    s.robots = {"R1", "R2"};
-    s.predicates = {"R1Done", "R2Done"};
-    s.owner = {0, 1};
-    for (int r = 0; r < 2; ++r) {
-      ActionScope a;
-      a.robot = s.robots[r];
-      a.name = a.robot + "Work";
-      a.model = "RxWork";
-      a.variables = {static_cast<std::uint32_t>(r)};
-      a.desired = {{a.robot + "Done", true}};
-      s.actions.push_back(a);
-    }
+    const TeamScope s = team::workers(false);
     TeamRecord record;
     record.robots = s.robots;
     record.predicates = s.predicates;
@@ -629,24 +641,6 @@ TeamRecord contest_record(double alone, double contested, int episodes, std::uin
   return record;
 }
 
-TeamScope contest_scope() {
-  TeamScope s;
-  s.robots = {"R1", "R2"};
-  s.predicates = {"R1Done", "R2Done"};
-  s.owner = {0, 1};
-  for (int r = 0; r < 2; ++r) {
-    ActionScope a;
-    a.robot = s.robots[r];
-    a.name = a.robot + "Work";
-    a.model = "RxWork";
-    a.variables = {static_cast<std::uint32_t>(r)};
-    a.desired = {{a.robot + "Done", true}};
-    a.rivals = {s.robots[1 - r] + "Work"};
-    s.actions.push_back(a);
-  }
-  return s;
-}
-
 // The rate of the action's Done event from the state where it is (not) contested.
 const IdentifiedEvent& done_event(const IdentifiedAction& a, bool contested) {
   for (const IdentifiedEvent& e : a.events)
@@ -664,7 +658,7 @@ TEST(TeamIdentification, RatesThatDependOnARivalRunningTheSameTemplateAreSplit) 
   IdentificationOptions o;
   o.phases = false;
   const Identification split =
-      identify_team(team::contest_scope(), team::contest_record(1.0, 0.25, 800, 21), o);
+      identify_team(team::workers(true), team::contest_record(1.0, 0.25, 800, 21), o);
   ASSERT_EQ(split.contests.size(), 1u);
   EXPECT_EQ(split.contests[0].model, "RxWork");
   EXPECT_TRUE(split.contests[0].contested) << split.contests[0].p_value;
@@ -685,7 +679,7 @@ TEST(TeamIdentification, RatesThatDependOnARivalRunningTheSameTemplateAreSplit) 
   EXPECT_EQ(waits, (std::set<std::pair<bool, std::string>>{{true, "R2Work"}, {false, "R2Work"}}));
 
   const Identification same =
-      identify_team(team::contest_scope(), team::contest_record(1.0, 1.0, 800, 22), o);
+      identify_team(team::workers(true), team::contest_record(1.0, 1.0, 800, 22), o);
   ASSERT_EQ(same.contests.size(), 1u);
   EXPECT_FALSE(same.contests[0].contested) << same.contests[0].p_value;
   for (const IdentifiedAction& a : same.actions) {
