@@ -87,6 +87,10 @@ TEST(TeamIdentify, RatesThatDependOnAnotherRobotsActionAreRecovered) {
        "--domain", "231", "--out", (out / "run").string(), "--no-progress", "--no-prediction"},
       300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  // The contested copies the GSPN world fired are the net's: the traces replay.
+  const auto check =
+      testing::run_process({TASKNET_BINARY, "trace", "check", (out / "run").string()}, 60s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   const auto id =
       testing::run_process({TASKNET_BINARY, "identify", scenario, "--from", (out / "run").string(),
                             "--out", (out / "ident").string(), "--no-progress"},
