@@ -236,6 +236,11 @@ TEST(Contests, BadContestsAreRefusedWithTheirLine) {
                          "[p.Away], out: [p.e.There]}\n",
                      "m.yaml:5: error: phase chain 'w1': 'contested' must be a non-empty list of "
                      "action models, got 'R2Go'");
+  expect_model_error(std::string(kGo) +
+                         "transitions:\n  s1: {rate: 3, contested: [Go], test: [p.r.Ready], in: "
+                         "[p.Away], out: [p.e.There]}\n",
+                     "m.yaml:5: error: action model 'Go' names itself as a rival; a contest is "
+                     "with other robots' actions");
   expect_model_error(
       "name: Ball\nkind: environment\nplaces: {p.Ready: 0, p.NOT_Ready: 0}\ntransitions:\n  t1: "
       "{rate: 1, alone: [R2Go], in: [p.Ready], out: [p.NOT_Ready]}\n",

@@ -202,6 +202,15 @@ Model read_one(const std::string& file, const YAML::Node& node) {
   for (const auto& [id, entry] : contest)
     model.contest[*model.net.find_transition(id)] =
         read_contest(file, entry.first, entry.second, "transition '" + id + "'");
+  std::vector<const Contest*> contests;
+  for (const auto& [t, c] : model.contest) contests.push_back(&c);
+  for (const PhaseChain& c : model.phases)
+    if (c.contest) contests.push_back(&*c.contest);
+  for (const Contest* c : contests)
+    if (std::find(c->rivals.begin(), c->rivals.end(), model.name) != c->rivals.end())
+      throw InputError(c->origin, "action model '" + model.name +
+                                      "' names itself as a rival; a contest is with other "
+                                      "robots' actions");
   m.finish();
   check_model_rules(model);
   return model;
@@ -509,8 +518,9 @@ const char* tag_of(const std::string& label) {
   return nullptr;
 }
 
-// The template's phase chains in one instance: the same chains on the instance's places (the
-// chains' places carry no template tags, so each has exactly one counterpart).
+// The template's phase chains and contests in one instance: the same chains on the instance's
+// places (the chains' places carry no template tags, so each has exactly one counterpart), the
+// rivals named for the instance's robots.
 void copy_phases(const Model& model, Model& instance, const std::string& own,
                  const std::string& other, const std::vector<std::string>& others) {
   instance.phases.clear();
