@@ -121,6 +121,23 @@ TEST(TeamIdentify, RatesThatDependOnAnotherRobotsActionAreRecovered) {
   const std::string text((std::istreambuf_iterator<char>(models)), {});
   EXPECT_NE(text.find("contested: [R2Work]"), std::string::npos) << text;
   EXPECT_NE(text.find("alone: [R1Work]"), std::string::npos) << text;
+  // The report shows the test per template.
+  const auto report =
+      testing::run_process({TASKNET_BINARY, "report", (out / "ident").string()}, 60s);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  std::ifstream page(out / "ident" / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), {});
+  // Its rows, in the table of contests: the decision for each template.
+  auto row = [&](const std::string& model) {
+    const std::size_t table = html.find("id='contests'");
+    const std::size_t at = html.find("<tr><td>" + model + "</td>", table);
+    return table == std::string::npos || at == std::string::npos
+               ? std::string()
+               : html.substr(at, html.find("</tr>", at) - at);
+  };
+  EXPECT_NE(row("RxWork").find("<td>rates depend on the contest</td>"), std::string::npos)
+      << row("RxWork");
+  EXPECT_NE(row("RxRest").find("<td>nothing to compare</td>"), std::string::npos) << row("RxRest");
   const auto analyse =
       testing::run_process({TASKNET_BINARY, "analyse", (out / "ident" / "scenario.yaml").string(),
                             "--json", (out / "analysis.json").string()},
