@@ -1,5 +1,6 @@
 // The identification section of the report (results.json written by tasknet identify).
 #include <algorithm>
+#include <functional>
 #include <sstream>
 
 #include "launch/report_parts.hpp"
@@ -147,6 +148,24 @@ std::string stays_table(const json& id) {
   return h.str();
 }
 
+// A table of likelihood-ratio tests, one row per template: G, degrees of freedom, p and what was
+// decided (`decision`), or "nothing to compare" where the test had no degree of freedom;
+// `instances`: with a column naming the template's instances.
+void test_table(std::ostringstream& h, const json& tests, const std::string& table_id,
+                bool instances, const std::function<std::string(const json&)>& decision) {
+  h << "<table id='" << table_id << "'><tr><th>template</th>"
+    << (instances ? "<th>instances</th>" : "")
+    << "<th>G</th><th>degrees of freedom</th><th>p</th><th>decision</th></tr>";
+  for (const json& t : tests) {
+    h << "<tr><td>" << esc(t.value("model", "")) << "</td>";
+    if (instances) h << "<td>" << esc(list_text(t["instances"])) << "</td>";
+    h << "<td>" << fmt(t.value("statistic", 0.0), 2) << "</td><td>" << t.value("degrees", 0)
+      << "</td><td>" << fmt(t.value("p_value", 1.0), 3) << "</td><td>"
+      << (t.value("degrees", 0) == 0 ? "nothing to compare" : decision(t)) << "</td></tr>";
+  }
+  h << "</table>";
+}
+
 std::string pooling_and_channel(const json& id) {
   std::ostringstream h;
   const json pooling = id.value("pooling", json::array());
@@ -156,18 +175,9 @@ std::string pooling_and_channel(const json& id) {
          "likelihood-ratio test of equal Poisson rates (per event seen by more than one of them, "
          "χ² at the "
       << fmt(100 * object_at(id, "options").value("pooling_level", 0.01), 0)
-      << " % level) rejects it.</p><table "
-         "id='pooling'><tr><th>template</th><th>instances</th><th>G</th>"
-         "<th>degrees of freedom</th><th>p</th><th>decision</th></tr>";
-    for (const json& t : pooling)
-      h << "<tr><td>" << esc(t.value("model", "")) << "</td><td>" << esc(list_text(t["instances"]))
-        << "</td><td>" << fmt(t.value("statistic", 0.0), 2) << "</td><td>" << t.value("degrees", 0)
-        << "</td><td>" << fmt(t.value("p_value", 1.0), 3) << "</td><td>"
-        << (t.value("degrees", 0) == 0 ? "nothing to compare"
-            : t.value("pooled", false) ? "pooled"
-                                       : "kept apart")
-        << "</td></tr>";
-    h << "</table>";
+      << " % level) rejects it.</p>";
+    test_table(h, pooling, "pooling", true,
+               [](const json& t) { return t.value("pooled", false) ? "pooled" : "kept apart"; });
   }
   const json contests = id.value("contests", json::array());
   if (!contests.empty()) {
@@ -176,18 +186,10 @@ std::string pooling_and_channel(const json& id) {
          "Its states then say whether one does, where a likelihood-ratio test of equal Poisson "
          "rates alone and contested (per event seen both ways, χ² at the "
       << fmt(100 * object_at(id, "options").value("contest_level", 0.01), 0)
-      << " % level) rejects equal rates.</p><table "
-         "id='contests'><tr><th>template</th><th>G</th><th>degrees of freedom</th><th>p</th>"
-         "<th>decision</th></tr>";
-    for (const json& t : contests)
-      h << "<tr><td>" << esc(t.value("model", "")) << "</td><td>"
-        << fmt(t.value("statistic", 0.0), 2) << "</td><td>" << t.value("degrees", 0) << "</td><td>"
-        << fmt(t.value("p_value", 1.0), 3) << "</td><td>"
-        << (t.value("degrees", 0) == 0    ? "nothing to compare"
-            : t.value("contested", false) ? "rates depend on the contest"
-                                          : "same rates")
-        << "</td></tr>";
-    h << "</table>";
+      << " % level) rejects equal rates.</p>";
+    test_table(h, contests, "contests", false, [](const json& t) {
+      return t.value("contested", false) ? "rates depend on the contest" : "same rates";
+    });
   }
   const json channel = id.value("channel", json::array());
   if (!channel.empty()) {
