@@ -424,14 +424,16 @@ class Explorer {
   }
 
   // About twice a second: how far the exploration is, `next` the first state not yet expanded.
+  // `tangible`: the expanded states that are tangible or deadlocks.
   void report_progress(std::chrono::steady_clock::time_point started,
-                       std::chrono::steady_clock::time_point& last_report, StateIndex next) {
+                       std::chrono::steady_clock::time_point& last_report, StateIndex next,
+                       std::size_t tangible) {
     const auto now = std::chrono::steady_clock::now();
     if (!options_.progress || now - last_report <= std::chrono::milliseconds(500)) return;
     last_report = now;
     options_.progress({graph_.kinds_.size(), graph_.edge_count_, graph_.kinds_.size() - next,
-                       std::chrono::duration<double>(now - started).count(),
-                       graph_.memory_bytes()});
+                       std::chrono::duration<double>(now - started).count(), graph_.memory_bytes(),
+                       tangible});
   }
 
   // State 0: the initial marking (canonical under the symmetry), with empty edge lists.
@@ -480,7 +482,7 @@ class Explorer {
           result.status = ExplorationStatus::kCancelled;
           break;
         }
-        report_progress(started, last_report, s);
+        report_progress(started, last_report, s, graph_.tangible_);
       }
       if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
         result.status = ExplorationStatus::kLimitReached;
@@ -656,7 +658,7 @@ class Explorer {
         result.status = ExplorationStatus::kCancelled;
         break;
       }
-      report_progress(started, last_report, level_begin);
+      report_progress(started, last_report, level_begin, tangible_so_far(workers));
       if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
         result.status = ExplorationStatus::kLimitReached;
         break;
@@ -669,7 +671,7 @@ class Explorer {
       for (StateIndex slice = level_begin; slice < level_end && !cancelled;
            slice += std::min(kSlice, level_end - slice)) {
         expand_level(slice, slice + std::min(kSlice, level_end - slice), threads, workers, chunks);
-        report_progress(started, last_report, slice);
+        report_progress(started, last_report, slice, tangible_so_far(workers));
         cancelled = options_.cancel && options_.cancel->load(std::memory_order_relaxed);
       }
       if (cancelled) {  // a wide level takes long: Ctrl-C is heard after a slice
@@ -699,6 +701,12 @@ class Explorer {
     ::malloc_trim(0);
     finish(result, started);
     return result;
+  }
+
+  static std::size_t tangible_so_far(const std::vector<Worker>& workers) {
+    std::size_t n = 0;
+    for (const Worker& w : workers) n += w.tangible;
+    return n;
   }
 
   // Expands the states [begin, end) and appends the level they lead to (not yet renumbered).

@@ -104,7 +104,8 @@ ExplorationOptions exploration_options(const NetOptions& o, const CommandContext
   e.threads = o.threads;
   e.cancel = &ctx.interrupted;
   e.progress = [&line](const ExplorationProgress& p) {
-    line.update("exploring: " + human_count(static_cast<double>(p.states)) + "markings, " +
+    line.update("exploring: " + human_count(static_cast<double>(p.states)) + "markings (" +
+                human_count(static_cast<double>(p.tangible)) + "tangible expanded), " +
                 human_count(static_cast<double>(p.edges)) + "edges, " +
                 human_count(static_cast<double>(p.states) / std::max(p.seconds, 1e-9)) +
                 "markings/s, " + human_bytes(static_cast<double>(resident_bytes())) +

@@ -36,6 +36,7 @@ struct ExplorationProgress {
   std::uint64_t frontier = 0;  // discovered but not yet expanded
   double seconds = 0;
   std::size_t bytes = 0;
+  std::uint64_t tangible = 0;  // of the expanded states: tangible ones and deadlocks
 };
 
 class Symmetry;
