@@ -89,6 +89,34 @@ RandomNet generate(std::uint64_t seed) {
   return net;
 }
 
+// Two random nets side by side (the second's places renumbered after the first's), and often one
+// transition that couples them: nets whose immediate transitions are partly independent.
+RandomNet generate_pair(std::uint64_t seed) {
+  RandomNet net = generate(seed * 2 + 100001);
+  const RandomNet other = generate(seed * 2 + 100002);
+  const int offset = static_cast<int>(net.initial.size());
+  net.initial.insert(net.initial.end(), other.initial.begin(), other.initial.end());
+  for (RandomTransition t : other.transitions) {
+    for (auto* arcs : {&t.in, &t.out, &t.inhibit, &t.test})
+      for (Arc& a : *arcs) a.place += offset;
+    net.transitions.push_back(t);
+  }
+  std::mt19937_64 rng(seed);
+  if (std::bernoulli_distribution(0.6)(rng)) {
+    RandomTransition link;
+    link.immediate = std::bernoulli_distribution(0.5)(rng);
+    link.rate = 1.5;
+    link.priority = link.immediate ? std::uniform_int_distribution<int>(1, 2)(rng) : 1;
+    link.in.push_back({std::uniform_int_distribution<int>(0, offset - 1)(rng), 1});
+    const int last = static_cast<int>(net.initial.size()) - 1;
+    link.out.push_back({std::uniform_int_distribution<int>(offset, last)(rng), 1});
+    if (std::bernoulli_distribution(0.5)(rng))
+      link.test.push_back({std::uniform_int_distribution<int>(offset, last)(rng), 1});
+    net.transitions.push_back(link);
+  }
+  return net;
+}
+
 std::string to_yaml(const RandomNet& net) {
   std::ostringstream y;
   auto arcs = [&](const char* key, const std::vector<Arc>& list) {
@@ -343,9 +371,12 @@ void expect_close(double tasknet, double dense, const std::string& what) {
   EXPECT_NEAR(tasknet, dense, 1e-9 * std::max(1.0, std::abs(dense))) << what;
 }
 
-// Compares one net; false when the net is not one the dense solver handles.
-bool compare(std::uint64_t seed) {
-  const RandomNet random = generate(seed);
+// Compares one net; false when the net is not one the dense solver handles. `order` says how
+// TaskNet explores the immediate transitions; `reduced` counts the nets where one order visits
+// fewer vanishing markings than all of them.
+bool compare(std::uint64_t seed, Interleavings order = Interleavings::kAll,
+             int* reduced = nullptr) {
+  const RandomNet random = order == Interleavings::kAll ? generate(seed) : generate_pair(seed);
   Dense dense(random);
   try {
     dense.explore();
@@ -359,9 +390,22 @@ bool compare(std::uint64_t seed) {
   std::vector<std::string> measures = {"tokens=E[#p0]", "marked=#p1 >= 1"};
   for (std::size_t t = 0; t < random.transitions.size(); ++t)
     measures.push_back("x" + std::to_string(t) + "=T(t" + std::to_string(t) + ")");
-  const AnalysisResult r = testing::run(net, measures, kTimes);
+  AnalysisRequest request;
+  for (const auto& m : measures) request.measures.push_back(parse_measure_assignment(m, net));
+  request.times = kTimes;
+  request.solver.method = LinearMethod::kDirect;
+  request.solver.tolerance = 1e-14;
+  request.transient.epsilon = 1e-13;
+  request.exploration.interleavings = order;
+  const AnalysisResult r = analyse(net, request);
   EXPECT_TRUE(r.ctmc_error.empty()) << r.ctmc_error;
   if (!r.chain) return true;
+  if (order == Interleavings::kOneOrder) {
+    const ExplorationResult all = explore(net);
+    EXPECT_EQ(r.graph.tangible_count(), all.graph.tangible_count());
+    EXPECT_LE(r.graph.vanishing_count(), all.graph.vanishing_count());
+    if (reduced && r.graph.vanishing_count() < all.graph.vanishing_count()) ++*reduced;
+  }
   EXPECT_EQ(r.chain->size(), dense.size());
   auto check = [&](const Expected& e, auto value_of, const std::string& when) {
     expect_close(value_of(testing::measure(r, "tokens")), e.tokens, "E[#p0] " + when);
@@ -401,6 +445,21 @@ TEST(Differential, TwoHundredRandomGspnsAgreeWithADenseSolverToOneInABillion) {
   // The nets exercise what they are meant to.
   EXPECT_GT(immediates, kNets / 2);
   EXPECT_GT(inhibitors, kNets / 2);
+}
+
+// Pairs of random nets, often coupled by one transition, explored in one order of independent
+// immediate transitions: the same tangible markings and every value as the definition gives it
+// — also the throughputs of immediate transitions — while many nets visit fewer vanishing
+// markings.
+TEST(Differential, OneOrderOfIndependentImmediatesAgreesWithADenseSolverToo) {
+  int compared = 0, reduced = 0;
+  for (std::uint64_t seed = 1; compared < kNets && seed < 100000; ++seed) {
+    if (!compare(seed, Interleavings::kOneOrder, &reduced)) continue;
+    ++compared;
+    if (HasFailure()) break;
+  }
+  EXPECT_EQ(compared, kNets);
+  EXPECT_GE(reduced, 10) << "too few nets where the order matters to the exploration";
 }
 
 }  // namespace

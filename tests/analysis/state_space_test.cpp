@@ -86,6 +86,55 @@ transitions:
   EXPECT_EQ(p.graph.vanishing_count(), 0u);
 }
 
+// t and u are enabled together and touch no common place, but t enables y, which competes with u
+// for c: by the definition u wins c first half of the time, and y gets it in half of the rest, so
+// d is reached with probability 1/4 (firing t first would give 1/2). v then w, in a part of their
+// own, fire in any order with them. Both tangible outcomes return with rate 1, so the share of
+// time in d is 1/4.
+constexpr const char* kConfusedChoice = R"(
+places: {a: 1, b: 0, c: 1, d: 0, e: 0, f: 1, h: 0, g: 0}
+transitions:
+  t: {weight: 1, in: [a], out: [b]}
+  u: {weight: 1, in: [c], out: [e]}
+  y: {weight: 1, in: [b, c], out: [d]}
+  v: {weight: 1, in: [f], out: [h]}
+  w: {weight: 1, in: [h], out: [g]}
+  back_d: {rate: 1, in: [d], out: [a, c]}
+  back_be: {rate: 1, in: [b, e], out: [a, c]}
+  again: {rate: 2, in: [g], out: [f]}
+)";
+
+TEST(StateSpace, OneOrderOfIndependentImmediatesKeepsTheDefinitionsProbabilities) {
+  const Net net = testing::net_from_yaml(kConfusedChoice);
+  const std::vector<std::string> measures = {"in_d=#d > 0", "y=T(y)", "v=T(v)"};
+  auto run = [&](Interleavings order) {
+    AnalysisRequest request;
+    for (const auto& m : measures) request.measures.push_back(parse_measure_assignment(m, net));
+    request.solver.method = LinearMethod::kDirect;
+    request.exploration.interleavings = order;
+    request.times = {0.5};
+    request.transient.epsilon = 1e-13;
+    return analyse(net, request);
+  };
+  const AnalysisResult all = run(Interleavings::kAll);
+  const AnalysisResult one = run(Interleavings::kOneOrder);
+  ASSERT_TRUE(all.steady && one.steady);
+  EXPECT_EQ(one.graph.tangible_count(), all.graph.tangible_count());
+  // From the start, v and w are interleaved with t, u and y in every way by the definition, and
+  // fire after them here: the markings with h and one of [a c], [b c], [a e] are never visited.
+  EXPECT_EQ(one.graph.vanishing_count() + 3, all.graph.vanishing_count());
+  // Direct solves of a handful of states: round-off only.
+  EXPECT_NEAR(testing::measure(one, "in_d").steady[0], 0.25, 1e-12);
+  EXPECT_NEAR(testing::measure(all, "in_d").steady[0], 0.25, 1e-12);
+  for (const char* name : {"in_d", "y", "v"}) {
+    EXPECT_NEAR(testing::measure(one, name).steady[0], testing::measure(all, name).steady[0], 1e-12)
+        << name;
+    EXPECT_NEAR(testing::measure(one, name).transient[0][0],
+                testing::measure(all, name).transient[0][0], 1e-12)
+        << name;
+  }
+}
+
 TEST(StateSpace, ZeroWeightImmediateNeverFires) {
   const Net net = testing::net_from_yaml(R"(
 places: {A: 1, B: 0, C: 0}

@@ -312,6 +312,40 @@ TEST(Analyse, InterchangeableRobotsAreReducedWithTheSameValues) {
   }
 }
 
+// --one-order fires the robots' independent immediate transitions in one order: the three-robot
+// soccer's tangible markings (orbits), measures, bounds and dead transitions are those of the
+// whole chain explored with every interleaving and no symmetry; fewer vanishing markings.
+TEST(Analyse, OneOrderOfIndependentImmediatesGivesTheWholeChainsValues) {
+  const std::string soccer =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  const std::string one_json = temp_path("soccer_one_order.json");
+  const std::string full_json = temp_path("soccer_every_order.json");
+  const auto one = tasknet({"analyse", soccer, "--set", "case=B", "--one-order", "--json", one_json,
+                            "-q", "--no-semiflows"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("markings     21369 (3335 tangible, 18034 vanishing in one order of "
+                         "independent immediates)"),
+            std::string::npos)
+      << one.out;
+  const auto full = tasknet({"analyse", soccer, "--set", "case=B", "--no-symmetry", "--json",
+                             full_json, "-q", "--no-semiflows"});
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const auto o = nlohmann::json::parse(slurp(one_json));
+  const auto f = nlohmann::json::parse(slurp(full_json));
+  EXPECT_EQ(o["states"]["interleavings"], "one order");
+  EXPECT_EQ(f["states"]["interleavings"], "all");
+  EXPECT_EQ(o["states"]["symmetry"]["represented_tangible"].get<double>(),
+            f["states"]["tangible"].get<double>());
+  EXPECT_LT(o["states"]["symmetry"]["represented_markings"].get<double>(),
+            f["states"]["total"].get<double>());
+  for (const char* key : {"bounds", "dead_transitions", "deadlocks"})
+    EXPECT_EQ(o["qualitative"][key], f["qualitative"][key]) << key;
+  ASSERT_EQ(f["measures"].size(), 5u);
+  for (const auto& [name, m] : f["measures"].items())
+    EXPECT_NEAR(o["measures"][name]["steady"].get<double>(), m["steady"].get<double>(), 1e-9)
+        << name;
+}
+
 // SOR at ω = 1.2 loses all the iterate's mass on FMS-PT-00002: no value at all, said as such on
 // the console and as null in the JSON result.
 TEST(Cli, ASolveThatLeftNoValueGivesNone) {

@@ -206,6 +206,7 @@ nlohmann::json qualitative_json(const Net& net, const AnalysisResult& r) {
     if (!q.fires[t]) dead.push_back(net.transition(t).id);
     if (!q.live[t]) not_live.push_back(net.transition(t).id);
   }
+  const nlohmann::json reversible = q.reversible_decided ? nlohmann::json(q.reversible) : nullptr;
   nlohmann::json j = {{"max_bound", q.max_bound},
                       {"safe", q.safe()},
                       {"bounds", bounds},
@@ -215,7 +216,7 @@ nlohmann::json qualitative_json(const Net& net, const AnalysisResult& r) {
                       {"live", q.all_live()},
                       {"dead_transitions", dead},
                       {"non_live_transitions", not_live},
-                      {"reversible", q.reversible},
+                      {"reversible", reversible},
                       {"components", q.components},
                       {"terminal_components", q.terminal_components},
                       {"seconds", r.qualitative_seconds}};
@@ -307,11 +308,13 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
   j["net"] = {
       {"name", net.name()}, {"places", net.place_count()}, {"transitions", net.transition_count()}};
   j["status"] = status_name(r.status);
+  const bool one_order = r.graph.interleavings() == Interleavings::kOneOrder;
   j["states"] = {{"total", r.graph.size()},
                  {"tangible", r.graph.tangible_count()},
                  {"vanishing", r.graph.vanishing_count()},
                  {"deadlocks", r.graph.deadlock_count()},
                  {"edges", r.graph.edge_count()},
+                 {"interleavings", one_order ? "one order" : "all"},
                  {"seconds", r.exploration_seconds},
                  {"bytes", r.graph_bytes}};
   if (const Symmetry* g = r.graph.symmetry()) {

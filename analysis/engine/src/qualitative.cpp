@@ -49,6 +49,8 @@ QualitativeReport qualitative(const StateSpace& g) {
   r.terminal_components =
       static_cast<std::size_t>(std::count(terminal.begin(), terminal.end(), true));
   r.reversible = scc.count == 1;
+  r.reversible_decided = r.reversible || g.interleavings() == Interleavings::kAll ||
+                         g.kind(g.initial()) != StateKind::kVanishing;
   // A transition is live when it fires inside every terminal component. The states of a
   // symmetry-reduced graph are orbits: there a transition's orbit is live when one of its members
   // fires inside every terminal component of orbits.

@@ -55,7 +55,8 @@ void MarkingCodec::decode(const std::uint64_t* packed, Tokens* marking) const {
 // ---------------------------------------------------------------------------------------------
 // FiringPolicy
 
-FiringPolicy::FiringPolicy(const Net& net, FiringRule rule) : net_(&net), rule_(rule) {
+FiringPolicy::FiringPolicy(const Net& net, FiringRule rule, Interleavings interleavings)
+    : net_(&net), rule_(rule), interleavings_(interleavings) {
   compiled_.resize(net.transition_count());
   std::vector<std::int64_t> delta(net.place_count(), 0);
   std::vector<Tokens> need(net.place_count(), 0);
@@ -101,6 +102,121 @@ FiringPolicy::FiringPolicy(const Net& net, FiringRule rule) : net_(&net), rule_(
                      return net.transition(a).priority > net.transition(b).priority;
                    });
   build_watch_lists(net);
+  if (rule_ == FiringRule::kGspn && interleavings_ == Interleavings::kOneOrder)
+    build_dependencies(net);
+}
+
+// For each priority level P of the immediate transitions and each pair of immediate
+// transitions y, z: whether what may follow y and what may follow z until no transition of
+// priority ≥ P is enabled can touch the same places. What may follow y is y and every immediate
+// transition of priority ≥ P whose read places (input, test, inhibitor) something that may follow
+// changes; two such sets touch when one changes a place the other reads or changes.
+void FiringPolicy::build_dependencies(const Net& net) {
+  const std::size_t n = net.transition_count();
+  const std::size_t places = net.place_count();
+  immediate_index_.assign(n, kNotImmediate);
+  for (std::size_t i = 0; i < immediates_by_priority_.size(); ++i)
+    immediate_index_[immediates_by_priority_[i]] = static_cast<std::uint32_t>(i);
+  const std::size_t count = immediates_by_priority_.size();
+  std::vector<std::vector<PlaceIndex>> writes(count), reads(count);
+  std::vector<std::vector<std::uint32_t>> readers(places);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const TransitionIndex t = immediates_by_priority_[i];
+    const Compiled& c = compiled_[t];
+    for (std::uint32_t k = c.first_delta; k < c.end_delta; ++k)
+      writes[i].push_back(delta_place_[k]);
+    const Transition& tr = net.transition(t);
+    for (const auto* arcs : {&tr.inputs, &tr.tests, &tr.inhibitors})
+      for (const Arc& a : *arcs) {
+        reads[i].push_back(a.place);
+        if (readers[a.place].empty() || readers[a.place].back() != i) readers[a.place].push_back(i);
+      }
+  }
+  const std::size_t words = (places + 63) / 64;
+  auto set_bit = [](std::vector<std::uint64_t>& bits, std::size_t k) {
+    bits[k / 64] |= std::uint64_t{1} << (k % 64);
+  };
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const int priority = net.transition(immediates_by_priority_[i]).priority;
+    if (level_priority_.empty() || level_priority_.back() != priority)
+      level_priority_.push_back(priority);
+  }
+  pair_words_ = (count + 63) / 64;
+  // The pairs cost count² · words per level: a net with thousands of immediate transitions is
+  // explored in every order instead.
+  if (static_cast<double>(count) * static_cast<double>(count) * static_cast<double>(words) *
+          static_cast<double>(level_priority_.size()) >
+      4e9)
+    return;
+  interferes_.assign(level_priority_.size() * count * pair_words_, 0);
+  std::vector<std::uint32_t> queue;
+  std::vector<std::uint8_t> seen(count);
+  for (std::size_t level = 0; level < level_priority_.size(); ++level) {
+    const int priority = level_priority_[level];
+    // The places each closure changes and reads, as bit sets.
+    std::vector<std::vector<std::uint64_t>> changed(count, std::vector<std::uint64_t>(words, 0));
+    std::vector<std::vector<std::uint64_t>> touched(count, std::vector<std::uint64_t>(words, 0));
+    for (std::uint32_t y = 0; y < count; ++y) {
+      std::fill(seen.begin(), seen.end(), 0);
+      queue.assign(1, y);
+      seen[y] = 1;
+      for (std::size_t q = 0; q < queue.size(); ++q) {
+        const std::uint32_t x = queue[q];
+        for (PlaceIndex p : writes[x]) {
+          set_bit(changed[y], p);
+          set_bit(touched[y], p);
+          for (std::uint32_t r : readers[p])
+            if (!seen[r] && net.transition(immediates_by_priority_[r]).priority >= priority) {
+              seen[r] = 1;
+              queue.push_back(r);
+            }
+        }
+        for (PlaceIndex p : reads[x]) set_bit(touched[y], p);
+      }
+    }
+    for (std::uint32_t y = 0; y < count; ++y)
+      for (std::uint32_t z = 0; z < count; ++z) {
+        bool meet = false;
+        for (std::size_t w = 0; w < words && !meet; ++w)
+          meet = (changed[y][w] & touched[z][w]) || (changed[z][w] & touched[y][w]);
+        if (meet)
+          interferes_[(level * count + y) * pair_words_ + z / 64] |= std::uint64_t{1} << (z % 64);
+      }
+  }
+}
+
+// The enabled immediate transitions out[start…] (sorted, all of the highest enabled priority P)
+// reduced to the group of the first: until no transition of priority P or higher is enabled only
+// such transitions fire, and enabled transitions are joined when what may follow them until then
+// can touch the same places (build_dependencies). Groups that stay apart neither enable, disable
+// nor change the choices of one another, each makes its choices with its own weights whichever
+// fires first, so firing this group first gives the distribution of what follows that the
+// definition's interleavings give (immediate weights do not depend on the marking).
+void FiringPolicy::keep_one_group(std::vector<TransitionIndex>& out, std::size_t start) const {
+  if (interferes_.empty() || out.size() - start < 2) return;
+  const int priority = net_->transition(out[start]).priority;
+  std::size_t level = 0;
+  while (level_priority_[level] != priority) ++level;
+  const std::size_t count = immediates_by_priority_.size();
+  auto meet = [&](TransitionIndex a, TransitionIndex b) {
+    const std::uint32_t y = immediate_index_[a], z = immediate_index_[b];
+    return (interferes_[(level * count + y) * pair_words_ + z / 64] >> (z % 64)) & 1;
+  };
+  // Grow the first transition's group: anything meeting a member joins (a few dozen at most).
+  const std::size_t end = out.size();
+  std::size_t kept = start + 1;
+  for (bool grown = true; grown;) {
+    grown = false;
+    for (std::size_t i = kept; i < end; ++i)
+      for (std::size_t j = start; j < kept; ++j)
+        if (meet(out[i], out[j])) {
+          std::swap(out[i], out[kept++]);
+          grown = true;
+          break;
+        }
+  }
+  out.resize(kept);
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
 }
 
 void FiringPolicy::build_watch_lists(const Net& net) {
@@ -172,6 +288,7 @@ bool FiringPolicy::enabled(const Tokens* m, std::vector<TransitionIndex>& out) c
                              }),
               out.end());
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
+  if (vanishing) keep_one_group(out, start);
   return vanishing;
 }
 
@@ -190,6 +307,7 @@ bool FiringPolicy::enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>
       if (locally_enabled(u, m)) out.push_back(u);
     }
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(start), out.end());
+    keep_one_group(out, start);
     return true;
   }
   for (TransitionIndex t : timed_)
@@ -370,7 +488,7 @@ class Explorer {
   Explorer(const Net& net, const ExplorationOptions& options) : net_(net), options_(options) {
     graph_.net_ = &net;
     graph_.rule_ = options.rule;
-    graph_.policy_.emplace(net, options.rule);
+    graph_.policy_.emplace(net, options.rule, options.interleavings);
     const std::size_t n = net.place_count();
     std::vector<std::uint8_t> widths(n);
     const Marking m0 = net.initial_marking();

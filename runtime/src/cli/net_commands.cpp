@@ -231,6 +231,7 @@ struct AnalyseOptions {
   std::size_t max_iterations = 200000;
   bool no_semiflows = false;
   bool no_symmetry = false;
+  bool one_order = false;
 };
 
 LinearMethod parse_method(const std::string& s) {
@@ -308,6 +309,14 @@ void print_logic(const Net& net, const StateSpace& g, const QualitativeReport& q
         "liveness     not live: %zu never fire%s, %zu fire but not always again%s%s\n", dead.size(),
         dead.empty() ? "" : (" (" + transitions_text(net, dead, 10) + ")").c_str(), not_live.size(),
         not_live.empty() ? "" : (" (" + transitions_text(net, not_live, 10) + ")").c_str(), scope);
+  }
+  if (!q.reversible_decided) {
+    std::printf(
+        "reversible   not decided: the initial marking is vanishing and the markings explored "
+        "in one order (--one-order) do not all return to it; without --one-order they decide "
+        "it, %.2f s\n",
+        seconds);
+    return;
   }
   std::printf("reversible   %s (%zu strongly connected components%s, %zu terminal), %.2f s\n",
               q.reversible ? "yes" : "no", q.components, g.symmetry() ? " of orbits" : "",
@@ -433,8 +442,10 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
   std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
               net.place_count(), net.transition_count());
   std::printf(
-      "markings     %zu (%zu tangible, %zu vanishing), %llu edges, %.2f s, %.1f B/marking\n",
+      "markings     %zu (%zu tangible, %zu vanishing%s), %llu edges, %.2f s, %.1f B/marking\n",
       g.size(), g.tangible_count(), g.vanishing_count(),
+      g.interleavings() == Interleavings::kOneOrder ? " in one order of independent immediates"
+                                                    : "",
       static_cast<unsigned long long>(g.edge_count()), r.exploration_seconds,
       static_cast<double>(r.graph_bytes) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
   print_symmetry(request, g);
@@ -520,6 +531,7 @@ AnalysisRequest analysis_request(const AnalyseOptions& o, const Loaded& loaded,
   request.transient.epsilon = o.epsilon;
   request.transient.cancel = &ctx.interrupted;
   request.exploration = exploration_options(o.net, ctx, line, FiringRule::kGspn);
+  if (o.one_order) request.exploration.interleavings = Interleavings::kOneOrder;
   auto solver_progress = [&line](const SolverProgress& p) {
     line.update(p.phase + ": iteration " + std::to_string(p.iteration) + ", residual " +
                 fixed(p.residual, 14) + ", " + fixed(p.seconds, 1) + " s, " +
@@ -1018,6 +1030,10 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
     sub->add_flag("--no-symmetry", o->no_symmetry,
                   "Explore every marking: no reduction by the robots that a scenario's template "
                   "makes interchangeable (on by default where exact: docs/symmetry.md)");
+    sub->add_flag("--one-order", o->one_order,
+                  "Fire immediate transitions that cannot affect one another in one order only: "
+                  "the same tangible markings, measures, queries and throughputs, fewer vanishing "
+                  "markings (their count then covers that order; docs/symmetry.md)");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
   }
   {

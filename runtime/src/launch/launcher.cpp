@@ -239,6 +239,9 @@ json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
   for (const analysis::Measure& m : request.measures) keep.add(m);
   request.exploration.symmetry = std::make_shared<const analysis::Symmetry>(
       analysis::Symmetry::find(net.expanded.net, scenario.robots, keep));
+  // A prediction needs the measures, place bounds and deadlocks: all the same when immediate
+  // transitions that cannot affect one another fire in one order only (docs/symmetry.md).
+  request.exploration.interleavings = analysis::Interleavings::kOneOrder;
   const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
   if (cancel != nullptr && cancel->load()) throw PredictionInterrupted();
   json out = {{"states", r.graph.size()},     {"markings", r.graph.represented_markings()},

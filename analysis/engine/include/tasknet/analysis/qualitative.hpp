@@ -25,8 +25,12 @@ struct QualitativeReport {
   std::size_t components = 0;           // strongly connected components of the graph
   std::size_t terminal_components = 0;  // those no edge leaves
   bool reversible = false;              // the initial marking is reachable from every marking
-  std::vector<bool> live;               // per transition: can fire again from every marking
-  std::vector<bool> fires;              // per transition: fires somewhere (quasi-live)
+  // False when the graph was explored in one order of independent immediate transitions, the
+  // initial marking is vanishing and not every explored marking returns to it: the markings of
+  // the other orders might.
+  bool reversible_decided = true;
+  std::vector<bool> live;   // per transition: can fire again from every marking
+  std::vector<bool> fires;  // per transition: fires somewhere (quasi-live)
   bool all_live() const;
   StronglyConnectedComponents graph_components;  // of the reachability graph
 };

@@ -30,6 +30,18 @@ inline constexpr StateIndex kNoState = 0xFFFFFFFFu;
 enum class StateKind : std::uint8_t { kTangible, kVanishing, kDeadlock };
 enum class FiringRule { kGspn, kPlaceTransition };
 
+// How the immediate transitions of a vanishing marking are explored (GSPN rule).
+//  - kAll: every enabled immediate transition of the highest priority P, as the definition says.
+//  - kOneOrder: only one group of them. Until no transition of priority P or higher is enabled,
+//    only such transitions fire; two enabled ones are in one group when what may follow them
+//    until then (transitions of priority ≥ P whose input, test or inhibitor places something
+//    that may follow changes) can touch the same places — one changing a place the other reads
+//    or changes. Groups apart fire without affecting one another, so the tangible markings a
+//    vanishing marking leads to, their probabilities and the expected firings of every immediate
+//    transition do not depend on which group fires first. The vanishing markings of the other
+//    orders are never visited.
+enum class Interleavings { kAll, kOneOrder };
+
 struct ExplorationProgress {
   std::uint64_t states = 0;
   std::uint64_t edges = 0;
@@ -52,6 +64,7 @@ struct ExplorationOptions {
   // Threads of the exploration (0: one per core). The states are numbered the same on any
   // number; a net with a place that is not structurally bounded is explored on one.
   unsigned threads = 0;
+  Interleavings interleavings = Interleavings::kAll;
 };
 
 // Bit layout of packed markings: each place gets a field as wide as the largest count seen.
@@ -88,12 +101,13 @@ class MarkingCodec {
 // The transitions that may fire in a marking under a firing rule, in index order.
 class FiringPolicy {
  public:
-  FiringPolicy(const Net& net, FiringRule rule);
+  FiringPolicy(const Net& net, FiringRule rule, Interleavings interleavings = Interleavings::kAll);
   // Appends the transitions that may fire in m; returns true when m is vanishing (GSPN rule).
   bool enabled(const Tokens* m, std::vector<TransitionIndex>& out) const;
   // The rate (exponential) or weight (immediate) with which t leaves marking m.
   double intensity(TransitionIndex t, const Tokens* m) const;
   FiringRule rule() const { return rule_; }
+  Interleavings interleavings() const { return interleavings_; }
   const Net& net() const { return *net_; }
 
   struct Compiled {
@@ -109,9 +123,19 @@ class FiringPolicy {
   bool locally_enabled(TransitionIndex t, const Tokens* m) const;
   bool enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>& out) const;
   void build_watch_lists(const Net& net);
+  void build_dependencies(const Net& net);
+  void keep_one_group(std::vector<TransitionIndex>& out, std::size_t start) const;
 
   const Net* net_;
   FiringRule rule_;
+  Interleavings interleavings_;
+  // kOneOrder: per priority level (highest first) and pair of immediate transitions (by their
+  // position in immediates_by_priority_), whether they may interfere (a bit matrix per level).
+  static constexpr std::uint32_t kNotImmediate = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> immediate_index_;
+  std::vector<int> level_priority_;
+  std::size_t pair_words_ = 0;
+  std::vector<std::uint64_t> interferes_;
   std::vector<Compiled> compiled_;
   std::vector<PlaceIndex> need_place_;
   std::vector<Tokens> need_tokens_;
@@ -181,6 +205,10 @@ class StateSpace {
   std::uint64_t max_tokens_per_marking() const { return max_per_marking_; }
   const MarkingCodec& codec() const { return codec_; }
   const FiringPolicy& policy() const { return policy_.value(); }
+  // How the immediate transitions of vanishing markings were explored.
+  Interleavings interleavings() const {
+    return policy_ ? policy_->interleavings() : Interleavings::kAll;
+  }
 
   // Symmetry reduction: the group whose orbits the states are (null: every marking is a state),
   // how many markings and tangible markings the states stand for, or why the requested group was
