@@ -338,7 +338,8 @@ TEST(Analyse, OneOrderOfIndependentImmediatesGivesTheWholeChainsValues) {
             f["states"]["tangible"].get<double>());
   EXPECT_LT(o["states"]["symmetry"]["represented_markings"].get<double>(),
             f["states"]["total"].get<double>());
-  for (const char* key : {"bounds", "dead_transitions", "deadlocks"})
+  for (const char* key :
+       {"bounds", "max_bound", "deadlocks", "dead_transitions", "non_live_transitions", "live"})
     EXPECT_EQ(o["qualitative"][key], f["qualitative"][key]) << key;
   ASSERT_EQ(f["measures"].size(), 5u);
   for (const auto& [name, m] : f["measures"].items())
