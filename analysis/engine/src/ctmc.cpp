@@ -15,6 +15,37 @@ namespace {
 
 using SparseVector = std::vector<std::pair<std::uint32_t, double>>;
 
+// Distributions (or expected counts) over tangible states, one per vanishing state, stored in
+// one pool: a vanishing part of a hundred million states holds them in a few bytes per entry.
+class SparseRowsByState {
+ public:
+  explicit SparseRowsByState(std::size_t states) {
+    start_.resize(states, 0);
+    length_.resize(states, 0);
+  }
+  template <typename Visit>
+  void for_each(std::uint32_t v, Visit&& visit) const {
+    for (std::uint64_t k = start_[v]; k < start_[v] + length_[v]; ++k) visit(cols_[k], vals_[k]);
+  }
+  void set(std::uint32_t v, const SparseVector& row) {
+    start_[v] = cols_.size();
+    length_[v] = static_cast<std::uint32_t>(row.size());
+    for (const auto& [c, x] : row) {
+      cols_.push_back(c);
+      vals_.push_back(x);
+    }
+  }
+  void scale(std::uint32_t v, double factor) {
+    for (std::uint64_t k = start_[v]; k < start_[v] + length_[v]; ++k) vals_[k] *= factor;
+  }
+
+ private:
+  detail::MappedArray<std::uint64_t> start_;
+  detail::MappedArray<std::uint32_t> length_;
+  detail::MappedArray<std::uint32_t> cols_;
+  detail::MappedArray<double> vals_;
+};
+
 // Accumulates scaled sparse vectors into a dense scratch row, remembering the touched columns.
 class Accumulator {
  public:
@@ -32,6 +63,9 @@ class Accumulator {
   }
   void add(const SparseVector& v, double scale) {
     for (const auto& [c, x] : v) add(c, x * scale);
+  }
+  void add(const SparseRowsByState& rows, std::uint32_t v, double scale) {
+    rows.for_each(v, [&](std::uint32_t c, double x) { add(c, x * scale); });
   }
   SparseVector take() {
     std::sort(touched_.begin(), touched_.end());
@@ -65,151 +99,150 @@ std::string describe_marking(const StateSpace& g, StateIndex s) {
 }
 
 // The zero-time part of the chain: the vanishing states, their branching probabilities and the
-// strongly connected components among them, solved sink-first.
+// strongly connected components among them, solved sink-first. Probabilities are computed from
+// the markings as they are needed, not stored: the part may hold most of a large graph.
 class VanishingPart {
  public:
-  explicit VanishingPart(const StateSpace& g) : g_(g) {
-    local_.assign(g.size(), kNotVanishing);
+  explicit VanishingPart(const StateSpace& g) : g_(g), m_(g.net().place_count()) {
+    local_.resize(g.size(), kNotVanishing);
     for (StateIndex s = 0; s < g.size(); ++s) {
       if (g.kind(s) == StateKind::kVanishing) {
         local_[s] = static_cast<std::uint32_t>(states_.size());
         states_.push_back(s);
       }
     }
-    edge_start_.push_back(0);
-    std::vector<Tokens> m(g.net().place_count());
-    for (StateIndex s : states_) {
-      g.marking(s, m.data());
-      const auto fired = g.firing_transitions(s);
-      const auto targets = g.successors(s);
-      double total = 0;
-      for (TransitionIndex t : fired) total += g.policy().intensity(t, m.data());
-      for (std::size_t k = 0; k < fired.size(); ++k) {
-        target_.push_back(targets[k]);
-        transition_.push_back(fired[k]);
-        probability_.push_back(g.policy().intensity(fired[k], m.data()) / total);
-      }
-      edge_start_.push_back(target_.size());
-    }
-    // SCCs of the vanishing subgraph, in local numbering.
-    std::vector<std::uint64_t> rows(states_.size() + 1, 0);
-    std::vector<std::uint32_t> cols;
+    if (states_.empty()) return;
+    // Components of the vanishing subgraph, found on the graph's own successor lists.
+    const StronglyConnectedComponents scc = strongly_connected_components(
+        g.row_starts(), g.targets(),
+        [&](std::size_t s) { return g.kind(static_cast<StateIndex>(s)) != StateKind::kVanishing; });
+    count_ = scc.count;
+    component_.resize(states_.size());
+    member_start_.resize(std::size_t{count_} + 1, 0);
     for (std::uint32_t v = 0; v < states_.size(); ++v) {
-      for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e)
-        if (local_[target_[e]] != kNotVanishing) cols.push_back(local_[target_[e]]);
-      rows[v + 1] = cols.size();
+      component_[v] = scc.component[states_[v]];
+      ++member_start_[component_[v] + 1];
     }
-    scc_ = strongly_connected_components(rows, cols);
+    for (std::uint32_t c = 0; c < count_; ++c) member_start_[c + 1] += member_start_[c];
+    members_.resize(states_.size());
+    std::vector<std::uint32_t> cursor(member_start_.begin(), member_start_.end() - 1);
+    for (std::uint32_t v = 0; v < states_.size(); ++v) members_[cursor[component_[v]]++] = v;
   }
 
   bool empty() const { return states_.empty(); }
+  std::size_t size() const { return states_.size(); }
   std::uint32_t local(StateIndex s) const { return local_[s]; }
 
-  // Solves X_v = c_v + Σ_{u vanishing} P(v,u) X_u for every vanishing v; constant(v, e, acc) adds
-  // the contribution of out-edge e of v to c_v. Returns an error message on a timeless trap.
+  // visit(target state, transition, probability) for each firing of vanishing state v.
+  template <typename Visit>
+  void for_each_edge(std::uint32_t v, Visit&& visit) {
+    const StateIndex s = states_[v];
+    g_.marking(s, m_.data());
+    fired_.clear();
+    g_.policy().enabled(m_.data(), fired_);
+    const auto targets = g_.successors(s);
+    double total = 0;
+    for (TransitionIndex t : fired_) total += g_.policy().intensity(t, m_.data());
+    for (std::size_t k = 0; k < fired_.size(); ++k)
+      visit(targets[k], fired_[k], g_.policy().intensity(fired_[k], m_.data()) / total);
+  }
+
+  // Solves X_v = c_v + Σ_{u vanishing} P(v,u) X_u for every vanishing v; constant(target,
+  // transition, probability, acc) adds the contribution of one firing of v to c_v. Returns an
+  // error message on a timeless trap.
   template <class Constant>
-  std::string solve(Constant constant, std::vector<SparseVector>& x) const {
-    const std::size_t n = states_.size();
-    x.assign(n, {});
-    std::vector<std::vector<std::uint32_t>> members(scc_.count);
-    for (std::uint32_t v = 0; v < n; ++v) members[scc_.component[v]].push_back(v);
+  std::string solve(Constant constant, SparseRowsByState& x) {
     Accumulator acc;
-    for (std::uint32_t c = 0; c < scc_.count; ++c) {
-      const auto& comp = members[c];
-      bool exits = false;
-      for (std::uint32_t v : comp)
-        for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1] && !exits; ++e) {
-          const std::uint32_t u = local_[target_[e]];
-          exits = u == kNotVanishing || scc_.component[u] != c;
-        }
-      if (!exits)
+    for (std::uint32_t c = 0; c < count_; ++c) {
+      const std::span<const std::uint32_t> comp(members_.data() + member_start_[c],
+                                                member_start_[c + 1] - member_start_[c]);
+      if (!exits(comp, c))
         return "timeless trap: the vanishing marking " + describe_marking(g_, states_[comp[0]]) +
                " (reached by firing " + path_text(states_[comp[0]]) +
                ") can never reach a tangible marking; the CTMC is undefined";
       if (comp.size() == 1) {
         const std::uint32_t v = comp[0];
         double self = 0;
-        for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
-          constant(v, e, acc);
-          const std::uint32_t u = local_[target_[e]];
+        for_each_edge(v, [&](StateIndex target, TransitionIndex t, double p) {
+          constant(target, t, p, acc);
+          const std::uint32_t u = local_[target];
           if (u == v)
-            self += probability_[e];
+            self += p;
           else if (u != kNotVanishing)
-            acc.add(x[u], probability_[e]);
-        }
-        x[v] = acc.take();
-        if (self > 0)
-          for (auto& [col, value] : x[v]) value /= (1.0 - self);
+            acc.add(x, u, p);
+        });
+        x.set(v, acc.take());
+        if (self > 0) x.scale(v, 1.0 / (1.0 - self));
         continue;
       }
-      // A vanishing loop: (I − P_CC) X_C = c_C + P_C,out X_out, solved directly.
-      const std::size_t k = comp.size();
-      std::unordered_map<std::uint32_t, std::uint32_t> pos;
-      for (std::uint32_t i = 0; i < k; ++i) pos.emplace(comp[i], i);
-      std::vector<SparseVector> rhs(k);
-      std::vector<std::uint32_t> columns;
-      for (std::uint32_t i = 0; i < k; ++i) {
-        const std::uint32_t v = comp[i];
-        for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
-          constant(v, e, acc);
-          const std::uint32_t u = local_[target_[e]];
-          if (u != kNotVanishing && scc_.component[u] != c) acc.add(x[u], probability_[e]);
-        }
-        rhs[i] = acc.take();
-        for (const auto& [col, value] : rhs[i]) columns.push_back(col);
-      }
-      std::sort(columns.begin(), columns.end());
-      columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
-      std::unordered_map<std::uint32_t, std::uint32_t> colpos;
-      for (std::uint32_t j = 0; j < columns.size(); ++j) colpos.emplace(columns[j], j);
-      Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k),
-                                                static_cast<Eigen::Index>(columns.size()));
-      for (std::uint32_t i = 0; i < k; ++i)
-        for (const auto& [col, value] : rhs[i]) b(i, colpos.at(col)) = value;
-      Eigen::MatrixXd solution;
-      if (k <= 2000) {
-        Eigen::MatrixXd a =
-            Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
-        for (std::uint32_t i = 0; i < k; ++i) {
-          const std::uint32_t v = comp[i];
-          for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
-            const std::uint32_t u = local_[target_[e]];
-            if (u != kNotVanishing && scc_.component[u] == c) a(i, pos.at(u)) -= probability_[e];
-          }
-        }
-        solution = a.partialPivLu().solve(b);
-      } else {
-        std::vector<Eigen::Triplet<double>> triplets;
-        for (std::uint32_t i = 0; i < k; ++i) {
-          triplets.emplace_back(i, i, 1.0);
-          const std::uint32_t v = comp[i];
-          for (std::uint64_t e = edge_start_[v]; e < edge_start_[v + 1]; ++e) {
-            const std::uint32_t u = local_[target_[e]];
-            if (u != kNotVanishing && scc_.component[u] == c)
-              triplets.emplace_back(i, pos.at(u), -probability_[e]);
-          }
-        }
-        Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
-        a.setFromTriplets(triplets.begin(), triplets.end());
-        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-        lu.compute(a);
-        solution = lu.solve(b);
-      }
-      for (std::uint32_t i = 0; i < k; ++i) {
-        SparseVector row;
-        for (std::uint32_t j = 0; j < columns.size(); ++j)
-          if (solution(i, j) != 0.0) row.emplace_back(columns[j], solution(i, j));
-        x[comp[i]] = std::move(row);
-      }
+      solve_loop(comp, c, constant, acc, x);
     }
     return {};
   }
 
-  StateIndex target(std::uint64_t e) const { return target_[e]; }
-  TransitionIndex transition(std::uint64_t e) const { return transition_[e]; }
-  double probability(std::uint64_t e) const { return probability_[e]; }
-
  private:
+  // Whether some firing leaves the component.
+  bool exits(std::span<const std::uint32_t> comp, std::uint32_t c) const {
+    for (std::uint32_t v : comp)
+      for (StateIndex target : g_.successors(states_[v])) {
+        const std::uint32_t u = local_[target];
+        if (u == kNotVanishing || component_[u] != c) return true;
+      }
+    return false;
+  }
+
+  // A vanishing loop: (I − P_CC) X_C = c_C + P_C,out X_out, solved directly.
+  template <class Constant>
+  void solve_loop(std::span<const std::uint32_t> comp, std::uint32_t c, Constant& constant,
+                  Accumulator& acc, SparseRowsByState& x) {
+    const std::size_t k = comp.size();
+    std::unordered_map<std::uint32_t, std::uint32_t> pos;
+    for (std::uint32_t i = 0; i < k; ++i) pos.emplace(comp[i], i);
+    std::vector<SparseVector> rhs(k);
+    std::vector<std::uint32_t> columns;
+    std::vector<Eigen::Triplet<double>> inside;  // −P_CC
+    for (std::uint32_t i = 0; i < k; ++i) {
+      for_each_edge(comp[i], [&](StateIndex target, TransitionIndex t, double p) {
+        constant(target, t, p, acc);
+        const std::uint32_t u = local_[target];
+        if (u == kNotVanishing) return;
+        if (component_[u] != c)
+          acc.add(x, u, p);
+        else
+          inside.emplace_back(i, pos.at(u), -p);
+      });
+      rhs[i] = acc.take();
+      for (const auto& [col, value] : rhs[i]) columns.push_back(col);
+    }
+    std::sort(columns.begin(), columns.end());
+    columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+    std::unordered_map<std::uint32_t, std::uint32_t> colpos;
+    for (std::uint32_t j = 0; j < columns.size(); ++j) colpos.emplace(columns[j], j);
+    const auto rows = static_cast<Eigen::Index>(k);
+    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(rows, static_cast<Eigen::Index>(columns.size()));
+    for (std::uint32_t i = 0; i < k; ++i)
+      for (const auto& [col, value] : rhs[i]) b(i, colpos.at(col)) = value;
+    Eigen::MatrixXd solution;
+    if (k <= 2000) {
+      Eigen::MatrixXd a = Eigen::MatrixXd::Identity(rows, rows);
+      for (const auto& e : inside) a(e.row(), e.col()) += e.value();
+      solution = a.partialPivLu().solve(b);
+    } else {
+      for (std::uint32_t i = 0; i < k; ++i) inside.emplace_back(i, i, 1.0);
+      Eigen::SparseMatrix<double> a(rows, rows);
+      a.setFromTriplets(inside.begin(), inside.end());  // duplicates are summed
+      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+      lu.compute(a);
+      solution = lu.solve(b);
+    }
+    for (std::uint32_t i = 0; i < k; ++i) {
+      SparseVector row;
+      for (std::uint32_t j = 0; j < columns.size(); ++j)
+        if (solution(i, j) != 0.0) row.emplace_back(columns[j], solution(i, j));
+      x.set(comp[i], row);
+    }
+  }
+
   std::string path_text(StateIndex s) const {
     std::string out;
     for (TransitionIndex t : g_.path_to(s))
@@ -219,13 +252,14 @@ class VanishingPart {
 
   static constexpr std::uint32_t kNotVanishing = 0xFFFFFFFFu;
   const StateSpace& g_;
-  std::vector<std::uint32_t> local_;
-  std::vector<StateIndex> states_;
-  std::vector<std::uint64_t> edge_start_;
-  std::vector<StateIndex> target_;
-  std::vector<TransitionIndex> transition_;
-  std::vector<double> probability_;
-  StronglyConnectedComponents scc_;
+  std::vector<Tokens> m_;
+  std::vector<TransitionIndex> fired_;
+  detail::MappedArray<std::uint32_t> local_;  // per graph state
+  detail::MappedArray<StateIndex> states_;    // per vanishing state
+  detail::MappedArray<std::uint32_t> component_;
+  std::uint32_t count_ = 0;
+  std::vector<std::uint32_t> member_start_;  // per component, into members_
+  detail::MappedArray<std::uint32_t> members_;
 };
 
 }  // namespace
@@ -331,12 +365,10 @@ void build_without_vanishing(const StateSpace& g, Ctmc& chain) {
 // reaches, with their probabilities. Returns why it could not (empty: it could).
 std::string build_through_vanishing(const StateSpace& g, Ctmc& chain) {
   VanishingPart vanishing(g);
-  std::vector<SparseVector> reach;  // vanishing state → distribution over tangible states
+  SparseRowsByState reach(vanishing.size());  // vanishing state → distribution over tangible ones
   std::string error = vanishing.solve(
-      [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
-        const StateIndex u = vanishing.target(e);
-        if (chain.tangible_index(u) != Ctmc::kNone)
-          acc.add(chain.tangible_index(u), vanishing.probability(e));
+      [&](StateIndex u, TransitionIndex, double p, Accumulator& acc) {
+        if (chain.tangible_index(u) != Ctmc::kNone) acc.add(chain.tangible_index(u), p);
       },
       reach);
   if (!error.empty()) return error;
@@ -355,8 +387,9 @@ std::string build_through_vanishing(const StateSpace& g, Ctmc& chain) {
         if (j != Ctmc::kNone) {
           if (j != i) row.add(j, rate);
         } else {
-          for (const auto& [u, p] : reach[vanishing.local(targets[k])])
+          reach.for_each(vanishing.local(targets[k]), [&](std::uint32_t u, double p) {
             if (u != i) row.add(u, rate * p);
+          });
         }
       });
       for (const auto& [j, q] : row.take()) visit(i, j, q);
@@ -373,7 +406,8 @@ std::string build_through_vanishing(const StateSpace& g, Ctmc& chain) {
   if (g.kind(g.initial()) != StateKind::kVanishing) {
     chain.initial = {{chain.tangible_index(g.initial()), 1.0}};
   } else {
-    for (const auto& [u, p] : reach[vanishing.local(g.initial())]) chain.initial.emplace_back(u, p);
+    reach.for_each(vanishing.local(g.initial()),
+                   [&](std::uint32_t u, double p) { chain.initial.emplace_back(u, p); });
   }
   return {};
 }
@@ -411,11 +445,10 @@ std::vector<std::vector<double>> immediate_firing_rewards(
   if (vanishing.empty()) return rewards;
   std::unordered_map<TransitionIndex, std::uint32_t> column;
   for (std::uint32_t k = 0; k < transitions.size(); ++k) column.emplace(transitions[k], k);
-  std::vector<SparseVector> firings;
+  SparseRowsByState firings(vanishing.size());
   const std::string error = vanishing.solve(
-      [&](std::uint32_t, std::uint64_t e, Accumulator& acc) {
-        if (auto it = column.find(vanishing.transition(e)); it != column.end())
-          acc.add(it->second, vanishing.probability(e));
+      [&](StateIndex, TransitionIndex t, double p, Accumulator& acc) {
+        if (auto it = column.find(t); it != column.end()) acc.add(it->second, p);
       },
       firings);
   if (!error.empty()) return rewards;
@@ -431,8 +464,8 @@ std::vector<std::vector<double>> immediate_firing_rewards(
     for (std::size_t k = 0; k < fired.size(); ++k) {
       if (chain.tangible_index(targets[k]) != Ctmc::kNone) continue;
       const double rate = g.policy().intensity(fired[k], m.data());
-      for (const auto& [col, count] : firings[vanishing.local(targets[k])])
-        rewards[col][i] += rate * count;
+      firings.for_each(vanishing.local(targets[k]),
+                       [&](std::uint32_t col, double count) { rewards[col][i] += rate * count; });
     }
   }
   return rewards;
