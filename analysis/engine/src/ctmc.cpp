@@ -61,9 +61,6 @@ class Accumulator {
     }
     dense_[col] += value;
   }
-  void add(const SparseVector& v, double scale) {
-    for (const auto& [c, x] : v) add(c, x * scale);
-  }
   void add(const SparseRowsByState& rows, std::uint32_t v, double scale) {
     rows.for_each(v, [&](std::uint32_t c, double x) { add(c, x * scale); });
   }
