@@ -327,6 +327,10 @@ TEST(Analyse, OneOrderOfIndependentImmediatesGivesTheWholeChainsValues) {
                          "independent immediates)"),
             std::string::npos)
       << one.out;
+  EXPECT_NE(one.out.find("symmetry     S3 on {R1, R2, R3} (order 6): the states are orbits, "
+                         "standing for 121975 markings of that order (18243 tangible)"),
+            std::string::npos)
+      << one.out;
   const auto full = tasknet({"analyse", soccer, "--set", "case=B", "--no-symmetry", "--json",
                              full_json, "-q", "--no-semiflows"});
   ASSERT_EQ(full.exit_code, 0) << full.err;

@@ -423,11 +423,13 @@ void print_symmetry(const AnalysisRequest& request, const StateSpace& g) {
   const Symmetry* asked = request.exploration.symmetry.get();
   if (!asked) return;
   if (const Symmetry* used = g.symmetry()) {
+    // With one order of independent immediates the vanishing markings counted are that order's.
+    const bool one_order = g.interleavings() == Interleavings::kOneOrder;
     std::printf(
-        "symmetry     %s (order %.0f): the states are orbits, standing for %.0f markings (%.0f "
+        "symmetry     %s (order %.0f): the states are orbits, standing for %.0f markings%s (%.0f "
         "tangible), %.1f× fewer\n",
         used->description().c_str(), used->group_order(), g.represented_markings(),
-        g.represented_tangible(),
+        one_order ? " of that order" : "", g.represented_tangible(),
         g.represented_markings() / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
   } else if (!g.symmetry_refusal().empty()) {
     std::printf("symmetry     not used: %s\n", g.symmetry_refusal().c_str());
