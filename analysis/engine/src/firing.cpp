@@ -11,67 +11,62 @@ void sort_by_priority(const Net& net, std::vector<TransitionIndex>& transitions)
                    });
 }
 
+std::size_t pick_weighted(std::span<const double> intensities, double total, double u) {
+  double pick = u * total;
+  for (std::size_t i = 0; i < intensities.size(); ++i) {
+    if (pick < intensities[i]) return i;
+    pick -= intensities[i];
+  }
+  return intensities.size() - 1;  // rounding left the pick past the end: the last one
+}
+
+namespace {
+double uniform01(std::mt19937_64& rng) {
+  return std::uniform_real_distribution<double>(0, 1)(rng);
+}
+}  // namespace
+
 std::optional<TransitionIndex> choose_immediate(const Net& net,
                                                 std::span<const TransitionIndex> by_priority,
                                                 const Marking& marking, std::mt19937_64& rng) {
-  // First pass: the highest enabled level, its total weight and size. No allocation: this runs
-  // for every firing of a robot's plan.
-  std::size_t first = by_priority.size();
-  std::optional<TransitionIndex> only;
-  std::size_t count = 0;
+  // The enabled transitions of the highest enabled level (a handful: this runs for every firing
+  // of a robot's plan).
+  thread_local std::vector<TransitionIndex> level;
+  thread_local std::vector<double> weights;
+  level.clear();
+  weights.clear();
   double total = 0;
-  for (std::size_t i = 0; i < by_priority.size(); ++i) {
-    const Transition& t = net.transition(by_priority[i]);
-    if (count > 0 && t.priority != net.transition(by_priority[first]).priority) break;
-    if (!net.locally_enabled(by_priority[i], marking)) continue;
-    if (count == 0) first = i;
-    ++count;
-    total += t.weight;
-    only = by_priority[i];
+  for (TransitionIndex t : by_priority) {
+    const Transition& tr = net.transition(t);
+    if (!level.empty() && tr.priority != net.transition(level.front()).priority) break;
+    if (!net.can_fire(t) || !net.locally_enabled(t, marking.data())) continue;
+    level.push_back(t);
+    weights.push_back(tr.weight);
+    total += tr.weight;
   }
-  if (count <= 1) return only;
-  double pick = std::uniform_real_distribution<double>(0, total)(rng);
-  const int level = net.transition(by_priority[first]).priority;
-  for (std::size_t i = first;
-       i < by_priority.size() && net.transition(by_priority[i]).priority == level; ++i) {
-    if (!net.locally_enabled(by_priority[i], marking)) continue;
-    const double w = net.transition(by_priority[i]).weight;
-    if (pick < w) return by_priority[i];
-    pick -= w;
-  }
-  return only;  // rounding left the pick past the end: the last enabled one
+  if (level.empty()) return std::nullopt;
+  if (level.size() == 1) return level.front();
+  return level[pick_weighted(weights, total, uniform01(rng))];
 }
 
 std::optional<RaceOutcome> race(const Net& net, std::span<const TransitionIndex> candidates,
                                 const Marking& marking, std::mt19937_64& rng) {
-  auto rate_of = [&](TransitionIndex t) {
-    const Tokens degree = net.enabling_degree(t, marking);
-    if (degree == 0) return 0.0;
-    const Transition& tr = net.transition(t);
-    return tr.server == Server::kInfinite ? tr.rate * degree : tr.rate;
-  };
+  thread_local std::vector<TransitionIndex> enabled;
+  thread_local std::vector<double> rates;
+  enabled.clear();
+  rates.clear();
   double total = 0;
-  std::optional<TransitionIndex> last;
   for (TransitionIndex t : candidates) {
-    const double r = rate_of(t);
-    if (r <= 0) continue;
+    if (!net.locally_enabled(t, marking.data())) continue;
+    const double r = net.intensity(t, marking.data());
+    enabled.push_back(t);
+    rates.push_back(r);
     total += r;
-    last = t;
   }
-  if (!last) return std::nullopt;
+  if (enabled.empty()) return std::nullopt;
   RaceOutcome out;
   out.delay = std::exponential_distribution<double>(total)(rng);
-  out.transition = *last;
-  double pick = std::uniform_real_distribution<double>(0, total)(rng);
-  for (TransitionIndex t : candidates) {
-    const double r = rate_of(t);
-    if (r <= 0) continue;
-    if (pick < r) {
-      out.transition = t;
-      break;
-    }
-    pick -= r;
-  }
+  out.transition = enabled[pick_weighted(rates, total, uniform01(rng))];
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "tasknet/analysis/text.hpp"
 
@@ -37,31 +38,105 @@ bool Net::has_inhibitor_arcs() const {
                      [](const Transition& t) { return !t.inhibitors.empty(); });
 }
 
-bool Net::locally_enabled(TransitionIndex t, const Marking& m) const {
-  return enabling_degree(t, m) > 0;
+bool Net::locally_enabled(TransitionIndex t, const Tokens* m) const {
+  const Compiled& c = compiled_[t];
+  for (std::uint32_t i = c.first_need; i < c.end_need; ++i)
+    if (m[need_place_[i]] < need_tokens_[i]) return false;
+  for (std::uint32_t i = c.first_inhibit; i < c.end_inhibit; ++i)
+    if (m[inhibit_place_[i]] >= inhibit_tokens_[i]) return false;
+  return true;
 }
 
-Tokens Net::enabling_degree(TransitionIndex t, const Marking& m) const {
+Tokens Net::enabling_degree(TransitionIndex t, const Tokens* m) const {
+  if (!locally_enabled(t, m)) return 0;
   const Transition& tr = transitions_[t];
-  for (const Arc& a : tr.inhibitors)
-    if (m[a.place] >= a.multiplicity) return 0;
-  for (const Arc& a : tr.tests)
-    if (m[a.place] < a.multiplicity) return 0;
+  if (tr.inputs.empty()) return 1;  // a source transition is enabled once
   Tokens degree = std::numeric_limits<Tokens>::max();
   for (const Arc& a : tr.inputs) degree = std::min(degree, m[a.place] / a.multiplicity);
-  if (tr.inputs.empty()) degree = 1;  // a source transition is enabled once
   return degree;
 }
 
-Marking Net::fire(TransitionIndex t, const Marking& m) const {
+double Net::intensity(TransitionIndex t, const Tokens* m) const {
   const Transition& tr = transitions_[t];
+  if (tr.immediate()) return tr.weight;
+  if (tr.server == Server::kSingle || tr.inputs.empty()) return tr.rate;
+  Tokens degree = std::numeric_limits<Tokens>::max();
+  for (const Arc& a : tr.inputs) degree = std::min(degree, m[a.place] / a.multiplicity);
+  return tr.rate * degree;
+}
+
+Marking Net::fire(TransitionIndex t, const Marking& m) const {
   Marking next = m;
-  for (const Arc& a : tr.inputs) {
-    assert(next[a.place] >= a.multiplicity);
-    next[a.place] -= a.multiplicity;
-  }
-  for (const Arc& a : tr.outputs) next[a.place] += a.multiplicity;
+  fire_in_place(t, next.data());
   return next;
+}
+
+void Net::fire_in_place(TransitionIndex t, Tokens* m) const {
+  const Compiled& c = compiled_[t];
+  for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+    assert(static_cast<std::int64_t>(m[delta_place_[i]]) + delta_tokens_[i] >= 0);
+    m[delta_place_[i]] =
+        static_cast<Tokens>(static_cast<std::int64_t>(m[delta_place_[i]]) + delta_tokens_[i]);
+  }
+}
+
+// Inputs and tests of one place merge into one need (the larger multiplicity); inputs and outputs
+// of one place into one change.
+void Net::compile() {
+  compiled_.assign(transitions_.size(), {});
+  need_place_.clear();
+  need_tokens_.clear();
+  inhibit_place_.clear();
+  inhibit_tokens_.clear();
+  delta_place_.clear();
+  delta_tokens_.clear();
+  immediates_by_priority_.clear();
+  std::vector<std::vector<TransitionIndex>> by_place(places_.size());
+  std::map<PlaceIndex, Tokens> need;
+  std::map<PlaceIndex, std::int64_t> delta;
+  for (TransitionIndex t = 0; t < transitions_.size(); ++t) {
+    const Transition& tr = transitions_[t];
+    Compiled& c = compiled_[t];
+    need.clear();
+    delta.clear();
+    for (const Arc& a : tr.inputs) need[a.place] = std::max(need[a.place], a.multiplicity);
+    for (const Arc& a : tr.tests) need[a.place] = std::max(need[a.place], a.multiplicity);
+    c.first_need = static_cast<std::uint32_t>(need_place_.size());
+    for (const auto& [p, n] : need) {
+      need_place_.push_back(p);
+      need_tokens_.push_back(n);
+      by_place[p].push_back(t);
+    }
+    c.end_need = static_cast<std::uint32_t>(need_place_.size());
+    c.first_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
+    for (const Arc& a : tr.inhibitors) {
+      inhibit_place_.push_back(a.place);
+      inhibit_tokens_.push_back(a.multiplicity);
+      if (!need.count(a.place)) by_place[a.place].push_back(t);
+    }
+    c.end_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
+    for (const Arc& a : tr.inputs) delta[a.place] -= a.multiplicity;
+    for (const Arc& a : tr.outputs) delta[a.place] += a.multiplicity;
+    c.first_delta = static_cast<std::uint32_t>(delta_place_.size());
+    for (const auto& [p, d] : delta) {
+      if (d == 0) continue;
+      delta_place_.push_back(p);
+      delta_tokens_.push_back(d);
+    }
+    c.end_delta = static_cast<std::uint32_t>(delta_place_.size());
+    if (tr.immediate() && tr.weight > 0) immediates_by_priority_.push_back(t);
+  }
+  std::stable_sort(immediates_by_priority_.begin(), immediates_by_priority_.end(),
+                   [&](TransitionIndex a, TransitionIndex b) {
+                     return transitions_[a].priority > transitions_[b].priority;
+                   });
+  reader_start_.assign(places_.size() + 1, 0);
+  readers_.clear();
+  for (PlaceIndex p = 0; p < places_.size(); ++p) {
+    reader_start_[p] = static_cast<std::uint32_t>(readers_.size());
+    readers_.insert(readers_.end(), by_place[p].begin(), by_place[p].end());
+  }
+  reader_start_[places_.size()] = static_cast<std::uint32_t>(readers_.size());
 }
 
 NetBuilder::NetBuilder(std::string name, SourceLocation origin) : origin_(std::move(origin)) {
@@ -170,6 +245,7 @@ Net NetBuilder::finish(bool allow_empty) {
               [](const Arc& a, const Arc& b) { return a.place < b.place; });
   }
   if (net_.places_.empty() && !allow_empty) throw InputError(origin_, "the net has no places");
+  net_.compile();
   return std::move(net_);
 }
 

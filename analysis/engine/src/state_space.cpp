@@ -57,50 +57,12 @@ void MarkingCodec::decode(const std::uint64_t* packed, Tokens* marking) const {
 
 FiringPolicy::FiringPolicy(const Net& net, FiringRule rule, Interleavings interleavings)
     : net_(&net), rule_(rule), interleavings_(interleavings) {
-  compiled_.resize(net.transition_count());
-  std::vector<std::int64_t> delta(net.place_count(), 0);
-  std::vector<Tokens> need(net.place_count(), 0);
-  for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
-    const Transition& tr = net.transition(t);
-    Compiled& c = compiled_[t];
-    for (const Arc& a : tr.inputs) need[a.place] = std::max(need[a.place], a.multiplicity);
-    for (const Arc& a : tr.tests) need[a.place] = std::max(need[a.place], a.multiplicity);
-    c.first_need = static_cast<std::uint32_t>(need_place_.size());
-    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-      if (need[p]) {
-        need_place_.push_back(p);
-        need_tokens_.push_back(need[p]);
-        need[p] = 0;
-      }
-    }
-    c.end_need = static_cast<std::uint32_t>(need_place_.size());
-    c.first_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
-    for (const Arc& a : tr.inhibitors) {
-      inhibit_place_.push_back(a.place);
-      inhibit_tokens_.push_back(a.multiplicity);
-    }
-    c.end_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
-    for (const Arc& a : tr.inputs) delta[a.place] -= a.multiplicity;
-    for (const Arc& a : tr.outputs) delta[a.place] += a.multiplicity;
-    c.first_delta = static_cast<std::uint32_t>(delta_place_.size());
-    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-      if (delta[p]) {
-        delta_place_.push_back(p);
-        delta_tokens_.push_back(delta[p]);
-        delta[p] = 0;
-      }
-    }
-    c.end_delta = static_cast<std::uint32_t>(delta_place_.size());
-    if (rule == FiringRule::kGspn && tr.immediate()) {
-      if (tr.weight > 0) immediates_by_priority_.push_back(t);
-    } else {
-      timed_.push_back(t);
-    }
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t)
+    if (rule != FiringRule::kGspn || !net.transition(t).immediate()) timed_.push_back(t);
+  if (rule == FiringRule::kGspn) {
+    const auto immediates = net.immediates_by_priority();
+    immediates_by_priority_.assign(immediates.begin(), immediates.end());
   }
-  std::stable_sort(immediates_by_priority_.begin(), immediates_by_priority_.end(),
-                   [&](TransitionIndex a, TransitionIndex b) {
-                     return net.transition(a).priority > net.transition(b).priority;
-                   });
   build_watch_lists(net);
   if (rule_ == FiringRule::kGspn && interleavings_ == Interleavings::kOneOrder)
     build_dependencies(net);
@@ -122,9 +84,9 @@ void FiringPolicy::build_dependencies(const Net& net) {
   std::vector<std::vector<std::uint32_t>> readers(places);
   for (std::uint32_t i = 0; i < count; ++i) {
     const TransitionIndex t = immediates_by_priority_[i];
-    const Compiled& c = compiled_[t];
+    const Compiled& c = net.compiled(t);
     for (std::uint32_t k = c.first_delta; k < c.end_delta; ++k)
-      writes[i].push_back(delta_place_[k]);
+      writes[i].push_back(net.delta_places()[k]);
     const Transition& tr = net.transition(t);
     for (const auto* arcs : {&tr.inputs, &tr.tests, &tr.inhibitors})
       for (const Arc& a : *arcs) {
@@ -228,15 +190,16 @@ void FiringPolicy::build_watch_lists(const Net& net) {
   for (TransitionIndex t : immediates_by_priority_) gspn_immediate_[t] = 1;
   std::vector<std::vector<TransitionIndex>> by_place(net.place_count());
   auto watch = [&](TransitionIndex t) {
-    const Compiled& c = compiled_[t];
+    const Compiled& c = net.compiled(t);
     if (c.first_need == c.end_need) {
       unwatched_.push_back(t);
       return;
     }
-    PlaceIndex chosen = need_place_[c.first_need];
+    const auto need = net.need_places();
+    PlaceIndex chosen = need[c.first_need];
     for (std::uint32_t i = c.first_need; i < c.end_need; ++i)
-      if (net.place(need_place_[i]).parsed.kind != PlaceKind::kPredicate) {
-        chosen = need_place_[i];
+      if (net.place(need[i]).parsed.kind != PlaceKind::kPredicate) {
+        chosen = need[i];
         break;
       }
     by_place[chosen].push_back(t);
@@ -250,15 +213,6 @@ void FiringPolicy::build_watch_lists(const Net& net) {
     watched_.insert(watched_.end(), by_place[p].begin(), by_place[p].end());
     watch_start_.push_back(static_cast<std::uint32_t>(watched_.size()));
   }
-}
-
-bool FiringPolicy::locally_enabled(TransitionIndex t, const Tokens* m) const {
-  const Compiled& c = compiled_[t];
-  for (std::uint32_t i = c.first_need; i < c.end_need; ++i)
-    if (m[need_place_[i]] < need_tokens_[i]) return false;
-  for (std::uint32_t i = c.first_inhibit; i < c.end_inhibit; ++i)
-    if (m[inhibit_place_[i]] >= inhibit_tokens_[i]) return false;
-  return true;
 }
 
 // The same transitions, in the same order (by index), as enabled_by_scan.
@@ -316,12 +270,7 @@ bool FiringPolicy::enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>
 }
 
 double FiringPolicy::intensity(TransitionIndex t, const Tokens* m) const {
-  const Transition& tr = net_->transition(t);
-  if (tr.immediate()) return tr.weight;
-  if (tr.server == Server::kSingle || tr.inputs.empty()) return tr.rate;
-  Tokens degree = std::numeric_limits<Tokens>::max();
-  for (const Arc& a : tr.inputs) degree = std::min(degree, m[a.place] / a.multiplicity);
-  return tr.rate * degree;
+  return net_->intensity(t, m);
 }
 
 // ---------------------------------------------------------------------------------------------

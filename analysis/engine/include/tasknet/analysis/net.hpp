@@ -74,20 +74,70 @@ class Net {
   bool has_immediate_transitions() const;
   bool has_inhibitor_arcs() const;
 
-  // True when transition t may fire in marking m, ignoring priorities and other transitions.
-  bool locally_enabled(TransitionIndex t, const Marking& m) const;
+  // The firing rule, compiled when the net is built: the one definition of enabling, intensity
+  // and firing that the state space, the statistical engine, the GSPN world and the executor use.
+  //
+  // True when transition t may fire in marking m, ignoring priorities and other transitions:
+  // every input and test place holds its multiplicity, every inhibitor place holds fewer.
+  bool locally_enabled(TransitionIndex t, const Tokens* m) const;
+  bool locally_enabled(TransitionIndex t, const Marking& m) const {
+    return locally_enabled(t, m.data());
+  }
   // Enabling degree (how many times t could fire concurrently); 0 when not enabled.
-  Tokens enabling_degree(TransitionIndex t, const Marking& m) const;
-  // The marking after firing t (which must be enabled).
+  Tokens enabling_degree(TransitionIndex t, const Tokens* m) const;
+  Tokens enabling_degree(TransitionIndex t, const Marking& m) const {
+    return enabling_degree(t, m.data());
+  }
+  // The rate (exponential: λ, or λ·degree for an infinite server) or weight (immediate) with
+  // which an enabled t leaves m.
+  double intensity(TransitionIndex t, const Tokens* m) const;
+  // Whether t can ever fire: an immediate transition of weight 0 never does.
+  bool can_fire(TransitionIndex t) const {
+    return transitions_[t].weight > 0 || !transitions_[t].immediate();
+  }
+  // The immediate transitions that can fire, highest priority first (index order within a level).
+  std::span<const TransitionIndex> immediates_by_priority() const {
+    return immediates_by_priority_;
+  }
+  // The marking after firing t (which must be enabled), or in place.
   Marking fire(TransitionIndex t, const Marking& m) const;
+  void fire_in_place(TransitionIndex t, Tokens* m) const;
+  // The transitions whose enabling or intensity reads place p (input, test or inhibitor arcs).
+  std::span<const TransitionIndex> readers(PlaceIndex p) const {
+    return {readers_.data() + reader_start_[p], readers_.data() + reader_start_[p + 1]};
+  }
+
+  // The compiled form: per transition, ranges into the flat arrays below.
+  struct Compiled {
+    std::uint32_t first_need, end_need;  // into need_places / need_tokens (inputs and tests)
+    std::uint32_t first_inhibit, end_inhibit;
+    std::uint32_t first_delta, end_delta;  // into delta_places / delta_tokens
+  };
+  const Compiled& compiled(TransitionIndex t) const { return compiled_[t]; }
+  std::span<const PlaceIndex> need_places() const { return need_place_; }
+  std::span<const Tokens> need_tokens() const { return need_tokens_; }
+  std::span<const PlaceIndex> delta_places() const { return delta_place_; }
+  std::span<const std::int64_t> delta_tokens() const { return delta_tokens_; }
 
  private:
   friend class NetBuilder;
+  void compile();
+
   std::string name_;
   std::vector<Place> places_;
   std::vector<Transition> transitions_;
   std::unordered_map<std::string, PlaceIndex> place_by_id_;
   std::unordered_map<std::string, TransitionIndex> transition_by_id_;
+  std::vector<Compiled> compiled_;
+  std::vector<PlaceIndex> need_place_;
+  std::vector<Tokens> need_tokens_;
+  std::vector<PlaceIndex> inhibit_place_;
+  std::vector<Tokens> inhibit_tokens_;
+  std::vector<PlaceIndex> delta_place_;
+  std::vector<std::int64_t> delta_tokens_;
+  std::vector<TransitionIndex> immediates_by_priority_;
+  std::vector<std::uint32_t> reader_start_;
+  std::vector<TransitionIndex> readers_;
 };
 
 // Builds a Net; every problem is an InputError naming the source location of the element.

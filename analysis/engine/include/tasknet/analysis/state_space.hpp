@@ -110,17 +110,15 @@ class FiringPolicy {
   Interleavings interleavings() const { return interleavings_; }
   const Net& net() const { return *net_; }
 
-  struct Compiled {
-    std::uint32_t first_need, end_need;  // into need_place / need_tokens
-    std::uint32_t first_inhibit, end_inhibit;
-    std::uint32_t first_delta, end_delta;  // into delta_place / delta_tokens
-  };
-  const Compiled& compiled(TransitionIndex t) const { return compiled_[t]; }
-  std::span<const PlaceIndex> delta_places() const { return delta_place_; }
-  std::span<const std::int64_t> delta_tokens() const { return delta_tokens_; }
+  using Compiled = Net::Compiled;
+  const Compiled& compiled(TransitionIndex t) const { return net_->compiled(t); }
+  std::span<const PlaceIndex> delta_places() const { return net_->delta_places(); }
+  std::span<const std::int64_t> delta_tokens() const { return net_->delta_tokens(); }
 
  private:
-  bool locally_enabled(TransitionIndex t, const Tokens* m) const;
+  bool locally_enabled(TransitionIndex t, const Tokens* m) const {
+    return net_->locally_enabled(t, m);
+  }
   bool enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>& out) const;
   void build_watch_lists(const Net& net);
   void build_dependencies(const Net& net);
@@ -136,13 +134,6 @@ class FiringPolicy {
   std::vector<int> level_priority_;
   std::size_t pair_words_ = 0;
   std::vector<std::uint64_t> interferes_;
-  std::vector<Compiled> compiled_;
-  std::vector<PlaceIndex> need_place_;
-  std::vector<Tokens> need_tokens_;
-  std::vector<PlaceIndex> inhibit_place_;
-  std::vector<Tokens> inhibit_tokens_;
-  std::vector<PlaceIndex> delta_place_;
-  std::vector<std::int64_t> delta_tokens_;
   std::vector<TransitionIndex> immediates_by_priority_;  // highest priority first
   std::vector<TransitionIndex> timed_;
   // Large nets: each transition that may fire is watched by one place it needs (an action or
