@@ -225,6 +225,30 @@ TEST(Templates, AnyNumberOfRobots) {
   }
 }
 
+// Seven robots' soccer tasks read up to 14 predicates of the others: their active sets are found
+// on the tasks' own places, and are the sets that visiting every predicate combination gives.
+TEST(Expansion, ActiveSetsOfTasksThatReadManyPredicatesAreTheEnumeratedOnes) {
+  const Scenario s =
+      load_scenario(std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml",
+                    {"case=B", "robots=7"});
+  int projected = 0;
+  for (const Model& m : s.request.models) {
+    if (m.kind != ModelKind::kTask) continue;
+    const Net c = complement(m);
+    const ActiveSet fast = active_reachability_set(c);
+    const ActiveSet every = active_reachability_set(c, 200000, true);
+    EXPECT_EQ(fast.places, every.places) << m.name;
+    const std::set<std::vector<Tokens>> a(fast.markings.begin(), fast.markings.end());
+    const std::set<std::vector<Tokens>> b(every.markings.begin(), every.markings.end());
+    EXPECT_EQ(a, b) << m.name;
+    EXPECT_EQ(fast.markings.front(), every.markings.front()) << m.name << ": the initial one first";
+    std::size_t predicates = 0;
+    for (const Place& p : c.places()) predicates += p.parsed.kind == PlaceKind::kPredicate;
+    projected += predicates > 24;
+  }
+  EXPECT_GE(projected, 7);  // Move_To_Empty_Spot of every robot at least
+}
+
 TEST(Templates, AllTagsAndExtendedTemplates) {
   const Model any = template_model(R"(
 name: RxAnyone

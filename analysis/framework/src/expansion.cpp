@@ -144,7 +144,114 @@ Net complement(const Model& model) {
   return complement_draft(model, flags).build(model.name, model.origin);
 }
 
-ActiveSet active_reachability_set(const Net& task, std::size_t limit) {
+namespace {
+
+// Combinations of freely switching predicates beyond which the active reachability set is found
+// on the task's own places instead of on every combination (2^12: up to six robots of the soccer
+// keep the exact enumeration, and with it the order of their active markings).
+constexpr std::size_t kMaxEnumeratedPredicates = 12;
+
+// Whether every transition of the task only reads its predicates: tests, an input given back by an
+// output of the same multiplicity, or inhibitors. Alg. 5.1.2 then leaves the predicates to switch
+// on their own, and a transition's predicate arcs only ask for a combination of values.
+bool reads_predicates_only(const Net& task) {
+  for (const Transition& t : task.transitions())
+    for (const Arc& a : t.inputs)
+      if (task.place(a.place).parsed.kind == PlaceKind::kPredicate &&
+          arc(t.outputs, a.place) != a.multiplicity)
+        return false;
+  for (const Transition& t : task.transitions())
+    for (const Arc& a : t.outputs)
+      if (task.place(a.place).parsed.kind == PlaceKind::kPredicate &&
+          arc(t.inputs, a.place) != a.multiplicity)
+        return false;
+  return true;
+}
+
+std::string positive_key(const PlaceLabel& l) {
+  return l.negated ? complement(l).merge_key() : l.merge_key();
+}
+
+// Alg. 5.1.2 for a task that only reads its predicates: every predicate whose two places the task
+// has switches freely (the others stay false), so a non-predicate marking is active exactly when
+// it is reachable by transitions whose predicate arcs ask for a consistent combination. Explores
+// the task's non-predicate places alone: the same active markings, without 2^predicates states.
+
+std::optional<ActiveSet> active_set_by_projection(const Net& task, std::size_t limit) {
+  std::map<std::string, int> sides;  // the predicate's key → 1 positive, 2 negated, 3 both
+  for (const Place& p : task.places())
+    if (p.parsed.kind == PlaceKind::kPredicate)
+      sides[positive_key(p.parsed)] |= p.parsed.negated ? 2 : 1;
+  std::size_t free = 0;
+  for (const auto& [key, s] : sides) free += s == 3 ? 1 : 0;
+  if (free <= kMaxEnumeratedPredicates || !reads_predicates_only(task)) return std::nullopt;
+  NetBuilder b(task.name() + "~active");
+  ActiveSet out;
+  std::vector<std::optional<PlaceIndex>> kept(task.place_count());
+  for (PlaceIndex p = 0; p < task.place_count(); ++p) {
+    if (task.place(p).parsed.kind == PlaceKind::kPredicate) continue;
+    out.places.push_back(p);
+    kept[p] = b.add_place(task.place(p).id, task.place(p).initial, task.place(p).origin);
+  }
+  for (const Transition& t : task.transitions()) {
+    if (t.immediate() && t.weight == 0) continue;  // never fires
+    std::map<std::string, bool> wanted;            // merge key → the value the arcs ask for
+    bool satisfiable = true;
+    auto want = [&](const Place& place, bool holds) {
+      const std::string key = positive_key(place.parsed);
+      const bool value = place.parsed.negated ? !holds : holds;
+      if (sides[key] != 3 && value)
+        satisfiable = false;  // a predicate that never switches is false
+      const auto [it, fresh] = wanted.emplace(key, value);
+      if (!fresh && it->second != value) satisfiable = false;
+    };
+    for (const auto* arcs : {&t.inputs, &t.tests})
+      for (const Arc& a : *arcs) {
+        const Place& place = task.place(a.place);
+        if (place.parsed.kind != PlaceKind::kPredicate) continue;
+        if (a.multiplicity > 1) satisfiable = false;  // a predicate place holds one token at most
+        want(place, true);
+      }
+    for (const Arc& a : t.inhibitors) {
+      const Place& place = task.place(a.place);
+      if (place.parsed.kind == PlaceKind::kPredicate && a.multiplicity == 1) want(place, false);
+    }
+    if (!satisfiable) continue;
+    Transition copy;
+    copy.id = t.id;
+    copy.timing = Timing::kImmediate;
+    const TransitionIndex u = b.add_transition(copy);
+    const auto add = [&](const std::vector<Arc>& arcs, NetBuilder::ArcKind kind) {
+      for (const Arc& a : arcs)
+        if (kept[a.place]) b.add_arc(u, kind, *kept[a.place], a.multiplicity, t.origin);
+    };
+    add(t.inputs, NetBuilder::ArcKind::kInput);
+    add(t.outputs, NetBuilder::ArcKind::kOutput);
+    add(t.tests, NetBuilder::ArcKind::kTest);
+    add(t.inhibitors, NetBuilder::ArcKind::kInhibitor);
+  }
+  const Net projected = std::move(b).build_allow_empty();
+  ExplorationOptions options;
+  options.rule = FiringRule::kPlaceTransition;
+  options.max_states = limit;
+  const ExplorationResult r = explore(projected, options);
+  if (r.status != ExplorationStatus::kComplete)
+    throw InputError(
+        task.place_count() ? task.place(0).origin : SourceLocation{},
+        "task model '" + task.name() + "': its active reachability set (Alg. 5.1.2) is " +
+            (r.status == ExplorationStatus::kUnbounded ? "unbounded"
+                                                       : "larger than " + std::to_string(limit)) +
+            "; the expansion needs bounded tasks (Prop. 5.1.2)");
+  for (StateIndex s = 0; s < r.graph.size(); ++s) out.markings.push_back(r.graph.marking(s));
+  return out;
+}
+
+}  // namespace
+
+ActiveSet active_reachability_set(const Net& task, std::size_t limit, bool enumerate) {
+  if (!enumerate)
+    if (std::optional<ActiveSet> projected = active_set_by_projection(task, limit))
+      return *projected;
   // Alg. 5.1.2: every predicate may switch in any state; all predicates start false.
   NetDraft d = NetDraft::from(task);
   std::map<std::string, PlaceIndex> predicates;

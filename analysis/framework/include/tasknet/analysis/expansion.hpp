@@ -28,7 +28,11 @@ struct ActiveSet {
   std::vector<PlaceIndex> places;  // the non-predicate places of the complemented net
   std::vector<std::vector<Tokens>> markings;
 };
-ActiveSet active_reachability_set(const Net& complemented_task, std::size_t limit = 200000);
+// Alg. 5.1.2. A task with many predicates that it only reads is explored on its own places, each
+// transition kept where its predicate arcs ask for a consistent combination (the same set, found
+// without visiting every combination); `enumerate` visits every combination always.
+ActiveSet active_reachability_set(const Net& complemented_task, std::size_t limit = 200000,
+                                  bool enumerate = false);
 
 enum class Role { kEnvironment, kAction, kTask, kCommAction, kCommNetwork };
 std::string_view to_string(Role role);
