@@ -14,8 +14,10 @@ add_executable(tasknet_analysis_tests
   differential_test.cpp
   queries_test.cpp
   symmetry_test.cpp
+  coverage_test.cpp
+  simulate_test.cpp
 )
-target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_framework tasknet_test_support Eigen3::Eigen GTest::gtest_main)
+target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_framework tasknet_statistical tasknet_test_support Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(tasknet_analysis_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -376,6 +376,20 @@ bool Expression::is_condition() const {
 }
 
 namespace {
+void collect_places(const Node& n, std::set<PlaceIndex>& out) {
+  out.insert(n.places.begin(), n.places.end());
+  if (n.a) collect_places(*n.a, out);
+  if (n.b) collect_places(*n.b, out);
+}
+}  // namespace
+
+std::vector<PlaceIndex> Expression::places() const {
+  std::set<PlaceIndex> out;
+  collect_places(*root_, out);
+  return {out.begin(), out.end()};
+}
+
+namespace {
 
 bool commutes(Node::Op op) {
   switch (op) {

@@ -31,6 +31,8 @@ class Expression {
 
   double evaluate(const Tokens* marking) const;
   bool is_condition() const;
+  // The places the value depends on, ascending (a value is unchanged while they are).
+  std::vector<PlaceIndex> places() const;
   // A text that two expressions share when they are the same up to the order of the operands of
   // + * && || == != and of the places of a count, every place p read as place_map[p] (an empty
   // map: as itself). An expression is unchanged by a permutation of places when its key is.

@@ -1,0 +1,160 @@
+#pragma once
+// What the paths observe: the request's measures and queries turned into slots — one number per
+// path (transient questions) or per batch (the steady state) — and the conditions and expressions
+// they read, evaluated only when a place they depend on changed.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "tasknet/analysis/net.hpp"
+#include "tasknet/analysis/simulate.hpp"
+
+namespace tasknet::analysis::statistical {
+
+// Running sums of one slot (merged in a fixed order: the same answer on any number of threads).
+struct Tally {
+  double n = 0, sum = 0, sum_squares = 0;
+  std::uint64_t undecided = 0;  // unbounded questions: cut before deciding
+  std::uint64_t never = 0;      // mean times: ended without reaching the target
+  void add(double v) {
+    n += 1;
+    sum += v;
+    sum_squares += v * v;
+  }
+  void merge(const Tally& o) {
+    n += o.n;
+    sum += o.sum;
+    sum_squares += o.sum_squares;
+    undecided += o.undecided;
+    never += o.never;
+  }
+  double mean() const { return n > 0 ? sum / n : 0; }
+  double variance() const;  // sample variance (n − 1)
+};
+
+// A distribution's counts by value (transient: paths; steady: per-batch shares, summed).
+using Histogram = std::map<long long, double>;
+
+struct Accumulator {
+  std::vector<Tally> tallies;
+  std::vector<Histogram> histograms;
+  std::uint64_t events = 0;
+  std::uint64_t paths = 0;
+  void merge(const Accumulator& o);
+};
+
+// The conditions and expressions the paths evaluate, with the places each reads.
+class Watched {
+ public:
+  int add(const Expression& e);
+  void finish(const Net& net);
+  std::size_t size() const { return expressions_.size(); }
+
+  // One path's current values: all evaluated on the first refresh, then only those that read a
+  // place in `changed`.
+  struct Values {
+    std::vector<double> value;
+    std::vector<std::uint8_t> dirty;
+    std::vector<std::uint32_t> pending;  // the dirty ones
+    bool fresh = false;
+  };
+  void reset(Values& v) const;
+  void refresh(Values& v, const Tokens* marking, std::span<const PlaceIndex> changed) const;
+
+ private:
+  std::vector<const Expression*> expressions_;
+  std::vector<std::uint32_t> watcher_start_;  // per place (+1): into watchers_
+  std::vector<std::uint32_t> watchers_;
+};
+
+enum class SlotKind { kProportion, kMean };
+
+// Transient questions, answered from independent paths.
+struct PathPlan {
+  std::vector<double> grid;  // sample times, ascending, distinct
+  struct Sample {
+    enum class Kind { kValue, kRate, kImmediateRate, kHistogram } kind;
+    int watched = -1;
+    TransitionIndex transition = 0;
+    int slot = -1;  // or the histogram
+  };
+  std::vector<std::vector<Sample>> at;  // per grid point
+  struct Reach {
+    int hold = -1;  // phi of phi U psi (-1: true)
+    int target = -1;
+    std::optional<double> bound;
+    int slot = -1;
+  };
+  std::vector<Reach> reach;
+  struct MeanTime {
+    int target = -1;
+    int slot = -1;
+  };
+  std::vector<MeanTime> mean_times;
+  struct Cumulative {
+    int watched = -1;  // a state reward; -1: an impulse of `transition`
+    TransitionIndex transition = 0;
+    double bound = 0;
+    int slot = -1;
+  };
+  std::vector<Cumulative> cumulative;
+  std::vector<SlotKind> slots;
+  std::size_t histograms = 0;
+  double end_time = 0;         // the bounded questions' last time
+  bool has_unbounded = false;  // some question runs until it decides
+  bool empty() const { return slots.empty() && histograms == 0; }
+};
+
+// Long-run questions, answered by batch means over independent long paths.
+struct BatchPlan {
+  struct Value {
+    int watched = -1;  // time average of a watched value
+    int slot = -1;
+  };
+  std::vector<Value> values;
+  struct Rate {
+    TransitionIndex transition = 0;
+    bool immediate = false;  // counted firings; exponential: time average of the rate
+    int slot = -1;
+  };
+  std::vector<Rate> rates;
+  struct Share {
+    int watched = -1;  // time share of each value of a count
+    int histogram = -1;
+  };
+  std::vector<Share> shares;
+  std::vector<SlotKind> slots;
+  std::size_t histograms = 0;
+  bool empty() const { return slots.empty() && histograms == 0; }
+};
+
+// Where each answer of the request lives.
+struct Layout {
+  struct MeasureSlots {
+    std::vector<int> transient;  // per time (probability, expectation, throughput)
+    std::vector<int> transient_histogram;
+    int steady = -1, steady_histogram = -1;
+  };
+  std::vector<MeasureSlots> measures;
+  struct QuerySlot {
+    bool batch = false;
+    int slot = -1;
+  };
+  std::vector<QuerySlot> queries;
+  std::vector<std::size_t> time_index;  // request.times[i] → grid index
+};
+
+struct Plan {
+  Watched watched;
+  PathPlan paths;
+  BatchPlan batches;
+  Layout layout;
+};
+
+// Throws InputError for a question the paths cannot answer (a reward the request does not name).
+Plan make_plan(const Net& net, const SimulationRequest& request);
+
+}  // namespace tasknet::analysis::statistical

@@ -1,0 +1,599 @@
+#include "tasknet/analysis/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "plan.hpp"
+#include "runners.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/intervals.hpp"
+#include "tasknet/analysis/text.hpp"
+
+namespace tasknet::analysis {
+
+using namespace statistical;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Paths are drawn and merged in slices of this many (the stopping rule looks after each slice):
+// fixed, so that the paths used never depend on the number of threads.
+constexpr std::uint64_t kSlicePaths = 512;
+constexpr std::uint64_t kMinPathsBeforeStopping = 2 * kSlicePaths;
+constexpr int kMaxRounds = 48;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+// ------------------------------------------------------------------------------ estimates
+
+struct Estimator {
+  double confidence;
+  bool chernoff;  // proportions: the Hoeffding interval of the paths used
+  double z() const { return normal_critical(confidence); }
+
+  Estimate proportion(double k, double n, std::uint64_t undecided) const {
+    Estimate e;
+    e.samples = static_cast<std::uint64_t>(n);
+    e.undecided = undecided;
+    if (n <= 0) return e;
+    e.value = k / n;
+    if (chernoff) {
+      const double eps = std::sqrt(std::log(2 / (1 - confidence)) / (2 * n));
+      e.low = std::max(0.0, e.value - eps);
+      e.high = std::min(1.0, (k + static_cast<double>(undecided)) / n + eps);
+    } else {
+      e.low = wilson_interval(k, n, confidence).low;
+      e.high = wilson_interval(k + static_cast<double>(undecided), n, confidence).high;
+    }
+    return e;
+  }
+
+  Estimate mean(const Tally& t) const {
+    Estimate e;
+    e.samples = static_cast<std::uint64_t>(t.n);
+    e.undecided = t.undecided;
+    if (t.never > 0) {
+      e.value = e.low = e.high = kInfinity;
+      e.infinite = true;
+      e.samples += t.never;
+      return e;
+    }
+    if (t.n <= 0) return e;
+    e.value = t.mean();
+    const double half = z() * std::sqrt(t.variance() / t.n);
+    e.low = e.value - half;
+    e.high = t.undecided > 0 ? kInfinity : e.value + half;  // cut paths: a lower bound
+    return e;
+  }
+
+  Estimate slot(const Tally& t, SlotKind kind) const {
+    return kind == SlotKind::kProportion ? proportion(t.sum, t.n, t.undecided) : mean(t);
+  }
+
+  // Batch means: one value per batch, Student t with batches − 1 degrees of freedom.
+  Estimate batches(const std::vector<double>& values, SlotKind kind) const {
+    Estimate e;
+    Tally t;
+    for (double v : values) t.add(v);
+    e.samples = values.size();
+    e.value = t.mean();
+    const double half =
+        student_t_quantile(1 - (1 - confidence) / 2, t.n - 1) * std::sqrt(t.variance() / t.n);
+    e.low = e.value - half;
+    e.high = e.value + half;
+    if (kind == SlotKind::kProportion) {
+      e.low = std::max(0.0, e.low);
+      e.high = std::min(1.0, e.high);
+    }
+    return e;
+  }
+};
+
+// Narrow enough: probabilities ± width, other values ± width·max(1, |value|); an infinite mean
+// time needs no more paths; undecided paths are not the paths' fault (the horizon's).
+bool narrow_enough(const Estimate& e, SlotKind kind, double width) {
+  if (e.infinite) return true;
+  // With undecided paths the interval's upper end is the horizon's: judge the decided side.
+  const double half = e.undecided > 0 ? e.value - e.low : e.half_width();
+  const double target =
+      kind == SlotKind::kProportion ? width : width * std::max(1.0, std::fabs(e.value));
+  return half <= target;
+}
+
+// The largest half-width over all slots of the paths so far, and whether all are narrow enough.
+struct WidthCheck {
+  double worst = 0;
+  bool narrow = true;
+};
+WidthCheck check_paths(const Accumulator& acc, const PathPlan& plan, const Estimator& est,
+                       double width) {
+  WidthCheck w;
+  for (std::size_t i = 0; i < plan.slots.size(); ++i) {
+    const Estimate e = est.slot(acc.tallies[i], plan.slots[i]);
+    if (!e.infinite) w.worst = std::max(w.worst, e.half_width());
+    w.narrow = w.narrow && narrow_enough(e, plan.slots[i], width);
+  }
+  for (const Histogram& h : acc.histograms)
+    for (const auto& [k, count] : h) {
+      const Estimate e = est.proportion(count, static_cast<double>(acc.paths), 0);
+      w.worst = std::max(w.worst, e.half_width());
+      w.narrow = w.narrow && narrow_enough(e, SlotKind::kProportion, width);
+    }
+  return w;
+}
+
+// ------------------------------------------------------------------------------ paths
+
+class PathPhase {
+ public:
+  PathPhase(const Net& net, const Plan& plan, const SimulationOptions& o, unsigned threads,
+            Clock::time_point started)
+      : net_(net), plan_(plan), o_(o), threads_(threads), started_(started) {}
+
+  struct Outcome {
+    Accumulator total;
+    bool narrow = true;
+    bool cancelled = false;
+    std::string error;
+    bool needs_horizon = false;
+    std::string method;
+  };
+
+  Outcome run(const Estimator& est) {
+    Outcome out;
+    const bool sequential = !o_.paths && o_.bound == WidthBound::kWilson;
+    std::uint64_t planned = o_.max_paths;
+    if (o_.paths)
+      planned = *o_.paths;
+    else if (o_.bound == WidthBound::kChernoff)
+      planned = chernoff_hoeffding_paths(o_.width, o_.confidence);
+    slices_ = (planned + kSlicePaths - 1) / kSlicePaths;
+    planned_ = planned;
+    out.total = empty_accumulator();
+    std::vector<std::thread> workers;
+    for (unsigned i = 0; i < threads_; ++i) workers.emplace_back([this] { work(); });
+    {
+      std::unique_lock lock(mutex_);
+      auto last_progress = Clock::now();
+      while (merged_ < slices_) {
+        ready_.wait_for(lock, std::chrono::milliseconds(200),
+                        [&] { return !error_.empty() || done_.count(merged_) > 0; });
+        if (!error_.empty()) break;
+        if (o_.cancel && o_.cancel->load()) {
+          out.cancelled = true;
+          break;
+        }
+        bool enough = false;
+        while (!enough && done_.count(merged_)) {
+          out.total.merge(done_[merged_]);
+          done_.erase(merged_++);
+          if (sequential && out.total.paths >= kMinPathsBeforeStopping)
+            enough = check_paths(out.total, plan_.paths, est, o_.width).narrow;
+        }
+        ready_.notify_all();  // workers may go further ahead now
+        if (o_.progress && Clock::now() - last_progress > std::chrono::milliseconds(500)) {
+          last_progress = Clock::now();
+          SimulationProgress p{"paths",
+                               out.total.paths,
+                               out.total.events,
+                               0,
+                               check_paths(out.total, plan_.paths, est, o_.width).worst,
+                               seconds_since(started_)};
+          lock.unlock();
+          o_.progress(p);
+          lock.lock();
+        }
+        if (enough) break;
+      }
+      stop_ = true;
+      stop_flag_ = true;
+      out.error = error_;
+      out.needs_horizon = needs_horizon_;
+    }
+    ready_.notify_all();
+    for (std::thread& t : workers) t.join();
+    out.narrow = check_paths(out.total, plan_.paths, est, o_.width).narrow;
+    out.method = method_text(sequential, out.total.paths);
+    return out;
+  }
+
+ private:
+  Accumulator empty_accumulator() const {
+    Accumulator a;
+    a.tallies.resize(plan_.paths.slots.size());
+    a.histograms.resize(plan_.paths.histograms);
+    return a;
+  }
+
+  void work() {
+    TransientPath path(net_, plan_, o_.horizon, o_.max_path_events);
+    const std::uint64_t ahead = 2 * threads_ + 2;  // slices drawn beyond the merged ones
+    for (;;) {
+      std::uint64_t slice;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [&] { return stop_ || next_ < merged_ + ahead; });
+        if (stop_ || next_ >= slices_) return;
+        slice = next_++;
+      }
+      Accumulator acc = empty_accumulator();
+      try {
+        const std::uint64_t end = std::min(planned_, (slice + 1) * kSlicePaths);
+        for (std::uint64_t i = slice * kSlicePaths; i < end; ++i) {
+          path.run(o_.seed, i, acc);
+          if (stop_flag_.load(std::memory_order_relaxed)) return;
+        }
+      } catch (const SimulationStop& e) {
+        std::lock_guard lock(mutex_);
+        if (error_.empty()) {
+          error_ = e.what();
+          needs_horizon_ = e.needs_horizon;
+        }
+        stop_ = true;
+        stop_flag_ = true;
+        ready_.notify_all();
+        return;
+      }
+      {
+        std::lock_guard lock(mutex_);
+        done_.emplace(slice, std::move(acc));
+      }
+      ready_.notify_all();
+    }
+  }
+
+  std::string method_text(bool sequential, std::uint64_t paths) const {
+    const std::string n = std::to_string(paths) + " paths";
+    if (o_.paths) return n + " (a fixed number)";
+    if (o_.bound == WidthBound::kChernoff)
+      return n + ", fixed in advance by the Chernoff–Hoeffding bound for ±" + number_text(o_.width);
+    (void)sequential;
+    return n + ", added " + std::to_string(kSlicePaths) +
+           " at a time until every half-width is at most ±" + number_text(o_.width);
+  }
+
+  const Net& net_;
+  const Plan& plan_;
+  const SimulationOptions& o_;
+  unsigned threads_;
+  Clock::time_point started_;
+  std::uint64_t slices_ = 0, planned_ = 0;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::map<std::uint64_t, Accumulator> done_;
+  std::uint64_t next_ = 0, merged_ = 0;
+  bool stop_ = false;
+  std::atomic<bool> stop_flag_{false};
+  std::string error_;
+  bool needs_horizon_ = false;
+};
+
+// ------------------------------------------------------------------------------ batches
+
+// Runs job(i) for i in [0, n) on `threads` threads; the first SimulationStop's message, if any.
+// The calling thread waits, calling `tick` about every 100 ms.
+template <class Job>
+std::string parallel_for(std::size_t n, unsigned threads, const Job& job,
+                         const std::function<void()>& tick) {
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::condition_variable finished;
+  std::size_t done = 0;
+  std::string error;
+  const unsigned workers_wanted = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < workers_wanted; ++w)
+    workers.emplace_back([&] {
+      for (std::size_t i; (i = next++) < n;) {
+        std::string failure;
+        try {
+          job(i);
+        } catch (const SimulationStop& e) {
+          failure = e.what();
+          next = n;
+        }
+        std::lock_guard lock(mutex);
+        if (error.empty()) error = failure;
+        ++done;
+        finished.notify_all();
+      }
+    });
+  {
+    std::unique_lock lock(mutex);
+    while (done < n && error.empty()) {
+      if (finished.wait_for(lock, std::chrono::milliseconds(100),
+                            [&] { return done >= n || !error.empty(); }))
+        break;
+      lock.unlock();
+      if (tick) tick();
+      lock.lock();
+    }
+  }
+  for (std::thread& t : workers) t.join();
+  return error;
+}
+
+class BatchPhase {
+ public:
+  BatchPhase(const Net& net, const Plan& plan, const SimulationOptions& o, unsigned threads,
+             Clock::time_point started)
+      : net_(net), plan_(plan), o_(o), threads_(threads), started_(started) {}
+
+  struct Outcome {
+    std::vector<std::vector<double>> slots;      // [batch][slot]
+    std::vector<std::vector<Histogram>> shares;  // [batch][histogram]
+    double length = 0, mean_warm_up = 0;
+    std::uint64_t events = 0;
+    bool narrow = true, cancelled = false;
+    std::string error;
+  };
+
+  Outcome run(const Estimator& est) {
+    Outcome out;
+    const std::size_t n = o_.batches;
+    paths_.clear();
+    for (std::size_t i = 0; i < n; ++i) paths_.emplace_back(net_, plan_);
+    out.error = parallel_for(
+        n, threads_,
+        [&](std::size_t i) {
+          paths_[i].start(o_.seed, i);
+          paths_[i].warm_up(o_.warm_up_events, o_.warm_up_time);
+        },
+        [&] { report(out, "batches: warming up"); });
+    if (!out.error.empty()) return out;
+    for (const BatchPath& p : paths_) out.mean_warm_up += p.warm_up_time() / static_cast<double>(n);
+    double length =
+        o_.batch_time ? *o_.batch_time : (out.mean_warm_up > 0 ? 10 * out.mean_warm_up : 1.0);
+    for (int round = 0;; ++round) {
+      length_ = length;
+      out.error = parallel_for(
+          n, threads_, [&](std::size_t i) { paths_[i].observe_until(length); },
+          [&] { report(out, "batches"); });
+      if (!out.error.empty()) return out;
+      out.length = length;
+      collect(out);
+      if (o_.cancel && o_.cancel->load()) {
+        out.cancelled = true;
+        break;
+      }
+      out.narrow = narrow(out, est);
+      if (o_.batch_time || out.narrow || round == kMaxRounds) break;
+      length *= 2;
+    }
+    return out;
+  }
+
+ private:
+  void collect(Outcome& out) const {
+    out.slots.assign(paths_.size(), {});
+    out.shares.assign(paths_.size(), {});
+    out.events = 0;
+    for (std::size_t i = 0; i < paths_.size(); ++i) {
+      paths_[i].averages(out.slots[i], out.shares[i]);
+      out.events += paths_[i].events();
+    }
+  }
+
+  bool narrow(const Outcome& out, const Estimator& est) const {
+    for (std::size_t s = 0; s < plan_.batches.slots.size(); ++s) {
+      std::vector<double> v;
+      for (const auto& b : out.slots) v.push_back(b[s]);
+      if (!narrow_enough(est.batches(v, plan_.batches.slots[s]), plan_.batches.slots[s], o_.width))
+        return false;
+    }
+    for (std::size_t h = 0; h < plan_.batches.histograms; ++h)
+      for (const auto& [k, values] : histogram_rows(out, h))
+        if (!narrow_enough(est.batches(values, SlotKind::kProportion), SlotKind::kProportion,
+                           o_.width))
+          return false;
+    return true;
+  }
+
+  void report(const Outcome& out, const char* phase) {
+    if (!o_.progress || Clock::now() - last_progress_ < std::chrono::milliseconds(500)) return;
+    last_progress_ = Clock::now();
+    std::uint64_t events = 0;
+    (void)out;
+    for (const BatchPath& p : paths_)
+      events += p.events();  // racy reads of a counter: display only
+    o_.progress({phase, paths_.size(), events, length_, 0, seconds_since(started_)});
+  }
+
+ public:
+  // Per value of histogram h: its share in every batch (0 where a batch never saw it).
+  static std::map<long long, std::vector<double>> histogram_rows(const Outcome& out,
+                                                                 std::size_t h) {
+    std::map<long long, std::vector<double>> rows;
+    for (const auto& batch : out.shares)
+      for (const auto& [k, w] : batch[h]) rows[k];
+    for (auto& [k, values] : rows)
+      for (const auto& batch : out.shares) {
+        const auto it = batch[h].find(k);
+        values.push_back(it == batch[h].end() ? 0.0 : it->second);
+      }
+    return rows;
+  }
+
+ private:
+  const Net& net_;
+  const Plan& plan_;
+  const SimulationOptions& o_;
+  unsigned threads_;
+  Clock::time_point started_;
+  std::vector<BatchPath> paths_;
+  double length_ = 0;
+  Clock::time_point last_progress_ = Clock::now();
+};
+
+// ------------------------------------------------------------------------------ results
+
+void fill_measures(const Net& net, const SimulationRequest& request, const Plan& plan,
+                   const PathPhase::Outcome* paths, const BatchPhase::Outcome* batches,
+                   const Estimator& est, SimulationResult& r) {
+  (void)net;
+  for (std::size_t m = 0; m < request.measures.size(); ++m) {
+    SimulatedMeasure out;
+    out.measure = request.measures[m];
+    const Layout::MeasureSlots& slots = plan.layout.measures[m];
+    if (out.measure.kind != MeasureKind::kDistribution) {
+      if (paths && !slots.transient.empty()) {
+        out.transient.emplace_back();
+        for (int s : slots.transient)
+          out.transient[0].push_back(est.slot(paths->total.tallies[static_cast<std::size_t>(s)],
+                                              plan.paths.slots[static_cast<std::size_t>(s)]));
+      }
+      if (batches && slots.steady >= 0) {
+        std::vector<double> v;
+        for (const auto& b : batches->slots) v.push_back(b[static_cast<std::size_t>(slots.steady)]);
+        out.steady.push_back(
+            est.batches(v, plan.batches.slots[static_cast<std::size_t>(slots.steady)]));
+      }
+      r.measures.push_back(std::move(out));
+      continue;
+    }
+    // A distribution: one row per value seen anywhere.
+    std::set<long long> ks;
+    if (paths)
+      for (int h : slots.transient_histogram)
+        for (const auto& [k, c] : paths->total.histograms[static_cast<std::size_t>(h)])
+          ks.insert(k);
+    std::map<long long, std::vector<double>> steady_rows;
+    if (batches && slots.steady_histogram >= 0) {
+      steady_rows =
+          BatchPhase::histogram_rows(*batches, static_cast<std::size_t>(slots.steady_histogram));
+      for (const auto& [k, v] : steady_rows) ks.insert(k);
+    }
+    for (long long k : ks) {
+      out.values.push_back(k);
+      if (paths && !slots.transient_histogram.empty()) {
+        std::vector<Estimate> row;
+        for (int h : slots.transient_histogram) {
+          const Histogram& hist = paths->total.histograms[static_cast<std::size_t>(h)];
+          const auto it = hist.find(k);
+          row.push_back(est.proportion(it == hist.end() ? 0.0 : it->second,
+                                       static_cast<double>(paths->total.paths), 0));
+        }
+        out.transient.push_back(std::move(row));
+      }
+      if (batches && slots.steady_histogram >= 0) {
+        const auto it = steady_rows.find(k);
+        out.steady.push_back(est.batches(
+            it == steady_rows.end() ? std::vector<double>(batches->slots.size(), 0.0) : it->second,
+            SlotKind::kProportion));
+      }
+    }
+    r.measures.push_back(std::move(out));
+  }
+}
+
+void fill_queries(const SimulationRequest& request, const Plan& plan,
+                  const PathPhase::Outcome* paths, const BatchPhase::Outcome* batches,
+                  const Estimator& est, SimulationResult& r) {
+  for (std::size_t q = 0; q < request.queries.size(); ++q) {
+    SimulatedQuery out;
+    out.query = request.queries[q];
+    const Layout::QuerySlot& where = plan.layout.queries[q];
+    const auto slot = static_cast<std::size_t>(where.slot);
+    if (where.batch && batches) {
+      std::vector<double> v;
+      for (const auto& b : batches->slots) v.push_back(b[slot]);
+      out.estimate = est.batches(v, plan.batches.slots[slot]);
+      out.interval = "batch means (Student t)";
+    } else if (!where.batch && paths) {
+      out.estimate = est.slot(paths->total.tallies[slot], plan.paths.slots[slot]);
+      out.interval = plan.paths.slots[slot] == SlotKind::kProportion
+                         ? (est.chernoff ? "Chernoff–Hoeffding" : "Wilson")
+                         : "normal approximation";
+    }
+    r.queries.push_back(std::move(out));
+  }
+}
+
+}  // namespace
+
+void check_simulation_options(const SimulationOptions& o) {
+  if (!(o.confidence > 0 && o.confidence < 1))
+    throw InputError({"--confidence", 0}, "must be a number in (0, 1), such as 0.99; not " +
+                                              format_double(o.confidence));
+  if (!(o.width > 0 && o.width < 1))
+    throw InputError({"--width", 0},
+                     "must be a number in (0, 1), such as 0.001; not " + format_double(o.width));
+  if (o.paths && *o.paths == 0) throw InputError({"--paths", 0}, "must be at least 1");
+  if (o.horizon && !(std::isfinite(*o.horizon) && *o.horizon > 0))
+    throw InputError({"--horizon", 0},
+                     "must be a finite time > 0; not " + format_double(*o.horizon));
+  if (o.batches < 2)
+    throw InputError({"--batches", 0}, "must be at least 2 (an interval needs two batches)");
+  if (o.warm_up_time && !(std::isfinite(*o.warm_up_time) && *o.warm_up_time >= 0))
+    throw InputError({"--warm-up", 0},
+                     "must be a finite time >= 0; not " + format_double(*o.warm_up_time));
+  if (o.batch_time && !(std::isfinite(*o.batch_time) && *o.batch_time > 0))
+    throw InputError({"--batch-time", 0},
+                     "must be a finite time > 0; not " + format_double(*o.batch_time));
+  if (o.max_path_events == 0) throw InputError({"--max-path-events", 0}, "must be at least 1");
+}
+
+SimulationResult simulate(const Net& net, const SimulationRequest& request,
+                          const SimulationOptions& options) {
+  check_simulation_options(options);
+  const Clock::time_point started = Clock::now();
+  const Plan plan = make_plan(net, request);
+  SimulationResult r;
+  r.confidence = options.confidence;
+  r.threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const Estimator est{options.confidence, options.bound == WidthBound::kChernoff};
+  std::optional<PathPhase::Outcome> paths;
+  std::optional<BatchPhase::Outcome> batches;
+  if (!plan.paths.empty()) {
+    paths = PathPhase(net, plan, options, r.threads, started).run(est);
+    r.paths = paths->total.paths;
+    r.events += paths->total.events;
+    r.path_method = paths->method;
+    r.width_reached = paths->narrow;
+    r.cancelled = paths->cancelled;
+    r.error = paths->error;
+    r.needs_horizon = paths->needs_horizon;
+  }
+  if (!plan.batches.empty() && r.error.empty() && !r.cancelled) {
+    batches = BatchPhase(net, plan, options, r.threads, started).run(est);
+    r.batches = options.batches;
+    r.batch_time = batches->length;
+    r.mean_warm_up = batches->mean_warm_up;
+    r.events += batches->events;
+    r.width_reached = r.width_reached && batches->narrow;
+    r.cancelled = batches->cancelled;
+    r.error = batches->error;
+    r.batch_method = "batch means over " + std::to_string(options.batches) +
+                     " independent paths (Student t, " + std::to_string(options.batches - 1) +
+                     " degrees of freedom), each observed for " + number_text(batches->length) +
+                     " after a warm-up of " +
+                     (options.warm_up_time ? number_text(*options.warm_up_time)
+                                           : std::to_string(options.warm_up_events) + " firings") +
+                     " (" + number_text(batches->mean_warm_up) + " on average)";
+  }
+  r.seconds = seconds_since(started);
+  if (!r.error.empty()) return r;
+  fill_measures(net, request, plan, paths ? &*paths : nullptr, batches ? &*batches : nullptr, est,
+                r);
+  fill_queries(request, plan, paths ? &*paths : nullptr, batches ? &*batches : nullptr, est, r);
+  return r;
+}
+
+}  // namespace tasknet::analysis

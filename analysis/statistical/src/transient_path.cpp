@@ -1,0 +1,203 @@
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "runners.hpp"
+
+namespace tasknet::analysis::statistical {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}
+
+TransientPath::TransientPath(const Net& net, const Plan& plan, std::optional<double> horizon,
+                             std::uint64_t max_events)
+    : plan_(plan), horizon_(horizon), max_events_(max_events), sim_(net) {
+  plan_.watched.reset(values_);
+}
+
+// Fires immediate transitions until the marking is tangible. `counted`: the firings are those of
+// a passage that follows a timed event (they count in rates and rewards); the initial one at
+// time 0 does not, as in the analyser's throughputs.
+void TransientPath::settle(double time, bool counted) {
+  const PathPlan& p = plan_.paths;
+  for (std::uint64_t run = 0; sim_.vanishing(); ++run) {
+    if (run == kMaxVanishingRun)
+      throw SimulationStop("a path fired " + std::to_string(kMaxVanishingRun) +
+                           " immediate transitions in a row without time passing: a vanishing "
+                           "loop it does not leave (a timeless trap)");
+    const TransitionIndex u = sim_.fire_immediate();
+    ++events_;
+    if (!counted) continue;
+    for (Pending& s : pending_)
+      if (s.transition == u) s.firings += 1;
+    for (std::size_t i = 0; i < p.cumulative.size(); ++i)
+      if (p.cumulative[i].watched < 0 && p.cumulative[i].transition == u &&
+          time <= p.cumulative[i].bound)
+        cumulative_[i] += 1;
+  }
+}
+
+// The questions that the tangible marking entered at `time` decides.
+void TransientPath::decide(double time) {
+  const PathPlan& p = plan_.paths;
+  const std::vector<double>& v = values_.value;
+  for (std::size_t i = 0; i < p.reach.size(); ++i) {
+    if (reach_[i] != kOpen) continue;
+    const PathPlan::Reach& r = p.reach[i];
+    if (r.bound && time > *r.bound)
+      reach_[i] = kFalse;
+    else if (v[static_cast<std::size_t>(r.target)] != 0)
+      reach_[i] = kTrue;
+    else if (r.hold >= 0 && v[static_cast<std::size_t>(r.hold)] == 0)
+      reach_[i] = kFalse;
+  }
+  for (std::size_t i = 0; i < p.mean_times.size(); ++i) {
+    if (reached_[i] != kOpen) continue;
+    if (v[static_cast<std::size_t>(p.mean_times[i].target)] != 0) {
+      reached_[i] = kTrue;
+      reach_time_[i] = time;
+    }
+  }
+}
+
+void TransientPath::sample(std::size_t grid, double exit_rate, Accumulator& acc) {
+  using Kind = PathPlan::Sample::Kind;
+  for (const PathPlan::Sample& s : plan_.paths.at[grid]) {
+    const auto slot = static_cast<std::size_t>(s.slot);
+    switch (s.kind) {
+      case Kind::kValue:
+        value_[slot] = values_.value[static_cast<std::size_t>(s.watched)];
+        break;
+      case Kind::kRate:
+        value_[slot] = sim_.rate_of(s.transition);
+        break;
+      case Kind::kImmediateRate:
+        // The rate of firings of an immediate transition in this marking: the exit rate times
+        // the firings of the passage that follows the next exit (unbiased: the sojourn is
+        // memoryless, so the exit after the sample time is distributed as any exit).
+        value_[slot] = 0;
+        if (exit_rate > 0) pending_.push_back({s.slot, s.transition, exit_rate, 0});
+        break;
+      case Kind::kHistogram:
+        acc.histograms[slot][std::llround(values_.value[static_cast<std::size_t>(s.watched)])] += 1;
+        break;
+    }
+  }
+}
+
+void TransientPath::integrate(double from, double to) {
+  const PathPlan& p = plan_.paths;
+  for (std::size_t i = 0; i < p.cumulative.size(); ++i) {
+    const PathPlan::Cumulative& c = p.cumulative[i];
+    if (from >= c.bound) continue;
+    const double dt = std::min(to, c.bound) - from;
+    if (c.watched >= 0)
+      cumulative_[i] += values_.value[static_cast<std::size_t>(c.watched)] * dt;
+    else if (!sim_.net().transition(c.transition).immediate())
+      cumulative_[i] += sim_.rate_of(c.transition) * dt;  // expected firings, not counted ones
+  }
+}
+
+bool TransientPath::unbounded_open() const {
+  const PathPlan& p = plan_.paths;
+  for (std::size_t i = 0; i < p.reach.size(); ++i)
+    if (reach_[i] == kOpen && !p.reach[i].bound) return true;
+  for (std::int8_t r : reached_)
+    if (r == kOpen) return true;
+  return false;
+}
+
+// The open unbounded questions are cut at `time`: counted as undecided.
+void TransientPath::cut(double time) {
+  const PathPlan& p = plan_.paths;
+  for (std::size_t i = 0; i < p.reach.size(); ++i)
+    if (reach_[i] == kOpen && !p.reach[i].bound) reach_[i] = kCut;
+  for (std::size_t i = 0; i < reached_.size(); ++i)
+    if (reached_[i] == kOpen) {
+      reached_[i] = kCut;
+      reach_time_[i] = time;
+    }
+}
+
+void TransientPath::run(std::uint64_t seed, std::uint64_t index, Accumulator& acc) {
+  const PathPlan& p = plan_.paths;
+  sim_.start(PathStream(seed, StreamPurpose::kPath, index));
+  plan_.watched.reset(values_);
+  events_ = 0;
+  reach_.assign(p.reach.size(), kOpen);
+  reached_.assign(p.mean_times.size(), kOpen);
+  reach_time_.assign(p.mean_times.size(), 0);
+  cumulative_.assign(p.cumulative.size(), 0);
+  value_.assign(p.slots.size(), 0);
+  pending_.clear();
+  std::size_t grid = 0;
+  double time = 0;
+  settle(0, false);
+  for (;;) {
+    plan_.watched.refresh(values_, sim_.marking(), sim_.changed());
+    sim_.clear_changed();
+    decide(time);
+    const double rate = sim_.exit_rate();
+    const double next = rate > 0 ? time + sim_.draw_delay(rate) : kInfinity;
+    for (; grid < p.grid.size() && p.grid[grid] < next; ++grid) sample(grid, rate, acc);
+    integrate(time, next);
+    for (std::size_t i = 0; i < p.reach.size(); ++i)
+      if (reach_[i] == kOpen && p.reach[i].bound && next > *p.reach[i].bound) reach_[i] = kFalse;
+    if (rate == 0) {  // a deadlock: nothing changes any more
+      for (std::size_t i = 0; i < p.reach.size(); ++i)
+        if (reach_[i] == kOpen) reach_[i] = kFalse;
+      for (std::int8_t& r : reached_)
+        if (r == kOpen) r = kFalse;
+      break;
+    }
+    if (unbounded_open()) {
+      if (horizon_ && next > *horizon_) {
+        cut(*horizon_);
+      } else if (events_ >= max_events_) {
+        if (!horizon_)
+          throw SimulationStop("a path of an unbounded question ran " +
+                                   std::to_string(max_events_) +
+                                   " firings without deciding it: its paths do not end",
+                               true);
+        cut(time);
+      }
+    }
+    if (next > p.end_time && pending_.empty() && !unbounded_open()) break;
+    time = next;
+    sim_.fire(sim_.draw_exit(rate));
+    ++events_;
+    settle(time, true);
+    for (const Pending& s : pending_) value_[static_cast<std::size_t>(s.slot)] = s.rate * s.firings;
+    pending_.clear();
+  }
+  finish(acc);
+}
+
+void TransientPath::finish(Accumulator& acc) {
+  const PathPlan& p = plan_.paths;
+  for (const auto& samples : p.at)
+    for (const PathPlan::Sample& s : samples)
+      if (s.kind != PathPlan::Sample::Kind::kHistogram)
+        acc.tallies[static_cast<std::size_t>(s.slot)].add(value_[static_cast<std::size_t>(s.slot)]);
+  for (std::size_t i = 0; i < p.reach.size(); ++i) {
+    Tally& t = acc.tallies[static_cast<std::size_t>(p.reach[i].slot)];
+    t.add(reach_[i] == kTrue ? 1 : 0);
+    if (reach_[i] == kCut) ++t.undecided;
+  }
+  for (std::size_t i = 0; i < p.mean_times.size(); ++i) {
+    Tally& t = acc.tallies[static_cast<std::size_t>(p.mean_times[i].slot)];
+    if (reached_[i] == kFalse) {
+      ++t.never;
+      continue;
+    }
+    t.add(reach_time_[i]);  // a cut path adds the time it was cut at: a lower bound
+    if (reached_[i] == kCut) ++t.undecided;
+  }
+  for (std::size_t i = 0; i < p.cumulative.size(); ++i)
+    acc.tallies[static_cast<std::size_t>(p.cumulative[i].slot)].add(cumulative_[i]);
+  acc.events += events_;
+  acc.paths += 1;
+}
+
+}  // namespace tasknet::analysis::statistical
