@@ -4,6 +4,7 @@ add_library(tasknet_runtime
   src/cli/cli.cpp
   src/cli/console.cpp
   src/cli/net_commands.cpp
+  src/cli/engine_options.cpp
   src/cli/sweep_plot.cpp
   src/cli/comm_commands.cpp
   src/cli/trace_commands.cpp
@@ -38,7 +39,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_include_directories(tasknet_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tasknet_runtime
-  PUBLIC tasknet_framework tasknet_comm
+  PUBLIC tasknet_framework tasknet_statistical tasknet_comm
   PRIVATE tasknet_process tasknet_sim_ode CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp
           PkgConfig::GVC PkgConfig::HTTPLIB)
 target_compile_definitions(tasknet_runtime PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")

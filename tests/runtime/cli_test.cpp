@@ -692,3 +692,115 @@ TEST(Scenario, BadOverridesAreReported) {
 
 }  // namespace
 }  // namespace tasknet
+
+namespace tasknet {
+namespace {
+
+// The statistical engine from the command line (docs/statistical.md): the console and JSON say
+// the method, paths, level and half-width of every value.
+TEST(Simulate, TheConsoleAndTheJsonSayHowEachValueWasEstimated) {
+  const std::string json = temp_path("simulated.json");
+  const auto r = tasknet(
+      {"analyse", std::string(TASKNET_SOURCE_DIR) + "/configs/nets/rolling_ball.yaml", "--engine",
+       "simulate", "-m", "stopped=BallStopped", "--times", "30", "-Q", "P=? [F<=30 R1BallStopped]",
+       "--width", "0.01", "--seed", "5", "--json", json, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("engine       simulation: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" seed 5, 99 % intervals\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" paths, added 512 at a time until every half-width is at most ±0.01\n"),
+            std::string::npos)
+      << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["format"], "tasknet-analysis/1");
+  EXPECT_EQ(j["engine"], "simulation");
+  EXPECT_EQ(j["simulation"]["confidence"], 0.99);
+  EXPECT_EQ(j["simulation"]["seed"], 5);
+  EXPECT_TRUE(j["simulation"]["width_reached"]);
+  const auto& at30 = j["measures"]["stopped"]["transient"][0];
+  EXPECT_LE(at30["half_width"].get<double>(), 0.01);
+  // 1 − e^{−3}(1 + 3), the exact value, inside the interval.
+  const double exact = 1 - std::exp(-3.0) * 4;
+  EXPECT_LE(at30["low"].get<double>(), exact);
+  EXPECT_GE(at30["high"].get<double>(), exact);
+  EXPECT_EQ(j["queries"][0]["interval"], "Wilson");
+  EXPECT_EQ(j["queries"][0]["samples"], j["simulation"]["paths"]);
+}
+
+// Options that mean nothing are usage errors: "--option: error: …", exit 2, nothing written.
+TEST(Simulate, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
+  const std::string net = std::string(TASKNET_SOURCE_DIR) + "/configs/nets/rolling_ball.yaml";
+  const std::string json = temp_path("never.json");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--width", "0"}, "--width: error: must be a half-width in (0, 1), such as 0.001; not '0'"},
+      {{"--confidence", "1.5"},
+       "--confidence: error: must be a level in (0, 1), such as 0.99; not '1.5'"},
+      {{"--paths", "-3"}, "--paths: error: must be a whole number of paths ≥ 1; not '-3'"},
+      {{"--horizon", "nan"}, "--horizon: error: must be a finite time > 0; not 'nan'"},
+      {{"--times", "nan"}, ""}};
+  for (const auto& [option, message] : cases) {
+    std::vector<std::string> args = {"analyse", net, "--engine", "simulate", "--json", json, "-q"};
+    args.insert(args.end(), option.begin(), option.end());
+    const auto r = tasknet(args);
+    if (message.empty()) {
+      EXPECT_NE(r.exit_code, 0) << option[0];
+      EXPECT_NE(r.err.find("--times: error: "), std::string::npos) << r.err;
+    } else {
+      EXPECT_EQ(r.exit_code, 2) << option[0];
+      EXPECT_EQ(r.err, message + "\nRun with --help for more information.\n");
+    }
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(std::filesystem::exists(json));
+  }
+}
+
+// A question whose paths never end (the target is out of reach and the team plays on) cannot be
+// estimated without a horizon: said, with the remedy; with --horizon every path is cut undecided.
+TEST(Simulate, AQuestionWhosePathsNeverEndAsksForAHorizon) {
+  const std::string soccer =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  const std::string json = temp_path("endless.json");
+  const auto r = tasknet({"analyse", soccer, "--engine", "simulate", "-Q",
+                          "P=? [F #action.R1CatchBall > 5]", "--json", json, "-q"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "--horizon: error: a path of an unbounded question ran 10000000 firings without "
+            "deciding it: its paths do not end; give --horizon T to cut the paths at time T (the "
+            "interval then covers the paths cut undecided)\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(std::filesystem::exists(json));
+  const auto cut =
+      tasknet({"analyse", soccer, "--engine", "simulate", "-Q", "P=? [F #action.R1CatchBall > 5]",
+               "--horizon", "50", "--paths", "600", "--no-semiflows", "-q"});
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_NE(cut.out.find("query        P=? [F #action.R1CatchBall > 5] = 0.00 ± 0.50  "
+                         "[0.00, 1.00]  (Wilson, 600 paths; 600 cut at the horizon undecided, "
+                         "the interval covers them)"),
+            std::string::npos)
+      << cut.out;
+}
+
+// --engine auto: the exact analysis within its budget, the simulation beyond it, and the output
+// says which one answered.
+TEST(Simulate, AutoSaysWhichEngineAnswered) {
+  const std::string soccer =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/coordinated_soccer.yaml";
+  const auto small = tasknet({"analyse", soccer, "--engine", "auto", "-q"});
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  // 742 orbits of the robots' symmetry (3511 markings).
+  EXPECT_NE(small.out.find("engine       auto: the exact analysis fit its budget (742 of 5000000 "
+                           "markings)"),
+            std::string::npos)
+      << small.out;
+  const auto large = tasknet(
+      {"analyse", soccer, "--engine", "auto", "--state-budget", "100", "--width", "0.01", "-q"});
+  ASSERT_EQ(large.exit_code, 0) << large.err;
+  EXPECT_NE(large.out.find("engine       auto: the exact analysis stopped at its budget of 100 "
+                           "markings ("),
+            std::string::npos)
+      << large.out;
+  EXPECT_NE(large.out.find("the simulation answered\nengine       simulation: "), std::string::npos)
+      << large.out;
+}
+
+}  // namespace
+}  // namespace tasknet

@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
+#include "cli/engine_options.hpp"
 #include "cli/sweep_plot.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/export.hpp"
@@ -232,6 +233,7 @@ struct AnalyseOptions {
   bool no_semiflows = false;
   bool no_symmetry = false;
   bool one_order = false;
+  EngineOptions engine;
 };
 
 LinearMethod parse_method(const std::string& s) {
@@ -747,8 +749,90 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
   }
   return status;
 }
+// The scenario's name, source, robots and overrides, before its numbers.
+void print_scenario_header(const Loaded& loaded) {
+  if (!loaded.scenario) return;
+  const ScenarioNet& sn = *loaded.scenario;
+  const std::string source = loaded.spec->source.empty() ? "" : " (" + loaded.spec->source + ")";
+  std::printf("scenario     %s%s, %zu robots, %zu model instances, expanded in %.3f s\n",
+              loaded.spec->name.c_str(), source.c_str(), loaded.spec->robots.size(),
+              sn.expanded.instances.size(), sn.seconds);
+  for (const std::string& set : loaded.spec->overrides)
+    std::printf("             --set %s\n", set.c_str());
+}
+
+nlohmann::json scenario_json(const Loaded& loaded, const std::vector<Verdict>& verdicts) {
+  nlohmann::json checks = nlohmann::json::array();
+  for (const Verdict& v : verdicts)
+    checks.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
+  return {{"name", loaded.spec->name},
+          {"source", loaded.spec->source},
+          {"overrides", loaded.spec->overrides},
+          {"robots", loaded.spec->robots},
+          {"expansion_seconds", loaded.scenario->seconds},
+          {"thesis_checks", checks}};
+}
+
+// The questions of an analysis answered by the statistical engine instead (docs/statistical.md);
+// `why` says why when --engine auto chose it.
+int run_simulation(const AnalyseOptions& o, const Loaded& loaded, const AnalysisRequest& exact,
+                   const std::vector<Query>& queries, const CommandContext& ctx,
+                   const std::string& why) {
+  const Net& net = loaded.net();
+  SimulationRequest request;
+  request.measures = exact.measures;
+  request.times = exact.times;
+  request.steady = exact.steady;
+  request.queries = queries;
+  ProgressLine line(!o.net.quiet);
+  const SimulationOptions options =
+      simulation_options(o.engine, o.net.threads, &ctx.interrupted, &line);
+  const SimulationResult r = simulate(net, request, options);
+  line.finish();
+  if (r.cancelled) {
+    std::fprintf(stderr, "tasknet: interrupted\n");
+    return kInterrupted;
+  }
+  if (r.needs_horizon) {
+    std::fprintf(stderr,
+                 "--horizon: error: %s; give --horizon T to cut the paths at time T (the "
+                 "interval then covers the paths cut undecided)\n",
+                 r.error.c_str());
+    return kBadUsage;
+  }
+  print_scenario_header(loaded);
+  std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
+              net.place_count(), net.transition_count());
+  if (!why.empty()) std::printf("engine       auto: %s\n", why.c_str());
+  if (!r.error.empty()) {
+    std::printf("simulation   %s\n", r.error.c_str());
+    return kIncomplete;
+  }
+  print_simulation(request, r, options);
+  if (!o.json.empty()) {
+    nlohmann::json j = simulation_json(r, options);
+    j["format"] = "tasknet-analysis/1";
+    j["engine"] = "simulation";
+    if (!why.empty()) j["engine_choice"] = why;
+    j["net"] = {{"name", net.name()},
+                {"places", net.place_count()},
+                {"transitions", net.transition_count()},
+                {"file", o.net.file}};
+    if (loaded.spec) j["scenario"] = scenario_json(loaded, {});
+    write_file_atomically(o.json, j.dump(2) + "\n");
+  }
+  return r.width_reached || options.paths ? kOk : kIncomplete;
+}
+
 int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
-  if (std::optional<Sweep> sweep = find_sweep(o.net.sets)) return run_sweep(o, *sweep, ctx);
+  if (std::optional<Sweep> sweep = find_sweep(o.net.sets)) {
+    if (o.engine.engine != "exact")
+      throw InputError({"--engine", 0},
+                       "a sweep (--set KEY=A:B:STEP or KEY=A,B,C) runs the exact analysis; give "
+                       "one value per run with --engine " +
+                           o.engine.engine);
+    return run_sweep(o, *sweep, ctx);
+  }
   if (!o.plot.empty())
     throw InputError({"--plot", 0},
                      "draws a sweep: give a --set KEY=START:STOP:STEP or KEY=A,B,C as well");
@@ -758,25 +842,34 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   ProgressLine line(!o.net.quiet);
   AnalysisRequest request = analysis_request(o, loaded, ctx, line);
   const std::vector<Query> queries = parse_queries(o, loaded, request);
+  if (o.engine.engine == "simulate") {
+    line.finish();
+    return run_simulation(o, loaded, request, queries, ctx, "");
+  }
+  const bool budgeted = o.engine.engine == "auto" &&
+                        (o.net.max_states == 0 || o.engine.state_budget < o.net.max_states);
+  if (budgeted) request.exploration.max_states = o.engine.state_budget;
   attach_symmetry(request, o, loaded, queries);
   AnalysisResult r = analyse(net, request);
   line.finish();
+  if (budgeted && r.status == ExplorationStatus::kLimitReached)
+    return run_simulation(o, loaded, request, queries, ctx,
+                          "the exact analysis stopped at its budget of " +
+                              std::to_string(o.engine.state_budget) + " markings (" +
+                              fixed(r.exploration_seconds, 1) +
+                              " s, --state-budget); the simulation answered");
   if (int code = report_exploration_failure(net, r); code != kOk) return code;
   if (r.cancelled) {
     std::fprintf(stderr, "tasknet: interrupted\n");
     return kInterrupted;
   }
   std::vector<Verdict> verdicts;
-  if (loaded.scenario) {
-    const ScenarioNet& sn = *loaded.scenario;
-    const std::string source = loaded.spec->source.empty() ? "" : " (" + loaded.spec->source + ")";
-    std::printf("scenario     %s%s, %zu robots, %zu model instances, expanded in %.3f s\n",
-                loaded.spec->name.c_str(), source.c_str(), loaded.spec->robots.size(),
-                sn.expanded.instances.size(), sn.seconds);
-    for (const std::string& set : loaded.spec->overrides)
-      std::printf("             --set %s\n", set.c_str());
-    verdicts = thesis_checks(sn.expanded, r.logic ? &*r.logic : nullptr);
-  }
+  if (loaded.scenario)
+    verdicts = thesis_checks(loaded.scenario->expanded, r.logic ? &*r.logic : nullptr);
+  print_scenario_header(loaded);
+  if (o.engine.engine == "auto")
+    std::printf("engine       auto: the exact analysis fit its budget (%zu of %llu markings)\n",
+                r.graph.size(), static_cast<unsigned long long>(o.engine.state_budget));
   print_analysis(net, r, request);
   const nlohmann::json query_json = print_queries(queries, r, request);
   for (const Verdict& v : verdicts)
@@ -785,18 +878,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   if (!o.json.empty()) {
     nlohmann::json j = to_json(net, r);
     j["net"]["file"] = o.net.file;
+    j["engine"] = "exact";
     if (!queries.empty()) j["queries"] = query_json;
-    if (loaded.spec) {
-      nlohmann::json checks = nlohmann::json::array();
-      for (const Verdict& v : verdicts)
-        checks.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
-      j["scenario"] = {{"name", loaded.spec->name},
-                       {"source", loaded.spec->source},
-                       {"overrides", loaded.spec->overrides},
-                       {"robots", loaded.spec->robots},
-                       {"expansion_seconds", loaded.scenario->seconds},
-                       {"thesis_checks", checks}};
-    }
+    if (loaded.spec) j["scenario"] = scenario_json(loaded, verdicts);
     write_file_atomically(o.json, j.dump(2) + "\n");
   }
   if (!r.ctmc_error.empty()) return kIncomplete;
@@ -1036,6 +1120,7 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
                   "Fire immediate transitions that cannot affect one another in one order only: "
                   "the same tangible markings, measures, queries and throughputs, fewer vanishing "
                   "markings (their count then covers that order; docs/symmetry.md)");
+    add_engine_options(sub, o->engine, "exact", true);
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
   }
   {
