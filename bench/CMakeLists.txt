@@ -17,3 +17,7 @@ if(TARGET tasknet_test_support)
   target_compile_definitions(bench_monitor_latency PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                            TASKNET_BINARY="$<TARGET_FILE:tasknet>")
 endif()
+
+add_executable(bench_simulate simulate.cpp)
+target_link_libraries(bench_simulate PRIVATE tasknet_statistical tasknet_framework)
+target_compile_definitions(bench_simulate PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -37,6 +37,7 @@ class TransientPath {
   void sample(std::size_t grid, double exit_rate, Accumulator& acc);
   void integrate(double from, double to);
   bool unbounded_open() const;
+  bool decided(double next) const;
   void cut(double time);
   void finish(Accumulator& acc);
 

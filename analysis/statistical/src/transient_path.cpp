@@ -99,6 +99,18 @@ void TransientPath::integrate(double from, double to) {
   }
 }
 
+// Every question of the path has its value before `next`: no sample left to take (the caller
+// checks), no reachability or mean time open, no reward still accumulating.
+bool TransientPath::decided(double next) const {
+  for (std::int8_t r : reach_)
+    if (r == kOpen) return false;
+  for (std::int8_t r : reached_)
+    if (r == kOpen) return false;
+  for (const PathPlan::Cumulative& c : plan_.paths.cumulative)
+    if (next <= c.bound) return false;
+  return true;
+}
+
 bool TransientPath::unbounded_open() const {
   const PathPlan& p = plan_.paths;
   for (std::size_t i = 0; i < p.reach.size(); ++i)
@@ -163,7 +175,9 @@ void TransientPath::run(std::uint64_t seed, std::uint64_t index, Accumulator& ac
         cut(time);
       }
     }
-    if (next > p.end_time && pending_.empty() && !unbounded_open()) break;
+    if (pending_.empty() && !unbounded_open() &&
+        (next > p.end_time || (grid == p.grid.size() && decided(next))))
+      break;
     time = next;
     sim_.fire(sim_.draw_exit(rate));
     ++events_;
