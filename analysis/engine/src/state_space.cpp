@@ -733,11 +733,18 @@ class Explorer {
       // In slices, so that the buffers of a wide level stay small; a slice's new states are in
       // the table before the next slice looks its successors up, so the first state of the
       // level that reaches a marking is still its parent.
-      constexpr StateIndex kSlice = 1 << 16;
+      // A slice that took long (costly successors: the canonical markings of a large team) is
+      // followed by smaller ones, so that Ctrl-C and a time budget are heard within about half a
+      // second; the states are numbered the same whatever the slices.
       bool cancelled = false;
-      for (StateIndex slice = level_begin; slice < level_end && !cancelled;
-           slice += std::min(kSlice, level_end - slice)) {
-        expand_level(slice, slice + std::min(kSlice, level_end - slice), threads, workers, chunks);
+      for (StateIndex slice = level_begin, step; slice < level_end && !cancelled; slice += step) {
+        step = std::min(slice_, level_end - slice);
+        const auto slice_started = std::chrono::steady_clock::now();
+        expand_level(slice, slice + step, threads, workers, chunks);
+        const double took =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - slice_started).count();
+        if (took > 0.5 && slice_ > kMinSlice) slice_ /= 2;
+        if (took < 0.1 && slice_ < kMaxSlice) slice_ *= 2;
         report_progress(started, last_report, slice, tangible_so_far(workers));
         cancelled = options_.cancel && options_.cancel->load(std::memory_order_relaxed);
       }
@@ -1237,6 +1244,9 @@ class Explorer {
 
   const Net& net_;
   const ExplorationOptions& options_;
+  // States expanded between two checks of the cancel flag (explore_levels).
+  static constexpr StateIndex kMinSlice = 1 << 12, kMaxSlice = 1 << 16;
+  StateIndex slice_ = kMaxSlice;
   StateSpace graph_;
   std::vector<bool> unbounded_candidate_;
   bool any_candidate_ = false;
