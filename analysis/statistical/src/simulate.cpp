@@ -30,6 +30,12 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr std::uint64_t kSlicePaths = 512;
 constexpr std::uint64_t kMinPathsBeforeStopping = 2 * kSlicePaths;
 constexpr int kMaxRounds = 48;
+// Batches are added up to about 1 GiB of their state (a batch keeps its marking and enabled
+// transitions, some 16 bytes per place and transition), between 4096 and 65536 of them.
+std::size_t max_batches(const Net& net) {
+  const std::size_t bytes = 16 * (net.place_count() + net.transition_count()) + 256;
+  return std::clamp<std::size_t>((std::size_t{1} << 30) / bytes, 4096, 65536);
+}
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -347,40 +353,98 @@ class BatchPhase {
 
   Outcome run(const Estimator& est) {
     Outcome out;
-    const std::size_t n = o_.batches;
     paths_.clear();
-    for (std::size_t i = 0; i < n; ++i) paths_.emplace_back(net_, plan_);
-    out.error = parallel_for(
-        n, threads_,
-        [&](std::size_t i) {
-          paths_[i].start(o_.seed, i);
-          paths_[i].warm_up(o_.warm_up_events, o_.warm_up_time);
-        },
-        [&] { report(out, "batches: warming up"); });
+    out.error = add_batches(o_.batches);
     if (!out.error.empty()) return out;
-    for (const BatchPath& p : paths_) out.mean_warm_up += p.warm_up_time() / static_cast<double>(n);
-    double length =
-        o_.batch_time ? *o_.batch_time : (out.mean_warm_up > 0 ? 10 * out.mean_warm_up : 1.0);
+    const double warm_up = mean_warm_up();
+    double length = o_.batch_time ? *o_.batch_time : (warm_up > 0 ? 10 * warm_up : 1.0);
+    // Each round doubles the batches' length, or, when doubling it did not shrink the widest
+    // interval's spread between batches (they end in different closed classes, or the chain
+    // ends), their number.
+    Widest last;
+    bool lengthened = false;
     for (int round = 0;; ++round) {
       length_ = length;
       out.error = parallel_for(
-          n, threads_, [&](std::size_t i) { paths_[i].observe_until(length); },
-          [&] { report(out, "batches"); });
+          paths_.size(), threads_, [&](std::size_t i) { paths_[i].observe_until(length); },
+          [&] { report("batches"); });
       if (!out.error.empty()) return out;
       out.length = length;
+      out.mean_warm_up = mean_warm_up();
       collect(out);
       if (o_.cancel && o_.cancel->load()) {
         out.cancelled = true;
         break;
       }
-      out.narrow = narrow(out, est);
+      const Widest widest = widest_interval(out, est);
+      out.narrow = widest.narrow;
       if (o_.batch_time || out.narrow || round == kMaxRounds) break;
-      length *= 2;
+      const bool stuck = lengthened && widest.key == last.key && widest.spread > 0.67 * last.spread;
+      if (stuck && paths_.size() * 2 <= max_batches(net_)) {
+        out.error = add_batches(paths_.size());
+        if (!out.error.empty()) return out;
+        lengthened = false;
+      } else {
+        length *= 2;
+        lengthened = true;
+      }
+      last = widest;
     }
     return out;
   }
 
  private:
+  // `count` more batches, each started from its own stream and warmed up.
+  std::string add_batches(std::size_t count) {
+    const std::size_t first = paths_.size();
+    for (std::size_t i = 0; i < count; ++i) paths_.emplace_back(net_, plan_);
+    return parallel_for(
+        count, threads_,
+        [&](std::size_t i) {
+          paths_[first + i].start(o_.seed, first + i);
+          paths_[first + i].warm_up(o_.warm_up_events, o_.warm_up_time);
+        },
+        [&] { report("batches: warming up"); });
+  }
+
+  double mean_warm_up() const {
+    double sum = 0;
+    for (const BatchPath& p : paths_) sum += p.warm_up_time();
+    return paths_.empty() ? 0 : sum / static_cast<double>(paths_.size());
+  }
+
+  // The interval furthest from narrow enough: which one, and the spread of its batches.
+  struct Widest {
+    bool narrow = true;
+    std::string key;
+    double ratio = 0, spread = 0;
+  };
+  Widest widest_interval(const Outcome& out, const Estimator& est) const {
+    Widest w;
+    auto consider = [&](const std::string& key, const std::vector<double>& values, SlotKind kind) {
+      const Estimate e = est.batches(values, kind);
+      w.narrow = w.narrow && narrow_enough(e, kind, o_.width);
+      const double target =
+          kind == SlotKind::kProportion ? o_.width : o_.width * std::max(1.0, std::fabs(e.value));
+      if (e.half_width() / target <= w.ratio) return;
+      Tally t;
+      for (double v : values) t.add(v);
+      w.ratio = e.half_width() / target;
+      w.key = key;
+      w.spread = t.variance();
+    };
+    for (std::size_t s = 0; s < plan_.batches.slots.size(); ++s) {
+      std::vector<double> v;
+      for (const auto& b : out.slots) v.push_back(b[s]);
+      consider("slot " + std::to_string(s), v, plan_.batches.slots[s]);
+    }
+    for (std::size_t h = 0; h < plan_.batches.histograms; ++h)
+      for (const auto& [k, values] : histogram_rows(out, h))
+        consider("histogram " + std::to_string(h) + " " + std::to_string(k), values,
+                 SlotKind::kProportion);
+    return w;
+  }
+
   void collect(Outcome& out) const {
     out.slots.assign(paths_.size(), {});
     out.shares.assign(paths_.size(), {});
@@ -391,26 +455,10 @@ class BatchPhase {
     }
   }
 
-  bool narrow(const Outcome& out, const Estimator& est) const {
-    for (std::size_t s = 0; s < plan_.batches.slots.size(); ++s) {
-      std::vector<double> v;
-      for (const auto& b : out.slots) v.push_back(b[s]);
-      if (!narrow_enough(est.batches(v, plan_.batches.slots[s]), plan_.batches.slots[s], o_.width))
-        return false;
-    }
-    for (std::size_t h = 0; h < plan_.batches.histograms; ++h)
-      for (const auto& [k, values] : histogram_rows(out, h))
-        if (!narrow_enough(est.batches(values, SlotKind::kProportion), SlotKind::kProportion,
-                           o_.width))
-          return false;
-    return true;
-  }
-
-  void report(const Outcome& out, const char* phase) {
+  void report(const char* phase) {
     if (!o_.progress || Clock::now() - last_progress_ < std::chrono::milliseconds(500)) return;
     last_progress_ = Clock::now();
     std::uint64_t events = 0;
-    (void)out;
     for (const BatchPath& p : paths_)
       events += p.events();  // racy reads of a counter: display only
     o_.progress({phase, paths_.size(), events, length_, 0, seconds_since(started_)});
@@ -573,15 +621,15 @@ SimulationResult simulate(const Net& net, const SimulationRequest& request,
   }
   if (!plan.batches.empty() && r.error.empty() && !r.cancelled) {
     batches = BatchPhase(net, plan, options, r.threads, started).run(est);
-    r.batches = options.batches;
+    r.batches = static_cast<unsigned>(batches->slots.size());
     r.batch_time = batches->length;
     r.mean_warm_up = batches->mean_warm_up;
     r.events += batches->events;
     r.width_reached = r.width_reached && batches->narrow;
     r.cancelled = batches->cancelled;
     r.error = batches->error;
-    r.batch_method = "batch means over " + std::to_string(options.batches) +
-                     " independent paths (Student t, " + std::to_string(options.batches - 1) +
+    r.batch_method = "batch means over " + std::to_string(r.batches) +
+                     " independent paths (Student t, " + std::to_string(r.batches - 1) +
                      " degrees of freedom), each observed for " + number_text(batches->length) +
                      " after a warm-up of " +
                      (options.warm_up_time ? number_text(*options.warm_up_time)
