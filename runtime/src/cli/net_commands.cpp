@@ -13,6 +13,7 @@
 #include "cli/engine_options.hpp"
 #include "cli/sweep_plot.hpp"
 #include "tasknet/analysis/analyse.hpp"
+#include "tasknet/analysis/exact_attempt.hpp"
 #include "tasknet/analysis/export.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/net_io.hpp"
@@ -846,12 +847,21 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
     line.finish();
     return run_simulation(o, loaded, request, queries, ctx, "");
   }
-  const bool budgeted = o.engine.engine == "auto" &&
-                        (o.net.max_states == 0 || o.engine.state_budget < o.net.max_states);
+  const bool automatic = o.engine.engine == "auto";
+  const bool budgeted =
+      automatic && (o.net.max_states == 0 || o.engine.state_budget < o.net.max_states);
   if (budgeted) request.exploration.max_states = o.engine.state_budget;
+  // auto: the exact analysis within its seconds too; Ctrl-C still reaches it through the attempt.
+  ExactAttempt attempt(&ctx.interrupted, automatic ? o.engine.time_budget : 0);
+  request.exploration.cancel = request.solver.cancel = request.transient.cancel = attempt.flag();
   attach_symmetry(request, o, loaded, queries);
   AnalysisResult r = analyse(net, request);
   line.finish();
+  if (attempt.expired())
+    return run_simulation(o, loaded, request, queries, ctx,
+                          "the exact analysis took longer than its " +
+                              fixed(o.engine.time_budget, 1) +
+                              " s (--time-budget); the simulation answered");
   if (budgeted && r.status == ExplorationStatus::kLimitReached)
     return run_simulation(o, loaded, request, queries, ctx,
                           "the exact analysis stopped at its budget of " +
