@@ -13,6 +13,8 @@ add_library(tasknet_runtime
   src/launch/child.cpp
   src/launch/episodes.cpp
   src/launch/launcher.cpp
+  src/launch/prediction.cpp
+  src/launch/point_measures.cpp
   src/launch/netns.cpp
   src/launch/domain_lock.cpp
   src/launch/experiment.cpp

@@ -272,6 +272,53 @@ TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseB) {
   EXPECT_NEAR(mean, predicted, 2.5758 * se) << m.dump();  // 99 % batch-means interval
 }
 
+// Eight robots (the exact analysis would need billions of markings): the prediction comes from
+// the statistical engine once the exact attempt passes its time budget, the report says so, and
+// the predicted share of time with two or more catchers agrees with the measured one by the
+// two-sample test the report names, at 99 %.
+TEST(Launch, EightRobotsArePredictedBySimulationAndAgreeByATwoSampleTest) {
+  const fs::path out = fresh_dir("soccer_eight");
+  const auto r = testing::run_process(
+      {TASKNET_BINARY,  "launch",  kSource + "/configs/thesis/coordinated_soccer.yaml",
+       "--robots",      "8",       "--set",
+       "case=B",        "--world", "gspn",
+       "--episodes",    "30",      "--max-time",
+       "200",           "--seed",  "8",
+       "--time-budget", "3",       "--domain",
+       "209",           "--out",   out.string(),
+       "--no-progress"},
+      600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json point = read_json(out / "results.json")["points"][0];
+  ASSERT_EQ(point["episodes"], 30);
+  const json& engine = point["prediction_engine"]["handwritten"];
+  EXPECT_EQ(engine["engine"], "simulation");
+  EXPECT_EQ(engine["simulation"]["why"],
+            "the exact analysis took longer than its 3.0 s (--time-budget)");
+  const json& share = point["measures"]["catchers_ge2"]["time_share"];
+  const json& test = share["prediction_test"];
+  EXPECT_EQ(test["method"], "two-sample z-test of means (Welch)");
+  EXPECT_EQ(test["level"], 0.99);
+  EXPECT_TRUE(test["agree"].get<bool>()) << share.dump();
+  // Not a vacuous agreement: both sides are estimates with small standard errors.
+  EXPECT_GT(share["prediction"].get<double>(), 0.02);
+  EXPECT_LT(share["standard_error"].get<double>(), 0.01);
+  EXPECT_LT(
+      share["prediction_interval"][1].get<double>() - share["prediction_interval"][0].get<double>(),
+      0.02);
+  for (const auto& [name, m] : point["measures"].items())
+    EXPECT_TRUE(m["prediction_test"]["agree"].get<bool>()) << name << ": " << m.dump();
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s).exit_code, 0);
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("point-0: the hand-written prediction comes from the statistical engine (the "
+                    "exact analysis took longer than its 3.0 s (--time-budget)), "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("agrees (p = "), std::string::npos) << md;
+  EXPECT_NE(slurp(out / "report.html").find("two-sample z-test of means (Welch) at 99 %"),
+            std::string::npos);
+}
+
 // The three-robot soccer on the ODE field: with omnidirectional cameras every robot keeps
 // playing: each one catches, and dribbles or kicks, in turn.
 TEST(Launch, TheSoccerTeamPlaysOnTheFieldWithOmnidirectionalCameras) {

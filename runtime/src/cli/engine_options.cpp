@@ -48,8 +48,8 @@ void add_engine_options(CLI::App* sub, EngineOptions& o, const std::string& defa
   o.engine = default_engine;
   sub->add_option("--engine", o.engine,
                   "exact: solve the CTMC; simulate: the statistical engine (paths with confidence "
-                  "intervals, docs/statistical.md); auto: exact within --state-budget, simulation "
-                  "beyond it (says which answered)")
+                  "intervals, docs/statistical.md); auto: exact within --state-budget and "
+                  "--time-budget, simulation beyond them (says which answered)")
       ->check(CLI::IsMember({"exact", "simulate", "auto"}))
       ->capture_default_str();
   const auto open_unit = [](double v) { return v > 0 && v < 1; };
@@ -106,6 +106,12 @@ void add_engine_options(CLI::App* sub, EngineOptions& o, const std::string& defa
   sub->add_option("--state-budget", o.state_budget,
                   "--engine auto: the most markings the exact analysis may explore before the "
                   "simulation answers instead")
+      ->capture_default_str();
+  sub->add_option("--time-budget", o.time_budget,
+                  "--engine auto: the seconds the exact analysis may take before the simulation "
+                  "answers instead")
+      ->check(number_check("a number of seconds > 0",
+                           [](double v) { return std::isfinite(v) && v > 0; }))
       ->capture_default_str();
 }
 

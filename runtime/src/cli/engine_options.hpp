@@ -23,10 +23,11 @@ struct EngineOptions {
   std::string horizon, warm_up, batch_time;
   unsigned batches = 32;
   std::uint64_t state_budget = 5'000'000;
+  double time_budget = 10;
 };
 
 // --engine (with `default_engine` as the default), --confidence, --width, --paths, --bound,
-// --sim-seed or --seed, --horizon, --batches, --warm-up, --batch-time, --state-budget. A value
+// --seed, --horizon, --batches, --warm-up, --batch-time, --state-budget, --time-budget. A value
 // that means nothing is a usage error at parse time ("--width: error: …", exit 2).
 void add_engine_options(CLI::App* sub, EngineOptions& o, const std::string& default_engine,
                         bool own_seed_option);

@@ -4,12 +4,29 @@
 
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
+#include "cli/engine_options.hpp"
 #include "launch/episodes.hpp"
 #include "tasknet/runtime/launch.hpp"
 
 namespace tasknet::runtime::cli {
 
 namespace {
+
+// The prediction options of launch, experiment and identify: by default the statistical engine
+// where the exact analysis would pass its budget.
+std::shared_ptr<EngineOptions> add_prediction_options(CLI::App* sub) {
+  auto e = std::make_shared<EngineOptions>();
+  add_engine_options(sub, *e, "auto", false);
+  return e;
+}
+
+PredictionEngine prediction_engine(const EngineOptions& e) {
+  PredictionEngine p;
+  p.engine = e.engine;
+  p.budget = {e.state_budget, e.time_budget};
+  p.simulation = simulation_options(e, 0, nullptr, nullptr);
+  return p;
+}
 
 // The summary line of each measure: measured, its interval, and the verdicts, said only when the
 // run finished and has episodes.
@@ -23,15 +40,23 @@ void print_launch_summary(const LaunchReport& r, const std::string& out) {
     std::printf("%s: measured %.3f (%s/%s), 95 %% interval [%.3f, %.3f]", name.c_str(),
                 m.value("proportion", 0.0), m["count"].dump().c_str(), m["n"].dump().c_str(),
                 m["interval"][0].get<double>(), m["interval"][1].get<double>());
-    auto verdict = [&](const char* what, const char* key, const char* inside) {
+    auto verdict = [&](const char* what, const std::string& key, const char* inside) {
       if (!m.contains(key)) return;
       std::printf(", %s %.3f", what, m[key].get<double>());
-      if (!r.point.value("complete", false))
+      if (m.contains(key + "_interval"))
+        std::printf(" [%.3f, %.3f] by simulation", m[key + "_interval"][0].get<double>(),
+                    m[key + "_interval"][1].get<double>());
+      if (!r.point.value("complete", false)) {
         std::printf(": no verdict (the run did not finish)");
-      else if (m.contains(inside))
-        std::printf(": %s", m[inside].get<bool>() ? "inside" : "OUTSIDE");
-      else
+      } else if (!m.contains(inside)) {
         std::printf(": no verdict (no episodes)");
+      } else if (m.contains(key + "_test")) {
+        const auto& t = m[key + "_test"];
+        std::printf(": %s (%s at 99 %%, p = %.2g)", m[inside].get<bool>() ? "agrees" : "DIFFERS",
+                    t.value("method", "").c_str(), t.value("p_value", 0.0));
+      } else {
+        std::printf(": %s", m[inside].get<bool>() ? "inside" : "OUTSIDE");
+      }
     };
     verdict("predicted", "prediction", "inside");
     verdict("identified", "identified_prediction", "identified_inside");
@@ -144,8 +169,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "Run even when the run would mean nothing: the ODE field computes no predicate "
                 "the plan or a measure reads (it would keep its initial value), or a robot "
                 "waits for a message no robot sends (tasknet lint)");
-  sub->callback([o, loss, loss_option, stall, stall_option, no_prediction, &ctx] {
+  const auto engine = add_prediction_options(sub);
+  sub->callback([o, loss, loss_option, stall, stall_option, no_prediction, engine, &ctx] {
     o->predict = !*no_prediction;
+    o->prediction = prediction_engine(*engine);
     if (stall_option->count() > 0) o->stall_time = *stall;
     if (loss_option->count() > 0) o->loss = *loss;  // checked, NaN included, by the launch
     ctx.run = [o, &ctx] {
@@ -179,7 +206,11 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
       ->capture_default_str();
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
-  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); }; });
+  const auto engine = add_prediction_options(sub);
+  sub->callback([o, engine, &ctx] {
+    o->prediction = prediction_engine(*engine);
+    ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); };
+  });
 }
 
 // tasknet identify: action models from runs on the ODE field.
@@ -246,8 +277,10 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
-  sub->callback([o, stages, stages_option, &ctx] {
+  const auto engine = add_prediction_options(sub);
+  sub->callback([o, stages, stages_option, engine, &ctx] {
     if (stages_option->count() > 0) o->max_stages = *stages;
+    o->prediction = prediction_engine(*engine);
     ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); };
   });
 }

@@ -226,6 +226,7 @@ std::vector<LaunchOptions> point_launches(const ExperimentOptions& options, cons
     }
     o.out = (fs::path(x.out) / ("point-" + std::to_string(i))).string();
     o.progress = options.progress;
+    o.prediction = options.prediction;
     launches.push_back(o);
   }
   return launches;

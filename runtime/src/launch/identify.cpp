@@ -371,6 +371,7 @@ LaunchOptions recording(const IdentifyOptions& o, const fs::path& out) {
   l.domain = o.domain;
   l.max_time = o.max_time;
   l.progress = o.progress;
+  l.prediction = o.prediction;
   return l;
 }
 

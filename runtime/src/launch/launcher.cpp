@@ -21,6 +21,7 @@
 #include "launch/episodes.hpp"
 #include "launch/netns.hpp"
 #include "launch/point_measures.hpp"
+#include "launch/prediction.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -160,132 +161,11 @@ class FileTail {
 
 }  // namespace
 
-namespace {
-
-// What the analyser is doing while a launch predicts, on stderr: a large model takes minutes
-// before the first episode starts (rewritten in place on a terminal, a line every 5 s otherwise).
-class PredictionProgress {
- public:
-  PredictionProgress(bool enabled, std::string name) : enabled_(enabled), name_(std::move(name)) {}
-  ~PredictionProgress() {
-    if (enabled_ && tty_ && shown_) std::fprintf(stderr, "\n");
-  }
-
-  void show(const std::string& what) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (!tty_ && shown_ && now - last_ < std::chrono::seconds(5)) return;
-    last_ = now;
-    shown_ = true;
-    std::fprintf(stderr, "%spredicting %s: %s%s", tty_ ? "\r" : "", name_.c_str(), what.c_str(),
-                 tty_ ? "   " : "\n");
-  }
-
-  void watch(analysis::AnalysisRequest& request) {
-    request.exploration.progress = [this](const analysis::ExplorationProgress& p) {
-      show("exploring, " + std::to_string(p.states) + " markings, " + fixed1(p.seconds) + " s");
-    };
-    const auto solver = [this](const analysis::SolverProgress& p) {
-      show(p.phase + ", iteration " + std::to_string(p.iteration) + ", " + fixed1(p.seconds) +
-           " s");
-    };
-    request.solver.progress = solver;
-    request.transient.progress = solver;
-  }
-
- private:
-  static std::string fixed1(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f", v);
-    return buf;
-  }
-
-  bool enabled_;
-  std::string name_;
-  bool tty_ = ::isatty(STDERR_FILENO) != 0;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point last_;
-};
-
-// The prediction of a scenario already loaded with the options' overrides; `cancel` (Ctrl-C)
-// stops the analysis, and the prediction then throws.
-json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
-                    const analysis::ScenarioNet& net, const std::vector<double>& times,
-                    const std::atomic<bool>* cancel) {
-  analysis::AnalysisRequest request;
-  request.exploration.cancel = cancel;
-  request.solver.cancel = cancel;
-  request.transient.cancel = cancel;
-  PredictionProgress progress(o.progress, scenario.name);
-  progress.watch(request);
-  request.measures = net.measures;
-  request.steady = true;
-  request.semiflows = true;
-  // An episode's measure is counted where the episode ends, at max_time at the latest: its
-  // prediction is the probability at max_time. Its share of time over an episode that runs to
-  // max_time (a plan that plays on) is the mean of the probability over [0, max_time].
-  constexpr int kShareSteps = 200;
-  request.times = times;
-  for (int k = 0; k <= kShareSteps; ++k) request.times.push_back(o.max_time * k / kShareSteps);
-  const std::size_t share_begin = times.size();
-  std::optional<std::size_t> until_index;
-  if (!o.until.empty()) {
-    request.measures.push_back(analysis::parse_measure("until", until_condition(scenario, o.until),
-                                                       net.expanded.net, {"--until", 0}));
-    until_index = request.measures.size() - 1;
-  }
-  // Interchangeable robots: one marking per orbit, the same values (docs/symmetry.md).
-  analysis::SymmetryRequirements keep;
-  for (const analysis::Measure& m : request.measures) keep.add(m);
-  request.exploration.symmetry = std::make_shared<const analysis::Symmetry>(
-      analysis::Symmetry::find(net.expanded.net, scenario.robots, keep));
-  // A prediction needs the measures, place bounds and deadlocks: all the same when immediate
-  // transitions that cannot affect one another fire in one order only (docs/symmetry.md).
-  request.exploration.interleavings = analysis::Interleavings::kOneOrder;
-  const analysis::AnalysisResult r = analysis::analyse(net.expanded.net, request);
-  if (cancel != nullptr && cancel->load()) throw PredictionInterrupted();
-  json out = {{"states", r.graph.size()},     {"markings", r.graph.represented_markings()},
-              {"measures", json::object()},   {"eventual", json::object()},
-              {"time_share", json::object()}, {"max_time", o.max_time}};
-  for (std::size_t i = 0; i < r.measures.size(); ++i) {
-    const auto& m = r.measures[i];
-    if (m.transient.empty() || m.transient[0].size() != request.times.size()) continue;
-    const std::vector<double>& values = m.transient[0];
-    if (until_index && i == *until_index) {
-      if (!times.empty())
-        out["until_curve"] = {
-            {"times", times},
-            {"values",
-             std::vector<double>(values.begin(),
-                                 values.begin() + static_cast<std::ptrdiff_t>(share_begin))}};
-      continue;
-    }
-    if (m.measure.kind != analysis::MeasureKind::kProbability) continue;
-    if (!m.steady.empty()) out["eventual"][m.measure.name] = m.steady[0];
-    out["measures"][m.measure.name] = values.back();
-    double area = 0;
-    for (int k = 1; k <= kShareSteps; ++k)
-      area += 0.5 * (values[share_begin + k - 1] + values[share_begin + k]);
-    out["time_share"][m.measure.name] = area / kShareSteps;
-  }
-  json verdicts = json::array();
-  for (const auto& v : analysis::thesis_checks(net.expanded, r.logic ? &*r.logic : nullptr))
-    verdicts.push_back({{"name", v.name}, {"holds", v.holds}, {"detail", v.detail}});
-  if (r.logic) {
-    verdicts.push_back({{"name", "deadlock markings"},
-                        {"holds", true},
-                        {"detail", std::to_string(r.graph.deadlock_count())}});
-  }
-  out["verdicts"] = verdicts;
-  return out;
-}
-
-}  // namespace
-
 json predict(const LaunchOptions& o, const std::vector<double>& times,
              const std::atomic<bool>* cancel) {
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
-  return predict_loaded(o, scenario, analysis::build_scenario(scenario), times, cancel);
+  return predict_loaded(o, scenario, analysis::build_scenario(scenario),
+                        o.until.empty() ? "" : until_condition(scenario, o.until), times, cancel);
 }
 
 namespace {
@@ -406,7 +286,9 @@ Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scena
                          const std::atomic<bool>& interrupted) {
   Predictions p;
   try {
-    p.handwritten = predict_loaded(o, scenario, net, grid, &interrupted);
+    p.handwritten =
+        predict_loaded(o, scenario, net, o.until.empty() ? "" : until_condition(scenario, o.until),
+                       grid, &interrupted);
   } catch (const PredictionInterrupted&) {
     throw;
   } catch (const std::exception& e) {
@@ -428,87 +310,7 @@ Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scena
   return p;
 }
 
-// A prediction against the measured interval; no verdict without episodes.
-void judge(json& entry, const char* key, const char* verdict, const json& prediction,
-           const std::string& measure, std::uint64_t n) {
-  if (!prediction.contains("measures") || !prediction["measures"].contains(measure)) return;
-  const double p = prediction["measures"][measure];
-  entry[key] = p;
-  // A transient value carries the uniformisation's error (at most 1e-10): a prediction of
-  // 1 + 1e-12 against an interval ending at 1 is inside.
-  constexpr double kSlack = 1e-9;
-  if (n > 0)
-    entry[verdict] = p >= entry["interval"][0].get<double>() - kSlack &&
-                     p <= entry["interval"][1].get<double>() + kSlack;
-}
-
 }  // namespace
-
-json to_json(const Predictions& p) {
-  return {{"handwritten", p.handwritten},
-          {"identified", p.identified},
-          {"error", p.error},
-          {"identified_error", p.identified_error}};
-}
-
-Predictions predictions_from_json(const json& j) {
-  Predictions p;
-  if (!j.is_object()) return p;
-  p.handwritten = j.value("handwritten", json::object());
-  p.identified = j.value("identified", json::object());
-  p.error = j.value("error", "");
-  p.identified_error = j.value("identified_error", "");
-  return p;
-}
-
-json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& episodes,
-                   const Predictions& predicted) {
-  json measured = json::object();
-  for (const auto& m : net.measures) {
-    if (m.kind != analysis::MeasureKind::kProbability) continue;
-    std::uint64_t k = 0;
-    for (const json& e : episodes)
-      k += e.contains("measures") && e["measures"].value(m.name, false);
-    const std::uint64_t n = episodes.size();
-    const auto [lo, hi] = wilson_interval(k, n, kZ95);
-    json entry = {{"definition", m.definition},
-                  {"count", k},
-                  {"n", n},
-                  {"proportion", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
-                  {"interval", {lo, hi}},
-                  {"confidence", 0.95}};
-    judge(entry, "prediction", "inside", predicted.handwritten, m.name, n);
-    judge(entry, "identified_prediction", "identified_inside", predicted.identified, m.name, n);
-    if (predicted.handwritten.contains("eventual") &&
-        predicted.handwritten["eventual"].contains(m.name))
-      entry["eventual"] = predicted.handwritten["eventual"][m.name];
-    std::vector<double> shares;
-    for (const json& e : episodes)
-      if (e.contains("time_share") && e["time_share"].contains(m.name))
-        shares.push_back(e["time_share"][m.name]);
-    if (!shares.empty()) {
-      double mean = 0, var = 0;
-      for (double v : shares) mean += v;
-      mean /= static_cast<double>(shares.size());
-      for (double v : shares) var += (v - mean) * (v - mean);
-      const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) /
-                                                      static_cast<double>(shares.size()))
-                                          : 0.0;
-      json share = {
-          {"mean", mean},
-          {"standard_error", se},
-          {"batches", shares.size()},
-          {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
-      for (const auto& [key, p] : {std::pair{"prediction", &predicted.handwritten},
-                                   std::pair{"identified_prediction", &predicted.identified}})
-        if (p->contains("time_share") && (*p)["time_share"].contains(m.name))
-          share[key] = (*p)["time_share"][m.name];
-      entry["time_share"] = share;
-    }
-    measured[m.name] = entry;
-  }
-  return measured;
-}
 
 namespace {
 
@@ -1048,6 +850,14 @@ class PointResults {
                   {"states", prediction.value("states", 0)},
                   {"seconds", seconds()}};
     if (!predicted.error.empty()) point["prediction_error"] = predicted.error;
+    // Which engine made each prediction, and how (docs/statistical.md).
+    for (const auto& [key, p] : {std::pair{"handwritten", &predicted.handwritten},
+                                 std::pair{"identified", &predicted.identified}}) {
+      if (!p->contains("engine")) continue;
+      json engine = {{"engine", (*p)["engine"]}};
+      if (p->contains("simulation")) engine["simulation"] = (*p)["simulation"];
+      point["prediction_engine"][key] = engine;
+    }
     if (!o_.identified.empty()) {
       point["identified_scenario"] = fs::absolute(o_.identified).string();
       if (!predicted.identified_error.empty())

@@ -33,10 +33,19 @@ struct Row {
   std::string point, label, measure;
   std::optional<double> handwritten, identified;
   std::optional<bool> handwritten_inside, identified_inside;
+  // A simulated prediction's two-sample test ("method, p = …"); none for an exact one.
+  std::optional<std::string> handwritten_test, identified_test;
   std::uint64_t count = 0, n = 0;
   double proportion = 0, lo = 0, hi = 1;
   bool complete = true;
 };
+
+std::optional<std::string> test_text(const json& m, const char* key) {
+  if (!m.contains(key)) return std::nullopt;
+  const json& t = m[key];
+  return "p = " + fmt(t.value("p_value", 0.0), 3) + ", " + t.value("method", "") + " at " +
+         fmt(100 * t.value("level", 0.99), 0) + " %";
+}
 
 std::vector<Row> rows_of(const json& results) {
   std::vector<Row> rows;
@@ -52,6 +61,8 @@ std::vector<Row> rows_of(const json& results) {
         r.identified = m["identified_prediction"].get<double>();
       if (m.contains("inside")) r.handwritten_inside = m["inside"].get<bool>();
       if (m.contains("identified_inside")) r.identified_inside = m["identified_inside"].get<bool>();
+      r.handwritten_test = test_text(m, "prediction_test");
+      r.identified_test = test_text(m, "identified_prediction_test");
       r.count = m.value("count", std::uint64_t{0});
       r.n = m.value("n", std::uint64_t{0});
       r.proportion = m.value("proportion", 0.0);
@@ -63,6 +74,27 @@ std::vector<Row> rows_of(const json& results) {
     }
   }
   return rows;
+}
+
+// How the statistical engine made the points' predictions, and how they are judged: one
+// sentence per simulated prediction, empty when every prediction is exact.
+std::string engine_notes(const json& results) {
+  std::string out;
+  for (const json& p : results["points"])
+    for (const auto& [key, engine] : object_at(p, "prediction_engine").items()) {
+      if (engine.value("engine", "") != "simulation") continue;
+      const json sim = engine.value("simulation", json::object());
+      const std::string why = sim.value("why", "");
+      out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") + ": the " +
+             (key == "handwritten" ? "hand-written" : "identified") +
+             " prediction comes from the statistical engine" +
+             (why.empty() ? "" : " (" + why + ")") + ", " + sim.value("path_method", "") + ", " +
+             fmt(100 * sim.value("confidence", 0.99), 0) +
+             " % intervals; its verdicts are two-sample tests at 99 % (two-proportion z-test for "
+             "the share of episodes, z-test of means for the share of time), not a point inside "
+             "the measured interval.";
+    }
+  return out;
 }
 
 // Why points have no prediction to judge (the launch skipped it, or the analysis failed), and
@@ -80,21 +112,32 @@ std::string prediction_notes(const json& results) {
   return out;
 }
 
-// The verdict of one prediction, or why there is none (no data, a run that did not finish).
+// The verdict of one prediction, or why there is none (no data, a run that did not finish): an
+// exact prediction lies inside the measured interval or outside; a simulated one agrees with the
+// measurement or differs from it by a two-sample test.
 std::string verdict_text(const Row& r, const std::optional<double>& prediction,
-                         const std::optional<bool>& inside) {
+                         const std::optional<bool>& inside,
+                         const std::optional<std::string>& test = std::nullopt) {
   if (!prediction) return "—";
   if (r.n == 0) return "no verdict: no episodes";
   if (!r.complete) return "no verdict: the run did not finish";
   if (!inside) return "—";
+  if (test) return std::string(*inside ? "agrees" : "differs") + " (" + *test + ")";
   return *inside ? "inside" : "outside";
 }
 
+// Whether a verdict text judged the prediction good, bad, or not at all.
+std::string verdict_class(const std::string& v) {
+  if (v == "inside" || v.rfind("agrees", 0) == 0) return "inside";
+  if (v == "outside" || v.rfind("differs", 0) == 0) return "outside";
+  return "none";
+}
+
 std::string verdict_cell(const Row& r, const std::optional<double>& prediction,
-                         const std::optional<bool>& inside) {
-  const std::string v = verdict_text(r, prediction, inside);
-  const std::string css = v == "inside" ? "inside" : v == "outside" ? "outside" : "none";
-  return "<td class='" + css + "'>" + esc(v) + "</td>";
+                         const std::optional<bool>& inside,
+                         const std::optional<std::string>& test) {
+  const std::string v = verdict_text(r, prediction, inside, test);
+  return "<td class='" + verdict_class(v) + "'>" + esc(v) + "</td>";
 }
 
 struct Tally {
@@ -103,11 +146,12 @@ struct Tally {
 Tally tally(const std::vector<Row>& rows, bool identified) {
   Tally t;
   for (const Row& r : rows) {
-    const std::string v = identified ? verdict_text(r, r.identified, r.identified_inside)
-                                     : verdict_text(r, r.handwritten, r.handwritten_inside);
-    if (v != "inside" && v != "outside") continue;
+    const std::string v =
+        identified ? verdict_text(r, r.identified, r.identified_inside, r.identified_test)
+                   : verdict_text(r, r.handwritten, r.handwritten_inside, r.handwritten_test);
+    if (verdict_class(v) == "none") continue;
     ++t.judged;
-    t.inside += v == "inside";
+    t.inside += verdict_class(v) == "inside";
   }
   return t;
 }
@@ -239,11 +283,22 @@ std::string intro(const json& results, const json& config, bool identified) {
   return h.str();
 }
 
-std::string summary(const std::vector<Row>& rows, bool identified, const std::string& missing) {
+// How the summary says a prediction was judged good: inside the measured interval, or (with any
+// simulated prediction) agreeing with the measurement.
+std::string judged_text(bool simulated, const char* interval) {
+  return simulated ? std::string(
+                         " hand-written predictions agree with the measurement (an exact "
+                         "one inside its ") +
+                         interval + ", a simulated one by a two-sample test at 99 %)"
+                   : std::string(" hand-written predictions lie inside the measured ") + interval;
+}
+
+std::string summary(const std::vector<Row>& rows, bool identified, const std::string& missing,
+                    bool simulated) {
   std::ostringstream h;
   const Tally hw = tally(rows, false), id = tally(rows, true);
-  h << "<p id='summary'><strong>" << hw.inside << " of " << hw.judged
-    << "</strong> hand-written predictions lie inside the measured interval";
+  h << "<p id='summary'><strong>" << hw.inside << " of " << hw.judged << "</strong>"
+    << judged_text(simulated, "interval");
   if (identified)
     h << "; <strong id='identified-summary'>" << id.inside << " of " << id.judged
       << "</strong> identified ones";
@@ -272,10 +327,10 @@ std::string verdict_table(const std::vector<Row>& rows, bool identified) {
       << "</td><td>" << esc(r.label) << "</td><td>" << esc(r.measure) << "</td><td>"
       << fmt(r.proportion) << " (" << r.count << "/" << r.n << ")</td><td>[" << fmt(r.lo) << ", "
       << fmt(r.hi) << "]</td><td>" << (r.handwritten ? fmt(*r.handwritten) : "—") << "</td>"
-      << verdict_cell(r, r.handwritten, r.handwritten_inside);
+      << verdict_cell(r, r.handwritten, r.handwritten_inside, r.handwritten_test);
     if (identified)
       h << "<td>" << (r.identified ? fmt(*r.identified) : "—") << "</td>"
-        << verdict_cell(r, r.identified, r.identified_inside);
+        << verdict_cell(r, r.identified, r.identified_inside, r.identified_test);
     h << "</tr>";
   }
   h << "</table>";
@@ -289,6 +344,19 @@ bool ran_to_horizon(const json& p) {
   std::size_t other = 0;
   for (const auto& [k, v] : ends.items()) other += k != "max-time" ? v.get<std::size_t>() : 0;
   return !ends.empty() && other == 0;
+}
+
+// A predicted share against the measured one: inside the measured interval or not (an exact
+// prediction), or the two-sample test of the means (a simulated one).
+std::string share_verdict(const json& ts, const std::string& key, double lo, double hi) {
+  if (ts.contains(key + "_test")) {
+    const json& t = ts[key + "_test"];
+    return std::string(t.value("agree", false) ? "agrees" : "differs") +
+           " (p = " + fmt(t.value("p_value", 0.0), 3) + ", " + t.value("method", "") + " at " +
+           fmt(100 * t.value("level", 0.99), 0) + " %)";
+  }
+  const double p = ts[key];
+  return p >= lo - 1e-12 && p <= hi + 1e-12 ? "inside" : "outside";
 }
 
 std::string share_table(const json& results) {
@@ -321,19 +389,13 @@ std::string share_table(const json& results) {
         // very number could be inside — nothing to compare with.
         verdict = "no verdict: every episode gave the same share (an interval of width 0)";
       } else if (comparable && ts.contains("prediction")) {
-        const double pr = ts["prediction"];
-        verdict = pr >= lo - 1e-12 && pr <= hi + 1e-12 ? "inside" : "outside";
-        if (ts.contains("identified_prediction")) {
-          const double pi = ts["identified_prediction"];
-          verdict += std::string(" (identified: ") +
-                     (pi >= lo - 1e-12 && pi <= hi + 1e-12 ? "inside" : "outside") + ")";
-        }
+        verdict = share_verdict(ts, "prediction", lo, hi);
+        if (ts.contains("identified_prediction"))
+          verdict += " (identified: " + share_verdict(ts, "identified_prediction", lo, hi) + ")";
       } else if (comparable) {
         verdict = "—";
       }
-      const std::string css = verdict.rfind("inside", 0) == 0    ? "inside"
-                              : verdict.rfind("outside", 0) == 0 ? "outside"
-                                                                 : "none";
+      const std::string css = verdict_class(verdict.substr(0, verdict.find(' ')));
       h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(name) << "</td><td>"
         << fmt(ts["mean"].get<double>(), 4) << "</td><td>[" << fmt(lo, 4) << ", " << fmt(hi, 4)
         << "]</td><td>"
@@ -463,7 +525,10 @@ void write_report(const std::string& dir, const std::string& html_path,
   const json config = results.value("config", json::object());
   std::ostringstream h;
   h << page_head(results.value("name", "")) << intro(results, config, identified)
-    << summary(rows, identified, prediction_notes(results)) << verdict_table(rows, identified);
+    << summary(rows, identified, prediction_notes(results), !engine_notes(results).empty());
+  if (const std::string notes = engine_notes(results); !notes.empty())
+    h << "<p id='engine-notes' class='note'>" << esc(notes) << "</p>";
+  h << verdict_table(rows, identified);
   for (const std::string& m : measures)
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
       << "<figcaption>Measured (orange, with its 95 % interval) and predicted for each "
@@ -482,10 +547,11 @@ void write_report(const std::string& dir, const std::string& html_path,
   const Tally hw = tally(rows, false), id = tally(rows, true);
   md << "# Predicted vs measured: " << results.value("name", "") << "\n\n"
      << hw.inside << " of " << hw.judged
-     << " hand-written predictions lie inside the measured 95 % Wilson interval";
+     << judged_text(!engine_notes(results).empty(), "95 % Wilson interval");
   if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
   md << ".";
   if (const std::string missing = prediction_notes(results); !missing.empty()) md << " " << missing;
+  if (const std::string notes = engine_notes(results); !notes.empty()) md << "\n\n" << notes;
   md << "\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
      << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
      << (identified ? "---|---|" : "") << "\n";
@@ -493,10 +559,10 @@ void write_report(const std::string& dir, const std::string& html_path,
     md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << fmt(r.proportion)
        << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi) << "] | "
        << (r.handwritten ? fmt(*r.handwritten) : "—") << " | "
-       << verdict_text(r, r.handwritten, r.handwritten_inside) << " |";
+       << verdict_text(r, r.handwritten, r.handwritten_inside, r.handwritten_test) << " |";
     if (identified)
       md << " " << (r.identified ? fmt(*r.identified) : "—") << " | "
-         << verdict_text(r, r.identified, r.identified_inside) << " |";
+         << verdict_text(r, r.identified, r.identified_inside, r.identified_test) << " |";
     md << "\n";
   }
   bool curves = false;

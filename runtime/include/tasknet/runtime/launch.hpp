@@ -13,7 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "tasknet/analysis/exact_attempt.hpp"
+#include "tasknet/analysis/simulate.hpp"
+
 namespace tasknet::runtime {
+
+// Which engine predicts a launch (docs/statistical.md): exact, simulate, or auto — the exact
+// analysis within its budget of markings and seconds, the statistical engine beyond it.
+struct PredictionEngine {
+  std::string engine = "auto";
+  analysis::AutoBudget budget;
+  analysis::SimulationOptions simulation;  // its seed is the launch's
+};
 
 struct LaunchOptions {
   std::string scenario;
@@ -45,6 +56,7 @@ struct LaunchOptions {
   bool force = false;      // run although the field cannot compute a predicate the plan reads
   std::string identified;  // a second model to predict with (tasknet identify's scenario.yaml)
   bool predict = true;     // false: measure only (a model whose prediction takes too long)
+  PredictionEngine prediction;
   std::vector<std::string> partitions;  // links cut in every episode, ROBOT-ROBOT@START:DURATION
   std::string burst;      // bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (the injector's)
   int monitor_port = -1;  // ≥ 1: a tasknet monitor of the team serves its page on this port
@@ -80,7 +92,8 @@ struct ExperimentOptions {
   std::string out;         // overrides the file's `out`
   std::string identified;  // overrides the file's `identified`
   bool progress = true;
-  int jobs = 1;  // points run at once, each team on its own DDS domain
+  int jobs = 1;                 // points run at once, each team on its own DDS domain
+  PredictionEngine prediction;  // every point's
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);
@@ -106,6 +119,7 @@ struct IdentifyOptions {
   std::string out;
   int domain = -1;
   bool progress = true;
+  PredictionEngine prediction;  // the comparison runs' predictions
 };
 // tasknet identify: records the robots on the ODE field — a one-robot scenario runs the data
 // collection experiment (§7.1), a team runs its plan (once per collection setting) — or reads the

@@ -1,0 +1,147 @@
+#include "launch/point_measures.hpp"
+
+#include <cmath>
+
+#include "tasknet/analysis/intervals.hpp"
+#include "tasknet/runtime/launch.hpp"
+
+namespace tasknet::runtime {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;
+// The level of the two-sample tests that judge a simulated prediction (its own interval is the
+// simulation's, 99 % by default).
+constexpr double kTestLevel = 0.99;
+
+json test_json(const analysis::TwoSampleTest& t) {
+  return {{"method", t.method},
+          {"statistic", t.statistic},
+          {"p_value", t.p_value},
+          {"level", kTestLevel},
+          {"agree", t.agree}};
+}
+
+// The prediction's interval when the statistical engine made it (none: an exact value).
+const json* simulated_interval(const json& prediction, const char* quantity,
+                               const std::string& measure) {
+  if (!prediction.contains("intervals")) return nullptr;
+  const json& all = prediction["intervals"];
+  if (!all.contains(quantity) || !all[quantity].contains(measure)) return nullptr;
+  return &all[quantity][measure];
+}
+
+// A prediction against the measured proportion k of n: an exact value lies inside the measured
+// interval or not; a simulated one (an estimate of its own) agrees with the measurement unless
+// a two-proportion test rejects it. No verdict without episodes.
+void judge(json& entry, const std::string& key, const char* verdict, const json& prediction,
+           const std::string& measure, std::uint64_t k, std::uint64_t n) {
+  if (!prediction.contains("measures") || !prediction["measures"].contains(measure)) return;
+  const double p = prediction["measures"][measure];
+  entry[key] = p;
+  if (const json* interval = simulated_interval(prediction, "measures", measure)) {
+    entry[key + "_interval"] = {(*interval)["low"], (*interval)["high"]};
+    const double samples = (*interval)["samples"].get<double>();
+    if (n > 0 && samples > 0) {
+      const analysis::TwoSampleTest t = analysis::two_proportions(
+          static_cast<double>(k), static_cast<double>(n), p * samples, samples, kTestLevel);
+      entry[key + "_test"] = test_json(t);
+      entry[verdict] = t.agree;
+    }
+    return;
+  }
+  // A transient value carries the uniformisation's error (at most 1e-10): a prediction of
+  // 1 + 1e-12 against an interval ending at 1 is inside.
+  constexpr double kSlack = 1e-9;
+  if (n > 0)
+    entry[verdict] = p >= entry["interval"][0].get<double>() - kSlack &&
+                     p <= entry["interval"][1].get<double>() + kSlack;
+}
+
+// The measured share of time (each episode one batch) with its predictions; a simulated one is
+// compared by a two-sample test of the means when the share is the predicted quantity (every
+// episode ran to max_time).
+json share_entry(const std::vector<double>& shares, const Predictions& predicted,
+                 const std::string& measure, bool comparable) {
+  double mean = 0, var = 0;
+  for (double v : shares) mean += v;
+  mean /= static_cast<double>(shares.size());
+  for (double v : shares) var += (v - mean) * (v - mean);
+  const double se = shares.size() > 1 ? std::sqrt(var / static_cast<double>(shares.size() - 1) /
+                                                  static_cast<double>(shares.size()))
+                                      : 0.0;
+  json share = {{"mean", mean},
+                {"standard_error", se},
+                {"batches", shares.size()},
+                {"interval", {std::max(0.0, mean - kZ95 * se), std::min(1.0, mean + kZ95 * se)}}};
+  for (const auto& [key, p] :
+       {std::pair{std::string("prediction"), &predicted.handwritten},
+        std::pair{std::string("identified_prediction"), &predicted.identified}}) {
+    if (!p->contains("time_share") || !(*p)["time_share"].contains(measure)) continue;
+    const double value = (*p)["time_share"][measure];
+    share[key] = value;
+    const json* interval = simulated_interval(*p, "time_share", measure);
+    if (!interval) continue;
+    share[key + "_interval"] = {(*interval)["low"], (*interval)["high"]};
+    if (comparable && shares.size() > 1)
+      share[key + "_test"] = test_json(analysis::two_means(
+          mean, se, value, (*interval)["standard_error"].get<double>(), kTestLevel));
+  }
+  return share;
+}
+
+}  // namespace
+
+json to_json(const Predictions& p) {
+  return {{"handwritten", p.handwritten},
+          {"identified", p.identified},
+          {"error", p.error},
+          {"identified_error", p.identified_error}};
+}
+
+Predictions predictions_from_json(const json& j) {
+  Predictions p;
+  if (!j.is_object()) return p;
+  p.handwritten = j.value("handwritten", json::object());
+  p.identified = j.value("identified", json::object());
+  p.error = j.value("error", "");
+  p.identified_error = j.value("identified_error", "");
+  return p;
+}
+
+json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& episodes,
+                   const Predictions& predicted) {
+  json measured = json::object();
+  for (const auto& m : net.measures) {
+    if (m.kind != analysis::MeasureKind::kProbability) continue;
+    std::uint64_t k = 0;
+    for (const json& e : episodes)
+      k += e.contains("measures") && e["measures"].value(m.name, false);
+    const std::uint64_t n = episodes.size();
+    const auto [lo, hi] = wilson_interval(k, n, kZ95);
+    json entry = {{"definition", m.definition},
+                  {"count", k},
+                  {"n", n},
+                  {"proportion", n ? static_cast<double>(k) / static_cast<double>(n) : 0.0},
+                  {"interval", {lo, hi}},
+                  {"confidence", 0.95}};
+    judge(entry, "prediction", "inside", predicted.handwritten, m.name, k, n);
+    judge(entry, "identified_prediction", "identified_inside", predicted.identified, m.name, k, n);
+    if (predicted.handwritten.contains("eventual") &&
+        predicted.handwritten["eventual"].contains(m.name))
+      entry["eventual"] = predicted.handwritten["eventual"][m.name];
+    std::vector<double> shares;
+    for (const json& e : episodes)
+      if (e.contains("time_share") && e["time_share"].contains(m.name))
+        shares.push_back(e["time_share"][m.name]);
+    bool to_horizon = !episodes.empty();
+    for (const json& e : episodes) to_horizon = to_horizon && e.value("end", "") == "max-time";
+    if (!shares.empty()) entry["time_share"] = share_entry(shares, predicted, m.name, to_horizon);
+    measured[m.name] = entry;
+  }
+  return measured;
+}
+
+}  // namespace tasknet::runtime
