@@ -91,7 +91,7 @@ void Net::compile() {
   delta_place_.clear();
   delta_tokens_.clear();
   immediates_by_priority_.clear();
-  std::vector<std::vector<TransitionIndex>> by_place(places_.size());
+  std::vector<std::vector<Condition>> by_place(places_.size());
   std::map<PlaceIndex, Tokens> need;
   std::map<PlaceIndex, std::int64_t> delta;
   for (TransitionIndex t = 0; t < transitions_.size(); ++t) {
@@ -105,14 +105,14 @@ void Net::compile() {
     for (const auto& [p, n] : need) {
       need_place_.push_back(p);
       need_tokens_.push_back(n);
-      by_place[p].push_back(t);
+      by_place[p].push_back({t, n, false});
     }
     c.end_need = static_cast<std::uint32_t>(need_place_.size());
     c.first_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
     for (const Arc& a : tr.inhibitors) {
       inhibit_place_.push_back(a.place);
       inhibit_tokens_.push_back(a.multiplicity);
-      if (!need.count(a.place)) by_place[a.place].push_back(t);
+      by_place[a.place].push_back({t, a.multiplicity, true});
     }
     c.end_inhibit = static_cast<std::uint32_t>(inhibit_place_.size());
     for (const Arc& a : tr.inputs) delta[a.place] -= a.multiplicity;
@@ -130,13 +130,13 @@ void Net::compile() {
                    [&](TransitionIndex a, TransitionIndex b) {
                      return transitions_[a].priority > transitions_[b].priority;
                    });
-  reader_start_.assign(places_.size() + 1, 0);
-  readers_.clear();
+  condition_start_.assign(places_.size() + 1, 0);
+  conditions_.clear();
   for (PlaceIndex p = 0; p < places_.size(); ++p) {
-    reader_start_[p] = static_cast<std::uint32_t>(readers_.size());
-    readers_.insert(readers_.end(), by_place[p].begin(), by_place[p].end());
+    condition_start_[p] = static_cast<std::uint32_t>(conditions_.size());
+    conditions_.insert(conditions_.end(), by_place[p].begin(), by_place[p].end());
   }
-  reader_start_[places_.size()] = static_cast<std::uint32_t>(readers_.size());
+  condition_start_[places_.size()] = static_cast<std::uint32_t>(conditions_.size());
 }
 
 NetBuilder::NetBuilder(std::string name, SourceLocation origin) : origin_(std::move(origin)) {

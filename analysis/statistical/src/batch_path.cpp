@@ -11,7 +11,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr std::uint64_t kNoGoal = std::numeric_limits<std::uint64_t>::max();
 }  // namespace
 
-BatchPath::BatchPath(const Net& net, const Plan& plan) : plan_(plan), sim_(net) {}
+BatchPath::BatchPath(const Plan& plan) : plan_(plan), sim_(plan.index) {}
 
 void BatchPath::start(std::uint64_t seed, std::uint64_t index) {
   sim_.start(PathStream(seed, StreamPurpose::kBatch, index));

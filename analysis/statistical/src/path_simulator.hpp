@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -16,9 +17,49 @@
 
 namespace tasknet::analysis::statistical {
 
+// What every path of one net shares, built once: which transitions can fire, and for each place
+// the transitions to check again when it changes.
+class FiringIndex {
+ public:
+  explicit FiringIndex(const Net& net);
+
+  const Net& net() const { return *net_; }
+  bool immediate(TransitionIndex t) const { return immediate_[t]; }  // an immediate that can fire
+  bool never(TransitionIndex t) const { return never_[t]; }          // an immediate of weight 0
+
+  // The transitions with a condition on place p, in runs of one anchor each: the place a
+  // transition needs that is marked least often as far as the net tells (an action's or a
+  // phase's place rather than a predicate). While the anchor holds too few tokens the run's
+  // transitions are disabled whatever else changes, and the run is passed over with one look —
+  // a predicate that thousands of an identified model's transitions read, few of them of a
+  // running action. A transition anchored at p itself is in a run without anchor.
+  static constexpr PlaceIndex kNoAnchor = std::numeric_limits<PlaceIndex>::max();
+  struct Run {
+    PlaceIndex anchor;  // kNoAnchor: always looked at
+    Tokens need;
+    std::uint32_t begin, end;  // into transitions()
+  };
+  std::span<const Run> runs(PlaceIndex p) const {
+    return {runs_.data() + run_start_[p], runs_.data() + run_start_[p + 1]};
+  }
+  std::span<const TransitionIndex> transitions() const { return run_transitions_; }
+
+ private:
+  void choose_anchors();
+  void build_runs();
+
+  const Net* net_;
+  std::vector<std::uint8_t> immediate_, never_;
+  std::vector<PlaceIndex> anchor_;
+  std::vector<Tokens> anchor_need_;
+  std::vector<std::uint32_t> run_start_;  // per place (+1): into runs_
+  std::vector<Run> runs_;
+  std::vector<TransitionIndex> run_transitions_;
+};
+
 class PathSimulator {
  public:
-  explicit PathSimulator(const Net& net);
+  explicit PathSimulator(std::shared_ptr<const FiringIndex> index);
 
   // The initial marking, every transition checked, drawing from `stream`.
   void start(const PathStream& stream);
@@ -40,7 +81,8 @@ class PathSimulator {
   TransitionIndex draw_exit(double total);
   // The rate of exponential transition t in the marking (0 when it is not enabled).
   double rate_of(TransitionIndex t) const {
-    return position_[t] != kOut && !immediate_[t] ? net_->intensity(t, marking_.data()) : 0.0;
+    return position_[t] != kOut && !index_->immediate(t) ? net_->intensity(t, marking_.data())
+                                                         : 0.0;
   }
 
   void fire(TransitionIndex t);
@@ -55,11 +97,10 @@ class PathSimulator {
   void insert(std::vector<TransitionIndex>& list, TransitionIndex t);
   void erase(std::vector<TransitionIndex>& list, TransitionIndex t);
 
+  std::shared_ptr<const FiringIndex> index_;
   const Net* net_;
   std::vector<Tokens> marking_;
   PathStream stream_;
-  std::vector<std::uint8_t> immediate_;      // per transition: an immediate that can fire
-  std::vector<std::uint8_t> never_;          // per transition: an immediate of weight 0
   std::vector<std::uint32_t> position_;      // in its enabled list, or kOut
   std::vector<TransitionIndex> timed_;       // enabled exponential transitions
   std::vector<TransitionIndex> immediates_;  // enabled immediates that can fire

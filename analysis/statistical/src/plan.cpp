@@ -158,6 +158,20 @@ class PlanBuilder {
         slots.transient.push_back(sample(m, g));
       }
     }
+    if (request_.average_until && m.kind != MeasureKind::kDistribution) {
+      PathPlan::Cumulative c;
+      if (m.kind == MeasureKind::kThroughput)
+        c.transition = m.transition;
+      else
+        c.watched = plan_.watched.add(*m.expression);
+      c.bound = *request_.average_until;
+      c.scale = 1 / c.bound;
+      c.slot =
+          path_slot(m.kind == MeasureKind::kProbability ? SlotKind::kFraction : SlotKind::kMean);
+      plan_.paths.end_time = std::max(plan_.paths.end_time, c.bound);
+      plan_.paths.cumulative.push_back(c);
+      slots.average = c.slot;
+    }
     if (request_.steady) {
       if (m.kind == MeasureKind::kDistribution) {
         slots.steady_histogram = static_cast<int>(plan_.batches.histograms++);
@@ -252,7 +266,9 @@ class PlanBuilder {
 }  // namespace
 
 Plan make_plan(const Net& net, const SimulationRequest& request) {
-  return PlanBuilder(net, request).build();
+  Plan plan = PlanBuilder(net, request).build();
+  plan.index = std::make_shared<const FiringIndex>(net);
+  return plan;
 }
 
 }  // namespace tasknet::analysis::statistical

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "path_simulator.hpp"
 #include "tasknet/analysis/net.hpp"
 #include "tasknet/analysis/simulate.hpp"
 
@@ -70,7 +71,10 @@ class Watched {
   std::vector<std::uint32_t> watchers_;
 };
 
-enum class SlotKind { kProportion, kMean };
+// kProportion: a probability, one success or failure per path (Wilson); kFraction: a mean of
+// values in [0, 1] (a share of time: normal, within [0, 1]); kMean: any other mean (normal). The
+// first two are wanted ± width, the last ± width·max(1, |value|).
+enum class SlotKind { kProportion, kFraction, kMean };
 
 // Transient questions, answered from independent paths.
 struct PathPlan {
@@ -98,6 +102,7 @@ struct PathPlan {
     int watched = -1;  // a state reward; -1: an impulse of `transition`
     TransitionIndex transition = 0;
     double bound = 0;
+    double scale = 1;  // 1 / bound for an average over [0, bound]
     int slot = -1;
   };
   std::vector<Cumulative> cumulative;
@@ -137,6 +142,7 @@ struct Layout {
     std::vector<int> transient;  // per time (probability, expectation, throughput)
     std::vector<int> transient_histogram;
     int steady = -1, steady_histogram = -1;
+    int average = -1;
   };
   std::vector<MeasureSlots> measures;
   struct QuerySlot {
@@ -148,6 +154,7 @@ struct Layout {
 };
 
 struct Plan {
+  std::shared_ptr<const FiringIndex> index;  // every path's
   Watched watched;
   PathPlan paths;
   BatchPlan batches;

@@ -26,8 +26,7 @@ inline constexpr std::uint64_t kMaxVanishingRun = 1'000'000;
 
 class TransientPath {
  public:
-  TransientPath(const Net& net, const Plan& plan, std::optional<double> horizon,
-                std::uint64_t max_events);
+  TransientPath(const Plan& plan, std::optional<double> horizon, std::uint64_t max_events);
   // Runs path `index` of `seed`, adding one value per slot (and per histogram) to `acc`.
   void run(std::uint64_t seed, std::uint64_t index, Accumulator& acc);
 
@@ -64,7 +63,7 @@ class TransientPath {
 
 class BatchPath {
  public:
-  BatchPath(const Net& net, const Plan& plan);
+  explicit BatchPath(const Plan& plan);
   void start(std::uint64_t seed, std::uint64_t index);
   // The warm-up: `events` firings, or simulated time `time` when given; observing starts after.
   void warm_up(std::uint64_t events, std::optional<double> time);

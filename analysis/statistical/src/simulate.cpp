@@ -90,7 +90,13 @@ struct Estimator {
   }
 
   Estimate slot(const Tally& t, SlotKind kind) const {
-    return kind == SlotKind::kProportion ? proportion(t.sum, t.n, t.undecided) : mean(t);
+    if (kind == SlotKind::kProportion) return proportion(t.sum, t.n, t.undecided);
+    Estimate e = mean(t);
+    if (kind == SlotKind::kFraction) {
+      e.low = std::max(0.0, e.low);
+      e.high = std::min(1.0, e.high);
+    }
+    return e;
   }
 
   // Batch means: one value per batch, Student t with batches − 1 degrees of freedom.
@@ -104,7 +110,7 @@ struct Estimator {
         student_t_quantile(1 - (1 - confidence) / 2, t.n - 1) * std::sqrt(t.variance() / t.n);
     e.low = e.value - half;
     e.high = e.value + half;
-    if (kind == SlotKind::kProportion) {
+    if (kind != SlotKind::kMean) {
       e.low = std::max(0.0, e.low);
       e.high = std::min(1.0, e.high);
     }
@@ -118,8 +124,7 @@ bool narrow_enough(const Estimate& e, SlotKind kind, double width) {
   if (e.infinite) return true;
   // With undecided paths the interval's upper end is the horizon's: judge the decided side.
   const double half = e.undecided > 0 ? e.value - e.low : e.half_width();
-  const double target =
-      kind == SlotKind::kProportion ? width : width * std::max(1.0, std::fabs(e.value));
+  const double target = kind == SlotKind::kMean ? width * std::max(1.0, std::fabs(e.value)) : width;
   return half <= target;
 }
 
@@ -229,7 +234,7 @@ class PathPhase {
   }
 
   void work() {
-    TransientPath path(net_, plan_, o_.horizon, o_.max_path_events);
+    TransientPath path(plan_, o_.horizon, o_.max_path_events);
     const std::uint64_t ahead = 2 * threads_ + 2;  // slices drawn beyond the merged ones
     for (;;) {
       std::uint64_t slice;
@@ -397,7 +402,7 @@ class BatchPhase {
   // `count` more batches, each started from its own stream and warmed up.
   std::string add_batches(std::size_t count) {
     const std::size_t first = paths_.size();
-    for (std::size_t i = 0; i < count; ++i) paths_.emplace_back(net_, plan_);
+    for (std::size_t i = 0; i < count; ++i) paths_.emplace_back(plan_);
     return parallel_for(
         count, threads_,
         [&](std::size_t i) {
@@ -425,7 +430,7 @@ class BatchPhase {
       const Estimate e = est.batches(values, kind);
       w.narrow = w.narrow && narrow_enough(e, kind, o_.width);
       const double target =
-          kind == SlotKind::kProportion ? o_.width : o_.width * std::max(1.0, std::fabs(e.value));
+          kind == SlotKind::kMean ? o_.width * std::max(1.0, std::fabs(e.value)) : o_.width;
       if (e.half_width() / target <= w.ratio) return;
       Tally t;
       for (double v : values) t.add(v);
@@ -507,6 +512,9 @@ void fill_measures(const Net& net, const SimulationRequest& request, const Plan&
           out.transient[0].push_back(est.slot(paths->total.tallies[static_cast<std::size_t>(s)],
                                               plan.paths.slots[static_cast<std::size_t>(s)]));
       }
+      if (paths && slots.average >= 0)
+        out.average = est.slot(paths->total.tallies[static_cast<std::size_t>(slots.average)],
+                               plan.paths.slots[static_cast<std::size_t>(slots.average)]);
       if (batches && slots.steady >= 0) {
         std::vector<double> v;
         for (const auto& b : batches->slots) v.push_back(b[static_cast<std::size_t>(slots.steady)]);

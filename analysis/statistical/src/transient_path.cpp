@@ -10,9 +10,9 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }
 
-TransientPath::TransientPath(const Net& net, const Plan& plan, std::optional<double> horizon,
+TransientPath::TransientPath(const Plan& plan, std::optional<double> horizon,
                              std::uint64_t max_events)
-    : plan_(plan), horizon_(horizon), max_events_(max_events), sim_(net) {
+    : plan_(plan), horizon_(horizon), max_events_(max_events), sim_(plan.index) {
   plan_.watched.reset(values_);
 }
 
@@ -209,7 +209,8 @@ void TransientPath::finish(Accumulator& acc) {
     if (reached_[i] == kCut) ++t.undecided;
   }
   for (std::size_t i = 0; i < p.cumulative.size(); ++i)
-    acc.tallies[static_cast<std::size_t>(p.cumulative[i].slot)].add(cumulative_[i]);
+    acc.tallies[static_cast<std::size_t>(p.cumulative[i].slot)].add(cumulative_[i] *
+                                                                    p.cumulative[i].scale);
   acc.events += events_;
   acc.paths += 1;
 }

@@ -199,16 +199,7 @@ json predict_by_simulation(const LaunchOptions& o, const analysis::ScenarioNet& 
   if (request.times.empty() || request.times.back() != o.max_time)
     request.times.push_back(o.max_time);
   request.steady = true;
-  // The share of time over [0, max_time]: the reward accumulated by the condition, per time.
-  for (std::size_t i = 0; i < measured; ++i) {
-    analysis::Query q;
-    q.kind = analysis::Query::Kind::kReward;
-    q.text = "R{\"" + request.measures[i].name + "\"}=? [C<=" + fixed1(o.max_time) + "]";
-    q.reward = request.measures[i];
-    q.reward_path = analysis::Query::RewardPath::kCumulative;
-    q.bound = o.max_time;
-    request.queries.push_back(q);
-  }
+  request.average_until = o.max_time;  // the share of time over [0, max_time]
   analysis::SimulationOptions options = o.prediction.simulation;
   options.seed = o.seed;
   options.cancel = cancel;
@@ -229,12 +220,8 @@ json predict_by_simulation(const LaunchOptions& o, const analysis::ScenarioNet& 
     intervals["measures"][name] = interval_json(m.transient[0][last], c);
     out["eventual"][name] = m.steady[0].value;
     intervals["eventual"][name] = interval_json(m.steady[0], c);
-    analysis::Estimate share = r.queries[i].estimate;
-    share.value /= o.max_time;
-    share.low /= o.max_time;
-    share.high /= o.max_time;
-    out["time_share"][name] = share.value;
-    intervals["time_share"][name] = interval_json(share, c);
+    out["time_share"][name] = m.average->value;
+    intervals["time_share"][name] = interval_json(*m.average, c);
   }
   if (!until.empty() && !times.empty()) {
     std::vector<double> values;

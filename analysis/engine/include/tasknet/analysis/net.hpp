@@ -102,9 +102,23 @@ class Net {
   // The marking after firing t (which must be enabled), or in place.
   Marking fire(TransitionIndex t, const Marking& m) const;
   void fire_in_place(TransitionIndex t, Tokens* m) const;
-  // The transitions whose enabling or intensity reads place p (input, test or inhibitor arcs).
-  std::span<const TransitionIndex> readers(PlaceIndex p) const {
-    return {readers_.data() + reader_start_[p], readers_.data() + reader_start_[p + 1]};
+  // The conditions of enabling that read place p, one per (transition, p): the transition needs
+  // #p >= tokens (its input and test arcs on p, merged), or, for an inhibitor, #p < tokens. A
+  // transition is locally enabled exactly when all of its conditions hold (the incremental form
+  // of locally_enabled the statistical engine keeps up to date firing by firing).
+  struct Condition {
+    TransitionIndex transition;
+    Tokens tokens;
+    bool inhibitor;
+    bool holds(Tokens marked) const { return inhibitor ? marked < tokens : marked >= tokens; }
+  };
+  std::span<const Condition> conditions_on(PlaceIndex p) const {
+    return {conditions_.data() + condition_start_[p], conditions_.data() + condition_start_[p + 1]};
+  }
+  // How many conditions transition t has (its needs and inhibitors).
+  std::uint32_t condition_count(TransitionIndex t) const {
+    const Compiled& c = compiled_[t];
+    return (c.end_need - c.first_need) + (c.end_inhibit - c.first_inhibit);
   }
 
   // The compiled form: per transition, ranges into the flat arrays below.
@@ -136,8 +150,8 @@ class Net {
   std::vector<PlaceIndex> delta_place_;
   std::vector<std::int64_t> delta_tokens_;
   std::vector<TransitionIndex> immediates_by_priority_;
-  std::vector<std::uint32_t> reader_start_;
-  std::vector<TransitionIndex> readers_;
+  std::vector<std::uint32_t> condition_start_;
+  std::vector<Condition> conditions_;
 };
 
 // Builds a Net; every problem is an InputError naming the source location of the element.

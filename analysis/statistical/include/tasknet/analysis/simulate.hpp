@@ -42,6 +42,8 @@ struct SimulationRequest {
   bool steady = true;         // long-run values of the measures
   std::vector<double> times;  // transient values of the measures at these times
   std::vector<Query> queries;
+  // The mean of each measure over [0, T] (a condition: its share of that time), by path.
+  std::optional<double> average_until;
 };
 
 // How many paths: a target half-width, or a fixed number.
@@ -97,6 +99,7 @@ struct SimulatedMeasure {
   std::vector<long long> values;                 // distributions: the k of each row (seen ones)
   std::vector<Estimate> steady;                  // one per row
   std::vector<std::vector<Estimate>> transient;  // [row][time]
+  std::optional<Estimate> average;               // over [0, average_until]; not distributions
 };
 
 struct SimulatedQuery {
