@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/text.hpp"
@@ -31,31 +33,50 @@ std::string printable(const std::string& text) {
   return out;
 }
 
-// Aliases let a small file stand for an enormous tree ("a: &a [x, x], b: &b [*a, *a], ...");
-// every reader walks the tree, so a document of more nodes than this, aliases counted, is
-// refused before any of them does.
+// Aliases let a small file stand for an enormous tree ("a: &a [x, x], b: &b [*a, *a], ...") or
+// an endless one (an alias inside its own anchor: "r: &r [R1, *r]"); every reader walks the tree,
+// so a document of more nodes than this, or nested deeper, aliases counted, is refused before any
+// of them does. The walk keeps its own stack: no document can exhaust the program's.
 constexpr long kMaxNodes = 1000000;
+constexpr std::size_t kMaxDepth = 256;
+
+int line_of(const YAML::Node& node) {
+  return node.Mark().line >= 0 ? node.Mark().line + 1 : 1;
+}
 
 // yaml-cpp keeps the first of two equal keys; a file that says a thing twice is refused instead.
-void refuse_duplicate_keys(const YAML::Node& node, const std::string& name, long& nodes) {
-  if (++nodes > kMaxNodes)
-    throw InputError(
-        {name, node.Mark().line >= 0 ? node.Mark().line + 1 : 1},
-        "the document has more than " + std::to_string(kMaxNodes) + " nodes (aliases counted)");
-  if (node.IsSequence()) {
-    for (const YAML::Node& item : node) refuse_duplicate_keys(item, name, nodes);
-  } else if (node.IsMap()) {
-    std::map<std::string, int> seen;
-    for (const auto& kv : node) {
-      if (kv.first.IsScalar()) {
-        const int line = kv.first.Mark().line + 1;
-        const auto [it, fresh] = seen.emplace(kv.first.Scalar(), line);
-        if (!fresh)
-          throw InputError({name, line}, "key '" + kv.first.Scalar() +
-                                             "' appears twice (first on line " +
-                                             std::to_string(it->second) + ")");
+void refuse_duplicate_keys(const YAML::Node& root, const std::string& name) {
+  std::vector<std::pair<YAML::Node, std::size_t>> stack{{root, 1}};
+  long nodes = 0;
+  while (!stack.empty()) {
+    const auto [node, depth] = stack.back();
+    stack.pop_back();
+    if (++nodes > kMaxNodes)
+      throw InputError(
+          {name, line_of(node)},
+          "the document has more than " + std::to_string(kMaxNodes) + " nodes (aliases counted)");
+    if (depth > kMaxDepth)
+      throw InputError({name, line_of(node)},
+                       "the document nests more than " + std::to_string(kMaxDepth) +
+                           " levels deep (aliases counted: an alias inside its own anchor nests "
+                           "for ever)");
+    if (node.IsSequence()) {
+      for (const YAML::Node& item : node) stack.emplace_back(item, depth + 1);
+    } else if (node.IsMap()) {
+      std::map<std::string, int> seen;
+      for (const auto& kv : node) {
+        if (kv.first.IsScalar()) {
+          const int line = kv.first.Mark().line + 1;
+          const auto [it, fresh] = seen.emplace(kv.first.Scalar(), line);
+          if (!fresh)
+            throw InputError({name, line}, "key '" + kv.first.Scalar() +
+                                               "' appears twice (first on line " +
+                                               std::to_string(it->second) + ")");
+        } else {
+          stack.emplace_back(kv.first, depth + 1);
+        }
+        stack.emplace_back(kv.second, depth + 1);
       }
-      refuse_duplicate_keys(kv.second, name, nodes);
     }
   }
 }
@@ -63,8 +84,7 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& name, long
 YamlDocument parse(const std::string& text, const std::string& name) {
   try {
     YamlDocument doc{name, YAML::Load(text)};
-    long nodes = 0;
-    refuse_duplicate_keys(doc.root, name, nodes);
+    refuse_duplicate_keys(doc.root, name);
     return doc;
   } catch (const YAML::DeepRecursion& e) {
     throw InputError(
