@@ -1,6 +1,7 @@
 #include "tasknet/analysis/scenario.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,22 @@ void overlay(YAML::Node target, const YAML::Node& patch) {
     else
       target[key] = YAML::Clone(kv.second);
   }
+}
+
+// Levenshtein distance, for "did you mean" (short names only).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
 }
 
 YAML::Node scalar_value(const std::string& text) {
@@ -87,6 +104,25 @@ void apply_override(YAML::Node root, const std::string& assignment) {
             "comm.failure_rate, comm.loss, comm.delay_rate, comm.burst, "
             "rates.<model>.<transition>, "
             "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
+  // A mistyped communication key is the command line's error, not the scenario file's.
+  static const std::vector<std::string> kComm = {"burst",    "delay_rate", "failure_rate", "loss",
+                                                 "messages", "model",      "success_rate"};
+  if (path[0] == "comm" && path.size() == 2 &&
+      std::find(kComm.begin(), kComm.end(), path[1]) == kComm.end()) {
+    std::string known, nearest;
+    std::size_t best = 3;  // at most two edits away
+    for (const std::string& k : kComm) {
+      known += (known.empty() ? "comm." : ", comm.") + k;
+      if (const std::size_t d = edit_distance(path[1], k); d < best) {
+        best = d;
+        nearest = k;
+      }
+    }
+    throw InputError(kSetOption,
+                     "unknown key '" + key + "'" +
+                         (nearest.empty() ? "" : " (did you mean comm." + nearest + "?)") +
+                         "; expected one of: " + known);
+  }
   // The communication rates have two equivalent forms (λs, λf) and (loss, delay rate); setting a
   // value of one form converts what the scenario gave in the other, keeping the rest.
   if (path.size() >= 2 && path[path.size() - 2] == "comm" && path.size() == 2) {
@@ -358,6 +394,22 @@ void read_header(const std::string& file, const std::string& path, MapReader& to
 }
 
 // Robots: names or a count.
+// A robot's name becomes part of place and transition ids, DDS topics and file names (its trace,
+// its log): letters, digits and '_', starting with a letter, so that none of them can leave a run
+// directory or be read as two names.
+void check_robot_name(const std::string& name, const SourceLocation& where) {
+  constexpr std::size_t kMaxLength = 32;
+  const bool letters = !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
+                       std::all_of(name.begin(), name.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                       });
+  if (!letters || name.size() > kMaxLength)
+    throw InputError(where, "robot name '" + name +
+                                "' must be a letter followed by letters, digits or '_', at most " +
+                                std::to_string(kMaxLength) +
+                                " characters (it names places, topics and files)");
+}
+
 void read_robots(const std::string& file, MapReader& top, Scenario& s) {
   const YAML::Node robots = top.get("robots");
   s.written_at["robots"] = robots.IsDefined() ? location_of(file, robots) : top.where();
@@ -372,6 +424,7 @@ void read_robots(const std::string& file, MapReader& top, Scenario& s) {
     std::set<std::string> seen;
     for (const auto& r : robots) {
       const std::string name = scalar_string(file, r, "a robot name");
+      check_robot_name(name, location_of(file, r));
       if (!seen.insert(name).second)
         throw InputError(location_of(file, r), "robot '" + name + "' is listed twice");
       s.robots.push_back(name);
