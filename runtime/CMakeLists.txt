@@ -17,6 +17,7 @@ add_library(tasknet_runtime
   src/launch/point_measures.cpp
   src/launch/netns.cpp
   src/launch/domain_lock.cpp
+  src/launch/out_lock.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp
   src/launch/report_parts.cpp

@@ -255,7 +255,8 @@ TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
                                              "comm.los=0", "--out", (out / "c").string()},
                                             60s);
   EXPECT_EQ(setting.exit_code, 1);
-  EXPECT_NE(setting.err.find("unknown key 'los' in 'comm'"), std::string::npos) << setting.err;
+  EXPECT_NE(setting.err.find("unknown key 'comm.los' (did you mean comm.loss?)"), std::string::npos)
+      << setting.err;
   for (const char* d : {"a", "b", "c"}) EXPECT_FALSE(fs::exists(out / d)) << d;
   const std::string s7 = kSource + "/configs/thesis/identification.yaml";
   const auto variant =

@@ -272,6 +272,87 @@ TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseB) {
   EXPECT_NEAR(mean, predicted, 2.5758 * se) << m.dump();  // 99 % batch-means interval
 }
 
+// An experiment checks every point as its launch would before it writes anything: an error in
+// any point names the experiment file's line, not an option, and no results are written.
+TEST(Experiment, EveryPointIsCheckedBeforeAnythingIsWritten) {
+  const fs::path dir = fresh_dir("experiment_checked");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"world: gsnp\n", ":4: error: 'world': 'gsnp'; expected gspn or ode"},
+      {"mode: fast\n", ":4: error: 'mode': 'fast'; expected lockstep, realtime or factor:K"},
+      {"sweep:\n  delay: [none, 'exponential:-1']\n",
+       ":5: error: 'delay' (point delay=exponential:-1): "},
+      {"sweep:\n  comm.los: [0.1, 0.2]\n",
+       ":5: error: 'comm.los' (point comm.los=0.1): unknown key 'comm.los' (did you mean "
+       "comm.loss?)"}};
+  for (const auto& [extra, expected] : cases) {
+    const fs::path file = dir / "sweep.yaml";
+    std::ofstream(file) << "format: tasknet-experiment/1\nscenario: " << pass << "\nepisodes: 2\n"
+                        << extra;
+    const auto r = testing::run_process({TASKNET_BINARY, "experiment", file.string(), "--out",
+                                         (dir / "out").string(), "--no-progress"},
+                                        60s);
+    EXPECT_EQ(r.exit_code, 1) << extra;
+    EXPECT_EQ(r.err.rfind(file.string() + expected, 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << extra;
+  }
+}
+
+// A run directory belongs to one run: a second launch, experiment or identify on a directory a
+// run is writing is refused, naming the run, and leaves the first one's files alone.
+TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {
+  const fs::path out = fresh_dir("one_out") / "run";
+  auto first = endless_pass(out, 210);
+  ASSERT_TRUE(wait_for([&] { return fs::exists(out / "config.json"); })) << first->err();
+  const std::string message = "--out: error: '" + out.string() +
+                              "' is in use by another run (process " +
+                              std::to_string(first->pid()) +
+                              "): two runs in one directory would mix their results; give another "
+                              "--out or wait for it to end\n";
+  const std::string config = slurp(out / "config.json");
+  const auto second = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "2", "--seed",
+       "9", "--domain", "211", "--out", out.string(), "--no-progress"},
+      60s);
+  EXPECT_EQ(second.exit_code, 1);
+  EXPECT_EQ(second.err, message);
+  // The same directory spelled another way is the same directory.
+  const auto spelled = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "2",
+       "--domain", "211", "--out", (out / ".." / "run").string(), "--no-progress"},
+      60s);
+  EXPECT_EQ(spelled.exit_code, 1);
+  EXPECT_NE(spelled.err.find("is in use by another run (process " + std::to_string(first->pid())),
+            std::string::npos)
+      << spelled.err;
+  const auto identify = testing::run_process(
+      {TASKNET_BINARY, "identify", kSource + "/configs/thesis/pass.yaml", "--from", out.string(),
+       "--out", (out.parent_path() / "ident").string()},
+      60s);
+  EXPECT_EQ(identify.exit_code, 1);
+  EXPECT_NE(identify.err.find("--from: error: '" + out.string() + "' is in use by another run"),
+            std::string::npos)
+      << identify.err;
+  EXPECT_EQ(slurp(out / "config.json"), config);  // the first run's files as they were
+  first->stop(10s);
+  // Once it has ended the directory is free again.
+  const auto after = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "2",
+       "--domain", "211", "--out", out.string(), "--no-progress"},
+      60s);
+  EXPECT_EQ(after.exit_code, 0) << after.err;
+  // The same run given twice to identify would count its episodes twice.
+  const std::string again = (out / ".." / "run").string();
+  const auto twice = testing::run_process(
+      {TASKNET_BINARY, "identify", kSource + "/configs/thesis/pass.yaml", "--from", out.string(),
+       again, "--out", (out.parent_path() / "ident").string()},
+      60s);
+  EXPECT_EQ(twice.exit_code, 1);
+  EXPECT_EQ(twice.err, "--from: error: the run '" + out.string() + "' is given twice ('" + again +
+                           "' is the same one): its episodes would count twice\n");
+  EXPECT_FALSE(fs::exists(out.parent_path() / "ident"));
+}
+
 // Eight robots (the exact analysis would need billions of markings): the prediction comes from
 // the statistical engine once the exact attempt passes its time budget, the report says so, and
 // the predicted share of time with two or more catchers agrees with the measured one by the
@@ -691,14 +772,21 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
             "--netns: error: starts a discovery server of its own on a simulated host; leave "
             "--discovery-server out\n");
   EXPECT_FALSE(fs::exists(out / "refused"));
-  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root (CI runs this test as root)";
+  // CI runs as root: a run that cannot make namespaces fails, unless asked to skip them knowingly.
+  if (::geteuid() != 0) {
+    if (std::getenv("TASKNET_SKIP_NETNS")) GTEST_SKIP() << "TASKNET_SKIP_NETNS is set";
+    FAIL() << "network namespaces need root (set TASKNET_SKIP_NETNS=1 to skip this test)";
+  }
   const int domain = 158;
   // A namespace that a killed launcher left behind is replaced (one an earlier failed run of this
   // test left is removed first, so that it cannot turn this run into a skip).
   testing::run_process({"/usr/sbin/ip", "netns", "delete", "tn158-R1"});
   const auto stale = testing::run_process({"/usr/sbin/ip", "netns", "add", "tn158-R1"});
-  if (stale.exit_code != 0)
-    GTEST_SKIP() << "this machine does not let root make network namespaces: " << stale.err;
+  if (stale.exit_code != 0) {
+    if (std::getenv("TASKNET_SKIP_NETNS"))
+      GTEST_SKIP() << "TASKNET_SKIP_NETNS is set: " << stale.err;
+    FAIL() << "this machine does not let root make network namespaces: " << stale.err;
+  }
   auto launch = [&](const std::string& dir, std::vector<std::string> extra) {
     std::vector<std::string> argv = {TASKNET_BINARY,
                                      "launch",
@@ -1084,7 +1172,7 @@ TEST(Launch, APlanWaitingForAMessageNobodySendsIsRefused) {
 TEST(Launch, TwoLaunchesNeverShareADomain) {
   const fs::path a = fresh_dir("domain_a"), b = fresh_dir("domain_b"), c = fresh_dir("domain_c");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
-  const int domain = 137;
+  const int domain = 213;  // its own: identify_test.cpp runs on 137
   const auto child = endless_pass(a, domain);
   Child& first = *child;
   ASSERT_TRUE(wait_for([&] { return lines_in(a / "logs" / "world.out") >= 3; })) << first.err();

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "launch/out_lock.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/text.hpp"
@@ -32,6 +33,8 @@ using nlohmann::json;
 namespace {
 
 struct Experiment {
+  std::string file;
+  std::map<std::string, int> lines;  // key → its line
   LaunchOptions base;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep;  // key → values
   std::map<std::string, int> sweep_lines;                               // key → its line
@@ -46,6 +49,7 @@ Experiment read_experiment(const std::string& path) {
   if (!root.IsMap())
     throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
   Experiment x;
+  x.file = path;
   const fs::path base = fs::path(path).parent_path();
   auto relative = [&](const std::string& p) {
     return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
@@ -54,6 +58,7 @@ Experiment read_experiment(const std::string& path) {
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const int line = kv.first.Mark().line + 1;
+    x.lines[key] = line;
     const YAML::Node& v = kv.second;
     auto scalar = [&]() { return analysis::scalar_string(path, v, "'" + key + "'"); };
     auto integer = [&]() { return analysis::scalar_integer(path, v, "'" + key + "'"); };
@@ -72,7 +77,12 @@ Experiment read_experiment(const std::string& path) {
       if (n < 1 || n > 1000000) throw InputError({path, line}, "'episodes' must be in 1..1000000");
       x.base.episodes = static_cast<int>(n);
     } else if (key == "seed") {
-      x.base.seed = static_cast<std::uint64_t>(integer());
+      const std::optional<std::uint64_t> seed = analysis::parse_unsigned(scalar());
+      if (!seed)
+        throw InputError({path, line},
+                         "'seed' must be a whole number from 0 to "
+                         "18446744073709551615");
+      x.base.seed = *seed;
     } else if (key == "until") {
       x.base.until = scalar();
     } else if (key == "mode") {
@@ -210,6 +220,37 @@ std::string point_label(const Point& point) {
   return label;
 }
 
+// The experiment's key that a launch option comes from.
+std::string key_of_option(const std::string& option) {
+  std::string key = option.substr(2);
+  std::replace(key.begin(), key.end(), '-', '_');
+  return key;
+}
+
+// A point's launch checked as the launch will check it, before anything is written: an error
+// that names an option (--world, --set, ...) names the experiment file's line of that setting
+// instead — the sweep's when the point's value comes from it.
+void check_point(const LaunchOptions& o, const Experiment& x, const Point& point) {
+  try {
+    check_launch(o);
+  } catch (const InputError& e) {
+    const std::string& where = e.where().file;
+    if (where.rfind("--", 0) != 0 || e.where().line != 0) throw;
+    std::string key = key_of_option(where);
+    int line = x.lines.count(key) ? x.lines.at(key) : 1;
+    std::string swept;
+    for (const auto& [k, v] : point) {
+      const bool names_it = k == key || (key == "set" && x.sweep_lines.count(k) &&
+                                         e.message().find(k) != std::string::npos);
+      if (!names_it) continue;
+      line = x.sweep_lines.at(k);
+      swept = " (point " + point_label(point) + ")";
+      key = k;
+    }
+    throw InputError({x.file, line}, "'" + key + "'" + swept + ": " + e.message());
+  }
+}
+
 // Every point's launch, checked before any runs.
 std::vector<LaunchOptions> point_launches(const ExperimentOptions& options, const Experiment& x,
                                           const std::vector<Point>& points) {
@@ -227,6 +268,7 @@ std::vector<LaunchOptions> point_launches(const ExperimentOptions& options, cons
     o.out = (fs::path(x.out) / ("point-" + std::to_string(i))).string();
     o.progress = options.progress;
     o.prediction = options.prediction;
+    check_point(o, x, points[i]);
     launches.push_back(o);
   }
   return launches;
@@ -422,6 +464,7 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
                                         "; DDS domain ids end at 232");
   const std::vector<Point> points = sweep_points(x);
   const std::vector<LaunchOptions> launches = point_launches(options, x, points);
+  const OutLock out_lock = OutLock::acquire(x.out);
   fs::create_directories(x.out);
   std::vector<PointOutcome> outcomes = SweepRunner(options, points, launches, interrupted).run();
   json all = json::array();

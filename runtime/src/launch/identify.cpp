@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "launch/episodes.hpp"
+#include "launch/out_lock.hpp"
 #include "launch/team_record.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
@@ -701,6 +702,9 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
   const std::string measure = check_identify_request(o, scenario, net, team);
   const fs::path dir = o.out;
+  const OutLock out_lock = OutLock::acquire(dir);
+  // A run still being written would be read half-way.
+  for (const std::string& from : o.from) OutLock::acquire(from, "--from");
   fs::create_directories(dir);
 
   const Recorded rec = team ? record_team(o, scenario, net, interrupted)

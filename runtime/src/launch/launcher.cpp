@@ -20,6 +20,7 @@
 #include "launch/domain_lock.hpp"
 #include "launch/episodes.hpp"
 #include "launch/netns.hpp"
+#include "launch/out_lock.hpp"
 #include "launch/point_measures.hpp"
 #include "launch/prediction.hpp"
 #include "tasknet/analysis/analyse.hpp"
@@ -501,6 +502,20 @@ struct LaunchInputs {
   std::vector<double> grid;
   Predictions predicted;
 };
+
+}  // namespace
+
+void check_launch(const LaunchOptions& o) {
+  check_launch_options(o);
+  parse_delay(o.delay);
+  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
+  if (!o.until.empty()) {
+    const analysis::ScenarioNet net = analysis::build_scenario(scenario);
+    check_until(scenario, net, until_condition(scenario, o.until));
+  }
+}
+
+namespace {
 
 LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   LaunchInputs in;
@@ -1010,6 +1025,7 @@ int stop_team(TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& tea
 
 LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   check_launch_options(o);
+  const OutLock out_lock = OutLock::acquire(o.out);
   LaunchInputs in;
   try {
     in = prepare_launch(o, interrupted);

@@ -59,6 +59,17 @@ std::vector<RunDirectory> run_directories(const std::vector<std::string>& given,
                            "' holds no run: expected a tasknet launch directory (config.json, "
                            "traces/) or a tasknet experiment directory (point-*/)");
   }
+  // A run given twice (the same directory, another path to it, or an experiment and one of its
+  // points) would count its episodes twice: intervals narrower than the data support.
+  std::map<fs::path, std::string> seen;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const fs::path canonical = fs::canonical(out[i].dir);
+    const auto [it, fresh] = seen.emplace(canonical, out[i].dir.string());
+    if (!fresh)
+      throw InputError({option, 0}, "the run '" + it->second + "' is given twice ('" +
+                                        out[i].dir.string() +
+                                        "' is the same one): its episodes would count twice");
+  }
   return out;
 }
 

@@ -73,6 +73,10 @@ struct LaunchReport {
 // DIR/results.json. Throws analysis::InputError on bad input before anything starts.
 LaunchReport launch_point(const LaunchOptions& options, const std::atomic<bool>& interrupted);
 
+// The checks a launch makes of its options and scenario before anything runs (no prediction, no
+// process): an InputError naming the option or the file's line.
+void check_launch(const LaunchOptions& options);
+
 // Everything a launch's results depend on (the scenario's and model files' content included): a
 // finished point is reused only when this is unchanged.
 nlohmann::json launch_identity(const LaunchOptions& options);
