@@ -519,7 +519,9 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   app.add_option("--world", o.world,
                  "gspn (the scenario's environment and action models) or ode (the soccer field)")
       ->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of the world's random choices")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the world's random choices")
+      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->capture_default_str();
   app.add_option("--mode", o.mode,
                  "lockstep (as fast as the robots settle), realtime, or factor:K (K× real time)")
       ->capture_default_str();

@@ -1,5 +1,6 @@
 // The `tasknet` command as a user runs it: a real process, its output, its exit status.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -800,6 +801,77 @@ TEST(Simulate, AutoSaysWhichEngineAnswered) {
       << large.out;
   EXPECT_NE(large.out.find("the simulation answered\nengine       simulation: "), std::string::npos)
       << large.out;
+}
+
+}  // namespace
+}  // namespace tasknet
+
+namespace tasknet {
+namespace {
+
+// A seed is a whole number a seed can hold: one past 2^64 − 1, or a negative one, would wrap
+// around into another run's seed.
+TEST(Cli, ASeedThatWouldWrapAroundIsRefusedByEveryProgram) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const std::string out = temp_path("seeded");
+  for (const std::string seed : {"18446744073709551616", "-1", "1e3"}) {
+    const std::string message =
+        "--seed: error: must be a seed, a whole number from 0 to "
+        "18446744073709551615; not '" +
+        seed + "'\nRun with --help for more information.\n";
+    const std::vector<std::vector<std::string>> commands = {
+        {TASKNET_BINARY, "launch", pass, "--out", out, "--seed=" + seed},
+        {TASKNET_BINARY, "identify", pass, "--out", out, "--seed=" + seed},
+        {TASKNET_BINARY, "analyse", pass, "--engine", "simulate", "--seed=" + seed},
+        {TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--seed=" + seed},
+        {TASKNET_SIM, "--scenario", pass, "--seed=" + seed}};
+    for (const auto& argv : commands) {
+      const auto r = testing::run_process(argv, std::chrono::seconds(30));
+      EXPECT_EQ(r.exit_code, 2) << argv[1] << " " << seed;
+      EXPECT_EQ(r.err, message) << argv[1];
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The largest one is a seed like any other.
+  const auto largest = tasknet({"analyse", pass, "--engine", "simulate", "--paths", "10", "--seed",
+                                "18446744073709551615", "-q"});
+  EXPECT_EQ(largest.exit_code, 0) << largest.err;
+}
+
+// A report is written over a regular file only: over a device or a pipe it would replace the
+// device (as root) or wait for a reader for ever.
+TEST(Cli, AReportIsNotWrittenOverAPipeOrADevice) {
+  const std::string dir = temp_path("report_device");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/results.json")
+      << R"({"format": "tasknet-results/1", "name": "x", "points": []})";
+  const std::string pipe = dir + "/report.html";
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+  const auto r = tasknet({"report", dir, "-o", pipe}, std::chrono::seconds(20));
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.err, "tasknet: error: " + pipe + ": cannot write: not a regular file\n");
+  EXPECT_TRUE(std::filesystem::is_fifo(pipe));
+}
+
+}  // namespace
+}  // namespace tasknet
+
+namespace tasknet {
+namespace {
+
+// Readers refuse what is not a regular file before they open it: a pipe would block them for
+// ever, /dev/zero never end.
+TEST(Cli, ReadersRefuseAPipeOrADeviceAtOnce) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const std::string pipe = temp_path("trace.fifo");
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+  for (const std::string& file : {pipe, std::string("/dev/zero")}) {
+    const auto r = tasknet({"trace", "check", file, "--scenario", pass}, std::chrono::seconds(20));
+    EXPECT_FALSE(r.timed_out) << file;
+    EXPECT_EQ(r.exit_code, 1) << file;
+    EXPECT_EQ(r.err, file + ": error: is not a regular file (a device, pipe or socket)\n");
+  }
 }
 
 }  // namespace

@@ -40,3 +40,19 @@ std::optional<long long> parse_integer(std::string_view text) {
 }
 
 }  // namespace tasknet::analysis
+
+namespace tasknet::analysis {
+
+std::optional<std::uint64_t> parse_unsigned(std::string_view text) {
+  if (text.empty() || text.size() > 20) return std::nullopt;
+  std::uint64_t value = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    const std::uint64_t digit = static_cast<std::uint64_t>(c - '0');
+    if (value > (UINT64_MAX - digit) / 10) return std::nullopt;  // would wrap around
+    value = value * 10 + digit;
+  }
+  return value;
+}
+
+}  // namespace tasknet::analysis

@@ -14,7 +14,7 @@
 
 namespace tasknet::analysis {
 
-std::string read_text_file(const std::string& path) {
+void require_regular_file(const std::string& path) {
   // Only regular files: a directory reads as nothing and a device (/dev/zero) never ends.
   std::error_code error;
   const auto status = std::filesystem::status(path, error);
@@ -22,6 +22,10 @@ std::string read_text_file(const std::string& path) {
     throw InputError({path, 0}, std::filesystem::is_directory(status)
                                     ? "is a directory, not a file"
                                     : "is not a regular file (a device, pipe or socket)");
+}
+
+std::string read_text_file(const std::string& path) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0}, "cannot open file");
   std::ostringstream text;
@@ -30,6 +34,12 @@ std::string read_text_file(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  // A device, a pipe or a folder in its place would be replaced by the file (or, as root, a
+  // device such as /dev/full would): only a regular file is written over.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw std::runtime_error(path + ": cannot write: not a regular file");
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   {
     std::FILE* f = std::fopen(temporary.c_str(), "wb");

@@ -3,6 +3,7 @@
 // and <infiniteServer> to transitions.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <pugixml.hpp>
@@ -95,6 +96,18 @@ struct Reader {
     auto v = parse_double(text);
     if (!v) throw InputError(at(where), what + " '" + text + "'; expected a number");
     return *v;
+  }
+
+  // A priority: a whole number a transition's priority can hold (a larger one would wrap).
+  int priority(const pugi::xml_node& where, const std::string& text,
+               const std::string& what) const {
+    const double v = number(where, text, what);
+    constexpr double kLimit = 1e6;
+    if (!(std::fabs(v) <= kLimit) || std::floor(v) != v)
+      throw InputError(at(where), what + " '" + text +
+                                      "'; expected a whole number from -1000000 "
+                                      "to 1000000");
+    return static_cast<int>(v);
   }
 
   bool boolean(const pugi::xml_node& where, const std::string& text,
@@ -238,8 +251,8 @@ void read_tasknet_timing(const Reader& r, const pugi::xml_node& tool, Transition
     tr.timing = Timing::kImmediate;
     tr.weight = r.number(tool, tool.attribute("weight").as_string("1"),
                          "transition '" + tr.id + "' has weight");
-    tr.priority = static_cast<int>(r.number(tool, tool.attribute("priority").as_string("0"),
-                                            "transition '" + tr.id + "' has priority"));
+    tr.priority = r.priority(tool, tool.attribute("priority").as_string("0"),
+                             "transition '" + tr.id + "' has priority");
   } else if (timing == "exponential" || timing.empty()) {
     tr.rate = r.number(tool, tool.attribute("rate").as_string("1"),
                        "transition '" + tr.id + "' has rate");
@@ -269,8 +282,8 @@ void read_pipe_timing(const Reader& r, const pugi::xml_node& t, Transition& tr) 
   } else {
     tr.timing = Timing::kImmediate;
     tr.weight = value;
-    tr.priority = static_cast<int>(r.number(t, r.annotation(t, "priority").value_or("1"),
-                                            "transition '" + tr.id + "' has priority"));
+    tr.priority = r.priority(t, r.annotation(t, "priority").value_or("1"),
+                             "transition '" + tr.id + "' has priority");
   }
 }
 

@@ -125,8 +125,14 @@ Net read_net_body(const std::string& file, MapReader& top, const std::string& na
       if (immediate) {
         t.timing = Timing::kImmediate;
         t.weight = weight.value_or(1.0);
-        if (auto priority = tr.optional_integer("priority"))
+        if (auto priority = tr.optional_integer("priority")) {
+          // A transition's priority is an int: a larger number would wrap around.
+          if (*priority < -1000000 || *priority > 1000000)
+            throw InputError(location_of(file, tr.get("priority")),
+                             "transition '" + id + "' has priority " + std::to_string(*priority) +
+                                 "; expected a whole number from -1000000 to 1000000");
           t.priority = static_cast<int>(*priority);
+        }
         if (tr.has("server"))
           throw InputError(location_of(file, tr.get("server")),
                            "'server' applies to exponential transitions only (transition '" + id +

@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/comm_actions.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
@@ -473,7 +474,9 @@ void add_stream_options(CLI::App* sub, StreamOptions& o) {
                   "number goes with --delay-law (fixed: the delay; uniform: the minimum)");
   sub->add_option("--delay-rate", o.rate, "exponential: μ (1/s)");
   sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
-  sub->add_option("--seed", o.seed, "Fault injector seed")->capture_default_str();
+  sub->add_option("--seed", o.seed, "Fault injector seed")
+      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->capture_default_str();
   sub->add_option("--timeout", o.timeout, "Seconds")->capture_default_str();
   sub->add_option("--idle", o.idle, "receive: stop this many seconds after the last message")
       ->capture_default_str();

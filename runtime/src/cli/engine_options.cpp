@@ -76,6 +76,7 @@ void add_engine_options(CLI::App* sub, EngineOptions& o, const std::string& defa
     sub->add_option("--seed", o.seed,
                     "Simulation: the seed every path's random stream is derived from (with the "
                     "path's index: the same answer on any number of threads)")
+        ->check(unsigned_check<CLI::Validator>("a seed"))
         ->capture_default_str();
   sub->add_option("--horizon", o.horizon,
                   "Simulation: cut the paths of unbounded questions (F psi, U, T=?) at this time "

@@ -6,6 +6,7 @@
 #include "cli/console.hpp"
 #include "cli/engine_options.hpp"
 #include "launch/episodes.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/runtime/launch.hpp"
 
 namespace tasknet::runtime::cli {
@@ -112,6 +113,7 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "Address the monitor serves on (default: this machine only)")
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
+      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")
       ->required();
@@ -267,6 +269,7 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
                   "collection is shared");
   sub->add_option("--measure", o->measure, "The measure compared (default: the scenario's first)");
   sub->add_option("--seed", o->seed, "Seed of the field and of the action choices")
+      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")
       ->capture_default_str();

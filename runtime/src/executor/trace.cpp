@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
 
 namespace tasknet::runtime {
 
@@ -330,6 +331,7 @@ TraceCheckResult check_trace(const std::string& path, const analysis::Scenario& 
 TraceCheckResult replay_trace(const std::string& path, const analysis::Scenario& scenario,
                               const analysis::ExpandedNet& expanded,
                               const ReplayObserver& observer) {
+  analysis::require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     TraceCheckResult result;

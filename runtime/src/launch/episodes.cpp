@@ -2,10 +2,13 @@
 
 #include <fstream>
 
+#include "tasknet/analysis/file_io.hpp"
+
 namespace tasknet::runtime {
 
 std::vector<nlohmann::json> read_json_lines(const std::string& file) {
   std::vector<nlohmann::json> out;
+  analysis::require_regular_file(file);
   std::ifstream in(file);
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] != '{') continue;

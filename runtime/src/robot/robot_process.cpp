@@ -18,6 +18,7 @@
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/comm_actions.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/liveness.hpp"
@@ -517,6 +518,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
                  "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
   app.add_option("--seed", o.seed,
                  "Seed of the executor's weighted choices, perception filters and fault injector")
+      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   app.add_option("--trace", o.trace, "Write the JSON Lines trace here (docs/trace-format.md)");
   comm::add_participant_options(&app, o.dds, false);

@@ -2,6 +2,7 @@
 // Number formatting and parsing shared by every reader and writer, so a value read back from a
 // file TaskNet wrote is the same double.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +15,21 @@ std::string format_double(double value);
 // Strict parses of a whole token (no trailing characters, no leading '+').
 std::optional<double> parse_double(std::string_view text);
 std::optional<long long> parse_integer(std::string_view text);
+// Decimal digits only, 0 .. 2^64 − 1 (a seed): no sign, nothing that wraps around.
+std::optional<std::uint64_t> parse_unsigned(std::string_view text);
+
+// A command-line check (a CLI11 Validator, given as the template argument so that this header
+// needs no CLI11) refusing anything parse_unsigned refuses: "--seed: error: must be …".
+template <class Validator>
+Validator unsigned_check(const std::string& what) {
+  return Validator(
+      [what](std::string& text) -> std::string {
+        if (parse_unsigned(text)) return {};
+        return "error: must be " + what + ", a whole number from 0 to 18446744073709551615; not '" +
+               text + "'";
+      },
+      "", "");
+}
 
 std::string_view trim(std::string_view text);
 

@@ -6,6 +6,9 @@ namespace tasknet::analysis {
 
 // Whole file as text; throws InputError("path: error: cannot open file") when unreadable.
 std::string read_text_file(const std::string& path);
+// Throws InputError naming the path unless it is a regular file (or does not exist): a pipe
+// would block a reader for ever and a device (/dev/zero) never end.
+void require_regular_file(const std::string& path);
 
 // Writes through a temporary file in the same directory and renames it into place, so a reader
 // never sees half a file and a failed write leaves the old file untouched. Throws
