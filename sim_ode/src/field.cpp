@@ -11,6 +11,7 @@
 #include <set>
 
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
 
 namespace tasknet::sim_ode {
@@ -29,6 +30,8 @@ OdeLibrary::~OdeLibrary() {
 // ---------------------------------------------------------------------------------- config
 
 namespace {
+
+constexpr std::size_t kMaxObstacles = 1000;
 
 // Bodies need a size and a mass (ODE aborts on a zero mass), and no value may be so large that
 // the simulation's arithmetic overflows (a field 1e308 m long).
@@ -49,6 +52,7 @@ void check_field_value(const std::string& key, double value, const SourceLocatio
 FieldConfig load_field_config(const std::string& path) {
   FieldConfig c;
   std::map<std::string, int> lines;  // key → its line, for the checks between keys
+  std::vector<int> obstacle_lines;
   const YAML::Node root = analysis::load_yaml_file(path).root;
   if (!root.IsMap())
     throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
@@ -97,11 +101,15 @@ FieldConfig load_field_config(const std::string& path) {
     if (key == "obstacles") {
       if (!kv.second.IsSequence())
         throw InputError({path, line}, "'obstacles' must be a list of [x, y]");
+      if (kv.second.size() > kMaxObstacles)
+        throw InputError({path, line}, "'obstacles' lists " + std::to_string(kv.second.size()) +
+                                           " obstacles; at most " + std::to_string(kMaxObstacles));
       for (const auto& o : kv.second) {
         if (!o.IsSequence() || o.size() != 2)
           throw InputError(analysis::location_of(path, o), "an obstacle is [x, y] in metres");
         c.obstacles.push_back({analysis::scalar_double(path, o[0], "an obstacle's x"),
                                analysis::scalar_double(path, o[1], "an obstacle's y")});
+        obstacle_lines.push_back(analysis::location_of(path, o).line);
       }
       continue;
     }
@@ -118,8 +126,30 @@ FieldConfig load_field_config(const std::string& path) {
     check_field_value(key, *it->second, {path, line});
   }
   auto at = [&](const std::string& key) { return SourceLocation{path, lines[key]}; };
-  if (!(c.step > 0 && c.step <= 0.01))
-    throw InputError(at("step"), "'step' must be in (0, 0.01] s");
+  // What ODE and the controllers can work with: a step that advances time, a field a robot and
+  // the ball fit in, goals inside its width, obstacles on it.
+  if (!(c.step >= 1e-5 && c.step <= 0.01))
+    throw InputError(at("step"), "'step' must be in [1e-05, 0.01] s");
+  if (c.length < 1) throw InputError(at("length"), "'length' must be at least 1 m");
+  if (c.width < 1) throw InputError(at("width"), "'width' must be at least 1 m");
+  if (!(c.goal_width < c.width))
+    throw InputError(at("goal_width"), "'goal_width' must be less than the field's width (" +
+                                           analysis::format_double(c.width) + " m)");
+  for (const auto& [key, size] :
+       {std::pair{"robot_radius", c.robot_radius}, std::pair{"ball_radius", c.ball_radius}})
+    if (!(4 * size < std::min(c.length, c.width)))
+      throw InputError(at(key), "'" + std::string(key) +
+                                    "' must be less than a quarter of the field's width and "
+                                    "length");
+  for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
+    const Vec2& o = c.obstacles[i];
+    if (!(std::fabs(o.x) <= c.length / 2 && std::fabs(o.y) <= c.width / 2))
+      throw InputError({path, obstacle_lines[i]},
+                       "an obstacle at [" + analysis::format_double(o.x) + ", " +
+                           analysis::format_double(o.y) + "] lies outside the field (" +
+                           analysis::format_double(c.length) + " m × " +
+                           analysis::format_double(c.width) + " m, centred on 0)");
+  }
   if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
     throw InputError(at("zone_near"), "'zone_near' must be in (0, length/2)");
   return c;

@@ -1,0 +1,2 @@
+width: 6
+goal_width: 7
