@@ -353,3 +353,68 @@ TEST(Monitor, BadInputIsRefusedInOneLine) {
 
 }  // namespace
 }  // namespace tasknet
+
+namespace tasknet {
+namespace {
+
+// A raw HTTP GET on loopback: the status line, or "" when nothing came within the timeout. The
+// connection is left open in `fd` (a stream holds its worker while it lasts).
+std::string http_status(int port, const std::string& path, int& fd,
+                        std::chrono::milliseconds timeout) {
+  fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return "";
+  const std::string request = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  if (::send(fd, request.data(), request.size(), 0) < 0) return "";
+  timeval tv{static_cast<long>(timeout.count() / 1000),
+             static_cast<long>((timeout.count() % 1000) * 1000)};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::string got;
+  char buffer[512];
+  while (got.find("\r\n") == std::string::npos) {
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n <= 0) break;
+    got.append(buffer, static_cast<std::size_t>(n));
+  }
+  return got.substr(0, got.find("\r\n"));
+}
+
+// Pages left open do not starve the monitor: at most 8 live streams at once, the others told to
+// come back (503), and the page and its state answer whatever is open.
+TEST(Monitor, OpenStreamsNeverStarveThePage) {
+  const fs::path dir = fresh_directory("monitor-streams");
+  const testing::ProcessResult run =
+      run_process({TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "2", "--seed",
+                   "2", "--domain", "212", "-o", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const int port = free_port();
+  Child monitor({TASKNET_BINARY, "monitor", (dir / "run").string(), "--port", std::to_string(port),
+                 "--ready-file", (dir / "ready").string()});
+  ASSERT_FALSE(wait_for_file(dir / "ready", 60s).empty()) << monitor.err();
+  std::vector<int> open;
+  int ok = 0, refused = 0;
+  for (int i = 0; i < 12; ++i) {
+    int fd = -1;
+    const std::string status = http_status(port, "/events", fd, 3s);
+    open.push_back(fd);
+    ok += status == "HTTP/1.1 200 OK";
+    refused += status == "HTTP/1.1 503 Service Unavailable";
+  }
+  EXPECT_EQ(ok, 8);
+  EXPECT_EQ(refused, 4);
+  for (const char* path : {"/", "/state", "/net.svg"}) {
+    int fd = -1;
+    const auto started = std::chrono::steady_clock::now();
+    EXPECT_EQ(http_status(port, path, fd, 3s), "HTTP/1.1 200 OK") << path;
+    EXPECT_LT(std::chrono::steady_clock::now() - started, 2s) << path;
+    ::close(fd);
+  }
+  for (int fd : open) ::close(fd);
+  monitor.stop(5s);
+}
+
+}  // namespace
+}  // namespace tasknet

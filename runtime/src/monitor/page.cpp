@@ -205,7 +205,11 @@ document.getElementById("title").textContent = config.title;
 render(initial);
 if (config.mode === "replay") replayControls();
 else { const source = new EventSource("/events"); source.onmessage = e => render(JSON.parse(e.data), true);
-  source.onerror = () => { document.getElementById("status").textContent = "live · connection to the monitor lost"; }; }
+  // Refused (too many pages open) or lost: ask for the state every 2 s while /state answers.
+  let polling = null;
+  source.onerror = () => { if (polling) return;
+    polling = setInterval(() => fetch("/state").then(r => r.json()).then(s => render(s, true))
+      .catch(() => { document.getElementById("status").textContent = "live · connection to the monitor lost"; }), 2000); }; }
 </script></body></html>
 )HTML";
 

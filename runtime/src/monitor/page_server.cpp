@@ -52,10 +52,14 @@ PageServer::PageServer(std::function<std::string(long)> page,
       svg_(std::move(svg)) {
   // Not httplib's SO_REUSEPORT, which would let a second monitor share the port unnoticed;
   // SO_REUSEADDR lets a monitor take a port whose last connections are still in TIME_WAIT.
-  server_->set_socket_options([](int sock) {
+  server_->set_socket_options([this](int sock) {
     const int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listening_ = sock;
   });
+  // Workers for the page, its state and the live streams: /events may hold at most kMaxStreams
+  // of them, so that the others always answer.
+  server_->new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
   server_->Get("/", [this](const httplib::Request& req, httplib::Response& res) {
     res.set_content(page_(step_of(req)), "text/html; charset=utf-8");
   });
@@ -67,8 +71,18 @@ PageServer::PageServer(std::function<std::string(long)> page,
   });
   server_->Get("/events", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-cache");
+    // Each stream holds a worker while it is open: beyond kMaxStreams a page polls /state
+    // instead (the page does so on its own), and everything else keeps answering.
+    if (streams_.fetch_add(1) >= kMaxStreams) {
+      --streams_;
+      res.status = 503;
+      res.set_header("Retry-After", "5");
+      res.set_content("too many live pages: at most " + std::to_string(kMaxStreams) +
+                          " /events streams at once; /state answers every request\n",
+                      "text/plain");
+      return;
+    }
     auto sent = std::make_shared<std::uint64_t>(0);
-    ++streams_;
     res.set_chunked_content_provider(
         "text/event-stream",
         [this, sent](std::size_t, httplib::DataSink& sink) {
@@ -104,6 +118,9 @@ int PageServer::start(const std::string& bind, int port) {
     throw analysis::InputError({"--port", 0},
                                "cannot listen on " + bind + ":" + std::to_string(port));
   }
+  // A burst of connections waits in the kernel's queue instead of being refused: the library
+  // (Debian's, compiled) listens with a backlog of 5, and listen() again enlarges it.
+  if (listening_ >= 0) ::listen(listening_, kBacklog);
   thread_ = std::thread([this] { server_->listen_after_bind(); });
   return chosen;
 }

@@ -38,6 +38,10 @@ class PageServer {
   void publish(std::string state_json);
   // Pages that are open now (their /events streams).
   int streams() const { return streams_.load(); }
+  // Streams served at once; the others get 503 (of the kWorkers workers, the rest stay free).
+  static constexpr int kMaxStreams = 8;
+  static constexpr int kWorkers = 16;
+  static constexpr int kBacklog = 128;
 
  private:
   std::unique_ptr<httplib::Server> server_;
@@ -50,6 +54,7 @@ class PageServer {
   std::uint64_t version_ = 0;
   bool stopping_ = false;
   std::atomic<int> streams_{0};
+  int listening_ = -1;  // the listening socket, once bound
 };
 
 }  // namespace tasknet::runtime::monitor
