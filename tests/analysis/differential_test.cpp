@@ -79,7 +79,13 @@ bool compare(std::uint64_t seed, Interleavings order = Interleavings::kAll,
   request.exploration.interleavings = order;
   const AnalysisResult r = analyse(net, request);
   EXPECT_TRUE(r.ctmc_error.empty()) << r.ctmc_error;
-  if (!r.chain) return true;
+  // The dense solver solved it: TaskNet refusing it (a false "unbounded", a lost chain) is the
+  // very bug this test looks for, not a net to pass over.
+  EXPECT_EQ(r.status, ExplorationStatus::kComplete);
+  if (!r.chain) {
+    ADD_FAILURE() << "TaskNet has no chain for a net the dense solver solves";
+    return true;
+  }
   if (order == Interleavings::kOneOrder) {
     const ExplorationResult all = explore(net);
     EXPECT_EQ(r.graph.tangible_count(), all.graph.tangible_count());

@@ -289,8 +289,10 @@ TEST(Security, NoRobotSpeaksForAnother) {
 <default>DENY</default></grant></permissions></dds>
 )");
   const std::string d = "120";
+  // The receiver takes more than the 10 genuine messages (it stops when the team falls silent): a
+  // forged one accepted would show as an 11th.
   Child receiver(cmd({"receive", "--domain", d, "--robot", "R2", "--peer", "R1", "--robots", "R3",
-                      "--count", "10", "--timeout", "90", "--idle", "40", "--security", team}));
+                      "--count", "100", "--timeout", "90", "--idle", "15", "--security", team}));
   auto forge = [&](const std::string& security, const std::string& as) {
     std::vector<std::string> args = {"forge",   "--domain", d,          "--name",     "R3",
                                      "--topic", "comm",     "--sender", "R1",         "--count",

@@ -228,6 +228,10 @@ TEST(RobotProcesses, TraceCheckNamesTheScenarioATraceWasRecordedWith) {
 // A full disk (/dev/full refuses every write) stops a robot and the world with the reason, exit 4,
 // instead of a trace cut short unnoticed.
 TEST(RobotProcesses, AFullDiskStopsTheRunWithAClearError) {
+  // Only the device refuses writes: a regular file of that name would take them (and the test
+  // would wait for nothing).
+  ASSERT_TRUE(std::filesystem::is_character_file("/dev/full"))
+      << "/dev/full is not the full device on this machine";
   const auto robot = testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1",
                                            "--domain", "124", "--trace", "/dev/full"},
                                           30s);

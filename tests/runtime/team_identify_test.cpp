@@ -9,6 +9,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "support/process.hpp"
 #include "tasknet/runtime/launch.hpp"
@@ -162,10 +163,16 @@ TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
        "--out", (out / "ident").string(), "--no-progress"},
       1200s);
   ASSERT_EQ(id.exit_code, 0) << id.err;
-  std::random_device device;
-  const double level =
-      std::round(std::uniform_real_distribution<double>(0.05, 0.95)(device) * 100) / 100;
-  std::cout << "the randomly chosen loss level: " << level << std::endl;
+  // A loss level the fit never saw, drawn anew each run but replayable: the seed is printed, and
+  // TASKNET_TEST_SEED=S draws the same level again. Never one of the sweep's fixed levels.
+  const char* given = std::getenv("TASKNET_TEST_SEED");
+  const std::uint64_t seed = given ? std::strtoull(given, nullptr, 10) : std::random_device{}();
+  std::mt19937_64 draw(seed);
+  double level = 0;
+  for (const std::set<double> fixed = {0, 0.1, 0.3, 0.5}; fixed.count(level);)
+    level = std::round(std::uniform_real_distribution<double>(0.05, 0.95)(draw) * 100) / 100;
+  std::cout << "the randomly chosen loss level: " << level << " (TASKNET_TEST_SEED=" << seed << ")"
+            << std::endl;
   RecordProperty("random_loss_level", std::to_string(level));
   {
     std::ofstream x(out / "sweep.yaml");
