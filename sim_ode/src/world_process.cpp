@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,7 @@
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/dds.hpp"
@@ -89,6 +91,7 @@ struct RobotView {
   double next_event = -1;
   std::vector<std::string> active;
   std::vector<std::string> commanded;
+  std::vector<std::string> held;  // the robot's own predicates that hold (ActionCommand)
 };
 
 class WorldProcess {
@@ -117,7 +120,10 @@ class WorldProcess {
                     lost_robot_set(r);
                     lost_.store(true);
                   }) {
-    for (const std::string& r : robots_) views_[r] = {};
+    for (const std::string& r : robots_) {
+      views_[r] = {};
+      owned_[r] = analysis::PlanProgram::build(scenario, net.expanded, r).owned_predicates();
+    }
     if (!feed_.active())
       log_->info("world: watchers (tasknet monitor) will not see the world: {}", feed_.problem());
     std::string end = o.end.empty() ? scenario.episodes.end : o.end;
@@ -188,12 +194,29 @@ class WorldProcess {
   }
 
  private:
+  // The marking measures and the end condition are read in: the world's, with each robot's own
+  // predicates (observations, Sent/Got, peers) as the robot last said they are — the world never
+  // holds those, and a measure that reads them would otherwise always be false.
+  const analysis::Marking& scoring_marking() {
+    scoring_ = world_->marking();
+    for (const auto& [robot, predicates] : owned_) {
+      const std::vector<std::string>& held = views_[robot].held;
+      for (const analysis::PredicatePlaces& p : predicates) {
+        const bool holds = std::find(held.begin(), held.end(), p.name) != held.end();
+        scoring_[p.positive] = holds ? 1 : 0;
+        if (p.negative) scoring_[*p.negative] = holds ? 0 : 1;
+      }
+    }
+    return scoring_;
+  }
+
   void accumulate_shares(double dt) {
     if (dt <= 0) return;
+    const analysis::Marking& m = scoring_marking();
     for (std::size_t i = 0; i < net_.measures.size(); ++i) {
-      const auto& m = net_.measures[i];
-      if (m.kind == analysis::MeasureKind::kProbability && m.expression &&
-          m.expression->evaluate(world_->marking().data()) != 0)
+      const auto& measure = net_.measures[i];
+      if (measure.kind == analysis::MeasureKind::kProbability && measure.expression &&
+          measure.expression->evaluate(m.data()) != 0)
         shares_[i] += dt;
     }
   }
@@ -331,6 +354,7 @@ class WorldProcess {
           it->second.command_seen = true;
           it->second.active = c.active();
           it->second.commanded = c.actions();
+          it->second.held = c.held();
         }
       }
       bool all = true;
@@ -401,7 +425,7 @@ class WorldProcess {
       const auto immediates = world_->settle();
       for (const std::string& i : immediates)
         trace_.write(t, "world", episode_, tick_, {{"fired", i}});
-      if (end_ && end_->evaluate(world_->marking().data()) != 0) {
+      if (end_ && end_->evaluate(scoring_marking().data()) != 0) {
         end = "end";
         break;
       }
@@ -449,9 +473,10 @@ class WorldProcess {
       ++tick_;
     }
     json measures = json::object();
+    const analysis::Marking& scored = scoring_marking();
     for (const auto& m : net_.measures)
       if (m.kind == analysis::MeasureKind::kProbability && m.expression)
-        measures[m.name] = m.expression->evaluate(world_->marking().data()) != 0;
+        measures[m.name] = m.expression->evaluate(scored.data()) != 0;
     json actions = json::object();
     for (const auto& [r, v] : views_) actions[r] = v.active;
     trace_.write(t, "outcome", episode_, tick_,
@@ -496,6 +521,8 @@ class WorldProcess {
   comm::LivenessMonitor liveness_;
   std::map<std::string, RobotView> views_;
   std::optional<analysis::Expression> end_;
+  std::map<std::string, std::vector<analysis::PredicatePlaces>> owned_;  // per robot
+  analysis::Marking scoring_;
   std::uint32_t episode_ = 0;
   std::uint64_t tick_ = 0;
   double last_time_ = 0;

@@ -298,6 +298,29 @@ TEST(Experiment, EveryPointIsCheckedBeforeAnythingIsWritten) {
   }
 }
 
+// A measure over communication predicates (R1's Got of two acknowledgements), which only R1
+// knows: the world scores it from what R1 tells it, so it is measured, and agrees with its
+// prediction (0.8⁴ = 0.4096) at 99 %. It used to read false in every run.
+TEST(Launch, AMeasureOverARobotsCommunicationPredicatesIsMeasured) {
+  const fs::path out = fresh_dir("acknowledge");
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/examples/acknowledge.yaml", "--episodes",
+       "300", "--max-time", "5", "--seed", "3", "--domain", "214", "--out", out.string(),
+       "--no-progress"},
+      600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json results = read_json(out / "results.json");
+  const json& m = results["points"][0]["measures"]["both_acked"];
+  ASSERT_EQ(m["n"], 300);
+  EXPECT_GT(m["count"].get<int>(), 60) << m.dump();  // not the 0 of a predicate nobody sees
+  const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], 2.5758293035489004);
+  EXPECT_NEAR(m["prediction"].get<double>(), 0.4096, 1e-9);
+  EXPECT_GE(0.4096, lo) << m.dump();
+  EXPECT_LE(0.4096, hi) << m.dump();
+  // Both ways of saying it agree episode by episode: R1 stands by exactly when both arrived.
+  EXPECT_EQ(m["count"], results["points"][0]["measures"]["done"]["count"]);
+}
+
 // A run directory belongs to one run: a second launch, experiment or identify on a directory a
 // run is writing is refused, naming the run, and leaves the first one's files alone.
 TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {

@@ -44,6 +44,15 @@ std::vector<PredicatePlaces> predicates_of(const Net& net) {
   return out;
 }
 
+std::vector<PredicatePlaces> PlanProgram::owned_predicates() const {
+  std::vector<PredicatePlaces> out = observation_predicates_;
+  for (const auto* links : {&sends_, &receives_})
+    for (const Link& l : *links)
+      out.push_back({net().place(l.predicate).parsed.name, l.predicate, l.negated});
+  for (const PeerPredicate& p : peers_) out.push_back(p.places);
+  return out;
+}
+
 std::vector<std::string> PlanProgram::messages() const {
   std::set<std::string> kinds;
   for (const Link& l : sends_) kinds.insert(l.message);

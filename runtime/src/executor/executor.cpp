@@ -14,7 +14,10 @@ constexpr std::size_t kMaxFiringsPerSettle = 100000;
 }  // namespace
 
 Executor::Executor(const PlanProgram& program, std::uint64_t seed)
-    : program_(program), marking_(program.net().initial_marking()), rng_(seed) {
+    : program_(program),
+      owned_(program.owned_predicates()),
+      marking_(program.net().initial_marking()),
+      rng_(seed) {
   counters_.fired.assign(program.net().transition_count(), 0);
   counters_.action_time.assign(program.actions().size(), 0.0);
 }
@@ -172,6 +175,13 @@ std::vector<std::string> Executor::active_action_places() const {
   std::vector<std::string> out;
   for (const ActionPlace& a : program_.actions())
     if (marking_[a.place] > 0) out.push_back(program_.net().place(a.place).id);
+  return out;
+}
+
+std::vector<std::string> Executor::held_predicates() const {
+  std::vector<std::string> out;
+  for (const analysis::PredicatePlaces& p : owned_)
+    if (marking_[p.positive] > 0) out.push_back(p.name);
   return out;
 }
 

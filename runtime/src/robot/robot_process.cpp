@@ -412,6 +412,7 @@ class RobotProcess {
     } else {
       command.actions(executor_.commanded_actions());
       command.active(executor_.active_action_places());
+      command.held(executor_.held_predicates());
     }
     if (commands_.write(command) != comm::WriteStatus::kOk)
       log_->warn("{}: action command for tick {} not written", o_.robot, tick_);

@@ -96,6 +96,8 @@ class Executor {
   std::vector<std::string> commanded_actions() const;
   // Place ids of the marked action places (unique even when two tasks run the same action).
   std::vector<std::string> active_action_places() const;
+  // The robot's own predicates that hold (PlanProgram::owned_predicates), by name.
+  std::vector<std::string> held_predicates() const;
 
   const Marking& marking() const { return marking_; }
   const ExecutorCounters& counters() const { return counters_; }
@@ -112,6 +114,7 @@ class Executor {
   void notify_actions();
 
   const PlanProgram& program_;
+  std::vector<analysis::PredicatePlaces> owned_;  // program_.owned_predicates(), once
   Marking marking_;
   std::mt19937_64 rng_;
   double time_ = 0;

@@ -84,6 +84,10 @@ class PlanProgram {
   const std::vector<PlaceIndex>& robot_places() const { return robot_places_; }
   // The message kinds the robot sends or receives.
   std::vector<std::string> messages() const;
+  // The predicates only this robot knows: its observations, the Sent/Got of its communication
+  // actions and its peers' reachability. The world learns them from the robot (ActionCommand)
+  // to score measures that read them.
+  std::vector<PredicatePlaces> owned_predicates() const;
 
  private:
   using PredicatesByName = std::map<std::string, const PredicatePlaces*>;
