@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -62,6 +63,26 @@ std::string joined(const std::vector<std::string>& v) {
   std::string out;
   for (const std::string& s : v) out += s + " ";
   return out;
+}
+
+// The body of a GET on loopback (the connection closed after it).
+std::string http_body(int port, const std::string& path) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return "";
+  const std::string request =
+      "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  ::send(fd, request.data(), request.size(), 0);
+  std::string got;
+  char buffer[4096];
+  for (ssize_t n; (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;)
+    got.append(buffer, static_cast<std::size_t>(n));
+  ::close(fd);
+  const std::size_t body = got.find("\r\n\r\n");
+  return body == std::string::npos ? "" : got.substr(body + 4);
 }
 
 // What the page's robot rows show: line of the shown plan state and its marked places.
@@ -157,6 +178,37 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
     moments.push_back(now);
     EXPECT_GT(browser.evaluate("document.querySelectorAll('#net g.node.marked').length").get<int>(),
               0);
+  }
+  // The predicted-vs-measured table says what /state says, row for row (its verdict column used
+  // to read a field /state never sent: "no prediction" always), and no two rows share a label (a
+  // measure at the episodes' ends and its share of time are told apart).
+  const auto verdicts = [&] {
+    return json::parse(browser
+                           .evaluate("JSON.stringify(Array.from(document.querySelectorAll('#table "
+                                     "tbody tr')).map(tr => [tr.cells[0].textContent, "
+                                     "tr.cells[5].textContent]))")
+                           .get<std::string>());
+  };
+  json state, cells;
+  for (int i = 0; i < 100; ++i) {
+    state = json::parse(http_body(port, "/state"));
+    cells = verdicts();
+    bool same = state.contains("table") && cells.size() == state["table"].size();
+    for (std::size_t k = 0; same && k < cells.size(); ++k)
+      same = cells[k][1] == state["table"][k]["verdict"];
+    if (same && !cells.empty()) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(state.contains("table")) << state.dump();
+  ASSERT_EQ(cells.size(), state["table"].size()) << cells.dump();
+  ASSERT_GT(cells.size(), 0u);
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    EXPECT_EQ(cells[i][1], state["table"][i]["verdict"]) << cells.dump();
+    EXPECT_TRUE(cells[i][1] == "inside" || cells[i][1] == "outside" ||
+                cells[i][1].get<std::string>().rfind("no verdict", 0) == 0)
+        << cells.dump();
+    EXPECT_TRUE(labels.insert(cells[i][0].get<std::string>()).second) << cells.dump();
   }
   const int updates =
       std::stoi(browser.evaluate("document.body.dataset.updates").get<std::string>());

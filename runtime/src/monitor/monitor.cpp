@@ -147,10 +147,14 @@ class LaunchTable {
     rows_.push_back(shares);
   }
 
+  // What the table's verdict column says: an exact prediction inside or outside the measured
+  // interval, a simulated one agreeing or differing by its two-sample test.
   static std::string verdict(std::uint64_t n, const json& m, const char* key) {
     if (n == 0) return "no episodes yet";
     if (!m.contains("prediction")) return "no prediction";
-    if (!m.contains(key)) return "no verdict";
+    if (!m.contains(key) && !m.contains("prediction_test")) return "no verdict";
+    if (m.contains("prediction_test"))
+      return m["prediction_test"].value("agree", false) ? "agrees" : "differs";
     return m[key].get<bool>() ? "inside" : "outside";
   }
 

@@ -143,11 +143,16 @@ function renderTable(state) {
   document.getElementById("table-note").textContent = state.table_note || "";
   const body = document.querySelector("#table tbody"); body.replaceChildren();
   for (const t of rows) {
-    const verdict = t.n === 0 ? "no episodes yet" : (t.inside === undefined ? "no prediction" : (t.inside ? "inside" : "outside"));
-    body.appendChild(row([el("td", t.measure), el("td", fixed(t.predicted, 4), "num"),
+    // The verdict is the monitor's own words (/state's "verdict"): inside, outside, agrees,
+    // differs, or why there is none.
+    const verdict = t.verdict || "no verdict";
+    const good = verdict === "inside" || verdict.startsWith("agrees");
+    const bad = verdict === "outside" || verdict.startsWith("differs");
+    body.appendChild(row([el("td", t.measure + (t.kind === "share of time" ? " (share of time)" : "")),
+      el("td", fixed(t.predicted, 4), "num"),
       el("td", fixed(t.proportion, 4), "num"), el("td", t.count + "/" + t.n, "num"),
       el("td", t.n ? "[" + fixed(t.interval[0], 4) + ", " + fixed(t.interval[1], 4) + "]" : "–"),
-      el("td", verdict, t.n === 0 ? "" : (t.inside ? "inside" : "outside"))]));
+      el("td", verdict, good ? "inside" : (bad ? "outside" : ""))]));
   }
 }
 function renderStatus(state) {
