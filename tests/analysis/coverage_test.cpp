@@ -150,7 +150,8 @@ Coverage random_corpus(double error) {
     request.times = kTimes;
     compare(net, simulated, request,
             {"P=? [F<=1 #p0 >= 1]", "P=? [#p1 < 2 U<=2 #p0 >= 2]", "P=? [F #p1 >= 1]",
-             "R{\"tokens\"}=? [C<=2]"},
+             "R{\"tokens\"}=? [C<=2]", "P=? [G<=1.5 #p0 < 2]", "P=? [F[0.5,1.5] #p1 >= 1]",
+             "P=? [#p0 < 2 U[0.5,2] #p1 >= 1]", "P=? [X #p0 >= 1]", "R{\"tokens\"}=? [I=1]"},
             coverage_options(seed), coverage, "seed " + std::to_string(seed));
   }
   EXPECT_EQ(nets, kNets);

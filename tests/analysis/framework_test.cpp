@@ -785,7 +785,8 @@ TEST(ScenarioQueries, QueriesAreReadBesideTheMeasures) {
                      "  - P=? [F<=1 R2GotR1_Hello]\n  - R{\"said\"}=? [C<=1]\n");
   expect_scenario_error(bad, {},
                         bad +
-                            ":8: error: in query 'R{\"said\"}=? [C<=1]': no measure named "
+                            ":8: error: in query 'R{\"said\"}=? [C<=1]': no reward structure or "
+                            "measure named "
                             "'said' (one of heard)");
   const std::string comment = write_scenario(
       "commentquery", kTalk,
@@ -855,8 +856,8 @@ TEST(ScenarioErrors, UnknownModelsAndPredicates) {
       key +
           ":5: error: unknown key 'weather' in the scenario; expected one of: "
           "assumptions, base, comm, description, environment, episodes, format, "
-          "initial, measures, models, name, queries, rates, robots, selected_variants, source, "
-          "times, variants, weights");
+          "initial, labels, measures, models, name, queries, rates, rewards, robots, "
+          "selected_variants, source, times, variants, weights");
 }
 
 // A task containing itself, directly or through another, is refused at the place that closes

@@ -127,6 +127,9 @@ transitions:
   initial(r.chain->initial.at(0).first) = 1;  // the "init" label's one state
   for (const Measure& m : request.measures) {
     std::istringstream srew(write_prism_state_rewards(r.graph, *r.chain, m));
+    std::string header;
+    std::getline(srew, header);
+    EXPECT_EQ(header, "# Reward structure \"" + m.name + "\"");
     std::size_t rows = 0, nonzero = 0;
     srew >> rows >> nonzero;
     ASSERT_EQ(rows, n);

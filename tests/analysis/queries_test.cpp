@@ -121,15 +121,17 @@ TEST(Queries, AMalformedRewardQuerySaysWhatWasExpected) {
   expect_refused(
       "R=? [C<=1]",
       "--query: error: in query 'R=? [C<=1]': name the reward: R{\"NAME\"}=? [...], NAME a "
-      "measure (one of inb)");
-  expect_refused("R{\"x\"}=? [C<=1]",
-                 "--query: error: in query 'R{\"x\"}=? [C<=1]': no measure named 'x' (one of inb)");
+      "reward structure or measure (one of inb)");
+  expect_refused(
+      "R{\"x\"}=? [C<=1]",
+      "--query: error: in query 'R{\"x\"}=? [C<=1]': no reward structure or measure named "
+      "'x' (one of inb)");
   expect_refused(
       "R{\"dist\"}=? [S]",
       "--query: error: in query 'R{\"dist\"}=? [S]': 'dist' is a distribution; a reward is "
       "a condition, E[expr] or T(t)");
-  expect_refused("R{\"inb\"}=? [F b]",
-                 "--query: error: in query 'R{\"inb\"}=? [F b]': R=? takes C<=t, I=t or S");
+  expect_refused("R{\"inb\"}=? [G b]",
+                 "--query: error: in query 'R{\"inb\"}=? [G b]': R takes C<=t, I=t, S or F psi");
   expect_refused(
       "R{\"inb\"}=? [C b]",
       "--query: error: in query 'R{\"inb\"}=? [C b]': expected C<=t: a cumulative reward "
@@ -148,17 +150,18 @@ void expect_error(const std::string& text, const std::string& message) {
 }
 
 TEST(Queries, MalformedQueriesAreRefusedWithWhatWasExpected) {
-  expect_error(
-      "Q=? [F b]",
-      "--query: error: in query 'Q=? [F b]': expected P=? [...], S=? [...], T=? [F ...] or "
-      "R{\"measure\"}=? [...]");
-  expect_error("P [F b]", "--query: error: in query 'P [F b]': expected '=?' after P");
+  expect_error("Q=? [F b]",
+               "--query: error: in query 'Q=? [F b]': expected P=? [...], S=? [...], T=? [F ...], "
+               "R{\"reward\"}=? [...], a comparison such as P>=0.9 [...], or filter(op, property)");
+  expect_error("P [F b]",
+               "--query: error: in query 'P [F b]': expected '=?' or a comparison (<, <=, >, >= "
+               "and a number) after P");
   expect_error("P=? F b",
                "--query: error: in query 'P=? F b': expected the path formula in brackets: P=? [ "
                "... ]");
-  expect_error("P=? [G b]",
-               "--query: error: in query 'P=? [G b]': expected F psi, F<=t psi, phi U psi or phi "
-               "U<=t psi inside P=? [ ]");
+  expect_error("P=? [b]",
+               "--query: error: in query 'P=? [b]': expected F psi, G phi, X psi or phi U psi "
+               "(with a time bound <=t, >=t or [t1,t2]) inside P[ ]");
   expect_error("P=? [F<=-1 b]",
                "--query: error: in query 'P=? [F<=-1 b]': the time bound '-1' must be a finite "
                "number >= 0");

@@ -481,11 +481,79 @@ TEST(Analyse, QueriesPrintTheirValueAndGoIntoTheJson) {
   EXPECT_NEAR(j["queries"][2]["value"].get<double>(), 0.4662875650, 1e-10);
   EXPECT_TRUE(j["queries"][3]["value"].is_null());
   EXPECT_TRUE(j["queries"][3]["infinite"].get<bool>());
-  const auto bad = tasknet({"analyse", pass, "-Q", "P=? [X done]"});
+  const auto bad = tasknet({"analyse", pass, "-Q", "P=? [W done]"});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err,
-            "--query: error: in query 'P=? [X done]': expected F psi, F<=t psi, phi U "
-            "psi or phi U<=t psi inside P=? [ ]\n");
+            "--query: error: in query 'P=? [W done]': expected F psi, G phi, X psi or phi U psi "
+            "(with a time bound <=t, >=t or [t1,t2]) inside P[ ]\n");
+}
+
+// A property file: one property a line, comments skipped, each printed with its value (and its
+// verdict for a comparison) after the scenario's own; the JSON has the verdicts. The values are
+// those PRISM gives on the exported model (tests/data/prism/score_goal.prism) where it has them.
+TEST(Analyse, PropertyFilesGiveEveryPropertyWithItsVerdict) {
+  const std::string root = TASKNET_SOURCE_DIR;
+  const std::string scenario = root + "/configs/examples/score_goal_properties.yaml";
+  const std::string json = temp_path("props.json");
+  const auto r = tasknet({"analyse", scenario, "--quiet", "--steady", "-P",
+                          root + "/configs/examples/score_goal.props", "--json", json});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* line :
+       {"query        R{\"cost\"}=? [F \"scored\"] = 5.6904933629  (expected reward until "
+        "absorption)\n",
+        "query        P=? [F \"goal\"] = 0.8511410",
+        "query        P>=0.9 [G<=10 !\"own_goal\"] = false, 0.8955608574  (1 − uniformisation",
+        "query        T=? [F \"scored\"] = 8.46296630",
+        "query        R{\"effort\"}=? [F \"scored\"] = 5.8928539",
+        "query        R{\"cost\"}<6 [F \"scored\"] = true, 5.6904933629",
+        "query        filter(max, P=? [F<=10 \"goal\"], \"holding\") = 0.8145796506  (filter "
+        "over 5 states)\n"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(j["queries"].size(), 13u);  // 3 of the scenario, 10 of the file
+  EXPECT_EQ(j["queries"][5]["query"], "P>=0.9 [G<=10 !\"own_goal\"]");
+  EXPECT_FALSE(j["queries"][5]["holds"].get<bool>());
+  EXPECT_TRUE(j["queries"][11]["holds"].get<bool>());
+  EXPECT_FALSE(j["queries"][3].contains("holds"));
+
+  const std::string bad = temp_path("bad.props");
+  std::ofstream(bad) << "// a comment\n\nP=? [F \"goal\"]  // fine\nP=? [F \"nothere\"]\n";
+  const auto b = tasknet({"analyse", scenario, "--quiet", "-P", bad});
+  EXPECT_EQ(b.exit_code, 1);
+  EXPECT_EQ(b.err, bad +
+                       ":4: error: in query 'P=? [F \"nothere\"]': no label or measure named "
+                       "\"nothere\" (expected one of scored, holding, goal, own_goal)\n");
+  const std::string empty = temp_path("empty.props");
+  std::ofstream(empty) << "# nothing but comments\n";
+  const auto e = tasknet({"analyse", scenario, "--quiet", "-P", empty});
+  EXPECT_EQ(e.exit_code, 1);
+  EXPECT_EQ(e.err, empty + ":1: error: the property file holds no property\n");
+}
+
+// A comparison answered by simulation has a verdict only when its whole interval is on one side
+// of the bound: P(F<=10 goal) = 0.6032 (exact), so with 20,000 paths (half-width about 0.009)
+// the bound 0.5 holds, 0.9 fails and 0.6 is inside the interval.
+TEST(Analyse, SimulatedComparisonsAreDecidedOnlyByTheirWholeInterval) {
+  const std::string scenario =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/examples/score_goal_properties.yaml";
+  const std::string json = temp_path("simulated_verdicts.json");
+  const auto r = tasknet({"analyse", scenario, "--quiet", "--engine", "simulate", "--paths",
+                          "20000", "-Q", "P>=0.5 [F<=10 \"goal\"]", "-Q", "P>=0.9 [F<=10 \"goal\"]",
+                          "-Q", "P>=0.6 [F<=10 \"goal\"]", "--json", json});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("query        P>=0.5 [F<=10 \"goal\"] = true, 0.5"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("query        P>=0.9 [F<=10 \"goal\"] = false, 0.5"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("query        P>=0.6 [F<=10 \"goal\"] = undecided, 0."), std::string::npos)
+      << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& q = j["queries"];
+  ASSERT_EQ(q.size(), 6u);
+  EXPECT_TRUE(q[3]["holds"].get<bool>());
+  EXPECT_FALSE(q[4]["holds"].get<bool>());
+  EXPECT_TRUE(q[5]["holds"].is_null());
+  EXPECT_FALSE(q[0].contains("holds"));
 }
 
 // --plot draws a sweep: in a real browser every panel has one point per swept value, placed by the

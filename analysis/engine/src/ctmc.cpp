@@ -438,6 +438,11 @@ std::vector<std::vector<double>> immediate_firing_rewards(
     const StateSpace& g, const Ctmc& chain, const std::vector<TransitionIndex>& transitions) {
   std::vector<std::vector<double>> rewards(transitions.size(),
                                            std::vector<double>(chain.size(), 0.0));
+  // A programmer's error, checked in every build: the vanishing paths are the graph's edges.
+  if (!g.has_edges())
+    throw std::logic_error(
+        "immediate_firing_rewards: the graph's edges were released "
+        "(AnalysisRequest::keep_graph)");
   VanishingPart vanishing(g);
   if (vanishing.empty()) return rewards;
   std::unordered_map<TransitionIndex, std::uint32_t> column;

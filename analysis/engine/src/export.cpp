@@ -90,10 +90,17 @@ PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector
 
 std::string write_prism_state_rewards(const StateSpace& g, const Ctmc& chain,
                                       const Measure& reward) {
-  const std::vector<double> values = measure_rewards(reward, g, chain).rewards.at(0);
+  return write_prism_state_rewards(g, chain, RewardStructure{reward.name, {{reward, 1.0}}});
+}
+
+std::string write_prism_state_rewards(const StateSpace& g, const Ctmc& chain,
+                                      const RewardStructure& reward) {
+  const std::vector<double> values = reward_rates(reward, g, chain);
   std::size_t nonzero = 0;
   for (double v : values) nonzero += v != 0;
   std::ostringstream out;
+  // PRISM reads the structure's name from this comment: R{"NAME"} then works as in TaskNet.
+  out << "# Reward structure \"" << reward.name << "\"\n";
   out << chain.size() << " " << nonzero << "\n";
   for (std::size_t i = 0; i < values.size(); ++i)
     if (values[i] != 0) out << i << " " << format_double(values[i]) << "\n";

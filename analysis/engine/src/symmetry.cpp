@@ -216,6 +216,10 @@ Symmetry Symmetry::find(const Net& net, const std::vector<std::string>& agents,
   std::iota(s.transition_orbit_.begin(), s.transition_orbit_.end(), TransitionIndex{0});
   const std::size_t n = agents.size();
   if (n < 2) return s;
+  if (!keep.counts_markings.empty()) {
+    s.refused_ = keep.counts_markings + " counts markings one by one";
+    return s;
+  }
   const Names names(net, agents);
   const auto place_table = lookup_table(names.places, names.place_slots, n);
   const auto transition_table = lookup_table(names.transitions, names.transition_slots, n);

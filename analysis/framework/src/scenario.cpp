@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -94,8 +95,8 @@ void apply_override(YAML::Node root, const std::string& assignment) {
       }
   }
   static const std::set<std::string> kTop = {
-      "name", "description", "robots",  "models",   "environment", "base",    "initial",
-      "comm", "rates",       "weights", "measures", "times",       "episodes"};
+      "name",  "description", "robots",   "models", "environment", "base",   "initial", "comm",
+      "rates", "weights",     "measures", "times",  "episodes",    "labels", "rewards"};
   if (!kTop.count(path[0]))
     throw InputError(
         kSetOption,
@@ -321,6 +322,8 @@ std::vector<std::string> for_every_robot(const std::string& name,
   return out;
 }
 
+}  // namespace
+
 // sum(Rx: e), all(Rx: c) and any(Rx: c) in a measure, written once for every team size: the sum,
 // conjunction or disjunction of e (c) for each robot, Rx standing for the robot.
 std::string expand_over_robots(const std::string& text, const std::vector<std::string>& robots,
@@ -359,7 +362,7 @@ std::string expand_over_robots(const std::string& text, const std::vector<std::s
   }
 }
 
-}  // namespace
+namespace {}  // namespace
 
 bool is_scenario_file(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -572,6 +575,54 @@ void read_communication(const std::string& file, MapReader& top, Scenario& s) {
   }
 }
 
+// labels: {NAME: CONDITION}; rewards: {NAME: {state: CONDITION or E[expr], transitions: {ID: V}}}.
+void read_labels_and_rewards(const std::string& file, MapReader& top, Scenario& s) {
+  if (YAML::Node labels = top.get("labels"); labels.IsDefined() && !labels.IsNull()) {
+    MapReader m(file, labels, "'labels'");
+    for (const auto& [name, node] : m.entries()) {
+      s.labels.emplace_back(
+          name, expand_over_robots(scalar_string(file, node, "label '" + name + "'"), s.robots,
+                                   location_of(file, node)));
+      s.written_at["labels." + name] = location_of(file, node);
+    }
+  }
+  if (YAML::Node rewards = top.get("rewards"); rewards.IsDefined() && !rewards.IsNull()) {
+    MapReader m(file, rewards, "'rewards'");
+    for (const auto& [name, node] : m.entries()) {
+      MapReader r(file, node, "reward '" + name + "'");
+      Scenario::Reward reward;
+      reward.name = name;
+      reward.where = location_of(file, node);
+      if (auto state = r.optional_string("state"))
+        reward.state = expand_over_robots(*state, s.robots, location_of(file, r.get("state")));
+      if (YAML::Node t = r.get("transitions"); t.IsDefined() && !t.IsNull()) {
+        MapReader impulses(file, t, "reward '" + name + "' transitions");
+        for (const auto& [id, value] : impulses.entries()) {
+          const double v = scalar_double(file, value, "the impulse of '" + id + "'");
+          if (!std::isfinite(v))
+            throw InputError(location_of(file, value),
+                             "the impulse of '" + id + "' must be finite");
+          // Rx: the transition of every robot.
+          if (id.find("Rx") != std::string::npos && !s.robots.empty())
+            for (const std::string& robot : s.robots) {
+              std::string each = id;
+              for (std::size_t at; (at = each.find("Rx")) != std::string::npos;)
+                each.replace(at, 2, robot);
+              reward.impulses.emplace_back(each, v);
+            }
+          else
+            reward.impulses.emplace_back(id, v);
+        }
+      }
+      r.finish();
+      if (reward.state.empty() && reward.impulses.empty())
+        throw InputError(reward.where,
+                         "reward '" + name + "' has neither 'state' nor 'transitions'");
+      s.rewards.push_back(std::move(reward));
+    }
+  }
+}
+
 void read_measures_and_queries(const std::string& file, MapReader& top, Scenario& s) {
   if (YAML::Node measures = top.get("measures"); measures.IsDefined() && !measures.IsNull()) {
     MapReader m(file, measures, "'measures'");
@@ -686,6 +737,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   s.request.robots = s.robots;
   read_initial_predicates(file, top, s);
   read_communication(file, top, s);
+  read_labels_and_rewards(file, top, s);
   read_measures_and_queries(file, top, s);
   read_episodes(file, top, instances_of, s);
   s.request.origin = {file, 1};
@@ -704,8 +756,43 @@ ScenarioNet build_scenario(const Scenario& s) {
   for (const auto& [name, definition] : s.measures)
     out.measures.push_back(
         parse_measure(name, definition, out.expanded.net, written_at("measures." + name)));
+  out.names.measures = out.measures;
+  for (const auto& [name, condition] : s.labels) {
+    Measure m = parse_measure(name, condition, out.expanded.net, written_at("labels." + name));
+    if (m.kind != MeasureKind::kProbability)
+      throw InputError(written_at("labels." + name), "label '" + name + "' must be a condition");
+    out.names.labels.push_back(std::move(m));
+  }
+  for (const Scenario::Reward& r : s.rewards) {
+    RewardStructure structure{r.name, {}};
+    if (!r.state.empty()) {
+      Measure state = parse_measure(r.name, r.state, out.expanded.net, r.where);
+      if (state.kind != MeasureKind::kProbability && state.kind != MeasureKind::kExpectation)
+        throw InputError(r.where, "reward '" + r.name +
+                                      "': 'state' is a condition or E[expr], accumulating at its "
+                                      "value in each marking");
+      structure.terms.emplace_back(std::move(state), 1.0);
+    }
+    for (const auto& [id, value] : r.impulses) {
+      // The expansion copies a task transition once per marking of the actions it leaves
+      // (ID~1, ID~2, ...): the impulse is paid at each copy's firing.
+      const Net& net = out.expanded.net;
+      bool found = false;
+      for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+        const std::string& each = net.transition(t).id;
+        if (each != id && each.rfind(id + "~", 0) != 0) continue;
+        found = true;
+        structure.terms.emplace_back(
+            parse_measure(r.name + "." + each, "T(" + each + ")", net, r.where), value);
+      }
+      if (!found)
+        throw InputError(r.where, "reward '" + r.name + "': no transition '" + id +
+                                      "' in the expanded net (tasknet expand lists them)");
+    }
+    out.names.rewards.push_back(std::move(structure));
+  }
   for (const auto& [text, where] : s.queries)
-    out.queries.push_back(parse_query(text, out.expanded.net, where, out.measures));
+    out.queries.push_back(parse_query(text, out.expanded.net, where, out.names));
   // Episode conditions must make sense on the composed net.
   for (const auto& [key, condition] :
        {std::pair{"episodes.start", &s.episodes.start}, std::pair{"episodes.end", &s.episodes.end}})

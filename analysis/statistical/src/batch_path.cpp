@@ -113,6 +113,12 @@ void BatchPath::averages(std::vector<double>& slots, std::vector<Histogram>& sha
   shares.assign(share_time_.size(), {});
   if (!(length > 0)) return;
   for (std::size_t i = 0; i < integral_.size(); ++i) slots[i] = integral_[i] / length;
+  for (const PathPlan::Sum& sum : plan_.batches.sums) {  // a reward structure's terms, summed
+    double total = 0;
+    for (const auto& [part, weight] : sum.parts)
+      total += weight * slots[static_cast<std::size_t>(part)];
+    slots[static_cast<std::size_t>(sum.slot)] = total;
+  }
   for (std::size_t h = 0; h < share_time_.size(); ++h)
     for (const auto& [k, w] : share_time_[h]) shares[h][k] = w / length;
 }

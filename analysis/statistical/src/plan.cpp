@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "tasknet/analysis/diagnostic.hpp"
 
@@ -106,12 +107,14 @@ class PlanBuilder {
     return static_cast<std::size_t>(std::lower_bound(g.begin(), g.end(), t) - g.begin());
   }
 
-  int path_slot(SlotKind kind) {
+  int path_slot(SlotKind kind, bool hidden = false) {
     plan_.paths.slots.push_back(kind);
+    plan_.paths.hidden.push_back(hidden);
     return static_cast<int>(plan_.paths.slots.size() - 1);
   }
-  int batch_slot(SlotKind kind) {
+  int batch_slot(SlotKind kind, bool hidden = false) {
     plan_.batches.slots.push_back(kind);
+    plan_.batches.hidden.push_back(hidden);
     return static_cast<int>(plan_.batches.slots.size() - 1);
   }
 
@@ -184,20 +187,34 @@ class PlanBuilder {
   }
 
   void add_query(const Query& q) {
+    if (q.filter != Query::Filter::kNone)
+      throw InputError({"--query", 0}, "'" + q.text +
+                                           "': a filter needs the value from every marking, "
+                                           "which paths from the initial one do not give: use "
+                                           "the exact analysis (--engine exact)");
     Layout::QuerySlot where;
     switch (q.kind) {
       case Query::Kind::kReach: {
         PathPlan::Reach r;
         if (q.hold) r.hold = plan_.watched.add(*q.hold);
         r.target = plan_.watched.add(*q.target);
-        r.bound = q.bound;
+        r.negate_target = r.complement = q.globally;
+        r.lower = q.lower;
+        r.upper = q.upper;
         r.slot = path_slot(SlotKind::kProportion);
-        if (q.bound)
-          plan_.paths.end_time = std::max(plan_.paths.end_time, *q.bound);
+        if (r.bounded())
+          plan_.paths.end_time = std::max(plan_.paths.end_time, r.upper);
         else
           plan_.paths.has_unbounded = true;
         plan_.paths.reach.push_back(r);
         where.slot = r.slot;
+        break;
+      }
+      case Query::Kind::kCondition:  // only inside a filter, refused above
+        throw std::logic_error("a condition query outside a filter");
+      case Query::Kind::kNext: {
+        where.slot = path_slot(SlotKind::kProportion);
+        plan_.paths.nexts.push_back({plan_.watched.add(*q.target), where.slot});
         break;
       }
       case Query::Kind::kMeanTime: {
@@ -220,40 +237,77 @@ class PlanBuilder {
     plan_.layout.queries.push_back(where);
   }
 
-  Layout::QuerySlot add_reward(const Query& q) {
-    const Measure& m = *q.reward;
-    if (m.kind == MeasureKind::kDistribution)
-      throw InputError({"--query", 0}, "'" + q.text + "': the reward '" + m.name +
-                                           "' is a distribution; a reward is a condition, "
-                                           "E[expr] or T(transition)");
-    Layout::QuerySlot where;
+  // One term of a reward on the path: a state reward's value or an impulse's transition.
+  PathPlan::Term term(const Measure& m, double weight) {
+    PathPlan::Term t;
+    t.weight = weight;
+    if (m.kind == MeasureKind::kThroughput)
+      t.transition = m.transition;
+    else
+      t.watched = plan_.watched.add(*m.expression);
+    return t;
+  }
+
+  // The slot of one term of a reward, for the reward's path.
+  int term_slot(const Query& q, const Measure& m, bool hidden) {
     switch (q.reward_path) {
       case Query::RewardPath::kCumulative: {
         PathPlan::Cumulative c;
-        if (m.kind == MeasureKind::kThroughput)
-          c.transition = m.transition;
-        else
-          c.watched = plan_.watched.add(*m.expression);
+        const PathPlan::Term t = term(m, 1);
+        c.watched = t.watched;
+        c.transition = t.transition;
         c.bound = *q.bound;
-        c.slot = path_slot(SlotKind::kMean);
+        c.slot = path_slot(SlotKind::kMean, hidden);
         plan_.paths.end_time = std::max(plan_.paths.end_time, c.bound);
         plan_.paths.cumulative.push_back(c);
-        where.slot = c.slot;
-        break;
+        return c.slot;
       }
       case Query::RewardPath::kInstant: {
         // A reward's expected rate is a mean, whatever its values.
-        where.slot = sample(m, grid_index(*q.bound), SlotKind::kMean);
-        break;
+        const int slot = sample(m, grid_index(*q.bound), SlotKind::kMean);
+        plan_.paths.hidden[static_cast<std::size_t>(slot)] = hidden;
+        return slot;
       }
-      case Query::RewardPath::kLongRun: {
-        where.batch = true;
-        where.slot = long_run(m);
+      default: {  // kLongRun
+        const int slot = long_run(m);
         // A reward's long-run average is a mean, whatever its values.
-        plan_.batches.slots[static_cast<std::size_t>(where.slot)] = SlotKind::kMean;
-        break;
+        plan_.batches.slots[static_cast<std::size_t>(slot)] = SlotKind::kMean;
+        plan_.batches.hidden[static_cast<std::size_t>(slot)] = hidden;
+        return slot;
       }
     }
+  }
+
+  Layout::QuerySlot add_reward(const Query& q) {
+    const RewardStructure& reward = *q.reward;
+    for (const auto& [m, w] : reward.terms)
+      if (m.kind == MeasureKind::kDistribution)
+        throw InputError({"--query", 0}, "'" + q.text + "': the reward '" + m.name +
+                                             "' is a distribution; a reward is a condition, "
+                                             "E[expr] or T(transition)");
+    Layout::QuerySlot where;
+    where.batch = q.reward_path == Query::RewardPath::kLongRun;
+    if (q.reward_path == Query::RewardPath::kReach) {
+      PathPlan::RewardUntil r;
+      for (const auto& [m, w] : reward.terms) r.terms.push_back(term(m, w));
+      r.target = plan_.watched.add(*q.target);
+      r.slot = path_slot(SlotKind::kMean);
+      plan_.paths.reward_until.push_back(r);
+      plan_.paths.has_unbounded = true;
+      where.slot = r.slot;
+      return where;
+    }
+    const bool alone = reward.terms.size() == 1 && reward.terms.front().second == 1;
+    if (alone) {
+      where.slot = term_slot(q, reward.terms.front().first, false);
+      return where;
+    }
+    // A structure of several terms: each term a hidden slot, the structure their weighted sum.
+    PathPlan::Sum sum;
+    for (const auto& [m, w] : reward.terms) sum.parts.emplace_back(term_slot(q, m, true), w);
+    sum.slot = where.batch ? batch_slot(SlotKind::kMean) : path_slot(SlotKind::kMean);
+    (where.batch ? plan_.batches.sums : plan_.paths.sums).push_back(sum);
+    where.slot = sum.slot;
     return where;
   }
 

@@ -4,6 +4,7 @@
 // they read, evaluated only when a place they depend on changed.
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
@@ -86,13 +87,37 @@ struct PathPlan {
     int slot = -1;  // or the histogram
   };
   std::vector<std::vector<Sample>> at;  // per grid point
+  // phi U[lower, upper] psi; G[lower, upper] phi as the complement of reaching ¬phi.
   struct Reach {
     int hold = -1;  // phi of phi U psi (-1: true)
     int target = -1;
-    std::optional<double> bound;
+    bool negate_target = false;  // G: the target is ¬phi ...
+    bool complement = false;     // ... and the path's value 1 − reached
+    double lower = 0, upper = std::numeric_limits<double>::infinity();
     int slot = -1;
+    bool bounded() const { return upper < std::numeric_limits<double>::infinity(); }
   };
   std::vector<Reach> reach;
+  // X psi: psi in the marking after the first change.
+  struct Next {
+    int target = -1;
+    int slot = -1;
+  };
+  std::vector<Next> nexts;
+  // A term of a reward: a watched value (a state reward, accumulating at its value), or the
+  // firings of a transition (exponential: its rate accumulates; immediate: its firings count).
+  struct Term {
+    int watched = -1;
+    TransitionIndex transition = 0;
+    double weight = 1;
+  };
+  // R=? [F psi]: the reward accumulated until psi holds (never: a path that ends without it).
+  struct RewardUntil {
+    std::vector<Term> terms;
+    int target = -1;
+    int slot = -1;
+  };
+  std::vector<RewardUntil> reward_until;
   struct MeanTime {
     int target = -1;
     int slot = -1;
@@ -106,7 +131,14 @@ struct PathPlan {
     int slot = -1;
   };
   std::vector<Cumulative> cumulative;
+  // A reward structure's value per path: the weighted sum of its terms' slots (hidden ones).
+  struct Sum {
+    int slot = -1;
+    std::vector<std::pair<int, double>> parts;
+  };
+  std::vector<Sum> sums;
   std::vector<SlotKind> slots;
+  std::vector<std::uint8_t> hidden;  // per slot: a term of a sum, neither judged nor reported
   std::size_t histograms = 0;
   double end_time = 0;         // the bounded questions' last time
   bool has_unbounded = false;  // some question runs until it decides
@@ -131,7 +163,9 @@ struct BatchPlan {
     int histogram = -1;
   };
   std::vector<Share> shares;
+  std::vector<PathPlan::Sum> sums;  // per batch, like the paths'
   std::vector<SlotKind> slots;
+  std::vector<std::uint8_t> hidden;
   std::size_t histograms = 0;
   bool empty() const { return slots.empty() && histograms == 0; }
 };

@@ -32,7 +32,7 @@ class TransientPath {
 
  private:
   void settle(double time, bool counted);
-  void decide(double time);
+  void decide(double time, double next);
   void sample(std::size_t grid, double exit_rate, Accumulator& acc);
   void integrate(double from, double to);
   bool unbounded_open() const;
@@ -51,7 +51,13 @@ class TransientPath {
   std::vector<std::int8_t> reached_;  // mean times: kOpen, kTrue (time known), kFalse (never), kCut
   std::vector<double> reach_time_;
   std::vector<double> cumulative_;
-  std::vector<double> value_;  // per slot of a sample
+  std::vector<std::int8_t> next_, until_;  // X psi; R [F psi]: kOpen, kTrue, kFalse (never), kCut
+  std::vector<double> until_reward_;
+  // Changes of the tangible marking so far (a firing that leads back to the marking it left is
+  // none: X psi is about the next other marking, as in the exact analysis).
+  std::uint64_t jumps_ = 0;
+  std::vector<Tokens> before_;  // the marking a firing left, while an X question is open
+  std::vector<double> value_;   // per slot of a sample
   struct Pending {
     int slot;
     TransitionIndex transition;

@@ -137,6 +137,7 @@ WidthCheck check_paths(const Accumulator& acc, const PathPlan& plan, const Estim
                        double width) {
   WidthCheck w;
   for (std::size_t i = 0; i < plan.slots.size(); ++i) {
+    if (plan.hidden[i]) continue;  // a term of a sum: the sum is judged
     const Estimate e = est.slot(acc.tallies[i], plan.slots[i]);
     if (!e.infinite) w.worst = std::max(w.worst, e.half_width());
     w.narrow = w.narrow && narrow_enough(e, plan.slots[i], width);
@@ -439,6 +440,7 @@ class BatchPhase {
       w.spread = t.variance();
     };
     for (std::size_t s = 0; s < plan_.batches.slots.size(); ++s) {
+      if (plan_.batches.hidden[s]) continue;
       std::vector<double> v;
       for (const auto& b : out.slots) v.push_back(b[s]);
       consider("slot " + std::to_string(s), v, plan_.batches.slots[s]);
@@ -577,6 +579,13 @@ void fill_queries(const SimulationRequest& request, const Plan& plan,
       out.interval = plan.paths.slots[slot] == SlotKind::kProportion
                          ? (est.chernoff ? "Chernoff–Hoeffding" : "Wilson")
                          : "normal approximation";
+    }
+    // A comparison holds when the whole interval is on its side, fails when the whole interval is
+    // on the other; otherwise these paths cannot tell.
+    if (out.query.compare != Query::Compare::kNone) {
+      const bool low = compare_holds(out.query, out.estimate.low);
+      const bool high = compare_holds(out.query, out.estimate.high);
+      if (low == high) out.holds = low;
     }
     r.queries.push_back(std::move(out));
   }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -35,23 +36,46 @@ void TransientPath::settle(double time, bool counted) {
       if (p.cumulative[i].watched < 0 && p.cumulative[i].transition == u &&
           time <= p.cumulative[i].bound)
         cumulative_[i] += 1;
+    for (std::size_t i = 0; i < p.reward_until.size(); ++i) {
+      if (until_[i] != kOpen) continue;
+      for (const PathPlan::Term& t : p.reward_until[i].terms)
+        if (t.watched < 0 && t.transition == u && sim_.net().transition(u).immediate())
+          until_reward_[i] += t.weight;
+    }
   }
 }
 
-// The questions that the tangible marking entered at `time` decides.
-void TransientPath::decide(double time) {
+constexpr std::uint64_t kReturnsForNoExit = 1000;
+
+// The questions that the tangible marking entered at `time` and left at `next` decides: phi U
+// [lower, upper] psi holds once psi holds in a sojourn that reaches into [lower, upper], phi having
+// held in every sojourn before; it fails when phi does not hold first, or the interval passes.
+void TransientPath::decide(double time, double next) {
   const PathPlan& p = plan_.paths;
   const std::vector<double>& v = values_.value;
   for (std::size_t i = 0; i < p.reach.size(); ++i) {
     if (reach_[i] != kOpen) continue;
     const PathPlan::Reach& r = p.reach[i];
-    if (r.bound && time > *r.bound)
+    const bool target = (v[static_cast<std::size_t>(r.target)] != 0) != r.negate_target;
+    const bool hold = r.hold < 0 || v[static_cast<std::size_t>(r.hold)] != 0;
+    // psi counts from max(time, lower) on; before lower, phi must hold in this sojourn too.
+    if (time > r.upper)
       reach_[i] = kFalse;
-    else if (v[static_cast<std::size_t>(r.target)] != 0)
+    else if (target && next > r.lower && (time >= r.lower || hold))
       reach_[i] = kTrue;
-    else if (r.hold >= 0 && v[static_cast<std::size_t>(r.hold)] == 0)
+    else if (!hold)
       reach_[i] = kFalse;
   }
+  for (std::size_t i = 0; i < p.nexts.size(); ++i)
+    // A marking left only through firings that return to it has no other next marking: like
+    // an absorbing one, its own (the exact analysis's jump chain without self-loops). After
+    // kReturnsForNoExit returns in a row it is taken as such; a marking with another exit, of
+    // probability q per firing, keeps a path there that long with probability (1 − q)^1000.
+    if (next_[i] == kOpen && (jumps_ > 0 || next == kInfinity || events_ >= kReturnsForNoExit))
+      next_[i] = v[static_cast<std::size_t>(p.nexts[i].target)] != 0 ? kTrue : kFalse;
+  for (std::size_t i = 0; i < p.reward_until.size(); ++i)
+    if (until_[i] == kOpen && v[static_cast<std::size_t>(p.reward_until[i].target)] != 0)
+      until_[i] = kTrue;
   for (std::size_t i = 0; i < p.mean_times.size(); ++i) {
     if (reached_[i] != kOpen) continue;
     if (v[static_cast<std::size_t>(p.mean_times[i].target)] != 0) {
@@ -88,6 +112,16 @@ void TransientPath::sample(std::size_t grid, double exit_rate, Accumulator& acc)
 
 void TransientPath::integrate(double from, double to) {
   const PathPlan& p = plan_.paths;
+  for (std::size_t i = 0; i < p.reward_until.size(); ++i) {
+    if (until_[i] != kOpen || !std::isfinite(to)) continue;
+    for (const PathPlan::Term& t : p.reward_until[i].terms) {
+      if (t.watched >= 0)
+        until_reward_[i] +=
+            t.weight * values_.value[static_cast<std::size_t>(t.watched)] * (to - from);
+      else if (!sim_.net().transition(t.transition).immediate())
+        until_reward_[i] += t.weight * sim_.rate_of(t.transition) * (to - from);
+    }
+  }
   for (std::size_t i = 0; i < p.cumulative.size(); ++i) {
     const PathPlan::Cumulative& c = p.cumulative[i];
     if (from >= c.bound) continue;
@@ -106,6 +140,10 @@ bool TransientPath::decided(double next) const {
     if (r == kOpen) return false;
   for (std::int8_t r : reached_)
     if (r == kOpen) return false;
+  for (std::int8_t r : next_)
+    if (r == kOpen) return false;
+  for (std::int8_t r : until_)
+    if (r == kOpen) return false;
   for (const PathPlan::Cumulative& c : plan_.paths.cumulative)
     if (next <= c.bound) return false;
   return true;
@@ -114,8 +152,10 @@ bool TransientPath::decided(double next) const {
 bool TransientPath::unbounded_open() const {
   const PathPlan& p = plan_.paths;
   for (std::size_t i = 0; i < p.reach.size(); ++i)
-    if (reach_[i] == kOpen && !p.reach[i].bound) return true;
+    if (reach_[i] == kOpen && !p.reach[i].bounded()) return true;
   for (std::int8_t r : reached_)
+    if (r == kOpen) return true;
+  for (std::int8_t r : until_)
     if (r == kOpen) return true;
   return false;
 }
@@ -124,12 +164,14 @@ bool TransientPath::unbounded_open() const {
 void TransientPath::cut(double time) {
   const PathPlan& p = plan_.paths;
   for (std::size_t i = 0; i < p.reach.size(); ++i)
-    if (reach_[i] == kOpen && !p.reach[i].bound) reach_[i] = kCut;
+    if (reach_[i] == kOpen && !p.reach[i].bounded()) reach_[i] = kCut;
   for (std::size_t i = 0; i < reached_.size(); ++i)
     if (reached_[i] == kOpen) {
       reached_[i] = kCut;
       reach_time_[i] = time;
     }
+  for (std::int8_t& r : until_)
+    if (r == kOpen) r = kCut;
 }
 
 void TransientPath::run(std::uint64_t seed, std::uint64_t index, Accumulator& acc) {
@@ -142,6 +184,10 @@ void TransientPath::run(std::uint64_t seed, std::uint64_t index, Accumulator& ac
   reach_time_.assign(p.mean_times.size(), 0);
   cumulative_.assign(p.cumulative.size(), 0);
   value_.assign(p.slots.size(), 0);
+  next_.assign(p.nexts.size(), kOpen);
+  until_.assign(p.reward_until.size(), kOpen);
+  until_reward_.assign(p.reward_until.size(), 0);
+  jumps_ = 0;
   pending_.clear();
   std::size_t grid = 0;
   double time = 0;
@@ -149,17 +195,19 @@ void TransientPath::run(std::uint64_t seed, std::uint64_t index, Accumulator& ac
   for (;;) {
     plan_.watched.refresh(values_, sim_.marking(), sim_.changed());
     sim_.clear_changed();
-    decide(time);
     const double rate = sim_.exit_rate();
     const double next = rate > 0 ? time + sim_.draw_delay(rate) : kInfinity;
+    decide(time, next);
     for (; grid < p.grid.size() && p.grid[grid] < next; ++grid) sample(grid, rate, acc);
     integrate(time, next);
     for (std::size_t i = 0; i < p.reach.size(); ++i)
-      if (reach_[i] == kOpen && p.reach[i].bound && next > *p.reach[i].bound) reach_[i] = kFalse;
+      if (reach_[i] == kOpen && next > p.reach[i].upper) reach_[i] = kFalse;
     if (rate == 0) {  // a deadlock: nothing changes any more
       for (std::size_t i = 0; i < p.reach.size(); ++i)
         if (reach_[i] == kOpen) reach_[i] = kFalse;
       for (std::int8_t& r : reached_)
+        if (r == kOpen) r = kFalse;
+      for (std::int8_t& r : until_)
         if (r == kOpen) r = kFalse;
       break;
     }
@@ -175,13 +223,19 @@ void TransientPath::run(std::uint64_t seed, std::uint64_t index, Accumulator& ac
         cut(time);
       }
     }
-    if (pending_.empty() && !unbounded_open() &&
+    // An open X psi waits for the marking to change, beyond the end of the time grid too.
+    const bool next_pending = std::find(next_.begin(), next_.end(), kOpen) != next_.end();
+    if (pending_.empty() && !unbounded_open() && !next_pending &&
         (next > p.end_time || (grid == p.grid.size() && decided(next))))
       break;
     time = next;
+    const bool next_open = next_pending;
+    const std::size_t places = sim_.net().place_count();
+    if (next_open) before_.assign(sim_.marking(), sim_.marking() + places);
     sim_.fire(sim_.draw_exit(rate));
     ++events_;
     settle(time, true);
+    if (!next_open || !std::equal(before_.begin(), before_.end(), sim_.marking())) ++jumps_;
     for (const Pending& s : pending_) value_[static_cast<std::size_t>(s.slot)] = s.rate * s.firings;
     pending_.clear();
   }
@@ -196,8 +250,20 @@ void TransientPath::finish(Accumulator& acc) {
         acc.tallies[static_cast<std::size_t>(s.slot)].add(value_[static_cast<std::size_t>(s.slot)]);
   for (std::size_t i = 0; i < p.reach.size(); ++i) {
     Tally& t = acc.tallies[static_cast<std::size_t>(p.reach[i].slot)];
-    t.add(reach_[i] == kTrue ? 1 : 0);
+    const bool reached = reach_[i] == kTrue;
+    t.add(reached != p.reach[i].complement ? 1 : 0);
     if (reach_[i] == kCut) ++t.undecided;
+  }
+  for (std::size_t i = 0; i < p.nexts.size(); ++i)
+    acc.tallies[static_cast<std::size_t>(p.nexts[i].slot)].add(next_[i] == kTrue ? 1 : 0);
+  for (std::size_t i = 0; i < p.reward_until.size(); ++i) {
+    Tally& t = acc.tallies[static_cast<std::size_t>(p.reward_until[i].slot)];
+    if (until_[i] == kFalse) {
+      ++t.never;
+      continue;
+    }
+    t.add(until_reward_[i]);  // a cut path adds what it accumulated: a lower bound
+    if (until_[i] == kCut) ++t.undecided;
   }
   for (std::size_t i = 0; i < p.mean_times.size(); ++i) {
     Tally& t = acc.tallies[static_cast<std::size_t>(p.mean_times[i].slot)];
@@ -208,9 +274,17 @@ void TransientPath::finish(Accumulator& acc) {
     t.add(reach_time_[i]);  // a cut path adds the time it was cut at: a lower bound
     if (reached_[i] == kCut) ++t.undecided;
   }
-  for (std::size_t i = 0; i < p.cumulative.size(); ++i)
-    acc.tallies[static_cast<std::size_t>(p.cumulative[i].slot)].add(cumulative_[i] *
-                                                                    p.cumulative[i].scale);
+  for (std::size_t i = 0; i < p.cumulative.size(); ++i) {
+    const auto slot = static_cast<std::size_t>(p.cumulative[i].slot);
+    value_[slot] = cumulative_[i] * p.cumulative[i].scale;
+    acc.tallies[slot].add(value_[slot]);
+  }
+  for (const PathPlan::Sum& sum : p.sums) {  // a reward structure: its terms' weighted sum
+    double total = 0;
+    for (const auto& [part, weight] : sum.parts)
+      total += weight * value_[static_cast<std::size_t>(part)];
+    acc.tallies[static_cast<std::size_t>(sum.slot)].add(total);
+  }
   acc.events += events_;
   acc.paths += 1;
 }

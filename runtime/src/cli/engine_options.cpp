@@ -175,6 +175,16 @@ std::string samples_text(const Estimate& e, bool batch) {
 
 }  // namespace
 
+// A comparison decided by simulation: only when the whole interval is on one side of the bound
+// (unset: the interval straddles it, or the question has no comparison).
+std::optional<bool> simulated_verdict(const SimulatedQuery& q) {
+  if (q.query.compare == Query::Compare::kNone) return std::nullopt;
+  const bool low = compare_holds(q.query, q.estimate.low);
+  const bool high = compare_holds(q.query, q.estimate.high);
+  if (low != high) return std::nullopt;
+  return low;
+}
+
 void print_simulation(const SimulationRequest& request, const SimulationResult& r,
                       const SimulationOptions& o) {
   const std::string level =
@@ -215,7 +225,11 @@ void print_simulation(const SimulationRequest& request, const SimulationResult& 
     if (q.estimate.infinite)
       extra = "; " + std::to_string(q.estimate.samples - static_cast<std::uint64_t>(0)) +
               " paths, some ended without reaching psi: P(F psi) < 1";
-    std::printf("query        %s = %s  (%s, %s%s)\n", q.query.text.c_str(),
+    const std::optional<bool> holds = simulated_verdict(q);
+    const std::string verdict = q.query.compare == Query::Compare::kNone ? ""
+                                : holds ? (*holds ? "true, " : "false, ")
+                                        : "undecided, ";
+    std::printf("query        %s = %s%s  (%s, %s%s)\n", q.query.text.c_str(), verdict.c_str(),
                 estimate_text(q.estimate).c_str(), q.interval.c_str(),
                 samples_text(q.estimate, batch).c_str(), extra.c_str());
   }
@@ -269,6 +283,10 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationOption
     nlohmann::json j = estimate_json(q.estimate);
     j["query"] = q.query.text;
     j["interval"] = q.interval;
+    if (q.query.compare != Query::Compare::kNone) {
+      const std::optional<bool> holds = simulated_verdict(q);
+      j["holds"] = holds ? nlohmann::json(*holds) : nlohmann::json(nullptr);
+    }
     queries.push_back(j);
   }
   nlohmann::json sim = {{"confidence", r.confidence},

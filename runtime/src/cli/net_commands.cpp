@@ -222,6 +222,7 @@ struct AnalyseOptions {
   NetOptions net;
   std::vector<std::string> measures;
   std::vector<std::string> queries;
+  std::vector<std::string> property_files;
   bool steady = false;
   std::string times;
   std::string json;
@@ -255,14 +256,18 @@ nlohmann::json print_queries(const std::vector<Query>& queries, const AnalysisRe
     const QueryResult v = evaluate_query(q, r.graph, *r.chain, request.solver, request.transient,
                                          r.steady ? &*r.steady : nullptr);
     const bool infinite = std::isinf(v.value);
-    std::printf("query        %s = %s  (%s%s)\n", q.text.c_str(),
+    const std::string verdict = v.holds ? (*v.holds ? "true, " : "false, ") : "";
+    std::printf("query        %s = %s%s  (%s%s)\n", q.text.c_str(), verdict.c_str(),
                 infinite ? "Infinity" : fixed(v.value, 10).c_str(), v.method.c_str(),
                 v.converged ? "" : "; DID NOT CONVERGE");
-    out.push_back({{"query", q.text},
-                   {"value", infinite ? nlohmann::json(nullptr) : nlohmann::json(v.value)},
-                   {"infinite", infinite},
-                   {"method", v.method},
-                   {"converged", v.converged}});
+    nlohmann::json entry = {{"query", q.text},
+                            {"value", infinite || std::isnan(v.value) ? nlohmann::json(nullptr)
+                                                                      : nlohmann::json(v.value)},
+                            {"infinite", infinite},
+                            {"method", v.method},
+                            {"converged", v.converged}};
+    if (v.holds) entry["holds"] = *v.holds;
+    out.push_back(entry);
   }
   return out;
 }
@@ -434,6 +439,8 @@ void print_symmetry(const AnalysisRequest& request, const StateSpace& g) {
         used->description().c_str(), used->group_order(), g.represented_markings(),
         one_order ? " of that order" : "", g.represented_tangible(),
         g.represented_markings() / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+  } else if (!asked->refused().empty()) {
+    std::printf("symmetry     not used: %s\n", asked->refused().c_str());
   } else if (!g.symmetry_refusal().empty()) {
     std::printf("symmetry     not used: %s\n", g.symmetry_refusal().c_str());
   } else {
@@ -551,6 +558,18 @@ AnalysisRequest analysis_request(const AnalyseOptions& o, const Loaded& loaded,
   return request;
 }
 
+// An impulse reward on an immediate transition is paid on the vanishing paths, which are the
+// graph's edges: keep them for such a query.
+bool queries_need_edges(const std::vector<Query>& queries, const Net& net) {
+  for (const Query& q : queries) {
+    if (!q.reward) continue;
+    for (const auto& [m, weight] : q.reward->terms)
+      if (m.kind == MeasureKind::kThroughput && net.transition(m.transition).immediate())
+        return true;
+  }
+  return false;
+}
+
 // Symmetry reduction of a scenario's interchangeable robots (unless --no-symmetry): the largest
 // group of robot permutations that leaves the net and every measure and query as they are.
 void attach_symmetry(AnalysisRequest& request, const AnalyseOptions& o, const Loaded& loaded,
@@ -561,19 +580,37 @@ void attach_symmetry(AnalysisRequest& request, const AnalyseOptions& o, const Lo
   for (const Query& q : queries) {
     if (q.hold) keep.expressions.push_back({q.text, &*q.hold});
     if (q.target) keep.expressions.push_back({q.text, &*q.target});
-    if (q.reward) keep.add(*q.reward);
+    if (q.reward)
+      for (const auto& [m, weight] : q.reward->terms) keep.add(m);
+    if (q.filter_states) keep.expressions.push_back({q.text, &*q.filter_states});
+    using F = Query::Filter;
+    if (q.filter == F::kCount || q.filter == F::kSum || q.filter == F::kAvg ||
+        q.filter == F::kFirst)
+      keep.counts_markings = "query '" + q.text + "'";
   }
   request.exploration.symmetry =
       std::make_shared<const Symmetry>(Symmetry::find(loaded.net(), loaded.spec->robots, keep));
 }
 
-// The scenario's queries, then --query's; R{"m"} names a measure of `request`.
+// The scenario's queries, then those of --property files, then --query's; names are the
+// request's measures, the scenario's labels and reward structures.
 std::vector<Query> parse_queries(const AnalyseOptions& o, const Loaded& loaded,
                                  const AnalysisRequest& request) {
   std::vector<Query> queries;
-  if (loaded.scenario) queries = loaded.scenario->queries;
+  QueryNames names;
+  if (loaded.scenario) {
+    queries = loaded.scenario->queries;
+    names = loaded.scenario->names;
+  }
+  names.measures = request.measures;
+  for (const std::string& file : o.property_files)
+    for (const auto& [text, where] : read_property_file(file)) {
+      const std::string expanded =
+          loaded.spec ? expand_over_robots(text, loaded.spec->robots, where) : text;
+      queries.push_back(parse_query(expanded, loaded.net(), where, names));
+    }
   for (const std::string& q : o.queries)
-    queries.push_back(parse_query(q, loaded.net(), {"--query", 0}, request.measures));
+    queries.push_back(parse_query(q, loaded.net(), {"--query", 0}, names));
   return queries;
 }
 
@@ -688,7 +725,7 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
     request.steady = true;
     request.qualitative = false;
     request.semiflows = false;
-    request.keep_graph = false;
+    request.keep_graph = queries_need_edges(queries, loaded.net());
     const AnalysisResult r = analyse(loaded.net(), request);
     line.finish();
     if (r.cancelled) continue;  // said at the top of the next round
@@ -855,6 +892,7 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   ExactAttempt attempt(&ctx.interrupted, automatic ? o.engine.time_budget : 0);
   request.exploration.cancel = request.solver.cancel = request.transient.cancel = attempt.flag();
   attach_symmetry(request, o, loaded, queries);
+  if (queries_need_edges(queries, net)) request.keep_graph = true;
   AnalysisResult r = analyse(net, request);
   line.finish();
   if (attempt.expired())
@@ -907,8 +945,41 @@ struct ExportOptions {
   std::string to;
   std::string output;
   std::vector<std::string> labels;
-  std::string reward;  // prism: NAME=DEFINITION written as BASE.srew
+  std::vector<std::string> rewards;  // prism: NAME=DEFINITION or NAME, each a .srew file
 };
+
+// NAME=CONDITION, or the NAME of a scenario's label or condition measure.
+Measure export_label(const std::string& text, const Loaded& loaded) {
+  if (text.find('=') != std::string::npos || !loaded.scenario)
+    return parse_measure_assignment(text, loaded.net(), {"--label", 0});
+  const QueryNames& names = loaded.scenario->names;
+  for (const auto* list : {&names.labels, &loaded.scenario->measures})
+    for (const Measure& m : *list)
+      if (m.name == text) return m;
+  throw InputError({"--label", 0}, "'" + text +
+                                       "': expected NAME=CONDITION or the name of one of the "
+                                       "scenario's labels or measures");
+}
+
+// NAME=DEFINITION, or the NAME of a scenario's reward structure or measure.
+RewardStructure export_reward(const std::string& text, const Loaded& loaded) {
+  if (text.find('=') == std::string::npos && loaded.scenario) {
+    for (const RewardStructure& r : loaded.scenario->names.rewards)
+      if (r.name == text) return r;
+    for (const Measure& m : loaded.scenario->measures)
+      if (m.name == text && m.kind != MeasureKind::kDistribution)
+        return RewardStructure{m.name, {{m, 1.0}}};
+    throw InputError({"--reward", 0}, "'" + text +
+                                          "': expected NAME=DEFINITION or the name of one of "
+                                          "the scenario's reward structures or measures");
+  }
+  const Measure m = parse_measure_assignment(text, loaded.net(), {"--reward", 0});
+  if (m.kind == MeasureKind::kDistribution)
+    throw InputError(
+        {"--reward", 0},
+        "'" + m.name + "' is a distribution; a reward is a condition, E[expr] or T(t)");
+  return RewardStructure{m.name, {{m, 1.0}}};
+}
 
 int run_export(const ExportOptions& o, const CommandContext& ctx) {
   const Loaded loaded = load(o.net);
@@ -929,17 +1000,16 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   // Labels and rewards are checked before the exploration, which may take long.
   std::vector<Measure> labels;
   for (const std::string& l : o.labels) {
-    labels.push_back(parse_measure_assignment(l, net, {"--label", 0}));
+    labels.push_back(export_label(l, loaded));
     if (labels.back().kind != MeasureKind::kProbability)
       throw InputError({"--label", 0}, "label '" + labels.back().name + "' must be a condition");
   }
-  std::optional<Measure> reward;
-  if (!o.reward.empty()) {
-    reward = parse_measure_assignment(o.reward, net, {"--reward", 0});
-    if (reward->kind == MeasureKind::kDistribution)
-      throw InputError({"--reward", 0}, "'" + reward->name +
-                                            "' is a distribution; a reward is a condition, "
-                                            "E[expr] or T(t)");
+  std::vector<RewardStructure> rewards;
+  for (const std::string& text : o.rewards) {
+    rewards.push_back(export_reward(text, loaded));
+    for (std::size_t k = 0; k + 1 < rewards.size(); ++k)
+      if (rewards[k].name == rewards.back().name)
+        throw InputError({"--reward", 0}, "reward '" + rewards.back().name + "' is given twice");
   }
   ProgressLine line(!o.net.quiet);
   AnalysisRequest request;
@@ -962,13 +1032,24 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   write_file_atomically(o.output + ".sta", files.sta);
   write_file_atomically(o.output + ".tra", files.tra);
   write_file_atomically(o.output + ".lab", files.lab);
-  if (reward)
-    write_file_atomically(o.output + ".srew",
-                          write_prism_state_rewards(r.graph, *built.chain, *reward));
-  const std::string base = o.output, extensions = reward ? "sta,tra,lab,srew" : "sta,tra,lab";
-  std::fprintf(stderr, "wrote %s.{%s} (%zu states); load with: prism -importmodel %s.%s -ctmc\n",
-               base.c_str(), extensions.c_str(), built.chain->size(), base.c_str(),
-               extensions.c_str());
+  // One reward: BASE.srew, which -importmodel picks up; several: BASE.NAME.srew, each given
+  // to PRISM with -importstaterewards (R{"NAME"} in either tool).
+  const std::string base = o.output;
+  std::string written = "sta,tra,lab", load = base + ".sta,tra,lab";
+  for (const RewardStructure& reward : rewards) {
+    const std::string file =
+        rewards.size() == 1 ? base + ".srew" : base + "." + reward.name + ".srew";
+    write_file_atomically(file, write_prism_state_rewards(r.graph, *built.chain, reward));
+    if (rewards.size() == 1) {
+      written += ",srew";
+      load += ",srew";
+    } else {
+      written += "," + reward.name + ".srew";
+      load += " -importstaterewards " + file;
+    }
+  }
+  std::fprintf(stderr, "wrote %s.{%s} (%zu states); load with: prism -importmodel %s -ctmc\n",
+               base.c_str(), written.c_str(), built.chain->size(), load.c_str());
   return kOk;
 }
 
@@ -1099,7 +1180,12 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
                     "A CSL query as PRISM writes it: 'P=? [F<=t psi]', 'P=? [phi U<=t psi]', "
                     "'P=? [F psi]', 'S=? [phi]', 'T=? [F psi]' (mean time), or a reward over a "
                     "measure: 'R{\"m\"}=? [C<=t]', 'R{\"m\"}=? [I=t]', 'R{\"m\"}=? [S]'; "
-                    "repeatable, after the scenario's queries");
+                    "repeatable, after the scenario's queries. Also P>=p [...], S<p [...], "
+                    "G, X, F[t1,t2], F>=t, R=? [F psi], filter(op, property, states), \"label\" "
+                    "and measure names (docs/properties.md)");
+    sub->add_option("-P,--property-file", o->property_files,
+                    "A file of properties, one a line (// and # start comments); repeatable")
+        ->check(CLI::ExistingFile);
     sub->add_flag("--steady", o->steady,
                   "Steady-state values (the default when --times is not given)");
     sub->add_option("--times", o->times,
@@ -1144,10 +1230,15 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
         ->required();
     sub->add_option("-o,--out,--output", o->output,
                     "Output file (default: stdout); for prism the base name");
-    sub->add_option("--label", o->labels, "prism: NAME=CONDITION written as a label; repeatable");
-    sub->add_option("--reward", o->reward,
-                    "prism: NAME=DEFINITION (a condition, E[expr] or T(transition)) written as "
-                    "state rewards, BASE.srew");
+    sub->add_option("--label", o->labels,
+                    "prism: NAME=CONDITION written as a label, or the NAME of a scenario's label "
+                    "or condition measure; repeatable");
+    sub->add_option(
+        "--reward", o->rewards,
+        "prism: NAME=DEFINITION (a condition, E[expr] or T(transition)), or the NAME "
+        "of a scenario's reward structure or measure, written as state reward rates "
+        "(an impulse at its transition's firing rate): BASE.srew, or BASE.NAME.srew each "
+        "when repeated");
     sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });
   }
 }

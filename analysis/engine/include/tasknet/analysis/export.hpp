@@ -7,6 +7,7 @@
 
 #include "tasknet/analysis/ctmc.hpp"
 #include "tasknet/analysis/measures.hpp"
+#include "tasknet/analysis/queries.hpp"
 #include "tasknet/analysis/state_space.hpp"
 
 namespace tasknet::analysis {
@@ -23,10 +24,13 @@ PrismFiles write_prism(const StateSpace& graph, const Ctmc& chain,
                        const std::vector<Measure>& labels = {});
 
 // A measure as PRISM's explicit state rewards (.srew, `prism -importmodel base.sta,tra,lab,srew`):
-// "states nonzero" then "i r". A condition rewards 1 where it holds, E[expr] the value, T(t) the
-// firing rate of t, so that R=? [C<=t] in PRISM counts its firings.
+// '# Reward structure "NAME"', "states nonzero", then "i r". A condition rewards 1 where it holds,
+// E[expr] the value, T(t) the firing rate of t, so that R=? [C<=t] in PRISM counts its firings.
 std::string write_prism_state_rewards(const StateSpace& graph, const Ctmc& chain,
                                       const Measure& reward);
+// A reward structure (state rewards and impulses) the same way: each state's reward rate.
+std::string write_prism_state_rewards(const StateSpace& graph, const Ctmc& chain,
+                                      const RewardStructure& reward);
 
 // The PRISM identifier used for a place (letters, digits, '_'; unique within the net).
 std::vector<std::string> prism_variable_names(const Net& net);

@@ -40,6 +40,9 @@ struct SymmetryRequirements {
     TransitionIndex transition = 0;
   };
   std::vector<Throughput> transitions;
+  // Set when a question counts markings one by one (filter(count, ...), sum, avg, first): an
+  // orbit stands for several, so no reduction is made; the text says which question.
+  std::string counts_markings;
 
   void add(const Measure& m);
 };
@@ -59,6 +62,8 @@ class Symmetry {
   std::string description() const;
   // Why agents that look alike are not interchanged: "measure catcher_R1 names R1", ...
   const std::vector<std::string>& notes() const { return notes_; }
+  // Why no reduction was looked for (a question that counts markings), or empty.
+  const std::string& refused() const { return refused_; }
 
   // Work space of canonicalize(): one per thread.
   struct Scratch {
@@ -90,6 +95,7 @@ class Symmetry {
   std::vector<std::string> agents_;
   std::vector<std::vector<std::uint32_t>> classes_;  // agent indices, each class of size >= 2
   std::vector<std::string> notes_;
+  std::string refused_;
   // Per place: its pattern slot and the agents it names (kAbsent beyond the first ones).
   std::size_t place_count_ = 0;
   std::vector<std::uint32_t> slot_;

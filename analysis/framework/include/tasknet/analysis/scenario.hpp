@@ -33,6 +33,17 @@ struct Scenario {
       template_of;                       // instance model name → the model it was made from
   std::vector<std::string> model_files;  // the model files read (variants applied)
   std::vector<std::pair<std::string, std::string>> measures;  // name, definition
+  // Named conditions a property may use ("name"), not reported as measures.
+  std::vector<std::pair<std::string, std::string>> labels;  // name, condition
+  // Reward structures (queries.hpp): a state reward (a condition or E[expr]) and impulses on
+  // transitions (expanded-net ids, Rx for every robot), by name.
+  struct Reward {
+    std::string name;
+    std::string state;                                     // empty: none
+    std::vector<std::pair<std::string, double>> impulses;  // transition id, value
+    SourceLocation where;
+  };
+  std::vector<Reward> rewards;
   // CSL queries (queries.hpp) as written, with where; analyse evaluates them after the measures.
   std::vector<std::pair<std::string, SourceLocation>> queries;
   // Where expressions were written, for their errors: "measures.NAME", "episodes.start", ...
@@ -54,6 +65,11 @@ struct Scenario {
   std::vector<std::string> overrides;  // as applied, "key=value"
 };
 
+// sum(Rx: e), all(Rx: c) and any(Rx: c) written once for every team size: the sum, conjunction or
+// disjunction of e (c) for each robot, Rx standing for the robot (a property file's too).
+std::string expand_over_robots(const std::string& text, const std::vector<std::string>& robots,
+                               const SourceLocation& where);
+
 // True when the file declares `format: tasknet-scenario/1`.
 bool is_scenario_file(const std::string& path);
 
@@ -63,7 +79,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 struct ScenarioNet {
   ExpandedNet expanded;
   std::vector<Measure> measures;
-  std::vector<Query> queries;  // R{"m"} names one of `measures`
+  std::vector<Query> queries;  // R{"m"} names one of `measures` or `names.rewards`
+  QueryNames names;            // what properties may name: measures, labels, reward structures
   double seconds = 0;
 };
 ScenarioNet build_scenario(const Scenario& scenario);

@@ -106,6 +106,9 @@ struct SimulatedQuery {
   Query query;
   Estimate estimate;
   std::string interval;  // how the interval was made, in words
+  // A comparison (P>=p ...): holds or not when the whole interval says so; unset when the
+  // interval straddles the bound (more paths, a smaller --width, would tell).
+  std::optional<bool> holds;
 };
 
 struct SimulationResult {
