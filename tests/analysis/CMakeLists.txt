@@ -7,6 +7,7 @@ add_executable(tasknet_analysis_tests
   measures_test.cpp
   state_space_test.cpp
   prism_test.cpp
+  prism_reference_test.cpp
   framework_test.cpp
   identification_test.cpp
   phases_test.cpp

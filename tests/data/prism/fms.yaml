@@ -1,0 +1,48 @@
+# FMS-PT-00002 of the Model Checking Contest (3,444 tangible states, recurrent; every rate 1):
+# a plain P/T net, labels and rewards given here, the steady state and long-run rewards.
+model: tests/data/mcc/FMS-PT-00002/model.pnml
+default_rate: 1
+labels: ["m1busy=#P1M1 > 0", "m3free=#M3 > 0", "backlog=#P12 + #P12wM3 >= 2", "p1idle=#P1 == 0"]
+rewards: ["work=E[#P1M1 + #P2M2 + #P12M3]", "finished=T(tP1e)", "queued=#P12wM3 > 0", "time=E[1]"]
+properties:
+  - tasknet: 'P=? [F<=2 "backlog"]'
+  - tasknet: 'P=? [F>=1 "backlog"]'
+  - tasknet: 'P=? [F[1,3] "m1busy" && "backlog"]'
+    prism: 'P=? [F[1,3] "m1busy" & "backlog"]'
+  - tasknet: 'P=? ["m3free" U<=4 "backlog"]'
+  - tasknet: 'P=? ["m3free" U "backlog"]'
+  - tasknet: 'P=? ["p1idle" U[0.5,2] "m1busy"]'
+  - tasknet: 'P=? [G<=3 !"backlog"]'
+  - tasknet: 'P=? [G[1,2] "m3free"]'
+  - tasknet: 'P=? [X "m1busy"]'
+  - tasknet: 'S=? ["backlog"]'
+  - tasknet: 'S=? ["m1busy" && !"m3free"]'
+    prism: 'S=? ["m1busy" & !"m3free"]'
+  - tasknet: 'T=? [F "backlog"]'
+    prism: 'R{"time"}=? [F "backlog"]'
+  - tasknet: 'R{"work"}=? [C<=5]'
+  - tasknet: 'R{"work"}=? [I=1.5]'
+  - tasknet: 'R{"work"}=? [S]'
+  - tasknet: 'R{"finished"}=? [S]'
+  - tasknet: 'R{"finished"}=? [C<=10]'
+  - tasknet: 'R{"finished"}=? [F "backlog"]'
+  - tasknet: 'R{"queued"}=? [C<=3]'
+  - tasknet: 'P>=0.3 [F<=2 "backlog"]'
+  - tasknet: 'S<0.2 ["backlog"]'
+  - tasknet: 'R{"work"}>1 [S]'
+  # A filter evaluates its property from each state it ranges over: a few hundred here.
+  - tasknet: 'filter(max, P=? [F<=1 "backlog"], #P12 + #P12wM3 == 1 && #P12s == 0)'
+    prism: 'filter(max, P=? [F<=1 "backlog"], P12 + P12wM3 = 1 & P12s = 0)'
+  - tasknet: 'filter(min, S=? ["m1busy"], "backlog")'
+  - tasknet: 'filter(avg, P=? [X "m1busy"])'
+  - tasknet: 'filter(sum, R{"work"}=? [I=1], "backlog" && "m3free")'
+    prism: 'filter(sum, R{"work"}=? [I=1], "backlog" & "m3free")'
+  - tasknet: 'filter(count, "backlog")'
+  - tasknet: 'filter(count, P>=0.01 [F<=1 "backlog"], #P12 == 1)'
+    prism: 'filter(count, P>=0.01 [F<=1 "backlog"], P12 = 1)'
+  - tasknet: 'filter(forall, P>0 [F "backlog"], "m1busy" && #P12 == 1)'
+    prism: 'filter(forall, P>0 [F "backlog"], "m1busy" & P12 = 1)'
+  - tasknet: 'filter(exists, P>=0.9 [G<=1 "m1busy"], "m1busy" && #P12 == 1)'
+    prism: 'filter(exists, P>=0.9 [G<=1 "m1busy"], "m1busy" & P12 = 1)'
+  - tasknet: 'filter(first, T=? [F "backlog"], "init")'
+    prism: 'filter(first, R{"time"}=? [F "backlog"], "init")'
