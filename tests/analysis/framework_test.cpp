@@ -645,10 +645,14 @@ TEST(ScenarioErrors, OverridesAreChecked) {
                         "--set: error: 'rowthree' must be KEY=VALUE");
   expect_scenario_error(thesis("pass.yaml"), {"comm.loss=1.5"},
                         thesis("pass.yaml") + ":1: error: loss 1.5 must be in [0, 1]");
+  // An override is the command line's: said as --set, with the nearest transition.
   expect_scenario_error(thesis("pass.yaml"), {"rates.RxKick.s9=2"},
-                        thesis("pass.yaml") +
-                            ":1: error: 'RxKick.s9' names no transition of any model (expected "
-                            "MODEL.TRANSITION)");
+                        "--set: error: 'rates.RxKick.s9' names no transition of any model "
+                        "(expected rates.MODEL.TRANSITION)");
+  expect_scenario_error(thesis("pass.yaml"), {"rates.R1PassBallToR2.s9=2"},
+                        "--set: error: 'rates.R1PassBallToR2.s9' names no transition of any "
+                        "model (expected rates.MODEL.TRANSITION) (did you mean "
+                        "R1PassBallToR2.s1?)");
   expect_scenario_error(
       thesis("pass.yaml"), {"comm.burst=0.3:0.5"},
       thesis("pass.yaml") + ":1: error: '0.3:0.5': the mean burst length must be ≥ 1 message");

@@ -50,7 +50,11 @@ void expect_error(const std::string& text, const std::string& message) {
 
 TEST(Expression, RejectsMalformedInputWithPosition) {
   expect_error("#qeue > 0",
-               "--measure: error: in expression '#qeue > 0' at column 2: unknown place 'qeue'");
+               "--measure: error: in expression '#qeue > 0' at column 2: unknown place 'qeue' "
+               "(did you mean queue?)");
+  // Nothing is suggested for a name that shares too little with any place.
+  expect_error("#zz > 0",
+               "--measure: error: in expression '#zz > 0' at column 2: unknown place 'zz'");
   expect_error(
       "#queue >",
       "--measure: error: in expression '#queue >' at column 9: unexpected end of expression");

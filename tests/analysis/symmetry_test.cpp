@@ -153,6 +153,23 @@ TEST(Symmetry, AMachineWithAnotherRateIsNotInterchanged) {
   EXPECT_TRUE(group_of(uneven, 2, {})->trivial());
 }
 
+// A transition that names two agents unevenly maps onto itself when they swap and still
+// changes: it is named once ("changes its arcs"), not as two that differ.
+TEST(Symmetry, ATransitionThatTreatsTwoAgentsUnevenlyIsNamedOnce) {
+  const Net net = testing::net_from_yaml(R"(
+places: {M1up: 1, M2up: 1, M1down: 0, M2down: 0}
+transitions:
+  M1.fail: {rate: 1, in: {M1up: 1}, out: {M1down: 1}}
+  M2.fail: {rate: 1, in: {M2up: 1}, out: {M2down: 1}}
+  watch: {rate: 1, in: {M1down: 1}, test: {M2up: 1}, out: {M1up: 1}}
+)");
+  const auto symmetry = group_of(net, 2, {});
+  EXPECT_TRUE(symmetry->trivial());
+  ASSERT_FALSE(symmetry->notes().empty());
+  EXPECT_EQ(symmetry->notes()[0],
+            "M1 and M2 are not interchanged: transition watch changes its arcs when they swap");
+}
+
 // The number of orbits of the graph's markings under every permutation of `agents`, by renaming
 // place ids (each agent's name occurs as itself, e.g. "A1sees A2" → "A2seesA1").
 std::size_t brute_force_orbits(const Net& net, const StateSpace& graph,

@@ -87,6 +87,19 @@ std::vector<PlaceIndex> resolve_places(const Net& net, std::string_view name) {
   return matches;
 }
 
+// What an expression may call a place: its id, its label, a predicate's name.
+std::vector<std::string> place_names(const Net& net) {
+  std::vector<std::string> out;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    const Place& place = net.place(p);
+    out.push_back(place.id);
+    if (!place.label.empty()) out.push_back(place.label);
+    if (place.parsed.kind == PlaceKind::kPredicate)
+      out.push_back(place.parsed.negated ? "NOT_" + place.parsed.name : place.parsed.name);
+  }
+  return out;
+}
+
 class Parser {
  public:
   Parser(std::string_view text, const Net& net, const SourceLocation& where)
@@ -249,7 +262,8 @@ class Parser {
     auto places = resolve_places(net_, name);
     if (places.empty()) {
       pos_ = at;
-      fail("unknown place '" + name + "'");
+      const std::string near = nearest_name(name, place_names(net_));
+      fail("unknown place '" + name + "'" + (near.empty() ? "" : " (did you mean " + near + "?)"));
     }
     auto n = std::make_shared<Node>();
     n->op = Node::Op::kCount;

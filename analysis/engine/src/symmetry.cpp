@@ -182,8 +182,11 @@ Transposition transpose(const Net& net, const Symmetry::Names& names,
                       same_arcs(mapped(from.tests, t.places), mapped(to.tests, {})) &&
                       same_arcs(mapped(from.inhibitors, t.places), mapped(to.inhibitors, {}));
     if (!timing || !arcs) {
-      t.failure = "transition " + from.id + " and " + to.id + " differ in " +
-                  (timing ? "their arcs" : "their timing");
+      const std::string what = timing ? "arcs" : "timing";
+      // A transition that names several of the agents maps onto itself and may still change.
+      t.failure = from.id == to.id
+                      ? "transition " + from.id + " changes its " + what + " when they swap"
+                      : "transition " + from.id + " and " + to.id + " differ in their " + what;
       return t;
     }
   }

@@ -35,22 +35,6 @@ void overlay(YAML::Node target, const YAML::Node& patch) {
   }
 }
 
-// Levenshtein distance, for "did you mean" (short names only).
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 YAML::Node scalar_value(const std::string& text) {
   try {
     YAML::Node n = YAML::Load(text);
@@ -475,6 +459,17 @@ std::pair<ValueTable, ValueTable> read_rates_and_weights(const std::string& file
   return {rates, weights};
 }
 
+// " (did you mean MODEL.T?)" for a MODEL.TRANSITION key close to one of the models' (instances:
+// R1PassBallToR2.s1).
+std::string nearest_transition(const std::vector<Model>& models, const std::string& key) {
+  std::vector<std::string> names;
+  for (const Model& m : models)
+    for (TransitionIndex t = 0; t < m.net.transition_count(); ++t)
+      names.push_back(m.name + "." + m.net.transition(t).id);
+  const std::string best = nearest_name(key, names);
+  return best.empty() ? "" : " (did you mean " + best + "?)";
+}
+
 // Every template instantiated for the robots, with the overrides applied; an override that
 // names no transition is an error.
 TemplateInstances instantiate_models(const std::vector<Model>& templates, const ValueTable& rates,
@@ -499,12 +494,19 @@ TemplateInstances instantiate_models(const std::vector<Model>& templates, const 
       s.request.models.push_back(std::move(m));
     }
   }
-  for (const auto& table : {rates, weights})
-    for (const auto& [key, value] : table)
-      if (!used.count(key))
-        throw InputError(
-            value.second,
-            "'" + key + "' names no transition of any model (expected MODEL.TRANSITION)");
+  for (const char* kind : {"rates", "weights"})
+    for (const auto& [key, value] : std::string(kind) == "rates" ? rates : weights) {
+      if (used.count(key)) continue;
+      // A --set gives the command line as the place, not the file it was laid over.
+      const std::string set = std::string(kind) + "." + key + "=";
+      const bool from_set = std::any_of(s.overrides.begin(), s.overrides.end(),
+                                        [&](const std::string& o) { return o.rfind(set, 0) == 0; });
+      throw InputError(from_set ? SourceLocation{"--set", 0} : value.second,
+                       "'" + (from_set ? std::string(kind) + "." : std::string()) + key +
+                           "' names no transition of any model (expected " +
+                           (from_set ? std::string(kind) + "." : std::string()) +
+                           "MODEL.TRANSITION)" + nearest_transition(s.request.models, key));
+    }
   return instances_of;
 }
 
@@ -531,7 +533,14 @@ std::vector<std::string> read_model_names(const std::string& file, MapReader& to
     const std::vector<std::string> concrete =
         it != instances_of.end() ? it->second : std::vector<std::string>{name};
     for (const std::string& c : concrete) {
-      if (!names.count(c)) throw InputError(location_of(file, n), "no model named '" + c + "'");
+      if (!names.count(c)) {
+        std::vector<std::string> known(names.begin(), names.end());
+        for (const auto& [template_name, instances] : instances_of) known.push_back(template_name);
+        const std::string near = nearest_name(c, known);
+        throw InputError(
+            location_of(file, n),
+            "no model named '" + c + "'" + (near.empty() ? "" : " (did you mean " + near + "?)"));
+      }
       out.push_back(c);
     }
   }

@@ -52,7 +52,8 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "comm.failure_rate, comm.burst, "
                   "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a "
                   "variant (case=B); "
-                  "repeatable. analyse: KEY=A:B:STEP or KEY=A,B,C sweeps one key (a table)");
+                  "repeatable. analyse: KEY=A:B:STEP or KEY=A,B,C sweeps the key; several such "
+                  "keys sweep every combination (a table, one column per key)");
   sub->add_option(
       "--robots",
       [&o](const CLI::results_t& r) {
@@ -69,7 +70,7 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "Threads of the state-space exploration (0: one per core); the states are "
                   "numbered the same on any number")
       ->capture_default_str();
-  sub->add_flag("-q,--quiet", o.quiet, "No progress output on stderr");
+  sub->add_flag("-q,--quiet,--no-progress", o.quiet, "No progress output on stderr");
 }
 
 // A net file, or a scenario expanded into its net (with its measures and thesis checks).
@@ -273,7 +274,16 @@ nlohmann::json print_queries(const std::vector<Query>& queries, const AnalysisRe
 }
 
 // Bounds, deadlocks, liveness and reversibility.
-void print_logic(const Net& net, const StateSpace& g, const QualitativeReport& q, double seconds) {
+// How many of the dead markings are ones the plan means to end in (its episodes.end holds).
+std::size_t intended_ends(const StateSpace& g, const Expression& end) {
+  std::size_t n = 0;
+  for (StateIndex s = 0; s < g.size(); ++s)
+    if (g.kind(s) == StateKind::kDeadlock && end.evaluate(g.marking(s).data()) != 0) ++n;
+  return n;
+}
+
+void print_logic(const Net& net, const StateSpace& g, const QualitativeReport& q, double seconds,
+                 const Expression* intended_end) {
   std::string bounds;
   if (q.safe()) {
     bounds = "safe (every place holds at most one token)";
@@ -296,8 +306,18 @@ void print_logic(const Net& net, const StateSpace& g, const QualitativeReport& q
       reached = net.initial_marking();
       for (TransitionIndex t : q.deadlock_sequence) reached = net.fire(t, reached);
     }
-    std::printf("deadlocks    %zu%s; closest %s after %s\n", q.deadlocks,
-                g.symmetry() ? " orbits" : "", marking_text(net, reached).c_str(),
+    std::string ends;
+    if (intended_end) {
+      const std::size_t n = intended_ends(g, *intended_end);
+      ends = n == q.deadlocks ? ", all of them the plan's ends (episodes.end holds there)"
+             : n == 0         ? ", none of them a plan's end (episodes.end holds in none)"
+                              : ", " + std::to_string(n) +
+                            " of them the plan's ends (episodes.end "
+                            "holds there), " +
+                            std::to_string(q.deadlocks - n) + " not";
+    }
+    std::printf("deadlocks    %zu%s%s; closest %s after %s\n", q.deadlocks,
+                g.symmetry() ? " orbits" : "", ends.c_str(), marking_text(net, reached).c_str(),
                 transitions_text(net, q.deadlock_sequence).c_str());
   }
   std::vector<TransitionIndex> dead, not_live;
@@ -449,7 +469,8 @@ void print_symmetry(const AnalysisRequest& request, const StateSpace& g) {
   for (const std::string& note : asked->notes()) std::printf("             %s\n", note.c_str());
 }
 
-void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisRequest& request) {
+void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisRequest& request,
+                    const Expression* intended_end) {
   const StateSpace& g = r.graph;
   std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
               net.place_count(), net.transition_count());
@@ -461,7 +482,7 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
       static_cast<unsigned long long>(g.edge_count()), r.exploration_seconds,
       static_cast<double>(r.graph_bytes) / static_cast<double>(std::max<std::size_t>(g.size(), 1)));
   print_symmetry(request, g);
-  if (r.logic) print_logic(net, g, *r.logic, r.qualitative_seconds);
+  if (r.logic) print_logic(net, g, *r.logic, r.qualitative_seconds, intended_end);
   print_semiflows(net, r);
   if (!r.ctmc_error.empty()) {
     std::printf("CTMC         %s\n", r.ctmc_error.c_str());
@@ -603,24 +624,61 @@ std::vector<Query> parse_queries(const AnalyseOptions& o, const Loaded& loaded,
     names = loaded.scenario->names;
   }
   names.measures = request.measures;
+  // A property asked for twice (in the scenario and with -Q) is answered once.
+  auto add = [&](Query q) {
+    for (const Query& have : queries)
+      if (have.text == q.text) return;
+    queries.push_back(std::move(q));
+  };
   for (const std::string& file : o.property_files)
     for (const auto& [text, where] : read_property_file(file)) {
       const std::string expanded =
           loaded.spec ? expand_over_robots(text, loaded.spec->robots, where) : text;
-      queries.push_back(parse_query(expanded, loaded.net(), where, names));
+      add(parse_query(expanded, loaded.net(), where, names));
     }
-  for (const std::string& q : o.queries)
-    queries.push_back(parse_query(q, loaded.net(), {"--query", 0}, names));
+  for (const std::string& q : o.queries) add(parse_query(q, loaded.net(), {"--query", 0}, names));
   return queries;
 }
 
 // ------------------------------------------------------------------------- analyse --set sweeps
 
-// One --set whose value is a range START:STOP:STEP or a list A,B,C: the analysis is run at each.
-struct Sweep {
+// One --set whose value is a range START:STOP:STEP or a list A,B,C.
+struct SweptKey {
   std::size_t index = 0;  // which --set
   std::string key;
   std::vector<std::string> values;
+};
+
+// Every --set with several values: the analysis runs at each combination (the first key varying
+// slowest), one row of the table each.
+struct Sweep {
+  std::vector<SweptKey> keys;
+  std::size_t points() const {
+    std::size_t n = 1;
+    for (const SweptKey& k : keys) n *= k.values.size();
+    return n;
+  }
+  // The value of each key at point p.
+  std::vector<std::string> at(std::size_t p) const {
+    std::vector<std::string> out(keys.size());
+    for (std::size_t k = keys.size(); k-- > 0;) {
+      out[k] = keys[k].values[p % keys[k].values.size()];
+      p /= keys[k].values.size();
+    }
+    return out;
+  }
+  std::string label(std::size_t p) const {
+    const std::vector<std::string> values = at(p);
+    std::string out;
+    for (std::size_t k = 0; k < keys.size(); ++k)
+      out += (k ? " " : "") + keys[k].key + "=" + values[k];
+    return out;
+  }
+  std::string names() const {
+    std::string out;
+    for (const SweptKey& k : keys) out += (out.empty() ? "" : ", ") + k.key;
+    return out;
+  }
 };
 
 constexpr std::size_t kMaxSweepPoints = 1000;
@@ -632,38 +690,44 @@ std::string sweep_value_text(double v) {
   return out.str();
 }
 
-std::optional<Sweep> find_sweep(const std::vector<std::string>& sets) {
-  std::optional<Sweep> found;
+// The values of one --set, when it has several.
+std::optional<SweptKey> swept_key(const std::string& set, std::size_t index) {
   static const std::regex range(R"(^\s*[-+0-9.eE]+:[-+0-9.eE]+:[-+0-9.eE]+\s*$)");
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    const std::size_t eq = sets[i].find('=');
-    if (eq == std::string::npos) continue;
-    const std::string key = sets[i].substr(0, eq), value = sets[i].substr(eq + 1);
-    Sweep sweep{i, key, {}};
-    if (std::regex_match(value, range)) {
-      for (double v : parse_time_grid(value, {"--set " + key, 0}))
-        sweep.values.push_back(sweep_value_text(v));
-    } else if (value.find(',') != std::string::npos && value.front() != '[' &&
-               value.front() != '{') {
-      std::stringstream list(value);
-      for (std::string item; std::getline(list, item, ',');) {
-        if (item.empty())
-          throw InputError({"--set", 0}, "'" + sets[i] + "': an empty value in the list");
-        sweep.values.push_back(item);
-      }
-    } else {
-      continue;
+  const std::size_t eq = set.find('=');
+  if (eq == std::string::npos) return std::nullopt;
+  const std::string key = set.substr(0, eq), value = set.substr(eq + 1);
+  SweptKey swept{index, key, {}};
+  if (std::regex_match(value, range)) {
+    for (double v : parse_time_grid(value, {"--set " + key, 0}))
+      swept.values.push_back(sweep_value_text(v));
+  } else if (value.find(',') != std::string::npos && value.front() != '[' && value.front() != '{') {
+    std::stringstream list(value);
+    for (std::string item; std::getline(list, item, ',');) {
+      if (item.empty()) throw InputError({"--set", 0}, "'" + set + "': an empty value in the list");
+      swept.values.push_back(item);
     }
-    if (found)
-      throw InputError({"--set", 0}, "sweep one key at a time: '" + found->key + "' and '" + key +
-                                         "' both have several values");
-    if (sweep.values.size() > kMaxSweepPoints)
-      throw InputError({"--set", 0}, "'" + sets[i] + "' has " +
-                                         std::to_string(sweep.values.size()) + " values; at most " +
-                                         std::to_string(kMaxSweepPoints));
-    found = std::move(sweep);
+  } else {
+    return std::nullopt;
   }
-  return found;
+  return swept;
+}
+
+std::optional<Sweep> find_sweep(const std::vector<std::string>& sets) {
+  Sweep sweep;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    std::optional<SweptKey> k = swept_key(sets[i], i);
+    if (!k) continue;
+    for (const SweptKey& other : sweep.keys)
+      if (other.key == k->key)
+        throw InputError({"--set", 0}, "'" + k->key + "' is swept twice; give its values once");
+    sweep.keys.push_back(std::move(*k));
+    if (sweep.points() > kMaxSweepPoints)
+      throw InputError({"--set", 0}, "the sweep over " + sweep.names() + " has " +
+                                         std::to_string(sweep.points()) + " points; at most " +
+                                         std::to_string(kMaxSweepPoints));
+  }
+  if (sweep.keys.empty()) return std::nullopt;
+  return sweep;
 }
 
 // The value a sweep reports of a measure: its steady-state value (distributions have several and
@@ -673,51 +737,58 @@ std::optional<double> sweep_value(const MeasureResult& m) {
   return m.steady[0];
 }
 
+// One column per swept key, then one per measure and query.
 void print_sweep_table(const Sweep& sweep, const std::vector<std::string>& columns,
                        const std::vector<std::vector<std::string>>& rows) {
-  std::size_t first = sweep.key.size();
-  for (const std::string& v : sweep.values) first = std::max(first, v.size());
-  std::vector<std::size_t> width;
-  for (const std::string& c : columns) width.push_back(std::max<std::size_t>(c.size(), 12));
-  std::string header = sweep.key;
-  header.resize(first, ' ');
-  for (std::size_t c = 0; c < columns.size(); ++c) {
-    std::string cell = columns[c];
-    if (c + 1 < columns.size()) cell.resize(std::max(cell.size(), width[c]), ' ');
-    header += "  " + cell;
-  }
-  std::printf("%s\n", header.c_str());
+  std::vector<std::string> heads;
+  for (const SweptKey& k : sweep.keys) heads.push_back(k.key);
+  heads.insert(heads.end(), columns.begin(), columns.end());
+  std::vector<std::size_t> width(heads.size());
+  for (std::size_t c = 0; c < heads.size(); ++c)
+    width[c] = std::max<std::size_t>(heads[c].size(), c < sweep.keys.size() ? 0 : 12);
+  std::vector<std::vector<std::string>> lines;
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::string line = sweep.values[r];
-    line.resize(std::max(line.size(), first), ' ');
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      std::string cell = rows[r][c];
-      if (c + 1 < columns.size()) cell.resize(std::max(cell.size(), width[c]), ' ');
-      line += "  " + cell;
-    }
-    std::printf("%s\n", line.c_str());
+    std::vector<std::string> line = sweep.at(r);
+    line.insert(line.end(), rows[r].begin(), rows[r].end());
+    for (std::size_t c = 0; c < line.size() && c < width.size(); ++c)
+      width[c] = std::max(width[c], line[c].size());
+    lines.push_back(std::move(line));
   }
+  auto print = [&](const std::vector<std::string>& cells) {
+    std::string text;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      std::string cell = cells[c];
+      if (c + 1 < cells.size()) cell.resize(std::max(cell.size(), width[c]), ' ');
+      text += (c ? "  " : "") + cell;
+    }
+    std::printf("%s\n", text.c_str());
+  };
+  print(heads);
+  for (const auto& line : lines) print(line);
 }
 
 int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext& ctx) {
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;
-  SweepPlot plot{sweep.key, sweep.values, {}, {}};
+  // The plot draws one key along its axis.
+  SweepPlot plot{sweep.keys[0].key, sweep.keys[0].values, {}, {}};
   nlohmann::json points = nlohmann::json::array();
   int status = kOk;
-  for (std::size_t k = 0; k < sweep.values.size(); ++k) {
+  const std::size_t total = sweep.points();
+  for (std::size_t k = 0; k < total; ++k) {
     if (ctx.interrupted.load()) {
-      std::fprintf(stderr, "tasknet: interrupted after %zu of %zu sweep points\n", k,
-                   sweep.values.size());
+      std::fprintf(stderr, "tasknet: interrupted after %zu of %zu sweep points\n", k, total);
       return kInterrupted;
     }
     NetOptions point = o.net;
-    point.sets[sweep.index] = sweep.key + "=" + sweep.values[k];
+    const std::vector<std::string> values = sweep.at(k);
+    for (std::size_t i = 0; i < sweep.keys.size(); ++i)
+      point.sets[sweep.keys[i].index] = sweep.keys[i].key + "=" + values[i];
     const Loaded loaded = load(point);
     if (k == 0) print_lint(loaded);
     ProgressLine line(!o.net.quiet);
-    line.update("sweep " + sweep.key + "=" + sweep.values[k] + " (" + std::to_string(k + 1) +
-                " of " + std::to_string(sweep.values.size()) + ")");
+    line.update("sweep " + sweep.label(k) + " (" + std::to_string(k + 1) + " of " +
+                std::to_string(total) + ")");
     AnalysisRequest request = analysis_request(o, loaded, ctx, line);
     const std::vector<Query> queries = parse_queries(o, loaded, request);
     attach_symmetry(request, o, loaded, queries);
@@ -741,8 +812,7 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
       status = kIncomplete;
       row.assign(columns.size(), "-");
       cells.assign(columns.size(), std::nullopt);
-      std::fprintf(stderr, "tasknet: %s=%s: no CTMC: %s\n", sweep.key.c_str(),
-                   sweep.values[k].c_str(),
+      std::fprintf(stderr, "tasknet: %s: no CTMC: %s\n", sweep.label(k).c_str(),
                    r.ctmc_error.empty() ? "the exploration did not finish" : r.ctmc_error.c_str());
     } else {
       if (r.steady && !r.steady->converged()) status = kIncomplete;
@@ -764,16 +834,21 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
     }
     rows.push_back(row);
     plot.cells.push_back(cells);
-    points.push_back({{"value", sweep.values[k]}, {"measures", measures}});
+    nlohmann::json point_values = nlohmann::json::object();
+    for (std::size_t i = 0; i < sweep.keys.size(); ++i) point_values[sweep.keys[i].key] = values[i];
+    points.push_back({{"value", values[0]}, {"values", point_values}, {"measures", measures}});
   }
   if (ctx.interrupted.load()) return kInterrupted;
   std::printf("sweep        %s over %zu points (steady-state values and queries)\n",
-              sweep.key.c_str(), sweep.values.size());
+              sweep.names().c_str(), total);
   print_sweep_table(sweep, columns, rows);
   if (!o.json.empty()) {
+    nlohmann::json keys = nlohmann::json::array();
+    for (const SweptKey& k : sweep.keys) keys.push_back(k.key);
     nlohmann::json j = {{"format", "tasknet-analysis-sweep/1"},
                         {"net", o.net.file},
-                        {"key", sweep.key},
+                        {"key", sweep.keys[0].key},
+                        {"keys", keys},
                         {"columns", columns},
                         {"points", points}};
     for (std::size_t k = 0; k < rows.size(); ++k) j["points"][k]["row"] = rows[k];
@@ -783,7 +858,7 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
     plot.columns = columns;
     write_file_atomically(o.plot, sweep_svg(plot));
     std::fprintf(stderr, "wrote %s (%zu panels over %zu values of %s)\n", o.plot.c_str(),
-                 columns.size(), sweep.values.size(), sweep.key.c_str());
+                 columns.size(), sweep.keys[0].values.size(), sweep.keys[0].key.c_str());
   }
   return status;
 }
@@ -869,6 +944,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
                        "a sweep (--set KEY=A:B:STEP or KEY=A,B,C) runs the exact analysis; give "
                        "one value per run with --engine " +
                            o.engine.engine);
+    if (sweep->keys.size() > 1 && !o.plot.empty())
+      throw InputError({"--plot", 0}, "draws a sweep over one key; this one sweeps " +
+                                          sweep->names() + " (the JSON has every point)");
     return run_sweep(o, *sweep, ctx);
   }
   if (!o.plot.empty())
@@ -918,7 +996,10 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   if (o.engine.engine == "auto")
     std::printf("engine       auto: the exact analysis fit its budget (%zu of %llu markings)\n",
                 r.graph.size(), static_cast<unsigned long long>(o.engine.state_budget));
-  print_analysis(net, r, request);
+  std::optional<Expression> intended_end;
+  if (loaded.spec && !loaded.spec->episodes.end.empty())
+    intended_end = Expression::parse(loaded.spec->episodes.end, net, {loaded.spec->file, 0});
+  print_analysis(net, r, request, intended_end ? &*intended_end : nullptr);
   const nlohmann::json query_json = print_queries(queries, r, request);
   for (const Verdict& v : verdicts)
     std::printf("thesis check %s: %s%s%s\n", v.name.c_str(), v.holds ? "holds" : "DOES NOT HOLD",

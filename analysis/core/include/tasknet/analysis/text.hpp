@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace tasknet::analysis {
 
@@ -32,5 +33,11 @@ Validator unsigned_check(const std::string& what) {
 }
 
 std::string_view trim(std::string_view text);
+
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(std::string_view a, std::string_view b);
+// The candidate closest to `name` within one edit per three characters (at least one, fewer than
+// the name's length), or empty: for " (did you mean X?)".
+std::string nearest_name(std::string_view name, const std::vector<std::string>& candidates);
 
 }  // namespace tasknet::analysis
