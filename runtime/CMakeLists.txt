@@ -13,6 +13,7 @@ add_library(tasknet_runtime
   src/launch/child.cpp
   src/launch/episodes.cpp
   src/launch/launcher.cpp
+  src/launch/launch_file.cpp
   src/launch/prediction.cpp
   src/launch/point_measures.cpp
   src/launch/netns.cpp

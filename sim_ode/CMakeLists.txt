@@ -8,4 +8,5 @@ add_library(tasknet_sim_ode
 target_include_directories(tasknet_sim_ode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_sim_ode PUBLIC tasknet_comm tasknet_framework
                                       PRIVATE CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::ODE)
-target_compile_definitions(tasknet_sim_ode PRIVATE TASKNET_ODE_VERSION="${ODE_VERSION}")
+target_compile_definitions(tasknet_sim_ode PRIVATE TASKNET_ODE_VERSION="${ODE_VERSION}"
+                           TASKNET_VERSION="${PROJECT_VERSION}")

@@ -538,6 +538,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
       "tasknet-sim: the world of a scenario — the GSPN world or the ODE soccer field "
       "(docs/world.md) — "
       "serving predicates and simulated time over DDS"};
+  app.set_version_flag("--version", std::string("tasknet-sim ") + TASKNET_VERSION);
   app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -586,6 +587,12 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
                  "ODE: simulated seconds without any change that end an episode")
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
+  std::string log_level;
+  app.add_option("--log-level", log_level,
+                 "What goes to stderr: trace, debug, info (the default), warn, error or off "
+                 "(--quiet: warn)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->excludes("--quiet");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -593,7 +600,9 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   }
   auto log = spdlog::stderr_color_mt("tasknet-sim");
   log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
-  log->set_level(o.quiet ? spdlog::level::warn : spdlog::level::info);
+  log->set_level(!log_level.empty() ? spdlog::level::from_str(log_level)
+                 : o.quiet          ? spdlog::level::warn
+                                    : spdlog::level::info);
   analysis::Scenario scenario;
   analysis::ScenarioNet net;
   comm::ParticipantConfig config;

@@ -22,7 +22,8 @@ target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TASKNET_BINARY="$<TARGET_FILE:tasknet>"
   TASKNET_ROBOT="$<TARGET_FILE:tasknet-robot>"
-  TASKNET_SIM="$<TARGET_FILE:tasknet-sim>")
+  TASKNET_SIM="$<TARGET_FILE:tasknet-sim>"
+  TASKNET_VERSION_TEXT="${PROJECT_VERSION}")
 add_dependencies(tasknet_runtime_tests tasknet tasknet-robot tasknet-sim)
 # Labels: dds (tests that start DDS participants: processes of a team, launches), system (the
 # field system test), unit (the rest, so that a new suite runs even if it is not listed).

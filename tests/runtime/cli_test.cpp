@@ -402,6 +402,18 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
       << analysed.err;
 }
 
+// --version works in every program, without the options a run needs.
+TEST(Cli, EveryProgramSaysItsVersion) {
+  for (const auto& [program, name] :
+       std::vector<std::pair<std::string, std::string>>{{TASKNET_BINARY, "tasknet"},
+                                                        {TASKNET_ROBOT, "tasknet-robot"},
+                                                        {TASKNET_SIM, "tasknet-sim"}}) {
+    const auto r = testing::run_process({program, "--version"});
+    EXPECT_EQ(r.exit_code, 0) << program << r.err;
+    EXPECT_EQ(r.out, name + " " + TASKNET_VERSION_TEXT + "\n") << program;
+  }
+}
+
 // One vocabulary: the options a user carries from one program to the next are spelt the same in
 // every program that has them, and the episode horizon has one default.
 TEST(Cli, EveryProgramSpellsTheSharedOptionsAlike) {
@@ -475,17 +487,30 @@ TEST(Analyse, QueriesPrintTheirValueAndGoIntoTheJson) {
                        "uniformisation, "),
             std::string::npos)
       << r.out;
+  // The -Q that repeats the scenario's first query is answered once.
   const auto j = nlohmann::json::parse(slurp(json));
-  ASSERT_EQ(j["queries"].size(), 4u);
+  ASSERT_EQ(j["queries"].size(), 3u);
+  EXPECT_NEAR(j["queries"][0]["value"].get<double>(), 0.4662875650, 1e-10);
   EXPECT_EQ(j["queries"][1]["query"], "R{\"pass_success\"}=? [C<=20]");
-  EXPECT_NEAR(j["queries"][2]["value"].get<double>(), 0.4662875650, 1e-10);
-  EXPECT_TRUE(j["queries"][3]["value"].is_null());
-  EXPECT_TRUE(j["queries"][3]["infinite"].get<bool>());
+  EXPECT_TRUE(j["queries"][2]["value"].is_null());
+  EXPECT_TRUE(j["queries"][2]["infinite"].get<bool>());
   const auto bad = tasknet({"analyse", pass, "-Q", "P=? [W done]"});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err,
             "--query: error: in query 'P=? [W done]': expected F psi, G phi, X psi or phi U psi "
             "(with a time bound <=t, >=t or [t1,t2]) inside P[ ]\n");
+}
+
+// A plan's intended ends are dead markings too: the deadlocks line tells them from the others
+// (the PASS at loss 0.3: two where the pass is done, one where the team waits for a lost message).
+TEST(Analyse, DeadlocksAreToldApartFromThePlansEnds) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const auto r = tasknet({"analyse", pass, "--quiet", "--set", "comm.loss=0.3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("deadlocks    3, 2 of them the plan's ends (episodes.end holds there), 1 "
+                       "not; closest "),
+            std::string::npos)
+      << r.out;
 }
 
 // A property file: one property a line, comments skipped, each printed with its value (and its
@@ -515,6 +540,13 @@ TEST(Analyse, PropertyFilesGiveEveryPropertyWithItsVerdict) {
   EXPECT_FALSE(j["queries"][5]["holds"].get<bool>());
   EXPECT_TRUE(j["queries"][11]["holds"].get<bool>());
   EXPECT_FALSE(j["queries"][3].contains("holds"));
+
+  // The scenario's own query given again with -Q is answered once.
+  const auto again = tasknet({"analyse", scenario, "--quiet", "-Q", "P=? [F<=30 \"goal\"]"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const std::string line = "query        P=? [F<=30 \"goal\"] = ";
+  EXPECT_NE(again.out.find(line), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find(line, again.out.find(line) + 1), std::string::npos) << again.out;
 
   const std::string bad = temp_path("bad.props");
   std::ofstream(bad) << "// a comment\n\nP=? [F \"goal\"]  // fine\nP=? [F \"nothere\"]\n";
@@ -660,14 +692,41 @@ TEST(Analyse, ASweptSetPrintsOneRowPerValue) {
                           "8.7500000431                 0.5000000000\n"),
             std::string::npos)
       << loss.out;
-  const auto two = tasknet({"analyse", pass, "--set", "row=1,2", "--set", "comm.loss=0,0.5"});
-  EXPECT_EQ(two.exit_code, 1);
-  EXPECT_EQ(two.err,
-            "--set: error: sweep one key at a time: 'row' and 'comm.loss' both have several "
-            "values\n");
+  // Two swept keys: every combination, the first key slowest, one column per key (the JSON
+  // names both at every point).
+  const std::string both_json = temp_path("sweep2.json");
+  const auto two = tasknet({"analyse", pass, "--set", "row=1,2", "--set", "comm.loss=0,0.5",
+                            "--quiet", "--json", both_json});
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(two.out,
+            "sweep        row, comm.loss over 4 points (steady-state values and queries)\n"
+            "row  comm.loss  pass_success  P=? [F<=5 #action.R2StandBy > 0]  "
+            "R{\"pass_success\"}=? [C<=20]\n"
+            "1    0          1.0000000000  0.9325751301                      17.5000000863\n"
+            "1    0.5        0.5000000000  0.4662875650                      8.7500000431\n"
+            "2    0          1.0000000000  0.9562707240                      17.9090909586\n"
+            "2    0.5        0.5000000000  0.4781353620                      8.9545454793\n");
+  const auto j2 = nlohmann::json::parse(slurp(both_json));
+  EXPECT_EQ(j2["keys"], nlohmann::json({"row", "comm.loss"}));
+  ASSERT_EQ(j2["points"].size(), 4u);
+  EXPECT_EQ(j2["points"][3]["values"], nlohmann::json({{"row", "2"}, {"comm.loss", "0.5"}}));
+  const auto plot = tasknet({"analyse", pass, "--set", "row=1,2", "--set", "comm.loss=0,0.5",
+                             "--plot", temp_path("two.svg")});
+  EXPECT_EQ(plot.exit_code, 1);
+  EXPECT_EQ(plot.err,
+            "--plot: error: draws a sweep over one key; this one sweeps row, comm.loss (the JSON "
+            "has every point)\n");
+  const auto twice = tasknet({"analyse", pass, "--set", "row=1,2", "--set", "row=3,4"});
+  EXPECT_EQ(twice.exit_code, 1);
+  EXPECT_EQ(twice.err, "--set: error: 'row' is swept twice; give its values once\n");
   const auto many = tasknet({"analyse", pass, "--set", "comm.loss=0:1:0.0001"});
   EXPECT_EQ(many.exit_code, 1);
-  EXPECT_EQ(many.err, "--set: error: 'comm.loss=0:1:0.0001' has 10001 values; at most 1000\n");
+  EXPECT_EQ(many.err, "--set: error: the sweep over comm.loss has 10001 points; at most 1000\n");
+  const auto product =
+      tasknet({"analyse", pass, "--set", "row=1,2,3", "--set", "comm.loss=0:1:0.001"});
+  EXPECT_EQ(product.exit_code, 1);
+  EXPECT_EQ(product.err,
+            "--set: error: the sweep over row, comm.loss has 3003 points; at most 1000\n");
 }
 
 TEST(Export, WritesPrismFilesAndNetFormats) {

@@ -128,7 +128,7 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   const auto check = testing::run_process(
       {TASKNET_BINARY, "trace", "check", (out / "point-2/traces/R1.jsonl").string(),
        (out / "point-2/traces/R2.jsonl").string(), "--scenario",
-       kSource + "/configs/thesis/pass.yaml", "--set", "comm.loss=0.300000"},
+       kSource + "/configs/thesis/pass.yaml", "--set", "comm.loss=0.3"},
       60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 
@@ -488,6 +488,54 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
   EXPECT_EQ(read_json(dir / "2" / "results.json")["points"].size(), 4u);
 }
 
+// --episodes, --seed and --set replace the file's for every point; --points runs a subset and
+// leaves the others as they are (a finished one stays in the results, quietly). A key the file
+// sweeps cannot be fixed, and a point that does not exist is refused before anything runs.
+TEST(Experiment, TheCommandLineSetsEpisodesSeedAndWhichPointsRun) {
+  const fs::path dir = fresh_dir("experiment_options");
+  write_pass_sweep(dir, "episodes: 40\nseed: 3\n", "0, 0.5");
+  const std::string file = (dir / "sweep.yaml").string();
+  const fs::path out = dir / "out";
+  auto experiment = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {TASKNET_BINARY, "experiment", file, "--out", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return testing::run_process(args, 300s);
+  };
+  const auto one = experiment({"--episodes", "12", "--seed", "7", "--points", "1", "-q"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_FALSE(fs::exists(out / "point-0" / "results.json"));
+  json results = read_json(out / "results.json");
+  ASSERT_EQ(results["points"].size(), 1u);
+  EXPECT_EQ(results["points"][0]["id"], "point-1");
+  EXPECT_EQ(results["points"][0]["episodes"], 12);
+  EXPECT_EQ(results["points"][0]["seed"], 7);
+  EXPECT_NE(one.err.find("(1 of 2 points)"), std::string::npos) << one.err;
+  const auto both = experiment({"--episodes", "12", "--seed", "7", "--points", "0", "-q"});
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_EQ(both.err.find("point 2/2"), std::string::npos) << both.err;  // not asked for
+  results = read_json(out / "results.json");
+  ASSERT_EQ(results["points"].size(), 2u);
+  EXPECT_EQ(results["points"][0]["id"], "point-0");
+  EXPECT_EQ(results["points"][0]["episodes"], 12);
+  // --set applies to every point: the file's scenario with row 3 of Table 6.2.
+  const auto set = experiment({"--episodes", "12", "--set", "row=3", "--points", "0-1", "-q"});
+  ASSERT_EQ(set.exit_code, 0) << set.err;
+  EXPECT_NE(read_json(out / "point-1" / "config.json").dump().find("row=3"), std::string::npos);
+  EXPECT_EQ(
+      experiment({"--set", "loss=0.3"}).err,
+      "--set: error: 'loss' is swept by the experiment (" + file + ":7); --set cannot fix it\n");
+  EXPECT_EQ(experiment({"--set", "episodes=x"}).err,
+            "--set: error: 'episodes=x': expected a whole number of episodes in 1..1000000\n");
+  EXPECT_EQ(experiment({"--points", "2"}).err,
+            "--points: error: no point 2 (the points are 0..1)\n");
+  EXPECT_EQ(experiment({"--points", "b"}).err,
+            "--points: error: 'b': expected point numbers N of point-N, as 0,2 or 1-3 (the "
+            "points are 0..1)\n");
+  const auto zero = experiment({"--episodes", "0"});
+  EXPECT_EQ(zero.exit_code, 1);
+  EXPECT_EQ(zero.err, "--episodes: error: must be in 1..1000000\n");
+}
+
 // An experiment sweeps the burst length at one mean loss: each point's robots lose in bursts
 // (said in their traces), its label names the burst, its prediction models the burst; a bad
 // value or a burst swept together with the loss is refused with its line.
@@ -604,6 +652,17 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
        kSource + "/configs/thesis/pass.yaml"},
       60s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  // Its report says there is no verdict, and why, instead of "0 of 0 ... inside".
+  const auto report = testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("No verdict: the run did not finish (interrupted or stopped), so its "
+                    "episodes judge no prediction."),
+            std::string::npos)
+      << md.substr(0, 400);
+  EXPECT_EQ(md.find("0 of 0"), std::string::npos);
+  EXPECT_NE(slurp(out / "report.html").find("<p id='summary'><strong>No verdict</strong>"),
+            std::string::npos);
 }
 
 // The four-robot soccer's prediction (case B) explores millions of markings before any robot
@@ -1314,6 +1373,137 @@ TEST(Launch, BadOptionsAreRefusedBeforeAnythingStarts) {
       "a place; give a measure's name or a condition such as '#pass_sucess > 0'\n");
 }
 
+// The loss and delay a launch gives the model are the numbers given, to the last digit (the
+// prediction of --delay exponential:0.7 uses the rate 1/0.7, not 1.428571), and the scenario's
+// path is written as a reader expects it.
+TEST(Launch, TheModelGetsTheFaultsToTheLastDigit) {
+  const fs::path out = fresh_dir("fault_digits");
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/../configs/thesis/pass.yaml", "--world",
+       "gspn", "--episodes", "3", "--loss", "0.3", "--delay", "exponential:0.7", "--until",
+       "pass_success", "--no-prediction", "-q", "--out", out.string()},
+      120s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string config = read_json(out / "config.json").dump();
+  EXPECT_NE(config.find("\"comm.loss=0.3\""), std::string::npos) << config;
+  EXPECT_NE(config.find("\"comm.delay_rate=1.4285714285714286\""), std::string::npos) << config;
+  EXPECT_EQ(config.find("0.300000"), std::string::npos) << config;
+  // Paths are written normalised: no "configs/../".
+  EXPECT_EQ(read_json(out / "config.json")["scenario"], kSource + "/configs/thesis/pass.yaml");
+}
+
+// Beside the end probability, the time to the end is judged: a Kolmogorov–Smirnov test of the
+// measured P(end by t) against each predicted curve, said in the console and the report. A model
+// whose pass is ten times slower predicts the same end probability (inside) and a curve that the
+// 200 episodes refuse; the GSPN world's own model agrees. No share-of-time table is drawn for a
+// plan whose episodes end when it does; one sentence says why.
+TEST(Launch, TheTimeToTheEndIsJudgedBesideTheEndProbability) {
+  const fs::path out = fresh_dir("timing_verdict");
+  std::string slow = slurp(kSource + "/configs/thesis/pass.yaml");
+  const std::string models = kSource + "/configs/thesis/models/";
+  slow.replace(slow.find("[models/multi_robot") + 1, 7, models);
+  slow.replace(slow.find(", models/pass_tasks") + 2, 7, models);
+  slow += "rates: {R1PassBallToR2.s1: 0.1}\n";
+  std::ofstream(out / "slow.yaml") << slow;
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--world", "gspn",
+       "--episodes", "200", "--until", "pass_success", "--identified", (out / "slow.yaml").string(),
+       "--seed", "3", "--max-time", "60", "-q", "--out", (out / "run").string()},
+      300s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("predicted 0.500: inside, identified 0.500: inside"), std::string::npos)
+      << r.out;
+  const std::string condition = "timing: P(#action.R2StandBy > 0 by t), ";
+  EXPECT_NE(r.out.find(condition + "predicted: largest gap 0.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("critical 0.114 at 99 % for 200 episodes: agrees\n"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(condition + "identified: largest gap 0.1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("critical 0.114 at 99 % for 200 episodes: DIFFERS\n"), std::string::npos)
+      << r.out;
+  const json tests = read_json(out / "run" / "results.json")["points"][0]["curve"]["ks_test"];
+  EXPECT_TRUE(tests["handwritten"]["agrees"].get<bool>());
+  EXPECT_FALSE(tests["identified"]["agrees"].get<bool>());
+  // 1.6276 / (√200 + 0.12 + 0.11/√200), the test's critical distance at 99 %.
+  EXPECT_NEAR(tests["identified"]["critical"].get<double>(), 0.11403, 1e-4);
+  const auto report = testing::run_process({TASKNET_BINARY, "report", (out / "run").string()}, 60s);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string md = slurp(out / "run" / "report.md");
+  EXPECT_NE(md.find("Timing: 1 of 1 hand-written P(end by t) curves agree"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| differs (critical 0.114 at 99 %, 200 episodes) |"), std::string::npos) << md;
+  const std::string html = slurp(out / "run" / "report.html");
+  EXPECT_NE(html.find("id='time-share-none'"), std::string::npos);
+  EXPECT_EQ(html.find("<table id='time-share'>"), std::string::npos);
+}
+
+// A launch file holds the team's run: scenario, a robot's parameters, faults on every link and
+// on one, the programs' log level. --dry-run prints the processes and writes nothing; the file's
+// mistakes are refused at their lines.
+TEST(Launch, ALaunchFileDescribesTheTeamAndADryRunShowsItsProcesses) {
+  const fs::path dir = fresh_dir("launch_file");
+  const fs::path file = dir / "team.yaml";
+  std::ofstream(file) << "format: tasknet-launch/1\nscenario: " << kSource
+                      << "/configs/thesis/pass.yaml\nepisodes: 5\nseed: 11\nuntil: pass_success\n"
+                         "robots:\n  R1:\n    rates: {PassBallToR2.s1: 2}\n"
+                         "faults:\n  loss: 0.2\n  links:\n    R1-R2: {cut: \"20:5\"}\n"
+                         "log_level: debug\nout: run\n";
+  const auto dry = testing::run_process({TASKNET_BINARY, "launch", file.string(), "--dry-run"});
+  ASSERT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_NE(dry.out.find("dry run: 3 processes, nothing started or written\n"), std::string::npos)
+      << dry.out;
+  for (const char* robot : {"\nR1     ", "\nR2     ", "\nworld  "})
+    EXPECT_NE(dry.out.find(robot), std::string::npos) << robot << dry.out;
+  for (const char* arg :
+       {"--set rates.R1PassBallToR2.s1=2", "--set comm.loss=0.2", "--partition R1-R2@20:5",
+        "--log-level debug", "--episodes 5", "--seed 11", "--end '#action.R2StandBy > 0'"})
+    EXPECT_NE(dry.out.find(arg), std::string::npos) << arg << "\n" << dry.out;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  // The command line wins over the file.
+  const auto run = testing::run_process(
+      {TASKNET_BINARY, "launch", file.string(), "--episodes", "3", "-q"}, 120s);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json config = read_json(dir / "run" / "config.json");
+  EXPECT_EQ(config["episodes"], 3);
+  EXPECT_EQ(config["seed"], 11);
+  EXPECT_NE(config.dump().find("rates.R1PassBallToR2.s1=2"), std::string::npos);
+  // Under the default (warnings only) a robot logs no "info" line; at debug it does.
+  EXPECT_NE(slurp(dir / "run" / "logs" / "R1.log").find(" info R1 ready"), std::string::npos);
+
+  auto refused = [&](const std::string& text) {
+    std::ofstream(file) << "format: tasknet-launch/1\nscenario: " << kSource
+                        << "/configs/thesis/pass.yaml\n"
+                        << text;
+    return testing::run_process(
+        {TASKNET_BINARY, "launch", file.string(), "--out", (dir / "bad").string(), "--dry-run"});
+  };
+  auto expect_refused = [&](const std::string& text, const std::string& message) {
+    const auto r = refused(text);
+    EXPECT_EQ(r.exit_code, 1) << text;
+    EXPECT_EQ(r.err, file.string() + message + "\n") << text;
+  };
+  expect_refused("episode: 5\n",
+                 ":3: error: unknown key 'episode' in the launch file; expected one of: delay, "
+                 "episodes, faults, field, format, hosts, log_level, loss, max_time, mode, "
+                 "monitor, out, restart, robots, scenario, seed, set, transport, until, world");
+  expect_refused("robots:\n  R9: {rates: {PassBallToR2.s1: 2}}\n",
+                 ":4: error: robot 'R9' is not one of the scenario's (R1, R2)");
+  expect_refused("robots:\n  R1: {rates: {PassBallToR2.s9: 2}}\n",
+                 ":4: error: 'rates.R1PassBallToR2.s9' names no transition of any model "
+                 "(expected rates.MODEL.TRANSITION) (did you mean R1PassBallToR2.s1?)");
+  expect_refused("faults: {loss: 2}\n", ":3: error: 'faults.loss' must be in [0, 1]");
+  expect_refused("loss: 0.2\n", ":3: error: 'loss' goes under 'faults:' (faults: {loss: ...})");
+  expect_refused("hosts: cloud\n",
+                 ":3: error: 'hosts' must be local (one machine, the default) or namespaces (a "
+                 "network namespace per process, needs root)");
+  const auto level =
+      testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml",
+                            "--out", (dir / "lvl").string(), "--log-level", "loud", "--dry-run"});
+  EXPECT_EQ(level.exit_code, 1);
+  EXPECT_EQ(level.err,
+            "--log-level: error: 'loud'; expected trace, debug, info, warn, error or off\n");
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 // A plan that reads a predicate the ODE field does not compute would run on a constant: refused
 // before anything starts, naming it; --force runs it.
 TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
@@ -1329,6 +1519,15 @@ TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
           "reads: it would keep its initial value and the run would mean nothing (docs/world.md "
           "lists the field's predicates; --force runs it anyway); also Ready, Abort, Away\n");
   EXPECT_FALSE(fs::exists(out / "run"));
+  // Forced, it runs with a warning that names no command (identify and experiment print it too).
+  const auto forced = testing::run_process(
+      {TASKNET_BINARY, "launch", scenario, "--world", "ode", "--force", "--episodes", "1",
+       "--max-time", "0.5", "--no-prediction", "-q", "--out", (out / "forced").string()},
+      60s);
+  EXPECT_NE(forced.err.find("tasknet: warning: the ODE field computes no predicate named There; "
+                            "also Ready, Abort, Away (kept at their initial values)\n"),
+            std::string::npos)
+      << forced.err;
 }
 
 TEST(Report, WilsonIntervalsAreExactAtTheEnds) {

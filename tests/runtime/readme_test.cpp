@@ -2,7 +2,7 @@
 // CI itself runs) is one bash script, run in a folder holding a copy of configs/ and the tests'
 // data, with the programs on the PATH. Each must exit 0, and every number of ten or more digits
 // that a comment of the block shows ("# 0.4662875650") must be printed by it. What differs from
-// the README, as it says: DDS domains 7 and 9 become this test's 191 and 192, and episode counts
+// the README, as it says: DDS domains 7 and 9 become this test's 203 and 204, and episode counts
 // (`--episodes N`, `--compare N`, and `episodes:` of the experiment files in the copy) are at most
 // 10, so that the blocks take a minute, not the half hour they take as written.
 #include <gtest/gtest.h>
@@ -69,8 +69,8 @@ std::string cap(const std::string& text, const std::string& option, int most) {
 }
 
 std::string with_test_domains(std::string text) {
-  text = std::regex_replace(text, std::regex(R"(--domain 7\b)"), "--domain 191");
-  return std::regex_replace(text, std::regex(R"(--domain 9\b)"), "--domain 192");
+  text = std::regex_replace(text, std::regex(R"(--domain 7\b)"), "--domain 203");
+  return std::regex_replace(text, std::regex(R"(--domain 9\b)"), "--domain 204");
 }
 
 // The long numbers a block's comments promise.

@@ -47,6 +47,11 @@ TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
                             "--out", (out / "ident").string(), "--no-progress"},
                            120s);
   ASSERT_EQ(id.exit_code, 0) << id.err;
+  // GSPN-world runs are not the field: the departures are said to be from what was run.
+  EXPECT_NE(id.out.find("where the hand-written models depart most from the GSPN world's runs:\n"),
+            std::string::npos)
+      << id.out;
+  EXPECT_EQ(id.out.find("from the field"), std::string::npos) << id.out;
   const json results = read_json(out / "ident" / "results.json");
   const json& ident = results["identification"];
   EXPECT_TRUE(ident["team"].get<bool>());

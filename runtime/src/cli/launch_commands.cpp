@@ -29,6 +29,33 @@ PredictionEngine prediction_engine(const EngineOptions& e) {
   return p;
 }
 
+std::string fixed_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", v);
+  return text;
+}
+
+// The verdict on P(end by t): the Kolmogorov–Smirnov distance against its critical value.
+void print_timing_verdicts(const nlohmann::json& point) {
+  const auto curve = point.value("curve", nlohmann::json::object());
+  const auto tests = curve.value("ks_test", nlohmann::json::object());
+  for (const auto& [which, t] : tests.items()) {
+    std::printf("timing: P(%s by t), %s: largest gap %.3f (Kolmogorov–Smirnov, on the time grid)",
+                curve.value("condition", "").c_str(),
+                which == "handwritten" ? "predicted" : "identified", t.value("distance", 0.0));
+    if (!point.value("complete", false)) {
+      std::printf(": no verdict (the run did not finish)\n");
+      continue;
+    }
+    const double error = t.value("prediction_error", 0.0);
+    std::printf(
+        ", critical %.3f at 99 %% for %llu episodes%s: %s\n", t.value("critical", 0.0),
+        static_cast<unsigned long long>(t.value("episodes", 0ull)),
+        error > 0 ? (" (with the simulated curve's ±" + fixed_text(error) + ")").c_str() : "",
+        t.value("agrees", false) ? "agrees" : "DIFFERS");
+  }
+}
+
 // The summary line of each measure: measured, its interval, and the verdicts, said only when the
 // run finished and has episodes.
 void print_launch_summary(const LaunchReport& r, const std::string& out) {
@@ -63,11 +90,53 @@ void print_launch_summary(const LaunchReport& r, const std::string& out) {
     verdict("identified", "identified_prediction", "identified_inside");
     std::printf("\n");
   }
+  print_timing_verdicts(r.point);
   if (const int aborted = r.point.value("episodes_aborted", 0); aborted > 0)
     std::printf("aborted: %d episode%s (%s), counted in no measure\n", aborted,
                 aborted == 1 ? "" : "s", aborted_reasons_text(r.point).c_str());
   std::printf("results: %s/results.json\n", out.c_str());
   if (!r.message.empty()) std::fprintf(stderr, "tasknet launch: %s\n", r.message.c_str());
+}
+
+// A launch file's options under those given on the command line: a file's value is taken
+// wherever the option was not given.
+void merge_launch_file(const CLI::App& sub, LaunchOptions& o) {
+  const LaunchFile file = read_launch_file(o.scenario);
+  const LaunchOptions& f = file.options;
+  auto given = [&](const char* option) { return sub.count(option) > 0; };
+  o.scenario = f.scenario;
+  // Overrides: the file's first, then the command line's (a later one wins).
+  std::vector<std::string> sets = f.sets;
+  sets.insert(sets.end(), o.sets.begin(), o.sets.end());
+  o.sets = sets;
+  if (!given("--world")) o.world = f.world;
+  if (!given("--field")) o.field = f.field;
+  if (!given("--episodes")) o.episodes = f.episodes;
+  if (!given("--loss")) o.loss = f.loss;
+  if (!given("--delay")) o.delay = f.delay;
+  if (!given("--burst")) o.burst = f.burst;
+  if (!given("--partition")) o.partitions = f.partitions;
+  if (!given("--seed")) o.seed = f.seed;
+  if (!given("--until")) o.until = f.until;
+  if (!given("--max-time")) o.max_time = f.max_time;
+  if (!given("--mode")) o.mode = f.mode;
+  if (!given("--transport")) o.transport = f.transport;
+  if (!given("--restart")) o.restart = f.restart;
+  if (!given("--netns")) o.netns = f.netns;
+  if (!given("--monitor")) o.monitor_port = f.monitor_port;
+  if (!given("--out")) o.out = f.out;
+  if (!given("--log-level")) o.log_level = file.log_level;
+}
+
+int print_dry_run(const LaunchOptions& o) {
+  const auto processes = dry_run(o);
+  std::printf("dry run: %zu processes, nothing started or written%s\n", processes.size(),
+              o.netns ? " (under --netns each runs on a network namespace of its own, with a "
+                        "discovery server)"
+                      : "");
+  for (const auto& [name, command] : processes)
+    std::printf("%-6s %s\n", name.c_str(), command.c_str());
+  return exit_status::kOk;
 }
 
 // tasknet launch: one point, its summary line per measure.
@@ -77,7 +146,11 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
   CLI::App* sub = app.add_subcommand("launch",
                                      "Run a team on this machine: tasknet-sim and one "
                                      "tasknet-robot per robot, supervised, with results");
-  sub->add_option("scenario", o->scenario, "Scenario file")->required()->check(CLI::ExistingFile);
+  sub->add_option("scenario", o->scenario,
+                  "Scenario file, or a launch file (format tasknet-launch/1: the team's run in "
+                  "one file, docs/results-format.md; options given here override it)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--set", o->sets,
                   "Scenario override, KEY=VALUE (also for the analyser's prediction)");
   sub->add_option(
@@ -115,8 +188,16 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
       ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
-  sub->add_option("-o,--out", o->out, "Output directory (traces, logs, config.json, results.json)")
-      ->required();
+  sub->add_option("-o,--out", o->out,
+                  "Output directory (traces, logs, config.json, results.json); required unless "
+                  "a launch file gives 'out'");
+  auto dry = std::make_shared<bool>(false);
+  sub->add_flag("--dry-run", *dry,
+                "Print every process the launch would start, with its command line, and stop: "
+                "nothing is started, predicted or written");
+  sub->add_option("--log-level", o->log_level,
+                  "The robots' and the world's log level in DIR/logs: trace, debug, info, warn, "
+                  "error or off (default: warnings and errors)");
   sub->add_option("--identified", o->identified,
                   "Predict with this scenario too (the scenario.yaml tasknet identify writes), "
                   "with the same "
@@ -172,12 +253,17 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "the plan or a measure reads (it would keep its initial value), or a robot "
                 "waits for a message no robot sends (tasknet lint)");
   const auto engine = add_prediction_options(sub);
-  sub->callback([o, loss, loss_option, stall, stall_option, no_prediction, engine, &ctx] {
+  sub->callback([o, sub, loss, loss_option, stall, stall_option, no_prediction, engine, dry, &ctx] {
     o->predict = !*no_prediction;
     o->prediction = prediction_engine(*engine);
     if (stall_option->count() > 0) o->stall_time = *stall;
     if (loss_option->count() > 0) o->loss = *loss;  // checked, NaN included, by the launch
-    ctx.run = [o, &ctx] {
+    ctx.run = [o, sub, dry, &ctx] {
+      if (is_launch_file(o->scenario)) merge_launch_file(*sub, *o);
+      if (*dry) return print_dry_run(*o);
+      if (o->out.empty())
+        throw analysis::InputError({"--out", 0},
+                                   "the output directory is required (or 'out' in a launch file)");
       const LaunchReport r = launch_point(*o, ctx.interrupted);
       print_launch_summary(r, o->out);
       return r.status;
@@ -206,11 +292,26 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
                   "the jobs D, D+1, ...); in lockstep mode (the default) the episodes are those "
                   "of one point at a time")
       ->capture_default_str();
+  auto episodes = std::make_shared<int>(0);
+  auto* episodes_option = sub->add_option(
+      "--episodes", *episodes, "Episodes of every point, instead of the file's 'episodes'");
+  auto seed = std::make_shared<std::uint64_t>(0);
+  auto* seed_option =
+      sub->add_option("--seed", *seed, "Seed of every point, instead of the file's 'seed'")
+          ->check(analysis::unsigned_check<CLI::Validator>("a seed"));
+  sub->add_option("--set", o->sets,
+                  "KEY=VALUE for every point, after the file's 'set' (loss, delay, burst, "
+                  "episodes or a scenario override); a key the experiment sweeps is refused");
+  sub->add_option("--points", o->points,
+                  "Run only these points, by the N of their directories point-N (e.g. 0,2 or "
+                  "1-3); the others are not run, and a finished one stays in the results");
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   const auto engine = add_prediction_options(sub);
-  sub->callback([o, engine, &ctx] {
+  sub->callback([o, engine, episodes, episodes_option, seed, seed_option, &ctx] {
     o->prediction = prediction_engine(*engine);
+    if (episodes_option->count() > 0) o->episodes = *episodes;
+    if (seed_option->count() > 0) o->seed = *seed;
     ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); };
   });
 }

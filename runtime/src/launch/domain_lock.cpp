@@ -19,7 +19,7 @@ namespace tasknet::runtime {
 namespace {
 
 constexpr int kFirstAutomatic = 160;
-constexpr int kAutomaticCount = 60;
+constexpr int kAutomaticCount = 40;  // 160..199: tests and users fix 200 and above
 
 std::string lock_path(int domain) {
   return (std::filesystem::temp_directory_path() /
@@ -62,7 +62,7 @@ DomainLock DomainLock::acquire(int requested) {
     if (fd >= 0) return DomainLock(domain, fd);
   }
   throw std::runtime_error(
-      "every DDS domain in 160..219 is in use by a tasknet launch on this "
+      "every DDS domain in 160..199 is in use by a tasknet launch on this "
       "machine; give one with --domain");
 }
 

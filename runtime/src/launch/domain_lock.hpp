@@ -14,7 +14,7 @@ namespace tasknet::runtime {
 class DomainLock {
  public:
   // requested ≥ 0: that domain, or an InputError naming --domain when another launch holds it;
-  // requested < 0: the first free one of 160..219, starting from one chosen by the process id.
+  // requested < 0: the first free one of 160..199, starting from one chosen by the process id.
   static DomainLock acquire(int requested);
   ~DomainLock();
   DomainLock(DomainLock&& other) noexcept;

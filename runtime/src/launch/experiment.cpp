@@ -275,8 +275,8 @@ std::vector<LaunchOptions> point_launches(const ExperimentOptions& options, cons
 }
 
 // The point's earlier result when it finished with the same configuration; otherwise null,
-// saying why it runs again.
-json finished_before(const LaunchOptions& o, const std::string& which) {
+// saying why it runs again (quiet: a point not asked for, which does not run).
+json finished_before(const LaunchOptions& o, const std::string& which, bool quiet = false) {
   const fs::path done = fs::path(o.out) / "results.json";
   if (!fs::exists(done)) return nullptr;
   json previous;
@@ -292,17 +292,73 @@ json finished_before(const LaunchOptions& o, const std::string& which) {
   const json config =
       previous.is_object() ? previous.value("config", json::object()) : json::object();
   if (!before.is_object() || !before.contains("measures") || !before["measures"].is_object()) {
-    std::fprintf(stderr, "%s: %s is unreadable: running it again\n", which.c_str(), done.c_str());
+    if (!quiet)
+      std::fprintf(stderr, "%s: %s is unreadable: running it again\n", which.c_str(), done.c_str());
     return nullptr;
   }
   if (!config.is_object() || config.value("identity", json()) != launch_identity(o)) {
-    std::fprintf(stderr, "%s: its configuration changed since it ran; running it again\n",
-                 which.c_str());
+    if (!quiet)
+      std::fprintf(stderr, "%s: its configuration changed since it ran; running it again\n",
+                   which.c_str());
     return nullptr;
   }
   if (!before.value("complete", false)) return nullptr;
-  std::fprintf(stderr, "%s: done before, kept\n", which.c_str());
+  if (!quiet) std::fprintf(stderr, "%s: done before, kept\n", which.c_str());
   return before;
+}
+
+// --points: "0,2", "1-3" or a mix, by the N of point-N; every point when empty.
+std::vector<char> selected_points(const std::string& text, std::size_t count) {
+  std::vector<char> selected(count, text.empty() ? 1 : 0);
+  if (text.empty()) return selected;
+  std::stringstream list(text);
+  const std::string range_text = " (the points are 0.." + std::to_string(count - 1) + ")";
+  for (std::string item; std::getline(list, item, ',');) {
+    const std::size_t dash = item.find('-');
+    const auto first = analysis::parse_integer(item.substr(0, dash));
+    const auto last =
+        dash == std::string::npos ? first : analysis::parse_integer(item.substr(dash + 1));
+    if (!first || !last || *first < 0 || *last < *first)
+      throw InputError({"--points", 0}, "'" + item +
+                                            "': expected point numbers N of point-N, as 0,2 or "
+                                            "1-3" +
+                                            range_text);
+    if (static_cast<std::size_t>(*last) >= count)
+      throw InputError({"--points", 0}, "no point " + std::to_string(*last) + range_text);
+    for (long long i = *first; i <= *last; ++i) selected[static_cast<std::size_t>(i)] = 1;
+  }
+  return selected;
+}
+
+// --episodes, --seed and --set over the file's: a swept key cannot also be fixed.
+void apply_command_line(const ExperimentOptions& options, Experiment& x) {
+  auto swept_line = [&](const std::string& key) {
+    const auto it = x.sweep_lines.find(key);
+    return it == x.sweep_lines.end() ? 0 : it->second;
+  };
+  if (options.episodes) {
+    if (*options.episodes < 1 || *options.episodes > 1000000)
+      throw InputError({"--episodes", 0}, "must be in 1..1000000");
+    if (const int line = swept_line("episodes"))
+      throw InputError({"--episodes", 0}, "the experiment sweeps 'episodes' (" + options.file +
+                                              ":" + std::to_string(line) + ")");
+    x.base.episodes = *options.episodes;
+  }
+  if (options.seed) x.base.seed = *options.seed;
+  for (const std::string& set : options.sets) {
+    const std::size_t eq = set.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError({"--set", 0}, "'" + set + "': expected KEY=VALUE");
+    const std::string key = set.substr(0, eq);
+    if (const int line = swept_line(key))
+      throw InputError({"--set", 0}, "'" + key + "' is swept by the experiment (" + options.file +
+                                         ":" + std::to_string(line) + "); --set cannot fix it");
+    try {
+      apply(x.base, key, set.substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw InputError({"--set", 0}, "'" + set + "': expected " + e.what());
+    }
+  }
 }
 
 json read_json_if_there(const fs::path& file) {
@@ -320,7 +376,7 @@ void write_sweep_results(const ExperimentOptions& options, const Experiment& x,
     first = read_json_if_there(fs::path(launches[0].out) / "results.json");
   }
   const json results = {{"format", "tasknet-results/1"},
-                        {"experiment", fs::absolute(options.file).string()},
+                        {"experiment", fs::absolute(options.file).lexically_normal().string()},
                         {"scenario", x.base.scenario},
                         {"name", first_config.value("name", "")},
                         {"source", first.value("source", "")},
@@ -357,10 +413,12 @@ struct PointOutcome {
 class SweepRunner {
  public:
   SweepRunner(const ExperimentOptions& options, const std::vector<Point>& points,
-              std::vector<LaunchOptions> launches, const std::atomic<bool>& interrupted)
+              std::vector<LaunchOptions> launches, std::vector<char> selected,
+              const std::atomic<bool>& interrupted)
       : options_(options),
         points_(points),
         launches_(std::move(launches)),
+        selected_(std::move(selected)),
         interrupted_(interrupted),
         outcomes_(launches_.size()),
         start_(std::chrono::steady_clock::now()) {}
@@ -392,6 +450,15 @@ class SweepRunner {
     const std::string which = "point " + std::to_string(i + 1) + "/" +
                               std::to_string(launches_.size()) + " (" + label + ")";
     PointOutcome& out = outcomes_[i];
+    if (!selected_[i]) {  // not asked for: its finished result, if any, stays in the results
+      const std::lock_guard<std::mutex> lock(output_);
+      out.point = finished_before(o, which, /*quiet=*/true);
+      if (!out.point.is_null()) {
+        out.point["id"] = "point-" + std::to_string(i);
+        out.point["label"] = label;
+      }
+      return;
+    }
     try {
       {
         const std::lock_guard<std::mutex> lock(output_);
@@ -440,6 +507,7 @@ class SweepRunner {
   const ExperimentOptions& options_;
   const std::vector<Point>& points_;
   const std::vector<LaunchOptions> launches_;
+  const std::vector<char> selected_;
   const std::atomic<bool>& interrupted_;
   std::vector<PointOutcome> outcomes_;
   const std::chrono::steady_clock::time_point start_;
@@ -458,15 +526,18 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   Experiment x = read_experiment(options.file);
   if (!options.out.empty()) x.out = options.out;
   if (!options.identified.empty()) x.base.identified = options.identified;
+  apply_command_line(options, x);
   if (x.base.domain >= 0 && x.base.domain + options.jobs - 1 > 232)
     throw InputError({"--jobs", 0}, "the jobs run on domains " + std::to_string(x.base.domain) +
                                         ".." + std::to_string(x.base.domain + options.jobs - 1) +
                                         "; DDS domain ids end at 232");
   const std::vector<Point> points = sweep_points(x);
   const std::vector<LaunchOptions> launches = point_launches(options, x, points);
+  const std::vector<char> selected = selected_points(options.points, points.size());
   const OutLock out_lock = OutLock::acquire(x.out);
   fs::create_directories(x.out);
-  std::vector<PointOutcome> outcomes = SweepRunner(options, points, launches, interrupted).run();
+  std::vector<PointOutcome> outcomes =
+      SweepRunner(options, points, launches, selected, interrupted).run();
   json all = json::array();
   int status = 0;
   std::exception_ptr error;
@@ -476,8 +547,10 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     if (!error) error = o.error;
   }
   // Ctrl-C between two points stops the sweep as well as Ctrl-C within one.
-  if (status == 0 && interrupted.load() && all.size() < launches.size())
-    status = exit_status::kInterrupted;
+  std::size_t wanted_done = 0, wanted = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i)
+    if (selected[i]) ++wanted, wanted_done += !outcomes[i].point.is_null();
+  if (status == 0 && interrupted.load() && wanted_done < wanted) status = exit_status::kInterrupted;
   write_sweep_results(options, x, launches, all);
   std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(),
                launches.size());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "launch/episodes.hpp"
@@ -336,7 +337,7 @@ bool reusable(const fs::path& dir, const LaunchOptions& o) {
            c.value("seed", 0ull) == o.seed && c.value("field", "") == o.field &&
            c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.max_time &&
            c.value("until", "") == o.until &&
-           c.value("scenario", "") == fs::absolute(o.scenario).string();
+           c.value("scenario", "") == fs::absolute(o.scenario).lexically_normal().string();
   } catch (const std::exception&) {
     return false;
   }
@@ -383,6 +384,7 @@ struct Recorded {
   analysis::Identification id;
   json channel = json::array();
   std::size_t stalled = 0, episodes = 0;
+  std::set<std::string> worlds;  // of the runs identified from: "ode", "gspn"
 };
 
 // One robot runs one chain at a time, so long chains cost little; the chains of a team's robots
@@ -463,6 +465,7 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
                   {"parameters", run.config.value("parameters", json::object())},
                   {"messages", check_channel(run, run_scenario)}};
     r.channel.push_back(check);
+    r.worlds.insert(run.config.value("world", "ode"));
     for (const json& line : finished_episodes(run.dir / "logs" / "world.out")) {
       ++r.episodes;
       r.stalled += line.value("end", "") == "stalled";
@@ -566,7 +569,11 @@ void print_identification(const Recorded& r) {
           t.statistic, t.degrees, t.p_value);
   print_joint(id);
   const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
-  if (!differ.empty()) std::printf("where the hand-written models depart most from the field:\n");
+  // The runs may come from the GSPN world (identify --from a GSPN launch): say what was seen.
+  const char* seen = r.worlds.empty() || r.worlds == std::set<std::string>{"ode"} ? "the field"
+                     : r.worlds == std::set<std::string>{"gspn"} ? "the GSPN world's runs"
+                                                                 : "the runs";
+  if (!differ.empty()) std::printf("where the hand-written models depart most from %s:\n", seen);
   for (std::size_t i = 0; i < differ.size() && i < 5; ++i)
     std::printf("  - %s\n", differ[i].text.c_str());
   for (const json& run : r.channel)
@@ -726,7 +733,7 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
 
   json results = {{"format", "tasknet-results/1"},
                   {"name", scenario.name},
-                  {"scenario", fs::absolute(o.scenario).string()},
+                  {"scenario", fs::absolute(o.scenario).lexically_normal().string()},
                   {"description", scenario.description},
                   {"source", scenario.source},
                   {"points", json::array()}};

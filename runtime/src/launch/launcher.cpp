@@ -88,13 +88,13 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
   std::vector<std::string> sets = o.sets;
   if (o.loss) {
     if (!(*o.loss >= 0 && *o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
-    sets.push_back("comm.loss=" + std::to_string(*o.loss));
+    sets.push_back("comm.loss=" + analysis::format_double(*o.loss));
   }
   if (!o.burst.empty()) sets.push_back("comm.burst=" + o.burst);
   const DelayLaw d = parse_delay(o.delay);
   // The model's delay is exponential; other laws are modelled by the exponential of their mean.
   if (d.law != "none" && d.mean() > 0)
-    sets.push_back("comm.delay_rate=" + std::to_string(1.0 / d.mean()));
+    sets.push_back("comm.delay_rate=" + analysis::format_double(1.0 / d.mean()));
   return sets;
 }
 
@@ -203,7 +203,7 @@ json scenario_hashes(const std::string& scenario) {
 
 json launch_identity(const LaunchOptions& o) {
   json identity = {
-      {"scenario", fs::absolute(o.scenario).string()},
+      {"scenario", fs::absolute(o.scenario).lexically_normal().string()},
       {"files", scenario_hashes(o.scenario)},
       {"sets", effective_sets(o)},
       {"world", o.world},
@@ -251,7 +251,7 @@ void check_field_predicates(const analysis::Scenario& scenario, const analysis::
                          other);
   if (!fatal.empty() || !other.empty())
     std::fprintf(stderr,
-                 "tasknet launch: warning: the ODE field computes no predicate named %s (kept at "
+                 "tasknet: warning: the ODE field computes no predicate named %s (kept at "
                  "their initial "
                  "values)\n",
                  (fatal + other).c_str());
@@ -315,8 +315,25 @@ Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scena
 
 namespace {
 
+// The Kolmogorov–Smirnov test of n episodes' times against a predicted distribution: the
+// critical distance at 99 % (Stephens' form of the asymptotic c(α)/√n, within 1 % of the exact
+// value from n = 5 on), widened by the largest half-width of a simulated prediction. The distance
+// is taken on the time grid, which can only make it smaller than over every t: a "differs" is
+// certain, an "agrees" is the grid's.
+json ks_test(double distance, std::size_t n, double prediction_error) {
+  constexpr double kLevel = 0.99, kC = 1.6276;  // sqrt(-ln((1 − level) / 2) / 2)
+  const double root = std::sqrt(static_cast<double>(n));
+  const double critical = kC / (root + 0.12 + 0.11 / root) + prediction_error;
+  return {{"distance", distance},
+          {"critical", critical},
+          {"level", kLevel},
+          {"episodes", n},
+          {"agrees", distance <= critical},
+          {"prediction_error", prediction_error}};
+}
+
 // P(end condition by t): predicted on the grid, measured, and the largest gap (Kolmogorov–
-// Smirnov) over the part of the grid the run reached.
+// Smirnov) over the part of the grid the run reached, with its test.
 json curve_of(const std::string& until, const std::vector<double>& grid,
               const std::vector<json>& episodes, const Predictions& predicted) {
   double horizon = 0;
@@ -333,11 +350,17 @@ json curve_of(const std::string& until, const std::vector<double>& grid,
     const std::vector<double> values = (*p)["until_curve"]["values"].get<std::vector<double>>();
     std::vector<double> part(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(
                                                                   std::min(shown, values.size())));
-    double ks = 0;
-    for (std::size_t i = 0; i < part.size() && i < measured.size(); ++i)
+    double ks = 0, error = 0;
+    const std::vector<double> half_widths =
+        (*p)["until_curve"].value("half_widths", std::vector<double>{});
+    for (std::size_t i = 0; i < part.size() && i < measured.size(); ++i) {
       ks = std::max(ks, std::abs(part[i] - measured[i]));
+      if (i < half_widths.size()) error = std::max(error, half_widths[i]);
+    }
     curve[key] = part;
-    curve["ks"][std::string(key) == "predicted" ? "handwritten" : "identified"] = ks;
+    const char* which = std::string(key) == "predicted" ? "handwritten" : "identified";
+    curve["ks"][which] = ks;
+    if (!episodes.empty()) curve["ks_test"][which] = ks_test(ks, episodes.size(), error);
   }
   return curve;
 }
@@ -431,6 +454,10 @@ void check_monitor_options(const LaunchOptions& o) {
 
 // Everything that can be wrong with the options fails here, before any process starts.
 void check_launch_options(const LaunchOptions& o) {
+  static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error", "off"};
+  if (!o.log_level.empty() && !kLevels.count(o.log_level))
+    throw InputError({"--log-level", 0},
+                     "'" + o.log_level + "'; expected trace, debug, info, warn, error or off");
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
   if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
   if (o.world != "gspn" && o.world != "ode")
@@ -610,7 +637,7 @@ json point_parameters(const LaunchOptions& o, const LaunchInputs& in) {
 
 json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPlace& place,
                    const json& parameters) {
-  json config = {{"scenario", fs::absolute(o.scenario).string()},
+  json config = {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
                  {"name", in.scenario.name},
                  {"world", o.world},
                  {"field", o.field},
@@ -644,6 +671,14 @@ std::uint64_t robot_seed(std::uint64_t seed, int restart) {
   return seed + static_cast<std::uint64_t>(restart) * 0x9E3779B97F4A7C15ull;
 }
 
+// --log-level L for the team's programs, or --quiet (warnings and errors only).
+void add_log_level(std::vector<std::string>& a, const LaunchOptions& o) {
+  if (o.log_level.empty())
+    a.push_back("--quiet");
+  else
+    a.insert(a.end(), {"--log-level", o.log_level});
+}
+
 std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInputs& in,
                                          const TeamPlace& place, const std::string& robot,
                                          int restart) {
@@ -662,8 +697,8 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
       "--trace",
       (place.dir / "traces" / (robot_process_stem(robot, restart) + ".jsonl")).string(),
       "--liveness-bound",
-      std::to_string(o.liveness_ms),
-      "--quiet"};
+      std::to_string(o.liveness_ms)};
+  add_log_level(a, o);
   if (o.collect) a.push_back("--collect");
   for (const std::string& s : place.dds_args) a.push_back(s);
   for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
@@ -671,8 +706,9 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
   // model has no law for is given to them directly, and the loss stays the scenario's.
   const DelayLaw& delay = in.delay;
   if (delay.law == "fixed" || delay.law == "uniform") {
-    a.insert(a.end(), {"--delay-law", delay.law, "--delay", std::to_string(delay.a)});
-    if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", std::to_string(delay.b)});
+    a.insert(a.end(), {"--delay-law", delay.law, "--delay", analysis::format_double(delay.a)});
+    if (delay.law == "uniform")
+      a.insert(a.end(), {"--delay-max", analysis::format_double(delay.b)});
   }
   for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
   // One seed for the partitions' random starts, restarted robots included: both ends agree.
@@ -698,12 +734,12 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
                                 "--mode",
                                 o.mode,
                                 "--max-time",
-                                std::to_string(o.max_time),
+                                analysis::format_double(o.max_time),
                                 "--liveness-bound",
                                 std::to_string(o.liveness_ms),
                                 "--trace",
-                                (place.dir / "traces" / "world.jsonl").string(),
-                                "--quiet"};
+                                (place.dir / "traces" / "world.jsonl").string()};
+  add_log_level(a, o);
   for (const std::string& s : place.dds_args) a.push_back(s);
   for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
   if (!in.until.empty()) a.insert(a.end(), {"--end", in.until});
@@ -712,7 +748,7 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
   if (o.restart == "restart")
     a.insert(a.end(), {"--rejoin-timeout", std::to_string(kRejoinSeconds)});
   if (o.world == "ode" && (o.stall_time || !o.collect))
-    a.insert(a.end(), {"--stall-time", std::to_string(o.stall_time.value_or(o.max_time))});
+    a.insert(a.end(), {"--stall-time", analysis::format_double(o.stall_time.value_or(o.max_time))});
   return a;
 }
 
@@ -763,7 +799,7 @@ void announce_monitor(TeamProcess& monitor, const TeamPlace& place) {
     std::fprintf(stderr, "tasknet launch: the team's monitor is on %s\n", address.c_str());
   } else {
     std::fprintf(stderr,
-                 "tasknet launch: warning: the monitor did not start (see %s); the run "
+                 "tasknet: warning: the monitor did not start (see %s); the run "
                  "goes on without it\n",
                  (place.dir / "logs" / "monitor.log").c_str());
   }
@@ -874,7 +910,7 @@ class PointResults {
       point["prediction_engine"][key] = engine;
     }
     if (!o_.identified.empty()) {
-      point["identified_scenario"] = fs::absolute(o_.identified).string();
+      point["identified_scenario"] = fs::absolute(o_.identified).lexically_normal().string();
       if (!predicted.identified_error.empty())
         point["identified_error"] = predicted.identified_error;
     }
@@ -1021,7 +1057,46 @@ int stop_team(TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& tea
   return world.status();
 }
 
+// An argument as a POSIX shell reads it back.
+std::string shell_quoted(const std::string& a) {
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789-_./:=@,+%") == std::string::npos)
+    return a;
+  std::string out = "'";
+  for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string command_line(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const std::string& a : argv) out += (out.empty() ? "" : " ") + shell_quoted(a);
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> dry_run(const LaunchOptions& options) {
+  LaunchOptions o = options;
+  o.predict = false;                 // a dry run computes nothing
+  if (o.out.empty()) o.out = "OUT";  // no --out yet: its place in the command lines
+  check_launch_options(o);
+  const std::atomic<bool> never{false};
+  const LaunchInputs in = prepare_launch(o, never);
+  TeamPlace place;
+  {
+    // The domain it would take now (a run may find another taken by then).
+    const DomainLock lock = DomainLock::acquire(o.domain);
+    place.domain = lock.domain();
+  }
+  place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
+  place.dir = o.out;
+  place.dds_args = team_dds_arguments(o, place);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& r : in.robots)
+    out.emplace_back(r, command_line(robot_arguments(o, in, place, r, 0)));
+  out.emplace_back("world", command_line(world_arguments(o, in, place)));
+  return out;
+}
 
 LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   check_launch_options(o);

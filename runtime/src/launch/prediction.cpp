@@ -224,10 +224,13 @@ json predict_by_simulation(const LaunchOptions& o, const analysis::ScenarioNet& 
     intervals["time_share"][name] = interval_json(*m.average, c);
   }
   if (!until.empty() && !times.empty()) {
-    std::vector<double> values;
-    for (std::size_t t = 0; t < times.size(); ++t)
+    std::vector<double> values, half_widths;
+    for (std::size_t t = 0; t < times.size(); ++t) {
       values.push_back(r.measures[measured].transient[0][t].value);
-    out["until_curve"] = {{"times", times}, {"values", values}};
+      half_widths.push_back(r.measures[measured].transient[0][t].half_width());
+    }
+    // The simulated curve's own error, which a timing verdict allows for.
+    out["until_curve"] = {{"times", times}, {"values", values}, {"half_widths", half_widths}};
   }
   out["simulation"] = {{"confidence", c},
                        {"paths", r.paths},

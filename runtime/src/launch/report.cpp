@@ -293,10 +293,45 @@ std::string judged_text(bool simulated, const char* interval) {
                    : std::string(" hand-written predictions lie inside the measured ") + interval;
 }
 
+// "Timing: 3 of 4 hand-written P(end by t) curves agree ..." over the finished points.
+std::string timing_summary(const json& results) {
+  std::size_t agree = 0, judged = 0;
+  for (const json& p : results["points"]) {
+    if (!p.value("complete", false)) continue;
+    const json tests = object_at(object_at(p, "curve"), "ks_test");
+    if (!tests.contains("handwritten")) continue;
+    ++judged;
+    agree += tests["handwritten"].value("agrees", false);
+  }
+  if (judged == 0) return "";
+  return "Timing: " + std::to_string(agree) + " of " + std::to_string(judged) +
+         " hand-written P(end by t) curves agree with the measured ones (Kolmogorov–Smirnov at "
+         "99 %).";
+}
+
+// Why nothing could be judged: said instead of "0 of 0 ... inside".
+std::string no_verdict_text(const std::vector<Row>& rows) {
+  std::size_t episodes = 0, unfinished = 0;
+  for (const Row& r : rows) episodes += r.n, unfinished += !r.complete;
+  if (rows.empty()) return "the results hold no measure.";
+  if (unfinished == rows.size())
+    return episodes == 0 ? "the run stopped before any episode finished."
+                         : "the run did not finish (interrupted or stopped), so its episodes "
+                           "judge no prediction.";
+  if (episodes == 0) return "no episode finished.";
+  return "no measure has a prediction to judge.";
+}
+
 std::string summary(const std::vector<Row>& rows, bool identified, const std::string& missing,
-                    bool simulated) {
+                    bool simulated, const std::string& timing) {
   std::ostringstream h;
   const Tally hw = tally(rows, false), id = tally(rows, true);
+  if (hw.judged == 0 && id.judged == 0) {
+    h << "<p id='summary'><strong>No verdict</strong>: " << esc(no_verdict_text(rows));
+    if (!missing.empty()) h << " " << esc(missing);
+    h << "</p>";
+    return h.str();
+  }
   h << "<p id='summary'><strong>" << hw.inside << " of " << hw.judged << "</strong>"
     << judged_text(simulated, "interval");
   if (identified)
@@ -308,6 +343,7 @@ std::string summary(const std::vector<Row>& rows, bool identified, const std::st
   if (without)
     h << " " << without << " row(s) have no verdict (no episodes, or a run that did not finish).";
   if (!missing.empty()) h << " " << esc(missing);
+  if (!timing.empty()) h << " <span id='timing-summary'>" << esc(timing) << "</span>";
   h << "</p>";
   return h.str();
 }
@@ -365,6 +401,12 @@ std::string share_table(const json& results) {
     for (const auto& [name, m] : object_at(p, "measures").items())
       any = any || m.contains("time_share");
   if (!any) return "";
+  bool comparable_any = false;
+  for (const json& p : results["points"]) comparable_any = comparable_any || ran_to_horizon(p);
+  if (!comparable_any)
+    return "<h2>Share of time</h2><p class='note' id='time-share-none'>No share-of-time "
+           "comparison: every episode ended when the plan did, before max_time, and the share of "
+           "time is predicted for runs that play on to max_time (a plan like Table 6.4's).</p>";
   std::ostringstream h;
   h << "<h2>Share of time</h2><p class='note'>The fraction of simulated time each measure held, "
        "averaged over the "
@@ -409,6 +451,17 @@ std::string share_table(const json& results) {
   return h.str();
 }
 
+// "agrees (critical 0.094, 300 episodes)", "differs (...)", or why there is no verdict.
+std::string timing_verdict(const json& p, const char* which) {
+  const json tests = object_at(object_at(p, "curve"), "ks_test");
+  if (!tests.contains(which)) return "—";
+  if (!p.value("complete", false)) return "no verdict: the run did not finish";
+  const json& t = tests[which];
+  return std::string(t.value("agrees", false) ? "agrees" : "differs") + " (critical " +
+         fmt(t.value("critical", 0.0)) + " at 99 %, " + std::to_string(t.value("episodes", 0ull)) +
+         " episodes)";
+}
+
 std::string over_time(const json& results, const json& config) {
   bool any = false;
   for (const json& p : results["points"]) any = any || !p.value("curve", json::object()).empty();
@@ -419,14 +472,22 @@ std::string over_time(const json& results, const json& config) {
     << esc(config.value("until", ""))
     << "</code>) holds by time t, against the share of episodes in which it did. The "
        "table gives the largest gap between the curves on this grid (the Kolmogorov–Smirnov "
-       "distance).</p>";
-  h << "<table id='curve-distance'><tr><th>point</th><th>hand-written</th><th>identified</th></tr>";
+       "distance) and its verdict: the curves agree when the gap is at most the critical "
+       "distance of the test at 99 % for the episodes measured (widened by a simulated "
+       "prediction's own error). The grid can only miss a larger gap, so a 'differs' is "
+       "certain.</p>";
+  h << "<table id='curve-distance'><tr><th>point</th><th>hand-written</th><th>verdict</th>"
+       "<th>identified</th><th>verdict</th></tr>";
   for (const json& p : results["points"]) {
     const json ks = object_at(object_at(p, "curve"), "ks");
     if (ks.empty()) continue;
-    h << "<tr><td>" << esc(label_of(p)) << "</td><td>"
-      << (ks.contains("handwritten") ? fmt(ks["handwritten"].get<double>()) : "—") << "</td><td>"
-      << (ks.contains("identified") ? fmt(ks["identified"].get<double>()) : "—") << "</td></tr>";
+    h << "<tr><td>" << esc(label_of(p)) << "</td>";
+    for (const char* which : {"handwritten", "identified"}) {
+      const std::string verdict = timing_verdict(p, which);
+      h << "<td>" << (ks.contains(which) ? fmt(ks[which].get<double>()) : "—") << "</td><td class='"
+        << verdict_class(verdict.substr(0, verdict.find(' '))) << "'>" << esc(verdict) << "</td>";
+    }
+    h << "</tr>";
   }
   h << "</table><div class='curves'>";
   for (const json& p : results["points"]) {
@@ -525,7 +586,8 @@ void write_report(const std::string& dir, const std::string& html_path,
   const json config = results.value("config", json::object());
   std::ostringstream h;
   h << page_head(results.value("name", "")) << intro(results, config, identified)
-    << summary(rows, identified, prediction_notes(results), !engine_notes(results).empty());
+    << summary(rows, identified, prediction_notes(results), !engine_notes(results).empty(),
+               timing_summary(results));
   if (const std::string notes = engine_notes(results); !notes.empty())
     h << "<p id='engine-notes' class='note'>" << esc(notes) << "</p>";
   h << verdict_table(rows, identified);
@@ -545,11 +607,16 @@ void write_report(const std::string& dir, const std::string& html_path,
 
   std::ostringstream md;
   const Tally hw = tally(rows, false), id = tally(rows, true);
-  md << "# Predicted vs measured: " << results.value("name", "") << "\n\n"
-     << hw.inside << " of " << hw.judged
-     << judged_text(!engine_notes(results).empty(), "95 % Wilson interval");
-  if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
-  md << ".";
+  md << "# Predicted vs measured: " << results.value("name", "") << "\n\n";
+  if (hw.judged == 0 && id.judged == 0) {
+    md << "No verdict: " << no_verdict_text(rows);
+  } else {
+    md << hw.inside << " of " << hw.judged
+       << judged_text(!engine_notes(results).empty(), "95 % Wilson interval");
+    if (identified) md << "; " << id.inside << " of " << id.judged << " identified ones";
+    md << ".";
+  }
+  if (const std::string timing = timing_summary(results); !timing.empty()) md << " " << timing;
   if (const std::string missing = prediction_notes(results); !missing.empty()) md << " " << missing;
   if (const std::string notes = engine_notes(results); !notes.empty()) md << "\n\n" << notes;
   md << "\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
@@ -569,14 +636,17 @@ void write_report(const std::string& dir, const std::string& html_path,
   for (const json& p : results["points"])
     curves = curves || !object_at(object_at(p, "curve"), "ks").empty();
   if (curves) {
-    md << "\nLargest gap between predicted and measured P(end by t) (Kolmogorov–Smirnov):\n\n| "
-          "point | hand-written | identified |\n|---|---|---|\n";
+    md << "\nLargest gap between predicted and measured P(end by t) (Kolmogorov–Smirnov, on the "
+          "time grid) and the test's verdict at 99 %:\n\n| point | hand-written | verdict | "
+          "identified | verdict |\n|---|---|---|---|---|\n";
     for (const json& p : results["points"]) {
       const json ks = object_at(object_at(p, "curve"), "ks");
       if (ks.empty()) continue;
-      md << "| " << label_of(p) << " | "
-         << (ks.contains("handwritten") ? fmt(ks["handwritten"].get<double>()) : "—") << " | "
-         << (ks.contains("identified") ? fmt(ks["identified"].get<double>()) : "—") << " |\n";
+      md << "| " << label_of(p);
+      for (const char* which : {"handwritten", "identified"})
+        md << " | " << (ks.contains(which) ? fmt(ks[which].get<double>()) : "—") << " | "
+           << timing_verdict(p, which);
+      md << " |\n";
     }
   }
   if (results.contains("identification")) {

@@ -510,6 +510,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   CLI::App app{
       "tasknet-robot: one robot of a scenario, executing its plan net over DDS "
       "(docs/execution.md)"};
+  app.set_version_flag("--version", std::string("tasknet-robot ") + TASKNET_VERSION);
   app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -568,6 +569,12 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
       "one at "
       "a time, chosen at random among those whose running-conditions hold, and trace every change");
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
+  std::string log_level;
+  app.add_option("--log-level", log_level,
+                 "What goes to stderr: trace, debug, info (the default), warn, error or off "
+                 "(--quiet: warn)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->excludes("--quiet");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -577,7 +584,9 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   o.delay_given = law->count() > 0 || delay->count() > 0;
   auto log = spdlog::stderr_color_mt("tasknet-robot");
   log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
-  log->set_level(o.quiet ? spdlog::level::warn : spdlog::level::info);
+  log->set_level(!log_level.empty() ? spdlog::level::from_str(log_level)
+                 : o.quiet          ? spdlog::level::warn
+                                    : spdlog::level::info);
 
   Loaded loaded;
   std::unique_ptr<TraceWriter> trace;

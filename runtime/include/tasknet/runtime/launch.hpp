@@ -9,10 +9,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/exact_attempt.hpp"
 #include "tasknet/analysis/simulate.hpp"
 
@@ -61,7 +63,28 @@ struct LaunchOptions {
   std::string burst;      // bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (the injector's)
   int monitor_port = -1;  // ≥ 1: a tasknet monitor of the team serves its page on this port
   std::string monitor_bind = "127.0.0.1";
+  // The robots' and the world's log level (trace, debug, info, warn, error, off) in DIR/logs;
+  // empty: warnings and errors only.
+  std::string log_level;
 };
+
+// A team launch file (format tasknet-launch/1): the options of a launch in one YAML file.
+struct LaunchFile {
+  std::string file;
+  LaunchOptions options;
+  std::set<std::string> given;  // the keys the file sets
+  std::string log_level;        // empty: the programs' default
+  std::vector<std::pair<std::string, analysis::SourceLocation>> robots;      // named robots
+  std::vector<std::pair<std::string, analysis::SourceLocation>> robot_sets;  // their overrides
+  std::vector<analysis::SourceLocation> partition_lines;
+};
+bool is_launch_file(const std::string& path);
+// Throws analysis::InputError naming the file and line.
+LaunchFile read_launch_file(const std::string& path);
+
+// The processes a launch would start, one line each (name, then its command line quoted for a
+// shell), without starting or writing anything.
+std::vector<std::pair<std::string, std::string>> dry_run(const LaunchOptions& options);
 
 struct LaunchReport {
   int status = 0;        // 0 done, 1 bad input, 4 a run-time failure, 130 interrupted
@@ -98,6 +121,13 @@ struct ExperimentOptions {
   bool progress = true;
   int jobs = 1;                 // points run at once, each team on its own DDS domain
   PredictionEngine prediction;  // every point's
+  // Overrides of the file's 'episodes', 'seed' and 'set' (after the file's own sets).
+  std::optional<int> episodes;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> sets;
+  // The points to run, by the number N of their directory point-N (e.g. "0,2" or "1-3"); the
+  // others are left as they are (a finished one stays in the results). Empty: every point.
+  std::string points;
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);
