@@ -1139,9 +1139,8 @@ TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {
   ASSERT_EQ(report.exit_code, 0) << report.err;
   std::ifstream md(out / "report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("0 of 0 hand-written predictions lie inside the measured 95 % Wilson "
-                      "interval. point-0 has no hand-written prediction: not computed "
-                      "(--no-prediction).\n"),
+  EXPECT_NE(text.find("No verdict: no measure has a prediction to judge. point-0 has no "
+                      "hand-written prediction: not computed (--no-prediction).\n"),
             std::string::npos)
       << text;
 }

@@ -245,9 +245,9 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
 // each robot shows the marking the trace replay gives after its last line of that step.
 TEST(Monitor, TheReplayShowsTheMarkingsTheTraceReplayGives) {
   const fs::path dir = fresh_directory("monitor-replay");
-  const testing::ProcessResult run =
-      run_process({TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "6", "--seed",
-                   "2", "--domain", "226", "-o", (dir / "run").string()});
+  const testing::ProcessResult run = run_process(
+      {TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "6", "--seed", "2",
+       "--domain", "226", "--until", "pass_success", "-o", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const int port = free_port();
   Child monitor({TASKNET_BINARY, "monitor", (dir / "run").string(), "--port", std::to_string(port),
@@ -289,7 +289,59 @@ TEST(Monitor, TheReplayShowsTheMarkingsTheTraceReplayGives) {
       EXPECT_EQ(s.line, static_cast<std::uint64_t>(last)) << s.robot << " step " << step;
       EXPECT_EQ(joined(s.marked), joined(r.marked.at(last))) << s.robot << " step " << step;
     }
+    // Predicted vs measured as it stood at the step: over the episodes finished before it.
+    const std::string n = browser
+                              .evaluate(
+                                  "Array.from(document.querySelectorAll('#table tbody tr'))"
+                                  ".map(r => r.children[3].textContent).join(' ')")
+                              .get<std::string>();
+    const std::string before = std::to_string(at.first - 1);
+    EXPECT_NE(n.find("/" + before), std::string::npos) << n << " at episode " << at.first;
+    EXPECT_EQ(
+        browser.evaluate("document.getElementById('table-note').textContent").get<std::string>(),
+        "over the episodes finished before episode " + std::to_string(at.first) + " (this step's)");
+    // The time to the end is judged beside the end probability, as the results judge it.
+    const std::string timing =
+        browser
+            .evaluate(
+                "(() => { const r = document.querySelector('#table tr[data-kind=timing]');"
+                " return r ? r.children[0].textContent + ' | ' + r.children[5].textContent"
+                " : 'none'; })()")
+            .get<std::string>();
+    EXPECT_EQ(timing.rfind("P(pass_success by t) | ", 0), 0u) << timing;
+    if (at.first > 1)
+      EXPECT_NE(timing.find("largest gap"), std::string::npos) << timing;
+    else
+      EXPECT_NE(timing.find("no episodes yet"), std::string::npos) << timing;
   }
+  // A net larger than its panel zooms and pans: "+" twice widens the drawing 2.25 times, a drag
+  // scrolls the panel by as far as the mouse moved, "fit" puts it back.
+  const double fit =
+      browser.evaluate("document.querySelector('#net svg').getBoundingClientRect().width")
+          .get<double>();
+  browser.evaluate(
+      "document.getElementById('zoom-in').click(), document.getElementById('zoom-in').click()");
+  const double zoomed =
+      browser.evaluate("document.querySelector('#net svg').getBoundingClientRect().width")
+          .get<double>();
+  EXPECT_NEAR(zoomed / fit, 2.25, 0.01);
+  EXPECT_TRUE(browser
+                  .evaluate("(() => { const s = document.getElementById('net'); return "
+                            "s.scrollWidth > s.clientWidth; })()")
+                  .get<bool>());
+  const double scrolled = browser
+                              .evaluate(R"JS((() => {
+    const s = document.getElementById('net'), svg = s.querySelector('svg');
+    const at = (type, x, target) => target.dispatchEvent(new MouseEvent(type, {clientX: x, clientY: 300, bubbles: true}));
+    at('mousedown', 400, svg); at('mousemove', 320, window); at('mouseup', 320, window);
+    return s.scrollLeft; })())JS")
+                              .get<double>();
+  EXPECT_NEAR(scrolled, 80, 1);
+  browser.evaluate("document.getElementById('zoom-fit').click()");
+  EXPECT_NEAR(browser.evaluate("document.querySelector('#net svg').getBoundingClientRect().width")
+                  .get<double>(),
+              fit, 0.5);
+  EXPECT_EQ(browser.evaluate("document.getElementById('net').scrollLeft").get<double>(), 0);
   monitor.stop(5s);
 }
 

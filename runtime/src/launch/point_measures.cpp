@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "launch/episodes.hpp"
 #include "tasknet/analysis/intervals.hpp"
 #include "tasknet/runtime/launch.hpp"
 
@@ -142,6 +143,60 @@ json measure_point(const analysis::ScenarioNet& net, const std::vector<json>& ep
     measured[m.name] = entry;
   }
   return measured;
+}
+
+namespace {
+
+// The Kolmogorov–Smirnov test of n episodes' times against a predicted distribution: the
+// critical distance at 99 % (Stephens' form of the asymptotic c(α)/√n, within 1 % of the exact
+// value from n = 5 on), widened by the largest half-width of a simulated prediction. The distance
+// is taken on the time grid, which can only make it smaller than over every t: a "differs" is
+// certain, an "agrees" is the grid's.
+json ks_test(double distance, std::size_t n, double prediction_error) {
+  constexpr double kLevel = 0.99, kC = 1.6276;  // sqrt(-ln((1 − level) / 2) / 2)
+  const double root = std::sqrt(static_cast<double>(n));
+  const double critical = kC / (root + 0.12 + 0.11 / root) + prediction_error;
+  return {{"distance", distance},
+          {"critical", critical},
+          {"level", kLevel},
+          {"episodes", n},
+          {"agrees", distance <= critical},
+          {"prediction_error", prediction_error}};
+}
+
+}  // namespace
+
+// P(end condition by t): predicted on the grid, measured, and the largest gap (Kolmogorov–
+// Smirnov) over the part of the grid the run reached, with its test.
+json end_time_curve(const std::string& until, const std::vector<double>& grid,
+                    const std::vector<json>& episodes, const Predictions& predicted) {
+  double horizon = 0;
+  for (const json& e : episodes) horizon = std::max(horizon, e.value("time", 0.0));
+  std::size_t shown = 0;
+  while (shown < grid.size() && (shown < 2 || grid[shown - 1] < horizon)) ++shown;
+  const std::vector<double> times(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(shown));
+  const std::vector<double> measured = measured_curve(episodes, times);
+  json curve = {
+      {"condition", until}, {"times", times}, {"measured", measured}, {"ks", json::object()}};
+  for (const auto& [key, p] : {std::pair{"predicted", &predicted.handwritten},
+                               std::pair{"identified", &predicted.identified}}) {
+    if (!p->contains("until_curve")) continue;
+    const std::vector<double> values = (*p)["until_curve"]["values"].get<std::vector<double>>();
+    std::vector<double> part(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(
+                                                                  std::min(shown, values.size())));
+    double ks = 0, error = 0;
+    const std::vector<double> half_widths =
+        (*p)["until_curve"].value("half_widths", std::vector<double>{});
+    for (std::size_t i = 0; i < part.size() && i < measured.size(); ++i) {
+      ks = std::max(ks, std::abs(part[i] - measured[i]));
+      if (i < half_widths.size()) error = std::max(error, half_widths[i]);
+    }
+    curve[key] = part;
+    const char* which = std::string(key) == "predicted" ? "handwritten" : "identified";
+    curve["ks"][which] = ks;
+    if (!episodes.empty()) curve["ks_test"][which] = ks_test(ks, episodes.size(), error);
+  }
+  return curve;
 }
 
 }  // namespace tasknet::runtime

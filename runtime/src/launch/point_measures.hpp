@@ -25,4 +25,11 @@ nlohmann::json measure_point(const analysis::ScenarioNet& net,
                              const std::vector<nlohmann::json>& episodes,
                              const Predictions& predicted);
 
+// P(until by t): predicted on `grid` cut where the episodes ended ("predicted", "identified"),
+// measured, the largest gap to each prediction ("ks") and its Kolmogorov–Smirnov test at 99 %
+// ("ks_test": distance, critical, level, episodes, agrees, prediction_error).
+nlohmann::json end_time_curve(const std::string& until, const std::vector<double>& grid,
+                              const std::vector<nlohmann::json>& episodes,
+                              const Predictions& predicted);
+
 }  // namespace tasknet::runtime

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -100,6 +101,33 @@ class LaunchTable {
     const auto now = SteadyClock::now();
     if (now - read_ < std::chrono::seconds(1) && !rows_.is_null()) return rows_;
     read_ = now;
+    read_predictions();
+    rows_from(finished_episodes(run_ / "logs" / "world.out"));
+    return rows_;
+  }
+
+  // The rows as they stood before episode `episode` began (a replay's step): the episodes that had
+  // finished by then.
+  json rows_before(std::uint32_t episode) {
+    read_predictions();
+    if (episodes_.empty()) episodes_ = finished_episodes(run_ / "logs" / "world.out");
+    std::vector<json> before;
+    for (const json& e : episodes_)
+      if (e.value("episode", 0u) < episode) before.push_back(e);
+    rows_from(before);
+    return rows_;
+  }
+
+ private:
+  void read_predictions() {
+    if (until_.empty()) {  // the run's end condition, as config.json names it
+      std::ifstream in(run_ / "config.json");
+      try {
+        if (in) until_ = json::parse(in).value("until", "");
+      } catch (const json::exception&) {
+        // still being written: read again next time
+      }
+    }
     if (!predictions_) {
       const fs::path file = run_ / "prediction.json";
       std::ifstream in(file);
@@ -111,14 +139,42 @@ class LaunchTable {
         }
       }
     }
-    const std::vector<json> episodes = finished_episodes(run_ / "logs" / "world.out");
-    const json point = measure_point(model_.net, episodes, predictions_.value_or(Predictions{}));
-    rows_ = json::array();
-    for (const auto& [name, m] : point.items()) add_rows(name, m);
-    return rows_;
   }
 
- private:
+  void rows_from(const std::vector<json>& episodes) {
+    const Predictions predictions = predictions_.value_or(Predictions{});
+    const json point = measure_point(model_.net, episodes, predictions);
+    rows_ = json::array();
+    for (const auto& [name, m] : point.items()) add_rows(name, m);
+    add_timing_row(episodes, predictions);
+  }
+
+  // The time to the end: the measured P(end by t) against the predicted curve, judged by the
+  // Kolmogorov–Smirnov test as the results will judge it.
+  void add_timing_row(const std::vector<json>& episodes, const Predictions& predictions) {
+    const json& curve = predictions.handwritten.value("until_curve", json());
+    if (!curve.is_object() || !curve.contains("times")) return;
+    const json c =
+        end_time_curve(until_, curve["times"].get<std::vector<double>>(), episodes, predictions);
+    json row = {{"measure", "P(" + until_ + " by t)"},
+                {"kind", "timing"},
+                {"count", episodes.size()},
+                {"n", episodes.size()}};
+    if (!c.contains("ks_test") || !c["ks_test"].contains("handwritten")) {
+      row["verdict"] = "no episodes yet";
+    } else {
+      const json& t = c["ks_test"]["handwritten"];
+      row["proportion"] = t["distance"];
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "%s: largest gap %.3f %s critical %.3f (Kolmogorov–Smirnov, 99 %%)",
+                    t.value("agrees", false) ? "agrees" : "differs", t.value("distance", 0.0),
+                    t.value("agrees", false) ? "≤" : ">", t.value("critical", 0.0));
+      row["verdict"] = text;
+    }
+    rows_.push_back(row);
+  }
+
   void add_rows(const std::string& name, const json& m) {
     const std::uint64_t n = m.value("n", 0);
     json row = {{"measure", name},
@@ -161,6 +217,8 @@ class LaunchTable {
   const PageModel& model_;
   fs::path run_;
   std::optional<Predictions> predictions_;
+  std::vector<json> episodes_;  // a replay's: read once
+  std::string until_;
   json rows_;
   SteadyClock::time_point read_{};
 };
@@ -227,8 +285,8 @@ std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel&
 
 class Replay {
  public:
-  Replay(const PageModel& m, std::vector<ReplayEvent> events)
-      : model_(m), events_(std::move(events)) {
+  Replay(const PageModel& m, std::vector<ReplayEvent> events, fs::path run)
+      : model_(m), events_(std::move(events)), table_(m, std::move(run)) {
     for (std::size_t i = 0; i < events_.size(); ++i)
       if (i + 1 == events_.size() || std::tie(events_[i].episode, events_[i].tick) !=
                                          std::tie(events_[i + 1].episode, events_[i + 1].tick))
@@ -249,6 +307,11 @@ class Replay {
     s["step"] = k;
     s["step_episode"] = events_[step_ends_[k] - 1].episode;
     s["step_tick"] = events_[step_ends_[k] - 1].tick;
+    // Predicted vs measured over the episodes finished by this step, as the live page had it.
+    const std::lock_guard<std::mutex> lock(table_mutex_);
+    s["table"] = table_.rows_before(events_[step_ends_[k] - 1].episode);
+    s["table_note"] = "over the episodes finished before episode " +
+                      std::to_string(events_[step_ends_[k] - 1].episode) + " (this step's)";
     return s;
   }
 
@@ -256,13 +319,15 @@ class Replay {
   const PageModel& model_;
   std::vector<ReplayEvent> events_;
   std::vector<std::size_t> step_ends_;  // events of steps 0..k: [0, step_ends_[k])
+  mutable LaunchTable table_;           // pages may be served on several threads
+  mutable std::mutex table_mutex_;
 };
 
 int run_replay(const MonitorOptions& o, const std::atomic<bool>& interrupted) {
   const RunDirectory run = one_run(o.run_dir);
   const auto model = load_page_model(run.config.value("scenario", ""),
                                      run.config.value("sets", std::vector<std::string>{}));
-  const Replay replay(*model, replay_events(run, *model));
+  const Replay replay(*model, replay_events(run, *model), run.dir);
   const json config = page_config(*model, "replay", run.dir.string(), replay.steps());
   monitor::PageServer server(
       [&](long step) { return monitor::page_html(config, model->drawing.svg, replay.state(step)); },

@@ -33,7 +33,10 @@ main { display: grid; grid-template-columns: minmax(0, 3fr) minmax(320px, 2fr); 
 section { background: #fff; border: 1px solid #ddd; border-radius: 6px; padding: 8px 12px; overflow: auto; }
 section h2 { font-size: 14px; margin: 4px 0 8px; color: #24364f; }
 #net { grid-row: span 4; max-height: calc(100vh - 90px); }
-#net svg { width: 100%; height: auto; }
+#net svg { width: 100%; height: auto; cursor: grab; }
+#net.dragging svg { cursor: grabbing; }
+#zoom { display: inline-flex; gap: 4px; margin-left: 8px; }
+#zoom button { font-size: 12px; padding: 0 6px; }
 table { border-collapse: collapse; font-size: 12px; width: 100%; }
 th, td { text-align: left; padding: 2px 6px; border-bottom: 1px solid #eee; vertical-align: top; }
 th { color: #555; font-weight: 600; }
@@ -56,7 +59,7 @@ code { font-size: 11px; }
 <span class="status" id="episodes"></span><span class="status" id="latency"></span>
 <span id="controls"></span></header>
 <main>
-<section id="net"><h2>Expanded net</h2><div class="legend">
+<section id="net"><h2>Expanded net<span id="zoom"><button id="zoom-out" title="zoom out">−</button><button id="zoom-in" title="zoom in">+</button><button id="zoom-fit" title="fit the net to the panel">fit</button></span></h2><div class="legend">
 <span><i class="dot" style="background:#2b7bb9"></i>marked place</span>
 <span><i class="dot" style="background:#e8a33d"></i>running action</span>
 <span><i class="dot" style="background:#d33"></i>transition just fired</span>
@@ -148,11 +151,15 @@ function renderTable(state) {
     const verdict = t.verdict || "no verdict";
     const good = verdict === "inside" || verdict.startsWith("agrees");
     const bad = verdict === "outside" || verdict.startsWith("differs");
-    body.appendChild(row([el("td", t.measure + (t.kind === "share of time" ? " (share of time)" : "")),
-      el("td", fixed(t.predicted, 4), "num"),
+    // A timing row: the measured column is the largest gap between the curves.
+    const timing = t.kind === "timing";
+    const tr = row([el("td", t.measure + (t.kind === "share of time" ? " (share of time)" : "")),
+      el("td", timing ? "curve" : fixed(t.predicted, 4), "num"),
       el("td", fixed(t.proportion, 4), "num"), el("td", t.count + "/" + t.n, "num"),
-      el("td", t.n ? "[" + fixed(t.interval[0], 4) + ", " + fixed(t.interval[1], 4) + "]" : "–"),
-      el("td", verdict, good ? "inside" : (bad ? "outside" : ""))]));
+      el("td", t.n && !timing ? "[" + fixed(t.interval[0], 4) + ", " + fixed(t.interval[1], 4) + "]" : "–"),
+      el("td", verdict, good ? "inside" : (bad ? "outside" : ""))]);
+    tr.dataset.kind = t.kind || "";
+    body.appendChild(tr);
   }
 }
 function renderStatus(state) {
@@ -193,6 +200,27 @@ function render(state, pushed) {
   if (changed("table", [state.table, state.table_note])) renderTable(state);
   renderStatus(state); renderLatency(state, pushed);
 }
+// Zoom (buttons, Ctrl+wheel) and pan (drag, or the panel's scroll bars) of a net larger than
+// its panel: the drawing is widened past the panel, which scrolls.
+function netZoom() {
+  const section = document.getElementById("net"), svg = section.querySelector("svg");
+  if (!svg) return;
+  let zoom = 1;
+  const set = z => { zoom = Math.max(1, Math.min(20, z)); svg.style.width = (100 * zoom) + "%";
+    section.dataset.zoom = String(zoom); };
+  set(1);
+  document.getElementById("zoom-in").onclick = () => set(zoom * 1.5);
+  document.getElementById("zoom-out").onclick = () => set(zoom / 1.5);
+  document.getElementById("zoom-fit").onclick = () => { set(1); section.scrollLeft = 0; section.scrollTop = 0; };
+  section.addEventListener("wheel", e => { if (!e.ctrlKey) return; e.preventDefault();
+    set(zoom * (e.deltaY < 0 ? 1.25 : 0.8)); }, { passive: false });
+  let drag = null;
+  svg.addEventListener("mousedown", e => { drag = { x: e.clientX, y: e.clientY, left: section.scrollLeft, top: section.scrollTop };
+    section.classList.add("dragging"); e.preventDefault(); });
+  window.addEventListener("mousemove", e => { if (!drag) return;
+    section.scrollLeft = drag.left - (e.clientX - drag.x); section.scrollTop = drag.top - (e.clientY - drag.y); });
+  window.addEventListener("mouseup", () => { drag = null; section.classList.remove("dragging"); });
+}
 function replayControls() {
   const c = document.getElementById("controls");
   const slider = el("input"); slider.type = "range"; slider.min = 0; slider.max = config.steps - 1; slider.id = "step";
@@ -208,6 +236,7 @@ function replayControls() {
 const initial = JSON.parse(document.getElementById("initial").textContent);
 document.getElementById("title").textContent = config.title;
 render(initial);
+netZoom();
 if (config.mode === "replay") replayControls();
 else { const source = new EventSource("/events"); source.onmessage = e => render(JSON.parse(e.data), true);
   // Refused (too many pages open) or lost: ask for the state every 2 s while /state answers.
