@@ -555,7 +555,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
       ->capture_default_str();
   app.add_option("--episodes", o.episodes, "Number of episodes")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--max-time", o.max_time, "Simulated seconds after which an episode ends")
       ->capture_default_str();
   app.add_option("--trace", o.trace, "Write the world's JSON Lines trace here");

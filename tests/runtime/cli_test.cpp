@@ -414,6 +414,27 @@ TEST(Cli, EveryProgramSaysItsVersion) {
   }
 }
 
+// Numbers out of their range are refused as bad usage naming the option, not taken: a domain or
+// port of -1, a negative payload, NaN seconds, no episodes, markings below 0.
+TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const std::string out = temp_path("range_out");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{TASKNET_BINARY, "launch", pass, "--domain", "-1", "--out", out, "--dry-run"}, "--domain"},
+      {{TASKNET_BINARY, "launch", pass, "--monitor", "-1", "--out", out, "--dry-run"}, "--monitor"},
+      {{TASKNET_BINARY, "analyse", pass, "--max-states", "-1"}, "--max-states"},
+      {{TASKNET_BINARY, "comm", "ping", "--size", "-1", "--domain", "79"}, "--size"},
+      {{TASKNET_BINARY, "monitor", out, "--wait", "nan"}, "--wait"},
+      {{TASKNET_SIM, "--scenario", pass, "--episodes", "0"}, "--episodes"}};
+  for (const auto& [argv, option] : cases) {
+    const auto r = testing::run_process(argv, std::chrono::seconds(20));
+    EXPECT_EQ(r.exit_code, 2) << argv[1] << " " << option << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(option + ":", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;  // no DBL_MAX in the message
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // One vocabulary: the options a user carries from one program to the next are spelt the same in
 // every program that has them, and the episode horizon has one default.
 TEST(Cli, EveryProgramSpellsTheSharedOptionsAlike) {

@@ -255,7 +255,10 @@ TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
                                              "comm.los=0", "--out", (out / "c").string()},
                                             60s);
   EXPECT_EQ(setting.exit_code, 1);
-  EXPECT_NE(setting.err.find("unknown key 'comm.los' (did you mean comm.loss?)"), std::string::npos)
+  // The value came with --collect-set, and the message says so.
+  EXPECT_EQ(setting.err.find("--collect-set: error: unknown key 'comm.los' (did you mean "
+                             "comm.loss?)"),
+            0u)
       << setting.err;
   for (const char* d : {"a", "b", "c"}) EXPECT_FALSE(fs::exists(out / d)) << d;
   const std::string s7 = kSource + "/configs/thesis/identification.yaml";

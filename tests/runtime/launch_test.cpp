@@ -509,7 +509,7 @@ TEST(Experiment, TheCommandLineSetsEpisodesSeedAndWhichPointsRun) {
   EXPECT_EQ(results["points"][0]["id"], "point-1");
   EXPECT_EQ(results["points"][0]["episodes"], 12);
   EXPECT_EQ(results["points"][0]["seed"], 7);
-  EXPECT_NE(one.err.find("(1 of 2 points)"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("(1 of 2 points finished)"), std::string::npos) << one.err;
   const auto both = experiment({"--episodes", "12", "--seed", "7", "--points", "0", "-q"});
   ASSERT_EQ(both.exit_code, 0) << both.err;
   EXPECT_EQ(both.err.find("point 2/2"), std::string::npos) << both.err;  // not asked for
@@ -987,7 +987,7 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
 // with nothing left running.
 TEST(Launch, APartitionIsReportedAndThePlanTakesItsFailurePath) {
   const fs::path out = fresh_dir("partition_liveness");
-  const int domain = 160;
+  const int domain = 205;
   const auto run = testing::run_process({TASKNET_BINARY,
                                          "launch",
                                          kSource + "/configs/network/pass_partition.yaml",
@@ -1389,6 +1389,27 @@ TEST(Launch, TheModelGetsTheFaultsToTheLastDigit) {
   EXPECT_EQ(config.find("0.300000"), std::string::npos) << config;
   // Paths are written normalised: no "configs/../".
   EXPECT_EQ(read_json(out / "config.json")["scenario"], kSource + "/configs/thesis/pass.yaml");
+  // The run checks as a whole; without one robot's trace it is no longer "ok".
+  const auto whole = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()}, 60s);
+  EXPECT_EQ(whole.exit_code, 0) << whole.out << whole.err;
+  fs::remove(out / "traces" / "R2.jsonl");
+  const auto partial = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()}, 60s);
+  EXPECT_NE(partial.exit_code, 0);
+  EXPECT_NE(partial.out.find((out / "traces" / "R2.jsonl").string() + ": missing\n"),
+            std::string::npos)
+      << partial.out;
+  EXPECT_NE(partial.err.find("R2.jsonl: error: missing: the run's config.json names its writer"),
+            std::string::npos)
+      << partial.err;
+  // A label with a line break and a '|' (a sweep value can hold them) stays in its table cell.
+  json results = read_json(out / "results.json");
+  results["points"][0]["parameters"]["comm.loss"] = "0.3\n# injected | cell";
+  std::ofstream(out / "results.json") << results.dump();
+  const auto report = testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string md = slurp(out / "report.md");
+  EXPECT_EQ(md.find("\n# injected"), std::string::npos) << md;
+  EXPECT_NE(md.find("0.3 # injected \\| cell"), std::string::npos) << md;
 }
 
 // Beside the end probability, the time to the end is judged: a Kolmogorov–Smirnov test of the

@@ -490,7 +490,9 @@ void add_comm_ping(CLI::App* comm, CommandContext& ctx) {
       "ping", "Round trips to a `tasknet comm pong`; prints latency percentiles (JSON)");
   add_dds_options(sub, o->dds);
   sub->add_option("--count", o->count, "Round trips measured")->capture_default_str();
-  sub->add_option("--size", o->size, "Payload bytes")->capture_default_str();
+  sub->add_option("--size", o->size, "Payload bytes")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 20));
   sub->add_option("--warmup", o->warmup, "Round trips not measured first")->capture_default_str();
   sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_ping(*o, ctx); }; });
 }

@@ -181,7 +181,8 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--monitor", o->monitor_port,
                   "Watch the team in the browser: a tasknet monitor serves its page on this port "
                   "(http://127.0.0.1:PORT/) while the run lasts, with the predicted-vs-measured "
-                  "table as the episodes finish");
+                  "table as the episodes finish")
+      ->check(CLI::Range(1, 65535));
   sub->add_option("--monitor-bind", o->monitor_bind,
                   "Address the monitor serves on (default: this machine only)")
       ->capture_default_str();
@@ -208,7 +209,8 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "Measure only: skip the analyser's prediction (for a model whose state space "
                 "takes too long); the results and the report then have nothing to compare with")
       ->excludes("--identified");
-  sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+  sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)")
+      ->check(CLI::Range(0, 232));
   sub->add_option("--liveness-bound", o->liveness_ms,
                   "Milliseconds of silence after which the world declares a robot lost and the "
                   "run ends; a robot frozen for less (a stalled computer) rejoins")
@@ -378,7 +380,8 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
                   "Output directory (collect/, fresh/, identified-models.yaml, scenario.yaml, "
                   "coverage.csv, results.json); a finished collection there is reused")
       ->required();
-  sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)");
+  sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)")
+      ->check(CLI::Range(0, 232));
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   const auto engine = add_prediction_options(sub);

@@ -2,6 +2,7 @@
 // browser (docs/monitor.md).
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
+#include "tasknet/analysis/text.hpp"
 #include "tasknet/runtime/monitor.hpp"
 
 namespace tasknet::runtime::cli {
@@ -38,7 +39,15 @@ void add_monitor_commands(CLI::App& app, CommandContext& ctx) {
                    "interface)")
       ->capture_default_str();
   monitor->add_option("--wait", o->wait, "Live: seconds to wait for the team before giving up")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            // NaN passes CLI::Range (no comparison holds): parse and compare here.
+            const auto v = analysis::parse_double(text);
+            if (v && *v >= 0 && *v <= 86400) return {};
+            return "must be seconds in [0, 86400], not '" + text + "'";
+          },
+          "", ""));
   monitor->add_flag("--once", o->once,
                     "Live: stop once every process of the team has stopped (default: serve until "
                     "Ctrl-C)");

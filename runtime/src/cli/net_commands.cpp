@@ -65,7 +65,8 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "Rate given to the transitions of a P/T net, which carries no timing")
       ->capture_default_str();
   sub->add_option("--max-states", o.max_states,
-                  "Stop exploring beyond this many markings (0: no limit)");
+                  "Stop exploring beyond this many markings (0: no limit)")
+      ->check(analysis::unsigned_check<CLI::Validator>("a number of markings"));
   sub->add_option("--threads", o.threads,
                   "Threads of the state-space exploration (0: one per core); the states are "
                   "numbered the same on any number")

@@ -24,6 +24,7 @@ struct TraceCheckOptions {
 struct TraceGroup {
   std::string scenario;
   std::vector<std::string> sets, files;
+  std::vector<std::string> missing;  // a run directory's traces that should be there and are not
 };
 
 // The files as given (with --scenario and --set), and each run directory's traces with the
@@ -46,6 +47,12 @@ std::vector<TraceGroup> trace_groups(const TraceCheckOptions& o) {
       for (const auto& entry : fs::directory_iterator(run.dir / "traces"))
         if (entry.path().extension() == ".jsonl") g.files.push_back(entry.path().string());
       std::sort(g.files.begin(), g.files.end());
+      // Every robot the run started, and the world, wrote a trace: one missing is no "ok" run.
+      std::vector<std::string> writers = run.config.value("robots", std::vector<std::string>{});
+      writers.push_back("world");
+      for (const std::string& w : writers)
+        if (!fs::exists(run.dir / "traces" / (w + ".jsonl")))
+          g.missing.push_back((run.dir / "traces" / (w + ".jsonl")).string());
       groups.push_back(std::move(g));
     }
   }
@@ -62,6 +69,14 @@ bool check_group(const TraceGroup& group) {
   const analysis::Scenario scenario = analysis::load_scenario(group.scenario, group.sets);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   bool all_ok = true;
+  for (const std::string& file : group.missing) {
+    std::fprintf(stderr,
+                 "%s: error: missing: the run's config.json names its writer, and its "
+                 "trace is not there\n",
+                 file.c_str());
+    std::printf("%s: missing\n", file.c_str());
+    all_ok = false;
+  }
   for (const std::string& file : group.files) {
     const TraceCheckResult r = check_trace(file, scenario, net.expanded);
     for (const std::string& e : r.errors) std::fprintf(stderr, "%s\n", e.c_str());

@@ -552,8 +552,13 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     if (selected[i]) ++wanted, wanted_done += !outcomes[i].point.is_null();
   if (status == 0 && interrupted.load() && wanted_done < wanted) status = exit_status::kInterrupted;
   write_sweep_results(options, x, launches, all);
-  std::fprintf(stderr, "results: %s/results.json (%zu of %zu points)\n", x.out.c_str(), all.size(),
-               launches.size());
+  // Finished points only: a point stopped by a failure has results too, but no verdicts.
+  std::size_t finished = 0;
+  for (const json& p : all) finished += p.value("complete", false) ? 1 : 0;
+  const std::size_t stopped = all.size() - finished;
+  std::fprintf(stderr, "results: %s/results.json (%zu of %zu points finished%s)\n", x.out.c_str(),
+               finished, launches.size(),
+               stopped ? ("; " + std::to_string(stopped) + " stopped before its end").c_str() : "");
   if (error) std::rethrow_exception(error);
   return status;
 }

@@ -608,11 +608,19 @@ std::string check_identify_request(const IdentifyOptions& o, const analysis::Sce
   if (!o.measure.empty() && std::none_of(scenario.measures.begin(), scenario.measures.end(),
                                          [&](const auto& m) { return m.first == o.measure; }))
     throw InputError({"--measure", 0}, "'" + o.measure + "' is not a measure of the scenario");
-  for (const auto* list : {&o.compare_sets, &o.collect_sets})
+  for (const auto& [list, option] :
+       {std::pair{&o.compare_sets, "--compare-set"}, std::pair{&o.collect_sets, "--collect-set"}})
     for (const std::string& v : *list) {
       std::vector<std::string> sets = o.sets;
       sets.push_back(v);
-      analysis::build_scenario(analysis::load_scenario(o.scenario, sets));
+      try {
+        analysis::build_scenario(analysis::load_scenario(o.scenario, sets));
+      } catch (const InputError& e) {
+        // The value came with this option, not with --set: say so.
+        if (e.where().file != "--set" || std::find(o.sets.begin(), o.sets.end(), v) != o.sets.end())
+          throw;
+        throw InputError({option, 0}, e.message());
+      }
     }
   if (!o.from.empty()) run_directories(o.from);
   return measure;

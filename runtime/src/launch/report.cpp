@@ -293,6 +293,21 @@ std::string judged_text(bool simulated, const char* interval) {
                    : std::string(" hand-written predictions lie inside the measured ") + interval;
 }
 
+// Text from a run (a point's label, a sweep value) inside a Markdown table cell or list item:
+// a line break or a '|' would end the cell or the table and let the text write Markdown.
+std::string md_cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\n' || c == '\r')
+      out += ' ';
+    else if (c == '|' || c == '<')
+      out += std::string("\\") + c;
+    else
+      out += c;
+  }
+  return out;
+}
+
 // "Timing: 3 of 4 hand-written P(end by t) curves agree ..." over the finished points.
 std::string timing_summary(const json& results) {
   std::size_t agree = 0, judged = 0;
@@ -623,9 +638,9 @@ void write_report(const std::string& dir, const std::string& html_path,
      << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
      << (identified ? "---|---|" : "") << "\n";
   for (const Row& r : rows) {
-    md << "| " << r.point << " | " << r.label << " | " << r.measure << " | " << fmt(r.proportion)
-       << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo) << ", " << fmt(r.hi) << "] | "
-       << (r.handwritten ? fmt(*r.handwritten) : "—") << " | "
+    md << "| " << md_cell(r.point) << " | " << md_cell(r.label) << " | " << md_cell(r.measure)
+       << " | " << fmt(r.proportion) << " (" << r.count << "/" << r.n << ") | [" << fmt(r.lo)
+       << ", " << fmt(r.hi) << "] | " << (r.handwritten ? fmt(*r.handwritten) : "—") << " | "
        << verdict_text(r, r.handwritten, r.handwritten_inside, r.handwritten_test) << " |";
     if (identified)
       md << " " << (r.identified ? fmt(*r.identified) : "—") << " | "
@@ -642,7 +657,7 @@ void write_report(const std::string& dir, const std::string& html_path,
     for (const json& p : results["points"]) {
       const json ks = object_at(object_at(p, "curve"), "ks");
       if (ks.empty()) continue;
-      md << "| " << label_of(p);
+      md << "| " << md_cell(label_of(p));
       for (const char* which : {"handwritten", "identified"})
         md << " | " << (ks.contains(which) ? fmt(ks[which].get<double>()) : "—") << " | "
            << timing_verdict(p, which);
@@ -655,14 +670,14 @@ void write_report(const std::string& dir, const std::string& html_path,
       md << "\nWhere the hand-written models depart most from what the robots did:\n\n";
       std::size_t k = 0;
       for (const json& d : ident["departures"])
-        if (k++ < 5) md << "- " << d.value("text", "") << "\n";
+        if (k++ < 5) md << "- " << md_cell(d.value("text", "")) << "\n";
     }
     if (ident.contains("comparisons")) {
       md << "\n| task | area between P(by t) curves, hand-written (s) | identified (s) | measured "
             "| hand-written | "
             "identified |\n|---|---|---|---|---|---|\n";
       for (const json& c : ident["comparisons"])
-        md << "| " << c.value("label", "") << " | "
+        md << "| " << md_cell(c.value("label", "")) << " | "
            << fmt(c["handwritten"].value("curve_area", 0.0)) << " | "
            << fmt(c["identified"].value("curve_area", 0.0)) << " | "
            << fmt(c.value("measured", 0.0)) << " | "
