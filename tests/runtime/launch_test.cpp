@@ -1510,7 +1510,12 @@ TEST(Launch, ALaunchFileDescribesTheTeamAndADryRunShowsItsProcesses) {
   expect_refused("robots:\n  R1: {rates: {PassBallToR2.s9: 2}}\n",
                  ":4: error: 'rates.R1PassBallToR2.s9' names no transition of any model "
                  "(expected rates.MODEL.TRANSITION) (did you mean R1PassBallToR2.s1?)");
-  expect_refused("faults: {loss: 2}\n", ":3: error: 'faults.loss' must be in [0, 1]");
+  expect_refused("faults: {loss: 2}\n",
+                 ":3: error: 'faults.loss' must be a probability in [0, 1], not '2'");
+  expect_refused("faults:\n  delay: gaussian:0.1\n",
+                 ":4: error: 'gaussian:0.1'; expected none, fixed:D, exponential:MEAN or "
+                 "uniform:MIN:MAX");
+  expect_refused("world: odee\n", ":3: error: 'odee'; expected gspn or ode");
   expect_refused("loss: 0.2\n", ":3: error: 'loss' goes under 'faults:' (faults: {loss: ...})");
   expect_refused("hosts: cloud\n",
                  ":3: error: 'hosts' must be local (one machine, the default) or namespaces (a "

@@ -680,7 +680,8 @@ QueryResult evaluate_filter(const Evaluator& e) {
       if (in.empty() || in[i]) states.push_back(i);
   }
   QueryResult out;
-  out.method = "filter over " + std::to_string(states.size()) + " states";
+  out.method =
+      "filter over " + std::to_string(states.size()) + (states.size() == 1 ? " state" : " states");
   if (states.empty()) {
     out.value = std::numeric_limits<double>::quiet_NaN();
     out.method += " (none satisfies the filter)";

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "tasknet/analysis/diagnostic.hpp"
@@ -76,9 +77,12 @@ void read_faults(const std::string& file, const YAML::Node& node, LaunchFile& ou
     const std::string key = kv.first.as<std::string>();
     const SourceLocation where = analysis::location_of(file, kv.first);
     const std::string what = "'faults." + key + "'";
+    out.lines["faults." + key] = where;
     if (key == "loss") {
-      const auto p = analysis::parse_double(analysis::scalar_string(file, kv.second, what));
-      if (!p || !(*p >= 0 && *p <= 1)) throw InputError(where, what + " must be in [0, 1]");
+      const std::string text = analysis::scalar_string(file, kv.second, what);
+      const auto p = analysis::parse_double(text);
+      if (!p || !(*p >= 0 && *p <= 1))
+        throw InputError(where, what + " must be a probability in [0, 1], not '" + text + "'");
       out.options.loss = *p;
     } else if (key == "delay") {
       out.options.delay = analysis::scalar_string(file, kv.second, what);
@@ -200,6 +204,7 @@ LaunchFile read_launch_file(const std::string& path) {
     const std::string key = kv.first.as<std::string>();
     seen.insert(key);
     out.given.insert(key);
+    out.lines[key] = analysis::location_of(doc.file, kv.first);
     read_key(doc.file, base, key, kv.second, out);
   }
   if (!seen.count("format"))
@@ -227,6 +232,21 @@ LaunchFile read_launch_file(const std::string& path) {
           throw InputError(where, e.message());
       throw;
     }
+  }
+  // The launch's own checks, said at the file's line of the value they refuse.
+  try {
+    LaunchOptions probe = out.options;
+    if (probe.out.empty()) probe.out = "OUT";  // --out may come with the command line
+    check_launch(probe);
+  } catch (const InputError& e) {
+    static const std::map<std::string, std::string> kKeyOf = {
+        {"--delay", "faults.delay"}, {"--burst", "faults.burst"}, {"--partition", "faults.links"},
+        {"--loss", "faults.loss"},   {"--world", "world"},        {"--field", "field"},
+        {"--mode", "mode"},          {"--until", "until"},        {"--restart", "restart"},
+        {"--transport", "transport"}};
+    const auto key = kKeyOf.find(e.where().file);
+    if (key == kKeyOf.end() || !out.lines.count(key->second)) throw;
+    throw InputError(out.lines.at(key->second), e.message());
   }
   return out;
 }

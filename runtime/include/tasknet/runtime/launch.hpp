@@ -77,6 +77,7 @@ struct LaunchFile {
   std::vector<std::pair<std::string, analysis::SourceLocation>> robots;      // named robots
   std::vector<std::pair<std::string, analysis::SourceLocation>> robot_sets;  // their overrides
   std::vector<analysis::SourceLocation> partition_lines;
+  std::map<std::string, analysis::SourceLocation> lines;  // where each key ("faults.delay") is
 };
 bool is_launch_file(const std::string& path);
 // Throws analysis::InputError naming the file and line.
