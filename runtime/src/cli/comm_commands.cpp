@@ -112,7 +112,9 @@ int run_ping(const PingOptions& o, const CommandContext& ctx) {
         if (i >= o.warmup) rtt_us.push_back(static_cast<double>(now_ns() - r.sent_ns()) / 1000.0);
       }
     }
-    if (!answered) {
+    // A warm-up ping may go out before the pong's side has matched ours (discovery ends at each
+    // side on its own); only a measured one unanswered is a failure.
+    if (!answered && i >= o.warmup) {
       std::fprintf(stderr, "tasknet comm ping: ping %d unanswered\n", i);
       return kIncomplete;
     }
