@@ -689,6 +689,107 @@ TEST(TeamIdentification, RatesThatDependOnARivalRunningTheSameTemplateAreSplit) 
   EXPECT_TRUE(identified_action_models(same)[0].contest.empty());
 }
 
+namespace team {
+
+// A kicker and a receiver: R1 carries the ball (R1Carry) from the start and stops to pass
+// (R1Stop) an exponential time (mean 1 s) later; the receiver waits (R2Wait, about R1Held too, as a
+// catch is about who holds the ball) and loses sight (R2Lost) at `carrying` while R1 carries,
+// at `stopped` once it stops. Episodes end when R2 loses sight or at 5 s.
+TeamScope kicker_and_receiver() {
+  TeamScope s;
+  s.robots = {"R1", "R2"};
+  s.predicates = {"R1Held", "R2Lost"};
+  s.owner = {0, 1};
+  for (const char* name : {"R1Carry", "R1Stop"}) {
+    ActionScope a;
+    a.robot = "R1";
+    a.name = a.model = name;
+    a.variables = {0};
+    s.actions.push_back(a);
+  }
+  ActionScope wait;
+  wait.robot = "R2";
+  wait.name = wait.model = "R2Wait";
+  wait.variables = {0, 1};
+  s.actions.push_back(wait);
+  return s;
+}
+
+TeamRecord receiver_record(double carrying, double stopped, int episodes, std::uint64_t seed) {
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = {"R1Held", "R2Lost"};
+  std::mt19937_64 rng(seed);
+  std::exponential_distribution<double> unit(1.0);
+  for (int e = 0; e < episodes; ++e) {
+    RecordedEpisode ep;
+    ep.initial = {true, false};
+    ep.steps = {{0, {}, {"R1Carry", "R2Wait"}, {true, true}}};
+    const double stop = unit(rng);
+    double lost = unit(rng) / carrying;
+    if (lost > stop) lost = stop + unit(rng) / stopped;
+    if (stop < std::min(lost, 5.0))
+      ep.steps.push_back({stop, {}, {"R1Stop", "R2Wait"}, {true, false}});
+    if (lost < 5.0)
+      ep.steps.push_back({lost, {1}, {stop < lost ? "R1Stop" : "R1Carry", ""}, {false, false}});
+    ep.end = std::min(lost, 5.0);
+    record.episodes.push_back(ep);
+  }
+  return record;
+}
+
+// The rate of R2Wait's loss of sight from the state where R1Carry runs (or does not).
+double lost_rate(const IdentifiedAction& a, bool with) {
+  for (const IdentifiedEvent& e : a.events)
+    if (a.states[e.from] == std::vector<bool>{true, false, with}) return e.rate;
+  throw std::logic_error("no event");
+}
+
+}  // namespace team
+
+// The receiver loses sight at rate 1 while the kicker carries the ball away and at 0.1 once it
+// stops: the test finds the kicker's action, R2Wait's states say whether R1Carry runs, both rates
+// are recovered within four standard errors, and the written model waits for it (`alone:` /
+// `contested:` naming R1Carry). With the same rate both ways, nothing is adopted. R1's actions
+// are about no predicate of R2's: nothing is tried for them.
+TEST(TeamIdentification, RatesThatDependOnATeammatesActionAreSplitByIt) {
+  IdentificationOptions o;
+  o.phases = false;
+  const Identification split =
+      identify_team(team::kicker_and_receiver(), team::receiver_record(1.0, 0.1, 600, 31), o);
+  ASSERT_EQ(split.companions.size(), 1u);
+  const CompanionTest& t = split.companions[0];
+  EXPECT_EQ(t.action, "R2Wait");
+  EXPECT_EQ(t.tried, 2u);
+  EXPECT_TRUE(t.adopted) << t.p_value;
+  const IdentifiedAction& wait = split.actions[2];
+  ASSERT_TRUE(wait.companion);
+  const bool carry = t.companion == "R1Carry";
+  EXPECT_EQ(wait.variables.back(), "R2Wait.with." + t.companion);
+  std::size_t with_count = 0, without_count = 0;
+  for (const IdentifiedEvent& e : wait.events)
+    (wait.states[e.from].back() ? with_count : without_count) += e.count;
+  for (const auto& [with, rate] :
+       {std::pair{true, carry ? 1.0 : 0.1}, std::pair{false, carry ? 0.1 : 1.0}}) {
+    const double n = static_cast<double>(with ? with_count : without_count);
+    EXPECT_NEAR(team::lost_rate(wait, with), rate, 4 * rate / std::sqrt(n)) << with;
+  }
+  const std::vector<Model> models = identified_action_models(split);
+  std::set<std::pair<bool, std::string>> waits;
+  for (const Model& m : models)
+    for (const auto& [transition, c] : m.contest)
+      for (const std::string& r : c.rivals) waits.insert({c.alone, r});
+  EXPECT_EQ(waits,
+            (std::set<std::pair<bool, std::string>>{{true, t.companion}, {false, t.companion}}));
+
+  const Identification same =
+      identify_team(team::kicker_and_receiver(), team::receiver_record(0.5, 0.5, 600, 32), o);
+  ASSERT_EQ(same.companions.size(), 1u);
+  EXPECT_FALSE(same.companions[0].adopted) << same.companions[0].p_value;
+  EXPECT_FALSE(same.actions[2].companion);
+  EXPECT_EQ(same.actions[2].variables, (std::vector<std::string>{"R1Held", "R2Lost"}));
+}
+
 // A kept environment model's change (the ball put back: BoxA → BoxB, as a Reset transition
 // writes it) with the robot's own change at the same update (R1Tired): the robot's change is a
 // zero-time consequence from the state the world made, written as an immediate transition; the

@@ -36,7 +36,8 @@ std::optional<bool> value_in(const IdentifiedAction& a, const std::vector<std::s
 
 bool enabled_in(const PredicateEffect& e, const IdentifiedAction& a,
                 const std::vector<std::string>& predicates, std::size_t s) {
-  if (a.contested && e.contested && *e.contested != a.states[s].back()) return false;
+  if (a.contested && !a.companion && e.contested && *e.contested != a.states[s].back())
+    return false;
   return std::all_of(e.needs.begin(), e.needs.end(), [&](const auto& n) {
     const auto v = value_in(a, predicates, s, n.first);
     return !v || *v == n.second;

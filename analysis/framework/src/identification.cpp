@@ -406,6 +406,7 @@ struct Work {
   std::vector<std::uint32_t> variables;
   std::optional<std::uint32_t> contest_slot;
   std::vector<const Work*> rivals;
+  bool companion = false;  // the slot says whether a teammate's action runs, not a rival
   IdentifiedAction out;
   std::map<std::vector<bool>, std::size_t> state_index;
   std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t>
@@ -490,11 +491,15 @@ struct Running {
   double since = 0;
 };
 
+// Per action (robot, name): the teammate's action whose running its states say.
+using Companions = std::map<std::pair<std::string, std::string>, std::string>;
+
 class Estimator {
  public:
-  // `contested`: the templates whose actions' states say whether a rival runs too.
+  // `contested`: the templates whose actions' states say whether a rival runs too; `companions`:
+  // the other actions whose states say whether a teammate's action runs.
   Estimator(const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options,
-            const std::set<std::string>& contested = {})
+            const std::set<std::string>& contested = {}, const Companions& companions = {})
       : scope_(scope), record_(record), options_(options) {
     position_.resize(record.predicates.size());
     std::map<std::string, std::uint32_t> in_scope;
@@ -535,6 +540,19 @@ class Estimator {
       w.out.variables.push_back(w.out.name + ".contested");
       w.out.rivals = w.scope->rivals;
       w.out.contested = true;
+    }
+    for (Work& w : work_) {
+      const auto it = companions.find({w.out.robot, w.out.name});
+      if (w.contest_slot || it == companions.end()) continue;
+      for (const Work& other : work_)
+        if (other.robot != w.robot && other.scope->name == it->second) w.rivals.push_back(&other);
+      if (w.rivals.empty()) continue;
+      w.companion = true;
+      w.contest_slot = static_cast<std::uint32_t>(value_count_++);
+      w.variables.push_back(*w.contest_slot);
+      w.out.variables.push_back(w.out.name + ".with." + it->second);
+      w.out.rivals = {it->second};
+      w.out.contested = w.out.companion = true;
     }
     id_.predicates = scope.predicates;
     id_.options = options;
@@ -1014,7 +1032,7 @@ class Estimator {
                                           const std::map<std::uint32_t, std::size_t>& slot) {
     std::vector<Outcome> out;
     for (const PredicateEffect& e : w.scope->handwritten) {
-      if (w.contest_slot && e.contested && *e.contested != values.back()) continue;
+      if (w.contest_slot && !w.companion && e.contested && *e.contested != values.back()) continue;
       if (std::optional<std::vector<bool>> to = apply(e, values, slot))
         out.push_back({std::move(*to), e.rate, e.transition});
     }
@@ -1109,7 +1127,8 @@ Key event_key(const IdentifiedAction& a, const IdentifiedEvent& e,
 
 void Estimator::pool() {
   std::map<std::string, std::vector<Work*>> groups;
-  for (Work& w : work_) groups[w.out.model].push_back(&w);
+  for (Work& w : work_)
+    if (!w.companion) groups[w.out.model].push_back(&w);  // a companion is one robot's own
   for (auto& [model, members] : groups) {
     if (members.size() < 2) continue;
     PoolingTest test;
@@ -1207,58 +1226,121 @@ std::set<std::string> contest_candidates(const TeamScope& scope,
   return out;
 }
 
-// Per template, the likelihood-ratio test of equal rates alone and contested: for every event
-// of its actions seen from a state, the same change from the state that differs only in the
-// contest, where both were seen for some time. G = 2 Σ [c ln(c/e) − (c − e)], e the state's
-// exposure times the rate of both together, against χ² with one degree of freedom per event.
+// The likelihood-ratio test of equal rates with and without an action's last variable (a contest
+// or a companion): for every event seen from a state, the same change from the state that differs
+// only in that variable, where both were seen for some time. G = 2 Σ [c ln(c/e) − (c − e)], e the
+// state's exposure times the rate of both together; one degree of freedom per event. Adds to
+// `statistic` and `degrees`.
+void add_split_statistic(const IdentifiedAction& a, double& statistic, std::size_t& degrees) {
+  const std::size_t slot = a.variables.size() - 1;
+  std::map<std::vector<bool>, std::size_t> state_of;
+  for (std::size_t s = 0; s < a.states.size(); ++s) state_of[a.states[s]] = s;
+  // (state without, target without) → counts and exposures, without then with.
+  std::map<std::pair<std::size_t, std::vector<bool>>,
+           std::pair<std::array<double, 2>, std::array<double, 2>>>
+      pairs;
+  for (const IdentifiedEvent& e : a.events) {
+    const bool with = a.states[e.from][slot];
+    std::vector<bool> from = a.states[e.from], to = a.states[e.to];
+    from[slot] = to[slot] = false;
+    std::vector<bool> other = from;
+    other[slot] = !with;
+    const auto twin = state_of.find(other);
+    if (twin == state_of.end()) continue;
+    const std::size_t without_state = with ? twin->second : e.from;
+    const std::size_t with_state = with ? e.from : twin->second;
+    auto& [counts, exposure] = pairs[{without_state, to}];
+    counts[with] += static_cast<double>(e.count);
+    exposure = {a.exposure[without_state], a.exposure[with_state]};
+  }
+  for (const auto& [key, entry] : pairs) {
+    const auto& [counts, exposure] = entry;
+    if (!(exposure[0] > 0) || !(exposure[1] > 0)) continue;
+    const double rate = (counts[0] + counts[1]) / (exposure[0] + exposure[1]);
+    for (int k = 0; k < 2; ++k) {
+      const double c = counts[k], expected = exposure[k] * rate;
+      statistic += 2 * ((c > 0 ? c * std::log(c / expected) : 0) - (c - expected));
+    }
+    ++degrees;
+  }
+}
+
+double chi_squared_tail(double statistic, std::size_t degrees) {
+  return 1 - boost::math::cdf(boost::math::chi_squared(static_cast<double>(degrees)),
+                              std::max(0.0, statistic));
+}
+
+// Per template, the test of equal rates alone and contested over all of its actions.
 std::vector<ContestTest> contest_tests(const Identification& id,
                                        const std::set<std::string>& candidates, double level) {
   std::vector<ContestTest> out;
   for (const std::string& model : candidates) {
     ContestTest test;
     test.model = model;
-    for (const IdentifiedAction& a : id.actions) {
-      if (a.model != model || !a.contested) continue;
-      const std::size_t slot = a.variables.size() - 1;
-      std::map<std::vector<bool>, std::size_t> state_of;
-      for (std::size_t s = 0; s < a.states.size(); ++s) state_of[a.states[s]] = s;
-      // (state alone, target alone) → counts and exposures, alone then contested.
-      std::map<std::pair<std::size_t, std::vector<bool>>,
-               std::pair<std::array<double, 2>, std::array<double, 2>>>
-          pairs;
-      for (const IdentifiedEvent& e : a.events) {
-        const bool contested = a.states[e.from][slot];
-        std::vector<bool> from = a.states[e.from], to = a.states[e.to];
-        from[slot] = to[slot] = false;
-        std::vector<bool> other = from;
-        other[slot] = !contested;
-        const auto twin = state_of.find(other);
-        const std::size_t alone =
-            contested ? (twin == state_of.end() ? a.states.size() : twin->second) : e.from;
-        const std::size_t with =
-            contested ? e.from : (twin == state_of.end() ? a.states.size() : twin->second);
-        if (alone == a.states.size() || with == a.states.size()) continue;
-        auto& [counts, exposure] = pairs[{alone, to}];
-        counts[contested] += static_cast<double>(e.count);
-        exposure = {a.exposure[alone], a.exposure[with]};
-      }
-      for (const auto& [key, entry] : pairs) {
-        const auto& [counts, exposure] = entry;
-        if (!(exposure[0] > 0) || !(exposure[1] > 0)) continue;
-        const double rate = (counts[0] + counts[1]) / (exposure[0] + exposure[1]);
-        for (int k = 0; k < 2; ++k) {
-          const double c = counts[k], expected = exposure[k] * rate;
-          test.statistic += 2 * ((c > 0 ? c * std::log(c / expected) : 0) - (c - expected));
-        }
-        ++test.degrees;
-      }
-    }
-    if (test.degrees > 0)
-      test.p_value =
-          1 - boost::math::cdf(boost::math::chi_squared(static_cast<double>(test.degrees)),
-                               std::max(0.0, test.statistic));
+    for (const IdentifiedAction& a : id.actions)
+      if (a.model == model && a.contested && !a.companion)
+        add_split_statistic(a, test.statistic, test.degrees);
+    if (test.degrees > 0) test.p_value = chi_squared_tail(test.statistic, test.degrees);
     test.contested = test.degrees > 0 && test.p_value < level;
     out.push_back(test);
+  }
+  return out;
+}
+
+// Per action of a team, the teammates' actions its states may depend on: those of every other
+// robot whose predicates the action is about (the kicker's for the receiver's catch: R1HasBall is
+// part of its state). None for a contested template's actions (one slot per action).
+std::map<std::pair<std::string, std::string>, std::vector<std::string>> companion_candidates(
+    const TeamScope& scope, const std::set<std::string>& contested,
+    const IdentificationOptions& options) {
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> out;
+  if (!(options.companion_level > 0) || scope.attribute_all) return out;
+  for (const ActionScope& a : scope.actions) {
+    if (contested.count(a.model)) continue;
+    std::set<std::string> teammates;
+    for (std::uint32_t p : a.variables)
+      if (p < scope.owner.size() && scope.owner[p] >= 0 &&
+          scope.robots[static_cast<std::size_t>(scope.owner[p])] != a.robot)
+        teammates.insert(scope.robots[static_cast<std::size_t>(scope.owner[p])]);
+    for (const ActionScope& other : scope.actions)
+      if (teammates.count(other.robot)) out[{a.robot, a.name}].push_back(other.name);
+  }
+  return out;
+}
+
+// The companion tests, one estimation per round: round k gives every action its k-th candidate.
+// Per action the candidate with the smallest p-value is adopted when it is below the level
+// divided by the number tried (Bonferroni: trying many is no licence to find one).
+std::vector<CompanionTest> companion_tests(const TeamScope& scope, const TeamRecord& record,
+                                           const IdentificationOptions& options,
+                                           const std::set<std::string>& contested) {
+  const auto candidates = companion_candidates(scope, contested, options);
+  std::size_t rounds = 0;
+  for (const auto& [action, names] : candidates) rounds = std::max(rounds, names.size());
+  std::map<std::pair<std::string, std::string>, CompanionTest> best;
+  for (std::size_t k = 0; k < rounds; ++k) {
+    Companions round;
+    for (const auto& [action, names] : candidates)
+      if (k < names.size()) round[action] = names[k];
+    const Identification split = Estimator(scope, record, options, contested, round).run();
+    for (const IdentifiedAction& a : split.actions) {
+      if (!a.companion) continue;
+      CompanionTest t;
+      t.action = a.name;
+      t.companion = a.rivals.front();
+      t.tried = candidates.at({a.robot, a.name}).size();
+      add_split_statistic(a, t.statistic, t.degrees);
+      if (t.degrees > 0) t.p_value = chi_squared_tail(t.statistic, t.degrees);
+      auto [it, fresh] = best.emplace(std::make_pair(a.robot, a.name), t);
+      if (!fresh && (t.p_value < it->second.p_value ||
+                     (t.p_value == it->second.p_value && t.statistic > it->second.statistic)))
+        it->second = t;
+    }
+  }
+  std::vector<CompanionTest> out;
+  for (auto& [action, t] : best) {
+    t.adopted = t.degrees > 0 && t.p_value < options.companion_level / static_cast<double>(t.tried);
+    out.push_back(t);
   }
   return out;
 }
@@ -1266,19 +1348,34 @@ std::vector<ContestTest> contest_tests(const Identification& id,
 }  // namespace
 
 // Contests are found in two passes: every template with rivals split by whether one runs, the
-// test per template, then the estimation again with the templates the test kept.
+// test per template, then the estimation again with the templates the test kept. Companions
+// then: per action, rounds of estimation with one teammate's action each, the test, and the
+// estimation with the companions the tests kept.
 Identification identify_team(const TeamScope& scope, const TeamRecord& record,
                              const IdentificationOptions& options) {
   const std::set<std::string> candidates = contest_candidates(scope, options);
-  if (candidates.empty()) return Estimator(scope, record, options).run();
-  Identification split = Estimator(scope, record, options, candidates).run();
-  std::vector<ContestTest> tests = contest_tests(split, candidates, options.contest_level);
   std::set<std::string> kept;
-  for (const ContestTest& t : tests)
-    if (t.contested) kept.insert(t.model);
-  Identification out =
-      kept == candidates ? std::move(split) : Estimator(scope, record, options, kept).run();
+  std::vector<ContestTest> tests;
+  std::optional<Identification> split;
+  if (!candidates.empty()) {
+    split = Estimator(scope, record, options, candidates).run();
+    tests = contest_tests(*split, candidates, options.contest_level);
+    for (const ContestTest& t : tests)
+      if (t.contested) kept.insert(t.model);
+  }
+  std::vector<CompanionTest> companions = companion_tests(scope, record, options, kept);
+  Companions adopted;
+  for (const CompanionTest& t : companions)
+    if (t.adopted) {
+      const auto robot = std::find_if(scope.actions.begin(), scope.actions.end(),
+                                      [&](const ActionScope& a) { return a.name == t.action; });
+      adopted[{robot->robot, t.action}] = t.companion;
+    }
+  Identification out = split && kept == candidates && adopted.empty()
+                           ? std::move(*split)
+                           : Estimator(scope, record, options, kept, adopted).run();
   out.contests = std::move(tests);
+  out.companions = std::move(companions);
   return out;
 }
 

@@ -353,6 +353,10 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
   sub->add_flag(
       "--no-contests", [o](std::int64_t) { o->contests = false; },
       "Rates never depend on whether another robot runs the same template's action");
+  sub->add_flag(
+      "--no-companions", [o](std::int64_t) { o->companions = false; },
+      "Rates never depend on which action a teammate runs (the kicker dribbling or passing, for "
+      "the receiver's catch)");
   auto stages = std::make_shared<int>(0);
   auto* stages_option =
       sub->add_option("--max-stages", *stages,

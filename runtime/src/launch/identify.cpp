@@ -204,6 +204,15 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                         {"degrees", t.degrees},
                         {"p_value", t.p_value},
                         {"contested", t.contested}});
+  json companions = json::array();
+  for (const analysis::CompanionTest& t : id.companions)
+    companions.push_back({{"action", t.action},
+                          {"companion", t.companion},
+                          {"statistic", t.statistic},
+                          {"degrees", t.degrees},
+                          {"p_value", t.p_value},
+                          {"tried", t.tried},
+                          {"adopted", t.adopted}});
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);
@@ -221,6 +230,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
           {"actions", actions},
           {"pooling", pooling},
           {"contests", contests},
+          {"companions", companions},
           {"joint", joint_json(id)},
           {"options",
            {{"phases", id.options.phases},
@@ -230,6 +240,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
             {"confidence", id.options.confidence},
             {"pooling_level", id.options.pooling_level},
             {"contest_level", id.options.contest_level},
+            {"companion_level", id.options.companion_level},
             {"keep_unseen", id.options.keep_unseen},
             {"joint", id.options.joint},
             {"joint_min_count", id.options.joint ? id.options.joint_min_count : 0}}}};
@@ -393,6 +404,7 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
   analysis::IdentificationOptions e;
   e.phases = o.phases;
   if (!o.contests) e.contest_level = 0;
+  if (!o.companions) e.companion_level = 0;
   e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
   e.joint = o.joint_min_count > 0;
   e.joint_min_count = static_cast<std::uint64_t>(std::max(1, o.joint_min_count));
@@ -567,6 +579,12 @@ void print_identification(const Recorded& r) {
           "p = %.3g)\n",
           t.model.c_str(), t.contested ? "rates differ while" : "same rates whether or not",
           t.statistic, t.degrees, t.p_value);
+  for (const analysis::CompanionTest& t : id.companions)
+    if (t.adopted)
+      std::printf(
+          "  %s: rates differ while %s runs (likelihood-ratio G = %.2f, %zu degrees of freedom, "
+          "p = %.3g, best of %zu teammates' actions)\n",
+          t.action.c_str(), t.companion.c_str(), t.statistic, t.degrees, t.p_value, t.tried);
   print_joint(id);
   const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
   // The runs may come from the GSPN world (identify --from a GSPN launch): say what was seen.

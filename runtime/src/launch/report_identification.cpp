@@ -191,6 +191,28 @@ std::string pooling_and_channel(const json& id) {
       return t.value("contested", false) ? "rates depend on the contest" : "same rates";
     });
   }
+  const json companions = id.value("companions", json::array());
+  if (!companions.empty()) {
+    h << "<h3>Companions</h3><p class='note'>An action about a teammate's predicates may go "
+         "differently while the teammate runs one of its actions (the receiver's catch while the "
+         "kicker dribbles away). Per action, the teammate's action with the smallest p-value of a "
+         "likelihood-ratio test of equal Poisson rates with and without it (per event seen both "
+         "ways); its states say whether it runs where p is below "
+      << fmt(100 * object_at(id, "options").value("companion_level", 0.01), 0)
+      << " % divided by the number tried.</p><table id='companions'><tr><th>action</th>"
+         "<th>companion</th><th>tried</th><th>G</th><th>degrees of freedom</th><th>p</th>"
+         "<th>decision</th></tr>";
+    for (const json& t : companions)
+      h << "<tr><td>" << esc(t.value("action", "")) << "</td><td>" << esc(t.value("companion", ""))
+        << "</td><td>" << t.value("tried", 0) << "</td><td>" << fmt(t.value("statistic", 0.0), 2)
+        << "</td><td>" << t.value("degrees", 0) << "</td><td>" << fmt(t.value("p_value", 1.0), 3)
+        << "</td><td>"
+        << (t.value("degrees", 0) == 0  ? "nothing to compare"
+            : t.value("adopted", false) ? "rates depend on it"
+                                        : "same rates")
+        << "</td></tr>";
+    h << "</table>";
+  }
   const json channel = id.value("channel", json::array());
   if (!channel.empty()) {
     h << "<h3>The channel</h3><p class='note'>Communication actions are not identified: the "

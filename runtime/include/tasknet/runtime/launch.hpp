@@ -142,6 +142,7 @@ struct IdentifyOptions {
   std::vector<std::string> collect_sets;  // a team's collection: one run of the plan per KEY=VALUE
   bool phases = true;                     // phase-type chains for regular stays
   bool contests = true;                   // rates that depend on a rival running the same action
+  bool companions = true;                 // rates that depend on a teammate's action (the kicker's)
   std::optional<int>
       max_stages;  // stages of a chain, at most (default: 100 for one robot, 20 for a team)
   int joint_min_count = 2;   // a joint event seen fewer times is each robot's own (0: none)

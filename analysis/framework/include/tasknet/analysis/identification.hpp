@@ -179,6 +179,11 @@ struct IdentificationOptions {
   // A template whose instances' rates differ, by a likelihood-ratio test at this level, while
   // another instance runs too (a contest) gets states that say whether one does; 0 turns it off.
   double contest_level = 0.01;
+  // An action whose rates differ, by a likelihood-ratio test at this level (divided by the number
+  // of teammates' actions tried), while a teammate whose predicates it is about runs one of its
+  // actions (the receiver's catch while the kicker dribbles away or stops to pass) gets states
+  // that say whether the teammate runs it; 0 turns it off.
+  double companion_level = 0.01;
 };
 
 // ---------------------------------------------------------------------------- results
@@ -209,9 +214,12 @@ struct IdentifiedAction {
   std::string robot, name, model;
   std::vector<std::string> variables;  // the predicates its states are made of
   // With a contest (IdentificationOptions::contest_level), the last variable is not a predicate:
-  // it holds while one of `rivals` runs too (named "<action>.contested").
+  // it holds while one of `rivals` runs too (named "<action>.contested"). With a companion
+  // (IdentificationOptions::companion_level) instead, it holds while the teammate's action
+  // `rivals[0]` runs (named "<action>.with.<teammate's action>").
   std::vector<std::string> rivals;
   bool contested = false;
+  bool companion = false;
   std::vector<Condition> running, desired;  // labels of its places (p.r., p.e.)
   std::vector<std::vector<bool>> states;    // values of the variables
   std::vector<double> exposure;             // simulated seconds in each state while the action ran
@@ -268,11 +276,24 @@ struct ContestTest {
   bool contested = false;  // its actions' states say whether a rival runs
 };
 
+// The likelihood-ratio test of one action against one teammate's action: do its rates differ
+// while the teammate runs it? Per event seen in a state both with and without it.
+struct CompanionTest {
+  std::string action;     // R2CatchBall
+  std::string companion;  // R1PassBallToR2
+  double statistic = 0;
+  std::size_t degrees = 0;
+  double p_value = 1;
+  std::size_t tried = 0;  // teammates' actions tried for the action (the level is divided by it)
+  bool adopted = false;   // the action's states say whether the companion runs
+};
+
 struct Identification {
   std::vector<std::string> predicates;
   std::vector<IdentifiedAction> actions;
   std::vector<PoolingTest> pooling;
   std::vector<ContestTest> contests;
+  std::vector<CompanionTest> companions;  // per action tried: the best teammate's action
   std::vector<IdentifiedJointEvent> joint;
   std::size_t episodes = 0;
   double seconds = 0;  // simulated time observed
