@@ -489,6 +489,31 @@ TEST(Communication, BurstyLossIsTheInjectorsGilbertChain) {
   EXPECT_NEAR(gilbert_elliott(0.2, 0.4, 0.1, 0.6), 1 - both_lost, 1e-9);
 }
 
+// comm.delay_stages = k makes the delay Erlang-k with the same mean: k − 1 stages in flight at
+// rate k·μ, then delivery at k·λs or loss at k·λf from the last; the loss keeps its probability
+// (the PASS still succeeds with 1 − loss), also with bursts.
+TEST(Communication, DelayStagesKeepTheMeanAndTheLoss) {
+  const ScenarioNet sn = build_scenario(load_scenario(
+      thesis("pass.yaml"), {"comm.loss=0.3", "comm.delay_rate=2", "comm.delay_stages=4"}));
+  const Net& net = sn.expanded.net;
+  const std::string link = "Network.R2ToR1_Ready2ReceiveBall";
+  for (int i = 1; i <= 3; ++i) {
+    const auto t = net.find_transition(link + ".delay_" + std::to_string(i));
+    ASSERT_TRUE(t) << i;
+    EXPECT_DOUBLE_EQ(net.transition(*t).rate, 4 * 2.0);
+  }
+  EXPECT_FALSE(net.find_transition(link + ".delay_4"));
+  EXPECT_DOUBLE_EQ(net.transition(*net.find_transition(link + ".success")).rate, 4 * 1.4);
+  EXPECT_DOUBLE_EQ(net.transition(*net.find_transition(link + ".failure")).rate, 4 * 0.6);
+  for (const int k : {1, 3, 20})
+    EXPECT_NEAR(pass_success({"comm.loss=0.3", "comm.delay_stages=" + std::to_string(k)}), 0.7,
+                1e-9)
+        << k;
+  EXPECT_NEAR(
+      pass_success({"comm.burst=0.3:3", "comm.delay_stages=5"}, "../network/pass_twice.yaml"),
+      1 - 0.3 * (1 - 1.0 / 3), 1e-9);
+}
+
 TEST(Communication, InstantaneousAndDelayModelsNeverLose) {
   EXPECT_NEAR(pass_success({"comm.model=instantaneous", "comm.failure_rate=0"}), 1.0, 1e-9);
   EXPECT_NEAR(pass_success({"comm.model=delay", "comm.failure_rate=0"}), 1.0, 1e-9);
@@ -639,12 +664,19 @@ TEST(ScenarioErrors, OverridesAreChecked) {
   expect_scenario_error(
       thesis("pass.yaml"), {"speed=3"},
       "--set: error: unknown key 'speed'; documented keys: comm.model, comm.success_rate, "
-      "comm.failure_rate, comm.loss, comm.delay_rate, comm.burst, rates.<model>.<transition>, "
+      "comm.failure_rate, comm.loss, comm.delay_rate, comm.delay_stages, comm.burst, "
+      "rates.<model>.<transition>, "
       "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   expect_scenario_error(thesis("pass.yaml"), {"rowthree"},
                         "--set: error: 'rowthree' must be KEY=VALUE");
   expect_scenario_error(thesis("pass.yaml"), {"comm.loss=1.5"},
                         thesis("pass.yaml") + ":1: error: loss 1.5 must be in [0, 1]");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.delay_stages=0"},
+                        thesis("pass.yaml") + ":1: error: delay_stages 0 must be in [1, 100]");
+  expect_scenario_error(
+      thesis("pass.yaml"), {"comm.delay_stages=2.5"},
+      thesis("pass.yaml") +
+          ":1: error: 'delay_stages' in 'comm' must be a whole number, got '2.5'");
   // An override is the command line's: said as --set, with the nearest transition.
   expect_scenario_error(thesis("pass.yaml"), {"rates.RxKick.s9=2"},
                         "--set: error: 'rates.RxKick.s9' names no transition of any model "

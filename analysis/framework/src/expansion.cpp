@@ -977,7 +977,42 @@ class Composer {
     if (comm.kind == CommKind::kDelayLoss && comm.burst.on())
       add_burst_channel(link, flight);
     else
-      add_deliveries(link, "", flight, comm.rates);
+      add_deliveries(link, "", delay_chain(link, "", flight), staged(comm.rates, comm));
+  }
+
+  // The rates out of a delay chain's last stage: k·λs and k·λf, so that the whole delay keeps
+  // its mean 1/μ and the loss its probability λf/μ.
+  static CommRates staged(const CommRates& rates, const CommModel& comm) {
+    const double k = comm.kind == CommKind::kInstantaneous ? 1 : comm.delay_stages;
+    return {k * rates.success, k * rates.failure};
+  }
+
+  // With delay_stages k > 1, the first k − 1 stages of an Erlang-k delay (rate k·μ each, in
+  // flight whether or not the receiver listens): counters, as `flight` (several messages can be
+  // on their way). Returns the place the deliveries take the message from.
+  PlaceIndex delay_chain(const NetworkLink& link, const std::string& stage, PlaceIndex flight) {
+    const int k = link.comm.kind == CommKind::kInstantaneous ? 1 : link.comm.delay_stages;
+    const double mu = link.comm.rates.success + link.comm.rates.failure;
+    const std::string base =
+        stage.empty() ? link.instance : link.instance + "." + stage.substr(stage.rfind('.') + 1);
+    PlaceIndex from = flight;
+    for (int i = 1; i < k; ++i) {
+      PlaceLabel l;
+      l.kind = PlaceKind::kCounter;
+      l.name = base + ".delay_stage_" + std::to_string(i);
+      const PlaceIndex to = new_place(l.name, l.canonical(), 0, request_.origin, link.who);
+      DraftTransition t;
+      t.meta.id = base + ".delay_" + std::to_string(i);
+      t.meta.label = t.meta.id;
+      t.meta.origin = request_.origin;
+      t.meta.timing = Timing::kExponential;
+      t.meta.rate = k * mu;
+      t.in = {{from, 1}};
+      t.out = {{to, 1}};
+      new_transition(std::move(t), link.who);
+      from = to;
+    }
+    return from;
   }
 
   // The transitions that take a message out of `flight`: delivered (to a listening receiver, at
@@ -1068,8 +1103,9 @@ class Composer {
         stamp.out = {{stamped[s], 1}, {state[next], 1}};
         new_transition(std::move(stamp), link.who);
       }
-      add_deliveries(link, std::string(".") + names[s], stamped[s],
-                     {(1 - loss[s]) * mu, loss[s] * mu});
+      const std::string stage = std::string(".") + names[s];
+      add_deliveries(link, stage, delay_chain(link, stage, stamped[s]),
+                     staged({(1 - loss[s]) * mu, loss[s] * mu}, link.comm));
     }
   }
 

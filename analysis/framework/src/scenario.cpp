@@ -86,12 +86,13 @@ void apply_override(YAML::Node root, const std::string& assignment) {
         kSetOption,
         "unknown key '" + key +
             "'; documented keys: comm.model, comm.success_rate, "
-            "comm.failure_rate, comm.loss, comm.delay_rate, comm.burst, "
+            "comm.failure_rate, comm.loss, comm.delay_rate, comm.delay_stages, comm.burst, "
             "rates.<model>.<transition>, "
             "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   // A mistyped communication key is the command line's error, not the scenario file's.
-  static const std::vector<std::string> kComm = {"burst",    "delay_rate", "failure_rate", "loss",
-                                                 "messages", "model",      "success_rate"};
+  static const std::vector<std::string> kComm = {"burst",        "delay_rate",  "delay_stages",
+                                                 "failure_rate", "loss",        "messages",
+                                                 "model",        "success_rate"};
   if (path[0] == "comm" && path.size() == 2 &&
       std::find(kComm.begin(), kComm.end(), path[1]) == kComm.end()) {
     std::string known, nearest;
@@ -175,6 +176,16 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
   const auto loss = m.optional_double("loss");
   const auto delay = m.optional_double("delay_rate");
   const auto burst = m.optional_string("burst");
+  if (const auto stages = m.optional_integer("delay_stages")) {
+    if (*stages < 1 || *stages > kMaxDelayStages)
+      throw InputError(location_of(file, m.get("delay_stages")),
+                       "delay_stages " + std::to_string(*stages) + " must be in [1, " +
+                           std::to_string(kMaxDelayStages) + "]");
+    if (c.kind == CommKind::kInstantaneous && *stages > 1)
+      throw InputError(location_of(file, m.get("delay_stages")),
+                       "delay_stages needs a delay: model delay or delay_loss in " + context);
+    c.delay_stages = static_cast<int>(*stages);
+  }
   m.allow("messages");
   if ((success || failure) && (loss || delay))
     throw InputError(m.where(), "give either success_rate/failure_rate or loss/delay_rate in " +

@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -65,6 +66,17 @@ struct DelayLaw {
   std::string law = "none";
   double a = 0, b = 0;
   double mean() const { return law == "uniform" ? (a + b) / 2 : a; }
+  // The Erlang stages whose squared coefficient of variation 1/k comes nearest the law's:
+  // exponential 1, uniform(a, b) (b − a)² / (3 (a + b)²), fixed 0 (as many as the model takes).
+  int stages() const {
+    if (law == "exponential" || law == "none") return 1;
+    const double scv = law == "uniform" ? (b - a) * (b - a) / (3 * (a + b) * (a + b)) : 0;
+    const double k = scv > 0 ? std::round(1 / scv) : analysis::kMaxDelayStages;
+    return static_cast<int>(std::clamp(k, 1.0, double{kPredictedDelayStages}));
+  }
+  // A fixed delay as 20 stages (c² = 0.05): a tenth of the states 100 would cost, and the
+  // predicted time to the end within a few hundredths of the measured one.
+  static constexpr int kPredictedDelayStages = 20;
 };
 
 // The launch's delay law, read as every program reads --delay; the model uses its mean.
@@ -92,9 +104,11 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
   }
   if (!o.burst.empty()) sets.push_back("comm.burst=" + o.burst);
   const DelayLaw d = parse_delay(o.delay);
-  // The model's delay is exponential; other laws are modelled by the exponential of their mean.
-  if (d.law != "none" && d.mean() > 0)
+  // The model's delay has the law's mean and, as Erlang stages, about its spread.
+  if (d.law != "none" && d.mean() > 0) {
     sets.push_back("comm.delay_rate=" + analysis::format_double(1.0 / d.mean()));
+    if (d.stages() > 1) sets.push_back("comm.delay_stages=" + std::to_string(d.stages()));
+  }
   return sets;
 }
 

@@ -56,7 +56,11 @@ struct CommModel {
   // (1 − loss_s)·μ while the receiver listens and lost at rate loss_s·μ, μ = λs + λf.
   CommRates rates;
   Burst burst;  // off unless burst.on()
+  // The delay as an Erlang chain of this many stages with the same mean 1/μ (squared coefficient
+  // of variation 1/k): a fixed or uniform delay is far more regular than an exponential one.
+  int delay_stages = 1;
 };
+constexpr int kMaxDelayStages = 100;
 
 struct CommSettings {
   CommModel defaults;
