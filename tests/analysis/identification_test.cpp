@@ -326,6 +326,99 @@ TEST(Identification, TheIdentifiedScenarioKeepsTheJointEvents) {
   std::filesystem::remove_all(dir);
 }
 
+// Every --set key of the original PASS, on an identified scenario where R1's dribble and R2's
+// walk to the receiving posture are identified: a key that changes only what the identified
+// scenario keeps (the channel, the catch nobody's runs replaced) changes the same transitions to
+// the same rates in both nets; a key that changes an identified action's hand-written rates in
+// the original is refused with the keys it needs (row=5 once silently gave row=4's answer).
+TEST(Identification, EverySetKeyActsOnTheIdentifiedScenarioAsOnTheOriginal) {
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const Scenario original = load_scenario(pass, {});
+  const ScenarioNet net = build_scenario(original);
+  auto action = [](const std::string& name, const std::string& from, const std::string& to) {
+    IdentifiedAction a;
+    a.robot = name.substr(0, 2);
+    a.name = a.model = name;
+    a.variables = {from, to};
+    a.desired = {{to, true}};
+    a.states = {{true, false}, {false, true}};
+    a.exposure = {10, 0};
+    a.stays.resize(2);
+    a.events = {{0, 1, 5, 0.5, 0.3, 0.8}};
+    return a;
+  };
+  Identification id;
+  id.episodes = 1;
+  id.predicates = {"R1MidField", "R1NearOwnGoal", "R2MidField", "R2NearOppGoal"};
+  id.initial = {true, false, true, false};
+  id.actions = {action("R1Dribble2KickerPosture", "R1MidField", "R1NearOwnGoal"),
+                action("R2Go2ReceiverPosture", "R2MidField", "R2NearOppGoal")};
+  const std::set<std::string> identified = {"R1Dribble2KickerPosture", "R2Go2ReceiverPosture"};
+  const auto dir = temp_dir("set_keys");
+  const IdentifiedScenario files =
+      identified_scenario(original, net.expanded, id, "identified-models.yaml");
+  std::ofstream(dir / "identified-models.yaml") << files.models;
+  std::ofstream(dir / "scenario.yaml") << files.scenario;
+  const std::string copy = (dir / "scenario.yaml").string();
+  // Transition id → (rate, its model) of a scenario's net under the overrides.
+  using Rates = std::map<std::string, std::pair<double, std::string>>;
+  auto rates = [](const std::string& file, const std::vector<std::string>& sets) {
+    const ScenarioNet sn = build_scenario(load_scenario(file, sets));
+    Rates out;
+    for (TransitionIndex t = 0; t < sn.expanded.net.transition_count(); ++t)
+      out[sn.expanded.net.transition(t).id] = {sn.expanded.net.transition(t).rate,
+                                               sn.expanded.transition_origin[t].model};
+    return out;
+  };
+  const Rates before = rates(pass, {}), identified_before = rates(copy, {});
+  // Row 1 is the file's own communication; every key here changes something.
+  const std::vector<std::string> keys = {"row=2",
+                                         "row=3",
+                                         "row=4",
+                                         "row=5",
+                                         "comm.loss=0.3",
+                                         "comm.delay_rate=4",
+                                         "comm.delay_stages=3",
+                                         "comm.burst=0.3:3",
+                                         "comm.success_rate=3",
+                                         "rates.RxCatchBall.s1=7",
+                                         "rates.RxDribble2KickerPosture.s1=7"};
+  std::size_t refused = 0;
+  for (const std::string& key : keys) {
+    const Rates after = rates(pass, {key});
+    std::vector<std::string> changed, of_identified;
+    for (const auto& [t, value] : after) {
+      const auto old = before.find(t);
+      if (old != before.end() && old->second.first == value.first) continue;
+      (identified.count(value.second) ? of_identified : changed).push_back(t);
+    }
+    EXPECT_FALSE(changed.empty() && of_identified.empty()) << key << " changes nothing";
+    if (!of_identified.empty()) {
+      ++refused;
+      EXPECT_THROW(
+          try { build_scenario(load_scenario(copy, {key})); } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("identified"), std::string::npos) << e.what();
+            throw;
+          },
+          InputError)
+          << key << " changes " << of_identified.front() << " of an identified action";
+      continue;
+    }
+    const Rates identified_after = rates(copy, {key});
+    for (const std::string& t : changed) {
+      ASSERT_TRUE(identified_after.count(t)) << key << ": " << t;
+      EXPECT_EQ(identified_after.at(t).first, after.at(t).first) << key << ": " << t;
+    }
+    // And nothing else moves in the identified net.
+    for (const auto& [t, value] : identified_after)
+      if (std::find(changed.begin(), changed.end(), t) == changed.end() &&
+          identified_before.count(t))
+        EXPECT_EQ(value.first, identified_before.at(t).first) << key << ": " << t;
+  }
+  EXPECT_EQ(refused, 2u);  // row=5 and the dribble's rate
+  std::filesystem::remove_all(dir);
+}
+
 // ---------------------------------------------------------------------------- teams
 
 namespace team {

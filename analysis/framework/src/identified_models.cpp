@@ -377,26 +377,33 @@ std::string scenario_text(const Scenario& original, const Identification& id,
     if (id.initial[i]) initial.push_back(id.predicates[i]);
   root["initial"] = initial;
   // Rate overrides: only for the models kept as they were; a template's become its instances'
-  // (the identified file holds instances only).
+  // (the identified file holds instances only). Those of identified actions have no transition
+  // left to set — the runs measured them —: they are listed as `replaced_rates`, so that a
+  // variant made of them is refused rather than silently the same as one without them.
   auto drop_rates = [&](YAML::Node node) {
     if (!node.IsMap() || !node["rates"].IsMap()) return;
     YAML::Node kept(YAML::NodeType::Map);
+    YAML::Node replaced(YAML::NodeType::Sequence);
     for (const auto& kv : node["rates"]) {
       const std::string key = kv.first.as<std::string>();
+      bool identified_instance = false;
       for (const auto& [instance, from] : original.template_of) {
         for (const std::string& prefix : {instance, from}) {
           if (key.size() <= prefix.size() + 1 ||
               key.compare(0, prefix.size() + 1, prefix + ".") != 0)
             continue;
           if (unchanged.count(instance)) kept[instance + key.substr(prefix.size())] = kv.second;
+          identified_instance = identified_instance || identified.count(instance) > 0;
           break;
         }
       }
+      if (identified_instance) replaced.push_back(key);
     }
     if (kept.size() == 0)
       node.remove("rates");
     else
       node["rates"] = kept;
+    if (replaced.size() > 0) node["replaced_rates"] = replaced;
   };
   drop_rates(root);
   if (root["variants"].IsMap())

@@ -44,6 +44,19 @@ YAML::Node scalar_value(const std::string& text) {
   }
 }
 
+// A variant of an identified scenario that sets rates of actions the runs measured (tasknet
+// identify lists them as `replaced_rates`): without them it would be another variant.
+void refuse_replaced_rates(const YAML::Node& variant, const std::string& selection) {
+  const YAML::Node replaced = variant.IsMap() ? variant["replaced_rates"] : YAML::Node();
+  if (!replaced.IsDefined() || !replaced.IsSequence() || replaced.size() == 0) return;
+  std::string keys;
+  for (const auto& k : replaced) keys += (keys.empty() ? "" : ", ") + k.as<std::string>("?");
+  throw InputError(
+      kSetOption, "'" + selection + "' sets rates of actions whose models are identified (" + keys +
+                      "): their rates are what the runs measured, so the variant cannot be "
+                      "applied; analyse the original scenario for it");
+}
+
 void apply_override(YAML::Node root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -60,6 +73,7 @@ void apply_override(YAML::Node root, const std::string& assignment) {
       throw InputError(kSetOption,
                        "no variant '" + value + "' of '" + key + "'; expected one of: " + names);
     }
+    refuse_replaced_rates(group[value], key + "=" + value);
     overlay(root, group[value]);
     root["selected_variants"][key] = value;
     return;
@@ -384,6 +398,10 @@ void read_header(const std::string& file, const std::string& path, MapReader& to
   s.source = top.optional_string("source").value_or("");
   top.allow("variants");
   top.allow("selected_variants");
+  // Written by tasknet identify: the original's rate overrides the identified models replace.
+  if (YAML::Node r = top.get("replaced_rates"); r.IsDefined())
+    if (!r.IsSequence())
+      throw InputError(location_of(file, r), "'replaced_rates' must be a list of MODEL.TRANSITION");
   if (YAML::Node a = top.get("assumptions"); a.IsDefined()) {
     if (!a.IsSequence())
       throw InputError(location_of(file, a), "'assumptions' must be a list of text");
@@ -481,11 +499,69 @@ std::string nearest_transition(const std::vector<Model>& models, const std::stri
   return best.empty() ? "" : " (did you mean " + best + "?)";
 }
 
+// " (RxCatchBall is identified: …)" for a template key whose instances are identified models
+// (an identified scenario holds instances only, with the runs' events as transitions).
+std::string identified_note(const std::vector<Model>& models,
+                            const std::vector<std::string>& robots, const std::string& key) {
+  const std::string model = key.substr(0, key.rfind('.'));
+  if (model.rfind("Rx", 0) != 0) return "";
+  std::string names;
+  for (const std::string& r : robots)
+    for (const Model& m : models)
+      if (m.identified && m.name == r + model.substr(2))
+        names += (names.empty() ? "" : ", ") + m.name;
+  if (names.empty()) return "";
+  return "; " + model + " is identified here (" + names +
+         "): its transitions are the events the runs showed, s1, s2, … in the identified models' "
+         "file";
+}
+
 // Every template instantiated for the robots, with the overrides applied; an override that
 // names no transition is an error.
-TemplateInstances instantiate_models(const std::vector<Model>& templates, const ValueTable& rates,
-                                     const ValueTable& weights, Scenario& s) {
+// A file of instances only (an identified scenario's) still takes a template's key: RxCatchBall.s1
+// stands for R1CatchBall.s1, R2CatchBall.s1, … (in a name, "!Rx" for every other robot) where
+// those models exist and none of them is identified. Returns the table with such keys added
+// (the template key itself counts as used when any was).
+ValueTable with_instance_keys(const std::vector<Model>& models,
+                              const std::vector<std::string>& robots, const ValueTable& table,
+                              std::set<std::string>& used) {
+  std::map<std::string, const Model*> by_name;
+  for (const Model& m : models) by_name[m.name] = &m;
+  ValueTable out = table;
+  for (const auto& [key, value] : table) {
+    const std::size_t dot = key.rfind('.');
+    const std::string model = key.substr(0, dot);
+    if (dot == std::string::npos || by_name.count(model) || model.rfind("Rx", 0) != 0) continue;
+    std::vector<const Model*> instances;
+    for (const std::string& r : robots) {
+      const std::string own = r + model.substr(2);
+      const std::size_t other = own.find("!Rx");
+      std::vector<std::string> names;
+      if (other == std::string::npos)
+        names.push_back(own);
+      else
+        for (const std::string& o : robots)
+          if (o != r) names.push_back(own.substr(0, other) + o + own.substr(other + 3));
+      for (const std::string& n : names)
+        if (const auto it = by_name.find(n); it != by_name.end()) instances.push_back(it->second);
+    }
+    if (instances.empty() || std::any_of(instances.begin(), instances.end(),
+                                         [](const Model* m) { return m->identified; }))
+      continue;
+    for (const Model* m : instances) out.emplace(m->name + key.substr(dot), value);
+    used.insert(key);
+  }
+  return out;
+}
+
+TemplateInstances instantiate_models(const std::vector<Model>& templates,
+                                     const ValueTable& given_rates, const ValueTable& given_weights,
+                                     Scenario& s) {
   std::set<std::string> used;
+  const std::vector<std::string> team =
+      s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
+  const ValueTable rates = with_instance_keys(templates, team, given_rates, used);
+  const ValueTable weights = with_instance_keys(templates, team, given_weights, used);
   std::set<std::string> names;
   TemplateInstances instances_of;
   for (const Model& t : templates) {
@@ -516,7 +592,8 @@ TemplateInstances instantiate_models(const std::vector<Model>& templates, const 
                        "'" + (from_set ? std::string(kind) + "." : std::string()) + key +
                            "' names no transition of any model (expected " +
                            (from_set ? std::string(kind) + "." : std::string()) +
-                           "MODEL.TRANSITION)" + nearest_transition(s.request.models, key));
+                           "MODEL.TRANSITION)" + nearest_transition(s.request.models, key) +
+                           identified_note(s.request.models, s.robots, key));
     }
   return instances_of;
 }
