@@ -526,6 +526,13 @@ TEST(Communication, ProbabilisticPassMatchesTable6_3) {
   for (int row = 1; row <= 7; ++row) {
     v.push_back(pass_success({"row=" + std::to_string(row)}, "pass_probabilistic.yaml"));
     EXPECT_NEAR(v.back(), thesis_values[row - 1], 0.005) << "row " << row;
+    // And the closed form of docs/thesis-results.md: the kicker keeps the ball (lost at h = 0.2)
+    // through two actions of rate a and the message's flight, P = (a/(a+h))² · λs/(λs+λf+h).
+    const double a = row == 7 ? 10 : 1, h = 0.2;
+    const double ls[] = {1, 1, 10, 10, 100, 10000, 10000}, lf[] = {1, 10, 1, 10, 0.1, 1e-4, 1e-4};
+    EXPECT_NEAR(v.back(), std::pow(a / (a + h), 2) * ls[row - 1] / (ls[row - 1] + lf[row - 1] + h),
+                1e-9)
+        << "row " << row;
   }
   // Success rises with the communication success rate and plateaus; faster actions go further.
   EXPECT_LT(v[1], v[0]);
@@ -887,13 +894,13 @@ TEST(ScenarioErrors, UnknownModelsAndPredicates) {
           "NOT_ places are completed");
   const std::string key =
       write_scenario("key", kTalk, "robots: [R1, R2]\nbase: Both\nweather: sunny\n");
-  expect_scenario_error(
-      key, {},
-      key +
-          ":5: error: unknown key 'weather' in the scenario; expected one of: "
-          "assumptions, base, comm, description, environment, episodes, format, "
-          "initial, labels, measures, models, name, queries, rates, rewards, robots, "
-          "selected_variants, source, times, variants, weights");
+  expect_scenario_error(key, {},
+                        key +
+                            ":5: error: unknown key 'weather' in the scenario; expected one of: "
+                            "assumptions, base, comm, description, environment, episodes, format, "
+                            "initial, labels, measures, models, name, queries, rates, "
+                            "replaced_rates, rewards, robots, "
+                            "selected_variants, source, times, variants, weights");
 }
 
 // A task containing itself, directly or through another, is refused at the place that closes
