@@ -883,6 +883,56 @@ TEST(TeamIdentification, RatesThatDependOnATeammatesActionAreSplitByIt) {
   EXPECT_EQ(same.actions[2].variables, (std::vector<std::string>{"R1Held", "R2Lost"}));
 }
 
+// A teammate's predicate the action is not about (R1Far: the kicker far away) that changes its
+// rates: R2Wait loses sight at 1.0 while R1Far holds and at 0.1 otherwise, R1 running one action
+// throughout and going far at an exponential time. The test keeps the predicate, R2Wait's states
+// hold it (a real predicate, read by the written model's transitions), both rates recovered.
+TEST(TeamIdentification, ATeammatesPredicateThatChangesTheRatesJoinsTheState) {
+  TeamScope s = team::kicker_and_receiver();
+  s.predicates.push_back("R1Far");
+  s.owner.push_back(0);
+  s.actions.erase(s.actions.begin() + 1);  // R1 only carries
+  TeamRecord record;
+  record.robots = {"R1", "R2"};
+  record.predicates = s.predicates;
+  std::mt19937_64 rng(41);
+  std::exponential_distribution<double> unit(1.0);
+  for (int e = 0; e < 600; ++e) {
+    RecordedEpisode ep;
+    ep.initial = {true, false, false};
+    ep.steps = {{0, {}, {"R1Carry", "R2Wait"}, {true, true}}};
+    const double far = unit(rng);
+    double lost = unit(rng) / 0.1;
+    if (lost > far) lost = far + unit(rng) / 1.0;
+    if (far < std::min(lost, 5.0))
+      ep.steps.push_back({far, {2}, {"R1Carry", "R2Wait"}, {false, false}});
+    if (lost < 5.0) ep.steps.push_back({lost, {1}, {"R1Carry", ""}, {false, false}});
+    ep.end = std::min(lost, 5.0);
+    record.episodes.push_back(ep);
+  }
+  IdentificationOptions o;
+  o.phases = false;
+  const Identification id = identify_team(s, record, o);
+  ASSERT_FALSE(id.companions.empty());
+  const CompanionTest& t = id.companions[0];
+  EXPECT_EQ(t.action, "R2Wait");
+  EXPECT_EQ(t.companion, "R1Far");
+  EXPECT_TRUE(t.predicate);
+  EXPECT_TRUE(t.adopted) << t.p_value;
+  const IdentifiedAction& wait = id.actions[1];
+  EXPECT_EQ(wait.variables, (std::vector<std::string>{"R1Held", "R2Lost", "R1Far"}));
+  EXPECT_FALSE(wait.contested);
+  for (const auto& [far, rate] : {std::pair{true, 1.0}, std::pair{false, 0.1}})
+    for (const IdentifiedEvent& e : wait.events)
+      if (wait.states[e.from] == std::vector<bool>{true, false, far})
+        EXPECT_NEAR(e.rate, rate, 4 * rate / std::sqrt(static_cast<double>(e.count))) << far;
+  std::size_t reads_far = 0;
+  for (const Model& m : identified_action_models(id))
+    if (m.name == "R2Wait")
+      for (const Place& p : m.net.places()) reads_far += p.id.find("R1Far") != std::string::npos;
+  EXPECT_EQ(reads_far, 2u);  // p.R1Far and p.NOT_R1Far
+}
+
 // A kept environment model's change (the ball put back: BoxA → BoxB, as a Reset transition
 // writes it) with the robot's own change at the same update (R1Tired): the robot's change is a
 // zero-time consequence from the state the world made, written as an immediate transition; the

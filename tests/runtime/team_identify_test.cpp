@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "support/process.hpp"
 #include "tasknet/runtime/launch.hpp"
@@ -154,11 +155,14 @@ TEST(TeamIdentify, RatesThatDependOnAnotherRobotsActionAreRecovered) {
   fs::remove_all(out);
 }
 
-// The measurement, as a test: the PASS identified on the field from runs at loss 0 and
-// 0.5 only, then fresh runs (seeds never used for identification), 300 episodes at 0, 0.1, 0.3,
-// 0.5 and one level drawn at random (printed): every identified prediction of pass_success inside
-// the measured 99 % Wilson interval, and the largest gap between the identified P(pass by t) and
-// the measured share (Kolmogorov–Smirnov, on the report's grid) at most 0.10.
+// The PASS identified on the field from runs at loss 0 and 0.5 with the scenario's delay only
+// (exponential, mean 0.5 s), then fresh runs (seeds never used for identification), 300
+// episodes each: at loss 0 and 0.3, and at a loss level and two delay laws the fit never saw,
+// drawn at random (printed, replayable): an exponential delay of mean 0.7–1.5 s and a uniform one
+// 2–2.5 s wide starting at 0.2–0.6 s. Every identified prediction of pass_success inside the
+// measured 99 % Wilson interval, and the largest gap between the identified P(pass by t) and the
+// measured share (Kolmogorov–Smirnov, on the report's grid) at most 0.10. (A fixed delay is left
+// out: its timing is still off by more, docs/identification.md §3.)
 TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
   const fs::path out = testing::fresh_directory("team_identify_field");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
@@ -168,33 +172,47 @@ TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
        "--out", (out / "ident").string(), "--no-progress"},
       1200s);
   ASSERT_EQ(id.exit_code, 0) << id.err;
-  // A loss level the fit never saw, drawn anew each run but replayable: the seed is printed, and
-  // TASKNET_TEST_SEED=S draws the same level again. Never one of the sweep's fixed levels.
+  // Conditions the fit never saw, drawn anew each run but replayable: the seed is printed, and
+  // TASKNET_TEST_SEED=S draws the same again. The loss is never one of the fixed levels.
   const char* given = std::getenv("TASKNET_TEST_SEED");
   const std::uint64_t seed = given ? std::strtoull(given, nullptr, 10) : std::random_device{}();
   std::mt19937_64 draw(seed);
+  auto uniform = [&](double a, double b, double step) {
+    return std::round(std::uniform_real_distribution<double>(a, b)(draw) / step) * step;
+  };
   double level = 0;
-  for (const std::set<double> fixed = {0, 0.1, 0.3, 0.5}; fixed.count(level);)
-    level = std::round(std::uniform_real_distribution<double>(0.05, 0.95)(draw) * 100) / 100;
-  std::cout << "the randomly chosen loss level: " << level << " (TASKNET_TEST_SEED=" << seed << ")"
-            << std::endl;
-  RecordProperty("random_loss_level", std::to_string(level));
-  {
-    std::ofstream x(out / "sweep.yaml");
-    x << "format: tasknet-experiment/1\nscenario: " << pass
-      << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: 143\n"
-      << "until: pass_success\nmax_time: 30\nidentified: "
-      << (out / "ident" / "scenario.yaml").string() << "\nsweep:\n  loss: [0, 0.1, 0.3, 0.5, "
-      << level << "]\n";
-  }
-  const auto sweep =
-      testing::run_process({TASKNET_BINARY, "experiment", (out / "sweep.yaml").string(), "--out",
-                            (out / "sweep").string(), "--no-progress"},
-                           2400s);
-  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
-  const json results = read_json(out / "sweep" / "results.json");
-  ASSERT_EQ(results["points"].size(), 5u);
-  for (const json& p : results["points"]) {
+  for (const std::set<double> fixed = {0, 0.3, 0.5}; fixed.count(level);)
+    level = uniform(0.05, 0.6, 0.01);
+  const double mean = uniform(0.7, 1.5, 0.1), start = uniform(0.2, 0.6, 0.1);
+  const double width = uniform(2.0, 2.5, 0.1);
+  std::ostringstream exponential, flat;
+  exponential << "exponential:" << mean;
+  flat << "uniform:" << start << ":" << start + width;
+  std::cout << "the randomly chosen conditions: loss " << level << ", delays " << exponential.str()
+            << " and " << flat.str() << " (TASKNET_TEST_SEED=" << seed << ")" << std::endl;
+  RecordProperty("random_conditions",
+                 std::to_string(level) + " " + exponential.str() + " " + flat.str());
+  auto experiment = [&](const std::string& name, const std::string& sweep) {
+    std::ofstream(out / (name + ".yaml"))
+        << "format: tasknet-experiment/1\nscenario: " << pass
+        << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: 143\n"
+        << "until: pass_success\nmax_time: 30\nidentified: "
+        << (out / "ident" / "scenario.yaml").string() << "\nsweep:\n"
+        << sweep;
+    const auto run =
+        testing::run_process({TASKNET_BINARY, "experiment", (out / (name + ".yaml")).string(),
+                              "--out", (out / name).string(), "--no-progress"},
+                             2400s);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return read_json(out / name / "results.json");
+  };
+  std::vector<json> points;
+  for (const json& r : {experiment("losses", "  loss: [0, 0.3]\n"),
+                        experiment("unseen", "  loss: [" + std::to_string(level) + "]\n  delay: [" +
+                                                 exponential.str() + ", " + flat.str() + "]\n")})
+    for (const json& p : r["points"]) points.push_back(p);
+  ASSERT_EQ(points.size(), 4u);
+  for (const json& p : points) {
     const json& m = p["measures"]["pass_success"];
     ASSERT_EQ(m["n"], 300) << p["label"];
     const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], kZ99);

@@ -407,6 +407,7 @@ struct Work {
   std::optional<std::uint32_t> contest_slot;
   std::vector<const Work*> rivals;
   bool companion = false;  // the slot says whether a teammate's action runs, not a rival
+  bool own = false;        // it has companions (of either kind): it is not pooled
   IdentifiedAction out;
   std::map<std::vector<bool>, std::size_t> state_index;
   std::map<std::pair<std::size_t, std::vector<bool>>, std::size_t>
@@ -491,8 +492,13 @@ struct Running {
   double since = 0;
 };
 
-// Per action (robot, name): the teammate's action whose running its states say.
-using Companions = std::map<std::pair<std::string, std::string>, std::string>;
+// Per action (robot, name): the teammate's predicates its states also hold, and the teammate's
+// action whose running they say (empty: none).
+struct CompanionChoice {
+  std::vector<std::string> predicates;
+  std::string action;
+};
+using Companions = std::map<std::pair<std::string, std::string>, CompanionChoice>;
 
 class Estimator {
  public:
@@ -530,6 +536,23 @@ class Estimator {
       by_name_[{w.robot, as.name}] = &w;
     }
     value_count_ = scope.predicates.size();
+    // A teammate's predicates are predicates like the action's own, before any slot.
+    std::map<std::string, std::uint32_t> predicate_index;
+    for (std::uint32_t i = 0; i < scope.predicates.size(); ++i)
+      predicate_index[scope.predicates[i]] = i;
+    for (Work& w : work_) {
+      const auto it = companions.find({w.out.robot, w.out.name});
+      if (it == companions.end()) continue;
+      for (const std::string& p : it->second.predicates) {
+        const auto at = predicate_index.find(p);
+        if (at == predicate_index.end() ||
+            std::find(w.variables.begin(), w.variables.end(), at->second) != w.variables.end())
+          continue;
+        w.variables.push_back(at->second);
+        w.out.variables.push_back(p);
+        w.own = true;
+      }
+    }
     for (Work& w : work_) {
       if (!contested.count(w.scope->model) || w.scope->rivals.empty()) continue;
       for (const std::string& rival : w.scope->rivals)
@@ -543,15 +566,16 @@ class Estimator {
     }
     for (Work& w : work_) {
       const auto it = companions.find({w.out.robot, w.out.name});
-      if (w.contest_slot || it == companions.end()) continue;
+      if (w.contest_slot || it == companions.end() || it->second.action.empty()) continue;
+      const std::string& action = it->second.action;
       for (const Work& other : work_)
-        if (other.robot != w.robot && other.scope->name == it->second) w.rivals.push_back(&other);
+        if (other.robot != w.robot && other.scope->name == action) w.rivals.push_back(&other);
       if (w.rivals.empty()) continue;
-      w.companion = true;
+      w.companion = w.own = true;
       w.contest_slot = static_cast<std::uint32_t>(value_count_++);
       w.variables.push_back(*w.contest_slot);
-      w.out.variables.push_back(w.out.name + ".with." + it->second);
-      w.out.rivals = {it->second};
+      w.out.variables.push_back(w.out.name + ".with." + action);
+      w.out.rivals = {action};
       w.out.contested = w.out.companion = true;
     }
     id_.predicates = scope.predicates;
@@ -796,7 +820,8 @@ class Estimator {
     std::vector<Share> out(running_.size());
     for (std::size_t r = 0; r < running_.size(); ++r) {
       if (!running_[r].work) continue;
-      const std::vector<std::uint32_t>& variables = running_[r].work->scope->variables;
+      // The action's variables, a teammate's predicates among them (a slot never changes here).
+      const std::vector<std::uint32_t>& variables = running_[r].work->variables;
       Share& share = out[r];
       share.after = values_;
       for (std::size_t k = 0; k < changed.size(); ++k) {
@@ -1128,7 +1153,7 @@ Key event_key(const IdentifiedAction& a, const IdentifiedEvent& e,
 void Estimator::pool() {
   std::map<std::string, std::vector<Work*>> groups;
   for (Work& w : work_)
-    if (!w.companion) groups[w.out.model].push_back(&w);  // a companion is one robot's own
+    if (!w.own) groups[w.out.model].push_back(&w);  // an action with companions is one robot's
   for (auto& [model, members] : groups) {
     if (members.size() < 2) continue;
     PoolingTest test;
@@ -1226,13 +1251,13 @@ std::set<std::string> contest_candidates(const TeamScope& scope,
   return out;
 }
 
-// The likelihood-ratio test of equal rates with and without an action's last variable (a contest
-// or a companion): for every event seen from a state, the same change from the state that differs
-// only in that variable, where both were seen for some time. G = 2 Σ [c ln(c/e) − (c − e)], e the
-// state's exposure times the rate of both together; one degree of freedom per event. Adds to
-// `statistic` and `degrees`.
-void add_split_statistic(const IdentifiedAction& a, double& statistic, std::size_t& degrees) {
-  const std::size_t slot = a.variables.size() - 1;
+// The likelihood-ratio test of equal rates with and without one of an action's variables (`slot`:
+// a contest, a companion, a teammate's predicate): for every event seen from a state, the same
+// change from the state that differs only in that variable, where both were seen for some time.
+// G = 2 Σ [c ln(c/e) − (c − e)], e the state's exposure times the rate of both together; one
+// degree of freedom per event. Adds to `statistic` and `degrees`.
+void add_split_statistic(const IdentifiedAction& a, std::size_t slot, double& statistic,
+                         std::size_t& degrees) {
   std::map<std::vector<bool>, std::size_t> state_of;
   for (std::size_t s = 0; s < a.states.size(); ++s) state_of[a.states[s]] = s;
   // (state without, target without) → counts and exposures, without then with.
@@ -1279,7 +1304,7 @@ std::vector<ContestTest> contest_tests(const Identification& id,
     test.model = model;
     for (const IdentifiedAction& a : id.actions)
       if (a.model == model && a.contested && !a.companion)
-        add_split_statistic(a, test.statistic, test.degrees);
+        add_split_statistic(a, a.variables.size() - 1, test.statistic, test.degrees);
     if (test.degrees > 0) test.p_value = chi_squared_tail(test.statistic, test.degrees);
     test.contested = test.degrees > 0 && test.p_value < level;
     out.push_back(test);
@@ -1287,62 +1312,125 @@ std::vector<ContestTest> contest_tests(const Identification& id,
   return out;
 }
 
-// Per action of a team, the teammates' actions its states may depend on: those of every other
-// robot whose predicates the action is about (the kicker's for the receiver's catch: R1HasBall is
-// part of its state). None for a contested template's actions (one slot per action).
-std::map<std::pair<std::string, std::string>, std::vector<std::string>> companion_candidates(
+// Per action of a team, what its states may also depend on: every other robot whose predicates
+// the action is about (the kicker's for the receiver's catch: R1HasBall is part of its state),
+// each of that robot's actions (does it run?) and its predicates the action is not about yet
+// (where is it?). None for a contested template's actions' running (one slot per action).
+struct Candidate {
+  bool action = false;
+  std::string name;
+};
+std::map<std::pair<std::string, std::string>, std::vector<Candidate>> companion_candidates(
     const TeamScope& scope, const std::set<std::string>& contested,
     const IdentificationOptions& options) {
-  std::map<std::pair<std::string, std::string>, std::vector<std::string>> out;
+  std::map<std::pair<std::string, std::string>, std::vector<Candidate>> out;
   if (!(options.companion_level > 0) || scope.attribute_all) return out;
   for (const ActionScope& a : scope.actions) {
-    if (contested.count(a.model)) continue;
-    std::set<std::string> teammates;
+    std::set<int> teammates;
     for (std::uint32_t p : a.variables)
       if (p < scope.owner.size() && scope.owner[p] >= 0 &&
           scope.robots[static_cast<std::size_t>(scope.owner[p])] != a.robot)
-        teammates.insert(scope.robots[static_cast<std::size_t>(scope.owner[p])]);
-    for (const ActionScope& other : scope.actions)
-      if (teammates.count(other.robot)) out[{a.robot, a.name}].push_back(other.name);
+        teammates.insert(scope.owner[p]);
+    std::vector<Candidate>& list = out[{a.robot, a.name}];
+    if (!contested.count(a.model))
+      for (const ActionScope& other : scope.actions)
+        for (const int t : teammates)
+          if (other.robot == scope.robots[static_cast<std::size_t>(t)])
+            list.push_back({true, other.name});
+    for (std::uint32_t p = 0; p < scope.owner.size(); ++p)
+      if (teammates.count(scope.owner[p]) &&
+          std::find(a.variables.begin(), a.variables.end(), p) == a.variables.end())
+        list.push_back({false, scope.predicates[p]});
+    if (list.empty()) out.erase({a.robot, a.name});
   }
   return out;
 }
 
-// The companion tests, one estimation per round: round k gives every action its k-th candidate.
-// Per action the candidate with the smallest p-value is adopted when it is below the level
-// divided by the number tried (Bonferroni: trying many is no licence to find one).
-std::vector<CompanionTest> companion_tests(const TeamScope& scope, const TeamRecord& record,
-                                           const IdentificationOptions& options,
-                                           const std::set<std::string>& contested) {
-  const auto candidates = companion_candidates(scope, contested, options);
-  std::size_t rounds = 0;
-  for (const auto& [action, names] : candidates) rounds = std::max(rounds, names.size());
-  std::map<std::pair<std::string, std::string>, CompanionTest> best;
-  for (std::size_t k = 0; k < rounds; ++k) {
-    Companions round;
-    for (const auto& [action, names] : candidates)
-      if (k < names.size()) round[action] = names[k];
-    const Identification split = Estimator(scope, record, options, contested, round).run();
-    for (const IdentifiedAction& a : split.actions) {
-      if (!a.companion) continue;
-      CompanionTest t;
-      t.action = a.name;
-      t.companion = a.rivals.front();
-      t.tried = candidates.at({a.robot, a.name}).size();
-      add_split_statistic(a, t.statistic, t.degrees);
-      if (t.degrees > 0) t.p_value = chi_squared_tail(t.statistic, t.degrees);
-      auto [it, fresh] = best.emplace(std::make_pair(a.robot, a.name), t);
-      if (!fresh && (t.p_value < it->second.p_value ||
-                     (t.p_value == it->second.p_value && t.statistic > it->second.statistic)))
-        it->second = t;
+// The test of one candidate on an estimation that tried it.
+CompanionTest candidate_test(const IdentifiedAction& a, const Candidate& c, std::size_t tried) {
+  CompanionTest t;
+  t.action = a.name;
+  t.companion = c.name;
+  t.predicate = !c.action;
+  t.tried = tried;
+  const std::string variable = c.action ? a.name + ".with." + c.name : c.name;
+  const auto slot = std::find(a.variables.begin(), a.variables.end(), variable);
+  if (slot == a.variables.end()) return t;  // the companion's action never ran
+  add_split_statistic(a, static_cast<std::size_t>(slot - a.variables.begin()), t.statistic,
+                      t.degrees);
+  if (t.degrees > 0) t.p_value = chi_squared_tail(t.statistic, t.degrees);
+  return t;
+}
+
+// The companions, chosen forward: in each step every action tries each remaining candidate on
+// top of those it kept (one estimation per candidate index, every action at once), and keeps the
+// one with the smallest p-value when it is below the level divided by the number tried
+// (Bonferroni: trying many is no licence to find one); at most one action, at most
+// kMaxCompanions in all — with three, the PASS's catch took a third (R1CloseToBall) whose
+// states the runs barely filled, and fresh runs under unseen delays were predicted worse. Per
+// action, every kept test and the best one not kept are listed.
+std::pair<Companions, std::vector<CompanionTest>> companion_tests(
+    const TeamScope& scope, const TeamRecord& record, const IdentificationOptions& options,
+    const std::set<std::string>& contested) {
+  constexpr std::size_t kMaxCompanions = 2;
+  auto candidates = companion_candidates(scope, contested, options);
+  Companions chosen;
+  std::vector<CompanionTest> out;
+  std::set<std::pair<std::string, std::string>> done;
+  for (std::size_t step = 0; step < kMaxCompanions && done.size() < candidates.size(); ++step) {
+    std::size_t rounds = 0;
+    for (const auto& [action, list] : candidates)
+      if (!done.count(action)) rounds = std::max(rounds, list.size());
+    std::map<std::pair<std::string, std::string>, CompanionTest> best;
+    for (std::size_t k = 0; k < rounds; ++k) {
+      Companions trial = chosen;
+      std::map<std::pair<std::string, std::string>, const Candidate*> tried;
+      for (const auto& [action, list] : candidates) {
+        if (done.count(action) || k >= list.size()) continue;
+        const Candidate& c = list[k];
+        CompanionChoice& choice = trial[action];
+        if (c.action)
+          choice.action = c.name;
+        else
+          choice.predicates.push_back(c.name);
+        tried[action] = &c;
+      }
+      const Identification split = Estimator(scope, record, options, contested, trial).run();
+      for (const IdentifiedAction& a : split.actions) {
+        const auto it = tried.find({a.robot, a.name});
+        if (it == tried.end()) continue;
+        const CompanionTest t = candidate_test(a, *it->second, candidates.at(it->first).size());
+        auto [b, fresh] = best.emplace(it->first, t);
+        if (!fresh && (t.p_value < b->second.p_value ||
+                       (t.p_value == b->second.p_value && t.statistic > b->second.statistic)))
+          b->second = t;
+      }
+    }
+    for (auto& [action, t] : best) {
+      t.adopted =
+          t.degrees > 0 && t.p_value < options.companion_level / static_cast<double>(t.tried);
+      out.push_back(t);
+      if (!t.adopted) {
+        done.insert(action);
+        continue;
+      }
+      CompanionChoice& choice = chosen[action];
+      std::vector<Candidate>& list = candidates.at(action);
+      if (t.predicate) {
+        choice.predicates.push_back(t.companion);
+      } else {
+        choice.action = t.companion;
+        list.erase(
+            std::remove_if(list.begin(), list.end(), [](const Candidate& c) { return c.action; }),
+            list.end());
+      }
+      list.erase(std::remove_if(list.begin(), list.end(),
+                                [&](const Candidate& c) { return c.name == t.companion; }),
+                 list.end());
+      if (list.empty()) done.insert(action);
     }
   }
-  std::vector<CompanionTest> out;
-  for (auto& [action, t] : best) {
-    t.adopted = t.degrees > 0 && t.p_value < options.companion_level / static_cast<double>(t.tried);
-    out.push_back(t);
-  }
-  return out;
+  return {chosen, out};
 }
 
 }  // namespace
@@ -1363,14 +1451,7 @@ Identification identify_team(const TeamScope& scope, const TeamRecord& record,
     for (const ContestTest& t : tests)
       if (t.contested) kept.insert(t.model);
   }
-  std::vector<CompanionTest> companions = companion_tests(scope, record, options, kept);
-  Companions adopted;
-  for (const CompanionTest& t : companions)
-    if (t.adopted) {
-      const auto robot = std::find_if(scope.actions.begin(), scope.actions.end(),
-                                      [&](const ActionScope& a) { return a.name == t.action; });
-      adopted[{robot->robot, t.action}] = t.companion;
-    }
+  auto [adopted, companions] = companion_tests(scope, record, options, kept);
   Identification out = split && kept == candidates && adopted.empty()
                            ? std::move(*split)
                            : Estimator(scope, record, options, kept, adopted).run();

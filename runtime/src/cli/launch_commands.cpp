@@ -354,6 +354,10 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
       "--no-contests", [o](std::int64_t) { o->contests = false; },
       "Rates never depend on whether another robot runs the same template's action");
   sub->add_flag(
+      "--no-fill", [o](std::int64_t) { o->fill = false; },
+      "States the runs did not show an action in get no transitions (the thesis's §7.3: too "
+      "little data gives deadlocks); by default they do what the most similar seen state did");
+  sub->add_flag(
       "--no-companions", [o](std::int64_t) { o->companions = false; },
       "Rates never depend on which action a teammate runs (the kicker dribbling or passing, for "
       "the receiver's catch)");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -41,6 +42,17 @@ std::vector<analysis::CollectedEpisode> read_collection(const std::string& trace
 
 std::string literal(const std::string& predicate, bool value) {
   return (value ? "" : "NOT_") + predicate;
+}
+
+// Of the states the runs did not show long enough (kept), how many took the events of a seen
+// state and how many the hand-written model's transitions.
+std::pair<std::size_t, std::size_t> filled_from(const analysis::IdentifiedAction& a) {
+  std::map<std::size_t, bool> from_seen;  // kept state → filled from a seen state
+  for (std::size_t k = 0; k < a.kept.size(); ++k)
+    from_seen[a.kept[k].from] = a.kept_transitions[k].rfind("state ", 0) == 0;
+  std::size_t seen = 0;
+  for (const auto& [state, borrowed] : from_seen) seen += borrowed;
+  return {seen, from_seen.size() - seen};
 }
 
 // The states of an action the runs showed (time spent there, or an event into or out of it).
@@ -186,6 +198,8 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                        {"events", events},
                        {"consequences", consequences},
                        {"kept_states", a.kept_states},
+                       {"kept_from_seen", filled_from(a).first},
+                       {"kept_from_handwritten", filled_from(a).second},
                        {"kept", kept},
                        {"stays", stays}});
   }
@@ -212,6 +226,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                           {"degrees", t.degrees},
                           {"p_value", t.p_value},
                           {"tried", t.tried},
+                          {"kind", t.predicate ? "predicate" : "action"},
                           {"adopted", t.adopted}});
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
@@ -405,6 +420,7 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
   e.phases = o.phases;
   if (!o.contests) e.contest_level = 0;
   if (!o.companions) e.companion_level = 0;
+  if (!o.fill) e.keep_unseen = 0;
   e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
   e.joint = o.joint_min_count > 0;
   e.joint_min_count = static_cast<std::uint64_t>(std::max(1, o.joint_min_count));
@@ -540,25 +556,36 @@ void print_joint(const analysis::Identification& id) {
   }
 }
 
+// "= 0.0123", or "< 1e-15" where the χ² tail is below what a double resolves.
+std::string p_text(double p) {
+  char buffer[32];
+  if (p < 1e-15) return "< 1e-15";
+  std::snprintf(buffer, sizeof buffer, "= %.3g", p);
+  return buffer;
+}
+
 void print_identification(const Recorded& r) {
   const analysis::Identification& id = r.id;
   std::printf("identified from %zu episodes (%.0f s simulated):\n", id.episodes, id.seconds);
-  std::printf("  %-28s %9s %9s %9s %7s %7s %7s\n", "action", "selected", "changes", "distinct",
-              "states", "chains", "kept");
+  std::printf("  %-28s %9s %9s %9s %7s %7s %7s %15s\n", "action", "selected", "changes", "distinct",
+              "states", "chains", "kept", "(seen/written)");
   for (const analysis::IdentifiedAction& a : id.actions) {
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
-    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu %7zu%s\n", a.name.c_str(),
+    const auto [seen, written] = filled_from(a);
+    const std::string split = "(" + std::to_string(seen) + "/" + std::to_string(written) + ")";
+    std::printf("  %-28s %9llu %9llu %9zu %7zu %7zu %7zu %15s%s\n", a.name.c_str(),
                 static_cast<unsigned long long>(a.selections),
                 static_cast<unsigned long long>(a.fired), a.events.size(), observed_states(a),
-                chains, a.kept_states, a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());
+                chains, a.kept_states, split.c_str(),
+                a.pooled.empty() ? "" : (" pooled: " + a.pooled).c_str());
   }
   if (std::any_of(id.actions.begin(), id.actions.end(),
                   [](const analysis::IdentifiedAction& a) { return a.kept_states > 0; }))
     std::printf(
         "  kept: states the runs did not show the action in long enough to tell; there it does "
-        "what it did in the most similar state seen or, where none of that can happen, what its "
-        "hand-written model says\n");
+        "what it did in the most similar state seen (seen) or, where none of that can happen, what "
+        "its hand-written model says (written); --no-fill leaves them without a way out\n");
   for (const analysis::PoolingTest& t : id.pooling)
     if (t.degrees == 0)
       std::printf("  %s: instances kept apart (no event seen from one state by two of them)\n",
@@ -582,9 +609,10 @@ void print_identification(const Recorded& r) {
   for (const analysis::CompanionTest& t : id.companions)
     if (t.adopted)
       std::printf(
-          "  %s: rates differ while %s runs (likelihood-ratio G = %.2f, %zu degrees of freedom, "
-          "p = %.3g, best of %zu teammates' actions)\n",
-          t.action.c_str(), t.companion.c_str(), t.statistic, t.degrees, t.p_value, t.tried);
+          "  %s: rates differ %s %s%s (likelihood-ratio G = %.2f, %zu degrees of freedom, "
+          "p %s, best of %zu tried)\n",
+          t.action.c_str(), t.predicate ? "with the teammate's" : "while", t.companion.c_str(),
+          t.predicate ? "" : " runs", t.statistic, t.degrees, p_text(t.p_value).c_str(), t.tried);
   print_joint(id);
   const std::vector<analysis::Departure> differ = analysis::departures(r.scope, id);
   // The runs may come from the GSPN world (identify --from a GSPN launch): say what was seen.

@@ -70,12 +70,14 @@ std::string actions_table(const json& id) {
   std::ostringstream h;
   h << "<table id='identified-actions'><tr><th>robot</th><th>action</th><th>runs</th><th>state "
        "changes</th>"
-       "<th>distinct changes</th><th>states</th><th>phase-type stays</th><th>pooled</th></tr>";
+       "<th>distinct changes</th><th>states seen</th><th>states filled (from a seen state / "
+       "hand-written)</th><th>phase-type stays</th><th>pooled</th></tr>";
   for (const json& a : id["actions"])
     h << "<tr><td>" << esc(a.value("robot", "")) << "</td><td>" << esc(a.value("name", ""))
       << "</td><td>" << a.value("selections", 0) << "</td><td>" << a.value("fired", 0)
       << "</td><td>" << a.value("distinct", 0) << "</td><td>" << a.value("states", 0) << "</td><td>"
-      << a.value("chains", 0) << "</td><td>"
+      << a.value("kept_states", 0) << " (" << a.value("kept_from_seen", 0) << " / "
+      << a.value("kept_from_handwritten", 0) << ")</td><td>" << a.value("chains", 0) << "</td><td>"
       << esc(a.value("pooled", "").empty() ? "—"
                                            : "with the other instances of " + a.value("pooled", ""))
       << "</td></tr>";
@@ -194,23 +196,26 @@ std::string pooling_and_channel(const json& id) {
   const json companions = id.value("companions", json::array());
   if (!companions.empty()) {
     h << "<h3>Companions</h3><p class='note'>An action about a teammate's predicates may go "
-         "differently while the teammate runs one of its actions (the receiver's catch while the "
-         "kicker dribbles away). Per action, the teammate's action with the smallest p-value of a "
-         "likelihood-ratio test of equal Poisson rates with and without it (per event seen both "
-         "ways); its states say whether it runs where p is below "
+         "differently with what the teammate does or where it is (the receiver's catch while the "
+         "kicker dribbles away). Chosen forward, at most two per action: the teammate's action or "
+         "predicate with the smallest p-value of a likelihood-ratio test of equal Poisson rates "
+         "with and without it (per event seen both ways), kept where p is below "
       << fmt(100 * object_at(id, "options").value("companion_level", 0.01), 0)
       << " % divided by the number tried.</p><table id='companions'><tr><th>action</th>"
          "<th>companion</th><th>tried</th><th>G</th><th>degrees of freedom</th><th>p</th>"
          "<th>decision</th></tr>";
-    for (const json& t : companions)
+    for (const json& t : companions) {
+      const double p = t.value("p_value", 1.0);
       h << "<tr><td>" << esc(t.value("action", "")) << "</td><td>" << esc(t.value("companion", ""))
-        << "</td><td>" << t.value("tried", 0) << "</td><td>" << fmt(t.value("statistic", 0.0), 2)
-        << "</td><td>" << t.value("degrees", 0) << "</td><td>" << fmt(t.value("p_value", 1.0), 3)
+        << (t.value("kind", "") == "predicate" ? " (predicate)" : "") << "</td><td>"
+        << t.value("tried", 0) << "</td><td>" << fmt(t.value("statistic", 0.0), 2) << "</td><td>"
+        << t.value("degrees", 0) << "</td><td>" << (p < 0.001 ? "&lt; 0.001" : fmt(p, 3))
         << "</td><td>"
         << (t.value("degrees", 0) == 0  ? "nothing to compare"
             : t.value("adopted", false) ? "rates depend on it"
                                         : "same rates")
         << "</td></tr>";
+    }
     h << "</table>";
   }
   const json channel = id.value("channel", json::array());

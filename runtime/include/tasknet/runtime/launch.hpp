@@ -143,6 +143,7 @@ struct IdentifyOptions {
   bool phases = true;                     // phase-type chains for regular stays
   bool contests = true;                   // rates that depend on a rival running the same action
   bool companions = true;                 // rates that depend on a teammate's action (the kicker's)
+  bool fill = true;  // unseen states do what the most similar seen one did (false: nothing)
   std::optional<int>
       max_stages;  // stages of a chain, at most (default: 100 for one robot, 20 for a team)
   int joint_min_count = 2;   // a joint event seen fewer times is each robot's own (0: none)

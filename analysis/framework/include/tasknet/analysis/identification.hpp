@@ -279,8 +279,9 @@ struct ContestTest {
 // The likelihood-ratio test of one action against one teammate's action: do its rates differ
 // while the teammate runs it? Per event seen in a state both with and without it.
 struct CompanionTest {
-  std::string action;     // R2CatchBall
-  std::string companion;  // R1PassBallToR2
+  std::string action;      // R2CatchBall
+  std::string companion;   // R1Dribble2KickerPosture (or a predicate: R1NearOwnGoal)
+  bool predicate = false;  // the companion is a teammate's predicate, not its action
   double statistic = 0;
   std::size_t degrees = 0;
   double p_value = 1;
@@ -293,7 +294,8 @@ struct Identification {
   std::vector<IdentifiedAction> actions;
   std::vector<PoolingTest> pooling;
   std::vector<ContestTest> contests;
-  std::vector<CompanionTest> companions;  // per action tried: the best teammate's action
+  // Per action tried, in the order chosen: every companion kept, then the best one not kept.
+  std::vector<CompanionTest> companions;
   std::vector<IdentifiedJointEvent> joint;
   std::size_t episodes = 0;
   double seconds = 0;  // simulated time observed
