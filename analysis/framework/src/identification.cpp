@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <exception>
 #include <iterator>
 #include <map>
 #include <optional>
 #include <set>
+#include <thread>
 #include <tuple>
 
 #include "tasknet/analysis/invariants.hpp"
@@ -1381,24 +1384,50 @@ std::pair<Companions, std::vector<CompanionTest>> companion_tests(
     std::size_t rounds = 0;
     for (const auto& [action, list] : candidates)
       if (!done.count(action)) rounds = std::max(rounds, list.size());
-    std::map<std::pair<std::string, std::string>, CompanionTest> best;
-    for (std::size_t k = 0; k < rounds; ++k) {
-      Companions trial = chosen;
-      std::map<std::pair<std::string, std::string>, const Candidate*> tried;
+    if (options.on_progress)
+      options.on_progress("companions: step " + std::to_string(step + 1) + " of at most " +
+                          std::to_string(kMaxCompanions) + ", " + std::to_string(rounds) +
+                          " estimations of the team");
+    // Round k: every action still searching tries its k-th candidate. The rounds are independent
+    // estimations, run on several threads; their tests are read in round order.
+    std::vector<std::map<std::pair<std::string, std::string>, const Candidate*>> tried(rounds);
+    std::vector<Companions> trials(rounds, chosen);
+    for (std::size_t k = 0; k < rounds; ++k)
       for (const auto& [action, list] : candidates) {
         if (done.count(action) || k >= list.size()) continue;
         const Candidate& c = list[k];
-        CompanionChoice& choice = trial[action];
+        CompanionChoice& choice = trials[k][action];
         if (c.action)
           choice.action = c.name;
         else
           choice.predicates.push_back(c.name);
-        tried[action] = &c;
+        tried[k][action] = &c;
       }
-      const Identification split = Estimator(scope, record, options, contested, trial).run();
-      for (const IdentifiedAction& a : split.actions) {
-        const auto it = tried.find({a.robot, a.name});
-        if (it == tried.end()) continue;
+    std::vector<Identification> splits(rounds);
+    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t workers =
+        std::min<std::size_t>(rounds, options.threads ? options.threads : hardware);
+    std::vector<std::thread> pool;
+    std::atomic<std::size_t> next{0};
+    std::vector<std::exception_ptr> failed(workers);
+    for (std::size_t w = 0; w < workers; ++w)
+      pool.emplace_back([&, w] {
+        try {
+          for (std::size_t k; (k = next++) < rounds;)
+            splits[k] = Estimator(scope, record, options, contested, trials[k]).run();
+        } catch (...) {
+          failed[w] = std::current_exception();
+          next = rounds;
+        }
+      });
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : failed)
+      if (e) std::rethrow_exception(e);
+    std::map<std::pair<std::string, std::string>, CompanionTest> best;
+    for (std::size_t k = 0; k < rounds; ++k) {
+      for (const IdentifiedAction& a : splits[k].actions) {
+        const auto it = tried[k].find({a.robot, a.name});
+        if (it == tried[k].end()) continue;
         const CompanionTest t = candidate_test(a, *it->second, candidates.at(it->first).size());
         auto [b, fresh] = best.emplace(it->first, t);
         if (!fresh && (t.p_value < b->second.p_value ||

@@ -421,6 +421,10 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
   if (!o.contests) e.contest_level = 0;
   if (!o.companions) e.companion_level = 0;
   if (!o.fill) e.keep_unseen = 0;
+  if (o.progress)
+    e.on_progress = [](const std::string& what) {
+      std::fprintf(stderr, "identify: %s\n", what.c_str());
+    };
   e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
   e.joint = o.joint_min_count > 0;
   e.joint_min_count = static_cast<std::uint64_t>(std::max(1, o.joint_min_count));

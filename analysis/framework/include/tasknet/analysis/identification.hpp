@@ -25,6 +25,7 @@
 // observation models stay: they are the robots' perception).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -184,6 +185,11 @@ struct IdentificationOptions {
   // actions (the receiver's catch while the kicker dribbles away or stops to pass) gets states
   // that say whether the teammate runs it; 0 turns it off.
   double companion_level = 0.01;
+  // The companion search estimates the team once per candidate: up to this many at once (0: one
+  // per hardware thread). The answer does not depend on it.
+  unsigned threads = 0;
+  // Told what the search is doing (a team's search takes a while); none: quiet.
+  std::function<void(const std::string&)> on_progress;
 };
 
 // ---------------------------------------------------------------------------- results
