@@ -564,9 +564,11 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
       ->each([&](const std::string&) { o.team_given = true; });
   app.add_option("--ack-timeout", o.ack_timeout,
                  "Seconds to wait for every robot to acknowledge an update")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(analysis::seconds_check<CLI::Validator>(86400));
   app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every robot to show up")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(analysis::seconds_check<CLI::Validator>(86400));
   app.add_option("--liveness-bound", o.liveness_ms,
                  "Milliseconds of silence after which a robot is lost")
       ->capture_default_str();

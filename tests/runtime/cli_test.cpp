@@ -425,13 +425,23 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_BINARY, "analyse", pass, "--max-states", "-1"}, "--max-states"},
       {{TASKNET_BINARY, "comm", "ping", "--size", "-1", "--domain", "79"}, "--size"},
       {{TASKNET_BINARY, "monitor", out, "--wait", "nan"}, "--wait"},
-      {{TASKNET_SIM, "--scenario", pass, "--episodes", "0"}, "--episodes"}};
+      {{TASKNET_SIM, "--scenario", pass, "--episodes", "0"}, "--episodes"},
+      // Timeouts a clock cannot hold (1e308 s overflowed the deadline), below zero or NaN.
+      {{TASKNET_SIM, "--scenario", pass, "--start-timeout", "1e308"}, "--start-timeout"},
+      {{TASKNET_SIM, "--scenario", pass, "--ack-timeout", "-1"}, "--ack-timeout"},
+      {{TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--flush-timeout", "nan"},
+       "--flush-timeout"}};
   for (const auto& [argv, option] : cases) {
     const auto r = testing::run_process(argv, std::chrono::seconds(20));
     EXPECT_EQ(r.exit_code, 2) << argv[1] << " " << option << ": " << r.err;
     EXPECT_EQ(r.err.rfind(option + ":", 0), 0u) << r.err;
     EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;  // no DBL_MAX in the message
   }
+  const auto timeout = testing::run_process(
+      {TASKNET_SIM, "--scenario", pass, "--start-timeout", "1e308"}, std::chrono::seconds(20));
+  EXPECT_EQ(timeout.err,
+            "--start-timeout: error: must be a number of seconds above 0 to 86400; not '1e308'\n"
+            "Run with --help for more information.\n");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

@@ -562,7 +562,8 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
       ->excludes(loss);
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(analysis::seconds_check<CLI::Validator>(86400));
   app.add_flag(
       "--collect", o.collect,
       "Data collection experiment (§7.1): instead of the plan, run the scenario's episodes.actions "

@@ -32,6 +32,20 @@ Validator unsigned_check(const std::string& what) {
       "", "");
 }
 
+// A command-line check of a time in seconds: a finite number in (0, max] ([0, max] with
+// `zero`) — a timeout of 1e308 s or nan would overflow the clock it is added to.
+template <class Validator>
+Validator seconds_check(double max, bool zero = false) {
+  return Validator(
+      [max, zero](std::string& text) -> std::string {
+        const std::optional<double> v = parse_double(text);
+        if (v && (zero ? *v >= 0 : *v > 0) && *v <= max) return {};
+        return "error: must be a number of seconds " + std::string(zero ? "from 0" : "above 0") +
+               " to " + format_double(max) + "; not '" + text + "'";
+      },
+      "", "");
+}
+
 std::string_view trim(std::string_view text);
 
 // Levenshtein distance, for "did you mean".
