@@ -181,9 +181,10 @@ struct IdentificationOptions {
   // another instance runs too (a contest) gets states that say whether one does; 0 turns it off.
   double contest_level = 0.01;
   // An action whose rates differ, by a likelihood-ratio test at this level (divided by the number
-  // of teammates' actions tried), while a teammate whose predicates it is about runs one of its
-  // actions (the receiver's catch while the kicker dribbles away or stops to pass) gets states
-  // that say whether the teammate runs it; 0 turns it off.
+  // of candidates tried), with what a teammate whose predicates it is about does or where it is
+  // (the receiver's catch while the kicker dribbles away, or once it is back in its own half)
+  // gets states that say it: at most two such companions, a teammate's action or predicates;
+  // 0 turns it off.
   double companion_level = 0.01;
   // The companion search estimates the team once per candidate: up to this many at once (0: one
   // per hardware thread). The answer does not depend on it.
