@@ -74,8 +74,8 @@ struct DelayLaw {
     const double k = scv > 0 ? std::round(1 / scv) : analysis::kMaxDelayStages;
     return static_cast<int>(std::clamp(k, 1.0, double{kPredictedDelayStages}));
   }
-  // A fixed delay as 20 stages (c² = 0.05): a tenth of the states 100 would cost, and the
-  // predicted time to the end within a few hundredths of the measured one.
+  // A fixed delay as 20 stages (c² = 0.05): on the identified PASS 27,161 states against 96,041
+  // with 100 stages, for a largest gap to the measured time to the pass of 0.178 against 0.167.
   static constexpr int kPredictedDelayStages = 20;
 };
 
