@@ -423,7 +423,7 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_BINARY, "launch", pass, "--domain", "-1", "--out", out, "--dry-run"}, "--domain"},
       {{TASKNET_BINARY, "launch", pass, "--monitor", "-1", "--out", out, "--dry-run"}, "--monitor"},
       {{TASKNET_BINARY, "analyse", pass, "--max-states", "-1"}, "--max-states"},
-      {{TASKNET_BINARY, "comm", "ping", "--size", "-1", "--domain", "79"}, "--size"},
+      {{TASKNET_BINARY, "comm", "ping", "--size", "-1"}, "--size"},
       {{TASKNET_BINARY, "monitor", out, "--wait", "nan"}, "--wait"},
       {{TASKNET_SIM, "--scenario", pass, "--episodes", "0"}, "--episodes"},
       // Timeouts a clock cannot hold (1e308 s overflowed the deadline), below zero or NaN.

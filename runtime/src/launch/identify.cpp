@@ -183,6 +183,7 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
     }
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
+    const std::pair<std::size_t, std::size_t> filled = filled_from(a);
     actions.push_back({{"name", a.name},
                        {"robot", a.robot},
                        {"model", a.model},
@@ -198,8 +199,8 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                        {"events", events},
                        {"consequences", consequences},
                        {"kept_states", a.kept_states},
-                       {"kept_from_seen", filled_from(a).first},
-                       {"kept_from_handwritten", filled_from(a).second},
+                       {"kept_from_seen", filled.first},
+                       {"kept_from_handwritten", filled.second},
                        {"kept", kept},
                        {"stays", stays}});
   }
