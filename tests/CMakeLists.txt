@@ -9,7 +9,8 @@ if(TASKNET_SANITIZE)
   set(TASKNET_TEST_ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
 endif()
 
-add_library(tasknet_test_support STATIC support/process.cpp support/browser.cpp)
+add_library(tasknet_test_support STATIC support/process.cpp support/browser.cpp
+                                         support/dds_domain.cpp)
 target_include_directories(tasknet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tasknet_test_support PUBLIC tasknet_process nlohmann_json::nlohmann_json)
 

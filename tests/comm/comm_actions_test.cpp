@@ -1,4 +1,5 @@
-// Communication actions over real Fast DDS, two participants in this process (domains 101–103).
+// Communication actions over real Fast DDS, two participants in this process (each test a domain of
+// its own from the test support).
 #include "tasknet/comm/comm_actions.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <thread>
 #include <tuple>
 
+#include "support/dds_domain.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 
@@ -43,11 +45,11 @@ bool eventually(Predicate p, std::chrono::milliseconds timeout = 10s) {
   return p();
 }
 
-// R1 and R2 on `domain`, every message delayed by 0.5 s; `seen` records R2's events.
+// R1 and R2 on a domain of their own, every message delayed by 0.5 s; `seen` records R2's events.
 struct Pair {
-  explicit Pair(int domain)
-      : p1(dds.create_participant(config("R1", domain))),
-        p2(dds.create_participant(config("R2", domain))),
+  Pair()
+      : p1(dds.create_participant(config("R1", domain.id()))),
+        p2(dds.create_participant(config("R2", domain.id()))),
         injector(fixed_delay()),
         r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector),
         r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector) {
@@ -62,6 +64,7 @@ struct Pair {
     return injector;
   }
   std::tuple<CommActions&, CommActions&, Recorder&> parts() { return {r1, r2, seen}; }
+  testing::DdsDomains domain;
   DdsRuntime dds;
   std::unique_ptr<Participant> p1, p2;
   FaultInjector injector;
@@ -70,7 +73,7 @@ struct Pair {
 };
 
 TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
-  Pair pair(101);
+  Pair pair;
   auto [r1, r2, seen] = pair.parts();
   ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1; }));  // R2's reader of R1's topic
   r2.set_listening("Hello", "R1", true);
@@ -105,9 +108,9 @@ TEST(CommActions, DeliversAtTheDeliveryTimeOnlyWhileListening) {
 
 // A message still on its way when its episode ends is never delivered in the next one: the
 // receiver discards it, saying why, even while listening; one of the episode it runs is
-// delivered. The sender's episode travels with the message (domain 103).
+// delivered. The sender's episode travels with the message.
 TEST(CommActions, AMessageOfAnEndedEpisodeIsDiscarded) {
-  Pair pair(103);
+  Pair pair;
   auto [r1, r2, seen] = pair.parts();
   ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1; }));
   r2.set_listening("Hello", "R1", true);
@@ -140,8 +143,9 @@ TEST(CommActions, AMessageOfAnEndedEpisodeIsDiscarded) {
 
 TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {
   DdsRuntime dds;
-  auto p1 = dds.create_participant(config("R1", 102));
-  auto p2 = dds.create_participant(config("R2", 102));
+  const testing::DdsDomains domain;
+  auto p1 = dds.create_participant(config("R1", domain.id()));
+  auto p2 = dds.create_participant(config("R2", domain.id()));
   FaultInjector injector(1);
   CommActions r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector);
   r2.set_listening("Hello", "R1", true);

@@ -1,5 +1,5 @@
 // Real processes over real Fast DDS on loopback: `tasknet comm …` peers started by the tests.
-// Every test has its own domain id (110–125) and stops what it starts.
+// Every test has a domain id of its own (tests/support) and stops what it starts.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 
 namespace tasknet {
@@ -101,15 +102,16 @@ TEST(FaultInjection, LossAndDelayHaveTheirLawsAndRepeatWithTheSeed) {
 }
 
 TEST(TransportLoss, ReliableKeepAllDeliversEverythingOnceInOrder) {
+  const testing::DdsDomains dds;
   const std::vector<std::string> drops = {"--transport",      "lossy-udp", "--drop-data",    "30",
                                           "--drop-heartbeat", "10",        "--drop-acknack", "10"};
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), drops.begin(), drops.end());
     return cmd(a);
   };
-  Child collector(with({"collect", "--domain", "112", "--count", "1000", "--timeout", "120"}));
+  Child collector(with({"collect", "--domain", dds.text(), "--count", "1000", "--timeout", "120"}));
   ASSERT_TRUE(collector.wait_for_output("ready", 20s));
-  Child stream(with({"stream", "--domain", "112", "--count", "1000"}));
+  Child stream(with({"stream", "--domain", dds.text(), "--count", "1000"}));
   ASSERT_EQ(collector.wait(150s), 0) << collector.err();
   const auto got = last_json(collector.out());
   std::vector<int> numbers;
@@ -121,17 +123,18 @@ TEST(TransportLoss, ReliableKeepAllDeliversEverythingOnceInOrder) {
 }
 
 TEST(TransportLoss, KeepLastOneLosesSamplesUnderABurst) {
+  const testing::DdsDomains dds;
   // The control: the same loss and a writer faster than the reader, but history depth 1.
   const std::vector<std::string> drops = {"--transport", "lossy-udp", "--drop-data", "30"};
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), drops.begin(), drops.end());
     return cmd(a);
   };
-  Child collector(with({"collect", "--domain", "113", "--count", "1000", "--qos", "keep-last",
+  Child collector(with({"collect", "--domain", dds.text(), "--count", "1000", "--qos", "keep-last",
                         "--timeout", "30", "--idle", "3"}));
   ASSERT_TRUE(collector.wait_for_output("ready", 20s));
-  Child stream(with(
-      {"stream", "--domain", "113", "--count", "1000", "--qos", "keep-last", "--burst", "1000"}));
+  Child stream(with({"stream", "--domain", dds.text(), "--count", "1000", "--qos", "keep-last",
+                     "--burst", "1000"}));
   ASSERT_EQ(collector.wait(60s), 0) << collector.err();
   const auto got = last_json(collector.out());
   const int received = got["received"];
@@ -141,7 +144,8 @@ TEST(TransportLoss, KeepLastOneLosesSamplesUnderABurst) {
 }
 
 TEST(Liveness, AKilledRobotIsReportedWithinTheBoundEveryTime) {
-  const std::string domain = "114";
+  const testing::DdsDomains dds;
+  const std::string domain = dds.text();
   // UDP: a process killed while it writes into a shared-memory port can leave that port unusable
   // for a while in Fast DDS 2.9, which would stop the restarted R2 from being heard again.
   Child monitor(cmd({"monitor", "--domain", domain, "--transport", "udp", "--expect", "R1,R2,R3",
@@ -212,14 +216,15 @@ std::string certificates(const std::string& name, const std::string& participant
 }
 
 TEST(Security, OnlyTheTeamTalks) {
+  const testing::DdsDomains dds(4);  // the team's, then one per intruder
   const std::string team = certificates("team", "R1,R2,listener", "R3");
   const std::string other = certificates("other", "R1", "");
   {
     // Two robots with team certificates talk, encrypted.
-    Child receiver(cmd({"receive", "--domain", "115", "--robot", "R2", "--peer", "R1", "--count",
-                        "20", "--timeout", "40", "--security", team}));
-    Child sender(cmd({"send", "--domain", "115", "--robot", "R1", "--peer", "R2", "--count", "20",
-                      "--timeout", "30", "--security", team}));
+    Child receiver(cmd({"receive", "--domain", dds.text(0), "--robot", "R2", "--peer", "R1",
+                        "--count", "20", "--timeout", "40", "--security", team}));
+    Child sender(cmd({"send", "--domain", dds.text(0), "--robot", "R1", "--peer", "R2", "--count",
+                      "20", "--timeout", "30", "--security", team}));
     ASSERT_EQ(sender.wait(60s), 0) << sender.err();
     ASSERT_EQ(receiver.wait(60s), 0) << receiver.err();
     EXPECT_EQ(last_json(receiver.out())["delivered"], 20);
@@ -234,9 +239,9 @@ TEST(Security, OnlyTheTeamTalks) {
       {"a certificate of another CA", {"--security", other}, "R1"},
       {"a team certificate without permission on the topics", {"--security", team}, "R3"},
   };
-  int domain = 116;
+  int next = 1;
   for (const Intruder& in : intruders) {
-    const std::string d = std::to_string(domain++);
+    const std::string d = dds.text(next++);
     Child listener(cmd({"listen", "--domain", d, "--name", "listener", "--robots", "R1,R2,R3",
                         "--duration", "8", "--security", team}));
     std::vector<std::string> forge_comm = {
@@ -288,7 +293,8 @@ TEST(Security, NoRobotSpeaksForAnother) {
 <subscribe><topics><topic>tasknet/team/*</topic></topics></subscribe></allow_rule>
 <default>DENY</default></grant></permissions></dds>
 )");
-  const std::string d = "120";
+  const testing::DdsDomains dds;
+  const std::string d = dds.text();
   // The receiver takes more than the 10 genuine messages (it stops when the team falls silent): a
   // forged one accepted would show as an 11th.
   Child receiver(cmd({"receive", "--domain", d, "--robot", "R2", "--peer", "R1", "--robots", "R3",
@@ -322,11 +328,12 @@ TEST(Security, NoRobotSpeaksForAnother) {
 }
 
 TEST(Malformed, RejectedCountedAndSurvived) {
-  Child receiver(cmd({"receive", "--domain", "119", "--robot", "R2", "--peer", "R1", "--count", "5",
-                      "--timeout", "30"}));
+  const testing::DdsDomains dds;
+  Child receiver(cmd({"receive", "--domain", dds.text(), "--robot", "R2", "--peer", "R1", "--count",
+                      "5", "--timeout", "30"}));
   std::this_thread::sleep_for(500ms);
-  Child forger(cmd({"forge", "--domain", "119", "--name", "R1", "--topic", "comm", "--sender", "R1",
-                    "--receiver", "R2", "--kind", "Bogus", "--count", "5", "--wait", "20"}));
+  Child forger(cmd({"forge", "--domain", dds.text(), "--name", "R1", "--topic", "comm", "--sender",
+                    "R1", "--receiver", "R2", "--kind", "Bogus", "--count", "5", "--wait", "20"}));
   ASSERT_EQ(forger.wait(30s), 0) << forger.err();
   ASSERT_EQ(receiver.wait(30s), 0) << receiver.err();
   const auto got = last_json(receiver.out());

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 
 namespace tasknet {
@@ -487,11 +488,12 @@ TEST(Cli, EveryProgramSpellsTheSharedOptionsAlike) {
 
 // Every `tasknet comm` verb stopped by Ctrl-C exits 130, as every other program.
 TEST(Cli, CommVerbsStoppedByASignalExit130) {
+  const testing::DdsDomains dds;
   const std::vector<std::vector<std::string>> verbs = {
-      {"comm", "listen", "--domain", "122"},
-      {"comm", "pong", "--domain", "122"},
-      {"comm", "heartbeat", "--domain", "122", "--robot", "R1"},
-      {"comm", "monitor", "--domain", "122", "--expect", "R1"}};
+      {"comm", "listen", "--domain", dds.text()},
+      {"comm", "pong", "--domain", dds.text()},
+      {"comm", "heartbeat", "--domain", dds.text(), "--robot", "R1"},
+      {"comm", "monitor", "--domain", dds.text(), "--expect", "R1"}};
   for (const auto& v : verbs) {
     const auto r = tasknet(v, std::chrono::seconds(30), std::chrono::milliseconds(1500));
     EXPECT_EQ(r.exit_code, 130) << v[1] << ": " << r.err;

@@ -1,5 +1,6 @@
 // The data collection experiment's action choice (§7.1) and tasknet identify end to end: real
-// tasknet-robot --collect and tasknet-sim processes on the ODE field over real DDS (domain 137).
+// tasknet-robot --collect and tasknet-sim processes on the ODE field over real DDS (a domain from
+// the test support).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 #include "tasknet/analysis/identification.hpp"
 #include "tasknet/runtime/collector.hpp"
@@ -75,6 +77,7 @@ json read_json(const fs::path& f) {
 // its trace passes the checker, the estimated rates are the record's occurrences over exposure,
 // the identified scenario loads, and the comparison and the report section are there.
 TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
+  const testing::DdsDomains dds;
   const fs::path out = testing::fresh_directory("identify");
   const std::string scenario = kSource + "/configs/thesis/identification.yaml";
   const auto r = testing::run_process({TASKNET_BINARY,
@@ -93,7 +96,7 @@ TEST(Identify, CollectsEstimatesAndComparesOnTheOdeField) {
                                        "--max-time",
                                        "60",
                                        "--domain",
-                                       "137",
+                                       dds.text(),
                                        "--out",
                                        out.string(),
                                        "--no-progress"},

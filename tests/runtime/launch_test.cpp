@@ -1,5 +1,5 @@
-// tasknet launch / experiment / report with real processes over real DDS (domains 133–139 and 144,
-// and one the launcher chooses).
+// tasknet launch / experiment / report with real processes over real DDS (each test's domains from
+// the test support, and one the launcher chooses).
 #include "tasknet/runtime/launch.hpp"
 
 #include <fastrtps/config.h>
@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 
 namespace tasknet {
@@ -245,8 +246,9 @@ json soccer_share(const std::string& which, const std::string& max_time, int dom
 }
 
 TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseA) {
+  const testing::DdsDomains dds;
   fs::path out;
-  const json m = soccer_share("A", "200", 135, &out);
+  const json m = soccer_share("A", "200", dds.id(), &out);
   EXPECT_EQ(m["prediction"].get<double>(), 0.0);
   EXPECT_EQ(m["time_share"]["mean"].get<double>(), 0.0);  // never, as the model says
   // The measured share is 0 in every episode: its interval [0, 0] cannot carry a verdict.
@@ -264,7 +266,8 @@ TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseA) {
 }
 
 TEST(Launch, TimeShareOfTwoOrMoreCatchersMatchesTheSteadyStateCaseB) {
-  const json m = soccer_share("B", "500", 136);
+  const testing::DdsDomains dds;
+  const json m = soccer_share("B", "500", dds.id());
   const double predicted = m["prediction"], mean = m["time_share"]["mean"],
                se = m["time_share"]["standard_error"];
   EXPECT_GT(predicted, 0.005);
@@ -302,10 +305,11 @@ TEST(Experiment, EveryPointIsCheckedBeforeAnythingIsWritten) {
 // knows: the world scores it from what R1 tells it, so it is measured, and agrees with its
 // prediction (0.8⁴ = 0.4096) at 99 %. It used to read false in every run.
 TEST(Launch, AMeasureOverARobotsCommunicationPredicatesIsMeasured) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("acknowledge");
   const auto r = testing::run_process(
       {TASKNET_BINARY, "launch", kSource + "/configs/examples/acknowledge.yaml", "--episodes",
-       "300", "--max-time", "5", "--seed", "3", "--domain", "214", "--out", out.string(),
+       "300", "--max-time", "5", "--seed", "3", "--domain", dds.text(), "--out", out.string(),
        "--no-progress"},
       600s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -324,8 +328,9 @@ TEST(Launch, AMeasureOverARobotsCommunicationPredicatesIsMeasured) {
 // A run directory belongs to one run: a second launch, experiment or identify on a directory a
 // run is writing is refused, naming the run, and leaves the first one's files alone.
 TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {
+  const testing::DdsDomains dds(2);  // the first run's, the others'
   const fs::path out = fresh_dir("one_out") / "run";
-  auto first = endless_pass(out, 210);
+  auto first = endless_pass(out, dds.id(0));
   ASSERT_TRUE(wait_for([&] { return fs::exists(out / "config.json"); })) << first->err();
   const std::string message = "--out: error: '" + out.string() +
                               "' is in use by another run (process " +
@@ -335,14 +340,14 @@ TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {
   const std::string config = slurp(out / "config.json");
   const auto second = testing::run_process(
       {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "2", "--seed",
-       "9", "--domain", "211", "--out", out.string(), "--no-progress"},
+       "9", "--domain", dds.text(1), "--out", out.string(), "--no-progress"},
       60s);
   EXPECT_EQ(second.exit_code, 1);
   EXPECT_EQ(second.err, message);
   // The same directory spelled another way is the same directory.
   const auto spelled = testing::run_process(
       {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "2",
-       "--domain", "211", "--out", (out / ".." / "run").string(), "--no-progress"},
+       "--domain", dds.text(1), "--out", (out / ".." / "run").string(), "--no-progress"},
       60s);
   EXPECT_EQ(spelled.exit_code, 1);
   EXPECT_NE(spelled.err.find("is in use by another run (process " + std::to_string(first->pid())),
@@ -361,7 +366,7 @@ TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {
   // Once it has ended the directory is free again.
   const auto after = testing::run_process(
       {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "2",
-       "--domain", "211", "--out", out.string(), "--no-progress"},
+       "--domain", dds.text(1), "--out", out.string(), "--no-progress"},
       60s);
   EXPECT_EQ(after.exit_code, 0) << after.err;
   // The same run given twice to identify would count its episodes twice.
@@ -381,6 +386,7 @@ TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {
 // the predicted share of time with two or more catchers agrees with the measured one by the
 // two-sample test the report names, at 99 %.
 TEST(Launch, EightRobotsArePredictedBySimulationAndAgreeByATwoSampleTest) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("soccer_eight");
   const auto r = testing::run_process(
       {TASKNET_BINARY,  "launch",  kSource + "/configs/thesis/coordinated_soccer.yaml",
@@ -389,7 +395,7 @@ TEST(Launch, EightRobotsArePredictedBySimulationAndAgreeByATwoSampleTest) {
        "--episodes",    "30",      "--max-time",
        "200",           "--seed",  "8",
        "--time-budget", "3",       "--domain",
-       "209",           "--out",   out.string(),
+       dds.text(),      "--out",   out.string(),
        "--no-progress"},
       600s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -426,11 +432,12 @@ TEST(Launch, EightRobotsArePredictedBySimulationAndAgreeByATwoSampleTest) {
 // The three-robot soccer on the ODE field: with omnidirectional cameras every robot keeps
 // playing: each one catches, and dribbles or kicks, in turn.
 TEST(Launch, TheSoccerTeamPlaysOnTheFieldWithOmnidirectionalCameras) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("soccer_field");
   const auto r = testing::run_process(
       {TASKNET_BINARY, "launch", kSource + "/configs/thesis/coordinated_soccer.yaml", "--world",
        "ode", "--field", kSource + "/configs/field/msl_omnidirectional.yaml", "--episodes", "3",
-       "--max-time", "120", "--seed", "6", "--domain", "144", "--out", out.string(),
+       "--max-time", "120", "--seed", "6", "--domain", dds.text(), "--out", out.string(),
        "--no-progress"},
       300s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -456,11 +463,12 @@ void write_pass_sweep(const fs::path& dir, const std::string& settings, const st
       << settings << "until: pass_success\nsweep:\n  loss: [" << losses << "]\n";
 }
 
-// --jobs 2 runs two teams at once, on domains 148 and 149: every episode and message count is
+// --jobs 2 runs two teams at once, on two consecutive domains: every episode and message count is
 // the one of the same sweep run one point at a time (a team that heard the other would differ).
 TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
+  const testing::DdsDomains dds(2);
   const fs::path dir = fresh_dir("jobs");
-  write_pass_sweep(dir, "episodes: 30\nseed: 4\ndomain: 148\n", "0, 0.3, 0.5, 0.7");
+  write_pass_sweep(dir, "episodes: 30\nseed: 4\ndomain: " + dds.text() + "\n", "0, 0.3, 0.5, 0.7");
   const auto zero = testing::run_process(
       {TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--jobs", "0"});
   EXPECT_EQ(zero.exit_code, 1);
@@ -484,7 +492,7 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
     EXPECT_EQ(two["measures"]["pass_success"]["count"], one["measures"]["pass_success"]["count"]);
     domains.insert(read_json(dir / "2" / point / "config.json")["domain"].get<int>());
   }
-  EXPECT_EQ(domains, (std::set<int>{148, 149}));
+  EXPECT_EQ(domains, (std::set<int>{dds.id(0), dds.id(1)}));
   EXPECT_EQ(read_json(dir / "2" / "results.json")["points"].size(), 4u);
 }
 
@@ -540,9 +548,10 @@ TEST(Experiment, TheCommandLineSetsEpisodesSeedAndWhichPointsRun) {
 // (said in their traces), its label names the burst, its prediction models the burst; a bad
 // value or a burst swept together with the loss is refused with its line.
 TEST(Experiment, ASweepOverBurstLengths) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_dir("burst_sweep");
   const std::string head = "format: tasknet-experiment/1\nscenario: " + kSource +
-                           "/configs/thesis/pass.yaml\nepisodes: 20\ndomain: 153\n";
+                           "/configs/thesis/pass.yaml\nepisodes: 20\ndomain: " + dds.text() + "\n";
   // FILE with `head` and `rest` is refused: exit 1 and exactly FILE:message on stderr.
   auto refused = [&](const std::string& file, const std::string& rest, const std::string& message) {
     std::ofstream(dir / file) << head << rest;
@@ -635,7 +644,8 @@ TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
 
 TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
   const fs::path out = fresh_dir("sigint");
-  const int domain = 134;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   const auto child = endless_pass(out, domain);
   Child& launch = *child;
   ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 3; })) << launch.err();
@@ -668,11 +678,12 @@ TEST(Launch, SigintStopsTheWholeTeamAndLeavesReadableTraces) {
 // The four-robot soccer's prediction (case B) explores millions of markings before any robot
 // starts: the launch says what it is doing, and Ctrl-C then stops it at once with nothing written.
 TEST(Launch, CtrlCWhilePredictingStopsAtOnceAndWritesNothing) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("interrupted_prediction") / "run";
   const auto run = testing::run_process(
       {TASKNET_BINARY, "launch", kSource + "/configs/thesis/coordinated_soccer.yaml", "--robots",
        "4", "--set", "case=B", "--world", "gspn", "--episodes", "2", "--max-time", "3", "--domain",
-       "146", "--out", out.string()},
+       dds.text(), "--out", out.string()},
       60s, 3s);
   EXPECT_FALSE(run.timed_out) << run.err;
   EXPECT_EQ(run.exit_code, 130) << run.err;
@@ -687,6 +698,7 @@ TEST(Launch, CtrlCWhilePredictingStopsAtOnceAndWritesNothing) {
 // multicast): the team meets through it, and without it the team never meets and the world says
 // where it looked.
 TEST(Launch, ATeamDiscoversThroughADiscoveryServer) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("discovery_server");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
   const std::string server = "127.0.0.1:11952";
@@ -703,15 +715,15 @@ TEST(Launch, ATeamDiscoversThroughADiscoveryServer) {
         [&] { return discovery.out().find("Server is running") != std::string::npos; }, 10s))
         << discovery.out() << discovery.err();
     const auto run = testing::run_process({TASKNET_BINARY, "launch", pass, "--episodes", "20",
-                                           "--discovery-server", server, "--domain", "152", "-q",
-                                           "--out", (out / "with").string()});
+                                           "--discovery-server", server, "--domain", dds.text(),
+                                           "-q", "--out", (out / "with").string()});
     ASSERT_EQ(run.exit_code, 0) << run.err;
     EXPECT_EQ(read_json(out / "with" / "results.json")["points"][0]["episodes"], 20);
     EXPECT_EQ(read_json(out / "with" / "config.json")["discovery_server"], server);
   }
   const auto alone = testing::run_process(
       {TASKNET_BINARY, "launch", pass, "--episodes", "20", "--discovery-server", server, "--domain",
-       "152", "-q", "--out", (out / "without").string()},
+       dds.text(), "-q", "--out", (out / "without").string()},
       120s);
   EXPECT_EQ(alone.exit_code, 4) << alone.err;
   EXPECT_NE(slurp(out / "without" / "logs" / "world.log")
@@ -728,7 +740,8 @@ TEST(Launch, ATeamDiscoversThroughADiscoveryServer) {
 // rejoins under --liveness-bound 5000: the lockstep world waits for it and the run goes on.
 TEST(Launch, AFrozenRobotRejoinsWithinTheLivenessBound) {
   const fs::path out = fresh_dir("frozen");
-  const int domain = 155;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   auto freeze_r1 = [&](const std::vector<std::string>& extra, const fs::path& dir) {
     std::vector<std::string> argv = {
         TASKNET_BINARY,         "launch", kSource + "/configs/thesis/pass.yaml",
@@ -769,7 +782,8 @@ TEST(Launch, AFrozenRobotRejoinsWithinTheLivenessBound) {
 // no measure, every process's trace replays, the report shows them.
 TEST(Launch, KilledRobotsAbortTheirEpisodesAndTheRunGoesOn) {
   const fs::path out = fresh_dir("kills");
-  const int domain = 156;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
                 "300", "--seed", "4", "--restart", "restart", "--domain", std::to_string(domain),
                 "--no-progress", "--out", out.string()});
@@ -812,7 +826,8 @@ TEST(Launch, KilledRobotsAbortTheirEpisodesAndTheRunGoesOn) {
 // The world cannot be restarted: killed, the launch stops its robots and says what happened.
 TEST(Launch, AKilledWorldStopsTheRunAndSaysSo) {
   const fs::path out = fresh_dir("world_killed");
-  const int domain = 157;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   Child launch({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes",
                 "100000", "--restart", "restart", "--domain", std::to_string(domain),
                 "--no-progress", "--out", out.string()});
@@ -859,7 +874,8 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
     if (std::getenv("TASKNET_SKIP_NETNS")) GTEST_SKIP() << "TASKNET_SKIP_NETNS is set";
     FAIL() << "network namespaces need root (set TASKNET_SKIP_NETNS=1 to skip this test)";
   }
-  const int domain = 158;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   // A namespace that a killed launcher left behind is replaced (one an earlier failed run of this
   // test left is removed first, so that it cannot turn this run into a skip).
   testing::run_process({"/usr/sbin/ip", "netns", "delete", "tn158-R1"});
@@ -935,6 +951,7 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
 // message is dropped for it (said in R2's trace, which still replays); cut only after the
 // episodes end, the run is the one without it. No prediction: the analysis has no model of it.
 TEST(Launch, APartitionCutsTheLinkForItsTime) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("partition");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
   auto launch = [&](const std::string& partition, const std::string& dir) {
@@ -942,7 +959,7 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
         {TASKNET_BINARY, "launch",     pass,     "--set",       "comm.loss=0",
          "--episodes",   "20",         "--seed", "3",           "--until",
          "pass_success", "--max-time", "20",     "--partition", partition,
-         "--domain",     "154",        "-q",     "--out",       (out / dir).string()});
+         "--domain",     dds.text(),   "-q",     "--out",       (out / dir).string()});
   };
   const auto bad = launch("R1-R3@0:1", "never");
   EXPECT_EQ(bad.exit_code, 1);
@@ -987,7 +1004,8 @@ TEST(Launch, APartitionCutsTheLinkForItsTime) {
 // with nothing left running.
 TEST(Launch, APartitionIsReportedAndThePlanTakesItsFailurePath) {
   const fs::path out = fresh_dir("partition_liveness");
-  const int domain = 205;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   const auto run = testing::run_process({TASKNET_BINARY,
                                          "launch",
                                          kSource + "/configs/network/pass_partition.yaml",
@@ -1059,6 +1077,7 @@ TEST(Launch, APartitionIsReportedAndThePlanTakesItsFailurePath) {
 // independent-loss 0.91; within an episode the second message is lost after the first with
 // P(bad → bad) = 2/3, while the episodes are independent of each other.
 TEST(Launch, BurstyLossIsPredictedAndLosesTheRepeatedMessageToo) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("burst");
   const std::string twice = kSource + "/configs/network/pass_twice.yaml";
   const auto both = testing::run_process({TASKNET_BINARY, "launch", twice, "--burst", "0.3:3",
@@ -1069,7 +1088,7 @@ TEST(Launch, BurstyLossIsPredictedAndLosesTheRepeatedMessageToo) {
   const auto run =
       testing::run_process({TASKNET_BINARY, "launch", twice, "--burst", "0.3:3", "--episodes",
                             "300", "--seed", "5", "--until", "pass_success", "--max-time", "20",
-                            "--domain", "159", "-q", "--out", (out / "run").string()},
+                            "--domain", dds.text(), "-q", "--out", (out / "run").string()},
                            300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const json point = read_json(out / "run" / "results.json")["points"][0];
@@ -1119,6 +1138,7 @@ TEST(Launch, BurstyLossIsPredictedAndLosesTheRepeatedMessageToo) {
 // --no-prediction measures only: no prediction in the results, and the report says why there is
 // no verdict instead of judging nothing.
 TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("no_prediction");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
   const auto both = testing::run_process({TASKNET_BINARY, "launch", pass, "--no-prediction",
@@ -1128,7 +1148,7 @@ TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {
             "--identified excludes --no-prediction\nRun with --help for more information.\n");
   const auto run =
       testing::run_process({TASKNET_BINARY, "launch", pass, "--no-prediction", "--episodes", "5",
-                            "--domain", "147", "-q", "--out", out.string()});
+                            "--domain", dds.text(), "-q", "--out", out.string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const json point = read_json(out / "results.json")["points"][0];
   EXPECT_EQ(point["episodes"], 5);
@@ -1148,11 +1168,12 @@ TEST(Launch, NoPredictionMeasuresOnlyAndTheReportSaysWhy) {
 // The soccer plays on until --max-time: every episode is cut after the robots' last events, and
 // the traces still replay (the stop line once came before the last episode's end).
 TEST(Launch, EpisodesCutAtTheMaximumTimeLeaveTracesThatReplay) {
+  const testing::DdsDomains dds;
   const fs::path out = fresh_dir("max_time");
   const std::string soccer = kSource + "/configs/thesis/coordinated_soccer.yaml";
   const auto run = testing::run_process(
       {TASKNET_BINARY, "launch", soccer, "--set", "robots=2", "--world", "gspn", "--episodes", "2",
-       "--max-time", "3", "--seed", "5", "--domain", "145", "-q", "--out", out.string()},
+       "--max-time", "3", "--seed", "5", "--domain", dds.text(), "-q", "--out", out.string()},
       120s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto check = testing::run_process(
@@ -1253,7 +1274,8 @@ TEST(Launch, APlanWaitingForAMessageNobodySendsIsRefused) {
 TEST(Launch, TwoLaunchesNeverShareADomain) {
   const fs::path a = fresh_dir("domain_a"), b = fresh_dir("domain_b"), c = fresh_dir("domain_c");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
-  const int domain = 213;  // its own: identify_test.cpp runs on 137
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   const auto child = endless_pass(a, domain);
   Child& first = *child;
   ASSERT_TRUE(wait_for([&] { return lines_in(a / "logs" / "world.out") >= 3; })) << first.err();
@@ -1301,7 +1323,8 @@ TEST(Launch, TwoLaunchesNeverShareADomain) {
 // comm events (they used to vanish: "sent 0, delivered 29"), and the run is a failure.
 TEST(Launch, AKilledRobotsMessagesAreStillCounted) {
   const fs::path out = fresh_dir("killed_robot");
-  const int domain = 138;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   const auto child = endless_pass(out, domain, {"--loss", "0"});
   Child& launch = *child;
   ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 5; })) << launch.err();
@@ -1328,7 +1351,8 @@ TEST(Launch, AKilledRobotsMessagesAreStillCounted) {
 // marked unfinished (they used to survive only in logs/world.out: "no results here").
 TEST(Launch, AKilledLauncherLeavesReadableResults) {
   const fs::path out = fresh_dir("killed_launcher");
-  const int domain = 139;
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
   const auto child = endless_pass(out, domain);
   Child& launch = *child;
   // The results are rewritten every 10 s or more while the run goes.

@@ -1,6 +1,6 @@
 // tasknet monitor in a real browser (headless Chromium over the DevTools protocol) against real
-// teams over real DDS (domains 225–229): the live page of a launch, the replay of a finished run,
-// and the refusals.
+// teams over real DDS (domains from the test support): the live page of a launch, the replay of a
+// finished run, and the refusals.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "support/browser.hpp"
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/runtime/trace.hpp"
@@ -139,11 +140,12 @@ Replayed replay(const fs::path& trace, const std::string& scenario,
 // A launch with --monitor, watched in the browser at two moments: every robot, the net as SVG,
 // markings that change, and at each moment each robot's marking as its trace replays it.
 TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_directory("monitor-live");
   const int port = free_port();
   Child launch({TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "12", "--mode",
-                "factor:2", "--seed", "4", "--domain", "225", "--monitor", std::to_string(port),
-                "-o", (dir / "run").string()},
+                "factor:2", "--seed", "4", "--domain", dds.text(), "--monitor",
+                std::to_string(port), "-o", (dir / "run").string()},
                {.own_process_group = true});
   const std::string address = wait_for_file(dir / "run" / "logs" / "monitor.address", 60s);
   ASSERT_EQ(address, "http://127.0.0.1:" + std::to_string(port) + "/") << launch.err();
@@ -244,10 +246,11 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
 // A finished run replayed: at a chosen step, and one step further with the page's own button,
 // each robot shows the marking the trace replay gives after its last line of that step.
 TEST(Monitor, TheReplayShowsTheMarkingsTheTraceReplayGives) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_directory("monitor-replay");
   const testing::ProcessResult run = run_process(
       {TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "6", "--seed", "2",
-       "--domain", "226", "--until", "pass_success", "-o", (dir / "run").string()});
+       "--domain", dds.text(), "--until", "pass_success", "-o", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const int port = free_port();
   Child monitor({TASKNET_BINARY, "monitor", (dir / "run").string(), "--port", std::to_string(port),
@@ -349,6 +352,7 @@ TEST(Monitor, TheReplayShowsTheMarkingsTheTraceReplayGives) {
 // not write); a monitor without it hears nothing, and a launch whose certificates have none for
 // the monitor is refused before anything starts.
 TEST(Monitor, ASecureTeamIsWatchedOnlyWithTheMonitorsCertificate) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_directory("monitor-secure");
   const std::string make_certs = std::string(TASKNET_SOURCE_DIR) + "/scripts/make-certs";
   const testing::ProcessResult made =
@@ -367,7 +371,7 @@ TEST(Monitor, ASecureTeamIsWatchedOnlyWithTheMonitorsCertificate) {
                 "--mode",
                 "factor:2",
                 "--domain",
-                "229",
+                dds.text(),
                 "--team",
                 "secure-watch",
                 "--security",
@@ -381,14 +385,16 @@ TEST(Monitor, ASecureTeamIsWatchedOnlyWithTheMonitorsCertificate) {
   const std::string address = wait_for_file(dir / "run" / "logs" / "monitor.address", 60s);
   ASSERT_FALSE(address.empty()) << launch.err();
   const testing::ProcessResult outsider =
-      run_process({TASKNET_BINARY, "monitor", "--domain", "229", "--team", "secure-watch", "--wait",
-                   "3", "--port", "0"},
+      run_process({TASKNET_BINARY, "monitor", "--domain", dds.text(), "--team", "secure-watch",
+                   "--wait", "3", "--port", "0"},
                   30s);
   EXPECT_EQ(outsider.exit_code, 4);
   EXPECT_EQ(outsider.err,
-            "tasknet monitor: error: no process of team 'secure-watch' on DDS domain 229 was "
-            "heard within 3 s (a team with DDS Security is heard only with a watcher's "
-            "certificate: --security DIR)\n");
+            "tasknet monitor: error: no process of team 'secure-watch' on DDS domain " +
+                dds.text() +
+                " was "
+                "heard within 3 s (a team with DDS Security is heard only with a watcher's "
+                "certificate: --security DIR)\n");
   HeadlessBrowser browser(dir / "profile");
   browser.open(address);
   int episode = 0;
@@ -417,6 +423,7 @@ TEST(Monitor, ASecureTeamIsWatchedOnlyWithTheMonitorsCertificate) {
 
 // Refusals: one line each, the documented status, nothing left running or written.
 TEST(Monitor, BadInputIsRefusedInOneLine) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_directory("monitor-refusals");
   const testing::ProcessResult unknown =
       run_process({TASKNET_BINARY, "monitor", (dir / "no-such-run").string()});
@@ -432,8 +439,8 @@ TEST(Monitor, BadInputIsRefusedInOneLine) {
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
   ::listen(fd, 1);
-  const testing::ProcessResult busy =
-      run_process({TASKNET_BINARY, "monitor", "--domain", "227", "--port", std::to_string(port)});
+  const testing::ProcessResult busy = run_process(
+      {TASKNET_BINARY, "monitor", "--domain", dds.text(), "--port", std::to_string(port)});
   EXPECT_EQ(busy.exit_code, 1);
   EXPECT_EQ(busy.err, "--port: error: cannot listen on 127.0.0.1:" + std::to_string(port) +
                           ": Address already in use\n");
@@ -447,12 +454,13 @@ TEST(Monitor, BadInputIsRefusedInOneLine) {
   ::close(fd);
 
   const testing::ProcessResult nobody = run_process(
-      {TASKNET_BINARY, "monitor", "--domain", "228", "--wait", "1", "--port", "0"}, 30s);
+      {TASKNET_BINARY, "monitor", "--domain", dds.text(), "--wait", "1", "--port", "0"}, 30s);
   EXPECT_EQ(nobody.exit_code, 4);
   EXPECT_EQ(nobody.err,
-            "tasknet monitor: error: no team on DDS domain 228: no TaskNet process was heard "
-            "within 1 s (a team with DDS Security is heard only with a watcher's certificate: "
-            "--security DIR)\n");
+            "tasknet monitor: error: no team on DDS domain " + dds.text() +
+                ": no TaskNet process was heard "
+                "within 1 s (a team with DDS Security is heard only with a watcher's certificate: "
+                "--security DIR)\n");
 }
 
 }  // namespace
@@ -489,10 +497,11 @@ std::string http_status(int port, const std::string& path, int& fd,
 // Pages left open do not starve the monitor: at most 8 live streams at once, the others told to
 // come back (503), and the page and its state answer whatever is open.
 TEST(Monitor, OpenStreamsNeverStarveThePage) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_directory("monitor-streams");
   const testing::ProcessResult run =
       run_process({TASKNET_BINARY, "launch", kPass, "--world", "gspn", "--episodes", "2", "--seed",
-                   "2", "--domain", "212", "-o", (dir / "run").string()});
+                   "2", "--domain", dds.text(), "-o", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const int port = free_port();
   Child monitor({TASKNET_BINARY, "monitor", (dir / "run").string(), "--port", std::to_string(port),

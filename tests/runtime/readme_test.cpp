@@ -2,7 +2,8 @@
 // CI itself runs) is one bash script, run in a folder holding a copy of configs/ and the tests'
 // data, with the programs on the PATH. Each must exit 0, and every number of ten or more digits
 // that a comment of the block shows ("# 0.4662875650") must be printed by it. What differs from
-// the README, as it says: DDS domains 7 and 9 become this test's 203 and 204, and episode counts
+// the README, as it says: DDS domains 7 and 9 become two the test support gives this test, and
+// episode counts
 // (`--episodes N`, `--compare N`, and `episodes:` of the experiment files in the copy) are at most
 // 10, so that the blocks take a minute, not the half hour they take as written.
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <regex>
 #include <sstream>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 
 namespace tasknet {
@@ -68,9 +70,9 @@ std::string cap(const std::string& text, const std::string& option, int most) {
   return out + text.substr(at);
 }
 
-std::string with_test_domains(std::string text) {
-  text = std::regex_replace(text, std::regex(R"(--domain 7\b)"), "--domain 203");
-  return std::regex_replace(text, std::regex(R"(--domain 9\b)"), "--domain 204");
+std::string with_test_domains(std::string text, const testing::DdsDomains& domains) {
+  text = std::regex_replace(text, std::regex(R"(--domain 7\b)"), "--domain " + domains.text(0));
+  return std::regex_replace(text, std::regex(R"(--domain 9\b)"), "--domain " + domains.text(1));
 }
 
 // The long numbers a block's comments promise.
@@ -105,14 +107,16 @@ fs::path working_folder() {
 TEST(Readme, EveryExampleRunsAsShown) {
   const std::vector<Block> blocks = sh_blocks(slurp(kSource + "/README.md"));
   ASSERT_GE(blocks.size(), 7u);
+  const testing::DdsDomains domains(2);
   const fs::path dir = working_folder();
   const std::string path = fs::path(TASKNET_BINARY).parent_path().string() + ":" +
                            fs::path(TASKNET_ROBOT).parent_path().string() + ":" +
                            fs::path(TASKNET_SIM).parent_path().string();
   for (std::size_t b = 1; b < blocks.size(); ++b) {
     const Block& block = blocks[b];
-    const std::string body = cap(cap(with_test_domains(block.text), "--episodes", kMaxEpisodes),
-                                 "--compare", kMaxEpisodes);
+    const std::string body =
+        cap(cap(with_test_domains(block.text, domains), "--episodes", kMaxEpisodes), "--compare",
+            kMaxEpisodes);
     const fs::path script = dir / ("block" + std::to_string(block.line) + ".sh");
     // Background commands of a block (a pong, a receiver, robots) are stopped when it ends.
     std::ofstream(script) << "set -euo pipefail\ncd '" << dir.string() << "'\nexport PATH='" << path

@@ -1,6 +1,6 @@
 // Real processes over real Fast DDS on loopback: tasknet-sim (the GSPN world) and two
-// tasknet-robot processes run the thesis PASS. Every test has its own domain id (121, 124–132) and
-// stops what it starts.
+// tasknet-robot processes run the thesis PASS. Every test has a domain id of its own
+// (tests/support) and stops what it starts.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
@@ -56,12 +57,12 @@ struct TeamRun {
 
 // The PASS team: two robots and the world (by default the GSPN world, seed 5; `world_args` replace
 // those defaults).
-TeamRun run_pass(const std::string& name, int domain, int episodes,
-                 std::vector<std::string> robot_args,
+TeamRun run_pass(const std::string& name, int episodes, std::vector<std::string> robot_args,
                  std::vector<std::string> world_args = {"--seed", "5"}) {
   TeamRun run;
   run.dir = fresh_dir(name);
-  const std::string d = std::to_string(domain);
+  const testing::DdsDomains dds;
+  const std::string d = dds.text();
   auto robot = [&](const std::string& r) {
     std::vector<std::string> argv = {TASKNET_ROBOT,
                                      "--scenario",
@@ -136,7 +137,7 @@ void expect_traces_check(const TeamRun& run) {
 }
 
 TEST(RobotProcesses, ThePassSucceedsWhenTheMessageGetsThrough) {
-  const TeamRun run = run_pass("success", 126, 3, {"--loss", "0"});
+  const TeamRun run = run_pass("success", 3, {"--loss", "0"});
   ASSERT_EQ(run.world_status, 0) << run.world_err;
   EXPECT_EQ(run.r1_status, 0);
   EXPECT_EQ(run.r2_status, 0);
@@ -170,7 +171,7 @@ TEST(RobotProcesses, AnEncryptedTeamRunsThePassOnItsOwnTopics) {
   std::vector<std::string> robot_args = {"--loss", "0"}, world_args = {"--seed", "5"};
   robot_args.insert(robot_args.end(), secure.begin(), secure.end());
   world_args.insert(world_args.end(), secure.begin(), secure.end());
-  const TeamRun run = run_pass("secure", 121, 3, robot_args, world_args);
+  const TeamRun run = run_pass("secure", 3, robot_args, world_args);
   ASSERT_EQ(run.world_status, 0) << run.world_err;
   EXPECT_EQ(run.r1_status, 0);
   EXPECT_EQ(run.r2_status, 0);
@@ -181,7 +182,7 @@ TEST(RobotProcesses, AnEncryptedTeamRunsThePassOnItsOwnTopics) {
 // A trace checked against another scenario says so (not 100 marking differences); a trace whose
 // process never wrote its 'stop' line is valid as far as it goes but not called "ok".
 TEST(RobotProcesses, TraceCheckNamesTheScenarioATraceWasRecordedWith) {
-  const TeamRun run = run_pass("check", 128, 2, {"--loss", "0"});
+  const TeamRun run = run_pass("check", 2, {"--loss", "0"});
   ASSERT_EQ(run.world_status, 0) << run.world_err;
   const std::string trace = (run.dir / "R1.jsonl").string();
   const std::string soccer =
@@ -228,19 +229,20 @@ TEST(RobotProcesses, TraceCheckNamesTheScenarioATraceWasRecordedWith) {
 // A full disk (/dev/full refuses every write) stops a robot and the world with the reason, exit 4,
 // instead of a trace cut short unnoticed.
 TEST(RobotProcesses, AFullDiskStopsTheRunWithAClearError) {
+  const testing::DdsDomains dds;
   // Only the device refuses writes: a regular file of that name would take them (and the test
   // would wait for nothing).
   ASSERT_TRUE(std::filesystem::is_character_file("/dev/full"))
       << "/dev/full is not the full device on this machine";
   const auto robot = testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1",
-                                           "--domain", "124", "--trace", "/dev/full"},
+                                           "--domain", dds.text(), "--trace", "/dev/full"},
                                           30s);
   EXPECT_EQ(robot.exit_code, 4);
   EXPECT_NE(robot.err.find("cannot write the trace /dev/full: No space left on device"),
             std::string::npos)
       << robot.err;
   const auto world = testing::run_process(
-      {TASKNET_SIM, "--scenario", kPass, "--domain", "124", "--trace", "/dev/full"}, 30s);
+      {TASKNET_SIM, "--scenario", kPass, "--domain", dds.text(), "--trace", "/dev/full"}, 30s);
   EXPECT_EQ(world.exit_code, 4);
   EXPECT_NE(world.err.find("cannot write the trace /dev/full: No space left on device"),
             std::string::npos)
@@ -250,7 +252,7 @@ TEST(RobotProcesses, AFullDiskStopsTheRunWithAClearError) {
 TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
   // Loss 0.5, seeded: every episode whose message the injector dropped must end in one of the
   // analysed net's dead markings without success, every other one in success.
-  const TeamRun run = run_pass("drop", 127, 12, {"--loss", "0.5", "--seed", "11"});
+  const TeamRun run = run_pass("drop", 12, {"--loss", "0.5", "--seed", "11"});
   ASSERT_EQ(run.world_status, 0) << run.world_err;
   ASSERT_EQ(run.episodes.size(), 12u);
   std::map<std::uint64_t, bool> dropped;
@@ -282,7 +284,7 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
   expect_traces_check(run);
 
   // Same seeds, same decisions and outcomes.
-  const TeamRun again = run_pass("drop_again", 127, 12, {"--loss", "0.5", "--seed", "11"});
+  const TeamRun again = run_pass("drop_again", 12, {"--loss", "0.5", "--seed", "11"});
   ASSERT_EQ(again.world_status, 0) << again.world_err;
   ASSERT_EQ(again.episodes.size(), run.episodes.size());
   for (std::size_t i = 0; i < run.episodes.size(); ++i)
@@ -303,9 +305,10 @@ TEST(RobotProcesses, ThePassDeadlocksAsTheModelSaysWhenTheMessageIsDropped) {
 }
 
 TEST(RobotProcesses, SigtermStopsARobotWithinOneSecondWithItsTraceComplete) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_dir("sigterm");
-  Child robot({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1", "--domain", "129", "--trace",
-               (dir / "R1.jsonl").string()});
+  Child robot({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1", "--domain", dds.text(),
+               "--trace", (dir / "R1.jsonl").string()});
   // The trace's first line is written once the robot is up on DDS.
   const auto up_deadline = std::chrono::steady_clock::now() + 30s;
   while (read_lines(dir / "R1.jsonl").empty() && std::chrono::steady_clock::now() < up_deadline)
@@ -327,7 +330,8 @@ TEST(RobotProcesses, SigtermStopsARobotWithinOneSecondWithItsTraceComplete) {
 
 TEST(RobotProcesses, AKilledRobotLeavesATraceReadableToItsLastCompleteLine) {
   const fs::path dir = fresh_dir("killed");
-  const std::string d = "130";
+  const testing::DdsDomains dds;
+  const std::string d = dds.text();
   Child r1({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R1", "--domain", d, "-q", "--trace",
             (dir / "R1.jsonl").string()});
   Child r2({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R2", "--domain", d, "-q", "--trace",
@@ -358,10 +362,12 @@ TEST(RobotProcesses, AKilledRobotLeavesATraceReadableToItsLastCompleteLine) {
 }
 
 TEST(RobotProcesses, AnUnknownRobotIsRefusedBeforeAnythingStarts) {
+  const testing::DdsDomains dds;
   const fs::path dir = fresh_dir("unknown");
-  const auto r = testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R9",
-                                       "--domain", "131", "--trace", (dir / "R9.jsonl").string()},
-                                      30s);
+  const auto r =
+      testing::run_process({TASKNET_ROBOT, "--scenario", kPass, "--robot", "R9", "--domain",
+                            dds.text(), "--trace", (dir / "R9.jsonl").string()},
+                           30s);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, kPass + ": error: no robot 'R9' in scenario 'pass'; its robots are R1, R2\n");
   EXPECT_FALSE(fs::exists(dir / "R9.jsonl"));
@@ -380,7 +386,7 @@ TEST(RobotProcesses, ABadScenarioIsRefusedWithItsFileAndLine) {
 TEST(RobotProcesses, ThePassOnTheOdeFieldRepeatsByteForByteInLockstep) {
   auto run = [&](const std::string& name) {
     return run_pass(
-        name, 132, 3, {"--loss", "0", "--seed", "4"},
+        name, 3, {"--loss", "0", "--seed", "4"},
         {"--world", "ode", "--seed", "8", "--end", "#action.R2StandBy > 0", "--max-time", "60"});
   };
   const TeamRun first = run("ode1"), second = run("ode2");

@@ -1,6 +1,7 @@
-// Team identification with real processes over real DDS (domains 142–143, 231): a team whose models
-// are known (the GSPN world) is identified from its own traces, and the PASS identified on the
-// ODE field predicts fresh runs at every loss level (a system test, minutes long).
+// Team identification with real processes over real DDS (domains from the test support): a team
+// whose models are known (the GSPN world) is identified from its own traces, and the PASS
+// identified on the ODE field predicts fresh runs at every loss level (a system test, minutes
+// long).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "support/dds_domain.hpp"
 #include "support/process.hpp"
 #include "tasknet/runtime/launch.hpp"
 
@@ -35,12 +37,13 @@ json read_json(const fs::path& f) {
 // hand-written transition, its rate within four standard errors (λ/√n for n events) of that
 // transition's rate.
 TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
+  const testing::DdsDomains dds;
   const fs::path out = testing::fresh_directory("team_identify_gspn");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
   const auto run =
       testing::run_process({TASKNET_BINARY, "launch", pass, "--world", "gspn", "--episodes", "400",
                             "--loss", "0.3", "--until", "pass_success", "--seed", "4", "--domain",
-                            "142", "--out", (out / "run").string(), "--no-progress"},
+                            dds.text(), "--out", (out / "run").string(), "--no-progress"},
                            300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto id =
@@ -87,11 +90,12 @@ TEST(TeamIdentify, AKnownTeamsRatesAreRecovered) {
 // standard errors; the identified scenario writes the contests and analyses (mean time to both
 // done within 10 % of the 3 s of the written model: about 400 events of each kind).
 TEST(TeamIdentify, RatesThatDependOnAnotherRobotsActionAreRecovered) {
+  const testing::DdsDomains dds;
   const fs::path out = testing::fresh_directory("team_identify_contest");
   const std::string scenario = kSource + "/tests/data/contest/template.yaml";
   const auto run = testing::run_process(
       {TASKNET_BINARY, "launch", scenario, "--world", "gspn", "--episodes", "400", "--seed", "5",
-       "--domain", "231", "--out", (out / "run").string(), "--no-progress", "--no-prediction"},
+       "--domain", dds.text(), "--out", (out / "run").string(), "--no-progress", "--no-prediction"},
       300s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   // The contested copies the GSPN world fired are the net's: the traces replay.
@@ -164,12 +168,13 @@ TEST(TeamIdentify, RatesThatDependOnAnotherRobotsActionAreRecovered) {
 // measured share (Kolmogorov–Smirnov, on the report's grid) at most 0.10. (A fixed delay is left
 // out: its timing is still off by more, docs/identification.md §3.)
 TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
+  const testing::DdsDomains dds;
   const fs::path out = testing::fresh_directory("team_identify_field");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";
   const auto id = testing::run_process(
       {TASKNET_BINARY, "identify", pass, "--collect-set", "comm.loss=0", "--collect-set",
-       "comm.loss=0.5", "--episodes", "300", "--seed", "101", "--max-time", "30", "--domain", "143",
-       "--out", (out / "ident").string(), "--no-progress"},
+       "comm.loss=0.5", "--episodes", "300", "--seed", "101", "--max-time", "30", "--domain",
+       dds.text(), "--out", (out / "ident").string(), "--no-progress"},
       1200s);
   ASSERT_EQ(id.exit_code, 0) << id.err;
   // Conditions the fit never saw, drawn anew each run but replayable: the seed is printed, and
@@ -195,7 +200,7 @@ TEST(TeamIdentify, ThePassIdentifiedOnTheFieldPredictsFreshRuns) {
   auto experiment = [&](const std::string& name, const std::string& sweep) {
     std::ofstream(out / (name + ".yaml"))
         << "format: tasknet-experiment/1\nscenario: " << pass
-        << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: 143\n"
+        << "\nworld: ode\nepisodes: 300\nseed: 201\ndomain: " << dds.text() << "\n"
         << "until: pass_success\nmax_time: 30\nidentified: "
         << (out / "ident" / "scenario.yaml").string() << "\nsweep:\n"
         << sweep;
