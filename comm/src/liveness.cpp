@@ -81,18 +81,45 @@ std::map<std::string, LivenessMonitor::Clock::time_point> LivenessMonitor::last_
   return out;
 }
 
+void LivenessMonitor::discount_own_pause(Clock::duration since_last_look,
+                                         std::chrono::milliseconds tick) {
+  // The monitor hears nothing while its own process is stopped (SIGSTOP, a debugger, a starved
+  // machine): silence that overlaps the pause is no evidence against anyone. A look that comes
+  // more than four ticks late is such a pause; every clock is moved on by it, so a robot is
+  // judged only on the silence the monitor was awake to hear. A few ticks of lateness are normal
+  // scheduling and are not counted.
+  const auto late = since_last_look - tick;
+  if (late <= 4 * tick) return;
+  for (auto& [robot, s] : robots_) s.last += late;
+  ++pauses_;
+  last_pause_ = std::max(last_pause_, std::chrono::duration_cast<std::chrono::milliseconds>(late));
+}
+
+int LivenessMonitor::pauses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return pauses_;
+}
+
+std::chrono::milliseconds LivenessMonitor::last_pause() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_pause_;
+}
+
 void LivenessMonitor::run() {
   // A robot silent for 70 % of the bound is lost; checking fifty times per bound leaves a quarter
   // of the bound for a loaded machine to schedule the report (seven heartbeats missed at the
   // default period is no ordinary jitter).
   const auto silence = bound_ * 7 / 10;
   const auto tick = std::max(std::chrono::milliseconds(5), bound_ / 50);
+  auto previous = Clock::now();
   while (!stop_.load()) {
     readers_->wait(tick);
     const auto now = Clock::now();
     std::vector<std::pair<std::string, bool>> changes;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      discount_own_pause(now - previous, tick);
+      previous = now;
       // The topic a heartbeat came on says whose it is (a robot speaks only on its own topic).
       for (const auto& [robot, h] : readers_->take()) {
         if (hears_ && !hears_(robot)) continue;

@@ -327,6 +327,18 @@ class WorldProcess {
     last_time_ = t;
   }
 
+  // Said once per pause of this process (SIGSTOP, a starved machine): the run goes on, slower
+  // than asked, and no robot is lost for the silence the world could not hear.
+  void report_own_pause() {
+    const int pauses = liveness_.pauses();
+    if (pauses == pauses_seen_) return;
+    pauses_seen_ = pauses;
+    log_->warn(
+        "world: this process was paused for {} ms (stopped or starved); the robots' "
+        "silence during the pause does not count against them",
+        liveness_.last_pause().count());
+  }
+
   // Waits until every robot acknowledged the current tick; republishes it every second.
   std::string wait_for_robots(double t, const std::atomic<bool>& interrupted) {
     const auto deadline =
@@ -363,6 +375,7 @@ class WorldProcess {
               v.command_tick == tick_;
       if (all) return {};
       if (interrupted.load()) return "signal";
+      report_own_pause();
       if (lost_.load()) {
         std::lock_guard<std::mutex> lock(lost_mutex_);
         const bool restarted = liveness_.restarts(lost_robot_) > restarts_seen_[lost_robot_];
@@ -518,6 +531,7 @@ class WorldProcess {
   std::mutex lost_mutex_;
   std::string lost_robot_;
   std::map<std::string, int> restarts_seen_;  // per robot: restarts already reported
+  int pauses_seen_ = 0;                       // of this process, already reported
   comm::LivenessMonitor liveness_;
   std::map<std::string, RobotView> views_;
   std::optional<analysis::Expression> end_;

@@ -777,6 +777,30 @@ TEST(Launch, AFrozenRobotRejoinsWithinTheLivenessBound) {
   EXPECT_EQ(read_json(out / "bound" / "config.json")["liveness_bound_ms"], 5000);
 }
 
+// A world frozen for 2.5 s (SIGSTOP, SIGCONT), longer than the default liveness bound of 1 s, is
+// told from a lost robot: it heard nothing while it was stopped, so it holds no robot's silence
+// against it, says that it was paused, and the run goes on with every robot.
+TEST(Launch, AFrozenWorldIsNotTakenForALostRobot) {
+  const testing::DdsDomains dds;
+  const int domain = dds.id();
+  const fs::path out = fresh_dir("frozen_world");
+  const auto launch = endless_pass(out, domain);
+  ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 3; })) << launch->err();
+  const std::string world = "tasknet-sim .*--domain " + std::to_string(domain) + " ";
+  ASSERT_EQ(testing::run_process({"/usr/bin/pkill", "-STOP", "-f", world}).exit_code, 0);
+  std::this_thread::sleep_for(2500ms);
+  ASSERT_EQ(testing::run_process({"/usr/bin/pkill", "-CONT", "-f", world}).exit_code, 0);
+  const std::size_t after = lines_in(out / "logs" / "world.out");
+  ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= after + 20; }))
+      << slurp(out / "logs" / "world.log");
+  launch->signal(SIGINT);
+  EXPECT_EQ(launch->wait(30s), 130) << launch->err();
+  EXPECT_EQ(team_processes(domain), 0) << "processes left behind";
+  const std::string log = slurp(out / "logs" / "world.log");
+  EXPECT_EQ(log.find("lost"), std::string::npos) << log;
+  EXPECT_NE(log.find("world: this process was paused for 2"), std::string::npos) << log;
+}
+
 // Under the restart policy robots killed mid-run are restarted, each loss aborts the episode in
 // flight, and the run finishes its episodes: finished + aborted = requested, the aborted ones in
 // no measure, every process's trace replays, the report shows them.

@@ -3,8 +3,10 @@
 // can look alive for about 20 s with two or more remote peers, upstream issue #4373): every
 // process publishes a heartbeat every `period`; a monitor reports a robot as lost within `bound`
 // of its last heartbeat (it waits 70 % of the bound, checking every bound/50), and as back when it
-// is heard again. A heartbeat from another process (a robot restarted) reports the robot lost and
-// back at once. The period must be well below the bound (default 100 ms for 1 s).
+// is heard again. Silence while the monitor's own process is paused (stopped, starved) is not
+// counted: a frozen world does not blame the robots it could not hear. A heartbeat from another
+// process (a robot restarted) reports the robot lost and back at once. The period must be well
+// below the bound (default 100 ms for 1 s).
 
 #include <atomic>
 #include <chrono>
@@ -65,9 +67,14 @@ class LivenessMonitor {
   // How often the robot's heartbeat came from a new process.
   int restarts(const std::string& robot) const;
   std::map<std::string, Clock::time_point> last_heard() const;
+  // How often the monitor's own process was paused (stopped, or starved of the processor) long
+  // enough to matter, and how long the last one was: silence during a pause is not counted.
+  int pauses() const;
+  std::chrono::milliseconds last_pause() const;
 
  private:
   void run();
+  void discount_own_pause(Clock::duration since_last_look, std::chrono::milliseconds tick);
   std::unique_ptr<SenderReaders<msg::Heartbeat, msg::HeartbeatPubSubType>> readers_;
   std::chrono::milliseconds bound_;
   std::function<void(const std::string&, bool)> on_change_;
@@ -81,6 +88,8 @@ class LivenessMonitor {
     int restarts = 0;
   };
   std::map<std::string, State> robots_;
+  int pauses_ = 0;
+  std::chrono::milliseconds last_pause_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
