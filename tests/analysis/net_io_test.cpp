@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "support/expect_error.hpp"
+#include "support/process.hpp"
 #include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
+#include "tasknet/analysis/yaml_input.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {
@@ -181,6 +185,31 @@ TEST(NetFile, UnknownExtensionIsRejected) {
 TEST(NetFile, MissingFileIsRejected) {
   tasknet::testing::expect_input_error([&] { read_net_file("/nonexistent/net.yaml"); },
                                        "/nonexistent/net.yaml: error: cannot open file");
+}
+
+// A file's format line is found whatever its encoding marks: the tools choose the scenario reader
+// for a scenario saved with a byte-order mark or in UTF-16 (an editor's choice), as for plain.
+TEST(YamlFormatLine, IsReadThroughByteOrderMarksAndUtf16) {
+  const std::filesystem::path dir = tasknet::testing::fresh_directory("format_line");
+  const std::string text = "# a comment\nformat: \"tasknet-scenario/1\"  # why\nname: x\n";
+  auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return (dir / name).string();
+  };
+  auto utf16 = [&](bool little) {
+    std::string out = little ? "\xFF\xFE" : "\xFE\xFF";
+    for (char c : text) out += little ? std::string{c, '\0'} : std::string{'\0', c};
+    return out;
+  };
+  for (const std::string& file :
+       {write("plain.yaml", text), write("bom.yaml", "\xEF\xBB\xBF" + text),
+        write("le.yaml", utf16(true)), write("be.yaml", utf16(false))}) {
+    EXPECT_EQ(yaml_format_line(file), "tasknet-scenario/1") << file;
+    EXPECT_TRUE(is_scenario_file(file)) << file;
+  }
+  EXPECT_EQ(yaml_format_line(write("none.yaml", "name: x\n  format: inner\n")), "");
+  EXPECT_FALSE(is_scenario_file(write("net.yaml", "format: tasknet-net/1\n")));
+  EXPECT_EQ(yaml_format_line((dir / "missing.yaml").string()), "");
 }
 
 TEST(Text, FormatsShortestRoundTrip) {

@@ -3,7 +3,9 @@
 #include <yaml-cpp/depthguard.h>
 
 #include <cstdio>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -107,6 +109,42 @@ YamlDocument load_yaml_file(const std::string& path) {
 
 YamlDocument load_yaml_string(const std::string& text, const std::string& name) {
   return parse(text, name);
+}
+
+namespace {
+
+// The file's first bytes as ASCII-compatible text: a UTF-8 byte-order mark dropped, UTF-16 (with
+// its mark) narrowed by dropping the high bytes of the characters that are ASCII.
+std::string head_as_utf8(std::string bytes) {
+  if (bytes.rfind("\xEF\xBB\xBF", 0) == 0) return bytes.substr(3);
+  const bool little = bytes.rfind("\xFF\xFE", 0) == 0, big = bytes.rfind("\xFE\xFF", 0) == 0;
+  if (!little && !big) return bytes;
+  std::string out;
+  for (std::size_t i = 2; i + 1 < bytes.size(); i += 2) {
+    const char low = little ? bytes[i] : bytes[i + 1], high = little ? bytes[i + 1] : bytes[i];
+    out += high == 0 ? low : '?';
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string yaml_format_line(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::istringstream lines(head_as_utf8(std::move(head)));
+  std::string line;
+  for (int i = 0; i < 50 && std::getline(lines, line); ++i) {
+    if (line.rfind("format:", 0) != 0) continue;
+    std::string value = line.substr(7);
+    if (const auto hash = value.find(" #"); hash != std::string::npos) value.erase(hash);
+    const auto first = value.find_first_not_of(" \t\r\"'");
+    const auto last = value.find_last_not_of(" \t\r\"'");
+    return first == std::string::npos ? "" : value.substr(first, last - first + 1);
+  }
+  return "";
 }
 
 SourceLocation location_of(const std::string& file, const YAML::Node& node) {

@@ -48,7 +48,7 @@ void read_arcs(const std::string& file, const YAML::Node& node, NetBuilder& buil
       if (m < 1 || m > 0xFFFFFFFFLL)
         throw InputError(location_of(file, value), "arc between '" + id + "' and '" + transition +
                                                        "' has multiplicity " + std::to_string(m) +
-                                                       "; it must be at least 1");
+                                                       "; it must be in 1..4294967295");
       YAML::Node key_node;
       for (const auto& kv : node)
         if (kv.first.Scalar() == id) key_node = kv.first;
@@ -180,6 +180,12 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
     throw InputError(
         location_of(file, top.get("format")),
         "unsupported format '" + *format + "'; expected '" + std::string(kFormatTag) + "'");
+  // A scenario whose format line is missing (or misspelt) would otherwise be told it lacks places.
+  if (!top.has("format") && !top.has("places") && (top.has("models") || top.has("robots")))
+    throw InputError({file, 1},
+                     "no 'format:' line; a scenario starts with 'format: tasknet-scenario/1', a "
+                     "net file with 'format: " +
+                         std::string(kFormatTag) + "'");
   top.optional_string("description");
   const std::string name =
       top.optional_string("name").value_or(std::filesystem::path(file).stem().string());

@@ -371,16 +371,9 @@ std::string expand_over_robots(const std::string& text, const std::vector<std::s
   }
 }
 
-namespace {}  // namespace
-
 bool is_scenario_file(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext != ".yaml" && ext != ".yml") return false;
-  std::ifstream in(path);
-  std::string line;
-  for (int i = 0; i < 50 && std::getline(in, line); ++i)
-    if (line.rfind("format:", 0) == 0) return line.find(kFormat) != std::string::npos;
-  return false;
+  return (ext == ".yaml" || ext == ".yml") && yaml_format_line(path) == kFormat;
 }
 
 namespace {

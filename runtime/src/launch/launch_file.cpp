@@ -184,12 +184,7 @@ void read_key(const std::string& file, const fs::path& base, const std::string& 
 
 bool is_launch_file(const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
-  if (ext != ".yaml" && ext != ".yml") return false;
-  std::ifstream in(path);
-  std::string line;
-  for (int i = 0; i < 50 && std::getline(in, line); ++i)
-    if (line.rfind("format:", 0) == 0) return line.find(kFormat) != std::string::npos;
-  return false;
+  return (ext == ".yaml" || ext == ".yml") && analysis::yaml_format_line(path) == kFormat;
 }
 
 LaunchFile read_launch_file(const std::string& path) {

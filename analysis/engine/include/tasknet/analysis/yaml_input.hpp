@@ -23,6 +23,12 @@ struct YamlDocument {
 YamlDocument load_yaml_file(const std::string& path);
 YamlDocument load_yaml_string(const std::string& text, const std::string& name);
 
+// The value of a YAML file's top-level `format:` line ("tasknet-scenario/1"), found without
+// reading the whole file (a net of a million places is then read once): one of the first 50
+// lines, in UTF-8 with or without a byte-order mark or in UTF-16 with one; "" when the file has
+// no such line or cannot be read. For choosing a reader; the reader checks the format again.
+std::string yaml_format_line(const std::string& path);
+
 SourceLocation location_of(const std::string& file, const YAML::Node& node);
 
 // Human description of a node's type for messages: "a mapping", "a list", "'abc'", "nothing".
