@@ -88,7 +88,7 @@ FieldConfig load_field_config(const std::string& path) {
                                             {"stopped_speed", &c.stopped_speed},
                                             {"moving_speed", &c.moving_speed}};
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = analysis::scalar_string(path, kv.first, "a key");
     const int line = kv.first.Mark().line + 1;
     if (key == "format") continue;
     if (key == "quickstep_iterations") {

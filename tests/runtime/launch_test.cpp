@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -1601,6 +1602,55 @@ TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
                             "also Ready, Abort, Away (kept at their initial values)\n"),
             std::string::npos)
       << forced.err;
+}
+
+// A run directory whose files were edited or damaged — a value of the wrong type where tasknet
+// wrote a number, a list or a text — is refused naming the file (and the key where the reader
+// knows it), exit 1, and the old report stays as it was; a launch file with a list for a key the
+// same, with its line.
+TEST(Report, DamagedRunFilesAreRefusedNamingTheFile) {
+  const testing::DdsDomains dds;
+  const fs::path out = fresh_dir("damaged");
+  ASSERT_EQ(testing::run_process(
+                {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "3",
+                 "--domain", dds.text(), "-q", "--out", (out / "run").string()},
+                120s)
+                .exit_code,
+            0);
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", (out / "run").string()}).exit_code, 0);
+  const std::string report = slurp(out / "run" / "report.html");
+  auto damage = [&](const std::string& file, const std::function<void(json&)>& change) {
+    json j = read_json(out / "run" / file);
+    change(j);
+    std::ofstream(out / "run" / file) << j.dump(2);
+  };
+  damage("results.json", [](json& j) { j["points"][0]["episodes"] = "three"; });
+  const auto r = testing::run_process({TASKNET_BINARY, "report", (out / "run").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (out / "run" / "results.json").string() +
+                       ": error: a value is missing or of the wrong type (type must be number, "
+                       "but is string); the file was edited or damaged — run the launch or "
+                       "experiment again\n");
+  EXPECT_EQ(slurp(out / "run" / "report.html"), report);
+  damage("config.json", [](json& j) { j["robots"] = "R1"; });
+  const std::string robots = (out / "run" / "config.json").string() +
+                             ": error: 'robots' must be a list of texts, got string\n";
+  const auto check =
+      testing::run_process({TASKNET_BINARY, "trace", "check", (out / "run").string()});
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_EQ(check.err, robots);
+  const auto identify = testing::run_process(
+      {TASKNET_BINARY, "identify", kSource + "/configs/thesis/pass.yaml", "--from",
+       (out / "run").string(), "--out", (out / "identified").string()});
+  EXPECT_EQ(identify.exit_code, 1);
+  EXPECT_EQ(identify.err, robots);
+  EXPECT_FALSE(fs::exists(out / "identified"));
+  std::ofstream(out / "launch.yaml") << "format: tasknet-launch/1\n[episodes]: 3\n";
+  const auto launch =
+      testing::run_process({TASKNET_BINARY, "launch", (out / "launch.yaml").string(), "--dry-run"});
+  EXPECT_EQ(launch.exit_code, 1);
+  EXPECT_EQ(launch.err,
+            (out / "launch.yaml").string() + ":2: error: a key must be a text value, got a list\n");
 }
 
 TEST(Report, WilsonIntervalsAreExactAtTheEnds) {

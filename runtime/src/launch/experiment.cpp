@@ -56,7 +56,7 @@ Experiment read_experiment(const std::string& path) {
   };
   bool have_format = false;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = analysis::scalar_string(path, kv.first, "a key");
     const int line = kv.first.Mark().line + 1;
     x.lines[key] = line;
     const YAML::Node& v = kv.second;
@@ -126,14 +126,15 @@ Experiment read_experiment(const std::string& path) {
         throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
       x.sweep_line = line;
       for (const auto& p : v) {
+        const std::string parameter = analysis::scalar_string(path, p.first, "a sweep parameter");
         if (!p.second.IsSequence() || p.second.size() == 0)
           throw InputError({path, p.first.Mark().line + 1},
-                           "sweep '" + p.first.as<std::string>() + "' needs a list of values");
+                           "sweep '" + parameter + "' needs a list of values");
         std::vector<std::string> values;
         for (const auto& value : p.second)
           values.push_back(analysis::scalar_string(path, value, "a sweep value"));
-        x.sweep.emplace_back(p.first.as<std::string>(), values);
-        x.sweep_lines[p.first.as<std::string>()] = p.first.Mark().line + 1;
+        x.sweep.emplace_back(parameter, values);
+        x.sweep_lines[parameter] = p.first.Mark().line + 1;
       }
     } else {
       throw InputError({path, line}, "unknown key '" + key +

@@ -44,7 +44,7 @@ void read_robot(const std::string& file, const std::string& robot, const YAML::N
     throw InputError(analysis::location_of(file, node),
                      "robot '" + robot + "' maps 'rates' and 'weights' to MODEL.TRANSITION: value");
   for (const auto& kv : node) {
-    const std::string kind = kv.first.as<std::string>();
+    const std::string kind = analysis::scalar_string(file, kv.first, "a key");
     const SourceLocation where = analysis::location_of(file, kv.first);
     if (kind != "rates" && kind != "weights")
       throw InputError(where, "unknown key '" + kind + "' for robot '" + robot +
@@ -53,7 +53,7 @@ void read_robot(const std::string& file, const std::string& robot, const YAML::N
       throw InputError(where,
                        "'" + kind + "' of robot '" + robot + "' maps MODEL.TRANSITION to a number");
     for (const auto& entry : kv.second) {
-      std::string key = entry.first.as<std::string>();
+      std::string key = analysis::scalar_string(file, entry.first, "a key");
       if (key.rfind(robot, 0) != 0) key = robot + key;
       const std::string value =
           analysis::scalar_string(file, entry.second, "the " + kind + " value of '" + key + "'");
@@ -74,7 +74,7 @@ void read_faults(const std::string& file, const YAML::Node& node, LaunchFile& ou
     throw InputError(analysis::location_of(file, node),
                      "'faults' maps loss, delay, burst and links to their values");
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = analysis::scalar_string(file, kv.first, "a key");
     const SourceLocation where = analysis::location_of(file, kv.first);
     const std::string what = "'faults." + key + "'";
     out.lines["faults." + key] = where;
@@ -92,7 +92,7 @@ void read_faults(const std::string& file, const YAML::Node& node, LaunchFile& ou
       if (!kv.second.IsMap())
         throw InputError(where, "'faults.links' maps a link ROBOT-ROBOT to {cut: START:DURATION}");
       for (const auto& link : kv.second) {
-        const std::string name = link.first.as<std::string>();
+        const std::string name = analysis::scalar_string(file, link.first, "a link");
         const SourceLocation at = analysis::location_of(file, link.first);
         if (!link.second.IsMap() || link.second.size() != 1 || !link.second["cut"])
           throw InputError(at, "link '" + name + "' takes {cut: START:DURATION}");
@@ -165,8 +165,9 @@ void read_key(const std::string& file, const fs::path& base, const std::string& 
   } else if (key == "robots") {
     if (!v.IsMap()) throw InputError(where, "'robots' maps a robot (R1) to its parameters");
     for (const auto& r : v) {
-      out.robots.emplace_back(r.first.as<std::string>(), analysis::location_of(file, r.first));
-      read_robot(file, r.first.as<std::string>(), r.second, out);
+      const std::string robot = analysis::scalar_string(file, r.first, "a robot");
+      out.robots.emplace_back(robot, analysis::location_of(file, r.first));
+      read_robot(file, robot, r.second, out);
     }
   } else if (key == "out") {
     o.out = relative(scalar());
@@ -196,7 +197,7 @@ LaunchFile read_launch_file(const std::string& path) {
   const fs::path base = fs::path(path).parent_path();
   std::set<std::string> seen;
   for (const auto& kv : doc.root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = analysis::scalar_string(doc.file, kv.first, "a key");
     seen.insert(key);
     out.given.insert(key);
     out.lines[key] = analysis::location_of(doc.file, kv.first);

@@ -574,6 +574,20 @@ std::string logic_table(const json& results) {
 
 }  // namespace
 
+namespace {
+
+// nlohmann's message without its "[json.exception.type_error.302] " tag.
+std::string json_problem(const json::exception& e) {
+  const std::string what = e.what();
+  const auto tag_end = what.find("] ");
+  return tag_end == std::string::npos ? what : what.substr(tag_end + 2);
+}
+
+void render_report(const fs::path& results_file, const json& results, const std::string& html_path,
+                   const std::string& md_path);
+
+}  // namespace
+
 void write_report(const std::string& dir, const std::string& html_path,
                   const std::string& md_path) {
   const fs::path results_file = fs::path(dir) / "results.json";
@@ -590,6 +604,20 @@ void write_report(const std::string& dir, const std::string& html_path,
       !results.contains("points") || !results["points"].is_array())
     throw InputError({results_file.string(), 1},
                      "expected 'format: tasknet-results/1' with 'points'");
+  try {
+    render_report(results_file, results, html_path, md_path);
+  } catch (const json::exception& e) {
+    // Values tasknet wrote are of known types: a file edited by hand or damaged is said so.
+    throw InputError({results_file.string(), 0},
+                     "a value is missing or of the wrong type (" + json_problem(e) +
+                         "); the file was edited or damaged — run the launch or experiment again");
+  }
+}
+
+namespace {
+
+void render_report(const fs::path& results_file, const json& results, const std::string& html_path,
+                   const std::string& md_path) {
   const std::vector<Row> rows = rows_of(results);
   std::vector<std::string> measures;
   bool identified = false;
@@ -618,7 +646,7 @@ void write_report(const std::string& dir, const std::string& html_path,
     << esc(config.dump(2))
     << "</pre><p>Versions: " << esc(results.value("versions", json::object()).dump())
     << "</p></body></html>\n";
-  analysis::write_file_atomically(html_path, h.str());
+  const std::string html = h.str();
 
   std::ostringstream md;
   const Tally hw = tally(rows, false), id = tally(rows, true);
@@ -687,7 +715,11 @@ void write_report(const std::string& dir, const std::string& html_path,
   }
   md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "")
      << "\n";
+  // Both written once both are made: a value that fails half-way leaves the old report whole.
+  analysis::write_file_atomically(html_path, html);
   analysis::write_file_atomically(md_path, md.str());
 }
+
+}  // namespace
 
 }  // namespace tasknet::runtime

@@ -20,14 +20,41 @@ using nlohmann::json;
 
 namespace {
 
+// The keys the readers of a run use, checked once: a config.json edited by hand or damaged is
+// told which key is wrong rather than failing later where the key is used.
+void check_config_types(const fs::path& file, const json& config) {
+  if (!config.is_object())
+    throw InputError({file.string(), 1},
+                     std::string("not a launch configuration: expected a JSON object, got ") +
+                         config.type_name());
+  auto wrong = [&](const char* key, const char* expected) {
+    return InputError({file.string(), 0}, std::string("'") + key + "' must be " + expected +
+                                              ", got " + config[key].type_name());
+  };
+  for (const char* key : {"scenario", "name", "world", "until"})
+    if (config.contains(key) && !config[key].is_string()) throw wrong(key, "a text");
+  for (const char* key : {"sets", "robots"})
+    if (config.contains(key)) {
+      const json& v = config[key];
+      if (!v.is_array() ||
+          !std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_string(); }))
+        throw wrong(key, "a list of texts");
+    }
+  if (config.contains("parameters") && !config["parameters"].is_object())
+    throw wrong("parameters", "an object");
+}
+
 std::optional<RunDirectory> launch_directory(const fs::path& dir) {
   const fs::path config = dir / "config.json";
   if (!fs::is_regular_file(config) || !fs::is_directory(dir / "traces")) return std::nullopt;
+  json parsed;
   try {
-    return RunDirectory{dir, json::parse(analysis::read_text_file(config.string()))};
+    parsed = json::parse(analysis::read_text_file(config.string()));
   } catch (const json::exception& e) {
     throw InputError({config.string(), 1}, std::string("not a launch configuration: ") + e.what());
   }
+  check_config_types(config, parsed);
+  return RunDirectory{dir, std::move(parsed)};
 }
 
 }  // namespace

@@ -1,0 +1,3 @@
+length: 9
+? [width]
+: 6
