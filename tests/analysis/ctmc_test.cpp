@@ -24,6 +24,14 @@ double probability_sum(const AnalysisResult& r) {
   return std::accumulate(r.steady->distribution.begin(), r.steady->distribution.end(), 0.0);
 }
 
+// Stiff but inside the bound: 1e6 per second over 20 s is 2e7 steps.
+const char* kStiffButFine = R"(
+places: {up: 1, down: 0}
+transitions:
+  fail: {rate: 0.3, in: [up], out: [down]}
+  repair: {rate: 1e6, in: [down], out: [up]}
+)";
+
 TEST(Ctmc, TwoStateChainSteadyAndTransient) {
   const Net net = net_from_yaml(R"(
 places: {up: 1, down: 0}
@@ -41,6 +49,28 @@ transitions:
                 b / (a + b) + a / (a + b) * std::exp(-(a + b) * times[i]), kTransient)
         << "t=" << times[i];
   EXPECT_NEAR(probability_sum(r), 1.0, 1e-12);
+}
+
+// A rate far above the horizon (1e12 per second over 20 s) would need 2e13 uniformised steps, and
+// one of 1e308 gave NaN at every time: both are refused with the numbers, not run or printed.
+TEST(Ctmc, ATransientTooStiffForItsHorizonIsRefused) {
+  for (const char* rate : {"1e12", "1e308"}) {
+    const Net net = net_from_yaml(std::string(R"(
+places: {up: 1, down: 0}
+transitions:
+  fail: {rate: 0.3, in: [up], out: [down]}
+  repair: {rate: )") + rate + R"(, in: [down], out: [up]}
+)");
+    try {
+      run(net, {"up=up"}, {0.5, 20.0});
+      ADD_FAILURE() << rate << ": solved";
+    } catch (const std::runtime_error& e) {
+      const std::string text = e.what();
+      EXPECT_EQ(text.rfind("the transient solution at t = 20 needs about ", 0), 0u) << text;
+      EXPECT_NE(text.find("the chain is too stiff for this horizon"), std::string::npos) << text;
+    }
+  }
+  EXPECT_NO_THROW(run(net_from_yaml(kStiffButFine), {"up=up"}, {20.0}));
 }
 
 // M/M/1/K with K = 5, λ = 1.5, μ = 2: π_k = ρ^k (1 − ρ) / (1 − ρ^(K+1)).

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <functional>
 #include <numeric>
+#include <stdexcept>
 #include <thread>
 #include <type_traits>
 
@@ -760,6 +761,24 @@ namespace {
 // Uniformisation, one matrix–vector product per step: by column (`by_target`, R stored by column:
 // each component of the next vector gathers its inflow, two blocks on two threads, the same
 // numbers on one core) or, without it, scattering over the chain's rows.
+// Uniformisation takes about λ·t steps: a chain whose fastest rate is far above its time horizon
+// (a rate of 1e12 against t = 20) would run for days, and λ·t past a double's range gives NaN.
+// Refused with the numbers instead; the message says what to change.
+constexpr double kMaxUniformisedSteps = 1e9;
+
+void check_uniformisation(double lambda, double time) {
+  const double steps = lambda * time;
+  if (std::isfinite(steps) && steps <= kMaxUniformisedSteps) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the transient solution at t = %g needs about %.3g uniformised steps (the fastest "
+                "exit rate %.3g × t), more than %.0e: the chain is too stiff for this horizon; "
+                "lower the fastest rates (or measure time in a larger unit) or ask a steady-state "
+                "question",
+                time, steps, lambda / 1.02, kMaxUniformisedSteps);
+  throw std::runtime_error(text);
+}
+
 TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
                            const std::vector<std::vector<double>>& rewards,
                            const std::vector<double>& times, const TransientOptions& options) {
@@ -774,6 +793,7 @@ TransientCurves uniformise(const Ctmc& chain, const SparseRows* by_target,
   out.uniformisation_rate = lambda;
   std::vector<PoissonWeights> weights;
   std::size_t steps = 0;
+  if (!times.empty()) check_uniformisation(lambda, *std::max_element(times.begin(), times.end()));
   for (double t : times) {
     weights.push_back(poisson_weights(lambda * t, options.epsilon));
     steps = std::max(steps, weights.back().right);
@@ -903,6 +923,7 @@ std::vector<double> transient_distribution(const Ctmc& chain, double time, doubl
   double max_exit = 0;
   for (double q : chain.exit_rate) max_exit = std::max(max_exit, q);
   const double lambda = max_exit > 0 ? max_exit * 1.02 : 1.0;
+  check_uniformisation(lambda, time);
   const PoissonWeights w = poisson_weights(lambda * time, epsilon);
   std::vector<double> v = chain.initial_distribution(), next(n), result(n, 0.0);
   auto accumulate = [&](std::size_t k) {
