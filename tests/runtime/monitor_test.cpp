@@ -525,7 +525,27 @@ TEST(Monitor, OpenStreamsNeverStarveThePage) {
     EXPECT_LT(std::chrono::steady_clock::now() - started, 2s) << path;
     ::close(fd);
   }
-  for (int fd : open) ::close(fd);
+  // Clients that send half a request and stall hold a worker each until their read times out
+  // (1 s): with 100 of them the page still answers (before: 16 workers and 5 s, over 10 s).
+  std::vector<int> stalled;
+  for (int i = 0; i < 100; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    const std::string half = "GET / HTTP/1.1\r\nHost: x\r\n";
+    ::send(fd, half.data(), half.size(), 0);
+    stalled.push_back(fd);
+  }
+  int fd = -1;
+  const auto started = std::chrono::steady_clock::now();
+  EXPECT_EQ(http_status(port, "/", fd, 10s), "HTTP/1.1 200 OK");
+  EXPECT_LT(std::chrono::steady_clock::now() - started, 4s);
+  ::close(fd);
+  for (int s : stalled) ::close(s);
+  for (int o : open) ::close(o);
   monitor.stop(5s);
 }
 

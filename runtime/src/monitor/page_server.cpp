@@ -60,6 +60,8 @@ PageServer::PageServer(std::function<std::string(long)> page,
   // Workers for the page, its state and the live streams: /events may hold at most kMaxStreams
   // of them, so that the others always answer.
   server_->new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
+  server_->set_read_timeout(kReadTimeoutSeconds, 0);
+  server_->set_keep_alive_timeout(kReadTimeoutSeconds);
   server_->Get("/", [this](const httplib::Request& req, httplib::Response& res) {
     res.set_content(page_(step_of(req)), "text/html; charset=utf-8");
   });

@@ -40,7 +40,10 @@ class PageServer {
   int streams() const { return streams_.load(); }
   // Streams served at once; the others get 503 (of the kWorkers workers, the rest stay free).
   static constexpr int kMaxStreams = 8;
-  static constexpr int kWorkers = 16;
+  // A connection that sends half a request holds a worker until its read times out: many workers
+  // and a short timeout keep the page answering while clients stall.
+  static constexpr int kWorkers = 64;
+  static constexpr int kReadTimeoutSeconds = 1;
   static constexpr int kBacklog = 128;
 
  private:
