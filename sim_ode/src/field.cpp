@@ -130,6 +130,16 @@ FieldConfig load_field_config(const std::string& path) {
   // the ball fit in, goals inside its width, obstacles on it.
   if (!(c.step >= 1e-5 && c.step <= 0.01))
     throw InputError(at("step"), "'step' must be in [1e-05, 0.01] s");
+  // ODE loses every digit on bodies far lighter or smaller than these (a ball of 1e-300 kg
+  // aborts it in collide()): a gram and a millimetre at least, ten tonnes at most.
+  for (const auto& [key, mass] :
+       {std::pair{"ball_mass", c.ball_mass}, std::pair{"robot_mass", c.robot_mass}})
+    if (!(mass >= 1e-3 && mass <= 1e4))
+      throw InputError(at(key), "'" + std::string(key) + "' must be in [0.001, 10000] kg");
+  for (const auto& [key, size] :
+       {std::pair{"ball_radius", c.ball_radius}, std::pair{"robot_radius", c.robot_radius}})
+    if (!(size >= 1e-3))
+      throw InputError(at(key), "'" + std::string(key) + "' must be at least 0.001 m");
   if (c.length < 1) throw InputError(at("length"), "'length' must be at least 1 m");
   if (c.width < 1) throw InputError(at("width"), "'width' must be at least 1 m");
   if (!(c.goal_width < c.width))
