@@ -19,6 +19,7 @@ add_library(tasknet_runtime
   src/launch/netns.cpp
   src/launch/domain_lock.cpp
   src/launch/out_lock.cpp
+  src/launch/lock_file.cpp
   src/launch/experiment.cpp
   src/launch/report.cpp
   src/launch/report_parts.cpp

@@ -601,7 +601,8 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
       ->capture_default_str();
   app.add_option("--stall-time", o.stall_time,
                  "ODE: simulated seconds without any change that end an episode")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(analysis::seconds_check<CLI::Validator>(1e6));
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
   std::string log_level;
   app.add_option("--log-level", log_level,

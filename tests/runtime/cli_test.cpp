@@ -431,7 +431,13 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_SIM, "--scenario", pass, "--start-timeout", "1e308"}, "--start-timeout"},
       {{TASKNET_SIM, "--scenario", pass, "--ack-timeout", "-1"}, "--ack-timeout"},
       {{TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--flush-timeout", "nan"},
-       "--flush-timeout"}};
+       "--flush-timeout"},
+      {{TASKNET_SIM, "--scenario", pass, "--stall-time", "-1"}, "--stall-time"},
+      {{TASKNET_SIM, "--scenario", pass, "--stall-time", "nan"}, "--stall-time"},
+      // Counts below their range ran 20 s and ended with exit 3 and no word.
+      {{TASKNET_BINARY, "comm", "stream", "--count", "-5"}, "--count"},
+      {{TASKNET_BINARY, "comm", "stream", "--burst", "-1"}, "--burst"},
+      {{TASKNET_BINARY, "comm", "collect", "--count", "0"}, "--count"}};
   for (const auto& [argv, option] : cases) {
     const auto r = testing::run_process(argv, std::chrono::seconds(20));
     EXPECT_EQ(r.exit_code, 2) << argv[1] << " " << option << ": " << r.err;
@@ -1000,6 +1006,26 @@ TEST(Cli, ASeedThatWouldWrapAroundIsRefusedByEveryProgram) {
 
 // A report is written over a regular file only: over a device or a pipe it would replace the
 // device (as root) or wait for a reader for ever.
+// A results.json far larger than a run writes (100,000 measures took 46 s and ignored Ctrl-C) is
+// refused at once, before it is rendered, and no report is written.
+TEST(Cli, AReportOfMoreRowsThanItCanShowIsRefused) {
+  const std::string dir = temp_path("report_rows");
+  std::filesystem::create_directories(dir);
+  nlohmann::json measures = nlohmann::json::object();
+  for (int i = 0; i <= 10000; ++i) measures["m" + std::to_string(i)] = {{"count", 1}, {"n", 2}};
+  std::ofstream(dir + "/results.json") << nlohmann::json{
+      {"format", "tasknet-results/1"},
+      {"name", "x"},
+      {"points", {{{"measures", measures}}}}}.dump();
+  const auto r = tasknet({"report", dir}, std::chrono::seconds(20));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, dir +
+                       "/results.json: error: holds 10001 measure results (points × measures); "
+                       "a report shows at most 10000: report a smaller experiment, or fewer "
+                       "measures\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/report.html"));
+}
+
 TEST(Cli, AReportIsNotWrittenOverAPipeOrADevice) {
   const std::string dir = temp_path("report_device");
   std::filesystem::create_directories(dir);
@@ -1009,7 +1035,7 @@ TEST(Cli, AReportIsNotWrittenOverAPipeOrADevice) {
   ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
   const auto r = tasknet({"report", dir, "-o", pipe}, std::chrono::seconds(20));
   EXPECT_FALSE(r.timed_out);
-  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.exit_code, 4);  // a result that could not be written
   EXPECT_EQ(r.err, "tasknet: error: " + pipe + ": cannot write: not a regular file\n");
   EXPECT_TRUE(std::filesystem::is_fifo(pipe));
 }
@@ -1032,6 +1058,20 @@ TEST(Cli, ReadersRefuseAPipeOrADeviceAtOnce) {
     EXPECT_EQ(r.exit_code, 1) << file;
     EXPECT_EQ(r.err, file + ": error: is not a regular file (a device, pipe or socket)\n");
   }
+  // A net or scenario name (.yaml) on a pipe, or linked to /dev/zero, is refused the same way by
+  // every command that reads one, before anything tries to tell which kind of file it is.
+  const std::string net_pipe = temp_path("net.yaml");
+  ASSERT_EQ(::mkfifo(net_pipe.c_str(), 0600), 0);
+  const std::string zero = temp_path("zero.yaml");
+  std::filesystem::create_symlink("/dev/zero", zero);
+  for (const std::string& file : {net_pipe, zero})
+    for (const char* command : {"analyse", "statespace", "lint", "expand"}) {
+      const auto r = tasknet({command, file}, std::chrono::seconds(20));
+      EXPECT_FALSE(r.timed_out) << command << " " << file;
+      EXPECT_EQ(r.exit_code, 1) << command << " " << file;
+      EXPECT_EQ(r.err, file + ": error: is not a regular file (a device, pipe or socket)\n")
+          << command;
+    }
 }
 
 }  // namespace

@@ -901,10 +901,11 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
   }
   const testing::DdsDomains dds;
   const int domain = dds.id();
+  const std::string ns = "tn" + dds.text() + "-";
   // A namespace that a killed launcher left behind is replaced (one an earlier failed run of this
   // test left is removed first, so that it cannot turn this run into a skip).
-  testing::run_process({"/usr/sbin/ip", "netns", "delete", "tn158-R1"});
-  const auto stale = testing::run_process({"/usr/sbin/ip", "netns", "add", "tn158-R1"});
+  testing::run_process({"/usr/sbin/ip", "netns", "delete", ns + "R1"});
+  const auto stale = testing::run_process({"/usr/sbin/ip", "netns", "add", ns + "R1"});
   if (stale.exit_code != 0) {
     if (std::getenv("TASKNET_SKIP_NETNS"))
       GTEST_SKIP() << "TASKNET_SKIP_NETNS is set: " << stale.err;
@@ -930,9 +931,10 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return testing::run_process(argv, 300s);
   };
-  auto server_processes = [] {
+  auto server_processes = [&] {
     const auto r = testing::run_process(
-        {"/usr/bin/pgrep", "-c", "-f", "discovery-server -i 0 -l 10.213.158.1 "}, 10s);
+        {"/usr/bin/pgrep", "-c", "-f", "discovery-server -i 0 -l 10.213." + dds.text() + ".1 "},
+        10s);
     return std::atoi(r.out.c_str());
   };
   const auto hosted = launch("hosts", {"--netns"});
@@ -942,8 +944,9 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
   ASSERT_EQ(hosted.exit_code, 0) << hosted.err;
   const json config = read_json(out / "hosts" / "config.json");
   ASSERT_EQ(config["netns"]["hosts"].size(), 4u) << config["netns"].dump();
-  EXPECT_EQ(config["netns"]["hosts"][3],
-            json({{"host", "R2"}, {"namespace", "tn158-R2"}, {"address", "10.213.158.4"}}));
+  EXPECT_EQ(
+      config["netns"]["hosts"][3],
+      json({{"host", "R2"}, {"namespace", ns + "R2"}, {"address", "10.213." + dds.text() + ".4"}}));
   EXPECT_EQ(config["netns"]["multicast"], false);
   const json point = read_json(out / "hosts" / "results.json")["points"][0];
   const json& m = point["measures"]["pass_success"];
@@ -961,9 +964,8 @@ TEST(Launch, ATeamOnSimulatedHostsAgreesAndLeavesNothingBehind) {
   ASSERT_TRUE(wait_for([&] { return lines_in(out / "stopped" / "logs" / "world.out") >= 3; }))
       << endless.err();
   const std::string running = team_namespaces(domain);
-  for (const char* ns :
-       {"tn158-hub", "tn158-discovery-server", "tn158-world", "tn158-R1", "tn158-R2"})
-    EXPECT_NE(running.find(ns), std::string::npos) << ns << " in\n" << running;
+  for (const char* host : {"hub", "discovery-server", "world", "R1", "R2"})
+    EXPECT_NE(running.find(ns + host), std::string::npos) << ns + host << " in\n" << running;
   EXPECT_EQ(server_processes(), 1);
   endless.signal(SIGINT);
   EXPECT_EQ(endless.wait(30s), 130) << endless.err();
@@ -1651,6 +1653,136 @@ TEST(Report, DamagedRunFilesAreRefusedNamingTheFile) {
   EXPECT_EQ(launch.exit_code, 1);
   EXPECT_EQ(launch.err,
             (out / "launch.yaml").string() + ":2: error: a key must be a text value, got a list\n");
+}
+
+// A run's lock file lives in the shared temporary directory: one that is a symbolic link (which
+// anyone could plant there, pointing at a file of yours) is refused, never followed, and the
+// file it points at is left as it was.
+TEST(Launch, ALockFileThatIsASymbolicLinkIsNotFollowed) {
+  const testing::DdsDomains dds;
+  const fs::path out = fresh_dir("lock_link");
+  const std::vector<std::string> argv = {TASKNET_BINARY,
+                                         "launch",
+                                         kSource + "/configs/thesis/pass.yaml",
+                                         "--episodes",
+                                         "1",
+                                         "--domain",
+                                         dds.text(),
+                                         "-q",
+                                         "--out",
+                                         (out / "run").string()};
+  Child first(argv);
+  const std::string pid = std::to_string(first.pid()) + "\n";
+  ASSERT_EQ(first.wait(60s), 0) << first.err();
+  fs::path lock;  // the one that holds the launch's process id
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    if (e.path().filename().string().rfind("tasknet-out-", 0) == 0 && e.is_regular_file() &&
+        slurp(e.path()) == pid)
+      lock = e.path();
+  ASSERT_FALSE(lock.empty());
+  std::ofstream(out / "victim") << "precious\n";
+  fs::permissions(out / "victim", fs::perms::owner_read | fs::perms::owner_write);
+  fs::remove(lock);
+  fs::create_symlink(out / "victim", lock);
+  const auto again = testing::run_process(argv, 60s);
+  fs::remove(lock);  // nothing of the test stays behind in the shared directory
+  EXPECT_EQ(again.exit_code, 3);
+  EXPECT_EQ(again.err, "tasknet: error: cannot open " + lock.string() + " to reserve " +
+                           (out / "run").string() + ": it is a symbolic link (remove it)\n");
+  EXPECT_EQ(slurp(out / "victim"), "precious\n");
+  EXPECT_EQ(fs::status(out / "victim").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+}
+
+// The same episodes given twice under two names — a copied run directory — would count twice in
+// an identification; a run missing one of its robots' traces would be identified from the others.
+// Both are refused naming what is wrong, and nothing is written.
+TEST(Identify, ACopiedRunOrAMissingTraceIsRefused) {
+  const testing::DdsDomains dds;
+  const fs::path out = fresh_dir("copied_run");
+  const std::string pass = kSource + "/configs/thesis/pass.yaml";
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "launch", pass, "--episodes", "3", "--domain",
+                                  dds.text(), "-q", "--out", (out / "run").string()},
+                                 120s)
+                .exit_code,
+            0);
+  fs::copy(out / "run", out / "copy", fs::copy_options::recursive);
+  const auto twice =
+      testing::run_process({TASKNET_BINARY, "identify", pass, "--from", (out / "run").string(),
+                            (out / "copy").string(), "--out", (out / "identified").string()});
+  EXPECT_EQ(twice.exit_code, 1);
+  const std::string team = read_json(out / "run" / "config.json")["team"];
+  EXPECT_EQ(twice.err, "--from: error: the runs '" + (out / "run").string() + "' and '" +
+                           (out / "copy").string() + "' hold the same episodes (one team, " + team +
+                           ": a copy of one run?): they would count twice\n");
+  fs::remove(out / "copy" / "traces" / "R2.jsonl");
+  const auto missing =
+      testing::run_process({TASKNET_BINARY, "identify", pass, "--from", (out / "copy").string(),
+                            "--out", (out / "identified").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err, (out / "copy" / "traces" / "R2.jsonl").string() +
+                             ": error: missing: the run's config.json names its writer, and its "
+                             "trace is not there\n");
+  EXPECT_FALSE(fs::exists(out / "identified"));
+}
+
+// An experiment names the files it needs and the directory it writes: a missing identified file is
+// given at the experiment's line before anything is written, and a launch into an experiment's
+// directory (or an experiment into a launch's) is refused rather than mixed with it.
+TEST(Experiment, FilesAndDirectoriesAreCheckedBeforeAnythingIsWritten) {
+  const fs::path dir = fresh_dir("experiment_files");
+  std::ofstream(dir / "sweep.yaml") << "format: tasknet-experiment/1\nscenario: " << kSource
+                                    << "/configs/thesis/pass.yaml\nworld: gspn\nepisodes: 2\n"
+                                       "identified: nope.yaml\nsweep:\n  loss: [0, 0.5]\n";
+  const auto r = testing::run_process({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(),
+                                       "--out", (dir / "out").string(), "-q"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (dir / "sweep.yaml").string() + ":5: error: 'identified' " +
+                       (dir / "nope.yaml").string() + ": cannot open file\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::create_directories(dir / "experiment" / "point-0");
+  const auto launch =
+      testing::run_process({TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml",
+                            "--episodes", "1", "-q", "--out", (dir / "experiment").string()});
+  EXPECT_EQ(launch.exit_code, 1);
+  EXPECT_EQ(launch.err, "--out: error: '" + (dir / "experiment").string() +
+                            "' holds an experiment (point-*/): a launch there would mix with it; "
+                            "give another --out\n");
+  EXPECT_FALSE(fs::exists(dir / "experiment" / "config.json"));
+}
+
+// A disk that fills up during a run ends it with exit 4 naming the file that could not be written;
+// results.json is the last one written whole, marked unfinished, and a robot that could not write
+// its trace is named too. On a 64 kB file system of the test's own (mounting needs root, as CI is).
+TEST(Launch, AFullDiskEndsTheRunKeepingItsLastResults) {
+  if (::geteuid() != 0) {
+    if (std::getenv("TASKNET_SKIP_NETNS")) GTEST_SKIP() << "TASKNET_SKIP_NETNS is set";
+    FAIL() << "mounting a small file system needs root (TASKNET_SKIP_NETNS=1 skips this test)";
+  }
+  const testing::DdsDomains dds;
+  const fs::path small = fresh_dir("full_disk") / "small";
+  fs::create_directories(small);
+  ASSERT_EQ(testing::run_process(
+                {"/usr/bin/mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", small.string()})
+                .exit_code,
+            0);
+  struct Unmount {
+    fs::path at;
+    ~Unmount() { testing::run_process({"/usr/bin/umount", "-l", at.string()}); }
+  } unmount{small};
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/thesis/pass.yaml", "--episodes", "100000",
+       "--domain", dds.text(), "-q", "--out", (small / "run").string()},
+      120s);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("results.json is the last one written, marked unfinished"),
+            std::string::npos)
+      << r.err;
+  ASSERT_TRUE(fs::exists(small / "run" / "results.json")) << r.err;
+  const json point = read_json(small / "run" / "results.json")["points"][0];
+  EXPECT_FALSE(point.value("complete", true));
+  EXPECT_EQ(team_processes(dds.id()), 0) << "processes left behind";
 }
 
 TEST(Report, WilsonIntervalsAreExactAtTheEnds) {

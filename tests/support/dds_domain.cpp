@@ -24,7 +24,7 @@ int try_lock(int domain) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("tasknet-test-dds-domain-" + std::to_string(domain) + ".lock"))
                                .string();
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
   ::fchmod(fd, 0666);  // another user's test run may take the id after this one
   if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return fd;

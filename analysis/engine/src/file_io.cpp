@@ -39,24 +39,24 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw std::runtime_error(path + ": cannot write: not a regular file");
+    throw WriteError(path + ": cannot write: not a regular file");
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   {
     std::FILE* f = std::fopen(temporary.c_str(), "wb");
-    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    if (!f) throw WriteError(path + ": cannot write: " + std::strerror(errno));
     const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
                     std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
     const int saved = errno;
     std::fclose(f);
     if (!ok) {
       std::remove(temporary.c_str());
-      throw std::runtime_error(path + ": cannot write: " + std::strerror(saved));
+      throw WriteError(path + ": cannot write: " + std::strerror(saved));
     }
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int saved = errno;
     std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write: " + std::strerror(saved));
+    throw WriteError(path + ": cannot write: " + std::strerror(saved));
   }
 }
 

@@ -1,9 +1,10 @@
 #include "tasknet/analysis/yaml_input.hpp"
 
+#include <sys/stat.h>
 #include <yaml-cpp/depthguard.h>
 
+#include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <utility>
@@ -130,13 +131,20 @@ std::string head_as_utf8(std::string bytes) {
 }  // namespace
 
 std::string yaml_format_line(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  // A pipe would block the open and a device never end: those are left to the reader's refusal.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return "";
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  if (!in) return "";
   std::string head(64 * 1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  std::istringstream lines(head_as_utf8(std::move(head)));
-  std::string line;
-  for (int i = 0; i < 50 && std::getline(lines, line); ++i) {
+  head.resize(std::fread(head.data(), 1, head.size(), in));
+  std::fclose(in);
+  const std::string text = head_as_utf8(std::move(head));
+  std::size_t at = 0;
+  for (int i = 0; i < 50 && at < text.size(); ++i) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
     if (line.rfind("format:", 0) != 0) continue;
     std::string value = line.substr(7);
     if (const auto hash = value.find(" #"); hash != std::string::npos) value.erase(hash);

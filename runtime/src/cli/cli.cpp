@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/console.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
 
 namespace tasknet::runtime {
 
@@ -33,6 +34,9 @@ int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted,
   } catch (const analysis::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return cli::kBadInput;
+  } catch (const analysis::WriteError& e) {
+    std::fprintf(stderr, "tasknet: error: %s\n", e.what());
+    return exit_status::kRunFailed;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "tasknet: error: out of memory\n");
     return cli::kIncomplete;

@@ -467,7 +467,9 @@ void add_stream_options(CLI::App* sub, StreamOptions& o) {
                   "Further robots of the team: their topics are read and their messages checked")
       ->delimiter(',');
   sub->add_option("--kind", o.kind, "Message kind")->capture_default_str();
-  sub->add_option("--count", o.count, "Messages")->capture_default_str();
+  sub->add_option("--count", o.count, "Messages")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 30));
   sub->add_option("--loss", o.loss, "Drop probability p")->capture_default_str();
   sub->add_option("--delay-law", o.law, "none, fixed, exponential or uniform")
       ->capture_default_str();
@@ -491,7 +493,9 @@ void add_comm_ping(CLI::App* comm, CommandContext& ctx) {
   CLI::App* sub = comm->add_subcommand(
       "ping", "Round trips to a `tasknet comm pong`; prints latency percentiles (JSON)");
   add_dds_options(sub, o->dds);
-  sub->add_option("--count", o->count, "Round trips measured")->capture_default_str();
+  sub->add_option("--count", o->count, "Round trips measured")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 30));
   sub->add_option("--size", o->size, "Payload bytes")
       ->capture_default_str()
       ->check(CLI::Range(0, 1 << 20));
@@ -504,7 +508,8 @@ void add_comm_pong(CLI::App* comm, CommandContext& ctx) {
   auto count = std::make_shared<int>(0);
   CLI::App* sub = comm->add_subcommand("pong", "Answers pings until interrupted (or --count)");
   add_dds_options(sub, *o);
-  sub->add_option("--count", *count, "Stop after this many answers (0: never)");
+  sub->add_option("--count", *count, "Stop after this many answers (0: never)")
+      ->check(CLI::Range(0, 1 << 30));
   sub->callback(
       [o, count, &ctx] { ctx.run = [o, count, &ctx] { return run_pong(*o, *count, ctx); }; });
 }
@@ -562,7 +567,9 @@ void add_comm_forge(CLI::App* comm, CommandContext& ctx) {
   sub->add_option("--send-time", o->send_time, "comm: send time; world: simulated time");
   sub->add_option("--deliver-time", o->deliver_time, "comm: delivery time");
   sub->add_option("--predicate", o->predicates, "world: a predicate to claim true; repeatable");
-  sub->add_option("--count", o->count, "Samples")->capture_default_str();
+  sub->add_option("--count", o->count, "Samples")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 30));
   sub->add_option("--wait", o->wait, "Seconds before writing")->capture_default_str();
   sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_forge(*o, ctx); }; });
 }
@@ -608,11 +615,14 @@ void add_comm_stream(CLI::App* comm, CommandContext& ctx) {
   CLI::App* sub =
       comm->add_subcommand("stream", "Writes --count numbered samples (reliability tests)");
   add_dds_options(sub, *o);
-  sub->add_option("--count", *count, "Samples")->capture_default_str();
+  sub->add_option("--count", *count, "Samples")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 30));
   sub->add_option("--qos", *qos, "keep-all (reliable) or keep-last (reliable, depth 1)")
       ->capture_default_str();
   sub->add_option("--burst", *burst,
-                  "Write this many samples back to back between pauses (0: pause every sample)");
+                  "Write this many samples back to back between pauses (0: pause every sample)")
+      ->check(CLI::Range(0, 1 << 30));
   sub->callback(
       [=, &ctx] { ctx.run = [=, &ctx] { return run_stream(*o, *count, *qos, *burst, ctx); }; });
 }
@@ -626,7 +636,9 @@ void add_comm_collect(CLI::App* comm, CommandContext& ctx) {
   CLI::App* sub =
       comm->add_subcommand("collect", "Reads a `stream` and prints the numbers received (JSON)");
   add_dds_options(sub, *o);
-  sub->add_option("--count", *count, "Stop after this many samples")->capture_default_str();
+  sub->add_option("--count", *count, "Stop after this many samples")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 30));
   sub->add_option("--qos", *qos, "keep-all or keep-last, as the stream")->capture_default_str();
   sub->add_option("--timeout", *timeout, "Seconds")->capture_default_str();
   sub->add_option("--idle", *idle, "Stop this many seconds after the last sample")

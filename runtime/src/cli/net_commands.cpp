@@ -1144,6 +1144,7 @@ struct ExpandOptions {
 };
 
 int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
+  analysis::require_regular_file(o.net.file);
   if (!is_scenario_file(o.net.file))
     throw InputError({o.net.file, 0}, "not a scenario (expected 'format: tasknet-scenario/1')");
   const Loaded loaded = load(o.net);

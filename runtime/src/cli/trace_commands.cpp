@@ -48,11 +48,8 @@ std::vector<TraceGroup> trace_groups(const TraceCheckOptions& o) {
         if (entry.path().extension() == ".jsonl") g.files.push_back(entry.path().string());
       std::sort(g.files.begin(), g.files.end());
       // Every robot the run started, and the world, wrote a trace: one missing is no "ok" run.
-      std::vector<std::string> writers = run.config.value("robots", std::vector<std::string>{});
-      writers.push_back("world");
-      for (const std::string& w : writers)
-        if (!fs::exists(run.dir / "traces" / (w + ".jsonl")))
-          g.missing.push_back((run.dir / "traces" / (w + ".jsonl")).string());
+      for (const fs::path& trace : expected_traces(run))
+        if (!fs::exists(trace)) g.missing.push_back(trace.string());
       groups.push_back(std::move(g));
     }
   }

@@ -13,6 +13,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "launch/lock_file.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 
 namespace tasknet::runtime {
@@ -31,11 +32,7 @@ std::string lock_path(int domain) {
 int try_lock(int domain) {
   const std::string path = lock_path(domain);
   // Close-on-exec; the team's processes are started keeping it, and hold the lock while they live.
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0)
-    throw std::runtime_error("cannot open " + path + " to reserve DDS domain " +
-                             std::to_string(domain) + ": " + std::strerror(errno));
-  ::fchmod(fd, 0666);  // so that another user's launch can take the domain after this one
+  const int fd = open_lock_file(path, "DDS domain " + std::to_string(domain)).fd;
   if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return fd;
   const int saved = errno;
   ::close(fd);

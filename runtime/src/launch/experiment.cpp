@@ -228,6 +228,26 @@ std::string key_of_option(const std::string& option) {
   return key;
 }
 
+// An error about a file the experiment names (a field or identified file that is not there) or
+// about the scenario at one of the point's overrides (a swept measure that does not parse) is
+// given at the experiment's line that names it, with the file's own message.
+void blame_named_file(const InputError& e, const LaunchOptions& o, const Experiment& x,
+                      const Point& point) {
+  const std::string& file = e.where().file;
+  const std::string text = e.where().line > 0 ? file + ":" + std::to_string(e.where().line) : file;
+  for (const auto& [key, path] :
+       {std::pair{"field", o.field}, std::pair{"identified", o.identified}})
+    if (!path.empty() && file == path && x.lines.count(key))
+      throw InputError({x.file, x.lines.at(key)},
+                       "'" + std::string(key) + "' " + text + ": " + e.message());
+  // Overrides have no line of their own in the scenario: the one swept here is the cause.
+  if (file != o.scenario || e.where().line > 1 || point.empty()) return;
+  const auto& [key, value] = point.back();
+  if (!x.sweep_lines.count(key)) return;
+  throw InputError({x.file, x.sweep_lines.at(key)}, "'" + key + "' (point " + point_label(point) +
+                                                        "): " + text + ": " + e.message());
+}
+
 // A point's launch checked as the launch will check it, before anything is written: an error
 // that names an option (--world, --set, ...) names the experiment file's line of that setting
 // instead — the sweep's when the point's value comes from it.
@@ -236,6 +256,7 @@ void check_point(const LaunchOptions& o, const Experiment& x, const Point& point
     check_launch(o);
   } catch (const InputError& e) {
     const std::string& where = e.where().file;
+    blame_named_file(e, o, x, point);
     if (where.rfind("--", 0) != 0 || e.where().line != 0) throw;
     std::string key = key_of_option(where);
     int line = x.lines.count(key) ? x.lines.at(key) : 1;
@@ -536,6 +557,7 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   const std::vector<LaunchOptions> launches = point_launches(options, x, points);
   const std::vector<char> selected = selected_points(options.points, points.size());
   const OutLock out_lock = OutLock::acquire(x.out);
+  refuse_other_kind_of_run(x.out, RunKind::kExperiment);
   fs::create_directories(x.out);
   std::vector<PointOutcome> outcomes =
       SweepRunner(options, points, launches, selected, interrupted).run();

@@ -459,6 +459,15 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
   return r;
 }
 
+// A run without one of its robots' traces would be identified from the others without a word.
+void require_every_trace(const RunDirectory& run) {
+  for (const fs::path& trace : expected_traces(run))
+    if (!fs::exists(trace))
+      throw InputError({trace.string(), 0},
+                       "missing: the run's config.json names its writer, and its trace is not "
+                       "there");
+}
+
 // A team (or any scenario with --from): the robots' own traces of their plan, robot by robot.
 Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenario,
                      const analysis::ScenarioNet& net, const std::atomic<bool>& interrupted) {
@@ -488,6 +497,7 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
       throw InputError({(run.dir / "config.json").string(), 1},
                        "this run is of scenario '" + run.config.value("name", "") + "', not '" +
                            scenario.name + "'");
+    require_every_trace(run);
     const std::vector<std::string> sets = run.config.value("sets", std::vector<std::string>{});
     const analysis::Scenario run_scenario = analysis::load_scenario(o.scenario, sets);
     const analysis::ScenarioNet run_net = analysis::build_scenario(run_scenario);
@@ -673,7 +683,8 @@ std::string check_identify_request(const IdentifyOptions& o, const analysis::Sce
         throw InputError({option, 0}, e.message());
       }
     }
-  if (!o.from.empty()) run_directories(o.from);
+  if (!o.from.empty())
+    for (const RunDirectory& run : run_directories(o.from)) require_every_trace(run);
   return measure;
 }
 

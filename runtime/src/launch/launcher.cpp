@@ -499,11 +499,13 @@ struct LaunchInputs {
 void check_launch(const LaunchOptions& o) {
   check_launch_options(o);
   parse_delay(o.delay);
+  // Built as well as loaded: a measure or condition that does not parse is found only then.
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
-  if (!o.until.empty()) {
-    const analysis::ScenarioNet net = analysis::build_scenario(scenario);
-    check_until(scenario, net, until_condition(scenario, o.until));
-  }
+  const analysis::ScenarioNet net = analysis::build_scenario(scenario);
+  if (!o.until.empty()) check_until(scenario, net, until_condition(scenario, o.until));
+  // The second model is loaded with the same overrides when the prediction is made.
+  if (!o.identified.empty())
+    analysis::build_scenario(analysis::load_scenario(o.identified, effective_sets(o)));
 }
 
 namespace {
@@ -799,11 +801,17 @@ class PointResults {
         parameters_(std::move(parameters)),
         start_(SteadyClock::now()) {}
 
-  json write(const std::string& failure) const {
-    // An aborted episode (a robot lost in it) has no outcome: it is listed, never counted.
+  // The point as the world has recorded it so far, without writing anything.
+  json point(const std::string& failure) const {
     std::vector<json> episodes, aborted;
-    for (json& e : read_json_lines(world_out()))
-      (is_aborted(e) ? aborted : episodes).push_back(std::move(e));
+    read_episodes(episodes, aborted);
+    return point_of(episodes, aborted, failure);
+  }
+
+  // Throws std::runtime_error naming the file when one cannot be written (a full disk).
+  json write(const std::string& failure) const {
+    std::vector<json> episodes, aborted;
+    read_episodes(episodes, aborted);
     analysis::write_file_atomically((place_.dir / "episodes.csv").string(),
                                     episodes_csv(in_.net, episodes));
     const json point = point_of(episodes, aborted, failure);
@@ -823,6 +831,13 @@ class PointResults {
   }
 
   fs::path world_out() const { return place_.dir / "logs" / "world.out"; }
+
+  // An aborted episode (a robot lost in it) has no outcome: it is listed, never counted.
+  void read_episodes(std::vector<json>& episodes, std::vector<json>& aborted) const {
+    if (!fs::exists(world_out())) return;
+    for (json& e : read_json_lines(world_out().string()))
+      (is_aborted(e) ? aborted : episodes).push_back(std::move(e));
+  }
   double seconds() const {
     return std::chrono::duration<double>(SteadyClock::now() - start_).count();
   }
@@ -996,7 +1011,14 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
     if (now_s - last_results >= results_every) {
       // Rewriting costs a read of every trace: never more than a fifth of the time.
       const auto began = SteadyClock::now();
-      results.write(kUnfinished);
+      try {
+        results.write(kUnfinished);
+      } catch (const std::runtime_error& e) {
+        // The disk is full (or the directory went): going on would lose what the robots record.
+        status = exit_status::kRunFailed;
+        failure = e.what();
+        break;
+      }
       const double took = std::chrono::duration<double>(SteadyClock::now() - began).count();
       results_every = std::max(10.0, 5 * took);
       last_results = now_s;
@@ -1019,6 +1041,21 @@ int stop_team(TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& tea
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
   for (auto& r : team) r->stop(std::chrono::milliseconds(2000));
   return world.status();
+}
+
+// The robots that ended with a failure of their own (a trace they could not write, bad input):
+// each is named, so that a run stopped by one failure does not hide the others.
+std::string robot_failures(const std::vector<std::unique_ptr<TeamProcess>>& team,
+                           const TeamPlace& place, const std::string& said) {
+  std::string out;
+  for (const auto& r : team) {
+    const int st = r->status();
+    if (st == 0 || st > 128) continue;  // finished, or stopped by the launcher's signal
+    if (said.find(r->name() + " exited") != std::string::npos) continue;
+    out += (out.empty() ? "" : "; ") + r->name() + " exited with status " + std::to_string(st) +
+           " (see " + (place.dir / "logs" / (r->name() + ".log")).string() + ")";
+  }
+  return out;
 }
 
 // An argument as a POSIX shell reads it back.
@@ -1065,6 +1102,7 @@ std::vector<std::pair<std::string, std::string>> dry_run(const LaunchOptions& op
 LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   check_launch_options(o);
   const OutLock out_lock = OutLock::acquire(o.out);
+  refuse_other_kind_of_run(o.out, RunKind::kLaunch);
   LaunchInputs in;
   try {
     in = prepare_launch(o, interrupted);
@@ -1092,10 +1130,18 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   fs::create_directories(place.dir / "logs");
   const json parameters = point_parameters(o, in);
   const json config = launch_config(o, in, place, parameters);
-  analysis::write_file_atomically((place.dir / "config.json").string(), config.dump(2) + "\n");
-  // What the run is judged against, for whoever watches it before results.json is written.
-  analysis::write_file_atomically((place.dir / "prediction.json").string(),
-                                  to_json(in.predicted).dump() + "\n");
+  const PointResults results(o, in, place, config, parameters);
+  try {
+    analysis::write_file_atomically((place.dir / "config.json").string(), config.dump(2) + "\n");
+    // What the run is judged against, for whoever watches it before results.json is written.
+    analysis::write_file_atomically((place.dir / "prediction.json").string(),
+                                    to_json(in.predicted).dump() + "\n");
+    // An unfinished results.json from the start: a disk that fills up later keeps this one or a
+    // later one whole (each is written whole or not at all).
+    results.write(kUnfinished);
+  } catch (const std::runtime_error& e) {
+    return {exit_status::kRunFailed, json(), std::string(e.what()) + "; nothing was started"};
+  }
 
   std::unique_ptr<TeamProcess> server;
   if (network) {
@@ -1120,7 +1166,6 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<TeamProcess>> team;
   for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, 0));
-  const PointResults results(o, in, place, config, parameters);
   TeamProcess world("world", on_host(place, "world", world_arguments(o, in, place)),
                     results.world_out().string(), (place.dir / "logs" / "world.log").string(),
                     place.domain_lock);
@@ -1144,7 +1189,16 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     report.status = world_status == exit_status::kInterrupted ? exit_status::kInterrupted
                                                               : exit_status::kRunFailed;
   }
-  report.point = results.write(failure);
+  if (const std::string others = robot_failures(team, place, failure); !others.empty())
+    failure += (failure.empty() ? "" : "; ") + others;
+  try {
+    report.point = results.write(failure);
+  } catch (const std::runtime_error& e) {
+    report.status = exit_status::kRunFailed;
+    failure += (failure.empty() ? "" : "; ") + std::string(e.what()) +
+               " (results.json is the last one written, marked unfinished)";
+    report.point = results.point(failure);
+  }
   report.message = failure;
   return report;
 }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "launch/lock_file.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
 
 namespace tasknet::runtime {
@@ -40,11 +41,8 @@ long holder(int fd) {
 
 OutLock OutLock::acquire(const fs::path& dir, const std::string& option) {
   const std::string path = lock_path(dir);
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0)
-    throw std::runtime_error("cannot open " + path + " to reserve " + dir.string() + ": " +
-                             std::strerror(errno));
-  ::fchmod(fd, 0666);  // so that another user's run can take the directory after this one
+  const LockFile file = open_lock_file(path, dir.string());
+  const int fd = file.fd;
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int saved = errno;
     const long pid = saved == EWOULDBLOCK ? holder(fd) : 0;
@@ -57,11 +55,33 @@ OutLock OutLock::acquire(const fs::path& dir, const std::string& option) {
                          ": two runs in one directory would mix their results; give another " +
                          option + " or wait for it to end");
   }
+  // The pid is only for the message of a refused run: the lock holds without it, and another
+  // user's lock file is not written.
   const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-    // The pid is only for the message of a refused run: the lock holds without it.
+  if (file.own && (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0)) {
   }
   return OutLock(fd);
+}
+
+void refuse_other_kind_of_run(const fs::path& dir, RunKind kind, const std::string& option) {
+  std::error_code error;
+  bool experiment = fs::exists(dir / "results.csv", error);
+  if (fs::is_directory(dir, error))
+    for (const auto& entry : fs::directory_iterator(dir, error))
+      experiment = experiment || (entry.is_directory() &&
+                                  entry.path().filename().string().rfind("point-", 0) == 0);
+  const bool launch = fs::exists(dir / "config.json", error) && fs::exists(dir / "traces", error);
+  if (kind == RunKind::kLaunch && experiment)
+    throw analysis::InputError({option, 0}, "'" + dir.string() +
+                                                "' holds an experiment (point-*/): a launch there "
+                                                "would mix with it; give another " +
+                                                option);
+  if (kind == RunKind::kExperiment && launch)
+    throw analysis::InputError({option, 0}, "'" + dir.string() +
+                                                "' holds a launch (config.json, traces/): an "
+                                                "experiment there would mix with it; give "
+                                                "another " +
+                                                option);
 }
 
 OutLock::~OutLock() {

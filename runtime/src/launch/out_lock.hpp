@@ -26,4 +26,10 @@ class OutLock {
   int fd_;
 };
 
+// A launch into an experiment's directory (or the other way round) would leave both kinds of
+// results side by side, each claiming the directory: refused with an InputError naming --out.
+enum class RunKind { kLaunch, kExperiment };
+void refuse_other_kind_of_run(const std::filesystem::path& dir, RunKind kind,
+                              const std::string& option = "--out");
+
 }  // namespace tasknet::runtime

@@ -576,6 +576,10 @@ std::string logic_table(const json& results) {
 
 namespace {
 
+// What one report shows at most: 10,000 rows render in about five seconds.
+constexpr std::size_t kMaxReportRows = 10000;
+constexpr std::uintmax_t kMaxResultsBytes = 64ull * 1024 * 1024;
+
 // nlohmann's message without its "[json.exception.type_error.302] " tag.
 std::string json_problem(const json::exception& e) {
   const std::string what = e.what();
@@ -594,6 +598,16 @@ void write_report(const std::string& dir, const std::string& html_path,
   if (!fs::exists(results_file))
     throw InputError({results_file.string(), 0},
                      "no results here (run tasknet launch or experiment first)");
+  // A report of a run's measures takes seconds; a file far larger than a sweep can write is
+  // refused before it is read (a 340 MB results.json took 2 GB and minutes).
+  std::error_code size_error;
+  const auto bytes = fs::file_size(results_file, size_error);
+  if (!size_error && bytes > kMaxResultsBytes)
+    throw InputError({results_file.string(), 0},
+                     "is " + std::to_string(bytes / (1024 * 1024)) +
+                         " MB; a report reads at most " +
+                         std::to_string(kMaxResultsBytes / (1024 * 1024)) +
+                         " MB of results (tasknet writes a few kB per point)");
   json results;
   try {
     results = json::parse(analysis::read_text_file(results_file.string()));
@@ -604,6 +618,17 @@ void write_report(const std::string& dir, const std::string& html_path,
       !results.contains("points") || !results["points"].is_array())
     throw InputError({results_file.string(), 1},
                      "expected 'format: tasknet-results/1' with 'points'");
+  std::size_t rows = 0;
+  for (const json& p : results["points"])
+    if (p.is_object() && p.contains("measures") && p["measures"].is_object())
+      rows += p["measures"].size();
+  if (rows > kMaxReportRows)
+    throw InputError({results_file.string(), 0},
+                     "holds " + std::to_string(rows) +
+                         " measure results (points × measures); a "
+                         "report shows at most " +
+                         std::to_string(kMaxReportRows) +
+                         ": report a smaller experiment, or fewer measures");
   try {
     render_report(results_file, results, html_path, md_path);
   } catch (const json::exception& e) {

@@ -31,7 +31,7 @@ void check_config_types(const fs::path& file, const json& config) {
     return InputError({file.string(), 0}, std::string("'") + key + "' must be " + expected +
                                               ", got " + config[key].type_name());
   };
-  for (const char* key : {"scenario", "name", "world", "until"})
+  for (const char* key : {"scenario", "name", "world", "until", "team"})
     if (config.contains(key) && !config[key].is_string()) throw wrong(key, "a text");
   for (const char* key : {"sets", "robots"})
     if (config.contains(key)) {
@@ -40,8 +40,8 @@ void check_config_types(const fs::path& file, const json& config) {
           !std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_string(); }))
         throw wrong(key, "a list of texts");
     }
-  if (config.contains("parameters") && !config["parameters"].is_object())
-    throw wrong("parameters", "an object");
+  for (const char* key : {"parameters", "identity"})
+    if (config.contains(key) && !config[key].is_object()) throw wrong(key, "an object");
 }
 
 std::optional<RunDirectory> launch_directory(const fs::path& dir) {
@@ -55,6 +55,27 @@ std::optional<RunDirectory> launch_directory(const fs::path& dir) {
   }
   check_config_types(config, parsed);
   return RunDirectory{dir, std::move(parsed)};
+}
+
+// Two runs of one team id are one run (a copied directory); two lockstep runs of one
+// configuration and seed are the same episodes run twice (the lockstep world repeats them byte for
+// byte). Either would count its episodes twice.
+void refuse_shared_episodes(const std::vector<RunDirectory>& runs, const std::string& option) {
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      const json &a = runs[j].config, &b = runs[i].config;
+      const std::string team = a.value("team", "");
+      const bool one_team = !team.empty() && team == b.value("team", "");
+      const bool same_episodes = a.contains("identity") &&
+                                 a["identity"] == b.value("identity", json()) &&
+                                 a["identity"].value("mode", "") == "lockstep";
+      if (!one_team && !same_episodes) continue;
+      throw InputError({option, 0}, "the runs '" + runs[j].dir.string() + "' and '" +
+                                        runs[i].dir.string() + "' hold the same episodes (" +
+                                        (one_team ? "one team, " + team + ": a copy of one run?"
+                                                  : "the same configuration and seed in lockstep") +
+                                        "): they would count twice");
+    }
 }
 
 }  // namespace
@@ -97,6 +118,15 @@ std::vector<RunDirectory> run_directories(const std::vector<std::string>& given,
                                         out[i].dir.string() +
                                         "' is the same one): its episodes would count twice");
   }
+  refuse_shared_episodes(out, option);
+  return out;
+}
+
+std::vector<fs::path> expected_traces(const RunDirectory& run) {
+  std::vector<std::string> writers = run.config.value("robots", std::vector<std::string>{});
+  writers.push_back("world");
+  std::vector<fs::path> out;
+  for (const std::string& w : writers) out.push_back(run.dir / "traces" / (w + ".jsonl"));
   return out;
 }
 

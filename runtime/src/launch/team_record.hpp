@@ -23,6 +23,9 @@ struct RunDirectory {
 std::vector<RunDirectory> run_directories(const std::vector<std::string>& given,
                                           const std::string& option = "--from");
 
+// The traces a run must hold: one per robot its config.json names, and the world's.
+std::vector<std::filesystem::path> expected_traces(const RunDirectory& run);
+
 // The robots' traces of one run as a team record over the scope's predicates; `initial`: each
 // predicate's value in the net's initial marking (the robots report changes from it).
 analysis::TeamRecord read_team_record(const RunDirectory& run, const analysis::TeamScope& scope,

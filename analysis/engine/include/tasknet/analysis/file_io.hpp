@@ -1,5 +1,6 @@
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 namespace tasknet::analysis {
@@ -10,9 +11,15 @@ std::string read_text_file(const std::string& path);
 // would block a reader for ever and a device (/dev/zero) never end.
 void require_regular_file(const std::string& path);
 
+// A file that could not be written (a full disk, a device in its place): a run-time failure,
+// exit status 4, not bad input.
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Writes through a temporary file in the same directory and renames it into place, so a reader
-// never sees half a file and a failed write leaves the old file untouched. Throws
-// std::runtime_error naming the path on failure.
+// never sees half a file and a failed write leaves the old file untouched. Throws WriteError
+// naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace tasknet::analysis
