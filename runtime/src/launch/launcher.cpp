@@ -1034,12 +1034,26 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
 // Stops whatever still runs: the world tells the robots to stop at its end; a signal does the
 // rest. Returns the world's exit status.
 int stop_team(TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& team) {
-  if (world.running()) world.stop(std::chrono::milliseconds(3000));
-  const auto deadline = SteadyClock::now() + std::chrono::seconds(5);
-  for (auto& r : team)
-    while (r->running() && SteadyClock::now() < deadline)
+  auto wait_all = [&](std::chrono::milliseconds grace) {
+    const auto deadline = SteadyClock::now() + grace;
+    while (SteadyClock::now() < deadline &&
+           (world.running() ||
+            std::any_of(team.begin(), team.end(), [](auto& r) { return r->running(); })))
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  for (auto& r : team) r->stop(std::chrono::milliseconds(2000));
+  };
+  // A world that ended by itself has told the robots to stop: they get a moment to finish.
+  if (!world.running()) wait_all(std::chrono::seconds(5));
+  // The rest are told at once and given one grace period together: one after the other, sixty
+  // robots still loading their plan took minutes to stop after Ctrl-C.
+  if (world.running()) world.signal(SIGTERM);
+  for (auto& r : team)
+    if (r->running()) r->signal(SIGTERM);
+  wait_all(std::chrono::seconds(3));
+  // Killed all at once, then reaped: each kill-and-wait in turn waits for one exit at a time.
+  world.signal(SIGKILL);
+  for (auto& r : team) r->signal(SIGKILL);
+  world.stop(std::chrono::milliseconds(0));
+  for (auto& r : team) r->stop(std::chrono::milliseconds(0));
   return world.status();
 }
 
@@ -1165,7 +1179,10 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   }
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<TeamProcess>> team;
-  for (const std::string& r : in.robots) team.push_back(start_robot(o, in, place, r, 0));
+  for (const std::string& r : in.robots) {
+    if (interrupted.load()) break;  // Ctrl-C while the team starts: start no more
+    team.push_back(start_robot(o, in, place, r, 0));
+  }
   TeamProcess world("world", on_host(place, "world", world_arguments(o, in, place)),
                     results.world_out().string(), (place.dir / "logs" / "world.log").string(),
                     place.domain_lock);
