@@ -25,8 +25,9 @@ GspnWorld::GspnWorld(const analysis::Scenario& scenario, const analysis::Expande
   // The robots' perception filters, observation, communication and peer predicates are theirs.
   std::set<TransitionIndex> perception;
   std::set<PlaceIndex> robot_predicates;
+  const auto shared = std::make_shared<const analysis::ExpandedNet>(expanded);
   for (const std::string& r : robots_) {
-    const analysis::PlanProgram program = analysis::PlanProgram::build(scenario, expanded, r);
+    const analysis::PlanProgram program = analysis::PlanProgram::build(scenario, shared, r);
     for (TransitionIndex t : program.perception_transitions()) perception.insert(t);
     for (const auto& p : program.observation_predicates()) robot_predicates.insert(p.positive);
     for (const auto& l : program.sends()) robot_predicates.insert(l.predicate);

@@ -120,9 +120,10 @@ class WorldProcess {
                     lost_robot_set(r);
                     lost_.store(true);
                   }) {
+    const auto shared = std::make_shared<const analysis::ExpandedNet>(net.expanded);
     for (const std::string& r : robots_) {
       views_[r] = {};
-      owned_[r] = analysis::PlanProgram::build(scenario, net.expanded, r).owned_predicates();
+      owned_[r] = analysis::PlanProgram::build(scenario, shared, r).owned_predicates();
     }
     if (!feed_.active())
       log_->info("world: watchers (tasknet monitor) will not see the world: {}", feed_.problem());

@@ -315,7 +315,8 @@ TeamScope team_scope(const Scenario& s, const ExpandedNet& expanded) {
   TeamScope scope;
   scope.robots = s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;
   std::vector<PlanProgram> programs;
-  for (const std::string& r : scope.robots) programs.push_back(PlanProgram::build(s, expanded, r));
+  const auto shared = std::make_shared<const ExpandedNet>(expanded);
+  for (const std::string& r : scope.robots) programs.push_back(PlanProgram::build(s, shared, r));
   // The world's predicates: those every robot gets from the world (not anyone's observations or
   // communication).
   std::map<std::string, std::size_t> seen_by;

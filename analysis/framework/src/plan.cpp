@@ -62,8 +62,14 @@ std::vector<std::string> PlanProgram::messages() const {
 
 PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expanded,
                                const std::string& robot) {
+  return build(scenario, std::make_shared<const ExpandedNet>(expanded), robot);
+}
+
+PlanProgram PlanProgram::build(const Scenario& scenario,
+                               std::shared_ptr<const ExpandedNet> expanded,
+                               const std::string& robot) {
   PlanProgram program;
-  program.expanded_ = std::make_shared<const ExpandedNet>(expanded);
+  program.expanded_ = std::move(expanded);
   program.robot_ = robot;
   program.team_ = scenario.robots.empty() ? std::vector<std::string>{"R1"} : scenario.robots;
   if (std::find(program.team_.begin(), program.team_.end(), robot) == program.team_.end()) {
@@ -139,9 +145,16 @@ std::set<PlaceIndex> PlanProgram::find_links(const PredicatesByName& predicates)
 
 std::optional<std::pair<std::string, std::string>> peer_predicate(
     const std::string& name, const std::vector<std::string>& team) {
-  for (const std::string& robot : team)
-    for (const std::string& peer : team)
-      if (robot != peer && name == robot + "Lost" + peer) return std::make_pair(robot, peer);
+  // Split at each "Lost" rather than trying every pair of robots: the team's square times every
+  // predicate was most of a sixty-robot launch's start.
+  auto member = [&](const std::string& r) {
+    return std::find(team.begin(), team.end(), r) != team.end();
+  };
+  for (auto at = name.find("Lost"); at != std::string::npos; at = name.find("Lost", at + 1)) {
+    std::string robot = name.substr(0, at), peer = name.substr(at + 4);
+    if (robot != peer && member(robot) && member(peer))
+      return std::make_pair(std::move(robot), std::move(peer));
+  }
   return std::nullopt;
 }
 

@@ -62,20 +62,30 @@ struct WrittenLink {
 void collect_links(const Scenario& s, std::set<WrittenLink>& sends,
                    std::set<WrittenLink>& receives) {
   const std::vector<std::string> team = team_of(s);
+  const std::set<std::string> members(team.begin(), team.end());
+  // m.<a>Send<b>_<message> or m.<a>Recv<b>_<message>: split at the verb, then find b among the
+  // team (every pair of robots tried against every place was minutes for sixty robots).
   for (const analysis::Model& m : s.request.models)
     for (analysis::PlaceIndex p = 0; p < m.net.place_count(); ++p) {
       const std::string& id = m.net.place(p).id;
-      for (const std::string& a : team)
-        for (const std::string& b : team)
-          for (const bool send : {true, false}) {
-            const std::string head = "m." + a + (send ? "Send" : "Recv") + b + "_";
-            if (a == b || id.rfind(head, 0) != 0 || id.size() == head.size()) continue;
-            const std::string message = id.substr(head.size());
+      if (id.rfind("m.", 0) != 0) continue;
+      for (const bool send : {true, false}) {
+        const std::string verb = send ? "Send" : "Recv";
+        for (auto at = id.find(verb, 2); at != std::string::npos; at = id.find(verb, at + 1)) {
+          const std::string a = id.substr(2, at - 2);
+          if (!members.count(a)) continue;
+          const std::string rest = id.substr(at + verb.size());
+          for (const std::string& b : team) {
+            const std::string head = b + "_";
+            if (a == b || rest.rfind(head, 0) != 0 || rest.size() == head.size()) continue;
+            const std::string message = rest.substr(head.size());
             if (send)
               sends.insert({a, b, message, m.origin});
             else
               receives.insert({b, a, message, m.origin});
           }
+        }
+      }
     }
 }
 
@@ -198,8 +208,9 @@ MissingFieldPredicates missing_field_predicates(const Scenario& scenario, const 
   const std::vector<std::string> robots = team_of(scenario);
   const std::set<std::string> computed = sim_ode::field_predicate_names(robots, robots.size() == 1);
   std::set<analysis::PlaceIndex> owned, read;
+  const auto shared = std::make_shared<const analysis::ExpandedNet>(net.expanded);
   for (const std::string& r : robots) {
-    const PlanProgram p = PlanProgram::build(scenario, net.expanded, r);
+    const PlanProgram p = PlanProgram::build(scenario, shared, r);
     for (const auto& o : p.observation_predicates()) owned.insert(o.positive);
     for (const auto& l : p.sends()) owned.insert(l.predicate);
     for (const auto& l : p.receives()) owned.insert(l.predicate);
@@ -226,8 +237,9 @@ MissingFieldPredicates missing_field_predicates(const Scenario& scenario, const 
 std::vector<Finding> lint(const Scenario& scenario, const ScenarioNet& net,
                           const LintOptions& options) {
   std::map<std::string, PlanProgram> plans;
+  const auto shared = std::make_shared<const analysis::ExpandedNet>(net.expanded);
   for (const std::string& r : team_of(scenario))
-    plans.emplace(r, PlanProgram::build(scenario, net.expanded, r));
+    plans.emplace(r, PlanProgram::build(scenario, shared, r));
   std::vector<Finding> out;
   check_messages(scenario, out);
   check_initial_predicates(scenario, out);

@@ -60,6 +60,10 @@ class PlanProgram {
   // without robots has one, called R1.
   static PlanProgram build(const Scenario& scenario, const ExpandedNet& expanded,
                            const std::string& robot);
+  // The same over a net shared with the team's other programs (a copy of the net each is
+  // gigabytes for sixty robots).
+  static PlanProgram build(const Scenario& scenario, std::shared_ptr<const ExpandedNet> expanded,
+                           const std::string& robot);
 
   const ExpandedNet& expanded() const { return *expanded_; }
   const Net& net() const { return expanded_->net; }
