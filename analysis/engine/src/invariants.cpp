@@ -28,19 +28,18 @@ std::vector<SparseRow> incidence_rows(const Net& net, bool places) {
 }
 
 struct Row {
-  SparseRow residual;                  // remaining columns of C
-  SparseRow weights;                   // combination of the original rows
-  std::vector<std::uint64_t> support;  // bitset over weights
+  SparseRow residual;  // remaining columns of C
+  SparseRow weights;   // combination of the original rows, sorted by row: its support
 };
 
-void compute_support(Row& r, std::size_t n) {
-  r.support.assign((n + 63) / 64, 0);
-  for (const auto& [i, w] : r.weights) r.support[i / 64] |= std::uint64_t{1} << (i % 64);
-}
-
-bool support_subset(const Row& a, const Row& b) {  // supp(a) ⊆ supp(b)
-  for (std::size_t i = 0; i < a.support.size(); ++i)
-    if (a.support[i] & ~b.support[i]) return false;
+// supp(a) ⊆ supp(b), merging the sorted rows of the weights. (A bitset per row was n/64 words
+// each: 11 GB for a net of 300,000 places.)
+bool support_subset(const Row& a, const Row& b) {
+  std::size_t j = 0;
+  for (const auto& [i, w] : a.weights) {
+    while (j < b.weights.size() && b.weights[j].first < i) ++j;
+    if (j == b.weights.size() || b.weights[j].first != i) return false;
+  }
   return true;
 }
 
@@ -95,32 +94,40 @@ SemiflowResult farkas(std::vector<SparseRow> c, std::size_t columns, std::size_t
   for (std::size_t i = 0; i < n; ++i) {
     rows[i].residual = std::move(c[i]);
     rows[i].weights = {{static_cast<std::uint32_t>(i), 1}};
-    compute_support(rows[i], n);
   }
   // Work is bounded: the number of semiflows can grow exponentially with the net.
   const std::uint64_t budget = 200'000'000;
   std::uint64_t work = 0;
-  std::vector<bool> done(columns, false);
   std::vector<std::uint64_t> pos(columns), neg(columns);
-  const std::size_t words = (n + 63) / 64;
-  for (std::size_t step = 0; step < columns; ++step) {
-    // Eliminate next the column that creates the fewest combinations.
-    std::fill(pos.begin(), pos.end(), 0);
-    std::fill(neg.begin(), neg.end(), 0);
+  std::vector<std::uint32_t> touched;  // the columns some row still has, this step
+  for (std::size_t step = 0; step < columns && !rows.empty(); ++step) {
+    // Eliminate next the column that creates the fewest combinations, among the columns a row
+    // still has (an eliminated column is zero in every row; once none is left the rows are the
+    // semiflows). Scanning only those keeps a step at the size of the rows, not of the net.
+    touched.clear();
     for (const Row& r : rows) {
-      for (const auto& [j, v] : r.residual) (v > 0 ? pos : neg)[j]++;
+      for (const auto& [j, v] : r.residual) {
+        if (pos[j] == 0 && neg[j] == 0) touched.push_back(j);
+        (v > 0 ? pos : neg)[j]++;
+      }
       work += r.residual.size();
+    }
+    if (touched.empty()) break;
+    work += rows.size();  // every row is moved on below
+    if (work > budget) {
+      result.complete = false;
+      result.limit_reason = "too many combinations to enumerate exactly";
+      return result;
     }
     std::size_t col = columns;
     std::uint64_t best = UINT64_MAX;
-    for (std::size_t j = 0; j < columns; ++j) {
-      if (done[j]) continue;
-      if (pos[j] * neg[j] < best) {
+    for (const std::uint32_t j : touched) {
+      if (pos[j] * neg[j] < best || (pos[j] * neg[j] == best && j < col)) {
         best = pos[j] * neg[j];
         col = j;
       }
     }
-    done[col] = true;
+    for (const std::uint32_t j : touched) pos[j] = neg[j] = 0;
     std::vector<Row> next, positive, negative;
     for (Row& r : rows) {
       const std::int64_t v = coefficient(r.residual, static_cast<std::uint32_t>(col));
@@ -134,8 +141,10 @@ SemiflowResult farkas(std::vector<SparseRow> c, std::size_t columns, std::size_t
     for (const Row& a : positive) {
       const std::int64_t va = coefficient(a.residual, static_cast<std::uint32_t>(col));
       for (const Row& b : negative) {
-        work += a.residual.size() + b.residual.size() + a.weights.size() + b.weights.size() +
-                next.size() * words;
+        // The minimality checks: counted as the bitset they replace cost (they stop at the
+        // first row not in the other's support), so that the budget stops where it did.
+        const std::uint64_t support = a.weights.size() + b.weights.size();
+        work += a.residual.size() + b.residual.size() + support + next.size() * ((n + 63) / 64);
         if (work > budget) {
           result.complete = false;
           result.limit_reason = "too many combinations to enumerate exactly";
@@ -150,7 +159,6 @@ SemiflowResult farkas(std::vector<SparseRow> c, std::size_t columns, std::size_t
           return result;
         }
         normalise(r);
-        compute_support(r, n);
         // Keep only minimal supports: drop r if some existing row's support is inside r's.
         bool minimal = true;
         for (std::size_t k = 0; k < next.size() && minimal; ++k)
