@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <filesystem>
 #include <fstream>
@@ -210,6 +211,23 @@ TEST(YamlFormatLine, IsReadThroughByteOrderMarksAndUtf16) {
   EXPECT_EQ(yaml_format_line(write("none.yaml", "name: x\n  format: inner\n")), "");
   EXPECT_FALSE(is_scenario_file(write("net.yaml", "format: tasknet-net/1\n")));
   EXPECT_EQ(yaml_format_line((dir / "missing.yaml").string()), "");
+}
+
+// A document of more nodes than any reader takes is refused while it is parsed, before yaml-cpp
+// builds its tree (over a kilobyte a node: a net of 300,000 places took 1.7 GB before it was
+// refused). 1.2 million list items must be refused without the process growing by 200 MB.
+TEST(YamlInput, AHugeDocumentIsRefusedBeforeItIsBuilt) {
+  std::string text = "items: [";
+  for (int i = 0; i < 1200000; ++i) text += "0,";
+  text += "0]\n";
+  rusage before{};
+  ::getrusage(RUSAGE_SELF, &before);
+  tasknet::testing::expect_input_error(
+      [&] { load_yaml_string(text, "huge.yaml"); },
+      "huge.yaml:1: error: the document has more than 1000000 nodes (aliases counted)");
+  rusage after{};
+  ::getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 200 * 1024) << "kB grown";
 }
 
 TEST(Text, FormatsShortestRoundTrip) {

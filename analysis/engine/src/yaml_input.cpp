@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -84,8 +86,53 @@ void refuse_duplicate_keys(const YAML::Node& root, const std::string& name) {
   }
 }
 
+// Counts the document's nodes as the parser reads them, before any is built: yaml-cpp's tree
+// costs over a kilobyte a node, so a net of 300,000 places took 1.7 GB before the walk below
+// refused it. Aliases count once here (the walk counts what they stand for).
+class NodeCounter : public YAML::EventHandler {
+ public:
+  explicit NodeCounter(const std::string& name) : name_(name) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { count(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { count(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    count(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    count(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    count(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void count(const YAML::Mark& mark) {
+    if (++nodes_ > kMaxNodes)
+      throw InputError(
+          {name_, mark.line >= 0 ? mark.line + 1 : 1},
+          "the document has more than " + std::to_string(kMaxNodes) + " nodes (aliases counted)");
+  }
+  const std::string& name_;
+  long nodes_ = 0;
+};
+
+void count_nodes(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  NodeCounter counter(name);
+  while (parser.HandleNextDocument(counter)) {
+  }
+}
+
 YamlDocument parse(const std::string& text, const std::string& name) {
   try {
+    count_nodes(text, name);
     YamlDocument doc{name, YAML::Load(text)};
     refuse_duplicate_keys(doc.root, name);
     return doc;
