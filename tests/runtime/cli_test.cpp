@@ -432,6 +432,8 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_SIM, "--scenario", pass, "--ack-timeout", "-1"}, "--ack-timeout"},
       {{TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--flush-timeout", "nan"},
        "--flush-timeout"},
+      {{TASKNET_BINARY, "launch", pass, "--robots", "0", "--out", out, "--dry-run"}, "--robots"},
+      {{TASKNET_BINARY, "analyse", pass, "--robots", "65"}, "--robots"},
       {{TASKNET_SIM, "--scenario", pass, "--stall-time", "-1"}, "--stall-time"},
       {{TASKNET_SIM, "--scenario", pass, "--stall-time", "nan"}, "--stall-time"},
       // Counts below their range ran 20 s and ended with exit 3 and no word.
@@ -1038,6 +1040,12 @@ TEST(Cli, AReportIsNotWrittenOverAPipeOrADevice) {
   EXPECT_EQ(r.exit_code, 4);  // a result that could not be written
   EXPECT_EQ(r.err, "tasknet: error: " + pipe + ": cannot write: not a regular file\n");
   EXPECT_TRUE(std::filesystem::is_fifo(pipe));
+  // Of the two files, neither is written when one cannot be: no new HTML beside an old summary.
+  const auto half = tasknet({"report", dir, "-o", dir + "/new.html", "--markdown", pipe},
+                            std::chrono::seconds(20));
+  EXPECT_EQ(half.exit_code, 4);
+  EXPECT_EQ(half.err, "tasknet: error: " + pipe + ": cannot write: not a regular file\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/new.html"));
 }
 
 }  // namespace

@@ -603,11 +603,16 @@ TEST(Experiment, AnInterruptedSweepResumesWithoutRedoingFinishedPoints) {
   {
     Child first({TASKNET_BINARY, "experiment", (dir / "sweep.yaml").string(), "--out", out.string(),
                  "--no-progress"});
-    const auto deadline = std::chrono::steady_clock::now() + 120s;
-    while (!fs::exists(out / "point-0" / "results.json") &&
-           std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(20ms);
-    ASSERT_TRUE(fs::exists(out / "point-0" / "results.json")) << first.err();
+    // A point's results.json is there (unfinished) from its start: wait for the finished one.
+    auto point_finished = [&] {
+      if (!fs::exists(out / "point-0" / "results.json")) return false;
+      try {
+        return read_json(out / "point-0" / "results.json")["points"][0].value("complete", false);
+      } catch (const json::exception&) {
+        return false;
+      }
+    };
+    ASSERT_TRUE(wait_for(point_finished, 120s)) << first.err();
     first.signal(SIGINT);
     EXPECT_EQ(first.wait(30s), 130) << first.err();
   }
@@ -1382,8 +1387,17 @@ TEST(Launch, AKilledLauncherLeavesReadableResults) {
   const int domain = dds.id();
   const auto child = endless_pass(out, domain);
   Child& launch = *child;
-  // The results are rewritten every 10 s or more while the run goes.
-  ASSERT_TRUE(wait_for([&] { return fs::exists(out / "results.json"); })) << launch.err();
+  // results.json is there (unfinished) from the start and rewritten every 10 s or more while the
+  // run goes: kill the launcher once a rewrite holds episodes.
+  auto episodes_written = [&] {
+    if (!fs::exists(out / "results.json")) return false;
+    try {
+      return read_json(out / "results.json")["points"][0].value("episodes", 0) > 0;
+    } catch (const json::exception&) {
+      return false;
+    }
+  };
+  ASSERT_TRUE(wait_for(episodes_written, 90s)) << launch.err();
   launch.signal(SIGKILL);
   launch.wait(10s);
   // The team stops when its launcher dies.
@@ -1634,6 +1648,31 @@ TEST(Report, DamagedRunFilesAreRefusedNamingTheFile) {
                        "but is string); the file was edited or damaged — run the launch or "
                        "experiment again\n");
   EXPECT_EQ(slurp(out / "run" / "report.html"), report);
+  // A trace of no robot the run names is no part of it; traces that do not replay are not shown.
+  fs::copy_file(out / "run" / "traces" / "R2.jsonl", out / "run" / "traces" / "R9.jsonl");
+  const auto stranger =
+      testing::run_process({TASKNET_BINARY, "trace", "check", (out / "run").string()});
+  EXPECT_EQ(stranger.exit_code, 1);
+  EXPECT_NE(stranger.err.find((out / "run" / "traces" / "R9.jsonl").string() +
+                              ": error: not a trace of this run: its config.json names no such "
+                              "robot\n"),
+            std::string::npos)
+      << stranger.err;
+  fs::remove(out / "run" / "traces" / "R9.jsonl");
+  fs::copy(out / "run", out / "broken", fs::copy_options::recursive);
+  std::string world = slurp(out / "broken" / "traces" / "world.jsonl");
+  const std::size_t t = world.find("\"t\":", world.find('\n', world.find('\n') + 1));
+  ASSERT_NE(t, std::string::npos);
+  world.replace(t, 4, "\"t\":\"soon\",\"was\":");
+  std::ofstream(out / "broken" / "traces" / "world.jsonl") << world;
+  const auto replay = testing::run_process(
+      {TASKNET_BINARY, "monitor", (out / "broken").string(), "--port", "0"}, 30s);
+  EXPECT_EQ(replay.exit_code, 1);
+  EXPECT_NE(replay.err.find((out / "broken").string() +
+                            ": error: its traces do not replay (1 error(s) above): nothing is "
+                            "served\n"),
+            std::string::npos)
+      << replay.err;
   damage("config.json", [](json& j) { j["robots"] = "R1"; });
   const std::string robots = (out / "run" / "config.json").string() +
                              ": error: 'robots' must be a list of texts, got string\n";

@@ -33,13 +33,17 @@ std::string read_text_file(const std::string& path) {
   return text.str();
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
+void require_writable_file(const std::string& path) {
   // A device, a pipe or a folder in its place would be replaced by the file (or, as root, a
   // device such as /dev/full would): only a regular file is written over.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
     throw WriteError(path + ": cannot write: not a regular file");
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  require_writable_file(path);
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   {
     std::FILE* f = std::fopen(temporary.c_str(), "wb");

@@ -273,6 +273,10 @@ void read_pipe_timing(const Reader& r, const pugi::xml_node& t, Transition& tr) 
                                "transition '" + tr.id + "' has <timed>");
   const double value =
       r.number(t, r.annotation(t, "rate").value_or("1"), "transition '" + tr.id + "' has rate");
+  // A timed transition has no priority in the GSPN; its value is still checked, so that a file
+  // whose priorities are damaged is said so wherever they are.
+  const int priority = r.priority(t, r.annotation(t, "priority").value_or("1"),
+                                  "transition '" + tr.id + "' has priority");
   if (timed) {
     tr.rate = value;
     tr.server = r.boolean(t, r.annotation(t, "infiniteServer").value_or("false"),
@@ -282,8 +286,7 @@ void read_pipe_timing(const Reader& r, const pugi::xml_node& t, Transition& tr) 
   } else {
     tr.timing = Timing::kImmediate;
     tr.weight = value;
-    tr.priority = r.priority(t, r.annotation(t, "priority").value_or("1"),
-                             "transition '" + tr.id + "' has priority");
+    tr.priority = priority;
   }
 }
 

@@ -426,8 +426,12 @@ void read_robots(const std::string& file, MapReader& top, Scenario& s) {
     s.robots = {};
   } else if (robots.IsScalar()) {
     const long long n = scalar_integer(file, robots, "'robots'");
+    // A count from --set robots=N is the command line's, not the file's first line.
+    const bool from_set = std::any_of(s.overrides.begin(), s.overrides.end(),
+                                      [](const auto& o) { return o.rfind("robots=", 0) == 0; });
     if (n < 1 || n > 64)
-      throw InputError(location_of(file, robots), "'robots' must be between 1 and 64");
+      throw InputError(from_set ? kSetOption : location_of(file, robots),
+                       "'robots' must be between 1 and 64");
     for (long long i = 1; i <= n; ++i) s.robots.push_back("R" + std::to_string(i));
   } else if (robots.IsSequence()) {
     std::set<std::string> seen;

@@ -154,12 +154,13 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--set", o->sets,
                   "Scenario override, KEY=VALUE (also for the analyser's prediction)");
   sub->add_option(
-      "--robots",
-      [o](const CLI::results_t& r) {
-        o->sets.push_back("robots=" + r[0]);
-        return true;
-      },
-      "Number of robots (a template scenario)");
+         "--robots",
+         [o](const CLI::results_t& r) {
+           o->sets.push_back("robots=" + r[0]);
+           return true;
+         },
+         "Number of robots (a template scenario)")
+      ->check(CLI::Range(1, 64));
   sub->add_option("--world", o->world, "gspn or ode")->capture_default_str();
   sub->add_option("--field", o->field, "ODE field file");
   sub->add_option("--episodes", o->episodes, "Episodes to run")->capture_default_str();

@@ -55,12 +55,13 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "repeatable. analyse: KEY=A:B:STEP or KEY=A,B,C sweeps the key; several such "
                   "keys sweep every combination (a table, one column per key)");
   sub->add_option(
-      "--robots",
-      [&o](const CLI::results_t& r) {
-        o.sets.push_back("robots=" + r[0]);
-        return true;
-      },
-      "Number of robots of a template scenario (the same as --set robots=N)");
+         "--robots",
+         [&o](const CLI::results_t& r) {
+           o.sets.push_back("robots=" + r[0]);
+           return true;
+         },
+         "Number of robots of a template scenario (the same as --set robots=N)")
+      ->check(CLI::Range(1, 64));
   sub->add_option("--default-rate", o.default_rate,
                   "Rate given to the transitions of a P/T net, which carries no timing")
       ->capture_default_str();

@@ -24,8 +24,20 @@ struct TraceCheckOptions {
 struct TraceGroup {
   std::string scenario;
   std::vector<std::string> sets, files;
-  std::vector<std::string> missing;  // a run directory's traces that should be there and are not
+  std::vector<std::string> missing;    // a run directory's traces that should be there and are not
+  std::vector<std::string> strangers;  // traces in it of no writer its config.json names
 };
+
+// Whether a trace file of a run is one of its writers' (a robot, its restarts, the world).
+bool written_by_the_run(const std::filesystem::path& file,
+                        const std::vector<std::filesystem::path>& expected) {
+  const std::string stem = file.stem().string();
+  for (const auto& e : expected) {
+    const std::string writer = e.stem().string();
+    if (stem == writer || stem.rfind(writer + ".restart-", 0) == 0) return true;
+  }
+  return false;
+}
 
 // The files as given (with --scenario and --set), and each run directory's traces with the
 // scenario and overrides its config.json records (unless --scenario is given).
@@ -44,11 +56,16 @@ std::vector<TraceGroup> trace_groups(const TraceCheckOptions& o) {
         g.scenario = run.config.value("scenario", "");
         g.sets = run.config.value("sets", std::vector<std::string>{});
       }
-      for (const auto& entry : fs::directory_iterator(run.dir / "traces"))
-        if (entry.path().extension() == ".jsonl") g.files.push_back(entry.path().string());
+      const std::vector<fs::path> expected = expected_traces(run);
+      for (const auto& entry : fs::directory_iterator(run.dir / "traces")) {
+        if (entry.path().extension() != ".jsonl") continue;
+        (written_by_the_run(entry.path(), expected) ? g.files : g.strangers)
+            .push_back(entry.path().string());
+      }
+      std::sort(g.strangers.begin(), g.strangers.end());
       std::sort(g.files.begin(), g.files.end());
       // Every robot the run started, and the world, wrote a trace: one missing is no "ok" run.
-      for (const fs::path& trace : expected_traces(run))
+      for (const fs::path& trace : expected)
         if (!fs::exists(trace)) g.missing.push_back(trace.string());
       groups.push_back(std::move(g));
     }
@@ -72,6 +89,13 @@ bool check_group(const TraceGroup& group) {
                  "trace is not there\n",
                  file.c_str());
     std::printf("%s: missing\n", file.c_str());
+    all_ok = false;
+  }
+  for (const std::string& file : group.strangers) {
+    std::fprintf(stderr,
+                 "%s: error: not a trace of this run: its config.json names no such robot\n",
+                 file.c_str());
+    std::printf("%s: not of this run\n", file.c_str());
     all_ok = false;
   }
   for (const std::string& file : group.files) {

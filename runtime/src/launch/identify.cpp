@@ -524,9 +524,9 @@ void write_identified(const fs::path& dir, const analysis::IdentifiedScenario& f
                       const std::vector<std::string>& sets) {
   const fs::path staging = dir / ".staging";
   fs::create_directories(staging);
-  analysis::write_file_atomically((staging / "identified-models.yaml").string(), files.models);
-  analysis::write_file_atomically((staging / "scenario.yaml").string(), files.scenario);
-  try {
+  try {  // a full disk, or a pair that does not load: nothing of it stays
+    analysis::write_file_atomically((staging / "identified-models.yaml").string(), files.models);
+    analysis::write_file_atomically((staging / "scenario.yaml").string(), files.scenario);
     analysis::build_scenario(analysis::load_scenario((staging / "scenario.yaml").string(), sets));
   } catch (...) {
     fs::remove_all(staging);

@@ -740,7 +740,10 @@ void render_report(const fs::path& results_file, const json& results, const std:
   }
   md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "")
      << "\n";
-  // Both written once both are made: a value that fails half-way leaves the old report whole.
+  // Both written once both are made and both can be: a value that fails half-way, or one path
+  // that is a device (-o report.html --markdown /dev/full), leaves the old report whole.
+  analysis::require_writable_file(html_path);
+  analysis::require_writable_file(md_path);
   analysis::write_file_atomically(html_path, html);
   analysis::write_file_atomically(md_path, md.str());
 }

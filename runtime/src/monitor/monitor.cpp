@@ -262,6 +262,7 @@ std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel&
     if (entry.path().extension() == ".jsonl") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   if (files.empty()) throw InputError({run.dir.string(), 0}, "has no traces (traces/*.jsonl)");
+  std::size_t errors = 0;
   for (const fs::path& file : files) {
     const TraceCheckResult r =
         replay_trace(file.string(), m.scenario, m.net.expanded, [&](const ReplayedLine& l) {
@@ -270,6 +271,7 @@ std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel&
                             l.line, l.marked});
         });
     for (const std::string& e : r.errors) std::fprintf(stderr, "%s\n", e.c_str());
+    errors += r.errors.size();
     if (file.stem() == "world") {
       std::uint64_t number = 0;
       for (const json& line : read_json_lines(file.string()))
@@ -277,6 +279,10 @@ std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel&
                           ++number, line, std::nullopt});
     }
   }
+  // A replay of traces that do not replay would show a run that did not happen.
+  if (errors > 0)
+    throw InputError({run.dir.string(), 0}, "its traces do not replay (" + std::to_string(errors) +
+                                                " error(s) above): nothing is served");
   std::stable_sort(events.begin(), events.end(), [](const ReplayEvent& a, const ReplayEvent& b) {
     return std::tie(a.episode, a.tick) < std::tie(b.episode, b.tick);
   });

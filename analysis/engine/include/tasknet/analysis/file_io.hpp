@@ -17,6 +17,10 @@ struct WriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Throws WriteError unless `path` is a regular file or does not exist: what write_file_atomically
+// checks first, for a writer of several files that must write all of them or none.
+void require_writable_file(const std::string& path);
+
 // Writes through a temporary file in the same directory and renames it into place, so a reader
 // never sees half a file and a failed write leaves the old file untouched. Throws WriteError
 // naming the path on failure.
