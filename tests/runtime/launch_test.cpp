@@ -794,7 +794,7 @@ TEST(Launch, AFrozenWorldIsNotTakenForALostRobot) {
   ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= 3; })) << launch->err();
   const std::string world = "tasknet-sim .*--domain " + std::to_string(domain) + " ";
   ASSERT_EQ(testing::run_process({"/usr/bin/pkill", "-STOP", "-f", world}).exit_code, 0);
-  std::this_thread::sleep_for(2500ms);
+  std::this_thread::sleep_for(2500ms);  // the length of the fault, not an ordering of processes
   ASSERT_EQ(testing::run_process({"/usr/bin/pkill", "-CONT", "-f", world}).exit_code, 0);
   const std::size_t after = lines_in(out / "logs" / "world.out");
   ASSERT_TRUE(wait_for([&] { return lines_in(out / "logs" / "world.out") >= after + 20; }))
