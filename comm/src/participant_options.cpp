@@ -1,5 +1,6 @@
 #include "tasknet/comm/participant_options.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -39,6 +40,14 @@ void check_discovery_server(const std::string& servers, bool any_interface,
           where, server + " is not on this machine and TaskNet talks on loopback only; " + remedy);
   }
   if (count == 0) throw InputError(where, "empty; expected ADDRESS:PORT");
+}
+
+std::string domain_id_check(const std::string& value) {
+  int domain = -1;
+  const char* end = value.data() + value.size();
+  const auto [stop, error] = std::from_chars(value.data(), end, domain);
+  if (error == std::errc() && stop == end && domain >= 0 && domain <= 232) return "";
+  return value + "; expected 0..232";
 }
 
 ParticipantConfig make_participant_config(const ParticipantOptions& o, const std::string& name) {

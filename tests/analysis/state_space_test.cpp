@@ -249,6 +249,33 @@ TEST(StateSpace, TwoThreadsNumberTheStatesAsOneDoes) {
   }
 }
 
+TEST(StateSpace, StopsAtItsMemoryLimitOnOneThreadAndOnTwo) {
+  // A token walking a chain of 3,000 places: 3,000 markings of 47 words each (1.1 MB packed).
+  std::string text = "places: {p0: 1";
+  for (int i = 1; i < 3000; ++i) text += ", p" + std::to_string(i) + ": 0";
+  text += "}\ntransitions:\n";
+  for (int i = 0; i + 1 < 3000; ++i)
+    text += "  t" + std::to_string(i) + ": {rate: 1, in: [p" + std::to_string(i) + "], out: [p" +
+            std::to_string(i + 1) + "]}\n";
+  const Net net = testing::net_from_yaml(text);
+  for (unsigned threads : {1u, 2u}) {
+    SCOPED_TRACE(threads);
+    ExplorationOptions options;
+    options.threads = threads;
+    options.max_bytes = 256 << 10;
+    const ExplorationResult stopped = explore(net, options);
+    EXPECT_EQ(stopped.status, ExplorationStatus::kMemoryLimit);
+    // Stopped as soon as the limit was passed (by a marking, or by a doubling of the index),
+    // well before the end.
+    EXPECT_GT(stopped.graph.memory_bytes(), options.max_bytes);
+    EXPECT_LT(stopped.graph.size(), 1000u);
+    options.max_bytes = 64 << 20;
+    const ExplorationResult whole = explore(net, options);
+    EXPECT_EQ(whole.status, ExplorationStatus::kComplete);
+    EXPECT_EQ(whole.graph.size(), 3000u);
+  }
+}
+
 TEST(Invariants, SemiflowsOfAMutex) {
   const Net net = testing::net_from_yaml(R"(
 places: {idle1: 1, crit1: 0, idle2: 1, crit2: 0, lock: 1}

@@ -168,6 +168,38 @@ TEST(Analyse, UnboundedNetIsReportedWithItsWitness) {
   EXPECT_NE(r.out.find("heap=ω"), std::string::npos);
 }
 
+// A state space past --max-memory stops with the figures and exit 3, instead of filling the
+// machine; the automatic engine simulates instead and says why.
+TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
+  const std::string net = temp_path("chain.yaml");
+  {
+    std::ofstream out(net);
+    out << "places: {p0: 1";
+    for (int i = 1; i < 3000; ++i) out << ", p" << i << ": 0";
+    out << "}\ntransitions:\n";
+    for (int i = 0; i + 1 < 3000; ++i)
+      out << "  t" << i << ": {rate: 1, in: [p" << i << "], out: [p" << i + 1 << "]}\n";
+  }
+  const auto stopped = tasknet({"analyse", net, "--quiet", "--max-memory", "256K"});
+  EXPECT_EQ(stopped.exit_code, 3) << stopped.err;
+  EXPECT_TRUE(std::regex_match(
+      stopped.err,
+      std::regex("tasknet: error: the state space passed its memory limit of 256.0 KiB after "
+                 "[0-9]+ markings \\([0-9.]+ B per marking with its index and edges\\); raise "
+                 "--max-memory\n")))
+      << stopped.err;
+  EXPECT_EQ(stopped.out, "");
+  const auto automatic =
+      tasknet({"analyse", net, "--quiet", "--max-memory", "256K", "--engine", "auto"});
+  EXPECT_EQ(automatic.exit_code, 0) << automatic.err;
+  EXPECT_NE(automatic.out.find("auto: the exact analysis passed its memory limit of 256.0 KiB at "),
+            std::string::npos)
+      << automatic.out;
+  const auto whole = tasknet({"analyse", net, "--quiet", "--max-memory", "64M"});
+  EXPECT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_NE(whole.out.find("markings     3000 ("), std::string::npos) << whole.out;
+}
+
 TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
   EXPECT_EQ(tasknet({}).exit_code, 2);
   EXPECT_EQ(tasknet({"frobnicate"}).exit_code, 2);
@@ -424,6 +456,11 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_BINARY, "launch", pass, "--domain", "-1", "--out", out, "--dry-run"}, "--domain"},
       {{TASKNET_BINARY, "launch", pass, "--monitor", "-1", "--out", out, "--dry-run"}, "--monitor"},
       {{TASKNET_BINARY, "analyse", pass, "--max-states", "-1"}, "--max-states"},
+      {{TASKNET_BINARY, "analyse", pass, "--max-memory", "12Q"}, "--max-memory"},
+      // A domain out of range was exit 1 in the robot and the world, exit 2 in tasknet.
+      {{TASKNET_SIM, "--scenario", pass, "--domain", "-1"}, "--domain"},
+      {{TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--domain", "233"}, "--domain"},
+      {{TASKNET_BINARY, "comm", "ping", "--domain", "1e3"}, "--domain"},
       {{TASKNET_BINARY, "comm", "ping", "--size", "-1"}, "--size"},
       {{TASKNET_BINARY, "monitor", out, "--wait", "nan"}, "--wait"},
       {{TASKNET_SIM, "--scenario", pass, "--episodes", "0"}, "--episodes"},

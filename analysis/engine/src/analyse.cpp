@@ -168,6 +168,8 @@ const char* status_name(ExplorationStatus status) {
       return "cancelled";
     case ExplorationStatus::kLimitReached:
       return "state limit reached";
+    case ExplorationStatus::kMemoryLimit:
+      return "memory limit reached";
   }
   return "complete";
 }

@@ -1,6 +1,8 @@
 #include "tasknet/analysis/state_space.hpp"
 
 #include <malloc.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -490,6 +492,15 @@ class Explorer {
     }
   }
 
+  // The state or memory limit the exploration has passed, if any.
+  std::optional<ExplorationStatus> over_limit() const {
+    if (options_.max_states && graph_.kinds_.size() > options_.max_states)
+      return ExplorationStatus::kLimitReached;
+    if (options_.max_bytes && graph_.memory_bytes() > options_.max_bytes)
+      return ExplorationStatus::kMemoryLimit;
+    return std::nullopt;
+  }
+
   // About twice a second: how far the exploration is, `next` the first state not yet expanded.
   // `tangible`: the expanded states that are tangible or deadlocks.
   void report_progress(std::chrono::steady_clock::time_point started,
@@ -551,8 +562,8 @@ class Explorer {
         }
         report_progress(started, last_report, s, graph_.tangible_);
       }
-      if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
-        result.status = ExplorationStatus::kLimitReached;
+      if (const auto limit = over_limit()) {
+        result.status = *limit;
         break;
       }
       bool restart = true;
@@ -726,8 +737,8 @@ class Explorer {
         break;
       }
       report_progress(started, last_report, level_begin, tangible_so_far(workers));
-      if (options_.max_states && graph_.kinds_.size() > options_.max_states) {
-        result.status = ExplorationStatus::kLimitReached;
+      if (const auto limit = over_limit()) {
+        result.status = *limit;
         break;
       }
       // In slices, so that the buffers of a wide level stay small; a slice's new states are in
@@ -736,8 +747,9 @@ class Explorer {
       // A slice that took long (costly successors: the canonical markings of a large team) is
       // followed by smaller ones, so that Ctrl-C and a time budget are heard within about half a
       // second; the states are numbered the same whatever the slices.
-      bool cancelled = false;
-      for (StateIndex slice = level_begin, step; slice < level_end && !cancelled; slice += step) {
+      bool cancelled = false, out_of_memory = false;
+      for (StateIndex slice = level_begin, step; slice < level_end && !cancelled && !out_of_memory;
+           slice += step) {
         step = std::min(slice_, level_end - slice);
         const auto slice_started = std::chrono::steady_clock::now();
         expand_level(slice, slice + step, threads, workers, chunks);
@@ -747,9 +759,14 @@ class Explorer {
         if (took < 0.1 && slice_ < kMaxSlice) slice_ *= 2;
         report_progress(started, last_report, slice, tangible_so_far(workers));
         cancelled = options_.cancel && options_.cancel->load(std::memory_order_relaxed);
+        out_of_memory = options_.max_bytes && graph_.memory_bytes() > options_.max_bytes;
       }
       if (cancelled) {  // a wide level takes long: Ctrl-C is heard after a slice
         result.status = ExplorationStatus::kCancelled;
+        break;
+      }
+      if (out_of_memory) {  // and a wide level may fill the memory before it ends
+        result.status = ExplorationStatus::kMemoryLimit;
         break;
       }
       const auto next_end = static_cast<StateIndex>(graph_.kinds_.size());
@@ -1260,6 +1277,19 @@ class Explorer {
   unsigned order_threads_ = 1;
   static constexpr std::uint64_t kEmptySlot = 0xFFFFFFFFFFFFFFFFULL;
 };
+
+std::size_t automatic_memory_budget() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  std::size_t budget = pages > 0 && page > 0 ? static_cast<std::size_t>(pages) / 4 * 3 *
+                                                   static_cast<std::size_t>(page)
+                                             : std::size_t{4} << 30;
+  for (int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    rlimit limit{};
+    if (::getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+      budget = std::min<std::size_t>(budget, limit.rlim_cur / 2);
+  }
+  return budget;
+}
 
 ExplorationResult explore(const Net& net, const ExplorationOptions& options) {
   return Explorer(net, options).run();

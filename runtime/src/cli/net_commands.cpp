@@ -32,6 +32,7 @@ struct NetOptions {
   std::string file;
   double default_rate = 1.0;
   std::uint64_t max_states = 0;
+  std::optional<std::size_t> max_memory;  // unset: automatic_memory_budget()
   unsigned threads = 0;
   bool quiet = false;
   bool strict = false;  // warnings are errors
@@ -68,6 +69,11 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
   sub->add_option("--max-states", o.max_states,
                   "Stop exploring beyond this many markings (0: no limit)")
       ->check(analysis::unsigned_check<CLI::Validator>("a number of markings"));
+  sub->add_option("--max-memory", o.max_memory,
+                  "Stop exploring once the markings, their index and edges take this much memory "
+                  "(e.g. 512M, 8G; 0: no limit; default: 3/4 of the machine's memory, or half of "
+                  "ulimit -v where lower)")
+      ->transform(CLI::AsSizeValue(false));
   sub->add_option("--threads", o.threads,
                   "Threads of the state-space exploration (0: one per core); the states are "
                   "numbered the same on any number")
@@ -106,6 +112,7 @@ ExplorationOptions exploration_options(const NetOptions& o, const CommandContext
   ExplorationOptions e;
   e.rule = rule;
   e.max_states = o.max_states;
+  e.max_bytes = o.max_memory ? *o.max_memory : automatic_memory_budget();
   e.threads = o.threads;
   e.cancel = &ctx.interrupted;
   e.progress = [&line](const ExplorationProgress& p) {
@@ -145,16 +152,38 @@ std::string marking_text(const Net& net, const Marking& m, std::size_t limit = 1
   return "[" + out + "]";
 }
 
-int report_exploration_failure(const Net& net, const AnalysisResult& r) {
-  if (r.cancelled) {
-    std::fprintf(stderr, "tasknet: interrupted after %zu markings\n", r.graph.size());
+// Why an exploration stopped short of its end, or nothing when it did not; with the exit status.
+// `bytes`: what the state space took when it stopped.
+std::optional<int> report_incomplete_exploration(const StateSpace& g, std::size_t bytes,
+                                                 ExplorationStatus status, std::size_t max_bytes) {
+  if (status == ExplorationStatus::kCancelled) {
+    std::fprintf(stderr, "tasknet: interrupted after %zu markings\n", g.size());
     return kInterrupted;
   }
-  if (r.status == ExplorationStatus::kLimitReached) {
+  if (status == ExplorationStatus::kLimitReached) {
     std::fprintf(stderr, "tasknet: error: more than %zu markings; raise --max-states\n",
-                 r.graph.size() - 1);
+                 g.size() - 1);
     return kIncomplete;
   }
+  if (status == ExplorationStatus::kMemoryLimit) {
+    std::fprintf(stderr,
+                 "tasknet: error: the state space passed its memory limit of %s after %zu "
+                 "markings (%s per marking with its index and edges); raise --max-memory\n",
+                 human_bytes(static_cast<double>(max_bytes)).c_str(), g.size(),
+                 human_bytes(static_cast<double>(bytes) /
+                             static_cast<double>(std::max<std::size_t>(g.size(), 1)))
+                     .c_str());
+    return kIncomplete;
+  }
+  return std::nullopt;
+}
+
+int report_exploration_failure(const Net& net, const AnalysisResult& r, std::size_t max_bytes) {
+  if (r.cancelled)  // also by a solver: the exploration may be complete
+    return *report_incomplete_exploration(r.graph, r.graph_bytes, ExplorationStatus::kCancelled,
+                                          max_bytes);
+  if (const auto code = report_incomplete_exploration(r.graph, r.graph_bytes, r.status, max_bytes))
+    return *code;
   if (r.status == ExplorationStatus::kUnbounded) {
     std::printf("the net is unbounded: place '%s' grows without limit\n",
                 net.place(r.unbounded->place).id.c_str());
@@ -199,7 +228,8 @@ int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
   request.steady = false;
   AnalysisResult r = analyse(net, request);
   line.finish();
-  if (int code = report_exploration_failure(net, r); code != kOk) return code;
+  if (int code = report_exploration_failure(net, r, request.exploration.max_bytes); code != kOk)
+    return code;
   const StateSpace& g = r.graph;
   Tokens max_place = 0;
   for (Tokens b : g.max_tokens_per_place()) max_place = std::max(max_place, b);
@@ -986,7 +1016,14 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
                               std::to_string(o.engine.state_budget) + " markings (" +
                               fixed(r.exploration_seconds, 1) +
                               " s, --state-budget); the simulation answered");
-  if (int code = report_exploration_failure(net, r); code != kOk) return code;
+  if (automatic && r.status == ExplorationStatus::kMemoryLimit)
+    return run_simulation(o, loaded, request, queries, ctx,
+                          "the exact analysis passed its memory limit of " +
+                              human_bytes(static_cast<double>(request.exploration.max_bytes)) +
+                              " at " + std::to_string(r.graph.size()) +
+                              " markings (--max-memory); the simulation answered");
+  if (int code = report_exploration_failure(net, r, request.exploration.max_bytes); code != kOk)
+    return code;
   if (r.cancelled) {
     std::fprintf(stderr, "tasknet: interrupted\n");
     return kInterrupted;
@@ -1102,7 +1139,8 @@ int run_export(const ExportOptions& o, const CommandContext& ctx) {
   request.steady = false;
   AnalysisResult r = analyse(net, request);
   line.finish();
-  if (int code = report_exploration_failure(net, r); code != kOk) return code;
+  if (int code = report_exploration_failure(net, r, request.exploration.max_bytes); code != kOk)
+    return code;
   if (o.to == "rg-dot") return emit(write_reachability_dot(r.graph)), kOk;
   if (o.output.empty() || o.output == "-")
     throw InputError({"--to", 0}, "prism needs -o BASE (writes BASE.sta, BASE.tra, BASE.lab)");
@@ -1178,11 +1216,13 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
     ExplorationOptions e = exploration_options(o.net, ctx, line, FiringRule::kGspn);
     ExplorationResult r = explore(net, e);
     line.finish();
-    if (r.status != ExplorationStatus::kComplete) {
-      std::fprintf(
-          stderr, "tasknet: exploration stopped (%s)\n",
-          r.status == ExplorationStatus::kCancelled ? "interrupted" : "unbounded or limit reached");
-      return r.status == ExplorationStatus::kCancelled ? kInterrupted : kIncomplete;
+    if (const auto code =
+            report_incomplete_exploration(r.graph, r.graph.memory_bytes(), r.status, e.max_bytes))
+      return *code;
+    if (r.status == ExplorationStatus::kUnbounded) {
+      std::fprintf(stderr, "tasknet: error: the net is unbounded: place '%s' grows without limit\n",
+                   net.place(r.unbounded->place).id.c_str());
+      return kIncomplete;
     }
     std::printf("markings %zu (%zu tangible, %zu vanishing), %llu edges, explored in %.3f s\n",
                 r.graph.size(), r.graph.tangible_count(), r.graph.vanishing_count(),

@@ -1206,8 +1206,10 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     report.status = world_status == exit_status::kInterrupted ? exit_status::kInterrupted
                                                               : exit_status::kRunFailed;
   }
-  if (const std::string others = robot_failures(team, place, failure); !others.empty())
+  if (const std::string others = robot_failures(team, place, failure); !others.empty()) {
     failure += (failure.empty() ? "" : "; ") + others;
+    if (report.status == exit_status::kOk) report.status = exit_status::kRunFailed;
+  }
   try {
     report.point = results.write(failure);
   } catch (const std::runtime_error& e) {

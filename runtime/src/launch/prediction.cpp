@@ -108,7 +108,10 @@ Exact predict_exactly(const LaunchOptions& o, const analysis::Scenario& scenario
   request.measures = net.measures;
   request.steady = true;
   request.semiflows = true;
-  if (budget) request.exploration.max_states = budget->markings;
+  if (budget) {  // auto: what does not fit is simulated
+    request.exploration.max_states = budget->markings;
+    request.exploration.max_bytes = analysis::automatic_memory_budget();
+  }
   request.times = times;
   for (int k = 0; k <= kShareSteps; ++k) request.times.push_back(o.max_time * k / kShareSteps);
   const std::size_t share_begin = times.size();
@@ -140,6 +143,12 @@ Exact predict_exactly(const LaunchOptions& o, const analysis::Scenario& scenario
   if (budget && r.status == analysis::ExplorationStatus::kLimitReached) {
     exact.why = "the exact analysis passed its budget of " + std::to_string(budget->markings) +
                 " markings in " + fixed1(exact.seconds) + " s (--state-budget)";
+    return exact;
+  }
+  if (r.status == analysis::ExplorationStatus::kMemoryLimit) {
+    exact.why = "the exact analysis passed its memory limit of " +
+                std::to_string(request.exploration.max_bytes >> 20) + " MiB at " +
+                std::to_string(exact.explored) + " markings";
     return exact;
   }
   json out = {{"engine", "exact"},

@@ -32,10 +32,16 @@ void check_discovery_server(const std::string& servers, bool any_interface,
 ParticipantConfig make_participant_config(const ParticipantOptions& options,
                                           const std::string& name);
 
+// A --domain value as a command-line validator sees it: "" when it is a domain id in 0..232, else
+// what is wrong (a usage error: exit 2, like every option out of its range).
+std::string domain_id_check(const std::string& value);
+
 // Registers the options on a CLI11 (sub)command; a template so that comm does not depend on CLI11.
 template <class App>
 void add_participant_options(App* app, ParticipantOptions& o, bool with_team = true) {
-  app->add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
+  app->add_option("--domain", o.domain, "DDS domain id (0..232)")
+      ->capture_default_str()
+      ->check(domain_id_check);
   if (with_team)
     app->add_option("--team", o.team, "Team name; topics are tasknet/<team>/...")
         ->capture_default_str();

@@ -55,7 +55,9 @@ class Symmetry;
 
 struct ExplorationOptions {
   FiringRule rule = FiringRule::kGspn;
-  std::uint64_t max_states = 0;                              // 0: no limit
+  std::uint64_t max_states = 0;  // 0: no limit
+  // Stop (kMemoryLimit) once the markings, their index and edges take more bytes (0: no limit).
+  std::size_t max_bytes = 0;
   std::function<void(const ExplorationProgress&)> progress;  // called about twice a second
   const std::atomic<bool>* cancel = nullptr;
   // Keep one canonical marking per orbit of this group (symmetry.hpp). Used only where the
@@ -251,7 +253,7 @@ struct UnboundedWitness {
   std::vector<TransitionIndex> pump;    // repeating it adds tokens and removes none
 };
 
-enum class ExplorationStatus { kComplete, kUnbounded, kCancelled, kLimitReached };
+enum class ExplorationStatus { kComplete, kUnbounded, kCancelled, kLimitReached, kMemoryLimit };
 
 struct ExplorationResult {
   ExplorationStatus status = ExplorationStatus::kComplete;
@@ -259,6 +261,11 @@ struct ExplorationResult {
   std::optional<UnboundedWitness> unbounded;
   double seconds = 0;
 };
+
+// A default for ExplorationOptions::max_bytes: three quarters of the machine's memory, or half
+// of the process's address-space or data limit (ulimit -v / -d) where that is lower (the arrays
+// reserve more address space than they fill).
+std::size_t automatic_memory_budget();
 
 // The net must outlive the result.
 ExplorationResult explore(const Net& net, const ExplorationOptions& options = {});
