@@ -532,6 +532,14 @@ class Explorer {
     graph_.row_start_->push_back(0);
   }
 
+  // After a refused allocation: the states found so far, for their count and size only.
+  ExplorationResult out_of_memory() {
+    ExplorationResult result;
+    result.status = ExplorationStatus::kMemoryLimit;
+    result.graph = std::move(graph_);
+    return result;
+  }
+
   ExplorationResult run() {
     const unsigned threads =
         options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -1292,7 +1300,14 @@ std::size_t automatic_memory_budget() {
 }
 
 ExplorationResult explore(const Net& net, const ExplorationOptions& options) {
-  return Explorer(net, options).run();
+  Explorer explorer(net, options);
+  try {
+    return explorer.run();
+  } catch (const std::bad_alloc&) {
+    // The system refused memory below the limit (ulimit -v, other processes): the same answer,
+    // with what had been explored.
+    return explorer.out_of_memory();
+  }
 }
 
 }  // namespace tasknet::analysis

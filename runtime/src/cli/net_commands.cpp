@@ -166,13 +166,18 @@ std::optional<int> report_incomplete_exploration(const StateSpace& g, std::size_
     return kIncomplete;
   }
   if (status == ExplorationStatus::kMemoryLimit) {
-    std::fprintf(stderr,
-                 "tasknet: error: the state space passed its memory limit of %s after %zu "
-                 "markings (%s per marking with its index and edges); raise --max-memory\n",
-                 human_bytes(static_cast<double>(max_bytes)).c_str(), g.size(),
-                 human_bytes(static_cast<double>(bytes) /
-                             static_cast<double>(std::max<std::size_t>(g.size(), 1)))
-                     .c_str());
+    const std::string each = human_bytes(static_cast<double>(bytes) /
+                                         static_cast<double>(std::max<std::size_t>(g.size(), 1)));
+    if (max_bytes && bytes > max_bytes)
+      std::fprintf(stderr,
+                   "tasknet: error: the state space passed its memory limit of %s after %zu "
+                   "markings (%s per marking with its index and edges); raise --max-memory\n",
+                   human_bytes(static_cast<double>(max_bytes)).c_str(), g.size(), each.c_str());
+    else
+      std::fprintf(stderr,
+                   "tasknet: error: the system refused more memory at %s, after %zu markings (%s "
+                   "per marking with its index and edges); give the process more memory\n",
+                   human_bytes(static_cast<double>(bytes)).c_str(), g.size(), each.c_str());
     return kIncomplete;
   }
   return std::nullopt;
