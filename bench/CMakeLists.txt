@@ -7,7 +7,7 @@ add_executable(bench_comm_pingpong comm_pingpong.cpp)
 target_link_libraries(bench_comm_pingpong PRIVATE tasknet_comm)
 
 add_executable(bench_executor_latency executor_latency.cpp)
-target_link_libraries(bench_executor_latency PRIVATE tasknet_runtime tasknet_sim_ode)
+target_link_libraries(bench_executor_latency PRIVATE tasknet_executor tasknet_sim_ode)
 target_compile_definitions(bench_executor_latency PRIVATE TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Needs the tests' browser helper (headless Chromium over the DevTools protocol).

@@ -12,7 +12,7 @@
 
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/scenario.hpp"
-#include "tasknet/runtime/executor.hpp"
+#include "tasknet/executor/executor.hpp"
 #include "tasknet/sim_ode/gspn_world.hpp"
 
 using namespace tasknet;

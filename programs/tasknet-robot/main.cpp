@@ -1,7 +1,7 @@
 #include <csignal>
 
 #include "tasknet/comm/dds.hpp"
-#include "tasknet/runtime/robot.hpp"
+#include "tasknet/robot/robot.hpp"
 
 namespace {
 std::atomic<bool> g_interrupted{false};

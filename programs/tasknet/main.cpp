@@ -1,7 +1,7 @@
 #include <csignal>
 
+#include "tasknet/cli/cli.hpp"
 #include "tasknet/comm/dds.hpp"
-#include "tasknet/runtime/cli.hpp"
 
 namespace {
 std::atomic<bool> g_interrupted{false};

@@ -14,10 +14,11 @@ add_executable(tasknet_runtime_tests
   monitor_test.cpp
   monitor_view_test.cpp
 )
-target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_runtime tasknet_sim_ode tasknet_process tasknet_test_support
+target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_launch tasknet_monitor tasknet_robot
+  tasknet_runs tasknet_executor tasknet_sim_ode tasknet_process tasknet_test_support
   nlohmann_json::nlohmann_json GTest::gtest_main)
-# The monitor's view is tested from its private headers (runtime/src/monitor).
-target_include_directories(tasknet_runtime_tests PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)
+# The monitor's view is tested from its private headers (runtime/monitor/src).
+target_include_directories(tasknet_runtime_tests PRIVATE ${CMAKE_SOURCE_DIR}/runtime)
 target_compile_definitions(tasknet_runtime_tests PRIVATE
   TASKNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TASKNET_BINARY="$<TARGET_FILE:tasknet>"

@@ -447,6 +447,24 @@ TEST(Cli, EveryProgramSaysItsVersion) {
   }
 }
 
+// A robot runs the executor and talks DDS: its program links none of the operator's side (the
+// monitor's Graphviz and HTTP server, the ODE physics). `tasknet` has all three, which shows that
+// the check sees them where they are.
+TEST(Cli, TheRobotProgramLinksNoneOfTheOperatorsLibraries) {
+  const std::vector<std::string> operators = {"libgvc.so", "libcgraph.so", "libcpp-httplib.so",
+                                              "libode.so"};
+  const auto robot = run_process({"ldd", TASKNET_ROBOT});
+  ASSERT_EQ(robot.exit_code, 0) << robot.err;
+  EXPECT_NE(robot.out.find("libfastrtps.so"), std::string::npos) << robot.out;
+  for (const std::string& library : operators)
+    EXPECT_EQ(robot.out.find(library), std::string::npos) << library << " in\n" << robot.out;
+  const auto tasknet = run_process({"ldd", TASKNET_BINARY});
+  ASSERT_EQ(tasknet.exit_code, 0) << tasknet.err;
+  for (const std::string& library : operators)
+    EXPECT_NE(tasknet.out.find(library), std::string::npos) << library << " not in\n"
+                                                            << tasknet.out;
+}
+
 // Numbers out of their range are refused as bad usage naming the option, not taken: a domain or
 // port of -1, a negative payload, NaN seconds, no episodes, markings below 0.
 TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {

@@ -1,7 +1,7 @@
 // The plan executor on small hand-written plans and on the thesis PASS: priorities, weighted
 // conflicts, read-only predicates, hierarchical tasks and zero-time interruption,
 // running-condition gating, and a Send/Recv pair.
-#include "tasknet/runtime/executor.hpp"
+#include "tasknet/executor/executor.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -14,9 +14,9 @@
 #include "support/dds_domain.hpp"
 #include "support/process.hpp"
 #include "tasknet/analysis/identification.hpp"
-#include "tasknet/runtime/collector.hpp"
-#include "tasknet/runtime/launch.hpp"
-#include "tasknet/runtime/trace.hpp"
+#include "tasknet/executor/collector.hpp"
+#include "tasknet/executor/trace.hpp"
+#include "tasknet/launch/launch.hpp"
 
 namespace tasknet {
 namespace {

@@ -1,6 +1,6 @@
 // tasknet launch / experiment / report with real processes over real DDS (each test's domains from
 // the test support, and one the launcher chooses).
-#include "tasknet/runtime/launch.hpp"
+#include "tasknet/launch/launch.hpp"
 
 #include <fastrtps/config.h>
 #include <gtest/gtest.h>

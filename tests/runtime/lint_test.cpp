@@ -1,5 +1,5 @@
 // tasknet lint: each check on a scenario that has the mistake, and none on the thesis scenarios.
-#include "tasknet/runtime/lint.hpp"
+#include "tasknet/launch/lint.hpp"
 
 #include <gtest/gtest.h>
 

@@ -20,7 +20,7 @@
 #include "support/dds_domain.hpp"
 #include "support/process.hpp"
 #include "tasknet/analysis/scenario.hpp"
-#include "tasknet/runtime/trace.hpp"
+#include "tasknet/executor/trace.hpp"
 
 namespace tasknet {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "monitor/predicate_line.hpp"
-#include "monitor/team_view.hpp"
+#include "monitor/src/predicate_line.hpp"
+#include "monitor/src/team_view.hpp"
 
 namespace tasknet {
 namespace {

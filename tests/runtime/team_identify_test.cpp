@@ -15,7 +15,7 @@
 
 #include "support/dds_domain.hpp"
 #include "support/process.hpp"
-#include "tasknet/runtime/launch.hpp"
+#include "tasknet/launch/launch.hpp"
 
 namespace tasknet {
 namespace {

@@ -1,0 +1,19 @@
+add_library(tasknet_cli
+  src/cli.cpp
+  src/console.cpp
+  src/net_commands.cpp
+  src/engine_options.cpp
+  src/sweep_plot.cpp
+  src/comm_commands.cpp
+  src/trace_commands.cpp
+  src/launch_commands.cpp
+  src/monitor_command.cpp
+)
+target_include_directories(tasknet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tasknet_cli
+  PUBLIC tasknet_comm
+  PRIVATE tasknet_launch tasknet_monitor tasknet_runs tasknet_executor tasknet_framework
+          tasknet_statistical tasknet_sim_ode CLI11::CLI11 spdlog::spdlog
+          nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(tasknet_cli PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")

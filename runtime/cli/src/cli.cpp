@@ -1,0 +1,49 @@
+#include "tasknet/cli/cli.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "console.hpp"
+#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/analysis/file_io.hpp"
+
+namespace tasknet::runtime {
+
+int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted,
+                comm::DdsRuntime& dds) {
+  CLI::App app{"TaskNet: multi-robot task plans as Petri nets — analyse them, run them, compare.",
+               "tasknet"};
+  app.set_version_flag("--version", std::string("tasknet ") + TASKNET_VERSION);
+  app.require_subcommand(1);
+  cli::CommandContext context{interrupted, dds, {}};
+  cli::add_net_commands(app, context);
+  cli::add_comm_commands(app, context);
+  cli::add_trace_commands(app, context);
+  cli::add_launch_commands(app, context);
+  cli::add_monitor_commands(app, context);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? cli::kOk : cli::kBadUsage;
+  }
+  try {
+    return context.run ? context.run() : cli::kBadUsage;
+  } catch (const analysis::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return cli::kBadInput;
+  } catch (const analysis::WriteError& e) {
+    std::fprintf(stderr, "tasknet: error: %s\n", e.what());
+    return exit_status::kRunFailed;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "tasknet: error: out of memory\n");
+    return cli::kIncomplete;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tasknet: error: %s\n", e.what());
+    return cli::kIncomplete;
+  }
+}
+
+}  // namespace tasknet::runtime
