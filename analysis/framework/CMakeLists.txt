@@ -14,4 +14,4 @@ add_library(tasknet_framework
 target_include_directories(tasknet_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_framework
   PUBLIC tasknet_analysis
-  PRIVATE Eigen3::Eigen Boost::headers)
+  PRIVATE Boost::headers)

@@ -14,6 +14,6 @@ target_include_directories(tasknet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(tasknet_cli
   PUBLIC tasknet_comm
   PRIVATE tasknet_launch tasknet_monitor tasknet_runs tasknet_executor tasknet_framework
-          tasknet_statistical tasknet_sim_ode CLI11::CLI11 spdlog::spdlog
-          nlohmann_json::nlohmann_json yaml-cpp)
+          tasknet_statistical CLI11::CLI11
+          nlohmann_json::nlohmann_json)
 target_compile_definitions(tasknet_cli PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")

@@ -13,5 +13,5 @@ target_include_directories(tasknet_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tasknet_monitor
   PUBLIC tasknet_comm
-  PRIVATE tasknet_runs tasknet_executor tasknet_framework spdlog::spdlog
+  PRIVATE tasknet_runs tasknet_executor tasknet_framework
           nlohmann_json::nlohmann_json PkgConfig::GVC PkgConfig::HTTPLIB)

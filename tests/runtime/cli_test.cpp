@@ -448,21 +448,26 @@ TEST(Cli, EveryProgramSaysItsVersion) {
 }
 
 // A robot runs the executor and talks DDS: its program links none of the operator's side (the
-// monitor's Graphviz and HTTP server, the ODE physics). `tasknet` has all three, which shows that
-// the check sees them where they are.
+// monitor's Graphviz and HTTP server) and no physics; `tasknet` checks field files without ODE.
+// `tasknet` has the monitor's libraries and tasknet-sim has ODE, which shows that the check sees
+// them where they are.
 TEST(Cli, TheRobotProgramLinksNoneOfTheOperatorsLibraries) {
-  const std::vector<std::string> operators = {"libgvc.so", "libcgraph.so", "libcpp-httplib.so",
-                                              "libode.so"};
-  const auto robot = run_process({"ldd", TASKNET_ROBOT});
-  ASSERT_EQ(robot.exit_code, 0) << robot.err;
-  EXPECT_NE(robot.out.find("libfastrtps.so"), std::string::npos) << robot.out;
-  for (const std::string& library : operators)
-    EXPECT_EQ(robot.out.find(library), std::string::npos) << library << " in\n" << robot.out;
-  const auto tasknet = run_process({"ldd", TASKNET_BINARY});
-  ASSERT_EQ(tasknet.exit_code, 0) << tasknet.err;
-  for (const std::string& library : operators)
-    EXPECT_NE(tasknet.out.find(library), std::string::npos) << library << " not in\n"
-                                                            << tasknet.out;
+  const std::vector<std::string> monitor = {"libgvc.so", "libcgraph.so", "libcpp-httplib.so"};
+  const auto libraries = [](const std::string& program) {
+    const auto r = run_process({"ldd", program});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const std::string robot = libraries(TASKNET_ROBOT), tasknet = libraries(TASKNET_BINARY),
+                    sim = libraries(TASKNET_SIM);
+  EXPECT_NE(robot.find("libfastrtps.so"), std::string::npos) << robot;
+  for (const std::string& library : monitor) {
+    EXPECT_EQ(robot.find(library), std::string::npos) << library << " in\n" << robot;
+    EXPECT_NE(tasknet.find(library), std::string::npos) << library << " not in\n" << tasknet;
+  }
+  EXPECT_EQ(robot.find("libode.so"), std::string::npos) << robot;
+  EXPECT_EQ(tasknet.find("libode.so"), std::string::npos) << tasknet;
+  EXPECT_NE(sim.find("libode.so"), std::string::npos) << sim;
 }
 
 // Numbers out of their range are refused as bad usage naming the option, not taken: a domain or

@@ -21,8 +21,8 @@
 #include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
+#include "tasknet/field_config/field_config.hpp"
 #include "tasknet/launch/launch.hpp"
-#include "tasknet/sim_ode/field.hpp"
 
 namespace tasknet::runtime {
 

@@ -32,12 +32,12 @@
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
 #include "tasknet/comm/participant_options.hpp"
+#include "tasknet/field_config/field_config.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/launch/lint.hpp"
 #include "tasknet/monitor/monitor.hpp"
 #include "tasknet/runs/episodes.hpp"
 #include "tasknet/runs/point_measures.hpp"
-#include "tasknet/sim_ode/field.hpp"
 #include "team_process.hpp"
 
 namespace tasknet::runtime {

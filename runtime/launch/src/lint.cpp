@@ -8,7 +8,7 @@
 
 #include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/state_space.hpp"
-#include "tasknet/sim_ode/field.hpp"
+#include "tasknet/field_config/field_config.hpp"
 
 namespace tasknet::runtime {
 namespace {
