@@ -17,6 +17,7 @@
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/plan.hpp"
+#include "tasknet/analysis/program.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/dds.hpp"
@@ -544,6 +545,44 @@ class WorldProcess {
   std::vector<double> shares_;  // per measure: simulated time it held in this episode
 };
 
+// The world of tasknet-sim once its options are read: checks them, loads the scenario and the
+// model, then runs its episodes. Throws what run_program turns into the exit status.
+int run_world(SimOptions& o, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds,
+              const std::shared_ptr<spdlog::logger>& log) {
+  if (o.world != "gspn" && o.world != "ode")
+    throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  if (!(o.period > 0 && o.period <= 10))
+    throw InputError({"--period", 0}, "must be in (0, 10] simulated seconds");
+  if (o.mode == "lockstep")
+    o.factor = 0;
+  else if (o.mode == "realtime")
+    o.factor = 1;
+  else if (o.mode.rfind("factor:", 0) == 0) {
+    o.factor = analysis::parse_double(o.mode.substr(7)).value_or(-1);
+    if (!(o.factor > 0))
+      throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
+  } else {
+    throw InputError({"--mode", 0}, "'" + o.mode + "'; expected lockstep, realtime or factor:K");
+  }
+  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.overrides);
+  const analysis::ScenarioNet net = analysis::build_scenario(scenario);
+  if (!o.team_given) o.dds.team = scenario.name;
+  const comm::ParticipantConfig config = comm::make_participant_config(o.dds, "world");
+  std::unique_ptr<WorldModel> model;
+  if (o.world == "ode") {
+    const FieldConfig field = o.field.empty() ? FieldConfig{} : load_field_config(o.field);
+    std::vector<std::string> warnings;
+    model =
+        std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period, warnings);
+    for (const auto& w : warnings) log->warn("world: {}", w);
+  } else {
+    model = std::make_unique<GspnWorldModel>(scenario, net.expanded, o.seed);
+  }
+  auto participant = dds.create_participant(config);
+  WorldProcess world(o, scenario, net, std::move(model), *participant, log);
+  return world.run(interrupted);
+}
+
 }  // namespace
 
 int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds,
@@ -621,62 +660,14 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   log->set_level(!log_level.empty() ? spdlog::level::from_str(log_level)
                  : o.quiet          ? spdlog::level::warn
                                     : spdlog::level::info);
-  analysis::Scenario scenario;
-  analysis::ScenarioNet net;
-  comm::ParticipantConfig config;
-  try {
-    if (o.world != "gspn" && o.world != "ode")
-      throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
-    if (!(o.period > 0 && o.period <= 10))
-      throw InputError({"--period", 0}, "must be in (0, 10] simulated seconds");
-    if (o.mode == "lockstep")
-      o.factor = 0;
-    else if (o.mode == "realtime")
-      o.factor = 1;
-    else if (o.mode.rfind("factor:", 0) == 0) {
-      o.factor = analysis::parse_double(o.mode.substr(7)).value_or(-1);
-      if (!(o.factor > 0))
-        throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
-    } else {
-      throw InputError({"--mode", 0}, "'" + o.mode + "'; expected lockstep, realtime or factor:K");
-    }
-    scenario = analysis::load_scenario(o.scenario, o.overrides);
-    net = analysis::build_scenario(scenario);
-    if (!o.team_given) o.dds.team = scenario.name;
-    config = comm::make_participant_config(o.dds, "world");
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
-    return kBadInput;
-  }
-  std::unique_ptr<WorldModel> model;
-  try {
-    if (o.world == "ode") {
-      const FieldConfig field = o.field.empty() ? FieldConfig{} : load_field_config(o.field);
-      std::vector<std::string> warnings;
-      model = std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period,
-                                              warnings);
-      for (const auto& w : warnings) log->warn("world: {}", w);
-    } else {
-      model = std::make_unique<GspnWorldModel>(scenario, net.expanded, o.seed);
-    }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
-    return kBadInput;
-  }
-  try {
-    auto participant = dds.create_participant(config);
-    WorldProcess world(o, scenario, net, std::move(model), *participant, log);
-    return world.run(interrupted);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
-    return kBadInput;
-  } catch (const comm::DdsError& e) {
-    log->error("world: DDS: {}", e.what());
-    return kRunFailed;
-  } catch (const std::runtime_error& e) {
-    log->error("world: {}", e.what());
-    return kRunFailed;
-  }
+  const FailureReport report = [&log](const std::exception& e) {
+    if (dynamic_cast<const comm::DdsError*>(&e))
+      log->error("world: DDS: {}", e.what());
+    else
+      log->error("world: {}", e.what());
+  };
+  return run_program(
+      "tasknet-sim", [&] { return run_world(o, interrupted, dds, log); }, kRunFailed, report);
 }
 
 }  // namespace tasknet::sim_ode

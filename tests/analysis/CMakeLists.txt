@@ -1,5 +1,6 @@
 add_executable(tasknet_analysis_tests
   label_test.cpp
+  program_test.cpp
   sparse_test.cpp
   ctmc_test.cpp
   mcc_test.cpp

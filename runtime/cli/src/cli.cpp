@@ -1,14 +1,12 @@
 #include "tasknet/cli/cli.hpp"
 
-#include <spdlog/spdlog.h>
-
 #include <cstdio>
 #include <iostream>
 
 #include "commands.hpp"
 #include "console.hpp"
 #include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/file_io.hpp"
+#include "tasknet/analysis/program.hpp"
 
 namespace tasknet::runtime {
 
@@ -29,21 +27,8 @@ int run_tasknet(int argc, char** argv, const std::atomic<bool>& interrupted,
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? cli::kOk : cli::kBadUsage;
   }
-  try {
-    return context.run ? context.run() : cli::kBadUsage;
-  } catch (const analysis::InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return cli::kBadInput;
-  } catch (const analysis::WriteError& e) {
-    std::fprintf(stderr, "tasknet: error: %s\n", e.what());
-    return exit_status::kRunFailed;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "tasknet: error: out of memory\n");
-    return cli::kIncomplete;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "tasknet: error: %s\n", e.what());
-    return cli::kIncomplete;
-  }
+  return run_program(
+      "tasknet", [&] { return context.run ? context.run() : cli::kBadUsage; }, cli::kIncomplete);
 }
 
 }  // namespace tasknet::runtime

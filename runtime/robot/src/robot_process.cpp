@@ -17,6 +17,7 @@
 
 #include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/plan.hpp"
+#include "tasknet/analysis/program.hpp"
 #include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/comm_actions.hpp"
@@ -503,6 +504,31 @@ class RobotProcess {
   std::unique_ptr<comm::LivenessMonitor> peer_monitor_;  // last: stopped before the rest
 };
 
+// The robot once its options are read: loads its plan, checks the faults, then runs its episodes.
+// Throws what run_program turns into the exit status.
+int run_robot(RobotOptions& o, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds,
+              const std::shared_ptr<spdlog::logger>& log) {
+  Loaded loaded = load(o);
+  if (!o.team_given) o.dds.team = loaded.scenario.name;
+  const comm::ParticipantConfig config = comm::make_participant_config(o.dds, o.robot);
+  const comm::FaultInjector injector = make_injector(o, loaded);  // checked before anything starts
+  // Without --trace the lines still go to watchers (tasknet monitor) over DDS.
+  TraceWriter trace(o.trace, o.robot, &loaded.program);
+  auto participant = dds.create_participant(config);
+  int status = kOk;
+  {
+    comm::TraceFeed feed(*participant, o.robot);
+    if (!feed.active())
+      log->info("{}: watchers (tasknet monitor) will not see {}: {}", o.robot, o.robot,
+                feed.problem());
+    trace.set_feed(&feed);
+    RobotProcess process(o, loaded, *participant, injector, &trace, log);
+    status = process.run(interrupted);
+  }
+  log->info("{} stopped", o.robot);
+  return status;
+}
+
 }  // namespace
 
 int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
@@ -589,42 +615,14 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
                  : o.quiet          ? spdlog::level::warn
                                     : spdlog::level::info);
 
-  Loaded loaded;
-  std::unique_ptr<TraceWriter> trace;
-  comm::ParticipantConfig config;
-  try {
-    loaded = load(o);
-    if (!o.team_given) o.dds.team = loaded.scenario.name;
-    config = comm::make_participant_config(o.dds, o.robot);
-    make_injector(o, loaded);  // validates the fault options before anything starts
-    // Without --trace the lines still go to watchers (tasknet monitor) over DDS.
-    trace = std::make_unique<TraceWriter>(o.trace, o.robot, &loaded.program);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", analysis::format_diagnostic(e.where(), e.message()).c_str());
-    return kBadInput;
-  }
-  try {
-    const comm::FaultInjector injector = make_injector(o, loaded);
-    auto participant = dds.create_participant(config);
-    int status = kOk;
-    {
-      comm::TraceFeed feed(*participant, o.robot);
-      if (!feed.active())
-        log->info("{}: watchers (tasknet monitor) will not see {}: {}", o.robot, o.robot,
-                  feed.problem());
-      trace->set_feed(&feed);
-      RobotProcess process(o, loaded, *participant, injector, trace.get(), log);
-      status = process.run(interrupted);
-    }
-    log->info("{} stopped", o.robot);
-    return status;
-  } catch (const comm::DdsError& e) {
-    log->error("{}: DDS: {}", o.robot, e.what());
-    return kRunFailed;
-  } catch (const std::runtime_error& e) {
-    log->error("{}: {}", o.robot, e.what());
-    return kRunFailed;
-  }
+  const FailureReport report = [&](const std::exception& e) {
+    if (dynamic_cast<const comm::DdsError*>(&e))
+      log->error("{}: DDS: {}", o.robot, e.what());
+    else
+      log->error("{}: {}", o.robot, e.what());
+  };
+  return run_program(
+      "tasknet-robot", [&] { return run_robot(o, interrupted, dds, log); }, kRunFailed, report);
 }
 
 }  // namespace tasknet::runtime

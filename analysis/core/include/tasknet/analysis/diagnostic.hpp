@@ -31,6 +31,12 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+// A file that could not be written (a full disk, a device in its place): a run-time failure,
+// exit status 4, not bad input.
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Formats "file:line: error: message", omitting the parts that are unknown.
 std::string format_diagnostic(const SourceLocation& where, const std::string& message);
 // The same with "warning:".

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tasknet/analysis/diagnostic.hpp"  // WriteError
+
 namespace tasknet::analysis {
 
 // Whole file as text; throws InputError("path: error: cannot open file") when unreadable.
@@ -10,12 +12,6 @@ std::string read_text_file(const std::string& path);
 // Throws InputError naming the path unless it is a regular file (or does not exist): a pipe
 // would block a reader for ever and a device (/dev/zero) never end.
 void require_regular_file(const std::string& path);
-
-// A file that could not be written (a full disk, a device in its place): a run-time failure,
-// exit status 4, not bad input.
-struct WriteError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Throws WriteError unless `path` is a regular file or does not exist: what write_file_atomically
 // checks first, for a writer of several files that must write all of them or none.
