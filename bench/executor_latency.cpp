@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/executor/executor.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/sim_ode/gspn_world.hpp"
 
 using namespace tasknet;

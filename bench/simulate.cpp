@@ -3,7 +3,7 @@
 // soccer (case B, the steady state by batch means), each on one thread and on two.
 //
 //   build/bench/bench_simulate [KANBAN_PATHS] [SOCCER_BATCH_TIME]
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/statistical/simulate.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "tasknet/analysis/net_io.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 using namespace tasknet::analysis;
 

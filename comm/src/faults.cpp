@@ -5,8 +5,8 @@
 #include <optional>
 #include <sstream>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::comm {
 namespace {

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <vector>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::comm {
 

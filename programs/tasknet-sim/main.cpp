@@ -1,5 +1,5 @@
-#include "tasknet/analysis/program.hpp"
 #include "tasknet/comm/dds.hpp"
+#include "tasknet/core/program.hpp"
 #include "tasknet/sim_ode/field.hpp"
 #include "tasknet/sim_ode/world.hpp"
 

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <set>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::sim_ode {
 

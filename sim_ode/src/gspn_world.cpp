@@ -4,8 +4,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/firing.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::sim_ode {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/sim_ode/field.hpp"
 #include "tasknet/sim_ode/gspn_world.hpp"
 

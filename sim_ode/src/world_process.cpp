@@ -14,16 +14,16 @@
 #include <stdexcept>
 #include <thread>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/measures.hpp"
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/program.hpp"
-#include "tasknet/analysis/scenario.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/liveness.hpp"
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/comm/trace_feed.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/program.hpp"
+#include "tasknet/core/text.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/sim_ode/gspn_world.hpp"

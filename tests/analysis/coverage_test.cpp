@@ -17,8 +17,8 @@
 #include "random_nets.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/queries.hpp"
-#include "tasknet/analysis/scenario.hpp"
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/framework/scenario.hpp"
+#include "tasknet/statistical/simulate.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {

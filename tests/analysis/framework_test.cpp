@@ -12,8 +12,8 @@
 
 #include "support/expect_error.hpp"
 #include "support/process.hpp"
-#include "tasknet/analysis/expansion.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/expansion.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {

@@ -1,6 +1,6 @@
 // Identification (thesis ch. 7): the collection actions of Table 7.1, the estimation of §7.2 on
 // records whose rates are known, and the identified models and scenario.
-#include "tasknet/analysis/identification.hpp"
+#include "tasknet/framework/identification.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

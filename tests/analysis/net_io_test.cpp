@@ -7,9 +7,9 @@
 #include "support/expect_error.hpp"
 #include "support/process.hpp"
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/scenario.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
+#include "tasknet/core/text.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {

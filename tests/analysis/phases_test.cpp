@@ -9,8 +9,8 @@
 #include <fstream>
 
 #include "support/expect_error.hpp"
-#include "tasknet/analysis/phase_fit.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/phase_fit.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {

@@ -19,7 +19,7 @@
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/net_io.hpp"
 #include "tasknet/analysis/queries.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::analysis {
 namespace {

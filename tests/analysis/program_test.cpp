@@ -1,12 +1,12 @@
 // The one exit-status ladder of every program: what a body throws becomes the documented status.
-#include "tasknet/analysis/program.hpp"
+#include "tasknet/core/program.hpp"
 
 #include <gtest/gtest.h>
 
 #include <new>
 #include <stdexcept>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet {
 namespace {

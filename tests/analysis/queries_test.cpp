@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "support/expect_error.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {

@@ -1,14 +1,14 @@
 // The statistical engine's contract besides its coverage (coverage_test.cpp): the same answer on
 // any number of threads, the number of paths its bounds promise, and clear ends where the paths
 // cannot go on.
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/statistical/simulate.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "support/expect_error.hpp"
-#include "tasknet/analysis/intervals.hpp"
+#include "tasknet/statistical/intervals.hpp"
 #include "test_nets.hpp"
 
 namespace tasknet::analysis {

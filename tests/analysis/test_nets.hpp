@@ -6,7 +6,7 @@
 
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/net_io.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis::testing {
 

@@ -9,8 +9,8 @@
 #include <set>
 
 #include "support/expect_error.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/comm/participant_options.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::comm {
 namespace {

@@ -9,10 +9,10 @@
 #include <unordered_set>
 
 #include "tasknet/analysis/firing.hpp"
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/state_space.hpp"
 #include "tasknet/executor/executor.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/sim_ode/gspn_world.hpp"
 
 namespace tasknet::runtime {

@@ -12,9 +12,9 @@
 
 #include "support/expect_error.hpp"
 #include "support/process.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::runtime {
 namespace {

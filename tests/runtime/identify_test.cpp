@@ -13,9 +13,9 @@
 
 #include "support/dds_domain.hpp"
 #include "support/process.hpp"
-#include "tasknet/analysis/identification.hpp"
 #include "tasknet/executor/collector.hpp"
 #include "tasknet/executor/trace.hpp"
+#include "tasknet/framework/identification.hpp"
 #include "tasknet/launch/launch.hpp"
 
 namespace tasknet {

@@ -19,8 +19,8 @@
 #include "support/browser.hpp"
 #include "support/dds_domain.hpp"
 #include "support/process.hpp"
-#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/executor/trace.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet {
 namespace {

@@ -13,9 +13,9 @@
 
 #include "support/dds_domain.hpp"
 #include "support/process.hpp"
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/state_space.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet {
 namespace {

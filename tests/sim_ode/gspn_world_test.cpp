@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "support/expect_error.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::sim_ode {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::testing {
 

@@ -1,9 +1,9 @@
-#include "tasknet/analysis/communication.hpp"
+#include "tasknet/core/communication.hpp"
 
 #include <cmath>
 #include <optional>
 
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 

@@ -1,4 +1,4 @@
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 #include <cstdio>
 

@@ -1,10 +1,10 @@
-#include "tasknet/analysis/program.hpp"
+#include "tasknet/core/program.hpp"
 
 #include <csignal>
 #include <cstdio>
 #include <new>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet {
 namespace {

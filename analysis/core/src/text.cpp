@@ -1,4 +1,4 @@
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -6,7 +6,7 @@
 #include <numeric>
 
 #include "tasknet/analysis/symmetry.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 

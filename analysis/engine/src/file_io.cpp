@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::analysis {
 

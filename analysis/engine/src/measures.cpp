@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <set>
 
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <map>
 
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 

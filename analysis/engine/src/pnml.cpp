@@ -14,7 +14,7 @@
 
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/net_io.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

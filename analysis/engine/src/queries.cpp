@@ -7,9 +7,9 @@
 #include <limits>
 #include <sstream>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

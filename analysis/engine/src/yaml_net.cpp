@@ -5,10 +5,10 @@
 #include <functional>
 #include <sstream>
 
-#include "tasknet/analysis/detail/net_body.hpp"
 #include "tasknet/analysis/net_io.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
+#include "tasknet/analysis/yaml_net_body.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <map>
 
-#include "tasknet/analysis/identification.hpp"
+#include "tasknet/framework/identification.hpp"
 
 namespace tasknet::analysis {
 namespace {

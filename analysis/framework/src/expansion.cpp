@@ -1,4 +1,4 @@
-#include "tasknet/analysis/expansion.hpp"
+#include "tasknet/framework/expansion.hpp"
 
 #include <algorithm>
 #include <array>

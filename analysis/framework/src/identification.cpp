@@ -1,6 +1,6 @@
 // Identification: the scope (who runs what and reads what), the record of the §7.1 collection,
 // and the estimation of §7.2 robot by robot (docs/identification.md).
-#include "tasknet/analysis/identification.hpp"
+#include "tasknet/framework/identification.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +16,7 @@
 #include <tuple>
 
 #include "tasknet/analysis/invariants.hpp"
-#include "tasknet/analysis/plan.hpp"
+#include "tasknet/framework/plan.hpp"
 
 namespace tasknet::analysis {
 namespace {

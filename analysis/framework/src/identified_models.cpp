@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "tasknet/analysis/identification.hpp"
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
+#include "tasknet/framework/identification.hpp"
+#include "tasknet/framework/plan.hpp"
 
 namespace tasknet::analysis {
 namespace {

@@ -1,4 +1,4 @@
-#include "tasknet/analysis/model.hpp"
+#include "tasknet/framework/model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "net_draft.hpp"
-#include "tasknet/analysis/detail/net_body.hpp"
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
+#include "tasknet/analysis/yaml_net_body.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

@@ -1,4 +1,4 @@
-#include "tasknet/analysis/phase_fit.hpp"
+#include "tasknet/framework/phase_fit.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/gamma.hpp>

@@ -1,12 +1,12 @@
-#include "tasknet/analysis/plan.hpp"
+#include "tasknet/framework/plan.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <map>
 #include <set>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/firing.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::analysis {
 

@@ -1,4 +1,4 @@
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,11 +10,11 @@
 
 #include "net_draft.hpp"
 #include "tasknet/analysis/analyse.hpp"
-#include "tasknet/analysis/communication.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/invariants.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
+#include "tasknet/core/communication.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::analysis {
 namespace {

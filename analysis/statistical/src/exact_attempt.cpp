@@ -1,4 +1,4 @@
-#include "tasknet/analysis/exact_attempt.hpp"
+#include "tasknet/statistical/exact_attempt.hpp"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "tasknet/analysis/intervals.hpp"
+#include "tasknet/statistical/intervals.hpp"
 
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>

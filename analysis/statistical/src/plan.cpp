@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::analysis::statistical {
 

@@ -12,7 +12,7 @@
 
 #include "path_simulator.hpp"
 #include "tasknet/analysis/net.hpp"
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/statistical/simulate.hpp"
 
 namespace tasknet::analysis::statistical {
 

@@ -1,4 +1,4 @@
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/statistical/simulate.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,9 +13,9 @@
 
 #include "plan.hpp"
 #include "runners.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/intervals.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
+#include "tasknet/statistical/intervals.hpp"
 
 namespace tasknet::analysis {
 

@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "console.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/program.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/program.hpp"
 
 namespace tasknet::runtime {
 

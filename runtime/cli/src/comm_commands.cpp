@@ -11,13 +11,13 @@
 
 #include "commands.hpp"
 #include "console.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/comm/comm_actions.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
 #include "tasknet/comm/liveness.hpp"
 #include "tasknet/comm/participant_options.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 

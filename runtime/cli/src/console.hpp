@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <string>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::runtime::cli {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::runtime::cli {
 

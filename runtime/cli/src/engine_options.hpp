@@ -9,7 +9,7 @@
 #include <string>
 
 #include "console.hpp"
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/statistical/simulate.hpp"
 
 namespace tasknet::runtime::cli {
 

@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "console.hpp"
 #include "engine_options.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/runs/episodes.hpp"
 

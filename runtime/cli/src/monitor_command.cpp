@@ -2,7 +2,7 @@
 // browser (docs/monitor.md).
 #include "commands.hpp"
 #include "console.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 #include "tasknet/monitor/monitor.hpp"
 
 namespace tasknet::runtime::cli {

@@ -13,15 +13,15 @@
 #include "engine_options.hpp"
 #include "sweep_plot.hpp"
 #include "tasknet/analysis/analyse.hpp"
-#include "tasknet/analysis/exact_attempt.hpp"
 #include "tasknet/analysis/export.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/net_io.hpp"
 #include "tasknet/analysis/queries.hpp"
-#include "tasknet/analysis/scenario.hpp"
 #include "tasknet/analysis/symmetry.hpp"
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/launch/lint.hpp"
+#include "tasknet/statistical/exact_attempt.hpp"
 
 namespace tasknet::runtime::cli {
 namespace {

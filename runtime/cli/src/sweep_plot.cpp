@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "tasknet/analysis/text.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::runtime::cli {
 namespace {

@@ -6,9 +6,9 @@
 
 #include "commands.hpp"
 #include "console.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/core/diagnostic.hpp"
 #include "tasknet/executor/trace.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/runs/team_record.hpp"
 
 namespace tasknet::runtime::cli {

@@ -7,8 +7,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::runtime {
 

@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "lock_file.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::runtime {
 namespace {

@@ -15,12 +15,12 @@
 #include <thread>
 
 #include "out_lock.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/comm/dds.hpp"
 #include "tasknet/comm/faults.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 #include "tasknet/field_config/field_config.hpp"
 #include "tasknet/launch/launch.hpp"
 

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "out_lock.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/identification.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/framework/identification.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/runs/episodes.hpp"
 #include "tasknet/runs/team_record.hpp"

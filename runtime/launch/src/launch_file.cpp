@@ -9,10 +9,10 @@
 #include <map>
 #include <set>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/scenario.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/launch/launch.hpp"
 
 namespace tasknet::runtime {

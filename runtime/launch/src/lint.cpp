@@ -6,9 +6,9 @@
 #include <regex>
 #include <tuple>
 
-#include "tasknet/analysis/plan.hpp"
 #include "tasknet/analysis/state_space.hpp"
 #include "tasknet/field_config/field_config.hpp"
+#include "tasknet/framework/plan.hpp"
 
 namespace tasknet::runtime {
 namespace {

@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "lock_file.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::runtime {
 

@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "tasknet/analysis/analyse.hpp"
-#include "tasknet/analysis/intervals.hpp"
 #include "tasknet/analysis/symmetry.hpp"
+#include "tasknet/statistical/intervals.hpp"
 
 namespace tasknet::runtime {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/launch/launch.hpp"
 
 namespace tasknet::runtime {

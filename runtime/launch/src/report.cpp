@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "report_parts.hpp"
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
+#include "tasknet/core/diagnostic.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/runs/episodes.hpp"
 

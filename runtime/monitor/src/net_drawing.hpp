@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "tasknet/analysis/expansion.hpp"
+#include "tasknet/framework/expansion.hpp"
 
 namespace tasknet::runtime::monitor {
 

@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cstring>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::runtime::monitor {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "predicate_line.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::runtime::monitor {
 

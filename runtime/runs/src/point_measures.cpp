@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "tasknet/analysis/intervals.hpp"
 #include "tasknet/runs/episodes.hpp"
 #include "tasknet/runs/statistics.hpp"
+#include "tasknet/statistical/intervals.hpp"
 
 namespace tasknet::runtime {
 

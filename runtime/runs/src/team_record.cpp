@@ -5,10 +5,10 @@
 #include <map>
 #include <set>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/file_io.hpp"
-#include "tasknet/analysis/plan.hpp"
 #include "tasknet/comm/faults.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/framework/plan.hpp"
 #include "tasknet/runs/episodes.hpp"
 #include "tasknet/runs/statistics.hpp"
 

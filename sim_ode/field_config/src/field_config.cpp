@@ -7,9 +7,9 @@
 #include <map>
 #include <set>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/text.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/core/text.hpp"
 
 namespace tasknet::sim_ode {
 

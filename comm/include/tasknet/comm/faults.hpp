@@ -14,7 +14,7 @@
 #include <tuple>
 #include <vector>
 
-#include "tasknet/analysis/communication.hpp"
+#include "tasknet/core/communication.hpp"
 
 namespace tasknet::comm {
 

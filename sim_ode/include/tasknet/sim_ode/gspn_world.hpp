@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "tasknet/analysis/plan.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/plan.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::sim_ode {
 

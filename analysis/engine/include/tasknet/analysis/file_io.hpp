@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tasknet/analysis/diagnostic.hpp"  // WriteError
+#include "tasknet/core/diagnostic.hpp"  // WriteError
 
 namespace tasknet::analysis {
 

@@ -10,8 +10,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "tasknet/analysis/diagnostic.hpp"
 #include "tasknet/analysis/label.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::analysis {
 

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::analysis {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/identification.hpp"
+#include "tasknet/framework/identification.hpp"
 
 namespace tasknet::runtime {
 

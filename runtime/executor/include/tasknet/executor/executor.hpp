@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/plan.hpp"
+#include "tasknet/framework/plan.hpp"
 
 namespace tasknet::runtime {
 

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/exact_attempt.hpp"
-#include "tasknet/analysis/simulate.hpp"
+#include "tasknet/core/diagnostic.hpp"
 #include "tasknet/runs/statistics.hpp"
+#include "tasknet/statistical/exact_attempt.hpp"
+#include "tasknet/statistical/simulate.hpp"
 
 namespace tasknet::runtime {
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/diagnostic.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/core/diagnostic.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::runtime {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::runtime {
 

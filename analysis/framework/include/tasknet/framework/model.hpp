@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tasknet/analysis/net.hpp"
-#include "tasknet/analysis/phase_fit.hpp"
+#include "tasknet/framework/phase_fit.hpp"
 
 namespace tasknet::analysis {
 

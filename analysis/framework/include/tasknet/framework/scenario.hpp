@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/expansion.hpp"
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/qualitative.hpp"
 #include "tasknet/analysis/queries.hpp"
+#include "tasknet/framework/expansion.hpp"
 
 namespace tasknet::analysis {
 

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/expansion.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/expansion.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::analysis {
 

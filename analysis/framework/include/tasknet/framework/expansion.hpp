@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/communication.hpp"
-#include "tasknet/analysis/model.hpp"
+#include "tasknet/core/communication.hpp"
+#include "tasknet/framework/model.hpp"
 
 namespace tasknet::analysis {
 

@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "tasknet/analysis/phase_fit.hpp"
-#include "tasknet/analysis/scenario.hpp"
+#include "tasknet/framework/phase_fit.hpp"
+#include "tasknet/framework/scenario.hpp"
 
 namespace tasknet::analysis {
 

@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "tasknet/analysis/diagnostic.hpp"
+#include "tasknet/core/diagnostic.hpp"
 
 namespace tasknet::analysis {
 
