@@ -1,9 +1,11 @@
 # Four libraries, each folder one target, the includes pointing one way:
-#   core/       tasknet_analysis_core  diagnostics, number parsing, communication rates
-#   engine/     tasknet_analysis       the GSPN engine
+#   core/        tasknet_core         diagnostics, exit statuses, programs' error ladder, number
+#                                     parsing, communication rates (tasknet/core/, namespace tasknet)
+#   engine/      tasknet_analysis     the GSPN engine (tasknet/analysis/)
 #   statistical/ tasknet_statistical  the engine's questions answered by simulation
-#   framework/  tasknet_framework      the thesis framework on the engine
-# Their headers share the include prefix tasknet/analysis/ and the namespace tasknet::analysis.
+#                                     (tasknet/statistical/)
+#   framework/   tasknet_framework    the thesis framework on the engine (tasknet/framework/)
+# The last three are in the namespace tasknet::analysis.
 add_subdirectory(core)
 add_subdirectory(engine)
 add_subdirectory(statistical)

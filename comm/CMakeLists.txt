@@ -8,4 +8,4 @@ add_library(tasknet_comm
   src/trace_feed.cpp
 )
 target_include_directories(tasknet_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tasknet_comm PUBLIC tasknet_idl tasknet_analysis_core fastrtps fastcdr Threads::Threads)
+target_link_libraries(tasknet_comm PUBLIC tasknet_idl tasknet_core fastrtps fastcdr Threads::Threads)

@@ -23,5 +23,5 @@ add_library(tasknet_analysis
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_analysis
-  PUBLIC tasknet_analysis_core yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC tasknet_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE pugixml::pugixml Eigen3::Eigen tasknet_suitesparse)

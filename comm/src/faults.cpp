@@ -44,12 +44,12 @@ std::string_view to_string(DelayLaw law) {
   return "none";
 }
 
-LinkFaults LinkFaults::from_model(const analysis::CommModel& model) {
+LinkFaults LinkFaults::from_model(const tasknet::CommModel& model) {
   LinkFaults f;
-  if (model.kind == analysis::CommKind::kInstantaneous) return f;
-  const analysis::FaultLaw law = analysis::faults_from_rates(model.rates);
-  f.loss = model.kind == analysis::CommKind::kDelayLoss ? law.loss : 0.0;
-  if (model.kind == analysis::CommKind::kDelayLoss) f.burst = model.burst;
+  if (model.kind == tasknet::CommKind::kInstantaneous) return f;
+  const tasknet::FaultLaw law = tasknet::faults_from_rates(model.rates);
+  f.loss = model.kind == tasknet::CommKind::kDelayLoss ? law.loss : 0.0;
+  if (model.kind == tasknet::CommKind::kDelayLoss) f.burst = model.burst;
   f.law = DelayLaw::kExponential;
   f.rate = law.delay_rate;
   return f;
@@ -151,7 +151,7 @@ FaultDecision FaultInjector::decide(const std::string& sender, const std::string
 }
 
 Burst parse_burst(const std::string& text) {
-  return analysis::parse_burst(text, {"--burst", 0});
+  return tasknet::parse_burst(text, {"--burst", 0});
 }
 
 const Partition* FaultInjector::cut(const std::string& sender, const std::string& receiver,
@@ -179,7 +179,7 @@ std::string Partition::text() const {
 }
 
 Partition parse_partition(const std::string& text) {
-  const analysis::SourceLocation where{"--partition", 0};
+  const tasknet::SourceLocation where{"--partition", 0};
   const auto at = text.find('@');
   const auto dash = text.find('-');
   const auto colon = text.find(':', at == std::string::npos ? 0 : at);
@@ -191,26 +191,25 @@ Partition parse_partition(const std::string& text) {
     p.b = text.substr(dash + 1, at - dash - 1);
     const std::string when = text.substr(at + 1, colon - at - 1);
     if (const auto dots = when.find(".."); dots != std::string::npos) {
-      from = analysis::parse_double(when.substr(0, dots));
-      latest = analysis::parse_double(when.substr(dots + 2));
+      from = tasknet::parse_double(when.substr(0, dots));
+      latest = tasknet::parse_double(when.substr(dots + 2));
       if (!latest) from.reset();
     } else {
-      from = analysis::parse_double(when);
+      from = tasknet::parse_double(when);
     }
-    duration = analysis::parse_double(text.substr(colon + 1));
+    duration = tasknet::parse_double(text.substr(colon + 1));
   }
   if (p.a.empty() || p.b.empty() || !from || !duration)
-    throw analysis::InputError(where, "'" + text +
-                                          "'; expected ROBOT-ROBOT@START:DURATION (simulated "
-                                          "seconds of each episode), e.g. R1-R2@5:10, or "
-                                          "ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start "
-                                          "drawn in every episode, e.g. R1-R2@0..10:2");
-  if (p.a == p.b) throw analysis::InputError(where, "'" + text + "' cuts a robot from itself");
+    throw tasknet::InputError(where, "'" + text +
+                                         "'; expected ROBOT-ROBOT@START:DURATION (simulated "
+                                         "seconds of each episode), e.g. R1-R2@5:10, or "
+                                         "ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start "
+                                         "drawn in every episode, e.g. R1-R2@0..10:2");
+  if (p.a == p.b) throw tasknet::InputError(where, "'" + text + "' cuts a robot from itself");
   if (!(*from >= 0) || !std::isfinite(*from) || !(*duration > 0) || !std::isfinite(*duration))
-    throw analysis::InputError(where, "'" + text + "': the start must be ≥ 0 and the duration > 0");
+    throw tasknet::InputError(where, "'" + text + "': the start must be ≥ 0 and the duration > 0");
   if (latest && !(*latest > *from && std::isfinite(*latest)))
-    throw analysis::InputError(where,
-                               "'" + text + "': the latest start must be after the earliest");
+    throw tasknet::InputError(where, "'" + text + "': the latest start must be after the earliest");
   p.from = *from;
   p.latest = latest.value_or(0.0);
   p.duration = *duration;
@@ -223,8 +222,8 @@ Partition checked_partition(const std::string& text, const std::vector<std::stri
     if (std::find(robots.begin(), robots.end(), r) != robots.end()) continue;
     std::string names;
     for (const std::string& n : robots) names += (names.empty() ? "" : ", ") + n;
-    throw analysis::InputError({"--partition", 0},
-                               "'" + text + "': no robot " + r + " in the team (" + names + ")");
+    throw tasknet::InputError({"--partition", 0},
+                              "'" + text + "': no robot " + r + " in the team (" + names + ")");
   }
   return p;
 }

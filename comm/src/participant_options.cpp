@@ -15,8 +15,8 @@ namespace tasknet::comm {
 
 void check_discovery_server(const std::string& servers, bool any_interface,
                             const std::string& remedy) {
-  using analysis::InputError;
-  const analysis::SourceLocation where{"--discovery-server", 0};
+  using tasknet::InputError;
+  const tasknet::SourceLocation where{"--discovery-server", 0};
   std::stringstream list(servers);
   std::string server;
   int count = 0;
@@ -26,7 +26,7 @@ void check_discovery_server(const std::string& servers, bool any_interface,
     const std::string address = colon == std::string::npos ? "" : server.substr(0, colon);
     const std::optional<long long> port = colon == std::string::npos
                                               ? std::nullopt
-                                              : analysis::parse_integer(server.substr(colon + 1));
+                                              : tasknet::parse_integer(server.substr(colon + 1));
     unsigned a = 0, b = 0, c = 0, d = 0;
     char extra = 0;
     const bool ipv4 = std::sscanf(address.c_str(), "%u.%u.%u.%u%c", &a, &b, &c, &d, &extra) == 4 &&
@@ -51,7 +51,7 @@ std::string domain_id_check(const std::string& value) {
 }
 
 ParticipantConfig make_participant_config(const ParticipantOptions& o, const std::string& name) {
-  using analysis::InputError;
+  using tasknet::InputError;
   ParticipantConfig c;
   if (o.domain < 0 || o.domain > 232)
     throw InputError({"--domain", 0}, std::to_string(o.domain) + "; expected 0..232");
@@ -96,10 +96,10 @@ ParticipantConfig make_participant_config(const ParticipantOptions& o, const std
 namespace {
 
 double delay_number(const std::string& text, const std::string& part) {
-  const std::optional<double> v = analysis::parse_double(part);
+  const std::optional<double> v = tasknet::parse_double(part);
   if (!v || !(*v >= 0) || !std::isfinite(*v))
-    throw analysis::InputError({"--delay", 0}, "'" + text + "': '" + part +
-                                                   "' is not a duration >= 0 in simulated seconds");
+    throw tasknet::InputError({"--delay", 0}, "'" + text + "': '" + part +
+                                                  "' is not a duration >= 0 in simulated seconds");
   return *v;
 }
 
@@ -119,7 +119,7 @@ LinkFaults parse_delay_spec(const std::string& text) {
   } else if (law == "exponential" && parts.size() == 2) {
     const double mean = delay_number(text, parts[1]);
     if (!(mean > 0))
-      throw analysis::InputError({"--delay", 0}, "'" + text + "': the mean must be > 0");
+      throw tasknet::InputError({"--delay", 0}, "'" + text + "': the mean must be > 0");
     f.law = DelayLaw::kExponential;
     f.rate = 1 / mean;
   } else if (law == "uniform" && parts.size() == 3) {
@@ -127,10 +127,9 @@ LinkFaults parse_delay_spec(const std::string& text) {
     f.delay = delay_number(text, parts[1]);
     f.delay_max = delay_number(text, parts[2]);
     if (f.delay_max < f.delay)
-      throw analysis::InputError({"--delay", 0},
-                                 "'" + text + "': the maximum is below the minimum");
+      throw tasknet::InputError({"--delay", 0}, "'" + text + "': the maximum is below the minimum");
   } else {
-    throw analysis::InputError(
+    throw tasknet::InputError(
         {"--delay", 0},
         "'" + text + "'; expected none, fixed:D, exponential:MEAN or uniform:MIN:MAX");
   }
@@ -139,12 +138,12 @@ LinkFaults parse_delay_spec(const std::string& text) {
 
 LinkFaults make_link_faults(double loss, const std::string& delay, const std::string& law,
                             double rate, double delay_max) {
-  using analysis::InputError;
+  using tasknet::InputError;
   LinkFaults f;
   if (!(loss >= 0 && loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
   f.loss = loss;
   const std::optional<double> plain =
-      delay.empty() ? std::optional<double>(0.0) : analysis::parse_double(delay);
+      delay.empty() ? std::optional<double>(0.0) : tasknet::parse_double(delay);
   if (!plain) {
     if (law != "none")
       throw InputError({"--delay", 0}, "'" + delay + "' names its law; drop --delay-law " + law);

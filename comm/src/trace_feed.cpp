@@ -102,8 +102,8 @@ TraceOutput::TraceOutput(const std::string& path) : path_(path) {
   if (path.empty()) return;
   file_ = std::fopen(path.c_str(), "w");
   if (!file_)
-    throw analysis::InputError({path, 0},
-                               std::string("cannot create the trace: ") + std::strerror(errno));
+    throw tasknet::InputError({path, 0},
+                              std::string("cannot create the trace: ") + std::strerror(errno));
 }
 
 TraceOutput::~TraceOutput() {

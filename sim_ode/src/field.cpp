@@ -14,8 +14,8 @@
 
 namespace tasknet::sim_ode {
 
-using analysis::InputError;
-using analysis::SourceLocation;
+using tasknet::InputError;
+using tasknet::SourceLocation;
 
 OdeLibrary::OdeLibrary() {
   dInitODE2(0);

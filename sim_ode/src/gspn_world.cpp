@@ -9,8 +9,8 @@
 
 namespace tasknet::sim_ode {
 
-using analysis::InputError;
 using analysis::Role;
+using tasknet::InputError;
 
 namespace {
 // A cycle of world immediates would never settle; the analyser reports it as a vanishing loop.

@@ -34,8 +34,8 @@ namespace tasknet::sim_ode {
 namespace {
 
 using namespace std::chrono_literals;
-using analysis::InputError;
 using nlohmann::json;
+using tasknet::InputError;
 using SteadyClock = std::chrono::steady_clock;
 
 using exit_status::kBadInput;
@@ -134,8 +134,8 @@ class WorldProcess {
       if (!o.end.empty() && name == o.end) end = definition;
     if (!end.empty())
       end_ = analysis::Expression::parse(end, net.expanded.net,
-                                         o.end.empty() ? analysis::SourceLocation{scenario.file, 0}
-                                                       : analysis::SourceLocation{"--until", 0});
+                                         o.end.empty() ? tasknet::SourceLocation{scenario.file, 0}
+                                                       : tasknet::SourceLocation{"--until", 0});
   }
 
   int run(const std::atomic<bool>& interrupted) {
@@ -558,7 +558,7 @@ int run_world(SimOptions& o, const std::atomic<bool>& interrupted, comm::DdsRunt
   else if (o.mode == "realtime")
     o.factor = 1;
   else if (o.mode.rfind("factor:", 0) == 0) {
-    o.factor = analysis::parse_double(o.mode.substr(7)).value_or(-1);
+    o.factor = tasknet::parse_double(o.mode.substr(7)).value_or(-1);
     if (!(o.factor > 0))
       throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
   } else {
@@ -602,7 +602,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
                  "gspn (the scenario's environment and action models) or ode (the soccer field)")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the world's random choices")
-      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   app.add_option("--mode", o.mode,
                  "lockstep (as fast as the robots settle), realtime, or factor:K (K× real time)")
@@ -619,10 +619,10 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   app.add_option("--ack-timeout", o.ack_timeout,
                  "Seconds to wait for every robot to acknowledge an update")
       ->capture_default_str()
-      ->check(analysis::seconds_check<CLI::Validator>(86400));
+      ->check(tasknet::seconds_check<CLI::Validator>(86400));
   app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every robot to show up")
       ->capture_default_str()
-      ->check(analysis::seconds_check<CLI::Validator>(86400));
+      ->check(tasknet::seconds_check<CLI::Validator>(86400));
   app.add_option("--liveness-bound", o.liveness_ms,
                  "Milliseconds of silence after which a robot is lost")
       ->capture_default_str();
@@ -642,7 +642,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   app.add_option("--stall-time", o.stall_time,
                  "ODE: simulated seconds without any change that end an episode")
       ->capture_default_str()
-      ->check(analysis::seconds_check<CLI::Validator>(1e6));
+      ->check(tasknet::seconds_check<CLI::Validator>(1e6));
   app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
   std::string log_level;
   app.add_option("--log-level", log_level,

@@ -26,10 +26,10 @@ TEST(Program, WhatTheBodyThrowsBecomesItsExitStatus) {
   const Outcome done = run([] { return 7; });
   EXPECT_EQ(done.status, 7);
   EXPECT_EQ(done.err, "");
-  const Outcome bad = run([]() -> int { throw analysis::InputError({"f.yaml", 3}, "no"); });
+  const Outcome bad = run([]() -> int { throw tasknet::InputError({"f.yaml", 3}, "no"); });
   EXPECT_EQ(bad.status, exit_status::kBadInput);
   EXPECT_EQ(bad.err, "f.yaml:3: error: no\n");
-  const Outcome full = run([]() -> int { throw analysis::WriteError("out.json: disk full"); });
+  const Outcome full = run([]() -> int { throw tasknet::WriteError("out.json: disk full"); });
   EXPECT_EQ(full.status, exit_status::kRunFailed);
   EXPECT_EQ(full.err, "prog: error: out.json: disk full\n");
   const Outcome memory = run([]() -> int { throw std::bad_alloc(); });
@@ -48,7 +48,7 @@ TEST(Program, ARobotOrWorldReportsItsOwnFailures) {
   EXPECT_EQ(lost.status, exit_status::kIncomplete);
   EXPECT_EQ(lost.err, "");
   EXPECT_EQ(reported, "peer lost");
-  const Outcome full = run([]() -> int { throw analysis::WriteError("trace: disk full"); }, report);
+  const Outcome full = run([]() -> int { throw tasknet::WriteError("trace: disk full"); }, report);
   EXPECT_EQ(full.status, exit_status::kRunFailed);
   EXPECT_EQ(reported, "trace: disk full");
 }

@@ -241,17 +241,17 @@ TEST(Partition, CutsOneLinkBothWaysForItsTimeOnly) {
 }
 
 TEST(LinkFaults, TheModelRatesAreTheInjectorsLaw) {
-  analysis::CommModel m;
-  m.kind = analysis::CommKind::kDelayLoss;
-  m.rates = analysis::rates_from_faults(0.3, 2.0);
+  tasknet::CommModel m;
+  m.kind = tasknet::CommKind::kDelayLoss;
+  m.rates = tasknet::rates_from_faults(0.3, 2.0);
   const LinkFaults f = LinkFaults::from_model(m);
   EXPECT_DOUBLE_EQ(f.loss, 0.3);
   EXPECT_EQ(f.law, DelayLaw::kExponential);
   EXPECT_DOUBLE_EQ(f.rate, 2.0);
   EXPECT_DOUBLE_EQ(f.mean_delay(), 0.5);
-  m.kind = analysis::CommKind::kDelay;
+  m.kind = tasknet::CommKind::kDelay;
   EXPECT_EQ(LinkFaults::from_model(m).loss, 0.0);
-  m.kind = analysis::CommKind::kInstantaneous;
+  m.kind = tasknet::CommKind::kInstantaneous;
   EXPECT_EQ(LinkFaults::from_model(m).law, DelayLaw::kNone);
 }
 

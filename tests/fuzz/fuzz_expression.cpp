@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const tasknet::analysis::Marking marking = net.initial_marking();
       m.expression->evaluate(marking.data());
     }
-  } catch (const tasknet::analysis::InputError&) {
+  } catch (const tasknet::InputError&) {
   }
   return 0;
 }

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     tasknet::analysis::ExplorationOptions options;
     options.max_states = 2000;
     tasknet::analysis::explore(net, options);
-  } catch (const tasknet::analysis::InputError&) {
+  } catch (const tasknet::InputError&) {
   }
   return 0;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The one way tests assert a diagnostic: the statement throws analysis::InputError whose whole
+// The one way tests assert a diagnostic: the statement throws tasknet::InputError whose whole
 // text is `message` ("file:line: error: ...").
 //
 //   testing::expect_input_error([&] { parse_query("Q=? [F b]", net); },
@@ -19,7 +19,7 @@ void expect_input_error(Statement&& statement, const std::string& message,
   try {
     statement();
     ADD_FAILURE() << "accepted, expected the error: " << message << "\n" << context;
-  } catch (const analysis::InputError& e) {
+  } catch (const tasknet::InputError& e) {
     EXPECT_EQ(std::string(e.what()), message) << context;
   }
 }

@@ -5,7 +5,7 @@
 
 #include "tasknet/core/text.hpp"
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 std::string_view to_string(CommKind kind) {
   switch (kind) {
@@ -58,4 +58,4 @@ Burst parse_burst(const std::string& text, const SourceLocation& where) {
   return b;
 }
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet

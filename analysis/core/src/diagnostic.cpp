@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 namespace {
 
@@ -46,4 +46,4 @@ InputError::InputError(SourceLocation where, std::string message)
       where_(std::move(where)),
       message_(std::move(message)) {}
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet

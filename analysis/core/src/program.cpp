@@ -28,7 +28,7 @@ int run_program(const std::string& program, const std::function<int()>& body, in
                 const FailureReport& report) {
   try {
     return body();
-  } catch (const analysis::InputError& e) {
+  } catch (const tasknet::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return exit_status::kBadInput;
   } catch (const std::bad_alloc&) {
@@ -39,7 +39,7 @@ int run_program(const std::string& program, const std::function<int()>& body, in
       report(e);
     else
       std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
-    return dynamic_cast<const analysis::WriteError*>(&e) ? exit_status::kRunFailed : failure_status;
+    return dynamic_cast<const tasknet::WriteError*>(&e) ? exit_status::kRunFailed : failure_status;
   }
 }
 

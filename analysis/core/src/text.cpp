@@ -4,7 +4,7 @@
 #include <charconv>
 #include <cmath>
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 std::string format_double(double value) {
   if (std::isnan(value)) return "nan";
@@ -40,9 +40,9 @@ std::optional<long long> parse_integer(std::string_view text) {
   return value;
 }
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 std::optional<std::uint64_t> parse_unsigned(std::string_view text) {
   if (text.empty() || text.size() > 20) return std::nullopt;
@@ -84,4 +84,4 @@ std::string nearest_name(std::string_view name, const std::vector<std::string>& 
   return best;
 }
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet

@@ -24,7 +24,7 @@
 namespace tasknet::runtime::cli {
 namespace {
 
-using analysis::InputError;
+using tasknet::InputError;
 using namespace std::chrono_literals;
 using SteadyClock = std::chrono::steady_clock;
 
@@ -479,7 +479,7 @@ void add_stream_options(CLI::App* sub, StreamOptions& o) {
   sub->add_option("--delay-rate", o.rate, "exponential: μ (1/s)");
   sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
   sub->add_option("--seed", o.seed, "Fault injector seed")
-      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   sub->add_option("--timeout", o.timeout, "Seconds")->capture_default_str();
   sub->add_option("--idle", o.idle, "receive: stop this many seconds after the last message")

@@ -188,7 +188,7 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                   "Address the monitor serves on (default: this machine only)")
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
-      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   sub->add_option("-o,--out", o->out,
                   "Output directory (traces, logs, config.json, results.json); required unless "
@@ -265,8 +265,8 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
       if (is_launch_file(o->scenario)) merge_launch_file(*sub, *o);
       if (*dry) return print_dry_run(*o);
       if (o->out.empty())
-        throw analysis::InputError({"--out", 0},
-                                   "the output directory is required (or 'out' in a launch file)");
+        throw tasknet::InputError({"--out", 0},
+                                  "the output directory is required (or 'out' in a launch file)");
       const LaunchReport r = launch_point(*o, ctx.interrupted);
       print_launch_summary(r, o->out);
       return r.status;
@@ -301,7 +301,7 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
   auto seed = std::make_shared<std::uint64_t>(0);
   auto* seed_option =
       sub->add_option("--seed", *seed, "Seed of every point, instead of the file's 'seed'")
-          ->check(analysis::unsigned_check<CLI::Validator>("a seed"));
+          ->check(tasknet::unsigned_check<CLI::Validator>("a seed"));
   sub->add_option("--set", o->sets,
                   "KEY=VALUE for every point, after the file's 'set' (loss, delay, burst, "
                   "episodes or a scenario override); a key the experiment sweeps is refused");
@@ -381,7 +381,7 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
                   "collection is shared");
   sub->add_option("--measure", o->measure, "The measure compared (default: the scenario's first)");
   sub->add_option("--seed", o->seed, "Seed of the field and of the action choices")
-      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")
       ->capture_default_str();

@@ -43,7 +43,7 @@ void add_monitor_commands(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             // NaN passes CLI::Range (no comparison holds): parse and compare here.
-            const auto v = analysis::parse_double(text);
+            const auto v = tasknet::parse_double(text);
             if (v && *v >= 0 && *v <= 86400) return {};
             return "must be seconds in [0, 86400], not '" + text + "'";
           },

@@ -68,7 +68,7 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
       ->capture_default_str();
   sub->add_option("--max-states", o.max_states,
                   "Stop exploring beyond this many markings (0: no limit)")
-      ->check(analysis::unsigned_check<CLI::Validator>("a number of markings"));
+      ->check(tasknet::unsigned_check<CLI::Validator>("a number of markings"));
   sub->add_option("--max-memory", o.max_memory,
                   "Stop exploring once the markings, their index and edges take this much memory "
                   "(e.g. 512M, 8G; 0: no limit; default: 3/4 of the machine's memory, or half of "

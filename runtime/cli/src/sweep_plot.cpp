@@ -68,7 +68,7 @@ Across across(const std::vector<std::string>& values) {
   Across a;
   std::vector<double> numbers;
   for (const std::string& v : values)
-    if (const auto d = analysis::parse_double(v)) numbers.push_back(*d);
+    if (const auto d = tasknet::parse_double(v)) numbers.push_back(*d);
   if (numbers.size() == values.size() && values.size() > 1) {
     const auto [lo, hi] = std::minmax_element(numbers.begin(), numbers.end());
     const Axis axis = nice_axis(*lo, *hi);

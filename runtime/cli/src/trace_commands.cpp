@@ -72,8 +72,8 @@ std::vector<TraceGroup> trace_groups(const TraceCheckOptions& o) {
   }
   if (!files.files.empty()) {
     if (files.scenario.empty())
-      throw analysis::InputError({"--scenario", 0},
-                                 "needed for trace files (a run directory names its own)");
+      throw tasknet::InputError({"--scenario", 0},
+                                "needed for trace files (a run directory names its own)");
     groups.insert(groups.begin(), std::move(files));
   }
   return groups;

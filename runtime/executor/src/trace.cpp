@@ -12,8 +12,8 @@
 
 namespace tasknet::runtime {
 
-using analysis::InputError;
 using nlohmann::json;
+using tasknet::InputError;
 
 namespace {
 
@@ -171,7 +171,7 @@ class TraceChecker {
 
  private:
   void error(const std::string& message) {
-    result_.errors.push_back(analysis::format_diagnostic({path_, line_number_}, message));
+    result_.errors.push_back(tasknet::format_diagnostic({path_, line_number_}, message));
   }
 
   bool has_common_fields(const json& line) {
@@ -335,7 +335,7 @@ TraceCheckResult replay_trace(const std::string& path, const analysis::Scenario&
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     TraceCheckResult result;
-    result.errors.push_back(analysis::format_diagnostic({path, 0}, "cannot open the trace"));
+    result.errors.push_back(tasknet::format_diagnostic({path, 0}, "cannot open the trace"));
     return result;
   }
   const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -354,7 +354,7 @@ TraceCheckResult replay_trace(const std::string& path, const analysis::Scenario&
   }
   TraceCheckResult result = std::move(checker.result());
   if (line_number == 0)
-    result.errors.push_back(analysis::format_diagnostic({path, 0}, "the trace is empty"));
+    result.errors.push_back(tasknet::format_diagnostic({path, 0}, "the trace is empty"));
   return result;
 }
 

@@ -46,10 +46,10 @@ DomainLock DomainLock::acquire(int requested) {
   if (requested >= 0) {
     const int fd = try_lock(requested);
     if (fd < 0)
-      throw analysis::InputError({"--domain", 0},
-                                 "DDS domain " + std::to_string(requested) +
-                                     " is in use by another tasknet launch on this machine; "
-                                     "choose another or leave --domain out");
+      throw tasknet::InputError({"--domain", 0},
+                                "DDS domain " + std::to_string(requested) +
+                                    " is in use by another tasknet launch on this machine; "
+                                    "choose another or leave --domain out");
     return DomainLock(requested, fd);
   }
   const int start = static_cast<int>(::getpid() % kAutomaticCount);

@@ -27,8 +27,8 @@
 namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
-using analysis::InputError;
 using nlohmann::json;
+using tasknet::InputError;
 
 namespace {
 
@@ -77,7 +77,7 @@ Experiment read_experiment(const std::string& path) {
       if (n < 1 || n > 1000000) throw InputError({path, line}, "'episodes' must be in 1..1000000");
       x.base.episodes = static_cast<int>(n);
     } else if (key == "seed") {
-      const std::optional<std::uint64_t> seed = analysis::parse_unsigned(scalar());
+      const std::optional<std::uint64_t> seed = tasknet::parse_unsigned(scalar());
       if (!seed)
         throw InputError({path, line},
                          "'seed' must be a whole number from 0 to "
@@ -150,7 +150,7 @@ Experiment read_experiment(const std::string& path) {
   double points = 1;
   for (const auto& [key, values] : x.sweep) points *= static_cast<double>(values.size());
   if (points > kMaxPoints)
-    throw InputError({path, x.sweep_line}, "the sweep has " + analysis::format_double(points) +
+    throw InputError({path, x.sweep_line}, "the sweep has " + tasknet::format_double(points) +
                                                " points; at most " + std::to_string(kMaxPoints) +
                                                " (split it into several experiments)");
   if (x.base.scenario.empty()) throw InputError({path, 1}, "the experiment needs 'scenario'");
@@ -166,7 +166,7 @@ Experiment read_experiment(const std::string& path) {
 // (checked when the point's scenario loads). Throws std::invalid_argument saying what was expected.
 void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
   if (key == "loss") {
-    const auto p = analysis::parse_double(value);
+    const auto p = tasknet::parse_double(value);
     if (!p || !(*p >= 0 && *p <= 1)) throw std::invalid_argument("a loss probability in [0, 1]");
     o.loss = *p;
   } else if (key == "delay") {
@@ -179,7 +179,7 @@ void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
     }
     o.burst = value;
   } else if (key == "episodes") {
-    const auto n = analysis::parse_integer(value);
+    const auto n = tasknet::parse_integer(value);
     if (!n || *n < 1 || *n > 1000000)
       throw std::invalid_argument("a whole number of episodes in 1..1000000");
     o.episodes = static_cast<int>(*n);
@@ -337,9 +337,9 @@ std::vector<char> selected_points(const std::string& text, std::size_t count) {
   const std::string range_text = " (the points are 0.." + std::to_string(count - 1) + ")";
   for (std::string item; std::getline(list, item, ',');) {
     const std::size_t dash = item.find('-');
-    const auto first = analysis::parse_integer(item.substr(0, dash));
+    const auto first = tasknet::parse_integer(item.substr(0, dash));
     const auto last =
-        dash == std::string::npos ? first : analysis::parse_integer(item.substr(dash + 1));
+        dash == std::string::npos ? first : tasknet::parse_integer(item.substr(dash + 1));
     if (!first || !last || *first < 0 || *last < *first)
       throw InputError({"--points", 0}, "'" + item +
                                             "': expected point numbers N of point-N, as 0,2 or "

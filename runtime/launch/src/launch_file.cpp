@@ -18,8 +18,8 @@
 namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
-using analysis::InputError;
-using analysis::SourceLocation;
+using tasknet::InputError;
+using tasknet::SourceLocation;
 
 namespace {
 
@@ -57,7 +57,7 @@ void read_robot(const std::string& file, const std::string& robot, const YAML::N
       if (key.rfind(robot, 0) != 0) key = robot + key;
       const std::string value =
           analysis::scalar_string(file, entry.second, "the " + kind + " value of '" + key + "'");
-      if (!analysis::parse_double(value))
+      if (!tasknet::parse_double(value))
         throw InputError(
             analysis::location_of(file, entry.second),
             "the " + kind + " value of '" + key + "' must be a number, not '" + value + "'");
@@ -80,7 +80,7 @@ void read_faults(const std::string& file, const YAML::Node& node, LaunchFile& ou
     out.lines["faults." + key] = where;
     if (key == "loss") {
       const std::string text = analysis::scalar_string(file, kv.second, what);
-      const auto p = analysis::parse_double(text);
+      const auto p = tasknet::parse_double(text);
       if (!p || !(*p >= 0 && *p <= 1))
         throw InputError(where, what + " must be a probability in [0, 1], not '" + text + "'");
       out.options.loss = *p;
@@ -116,7 +116,7 @@ void read_key(const std::string& file, const fs::path& base, const std::string& 
     return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
   };
   auto number = [&](double low, double high, const char* what) {
-    const auto n = analysis::parse_double(scalar());
+    const auto n = tasknet::parse_double(scalar());
     if (!n || !(*n >= low && *n <= high))
       throw InputError(where, "'" + key + "' must be " + what + ", not '" + scalar() + "'");
     return *n;
@@ -134,7 +134,7 @@ void read_key(const std::string& file, const fs::path& base, const std::string& 
     o.episodes = static_cast<int>(number(1, 1000000, "a whole number in 1..1000000"));
     if (o.episodes != number(1, 1000000, "")) throw InputError(where, "'episodes' must be whole");
   } else if (key == "seed") {
-    const auto seed = analysis::parse_unsigned(scalar());
+    const auto seed = tasknet::parse_unsigned(scalar());
     if (!seed)
       throw InputError(where, "'seed' must be a whole number from 0 to 18446744073709551615");
     o.seed = *seed;

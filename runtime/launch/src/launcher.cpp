@@ -43,8 +43,8 @@
 namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
-using analysis::InputError;
 using nlohmann::json;
+using tasknet::InputError;
 using SteadyClock = std::chrono::steady_clock;
 
 namespace {
@@ -62,7 +62,7 @@ struct DelayLaw {
   int stages() const {
     if (law == "exponential" || law == "none") return 1;
     const double scv = law == "uniform" ? (b - a) * (b - a) / (3 * (a + b) * (a + b)) : 0;
-    const double k = scv > 0 ? std::round(1 / scv) : analysis::kMaxDelayStages;
+    const double k = scv > 0 ? std::round(1 / scv) : tasknet::kMaxDelayStages;
     return static_cast<int>(std::clamp(k, 1.0, double{kPredictedDelayStages}));
   }
   // A fixed delay as 20 stages (c² = 0.05): on the identified PASS 27,161 states against 96,041
@@ -91,13 +91,13 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
   std::vector<std::string> sets = o.sets;
   if (o.loss) {
     if (!(*o.loss >= 0 && *o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
-    sets.push_back("comm.loss=" + analysis::format_double(*o.loss));
+    sets.push_back("comm.loss=" + tasknet::format_double(*o.loss));
   }
   if (!o.burst.empty()) sets.push_back("comm.burst=" + o.burst);
   const DelayLaw d = parse_delay(o.delay);
   // The model's delay has the law's mean and, as Erlang stages, about its spread.
   if (d.law != "none" && d.mean() > 0) {
-    sets.push_back("comm.delay_rate=" + analysis::format_double(1.0 / d.mean()));
+    sets.push_back("comm.delay_rate=" + tasknet::format_double(1.0 / d.mean()));
     if (d.stages() > 1) sets.push_back("comm.delay_stages=" + std::to_string(d.stages()));
   }
   return sets;
@@ -107,7 +107,7 @@ std::vector<std::string> effective_sets(const LaunchOptions& o) {
 void check_mode(const std::string& mode) {
   if (mode == "lockstep" || mode == "realtime") return;
   if (mode.rfind("factor:", 0) == 0) {
-    const auto k = analysis::parse_double(mode.substr(7));
+    const auto k = tasknet::parse_double(mode.substr(7));
     if (k && *k > 0) return;
     throw InputError({"--mode", 0}, "'" + mode + "'; the factor must be a positive number");
   }
@@ -663,9 +663,8 @@ std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInp
   // model has no law for is given to them directly, and the loss stays the scenario's.
   const DelayLaw& delay = in.delay;
   if (delay.law == "fixed" || delay.law == "uniform") {
-    a.insert(a.end(), {"--delay-law", delay.law, "--delay", analysis::format_double(delay.a)});
-    if (delay.law == "uniform")
-      a.insert(a.end(), {"--delay-max", analysis::format_double(delay.b)});
+    a.insert(a.end(), {"--delay-law", delay.law, "--delay", tasknet::format_double(delay.a)});
+    if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", tasknet::format_double(delay.b)});
   }
   for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
   // One seed for the partitions' random starts, restarted robots included: both ends agree.
@@ -691,7 +690,7 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
                                 "--mode",
                                 o.mode,
                                 "--max-time",
-                                analysis::format_double(o.max_time),
+                                tasknet::format_double(o.max_time),
                                 "--liveness-bound",
                                 std::to_string(o.liveness_ms),
                                 "--trace",
@@ -705,7 +704,7 @@ std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInp
   if (o.restart == "restart")
     a.insert(a.end(), {"--rejoin-timeout", std::to_string(kRejoinSeconds)});
   if (o.world == "ode" && (o.stall_time || !o.collect))
-    a.insert(a.end(), {"--stall-time", analysis::format_double(o.stall_time.value_or(o.max_time))});
+    a.insert(a.end(), {"--stall-time", tasknet::format_double(o.stall_time.value_or(o.max_time))});
   return a;
 }
 

@@ -16,7 +16,7 @@ namespace {
 using analysis::PlanProgram;
 using analysis::Scenario;
 using analysis::ScenarioNet;
-using analysis::SourceLocation;
+using tasknet::SourceLocation;
 
 std::vector<std::string> team_of(const Scenario& s) {
   return s.robots.empty() ? std::vector<std::string>{"R1"} : s.robots;

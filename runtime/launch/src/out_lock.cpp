@@ -49,7 +49,7 @@ OutLock OutLock::acquire(const fs::path& dir, const std::string& option) {
     ::close(fd);
     if (saved != EWOULDBLOCK)
       throw std::runtime_error("cannot lock " + path + ": " + std::strerror(saved));
-    throw analysis::InputError(
+    throw tasknet::InputError(
         {option, 0}, "'" + dir.string() + "' is in use by another run" +
                          (pid > 0 ? " (process " + std::to_string(pid) + ")" : std::string()) +
                          ": two runs in one directory would mix their results; give another " +
@@ -72,16 +72,16 @@ void refuse_other_kind_of_run(const fs::path& dir, RunKind kind, const std::stri
                                   entry.path().filename().string().rfind("point-", 0) == 0);
   const bool launch = fs::exists(dir / "config.json", error) && fs::exists(dir / "traces", error);
   if (kind == RunKind::kLaunch && experiment)
-    throw analysis::InputError({option, 0}, "'" + dir.string() +
-                                                "' holds an experiment (point-*/): a launch there "
-                                                "would mix with it; give another " +
-                                                option);
+    throw tasknet::InputError({option, 0}, "'" + dir.string() +
+                                               "' holds an experiment (point-*/): a launch there "
+                                               "would mix with it; give another " +
+                                               option);
   if (kind == RunKind::kExperiment && launch)
-    throw analysis::InputError({option, 0}, "'" + dir.string() +
-                                                "' holds a launch (config.json, traces/): an "
-                                                "experiment there would mix with it; give "
-                                                "another " +
-                                                option);
+    throw tasknet::InputError({option, 0}, "'" + dir.string() +
+                                               "' holds a launch (config.json, traces/): an "
+                                               "experiment there would mix with it; give "
+                                               "another " +
+                                               option);
 }
 
 OutLock::~OutLock() {

@@ -14,8 +14,8 @@
 namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
-using analysis::InputError;
 using nlohmann::json;
+using tasknet::InputError;
 
 namespace {
 

@@ -34,9 +34,9 @@
 namespace tasknet::runtime {
 
 namespace fs = std::filesystem;
-using analysis::InputError;
 using monitor::TeamView;
 using nlohmann::json;
+using tasknet::InputError;
 using SteadyClock = std::chrono::steady_clock;
 
 namespace {

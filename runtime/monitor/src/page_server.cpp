@@ -110,15 +110,15 @@ PageServer::~PageServer() {
 
 int PageServer::start(const std::string& bind, int port) {
   if (const std::string why = port_problem(bind, port); !why.empty())
-    throw analysis::InputError(
-        {"--port", 0}, "cannot listen on " + bind + ":" + std::to_string(port) + ": " + why);
+    throw tasknet::InputError({"--port", 0},
+                              "cannot listen on " + bind + ":" + std::to_string(port) + ": " + why);
   int chosen = port;
   if (port == 0) {
     chosen = server_->bind_to_any_port(bind);
-    if (chosen < 0) throw analysis::InputError({"--port", 0}, "no free port on " + bind);
+    if (chosen < 0) throw tasknet::InputError({"--port", 0}, "no free port on " + bind);
   } else if (!server_->bind_to_port(bind, port)) {
-    throw analysis::InputError({"--port", 0},
-                               "cannot listen on " + bind + ":" + std::to_string(port));
+    throw tasknet::InputError({"--port", 0},
+                              "cannot listen on " + bind + ":" + std::to_string(port));
   }
   // A burst of connections waits in the kernel's queue instead of being refused: the library
   // (Debian's, compiled) listens with a backlog of 5, and listen() again enlarges it.

@@ -29,7 +29,7 @@ class PageServer {
   PageServer(const PageServer&) = delete;
   PageServer& operator=(const PageServer&) = delete;
 
-  // Binds and serves from a thread of its own; throws analysis::InputError (naming --port) when
+  // Binds and serves from a thread of its own; throws tasknet::InputError (naming --port) when
   // it cannot listen. Returns the port (the one chosen for port 0).
   int start(const std::string& bind, int port);
   void stop();

@@ -36,8 +36,8 @@ namespace tasknet::runtime {
 namespace {
 
 using namespace std::chrono_literals;
-using analysis::InputError;
 using analysis::PlanProgram;
+using tasknet::InputError;
 
 using exit_status::kBadInput;
 using exit_status::kBadUsage;
@@ -115,7 +115,7 @@ comm::LinkFaults with_options(comm::LinkFaults model, const RobotOptions& o) {
 comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
   comm::FaultInjector injector(o.seed);
   const auto& team = l.program.team();
-  const analysis::CommSettings& comm = l.scenario.request.comm;
+  const tasknet::CommSettings& comm = l.scenario.request.comm;
   // The scenario's communication model seen as an injector (the one conversion).
   injector.set_default(with_options(comm::LinkFaults::from_model(comm.defaults), o));
   for (const std::string& message : l.program.messages())
@@ -546,7 +546,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
                  "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
   app.add_option("--seed", o.seed,
                  "Seed of the executor's weighted choices, perception filters and fault injector")
-      ->check(analysis::unsigned_check<CLI::Validator>("a seed"))
+      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   app.add_option("--trace", o.trace, "Write the JSON Lines trace here (docs/trace-format.md)");
   comm::add_participant_options(&app, o.dds, false);
@@ -589,7 +589,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str()
-      ->check(analysis::seconds_check<CLI::Validator>(86400));
+      ->check(tasknet::seconds_check<CLI::Validator>(86400));
   app.add_flag(
       "--collect", o.collect,
       "Data collection experiment (§7.1): instead of the plan, run the scenario's episodes.actions "

@@ -13,8 +13,8 @@
 
 namespace tasknet::sim_ode {
 
-using analysis::InputError;
-using analysis::SourceLocation;
+using tasknet::InputError;
+using tasknet::SourceLocation;
 
 // ---------------------------------------------------------------------------------- config
 
@@ -133,7 +133,7 @@ FieldConfig load_field_config(const std::string& path) {
   if (c.width < 1) throw InputError(at("width"), "'width' must be at least 1 m");
   if (!(c.goal_width < c.width))
     throw InputError(at("goal_width"), "'goal_width' must be less than the field's width (" +
-                                           analysis::format_double(c.width) + " m)");
+                                           tasknet::format_double(c.width) + " m)");
   for (const auto& [key, size] :
        {std::pair{"robot_radius", c.robot_radius}, std::pair{"ball_radius", c.ball_radius}})
     if (!(4 * size < std::min(c.length, c.width)))
@@ -144,10 +144,10 @@ FieldConfig load_field_config(const std::string& path) {
     const Vec2& o = c.obstacles[i];
     if (!(std::fabs(o.x) <= c.length / 2 && std::fabs(o.y) <= c.width / 2))
       throw InputError({path, obstacle_lines[i]},
-                       "an obstacle at [" + analysis::format_double(o.x) + ", " +
-                           analysis::format_double(o.y) + "] lies outside the field (" +
-                           analysis::format_double(c.length) + " m × " +
-                           analysis::format_double(c.width) + " m, centred on 0)");
+                       "an obstacle at [" + tasknet::format_double(o.x) + ", " +
+                           tasknet::format_double(o.y) + "] lies outside the field (" +
+                           tasknet::format_double(c.length) + " m × " +
+                           tasknet::format_double(c.width) + " m, centred on 0)");
   }
   if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
     throw InputError(at("zone_near"), "'zone_near' must be in (0, length/2)");

@@ -21,9 +21,9 @@ namespace tasknet::comm {
 enum class DelayLaw { kNone, kFixed, kExponential, kUniform };
 std::string_view to_string(DelayLaw law);
 
-using analysis::Burst;
+using tasknet::Burst;
 
-// analysis::parse_burst naming --burst.
+// tasknet::parse_burst naming --burst.
 Burst parse_burst(const std::string& text);
 
 struct LinkFaults {
@@ -35,8 +35,8 @@ struct LinkFaults {
   double delay_max = 0.0;  // uniform: the maximum
 
   // The analysis model's rates seen as an injector: p = λf/(λs+λf), delay ~ Exp(λs+λf)
-  // (analysis::faults_from_rates, the one conversion).
-  static LinkFaults from_model(const analysis::CommModel& model);
+  // (tasknet::faults_from_rates, the one conversion).
+  static LinkFaults from_model(const tasknet::CommModel& model);
   double mean_delay() const;
 };
 
@@ -66,7 +66,7 @@ struct Partition {
 };
 
 // "A-B@T:D" (robots A and B, from T for D simulated seconds) or "A-B@T1..T2:D" (from a time drawn
-// in [T1, T2) in every episode). Throws analysis::InputError naming --partition.
+// in [T1, T2) in every episode). Throws tasknet::InputError naming --partition.
 Partition parse_partition(const std::string& text);
 // parse_partition, and both robots among `robots`.
 Partition checked_partition(const std::string& text, const std::vector<std::string>& robots);

@@ -23,12 +23,12 @@ struct ParticipantOptions {
 };
 
 // Checks a --discovery-server value (ADDRESS:PORT, several separated by ';'); a server off this
-// machine needs `any_interface` (`remedy` says what to do then). Throws analysis::InputError
+// machine needs `any_interface` (`remedy` says what to do then). Throws tasknet::InputError
 // naming --discovery-server.
 void check_discovery_server(const std::string& servers, bool any_interface,
                             const std::string& remedy = "add --any-interface to reach it");
 
-// Throws analysis::InputError naming the option on a bad value.
+// Throws tasknet::InputError naming the option on a bad value.
 ParticipantConfig make_participant_config(const ParticipantOptions& options,
                                           const std::string& name);
 
@@ -74,13 +74,13 @@ void add_participant_options(App* app, ParticipantOptions& o, bool with_team = t
 }
 
 // A delay law as every program spells it: none | fixed:D | exponential:MEAN | uniform:MIN:MAX
-// (simulated seconds); throws analysis::InputError naming --delay.
+// (simulated seconds); throws tasknet::InputError naming --delay.
 LinkFaults parse_delay_spec(const std::string& text);
 
 // A fault law from its command-line spelling, the same in every program: --loss P and --delay
 // none | fixed:D | exponential:MEAN | uniform:MIN:MAX (simulated seconds). The older spelling, a
 // plain number in --delay with --delay-law LAW, --delay-rate and --delay-max, is still read.
-// Throws analysis::InputError naming the option.
+// Throws tasknet::InputError naming the option.
 LinkFaults make_link_faults(double loss, const std::string& delay, const std::string& law,
                             double rate, double delay_max);
 

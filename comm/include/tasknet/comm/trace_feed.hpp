@@ -71,7 +71,7 @@ class TraceFeed {
 //   out.write(R"({"t":0,"ev":"start",...})", true);
 class TraceOutput {
  public:
-  // Throws analysis::InputError naming the file when it cannot be created.
+  // Throws tasknet::InputError naming the file when it cannot be created.
   explicit TraceOutput(const std::string& path);
   ~TraceOutput();
   TraceOutput(const TraceOutput&) = delete;

@@ -7,7 +7,7 @@
 
 #include "tasknet/core/diagnostic.hpp"
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 enum class CommKind {
   kInstantaneous,  // a message reaches a listening receiver in zero time, never lost
@@ -71,4 +71,4 @@ struct CommSettings {
   }
 };
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 struct SourceLocation {
   std::string file;
@@ -59,7 +59,7 @@ class WarningPolicy {
   std::size_t count_ = 0;
 };
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet
 
 // The exit status of every TaskNet program (tasknet, tasknet-robot, tasknet-sim), as the README's
 // table gives it: each error channel ends in one of these.

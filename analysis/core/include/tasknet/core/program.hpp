@@ -24,8 +24,8 @@ const std::atomic<bool>& install_interrupt_handlers();
 using FailureReport = std::function<void(const std::exception&)>;
 
 // Runs `body` and returns its status, or the status of what it threw — the one ladder of every
-// program: analysis::InputError → its file:line diagnostic, exit 1; std::bad_alloc → "out of
-// memory", exit 3; any other exception → `report`, then exit 4 for an analysis::WriteError (a
+// program: tasknet::InputError → its file:line diagnostic, exit 1; std::bad_alloc → "out of
+// memory", exit 3; any other exception → `report`, then exit 4 for an tasknet::WriteError (a
 // file that could not be written) and `failure_status` for the rest (3 for tasknet's analyses, 4
 // for a robot's or the world's run).
 int run_program(const std::string& program, const std::function<int()>& body, int failure_status,

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace tasknet::analysis {
+namespace tasknet {
 
 // Shortest decimal text that reads back as exactly the same double ("0.1", "1e-06", "3").
 std::string format_double(double value);
@@ -54,4 +54,4 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 // the name's length), or empty: for " (did you mean X?)".
 std::string nearest_name(std::string_view name, const std::vector<std::string>& candidates);
 
-}  // namespace tasknet::analysis
+}  // namespace tasknet

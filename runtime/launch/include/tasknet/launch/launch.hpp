@@ -75,13 +75,13 @@ struct LaunchFile {
   LaunchOptions options;
   std::set<std::string> given;  // the keys the file sets
   std::string log_level;        // empty: the programs' default
-  std::vector<std::pair<std::string, analysis::SourceLocation>> robots;      // named robots
-  std::vector<std::pair<std::string, analysis::SourceLocation>> robot_sets;  // their overrides
-  std::vector<analysis::SourceLocation> partition_lines;
-  std::map<std::string, analysis::SourceLocation> lines;  // where each key ("faults.delay") is
+  std::vector<std::pair<std::string, tasknet::SourceLocation>> robots;      // named robots
+  std::vector<std::pair<std::string, tasknet::SourceLocation>> robot_sets;  // their overrides
+  std::vector<tasknet::SourceLocation> partition_lines;
+  std::map<std::string, tasknet::SourceLocation> lines;  // where each key ("faults.delay") is
 };
 bool is_launch_file(const std::string& path);
-// Throws analysis::InputError naming the file and line.
+// Throws tasknet::InputError naming the file and line.
 LaunchFile read_launch_file(const std::string& path);
 
 // The processes a launch would start, one line each (name, then its command line quoted for a
@@ -95,7 +95,7 @@ struct LaunchReport {
 };
 
 // Runs one point: writes DIR/config.json, DIR/traces/*.jsonl, DIR/logs/*.log, DIR/episodes.csv and
-// DIR/results.json. Throws analysis::InputError on bad input before anything starts.
+// DIR/results.json. Throws tasknet::InputError on bad input before anything starts.
 LaunchReport launch_point(const LaunchOptions& options, const std::atomic<bool>& interrupted);
 
 // The checks a launch makes of its options and scenario before anything runs (no prediction, no

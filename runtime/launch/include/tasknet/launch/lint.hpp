@@ -22,7 +22,7 @@
 namespace tasknet::runtime {
 
 struct Finding {
-  analysis::SourceLocation where;
+  tasknet::SourceLocation where;
   std::string check;    // short name of the check, e.g. "never-sent"
   std::string message;  // what is wrong
   std::string hint;     // what to do about it

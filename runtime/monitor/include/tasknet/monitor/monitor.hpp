@@ -38,7 +38,7 @@ std::string monitor_port_problem(const std::string& bind, int port);
 
 // Serves the page until interrupted (or, with `once`, until the team stopped). Exit status:
 // 0 done, 1 bad input (unknown run directory, port in use), 4 no team on the domain, 130
-// interrupted. Throws analysis::InputError on bad input before anything is served.
+// interrupted. Throws tasknet::InputError on bad input before anything is served.
 int run_monitor(const MonitorOptions& options, const std::atomic<bool>& interrupted,
                 comm::DdsRuntime& dds);
 

@@ -48,7 +48,7 @@ struct FieldConfig {
 };
 
 // Reads a field file (YAML, docs/world.md): every key optional, an unknown key is an error.
-// Throws analysis::InputError with file:line.
+// Throws tasknet::InputError with file:line.
 FieldConfig load_field_config(const std::string& path);
 
 // The names Field::predicates computes, for these robots (without ODE: to check a scenario before
