@@ -1614,10 +1614,22 @@ TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
       {TASKNET_BINARY, "launch", scenario, "--world", "ode", "--force", "--episodes", "1",
        "--max-time", "0.5", "--no-prediction", "-q", "--out", (out / "forced").string()},
       60s);
-  EXPECT_NE(forced.err.find("tasknet: warning: the ODE field computes no predicate named There; "
-                            "also Ready, Abort, Away (kept at their initial values)\n"),
-            std::string::npos)
+  EXPECT_NE(
+      forced.err.find(scenario + ":1: warning: the ODE field computes no predicate named There; "
+                                 "also Ready, Abort, Away (kept at their initial values)\n"),
+      std::string::npos)
       << forced.err;
+  // --strict: the warning is an error, before anything is written.
+  const auto strict = testing::run_process(
+      {TASKNET_BINARY, "launch", scenario, "--world", "ode", "--force", "--strict", "--episodes",
+       "1", "--no-prediction", "-q", "--out", (out / "strict").string()},
+      60s);
+  EXPECT_EQ(strict.exit_code, 1);
+  EXPECT_EQ(strict.err, scenario +
+                            ":1: error: the ODE field computes no predicate named There; also "
+                            "Ready, Abort, Away (kept at their initial values) (a warning; "
+                            "--strict makes it an error)\n");
+  EXPECT_FALSE(fs::exists(out / "strict"));
 }
 
 // A run directory whose files were edited or damaged — a value of the wrong type where tasknet

@@ -251,6 +251,9 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "process, joined by a bridge, multicast off, discovery through a Fast DDS "
                 "discovery server on a host of its own (needs root; every namespace is removed "
                 "at the end)");
+  sub->add_flag("--strict", o->strict,
+                "Warnings are errors: a lint finding or a predicate the ODE field does not "
+                "compute stops the launch before anything starts (exit 1)");
   sub->add_flag("--force", o->force,
                 "Run even when the run would mean nothing: the ODE field computes no predicate "
                 "the plan or a measure reads (it would keep its initial value), or a robot "

@@ -583,7 +583,7 @@ void print_identification(const Recorded& r) {
   const analysis::Identification& id = r.id;
   std::printf("identified from %zu episodes (%.0f s simulated):\n", id.episodes, id.seconds);
   std::printf("  %-28s %9s %9s %9s %7s %7s %7s %15s\n", "action", "selected", "changes", "distinct",
-              "states", "chains", "kept", "(seen/written)");
+              "states", "chains", "filled", "(seen/written)");
   for (const analysis::IdentifiedAction& a : id.actions) {
     std::size_t chains = 0;
     for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
@@ -598,7 +598,7 @@ void print_identification(const Recorded& r) {
   if (std::any_of(id.actions.begin(), id.actions.end(),
                   [](const analysis::IdentifiedAction& a) { return a.kept_states > 0; }))
     std::printf(
-        "  kept: states the runs did not show the action in long enough to tell; there it does "
+        "  filled: states the runs did not show the action in long enough to tell; there it does "
         "what it did in the most similar state seen (seen) or, where none of that can happen, what "
         "its hand-written model says (written); --no-fill leaves them without a way out\n");
   for (const analysis::PoolingTest& t : id.pooling)

@@ -237,7 +237,7 @@ namespace {
 // their initial values: the run would say nothing about them, so it does not start (unless
 // forced). Others are only reported.
 void check_field_predicates(const analysis::Scenario& scenario, const analysis::ScenarioNet& net,
-                            const std::string& until, bool force) {
+                            const std::string& until, bool force, WarningPolicy& warnings) {
   const MissingFieldPredicates missing = missing_field_predicates(scenario, net, until);
   auto join = [](const std::vector<std::string>& names) {
     std::string out;
@@ -255,22 +255,20 @@ void check_field_predicates(const analysis::Scenario& scenario, const analysis::
                          "--force runs it anyway)" +
                          other);
   if (!fatal.empty() || !other.empty())
-    std::fprintf(stderr,
-                 "tasknet: warning: the ODE field computes no predicate named %s (kept at "
-                 "their initial "
-                 "values)\n",
-                 (fatal + other).c_str());
+    warnings.warn({scenario.file, 1}, "the ODE field computes no predicate named " + fatal + other +
+                                          " (kept at their initial values)");
 }
 
 // The scenario's lint findings, printed; a receive that no robot sends to makes the run mean
 // nothing (the robot waits for ever where the plan expects a message), so it stops the launch
 // before it starts, unless forced.
-void check_lint(const analysis::Scenario& scenario, const analysis::ScenarioNet& net, bool force) {
+void check_lint(const analysis::Scenario& scenario, const analysis::ScenarioNet& net, bool force,
+                WarningPolicy& warnings) {
   LintOptions options;
   options.explore = false;  // the field's predicates are checked on their own
   std::string never_sent;
   for (const Finding& f : lint(scenario, net, options)) {
-    std::fprintf(stderr, "%s", format_finding(f).c_str());
+    warnings.warn(f.where, finding_text(f));
     if (f.check == "never-sent" && never_sent.empty()) never_sent = f.message;
   }
   if (!never_sent.empty() && !force)
@@ -514,8 +512,9 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   in.robots = in.scenario.robots.empty() ? std::vector<std::string>{"R1"} : in.scenario.robots;
   in.robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   in.sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
-  if (o.world == "ode") check_field_predicates(in.scenario, in.net, in.until, o.force);
-  if (!o.collect) check_lint(in.scenario, in.net, o.force);
+  WarningPolicy warnings(o.strict);
+  if (o.world == "ode") check_field_predicates(in.scenario, in.net, in.until, o.force, warnings);
+  if (!o.collect) check_lint(in.scenario, in.net, o.force, warnings);
   if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
   for (const std::string& p : o.partitions) comm::checked_partition(p, in.robots);
   // What the analysis has no model of yet: predicting without it would judge another channel.
@@ -1047,6 +1046,18 @@ int stop_team(TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& tea
   return world.status();
 }
 
+// How the world ended, when it ended the run: killed by a signal, or exited with a status.
+std::string world_failure(int world_status, const TeamPlace& place) {
+  const std::string log = (place.dir / "logs" / "world.log").string();
+  const bool killed =
+      world_status > 128 && world_status < 128 + NSIG && world_status != exit_status::kInterrupted;
+  if (!killed)
+    return "the world exited with status " + std::to_string(world_status) + " (see " + log + ")";
+  return "the world was killed by signal " + std::to_string(world_status - 128) + " (SIG" +
+         sigabbrev_np(world_status - 128) +
+         "); the robots were stopped, the episodes it finished are kept (see " + log + ")";
+}
+
 // The robots that ended with a failure of their own (a trace they could not write, bad input):
 // each is named, so that a run stopped by one failure does not hide the others.
 std::string robot_failures(const std::vector<std::unique_ptr<TeamProcess>>& team,
@@ -1184,15 +1195,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   if (monitor) monitor->stop(std::chrono::milliseconds(2000));
   if (failure.empty() && world_status != 0) {
     // The world owns the episodes: without it the run cannot go on, whatever the restart policy.
-    const std::string log = (place.dir / "logs" / "world.log").string();
-    const bool killed = world_status > 128 && world_status < 128 + NSIG &&
-                        world_status != exit_status::kInterrupted;
-    failure =
-        killed
-            ? "the world was killed by signal " + std::to_string(world_status - 128) + " (SIG" +
-                  sigabbrev_np(world_status - 128) +
-                  "); the robots were stopped, the episodes it finished are kept (see " + log + ")"
-            : "the world exited with status " + std::to_string(world_status) + " (see " + log + ")";
+    failure = world_failure(world_status, place);
     report.status = world_status == exit_status::kInterrupted ? exit_status::kInterrupted
                                                               : exit_status::kRunFailed;
   }

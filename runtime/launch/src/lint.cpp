@@ -249,10 +249,12 @@ std::vector<Finding> lint(const Scenario& scenario, const ScenarioNet& net,
   return out;
 }
 
+std::string finding_text(const Finding& f) {
+  return f.message + " [" + f.check + "]\n  hint: " + f.hint;
+}
+
 std::string format_finding(const Finding& f) {
-  std::string where = f.where.file;
-  if (f.where.line > 0) where += ":" + std::to_string(f.where.line);
-  return where + ": warning: " + f.message + " [" + f.check + "]\n  hint: " + f.hint + "\n";
+  return format_warning(f.where, finding_text(f)) + "\n";
 }
 
 }  // namespace tasknet::runtime

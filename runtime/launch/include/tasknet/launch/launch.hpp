@@ -57,6 +57,7 @@ struct LaunchOptions {
   bool progress = true;
   bool collect = false;    // robots run the data collection experiment (§7.1), no prediction
   bool force = false;      // run although the field cannot compute a predicate the plan reads
+  bool strict = false;     // warnings (lint findings, predicates the field lacks) are errors
   std::string identified;  // a second model to predict with (tasknet identify's scenario.yaml)
   bool predict = true;     // false: measure only (a model whose prediction takes too long)
   PredictionEngine prediction;

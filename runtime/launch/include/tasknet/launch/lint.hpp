@@ -41,6 +41,8 @@ std::vector<Finding> lint(const analysis::Scenario& scenario, const analysis::Sc
 
 // "file:line: warning: message\n  hint: hint\n".
 std::string format_finding(const Finding& finding);
+// The finding as a warning's message: "MESSAGE [check]\n  hint: HINT" (for a WarningPolicy).
+std::string finding_text(const Finding& finding);
 
 // The predicates the ODE field does not compute, split into those the plan reads or a measure or
 // `until` names (a run would keep them at their initial values) and the others.
