@@ -92,6 +92,14 @@ TEST(Lint, ABoundTooSmallIsSaidNotPassedOver) {
                 ":14: warning: not checked whether every robot acts: the net has more than 10 "
                 "markings [never-acts]\n"
                 "  hint: raise the bound with --max-states\n");
+  LintOptions tight;
+  tight.max_bytes = 1;  // passed by the initial marking alone
+  tight.threads = 1;
+  EXPECT_EQ(lint_text(file, {}, tight),
+            file +
+                ":14: warning: not checked whether every robot acts: the net's markings passed the "
+                "memory limit (1 explored) [never-acts]\n"
+                "  hint: raise the bound with --max-memory\n");
 }
 
 }  // namespace

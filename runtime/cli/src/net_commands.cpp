@@ -562,6 +562,7 @@ int run_lint(const LintCommandOptions& o) {
   lo.world = o.world;
   lo.until = o.until;
   if (o.net.max_states > 0) lo.max_markings = o.net.max_states;
+  lo.max_bytes = o.net.max_memory ? *o.net.max_memory : automatic_memory_budget();
   lo.threads = o.net.threads;
   const std::vector<runtime::Finding> findings = runtime::lint(*loaded.spec, *loaded.scenario, lo);
   for (const runtime::Finding& f : findings) std::fputs(runtime::format_finding(f).c_str(), stdout);

@@ -135,8 +135,17 @@ void check_actions(const Scenario& s, const ScenarioNet& net,
                      "a robot's plan needs at least one action place (a.NAME)"});
   analysis::ExplorationOptions eo;
   eo.max_states = o.max_markings;
+  eo.max_bytes = o.max_bytes;
   eo.threads = o.threads;
   const analysis::ExplorationResult explored = analysis::explore(net.expanded.net, eo);
+  if (explored.status == analysis::ExplorationStatus::kMemoryLimit) {
+    out.push_back({written(s, "robots"), "never-acts",
+                   "not checked whether every robot acts: the net's markings passed the memory "
+                   "limit (" +
+                       std::to_string(explored.graph.size()) + " explored)",
+                   "raise the bound with --max-memory"});
+    return;
+  }
   if (explored.status != analysis::ExplorationStatus::kComplete) {
     out.push_back({written(s, "robots"), "never-acts",
                    "not checked whether every robot acts: the net has more than " +

@@ -33,6 +33,7 @@ struct LintOptions {
   std::string until;                     // an end condition given on the command line
   bool explore = true;                   // the "never acts" check explores the net
   std::uint64_t max_markings = 200'000;  // its exploration bound
+  std::size_t max_bytes = 0;             // and its memory bound (0: none)
   unsigned threads = 0;                  // of the exploration (0: one per core)
 };
 
