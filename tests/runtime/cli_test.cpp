@@ -480,6 +480,7 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_BINARY, "launch", pass, "--monitor", "-1", "--out", out, "--dry-run"}, "--monitor"},
       {{TASKNET_BINARY, "analyse", pass, "--max-states", "-1"}, "--max-states"},
       {{TASKNET_BINARY, "analyse", pass, "--max-memory", "12Q"}, "--max-memory"},
+      {{TASKNET_BINARY, "analyse", pass, "--max-memory", "-1"}, "--max-memory"},  // was no limit
       // A domain out of range was exit 1 in the robot and the world, exit 2 in tasknet.
       {{TASKNET_SIM, "--scenario", pass, "--domain", "-1"}, "--domain"},
       {{TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--domain", "233"}, "--domain"},

@@ -1630,6 +1630,13 @@ TEST(Launch, APredicateTheFieldCannotComputeIsRefused) {
                             "Ready, Abort, Away (kept at their initial values) (a warning; "
                             "--strict makes it an error)\n");
   EXPECT_FALSE(fs::exists(out / "strict"));
+  // Without --force the refusal offers no --force, which --strict would refuse too.
+  const auto strict_only =
+      testing::run_process({TASKNET_BINARY, "launch", scenario, "--world", "ode", "--strict",
+                            "--out", (out / "strict_only").string()},
+                           30s);
+  EXPECT_EQ(strict_only.exit_code, 1);
+  EXPECT_EQ(strict_only.err.find("--force"), std::string::npos) << strict_only.err;
 }
 
 // A run directory whose files were edited or damaged — a value of the wrong type where tasknet

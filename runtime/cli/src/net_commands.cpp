@@ -73,6 +73,11 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "Stop exploring once the markings, their index and edges take this much memory "
                   "(e.g. 512M, 8G; 0: no limit; default: 3/4 of the machine's memory, or half of "
                   "ulimit -v where lower)")
+      ->check(
+          [](const std::string& v) {
+            return v.find('-') == std::string::npos ? "" : "a size is not negative: '" + v + "'";
+          },
+          "SIZE")
       ->transform(CLI::AsSizeValue(false));
   sub->add_option("--threads", o.threads,
                   "Threads of the state-space exploration (0: one per core); the states are "

@@ -251,9 +251,8 @@ void check_field_predicates(const analysis::Scenario& scenario, const analysis::
     throw InputError({scenario.file, 1},
                      "the ODE field computes no predicate named " + fatal +
                          ", which the plan or a measure reads: it would keep its initial value and "
-                         "the run would mean nothing (docs/world.md lists the field's predicates; "
-                         "--force runs it anyway)" +
-                         other);
+                         "the run would mean nothing (docs/world.md lists the field's predicates" +
+                         (warnings.strict() ? ")" : "; --force runs it anyway)") + other);
   if (!fatal.empty() || !other.empty())
     warnings.warn({scenario.file, 1}, "the ODE field computes no predicate named " + fatal + other +
                                           " (kept at their initial values)");
