@@ -9,3 +9,4 @@ add_library(tasknet_comm
 )
 target_include_directories(tasknet_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_comm PUBLIC tasknet_idl tasknet_core fastrtps fastcdr Threads::Threads)
+add_subdirectory(team_options)

@@ -93,6 +93,26 @@ ParticipantConfig make_participant_config(const ParticipantOptions& o, const std
   return c;
 }
 
+void write_participant_options(const ParticipantOptions& o, std::vector<std::string>& argv,
+                               bool with_team) {
+  auto add = [&](const char* option, const std::string& value) {
+    argv.push_back(option);
+    argv.push_back(value);
+  };
+  const ParticipantOptions defaults;
+  add("--domain", std::to_string(o.domain));
+  if (with_team) add("--team", o.team);
+  if (o.transport != defaults.transport) add("--transport", o.transport);
+  if (o.drop_data != 0) add("--drop-data", std::to_string(o.drop_data));
+  if (o.drop_heartbeat != 0) add("--drop-heartbeat", std::to_string(o.drop_heartbeat));
+  if (o.drop_acknack != 0) add("--drop-acknack", std::to_string(o.drop_acknack));
+  if (o.drop_seed != defaults.drop_seed) add("--drop-seed", std::to_string(o.drop_seed));
+  if (o.any_interface) argv.push_back("--any-interface");
+  if (!o.discovery_server.empty()) add("--discovery-server", o.discovery_server);
+  if (o.lease_ms != defaults.lease_ms) add("--lease-duration", std::to_string(o.lease_ms));
+  if (!o.security_dir.empty()) add("--security", o.security_dir);
+}
+
 namespace {
 
 double delay_number(const std::string& text, const std::string& part) {

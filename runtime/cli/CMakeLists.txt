@@ -13,7 +13,8 @@ target_include_directories(tasknet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tasknet_cli
   PUBLIC tasknet_comm
-  PRIVATE tasknet_launch tasknet_monitor tasknet_runs tasknet_executor tasknet_framework
+  PRIVATE tasknet_launch tasknet_team_options tasknet_monitor tasknet_runs tasknet_executor
+          tasknet_framework
           tasknet_statistical CLI11::CLI11
           nlohmann_json::nlohmann_json)
 target_compile_definitions(tasknet_cli PRIVATE TASKNET_VERSION="${PROJECT_VERSION}")

@@ -28,6 +28,7 @@
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/sim_ode/gspn_world.hpp"
 #include "tasknet/sim_ode/world.hpp"
+#include "tasknet/team_options/team_options.hpp"
 #include "world_models.hpp"
 
 namespace tasknet::sim_ode {
@@ -44,29 +45,12 @@ using exit_status::kInterrupted;
 using exit_status::kOk;
 using exit_status::kRunFailed;
 
-struct SimOptions {
-  std::string scenario;
-  std::vector<std::string> overrides;
-  std::string world = "gspn";
-  std::uint64_t seed = 1;
-  std::string mode = "lockstep";
-  double factor = 0;  // realtime pacing: simulated seconds per wall second (0: as fast as possible)
-  int episodes = 1;
-  double max_time = 300;  // as tasknet launch
-  std::string trace;
-  std::string results;
-  comm::ParticipantOptions dds;
-  bool team_given = false;
+// What tasknet launch tells the world, and what only the world process is told.
+struct SimOptions : team_options::WorldRunOptions {
   double ack_timeout = 30;
   double start_timeout = 30;
-  int liveness_ms = 1000;
-  double rejoin_timeout = 0;  // > 0: a lost robot aborts the episode, the team may come back
   bool keep_robots = false;
-  bool quiet = false;
-  std::string field;       // ODE: field file
-  double period = 0.05;    // ODE: simulated seconds between updates
-  double stall_time = 20;  // ODE: an episode without any change for this long ends ("stalled")
-  std::string end;         // overrides the scenario's episodes.end
+  double period = 0.05;  // ODE: simulated seconds between updates
 };
 
 // A JSON Lines trace of the world (same envelope as the robots', docs/trace-format.md).
@@ -115,7 +99,7 @@ class WorldProcess {
         commands_(participant, "command", comm::TopicKind::kCommand, robots_),
         status_(participant, "status", comm::TopicKind::kCommand, robots_),
         heartbeat_(participant, "world"),
-        liveness_(participant, std::chrono::milliseconds(o.liveness_ms), robots_,
+        liveness_(participant, std::chrono::milliseconds(o.episode.liveness_ms), robots_,
                   [this](const std::string& r, bool alive) {
                     if (alive) return;
                     lost_robot_set(r);
@@ -128,14 +112,15 @@ class WorldProcess {
     }
     if (!feed_.active())
       log_->info("world: watchers (tasknet monitor) will not see the world: {}", feed_.problem());
-    std::string end = o.end.empty() ? scenario.episodes.end : o.end;
+    std::string end = o.episode.until.empty() ? scenario.episodes.end : o.episode.until;
     // --until NAME ends on a measure of the scenario, as tasknet launch --until does.
     for (const auto& [name, definition] : scenario.measures)
-      if (!o.end.empty() && name == o.end) end = definition;
+      if (!o.episode.until.empty() && name == o.episode.until) end = definition;
     if (!end.empty())
       end_ = analysis::Expression::parse(end, net.expanded.net,
-                                         o.end.empty() ? tasknet::SourceLocation{scenario.file, 0}
-                                                       : tasknet::SourceLocation{"--until", 0});
+                                         o.episode.until.empty()
+                                             ? tasknet::SourceLocation{scenario.file, 0}
+                                             : tasknet::SourceLocation{"--until", 0});
   }
 
   int run(const std::atomic<bool>& interrupted) {
@@ -143,9 +128,9 @@ class WorldProcess {
                  {{"format", "tasknet-trace/1"},
                   {"scenario", scenario_.file},
                   {"name", scenario_.name},
-                  {"seed", o_.seed},
-                  {"world", o_.world},
-                  {"mode", o_.mode},
+                  {"seed", o_.episode.seed},
+                  {"world", team_options::name(o_.episode.world)},
+                  {"mode", team_options::name(o_.episode.mode)},
                   {"overrides", scenario_.overrides}});
     // Wait for every robot to be discovered: its readers of the world and its writers of status.
     const auto deadline =
@@ -174,7 +159,8 @@ class WorldProcess {
     }
     for (const std::string& r : robots_) liveness_.expect(r);
     std::map<std::string, int> outcome_counts;
-    for (std::uint32_t episode = 1; episode <= static_cast<std::uint32_t>(o_.episodes); ++episode) {
+    for (std::uint32_t episode = 1; episode <= static_cast<std::uint32_t>(o_.episode.episodes);
+         ++episode) {
       const std::string end = run_episode(episode, interrupted);
       if (end == "signal") return finish(kInterrupted, "signal");
       if (end == "lost" && o_.rejoin_timeout > 0) {
@@ -187,10 +173,10 @@ class WorldProcess {
       if (end == "lost" || end == "timeout-ack") return finish(kRunFailed, end);
       ++outcome_counts[end];
     }
-    if (!o_.quiet) {
+    if (!o_.log.quiet) {
       std::string summary;
       for (const auto& [k, v] : outcome_counts) summary += " " + k + "=" + std::to_string(v);
-      log_->info("world: {} episodes:{}", o_.episodes, summary);
+      log_->info("world: {} episodes:{}", o_.episode.episodes, summary);
     }
     return finish(kOk, "done");
   }
@@ -382,9 +368,9 @@ class WorldProcess {
         std::lock_guard<std::mutex> lock(lost_mutex_);
         const bool restarted = liveness_.restarts(lost_robot_) > restarts_seen_[lost_robot_];
         restarts_seen_[lost_robot_] = liveness_.restarts(lost_robot_);
-        const std::string why = restarted
-                                    ? "another process speaks for it: restarted"
-                                    : "no heartbeat for " + std::to_string(o_.liveness_ms) + " ms";
+        const std::string why =
+            restarted ? "another process speaks for it: restarted"
+                      : "no heartbeat for " + std::to_string(o_.episode.liveness_ms) + " ms";
         if (o_.rejoin_timeout > 0)
           log_->warn("world: robot {} lost ({}); episode {} is aborted", lost_robot_, why,
                      episode_);
@@ -428,15 +414,7 @@ class WorldProcess {
     for (;;) {
       publish(t);
       if (const std::string w = wait_for_robots(t, interrupted); !w.empty()) return w;
-      std::map<std::string, std::vector<std::string>> active;
-      for (const auto& [r, v] : views_) {
-        active[r] = v.active;
-        try {
-          world_->set_robot(r, v.active, v.commanded);
-        } catch (const InputError& e) {
-          log_->warn("world: {}: ignored: {}", r, e.message());
-        }
-      }
+      const std::map<std::string, std::vector<std::string>> active = apply_robot_actions();
       const auto immediates = world_->settle();
       for (const std::string& i : immediates)
         trace_.write(t, "world", episode_, tick_, {{"fired", i}});
@@ -467,26 +445,51 @@ class WorldProcess {
       }
       const bool world_first = next && (robot_next < 0 || *next <= robot_next);
       const double t_next = world_first ? *next : std::max(robot_next, t);
-      if (t_next > o_.max_time) {
-        accumulate_shares(o_.max_time - t);
-        world_->advance(o_.max_time, false);
-        t = o_.max_time;
+      if (t_next > o_.episode.max_time) {
+        accumulate_shares(o_.episode.max_time - t);
+        world_->advance(o_.episode.max_time, false);
+        t = o_.episode.max_time;
         end = "max-time";
         break;
       }
-      if (o_.factor > 0) {
-        const auto due = wall_start + std::chrono::duration_cast<SteadyClock::duration>(
-                                          std::chrono::duration<double>(t_next / o_.factor));
-        while (SteadyClock::now() < due && !interrupted.load())
-          std::this_thread::sleep_for(
-              std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
-      }
+      keep_pace(wall_start, t_next, interrupted);
       accumulate_shares(t_next - t);
       t = t_next;
       for (const std::string& f : world_->advance(t, world_first))
         trace_.write(t, "world", episode_, tick_ + 1, {{"fired", f}});
       ++tick_;
     }
+    report_episode(t, end);
+    return end;
+  }
+
+  // What the robots do now, given to the world model (an action it cannot take is ignored).
+  std::map<std::string, std::vector<std::string>> apply_robot_actions() {
+    std::map<std::string, std::vector<std::string>> active;
+    for (const auto& [r, v] : views_) {
+      active[r] = v.active;
+      try {
+        world_->set_robot(r, v.active, v.commanded);
+      } catch (const InputError& e) {
+        log_->warn("world: {}: ignored: {}", r, e.message());
+      }
+    }
+    return active;
+  }
+
+  // In real time (or K times it), waits until simulated time t_next is due on the wall clock.
+  void keep_pace(SteadyClock::time_point wall_start, double t_next,
+                 const std::atomic<bool>& interrupted) const {
+    const double speed = o_.episode.mode.speed();
+    if (speed <= 0) return;
+    const auto due = wall_start + std::chrono::duration_cast<SteadyClock::duration>(
+                                      std::chrono::duration<double>(t_next / speed));
+    while (SteadyClock::now() < due && !interrupted.load())
+      std::this_thread::sleep_for(std::min<SteadyClock::duration>(due - SteadyClock::now(), 20ms));
+  }
+
+  // The episode's outcome: its trace lines, its line of results on stdout, the robots told.
+  void report_episode(double t, const std::string& end) {
     json measures = json::object();
     const analysis::Marking& scored = scoring_marking();
     for (const auto& m : net_.measures)
@@ -510,7 +513,6 @@ class WorldProcess {
     trace_.write(t, "episode", episode_, tick_, {{"action", "end"}, {"detail", end}});
     last_time_ = std::max(last_time_, t);  // cut at --max-time: after the last tick
     send_control(1, t, end);
-    return end;
   }
 
   const SimOptions& o_;
@@ -549,34 +551,22 @@ class WorldProcess {
 // model, then runs its episodes. Throws what run_program turns into the exit status.
 int run_world(SimOptions& o, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds,
               const std::shared_ptr<spdlog::logger>& log) {
-  if (o.world != "gspn" && o.world != "ode")
-    throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
   if (!(o.period > 0 && o.period <= 10))
     throw InputError({"--period", 0}, "must be in (0, 10] simulated seconds");
-  if (o.mode == "lockstep")
-    o.factor = 0;
-  else if (o.mode == "realtime")
-    o.factor = 1;
-  else if (o.mode.rfind("factor:", 0) == 0) {
-    o.factor = tasknet::parse_double(o.mode.substr(7)).value_or(-1);
-    if (!(o.factor > 0))
-      throw InputError({"--mode", 0}, "'" + o.mode + "'; the factor must be a positive number");
-  } else {
-    throw InputError({"--mode", 0}, "'" + o.mode + "'; expected lockstep, realtime or factor:K");
-  }
-  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.overrides);
+  const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   if (!o.team_given) o.dds.team = scenario.name;
   const comm::ParticipantConfig config = comm::make_participant_config(o.dds, "world");
   std::unique_ptr<WorldModel> model;
-  if (o.world == "ode") {
-    const FieldConfig field = o.field.empty() ? FieldConfig{} : load_field_config(o.field);
+  if (o.episode.world == team_options::World::kOde) {
+    const FieldConfig field =
+        o.episode.field.empty() ? FieldConfig{} : load_field_config(o.episode.field);
     std::vector<std::string> warnings;
-    model =
-        std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.seed, o.period, warnings);
+    model = std::make_unique<OdeWorldModel>(scenario, net.expanded, field, o.episode.seed, o.period,
+                                            warnings);
     for (const auto& w : warnings) log->warn("world: {}", w);
   } else {
-    model = std::make_unique<GspnWorldModel>(scenario, net.expanded, o.seed);
+    model = std::make_unique<GspnWorldModel>(scenario, net.expanded, o.episode.seed);
   }
   auto participant = dds.create_participant(config);
   WorldProcess world(o, scenario, net, std::move(model), *participant, log);
@@ -593,29 +583,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
       "(docs/world.md) — "
       "serving predicates and simulated time over DDS"};
   app.set_version_flag("--version", std::string("tasknet-sim ") + TASKNET_VERSION);
-  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--set", o.overrides,
-                 "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
-  app.add_option("--world", o.world,
-                 "gspn (the scenario's environment and action models) or ode (the soccer field)")
-      ->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of the world's random choices")
-      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
-      ->capture_default_str();
-  app.add_option("--mode", o.mode,
-                 "lockstep (as fast as the robots settle), realtime, or factor:K (K× real time)")
-      ->capture_default_str();
-  app.add_option("--episodes", o.episodes, "Number of episodes")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--max-time", o.max_time, "Simulated seconds after which an episode ends")
-      ->capture_default_str();
-  app.add_option("--trace", o.trace, "Write the world's JSON Lines trace here");
-  comm::add_participant_options(&app, o.dds, false);
-  app.add_option("--team", o.dds.team, "Team name (default: the scenario's name)")
-      ->each([&](const std::string&) { o.team_given = true; });
+  o.add_to(app);
   app.add_option("--ack-timeout", o.ack_timeout,
                  "Seconds to wait for every robot to acknowledge an update")
       ->capture_default_str()
@@ -623,33 +591,9 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   app.add_option("--start-timeout", o.start_timeout, "Seconds to wait for every robot to show up")
       ->capture_default_str()
       ->check(tasknet::seconds_check<CLI::Validator>(86400));
-  app.add_option("--liveness-bound", o.liveness_ms,
-                 "Milliseconds of silence after which a robot is lost")
-      ->capture_default_str();
-  app.add_option("--rejoin-timeout", o.rejoin_timeout,
-                 "Seconds a lost robot has to come back (restarted or unfrozen): its episode is "
-                 "aborted and the run goes on; 0 ends the run when a robot is lost")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--keep-robots", o.keep_robots, "Do not tell the robots to stop at the end");
-  app.add_option("--until,--end", o.end,
-                 "A measure name or condition that ends an episode (overrides the scenario's "
-                 "episodes.end)");
-  app.add_option("--field", o.field,
-                 "ODE: field file (docs/world.md; default: the built-in field)");
   app.add_option("--period", o.period, "ODE: simulated seconds between world updates")
       ->capture_default_str();
-  app.add_option("--stall-time", o.stall_time,
-                 "ODE: simulated seconds without any change that end an episode")
-      ->capture_default_str()
-      ->check(tasknet::seconds_check<CLI::Validator>(1e6));
-  app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
-  std::string log_level;
-  app.add_option("--log-level", log_level,
-                 "What goes to stderr: trace, debug, info (the default), warn, error or off "
-                 "(--quiet: warn)")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
-      ->excludes("--quiet");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -657,9 +601,7 @@ int sim_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm::
   }
   auto log = spdlog::stderr_color_mt("tasknet-sim");
   log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
-  log->set_level(!log_level.empty() ? spdlog::level::from_str(log_level)
-                 : o.quiet          ? spdlog::level::warn
-                                    : spdlog::level::info);
+  log->set_level(spdlog::level::from_str(o.log.effective_level()));
   const FailureReport report = [&log](const std::exception& e) {
     if (dynamic_cast<const comm::DdsError*>(&e))
       log->error("world: DDS: {}", e.what());

@@ -3,8 +3,9 @@ add_executable(tasknet_comm_tests
   comm_actions_test.cpp
   lossy_transport_test.cpp
   processes_test.cpp
+  team_options_test.cpp
 )
-target_link_libraries(tasknet_comm_tests PRIVATE tasknet_comm tasknet_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(tasknet_comm_tests PRIVATE tasknet_comm tasknet_team_options CLI11::CLI11 tasknet_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 # The lossy transport's classifier is internal to the library.
 target_include_directories(tasknet_comm_tests PRIVATE ${CMAKE_SOURCE_DIR}/comm/src)
 target_compile_definitions(tasknet_comm_tests PRIVATE

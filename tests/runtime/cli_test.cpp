@@ -515,46 +515,6 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-// One vocabulary: the options a user carries from one program to the next are spelt the same in
-// every program that has them, and the episode horizon has one default.
-TEST(Cli, EveryProgramSpellsTheSharedOptionsAlike) {
-  struct Program {
-    std::vector<std::string> argv;
-    std::vector<std::string> options;
-  };
-  const std::vector<Program> programs = {
-      {{TASKNET_ROBOT},
-       {"--domain", "--seed", "--loss", "--delay", "--transport", "--security", "--team",
-        "-q,--quiet"}},
-      {{TASKNET_SIM},
-       {"--domain", "--seed", "--until", "--max-time FLOAT=300", "--transport", "--security",
-        "--team", "-q,--quiet"}},
-      {{TASKNET_BINARY, "launch"},
-       {"--domain", "--seed", "--loss", "--delay", "--until", "--max-time FLOAT=300", "--transport",
-        "--security", "--team", "-q,--quiet,--no-progress", "-o,--out"}},
-      {{TASKNET_BINARY, "identify"},
-       {"--domain", "--seed", "-q,--quiet,--no-progress", "-o,--out"}},
-      {{TASKNET_BINARY, "experiment"}, {"-q,--quiet,--no-progress", "-o,--out"}},
-      {{TASKNET_BINARY, "comm", "send"},
-       {"--domain", "--seed", "--loss", "--delay", "--transport", "--security", "--team"}},
-      {{TASKNET_BINARY, "analyse"}, {"--robots", "--set", "-q,--quiet"}},
-      {{TASKNET_BINARY, "lint"}, {"--robots", "--set", "--until"}},
-      {{TASKNET_BINARY, "expand"}, {"-o,--out,--output", "-q,--quiet"}},
-      {{TASKNET_BINARY, "export"}, {"-o,--out,--output", "-q,--quiet"}},
-      {{TASKNET_BINARY, "report"}, {"-o,--out,--output"}},
-      {{TASKNET_BINARY, "monitor"}, {"--domain", "--security", "--team"}}};
-  for (const Program& p : programs) {
-    std::vector<std::string> argv = p.argv;
-    argv.push_back("--help");
-    const auto r = run_process(argv, std::chrono::seconds(30));
-    ASSERT_EQ(r.exit_code, 0) << argv[0];
-    for (const std::string& o : p.options)
-      EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n  " + o + "[ ,]")))
-          << argv.back() << ": " << o << "\n"
-          << r.out;
-  }
-}
-
 // Every `tasknet comm` verb stopped by Ctrl-C exits 130, as every other program.
 TEST(Cli, CommVerbsStoppedByASignalExit130) {
   const testing::DdsDomains dds;

@@ -1540,7 +1540,7 @@ TEST(Launch, ALaunchFileDescribesTheTeamAndADryRunShowsItsProcesses) {
     EXPECT_NE(dry.out.find(robot), std::string::npos) << robot << dry.out;
   for (const char* arg :
        {"--set rates.R1PassBallToR2.s1=2", "--set comm.loss=0.2", "--partition R1-R2@20:5",
-        "--log-level debug", "--episodes 5", "--seed 11", "--end '#action.R2StandBy > 0'"})
+        "--log-level debug", "--episodes 5", "--seed 11", "--until '#action.R2StandBy > 0'"})
     EXPECT_NE(dry.out.find(arg), std::string::npos) << arg << "\n" << dry.out;
   EXPECT_FALSE(fs::exists(dir / "run"));
   // The command line wins over the file.

@@ -8,6 +8,7 @@
 #include "tasknet/core/text.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/runs/episodes.hpp"
+#include "tasknet/team_options/team_options.hpp"
 
 namespace tasknet::runtime::cli {
 
@@ -109,18 +110,18 @@ void merge_launch_file(const CLI::App& sub, LaunchOptions& o) {
   std::vector<std::string> sets = f.sets;
   sets.insert(sets.end(), o.sets.begin(), o.sets.end());
   o.sets = sets;
-  if (!given("--world")) o.world = f.world;
-  if (!given("--field")) o.field = f.field;
-  if (!given("--episodes")) o.episodes = f.episodes;
-  if (!given("--loss")) o.loss = f.loss;
-  if (!given("--delay")) o.delay = f.delay;
-  if (!given("--burst")) o.burst = f.burst;
-  if (!given("--partition")) o.partitions = f.partitions;
-  if (!given("--seed")) o.seed = f.seed;
-  if (!given("--until")) o.until = f.until;
-  if (!given("--max-time")) o.max_time = f.max_time;
-  if (!given("--mode")) o.mode = f.mode;
-  if (!given("--transport")) o.transport = f.transport;
+  if (!given("--world")) o.episode.world = f.episode.world;
+  if (!given("--field")) o.episode.field = f.episode.field;
+  if (!given("--episodes")) o.episode.episodes = f.episode.episodes;
+  if (!given("--loss")) o.faults.loss = f.faults.loss;
+  if (!given("--delay")) o.faults.delay = f.faults.delay;
+  if (!given("--burst")) o.faults.burst = f.faults.burst;
+  if (!given("--partition")) o.faults.partitions = f.faults.partitions;
+  if (!given("--seed")) o.episode.seed = f.episode.seed;
+  if (!given("--until")) o.episode.until = f.episode.until;
+  if (!given("--max-time")) o.episode.max_time = f.episode.max_time;
+  if (!given("--mode")) o.episode.mode = f.episode.mode;
+  if (!given("--transport")) o.dds.transport = f.dds.transport;
   if (!given("--restart")) o.restart = f.restart;
   if (!given("--netns")) o.netns = f.netns;
   if (!given("--monitor")) o.monitor_port = f.monitor_port;
@@ -161,24 +162,9 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
          },
          "Number of robots (a template scenario)")
       ->check(CLI::Range(1, 64));
-  sub->add_option("--world", o->world, "gspn or ode")->capture_default_str();
-  sub->add_option("--field", o->field, "ODE field file");
-  sub->add_option("--episodes", o->episodes, "Episodes to run")->capture_default_str();
-  auto* loss_option = sub->add_option(
-      "--loss", *loss,
-      "Message loss probability p (the model's comm.loss and the robots' injector)");
-  sub->add_option("--delay", o->delay,
-                  "Delay law: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s)");
-  sub->add_option("--partition", o->partitions,
-                  "Cut the link between two robots both ways in every episode, "
-                  "ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10, or "
-                  "ROBOT-ROBOT@EARLIEST..LATEST:DURATION, a start drawn in every episode; "
-                  "repeatable. The analysis has no model of it: no prediction is computed");
-  sub->add_option("--burst", o->burst,
-                  "Bursty loss MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3 (the model's "
-                  "comm.burst and the robots' injector): a Gilbert chain per link and message "
-                  "kind that loses every message in its bad state and starts every episode in "
-                  "its stationary law");
+  o->episode.add_to(*sub);
+  o->faults.add_to(*sub);
+  comm::add_participant_options(sub, o->dds, comm::ParticipantScope::kTeam);
   sub->add_option("--monitor", o->monitor_port,
                   "Watch the team in the browser: a tasknet monitor serves its page on this port "
                   "(http://127.0.0.1:PORT/) while the run lasts, with the predicted-vs-measured "
@@ -186,9 +172,6 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::Range(1, 65535));
   sub->add_option("--monitor-bind", o->monitor_bind,
                   "Address the monitor serves on (default: this machine only)")
-      ->capture_default_str();
-  sub->add_option("--seed", o->seed, "Seed of the world, the robots and the injector")
-      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   sub->add_option("-o,--out", o->out,
                   "Output directory (traces, logs, config.json, results.json); required unless "
@@ -210,34 +193,7 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "Measure only: skip the analyser's prediction (for a model whose state space "
                 "takes too long); the results and the report then have nothing to compare with")
       ->excludes("--identified");
-  sub->add_option("--domain", o->domain, "DDS domain (default: chosen from the process id)")
-      ->check(CLI::Range(0, 232));
-  sub->add_option("--liveness-bound", o->liveness_ms,
-                  "Milliseconds of silence after which the world declares a robot lost and the "
-                  "run ends; a robot frozen for less (a stalled computer) rejoins")
-      ->capture_default_str();
-  sub->add_option("--discovery-server", o->discovery_server,
-                  "Every process discovers through these Fast DDS discovery servers, ADDRESS:PORT "
-                  "(several: A:P;B:Q), e.g. one started with 'fastdds discovery -i 0 -l 127.0.0.1 "
-                  "-p 11811'");
-  sub->add_option("--transport", o->transport,
-                  "DDS transport of every process: default, udp or lossy-udp")
-      ->capture_default_str();
-  sub->add_option("--security", o->security,
-                  "Directory made by scripts/make-certs: DDS Security for every process (needs "
-                  "--team)");
-  sub->add_option("--team", o->team,
-                  "Team id of the topics (default: the scenario's name and a random suffix)");
-  sub->add_option("--until", o->until,
-                  "A measure (or condition) that ends an episode when it holds");
-  sub->add_option("--mode", o->mode, "lockstep, realtime or factor:K")->capture_default_str();
-  sub->add_option("--max-time", o->max_time, "Simulated seconds after which an episode ends")
-      ->capture_default_str();
-  sub->add_option("--restart", o->restart,
-                  "What to do with a robot that dies: none (the run stops) or restart (its "
-                  "episode is aborted, counted apart, and the run goes on once it is back, "
-                  "within 30 s)")
-      ->capture_default_str();
+  team_options::add_restart_option(*sub, o->restart);
   auto stall = std::make_shared<double>(0);
   auto* stall_option =
       sub->add_option("--stall-time", *stall,
@@ -259,11 +215,10 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
                 "the plan or a measure reads (it would keep its initial value), or a robot "
                 "waits for a message no robot sends (tasknet lint)");
   const auto engine = add_prediction_options(sub);
-  sub->callback([o, sub, loss, loss_option, stall, stall_option, no_prediction, engine, dry, &ctx] {
+  sub->callback([o, sub, stall, stall_option, no_prediction, engine, dry, &ctx] {
     o->predict = !*no_prediction;
     o->prediction = prediction_engine(*engine);
     if (stall_option->count() > 0) o->stall_time = *stall;
-    if (loss_option->count() > 0) o->loss = *loss;  // checked, NaN included, by the launch
     ctx.run = [o, sub, dry, &ctx] {
       if (is_launch_file(o->scenario)) merge_launch_file(*sub, *o);
       if (*dry) return print_dry_run(*o);

@@ -21,7 +21,7 @@ void add_monitor_commands(CLI::App& app, CommandContext& ctx) {
       "--run", o->run_dir,
       "Live, with the launch directory of the team (tasknet launch --monitor passes it): its "
       "scenario, and the predicted-vs-measured table as the episodes finish");
-  comm::add_participant_options(monitor, o->dds, true);
+  comm::add_participant_options(monitor, o->dds);
   auto* team = monitor->get_option("--team");
   team->description(
           "The team's id (the topics' tasknet/<team>/…); default: the one team discovery finds "

@@ -44,106 +44,90 @@ struct Experiment {
 
 constexpr int kMaxPoints = 10000;
 
-Experiment read_experiment(const std::string& path) {
-  const YAML::Node root = analysis::load_yaml_file(path).root;
-  if (!root.IsMap())
-    throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
-  Experiment x;
-  x.file = path;
-  const fs::path base = fs::path(path).parent_path();
+// `sweep:` — each parameter to its list of values.
+void read_sweep(const std::string& path, const YAML::Node& v, int line, Experiment& x) {
+  if (!v.IsMap()) throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
+  x.sweep_line = line;
+  for (const auto& p : v) {
+    const std::string parameter = analysis::scalar_string(path, p.first, "a sweep parameter");
+    if (!p.second.IsSequence() || p.second.size() == 0)
+      throw InputError({path, p.first.Mark().line + 1},
+                       "sweep '" + parameter + "' needs a list of values");
+    std::vector<std::string> values;
+    for (const auto& value : p.second)
+      values.push_back(analysis::scalar_string(path, value, "a sweep value"));
+    x.sweep.emplace_back(parameter, values);
+    x.sweep_lines[parameter] = p.first.Mark().line + 1;
+  }
+}
+
+// The options of the point every sweep starts from: the launch's keys of the file.
+// Returns false for a key that is not one of them.
+bool read_launch_key(const std::string& path, const std::string& key, const YAML::Node& v, int line,
+                     const fs::path& base, LaunchOptions& o) {
   auto relative = [&](const std::string& p) {
     return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
   };
-  bool have_format = false;
-  for (const auto& kv : root) {
-    const std::string key = analysis::scalar_string(path, kv.first, "a key");
-    const int line = kv.first.Mark().line + 1;
-    x.lines[key] = line;
-    const YAML::Node& v = kv.second;
-    auto scalar = [&]() { return analysis::scalar_string(path, v, "'" + key + "'"); };
-    auto integer = [&]() { return analysis::scalar_integer(path, v, "'" + key + "'"); };
-    if (key == "format") {
-      if (scalar() != "tasknet-experiment/1")
-        throw InputError({path, line}, "expected 'format: tasknet-experiment/1'");
-      have_format = true;
-    } else if (key == "scenario") {
-      x.base.scenario = relative(scalar());
-    } else if (key == "world") {
-      x.base.world = scalar();
-    } else if (key == "field") {
-      x.base.field = relative(scalar());
-    } else if (key == "episodes") {
-      const long long n = integer();
-      if (n < 1 || n > 1000000) throw InputError({path, line}, "'episodes' must be in 1..1000000");
-      x.base.episodes = static_cast<int>(n);
-    } else if (key == "seed") {
-      const std::optional<std::uint64_t> seed = tasknet::parse_unsigned(scalar());
-      if (!seed)
-        throw InputError({path, line},
-                         "'seed' must be a whole number from 0 to "
-                         "18446744073709551615");
-      x.base.seed = *seed;
-    } else if (key == "until") {
-      x.base.until = scalar();
-    } else if (key == "mode") {
-      x.base.mode = scalar();
-    } else if (key == "max_time") {
-      x.base.max_time = analysis::scalar_double(path, v, "'max_time'");
-      if (!(x.base.max_time > 0))
-        throw InputError({path, line}, "'max_time' must be > 0 simulated seconds");
-    } else if (key == "delay") {
-      x.base.delay = scalar();
-    } else if (key == "domain") {
-      const long long d = integer();
-      if (d < 0 || d > 232)
-        throw InputError({path, line}, "'domain' must be a DDS domain id in 0..232");
-      x.base.domain = static_cast<int>(d);
-    } else if (key == "identified") {
-      x.base.identified = relative(scalar());
-    } else if (key == "burst") {
-      x.base.burst = scalar();
-      try {
-        comm::parse_burst(x.base.burst);
-      } catch (const InputError& e) {  // it names the option: say where the value is instead
-        throw InputError({path, line}, "'burst': " + e.message());
-      }
-    } else if (key == "restart") {
-      x.base.restart = scalar();
-      if (x.base.restart != "none" && x.base.restart != "restart")
-        throw InputError({path, line}, "'restart' must be none or restart");
-    } else if (key == "stall_time") {
-      x.base.stall_time = analysis::scalar_double(path, v, "'stall_time'");
-      if (!(*x.base.stall_time > 0))
-        throw InputError({path, line}, "'stall_time' must be > 0 simulated seconds");
-    } else if (key == "out") {
-      x.out = relative(scalar());
-    } else if (key == "set") {
-      if (!v.IsSequence()) throw InputError({path, line}, "'set' is a list of KEY=VALUE overrides");
-      for (const auto& s : v)
-        x.base.sets.push_back(analysis::scalar_string(path, s, "a 'set' entry"));
-    } else if (key == "sweep") {
-      if (!v.IsMap())
-        throw InputError({path, line}, "'sweep' maps a parameter to its list of values");
-      x.sweep_line = line;
-      for (const auto& p : v) {
-        const std::string parameter = analysis::scalar_string(path, p.first, "a sweep parameter");
-        if (!p.second.IsSequence() || p.second.size() == 0)
-          throw InputError({path, p.first.Mark().line + 1},
-                           "sweep '" + parameter + "' needs a list of values");
-        std::vector<std::string> values;
-        for (const auto& value : p.second)
-          values.push_back(analysis::scalar_string(path, value, "a sweep value"));
-        x.sweep.emplace_back(parameter, values);
-        x.sweep_lines[parameter] = p.first.Mark().line + 1;
-      }
-    } else {
-      throw InputError({path, line}, "unknown key '" + key +
-                                         "' in the experiment; expected one of: burst, delay, "
-                                         "domain, episodes, field, format, identified, max_time, "
-                                         "mode, out, restart, scenario, seed, set, stall_time, "
-                                         "sweep, until, world");
+  auto scalar = [&]() { return analysis::scalar_string(path, v, "'" + key + "'"); };
+  auto integer = [&]() { return analysis::scalar_integer(path, v, "'" + key + "'"); };
+  if (key == "scenario") {
+    o.scenario = relative(scalar());
+  } else if (key == "world") {
+    o.episode.world = team_options::parse_world(scalar(), {path, line}, "'world': ");
+  } else if (key == "field") {
+    o.episode.field = relative(scalar());
+  } else if (key == "episodes") {
+    const long long n = integer();
+    if (n < 1 || n > 1000000) throw InputError({path, line}, "'episodes' must be in 1..1000000");
+    o.episode.episodes = static_cast<int>(n);
+  } else if (key == "seed") {
+    const std::optional<std::uint64_t> seed = tasknet::parse_unsigned(scalar());
+    if (!seed)
+      throw InputError({path, line},
+                       "'seed' must be a whole number from 0 to "
+                       "18446744073709551615");
+    o.episode.seed = *seed;
+  } else if (key == "until") {
+    o.episode.until = scalar();
+  } else if (key == "mode") {
+    o.episode.mode = team_options::parse_pace(scalar(), {path, line}, "'mode': ");
+  } else if (key == "max_time") {
+    o.episode.max_time = analysis::scalar_double(path, v, "'max_time'");
+    if (!(o.episode.max_time > 0))
+      throw InputError({path, line}, "'max_time' must be > 0 simulated seconds");
+  } else if (key == "delay") {
+    o.faults.delay = scalar();
+  } else if (key == "domain") {
+    const long long d = integer();
+    if (d < 0 || d > 232)
+      throw InputError({path, line}, "'domain' must be a DDS domain id in 0..232");
+    o.dds.domain = static_cast<int>(d);
+  } else if (key == "identified") {
+    o.identified = relative(scalar());
+  } else if (key == "burst") {
+    o.faults.burst = scalar();
+    try {
+      comm::parse_burst(o.faults.burst);
+    } catch (const InputError& e) {  // it names the option: say where the value is instead
+      throw InputError({path, line}, "'burst': " + e.message());
     }
+  } else if (key == "restart") {
+    o.restart = team_options::parse_restart(scalar(), {path, line}, "'restart': ");
+  } else if (key == "stall_time") {
+    o.stall_time = analysis::scalar_double(path, v, "'stall_time'");
+    if (!(*o.stall_time > 0))
+      throw InputError({path, line}, "'stall_time' must be > 0 simulated seconds");
+  } else if (key == "set") {
+    if (!v.IsSequence()) throw InputError({path, line}, "'set' is a list of KEY=VALUE overrides");
+    for (const auto& s : v) o.sets.push_back(analysis::scalar_string(path, s, "a 'set' entry"));
+  } else {
+    return false;
   }
+  return true;
+}
+
+// What only the whole file can say: the format, the scenario, the size of the sweep.
+void check_experiment(const std::string& path, bool have_format, Experiment& x) {
   if (!have_format)
     throw InputError({path, 1}, "the experiment needs 'format: tasknet-experiment/1'");
   // The points are built in memory before any runs: a sweep of billions would never start.
@@ -155,9 +139,42 @@ Experiment read_experiment(const std::string& path) {
                                                " (split it into several experiments)");
   if (x.base.scenario.empty()) throw InputError({path, 1}, "the experiment needs 'scenario'");
   const bool sweeps_loss = x.sweep_lines.count("loss") > 0;
-  if (sweeps_loss && (!x.base.burst.empty() || x.sweep_lines.count("burst")))
+  if (sweeps_loss && (!x.base.faults.burst.empty() || x.sweep_lines.count("burst")))
     throw InputError({path, x.sweep_lines.at("loss")},
                      "a burst gives the mean loss itself: sweep 'burst' or 'loss', not both");
+}
+
+Experiment read_experiment(const std::string& path) {
+  const YAML::Node root = analysis::load_yaml_file(path).root;
+  if (!root.IsMap())
+    throw InputError({path, 1}, "an experiment file is a mapping (docs/results-format.md)");
+  Experiment x;
+  x.file = path;
+  const fs::path base = fs::path(path).parent_path();
+  bool have_format = false;
+  for (const auto& kv : root) {
+    const std::string key = analysis::scalar_string(path, kv.first, "a key");
+    const int line = kv.first.Mark().line + 1;
+    x.lines[key] = line;
+    const YAML::Node& v = kv.second;
+    if (key == "format") {
+      if (analysis::scalar_string(path, v, "'format'") != "tasknet-experiment/1")
+        throw InputError({path, line}, "expected 'format: tasknet-experiment/1'");
+      have_format = true;
+    } else if (key == "out") {
+      const std::string out = analysis::scalar_string(path, v, "'out'");
+      x.out = fs::path(out).is_absolute() ? out : (base / out).lexically_normal().string();
+    } else if (key == "sweep") {
+      read_sweep(path, v, line, x);
+    } else if (!read_launch_key(path, key, v, line, base, x.base)) {
+      throw InputError({path, line}, "unknown key '" + key +
+                                         "' in the experiment; expected one of: burst, delay, "
+                                         "domain, episodes, field, format, identified, max_time, "
+                                         "mode, out, restart, scenario, seed, set, stall_time, "
+                                         "sweep, until, world");
+    }
+  }
+  check_experiment(path, have_format, x);
   if (x.out.empty()) x.out = (base / (fs::path(path).stem().string() + ".results")).string();
   return x;
 }
@@ -168,21 +185,21 @@ void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
   if (key == "loss") {
     const auto p = tasknet::parse_double(value);
     if (!p || !(*p >= 0 && *p <= 1)) throw std::invalid_argument("a loss probability in [0, 1]");
-    o.loss = *p;
+    o.faults.loss = *p;
   } else if (key == "delay") {
-    o.delay = value;
+    o.faults.delay = value;
   } else if (key == "burst") {
     try {
       comm::parse_burst(value);
     } catch (const InputError&) {
       throw std::invalid_argument("MEAN_LOSS:MEAN_BURST_LENGTH, a loss in (0, 1) and a length ≥ 1");
     }
-    o.burst = value;
+    o.faults.burst = value;
   } else if (key == "episodes") {
     const auto n = tasknet::parse_integer(value);
     if (!n || *n < 1 || *n > 1000000)
       throw std::invalid_argument("a whole number of episodes in 1..1000000");
-    o.episodes = static_cast<int>(*n);
+    o.episode.episodes = static_cast<int>(*n);
   } else {
     o.sets.push_back(key + "=" + value);
   }
@@ -236,7 +253,7 @@ void blame_named_file(const InputError& e, const LaunchOptions& o, const Experim
   const std::string& file = e.where().file;
   const std::string text = e.where().line > 0 ? file + ":" + std::to_string(e.where().line) : file;
   for (const auto& [key, path] :
-       {std::pair{"field", o.field}, std::pair{"identified", o.identified}})
+       {std::pair{"field", o.episode.field}, std::pair{"identified", o.identified}})
     if (!path.empty() && file == path && x.lines.count(key))
       throw InputError({x.file, x.lines.at(key)},
                        "'" + std::string(key) + "' " + text + ": " + e.message());
@@ -364,9 +381,9 @@ void apply_command_line(const ExperimentOptions& options, Experiment& x) {
     if (const int line = swept_line("episodes"))
       throw InputError({"--episodes", 0}, "the experiment sweeps 'episodes' (" + options.file +
                                               ":" + std::to_string(line) + ")");
-    x.base.episodes = *options.episodes;
+    x.base.episode.episodes = *options.episodes;
   }
-  if (options.seed) x.base.seed = *options.seed;
+  if (options.seed) x.base.episode.seed = *options.seed;
   for (const std::string& set : options.sets) {
     const std::size_t eq = set.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -490,7 +507,7 @@ class SweepRunner {
         announce(which, i);
         if (options_.jobs > 1) {
           o.progress = false;  // one progress line per team would interleave
-          if (o.domain >= 0) o.domain += slot;
+          if (o.dds.domain >= 0) o.dds.domain += slot;
         }
         const LaunchReport r = launch_point(o, interrupted_);
         out.point = r.point;
@@ -549,9 +566,10 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   if (!options.out.empty()) x.out = options.out;
   if (!options.identified.empty()) x.base.identified = options.identified;
   apply_command_line(options, x);
-  if (x.base.domain >= 0 && x.base.domain + options.jobs - 1 > 232)
-    throw InputError({"--jobs", 0}, "the jobs run on domains " + std::to_string(x.base.domain) +
-                                        ".." + std::to_string(x.base.domain + options.jobs - 1) +
+  if (x.base.dds.domain >= 0 && x.base.dds.domain + options.jobs - 1 > 232)
+    throw InputError({"--jobs", 0}, "the jobs run on domains " + std::to_string(x.base.dds.domain) +
+                                        ".." +
+                                        std::to_string(x.base.dds.domain + options.jobs - 1) +
                                         "; DDS domain ids end at 232");
   const std::vector<Point> points = sweep_points(x);
   const std::vector<LaunchOptions> launches = point_launches(options, x, points);

@@ -303,9 +303,9 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   out.point = launched["points"][0];
   out.config = launched["config"];
   // One fine grid over the whole episode length for the measured and both predicted curves.
-  const int steps = std::max(100, static_cast<int>(std::ceil(fresh.max_time / 0.1)));
+  const int steps = std::max(100, static_cast<int>(std::ceil(fresh.episode.max_time / 0.1)));
   std::vector<double> times;
-  for (int i = 0; i <= steps; ++i) times.push_back(fresh.max_time * i / steps);
+  for (int i = 0; i <= steps; ++i) times.push_back(fresh.episode.max_time * i / steps);
   const std::vector<json> episodes = finished_episodes(fs::path(fresh.out) / "logs" / "world.out");
   const std::vector<double> measured = measured_curve(episodes, times);
   LaunchOptions model = fresh;
@@ -318,8 +318,12 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   for (const json& e : episodes)
     if (e.value("end", "") == "end") last_outcome = std::max(last_outcome, e.value("time", 0.0));
   json& c = out.comparison;
-  c = {{"measure", measure},        {"episodes", episodes.size()}, {"measured", proportion},
-       {"interval", m["interval"]}, {"max_time", fresh.max_time},  {"last_outcome", last_outcome}};
+  c = {{"measure", measure},
+       {"episodes", episodes.size()},
+       {"measured", proportion},
+       {"interval", m["interval"]},
+       {"max_time", fresh.episode.max_time},
+       {"last_outcome", last_outcome}};
   auto entry = [&](const json& prediction) {
     const std::vector<double> curve =
         prediction["until_curve"]["values"].get<std::vector<double>>();
@@ -360,10 +364,10 @@ bool reusable(const fs::path& dir, const LaunchOptions& o) {
     const json previous = json::parse(analysis::read_text_file(results.string()));
     const json& c = previous["config"];
     const json& point = previous["points"][0];
-    return point.value("complete", false) && c.value("episodes", 0) == o.episodes &&
-           c.value("seed", 0ull) == o.seed && c.value("field", "") == o.field &&
-           c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.max_time &&
-           c.value("until", "") == o.until &&
+    return point.value("complete", false) && c.value("episodes", 0) == o.episode.episodes &&
+           c.value("seed", 0ull) == o.episode.seed && c.value("field", "") == o.episode.field &&
+           c["sets"] == json(o.sets) && c.value("max_time", 0.0) == o.episode.max_time &&
+           c.value("until", "") == o.episode.until &&
            c.value("scenario", "") == fs::absolute(o.scenario).lexically_normal().string();
   } catch (const std::exception&) {
     return false;
@@ -381,7 +385,7 @@ int record(const LaunchOptions& launch, const std::string& what, bool progress,
   }
   if (progress)
     std::fprintf(stderr, "identify: %s, %d episodes on the ODE field\n", what.c_str(),
-                 launch.episodes);
+                 launch.episode.episodes);
   const LaunchReport r = launch_point(launch, interrupted);
   if (r.status != 0)
     std::fprintf(stderr, "identify: the %s did not finish: %s\n", what.c_str(), r.message.c_str());
@@ -392,13 +396,13 @@ LaunchOptions recording(const IdentifyOptions& o, const fs::path& out) {
   LaunchOptions l;
   l.scenario = o.scenario;
   l.sets = o.sets;
-  l.world = "ode";
-  l.field = o.field;
-  l.episodes = o.episodes;
-  l.seed = o.seed;
+  l.episode.world = team_options::World::kOde;
+  l.episode.field = o.field;
+  l.episode.episodes = o.episodes;
+  l.episode.seed = o.seed;
   l.out = out.string();
-  l.domain = o.domain;
-  l.max_time = o.max_time;
+  l.dds.domain = o.domain;
+  l.episode.max_time = o.max_time;
   l.progress = o.progress;
   l.prediction = o.prediction;
   return l;
@@ -480,7 +484,8 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
       LaunchOptions run =
           recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
       if (!settings[i].empty()) run.sets.push_back(settings[i]);
-      run.seed = o.seed + i;  // episodes end as the scenario says (episodes.end), else at max_time
+      run.episode.seed =
+          o.seed + i;  // episodes end as the scenario says (episodes.end), else at max_time
       const std::string what =
           "team run" + (settings[i].empty() ? std::string() : " with " + settings[i]);
       if ((r.status = record(run, what, o.progress, interrupted)) != 0) return r;
@@ -745,9 +750,9 @@ json compare_fresh(const IdentifyOptions& o, const std::string& measure, json& r
   for (std::size_t i = 0; i < variants.size() && !interrupted.load(); ++i) {
     LaunchOptions fresh = recording(o, dir / "fresh" / ("point-" + std::to_string(i)));
     if (!variants[i].empty()) fresh.sets.push_back(variants[i]);
-    fresh.episodes = o.compare_episodes;
-    fresh.seed = o.seed + 7919;  // runs the recording never saw
-    fresh.until = measure;
+    fresh.episode.episodes = o.compare_episodes;
+    fresh.episode.seed = o.seed + 7919;  // runs the recording never saw
+    fresh.episode.until = measure;
     const std::string label = variants[i].empty() ? "(scenario as given)" : variants[i];
     if (o.progress)
       std::fprintf(stderr, "identify: %d fresh episodes of %s\n", o.compare_episodes,

@@ -83,11 +83,11 @@ void read_faults(const std::string& file, const YAML::Node& node, LaunchFile& ou
       const auto p = tasknet::parse_double(text);
       if (!p || !(*p >= 0 && *p <= 1))
         throw InputError(where, what + " must be a probability in [0, 1], not '" + text + "'");
-      out.options.loss = *p;
+      out.options.faults.loss = *p;
     } else if (key == "delay") {
-      out.options.delay = analysis::scalar_string(file, kv.second, what);
+      out.options.faults.delay = analysis::scalar_string(file, kv.second, what);
     } else if (key == "burst") {
-      out.options.burst = analysis::scalar_string(file, kv.second, what);
+      out.options.faults.burst = analysis::scalar_string(file, kv.second, what);
     } else if (key == "links") {
       if (!kv.second.IsMap())
         throw InputError(where, "'faults.links' maps a link ROBOT-ROBOT to {cut: START:DURATION}");
@@ -96,7 +96,7 @@ void read_faults(const std::string& file, const YAML::Node& node, LaunchFile& ou
         const SourceLocation at = analysis::location_of(file, link.first);
         if (!link.second.IsMap() || link.second.size() != 1 || !link.second["cut"])
           throw InputError(at, "link '" + name + "' takes {cut: START:DURATION}");
-        out.options.partitions.push_back(
+        out.options.faults.partitions.push_back(
             name + "@" + analysis::scalar_string(file, link.second["cut"], "the cut of " + name));
         out.partition_lines.push_back(at);
       }
@@ -127,23 +127,24 @@ void read_key(const std::string& file, const fs::path& base, const std::string& 
   } else if (key == "scenario") {
     o.scenario = relative(scalar());
   } else if (key == "world") {
-    o.world = scalar();
+    o.episode.world = team_options::parse_world(scalar(), where);
   } else if (key == "field") {
-    o.field = relative(scalar());
+    o.episode.field = relative(scalar());
   } else if (key == "episodes") {
-    o.episodes = static_cast<int>(number(1, 1000000, "a whole number in 1..1000000"));
-    if (o.episodes != number(1, 1000000, "")) throw InputError(where, "'episodes' must be whole");
+    o.episode.episodes = static_cast<int>(number(1, 1000000, "a whole number in 1..1000000"));
+    if (o.episode.episodes != number(1, 1000000, ""))
+      throw InputError(where, "'episodes' must be whole");
   } else if (key == "seed") {
     const auto seed = tasknet::parse_unsigned(scalar());
     if (!seed)
       throw InputError(where, "'seed' must be a whole number from 0 to 18446744073709551615");
-    o.seed = *seed;
+    o.episode.seed = *seed;
   } else if (key == "until") {
-    o.until = scalar();
+    o.episode.until = scalar();
   } else if (key == "max_time") {
-    o.max_time = number(1e-9, 1e9, "> 0 simulated seconds");
+    o.episode.max_time = number(1e-9, 1e9, "> 0 simulated seconds");
   } else if (key == "mode") {
-    o.mode = scalar();
+    o.episode.mode = team_options::parse_pace(scalar(), where);
   } else if (key == "loss" || key == "delay") {
     throw InputError(where, "'" + key + "' goes under 'faults:' (faults: {" + key + ": ...})");
   } else if (key == "faults") {
@@ -156,9 +157,9 @@ void read_key(const std::string& file, const fs::path& base, const std::string& 
                        "network namespace per process, needs root)");
     o.netns = h == "namespaces";
   } else if (key == "transport") {
-    o.transport = scalar();
+    o.dds.transport = scalar();
   } else if (key == "restart") {
-    o.restart = scalar();
+    o.restart = team_options::parse_restart(scalar(), where);
   } else if (key == "set") {
     if (!v.IsSequence()) throw InputError(where, "'set' is a list of KEY=VALUE overrides");
     for (const auto& s : v) o.sets.push_back(analysis::scalar_string(file, s, "a 'set' entry"));

@@ -53,65 +53,56 @@ constexpr double kZ95 = 1.959963984540054;
 constexpr int kMaxRestarts = 10;       // robot restarts per launch (restart policy)
 constexpr double kRejoinSeconds = 30;  // a lost robot's time to come back (restart policy)
 
-struct DelayLaw {
-  std::string law = "none";
-  double a = 0, b = 0;
-  double mean() const { return law == "uniform" ? (a + b) / 2 : a; }
-  // The Erlang stages whose squared coefficient of variation 1/k comes nearest the law's:
-  // exponential 1, uniform(a, b) (b − a)² / (3 (a + b)²), fixed 0 (as many as the model takes).
-  int stages() const {
-    if (law == "exponential" || law == "none") return 1;
-    const double scv = law == "uniform" ? (b - a) * (b - a) / (3 * (a + b) * (a + b)) : 0;
-    const double k = scv > 0 ? std::round(1 / scv) : tasknet::kMaxDelayStages;
-    return static_cast<int>(std::clamp(k, 1.0, double{kPredictedDelayStages}));
-  }
-  // A fixed delay as 20 stages (c² = 0.05): on the identified PASS 27,161 states against 96,041
-  // with 100 stages, for a largest gap to the measured time to the pass of 0.178 against 0.167.
-  static constexpr int kPredictedDelayStages = 20;
-};
+// A fixed delay as 20 stages (c² = 0.05): on the identified PASS 27,161 states against 96,041
+// with 100 stages, for a largest gap to the measured time to the pass of 0.178 against 0.167.
+constexpr int kPredictedDelayStages = 20;
 
-// The launch's delay law, read as every program reads --delay; the model uses its mean.
-DelayLaw parse_delay(const std::string& text) {
-  const comm::LinkFaults f = comm::parse_delay_spec(text.empty() ? "none" : text);
+double delay_mean(const comm::LinkFaults& f) {
   switch (f.law) {
     case comm::DelayLaw::kNone:
-      return {};
+      return 0;
     case comm::DelayLaw::kFixed:
-      return {"fixed", f.delay, 0};
+      return f.delay;
     case comm::DelayLaw::kExponential:
-      return {"exponential", 1 / f.rate, 0};
+      return 1 / f.rate;
     case comm::DelayLaw::kUniform:
-      return {"uniform", f.delay, f.delay_max};
+      return (f.delay + f.delay_max) / 2;
   }
-  return {};
+  return 0;
+}
+
+// The Erlang stages whose squared coefficient of variation 1/k comes nearest the law's:
+// exponential 1, uniform(a, b) (b − a)² / (3 (a + b)²), fixed 0 (as many as the model takes).
+int delay_stages(const comm::LinkFaults& f) {
+  if (f.law == comm::DelayLaw::kExponential || f.law == comm::DelayLaw::kNone) return 1;
+  const double a = f.delay, b = f.delay_max;
+  const double scv =
+      f.law == comm::DelayLaw::kUniform ? (b - a) * (b - a) / (3 * (a + b) * (a + b)) : 0;
+  const double k = scv > 0 ? std::round(1 / scv) : tasknet::kMaxDelayStages;
+  return static_cast<int>(std::clamp(k, 1.0, double{kPredictedDelayStages}));
+}
+
+// The launch's delay law, read as every program reads --delay; the model uses its mean.
+comm::LinkFaults parse_delay(const std::string& text) {
+  return comm::parse_delay_spec(text.empty() ? "none" : text);
 }
 
 // The overrides that make the model and the robots see the same communication.
 std::vector<std::string> effective_sets(const LaunchOptions& o) {
   std::vector<std::string> sets = o.sets;
-  if (o.loss) {
-    if (!(*o.loss >= 0 && *o.loss <= 1)) throw InputError({"--loss", 0}, "must be in [0, 1]");
-    sets.push_back("comm.loss=" + tasknet::format_double(*o.loss));
+  if (o.faults.loss) {
+    if (!(*o.faults.loss >= 0 && *o.faults.loss <= 1))
+      throw InputError({"--loss", 0}, "must be in [0, 1]");
+    sets.push_back("comm.loss=" + tasknet::format_double(*o.faults.loss));
   }
-  if (!o.burst.empty()) sets.push_back("comm.burst=" + o.burst);
-  const DelayLaw d = parse_delay(o.delay);
+  if (!o.faults.burst.empty()) sets.push_back("comm.burst=" + o.faults.burst);
+  const comm::LinkFaults d = parse_delay(o.faults.delay);
   // The model's delay has the law's mean and, as Erlang stages, about its spread.
-  if (d.law != "none" && d.mean() > 0) {
-    sets.push_back("comm.delay_rate=" + tasknet::format_double(1.0 / d.mean()));
-    if (d.stages() > 1) sets.push_back("comm.delay_stages=" + std::to_string(d.stages()));
+  if (d.law != comm::DelayLaw::kNone && delay_mean(d) > 0) {
+    sets.push_back("comm.delay_rate=" + tasknet::format_double(1.0 / delay_mean(d)));
+    if (delay_stages(d) > 1) sets.push_back("comm.delay_stages=" + std::to_string(delay_stages(d)));
   }
   return sets;
-}
-
-// The world's pace: lockstep, realtime or factor:K (K > 0).
-void check_mode(const std::string& mode) {
-  if (mode == "lockstep" || mode == "realtime") return;
-  if (mode.rfind("factor:", 0) == 0) {
-    const auto k = tasknet::parse_double(mode.substr(7));
-    if (k && *k > 0) return;
-    throw InputError({"--mode", 0}, "'" + mode + "'; the factor must be a positive number");
-  }
-  throw InputError({"--mode", 0}, "'" + mode + "'; expected lockstep, realtime or factor:K");
 }
 
 // A bare name that is no measure and no place is most likely a mistyped measure: say so, with the
@@ -171,7 +162,8 @@ json predict(const LaunchOptions& o, const std::vector<double>& times,
              const std::atomic<bool>* cancel) {
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
   return predict_loaded(o, scenario, analysis::build_scenario(scenario),
-                        o.until.empty() ? "" : until_condition(scenario, o.until), times, cancel);
+                        o.episode.until.empty() ? "" : until_condition(scenario, o.episode.until),
+                        times, cancel);
 }
 
 namespace {
@@ -211,23 +203,23 @@ json launch_identity(const LaunchOptions& o) {
       {"scenario", fs::absolute(o.scenario).lexically_normal().string()},
       {"files", scenario_hashes(o.scenario)},
       {"sets", effective_sets(o)},
-      {"world", o.world},
-      {"field", o.field},
-      {"field_hash", o.field.empty() ? "" : file_hash(o.field)},
-      {"episodes", o.episodes},
-      {"seed", o.seed},
-      {"mode", o.mode},
-      {"max_time", o.max_time},
-      {"until", o.until},
-      {"delay", o.delay},
-      {"restart", o.restart},
+      {"world", team_options::name(o.episode.world)},
+      {"field", o.episode.field},
+      {"field_hash", o.episode.field.empty() ? "" : file_hash(o.episode.field)},
+      {"episodes", o.episode.episodes},
+      {"seed", o.episode.seed},
+      {"mode", team_options::name(o.episode.mode)},
+      {"max_time", o.episode.max_time},
+      {"until", o.episode.until},
+      {"delay", o.faults.delay},
+      {"restart", team_options::name(o.restart)},
       {"collect", o.collect},
       {"stall_time", o.stall_time ? json(*o.stall_time) : json(nullptr)},
       {"identified", o.identified.empty() ? json("") : json(scenario_hashes(o.identified))},
       {"version", TASKNET_VERSION}};
-  if (!o.partitions.empty()) identity["partitions"] = o.partitions;
-  if (!o.burst.empty()) identity["burst"] = o.burst;
-  if (o.liveness_ms != 1000) identity["liveness_bound_ms"] = o.liveness_ms;
+  if (!o.faults.partitions.empty()) identity["partitions"] = o.faults.partitions;
+  if (!o.faults.burst.empty()) identity["burst"] = o.faults.burst;
+  if (o.episode.liveness_ms != 1000) identity["liveness_bound_ms"] = o.episode.liveness_ms;
   return identity;
 }
 
@@ -289,9 +281,9 @@ Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scena
                          const std::atomic<bool>& interrupted) {
   Predictions p;
   try {
-    p.handwritten =
-        predict_loaded(o, scenario, net, o.until.empty() ? "" : until_condition(scenario, o.until),
-                       grid, &interrupted);
+    p.handwritten = predict_loaded(
+        o, scenario, net, o.episode.until.empty() ? "" : until_condition(scenario, o.episode.until),
+        grid, &interrupted);
   } catch (const PredictionInterrupted&) {
     throw;
   } catch (const std::exception& e) {
@@ -395,11 +387,11 @@ void check_monitor_options(const LaunchOptions& o) {
     throw InputError({"--monitor", 0},
                      "cannot watch a team on simulated hosts (--netns) yet; run it without "
                      "--netns, or replay it afterwards: tasknet monitor RUN_DIR");
-  if (!o.security.empty() && !fs::exists(fs::path(o.security) / "monitor_cert.pem"))
+  if (!o.dds.security_dir.empty() && !fs::exists(fs::path(o.dds.security_dir) / "monitor_cert.pem"))
     throw InputError({"--monitor", 0},
                      "the team uses DDS Security: the monitor needs a certificate of its own; make "
                      "it with scripts/make-certs " +
-                         o.security +
+                         o.dds.security_dir +
                          " --team TEAM --participants "
                          "... --watcher monitor");
 }
@@ -411,33 +403,28 @@ void check_launch_options(const LaunchOptions& o) {
     throw InputError({"--log-level", 0},
                      "'" + o.log_level + "'; expected trace, debug, info, warn, error or off");
   if (o.out.empty()) throw InputError({"--out", 0}, "an output directory is needed");
-  if (o.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
-  if (o.world != "gspn" && o.world != "ode")
-    throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
+  if (o.episode.episodes < 1) throw InputError({"--episodes", 0}, "must be ≥ 1");
   // A field file given to the GSPN world would be ignored: the run would silently measure the
   // hand-written models instead of the physics.
-  if (!o.field.empty() && o.world != "ode")
+  if (!o.episode.field.empty() && o.episode.world != team_options::World::kOde)
     throw InputError({"--field", 0}, "a field file is for the ODE world; add --world ode (the " +
-                                         o.world + " world has no field)");
+                                         team_options::name(o.episode.world) +
+                                         " world has no field)");
   if (o.stall_time && !(*o.stall_time > 0))
     throw InputError({"--stall-time", 0}, "must be > 0 simulated seconds");
-  if (!(o.max_time > 0) || !std::isfinite(o.max_time))
+  if (!(o.episode.max_time > 0) || !std::isfinite(o.episode.max_time))
     throw InputError({"--max-time", 0}, "must be > 0 simulated seconds");
-  if (o.liveness_ms < 100 || o.liveness_ms > 600000)
-    throw InputError({"--liveness-bound", 0},
-                     "must be in 100..600000 milliseconds, not " + std::to_string(o.liveness_ms));
-  if (o.restart != "none" && o.restart != "restart")
-    throw InputError({"--restart", 0}, "'" + o.restart + "'; expected none or restart");
-  check_mode(o.mode);
-  if (o.domain > 232) throw InputError({"--domain", 0}, "must be a DDS domain id in 0..232");
-  if (o.transport != "default" && o.transport != "udp" && o.transport != "lossy-udp")
+  if (o.episode.liveness_ms < 100 || o.episode.liveness_ms > 600000)
+    throw InputError({"--liveness-bound", 0}, "must be in 100..600000 milliseconds, not " +
+                                                  std::to_string(o.episode.liveness_ms));
+  if (o.dds.domain > 232) throw InputError({"--domain", 0}, "must be a DDS domain id in 0..232");
+  if (o.dds.transport != "default" && o.dds.transport != "udp" && o.dds.transport != "lossy-udp")
     throw InputError({"--transport", 0},
-                     "'" + o.transport + "'; expected default, udp or lossy-udp");
-  if (!o.burst.empty()) comm::parse_burst(o.burst);
-  if (!o.burst.empty() && o.loss)
-    throw InputError({"--burst", 0}, "gives the mean loss itself; leave --loss out");
+                     "'" + o.dds.transport + "'; expected default, udp or lossy-udp");
+  if (!o.faults.burst.empty()) comm::parse_burst(o.faults.burst);
+  o.faults.check();
   check_monitor_options(o);
-  if (o.netns && !o.discovery_server.empty())
+  if (o.netns && !o.dds.discovery_server.empty())
     throw InputError({"--netns", 0},
                      "starts a discovery server of its own on a simulated host; leave "
                      "--discovery-server out");
@@ -452,19 +439,20 @@ void check_launch_options(const LaunchOptions& o) {
                        "team's discovery server");
     }
   }
-  if (!o.discovery_server.empty())
-    comm::check_discovery_server(o.discovery_server, false,
+  if (!o.dds.discovery_server.empty())
+    comm::check_discovery_server(o.dds.discovery_server, false,
                                  "tasknet launch runs the whole team on this machine: start the "
                                  "server on 127.0.0.1");
-  if (!o.security.empty() && o.team.empty())
+  if (!o.dds.security_dir.empty() && o.dds.team.empty())
     throw InputError({"--security", 0},
                      "needs --team: the certificates name the team's topics (scripts/make-certs "
                      "DIR --team NAME --participants R1,R2,world)");
-  if (!o.security.empty() && !fs::is_regular_file(fs::path(o.security) / "governance.p7s"))
-    throw InputError({"--security", 0}, "'" + o.security +
+  if (!o.dds.security_dir.empty() &&
+      !fs::is_regular_file(fs::path(o.dds.security_dir) / "governance.p7s"))
+    throw InputError({"--security", 0}, "'" + o.dds.security_dir +
                                             "' holds no governance.p7s (make it with "
                                             "scripts/make-certs)");
-  if (!o.field.empty()) sim_ode::load_field_config(o.field);
+  if (!o.episode.field.empty()) sim_ode::load_field_config(o.episode.field);
 }
 
 // What a launch fixes before its team starts: the scenario, loaded and expanded once, the end
@@ -472,7 +460,7 @@ void check_launch_options(const LaunchOptions& o) {
 // nothing), on a grid over the whole horizon; the report shows the part the run used.
 struct LaunchInputs {
   std::vector<std::string> sets;
-  DelayLaw delay;
+  comm::LinkFaults delay;  // the law of --delay (its loss unused)
   analysis::Scenario scenario;
   analysis::ScenarioNet net;
   std::string until;
@@ -486,11 +474,12 @@ struct LaunchInputs {
 
 void check_launch(const LaunchOptions& o) {
   check_launch_options(o);
-  parse_delay(o.delay);
+  parse_delay(o.faults.delay);
   // Built as well as loaded: a measure or condition that does not parse is found only then.
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
-  if (!o.until.empty()) check_until(scenario, net, until_condition(scenario, o.until));
+  if (!o.episode.until.empty())
+    check_until(scenario, net, until_condition(scenario, o.episode.until));
   // The second model is loaded with the same overrides when the prediction is made.
   if (!o.identified.empty())
     analysis::build_scenario(analysis::load_scenario(o.identified, effective_sets(o)));
@@ -501,23 +490,24 @@ namespace {
 LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& interrupted) {
   LaunchInputs in;
   in.sets = effective_sets(o);
-  in.delay = parse_delay(o.delay);
+  in.delay = parse_delay(o.faults.delay);
   in.scenario = analysis::load_scenario(o.scenario, in.sets);
   in.net = analysis::build_scenario(in.scenario);
-  if (!o.until.empty()) {
-    in.until = until_condition(in.scenario, o.until);
+  if (!o.episode.until.empty()) {
+    in.until = until_condition(in.scenario, o.episode.until);
     check_until(in.scenario, in.net, in.until);
   }
   in.robots = in.scenario.robots.empty() ? std::vector<std::string>{"R1"} : in.scenario.robots;
   in.robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   in.sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
   WarningPolicy warnings(o.strict);
-  if (o.world == "ode") check_field_predicates(in.scenario, in.net, in.until, o.force, warnings);
+  if (o.episode.world == team_options::World::kOde)
+    check_field_predicates(in.scenario, in.net, in.until, o.force, warnings);
   if (!o.collect) check_lint(in.scenario, in.net, o.force, warnings);
-  if (!in.until.empty()) in.grid = prediction_grid(o.max_time);
-  for (const std::string& p : o.partitions) comm::checked_partition(p, in.robots);
+  if (!in.until.empty()) in.grid = prediction_grid(o.episode.max_time);
+  for (const std::string& p : o.faults.partitions) comm::checked_partition(p, in.robots);
   // What the analysis has no model of yet: predicting without it would judge another channel.
-  const char* unmodelled = !o.partitions.empty() ? "a --partition" : nullptr;
+  const char* unmodelled = !o.faults.partitions.empty() ? "a --partition" : nullptr;
   if (!o.collect && o.predict && !unmodelled)
     in.predicted = predict_both(o, in.scenario, in.net, in.grid, interrupted);
   else if (!o.collect)
@@ -533,7 +523,7 @@ struct TeamPlace {
   int domain_lock = -1;  // the lock's descriptor, which the team's processes inherit
   std::string team_id;
   fs::path dir;
-  std::vector<std::string> dds_args;          // --transport, --security for every process
+  comm::ParticipantOptions dds;               // every process's DDS options
   const SimulatedNetwork* network = nullptr;  // --netns: the team's simulated hosts
 };
 
@@ -558,25 +548,27 @@ std::vector<std::string> on_host(const TeamPlace& place, const std::string& host
 // shared-memory port broken for the process that takes its place (matched, but no data arrives;
 // Fast DDS issue #5053).
 std::string team_transport(const LaunchOptions& o, const TeamPlace& place) {
-  const bool udp_only = place.network || o.restart == "restart";
-  return udp_only && o.transport == "default" ? "udp" : o.transport;
+  const bool udp_only = place.network || o.restart == team_options::RestartPolicy::kRestart;
+  return udp_only && o.dds.transport == "default" ? "udp" : o.dds.transport;
 }
 
 // The DDS options every process of the team gets.
-std::vector<std::string> team_dds_arguments(const LaunchOptions& o, const TeamPlace& place) {
-  std::vector<std::string> a;
-  if (const std::string transport = team_transport(o, place); transport != "default")
-    a.insert(a.end(), {"--transport", transport});
+comm::ParticipantOptions team_dds(const LaunchOptions& o, const TeamPlace& place) {
+  comm::ParticipantOptions dds;
+  dds.domain = place.domain;
+  dds.team = place.team_id;
+  dds.transport = team_transport(o, place);
   // A frozen robot must outlive its liveness bound in DDS too: dropped and matched again, it
   // would lose the messages sent to it meanwhile.
-  a.insert(a.end(), {"--lease-duration", std::to_string(std::max(3000, 2 * o.liveness_ms))});
-  if (place.network)
-    a.insert(a.end(), {"--any-interface", "--discovery-server",
-                       place.network->address(kServerHost) + ":" + std::to_string(kServerPort)});
-  else if (!o.discovery_server.empty())
-    a.insert(a.end(), {"--discovery-server", o.discovery_server});
-  if (!o.security.empty()) a.insert(a.end(), {"--security", fs::absolute(o.security).string()});
-  return a;
+  dds.lease_ms = std::max(3000, 2 * o.episode.liveness_ms);
+  if (place.network) {
+    dds.any_interface = true;
+    dds.discovery_server = place.network->address(kServerHost) + ":" + std::to_string(kServerPort);
+  } else {
+    dds.discovery_server = o.dds.discovery_server;
+  }
+  if (!o.dds.security_dir.empty()) dds.security_dir = fs::absolute(o.dds.security_dir).string();
+  return dds;
 }
 
 // The point's parameters as the results name them: the overrides, and the delay law.
@@ -586,7 +578,7 @@ json point_parameters(const LaunchOptions& o, const LaunchInputs& in) {
     const auto eq = s.find('=');
     if (eq != std::string::npos) parameters[s.substr(0, eq)] = s.substr(eq + 1);
   }
-  if (in.delay.law != "none") parameters["delay"] = o.delay;
+  if (in.delay.law != comm::DelayLaw::kNone) parameters["delay"] = o.faults.delay;
   return parameters;
 }
 
@@ -594,25 +586,25 @@ json launch_config(const LaunchOptions& o, const LaunchInputs& in, const TeamPla
                    const json& parameters) {
   json config = {{"scenario", fs::absolute(o.scenario).lexically_normal().string()},
                  {"name", in.scenario.name},
-                 {"world", o.world},
-                 {"field", o.field},
-                 {"episodes", o.episodes},
-                 {"seed", o.seed},
+                 {"world", team_options::name(o.episode.world)},
+                 {"field", o.episode.field},
+                 {"episodes", o.episode.episodes},
+                 {"seed", o.episode.seed},
                  {"domain", place.domain},
                  {"team", place.team_id},
-                 {"mode", o.mode},
-                 {"max_time", o.max_time},
-                 {"until", o.until},
+                 {"mode", team_options::name(o.episode.mode)},
+                 {"max_time", o.episode.max_time},
+                 {"until", o.episode.until},
                  {"sets", in.sets},
                  {"parameters", parameters},
                  {"robots", in.robots},
-                 {"restart", o.restart},
+                 {"restart", team_options::name(o.restart)},
                  {"transport", team_transport(o, place)},
-                 {"discovery_server", o.discovery_server},
-                 {"partitions", o.partitions},
-                 {"burst", o.burst},
-                 {"liveness_bound_ms", o.liveness_ms},
-                 {"security", !o.security.empty()},
+                 {"discovery_server", o.dds.discovery_server},
+                 {"partitions", o.faults.partitions},
+                 {"burst", o.faults.burst},
+                 {"liveness_bound_ms", o.episode.liveness_ms},
+                 {"security", !o.dds.security_dir.empty()},
                  {"identified", o.identified},
                  {"identity", launch_identity(o)}};
   if (place.network) config["netns"] = place.network->describe();
@@ -626,83 +618,57 @@ std::uint64_t robot_seed(std::uint64_t seed, int restart) {
   return seed + static_cast<std::uint64_t>(restart) * 0x9E3779B97F4A7C15ull;
 }
 
-// --log-level L for the team's programs, or --quiet (warnings and errors only).
-void add_log_level(std::vector<std::string>& a, const LaunchOptions& o) {
-  if (o.log_level.empty())
-    a.push_back("--quiet");
-  else
-    a.insert(a.end(), {"--log-level", o.log_level});
+// The team's programs log at --log-level L, or warnings and errors only.
+team_options::LogOptions team_log(const LaunchOptions& o) {
+  team_options::LogOptions log;
+  log.level = o.log_level;
+  log.quiet = o.log_level.empty();
+  return log;
 }
 
 std::vector<std::string> robot_arguments(const LaunchOptions& o, const LaunchInputs& in,
                                          const TeamPlace& place, const std::string& robot,
                                          int restart) {
-  std::vector<std::string> a = {
-      in.robot_bin,
-      "--scenario",
-      o.scenario,
-      "--robot",
-      robot,
-      "--domain",
-      std::to_string(place.domain),
-      "--team",
-      place.team_id,
-      "--seed",
-      std::to_string(robot_seed(o.seed, restart)),
-      "--trace",
-      (place.dir / "traces" / (robot_process_stem(robot, restart) + ".jsonl")).string(),
-      "--liveness-bound",
-      std::to_string(o.liveness_ms)};
-  add_log_level(a, o);
-  if (o.collect) a.push_back("--collect");
-  for (const std::string& s : place.dds_args) a.push_back(s);
-  for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
+  team_options::RobotRunOptions r;
+  r.scenario = o.scenario;
+  r.sets = in.sets;
+  r.robot = robot;
+  r.seed = robot_seed(o.episode.seed, restart);
+  r.trace = (place.dir / "traces" / (robot_process_stem(robot, restart) + ".jsonl")).string();
+  r.liveness_ms = o.episode.liveness_ms;
+  r.collect = o.collect;
+  r.dds = place.dds;
+  r.team_given = true;
+  r.log = team_log(o);
   // --loss and --burst reach the robots through the scenario (comm.loss, comm.burst); a delay the
   // model has no law for is given to them directly, and the loss stays the scenario's.
-  const DelayLaw& delay = in.delay;
-  if (delay.law == "fixed" || delay.law == "uniform") {
-    a.insert(a.end(), {"--delay-law", delay.law, "--delay", tasknet::format_double(delay.a)});
-    if (delay.law == "uniform") a.insert(a.end(), {"--delay-max", tasknet::format_double(delay.b)});
-  }
-  for (const std::string& p : o.partitions) a.insert(a.end(), {"--partition", p});
+  if (in.delay.law == comm::DelayLaw::kFixed || in.delay.law == comm::DelayLaw::kUniform)
+    r.faults.delay = o.faults.delay;
+  r.faults.partitions = o.faults.partitions;
   // One seed for the partitions' random starts, restarted robots included: both ends agree.
-  if (!o.partitions.empty()) a.insert(a.end(), {"--partition-seed", std::to_string(o.seed)});
+  if (!o.faults.partitions.empty()) r.partition_seed = o.episode.seed;
+  std::vector<std::string> a = {in.robot_bin};
+  r.write(a);
   return a;
 }
 
 std::vector<std::string> world_arguments(const LaunchOptions& o, const LaunchInputs& in,
                                          const TeamPlace& place) {
-  std::vector<std::string> a = {in.sim_bin,
-                                "--scenario",
-                                o.scenario,
-                                "--world",
-                                o.world,
-                                "--domain",
-                                std::to_string(place.domain),
-                                "--team",
-                                place.team_id,
-                                "--episodes",
-                                std::to_string(o.episodes),
-                                "--seed",
-                                std::to_string(o.seed),
-                                "--mode",
-                                o.mode,
-                                "--max-time",
-                                tasknet::format_double(o.max_time),
-                                "--liveness-bound",
-                                std::to_string(o.liveness_ms),
-                                "--trace",
-                                (place.dir / "traces" / "world.jsonl").string()};
-  add_log_level(a, o);
-  for (const std::string& s : place.dds_args) a.push_back(s);
-  for (const std::string& s : in.sets) a.insert(a.end(), {"--set", s});
-  if (!in.until.empty()) a.insert(a.end(), {"--end", in.until});
-  if (!o.field.empty()) a.insert(a.end(), {"--field", o.field});
+  team_options::WorldRunOptions w;
+  w.scenario = o.scenario;
+  w.sets = in.sets;
+  w.episode = o.episode;
+  w.episode.until = in.until;
+  w.trace = (place.dir / "traces" / "world.jsonl").string();
+  w.dds = place.dds;
+  w.team_given = true;
+  w.log = team_log(o);
   // Under the restart policy a lost robot aborts its episode instead of ending the run.
-  if (o.restart == "restart")
-    a.insert(a.end(), {"--rejoin-timeout", std::to_string(kRejoinSeconds)});
-  if (o.world == "ode" && (o.stall_time || !o.collect))
-    a.insert(a.end(), {"--stall-time", tasknet::format_double(o.stall_time.value_or(o.max_time))});
+  if (o.restart == team_options::RestartPolicy::kRestart) w.rejoin_timeout = kRejoinSeconds;
+  if (o.episode.world == team_options::World::kOde && (o.stall_time || !o.collect))
+    w.stall_time = o.stall_time.value_or(o.episode.max_time);
+  std::vector<std::string> a = {in.sim_bin};
+  w.write(a);
   return a;
 }
 
@@ -723,17 +689,13 @@ std::unique_ptr<TeamProcess> start_monitor(const LaunchOptions& o, const TeamPla
                                    "monitor",
                                    "--run",
                                    place.dir.string(),
-                                   "--domain",
-                                   std::to_string(place.domain),
-                                   "--team",
-                                   place.team_id,
                                    "--port",
                                    std::to_string(o.monitor_port),
                                    "--bind",
                                    o.monitor_bind,
                                    "--ready-file",
                                    (place.dir / "logs" / "monitor.address").string()};
-  argv.insert(argv.end(), place.dds_args.begin(), place.dds_args.end());
+  comm::write_participant_options(place.dds, argv);
   const fs::path logs = place.dir / "logs";
   return std::make_unique<TeamProcess>("monitor", argv, (logs / "monitor.out").string(),
                                        (logs / "monitor.log").string(), place.domain_lock);
@@ -840,8 +802,8 @@ class PointResults {
                                          : end_time_curve(in_.until, in_.grid, episodes, predicted);
     const auto [messages, action_time] = robot_counts(place_.dir, in_.robots, episodes);
     const json& prediction = predicted.handwritten;
-    const bool complete =
-        failure.empty() && static_cast<int>(episodes.size() + aborted.size()) == o_.episodes;
+    const bool complete = failure.empty() &&
+                          static_cast<int>(episodes.size() + aborted.size()) == o_.episode.episodes;
     json aborted_list = json::array();
     std::map<std::string, int> aborted_reasons;
     for (const json& e : aborted) {
@@ -851,14 +813,14 @@ class PointResults {
       ++aborted_reasons[e.value("reason", "")];
     }
     json point = {{"parameters", parameters_},
-                  {"world", o_.world},
-                  {"episodes_requested", o_.episodes},
+                  {"world", team_options::name(o_.episode.world)},
+                  {"episodes_requested", o_.episode.episodes},
                   {"episodes", episodes.size()},
                   {"episodes_aborted", aborted.size()},
                   {"aborted_reasons", aborted_reasons},
                   {"aborted", aborted_list},
                   {"complete", complete},
-                  {"seed", o_.seed},
+                  {"seed", o_.episode.seed},
                   {"measures", measure_point(in_.net, episodes, predicted)},
                   {"ends", ends},
                   {"messages", messages},
@@ -957,7 +919,7 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
                       TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& team,
                       const PointResults& results, const std::atomic<bool>& interrupted,
                       int& status) {
-  LaunchProgress progress(in, place, o.episodes, results);
+  LaunchProgress progress(in, place, o.episode.episodes, results);
   double last_line = -1e9, last_results = 0, results_every = 10;
   int restarts = 0;
   std::map<std::string, int> restarts_of;
@@ -978,7 +940,7 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
           std::this_thread::sleep_for(std::chrono::milliseconds(10));
         if (!world.running()) break;
       }
-      if (o.restart == "restart" && restarts < kMaxRestarts) {
+      if (o.restart == team_options::RestartPolicy::kRestart && restarts < kMaxRestarts) {
         std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n",
                      r->name().c_str(), r->status());
         ++restarts;
@@ -1100,12 +1062,12 @@ std::vector<std::pair<std::string, std::string>> dry_run(const LaunchOptions& op
   TeamPlace place;
   {
     // The domain it would take now (a run may find another taken by then).
-    const DomainLock lock = DomainLock::acquire(o.domain);
+    const DomainLock lock = DomainLock::acquire(o.dds.domain);
     place.domain = lock.domain();
   }
-  place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
+  place.team_id = o.dds.team.empty() ? unique_team_id(in.scenario.name) : o.dds.team;
   place.dir = o.out;
-  place.dds_args = team_dds_arguments(o, place);
+  place.dds = team_dds(o, place);
   std::vector<std::pair<std::string, std::string>> out;
   for (const std::string& r : in.robots)
     out.emplace_back(r, command_line(robot_arguments(o, in, place, r, 0)));
@@ -1123,11 +1085,11 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   } catch (const PredictionInterrupted&) {
     return {exit_status::kInterrupted, json(), "interrupted while predicting; nothing ran"};
   }
-  const DomainLock domain_lock = DomainLock::acquire(o.domain);
+  const DomainLock domain_lock = DomainLock::acquire(o.dds.domain);
   TeamPlace place;
   place.domain = domain_lock.domain();
   place.domain_lock = domain_lock.fd();
-  place.team_id = o.team.empty() ? unique_team_id(in.scenario.name) : o.team;
+  place.team_id = o.dds.team.empty() ? unique_team_id(in.scenario.name) : o.dds.team;
   place.dir = o.out;
   std::optional<SimulatedNetwork> network;  // outlives every process of the team
   if (o.netns) {
@@ -1139,7 +1101,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
     }
     place.network = &*network;
   }
-  place.dds_args = team_dds_arguments(o, place);
+  place.dds = team_dds(o, place);
   fs::create_directories(place.dir / "traces");
   fs::create_directories(place.dir / "logs");
   const json parameters = point_parameters(o, in);

@@ -113,7 +113,8 @@ Exact predict_exactly(const LaunchOptions& o, const analysis::Scenario& scenario
     request.exploration.max_bytes = analysis::automatic_memory_budget();
   }
   request.times = times;
-  for (int k = 0; k <= kShareSteps; ++k) request.times.push_back(o.max_time * k / kShareSteps);
+  for (int k = 0; k <= kShareSteps; ++k)
+    request.times.push_back(o.episode.max_time * k / kShareSteps);
   const std::size_t share_begin = times.size();
   std::optional<std::size_t> until_index;
   if (!until.empty()) {
@@ -157,7 +158,7 @@ Exact predict_exactly(const LaunchOptions& o, const analysis::Scenario& scenario
               {"measures", json::object()},
               {"eventual", json::object()},
               {"time_share", json::object()},
-              {"max_time", o.max_time}};
+              {"max_time", o.episode.max_time}};
   for (std::size_t i = 0; i < r.measures.size(); ++i) {
     const auto& m = r.measures[i];
     if (m.transient.empty() || m.transient[0].size() != request.times.size()) continue;
@@ -205,12 +206,12 @@ json predict_by_simulation(const LaunchOptions& o, const analysis::ScenarioNet& 
     request.measures.push_back(
         analysis::parse_measure("until", until, net.expanded.net, {"--until", 0}));
   request.times = times;
-  if (request.times.empty() || request.times.back() != o.max_time)
-    request.times.push_back(o.max_time);
+  if (request.times.empty() || request.times.back() != o.episode.max_time)
+    request.times.push_back(o.episode.max_time);
   request.steady = true;
-  request.average_until = o.max_time;  // the share of time over [0, max_time]
+  request.average_until = o.episode.max_time;  // the share of time over [0, max_time]
   analysis::SimulationOptions options = o.prediction.simulation;
-  options.seed = o.seed;
+  options.seed = o.episode.seed;
   options.cancel = cancel;
   progress.watch(options);
   const analysis::SimulationResult r = analysis::simulate(net.expanded.net, request, options);
@@ -218,9 +219,9 @@ json predict_by_simulation(const LaunchOptions& o, const analysis::ScenarioNet& 
   if (!r.error.empty()) throw std::runtime_error("the simulation stopped: " + r.error);
   const double c = r.confidence;
   const std::size_t last = request.times.size() - 1;
-  json out = {{"engine", "simulation"},     {"measures", json::object()},
-              {"eventual", json::object()}, {"time_share", json::object()},
-              {"max_time", o.max_time},     {"intervals", json::object()}};
+  json out = {{"engine", "simulation"},         {"measures", json::object()},
+              {"eventual", json::object()},     {"time_share", json::object()},
+              {"max_time", o.episode.max_time}, {"intervals", json::object()}};
   json& intervals = out["intervals"];
   for (std::size_t i = 0; i < measured; ++i) {
     const analysis::SimulatedMeasure& m = r.measures[i];

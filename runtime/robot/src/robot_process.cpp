@@ -31,6 +31,7 @@
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
 #include "tasknet/robot/robot.hpp"
+#include "tasknet/team_options/team_options.hpp"
 
 namespace tasknet::runtime {
 namespace {
@@ -45,26 +46,14 @@ using exit_status::kInterrupted;
 using exit_status::kOk;
 using exit_status::kRunFailed;
 
-struct RobotOptions {
-  std::string scenario;
-  std::vector<std::string> overrides;
-  std::string robot;
-  std::uint64_t seed = 1;
-  std::string trace;
-  comm::ParticipantOptions dds;
-  bool team_given = false;
-  bool loss_given = false, delay_given = false;
-  double loss = 0;
+// What tasknet launch tells a robot, and what only a robot process is told: the older spelling of
+// the delay law (a number in --delay with --delay-law, --delay-rate, --delay-max) and how long it
+// waits for acknowledgements.
+struct RobotOptions : team_options::RobotRunOptions {
   std::string law = "none";
-  std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
   double rate = 1, delay_max = 0;
-  std::vector<std::string> partitions;          // ROBOT-ROBOT@START:DURATION
-  std::string burst;                            // MEAN_LOSS:MEAN_BURST_LENGTH
-  std::optional<std::uint64_t> partition_seed;  // of random partition starts (default: --seed)
-  int liveness_ms = 1000;
+  bool delay_given = false;
   double flush_timeout = 2.0;
-  bool quiet = false;
-  bool collect = false;
 };
 
 // Everything decided before DDS starts: a bad scenario or robot fails here.
@@ -77,7 +66,7 @@ struct Loaded {
 
 Loaded load(const RobotOptions& o) {
   Loaded l;
-  l.scenario = analysis::load_scenario(o.scenario, o.overrides);
+  l.scenario = analysis::load_scenario(o.scenario, o.sets);
   l.net = analysis::build_scenario(l.scenario);
   l.program = PlanProgram::build(l.scenario, l.net.expanded, o.robot);
   if (o.collect) {
@@ -97,11 +86,13 @@ Loaded load(const RobotOptions& o) {
 // the loss (bursts included), --burst the loss by bursts, --delay the delay law; a part not given
 // stays the scenario's (per message).
 comm::LinkFaults with_options(comm::LinkFaults model, const RobotOptions& o) {
-  if (!o.burst.empty()) model.burst = comm::parse_burst(o.burst);
-  if (o.loss_given) model.burst = {};  // --loss replaces the scenario's bursts too
-  if (!o.loss_given && !o.delay_given) return model;
-  const comm::LinkFaults given = comm::make_link_faults(o.loss_given ? o.loss : model.loss, o.delay,
-                                                        o.law, o.rate, o.delay_max);
+  const team_options::LinkFaultOptions& f = o.faults;
+  f.check();
+  if (!f.burst.empty()) model.burst = comm::parse_burst(f.burst);
+  if (f.loss) model.burst = {};  // --loss replaces the scenario's bursts too
+  if (!f.loss && !o.delay_given) return model;
+  const comm::LinkFaults given =
+      comm::make_link_faults(f.loss.value_or(model.loss), f.delay, o.law, o.rate, o.delay_max);
   model.loss = given.loss;
   if (o.delay_given) {
     model.law = given.law;
@@ -124,7 +115,7 @@ comm::FaultInjector make_injector(const RobotOptions& o, const Loaded& l) {
         if (s != r)
           injector.set(s, r, message,
                        with_options(comm::LinkFaults::from_model(comm.for_message(message)), o));
-  for (const std::string& text : o.partitions) {
+  for (const std::string& text : o.faults.partitions) {
     comm::Partition p = comm::checked_partition(text, team);
     p.seed = o.partition_seed.value_or(o.seed);
     injector.add_partition(p);
@@ -155,7 +146,8 @@ class RobotProcess {
         commands_(participant, comm::sender_topic("command", o.robot), comm::TopicKind::kCommand),
         status_(participant, comm::sender_topic("status", o.robot), comm::TopicKind::kCommand),
         heartbeat_(participant, o.robot) {
-    if (!o.collect && (!l.program.peers().empty() || !o.partitions.empty())) watch_peers(injector);
+    if (!o.collect && (!l.program.peers().empty() || !o.faults.partitions.empty()))
+      watch_peers(injector);
     if (o.collect)
       collector_.emplace(l.collection,
                          o.seed ^ (std::hash<std::string>{}(o.robot) * 0x9E3779B97F4A7C15ull));
@@ -537,83 +529,28 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
       "tasknet-robot: one robot of a scenario, executing its plan net over DDS "
       "(docs/execution.md)"};
   app.set_version_flag("--version", std::string("tasknet-robot ") + TASKNET_VERSION);
-  app.add_option("--scenario", o.scenario, "Scenario file (format tasknet-scenario/1)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--robot", o.robot, "This robot's tag (one of the scenario's robots, e.g. R2)")
-      ->required();
-  app.add_option("--set", o.overrides,
-                 "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
-  app.add_option("--seed", o.seed,
-                 "Seed of the executor's weighted choices, perception filters and fault injector")
-      ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
-      ->capture_default_str();
-  app.add_option("--trace", o.trace, "Write the JSON Lines trace here (docs/trace-format.md)");
-  comm::add_participant_options(&app, o.dds, false);
-  app.add_option("--team", o.dds.team,
-                 "Team name; topics are tasknet/<team>/... (default: the scenario's name)")
-      ->each([&](const std::string&) { o.team_given = true; });
-  auto* loss = app.add_option(
-      "--loss", o.loss,
-      "Fault injector: drop probability on every link (replaces the scenario's loss; the delay "
-      "stays the scenario's unless --delay is given)");
+  o.add_to(app);
+  // The older spelling of the delay law, read by a robot alone.
   auto* law =
       app.add_option("--delay-law", o.law, "Fault injector: none, fixed, exponential or uniform");
-  auto* delay = app.add_option(
-      "--delay", o.delay,
-      "Fault injector delay: none, fixed:D, exponential:MEAN or uniform:MIN:MAX "
-      "(simulated s); a plain number goes with --delay-law (fixed: the delay; uniform: "
-      "the minimum)");
+  app.get_option("--delay")->description(
+      "Delay law on every link: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated "
+      "s); a plain number goes with --delay-law (fixed: the delay; uniform: the minimum)");
   app.add_option("--delay-rate", o.rate, "Fault injector: exponential delay rate μ (1/s)");
   app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
-  app.add_option("--partition", o.partitions,
-                 "Fault injector: cut the link between two robots both ways for a while in every "
-                 "episode, ROBOT-ROBOT@START:DURATION (simulated s), e.g. R1-R2@5:10, or "
-                 "ROBOT-ROBOT@EARLIEST..LATEST:DURATION for a start drawn in every episode; "
-                 "repeatable");
-  app.add_option("--liveness-bound", o.liveness_ms,
-                 "Milliseconds without a heartbeat over the link after which another robot is "
-                 "reported unreachable (its <robot>Lost<peer> predicate becomes true)")
-      ->capture_default_str()
-      ->check(CLI::Range(100, 600000));
-  app.add_option("--partition-seed", o.partition_seed,
-                 "Seed of the partitions' random starts (default: --seed); every robot of a team "
-                 "needs the same, so that both ends of a link are cut at once");
-  app.add_option(
-         "--burst", o.burst,
-         "Fault injector: bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH, e.g. "
-         "0.3:3 — a Gilbert chain per link and message kind, stepping once per message, "
-         "that loses every message in its bad state and starts each episode in its stationary "
-         "law (replaces the scenario's loss; the same as --set comm.burst=...)")
-      ->excludes(loss);
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str()
       ->check(tasknet::seconds_check<CLI::Validator>(86400));
-  app.add_flag(
-      "--collect", o.collect,
-      "Data collection experiment (§7.1): instead of the plan, run the scenario's episodes.actions "
-      "one at "
-      "a time, chosen at random among those whose running-conditions hold, and trace every change");
-  app.add_flag("-q,--quiet", o.quiet, "Only warnings and errors on stderr");
-  std::string log_level;
-  app.add_option("--log-level", log_level,
-                 "What goes to stderr: trace, debug, info (the default), warn, error or off "
-                 "(--quiet: warn)")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
-      ->excludes("--quiet");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kOk : kBadUsage;  // --help is no error
   }
-  o.loss_given = loss->count() > 0;
-  o.delay_given = law->count() > 0 || delay->count() > 0;
+  o.delay_given = law->count() > 0 || app.count("--delay") > 0;
   auto log = spdlog::stderr_color_mt("tasknet-robot");
   log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
-  log->set_level(!log_level.empty() ? spdlog::level::from_str(log_level)
-                 : o.quiet          ? spdlog::level::warn
-                                    : spdlog::level::info);
+  log->set_level(spdlog::level::from_str(o.log.effective_level()));
 
   const FailureReport report = [&](const std::exception& e) {
     if (dynamic_cast<const comm::DdsError*>(&e))

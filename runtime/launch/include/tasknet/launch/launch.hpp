@@ -7,6 +7,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -14,11 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "tasknet/comm/participant_options.hpp"
 #include "tasknet/core/diagnostic.hpp"
 #include "tasknet/runs/statistics.hpp"
 #include "tasknet/statistical/exact_attempt.hpp"
 #include "tasknet/statistical/simulate.hpp"
 
+#include "tasknet/team_options/team_options.hpp"
 namespace tasknet::runtime {
 
 // Which engine predicts a launch (docs/statistical.md): exact, simulate, or auto — the exact
@@ -31,29 +34,28 @@ struct PredictionEngine {
 
 struct LaunchOptions {
   std::string scenario;
+  LaunchOptions() {
+    episode.episodes = 20;
+    dds.domain = -1;
+    dds.team.clear();
+  }
   std::vector<std::string> sets;  // scenario overrides, KEY=VALUE
-  std::string world = "gspn";     // gspn | ode
-  std::string field;              // ODE field file
-  int episodes = 20;
-  std::optional<double> loss;  // becomes --set comm.loss=P for the model and the robots
-  std::string delay;  // none | fixed:D | exponential:MEAN | uniform:A:B (the injector's law)
-  std::uint64_t seed = 1;
-  std::string out;                    // output directory
-  int domain = -1;                    // −1: chosen from the process id
-  std::string transport = "default";  // default | udp | lossy-udp, for every process
-  std::string security;          // a scripts/make-certs directory: DDS Security for every process
-  std::string discovery_server;  // Fast DDS discovery servers for every process (ADDRESS:PORT)
+  // The world, the episodes and their seed (the robots' seeds derive from it), as tasknet-sim
+  // reads them.
+  team_options::EpisodeOptions episode;
+  // The faults on the robots' links: --loss and --burst become the model's comm.loss and
+  // comm.burst, --delay its delay law; the robots inject the same.
+  team_options::LinkFaultOptions faults;
+  std::string out;  // output directory
+  // The DDS options of every process: domain −1 is chosen from the process id, an empty team id
+  // is the scenario's name and a random suffix; transport, security, discovery servers.
+  comm::ParticipantOptions dds;
   bool netns = false;  // every process on a simulated host: a network namespace of its own
-  std::string team;    // the team id of the topics (default: the scenario's name + a suffix)
-  std::string until;   // a measure name or condition that ends an episode
-  std::string mode = "lockstep";
-  double max_time = 300;
   // ODE: an episode in which nothing changed for this long ends as "stalled". Unset: max_time for
   // runs of a plan (so every episode is judged by the model's own horizon), the world's 20 s for
   // the data collection experiment.
   std::optional<double> stall_time;
-  std::string restart = "none";  // none | restart
-  int liveness_ms = 1000;        // silence after which the world declares a robot lost
+  team_options::RestartPolicy restart = team_options::RestartPolicy::kNone;
   bool progress = true;
   bool collect = false;    // robots run the data collection experiment (§7.1), no prediction
   bool force = false;      // run although the field cannot compute a predicate the plan reads
@@ -61,8 +63,6 @@ struct LaunchOptions {
   std::string identified;  // a second model to predict with (tasknet identify's scenario.yaml)
   bool predict = true;     // false: measure only (a model whose prediction takes too long)
   PredictionEngine prediction;
-  std::vector<std::string> partitions;  // links cut in every episode, ROBOT-ROBOT@START:DURATION
-  std::string burst;      // bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (the injector's)
   int monitor_port = -1;  // ≥ 1: a tasknet monitor of the team serves its page on this port
   std::string monitor_bind = "127.0.0.1";
   // The robots' and the world's log level (trace, debug, info, warn, error, off) in DIR/logs;
