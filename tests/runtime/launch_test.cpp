@@ -1521,6 +1521,42 @@ TEST(Launch, TheTimeToTheEndIsJudgedBesideTheEndProbability) {
   EXPECT_EQ(html.find("<table id='time-share'>"), std::string::npos);
 }
 
+// A launch tells its user what happens through its observer alone: run in this process with an
+// observer that collects, it writes nothing to stderr, and its progress arrives, the last line
+// with every episode.
+TEST(Launch, ALaunchReportsThroughItsObserverAndWritesNothingToStderr) {
+  struct Collected : runtime::RunObserver {
+    void progress(const std::string& line) override { lines.push_back(line); }
+    void end_progress() override { ++ends; }
+    void message(const std::string& text) override { messages.push_back(text); }
+    void warning(const std::string& line) override { warnings.push_back(line); }
+    std::vector<std::string> lines, messages, warnings;
+    int ends = 0;
+  };
+  const testing::DdsDomains dds;
+  const auto seen = std::make_shared<Collected>();
+  runtime::LaunchOptions o;
+  o.scenario = kSource + "/configs/thesis/pass.yaml";
+  o.episode.episodes = 3;
+  o.out = (fresh_dir("observed") / "run").string();
+  o.dds.domain = dds.id();
+  o.observer = seen;
+  // In this process the launcher finds the team's programs as tasknet does beside its own binary.
+  ::setenv("TASKNET_ROBOT", TASKNET_ROBOT, 1);
+  ::setenv("TASKNET_SIM", TASKNET_SIM, 1);
+  const std::atomic<bool> interrupted{false};
+  ::testing::internal::CaptureStderr();
+  const runtime::LaunchReport r = runtime::launch_point(o, interrupted);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.status, 0) << r.message;
+  EXPECT_EQ(err, "");
+  ASSERT_FALSE(seen->lines.empty());
+  EXPECT_EQ(seen->lines.back().rfind("pass: episode 3/3 · ", 0), 0u) << seen->lines.back();
+  EXPECT_GE(seen->ends, 1);
+  EXPECT_TRUE(seen->messages.empty()) << seen->messages.front();
+  EXPECT_TRUE(seen->warnings.empty()) << seen->warnings.front();
+}
+
 // A launch file holds the team's run: scenario, a robot's parameters, faults on every link and
 // on one, the programs' log level. --dry-run prints the processes and writes nothing; the file's
 // mistakes are refused at their lines.

@@ -37,6 +37,45 @@ void ProgressLine::finish() {
   std::fflush(stderr);
 }
 
+ConsoleObserver::ConsoleObserver() : terminal_(::isatty(STDERR_FILENO) != 0) {}
+
+void ConsoleObserver::progress(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (terminal_) {
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    open_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  std::fflush(stderr);
+}
+
+void ConsoleObserver::end_progress() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  end_open_line();
+}
+
+void ConsoleObserver::message(const std::string& text) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  end_open_line();
+  std::fprintf(stderr, "%s\n", text.c_str());
+  std::fflush(stderr);
+}
+
+void ConsoleObserver::warning(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  end_open_line();
+  std::fputs(line.c_str(), stderr);
+  if (line.empty() || line.back() != '\n') std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+// The last progress line stays on the screen; what follows starts below it.
+void ConsoleObserver::end_open_line() {
+  if (open_) std::fputc('\n', stderr);
+  open_ = false;
+}
+
 std::size_t resident_bytes() {
   std::ifstream statm("/proc/self/statm");
   std::size_t pages_total = 0, pages_resident = 0;

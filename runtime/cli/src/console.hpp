@@ -3,9 +3,11 @@
 
 #include <chrono>
 #include <cstddef>
+#include <mutex>
 #include <string>
 
 #include "tasknet/core/diagnostic.hpp"
+#include "tasknet/launch/observer.hpp"
 
 namespace tasknet::runtime::cli {
 
@@ -23,6 +25,24 @@ class ProgressLine {
   bool terminal_;
   bool dirty_ = false;
   std::chrono::steady_clock::time_point last_;
+};
+
+// A run's progress, messages and warnings on stderr: the progress line rewritten in place on a
+// terminal, every line kept otherwise. The points of an experiment may report at once.
+class ConsoleObserver : public RunObserver {
+ public:
+  ConsoleObserver();
+  bool live() const override { return terminal_; }
+  void progress(const std::string& line) override;
+  void end_progress() override;
+  void message(const std::string& text) override;
+  void warning(const std::string& line) override;
+
+ private:
+  void end_open_line();  // with the mutex held
+  const bool terminal_;
+  bool open_ = false;  // a progress line is shown in place, without its newline
+  std::mutex mutex_;
 };
 
 std::size_t resident_bytes();

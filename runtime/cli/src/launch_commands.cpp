@@ -143,7 +143,7 @@ int print_dry_run(const LaunchOptions& o) {
 // tasknet launch: one point, its summary line per measure.
 void add_launch(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<LaunchOptions>();
-  auto loss = std::make_shared<double>(0);
+  o->observer = std::make_shared<ConsoleObserver>();
   CLI::App* sub = app.add_subcommand("launch",
                                      "Run a team on this machine: tasknet-sim and one "
                                      "tasknet-robot per robot, supervised, with results");
@@ -235,6 +235,7 @@ void add_launch(CLI::App& app, CommandContext& ctx) {
 // tasknet experiment: a sweep, resumable.
 void add_experiment(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<ExperimentOptions>();
+  o->observer = std::make_shared<ConsoleObserver>();
   CLI::App* sub = app.add_subcommand(
       "experiment",
       "Run (or resume) a parameter sweep: every point launched, predicted and measured");
@@ -280,6 +281,7 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
 // tasknet identify: action models from runs on the ODE field.
 void add_identify(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<IdentifyOptions>();
+  o->observer = std::make_shared<ConsoleObserver>();
   CLI::App* sub = app.add_subcommand(
       "identify",
       "Identify action models from runs on the ODE field (thesis ch. 7), robot by robot: a "

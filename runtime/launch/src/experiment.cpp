@@ -307,6 +307,7 @@ std::vector<LaunchOptions> point_launches(const ExperimentOptions& options, cons
     o.out = (fs::path(x.out) / ("point-" + std::to_string(i))).string();
     o.progress = options.progress;
     o.prediction = options.prediction;
+    o.observer = options.observer;
     check_point(o, x, points[i]);
     launches.push_back(o);
   }
@@ -332,17 +333,16 @@ json finished_before(const LaunchOptions& o, const std::string& which, bool quie
       previous.is_object() ? previous.value("config", json::object()) : json::object();
   if (!before.is_object() || !before.contains("measures") || !before["measures"].is_object()) {
     if (!quiet)
-      std::fprintf(stderr, "%s: %s is unreadable: running it again\n", which.c_str(), done.c_str());
+      o.observer->message(which + ": " + done.string() + " is unreadable: running it again");
     return nullptr;
   }
   if (!config.is_object() || config.value("identity", json()) != launch_identity(o)) {
     if (!quiet)
-      std::fprintf(stderr, "%s: its configuration changed since it ran; running it again\n",
-                   which.c_str());
+      o.observer->message(which + ": its configuration changed since it ran; running it again");
     return nullptr;
   }
   if (!before.value("complete", false)) return nullptr;
-  if (!quiet) std::fprintf(stderr, "%s: done before, kept\n", which.c_str());
+  if (!quiet) o.observer->message(which + ": done before, kept");
   return before;
 }
 
@@ -515,9 +515,9 @@ class SweepRunner {
         const std::lock_guard<std::mutex> lock(output_);
         ++ran_;
         if (r.status != 0)
-          std::fprintf(stderr, "point %zu stopped: %s\n", i + 1, r.message.c_str());
+          o.observer->message("point " + std::to_string(i + 1) + " stopped: " + r.message);
         else if (options_.jobs > 1 && options_.progress)
-          std::fprintf(stderr, "%s: done, %s\n", which.c_str(), elapsed_text().c_str());
+          o.observer->message(which + ": done, " + elapsed_text());
       }
     } catch (...) {
       out.error = std::current_exception();
@@ -535,7 +535,7 @@ class SweepRunner {
     const double elapsed = seconds();
     const double left = static_cast<double>(launches_.size() - i) / options_.jobs;
     const std::string eta = ran_ > 0 ? ", ETA " + format_seconds(elapsed / ran_ * left) : "";
-    std::fprintf(stderr, "%s%s\n", which.c_str(), eta.c_str());
+    options_.observer->message(which + eta);
   }
 
   double seconds() const {
@@ -597,9 +597,10 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   std::size_t finished = 0;
   for (const json& p : all) finished += p.value("complete", false) ? 1 : 0;
   const std::size_t stopped = all.size() - finished;
-  std::fprintf(stderr, "results: %s/results.json (%zu of %zu points finished%s)\n", x.out.c_str(),
-               finished, launches.size(),
-               stopped ? ("; " + std::to_string(stopped) + " stopped before its end").c_str() : "");
+  options.observer->message(
+      "results: " + x.out + "/results.json (" + std::to_string(finished) + " of " +
+      std::to_string(launches.size()) + " points finished" +
+      (stopped ? "; " + std::to_string(stopped) + " stopped before its end" : std::string()) + ")");
   if (error) std::rethrow_exception(error);
   return status;
 }

@@ -294,7 +294,7 @@ Comparison compare(const LaunchOptions& fresh, const std::string& identified_sce
   Comparison out;
   const LaunchReport r = launch_point(fresh, interrupted);
   if (r.status != 0) {
-    std::fprintf(stderr, "identify: the fresh runs did not finish: %s\n", r.message.c_str());
+    fresh.observer->message("identify: the fresh runs did not finish: " + r.message);
     out.status = r.status;
     return out;
   }
@@ -379,16 +379,15 @@ int record(const LaunchOptions& launch, const std::string& what, bool progress,
            const std::atomic<bool>& interrupted) {
   if (reusable(launch.out, launch)) {
     if (progress)
-      std::fprintf(stderr, "identify: reusing the finished %s in %s\n", what.c_str(),
-                   launch.out.c_str());
+      launch.observer->message("identify: reusing the finished " + what + " in " + launch.out);
     return 0;
   }
   if (progress)
-    std::fprintf(stderr, "identify: %s, %d episodes on the ODE field\n", what.c_str(),
-                 launch.episode.episodes);
+    launch.observer->message("identify: " + what + ", " + std::to_string(launch.episode.episodes) +
+                             " episodes on the ODE field");
   const LaunchReport r = launch_point(launch, interrupted);
   if (r.status != 0)
-    std::fprintf(stderr, "identify: the %s did not finish: %s\n", what.c_str(), r.message.c_str());
+    launch.observer->message("identify: the " + what + " did not finish: " + r.message);
   return r.status;
 }
 
@@ -405,6 +404,7 @@ LaunchOptions recording(const IdentifyOptions& o, const fs::path& out) {
   l.episode.max_time = o.max_time;
   l.progress = o.progress;
   l.prediction = o.prediction;
+  l.observer = o.observer;
   return l;
 }
 
@@ -427,9 +427,7 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
   if (!o.companions) e.companion_level = 0;
   if (!o.fill) e.keep_unseen = 0;
   if (o.progress)
-    e.on_progress = [](const std::string& what) {
-      std::fprintf(stderr, "identify: %s\n", what.c_str());
-    };
+    e.on_progress = [&o](const std::string& what) { o.observer->message("identify: " + what); };
   e.fit.max_stages = static_cast<std::size_t>(o.max_stages.value_or(team ? 20 : 100));
   e.joint = o.joint_min_count > 0;
   e.joint_min_count = static_cast<std::uint64_t>(std::max(1, o.joint_min_count));
@@ -755,8 +753,8 @@ json compare_fresh(const IdentifyOptions& o, const std::string& measure, json& r
     fresh.episode.until = measure;
     const std::string label = variants[i].empty() ? "(scenario as given)" : variants[i];
     if (o.progress)
-      std::fprintf(stderr, "identify: %d fresh episodes of %s\n", o.compare_episodes,
-                   label.c_str());
+      o.observer->message("identify: " + std::to_string(o.compare_episodes) +
+                          " fresh episodes of " + label);
     const Comparison c = compare(fresh, (dir / "scenario.yaml").string(), measure, interrupted);
     if (c.status != 0) {
       status = c.status;
@@ -795,13 +793,14 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   // Stalled episodes mean the robot got stuck (an obstacle, a ball out of sight): its data is
   // thin, and the user should know.
   if (rec.stalled * 10 > rec.episodes && !team)
-    std::fprintf(stderr,
-                 "identify: warning: %zu of %zu collection episodes stalled (nothing changed for "
-                 "20 s); a field where the robot sees the ball all round and meets no obstacle "
-                 "avoids it (configs/field/identification.yaml, docs/identification.md)\n",
-                 rec.stalled, rec.episodes);
+    WarningPolicy(false, [&o](const std::string& line) { o.observer->warning(line); })
+        .warn({"identify", 0},
+              std::to_string(rec.stalled) + " of " + std::to_string(rec.episodes) +
+                  " collection episodes stalled (nothing changed for 20 s); a field where the "
+                  "robot sees the ball all round and meets no obstacle avoids it "
+                  "(configs/field/identification.yaml, docs/identification.md)");
   if (rec.id.episodes == 0) {
-    std::fprintf(stderr, "identify: the recorded traces hold no complete episode\n");
+    o.observer->message("identify: the recorded traces hold no complete episode");
     return exit_status::kRunFailed;
   }
   json summary = write_identification(o, scenario, net, rec, team);

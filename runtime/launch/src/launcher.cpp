@@ -500,7 +500,7 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   in.robots = in.scenario.robots.empty() ? std::vector<std::string>{"R1"} : in.scenario.robots;
   in.robot_bin = find_executable("tasknet-robot", "TASKNET_ROBOT");
   in.sim_bin = find_executable("tasknet-sim", "TASKNET_SIM");
-  WarningPolicy warnings(o.strict);
+  WarningPolicy warnings(o.strict, [&o](const std::string& line) { o.observer->warning(line); });
   if (o.episode.world == team_options::World::kOde)
     check_field_predicates(in.scenario, in.net, in.until, o.force, warnings);
   if (!o.collect) check_lint(in.scenario, in.net, o.force, warnings);
@@ -703,7 +703,7 @@ std::unique_ptr<TeamProcess> start_monitor(const LaunchOptions& o, const TeamPla
 
 // Waits (at most 20 s) until the monitor serves its page, so that it sees the team from its
 // first line; says where. A monitor that failed is reported, and the run goes on without it.
-void announce_monitor(TeamProcess& monitor, const TeamPlace& place) {
+void announce_monitor(TeamProcess& monitor, const TeamPlace& place, RunObserver& observer) {
   const fs::path ready = place.dir / "logs" / "monitor.address";
   const auto until = SteadyClock::now() + std::chrono::seconds(20);
   while (monitor.running() && !fs::exists(ready) && SteadyClock::now() < until)
@@ -712,12 +712,13 @@ void announce_monitor(TeamProcess& monitor, const TeamPlace& place) {
     std::ifstream in(ready);
     std::string address;
     std::getline(in, address);
-    std::fprintf(stderr, "tasknet launch: the team's monitor is on %s\n", address.c_str());
+    observer.message("tasknet launch: the team's monitor is on " + address);
   } else {
-    std::fprintf(stderr,
-                 "tasknet: warning: the monitor did not start (see %s); the run "
-                 "goes on without it\n",
-                 (place.dir / "logs" / "monitor.log").c_str());
+    // Said, not refused under --strict: the run does not depend on its watcher.
+    WarningPolicy(false, [&](const std::string& line) { observer.warning(line); })
+        .warn({"tasknet launch", 0}, "the monitor did not start (see " +
+                                         (place.dir / "logs" / "monitor.log").string() +
+                                         "); the run goes on without it");
   }
 }
 
@@ -858,8 +859,9 @@ class PointResults {
 class LaunchProgress {
  public:
   LaunchProgress(const LaunchInputs& in, const TeamPlace& place, int episodes,
-                 const PointResults& results)
-      : in_(in),
+                 const PointResults& results, RunObserver& observer)
+      : observer_(observer),
+        in_(in),
         traces_(place.dir / "traces"),
         episodes_(episodes),
         results_(results),
@@ -893,16 +895,15 @@ class LaunchProgress {
                 std::to_string(shown_);
     const std::string aborted =
         aborted_ ? " (" + std::to_string(aborted_) + " aborted)" : std::string();
-    std::fprintf(stderr, "%s%s: episode %zu/%d%s%s · %zu messages dropped · %.1f s%s",
-                 tty_ ? "\r" : "", in_.scenario.name.c_str(), shown_ + aborted_, episodes_,
-                 aborted.c_str(), outcome.c_str(), dropped_, results_.seconds(),
-                 tty_ ? "   " : "\n");
-    std::fflush(stderr);
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.1f s", results_.seconds());
+    observer_.progress(in_.scenario.name + ": episode " + std::to_string(shown_ + aborted_) + "/" +
+                       std::to_string(episodes_) + aborted + outcome + " · " +
+                       std::to_string(dropped_) + " messages dropped · " + seconds);
   }
 
-  bool tty() const { return tty_; }
-
  private:
+  RunObserver& observer_;
   const LaunchInputs& in_;
   fs::path traces_;
   int episodes_;
@@ -910,7 +911,6 @@ class LaunchProgress {
   FileTail world_;
   std::map<std::string, FileTail> robot_traces_;
   std::size_t shown_ = 0, aborted_ = 0, outcomes_ = 0, dropped_ = 0;
-  bool tty_ = ::isatty(STDERR_FILENO) != 0;
 };
 
 // Watches the team until the world ends: restarts a robot that died (restart policy), rewrites
@@ -919,7 +919,8 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
                       TeamProcess& world, std::vector<std::unique_ptr<TeamProcess>>& team,
                       const PointResults& results, const std::atomic<bool>& interrupted,
                       int& status) {
-  LaunchProgress progress(in, place, o.episode.episodes, results);
+  RunObserver& observer = *o.observer;
+  LaunchProgress progress(in, place, o.episode.episodes, results, observer);
   double last_line = -1e9, last_results = 0, results_every = 10;
   int restarts = 0;
   std::map<std::string, int> restarts_of;
@@ -941,8 +942,8 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
         if (!world.running()) break;
       }
       if (o.restart == team_options::RestartPolicy::kRestart && restarts < kMaxRestarts) {
-        std::fprintf(stderr, "\ntasknet launch: %s exited (status %d); restarting it\n",
-                     r->name().c_str(), r->status());
+        observer.message("tasknet launch: " + r->name() + " exited (status " +
+                         std::to_string(r->status()) + "); restarting it");
         ++restarts;
         r = start_robot(o, in, place, r->name(), ++restarts_of[r->name()]);
         continue;
@@ -954,7 +955,7 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
       break;
     }
     const double now_s = results.seconds();
-    if (o.progress && (progress.tty() || now_s - last_line >= 5)) {
+    if (o.progress && (observer.live() || now_s - last_line >= 5)) {
       last_line = now_s;
       progress.show();
     }
@@ -976,8 +977,8 @@ std::string supervise(const LaunchOptions& o, const LaunchInputs& in, const Team
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   // Off a terminal the last periodic line may be seconds old: the final counts end the log.
-  if (o.progress && !progress.tty()) progress.show();
-  if (o.progress && progress.tty()) std::fprintf(stderr, "\n");
+  if (o.progress && !observer.live()) progress.show();
+  if (o.progress) observer.end_progress();
   return failure;
 }
 
@@ -1137,7 +1138,7 @@ LaunchReport launch_point(const LaunchOptions& o, const std::atomic<bool>& inter
   std::unique_ptr<TeamProcess> monitor;
   if (o.monitor_port > 0) {
     monitor = start_monitor(o, place);
-    announce_monitor(*monitor, place);
+    announce_monitor(*monitor, place, *o.observer);
   }
   // The team: robots first, so that the world finds them.
   std::vector<std::unique_ptr<TeamProcess>> team;

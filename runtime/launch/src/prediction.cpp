@@ -29,23 +29,23 @@ std::string fixed1(double v) {
   return buf;
 }
 
-// What the analyser is doing while a launch predicts, on stderr: a large model takes minutes
-// before the first episode starts (rewritten in place on a terminal, a line every 5 s otherwise).
+// What the analyser is doing while a launch predicts: a large model takes minutes before the
+// first episode starts (as often as the observer takes it live, else a line every 5 s).
 class PredictionProgress {
  public:
-  PredictionProgress(bool enabled, std::string name) : enabled_(enabled), name_(std::move(name)) {}
+  PredictionProgress(bool enabled, std::string name, RunObserver& observer)
+      : enabled_(enabled), name_(std::move(name)), observer_(observer) {}
   ~PredictionProgress() {
-    if (enabled_ && tty_ && shown_) std::fprintf(stderr, "\n");
+    if (enabled_ && shown_) observer_.end_progress();
   }
 
   void show(const std::string& what) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
-    if (!tty_ && shown_ && now - last_ < std::chrono::seconds(5)) return;
+    if (!observer_.live() && shown_ && now - last_ < std::chrono::seconds(5)) return;
     last_ = now;
     shown_ = true;
-    std::fprintf(stderr, "%spredicting %s: %s%s", tty_ ? "\r" : "", name_.c_str(), what.c_str(),
-                 tty_ ? "   " : "\n");
+    observer_.progress("predicting " + name_ + ": " + what);
   }
 
   void watch(analysis::AnalysisRequest& request) {
@@ -70,7 +70,7 @@ class PredictionProgress {
  private:
   bool enabled_;
   std::string name_;
-  bool tty_ = ::isatty(STDERR_FILENO) != 0;
+  RunObserver& observer_;
   bool shown_ = false;
   std::chrono::steady_clock::time_point last_;
 };
@@ -260,7 +260,7 @@ json predict_by_simulation(const LaunchOptions& o, const analysis::ScenarioNet& 
 json predict_loaded(const LaunchOptions& o, const analysis::Scenario& scenario,
                     const analysis::ScenarioNet& net, const std::string& until,
                     const std::vector<double>& times, const std::atomic<bool>* cancel) {
-  PredictionProgress progress(o.progress, scenario.name);
+  PredictionProgress progress(o.progress, scenario.name, *o.observer);
   const std::string& engine = o.prediction.engine;
   if (engine == "simulate")
     return predict_by_simulation(o, net, until, times, cancel, progress, "--engine simulate");

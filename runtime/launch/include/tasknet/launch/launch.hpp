@@ -17,11 +17,12 @@
 
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/core/diagnostic.hpp"
+#include "tasknet/launch/observer.hpp"
 #include "tasknet/runs/statistics.hpp"
 #include "tasknet/statistical/exact_attempt.hpp"
 #include "tasknet/statistical/simulate.hpp"
-
 #include "tasknet/team_options/team_options.hpp"
+
 namespace tasknet::runtime {
 
 // Which engine predicts a launch (docs/statistical.md): exact, simulate, or auto — the exact
@@ -33,12 +34,12 @@ struct PredictionEngine {
 };
 
 struct LaunchOptions {
-  std::string scenario;
   LaunchOptions() {
     episode.episodes = 20;
     dds.domain = -1;
     dds.team.clear();
   }
+  std::string scenario;
   std::vector<std::string> sets;  // scenario overrides, KEY=VALUE
   // The world, the episodes and their seed (the robots' seeds derive from it), as tasknet-sim
   // reads them.
@@ -68,6 +69,9 @@ struct LaunchOptions {
   // The robots' and the world's log level (trace, debug, info, warn, error, off) in DIR/logs;
   // empty: warnings and errors only.
   std::string log_level;
+  // Where the progress, the messages and the warnings go (by default nowhere); shared by the
+  // points of an experiment, which may run at once.
+  std::shared_ptr<RunObserver> observer = std::make_shared<RunObserver>();
 };
 
 // A team launch file (format tasknet-launch/1): the options of a launch in one YAML file.
@@ -131,6 +135,7 @@ struct ExperimentOptions {
   // The points to run, by the number N of their directory point-N (e.g. "0,2" or "1-3"); the
   // others are left as they are (a finished one stays in the results). Empty: every point.
   std::string points;
+  std::shared_ptr<RunObserver> observer = std::make_shared<RunObserver>();  // also the points'
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);
@@ -159,6 +164,7 @@ struct IdentifyOptions {
   int domain = -1;
   bool progress = true;
   PredictionEngine prediction;  // the comparison runs' predictions
+  std::shared_ptr<RunObserver> observer = std::make_shared<RunObserver>();  // also the runs'
 };
 // tasknet identify: records the robots on the ODE field — a one-robot scenario runs the data
 // collection experiment (§7.1), a team runs its plan (once per collection setting) — or reads the
