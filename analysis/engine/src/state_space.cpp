@@ -585,90 +585,22 @@ class Explorer {
         std::uint64_t current_sum = 0;
         for (Tokens v : m) current_sum += v;
         successors.clear();
-        // Successor markings first, then their table slots are prefetched together so that the
-        // cache misses of the lookups overlap instead of queueing.
-        batch_keys_.resize(fire.size() * words);
-        batch_hash_.resize(fire.size());
-        for (std::size_t k = 0; k < fire.size() && !restart; ++k) {
-          const TransitionIndex t = fire[k];
-          std::uint64_t* next = batch_keys_.data() + k * words;
-          std::memcpy(next, graph_.packed(s), words * 8);
-          const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
-          for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
-            const PlaceIndex p = graph_.policy_->delta_places()[i];
-            const std::int64_t v =
-                static_cast<std::int64_t>(m[p]) + graph_.policy_->delta_tokens()[i];
-            if (v > graph_.codec_.max_value(p)) {
-              if (v > 0xFFFFFFFFLL) {
-                // More tokens than a marking holds, without a witness of unboundedness: stop, and
-                // say the exploration did not finish (not that the net is unbounded).
-                result.status = ExplorationStatus::kLimitReached;
-                finish(result, started);
-                return result;
-              }
-              widen(p, static_cast<std::uint64_t>(v));
-              restart = true;
-              break;
-            }
-            graph_.codec_.set(next, p, static_cast<Tokens>(v));
-          }
-          if (restart) break;
-          if (graph_.symmetry_) to_canonical(next, symmetry_marking_, scratch_);
-          batch_hash_[k] = hash_words(next, words);
-          __builtin_prefetch(graph_.table_.data() +
-                             home_slot(batch_hash_[k], graph_.table_.size()));
+        const SuccessorKeys keys = successor_keys(s, m, fire, words);
+        if (keys == SuccessorKeys::kTooManyTokens) {
+          // More tokens than a marking holds, without a witness of unboundedness: stop, and say
+          // the exploration did not finish (not that the net is unbounded).
+          result.status = ExplorationStatus::kLimitReached;
+          finish(result, started);
+          return result;
         }
+        restart = keys == SuccessorKeys::kWidened;
         if (restart) continue;
-        for (std::size_t k = 0; k < fire.size(); ++k) {
-          const std::uint64_t entry =
-              graph_.table_[home_slot(batch_hash_[k], graph_.table_.size())];
-          if ((entry >> 32) == (batch_hash_[k] >> 32) && static_cast<StateIndex>(entry) != kNoState)
-            __builtin_prefetch(graph_.packed(static_cast<StateIndex>(entry)));
+        prefetch_known_successors(fire.size());
+        if (!insert_successors(s, fire, words, current_sum, successors, result)) {
+          finish(result, started);
+          return result;
         }
-        for (std::size_t k = 0; k < fire.size(); ++k) {
-          const TransitionIndex t = fire[k];
-          const std::uint64_t* next = batch_keys_.data() + k * words;
-          const std::size_t before = graph_.kinds_.size();
-          const StateIndex target = insert(next, batch_hash_[k], s);
-          if (graph_.kinds_.size() != before) {
-            const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
-            std::int64_t sum_change = 0;
-            bool grows_candidate = false;
-            for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
-              const PlaceIndex p = graph_.policy_->delta_places()[i];
-              const std::int64_t d = graph_.policy_->delta_tokens()[i];
-              sum_change += d;
-              if (!graph_.symmetry_)
-                graph_.max_per_place_[p] =
-                    std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
-              if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
-            }
-            if (graph_.symmetry_) raise_bounds(next, graph_.max_per_place_);
-            const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
-            graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
-            if (grows_candidate && any_candidate_) {
-              if (auto witness = covers_ancestor(target)) {
-                result.status = ExplorationStatus::kUnbounded;
-                result.unbounded = std::move(witness);
-                finish(result, started);
-                return result;
-              }
-            }
-          }
-          successors.push_back(target);
-        }
-        if (restart) continue;
-        for (TransitionIndex t : fire) graph_.fired_[t] = true;
-        StateKind kind = vanishing ? StateKind::kVanishing
-                                   : (fire.empty() ? StateKind::kDeadlock : StateKind::kTangible);
-        graph_.kinds_[s] = static_cast<std::uint8_t>(kind);
-        if (kind != StateKind::kVanishing) ++graph_.tangible_;
-        if (kind == StateKind::kDeadlock) ++graph_.deadlocks_;
-        if (graph_.symmetry_) count_orbit(m, kind);
-        StateIndex* out = graph_.targets_->extend(successors.size());
-        std::copy(successors.begin(), successors.end(), out);
-        graph_.edge_count_ += successors.size();
-        graph_.row_start_->push_back(graph_.edge_count_);
+        record_expansion(s, vanishing, fire, m, successors);
       }
     }
     finish(result, started);
@@ -676,6 +608,112 @@ class Explorer {
   }
 
  private:
+  // ------------------------------------------------------------------------------------------
+  // The steps of expanding one state in run(), in the order run() takes them.
+
+  // How computing a state's successor markings ended.
+  enum class SuccessorKeys {
+    kReady,          // batch_keys_ and batch_hash_ hold one marking per transition of `fire`
+    kWidened,        // a place overflowed its field and was widened: expand the state again
+    kTooManyTokens,  // a place would hold more than 2³² − 1 tokens
+  };
+
+  // The successor markings of state `s` (decoded in `m`) by the transitions of `fire`, packed
+  // into batch_keys_ with their hashes in batch_hash_. Successor markings first, then their table
+  // slots are prefetched together so that the cache misses of the lookups overlap instead of
+  // queueing.
+  SuccessorKeys successor_keys(StateIndex s, const std::vector<Tokens>& m,
+                               const std::vector<TransitionIndex>& fire, std::size_t words) {
+    batch_keys_.resize(fire.size() * words);
+    batch_hash_.resize(fire.size());
+    for (std::size_t k = 0; k < fire.size(); ++k) {
+      const TransitionIndex t = fire[k];
+      std::uint64_t* next = batch_keys_.data() + k * words;
+      std::memcpy(next, graph_.packed(s), words * 8);
+      const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
+      for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+        const PlaceIndex p = graph_.policy_->delta_places()[i];
+        const std::int64_t v = static_cast<std::int64_t>(m[p]) + graph_.policy_->delta_tokens()[i];
+        if (v > graph_.codec_.max_value(p)) {
+          if (v > 0xFFFFFFFFLL) return SuccessorKeys::kTooManyTokens;
+          widen(p, static_cast<std::uint64_t>(v));
+          return SuccessorKeys::kWidened;
+        }
+        graph_.codec_.set(next, p, static_cast<Tokens>(v));
+      }
+      if (graph_.symmetry_) to_canonical(next, symmetry_marking_, scratch_);
+      batch_hash_[k] = hash_words(next, words);
+      __builtin_prefetch(graph_.table_.data() + home_slot(batch_hash_[k], graph_.table_.size()));
+    }
+    return SuccessorKeys::kReady;
+  }
+
+  // Prefetches the packed markings of the first `count` successors whose home slot holds a
+  // state of the same hash: most likely that state, when it is known already.
+  void prefetch_known_successors(std::size_t count) const {
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint64_t entry = graph_.table_[home_slot(batch_hash_[k], graph_.table_.size())];
+      if ((entry >> 32) == (batch_hash_[k] >> 32) && static_cast<StateIndex>(entry) != kNoState)
+        __builtin_prefetch(graph_.packed(static_cast<StateIndex>(entry)));
+    }
+  }
+
+  // Inserts the successors from successor_keys, in the order of `fire`, and appends the states
+  // they are to `successors`; a new one raises the bounds seen so far. False when a new one
+  // proves the net unbounded, with `result` saying so.
+  bool insert_successors(StateIndex s, const std::vector<TransitionIndex>& fire, std::size_t words,
+                         std::uint64_t current_sum, std::vector<StateIndex>& successors,
+                         ExplorationResult& result) {
+    for (std::size_t k = 0; k < fire.size(); ++k) {
+      const TransitionIndex t = fire[k];
+      const std::uint64_t* next = batch_keys_.data() + k * words;
+      const std::size_t before = graph_.kinds_.size();
+      const StateIndex target = insert(next, batch_hash_[k], s);
+      if (graph_.kinds_.size() != before) {
+        const FiringPolicy::Compiled& c = graph_.policy_->compiled(t);
+        std::int64_t sum_change = 0;
+        bool grows_candidate = false;
+        for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+          const PlaceIndex p = graph_.policy_->delta_places()[i];
+          const std::int64_t d = graph_.policy_->delta_tokens()[i];
+          sum_change += d;
+          if (!graph_.symmetry_)
+            graph_.max_per_place_[p] =
+                std::max(graph_.max_per_place_[p], graph_.codec_.get(next, p));
+          if (d > 0 && unbounded_candidate_[p]) grows_candidate = true;
+        }
+        if (graph_.symmetry_) raise_bounds(next, graph_.max_per_place_);
+        const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
+        graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
+        if (grows_candidate && any_candidate_) {
+          if (auto witness = covers_ancestor(target)) {
+            result.status = ExplorationStatus::kUnbounded;
+            result.unbounded = std::move(witness);
+            return false;
+          }
+        }
+      }
+      successors.push_back(target);
+    }
+    return true;
+  }
+
+  // State `s` is expanded: its kind, the counts, and its row of edges.
+  void record_expansion(StateIndex s, bool vanishing, const std::vector<TransitionIndex>& fire,
+                        const std::vector<Tokens>& m, const std::vector<StateIndex>& successors) {
+    for (TransitionIndex t : fire) graph_.fired_[t] = true;
+    StateKind kind = vanishing ? StateKind::kVanishing
+                               : (fire.empty() ? StateKind::kDeadlock : StateKind::kTangible);
+    graph_.kinds_[s] = static_cast<std::uint8_t>(kind);
+    if (kind != StateKind::kVanishing) ++graph_.tangible_;
+    if (kind == StateKind::kDeadlock) ++graph_.deadlocks_;
+    if (graph_.symmetry_) count_orbit(m, kind);
+    StateIndex* out = graph_.targets_->extend(successors.size());
+    std::copy(successors.begin(), successors.end(), out);
+    graph_.edge_count_ += successors.size();
+    graph_.row_start_->push_back(graph_.edge_count_);
+  }
+
   // ------------------------------------------------------------------------------------------
   // Breadth-first exploration on several threads, one level at a time. The numbering is the
   // sequential one: a level's new states are renumbered by their packed markings (order_level)

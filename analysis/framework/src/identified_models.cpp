@@ -84,27 +84,26 @@ std::string contest_keys(const IdentifiedAction& a, std::size_t state) {
   return std::string(a.states[state].back() ? ", contested: " : ", alone: ") + list(a.rivals);
 }
 
-// One action's model text (Fig. 7.2): places, chains of the regular states, one transition per
-// event.
-void write_action(std::ostringstream& text, const IdentifiedAction& identified) {
-  const IdentifiedAction action = with_effects(identified);
-  const std::size_t predicates = predicate_count(action);
-  text << "  - name: " << quoted(action.name) << "\n    kind: action\n    identified: true\n";
+// The description of an action's identified model: what it was identified from.
+std::string action_description(const IdentifiedAction& action) {
   std::size_t chains = 0;
   for (const IdentifiedStay& s : action.stays) chains += !s.fit.branches.empty();
-  text << "    description: "
-       << quoted("identified (§7.2): " + std::to_string(action.events.size()) + " events over " +
-                 std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) +
-                 " changes in " + std::to_string(action.selections) + " selections" +
-                 (chains ? ", " + std::to_string(chains) + " phase-type stays" : std::string()) +
-                 (action.kept_states
-                      ? ", " + std::to_string(action.kept_states) +
-                            " states the runs did not show do what the most similar state seen "
-                            "did, or what the hand-written model says"
-                      : std::string()) +
-                 (action.pooled.empty() ? std::string()
-                                        : ", rates pooled over the instances of " + action.pooled))
-       << "\n";
+  return "identified (§7.2): " + std::to_string(action.events.size()) + " events over " +
+         std::to_string(action.states.size()) + " states, " + std::to_string(action.fired) +
+         " changes in " + std::to_string(action.selections) + " selections" +
+         (chains ? ", " + std::to_string(chains) + " phase-type stays" : std::string()) +
+         (action.kept_states
+              ? ", " + std::to_string(action.kept_states) +
+                    " states the runs did not show do what the most similar state seen "
+                    "did, or what the hand-written model says"
+              : std::string()) +
+         (action.pooled.empty() ? std::string()
+                                : ", rates pooled over the instances of " + action.pooled);
+}
+
+// The places line: both places of each predicate, then the desired effects outside them.
+void write_places(std::ostringstream& text, const IdentifiedAction& action,
+                  std::size_t predicates) {
   text << "    places: {";
   bool first = true;
   auto place = [&](const std::string& label) {
@@ -121,20 +120,27 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
         action.variables.end())
       place("p.e." + std::string(c.value ? "" : "NOT_") + c.predicate);
   text << "}\n";
-  // An event seen only from states observed for no time at all has no rate to estimate.
-  auto usable = [&](const IdentifiedEvent& e) { return e.rate > 0; };
-  const bool consequences =
-      std::any_of(action.consequences.begin(), action.consequences.end(),
-                  [&](const IdentifiedEvent& c) { return always_followed(action, c.from); });
-  if (std::none_of(action.events.begin(), action.events.end(), usable) && !consequences &&
-      action.kept.empty())
-    return;
-  auto state_places = [&](std::size_t s) {
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < predicates; ++i)
-      out.push_back(predicate_label(action, action.variables[i], action.states[s][i]));
-    return out;
-  };
+}
+
+// An event seen only from states observed for no time at all has no rate to estimate.
+bool usable(const IdentifiedEvent& e) {
+  return e.rate > 0;
+}
+
+// The places that are marked in state `s` of the action.
+std::vector<std::string> state_places(const IdentifiedAction& action, std::size_t predicates,
+                                      std::size_t s) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < predicates; ++i)
+    out.push_back(predicate_label(action, action.variables[i], action.states[s][i]));
+  return out;
+}
+
+// The phase chains of the regular stays that completed events; returns the chain of each such
+// state.
+std::map<std::size_t, std::string> write_phases(std::ostringstream& text,
+                                                const IdentifiedAction& action,
+                                                std::size_t predicates) {
   std::map<std::size_t, std::string> chain_of;
   for (std::size_t s = 0; s < action.stays.size(); ++s) {
     const PhaseType& fit = action.stays[s].fit;
@@ -151,26 +157,37 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
              << ", rates: " << number_list(fit.branches[b].rates) << "}";
       text << "]";
     }
-    text << ", while: " << list(state_places(s)) << contest_keys(action, s) << "}\n";
+    text << ", while: " << list(state_places(action, predicates, s)) << contest_keys(action, s)
+         << "}\n";
   }
-  text << "    transitions:\n";
-  auto arcs = [&](std::size_t from_state, std::size_t to_state) {
-    const auto& from = action.states[from_state];
-    const auto& to = action.states[to_state];
-    std::vector<std::string> in, out, test;
-    for (std::size_t i = 0; i < predicates; ++i) {
-      const std::string before = predicate_label(action, action.variables[i], from[i]);
-      if (from[i] == to[i]) {
-        test.push_back(before);
-      } else {
-        in.push_back(before);
-        out.push_back(predicate_label(action, action.variables[i], to[i]));
-      }
+  return chain_of;
+}
+
+// The arcs of a transition from state `from_state` to state `to_state`: a predicate that keeps
+// its value is tested, one that changes is taken and its new value marked.
+std::string transition_arcs(const IdentifiedAction& action, std::size_t predicates,
+                            std::size_t from_state, std::size_t to_state) {
+  const auto& from = action.states[from_state];
+  const auto& to = action.states[to_state];
+  std::vector<std::string> in, out, test;
+  for (std::size_t i = 0; i < predicates; ++i) {
+    const std::string before = predicate_label(action, action.variables[i], from[i]);
+    if (from[i] == to[i]) {
+      test.push_back(before);
+    } else {
+      in.push_back(before);
+      out.push_back(predicate_label(action, action.variables[i], to[i]));
     }
-    std::string text = ", in: " + list(in) + ", out: " + list(out);
-    if (!test.empty()) text += ", test: " + list(test);
-    return text + contest_keys(action, from_state);
-  };
+  }
+  std::string text = ", in: " + list(in) + ", out: " + list(out);
+  if (!test.empty()) text += ", test: " + list(test);
+  return text + contest_keys(action, from_state);
+}
+
+// The transitions: the events with a rate, the consequences, then the kept transitions.
+void write_transitions(std::ostringstream& text, const IdentifiedAction& action,
+                       std::size_t predicates, const std::map<std::size_t, std::string>& chain_of) {
+  text << "    transitions:\n";
   for (std::size_t k = 0; k < action.events.size(); ++k) {
     const IdentifiedEvent& ev = action.events[k];
     if (!usable(ev)) continue;
@@ -180,14 +197,14 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
       text << "weight: " << ev.count << ", after: " << chain->second;
     else
       text << "rate: " << format_double(ev.rate);
-    text << arcs(ev.from, ev.to) << "}\n";
+    text << transition_arcs(action, predicates, ev.from, ev.to) << "}\n";
   }
   // Zero-time consequences of the world's changes, where the world's change always had one.
   for (std::size_t k = 0; k < action.consequences.size(); ++k) {
     const IdentifiedEvent& c = action.consequences[k];
     if (!always_followed(action, c.from)) continue;
     text << "      s" << action.events.size() + k + 1 << ": {weight: " << c.count
-         << arcs(c.from, c.to) << "}\n";
+         << transition_arcs(action, predicates, c.from, c.to) << "}\n";
   }
   // What the states the runs did not show do (borrowed events or hand-written transitions),
   // numbered on; a hand-written failure (f_j) stays one.
@@ -201,8 +218,26 @@ void write_action(std::ostringstream& text, const IdentifiedAction& identified) 
       text << "rate: " << format_double(h.rate);
     else
       text << "weight: 1";
-    text << arcs(h.from, h.to) << "}\n";
+    text << transition_arcs(action, predicates, h.from, h.to) << "}\n";
   }
+}
+
+// One action's model text (Fig. 7.2): places, chains of the regular states, one transition per
+// event.
+void write_action(std::ostringstream& text, const IdentifiedAction& identified) {
+  const IdentifiedAction action = with_effects(identified);
+  const std::size_t predicates = predicate_count(action);
+  text << "  - name: " << quoted(action.name) << "\n    kind: action\n    identified: true\n";
+  text << "    description: " << quoted(action_description(action)) << "\n";
+  write_places(text, action, predicates);
+  const bool consequences =
+      std::any_of(action.consequences.begin(), action.consequences.end(),
+                  [&](const IdentifiedEvent& c) { return always_followed(action, c.from); });
+  if (std::none_of(action.events.begin(), action.events.end(), usable) && !consequences &&
+      action.kept.empty())
+    return;
+  const std::map<std::size_t, std::string> chain_of = write_phases(text, action, predicates);
+  write_transitions(text, action, predicates, chain_of);
 }
 
 }  // namespace

@@ -358,132 +358,156 @@ void check_joint_rules(const Model& m) {
   }
 }
 
-}  // namespace
+// The template tags of place `p`: at most one, and a robot tag only in a template model.
+void check_place_tags(const Model& m, const Place& p, bool templated_name) {
+  int tags = 0;
+  for (const char* tag : kTags) tags += p.label.find(tag) != std::string::npos;
+  if (tags > 1)
+    fail(m, p.origin, "place '" + p.id + "' has more than one template tag (Remark 4.2.1)");
+  const bool robot_tag = p.label.find("(&!Rx)") != std::string::npos ||
+                         p.label.find("(|!Rx)") != std::string::npos ||
+                         p.label.find("Rx") != std::string::npos;
+  const bool all_tag =
+      p.label.find("(&all)") != std::string::npos || p.label.find("(|all)") != std::string::npos;
+  if (robot_tag && !all_tag && !templated_name)
+    fail(m, p.origin,
+         "place '" + p.id + "' uses a robot tag but the model name '" + m.name +
+             "' is not a template; name it with 'Rx' (Remark 4.2.4)");
+}
 
-void check_model_rules(const Model& m) {
-  const Net& net = m.net;
+// The kinds of place each kind of model may have.
+void check_place_kind(const Model& m, const Place& p) {
+  const PlaceKind kind = p.parsed.kind;
+  switch (m.kind) {
+    case ModelKind::kEnvironment:
+      if (kind != PlaceKind::kPredicate && kind != PlaceKind::kMemory)
+        fail(m, p.origin,
+             "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
+                 std::string(to_string(kind)) +
+                 " place; an environment model has only predicate and memory places (Def. 3.2.1)");
+      break;
+    case ModelKind::kAction:
+      if (kind != PlaceKind::kPredicate)
+        fail(m, p.origin,
+             "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
+                 std::string(to_string(kind)) +
+                 " place; an action model has only predicate places (Def. 3.3.1, rule 1)");
+      break;
+    case ModelKind::kJoint:
+      if (kind != PlaceKind::kPredicate && kind != PlaceKind::kAction)
+        fail(m, p.origin,
+             "place '" + p.id + "' is a " + std::string(to_string(kind)) +
+                 " place; a joint model has only predicate and action places");
+      break;
+    case ModelKind::kTask:
+      break;
+  }
+}
+
+// The rules on places that hold for every kind of model, place by place.
+void check_place_rules(const Model& m) {
   const bool templated_name = m.name.find("Rx") != std::string::npos;
-  for (const Place& p : net.places()) {
-    const PlaceKind kind = p.parsed.kind;
-    if (kind == PlaceKind::kCounter)
+  for (const Place& p : m.net.places()) {
+    if (p.parsed.kind == PlaceKind::kCounter)
       fail(
           m, p.origin,
           "place '" + p.id +
               "' is a counter place; counter places belong to communication actions only (§2.4.5)");
-    int tags = 0;
-    for (const char* tag : kTags) tags += p.label.find(tag) != std::string::npos;
-    if (tags > 1)
-      fail(m, p.origin, "place '" + p.id + "' has more than one template tag (Remark 4.2.1)");
-    const bool robot_tag = p.label.find("(&!Rx)") != std::string::npos ||
-                           p.label.find("(|!Rx)") != std::string::npos ||
-                           p.label.find("Rx") != std::string::npos;
-    const bool all_tag =
-        p.label.find("(&all)") != std::string::npos || p.label.find("(|all)") != std::string::npos;
-    if (robot_tag && !all_tag && !templated_name)
-      fail(m, p.origin,
-           "place '" + p.id + "' uses a robot tag but the model name '" + m.name +
-               "' is not a template; name it with 'Rx' (Remark 4.2.4)");
-    switch (m.kind) {
-      case ModelKind::kEnvironment:
-        if (kind != PlaceKind::kPredicate && kind != PlaceKind::kMemory)
-          fail(
-              m, p.origin,
-              "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
-                  std::string(to_string(kind)) +
-                  " place; an environment model has only predicate and memory places (Def. 3.2.1)");
-        break;
-      case ModelKind::kAction:
-        if (kind != PlaceKind::kPredicate)
-          fail(m, p.origin,
-               "place '" + p.id + "' is a" + (kind == PlaceKind::kAction ? "n " : " ") +
-                   std::string(to_string(kind)) +
-                   " place; an action model has only predicate places (Def. 3.3.1, rule 1)");
-        break;
-      case ModelKind::kJoint:
-        if (kind != PlaceKind::kPredicate && kind != PlaceKind::kAction)
-          fail(m, p.origin,
-               "place '" + p.id + "' is a " + std::string(to_string(kind)) +
-                   " place; a joint model has only predicate and action places");
-        break;
-      case ModelKind::kTask:
-        break;
-    }
+    check_place_tags(m, p, templated_name);
+    check_place_kind(m, p);
   }
-  if (m.kind == ModelKind::kJoint) check_joint_rules(m);
-  if (m.kind == ModelKind::kAction) {
-    bool desired = false;
-    std::vector<PlaceIndex> running;
+}
+
+// Rule 7 of an action model: a predicate read is returned or its negation is marked. Places
+// with the same predicate (p.r.X and p.X) count as one.
+void check_predicates_returned(const Model& m, const Transition& t) {
+  const Net& net = m.net;
+  for (const Arc& a : t.inputs) {
+    const PlaceLabel& in = net.place(a.place).parsed;
+    const std::string same = in.merge_key(), negation = complement(in).merge_key();
+    bool ok = false;
+    for (const Arc& o : t.outputs) {
+      const std::string key = net.place(o.place).parsed.merge_key();
+      ok = ok || key == same || key == negation;
+    }
+    const bool compact =
+        std::none_of(net.places().begin(), net.places().end(),
+                     [&](const Place& p) { return p.parsed.merge_key() == negation; });
+    // A compact model (negation not drawn) is completed by Alg. 5.1.1, which adds the arc.
+    if (!ok && !compact)
+      fail(m, t.origin,
+           "transition '" + t.id + "' takes predicate '" + net.place(a.place).id +
+               "' but neither returns it nor marks its negation (Def. 3.3.1, rule 7)");
+  }
+}
+
+void check_action_rules(const Model& m) {
+  const Net& net = m.net;
+  bool desired = false;
+  std::vector<PlaceIndex> running;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    if (net.place(p).parsed.desired_effect) desired = true;
+    if (net.place(p).parsed.running_condition) running.push_back(p);
+  }
+  if (net.transition_count() > 0 && !desired)
+    fail(m, m.origin,
+         "no place marks a desired effect; label at least one predicate 'p.e.…' (Def. 3.3.1, "
+         "rule 5)");
+  for (const Transition& t : net.transitions()) {
+    if (!std::regex_match(t.id, kSuccess) && !std::regex_match(t.id, kFailure))
+      fail(m, t.origin,
+           "transition '" + t.id +
+               "' must be named s_j or success_j (success) or f_j or failure_j (failure) (Def. "
+               "3.3.1, rules 9–10)");
+    for (PlaceIndex r : running) {
+      if (arc_to(t.inputs, r) || arc_to(t.tests, r)) continue;
+      if (m.identified && reads_negation(net, t, r)) continue;
+      fail(m, t.origin,
+           "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id + "'" +
+               (m.identified ? " or its negation" : "") + " (Def. 3.3.1, rule 8)");
+    }
+    check_predicates_returned(m, t);
+  }
+}
+
+void check_task_rules(const Model& m) {
+  const Net& net = m.net;
+  for (const Place& p : net.places())
+    if (p.parsed.kind == PlaceKind::kCounter)
+      fail(m, p.origin, "place '" + p.id + "' is a counter place (Def. 3.4.1, rule 1)");
+  for (const Transition& t : net.transitions()) {
+    if (!t.immediate())
+      fail(m, t.origin,
+           "transition '" + t.id +
+               "' has a rate; a task plan is an ordinary Petri net of immediate transitions "
+               "(Def. 3.4.1)");
+    if (t.priority != 0)
+      fail(m, t.origin,
+           "transition '" + t.id +
+               "' has a priority; priorities come from the task's layer in the expansion "
+               "(§5.1.4)");
     for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-      if (net.place(p).parsed.desired_effect) desired = true;
-      if (net.place(p).parsed.running_condition) running.push_back(p);
-    }
-    if (net.transition_count() > 0 && !desired)
-      fail(m, m.origin,
-           "no place marks a desired effect; label at least one predicate 'p.e.…' (Def. 3.3.1, "
-           "rule 5)");
-    for (const Transition& t : net.transitions()) {
-      if (!std::regex_match(t.id, kSuccess) && !std::regex_match(t.id, kFailure))
+      if (net.place(p).parsed.kind != PlaceKind::kPredicate) continue;
+      if (arc_to(t.inputs, p) != arc_to(t.outputs, p))
         fail(m, t.origin,
-             "transition '" + t.id +
-                 "' must be named s_j or success_j (success) or f_j or failure_j (failure) (Def. "
-                 "3.3.1, rules 9–10)");
-      for (PlaceIndex r : running) {
-        if (arc_to(t.inputs, r) || arc_to(t.tests, r)) continue;
-        if (m.identified && reads_negation(net, t, r)) continue;
+             "transition '" + t.id + "' changes predicate '" + net.place(p).id +
+                 "'; a task plan only reads predicates (Def. 3.4.1, rule 2)");
+      if (arc_to(t.inhibitors, p))
         fail(m, t.origin,
-             "transition '" + t.id + "' has no arc from running-condition '" + net.place(r).id +
-                 "'" + (m.identified ? " or its negation" : "") + " (Def. 3.3.1, rule 8)");
-      }
-      // Rule 7: a predicate read is returned or its negation is marked. Places with the same
-      // predicate (p.r.X and p.X) count as one.
-      for (const Arc& a : t.inputs) {
-        const PlaceLabel& in = net.place(a.place).parsed;
-        const std::string same = in.merge_key(), negation = complement(in).merge_key();
-        bool ok = false;
-        for (const Arc& o : t.outputs) {
-          const std::string key = net.place(o.place).parsed.merge_key();
-          ok = ok || key == same || key == negation;
-        }
-        const bool compact =
-            std::none_of(net.places().begin(), net.places().end(),
-                         [&](const Place& p) { return p.parsed.merge_key() == negation; });
-        // A compact model (negation not drawn) is completed by Alg. 5.1.1, which adds the arc.
-        if (!ok && !compact)
-          fail(m, t.origin,
-               "transition '" + t.id + "' takes predicate '" + net.place(a.place).id +
-                   "' but neither returns it nor marks its negation (Def. 3.3.1, rule 7)");
-      }
+             "transition '" + t.id + "' has an inhibitor arc from predicate '" + net.place(p).id +
+                 "'; test its negation instead (Def. 3.4.1, rule 2)");
     }
   }
+}
+
+}  // namespace
+
+void check_model_rules(const Model& m) {
+  check_place_rules(m);
+  if (m.kind == ModelKind::kJoint) check_joint_rules(m);
+  if (m.kind == ModelKind::kAction) check_action_rules(m);
   check_phase_rules(m);
-  if (m.kind == ModelKind::kTask) {
-    for (const Place& p : net.places())
-      if (p.parsed.kind == PlaceKind::kCounter)
-        fail(m, p.origin, "place '" + p.id + "' is a counter place (Def. 3.4.1, rule 1)");
-    for (const Transition& t : net.transitions()) {
-      if (!t.immediate())
-        fail(m, t.origin,
-             "transition '" + t.id +
-                 "' has a rate; a task plan is an ordinary Petri net of immediate transitions "
-                 "(Def. 3.4.1)");
-      if (t.priority != 0)
-        fail(m, t.origin,
-             "transition '" + t.id +
-                 "' has a priority; priorities come from the task's layer in the expansion "
-                 "(§5.1.4)");
-      for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-        if (net.place(p).parsed.kind != PlaceKind::kPredicate) continue;
-        if (arc_to(t.inputs, p) != arc_to(t.outputs, p))
-          fail(m, t.origin,
-               "transition '" + t.id + "' changes predicate '" + net.place(p).id +
-                   "'; a task plan only reads predicates (Def. 3.4.1, rule 2)");
-        if (arc_to(t.inhibitors, p))
-          fail(m, t.origin,
-               "transition '" + t.id + "' has an inhibitor arc from predicate '" + net.place(p).id +
-                   "'; test its negation instead (Def. 3.4.1, rule 2)");
-      }
-    }
-  }
+  if (m.kind == ModelKind::kTask) check_task_rules(m);
 }
 
 bool is_template(const Model& m) {

@@ -57,13 +57,9 @@ void refuse_replaced_rates(const YAML::Node& variant, const std::string& selecti
                       "applied; analyse the original scenario for it");
 }
 
-void apply_override(YAML::Node root, const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(kSetOption, "'" + assignment + "' must be KEY=VALUE");
-  const std::string key(trim(std::string_view(assignment).substr(0, eq)));
-  const std::string value(trim(std::string_view(assignment).substr(eq + 1)));
-  // A variant group: select one of its named overlays.
+// A variant group `key` (a key without a dot that names one): overlays its variant `value` and
+// returns true; false when `key` is no variant group.
+bool select_variant(YAML::Node root, const std::string& key, const std::string& value) {
   YAML::Node variants = root["variants"];
   if (key.find('.') == std::string::npos && variants.IsDefined() && variants[key].IsDefined()) {
     YAML::Node group = variants[key];
@@ -76,9 +72,14 @@ void apply_override(YAML::Node root, const std::string& assignment) {
     refuse_replaced_rates(group[value], key + "=" + value);
     overlay(root, group[value]);
     root["selected_variants"][key] = value;
-    return;
+    return true;
   }
-  // rates.<model>.<transition> and measures.<name>: the rest of the key is one name.
+  return false;
+}
+
+// The keys from the root to the setting `key` names: its dot-separated parts, except that in
+// rates.<model>.<transition> and measures.<name> the rest of the key is one name.
+std::vector<std::string> override_path(const std::string& key) {
   std::vector<std::string> path;
   const auto dot = key.find('.');
   const std::string head = key.substr(0, dot);
@@ -92,6 +93,10 @@ void apply_override(YAML::Node root, const std::string& assignment) {
         start = i + 1;
       }
   }
+  return path;
+}
+
+void check_override_key(const std::string& key, const std::vector<std::string>& path) {
   static const std::set<std::string> kTop = {
       "name",  "description", "robots",   "models", "environment", "base",   "initial", "comm",
       "rates", "weights",     "measures", "times",  "episodes",    "labels", "rewards"};
@@ -123,42 +128,57 @@ void apply_override(YAML::Node root, const std::string& assignment) {
                          (nearest.empty() ? "" : " (did you mean comm." + nearest + "?)") +
                          "; expected one of: " + known);
   }
-  // The communication rates have two equivalent forms (λs, λf) and (loss, delay rate); setting a
-  // value of one form converts what the scenario gave in the other, keeping the rest.
-  if (path.size() >= 2 && path[path.size() - 2] == "comm" && path.size() == 2) {
-    YAML::Node comm = root["comm"];
-    // A burst gives the loss, so it keeps only the delay rate; a loss set later ends the burst.
-    const bool burst = path.back() == "burst";
-    if (comm.IsDefined() && comm.IsMap() &&
-        (path.back() == "loss" || path.back() == "success_rate" || path.back() == "failure_rate"))
-      comm.remove("burst");
-    const bool fault_form = burst || path.back() == "loss" || path.back() == "delay_rate";
-    const bool rate_form = path.back() == "success_rate" || path.back() == "failure_rate";
-    auto number = [](const YAML::Node& n, double fallback) {
-      if (!n.IsDefined() || !n.IsScalar()) return fallback;
-      auto v = parse_double(n.Scalar());
-      return v ? *v : fallback;
-    };
-    if (comm.IsDefined() && comm.IsMap()) {
-      if (fault_form && (comm["success_rate"].IsDefined() || comm["failure_rate"].IsDefined())) {
-        const FaultLaw f = faults_from_rates(
-            {number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
-        comm.remove("success_rate");
-        comm.remove("failure_rate");
-        if (!burst) comm["loss"] = f.loss;
-        comm["delay_rate"] = f.delay_rate;
-      } else if (burst) {
-        comm.remove("loss");
-      } else if (rate_form && (comm["loss"].IsDefined() || comm["delay_rate"].IsDefined())) {
-        const CommRates r =
-            rates_from_faults(number(comm["loss"], 0.0), number(comm["delay_rate"], 1.0));
-        comm.remove("loss");
-        comm.remove("delay_rate");
-        comm["success_rate"] = r.success;
-        comm["failure_rate"] = r.failure;
-      }
+}
+
+// The communication rates have two equivalent forms (λs, λf) and (loss, delay rate); setting
+// comm.`setting` of one form converts what the scenario gave in the other, keeping the rest.
+void convert_comm_form(YAML::Node root, const std::string& setting) {
+  YAML::Node comm = root["comm"];
+  // A burst gives the loss, so it keeps only the delay rate; a loss set later ends the burst.
+  const bool burst = setting == "burst";
+  if (comm.IsDefined() && comm.IsMap() &&
+      (setting == "loss" || setting == "success_rate" || setting == "failure_rate"))
+    comm.remove("burst");
+  const bool fault_form = burst || setting == "loss" || setting == "delay_rate";
+  const bool rate_form = setting == "success_rate" || setting == "failure_rate";
+  auto number = [](const YAML::Node& n, double fallback) {
+    if (!n.IsDefined() || !n.IsScalar()) return fallback;
+    auto v = parse_double(n.Scalar());
+    return v ? *v : fallback;
+  };
+  if (comm.IsDefined() && comm.IsMap()) {
+    if (fault_form && (comm["success_rate"].IsDefined() || comm["failure_rate"].IsDefined())) {
+      const FaultLaw f =
+          faults_from_rates({number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
+      comm.remove("success_rate");
+      comm.remove("failure_rate");
+      if (!burst) comm["loss"] = f.loss;
+      comm["delay_rate"] = f.delay_rate;
+    } else if (burst) {
+      comm.remove("loss");
+    } else if (rate_form && (comm["loss"].IsDefined() || comm["delay_rate"].IsDefined())) {
+      const CommRates r =
+          rates_from_faults(number(comm["loss"], 0.0), number(comm["delay_rate"], 1.0));
+      comm.remove("loss");
+      comm.remove("delay_rate");
+      comm["success_rate"] = r.success;
+      comm["failure_rate"] = r.failure;
     }
   }
+}
+
+void apply_override(YAML::Node root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(kSetOption, "'" + assignment + "' must be KEY=VALUE");
+  const std::string key(trim(std::string_view(assignment).substr(0, eq)));
+  const std::string value(trim(std::string_view(assignment).substr(eq + 1)));
+  // A variant group: select one of its named overlays.
+  if (select_variant(root, key, value)) return;
+  const std::vector<std::string> path = override_path(key);
+  check_override_key(key, path);
+  if (path.size() >= 2 && path[path.size() - 2] == "comm" && path.size() == 2)
+    convert_comm_form(root, path.back());
   // yaml-cpp's Node::operator= assigns through the reference; reset() moves the handle.
   YAML::Node node = root;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
@@ -898,106 +918,134 @@ ScenarioNet build_scenario(const Scenario& s) {
   return out;
 }
 
+namespace {
+
+// Check 1: each predicate has both places, and they form a P-invariant holding one token.
+Verdict predicate_pairs_verdict(const Net& net, const Marking& m0) {
+  Verdict v{"every predicate pair is a P-invariant (Def. 2.4.2)", true, ""};
+  std::map<std::string, std::pair<int, int>> pairs;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    const PlaceLabel& l = net.place(p).parsed;
+    if (l.kind != PlaceKind::kPredicate) continue;
+    auto& pair = pairs.try_emplace(l.name, -1, -1).first->second;
+    (l.negated ? pair.second : pair.first) = static_cast<int>(p);
+  }
+  for (const auto& [name, pair] : pairs) {
+    if (pair.first < 0 || pair.second < 0) {
+      v.holds = false;
+      v.detail = "predicate '" + name + "' has only one of its two places";
+      break;
+    }
+    std::vector<std::int64_t> w(net.place_count(), 0);
+    w[pair.first] = w[pair.second] = 1;
+    if (!is_p_invariant(net, w) || m0[pair.first] + m0[pair.second] != 1) {
+      v.holds = false;
+      v.detail =
+          "predicate '" + name + "': #p." + name + " + #p.NOT_" + name + " is not constant 1";
+      break;
+    }
+  }
+  return v;
+}
+
+// Why a robot's action places `places`, with the communication actions of `groups` that `mask`
+// chooses, are not a P-invariant with one token; empty when they are one.
+std::string why_not_one_action(const Net& net, const Marking& m0,
+                               const std::vector<PlaceIndex>& places,
+                               const std::vector<std::vector<PlaceIndex>>& groups,
+                               std::size_t mask) {
+  std::vector<std::int64_t> w(net.place_count(), 0);
+  for (PlaceIndex p : places) w[p] = 1;
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    if (mask >> g & 1)
+      for (PlaceIndex p : groups[g]) w[p] = 1;
+  std::int64_t initial = 0;
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) initial += w[p] * m0[p];
+  std::string why;
+  for (const Transition& t : net.transitions()) {
+    std::int64_t change = 0;
+    for (const Arc& a : t.inputs) change -= w[a.place] * a.multiplicity;
+    for (const Arc& a : t.outputs) change += w[a.place] * a.multiplicity;
+    if (change != 0) {
+      why = "transition '" + t.id + "' changes the number of running actions by " +
+            std::to_string(change);
+      break;
+    }
+  }
+  if (why.empty() && initial != 1) why = std::to_string(initial) + " actions run initially";
+  return why;
+}
+
+// Check 2 for one robot: the first choice of its communication actions (`groups`) that makes its
+// actions a P-invariant with one token, or why the choice of none does not.
+Verdict robot_actions_verdict(const Net& net, const Marking& m0, const std::string& robot,
+                              const std::vector<PlaceIndex>& places,
+                              const std::vector<std::vector<PlaceIndex>>& groups) {
+  Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) +
+                " form a P-invariant",
+            false, ""};
+  const std::size_t choices = groups.size() < 12 ? std::size_t{1} << groups.size() : 1;
+  for (std::size_t mask = 0; mask < choices && !v.holds; ++mask) {
+    const std::string why = why_not_one_action(net, m0, places, groups, mask);
+    if (why.empty()) {
+      v.holds = true;
+      v.detail.clear();
+      for (std::size_t g = 0; g < groups.size(); ++g)
+        v.detail += (v.detail.empty() ? "" : "; ") + net.place(groups[g].front()).id +
+                    (mask >> g & 1 ? " is one of its actions" : " runs beside its actions");
+    } else if (mask == 0) {
+      v.detail = why;
+    }
+  }
+  return v;
+}
+
+// Check 2: one action at a time per robot. A communication action (its m. place and the stages
+// its token moves through, §4.3) either is the robot's one action (R2 sending "ready") or runs
+// beside one (R1 listening while it dribbles): the check looks for the choice that makes the
+// robot's actions a P-invariant with one token.
+void add_robot_actions_verdicts(const ExpandedNet& e, const Marking& m0,
+                                std::vector<Verdict>& out) {
+  const Net& net = e.net;
+  std::map<std::string, std::vector<PlaceIndex>> actions;
+  std::map<std::string, std::vector<std::vector<PlaceIndex>>>
+      comm;  // robot → its comm actions' places
+  for (PlaceIndex p = 0; p < net.place_count(); ++p)
+    if (net.place(p).parsed.kind == PlaceKind::kAction)
+      actions[e.place_origin[p].robot].push_back(p);
+  for (const auto& [macro, stages] : e.comm_stages) {
+    std::vector<PlaceIndex> group = {macro};
+    group.insert(group.end(), stages.begin(), stages.end());
+    comm[e.place_origin[macro].robot].push_back(group);
+  }
+  for (const auto& [robot, places] : actions)
+    out.push_back(robot_actions_verdict(net, m0, robot, places, comm[robot]));
+}
+
+// Check 3: no place but a counter holds more than one token.
+Verdict safeness_verdict(const Net& net, const QualitativeReport& logic) {
+  Verdict v{"the net is safe, counters excepted (Prop. 5.1.1)", true, ""};
+  for (PlaceIndex p = 0; p < net.place_count(); ++p) {
+    if (net.place(p).parsed.kind == PlaceKind::kCounter) continue;
+    if (logic.place_bounds[p] > 1) {
+      v.holds = false;
+      v.detail = "place '" + net.place(p).id + "' holds up to " +
+                 std::to_string(logic.place_bounds[p]) + " tokens";
+      break;
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
 std::vector<Verdict> thesis_checks(const ExpandedNet& e, const QualitativeReport* logic) {
   const Net& net = e.net;
   std::vector<Verdict> out;
   const Marking m0 = net.initial_marking();
-  // 1. Predicate pairs.
-  {
-    Verdict v{"every predicate pair is a P-invariant (Def. 2.4.2)", true, ""};
-    std::map<std::string, std::pair<int, int>> pairs;
-    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-      const PlaceLabel& l = net.place(p).parsed;
-      if (l.kind != PlaceKind::kPredicate) continue;
-      auto& pair = pairs.try_emplace(l.name, -1, -1).first->second;
-      (l.negated ? pair.second : pair.first) = static_cast<int>(p);
-    }
-    for (const auto& [name, pair] : pairs) {
-      if (pair.first < 0 || pair.second < 0) {
-        v.holds = false;
-        v.detail = "predicate '" + name + "' has only one of its two places";
-        break;
-      }
-      std::vector<std::int64_t> w(net.place_count(), 0);
-      w[pair.first] = w[pair.second] = 1;
-      if (!is_p_invariant(net, w) || m0[pair.first] + m0[pair.second] != 1) {
-        v.holds = false;
-        v.detail =
-            "predicate '" + name + "': #p." + name + " + #p.NOT_" + name + " is not constant 1";
-        break;
-      }
-    }
-    out.push_back(v);
-  }
-  // 2. One action at a time per robot. A communication action (its m. place and the stages its
-  // token moves through, §4.3) either is the robot's one action (R2 sending "ready") or runs beside
-  // one (R1 listening while it dribbles): the check looks for the choice that makes the robot's
-  // actions a P-invariant with one token.
-  {
-    std::map<std::string, std::vector<PlaceIndex>> actions;
-    std::map<std::string, std::vector<std::vector<PlaceIndex>>>
-        comm;  // robot → its comm actions' places
-    for (PlaceIndex p = 0; p < net.place_count(); ++p)
-      if (net.place(p).parsed.kind == PlaceKind::kAction)
-        actions[e.place_origin[p].robot].push_back(p);
-    for (const auto& [macro, stages] : e.comm_stages) {
-      std::vector<PlaceIndex> group = {macro};
-      group.insert(group.end(), stages.begin(), stages.end());
-      comm[e.place_origin[macro].robot].push_back(group);
-    }
-    for (const auto& [robot, places] : actions) {
-      Verdict v{"the actions of " + (robot.empty() ? std::string("the robot") : robot) +
-                    " form a P-invariant",
-                false, ""};
-      const auto& groups = comm[robot];
-      const std::size_t choices = groups.size() < 12 ? std::size_t{1} << groups.size() : 1;
-      for (std::size_t mask = 0; mask < choices && !v.holds; ++mask) {
-        std::vector<std::int64_t> w(net.place_count(), 0);
-        for (PlaceIndex p : places) w[p] = 1;
-        for (std::size_t g = 0; g < groups.size(); ++g)
-          if (mask >> g & 1)
-            for (PlaceIndex p : groups[g]) w[p] = 1;
-        std::int64_t initial = 0;
-        for (PlaceIndex p = 0; p < net.place_count(); ++p) initial += w[p] * m0[p];
-        std::string why;
-        for (const Transition& t : net.transitions()) {
-          std::int64_t change = 0;
-          for (const Arc& a : t.inputs) change -= w[a.place] * a.multiplicity;
-          for (const Arc& a : t.outputs) change += w[a.place] * a.multiplicity;
-          if (change != 0) {
-            why = "transition '" + t.id + "' changes the number of running actions by " +
-                  std::to_string(change);
-            break;
-          }
-        }
-        if (why.empty() && initial != 1) why = std::to_string(initial) + " actions run initially";
-        if (why.empty()) {
-          v.holds = true;
-          v.detail.clear();
-          for (std::size_t g = 0; g < groups.size(); ++g)
-            v.detail += (v.detail.empty() ? "" : "; ") + net.place(groups[g].front()).id +
-                        (mask >> g & 1 ? " is one of its actions" : " runs beside its actions");
-        } else if (mask == 0) {
-          v.detail = why;
-        }
-      }
-      out.push_back(v);
-    }
-  }
-  // 3. Safeness.
-  if (logic) {
-    Verdict v{"the net is safe, counters excepted (Prop. 5.1.1)", true, ""};
-    for (PlaceIndex p = 0; p < net.place_count(); ++p) {
-      if (net.place(p).parsed.kind == PlaceKind::kCounter) continue;
-      if (logic->place_bounds[p] > 1) {
-        v.holds = false;
-        v.detail = "place '" + net.place(p).id + "' holds up to " +
-                   std::to_string(logic->place_bounds[p]) + " tokens";
-        break;
-      }
-    }
-    out.push_back(v);
-  }
+  out.push_back(predicate_pairs_verdict(net, m0));
+  add_robot_actions_verdicts(e, m0, out);
+  if (logic) out.push_back(safeness_verdict(net, *logic));
   return out;
 }
 

@@ -1263,119 +1263,128 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
   return kOk;
 }
 
+void add_expand_command(CLI::App& app, CommandContext& ctx) {
+  auto o = std::make_shared<ExpandOptions>();
+  CLI::App* sub =
+      app.add_subcommand("expand", "Compose a scenario's models into its one GSPN (thesis §5.1)");
+  add_net_options(sub, o->net);
+  sub->add_option("-o,--out,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
+  sub->add_flag("--states", o->states, "Also explore it and print its state count and time");
+  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_expand(*o, ctx); }; });
+}
+
+void add_statespace_command(CLI::App& app, CommandContext& ctx) {
+  auto o = std::make_shared<StatespaceOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "statespace",
+      "Explore the reachability graph and print the Model Checking Contest StateSpace lines");
+  add_net_options(sub, o->net);
+  sub->add_flag(
+      "--gspn", o->gspn,
+      "GSPN firing (immediate transitions and priorities pre-empt), the default for a scenario");
+  sub->add_flag("--pt", o->pt,
+                "The untimed P/T rule of the Model Checking Contest, the default for a net file");
+  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_statespace(*o, ctx); }; });
+}
+
+void add_lint_command(CLI::App& app, CommandContext& ctx) {
+  auto o = std::make_shared<LintCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "lint",
+      "Check a scenario for mistakes that make its numbers mean little: messages never sent or "
+      "never received, robots without initial predicates or that never act, measures naming "
+      "fewer robots than the team has, predicates the ODE field does not compute");
+  add_net_options(sub, o->net);
+  sub->add_option("--world", o->world, "gspn or ode (ode: also the field's predicates)")
+      ->capture_default_str();
+  sub->add_option("--until", o->until, "An end condition a launch would be given");
+  sub->callback([o, &ctx] { ctx.run = [o] { return run_lint(*o); }; });
+}
+
+void add_analyse_command(CLI::App& app, CommandContext& ctx) {
+  auto o = std::make_shared<AnalyseOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "analyse",
+      "Logical properties, CTMC, steady state, absorption and transient measures of a net");
+  sub->alias("analyze");
+  add_net_options(sub, o->net);
+  sub->add_option(
+      "-m,--measure", o->measures,
+      "NAME=DEFINITION: a condition (#p > 0 && q), E[expr], D[#p] or T(transition); repeatable");
+  sub->add_option("-Q,--query", o->queries,
+                  "A CSL query as PRISM writes it: 'P=? [F<=t psi]', 'P=? [phi U<=t psi]', "
+                  "'P=? [F psi]', 'S=? [phi]', 'T=? [F psi]' (mean time), or a reward over a "
+                  "measure: 'R{\"m\"}=? [C<=t]', 'R{\"m\"}=? [I=t]', 'R{\"m\"}=? [S]'; "
+                  "repeatable, after the scenario's queries. Also P>=p [...], S<p [...], "
+                  "G, X, F[t1,t2], F>=t, R=? [F psi], filter(op, property, states), \"label\" "
+                  "and measure names (docs/properties.md)");
+  sub->add_option("-P,--property-file", o->property_files,
+                  "A file of properties, one a line (// and # start comments); repeatable")
+      ->check(CLI::ExistingFile);
+  sub->add_flag("--steady", o->steady,
+                "Steady-state values (the default when --times is not given)");
+  sub->add_option("--times", o->times,
+                  "Transient time points: START:STOP:STEP or a list t1,t2,...");
+  sub->add_option("--plot", o->plot,
+                  "With a swept --set: write the values as an SVG plot, one panel per measure "
+                  "and query, to FILE");
+  sub->add_option("--json", o->json,
+                  "Write the machine-readable result (docs/analysis-json.md) to FILE");
+  sub->add_option("--method", o->method,
+                  "Linear solver: auto, direct (UMFPACK), gauss-seidel or jacobi")
+      ->capture_default_str();
+  sub->add_option("--tolerance", o->tolerance, "Residual target of iterative solvers (1-norm)")
+      ->capture_default_str();
+  sub->add_option("--relaxation", o->relaxation,
+                  "SOR relaxation factor for gauss-seidel: auto (searched from 1 upwards while "
+                  "the sweeps speed up) or a number in (0, 2)")
+      ->capture_default_str();
+  sub->add_option("--max-iterations", o->max_iterations, "Iteration limit of iterative solvers")
+      ->capture_default_str();
+  sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")
+      ->capture_default_str();
+  sub->add_flag("--no-semiflows", o->no_semiflows, "Skip P- and T-semiflows");
+  sub->add_flag("--no-symmetry", o->no_symmetry,
+                "Explore every marking: no reduction by the robots that a scenario's template "
+                "makes interchangeable (on by default where exact: docs/symmetry.md)");
+  sub->add_flag("--one-order", o->one_order,
+                "Fire immediate transitions that cannot affect one another in one order only: "
+                "the same tangible markings, measures, queries and throughputs, fewer vanishing "
+                "markings (their count then covers that order; docs/symmetry.md)");
+  add_engine_options(sub, o->engine, "exact", true);
+  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
+}
+
+void add_export_command(CLI::App& app, CommandContext& ctx) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* sub = app.add_subcommand("export", "Write a net (or its CTMC) in another format");
+  add_net_options(sub, o->net);
+  sub->add_option(
+         "--to", o->to,
+         "pnml (ISO P/T), pipe (PIPE GSPN), yaml (TaskNet), dot (the net), rg-dot (reachability "
+         "graph) or prism (explicit CTMC .sta/.tra/.lab)")
+      ->required();
+  sub->add_option("-o,--out,--output", o->output,
+                  "Output file (default: stdout); for prism the base name");
+  sub->add_option("--label", o->labels,
+                  "prism: NAME=CONDITION written as a label, or the NAME of a scenario's label "
+                  "or condition measure; repeatable");
+  sub->add_option("--reward", o->rewards,
+                  "prism: NAME=DEFINITION (a condition, E[expr] or T(transition)), or the NAME "
+                  "of a scenario's reward structure or measure, written as state reward rates "
+                  "(an impulse at its transition's firing rate): BASE.srew, or BASE.NAME.srew each "
+                  "when repeated");
+  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });
+}
+
 }  // namespace
 
 void add_net_commands(CLI::App& app, CommandContext& ctx) {
-  {
-    auto o = std::make_shared<ExpandOptions>();
-    CLI::App* sub =
-        app.add_subcommand("expand", "Compose a scenario's models into its one GSPN (thesis §5.1)");
-    add_net_options(sub, o->net);
-    sub->add_option("-o,--out,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
-    sub->add_flag("--states", o->states, "Also explore it and print its state count and time");
-    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_expand(*o, ctx); }; });
-  }
-  {
-    auto o = std::make_shared<StatespaceOptions>();
-    CLI::App* sub = app.add_subcommand(
-        "statespace",
-        "Explore the reachability graph and print the Model Checking Contest StateSpace lines");
-    add_net_options(sub, o->net);
-    sub->add_flag(
-        "--gspn", o->gspn,
-        "GSPN firing (immediate transitions and priorities pre-empt), the default for a scenario");
-    sub->add_flag("--pt", o->pt,
-                  "The untimed P/T rule of the Model Checking Contest, the default for a net file");
-    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_statespace(*o, ctx); }; });
-  }
-  {
-    auto o = std::make_shared<LintCommandOptions>();
-    CLI::App* sub = app.add_subcommand(
-        "lint",
-        "Check a scenario for mistakes that make its numbers mean little: messages never sent or "
-        "never received, robots without initial predicates or that never act, measures naming "
-        "fewer robots than the team has, predicates the ODE field does not compute");
-    add_net_options(sub, o->net);
-    sub->add_option("--world", o->world, "gspn or ode (ode: also the field's predicates)")
-        ->capture_default_str();
-    sub->add_option("--until", o->until, "An end condition a launch would be given");
-    sub->callback([o, &ctx] { ctx.run = [o] { return run_lint(*o); }; });
-  }
-  {
-    auto o = std::make_shared<AnalyseOptions>();
-    CLI::App* sub = app.add_subcommand(
-        "analyse",
-        "Logical properties, CTMC, steady state, absorption and transient measures of a net");
-    sub->alias("analyze");
-    add_net_options(sub, o->net);
-    sub->add_option(
-        "-m,--measure", o->measures,
-        "NAME=DEFINITION: a condition (#p > 0 && q), E[expr], D[#p] or T(transition); repeatable");
-    sub->add_option("-Q,--query", o->queries,
-                    "A CSL query as PRISM writes it: 'P=? [F<=t psi]', 'P=? [phi U<=t psi]', "
-                    "'P=? [F psi]', 'S=? [phi]', 'T=? [F psi]' (mean time), or a reward over a "
-                    "measure: 'R{\"m\"}=? [C<=t]', 'R{\"m\"}=? [I=t]', 'R{\"m\"}=? [S]'; "
-                    "repeatable, after the scenario's queries. Also P>=p [...], S<p [...], "
-                    "G, X, F[t1,t2], F>=t, R=? [F psi], filter(op, property, states), \"label\" "
-                    "and measure names (docs/properties.md)");
-    sub->add_option("-P,--property-file", o->property_files,
-                    "A file of properties, one a line (// and # start comments); repeatable")
-        ->check(CLI::ExistingFile);
-    sub->add_flag("--steady", o->steady,
-                  "Steady-state values (the default when --times is not given)");
-    sub->add_option("--times", o->times,
-                    "Transient time points: START:STOP:STEP or a list t1,t2,...");
-    sub->add_option("--plot", o->plot,
-                    "With a swept --set: write the values as an SVG plot, one panel per measure "
-                    "and query, to FILE");
-    sub->add_option("--json", o->json,
-                    "Write the machine-readable result (docs/analysis-json.md) to FILE");
-    sub->add_option("--method", o->method,
-                    "Linear solver: auto, direct (UMFPACK), gauss-seidel or jacobi")
-        ->capture_default_str();
-    sub->add_option("--tolerance", o->tolerance, "Residual target of iterative solvers (1-norm)")
-        ->capture_default_str();
-    sub->add_option("--relaxation", o->relaxation,
-                    "SOR relaxation factor for gauss-seidel: auto (searched from 1 upwards while "
-                    "the sweeps speed up) or a number in (0, 2)")
-        ->capture_default_str();
-    sub->add_option("--max-iterations", o->max_iterations, "Iteration limit of iterative solvers")
-        ->capture_default_str();
-    sub->add_option("--epsilon", o->epsilon, "Transient truncation error bound per value")
-        ->capture_default_str();
-    sub->add_flag("--no-semiflows", o->no_semiflows, "Skip P- and T-semiflows");
-    sub->add_flag("--no-symmetry", o->no_symmetry,
-                  "Explore every marking: no reduction by the robots that a scenario's template "
-                  "makes interchangeable (on by default where exact: docs/symmetry.md)");
-    sub->add_flag("--one-order", o->one_order,
-                  "Fire immediate transitions that cannot affect one another in one order only: "
-                  "the same tangible markings, measures, queries and throughputs, fewer vanishing "
-                  "markings (their count then covers that order; docs/symmetry.md)");
-    add_engine_options(sub, o->engine, "exact", true);
-    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
-  }
-  {
-    auto o = std::make_shared<ExportOptions>();
-    CLI::App* sub = app.add_subcommand("export", "Write a net (or its CTMC) in another format");
-    add_net_options(sub, o->net);
-    sub->add_option(
-           "--to", o->to,
-           "pnml (ISO P/T), pipe (PIPE GSPN), yaml (TaskNet), dot (the net), rg-dot (reachability "
-           "graph) or prism (explicit CTMC .sta/.tra/.lab)")
-        ->required();
-    sub->add_option("-o,--out,--output", o->output,
-                    "Output file (default: stdout); for prism the base name");
-    sub->add_option("--label", o->labels,
-                    "prism: NAME=CONDITION written as a label, or the NAME of a scenario's label "
-                    "or condition measure; repeatable");
-    sub->add_option(
-        "--reward", o->rewards,
-        "prism: NAME=DEFINITION (a condition, E[expr] or T(transition)), or the NAME "
-        "of a scenario's reward structure or measure, written as state reward rates "
-        "(an impulse at its transition's firing rate): BASE.srew, or BASE.NAME.srew each "
-        "when repeated");
-    sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });
-  }
+  add_expand_command(app, ctx);
+  add_statespace_command(app, ctx);
+  add_lint_command(app, ctx);
+  add_analyse_command(app, ctx);
+  add_export_command(app, ctx);
 }
 
 }  // namespace tasknet::runtime::cli

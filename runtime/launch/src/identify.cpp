@@ -155,55 +155,67 @@ json joint_json(const analysis::Identification& id) {
   return out;
 }
 
-json identification_json(const analysis::Identification& id, const analysis::TeamScope& scope) {
-  json actions = json::array();
-  for (const analysis::IdentifiedAction& a : id.actions) {
-    json coverage = json::array();
-    for (const analysis::CoveragePoint& c : a.coverage)
-      coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
-    json events = json::array(), stays = json::array();
-    for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e, scope));
-    json consequences = json::array();
-    for (const analysis::IdentifiedEvent& e : a.consequences) {
-      json c = event_json(a, e, scope);
-      c.erase("rate");
-      c.erase("interval");
-      c.erase("exposure");
-      c["always"] = e.from >= a.quiet.size() || a.quiet[e.from] == 0;
-      consequences.push_back(c);
-    }
-    for (std::size_t s = 0; s < a.states.size(); ++s)
-      if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
-    json kept = json::array();
-    for (std::size_t k = 0; k < a.kept.size(); ++k) {
-      json h = event_json(a, a.kept[k], scope);
-      for (const char* key : {"count", "interval", "handwritten"}) h.erase(key);
-      h["transition"] = a.kept_transitions[k];
-      kept.push_back(h);
-    }
-    std::size_t chains = 0;
-    for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
-    const std::pair<std::size_t, std::size_t> filled = filled_from(a);
-    actions.push_back({{"name", a.name},
-                       {"robot", a.robot},
-                       {"model", a.model},
-                       {"variables", a.variables},
-                       {"selections", a.selections},
-                       {"fired", a.fired},
-                       {"distinct", a.events.size()},
-                       {"states", observed_states(a)},
-                       {"chains", chains},
-                       {"pooled", a.pooled},
-                       {"coverage_columns", {"episodes", "selections", "fired", "distinct"}},
-                       {"coverage", coverage},
-                       {"events", events},
-                       {"consequences", consequences},
-                       {"kept_states", a.kept_states},
-                       {"kept_from_seen", filled.first},
-                       {"kept_from_handwritten", filled.second},
-                       {"kept", kept},
-                       {"stays", stays}});
+// The consequences of an action's events: events without a rate of their own.
+json consequences_json(const analysis::IdentifiedAction& a, const analysis::TeamScope& scope) {
+  json consequences = json::array();
+  for (const analysis::IdentifiedEvent& e : a.consequences) {
+    json c = event_json(a, e, scope);
+    c.erase("rate");
+    c.erase("interval");
+    c.erase("exposure");
+    c["always"] = e.from >= a.quiet.size() || a.quiet[e.from] == 0;
+    consequences.push_back(c);
   }
+  return consequences;
+}
+
+// The events of the states the runs did not show long enough, with the transition each is.
+json kept_json(const analysis::IdentifiedAction& a, const analysis::TeamScope& scope) {
+  json kept = json::array();
+  for (std::size_t k = 0; k < a.kept.size(); ++k) {
+    json h = event_json(a, a.kept[k], scope);
+    for (const char* key : {"count", "interval", "handwritten"}) h.erase(key);
+    h["transition"] = a.kept_transitions[k];
+    kept.push_back(h);
+  }
+  return kept;
+}
+
+json action_json(const analysis::IdentifiedAction& a, const analysis::TeamScope& scope) {
+  json coverage = json::array();
+  for (const analysis::CoveragePoint& c : a.coverage)
+    coverage.push_back({c.episodes, c.selections, c.fired, c.distinct});
+  json events = json::array(), stays = json::array();
+  for (const analysis::IdentifiedEvent& e : a.events) events.push_back(event_json(a, e, scope));
+  const json consequences = consequences_json(a, scope);
+  for (std::size_t s = 0; s < a.states.size(); ++s)
+    if (a.stays[s].moments.completed > 0) stays.push_back(stay_json(a, s));
+  const json kept = kept_json(a, scope);
+  std::size_t chains = 0;
+  for (const analysis::IdentifiedStay& s : a.stays) chains += !s.fit.branches.empty();
+  const std::pair<std::size_t, std::size_t> filled = filled_from(a);
+  return {{"name", a.name},
+          {"robot", a.robot},
+          {"model", a.model},
+          {"variables", a.variables},
+          {"selections", a.selections},
+          {"fired", a.fired},
+          {"distinct", a.events.size()},
+          {"states", observed_states(a)},
+          {"chains", chains},
+          {"pooled", a.pooled},
+          {"coverage_columns", {"episodes", "selections", "fired", "distinct"}},
+          {"coverage", coverage},
+          {"events", events},
+          {"consequences", consequences},
+          {"kept_states", a.kept_states},
+          {"kept_from_seen", filled.first},
+          {"kept_from_handwritten", filled.second},
+          {"kept", kept},
+          {"stays", stays}};
+}
+
+json pooling_json(const analysis::Identification& id) {
   json pooling = json::array();
   for (const analysis::PoolingTest& t : id.pooling)
     pooling.push_back({{"model", t.model},
@@ -212,6 +224,10 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                        {"degrees", t.degrees},
                        {"p_value", t.p_value},
                        {"pooled", t.pooled}});
+  return pooling;
+}
+
+json contests_json(const analysis::Identification& id) {
   json contests = json::array();
   for (const analysis::ContestTest& t : id.contests)
     contests.push_back({{"model", t.model},
@@ -219,6 +235,10 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                         {"degrees", t.degrees},
                         {"p_value", t.p_value},
                         {"contested", t.contested}});
+  return contests;
+}
+
+json companions_json(const analysis::Identification& id) {
   json companions = json::array();
   for (const analysis::CompanionTest& t : id.companions)
     companions.push_back({{"action", t.action},
@@ -229,6 +249,15 @@ json identification_json(const analysis::Identification& id, const analysis::Tea
                           {"tried", t.tried},
                           {"kind", t.predicate ? "predicate" : "action"},
                           {"adopted", t.adopted}});
+  return companions;
+}
+
+json identification_json(const analysis::Identification& id, const analysis::TeamScope& scope) {
+  json actions = json::array();
+  for (const analysis::IdentifiedAction& a : id.actions) actions.push_back(action_json(a, scope));
+  const json pooling = pooling_json(id);
+  const json contests = contests_json(id);
+  const json companions = companions_json(id);
   json initial = json::array();
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);

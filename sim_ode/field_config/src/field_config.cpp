@@ -36,84 +36,76 @@ void check_field_value(const std::string& key, double value, const SourceLocatio
   if (value > 1e6) throw InputError(where, "'" + key + "' must be at most 1e6");
 }
 
-}  // namespace
+// The numeric settings by key, each with the field of `c` it sets.
+std::map<std::string, double*> numeric_settings(FieldConfig& c) {
+  return {{"length", &c.length},
+          {"width", &c.width},
+          {"goal_width", &c.goal_width},
+          {"goal_depth", &c.goal_depth},
+          {"step", &c.step},
+          {"ball_radius", &c.ball_radius},
+          {"ball_mass", &c.ball_mass},
+          {"ball_rolling_friction", &c.ball_rolling_friction},
+          {"ball_restitution", &c.ball_restitution},
+          {"robot_radius", &c.robot_radius},
+          {"robot_mass", &c.robot_mass},
+          {"robot_speed", &c.robot_speed},
+          {"dribble_speed", &c.dribble_speed},
+          {"turn_rate", &c.turn_rate},
+          {"motor_force", &c.motor_force},
+          {"hold_force", &c.hold_force},
+          {"hold_lost_distance", &c.hold_lost_distance},
+          {"grab_distance", &c.grab_distance},
+          {"kick_speed", &c.kick_speed},
+          {"pass_speed", &c.pass_speed},
+          {"kick_angle_noise", &c.kick_angle_noise},
+          {"velocity_noise", &c.velocity_noise},
+          {"aim_tolerance", &c.aim_tolerance},
+          {"see_range", &c.see_range},
+          {"see_half_angle", &c.see_half_angle},
+          {"close_distance", &c.close_distance},
+          {"near_distance", &c.near_distance},
+          {"zone_near", &c.zone_near},
+          {"fast_speed", &c.fast_speed},
+          {"stopped_speed", &c.stopped_speed},
+          {"moving_speed", &c.moving_speed}};
+}
 
-FieldConfig load_field_config(const std::string& path) {
-  FieldConfig c;
-  std::map<std::string, int> lines;  // key → its line, for the checks between keys
-  std::vector<int> obstacle_lines;
-  const YAML::Node root = analysis::load_yaml_file(path).root;
-  if (!root.IsMap())
-    throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
-  std::map<std::string, double*> numbers = {{"length", &c.length},
-                                            {"width", &c.width},
-                                            {"goal_width", &c.goal_width},
-                                            {"goal_depth", &c.goal_depth},
-                                            {"step", &c.step},
-                                            {"ball_radius", &c.ball_radius},
-                                            {"ball_mass", &c.ball_mass},
-                                            {"ball_rolling_friction", &c.ball_rolling_friction},
-                                            {"ball_restitution", &c.ball_restitution},
-                                            {"robot_radius", &c.robot_radius},
-                                            {"robot_mass", &c.robot_mass},
-                                            {"robot_speed", &c.robot_speed},
-                                            {"dribble_speed", &c.dribble_speed},
-                                            {"turn_rate", &c.turn_rate},
-                                            {"motor_force", &c.motor_force},
-                                            {"hold_force", &c.hold_force},
-                                            {"hold_lost_distance", &c.hold_lost_distance},
-                                            {"grab_distance", &c.grab_distance},
-                                            {"kick_speed", &c.kick_speed},
-                                            {"pass_speed", &c.pass_speed},
-                                            {"kick_angle_noise", &c.kick_angle_noise},
-                                            {"velocity_noise", &c.velocity_noise},
-                                            {"aim_tolerance", &c.aim_tolerance},
-                                            {"see_range", &c.see_range},
-                                            {"see_half_angle", &c.see_half_angle},
-                                            {"close_distance", &c.close_distance},
-                                            {"near_distance", &c.near_distance},
-                                            {"zone_near", &c.zone_near},
-                                            {"fast_speed", &c.fast_speed},
-                                            {"stopped_speed", &c.stopped_speed},
-                                            {"moving_speed", &c.moving_speed}};
-  for (const auto& kv : root) {
-    const std::string key = analysis::scalar_string(path, kv.first, "a key");
-    const int line = kv.first.Mark().line + 1;
-    if (key == "format") continue;
-    if (key == "quickstep_iterations") {
-      const long long n = analysis::scalar_integer(path, kv.second, "'quickstep_iterations'");
-      if (n < 1 || n > 1000)
-        throw InputError({path, line}, "'quickstep_iterations' must be in 1..1000");
-      c.quickstep_iterations = static_cast<int>(n);
-      continue;
-    }
-    if (key == "obstacles") {
-      if (!kv.second.IsSequence())
-        throw InputError({path, line}, "'obstacles' must be a list of [x, y]");
-      if (kv.second.size() > kMaxObstacles)
-        throw InputError({path, line}, "'obstacles' lists " + std::to_string(kv.second.size()) +
-                                           " obstacles; at most " + std::to_string(kMaxObstacles));
-      for (const auto& o : kv.second) {
-        if (!o.IsSequence() || o.size() != 2)
-          throw InputError(analysis::location_of(path, o), "an obstacle is [x, y] in metres");
-        c.obstacles.push_back({analysis::scalar_double(path, o[0], "an obstacle's x"),
-                               analysis::scalar_double(path, o[1], "an obstacle's y")});
-        obstacle_lines.push_back(analysis::location_of(path, o).line);
-      }
-      continue;
-    }
-    const auto it = numbers.find(key);
-    if (it == numbers.end()) {
-      std::string known;
-      for (const auto& [k, v] : numbers) known += k + ", ";
-      throw InputError({path, line}, "unknown key '" + key +
-                                         "' in the field file; expected one of: " + known +
-                                         "obstacles, quickstep_iterations");
-    }
-    *it->second = analysis::scalar_double(path, kv.second, "'" + key + "'");
-    lines[key] = line;
-    check_field_value(key, *it->second, {path, line});
+int read_quickstep_iterations(const std::string& path, const YAML::Node& value, int line) {
+  const long long n = analysis::scalar_integer(path, value, "'quickstep_iterations'");
+  if (n < 1 || n > 1000)
+    throw InputError({path, line}, "'quickstep_iterations' must be in 1..1000");
+  return static_cast<int>(n);
+}
+
+// The obstacles listed at `line`, appended to `obstacles` with the line of each to `lines`.
+void read_obstacles(const std::string& path, const YAML::Node& value, int line,
+                    std::vector<Vec2>& obstacles, std::vector<int>& lines) {
+  if (!value.IsSequence()) throw InputError({path, line}, "'obstacles' must be a list of [x, y]");
+  if (value.size() > kMaxObstacles)
+    throw InputError({path, line}, "'obstacles' lists " + std::to_string(value.size()) +
+                                       " obstacles; at most " + std::to_string(kMaxObstacles));
+  for (const auto& o : value) {
+    if (!o.IsSequence() || o.size() != 2)
+      throw InputError(analysis::location_of(path, o), "an obstacle is [x, y] in metres");
+    obstacles.push_back({analysis::scalar_double(path, o[0], "an obstacle's x"),
+                         analysis::scalar_double(path, o[1], "an obstacle's y")});
+    lines.push_back(analysis::location_of(path, o).line);
   }
+}
+
+InputError unknown_key(const std::string& path, int line, const std::string& key,
+                       const std::map<std::string, double*>& numbers) {
+  std::string known;
+  for (const auto& [k, v] : numbers) known += k + ", ";
+  return InputError({path, line}, "unknown key '" + key + "' in the field file; expected one of: " +
+                                      known + "obstacles, quickstep_iterations");
+}
+
+// The checks between keys, once every setting is read. `lines`: the line of each numeric key
+// read (a key not in the file reports line 0).
+void check_field_limits(const FieldConfig& c, const std::string& path,
+                        std::map<std::string, int>& lines, const std::vector<int>& obstacle_lines) {
   auto at = [&](const std::string& key) { return SourceLocation{path, lines[key]}; };
   // What ODE and the controllers can work with: a step that advances time, a field a robot and
   // the ball fit in, goals inside its width, obstacles on it.
@@ -151,6 +143,37 @@ FieldConfig load_field_config(const std::string& path) {
   }
   if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
     throw InputError(at("zone_near"), "'zone_near' must be in (0, length/2)");
+}
+
+}  // namespace
+
+FieldConfig load_field_config(const std::string& path) {
+  FieldConfig c;
+  std::map<std::string, int> lines;  // key → its line, for the checks between keys
+  std::vector<int> obstacle_lines;
+  const YAML::Node root = analysis::load_yaml_file(path).root;
+  if (!root.IsMap())
+    throw InputError({path, 1}, "a field file is a mapping of settings (docs/world.md)");
+  const std::map<std::string, double*> numbers = numeric_settings(c);
+  for (const auto& kv : root) {
+    const std::string key = analysis::scalar_string(path, kv.first, "a key");
+    const int line = kv.first.Mark().line + 1;
+    if (key == "format") continue;
+    if (key == "quickstep_iterations") {
+      c.quickstep_iterations = read_quickstep_iterations(path, kv.second, line);
+      continue;
+    }
+    if (key == "obstacles") {
+      read_obstacles(path, kv.second, line, c.obstacles, obstacle_lines);
+      continue;
+    }
+    const auto it = numbers.find(key);
+    if (it == numbers.end()) throw unknown_key(path, line, key, numbers);
+    *it->second = analysis::scalar_double(path, kv.second, "'" + key + "'");
+    lines[key] = line;
+    check_field_value(key, *it->second, {path, line});
+  }
+  check_field_limits(c, path, lines, obstacle_lines);
   return c;
 }
 
