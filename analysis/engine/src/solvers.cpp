@@ -568,6 +568,173 @@ bool fall_back(const SolverOptions& o, const SolveReport& r, std::size_t n) {
          n <= o.fallback_limit;
 }
 
+// The states outside closed classes, ascending.
+std::vector<std::uint32_t> transient_states(std::size_t n, const ClassStructure& classes) {
+  std::vector<std::uint32_t> transient;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (!classes.classes[classes.class_of[i]].closed) transient.push_back(i);
+  return transient;
+}
+
+// The initial probability of the states outside closed classes.
+double transient_initial_mass(const Ctmc& chain, const ClassStructure& classes) {
+  double transient_mass = 0;
+  for (const auto& [i, p] : chain.initial)
+    if (!classes.classes[classes.class_of[i]].closed) transient_mass += p;
+  return transient_mass;
+}
+
+// π0 restricted to the transient states (in their order).
+std::vector<double> transient_initial(const Ctmc& chain,
+                                      const std::vector<std::uint32_t>& transient) {
+  std::vector<double> b(transient.size(), 0.0);
+  for (const auto& [i, p] : chain.initial) {
+    auto it = std::lower_bound(transient.begin(), transient.end(), i);
+    if (it != transient.end() && *it == i) b[static_cast<std::size_t>(it - transient.begin())] += p;
+  }
+  return b;
+}
+
+SolveReport direct_expected_times(const System& s, const std::vector<double>& b,
+                                  std::vector<double>& tau, double transient_mass,
+                                  const std::string& what) {
+  SolveReport report = direct(s, b, tau, false, what);
+  if (report.converged) {
+    report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
+  }
+  return report;
+}
+
+// Solves τ·(−Q_TT) = π0_T; an iteration that Auto mode replaces by LU is recorded in `solves`
+// (superseded) before the LU solve. `owned` as for gauss_seidel.
+SolveReport solve_expected_times(const System& s, SparseRows* owned, const std::vector<double>& b,
+                                 std::vector<double>& tau, double transient_mass,
+                                 const SolverOptions& options, const std::string& what,
+                                 std::vector<SolveReport>& solves) {
+  const std::size_t m = b.size();
+  if (use_direct(options, m)) return direct_expected_times(s, b, tau, transient_mass, what);
+  SolveReport report = gauss_seidel(owned, s.rows, s.diagonal, &b, tau, options, what);
+  if (fall_back(options, report, m)) {
+    report.superseded = true;
+    solves.push_back(report);
+    report = direct_expected_times(s, b, tau, transient_mass, what);
+  }
+  return report;
+}
+
+// Flow into each closed class: Σ_i τ_i q_ij over edges i (transient) → j (closed).
+void add_absorption_flow(const Ctmc& chain, const ClassStructure& classes,
+                         const std::vector<std::uint32_t>& transient,
+                         const std::vector<double>& tau, std::vector<double>& class_probability) {
+  chain.rates.with_values([&](auto values) {
+    for (std::size_t k = 0; k < transient.size(); ++k) {
+      const std::uint32_t i = transient[k];
+      for (std::uint64_t e = chain.rates.row_begin(i); e < chain.rates.row_end(i); ++e) {
+        const std::uint32_t c = classes.class_of[chain.rates.col(e)];
+        if (classes.classes[c].closed) class_probability[c] += tau[k] * values(e);
+      }
+    }
+  });
+}
+
+// The expected time in each transient state, the mean time to absorption and the flow from the
+// transient states into each closed class.
+void solve_transient_part(const Ctmc& chain, Ctmc* lent, const ClassStructure& classes,
+                          const SolverOptions& options, const std::vector<std::uint32_t>& transient,
+                          double transient_mass, SteadyState& out) {
+  const std::size_t n = chain.size();
+  // τ·(−Q_TT) = π0_T: expected time in each transient state.
+  const bool whole = transient.size() == n;
+  SparseRows restricted;
+  if (!whole) restricted = chain.rates.restricted(transient);
+  const SparseRows& rows = whole ? chain.rates : restricted;
+  std::vector<double> diagonal(transient.size()), tau(transient.size(), 0.0);
+  for (std::size_t k = 0; k < transient.size(); ++k) diagonal[k] = chain.exit_rate[transient[k]];
+  const std::vector<double> b = transient_initial(chain, transient);
+  System s{rows, diagonal.data()};
+  const std::string what =
+      "expected time in " + std::to_string(transient.size()) + " transient states";
+  const SolveReport report =
+      solve_expected_times(s, whole ? (lent ? &lent->rates : nullptr) : &restricted, b, tau,
+                           transient_mass, options, what, out.solves);
+  out.solves.push_back(report);
+  double total_time = 0;
+  out.expected_time.assign(n, 0.0);
+  for (std::size_t k = 0; k < transient.size(); ++k) {
+    out.expected_time[transient[k]] = tau[k];
+    total_time += tau[k];
+  }
+  out.mean_time_to_absorption = total_time;
+  add_absorption_flow(chain, classes, transient, tau, out.class_probability);
+}
+
+// The closed classes' initial probability (added to the flow into them from transient states).
+void add_initial_closed_mass(const Ctmc& chain, const ClassStructure& classes,
+                             std::vector<double>& class_probability) {
+  for (const auto& [i, p] : chain.initial) {
+    const std::uint32_t c = classes.class_of[i];
+    if (classes.classes[c].closed) class_probability[c] += p;
+  }
+}
+
+SolveReport direct_steady_state(const System& s, std::size_t m, std::vector<double>& x,
+                                const std::string& what) {
+  const std::vector<double> rhs(m, 0.0);
+  SolveReport report = direct(s, rhs, x, true, what);
+  if (report.converged) {
+    normalise(x);
+    report.residual = residual(s, x, nullptr);
+  }
+  return report;
+}
+
+// Solves x·(D − R) = 0, Σx = 1 for a closed class of `m` states; an iteration that Auto mode
+// replaces by LU is recorded in `solves` (superseded) before the LU solve.
+SolveReport solve_class_steady_state(const System& s, SparseRows* owned, std::size_t m,
+                                     std::vector<double>& x, const SolverOptions& options,
+                                     const std::string& what, std::vector<SolveReport>& solves) {
+  if (use_direct(options, m)) return direct_steady_state(s, m, x, what);
+  x.assign(m, 1.0 / static_cast<double>(m));
+  SolveReport report = gauss_seidel(owned, s.rows, s.diagonal, nullptr, x, options, what);
+  if (fall_back(options, report, m)) {
+    report.superseded = true;
+    solves.push_back(report);
+    report = direct_steady_state(s, m, x, what);
+  }
+  return report;
+}
+
+// The steady state inside closed class `k` (of more than one state), reached with `probability`.
+void solve_closed_class(const Ctmc& chain, Ctmc* lent, const ChainClass& k, double probability,
+                        const SolverOptions& options, SteadyState& out) {
+  const std::size_t n = chain.size();
+  const bool whole = k.states.size() == n;
+  SparseRows restricted;
+  std::vector<double> diagonal;
+  if (!whole) {
+    restricted = chain.rates.restricted(k.states);
+    diagonal.resize(k.states.size());
+    for (std::size_t i = 0; i < k.states.size(); ++i) diagonal[i] = chain.exit_rate[k.states[i]];
+  }
+  const SparseRows& rows = whole ? chain.rates : restricted;
+  System s{rows, whole ? chain.exit_rate.data() : diagonal.data()};
+  const std::string what =
+      "steady state of a closed class of " + std::to_string(k.states.size()) + " states";
+  // An irreducible chain is solved in place in the result vector.
+  std::vector<double> local;
+  std::vector<double>& x = whole ? out.distribution : local;
+  const SolveReport report =
+      solve_class_steady_state(s, whole ? (lent ? &lent->rates : nullptr) : &restricted,
+                               k.states.size(), x, options, what, out.solves);
+  out.solves.push_back(report);
+  if (whole) {
+    for (double& v : x) v *= probability;
+  } else {
+    for (std::size_t i = 0; i < k.states.size(); ++i)
+      out.distribution[k.states[i]] = probability * x[i];
+  }
+}
+
 }  // namespace
 
 bool SteadyState::converged() const {
@@ -588,69 +755,11 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
   out.class_probability.assign(classes.classes.size(), 0.0);
 
   // 1. How likely each closed class is to be reached (absorption probabilities).
-  std::vector<std::uint32_t> transient;
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (!classes.classes[classes.class_of[i]].closed) transient.push_back(i);
-  double transient_mass = 0;
-  for (const auto& [i, p] : chain.initial)
-    if (!classes.classes[classes.class_of[i]].closed) transient_mass += p;
-  if (!transient.empty() && transient_mass > 0) {
-    // τ·(−Q_TT) = π0_T: expected time in each transient state.
-    const bool whole = transient.size() == n;
-    SparseRows restricted;
-    if (!whole) restricted = chain.rates.restricted(transient);
-    const SparseRows& rows = whole ? chain.rates : restricted;
-    std::vector<double> diagonal(transient.size()), b(transient.size(), 0.0),
-        tau(transient.size(), 0.0);
-    for (std::size_t k = 0; k < transient.size(); ++k) diagonal[k] = chain.exit_rate[transient[k]];
-    for (const auto& [i, p] : chain.initial) {
-      auto it = std::lower_bound(transient.begin(), transient.end(), i);
-      if (it != transient.end() && *it == i)
-        b[static_cast<std::size_t>(it - transient.begin())] += p;
-    }
-    System s{rows, diagonal.data()};
-    const std::string what =
-        "expected time in " + std::to_string(transient.size()) + " transient states";
-    SolveReport report;
-    if (use_direct(options, transient.size())) {
-      report = direct(s, b, tau, false, what);
-      if (report.converged) {
-        report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
-      }
-    } else {
-      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows,
-                            diagonal.data(), &b, tau, options, what);
-      if (fall_back(options, report, transient.size())) {
-        report.superseded = true;
-        out.solves.push_back(report);
-        report = direct(s, b, tau, false, what);
-        if (report.converged)
-          report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
-      }
-    }
-    out.solves.push_back(report);
-    double total_time = 0;
-    out.expected_time.assign(n, 0.0);
-    for (std::size_t k = 0; k < transient.size(); ++k) {
-      out.expected_time[transient[k]] = tau[k];
-      total_time += tau[k];
-    }
-    out.mean_time_to_absorption = total_time;
-    // Flow into each closed class: Σ_i τ_i q_ij over edges i (transient) → j (closed).
-    chain.rates.with_values([&](auto values) {
-      for (std::size_t k = 0; k < transient.size(); ++k) {
-        const std::uint32_t i = transient[k];
-        for (std::uint64_t e = chain.rates.row_begin(i); e < chain.rates.row_end(i); ++e) {
-          const std::uint32_t c = classes.class_of[chain.rates.col(e)];
-          if (classes.classes[c].closed) out.class_probability[c] += tau[k] * values(e);
-        }
-      }
-    });
-  }
-  for (const auto& [i, p] : chain.initial) {
-    const std::uint32_t c = classes.class_of[i];
-    if (classes.classes[c].closed) out.class_probability[c] += p;
-  }
+  const std::vector<std::uint32_t> transient = transient_states(n, classes);
+  const double transient_mass = transient_initial_mass(chain, classes);
+  if (!transient.empty() && transient_mass > 0)
+    solve_transient_part(chain, lent, classes, options, transient, transient_mass, out);
+  add_initial_closed_mass(chain, classes, out.class_probability);
 
   // 2. The steady state inside every closed class that can be reached.
   for (std::size_t c = 0; c < classes.classes.size(); ++c) {
@@ -660,50 +769,7 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
       out.distribution[k.states[0]] = out.class_probability[c];
       continue;
     }
-    const bool whole = k.states.size() == n;
-    SparseRows restricted;
-    std::vector<double> diagonal;
-    if (!whole) {
-      restricted = chain.rates.restricted(k.states);
-      diagonal.resize(k.states.size());
-      for (std::size_t i = 0; i < k.states.size(); ++i) diagonal[i] = chain.exit_rate[k.states[i]];
-    }
-    const SparseRows& rows = whole ? chain.rates : restricted;
-    System s{rows, whole ? chain.exit_rate.data() : diagonal.data()};
-    const std::string what =
-        "steady state of a closed class of " + std::to_string(k.states.size()) + " states";
-    // An irreducible chain is solved in place in the result vector.
-    std::vector<double> local;
-    std::vector<double>& x = whole ? out.distribution : local;
-    SolveReport report;
-    if (use_direct(options, k.states.size())) {
-      const std::vector<double> rhs(k.states.size(), 0.0);
-      report = direct(s, rhs, x, true, what);
-      if (report.converged) {
-        normalise(x);
-        report.residual = residual(s, x, nullptr);
-      }
-    } else {
-      x.assign(k.states.size(), 1.0 / static_cast<double>(k.states.size()));
-      report = gauss_seidel(whole ? (lent ? &lent->rates : nullptr) : &restricted, rows, s.diagonal,
-                            nullptr, x, options, what);
-      if (fall_back(options, report, k.states.size())) {
-        report.superseded = true;
-        out.solves.push_back(report);
-        report = direct(s, std::vector<double>(k.states.size(), 0.0), x, true, what);
-        if (report.converged) {
-          normalise(x);
-          report.residual = residual(s, x, nullptr);
-        }
-      }
-    }
-    out.solves.push_back(report);
-    if (whole) {
-      for (double& v : x) v *= out.class_probability[c];
-    } else {
-      for (std::size_t i = 0; i < k.states.size(); ++i)
-        out.distribution[k.states[i]] = out.class_probability[c] * x[i];
-    }
+    solve_closed_class(chain, lent, k, out.class_probability[c], options, out);
   }
   return out;
 }

@@ -62,12 +62,7 @@ void read_arcs(const std::string& file, const YAML::Node& node, NetBuilder& buil
   }
 }
 
-}  // namespace
-
-Net read_net_body(const std::string& file, MapReader& top, const std::string& name,
-                  const NetBodyDefaults& defaults) {
-  NetBuilder builder(name, top.where());
-
+void read_places(const std::string& file, MapReader& top, NetBuilder& builder) {
   const YAML::Node places = top.required("places");
   MapReader place_map(file, places, "'places'", "place id");
   for (const auto& [id, value] : place_map.entries()) {
@@ -83,93 +78,132 @@ Net read_net_body(const std::string& file, MapReader& top, const std::string& na
       builder.add_place(id, read_tokens(file, value, id), where);
     }
   }
+}
 
+// The keys action models give a transition (`after`, `alone`/`contested`), collected into
+// `defaults` when it asks for them.
+void collect_model_keys(const std::string& file, MapReader& tr, const std::string& id,
+                        const NetBodyDefaults& defaults) {
+  if (defaults.after && tr.has("after")) (*defaults.after)[id] = tr.get("after");
+  if (defaults.contest)
+    for (const char* key : {"alone", "contested"})
+      if (tr.has(key)) {
+        if (defaults.contest->count(id))
+          throw InputError(location_of(file, tr.get(key)),
+                           "transition '" + id + "' has both 'alone' and 'contested'; give one");
+        (*defaults.contest)[id] = {key, tr.get(key)};
+      }
+}
+
+void read_immediate_timing(const std::string& file, MapReader& tr, const std::string& id,
+                           const std::optional<double>& weight, Transition& t) {
+  t.timing = Timing::kImmediate;
+  t.weight = weight.value_or(1.0);
+  if (auto priority = tr.optional_integer("priority")) {
+    // A transition's priority is an int: a larger number would wrap around.
+    if (*priority < -1000000 || *priority > 1000000)
+      throw InputError(location_of(file, tr.get("priority")),
+                       "transition '" + id + "' has priority " + std::to_string(*priority) +
+                           "; expected a whole number from -1000000 to 1000000");
+    t.priority = static_cast<int>(*priority);
+  }
+  if (tr.has("server"))
+    throw InputError(
+        location_of(file, tr.get("server")),
+        "'server' applies to exponential transitions only (transition '" + id + "' is immediate)");
+}
+
+void read_exponential_timing(const std::string& file, MapReader& tr, const std::string& id,
+                             double rate, Transition& t) {
+  t.timing = Timing::kExponential;
+  t.rate = rate;
+  if (tr.has("priority"))
+    throw InputError(location_of(file, tr.get("priority")),
+                     "'priority' applies to immediate transitions only (transition '" + id +
+                         "' is exponential)");
+  if (auto server = tr.optional_string("server")) {
+    if (*server == "single") {
+      t.server = Server::kSingle;
+    } else if (*server == "infinite") {
+      t.server = Server::kInfinite;
+    } else {
+      throw InputError(
+          location_of(file, tr.get("server")),
+          "transition '" + id + "' has server '" + *server + "'; expected 'single' or 'infinite'");
+    }
+  }
+}
+
+// The transition `id` (`value`, read by `tr`) without its arcs.
+Transition read_transition(const std::string& file, MapReader& tr, const std::string& id,
+                           const YAML::Node& value, const NetBodyDefaults& defaults) {
+  Transition t;
+  t.id = id;
+  t.origin = location_of(file, value);
+  t.label = tr.optional_string("label").value_or(id);
+  const auto rate = tr.optional_double("rate");
+  const auto weight = tr.optional_double("weight");
+  const auto kind = tr.optional_string("kind");
+  if (kind && *kind != "exponential" && *kind != "immediate")
+    throw InputError(
+        location_of(file, tr.get("kind")),
+        "transition '" + id + "' has kind '" + *kind + "'; expected 'exponential' or 'immediate'");
+  if (rate && weight)
+    throw InputError(t.origin, "transition '" + id +
+                                   "' has both 'rate' (exponential) and 'weight' (immediate); "
+                                   "give one");
+  const bool immediate = weight.has_value() || (kind && *kind == "immediate") ||
+                         (!rate && !kind && defaults.immediate_unless_rated);
+  if (immediate && rate)
+    throw InputError(t.origin, "transition '" + id + "' is immediate and cannot have a 'rate'");
+  if (!immediate && !rate)
+    throw InputError(t.origin,
+                     "transition '" + id + "' needs 'rate' (exponential) or 'weight' (immediate)");
+  if (immediate)
+    read_immediate_timing(file, tr, id, weight, t);
+  else
+    read_exponential_timing(file, tr, id, *rate, t);
+  return t;
+}
+
+void read_transition_arcs(const std::string& file, MapReader& tr, NetBuilder& builder,
+                          TransitionIndex index, const std::string& id) {
+  const std::pair<const char*, NetBuilder::ArcKind> arc_keys[] = {
+      {"in", NetBuilder::ArcKind::kInput},
+      {"out", NetBuilder::ArcKind::kOutput},
+      {"inhibit", NetBuilder::ArcKind::kInhibitor},
+      {"test", NetBuilder::ArcKind::kTest}};
+  for (const auto& [key, arc_kind] : arc_keys) {
+    const YAML::Node arcs = tr.get(key);
+    if (arcs.IsDefined() && !arcs.IsNull())
+      read_arcs(file, arcs, builder, index, arc_kind, key, id);
+  }
+}
+
+void read_transitions(const std::string& file, MapReader& top, NetBuilder& builder,
+                      const NetBodyDefaults& defaults) {
   const YAML::Node transitions = top.get("transitions");
   if (transitions.IsDefined() && !transitions.IsNull()) {
     MapReader transition_map(file, transitions, "'transitions'", "transition id");
     for (const auto& [id, value] : transition_map.entries()) {
       MapReader tr(file, value, "transition '" + id + "'");
       for (const char* key : {"priority", "server", "in", "out", "inhibit", "test"}) tr.allow(key);
-      if (defaults.after && tr.has("after")) (*defaults.after)[id] = tr.get("after");
-      if (defaults.contest)
-        for (const char* key : {"alone", "contested"})
-          if (tr.has(key)) {
-            if (defaults.contest->count(id))
-              throw InputError(
-                  location_of(file, tr.get(key)),
-                  "transition '" + id + "' has both 'alone' and 'contested'; give one");
-            (*defaults.contest)[id] = {key, tr.get(key)};
-          }
-      Transition t;
-      t.id = id;
-      t.origin = location_of(file, value);
-      t.label = tr.optional_string("label").value_or(id);
-      const auto rate = tr.optional_double("rate");
-      const auto weight = tr.optional_double("weight");
-      const auto kind = tr.optional_string("kind");
-      if (kind && *kind != "exponential" && *kind != "immediate")
-        throw InputError(location_of(file, tr.get("kind")),
-                         "transition '" + id + "' has kind '" + *kind +
-                             "'; expected 'exponential' or 'immediate'");
-      if (rate && weight)
-        throw InputError(t.origin, "transition '" + id +
-                                       "' has both 'rate' (exponential) and 'weight' (immediate); "
-                                       "give one");
-      const bool immediate = weight.has_value() || (kind && *kind == "immediate") ||
-                             (!rate && !kind && defaults.immediate_unless_rated);
-      if (immediate && rate)
-        throw InputError(t.origin, "transition '" + id + "' is immediate and cannot have a 'rate'");
-      if (!immediate && !rate)
-        throw InputError(
-            t.origin, "transition '" + id + "' needs 'rate' (exponential) or 'weight' (immediate)");
-      if (immediate) {
-        t.timing = Timing::kImmediate;
-        t.weight = weight.value_or(1.0);
-        if (auto priority = tr.optional_integer("priority")) {
-          // A transition's priority is an int: a larger number would wrap around.
-          if (*priority < -1000000 || *priority > 1000000)
-            throw InputError(location_of(file, tr.get("priority")),
-                             "transition '" + id + "' has priority " + std::to_string(*priority) +
-                                 "; expected a whole number from -1000000 to 1000000");
-          t.priority = static_cast<int>(*priority);
-        }
-        if (tr.has("server"))
-          throw InputError(location_of(file, tr.get("server")),
-                           "'server' applies to exponential transitions only (transition '" + id +
-                               "' is immediate)");
-      } else {
-        t.timing = Timing::kExponential;
-        t.rate = *rate;
-        if (tr.has("priority"))
-          throw InputError(location_of(file, tr.get("priority")),
-                           "'priority' applies to immediate transitions only (transition '" + id +
-                               "' is exponential)");
-        if (auto server = tr.optional_string("server")) {
-          if (*server == "single") {
-            t.server = Server::kSingle;
-          } else if (*server == "infinite") {
-            t.server = Server::kInfinite;
-          } else {
-            throw InputError(location_of(file, tr.get("server")),
-                             "transition '" + id + "' has server '" + *server +
-                                 "'; expected 'single' or 'infinite'");
-          }
-        }
-      }
+      collect_model_keys(file, tr, id, defaults);
+      const Transition t = read_transition(file, tr, id, value, defaults);
       const TransitionIndex index = builder.add_transition(t);
-      const std::pair<const char*, NetBuilder::ArcKind> arc_keys[] = {
-          {"in", NetBuilder::ArcKind::kInput},
-          {"out", NetBuilder::ArcKind::kOutput},
-          {"inhibit", NetBuilder::ArcKind::kInhibitor},
-          {"test", NetBuilder::ArcKind::kTest}};
-      for (const auto& [key, arc_kind] : arc_keys) {
-        const YAML::Node arcs = tr.get(key);
-        if (arcs.IsDefined() && !arcs.IsNull())
-          read_arcs(file, arcs, builder, index, arc_kind, key, id);
-      }
+      read_transition_arcs(file, tr, builder, index, id);
       tr.finish();
     }
   }
+}
+
+}  // namespace
+
+Net read_net_body(const std::string& file, MapReader& top, const std::string& name,
+                  const NetBodyDefaults& defaults) {
+  NetBuilder builder(name, top.where());
+  read_places(file, top, builder);
+  read_transitions(file, top, builder, defaults);
   return defaults.allow_empty ? std::move(builder).build_allow_empty() : std::move(builder).build();
 }
 

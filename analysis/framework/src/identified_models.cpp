@@ -327,12 +327,9 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
-// `unchanged`: the models whose transitions the identified file keeps as they were.
-std::string scenario_text(const Scenario& original, const Identification& id,
-                          const std::string& models_file, const std::set<std::string>& identified,
-                          const std::set<std::string>& unchanged,
-                          const std::set<std::string>& world, const std::string& joint) {
-  YAML::Node root = YAML::LoadFile(original.file);
+// The scenario's name, model file, source and description as the identified scenario's.
+void name_identified_scenario(YAML::Node& root, const Scenario& original, const Identification& id,
+                              const std::string& models_file) {
   root["name"] = original.name + "_identified";
   YAML::Node files(YAML::NodeType::Sequence);
   files.push_back(models_file);
@@ -341,49 +338,46 @@ std::string scenario_text(const Scenario& original, const Identification& id,
   root["description"] = "The scenario " + original.file +
                         " analysed with action models identified from " +
                         std::to_string(id.episodes) + " episodes (thesis §7.1–7.2).";
-  YAML::Node assumptions(YAML::NodeType::Sequence);
-  assumptions.push_back("The actions " + joined({identified.begin(), identified.end()}) +
-                        " are identified from " + std::to_string(id.episodes) +
-                        " episodes; the environment's changes are part of them.");
-  // The models are those of the runs' variant: a variant group that changes the model files
-  // would select models nobody identified, so only the runs' value of it is kept; the
-  // environment is the one the runs had (variants may still change it: every environment model
-  // of the files is in the identified file).
+}
+
+// The environment the runs had, with the joint events' model (if any).
+void keep_runs_environment(YAML::Node& root, const Scenario& original, const std::string& joint) {
   if (!original.request.environment.empty()) {
     YAML::Node environment(YAML::NodeType::Sequence);
     for (const std::string& e : original.request.environment) environment.push_back(e);
     if (!joint.empty()) environment.push_back(joint);
     root["environment"] = environment;
   }
-  if (!joint.empty())
-    assumptions.push_back(
-        "Changes several robots made at the same world update are the joint "
-        "events of model " +
-        joint + ".");
-  if (root["variants"].IsMap()) {
-    std::vector<std::string> dropped;
-    for (const auto& group : root["variants"]) {
-      bool changes_models = false;
-      if (group.second.IsMap())
-        for (const auto& variant : group.second)
-          changes_models = changes_models || (variant.second.IsMap() && variant.second["models"]);
-      if (changes_models) dropped.push_back(group.first.as<std::string>());
-    }
-    for (const std::string& g : dropped) {
-      std::string chosen;
-      for (const std::string& o : original.overrides)
-        if (o.rfind(g + "=", 0) == 0) chosen = o.substr(g.size() + 1);
-      root["variants"].remove(g);
-      // The identified variant stays selectable (as it is: its models are these), the others go.
-      if (!chosen.empty()) root["variants"][g][chosen] = YAML::Node(YAML::NodeType::Map);
-      assumptions.push_back("The variant group '" + g +
-                            "' chooses model files; the identified models are those of " +
-                            (chosen.empty() ? "the scenario as written" : g + "=" + chosen) +
-                            ", the only value of the group kept.");
-    }
-    if (root["variants"].size() == 0) root.remove("variants");
+}
+
+// Of each variant group that changes the model files only the runs' value is kept (as an empty
+// variant), each such group said so in `assumptions`; `root["variants"]` is a map.
+void keep_runs_model_variants(YAML::Node& root, const Scenario& original, YAML::Node& assumptions) {
+  std::vector<std::string> dropped;
+  for (const auto& group : root["variants"]) {
+    bool changes_models = false;
+    if (group.second.IsMap())
+      for (const auto& variant : group.second)
+        changes_models = changes_models || (variant.second.IsMap() && variant.second["models"]);
+    if (changes_models) dropped.push_back(group.first.as<std::string>());
   }
-  // A variant that chooses the environment keeps the joint events in it.
+  for (const std::string& g : dropped) {
+    std::string chosen;
+    for (const std::string& o : original.overrides)
+      if (o.rfind(g + "=", 0) == 0) chosen = o.substr(g.size() + 1);
+    root["variants"].remove(g);
+    // The identified variant stays selectable (as it is: its models are these), the others go.
+    if (!chosen.empty()) root["variants"][g][chosen] = YAML::Node(YAML::NodeType::Map);
+    assumptions.push_back("The variant group '" + g +
+                          "' chooses model files; the identified models are those of " +
+                          (chosen.empty() ? "the scenario as written" : g + "=" + chosen) +
+                          ", the only value of the group kept.");
+  }
+  if (root["variants"].size() == 0) root.remove("variants");
+}
+
+// A variant that chooses the environment keeps the joint events in it.
+void add_joint_to_variant_environments(YAML::Node& root, const std::string& joint) {
   if (!joint.empty() && root["variants"].IsMap())
     for (const auto& group : root["variants"])
       if (group.second.IsMap())
@@ -392,8 +386,11 @@ std::string scenario_text(const Scenario& original, const Identification& id,
             if (YAML::Node environment = variant.second["environment"];
                 environment && environment.IsSequence())
               environment.push_back(joint);
-  // The team is the runs' (`--set robots=N` included): the identified file holds the action
-  // models of these robots only.
+}
+
+// The team is the runs' (`--set robots=N` included): the identified file holds the action
+// models of these robots only.
+void keep_runs_team(YAML::Node& root, const Scenario& original) {
   if (!original.robots.empty() && root["robots"].IsDefined()) {
     if (root["robots"].IsSequence()) {
       YAML::Node robots(YAML::NodeType::Sequence);
@@ -403,48 +400,81 @@ std::string scenario_text(const Scenario& original, const Identification& id,
       root["robots"] = original.robots.size();
     }
   }
-  root["assumptions"] = assumptions;
-  // The identification starts where the recorded episodes started.
+}
+
+// The identification starts where the recorded episodes started.
+YAML::Node identified_initial(const Scenario& original, const Identification& id,
+                              const std::set<std::string>& world) {
   YAML::Node initial(YAML::NodeType::Sequence);
   for (const std::string& p : original.request.true_predicates)
     if (!world.count(p)) initial.push_back(p);
   for (std::size_t i = 0; i < id.predicates.size(); ++i)
     if (id.initial[i]) initial.push_back(id.predicates[i]);
-  root["initial"] = initial;
-  // Rate overrides: only for the models kept as they were; a template's become its instances'
-  // (the identified file holds instances only). Those of identified actions have no transition
-  // left to set — the runs measured them —: they are listed as `replaced_rates`, so that a
-  // variant made of them is refused rather than silently the same as one without them.
-  auto drop_rates = [&](YAML::Node node) {
-    if (!node.IsMap() || !node["rates"].IsMap()) return;
-    YAML::Node kept(YAML::NodeType::Map);
-    YAML::Node replaced(YAML::NodeType::Sequence);
-    for (const auto& kv : node["rates"]) {
-      const std::string key = kv.first.as<std::string>();
-      bool identified_instance = false;
-      for (const auto& [instance, from] : original.template_of) {
-        for (const std::string& prefix : {instance, from}) {
-          if (key.size() <= prefix.size() + 1 ||
-              key.compare(0, prefix.size() + 1, prefix + ".") != 0)
-            continue;
-          if (unchanged.count(instance)) kept[instance + key.substr(prefix.size())] = kv.second;
-          identified_instance = identified_instance || identified.count(instance) > 0;
-          break;
-        }
+  return initial;
+}
+
+// Rate overrides: only for the models kept as they were; a template's become its instances'
+// (the identified file holds instances only). Those of identified actions have no transition
+// left to set — the runs measured them —: they are listed as `replaced_rates`, so that a
+// variant made of them is refused rather than silently the same as one without them.
+void drop_rates(YAML::Node node, const Scenario& original, const std::set<std::string>& identified,
+                const std::set<std::string>& unchanged) {
+  if (!node.IsMap() || !node["rates"].IsMap()) return;
+  YAML::Node kept(YAML::NodeType::Map);
+  YAML::Node replaced(YAML::NodeType::Sequence);
+  for (const auto& kv : node["rates"]) {
+    const std::string key = kv.first.as<std::string>();
+    bool identified_instance = false;
+    for (const auto& [instance, from] : original.template_of) {
+      for (const std::string& prefix : {instance, from}) {
+        if (key.size() <= prefix.size() + 1 || key.compare(0, prefix.size() + 1, prefix + ".") != 0)
+          continue;
+        if (unchanged.count(instance)) kept[instance + key.substr(prefix.size())] = kv.second;
+        identified_instance = identified_instance || identified.count(instance) > 0;
+        break;
       }
-      if (identified_instance) replaced.push_back(key);
     }
-    if (kept.size() == 0)
-      node.remove("rates");
-    else
-      node["rates"] = kept;
-    if (replaced.size() > 0) node["replaced_rates"] = replaced;
-  };
-  drop_rates(root);
+    if (identified_instance) replaced.push_back(key);
+  }
+  if (kept.size() == 0)
+    node.remove("rates");
+  else
+    node["rates"] = kept;
+  if (replaced.size() > 0) node["replaced_rates"] = replaced;
+}
+
+// `unchanged`: the models whose transitions the identified file keeps as they were.
+std::string scenario_text(const Scenario& original, const Identification& id,
+                          const std::string& models_file, const std::set<std::string>& identified,
+                          const std::set<std::string>& unchanged,
+                          const std::set<std::string>& world, const std::string& joint) {
+  YAML::Node root = YAML::LoadFile(original.file);
+  name_identified_scenario(root, original, id, models_file);
+  YAML::Node assumptions(YAML::NodeType::Sequence);
+  assumptions.push_back("The actions " + joined({identified.begin(), identified.end()}) +
+                        " are identified from " + std::to_string(id.episodes) +
+                        " episodes; the environment's changes are part of them.");
+  // The models are those of the runs' variant: a variant group that changes the model files
+  // would select models nobody identified, so only the runs' value of it is kept; the
+  // environment is the one the runs had (variants may still change it: every environment model
+  // of the files is in the identified file).
+  keep_runs_environment(root, original, joint);
+  if (!joint.empty())
+    assumptions.push_back(
+        "Changes several robots made at the same world update are the joint "
+        "events of model " +
+        joint + ".");
+  if (root["variants"].IsMap()) keep_runs_model_variants(root, original, assumptions);
+  add_joint_to_variant_environments(root, joint);
+  keep_runs_team(root, original);
+  root["assumptions"] = assumptions;
+  root["initial"] = identified_initial(original, id, world);
+  drop_rates(root, original, identified, unchanged);
   if (root["variants"].IsMap())
     for (const auto& group : root["variants"])
       if (group.second.IsMap())
-        for (const auto& variant : group.second) drop_rates(variant.second);
+        for (const auto& variant : group.second)
+          drop_rates(variant.second, original, identified, unchanged);
   YAML::Emitter emitter;
   emitter << root;
   return "# Written by tasknet identify: " + original.file + " with identified action models.\n" +

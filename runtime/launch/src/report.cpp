@@ -641,17 +641,8 @@ void write_report(const std::string& dir, const std::string& html_path,
 
 namespace {
 
-void render_report(const fs::path& results_file, const json& results, const std::string& html_path,
-                   const std::string& md_path) {
-  const std::vector<Row> rows = rows_of(results);
-  std::vector<std::string> measures;
-  bool identified = false;
-  for (const Row& r : rows) {
-    if (std::find(measures.begin(), measures.end(), r.measure) == measures.end())
-      measures.push_back(r.measure);
-    identified = identified || r.identified;
-  }
-  const json config = results.value("config", json::object());
+std::string report_html(const json& results, const json& config, const std::vector<Row>& rows,
+                        const std::vector<std::string>& measures, bool identified) {
   std::ostringstream h;
   h << page_head(results.value("name", "")) << intro(results, config, identified)
     << summary(rows, identified, prediction_notes(results), !engine_notes(results).empty(),
@@ -671,9 +662,13 @@ void render_report(const fs::path& results_file, const json& results, const std:
     << esc(config.dump(2))
     << "</pre><p>Versions: " << esc(results.value("versions", json::object()).dump())
     << "</p></body></html>\n";
-  const std::string html = h.str();
+  return h.str();
+}
 
-  std::ostringstream md;
+// The Markdown title and the sentence of verdicts, with the notes on timing, missing
+// predictions and the engine.
+void md_verdicts(std::ostringstream& md, const json& results, const std::vector<Row>& rows,
+                 bool identified) {
   const Tally hw = tally(rows, false), id = tally(rows, true);
   md << "# Predicted vs measured: " << results.value("name", "") << "\n\n";
   if (hw.judged == 0 && id.judged == 0) {
@@ -687,6 +682,9 @@ void render_report(const fs::path& results_file, const json& results, const std:
   if (const std::string timing = timing_summary(results); !timing.empty()) md << " " << timing;
   if (const std::string missing = prediction_notes(results); !missing.empty()) md << " " << missing;
   if (const std::string notes = engine_notes(results); !notes.empty()) md << "\n\n" << notes;
+}
+
+void md_rows_table(std::ostringstream& md, const std::vector<Row>& rows, bool identified) {
   md << "\n\n| point | parameters | measure | measured | 95 % interval | hand-written | verdict |"
      << (identified ? " identified | verdict |" : "") << "\n|---|---|---|---|---|---|---|"
      << (identified ? "---|---|" : "") << "\n";
@@ -700,6 +698,10 @@ void render_report(const fs::path& results_file, const json& results, const std:
          << verdict_text(r, r.identified, r.identified_inside, r.identified_test) << " |";
     md << "\n";
   }
+}
+
+// The Kolmogorov–Smirnov gaps of the points that have them (nothing when none has).
+void md_curve_gaps(std::ostringstream& md, const json& results) {
   bool curves = false;
   for (const json& p : results["points"])
     curves = curves || !object_at(object_at(p, "curve"), "ks").empty();
@@ -717,35 +719,60 @@ void render_report(const fs::path& results_file, const json& results, const std:
       md << " |\n";
     }
   }
-  if (results.contains("identification")) {
-    const json& ident = results["identification"];
-    if (!ident.value("departures", json::array()).empty()) {
-      md << "\nWhere the hand-written models depart most from what the robots did:\n\n";
-      std::size_t k = 0;
-      for (const json& d : ident["departures"])
-        if (k++ < 5) md << "- " << md_cell(d.value("text", "")) << "\n";
-    }
-    if (ident.contains("comparisons")) {
-      md << "\n| task | area between P(by t) curves, hand-written (s) | identified (s) | measured "
-            "| hand-written | "
-            "identified |\n|---|---|---|---|---|---|\n";
-      for (const json& c : ident["comparisons"])
-        md << "| " << md_cell(c.value("label", "")) << " | "
-           << fmt(c["handwritten"].value("curve_area", 0.0)) << " | "
-           << fmt(c["identified"].value("curve_area", 0.0)) << " | "
-           << fmt(c.value("measured", 0.0)) << " | "
-           << fmt(c["handwritten"].value("prediction", 0.0)) << " | "
-           << fmt(c["identified"].value("prediction", 0.0)) << " |\n";
-    }
+}
+
+// The first five departures and the per-task comparisons of the identification section.
+void md_identification(std::ostringstream& md, const json& ident) {
+  if (!ident.value("departures", json::array()).empty()) {
+    md << "\nWhere the hand-written models depart most from what the robots did:\n\n";
+    std::size_t k = 0;
+    for (const json& d : ident["departures"])
+      if (k++ < 5) md << "- " << md_cell(d.value("text", "")) << "\n";
   }
+  if (ident.contains("comparisons")) {
+    md << "\n| task | area between P(by t) curves, hand-written (s) | identified (s) | measured "
+          "| hand-written | "
+          "identified |\n|---|---|---|---|---|---|\n";
+    for (const json& c : ident["comparisons"])
+      md << "| " << md_cell(c.value("label", "")) << " | "
+         << fmt(c["handwritten"].value("curve_area", 0.0)) << " | "
+         << fmt(c["identified"].value("curve_area", 0.0)) << " | " << fmt(c.value("measured", 0.0))
+         << " | " << fmt(c["handwritten"].value("prediction", 0.0)) << " | "
+         << fmt(c["identified"].value("prediction", 0.0)) << " |\n";
+  }
+}
+
+std::string report_markdown(const json& results, const json& config, const std::vector<Row>& rows,
+                            bool identified) {
+  std::ostringstream md;
+  md_verdicts(md, results, rows, identified);
+  md_rows_table(md, rows, identified);
+  md_curve_gaps(md, results);
+  if (results.contains("identification")) md_identification(md, results["identification"]);
   md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "")
      << "\n";
+  return md.str();
+}
+
+void render_report(const fs::path& results_file, const json& results, const std::string& html_path,
+                   const std::string& md_path) {
+  const std::vector<Row> rows = rows_of(results);
+  std::vector<std::string> measures;
+  bool identified = false;
+  for (const Row& r : rows) {
+    if (std::find(measures.begin(), measures.end(), r.measure) == measures.end())
+      measures.push_back(r.measure);
+    identified = identified || r.identified;
+  }
+  const json config = results.value("config", json::object());
+  const std::string html = report_html(results, config, rows, measures, identified);
+  const std::string md = report_markdown(results, config, rows, identified);
   // Both written once both are made and both can be: a value that fails half-way, or one path
   // that is a device (-o report.html --markdown /dev/full), leaves the old report whole.
   analysis::require_writable_file(html_path);
   analysis::require_writable_file(md_path);
   analysis::write_file_atomically(html_path, html);
-  analysis::write_file_atomically(md_path, md.str());
+  analysis::write_file_atomically(md_path, md);
 }
 
 }  // namespace
