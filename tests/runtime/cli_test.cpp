@@ -426,8 +426,10 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
             "has no field)\n");
   EXPECT_FALSE(std::filesystem::exists(dir));
   const auto world = tasknet({"lint", pass, "--world", "moon"});
-  EXPECT_EQ(world.exit_code, 1);
-  EXPECT_EQ(world.err, "--world: error: 'moon'; expected gspn or ode\n");
+  EXPECT_EQ(world.exit_code, 2);  // a usage error, as in launch and tasknet-sim
+  EXPECT_EQ(
+      world.err,
+      "--world: error: 'moon'; expected gspn or ode\nRun with --help for more information.\n");
   // analyse prints the static findings on stderr before its results.
   const auto analysed = tasknet({"analyse", mistakes, "--quiet"});
   EXPECT_NE(analysed.err.find("warning: measure 'both_stand_by' names R1, R2 but not R3"),

@@ -74,7 +74,7 @@ TEST(Lint, AFourthSoccerRobotIsCoveredByTheTemplateForms) {
 TEST(Lint, NamesTheFieldPredicatesTheOdeFieldDoesNotCompute) {
   const std::string file = kSource + "/configs/thesis/identification.yaml";
   LintOptions ode;
-  ode.world = "ode";
+  ode.world = team_options::World::kOde;
   EXPECT_EQ(lint_text(file, {}, ode),
             file +
                 ":1: warning: the ODE field computes no predicate named BallMovingFast, "

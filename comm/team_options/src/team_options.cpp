@@ -87,6 +87,17 @@ std::string name(RestartPolicy policy) {
   return policy == RestartPolicy::kRestart ? "restart" : "none";
 }
 
+void add_world_option(CLI::App& app, World& world, const std::string& help) {
+  app.add_option_function<std::string>(
+         "--world",
+         [&world](const std::string& text) {
+           world = parse_world(text, {"--world", 0});
+         },
+         help)
+      ->check(check_with("WORLD", parse_world))
+      ->default_str(name(world));
+}
+
 void add_restart_option(CLI::App& app, RestartPolicy& policy) {
   app.add_option_function<std::string>(
          "--restart",
@@ -124,14 +135,8 @@ std::string LogOptions::effective_level() const {
 }
 
 void EpisodeOptions::add_to(CLI::App& app) {
-  app.add_option_function<std::string>(
-         "--world",
-         [this](const std::string& text) {
-           world = parse_world(text, {"--world", 0});
-         },
-         "gspn (the scenario's environment and action models) or ode (the soccer field)")
-      ->check(check_with("WORLD", parse_world))
-      ->default_str(name(world));
+  add_world_option(app, world,
+                   "gspn (the scenario's environment and action models) or ode (the soccer field)");
   app.add_option("--field", field, "ODE: field file (docs/world.md; default: the built-in field)");
   app.add_option("--episodes", episodes, "Number of episodes")
       ->capture_default_str()
@@ -172,7 +177,7 @@ void EpisodeOptions::write(Arguments& argv) const {
   add_text(argv, "--liveness-bound", std::to_string(liveness_ms));
 }
 
-void LinkFaultOptions::add_to(CLI::App& app) {
+void LinkFaultOptions::add_to(CLI::App& app, Scope scope) {
   app.add_option(
       "--loss", loss,
       "Message loss probability on every link (replaces the scenario's comm.loss and bursts; "
@@ -180,6 +185,7 @@ void LinkFaultOptions::add_to(CLI::App& app) {
   app.add_option("--delay", delay,
                  "Delay law on every link: none, fixed:D, exponential:MEAN or uniform:MIN:MAX "
                  "(simulated s)");
+  if (scope == Scope::kLossAndDelay) return;
   app.add_option("--burst", burst,
                  "Bursty loss on every link, MEAN_LOSS:MEAN_BURST_LENGTH (messages), e.g. 0.3:3: "
                  "a Gilbert chain per link and message kind that loses every message in its bad "
@@ -202,6 +208,21 @@ void LinkFaultOptions::write(Arguments& argv) const {
   if (!delay.empty()) add_text(argv, "--delay", delay);
   if (!burst.empty()) add_text(argv, "--burst", burst);
   for (const std::string& p : partitions) add_text(argv, "--partition", p);
+}
+
+void OlderDelayOptions::add_to(CLI::App& app) {
+  app.add_option("--delay-law", law, "Older spelling: none, fixed, exponential or uniform")
+      ->each([this](const std::string&) { law_given = true; });
+  app.add_option("--delay-rate", rate, "Older spelling, exponential: the rate μ (1/s)");
+  app.add_option("--delay-max", delay_max, "Older spelling, uniform: the maximum (simulated s)");
+  auto* delay = app.get_option("--delay");
+  delay->description(delay->get_description() +
+                     "; a plain number goes with --delay-law (fixed: the delay; uniform: the "
+                     "minimum)");
+}
+
+comm::LinkFaults OlderDelayOptions::link_faults(double loss, const LinkFaultOptions& faults) const {
+  return comm::make_link_faults(loss, faults.delay, law, rate, delay_max);
 }
 
 void RobotRunOptions::add_to(CLI::App& app) {

@@ -20,6 +20,7 @@
 #include "tasknet/core/text.hpp"
 #include "tasknet/msg/tasknet.h"
 #include "tasknet/msg/tasknetPubSubTypes.h"
+#include "tasknet/team_options/team_options.hpp"
 
 namespace tasknet::runtime::cli {
 namespace {
@@ -154,10 +155,8 @@ struct StreamOptions {
   std::vector<std::string> robots;  // the team's robots besides --robot and --peer
   std::string kind = "Hello";
   int count = 100;
-  double loss = 0.0;
-  std::string law = "none";
-  std::string delay;  // none | fixed:D | exponential:MEAN | uniform:MIN:MAX, or a number
-  double rate = 1.0, delay_max = 0.0;
+  team_options::LinkFaultOptions faults;  // the loss (default 0) and the delay
+  team_options::OlderDelayOptions older_delay;
   std::uint64_t seed = 1;
   double timeout = 30;
   double idle = 3;  // receive: stop this long after the last message
@@ -172,7 +171,7 @@ std::set<std::string> team_of(const StreamOptions& o) {
 }
 
 comm::LinkFaults faults_from(const StreamOptions& o) {
-  return comm::make_link_faults(o.loss, o.delay, o.law, o.rate, o.delay_max);
+  return o.older_delay.link_faults(o.faults.loss.value_or(0.0), o.faults);
 }
 
 int run_send(const StreamOptions& o, const CommandContext& ctx) {
@@ -470,14 +469,8 @@ void add_stream_options(CLI::App* sub, StreamOptions& o) {
   sub->add_option("--count", o.count, "Messages")
       ->capture_default_str()
       ->check(CLI::Range(1, 1 << 30));
-  sub->add_option("--loss", o.loss, "Drop probability p")->capture_default_str();
-  sub->add_option("--delay-law", o.law, "none, fixed, exponential or uniform")
-      ->capture_default_str();
-  sub->add_option("--delay", o.delay,
-                  "none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated s); a plain "
-                  "number goes with --delay-law (fixed: the delay; uniform: the minimum)");
-  sub->add_option("--delay-rate", o.rate, "exponential: μ (1/s)");
-  sub->add_option("--delay-max", o.delay_max, "uniform: the maximum (simulated s)");
+  o.faults.add_to(*sub, team_options::LinkFaultOptions::Scope::kLossAndDelay);
+  o.older_delay.add_to(*sub);
   sub->add_option("--seed", o.seed, "Fault injector seed")
       ->check(tasknet::unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();

@@ -22,6 +22,7 @@
 #include "tasknet/framework/scenario.hpp"
 #include "tasknet/launch/lint.hpp"
 #include "tasknet/statistical/exact_attempt.hpp"
+#include "tasknet/team_options/team_options.hpp"
 
 namespace tasknet::runtime::cli {
 namespace {
@@ -553,13 +554,11 @@ void print_lint(const Loaded& loaded) {
 
 struct LintCommandOptions {
   NetOptions net;
-  std::string world = "gspn";
+  team_options::World world = team_options::World::kGspn;
   std::string until;
 };
 
 int run_lint(const LintCommandOptions& o) {
-  if (o.world != "gspn" && o.world != "ode")
-    throw InputError({"--world", 0}, "'" + o.world + "'; expected gspn or ode");
   const Loaded loaded = load(o.net);
   if (!loaded.spec)
     throw InputError({o.net.file, 1}, "not a scenario: lint checks scenarios (a net has no plan)");
@@ -1295,8 +1294,7 @@ void add_lint_command(CLI::App& app, CommandContext& ctx) {
       "never received, robots without initial predicates or that never act, measures naming "
       "fewer robots than the team has, predicates the ODE field does not compute");
   add_net_options(sub, o->net);
-  sub->add_option("--world", o->world, "gspn or ode (ode: also the field's predicates)")
-      ->capture_default_str();
+  team_options::add_world_option(*sub, o->world, "gspn or ode (ode: also the field's predicates)");
   sub->add_option("--until", o->until, "An end condition a launch would be given");
   sub->callback([o, &ctx] { ctx.run = [o] { return run_lint(*o); }; });
 }

@@ -254,7 +254,7 @@ std::vector<Finding> lint(const Scenario& scenario, const ScenarioNet& net,
   check_initial_predicates(scenario, out);
   if (options.explore) check_actions(scenario, net, plans, options, out);
   check_measures(scenario, out);
-  if (options.world == "ode") check_field(scenario, net, options, out);
+  if (options.world == team_options::World::kOde) check_field(scenario, net, options, out);
   return out;
 }
 

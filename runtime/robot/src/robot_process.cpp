@@ -50,8 +50,7 @@ using exit_status::kRunFailed;
 // the delay law (a number in --delay with --delay-law, --delay-rate, --delay-max) and how long it
 // waits for acknowledgements.
 struct RobotOptions : team_options::RobotRunOptions {
-  std::string law = "none";
-  double rate = 1, delay_max = 0;
+  team_options::OlderDelayOptions older_delay;
   bool delay_given = false;
   double flush_timeout = 2.0;
 };
@@ -91,8 +90,7 @@ comm::LinkFaults with_options(comm::LinkFaults model, const RobotOptions& o) {
   if (!f.burst.empty()) model.burst = comm::parse_burst(f.burst);
   if (f.loss) model.burst = {};  // --loss replaces the scenario's bursts too
   if (!f.loss && !o.delay_given) return model;
-  const comm::LinkFaults given =
-      comm::make_link_faults(f.loss.value_or(model.loss), f.delay, o.law, o.rate, o.delay_max);
+  const comm::LinkFaults given = o.older_delay.link_faults(f.loss.value_or(model.loss), f);
   model.loss = given.loss;
   if (o.delay_given) {
     model.law = given.law;
@@ -530,14 +528,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
       "(docs/execution.md)"};
   app.set_version_flag("--version", std::string("tasknet-robot ") + TASKNET_VERSION);
   o.add_to(app);
-  // The older spelling of the delay law, read by a robot alone.
-  auto* law =
-      app.add_option("--delay-law", o.law, "Fault injector: none, fixed, exponential or uniform");
-  app.get_option("--delay")->description(
-      "Delay law on every link: none, fixed:D, exponential:MEAN or uniform:MIN:MAX (simulated "
-      "s); a plain number goes with --delay-law (fixed: the delay; uniform: the minimum)");
-  app.add_option("--delay-rate", o.rate, "Fault injector: exponential delay rate μ (1/s)");
-  app.add_option("--delay-max", o.delay_max, "Fault injector: uniform maximum (simulated s)");
+  o.older_delay.add_to(app);
   app.add_option("--flush-timeout", o.flush_timeout,
                  "Seconds to wait for peers to acknowledge a message (lockstep)")
       ->capture_default_str()
@@ -547,7 +538,7 @@ int robot_main(int argc, char** argv, const std::atomic<bool>& interrupted, comm
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kOk : kBadUsage;  // --help is no error
   }
-  o.delay_given = law->count() > 0 || app.count("--delay") > 0;
+  o.delay_given = o.older_delay.law_given || app.count("--delay") > 0;
   auto log = spdlog::stderr_color_mt("tasknet-robot");
   log->set_pattern("%H:%M:%S.%e %^%l%$ %v");
   log->set_level(spdlog::level::from_str(o.log.effective_level()));

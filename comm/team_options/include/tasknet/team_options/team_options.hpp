@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "tasknet/comm/faults.hpp"
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/core/diagnostic.hpp"
 
@@ -54,6 +55,9 @@ std::string name(World world);
 std::string name(const Pace& pace);
 std::string name(RestartPolicy policy);
 
+// --world gspn|ode (tasknet-sim, tasknet launch, tasknet lint).
+void add_world_option(CLI::App& app, World& world, const std::string& help);
+
 // --restart none|restart (tasknet launch).
 void add_restart_option(CLI::App& app, RestartPolicy& policy);
 
@@ -85,16 +89,29 @@ struct EpisodeOptions {
   void write(Arguments& argv) const;
 };
 
-// The faults on the robots' links, as tasknet-robot injects them and tasknet launch asks for.
+// The faults on the robots' links, as tasknet-robot injects them and tasknet launch asks for
+// (tasknet comm send: the loss and the delay only).
 struct LinkFaultOptions {
+  enum class Scope { kAll, kLossAndDelay };
   std::optional<double> loss;           // drop probability on every link
   std::string delay;                    // none | fixed:D | exponential:MEAN | uniform:MIN:MAX
   std::string burst;                    // MEAN_LOSS:MEAN_BURST_LENGTH
   std::vector<std::string> partitions;  // ROBOT-ROBOT@START:DURATION (or EARLIEST..LATEST)
-  void add_to(CLI::App& app);
+  void add_to(CLI::App& app, Scope scope = Scope::kAll);
   // Throws tasknet::InputError naming --burst when both a burst and a loss are given.
   void check() const;
   void write(Arguments& argv) const;
+};
+
+// The older spelling of a delay law, still read by tasknet-robot and tasknet comm send: a plain
+// number in --delay with --delay-law LAW, --delay-rate MU and --delay-max S.
+struct OlderDelayOptions {
+  std::string law = "none";
+  double rate = 1, delay_max = 0;
+  bool law_given = false;
+  void add_to(CLI::App& app);
+  // The law of `faults.delay` read with these (comm::make_link_faults), with `loss`.
+  comm::LinkFaults link_faults(double loss, const LinkFaultOptions& faults) const;
 };
 
 // Everything tasknet launch tells one robot process (tasknet-robot reads the same options).

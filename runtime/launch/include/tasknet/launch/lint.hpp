@@ -6,7 +6,7 @@
 //
 //   const analysis::Scenario s = analysis::load_scenario("plan.yaml", {"robots=4"});
 //   const analysis::ScenarioNet net = analysis::build_scenario(s);
-//   for (const runtime::Finding& f : runtime::lint(s, net, {.world = "ode"}))
+//   for (const runtime::Finding& f : runtime::lint(s, net, {.world = team_options::World::kOde}))
 //     std::fputs(runtime::format_finding(f).c_str(), stderr);
 //
 // `tasknet lint SCENARIO` prints them; `tasknet analyse` and `tasknet launch` print them too.
@@ -18,6 +18,7 @@
 
 #include "tasknet/core/diagnostic.hpp"
 #include "tasknet/framework/scenario.hpp"
+#include "tasknet/team_options/team_options.hpp"
 
 namespace tasknet::runtime {
 
@@ -29,7 +30,8 @@ struct Finding {
 };
 
 struct LintOptions {
-  std::string world;                     // "ode": also check the field's predicates; else skipped
+  // kOde: also check the field's predicates; else skipped.
+  team_options::World world = team_options::World::kGspn;
   std::string until;                     // an end condition given on the command line
   bool explore = true;                   // the "never acts" check explores the net
   std::uint64_t max_markings = 200'000;  // its exploration bound
