@@ -191,13 +191,31 @@ TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
   EXPECT_EQ(stopped.out, "");
   const auto automatic =
       tasknet({"analyse", net, "--quiet", "--max-memory", "256K", "--engine", "auto"});
-  EXPECT_EQ(automatic.exit_code, 0) << automatic.err;
+  EXPECT_EQ(automatic.exit_code, 3) << automatic.err;  // it has no measure to simulate
   EXPECT_NE(automatic.out.find("auto: the exact analysis passed its memory limit of 256.0 KiB at "),
+            std::string::npos)
+      << automatic.out;
+  // Nothing to estimate is said, not printed as an empty estimate with exit 0.
+  EXPECT_NE(automatic.out.find("simulation   nothing to estimate: the net has no measures and no "
+                               "queries (ask one with -Q)\n"),
             std::string::npos)
       << automatic.out;
   const auto whole = tasknet({"analyse", net, "--quiet", "--max-memory", "64M"});
   EXPECT_EQ(whole.exit_code, 0) << whole.err;
   EXPECT_NE(whole.out.find("markings     3000 ("), std::string::npos) << whole.out;
+  // Where nothing is explored a bound would be ignored: refused, naming what does explore.
+  const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
+  const auto expand = tasknet({"expand", pass, "--max-memory", "1G"});
+  EXPECT_EQ(expand.exit_code, 1);
+  EXPECT_EQ(expand.err,
+            "--max-memory: error: has no effect: expand explores nothing without --states\n");
+  const auto exported = tasknet({"export", net, "--to", "pnml", "--max-states", "10"});
+  EXPECT_EQ(exported.exit_code, 1);
+  EXPECT_EQ(exported.err,
+            "--max-states: error: has no effect: export --to pnml explores no state space (rg-dot "
+            "and prism do)\n");
+  EXPECT_EQ(exported.out, "");
+  EXPECT_EQ(tasknet({"expand", pass, "--states", "--max-memory", "1G"}).exit_code, 0);
 }
 
 TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
@@ -483,6 +501,7 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
       {{TASKNET_BINARY, "analyse", pass, "--max-states", "-1"}, "--max-states"},
       {{TASKNET_BINARY, "analyse", pass, "--max-memory", "12Q"}, "--max-memory"},
       {{TASKNET_BINARY, "analyse", pass, "--max-memory", "-1"}, "--max-memory"},  // was no limit
+      {{TASKNET_BINARY, "statespace", pass, "--max-memory", "-5M"}, "--max-memory"},
       // A domain out of range was exit 1 in the robot and the world, exit 2 in tasknet.
       {{TASKNET_SIM, "--scenario", pass, "--domain", "-1"}, "--domain"},
       {{TASKNET_ROBOT, "--scenario", pass, "--robot", "R1", "--domain", "233"}, "--domain"},
@@ -509,6 +528,9 @@ TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
     EXPECT_EQ(r.err.rfind(option + ":", 0), 0u) << r.err;
     EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;  // no DBL_MAX in the message
   }
+  // A negative size is said as one, not as a size that overflows its unit.
+  EXPECT_EQ(testing::run_process({TASKNET_BINARY, "statespace", pass, "--max-memory", "-5M"}).err,
+            "--max-memory: a size is not negative: '-5M'\nRun with --help for more information.\n");
   const auto timeout = testing::run_process(
       {TASKNET_SIM, "--scenario", pass, "--start-timeout", "1e308"}, std::chrono::seconds(20));
   EXPECT_EQ(timeout.err,

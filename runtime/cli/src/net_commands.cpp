@@ -74,12 +74,13 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
                   "Stop exploring once the markings, their index and edges take this much memory "
                   "(e.g. 512M, 8G; 0: no limit; default: 3/4 of the machine's memory, or half of "
                   "ulimit -v where lower)")
-      ->check(
-          [](const std::string& v) {
+      ->transform(CLI::AsSizeValue(false))
+      // Added last, run first: "-5M" is said as negative, not as a size that overflows.
+      ->transform(CLI::Validator(
+          [](std::string& v) {
             return v.find('-') == std::string::npos ? "" : "a size is not negative: '" + v + "'";
           },
-          "SIZE")
-      ->transform(CLI::AsSizeValue(false));
+          "SIZE"));
   sub->add_option("--threads", o.threads,
                   "Threads of the state-space exploration (0: one per core); the states are "
                   "numbered the same on any number")
@@ -160,15 +161,20 @@ std::string marking_text(const Net& net, const Marking& m, std::size_t limit = 1
 
 // Why an exploration stopped short of its end, or nothing when it did not; with the exit status.
 // `bytes`: what the state space took when it stopped.
+// "1 marking", "42 markings".
+std::string markings_text(std::size_t n) {
+  return std::to_string(n) + (n == 1 ? " marking" : " markings");
+}
+
 std::optional<int> report_incomplete_exploration(const StateSpace& g, std::size_t bytes,
                                                  ExplorationStatus status, std::size_t max_bytes) {
   if (status == ExplorationStatus::kCancelled) {
-    std::fprintf(stderr, "tasknet: interrupted after %zu markings\n", g.size());
+    std::fprintf(stderr, "tasknet: interrupted after %s\n", markings_text(g.size()).c_str());
     return kInterrupted;
   }
   if (status == ExplorationStatus::kLimitReached) {
-    std::fprintf(stderr, "tasknet: error: more than %zu markings; raise --max-states\n",
-                 g.size() - 1);
+    std::fprintf(stderr, "tasknet: error: more than %s; raise --max-states\n",
+                 markings_text(g.size() - 1).c_str());
     return kIncomplete;
   }
   if (status == ExplorationStatus::kMemoryLimit) {
@@ -176,14 +182,16 @@ std::optional<int> report_incomplete_exploration(const StateSpace& g, std::size_
                                          static_cast<double>(std::max<std::size_t>(g.size(), 1)));
     if (max_bytes && bytes > max_bytes)
       std::fprintf(stderr,
-                   "tasknet: error: the state space passed its memory limit of %s after %zu "
-                   "markings (%s per marking with its index and edges); raise --max-memory\n",
-                   human_bytes(static_cast<double>(max_bytes)).c_str(), g.size(), each.c_str());
+                   "tasknet: error: the state space passed its memory limit of %s after %s (%s "
+                   "per marking with its index and edges); raise --max-memory\n",
+                   human_bytes(static_cast<double>(max_bytes)).c_str(),
+                   markings_text(g.size()).c_str(), each.c_str());
     else
       std::fprintf(stderr,
-                   "tasknet: error: the system refused more memory at %s, after %zu markings (%s "
-                   "per marking with its index and edges); give the process more memory\n",
-                   human_bytes(static_cast<double>(bytes)).c_str(), g.size(), each.c_str());
+                   "tasknet: error: the system refused more memory at %s, after %s (%s per "
+                   "marking with its index and edges); give the process more memory\n",
+                   human_bytes(static_cast<double>(bytes)).c_str(), markings_text(g.size()).c_str(),
+                   each.c_str());
     return kIncomplete;
   }
   return std::nullopt;
@@ -939,6 +947,16 @@ int run_simulation(const AnalyseOptions& o, const Loaded& loaded, const Analysis
   request.times = exact.times;
   request.steady = exact.steady;
   request.queries = queries;
+  if (request.measures.empty() && request.queries.empty()) {  // no answer, not an empty one
+    print_scenario_header(loaded);
+    std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
+                net.place_count(), net.transition_count());
+    if (!why.empty()) std::printf("engine       auto: %s\n", why.c_str());
+    std::printf(
+        "simulation   nothing to estimate: the net has no measures and no queries (ask one "
+        "with -Q)\n");
+    return kIncomplete;
+  }
   ProgressLine line(!o.net.quiet);
   const SimulationOptions options =
       simulation_options(o.engine, o.net.threads, &ctx.interrupted, &line);
@@ -1262,6 +1280,12 @@ int run_expand(const ExpandOptions& o, const CommandContext& ctx) {
   return kOk;
 }
 
+// A bound on an exploration that does not happen would be silently ignored: refused instead.
+void refuse_exploration_options(const CLI::App& sub, const std::string& why) {
+  for (const char* option : {"--max-states", "--max-memory", "--threads"})
+    if (sub.count(option) > 0) throw InputError({option, 0}, "has no effect: " + why);
+}
+
 void add_expand_command(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<ExpandOptions>();
   CLI::App* sub =
@@ -1269,7 +1293,12 @@ void add_expand_command(CLI::App& app, CommandContext& ctx) {
   add_net_options(sub, o->net);
   sub->add_option("-o,--out,--output", o->output, "Write the composed net: .yaml, .pnml or .dot");
   sub->add_flag("--states", o->states, "Also explore it and print its state count and time");
-  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_expand(*o, ctx); }; });
+  sub->callback([o, sub, &ctx] {
+    ctx.run = [o, sub, &ctx] {
+      if (!o->states) refuse_exploration_options(*sub, "expand explores nothing without --states");
+      return run_expand(*o, ctx);
+    };
+  });
 }
 
 void add_statespace_command(CLI::App& app, CommandContext& ctx) {
@@ -1372,7 +1401,14 @@ void add_export_command(CLI::App& app, CommandContext& ctx) {
                   "of a scenario's reward structure or measure, written as state reward rates "
                   "(an impulse at its transition's firing rate): BASE.srew, or BASE.NAME.srew each "
                   "when repeated");
-  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_export(*o, ctx); }; });
+  sub->callback([o, sub, &ctx] {
+    ctx.run = [o, sub, &ctx] {
+      if (o->to != "rg-dot" && o->to != "prism")
+        refuse_exploration_options(
+            *sub, "export --to " + o->to + " explores no state space (rg-dot and prism do)");
+      return run_export(*o, ctx);
+    };
+  });
 }
 
 }  // namespace
