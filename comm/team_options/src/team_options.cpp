@@ -24,6 +24,14 @@ CLI::Validator check_with(const char* description, Parse parse) {
       description, "");
 }
 
+// A team process's DDS options; its team defaults to the scenario's name.
+void add_process_dds_options(CLI::App& app, comm::ParticipantOptions& dds, bool& team_given) {
+  comm::add_participant_options(&app, dds, comm::ParticipantScope::kProcessWithoutTeam);
+  app.add_option("--team", dds.team,
+                 "Team name; topics are tasknet/<team>/... (default: the scenario's name)")
+      ->each([&team_given](const std::string&) { team_given = true; });
+}
+
 void add_text(Arguments& argv, const std::string& option, const std::string& value) {
   argv.push_back(option);
   argv.push_back(value);
@@ -237,10 +245,7 @@ void RobotRunOptions::add_to(CLI::App& app) {
       ->check(unsigned_check<CLI::Validator>("a seed"))
       ->capture_default_str();
   app.add_option("--trace", trace, "Write the JSON Lines trace here (docs/trace-format.md)");
-  comm::add_participant_options(&app, dds, comm::ParticipantScope::kProcessWithoutTeam);
-  app.add_option("--team", dds.team,
-                 "Team name; topics are tasknet/<team>/... (default: the scenario's name)")
-      ->each([this](const std::string&) { team_given = true; });
+  add_process_dds_options(app, dds, team_given);
   faults.add_to(app);
   app.add_option("--liveness-bound", liveness_ms,
                  "Milliseconds without a heartbeat over the link after which another robot is "
@@ -279,9 +284,7 @@ void WorldRunOptions::add_to(CLI::App& app) {
   add_set_option(app, sets, "Override a scenario value, KEY=VALUE (as for tasknet analyse)");
   episode.add_to(app);
   app.add_option("--trace", trace, "Write the world's JSON Lines trace here");
-  comm::add_participant_options(&app, dds, comm::ParticipantScope::kProcessWithoutTeam);
-  app.add_option("--team", dds.team, "Team name (default: the scenario's name)")
-      ->each([this](const std::string&) { team_given = true; });
+  add_process_dds_options(app, dds, team_given);
   app.add_option("--rejoin-timeout", rejoin_timeout,
                  "Seconds a lost robot has to come back (restarted or unfrozen): its episode is "
                  "aborted and the run goes on; 0 ends the run when a robot is lost")
