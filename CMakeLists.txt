@@ -11,6 +11,11 @@ endif()
 # Assertions guard programmer invariants; keep them in every build type we ship.
 string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
 string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+# Line tables only (-g1): backtraces and debuggers still name file and line, and a translation
+# unit compiles in about two thirds of the time of -g (net_commands.cpp 20.8 s against 31.5 s,
+# its object 7.2 MiB against 29.6 MiB).
+string(REGEX REPLACE "(^| )-g( |$)" "\\1-g1\\2" CMAKE_CXX_FLAGS_RELWITHDEBINFO
+       "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
 # Release is what scripts/demo builds: optimised without debug information, which compiles in
 # about 55 % of the time of RelWithDebInfo (-O2 instead of -O3, no -g); assertions kept.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
