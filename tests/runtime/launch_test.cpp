@@ -1525,7 +1525,7 @@ TEST(Launch, TheTimeToTheEndIsJudgedBesideTheEndProbability) {
 // observer that collects, it writes nothing to stderr, and its progress arrives, the last line
 // with every episode.
 TEST(Launch, ALaunchReportsThroughItsObserverAndWritesNothingToStderr) {
-  struct Collected : runtime::RunObserver {
+  struct Collected : RunObserver {
     void progress(const std::string& line) override { lines.push_back(line); }
     void end_progress() override { ++ends; }
     void message(const std::string& text) override { messages.push_back(text); }

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "tasknet/core/diagnostic.hpp"
-#include "tasknet/launch/observer.hpp"
+#include "tasknet/core/observer.hpp"
 
 namespace tasknet::runtime::cli {
 

@@ -9,6 +9,7 @@ namespace tasknet::runtime::cli {
 
 void add_monitor_commands(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<MonitorOptions>();
+  o->observer = std::make_shared<ConsoleObserver>();
   CLI::App* monitor = app.add_subcommand(
       "monitor",
       "Watch a running team in the browser (--domain D), or replay a finished run (RUN_DIR): the "

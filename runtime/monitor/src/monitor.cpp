@@ -255,7 +255,8 @@ RunDirectory one_run(const std::string& dir) {
 }
 
 // Every line of the run's traces, robots' replayed as `tasknet trace check` does.
-std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel& m) {
+std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel& m,
+                                       RunObserver& observer) {
   std::vector<ReplayEvent> events;
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(run.dir / "traces"))
@@ -270,7 +271,7 @@ std::vector<ReplayEvent> replay_events(const RunDirectory& run, const PageModel&
                             l.line.value("process", ""), static_cast<std::uint64_t>(l.number),
                             l.line, l.marked});
         });
-    for (const std::string& e : r.errors) std::fprintf(stderr, "%s\n", e.c_str());
+    for (const std::string& e : r.errors) observer.message(e);
     errors += r.errors.size();
     if (file.stem() == "world") {
       std::uint64_t number = 0;
@@ -333,7 +334,7 @@ int run_replay(const MonitorOptions& o, const std::atomic<bool>& interrupted) {
   const RunDirectory run = one_run(o.run_dir);
   const auto model = load_page_model(run.config.value("scenario", ""),
                                      run.config.value("sets", std::vector<std::string>{}));
-  const Replay replay(*model, replay_events(run, *model), run.dir);
+  const Replay replay(*model, replay_events(run, *model, *o.observer), run.dir);
   const json config = page_config(*model, "replay", run.dir.string(), replay.steps());
   monitor::PageServer server(
       [&](long step) { return monitor::page_html(config, model->drawing.svg, replay.state(step)); },
@@ -531,6 +532,13 @@ std::vector<bool> lines_to_read(const std::vector<FedLine>& lines) {
   return read;
 }
 
+// Seconds as the messages print them ("%g s": 10 s, 0.5 s).
+std::string seconds_text(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", seconds);
+  return text;
+}
+
 constexpr const char* kSecurityHint =
     " (a team with DDS Security is heard only with a watcher's certificate: --security DIR)";
 
@@ -538,8 +546,12 @@ constexpr const char* kSecurityHint =
 // the page's server (and pushed to open pages).
 class LiveView {
  public:
-  LiveView(const PageModel& model, const std::string& run_dir, std::string team, int domain)
-      : view_(model.robots, model.initial_marked), team_(std::move(team)), domain_(domain) {
+  LiveView(const PageModel& model, const std::string& run_dir, std::string team, int domain,
+           RunObserver& observer)
+      : view_(model.robots, model.initial_marked),
+        team_(std::move(team)),
+        domain_(domain),
+        observer_(observer) {
     if (!run_dir.empty()) table_.emplace(model, fs::path(run_dir));
   }
 
@@ -590,10 +602,9 @@ class LiveView {
     const json line = json::parse(l.text, nullptr, false);
     if (!line.is_object()) {
       if (bad_lines_++ == 0)
-        std::fprintf(stderr,
-                     "tasknet monitor: warning: %s sent a line that is not JSON; such lines are "
-                     "ignored\n",
-                     l.process.c_str());
+        WarningPolicy(false, [this](const std::string& w) { observer_.warning(w); })
+            .warn({"tasknet monitor", 0},
+                  l.process + " sent a line that is not JSON; such lines are ignored");
       return;
     }
     view_.apply(l.process, l.line, line, nullptr, l.wall_ns);
@@ -628,6 +639,7 @@ class LiveView {
   SteadyClock::time_point table_read_{};
   bool table_due_ = false;
   std::size_t bad_lines_ = 0;
+  RunObserver& observer_;
 };
 
 int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm::DdsRuntime& dds) {
@@ -636,10 +648,9 @@ int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm
     options.dds.team = discover_team(o, dds, interrupted);
     if (interrupted.load()) return exit_status::kOk;
     if (options.dds.team.empty()) {
-      std::fprintf(stderr,
-                   "tasknet monitor: error: no team on DDS domain %d: no TaskNet process was "
-                   "heard within %g s%s\n",
-                   o.dds.domain, o.wait, kSecurityHint);
+      o.observer->message("tasknet monitor: error: no team on DDS domain " +
+                          std::to_string(o.dds.domain) + ": no TaskNet process was heard within " +
+                          seconds_text(o.wait) + kSecurityHint);
       return exit_status::kRunFailed;
     }
   }
@@ -659,17 +670,16 @@ int run_live(const MonitorOptions& o, const std::atomic<bool>& interrupted, comm
         break;
       }
     if (!model && SteadyClock::now() > deadline) {
-      std::fprintf(stderr,
-                   "tasknet monitor: error: no process of team '%s' on DDS domain %d was heard "
-                   "within %g s%s\n",
-                   options.dds.team.c_str(), o.dds.domain, o.wait, kSecurityHint);
+      o.observer->message("tasknet monitor: error: no process of team '" + options.dds.team +
+                          "' on DDS domain " + std::to_string(o.dds.domain) + " was heard within " +
+                          seconds_text(o.wait) + kSecurityHint);
       return exit_status::kRunFailed;
     }
     team.wait(std::chrono::milliseconds(50));
   }
   if (!model) return exit_status::kOk;
 
-  LiveView live(*model, o.run_dir, options.dds.team, o.dds.domain);
+  LiveView live(*model, o.run_dir, options.dds.team, o.dds.domain, *o.observer);
   live.apply(std::move(pending));
   const json config = page_config(*model, "live", o.run_dir, 0);
   monitor::PageServer server(
@@ -715,8 +725,8 @@ int run_monitor(const MonitorOptions& o, const std::atomic<bool>& interrupted,
   if (!o.live) return run_replay(o, interrupted);
   // Watching must not slow the team: on a busy machine the team's processes come first.
   if (::setpriority(PRIO_PROCESS, 0, kMonitorNice) != 0)
-    std::fprintf(stderr, "tasknet monitor: note: could not lower its CPU priority: %s\n",
-                 std::strerror(errno));
+    o.observer->message(std::string("tasknet monitor: note: could not lower its CPU priority: ") +
+                        std::strerror(errno));
   return run_live(o, interrupted, dds);
 }
 

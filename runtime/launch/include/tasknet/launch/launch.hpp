@@ -17,7 +17,7 @@
 
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/core/diagnostic.hpp"
-#include "tasknet/launch/observer.hpp"
+#include "tasknet/core/observer.hpp"
 #include "tasknet/runs/statistics.hpp"
 #include "tasknet/statistical/exact_attempt.hpp"
 #include "tasknet/statistical/simulate.hpp"

@@ -11,9 +11,11 @@
 //   o.run_dir = "runs/pass";  // replay: the run's traces, with a step slider
 
 #include <atomic>
+#include <memory>
 #include <string>
 
 #include "tasknet/comm/participant_options.hpp"
+#include "tasknet/core/observer.hpp"
 
 namespace tasknet::comm {
 class DdsRuntime;
@@ -31,6 +33,8 @@ struct MonitorOptions {
   double wait = 10;        // live: seconds to wait for a team before giving up
   bool once = false;       // live: stop when the team has stopped (every process wrote its 'stop')
   std::string ready_file;  // written with the page's address once it is served (for scripts)
+  // Where its messages and warnings go (the page's address, a trace's errors, no team heard).
+  std::shared_ptr<RunObserver> observer = std::make_shared<RunObserver>();
 };
 
 // Why `bind`:`port` cannot be listened on ("Address already in use", ...), or empty.

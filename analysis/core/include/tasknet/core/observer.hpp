@@ -1,9 +1,10 @@
 #pragma once
-// What a launch, an experiment or an identification tells its user while it runs goes to an
-// observer, never straight to a terminal: the command line shows it on stderr (a progress line
-// rewritten in place on a terminal), a quiet run drops the progress, a test can collect it.
+// What long work — a launch, an experiment, an identification, the monitor — tells its user while
+// it runs goes to an observer, never straight to a terminal: the command line shows it on stderr
+// (a progress line rewritten in place on a terminal), a quiet run drops the progress, a test can
+// collect it.
 //
-//   class Collected : public tasknet::runtime::RunObserver {
+//   class Collected : public tasknet::RunObserver {
 //    public:
 //     void message(const std::string& text) override { lines.push_back(text); }
 //     std::vector<std::string> lines;
@@ -14,7 +15,7 @@
 
 #include <string>
 
-namespace tasknet::runtime {
+namespace tasknet {
 
 class RunObserver {
  public:
@@ -32,4 +33,4 @@ class RunObserver {
   virtual void warning(const std::string& line) { (void)line; }
 };
 
-}  // namespace tasknet::runtime
+}  // namespace tasknet
