@@ -17,4 +17,4 @@ set(TASKNET_COMM_DDS "CommActions.*:Liveness.*:Malformed.*:Security.*:TransportL
 gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${TASKNET_COMM_DDS}"
                      PROPERTIES TIMEOUT 300 LABELS unit ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
 gtest_discover_tests(tasknet_comm_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${TASKNET_COMM_DDS}"
-                     PROPERTIES TIMEOUT 300 LABELS dds ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+                     PROPERTIES TIMEOUT 300 LABELS dds COST 10 ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")

@@ -35,7 +35,10 @@ gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS unit ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
 gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60
                      TEST_FILTER "${TASKNET_RUNTIME_DDS}-TeamIdentify.ThePass*"
-                     PROPERTIES TIMEOUT 300 LABELS dds ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
-# The field system test runs minutes of simulated robots.
+                     PROPERTIES TIMEOUT 300 LABELS dds COST 10 ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+# The field system test runs minutes of simulated robots. COST orders a fresh build's run, which
+# has no timings yet: the longest test first, then the tests of processes, then the rest, so that
+# the second core is never left waiting on the longest at the end (1,394 s of tests took 906 s
+# on two cores when it started last, 728 s in the order of a run with timings).
 gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "TeamIdentify.ThePass*"
-                     PROPERTIES TIMEOUT 3000 LABELS system ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
+                     PROPERTIES TIMEOUT 3000 LABELS system COST 1000 ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")
