@@ -7,6 +7,7 @@ add_library(tasknet_launch
   src/lock_file.cpp
   src/domain_lock.cpp
   src/out_lock.cpp
+  src/run_record.cpp
   src/experiment.cpp
   src/report.cpp
   src/report_parts.cpp

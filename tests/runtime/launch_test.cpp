@@ -184,6 +184,12 @@ TEST(Experiment, TheReportsPointLabelsNeverOverlapInABrowser) {
       testing::run_process({TASKNET_BINARY, "report", (out / "sweep").string()}, 60s).exit_code, 0);
   // The report with a script that counts overlapping label boxes in every plot.
   std::string html = slurp(out / "sweep" / "report.html");
+  // Each point's wall time, from its run.json (results.json holds none).
+  const std::regex wall_time("<td>[0-9]+\\.[0-9] s</td></tr>");
+  EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), wall_time),
+                          std::sregex_iterator()),
+            4)
+      << html.substr(html.find("id='episodes'"), 1200);
   const std::string script = R"(<script>
 const out = [];
 for (const svg of document.querySelectorAll('svg')) {
@@ -491,10 +497,17 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
     EXPECT_EQ(two["episodes"], 30);
     EXPECT_EQ(two["messages"], one["messages"]) << point;
     EXPECT_EQ(two["measures"]["pass_success"]["count"], one["measures"]["pass_success"]["count"]);
-    domains.insert(read_json(dir / "2" / point / "config.json")["domain"].get<int>());
+    // The results depend on the configuration and seed only: where and how long is in run.json.
+    EXPECT_EQ(slurp(dir / "2" / point / "results.json"), slurp(dir / "1" / point / "results.json"))
+        << point;
+    const json run = read_json(dir / "2" / point / "run.json");
+    EXPECT_EQ(run["domain"], read_json(dir / "2" / point / "config.json")["domain"]);
+    EXPECT_GT(run["seconds"].get<double>(), 0);
+    domains.insert(run["domain"].get<int>());
   }
   EXPECT_EQ(domains, (std::set<int>{dds.id(0), dds.id(1)}));
   EXPECT_EQ(read_json(dir / "2" / "results.json")["points"].size(), 4u);
+  EXPECT_EQ(slurp(dir / "2" / "results.json"), slurp(dir / "1" / "results.json"));
 }
 
 // --episodes, --seed and --set replace the file's for every point; --points runs a subset and

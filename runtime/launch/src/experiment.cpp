@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "out_lock.hpp"
+#include "run_record.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/yaml_input.hpp"
 #include "tasknet/comm/dds.hpp"
@@ -416,11 +417,11 @@ void write_sweep_results(const ExperimentOptions& options, const Experiment& x,
   }
   const json results = {{"format", "tasknet-results/1"},
                         {"experiment", fs::absolute(options.file).lexically_normal().string()},
-                        {"scenario", x.base.scenario},
+                        {"scenario", fs::absolute(x.base.scenario).lexically_normal().string()},
                         {"name", first_config.value("name", "")},
                         {"source", first.value("source", "")},
                         {"description", first.value("description", "")},
-                        {"config", first_config},
+                        {"config", placement_free(first_config)},
                         {"versions",
                          {{"tasknet", TASKNET_VERSION},
                           {"fastdds", comm::fastdds_version()},

@@ -21,6 +21,7 @@
 #include "netns.hpp"
 #include "out_lock.hpp"
 #include "prediction.hpp"
+#include "run_record.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/analysis/measures.hpp"
@@ -771,13 +772,14 @@ class PointResults {
                           {"name", in_.scenario.name},
                           {"description", in_.scenario.description},
                           {"source", in_.scenario.source},
-                          {"config", config_},
+                          {"config", placement_free(config_)},
                           {"versions",
                            {{"tasknet", TASKNET_VERSION},
                             {"fastdds", comm::fastdds_version()},
                             {"ode", sim_ode::ode_version()}}},
                           {"points", json::array({point})}};
     analysis::write_file_atomically((place_.dir / "results.json").string(), results.dump(2) + "\n");
+    write_run_record(place_.dir, config_, seconds());
     return point;
   }
 
@@ -828,8 +830,7 @@ class PointResults {
                   {"action_share", action_time},
                   {"curve", curve},
                   {"verdicts", prediction.value("verdicts", json::array())},
-                  {"states", prediction.value("states", 0)},
-                  {"seconds", seconds()}};
+                  {"states", prediction.value("states", 0)}};
     if (!predicted.error.empty()) point["prediction_error"] = predicted.error;
     // Which engine made each prediction, and how (docs/statistical.md).
     for (const auto& [key, p] : {std::pair{"handwritten", &predicted.handwritten},

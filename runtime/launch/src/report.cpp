@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "report_parts.hpp"
+#include "run_record.hpp"
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/core/diagnostic.hpp"
 #include "tasknet/launch/launch.hpp"
@@ -550,8 +551,8 @@ std::string run_tables(const json& results) {
     if (const std::string reasons = aborted_reasons_text(p); !reasons.empty())
       aborted += " (" + reasons + ")";
     h << "<tr><td>" << esc(label_of(p)) << "</td><td>" << esc(done) << "</td><td>" << esc(ends)
-      << "</td><td>" << esc(aborted) << "</td><td>" << fmt(p.value("seconds", 0.0), 1)
-      << " s</td></tr>";
+      << "</td><td>" << esc(aborted) << "</td><td>"
+      << (p.contains("seconds") ? fmt(p.value("seconds", 0.0), 1) + " s" : "—") << "</td></tr>";
   }
   h << "</table>";
   return h.str();
@@ -754,8 +755,22 @@ std::string report_markdown(const json& results, const json& config, const std::
   return md.str();
 }
 
-void render_report(const fs::path& results_file, const json& results, const std::string& html_path,
+// Each point's wall time, from the run.json beside its results (results.json holds none, so that
+// it depends on the configuration and seed only); a point without one shows none.
+json with_wall_times(const fs::path& results_file, json results) {
+  if (!results.contains("points") || !results["points"].is_array()) return results;
+  const fs::path dir = results_file.parent_path();
+  for (json& p : results["points"]) {
+    if (!p.is_object() || p.contains("seconds")) continue;
+    const std::string id = p.value("id", "");
+    if (const auto s = recorded_seconds(id.empty() ? dir : dir / id)) p["seconds"] = *s;
+  }
+  return results;
+}
+
+void render_report(const fs::path& results_file, const json& recorded, const std::string& html_path,
                    const std::string& md_path) {
+  const json results = with_wall_times(results_file, recorded);
   const std::vector<Row> rows = rows_of(results);
   std::vector<std::string> measures;
   bool identified = false;
