@@ -1,5 +1,6 @@
 add_library(tasknet_cli
   src/cli.cpp
+  src/slurm_options.cpp
   src/console.cpp
   src/net_commands.cpp
   src/engine_options.cpp

@@ -18,7 +18,7 @@ add_library(tasknet_launch
 target_include_directories(tasknet_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tasknet_launch
-  PUBLIC tasknet_framework tasknet_statistical tasknet_runs tasknet_team_options
+  PUBLIC tasknet_framework tasknet_statistical tasknet_runs tasknet_team_options tasknet_cluster
          nlohmann_json::nlohmann_json
   PRIVATE tasknet_monitor tasknet_executor tasknet_comm tasknet_process tasknet_field_config
           yaml-cpp)

@@ -13,6 +13,7 @@ add_executable(tasknet_runtime_tests
   readme_test.cpp
   monitor_test.cpp
   monitor_view_test.cpp
+  slurm_test.cpp
 )
 target_link_libraries(tasknet_runtime_tests PRIVATE tasknet_launch tasknet_monitor tasknet_robot
   tasknet_runs tasknet_executor tasknet_sim_ode tasknet_process tasknet_test_support
@@ -29,7 +30,7 @@ add_dependencies(tasknet_runtime_tests tasknet tasknet-robot tasknet-sim)
 # Labels: dds (tests that start DDS participants: processes of a team, launches), system (the
 # field system test), unit (the rest, so that a new suite runs even if it is not listed).
 set(TASKNET_RUNTIME_DDS
-    "RobotProcesses.*:Launch.*:Experiment.*:Identify.*:TeamIdentify.*:Tutorial.*:Cli.*:Readme.*:Monitor.*")
+    "RobotProcesses.*:Launch.*:Experiment.*:Identify.*:TeamIdentify.*:Tutorial.*:Cli.*:Readme.*:Monitor.*:Slurm.*")
 gtest_discover_tests(tasknet_runtime_tests DISCOVERY_TIMEOUT 60
                      TEST_FILTER "-${TASKNET_RUNTIME_DDS}:TeamIdentify.ThePass*"
                      PROPERTIES TIMEOUT 300 LABELS unit ENVIRONMENT "${TASKNET_TEST_ENVIRONMENT}")

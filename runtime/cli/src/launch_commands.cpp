@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "console.hpp"
 #include "engine_options.hpp"
+#include "slurm_options.hpp"
 #include "tasknet/core/text.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/runs/episodes.hpp"
@@ -20,6 +21,23 @@ std::shared_ptr<EngineOptions> add_prediction_options(CLI::App* sub) {
   auto e = std::make_shared<EngineOptions>();
   add_engine_options(sub, *e, "auto", false);
   return e;
+}
+
+// --detach and --collect go with --slurm; a task of a job runs one point at a time.
+void check_slurm_flags(const SlurmFlags& f, int jobs) {
+  if (f.detach && !f.slurm)
+    throw tasknet::InputError({"--detach", 0},
+                              "goes with --slurm (a job to submit and not wait for)");
+  if (f.detach && f.collect)
+    throw tasknet::InputError({"--collect", 0},
+                              "waits for the job that --detach does not wait for: give one");
+  if (f.slurm && jobs != 1)
+    throw tasknet::InputError({"--jobs", 0},
+                              "with --slurm the cluster runs the points; --jobs is for here");
+  if (!f.slurm && !f.collect)
+    for (const std::string& o : {f.options.partition, f.options.time_limit})
+      if (!o.empty())
+        throw tasknet::InputError({"--slurm", 0}, "--partition and --time-limit go with --slurm");
 }
 
 PredictionEngine prediction_engine(const EngineOptions& e) {
@@ -270,11 +288,24 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   const auto engine = add_prediction_options(sub);
-  sub->callback([o, engine, episodes, episodes_option, seed, seed_option, &ctx] {
+  auto slurm = std::make_shared<SlurmFlags>();
+  add_slurm_options(sub, *slurm, "point");
+  sub->callback([o, engine, episodes, episodes_option, seed, seed_option, slurm, sub, &ctx] {
     o->prediction = prediction_engine(*engine);
     if (episodes_option->count() > 0) o->episodes = *episodes;
     if (seed_option->count() > 0) o->seed = *seed;
-    ctx.run = [o, &ctx] { return run_experiment(*o, ctx.interrupted); };
+    if (slurm->slurm || slurm->collect) o->slurm = slurm->options;
+    o->detach = slurm->detach;
+    o->collect = slurm->collect;
+    o->slurm_task = slurm->task;
+    // Each task: this command again, for its point alone, one point at a time, quietly.
+    o->task_command = task_command(*sub, {"points", "jobs", "quiet"});
+    for (const char* word : {"--slurm-task", "-q", "--points", "{task}"})
+      o->task_command.push_back(word);
+    ctx.run = [o, slurm, &ctx] {
+      check_slurm_flags(*slurm, o->jobs);
+      return run_experiment(*o, ctx.interrupted);
+    };
   });
 }
 

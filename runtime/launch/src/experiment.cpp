@@ -10,6 +10,8 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -509,6 +511,8 @@ class SweepRunner {
         if (options_.jobs > 1) {
           o.progress = false;  // one progress line per team would interleave
           if (o.dds.domain >= 0) o.dds.domain += slot;
+        } else if (options_.slurm_task && o.dds.domain >= 0) {
+          o.dds.domain += static_cast<int>(i);  // tasks on one node never share a domain
         }
         const LaunchReport r = launch_point(o, interrupted_);
         out.point = r.point;
@@ -559,25 +563,27 @@ class SweepRunner {
 
 }  // namespace
 
-int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted) {
-  if (options.jobs < 1 || options.jobs > 64)
-    throw InputError({"--jobs", 0}, "must be a number of points to run at once in 1..64, not " +
-                                        std::to_string(options.jobs));
-  Experiment x = read_experiment(options.file);
-  if (!options.out.empty()) x.out = options.out;
-  if (!options.identified.empty()) x.base.identified = options.identified;
-  apply_command_line(options, x);
-  if (x.base.dds.domain >= 0 && x.base.dds.domain + options.jobs - 1 > 232)
-    throw InputError({"--jobs", 0}, "the jobs run on domains " + std::to_string(x.base.dds.domain) +
-                                        ".." +
-                                        std::to_string(x.base.dds.domain + options.jobs - 1) +
-                                        "; DDS domain ids end at 232");
-  const std::vector<Point> points = sweep_points(x);
-  const std::vector<LaunchOptions> launches = point_launches(options, x, points);
-  const std::vector<char> selected = selected_points(options.points, points.size());
-  const OutLock out_lock = OutLock::acquire(x.out);
-  refuse_other_kind_of_run(x.out, RunKind::kExperiment);
-  fs::create_directories(x.out);
+namespace {
+
+// The summary line of a sweep and its results files, from the points that have results.
+int finish_sweep(const ExperimentOptions& options, const Experiment& x,
+                 const std::vector<LaunchOptions>& launches, const json& all) {
+  write_sweep_results(options, x, launches, all);
+  // Finished points only: a point stopped by a failure has results too, but no verdicts.
+  std::size_t finished = 0;
+  for (const json& p : all) finished += p.value("complete", false) ? 1 : 0;
+  const std::size_t stopped = all.size() - finished;
+  options.observer->message(
+      "results: " + x.out + "/results.json (" + std::to_string(finished) + " of " +
+      std::to_string(launches.size()) + " points finished" +
+      (stopped ? "; " + std::to_string(stopped) + " stopped before its end" : std::string()) + ")");
+  return finished == launches.size() ? exit_status::kOk : exit_status::kRunFailed;
+}
+
+// The points run here, `options.jobs` at a time; the results merged.
+int run_here(const ExperimentOptions& options, const Experiment& x,
+             const std::vector<Point>& points, const std::vector<LaunchOptions>& launches,
+             const std::vector<char>& selected, const std::atomic<bool>& interrupted) {
   std::vector<PointOutcome> outcomes =
       SweepRunner(options, points, launches, selected, interrupted).run();
   json all = json::array();
@@ -593,17 +599,239 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   for (std::size_t i = 0; i < outcomes.size(); ++i)
     if (selected[i]) ++wanted, wanted_done += !outcomes[i].point.is_null();
   if (status == 0 && interrupted.load() && wanted_done < wanted) status = exit_status::kInterrupted;
-  write_sweep_results(options, x, launches, all);
-  // Finished points only: a point stopped by a failure has results too, but no verdicts.
-  std::size_t finished = 0;
-  for (const json& p : all) finished += p.value("complete", false) ? 1 : 0;
-  const std::size_t stopped = all.size() - finished;
-  options.observer->message(
-      "results: " + x.out + "/results.json (" + std::to_string(finished) + " of " +
-      std::to_string(launches.size()) + " points finished" +
-      (stopped ? "; " + std::to_string(stopped) + " stopped before its end" : std::string()) + ")");
+  if (options.slurm_task) {  // one task of a Slurm job: the submitter merges
+    if (error) std::rethrow_exception(error);
+    return status;
+  }
+  finish_sweep(options, x, launches, all);
   if (error) std::rethrow_exception(error);
   return status;
+}
+
+// ------------------------------------------------------------------------------ on Slurm
+
+fs::path slurm_dir(const Experiment& x) {
+  return fs::path(x.out) / "slurm";
+}
+
+// The job an earlier --slurm run submitted for this output directory (slurm/job.json).
+std::optional<cluster::ArrayJob> submitted_job(const Experiment& x) {
+  const fs::path file = slurm_dir(x) / "job.json";
+  if (!fs::exists(file)) return std::nullopt;
+  try {
+    const json j = json::parse(analysis::read_text_file(file.string()));
+    return cluster::ArrayJob{j.at("job").get<std::string>(), j.at("tasks").get<std::vector<int>>(),
+                             j.value("script", "")};
+  } catch (const std::exception& e) {
+    throw InputError({file.string(), 1}, std::string("not a Slurm job record: ") + e.what());
+  }
+}
+
+void record_job(const Experiment& x, const cluster::ArrayJob& job) {
+  const json j = {{"format", "tasknet-slurm-job/1"},
+                  {"job", job.id},
+                  {"tasks", job.tasks},
+                  {"script", job.script.string()}};
+  analysis::write_file_atomically((slurm_dir(x) / "job.json").string(), j.dump(2) + "\n");
+}
+
+// The points a submission runs: those asked for that have not finished with this configuration.
+std::vector<int> unfinished_points(const std::vector<Point>& points,
+                                   const std::vector<LaunchOptions>& launches,
+                                   const std::vector<char>& selected) {
+  std::vector<int> todo;
+  for (std::size_t i = 0; i < launches.size(); ++i) {
+    if (!selected[i]) continue;
+    const std::string which = "point " + std::to_string(i + 1) + "/" +
+                              std::to_string(launches.size()) + " (" + point_label(points[i]) + ")";
+    if (finished_before(launches[i], which).is_null()) todo.push_back(static_cast<int>(i));
+  }
+  return todo;
+}
+
+bool point_finished(const LaunchOptions& o) {
+  return !finished_before(o, "", true).is_null();
+}
+
+// Waits until no task of the job is queued, showing how many points have finished; Ctrl-C
+// cancels the job (or, for --collect, only stops waiting). False when interrupted.
+bool wait_for_job(const ExperimentOptions& options, const cluster::Slurm& slurm,
+                  const cluster::ArrayJob& job, const std::vector<LaunchOptions>& launches,
+                  const std::atomic<bool>& interrupted) {
+  std::set<int> finished;
+  std::string shown;
+  for (;;) {
+    const std::map<int, std::string> queued = slurm.queued(job);
+    for (int t : job.tasks)
+      if (!finished.count(t) && !queued.count(t) && point_finished(launches[t])) finished.insert(t);
+    if (queued.empty()) break;
+    if (interrupted.load()) {
+      options.observer->end_progress();
+      if (options.collect) {
+        options.observer->message("stopped waiting; job " + job.id +
+                                  " goes on (--collect again merges it, scancel " + job.id +
+                                  " stops it)");
+      } else {
+        slurm.cancel(job);
+        options.observer->message("cancelled Slurm job " + job.id);
+      }
+      return false;
+    }
+    if (options.progress) {
+      std::size_t running = 0;
+      for (const auto& [task, state] : queued) running += state == "R" || state == "CG";
+      const std::string line = "slurm job " + job.id + ": " + std::to_string(finished.size()) +
+                               " of " + std::to_string(job.tasks.size()) + " points finished, " +
+                               std::to_string(running) + " running, " +
+                               std::to_string(queued.size() - running) + " pending";
+      // A terminal's line is redrawn every second; a log gets a line when something changed.
+      if (options.observer->live() || line != shown) options.observer->progress(line);
+      shown = line;
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  options.observer->end_progress();
+  return true;
+}
+
+// Says how each task that did not finish its point ended, and where its log is.
+std::size_t report_unfinished(const ExperimentOptions& options, const cluster::Slurm& slurm,
+                              const cluster::ArrayJob& job, const Experiment& x,
+                              const std::vector<Point>& points,
+                              const std::vector<LaunchOptions>& launches) {
+  std::size_t unfinished = 0;
+  for (int t : job.tasks) {
+    if (point_finished(launches[t])) continue;
+    ++unfinished;
+    options.observer->message("point-" + std::to_string(t) + " (" + point_label(points[t]) +
+                              "): task " + job.id + "_" + std::to_string(t) + " ended " +
+                              slurm.end_state(job, t) + " without finishing it; its log: " +
+                              (slurm_dir(x) / ("task-" + std::to_string(t) + ".log")).string());
+  }
+  if (unfinished > 0)
+    options.observer->message(std::to_string(unfinished) +
+                              " point(s) did not finish: the same command submits them again, "
+                              "alone; the finished ones are kept");
+  return unfinished;
+}
+
+// Every point's recorded results, finished or stopped, when made with this configuration.
+json recorded_points(const std::vector<Point>& points, const std::vector<LaunchOptions>& launches) {
+  json all = json::array();
+  for (std::size_t i = 0; i < launches.size(); ++i) {
+    const fs::path file = fs::path(launches[i].out) / "results.json";
+    json point = finished_before(launches[i], "", true);
+    if (point.is_null() && fs::exists(file)) {
+      try {
+        const json r = json::parse(analysis::read_text_file(file.string()));
+        if (r.value("config", json::object()).value("identity", json()) ==
+            launch_identity(launches[i]))
+          point = r["points"][0];
+      } catch (const std::exception&) {
+        point = nullptr;
+      }
+    }
+    if (point.is_null()) continue;
+    point["id"] = "point-" + std::to_string(i);
+    point["label"] = point_label(points[i]);
+    all.push_back(std::move(point));
+  }
+  return all;
+}
+
+// The job to wait for: the one --collect names, or a new one for the unfinished points (none
+// when every point has finished).
+std::optional<cluster::ArrayJob> slurm_job(const ExperimentOptions& options, const Experiment& x,
+                                           const cluster::Slurm& slurm,
+                                           const std::vector<Point>& points,
+                                           const std::vector<LaunchOptions>& launches,
+                                           const std::vector<char>& selected,
+                                           const std::atomic<bool>& interrupted) {
+  const std::optional<cluster::ArrayJob> before = submitted_job(x);
+  if (options.collect) {
+    if (!before)
+      throw InputError({"--collect", 0}, "no Slurm job was submitted for '" + x.out + "' (" +
+                                             (slurm_dir(x) / "job.json").string() +
+                                             " does not exist)");
+    return before;
+  }
+  if (before && !slurm.queued(*before).empty())
+    throw cluster::SlurmError("job " + before->id + ", submitted before for '" + x.out +
+                              "', is still on the cluster: --collect waits for it and merges "
+                              "it, scancel " +
+                              before->id + " stops it");
+  const std::vector<int> todo = unfinished_points(points, launches, selected);
+  if (todo.empty()) return std::nullopt;
+  options.observer->message("checking that a job on the cluster can write " +
+                            slurm_dir(x).string() + " (a probe job)");
+  fs::create_directories(slurm_dir(x));
+  slurm.check_writable(slurm_dir(x), interrupted);
+  std::vector<std::string> command = options.task_command;
+  const cluster::ArrayJob job = slurm.submit(
+      {"tasknet-" + fs::path(options.file).stem().string(), slurm_dir(x), todo, command});
+  record_job(x, job);
+  options.observer->message("submitted Slurm job " + job.id + ": " + std::to_string(todo.size()) +
+                            " task(s), for point-N with N in " + cluster::array_text(todo) +
+                            "; logs: " + (slurm_dir(x) / "task-N.log").string());
+  return job;
+}
+
+int run_on_slurm(const ExperimentOptions& options, const Experiment& x,
+                 const std::vector<Point>& points, const std::vector<LaunchOptions>& launches,
+                 const std::vector<char>& selected, const std::atomic<bool>& interrupted) {
+  int status = exit_status::kOk;
+  try {
+    const cluster::Slurm slurm(*options.slurm);
+    const auto job = slurm_job(options, x, slurm, points, launches, selected, interrupted);
+    if (job && options.detach && !options.collect) {
+      options.observer->message(
+          "not waiting (--detach): the same command with --collect instead of --detach waits "
+          "for the job and merges its points");
+      return exit_status::kOk;
+    }
+    if (job && !wait_for_job(options, slurm, *job, launches, interrupted))
+      status = exit_status::kInterrupted;
+    else if (job && report_unfinished(options, slurm, *job, x, points, launches) > 0)
+      status = exit_status::kRunFailed;
+  } catch (const cluster::SlurmError& e) {
+    options.observer->message("--slurm: " + std::string(e.what()));
+    return exit_status::kRunFailed;
+  }
+  const int merged = finish_sweep(options, x, launches, recorded_points(points, launches));
+  return status != exit_status::kOk ? status : merged;
+}
+
+}  // namespace
+
+int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted) {
+  if (options.jobs < 1 || options.jobs > 64)
+    throw InputError({"--jobs", 0}, "must be a number of points to run at once in 1..64, not " +
+                                        std::to_string(options.jobs));
+  Experiment x = read_experiment(options.file);
+  if (!options.out.empty()) x.out = options.out;
+  if (!options.identified.empty()) x.base.identified = options.identified;
+  apply_command_line(options, x);
+  if (x.base.dds.domain >= 0 && x.base.dds.domain + options.jobs - 1 > 232)
+    throw InputError({"--jobs", 0}, "the jobs run on domains " + std::to_string(x.base.dds.domain) +
+                                        ".." +
+                                        std::to_string(x.base.dds.domain + options.jobs - 1) +
+                                        "; DDS domain ids end at 232");
+  const std::vector<Point> points = sweep_points(x);
+  if ((options.slurm || options.slurm_task) && x.base.dds.domain >= 0 &&
+      x.base.dds.domain + static_cast<long long>(points.size()) - 1 > 232)
+    throw InputError({"--slurm", 0}, "the points run on domains " +
+                                         std::to_string(x.base.dds.domain) + ".." +
+                                         std::to_string(x.base.dds.domain + points.size() - 1) +
+                                         " (point-N on D + N); DDS domain ids end at 232");
+  const std::vector<LaunchOptions> launches = point_launches(options, x, points);
+  const std::vector<char> selected = selected_points(options.points, points.size());
+  // A task of a Slurm job runs its point under the submitter's lock on the directory.
+  if (options.slurm_task) return run_here(options, x, points, launches, selected, interrupted);
+  const OutLock out_lock = OutLock::acquire(x.out);
+  refuse_other_kind_of_run(x.out, RunKind::kExperiment);
+  fs::create_directories(x.out);
+  if (options.slurm) return run_on_slurm(options, x, points, launches, selected, interrupted);
+  return run_here(options, x, points, launches, selected, interrupted);
 }
 
 }  // namespace tasknet::runtime

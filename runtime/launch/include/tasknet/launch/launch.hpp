@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tasknet/cluster/slurm.hpp"
 #include "tasknet/comm/participant_options.hpp"
 #include "tasknet/core/diagnostic.hpp"
 #include "tasknet/core/observer.hpp"
@@ -136,6 +137,13 @@ struct ExperimentOptions {
   // others are left as they are (a finished one stays in the results). Empty: every point.
   std::string points;
   std::shared_ptr<RunObserver> observer = std::make_shared<RunObserver>();  // also the points'
+  // --slurm: every point one task of a Slurm job array (docs/cluster.md); unset: run here.
+  std::optional<cluster::SlurmOptions> slurm;
+  bool detach = false;   // return once the job is submitted
+  bool collect = false;  // wait for the job submitted before, then merge its points
+  // What each task runs: this command again, with "{task}" for its point (the CLI writes it).
+  std::vector<std::string> task_command;
+  bool slurm_task = false;  // this process is one such task: its --points only, no merge
 };
 // Runs (or resumes) the sweep of an experiment file (docs/results-format.md).
 int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& interrupted);

@@ -1,0 +1,86 @@
+#pragma once
+// Independent pieces of work run as the tasks of one Slurm job array, on a cluster whose nodes
+// share the directory the results go to. TaskNet writes the batch script and calls Slurm's own
+// programs; it schedules nothing itself.
+//
+//   tasknet::cluster::Slurm slurm(options);          // sbatch & co. on PATH, the controller up
+//   slurm.check_writable(out / "slurm", interrupted); // a probe job writes there from a node
+//   const auto job = slurm.submit({.name = "tasknet-pass", .dir = out / "slurm",
+//                                  .tasks = {0, 2}, .command = {"tasknet", "...", "{task}"}});
+//   while (!slurm.queued(job).empty()) sleep(1);       // task -> "PD", "R", ...
+//   for (int t : job.tasks) std::puts(slurm.end_state(job, t).c_str());  // "COMPLETED", ...
+//
+// Failures of the cluster (no sbatch, a controller that does not answer, a refused submission)
+// are SlurmError: an expected run-time failure, which the caller reports and turns into a status.
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tasknet::cluster {
+
+struct SlurmError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SlurmOptions {
+  std::string partition;                 // --partition (empty: the cluster's default)
+  std::string time_limit;                // --time, in Slurm's forms (MM, HH:MM:SS, D-HH)
+  std::vector<std::string> extra;        // further sbatch options, given as they are
+  std::chrono::seconds probe_wait{600};  // how long the write probe may wait in the queue
+};
+
+struct ArrayJobRequest {
+  std::string name;                  // the job's name in squeue
+  std::filesystem::path dir;         // the script and the tasks' logs (task-N.log) go here
+  std::vector<int> tasks;            // the array's indices
+  std::vector<std::string> command;  // what each task runs; "{task}" becomes its index
+};
+
+struct ArrayJob {
+  std::string id;
+  std::vector<int> tasks;
+  std::filesystem::path script;
+};
+
+class Slurm {
+ public:
+  // Throws SlurmError when a Slurm program is not on PATH or the controller does not answer.
+  explicit Slurm(SlurmOptions options);
+
+  // Runs a one-task job (with the same partition and options) that writes a file in `dir` and
+  // waits for it: a node that cannot write there fails before any work is submitted. Throws
+  // SlurmError saying why (the job failed, or waited longer than probe_wait, or Ctrl-C).
+  void check_writable(const std::filesystem::path& dir, const std::atomic<bool>& interrupted) const;
+
+  ArrayJob submit(const ArrayJobRequest& request) const;
+
+  // The tasks of the job still known to the queue (pending, running, completing), by index: their
+  // squeue state code (PD, R, CG, ...). Throws SlurmError when squeue fails.
+  std::map<int, std::string> queued(const ArrayJob& job) const;
+
+  // How a task that left the queue ended, as Slurm names it (COMPLETED, FAILED, CANCELLED,
+  // TIMEOUT, NODE_FAIL, OUT_OF_MEMORY, ...), with its exit code; "unknown" when Slurm no longer
+  // knows the task.
+  std::string end_state(const ArrayJob& job, int task) const;
+
+  void cancel(const ArrayJob& job) const;
+
+  const SlurmOptions& options() const { return options_; }
+
+ private:
+  SlurmOptions options_;
+};
+
+// The text of a batch script (exposed for the tests): #SBATCH lines for the array, the log
+// files, the working directory and the options; then the command, each word quoted.
+std::string batch_script(const ArrayJobRequest& request, const SlurmOptions& options,
+                         const std::filesystem::path& working_directory);
+
+// "0,2,5-7": the indices as sbatch --array takes them.
+std::string array_text(std::vector<int> tasks);
+
+}  // namespace tasknet::cluster

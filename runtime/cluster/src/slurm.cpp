@@ -1,0 +1,235 @@
+#include "tasknet/cluster/slurm.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "tasknet/core/text.hpp"
+#include "tasknet/process/child.hpp"
+
+namespace tasknet::cluster {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr const char* kPrograms[] = {"sbatch", "squeue", "scontrol", "scancel"};
+// A Slurm command waits up to its MessageTimeout (10 s by default) for the controller.
+constexpr std::chrono::seconds kCommandTimeout{60};
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+struct Output {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs a Slurm program to its end; a program that hangs past the timeout is killed (status 137).
+Output run(const std::vector<std::string>& argv) {
+  process::Child child(argv);
+  Output o;
+  o.status = child.wait(kCommandTimeout);
+  child.drain(1s);
+  o.out = child.out();
+  o.err = child.err();
+  return o;
+}
+
+std::string trimmed(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  const std::size_t start = text.find_first_not_of(" \n");
+  return start == std::string::npos ? "" : text.substr(start);
+}
+
+// "sbatch: error: ..." as the program said it, or its exit status when it said nothing.
+std::string failure_text(const std::string& program, const Output& o) {
+  if (o.status == 137)
+    return program + " did not answer within " + std::to_string(kCommandTimeout.count()) + " s";
+  std::string said = trimmed(o.err.empty() ? o.out : o.err);
+  said = said.substr(0, said.find('\n'));  // the first line says it
+  if (said.empty()) said = "exit status " + std::to_string(o.status);
+  return program + ": " + said;
+}
+
+Output run_checked(const std::vector<std::string>& argv) {
+  Output o = run(argv);
+  if (o.status != 0) throw SlurmError(failure_text(argv[0], o));
+  return o;
+}
+
+std::string quoted(const std::string& word) {
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// The sbatch options every job of a run gets: partition, time limit, the user's extra ones.
+std::vector<std::string> common_options(const SlurmOptions& o) {
+  std::vector<std::string> args;
+  if (!o.partition.empty()) args.push_back("--partition=" + o.partition);
+  if (!o.time_limit.empty()) args.push_back("--time=" + o.time_limit);
+  args.insert(args.end(), o.extra.begin(), o.extra.end());
+  return args;
+}
+
+// The job id sbatch --parsable prints: "ID" or "ID;CLUSTER".
+std::string parsed_job_id(const Output& o) {
+  const std::string line = trimmed(o.out);
+  const std::string id = line.substr(0, line.find(';'));
+  if (id.empty() || !std::all_of(id.begin(), id.end(), ::isdigit))
+    throw SlurmError("sbatch printed no job id: '" + line + "'");
+  return id;
+}
+
+std::string field(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key + "=");
+  if (at == std::string::npos) return "";
+  const std::size_t start = at + key.size() + 1;
+  return text.substr(start, text.find_first_of(" \n", start) - start);
+}
+
+}  // namespace
+
+std::string array_text(std::vector<int> tasks) {
+  std::sort(tasks.begin(), tasks.end());
+  tasks.erase(std::unique(tasks.begin(), tasks.end()), tasks.end());
+  std::string text;
+  for (std::size_t i = 0; i < tasks.size();) {
+    std::size_t j = i;
+    while (j + 1 < tasks.size() && tasks[j + 1] == tasks[j] + 1) ++j;
+    if (!text.empty()) text += ",";
+    text += std::to_string(tasks[i]);
+    if (j > i) text += "-" + std::to_string(tasks[j]);
+    i = j + 1;
+  }
+  return text;
+}
+
+std::string batch_script(const ArrayJobRequest& r, const SlurmOptions& options,
+                         const fs::path& working_directory) {
+  std::ostringstream s;
+  s << "#!/bin/sh\n"
+    << "# Written by TaskNet: one task of this job array per piece of work; the task's index\n"
+    << "# says which. The nodes must see " << working_directory.string()
+    << " and the output directory.\n"
+    << "#SBATCH --job-name=" << r.name << "\n"
+    << "#SBATCH --array=" << array_text(r.tasks) << "\n"
+    << "#SBATCH --output=" << (r.dir / "task-%a.log").string() << "\n"
+    << "#SBATCH --chdir=" << working_directory.string() << "\n"
+    << "#SBATCH --ntasks=1\n";
+  for (const std::string& o : common_options(options)) s << "#SBATCH " << o << "\n";
+  s << "exec";
+  for (const std::string& word : r.command)
+    s << " " << (word == "{task}" ? std::string("\"$SLURM_ARRAY_TASK_ID\"") : quoted(word));
+  s << "\n";
+  return s.str();
+}
+
+Slurm::Slurm(SlurmOptions options) : options_(std::move(options)) {
+  for (const char* program : kPrograms)
+    if (!on_path(program))
+      throw SlurmError(std::string(program) +
+                       " is not on PATH: --slurm needs Slurm's client programs (sbatch, squeue, "
+                       "scontrol, scancel) on this machine");
+  const Output ping = run({"scontrol", "ping"});
+  if (ping.status != 0 || ping.out.find("UP") == std::string::npos)
+    throw SlurmError("Slurm's controller does not answer (" + failure_text("scontrol ping", ping) +
+                     ")");
+}
+
+void Slurm::check_writable(const fs::path& dir, const std::atomic<bool>& interrupted) const {
+  std::random_device random;
+  const fs::path probe = dir / ("probe-" + std::to_string(random()) + ".written");
+  std::vector<std::string> argv = {"sbatch", "--parsable", "--job-name=tasknet-probe",
+                                   "--output=/dev/null", "--ntasks=1"};
+  for (const std::string& o : common_options(options_)) argv.push_back(o);
+  argv.push_back("--wrap=echo written > " + quoted(probe.string()));
+  const ArrayJob job{parsed_job_id(run_checked(argv)), {}, {}};
+  const auto started = std::chrono::steady_clock::now();
+  while (!queued(job).empty()) {
+    if (interrupted.load()) {
+      cancel(job);
+      throw SlurmError("interrupted while the write probe (job " + job.id + ") waited");
+    }
+    if (std::chrono::steady_clock::now() - started > options_.probe_wait) {
+      cancel(job);
+      throw SlurmError("the write probe (job " + job.id + ") did not run within " +
+                       std::to_string(options_.probe_wait.count()) + " s; nothing was submitted");
+    }
+    std::this_thread::sleep_for(500ms);
+  }
+  std::error_code error;
+  const bool written = fs::exists(probe, error);
+  fs::remove(probe, error);
+  if (!written)
+    throw SlurmError("a job on the cluster cannot write " + dir.string() + " (the probe job " +
+                     job.id + " ended " + end_state(job, -1) +
+                     " without writing there): the output directory must be on a file system "
+                     "the nodes share and may write");
+}
+
+ArrayJob Slurm::submit(const ArrayJobRequest& r) const {
+  if (r.tasks.empty()) throw SlurmError("nothing to submit");
+  fs::create_directories(r.dir);
+  const fs::path script = r.dir / ("job-" + array_text(r.tasks) + ".sh");
+  {
+    std::ofstream out(script);
+    out << batch_script(r, options_, fs::current_path());
+    if (!out) throw SlurmError("cannot write " + script.string());
+  }
+  const Output o = run_checked({"sbatch", "--parsable", script.string()});
+  return ArrayJob{parsed_job_id(o), r.tasks, script};
+}
+
+std::map<int, std::string> Slurm::queued(const ArrayJob& job) const {
+  const Output o = run({"squeue", "-h", "-r", "-j", job.id, "-o", "%K %t"});
+  std::map<int, std::string> states;
+  if (o.status != 0) {
+    if (o.err.find("Invalid job id") != std::string::npos) return states;  // long gone
+    throw SlurmError(failure_text("squeue", o));
+  }
+  std::istringstream lines(o.out);
+  for (std::string index, state; lines >> index >> state;) {
+    const auto task = tasknet::parse_integer(index);
+    states[task ? static_cast<int>(*task) : -1] = state;  // "N/A": a job that is no array
+  }
+  return states;
+}
+
+std::string Slurm::end_state(const ArrayJob& job, int task) const {
+  const std::string id = task < 0 ? job.id : job.id + "_" + std::to_string(task);
+  const Output shown = run({"scontrol", "-o", "show", "job", id});
+  if (shown.status == 0) {
+    const std::string state = field(shown.out, "JobState");
+    const std::string code = field(shown.out, "ExitCode");
+    if (!state.empty()) return state + (code.empty() ? "" : " (exit code " + code + ")");
+  }
+  if (on_path("sacct")) {  // with accounting, Slurm remembers a task longer than scontrol does
+    const Output acct = run({"sacct", "-n", "-P", "-X", "-j", id, "-o", "State,ExitCode"});
+    const std::string line = trimmed(acct.out.substr(0, acct.out.find('\n')));
+    if (acct.status == 0 && !line.empty()) {
+      const std::size_t bar = line.find('|');
+      return line.substr(0, bar) +
+             (bar == std::string::npos ? "" : " (exit code " + line.substr(bar + 1) + ")");
+    }
+  }
+  return "unknown";
+}
+
+void Slurm::cancel(const ArrayJob& job) const {
+  run({"scancel", job.id});
+}
+
+}  // namespace tasknet::cluster
