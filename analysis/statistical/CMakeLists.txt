@@ -7,6 +7,7 @@ add_library(tasknet_statistical
   src/transient_path.cpp
   src/batch_path.cpp
   src/simulate.cpp
+  src/pieces.cpp
   src/exact_attempt.cpp
 )
 target_include_directories(tasknet_statistical PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

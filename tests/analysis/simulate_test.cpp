@@ -68,6 +68,95 @@ TEST(Simulate, TheSameAnswerToTheLastBitOnOneAndTwoThreads) {
   EXPECT_NE(other.queries[1].estimate.value, one.queries[1].estimate.value);
 }
 
+void expect_same_results(const SimulationResult& one, const SimulationResult& two) {
+  ASSERT_TRUE(one.error.empty()) << one.error;
+  ASSERT_TRUE(two.error.empty()) << two.error;
+  EXPECT_EQ(one.paths, two.paths);
+  EXPECT_EQ(one.batches, two.batches);
+  EXPECT_EQ(one.batch_time, two.batch_time);
+  EXPECT_EQ(one.mean_warm_up, two.mean_warm_up);
+  EXPECT_EQ(one.events, two.events);
+  EXPECT_EQ(one.path_method, two.path_method);
+  EXPECT_EQ(one.batch_method, two.batch_method);
+  ASSERT_EQ(one.measures.size(), two.measures.size());
+  for (std::size_t m = 0; m < one.measures.size(); ++m) {
+    for (std::size_t row = 0; row < one.measures[m].steady.size(); ++row)
+      expect_same(one.measures[m].steady[row], two.measures[m].steady[row],
+                  "steady " + std::to_string(m));
+    for (std::size_t row = 0; row < one.measures[m].transient.size(); ++row)
+      for (std::size_t t = 0; t < one.measures[m].transient[row].size(); ++t)
+        expect_same(one.measures[m].transient[row][t], two.measures[m].transient[row][t],
+                    "transient " + std::to_string(m));
+  }
+  for (std::size_t q = 0; q < one.queries.size(); ++q)
+    expect_same(one.queries[q].estimate, two.queries[q].estimate, one.queries[q].query.text);
+}
+
+// Drawn elsewhere (a cluster's tasks) in pieces, each answered as text, the paths and batches are
+// those drawn here and merge by the same rules: the same answer to the last bit — for the
+// sequential rule's rounds, a fixed number of paths, and batch means whose rounds lengthen the
+// batches and double their number.
+TEST(Simulate, PiecesDrawnElsewhereGiveTheAnswerDrawnHereToTheLastBit) {
+  const Net net = testing::net_from_yaml(kRollingBall);
+  const SimulationRequest request = rolling_ball_request(net);
+  for (const bool fixed : {false, true}) {
+    SimulationOptions o;
+    o.width = 0.004;
+    o.seed = 7;
+    o.threads = 2;
+    if (fixed) o.paths = 3000;  // not whole slices
+    const SimulationResult here = simulate(net, request, o);
+    const SimulationPieces pieces(net, request, o);
+    std::size_t asked = 0, rounds = 0;
+    o.remote = [&](const std::vector<std::string>& work) {
+      ++rounds;
+      std::vector<std::string> answers;
+      for (const std::string& piece : work) answers.push_back(pieces.run(piece));
+      asked += work.size();
+      return answers;
+    };
+    const SimulationResult there = simulate(net, request, o);
+    expect_same_results(here, there);
+    EXPECT_GT(rounds, 2u);  // the warm-ups, then rounds of batches (and of path slices)
+    EXPECT_GT(asked, there.paths / 512);
+  }
+  // A coin tossed once, then a walk on the side it fell: batches stay in different closed
+  // classes, so longer batches do not narrow the interval and the rounds double the batches
+  // instead; the new ones replay fewer lengths.
+  const Net coin = testing::net_from_yaml(R"(
+places: {start: 1, h1: 0, h2: 0, t1: 0, t2: 0}
+transitions:
+  heads_up: {rate: 1, in: {start: 1}, out: {h1: 1}}
+  tails_up: {rate: 1, in: {start: 1}, out: {t1: 1}}
+  h12: {rate: 1, in: {h1: 1}, out: {h2: 1}}
+  h21: {rate: 0.5, in: {h2: 1}, out: {h1: 1}}
+  t12: {rate: 1, in: {t1: 1}, out: {t2: 1}}
+  t21: {rate: 9, in: {t2: 1}, out: {t1: 1}}
+)");
+  SimulationRequest toss;
+  toss.measures.push_back(parse_measure_assignment("up=#h2 + #t2 > 0", coin));
+  SimulationOptions c;
+  c.width = 0.08;
+  const SimulationResult here = simulate(coin, toss, c);
+  EXPECT_GE(here.batches, 128u);
+  const SimulationPieces coin_pieces(coin, toss, c);
+  c.remote = [&](const std::vector<std::string>& work) {
+    std::vector<std::string> answers;
+    for (const std::string& piece : work) answers.push_back(coin_pieces.run(piece));
+    return answers;
+  };
+  expect_same_results(here, simulate(coin, toss, c));
+
+  // Fewer answers than pieces: the work was stopped.
+  SimulationOptions o;
+  o.remote = [](const std::vector<std::string>&) { return std::vector<std::string>(); };
+  EXPECT_TRUE(simulate(net, request, o).cancelled);
+  const SimulationPieces pieces(net, request, o);
+  tasknet::testing::expect_input_error(
+      [&] { pieces.run("walk 3"); },
+      "--slurm-task: error: 'walk 3' is not a piece of a simulation");
+}
+
 // Closed forms: P(stopped at t) for two stages of rate 0.1 is 1 − e^{−t/10}(1 + t/10); the mean
 // time to notice is 10 + 10 + 1.
 TEST(Simulate, IntervalsAsNarrowAsAskedAroundTheClosedForms) {

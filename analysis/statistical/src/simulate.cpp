@@ -9,8 +9,10 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "pieces.hpp"
 #include "plan.hpp"
 #include "runners.hpp"
 #include "tasknet/core/diagnostic.hpp"
@@ -153,6 +155,33 @@ WidthCheck check_paths(const Accumulator& acc, const PathPlan& plan, const Estim
 
 // ------------------------------------------------------------------------------ paths
 
+// How many paths at most: the fixed number, the Chernoff–Hoeffding bound's, or the limit of the
+// sequential rule.
+std::uint64_t planned_paths(const SimulationOptions& o) {
+  if (o.paths) return *o.paths;
+  if (o.bound == WidthBound::kChernoff) return chernoff_hoeffding_paths(o.width, o.confidence);
+  return o.max_paths;
+}
+
+// Slice `slice` of the transient paths: paths slice·kSlicePaths onwards, `planned` at most.
+Accumulator run_slice(TransientPath& path, const PathPlan& plan, const SimulationOptions& o,
+                      std::uint64_t slice, std::uint64_t planned,
+                      const std::atomic<bool>* stop = nullptr) {
+  Accumulator acc;
+  acc.tallies.resize(plan.slots.size());
+  acc.histograms.resize(plan.histograms);
+  const std::uint64_t end = std::min(planned, (slice + 1) * kSlicePaths);
+  for (std::uint64_t i = slice * kSlicePaths; i < end; ++i) {
+    path.run(o.seed, i, acc);
+    if (stop && stop->load(std::memory_order_relaxed)) break;
+  }
+  return acc;
+}
+
+// Remote answers come in rounds: the sequential rule's first asks for this many slices, each
+// next one for twice as many.
+constexpr std::uint64_t kFirstRemoteSlices = 16;
+
 class PathPhase {
  public:
   PathPhase(const Net& net, const Plan& plan, const SimulationOptions& o, unsigned threads,
@@ -171,14 +200,16 @@ class PathPhase {
   Outcome run(const Estimator& est) {
     Outcome out;
     const bool sequential = !o_.paths && o_.bound == WidthBound::kWilson;
-    std::uint64_t planned = o_.max_paths;
-    if (o_.paths)
-      planned = *o_.paths;
-    else if (o_.bound == WidthBound::kChernoff)
-      planned = chernoff_hoeffding_paths(o_.width, o_.confidence);
+    const std::uint64_t planned = planned_paths(o_);
     slices_ = (planned + kSlicePaths - 1) / kSlicePaths;
     planned_ = planned;
     out.total = empty_accumulator();
+    if (o_.remote) {
+      run_remote(est, sequential, out);
+      out.narrow = check_paths(out.total, plan_.paths, est, o_.width).narrow;
+      out.method = method_text(sequential, out.total.paths);
+      return out;
+    }
     std::vector<std::thread> workers;
     for (unsigned i = 0; i < threads_; ++i) workers.emplace_back([this] { work(); });
     {
@@ -245,13 +276,10 @@ class PathPhase {
         if (stop_ || next_ >= slices_) return;
         slice = next_++;
       }
-      Accumulator acc = empty_accumulator();
+      Accumulator acc;
       try {
-        const std::uint64_t end = std::min(planned_, (slice + 1) * kSlicePaths);
-        for (std::uint64_t i = slice * kSlicePaths; i < end; ++i) {
-          path.run(o_.seed, i, acc);
-          if (stop_flag_.load(std::memory_order_relaxed)) return;
-        }
+        acc = run_slice(path, plan_.paths, o_, slice, planned_, &stop_flag_);
+        if (stop_flag_.load(std::memory_order_relaxed)) return;
       } catch (const SimulationStop& e) {
         std::lock_guard lock(mutex_);
         if (error_.empty()) {
@@ -268,6 +296,42 @@ class PathPhase {
         done_.emplace(slice, std::move(acc));
       }
       ready_.notify_all();
+    }
+  }
+
+  // The slices drawn elsewhere, merged in order with the sequential rule checked after each, as
+  // here; rounds of slices until the rule is met or every planned slice is merged.
+  void run_remote(const Estimator& est, bool sequential, Outcome& out) {
+    std::uint64_t merged = 0;
+    for (std::uint64_t round = 0; merged < slices_; ++round) {
+      const std::uint64_t want =
+          sequential
+              ? std::min(slices_ - merged, kFirstRemoteSlices << std::min<std::uint64_t>(round, 20))
+              : slices_ - merged;
+      std::vector<std::string> pieces;
+      for (std::uint64_t i = merged; i < merged + want; ++i) pieces.push_back(path_piece(i));
+      const std::vector<std::string> answers = o_.remote(pieces);
+      if (answers.size() < pieces.size()) {
+        out.cancelled = true;
+        return;
+      }
+      for (const std::string& answer : answers) {
+        if (is_error(answer)) {
+          const PieceError e = decode_error(answer);
+          out.error = e.message;
+          out.needs_horizon = e.needs_horizon;
+          return;
+        }
+        out.total.merge(decode_accumulator(answer));
+        ++merged;
+        if (sequential && out.total.paths >= kMinPathsBeforeStopping &&
+            check_paths(out.total, plan_.paths, est, o_.width).narrow)
+          return;
+      }
+      if (o_.progress)
+        o_.progress({"paths", out.total.paths, out.total.events, 0,
+                     check_paths(out.total, plan_.paths, est, o_.width).worst,
+                     seconds_since(started_)});
     }
   }
 
@@ -358,6 +422,7 @@ class BatchPhase {
   };
 
   Outcome run(const Estimator& est) {
+    if (o_.remote) return run_remote(est);
     Outcome out;
     paths_.clear();
     out.error = add_batches(o_.batches);
@@ -417,6 +482,82 @@ class BatchPhase {
     double sum = 0;
     for (const BatchPath& p : paths_) sum += p.warm_up_time();
     return paths_.empty() ? 0 : sum / static_cast<double>(paths_.size());
+  }
+
+  // run() with the batches drawn elsewhere: each round's pieces replay a batch from its start
+  // through every length it has been observed until here (the same calls, so the same values),
+  // the warm-ups first; the rounds decide as run() does.
+  Outcome run_remote(const Estimator& est) {
+    Outcome out;
+    std::vector<std::size_t> joined(o_.batches, 0);  // the round each batch joined in
+    std::vector<double> lengths;                     // each round's length
+    std::vector<BatchAnswer> answers;
+    if (!ask(joined, lengths, answers, out)) return out;  // the warm-ups
+    const double warm_up = mean_warm_up(answers);
+    double length = o_.batch_time ? *o_.batch_time : (warm_up > 0 ? 10 * warm_up : 1.0);
+    Widest last;
+    bool lengthened = false;
+    for (int round = 0;; ++round) {
+      lengths.push_back(length);
+      if (!ask(joined, lengths, answers, out)) return out;
+      out.length = length;
+      out.mean_warm_up = mean_warm_up(answers);
+      out.slots.clear();
+      out.shares.clear();
+      out.events = 0;
+      for (const BatchAnswer& a : answers) {
+        out.slots.push_back(a.slots);
+        out.shares.push_back(a.shares);
+        out.events += a.events;
+      }
+      const Widest widest = widest_interval(out, est);
+      out.narrow = widest.narrow;
+      if (o_.batch_time || out.narrow || round == kMaxRounds) break;
+      const bool stuck = lengthened && widest.key == last.key && widest.spread > 0.67 * last.spread;
+      if (stuck && joined.size() * 2 <= max_batches(net_)) {
+        joined.resize(joined.size() * 2, lengths.size());  // from the next round on
+        lengthened = false;
+      } else {
+        length *= 2;
+        lengthened = true;
+      }
+      last = widest;
+    }
+    return out;
+  }
+
+  // One round of remote pieces, a batch each; false (the outcome says why) when they stopped.
+  bool ask(const std::vector<std::size_t>& joined, const std::vector<double>& lengths,
+           std::vector<BatchAnswer>& answers, Outcome& out) {
+    std::vector<std::string> pieces;
+    for (std::size_t i = 0; i < joined.size(); ++i)
+      pieces.push_back(batch_piece(
+          i, std::vector<double>(
+                 lengths.begin() + static_cast<std::ptrdiff_t>(std::min(joined[i], lengths.size())),
+                 lengths.end())));
+    const std::vector<std::string> texts = o_.remote(pieces);
+    if (texts.size() < pieces.size()) {
+      out.cancelled = true;
+      return false;
+    }
+    answers.clear();
+    for (const std::string& t : texts) {
+      if (is_error(t)) {
+        out.error = decode_error(t).message;
+        return false;
+      }
+      answers.push_back(decode_batch(t));
+    }
+    if (o_.progress)
+      o_.progress({"batches", answers.size(), 0, lengths.empty() ? 0 : lengths.back(), 0,
+                   seconds_since(started_)});
+    return true;
+  }
+
+  static double mean_warm_up(const std::vector<BatchAnswer>& answers) {
+    double sum = 0;
+    for (const BatchAnswer& a : answers) sum += a.warm_up_time;
+    return answers.empty() ? 0 : sum / static_cast<double>(answers.size());
   }
 
   // The interval furthest from narrow enough: which one, and the spread of its batches.
@@ -659,6 +800,53 @@ SimulationResult simulate(const Net& net, const SimulationRequest& request,
                 r);
   fill_queries(request, plan, paths ? &*paths : nullptr, batches ? &*batches : nullptr, est, r);
   return r;
+}
+
+struct SimulationPieces::State {
+  const Net& net;
+  Plan plan;
+  SimulationOptions options;
+  std::uint64_t planned;
+};
+
+SimulationPieces::SimulationPieces(const Net& net, const SimulationRequest& request,
+                                   const SimulationOptions& options) {
+  check_simulation_options(options);
+  SimulationOptions own = options;
+  own.remote = nullptr;
+  own.progress = nullptr;
+  own.cancel = nullptr;
+  state_.reset(new State{net, make_plan(net, request), own, planned_paths(options)});
+}
+
+SimulationPieces::~SimulationPieces() = default;
+
+std::string SimulationPieces::run(const std::string& piece) const {
+  const State& s = *state_;
+  std::istringstream in(piece);
+  std::string kind;
+  std::uint64_t index = 0;
+  in >> kind >> index;
+  if (!in || (kind != "paths" && kind != "batch"))
+    throw InputError({"--slurm-task", 0}, "'" + piece + "' is not a piece of a simulation");
+  try {
+    if (kind == "paths") {
+      TransientPath path(s.plan, s.options.horizon, s.options.max_path_events);
+      return encode(run_slice(path, s.plan.paths, s.options, index, s.planned));
+    }
+    BatchPath batch(s.plan);
+    batch.start(s.options.seed, index);
+    batch.warm_up(s.options.warm_up_events, s.options.warm_up_time);
+    for (std::string length; in >> length;)
+      batch.observe_until(std::strtod(length.c_str(), nullptr));
+    BatchAnswer a;
+    a.warm_up_time = batch.warm_up_time();
+    a.events = batch.events();
+    batch.averages(a.slots, a.shares);
+    return encode(a);
+  } catch (const SimulationStop& e) {
+    return encode(PieceError{e.what(), e.needs_horizon});
+  }
 }
 
 }  // namespace tasknet::analysis

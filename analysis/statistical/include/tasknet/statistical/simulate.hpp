@@ -27,6 +27,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,6 +83,12 @@ struct SimulationOptions {
   std::optional<double> batch_time;    // a fixed length of each batch after its warm-up
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(const SimulationProgress&)> progress;  // about twice a second
+  // Where the paths are drawn: here on `threads` threads (unset), or elsewhere — a cluster's
+  // tasks (docs/cluster.md). Given pieces of work (one-line texts), it returns each one's answer
+  // as SimulationPieces::run gives it, in order; fewer answers mean the work was stopped
+  // (cancelled). The pieces are the slices and batches drawn here, merged by the same rules in
+  // the same order: the answer is the one drawn here, to the last bit.
+  std::function<std::vector<std::string>(const std::vector<std::string>& pieces)> remote;
 };
 
 // One estimated value.
@@ -141,5 +148,21 @@ void check_simulation_options(const SimulationOptions& options);
 // The net must outlive the call.
 SimulationResult simulate(const Net& net, const SimulationRequest& request,
                           const SimulationOptions& options = {});
+
+// The remote side of SimulationOptions::remote: answers the pieces of the simulation of this net,
+// request and options (the same as the caller's, but for `remote`). Thread-safe; the net must
+// outlive it.
+class SimulationPieces {
+ public:
+  SimulationPieces(const Net& net, const SimulationRequest& request,
+                   const SimulationOptions& options);
+  ~SimulationPieces();
+  // Throws InputError for a text that is not a piece of this simulation.
+  std::string run(const std::string& piece) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace tasknet::analysis
