@@ -1,6 +1,7 @@
 add_library(tasknet_cli
   src/cli.cpp
   src/slurm_options.cpp
+  src/slurm_simulation.cpp
   src/console.cpp
   src/net_commands.cpp
   src/engine_options.cpp

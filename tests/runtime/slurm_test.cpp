@@ -140,6 +140,67 @@ TEST(Slurm, ACancelledTaskIsResubmittedAloneAndTheResultsAreTheSame) {
   expect_same_bytes(dir / "local", out);
 }
 
+json read_json(const fs::path& f) {
+  std::ifstream in(f);
+  return json::parse(in);
+}
+
+// The statistical engine's transient path slices and steady-state batches drawn by Slurm tasks
+// give the estimate drawn here, to the last bit: every measure and query, the paths, batches,
+// their length and the firings (only the seconds and threads differ). The run's directory of
+// pieces is removed when it succeeds.
+TEST(Slurm, TheFiveRobotSoccerSimulatedThroughSlurmGivesTheEstimateDrawnHere) {
+  const fs::path dir = testing::fresh_directory("slurm_simulate");
+  const OneNodeCluster cluster(dir / "cluster");
+  ASSERT_TRUE(cluster.up()) << cluster.reason();
+  const std::vector<std::string> analyse = {TASKNET_BINARY,
+                                            "analyse",
+                                            kSource + "/configs/thesis/coordinated_soccer.yaml",
+                                            "--set",
+                                            "case=B",
+                                            "--robots",
+                                            "5",
+                                            "--engine",
+                                            "simulate",
+                                            "--width",
+                                            "0.003",
+                                            "--times",
+                                            "5",
+                                            "--quiet"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> argv = analyse;
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::run_process(argv, 600s);
+  };
+  const auto here = with({"--json", (dir / "here.json").string()});
+  ASSERT_EQ(here.exit_code, 0) << here.err;
+  const auto there = with({"--json", (dir / "there.json").string(), "--slurm", "--slurm-tasks", "2",
+                           "--slurm-dir", (dir / "pieces").string()});
+  ASSERT_EQ(there.exit_code, 0) << there.err;
+  EXPECT_TRUE(std::regex_search(
+      there.out, std::regex("\nslurm        [0-9]+ pieces in [0-9]+ job array\\(s\\) of up to 2 "
+                            "tasks \\(" +
+                            (dir / "pieces").string() + "/analyse-[0-9]+-[0-9]+\\)\n")))
+      << there.out;
+  json a = read_json(dir / "here.json"), b = read_json(dir / "there.json");
+  EXPECT_EQ(b["measures"], a["measures"]);
+  EXPECT_EQ(b["queries"], a["queries"]);
+  ASSERT_GT(a["simulation"]["paths"].get<long long>(), 0);
+  ASSERT_GT(a["simulation"]["batches"].get<long long>(), 0);
+  for (json* j : {&a, &b})
+    for (const char* key : {"seconds", "threads"}) (*j)["simulation"].erase(key);
+  EXPECT_EQ(b["simulation"], a["simulation"]);
+  EXPECT_TRUE(fs::is_empty(dir / "pieces"));
+
+  std::vector<std::string> exact_argv(analyse.begin(), analyse.begin() + 7);
+  exact_argv.push_back("--slurm");
+  const auto exact = testing::run_process(exact_argv, 60s);
+  EXPECT_EQ(exact.exit_code, 1);
+  EXPECT_EQ(exact.err,
+            "--slurm: error: draws the statistical engine's paths on a cluster: give --engine "
+            "simulate\n");
+}
+
 // A node that cannot write the output directory is found by the probe job before anything is
 // submitted; no sbatch, a controller that does not answer and options that do not go together
 // are said before anything runs.

@@ -289,7 +289,7 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   const auto engine = add_prediction_options(sub);
   auto slurm = std::make_shared<SlurmFlags>();
-  add_slurm_options(sub, *slurm, "point");
+  add_slurm_options(sub, *slurm, "point", true);
   sub->callback([o, engine, episodes, episodes_option, seed, seed_option, slurm, sub, &ctx] {
     o->prediction = prediction_engine(*engine);
     if (episodes_option->count() > 0) o->episodes = *episodes;

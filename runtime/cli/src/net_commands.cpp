@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "console.hpp"
 #include "engine_options.hpp"
+#include "slurm_simulation.hpp"
 #include "sweep_plot.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/export.hpp"
@@ -288,6 +289,7 @@ struct AnalyseOptions {
   bool no_symmetry = false;
   bool one_order = false;
   EngineOptions engine;
+  SlurmFlags slurm;
 };
 
 LinearMethod parse_method(const std::string& s) {
@@ -957,11 +959,27 @@ int run_simulation(const AnalyseOptions& o, const Loaded& loaded, const Analysis
         "with -Q)\n");
     return kIncomplete;
   }
-  ProgressLine line(!o.net.quiet);
-  const SimulationOptions options =
-      simulation_options(o.engine, o.net.threads, &ctx.interrupted, &line);
-  const SimulationResult r = simulate(net, request, options);
+  ProgressLine line(!o.net.quiet && !o.slurm.task);
+  SimulationOptions options = simulation_options(o.engine, o.net.threads, &ctx.interrupted, &line);
+  if (o.slurm.task) return answer_slurm_round(o.slurm, net, request, options);
+  std::unique_ptr<SlurmSimulation> slurm;
+  SimulationResult r;
+  try {
+    if (o.slurm.slurm) {
+      slurm = std::make_unique<SlurmSimulation>(o.slurm, ctx.interrupted);
+      slurm->attach(options);
+    }
+    r = simulate(net, request, options);
+  } catch (const cluster::SlurmError& e) {
+    line.finish();
+    std::fprintf(stderr, "--slurm: %s\n", e.what());
+    return kRunFailed;
+  }
   line.finish();
+  if (slurm && !slurm->failure().empty()) {
+    std::fprintf(stderr, "--slurm: %s\n", slurm->failure().c_str());
+    return kRunFailed;
+  }
   if (r.cancelled) {
     std::fprintf(stderr, "tasknet: interrupted\n");
     return kInterrupted;
@@ -982,6 +1000,10 @@ int run_simulation(const AnalyseOptions& o, const Loaded& loaded, const Analysis
     return kIncomplete;
   }
   print_simulation(request, r, options);
+  if (slurm) {
+    std::printf("slurm        %s\n", slurm->summary().c_str());
+    slurm->remove_directory();
+  }
   if (!o.json.empty()) {
     nlohmann::json j = simulation_json(r, options);
     j["format"] = "tasknet-analysis/1";
@@ -998,6 +1020,9 @@ int run_simulation(const AnalyseOptions& o, const Loaded& loaded, const Analysis
 }
 
 int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
+  if ((o.slurm.slurm || o.slurm.task) && o.engine.engine != "simulate")
+    throw InputError({"--slurm", 0},
+                     "draws the statistical engine's paths on a cluster: give --engine simulate");
   if (std::optional<Sweep> sweep = find_sweep(o.net.sets)) {
     if (o.engine.engine != "exact")
       throw InputError({"--engine", 0},
@@ -1379,7 +1404,14 @@ void add_analyse_command(CLI::App& app, CommandContext& ctx) {
                 "the same tangible markings, measures, queries and throughputs, fewer vanishing "
                 "markings (their count then covers that order; docs/symmetry.md)");
   add_engine_options(sub, o->engine, "exact", true);
-  sub->callback([o, &ctx] { ctx.run = [o, &ctx] { return run_analyse(*o, ctx); }; });
+  add_slurm_options(sub, o->slurm, "round of the simulation's path slices and batches", false);
+  sub->callback([o, sub, &ctx] {
+    // Each task: this command again, answering its share of a round's pieces.
+    o->slurm.command = task_command(*sub, {"json", "plot"});
+    for (const char* word : {"--slurm-task", "--slurm-round", "{round}", "--slurm-index", "{task}"})
+      o->slurm.command.push_back(word);
+    ctx.run = [o, &ctx] { return run_analyse(*o, ctx); };
+  });
 }
 
 void add_export_command(CLI::App& app, CommandContext& ctx) {

@@ -16,9 +16,18 @@ struct SlurmFlags {
   bool detach = false;
   bool collect = false;
   bool task = false;  // hidden --slurm-task: this process is one task of a job
+  // The statistical engine's pieces (analyse): where the rounds go, how many tasks each, and,
+  // in a task, its round and index (hidden).
+  std::string dir = "tasknet-slurm";
+  int tasks = 8;
+  std::string round;
+  int index = -1;
+  std::vector<std::string> command;  // what each task runs ({round}, {task})
 };
 
-void add_slurm_options(CLI::App* sub, SlurmFlags& flags, const std::string& unit);
+// `unit` names what a task runs; `resumable`: --detach and --collect (experiment), otherwise
+// --slurm-dir and --slurm-tasks (the statistical engine's rounds).
+void add_slurm_options(CLI::App* sub, SlurmFlags& flags, const std::string& unit, bool resumable);
 
 // argv of this program running `sub` again as given, without the Slurm options and without the
 // options named in `skip` (long names, without dashes).

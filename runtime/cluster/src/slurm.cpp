@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -230,6 +231,139 @@ std::string Slurm::end_state(const ArrayJob& job, int task) const {
 
 void Slurm::cancel(const ArrayJob& job) const {
   run({"scancel", job.id});
+}
+
+}  // namespace tasknet::cluster
+
+namespace tasknet::cluster {
+
+namespace {
+
+constexpr const char* kPiecesHeader = "tasknet-pieces/1";
+
+std::string substituted(const std::string& word, const fs::path& round) {
+  return word == "{round}" ? round.string() : word;
+}
+
+fs::path answers_file(const fs::path& round, int task) {
+  return round / ("answers-" + std::to_string(task) + ".txt");
+}
+
+// The share of task `task` of `count` pieces among `tasks` tasks: [first, last).
+std::pair<std::size_t, std::size_t> share(std::size_t count, int tasks, int task) {
+  const std::size_t per =
+      (count + static_cast<std::size_t>(tasks) - 1) / static_cast<std::size_t>(tasks);
+  const std::size_t first = std::min(count, per * static_cast<std::size_t>(task));
+  return {first, std::min(count, first + per)};
+}
+
+std::vector<std::string> read_lines(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+SlurmPieces::SlurmPieces(const Slurm& slurm, fs::path dir, std::string name,
+                         std::vector<std::string> command, int max_tasks,
+                         const std::atomic<bool>& interrupted)
+    : slurm_(slurm),
+      dir_(std::move(dir)),
+      name_(std::move(name)),
+      command_(std::move(command)),
+      max_tasks_(std::max(1, max_tasks)),
+      interrupted_(interrupted) {}
+
+std::vector<std::string> SlurmPieces::operator()(const std::vector<std::string>& pieces) {
+  if (pieces.empty() || !failure_.empty()) return {};
+  const fs::path round = dir_ / ("round-" + std::to_string(++rounds_));
+  fs::create_directories(round);
+  const int tasks = static_cast<int>(std::min<std::size_t>(pieces.size(), max_tasks_));
+  {
+    std::ofstream out(round / "pieces.txt");
+    out << kPiecesHeader << " " << tasks << "\n";
+    for (const std::string& p : pieces) out << p << "\n";
+    if (!out) {
+      failure_ = "cannot write " + (round / "pieces.txt").string();
+      return {};
+    }
+  }
+  std::vector<std::string> command;
+  for (const std::string& word : command_) command.push_back(substituted(word, round));
+  std::vector<int> indices(static_cast<std::size_t>(tasks));
+  for (int t = 0; t < tasks; ++t) indices[static_cast<std::size_t>(t)] = t;
+  const ArrayJob job = slurm_.submit({name_, round, indices, command});
+  if (!wait(job)) return {};
+  std::vector<std::string> answers;
+  for (int t = 0; t < tasks; ++t) {
+    const auto [first, last] = share(pieces.size(), tasks, t);
+    std::vector<std::string> lines;
+    if (fs::exists(answers_file(round, t))) lines = read_lines(answers_file(round, t));
+    if (lines.size() != last - first) {
+      failure_ = "task " + job.id + "_" + std::to_string(t) + " ended " + slurm_.end_state(job, t) +
+                 " without answering its " + std::to_string(last - first) +
+                 " piece(s); its log: " + (round / ("task-" + std::to_string(t) + ".log")).string();
+      return {};
+    }
+    answers.insert(answers.end(), lines.begin(), lines.end());
+  }
+  pieces_ += pieces.size();
+  return answers;
+}
+
+bool SlurmPieces::wait(const ArrayJob& job) {
+  while (!slurm_.queued(job).empty()) {
+    if (interrupted_.load()) {
+      slurm_.cancel(job);
+      return false;
+    }
+    std::this_thread::sleep_for(250ms);
+  }
+  return true;
+}
+
+void answer_pieces(const fs::path& round, int task,
+                   const std::function<std::string(const std::string&)>& answer, unsigned threads) {
+  const std::vector<std::string> lines = read_lines(round / "pieces.txt");
+  std::istringstream header(lines.empty() ? "" : lines[0]);
+  std::string format;
+  int tasks = 0;
+  header >> format >> tasks;
+  if (format != kPiecesHeader || tasks < 1 || task < 0 || task >= tasks)
+    throw std::runtime_error((round / "pieces.txt").string() +
+                             " is not a round of pieces for task " + std::to_string(task));
+  const std::size_t count = lines.size() - 1;
+  const auto [first, last] = share(count, tasks, task);
+  std::vector<std::string> answers(last - first);
+  std::atomic<std::size_t> next{first};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < std::max(1u, threads); ++w)
+    workers.emplace_back([&] {
+      for (std::size_t i; (i = next++) < last;) {
+        try {
+          answers[i - first] = answer(lines[i + 1]);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+          next = last;
+        }
+      }
+    });
+  for (std::thread& w : workers) w.join();
+  if (error) std::rethrow_exception(error);
+  const fs::path file = answers_file(round, task);
+  const fs::path partial = file.string() + ".partial";
+  {
+    std::ofstream out(partial);
+    for (const std::string& a : answers) out << a << "\n";
+    if (!out) throw std::runtime_error("cannot write " + partial.string());
+  }
+  fs::rename(partial, file);
 }
 
 }  // namespace tasknet::cluster

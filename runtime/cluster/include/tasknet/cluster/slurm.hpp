@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -82,5 +83,46 @@ std::string batch_script(const ArrayJobRequest& request, const SlurmOptions& opt
 
 // "0,2,5-7": the indices as sbatch --array takes them.
 std::string array_text(std::vector<int> tasks);
+
+}  // namespace tasknet::cluster
+
+namespace tasknet::cluster {
+
+// Pieces of work given as one-line texts, run by the tasks of a Slurm job array, one job per
+// call, each task answering a contiguous share; the answers come back in the pieces' order. The
+// command each task runs has "{round}" for the round's directory and "{task}" for its index; it
+// answers with answer_pieces.
+class SlurmPieces {
+ public:
+  SlurmPieces(const Slurm& slurm, std::filesystem::path dir, std::string name,
+              std::vector<std::string> command, int max_tasks,
+              const std::atomic<bool>& interrupted);
+
+  // Fewer answers than pieces when Ctrl-C came (the job is cancelled) or a task failed
+  // (failure() says which and how).
+  std::vector<std::string> operator()(const std::vector<std::string>& pieces);
+
+  const std::string& failure() const { return failure_; }
+  int rounds() const { return rounds_; }
+  std::size_t pieces() const { return pieces_; }
+
+ private:
+  bool wait(const ArrayJob& job);
+  const Slurm& slurm_;
+  std::filesystem::path dir_;
+  std::string name_;
+  std::vector<std::string> command_;
+  int max_tasks_;
+  const std::atomic<bool>& interrupted_;
+  std::string failure_;
+  int rounds_ = 0;
+  std::size_t pieces_ = 0;
+};
+
+// The side of a task of SlurmPieces: answers its share of the round's pieces with `answer`, on
+// `threads` threads, and writes the answers where the caller reads them. Throws
+// std::runtime_error when the round's files cannot be read or written.
+void answer_pieces(const std::filesystem::path& round, int task,
+                   const std::function<std::string(const std::string&)>& answer, unsigned threads);
 
 }  // namespace tasknet::cluster
