@@ -201,6 +201,42 @@ TEST(Slurm, TheFiveRobotSoccerSimulatedThroughSlurmGivesTheEstimateDrawnHere) {
             "simulate\n");
 }
 
+// identify --slurm records each collection run as a task, then identifies here from them: the
+// same recordings, models and scenario as when everything runs here.
+TEST(Slurm, AnIdentificationRecordsItsCollectionRunsThroughSlurm) {
+  const fs::path dir = testing::fresh_directory("slurm_identify");
+  const OneNodeCluster cluster(dir / "cluster");
+  ASSERT_TRUE(cluster.up()) << cluster.reason();
+  auto identify = [&](const fs::path& out, std::vector<std::string> extra) {
+    std::vector<std::string> argv = {
+        TASKNET_BINARY,  "identify",    kSource + "/configs/thesis/pass.yaml",
+        "--collect-set", "comm.loss=0", "--collect-set",
+        "comm.loss=0.5", "--field",     kSource + "/configs/field/chapter7.yaml",
+        "--episodes",    "6",           "--out",
+        out.string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return testing::run_process(argv, 600s);
+  };
+  const auto here = identify(dir / "here", {"-q"});
+  ASSERT_EQ(here.exit_code, 0) << here.err;
+  const auto there = identify(dir / "there", {"--slurm"});
+  ASSERT_EQ(there.exit_code, 0) << there.err;
+  EXPECT_TRUE(std::regex_search(
+      there.err,
+      std::regex("identify: submitted Slurm job [0-9]+: 2 collection run\\(s\\); logs: " +
+                 (dir / "there").string() + "/slurm/task-N.log\n")))
+      << there.err;
+  EXPECT_NE(there.err.find("identify: reusing the finished team run with comm.loss=0.5 in " +
+                           (dir / "there").string() + "/collect/point-1\n"),
+            std::string::npos)
+      << there.err;
+  for (const char* file : {"identified-models.yaml", "scenario.yaml",
+                           "collect/point-0/episodes.csv", "collect/point-1/episodes.csv"}) {
+    EXPECT_FALSE(slurp(dir / "here" / file).empty()) << file;
+    EXPECT_EQ(slurp(dir / "there" / file), slurp(dir / "here" / file)) << file;
+  }
+}
+
 // A node that cannot write the output directory is found by the probe job before anything is
 // submitted; no sbatch, a controller that does not answer and options that do not go together
 // are said before anything runs.

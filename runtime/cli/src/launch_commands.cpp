@@ -289,7 +289,7 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   const auto engine = add_prediction_options(sub);
   auto slurm = std::make_shared<SlurmFlags>();
-  add_slurm_options(sub, *slurm, "point", true);
+  add_slurm_options(sub, *slurm, "point", SlurmUse::kPoints);
   sub->callback([o, engine, episodes, episodes_option, seed, seed_option, slurm, sub, &ctx] {
     o->prediction = prediction_engine(*engine);
     if (episodes_option->count() > 0) o->episodes = *episodes;
@@ -385,9 +385,17 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
   sub->add_flag(
       "-q,--quiet,--no-progress", [o](std::int64_t) { o->progress = false; }, "No progress line");
   const auto engine = add_prediction_options(sub);
-  sub->callback([o, stages, stages_option, engine, &ctx] {
+  auto slurm = std::make_shared<SlurmFlags>();
+  add_slurm_options(sub, *slurm, "collection run", SlurmUse::kRuns);
+  sub->callback([o, stages, stages_option, engine, slurm, sub, &ctx] {
     if (stages_option->count() > 0) o->max_stages = *stages;
     o->prediction = prediction_engine(*engine);
+    if (slurm->slurm) o->slurm = slurm->options;
+    o->slurm_task = slurm->task ? std::max(0, slurm->index) : -1;
+    // Each task: this command again, for its collection run alone, quietly.
+    o->task_command = task_command(*sub, {"quiet"});
+    for (const char* word : {"--slurm-task", "-q", "--slurm-index", "{task}"})
+      o->task_command.push_back(word);
     ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); };
   });
 }

@@ -1404,7 +1404,8 @@ void add_analyse_command(CLI::App& app, CommandContext& ctx) {
                 "the same tangible markings, measures, queries and throughputs, fewer vanishing "
                 "markings (their count then covers that order; docs/symmetry.md)");
   add_engine_options(sub, o->engine, "exact", true);
-  add_slurm_options(sub, o->slurm, "round of the simulation's path slices and batches", false);
+  add_slurm_options(sub, o->slurm, "round of the simulation's path slices and batches",
+                    SlurmUse::kPieces);
   sub->callback([o, sub, &ctx] {
     // Each task: this command again, answering its share of a round's pieces.
     o->slurm.command = task_command(*sub, {"json", "plot"});

@@ -9,7 +9,7 @@ const std::set<std::string> kSlurmOptions = {"slurm",  "partition", "time-limit"
                                              "detach", "collect",   "slurm-task", "probe-wait"};
 }
 
-void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, bool resumable) {
+void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, SlurmUse use) {
   const std::string group = "Slurm (docs/cluster.md)";
   sub->add_flag("--slurm", f.slurm,
                 "Run every " + unit +
@@ -25,7 +25,7 @@ void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, bo
                   "A further sbatch option for every task, e.g. --slurm-opt=--mem=2G (repeatable)")
       ->allow_extra_args(false)
       ->group(group);
-  if (resumable) {
+  if (use == SlurmUse::kPoints) {
     sub->add_flag("--detach", f.detach,
                   "Return once the job is submitted; --collect later waits for it and merges")
         ->group(group);
@@ -33,7 +33,8 @@ void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, bo
                   "Wait for the job submitted before on this output directory and merge its "
                   "results")
         ->group(group);
-  } else {
+  }
+  if (use == SlurmUse::kPieces) {
     sub->add_option("--slurm-dir", f.dir,
                     "Directory for the job arrays' pieces, answers and logs, on a file system the "
                     "nodes share (a directory of its own per run inside; removed when the run "
@@ -45,8 +46,8 @@ void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, bo
         ->capture_default_str()
         ->group(group);
     sub->add_option("--slurm-round", f.round)->group("");  // set in the batch script only
-    sub->add_option("--slurm-index", f.index)->group("");
   }
+  if (use != SlurmUse::kPoints) sub->add_option("--slurm-index", f.index)->group("");
   sub->add_option_function<int>(
          "--probe-wait", [&f](int s) { f.options.probe_wait = std::chrono::seconds(s); },
          "Seconds the write probe job may wait in the queue before submitting is given up "

@@ -25,9 +25,13 @@ struct SlurmFlags {
   std::vector<std::string> command;  // what each task runs ({round}, {task})
 };
 
-// `unit` names what a task runs; `resumable`: --detach and --collect (experiment), otherwise
-// --slurm-dir and --slurm-tasks (the statistical engine's rounds).
-void add_slurm_options(CLI::App* sub, SlurmFlags& flags, const std::string& unit, bool resumable);
+// What a command hands to Slurm: an experiment's points (with --detach and --collect), identify's
+// collection runs (a task of each), or the statistical engine's rounds of pieces (--slurm-dir,
+// --slurm-tasks).
+enum class SlurmUse { kPoints, kRuns, kPieces };
+
+// `unit` names what a task runs.
+void add_slurm_options(CLI::App* sub, SlurmFlags& flags, const std::string& unit, SlurmUse use);
 
 // argv of this program running `sub` again as given, without the Slurm options and without the
 // options named in `skip` (long names, without dashes).

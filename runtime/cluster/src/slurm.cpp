@@ -7,6 +7,7 @@
 #include <fstream>
 #include <mutex>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -312,6 +313,34 @@ std::vector<std::string> SlurmPieces::operator()(const std::vector<std::string>&
   }
   pieces_ += pieces.size();
   return answers;
+}
+
+bool wait_for_job(const Slurm& slurm, const ArrayJob& job, const JobWatch& watch,
+                  const std::atomic<bool>& interrupted) {
+  std::set<int> finished;
+  std::string shown;
+  for (;;) {
+    const std::map<int, std::string> queued = slurm.queued(job);
+    for (int t : job.tasks)
+      if (!finished.count(t) && !queued.count(t) && watch.finished && watch.finished(t))
+        finished.insert(t);
+    if (queued.empty()) return true;
+    if (interrupted.load()) {
+      if (watch.cancel_on_interrupt) slurm.cancel(job);
+      return false;
+    }
+    if (watch.progress) {
+      std::size_t running = 0;
+      for (const auto& [task, state] : queued) running += state == "R" || state == "CG";
+      const std::string line = "slurm job " + job.id + ": " + std::to_string(finished.size()) +
+                               " of " + std::to_string(job.tasks.size()) + " " + watch.unit +
+                               " finished, " + std::to_string(running) + " running, " +
+                               std::to_string(queued.size() - running) + " pending";
+      if (watch.redraw || line != shown) watch.progress(line);
+      shown = line;
+    }
+    std::this_thread::sleep_for(1s);
+  }
 }
 
 bool SlurmPieces::wait(const ArrayJob& job) {

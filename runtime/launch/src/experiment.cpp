@@ -653,45 +653,28 @@ bool point_finished(const LaunchOptions& o) {
   return !finished_before(o, "", true).is_null();
 }
 
-// Waits until no task of the job is queued, showing how many points have finished; Ctrl-C
-// cancels the job (or, for --collect, only stops waiting). False when interrupted.
-bool wait_for_job(const ExperimentOptions& options, const cluster::Slurm& slurm,
-                  const cluster::ArrayJob& job, const std::vector<LaunchOptions>& launches,
-                  const std::atomic<bool>& interrupted) {
-  std::set<int> finished;
-  std::string shown;
-  for (;;) {
-    const std::map<int, std::string> queued = slurm.queued(job);
-    for (int t : job.tasks)
-      if (!finished.count(t) && !queued.count(t) && point_finished(launches[t])) finished.insert(t);
-    if (queued.empty()) break;
-    if (interrupted.load()) {
-      options.observer->end_progress();
-      if (options.collect) {
-        options.observer->message("stopped waiting; job " + job.id +
-                                  " goes on (--collect again merges it, scancel " + job.id +
-                                  " stops it)");
-      } else {
-        slurm.cancel(job);
-        options.observer->message("cancelled Slurm job " + job.id);
-      }
-      return false;
-    }
-    if (options.progress) {
-      std::size_t running = 0;
-      for (const auto& [task, state] : queued) running += state == "R" || state == "CG";
-      const std::string line = "slurm job " + job.id + ": " + std::to_string(finished.size()) +
-                               " of " + std::to_string(job.tasks.size()) + " points finished, " +
-                               std::to_string(running) + " running, " +
-                               std::to_string(queued.size() - running) + " pending";
-      // A terminal's line is redrawn every second; a log gets a line when something changed.
-      if (options.observer->live() || line != shown) options.observer->progress(line);
-      shown = line;
-    }
-    std::this_thread::sleep_for(std::chrono::seconds(1));
-  }
+// Waits for the job, showing how many points have finished; Ctrl-C cancels it (or, for
+// --collect, only stops waiting). False when interrupted.
+bool wait_for_points(const ExperimentOptions& options, const cluster::Slurm& slurm,
+                     const cluster::ArrayJob& job, const std::vector<LaunchOptions>& launches,
+                     const std::atomic<bool>& interrupted) {
+  cluster::JobWatch watch;
+  watch.finished = [&](int t) { return point_finished(launches[static_cast<std::size_t>(t)]); };
+  watch.unit = "points";
+  if (options.progress)
+    watch.progress = [&](const std::string& l) { options.observer->progress(l); };
+  watch.redraw = options.observer->live();
+  watch.cancel_on_interrupt = !options.collect;
+  const bool ended = cluster::wait_for_job(slurm, job, watch, interrupted);
   options.observer->end_progress();
-  return true;
+  if (ended) return true;
+  if (options.collect)
+    options.observer->message("stopped waiting; job " + job.id +
+                              " goes on (--collect again merges it, scancel " + job.id +
+                              " stops it)");
+  else
+    options.observer->message("cancelled Slurm job " + job.id);
+  return false;
 }
 
 // Says how each task that did not finish its point ended, and where its log is.
@@ -789,7 +772,7 @@ int run_on_slurm(const ExperimentOptions& options, const Experiment& x,
           "for the job and merges its points");
       return exit_status::kOk;
     }
-    if (job && !wait_for_job(options, slurm, *job, launches, interrupted))
+    if (job && !wait_for_points(options, slurm, *job, launches, interrupted))
       status = exit_status::kInterrupted;
     else if (job && report_unfinished(options, slurm, *job, x, points, launches) > 0)
       status = exit_status::kRunFailed;

@@ -463,6 +463,94 @@ analysis::IdentificationOptions estimation_options(const IdentifyOptions& o, boo
   return e;
 }
 
+// The runs that record the data: the one-robot data collection, or a team run per collection
+// setting (none when the data comes --from earlier runs).
+struct CollectionRun {
+  LaunchOptions launch;
+  std::string what;
+};
+std::vector<CollectionRun> collection_runs(const IdentifyOptions& o, bool team) {
+  std::vector<CollectionRun> runs;
+  if (!team) {
+    LaunchOptions collect = recording(o, fs::path(o.out) / "collect");
+    collect.collect = true;
+    runs.push_back({collect, "data collection"});
+    return runs;
+  }
+  if (!o.from.empty()) return runs;
+  std::vector<std::string> settings = o.collect_sets;
+  if (settings.empty()) settings.push_back("");
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    LaunchOptions run = recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
+    if (!settings[i].empty()) run.sets.push_back(settings[i]);
+    run.episode.seed =
+        o.seed + i;  // episodes end as the scenario says (episodes.end), else at max_time
+    runs.push_back(
+        {run, "team run" + (settings[i].empty() ? std::string() : " with " + settings[i])});
+  }
+  return runs;
+}
+
+// One collection run as the task of a Slurm job (a fixed domain D: run N on D + N).
+int run_collection_task(const IdentifyOptions& o, bool team, const std::atomic<bool>& interrupted) {
+  std::vector<CollectionRun> runs = collection_runs(o, team);
+  if (o.slurm_task >= static_cast<int>(runs.size()))
+    throw InputError({"--slurm-index", 0}, "no collection run " + std::to_string(o.slurm_task));
+  CollectionRun& run = runs[static_cast<std::size_t>(o.slurm_task)];
+  if (run.launch.dds.domain >= 0) run.launch.dds.domain += o.slurm_task;
+  return record(run.launch, run.what, o.progress, interrupted);
+}
+
+// The collection runs that have not finished, each a task of one Slurm job; waits for them.
+// The identification then reuses them as finished runs.
+int collect_on_slurm(const IdentifyOptions& o, bool team, const std::atomic<bool>& interrupted) {
+  const std::vector<CollectionRun> runs = collection_runs(o, team);
+  std::vector<int> todo;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!reusable(runs[i].launch.out, runs[i].launch)) todo.push_back(static_cast<int>(i));
+  if (todo.empty()) return exit_status::kOk;
+  const fs::path dir = fs::path(o.out) / "slurm";
+  try {
+    const cluster::Slurm slurm(*o.slurm);
+    fs::create_directories(dir);
+    o.observer->message("identify: checking that a job on the cluster can write " + dir.string() +
+                        " (a probe job)");
+    slurm.check_writable(dir, interrupted);
+    const cluster::ArrayJob job = slurm.submit({"tasknet-identify", dir, todo, o.task_command});
+    o.observer->message("identify: submitted Slurm job " + job.id + ": " +
+                        std::to_string(todo.size()) +
+                        " collection run(s); logs: " + (dir / "task-N.log").string());
+    cluster::JobWatch watch;
+    watch.finished = [&](int t) {
+      const LaunchOptions& l = runs[static_cast<std::size_t>(t)].launch;
+      return reusable(l.out, l);
+    };
+    watch.unit = "collection runs";
+    if (o.progress) watch.progress = [&](const std::string& l) { o.observer->progress(l); };
+    watch.redraw = o.observer->live();
+    const bool ended = cluster::wait_for_job(slurm, job, watch, interrupted);
+    o.observer->end_progress();
+    if (!ended) {
+      o.observer->message("identify: cancelled Slurm job " + job.id);
+      return exit_status::kInterrupted;
+    }
+    int status = exit_status::kOk;
+    for (int t : todo) {
+      if (watch.finished(t)) continue;
+      o.observer->message("identify: the " + runs[static_cast<std::size_t>(t)].what + " (task " +
+                          job.id + "_" + std::to_string(t) + ") ended " + slurm.end_state(job, t) +
+                          " without finishing; its log: " +
+                          (dir / ("task-" + std::to_string(t) + ".log")).string() +
+                          " (the same command submits it again)");
+      status = exit_status::kRunFailed;
+    }
+    return status;
+  } catch (const cluster::SlurmError& e) {
+    o.observer->message("--slurm: " + std::string(e.what()));
+    return exit_status::kRunFailed;
+  }
+}
+
 // A one-robot scenario: the data collection experiment of §7.1.
 Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& scenario,
                            const analysis::ScenarioNet& net, const std::atomic<bool>& interrupted) {
@@ -470,8 +558,7 @@ Recorded collect_one_robot(const IdentifyOptions& o, const analysis::Scenario& s
   const std::vector<analysis::CollectionAction> actions = analysis::collection_actions(scenario);
   const std::vector<std::string> predicates =
       analysis::identification_predicates(scenario, net.expanded);
-  LaunchOptions collect = recording(o, fs::path(o.out) / "collect");
-  collect.collect = true;
+  const LaunchOptions collect = collection_runs(o, false).front().launch;
   if ((r.status = record(collect, "data collection", o.progress, interrupted)) != 0) return r;
   const std::string robot = scenario.robots.empty() ? "R1" : scenario.robots.front();
   const std::vector<analysis::CollectedEpisode> episodes =
@@ -504,20 +591,9 @@ Recorded record_team(const IdentifyOptions& o, const analysis::Scenario& scenari
                      const analysis::ScenarioNet& net, const std::atomic<bool>& interrupted) {
   Recorded r;
   std::vector<std::string> dirs = o.from;
-  if (dirs.empty()) {
-    std::vector<std::string> settings = o.collect_sets;
-    if (settings.empty()) settings.push_back("");
-    for (std::size_t i = 0; i < settings.size(); ++i) {
-      LaunchOptions run =
-          recording(o, fs::path(o.out) / "collect" / ("point-" + std::to_string(i)));
-      if (!settings[i].empty()) run.sets.push_back(settings[i]);
-      run.episode.seed =
-          o.seed + i;  // episodes end as the scenario says (episodes.end), else at max_time
-      const std::string what =
-          "team run" + (settings[i].empty() ? std::string() : " with " + settings[i]);
-      if ((r.status = record(run, what, o.progress, interrupted)) != 0) return r;
-      dirs.push_back(run.out);
-    }
+  for (const CollectionRun& run : collection_runs(o, true)) {
+    if ((r.status = record(run.launch, run.what, o.progress, interrupted)) != 0) return r;
+    dirs.push_back(run.launch.out);
   }
   r.scope = analysis::team_scope(scenario, net.expanded);
   const analysis::TeamScope& scope = r.scope;
@@ -811,10 +887,15 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
   const std::string measure = check_identify_request(o, scenario, net, team);
   const fs::path dir = o.out;
+  // A task of a Slurm job records under the submitter's lock on the directory.
+  if (o.slurm_task >= 0) return run_collection_task(o, team, interrupted);
   const OutLock out_lock = OutLock::acquire(dir);
   // A run still being written would be read half-way.
   for (const std::string& from : o.from) OutLock::acquire(from, "--from");
   fs::create_directories(dir);
+  if (o.slurm)
+    if (const int status = collect_on_slurm(o, team, interrupted); status != exit_status::kOk)
+      return status;
 
   const Recorded rec = team ? record_team(o, scenario, net, interrupted)
                             : collect_one_robot(o, scenario, net, interrupted);

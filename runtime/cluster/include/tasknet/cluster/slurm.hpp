@@ -88,6 +88,22 @@ std::string array_text(std::vector<int> tasks);
 
 namespace tasknet::cluster {
 
+// How wait_for_job shows a job: `finished(task)` says whether a task's work is there; the line
+// "slurm job J: N of M <unit> finished, R running, P pending" goes to `progress` when it changes
+// (every second when `redraw`, a terminal's line).
+struct JobWatch {
+  std::function<bool(int task)> finished;
+  std::string unit;
+  std::function<void(const std::string&)> progress;
+  bool redraw = false;
+  bool cancel_on_interrupt = true;
+};
+
+// Waits until no task of the job is queued. On Ctrl-C it cancels the job (cancel_on_interrupt)
+// and returns false.
+bool wait_for_job(const Slurm& slurm, const ArrayJob& job, const JobWatch& watch,
+                  const std::atomic<bool>& interrupted);
+
 // Pieces of work given as one-line texts, run by the tasks of a Slurm job array, one job per
 // call, each task answering a contiguous share; the answers come back in the pieces' order. The
 // command each task runs has "{round}" for the round's directory and "{task}" for its index; it

@@ -173,6 +173,11 @@ struct IdentifyOptions {
   bool progress = true;
   PredictionEngine prediction;  // the comparison runs' predictions
   std::shared_ptr<RunObserver> observer = std::make_shared<RunObserver>();  // also the runs'
+  // --slurm: each collection run one task of a Slurm job array (docs/cluster.md); the
+  // identification then reads them here.
+  std::optional<cluster::SlurmOptions> slurm;
+  std::vector<std::string> task_command;  // this command again; "{task}": the run's index
+  int slurm_task = -1;                    // this process is that task: collection run N only
 };
 // tasknet identify: records the robots on the ODE field — a one-robot scenario runs the data
 // collection experiment (§7.1), a team runs its plan (once per collection setting) — or reads the
