@@ -510,6 +510,34 @@ TEST(Experiment, TwoJobsGiveTheResultsOfOneAtATime) {
   EXPECT_EQ(slurp(dir / "2" / "results.json"), slurp(dir / "1" / "results.json"));
 }
 
+// A sweep over the seed runs the same point on other episodes (a large point spread over
+// tasks); --seed then cannot fix it, and a value that is no seed is refused with its line.
+TEST(Experiment, ASweepOverSeedsRunsThePointOnOtherEpisodes) {
+  const fs::path dir = fresh_dir("seed_sweep");
+  const fs::path file = dir / "seeds.yaml";
+  std::ofstream(file) << "format: tasknet-experiment/1\nscenario: " << kSource
+                      << "/configs/thesis/pass.yaml\nworld: gspn\nepisodes: 20\nuntil: "
+                         "pass_success\nset: [comm.loss=0.5]\nsweep:\n  seed: [1, 2]\n";
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "experiment", file.string(), "--out", (dir / "out").string(), "-q"}, 300s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(dir / "out" / "point-0" / "config.json")["seed"], 1);
+  EXPECT_EQ(read_json(dir / "out" / "point-1" / "config.json")["seed"], 2);
+  EXPECT_NE(slurp(dir / "out" / "point-0" / "episodes.csv"),
+            slurp(dir / "out" / "point-1" / "episodes.csv"));
+  const auto fixed = testing::run_process({TASKNET_BINARY, "experiment", file.string(), "--out",
+                                           (dir / "out").string(), "--seed", "3"});
+  EXPECT_EQ(fixed.exit_code, 1);
+  EXPECT_EQ(fixed.err, "--seed: error: the experiment sweeps 'seed' (" + file.string() + ":8)\n");
+  std::ofstream(file) << "format: tasknet-experiment/1\nscenario: " << kSource
+                      << "/configs/thesis/pass.yaml\nsweep:\n  seed: [1, -2]\n";
+  const auto bad = testing::run_process({TASKNET_BINARY, "experiment", file.string()});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, file.string() +
+                         ":4: error: sweep value '-2' of 'seed': expected a seed, a whole number "
+                         ">= 0\n");
+}
+
 // --episodes, --seed and --set replace the file's for every point; --points runs a subset and
 // leaves the others as they are (a finished one stays in the results, quietly). A key the file
 // sweeps cannot be fixed, and a point that does not exist is refused before anything runs.

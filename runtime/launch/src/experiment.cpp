@@ -203,6 +203,10 @@ void apply(LaunchOptions& o, const std::string& key, const std::string& value) {
     if (!n || *n < 1 || *n > 1000000)
       throw std::invalid_argument("a whole number of episodes in 1..1000000");
     o.episode.episodes = static_cast<int>(*n);
+  } else if (key == "seed") {  // the same point, other episodes: a large point spread over tasks
+    const auto n = tasknet::parse_integer(value);
+    if (!n || *n < 0) throw std::invalid_argument("a seed, a whole number >= 0");
+    o.episode.seed = static_cast<std::uint64_t>(*n);
   } else {
     o.sets.push_back(key + "=" + value);
   }
@@ -386,7 +390,12 @@ void apply_command_line(const ExperimentOptions& options, Experiment& x) {
                                               ":" + std::to_string(line) + ")");
     x.base.episode.episodes = *options.episodes;
   }
-  if (options.seed) x.base.episode.seed = *options.seed;
+  if (options.seed) {
+    if (const int line = swept_line("seed"))
+      throw InputError({"--seed", 0}, "the experiment sweeps 'seed' (" + options.file + ":" +
+                                          std::to_string(line) + ")");
+    x.base.episode.seed = *options.seed;
+  }
   for (const std::string& set : options.sets) {
     const std::size_t eq = set.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -736,6 +745,12 @@ std::optional<cluster::ArrayJob> slurm_job(const ExperimentOptions& options, con
       throw InputError({"--collect", 0}, "no Slurm job was submitted for '" + x.out + "' (" +
                                              (slurm_dir(x) / "job.json").string() +
                                              " does not exist)");
+    for (int t : before->tasks)
+      if (t < 0 || static_cast<std::size_t>(t) >= launches.size())
+        throw InputError({(slurm_dir(x) / "job.json").string(), 1},
+                         "job " + before->id + " ran point-" + std::to_string(t) +
+                             ", and this experiment has " + std::to_string(launches.size()) +
+                             " points: it was submitted for another sweep");
     return before;
   }
   if (before && !slurm.queued(*before).empty())
