@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -255,6 +256,29 @@ std::string key_of_option(const std::string& option) {
 // An error about a file the experiment names (a field or identified file that is not there) or
 // about the scenario at one of the point's overrides (a swept measure that does not parse) is
 // given at the experiment's line that names it, with the file's own message.
+// The swept key a message is about: the one it names whole (comm.delay_rate), else the one whose
+// last part it names as a word (delay_rate), else the last one swept.
+std::string swept_key_named(const std::string& message, const Point& point) {
+  auto names_word = [&](const std::string& word) {
+    for (std::size_t at = message.find(word); at != std::string::npos;
+         at = message.find(word, at + 1)) {
+      const bool starts = at == 0 || !(std::isalnum(static_cast<unsigned char>(message[at - 1])) ||
+                                       message[at - 1] == '_' || message[at - 1] == '.');
+      const std::size_t end = at + word.size();
+      const bool ends =
+          end == message.size() ||
+          !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_');
+      if (starts && ends) return true;
+    }
+    return false;
+  };
+  for (const auto& [k, value] : point)
+    if (names_word(k)) return k;
+  for (const auto& [k, value] : point)
+    if (names_word(k.substr(k.rfind('.') + 1))) return k;
+  return point.back().first;
+}
+
 void blame_named_file(const InputError& e, const LaunchOptions& o, const Experiment& x,
                       const Point& point) {
   const std::string& file = e.where().file;
@@ -264,9 +288,10 @@ void blame_named_file(const InputError& e, const LaunchOptions& o, const Experim
     if (!path.empty() && file == path && x.lines.count(key))
       throw InputError({x.file, x.lines.at(key)},
                        "'" + std::string(key) + "' " + text + ": " + e.message());
-  // Overrides have no line of their own in the scenario: the one swept here is the cause.
+  // Overrides have no line of their own in the scenario: a swept one is the cause — the one the
+  // message names, or else the last one swept.
   if (file != o.scenario || e.where().line > 1 || point.empty()) return;
-  const auto& [key, value] = point.back();
+  const std::string key = swept_key_named(e.message(), point);
   if (!x.sweep_lines.count(key)) return;
   throw InputError({x.file, x.sweep_lines.at(key)}, "'" + key + "' (point " + point_label(point) +
                                                         "): " + text + ": " + e.message());
