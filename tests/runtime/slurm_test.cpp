@@ -111,6 +111,12 @@ TEST(Slurm, ACancelledTaskIsResubmittedAloneAndTheResultsAreTheSame) {
   const auto submitted = experiment(out, {"--slurm", "--detach"}, "150");
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
   const std::string job = job_of(out);
+  // A run here on the same directory would race the job's tasks.
+  const auto here = experiment(out, {}, "150");
+  EXPECT_EQ(here.exit_code, 1) << here.err;
+  EXPECT_EQ(here.err, (out / "slurm" / "job.json").string() + ":1: error: Slurm job " + job +
+                          " is still running points of '" + out.string() +
+                          "': --collect waits for it, scancel " + job + " stops it\n");
   // Half-way: point-1's world has recorded some of its 150 episodes.
   const fs::path world_out = out / "point-1" / "logs" / "world.out";
   std::size_t episodes = 0;

@@ -799,6 +799,21 @@ std::optional<cluster::ArrayJob> slurm_job(const ExperimentOptions& options, con
   return job;
 }
 
+// A run here while a job of an earlier --slurm run still writes the same points would race it.
+void refuse_while_on_slurm(const Experiment& x) {
+  const std::optional<cluster::ArrayJob> job = submitted_job(x);
+  if (!job) return;
+  try {
+    const cluster::Slurm slurm(cluster::SlurmOptions{});
+    if (slurm.queued(*job).empty()) return;
+  } catch (const cluster::SlurmError&) {
+    return;  // no Slurm here: no job of it can be running for this machine to wait for
+  }
+  throw InputError({(slurm_dir(x) / "job.json").string(), 1},
+                   "Slurm job " + job->id + " is still running points of '" + x.out +
+                       "': --collect waits for it, scancel " + job->id + " stops it");
+}
+
 int run_on_slurm(const ExperimentOptions& options, const Experiment& x,
                  const std::vector<Point>& points, const std::vector<LaunchOptions>& launches,
                  const std::vector<char>& selected, const std::atomic<bool>& interrupted) {
@@ -854,6 +869,7 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   refuse_other_kind_of_run(x.out, RunKind::kExperiment);
   fs::create_directories(x.out);
   if (options.slurm) return run_on_slurm(options, x, points, launches, selected, interrupted);
+  refuse_while_on_slurm(x);
   return run_here(options, x, points, launches, selected, interrupted);
 }
 
