@@ -88,7 +88,7 @@ TEST(Slurm, AnExperimentThroughSlurmGivesTheBytesOfALocalRun) {
   const auto slurm = experiment(dir / "slurm", {"--slurm"}, "60");
   ASSERT_EQ(slurm.exit_code, 0) << slurm.err;
   EXPECT_NE(slurm.err.find("submitted Slurm job " + job_of(dir / "slurm") +
-                           ": 4 task(s), for point-N with N in 0-3"),
+                           ": 4 task(s), task N running point-N/ for N in 0-3"),
             std::string::npos)
       << slurm.err;
   EXPECT_NE(slurm.err.find("results: " + (dir / "slurm").string() +
@@ -97,7 +97,9 @@ TEST(Slurm, AnExperimentThroughSlurmGivesTheBytesOfALocalRun) {
       << slurm.err;
   expect_same_bytes(dir / "local", dir / "slurm");
   for (int i = 0; i < 4; ++i)  // each task logged beside the job's script, and said where it ran
-    EXPECT_TRUE(fs::exists(dir / "slurm" / "slurm" / ("task-" + std::to_string(i) + ".log")));
+    EXPECT_TRUE(
+        fs::exists(dir / "slurm" / "slurm" /
+                   ("job-" + job_of(dir / "slurm") + "-task-" + std::to_string(i) + ".log")));
   EXPECT_TRUE(json::parse(slurp(dir / "slurm" / "point-2" / "run.json")).contains("domain"));
 }
 
@@ -117,6 +119,16 @@ TEST(Slurm, ACancelledTaskIsResubmittedAloneAndTheResultsAreTheSame) {
   EXPECT_EQ(here.err, (out / "slurm" / "job.json").string() + ":1: error: Slurm job " + job +
                           " is still running points of '" + out.string() +
                           "': --collect waits for it, scancel " + job + " stops it\n");
+  // --collect with other options than the submission's would merge other points: refused.
+  const auto other = experiment(out, {"--collect"}, "100");
+  EXPECT_EQ(other.exit_code, 1) << other.err;
+  EXPECT_EQ(other.err, (out / "slurm" / "submission.json").string() +
+                           ":1: error: point-0 is not what the job was submitted to run: the "
+                           "experiment file, its scenario or the options (--episodes, --seed, "
+                           "--set, --identified) changed since; --collect merges what job " +
+                           job +
+                           " ran only with the experiment and options it was submitted "
+                           "with\n");
   // Half-way: point-1's world has recorded some of its 150 episodes.
   const fs::path world_out = out / "point-1" / "logs" / "world.out";
   std::size_t episodes = 0;
@@ -130,16 +142,17 @@ TEST(Slurm, ACancelledTaskIsResubmittedAloneAndTheResultsAreTheSame) {
   const auto collected = experiment(out, {"--collect"}, "150");
   EXPECT_EQ(collected.exit_code, 4) << collected.err;
   EXPECT_TRUE(std::regex_search(
-      collected.err, std::regex("point-1 \\(loss=0.1\\): task " + job +
+      collected.err, std::regex("point 2/4 \\(loss=0.1\\): task " + job +
                                 "_1 ended CANCELLED \\(exit code [0-9:]+\\) without finishing "
-                                "it; its log: .*/slurm/task-1.log\n")))
+                                "it; its log: .*/slurm/job-" +
+                                job + "-task-1.log\n")))
       << collected.err;
   EXPECT_NE(collected.err.find("(3 of 4 points finished; 1 stopped before its end)"),
             std::string::npos)
       << collected.err;
   const auto again = experiment(out, {"--slurm"}, "150");
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.err.find(": 1 task(s), for point-N with N in 1;"), std::string::npos)
+  EXPECT_NE(again.err.find(": 1 task(s), task N running point-N/ for N in 1;"), std::string::npos)
       << again.err;
   const auto local = experiment(dir / "local", {}, "150");
   ASSERT_EQ(local.exit_code, 0) << local.err;
@@ -230,7 +243,7 @@ TEST(Slurm, AnIdentificationRecordsItsCollectionRunsThroughSlurm) {
   EXPECT_TRUE(std::regex_search(
       there.err,
       std::regex("identify: submitted Slurm job [0-9]+: 2 collection run\\(s\\); logs: " +
-                 (dir / "there").string() + "/slurm/task-N.log\n")))
+                 (dir / "there").string() + "/slurm/job-[0-9]+-task-N.log\n")))
       << there.err;
   EXPECT_NE(there.err.find("identify: reusing the finished team run with comm.loss=0.5 in " +
                            (dir / "there").string() + "/collect/point-1\n"),
@@ -265,6 +278,13 @@ TEST(Slurm, FaultsOfTheClusterAreSaidBeforeAnyWorkIsSubmitted) {
     EXPECT_FALSE(fs::exists(read_only / "out" / "slurm" / "job.json"));
     EXPECT_FALSE(fs::exists(read_only / "out" / "point-0"));
 
+    const auto own = experiment(dir / "own", {"--slurm", "--slurm-opt=--output=/tmp/x-%a"}, "5");
+    EXPECT_EQ(own.exit_code, 1) << own.err;
+    EXPECT_EQ(own.err,
+              "--slurm-opt: error: '--output=/tmp/x-%a': TaskNet sets --output itself (the array, "
+              "its logs under the output directory, the working directory and the environment "
+              "the tasks need)\n");
+
     const auto collect = experiment(dir / "none", {"--collect"}, "5");
     EXPECT_EQ(collect.exit_code, 1) << collect.err;
     EXPECT_EQ(collect.err, "--collect: error: no Slurm job was submitted for '" +
@@ -291,7 +311,7 @@ TEST(Slurm, FaultsOfTheClusterAreSaidBeforeAnyWorkIsSubmitted) {
 
   const auto detach = experiment(dir / "d", {"--detach"}, "5");
   EXPECT_EQ(detach.exit_code, 1);
-  EXPECT_EQ(detach.err, "--detach: error: goes with --slurm (a job to submit and not wait for)\n");
+  EXPECT_EQ(detach.err, "--detach: error: goes with --slurm, which is not given\n");
   const auto jobs = experiment(dir / "j", {"--slurm", "--jobs", "2"}, "5");
   EXPECT_EQ(jobs.exit_code, 1);
   EXPECT_EQ(jobs.err,

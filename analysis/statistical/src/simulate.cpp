@@ -548,9 +548,12 @@ class BatchPhase {
       }
       answers.push_back(decode_batch(t));
     }
-    if (o_.progress)
-      o_.progress({"batches", answers.size(), 0, lengths.empty() ? 0 : lengths.back(), 0,
+    if (o_.progress) {
+      std::uint64_t events = 0;
+      for (const BatchAnswer& a : answers) events += a.events;
+      o_.progress({"batches", answers.size(), events, lengths.empty() ? 0 : lengths.back(), 0,
                    seconds_since(started_)});
+    }
     return true;
   }
 

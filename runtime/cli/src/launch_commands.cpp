@@ -23,21 +23,14 @@ std::shared_ptr<EngineOptions> add_prediction_options(CLI::App* sub) {
   return e;
 }
 
-// --detach and --collect go with --slurm; a task of a job runs one point at a time.
+// --detach and --collect do not go together; a task of a job runs one point at a time.
 void check_slurm_flags(const SlurmFlags& f, int jobs) {
-  if (f.detach && !f.slurm)
-    throw tasknet::InputError({"--detach", 0},
-                              "goes with --slurm (a job to submit and not wait for)");
   if (f.detach && f.collect)
     throw tasknet::InputError({"--collect", 0},
                               "waits for the job that --detach does not wait for: give one");
   if (f.slurm && jobs != 1)
     throw tasknet::InputError({"--jobs", 0},
                               "with --slurm the cluster runs the points; --jobs is for here");
-  if (!f.slurm && !f.collect)
-    for (const std::string& o : {f.options.partition, f.options.time_limit})
-      if (!o.empty())
-        throw tasknet::InputError({"--slurm", 0}, "--partition and --time-limit go with --slurm");
 }
 
 PredictionEngine prediction_engine(const EngineOptions& e) {
@@ -302,7 +295,8 @@ void add_experiment(CLI::App& app, CommandContext& ctx) {
     o->task_command = task_command(*sub, {"points", "jobs", "quiet"});
     for (const char* word : {"--slurm-task", "-q", "--points", "{task}"})
       o->task_command.push_back(word);
-    ctx.run = [o, slurm, &ctx] {
+    ctx.run = [o, slurm, sub, &ctx] {
+      refuse_slurm_options_alone(*sub, *slurm);
       check_slurm_flags(*slurm, o->jobs);
       return run_experiment(*o, ctx.interrupted);
     };
@@ -396,7 +390,10 @@ void add_identify(CLI::App& app, CommandContext& ctx) {
     o->task_command = task_command(*sub, {"quiet"});
     for (const char* word : {"--slurm-task", "-q", "--slurm-index", "{task}"})
       o->task_command.push_back(word);
-    ctx.run = [o, &ctx] { return run_identify(*o, ctx.interrupted); };
+    ctx.run = [o, slurm, sub, &ctx] {
+      refuse_slurm_options_alone(*sub, *slurm);
+      return run_identify(*o, ctx.interrupted);
+    };
   });
 }
 

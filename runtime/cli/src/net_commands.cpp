@@ -981,6 +981,9 @@ int run_simulation(const AnalyseOptions& o, const Loaded& loaded, const Analysis
     return kRunFailed;
   }
   if (r.cancelled) {
+    if (slurm)
+      std::fprintf(stderr, "--slurm: cancelled the round's Slurm job; its files are in %s\n",
+                   slurm->directory().c_str());
     std::fprintf(stderr, "tasknet: interrupted\n");
     return kInterrupted;
   }
@@ -1411,7 +1414,10 @@ void add_analyse_command(CLI::App& app, CommandContext& ctx) {
     o->slurm.command = task_command(*sub, {"json", "plot"});
     for (const char* word : {"--slurm-task", "--slurm-round", "{round}", "--slurm-index", "{task}"})
       o->slurm.command.push_back(word);
-    ctx.run = [o, &ctx] { return run_analyse(*o, ctx); };
+    ctx.run = [o, sub, &ctx] {
+      refuse_slurm_options_alone(*sub, o->slurm);
+      return run_analyse(*o, ctx);
+    };
   });
 }
 

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "tasknet/core/diagnostic.hpp"
+
 namespace tasknet::runtime::cli {
 
 namespace {
@@ -12,9 +14,13 @@ const std::set<std::string> kSlurmOptions = {"slurm",  "partition", "time-limit"
 void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, SlurmUse use) {
   const std::string group = "Slurm (docs/cluster.md)";
   sub->add_flag("--slurm", f.slurm,
-                "Run every " + unit +
-                    " as one task of a Slurm job array (sbatch) and merge the results; the "
-                    "output directory must be on a file system the nodes share")
+                use == SlurmUse::kPieces
+                    ? "Draw the paths on a Slurm cluster: each " + unit +
+                          " one job array of --slurm-tasks tasks, merged here into the estimate "
+                          "drawn here; --slurm-dir must be on a file system the nodes share"
+                    : "Run every " + unit +
+                          " as one task of a Slurm job array (sbatch) and merge the results; the "
+                          "output directory must be on a file system the nodes share")
       ->group(group);
   sub->add_option("--partition", f.options.partition, "Slurm partition (default: the cluster's)")
       ->group(group);
@@ -23,7 +29,7 @@ void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, Sl
       ->group(group);
   sub->add_option("--slurm-opt", f.options.extra,
                   "A further sbatch option for every task, e.g. --slurm-opt=--mem=2G (repeatable)")
-      ->allow_extra_args(false)
+      ->expected(1)
       ->group(group);
   if (use == SlurmUse::kPoints) {
     sub->add_flag("--detach", f.detach,
@@ -55,6 +61,16 @@ void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, Sl
       ->check(CLI::Range(1, 86400))
       ->group(group);
   sub->add_flag("--slurm-task", f.task)->group("");  // set in the batch script only
+}
+
+void refuse_slurm_options_alone(const CLI::App& sub, const SlurmFlags& f) {
+  if (f.slurm || f.collect || f.task) return;
+  for (const char* name : {"--partition", "--time-limit", "--slurm-opt", "--probe-wait", "--detach",
+                           "--slurm-dir", "--slurm-tasks"}) {
+    const CLI::Option* opt = sub.get_option_no_throw(name);
+    if (opt && opt->count() > 0)
+      throw tasknet::InputError({name, 0}, std::string("goes with --slurm, which is not given"));
+  }
 }
 
 std::vector<std::string> task_command(const CLI::App& sub, const std::set<std::string>& skip) {

@@ -33,6 +33,10 @@ enum class SlurmUse { kPoints, kRuns, kPieces };
 // `unit` names what a task runs.
 void add_slurm_options(CLI::App* sub, SlurmFlags& flags, const std::string& unit, SlurmUse use);
 
+// Throws InputError naming a Slurm option given without --slurm (or --collect), which would
+// otherwise be ignored.
+void refuse_slurm_options_alone(const CLI::App& sub, const SlurmFlags& flags);
+
 // argv of this program running `sub` again as given, without the Slurm options and without the
 // options named in `skip` (long names, without dashes).
 std::vector<std::string> task_command(const CLI::App& sub, const std::set<std::string>& skip);

@@ -71,6 +71,10 @@ std::string SlurmSimulation::summary() const {
          ")";
 }
 
+std::string SlurmSimulation::directory() const {
+  return state_->dir.string();
+}
+
 void SlurmSimulation::remove_directory() {
   std::error_code error;
   fs::remove_all(state_->dir, error);

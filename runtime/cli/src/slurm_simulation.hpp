@@ -24,6 +24,7 @@ class SlurmSimulation {
   const std::string& failure() const;
   // "1536 pieces in 9 job arrays of up to 8 tasks (tasknet-slurm/analyse-…)".
   std::string summary() const;
+  std::string directory() const;
   // The run's directory is removed (it holds the pieces, answers and logs only).
   void remove_directory();
 

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tasknet/core/diagnostic.hpp"
 #include "tasknet/core/text.hpp"
 #include "tasknet/process/child.hpp"
 
@@ -60,7 +61,8 @@ std::string failure_text(const std::string& program, const Output& o) {
   if (o.status == 137)
     return program + " did not answer within " + std::to_string(kCommandTimeout.count()) + " s";
   std::string said = trimmed(o.err.empty() ? o.out : o.err);
-  said = said.substr(0, said.find('\n'));  // the first line says it
+  said = said.substr(0, said.find('\n'));               // the first line says it
+  if (said.rfind(program + ": ", 0) == 0) return said;  // "sbatch: error: ..." names itself
   if (said.empty()) said = "exit status " + std::to_string(o.status);
   return program + ": " + said;
 }
@@ -104,6 +106,14 @@ std::string field(const std::string& text, const std::string& key) {
 
 }  // namespace
 
+fs::path task_log(const fs::path& dir, const std::string& job, int task) {
+  return dir / ("job-" + job + "-task-" + std::to_string(task) + ".log");
+}
+
+std::string task_logs(const fs::path& dir, const std::string& job) {
+  return (dir / ("job-" + job + "-task-N.log")).string();
+}
+
 std::string array_text(std::vector<int> tasks) {
   std::sort(tasks.begin(), tasks.end());
   tasks.erase(std::unique(tasks.begin(), tasks.end()), tasks.end());
@@ -128,7 +138,7 @@ std::string batch_script(const ArrayJobRequest& r, const SlurmOptions& options,
     << " and the output directory.\n"
     << "#SBATCH --job-name=" << r.name << "\n"
     << "#SBATCH --array=" << array_text(r.tasks) << "\n"
-    << "#SBATCH --output=" << (r.dir / "task-%a.log").string() << "\n"
+    << "#SBATCH --output=" << (r.dir / "job-%A-task-%a.log").string() << "\n"
     << "#SBATCH --chdir=" << working_directory.string() << "\n"
     << "#SBATCH --ntasks=1\n";
   for (const std::string& o : common_options(options)) s << "#SBATCH " << o << "\n";
@@ -139,7 +149,27 @@ std::string batch_script(const ArrayJobRequest& r, const SlurmOptions& options,
   return s.str();
 }
 
+// The sbatch options a user may add: not those TaskNet sets itself, whose results it relies on.
+static void check_extra_options(const std::vector<std::string>& extra) {
+  static const std::set<std::string> kOwn = {
+      "--output",   "-o", "--error",  "-e", "--array",  "-a",
+      "--job-name", "-J", "--chdir",  "-D", "--wrap",   "--parsable",
+      "--wait",     "-W", "--ntasks", "-n", "--export", "--open-mode"};
+  for (const std::string& o : extra) {
+    if (o.size() < 2 || o[0] != '-')
+      throw InputError({"--slurm-opt", 0},
+                       "'" + o + "': expected an sbatch option, e.g. --slurm-opt=--mem=2G");
+    const std::string name = o.rfind("--", 0) == 0 ? o.substr(0, o.find('=')) : o.substr(0, 2);
+    if (kOwn.count(name))
+      throw InputError({"--slurm-opt", 0},
+                       "'" + o + "': TaskNet sets " + name +
+                           " itself (the array, its logs under the output directory, the working "
+                           "directory and the environment the tasks need)");
+  }
+}
+
 Slurm::Slurm(SlurmOptions options) : options_(std::move(options)) {
+  check_extra_options(options_.extra);
   for (const char* program : kPrograms)
     if (!on_path(program))
       throw SlurmError(std::string(program) +
@@ -306,7 +336,7 @@ std::vector<std::string> SlurmPieces::operator()(const std::vector<std::string>&
     if (lines.size() != last - first) {
       failure_ = "task " + job.id + "_" + std::to_string(t) + " ended " + slurm_.end_state(job, t) +
                  " without answering its " + std::to_string(last - first) +
-                 " piece(s); its log: " + (round / ("task-" + std::to_string(t) + ".log")).string();
+                 " piece(s); its log: " + task_log(round, job.id, t).string();
       return {};
     }
     answers.insert(answers.end(), lines.begin(), lines.end());

@@ -610,7 +610,10 @@ int finish_sweep(const ExperimentOptions& options, const Experiment& x,
   options.observer->message(
       "results: " + x.out + "/results.json (" + std::to_string(finished) + " of " +
       std::to_string(launches.size()) + " points finished" +
-      (stopped ? "; " + std::to_string(stopped) + " stopped before its end" : std::string()) + ")");
+      (stopped ? "; " + std::to_string(stopped) +
+                     (stopped == 1 ? " stopped before its end" : " stopped before their end")
+               : std::string()) +
+      ")");
   return finished == launches.size() ? exit_status::kOk : exit_status::kRunFailed;
 }
 
@@ -669,6 +672,42 @@ void record_job(const Experiment& x, const cluster::ArrayJob& job) {
   analysis::write_file_atomically((slurm_dir(x) / "job.json").string(), j.dump(2) + "\n");
 }
 
+// What a submission asked each task to run (slurm/submission.json, written before sbatch): a
+// task, and --collect, refuse an experiment file or options changed since.
+void record_submission(const Experiment& x, const std::vector<LaunchOptions>& launches,
+                       const std::vector<int>& todo) {
+  json points = json::object();
+  for (int t : todo)
+    points[std::to_string(t)] = launch_identity(launches[static_cast<std::size_t>(t)]);
+  const json j = {{"format", "tasknet-slurm-submission/1"}, {"points", points}};
+  analysis::write_file_atomically((slurm_dir(x) / "submission.json").string(), j.dump(2) + "\n");
+}
+
+void check_submitted(const Experiment& x, const std::vector<LaunchOptions>& launches,
+                     const std::vector<int>& points, const std::string& who) {
+  const fs::path file = slurm_dir(x) / "submission.json";
+  json recorded;
+  try {
+    recorded = json::parse(analysis::read_text_file(file.string())).at("points");
+  } catch (const std::exception& e) {
+    throw InputError({file.string(), 1}, "not the record of a Slurm submission (" +
+                                             std::string(e.what()) + "): " + who +
+                                             " cannot tell what the job was to run");
+  }
+  for (int t : points) {
+    const std::string key = std::to_string(t);
+    if (t >= 0 && static_cast<std::size_t>(t) < launches.size() && recorded.contains(key) &&
+        recorded[key] == launch_identity(launches[static_cast<std::size_t>(t)]))
+      continue;
+    throw InputError({file.string(), 1},
+                     "point-" + key +
+                         " is not what the job was submitted to run: the experiment file, its "
+                         "scenario or the options (--episodes, --seed, --set, --identified) "
+                         "changed since; " +
+                         who);
+  }
+}
+
 // The points a submission runs: those asked for that have not finished with this configuration.
 std::vector<int> unfinished_points(const std::vector<Point>& points,
                                    const std::vector<LaunchOptions>& launches,
@@ -720,10 +759,11 @@ std::size_t report_unfinished(const ExperimentOptions& options, const cluster::S
   for (int t : job.tasks) {
     if (point_finished(launches[t])) continue;
     ++unfinished;
-    options.observer->message("point-" + std::to_string(t) + " (" + point_label(points[t]) +
-                              "): task " + job.id + "_" + std::to_string(t) + " ended " +
-                              slurm.end_state(job, t) + " without finishing it; its log: " +
-                              (slurm_dir(x) / ("task-" + std::to_string(t) + ".log")).string());
+    options.observer->message(
+        "point " + std::to_string(t + 1) + "/" + std::to_string(launches.size()) + " (" +
+        point_label(points[t]) + "): task " + job.id + "_" + std::to_string(t) + " ended " +
+        slurm.end_state(job, t) +
+        " without finishing it; its log: " + cluster::task_log(slurm_dir(x), job.id, t).string());
   }
   if (unfinished > 0)
     options.observer->message(std::to_string(unfinished) +
@@ -770,12 +810,9 @@ std::optional<cluster::ArrayJob> slurm_job(const ExperimentOptions& options, con
       throw InputError({"--collect", 0}, "no Slurm job was submitted for '" + x.out + "' (" +
                                              (slurm_dir(x) / "job.json").string() +
                                              " does not exist)");
-    for (int t : before->tasks)
-      if (t < 0 || static_cast<std::size_t>(t) >= launches.size())
-        throw InputError({(slurm_dir(x) / "job.json").string(), 1},
-                         "job " + before->id + " ran point-" + std::to_string(t) +
-                             ", and this experiment has " + std::to_string(launches.size()) +
-                             " points: it was submitted for another sweep");
+    check_submitted(x, launches, before->tasks,
+                    "--collect merges what job " + before->id +
+                        " ran only with the experiment and options it was submitted with");
     return before;
   }
   if (before && !slurm.queued(*before).empty())
@@ -790,12 +827,14 @@ std::optional<cluster::ArrayJob> slurm_job(const ExperimentOptions& options, con
   fs::create_directories(slurm_dir(x));
   slurm.check_writable(slurm_dir(x), interrupted);
   std::vector<std::string> command = options.task_command;
+  record_submission(x, launches, todo);
   const cluster::ArrayJob job = slurm.submit(
       {"tasknet-" + fs::path(options.file).stem().string(), slurm_dir(x), todo, command});
   record_job(x, job);
   options.observer->message("submitted Slurm job " + job.id + ": " + std::to_string(todo.size()) +
-                            " task(s), for point-N with N in " + cluster::array_text(todo) +
-                            "; logs: " + (slurm_dir(x) / "task-N.log").string());
+                            " task(s), task N running point-N/ for N in " +
+                            cluster::array_text(todo) +
+                            "; logs: " + cluster::task_logs(slurm_dir(x), job.id));
   return job;
 }
 
@@ -827,9 +866,11 @@ int run_on_slurm(const ExperimentOptions& options, const Experiment& x,
           "for the job and merges its points");
       return exit_status::kOk;
     }
-    if (job && !wait_for_points(options, slurm, *job, launches, interrupted))
+    if (job && !wait_for_points(options, slurm, *job, launches, interrupted)) {
+      // --collect stopped waiting: the job goes on, and its running points are not stopped ones.
+      if (options.collect) return exit_status::kInterrupted;
       status = exit_status::kInterrupted;
-    else if (job && report_unfinished(options, slurm, *job, x, points, launches) > 0)
+    } else if (job && report_unfinished(options, slurm, *job, x, points, launches) > 0)
       status = exit_status::kRunFailed;
   } catch (const cluster::SlurmError& e) {
     options.observer->message("--slurm: " + std::string(e.what()));
@@ -864,7 +905,13 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
   const std::vector<LaunchOptions> launches = point_launches(options, x, points);
   const std::vector<char> selected = selected_points(options.points, points.size());
   // A task of a Slurm job runs its point under the submitter's lock on the directory.
-  if (options.slurm_task) return run_here(options, x, points, launches, selected, interrupted);
+  if (options.slurm_task) {
+    std::vector<int> mine;
+    for (std::size_t i = 0; i < selected.size(); ++i)
+      if (selected[i]) mine.push_back(static_cast<int>(i));
+    check_submitted(x, launches, mine, "this task runs nothing");
+    return run_here(options, x, points, launches, selected, interrupted);
+  }
   const OutLock out_lock = OutLock::acquire(x.out);
   refuse_other_kind_of_run(x.out, RunKind::kExperiment);
   fs::create_directories(x.out);

@@ -519,7 +519,7 @@ int collect_on_slurm(const IdentifyOptions& o, bool team, const std::atomic<bool
     const cluster::ArrayJob job = slurm.submit({"tasknet-identify", dir, todo, o.task_command});
     o.observer->message("identify: submitted Slurm job " + job.id + ": " +
                         std::to_string(todo.size()) +
-                        " collection run(s); logs: " + (dir / "task-N.log").string());
+                        " collection run(s); logs: " + cluster::task_logs(dir, job.id));
     cluster::JobWatch watch;
     watch.finished = [&](int t) {
       const LaunchOptions& l = runs[static_cast<std::size_t>(t)].launch;
@@ -537,11 +537,11 @@ int collect_on_slurm(const IdentifyOptions& o, bool team, const std::atomic<bool
     int status = exit_status::kOk;
     for (int t : todo) {
       if (watch.finished(t)) continue;
-      o.observer->message("identify: the " + runs[static_cast<std::size_t>(t)].what + " (task " +
-                          job.id + "_" + std::to_string(t) + ") ended " + slurm.end_state(job, t) +
-                          " without finishing; its log: " +
-                          (dir / ("task-" + std::to_string(t) + ".log")).string() +
-                          " (the same command submits it again)");
+      o.observer->message(
+          "identify: the " + runs[static_cast<std::size_t>(t)].what + " (task " + job.id + "_" +
+          std::to_string(t) + ") ended " + slurm.end_state(job, t) +
+          " without finishing; its log: " + cluster::task_log(dir, job.id, t).string() +
+          " (the same command submits it again)");
       status = exit_status::kRunFailed;
     }
     return status;

@@ -36,7 +36,7 @@ struct SlurmOptions {
 
 struct ArrayJobRequest {
   std::string name;                  // the job's name in squeue
-  std::filesystem::path dir;         // the script and the tasks' logs (task-N.log) go here
+  std::filesystem::path dir;         // the script and the tasks' logs (task_log) go here
   std::vector<int> tasks;            // the array's indices
   std::vector<std::string> command;  // what each task runs; "{task}" becomes its index
 };
@@ -80,6 +80,11 @@ class Slurm {
 // files, the working directory and the options; then the command, each word quoted.
 std::string batch_script(const ArrayJobRequest& request, const SlurmOptions& options,
                          const std::filesystem::path& working_directory);
+
+// Where task `task` of `job` writes its output: DIR/job-J-task-N.log (a job of its own per
+// submission, so that a later one keeps the earlier logs).
+std::filesystem::path task_log(const std::filesystem::path& dir, const std::string& job, int task);
+std::string task_logs(const std::filesystem::path& dir, const std::string& job);  // …-task-N.log
 
 // "0,2,5-7": the indices as sbatch --array takes them.
 std::string array_text(std::vector<int> tasks);
