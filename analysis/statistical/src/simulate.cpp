@@ -429,11 +429,8 @@ class BatchPhase {
     if (!out.error.empty()) return out;
     const double warm_up = mean_warm_up();
     double length = o_.batch_time ? *o_.batch_time : (warm_up > 0 ? 10 * warm_up : 1.0);
-    // Each round doubles the batches' length, or, when doubling it did not shrink the widest
-    // interval's spread between batches (they end in different closed classes, or the chain
-    // ends), their number.
-    Widest last;
-    bool lengthened = false;
+    // Each round doubles the batches' length or their number (RoundRule).
+    RoundRule rule;
     for (int round = 0;; ++round) {
       length_ = length;
       out.error = parallel_for(
@@ -449,17 +446,13 @@ class BatchPhase {
       }
       const Widest widest = widest_interval(out, est);
       out.narrow = widest.narrow;
-      if (o_.batch_time || out.narrow || round == kMaxRounds) break;
-      const bool stuck = lengthened && widest.key == last.key && widest.spread > 0.67 * last.spread;
-      if (stuck && paths_.size() * 2 <= max_batches(net_)) {
-        out.error = add_batches(paths_.size());
-        if (!out.error.empty()) return out;
-        lengthened = false;
-      } else {
+      const NextRound next = rule.next(widest, paths_.size(), round, o_, max_batches(net_));
+      if (next == NextRound::kStop) break;
+      if (next == NextRound::kLonger) {
         length *= 2;
-        lengthened = true;
+      } else if (out.error = add_batches(paths_.size()); !out.error.empty()) {
+        return out;
       }
-      last = widest;
     }
     return out;
   }
@@ -495,8 +488,7 @@ class BatchPhase {
     if (!ask(joined, lengths, answers, out)) return out;  // the warm-ups
     const double warm_up = mean_warm_up(answers);
     double length = o_.batch_time ? *o_.batch_time : (warm_up > 0 ? 10 * warm_up : 1.0);
-    Widest last;
-    bool lengthened = false;
+    RoundRule rule;
     for (int round = 0;; ++round) {
       lengths.push_back(length);
       if (!ask(joined, lengths, answers, out)) return out;
@@ -512,16 +504,12 @@ class BatchPhase {
       }
       const Widest widest = widest_interval(out, est);
       out.narrow = widest.narrow;
-      if (o_.batch_time || out.narrow || round == kMaxRounds) break;
-      const bool stuck = lengthened && widest.key == last.key && widest.spread > 0.67 * last.spread;
-      if (stuck && joined.size() * 2 <= max_batches(net_)) {
-        joined.resize(joined.size() * 2, lengths.size());  // from the next round on
-        lengthened = false;
-      } else {
+      const NextRound next = rule.next(widest, joined.size(), round, o_, max_batches(net_));
+      if (next == NextRound::kStop) break;
+      if (next == NextRound::kLonger)
         length *= 2;
-        lengthened = true;
-      }
-      last = widest;
+      else
+        joined.resize(joined.size() * 2, lengths.size());  // from the next round on
     }
     return out;
   }
@@ -569,6 +557,23 @@ class BatchPhase {
     std::string key;
     double ratio = 0, spread = 0;
   };
+  // After a round: stop (narrow enough, a fixed length, or the last round), double the number of
+  // batches (doubling their length did not shrink the widest interval's spread: the batches end in
+  // different closed classes, or the chain ends), or double their length.
+  enum class NextRound { kStop, kMoreBatches, kLonger };
+  struct RoundRule {
+    Widest last;
+    bool lengthened = false;
+    NextRound next(const Widest& widest, std::size_t batches, int round, const SimulationOptions& o,
+                   std::size_t most) {
+      if (o.batch_time || widest.narrow || round == kMaxRounds) return NextRound::kStop;
+      const bool stuck = lengthened && widest.key == last.key && widest.spread > 0.67 * last.spread;
+      last = widest;
+      lengthened = !(stuck && batches * 2 <= most);
+      return lengthened ? NextRound::kLonger : NextRound::kMoreBatches;
+    }
+  };
+
   Widest widest_interval(const Outcome& out, const Estimator& est) const {
     Widest w;
     auto consider = [&](const std::string& key, const std::vector<double>& values, SlotKind kind) {
