@@ -218,6 +218,24 @@ TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
   EXPECT_EQ(tasknet({"expand", pass, "--states", "--max-memory", "1G"}).exit_code, 0);
 }
 
+// statespace and analyse say the same bytes per marking: the graph with its index and edges, the
+// figure the memory limit is checked against.
+TEST(Cli, StatespaceAndAnalyseSayTheSameBytesPerMarking) {
+  const std::string net = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/score_goal.yaml";
+  const auto statespace = tasknet({"statespace", net});
+  const auto analyse = tasknet({"analyse", net, "--steady"});
+  ASSERT_EQ(statespace.exit_code, 0) << statespace.err;
+  ASSERT_EQ(analyse.exit_code, 0) << analyse.err;
+  std::smatch a, b;
+  ASSERT_TRUE(std::regex_search(statespace.err, a,
+                                std::regex("([0-9.]+) B/marking with its index and edges\\)")))
+      << statespace.err;
+  ASSERT_TRUE(std::regex_search(analyse.out, b,
+                                std::regex(", ([0-9.]+) B/marking with its index and edges\\n")))
+      << analyse.out;
+  EXPECT_EQ(a[1], b[1]);
+}
+
 TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
   EXPECT_EQ(tasknet({}).exit_code, 2);
   EXPECT_EQ(tasknet({"frobnicate"}).exit_code, 2);

@@ -261,10 +261,10 @@ int run_statespace(const StatespaceOptions& o, const CommandContext& ctx) {
               static_cast<unsigned long long>(g.max_tokens_per_marking()));
   if (!o.net.quiet)
     std::fprintf(
-        stderr, "explored in %.2f s (%s markings/s, %.1f bytes/marking with edges)\n",
+        stderr, "explored in %.2f s (%s markings/s, %.1f B/marking with its index and edges)\n",
         r.exploration_seconds,
         human_count(static_cast<double>(g.size()) / std::max(r.exploration_seconds, 1e-9)).c_str(),
-        static_cast<double>(g.memory_bytes()) /
+        static_cast<double>(r.graph_bytes) /
             static_cast<double>(std::max<std::size_t>(g.size(), 1)));
   return kOk;
 }
@@ -528,7 +528,8 @@ void print_analysis(const Net& net, const AnalysisResult& r, const AnalysisReque
   std::printf("net          %s: %zu places, %zu transitions\n", net.name().c_str(),
               net.place_count(), net.transition_count());
   std::printf(
-      "markings     %zu (%zu tangible, %zu vanishing%s), %llu edges, %.2f s, %.1f B/marking\n",
+      "markings     %zu (%zu tangible, %zu vanishing%s), %llu edges, %.2f s, %.1f B/marking with "
+      "its index and edges\n",
       g.size(), g.tangible_count(), g.vanishing_count(),
       g.interleavings() == Interleavings::kOneOrder ? " in one order of independent immediates"
                                                     : "",
