@@ -297,6 +297,7 @@ TEST(Slurm, FaultsOfTheClusterAreSaidBeforeAnyWorkIsSubmitted) {
   EXPECT_EQ(down.exit_code, 4) << down.err;
   EXPECT_EQ(down.err.rfind("--slurm: Slurm's controller does not answer (scontrol ping: ", 0), 0u)
       << down.err;
+  EXPECT_FALSE(fs::exists(dir / "down"));  // nothing made on the disk
   ::unsetenv("SLURM_CONF");
 
   const char* path = std::getenv("PATH");

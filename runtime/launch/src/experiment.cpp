@@ -853,12 +853,11 @@ void refuse_while_on_slurm(const Experiment& x) {
                        "': --collect waits for it, scancel " + job->id + " stops it");
 }
 
-int run_on_slurm(const ExperimentOptions& options, const Experiment& x,
+int run_on_slurm(const ExperimentOptions& options, const cluster::Slurm& slurm, const Experiment& x,
                  const std::vector<Point>& points, const std::vector<LaunchOptions>& launches,
                  const std::vector<char>& selected, const std::atomic<bool>& interrupted) {
   int status = exit_status::kOk;
   try {
-    const cluster::Slurm slurm(*options.slurm);
     const auto job = slurm_job(options, x, slurm, points, launches, selected, interrupted);
     if (job && options.detach && !options.collect) {
       options.observer->message(
@@ -912,10 +911,20 @@ int run_experiment(const ExperimentOptions& options, const std::atomic<bool>& in
     check_submitted(x, launches, mine, "this task runs nothing");
     return run_here(options, x, points, launches, selected, interrupted);
   }
+  // Slurm is there (its programs, its controller) before anything is made on the disk.
+  std::optional<cluster::Slurm> slurm;
+  if (options.slurm) {
+    try {
+      slurm.emplace(*options.slurm);
+    } catch (const cluster::SlurmError& e) {
+      options.observer->message("--slurm: " + std::string(e.what()));
+      return exit_status::kRunFailed;
+    }
+  }
   const OutLock out_lock = OutLock::acquire(x.out);
   refuse_other_kind_of_run(x.out, RunKind::kExperiment);
   fs::create_directories(x.out);
-  if (options.slurm) return run_on_slurm(options, x, points, launches, selected, interrupted);
+  if (slurm) return run_on_slurm(options, *slurm, x, points, launches, selected, interrupted);
   refuse_while_on_slurm(x);
   return run_here(options, x, points, launches, selected, interrupted);
 }
