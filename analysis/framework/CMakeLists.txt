@@ -10,6 +10,7 @@ add_library(tasknet_framework
   src/identified_models.cpp
   src/departures.cpp
   src/phase_fit.cpp
+  src/switch_search.cpp
 )
 target_include_directories(tasknet_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_framework

@@ -4,6 +4,7 @@ add_library(tasknet_cli
   src/slurm_simulation.cpp
   src/console.cpp
   src/net_commands.cpp
+  src/optimise_command.cpp
   src/engine_options.cpp
   src/sweep_plot.cpp
   src/comm_commands.cpp

@@ -236,6 +236,28 @@ TEST(Cli, StatespaceAndAnalyseSayTheSameBytesPerMarking) {
   EXPECT_EQ(a[1], b[1]);
 }
 
+// tasknet optimise gives the weights of Score_Goal's switch whose value `tasknet analyse --set`
+// gives at those weights, to the digits both print.
+TEST(Cli, OptimiseGivesTheValueTheAnalysisGivesAtItsWeights) {
+  const std::string scenario = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/score_goal.yaml";
+  const auto o = tasknet({"optimise", scenario, "--switch", "Score_Goal.t3,Score_Goal.t4",
+                          "--minimise", "T=? [F goal]", "--grid", "4", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  std::smatch best;
+  ASSERT_TRUE(std::regex_search(
+      o.out, best,
+      std::regex("\\nbest         share ([0-9.]+) \\(weights Score_Goal.t3=([0-9.]+), "
+                 "Score_Goal.t4=([0-9.]+)\\): ([0-9.]+)\\n")))
+      << o.out;
+  const auto a = tasknet({"analyse", scenario, "--set", "weights.Score_Goal.t3=" + best[2].str(),
+                          "--set", "weights.Score_Goal.t4=" + best[3].str(), "-Q", "T=? [F goal]"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("query        T=? [F goal] = " + best[4].str()), std::string::npos) << a.out;
+  const auto none = tasknet({"optimise", scenario, "--switch", "Score_Goal.t3,Score_Goal.t4"});
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_EQ(none.err, "--maximise: error: give one objective: --maximise Q or --minimise Q\n");
+}
+
 TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
   EXPECT_EQ(tasknet({}).exit_code, 2);
   EXPECT_EQ(tasknet({"frobnicate"}).exit_code, 2);

@@ -21,5 +21,6 @@ void add_comm_commands(CLI::App& app, CommandContext& context);
 void add_trace_commands(CLI::App& app, CommandContext& context);
 void add_launch_commands(CLI::App& app, CommandContext& context);
 void add_monitor_commands(CLI::App& app, CommandContext& context);
+void add_optimise_command(CLI::App& app, CommandContext& context);
 
 }  // namespace tasknet::runtime::cli

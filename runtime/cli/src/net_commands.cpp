@@ -1458,6 +1458,7 @@ void add_net_commands(CLI::App& app, CommandContext& ctx) {
   add_statespace_command(app, ctx);
   add_lint_command(app, ctx);
   add_analyse_command(app, ctx);
+  add_optimise_command(app, ctx);
   add_export_command(app, ctx);
 }
 
