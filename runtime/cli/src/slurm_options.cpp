@@ -7,9 +7,12 @@
 namespace tasknet::runtime::cli {
 
 namespace {
-const std::set<std::string> kSlurmOptions = {"slurm",  "partition", "time-limit", "slurm-opt",
-                                             "detach", "collect",   "slurm-task", "probe-wait"};
-}
+// Not passed on to a task: the submitter's options (the task gets its own --slurm-task, and
+// --points, --slurm-index or --slurm-round as its command says).
+const std::set<std::string> kSlurmOptions = {
+    "slurm",      "partition",  "time-limit", "slurm-opt",   "detach",      "collect",
+    "slurm-task", "probe-wait", "slurm-dir",  "slurm-tasks", "slurm-round", "slurm-index"};
+}  // namespace
 
 void add_slurm_options(CLI::App* sub, SlurmFlags& f, const std::string& unit, SlurmUse use) {
   const std::string group = "Slurm (docs/cluster.md)";
