@@ -132,10 +132,11 @@ TEST(Slurm, ACancelledTaskIsResubmittedAloneAndTheResultsAreTheSame) {
   // Half-way: point-1's world has recorded some of its 150 episodes.
   const fs::path world_out = out / "point-1" / "logs" / "world.out";
   std::size_t episodes = 0;
-  for (int i = 0; i < 600 && episodes < 20; ++i) {
-    std::this_thread::sleep_for(50ms);
+  const auto deadline = std::chrono::steady_clock::now() + 120s;  // the task may wait its turn
+  while (episodes < 20 && std::chrono::steady_clock::now() < deadline) {
     const std::string text = slurp(world_out);
     episodes = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    if (episodes < 20) std::this_thread::sleep_for(20ms);  // a poll of the condition, not an order
   }
   ASSERT_GE(episodes, 20u) << "point-1 never started";
   ASSERT_EQ(testing::run_process({"scancel", job + "_1"}).exit_code, 0);

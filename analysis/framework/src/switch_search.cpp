@@ -67,12 +67,6 @@ std::vector<double> checked_alternatives(const Net& net, const std::vector<std::
   return weights;
 }
 
-std::string number(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 class Evaluator {
  public:
   Evaluator(const std::string& scenario, const std::vector<std::string>& sets,
@@ -82,8 +76,8 @@ class Evaluator {
   // The objective with weights (share, 1 − share).
   double operator()(double share) {
     std::vector<std::string> sets = sets_;
-    sets.push_back("weights." + search_.alternatives[0] + "=" + number(share));
-    sets.push_back("weights." + search_.alternatives[1] + "=" + number(1 - share));
+    sets.push_back("weights." + search_.alternatives[0] + "=" + format_double(share));
+    sets.push_back("weights." + search_.alternatives[1] + "=" + format_double(1 - share));
     return value(build_scenario(load_scenario(scenario_, sets)));
   }
 
