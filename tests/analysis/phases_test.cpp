@@ -244,7 +244,8 @@ TEST(Contests, BadContestsAreRefusedWithTheirLine) {
   expect_model_error(
       "name: Ball\nkind: environment\nplaces: {p.Ready: 0, p.NOT_Ready: 0}\ntransitions:\n  t1: "
       "{rate: 1, alone: [R2Go], in: [p.Ready], out: [p.NOT_Ready]}\n",
-      "m.yaml:5: error: unknown key 'alone' in transition 't1'; expected one of: in, inhibit, "
+      "m.yaml:5: error: unknown key 'alone' in transition 't1'; expected one of: decision, in, "
+      "inhibit, "
       "kind, label, out, priority, rate, server, test, weight");
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "tasknet/core/text.hpp"
 
@@ -247,6 +248,33 @@ Net NetBuilder::finish(bool allow_empty) {
   if (net_.places_.empty() && !allow_empty) throw InputError(origin_, "the net has no places");
   net_.compile();
   return std::move(net_);
+}
+
+void check_decisions(const Net& net, const std::string& context) {
+  std::map<std::string, std::vector<TransitionIndex>> decisions;
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t)
+    if (!net.transition(t).decision.empty()) decisions[net.transition(t).decision].push_back(t);
+  for (const auto& [name, alternatives] : decisions) {
+    const Transition& first = net.transition(alternatives.front());
+    if (alternatives.size() < 2)
+      throw InputError(first.origin, context + "decision '" + name + "' has one alternative ('" +
+                                         first.id +
+                                         "'); a decision chooses among two or more transitions");
+    std::set<PlaceIndex> shared;
+    for (const Arc& a : first.inputs) shared.insert(a.place);
+    for (TransitionIndex t : alternatives) {
+      std::set<PlaceIndex> kept;
+      for (const Arc& a : net.transition(t).inputs)
+        if (shared.count(a.place)) kept.insert(a.place);
+      if (kept.empty())
+        throw InputError(net.transition(t).origin,
+                         context + "decision '" + name + "': '" + first.id + "' and '" +
+                             net.transition(t).id +
+                             "' take no token from a common place: they are not in conflict, so "
+                             "there is no choice between them to decide");
+      shared = std::move(kept);
+    }
+  }
 }
 
 }  // namespace tasknet::analysis

@@ -111,16 +111,25 @@ void read_immediate_timing(const std::string& file, MapReader& tr, const std::st
     throw InputError(
         location_of(file, tr.get("server")),
         "'server' applies to exponential transitions only (transition '" + id + "' is immediate)");
+  if (auto decision = tr.optional_string("decision")) {
+    if (decision->empty() || decision->find_first_of(" \t,=~") != std::string::npos)
+      throw InputError(location_of(file, tr.get("decision")),
+                       "transition '" + id + "' has decision '" + *decision +
+                           "'; expected a name without spaces, ',', '=' or '~'");
+    t.decision = *decision;
+  }
 }
 
 void read_exponential_timing(const std::string& file, MapReader& tr, const std::string& id,
                              double rate, Transition& t) {
   t.timing = Timing::kExponential;
   t.rate = rate;
-  if (tr.has("priority"))
-    throw InputError(location_of(file, tr.get("priority")),
-                     "'priority' applies to immediate transitions only (transition '" + id +
-                         "' is exponential)");
+  for (const char* key : {"priority", "decision"})
+    if (tr.has(key))
+      throw InputError(location_of(file, tr.get(key)),
+                       std::string("'") + key +
+                           "' applies to immediate transitions only (transition '" + id +
+                           "' is exponential)");
   if (auto server = tr.optional_string("server")) {
     if (*server == "single") {
       t.server = Server::kSingle;
@@ -187,7 +196,8 @@ void read_transitions(const std::string& file, MapReader& top, NetBuilder& build
     MapReader transition_map(file, transitions, "'transitions'", "transition id");
     for (const auto& [id, value] : transition_map.entries()) {
       MapReader tr(file, value, "transition '" + id + "'");
-      for (const char* key : {"priority", "server", "in", "out", "inhibit", "test"}) tr.allow(key);
+      for (const char* key : {"priority", "server", "decision", "in", "out", "inhibit", "test"})
+        tr.allow(key);
       collect_model_keys(file, tr, id, defaults);
       const Transition t = read_transition(file, tr, id, value, defaults);
       const TransitionIndex index = builder.add_transition(t);
@@ -225,6 +235,7 @@ Net read_yaml_net(const std::string& text, const std::string& file) {
       top.optional_string("name").value_or(std::filesystem::path(file).stem().string());
   Net net = read_net_body(file, top, name, {});
   top.finish();
+  check_decisions(net);
   return net;
 }
 
@@ -295,6 +306,7 @@ void write_net_body(std::ostringstream& out, const Net& net, const std::string& 
     if (t.immediate()) {
       out << "weight: " << format_double(t.weight);
       if (priorities || t.priority != 0) out << ", priority: " << t.priority;
+      if (!t.decision.empty()) out << ", decision: " << yaml_text(t.decision);
     } else {
       out << "rate: " << format_double(t.rate);
       if (t.server == Server::kInfinite) out << ", server: infinite";

@@ -501,6 +501,8 @@ class Composer {
     for (const Transition& t : net.transitions()) {
       DraftTransition dt = without_arcs(t, instance + "." + t.id);
       if (dt.meta.immediate()) dt.meta.priority = priority;
+      // Each instance decides on its own: its decision is named after it, as its transitions are.
+      if (!dt.meta.decision.empty()) dt.meta.decision = instance + "." + dt.meta.decision;
       for (const Arc& a : t.inputs) detail::add_arc(dt.in, added.place[a.place], a.multiplicity);
       for (const Arc& a : t.outputs) detail::add_arc(dt.out, added.place[a.place], a.multiplicity);
       for (const Arc& a : t.inhibitors)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -502,12 +503,23 @@ void check_task_rules(const Model& m) {
 
 }  // namespace
 
+// A decision is a choice among immediate transitions of one task that are in conflict.
+void check_decision_rules(const Model& m) {
+  for (const Transition& t : m.net.transitions())
+    if (!t.decision.empty() && m.kind != ModelKind::kTask)
+      fail(m, t.origin,
+           "transition '" + t.id + "' is an alternative of decision '" + t.decision +
+               "'; only task models make decisions");
+  check_decisions(m.net, std::string(to_string(m.kind)) + " model '" + m.name + "': ");
+}
+
 void check_model_rules(const Model& m) {
   check_place_rules(m);
   if (m.kind == ModelKind::kJoint) check_joint_rules(m);
   if (m.kind == ModelKind::kAction) check_action_rules(m);
   check_phase_rules(m);
   if (m.kind == ModelKind::kTask) check_task_rules(m);
+  check_decision_rules(m);
 }
 
 bool is_template(const Model& m) {

@@ -159,8 +159,8 @@ models:
     kind: task
     places: {t.Get_Ball: 1, a.Dribble2Goal: 0, a.Kick2Goal: 0, p.HasBall: 0, p.NOT_HasBall: 0, p.RobotNearOppGoal: 0}
     transitions:
-      t3: {weight: 1, in: [t.Get_Ball], test: [p.HasBall], out: [a.Dribble2Goal]}
-      t4: {weight: 1, in: [t.Get_Ball], test: [p.HasBall], out: [a.Kick2Goal]}
+      t3: {weight: 1, decision: shoot, in: [t.Get_Ball], test: [p.HasBall], out: [a.Dribble2Goal]}
+      t4: {weight: 1, decision: shoot, in: [t.Get_Ball], test: [p.HasBall], out: [a.Kick2Goal]}
       t5: {in: [a.Dribble2Goal], test: [p.NOT_HasBall], out: [t.Get_Ball]}
       t6: {in: [a.Dribble2Goal], test: [p.HasBall, p.RobotNearOppGoal], out: [a.Kick2Goal]}
       t7: {in: [a.Kick2Goal], test: [p.NOT_HasBall], out: [t.Get_Ball]}

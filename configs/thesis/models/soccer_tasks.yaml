@@ -23,8 +23,8 @@ models:
     kind: task
     places: {t.RxGet_Ball: 1, a.RxDribble2Goal: 0, a.RxKick2Goal: 0, p.RxHasBall: 0, p.NOT_RxHasBall: 0, p.RxNearOppGoal: 0}
     transitions:
-      t3: {weight: 1, in: [t.RxGet_Ball], test: [p.RxHasBall], out: [a.RxDribble2Goal]}
-      t4: {weight: 1, in: [t.RxGet_Ball], test: [p.RxHasBall], out: [a.RxKick2Goal]}
+      t3: {weight: 1, decision: shoot, in: [t.RxGet_Ball], test: [p.RxHasBall], out: [a.RxDribble2Goal]}
+      t4: {weight: 1, decision: shoot, in: [t.RxGet_Ball], test: [p.RxHasBall], out: [a.RxKick2Goal]}
       t5: {in: [a.RxDribble2Goal], test: [p.NOT_RxHasBall], out: [t.RxGet_Ball]}
       t6: {in: [a.RxDribble2Goal], test: [p.RxHasBall, p.RxNearOppGoal], out: [a.RxKick2Goal]}
       t7: {in: [a.RxKick2Goal], test: [p.NOT_RxHasBall], out: [t.RxGet_Ball]}

@@ -44,8 +44,12 @@ struct Transition {
   Timing timing = Timing::kExponential;
   double rate = 1.0;  // exponential only
   Server server = Server::kSingle;
-  double weight = 1.0;          // immediate only; weight 0 means the transition never fires
-  int priority = 0;             // immediate only; higher fires first
+  double weight = 1.0;  // immediate only; weight 0 means the transition never fires
+  int priority = 0;     // immediate only; higher fires first
+  // Immediate only: the name of the decision this transition is an alternative of (empty: none).
+  // The weights decide the choice as usual; `tasknet optimise` leaves the choice among a
+  // decision's enabled alternatives open and finds the best one (docs/optimise.md).
+  std::string decision;
   std::vector<Arc> inputs;      // consumed
   std::vector<Arc> outputs;     // produced
   std::vector<Arc> inhibitors;  // enabled only while #p < multiplicity
@@ -153,6 +157,11 @@ class Net {
   std::vector<std::uint32_t> condition_start_;
   std::vector<Condition> conditions_;
 };
+
+// The decisions of a net read as written (transitions sharing a `decision` name): each has two or
+// more alternatives, and all of them take a token from one common place — otherwise they are
+// never in conflict and there is nothing to decide. Throws InputError at the transition.
+void check_decisions(const Net& net, const std::string& context = {});
 
 // Builds a Net; every problem is an InputError naming the source location of the element.
 class NetBuilder {
