@@ -20,6 +20,7 @@ add_library(tasknet_analysis
   src/export.cpp
   src/analyse.cpp
   src/firing.cpp
+  src/mdp.cpp
 )
 target_include_directories(tasknet_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_analysis

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -85,6 +86,68 @@ PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector
     lab << "\n";
   }
   out.lab = lab.str();
+  return out;
+}
+
+PrismMdpFiles write_prism_mdp(const StateSpace& g, const Mdp& mdp, const MdpObjective& o) {
+  if (!o.impulse.empty())
+    throw std::invalid_argument("rewards on transitions are not written as PRISM state rewards");
+  PrismMdpFiles out;
+  const Net& net = g.net();
+  const auto names = prism_variable_names(net);
+  std::ostringstream sta;
+  sta << "(";
+  for (std::size_t p = 0; p < names.size(); ++p) sta << (p ? "," : "") << names[p];
+  sta << ")\n";
+  std::vector<Tokens> m(net.place_count());
+  for (StateIndex s = 0; s < g.size(); ++s) {
+    g.marking(s, m.data());
+    sta << s << ":(";
+    for (std::size_t p = 0; p < m.size(); ++p) sta << (p ? "," : "") << m[p];
+    sta << ")\n";
+  }
+  out.model.sta = sta.str();
+  std::ostringstream rows;
+  std::uint64_t choices = 0, entries = 0;
+  for (StateIndex s = 0; s < mdp.states(); ++s) {
+    std::uint64_t local = 0;
+    for (std::uint64_t c = mdp.choice_start[s]; c < mdp.choice_start[s + 1]; ++c, ++local) {
+      std::map<StateIndex, double> merged;  // one entry per target, as PRISM reads them
+      for (std::uint64_t e = mdp.entry_start[c]; e < mdp.entry_start[c + 1]; ++e)
+        merged[mdp.entry_target[e]] += mdp.entry_probability[e];
+      for (const auto& [t, p] : merged)
+        rows << s << " " << local << " " << t << " " << format_double(p) << "\n";
+      entries += merged.size();
+      ++choices;
+    }
+    if (mdp.choices(s) == 0) {  // absorbing: PRISM's MDPs need a choice in every state
+      rows << s << " 0 " << s << " 1\n";
+      ++entries, ++choices;
+    }
+  }
+  out.model.tra = std::to_string(mdp.states()) + " " + std::to_string(choices) + " " +
+                  std::to_string(entries) + "\n" + rows.str();
+  std::ostringstream lab;
+  lab << "0=\"init\" 1=\"deadlock\" 2=\"target\" 3=\"avoid\"\n";
+  for (StateIndex s = 0; s < mdp.states(); ++s) {
+    std::string ids;
+    if (s == g.initial()) ids += " 0";
+    if (mdp.choices(s) == 0) ids += " 1";
+    if (o.target[s]) ids += " 2";
+    if (!o.avoid.empty() && o.avoid[s]) ids += " 3";
+    if (!ids.empty()) lab << s << ":" << ids << "\n";
+  }
+  out.model.lab = lab.str();
+  if (o.kind == MdpObjective::Kind::kReward) {
+    std::ostringstream rew;
+    std::uint64_t nonzero = 0;
+    for (StateIndex s = 0; s < mdp.states(); ++s)
+      if (o.state_reward[s] != 0) {
+        rew << s << " " << format_double(o.state_reward[s]) << "\n";
+        ++nonzero;
+      }
+    out.rewards = std::to_string(mdp.states()) + " " + std::to_string(nonzero) + "\n" + rew.str();
+  }
   return out;
 }
 

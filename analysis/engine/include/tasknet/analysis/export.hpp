@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tasknet/analysis/ctmc.hpp"
+#include "tasknet/analysis/mdp.hpp"
 #include "tasknet/analysis/measures.hpp"
 #include "tasknet/analysis/queries.hpp"
 #include "tasknet/analysis/state_space.hpp"
@@ -31,6 +32,17 @@ std::string write_prism_state_rewards(const StateSpace& graph, const Ctmc& chain
 // A reward structure (state rewards and impulses) the same way: each state's reward rate.
 std::string write_prism_state_rewards(const StateSpace& graph, const Ctmc& chain,
                                       const RewardStructure& reward);
+
+// A decision process as PRISM's explicit MDP (`prism -importmodel base.tra,sta,lab,srew -mdp`):
+// every marking a state (vanishing ones included, as the MDP has them), labels "init", "target"
+// and "avoid", and for a reward objective its reward per visit as state rewards (`rewards`; an
+// objective with impulses on transitions is not written: std::invalid_argument).
+struct PrismMdpFiles {
+  PrismFiles model;
+  std::string rewards;  // .srew: "states entries" then "i r"
+};
+PrismMdpFiles write_prism_mdp(const StateSpace& graph, const Mdp& mdp,
+                              const MdpObjective& objective);
 
 // The PRISM identifier used for a place (letters, digits, '_'; unique within the net).
 std::vector<std::string> prism_variable_names(const Net& net);

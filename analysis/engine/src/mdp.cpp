@@ -1,0 +1,470 @@
+#include "tasknet/analysis/mdp.hpp"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <span>
+#include <stdexcept>
+
+namespace tasknet::analysis {
+
+namespace {
+
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxCombinations = 65536;
+constexpr int kMaxRounds = 10000;
+// A choice replaces the policy's only when it betters the value by more than this (relative
+// beyond 1): the exact solves agree with themselves to rounding, far below it.
+constexpr double kImprovement = 1e-12;
+
+struct Builder {
+  const StateSpace& g;
+  std::vector<std::uint32_t> decision_of;
+  Mdp m;
+  std::vector<Tokens> marking;
+  std::vector<TransitionIndex> fired;
+  std::vector<double> weight;
+
+  void entry(StateIndex target, double p, TransitionIndex t) {
+    m.entry_target.push_back(target);
+    m.entry_probability.push_back(p);
+    m.entry_transition.push_back(t);
+  }
+  void end_choice() {
+    m.entry_start.push_back(m.entry_target.size());
+    m.pick_start.push_back(m.picks.size());
+  }
+  void end_state() { m.choice_start.push_back(m.entry_start.size() - 1); }
+
+  void tangible(StateIndex s, std::span<const StateIndex> succ) {
+    double total = 0;
+    for (std::size_t k = 0; k < succ.size(); ++k)
+      if (succ[k] != s) total += weight[k];
+    if (total > 0) {
+      for (std::size_t k = 0; k < succ.size(); ++k)
+        if (succ[k] != s) entry(succ[k], weight[k] / total, fired[k]);
+      end_choice();
+      m.sojourn[s] = 1 / total;
+    }
+  }
+
+  void vanishing(std::span<const StateIndex> succ) {
+    double total = 0;
+    for (double w : weight) total += w;
+    // The decisions with two or more alternatives enabled here, and their firings.
+    std::vector<std::pair<std::uint32_t, std::vector<std::size_t>>> open;
+    for (std::size_t k = 0; k < fired.size(); ++k) {
+      const std::uint32_t d = decision_of[fired[k]];
+      if (d == kNone) continue;
+      auto it = std::find_if(open.begin(), open.end(), [&](const auto& o) { return o.first == d; });
+      if (it == open.end())
+        open.push_back({d, {k}});
+      else
+        it->second.push_back(k);
+    }
+    std::erase_if(open, [](const auto& o) { return o.second.size() < 2; });
+    std::size_t combinations = 1;
+    for (const auto& o : open) {
+      combinations *= o.second.size();
+      if (combinations > kMaxCombinations)
+        throw std::runtime_error("a marking offers more than " + std::to_string(kMaxCombinations) +
+                                 " combinations of decisions");
+    }
+    if (combinations > 1) ++m.decision_states;
+    std::vector<double> w(weight.size());
+    for (std::size_t combo = 0; combo < combinations; ++combo) {
+      w = weight;
+      std::size_t rest = combo;
+      for (const auto& [d, members] : open) {
+        const std::size_t chosen = members[rest % members.size()];
+        rest /= members.size();
+        double together = 0;
+        for (std::size_t k : members) together += weight[k], w[k] = 0;
+        w[chosen] = together;
+        m.picks.emplace_back(d, fired[chosen]);
+      }
+      for (std::size_t k = 0; k < succ.size(); ++k)
+        if (w[k] > 0) entry(succ[k], w[k] / total, fired[k]);
+      end_choice();
+    }
+  }
+};
+
+// The choices' states and, per state, the entries that lead to it (by choice).
+struct Reverse {
+  std::vector<StateIndex> state_of;    // per choice
+  std::vector<std::uint64_t> start;    // per state, into from
+  std::vector<std::uint64_t> choices;  // choices with an entry into the state
+  explicit Reverse(const Mdp& m) {
+    const std::size_t n = m.states();
+    state_of.resize(m.entry_start.size() - 1);
+    for (StateIndex s = 0; s < n; ++s)
+      for (std::uint64_t c = m.choice_start[s]; c < m.choice_start[s + 1]; ++c) state_of[c] = s;
+    start.assign(n + 1, 0);
+    for (StateIndex t : m.entry_target) ++start[t + 1];
+    for (std::size_t s = 0; s < n; ++s) start[s + 1] += start[s];
+    choices.resize(m.entry_target.size());
+    std::vector<std::uint64_t> cursor(start.begin(), start.end() - 1);
+    for (std::uint64_t c = 0; c + 1 < m.entry_start.size(); ++c)
+      for (std::uint64_t e = m.entry_start[c]; e < m.entry_start[c + 1]; ++e)
+        choices[cursor[m.entry_target[e]]++] = c;
+  }
+};
+
+// The states from which some policy never reaches `target` (a greatest fixed point): those
+// outside it, absorbing states, `avoid` states, and states with a choice that stays in the set.
+// `stay`: per state of the set, such a choice (kNone where none is needed).
+std::vector<std::uint8_t> never_reach(const Mdp& m, const Reverse& r,
+                                      const std::vector<std::uint8_t>& target,
+                                      const std::vector<std::uint8_t>& avoid,
+                                      std::vector<std::uint32_t>& stay) {
+  const std::size_t n = m.states();
+  std::vector<std::uint8_t> in(n);
+  std::vector<std::uint32_t> outside(m.entry_start.size() - 1, 0);  // per choice: entries out
+  std::vector<std::uint32_t> good(n, 0);  // per state: choices with every entry inside
+  std::deque<StateIndex> removed;
+  for (StateIndex s = 0; s < n; ++s) in[s] = !target[s];
+  for (StateIndex s = 0; s < n; ++s)
+    for (std::uint64_t c = m.choice_start[s]; c < m.choice_start[s + 1]; ++c) {
+      for (std::uint64_t e = m.entry_start[c]; e < m.entry_start[c + 1]; ++e)
+        outside[c] += in[m.entry_target[e]] ? 0 : 1;
+      good[s] += outside[c] == 0 ? 1 : 0;
+    }
+  auto pinned = [&](StateIndex s) { return (!avoid.empty() && avoid[s]) || m.choices(s) == 0; };
+  for (StateIndex s = 0; s < n; ++s)
+    if (in[s] && !pinned(s) && good[s] == 0) in[s] = 0, removed.push_back(s);
+  while (!removed.empty()) {
+    const StateIndex s = removed.front();
+    removed.pop_front();
+    for (std::uint64_t k = r.start[s]; k < r.start[s + 1]; ++k) {
+      const std::uint64_t c = r.choices[k];
+      const StateIndex u = r.state_of[c];
+      if (outside[c]++ == 0 && --good[u] == 0 && in[u] && !pinned(u))
+        in[u] = 0, removed.push_back(u);
+    }
+  }
+  stay.assign(n, kNone);
+  for (StateIndex s = 0; s < n; ++s) {
+    if (!in[s] || pinned(s)) continue;
+    for (std::uint64_t c = m.choice_start[s]; c < m.choice_start[s + 1]; ++c)
+      if (outside[c] == 0) {
+        stay[s] = static_cast<std::uint32_t>(c - m.choice_start[s]);
+        break;
+      }
+  }
+  return in;
+}
+
+// The states from which some policy reaches `target` with probability 1, and such a policy
+// (per state of the set that is not a target: a choice into the set that brings it closer).
+std::vector<std::uint8_t> reach_surely(const Mdp& m, const Reverse& r,
+                                       const std::vector<std::uint8_t>& target,
+                                       std::vector<std::uint32_t>& attract) {
+  const std::size_t n = m.states();
+  std::vector<std::uint8_t> u(n, 1), reached(n);
+  std::vector<std::uint8_t> inside(m.entry_start.size() - 1);
+  for (bool changed = true; changed;) {
+    for (std::uint64_t c = 0; c < inside.size(); ++c) {
+      inside[c] = 1;
+      for (std::uint64_t e = m.entry_start[c]; e < m.entry_start[c + 1]; ++e)
+        if (!u[m.entry_target[e]]) inside[c] = 0;
+    }
+    attract.assign(n, kNone);
+    std::deque<StateIndex> queue;
+    for (StateIndex s = 0; s < n; ++s) {
+      reached[s] = target[s] && u[s];
+      if (reached[s]) queue.push_back(s);
+    }
+    while (!queue.empty()) {
+      const StateIndex t = queue.front();
+      queue.pop_front();
+      for (std::uint64_t k = r.start[t]; k < r.start[t + 1]; ++k) {
+        const std::uint64_t c = r.choices[k];
+        const StateIndex s = r.state_of[c];
+        if (reached[s] || !u[s] || !inside[c]) continue;
+        reached[s] = 1;
+        attract[s] = static_cast<std::uint32_t>(c - m.choice_start[s]);
+        queue.push_back(s);
+      }
+    }
+    changed = reached != u;
+    u = reached;
+  }
+  return u;
+}
+
+class Solver {
+ public:
+  Solver(const Mdp& m, const MdpObjective& o, bool maximise, const std::atomic<bool>* cancel)
+      : m_(m), o_(o), max_(maximise), cancel_(cancel), r_(m) {}
+
+  MdpSolution run() {
+    const auto start = std::chrono::steady_clock::now();
+    MdpSolution out;
+    const std::size_t n = m_.states();
+    out.value.assign(n, 0.0);
+    out.choice.assign(n, Mdp::kNoChoice);
+    fixed_.assign(n, 0);
+    if (o_.kind == MdpObjective::Kind::kReach)
+      fix_reach(out);
+    else
+      fix_reward(out);
+    for (StateIndex s = 0; s < n; ++s)
+      if (!fixed_[s] && out.choice[s] == Mdp::kNoChoice) out.choice[s] = first_allowed(s, out);
+    for (;;) {
+      if (cancel_ && cancel_->load()) {
+        out.cancelled = true;
+        break;
+      }
+      if (++out.rounds > kMaxRounds)
+        throw std::runtime_error("policy iteration did not settle in " +
+                                 std::to_string(kMaxRounds) + " rounds");
+      evaluate(out);
+      if (!improve(out)) break;
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+ private:
+  bool reward() const { return o_.kind == MdpObjective::Kind::kReward; }
+
+  void fix_reach(MdpSolution& out) {
+    const std::size_t n = m_.states();
+    for (StateIndex s = 0; s < n; ++s) {
+      if (o_.target[s]) {
+        out.value[s] = 1, fixed_[s] = 1;
+      } else if ((!o_.avoid.empty() && o_.avoid[s]) || m_.choices(s) == 0) {
+        fixed_[s] = 1;
+      }
+    }
+    if (max_) return;
+    // Where some policy avoids the target for ever, the minimum is 0: such a policy is kept there.
+    std::vector<std::uint32_t> stay;
+    const std::vector<std::uint8_t> never = never_reach(m_, r_, o_.target, o_.avoid, stay);
+    for (StateIndex s = 0; s < n; ++s)
+      if (never[s] && !fixed_[s]) fixed_[s] = 1, out.choice[s] = stay[s];
+  }
+
+  void fix_reward(MdpSolution& out) {
+    const std::size_t n = m_.states();
+    for (StateIndex s = 0; s < n; ++s)
+      if (o_.target[s]) fixed_[s] = 1;
+    std::vector<std::uint8_t> infinite(n, 0);
+    if (!max_) {
+      // The minimum is finite exactly where some policy reaches the target surely; the policy
+      // that attracts there is the first one evaluated (every later one stays proper).
+      std::vector<std::uint32_t> attract;
+      const std::vector<std::uint8_t> sure = reach_surely(m_, r_, o_.target, attract);
+      for (StateIndex s = 0; s < n; ++s) {
+        infinite[s] = !sure[s];
+        if (!fixed_[s] && sure[s]) out.choice[s] = attract[s];
+      }
+    } else {
+      // The maximum is infinite wherever some policy can miss the target: from where the states
+      // some policy never leaves without the target can be reached.
+      std::vector<std::uint32_t> stay;
+      infinite = never_reach(m_, r_, o_.target, {}, stay);
+      std::deque<StateIndex> queue;
+      for (StateIndex s = 0; s < n; ++s)
+        if (infinite[s]) queue.push_back(s);
+      while (!queue.empty()) {
+        const StateIndex t = queue.front();
+        queue.pop_front();
+        for (std::uint64_t k = r_.start[t]; k < r_.start[t + 1]; ++k) {
+          const StateIndex s = r_.state_of[r_.choices[k]];
+          if (!infinite[s] && !o_.target[s]) infinite[s] = 1, queue.push_back(s);
+        }
+      }
+    }
+    for (StateIndex s = 0; s < n; ++s)
+      if (infinite[s] && !o_.target[s]) fixed_[s] = 1, out.value[s] = kInfinity;
+  }
+
+  // A choice may be taken when its value can be finite (minimum reward: every entry finite).
+  bool allowed(std::uint64_t c, const MdpSolution& out) const {
+    if (!reward() || max_) return true;
+    for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e)
+      if (std::isinf(out.value[m_.entry_target[e]])) return false;
+    return true;
+  }
+
+  std::uint32_t first_allowed(StateIndex s, const MdpSolution& out) const {
+    for (std::uint64_t c = m_.choice_start[s]; c < m_.choice_start[s + 1]; ++c)
+      if (allowed(c, out)) return static_cast<std::uint32_t>(c - m_.choice_start[s]);
+    return Mdp::kNoChoice;
+  }
+
+  std::uint64_t chosen(StateIndex s, const MdpSolution& out) const {
+    return m_.choice_start[s] + out.choice[s];
+  }
+
+  // Maximum probability: under the policy, the free states that cannot reach the target are 0
+  // (the system there would be singular: they never leave their class).
+  std::vector<std::uint8_t> reaching(const MdpSolution& out) const {
+    const std::size_t n = m_.states();
+    std::vector<std::uint8_t> can(n, 0);
+    std::deque<StateIndex> queue;
+    for (StateIndex s = 0; s < n; ++s)
+      if (o_.target[s]) can[s] = 1, queue.push_back(s);
+    while (!queue.empty()) {
+      const StateIndex t = queue.front();
+      queue.pop_front();
+      for (std::uint64_t k = r_.start[t]; k < r_.start[t + 1]; ++k) {
+        const std::uint64_t c = r_.choices[k];
+        const StateIndex s = r_.state_of[c];
+        if (can[s] || fixed_[s] || chosen(s, out) != c) continue;
+        can[s] = 1, queue.push_back(s);
+      }
+    }
+    return can;
+  }
+
+  void evaluate(MdpSolution& out) {
+    const std::size_t n = m_.states();
+    std::vector<std::uint8_t> can;
+    if (!reward()) can = reaching(out);
+    std::vector<std::uint32_t> index(n, kNone);
+    std::vector<StateIndex> unknown;
+    for (StateIndex s = 0; s < n; ++s) {
+      if (fixed_[s]) continue;
+      if (!reward() && !can[s]) {
+        out.value[s] = 0;
+        continue;
+      }
+      index[s] = static_cast<std::uint32_t>(unknown.size());
+      unknown.push_back(s);
+    }
+    if (reward()) check_proper(out, index);
+    if (unknown.empty()) return;
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unknown.size()));
+    for (std::uint32_t i = 0; i < unknown.size(); ++i) {
+      const StateIndex s = unknown[i];
+      entries.emplace_back(i, i, 1.0);
+      const std::uint64_t c = chosen(s, out);
+      if (reward()) b[i] += o_.state_reward[s];
+      for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e) {
+        const StateIndex t = m_.entry_target[e];
+        const double p = m_.entry_probability[e];
+        if (reward() && !o_.impulse.empty()) b[i] += p * o_.impulse[m_.entry_transition[e]];
+        if (index[t] != kNone)
+          entries.emplace_back(i, index[t], -p);
+        else
+          b[i] += p * out.value[t];
+      }
+    }
+    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(unknown.size()),
+                                  static_cast<Eigen::Index>(unknown.size()));
+    a.setFromTriplets(entries.begin(), entries.end());
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success)
+      throw std::runtime_error("the linear system of a policy could not be factorised: " +
+                               lu.lastErrorMessage());
+    const Eigen::VectorXd x = lu.solve(b);
+    for (std::uint32_t i = 0; i < unknown.size(); ++i) out.value[unknown[i]] = x[i];
+  }
+
+  // Minimum reward: a policy must reach the target surely; one that loops without it costs
+  // nothing in zero time (a decision between immediate transitions that leads back to itself).
+  void check_proper(const MdpSolution& out, const std::vector<std::uint32_t>& index) const {
+    if (max_) return;
+    const std::vector<std::uint8_t> can = reaching(out);
+    for (StateIndex s = 0; s < m_.states(); ++s)
+      if (index[s] != kNone && !can[s])
+        throw std::runtime_error(
+            "a policy loops for ever without reaching the target at no cost (a cycle of "
+            "decisions in zero time, or of transitions that earn no reward): the minimum is "
+            "not reached by a policy that ends");
+  }
+
+  bool better(double candidate, double current) const {
+    const double margin = kImprovement * std::max(1.0, std::abs(current));
+    return max_ ? candidate > current + margin : candidate < current - margin;
+  }
+
+  bool improve(MdpSolution& out) {
+    bool changed = false;
+    for (StateIndex s = 0; s < m_.states(); ++s) {
+      if (fixed_[s] || m_.choices(s) < 2) continue;
+      double best = out.value[s];
+      std::uint32_t pick = out.choice[s];
+      for (std::uint64_t c = m_.choice_start[s]; c < m_.choice_start[s + 1]; ++c) {
+        if (!allowed(c, out)) continue;
+        const double q = choice_value(m_, o_, out.value, c);
+        if (better(q, best)) best = q, pick = static_cast<std::uint32_t>(c - m_.choice_start[s]);
+      }
+      if (pick != out.choice[s]) out.choice[s] = pick, changed = true;
+    }
+    return changed;
+  }
+
+  const Mdp& m_;
+  const MdpObjective& o_;
+  bool max_;
+  const std::atomic<bool>* cancel_;
+  Reverse r_;
+  std::vector<std::uint8_t> fixed_;
+};
+
+}  // namespace
+
+Mdp build_mdp(const StateSpace& g, const std::vector<Decision>& decisions) {
+  Builder b{g, std::vector<std::uint32_t>(g.net().transition_count(), kNone), {}, {}, {}, {}};
+  for (std::uint32_t d = 0; d < decisions.size(); ++d)
+    for (TransitionIndex t : decisions[d].alternatives) {
+      if (b.decision_of.at(t) != kNone)
+        throw std::invalid_argument("transition '" + g.net().transition(t).id +
+                                    "' is an alternative of two decisions");
+      b.decision_of[t] = d;
+    }
+  Mdp& m = b.m;
+  m.choice_start.reserve(g.size() + 1);
+  m.choice_start.push_back(0);
+  m.entry_start.push_back(0);
+  m.pick_start.push_back(0);
+  m.sojourn.assign(g.size(), 0.0);
+  for (StateIndex s = 0; s < g.size(); ++s) {
+    const StateKind kind = g.kind(s);
+    if (kind != StateKind::kDeadlock) {
+      g.firing_transitions(s, b.marking, b.fired);
+      b.weight.resize(b.fired.size());
+      for (std::size_t k = 0; k < b.fired.size(); ++k)
+        b.weight[k] = g.policy().intensity(b.fired[k], b.marking.data());
+      if (kind == StateKind::kTangible)
+        b.tangible(s, g.successors(s));
+      else
+        b.vanishing(g.successors(s));
+    }
+    b.end_state();
+  }
+  return std::move(b.m);
+}
+
+MdpSolution solve_mdp(const Mdp& mdp, const MdpObjective& objective, bool maximise,
+                      const std::atomic<bool>* cancel) {
+  return Solver(mdp, objective, maximise, cancel).run();
+}
+
+double choice_value(const Mdp& m, const MdpObjective& o, const std::vector<double>& value,
+                    std::uint64_t c) {
+  const bool reward = o.kind == MdpObjective::Kind::kReward;
+  // The state of choice c: the last state whose first choice is at or before c.
+  const auto it = std::upper_bound(m.choice_start.begin(), m.choice_start.end(), c);
+  const std::size_t s = static_cast<std::size_t>(it - m.choice_start.begin()) - 1;
+  double q = reward ? o.state_reward[s] : 0.0;
+  for (std::uint64_t e = m.entry_start[c]; e < m.entry_start[c + 1]; ++e) {
+    const double p = m.entry_probability[e];
+    q += p * value[m.entry_target[e]];
+    if (reward && !o.impulse.empty()) q += p * o.impulse[m.entry_transition[e]];
+  }
+  return q;
+}
+
+}  // namespace tasknet::analysis
