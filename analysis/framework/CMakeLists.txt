@@ -11,6 +11,7 @@ add_library(tasknet_framework
   src/departures.cpp
   src/phase_fit.cpp
   src/switch_search.cpp
+  src/decisions.cpp
 )
 target_include_directories(tasknet_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tasknet_framework

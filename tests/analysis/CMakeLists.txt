@@ -19,6 +19,7 @@ add_executable(tasknet_analysis_tests
   coverage_test.cpp
   simulate_test.cpp
   switch_search_test.cpp
+  mdp_test.cpp
 )
 target_link_libraries(tasknet_analysis_tests PRIVATE tasknet_framework tasknet_statistical tasknet_test_support Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(tasknet_analysis_tests PRIVATE

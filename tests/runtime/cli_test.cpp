@@ -258,6 +258,33 @@ TEST(Cli, OptimiseGivesTheValueTheAnalysisGivesAtItsWeights) {
   EXPECT_EQ(none.err, "--maximise: error: give one objective: --maximise Q or --minimise Q\n");
 }
 
+// The plan's decisions: the best policy written as a scenario, which `tasknet analyse` values at
+// the optimum the decision process gave.
+TEST(Cli, OptimiseWritesThePlanOfTheBestPolicy) {
+  const std::string scenario =
+      std::string(TASKNET_SOURCE_DIR) + "/configs/examples/team_attack.yaml";
+  const std::filesystem::path dir = testing::fresh_directory("optimise_write");
+  const std::string written = (dir / "best.yaml").string();
+  const auto o = tasknet({"optimise", scenario, "--maximise", "goal", "--write", written, "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  std::smatch best;
+  ASSERT_TRUE(std::regex_search(o.out, best, std::regex("\\nbest         ([0-9.]+)\\n"))) << o.out;
+  EXPECT_NE(o.out.find("best policy  the same alternative in every marking where the decision is "
+                       "open: a plan the robots run as written\n"),
+            std::string::npos)
+      << o.out;
+  const auto a = tasknet({"analyse", written, "-Q", "P=? [F goal]"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("query        P=? [F goal] = " + best[1].str().substr(0, 10)),
+            std::string::npos)
+      << a.out;
+  // A time bound is no objective of the decision process.
+  const auto bounded = tasknet({"optimise", scenario, "--maximise", "P=? [F<=5 goal]", "-q"});
+  EXPECT_EQ(bounded.exit_code, 1);
+  EXPECT_EQ(bounded.err.rfind("--maximise: error: 'P=? [F<=5 goal]': an MDP here answers ", 0), 0u)
+      << bounded.err;
+}
+
 TEST(Cli, UsageErrorsExitTwoAndHelpWorks) {
   EXPECT_EQ(tasknet({}).exit_code, 2);
   EXPECT_EQ(tasknet({"frobnicate"}).exit_code, 2);

@@ -84,29 +84,7 @@ class Evaluator {
   double value(const ScenarioNet& sn) {
     ++analyses_;
     if (search_.progress) search_.progress(analyses_);
-    const Net& net = sn.expanded.net;
-    AnalysisRequest request;
-    request.measures = sn.measures;
-    request.qualitative = false;
-    request.semiflows = false;
-    const AnalysisResult r = analyse(net, request);
-    if (!r.chain)
-      throw std::runtime_error("no Markov chain: " + (r.ctmc_error.empty()
-                                                          ? std::string("the exploration did not "
-                                                                        "finish")
-                                                          : r.ctmc_error));
-    if (search_.objective.find("=?") != std::string::npos) {
-      const Query q = parse_query(search_.objective, net, {search_.objective_option, 0}, sn.names);
-      return evaluate_query(q, r.graph, *r.chain, request.solver, request.transient,
-                            r.steady ? &*r.steady : nullptr)
-          .value;
-    }
-    for (const MeasureResult& m : r.measures)
-      if (m.measure.name == search_.objective && m.steady.size() == 1) return m.steady[0];
-    throw InputError({search_.objective_option, 0},
-                     "'" + search_.objective +
-                         "' is neither a query (P=? [...], T=? [...], ...) nor a measure of the "
-                         "scenario with one value");
+    return exact_objective(sn, search_.objective, search_.objective_option);
   }
 
   int analyses() const { return analyses_; }
@@ -154,6 +132,38 @@ SwitchPoint best_of(Evaluator& f, const std::vector<SwitchPoint>& grid, const Sw
 }
 
 }  // namespace
+
+double exact_objective(const Net& net, const std::vector<Measure>& measures,
+                       const QueryNames& names, const std::string& objective,
+                       const std::string& option) {
+  AnalysisRequest request;
+  request.measures = measures;
+  request.qualitative = false;
+  request.semiflows = false;
+  const AnalysisResult r = analyse(net, request);
+  if (!r.chain)
+    throw std::runtime_error("no Markov chain: " + (r.ctmc_error.empty()
+                                                        ? std::string("the exploration did not "
+                                                                      "finish")
+                                                        : r.ctmc_error));
+  if (objective.find("=?") != std::string::npos) {
+    const Query q = parse_query(objective, net, {option, 0}, names);
+    return evaluate_query(q, r.graph, *r.chain, request.solver, request.transient,
+                          r.steady ? &*r.steady : nullptr)
+        .value;
+  }
+  for (const MeasureResult& m : r.measures)
+    if (m.measure.name == objective && m.steady.size() == 1) return m.steady[0];
+  throw InputError({option, 0},
+                   "'" + objective +
+                       "' is neither a query (P=? [...], T=? [...], ...) nor a measure of the "
+                       "scenario with one value");
+}
+
+double exact_objective(const ScenarioNet& sn, const std::string& objective,
+                       const std::string& option) {
+  return exact_objective(sn.expanded.net, sn.measures, sn.names, objective, option);
+}
 
 SwitchResult search_switch(const std::string& scenario, const std::vector<std::string>& sets,
                            const SwitchSearch& s) {
