@@ -12,6 +12,7 @@ add_library(tasknet_launch
   src/report.cpp
   src/report_parts.cpp
   src/report_identification.cpp
+  src/report_differences.cpp
   src/identify.cpp
   src/lint.cpp
 )

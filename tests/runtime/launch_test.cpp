@@ -168,6 +168,35 @@ TEST(Experiment, GspnWorldPassAgreesWithTheAnalysisAtEveryLossLevel) {
   EXPECT_EQ(dom.err.find("Uncaught"), std::string::npos) << dom.err;
 }
 
+// The best policy of the team attack's decisions (tasknet optimise: kick at once, predicted
+// +0.117 in P(goal)) against the plan as written, 1000 GSPN episodes each: the measured
+// difference's 99 % interval excludes 0 and holds the predicted difference, and the report says
+// so. (With 1000 episodes the interval is ±0.055, so a true gain of 0.117 is missed with
+// probability below 1e-3.)
+TEST(Experiment, TheBestPolicyMeasurablyBeatsThePlanAsWritten) {
+  const fs::path out = fresh_dir("team_attack");
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "experiment", kSource + "/configs/experiments/team_attack_gspn.yaml",
+       "--out", out.string(), "--no-progress"},
+      600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json results = read_json(out / "results.json");
+  ASSERT_EQ(results["points"].size(), 2u);
+  const json& a = results["points"][0]["measures"]["goal"];
+  const json& b = results["points"][1]["measures"]["goal"];
+  const auto [lo, hi] =
+      runtime::newcombe_interval(a["count"], a["n"], b["count"], b["n"], 2.5758293035489004);
+  const double predicted = b["prediction"].get<double>() - a["prediction"].get<double>();
+  EXPECT_NEAR(predicted, 0.6759124088 - 0.5588125458, 1e-9);
+  EXPECT_GT(lo, 0) << a.dump() << b.dump();
+  EXPECT_LE(lo, predicted);
+  EXPECT_GE(hi, predicted);
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s).exit_code, 0);
+  const std::string md = slurp(out / "report.md");
+  EXPECT_NE(md.find("Difference point-1 − point-0"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.117 | excludes 0, contains the prediction |"), std::string::npos) << md;
+}
+
 // A sweep over two parameters has long point labels ("loss=0.1, delay=fixed:0.25"): in a real
 // browser no two labels of a comparison plot overlap (they turn when they would not fit).
 TEST(Experiment, TheReportsPointLabelsNeverOverlapInABrowser) {
@@ -1932,6 +1961,14 @@ TEST(Report, WilsonIntervalsAreExactAtTheEnds) {
   const auto [lo, hi] = runtime::wilson_interval(70, 100, 1.959963984540054);
   EXPECT_NEAR(lo, 0.6041, 1e-4);  // the textbook values for 70/100
   EXPECT_NEAR(hi, 0.7810, 1e-4);
+}
+
+// Newcombe (1998), Statistics in Medicine 17:873, Table II, example (a): 56/70 against 48/80,
+// method 10 gives 0.0524 to 0.3339 for the difference 0.2 at 95 %.
+TEST(Report, NewcombeIntervalIsThePublishedOne) {
+  const auto [lo, hi] = runtime::newcombe_interval(48, 80, 56, 70, 1.959963984540054);
+  EXPECT_NEAR(lo, 0.0524, 1e-4);
+  EXPECT_NEAR(hi, 0.3339, 1e-4);
 }
 
 }  // namespace

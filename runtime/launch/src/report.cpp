@@ -650,7 +650,7 @@ std::string report_html(const json& results, const json& config, const std::vect
                timing_summary(results));
   if (const std::string notes = engine_notes(results); !notes.empty())
     h << "<p id='engine-notes' class='note'>" << esc(notes) << "</p>";
-  h << verdict_table(rows, identified);
+  h << verdict_table(rows, identified) << differences_html(results);
   for (const std::string& m : measures)
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
       << "<figcaption>Measured (orange, with its 95 % interval) and predicted for each "
@@ -748,6 +748,7 @@ std::string report_markdown(const json& results, const json& config, const std::
   std::ostringstream md;
   md_verdicts(md, results, rows, identified);
   md_rows_table(md, rows, identified);
+  md << differences_markdown(results);
   md_curve_gaps(md, results);
   if (results.contains("identification")) md_identification(md, results["identification"]);
   md << "\nWorld: " << config.value("world", "") << "; scenario: " << results.value("scenario", "")

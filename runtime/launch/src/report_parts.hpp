@@ -23,6 +23,11 @@ struct Curve {
 std::string curves_svg(const nlohmann::json& times, std::size_t shown,
                        const std::vector<Curve>& curves, const std::string& aria, int w, int h);
 
+// An experiment of two points: per measure, the measured difference of the second from the first
+// with a 99 % interval, against the predicted difference (empty for any other number of points).
+std::string differences_markdown(const nlohmann::json& results);
+std::string differences_html(const nlohmann::json& results);
+
 // The identification section of a results file written by tasknet identify.
 std::string identification_section(const nlohmann::json& identification);
 
