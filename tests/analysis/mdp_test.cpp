@@ -217,8 +217,9 @@ transitions:
   const std::string scenario = kSource + "/configs/thesis/score_goal.yaml";
   testing::expect_input_error(
       [&] { optimise(scenario, "scored", true); },
-      "--maximise: error: 'scored' is neither a query nor a measure of " + scenario +
-          " (its measures: goal, own_goal); expected P=? [F psi], P=? [phi U psi], T=? [F psi], "
+      scenario +
+          ":17: error: --maximise 'scored' is neither a query nor a measure of this file (its "
+          "measures: goal, own_goal); expected P=? [F psi], P=? [phi U psi], T=? [F psi], "
           "R{\"r\"}=? [F psi] or the name of a condition measure (the probability of reaching "
           "it)");
   const std::string pass = kSource + "/configs/thesis/pass.yaml";

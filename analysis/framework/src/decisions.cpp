@@ -117,7 +117,8 @@ const char kForms[] =
     "condition measure (the probability of reaching it)";
 
 // The objective as an MDP reads it: a query of one of the forms it answers, or a measure.
-std::string objective_text(const std::vector<Measure>& measures, const std::string& file,
+// An unknown name is refused at the file's measures (where a measure would be added).
+std::string objective_text(const std::vector<Measure>& measures, const SourceLocation& measures_at,
                            const DecisionSearch& d) {
   if (d.objective.find("=?") != std::string::npos) return d.objective;
   for (const Measure& m : measures)
@@ -129,10 +130,10 @@ std::string objective_text(const std::vector<Measure>& measures, const std::stri
     }
   std::string known;
   for (const Measure& m : measures) known += (known.empty() ? "" : ", ") + m.name;
-  throw InputError({d.objective_option, 0},
-                   "'" + d.objective + "' is neither a query nor a measure of " + file +
-                       (known.empty() ? " (it has none)" : " (its measures: " + known + ")") +
-                       "; " + kForms);
+  throw InputError(measures_at, d.objective_option + " '" + d.objective +
+                                    "' is neither a query nor a measure of this file (" +
+                                    (known.empty() ? "it has none" : "its measures: " + known) +
+                                    "); " + kForms);
 }
 
 MdpObjective objective_of(const Query& q, const StateSpace& g, const Mdp& mdp,
@@ -393,6 +394,14 @@ struct Problem {
   std::vector<Measure> measures;
   QueryNames names;
   const Net& net() const { return scenario ? scenario->expanded.net : *plain; }
+  // Where the file's measures are written: its first measure's line, or the file's first line.
+  SourceLocation measures_at(const std::string& file) const {
+    SourceLocation at{file, 1};
+    if (!written) return at;
+    for (const auto& [key, where] : written->written_at)
+      if (key.rfind("measures.", 0) == 0 && (at.line == 1 || where.line < at.line)) at = where;
+    return at;
+  }
 };
 
 Problem scenario_problem(const std::string& path, const std::vector<std::string>& sets) {
@@ -460,7 +469,7 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
     throw InputError({"--set", 0}, "applies to scenarios; " + file + " is a net file");
   const Problem p = is_scenario_file(file) ? scenario_problem(file, sets) : net_problem(file);
   const Net& net = p.net();
-  r.objective = objective_text(p.measures, file, d);
+  r.objective = objective_text(p.measures, p.measures_at(file), d);
   const Query q = parse_query(r.objective, net, {d.objective_option, 0}, p.names);
   const ExplorationResult explored = explore_for_decisions(net, file, d);
   if (explored.status == ExplorationStatus::kCancelled) {
