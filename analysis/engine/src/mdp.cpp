@@ -1,7 +1,7 @@
 #include "tasknet/analysis/mdp.hpp"
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseLU>
+#include <umfpack.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -342,11 +342,14 @@ class Solver {
     }
     if (reward()) check_proper(out, index);
     if (unknown.empty()) return;
-    std::vector<Eigen::Triplet<double>> entries;
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unknown.size()));
+    // The system (I − P_UU) v_U = b row by row; UMFPACK reads the rows as the columns of the
+    // transpose and solves with it transposed back (UMFPACK_At).
+    std::vector<int> start{0}, index_of;
+    std::vector<double> value, b(unknown.size(), 0.0);
+    std::vector<std::pair<int, double>> row;
     for (std::uint32_t i = 0; i < unknown.size(); ++i) {
       const StateIndex s = unknown[i];
-      entries.emplace_back(i, i, 1.0);
+      row.assign(1, {static_cast<int>(i), 1.0});
       const std::uint64_t c = chosen(s, out);
       if (reward()) b[i] += o_.state_reward[s];
       for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e) {
@@ -354,21 +357,49 @@ class Solver {
         const double p = m_.entry_probability[e];
         if (reward() && !o_.impulse.empty()) b[i] += p * o_.impulse[m_.entry_transition[e]];
         if (index[t] != kNone)
-          entries.emplace_back(i, index[t], -p);
+          row.emplace_back(static_cast<int>(index[t]), -p);
         else
           b[i] += p * out.value[t];
       }
+      std::sort(row.begin(), row.end());
+      for (std::size_t k = 0; k < row.size(); ++k) {
+        if (k > 0 && row[k].first == row[k - 1].first) {
+          value.back() += row[k].second;
+          continue;
+        }
+        index_of.push_back(row[k].first);
+        value.push_back(row[k].second);
+      }
+      start.push_back(static_cast<int>(index_of.size()));
     }
-    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(unknown.size()),
-                                  static_cast<Eigen::Index>(unknown.size()));
-    a.setFromTriplets(entries.begin(), entries.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-    lu.compute(a);
-    if (lu.info() != Eigen::Success)
-      throw std::runtime_error("the linear system of a policy could not be factorised: " +
-                               lu.lastErrorMessage());
-    const Eigen::VectorXd x = lu.solve(b);
+    std::vector<double> x(unknown.size(), 0.0);
+    solve_transposed(start, index_of, value, b, x);
     for (std::uint32_t i = 0; i < unknown.size(); ++i) out.value[unknown[i]] = x[i];
+  }
+
+  static void solve_transposed(const std::vector<int>& start, const std::vector<int>& index,
+                               const std::vector<double>& value, const std::vector<double>& b,
+                               std::vector<double>& x) {
+    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    umfpack_di_defaults(control);
+    void* symbolic = nullptr;
+    void* numeric = nullptr;
+    const int n = static_cast<int>(b.size());
+    int status = umfpack_di_symbolic(n, n, start.data(), index.data(), value.data(), &symbolic,
+                                     control, info);
+    if (status == UMFPACK_OK)
+      status = umfpack_di_numeric(start.data(), index.data(), value.data(), symbolic, &numeric,
+                                  control, info);
+    if (symbolic) umfpack_di_free_symbolic(&symbolic);
+    if (status == UMFPACK_OK)
+      status = umfpack_di_solve(UMFPACK_At, start.data(), index.data(), value.data(), x.data(),
+                                b.data(), numeric, control, info);
+    if (numeric) umfpack_di_free_numeric(&numeric);
+    if (status != UMFPACK_OK)
+      throw std::runtime_error(
+          "the linear system of a policy could not be solved (UMFPACK status " +
+          std::to_string(status) + (status == UMFPACK_WARNING_singular_matrix ? ": singular" : "") +
+          ")");
   }
 
   // Minimum reward: a policy must reach the target surely; one that loops without it costs

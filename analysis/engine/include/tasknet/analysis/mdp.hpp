@@ -17,7 +17,7 @@
 // condition holds: phi U psi), and the expected reward accumulated until they are reached (time,
 // state rewards, impulses on firings), infinite from a state where the target is not reached with
 // probability 1. The solution is found by policy iteration: each policy's values are solved
-// exactly (a sparse LU factorisation), and the policy is improved until no choice betters any
+// exactly (UMFPACK's sparse LU), and the policy is improved until no choice betters any
 // state's value by more than 1e-12 (relative beyond 1).
 
 #include <atomic>
