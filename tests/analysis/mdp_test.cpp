@@ -109,6 +109,40 @@ transitions:
   EXPECT_TRUE(std::isinf(r.worst.value));
 }
 
+// Where the value is infinite, the policy reported is one that keeps it so: `a` ties with `c` on
+// the values (a miss returns to `ready`, infinite under the worst policy) but always taking it
+// reaches the goal in 1/3; only `c` loops for ever.
+TEST(Mdp, AnInfiniteValueIsReportedWithAPolicyThatHasIt) {
+  const std::string net = write_file("witness.yaml", R"(format: tasknet-net/1
+places: {ready: 1, pA: 0, pB: 0, pC: 0, goal: 0}
+transitions:
+  a: {weight: 1, decision: d, in: [ready], out: [pA]}
+  b: {weight: 1, decision: d, in: [ready], out: [pB]}
+  c: {weight: 1, decision: d, in: [ready], out: [pC]}
+  aok: {rate: 3, in: [pA], out: [goal]}
+  afail: {rate: 1, in: [pA], out: [ready]}
+  bok: {rate: 2, in: [pB], out: [goal]}
+  cback: {rate: 1, in: [pC], out: [ready]}
+)");
+  const DecisionResult r = optimise(net, "T=? [F goal]", false);
+  EXPECT_NEAR(r.best.value, 1.0 / 3, 1e-12);
+  EXPECT_TRUE(std::isinf(r.worst.value));
+  ASSERT_TRUE(r.worst.decisions[0].always);
+  EXPECT_EQ(r.worst.decisions[0].alternatives[*r.worst.decisions[0].always], "c");
+  testing::expect_input_error(
+      [&] {
+        read_yaml_net(R"(format: tasknet-net/1
+places: {r: 1, a: 0, b: 0}
+transitions:
+  x: {weight: 1, priority: 1, decision: d, in: [r], out: [a]}
+  y: {weight: 1, decision: d, in: [r], out: [b]}
+)",
+                      "p.yaml");
+      },
+      "p.yaml:5: error: decision 'd': 'x' has priority 1 and 'y' priority 0; a decision's "
+      "alternatives share one priority");
+}
+
 // Each case of tests/data/prism_mdp: TaskNet's maximum and minimum against PRISM's.
 TEST(Mdp, OptimaAgreeWithPrism) {
   const std::filesystem::path dir = kSource + "/tests/data/prism_mdp";

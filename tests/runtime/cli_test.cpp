@@ -278,7 +278,14 @@ TEST(Cli, OptimiseWritesThePlanOfTheBestPolicy) {
   EXPECT_NE(a.out.find("query        P=? [F goal] = " + best[1].str().substr(0, 10)),
             std::string::npos)
       << a.out;
-  // A time bound is no objective of the decision process.
+  // --write keeps nothing of --set, so the two are not given together; a time bound is no
+  // objective of the decision process.
+  const auto with_set = tasknet({"optimise", scenario, "--maximise", "goal", "--write", written,
+                                 "--set", "policy=kick", "-q"});
+  EXPECT_EQ(with_set.exit_code, 1);
+  EXPECT_EQ(with_set.err,
+            "--write: error: writes the scenario as its file has it, so the --set overrides "
+            "would be lost; put them in a copy of the scenario and optimise that\n");
   const auto bounded = tasknet({"optimise", scenario, "--maximise", "P=? [F<=5 goal]", "-q"});
   EXPECT_EQ(bounded.exit_code, 1);
   EXPECT_EQ(bounded.err.rfind("--maximise: error: 'P=? [F<=5 goal]': an MDP here answers ", 0), 0u)

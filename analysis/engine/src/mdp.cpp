@@ -56,6 +56,10 @@ struct Builder {
   void vanishing(std::span<const StateIndex> succ) {
     double total = 0;
     for (double w : weight) total += w;
+    if (!std::isfinite(total))
+      throw std::runtime_error(
+          "the weights of the immediate transitions enabled together add up "
+          "to more than the largest number (about 1.8e308)");
     // The decisions with two or more alternatives enabled here, and their firings.
     std::vector<std::pair<std::uint32_t, std::vector<std::size_t>>> open;
     for (std::size_t k = 0; k < fired.size(); ++k) {
@@ -269,16 +273,20 @@ class Solver {
       // The maximum is infinite wherever some policy can miss the target: from where the states
       // some policy never leaves without the target can be reached.
       std::vector<std::uint32_t> stay;
+      // The policy there is a witness: it stays where the target can be missed, or heads there.
       infinite = never_reach(m_, r_, o_.target, {}, stay);
       std::deque<StateIndex> queue;
       for (StateIndex s = 0; s < n; ++s)
-        if (infinite[s]) queue.push_back(s);
+        if (infinite[s]) queue.push_back(s), out.choice[s] = stay[s];
       while (!queue.empty()) {
         const StateIndex t = queue.front();
         queue.pop_front();
         for (std::uint64_t k = r_.start[t]; k < r_.start[t + 1]; ++k) {
-          const StateIndex s = r_.state_of[r_.choices[k]];
-          if (!infinite[s] && !o_.target[s]) infinite[s] = 1, queue.push_back(s);
+          const std::uint64_t c = r_.choices[k];
+          const StateIndex s = r_.state_of[c];
+          if (infinite[s] || o_.target[s]) continue;
+          infinite[s] = 1, queue.push_back(s);
+          out.choice[s] = static_cast<std::uint32_t>(c - m_.choice_start[s]);
         }
       }
     }
@@ -395,6 +403,9 @@ class Solver {
       status = umfpack_di_solve(UMFPACK_At, start.data(), index.data(), value.data(), x.data(),
                                 b.data(), numeric, control, info);
     if (numeric) umfpack_di_free_numeric(&numeric);
+    if (status == UMFPACK_ERROR_out_of_memory)
+      throw std::runtime_error("the linear system of a policy (" + std::to_string(n) +
+                               " unknowns) does not fit in memory when factorised");
     if (status != UMFPACK_OK)
       throw std::runtime_error(
           "the linear system of a policy could not be solved (UMFPACK status " +
@@ -446,7 +457,8 @@ class Solver {
 
 }  // namespace
 
-Mdp build_mdp(const StateSpace& g, const std::vector<Decision>& decisions) {
+Mdp build_mdp(const StateSpace& g, const std::vector<Decision>& decisions,
+              const MdpLimits& limits) {
   Builder b{g, std::vector<std::uint32_t>(g.net().transition_count(), kNone), {}, {}, {}, {}};
   for (std::uint32_t d = 0; d < decisions.size(); ++d)
     for (TransitionIndex t : decisions[d].alternatives) {
@@ -462,6 +474,21 @@ Mdp build_mdp(const StateSpace& g, const std::vector<Decision>& decisions) {
   m.pick_start.push_back(0);
   m.sojourn.assign(g.size(), 0.0);
   for (StateIndex s = 0; s < g.size(); ++s) {
+    if ((s & 4095) == 0) {
+      if (limits.cancel && limits.cancel->load()) {
+        m.cancelled = true;
+        return std::move(b.m);
+      }
+      const std::size_t bytes =
+          m.entry_target.size() * (sizeof(StateIndex) + sizeof(double) + sizeof(TransitionIndex)) +
+          m.picks.size() * 16;
+      if (limits.max_bytes > 0 && bytes > limits.max_bytes)
+        throw std::runtime_error("the decision process passed its memory limit of " +
+                                 std::to_string(limits.max_bytes >> 20) + " MiB after " +
+                                 std::to_string(s) + " of " + std::to_string(g.size()) +
+                                 " markings (" + std::to_string(m.entry_target.size()) +
+                                 " entries of choices)");
+    }
     const StateKind kind = g.kind(s);
     if (kind != StateKind::kDeadlock) {
       g.firing_transitions(s, b.marking, b.fired);

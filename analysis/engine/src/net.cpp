@@ -263,6 +263,13 @@ void check_decisions(const Net& net, const std::string& context) {
     std::set<PlaceIndex> shared;
     for (const Arc& a : first.inputs) shared.insert(a.place);
     for (TransitionIndex t : alternatives) {
+      const Transition& other = net.transition(t);
+      if (other.priority != first.priority)
+        throw InputError(other.origin, context + "decision '" + name + "': '" + first.id +
+                                           "' has priority " + std::to_string(first.priority) +
+                                           " and '" + other.id + "' priority " +
+                                           std::to_string(other.priority) +
+                                           "; a decision's alternatives share one priority");
       std::set<PlaceIndex> kept;
       for (const Arc& a : net.transition(t).inputs)
         if (shared.count(a.place)) kept.insert(a.place);

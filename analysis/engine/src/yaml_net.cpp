@@ -112,10 +112,14 @@ void read_immediate_timing(const std::string& file, MapReader& tr, const std::st
         location_of(file, tr.get("server")),
         "'server' applies to exponential transitions only (transition '" + id + "' is immediate)");
   if (auto decision = tr.optional_string("decision")) {
-    if (decision->empty() || decision->find_first_of(" \t,=~") != std::string::npos)
-      throw InputError(location_of(file, tr.get("decision")),
-                       "transition '" + id + "' has decision '" + *decision +
-                           "'; expected a name without spaces, ',', '=' or '~'");
+    const bool control = std::any_of(decision->begin(), decision->end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    });
+    if (decision->empty() || control || decision->find_first_of(" \t,=~") != std::string::npos)
+      throw InputError(
+          location_of(file, tr.get("decision")),
+          "transition '" + id + "' has decision '" + *decision +
+              "'; expected a name without spaces, control characters, ',', '=' or '~'");
     t.decision = *decision;
   }
 }

@@ -1,7 +1,9 @@
 #include "tasknet/framework/decisions.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <map>
 #include <optional>
@@ -120,7 +122,8 @@ const char kForms[] =
 // An unknown name is refused at the file's measures (where a measure would be added).
 std::string objective_text(const std::vector<Measure>& measures, const SourceLocation& measures_at,
                            const DecisionSearch& d) {
-  if (d.objective.find("=?") != std::string::npos) return d.objective;
+  if (d.objective.find("=?") != std::string::npos || d.objective.find('[') != std::string::npos)
+    return d.objective;  // a query (parsed and judged by the caller)
   for (const Measure& m : measures)
     if (m.name == d.objective) {
       if (m.kind != MeasureKind::kProbability)
@@ -207,9 +210,12 @@ ExplorationResult explore_for_decisions(const Net& net, const std::string& file,
                          "' grows without bound: the net has infinitely many markings, and a "
                          "decision process over them cannot be solved exactly");
   }
-  if (r.status == ExplorationStatus::kLimitReached || r.status == ExplorationStatus::kMemoryLimit)
-    throw std::runtime_error("the state space exceeds the limit (" +
-                             std::to_string(r.graph.size()) + " markings explored)");
+  if (r.status == ExplorationStatus::kLimitReached)
+    throw std::runtime_error("more than " + std::to_string(d.max_states) +
+                             " markings; raise --max-states");
+  if (r.status == ExplorationStatus::kMemoryLimit)
+    throw std::runtime_error("the state space passed its memory limit of " +
+                             std::to_string(options.max_bytes >> 20) + " MiB");
   return r;
 }
 
@@ -221,7 +227,7 @@ std::vector<std::uint8_t> reached_by(const Mdp& mdp, const MdpSolution& sol) {
   while (!queue.empty()) {
     const StateIndex s = queue.front();
     queue.pop_front();
-    if (sol.choice[s] == Mdp::kNoChoice || std::isinf(sol.value[s])) continue;
+    if (sol.choice[s] == Mdp::kNoChoice) continue;
     const std::uint64_t c = mdp.choice_start[s] + sol.choice[s];
     for (std::uint64_t e = mdp.entry_start[c]; e < mdp.entry_start[c + 1]; ++e) {
       const StateIndex t = mdp.entry_target[e];
@@ -263,8 +269,14 @@ class PolicyReader {
       std::map<std::size_t, std::set<std::size_t>> best_here;  // decision → best alternatives
       std::map<std::size_t, std::size_t> taken;
       for (std::uint64_t c = mdp_.choice_start[s]; c < mdp_.choice_start[s + 1]; ++c) {
-        const bool best = ties(choice_value(mdp_, o_, sol.value, c), sol.value[s]);
-        const bool policy = c == mdp_.choice_start[s] + sol.choice[s];
+        const bool policy =
+            sol.choice[s] != Mdp::kNoChoice && c == mdp_.choice_start[s] + sol.choice[s];
+        // Where the value is infinite, a choice that ties with it need not keep it so (it may
+        // lead back to a state that is infinite only because of another choice): the policy's
+        // own choice is the witness, unless every policy is infinite there.
+        const bool best = std::isinf(sol.value[s]) && sol.choice[s] != Mdp::kNoChoice
+                              ? policy
+                              : ties(choice_value(mdp_, o_, sol.value, c), sol.value[s]);
         for (std::uint64_t k = mdp_.pick_start[c]; k < mdp_.pick_start[c + 1]; ++k) {
           const auto [d, t] = mdp_.picks[k];
           const std::size_t key = key_of(d, t);
@@ -459,6 +471,25 @@ Problem net_problem(const std::string& path) {
   return p;
 }
 
+// All of the PRISM files or none: a failed write removes those already written.
+void export_prism(const std::string& base, const PrismMdpFiles& files) {
+  std::vector<std::pair<std::string, const std::string*>> parts = {
+      {base + ".tra", &files.model.tra},
+      {base + ".sta", &files.model.sta},
+      {base + ".lab", &files.model.lab}};
+  if (!files.rewards.empty()) parts.emplace_back(base + ".srew", &files.rewards);
+  std::vector<std::string> written;
+  try {
+    for (const auto& [path, text] : parts) {
+      write_file_atomically(path, *text);
+      written.push_back(path);
+    }
+  } catch (...) {
+    for (const std::string& path : written) std::remove(path.c_str());
+    throw;
+  }
+}
+
 }  // namespace
 
 DecisionResult optimise_decisions(const std::string& file, const std::vector<std::string>& sets,
@@ -477,23 +508,24 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
     return r;
   }
   const StateSpace& g = explored.graph;
-  const Mdp mdp = build_mdp(g, p.decisions.decisions);
-  const MdpObjective o = objective_of(q, g, mdp, d);
-  if (!d.export_prism.empty()) {
-    const PrismMdpFiles files = write_prism_mdp(g, mdp, o);
-    write_file_atomically(d.export_prism + ".tra", files.model.tra);
-    write_file_atomically(d.export_prism + ".sta", files.model.sta);
-    write_file_atomically(d.export_prism + ".lab", files.model.lab);
-    if (!files.rewards.empty()) write_file_atomically(d.export_prism + ".srew", files.rewards);
+  MdpLimits limits;
+  limits.max_bytes = automatic_memory_budget() / 2;
+  limits.cancel = d.cancel;
+  const Mdp mdp = build_mdp(g, p.decisions.decisions, limits);
+  if (mdp.cancelled) {
+    r.cancelled = true;
+    return r;
   }
+  const MdpObjective o = objective_of(q, g, mdp, d);
   r.states = mdp.states();
   r.decision_markings = mdp.decision_states;
   r.choices = mdp.entry_start.size() - 1;
   const MdpSolution best = solve_mdp(mdp, o, d.maximise, d.cancel);
   const MdpSolution worst = solve_mdp(mdp, o, !d.maximise, d.cancel);
-  r.cancelled = best.cancelled || worst.cancelled;
+  r.cancelled = best.cancelled || worst.cancelled || (d.cancel && d.cancel->load());
   r.rounds = best.rounds + worst.rounds;
   if (r.cancelled) return r;
+  if (!d.export_prism.empty()) export_prism(d.export_prism, write_prism_mdp(g, mdp, o));
   const PolicyReader reader(g, mdp, o, p.decisions);
   r.best = reader.read(best);
   r.worst = reader.read(worst);

@@ -13,6 +13,7 @@
 #include "tasknet/core/diagnostic.hpp"
 #include "tasknet/core/text.hpp"
 #include "tasknet/framework/decisions.hpp"
+#include "tasknet/framework/scenario.hpp"
 #include "tasknet/framework/switch_search.hpp"
 
 namespace tasknet::runtime::cli {
@@ -134,6 +135,12 @@ int run_optimise(const OptimiseOptions& o, const CommandContext& ctx) {
 
 // ---------------------------------------------------------------- decisions (the MDP)
 
+// Two exact values of one objective agree (an infinite mean time agrees with itself).
+bool same_value(double a, double b) {
+  if (std::isinf(a) || std::isinf(b)) return a == b;
+  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+}
+
 const char* view_text(analysis::PolicyView v) {
   switch (v) {
     case analysis::PolicyView::kNone:
@@ -182,7 +189,7 @@ void print_policy(const char* what, const analysis::PolicySummary& p, double opt
     if (p.weights_value)
       std::printf("             as weights %s: exact analysis %s (%s)\n", text.c_str(),
                   value_text(*p.weights_value).c_str(),
-                  std::abs(*p.weights_value - optimum) <= 1e-9 * std::max(1.0, std::abs(optimum))
+                  same_value(*p.weights_value, optimum)
                       ? "the optimum"
                       : "NOT the optimum: the weights block an alternative where it is the only "
                         "one enabled");
@@ -219,9 +226,11 @@ nlohmann::json policy_json(const analysis::PolicySummary& p) {
 }
 
 // The scenario with the policy's weights: the original's keys, its model files named from where
-// the new file is, and `weights:` carrying the decision.
-void write_optimised_scenario(const std::string& scenario, const std::string& out,
-                              const analysis::PolicySummary& p) {
+// the new file is, and `weights:` carrying the decision. It is written beside FILE first and
+// analysed there; only a scenario that gives the optimum becomes FILE (a variant that sets the
+// same weights would override them).
+bool write_optimised_scenario(const std::string& scenario, const std::string& out,
+                              const analysis::DecisionResult& r, const std::string& option) {
   YAML::Node root = YAML::LoadFile(scenario);
   const std::filesystem::path from = std::filesystem::absolute(scenario).parent_path();
   const std::filesystem::path to = std::filesystem::absolute(out).parent_path();
@@ -230,15 +239,57 @@ void write_optimised_scenario(const std::string& scenario, const std::string& ou
       const std::filesystem::path file = from / root["models"][i].as<std::string>();
       root["models"][i] = file.lexically_normal().lexically_relative(to).string();
     }
-  for (const auto& [key, w] : p.weights) root["weights"][key] = w;
+  for (const auto& [key, w] : r.best.weights) root["weights"][key] = w;
   YAML::Emitter e;
   e << root;
-  analysis::write_file_atomically(
-      out, "# " + scenario + " with the weights of the best policy (tasknet optimise)\n" +
-               e.c_str() + "\n");
+  const std::string text = "# " + scenario +
+                           " with the weights of the best policy (tasknet optimise)\n" + e.c_str() +
+                           "\n";
+  const std::string check = out + ".check.yaml";
+  analysis::write_file_atomically(check, text);
+  double value = 0;
+  try {
+    value = analysis::exact_objective(analysis::build_scenario(analysis::load_scenario(check)),
+                                      r.objective, option);
+  } catch (const std::exception& e) {
+    std::remove(check.c_str());
+    std::fprintf(stderr,
+                 "tasknet optimise: --write: the written scenario cannot be analysed (%s); "
+                 "nothing written\n",
+                 e.what());
+    return false;
+  }
+  std::remove(check.c_str());
+  if (!same_value(value, r.best.value)) {
+    std::fprintf(stderr,
+                 "tasknet optimise: --write: the scenario with the weights gives %s, not the "
+                 "optimum %s (a variant of the scenario sets the same weights and overrides "
+                 "them?); nothing written\n",
+                 value_text(value).c_str(), value_text(r.best.value).c_str());
+    return false;
+  }
+  analysis::write_file_atomically(out, text);
+  return true;
+}
+
+// --write writes a scenario as its file has it: it needs one, without overrides, and not itself.
+void check_write_target(const OptimiseOptions& o) {
+  if (o.write.empty()) return;
+  const SourceLocation where{"--write", 0};
+  if (!analysis::is_scenario_file(o.scenario))
+    throw InputError(where, "applies to scenarios; " + o.scenario +
+                                " is a net file (write its weights into it)");
+  if (!o.sets.empty())
+    throw InputError(where,
+                     "writes the scenario as its file has it, so the --set overrides would be "
+                     "lost; put them in a copy of the scenario and optimise that");
+  std::error_code ec;
+  if (std::filesystem::equivalent(o.scenario, o.write, ec))
+    throw InputError(where, "'" + o.write + "' is the scenario itself; give another file");
 }
 
 int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
+  check_write_target(o);
   analysis::DecisionSearch d;
   d.objective = o.maximise.empty() ? o.minimise : o.maximise;
   d.maximise = !o.maximise.empty();
@@ -260,7 +311,7 @@ int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
     return exit_status::kIncomplete;
   }
   line.finish();
-  if (r.cancelled) {
+  if (r.cancelled || ctx.interrupted.load()) {
     std::fprintf(stderr, "tasknet: interrupted\n");
     return exit_status::kInterrupted;
   }
@@ -284,19 +335,6 @@ int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
     std::printf("as written   no value: %s\n", r.as_written_error.c_str());
   print_policy("best policy", r.best, r.best.value);
   print_policy("worst policy", r.worst, r.worst.value);
-  if (!o.write.empty()) {
-    if (r.best.weights.empty() || !r.best.weights_value ||
-        std::abs(*r.best.weights_value - r.best.value) >
-            1e-9 * std::max(1.0, std::abs(r.best.value))) {
-      std::fprintf(stderr,
-                   "tasknet optimise: --write: the best policy is not a plan of fixed weights "
-                   "that reaches the optimum; nothing written\n");
-      return exit_status::kIncomplete;
-    }
-    write_optimised_scenario(o.scenario, o.write, r.best);
-    std::printf("written      %s%s\n", o.write.c_str(),
-                o.sets.empty() ? "" : " (give the same --set options when you run it)");
-  }
   if (!o.json.empty()) {
     const nlohmann::json j = {
         {"format", "tasknet-optimise/1"},
@@ -312,6 +350,18 @@ int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
                                                                     : nlohmann::json(nullptr)},
         {"rounds", r.rounds}};
     analysis::write_file_atomically(o.json, j.dump(2) + "\n");
+  }
+  if (!o.write.empty()) {
+    if (r.best.weights.empty() || !r.best.weights_value ||
+        !same_value(*r.best.weights_value, r.best.value)) {
+      std::fprintf(stderr,
+                   "tasknet optimise: --write: the best policy is not a plan of fixed weights "
+                   "that reaches the optimum; nothing written\n");
+      return exit_status::kIncomplete;
+    }
+    if (!write_optimised_scenario(o.scenario, o.write, r, d.objective_option))
+      return exit_status::kIncomplete;
+    std::printf("written      %s\n", o.write.c_str());
   }
   return exit_status::kOk;
 }

@@ -52,11 +52,19 @@ struct Mdp {
   std::vector<std::uint64_t> pick_start;
   std::vector<std::pair<std::uint32_t, TransitionIndex>> picks;
   std::size_t decision_states = 0;  // states with more than one choice
+  bool cancelled = false;           // stopped by MdpLimits::cancel: incomplete
+};
+
+struct MdpLimits {
+  std::size_t max_bytes = 0;  // the choices' entries may take this much (0: no limit)
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // Throws std::invalid_argument when a transition is an alternative of two decisions, and
-// std::runtime_error when a marking offers more than 65536 combinations of choices.
-Mdp build_mdp(const StateSpace& graph, const std::vector<Decision>& decisions);
+// std::runtime_error when a marking offers more than 65536 combinations of choices, the weights
+// of a marking overflow, or the entries pass limits.max_bytes.
+Mdp build_mdp(const StateSpace& graph, const std::vector<Decision>& decisions,
+              const MdpLimits& limits = {});
 
 struct MdpObjective {
   enum class Kind { kReach, kReward };
