@@ -27,22 +27,32 @@ std::vector<std::string> prism_variable_names(const Net& net) {
   return names;
 }
 
-PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector<Measure>& labels) {
-  PrismFiles out;
-  const Net& net = g.net();
-  const auto names = prism_variable_names(net);
+namespace {
+
+// PRISM's .sta: the variables, then "i:(x1,...,xn)" for each of `count` states, state i being the
+// graph's state_of(i).
+template <class StateOf>
+std::string prism_states(const StateSpace& g, std::size_t count, StateOf state_of) {
+  const auto names = prism_variable_names(g.net());
   std::ostringstream sta;
   sta << "(";
   for (std::size_t p = 0; p < names.size(); ++p) sta << (p ? "," : "") << names[p];
   sta << ")\n";
-  std::vector<Tokens> m(net.place_count());
-  for (std::uint32_t i = 0; i < chain.size(); ++i) {
-    g.marking(chain.graph_state(i), m.data());
+  std::vector<Tokens> m(g.net().place_count());
+  for (std::uint32_t i = 0; i < count; ++i) {
+    g.marking(state_of(i), m.data());
     sta << i << ":(";
     for (std::size_t p = 0; p < m.size(); ++p) sta << (p ? "," : "") << m[p];
     sta << ")\n";
   }
-  out.sta = sta.str();
+  return sta.str();
+}
+
+}  // namespace
+
+PrismFiles write_prism(const StateSpace& g, const Ctmc& chain, const std::vector<Measure>& labels) {
+  PrismFiles out;
+  out.sta = prism_states(g, chain.size(), [&](std::uint32_t i) { return chain.graph_state(i); });
 
   std::vector<std::tuple<std::uint32_t, std::uint32_t, double>> entries;
   chain.rates.with_values([&](auto values) {
@@ -93,20 +103,7 @@ PrismMdpFiles write_prism_mdp(const StateSpace& g, const Mdp& mdp, const MdpObje
   if (!o.impulse.empty())
     throw std::invalid_argument("rewards on transitions are not written as PRISM state rewards");
   PrismMdpFiles out;
-  const Net& net = g.net();
-  const auto names = prism_variable_names(net);
-  std::ostringstream sta;
-  sta << "(";
-  for (std::size_t p = 0; p < names.size(); ++p) sta << (p ? "," : "") << names[p];
-  sta << ")\n";
-  std::vector<Tokens> m(net.place_count());
-  for (StateIndex s = 0; s < g.size(); ++s) {
-    g.marking(s, m.data());
-    sta << s << ":(";
-    for (std::size_t p = 0; p < m.size(); ++p) sta << (p ? "," : "") << m[p];
-    sta << ")\n";
-  }
-  out.model.sta = sta.str();
+  out.model.sta = prism_states(g, g.size(), [](std::uint32_t s) { return StateIndex{s}; });
   std::ostringstream rows;
   std::uint64_t choices = 0, entries = 0;
   for (StateIndex s = 0; s < mdp.states(); ++s) {

@@ -48,7 +48,6 @@ struct NetDecisions {
   std::vector<Decision> decisions;               // INSTANCE.NAME and its transitions
   std::vector<std::vector<std::string>> keys;    // per decision: its alternatives' weight keys
   std::vector<std::vector<std::size_t>> key_of;  // per decision and transition: into keys
-  std::vector<std::string> instance;             // per decision
   // Per decision: the places its robot sees — its own predicates and plan places, and the
   // predicates of the world — ascending.
   std::vector<std::vector<PlaceIndex>> view;
@@ -90,7 +89,6 @@ NetDecisions net_decisions(const ExpandedNet& x, const std::vector<Alternative>&
       out.decisions.push_back({name, {}});
       out.keys.emplace_back();
       out.key_of.emplace_back();
-      out.instance.push_back(who.instance);
       out.view.push_back(view_of_robot(x, who.robot));
     }
     const std::size_t d = it->second;
@@ -456,7 +454,6 @@ Problem net_problem(const std::string& path) {
       nd.decisions.push_back({tr.decision, {}});
       nd.keys.emplace_back();
       nd.key_of.emplace_back();
-      nd.instance.push_back("");
       nd.view.emplace_back();
       for (PlaceIndex q = 0; q < net.place_count(); ++q) nd.view.back().push_back(q);
     }
