@@ -376,7 +376,8 @@ void add_optimise_command(CLI::App& app, CommandContext& ctx) {
       "net, solved exactly), or with --switch the best and worst weights of a random switch "
       "(docs/optimise.md)");
   sub->alias("optimize");
-  sub->add_option("scenario", o->scenario, "Scenario file (tasknet-scenario/1)")
+  sub->add_option("scenario", o->scenario,
+                  "Scenario file (tasknet-scenario/1), or a net file with decisions")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--switch", o->alternatives,
@@ -384,13 +385,15 @@ void add_optimise_command(CLI::App& app, CommandContext& ctx) {
                   "Score_Goal.t3,Score_Goal.t4) whose weights become (s, 1 - s), searched for "
                   "the best fixed weights");
   sub->add_option("--maximise,--maximize", o->maximise,
-                  "The objective to maximise: a query (P=? [F<=20 goal], ...) or a measure");
+                  "The objective to maximise: a query or a measure; decisions answer P=? [F psi], "
+                  "P=? [phi U psi], T=? [F psi] and R{\"r\"}=? [F psi], --switch any query");
   sub->add_option("--minimise,--minimize", o->minimise,
-                  "The objective to minimise: a query (T=? [F goal], ...) or a measure");
+                  "The objective to minimise (the same forms as --maximise)");
   sub->add_option("--set", o->sets, "KEY=VALUE scenario override (repeatable)");
-  sub->add_option("--grid", o->grid, "Shares tried before refining: 0, 1/N, ..., 1")
+  sub->add_option("--grid", o->grid, "--switch: shares tried before refining: 0, 1/N, ..., 1")
       ->capture_default_str();
-  sub->add_option("--tolerance", o->tolerance, "The share at an interior optimum, to within")
+  sub->add_option("--tolerance", o->tolerance,
+                  "--switch: the share at an interior optimum, to within")
       ->capture_default_str();
   sub->add_option("--json", o->json, "Write the result (tasknet-optimise/1) to FILE");
   sub->add_option("--write", o->write,
