@@ -195,6 +195,12 @@ TEST(Experiment, TheBestPolicyMeasurablyBeatsThePlanAsWritten) {
   const std::string md = slurp(out / "report.md");
   EXPECT_NE(md.find("Difference point-1 − point-0"), std::string::npos) << md;
   EXPECT_NE(md.find("| 0.117 | excludes 0, contains the prediction |"), std::string::npos) << md;
+  // A point that stopped before its end gives no difference.
+  json stopped = results;
+  stopped["points"][1]["complete"] = false;
+  std::ofstream(out / "results.json") << stopped.dump(2);
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", out.string()}, 60s).exit_code, 0);
+  EXPECT_EQ(slurp(out / "report.md").find("Difference point-1"), std::string::npos);
 }
 
 // A sweep over two parameters has long point labels ("loss=0.1, delay=fixed:0.25"): in a real

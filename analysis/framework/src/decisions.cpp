@@ -400,6 +400,7 @@ struct Problem {
   std::optional<ScenarioNet> scenario;
   std::optional<Net> plain;
   std::optional<Scenario> written;  // a scenario as written (its own weights)
+  bool opened = false;              // weight-0 alternatives given weight 1 in `scenario`
   NetDecisions decisions;
   std::vector<Measure> measures;
   QueryNames names;
@@ -428,6 +429,7 @@ Problem scenario_problem(const std::string& path, const std::vector<std::string>
   std::vector<std::string> open_sets = sets;
   for (const Alternative& a : alternatives)
     if (a.weight == 0) open_sets.push_back("weights." + a.model + "." + a.transition + "=1");
+  p.opened = open_sets.size() > sets.size();
   p.scenario = build_scenario(load_scenario(path, open_sets));
   p.decisions = net_decisions(p.scenario->expanded, alternatives);
   p.measures = p.scenario->measures;
@@ -530,7 +532,10 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
     if (p.written) {
       write_weights(r.best, file, sets, r.objective, d.objective_option);
       write_weights(r.worst, file, sets, r.objective, d.objective_option);
-      r.as_written = exact_objective(build_scenario(*p.written), r.objective, d.objective_option);
+      // Without weight-0 alternatives opened, the net solved is the plan as written.
+      r.as_written =
+          p.opened ? exact_objective(build_scenario(*p.written), r.objective, d.objective_option)
+                   : exact_objective(*p.scenario, r.objective, d.objective_option);
     } else {
       r.as_written = exact_objective(net, p.measures, p.names, r.objective, d.objective_option);
     }

@@ -40,6 +40,8 @@ std::vector<Difference> differences(const json& results) {
   std::vector<Difference> out;
   const json& points = results["points"];
   if (!points.is_array() || points.size() != 2) return out;
+  // A point that stopped before its end measured something else than the plan: no difference.
+  if (!points[0].value("complete", false) || !points[1].value("complete", false)) return out;
   const json& a = object_at(points[0], "measures");
   const json& b = object_at(points[1], "measures");
   for (const auto& [name, m] : a.items())
