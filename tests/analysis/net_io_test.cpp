@@ -88,6 +88,50 @@ TEST(YamlNet, RoundTripKeepsRatesExact) {
   EXPECT_EQ(again.transition(0).rate, 0.1);
 }
 
+const char* kDecision = R"(
+format: tasknet-net/1
+name: choose
+places: {ball: 1, near: 0, far: 0}
+transitions:
+  kick: {weight: 1, decision: shoot, in: [ball], out: [near]}
+  dribble: {weight: 3, decision: shoot, in: [ball], out: [far]}
+)";
+
+// A decision is part of the net: TaskNet's PNML keeps it as YAML does (optimise reads either).
+TEST(Pnml, KeepsDecisions) {
+  const Net net = testing::net_from_yaml(kDecision);
+  for (const Net& again : {read_yaml_net(write_yaml_net(net), "again.yaml"),
+                           read_pnml(write_pnml(net), "again.pnml")}) {
+    expect_same_net(net, again);
+    EXPECT_EQ(again.transition(*again.find_transition("kick")).decision, "shoot");
+    EXPECT_EQ(again.transition(*again.find_transition("dribble")).decision, "shoot");
+  }
+}
+
+TEST(Pnml, RefusesABadDecision) {
+  const Net net = testing::net_from_yaml(kDecision);
+  std::string one = write_pnml(net);
+  const std::size_t second = one.rfind(" decision=\"shoot\"");
+  ASSERT_NE(second, std::string::npos);
+  one.erase(second, std::string(" decision=\"shoot\"").size());
+  tasknet::testing::expect_input_error(
+      [&] { read_pnml(one, "one.pnml"); },
+      "one.pnml:16: error: decision 'shoot' has one alternative ('kick'); a decision chooses "
+      "among two or more transitions");
+  std::string spaced = write_pnml(net);
+  spaced.replace(spaced.find("decision=\"shoot\""), 16, "decision=\"a b\"");
+  tasknet::testing::expect_input_error(
+      [&] { read_pnml(spaced, "spaced.pnml"); },
+      "spaced.pnml:18: error: transition 'kick' has decision 'a b'; expected a name without "
+      "spaces, control characters, ',', '=' or '~'");
+  std::string timed = write_pnml(net);
+  timed.replace(timed.find("timing=\"immediate\""), 18, "timing=\"exponential\"");
+  tasknet::testing::expect_input_error(
+      [&] { read_pnml(timed, "timed.pnml"); },
+      "timed.pnml:18: error: 'decision' applies to immediate transitions only (transition 'kick' "
+      "is exponential)");
+}
+
 TEST(Pnml, ReadsTheMccGrammarWithDefaultRate) {
   NetReadOptions options;
   options.default_rate = 2.5;

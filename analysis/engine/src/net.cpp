@@ -250,6 +250,13 @@ Net NetBuilder::finish(bool allow_empty) {
   return std::move(net_);
 }
 
+bool is_decision_name(std::string_view name) {
+  const bool control = std::any_of(name.begin(), name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+  });
+  return !name.empty() && !control && name.find_first_of(" \t,=~") == std::string_view::npos;
+}
+
 void check_decisions(const Net& net, const std::string& context) {
   std::map<std::string, std::vector<TransitionIndex>> decisions;
   for (TransitionIndex t = 0; t < net.transition_count(); ++t)

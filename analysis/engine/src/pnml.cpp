@@ -253,6 +253,13 @@ void read_tasknet_timing(const Reader& r, const pugi::xml_node& tool, Transition
                          "transition '" + tr.id + "' has weight");
     tr.priority = r.priority(tool, tool.attribute("priority").as_string("0"),
                              "transition '" + tr.id + "' has priority");
+    if (pugi::xml_attribute d = tool.attribute("decision")) {
+      if (!is_decision_name(d.value()))
+        throw InputError(r.at(tool), "transition '" + tr.id + "' has decision '" + d.value() +
+                                         "'; expected a name without spaces, control "
+                                         "characters, ',', '=' or '~'");
+      tr.decision = d.value();
+    }
   } else if (timing == "exponential" || timing.empty()) {
     tr.rate = r.number(tool, tool.attribute("rate").as_string("1"),
                        "transition '" + tr.id + "' has rate");
@@ -263,6 +270,9 @@ void read_tasknet_timing(const Reader& r, const pugi::xml_node& tool, Transition
   } else {
     throw InputError(r.at(tool), "timing '" + timing + "'; expected 'exponential' or 'immediate'");
   }
+  if (!tr.immediate() && tool.attribute("decision"))
+    throw InputError(r.at(tool), "'decision' applies to immediate transitions only (transition '" +
+                                     tr.id + "' is exponential)");
   if (pugi::xml_attribute l = tool.attribute("label")) tr.label = l.value();
 }
 
@@ -371,7 +381,9 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
   for (const pugi::xml_node& p : places) read_place(r, p, builder);
   for (const pugi::xml_node& t : transitions) read_transition(r, t, pipe, builder);
   for (const pugi::xml_node& a : arcs) read_arc(r, a, builder);
-  return std::move(builder).build();
+  Net built = std::move(builder).build();
+  check_decisions(built);
+  return built;
 }
 
 Net read_net_file(const std::string& path, const NetReadOptions& options) {
@@ -445,6 +457,7 @@ std::string write_pnml(const Net& net) {
     if (t.immediate()) {
       out << " timing=\"immediate\" weight=\"" << format_double(t.weight) << "\" priority=\""
           << t.priority << "\"";
+      if (!t.decision.empty()) out << " decision=\"" << xml_escape(t.decision) << "\"";
     } else {
       out << " timing=\"exponential\" rate=\"" << format_double(t.rate) << "\" server=\""
           << (t.server == Server::kInfinite ? "infinite" : "single") << "\"";

@@ -112,10 +112,7 @@ void read_immediate_timing(const std::string& file, MapReader& tr, const std::st
         location_of(file, tr.get("server")),
         "'server' applies to exponential transitions only (transition '" + id + "' is immediate)");
   if (auto decision = tr.optional_string("decision")) {
-    const bool control = std::any_of(decision->begin(), decision->end(), [](char c) {
-      return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
-    });
-    if (decision->empty() || control || decision->find_first_of(" \t,=~") != std::string::npos)
+    if (!is_decision_name(*decision))
       throw InputError(
           location_of(file, tr.get("decision")),
           "transition '" + id + "' has decision '" + *decision +

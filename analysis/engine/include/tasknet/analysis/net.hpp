@@ -163,6 +163,10 @@ class Net {
 // never in conflict and there is nothing to decide. Throws InputError at the transition.
 void check_decisions(const Net& net, const std::string& context = {});
 
+// A decision's name as a net file may write it: not empty, without spaces, control characters,
+// ',', '=' or '~' (the characters of --set keys and of queries).
+bool is_decision_name(std::string_view name);
+
 // Builds a Net; every problem is an InputError naming the source location of the element.
 class NetBuilder {
  public:
