@@ -87,6 +87,37 @@ TEST(Mdp, RewardsUntilTheTargetMatchTheClosedForm) {
   EXPECT_TRUE(std::isinf(r.worst.value));
 }
 
+// The same two ways, each reached through immediate firings that decide nothing: `b` through a
+// chain (w1, w2: folded into where they lead, so not unknowns of the solves), `a` through a
+// cycle of immediates (v1 -> v2 -> back to v1 or on to a, half and half: it ends in `a` surely,
+// but the two are kept as unknowns). The optima stay 3/4 and 1/2, the mean times 1/4 and 1/2.
+TEST(Mdp, ImmediateChainsAndCyclesKeepTheValues) {
+  const std::string net = write_file("passing.yaml", R"(format: tasknet-net/1
+places: {start: 1, v1: 0, v2: 0, w1: 0, w2: 0, a: 0, b: 0, goal: 0, fail: 0}
+transitions:
+  go_a: {weight: 1, decision: pick, in: [start], out: [v1]}
+  go_b: {weight: 1, decision: pick, in: [start], out: [w1]}
+  hop: {weight: 1, in: [v1], out: [v2]}
+  back: {weight: 1, in: [v2], out: [v1]}
+  on: {weight: 1, in: [v2], out: [a]}
+  w_hop: {weight: 1, in: [w1], out: [w2]}
+  w_on: {weight: 1, in: [w2], out: [b]}
+  a_goal: {rate: 3, in: [a], out: [goal]}
+  a_fail: {rate: 1, in: [a], out: [fail]}
+  b_goal: {rate: 1, in: [b], out: [goal]}
+  b_fail: {rate: 1, in: [b], out: [fail]}
+)");
+  DecisionResult r = optimise(net, "P=? [F goal]", true);
+  EXPECT_NEAR(r.best.value, 0.75, 1e-12);
+  EXPECT_NEAR(r.worst.value, 0.5, 1e-12);
+  EXPECT_EQ(r.folded, 2u);  // w1 and w2; v1 and v2 are on a cycle
+  r = optimise(net, "T=? [F goal || fail]", false);
+  EXPECT_NEAR(r.best.value, 0.25, 1e-12);
+  EXPECT_NEAR(r.worst.value, 0.5, 1e-12);
+  ASSERT_TRUE(r.as_written);
+  EXPECT_NEAR(*r.as_written, 0.375, 1e-12);
+}
+
 // A decision that may loop: a missed `try` returns to the decision, so trying every time reaches
 // the goal surely; `wait` always can be chosen again and never reaches it: Pmin = 0 and the
 // greatest mean time is infinite.

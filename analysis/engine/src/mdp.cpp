@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 
@@ -202,6 +203,139 @@ std::vector<std::uint8_t> reach_surely(const Mdp& m, const Reverse& r,
   return u;
 }
 
+// The vanishing states that decide nothing (one choice, no time, no fixed value) are not unknowns
+// of a policy's system: each is replaced by where its immediate firings lead — a distribution
+// over the states kept, found once, since no policy changes it — plus what is earned on the way
+// (impulses). With every interleaving of simultaneous immediates explored, these are most of a
+// net's markings. States on a cycle of such states (immediate firings that return in zero time)
+// are kept as unknowns, as is one whose distribution would pass kMaxClosure states.
+class Elimination {
+ public:
+  static constexpr std::size_t kMaxClosure = 256;
+
+  Elimination(const Mdp& m, const MdpObjective& o, const std::vector<std::uint8_t>& fixed)
+      : m_(m), o_(o), slot_(m.states(), kNone) {
+    const std::size_t n = m.states();
+    std::vector<std::uint8_t> candidate(n, 0);
+    for (StateIndex s = 0; s < n; ++s)
+      candidate[s] = !fixed[s] && m.choices(s) == 1 && m.sojourn[s] == 0 &&
+                     (o.state_reward.empty() || o.state_reward[s] == 0);
+    for (StateIndex s : successors_first(candidate)) close(s);
+  }
+
+  bool eliminated(StateIndex s) const { return slot_[s] != kNone; }
+  std::size_t count() const { return constant_.size(); }
+
+  // s's value from the kept states' values: constant + Σ weight · value[state].
+  std::span<const std::pair<StateIndex, double>> closure(StateIndex s) const {
+    const std::uint32_t k = slot_[s];
+    return {pairs_.data() + start_[k], pairs_.data() + start_[k + 1]};
+  }
+  double constant(StateIndex s) const { return constant_[slot_[s]]; }
+
+  void fill(std::vector<double>& value) const {
+    for (StateIndex s = 0; s < m_.states(); ++s) {
+      if (!eliminated(s)) continue;
+      double v = constant(s);
+      for (const auto& [k, w] : closure(s)) v += w * value[k];
+      value[s] = v;
+    }
+  }
+
+ private:
+  // The candidates in an order where each comes after the candidates it leads to; those on a
+  // cycle among candidates are left out (Tarjan's strongly connected components, iteratively).
+  std::vector<StateIndex> successors_first(const std::vector<std::uint8_t>& candidate) const {
+    const std::size_t n = m_.states();
+    std::vector<std::uint32_t> order(n, kNone), low(n, 0);
+    std::vector<std::uint8_t> on_stack(n, 0);
+    std::vector<StateIndex> stack, result;
+    std::vector<std::pair<StateIndex, std::uint64_t>> frames;  // state, next entry
+    std::uint32_t counter = 0;
+    for (StateIndex root = 0; root < n; ++root) {
+      if (!candidate[root] || order[root] != kNone) continue;
+      frames.push_back({root, m_.entry_start[m_.choice_start[root]]});
+      order[root] = low[root] = counter++;
+      stack.push_back(root), on_stack[root] = 1;
+      while (!frames.empty()) {
+        auto& [s, e] = frames.back();
+        const std::uint64_t end = m_.entry_start[m_.choice_start[s] + 1];
+        if (e < end) {
+          const StateIndex t = m_.entry_target[e++];
+          if (!candidate[t]) continue;
+          if (order[t] == kNone) {
+            order[t] = low[t] = counter++;
+            stack.push_back(t), on_stack[t] = 1;
+            frames.push_back({t, m_.entry_start[m_.choice_start[t]]});
+          } else if (on_stack[t]) {
+            low[s] = std::min(low[s], order[t]);
+          }
+          continue;
+        }
+        const StateIndex done = s;
+        frames.pop_back();
+        if (!frames.empty())
+          low[frames.back().first] = std::min(low[frames.back().first], low[done]);
+        if (low[done] != order[done]) continue;
+        std::size_t size = 0;
+        StateIndex member;
+        do {
+          member = stack.back();
+          stack.pop_back(), on_stack[member] = 0, ++size;
+        } while (member != done);
+        if (size == 1 && !self_loop(done)) result.push_back(done);
+      }
+    }
+    return result;
+  }
+
+  bool self_loop(StateIndex s) const {
+    const std::uint64_t c = m_.choice_start[s];
+    for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e)
+      if (m_.entry_target[e] == s) return true;
+    return false;
+  }
+
+  void close(StateIndex s) {
+    const std::uint64_t c = m_.choice_start[s];
+    double constant = 0;
+    scratch_.clear();
+    auto add = [&](StateIndex k, double w) {
+      auto it = std::find_if(scratch_.begin(), scratch_.end(),
+                             [&](const auto& x) { return x.first == k; });
+      if (it == scratch_.end())
+        scratch_.push_back({k, w});
+      else
+        it->second += w;
+    };
+    for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e) {
+      const StateIndex t = m_.entry_target[e];
+      const double p = m_.entry_probability[e];
+      if (!o_.impulse.empty()) constant += p * o_.impulse[m_.entry_transition[e]];
+      if (!eliminated(t)) {
+        add(t, p);
+        continue;
+      }
+      constant += p * this->constant(t);
+      for (const auto& [k, w] : closure(t)) add(k, p * w);
+      if (scratch_.size() > kMaxClosure) return;  // kept as an unknown
+    }
+    slot_[s] = static_cast<std::uint32_t>(constant_.size());
+    constant_.push_back(constant);
+    if (start_.empty()) start_.push_back(0);
+    pairs_.insert(pairs_.end(), scratch_.begin(), scratch_.end());
+    start_.push_back(pairs_.size());
+  }
+
+  const Mdp& m_;
+  const MdpObjective& o_;
+  std::vector<std::uint32_t> slot_;  // per state: its closure, or kNone when kept
+  std::vector<double> constant_;
+  std::vector<std::uint64_t> start_;
+  std::vector<std::pair<StateIndex, double>> pairs_;
+  std::vector<std::pair<StateIndex, double>> scratch_;
+};
+
 class Solver {
  public:
   Solver(const Mdp& m, const MdpObjective& o, bool maximise, const std::atomic<bool>* cancel)
@@ -220,6 +354,8 @@ class Solver {
       fix_reward(out);
     for (StateIndex s = 0; s < n; ++s)
       if (!fixed_[s] && out.choice[s] == Mdp::kNoChoice) out.choice[s] = first_allowed(s, out);
+    elimination_.emplace(m_, o_, fixed_);
+    out.eliminated = elimination_->count();
     for (;;) {
       if (cancel_ && cancel_->load()) {
         out.cancelled = true;
@@ -340,7 +476,7 @@ class Solver {
     std::vector<std::uint32_t> index(n, kNone);
     std::vector<StateIndex> unknown;
     for (StateIndex s = 0; s < n; ++s) {
-      if (fixed_[s]) continue;
+      if (fixed_[s] || elimination_->eliminated(s)) continue;
       if (!reward() && !can[s]) {
         out.value[s] = 0;
         continue;
@@ -349,7 +485,6 @@ class Solver {
       unknown.push_back(s);
     }
     if (reward()) check_proper(out, index);
-    if (unknown.empty()) return;
     // The system (I − P_UU) v_U = b row by row; UMFPACK reads the rows as the columns of the
     // transpose and solves with it transposed back (UMFPACK_At).
     std::vector<int> start{0}, index_of;
@@ -360,14 +495,22 @@ class Solver {
       row.assign(1, {static_cast<int>(i), 1.0});
       const std::uint64_t c = chosen(s, out);
       if (reward()) b[i] += o_.state_reward[s];
-      for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e) {
-        const StateIndex t = m_.entry_target[e];
-        const double p = m_.entry_probability[e];
-        if (reward() && !o_.impulse.empty()) b[i] += p * o_.impulse[m_.entry_transition[e]];
+      auto add = [&](StateIndex t, double p) {
         if (index[t] != kNone)
           row.emplace_back(static_cast<int>(index[t]), -p);
         else
           b[i] += p * out.value[t];
+      };
+      for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e) {
+        const StateIndex t = m_.entry_target[e];
+        const double p = m_.entry_probability[e];
+        if (reward() && !o_.impulse.empty()) b[i] += p * o_.impulse[m_.entry_transition[e]];
+        if (!elimination_->eliminated(t)) {
+          add(t, p);
+          continue;
+        }
+        b[i] += p * elimination_->constant(t);
+        for (const auto& [k, w] : elimination_->closure(t)) add(k, p * w);
       }
       std::sort(row.begin(), row.end());
       for (std::size_t k = 0; k < row.size(); ++k) {
@@ -381,8 +524,9 @@ class Solver {
       start.push_back(static_cast<int>(index_of.size()));
     }
     std::vector<double> x(unknown.size(), 0.0);
-    solve_transposed(start, index_of, value, b, x);
+    if (!unknown.empty()) solve_transposed(start, index_of, value, b, x);
     for (std::uint32_t i = 0; i < unknown.size(); ++i) out.value[unknown[i]] = x[i];
+    elimination_->fill(out.value);
   }
 
   static void solve_transposed(const std::vector<int>& start, const std::vector<int>& index,
@@ -453,6 +597,7 @@ class Solver {
   const std::atomic<bool>* cancel_;
   Reverse r_;
   std::vector<std::uint8_t> fixed_;
+  std::optional<Elimination> elimination_;
 };
 
 }  // namespace

@@ -523,6 +523,7 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
   const MdpSolution worst = solve_mdp(mdp, o, !d.maximise, d.cancel);
   r.cancelled = best.cancelled || worst.cancelled || (d.cancel && d.cancel->load());
   r.rounds = best.rounds + worst.rounds;
+  r.folded = best.eliminated;
   if (r.cancelled) return r;
   if (!d.export_prism.empty()) export_prism(d.export_prism, write_prism_mdp(g, mdp, o));
   const PolicyReader reader(g, mdp, o, p.decisions);

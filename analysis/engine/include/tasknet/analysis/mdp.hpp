@@ -18,7 +18,9 @@
 // state rewards, impulses on firings), infinite from a state where the target is not reached with
 // probability 1. The solution is found by policy iteration: each policy's values are solved
 // exactly (UMFPACK's sparse LU), and the policy is improved until no choice betters any
-// state's value by more than 1e-12 (relative beyond 1).
+// state's value by more than 1e-12 (relative beyond 1). The vanishing states with one choice are
+// not unknowns of those solves: each is replaced by the distribution over the other states its
+// immediate firings lead to (found once: no policy changes it), except on a cycle of them.
 
 #include <atomic>
 #include <cstdint>
@@ -79,6 +81,8 @@ struct MdpSolution {
   std::vector<double> value;          // per state (+infinity: the reward is not bounded)
   std::vector<std::uint32_t> choice;  // per state: the chosen choice's offset, or kNoChoice
   int rounds = 0;                     // policy evaluations
+  // Vanishing states that decide nothing, solved through where they lead instead of as unknowns.
+  std::size_t eliminated = 0;
   bool cancelled = false;
   double seconds = 0;
 };

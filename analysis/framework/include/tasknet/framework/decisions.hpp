@@ -65,7 +65,8 @@ struct DecisionResult {
   std::optional<double> as_written;  // the plan with its own weights
   std::string as_written_error;
   std::size_t states = 0, decision_markings = 0, choices = 0;
-  int rounds = 0;  // policy evaluations, both directions
+  std::size_t folded = 0;  // vanishing markings that decide nothing, not unknowns of the solves
+  int rounds = 0;          // policy evaluations, both directions
   double seconds = 0;
   bool cancelled = false;
 };
