@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -305,6 +306,12 @@ int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
   } catch (const InputError&) {
     line.finish();
     throw;
+  } catch (const std::bad_alloc&) {
+    line.finish();
+    std::fprintf(stderr,
+                 "tasknet optimise: out of memory: the decision process and its solves do not "
+                 "fit in this machine's memory (or ulimit -v); try fewer robots\n");
+    return exit_status::kIncomplete;
   } catch (const std::exception& e) {
     line.finish();
     std::fprintf(stderr, "tasknet optimise: %s\n", e.what());
