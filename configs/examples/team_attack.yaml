@@ -11,7 +11,7 @@ assumptions:
   - The coordinated soccer's models (configs/thesis/models), two robots, perfect information
     (case A), no ball reset, and the opponent of models/opponent.yaml.
 robots: 2
-models: [../thesis/models/multi_robot.yaml, ../thesis/models/soccer_tasks.yaml, ../thesis/models/supporter_perfect.yaml, models/opponent.yaml]
+models: [../thesis/models/multi_robot.yaml, ../thesis/models/soccer_tasks.yaml, ../thesis/models/empty_spot.yaml, ../thesis/models/supporter_perfect.yaml, models/opponent.yaml]
 environment: [BallPosition, RxPosition, RxHasBall, RxCloseToBall, RxIntercepted]
 base: RxCoordinated_Soccer
 initial: [BallMidField, RxMidField, RxSeeBall]

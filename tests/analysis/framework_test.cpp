@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -655,6 +656,37 @@ TEST(ThesisScenarios, CoordinatedSoccerTable6_4) {
     EXPECT_LT(two[c] + three[c], 0.05) << c;
   }
   EXPECT_GE(two["C"] + three["C"], two["B"] + three["B"]);
+}
+
+// The literal reading (docs/thesis-results.md): every value of the thesis's Table 6.4 within a
+// factor 1.3 (the largest ratio of this reading is 1.27, C's three catchers; the reconstruction
+// as written is 4-10 times off), the 0- and 1-robot columns to the thesis's two digits (0.01),
+// C >= B in both unwanted columns, and no deadlock.
+TEST(ThesisScenarios, CoordinatedSoccerTable6_4LiteralReading) {
+  const std::map<std::string, std::array<double, 4>> thesis = {
+      {"A", {0.73, 0.27, 0, 0}},
+      {"B", {0.74, 0.26, 9.28e-4, 1.47e-5}},
+      {"C", {0.75, 0.25, 1.11e-3, 1.69e-5}}};
+  std::map<std::string, std::array<double, 4>> got;
+  for (const auto& [c, row] : thesis) {
+    const AnalysisResult r = run_scenario("coordinated_soccer.yaml", {"case=" + c + "_literal"});
+    ASSERT_TRUE(r.logic);
+    EXPECT_EQ(r.logic->deadlocks, 0u) << c;
+    for (int k = 0; k < 4; ++k)
+      got[c][k] = testing::measure(r, "catchers_" + std::to_string(k)).steady[0];
+    EXPECT_NEAR(got[c][0], row[0], 0.01) << c;
+    EXPECT_NEAR(got[c][1], row[1], 0.01) << c;
+    for (int k = 2; k < 4; ++k) {
+      if (row[k] == 0) {
+        EXPECT_EQ(got[c][k], 0.0) << c << k;
+        continue;
+      }
+      EXPECT_LT(got[c][k], row[k] * 1.3) << c << k;
+      EXPECT_GT(got[c][k], row[k] / 1.3) << c << k;
+    }
+  }
+  EXPECT_GE(got["C"][2], got["B"][2]);
+  EXPECT_GE(got["C"][3], got["B"][3]);
 }
 
 // ---------------------------------------------------------------------------- scenario errors

@@ -971,7 +971,9 @@ TEST(Scenario, ExpandWritesTheComposedNetAndCountsStates) {
 TEST(Scenario, BadOverridesAreReported) {
   const auto r = tasknet({"analyse", kThesis + "/coordinated_soccer.yaml", "--set", "case=D"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "--set: error: no variant 'D' of 'case'; expected one of: A, B, C\n");
+  EXPECT_EQ(r.err,
+            "--set: error: no variant 'D' of 'case'; expected one of: A, B, C, A_literal, "
+            "B_literal, C_literal\n");
   const auto net = tasknet({"analyse", kData + "/mcc/ERK-PT-000001/model.pnml", "--set", "row=1"});
   EXPECT_EQ(net.exit_code, 1);
   EXPECT_EQ(net.err, "--set: error: --set applies to scenarios; '" + kData +

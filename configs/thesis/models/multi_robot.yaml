@@ -95,6 +95,22 @@ models:
       s2: {rate: 10, in: [p.Rx!RxCloseToBall], test: [p.NOT_!RxCloseToBall], out: [p.NOT_Rx!RxCloseToBall]}
       f1: {rate: 0.5, in: [p.NOT_Rx!RxCloseToBall], test: [p.NOT_!RxCloseToBall], out: [p.Rx!RxCloseToBall]}
       f2: {rate: 0.5, in: [p.Rx!RxCloseToBall], test: [p.!RxCloseToBall], out: [p.NOT_Rx!RxCloseToBall]}
+  # The literal reading (§6.2.2: "an environment model per robot"): one observation model of
+  # robot Rx's CloseToBall; every other robot's view (&!Rx)RxCloseToBall changes with it, at once.
+  - name: RxSeen.CloseToBallDelay
+    kind: environment
+    places: {p.RxCloseToBall: 0, p.NOT_RxCloseToBall: 0, p.(&!Rx)RxCloseToBall: 0, p.NOT_(&!Rx)RxCloseToBall: 0}
+    transitions:
+      s1: {rate: 10, in: [p.NOT_(&!Rx)RxCloseToBall], test: [p.RxCloseToBall], out: [p.(&!Rx)RxCloseToBall]}
+      s2: {rate: 10, in: [p.(&!Rx)RxCloseToBall], test: [p.NOT_RxCloseToBall], out: [p.NOT_(&!Rx)RxCloseToBall]}
+  - name: RxSeen.CloseToBallErrors
+    kind: environment
+    places: {p.RxCloseToBall: 0, p.NOT_RxCloseToBall: 0, p.(&!Rx)RxCloseToBall: 0, p.NOT_(&!Rx)RxCloseToBall: 0}
+    transitions:
+      s1: {rate: 10, in: [p.NOT_(&!Rx)RxCloseToBall], test: [p.RxCloseToBall], out: [p.(&!Rx)RxCloseToBall]}
+      s2: {rate: 10, in: [p.(&!Rx)RxCloseToBall], test: [p.NOT_RxCloseToBall], out: [p.NOT_(&!Rx)RxCloseToBall]}
+      f1: {rate: 0.5, in: [p.NOT_(&!Rx)RxCloseToBall], test: [p.NOT_RxCloseToBall], out: [p.(&!Rx)RxCloseToBall]}
+      f2: {rate: 0.5, in: [p.(&!Rx)RxCloseToBall], test: [p.RxCloseToBall], out: [p.NOT_(&!Rx)RxCloseToBall]}
   # ------------------------------------------------------------------ actions
   - name: RxStandBy
     kind: action

@@ -1,13 +1,11 @@
 # Thesis §6.2.2: the three-robot coordinated soccer with implicit communication — task templates
-# RxGet_Ball, RxRole_Attacker (Fig. 6.18a), RxMove_To_Empty_Spot (Fig. 6.18b) and
-# RxCoordinated_Soccer (Fig. 6.16). RxRole_Supporter (Fig. 4.7) is in supporter_*.yaml: the
-# perfect-information version (case A) and the version deciding on observations (cases B, C).
+# RxGet_Ball, RxRole_Attacker (Fig. 6.18a) and RxCoordinated_Soccer (Fig. 6.16).
+# RxRole_Supporter (Fig. 4.7) is in supporter_*.yaml: the perfect-information version (case A)
+# and the version deciding on observations (cases B, C); RxMove_To_Empty_Spot (Fig. 6.18b) is in
+# empty_spot.yaml, or empty_zone.yaml for the literal reading of coordinated_soccer.yaml.
 # Reconstructed from the prose (the figures are missing):
 # - Get_Ball stops catching once another robot holds the ball (one ball for all).
 # - Role_Attacker is Score_Goal of §6.1 (Shoot_50_50) for robot Rx.
-# - Move_To_Empty_Spot keeps one supporter near the own goal and one near the opponent goal: a
-#   standing supporter goes to defend if nobody else is near the own goal, otherwise forward if
-#   nobody is near the opponent goal; it stands by once there or once another robot got there.
 # - Coordinated_Soccer makes a robot the attacker once it holds the ball and a supporter again
 #   once it is no longer close to the ball.
 format: tasknet-models/1
@@ -28,27 +26,6 @@ models:
       t5: {in: [a.RxDribble2Goal], test: [p.NOT_RxHasBall], out: [t.RxGet_Ball]}
       t6: {in: [a.RxDribble2Goal], test: [p.RxHasBall, p.RxNearOppGoal], out: [a.RxKick2Goal]}
       t7: {in: [a.RxKick2Goal], test: [p.NOT_RxHasBall], out: [t.RxGet_Ball]}
-  - name: RxMove_To_Empty_Spot
-    kind: task
-    places:
-      a.RxStandBy: 1
-      a.RxMove2NearOwnGoal: 0
-      a.RxMove2NearOppGoal: 0
-      p.RxNearOwnGoal: 0
-      p.NOT_RxNearOwnGoal: 0
-      p.RxNearOppGoal: 0
-      p.NOT_RxNearOppGoal: 0
-      p.NOT_(&!Rx)NearOwnGoal: 0
-      p.NOT_(&!Rx)NearOppGoal: 0
-      p.(|!Rx)NearOwnGoal: 0
-      p.(|!Rx)NearOppGoal: 0
-    transitions:
-      defend: {in: [a.RxStandBy], test: [p.NOT_RxNearOwnGoal, p.NOT_(&!Rx)NearOwnGoal], out: [a.RxMove2NearOwnGoal]}
-      forward: {in: [a.RxStandBy], test: [p.NOT_RxNearOppGoal, p.NOT_(&!Rx)NearOppGoal, p.(|!Rx)NearOwnGoal], out: [a.RxMove2NearOppGoal]}
-      defending: {in: [a.RxMove2NearOwnGoal], test: [p.RxNearOwnGoal], out: [a.RxStandBy]}
-      defended: {in: [a.RxMove2NearOwnGoal], test: [p.(|!Rx)NearOwnGoal], out: [a.RxStandBy]}
-      forwarding: {in: [a.RxMove2NearOppGoal], test: [p.RxNearOppGoal], out: [a.RxStandBy]}
-      forwarded: {in: [a.RxMove2NearOppGoal], test: [p.(|!Rx)NearOppGoal], out: [a.RxStandBy]}
   - name: RxCoordinated_Soccer
     kind: task
     places: {t.RxRole_Supporter: 1, t.RxRole_Attacker: 0, p.RxHasBall: 0, p.NOT_RxCloseToBall: 0}
