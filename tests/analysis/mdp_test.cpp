@@ -39,10 +39,12 @@ std::string write_file(const std::string& name, const std::string& text) {
 }
 
 DecisionResult optimise(const std::string& file, const std::string& objective, bool maximise,
-                        const std::vector<std::string>& sets = {}) {
+                        const std::vector<std::string>& sets = {},
+                        std::size_t direct_limit = kDirectSolveLimit) {
   DecisionSearch d;
   d.objective = objective;
   d.maximise = maximise;
+  d.direct_limit = direct_limit;
   return optimise_decisions(file, sets, d);
 }
 
@@ -199,8 +201,20 @@ TEST(Mdp, OptimaAgreeWithPrism) {
     }
     ASSERT_FALSE(std::isnan(max) || std::isnan(min)) << entry.path();
     const DecisionResult r = optimise(kSource + "/" + model, objective, true);
+    EXPECT_FALSE(r.iterative);
     EXPECT_NEAR(r.best.value, max, 1e-6 * std::max(1.0, std::abs(max))) << entry.path();
     EXPECT_NEAR(r.worst.value, min, 1e-6 * std::max(1.0, std::abs(min))) << entry.path();
+    // Every system solved by Gauss-Seidel sweeps instead (as beyond 400000 unknowns): the same
+    // optima. The sweeps stop at a relative change of 1e-12; on these chains (a few hundred
+    // markings, a goal reached within tens of steps) that leaves errors far below 1e-9.
+    const DecisionResult swept = optimise(kSource + "/" + model, objective, true, {}, 0);
+    EXPECT_TRUE(swept.iterative);
+    EXPECT_GT(swept.sweeps, 0);
+    EXPECT_NEAR(swept.best.value, r.best.value, 1e-9 * std::max(1.0, std::abs(max)))
+        << entry.path();
+    EXPECT_NEAR(swept.worst.value, r.worst.value, 1e-9 * std::max(1.0, std::abs(min)))
+        << entry.path();
+    EXPECT_EQ(swept.best.weights, r.best.weights) << entry.path();
     ++cases;
   }
   EXPECT_EQ(cases, 4);

@@ -22,6 +22,14 @@ constexpr int kMaxRounds = 10000;
 // A choice replaces the policy's only when it betters the value by more than this (relative
 // beyond 1): the exact solves agree with themselves to rounding, far below it.
 constexpr double kImprovement = 1e-12;
+// Beyond kDirectSolveLimit unknowns a policy's system is solved by Gauss-Seidel sweeps instead of
+// LU: the LU's fill-reducing ordering alone takes minutes there, and its factors outgrow the
+// memory (four-robot coordinated soccer). The sweeps stop when no value changes by more than
+// kSweepPrecision (relative); an improvement must then better a value by kIterativeImprovement,
+// well above what such a stop leaves, so that near-ties do not make policies alternate.
+constexpr double kSweepPrecision = 1e-12;
+constexpr double kIterativeImprovement = 1e-9;
+constexpr int kMaxSweeps = 100000;
 
 struct Builder {
   const StateSpace& g;
@@ -211,10 +219,10 @@ std::vector<std::uint8_t> reach_surely(const Mdp& m, const Reverse& r,
 // are kept as unknowns, as is one whose distribution would pass kMaxClosure states.
 class Elimination {
  public:
-  static constexpr std::size_t kMaxClosure = 256;
+  static constexpr std::size_t kMaxClosure = 32;
 
   Elimination(const Mdp& m, const MdpObjective& o, const std::vector<std::uint8_t>& fixed)
-      : m_(m), o_(o), slot_(m.states(), kNone) {
+      : m_(m), o_(o), slot_(m.states(), kNone), position_(m.states(), kNone) {
     const std::size_t n = m.states();
     std::vector<std::uint8_t> candidate(n, 0);
     for (StateIndex s = 0; s < n; ++s)
@@ -301,13 +309,19 @@ class Elimination {
     double constant = 0;
     scratch_.clear();
     auto add = [&](StateIndex k, double w) {
-      auto it = std::find_if(scratch_.begin(), scratch_.end(),
-                             [&](const auto& x) { return x.first == k; });
-      if (it == scratch_.end())
+      if (position_[k] == kNone) {
+        position_[k] = static_cast<std::uint32_t>(scratch_.size());
         scratch_.push_back({k, w});
-      else
-        it->second += w;
+      } else {
+        scratch_[position_[k]].second += w;
+      }
     };
+    struct Reset {  // position_ is all kNone again however close() returns
+      Elimination& e;
+      ~Reset() {
+        for (const auto& x : e.scratch_) e.position_[x.first] = kNone;
+      }
+    } reset{*this};
     for (std::uint64_t e = m_.entry_start[c]; e < m_.entry_start[c + 1]; ++e) {
       const StateIndex t = m_.entry_target[e];
       const double p = m_.entry_probability[e];
@@ -334,12 +348,14 @@ class Elimination {
   std::vector<std::uint64_t> start_;
   std::vector<std::pair<StateIndex, double>> pairs_;
   std::vector<std::pair<StateIndex, double>> scratch_;
+  std::vector<std::uint32_t> position_;  // per state: its place in scratch_, or kNone
 };
 
 class Solver {
  public:
-  Solver(const Mdp& m, const MdpObjective& o, bool maximise, const std::atomic<bool>* cancel)
-      : m_(m), o_(o), max_(maximise), cancel_(cancel), r_(m) {}
+  Solver(const Mdp& m, const MdpObjective& o, bool maximise, const std::atomic<bool>* cancel,
+         std::size_t direct_limit)
+      : m_(m), o_(o), max_(maximise), cancel_(cancel), direct_limit_(direct_limit), r_(m) {}
 
   MdpSolution run() {
     const auto start = std::chrono::steady_clock::now();
@@ -365,6 +381,7 @@ class Solver {
         throw std::runtime_error("policy iteration did not settle in " +
                                  std::to_string(kMaxRounds) + " rounds");
       evaluate(out);
+      iterative_ = out.iterative;
       if (!improve(out)) break;
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -524,9 +541,42 @@ class Solver {
       start.push_back(static_cast<int>(index_of.size()));
     }
     std::vector<double> x(unknown.size(), 0.0);
-    if (!unknown.empty()) solve_transposed(start, index_of, value, b, x);
+    if (unknown.size() > direct_limit_) {
+      out.iterative = true;
+      // From the last policy's values: a policy differs from the last in few states.
+      for (std::uint32_t i = 0; i < unknown.size(); ++i)
+        x[i] = std::isfinite(out.value[unknown[i]]) ? out.value[unknown[i]] : 0.0;
+      out.sweeps += sweep(start, index_of, value, b, x);
+    } else if (!unknown.empty()) {
+      solve_transposed(start, index_of, value, b, x);
+    }
     for (std::uint32_t i = 0; i < unknown.size(); ++i) out.value[unknown[i]] = x[i];
     elimination_->fill(out.value);
+  }
+
+  // Gauss-Seidel on the rows of (I - P_UU) v_U = b; the number of sweeps.
+  int sweep(const std::vector<int>& start, const std::vector<int>& index,
+            const std::vector<double>& value, const std::vector<double>& b,
+            std::vector<double>& x) const {
+    for (int n = 1; n <= kMaxSweeps; ++n) {
+      if (cancel_ && cancel_->load()) return n;
+      double change = 0;
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        double sum = b[i], diagonal = 0;
+        for (int k = start[i]; k < start[i + 1]; ++k) {
+          if (static_cast<std::size_t>(index[k]) == i)
+            diagonal = value[k];
+          else
+            sum -= value[k] * x[index[k]];
+        }
+        const double next = sum / diagonal;
+        if (next != x[i]) change = std::max(change, std::abs(next - x[i]) / std::abs(next));
+        x[i] = next;
+      }
+      if (change <= kSweepPrecision) return n;
+    }
+    throw std::runtime_error("a policy's values did not settle in " + std::to_string(kMaxSweeps) +
+                             " Gauss-Seidel sweeps (" + std::to_string(b.size()) + " unknowns)");
   }
 
   static void solve_transposed(const std::vector<int>& start, const std::vector<int>& index,
@@ -571,7 +621,8 @@ class Solver {
   }
 
   bool better(double candidate, double current) const {
-    const double margin = kImprovement * std::max(1.0, std::abs(current));
+    const double margin =
+        (iterative_ ? kIterativeImprovement : kImprovement) * std::max(1.0, std::abs(current));
     return max_ ? candidate > current + margin : candidate < current - margin;
   }
 
@@ -595,9 +646,11 @@ class Solver {
   const MdpObjective& o_;
   bool max_;
   const std::atomic<bool>* cancel_;
+  std::size_t direct_limit_;
   Reverse r_;
   std::vector<std::uint8_t> fixed_;
   std::optional<Elimination> elimination_;
+  bool iterative_ = false;
 };
 
 }  // namespace
@@ -651,8 +704,8 @@ Mdp build_mdp(const StateSpace& g, const std::vector<Decision>& decisions,
 }
 
 MdpSolution solve_mdp(const Mdp& mdp, const MdpObjective& objective, bool maximise,
-                      const std::atomic<bool>* cancel) {
-  return Solver(mdp, objective, maximise, cancel).run();
+                      const std::atomic<bool>* cancel, std::size_t direct_limit) {
+  return Solver(mdp, objective, maximise, cancel, direct_limit).run();
 }
 
 double choice_value(const Mdp& m, const MdpObjective& o, const std::vector<double>& value,

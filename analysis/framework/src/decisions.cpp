@@ -519,11 +519,13 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
   r.states = mdp.states();
   r.decision_markings = mdp.decision_states;
   r.choices = mdp.entry_start.size() - 1;
-  const MdpSolution best = solve_mdp(mdp, o, d.maximise, d.cancel);
-  const MdpSolution worst = solve_mdp(mdp, o, !d.maximise, d.cancel);
+  const MdpSolution best = solve_mdp(mdp, o, d.maximise, d.cancel, d.direct_limit);
+  const MdpSolution worst = solve_mdp(mdp, o, !d.maximise, d.cancel, d.direct_limit);
   r.cancelled = best.cancelled || worst.cancelled || (d.cancel && d.cancel->load());
   r.rounds = best.rounds + worst.rounds;
   r.folded = best.eliminated;
+  r.iterative = best.iterative || worst.iterative;
+  r.sweeps = best.sweeps + worst.sweeps;
   if (r.cancelled) return r;
   if (!d.export_prism.empty()) export_prism(d.export_prism, write_prism_mdp(g, mdp, o));
   const PolicyReader reader(g, mdp, o, p.decisions);

@@ -330,10 +330,13 @@ int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
   }
   std::printf("decisions    %s\n", names.c_str());
   std::printf("objective    %s %s\n", d.maximise ? "maximise" : "minimise", r.objective.c_str());
+  const std::string solves = r.iterative ? "Gauss-Seidel solves to a relative change of 1e-12, " +
+                                               std::to_string(r.sweeps) + " sweeps"
+                                         : std::string("exact solves");
   std::printf(
       "mdp          %zu markings, %zu where a decision is open, %zu choices; policy iteration "
-      "(exact solves; %zu vanishing markings that decide nothing folded in), %d rounds, %.2f s\n",
-      r.states, r.decision_markings, r.choices, r.folded, r.rounds, r.seconds);
+      "(%s; %zu vanishing markings that decide nothing folded in), %d rounds, %.2f s\n",
+      r.states, r.decision_markings, r.choices, solves.c_str(), r.folded, r.rounds, r.seconds);
   std::printf("best         %s\n", value_text(r.best.value).c_str());
   std::printf("worst        %s\n", value_text(r.worst.value).c_str());
   if (r.as_written)

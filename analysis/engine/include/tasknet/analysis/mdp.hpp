@@ -21,6 +21,9 @@
 // state's value by more than 1e-12 (relative beyond 1). The vanishing states with one choice are
 // not unknowns of those solves: each is replaced by the distribution over the other states its
 // immediate firings lead to (found once: no policy changes it), except on a cycle of them.
+// A system of more than 400000 unknowns is solved by Gauss-Seidel sweeps from the last policy's
+// values until no value changes by more than 1e-12 (relative), and a choice must then better a
+// value by 1e-9 to replace the policy's.
 
 #include <atomic>
 #include <cstdint>
@@ -83,14 +86,20 @@ struct MdpSolution {
   int rounds = 0;                     // policy evaluations
   // Vanishing states that decide nothing, solved through where they lead instead of as unknowns.
   std::size_t eliminated = 0;
+  // More than 400000 unknowns: solved by Gauss-Seidel sweeps (to a relative change of 1e-12)
+  // instead of LU; their total over the rounds.
+  bool iterative = false;
+  long sweeps = 0;
   bool cancelled = false;
   double seconds = 0;
 };
 
 // Throws std::runtime_error when a policy's linear system cannot be solved, or when the
 // improvements do not settle within 10000 rounds.
+inline constexpr std::size_t kDirectSolveLimit = 400000;
 MdpSolution solve_mdp(const Mdp& mdp, const MdpObjective& objective, bool maximise,
-                      const std::atomic<bool>* cancel = nullptr);
+                      const std::atomic<bool>* cancel = nullptr,
+                      std::size_t direct_limit = kDirectSolveLimit);
 
 // The value of choosing choice `c` (of its state) once and then following `value`.
 double choice_value(const Mdp& mdp, const MdpObjective& objective, const std::vector<double>& value,

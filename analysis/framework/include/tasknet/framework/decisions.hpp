@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "tasknet/analysis/mdp.hpp"
+
 namespace tasknet::analysis {
 
 struct DecisionSearch {
@@ -28,6 +30,8 @@ struct DecisionSearch {
   // .srew for a reward), for `prism -importmodel BASE.tra,sta,lab[,srew] -mdp`.
   std::string export_prism;
   const std::atomic<bool>* cancel = nullptr;
+  // Policies' systems of more unknowns than this are solved by Gauss-Seidel sweeps, not LU.
+  std::size_t direct_limit = kDirectSolveLimit;
 };
 
 // What a policy does at one decision over the markings it reaches with the policy.
@@ -66,7 +70,9 @@ struct DecisionResult {
   std::string as_written_error;
   std::size_t states = 0, decision_markings = 0, choices = 0;
   std::size_t folded = 0;  // vanishing markings that decide nothing, not unknowns of the solves
-  int rounds = 0;          // policy evaluations, both directions
+  bool iterative = false;  // solved by Gauss-Seidel sweeps (too large for LU)
+  long sweeps = 0;
+  int rounds = 0;  // policy evaluations, both directions
   double seconds = 0;
   bool cancelled = false;
 };
