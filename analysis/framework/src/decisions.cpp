@@ -347,7 +347,7 @@ class PolicyReader {
 // The weights that carry out a constant policy, and the plan's exact value with them.
 void write_weights(PolicySummary& p, const std::string& scenario,
                    const std::vector<std::string>& sets, const std::string& objective,
-                   const std::string& option) {
+                   const std::string& option, const std::atomic<bool>* cancel) {
   if (p.view != PolicyView::kConstant && p.view != PolicyView::kNone) return;
   std::map<std::string, double> weights;
   for (const DecisionPolicy& d : p.decisions) {
@@ -370,7 +370,7 @@ void write_weights(PolicySummary& p, const std::string& scenario,
   }
   try {
     p.weights_value =
-        exact_objective(build_scenario(load_scenario(scenario, with)), objective, option);
+        exact_objective(build_scenario(load_scenario(scenario, with)), objective, option, cancel);
   } catch (const std::runtime_error& e) {
     p.weights_error = e.what();
   }
@@ -521,6 +521,7 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
   r.choices = mdp.entry_start.size() - 1;
   const MdpSolution best = solve_mdp(mdp, o, d.maximise, d.cancel, d.direct_limit);
   const MdpSolution worst = solve_mdp(mdp, o, !d.maximise, d.cancel, d.direct_limit);
+  r.solve_seconds = best.seconds + worst.seconds;
   r.cancelled = best.cancelled || worst.cancelled || (d.cancel && d.cancel->load());
   r.rounds = best.rounds + worst.rounds;
   r.folded = best.eliminated;
@@ -533,14 +534,16 @@ DecisionResult optimise_decisions(const std::string& file, const std::vector<std
   r.worst = reader.read(worst);
   try {
     if (p.written) {
-      write_weights(r.best, file, sets, r.objective, d.objective_option);
-      write_weights(r.worst, file, sets, r.objective, d.objective_option);
+      write_weights(r.best, file, sets, r.objective, d.objective_option, d.cancel);
+      write_weights(r.worst, file, sets, r.objective, d.objective_option, d.cancel);
       // Without weight-0 alternatives opened, the net solved is the plan as written.
-      r.as_written =
-          p.opened ? exact_objective(build_scenario(*p.written), r.objective, d.objective_option)
-                   : exact_objective(*p.scenario, r.objective, d.objective_option);
+      r.as_written = p.opened
+                         ? exact_objective(build_scenario(*p.written), r.objective,
+                                           d.objective_option, d.cancel)
+                         : exact_objective(*p.scenario, r.objective, d.objective_option, d.cancel);
     } else {
-      r.as_written = exact_objective(net, p.measures, p.names, r.objective, d.objective_option);
+      r.as_written =
+          exact_objective(net, p.measures, p.names, r.objective, d.objective_option, d.cancel);
     }
   } catch (const std::runtime_error& e) {
     r.as_written_error = e.what();

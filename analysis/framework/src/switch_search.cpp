@@ -84,7 +84,7 @@ class Evaluator {
   double value(const ScenarioNet& sn) {
     ++analyses_;
     if (search_.progress) search_.progress(analyses_);
-    return exact_objective(sn, search_.objective, search_.objective_option);
+    return exact_objective(sn, search_.objective, search_.objective_option, search_.cancel);
   }
 
   int analyses() const { return analyses_; }
@@ -135,12 +135,16 @@ SwitchPoint best_of(Evaluator& f, const std::vector<SwitchPoint>& grid, const Sw
 
 double exact_objective(const Net& net, const std::vector<Measure>& measures,
                        const QueryNames& names, const std::string& objective,
-                       const std::string& option) {
+                       const std::string& option, const std::atomic<bool>* cancel) {
   AnalysisRequest request;
   request.measures = measures;
   request.qualitative = false;
   request.semiflows = false;
+  request.exploration.cancel = cancel;
+  request.solver.cancel = cancel;
+  request.transient.cancel = cancel;
   const AnalysisResult r = analyse(net, request);
+  if (r.cancelled || (cancel && cancel->load())) throw std::runtime_error("interrupted");
   if (!r.chain)
     throw std::runtime_error("no Markov chain: " + (r.ctmc_error.empty()
                                                         ? std::string("the exploration did not "
@@ -161,8 +165,8 @@ double exact_objective(const Net& net, const std::vector<Measure>& measures,
 }
 
 double exact_objective(const ScenarioNet& sn, const std::string& objective,
-                       const std::string& option) {
-  return exact_objective(sn.expanded.net, sn.measures, sn.names, objective, option);
+                       const std::string& option, const std::atomic<bool>* cancel) {
+  return exact_objective(sn.expanded.net, sn.measures, sn.names, objective, option, cancel);
 }
 
 SwitchResult search_switch(const std::string& scenario, const std::vector<std::string>& sets,

@@ -336,7 +336,8 @@ int run_decisions(const OptimiseOptions& o, const CommandContext& ctx) {
   std::printf(
       "mdp          %zu markings, %zu where a decision is open, %zu choices; policy iteration "
       "(%s; %zu vanishing markings that decide nothing folded in), %d rounds, %.2f s\n",
-      r.states, r.decision_markings, r.choices, solves.c_str(), r.folded, r.rounds, r.seconds);
+      r.states, r.decision_markings, r.choices, solves.c_str(), r.folded, r.rounds,
+      r.solve_seconds);
   std::printf("best         %s\n", value_text(r.best.value).c_str());
   std::printf("worst        %s\n", value_text(r.worst.value).c_str());
   if (r.as_written)

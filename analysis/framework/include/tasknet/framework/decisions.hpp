@@ -72,8 +72,9 @@ struct DecisionResult {
   std::size_t folded = 0;  // vanishing markings that decide nothing, not unknowns of the solves
   bool iterative = false;  // solved by Gauss-Seidel sweeps (too large for LU)
   long sweeps = 0;
-  int rounds = 0;  // policy evaluations, both directions
-  double seconds = 0;
+  int rounds = 0;            // policy evaluations, both directions
+  double solve_seconds = 0;  // policy iteration, both directions
+  double seconds = 0;        // everything, with the exact analyses of the plans
   bool cancelled = false;
 };
 

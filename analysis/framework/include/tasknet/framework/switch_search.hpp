@@ -53,13 +53,14 @@ struct SwitchResult {
 // Throws InputError for alternatives that are not two immediate transitions of the scenario in
 // conflict (sharing an input place), or an objective that is neither a query nor a measure.
 // The objective's value for the scenario as built: a query, or a measure with one value (its
-// steady state). Throws InputError at `option` for neither, std::runtime_error without a chain.
+// steady state). Throws InputError at `option` for neither, std::runtime_error without a chain
+// or when `cancel` stopped the analysis.
 double exact_objective(const ScenarioNet& scenario, const std::string& objective,
-                       const std::string& option);
+                       const std::string& option, const std::atomic<bool>* cancel = nullptr);
 // The same for a net with its measures and the names its queries may use.
 double exact_objective(const Net& net, const std::vector<Measure>& measures,
                        const QueryNames& names, const std::string& objective,
-                       const std::string& option);
+                       const std::string& option, const std::atomic<bool>* cancel = nullptr);
 
 SwitchResult search_switch(const std::string& scenario, const std::vector<std::string>& sets,
                            const SwitchSearch& search);
