@@ -108,6 +108,31 @@ TEST(Pnml, KeepsDecisions) {
   }
 }
 
+// An expanded scenario's ids are not XML names ('+', '~', '#'): TaskNet's PNML writes them
+// escaped with the id itself in its <toolspecific>, so they read back unchanged; an escaped form
+// that meets another id gets a suffix. PIPE keeps the escaped ids (and the ids as names).
+TEST(Pnml, IdsThatAreNotXmlNamesReadBack) {
+  const Net net = testing::net_from_yaml(R"(
+format: tasknet-net/1
+name: R1Team+R2Team
+places: {"R1Get_Ball#2:a.R1Move2Ball": 1, "a+b": 0, a_x2B_b: 0, "1st": 0}
+transitions:
+  "Score_Goal.t3~1": {weight: 1, in: ["R1Get_Ball#2:a.R1Move2Ball"], out: ["a+b"]}
+  t: {rate: 1, in: ["a+b"], out: [a_x2B_b, "1st"]}
+)");
+  const std::string pnml = write_pnml(net);
+  EXPECT_NE(pnml.find("<place id=\"a_x2B_b.2\">"), std::string::npos) << pnml;
+  EXPECT_NE(pnml.find("<place id=\"_x31_st\">"), std::string::npos) << pnml;
+  const Net again = read_pnml(pnml, "again.pnml");
+  expect_same_net(net, again);
+  EXPECT_EQ(again.name(), "R1Team+R2Team");
+  const Net pipe = read_pnml(write_pipe_pnml(net), "again-pipe.pnml");
+  ASSERT_EQ(pipe.place_count(), 4u);
+  EXPECT_EQ(pipe.place(0).id, "R1Get_Ball_x23_2:a.R1Move2Ball");
+  EXPECT_EQ(pipe.place(0).label, "R1Get_Ball#2:a.R1Move2Ball");
+  EXPECT_EQ(pipe.transition(0).outputs, net.transition(0).outputs);
+}
+
 TEST(Pnml, RefusesABadDecision) {
   const Net net = testing::net_from_yaml(kDecision);
   std::string one = write_pnml(net);

@@ -43,6 +43,13 @@ struct Reader {
   const std::string& file;
   LineTable lines;
   const NetReadOptions& options;
+  // XML id -> the net's id, where TaskNet's <toolspecific id="..."> gives one (an id that is not
+  // an XML name, written escaped); arcs name their ends by XML id.
+  mutable std::map<std::string, std::string> net_id;
+  std::string id_of(const std::string& xml_id) const {
+    auto it = net_id.find(xml_id);
+    return it == net_id.end() ? xml_id : it->second;
+  }
 
   SourceLocation at(const pugi::xml_node& node) const {
     return {file, lines.line_of(node.offset_debug())};
@@ -178,6 +185,18 @@ void check_id(const Reader& r, const pugi::xml_node& node, const std::string& id
                                      "letters, digits, '-', '.', '_' or ':')");
 }
 
+// The net's id of a place or transition: TaskNet's <toolspecific id="..."> when the net's id is
+// not an XML name (so the XML id is an escaped form of it), else the XML id.
+std::string original_id(const Reader& r, const pugi::xml_node& node, const std::string& xml_id) {
+  pugi::xml_node tool = node.find_child_by_attribute("toolspecific", "tool", kToolName);
+  pugi::xml_attribute id = tool ? tool.attribute("id") : pugi::xml_attribute();
+  if (!id) return xml_id;
+  if (std::string_view(id.value()).empty())
+    throw InputError(r.at(tool), "<toolspecific> id of '" + xml_id + "' is empty");
+  r.net_id[xml_id] = id.value();
+  return id.value();
+}
+
 // The document may not declare entities (a DOCTYPE with <!ENTITY> is how "billion laughs"
 // attacks start) nor refer to any entity but XML's five predefined ones.
 void refuse_entities(const std::string& text, const std::string& file, const LineTable& lines) {
@@ -226,9 +245,10 @@ std::string net_name(const Reader& r, const pugi::xml_node& net) {
 }
 
 void read_place(const Reader& r, const pugi::xml_node& p, NetBuilder& builder) {
-  const std::string id = p.attribute("id").value();
+  std::string id = p.attribute("id").value();
   if (id.empty()) throw InputError(r.at(p), "<place> without an id");
   check_id(r, p, id);
+  id = original_id(r, p, id);
   Tokens initial = 0;
   if (auto m = r.annotation(p, "initialMarking"); m && !m->empty())
     initial =
@@ -305,6 +325,7 @@ void read_transition(const Reader& r, const pugi::xml_node& t, bool pipe, NetBui
   tr.id = t.attribute("id").value();
   if (tr.id.empty()) throw InputError(r.at(t), "<transition> without an id");
   check_id(r, t, tr.id);
+  tr.id = original_id(r, t, tr.id);
   tr.origin = r.at(t);
   if (auto n = r.annotation(t, "name"); n && !n->empty()) tr.label = *n;
   tr.timing = Timing::kExponential;
@@ -338,8 +359,8 @@ NetBuilder::ArcKind arc_kind(const Reader& r, const pugi::xml_node& a, const std
 
 void read_arc(const Reader& r, const pugi::xml_node& a, NetBuilder& builder) {
   const std::string id = a.attribute("id").value();
-  const std::string source = a.attribute("source").value();
-  const std::string target = a.attribute("target").value();
+  const std::string source = r.id_of(a.attribute("source").value());
+  const std::string target = r.id_of(a.attribute("target").value());
   const std::string arc_name = id.empty() ? source + " -> " + target : id;
   auto sp = builder.find_place(source), tp = builder.find_place(target);
   auto st = builder.find_transition(source), tt = builder.find_transition(target);
@@ -420,6 +441,55 @@ std::string xml_escape(std::string_view s) {
   return out;
 }
 
+// The XML ids of a net's places and transitions: an id that is not an XML name (the expansion's
+// '+', '~', '#') is written with each such byte as _xHH_, made unique with a .N suffix where that
+// meets another id; the reader takes the net's id back from <toolspecific id="...">.
+class XmlIds {
+ public:
+  explicit XmlIds(const Net& net) {
+    std::set<std::string> taken;
+    for (const Place& p : net.places()) taken.insert(p.id);
+    for (const Transition& t : net.transitions()) taken.insert(t.id);
+    for (const std::string& id : taken) {
+      if (is_xml_name(id)) continue;
+      std::string x = escaped(id), unique = x;
+      for (int n = 2; taken.count(unique) || used_.count(unique); ++n)
+        unique = x + "." + std::to_string(n);
+      used_.insert(unique);
+      xml_[id] = unique;
+    }
+  }
+  // The XML id of `id`, and whether it differs (then <toolspecific id> carries `id`).
+  const std::string& of(const std::string& id) const {
+    auto it = xml_.find(id);
+    return it == xml_.end() ? id : it->second;
+  }
+  bool escaped_id(const std::string& id) const { return xml_.count(id) > 0; }
+
+  static std::string escaped(std::string_view id) {
+    static const char* const kHex = "0123456789ABCDEF";
+    std::string out;
+    for (std::size_t i = 0; i < id.size(); ++i) {
+      const auto c = static_cast<unsigned char>(id[i]);
+      const bool start_ok = std::isalpha(c) || c == '_' || c == ':' || c >= 0x80;
+      const bool ok = start_ok || (i > 0 && (std::isdigit(c) || c == '-' || c == '.'));
+      if (ok) {
+        out += static_cast<char>(c);
+      } else {
+        out += "_x";
+        out += kHex[c >> 4];
+        out += kHex[c & 15];
+        out += '_';
+      }
+    }
+    return out.empty() ? "_" : out;
+  }
+
+ private:
+  std::map<std::string, std::string> xml_;
+  std::set<std::string> used_;
+};
+
 template <class WriteArc>
 void for_each_arc(const Net& net, WriteArc write) {
   for (const Transition& t : net.transitions()) {
@@ -434,26 +504,32 @@ void for_each_arc(const Net& net, WriteArc write) {
 }  // namespace
 
 std::string write_pnml(const Net& net) {
+  const XmlIds ids(net);
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<pnml xmlns=\"http://www.pnml.org/version-2009/grammar/pnml\">\n"
-      << "  <net id=\"" << xml_escape(net.name()) << "\" type=\"" << kPtNetType << "\">\n"
+      << "  <net id=\"" << xml_escape(XmlIds::escaped(net.name())) << "\" type=\"" << kPtNetType
+      << "\">\n"
       << "    <name><text>" << xml_escape(net.name()) << "</text></name>\n"
       << "    <page id=\"page0\">\n";
   for (const Place& p : net.places()) {
-    out << "      <place id=\"" << xml_escape(p.id) << "\">\n"
+    out << "      <place id=\"" << xml_escape(ids.of(p.id)) << "\">\n"
         << "        <name><text>" << xml_escape(p.label) << "</text></name>\n";
     if (p.initial)
       out << "        <initialMarking><text>" << p.initial << "</text></initialMarking>\n";
-    if (p.label != p.id)
-      out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" label=\""
-          << xml_escape(p.label) << "\"/>\n";
+    if (p.label != p.id || ids.escaped_id(p.id)) {
+      out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\"";
+      if (ids.escaped_id(p.id)) out << " id=\"" << xml_escape(p.id) << "\"";
+      if (p.label != p.id) out << " label=\"" << xml_escape(p.label) << "\"";
+      out << "/>\n";
+    }
     out << "      </place>\n";
   }
   for (const Transition& t : net.transitions()) {
-    out << "      <transition id=\"" << xml_escape(t.id) << "\">\n"
+    out << "      <transition id=\"" << xml_escape(ids.of(t.id)) << "\">\n"
         << "        <name><text>" << xml_escape(t.label) << "</text></name>\n"
         << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\"";
+    if (ids.escaped_id(t.id)) out << " id=\"" << xml_escape(t.id) << "\"";
     if (t.immediate()) {
       out << " timing=\"immediate\" weight=\"" << format_double(t.weight) << "\" priority=\""
           << t.priority << "\"";
@@ -465,33 +541,35 @@ std::string write_pnml(const Net& net) {
     out << "/>\n      </transition>\n";
   }
   int arc_id = 0;
-  for_each_arc(net,
-               [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
-                 out << "      <arc id=\"a" << arc_id++ << "\" source=\"" << xml_escape(from)
-                     << "\" target=\"" << xml_escape(to) << "\">\n";
-                 if (m != 1) out << "        <inscription><text>" << m << "</text></inscription>\n";
-                 if (std::string_view(type) != "normal")
-                   out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" type=\""
-                       << type << "\"/>\n";
-                 out << "      </arc>\n";
-               });
+  for_each_arc(
+      net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
+        out << "      <arc id=\"a" << arc_id++ << "\" source=\"" << xml_escape(ids.of(from))
+            << "\" target=\"" << xml_escape(ids.of(to)) << "\">\n";
+        if (m != 1) out << "        <inscription><text>" << m << "</text></inscription>\n";
+        if (std::string_view(type) != "normal")
+          out << "        <toolspecific tool=\"" << kToolName << "\" version=\"1\" type=\"" << type
+              << "\"/>\n";
+        out << "      </arc>\n";
+      });
   out << "    </page>\n  </net>\n</pnml>\n";
   return out.str();
 }
 
 std::string write_pipe_pnml(const Net& net) {
+  // PIPE has no place for the net's own ids: one that is not an XML name is written escaped.
+  const XmlIds ids(net);
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<pnml>\n"
-      << "<net id=\"" << xml_escape(net.name()) << "\" type=\"P/T net\">\n"
+      << "<net id=\"" << xml_escape(XmlIds::escaped(net.name())) << "\" type=\"P/T net\">\n"
       << "<token id=\"Default\" enabled=\"true\" red=\"0\" green=\"0\" blue=\"0\"/>\n";
   for (const Place& p : net.places()) {
-    out << "<place id=\"" << xml_escape(p.id) << "\">\n"
+    out << "<place id=\"" << xml_escape(ids.of(p.id)) << "\">\n"
         << "<name><value>" << xml_escape(p.label) << "</value></name>\n"
         << "<initialMarking><value>Default," << p.initial << "</value></initialMarking>\n"
         << "<capacity><value>0</value></capacity>\n</place>\n";
   }
   for (const Transition& t : net.transitions()) {
-    out << "<transition id=\"" << xml_escape(t.id) << "\">\n"
+    out << "<transition id=\"" << xml_escape(ids.of(t.id)) << "\">\n"
         << "<name><value>" << xml_escape(t.label) << "</value></name>\n"
         << "<rate><value>" << format_double(t.immediate() ? t.weight : t.rate)
         << "</value></rate>\n"
@@ -501,13 +579,14 @@ std::string write_pipe_pnml(const Net& net) {
         << "<priority><value>" << (t.immediate() ? t.priority : 0) << "</value></priority>\n"
         << "</transition>\n";
   }
-  for_each_arc(
-      net, [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
-        out << "<arc id=\"" << xml_escape(from) << " to " << xml_escape(to) << "\" source=\""
-            << xml_escape(from) << "\" target=\"" << xml_escape(to) << "\">\n"
-            << "<inscription><value>Default," << m << "</value></inscription>\n"
-            << "<type value=\"" << type << "\"/>\n</arc>\n";
-      });
+  for_each_arc(net,
+               [&](const std::string& from, const std::string& to, Tokens m, const char* type) {
+                 out << "<arc id=\"" << xml_escape(ids.of(from)) << " to " << xml_escape(ids.of(to))
+                     << "\" source=\"" << xml_escape(ids.of(from)) << "\" target=\""
+                     << xml_escape(ids.of(to)) << "\">\n"
+                     << "<inscription><value>Default," << m << "</value></inscription>\n"
+                     << "<type value=\"" << type << "\"/>\n</arc>\n";
+               });
   out << "</net>\n</pnml>\n";
   return out.str();
 }
