@@ -149,6 +149,18 @@ TEST(Pnml, RefusesABadDecision) {
       [&] { read_pnml(spaced, "spaced.pnml"); },
       "spaced.pnml:18: error: transition 'kick' has decision 'a b'; expected a name without "
       "spaces, control characters, ',', '=' or '~'");
+  std::string twice = write_pnml(net);
+  twice.replace(twice.find("decision=\"shoot\""), 16, "decision=\"shoot\" decision=\"other\"");
+  tasknet::testing::expect_input_error([&] { read_pnml(twice, "twice.pnml"); },
+                                       "twice.pnml:18: error: attribute 'decision' twice in "
+                                       "<toolspecific>");
+  std::string two_tools = write_pnml(net);
+  const std::string tool = "<toolspecific tool=\"tasknet\" version=\"1\" decision=\"other\"/>";
+  two_tools.insert(two_tools.find("</transition>"), tool);
+  tasknet::testing::expect_input_error(
+      [&] { read_pnml(two_tools, "second.pnml"); },
+      "second.pnml:19: error: a second <toolspecific tool=\"tasknet\"> in <transition>; expected "
+      "one");
   std::string timed = write_pnml(net);
   timed.replace(timed.find("timing=\"immediate\""), 18, "timing=\"exponential\"");
   tasknet::testing::expect_input_error(

@@ -185,10 +185,40 @@ void check_id(const Reader& r, const pugi::xml_node& node, const std::string& id
                                      "letters, digits, '-', '.', '_' or ':')");
 }
 
+// The element's one <toolspecific tool="tasknet"> (or none); two would leave one unread.
+pugi::xml_node tasknet_tool(const Reader& r, const pugi::xml_node& node) {
+  pugi::xml_node found;
+  for (pugi::xml_node tool : node.children("toolspecific")) {
+    if (std::string_view(tool.attribute("tool").value()) != kToolName) continue;
+    if (found)
+      throw InputError(r.at(tool), "a second <toolspecific tool=\"" + std::string(kToolName) +
+                                       "\"> in <" + node.name() + ">; expected one");
+    found = tool;
+  }
+  return found;
+}
+
+// XML forbids an attribute written twice on one element; the parser keeps the first silently.
+void refuse_duplicate_attributes(const Reader& r, const pugi::xml_document& doc) {
+  std::vector<pugi::xml_node> stack{doc.document_element()};
+  std::set<std::string_view> seen;
+  while (!stack.empty()) {
+    const pugi::xml_node node = stack.back();
+    stack.pop_back();
+    seen.clear();
+    for (pugi::xml_attribute a : node.attributes())
+      if (!seen.insert(a.name()).second)
+        throw InputError(
+            r.at(node), "attribute '" + std::string(a.name()) + "' twice in <" + node.name() + ">");
+    for (pugi::xml_node child : node.children())
+      if (child.type() == pugi::node_element) stack.push_back(child);
+  }
+}
+
 // The net's id of a place or transition: TaskNet's <toolspecific id="..."> when the net's id is
 // not an XML name (so the XML id is an escaped form of it), else the XML id.
 std::string original_id(const Reader& r, const pugi::xml_node& node, const std::string& xml_id) {
-  pugi::xml_node tool = node.find_child_by_attribute("toolspecific", "tool", kToolName);
+  pugi::xml_node tool = tasknet_tool(r, node);
   pugi::xml_attribute id = tool ? tool.attribute("id") : pugi::xml_attribute();
   if (!id) return xml_id;
   if (std::string_view(id.value()).empty())
@@ -255,7 +285,7 @@ void read_place(const Reader& r, const pugi::xml_node& p, NetBuilder& builder) {
         r.token_count(p.child("initialMarking"), *m, "place '" + id + "' has initial marking");
   std::optional<std::string> label;
   if (auto n = r.annotation(p, "name"); n && !n->empty() && *n != id) label = *n;
-  if (pugi::xml_node tool = p.find_child_by_attribute("toolspecific", "tool", kToolName))
+  if (pugi::xml_node tool = tasknet_tool(r, p))
     if (pugi::xml_attribute l = tool.attribute("label")) label = l.value();
   if (auto cap = r.annotation(p, "capacity"); cap && !cap->empty() && *cap != "0")
     warn(r, p.child("capacity"),
@@ -330,7 +360,7 @@ void read_transition(const Reader& r, const pugi::xml_node& t, bool pipe, NetBui
   if (auto n = r.annotation(t, "name"); n && !n->empty()) tr.label = *n;
   tr.timing = Timing::kExponential;
   tr.rate = r.options.default_rate;
-  if (pugi::xml_node tool = t.find_child_by_attribute("toolspecific", "tool", kToolName))
+  if (pugi::xml_node tool = tasknet_tool(r, t))
     read_tasknet_timing(r, tool, tr);
   else if (pipe)
     read_pipe_timing(r, t, tr);
@@ -342,8 +372,7 @@ NetBuilder::ArcKind arc_kind(const Reader& r, const pugi::xml_node& a, const std
                              bool from_place) {
   std::string type = "normal";
   if (pugi::xml_node ty = a.child("type")) type = ty.attribute("value").as_string("normal");
-  if (pugi::xml_node tool = a.find_child_by_attribute("toolspecific", "tool", kToolName))
-    type = tool.attribute("type").as_string("normal");
+  if (pugi::xml_node tool = tasknet_tool(r, a)) type = tool.attribute("type").as_string("normal");
   if (type == "normal")
     return from_place ? NetBuilder::ArcKind::kInput : NetBuilder::ArcKind::kOutput;
   if (type == "inhibitor" || type == "inhibition" || type == "test" || type == "read") {
@@ -390,6 +419,7 @@ Net read_pnml(const std::string& text, const std::string& file, const NetReadOpt
   if (!parsed)
     throw InputError({file, r.lines.line_of(parsed.offset)},
                      std::string("malformed XML: ") + parsed.description());
+  refuse_duplicate_attributes(r, doc);
   bool pipe = false;
   const pugi::xml_node net = the_net(r, doc, pipe);
   NetBuilder builder(net_name(r, net), r.at(net));
