@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "support/expect_error.hpp"
 #include "tasknet/analysis/analyse.hpp"
 #include "tasknet/analysis/queries.hpp"
 #include "tasknet/framework/scenario.hpp"
+#include "test_nets.hpp"
 
 namespace tasknet::analysis {
 namespace {
@@ -87,6 +90,30 @@ TEST(SwitchSearch, WhatIsNoSwitchOrNoObjectiveIsRefusedNamingTheOption) {
   refused({"Score_Goal.t3", "Score_Goal.t4"}, "nosuch",
           "--minimise: error: 'nosuch' is neither a query (P=? [...], T=? [...], ...) nor a "
           "measure of the scenario with one value");
+}
+
+// The exact analysis behind optimise's "as written" and the weights' values hears the cancel
+// flag (Ctrl-C): its exploration, solves and sweeps stop, and it says so instead of a value.
+TEST(ExactObjective, StopsWhenCancelled) {
+  const Net net = testing::net_from_yaml(R"(format: tasknet-net/1
+places: {start: 1, a: 0, b: 0, goal: 0, fail: 0}
+transitions:
+  go_a: {weight: 1, in: [start], out: [a]}
+  go_b: {weight: 1, in: [start], out: [b]}
+  a_goal: {rate: 3, in: [a], out: [goal]}
+  a_fail: {rate: 1, in: [a], out: [fail]}
+  b_goal: {rate: 1, in: [b], out: [goal]}
+  b_fail: {rate: 1, in: [b], out: [fail]}
+)");
+  std::atomic<bool> cancel{false};
+  EXPECT_NEAR(exact_objective(net, {}, {}, "P=? [F goal]", "--maximise", &cancel), 0.625, 1e-12);
+  cancel = true;
+  try {
+    exact_objective(net, {}, {}, "P=? [F goal]", "--maximise", &cancel);
+    ADD_FAILURE() << "a cancelled analysis gave a value";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "interrupted");
+  }
 }
 
 }  // namespace

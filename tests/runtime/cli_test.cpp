@@ -258,32 +258,6 @@ TEST(Cli, OptimiseGivesTheValueTheAnalysisGivesAtItsWeights) {
   EXPECT_EQ(none.err, "--maximise: error: give one objective: --maximise Q or --minimise Q\n");
 }
 
-// Ctrl-C stops optimise while it analyses the plan as written (a chain of 20006 markings whose
-// expected-time solve takes about half a minute: it used to run on to its end).
-TEST(Cli, OptimiseHearsAnInterruptDuringTheExactAnalysis) {
-  const std::string net = temp_path("birth_death.yaml");
-  std::ofstream(net) << R"(format: tasknet-net/1
-places: {s: 1, alive: 0, dead: 0, c: 0, free: 10000, y: 0, goal: 0, lose: 0}
-transitions:
-  ta: {weight: 1, decision: d, in: [s], out: [alive]}
-  tb: {weight: 1, decision: d, in: [s], out: [y]}
-  yg: {rate: 1, in: [y], out: [goal]}
-  yl: {rate: 1, in: [y], out: [lose]}
-  up: {rate: 2, in: [free], out: [c], test: [alive]}
-  dn: {rate: 1, in: [c], out: [free], test: [alive]}
-  die: {rate: 1e-06, in: [alive], out: [dead]}
-)";
-  const auto started = std::chrono::steady_clock::now();
-  const auto r = tasknet({"optimise", net, "--maximise", "P=? [F #c>=10000]", "-q"},
-                         std::chrono::seconds(120), std::chrono::milliseconds(1500));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  EXPECT_EQ(r.exit_code, 130) << r.err;
-  EXPECT_EQ(r.err, "tasknet: interrupted\n");
-  EXPECT_LT(seconds, 6.0);
-  EXPECT_EQ(r.out, "");
-}
-
 // The plan's decisions: the best policy written as a scenario, which `tasknet analyse` values at
 // the optimum the decision process gave.
 TEST(Cli, OptimiseWritesThePlanOfTheBestPolicy) {

@@ -47,7 +47,8 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
   }
   if (request.exploration.rule != FiringRule::kGspn) return out;
 
-  const bool numbers = request.steady || !request.times.empty() || !request.measures.empty();
+  const bool numbers =
+      request.chain || request.steady || !request.times.empty() || !request.measures.empty();
   if (!numbers) return out;
   CtmcBuild built = build_ctmc(out.graph);
   out.ctmc_seconds = built.seconds;

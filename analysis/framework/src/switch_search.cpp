@@ -140,6 +140,11 @@ double exact_objective(const Net& net, const std::vector<Measure>& measures,
   request.measures = measures;
   request.qualitative = false;
   request.semiflows = false;
+  // A query computes the steady state itself when it needs one; a measure's value is its steady
+  // state. (The steady state of a chain with transient markings solves their expected times: on a
+  // long chain that is most of the work, and a P=? [F ...] does not use it.)
+  request.steady = objective.find("=?") == std::string::npos;
+  request.chain = true;
   request.exploration.cancel = cancel;
   request.solver.cancel = cancel;
   request.transient.cancel = cancel;

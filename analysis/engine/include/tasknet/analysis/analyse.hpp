@@ -31,6 +31,7 @@ struct AnalysisRequest {
   bool semiflows = true;
   std::size_t semiflow_limit = 20000;
   bool keep_graph = true;  // false: drop the graph's edges once the CTMC is built (saves memory)
+  bool chain = false;      // build the CTMC even when no number is asked (queries come after)
   ExplorationOptions exploration;
   SolverOptions solver;
   TransientOptions transient;
