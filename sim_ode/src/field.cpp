@@ -467,6 +467,7 @@ std::map<std::string, bool> Field::predicates(bool single) const {
       const double y_at_line = p.y + std::tan(h) * (hl - p.x);
       aimable = std::abs(y_at_line) < c.goal_width / 2;
     }
+    const double turn_to_goal = std::abs(wrap(to_goal - h));
     bool clear = true;  // no obstacle or other robot within a robot radius of the shot line
     auto blocks = [&](Vec2 q) {
       const Vec2 seg = sub(goal_mouth, p);
@@ -489,9 +490,10 @@ std::map<std::string, bool> Field::predicates(bool single) const {
     mine["IsBehindBall"] =
         p.x < b.x - c.robot_radius && std::abs(p.y - b.y) < c.robot_radius + c.ball_radius;
     mine["RobotStopped"] = norm(v) < c.stopped_speed;
-    mine["Aimable2Score"] = aimable;
-    mine["GoalOpportunity"] =
-        r.holding && p.x >= c.zone_near && clear && std::abs(wrap(to_goal - h)) < 0.5;
+    mine["Aimable2Score"] = aimable || (c.aim_turn > 0 && turn_to_goal <= c.aim_turn && clear);
+    const bool in_range =
+        c.shot_range > 0 ? norm(sub(goal_mouth, p)) <= c.shot_range : p.x >= c.zone_near;
+    mine["GoalOpportunity"] = r.holding && in_range && clear && turn_to_goal < 0.5;
     for (const auto& [name, value] : mine) {
       if (name == "NearOwnGoal" || name == "MidField" || name == "NearOppGoal") {
         out[r.tag + name] = value;

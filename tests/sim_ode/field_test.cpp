@@ -274,6 +274,41 @@ TEST(Field, MoveBehindBallAndAim2Score) {
   expect_share("Aim2Score", aim, 20, 0.95);
 }
 
+// aim_turn and shot_range widen Aimable2Score and GoalOpportunity (configs/field/scoring.yaml);
+// at 0 they keep the heading-ray and near-zone rules. A robot with the ball at midfield, 0.3 rad
+// off the goal: its heading ray meets the goal line 2.8 m from the centre (mouth ±1 m).
+TEST(Field, AimTurnAndShotRangeWidenTheScoringPredicates) {
+  ode();
+  auto predicates = [](const FieldConfig& config) {
+    Field field(config, 1);
+    FieldSetup setup = holding(0, 0);
+    setup.robots[0].heading = 0.3;
+    field.reset(setup);
+    return field.predicates(false);
+  };
+  FieldConfig config;
+  std::map<std::string, bool> p = predicates(config);
+  EXPECT_TRUE(p.at("R1HasBall"));
+  EXPECT_FALSE(p.at("R1Aimable2Score"));
+  EXPECT_FALSE(p.at("R1GoalOpportunity"));  // 9 m from the goal: not near it
+  config.aim_turn = 0.5;
+  config.shot_range = 10;
+  p = predicates(config);
+  EXPECT_TRUE(p.at("R1Aimable2Score"));
+  EXPECT_TRUE(p.at("R1GoalOpportunity"));
+  config.aim_turn = 0.2;  // the turn needed is 0.3 rad
+  config.shot_range = 8;  // the goal is 9 m away
+  p = predicates(config);
+  EXPECT_FALSE(p.at("R1Aimable2Score"));
+  EXPECT_FALSE(p.at("R1GoalOpportunity"));
+  config.aim_turn = 0.5;
+  config.shot_range = 10;
+  config.obstacles = {{4, 0}};  // on the shot line
+  p = predicates(config);
+  EXPECT_FALSE(p.at("R1Aimable2Score"));
+  EXPECT_FALSE(p.at("R1GoalOpportunity"));
+}
+
 TEST(Field, ZonesAreExclusiveAndExhaustiveAtEveryStep) {
   ode();
   FieldConfig config;

@@ -61,6 +61,8 @@ std::map<std::string, double*> numeric_settings(FieldConfig& c) {
           {"kick_angle_noise", &c.kick_angle_noise},
           {"velocity_noise", &c.velocity_noise},
           {"aim_tolerance", &c.aim_tolerance},
+          {"aim_turn", &c.aim_turn},
+          {"shot_range", &c.shot_range},
           {"see_range", &c.see_range},
           {"see_half_angle", &c.see_half_angle},
           {"close_distance", &c.close_distance},
@@ -143,6 +145,8 @@ void check_field_limits(const FieldConfig& c, const std::string& path,
   }
   if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
     throw InputError(at("zone_near"), "'zone_near' must be in (0, length/2)");
+  if (!(c.aim_turn <= 3.15))
+    throw InputError(at("aim_turn"), "'aim_turn' must be in [0, 3.15] rad");
 }
 
 }  // namespace

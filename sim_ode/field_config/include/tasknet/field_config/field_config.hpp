@@ -39,6 +39,11 @@ struct FieldConfig {
   double kick_angle_noise = 0.05;    // rad, standard deviation
   double velocity_noise = 0.1;       // relative standard deviation of commanded speeds
   double aim_tolerance = 0.03;       // rad
+  // Aimable2Score also holds when a turn of at most this much faces the goal mouth's centre with
+  // a clear shot line ("one rotation away", §7.3.1); 0: only when the heading ray meets the mouth.
+  double aim_turn = 0;  // rad
+  // GoalOpportunity within this distance of the goal mouth's centre; 0: near the opponent goal.
+  double shot_range = 0;                        // m
   double see_range = 8, see_half_angle = 1.05;  // SeeBall
   double close_distance = 0.5;                  // CloseToBall: surface-to-surface
   double near_distance = 1.5;                   // NearBall
