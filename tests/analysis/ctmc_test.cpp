@@ -264,6 +264,59 @@ TEST(Ctmc, ReducibleChainIterativeAgreesWithDirect) {
   check_two_closed_classes(analyse(net, request), 1e-10);
 }
 
+// A cycle A → B → C → A that leaks into two absorbing states: with its exits cut its steady state
+// is proportional to the mean sojourn times 1/1, 1/2, 1/4, i.e. 4/7, 2/7, 1/7.
+const char* kLeakingCycle = R"(
+places: {A: 1, B: 0, C: 0, D: 0, E: 0}
+transitions:
+  ab: {rate: 1, in: [A], out: [B]}
+  bc: {rate: 2, in: [B], out: [C]}
+  ca: {rate: 4, in: [C], out: [A]}
+  bd: {rate: 0.3, in: [B], out: [D]}
+  ce: {rate: 0.7, in: [C], out: [E]}
+)";
+
+AnalysisResult run_largest_class(const Net& net, LinearMethod method) {
+  AnalysisRequest request;
+  for (const char* m : {"A=A", "B=B", "C=C", "D=D"})
+    request.measures.push_back(parse_measure_assignment(m, net));
+  request.largest_class = true;
+  request.solver.method = method;
+  request.solver.tolerance = 1e-14;
+  return analyse(net, request);
+}
+
+TEST(Ctmc, LargestClassSteadyStateCutsItsExits) {
+  const Net net = net_from_yaml(kLeakingCycle);
+  for (const auto& [method, tolerance] :
+       {std::pair{LinearMethod::kDirect, kDirect}, std::pair{LinearMethod::kGaussSeidel, 1e-10}}) {
+    const AnalysisResult r = run_largest_class(net, method);
+    ASSERT_TRUE(r.steady && r.steady_class);
+    EXPECT_TRUE(r.steady->converged());
+    EXPECT_EQ(r.classes->classes[*r.steady_class].states.size(), 3u);
+    EXPECT_FALSE(r.classes->classes[*r.steady_class].closed);
+    EXPECT_NEAR(measure(r, "A").steady[0], 4.0 / 7, tolerance);
+    EXPECT_NEAR(measure(r, "B").steady[0], 2.0 / 7, tolerance);
+    EXPECT_NEAR(measure(r, "C").steady[0], 1.0 / 7, tolerance);
+    EXPECT_EQ(measure(r, "D").steady[0], 0.0);
+    EXPECT_NEAR(probability_sum(r), 1.0, tolerance);
+  }
+  // Without the option the chain ends in D or E.
+  const AnalysisResult whole = run(net, {"A=A", "D=D"});
+  EXPECT_FALSE(whole.steady_class);
+  EXPECT_EQ(measure(whole, "A").steady[0], 0.0);
+  // An irreducible chain is its own largest class: the ordinary steady state.
+  const AnalysisResult one = run_largest_class(net_from_yaml(R"(
+places: {A: 1, B: 0, C: 0, D: 0}
+transitions:
+  ab: {rate: 1, in: [A], out: [B]}
+  ba: {rate: 3, in: [B], out: [A]}
+)"),
+                                               LinearMethod::kDirect);
+  EXPECT_FALSE(one.steady_class);
+  EXPECT_NEAR(measure(one, "A").steady[0], 0.75, kDirect);
+}
+
 TEST(Ctmc, PeriodicEmbeddedChain) {
   const Net net = net_from_yaml(R"(
 places: {A: 1, B: 0, C: 0}

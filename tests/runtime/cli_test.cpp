@@ -566,6 +566,36 @@ TEST(Cli, TheRobotProgramLinksNoneOfTheOperatorsLibraries) {
 
 // Numbers out of their range are refused as bad usage naming the option, not taken: a domain or
 // port of -1, a negative payload, NaN seconds, no episodes, markings below 0.
+// --largest-class: the class of A and B (its exit to D cut) has the steady state 3/5, 2/5; the
+// statistical engine, which has no classes, refuses it.
+TEST(Cli, LargestClassGivesTheSteadyStateWithItsExitsCut) {
+  const std::string net = temp_path("leak.yaml");
+  std::ofstream(net) << "places: {A: 1, B: 0, D: 0}\n"
+                        "transitions:\n"
+                        "  ab: {rate: 2, in: [A], out: [B]}\n"
+                        "  ba: {rate: 3, in: [B], out: [A]}\n"
+                        "  bd: {rate: 0.5, in: [B], out: [D]}\n";
+  const std::string json = temp_path("leak.json");
+  const auto r = tasknet({"analyse", net, "-m", "a=A", "--largest-class", "--json", json});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("steady class the largest communicating class alone, its exits cut: 2 of 3 "
+                       "tangible states (66.7 %), transient, one of 2 classes; e.g. [A]\n"),
+            std::string::npos)
+      << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  EXPECT_NEAR(j["measures"]["a"]["steady"].get<double>(), 0.6, 1e-12);
+  EXPECT_EQ(j["steady_class"]["states"], 2);
+  EXPECT_FALSE(j.contains("absorption"));
+  const auto whole = tasknet({"analyse", net, "-m", "a=A", "--json", json});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(json))["measures"]["a"]["steady"].get<double>(), 0.0);
+  const auto refused = tasknet({"analyse", net, "--largest-class", "--engine", "simulate"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err,
+            "--largest-class: error: cuts a class out of the exact chain: give --engine exact (the "
+            "default)\n");
+}
+
 TEST(Cli, NumbersOutOfTheirRangeAreRefusedNamingTheOption) {
   const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
   const std::string out = temp_path("range_out");

@@ -16,6 +16,14 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// The class with the most states (the first of them on a tie).
+std::size_t largest_class(const ClassStructure& classes) {
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < classes.classes.size(); ++c)
+    if (classes.classes[c].states.size() > classes.classes[best].states.size()) best = c;
+  return best;
+}
+
 }  // namespace
 
 AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
@@ -79,7 +87,12 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
   out.classes_seconds = since(started);
   if (request.steady) {
     started = Clock::now();
-    out.steady = steady_state_borrowing(*out.chain, *out.classes, request.solver);
+    if (request.largest_class && out.classes->classes.size() > 1) {
+      out.steady_class = largest_class(*out.classes);
+      out.steady = steady_state_within(*out.chain, *out.classes, *out.steady_class, request.solver);
+    } else {
+      out.steady = steady_state_borrowing(*out.chain, *out.classes, request.solver);
+    }
     out.steady_seconds = since(started);
     out.probability_sum =
         std::accumulate(out.steady->distribution.begin(), out.steady->distribution.end(), 0.0);
@@ -340,7 +353,17 @@ nlohmann::json to_json(const Net& net, const AnalysisResult& r) {
                    {"converged", r.steady->converged()},
                    {"seconds", r.steady_seconds},
                    {"probability_sum", r.probability_sum}};
-    j["absorption"] = absorption_json(net, r);
+    if (r.steady_class) {
+      const ChainClass& k = r.classes->classes[*r.steady_class];
+      j["steady_class"] = {{"states", k.states.size()},
+                           {"tangible_states", r.chain->size()},
+                           {"closed", k.closed},
+                           {"classes", r.classes->classes.size()},
+                           {"example_marking",
+                            marking_json(net, r.graph.marking(r.chain->graph_state(k.states[0])))}};
+    } else {
+      j["absorption"] = absorption_json(net, r);
+    }
   }
   if (r.curves) {
     j["transient"] = {{"uniformisation_rate", r.curves->uniformisation_rate},

@@ -774,6 +774,38 @@ SteadyState solve_steady_state(const Ctmc& chain, Ctmc* lent, const ClassStructu
   return out;
 }
 
+SteadyState steady_state_within(const Ctmc& chain, const ClassStructure& classes, std::size_t c,
+                                const SolverOptions& options) {
+  assert(c < classes.classes.size());
+  const ChainClass& k = classes.classes[c];
+  SteadyState out;
+  out.distribution.assign(chain.size(), 0.0);
+  out.class_probability.assign(classes.classes.size(), 0.0);
+  out.class_probability[c] = 1.0;
+  if (k.states.size() == 1) {
+    out.distribution[k.states[0]] = 1.0;
+    return out;
+  }
+  // The exits are cut: each state's diagonal is its rate to the class's other states alone.
+  SparseRows rows = chain.rates.restricted(k.states);
+  std::vector<double> diagonal(k.states.size(), 0.0);
+  rows.with_values([&](auto values) {
+    for (std::size_t i = 0; i < k.states.size(); ++i)
+      for (std::uint64_t e = rows.row_begin(i); e < rows.row_end(i); ++e)
+        if (rows.col(e) != i) diagonal[i] += values(e);
+  });
+  System s{rows, diagonal.data()};
+  const std::string what =
+      "steady state of a class of " + std::to_string(k.states.size()) + " states, its exits cut";
+  std::vector<double> x;
+  const SolveReport report =
+      solve_class_steady_state(s, &rows, k.states.size(), x, options, what, out.solves);
+  out.solves.push_back(report);
+  for (std::size_t i = 0; i < k.states.size() && i < x.size(); ++i)
+    out.distribution[k.states[i]] = x[i];
+  return out;
+}
+
 SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes,
                          const SolverOptions& options) {
   return solve_steady_state(chain, nullptr, classes, options);

@@ -277,6 +277,7 @@ struct AnalyseOptions {
   std::vector<std::string> queries;
   std::vector<std::string> property_files;
   bool steady = false;
+  bool largest_class = false;
   std::string times;
   std::string json;
   std::string plot;  // a sweep's SVG
@@ -447,7 +448,16 @@ void print_steady_solution(const Net& net, const StateSpace& g, const AnalysisRe
                 s.system.c_str(), s.method.c_str(), s.iterations, s.iterations == 1 ? "" : "s",
                 s.residual, s.seconds, s.converged ? "" : " — NOT CONVERGED: ", s.message.c_str());
   }
-  if (r.steady->mean_time_to_absorption) {
+  if (r.steady_class) {
+    const ChainClass& k = r.classes->classes[*r.steady_class];
+    std::printf(
+        "steady class the largest communicating class alone, its exits cut: %zu of %zu tangible "
+        "states (%.1f %%), %s, one of %zu classes; e.g. %s\n",
+        k.states.size(), r.chain->size(),
+        100.0 * static_cast<double>(k.states.size()) / static_cast<double>(r.chain->size()),
+        k.closed ? "closed" : "transient", r.classes->classes.size(),
+        marking_text(net, g.marking(r.chain->graph_state(k.states[0])), 8).c_str());
+  } else if (r.steady->mean_time_to_absorption) {
     std::printf("absorption   mean time to reach a closed class: %.10g\n",
                 *r.steady->mean_time_to_absorption);
     std::size_t shown = 0;
@@ -599,6 +609,10 @@ AnalysisRequest analysis_request(const AnalyseOptions& o, const Loaded& loaded,
   else if (loaded.spec && !o.steady)
     request.times = loaded.spec->times;
   request.steady = o.steady || request.times.empty() || loaded.scenario.has_value();
+  if (o.largest_class && !request.steady)
+    throw InputError({"--largest-class", 0},
+                     "is a steady-state option; give --steady with --times");
+  request.largest_class = o.largest_class;
   request.semiflows = !o.no_semiflows;
   request.solver.method = parse_method(o.method);
   if (!(o.tolerance > 0)) throw InputError({"--tolerance", 0}, "must be > 0");
@@ -1027,6 +1041,9 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   if ((o.slurm.slurm || o.slurm.task) && o.engine.engine != "simulate")
     throw InputError({"--slurm", 0},
                      "draws the statistical engine's paths on a cluster: give --engine simulate");
+  if (o.largest_class && o.engine.engine != "exact")
+    throw InputError({"--largest-class", 0},
+                     "cuts a class out of the exact chain: give --engine exact (the default)");
   if (std::optional<Sweep> sweep = find_sweep(o.net.sets)) {
     if (o.engine.engine != "exact")
       throw InputError({"--engine", 0},
@@ -1379,6 +1396,10 @@ void add_analyse_command(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::ExistingFile);
   sub->add_flag("--steady", o->steady,
                 "Steady-state values (the default when --times is not given)");
+  sub->add_flag("--largest-class", o->largest_class,
+                "Steady state of the largest communicating class alone, the rates that leave it "
+                "cut: the long run of a chain whose few absorbing states come from too little "
+                "data (docs/properties.md)");
   sub->add_option("--times", o->times,
                   "Transient time points: START:STOP:STEP or a list t1,t2,...");
   sub->add_option("--plot", o->plot,

@@ -26,6 +26,9 @@ namespace tasknet::analysis {
 struct AnalysisRequest {
   std::vector<Measure> measures;
   bool steady = true;
+  // The steady state of the largest communicating class alone, its exits cut
+  // (steady_state_within), instead of the whole chain's; the same when the chain is one class.
+  bool largest_class = false;
   std::vector<double> times;  // transient curve points
   bool qualitative = true;
   bool semiflows = true;
@@ -60,6 +63,7 @@ struct AnalysisResult {
   std::optional<ClassStructure> classes;
   double ctmc_seconds = 0;
   std::optional<SteadyState> steady;
+  std::optional<std::size_t> steady_class;  // set when the steady state is that of one class
   double steady_seconds = 0;
   std::optional<TransientCurves> curves;
   std::vector<MeasureResult> measures;

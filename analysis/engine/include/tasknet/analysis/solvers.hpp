@@ -77,6 +77,13 @@ SteadyState steady_state(const Ctmc& chain, const ClassStructure& classes,
 SteadyState steady_state_borrowing(Ctmc& chain, const ClassStructure& classes,
                                    const SolverOptions& options = {});
 
+// The steady state of class `c` alone, its exits cut: the chain restricted to the class's states
+// with the rates that leave it dropped — for a chain whose absorbing states come from too little
+// data, the long-run behaviour it would have without them (thesis §7.3.4.2). 0 outside the
+// class; class_probability is 1 for `c`; no absorption times.
+SteadyState steady_state_within(const Ctmc& chain, const ClassStructure& classes, std::size_t c,
+                                const SolverOptions& options = {});
+
 // Poisson(λ) probabilities on [left, right] whose outside mass is at most epsilon.
 struct PoissonWeights {
   std::size_t left = 0;
