@@ -305,7 +305,8 @@ void read_tasknet_timing(const Reader& r, const pugi::xml_node& tool, Transition
                              "transition '" + tr.id + "' has priority");
     if (pugi::xml_attribute d = tool.attribute("decision")) {
       if (!is_decision_name(d.value()))
-        throw InputError(r.at(tool), "transition '" + tr.id + "' has decision '" + d.value() +
+        throw InputError(r.at(tool), "transition '" + tr.id + "' has decision '" +
+                                         printable(d.value()) +
                                          "'; expected a name without spaces, control "
                                          "characters, ',', '=' or '~'");
       tr.decision = d.value();

@@ -22,22 +22,6 @@ std::string quoted(std::string_view s) {
   return "'" + std::string(s) + "'";
 }
 
-// yaml-cpp quotes the offending character as it is; a control byte is shown as \xNN instead.
-std::string printable(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= 0x20 && c != 0x7f) {
-      out += ch;
-    } else {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    }
-  }
-  return out;
-}
-
 // Aliases let a small file stand for an enormous tree ("a: &a [x, x], b: &b [*a, *a], ...") or
 // an endless one (an alias inside its own anchor: "r: &r [R1, *r]"); every reader walks the tree,
 // so a document of more nodes than this, or nested deeper, aliases counted, is refused before any

@@ -115,7 +115,7 @@ void read_immediate_timing(const std::string& file, MapReader& tr, const std::st
     if (!is_decision_name(*decision))
       throw InputError(
           location_of(file, tr.get("decision")),
-          "transition '" + id + "' has decision '" + *decision +
+          "transition '" + id + "' has decision '" + printable(*decision) +
               "'; expected a name without spaces, control characters, ',', '=' or '~'");
     t.decision = *decision;
   }

@@ -48,6 +48,9 @@ Validator seconds_check(double max, bool zero = false) {
 
 std::string_view trim(std::string_view text);
 
+// The text with every control byte shown as \xNN, for quoting user input in a message.
+std::string printable(std::string_view text);
+
 // Levenshtein distance, for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);
 // The candidate closest to `name` within one edit per three characters (at least one, fewer than
