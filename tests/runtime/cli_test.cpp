@@ -589,6 +589,28 @@ TEST(Cli, LargestClassGivesTheSteadyStateWithItsExitsCut) {
   const auto whole = tasknet({"analyse", net, "-m", "a=A", "--json", json});
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   EXPECT_EQ(nlohmann::json::parse(slurp(json))["measures"]["a"]["steady"].get<double>(), 0.0);
+  // A throughput would count the firings the cut removes (bd's: 0.4 · 0.5 = 0.2, not 0).
+  const auto throughput = tasknet({"analyse", net, "-m", "tbd=T(bd)", "--largest-class"});
+  EXPECT_EQ(throughput.exit_code, 1);
+  EXPECT_EQ(throughput.err,
+            "--largest-class: error: measure 'tbd' is a throughput: --largest-class cuts the "
+            "firings that leave the class, which it would count; analyse it without "
+            "--largest-class\n");
+  // Two classes of two states and nothing larger: no class to pick.
+  const std::string tie = temp_path("tie.yaml");
+  std::ofstream(tie) << "places: {S: 1, B1: 0, B2: 0, C1: 0, C2: 0}\n"
+                        "transitions:\n"
+                        "  sb: {rate: 1, in: [S], out: [B1]}\n"
+                        "  sc: {rate: 1, in: [S], out: [C1]}\n"
+                        "  b12: {rate: 1, in: [B1], out: [B2]}\n"
+                        "  b21: {rate: 2, in: [B2], out: [B1]}\n"
+                        "  c12: {rate: 5, in: [C1], out: [C2]}\n"
+                        "  c21: {rate: 1, in: [C2], out: [C1]}\n";
+  const auto tied = tasknet({"analyse", tie, "--largest-class"});
+  EXPECT_EQ(tied.exit_code, 1);
+  EXPECT_EQ(tied.err,
+            "--largest-class: error: the chain has 2 communicating classes of 2 states, none "
+            "larger: which one's steady state to give is not defined\n");
   const auto refused = tasknet({"analyse", net, "--largest-class", "--engine", "simulate"});
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_EQ(refused.err,

@@ -16,12 +16,20 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// The class with the most states (the first of them on a tie).
-std::size_t largest_class(const ClassStructure& classes) {
-  std::size_t best = 0;
-  for (std::size_t c = 1; c < classes.classes.size(); ++c)
-    if (classes.classes[c].states.size() > classes.classes[best].states.size()) best = c;
-  return best;
+// The class with the most states, and how many classes have that many.
+std::pair<std::size_t, std::size_t> largest_class(const ClassStructure& classes) {
+  std::size_t best = 0, ties = 1;
+  for (std::size_t c = 1; c < classes.classes.size(); ++c) {
+    const std::size_t size = classes.classes[c].states.size(),
+                      most = classes.classes[best].states.size();
+    if (size > most) {
+      best = c;
+      ties = 1;
+    } else if (size == most) {
+      ++ties;
+    }
+  }
+  return {best, ties};
 }
 
 }  // namespace
@@ -88,8 +96,16 @@ AnalysisResult analyse(const Net& net, const AnalysisRequest& request) {
   if (request.steady) {
     started = Clock::now();
     if (request.largest_class && out.classes->classes.size() > 1) {
-      out.steady_class = largest_class(*out.classes);
-      out.steady = steady_state_within(*out.chain, *out.classes, *out.steady_class, request.solver);
+      const auto [largest, ties] = largest_class(*out.classes);
+      if (ties > 1) {
+        const std::size_t size = out.classes->classes[largest].states.size();
+        out.steady_error = "the chain has " + std::to_string(ties) + " communicating classes of " +
+                           std::to_string(size) + (size == 1 ? " state" : " states") +
+                           ", none larger: which one's steady state to give is not defined";
+        return out;
+      }
+      out.steady_class = largest;
+      out.steady = steady_state_within(*out.chain, *out.classes, largest, request.solver);
     } else {
       out.steady = steady_state_borrowing(*out.chain, *out.classes, request.solver);
     }

@@ -455,7 +455,7 @@ void print_steady_solution(const Net& net, const StateSpace& g, const AnalysisRe
         "states (%.1f %%), %s, one of %zu classes; e.g. %s\n",
         k.states.size(), r.chain->size(),
         100.0 * static_cast<double>(k.states.size()) / static_cast<double>(r.chain->size()),
-        k.closed ? "closed" : "transient", r.classes->classes.size(),
+        k.closed ? "closed (no exits)" : "transient", r.classes->classes.size(),
         marking_text(net, g.marking(r.chain->graph_state(k.states[0])), 8).c_str());
   } else if (r.steady->mean_time_to_absorption) {
     std::printf("absorption   mean time to reach a closed class: %.10g\n",
@@ -644,6 +644,26 @@ AnalysisRequest analysis_request(const AnalyseOptions& o, const Loaded& loaded,
   // memory).
   request.keep_graph = false;
   return request;
+}
+
+// --largest-class cuts the firings that leave the class; a throughput (and a long-run reward
+// over one) would still count them, so neither is answered with it.
+void refuse_throughputs_in_a_cut_class(const AnalyseOptions& o, const AnalysisRequest& request,
+                                       const std::vector<Query>& queries) {
+  if (!o.largest_class) return;
+  const char* why =
+      ": --largest-class cuts the firings that leave the class, which it would count; analyse "
+      "it without --largest-class";
+  for (const Measure& m : request.measures)
+    if (m.kind == MeasureKind::kThroughput)
+      throw InputError({"--largest-class", 0}, "measure '" + m.name + "' is a throughput" + why);
+  for (const Query& q : queries) {
+    if (!q.reward || q.reward_path != Query::RewardPath::kLongRun) continue;
+    for (const auto& [m, weight] : q.reward->terms)
+      if (m.kind == MeasureKind::kThroughput)
+        throw InputError({"--largest-class", 0},
+                         "query '" + q.text + "' is a long-run reward over a throughput" + why);
+  }
 }
 
 // An impulse reward on an immediate transition is paid on the vanishing paths, which are the
@@ -858,6 +878,7 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
                 std::to_string(total) + ")");
     AnalysisRequest request = analysis_request(o, loaded, ctx, line);
     const std::vector<Query> queries = parse_queries(o, loaded, request);
+    refuse_throughputs_in_a_cut_class(o, request, queries);
     attach_symmetry(request, o, loaded, queries);
     request.times.clear();  // a sweep reports steady-state values and queries
     request.steady = true;
@@ -867,6 +888,8 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
     const AnalysisResult r = analyse(loaded.net(), request);
     line.finish();
     if (r.cancelled) continue;  // said at the top of the next round
+    if (!r.steady_error.empty())
+      throw InputError({"--largest-class", 0}, sweep.label(k) + ": " + r.steady_error);
     if (k == 0) {
       for (const MeasureResult& m : r.measures)
         if (sweep_value(m)) columns.push_back(m.measure.name);
@@ -904,6 +927,8 @@ int run_sweep(const AnalyseOptions& o, const Sweep& sweep, const CommandContext&
     nlohmann::json point_values = nlohmann::json::object();
     for (std::size_t i = 0; i < sweep.keys.size(); ++i) point_values[sweep.keys[i].key] = values[i];
     points.push_back({{"value", values[0]}, {"values", point_values}, {"measures", measures}});
+    if (r.steady_class)
+      points.back()["steady_class_states"] = r.classes->classes[*r.steady_class].states.size();
   }
   if (ctx.interrupted.load()) return kInterrupted;
   std::printf("sweep        %s over %zu points (steady-state values and queries)\n",
@@ -1064,6 +1089,7 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
   ProgressLine line(!o.net.quiet);
   AnalysisRequest request = analysis_request(o, loaded, ctx, line);
   const std::vector<Query> queries = parse_queries(o, loaded, request);
+  refuse_throughputs_in_a_cut_class(o, request, queries);
   if (o.engine.engine == "simulate") {
     line.finish();
     return run_simulation(o, loaded, request, queries, ctx, "");
@@ -1102,6 +1128,7 @@ int run_analyse(const AnalyseOptions& o, const CommandContext& ctx) {
     std::fprintf(stderr, "tasknet: interrupted\n");
     return kInterrupted;
   }
+  if (!r.steady_error.empty()) throw InputError({"--largest-class", 0}, r.steady_error);
   std::vector<Verdict> verdicts;
   if (loaded.scenario)
     verdicts = thesis_checks(loaded.scenario->expanded, r.logic ? &*r.logic : nullptr);

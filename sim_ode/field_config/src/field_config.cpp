@@ -28,6 +28,8 @@ void check_field_value(const std::string& key, double value, const SourceLocatio
   static const std::set<std::string> positive = {
       "length", "width", "goal_width", "ball_radius", "ball_mass", "robot_radius", "robot_mass"};
   static const std::set<std::string> lengths = {"length", "width", "goal_width", "goal_depth"};
+  if (key == "aim_turn" && !(value >= 0 && value <= 3.15))
+    throw InputError(where, "'aim_turn' must be in [0, 3.15] rad");
   if (positive.count(key) && !(value > 0))
     throw InputError(where, "'" + key + "' must be a finite number > 0");
   if (!(value >= 0)) throw InputError(where, "'" + key + "' must be a finite number ≥ 0");
@@ -145,8 +147,6 @@ void check_field_limits(const FieldConfig& c, const std::string& path,
   }
   if (!(c.zone_near > 0 && c.zone_near < c.length / 2))
     throw InputError(at("zone_near"), "'zone_near' must be in (0, length/2)");
-  if (!(c.aim_turn <= 3.15))
-    throw InputError(at("aim_turn"), "'aim_turn' must be in [0, 3.15] rad");
 }
 
 }  // namespace
@@ -173,6 +173,9 @@ FieldConfig load_field_config(const std::string& path) {
     }
     const auto it = numbers.find(key);
     if (it == numbers.end()) throw unknown_key(path, line, key, numbers);
+    // An empty value's node is placed at the next token by yaml-cpp: name the key's own line.
+    if (kv.second.IsNull())
+      throw InputError({path, line}, "'" + key + "' has no value; expected a number");
     *it->second = analysis::scalar_double(path, kv.second, "'" + key + "'");
     lines[key] = line;
     check_field_value(key, *it->second, {path, line});

@@ -64,6 +64,7 @@ struct AnalysisResult {
   double ctmc_seconds = 0;
   std::optional<SteadyState> steady;
   std::optional<std::size_t> steady_class;  // set when the steady state is that of one class
+  std::string steady_error;  // largest_class: no single largest class (nothing after the classes)
   double steady_seconds = 0;
   std::optional<TransientCurves> curves;
   std::vector<MeasureResult> measures;
