@@ -278,5 +278,65 @@ TEST(Identify, AScenarioWithoutCollectionActionsIsRefused) {
   EXPECT_FALSE(fs::exists(out / "collect"));
 }
 
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The pipeline of scripts/table-7-3 and scripts/table-7-4 (docs/thesis-results.md) at a small
+// scale, on configs/field/scoring.yaml, into a page of its own. Table 7.3: models identified
+// without filling from 10 episodes leave Shoot_First a deadlock that is no goal (P = 0.2 on the
+// development machine), from 100 episodes less (0 there). Table 7.4: the three tasks'
+// predictions (steady state of the largest class) and measured shares differ where the tasks
+// differ — Shoot_Later dribbles longer than Shoot_First, in the prediction and on the field.
+TEST(Identify, TheTables7_3And7_4PipelineAtASmallScale) {
+  const testing::DdsDomains dds;
+  const fs::path out = testing::fresh_directory("table7");
+  const fs::path page = out / "page.md";
+  std::ofstream(page) << "# page\n\n<!-- table-7-4 -->\n<!-- /table-7-4 -->\n";
+  const std::vector<std::string> env = {"/usr/bin/env", std::string("TASKNET=") + TASKNET_BINARY,
+                                        "TABLE7_DOC=" + page.string(),
+                                        "TABLE7_DOMAIN=" + dds.text()};
+  auto script = [&](std::vector<std::string> settings, const std::string& name,
+                    const fs::path& work) {
+    std::vector<std::string> argv = env;
+    argv.insert(argv.end(), settings.begin(), settings.end());
+    argv.push_back(kSource + "/scripts/" + name);
+    argv.push_back(work.string());
+    return testing::run_process(argv, 280s);
+  };
+  const auto t73 = script({"TABLE73_SIZES=10 100", "TABLE73_FRESH=5"}, "table-7-3", out / "t73");
+  ASSERT_EQ(t73.exit_code, 0) << t73.out << t73.err;
+  auto no_goal = [&](const std::string& size) {
+    const json j = read_json(out / "t73" / ("data-" + size) / "Shoot_First.json");
+    return 1 - j["measures"]["goal"]["steady"].get<double>() -
+           j["measures"]["own_goal"]["steady"].get<double>();
+  };
+  EXPECT_GT(no_goal("10"), 0.05);
+  EXPECT_LT(no_goal("100"), no_goal("10"));
+  EXPECT_NE(slurp(page).find("| Shoot_First | 10 | "), std::string::npos) << slurp(page);
+
+  const auto t74 = script({"TABLE74_EPISODES=12", "TABLE74_RUNS=1", "TABLE74_PLAY_TIME=600"},
+                          "table-7-4", out / "t74");
+  ASSERT_EQ(t74.exit_code, 0) << t74.out << t74.err;
+  auto predicted = [&](const std::string& task) {
+    return read_json(out / "t74" / (task + ".json"))["measures"]["action_Dribble2Goal"]["steady"]
+        .get<double>();
+  };
+  auto measured = [&](const std::string& task) {
+    return read_json(
+               out / "t74" / task /
+               "results.json")["points"][0]["measures"]["action_Dribble2Goal"]["time_share"]["mean"]
+        .get<double>();
+  };
+  EXPECT_GT(predicted("Shoot_Later"), predicted("Shoot_First") + 0.02);
+  EXPECT_GT(measured("Shoot_Later"), measured("Shoot_First") + 0.02);
+  const std::string text = slurp(page);
+  for (const char* row : {"| Shoot_First | 2.61E-02 | ", "| Shoot_50_50 | 1.62E-02 | ",
+                          "| Shoot_Later | 1.20E-02 | ", "differences inside"})
+    EXPECT_NE(text.find(row), std::string::npos) << row << "\n" << text;
+  EXPECT_NE(text.find("<!-- table-7-3 -->"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tasknet
