@@ -317,6 +317,29 @@ transitions:
   EXPECT_NEAR(measure(one, "A").steady[0], 0.75, kDirect);
 }
 
+// A rate of 1e30 beside rates of 1: UMFPACK's factors lose every digit (the absorption into D
+// came out 0, its residual 1, and was passed on as converged). The solve now says it did not
+// converge; Gauss–Seidel gets P(F D) = 1.
+TEST(Ctmc, AnLuThatLostItsAccuracyIsNotConverged) {
+  const Net net = net_from_yaml(R"(
+places: {A: 1, B: 0, C: 0, D: 0}
+transitions:
+  ab: {rate: 2, in: [A], out: [B]}
+  bc: {rate: 3, in: [B], out: [C]}
+  ca: {rate: 1, in: [C], out: [A]}
+  cd: {rate: 1e30, in: [C], out: [D]}
+)");
+  const AnalysisResult lu = run(net, {"D=D"});
+  ASSERT_TRUE(lu.steady);
+  EXPECT_FALSE(lu.steady->converged());
+  ASSERT_FALSE(lu.steady->solves.empty());
+  EXPECT_NE(lu.steady->solves.back().message.find("LU lost its accuracy"), std::string::npos)
+      << lu.steady->solves.back().message;
+  const AnalysisResult gs = run(net, {"D=D"}, {}, LinearMethod::kGaussSeidel, 1e-14);
+  EXPECT_TRUE(gs.steady->converged());
+  EXPECT_NEAR(measure(gs, "D").steady[0], 1.0, 1e-12);
+}
+
 TEST(Ctmc, PeriodicEmbeddedChain) {
   const Net net = net_from_yaml(R"(
 places: {A: 1, B: 0, C: 0}

@@ -595,12 +595,33 @@ std::vector<double> transient_initial(const Ctmc& chain,
   return b;
 }
 
+// LU is backward stable: its residual is a rounding error of the system's own size. One far
+// larger (rates 1e30 beside rates of 1: the factors lose every digit) means the values are not a
+// solution; the solve then says so instead of passing them on as converged.
+void check_direct_accuracy(const System& s, const std::vector<double>& x,
+                           const std::vector<double>* b, double raw_residual, SolveReport& report) {
+  double scale = b ? std::accumulate(b->begin(), b->end(), 0.0,
+                                     [](double a, double v) { return a + std::fabs(v); })
+                   : 0.0;
+  for (std::size_t j = 0; j < x.size(); ++j) scale += 2 * std::fabs(x[j]) * s.diagonal[j];
+  if (raw_residual <= 1e-8 * scale) return;
+  report.converged = false;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "LU lost its accuracy (residual %.3g where rounding allows %.3g): the rates "
+                "differ too much in size; try --method gauss-seidel",
+                raw_residual, 1e-8 * scale);
+  report.message = text;
+}
+
 SolveReport direct_expected_times(const System& s, const std::vector<double>& b,
                                   std::vector<double>& tau, double transient_mass,
                                   const std::string& what) {
   SolveReport report = direct(s, b, tau, false, what);
   if (report.converged) {
-    report.residual = residual(s, tau, &b) / std::max(transient_mass, 1e-300);
+    const double raw = residual(s, tau, &b);
+    report.residual = raw / std::max(transient_mass, 1e-300);
+    check_direct_accuracy(s, tau, &b, raw, report);
   }
   return report;
 }
@@ -684,6 +705,7 @@ SolveReport direct_steady_state(const System& s, std::size_t m, std::vector<doub
   if (report.converged) {
     normalise(x);
     report.residual = residual(s, x, nullptr);
+    check_direct_accuracy(s, x, nullptr, report.residual, report);
   }
   return report;
 }
