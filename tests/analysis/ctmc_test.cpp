@@ -318,8 +318,8 @@ transitions:
 }
 
 // A rate of 1e30 beside rates of 1: UMFPACK's factors lose every digit (the absorption into D
-// came out 0, its residual 1, and was passed on as converged). The solve now says it did not
-// converge; Gauss–Seidel gets P(F D) = 1.
+// came out 0, its residual 1, and was passed on as converged). The LU solve now says it did not
+// converge; Gauss–Seidel gets P(F D) = 1, and auto mode goes on to it by itself.
 TEST(Ctmc, AnLuThatLostItsAccuracyIsNotConverged) {
   const Net net = net_from_yaml(R"(
 places: {A: 1, B: 0, C: 0, D: 0}
@@ -338,6 +338,12 @@ transitions:
   const AnalysisResult gs = run(net, {"D=D"}, {}, LinearMethod::kGaussSeidel, 1e-14);
   EXPECT_TRUE(gs.steady->converged());
   EXPECT_NEAR(measure(gs, "D").steady[0], 1.0, 1e-12);
+  const AnalysisResult automatic = run(net, {"D=D"}, {}, LinearMethod::kAuto, 1e-14);
+  EXPECT_TRUE(automatic.steady->converged());
+  EXPECT_NEAR(measure(automatic, "D").steady[0], 1.0, 1e-12);
+  ASSERT_EQ(automatic.steady->solves.size(), 2u);
+  EXPECT_TRUE(automatic.steady->solves[0].superseded);  // the LU, then Gauss–Seidel
+  EXPECT_NE(automatic.steady->solves[1].method, "UMFPACK LU");
 }
 
 TEST(Ctmc, PeriodicEmbeddedChain) {

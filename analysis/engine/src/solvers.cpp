@@ -568,6 +568,12 @@ bool fall_back(const SolverOptions& o, const SolveReport& r, std::size_t n) {
          n <= o.fallback_limit;
 }
 
+// Auto mode replaces an LU solve whose factors lost their accuracy by Gauss–Seidel, which keeps
+// it (each sweep divides by a state's own rate).
+bool lost_accuracy(const SolverOptions& o, const SolveReport& r) {
+  return o.method == LinearMethod::kAuto && !r.converged && r.has_value;
+}
+
 // The states outside closed classes, ascending.
 std::vector<std::uint32_t> transient_states(std::size_t n, const ClassStructure& classes) {
   std::vector<std::uint32_t> transient;
@@ -633,7 +639,14 @@ SolveReport solve_expected_times(const System& s, SparseRows* owned, const std::
                                  const SolverOptions& options, const std::string& what,
                                  std::vector<SolveReport>& solves) {
   const std::size_t m = b.size();
-  if (use_direct(options, m)) return direct_expected_times(s, b, tau, transient_mass, what);
+  if (use_direct(options, m)) {
+    SolveReport lu = direct_expected_times(s, b, tau, transient_mass, what);
+    if (!lost_accuracy(options, lu)) return lu;
+    lu.superseded = true;
+    solves.push_back(lu);
+    tau.assign(m, 0.0);
+    return gauss_seidel(owned, s.rows, s.diagonal, &b, tau, options, what);
+  }
   SolveReport report = gauss_seidel(owned, s.rows, s.diagonal, &b, tau, options, what);
   if (fall_back(options, report, m)) {
     report.superseded = true;
@@ -715,7 +728,12 @@ SolveReport direct_steady_state(const System& s, std::size_t m, std::vector<doub
 SolveReport solve_class_steady_state(const System& s, SparseRows* owned, std::size_t m,
                                      std::vector<double>& x, const SolverOptions& options,
                                      const std::string& what, std::vector<SolveReport>& solves) {
-  if (use_direct(options, m)) return direct_steady_state(s, m, x, what);
+  if (use_direct(options, m)) {
+    SolveReport lu = direct_steady_state(s, m, x, what);
+    if (!lost_accuracy(options, lu)) return lu;
+    lu.superseded = true;
+    solves.push_back(lu);
+  }
   x.assign(m, 1.0 / static_cast<double>(m));
   SolveReport report = gauss_seidel(owned, s.rows, s.diagonal, nullptr, x, options, what);
   if (fall_back(options, report, m)) {

@@ -446,7 +446,11 @@ void print_steady_solution(const Net& net, const StateSpace& g, const AnalysisRe
   for (const SolveReport& s : r.steady->solves) {
     std::printf("solver       %s: %s, %zu iteration%s, residual %.3g, %.2f s%s%s\n",
                 s.system.c_str(), s.method.c_str(), s.iterations, s.iterations == 1 ? "" : "s",
-                s.residual, s.seconds, s.converged ? "" : " — NOT CONVERGED: ", s.message.c_str());
+                s.residual, s.seconds,
+                s.converged    ? ""
+                : s.superseded ? " — replaced by the solve below: "
+                               : " — NOT CONVERGED: ",
+                s.message.c_str());
   }
   if (r.steady_class) {
     const ChainClass& k = r.classes->classes[*r.steady_class];
