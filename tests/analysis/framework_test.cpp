@@ -704,7 +704,7 @@ TEST(ScenarioErrors, OverridesAreChecked) {
       thesis("pass.yaml"), {"speed=3"},
       "--set: error: unknown key 'speed'; documented keys: comm.model, comm.success_rate, "
       "comm.failure_rate, comm.loss, comm.delay_rate, comm.delay_stages, comm.burst, "
-      "rates.<model>.<transition>, "
+      "comm.semantics, rates.<model>.<transition>, "
       "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   expect_scenario_error(thesis("pass.yaml"), {"rowthree"},
                         "--set: error: 'rowthree' must be KEY=VALUE");
@@ -734,6 +734,14 @@ TEST(ScenarioErrors, OverridesAreChecked) {
                         thesis("pass.yaml") +
                             ":1: error: communication model 'telepathy'; expected instantaneous, "
                             "delay or delay_loss");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.semantics=handshake"},
+                        thesis("pass.yaml") +
+                            ":1: error: communication semantics 'handshake'; expected hand_over "
+                            "or rendezvous");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.semantics=rendezvous", "comm.burst=0.3:3"},
+                        thesis("pass.yaml") +
+                            ":1: error: a burst needs semantics hand_over in 'comm' (a rendezvous "
+                            "keeps no per-link chain)");
 }
 
 }  // namespace
@@ -834,6 +842,56 @@ TEST(CommunicationRules, AMessageReachesAListeningReceiver) {
   EXPECT_TRUE(net.find_place("p.R1SentR2_Hello"));
   EXPECT_TRUE(net.find_place("c.R2RecvR1_Hello"));
   EXPECT_EQ(r.logic->place_bounds[*net.find_place("c.R2RecvR1_Hello")], 1u);
+}
+
+// With the thesis's rendezvous the message stays in R1's Send until it is delivered or lost:
+// Sent becomes true with the delivery, so P(Sent by t) = P(heard by t), where with hand_over it
+// is true at once. The delivery itself is the same race under both: with delay_stages 3, heard
+// by t with (1 − p) · P(Erlang(3, 3μ) ≤ t).
+TEST(CommunicationRules, ARendezvousKeepsTheMessageInTheSendUntilItArrives) {
+  const std::string file = write_scenario(
+      "rendezvous", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm: {model: delay_loss, loss: 0.25, delay_rate: 3, "
+      "delay_stages: 3}\nmeasures: {heard: R2GotR1_Hello, sent: R1SentR2_Hello}\n");
+  const double t = 0.5, x = 3 * 3 * t;
+  const double heard = 0.75 * (1 - std::exp(-x) * (1 + x + x * x / 2));
+  for (const std::string semantics : {"hand_over", "rendezvous"}) {
+    const ScenarioNet sn = build_scenario(load_scenario(file, {"comm.semantics=" + semantics}));
+    AnalysisRequest request;
+    request.measures = sn.measures;
+    request.times = {t};
+    const AnalysisResult r = analyse(sn.expanded.net, request);
+    EXPECT_NEAR(testing::measure(r, "heard").transient[0][0], heard, 1e-10) << semantics;
+    EXPECT_NEAR(testing::measure(r, "heard").steady[0], 0.75, 1e-12) << semantics;
+    const bool rendezvous = semantics == "rendezvous";
+    EXPECT_NEAR(testing::measure(r, "sent").transient[0][0], rendezvous ? heard : 1, 1e-10)
+        << semantics;
+    EXPECT_NEAR(testing::measure(r, "sent").steady[0], rendezvous ? 0.75 : 1, 1e-12) << semantics;
+    // No message in flight outside the sender: the network's counter exists only for hand_over.
+    EXPECT_EQ(sn.expanded.net.find_place("c.R1ToR2_Hello").has_value(), !rendezvous) << semantics;
+  }
+}
+
+// Nobody listens: with hand_over the instantaneous message waits in the network and R1's Sent is
+// true at once (its plan moves on); with a rendezvous R1 stays in its Send for ever, Sent false.
+TEST(CommunicationRules, ARendezvousWithoutAReceiverNeverEndsTheSend) {
+  const std::string file = write_scenario("nobody", R"(
+format: tasknet-models/1
+models:
+  - name: R1Talk
+    kind: task
+    places: {m.R1SendR2_Hello: 1}
+)",
+                                          "robots: [R1, R2]\nbase: R1Talk\ncomm: {model: "
+                                          "instantaneous}\nmeasures: {sent: R1SentR2_Hello}\n");
+  for (const std::string semantics : {"hand_over", "rendezvous"}) {
+    const ScenarioNet sn = build_scenario(load_scenario(file, {"comm.semantics=" + semantics}));
+    AnalysisRequest request;
+    request.measures = sn.measures;
+    const AnalysisResult r = analyse(sn.expanded.net, request);
+    EXPECT_NEAR(testing::measure(r, "sent").steady[0], semantics == "rendezvous" ? 0 : 1, 1e-12)
+        << semantics;
+  }
 }
 
 // Queries written in the scenario beside its measures; R{"heard"} names one of them. The message

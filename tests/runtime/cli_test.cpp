@@ -517,6 +517,15 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
             "--field: error: a field file is for the ODE world; add --world ode (the gspn world "
             "has no field)\n");
   EXPECT_FALSE(std::filesystem::exists(dir));
+  // The robots hand messages over: a rendezvous scenario is analysed, not launched.
+  const auto rendezvous = tasknet(
+      {"launch", pass, "--set", "comm.semantics=rendezvous", "--out", dir.string(), "--dry-run"});
+  EXPECT_EQ(rendezvous.exit_code, 1);
+  EXPECT_EQ(rendezvous.err, pass +
+                                ":19: error: communication semantics rendezvous is for the "
+                                "analysis only: the robots run hand_over (run them with --set "
+                                "comm.semantics=hand_over)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir));
   const auto world = tasknet({"lint", pass, "--world", "moon"});
   EXPECT_EQ(world.exit_code, 2);  // a usage error, as in launch and tasknet-sim
   EXPECT_EQ(

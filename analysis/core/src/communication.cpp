@@ -19,6 +19,10 @@ std::string_view to_string(CommKind kind) {
   return "delay_loss";
 }
 
+std::string_view to_string(CommSemantics semantics) {
+  return semantics == CommSemantics::kRendezvous ? "rendezvous" : "hand_over";
+}
+
 CommRates rates_from_faults(double loss, double delay_rate) {
   return {(1.0 - loss) * delay_rate, loss * delay_rate};
 }

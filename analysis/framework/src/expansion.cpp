@@ -896,7 +896,11 @@ class Composer {
       t.meta.origin = place.origin;
       return t;
     };
-    if (verb == "Send") {
+    if (verb == "Send" &&
+        request_.comm.for_message(message).semantics == CommSemantics::kRendezvous) {
+      created = add_rendezvous_send(macro, place, {own, peer, message, instance, who}, running,
+                                    immediate);
+    } else if (verb == "Send") {
       const PlaceIndex sent = shared_predicate(own + "Sent" + peer + "_" + message, false);
       const PlaceIndex not_sent = shared_predicate(own + "Sent" + peer + "_" + message, true);
       const PlaceIndex flight = shared_counter(own + "To" + peer + "_" + message);
@@ -934,6 +938,97 @@ class Composer {
       return;
     }
     move_outputs(macro.place, running, created, std::nullopt);
+  }
+
+  struct SendAction {
+    std::string sender, receiver, message;
+    std::string instance;  // <task>/<m. place name>
+    Origin who;
+  };
+
+  // The thesis's Send (§4.3.1): activation resets Sent and puts the message in `sending`, inside
+  // the action; it is delivered from there (rate λs, only while the receiver's counter says it
+  // listens: Sent and Got true) or lost (rate λf), and either way the action reaches `running`,
+  // which the plan's transitions out of the Send now leave from (Alg. 5.1.4). With delay_stages
+  // k, the first k − 1 stages of the Erlang delay are places of the action too.
+  template <typename Immediate>
+  std::vector<TransitionIndex> add_rendezvous_send(const Macro& macro, const DraftPlace& place,
+                                                   const SendAction& s, PlaceIndex running,
+                                                   Immediate immediate) {
+    const std::string sent_name = s.sender + "Sent" + s.receiver + "_" + s.message;
+    const PlaceIndex sent = shared_predicate(sent_name, false);
+    const PlaceIndex not_sent = shared_predicate(sent_name, true);
+    const PlaceIndex sending =
+        new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, s.who);
+    stages_[macro.place].push_back(sending);
+    DraftTransition a = immediate("reset_sent");
+    a.in = {{macro.place, 1}, {sent, 1}};
+    a.out = {{sending, 1}, {not_sent, 1}};
+    DraftTransition b = immediate("reset_clear");
+    b.in = {{macro.place, 1}};
+    b.test = {{not_sent, 1}};
+    b.out = {{sending, 1}};
+    std::vector<TransitionIndex> created = {new_transition(std::move(a), s.who),
+                                            new_transition(std::move(b), s.who)};
+    const CommModel& comm = request_.comm.for_message(s.message);
+    const std::string link = "Network." + s.sender + "To" + s.receiver + "_" + s.message;
+    const Origin network{Role::kCommNetwork, std::string(to_string(comm.kind)), link, ""};
+    const int k = comm.kind == CommKind::kInstantaneous ? 1 : comm.delay_stages;
+    const double mu = comm.rates.success + comm.rates.failure;
+    auto transition = [&](const std::string& id, double rate) {
+      DraftTransition t;
+      t.meta.id = s.instance + "." + id;
+      t.meta.label = t.meta.id;
+      t.meta.origin = place.origin;
+      if (comm.kind == CommKind::kInstantaneous) {
+        t.meta.timing = Timing::kImmediate;
+        t.meta.priority = 0;
+      } else {
+        t.meta.timing = Timing::kExponential;
+        t.meta.rate = rate;
+      }
+      return t;
+    };
+    PlaceIndex last = sending;
+    for (int i = 1; i < k; ++i) {
+      const std::string stage = "/delay_stage_" + std::to_string(i);
+      const PlaceIndex next =
+          new_place(place.id + stage, place.label + stage, 0, place.origin, s.who);
+      stages_[macro.place].push_back(next);
+      DraftTransition t = transition("delay_" + std::to_string(i), k * mu);
+      t.in = {{last, 1}};
+      t.out = {{next, 1}};
+      new_transition(std::move(t), network);
+      last = next;
+    }
+    const std::string got_name = s.receiver + "Got" + s.sender + "_" + s.message;
+    const PlaceIndex got = shared_predicate(got_name, false);
+    const PlaceIndex not_got = shared_predicate(got_name, true);
+    const PlaceIndex listening = shared_counter(s.receiver + "Recv" + s.sender + "_" + s.message);
+    // Delivered: one transition per (Sent, Got) before it — another Send of the same link may
+    // have set Sent, an earlier message Got.
+    for (const bool sent_before : {false, true}) {
+      for (const bool got_before : {false, true}) {
+        DraftTransition t = transition(
+            std::string("delivered") + (sent_before ? "_sent" : "") + (got_before ? "_again" : ""),
+            k * comm.rates.success);
+        t.in = {{last, 1}};
+        t.test = {{listening, 1}};
+        t.out = {{running, 1}};
+        detail::add_arc(sent_before ? t.test : t.in, sent_before ? sent : not_sent);
+        if (!sent_before) detail::add_arc(t.out, sent);
+        detail::add_arc(got_before ? t.test : t.in, got_before ? got : not_got);
+        if (!got_before) detail::add_arc(t.out, got);
+        new_transition(std::move(t), network);
+      }
+    }
+    if (comm.kind == CommKind::kDelayLoss && comm.rates.failure > 0) {
+      DraftTransition lost = transition("lost", k * comm.rates.failure);
+      lost.in = {{last, 1}};
+      lost.out = {{running, 1}};
+      new_transition(std::move(lost), network);
+    }
+    return created;
   }
 
   // Alg. 5.1.4: whatever ended the macro place now ends the running communication action (and,

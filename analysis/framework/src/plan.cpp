@@ -60,6 +60,17 @@ std::vector<std::string> PlanProgram::messages() const {
   return {kinds.begin(), kinds.end()};
 }
 
+void require_hand_over(const Scenario& scenario) {
+  bool rendezvous = scenario.request.comm.defaults.semantics == CommSemantics::kRendezvous;
+  for (const auto& [message, model] : scenario.request.comm.per_message)
+    rendezvous = rendezvous || model.semantics == CommSemantics::kRendezvous;
+  if (!rendezvous) return;
+  const auto at = scenario.written_at.find("comm");
+  throw InputError(at == scenario.written_at.end() ? SourceLocation{scenario.file, 1} : at->second,
+                   "communication semantics rendezvous is for the analysis only: the robots "
+                   "run hand_over (run them with --set comm.semantics=hand_over)");
+}
+
 PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expanded,
                                const std::string& robot) {
   return build(scenario, std::make_shared<const ExpandedNet>(expanded), robot);

@@ -106,12 +106,13 @@ void check_override_key(const std::string& key, const std::vector<std::string>& 
         "unknown key '" + key +
             "'; documented keys: comm.model, comm.success_rate, "
             "comm.failure_rate, comm.loss, comm.delay_rate, comm.delay_stages, comm.burst, "
+            "comm.semantics, "
             "rates.<model>.<transition>, "
             "weights.<model>.<transition>, robots, times, measures.<name>, or a variant group");
   // A mistyped communication key is the command line's error, not the scenario file's.
-  static const std::vector<std::string> kComm = {"burst",        "delay_rate",  "delay_stages",
-                                                 "failure_rate", "loss",        "messages",
-                                                 "model",        "success_rate"};
+  static const std::vector<std::string> kComm = {"burst",        "delay_rate", "delay_stages",
+                                                 "failure_rate", "loss",       "messages",
+                                                 "model",        "semantics",  "success_rate"};
   if (path[0] == "comm" && path.size() == 2 &&
       std::find(kComm.begin(), kComm.end(), path[1]) == kComm.end()) {
     std::string known, nearest;
@@ -220,6 +221,14 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
                        "delay_stages needs a delay: model delay or delay_loss in " + context);
     c.delay_stages = static_cast<int>(*stages);
   }
+  if (auto semantics = m.optional_string("semantics")) {
+    if (*semantics == "rendezvous")
+      c.semantics = CommSemantics::kRendezvous;
+    else if (*semantics != "hand_over")
+      throw InputError(
+          location_of(file, m.get("semantics")),
+          "communication semantics '" + *semantics + "'; expected hand_over or rendezvous");
+  }
   m.allow("messages");
   if ((success || failure) && (loss || delay))
     throw InputError(m.where(), "give either success_rate/failure_rate or loss/delay_rate in " +
@@ -236,6 +245,9 @@ CommModel read_comm(const std::string& file, const YAML::Node& node, const std::
                                   ")");
     if (c.kind != CommKind::kDelayLoss)
       throw InputError(where, "a burst needs model delay_loss in " + context);
+    if (c.semantics == CommSemantics::kRendezvous)
+      throw InputError(where, "a burst needs semantics hand_over in " + context +
+                                  " (a rendezvous keeps no per-link chain)");
   }
   if (loss || delay) {
     const double p = loss.value_or(0.0), mu = delay.value_or(1.0);
@@ -675,6 +687,7 @@ void read_initial_predicates(const std::string& file, MapReader& top, Scenario& 
 
 void read_communication(const std::string& file, MapReader& top, Scenario& s) {
   if (YAML::Node comm = top.get("comm"); comm.IsDefined() && !comm.IsNull()) {
+    s.written_at["comm"] = location_of(file, comm);
     s.request.comm.defaults = read_comm(file, comm, "'comm'");
     if (YAML::Node per = comm["messages"]; per.IsDefined()) {
       MapReader m(file, per, "'comm.messages'");

@@ -52,7 +52,7 @@ void add_net_options(CLI::App* sub, NetOptions& o) {
       ->check(CLI::ExistingFile);
   sub->add_option("--set", o.sets,
                   "Scenario override KEY=VALUE: comm.loss, comm.delay_rate, comm.success_rate, "
-                  "comm.failure_rate, comm.delay_stages, comm.burst, "
+                  "comm.failure_rate, comm.delay_stages, comm.burst, comm.semantics, "
                   "comm.model, rates.MODEL.TRANSITION, weights.MODEL.TRANSITION, robots, or a "
                   "variant (case=B); "
                   "repeatable. analyse: KEY=A:B:STEP or KEY=A,B,C sweeps the key; several such "

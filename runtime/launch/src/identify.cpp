@@ -11,6 +11,7 @@
 #include "tasknet/analysis/file_io.hpp"
 #include "tasknet/core/diagnostic.hpp"
 #include "tasknet/framework/identification.hpp"
+#include "tasknet/framework/plan.hpp"
 #include "tasknet/launch/launch.hpp"
 #include "tasknet/runs/episodes.hpp"
 #include "tasknet/runs/team_record.hpp"
@@ -883,6 +884,7 @@ json compare_fresh(const IdentifyOptions& o, const std::string& measure, json& r
 int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted) {
   check_identify_options(o);
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
+  analysis::require_hand_over(scenario);  // the robots ran (or run) hand_over
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
   const std::string measure = check_identify_request(o, scenario, net, team);

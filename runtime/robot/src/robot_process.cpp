@@ -66,6 +66,7 @@ struct Loaded {
 Loaded load(const RobotOptions& o) {
   Loaded l;
   l.scenario = analysis::load_scenario(o.scenario, o.sets);
+  analysis::require_hand_over(l.scenario);
   l.net = analysis::build_scenario(l.scenario);
   l.program = PlanProgram::build(l.scenario, l.net.expanded, o.robot);
   if (o.collect) {

@@ -16,6 +16,15 @@ enum class CommKind {
 };
 std::string_view to_string(CommKind kind);
 
+// Who must still be running when a message arrives.
+enum class CommSemantics {
+  kHandOver,    // Send hands the message to the network in zero time (Sent true at once); it is
+                // delivered whether or not the sender still runs, while the receiver listens
+  kRendezvous,  // the thesis's §4.3.1: the message stays in the sender's Send until it is
+                // delivered (Sent true) or lost, so both actions run when it arrives
+};
+std::string_view to_string(CommSemantics semantics);
+
 struct CommRates {
   double success = 1.0;  // λs
   double failure = 0.0;  // λf
@@ -59,6 +68,7 @@ struct CommModel {
   // The delay as an Erlang chain of this many stages with the same mean 1/μ (squared coefficient
   // of variation 1/k): a fixed or uniform delay is far more regular than an exponential one.
   int delay_stages = 1;
+  CommSemantics semantics = CommSemantics::kHandOver;
 };
 constexpr int kMaxDelayStages = 100;
 

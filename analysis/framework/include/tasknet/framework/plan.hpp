@@ -39,6 +39,11 @@ struct ActionPlace {
 };
 
 // One direction of a communication link of this robot for one message kind.
+// The robots run communication with hand_over semantics only: a rendezvous (the thesis's
+// §4.3.1) would need the receiver's listening state at the sender, which no robot process has.
+// Throws InputError at the scenario's `comm` when any message kind is a rendezvous.
+void require_hand_over(const Scenario& scenario);
+
 struct Link {
   std::string message;       // e.g. Ready2ReceiveBall
   std::string peer;          // the other robot
