@@ -47,19 +47,20 @@ bool eventually(Predicate p, std::chrono::milliseconds timeout = 10s) {
 
 // R1 and R2 on a domain of their own, every message delayed by 0.5 s; `seen` records R2's events.
 struct Pair {
-  Pair()
+  explicit Pair(FaultInjector faults = fixed_delay(0))
       : p1(dds.create_participant(config("R1", domain.id()))),
         p2(dds.create_participant(config("R2", domain.id()))),
-        injector(fixed_delay()),
+        injector(std::move(faults)),
         r1(*p1, "R1", {"R1", "R2"}, {"Hello"}, injector),
         r2(*p2, "R2", {"R1", "R2"}, {"Hello"}, injector) {
     r2.add_observer(&seen);
   }
-  static FaultInjector fixed_delay() {
+  static FaultInjector fixed_delay(double loss = 0) {
     FaultInjector injector(3);
     LinkFaults fixed;
     fixed.law = DelayLaw::kFixed;
     fixed.delay = 0.5;
+    fixed.loss = loss;
     injector.set_default(fixed);
     return injector;
   }
@@ -139,6 +140,79 @@ TEST(CommActions, AMessageOfAnEndedEpisodeIsDiscarded) {
   EXPECT_EQ(r2.advance(2.5).size(), 1u);
   EXPECT_EQ(r2.counters().at("R1->R2/Hello").discarded, 1u);
   EXPECT_EQ(r2.counters().at("R1->R2/Hello").delivered, 1u);
+}
+
+// A rendezvous (the thesis's §4.3.1): a try that finds the receiver not listening passes and the
+// next comes a delay later; a heard one is delivered on the next update, when the sender learns
+// it too.
+TEST(CommActions, ARendezvousEndsTheSendWhenTheReceiverHasTheMessage) {
+  Pair pair;
+  auto [r1, r2, seen] = pair.parts();
+  ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1 && r2.matched_peers() >= 1; }));
+  r1.set_rendezvous("Hello", true);
+  r1.send("Hello", "R2", 1.0, 1);
+  ASSERT_TRUE(r1.flush(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(1.4, 2);
+    return r2.next_delivery().has_value();
+  }));
+  EXPECT_TRUE(r2.advance(1.5, 3).empty());  // not listening: try 1 passes, try 2 at 2.0
+  ASSERT_EQ(seen.count(CommEvent::Kind::kPassed), 1u);
+  EXPECT_EQ(seen.events.back().reason, "try 1 passed: not running Recv_Hello; the sender keeps it");
+  EXPECT_EQ(r2.next_delivery(), 2.0);
+  EXPECT_EQ(r2.counters().at("R1->R2/Hello").discarded, 0u);  // not lost: still the sender's
+  r2.set_listening("Hello", "R1", true);
+  EXPECT_TRUE(r2.advance(2.0, 4).empty());  // heard: delivered on the next update
+  EXPECT_TRUE(r2.unflushed());
+  ASSERT_TRUE(r2.flush(5s));
+  EXPECT_TRUE(r1.take_outcomes().empty());
+  const auto delivered = r2.advance(2.0, 5);
+  ASSERT_EQ(delivered.size(), 1u);
+  EXPECT_EQ(delivered[0].sender, "R1");
+  std::vector<SendOutcome> ended;
+  ASSERT_TRUE(eventually([&] {
+    r1.advance(2.0, 5);
+    ended = r1.take_outcomes();
+    return !ended.empty();
+  }));
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended[0].message, "Hello");
+  EXPECT_EQ(ended[0].receiver, "R2");
+  EXPECT_TRUE(ended[0].delivered);
+  EXPECT_EQ(r2.counters().at("R1->R2/Hello").delivered, 1u);
+}
+
+// Lost at its first try: the sender's Send ends at the try's time, without a word on the wire.
+// A model that cannot lose the message (`may_lose` false) ignores the injector's loss.
+TEST(CommActions, ARendezvousIsLostOnlyWhenItsModelCanLoseIt) {
+  Pair pair(Pair::fixed_delay(1.0));
+  auto [r1, r2, seen] = pair.parts();
+  ASSERT_TRUE(eventually([&] { return r1.matched_peers() >= 1 && r2.matched_peers() >= 1; }));
+  r1.set_rendezvous("Hello", true);
+  r2.set_listening("Hello", "R1", true);
+  EXPECT_TRUE(r1.send("Hello", "R2", 1.0, 1).dropped);
+  EXPECT_EQ(r1.next_delivery(), 1.5);
+  r1.advance(1.4, 2);
+  EXPECT_TRUE(r1.take_outcomes().empty());
+  r1.advance(1.5, 3);
+  const auto lost = r1.take_outcomes();
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_FALSE(lost[0].delivered);
+  EXPECT_EQ(r1.counters().at("R1->R2/Hello").dropped, 1u);
+  r1.set_rendezvous("Hello", false);
+  r1.send("Hello", "R2", 2.0, 4);
+  ASSERT_TRUE(r1.flush(5s));
+  ASSERT_TRUE(eventually([&] {
+    r2.advance(2.5, 5);
+    return r2.unflushed();  // heard
+  }));
+  ASSERT_TRUE(r2.flush(5s));
+  EXPECT_EQ(r2.advance(2.5, 6).size(), 1u);
+  ASSERT_TRUE(eventually([&] {
+    r1.advance(2.5, 6);
+    const auto ended = r1.take_outcomes();
+    return ended.size() == 1 && ended[0].delivered;
+  }));
 }
 
 TEST(CommActions, MalformedMessagesAreRejectedAndCounted) {

@@ -517,13 +517,13 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
             "--field: error: a field file is for the ODE world; add --world ode (the gspn world "
             "has no field)\n");
   EXPECT_FALSE(std::filesystem::exists(dir));
-  // The robots hand messages over: a rendezvous scenario is analysed, not launched.
-  const auto rendezvous = tasknet(
-      {"launch", pass, "--set", "comm.semantics=rendezvous", "--out", dir.string(), "--dry-run"});
+  // Identification fits hand_over runs only: a rendezvous is refused before anything is written.
+  const auto rendezvous =
+      tasknet({"identify", pass, "--set", "comm.semantics=rendezvous", "--out", dir.string()});
   EXPECT_EQ(rendezvous.exit_code, 1);
   EXPECT_EQ(rendezvous.err, pass +
-                                ":19: error: communication semantics rendezvous is for the "
-                                "analysis only: the robots run hand_over (run them with --set "
+                                ":19: error: communication semantics rendezvous: tasknet identify "
+                                "records and fits hand_over runs only (--set "
                                 "comm.semantics=hand_over)\n");
   EXPECT_FALSE(std::filesystem::exists(dir));
   const auto world = tasknet({"lint", pass, "--world", "moon"});

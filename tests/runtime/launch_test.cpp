@@ -373,6 +373,33 @@ TEST(Launch, AMeasureOverARobotsCommunicationPredicatesIsMeasured) {
   EXPECT_EQ(m["count"], results["points"][0]["measures"]["done"]["count"]);
 }
 
+// The thesis's rendezvous run by the robots: R2 keeps its Hello in its Send until R1, listening
+// only once it is ready (after Exp(1) s), has it or it is lost. Predicted P(heard) =
+// 1/(1 + 0.8) · 0.8 = 0.444, inside the 99 % interval of 300 episodes; R2's Send ends with the
+// delivery in every episode (its StandBy with R1's), and the traces replay.
+TEST(Launch, ARendezvousIsRunAsTheAnalysisModelsIt) {
+  const testing::DdsDomains dds;
+  const fs::path out = fresh_dir("rendezvous");
+  const auto r = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/examples/late_listener.yaml", "--episodes",
+       "300", "--seed", "21", "--domain", dds.text(), "--out", out.string(), "--no-progress"},
+      600s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json results = read_json(out / "results.json");
+  for (const char* name : {"heard", "r2_done"}) {
+    const json& m = results["points"][0]["measures"][name];
+    ASSERT_EQ(m["n"], 300) << name;
+    EXPECT_NEAR(m["prediction"].get<double>(), 0.8 / 1.8, 1e-9) << name;
+    const auto [lo, hi] = runtime::wilson_interval(m["count"], m["n"], 2.5758293035489004);
+    EXPECT_GE(0.8 / 1.8, lo) << name << ": " << m.dump();
+    EXPECT_LE(0.8 / 1.8, hi) << name << ": " << m.dump();
+  }
+  EXPECT_EQ(results["points"][0]["measures"]["heard"]["count"],
+            results["points"][0]["measures"]["r2_done"]["count"]);
+  const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()}, 120s);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
 // A run directory belongs to one run: a second launch, experiment or identify on a directory a
 // run is writing is refused, naming the run, and leaves the first one's files alone.
 TEST(Launch, ASecondRunOnTheSameOutIsRefusedNamingTheFirst) {

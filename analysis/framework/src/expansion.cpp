@@ -989,12 +989,15 @@ class Composer {
       }
       return t;
     };
+    ExpandedNet::RendezvousSend record{s.sender, s.receiver, s.message, sending,
+                                       running,  {sending},  "",        ""};
     PlaceIndex last = sending;
     for (int i = 1; i < k; ++i) {
       const std::string stage = "/delay_stage_" + std::to_string(i);
       const PlaceIndex next =
           new_place(place.id + stage, place.label + stage, 0, place.origin, s.who);
       stages_[macro.place].push_back(next);
+      record.stages.push_back(next);
       DraftTransition t = transition("delay_" + std::to_string(i), k * mu);
       t.in = {{last, 1}};
       t.out = {{next, 1}};
@@ -1019,6 +1022,7 @@ class Composer {
         if (!sent_before) detail::add_arc(t.out, sent);
         detail::add_arc(got_before ? t.test : t.in, got_before ? got : not_got);
         if (!got_before) detail::add_arc(t.out, got);
+        if (!sent_before && !got_before) record.delivered = t.meta.id;
         new_transition(std::move(t), network);
       }
     }
@@ -1026,8 +1030,10 @@ class Composer {
       DraftTransition lost = transition("lost", k * comm.rates.failure);
       lost.in = {{last, 1}};
       lost.out = {{running, 1}};
+      record.lost = lost.meta.id;
       new_transition(std::move(lost), network);
     }
+    rendezvous_.push_back(std::move(record));
     return created;
   }
 
@@ -1228,6 +1234,7 @@ class Composer {
     out.robots = request_.robots;
     out.instances = std::move(instances_);
     out.comm_stages = std::move(stages_);
+    out.rendezvous_sends = std::move(rendezvous_);
     for (PlaceIndex p = 0; p < d_.places.size(); ++p)
       if (!d_.places[p].removed) out.place_origin.push_back(place_origin_[p]);
     for (TransitionIndex t = 0; t < d_.transitions.size(); ++t)
@@ -1251,6 +1258,7 @@ class Composer {
   std::set<std::string> network_;
   std::set<std::string> transition_ids_;
   std::map<PlaceIndex, std::vector<PlaceIndex>> stages_;
+  std::vector<ExpandedNet::RendezvousSend> rendezvous_;
   std::vector<ExpandedNet::Instance> instances_;
 };
 

@@ -60,15 +60,18 @@ std::vector<std::string> PlanProgram::messages() const {
   return {kinds.begin(), kinds.end()};
 }
 
-void require_hand_over(const Scenario& scenario) {
-  bool rendezvous = scenario.request.comm.defaults.semantics == CommSemantics::kRendezvous;
-  for (const auto& [message, model] : scenario.request.comm.per_message)
-    rendezvous = rendezvous || model.semantics == CommSemantics::kRendezvous;
-  if (!rendezvous) return;
-  const auto at = scenario.written_at.find("comm");
-  throw InputError(at == scenario.written_at.end() ? SourceLocation{scenario.file, 1} : at->second,
-                   "communication semantics rendezvous is for the analysis only: the robots "
-                   "run hand_over (run them with --set comm.semantics=hand_over)");
+bool end_rendezvous(Marking& marking, const Link& link, bool delivered) {
+  for (PlaceIndex stage : link.stages) {
+    if (marking[stage] == 0) continue;
+    --marking[stage];
+    ++marking[link.done];
+    if (delivered) {
+      marking[link.predicate] = 1;
+      if (link.negated) marking[*link.negated] = 0;
+    }
+    return true;
+  }
+  return false;
 }
 
 PlanProgram PlanProgram::build(const Scenario& scenario, const ExpandedNet& expanded,
@@ -150,6 +153,25 @@ std::set<PlaceIndex> PlanProgram::find_links(const PredicatesByName& predicates)
         (send ? sends_ : receives_).push_back(link);
       }
     }
+  }
+  for (const ExpandedNet::RendezvousSend& r : expanded_->rendezvous_sends) {
+    if (r.sender != robot_) continue;
+    const auto it = predicates.find(robot_ + "Sent" + r.receiver + "_" + r.message);
+    if (it == predicates.end()) throw std::logic_error("a rendezvous Send without its Sent");
+    Link link;
+    link.message = r.message;
+    link.peer = r.receiver;
+    link.place = r.sending;
+    link.predicate = it->second->positive;
+    link.negated = it->second->negative;
+    link.rendezvous = true;
+    link.stages = r.stages;
+    link.done = r.done;
+    link.delivered = net.find_transition(r.delivered);
+    if (!r.lost.empty()) link.lost = net.find_transition(r.lost);
+    comm_predicates.insert(it->second->positive);
+    if (it->second->negative) comm_predicates.insert(*it->second->negative);
+    sends_.push_back(link);
   }
   return comm_predicates;
 }
@@ -271,7 +293,8 @@ void PlanProgram::find_actions(const Scenario& scenario, const PredicatesByName&
 void PlanProgram::collect_robot_places() {
   const Net& net = expanded_->net;
   std::set<PlaceIndex> flight;
-  for (const Link& l : sends_) flight.insert(l.place);
+  for (const Link& l : sends_)
+    if (!l.rendezvous) flight.insert(l.place);
   std::set<PlaceIndex> places;
   for (TransitionIndex t : transitions_) {
     const auto& tr = net.transition(t);

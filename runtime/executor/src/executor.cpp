@@ -1,5 +1,6 @@
 #include "tasknet/executor/executor.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -20,6 +21,7 @@ Executor::Executor(const PlanProgram& program, std::uint64_t seed)
       rng_(seed) {
   counters_.fired.assign(program.net().transition_count(), 0);
   counters_.action_time.assign(program.actions().size(), 0.0);
+  waiting_.assign(program.sends().size(), 0);
 }
 
 void Executor::reset(double time) {
@@ -29,6 +31,7 @@ void Executor::reset(double time) {
   next_filter_transition_.reset();
   last_active_.clear();
   last_commanded_.clear();
+  waiting_.assign(program_.sends().size(), 0);
 }
 
 void Executor::account_time(double time) {
@@ -85,6 +88,24 @@ void Executor::deliver(double time, const Link& link) {
         {program_.net().place(link.predicate).parsed.name, true, PredicateChange::Source::kComm}};
     for (ExecutorObserver* o : observers_) o->on_predicates(time, c);
   }
+}
+
+bool Executor::end_send(double time, const Link& link, bool delivered) {
+  account_time(time);
+  const auto& sends = program_.sends();
+  const auto i = static_cast<std::size_t>(&link - sends.data());
+  assert(i < sends.size() && link.rendezvous);
+  const bool sent_before = marking_[link.predicate] > 0;
+  if (!analysis::end_rendezvous(marking_, link, delivered)) return false;
+  if (waiting_[i] > 0) --waiting_[i];
+  const std::optional<TransitionIndex> said = delivered ? link.delivered : link.lost;
+  for (ExecutorObserver* o : observers_) {
+    if (said) o->on_fired(time, *said);
+    if (delivered && !sent_before)
+      o->on_predicates(time, {{program_.net().place(link.predicate).parsed.name, true,
+                               PredicateChange::Source::kComm}});
+  }
+  return true;
 }
 
 bool Executor::set_peer(double time, const std::string& peer, bool lost) {
@@ -148,9 +169,19 @@ Effects Executor::settle(double time) {
     marking_ = net.fire(chosen, marking_);
     ++counters_.fired[chosen];
     effects.fired.push_back(chosen);
-    for (const Link& l : program_.sends()) {
-      // The message is the network's from now on: the comm library carries it.
-      for (; marking_[l.place] > 0; --marking_[l.place]) effects.sends.push_back(&l);
+    const auto& sends = program_.sends();
+    for (std::size_t i = 0; i < sends.size(); ++i) {
+      const Link& l = sends[i];
+      if (!l.rendezvous) {
+        // The message is the network's from now on: the comm library carries it.
+        for (; marking_[l.place] > 0; --marking_[l.place]) effects.sends.push_back(&l);
+        continue;
+      }
+      // A rendezvous: the message stays in the Send; the comm library says when it ends.
+      analysis::Tokens in_send = 0;
+      for (PlaceIndex stage : l.stages) in_send += marking_[stage];
+      for (; waiting_[i] < in_send; ++waiting_[i]) effects.sends.push_back(&l);
+      waiting_[i] = std::min(waiting_[i], in_send);
     }
     for (ExecutorObserver* o : observers_) o->on_fired(time, chosen);
   }

@@ -259,12 +259,21 @@ class TraceChecker {
     const std::string id = line.value("transition", "");
     const auto t_index = expanded_.net.find_transition(id);
     if (!t_index) return error("unknown transition '" + id + "'");
-    if (!replay_.program->owns(*t_index))
+    if (!replay_.program->owns(*t_index)) {
+      // The network's word on a rendezvous Send of this robot: its message is delivered or lost.
+      for (const Link& l : replay_.program->sends()) {
+        if (!l.rendezvous || (t_index != l.delivered && t_index != l.lost)) continue;
+        if (!analysis::end_rendezvous(replay_.marking, l, t_index == l.delivered))
+          return error("transition '" + id + "' ends a Send that holds no message");
+        return;
+      }
       return error("transition '" + id + "' is not one of " + process_ + "'s plan transitions");
+    }
     if (!expanded_.net.locally_enabled(*t_index, replay_.marking))
       return error("transition '" + id + "' fired but is not enabled in the replayed marking");
     replay_.marking = expanded_.net.fire(*t_index, replay_.marking);
-    for (const Link& l : replay_.program->sends()) replay_.marking[l.place] = 0;
+    for (const Link& l : replay_.program->sends())
+      if (!l.rendezvous) replay_.marking[l.place] = 0;
   }
 
   // The data collection experiment: the world's true predicates and the running action.

@@ -761,6 +761,19 @@ void print_identification(const Recorded& r) {
 
 namespace {
 
+// Identification fits durations between what the robots see; with a rendezvous the sender's wait
+// depends on its receiver, which no identified model can see.
+void require_hand_over(const analysis::Scenario& scenario) {
+  bool rendezvous = scenario.request.comm.defaults.semantics == CommSemantics::kRendezvous;
+  for (const auto& [message, model] : scenario.request.comm.per_message)
+    rendezvous = rendezvous || model.semantics == CommSemantics::kRendezvous;
+  if (!rendezvous) return;
+  const auto at = scenario.written_at.find("comm");
+  throw InputError(at == scenario.written_at.end() ? SourceLocation{scenario.file, 1} : at->second,
+                   "communication semantics rendezvous: tasknet identify records and fits "
+                   "hand_over runs only (--set comm.semantics=hand_over)");
+}
+
 // Everything the options and the scenario can get wrong, checked before minutes of recording;
 // returns the measure to compare.
 std::string check_identify_request(const IdentifyOptions& o, const analysis::Scenario& scenario,
@@ -884,7 +897,7 @@ json compare_fresh(const IdentifyOptions& o, const std::string& measure, json& r
 int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted) {
   check_identify_options(o);
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
-  analysis::require_hand_over(scenario);  // the robots ran (or run) hand_over
+  require_hand_over(scenario);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
   const std::string measure = check_identify_request(o, scenario, net, team);

@@ -478,7 +478,6 @@ void check_launch(const LaunchOptions& o) {
   parse_delay(o.faults.delay);
   // Built as well as loaded: a measure or condition that does not parse is found only then.
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
-  analysis::require_hand_over(scenario);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   if (!o.episode.until.empty())
     check_until(scenario, net, until_condition(scenario, o.episode.until));
@@ -494,7 +493,6 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   in.sets = effective_sets(o);
   in.delay = parse_delay(o.faults.delay);
   in.scenario = analysis::load_scenario(o.scenario, in.sets);
-  analysis::require_hand_over(in.scenario);
   in.net = analysis::build_scenario(in.scenario);
   if (!o.episode.until.empty()) {
     in.until = until_condition(in.scenario, o.episode.until);

@@ -66,7 +66,6 @@ struct Loaded {
 Loaded load(const RobotOptions& o) {
   Loaded l;
   l.scenario = analysis::load_scenario(o.scenario, o.sets);
-  analysis::require_hand_over(l.scenario);
   l.net = analysis::build_scenario(l.scenario);
   l.program = PlanProgram::build(l.scenario, l.net.expanded, o.robot);
   if (o.collect) {
@@ -145,6 +144,8 @@ class RobotProcess {
         commands_(participant, comm::sender_topic("command", o.robot), comm::TopicKind::kCommand),
         status_(participant, comm::sender_topic("status", o.robot), comm::TopicKind::kCommand),
         heartbeat_(participant, o.robot) {
+    for (const Link& send : l.program.sends())
+      if (send.rendezvous) comm_.set_rendezvous(send.message, send.lost.has_value());
     if (!o.collect && (!l.program.peers().empty() || !o.faults.partitions.empty()))
       watch_peers(injector);
     if (o.collect)
@@ -312,12 +313,20 @@ class RobotProcess {
         sent = true;
       }
       const std::vector<comm::Delivery> deliveries = comm_.advance(t, tick_);
-      if (deliveries.empty()) break;
+      const std::vector<comm::SendOutcome> ended = comm_.take_outcomes();
+      if (deliveries.empty() && ended.empty()) break;
       for (const comm::Delivery& d : deliveries)
         for (const Link& r : l_.program.receives())
           if (r.message == d.message && r.peer == d.sender) executor_.deliver(t, r);
+      for (const comm::SendOutcome& o : ended)
+        for (const Link& send : l_.program.sends())
+          if (send.rendezvous && send.message == o.message && send.peer == o.receiver &&
+              executor_.end_send(t, send, o.delivered))
+            break;
     }
-    // Lockstep: the receiver must hold the message before the world moves on.
+    // Lockstep: the receiver must hold the message (and a sender its rendezvous reply) before
+    // the world moves on.
+    sent = sent || comm_.unflushed();
     if (sent && !comm_.flush(std::chrono::milliseconds(static_cast<int>(o_.flush_timeout * 1000))))
       log_->warn("{}: messages sent at t={} not acknowledged by every peer within {} s", o_.robot,
                  t, o_.flush_timeout);

@@ -2,7 +2,9 @@
 // The communication actions of one robot (§4.3; docs/comm.md): Send_<msg> hands one message
 // per activation to the network, through the fault injector; Recv_<msg> makes the robot listen,
 // and a message arriving (at its delivery time, in simulated time) while nobody listens is
-// discarded and counted. Malformed messages are rejected, counted and reported, never trusted.
+// discarded and counted. A rendezvous kind (set_rendezvous) keeps its message with the sender
+// until it is delivered or lost instead. Malformed messages are rejected, counted and reported,
+// never trusted.
 
 #include <functional>
 #include <map>
@@ -23,7 +25,8 @@ class CommMessagePubSubType;
 namespace tasknet::comm {
 
 struct CommEvent {
-  enum class Kind { kSent, kDropped, kDelivered, kDiscarded, kRejected };
+  // kPassed: a rendezvous try that found the receiver not listening (the sender keeps it)
+  enum class Kind { kSent, kDropped, kDelivered, kDiscarded, kRejected, kPassed };
   Kind kind = Kind::kSent;
   std::string message;  // message kind, e.g. Ready2ReceiveBall
   std::string sender;
@@ -49,6 +52,13 @@ struct Delivery {
   std::string sender;
 };
 
+// How a rendezvous Send of this robot ended: its message was delivered or lost.
+struct SendOutcome {
+  std::string message;
+  std::string receiver;
+  bool delivered = false;
+};
+
 class CommActions {
  public:
   // `robots` are the team's robots: this robot writes on its own topic ("comm/<robot>") and reads
@@ -59,6 +69,15 @@ class CommActions {
   ~CommActions();
 
   void add_observer(CommObserver* observer) { observers_.push_back(observer); }
+
+  // Messages of this kind that this robot sends are rendezvous (the thesis's §4.3.1): the Send
+  // runs until the message is delivered — while the receiver listens — or lost, and
+  // take_outcomes() says which. The network's events are the fault injector's draws for the
+  // message's tries 0, 1, … (try k + 1 follows try k by a fresh delay); a delivery try that
+  // finds the receiver not listening passes (the receiver draws the next one), a loss try ends
+  // the message when the model can lose it (`may_lose`). With the exponential law this is the
+  // model's race exactly: deliveries at λs while the receiver listens, losses at λf.
+  void set_rendezvous(const std::string& message, bool may_lose);
 
   // Send_<message> was activated at simulated time `now`, on world update `tick`: one message
   // to `receiver`.
@@ -79,6 +98,10 @@ class CommActions {
   // order.
   std::vector<Delivery> advance(double now, std::uint64_t tick = ~std::uint64_t{0});
   std::optional<double> next_delivery() const;  // of a message of this episode
+  // The rendezvous Sends that ended in the advance() calls since the last take, in order.
+  std::vector<SendOutcome> take_outcomes();
+  // Whether something was written since the last flush (a message or a rendezvous reply).
+  bool unflushed() const { return unflushed_; }
   // Waits until every matched receiver acknowledged the messages sent so far (lockstep).
   bool flush(std::chrono::milliseconds timeout);
   // Remote comm readers matched to this robot's writer (discovery progress).
@@ -93,8 +116,16 @@ class CommActions {
   std::uint64_t rejected() const { return rejected_; }
 
  private:
+  struct Pending;
   void receive_pending(double now);
   void emit(const CommEvent& e);
+  FaultDecision send_rendezvous(CommEvent& e, const FaultDecision& first, bool may_lose,
+                                std::uint64_t tick);
+  // A rendezvous message for this robot came due: delivered, lost, or on to its next try.
+  void rendezvous_due(Pending p, double now, std::uint64_t tick, std::vector<Delivery>& out);
+  void reply(const CommEvent& e, std::uint8_t phase, std::uint64_t attempt, double at,
+             std::uint64_t tick);
+  void rendezvous_reply(const Pending& p);
   LinkCounters& counter(const std::string& sender, const std::string& receiver,
                         const std::string& message);
 
@@ -114,11 +145,25 @@ class CommActions {
     std::uint64_t order;
     std::uint64_t send_tick;
     CommEvent event;
+    std::uint8_t phase = 0;  // as CommMessage::phase
+    bool may_lose = false;
+    std::uint64_t attempt = 0;
+    bool lost = false;      // rendezvous: this try loses the message
+    bool held = false;      // rendezvous without a delay: waits for the receiver to listen
+    bool accepted = false;  // rendezvous: heard; delivered on the next update, with the reply
     bool operator<(const Pending& o) const {
       return deliver_time != o.deliver_time ? deliver_time < o.deliver_time : order < o.order;
     }
   };
   std::multiset<Pending> pending_;
+  std::map<std::string, bool> rendezvous_;  // message kind → may be lost
+  // This robot's rendezvous messages not ended: lost by the sender's own first draw (due at
+  // `deliver_time`) or waiting for the receiver's word.
+  std::vector<Pending> waiting_;
+  std::vector<SendOutcome> outcomes_;
+  bool unflushed_ = false;
+  std::optional<std::uint64_t> replied_on_;  // the update a reply was written on
+  double replied_at_ = 0;
   std::uint64_t order_ = 0;
   std::map<std::string, LinkCounters> counters_;
   std::uint64_t rejected_ = 0;

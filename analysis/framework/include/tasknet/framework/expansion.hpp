@@ -74,6 +74,17 @@ struct ExpandedNet {
   // A communication action place hands its token on to its own stages (Alg. 5.1.4): while it
   // runs, the token is in one of these places instead of the macro place.
   std::map<PlaceIndex, std::vector<PlaceIndex>> comm_stages;
+  // The Sends with rendezvous semantics: the message waits in `sending` (and its delay stages)
+  // until the network delivers it (`delivered`, Sent true) or loses it (`lost`); either way the
+  // action goes on in `done`.
+  struct RendezvousSend {
+    std::string sender, receiver, message;
+    PlaceIndex sending = 0, done = 0;
+    std::vector<PlaceIndex> stages;  // sending and the delay stages after it, in order
+    std::string delivered;           // id of the first delivery transition (for traces)
+    std::string lost;                // id of the loss transition; empty if it cannot be lost
+  };
+  std::vector<RendezvousSend> rendezvous_sends;
 };
 
 ExpandedNet expand(const ExpansionRequest& request);

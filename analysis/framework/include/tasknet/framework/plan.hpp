@@ -39,18 +39,27 @@ struct ActionPlace {
 };
 
 // One direction of a communication link of this robot for one message kind.
-// The robots run communication with hand_over semantics only: a rendezvous (the thesis's
-// §4.3.1) would need the receiver's listening state at the sender, which no robot process has.
-// Throws InputError at the scenario's `comm` when any message kind is a rendezvous.
-void require_hand_over(const Scenario& scenario);
-
 struct Link {
-  std::string message;       // e.g. Ready2ReceiveBall
-  std::string peer;          // the other robot
-  PlaceIndex place = 0;      // sender: the in-flight counter; receiver: the listening counter
-  PlaceIndex predicate = 0;  // sender: Sent; receiver: Got
+  std::string message;  // e.g. Ready2ReceiveBall
+  std::string peer;     // the other robot
+  // sender: the in-flight counter (hand_over) or the Send's `sending` stage (rendezvous);
+  // receiver: the listening counter
+  PlaceIndex place = 0;
+  PlaceIndex predicate = 0;           // sender: Sent; receiver: Got
   std::optional<PlaceIndex> negated;  // NOT_Sent / NOT_Got
+  // A Send with rendezvous semantics: the message waits in one of `stages` (`place` first) until
+  // the network says it was delivered or lost; the action then goes on in `done`. The network's
+  // transitions that say so, for traces.
+  bool rendezvous = false;
+  std::vector<PlaceIndex> stages;
+  PlaceIndex done = 0;
+  std::optional<TransitionIndex> delivered, lost;
 };
+
+// The end of a rendezvous Send as its robot sees it: the message leaves its stage for the
+// action's output place, and Sent becomes true if it was delivered. False (nothing changed) when
+// no message of the link waits.
+bool end_rendezvous(Marking& marking, const Link& link, bool delivered);
 
 // A peer's reachability as this robot sees it: the predicate <robot>Lost<peer>.
 struct PeerPredicate {

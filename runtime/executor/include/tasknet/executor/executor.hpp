@@ -42,7 +42,9 @@ struct PredicateChange {
 
 struct Effects {
   std::vector<TransitionIndex> fired;  // in firing order
-  std::vector<const Link*> sends;      // Send_<msg> handed one message to the network
+  // Send_<msg> handed one message to the network; with a rendezvous the message waits in the
+  // Send until end_send()
+  std::vector<const Link*> sends;
   std::vector<std::pair<const Link*, bool>> listening;  // Recv_<msg> started (true) or stopped
   bool changed() const { return !fired.empty(); }
 };
@@ -80,6 +82,10 @@ class Executor {
                                          const std::vector<std::pair<std::string, bool>>& values);
   // A message of `link` (a receive link) arrived while listening: Got becomes true.
   void deliver(double time, const Link& link);
+  // The network's outcome for the oldest message waiting in the rendezvous Send `link`: it was
+  // delivered (Sent becomes true) or lost; either way the Send's action goes on. Observers see
+  // the network transition that says so. Returns false when no message of `link` waits.
+  bool end_send(double time, const Link& link, bool delivered);
   // The liveness monitor's view of `peer`: <robot>Lost<peer> becomes `lost` (a predicate the
   // plan does not read is ignored). Returns whether the marking changed.
   bool set_peer(double time, const std::string& peer, bool lost);
@@ -121,6 +127,9 @@ class Executor {
   std::optional<double> next_filter_time_;
   std::optional<TransitionIndex> next_filter_transition_;
   ExecutorCounters counters_;
+  // Per program_.sends() entry: the messages of a rendezvous Send already handed to the network
+  // (they wait in its stages until end_send()).
+  std::vector<analysis::Tokens> waiting_;
   std::vector<std::string> last_active_, last_commanded_;
   std::vector<ExecutorObserver*> observers_;
 };
