@@ -384,6 +384,7 @@ std::vector<Delivery> CommActions::advance(double now, std::uint64_t tick) {
       out.push_back({e.message, e.sender});
     } else {
       ++c.discarded;
+      ++c.unheard;
       e.kind = CommEvent::Kind::kDiscarded;
       e.reason = "not running Recv_" + e.message;
     }

@@ -398,6 +398,28 @@ TEST(Launch, ARendezvousIsRunAsTheAnalysisModelsIt) {
             results["points"][0]["measures"]["r2_done"]["count"]);
   const auto check = testing::run_process({TASKNET_BINARY, "trace", "check", out.string()}, 120s);
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_EQ(results["points"][0]["messages"]["unheard"], 0);
+  // With hand_over the robots discard a Hello that arrives before R1 listens, which the model
+  // keeps in flight: the report says its predictions do not hold.
+  const fs::path handed = fresh_dir("hand_over");
+  const auto h = testing::run_process(
+      {TASKNET_BINARY, "launch", kSource + "/configs/examples/late_listener.yaml", "--set",
+       "comm.semantics=hand_over", "--episodes", "100", "--seed", "21", "--domain", dds.text(),
+       "--out", handed.string(), "--no-progress"},
+      600s);
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const json messages = read_json(handed / "results.json")["points"][0]["messages"];
+  const auto unheard = messages["unheard"].get<std::uint64_t>();
+  EXPECT_GT(unheard, 30u) << messages.dump();  // P(arrives before R1 listens) = 0.8 · 0.8
+  ASSERT_EQ(testing::run_process({TASKNET_BINARY, "report", handed.string()}, 60s).exit_code, 0);
+  EXPECT_NE(slurp(handed / "report.md")
+                .find("point-0: " + std::to_string(unheard) +
+                      " of 100 messages reached a "
+                      "receiver that was not listening and were discarded; the hand_over model "
+                      "keeps such a message until the receiver listens, so its predictions do "
+                      "not hold for this run"),
+            std::string::npos)
+      << slurp(handed / "report.md");
 }
 
 // A run directory belongs to one run: a second launch, experiment or identify on a directory a

@@ -310,7 +310,8 @@ Predictions predict_both(const LaunchOptions& o, const analysis::Scenario& scena
 
 namespace {
 
-constexpr const char* kMessageCounts[] = {"sent", "dropped", "delivered", "discarded", "rejected"};
+constexpr const char* kMessageCounts[] = {"sent",      "dropped", "delivered",
+                                          "discarded", "unheard", "rejected"};
 
 void add_counts(json& messages, const json& counts) {
   for (const char* key : kMessageCounts)
@@ -328,6 +329,8 @@ json counts_from_events(const std::vector<json>& trace) {
     if (!counts.contains(kind)) continue;
     counts[kind] = counts[kind].get<std::uint64_t>() + 1;
     if (kind == "dropped") counts["sent"] = counts["sent"].get<std::uint64_t>() + 1;
+    if (kind == "discarded" && line.value("reason", "").rfind("not running Recv_", 0) == 0)
+      counts["unheard"] = counts["unheard"].get<std::uint64_t>() + 1;
   }
   return counts;
 }

@@ -98,6 +98,25 @@ std::string engine_notes(const json& results) {
   return out;
 }
 
+// Messages that reached a receiver not running its Recv were discarded by the robots, where the
+// hand_over model keeps them in flight until the receiver listens: the predictions assumed none.
+std::string unheard_notes(const json& results) {
+  std::string out;
+  for (const json& p : results["points"]) {
+    const json messages = object_at(p, "messages");
+    const std::uint64_t unheard = messages.value("unheard", std::uint64_t{0});
+    if (unheard == 0) continue;
+    out += std::string(out.empty() ? "" : " ") + p.value("id", "point-0") + ": " +
+           std::to_string(unheard) + " of " +
+           std::to_string(messages.value("sent", std::uint64_t{0})) +
+           " messages reached a receiver that was not listening and were discarded; the "
+           "hand_over model keeps such a message until the receiver listens, so its "
+           "predictions do not hold for this run (comm.semantics: rendezvous models what the "
+           "robots then do, docs/model-format.md).";
+  }
+  return out;
+}
+
 // Why points have no prediction to judge (the launch skipped it, or the analysis failed), and
 // whose intervals say less than they seem: one sentence per point, empty when all is well.
 std::string prediction_notes(const json& results) {
@@ -650,6 +669,8 @@ std::string report_html(const json& results, const json& config, const std::vect
                timing_summary(results));
   if (const std::string notes = engine_notes(results); !notes.empty())
     h << "<p id='engine-notes' class='note'>" << esc(notes) << "</p>";
+  if (const std::string notes = unheard_notes(results); !notes.empty())
+    h << "<p id='unheard-notes' class='note'>" << esc(notes) << "</p>";
   h << verdict_table(rows, identified) << differences_html(results);
   for (const std::string& m : measures)
     h << "<h2>" << esc(m) << "</h2><figure class='plot'>" << comparison_svg(rows, m)
@@ -683,6 +704,7 @@ void md_verdicts(std::ostringstream& md, const json& results, const std::vector<
   if (const std::string timing = timing_summary(results); !timing.empty()) md << " " << timing;
   if (const std::string missing = prediction_notes(results); !missing.empty()) md << " " << missing;
   if (const std::string notes = engine_notes(results); !notes.empty()) md << "\n\n" << notes;
+  if (const std::string notes = unheard_notes(results); !notes.empty()) md << "\n\n" << notes;
 }
 
 void md_rows_table(std::ostringstream& md, const std::vector<Row>& rows, bool identified) {

@@ -444,11 +444,8 @@ class RobotProcess {
           counters.action_time[i];
     nlohmann::json links = nlohmann::json::object();
     for (const auto& [key, c] : comm_.counters())
-      links[key] = {{"sent", c.sent},
-                    {"dropped", c.dropped},
-                    {"delivered", c.delivered},
-                    {"discarded", c.discarded},
-                    {"rejected", c.rejected}};
+      links[key] = {{"sent", c.sent},           {"dropped", c.dropped}, {"delivered", c.delivered},
+                    {"discarded", c.discarded}, {"unheard", c.unheard}, {"rejected", c.rejected}};
     nlohmann::json fields = {{"reason", reason},
                              {"fired", fired},
                              {"action_time", action_time},

@@ -131,7 +131,8 @@ struct LinkCounters {
   std::uint64_t sent = 0;
   std::uint64_t dropped = 0;
   std::uint64_t delivered = 0;
-  std::uint64_t discarded = 0;  // arrived while the receiver was not running its Recv action
+  std::uint64_t discarded = 0;  // not delivered on arrival: unheard, or its episode had ended
+  std::uint64_t unheard = 0;    // of those: arrived while the receiver was not running its Recv
   std::uint64_t rejected = 0;   // malformed
   // Delivered latencies in simulated seconds: bins of kBinWidth, the last one open-ended.
   static constexpr double kBinWidth = 0.05;
