@@ -526,6 +526,25 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
                                 "records and fits hand_over runs only (--set "
                                 "comm.semantics=hand_over)\n");
   EXPECT_FALSE(std::filesystem::exists(dir));
+  // Also a run recorded with a rendezvous, and its later tries cannot follow a fixed law.
+  const std::filesystem::path run = temp_path("rendezvous_run");
+  std::filesystem::create_directories(run);
+  std::ofstream(run / "config.json")
+      << R"({"name": "pass", "sets": ["comm.semantics=rendezvous"]})";
+  const auto from = tasknet({"identify", pass, "--from", run.string(), "--out", dir.string()});
+  EXPECT_EQ(from.exit_code, 1);
+  EXPECT_EQ(from.err, (run / "config.json").string() +
+                          ":1: error: this run's robots ran comm.semantics rendezvous: tasknet "
+                          "identify fits hand_over runs only\n");
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  const auto fixed = tasknet({"launch", pass, "--set", "comm.semantics=rendezvous", "--delay",
+                              "fixed:0.2", "--out", dir.string()});
+  EXPECT_EQ(fixed.exit_code, 1);
+  EXPECT_EQ(fixed.err,
+            "--delay: error: a fixed delay with comm.semantics rendezvous: the robots' later tries "
+            "would follow that law and the model's its exponential last stage; give an "
+            "exponential delay\n");
+  EXPECT_FALSE(std::filesystem::exists(dir));
   const auto world = tasknet({"lint", pass, "--world", "moon"});
   EXPECT_EQ(world.exit_code, 2);  // a usage error, as in launch and tasknet-sim
   EXPECT_EQ(

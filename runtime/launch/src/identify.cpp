@@ -763,15 +763,35 @@ namespace {
 
 // Identification fits durations between what the robots see; with a rendezvous the sender's wait
 // depends on its receiver, which no identified model can see.
+
 void require_hand_over(const analysis::Scenario& scenario) {
-  bool rendezvous = scenario.request.comm.defaults.semantics == CommSemantics::kRendezvous;
-  for (const auto& [message, model] : scenario.request.comm.per_message)
-    rendezvous = rendezvous || model.semantics == CommSemantics::kRendezvous;
-  if (!rendezvous) return;
+  if (!scenario.request.comm.any_rendezvous()) return;
   const auto at = scenario.written_at.find("comm");
   throw InputError(at == scenario.written_at.end() ? SourceLocation{scenario.file, 1} : at->second,
                    "communication semantics rendezvous: tasknet identify records and fits "
                    "hand_over runs only (--set comm.semantics=hand_over)");
+}
+
+// The same for runs recorded earlier: their overrides may have made them a rendezvous.
+void require_hand_over_runs(const IdentifyOptions& o) {
+  for (const std::string& from : o.from) {
+    const fs::path config = fs::path(from) / "config.json";
+    if (!fs::is_regular_file(config)) continue;  // said where the runs are read
+    json c;
+    try {
+      c = json::parse(analysis::read_text_file(config.string()));
+    } catch (const json::exception&) {
+      continue;  // said where the runs are read
+    }
+    if (!c.is_object() || !c.contains("sets") || !c["sets"].is_array()) continue;
+    std::vector<std::string> sets;
+    for (const json& v : c["sets"])
+      if (v.is_string()) sets.push_back(v.get<std::string>());
+    if (analysis::load_scenario(o.scenario, sets).request.comm.any_rendezvous())
+      throw InputError({config.string(), 1},
+                       "this run's robots ran comm.semantics rendezvous: tasknet identify fits "
+                       "hand_over runs only");
+  }
 }
 
 // Everything the options and the scenario can get wrong, checked before minutes of recording;
@@ -898,6 +918,7 @@ int run_identify(const IdentifyOptions& o, const std::atomic<bool>& interrupted)
   check_identify_options(o);
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, o.sets);
   require_hand_over(scenario);
+  require_hand_over_runs(o);
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   const bool team = scenario.robots.size() > 1 || !o.from.empty();
   const std::string measure = check_identify_request(o, scenario, net, team);

@@ -88,6 +88,19 @@ comm::LinkFaults parse_delay(const std::string& text) {
   return comm::parse_delay_spec(text.empty() ? "none" : text);
 }
 
+// A rendezvous message's tries after the first come a fresh delay apart in the robots, at the
+// rate of the model's last (exponential) stage in the analysis: the same for the exponential law
+// only.
+void check_rendezvous_delay(const analysis::Scenario& s, const comm::LinkFaults& delay) {
+  if ((delay.law == comm::DelayLaw::kFixed || delay.law == comm::DelayLaw::kUniform) &&
+      s.request.comm.any_rendezvous())
+    throw InputError({"--delay", 0},
+                     std::string("a ") + std::string(comm::to_string(delay.law)) +
+                         " delay with comm.semantics rendezvous: the robots' later tries would "
+                         "follow that law and the model's its exponential last stage; give an "
+                         "exponential delay");
+}
+
 // The overrides that make the model and the robots see the same communication.
 std::vector<std::string> effective_sets(const LaunchOptions& o) {
   std::vector<std::string> sets = o.sets;
@@ -481,6 +494,7 @@ void check_launch(const LaunchOptions& o) {
   parse_delay(o.faults.delay);
   // Built as well as loaded: a measure or condition that does not parse is found only then.
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
+  check_rendezvous_delay(scenario, parse_delay(o.faults.delay));
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   if (!o.episode.until.empty())
     check_until(scenario, net, until_condition(scenario, o.episode.until));
@@ -496,6 +510,7 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   in.sets = effective_sets(o);
   in.delay = parse_delay(o.faults.delay);
   in.scenario = analysis::load_scenario(o.scenario, in.sets);
+  check_rendezvous_delay(in.scenario, in.delay);
   in.net = analysis::build_scenario(in.scenario);
   if (!o.episode.until.empty()) {
     in.until = until_condition(in.scenario, o.episode.until);

@@ -79,6 +79,12 @@ struct CommSettings {
     auto it = per_message.find(message);
     return it == per_message.end() ? defaults : it->second;
   }
+  bool any_rendezvous() const {
+    bool any = defaults.semantics == CommSemantics::kRendezvous;
+    for (const auto& [message, model] : per_message)
+      any = any || model.semantics == CommSemantics::kRendezvous;
+    return any;
+  }
 };
 
 }  // namespace tasknet
