@@ -63,6 +63,24 @@ FaultDecision dropped(FaultDecision d) {
   return d;
 }
 
+// The wire form of `e` from `sender` to `receiver`, delivered (or answered) at `deliver_time`,
+// written on world update `tick`.
+msg::CommMessage wire(const std::string& team, const std::string& sender,
+                      const std::string& receiver, const CommEvent& e, double deliver_time,
+                      std::uint64_t tick) {
+  msg::CommMessage m;
+  m.team(team);
+  m.sender(sender);
+  m.receiver(receiver);
+  m.kind(e.message);
+  m.number(e.number);
+  m.send_time(e.send_time);
+  m.deliver_time(deliver_time);
+  m.send_tick(tick);
+  m.episode(e.episode);
+  return m;
+}
+
 // The injector's key for try `attempt` of message `number`: the message's own for the first try,
 // so that a rendezvous message's first try is the decision a hand_over message would get.
 std::uint64_t try_key(std::uint64_t number, std::uint64_t attempt) {
@@ -120,16 +138,8 @@ FaultDecision CommActions::send(const std::string& message, const std::string& r
     emit(e);
     return d;
   }
-  msg::CommMessage m;
-  m.team(participant_.config().team);
-  m.sender(robot_);
-  m.receiver(receiver);
-  m.kind(message);
-  m.number(number);
-  m.send_time(now);
-  m.deliver_time(now + d.delay);
-  m.send_tick(tick);
-  m.episode(episode_);
+  const msg::CommMessage m =
+      wire(participant_.config().team, robot_, receiver, e, e.deliver_time, tick);
   if (writer_->write(m) != WriteStatus::kOk) {
     e.kind = CommEvent::Kind::kDropped;
     e.reason = "the DDS write failed";
@@ -155,16 +165,8 @@ FaultDecision CommActions::send_rendezvous(CommEvent& e, const FaultDecision& fi
     emit(e);
     return first;
   }
-  msg::CommMessage m;
-  m.team(participant_.config().team);
-  m.sender(robot_);
-  m.receiver(e.receiver);
-  m.kind(e.message);
-  m.number(e.number);
-  m.send_time(e.send_time);
-  m.deliver_time(e.deliver_time);
-  m.send_tick(tick);
-  m.episode(episode_);
+  msg::CommMessage m =
+      wire(participant_.config().team, robot_, e.receiver, e, e.deliver_time, tick);
   m.phase(1);
   m.may_lose(may_lose);
   m.attempt(0);
@@ -186,16 +188,8 @@ FaultDecision CommActions::send_rendezvous(CommEvent& e, const FaultDecision& fi
 
 void CommActions::reply(const CommEvent& e, std::uint8_t phase, std::uint64_t attempt, double at,
                         std::uint64_t tick) {
-  msg::CommMessage m;
-  m.team(participant_.config().team);
-  m.sender(robot_);
-  m.receiver(e.sender);
-  m.kind(e.message);
-  m.number(e.number);
-  m.send_time(e.send_time);
-  m.deliver_time(std::max(at, e.send_time));
-  m.send_tick(tick);
-  m.episode(e.episode);
+  msg::CommMessage m =
+      wire(participant_.config().team, robot_, e.sender, e, std::max(at, e.send_time), tick);
   m.phase(phase);
   m.attempt(attempt);
   replied_on_ = tick;

@@ -908,18 +908,11 @@ class Composer {
           new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, who);
       stages_[macro.place].push_back(sending);
       // Activation resets Sent; then the message is handed to the network in zero time.
-      DraftTransition a = immediate("reset_sent");
-      a.in = {{macro.place, 1}, {sent, 1}};
-      a.out = {{sending, 1}, {not_sent, 1}};
-      DraftTransition b = immediate("reset_clear");
-      b.in = {{macro.place, 1}};
-      b.test = {{not_sent, 1}};
-      b.out = {{sending, 1}};
+      created = reset_sent(macro.place, sent, not_sent, sending, who, immediate);
       DraftTransition c = immediate("hand_over");
       c.in = {{sending, 1}, {not_sent, 1}};
       c.out = {{running, 1}, {sent, 1}, {flight, 1}};
-      created = {new_transition(std::move(a), who), new_transition(std::move(b), who),
-                 new_transition(std::move(c), who)};
+      created.push_back(new_transition(std::move(c), who));
       add_network(own, peer, message, flight);
     } else {
       const PlaceIndex got = shared_predicate(own + "Got" + peer + "_" + message, false);
@@ -938,6 +931,22 @@ class Composer {
       return;
     }
     move_outputs(macro.place, running, created, std::nullopt);
+  }
+
+  // A Send's activation (both semantics): Sent is reset (or already false) and the token moves
+  // on to `sending`.
+  template <typename Immediate>
+  std::vector<TransitionIndex> reset_sent(PlaceIndex macro, PlaceIndex sent, PlaceIndex not_sent,
+                                          PlaceIndex sending, const Origin& who,
+                                          Immediate immediate) {
+    DraftTransition a = immediate("reset_sent");
+    a.in = {{macro, 1}, {sent, 1}};
+    a.out = {{sending, 1}, {not_sent, 1}};
+    DraftTransition b = immediate("reset_clear");
+    b.in = {{macro, 1}};
+    b.test = {{not_sent, 1}};
+    b.out = {{sending, 1}};
+    return {new_transition(std::move(a), who), new_transition(std::move(b), who)};
   }
 
   struct SendAction {
@@ -961,15 +970,8 @@ class Composer {
     const PlaceIndex sending =
         new_place(place.id + "/sending", place.label + "/sending", 0, place.origin, s.who);
     stages_[macro.place].push_back(sending);
-    DraftTransition a = immediate("reset_sent");
-    a.in = {{macro.place, 1}, {sent, 1}};
-    a.out = {{sending, 1}, {not_sent, 1}};
-    DraftTransition b = immediate("reset_clear");
-    b.in = {{macro.place, 1}};
-    b.test = {{not_sent, 1}};
-    b.out = {{sending, 1}};
-    std::vector<TransitionIndex> created = {new_transition(std::move(a), s.who),
-                                            new_transition(std::move(b), s.who)};
+    std::vector<TransitionIndex> created =
+        reset_sent(macro.place, sent, not_sent, sending, s.who, immediate);
     const CommModel& comm = request_.comm.for_message(s.message);
     const std::string link = "Network." + s.sender + "To" + s.receiver + "_" + s.message;
     const Origin network{Role::kCommNetwork, std::string(to_string(comm.kind)), link, ""};
