@@ -933,6 +933,24 @@ class Composer {
     move_outputs(macro.place, running, created, std::nullopt);
   }
 
+  // A transition of the network: immediate (priority 0) for the instantaneous model, otherwise
+  // exponential at `rate`.
+  static DraftTransition network_transition(const std::string& id, const SourceLocation& origin,
+                                            CommKind kind, double rate) {
+    DraftTransition t;
+    t.meta.id = id;
+    t.meta.label = id;
+    t.meta.origin = origin;
+    if (kind == CommKind::kInstantaneous) {
+      t.meta.timing = Timing::kImmediate;
+      t.meta.priority = 0;
+    } else {
+      t.meta.timing = Timing::kExponential;
+      t.meta.rate = rate;
+    }
+    return t;
+  }
+
   // A Send's activation (both semantics): Sent is reset (or already false) and the token moves
   // on to `sending`.
   template <typename Immediate>
@@ -978,18 +996,7 @@ class Composer {
     const int k = comm.kind == CommKind::kInstantaneous ? 1 : comm.delay_stages;
     const double mu = comm.rates.success + comm.rates.failure;
     auto transition = [&](const std::string& id, double rate) {
-      DraftTransition t;
-      t.meta.id = s.instance + "." + id;
-      t.meta.label = t.meta.id;
-      t.meta.origin = place.origin;
-      if (comm.kind == CommKind::kInstantaneous) {
-        t.meta.timing = Timing::kImmediate;
-        t.meta.priority = 0;
-      } else {
-        t.meta.timing = Timing::kExponential;
-        t.meta.rate = rate;
-      }
-      return t;
+      return network_transition(s.instance + "." + id, place.origin, comm.kind, rate);
     };
     ExpandedNet::RendezvousSend record{s.sender, s.receiver, s.message, sending,
                                        running,  {sending},  "",        ""};
@@ -1125,18 +1132,8 @@ class Composer {
   void add_deliveries(const NetworkLink& link, const std::string& stage, PlaceIndex flight,
                       const CommRates& rates) {
     auto transition = [&](const std::string& id, double rate) {
-      DraftTransition t;
-      t.meta.id = link.instance + stage + "." + id;
-      t.meta.label = t.meta.id;
-      t.meta.origin = request_.origin;
-      if (link.comm.kind == CommKind::kInstantaneous) {
-        t.meta.timing = Timing::kImmediate;
-        t.meta.priority = 0;
-      } else {
-        t.meta.timing = Timing::kExponential;
-        t.meta.rate = rate;
-      }
-      return t;
+      return network_transition(link.instance + stage + "." + id, request_.origin, link.comm.kind,
+                                rate);
     };
     if (link.comm.kind == CommKind::kInstantaneous || rates.success > 0) {
       DraftTransition first = transition("success", rates.success);
