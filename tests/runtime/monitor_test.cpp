@@ -167,7 +167,11 @@ TEST(Monitor, TheLivePageOfALaunchShowsTheMarkingsOfTheTraces) {
     return false;
   };
   const auto moved_on = [&](const std::vector<Shown>& now) {
-    if (moments.empty()) return now.front().episode >= 2;
+    // Every robot in its second episode, each shown from a line of its trace (under load one
+    // robot's lines can reach the monitor after the other's second episode began).
+    if (moments.empty())
+      return std::all_of(now.begin(), now.end(),
+                         [](const Shown& s) { return s.episode >= 2 && s.line > 0; });
     for (std::size_t r = 0; r < now.size(); ++r)
       if (now[r].line == moments[0][r].line) return false;
     return other_marking(now);
