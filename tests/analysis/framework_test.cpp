@@ -805,6 +805,27 @@ TEST(CommunicationRules, ABurstGivesTheLossItself) {
   expect_scenario_error(bad, {}, bad + ":5: error: '3:0.3': the mean loss must be in (0, 1)");
 }
 
+// A message kind's own entry overrides the defaults for that kind; one for a kind that no action
+// sends would change nothing and is refused where it is written.
+TEST(CommunicationRules, AMessageKindsEntryIsItsOwnChannel) {
+  const std::string file = write_scenario(
+      "perkind", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm:\n  model: delay_loss\n  loss: 0.5\n  delay_rate: 3\n"
+      "  messages:\n    Hello: {loss: 0.25}\nmeasures: {heard: R2GotR1_Hello}\n");
+  const ScenarioNet sn = build_scenario(load_scenario(file));
+  AnalysisRequest request;
+  request.measures = sn.measures;
+  EXPECT_NEAR(testing::measure(analyse(sn.expanded.net, request), "heard").steady[0], 0.75, 1e-12);
+  const std::string typo = write_scenario(
+      "perkindtypo", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm:\n  model: delay_loss\n  loss: 0.5\n  delay_rate: 3\n"
+      "  messages:\n    Helo: {loss: 0.25}\n");
+  expect_scenario_error(typo, {},
+                        typo +
+                            ":10: error: 'comm.messages.Helo': no communication action sends "
+                            "'Helo' (message kinds: Hello)");
+}
+
 TEST(CommunicationRules, ARobotRunsOnlyItsOwnCommunicationActions) {
   const std::string file = write_scenario("badrobot", R"(
 format: tasknet-models/1

@@ -879,6 +879,7 @@ class Composer {
       throw InputError(place.origin, "communication action place '" + place.label +
                                          "' is in a task of robot " + macro.robot + "; only " +
                                          own + " can run it (§4.3)");
+    message_kinds_.insert(message);
     const int priority = macro.parent_priority - 1;
     const std::string instance = macro.parent + "/" + l.name;
     const Origin who{Role::kCommAction, (verb == "Send" ? "Send_" : "Recv_") + message, instance,
@@ -1234,6 +1235,7 @@ class Composer {
     out.instances = std::move(instances_);
     out.comm_stages = std::move(stages_);
     out.rendezvous_sends = std::move(rendezvous_);
+    out.message_kinds = std::move(message_kinds_);
     for (PlaceIndex p = 0; p < d_.places.size(); ++p)
       if (!d_.places[p].removed) out.place_origin.push_back(place_origin_[p]);
     for (TransitionIndex t = 0; t < d_.transitions.size(); ++t)
@@ -1258,6 +1260,7 @@ class Composer {
   std::set<std::string> transition_ids_;
   std::map<PlaceIndex, std::vector<PlaceIndex>> stages_;
   std::vector<ExpandedNet::RendezvousSend> rendezvous_;
+  std::set<std::string> message_kinds_;
   std::vector<ExpandedNet::Instance> instances_;
 };
 

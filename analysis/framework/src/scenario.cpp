@@ -697,6 +697,7 @@ void read_communication(const std::string& file, MapReader& top, Scenario& s) {
         overlay(merged, node);
         s.request.comm.per_message[message] =
             read_comm(file, merged, "'comm.messages." + message + "'");
+        s.written_at["comm.messages." + message] = location_of(file, node);
       }
     }
   }
@@ -872,6 +873,27 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return s;
 }
 
+namespace {
+
+// A per-message entry for a kind no Send or Recv names would change nothing: most likely a typo.
+template <typename WrittenAt>
+void check_message_kinds(const CommSettings& comm, const std::set<std::string>& kinds,
+                         WrittenAt written_at) {
+  for (const auto& [message, model] : comm.per_message) {
+    if (kinds.count(message)) continue;
+    std::string names;
+    for (const std::string& k : kinds) names += (names.empty() ? "" : ", ") + k;
+    throw InputError(written_at("comm.messages." + message),
+                     "'comm.messages." + message + "': no communication action sends '" + message +
+                         "' (" +
+                         (names.empty() ? std::string("the scenario sends no message")
+                                        : "message kinds: " + names) +
+                         ")");
+  }
+}
+
+}  // namespace
+
 ScenarioNet build_scenario(const Scenario& s) {
   const auto started = std::chrono::steady_clock::now();
   ScenarioNet out;
@@ -880,6 +902,7 @@ ScenarioNet build_scenario(const Scenario& s) {
     const auto it = s.written_at.find(key);
     return it == s.written_at.end() ? SourceLocation{s.file, 0} : it->second;
   };
+  check_message_kinds(s.request.comm, out.expanded.message_kinds, written_at);
   for (const auto& [name, definition] : s.measures)
     out.measures.push_back(
         parse_measure(name, definition, out.expanded.net, written_at("measures." + name)));

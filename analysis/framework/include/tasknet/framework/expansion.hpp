@@ -85,6 +85,8 @@ struct ExpandedNet {
     std::string lost;                // id of the loss transition; empty if it cannot be lost
   };
   std::vector<RendezvousSend> rendezvous_sends;
+  // Every message kind a Send or Recv action of the net names (`Ready2ReceiveBall`).
+  std::set<std::string> message_kinds;
 };
 
 ExpandedNet expand(const ExpansionRequest& request);
