@@ -709,13 +709,13 @@ TEST(ScenarioErrors, OverridesAreChecked) {
   expect_scenario_error(thesis("pass.yaml"), {"rowthree"},
                         "--set: error: 'rowthree' must be KEY=VALUE");
   expect_scenario_error(thesis("pass.yaml"), {"comm.loss=1.5"},
-                        thesis("pass.yaml") + ":1: error: loss 1.5 must be in [0, 1]");
+                        "--set: error: loss 1.5 must be in [0, 1]");
   expect_scenario_error(thesis("pass.yaml"), {"comm.delay_stages=0"},
-                        thesis("pass.yaml") + ":1: error: delay_stages 0 must be in [1, 100]");
-  expect_scenario_error(
-      thesis("pass.yaml"), {"comm.delay_stages=2.5"},
-      thesis("pass.yaml") +
-          ":1: error: 'delay_stages' in 'comm' must be a whole number, got '2.5'");
+                        "--set: error: delay_stages 0 must be in [1, 100]");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.delay_stages=2.5"},
+                        "--set: error: 'delay_stages' in 'comm' must be a whole number, got '2.5'");
+  expect_scenario_error(thesis("pass.yaml"), {"initial=[Raining]"},
+                        "--set: error: initial predicate 'Raining' is not used by any model");
   // An override is the command line's: said as --set, with the nearest transition.
   expect_scenario_error(thesis("pass.yaml"), {"rates.RxKick.s9=2"},
                         "--set: error: 'rates.RxKick.s9' names no transition of any model "
@@ -724,24 +724,19 @@ TEST(ScenarioErrors, OverridesAreChecked) {
                         "--set: error: 'rates.R1PassBallToR2.s9' names no transition of any "
                         "model (expected rates.MODEL.TRANSITION) (did you mean "
                         "R1PassBallToR2.s1?)");
-  expect_scenario_error(
-      thesis("pass.yaml"), {"comm.burst=0.3:0.5"},
-      thesis("pass.yaml") + ":1: error: '0.3:0.5': the mean burst length must be ≥ 1 message");
-  expect_scenario_error(
-      thesis("pass.yaml"), {"comm.burst=0.3:3", "comm.model=delay"},
-      thesis("pass.yaml") + ":1: error: a burst needs model delay_loss in 'comm'");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.burst=0.3:0.5"},
+                        "--set: error: '0.3:0.5': the mean burst length must be ≥ 1 message");
+  expect_scenario_error(thesis("pass.yaml"), {"comm.burst=0.3:3", "comm.model=delay"},
+                        "--set: error: a burst needs model delay_loss in 'comm'");
   expect_scenario_error(thesis("pass.yaml"), {"comm.model=telepathy"},
-                        thesis("pass.yaml") +
-                            ":1: error: communication model 'telepathy'; expected instantaneous, "
-                            "delay or delay_loss");
+                        "--set: error: communication model 'telepathy'; expected instantaneous, "
+                        "delay or delay_loss");
   expect_scenario_error(thesis("pass.yaml"), {"comm.semantics=handshake"},
-                        thesis("pass.yaml") +
-                            ":1: error: communication semantics 'handshake'; expected hand_over "
-                            "or rendezvous");
+                        "--set: error: communication semantics 'handshake'; expected hand_over "
+                        "or rendezvous");
   expect_scenario_error(thesis("pass.yaml"), {"comm.semantics=rendezvous", "comm.burst=0.3:3"},
-                        thesis("pass.yaml") +
-                            ":1: error: a burst needs semantics hand_over in 'comm' (a rendezvous "
-                            "keeps no per-link chain)");
+                        "--set: error: a burst needs semantics hand_over in 'comm' (a rendezvous "
+                        "keeps no per-link chain)");
 }
 
 }  // namespace
@@ -824,6 +819,30 @@ TEST(CommunicationRules, AMessageKindsEntryIsItsOwnChannel) {
                         typo +
                             ":10: error: 'comm.messages.Helo': no communication action sends "
                             "'Helo' (message kinds: Hello)");
+  // An entry's errors name its line, also those of what it and the defaults give together.
+  const std::string bad = write_scenario(
+      "perkindbad", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm:\n  model: delay_loss\n  loss: 0.5\n  delay_rate: 3\n"
+      "  messages:\n    Hello:\n      loss: 1.5\n");
+  expect_scenario_error(bad, {}, bad + ":11: error: loss 1.5 must be in [0, 1]");
+  const std::string both = write_scenario(
+      "perkindboth", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm:\n  model: delay_loss\n  loss: 0.5\n  delay_rate: 3\n"
+      "  messages:\n    Hello: {success_rate: 2}\n");
+  expect_scenario_error(both, {},
+                        both +
+                            ":10: error: give either success_rate/failure_rate or loss/delay_rate "
+                            "in 'comm.messages.Hello', not both");
+}
+
+// A variant's values are read where the variant writes them.
+TEST(ScenarioErrors, AVariantsErrorNamesItsLine) {
+  const std::string file = write_scenario(
+      "variantline", kTalk,
+      "robots: [R1, R2]\nbase: Both\nvariants:\n  channel:\n    slow:\n      comm: {model: "
+      "delay, success_rate: fast}\n");
+  expect_scenario_error(file, {"channel=slow"},
+                        file + ":8: error: 'success_rate' in 'comm' must be a number, got 'fast'");
 }
 
 TEST(CommunicationRules, ARobotRunsOnlyItsOwnCommunicationActions) {
@@ -995,7 +1014,7 @@ TEST(ScenarioErrors, UnknownModelsAndPredicates) {
   const std::string pred =
       write_scenario("pred", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [Raining]\n");
   expect_scenario_error(pred, {},
-                        pred + ":1: error: initial predicate 'Raining' is not used by any model");
+                        pred + ":5: error: initial predicate 'Raining' is not used by any model");
   const std::string notp =
       write_scenario("notp", kTalk, "robots: [R1, R2]\nbase: Both\ninitial: [NOT_Raining]\n");
   expect_scenario_error(

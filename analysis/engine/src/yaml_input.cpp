@@ -186,11 +186,60 @@ std::string yaml_format_line(const std::string& path) {
   return "";
 }
 
-SourceLocation location_of(const std::string& file, const YAML::Node& node) {
-  if (!node.IsDefined()) return {file, 0};
+namespace {
+// Where a node stands in its file, kept as a private tag on nodes the program makes: yaml-cpp's
+// Clone and a node built from a --set value carry no mark of their own. The trees that carry
+// these tags are read into structs and never written out. Line 0: the command line's --set.
+constexpr std::string_view kLineTag = "!tasknet-line:";
+
+void tag_line(YAML::Node node, long long line) {
+  node.SetTag(std::string(kLineTag) + std::to_string(line));
+}
+
+long long written_line(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  if (tag.rfind(kLineTag, 0) == 0) return std::stoll(tag.substr(kLineTag.size()));
   // A node without a mark is the document itself when the file is empty: that is line 1.
   const YAML::Mark mark = node.Mark();
-  return {file, mark.line >= 0 ? mark.line + 1 : 1};
+  return mark.line >= 0 ? mark.line + 1 : 1;
+}
+
+void copy_lines(const YAML::Node& from, YAML::Node to) {
+  tag_line(to, written_line(from));
+  if (from.IsSequence())
+    for (std::size_t i = 0; i < from.size(); ++i) copy_lines(from[i], to[i]);
+  if (from.IsMap()) {
+    auto f = from.begin();
+    for (auto t = to.begin(); f != from.end() && t != to.end(); ++f, ++t)
+      copy_lines(f->second, t->second);
+  }
+}
+}  // namespace
+
+void mark_as_override(YAML::Node node) {
+  if (!node.IsDefined()) return;
+  tag_line(node, 0);
+  if (node.IsSequence())
+    for (YAML::Node item : node) mark_as_override(item);
+  if (node.IsMap())
+    for (auto entry : node) mark_as_override(entry.second);
+}
+
+YAML::Node clone_keeping_lines(const YAML::Node& node) {
+  YAML::Node copy = YAML::Clone(node);
+  if (node.IsDefined()) copy_lines(node, copy);
+  return copy;
+}
+
+void mark_as_written_at(YAML::Node node, const SourceLocation& where) {
+  if (node.IsDefined()) tag_line(node, where.file == "--set" ? 0 : where.line);
+}
+
+SourceLocation location_of(const std::string& file, const YAML::Node& node) {
+  if (!node.IsDefined()) return {file, 0};
+  const long long line = written_line(node);
+  if (line == 0) return {"--set", 0};
+  return {file, static_cast<int>(line)};
 }
 
 std::string describe_node(const YAML::Node& node) {

@@ -1222,9 +1222,11 @@ class Composer {
       d_.places[p].initial = (value != l.negated) ? 1 : 0;
     }
     for (const std::string& name : request_.true_predicates)
-      if (!used.count(name))
-        throw InputError(request_.origin,
+      if (!used.count(name)) {
+        const auto at = request_.initial_at.find(name);
+        throw InputError(at == request_.initial_at.end() ? request_.origin : at->second,
                          "initial predicate '" + name + "' is not used by any model");
+      }
   }
 
   ExpandedNet finish() {

@@ -31,7 +31,7 @@ void overlay(YAML::Node target, const YAML::Node& patch) {
     if (existing.IsDefined() && existing.IsMap() && kv.second.IsMap())
       overlay(existing, kv.second);
     else
-      target[key] = YAML::Clone(kv.second);
+      target[key] = clone_keeping_lines(kv.second);
   }
 }
 
@@ -153,8 +153,12 @@ void convert_comm_form(YAML::Node root, const std::string& setting) {
           faults_from_rates({number(comm["success_rate"], 1.0), number(comm["failure_rate"], 0.0)});
       comm.remove("success_rate");
       comm.remove("failure_rate");
-      if (!burst) comm["loss"] = f.loss;
+      if (!burst) {
+        comm["loss"] = f.loss;
+        mark_as_override(comm["loss"]);
+      }
       comm["delay_rate"] = f.delay_rate;
+      mark_as_override(comm["delay_rate"]);
     } else if (burst) {
       comm.remove("loss");
     } else if (rate_form && (comm["loss"].IsDefined() || comm["delay_rate"].IsDefined())) {
@@ -164,6 +168,8 @@ void convert_comm_form(YAML::Node root, const std::string& setting) {
       comm.remove("delay_rate");
       comm["success_rate"] = r.success;
       comm["failure_rate"] = r.failure;
+      mark_as_override(comm["success_rate"]);
+      mark_as_override(comm["failure_rate"]);
     }
   }
 }
@@ -183,12 +189,16 @@ void apply_override(YAML::Node root, const std::string& assignment) {
   // yaml-cpp's Node::operator= assigns through the reference; reset() moves the handle.
   YAML::Node node = root;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    if (!node[path[i]].IsDefined() || !node[path[i]].IsMap())
+    if (!node[path[i]].IsDefined() || !node[path[i]].IsMap()) {
       node[path[i]] = YAML::Node(YAML::NodeType::Map);
+      mark_as_override(node[path[i]]);
+    }
     YAML::Node child = node[path[i]];
     node.reset(child);
   }
-  node[path.back()] = scalar_value(value);
+  YAML::Node written = scalar_value(value);
+  mark_as_override(written);
+  node[path.back()] = written;
 }
 
 CommModel read_comm(const std::string& file, const YAML::Node& node, const std::string& context) {
@@ -679,8 +689,10 @@ void read_initial_predicates(const std::string& file, MapReader& top, Scenario& 
                          "initial predicate '" + name +
                              "': list the true predicates only; NOT_ places are completed");
       // RxSeeBall: the predicate of every robot of the team (as in templates).
-      for (const std::string& instance : for_every_robot(name, s.robots))
+      for (const std::string& instance : for_every_robot(name, s.robots)) {
         s.request.true_predicates.insert(instance);
+        s.request.initial_at.emplace(instance, location_of(file, item));
+      }
     }
   }
 }
@@ -692,9 +704,11 @@ void read_communication(const std::string& file, MapReader& top, Scenario& s) {
     if (YAML::Node per = comm["messages"]; per.IsDefined()) {
       MapReader m(file, per, "'comm.messages'");
       for (const auto& [message, node] : m.entries()) {
-        YAML::Node merged = YAML::Clone(comm);
+        YAML::Node merged = clone_keeping_lines(comm);
         merged.remove("messages");
         overlay(merged, node);
+        // What the entry and the defaults give together is the entry's: said at its line.
+        mark_as_written_at(merged, location_of(file, node));
         s.request.comm.per_message[message] =
             read_comm(file, merged, "'comm.messages." + message + "'");
         s.written_at["comm.messages." + message] = location_of(file, node);

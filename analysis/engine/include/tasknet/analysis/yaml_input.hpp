@@ -29,7 +29,17 @@ YamlDocument load_yaml_string(const std::string& text, const std::string& name);
 // no such line or cannot be read. For choosing a reader; the reader checks the format again.
 std::string yaml_format_line(const std::string& path);
 
+// The file and line of a node; a node that a `--set KEY=VALUE` wrote (tagged by
+// mark_as_override) is the command line's: "--set".
 SourceLocation location_of(const std::string& file, const YAML::Node& node);
+// Tags `node` and everything in it as written by `--set`, so that an error in it names the option
+// rather than line 1 of the file it was put into.
+void mark_as_override(YAML::Node node);
+// YAML::Clone(node), whose nodes keep the lines of the ones they copy (yaml-cpp's copies have
+// none).
+YAML::Node clone_keeping_lines(const YAML::Node& node);
+// `node` (alone, not what it holds) is said to stand at `where` (a line of the file, or --set).
+void mark_as_written_at(YAML::Node node, const SourceLocation& where);
 
 // Human description of a node's type for messages: "a mapping", "a list", "'abc'", "nothing".
 std::string describe_node(const YAML::Node& node);

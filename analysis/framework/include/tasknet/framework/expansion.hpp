@@ -52,6 +52,7 @@ struct ExpansionRequest {
   std::set<std::string> true_predicates;  // predicate names true initially; all others false
   CommSettings comm;
   SourceLocation origin;  // where errors about the request point (scenario)
+  std::map<std::string, SourceLocation> initial_at;  // where each true predicate is written
 };
 
 struct ExpandedNet {
