@@ -31,6 +31,11 @@ TEST(Expression, CountsComparisonsAndLogic) {
   EXPECT_EQ(eval("#queue == 2", net), 0);
   EXPECT_EQ(eval("#queue != 2 && !BallOppGoal", net), 1);
   EXPECT_EQ(eval("BallOppGoal || NOT_BallOppGoal", net), 1);
+  // PRISM's spellings: '&', '|' and '='.
+  EXPECT_EQ(eval("#queue = 3 & !BallOppGoal", net), 1);
+  EXPECT_EQ(eval("BallOppGoal & NOT_BallOppGoal", net), 0);
+  EXPECT_EQ(eval("BallOppGoal | NOT_BallOppGoal & #queue = 2", net), 0);
+  EXPECT_EQ(eval("BallOppGoal | NOT_BallOppGoal", net), 1);
   EXPECT_EQ(eval("#action.R1CatchBall + #action.R2CatchBall >= 2", net), 1);
   EXPECT_EQ(eval("#p.BallOppGoal > 0", net), 0);
   EXPECT_EQ(eval("-#queue < 0", net), 1);

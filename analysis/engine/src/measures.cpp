@@ -159,7 +159,8 @@ class Parser {
 
   NodePtr parse_or() {
     NodePtr left = parse_and();
-    while (accept("||")) {
+    // PRISM's single '|' and '&' mean the same: a property copied from PRISM reads as written.
+    while (accept("||") || accept("|")) {
       NodePtr right = parse_and();
       need_condition(left, "||");
       need_condition(right, "||");
@@ -169,7 +170,7 @@ class Parser {
   }
   NodePtr parse_and() {
     NodePtr left = parse_not();
-    while (accept("&&")) {
+    while (accept("&&") || accept("&")) {
       NodePtr right = parse_not();
       need_condition(left, "&&");
       need_condition(right, "&&");
