@@ -97,7 +97,10 @@ class CommActions {
   // update k first, so that lockstep runs repeat exactly. Returns the deliveries, in delivery
   // order.
   std::vector<Delivery> advance(double now, std::uint64_t tick = ~std::uint64_t{0});
-  std::optional<double> next_delivery() const;  // of a message of this episode
+  // The earliest simulated time this robot needs an update for: a message of this episode due
+  // (not one held for a receiver that does not listen), a rendezvous loss due, or the update
+  // after a rendezvous reply written now (the sender reads it then).
+  std::optional<double> next_delivery() const;
   // The rendezvous Sends that ended in the advance() calls since the last take, in order.
   std::vector<SendOutcome> take_outcomes();
   // Whether something was written since the last flush (a message or a rendezvous reply).
