@@ -38,12 +38,16 @@ variants:
     "on":
       environment: [Ball, Robot, Possession, Nearness, BallReset]
       initial: [BallMidField, MidField, SeeBall, BallStopped, RobotStopped]
-      # No end, and no ball-motion predicates in the identified state: after a reset the field's
-      # ball lies still while a motion flag from before the goal would outlive it in the model.
+      # No end. The ball's motion (BallMovingToOppGoal, BallMovingToOwnGoal) is part of the
+      # identified state: a ball kicked from the midfield lies in BallMidField as a still one does,
+      # and without the motion the models that run after the kick (MoveBehindBall, CatchBall) mix
+      # the rolling ball's 0.5 s to the goal area with the still ball's stay — Shoot_First, which
+      # kicks from the midfield, was then predicted to regain the ball in 2 s instead of 7 s
+      # (Kick2Goal 0.33 of the time against 0.09 measured, docs/thesis-results.md Table 7.4).
       episodes:
         end: ""
-        predicates: [BallOwnGoal, BallNearOwnGoal, BallMidField, BallNearOppGoal, BallOppGoal, NearOwnGoal, MidField,
-                     NearOppGoal, HasBall, IsBehindBall, NearBall, SeeBall, GoalOpportunity, Aimable2Score]
+        predicates: [BallOwnGoal, BallNearOwnGoal, BallMidField, BallNearOppGoal, BallOppGoal, BallMovingToOwnGoal,
+                     BallMovingToOppGoal, NearOwnGoal, MidField, NearOppGoal, HasBall, IsBehindBall, NearBall, SeeBall, GoalOpportunity, Aimable2Score]
       measures:
         # Table 7.4: the share of time each action runs and each predicate holds.
         action_MoveBehindBall: "#action.MoveBehindBall > 0"
