@@ -843,6 +843,12 @@ TEST(ScenarioErrors, AVariantsErrorNamesItsLine) {
       "delay, success_rate: fast}\n");
   expect_scenario_error(file, {"channel=slow"},
                         file + ":8: error: 'success_rate' in 'comm' must be a number, got 'fast'");
+  // A file's own tag that looks like the program's line tag is no line number.
+  const std::string tagged = write_scenario(
+      "taggedline", kTalk,
+      "robots: [R1, R2]\nbase: Both\ncomm: {model: delay, success_rate: !tasknet-line:x fast}\n");
+  expect_scenario_error(
+      tagged, {}, tagged + ":5: error: 'success_rate' in 'comm' must be a number, got 'fast'");
 }
 
 TEST(CommunicationRules, ARobotRunsOnlyItsOwnCommunicationActions) {

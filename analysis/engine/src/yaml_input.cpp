@@ -6,6 +6,8 @@
 #include <yaml-cpp/parser.h>
 
 #include <algorithm>
+#include <charconv>
+#include <climits>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -198,7 +200,14 @@ void tag_line(YAML::Node node, long long line) {
 
 long long written_line(const YAML::Node& node) {
   const std::string& tag = node.Tag();
-  if (tag.rfind(kLineTag, 0) == 0) return std::stoll(tag.substr(kLineTag.size()));
+  // A file's own tag of that spelling is not ours unless it is a line number.
+  if (tag.rfind(kLineTag, 0) == 0) {
+    long long line = -1;
+    const char* first = tag.data() + kLineTag.size();
+    const char* last = tag.data() + tag.size();
+    const auto [end, error] = std::from_chars(first, last, line);
+    if (error == std::errc() && end == last && line >= 0 && line <= INT_MAX) return line;
+  }
   // A node without a mark is the document itself when the file is empty: that is line 1.
   const YAML::Mark mark = node.Mark();
   return mark.line >= 0 ? mark.line + 1 : 1;

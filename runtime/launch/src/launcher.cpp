@@ -111,12 +111,11 @@ void check_no_delay(const analysis::Scenario& s, const LaunchOptions& o,
   for (const auto& [message, model] : s.request.comm.per_message) models.push_back(&model);
   for (const CommModel* m : models)
     if (m->kind != CommKind::kInstantaneous)
-      throw InputError(
-          {"--delay", 0},
-          "none: the scenario's communication model delays every message (comm.model " +
-              std::string(to_string(m->kind)) +
-              ") and the robots and the prediction keep it; give the delay law to "
-              "run with (e.g. exponential:0.1), or leave --delay out");
+      throw InputError({"--delay", 0},
+                       "none: the scenario's communication model delays messages (comm.model " +
+                           std::string(to_string(m->kind)) +
+                           ") and the robots and the prediction keep it; give the delay law to "
+                           "run with (e.g. exponential:0.1), or leave --delay out");
 }
 
 // The overrides that make the model and the robots see the same communication.
