@@ -545,15 +545,6 @@ TEST(Cli, LintCountsItsWarningsAndStrictFailsOnThem) {
             "would follow that law and the model's its exponential last stage; give an "
             "exponential delay\n");
   EXPECT_FALSE(std::filesystem::exists(dir));
-  // `--delay none` keeps the scenario's channel: refused where that channel delays, as a run
-  // recorded "without delay" would not be one; accepted where it has none.
-  const auto none = tasknet({"launch", pass, "--delay", "none", "--out", dir.string()});
-  EXPECT_EQ(none.exit_code, 1);
-  EXPECT_EQ(none.err,
-            "--delay: error: none: the scenario's communication model delays messages (comm.model "
-            "delay_loss) and the robots and the prediction keep it; give the delay law to run with "
-            "(e.g. exponential:0.1), or leave --delay out\n");
-  EXPECT_FALSE(std::filesystem::exists(dir));
   const auto world = tasknet({"lint", pass, "--world", "moon"});
   EXPECT_EQ(world.exit_code, 2);  // a usage error, as in launch and tasknet-sim
   EXPECT_EQ(

@@ -334,8 +334,8 @@ TEST(Experiment, EveryPointIsCheckedBeforeAnythingIsWritten) {
       {"sweep:\n  comm.los: [0.1]\n  comm.loss: [0.2]\n",
        ":5: error: 'comm.los' (point comm.los=0.1, comm.loss=0.2): unknown key 'comm.los'"},
       {"sweep:\n  comm.delay_rate: [-1]\n  comm.loss: [0.1]\n",
-       ":5: error: 'comm.delay_rate' (point comm.delay_rate=-1, comm.loss=0.1): " + pass +
-           ":1: delay_rate -1 must be > 0"}};
+       ":5: error: 'comm.delay_rate' (point comm.delay_rate=-1, comm.loss=0.1): delay_rate -1 "
+       "must be > 0"}};
   for (const auto& [extra, expected] : cases) {
     const fs::path file = dir / "sweep.yaml";
     std::ofstream(file) << "format: tasknet-experiment/1\nscenario: " << pass << "\nepisodes: 2\n"

@@ -258,24 +258,30 @@ std::string key_of_option(const std::string& option) {
 // given at the experiment's line that names it, with the file's own message.
 // The swept key a message is about: the one it names whole (comm.delay_rate), else the one whose
 // last part it names as a word (delay_rate), else the last one swept.
+bool names_word(const std::string& message, const std::string& word) {
+  for (std::size_t at = message.find(word); at != std::string::npos;
+       at = message.find(word, at + 1)) {
+    const bool starts = at == 0 || !(std::isalnum(static_cast<unsigned char>(message[at - 1])) ||
+                                     message[at - 1] == '_' || message[at - 1] == '.');
+    const std::size_t end = at + word.size();
+    const bool ends =
+        end == message.size() ||
+        !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_');
+    if (starts && ends) return true;
+  }
+  return false;
+}
+
+// Whether a message is about `key`: it names it whole, or its last part as a word.
+bool names_key(const std::string& message, const std::string& key) {
+  return names_word(message, key) || names_word(message, key.substr(key.rfind('.') + 1));
+}
+
 std::string swept_key_named(const std::string& message, const Point& point) {
-  auto names_word = [&](const std::string& word) {
-    for (std::size_t at = message.find(word); at != std::string::npos;
-         at = message.find(word, at + 1)) {
-      const bool starts = at == 0 || !(std::isalnum(static_cast<unsigned char>(message[at - 1])) ||
-                                       message[at - 1] == '_' || message[at - 1] == '.');
-      const std::size_t end = at + word.size();
-      const bool ends =
-          end == message.size() ||
-          !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_');
-      if (starts && ends) return true;
-    }
-    return false;
-  };
   for (const auto& [k, value] : point)
-    if (names_word(k)) return k;
+    if (names_word(message, k)) return k;
   for (const auto& [k, value] : point)
-    if (names_word(k.substr(k.rfind('.') + 1))) return k;
+    if (names_key(message, k)) return k;
   return point.back().first;
 }
 
@@ -311,8 +317,8 @@ void check_point(const LaunchOptions& o, const Experiment& x, const Point& point
     int line = x.lines.count(key) ? x.lines.at(key) : 1;
     std::string swept;
     for (const auto& [k, v] : point) {
-      const bool names_it = k == key || (key == "set" && x.sweep_lines.count(k) &&
-                                         e.message().find(k) != std::string::npos);
+      const bool names_it =
+          k == key || (key == "set" && x.sweep_lines.count(k) && names_key(e.message(), k));
       if (!names_it) continue;
       line = x.sweep_lines.at(k);
       swept = " (point " + point_label(point) + ")";

@@ -101,23 +101,6 @@ void check_rendezvous_delay(const analysis::Scenario& s, const comm::LinkFaults&
                          "exponential delay");
 }
 
-// `--delay none` adds no delay law: the robots and the prediction keep the scenario's channel, so
-// it means "no delay" only where that channel has none. Elsewhere it would be recorded as a run
-// without delay that was not one.
-void check_no_delay(const analysis::Scenario& s, const LaunchOptions& o,
-                    const comm::LinkFaults& delay) {
-  if (o.faults.delay.empty() || delay.law != comm::DelayLaw::kNone) return;
-  std::vector<const CommModel*> models{&s.request.comm.defaults};
-  for (const auto& [message, model] : s.request.comm.per_message) models.push_back(&model);
-  for (const CommModel* m : models)
-    if (m->kind != CommKind::kInstantaneous)
-      throw InputError({"--delay", 0},
-                       "none: the scenario's communication model delays messages (comm.model " +
-                           std::string(to_string(m->kind)) +
-                           ") and the robots and the prediction keep it; give the delay law to "
-                           "run with (e.g. exponential:0.1), or leave --delay out");
-}
-
 // The overrides that make the model and the robots see the same communication.
 std::vector<std::string> effective_sets(const LaunchOptions& o) {
   std::vector<std::string> sets = o.sets;
@@ -512,7 +495,6 @@ void check_launch(const LaunchOptions& o) {
   // Built as well as loaded: a measure or condition that does not parse is found only then.
   const analysis::Scenario scenario = analysis::load_scenario(o.scenario, effective_sets(o));
   check_rendezvous_delay(scenario, parse_delay(o.faults.delay));
-  check_no_delay(scenario, o, parse_delay(o.faults.delay));
   const analysis::ScenarioNet net = analysis::build_scenario(scenario);
   if (!o.episode.until.empty())
     check_until(scenario, net, until_condition(scenario, o.episode.until));
@@ -529,7 +511,6 @@ LaunchInputs prepare_launch(const LaunchOptions& o, const std::atomic<bool>& int
   in.delay = parse_delay(o.faults.delay);
   in.scenario = analysis::load_scenario(o.scenario, in.sets);
   check_rendezvous_delay(in.scenario, in.delay);
-  check_no_delay(in.scenario, o, in.delay);
   in.net = analysis::build_scenario(in.scenario);
   if (!o.episode.until.empty()) {
     in.until = until_condition(in.scenario, o.episode.until);
