@@ -262,6 +262,7 @@ TEST(StateSpace, StopsAtItsMemoryLimitOnOneThreadAndOnTwo) {
     SCOPED_TRACE(threads);
     ExplorationOptions options;
     options.threads = threads;
+    options.store = MarkingStore::kBitPacked;  // the list of marked places takes 1 word
     options.max_bytes = 256 << 10;
     const ExplorationResult stopped = explore(net, options);
     EXPECT_EQ(stopped.status, ExplorationStatus::kMemoryLimit);
@@ -273,6 +274,155 @@ TEST(StateSpace, StopsAtItsMemoryLimitOnOneThreadAndOnTwo) {
     const ExplorationResult whole = explore(net, options);
     EXPECT_EQ(whole.status, ExplorationStatus::kComplete);
     EXPECT_EQ(whole.graph.size(), 3000u);
+  }
+}
+
+// A token walking a chain of `places` places.
+Net chain_net(int places) {
+  std::string text = "places: {p0: 1";
+  for (int i = 1; i < places; ++i) text += ", p" + std::to_string(i) + ": 0";
+  text += "}\ntransitions:\n";
+  for (int i = 0; i + 1 < places; ++i)
+    text += "  t" + std::to_string(i) + ": {rate: 1, in: [p" + std::to_string(i) + "], out: [p" +
+            std::to_string(i + 1) + "]}\n";
+  return testing::net_from_yaml(text);
+}
+
+ExplorationResult explore_stored(const Net& net, MarkingStore store, unsigned threads,
+                                 FiringRule rule = FiringRule::kGspn) {
+  ExplorationOptions options;
+  options.store = store;
+  options.threads = threads;
+  options.rule = rule;
+  return explore(net, options);
+}
+
+// The same markings, kinds and edges, whatever the states' numbers (each layout orders a
+// breadth-first level by its own words).
+void expect_same_markings(const StateSpace& packed, const StateSpace& listed) {
+  ASSERT_EQ(packed.size(), listed.size());
+  ASSERT_EQ(packed.edge_count(), listed.edge_count());
+  EXPECT_EQ(packed.tangible_count(), listed.tangible_count());
+  EXPECT_EQ(packed.deadlock_count(), listed.deadlock_count());
+  EXPECT_EQ(packed.max_tokens_per_place(), listed.max_tokens_per_place());
+  EXPECT_EQ(packed.max_tokens_per_marking(), listed.max_tokens_per_marking());
+  EXPECT_EQ(packed.transitions_fired(), listed.transitions_fired());
+  std::vector<StateIndex> in_listed(packed.size());
+  for (StateIndex s = 0; s < packed.size(); ++s) {
+    const Marking m = packed.marking(s);
+    const auto t = listed.find(m);
+    ASSERT_TRUE(t) << "state " << s;
+    ASSERT_EQ(listed.marking(*t), m) << "state " << s;
+    in_listed[s] = *t;
+  }
+  for (StateIndex s = 0; s < packed.size(); ++s) {
+    const StateIndex t = in_listed[s];
+    ASSERT_EQ(packed.kind(s), listed.kind(t)) << "state " << s;
+    ASSERT_EQ(packed.firing_transitions(s), listed.firing_transitions(t)) << "state " << s;
+    const auto x = packed.successors(s), y = listed.successors(t);
+    ASSERT_EQ(x.size(), y.size()) << "state " << s;
+    for (std::size_t k = 0; k < x.size(); ++k) ASSERT_EQ(in_listed[x[k]], y[k]) << "state " << s;
+    // A shortest path either way: the same length, and it leads to the marking.
+    const auto path = listed.path_to(t);
+    ASSERT_EQ(path.size(), packed.path_to(s).size()) << "state " << s;
+    Marking walked = listed.net().initial_marking();
+    for (TransitionIndex u : path) walked = listed.net().fire(u, walked);
+    ASSERT_EQ(walked, listed.marking(t)) << "state " << s;
+  }
+}
+
+// A random net whose transitions each move their input tokens to as many output places: tests,
+// inhibitors, immediate transitions of several priorities, and several tokens per place.
+Net random_conservative_net(std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> places_of(4, 9), coin(0, 3), level(0, 2);
+  const int places = places_of(rng);
+  std::uniform_int_distribution<int> pick(0, places - 1);
+  std::string text = "places: {";
+  for (int p = 0; p < places; ++p)
+    text += (p ? ", p" : "p") + std::to_string(p) + ": " + std::to_string(coin(rng) % 3);
+  text += "}\ntransitions:\n";
+  auto list = [](std::vector<int> ps) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < ps.size(); ++i) out += (i ? ", p" : "p") + std::to_string(ps[i]);
+    return out + "]";
+  };
+  for (int t = 0, n = 3 * places; t < n; ++t) {
+    std::vector<int> in{pick(rng)}, out{pick(rng)};
+    if (coin(rng) == 0) {
+      in.push_back(pick(rng));
+      out.push_back(pick(rng));
+    }
+    text += "  t" + std::to_string(t) + ": {";
+    text += coin(rng) == 0 ? "weight: 1, priority: " + std::to_string(level(rng)) : "rate: 1";
+    text += ", in: " + list(in) + ", out: " + list(out);
+    if (coin(rng) == 0) text += ", test: " + list({pick(rng)});
+    if (coin(rng) == 0) text += ", inhibit: {p" + std::to_string(pick(rng)) + ": 2}";
+    text += "}\n";
+  }
+  return testing::net_from_yaml(text);
+}
+
+TEST(StateSpace, MarkedPlacesGiveTheGraphOfBitPacking) {
+  // Random conservative nets under both firing rules, on one thread and on two, and one where a
+  // transition fills a place before the one it empties (in place order) while every token has a
+  // slot of its own.
+  std::vector<Net> nets;
+  nets.push_back(testing::net_from_yaml(R"(
+places: {x: 0, a: 1, b: 1, c: 0}
+transitions:
+  fill_x: {rate: 1, in: [b], out: [x]}
+  swap: {rate: 2, in: [x, a], out: [c, b]}
+  back: {weight: 1, in: [c], out: [a]}
+)"));
+  std::mt19937_64 rng(23);
+  while (nets.size() < 40) nets.push_back(random_conservative_net(rng));
+  std::size_t states = 0;
+  for (std::size_t k = 0; k < nets.size(); ++k) {
+    SCOPED_TRACE("net " + std::to_string(k));
+    const Net& net = nets[k];
+    for (FiringRule rule : {FiringRule::kGspn, FiringRule::kPlaceTransition}) {
+      const ExplorationResult packed = explore_stored(net, MarkingStore::kBitPacked, 1, rule);
+      ASSERT_EQ(packed.status, ExplorationStatus::kComplete);
+      ASSERT_FALSE(packed.graph.codec().lists_marked_places());
+      states += packed.graph.size();
+      for (unsigned threads : {1u, 2u}) {
+        const ExplorationResult listed =
+            explore_stored(net, MarkingStore::kMarkedPlaces, threads, rule);
+        ASSERT_EQ(listed.status, ExplorationStatus::kComplete);
+        ASSERT_TRUE(listed.graph.codec().lists_marked_places());
+        expect_same_markings(packed.graph, listed.graph);
+      }
+    }
+  }
+  EXPECT_GT(states, 2000u);  // the nets are not trivial
+  // A net that does not conserve its tokens is bit-packed whatever is asked.
+  const Net growing = testing::net_from_yaml(
+      "places: {a: 1, b: 0}\ntransitions:\n  split: {rate: 1, in: [a], out: [b, b]}\n");
+  EXPECT_FALSE(
+      explore_stored(growing, MarkingStore::kMarkedPlaces, 1).graph.codec().lists_marked_places());
+}
+
+TEST(StateSpace, AWideNetCostsItsTokensNotItsPlaces) {
+  // 20,000 places: bit-packed, a marking takes 313 words (50 MB for the graph); as marked
+  // places one.
+  const Net net = chain_net(20000);
+  for (unsigned threads : {1u, 2u}) {
+    SCOPED_TRACE(threads);
+    const ExplorationResult r = explore_stored(net, MarkingStore::kAutomatic, threads);
+    ASSERT_EQ(r.status, ExplorationStatus::kComplete);
+    const StateSpace& g = r.graph;
+    EXPECT_TRUE(g.codec().lists_marked_places());
+    EXPECT_EQ(g.codec().words(), 1u);
+    EXPECT_LT(g.memory_bytes(), std::size_t{20000} * 64);
+    ASSERT_EQ(g.size(), 20000u);
+    EXPECT_EQ(g.deadlock_count(), 1u);
+    StateIndex end = 0;
+    while (g.kind(end) != StateKind::kDeadlock) ++end;
+    EXPECT_EQ(g.tokens(end, *net.find_place("p19999")), 1u);
+    EXPECT_EQ(g.tokens(end, *net.find_place("p0")), 0u);
+    const auto path = g.path_to(end);
+    ASSERT_EQ(path.size(), 19999u);
+    EXPECT_EQ(net.transition(path.back()).id, "t19998");
   }
 }
 
@@ -345,11 +495,22 @@ TEST(FiringPolicy, WatchListsGiveTheEnabledTransitionsOfTheDefinition) {
   }
   const Net net = testing::net_from_yaml(text);
   const FiringPolicy policy(net, FiringRule::kGspn);
+  // One buffer for every trial: each decode clears what the previous one marked.
+  const MarkingCodec listed = MarkingCodec::marked_places(kPlaces, kPlaces);
+  MarkingBuffer buffer(listed);
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<Tokens> m(kPlaces);
     for (Tokens& x : m) x = static_cast<Tokens>(coin(rng) == 0 ? 2 : coin(rng) % 2);
     std::vector<TransitionIndex> got;
     const bool vanishing = policy.enabled(m.data(), got);
+    // The same from the list of marked places.
+    std::vector<std::uint64_t> key(listed.words());
+    listed.encode(m.data(), key.data());
+    buffer.decode(listed, key.data());
+    ASSERT_EQ(buffer.tokens(), m) << "trial " << trial;
+    std::vector<TransitionIndex> from_list;
+    ASSERT_EQ(policy.enabled(buffer, from_list), vanishing) << "trial " << trial;
+    ASSERT_EQ(from_list, got) << "trial " << trial;
     std::vector<TransitionIndex> immediate, timed;
     int top = std::numeric_limits<int>::min();
     for (TransitionIndex t = 0; t < net.transition_count(); ++t) {

@@ -179,6 +179,9 @@ TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
     out << "}\ntransitions:\n";
     for (int i = 0; i + 1 < 3000; ++i)
       out << "  t" << i << ": {rate: 1, in: [p" << i << "], out: [p" << i + 1 << "]}\n";
+    // The token leaves at the end: a net that does not conserve its tokens has every place in
+    // each marking (a conserving one would list its one marked place).
+    out << "  leave: {rate: 1, in: [p2999]}\n";
   }
   const auto stopped = tasknet({"analyse", net, "--quiet", "--max-memory", "256K"});
   EXPECT_EQ(stopped.exit_code, 3) << stopped.err;
@@ -202,7 +205,7 @@ TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
       << automatic.out;
   const auto whole = tasknet({"analyse", net, "--quiet", "--max-memory", "64M"});
   EXPECT_EQ(whole.exit_code, 0) << whole.err;
-  EXPECT_NE(whole.out.find("markings     3000 ("), std::string::npos) << whole.out;
+  EXPECT_NE(whole.out.find("markings     3001 ("), std::string::npos) << whole.out;
   // Where nothing is explored a bound would be ignored: refused, naming what does explore.
   const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
   const auto expand = tasknet({"expand", pass, "--max-memory", "1G"});

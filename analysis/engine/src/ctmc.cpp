@@ -100,7 +100,7 @@ std::string describe_marking(const StateSpace& g, StateIndex s) {
 // the markings as they are needed, not stored: the part may hold most of a large graph.
 class VanishingPart {
  public:
-  explicit VanishingPart(const StateSpace& g) : g_(g), m_(g.net().place_count()) {
+  explicit VanishingPart(const StateSpace& g) : g_(g), m_(g.codec()) {
     local_.resize(g.size(), kNotVanishing);
     for (StateIndex s = 0; s < g.size(); ++s) {
       if (g.kind(s) == StateKind::kVanishing) {
@@ -134,9 +134,9 @@ class VanishingPart {
   template <typename Visit>
   void for_each_edge(std::uint32_t v, Visit&& visit) {
     const StateIndex s = states_[v];
-    g_.marking(s, m_.data());
+    g_.marking(s, m_);
     fired_.clear();
-    g_.policy().enabled(m_.data(), fired_);
+    g_.policy().enabled(m_, fired_);
     const auto targets = g_.successors(s);
     double total = 0;
     for (TransitionIndex t : fired_) total += g_.policy().intensity(t, m_.data());
@@ -249,7 +249,7 @@ class VanishingPart {
 
   static constexpr std::uint32_t kNotVanishing = 0xFFFFFFFFu;
   const StateSpace& g_;
-  std::vector<Tokens> m_;
+  MarkingBuffer m_;
   std::vector<TransitionIndex> fired_;
   detail::MappedArray<std::uint32_t> local_;  // per graph state
   detail::MappedArray<StateIndex> states_;    // per vanishing state
@@ -278,20 +278,20 @@ namespace {
 // visit(k, rate) for the k-th. The one place where a marking is decoded for its rates.
 class RateReader {
  public:
-  explicit RateReader(const StateSpace& g) : g_(g), m_(g.net().place_count()) {}
+  explicit RateReader(const StateSpace& g) : g_(g), m_(g.codec()) {}
 
   template <typename Visit>
   void for_each(StateIndex s, Visit&& visit) {
-    g_.marking(s, m_.data());
+    g_.marking(s, m_);
     fired_.clear();
-    g_.policy().enabled(m_.data(), fired_);
+    g_.policy().enabled(m_, fired_);
     for (std::size_t k = 0; k < fired_.size(); ++k)
       visit(k, g_.policy().intensity(fired_[k], m_.data()));
   }
 
  private:
   const StateSpace& g_;
-  std::vector<Tokens> m_;
+  MarkingBuffer m_;
   std::vector<TransitionIndex> fired_;
 };
 
@@ -454,15 +454,15 @@ std::vector<std::vector<double>> immediate_firing_rewards(
       },
       firings);
   if (!error.empty()) return rewards;
-  std::vector<Tokens> m(g.net().place_count());
+  MarkingBuffer m(g.codec());
   std::vector<TransitionIndex> fired;
   for (std::uint32_t i = 0; i < chain.size(); ++i) {
     const StateIndex s = chain.graph_state(i);
     const auto targets = g.successors(s);
     if (targets.empty()) continue;
-    g.marking(s, m.data());
+    g.marking(s, m);
     fired.clear();
-    g.policy().enabled(m.data(), fired);
+    g.policy().enabled(m, fired);
     for (std::size_t k = 0; k < fired.size(); ++k) {
       if (chain.tangible_index(targets[k]) != Ctmc::kNone) continue;
       const double rate = g.policy().intensity(fired[k], m.data());

@@ -35,7 +35,7 @@ struct Builder {
   const StateSpace& g;
   std::vector<std::uint32_t> decision_of;
   Mdp m;
-  std::vector<Tokens> marking;
+  MarkingBuffer marking;
   std::vector<TransitionIndex> fired;
   std::vector<double> weight;
 
@@ -657,7 +657,9 @@ class Solver {
 
 Mdp build_mdp(const StateSpace& g, const std::vector<Decision>& decisions,
               const MdpLimits& limits) {
-  Builder b{g, std::vector<std::uint32_t>(g.net().transition_count(), kNone), {}, {}, {}, {}};
+  Builder b{g,  std::vector<std::uint32_t>(g.net().transition_count(), kNone),
+            {}, MarkingBuffer(g.codec()),
+            {}, {}};
   for (std::uint32_t d = 0; d < decisions.size(); ++d)
     for (TransitionIndex t : decisions[d].alternatives) {
       if (b.decision_of.at(t) != kNone)

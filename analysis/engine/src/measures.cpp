@@ -525,7 +525,7 @@ Measure parse_measure_assignment(std::string_view assignment, const Net& net,
 MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, const Ctmc& chain) {
   MeasureRewards out;
   const std::size_t n = chain.size();
-  std::vector<Tokens> m(graph.net().place_count());
+  MarkingBuffer m(graph.codec());
   if (measure.kind == MeasureKind::kThroughput) {
     const Transition& t = graph.net().transition(measure.transition);
     if (t.immediate()) {
@@ -535,9 +535,9 @@ MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, 
     std::vector<double> r(n, 0.0);
     std::vector<TransitionIndex> fired;
     for (std::uint32_t i = 0; i < n; ++i) {
-      graph.marking(chain.graph_state(i), m.data());
+      graph.marking(chain.graph_state(i), m);
       fired.clear();
-      graph.policy().enabled(m.data(), fired);
+      graph.policy().enabled(m, fired);
       if (std::binary_search(fired.begin(), fired.end(), measure.transition))
         r[i] = graph.policy().intensity(measure.transition, m.data());
     }
@@ -546,7 +546,7 @@ MeasureRewards measure_rewards(const Measure& measure, const StateSpace& graph, 
   }
   std::vector<double> value(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    graph.marking(chain.graph_state(i), m.data());
+    graph.marking(chain.graph_state(i), m);
     value[i] = measure.expression->evaluate(m.data());
   }
   if (measure.kind != MeasureKind::kDistribution) {

@@ -57,7 +57,7 @@ QualitativeReport qualitative(const StateSpace& g) {
   const Symmetry* symmetry = g.symmetry();
   auto orbit = [&](TransitionIndex t) { return symmetry ? symmetry->transition_orbit(t) : t; };
   std::map<std::uint32_t, std::vector<bool>> fired_in;
-  std::vector<Tokens> m;
+  MarkingBuffer m(g.codec());
   std::vector<TransitionIndex> fired;
   std::uint32_t last_component = kNoComponent;
   std::vector<bool>* in_terminal = nullptr;

@@ -43,15 +43,95 @@ MarkingCodec::MarkingCodec(std::vector<std::uint8_t> widths) : widths_(std::move
   words_ = n == 0 ? 1 : word + 1;
 }
 
+MarkingCodec MarkingCodec::marked_places(std::size_t places, std::size_t slots) {
+  MarkingCodec codec;
+  codec.listed_ = true;
+  codec.widths_.assign(places, 32);
+  codec.words_ = std::max<std::size_t>(1, slots);
+  return codec;
+}
+
 void MarkingCodec::encode(const Tokens* marking, std::uint64_t* packed) const {
+  if (listed_) {
+    std::fill(packed, packed + words_, kEmptySlot);
+    std::size_t slot = 0;
+    for (std::size_t p = 0; p < widths_.size(); ++p) {
+      if (marking[p] == 0) continue;
+      assert(slot < words_);
+      packed[slot++] = (std::uint64_t{p} << 32) | marking[p];
+    }
+    return;
+  }
   std::fill(packed, packed + words_, 0);
   for (std::size_t p = 0; p < widths_.size(); ++p)
     packed[word_[p]] |= std::uint64_t{marking[p]} << shift_[p];
 }
 
 void MarkingCodec::decode(const std::uint64_t* packed, Tokens* marking) const {
+  if (listed_) {
+    std::fill(marking, marking + widths_.size(), 0);
+    for (std::size_t slot = 0; slot < words_ && packed[slot] != kEmptySlot; ++slot)
+      marking[packed[slot] >> 32] = static_cast<Tokens>(packed[slot]);
+    return;
+  }
   for (std::size_t p = 0; p < widths_.size(); ++p)
     marking[p] = static_cast<Tokens>((packed[word_[p]] >> shift_[p]) & mask_[p]);
+}
+
+Tokens MarkingCodec::get_listed(const std::uint64_t* packed, PlaceIndex p) const {
+  const std::uint64_t key = std::uint64_t{p} << 32;
+  const std::uint64_t* it = std::lower_bound(packed, packed + words_, key);
+  return it != packed + words_ && (*it >> 32) == p ? static_cast<Tokens>(*it) : 0;
+}
+
+void MarkingCodec::set_listed(std::uint64_t* packed, PlaceIndex p, Tokens value) const {
+  const std::uint64_t key = std::uint64_t{p} << 32;
+  std::uint64_t* end = packed + words_;
+  std::uint64_t* it = std::lower_bound(packed, end, key);
+  if (it != end && (*it >> 32) == p) {
+    if (value != 0) {
+      *it = key | value;
+    } else {
+      std::copy(it + 1, end, it);
+      end[-1] = kEmptySlot;
+    }
+  } else if (value != 0) {
+    assert(end[-1] == kEmptySlot);  // the slots hold every token of the net
+    std::copy_backward(it, end - 1, end);
+    *it = key | value;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// MarkingBuffer
+
+MarkingBuffer::MarkingBuffer(const MarkingCodec& codec)
+    : listed_(codec.lists_marked_places()), tokens_(codec.places(), 0) {}
+
+void MarkingBuffer::decode(const MarkingCodec& codec, const std::uint64_t* packed) {
+  assert(codec.lists_marked_places() == listed_ && codec.places() == tokens_.size());
+  if (!listed_) {
+    codec.decode(packed, tokens_.data());
+    return;
+  }
+  for (PlaceIndex p : marked_) tokens_[p] = 0;
+  marked_.clear();
+  for (std::size_t slot = 0; slot < codec.words() && packed[slot] != MarkingCodec::kEmptySlot;
+       ++slot) {
+    const auto p = static_cast<PlaceIndex>(packed[slot] >> 32);
+    tokens_[p] = static_cast<Tokens>(packed[slot]);
+    marked_.push_back(p);
+  }
+}
+
+std::uint64_t MarkingBuffer::token_sum() const {
+  std::uint64_t sum = 0;
+  if (listed_) {
+    for (PlaceIndex p : marked_) sum += tokens_[p];
+  } else {
+    for (Tokens v : tokens_) sum += v;
+  }
+  return sum;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -59,6 +139,7 @@ void MarkingCodec::decode(const std::uint64_t* packed, Tokens* marking) const {
 
 FiringPolicy::FiringPolicy(const Net& net, FiringRule rule, Interleavings interleavings)
     : net_(&net), rule_(rule), interleavings_(interleavings) {
+  order_removals_first(net);
   for (TransitionIndex t = 0; t < net.transition_count(); ++t)
     if (rule != FiringRule::kGspn || !net.transition(t).immediate()) timed_.push_back(t);
   if (rule == FiringRule::kGspn) {
@@ -68,6 +149,22 @@ FiringPolicy::FiringPolicy(const Net& net, FiringRule rule, Interleavings interl
   build_watch_lists(net);
   if (rule_ == FiringRule::kGspn && interleavings_ == Interleavings::kOneOrder)
     build_dependencies(net);
+}
+
+void FiringPolicy::order_removals_first(const Net& net) {
+  const auto places = net.delta_places();
+  const auto tokens = net.delta_tokens();
+  delta_place_.reserve(places.size());
+  delta_tokens_.reserve(tokens.size());
+  for (TransitionIndex t = 0; t < net.transition_count(); ++t) {
+    const Compiled& c = net.compiled(t);
+    for (const bool removals : {true, false})
+      for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i)
+        if ((tokens[i] < 0) == removals) {
+          delta_place_.push_back(places[i]);
+          delta_tokens_.push_back(tokens[i]);
+        }
+  }
 }
 
 // For each priority level P of the immediate transitions and each pair of immediate
@@ -209,8 +306,10 @@ void FiringPolicy::build_watch_lists(const Net& net) {
   for (TransitionIndex t : immediates_by_priority_) watch(t);
   for (TransitionIndex t : timed_) watch(t);
   watch_start_.push_back(0);
+  watch_entry_.assign(net.place_count(), ~std::uint32_t{0});
   for (PlaceIndex p = 0; p < net.place_count(); ++p) {
     if (by_place[p].empty()) continue;
+    watch_entry_[p] = static_cast<std::uint32_t>(watch_place_.size());
     watch_place_.push_back(p);
     watched_.insert(watched_.end(), by_place[p].begin(), by_place[p].end());
     watch_start_.push_back(static_cast<std::uint32_t>(watched_.size()));
@@ -228,7 +327,28 @@ bool FiringPolicy::enabled(const Tokens* m, std::vector<TransitionIndex>& out) c
   }
   for (TransitionIndex t : unwatched_)
     if (locally_enabled(t, m)) out.push_back(t);
-  // Immediate ones first: only those of the highest enabled priority level.
+  return keep_highest_immediates(out, start);
+}
+
+bool FiringPolicy::enabled(const MarkingBuffer& buffer, std::vector<TransitionIndex>& out) const {
+  if (!indexed_ || !buffer.lists_marked_places()) return enabled(buffer.data(), out);
+  const Tokens* m = buffer.data();
+  const std::size_t start = out.size();
+  for (PlaceIndex p : buffer.marked()) {
+    const std::uint32_t k = watch_entry_[p];
+    if (k == ~std::uint32_t{0}) continue;
+    for (std::uint32_t i = watch_start_[k]; i < watch_start_[k + 1]; ++i)
+      if (locally_enabled(watched_[i], m)) out.push_back(watched_[i]);
+  }
+  for (TransitionIndex t : unwatched_)
+    if (locally_enabled(t, m)) out.push_back(t);
+  return keep_highest_immediates(out, start);
+}
+
+// Of the transitions from `start` on: the immediate ones of the highest enabled priority level
+// when there are any (one group of them under kOneOrder), in index order; true then (vanishing).
+bool FiringPolicy::keep_highest_immediates(std::vector<TransitionIndex>& out,
+                                           std::size_t start) const {
   bool vanishing = false;
   int level = 0;
   for (std::size_t i = start; i < out.size(); ++i) {
@@ -338,6 +458,10 @@ std::optional<StateIndex> StateSpace::find(const Marking& marking) const {
   std::vector<std::uint64_t> key(codec_.words());
   for (PlaceIndex p = 0; p < m.size(); ++p)
     if (m[p] > codec_.max_value(p)) return std::nullopt;
+  if (codec_.lists_marked_places() &&
+      static_cast<std::size_t>(std::count_if(m.begin(), m.end(), [](Tokens v) { return v; })) >
+          codec_.words())
+    return std::nullopt;  // more marked places than the net has tokens: not reachable
   codec_.encode(m.data(), key.data());
   const std::size_t region = region_mask(table_.size());
   const std::uint64_t h = hash_words(key.data(), key.size());
@@ -358,6 +482,13 @@ void StateSpace::firing_transitions(StateIndex s, std::vector<Tokens>& m,
   policy_->enabled(m.data(), out);
 }
 
+void StateSpace::firing_transitions(StateIndex s, MarkingBuffer& m,
+                                    std::vector<TransitionIndex>& out) const {
+  m.decode(codec_, packed(s));
+  out.clear();
+  policy_->enabled(m, out);
+}
+
 std::vector<TransitionIndex> StateSpace::firing_transitions(StateIndex s) const {
   std::vector<Tokens> m(net_->place_count());
   codec_.decode(packed(s), m.data());
@@ -371,19 +502,14 @@ std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
   for (StateIndex x = s; x != kNoState; x = parent_[x]) chain.push_back(x);
   std::reverse(chain.begin(), chain.end());
   if (symmetry_) return path_through_orbits(chain);
-  std::vector<TransitionIndex> path;
-  std::vector<Tokens> m(net_->place_count());
+  std::vector<TransitionIndex> path, fired;
+  MarkingBuffer m(codec_);
   std::vector<std::uint64_t> next(codec_.words());
   for (std::size_t i = 1; i < chain.size(); ++i) {
     const StateIndex from = chain[i - 1], to = chain[i];
-    const std::vector<TransitionIndex> fired = firing_transitions(from);
-    codec_.decode(packed(from), m.data());
+    firing_transitions(from, m, fired);
     for (TransitionIndex t : fired) {
-      Marking after = net_->fire(t, Marking(m.begin(), m.end()));
-      bool fits = true;
-      for (PlaceIndex p = 0; p < after.size(); ++p) fits = fits && after[p] <= codec_.max_value(p);
-      if (!fits) continue;
-      codec_.encode(after.data(), next.data());
+      if (!successor(packed(from), m.data(), t, next.data())) continue;
       if (std::memcmp(next.data(), packed(to), next.size() * 8) == 0) {
         path.push_back(t);
         break;
@@ -391,6 +517,20 @@ std::vector<TransitionIndex> StateSpace::path_to(StateIndex s) const {
     }
   }
   return path;
+}
+
+// The packed marking after firing t from `from` (decoded in m); false when a count would not fit.
+bool StateSpace::successor(const std::uint64_t* from, const Tokens* m, TransitionIndex t,
+                           std::uint64_t* next) const {
+  std::memcpy(next, from, codec_.words() * 8);
+  const FiringPolicy::Compiled& c = policy_->compiled(t);
+  for (std::uint32_t i = c.first_delta; i < c.end_delta; ++i) {
+    const PlaceIndex p = policy_->delta_places()[i];
+    const std::int64_t v = static_cast<std::int64_t>(m[p]) + policy_->delta_tokens()[i];
+    if (v > codec_.max_value(p)) return false;
+    codec_.set(next, p, static_cast<Tokens>(v));
+  }
+  return true;
 }
 
 // The states are orbits: follow the real markings from the initial one, at each step the
@@ -454,9 +594,9 @@ class Explorer {
           return in == out;
         });
     std::vector<std::optional<std::uint64_t>> bounds(n);
+    std::uint64_t total = 0;
+    for (Tokens v : m0) total += v;
     if (conservative) {
-      std::uint64_t total = 0;
-      for (Tokens v : m0) total += v;
       bounds.assign(n, total);
       // Tighter per-place bounds from semiflows still help the packing: they are cheap on nets of
       // this size (about 0.1 s for the six-robot soccer), and a place bounded only by the token
@@ -478,7 +618,7 @@ class Explorer {
         widths[p] = std::max<std::uint8_t>(2, bits_for(m0[p]));
       }
     }
-    graph_.codec_ = MarkingCodec(widths);
+    graph_.codec_ = layout(std::move(widths), conservative, total, options.store);
     graph_.max_per_place_.assign(n, 0);
     graph_.fired_.assign(net.transition_count(), false);
     any_candidate_ = std::find(unbounded_candidate_.begin(), unbounded_candidate_.end(), true) !=
@@ -490,6 +630,18 @@ class Explorer {
       else
         graph_.symmetry_ = options.symmetry;
     }
+  }
+
+  // Bit-packed, or the marked places where the net conserves its `tokens` (their count then
+  // bounds the marked places) and, unless asked for, that takes at most a quarter of the words.
+  static MarkingCodec layout(std::vector<std::uint8_t> widths, bool conservative,
+                             std::uint64_t tokens, MarkingStore store) {
+    MarkingCodec packed(std::move(widths));
+    if (!conservative || store == MarkingStore::kBitPacked) return packed;
+    const std::size_t slots = static_cast<std::size_t>(
+        std::max<std::uint64_t>(1, std::min<std::uint64_t>(tokens, packed.places())));
+    if (store == MarkingStore::kAutomatic && slots * 4 > packed.words()) return packed;
+    return MarkingCodec::marked_places(packed.places(), slots);
   }
 
   // The state or memory limit the exploration has passed, if any.
@@ -547,11 +699,10 @@ class Explorer {
     if (threads > 1 && !any_candidate_) return run_levels(threads);
     const auto started = std::chrono::steady_clock::now();
     ExplorationResult result;
-    const std::size_t n = net_.place_count();
     std::vector<std::uint64_t> key(graph_.codec_.words());
     add_initial_state();
 
-    std::vector<Tokens> m(n);
+    MarkingBuffer m(graph_.codec_);
     std::vector<TransitionIndex> fire;
     std::vector<StateIndex> successors;
     auto last_report = started;
@@ -579,13 +730,12 @@ class Explorer {
         restart = false;
         const std::size_t words = graph_.codec_.words();
         key.resize(words);
-        graph_.codec_.decode(graph_.packed(s), m.data());
+        m.decode(graph_.codec_, graph_.packed(s));
         fire.clear();
-        const bool vanishing = graph_.policy_->enabled(m.data(), fire);
-        std::uint64_t current_sum = 0;
-        for (Tokens v : m) current_sum += v;
+        const bool vanishing = graph_.policy_->enabled(m, fire);
+        const std::uint64_t current_sum = m.token_sum();
         successors.clear();
-        const SuccessorKeys keys = successor_keys(s, m, fire, words);
+        const SuccessorKeys keys = successor_keys(s, m.data(), fire, words);
         if (keys == SuccessorKeys::kTooManyTokens) {
           // More tokens than a marking holds, without a witness of unboundedness: stop, and say
           // the exploration did not finish (not that the net is unbounded).
@@ -600,7 +750,7 @@ class Explorer {
           finish(result, started);
           return result;
         }
-        record_expansion(s, vanishing, fire, m, successors);
+        record_expansion(s, vanishing, fire, m.tokens(), successors);
       }
     }
     finish(result, started);
@@ -622,7 +772,7 @@ class Explorer {
   // into batch_keys_ with their hashes in batch_hash_. Successor markings first, then their table
   // slots are prefetched together so that the cache misses of the lookups overlap instead of
   // queueing.
-  SuccessorKeys successor_keys(StateIndex s, const std::vector<Tokens>& m,
+  SuccessorKeys successor_keys(StateIndex s, const Tokens* m,
                                const std::vector<TransitionIndex>& fire, std::size_t words) {
     batch_keys_.resize(fire.size() * words);
     batch_hash_.resize(fire.size());
@@ -741,7 +891,8 @@ class Explorer {
 
   // What one thread keeps while it expands and inserts.
   struct Worker {
-    std::vector<Tokens> m, canonical;
+    std::optional<MarkingBuffer> m;
+    std::vector<Tokens> canonical;
     std::vector<TransitionIndex> fire;
     std::vector<std::uint64_t> keys, hashes;
     Symmetry::Scratch scratch;
@@ -917,13 +1068,13 @@ class Explorer {
     c.targets.clear();
     c.fresh.clear();
     c.fresh_keys.clear();
-    w.m.resize(net_.place_count());
+    if (!w.m) w.m.emplace(graph_.codec_);
+    MarkingBuffer& m = *w.m;
     for (StateIndex s = c.begin; s < c.end; ++s) {
-      graph_.codec_.decode(graph_.packed(s), w.m.data());
+      m.decode(graph_.codec_, graph_.packed(s));
       w.fire.clear();
-      const bool vanishing = policy.enabled(w.m.data(), w.fire);
-      std::uint64_t current_sum = 0;
-      for (Tokens v : w.m) current_sum += v;
+      const bool vanishing = policy.enabled(m, w.fire);
+      const std::uint64_t current_sum = m.token_sum();
       w.keys.resize(w.fire.size() * words);
       w.hashes.resize(w.fire.size());
       for (std::size_t k = 0; k < w.fire.size(); ++k) {
@@ -932,7 +1083,7 @@ class Explorer {
         const FiringPolicy::Compiled& t = policy.compiled(w.fire[k]);
         for (std::uint32_t i = t.first_delta; i < t.end_delta; ++i) {
           const PlaceIndex p = policy.delta_places()[i];
-          const std::int64_t v = static_cast<std::int64_t>(w.m[p]) + policy.delta_tokens()[i];
+          const std::int64_t v = static_cast<std::int64_t>(m.data()[p]) + policy.delta_tokens()[i];
           assert(v >= 0 && v <= graph_.codec_.max_value(p));  // every place structurally bounded
           graph_.codec_.set(next, p, static_cast<Tokens>(v));
         }
@@ -960,7 +1111,7 @@ class Explorer {
       if (kind != StateKind::kVanishing) ++w.tangible;
       if (kind == StateKind::kDeadlock) ++w.deadlocks;
       if (graph_.symmetry_) {
-        const double orbit = orbit_size(w.m, w.canonical, w.scratch);
+        const double orbit = orbit_size(m.tokens(), w.canonical, w.scratch);
         w.represented += orbit;
         if (kind != StateKind::kVanishing) w.represented_tangible += orbit;
       }

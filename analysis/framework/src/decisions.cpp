@@ -103,10 +103,10 @@ NetDecisions net_decisions(const ExpandedNet& x, const std::vector<Alternative>&
 
 std::vector<std::uint8_t> condition_states(const StateSpace& g, const Expression& e) {
   std::vector<std::uint8_t> out(g.size(), 0);
-  std::vector<Tokens> m(g.net().place_count());
+  MarkingBuffer m(g.codec());
   for (StateIndex s = 0; s < g.size(); ++s) {
     if (g.kind(s) == StateKind::kVanishing) continue;  // conditions hold in tangible markings
-    g.marking(s, m.data());
+    g.marking(s, m);
     out[s] = e.evaluate(m.data()) != 0;
   }
   return out;
@@ -172,7 +172,7 @@ MdpObjective objective_of(const Query& q, const StateSpace& g, const Mdp& mdp,
     o.state_reward = mdp.sojourn;
     return o;
   }
-  std::vector<Tokens> m(g.net().place_count());
+  MarkingBuffer m(g.codec());
   for (const auto& [measure, weight] : q.reward->terms) {
     if (measure.kind == MeasureKind::kThroughput) {
       o.impulse.resize(g.net().transition_count(), 0.0);
@@ -184,7 +184,7 @@ MdpObjective objective_of(const Query& q, const StateSpace& g, const Mdp& mdp,
                        "reward '" + q.reward->name + "': a distribution D[...] is no reward");
     for (StateIndex s = 0; s < g.size(); ++s) {
       if (mdp.sojourn[s] == 0) continue;
-      g.marking(s, m.data());
+      g.marking(s, m);
       o.state_reward[s] += weight * measure.expression->evaluate(m.data()) * mdp.sojourn[s];
     }
   }

@@ -5,8 +5,9 @@
 //    vanishing, otherwise tangible; a tangible marking with nothing enabled is a deadlock.
 //  - P/T (untimed): every locally enabled transition may fire; timing and priorities are ignored.
 //    This is the Model Checking Contest's rule.
-// Markings are stored bit-packed; successor lists are stored in the order of the firing
-// transitions' indices, so the transition of an edge is recovered from its source marking
+// Markings are stored bit-packed, or, in a wide net whose transitions conserve its few tokens, as
+// the list of their marked places (MarkingStore); successor lists are stored in the order of the
+// firing transitions' indices, so the transition of an edge is recovered from its source marking
 // instead of being stored.
 
 #include <atomic>
@@ -53,6 +54,15 @@ struct ExplorationProgress {
 
 class Symmetry;
 
+// How markings are kept.
+//  - kBitPacked: every place a field as wide as its count needs: a marking costs the whole net.
+//  - kMarkedPlaces: the marked places and their counts, as many slots as the net has tokens, so
+//    a marking costs its tokens, not the net: 300,000 places in a chain take 8 bytes, not 37 KB.
+//    Only for nets whose every transition puts back as many tokens as it takes (the count of
+//    marked places is then bounded); others are bit-packed.
+//  - kAutomatic: marked places where that takes at most a quarter of the bit-packed words.
+enum class MarkingStore { kAutomatic, kBitPacked, kMarkedPlaces };
+
 struct ExplorationOptions {
   FiringRule rule = FiringRule::kGspn;
   std::uint64_t max_states = 0;  // 0: no limit
@@ -67,31 +77,49 @@ struct ExplorationOptions {
   // number; a net with a place that is not structurally bounded is explored on one.
   unsigned threads = 0;
   Interleavings interleavings = Interleavings::kAll;
+  MarkingStore store = MarkingStore::kAutomatic;
 };
 
-// Bit layout of packed markings: each place gets a field as wide as the largest count seen.
+// Layout of packed markings, a fixed number of words each.
+//  - Bit-packed: each place gets a field as wide as the largest count seen.
+//  - Marked places (MarkingStore::kMarkedPlaces): one word per slot, (place << 32 | count) for
+//    each marked place in increasing place order, then empty slots (all ones): one layout per
+//    marking, so equal markings are equal words.
 class MarkingCodec {
  public:
   MarkingCodec() = default;
   explicit MarkingCodec(std::vector<std::uint8_t> widths);
+  // The marked-places layout for markings of at most `slots` marked places.
+  static MarkingCodec marked_places(std::size_t places, std::size_t slots);
 
   std::size_t words() const { return words_; }
   std::size_t places() const { return widths_.size(); }
+  bool lists_marked_places() const { return listed_; }
   std::uint8_t width(PlaceIndex p) const { return widths_[p]; }
-  Tokens max_value(PlaceIndex p) const { return limits_[p]; }
+  Tokens max_value(PlaceIndex p) const { return listed_ ? kMaxListed : limits_[p]; }
   const std::vector<std::uint8_t>& widths() const { return widths_; }
 
   Tokens get(const std::uint64_t* packed, PlaceIndex p) const {
+    if (listed_) return get_listed(packed, p);
     return static_cast<Tokens>((packed[word_[p]] >> shift_[p]) & mask_[p]);
   }
+  // With the marked-places layout, a new marked place needs an empty slot: lower counts first.
   void set(std::uint64_t* packed, PlaceIndex p, Tokens value) const {
+    if (listed_) return set_listed(packed, p, value);
     std::uint64_t& w = packed[word_[p]];
     w = (w & ~(mask_[p] << shift_[p])) | (std::uint64_t{value} << shift_[p]);
   }
   void encode(const Tokens* marking, std::uint64_t* packed) const;
   void decode(const std::uint64_t* packed, Tokens* marking) const;
 
+  static constexpr std::uint64_t kEmptySlot = ~std::uint64_t{0};
+
  private:
+  static constexpr Tokens kMaxListed = 0xFFFFFFFFu;
+  Tokens get_listed(const std::uint64_t* packed, PlaceIndex p) const;
+  void set_listed(std::uint64_t* packed, PlaceIndex p, Tokens value) const;
+
+  bool listed_ = false;
   std::vector<std::uint8_t> widths_;
   std::vector<std::uint32_t> word_;
   std::vector<std::uint8_t> shift_;
@@ -100,12 +128,36 @@ class MarkingCodec {
   std::size_t words_ = 0;
 };
 
+// Decodes packed markings one after another into one buffer. With the marked-places layout a
+// decode clears only the places the previous marking held, so it costs the marking's tokens, not
+// the net's places; marked() then lists the marked places.
+class MarkingBuffer {
+ public:
+  explicit MarkingBuffer(const MarkingCodec& codec);
+  // `codec` has the layout the buffer was made for.
+  void decode(const MarkingCodec& codec, const std::uint64_t* packed);
+  const Tokens* data() const { return tokens_.data(); }
+  const std::vector<Tokens>& tokens() const { return tokens_; }
+  // The marked places, in increasing order; only with the marked-places layout.
+  std::span<const PlaceIndex> marked() const { return marked_; }
+  bool lists_marked_places() const { return listed_; }
+  std::uint64_t token_sum() const;
+
+ private:
+  bool listed_;
+  std::vector<Tokens> tokens_;
+  std::vector<PlaceIndex> marked_;
+};
+
 // The transitions that may fire in a marking under a firing rule, in index order.
 class FiringPolicy {
  public:
   FiringPolicy(const Net& net, FiringRule rule, Interleavings interleavings = Interleavings::kAll);
   // Appends the transitions that may fire in m; returns true when m is vanishing (GSPN rule).
   bool enabled(const Tokens* m, std::vector<TransitionIndex>& out) const;
+  // The same; with the marked-places layout only the transitions its marked places watch are
+  // looked at.
+  bool enabled(const MarkingBuffer& m, std::vector<TransitionIndex>& out) const;
   // The rate (exponential) or weight (immediate) with which t leaves marking m.
   double intensity(TransitionIndex t, const Tokens* m) const;
   FiringRule rule() const { return rule_; }
@@ -114,19 +166,26 @@ class FiringPolicy {
 
   using Compiled = Net::Compiled;
   const Compiled& compiled(TransitionIndex t) const { return net_->compiled(t); }
-  std::span<const PlaceIndex> delta_places() const { return net_->delta_places(); }
-  std::span<const std::int64_t> delta_tokens() const { return net_->delta_tokens(); }
+  // The net's changes per transition (Compiled's delta ranges), removals first: a marking kept
+  // as its list of marked places then never holds more of them during a firing than before and
+  // after it.
+  std::span<const PlaceIndex> delta_places() const { return delta_place_; }
+  std::span<const std::int64_t> delta_tokens() const { return delta_tokens_; }
 
  private:
   bool locally_enabled(TransitionIndex t, const Tokens* m) const {
     return net_->locally_enabled(t, m);
   }
   bool enabled_by_scan(const Tokens* m, std::vector<TransitionIndex>& out) const;
+  bool keep_highest_immediates(std::vector<TransitionIndex>& out, std::size_t start) const;
   void build_watch_lists(const Net& net);
+  void order_removals_first(const Net& net);
   void build_dependencies(const Net& net);
   void keep_one_group(std::vector<TransitionIndex>& out, std::size_t start) const;
 
   const Net* net_;
+  std::vector<PlaceIndex> delta_place_;
+  std::vector<std::int64_t> delta_tokens_;
   FiringRule rule_;
   Interleavings interleavings_;
   // kOneOrder: per priority level (highest first) and pair of immediate transitions (by their
@@ -143,6 +202,7 @@ class FiringPolicy {
   // of its marked places instead of every transition.
   bool indexed_ = false;
   std::vector<PlaceIndex> watch_place_;     // places watching at least one transition
+  std::vector<std::uint32_t> watch_entry_;  // per place: its entry in watch_place_, or ~0
   std::vector<std::uint32_t> watch_start_;  // per entry of watch_place_ (+1): into watched_
   std::vector<TransitionIndex> watched_;
   std::vector<TransitionIndex> unwatched_;    // those that need no token
@@ -167,6 +227,8 @@ class StateSpace {
   StateKind kind(StateIndex s) const { return static_cast<StateKind>(kinds_[s]); }
   Marking marking(StateIndex s) const;
   void marking(StateIndex s, Tokens* out) const { codec_.decode(packed(s), out); }
+  // Into a buffer that decodes markings one after another (cheaper in a wide net).
+  void marking(StateIndex s, MarkingBuffer& out) const { out.decode(codec_, packed(s)); }
   Tokens tokens(StateIndex s, PlaceIndex p) const { return codec_.get(packed(s), p); }
   std::optional<StateIndex> find(const Marking& m) const;
 
@@ -186,6 +248,8 @@ class StateSpace {
   std::vector<TransitionIndex> firing_transitions(StateIndex s) const;
   // The same into caller-owned buffers (no allocation in loops over all states).
   void firing_transitions(StateIndex s, std::vector<Tokens>& marking,
+                          std::vector<TransitionIndex>& out) const;
+  void firing_transitions(StateIndex s, MarkingBuffer& marking,
                           std::vector<TransitionIndex>& out) const;
 
   // Shortest firing sequence from the initial marking (breadth-first tree).
@@ -221,6 +285,8 @@ class StateSpace {
  private:
   friend class Explorer;
   std::vector<TransitionIndex> path_through_orbits(const std::vector<StateIndex>& chain) const;
+  bool successor(const std::uint64_t* from, const Tokens* m, TransitionIndex t,
+                 std::uint64_t* next) const;
   const std::uint64_t* packed(StateIndex s) const {
     return packed_.data() + std::size_t{s} * codec_.words();
   }
