@@ -426,6 +426,38 @@ TEST(StateSpace, AWideNetCostsItsTokensNotItsPlaces) {
   }
 }
 
+// covers() skips equal words; it must say what comparing place by place says, in both layouts.
+TEST(MarkingCodec, CoversAsComparingEveryPlaceSays) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> width(1, 9), small(0, 2), places_of(1, 200);
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = places_of(rng);
+    std::vector<std::uint8_t> widths(n);
+    for (auto& w : widths) w = static_cast<std::uint8_t>(width(rng) + 1);
+    const MarkingCodec packed(widths), listed = MarkingCodec::marked_places(n, n);
+    // Mostly equal markings that differ in a few places, so that most words are equal.
+    std::vector<Tokens> a(n), b(n);
+    for (int p = 0; p < n; ++p) a[p] = b[p] = small(rng) == 0 ? small(rng) : 0;
+    std::uniform_int_distribution<int> place(0, n - 1);
+    for (int k = small(rng); k >= 0; --k) a[place(rng)] = small(rng) + 1;
+    for (int k = small(rng); k > 0; --k) b[place(rng)] = small(rng);
+    bool expected = true;
+    std::optional<PlaceIndex> first_more;
+    for (int p = 0; p < n; ++p) {
+      if (a[p] < b[p]) expected = false;
+      if (a[p] > b[p] && !first_more) first_more = p;
+    }
+    for (const MarkingCodec* codec : {&packed, &listed}) {
+      std::vector<std::uint64_t> x(codec->words()), y(codec->words());
+      codec->encode(a.data(), x.data());
+      codec->encode(b.data(), y.data());
+      std::optional<PlaceIndex> more;
+      ASSERT_EQ(codec->covers(x.data(), y.data(), more), expected) << "trial " << trial;
+      if (expected) ASSERT_EQ(more, first_more) << "trial " << trial;
+    }
+  }
+}
+
 TEST(Invariants, SemiflowsOfAMutex) {
   const Net net = testing::net_from_yaml(R"(
 places: {idle1: 1, crit1: 0, idle2: 1, crit2: 0, lock: 1}

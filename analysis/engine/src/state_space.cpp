@@ -34,6 +34,7 @@ MarkingCodec::MarkingCodec(std::vector<std::uint8_t> widths) : widths_(std::move
       ++word;
       bit = 0;
     }
+    if (word_start_.size() == word) word_start_.push_back(static_cast<PlaceIndex>(p));
     word_[p] = static_cast<std::uint32_t>(word);
     shift_[p] = static_cast<std::uint8_t>(bit);
     mask_[p] = (w == 64) ? ~std::uint64_t{0} : ((std::uint64_t{1} << w) - 1);
@@ -41,6 +42,38 @@ MarkingCodec::MarkingCodec(std::vector<std::uint8_t> widths) : widths_(std::move
     bit += w;
   }
   words_ = n == 0 ? 1 : word + 1;
+  word_start_.resize(words_, static_cast<PlaceIndex>(n));
+  word_start_.push_back(static_cast<PlaceIndex>(n));
+}
+
+bool MarkingCodec::covers(const std::uint64_t* a, const std::uint64_t* b,
+                          std::optional<PlaceIndex>& more) const {
+  more.reset();
+  if (listed_) {
+    std::size_t i = 0;
+    for (std::size_t j = 0; j < words_ && b[j] != kEmptySlot; ++j) {
+      const std::uint64_t place = b[j] >> 32;
+      for (; i < words_ && a[i] != kEmptySlot && (a[i] >> 32) < place; ++i)
+        if (!more) more = static_cast<PlaceIndex>(a[i] >> 32);
+      if (i == words_ || a[i] == kEmptySlot || (a[i] >> 32) != place ||
+          static_cast<Tokens>(a[i]) < static_cast<Tokens>(b[j]))
+        return false;
+      if (!more && static_cast<Tokens>(a[i]) > static_cast<Tokens>(b[j]))
+        more = static_cast<PlaceIndex>(place);
+      ++i;
+    }
+    if (!more && i < words_ && a[i] != kEmptySlot) more = static_cast<PlaceIndex>(a[i] >> 32);
+    return true;
+  }
+  for (std::size_t w = 0; w < words_; ++w) {
+    if (a[w] == b[w]) continue;
+    for (PlaceIndex p = word_start_[w]; p < word_start_[w + 1]; ++p) {
+      const Tokens x = get(a, p), y = get(b, p);
+      if (x < y) return false;
+      if (x > y && !more) more = p;
+    }
+  }
+  return true;
 }
 
 MarkingCodec MarkingCodec::marked_places(std::size_t places, std::size_t slots) {
@@ -1390,20 +1423,10 @@ class Explorer {
 
   // Karp–Miller: a new marking that strictly covers one of its ancestors proves unboundedness.
   std::optional<UnboundedWitness> covers_ancestor(StateIndex fresh) {
-    const std::size_t n = net_.place_count();
-    std::vector<Tokens> mine(n), theirs(n);
-    graph_.codec_.decode(graph_.packed(fresh), mine.data());
     for (StateIndex a = graph_.parent_[fresh]; a != kNoState; a = graph_.parent_[a]) {
-      graph_.codec_.decode(graph_.packed(a), theirs.data());
-      bool covers = true;
       std::optional<PlaceIndex> strict;
-      for (PlaceIndex p = 0; p < n && covers; ++p) {
-        if (mine[p] < theirs[p])
-          covers = false;
-        else if (mine[p] > theirs[p] && !strict)
-          strict = p;
-      }
-      if (covers && strict) {
+      if (graph_.codec_.covers(graph_.packed(fresh), graph_.packed(a), strict) && strict) {
+        const Marking mine = graph_.marking(fresh), theirs = graph_.marking(a);
         UnboundedWitness w;
         w.place = *strict;
         w.prefix = graph_.path_to(a);

@@ -111,6 +111,11 @@ class MarkingCodec {
   }
   void encode(const Tokens* marking, std::uint64_t* packed) const;
   void decode(const std::uint64_t* packed, Tokens* marking) const;
+  // Whether marking `a` holds at least the tokens of `b` in every place; `more` is then the
+  // first place where it holds more (none when they are equal). Words that are equal are
+  // skipped whole.
+  bool covers(const std::uint64_t* a, const std::uint64_t* b,
+              std::optional<PlaceIndex>& more) const;
 
   static constexpr std::uint64_t kEmptySlot = ~std::uint64_t{0};
 
@@ -122,6 +127,7 @@ class MarkingCodec {
   bool listed_ = false;
   std::vector<std::uint8_t> widths_;
   std::vector<std::uint32_t> word_;
+  std::vector<PlaceIndex> word_start_;  // per word (+1): its first place
   std::vector<std::uint8_t> shift_;
   std::vector<std::uint64_t> mask_;
   std::vector<Tokens> limits_;
