@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -31,16 +32,29 @@ namespace {
 
 // PRISM's .sta: the variables, then "i:(x1,...,xn)" for each of `count` states, state i being the
 // graph's state_of(i).
+// PRISM's explicit state file lists every place of every state: about 0.5 GB of text at most.
+constexpr double kMaxStateFileValues = 2.5e8;
+
 template <class StateOf>
 std::string prism_states(const StateSpace& g, std::size_t count, StateOf state_of) {
+  const double values = static_cast<double>(count) * static_cast<double>(g.net().place_count());
+  if (values > kMaxStateFileValues) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "PRISM's state file (.sta) lists every place of every state: %zu states × %zu "
+                  "places is %.3g values, more than the %.3g written at most",
+                  count, g.net().place_count(), values, kMaxStateFileValues);
+    throw std::length_error(text);
+  }
   const auto names = prism_variable_names(g.net());
   std::ostringstream sta;
   sta << "(";
   for (std::size_t p = 0; p < names.size(); ++p) sta << (p ? "," : "") << names[p];
   sta << ")\n";
-  std::vector<Tokens> m(g.net().place_count());
+  MarkingBuffer buffer(g.codec());
+  const std::vector<Tokens>& m = buffer.tokens();
   for (std::uint32_t i = 0; i < count; ++i) {
-    g.marking(state_of(i), m.data());
+    g.marking(state_of(i), buffer);
     sta << i << ":(";
     for (std::size_t p = 0; p < m.size(); ++p) sta << (p ? "," : "") << m[p];
     sta << ")\n";
