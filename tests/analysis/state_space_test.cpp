@@ -331,9 +331,10 @@ void expect_same_markings(const StateSpace& packed, const StateSpace& listed) {
   }
 }
 
-// A random net whose transitions each move their input tokens to as many output places: tests,
-// inhibitors, immediate transitions of several priorities, and several tokens per place.
-Net random_conservative_net(std::mt19937_64& rng) {
+// A random net with tests, inhibitors, immediate transitions of several priorities and several
+// tokens per place; `conserving`: each transition moves its input tokens to as many output places,
+// else it may take or give one token more.
+Net random_net(std::mt19937_64& rng, bool conserving) {
   std::uniform_int_distribution<int> places_of(4, 9), coin(0, 3), level(0, 2);
   const int places = places_of(rng);
   std::uniform_int_distribution<int> pick(0, places - 1);
@@ -352,6 +353,7 @@ Net random_conservative_net(std::mt19937_64& rng) {
       in.push_back(pick(rng));
       out.push_back(pick(rng));
     }
+    if (!conserving && coin(rng) == 0) (coin(rng) % 2 ? in : out).push_back(pick(rng));
     text += "  t" + std::to_string(t) + ": {";
     text += coin(rng) == 0 ? "weight: 1, priority: " + std::to_string(level(rng)) : "rate: 1";
     text += ", in: " + list(in) + ", out: " + list(out);
@@ -375,7 +377,7 @@ transitions:
   back: {weight: 1, in: [c], out: [a]}
 )"));
   std::mt19937_64 rng(23);
-  while (nets.size() < 40) nets.push_back(random_conservative_net(rng));
+  while (nets.size() < 40) nets.push_back(random_net(rng, true));
   std::size_t states = 0;
   for (std::size_t k = 0; k < nets.size(); ++k) {
     SCOPED_TRACE("net " + std::to_string(k));
@@ -395,11 +397,62 @@ transitions:
     }
   }
   EXPECT_GT(states, 2000u);  // the nets are not trivial
-  // A net that does not conserve its tokens is bit-packed whatever is asked.
-  const Net growing = testing::net_from_yaml(
-      "places: {a: 1, b: 0}\ntransitions:\n  split: {rate: 1, in: [a], out: [b, b]}\n");
-  EXPECT_FALSE(
-      explore_stored(growing, MarkingStore::kMarkedPlaces, 1).graph.codec().lists_marked_places());
+}
+
+// Without conservation the marked places may outgrow their slots: more are added, and past a
+// quarter of the packed words the packed fields take over; unboundedness is still found.
+TEST(StateSpace, MarkedPlacesGrowWhereTokensAreNotConserved) {
+  std::mt19937_64 rng(29);
+  int complete = 0, unbounded = 0;
+  for (int k = 0; k < 60; ++k) {
+    SCOPED_TRACE("net " + std::to_string(k));
+    const Net net = random_net(rng, false);
+    ExplorationOptions options;
+    options.max_states = 100000;
+    options.store = MarkingStore::kBitPacked;
+    const ExplorationResult packed = explore(net, options);
+    options.store = MarkingStore::kMarkedPlaces;
+    const ExplorationResult listed = explore(net, options);
+    ASSERT_EQ(packed.status, listed.status);
+    if (listed.status == ExplorationStatus::kUnbounded) {
+      ++unbounded;
+      // Each layout numbers a level in its own order, so the first witness may differ: both
+      // must pump their place.
+      for (const ExplorationResult* r : {&packed, &listed}) {
+        ASSERT_TRUE(r->unbounded);
+        Marking m = net.initial_marking();
+        for (TransitionIndex t : r->unbounded->prefix) m = net.fire(t, m);
+        Marking pumped = m;
+        for (TransitionIndex t : r->unbounded->pump) {
+          ASSERT_TRUE(net.locally_enabled(t, pumped));
+          pumped = net.fire(t, pumped);
+        }
+        for (PlaceIndex p = 0; p < m.size(); ++p) ASSERT_GE(pumped[p], m[p]);
+        ASSERT_GT(pumped[r->unbounded->place], m[r->unbounded->place]);
+      }
+    } else if (listed.status == ExplorationStatus::kComplete) {
+      ++complete;
+      expect_same_markings(packed.graph, listed.graph);
+    }
+  }
+  EXPECT_GE(complete, 10);
+  EXPECT_GE(unbounded, 10);
+  // A token that marks every place it leaves: 2, 4 and 8 slots, then the packed fields.
+  std::string text = "places: {p0: 1";
+  for (int i = 1; i < 1000; ++i) text += ", p" + std::to_string(i) + ": 0";
+  text += "}\ntransitions:\n";
+  for (int i = 0; i + 2 < 1000; i += 2)
+    text += "  t" + std::to_string(i) + ": {rate: 1, in: [p" + std::to_string(i) + "], out: [p" +
+            std::to_string(i + 1) + ", p" + std::to_string(i + 2) + "]}\n";
+  const Net trail = testing::net_from_yaml(text);
+  ExplorationOptions options;
+  options.store = MarkingStore::kBitPacked;
+  const ExplorationResult packed = explore(trail, options);
+  options.store = MarkingStore::kAutomatic;
+  const ExplorationResult automatic = explore(trail, options);
+  ASSERT_EQ(automatic.status, ExplorationStatus::kComplete);
+  EXPECT_FALSE(automatic.graph.codec().lists_marked_places());
+  expect_same_markings(packed.graph, automatic.graph);
 }
 
 TEST(StateSpace, AWideNetCostsItsTokensNotItsPlaces) {

@@ -171,25 +171,26 @@ TEST(Analyse, UnboundedNetIsReportedWithItsWitness) {
 // A state space past --max-memory stops with the figures and exit 3, instead of filling the
 // machine; the automatic engine simulates instead and says why.
 TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
+  // A token walks 2,000 places and marks each it leaves: a marking of step k has k + 1 marked
+  // places among 3,999, so the markings are bit-packed (63 words each).
   const std::string net = temp_path("chain.yaml");
   {
     std::ofstream out(net);
     out << "places: {p0: 1";
-    for (int i = 1; i < 3000; ++i) out << ", p" << i << ": 0";
+    for (int i = 1; i < 2000; ++i) out << ", p" << i << ": 0, seen" << i - 1 << ": 0";
     out << "}\ntransitions:\n";
-    for (int i = 0; i + 1 < 3000; ++i)
-      out << "  t" << i << ": {rate: 1, in: [p" << i << "], out: [p" << i + 1 << "]}\n";
-    // The token leaves at the end: a net that does not conserve its tokens has every place in
-    // each marking (a conserving one would list its one marked place).
-    out << "  leave: {rate: 1, in: [p2999]}\n";
+    for (int i = 0; i + 1 < 2000; ++i)
+      out << "  t" << i << ": {rate: 1, in: [p" << i << "], out: [p" << i + 1 << ", seen" << i
+          << "]}\n";
   }
   const auto stopped = tasknet({"analyse", net, "--quiet", "--max-memory", "256K"});
   EXPECT_EQ(stopped.exit_code, 3) << stopped.err;
   EXPECT_TRUE(std::regex_match(
       stopped.err,
-      std::regex("tasknet: error: the state space passed its memory limit of 256.0 KiB after "
-                 "[0-9]+ markings \\([0-9.]+ B per marking with its index and edges\\); raise "
-                 "--max-memory\n")))
+      std::regex(
+          "tasknet: error: the state space passed its memory limit of 256.0 KiB after "
+          "[0-9]+ markings \\([0-9.]+ (B|KiB) per marking with its index and edges\\); raise "
+          "--max-memory\n")))
       << stopped.err;
   EXPECT_EQ(stopped.out, "");
   const auto automatic =
@@ -205,7 +206,7 @@ TEST(Analyse, AStateSpacePastItsMemoryLimitStopsWithItsFigures) {
       << automatic.out;
   const auto whole = tasknet({"analyse", net, "--quiet", "--max-memory", "64M"});
   EXPECT_EQ(whole.exit_code, 0) << whole.err;
-  EXPECT_NE(whole.out.find("markings     3001 ("), std::string::npos) << whole.out;
+  EXPECT_NE(whole.out.find("markings     2000 ("), std::string::npos) << whole.out;
   // Where nothing is explored a bound would be ignored: refused, naming what does explore.
   const std::string pass = std::string(TASKNET_SOURCE_DIR) + "/configs/thesis/pass.yaml";
   const auto expand = tasknet({"expand", pass, "--max-memory", "1G"});

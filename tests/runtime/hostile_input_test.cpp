@@ -126,53 +126,67 @@ INSTANTIATE_TEST_SUITE_P(Corpus, HostileInput, ::testing::ValuesIn(corpus()), []
   return name;
 });
 
+// A PNML chain of `places` places with a token at its start; `leaving`: a last transition takes it
+// away (the net no longer conserves its tokens).
+void write_chain(const fs::path& file, int places, bool leaving) {
+  std::ofstream out(file);
+  out << "<?xml version=\"1.0\"?>\n<pnml xmlns=\"http://www.pnml.org/version-2009/grammar/pnml\">"
+         "<net id=\"chain\" type=\"http://www.pnml.org/version-2009/grammar/ptnet\"><page "
+         "id=\"g\">\n<place id=\"p0\"><initialMarking><text>1</text></initialMarking></place>\n";
+  for (int i = 1; i < places; ++i) out << "<place id=\"p" << i << "\"/>\n";
+  for (int i = 0; i + 1 < places; ++i)
+    out << "<transition id=\"t" << i << "\"/><arc id=\"a" << i << "\" source=\"p" << i
+        << "\" target=\"t" << i << "\"/><arc id=\"b" << i << "\" source=\"t" << i << "\" target=\"p"
+        << i + 1 << "\"/>\n";
+  if (leaving)
+    out << "<transition id=\"leave\"/><arc id=\"z\" source=\"p" << places - 1
+        << "\" target=\"leave\"/>\n";
+  out << "</page></net></pnml>\n";
+}
+
 // A net too wide for packed markings: 300,000 places and a token walking them (the issue that
-// ran out of memory at 4 GB) is answered within 20 s and 1 GB, and PRISM's state file, which would
-// list 9e10 values, is refused rather than written.
+// ran out of memory at 4 GB), kept or leaving at the end, is answered within 20 s and 1 GB, and
+// PRISM's state file, which would list 9e10 values, is refused rather than written.
 TEST(HostileInputSize, AThreeHundredThousandPlaceNetIsAnsweredWithinTwentySecondsAndOneGB) {
   const fs::path work = testing::fresh_directory("wide-net");
-  const fs::path net = work / "chain.pnml";
-  {
-    std::ofstream out(net);
-    out << "<?xml version=\"1.0\"?>\n<pnml xmlns=\"http://www.pnml.org/version-2009/grammar/pnml\">"
-           "<net id=\"chain\" type=\"http://www.pnml.org/version-2009/grammar/ptnet\"><page "
-           "id=\"g\">\n<place id=\"p0\"><initialMarking><text>1</text></initialMarking></place>\n";
-    constexpr int kPlaces = 300000;
-    for (int i = 1; i < kPlaces; ++i) out << "<place id=\"p" << i << "\"/>\n";
-    for (int i = 0; i + 1 < kPlaces; ++i)
-      out << "<transition id=\"t" << i << "\"/><arc id=\"a" << i << "\" source=\"p" << i
-          << "\" target=\"t" << i << "\"/><arc id=\"b" << i << "\" source=\"t" << i
-          << "\" target=\"p" << i + 1 << "\"/>\n";
-    out << "</page></net></pnml>\n";
+  for (const bool leaving : {false, true}) {
+    SCOPED_TRACE(leaving ? "leaving" : "kept");
+    const fs::path net = work / "chain.pnml";
+    write_chain(net, 300000, leaving);
+    const auto start = std::chrono::steady_clock::now();
+    const testing::ProcessResult r = testing::run_process(
+        {TASKNET_BINARY, "analyse", net.string(), "--quiet"}, std::chrono::seconds(20));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_FALSE(r.timed_out);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_LE(seconds, 20.0);
+    const std::string markings = leaving ? "300001 (300001" : "300000 (300000";
+    const std::string edges = leaving ? "300000" : "299999";
+    EXPECT_NE(
+        r.out.find("markings     " + markings + " tangible, 0 vanishing), " + edges + " edges"),
+        std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("bounds       safe (every place holds at most one token)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find(std::string("deadlocks    1; closest [") + (leaving ? "" : "p299999") +
+                         "] after t0 t1 t2"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("mean time to reach a closed class: " + edges + "\n"), std::string::npos)
+        << r.out;
   }
-  const auto start = std::chrono::steady_clock::now();
-  const testing::ProcessResult r = testing::run_process(
-      {TASKNET_BINARY, "analyse", net.string(), "--quiet"}, std::chrono::seconds(20));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const testing::ProcessResult prism =
-      testing::run_process({TASKNET_BINARY, "export", net.string(), "--quiet", "--to", "prism",
-                            "-o", (work / "chain").string()},
+      testing::run_process({TASKNET_BINARY, "export", (work / "chain.pnml").string(), "--quiet",
+                            "--to", "prism", "-o", (work / "chain").string()},
                            std::chrono::seconds(20));
   rusage usage{};
-  ::getrusage(RUSAGE_CHILDREN, &usage);  // the larger of the two runs' peaks
-
-  EXPECT_FALSE(r.timed_out);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("markings     300000 (300000 tangible, 0 vanishing), 299999 edges"),
-            std::string::npos)
-      << r.out;
-  EXPECT_NE(r.out.find("bounds       safe (every place holds at most one token)"),
-            std::string::npos)
-      << r.out;
-  EXPECT_NE(r.out.find("deadlocks    1; closest [p299999] after t0 t1 t2"), std::string::npos)
-      << r.out;
-  EXPECT_NE(r.out.find("mean time to reach a closed class: 299999\n"), std::string::npos) << r.out;
-  EXPECT_LE(seconds, 20.0);
+  ::getrusage(RUSAGE_CHILDREN, &usage);  // the largest of the runs' peaks
   EXPECT_LE(usage.ru_maxrss, 1024 * 1024) << "peak resident kB";
   EXPECT_EQ(prism.exit_code, 3) << prism.err;
   EXPECT_EQ(prism.err,
-            "tasknet: error: PRISM's state file (.sta) lists every place of every state: 300000 "
+            "tasknet: error: PRISM's state file (.sta) lists every place of every state: 300001 "
             "states × 300000 places is 9e+10 values, more than the 2.5e+08 written at most\n");
   EXPECT_FALSE(fs::exists(work / "chain.sta"));
   fs::remove_all(work);

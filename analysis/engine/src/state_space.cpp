@@ -651,7 +651,13 @@ class Explorer {
         widths[p] = std::max<std::uint8_t>(2, bits_for(m0[p]));
       }
     }
-    graph_.codec_ = layout(std::move(widths), conservative, total, options.store);
+    packed_widths_ = widths;
+    const auto marked = static_cast<std::size_t>(
+        std::count_if(m0.begin(), m0.end(), [](Tokens v) { return v != 0; }));
+    graph_.codec_ = layout(std::move(widths), conservative, total, marked, options.store);
+    // Without conservation the marked places may outgrow their slots: more are added as needed
+    // (one state at a time), and past a quarter of the packed words the fields take over.
+    slots_grow_ = graph_.codec_.lists_marked_places() && !conservative;
     graph_.max_per_place_.assign(n, 0);
     graph_.fired_.assign(net.transition_count(), false);
     any_candidate_ = std::find(unbounded_candidate_.begin(), unbounded_candidate_.end(), true) !=
@@ -665,14 +671,16 @@ class Explorer {
     }
   }
 
-  // Bit-packed, or the marked places where the net conserves its `tokens` (their count then
-  // bounds the marked places) and, unless asked for, that takes at most a quarter of the words.
+  // Bit-packed, or the marked places where, unless asked for, that takes at most a quarter of
+  // the words: as many slots as the net has `tokens` where it conserves them (their count then
+  // bounds the marked places), else twice the initially `marked` places to start with.
   static MarkingCodec layout(std::vector<std::uint8_t> widths, bool conservative,
-                             std::uint64_t tokens, MarkingStore store) {
+                             std::uint64_t tokens, std::size_t marked, MarkingStore store) {
     MarkingCodec packed(std::move(widths));
-    if (!conservative || store == MarkingStore::kBitPacked) return packed;
-    const std::size_t slots = static_cast<std::size_t>(
-        std::max<std::uint64_t>(1, std::min<std::uint64_t>(tokens, packed.places())));
+    if (store == MarkingStore::kBitPacked) return packed;
+    const std::uint64_t wanted = conservative ? tokens : 2 * std::uint64_t{marked};
+    const auto slots = static_cast<std::size_t>(
+        std::max<std::uint64_t>(1, std::min<std::uint64_t>(wanted, packed.places())));
     if (store == MarkingStore::kAutomatic && slots * 4 > packed.words()) return packed;
     return MarkingCodec::marked_places(packed.places(), slots);
   }
@@ -712,6 +720,7 @@ class Explorer {
     std::uint64_t total = 0;
     for (Tokens v : m0) total += v;
     graph_.max_per_marking_ = total;
+    if (any_candidate_) least_sum_.assign(1, total);
     graph_.row_start_ = std::make_shared<RowStarts>();
     graph_.targets_ = std::make_shared<Columns>();
     graph_.row_start_->push_back(0);
@@ -729,7 +738,7 @@ class Explorer {
     const unsigned threads =
         options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
     // Widening and the Karp–Miller check need markings one at a time.
-    if (threads > 1 && !any_candidate_) return run_levels(threads);
+    if (threads > 1 && !any_candidate_ && !slots_grow_) return run_levels(threads);
     const auto started = std::chrono::steady_clock::now();
     ExplorationResult result;
     std::vector<std::uint64_t> key(graph_.codec_.words());
@@ -763,6 +772,8 @@ class Explorer {
         restart = false;
         const std::size_t words = graph_.codec_.words();
         key.resize(words);
+        if (m.lists_marked_places() != graph_.codec_.lists_marked_places())
+          m = MarkingBuffer(graph_.codec_);  // the fields took over from the slots
         m.decode(graph_.codec_, graph_.packed(s));
         fire.clear();
         const bool vanishing = graph_.policy_->enabled(m, fire);
@@ -822,6 +833,10 @@ class Explorer {
           widen(p, static_cast<std::uint64_t>(v));
           return SuccessorKeys::kWidened;
         }
+        if (slots_grow_ && v > 0 && m[p] == 0 && next[words - 1] != MarkingCodec::kEmptySlot) {
+          add_slots();  // one more marked place than the slots hold
+          return SuccessorKeys::kWidened;
+        }
         graph_.codec_.set(next, p, static_cast<Tokens>(v));
       }
       if (graph_.symmetry_) to_canonical(next, symmetry_marking_, scratch_);
@@ -868,8 +883,9 @@ class Explorer {
         if (graph_.symmetry_) raise_bounds(next, graph_.max_per_place_);
         const std::uint64_t sum = current_sum + static_cast<std::uint64_t>(sum_change);
         graph_.max_per_marking_ = std::max(graph_.max_per_marking_, sum);
+        if (any_candidate_) least_sum_.push_back(std::min(sum, least_sum_[s]));
         if (grows_candidate && any_candidate_) {
-          if (auto witness = covers_ancestor(target)) {
+          if (auto witness = covers_ancestor(target, sum)) {
             result.status = ExplorationStatus::kUnbounded;
             result.unbounded = std::move(witness);
             return false;
@@ -1310,11 +1326,13 @@ class Explorer {
     }
     level_packed_.assign(graph_.packed(first), graph_.packed(first) + count * words);
     level_parent_.assign(graph_.parent_.data() + first, graph_.parent_.data() + first + count);
+    if (!least_sum_.empty()) level_sum_.assign(least_sum_.begin() + first, least_sum_.end());
     for (std::size_t k = 0; k < count; ++k) {
       const std::size_t from = level_order_[k] - first;
       std::memcpy(graph_.packed_.data() + (first + k) * words, level_packed_.data() + from * words,
                   words * 8);
       graph_.parent_[first + k] = level_parent_[from];
+      if (!least_sum_.empty()) least_sum_[first + k] = level_sum_[from];
     }
     // Only the level just expanded has edges into the new one.
     StateIndex* targets = graph_.targets_->data();
@@ -1409,21 +1427,44 @@ class Explorer {
     std::vector<std::uint8_t> widths = graph_.codec_.widths();
     widths[place] =
         std::min<std::uint8_t>(32, std::max<std::uint8_t>(bits_for(value), widths[place] + 4));
-    MarkingCodec wider(widths);
+    repack(MarkingCodec(widths));
+  }
+
+  // Twice the slots for marked places, or past a quarter of the packed words the packed fields,
+  // as wide as the counts seen so far.
+  void add_slots() {
+    const std::size_t slots = 2 * graph_.codec_.words();
+    std::vector<std::uint8_t> widths = packed_widths_;
+    for (PlaceIndex p = 0; p < widths.size(); ++p)
+      widths[p] = std::max(widths[p], bits_for(graph_.max_per_place_[p]));
+    MarkingCodec packed(std::move(widths));
+    if (slots * 4 > packed.words() || slots >= packed.places()) {
+      slots_grow_ = false;
+      repack(std::move(packed));
+    } else {
+      repack(MarkingCodec::marked_places(packed.places(), slots));
+    }
+  }
+
+  // Every state in another layout; the index rehashed.
+  void repack(MarkingCodec codec) {
     detail::MappedArray<std::uint64_t> repacked;
     std::vector<Tokens> m(net_.place_count());
     for (StateIndex s = 0; s < graph_.kinds_.size(); ++s) {
       graph_.codec_.decode(graph_.packed(s), m.data());
-      wider.encode(m.data(), repacked.extend(wider.words()));
+      codec.encode(m.data(), repacked.extend(codec.words()));
     }
     graph_.packed_ = std::move(repacked);
-    graph_.codec_ = std::move(wider);
+    graph_.codec_ = std::move(codec);
     resize_table(graph_.table_.size());
   }
 
-  // Karp–Miller: a new marking that strictly covers one of its ancestors proves unboundedness.
-  std::optional<UnboundedWitness> covers_ancestor(StateIndex fresh) {
-    for (StateIndex a = graph_.parent_[fresh]; a != kNoState; a = graph_.parent_[a]) {
+  // Karp–Miller: a new marking (of `tokens` tokens) that strictly covers one of its ancestors
+  // proves unboundedness. It has more tokens than the ancestor it covers: the walk ends where
+  // no ancestor above has fewer.
+  std::optional<UnboundedWitness> covers_ancestor(StateIndex fresh, std::uint64_t tokens) {
+    for (StateIndex a = graph_.parent_[fresh]; a != kNoState && least_sum_[a] < tokens;
+         a = graph_.parent_[a]) {
       std::optional<PlaceIndex> strict;
       if (graph_.codec_.covers(graph_.packed(fresh), graph_.packed(a), strict) && strict) {
         const Marking mine = graph_.marking(fresh), theirs = graph_.marking(a);
@@ -1490,6 +1531,11 @@ class Explorer {
   std::vector<std::uint64_t> batch_keys_;
   std::vector<std::uint64_t> batch_hash_;
   std::vector<StateIndex> level_order_, level_position_, level_parent_;
+  std::vector<std::uint8_t> packed_widths_;  // the fields the packed layout would start with
+  // Where a place may grow without bound: per state, the fewest tokens of a marking on its path
+  // from the initial one (itself included).
+  std::vector<std::uint64_t> least_sum_, level_sum_;
+  bool slots_grow_ = false;
   std::vector<std::size_t> level_slot_;
   std::vector<std::uint64_t> level_packed_;
   Symmetry::Scratch scratch_;

@@ -56,10 +56,11 @@ class Symmetry;
 
 // How markings are kept.
 //  - kBitPacked: every place a field as wide as its count needs: a marking costs the whole net.
-//  - kMarkedPlaces: the marked places and their counts, as many slots as the net has tokens, so
-//    a marking costs its tokens, not the net: 300,000 places in a chain take 8 bytes, not 37 KB.
-//    Only for nets whose every transition puts back as many tokens as it takes (the count of
-//    marked places is then bounded); others are bit-packed.
+//  - kMarkedPlaces: the marked places and their counts, one word each, so a marking costs its
+//    marked places, not the net: 300,000 places in a chain take 8 bytes, not 37 KB. A net whose
+//    every transition puts back as many tokens as it takes has as many slots as tokens; in other
+//    nets the slots are doubled when a marking needs more (one state at a time: such a net is
+//    explored on one thread), and past a quarter of the packed words the fields take over.
 //  - kAutomatic: marked places where that takes at most a quarter of the bit-packed words.
 enum class MarkingStore { kAutomatic, kBitPacked, kMarkedPlaces };
 
