@@ -129,7 +129,7 @@ void MarkingCodec::set_listed(std::uint64_t* packed, PlaceIndex p, Tokens value)
       end[-1] = kEmptySlot;
     }
   } else if (value != 0) {
-    assert(end[-1] == kEmptySlot);  // the slots hold every token of the net
+    assert(end[-1] == kEmptySlot);  // the explorer adds slots before a marking needs them
     std::copy_backward(it, end - 1, end);
     *it = key | value;
   }
@@ -494,7 +494,7 @@ std::optional<StateIndex> StateSpace::find(const Marking& marking) const {
   if (codec_.lists_marked_places() &&
       static_cast<std::size_t>(std::count_if(m.begin(), m.end(), [](Tokens v) { return v; })) >
           codec_.words())
-    return std::nullopt;  // more marked places than the net has tokens: not reachable
+    return std::nullopt;  // more marked places than any state has
   codec_.encode(m.data(), key.data());
   const std::size_t region = region_mask(table_.size());
   const std::uint64_t h = hash_words(key.data(), key.size());
@@ -756,13 +756,13 @@ class Explorer {
         level_begin = level_end;
         level_end = static_cast<StateIndex>(graph_.kinds_.size());
       }
-      if ((s & 4095) == 0) {
-        if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) {
-          result.status = ExplorationStatus::kCancelled;
-          break;
-        }
-        report_progress(started, last_report, s, graph_.tangible_);
+      // Every state: in a wide net one state may take a millisecond, and Ctrl-C is heard within
+      // one.
+      if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) {
+        result.status = ExplorationStatus::kCancelled;
+        break;
       }
+      if ((s & 4095) == 0) report_progress(started, last_report, s, graph_.tangible_);
       if (const auto limit = over_limit()) {
         result.status = *limit;
         break;
