@@ -253,11 +253,7 @@ std::string key_of_option(const std::string& option) {
   return key;
 }
 
-// An error about a file the experiment names (a field or identified file that is not there) or
-// about the scenario at one of the point's overrides (a swept measure that does not parse) is
-// given at the experiment's line that names it, with the file's own message.
-// The swept key a message is about: the one it names whole (comm.delay_rate), else the one whose
-// last part it names as a word (delay_rate), else the last one swept.
+// Whether `message` holds `word` as a word of its own, not as part of a longer name.
 bool names_word(const std::string& message, const std::string& word) {
   for (std::size_t at = message.find(word); at != std::string::npos;
        at = message.find(word, at + 1)) {
@@ -277,6 +273,8 @@ bool names_key(const std::string& message, const std::string& key) {
   return names_word(message, key) || names_word(message, key.substr(key.rfind('.') + 1));
 }
 
+// The swept key a message is about: the one it names whole (comm.delay_rate), else the one whose
+// last part it names as a word (delay_rate), else the last one swept.
 std::string swept_key_named(const std::string& message, const Point& point) {
   for (const auto& [k, value] : point)
     if (names_word(message, k)) return k;
@@ -285,6 +283,9 @@ std::string swept_key_named(const std::string& message, const Point& point) {
   return point.back().first;
 }
 
+// An error about a file the experiment names (a field or identified file that is not there) or
+// about the scenario at one of the point's overrides (a swept measure that does not parse) is
+// given at the experiment's line that names it, with the file's own message.
 void blame_named_file(const InputError& e, const LaunchOptions& o, const Experiment& x,
                       const Point& point) {
   const std::string& file = e.where().file;
