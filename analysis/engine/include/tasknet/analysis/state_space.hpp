@@ -5,8 +5,8 @@
 //    vanishing, otherwise tangible; a tangible marking with nothing enabled is a deadlock.
 //  - P/T (untimed): every locally enabled transition may fire; timing and priorities are ignored.
 //    This is the Model Checking Contest's rule.
-// Markings are stored bit-packed, or, in a wide net whose transitions conserve its few tokens, as
-// the list of their marked places (MarkingStore); successor lists are stored in the order of the
+// Markings are stored bit-packed or, in a wide net whose markings mark few of its places, as the
+// list of their marked places (MarkingStore); successor lists are stored in the order of the
 // firing transitions' indices, so the transition of an edge is recovered from its source marking
 // instead of being stored.
 
@@ -104,7 +104,8 @@ class MarkingCodec {
     if (listed_) return get_listed(packed, p);
     return static_cast<Tokens>((packed[word_[p]] >> shift_[p]) & mask_[p]);
   }
-  // With the marked-places layout, a new marked place needs an empty slot: lower counts first.
+  // With the marked-places layout, a new marked place needs an empty slot: a firing lowers its
+  // counts before it raises others (FiringPolicy's changes are in that order).
   void set(std::uint64_t* packed, PlaceIndex p, Tokens value) const {
     if (listed_) return set_listed(packed, p, value);
     std::uint64_t& w = packed[word_[p]];
