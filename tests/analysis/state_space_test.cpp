@@ -202,16 +202,23 @@ TEST(StateSpace, NumbersEachBreadthFirstLevelInMarkingOrder) {
   for (StateIndex s = 0; s < g.size(); ++s) ASSERT_EQ(g.find(g.marking(s)), s);
 }
 
-// The states, their kinds, parents and successor lists are the same whether the exploration
-// ran on one thread (state by state) or on two (a level at a time): the solvers see one chain.
-void expect_same_graph(const StateSpace& one, const StateSpace& two) {
+// The counts two explorations of one net must agree on, whatever their states' numbers.
+void expect_same_counts(const StateSpace& one, const StateSpace& two) {
   ASSERT_EQ(one.size(), two.size());
   ASSERT_EQ(one.edge_count(), two.edge_count());
   EXPECT_EQ(one.tangible_count(), two.tangible_count());
   EXPECT_EQ(one.deadlock_count(), two.deadlock_count());
   EXPECT_EQ(one.max_tokens_per_place(), two.max_tokens_per_place());
+  EXPECT_EQ(one.max_tokens_per_marking(), two.max_tokens_per_marking());
   EXPECT_EQ(one.transitions_fired(), two.transitions_fired());
   EXPECT_EQ(one.represented_markings(), two.represented_markings());
+}
+
+// The states, their kinds, parents and successor lists are the same whether the exploration
+// ran on one thread (state by state) or on two (a level at a time): the solvers see one chain.
+void expect_same_graph(const StateSpace& one, const StateSpace& two) {
+  expect_same_counts(one, two);
+  if (::testing::Test::HasFatalFailure()) return;
   std::vector<Tokens> a(one.net().place_count()), b(a.size());
   for (StateIndex s = 0; s < one.size(); ++s) {
     one.marking(s, a.data());
@@ -300,13 +307,8 @@ ExplorationResult explore_stored(const Net& net, MarkingStore store, unsigned th
 // The same markings, kinds and edges, whatever the states' numbers (each layout orders a
 // breadth-first level by its own words).
 void expect_same_markings(const StateSpace& packed, const StateSpace& listed) {
-  ASSERT_EQ(packed.size(), listed.size());
-  ASSERT_EQ(packed.edge_count(), listed.edge_count());
-  EXPECT_EQ(packed.tangible_count(), listed.tangible_count());
-  EXPECT_EQ(packed.deadlock_count(), listed.deadlock_count());
-  EXPECT_EQ(packed.max_tokens_per_place(), listed.max_tokens_per_place());
-  EXPECT_EQ(packed.max_tokens_per_marking(), listed.max_tokens_per_marking());
-  EXPECT_EQ(packed.transitions_fired(), listed.transitions_fired());
+  expect_same_counts(packed, listed);
+  if (::testing::Test::HasFatalFailure()) return;
   std::vector<StateIndex> in_listed(packed.size());
   for (StateIndex s = 0; s < packed.size(); ++s) {
     const Marking m = packed.marking(s);
